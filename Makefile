@@ -1,0 +1,109 @@
+# ditherlab - the one build entry point.
+#
+#   make          build ./ditherlab (installs missing Debian packages when root)
+#   make test     unit + integration tests; last line "N passed, N failed"
+#   make demo     the main job on built-in data
+#   make bench    benchmarks against the tools users would otherwise use
+#   make fuzz     libFuzzer targets for every parser of outside input
+#   make SAN=1 test   the same tests under AddressSanitizer + UBSan
+#
+# Sources are found by wildcard: a new .c file in a module folder is part of
+# libditherlab.a, a new tests/<module>/*_test.c is a new test program.
+
+PKGS     := hdf5 fftw3 sndfile lapacke nlopt inih openblas
+CC       ?= cc
+PYTHON   ?= /usr/bin/python3
+FUZZ_TIME ?= 20
+
+ifeq ($(SAN),1)
+BUILD    ?= build-san
+SANFLAGS := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+else
+BUILD    ?= build
+SANFLAGS :=
+endif
+
+WARN     := -Wall -Wextra -Wshadow -Wno-unused-parameter
+ifeq ($(CI),true)
+WARN     += -Werror
+endif
+
+PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
+PKG_LIBS   = $(shell pkg-config --libs $(PKGS) 2>/dev/null)
+
+CFLAGS   ?= -O2 -g
+CFLAGS   += -std=c11 -D_GNU_SOURCE -pthread $(WARN) $(SANFLAGS) $(PKG_CFLAGS) -I.
+LDLIBS   += $(PKG_LIBS) -lm -pthread
+LDFLAGS  += $(SANFLAGS)
+
+MODULES  := common formats acquire analyze model
+LIB_SRC  := $(wildcard $(addsuffix /*.c,$(MODULES)))
+LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/%.o)
+CLI_SRC  := $(wildcard cli/*.c)
+CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/%.o)
+TEST_SRC := $(wildcard tests/*/*_test.c)
+TEST_BIN := $(TEST_SRC:%.c=$(BUILD)/%)
+TEST_MAIN := $(BUILD)/tests/test_main.o
+FUZZ_SRC := $(wildcard tests/fuzz/*_fuzz.c)
+
+LIB      := $(BUILD)/libditherlab.a
+PROG     := $(BUILD)/ditherlab
+DEPS_OK  := $(BUILD)/.deps-ok
+
+.PHONY: all test demo bench fuzz clean deps check-style
+all: ditherlab
+
+# The Debian packages are checked once per build directory.
+$(DEPS_OK):
+	@mkdir -p $(BUILD)
+	@scripts/install-deps
+	@touch $@
+
+deps:
+	@scripts/install-deps
+
+ditherlab: $(PROG)
+	@ln -sf $(PROG) ditherlab
+
+$(BUILD)/%.o: %.c $(DEPS_OK)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -MMD -MP -c $< -o $@
+
+$(LIB): $(LIB_OBJ)
+	@rm -f $@
+	ar rcs $@ $^
+
+$(PROG): $(CLI_OBJ) $(LIB)
+	$(CC) $(LDFLAGS) -o $@ $(CLI_OBJ) $(LIB) $(LDLIBS)
+
+$(BUILD)/tests/%_test: tests/%_test.c $(TEST_MAIN) $(LIB) $(DEPS_OK)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -MMD -MP $(LDFLAGS) -o $@ $< $(TEST_MAIN) $(LIB) $(LDLIBS)
+
+test: $(PROG) $(TEST_BIN)
+	@BUILD=$(BUILD) PYTHON=$(PYTHON) DITHERLAB=$(CURDIR)/$(PROG) tests/run
+
+demo: $(PROG)
+	@BUILD=$(BUILD) DITHERLAB=$(CURDIR)/$(PROG) scripts/demo
+
+bench: $(PROG) $(TEST_BIN)
+	@BUILD=$(BUILD) PYTHON=$(PYTHON) DITHERLAB=$(CURDIR)/$(PROG) scripts/bench
+
+# Fuzz targets are built with clang's libFuzzer against the library sources.
+FUZZ_BUILD := build-fuzz
+FUZZ_BIN := $(FUZZ_SRC:tests/fuzz/%.c=$(FUZZ_BUILD)/%)
+FUZZ_FLAGS := -std=c11 -D_GNU_SOURCE -g -O1 -fsanitize=fuzzer,address,undefined $(PKG_CFLAGS) -I.
+$(FUZZ_BUILD)/%_fuzz: tests/fuzz/%_fuzz.c $(LIB_SRC) $(DEPS_OK)
+	@mkdir -p $(FUZZ_BUILD)
+	clang $(FUZZ_FLAGS) -o $@ $< $(LIB_SRC) $(PKG_LIBS) -lm -pthread
+
+fuzz: $(FUZZ_BIN)
+	@FUZZ_TIME=$(FUZZ_TIME) FUZZ_BUILD=$(FUZZ_BUILD) scripts/run-fuzz $(FUZZ_BIN)
+
+check-style:
+	@clang-format --dry-run --Werror $(LIB_SRC) $(CLI_SRC) 2>&1 | head -50
+
+clean:
+	rm -rf build build-san build-fuzz ditherlab
+
+-include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(TEST_BIN:=.d)

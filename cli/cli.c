@@ -1,0 +1,144 @@
+/*
+ * cli.c - the error, warning and option helpers every command uses.
+ *
+ * Messages follow git's rules: "ditherlab: error: <what failed>", lowercase,
+ * no trailing period, the failing thing named first, one line.
+ */
+#include "cli.h"
+
+#include <errno.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static char command_line[8192];
+
+void cli_set_command_line(int argc, char **argv);
+
+void cli_set_command_line(int argc, char **argv)
+{
+	size_t used = 0;
+
+	command_line[0] = '\0';
+	for (int i = 0; i < argc && used + 4 < sizeof(command_line); i++) {
+		int n = snprintf(command_line + used, sizeof(command_line) - used,
+				 "%s%s", i ? " " : "", argv[i]);
+		if (n < 0)
+			break;
+		used += (size_t)n;
+	}
+	if (used >= sizeof(command_line))
+		command_line[sizeof(command_line) - 1] = '\0';
+}
+
+const char *cli_command_line(void)
+{
+	return command_line;
+}
+
+noreturn void die(const char *fmt, ...)
+{
+	va_list ap;
+
+	fflush(stdout);
+	fputs("ditherlab: error: ", stderr);
+	va_start(ap, fmt);
+	vfprintf(stderr, fmt, ap);
+	va_end(ap);
+	fputc('\n', stderr);
+	exit(EXIT_FAIL);
+}
+
+noreturn void die_err(const struct dl_err *err)
+{
+	if (err->code == DL_EUSAGE)
+		usage_error(NULL, "%s", err->msg);
+	die("%s", err->msg[0] ? err->msg : dl_strerror(err->code));
+}
+
+void warn(const char *fmt, ...)
+{
+	va_list ap;
+
+	fflush(stdout);
+	fputs("ditherlab: warning: ", stderr);
+	va_start(ap, fmt);
+	vfprintf(stderr, fmt, ap);
+	va_end(ap);
+	fputc('\n', stderr);
+}
+
+noreturn void usage_error(const char *cmd, const char *fmt, ...)
+{
+	va_list ap;
+
+	fflush(stdout);
+	fprintf(stderr, "ditherlab%s%s: error: ", cmd ? " " : "", cmd ? cmd : "");
+	va_start(ap, fmt);
+	vfprintf(stderr, fmt, ap);
+	va_end(ap);
+	fputc('\n', stderr);
+	fprintf(stderr, "see 'ditherlab help%s%s'\n", cmd ? " " : "", cmd ? cmd : "");
+	exit(EXIT_USAGE);
+}
+
+void cli_print_usage(const char *name)
+{
+	const struct cmd *c = cli_find(name);
+
+	if (!c)
+		return;
+	printf("%s", c->usage);
+}
+
+bool cli_wants_help(int argc, char **argv)
+{
+	for (int i = 1; i < argc; i++) {
+		if (!strcmp(argv[i], "--"))
+			break;
+		if (!strcmp(argv[i], "-h") || !strcmp(argv[i], "--help"))
+			return true;
+	}
+	return false;
+}
+
+double cli_double(const char *cmd, const char *opt, const char *text)
+{
+	char *end;
+	double v;
+
+	errno = 0;
+	v = strtod(text, &end);
+	if (end == text || *end || errno)
+		usage_error(cmd, "%s: '%s' is not a number", opt, text);
+	return v;
+}
+
+long long cli_int(const char *cmd, const char *opt, const char *text)
+{
+	char *end;
+	long long v;
+
+	errno = 0;
+	v = strtoll(text, &end, 0);
+	if (end == text || *end || errno)
+		usage_error(cmd, "%s: '%s' is not an integer", opt, text);
+	return v;
+}
+
+int cli_split(char *text, char sep, char **fields, int max)
+{
+	int n = 0;
+	char *p = text;
+
+	while (n < max) {
+		char *q = strchr(p, sep);
+		fields[n++] = p;
+		if (!q)
+			break;
+		*q = '\0';
+		p = q + 1;
+	}
+	return n;
+}

@@ -1,0 +1,63 @@
+/*
+ * cli.h - what every `ditherlab CMD` implementation shares.
+ *
+ * Each subcommand lives in its own cli/cmd-<name>.c as
+ *     int cmd_<name>(int argc, char **argv);
+ * registered in the table in cli/ditherlab.c.  A command parses its options,
+ * calls library code, prints, and returns the exit status:
+ *     0 success, 1 bad input or runtime failure, 2 usage error.
+ * Only code under cli/ prints to the user or exits.
+ */
+#ifndef DL_CLI_H
+#define DL_CLI_H
+
+#include <stdbool.h>
+#include <stdnoreturn.h>
+#include "../common/dl.h"
+
+enum { EXIT_OK = 0, EXIT_FAIL = 1, EXIT_USAGE = 2 };
+
+/* One entry of the dispatch table. */
+struct cmd {
+	const char *name;
+	int (*fn)(int argc, char **argv);
+	const char *summary;  /* one line for `ditherlab help` */
+	const char *usage;    /* full usage with an example, for --help */
+};
+
+/* Finds a command by name (for `help CMD`); NULL if there is none. */
+const struct cmd *cli_find(const char *name);
+
+/* "ditherlab: error: ..." on stderr, then exit(1).  For runtime failures
+ * and bad input. */
+noreturn void die(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+
+/* Same for a struct dl_err returned by library code. */
+noreturn void die_err(const struct dl_err *err);
+
+/* "ditherlab: warning: ..." on stderr; the run goes on. */
+void warn(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+
+/* "ditherlab CMD: error: ..." plus a pointer to --help, then exit(2). */
+noreturn void usage_error(const char *cmd, const char *fmt, ...)
+	__attribute__((format(printf, 2, 3)));
+
+/* Prints the usage text of `cmd` on stdout. */
+void cli_print_usage(const char *cmd);
+
+/* True if argv holds -h or --help before any "--". */
+bool cli_wants_help(int argc, char **argv);
+
+/* The whole command line as given, for provenance records. */
+const char *cli_command_line(void);
+
+/* Number parsing for options: the whole string must be a number.  On bad
+ * text they call usage_error naming the option. */
+double cli_double(const char *cmd, const char *opt, const char *text);
+long long cli_int(const char *cmd, const char *opt, const char *text);
+
+/* Splits "a:b:c" style option values in place.  Returns the number of
+ * fields (at most max). */
+int cli_split(char *text, char sep, char **fields, int max);
+
+#endif

@@ -1,0 +1,16 @@
+/*
+ * commands.h - every subcommand's entry point and usage text.
+ * Add a line pair here and a row in the table of cli/ditherlab.c.
+ */
+#ifndef DL_COMMANDS_H
+#define DL_COMMANDS_H
+
+#define DECLARE_CMD(name) \
+	int cmd_##name(int argc, char **argv); \
+	extern const char cmd_##name##_usage[]
+
+
+
+
+
+#endif

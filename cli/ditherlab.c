@@ -1,0 +1,88 @@
+/*
+ * ditherlab.c - the program's entry point: finds the subcommand in the
+ * table below and runs it, git-style.
+ *
+ *   ditherlab CMD [options]      run a command
+ *   ditherlab help [CMD]         list commands, or one command's usage
+ *   ditherlab CMD --help         the same usage text
+ *   ditherlab --version
+ */
+#include "cli.h"
+#include "commands.h"
+
+#include <stdio.h>
+#include <string.h>
+
+void cli_set_command_line(int argc, char **argv);
+
+static int cmd_help(int argc, char **argv);
+static const char cmd_help_usage[] =
+	"usage: ditherlab help [<command>]\n\n"
+	"Lists the commands, or prints one command's usage with an example.\n\n"
+	"example:\n    ditherlab help synth\n";
+
+static const struct cmd commands[] = {
+	/* name, function, summary, usage: one row per cli/cmd-<name>.c */
+	{ "help", cmd_help, "list commands, or show one command's usage", cmd_help_usage },
+};
+
+#define NCOMMANDS (sizeof(commands) / sizeof(commands[0]))
+
+const struct cmd *cli_find(const char *name)
+{
+	for (size_t i = 0; i < NCOMMANDS; i++)
+		if (!strcmp(commands[i].name, name))
+			return &commands[i];
+	return NULL;
+}
+
+static void list_commands(FILE *out)
+{
+	fprintf(out, "usage: ditherlab [--version] [help] <command> [<args>]\n\n"
+		     "ditherlab: vibration testing of ring-laser-gyro IMUs\n\n"
+		     "commands:\n");
+	for (size_t i = 0; i < NCOMMANDS; i++)
+		fprintf(out, "   %-12s %s\n", commands[i].name, commands[i].summary);
+	fprintf(out, "\n'ditherlab help <command>' shows a command's options and an example.\n");
+}
+
+static int cmd_help(int argc, char **argv)
+{
+	const struct cmd *c;
+
+	if (argc < 2) {
+		list_commands(stdout);
+		return EXIT_OK;
+	}
+	c = cli_find(argv[1]);
+	if (!c)
+		usage_error(NULL, "'%s' is not a ditherlab command", argv[1]);
+	fputs(c->usage, stdout);
+	return EXIT_OK;
+}
+
+int main(int argc, char **argv)
+{
+	const struct cmd *c;
+
+	cli_set_command_line(argc, argv);
+	if (argc < 2) {
+		list_commands(stderr);
+		return EXIT_USAGE;
+	}
+	if (!strcmp(argv[1], "--version") || !strcmp(argv[1], "version")) {
+		printf("ditherlab version %s\n", DITHERLAB_VERSION);
+		return EXIT_OK;
+	}
+	if (!strcmp(argv[1], "help") || !strcmp(argv[1], "--help") ||
+	    !strcmp(argv[1], "-h"))
+		return cmd_help(argc - 1, argv + 1);
+	c = cli_find(argv[1]);
+	if (!c)
+		usage_error(NULL, "'%s' is not a ditherlab command", argv[1]);
+	if (cli_wants_help(argc - 1, argv + 1)) {
+		fputs(c->usage, stdout);
+		return EXIT_OK;
+	}
+	return c->fn(argc - 1, argv + 1);
+}

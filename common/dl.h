@@ -1,0 +1,64 @@
+/*
+ * dl.h - what every ditherlab module shares: the version, error codes and
+ * the error-detail buffer that library calls fill in.
+ *
+ * Library functions never print and never exit.  An action returns 0 or a
+ * negative DL_E* code; the human-readable detail (file, line, what is wrong)
+ * goes into a caller-owned struct dl_err, so two handles in two threads
+ * never race on a global errno-like variable (cf. libsndfile's sf_errno).
+ * Only code under cli/ turns these into messages and exit codes.
+ */
+#ifndef DL_H
+#define DL_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <stdbool.h>
+
+#define DITHERLAB_VERSION "0.1.0"
+
+enum dl_status {
+	DL_OK = 0,
+	DL_EINVAL = -1,   /* bad input: malformed file, value out of range */
+	DL_EIO = -2,      /* the operating system or a library failed */
+	DL_ENOMEM = -3,   /* allocation failed */
+	DL_EEXIST = -4,   /* output exists and overwriting was not asked for */
+	DL_EUSAGE = -5,   /* the caller asked for something meaningless */
+};
+
+/* Detail of the last failure of a call.  DL_ERR_INIT makes an empty one. */
+struct dl_err {
+	int code;
+	char msg[1024];
+};
+#define DL_ERR_INIT { 0, "" }
+
+/*
+ * Record a failure: formats msg printf-style into err (if err is not NULL)
+ * and returns code, so callers can write `return dl_fail(err, DL_EINVAL, ...)`.
+ */
+int dl_fail(struct dl_err *err, int code, const char *fmt, ...)
+	__attribute__((format(printf, 3, 4)));
+
+/* A short name for a DL_E* code.  Cannot fail. */
+const char *dl_strerror(int code);
+
+/* Allocation that never returns NULL for a non-zero size: on failure the
+ * process cannot do anything useful, so it aborts with a message. */
+void *dl_malloc(size_t n);
+void *dl_calloc(size_t n, size_t size);
+void *dl_realloc(void *p, size_t n);
+char *dl_strdup(const char *s);
+
+/* Copy src into dst of size n, always NUL-terminated, truncating.  Returns
+ * true if nothing was cut. */
+bool dl_strlcpy(char *dst, const char *src, size_t n);
+
+/* Current UTC time as ISO 8601 with seconds ("2026-12-14T19:39:27Z") and as
+ * Unix nanoseconds. */
+void dl_utc_now(char iso[32], int64_t *unix_ns);
+
+/* ISO 8601 text for a Unix-ns time. */
+void dl_utc_format(int64_t unix_ns, char iso[40]);
+
+#endif

@@ -1,0 +1,38 @@
+# lib.sh - helpers for the shell tests tests/<module>/t*.sh.
+#
+# A shell test is a script of checks; each `check NAME CMD...` or
+# `ok NAME` / `not_ok NAME` prints one TAP line that tests/run counts.
+# $DITHERLAB is the program under test, $PYTHON the Debian python3 (with
+# h5py, scipy, python-can), $T a scratch directory removed at exit,
+# $SRC the source tree.
+
+set -u
+: "${DITHERLAB:?}"
+: "${PYTHON:=/usr/bin/python3}"
+SRC=$(cd "$(dirname "$0")/../.." && pwd)
+T=$(mktemp -d /tmp/dlsh-XXXXXX)
+trap 'rm -rf "$T"' EXIT
+_n=0
+_failed=0
+
+ok() { _n=$((_n + 1)); echo "ok $_n - $1"; }
+not_ok() { _n=$((_n + 1)); _failed=1; echo "not ok $_n - $1"; }
+
+# check NAME CMD... : passes when CMD exits 0; shows its output if not.
+check() {
+	name=$1; shift
+	if "$@" >"$T/.out" 2>&1; then ok "$name"; else
+		not_ok "$name"; sed 's/^/# /' "$T/.out" | head -20; fi
+}
+
+# check_fails NAME STATUS PATTERN CMD... : CMD must exit with STATUS and
+# print a line matching PATTERN (grep -E) on stderr.
+check_fails() {
+	name=$1; want=$2; pat=$3; shift 3
+	"$@" >"$T/.out" 2>"$T/.err"
+	st=$?
+	if [ "$st" = "$want" ] && grep -Eq -- "$pat" "$T/.err"; then ok "$name"; else
+		not_ok "$name"; echo "# exit $st (wanted $want), stderr:"; sed 's/^/# /' "$T/.err" | head -10; fi
+}
+
+done_testing() { echo "1..$_n"; exit $_failed; }
