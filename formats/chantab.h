@@ -31,7 +31,8 @@ struct cht_channel {
 	double full_scale_V;       /* ADC input that reads 2^23 counts */
 	double position_mm[3];     /* point position in the IMU frame */
 	char serial[CHT_NAME_LEN];
-	char signal[CHT_SIGNAL_LEN]; /* DBC signal name, or "audio:N" */
+	char signal[CHT_SIGNAL_LEN]; /* DBC signal name (default ACC<p>_<X>) */
+	int audio_channel;         /* 1-based channel in an audio file */
 	char name[16];             /* "1x" */
 	double conversion;         /* m/s^2 per count, sign included */
 	double offset;             /* m/s^2 added after conversion */
