@@ -1,0 +1,709 @@
+/*
+ * imu.c - reader and rewriter of IMU description files (formats/imu.h,
+ * syntax in formats/imu-file.md).
+ *
+ * libinih does the INI syntax; it is fed through a line reader of our own
+ * so that every handler call knows its line number (the Debian build of
+ * inih has no lineno argument).  Keys carry their unit in their name and
+ * are converted to SI here, from one table.  Values that a section does not
+ * set come from the [isolators] / [gyros] default sections; what is still
+ * missing after the whole file is read is reported with the line of the
+ * section header.
+ */
+#include "imu.h"
+#include "../common/outfile.h"
+#include "../common/sha256.h"
+
+#include <ini.h>
+#include <ctype.h>
+#include <stdarg.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* What a key sets. */
+enum imu_field {
+	F_NAME, F_MASS, F_CENTROID, F_INERTIA, F_INCLUDES, F_DAMPING,
+	F_PAPER_ETA, F_POS, F_AXIS, F_EULER, F_KAX, F_KRAD, F_KRAD2, F_ETA,
+	F_GMASS, F_J, F_JT, F_KD, F_FD, F_Q, F_AXES, F_NFIELDS
+};
+
+/* Which section kinds a key may appear in (bit mask). */
+enum { S_IMU = 1, S_ISO = 2, S_GYRO = 4, S_ACC = 8 };
+
+struct key_def {
+	const char *key;
+	enum imu_field field;
+	int n;                 /* number of values, 0 for text */
+	double scale;          /* to SI */
+	int sections;
+};
+
+static const struct key_def keys[] = {
+	{ "name", F_NAME, 0, 1, S_IMU },
+	{ "mass_kg", F_MASS, 1, 1, S_IMU },
+	{ "mass_g", F_MASS, 1, 1e-3, S_IMU },
+	{ "centroid_mm", F_CENTROID, 3, 1e-3, S_IMU },
+	{ "centroid_m", F_CENTROID, 3, 1, S_IMU },
+	{ "inertia_kg_mm2", F_INERTIA, 9, 1e-6, S_IMU },
+	{ "inertia_kg_m2", F_INERTIA, 9, 1, S_IMU },
+	{ "includes_gyros", F_INCLUDES, 0, 1, S_IMU },
+	{ "damping", F_DAMPING, 0, 1, S_IMU },
+	{ "paper_loss_factor", F_PAPER_ETA, 1, 1, S_IMU },
+	{ "position_mm", F_POS, 3, 1e-3, S_ISO | S_GYRO | S_ACC },
+	{ "position_m", F_POS, 3, 1, S_ISO | S_GYRO | S_ACC },
+	{ "axis", F_AXIS, 3, 1, S_ISO | S_GYRO | S_ACC },
+	{ "euler_zyx_deg", F_EULER, 3, M_PI / 180, S_ISO },
+	{ "k_axial_N_per_mm", F_KAX, 1, 1e3, S_ISO },
+	{ "k_axial_N_per_m", F_KAX, 1, 1, S_ISO },
+	{ "k_radial_N_per_mm", F_KRAD, 1, 1e3, S_ISO },
+	{ "k_radial_N_per_m", F_KRAD, 1, 1, S_ISO },
+	{ "k_radial2_N_per_mm", F_KRAD2, 1, 1e3, S_ISO },
+	{ "k_radial2_N_per_m", F_KRAD2, 1, 1, S_ISO },
+	{ "loss_factor", F_ETA, 1, 1, S_ISO },
+	{ "mass_kg", F_GMASS, 1, 1, S_GYRO },
+	{ "inertia_kg_mm2", F_J, 1, 1e-6, S_GYRO },
+	{ "inertia_kg_m2", F_J, 1, 1, S_GYRO },
+	{ "transverse_inertia_kg_mm2", F_JT, 1, 1e-6, S_GYRO },
+	{ "transverse_inertia_kg_m2", F_JT, 1, 1, S_GYRO },
+	{ "k_dither_Nm_per_rad", F_KD, 1, 1, S_GYRO },
+	{ "dither_Hz", F_FD, 1, 1, S_GYRO },
+	{ "Q", F_Q, 1, 1, S_GYRO },
+	{ "axes", F_AXES, 0, 1, S_ACC },
+};
+
+/* Values of one section as read, before defaults are applied. */
+struct sec_vals {
+	bool set[F_NFIELDS];
+	double v[F_NFIELDS][9];
+	char text[F_NFIELDS][64];
+	int line[F_NFIELDS];
+	int header_line;
+	char name[IMU_NAME_LEN];
+};
+
+struct parse_state {
+	const char *text;
+	size_t len, off;
+	int line;
+	const char *file;
+	struct dl_err *err;
+	int rc;
+	struct sec_vals imu, iso_def, gyro_def;
+	int n_iso, n_gyro, n_acc;
+	struct sec_vals *iso, *gyro, *acc;
+	char cur_section[128];
+	struct sec_vals *cur;
+	int cur_kind;
+};
+
+/* fgets-style reader over the buffer that counts lines. */
+static char *read_line(char *str, int num, void *stream)
+{
+	struct parse_state *ps = stream;
+	int n = 0;
+
+	if (ps->off >= ps->len || num < 2)
+		return NULL;
+	while (ps->off < ps->len && n < num - 1) {
+		char c = ps->text[ps->off++];
+		str[n++] = c;
+		if (c == '\n')
+			break;
+	}
+	str[n] = 0;
+	/* A line longer than the buffer is an error, not two lines. */
+	if (n == num - 1 && str[n - 1] != '\n' && ps->off < ps->len) {
+		ps->line++;
+		if (!ps->rc)
+			ps->rc = dl_fail(ps->err, DL_EINVAL,
+					 "%s:%d: line longer than %d characters",
+					 ps->file, ps->line, num - 2);
+		while (ps->off < ps->len && ps->text[ps->off++] != '\n')
+			;
+		str[0] = '\n';
+		str[1] = 0;
+		return str;
+	}
+	ps->line++;
+	return str;
+}
+
+static int fail_at(struct parse_state *ps, int line, const char *fmt, ...)
+	__attribute__((format(printf, 3, 4)));
+static int fail_at(struct parse_state *ps, int line, const char *fmt, ...)
+{
+	char msg[768];
+	va_list ap;
+
+	if (ps->rc)
+		return 0;
+	va_start(ap, fmt);
+	vsnprintf(msg, sizeof(msg), fmt, ap);
+	va_end(ap);
+	ps->rc = dl_fail(ps->err, DL_EINVAL, "%s:%d: %s", ps->file, line, msg);
+	return 0;
+}
+
+/* Parses exactly n numbers separated by blanks or commas. */
+static bool parse_numbers(const char *s, int n, double *out)
+{
+	char *end;
+
+	for (int i = 0; i < n; i++) {
+		while (isspace((unsigned char)*s) || *s == ',')
+			s++;
+		errno = 0;
+		out[i] = strtod(s, &end);
+		if (end == s || errno || !isfinite(out[i]))
+			return false;
+		s = end;
+	}
+	while (isspace((unsigned char)*s) || *s == ',')
+		s++;
+	return *s == 0;
+}
+
+static struct sec_vals *grow(struct sec_vals **arr, int *n, int max)
+{
+	if (*n >= max)
+		return NULL;
+	*arr = dl_realloc(*arr, (size_t)(*n + 1) * sizeof(**arr));
+	memset(&(*arr)[*n], 0, sizeof(**arr));
+	return &(*arr)[(*n)++];
+}
+
+/* Switches to a new section named `section`. */
+static int enter_section(struct parse_state *ps, const char *section)
+{
+	const char *arg = strchr(section, ' ');
+	size_t kl = arg ? (size_t)(arg - section) : strlen(section);
+	struct sec_vals *s = NULL;
+
+	dl_strlcpy(ps->cur_section, section, sizeof(ps->cur_section));
+	while (arg && *arg == ' ')
+		arg++;
+	if (!strcmp(section, "imu")) {
+		s = &ps->imu, ps->cur_kind = S_IMU;
+	} else if (!strcmp(section, "isolators")) {
+		s = &ps->iso_def, ps->cur_kind = S_ISO;
+	} else if (!strcmp(section, "gyros")) {
+		s = &ps->gyro_def, ps->cur_kind = S_GYRO;
+	} else if (arg && *arg && kl == 8 && !strncmp(section, "isolator", 8)) {
+		s = grow(&ps->iso, &ps->n_iso, IMU_MAX_ISOLATORS);
+		ps->cur_kind = S_ISO;
+		if (!s)
+			return fail_at(ps, ps->line, "more than %d isolators",
+				       IMU_MAX_ISOLATORS);
+	} else if (arg && *arg && kl == 4 && !strncmp(section, "gyro", 4)) {
+		s = grow(&ps->gyro, &ps->n_gyro, IMU_MAX_GYROS);
+		ps->cur_kind = S_GYRO;
+		if (!s)
+			return fail_at(ps, ps->line, "more than %d gyros",
+				       IMU_MAX_GYROS);
+	} else if (arg && *arg && kl == 5 && !strncmp(section, "accel", 5)) {
+		s = grow(&ps->acc, &ps->n_acc, IMU_MAX_ACCELS);
+		ps->cur_kind = S_ACC;
+		if (!s)
+			return fail_at(ps, ps->line, "more than %d accelerometer points",
+				       IMU_MAX_ACCELS);
+	} else {
+		return fail_at(ps, ps->line,
+			       "unknown section [%s] (expected [imu], [isolators], "
+			       "[isolator N], [gyros], [gyro N] or [accel N])",
+			       section);
+	}
+	if (s->header_line && s != &ps->imu && s != &ps->iso_def &&
+	    s != &ps->gyro_def)
+		return fail_at(ps, ps->line, "duplicate section [%s]", section);
+	if (!s->header_line) {
+		s->header_line = ps->line;
+		dl_strlcpy(s->name, arg ? arg : section, sizeof(s->name));
+	}
+	ps->cur = s;
+	return 1;
+}
+
+static bool same_named(const struct sec_vals *arr, int n, const char *name)
+{
+	for (int i = 0; i < n - 1; i++)
+		if (!strcmp(arr[i].name, name))
+			return true;
+	return false;
+}
+
+static int handler(void *user, const char *section, const char *name,
+		   const char *value)
+{
+	struct parse_state *ps = user;
+	const struct key_def *kd = NULL;
+
+	if (ps->rc)
+		return 0;
+	if (!*section)
+		return fail_at(ps, ps->line, "key '%s' outside a section", name);
+	if (!ps->cur || strcmp(section, ps->cur_section)) {
+		if (!enter_section(ps, section))
+			return 0;
+		if ((ps->cur_kind == S_ISO && same_named(ps->iso, ps->n_iso, ps->cur->name)) ||
+		    (ps->cur_kind == S_GYRO && same_named(ps->gyro, ps->n_gyro, ps->cur->name)) ||
+		    (ps->cur_kind == S_ACC && same_named(ps->acc, ps->n_acc, ps->cur->name)))
+			return fail_at(ps, ps->line, "duplicate section [%s]", section);
+	}
+	for (size_t i = 0; i < sizeof(keys) / sizeof(keys[0]); i++)
+		if (!strcmp(keys[i].key, name) && (keys[i].sections & ps->cur_kind)) {
+			kd = &keys[i];
+			break;
+		}
+	if (!kd)
+		return fail_at(ps, ps->line, "unknown key '%s' in [%s]", name, section);
+	if (ps->cur->set[kd->field])
+		return fail_at(ps, ps->line, "'%s' given twice in [%s] (first on line %d)",
+			       name, section, ps->cur->line[kd->field]);
+	if (kd->n == 0) {
+		if (!dl_strlcpy(ps->cur->text[kd->field], value,
+				sizeof(ps->cur->text[0])))
+			return fail_at(ps, ps->line, "value of '%s' is too long", name);
+	} else {
+		if (!parse_numbers(value, kd->n, ps->cur->v[kd->field]))
+			return fail_at(ps, ps->line, "'%s' needs %d number%s, got '%s'",
+				       name, kd->n, kd->n > 1 ? "s" : "", value);
+		for (int i = 0; i < kd->n; i++)
+			ps->cur->v[kd->field][i] *= kd->scale;
+	}
+	ps->cur->set[kd->field] = true;
+	ps->cur->line[kd->field] = ps->line;
+	return 1;
+}
+
+/* ---- checks and conversion into struct imu_desc ---- */
+
+static bool get(const struct sec_vals *s, const struct sec_vals *def,
+		enum imu_field f, const double **v, int *line)
+{
+	if (s->set[f]) {
+		*v = s->v[f], *line = s->line[f];
+		return true;
+	}
+	if (def && def->set[f]) {
+		*v = def->v[f], *line = def->line[f];
+		return true;
+	}
+	return false;
+}
+
+static int need(struct parse_state *ps, const struct sec_vals *s,
+		const struct sec_vals *def, enum imu_field f, const char *what,
+		const char *sec, double lo, double *out, int *line)
+{
+	const double *v;
+
+	if (!get(s, def, f, &v, line))
+		return fail_at(ps, s->header_line, "[%s %s]: missing %s", sec, s->name, what);
+	if (!(v[0] > lo))
+		return fail_at(ps, *line, "%s must be > %g, got %g", what, lo, v[0]);
+	*out = v[0];
+	return 1;
+}
+
+static bool unit_vector(const double *in, double *out)
+{
+	double n = sqrt(in[0] * in[0] + in[1] * in[1] + in[2] * in[2]);
+
+	if (!(n > 1e-9))
+		return false;
+	for (int i = 0; i < 3; i++)
+		out[i] = in[i] / n;
+	return true;
+}
+
+/* Any unit vector perpendicular to a. */
+static void perpendicular(const double *a, double *p)
+{
+	double t[3] = { 0, 0, 0 }, d;
+	int k = fabs(a[0]) < 0.9 ? 0 : 1;
+
+	t[k] = 1;
+	d = t[0] * a[0] + t[1] * a[1] + t[2] * a[2];
+	for (int i = 0; i < 3; i++)
+		t[i] -= d * a[i];
+	unit_vector(t, p);
+}
+
+/* Columns of R = Rz(a) Ry(b) Rx(c): the local x, y, z axes. */
+static void euler_axes(const double *e, double x[3], double y[3])
+{
+	double ca = cos(e[0]), sa = sin(e[0]), cb = cos(e[1]), sb = sin(e[1]);
+	double cc = cos(e[2]), sc = sin(e[2]);
+
+	x[0] = ca * cb, x[1] = sa * cb, x[2] = -sb;
+	y[0] = ca * sb * sc - sa * cc, y[1] = sa * sb * sc + ca * cc, y[2] = cb * sc;
+}
+
+static int finish_isolator(struct parse_state *ps, const struct sec_vals *s,
+			   struct imu_isolator *o)
+{
+	const double *v;
+	int line;
+
+	dl_strlcpy(o->name, s->name, sizeof(o->name));
+	if (!get(s, NULL, F_POS, &v, &line))
+		return fail_at(ps, s->header_line, "[isolator %s]: missing position_mm", s->name);
+	memcpy(o->pos, v, sizeof(o->pos));
+	o->pos_line = line;
+	if (s->set[F_AXIS] && s->set[F_EULER])
+		return fail_at(ps, s->line[F_EULER], "give either axis or euler_zyx_deg, not both");
+	if (get(s, s->set[F_AXIS] ? NULL : &ps->iso_def, F_EULER, &v, &line)) {
+		euler_axes(v, o->axis, o->radial);
+	} else {
+		if (get(s, &ps->iso_def, F_AXIS, &v, &line) && !unit_vector(v, o->axis))
+			return fail_at(ps, line, "axis must not be the zero vector");
+		if (!get(s, &ps->iso_def, F_AXIS, &v, &line))
+			return fail_at(ps, s->header_line,
+				       "[isolator %s]: missing axis (or euler_zyx_deg)", s->name);
+		perpendicular(o->axis, o->radial);
+	}
+	if (!need(ps, s, &ps->iso_def, F_KAX, "k_axial", "isolator", 0, &o->k_axial, &line) ||
+	    !need(ps, s, &ps->iso_def, F_KRAD, "k_radial", "isolator", 0, &o->k_radial, &line))
+		return 0;
+	o->k_radial2 = o->k_radial;
+	if (get(s, &ps->iso_def, F_KRAD2, &v, &line)) {
+		if (!(v[0] > 0))
+			return fail_at(ps, line, "k_radial2 must be > 0, got %g", v[0]);
+		o->k_radial2 = v[0];
+	}
+	o->loss_factor = 0;
+	if (get(s, &ps->iso_def, F_ETA, &v, &line)) {
+		if (!(v[0] >= 0 && v[0] < 10))
+			return fail_at(ps, line, "loss_factor must be in [0, 10), got %g", v[0]);
+		o->loss_factor = v[0];
+	}
+	return 1;
+}
+
+static int finish_gyro(struct parse_state *ps, const struct sec_vals *s,
+		       struct imu_gyro *o)
+{
+	const double *v;
+	int line, lf = 0, lk = 0;
+	bool has_f, has_k;
+	const double *vf = NULL, *vk = NULL;
+
+	dl_strlcpy(o->name, s->name, sizeof(o->name));
+	if (!get(s, NULL, F_POS, &v, &line))
+		return fail_at(ps, s->header_line, "[gyro %s]: missing position_mm", s->name);
+	memcpy(o->pos, v, sizeof(o->pos));
+	if (!get(s, NULL, F_AXIS, &v, &line))
+		return fail_at(ps, s->header_line, "[gyro %s]: missing axis", s->name);
+	if (!unit_vector(v, o->axis))
+		return fail_at(ps, line, "axis must not be the zero vector");
+	if (!need(ps, s, &ps->gyro_def, F_J, "inertia (dither inertia)", "gyro", 0, &o->J, &line) ||
+	    !need(ps, s, &ps->gyro_def, F_Q, "Q", "gyro", 0, &o->Q, &line))
+		return 0;
+	o->mass = 0;
+	if (get(s, &ps->gyro_def, F_GMASS, &v, &line)) {
+		if (!(v[0] >= 0))
+			return fail_at(ps, line, "mass must be >= 0, got %g", v[0]);
+		o->mass = v[0];
+	}
+	o->J_transverse = 0;
+	if (get(s, &ps->gyro_def, F_JT, &v, &line)) {
+		if (!(v[0] >= 0))
+			return fail_at(ps, line, "transverse_inertia must be >= 0, got %g", v[0]);
+		o->J_transverse = v[0];
+	}
+	has_f = get(s, NULL, F_FD, &vf, &lf);
+	has_k = get(s, NULL, F_KD, &vk, &lk);
+	if (has_f && has_k)
+		return fail_at(ps, lk, "give either dither_Hz or k_dither_Nm_per_rad, not both");
+	if (!has_f && !has_k)
+		return fail_at(ps, s->header_line,
+			       "[gyro %s]: missing dither_Hz (or k_dither_Nm_per_rad)", s->name);
+	if (has_f) {
+		if (!(vf[0] > 0))
+			return fail_at(ps, lf, "dither_Hz must be > 0, got %g", vf[0]);
+		o->dither_Hz = vf[0];
+		o->k_dither = o->J * pow(2 * M_PI * vf[0], 2);
+	} else {
+		if (!(vk[0] > 0))
+			return fail_at(ps, lk, "k_dither must be > 0, got %g", vk[0]);
+		o->k_dither = vk[0];
+		o->dither_Hz = sqrt(vk[0] / o->J) / (2 * M_PI);
+	}
+	return 1;
+}
+
+static int finish_accel(struct parse_state *ps, const struct sec_vals *s,
+			struct imu_accel *o)
+{
+	const double *v;
+	int line;
+
+	dl_strlcpy(o->name, s->name, sizeof(o->name));
+	if (!get(s, NULL, F_POS, &v, &line))
+		return fail_at(ps, s->header_line, "[accel %s]: missing position_mm", s->name);
+	memcpy(o->pos, v, sizeof(o->pos));
+	if (s->set[F_AXIS] && s->set[F_AXES])
+		return fail_at(ps, s->line[F_AXES], "give either axes or axis, not both");
+	if (s->set[F_AXIS]) {
+		o->n_axes = 1;
+		if (!unit_vector(s->v[F_AXIS], o->axis[0]))
+			return fail_at(ps, s->line[F_AXIS], "axis must not be the zero vector");
+		strcpy(o->axis_name[0], "a");
+		return 1;
+	}
+	const char *ax = s->set[F_AXES] ? s->text[F_AXES] : "xyz";
+	o->n_axes = 0;
+	for (const char *c = ax; *c; c++) {
+		int k = *c - 'x';
+		if (isspace((unsigned char)*c) || *c == ',')
+			continue;
+		if (k < 0 || k > 2 || o->n_axes >= 3)
+			return fail_at(ps, s->line[F_AXES],
+				       "axes must be letters from x, y, z (at most 3), got '%s'", ax);
+		memset(o->axis[o->n_axes], 0, sizeof(o->axis[0]));
+		o->axis[o->n_axes][k] = 1;
+		snprintf(o->axis_name[o->n_axes], sizeof(o->axis_name[0]), "%c", *c);
+		o->n_axes++;
+	}
+	if (!o->n_axes)
+		return fail_at(ps, s->line[F_AXES], "axes is empty");
+	return 1;
+}
+
+static int finish_imu(struct parse_state *ps, struct imu_desc *d)
+{
+	const struct sec_vals *s = &ps->imu;
+	int line;
+	const double *v;
+
+	if (!s->header_line)
+		return fail_at(ps, 1, "no [imu] section");
+	dl_strlcpy(d->name, s->set[F_NAME] ? s->text[F_NAME] : "", sizeof(d->name));
+	if (!need(ps, s, NULL, F_MASS, "mass_kg", "imu", 0, &d->mass, &line))
+		return 0;
+	if (get(s, NULL, F_CENTROID, &v, &line))
+		memcpy(d->centroid, v, sizeof(d->centroid));
+	if (!get(s, NULL, F_INERTIA, &v, &line))
+		return fail_at(ps, s->header_line, "[imu]: missing inertia_kg_mm2");
+	for (int i = 0; i < 3; i++)
+		for (int j = 0; j < 3; j++) {
+			d->inertia[i][j] = v[3 * i + j];
+			if (fabs(v[3 * i + j] - v[3 * j + i]) >
+			    1e-9 * (fabs(v[0]) + fabs(v[4]) + fabs(v[8])))
+				return fail_at(ps, line, "inertia tensor is not symmetric "
+					       "(element %d,%d = %g but %d,%d = %g)",
+					       i + 1, j + 1, v[3 * i + j], j + 1, i + 1, v[3 * j + i]);
+		}
+	/* Positive definite (Sylvester) and the triangle inequality of a
+	 * physical body's principal moments (checked on the diagonal). */
+	double *I = &d->inertia[0][0];
+	double m2 = I[0] * I[4] - I[1] * I[3];
+	double det = I[0] * (I[4] * I[8] - I[5] * I[7]) - I[1] * (I[3] * I[8] - I[5] * I[6]) +
+		     I[2] * (I[3] * I[7] - I[4] * I[6]);
+	if (!(I[0] > 0 && m2 > 0 && det > 0))
+		return fail_at(ps, line, "inertia tensor is not positive definite");
+	d->includes_gyros = true;
+	if (s->set[F_INCLUDES]) {
+		const char *t = s->text[F_INCLUDES];
+		if (!strcmp(t, "yes") || !strcmp(t, "true") || !strcmp(t, "1"))
+			d->includes_gyros = true;
+		else if (!strcmp(t, "no") || !strcmp(t, "false") || !strcmp(t, "0"))
+			d->includes_gyros = false;
+		else
+			return fail_at(ps, s->line[F_INCLUDES], "includes_gyros must be yes or no, got '%s'", t);
+	}
+	d->paper_damping = false;
+	if (s->set[F_DAMPING]) {
+		const char *t = s->text[F_DAMPING];
+		if (!strcmp(t, "paper"))
+			d->paper_damping = true;
+		else if (strcmp(t, "per-element"))
+			return fail_at(ps, s->line[F_DAMPING], "damping must be per-element or paper, got '%s'", t);
+	}
+	d->paper_loss_factor = 0.2;
+	if (s->set[F_PAPER_ETA]) {
+		if (!(s->v[F_PAPER_ETA][0] >= 0 && s->v[F_PAPER_ETA][0] < 10))
+			return fail_at(ps, s->line[F_PAPER_ETA], "paper_loss_factor must be in [0, 10)");
+		d->paper_loss_factor = s->v[F_PAPER_ETA][0];
+	}
+	return 1;
+}
+
+/* Keys the default sections may not hold (they are per element). */
+static int check_defaults(struct parse_state *ps)
+{
+	static const enum imu_field per_elem[] = { F_POS, F_FD, F_KD };
+	for (size_t i = 0; i < 3; i++) {
+		if (ps->iso_def.set[per_elem[i]])
+			return fail_at(ps, ps->iso_def.line[per_elem[i]],
+				       "[isolators] holds defaults; this key belongs in an [isolator N] section");
+		if (ps->gyro_def.set[per_elem[i]] || ps->gyro_def.set[F_AXIS])
+			return fail_at(ps, ps->gyro_def.line[ps->gyro_def.set[F_AXIS] ? F_AXIS : per_elem[i]],
+				       "[gyros] holds defaults; this key belongs in a [gyro N] section");
+	}
+	return 1;
+}
+
+int imu_parse(struct imu_desc *d, const char *text, size_t len,
+	      const char *name, struct dl_err *err)
+{
+	struct parse_state ps;
+	int r;
+
+	memset(d, 0, sizeof(*d));
+	memset(&ps, 0, sizeof(ps));
+	ps.text = text, ps.len = len, ps.file = name, ps.err = err;
+	dl_strlcpy(d->path, name, sizeof(d->path));
+	if (memchr(text, 0, len)) {
+		ps.rc = dl_fail(err, DL_EINVAL, "%s: not a text file (NUL byte)", name);
+		goto out;
+	}
+	r = ini_parse_stream(read_line, &ps, handler, &ps);
+	if (r && !ps.rc)
+		fail_at(&ps, r, "not valid INI syntax (expected [section] or key = value)");
+	if (ps.rc || !finish_imu(&ps, d) || !check_defaults(&ps))
+		goto out;
+	if (!ps.n_iso)
+		fail_at(&ps, ps.imu.header_line, "no [isolator N] sections: the block needs supports");
+	for (int i = 0; i < ps.n_iso && !ps.rc; i++)
+		finish_isolator(&ps, &ps.iso[i], &d->iso[i]);
+	for (int i = 0; i < ps.n_gyro && !ps.rc; i++)
+		finish_gyro(&ps, &ps.gyro[i], &d->gyro[i]);
+	for (int i = 0; i < ps.n_acc && !ps.rc; i++)
+		finish_accel(&ps, &ps.acc[i], &d->acc[i]);
+	d->n_isolators = ps.n_iso;
+	d->n_gyros = ps.n_gyro;
+	d->n_accels = ps.n_acc;
+	d->text = dl_malloc(len + 1);
+	memcpy(d->text, text, len);
+	d->text[len] = 0;
+	{
+		struct sha256 h;
+		sha256_init(&h);
+		sha256_update(&h, text, len);
+		sha256_final_hex(&h, d->sha256);
+	}
+out:
+	free(ps.iso);
+	free(ps.gyro);
+	free(ps.acc);
+	return ps.rc;
+}
+
+int imu_load(struct imu_desc *d, const char *path, struct dl_err *err)
+{
+	FILE *f = fopen(path, "rb");
+	char *buf = NULL;
+	size_t n = 0, cap = 0;
+	int rc;
+
+	memset(d, 0, sizeof(*d));
+	if (!f)
+		return dl_fail(err, DL_EIO, "%s: cannot open: %s", path, strerror(errno));
+	for (;;) {
+		if (n + 4096 > cap) {
+			cap = cap ? 2 * cap : 65536;
+			if (cap > (64u << 20)) {
+				fclose(f);
+				free(buf);
+				return dl_fail(err, DL_EINVAL, "%s: larger than 64 MiB", path);
+			}
+			buf = dl_realloc(buf, cap);
+		}
+		size_t got = fread(buf + n, 1, cap - n, f);
+		n += got;
+		if (got == 0)
+			break;
+	}
+	if (ferror(f)) {
+		fclose(f);
+		free(buf);
+		return dl_fail(err, DL_EIO, "%s: read error", path);
+	}
+	fclose(f);
+	rc = imu_parse(d, buf ? buf : "", n, path, err);
+	free(buf);
+	return rc;
+}
+
+void imu_release(struct imu_desc *d)
+{
+	if (!d)
+		return;
+	free(d->text);
+	d->text = NULL;
+}
+
+int imu_find_isolator(const struct imu_desc *d, const char *name)
+{
+	for (int i = 0; i < d->n_isolators; i++)
+		if (!strcmp(d->iso[i].name, name))
+			return i;
+	return -1;
+}
+
+/* The isolator whose position key is on `line`, or -1. */
+static int iso_on_line(const struct imu_desc *d, int line)
+{
+	for (int i = 0; i < d->n_isolators; i++)
+		if (d->iso[i].pos_line == line)
+			return i;
+	return -1;
+}
+
+int imu_write(const struct imu_desc *d, const struct imu_desc *orig,
+	      const char *path, const char *header, bool force,
+	      struct dl_err *err)
+{
+	struct outfile of;
+	FILE *f;
+	int rc, line = 1;
+	const char *p = d->text ? d->text : "";
+
+	rc = outfile_begin(&of, path, force, err);
+	if (rc)
+		return rc;
+	f = fopen(of.tmp_path, "w");
+	if (!f) {
+		outfile_abort(&of);
+		return dl_fail(err, DL_EIO, "%s: cannot create: %s", of.tmp_path, strerror(errno));
+	}
+	for (const char *h = header; h && *h;) {
+		const char *e = strchr(h, '\n');
+		size_t l = e ? (size_t)(e - h) : strlen(h);
+		fprintf(f, "; %.*s\n", (int)l, h);
+		h += l + (e ? 1 : 0);
+	}
+	while (*p) {
+		const char *e = strchr(p, '\n');
+		size_t l = e ? (size_t)(e - p) : strlen(p);
+		int k = iso_on_line(d, line);
+		if (k >= 0) {
+			const struct imu_isolator *o = &d->iso[k];
+			fprintf(f, "position_mm = %.4f %.4f %.4f", o->pos[0] * 1e3,
+				o->pos[1] * 1e3, o->pos[2] * 1e3);
+			if (orig && k < orig->n_isolators &&
+			    (fabs(o->pos[0] - orig->iso[k].pos[0]) > 1e-9 ||
+			     fabs(o->pos[1] - orig->iso[k].pos[1]) > 1e-9 ||
+			     fabs(o->pos[2] - orig->iso[k].pos[2]) > 1e-9))
+				fprintf(f, "   ; optimized, was %.4f %.4f %.4f",
+					orig->iso[k].pos[0] * 1e3, orig->iso[k].pos[1] * 1e3,
+					orig->iso[k].pos[2] * 1e3);
+			fputc('\n', f);
+		} else {
+			fprintf(f, "%.*s\n", (int)l, p);
+		}
+		p += l + (e ? 1 : 0);
+		line++;
+	}
+	if (fflush(f) || ferror(f)) {
+		fclose(f);
+		outfile_abort(&of);
+		return dl_fail(err, DL_EIO, "%s: write error", of.tmp_path);
+	}
+	fclose(f);
+	return outfile_commit(&of, err);
+}
