@@ -91,19 +91,18 @@ void dl_utc_format(int64_t unix_ns, char iso[40])
 	time_t s = (time_t)(unix_ns / 1000000000);
 	long frac = (long)(unix_ns % 1000000000);
 	struct tm tm;
+	char date[32];
+
 	if (frac < 0) {
 		frac += 1000000000;
 		s -= 1;
 	}
 	gmtime_r(&s, &tm);
+	strftime(date, sizeof(date), "%Y-%m-%dT%H:%M:%S", &tm);
 	if (frac)
-		snprintf(iso, 40, "%04d-%02d-%02dT%02d:%02d:%02d.%09ldZ",
-			 tm.tm_year + 1900, tm.tm_mon + 1, tm.tm_mday,
-			 tm.tm_hour, tm.tm_min, tm.tm_sec, frac);
+		snprintf(iso, 40, "%.20s.%09ldZ", date, frac);
 	else
-		snprintf(iso, 40, "%04d-%02d-%02dT%02d:%02d:%02dZ",
-			 tm.tm_year + 1900, tm.tm_mon + 1, tm.tm_mday,
-			 tm.tm_hour, tm.tm_min, tm.tm_sec);
+		snprintf(iso, 40, "%.20sZ", date);
 }
 
 void dl_utc_now(char iso[32], int64_t *unix_ns)

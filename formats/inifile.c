@@ -1,0 +1,181 @@
+/*
+ * inifile.c - libinih with line numbers (see inifile.h).
+ *
+ * inih does not tell a handler which line it is on, so we feed it through
+ * our own fgets-like reader that counts lines.
+ */
+#include "inifile.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <ini.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+struct ini_state {
+	const char *text;
+	size_t len, pos;
+	int line;
+	const char *name;
+	inifile_handler fn;
+	void *user;
+	struct dl_err *err;
+	int rc;
+};
+
+int inifile_bad(struct dl_err *err, const char *name, int line,
+		const char *fmt, ...)
+{
+	char msg[768];
+	va_list ap;
+
+	va_start(ap, fmt);
+	vsnprintf(msg, sizeof(msg), fmt, ap);
+	va_end(ap);
+	return dl_fail(err, DL_EINVAL, "%s:%d: %s", name, line, msg);
+}
+
+static char *reader(char *str, int num, void *stream)
+{
+	struct ini_state *st = stream;
+	int n = 0;
+
+	if (st->pos >= st->len || num < 2)
+		return NULL;
+	while (n < num - 1 && st->pos < st->len) {
+		char c = st->text[st->pos++];
+		if (c == '\0')
+			c = ' '; /* a NUL would silently cut the line */
+		str[n++] = c;
+		if (c == '\n')
+			break;
+	}
+	str[n] = '\0';
+	st->line++;
+	return str;
+}
+
+static int handler(void *user, const char *section, const char *key,
+		   const char *value)
+{
+	struct ini_state *st = user;
+
+	st->rc = st->fn(st->user, section, key, value, st->line);
+	return st->rc == 0;
+}
+
+int inifile_parse(const char *text, size_t len, const char *name,
+		  inifile_handler fn, void *user, struct dl_err *err)
+{
+	struct ini_state st = { text, len, 0, 0, name, fn, user, err, 0 };
+	int line = ini_parse_stream(reader, &st, handler, &st);
+
+	if (line == 0)
+		return 0;
+	if (st.rc)
+		return st.rc;
+	return inifile_bad(err, name, line, "syntax error (expected [section], key = value or ; comment)");
+}
+
+int inifile_slurp(const char *path, char **text, size_t *len,
+		  struct dl_err *err)
+{
+	FILE *f = fopen(path, "rb");
+	size_t cap = 0, n;
+	char *buf = NULL;
+
+	*text = NULL;
+	*len = 0;
+	if (!f)
+		return dl_fail(err, DL_EIO, "%s: cannot open: %s", path, strerror(errno));
+	do {
+		if (cap - *len < 4096) {
+			cap = cap ? 2 * cap : 8192;
+			if (cap > (64u << 20)) {
+				fclose(f);
+				free(buf);
+				return dl_fail(err, DL_EINVAL, "%s: larger than 64 MiB, not a configuration file", path);
+			}
+			buf = dl_realloc(buf, cap + 1);
+		}
+		n = fread(buf + *len, 1, cap - *len, f);
+		*len += n;
+	} while (n > 0);
+	if (ferror(f)) {
+		fclose(f);
+		free(buf);
+		return dl_fail(err, DL_EIO, "%s: read error", path);
+	}
+	fclose(f);
+	buf[*len] = '\0';
+	*text = buf;
+	return 0;
+}
+
+static const char *skip_blank(const char *p)
+{
+	while (isspace((unsigned char)*p))
+		p++;
+	return p;
+}
+
+bool inifile_double(const char *v, double *out)
+{
+	char *end;
+	errno = 0;
+	*out = strtod(v, &end);
+	return end != v && !*skip_blank(end) && !errno && isfinite(*out);
+}
+
+bool inifile_long(const char *v, long *out)
+{
+	char *end;
+	errno = 0;
+	*out = strtol(v, &end, 10);
+	return end != v && !*skip_blank(end) && !errno;
+}
+
+bool inifile_bool(const char *v, bool *out)
+{
+	static const char *const yes[] = { "true", "yes", "on", "1" };
+	static const char *const no[] = { "false", "no", "off", "0" };
+	for (int i = 0; i < 4; i++) {
+		if (!strcasecmp(v, yes[i])) {
+			*out = true;
+			return true;
+		}
+		if (!strcasecmp(v, no[i])) {
+			*out = false;
+			return true;
+		}
+	}
+	return false;
+}
+
+int inifile_doubles(const char *v, double *out, int max)
+{
+	const char *p = v;
+	int n = 0;
+
+	for (;;) {
+		char *end;
+		p = skip_blank(p);
+		if (n == max)
+			return -1;
+		errno = 0;
+		out[n] = strtod(p, &end);
+		if (end == p || errno || !isfinite(out[n]))
+			return -1;
+		n++;
+		p = skip_blank(end);
+		if (!*p)
+			return n;
+		if (*p != ',')
+			return -1;
+		p++;
+	}
+}

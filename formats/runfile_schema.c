@@ -1,0 +1,142 @@
+/*
+ * runfile_schema.c - the HDF5 compound types of run-file schema v1.
+ */
+#include "runfile_schema.h"
+
+#include <stdio.h>
+
+const char *const rf_frame_cause_names[RF_FRAMES_NCAUSES] = {
+	[RF_FRAMES_STORED] = "stored",
+	[RF_FRAMES_DUPLICATE] = "duplicate",
+	[RF_FRAMES_LATE] = "late",
+	[RF_FRAMES_UNKNOWN_ID] = "unknown_id",
+	[RF_FRAMES_MALFORMED] = "malformed",
+	[RF_FRAMES_ERROR] = "error_frame",
+	[RF_FRAMES_DROPPED] = "dropped",
+};
+
+hid_t rfs_string_type(size_t size)
+{
+	hid_t t = H5Tcopy(H5T_C_S1);
+	H5Tset_size(t, size);
+	H5Tset_strpad(t, H5T_STR_NULLTERM);
+	H5Tset_cset(t, H5T_CSET_ASCII);
+	return t;
+}
+
+static void add_string(hid_t t, const char *name, size_t off, size_t size)
+{
+	hid_t s = rfs_string_type(size);
+	H5Tinsert(t, name, off, s);
+	H5Tclose(s);
+}
+
+hid_t rfs_channel_type(void)
+{
+	hsize_t three = 3;
+	hid_t v3 = H5Tarray_create2(H5T_NATIVE_DOUBLE, 1, &three);
+	hid_t t = H5Tcreate(H5T_COMPOUND, sizeof(struct rfs_channel));
+	H5Tinsert(t, "index", HOFFSET(struct rfs_channel, index), H5T_NATIVE_INT32);
+	add_string(t, "name", HOFFSET(struct rfs_channel, name), 16);
+	H5Tinsert(t, "point", HOFFSET(struct rfs_channel, point), H5T_NATIVE_INT32);
+	add_string(t, "axis", HOFFSET(struct rfs_channel, axis), 2);
+	H5Tinsert(t, "sign", HOFFSET(struct rfs_channel, sign), H5T_NATIVE_INT32);
+	H5Tinsert(t, "sensitivity_mV_per_g", HOFFSET(struct rfs_channel, sensitivity_mV_per_g), H5T_NATIVE_DOUBLE);
+	H5Tinsert(t, "full_scale_V", HOFFSET(struct rfs_channel, full_scale_V), H5T_NATIVE_DOUBLE);
+	H5Tinsert(t, "position_mm", HOFFSET(struct rfs_channel, position_mm), v3);
+	add_string(t, "serial", HOFFSET(struct rfs_channel, serial), 32);
+	add_string(t, "signal", HOFFSET(struct rfs_channel, signal), 64);
+	H5Tinsert(t, "audio_channel", HOFFSET(struct rfs_channel, audio_channel), H5T_NATIVE_INT32);
+	H5Tinsert(t, "conversion", HOFFSET(struct rfs_channel, conversion), H5T_NATIVE_DOUBLE);
+	H5Tinsert(t, "offset", HOFFSET(struct rfs_channel, offset), H5T_NATIVE_DOUBLE);
+	H5Tclose(v3);
+	return t;
+}
+
+hid_t rfs_gyro_type(void)
+{
+	hid_t t = H5Tcreate(H5T_COMPOUND, sizeof(struct rfs_gyro));
+	H5Tinsert(t, "index", HOFFSET(struct rfs_gyro, index), H5T_NATIVE_INT32);
+	add_string(t, "name", HOFFSET(struct rfs_gyro, name), 16);
+	add_string(t, "axis", HOFFSET(struct rfs_gyro, axis), 2);
+	H5Tinsert(t, "dither_Hz", HOFFSET(struct rfs_gyro, dither_Hz), H5T_NATIVE_DOUBLE);
+	H5Tinsert(t, "scale_arcsec_per_count", HOFFSET(struct rfs_gyro, scale_arcsec_per_count), H5T_NATIVE_DOUBLE);
+	add_string(t, "serial", HOFFSET(struct rfs_gyro, serial), 32);
+	add_string(t, "signal", HOFFSET(struct rfs_gyro, signal), 64);
+	return t;
+}
+
+hid_t rfs_gap_type(void)
+{
+	hid_t t = H5Tcreate(H5T_COMPOUND, sizeof(struct rf_gap));
+	H5Tinsert(t, "group", HOFFSET(struct rf_gap, group), H5T_NATIVE_INT32);
+	H5Tinsert(t, "first", HOFFSET(struct rf_gap, first), H5T_NATIVE_INT64);
+	H5Tinsert(t, "count", HOFFSET(struct rf_gap, count), H5T_NATIVE_INT64);
+	return t;
+}
+
+hid_t rfs_event_type(void)
+{
+	hid_t t = H5Tcreate(H5T_COMPOUND, sizeof(struct rf_event));
+	H5Tinsert(t, "time_s", HOFFSET(struct rf_event, time_s), H5T_NATIVE_DOUBLE);
+	add_string(t, "kind", HOFFSET(struct rf_event, kind), RF_STR_SHORT);
+	add_string(t, "text", HOFFSET(struct rf_event, text), RF_STR_TEXT);
+	return t;
+}
+
+hid_t rfs_reject_type(void)
+{
+	hid_t t = H5Tcreate(H5T_COMPOUND, sizeof(struct rf_reject));
+	H5Tinsert(t, "record", HOFFSET(struct rf_reject, record), H5T_NATIVE_INT64);
+	add_string(t, "cause", HOFFSET(struct rf_reject, cause), RF_STR_SHORT);
+	add_string(t, "text", HOFFSET(struct rf_reject, text), RF_STR_TEXT);
+	return t;
+}
+
+hid_t rfs_frames_type(void)
+{
+	hid_t t = H5Tcreate(H5T_COMPOUND, sizeof(struct rfs_frames));
+	add_string(t, "cause", HOFFSET(struct rfs_frames, cause), RF_STR_SHORT);
+	H5Tinsert(t, "count", HOFFSET(struct rfs_frames, count), H5T_NATIVE_UINT64);
+	return t;
+}
+
+hid_t rfs_complete_type(void)
+{
+	hid_t t = H5Tcreate(H5T_COMPOUND, sizeof(struct rfs_complete));
+	H5Tinsert(t, "group", HOFFSET(struct rfs_complete, group), H5T_NATIVE_INT32);
+	add_string(t, "name", HOFFSET(struct rfs_complete, name), 16);
+	H5Tinsert(t, "expected", HOFFSET(struct rfs_complete, expected), H5T_NATIVE_INT64);
+	H5Tinsert(t, "received", HOFFSET(struct rfs_complete, received), H5T_NATIVE_INT64);
+	H5Tinsert(t, "fraction", HOFFSET(struct rfs_complete, fraction), H5T_NATIVE_DOUBLE);
+	return t;
+}
+
+hid_t rfs_status_type(void)
+{
+	hid_t t = H5Tcreate(H5T_COMPOUND, sizeof(struct rfs_status));
+	H5Tinsert(t, "closed_cleanly", HOFFSET(struct rfs_status, closed_cleanly), H5T_NATIVE_UINT8);
+	H5Tinsert(t, "accel_rows", HOFFSET(struct rfs_status, accel_rows), H5T_NATIVE_INT64);
+	H5Tinsert(t, "rlg_seconds", HOFFSET(struct rfs_status, rlg_seconds), H5T_NATIVE_INT64);
+	H5Tinsert(t, "expected_rows", HOFFSET(struct rfs_status, expected_rows), H5T_NATIVE_INT64);
+	H5Tinsert(t, "expected_rlg_seconds", HOFFSET(struct rfs_status, expected_rlg_seconds), H5T_NATIVE_INT64);
+	H5Tinsert(t, "last_flush_unix_ns", HOFFSET(struct rfs_status, last_flush_unix_ns), H5T_NATIVE_INT64);
+	return t;
+}
+
+void rfs_quiet_hdf5(void)
+{
+	static int done;
+	if (!done) {
+		H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+		done = 1;
+	}
+}
+
+void rfs_group_name(int32_t group, char *buf, size_t n)
+{
+	if (group >= RF_GROUP_GYRO_BASE)
+		snprintf(buf, n, "gyro %d", group - RF_GROUP_GYRO_BASE + 1);
+	else
+		snprintf(buf, n, "point %d", group);
+}

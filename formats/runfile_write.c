@@ -1,0 +1,699 @@
+/*
+ * runfile_write.c - the run-file writer (see runfile.h, runfile.md).
+ *
+ * Every object of the schema is created in rf_create, before SWMR writing
+ * starts, because a SWMR writer may only append to existing datasets or
+ * overwrite their data.  Accelerometer rows are buffered up to one chunk
+ * (one second of data) and written as whole chunks, so each chunk is
+ * compressed once; rf_flush writes the partial chunk too, so that a crash
+ * loses at most what came after the last flush.  Counters, completeness and
+ * the status record are small fixed-size datasets rewritten at each flush.
+ */
+#include "runfile_schema.h"
+#include "../common/outfile.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#define RLG_CHUNK 256
+#define TABLE_CHUNK 64
+
+struct rf_writer {
+	hid_t file;
+	hid_t counts, rlg_counts, rlg_valid, rlg_second;
+	hid_t gaps, events, rejects, frames, complete, status;
+	struct outfile out;
+	bool swmr;
+	int nch, ngyro, npoints;
+	size_t chunk_rows;
+	int32_t *buf;              /* rows not yet written to HDF5 */
+	size_t nbuf;
+	int64_t rows_written;      /* rows in the dataset */
+	int64_t rlg_seconds;
+	int64_t rlg_next_second;   /* expected DAQ second of the next row */
+	int64_t expected_rows, expected_seconds;
+	int64_t n_gaps, n_events, n_rejects;
+	int64_t *gap_samples;      /* per group: samples covered by gaps */
+	int64_t *gyro_valid;       /* per gyro: valid seconds */
+	uint64_t frames_by_cause[RF_FRAMES_NCAUSES];
+	char path[4096];
+};
+
+/* ---- small HDF5 helpers ---- */
+
+static int h5fail(struct dl_err *err, const char *path, const char *what)
+{
+	return dl_fail(err, DL_EIO, "%s: cannot %s (HDF5 error)", path, what);
+}
+
+static int attr_string(hid_t loc, const char *name, const char *value)
+{
+	const char *v = value ? value : "";
+	hid_t t = rfs_string_type(strlen(v) + 1);
+	hid_t sp = H5Screate(H5S_SCALAR);
+	hid_t a = H5Acreate2(loc, name, t, sp, H5P_DEFAULT, H5P_DEFAULT);
+	herr_t rc = a < 0 ? -1 : H5Awrite(a, t, v);
+	if (a >= 0)
+		H5Aclose(a);
+	H5Sclose(sp);
+	H5Tclose(t);
+	return rc < 0 ? -1 : 0;
+}
+
+static int attr_scalar(hid_t loc, const char *name, hid_t type,
+		       const void *value)
+{
+	hid_t sp = H5Screate(H5S_SCALAR);
+	hid_t a = H5Acreate2(loc, name, type, sp, H5P_DEFAULT, H5P_DEFAULT);
+	herr_t rc = a < 0 ? -1 : H5Awrite(a, type, value);
+	if (a >= 0)
+		H5Aclose(a);
+	H5Sclose(sp);
+	return rc < 0 ? -1 : 0;
+}
+
+static int attr_double(hid_t loc, const char *name, double v)
+{
+	return attr_scalar(loc, name, H5T_NATIVE_DOUBLE, &v);
+}
+
+static int attr_int64(hid_t loc, const char *name, int64_t v)
+{
+	return attr_scalar(loc, name, H5T_NATIVE_INT64, &v);
+}
+
+static int attr_int32(hid_t loc, const char *name, int32_t v)
+{
+	return attr_scalar(loc, name, H5T_NATIVE_INT32, &v);
+}
+
+/* A growable chunked dataset, rank 1 or 2 (second dim fixed). */
+static hid_t create_growable(hid_t file, const char *path, hid_t type,
+			     int rank, hsize_t cols, hsize_t chunk_rows,
+			     bool compress, const void *fill)
+{
+	hsize_t dims[2] = { 0, cols }, maxd[2] = { H5S_UNLIMITED, cols };
+	hsize_t chunk[2] = { chunk_rows, cols };
+	hid_t sp = H5Screate_simple(rank, dims, maxd);
+	hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+	hid_t d;
+
+	H5Pset_chunk(dcpl, rank, chunk);
+	if (compress) {
+		H5Pset_shuffle(dcpl);
+		H5Pset_deflate(dcpl, RF_DEFLATE_LEVEL);
+	}
+	if (fill)
+		H5Pset_fill_value(dcpl, type, fill);
+	d = H5Dcreate2(file, path, type, sp, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+	H5Pclose(dcpl);
+	H5Sclose(sp);
+	return d;
+}
+
+/* A fixed-size dataset written now (and possibly rewritten later). */
+static hid_t create_fixed(hid_t file, const char *path, hid_t type,
+			  int rank, const hsize_t *dims, const void *data)
+{
+	hid_t sp = rank ? H5Screate_simple(rank, dims, NULL) : H5Screate(H5S_SCALAR);
+	hid_t d = H5Dcreate2(file, path, type, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+	if (d >= 0 && data && H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) {
+		H5Dclose(d);
+		d = -1;
+	}
+	H5Sclose(sp);
+	return d;
+}
+
+/* Appends n rows (of `cols` elements, cols=0 for rank 1) at row `at`. */
+static int append_rows(hid_t d, hid_t type, int64_t at, size_t n, hsize_t cols,
+		       const void *data)
+{
+	int rank = cols ? 2 : 1;
+	hsize_t newd[2] = { (hsize_t)at + n, cols };
+	hsize_t start[2] = { (hsize_t)at, 0 }, count[2] = { n, cols };
+	hid_t fsp, msp;
+	herr_t rc;
+
+	if (n == 0)
+		return 0;
+	if (H5Dset_extent(d, newd) < 0)
+		return -1;
+	fsp = H5Dget_space(d);
+	H5Sselect_hyperslab(fsp, H5S_SELECT_SET, start, NULL, count, NULL);
+	msp = H5Screate_simple(rank, count, NULL);
+	rc = H5Dwrite(d, type, msp, fsp, H5P_DEFAULT, data);
+	H5Sclose(msp);
+	H5Sclose(fsp);
+	return rc < 0 ? -1 : 0;
+}
+
+/* ---- creation ---- */
+
+static int write_run_group(hid_t file, const struct rf_run_info *info)
+{
+	hid_t g = H5Gcreate2(file, RFP_RUN, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+	struct rf_run_info empty = { .temperature_C = NAN };
+	char iso[40];
+	int rc = 0;
+
+	if (g < 0)
+		return -1;
+	if (!info)
+		info = &empty;
+	dl_utc_format(info->start_unix_ns, iso);
+	rc |= attr_string(g, "imu_serial", info->imu_serial);
+	rc |= attr_string(g, "label", info->label);
+	rc |= attr_string(g, "operator", info->operator_name);
+	rc |= attr_string(g, "test_number", info->test_number);
+	rc |= attr_string(g, "location", info->location);
+	rc |= attr_string(g, "description", info->description);
+	rc |= attr_double(g, "temperature_C", info->temperature_C);
+	rc |= attr_string(g, "start_time_utc", iso);
+	rc |= attr_int64(g, "start_time_unix_ns", info->start_unix_ns);
+	H5Gclose(g);
+	return rc;
+}
+
+static int write_provenance(hid_t file, const struct rf_provenance *prov)
+{
+	hid_t g = H5Gcreate2(file, RFP_PROV, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+	struct rf_provenance empty = { 0 };
+	char iso[32];
+	const char *cfg;
+	hid_t t, d;
+	int rc = 0;
+
+	if (g < 0)
+		return -1;
+	if (!prov)
+		prov = &empty;
+	dl_utc_now(iso, NULL);
+	rc |= attr_string(g, "ditherlab_version", DITHERLAB_VERSION);
+	rc |= attr_string(g, "created_utc", iso);
+	rc |= attr_string(g, "command_line", prov->command_line);
+	rc |= attr_string(g, "source_kind", prov->source_kind);
+	rc |= attr_string(g, "source_file", prov->source_file);
+	rc |= attr_string(g, "source_sha256", prov->source_sha256);
+	H5Gclose(g);
+	/* The configuration text can be long: a scalar string dataset. */
+	cfg = prov->config_text ? prov->config_text : "";
+	t = rfs_string_type(strlen(cfg) + 1);
+	d = create_fixed(file, RFP_CONFIG, t, 0, NULL, cfg);
+	H5Tclose(t);
+	if (d < 0)
+		return -1;
+	H5Dclose(d);
+	return rc;
+}
+
+static int write_channel_tables(struct rf_writer *w, const struct chantab *t)
+{
+	hsize_t n = (hsize_t)t->n_channels, ng = (hsize_t)t->n_gyros;
+	struct rfs_channel *rec = dl_calloc(n, sizeof(*rec));
+	struct rfs_gyro *grec = dl_calloc(ng ? ng : 1, sizeof(*grec));
+	double *conv = dl_calloc(n, sizeof(double));
+	double *off = dl_calloc(n, sizeof(double));
+	hid_t ct = rfs_channel_type(), gt = rfs_gyro_type(), d;
+	int rc = 0;
+
+	for (hsize_t i = 0; i < n; i++) {
+		const struct cht_channel *c = &t->ch[i];
+		rec[i].index = c->index;
+		dl_strlcpy(rec[i].name, c->name, sizeof(rec[i].name));
+		rec[i].point = c->point;
+		rec[i].axis[0] = c->axis;
+		rec[i].sign = c->sign;
+		rec[i].sensitivity_mV_per_g = c->sensitivity_mV_per_g;
+		rec[i].full_scale_V = c->full_scale_V;
+		memcpy(rec[i].position_mm, c->position_mm, sizeof(c->position_mm));
+		dl_strlcpy(rec[i].serial, c->serial, sizeof(rec[i].serial));
+		dl_strlcpy(rec[i].signal, c->signal, sizeof(rec[i].signal));
+		rec[i].audio_channel = c->audio_channel;
+		rec[i].conversion = conv[i] = c->conversion;
+		rec[i].offset = off[i] = c->offset;
+	}
+	for (hsize_t g = 0; g < ng; g++) {
+		const struct cht_gyro *gy = &t->gyro[g];
+		grec[g].index = gy->index;
+		dl_strlcpy(grec[g].name, gy->name, sizeof(grec[g].name));
+		grec[g].axis[0] = gy->axis;
+		grec[g].dither_Hz = gy->dither_Hz;
+		grec[g].scale_arcsec_per_count = gy->scale_arcsec_per_count;
+		dl_strlcpy(grec[g].serial, gy->serial, sizeof(grec[g].serial));
+		dl_strlcpy(grec[g].signal, gy->signal, sizeof(grec[g].signal));
+	}
+	if ((d = create_fixed(w->file, RFP_CHANNELS, ct, 1, &n, rec)) < 0) rc = -1; else H5Dclose(d);
+	if ((d = create_fixed(w->file, RFP_CONVERSION, H5T_NATIVE_DOUBLE, 1, &n, conv)) < 0) rc = -1; else {
+		rc |= attr_string(d, "unit", "m/s^2 per count");
+		H5Dclose(d);
+	}
+	if ((d = create_fixed(w->file, RFP_OFFSET, H5T_NATIVE_DOUBLE, 1, &n, off)) < 0) rc = -1; else {
+		rc |= attr_string(d, "unit", "m/s^2");
+		H5Dclose(d);
+	}
+	if ((d = create_fixed(w->file, RFP_GYROS, gt, 1, &ng, grec)) < 0) rc = -1; else H5Dclose(d);
+	H5Tclose(ct);
+	H5Tclose(gt);
+	free(rec);
+	free(grec);
+	free(conv);
+	free(off);
+	return rc;
+}
+
+static int create_groups(struct rf_writer *w, const struct chantab *t)
+{
+	hid_t g;
+	int rc = 0;
+	int32_t missing = RF_MISSING;
+
+	g = H5Gcreate2(w->file, RFP_ACCEL, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+	if (g < 0)
+		return -1;
+	rc |= attr_double(g, "sample_rate_Hz", t->sample_rate_Hz);
+	rc |= attr_int32(g, "n_channels", t->n_channels);
+	rc |= attr_int32(g, "missing_value", missing);
+	rc |= attr_string(g, "unit", "m/s^2");
+	H5Gclose(g);
+	g = H5Gcreate2(w->file, RFP_RLG, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+	if (g < 0)
+		return -1;
+	rc |= attr_double(g, "rate_Hz", t->rlg_rate_Hz);
+	rc |= attr_int32(g, "n_gyros", t->n_gyros);
+	rc |= attr_string(g, "unit", "counts per interval; x scale_arcsec_per_count / interval = deg/h");
+	H5Gclose(g);
+	g = H5Gcreate2(w->file, RFP_QUALITY, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+	if (g < 0)
+		return -1;
+	H5Gclose(g);
+	return rc;
+}
+
+static int create_datasets(struct rf_writer *w)
+{
+	int32_t missing = RF_MISSING;
+	hid_t gt = rfs_gap_type(), et = rfs_event_type(), rt = rfs_reject_type();
+	hid_t ft = rfs_frames_type(), ct = rfs_complete_type(), st = rfs_status_type();
+	hsize_t nf = RF_FRAMES_NCAUSES, nc = (hsize_t)(w->npoints + w->ngyro);
+	struct rfs_frames fr[RF_FRAMES_NCAUSES] = { { "", 0 } };
+	struct rfs_complete *cr = dl_calloc(nc ? nc : 1, sizeof(*cr));
+	struct rfs_status status = { 0 };
+	hsize_t gcols = (hsize_t)(w->ngyro ? w->ngyro : 1);
+	int rc = 0;
+
+	for (int i = 0; i < RF_FRAMES_NCAUSES; i++)
+		dl_strlcpy(fr[i].cause, rf_frame_cause_names[i], sizeof(fr[i].cause));
+	w->counts = create_growable(w->file, RFP_COUNTS, H5T_NATIVE_INT32, 2,
+				    (hsize_t)w->nch, w->chunk_rows, true, &missing);
+	w->rlg_counts = create_growable(w->file, RFP_RLG_COUNTS, H5T_NATIVE_INT32, 2,
+					gcols, RLG_CHUNK, true, NULL);
+	w->rlg_valid = create_growable(w->file, RFP_RLG_VALID, H5T_NATIVE_UINT8, 2,
+				       gcols, RLG_CHUNK, true, NULL);
+	w->rlg_second = create_growable(w->file, RFP_RLG_SECOND, H5T_NATIVE_INT64, 1,
+					0, RLG_CHUNK, true, NULL);
+	w->gaps = create_growable(w->file, RFP_GAPS, gt, 1, 0, TABLE_CHUNK, false, NULL);
+	w->events = create_growable(w->file, RFP_EVENTS, et, 1, 0, TABLE_CHUNK, false, NULL);
+	w->rejects = create_growable(w->file, RFP_REJECTS, rt, 1, 0, TABLE_CHUNK, false, NULL);
+	w->frames = create_fixed(w->file, RFP_FRAMES, ft, 1, &nf, fr);
+	w->complete = create_fixed(w->file, RFP_COMPLETE, ct, 1, &nc, cr);
+	w->status = create_fixed(w->file, RFP_STATUS, st, 0, NULL, &status);
+	if (w->counts < 0 || w->rlg_counts < 0 || w->rlg_valid < 0 ||
+	    w->rlg_second < 0 || w->gaps < 0 || w->events < 0 ||
+	    w->rejects < 0 || w->frames < 0 || w->complete < 0 || w->status < 0)
+		rc = -1;
+	if (w->counts >= 0)
+		rc |= attr_string(w->counts, "unit", "counts (x /accel/conversion + /accel/offset = m/s^2)");
+	free(cr);
+	H5Tclose(gt); H5Tclose(et); H5Tclose(rt);
+	H5Tclose(ft); H5Tclose(ct); H5Tclose(st);
+	return rc;
+}
+
+static void close_handles(struct rf_writer *w)
+{
+	hid_t *ds[] = { &w->counts, &w->rlg_counts, &w->rlg_valid, &w->rlg_second,
+			&w->gaps, &w->events, &w->rejects, &w->frames,
+			&w->complete, &w->status };
+	for (size_t i = 0; i < sizeof(ds) / sizeof(ds[0]); i++)
+		if (*ds[i] > 0) {
+			H5Dclose(*ds[i]);
+			*ds[i] = -1;
+		}
+	if (w->file > 0) {
+		H5Fclose(w->file);
+		w->file = -1;
+	}
+}
+
+static void free_writer(struct rf_writer *w)
+{
+	free(w->buf);
+	free(w->gap_samples);
+	free(w->gyro_valid);
+	free(w);
+}
+
+struct rf_writer *rf_create(const char *path, const struct chantab *t,
+			    const struct rf_run_info *info,
+			    const struct rf_provenance *prov, unsigned flags,
+			    struct dl_err *err)
+{
+	struct rf_writer *w;
+	hid_t fapl, fcpl, root;
+	const char *target;
+	char iso[32];
+	int rc = 0;
+
+	rfs_quiet_hdf5();
+	if (t->n_channels <= 0 || t->sample_rate_Hz <= 0) {
+		dl_fail(err, DL_EUSAGE, "%s: channel table has no channels or no sample rate", path);
+		return NULL;
+	}
+	w = dl_calloc(1, sizeof(*w));
+	w->file = w->counts = w->rlg_counts = w->rlg_valid = w->rlg_second = -1;
+	w->gaps = w->events = w->rejects = w->frames = w->complete = w->status = -1;
+	w->swmr = flags & RF_CREATE_SWMR;
+	w->nch = t->n_channels;
+	w->ngyro = t->n_gyros;
+	w->npoints = t->n_points;
+	w->expected_rows = w->expected_seconds = -1;
+	w->rlg_next_second = -1;
+	w->chunk_rows = (size_t)llround(t->sample_rate_Hz);
+	if (w->chunk_rows < 256)
+		w->chunk_rows = 256;
+	w->buf = dl_malloc(w->chunk_rows * (size_t)w->nch * sizeof(int32_t));
+	w->gap_samples = dl_calloc((size_t)w->npoints + 1, sizeof(int64_t));
+	w->gyro_valid = dl_calloc((size_t)w->ngyro + 1, sizeof(int64_t));
+	dl_strlcpy(w->path, path, sizeof(w->path));
+
+	/* A live capture is written in place so readers can follow it; any
+	 * other output only appears under its name once complete. */
+	if (w->swmr) {
+		target = path;
+		if (!(flags & RF_CREATE_FORCE) && access(path, F_OK) == 0) {
+			dl_fail(err, DL_EEXIST, "%s: file exists (use --force to overwrite)", path);
+			free_writer(w);
+			return NULL;
+		}
+	} else {
+		if (outfile_begin(&w->out, path, flags & RF_CREATE_FORCE, err) < 0) {
+			free_writer(w);
+			return NULL;
+		}
+		target = w->out.tmp_path;
+	}
+	fapl = H5Pcreate(H5P_FILE_ACCESS);
+	H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_V110);
+	fcpl = H5Pcreate(H5P_FILE_CREATE);
+	w->file = H5Fcreate(target, H5F_ACC_TRUNC, fcpl, fapl);
+	H5Pclose(fapl);
+	H5Pclose(fcpl);
+	if (w->file < 0) {
+		h5fail(err, path, "create the run file");
+		goto fail;
+	}
+	root = H5Gopen2(w->file, "/", H5P_DEFAULT);
+	dl_utc_now(iso, NULL);
+	rc |= attr_string(root, "format", RF_FORMAT_NAME);
+	rc |= attr_int32(root, "format_version", RF_FORMAT_VERSION);
+	rc |= attr_string(root, "ditherlab_version", DITHERLAB_VERSION);
+	rc |= attr_string(root, "created_utc", iso);
+	H5Gclose(root);
+	rc |= write_run_group(w->file, info);
+	rc |= write_provenance(w->file, prov);
+	rc |= create_groups(w, t);
+	rc |= write_channel_tables(w, t);
+	rc |= create_datasets(w);
+	if (rc) {
+		h5fail(err, path, "create the run-file objects");
+		goto fail;
+	}
+	if (w->swmr && (H5Fflush(w->file, H5F_SCOPE_GLOBAL) < 0 ||
+			H5Fstart_swmr_write(w->file) < 0)) {
+		h5fail(err, path, "start SWMR writing");
+		goto fail;
+	}
+	return w;
+fail:
+	close_handles(w);
+	if (w->swmr)
+		unlink(path);
+	else
+		outfile_abort(&w->out);
+	free_writer(w);
+	return NULL;
+}
+
+/* ---- appending ---- */
+
+static int write_buffer(struct rf_writer *w, struct dl_err *err)
+{
+	if (w->nbuf == 0)
+		return 0;
+	if (append_rows(w->counts, H5T_NATIVE_INT32, w->rows_written, w->nbuf,
+			(hsize_t)w->nch, w->buf) < 0)
+		return h5fail(err, w->path, "write accelerometer samples");
+	w->rows_written += (int64_t)w->nbuf;
+	w->nbuf = 0;
+	return 0;
+}
+
+int rf_append_accel(struct rf_writer *w, const int32_t *rows, size_t nrows,
+		    struct dl_err *err)
+{
+	size_t rowsz = (size_t)w->nch;
+
+	while (nrows > 0) {
+		/* Fill up to the next chunk boundary of the dataset: after a
+		 * flush wrote a partial chunk, this realigns so every later
+		 * chunk is written (and compressed) once, whole. */
+		int64_t filled = w->rows_written + (int64_t)w->nbuf;
+		size_t take = w->chunk_rows - (size_t)(filled % (int64_t)w->chunk_rows);
+		if (take > nrows)
+			take = nrows;
+		memcpy(w->buf + w->nbuf * rowsz, rows, take * rowsz * sizeof(int32_t));
+		w->nbuf += take;
+		rows += take * rowsz;
+		nrows -= take;
+		if ((w->rows_written + (int64_t)w->nbuf) % (int64_t)w->chunk_rows == 0)
+			if (write_buffer(w, err) < 0)
+				return err ? err->code : DL_EIO;
+	}
+	return 0;
+}
+
+int rf_append_rlg(struct rf_writer *w, int64_t first_second,
+		  const int32_t *counts, const uint8_t *valid, size_t n,
+		  struct dl_err *err)
+{
+	size_t ng = (size_t)w->ngyro;
+	int32_t *c;
+	int64_t *sec;
+	int rc = 0;
+
+	if (n == 0)
+		return 0;
+	if (ng == 0)
+		return dl_fail(err, DL_EUSAGE, "%s: RLG data for a run without gyros", w->path);
+	if (w->rlg_next_second >= 0 && first_second != w->rlg_next_second)
+		return dl_fail(err, DL_EUSAGE, "%s: RLG second %lld does not continue the series (expected %lld)",
+			       w->path, (long long)first_second, (long long)w->rlg_next_second);
+	c = dl_malloc(n * ng * sizeof(*c));
+	sec = dl_malloc(n * sizeof(*sec));
+	for (size_t i = 0; i < n; i++) {
+		sec[i] = first_second + (int64_t)i;
+		for (size_t g = 0; g < ng; g++) {
+			bool ok = valid[i * ng + g] != 0;
+			c[i * ng + g] = ok ? counts[i * ng + g] : 0;
+			w->gyro_valid[g] += ok;
+		}
+	}
+	if (append_rows(w->rlg_counts, H5T_NATIVE_INT32, w->rlg_seconds, n, ng, c) < 0 ||
+	    append_rows(w->rlg_valid, H5T_NATIVE_UINT8, w->rlg_seconds, n, ng, valid) < 0 ||
+	    append_rows(w->rlg_second, H5T_NATIVE_INT64, w->rlg_seconds, n, 0, sec) < 0)
+		rc = h5fail(err, w->path, "write RLG data");
+	free(c);
+	free(sec);
+	if (rc)
+		return rc;
+	w->rlg_seconds += (int64_t)n;
+	w->rlg_next_second = first_second + (int64_t)n;
+	return 0;
+}
+
+int rf_record_gap(struct rf_writer *w, const struct rf_gap *g,
+		  struct dl_err *err)
+{
+	if (g->count <= 0 || g->first < 0)
+		return dl_fail(err, DL_EUSAGE, "%s: empty or negative gap", w->path);
+	if (g->group >= 1 && g->group <= w->npoints)
+		w->gap_samples[g->group] += g->count;
+	else if (g->group < RF_GROUP_GYRO_BASE || g->group >= RF_GROUP_GYRO_BASE + w->ngyro)
+		return dl_fail(err, DL_EUSAGE, "%s: gap for unknown channel group %d", w->path, g->group);
+	hid_t t = rfs_gap_type();
+	int rc = append_rows(w->gaps, t, w->n_gaps, 1, 0, g);
+	H5Tclose(t);
+	if (rc < 0)
+		return h5fail(err, w->path, "write a gap record");
+	w->n_gaps++;
+	return 0;
+}
+
+int rf_record_event(struct rf_writer *w, const struct rf_event *e,
+		    struct dl_err *err)
+{
+	hid_t t = rfs_event_type();
+	int rc = append_rows(w->events, t, w->n_events, 1, 0, e);
+	H5Tclose(t);
+	if (rc < 0)
+		return h5fail(err, w->path, "write an event");
+	w->n_events++;
+	return 0;
+}
+
+int rf_record_reject(struct rf_writer *w, const struct rf_reject *r,
+		     struct dl_err *err)
+{
+	hid_t t;
+	int rc;
+
+	if (w->n_rejects >= RF_MAX_REJECT_EXAMPLES)
+		return 0;
+	t = rfs_reject_type();
+	rc = append_rows(w->rejects, t, w->n_rejects, 1, 0, r);
+	H5Tclose(t);
+	if (rc < 0)
+		return h5fail(err, w->path, "write a rejected-record example");
+	w->n_rejects++;
+	return 0;
+}
+
+void rf_count_frames(struct rf_writer *w, enum rf_frame_cause cause,
+		     uint64_t n)
+{
+	if ((unsigned)cause < RF_FRAMES_NCAUSES)
+		w->frames_by_cause[cause] += n;
+}
+
+void rf_set_expected(struct rf_writer *w, int64_t accel_rows,
+		     int64_t rlg_seconds)
+{
+	w->expected_rows = accel_rows;
+	w->expected_seconds = rlg_seconds;
+}
+
+int64_t rf_accel_rows(const struct rf_writer *w)
+{
+	return w->rows_written + (int64_t)w->nbuf;
+}
+
+int64_t rf_rlg_seconds(const struct rf_writer *w)
+{
+	return w->rlg_seconds;
+}
+
+/* ---- flushing ---- */
+
+static int write_summaries(struct rf_writer *w, bool closing)
+{
+	struct rfs_frames fr[RF_FRAMES_NCAUSES];
+	size_t nc = (size_t)(w->npoints + w->ngyro);
+	struct rfs_complete *cr = dl_calloc(nc ? nc : 1, sizeof(*cr));
+	int64_t rows = rf_accel_rows(w);
+	int64_t exp_rows = w->expected_rows >= 0 ? w->expected_rows : rows;
+	int64_t exp_sec = w->expected_seconds >= 0 ? w->expected_seconds : w->rlg_seconds;
+	struct rfs_status st;
+	hid_t ft, ct, stt;
+	int rc = 0;
+
+	if (exp_rows < rows)
+		exp_rows = rows;
+	if (exp_sec < w->rlg_seconds)
+		exp_sec = w->rlg_seconds;
+	for (int i = 0; i < RF_FRAMES_NCAUSES; i++) {
+		dl_strlcpy(fr[i].cause, rf_frame_cause_names[i], sizeof(fr[i].cause));
+		fr[i].count = w->frames_by_cause[i];
+	}
+	for (int p = 0; p < w->npoints; p++) {
+		cr[p].group = p + 1;
+		rfs_group_name(p + 1, cr[p].name, sizeof(cr[p].name));
+		cr[p].expected = exp_rows;
+		cr[p].received = rows - w->gap_samples[p + 1];
+		if (cr[p].received < 0)
+			cr[p].received = 0;
+	}
+	for (int g = 0; g < w->ngyro; g++) {
+		struct rfs_complete *c = &cr[w->npoints + g];
+		c->group = RF_GROUP_GYRO_BASE + g;
+		rfs_group_name(c->group, c->name, sizeof(c->name));
+		c->expected = exp_sec;
+		c->received = w->gyro_valid[g];
+	}
+	for (size_t i = 0; i < nc; i++)
+		cr[i].fraction = cr[i].expected ? (double)cr[i].received / (double)cr[i].expected : 1.0;
+	st.closed_cleanly = closing;
+	st.accel_rows = rows;
+	st.rlg_seconds = w->rlg_seconds;
+	st.expected_rows = exp_rows;
+	st.expected_rlg_seconds = exp_sec;
+	dl_utc_now(NULL, &st.last_flush_unix_ns);
+	ft = rfs_frames_type();
+	ct = rfs_complete_type();
+	stt = rfs_status_type();
+	if (H5Dwrite(w->frames, ft, H5S_ALL, H5S_ALL, H5P_DEFAULT, fr) < 0 ||
+	    (nc && H5Dwrite(w->complete, ct, H5S_ALL, H5S_ALL, H5P_DEFAULT, cr) < 0) ||
+	    H5Dwrite(w->status, stt, H5S_ALL, H5S_ALL, H5P_DEFAULT, &st) < 0)
+		rc = -1;
+	H5Tclose(ft);
+	H5Tclose(ct);
+	H5Tclose(stt);
+	free(cr);
+	return rc;
+}
+
+int rf_flush(struct rf_writer *w, struct dl_err *err)
+{
+	if (write_buffer(w, err) < 0)
+		return err ? err->code : DL_EIO;
+	if (write_summaries(w, false) < 0)
+		return h5fail(err, w->path, "write the quality records");
+	if (H5Fflush(w->file, H5F_SCOPE_GLOBAL) < 0)
+		return h5fail(err, w->path, "flush");
+	return 0;
+}
+
+int rf_close(struct rf_writer *w, struct dl_err *err)
+{
+	int rc = 0;
+
+	if (!w)
+		return 0;
+	if (write_buffer(w, err) < 0)
+		rc = err ? err->code : DL_EIO;
+	else if (write_summaries(w, true) < 0)
+		rc = h5fail(err, w->path, "write the quality records");
+	close_handles(w);
+	if (!w->swmr) {
+		if (rc == 0)
+			rc = outfile_commit(&w->out, err);
+		else
+			outfile_abort(&w->out);
+	}
+	free_writer(w);
+	return rc;
+}
+
+void rf_abort(struct rf_writer *w)
+{
+	if (!w)
+		return;
+	close_handles(w);
+	if (w->swmr)
+		unlink(w->path);
+	else
+		outfile_abort(&w->out);
+	free_writer(w);
+}
