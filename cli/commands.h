@@ -10,7 +10,6 @@
 	extern const char cmd_##name##_usage[]
 
 
-
-
+DECLARE_CMD(model);
 
 #endif

@@ -24,6 +24,7 @@ static const char cmd_help_usage[] =
 static const struct cmd commands[] = {
 	/* name, function, summary, usage: one row per cli/cmd-<name>.c */
 	{ "help", cmd_help, "list commands, or show one command's usage", cmd_help_usage },
+	{ "model", cmd_model, "IMU dynamic model: modes, FRFs, decoupling optimizer, simulated runs", cmd_model_usage },
 };
 
 #define NCOMMANDS (sizeof(commands) / sizeof(commands[0]))

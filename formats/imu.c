@@ -2,9 +2,8 @@
  * imu.c - reader and rewriter of IMU description files (formats/imu.h,
  * syntax in formats/imu-file.md).
  *
- * libinih does the INI syntax; it is fed through a line reader of our own
- * so that every handler call knows its line number (the Debian build of
- * inih has no lineno argument).  Keys carry their unit in their name and
+ * libinih does the INI syntax, through formats/inifile.h so that every
+ * key knows its line.  Keys carry their unit in their name and
  * are converted to SI here, from one table.  Values that a section does not
  * set come from the [isolators] / [gyros] default sections; what is still
  * missing after the whole file is read is reported with the line of the
@@ -13,8 +12,8 @@
 #include "imu.h"
 #include "../common/outfile.h"
 #include "../common/sha256.h"
+#include "inifile.h"
 
-#include <ini.h>
 #include <ctype.h>
 #include <stdarg.h>
 #include <errno.h>
@@ -85,8 +84,6 @@ struct sec_vals {
 };
 
 struct parse_state {
-	const char *text;
-	size_t len, off;
 	int line;
 	const char *file;
 	struct dl_err *err;
@@ -98,38 +95,6 @@ struct parse_state {
 	struct sec_vals *cur;
 	int cur_kind;
 };
-
-/* fgets-style reader over the buffer that counts lines. */
-static char *read_line(char *str, int num, void *stream)
-{
-	struct parse_state *ps = stream;
-	int n = 0;
-
-	if (ps->off >= ps->len || num < 2)
-		return NULL;
-	while (ps->off < ps->len && n < num - 1) {
-		char c = ps->text[ps->off++];
-		str[n++] = c;
-		if (c == '\n')
-			break;
-	}
-	str[n] = 0;
-	/* A line longer than the buffer is an error, not two lines. */
-	if (n == num - 1 && str[n - 1] != '\n' && ps->off < ps->len) {
-		ps->line++;
-		if (!ps->rc)
-			ps->rc = dl_fail(ps->err, DL_EINVAL,
-					 "%s:%d: line longer than %d characters",
-					 ps->file, ps->line, num - 2);
-		while (ps->off < ps->len && ps->text[ps->off++] != '\n')
-			;
-		str[0] = '\n';
-		str[1] = 0;
-		return str;
-	}
-	ps->line++;
-	return str;
-}
 
 static int fail_at(struct parse_state *ps, int line, const char *fmt, ...)
 	__attribute__((format(printf, 3, 4)));
@@ -145,25 +110,6 @@ static int fail_at(struct parse_state *ps, int line, const char *fmt, ...)
 	va_end(ap);
 	ps->rc = dl_fail(ps->err, DL_EINVAL, "%s:%d: %s", ps->file, line, msg);
 	return 0;
-}
-
-/* Parses exactly n numbers separated by blanks or commas. */
-static bool parse_numbers(const char *s, int n, double *out)
-{
-	char *end;
-
-	for (int i = 0; i < n; i++) {
-		while (isspace((unsigned char)*s) || *s == ',')
-			s++;
-		errno = 0;
-		out[i] = strtod(s, &end);
-		if (end == s || errno || !isfinite(out[i]))
-			return false;
-		s = end;
-	}
-	while (isspace((unsigned char)*s) || *s == ',')
-		s++;
-	return *s == 0;
 }
 
 static struct sec_vals *grow(struct sec_vals **arr, int *n, int max)
@@ -234,14 +180,14 @@ static bool same_named(const struct sec_vals *arr, int n, const char *name)
 	return false;
 }
 
-static int handler(void *user, const char *section, const char *name,
-		   const char *value)
+static int handle_key(struct parse_state *ps, const char *section,
+		      const char *name, const char *value)
 {
-	struct parse_state *ps = user;
 	const struct key_def *kd = NULL;
 
 	if (ps->rc)
 		return 0;
+
 	if (!*section)
 		return fail_at(ps, ps->line, "key '%s' outside a section", name);
 	if (!ps->cur || strcmp(section, ps->cur_section)) {
@@ -267,7 +213,7 @@ static int handler(void *user, const char *section, const char *name,
 				sizeof(ps->cur->text[0])))
 			return fail_at(ps, ps->line, "value of '%s' is too long", name);
 	} else {
-		if (!parse_numbers(value, kd->n, ps->cur->v[kd->field]))
+		if (inifile_doubles(value, ps->cur->v[kd->field], 9) != kd->n)
 			return fail_at(ps, ps->line, "'%s' needs %d number%s, got '%s'",
 				       name, kd->n, kd->n > 1 ? "s" : "", value);
 		for (int i = 0; i < kd->n; i++)
@@ -276,6 +222,16 @@ static int handler(void *user, const char *section, const char *name,
 	ps->cur->set[kd->field] = true;
 	ps->cur->line[kd->field] = ps->line;
 	return 1;
+}
+
+static int handler(void *user, const char *section, const char *name,
+		   const char *value, int line)
+{
+	struct parse_state *ps = user;
+
+	ps->line = line;
+	handle_key(ps, section, name, value);
+	return ps->rc;
 }
 
 /* ---- checks and conversion into struct imu_desc ---- */
@@ -508,11 +464,7 @@ static int finish_imu(struct parse_state *ps, struct imu_desc *d)
 	d->includes_gyros = true;
 	if (s->set[F_INCLUDES]) {
 		const char *t = s->text[F_INCLUDES];
-		if (!strcmp(t, "yes") || !strcmp(t, "true") || !strcmp(t, "1"))
-			d->includes_gyros = true;
-		else if (!strcmp(t, "no") || !strcmp(t, "false") || !strcmp(t, "0"))
-			d->includes_gyros = false;
-		else
+		if (!inifile_bool(t, &d->includes_gyros))
 			return fail_at(ps, s->line[F_INCLUDES], "includes_gyros must be yes or no, got '%s'", t);
 	}
 	d->paper_damping = false;
@@ -555,15 +507,15 @@ int imu_parse(struct imu_desc *d, const char *text, size_t len,
 
 	memset(d, 0, sizeof(*d));
 	memset(&ps, 0, sizeof(ps));
-	ps.text = text, ps.len = len, ps.file = name, ps.err = err;
+	ps.file = name, ps.err = err;
 	dl_strlcpy(d->path, name, sizeof(d->path));
 	if (memchr(text, 0, len)) {
 		ps.rc = dl_fail(err, DL_EINVAL, "%s: not a text file (NUL byte)", name);
 		goto out;
 	}
-	r = ini_parse_stream(read_line, &ps, handler, &ps);
+	r = inifile_parse(text, len, name, handler, &ps, err);
 	if (r && !ps.rc)
-		fail_at(&ps, r, "not valid INI syntax (expected [section] or key = value)");
+		ps.rc = r;
 	if (ps.rc || !finish_imu(&ps, d) || !check_defaults(&ps))
 		goto out;
 	if (!ps.n_iso)
@@ -595,36 +547,15 @@ out:
 
 int imu_load(struct imu_desc *d, const char *path, struct dl_err *err)
 {
-	FILE *f = fopen(path, "rb");
-	char *buf = NULL;
-	size_t n = 0, cap = 0;
+	char *buf;
+	size_t n;
 	int rc;
 
 	memset(d, 0, sizeof(*d));
-	if (!f)
-		return dl_fail(err, DL_EIO, "%s: cannot open: %s", path, strerror(errno));
-	for (;;) {
-		if (n + 4096 > cap) {
-			cap = cap ? 2 * cap : 65536;
-			if (cap > (64u << 20)) {
-				fclose(f);
-				free(buf);
-				return dl_fail(err, DL_EINVAL, "%s: larger than 64 MiB", path);
-			}
-			buf = dl_realloc(buf, cap);
-		}
-		size_t got = fread(buf + n, 1, cap - n, f);
-		n += got;
-		if (got == 0)
-			break;
-	}
-	if (ferror(f)) {
-		fclose(f);
-		free(buf);
-		return dl_fail(err, DL_EIO, "%s: read error", path);
-	}
-	fclose(f);
-	rc = imu_parse(d, buf ? buf : "", n, path, err);
+	rc = inifile_slurp(path, &buf, &n, err);
+	if (rc)
+		return rc;
+	rc = imu_parse(d, buf, n, path, err);
 	free(buf);
 	return rc;
 }

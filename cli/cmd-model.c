@@ -1,0 +1,737 @@
+/*
+ * cmd-model.c - `ditherlab model SUB IMU ...`: the IMU dynamic model from
+ * the command line.  One command with sub-subcommands dispatched from the
+ * table below (modes, frf, peaks, optimize, simulate); each parses its
+ * options, calls model/ and prints.  All numbers come from model/imumodel,
+ * model/imuresp and model/decouple.
+ */
+#include "cli.h"
+#include "commands.h"
+#include "../formats/imu.h"
+#include "../model/imumodel.h"
+#include "../model/imuresp.h"
+#include "../model/decouple.h"
+#include "../common/outfile.h"
+#include "../common/progress.h"
+
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+const char cmd_model_usage[] =
+	"usage: ditherlab model <sub> IMU [options]\n"
+	"\n"
+	"The multi-rigid-body model of a dithered-RLG IMU (paper Sections 3-4).\n"
+	"IMU is an IMU description file (formats/imu-file.md).\n"
+	"\n"
+	"  modes IMU               natural frequencies, mode shapes, kinetic-energy\n"
+	"                          distribution, elastic centre, Eqs. 24/25 residuals\n"
+	"  frf IMU                 FRFs of every dither excitation: Table 2 responses\n"
+	"                          (m or rad per N m) and accelerometer points\n"
+	"                          (m/s^2 per N m), dB and phase\n"
+	"      --fmin F --fmax F --step F   sweep in Hz (default 0:800:0.5, 1601 lines)\n"
+	"      --format csv|json  -o FILE   (default csv on stdout)\n"
+	"  peaks IMU [IMU2 ...]    Table 4: coupled peaks in dB at the in-system\n"
+	"                          dither resonances, and the change from the first\n"
+	"  optimize IMU -o IMU-OPT minimise Eq. 28 over isolator coordinates\n"
+	"      --free LIST         e.g. x1-4,z1-8 (default: the paper's Section 4.2 set)\n"
+	"      --bounds VARS=LO:HI mm, repeatable (default: the paper's ranges)\n"
+	"      --algorithm crs2|isres|esch   global stage (then BOBYQA), default crs2\n"
+	"      --max-global N --max-local N  evaluations (default 6000, 1500)\n"
+	"      --beta1 B --beta2 B weights of Eq. 28 (default 1, 1)\n"
+	"      --seed N            NLopt seed (default 1); same seed, same layout\n"
+	"  simulate IMU -o RUN.h5  a synthetic run of the predicted accelerations\n"
+	"      --channels FILE     channel table (default testdata/paper-imu.channels)\n"
+	"      --dither-amplitude G:ARCSEC  dither amplitude of gyro G (repeatable,\n"
+	"                          default 60 arcsec each); or --dither-torque G:NM\n"
+	"      --duration S --seed N --noise RMS   as for ditherlab synth\n"
+	"\n"
+	"common options:\n"
+	"  --paper-damping         one loss factor on the whole stiffness (Eq. 15)\n"
+	"                          instead of per element (isolators 0.2, dither 1/Q)\n"
+	"  --force                 overwrite an existing output\n"
+	"  --quiet                 no progress line\n"
+	"\n"
+	"examples:\n"
+	"    ditherlab model modes testdata/paper-imu-before.imu\n"
+	"    ditherlab model frf testdata/paper-imu-before.imu --format json -o frf.json\n"
+	"    ditherlab model peaks testdata/paper-imu-before.imu testdata/paper-imu-after.imu\n"
+	"    ditherlab model optimize testdata/paper-imu-before.imu --seed 7 -o opt.imu\n"
+	"    ditherlab model simulate testdata/paper-imu-after.imu -o after.h5\n";
+
+/* Options every sub-subcommand shares. */
+struct model_args {
+	const char *sub;
+	bool paper_damping, force, quiet;
+	const char *out;
+};
+
+#define SUB "model"
+
+enum {
+	O_PAPER = 1000, O_FORCE, O_QUIET, O_FMIN, O_FMAX, O_STEP, O_FORMAT,
+	O_FREE, O_BOUNDS, O_ALG, O_MAXG, O_MAXL, O_B1, O_B2, O_SEED,
+	O_CHANNELS, O_AMP, O_TORQUE, O_DURATION, O_NOISE,
+};
+
+static const struct option common_opts[] = {
+	{ "paper-damping", no_argument, NULL, O_PAPER },
+	{ "force", no_argument, NULL, O_FORCE },
+	{ "quiet", no_argument, NULL, O_QUIET },
+	{ "output", required_argument, NULL, 'o' },
+};
+
+/* Builds the getopt table: common options + the sub's own. */
+static void make_opts(struct option *all, const struct option *own, int n_own)
+{
+	int k = 0;
+
+	for (size_t i = 0; i < sizeof(common_opts) / sizeof(common_opts[0]); i++)
+		all[k++] = common_opts[i];
+	for (int i = 0; i < n_own; i++)
+		all[k++] = own[i];
+	memset(&all[k], 0, sizeof(all[k]));
+}
+
+/* Handles a common option; false if c is not one. */
+static bool common_opt(struct model_args *a, int c)
+{
+	switch (c) {
+	case O_PAPER: a->paper_damping = true; return true;
+	case O_FORCE: a->force = true; return true;
+	case O_QUIET: a->quiet = true; return true;
+	case 'o': a->out = optarg; return true;
+	default: return false;
+	}
+}
+
+static void load(struct imu_desc *d, const char *path)
+{
+	struct dl_err err = DL_ERR_INIT;
+
+	if (imu_load(d, path, &err))
+		die_err(&err);
+}
+
+static struct imodel *build(const struct imu_desc *d, const struct model_args *a)
+{
+	struct dl_err err = DL_ERR_INIT;
+	struct imodel *m = imodel_create(d, a->paper_damping ? IMODEL_PAPER_DAMPING : 0, &err);
+
+	if (!m)
+		die_err(&err);
+	return m;
+}
+
+/* Opens the output (temporary name) or stdout. */
+static FILE *open_out(struct outfile *of, const struct model_args *a)
+{
+	struct dl_err err = DL_ERR_INIT;
+	FILE *f;
+
+	if (!a->out)
+		return stdout;
+	if (outfile_begin(of, a->out, a->force, &err))
+		die_err(&err);
+	f = fopen(of->tmp_path, "w");
+	if (!f) {
+		outfile_abort(of);
+		die("%s: cannot create: %s", a->out, strerror(errno));
+	}
+	return f;
+}
+
+static void close_out(FILE *f, struct outfile *of, const struct model_args *a)
+{
+	struct dl_err err = DL_ERR_INIT;
+
+	if (f == stdout) {
+		if (fflush(f))
+			die("stdout: write error");
+		return;
+	}
+	if (fflush(f) || ferror(f)) {
+		fclose(f);
+		outfile_abort(of);
+		die("%s: write error", a->out);
+	}
+	fclose(f);
+	if (outfile_commit(of, &err))
+		die_err(&err);
+}
+
+static const char *damping_text(const struct imodel *m)
+{
+	return imodel_paper_damping(m) ? "paper (one factor on the whole K, Eq. 15)"
+				       : "per element (isolators: their loss factor; dither: 1/Q)";
+}
+
+/* ---- modes ---- */
+
+static void print_modes(FILE *f, const struct imu_desc *d, const struct imodel *m,
+			const struct imodel_modes *md)
+{
+	int n = md->n, ng = imodel_ngyros(m);
+
+	fprintf(f, "IMU %s (%s), sha256 %s\n", d->path, d->name, d->sha256);
+	fprintf(f, "model: %d DOF (block 6 + %d gyro dither), damping %s\n\n", n, ng,
+		damping_text(m));
+	fprintf(f, "mode   f (Hz)  dominant  kinetic-energy distribution (%%) per DOF\n");
+	fprintf(f, "                         ");
+	for (int k = 0; k < n; k++)
+		fprintf(f, "%7s", imodel_dof_name(m, k));
+	fputc('\n', f);
+	for (int r = 0; r < n; r++) {
+		fprintf(f, "%4d %9.3f  %-8s ", r + 1, md->freq_Hz[r],
+			imodel_dof_name(m, md->dominant[r]));
+		for (int k = 0; k < n; k++)
+			fprintf(f, "%7.2f", md->ked[r][k]);
+		fputc('\n', f);
+	}
+	fprintf(f, "\nmode shapes (mass-normalised, m / rad per sqrt(kg))\n     ");
+	for (int k = 0; k < n; k++)
+		fprintf(f, " %10s", imodel_dof_name(m, k));
+	fputc('\n', f);
+	for (int r = 0; r < n; r++) {
+		fprintf(f, "%4d ", r + 1);
+		for (int k = 0; k < n; k++)
+			fprintf(f, " %10.3e", md->shape[r][k]);
+		fputc('\n', f);
+	}
+	fprintf(f, "\ndither modes (decoupling rate = kinetic energy in the dither DOF)\n");
+	for (int g = 0; g < ng; g++) {
+		int r = md->dither_mode[g];
+		fprintf(f, "  gyro %-4s fixed-base %8.3f Hz  in-system %8.3f Hz  (mode %d, %.2f%%)\n",
+			imodel_gyro(m, g)->name, imodel_gyro(m, g)->dither_Hz, md->freq_Hz[r],
+			r + 1, md->ked[r][6 + g]);
+	}
+}
+
+static void print_decoupling(FILE *f, const struct imodel_decoupling *dc)
+{
+	const double *e = dc->elastic_centre;
+
+	fprintf(f, "\nelastic centre of the isolators: %.3f %.3f %.3f mm from the centroid\n",
+		e[0] * 1e3, e[1] * 1e3, e[2] * 1e3);
+	fprintf(f, "  ||K_t,theta|| = %.4g N/rad at the centroid, %.4g N/rad at the elastic centre\n",
+		dc->coupling_at_c, dc->coupling_at_ec);
+	fprintf(f, "decoupling condition Eq. 24 (isolator layout about the centroid; 0 = met)\n");
+	fprintf(f, "  sum x = %.3f  sum y = %.3f  sum z = %.3f mm\n", dc->eq24[0] * 1e3,
+		dc->eq24[1] * 1e3, dc->eq24[2] * 1e3);
+	fprintf(f, "  sum xy = %.1f  sum xz = %.1f  sum yz = %.1f mm^2\n", dc->eq24[3] * 1e6,
+		dc->eq24[4] * 1e6, dc->eq24[5] * 1e6);
+	fprintf(f, "decoupling condition Eq. 25 (products of inertia of the locked IMU; 0 = met)\n");
+	fprintf(f, "  Pxy = %.1f  Pxz = %.1f  Pyz = %.1f kg mm^2; largest / smallest moment = 1/%.0f\n",
+		dc->eq25[0] * 1e6, dc->eq25[1] * 1e6, dc->eq25[2] * 1e6,
+		dc->eq25_rel > 0 ? 1 / dc->eq25_rel : INFINITY);
+	fprintf(f, "  locked total: %.4g kg, inertia diag %.4g %.4g %.4g kg mm^2\n",
+		dc->locked_mass, dc->locked_inertia[0][0] * 1e6, dc->locked_inertia[1][1] * 1e6,
+		dc->locked_inertia[2][2] * 1e6);
+}
+
+static int sub_modes(struct model_args *a, int argc, char **argv)
+{
+	struct option opts[8];
+	struct imu_desc d;
+	struct imodel *m;
+	struct imodel_modes md;
+	struct imodel_decoupling dc;
+	struct dl_err err = DL_ERR_INIT;
+	struct outfile of;
+	FILE *f;
+	int c;
+
+	make_opts(opts, NULL, 0);
+	while ((c = getopt_long(argc, argv, "o:", opts, NULL)) != -1)
+		if (!common_opt(a, c))
+			usage_error(SUB, "modes: unknown option");
+	if (optind != argc - 1)
+		usage_error(SUB, "modes needs one IMU file");
+	load(&d, argv[optind]);
+	m = build(&d, a);
+	if (imodel_modes(m, &md, &err))
+		die("%s: %s", d.path, err.msg);
+	imodel_decoupling(m, &dc);
+	f = open_out(&of, a);
+	print_modes(f, &d, m, &md);
+	print_decoupling(f, &dc);
+	close_out(f, &of, a);
+	imodel_destroy(m);
+	imu_release(&d);
+	return EXIT_OK;
+}
+
+/* ---- frf ---- */
+
+static const char *t2_name[IMR_TABLE2] = { "tx", "ty", "tz", "rx", "ry", "rz" };
+
+struct sweep {
+	double fmin, fmax, step;
+	int n;
+	bool json;
+};
+
+static void json_string(FILE *f, const char *s)
+{
+	fputc('"', f);
+	for (; *s; s++) {
+		if (*s == '"' || *s == '\\')
+			fprintf(f, "\\%c", *s);
+		else if ((unsigned char)*s < 0x20)
+			fprintf(f, "\\u%04x", *s);
+		else
+			fputc(*s, f);
+	}
+	fputc('"', f);
+}
+
+/* Runs the sweep: out[line][excitation][response] complex. */
+static double complex *run_sweep(const struct imu_desc *d, const struct imodel *m,
+				 const struct sweep *s, int nr, bool quiet)
+{
+	int ng = imodel_ngyros(m), na = imr_n_accel(d);
+	double complex *out = dl_malloc(sizeof(double complex) * (size_t)s->n * (size_t)(ng * nr));
+	double complex t2[IMU_MAX_GYROS][IMR_TABLE2];
+	double complex *acc = dl_malloc(sizeof(double complex) * (size_t)(ng * (na + 1)));
+	struct dl_err err = DL_ERR_INIT;
+	struct progress p;
+
+	progress_start(&p, "frf", (uint64_t)s->n, quiet);
+	for (int l = 0; l < s->n; l++) {
+		double fHz = s->fmin + l * s->step;
+		if (imr_respond(m, d, 2 * M_PI * fHz, t2, acc, NULL, &err))
+			die("%s: %s", d->path, err.msg);
+		for (int g = 0; g < ng; g++) {
+			double complex *o = &out[((size_t)l * ng + g) * nr];
+			for (int k = 0; k < IMR_TABLE2; k++)
+				o[k] = t2[g][k];
+			for (int k = 0; k < na; k++)
+				o[IMR_TABLE2 + k] = acc[g * na + k];
+		}
+		progress_update(&p, (uint64_t)l + 1);
+	}
+	progress_finish(&p);
+	free(acc);
+	return out;
+}
+
+static void response_name(const struct imu_desc *d, int r, char *buf, size_t n)
+{
+	if (r < IMR_TABLE2)
+		snprintf(buf, n, "%s", t2_name[r]);
+	else {
+		char an[40];
+		imr_accel_name(d, r - IMR_TABLE2, an, sizeof(an));
+		snprintf(buf, n, "acc%s", an);
+	}
+}
+
+static void write_csv(FILE *f, const struct imu_desc *d, const struct imodel *m,
+		      const struct sweep *s, const double complex *H, int nr)
+{
+	int ng = imodel_ngyros(m);
+	char name[64];
+
+	fprintf(f, "# ditherlab %s model frf; command: %s\n", DITHERLAB_VERSION, cli_command_line());
+	fprintf(f, "# imu: %s sha256 %s; damping %s\n", d->path, d->sha256, damping_text(m));
+	fprintf(f, "# excitation gN: unit dither torque (N m) of gyro N; tx..tz: m, rx..rz: rad,"
+		   " accPA: m/s^2 at point P axis A; dB = 20 log10 |H| in those units\n");
+	fprintf(f, "f_Hz");
+	for (int g = 0; g < ng; g++)
+		for (int r = 0; r < nr; r++) {
+			response_name(d, r, name, sizeof(name));
+			fprintf(f, ",g%s.%s_dB,g%s.%s_deg", imodel_gyro(m, g)->name, name,
+				imodel_gyro(m, g)->name, name);
+		}
+	fputc('\n', f);
+	for (int l = 0; l < s->n; l++) {
+		fprintf(f, "%.6g", s->fmin + l * s->step);
+		for (int g = 0; g < ng; g++)
+			for (int r = 0; r < nr; r++) {
+				double complex h = H[((size_t)l * ng + g) * nr + r];
+				fprintf(f, ",%.6f,%.4f", imr_db(h), carg(h) * 180 / M_PI);
+			}
+		fputc('\n', f);
+	}
+}
+
+static void write_json(FILE *f, const struct imu_desc *d, const struct imodel *m,
+		       const struct sweep *s, const double complex *H, int nr)
+{
+	int ng = imodel_ngyros(m);
+	char name[64];
+
+	fprintf(f, "{\n  \"provenance\": {\"ditherlab\": \"%s\", \"command\": ", DITHERLAB_VERSION);
+	json_string(f, cli_command_line());
+	fprintf(f, ", \"imu\": ");
+	json_string(f, d->path);
+	fprintf(f, ", \"imu_sha256\": \"%s\", \"damping\": \"%s\"},\n", d->sha256,
+		imodel_paper_damping(m) ? "paper" : "per-element");
+	fprintf(f, "  \"f_Hz\": [");
+	for (int l = 0; l < s->n; l++)
+		fprintf(f, "%s%.6g", l ? ", " : "", s->fmin + l * s->step);
+	fprintf(f, "],\n  \"responses\": [\n");
+	for (int g = 0; g < ng; g++)
+		for (int r = 0; r < nr; r++) {
+			response_name(d, r, name, sizeof(name));
+			fprintf(f, "    {\"excitation\": \"g%s\", \"response\": \"%s\", \"unit\": \"%s\",\n      \"dB\": [",
+				imodel_gyro(m, g)->name, name,
+				r < 3 ? "m/(N m)" : r < 6 ? "rad/(N m)" : "(m/s^2)/(N m)");
+			for (int l = 0; l < s->n; l++)
+				fprintf(f, "%s%.6f", l ? ", " : "", imr_db(H[((size_t)l * ng + g) * nr + r]));
+			fprintf(f, "],\n      \"phase_deg\": [");
+			for (int l = 0; l < s->n; l++)
+				fprintf(f, "%s%.4f", l ? ", " : "",
+					carg(H[((size_t)l * ng + g) * nr + r]) * 180 / M_PI);
+			fprintf(f, "]}%s\n", (g == ng - 1 && r == nr - 1) ? "" : ",");
+		}
+	fprintf(f, "  ]\n}\n");
+}
+
+static int sub_frf(struct model_args *a, int argc, char **argv)
+{
+	static const struct option own[] = {
+		{ "fmin", required_argument, NULL, O_FMIN },
+		{ "fmax", required_argument, NULL, O_FMAX },
+		{ "step", required_argument, NULL, O_STEP },
+		{ "format", required_argument, NULL, O_FORMAT },
+	};
+	struct option opts[12];
+	struct sweep s = { 0, 800, 0.5, 0, false };
+	struct imu_desc d;
+	struct imodel *m;
+	struct outfile of;
+	double complex *H;
+	FILE *f;
+	int c, nr;
+
+	make_opts(opts, own, 4);
+	while ((c = getopt_long(argc, argv, "o:", opts, NULL)) != -1) {
+		if (common_opt(a, c))
+			continue;
+		switch (c) {
+		case O_FMIN: s.fmin = cli_double(SUB, "--fmin", optarg); break;
+		case O_FMAX: s.fmax = cli_double(SUB, "--fmax", optarg); break;
+		case O_STEP: s.step = cli_double(SUB, "--step", optarg); break;
+		case O_FORMAT:
+			if (!strcmp(optarg, "json"))
+				s.json = true;
+			else if (strcmp(optarg, "csv"))
+				usage_error(SUB, "--format must be csv or json");
+			break;
+		default: usage_error(SUB, "frf: unknown option");
+		}
+	}
+	if (optind != argc - 1)
+		usage_error(SUB, "frf needs one IMU file");
+	if (!(s.fmin >= 0 && s.fmax >= s.fmin && s.step > 0))
+		usage_error(SUB, "need 0 <= --fmin <= --fmax and --step > 0");
+	s.n = (int)floor((s.fmax - s.fmin) / s.step + 1e-9) + 1;
+	if (s.n > 1000000)
+		usage_error(SUB, "more than 10^6 frequency lines; use a larger --step");
+	load(&d, argv[optind]);
+	m = build(&d, a);
+	nr = IMR_TABLE2 + imr_n_accel(&d);
+	H = run_sweep(&d, m, &s, nr, a->quiet);
+	f = open_out(&of, a);
+	if (s.json)
+		write_json(f, &d, m, &s, H, nr);
+	else
+		write_csv(f, &d, m, &s, H, nr);
+	close_out(f, &of, a);
+	free(H);
+	imodel_destroy(m);
+	imu_release(&d);
+	return EXIT_OK;
+}
+
+/* ---- peaks (Table 4) ---- */
+
+static void peaks_of(const struct imodel *m, double pk[IMU_MAX_GYROS][IMU_MAX_GYROS],
+		     double *f, const char *path)
+{
+	struct dl_err err = DL_ERR_INIT;
+
+	if (dcp_peaks(m, pk, f, &err))
+		die("%s: %s", path, err.msg);
+}
+
+static void print_table4_header(FILE *f, const struct imodel *m)
+{
+	int ng = imodel_ngyros(m);
+	char name[32];
+
+	fprintf(f, "%-34s", "coupled response peaks (dB)");
+	for (int i = 0; i < ng; i++)
+		for (int j = 0; j < ng; j++)
+			if (i != j) {
+				dcp_peak_name(m, i, j, name, sizeof(name));
+				fprintf(f, " %8s", name);
+			}
+	fputc('\n', f);
+}
+
+static void print_table4_row(FILE *f, const struct imodel *m, const char *label,
+			     double pk[IMU_MAX_GYROS][IMU_MAX_GYROS])
+{
+	int ng = imodel_ngyros(m);
+
+	fprintf(f, "%-34.34s", label);
+	for (int i = 0; i < ng; i++)
+		for (int j = 0; j < ng; j++)
+			if (i != j)
+				fprintf(f, " %8.2f", pk[i][j]);
+	fputc('\n', f);
+}
+
+static void print_table4_change(FILE *f, const struct imodel *m,
+				double a[IMU_MAX_GYROS][IMU_MAX_GYROS],
+				double b[IMU_MAX_GYROS][IMU_MAX_GYROS])
+{
+	int ng = imodel_ngyros(m);
+
+	fprintf(f, "%-34s", "  change (dB)");
+	for (int i = 0; i < ng; i++)
+		for (int j = 0; j < ng; j++)
+			if (i != j)
+				fprintf(f, " %+8.2f", b[i][j] - a[i][j]);
+	fputc('\n', f);
+}
+
+static void print_resonances(FILE *f, const struct imodel *m, const double *fr)
+{
+	fprintf(f, "  at the in-system dither resonances:");
+	for (int g = 0; g < imodel_ngyros(m); g++)
+		fprintf(f, " gyro %s %.3f Hz", imodel_gyro(m, g)->name, fr[g]);
+	fputc('\n', f);
+}
+
+static int sub_peaks(struct model_args *a, int argc, char **argv)
+{
+	struct option opts[8];
+	double first[IMU_MAX_GYROS][IMU_MAX_GYROS], pk[IMU_MAX_GYROS][IMU_MAX_GYROS];
+	double fr[IMU_MAX_GYROS];
+	int c, ng0 = -1;
+
+	make_opts(opts, NULL, 0);
+	while ((c = getopt_long(argc, argv, "o:", opts, NULL)) != -1)
+		if (!common_opt(a, c) || c == 'o')
+			usage_error(SUB, "peaks: unknown option");
+	if (optind >= argc)
+		usage_error(SUB, "peaks needs at least one IMU file");
+	for (int k = optind; k < argc; k++) {
+		struct imu_desc d;
+		struct imodel *m;
+		load(&d, argv[k]);
+		m = build(&d, a);
+		if (ng0 >= 0 && imodel_ngyros(m) != ng0)
+			die("%s: has %d gyros, %s has %d: not comparable", argv[k],
+			    imodel_ngyros(m), argv[optind], ng0);
+		peaks_of(m, pk, fr, argv[k]);
+		if (k == optind) {
+			ng0 = imodel_ngyros(m);
+			printf("damping %s\n", damping_text(m));
+			print_table4_header(stdout, m);
+			memcpy(first, pk, sizeof(pk));
+		}
+		print_table4_row(stdout, m, argv[k], pk);
+		if (k > optind)
+			print_table4_change(stdout, m, first, pk);
+		print_resonances(stdout, m, fr);
+		imodel_destroy(m);
+		imu_release(&d);
+	}
+	return EXIT_OK;
+}
+
+/* ---- optimize ---- */
+
+static void opt_progress(void *user, int evals, double best)
+{
+	struct progress *p = user;
+
+	(void)best;
+	progress_update(p, (uint64_t)evals);
+}
+
+static void print_table3(FILE *f, const struct imu_desc *d, const struct imu_desc *o)
+{
+	fprintf(f, "\nTable 3: isolator positions (mm), * = changed by the optimizer\n");
+	fprintf(f, "%-10s %10s %10s %10s\n", "isolator", "x", "y", "z");
+	for (int j = 0; j < d->n_isolators; j++) {
+		fprintf(f, "%-10s", d->iso[j].name);
+		for (int a = 0; a < 3; a++) {
+			bool ch = fabs(o->iso[j].pos[a] - d->iso[j].pos[a]) > 1e-9;
+			fprintf(f, " %9.3f%c", o->iso[j].pos[a] * 1e3, ch ? '*' : ' ');
+		}
+		fputc('\n', f);
+	}
+}
+
+struct opt_args {
+	struct dcp_options o;
+	const char *free_spec;
+	const char *bounds[DCP_MAX_VARS];
+	int n_bounds;
+};
+
+static void parse_opt_args(struct model_args *a, struct opt_args *oa, int argc, char **argv)
+{
+	static const struct option own[] = {
+		{ "free", required_argument, NULL, O_FREE },
+		{ "bounds", required_argument, NULL, O_BOUNDS },
+		{ "algorithm", required_argument, NULL, O_ALG },
+		{ "max-global", required_argument, NULL, O_MAXG },
+		{ "max-local", required_argument, NULL, O_MAXL },
+		{ "beta1", required_argument, NULL, O_B1 },
+		{ "beta2", required_argument, NULL, O_B2 },
+		{ "seed", required_argument, NULL, O_SEED },
+	};
+	struct option opts[16];
+	int c;
+
+	make_opts(opts, own, 8);
+	while ((c = getopt_long(argc, argv, "o:", opts, NULL)) != -1) {
+		if (common_opt(a, c))
+			continue;
+		switch (c) {
+		case O_FREE: oa->free_spec = optarg; break;
+		case O_BOUNDS:
+			if (oa->n_bounds >= DCP_MAX_VARS)
+				usage_error(SUB, "too many --bounds");
+			oa->bounds[oa->n_bounds++] = optarg;
+			break;
+		case O_ALG:
+			if (!strcmp(optarg, "crs2"))
+				oa->o.global = DCP_CRS2;
+			else if (!strcmp(optarg, "isres"))
+				oa->o.global = DCP_ISRES;
+			else if (!strcmp(optarg, "esch"))
+				oa->o.global = DCP_ESCH;
+			else
+				usage_error(SUB, "--algorithm must be crs2, isres or esch");
+			break;
+		case O_MAXG: oa->o.max_global = (int)cli_int(SUB, "--max-global", optarg); break;
+		case O_MAXL: oa->o.max_local = (int)cli_int(SUB, "--max-local", optarg); break;
+		case O_B1: oa->o.w.beta1 = cli_double(SUB, "--beta1", optarg); break;
+		case O_B2: oa->o.w.beta2 = cli_double(SUB, "--beta2", optarg); break;
+		case O_SEED: oa->o.seed = (uint64_t)cli_int(SUB, "--seed", optarg); break;
+		default: usage_error(SUB, "optimize: unknown option");
+		}
+	}
+	if (optind != argc - 1)
+		usage_error(SUB, "optimize needs one IMU file");
+	if (!a->out)
+		usage_error(SUB, "optimize needs -o IMU-OPT (the optimized description)");
+	if (oa->o.max_global < 0 || oa->o.max_local < 0 || oa->o.max_global + oa->o.max_local < 1)
+		usage_error(SUB, "--max-global and --max-local must be >= 0, not both 0");
+	if (oa->o.w.beta1 < 0 || oa->o.w.beta2 < 0)
+		usage_error(SUB, "--beta1 and --beta2 must be >= 0");
+}
+
+static int sub_optimize(struct model_args *a, int argc, char **argv)
+{
+	struct opt_args oa = { 0 };
+	struct imu_desc d, od;
+	struct imodel *m;
+	struct dcp_var v[DCP_MAX_VARS];
+	struct dcp_result res;
+	struct dl_err err = DL_ERR_INIT;
+	struct progress p;
+	double pk0[IMU_MAX_GYROS][IMU_MAX_GYROS], pk1[IMU_MAX_GYROS][IMU_MAX_GYROS];
+	double f0[IMU_MAX_GYROS], f1[IMU_MAX_GYROS];
+	char header[2048];
+	int nv;
+
+	dcp_options_defaults(&oa.o);
+	parse_opt_args(a, &oa, argc, argv);
+	load(&d, argv[optind]);
+	nv = oa.free_spec ? dcp_parse_free(&d, oa.free_spec, v, DCP_MAX_VARS, &err)
+			  : dcp_paper_vars(&d, v, &err);
+	if (nv < 0)
+		die("%s: --free: %s", d.path, err.msg);
+	for (int i = 0; i < oa.n_bounds; i++)
+		if (dcp_parse_bounds(&d, oa.bounds[i], v, nv, &err))
+			die("%s: --bounds: %s", d.path, err.msg);
+	m = build(&d, a);
+	peaks_of(m, pk0, f0, d.path);
+	progress_start(&p, "optimize: evaluations", (uint64_t)(oa.o.max_global + oa.o.max_local), a->quiet);
+	oa.o.progress = opt_progress;
+	oa.o.user = &p;
+	if (dcp_optimize(m, &d, v, nv, &oa.o, &res, &err))
+		die("%s: %s", d.path, err.msg);
+	progress_finish(&p);
+	peaks_of(m, pk1, f1, d.path);
+	/* The optimized description: the input with the new positions. */
+	od = d;
+	for (int i = 0; i < nv; i++)
+		od.iso[v[i].iso].pos[v[i].coord] = res.x[i];
+	snprintf(header, sizeof(header),
+		 "written by ditherlab %s: %s\n"
+		 "from %s (sha256 %s)\n"
+		 "objective Eq. 28 (beta1 %g, beta2 %g, at the in-system dither resonances): %.6g -> %.6g\n"
+		 "NLopt %s (%d evaluations) + BOBYQA (%d), seed %llu\n",
+		 DITHERLAB_VERSION, cli_command_line(), d.path, d.sha256, oa.o.w.beta1,
+		 oa.o.w.beta2, res.F0, res.F,
+		 oa.o.global == DCP_ISRES ? "GN_ISRES" : oa.o.global == DCP_ESCH ? "GN_ESCH" : "GN_CRS2_LM",
+		 res.evals_global, res.evals_local, (unsigned long long)oa.o.seed);
+	if (imu_write(&od, &d, a->out, header, a->force, &err))
+		die_err(&err);
+	printf("objective Eq. 28 (beta1 %g, beta2 %g; evaluated at the in-system dither resonances)\n",
+	       oa.o.w.beta1, oa.o.w.beta2);
+	printf("  before %.6g  after %.6g  (%.2f dB)\n", res.F0, res.F, 20 * log10(res.F / res.F0));
+	printf("  %d free variables; %d global + %d BOBYQA evaluations in %.2f s (nlopt codes %d, %d)\n",
+	       nv, res.evals_global, res.evals_local, res.seconds, res.nlopt_global, res.nlopt_local);
+	print_table3(stdout, &d, &od);
+	printf("\nTable 4: ");
+	print_table4_header(stdout, m);
+	print_table4_row(stdout, m, "before optimization", pk0);
+	print_table4_row(stdout, m, "after optimization", pk1);
+	print_table4_change(stdout, m, pk0, pk1);
+	print_resonances(stdout, m, f1);
+	printf("\nwrote %s\n", a->out);
+	imodel_destroy(m);
+	imu_release(&d);
+	return EXIT_OK;
+}
+
+/* ---- dispatch ---- */
+
+static int sub_simulate(struct model_args *a, int argc, char **argv);
+
+static const struct {
+	const char *name;
+	int (*fn)(struct model_args *, int, char **);
+} subs[] = {
+	{ "modes", sub_modes },
+	{ "frf", sub_frf },
+	{ "peaks", sub_peaks },
+	{ "optimize", sub_optimize },
+	{ "simulate", sub_simulate },
+};
+
+int cmd_model(int argc, char **argv)
+{
+	struct model_args a = { 0 };
+
+	if (argc < 2)
+		usage_error(SUB, "which one: modes, frf, peaks, optimize or simulate?");
+	for (size_t i = 0; i < sizeof(subs) / sizeof(subs[0]); i++)
+		if (!strcmp(argv[1], subs[i].name)) {
+			a.sub = subs[i].name;
+			optind = 1;
+			return subs[i].fn(&a, argc - 1, argv + 1);
+		}
+	usage_error(SUB, "'%s' is not a model sub-command (modes, frf, peaks, optimize, simulate)",
+		    argv[1]);
+}
+
+static int sub_simulate(struct model_args *a, int argc, char **argv)
+{
+	(void)a, (void)argc, (void)argv;
+	die("model simulate: not built yet");
+}

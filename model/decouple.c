@@ -1,0 +1,385 @@
+/*
+ * decouple.c - Eq. 28 objective, Table 4 coupled peaks and the NLopt
+ * search over isolator coordinates (model/decouple.h).
+ *
+ * The optimizer works in millimetres (the variables' natural scale, so
+ * BOBYQA's trust region and CRS2's population are well conditioned) and
+ * re-assembles only the stiffness per evaluation: one dsygv for the
+ * in-system dither resonances, then one zgesv with one right-hand side
+ * per gyro at each of them.
+ */
+#include "decouple.h"
+#include "imuresp.h"
+#include "../common/progress.h"
+
+#include <ctype.h>
+#include <math.h>
+#include <nlopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+int dcp_objective(const struct imodel *m, const struct dcp_weights *w,
+		  double *F, double *f_Hz, struct dl_err *err)
+{
+	int n = imodel_ndof(m), ng = imodel_ngyros(m), rc;
+	double f[IMU_MAX_GYROS], sum = 0;
+	double complex X[IMODEL_MAX_DOF * IMU_MAX_GYROS];
+	double row[IMODEL_MAX_DOF];
+
+	rc = imodel_dither_freqs(m, f, err);
+	if (rc)
+		return rc;
+	for (int k = 0; k < ng; k++) {
+		rc = imodel_dither_response(m, 2 * M_PI * f[k], X, err);
+		if (rc)
+			return rc;
+		for (int i = 0; i < ng; i++) {
+			const double complex *q = &X[i * n];
+			const double *p = imodel_gyro(m, i)->pos;
+			double num = 0;
+			for (int a = 0; a < 3; a++) {
+				double e[3] = { 0, 0, 0 };
+				double complex t = 0;
+				e[a] = 1;
+				imodel_point_translation(m, p, e, row);
+				for (int l = 0; l < n; l++)
+					t += row[l] * q[l];
+				num += w->beta1 * cabs(t);
+			}
+			for (int j = 0; j < ng; j++)
+				if (j != i)
+					num += w->beta2 * cabs(imr_coupled(m, q, j));
+			sum += num / cabs(imr_direct(m, q, i));
+		}
+	}
+	*F = sum;
+	if (f_Hz)
+		memcpy(f_Hz, f, sizeof(double) * (size_t)ng);
+	return 0;
+}
+
+int dcp_peaks(const struct imodel *m, double peak[IMU_MAX_GYROS][IMU_MAX_GYROS],
+	      double *f_Hz, struct dl_err *err)
+{
+	int n = imodel_ndof(m), ng = imodel_ngyros(m), rc;
+	double complex X[IMODEL_MAX_DOF * IMU_MAX_GYROS];
+
+	rc = imodel_dither_freqs(m, f_Hz, err);
+	if (rc)
+		return rc;
+	for (int j = 0; j < ng; j++) {
+		rc = imodel_dither_response(m, 2 * M_PI * f_Hz[j], X, err);
+		if (rc)
+			return rc;
+		for (int i = 0; i < ng; i++)
+			peak[i][j] = imr_db(i == j ? imr_direct(m, &X[i * n], i)
+						   : imr_coupled(m, &X[i * n], j));
+	}
+	return 0;
+}
+
+/* 'x', 'y', 'z' if the gyro's axis is a global axis, else 0. */
+static char axis_letter(const struct imodel *m, int g)
+{
+	const double *a = imodel_gyro(m, g)->axis;
+
+	for (int k = 0; k < 3; k++)
+		if (fabs(fabs(a[k]) - 1) < 1e-9)
+			return (char)('x' + k);
+	return 0;
+}
+
+void dcp_peak_name(const struct imodel *m, int i, int j, char *buf, size_t n)
+{
+	char a = axis_letter(m, i), b = axis_letter(m, j);
+
+	if (a && b)
+		snprintf(buf, n, "H_%cr%c", a, b);
+	else
+		snprintf(buf, n, "H_g%dr%d", i + 1, j + 1);
+}
+
+/* ---- design variables ---- */
+
+static int find_iso(const struct imu_desc *d, long k)
+{
+	char name[24];
+
+	snprintf(name, sizeof(name), "%ld", k);
+	return imu_find_isolator(d, name);
+}
+
+/* The paper's bounds (mm) of a coordinate of isolator number k, if any. */
+static bool paper_bounds(long k, int coord, double *lo, double *hi)
+{
+	if (coord == 0 && k >= 1 && k <= 4) {
+		*lo = 80, *hi = 100;
+		return true;
+	}
+	if (coord == 2 && (k == 1 || k == 2 || k == 5 || k == 6)) {
+		*lo = 43, *hi = 63;
+		return true;
+	}
+	if (coord == 2 && (k == 3 || k == 4 || k == 7 || k == 8)) {
+		*lo = -51, *hi = -31;
+		return true;
+	}
+	return false;
+}
+
+int dcp_paper_vars(const struct imu_desc *d, struct dcp_var *v, struct dl_err *err)
+{
+	return dcp_parse_free(d, "x1-4,z1-8", v, DCP_MAX_VARS, err);
+}
+
+/* Parses "x1-4" / "z7" / "yfront" at s (up to ',' or '=' or end).  Calls
+ * fn for each (iso, coord).  Returns 0 / DL_EINVAL. */
+static int each_in_term(const struct imu_desc *d, const char *s, size_t len,
+			int (*fn)(void *, int, int, long), void *user,
+			struct dl_err *err)
+{
+	char term[64], *dash, *end;
+	int coord;
+	long a, b;
+
+	if (len < 2 || len >= sizeof(term) || !strchr("xyz", s[0]))
+		return dl_fail(err, DL_EINVAL, "'%.*s': a variable is x, y or z followed by "
+			       "isolator names or a range (x1-4)", (int)len, s);
+	memcpy(term, s, len);
+	term[len] = 0;
+	coord = term[0] - 'x';
+	dash = strchr(term + 1, '-');
+	a = strtol(term + 1, &end, 10);
+	if (dash && end == dash && isdigit((unsigned char)term[1])) {
+		b = strtol(dash + 1, &end, 10);
+		if (*end || b < a)
+			return dl_fail(err, DL_EINVAL, "'%s': bad isolator range", term);
+	} else if (*end == 0 && isdigit((unsigned char)term[1])) {
+		b = a;
+	} else {
+		int k = imu_find_isolator(d, term + 1);
+		if (k < 0)
+			return dl_fail(err, DL_EINVAL, "'%s': no isolator named '%s'", term, term + 1);
+		return fn(user, k, coord, -1);
+	}
+	for (long i = a; i <= b; i++) {
+		int k = find_iso(d, i);
+		int rc;
+		if (k < 0)
+			return dl_fail(err, DL_EINVAL, "'%s': no isolator named '%ld'", term, i);
+		rc = fn(user, k, coord, i);
+		if (rc)
+			return dl_fail(err, rc, "'%s': isolator %ld coordinate %c given twice",
+				       term, i, term[0]);
+	}
+	return 0;
+}
+
+struct free_ctx {
+	const struct imu_desc *d;
+	struct dcp_var *v;
+	int n, max;
+};
+
+static int add_free(void *user, int k, int coord, long number)
+{
+	struct free_ctx *c = user;
+	double lo, hi, x = c->d->iso[k].pos[coord] * 1e3;
+
+	for (int i = 0; i < c->n; i++)
+		if (c->v[i].iso == k && c->v[i].coord == coord)
+			return DL_EINVAL;
+	if (c->n >= c->max)
+		return DL_EINVAL;
+	if (number < 0 || !paper_bounds(number, coord, &lo, &hi))
+		lo = x - 10, hi = x + 10;
+	c->v[c->n++] = (struct dcp_var){ k, coord, lo * 1e-3, hi * 1e-3 };
+	return 0;
+}
+
+int dcp_parse_free(const struct imu_desc *d, const char *spec,
+		   struct dcp_var *v, int max, struct dl_err *err)
+{
+	struct free_ctx c = { d, v, 0, max };
+	const char *p = spec;
+
+	while (*p) {
+		size_t l = strcspn(p, ",");
+		int rc = each_in_term(d, p, l, add_free, &c, err);
+		if (rc)
+			return rc;
+		p += l;
+		if (*p == ',')
+			p++;
+	}
+	if (!c.n)
+		return dl_fail(err, DL_EINVAL, "no free variables in '%s'", spec);
+	return c.n;
+}
+
+struct bound_ctx {
+	struct dcp_var *v;
+	int nv;
+	double lo, hi;
+};
+
+static int set_bound(void *user, int k, int coord, long number)
+{
+	struct bound_ctx *c = user;
+
+	for (int i = 0; i < c->nv; i++)
+		if (c->v[i].iso == k && c->v[i].coord == coord) {
+			c->v[i].lo = c->lo, c->v[i].hi = c->hi;
+			return 0;
+		}
+	return DL_EUSAGE;
+}
+
+int dcp_parse_bounds(const struct imu_desc *d, const char *spec,
+		     struct dcp_var *v, int nv, struct dl_err *err)
+{
+	const char *eq = strchr(spec, '=');
+	struct bound_ctx c = { v, nv, 0, 0 };
+	char *end;
+	int rc;
+
+	if (!eq)
+		return dl_fail(err, DL_EINVAL, "bounds '%s': expected VARS=LO:HI (mm)", spec);
+	c.lo = strtod(eq + 1, &end);
+	if (end == eq + 1 || *end != ':')
+		return dl_fail(err, DL_EINVAL, "bounds '%s': expected VARS=LO:HI (mm)", spec);
+	c.hi = strtod(end + 1, &end);
+	if (*end || !(c.lo < c.hi))
+		return dl_fail(err, DL_EINVAL, "bounds '%s': expected LO < HI in mm", spec);
+	c.lo *= 1e-3, c.hi *= 1e-3;
+	rc = each_in_term(d, spec, (size_t)(eq - spec), set_bound, &c, err);
+	if (rc == DL_EUSAGE)
+		return dl_fail(err, DL_EINVAL, "bounds '%s': not a free variable (see --free)", spec);
+	return rc;
+}
+
+/* ---- the search ---- */
+
+void dcp_options_defaults(struct dcp_options *o)
+{
+	memset(o, 0, sizeof(*o));
+	o->w.beta1 = 1;
+	o->w.beta2 = 1;
+	o->global = DCP_CRS2;
+	o->max_global = 6000;
+	o->max_local = 1500;
+	o->seed = 1;
+}
+
+struct opt_ctx {
+	struct imodel *m;
+	const struct dcp_var *v;
+	int nv, evals;
+	double pos[IMU_MAX_ISOLATORS][3];
+	const struct dcp_options *o;
+	double best;
+	int failed;
+	struct dl_err *err;
+};
+
+/* Objective at x (mm); a failed solve is a (reported) huge value. */
+static double eval(unsigned n, const double *x, double *grad, void *data)
+{
+	struct opt_ctx *c = data;
+	double F;
+
+	(void)grad;
+	for (unsigned i = 0; i < n; i++)
+		c->pos[c->v[i].iso][c->v[i].coord] = x[i] * 1e-3;
+	imodel_set_isolators(c->m, (const double (*)[3])c->pos);
+	if (dcp_objective(c->m, &c->o->w, &F, NULL, c->err)) {
+		c->failed++;
+		F = HUGE_VAL;
+	}
+	c->evals++;
+	if (F < c->best)
+		c->best = F;
+	if (c->o->progress)
+		c->o->progress(c->o->user, c->evals, c->best);
+	return F;
+}
+
+static nlopt_algorithm global_alg(enum dcp_algorithm a)
+{
+	switch (a) {
+	case DCP_ISRES: return NLOPT_GN_ISRES;
+	case DCP_ESCH: return NLOPT_GN_ESCH;
+	default: return NLOPT_GN_CRS2_LM;
+	}
+}
+
+static int run_stage(nlopt_algorithm alg, struct opt_ctx *c, const double *lb,
+		     const double *ub, int maxeval, double *x, double *f,
+		     int *code)
+{
+	nlopt_opt opt = nlopt_create(alg, (unsigned)c->nv);
+
+	if (!opt)
+		return DL_EIO;
+	nlopt_set_lower_bounds(opt, lb);
+	nlopt_set_upper_bounds(opt, ub);
+	nlopt_set_min_objective(opt, eval, c);
+	nlopt_set_maxeval(opt, maxeval);
+	if (alg == NLOPT_LN_BOBYQA) {
+		nlopt_set_xtol_abs1(opt, 1e-4);   /* 0.1 um */
+		nlopt_set_ftol_rel(opt, 1e-10);
+	}
+	*code = nlopt_optimize(opt, x, f);
+	nlopt_destroy(opt);
+	return 0;
+}
+
+int dcp_optimize(struct imodel *m, const struct imu_desc *d,
+		 const struct dcp_var *v, int nv, const struct dcp_options *o,
+		 struct dcp_result *res, struct dl_err *err)
+{
+	struct opt_ctx c = { .m = m, .v = v, .nv = nv, .o = o, .best = HUGE_VAL, .err = err };
+	double lb[DCP_MAX_VARS], ub[DCP_MAX_VARS], x[DCP_MAX_VARS], f;
+	double t0 = dl_monotonic();
+	int rc, e1;
+
+	memset(res, 0, sizeof(*res));
+	if (nv < 2 || nv > DCP_MAX_VARS)
+		return dl_fail(err, DL_EINVAL, "need 2 to %d free variables, got %d",
+			       DCP_MAX_VARS, nv);
+	for (int j = 0; j < d->n_isolators; j++)
+		memcpy(c.pos[j], d->iso[j].pos, sizeof(c.pos[j]));
+	imodel_set_isolators(m, (const double (*)[3])c.pos);
+	rc = dcp_objective(m, &o->w, &res->F0, NULL, err);
+	if (rc)
+		return rc;
+	for (int i = 0; i < nv; i++) {
+		if (!(v[i].lo < v[i].hi))
+			return dl_fail(err, DL_EINVAL, "variable %d: empty bounds", i + 1);
+		lb[i] = v[i].lo * 1e3, ub[i] = v[i].hi * 1e3;
+		x[i] = fmin(ub[i], fmax(lb[i], c.pos[v[i].iso][v[i].coord] * 1e3));
+	}
+	nlopt_srand((unsigned long)o->seed);
+	if (run_stage(global_alg(o->global), &c, lb, ub, o->max_global, x, &f,
+		      &res->nlopt_global))
+		return dl_fail(err, DL_EIO, "NLopt could not create the global optimizer");
+	e1 = c.evals;
+	if (run_stage(NLOPT_LN_BOBYQA, &c, lb, ub, o->max_local, x, &f, &res->nlopt_local))
+		return dl_fail(err, DL_EIO, "NLopt could not create BOBYQA");
+	res->evals_global = e1;
+	res->evals_local = c.evals - e1;
+	if (res->nlopt_global < 0 && res->nlopt_global != NLOPT_ROUNDOFF_LIMITED)
+		return dl_fail(err, DL_EIO, "NLopt global stage failed (code %d)", res->nlopt_global);
+	if (res->nlopt_local < 0 && res->nlopt_local != NLOPT_ROUNDOFF_LIMITED)
+		return dl_fail(err, DL_EIO, "NLopt BOBYQA failed (code %d)", res->nlopt_local);
+	/* Leave the model at the best point and recompute F there. */
+	for (int i = 0; i < nv; i++) {
+		res->x[i] = x[i] * 1e-3;
+		c.pos[v[i].iso][v[i].coord] = res->x[i];
+	}
+	imodel_set_isolators(m, (const double (*)[3])c.pos);
+	rc = dcp_objective(m, &o->w, &res->F, NULL, err);
+	res->seconds = dl_monotonic() - t0;
+	return rc;
+}
