@@ -510,6 +510,17 @@ static void print_resonances(FILE *f, const struct imodel *m, const double *fr)
 	fputc('\n', f);
 }
 
+static void print_objective(FILE *f, const struct imodel *m, const char *path)
+{
+	struct dcp_weights w = { 1, 1 };
+	struct dl_err err = DL_ERR_INIT;
+	double F;
+
+	if (dcp_objective(m, &w, &F, NULL, &err))
+		die("%s: %s", path, err.msg);
+	fprintf(f, "  objective Eq. 28 (beta1 = beta2 = 1): F = %.12g\n", F);
+}
+
 static int sub_peaks(struct model_args *a, int argc, char **argv)
 {
 	struct option opts[8];
@@ -542,6 +553,7 @@ static int sub_peaks(struct model_args *a, int argc, char **argv)
 		if (k > optind)
 			print_table4_change(stdout, m, first, pk);
 		print_resonances(stdout, m, fr);
+		print_objective(stdout, m, argv[k]);
 		imodel_destroy(m);
 		imu_release(&d);
 	}

@@ -614,13 +614,13 @@ int imu_write(const struct imu_desc *d, const struct imu_desc *orig,
 		int k = iso_on_line(d, line);
 		if (k >= 0) {
 			const struct imu_isolator *o = &d->iso[k];
-			fprintf(f, "position_mm = %.4f %.4f %.4f", o->pos[0] * 1e3,
+			fprintf(f, "position_mm = %.4f, %.4f, %.4f", o->pos[0] * 1e3,
 				o->pos[1] * 1e3, o->pos[2] * 1e3);
 			if (orig && k < orig->n_isolators &&
 			    (fabs(o->pos[0] - orig->iso[k].pos[0]) > 1e-9 ||
 			     fabs(o->pos[1] - orig->iso[k].pos[1]) > 1e-9 ||
 			     fabs(o->pos[2] - orig->iso[k].pos[2]) > 1e-9))
-				fprintf(f, "   ; optimized, was %.4f %.4f %.4f",
+				fprintf(f, "   ; optimized, was %.4f, %.4f, %.4f",
 					orig->iso[k].pos[0] * 1e3, orig->iso[k].pos[1] * 1e3,
 					orig->iso[k].pos[2] * 1e3);
 			fputc('\n', f);

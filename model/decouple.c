@@ -361,11 +361,14 @@ int dcp_optimize(struct imodel *m, const struct imu_desc *d,
 		x[i] = fmin(ub[i], fmax(lb[i], c.pos[v[i].iso][v[i].coord] * 1e3));
 	}
 	nlopt_srand((unsigned long)o->seed);
-	if (run_stage(global_alg(o->global), &c, lb, ub, o->max_global, x, &f,
+	/* (NLopt reads maxeval 0 as "no limit": a stage of 0 is skipped.) */
+	if (o->max_global > 0 &&
+	    run_stage(global_alg(o->global), &c, lb, ub, o->max_global, x, &f,
 		      &res->nlopt_global))
 		return dl_fail(err, DL_EIO, "NLopt could not create the global optimizer");
 	e1 = c.evals;
-	if (run_stage(NLOPT_LN_BOBYQA, &c, lb, ub, o->max_local, x, &f, &res->nlopt_local))
+	if (o->max_local > 0 &&
+	    run_stage(NLOPT_LN_BOBYQA, &c, lb, ub, o->max_local, x, &f, &res->nlopt_local))
 		return dl_fail(err, DL_EIO, "NLopt could not create BOBYQA");
 	res->evals_global = e1;
 	res->evals_local = c.evals - e1;

@@ -1,0 +1,245 @@
+"""refmodel.py - an independent numpy implementation of ditherlab's IMU model,
+for tests and benchmarks.
+
+It reads the IMU description file with configparser (not libinih) and
+builds the 9-DOF matrices by the DIRECT derivation of
+../shared/reference/imu-model.md (M = [[M6 locked, C], [C^T, diag J]],
+C column g = [0; J_g n_g]; K = sum T^T k_g T (1 + i eta) + diag k_d (1 + i/Q)),
+not by the constrained-multibody route that model/imumodel.c takes.  Only
+what the paper files use is supported: includes_gyros = yes, isolators
+given by `axis`.
+
+    refmodel.py frf IMU FMIN FMAX STEP      CSV like `ditherlab model frf`
+    refmodel.py objective IMU               Eq. 28 F and the dither resonances
+    refmodel.py bench-frf IMU N             seconds for N sweeps of 1601 lines
+    refmodel.py bench-objective IMU N       seconds for N objective evaluations
+"""
+import configparser
+import sys
+import time
+
+import numpy as np
+import scipy.linalg as sla
+
+UNITS = {"mm": 1e-3, "m": 1.0, "kg_mm2": 1e-6, "kg_m2": 1.0,
+         "N_per_mm": 1e3, "N_per_m": 1.0, "kg": 1.0, "g": 1e-3}
+
+
+def nums(s):
+    return [float(x) for x in s.split(",")]
+
+
+def get(sec, base, default=None):
+    for unit, f in UNITS.items():
+        k = base + "_" + unit
+        if k in sec:
+            v = nums(sec[k])
+            return [x * f for x in v] if len(v) > 1 else v[0] * f
+    return default
+
+
+def skew(r):
+    return np.array([[0, -r[2], r[1]], [r[2], 0, -r[0]], [-r[1], r[0], 0]])
+
+
+class Imu:
+    def __init__(self, path):
+        cp = configparser.ConfigParser(inline_comment_prefixes=(";",), comment_prefixes=(";", "#"))
+        cp.optionxform = str
+        cp.read(path)
+        imu = cp["imu"]
+        self.m = get(imu, "mass")
+        self.c = np.array(get(imu, "centroid", [0, 0, 0]))
+        self.IG = np.array(get(imu, "inertia")).reshape(3, 3)
+        assert imu.get("includes_gyros", "yes") == "yes"
+        self.paper = imu.get("damping", "per-element") == "paper"
+        idef = cp["isolators"] if "isolators" in cp else {}
+        gdef = cp["gyros"] if "gyros" in cp else {}
+
+        def pick(sec, dflt, base):
+            v = get(sec, base)
+            return v if v is not None else get(dflt, base)
+
+        self.iso = []
+        self.gyro = []
+        self.acc = []
+        for name in cp.sections():
+            sec = cp[name]
+            if name.startswith("isolator "):
+                ax = np.array(nums(sec.get("axis", idef.get("axis"))))
+                self.iso.append(dict(
+                    pos=np.array(get(sec, "position")), axis=ax / np.linalg.norm(ax),
+                    ka=pick(sec, idef, "k_axial"), kr=pick(sec, idef, "k_radial"),
+                    eta=float(sec.get("loss_factor", idef.get("loss_factor", "0")))))
+            elif name.startswith("gyro "):
+                ax = np.array(nums(sec["axis"]))
+                J = pick(sec, gdef, "inertia")
+                kd = J * (2 * np.pi * float(sec["dither_Hz"])) ** 2
+                self.gyro.append(dict(pos=np.array(get(sec, "position")),
+                                      n=ax / np.linalg.norm(ax), J=J, kd=kd,
+                                      Q=float(sec.get("Q", gdef.get("Q")))))
+            elif name.startswith("accel "):
+                for a in sec.get("axes", "xyz").strip():
+                    e = np.zeros(3)
+                    e["xyz".index(a)] = 1
+                    self.acc.append((np.array(get(sec, "position")), e))
+        self.build()
+
+    def k6(self, positions=None):
+        """Isolator stiffness at c, real and complex."""
+        K = np.zeros((6, 6))
+        Kc = np.zeros((6, 6), complex)
+        for j, o in enumerate(self.iso):
+            p = o["pos"] if positions is None else positions[j]
+            r = p - self.c
+            T = np.hstack([np.eye(3), -skew(r)])
+            a = o["axis"]
+            kg = o["kr"] * np.eye(3) + (o["ka"] - o["kr"]) * np.outer(a, a)
+            Kj = T.T @ kg @ T
+            K += Kj
+            Kc += Kj * (1 + 1j * o["eta"])
+        return K, Kc
+
+    def build(self, positions=None):
+        ng = len(self.gyro)
+        n = 6 + ng
+        M = np.zeros((n, n))
+        M[:3, :3] = self.m * np.eye(3)
+        M[3:6, 3:6] = self.IG
+        for g, gy in enumerate(self.gyro):
+            M[3:6, 6 + g] = M[6 + g, 3:6] = gy["J"] * gy["n"]
+            M[6 + g, 6 + g] = gy["J"]
+        K6, K6c = self.k6(positions)
+        K = np.zeros((n, n))
+        Kc = np.zeros((n, n), complex)
+        K[:6, :6] = K6
+        Kc[:6, :6] = K6c
+        for g, gy in enumerate(self.gyro):
+            K[6 + g, 6 + g] = gy["kd"]
+            Kc[6 + g, 6 + g] = gy["kd"] * (1 + 1j / gy["Q"])
+        if self.paper:
+            Kc = K * (1 + 0.2j)
+        self.M, self.K, self.Kc, self.n, self.ng = M, K, Kc, n, ng
+
+    def point_row(self, p, a):
+        r = np.zeros(self.n)
+        d = p - self.c
+        r[:3] = a
+        r[3:6] = -a @ skew(d)
+        return r
+
+    def rows(self):
+        """Table 2 rows per excitation, then accelerometer rows."""
+        out = []
+        for g, gy in enumerate(self.gyro):
+            R = []
+            for a in np.eye(3):
+                R.append(self.point_row(gy["pos"], a))
+            for a in np.eye(3):
+                r = np.zeros(self.n)
+                r[3:6] = a
+                r[6 + g] = a @ gy["n"]
+                R.append(r)
+            for p, a in self.acc:
+                R.append(self.point_row(p, a))
+            out.append(np.array(R))
+        return out
+
+    def response(self, w):
+        """q for unit dither torques: n x ng."""
+        F = np.zeros((self.n, self.ng), complex)
+        for g in range(self.ng):
+            F[6 + g, g] = 1
+        return np.linalg.solve(self.Kc - w * w * self.M, F)
+
+    def frf(self, freqs):
+        rows = self.rows()
+        na = len(self.acc)
+        out = np.zeros((len(freqs), self.ng, 6 + na), complex)
+        for l, f in enumerate(freqs):
+            w = 2 * np.pi * f
+            X = self.response(w)
+            for g in range(self.ng):
+                v = rows[g] @ X[:, g]
+                v[6:] *= -w * w
+                out[l, g] = v
+        return out
+
+    def dither_freqs(self):
+        lam, V = sla.eigh(self.K, self.M)
+        ked = V * (self.M @ V)
+        ked = ked / ked.sum(axis=0)
+        f = np.sqrt(lam) / (2 * np.pi)
+        res = []
+        used = set()
+        # largest KED share first, one mode per gyro
+        pairs = sorted(((ked[6 + g, r], g, r) for g in range(self.ng)
+                        for r in range(self.n)), reverse=True)
+        got = {}
+        for _, g, r in pairs:
+            if g in got or r in used:
+                continue
+            got[g] = r
+            used.add(r)
+        for g in range(self.ng):
+            res.append(f[got[g]])
+        return np.array(res)
+
+    def objective(self, beta1=1.0, beta2=1.0):
+        fd = self.dither_freqs()
+        F = 0.0
+        for fk in fd:
+            X = self.response(2 * np.pi * fk)
+            for i, gi in enumerate(self.gyro):
+                q = X[:, i]
+                num = 0.0
+                for a in np.eye(3):
+                    num += beta1 * abs(self.point_row(gi["pos"], a) @ q)
+                for j, gj in enumerate(self.gyro):
+                    if j != i:
+                        num += beta2 * abs(gj["n"] @ q[3:6])
+                F += num / abs(gi["n"] @ q[3:6] + q[6 + i])
+        return F, fd
+
+
+def main():
+    cmd, path = sys.argv[1], sys.argv[2]
+    imu = Imu(path)
+    if cmd == "frf":
+        fmin, fmax, step = map(float, sys.argv[3:6])
+        n = int(np.floor((fmax - fmin) / step + 1e-9)) + 1
+        freqs = fmin + step * np.arange(n)
+        H = imu.frf(freqs)
+        with np.errstate(divide="ignore"):
+            db = np.where(np.abs(H) > 0, 20 * np.log10(np.abs(H)), -400.0)
+        ph = np.angle(H, deg=True)
+        for l in range(n):
+            vals = [f"{freqs[l]:.6g}"]
+            for g in range(imu.ng):
+                for r in range(H.shape[2]):
+                    vals.append(f"{db[l, g, r]:.6f}")
+                    vals.append(f"{ph[l, g, r]:.4f}")
+            print(",".join(vals))
+    elif cmd == "objective":
+        F, fd = imu.objective()
+        print(f"{F:.12g}", " ".join(f"{x:.9f}" for x in fd))
+    elif cmd == "bench-frf":
+        reps = int(sys.argv[3])
+        freqs = np.arange(1601) * 0.5
+        t = time.perf_counter()
+        for _ in range(reps):
+            imu.frf(freqs)
+        print(f"{(time.perf_counter() - t) / reps:.6f}")
+    elif cmd == "bench-objective":
+        reps = int(sys.argv[3])
+        t = time.perf_counter()
+        for _ in range(reps):
+            imu.build()
+            imu.objective()
+        print(f"{(time.perf_counter() - t) / reps:.9f}")
+    else:
+        sys.exit("unknown command " + cmd)
+
+
+if __name__ == "__main__":
+    main()

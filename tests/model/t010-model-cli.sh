@@ -1,0 +1,119 @@
+#!/bin/bash
+# t010-model-cli.sh - `ditherlab model` against an independent numpy model
+# (tests/model/refmodel.py: configparser + the direct 9-DOF derivation),
+# output formats, bad input, and the optimizer's reproducibility and
+# quality against the paper's Table 3 layout.
+. "$(dirname "$0")/../lib.sh"
+B=$SRC/testdata/paper-imu-before.imu
+A=$SRC/testdata/paper-imu-after.imu
+REF=$SRC/tests/model/refmodel.py
+
+# FRF sweep: every Table 2 and accelerometer response, dB and phase.
+"$DITHERLAB" model frf "$B" --fmin 0 --fmax 800 --step 0.5 -o "$T/frf.csv" --quiet
+check "frf writes 1601 lines" test "$(grep -vc '^[#f]' "$T/frf.csv")" = 1601
+"$PYTHON" "$REF" frf "$B" 0 800 0.5 >"$T/ref.csv"
+check "frf equals the numpy direct derivation (1e-5 dB, 1e-3 deg)" "$PYTHON" - "$T/frf.csv" "$T/ref.csv" <<'EOF'
+import sys, numpy as np
+a = np.loadtxt(sys.argv[1], delimiter=",", comments="#", skiprows=4)
+b = np.loadtxt(sys.argv[2], delimiter=",")
+assert a.shape == b.shape == (1601, 1 + 2 * 3 * 30), a.shape
+m = b[:, 1::2] > -250
+ddb = np.abs(a[:, 1::2] - b[:, 1::2])[m].max()
+dph = np.abs((a[:, 2::2] - b[:, 2::2] + 180) % 360 - 180)[m].max()
+print(ddb, dph)
+assert ddb < 1e-5 and dph < 1e-3
+EOF
+
+"$DITHERLAB" model frf "$A" --fmin 480 --fmax 500 --step 0.25 --format json -o "$T/frf.json"
+"$DITHERLAB" model frf "$A" --fmin 480 --fmax 500 --step 0.25 -o "$T/frf2.csv"
+check "json and csv carry the same numbers and provenance" "$PYTHON" - "$T/frf.json" "$T/frf2.csv" "$A" <<'EOF'
+import sys, json, numpy as np
+j = json.load(open(sys.argv[1]))
+c = np.loadtxt(sys.argv[2], delimiter=",", comments="#", skiprows=4)
+assert j["provenance"]["imu"] == sys.argv[3] and len(j["provenance"]["imu_sha256"]) == 64
+assert "model frf" in j["provenance"]["command"]
+assert len(j["f_Hz"]) == 81 and len(j["responses"]) == 90
+for k, r in enumerate(j["responses"]):
+    assert np.allclose(r["dB"], c[:, 1 + 2 * k], atol=1e-6)
+r = [r for r in j["responses"] if r["excitation"] == "g1" and r["response"] == "ry"][0]
+# gyro 1 dithers about y: its direct response peaks at the in-system resonance
+f = np.array(j["f_Hz"])[np.argmax(r["dB"])]
+assert abs(f - 491.5) <= 0.25, f
+EOF
+
+# Objective and dither resonances against numpy.
+"$DITHERLAB" model peaks "$B" >"$T/peaks.txt"
+"$PYTHON" "$REF" objective "$B" >"$T/obj.txt"
+check "Eq. 28 objective and in-system resonances equal numpy's (1e-9)" "$PYTHON" - "$T/peaks.txt" "$T/obj.txt" <<'EOF'
+import sys, re
+t = open(sys.argv[1]).read()
+F = float(re.search(r"F = (\S+)", t).group(1))
+fr = [float(x) for x in re.findall(r"gyro \d+ (\S+) Hz", t)]
+ref = open(sys.argv[2]).read().split()
+assert abs(F / float(ref[0]) - 1) < 1e-9, (F, ref[0])
+for a, b in zip(fr, ref[1:]):
+    assert abs(a - float(b)) < 1e-3, (a, b)
+EOF
+
+"$DITHERLAB" model modes "$B" >"$T/modes.txt"
+check "modes: 9 modes, 3 dither modes near 490/570/670 Hz" "$PYTHON" - "$T/modes.txt" <<'EOF'
+import sys, re
+t = open(sys.argv[1]).read()
+rows = re.findall(r"^\s+(\d+)\s+([\d.]+)\s+(\w+)\s", t, re.M)
+assert len([r for r in rows if int(r[0]) <= 9]) >= 9
+ins = [float(x) for x in re.findall(r"in-system\s+([\d.]+) Hz", t)]
+assert len(ins) == 3 and all(abs(a - b) < 5 for a, b in zip(ins, (490, 570, 670))), ins
+# Table 1 layout: elastic centre at the mean isolator position (5.6, -2.6, 5.8 mm)
+assert "elastic centre of the isolators: 5.600 -2.600 5.800 mm" in t
+assert "Pxy = 109.0  Pxz = -661.0  Pyz = 355.0" in t
+EOF
+
+# Bad input: one line naming FILE:LINE, exit 1; usage errors exit 2.
+printf '[imu]\nmass_kg = 9.1\ninertia_kg_mm2 = 1,2\n' >"$T/bad.imu"
+check_fails "bad IMU file names FILE:LINE" 1 "bad.imu:3: 'inertia_kg_mm2' needs 9 numbers" \
+	"$DITHERLAB" model modes "$T/bad.imu"
+check_fails "missing file" 1 "cannot open" "$DITHERLAB" model modes "$T/nope.imu"
+check_fails "unknown sub-command" 2 "not a model sub-command" "$DITHERLAB" model bogus "$B"
+check_fails "bad sweep" 2 "step" "$DITHERLAB" model frf "$B" --step 0
+check_fails "optimize needs -o" 2 "needs -o" "$DITHERLAB" model optimize "$B"
+check_fails "bad --free" 1 "no isolator named '9'" "$DITHERLAB" model optimize "$B" --free x9 -o "$T/x.imu"
+check_fails "bad --bounds" 1 "not a free variable" "$DITHERLAB" model optimize "$B" --free x1-4 --bounds z1=1:2 -o "$T/x.imu"
+check "no output left behind after failures" test ! -e "$T/x.imu"
+"$DITHERLAB" model frf "$B" -o "$T/exists.csv" --fmax 10 --quiet
+check_fails "existing output is not overwritten" 1 "exists" "$DITHERLAB" model frf "$B" -o "$T/exists.csv" --fmax 10
+
+# Optimizer: same seed, same layout; at least as good as Table 3; in bounds.
+mkdir -p "$T/r1" "$T/r2"
+(cd "$T/r1" && "$DITHERLAB" model optimize "$B" --seed 5 --max-global 1500 --max-local 400 -o opt.imu --quiet >out.txt)
+(cd "$T/r2" && "$DITHERLAB" model optimize "$B" --seed 5 --max-global 1500 --max-local 400 -o opt.imu --quiet >out.txt)
+check "same seed gives the same optimized file" cmp "$T/r1/opt.imu" "$T/r2/opt.imu"
+check "the optimized file is a valid IMU description" "$DITHERLAB" model modes "$T/r1/opt.imu"
+# Table 3's positions with Table 1's mass properties: the paper's layout on our model.
+"$PYTHON" - "$B" "$A" "$T/t3.imu" <<'EOF'
+import re, sys
+b, a = open(sys.argv[1]).read(), open(sys.argv[2]).read()
+pat = r"^\[isolator \d+\]\nposition_mm = .*$"
+for x, y in zip(re.findall(pat, b, re.M), re.findall(pat, a, re.M)):
+    b = b.replace(x, y)
+open(sys.argv[3], "w").write(b)
+EOF
+"$DITHERLAB" model peaks "$T/t3.imu" >"$T/t3.txt"
+"$DITHERLAB" model peaks "$T/r1/opt.imu" >"$T/opt.txt"
+check "optimized layout is at least as good as Table 3, within the paper's bounds" \
+	"$PYTHON" - "$T/t3.txt" "$T/opt.txt" "$T/r1/opt.imu" <<'EOF'
+import sys, re, configparser
+F = lambda p: float(re.search(r"F = (\S+)", open(p).read()).group(1))
+assert F(sys.argv[2]) <= F(sys.argv[1]), (F(sys.argv[2]), F(sys.argv[1]))
+cp = configparser.ConfigParser(inline_comment_prefixes=(";",))
+cp.read(sys.argv[3])
+for i in range(1, 9):
+    x, y, z = map(float, cp[f"isolator {i}"]["position_mm"].split(","))
+    if i <= 4:
+        assert 80 - 1e-9 <= x <= 100 + 1e-9, (i, x)
+    lo, hi = (43, 63) if i in (1, 2, 5, 6) else (-51, -31)
+    assert lo - 1e-9 <= z <= hi + 1e-9, (i, z)
+EOF
+check "optimized file records provenance and marks changes" \
+	grep -q "written by ditherlab.*model optimize" "$T/r1/opt.imu"
+check "Table 3 and Table 4 printed" grep -q "change (dB)" "$T/r1/out.txt"
+done_testing
