@@ -13,4 +13,8 @@
 
 
 
+DECLARE_CMD(synth);
+DECLARE_CMD(info);
+DECLARE_CMD(validate);
+
 #endif

@@ -252,6 +252,9 @@ int rf_frame_counts(struct rf_reader *r, uint64_t counts[RF_FRAMES_NCAUSES],
  * received samples / expected samples, 0..1. */
 double rf_completeness(struct rf_reader *r, int32_t group);
 
+/* "point 3" or "gyro 2" for a channel group.  Cannot fail. */
+void rf_group_name(int32_t group, char *buf, size_t n);
+
 /* ------------------------------------------------------------ checking */
 
 /*

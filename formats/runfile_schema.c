@@ -133,7 +133,7 @@ void rfs_quiet_hdf5(void)
 	}
 }
 
-void rfs_group_name(int32_t group, char *buf, size_t n)
+void rf_group_name(int32_t group, char *buf, size_t n)
 {
 	if (group >= RF_GROUP_GYRO_BASE)
 		snprintf(buf, n, "gyro %d", group - RF_GROUP_GYRO_BASE + 1);

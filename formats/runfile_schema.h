@@ -103,6 +103,6 @@ hid_t rfs_string_type(size_t size);
 void rfs_quiet_hdf5(void);
 
 /* Name of a channel group ("point 3", "gyro 2"). */
-void rfs_group_name(int32_t group, char *buf, size_t n);
+void rf_group_name(int32_t group, char *buf, size_t n);
 
 #endif

@@ -619,7 +619,7 @@ static int write_summaries(struct rf_writer *w, bool closing)
 	}
 	for (int p = 0; p < w->npoints; p++) {
 		cr[p].group = p + 1;
-		rfs_group_name(p + 1, cr[p].name, sizeof(cr[p].name));
+		rf_group_name(p + 1, cr[p].name, sizeof(cr[p].name));
 		cr[p].expected = exp_rows;
 		cr[p].received = rows - w->gap_samples[p + 1];
 		if (cr[p].received < 0)
@@ -628,7 +628,7 @@ static int write_summaries(struct rf_writer *w, bool closing)
 	for (int g = 0; g < w->ngyro; g++) {
 		struct rfs_complete *c = &cr[w->npoints + g];
 		c->group = RF_GROUP_GYRO_BASE + g;
-		rfs_group_name(c->group, c->name, sizeof(c->name));
+		rf_group_name(c->group, c->name, sizeof(c->name));
 		c->expected = exp_sec;
 		c->received = w->gyro_valid[g];
 	}

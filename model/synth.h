@@ -101,11 +101,18 @@ int synth_rlg(struct synth *s, int32_t *counts, uint8_t *valid,
 /* True if point group `group` misses row `row` (or gyro second). */
 bool synth_in_gap(const struct synth *s, int32_t group, int64_t index);
 
+struct synth_write_opts {
+	unsigned rf_flags;   /* RF_CREATE_FORCE, RF_CREATE_SWMR */
+	bool quiet;          /* no progress line */
+	double pace_s;       /* > 0: flush after every second of data and
+			      * sleep this long, like a live capture */
+};
+
 /* Writes the whole synthetic run as a run file (gaps recorded, expected
  * lengths set).  Returns 0 / on error a DL_E* code. */
 int synth_write_run(struct synth *s, const char *path,
 		    const struct rf_run_info *info,
-		    const struct rf_provenance *prov, unsigned rf_flags,
-		    bool quiet, struct dl_err *err);
+		    const struct rf_provenance *prov,
+		    const struct synth_write_opts *opt, struct dl_err *err);
 
 #endif

@@ -1,0 +1,312 @@
+/*
+ * cmd-synth.c - `ditherlab synth`: write a synthetic run for tests, demos
+ * and dry runs (model/synth.h does the work).
+ */
+#include "cli.h"
+#include "commands.h"
+#include "runinfo.h"
+#include "../common/sha256.h"
+#include "../formats/inifile.h"
+#include "../model/synth.h"
+
+#include <getopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+const char cmd_synth_usage[] =
+	"usage: ditherlab synth --channels TABLE -o RUN.h5 [options]\n"
+	"\n"
+	"Generates a run: per channel tones, harmonics, broadband noise and mains\n"
+	"hum; per gyro the five-term error model plus Earth rate; optional gaps.\n"
+	"Seeded: the same options give a byte-identical data set.\n"
+	"\n"
+	"    --channels FILE      channel table (formats/channel-table.md)\n"
+	"    -o, --output FILE    run file to write (HDF5)\n"
+	"    --scenario FILE      scenario file (formats/scenario.md); options below\n"
+	"                         are applied on top of it\n"
+	"    --duration S         run length in seconds (default 60)\n"
+	"    --rate HZ            accelerometer rate (default: the table's)\n"
+	"    --seed N             random seed (default 1)\n"
+	"    --tone CH:F:A[:PH[:H2:H3...]]\n"
+	"                         sinusoid on channel CH (1x, 24 or all) at F Hz,\n"
+	"                         A m/s^2 peak, phase PH degrees, harmonics relative\n"
+	"                         to A; repeatable\n"
+	"    --noise RMS          white noise per channel, m/s^2 RMS (default 0.01)\n"
+	"    --mains A            50 Hz hum of A m/s^2 peak on every channel\n"
+	"    --mains-freq HZ      mains frequency (default 50)\n"
+	"    --gyro G:TERM=V[,TERM=V...]\n"
+	"                         gyro G (1.. or all) error terms: bias (deg/h),\n"
+	"                         arw (deg/rt-h), bi (bias instability, deg/h),\n"
+	"                         rrw (deg/h/rt-h), ramp (deg/h/h), q (arcsec);\n"
+	"                         defaults: bias and arw of the paper's Table 6\n"
+	"    --latitude DEG       for the Earth-rate component (default 28.2;\n"
+	"                         x north, y east, z up)\n"
+	"    --no-earth-rate      no Earth rate on the gyros\n"
+	"    --gap GROUP:START:LEN  samples of point GROUP (1..8) or gyro gN missing\n"
+	"                         from START for LEN seconds; repeatable\n"
+	"    --live PACE          write in place with SWMR, flush every second of\n"
+	"                         data and sleep PACE seconds (a live-capture stand-in)\n"
+	"    --force              overwrite an existing output\n"
+	"    -q, --quiet          no progress line\n"
+	CLI_RUN_INFO_USAGE
+	"\n"
+	"example:\n"
+	"    ditherlab synth --channels testdata/paper-imu.channels --duration 600 \\\n"
+	"        --tone all:490:0.3 --tone 1x:570.37:0.623 --noise 0.02 \\\n"
+	"        --gap 3:100:0.5 --label before -o before.h5\n";
+
+enum {
+	OPT_CHANNELS = 1,
+	OPT_SCENARIO,
+	OPT_DURATION,
+	OPT_RATE,
+	OPT_SEED,
+	OPT_TONE,
+	OPT_NOISE,
+	OPT_MAINS,
+	OPT_MAINS_FREQ,
+	OPT_GYRO,
+	OPT_LATITUDE,
+	OPT_NO_EARTH,
+	OPT_GAP,
+	OPT_LIVE,
+	OPT_FORCE,
+};
+
+static const struct option options[] = {
+	{ "channels", required_argument, NULL, OPT_CHANNELS },
+	{ "output", required_argument, NULL, 'o' },
+	{ "scenario", required_argument, NULL, OPT_SCENARIO },
+	{ "duration", required_argument, NULL, OPT_DURATION },
+	{ "rate", required_argument, NULL, OPT_RATE },
+	{ "seed", required_argument, NULL, OPT_SEED },
+	{ "tone", required_argument, NULL, OPT_TONE },
+	{ "noise", required_argument, NULL, OPT_NOISE },
+	{ "mains", required_argument, NULL, OPT_MAINS },
+	{ "mains-freq", required_argument, NULL, OPT_MAINS_FREQ },
+	{ "gyro", required_argument, NULL, OPT_GYRO },
+	{ "latitude", required_argument, NULL, OPT_LATITUDE },
+	{ "no-earth-rate", no_argument, NULL, OPT_NO_EARTH },
+	{ "gap", required_argument, NULL, OPT_GAP },
+	{ "live", required_argument, NULL, OPT_LIVE },
+	{ "force", no_argument, NULL, OPT_FORCE },
+	{ "quiet", no_argument, NULL, 'q' },
+	CLI_RUN_INFO_OPTIONS,
+	{ NULL, 0, NULL, 0 },
+};
+
+/* Command-line settings are kept apart from the scenario so that they can
+ * be applied after a --scenario file is read, in either option order. */
+struct synth_cli {
+	const char *channels, *output, *scenario;
+	struct synth_scenario over;  /* tones/gaps/gyro terms from options */
+	double duration, rate, noise, mains, mains_freq, latitude, pace;
+	long long seed;
+	bool no_earth, force, quiet;
+	bool gyro_set[CHT_MAX_GYROS][6];
+	char *tone_spec[SYNTH_MAX_TONES];
+	char *gap_spec[SYNTH_MAX_GAPS];
+	int ntone, ngap;
+	char *gyro_spec[64];
+	int ngyro;
+	struct rf_run_info info;
+};
+
+static double *gyro_term(struct gyronoise_params *p, const char *name)
+{
+	if (!strcmp(name, "bias")) return &p->bias_deg_h;
+	if (!strcmp(name, "arw")) return &p->arw_deg_rt_h;
+	if (!strcmp(name, "bi")) return &p->bias_instability_deg_h;
+	if (!strcmp(name, "rrw")) return &p->rrw_deg_h_rt_h;
+	if (!strcmp(name, "ramp")) return &p->ramp_deg_h_h;
+	if (!strcmp(name, "q")) return &p->quantization_arcsec;
+	return NULL;
+}
+
+/* "--gyro G:TERM=V,..." applied to sc for a table with ngyros gyros. */
+static void apply_gyro_spec(struct synth_scenario *sc, int ngyros, char *spec)
+{
+	char *colon = strchr(spec, ':'), *save = NULL, *item;
+	int g0, g1;
+
+	if (!colon)
+		usage_error("synth", "--gyro '%s': expected G:TERM=VALUE[,TERM=VALUE...]", spec);
+	*colon = '\0';
+	if (!strcasecmp(spec, "all")) {
+		g0 = 0;
+		g1 = ngyros - 1;
+	} else {
+		g0 = g1 = (int)cli_int("synth", "--gyro", spec) - 1;
+		if (g0 < 0 || g0 >= ngyros)
+			usage_error("synth", "--gyro: no gyro %s (the table has %d)", spec, ngyros);
+	}
+	for (item = strtok_r(colon + 1, ",", &save); item; item = strtok_r(NULL, ",", &save)) {
+		char *eq = strchr(item, '=');
+		double v;
+		if (!eq)
+			usage_error("synth", "--gyro: '%s' is not TERM=VALUE", item);
+		*eq = '\0';
+		v = cli_double("synth", "--gyro", eq + 1);
+		for (int g = g0; g <= g1; g++) {
+			double *dst = gyro_term(&sc->gyro[g], item);
+			if (!dst)
+				usage_error("synth", "--gyro: unknown term '%s' (bias, arw, bi, rrw, ramp, q)", item);
+			if (v < 0 && strcmp(item, "bias") && strcmp(item, "ramp"))
+				usage_error("synth", "--gyro: %s must not be negative", item);
+			*dst = v;
+		}
+	}
+}
+
+static void parse_options(struct synth_cli *o, int argc, char **argv)
+{
+	int c;
+
+	memset(o, 0, sizeof(*o));
+	o->duration = o->rate = o->noise = o->mains = o->mains_freq = o->latitude = -1;
+	o->seed = -1;
+	cli_run_info_init(&o->info);
+	while ((c = getopt_long(argc, argv, "o:q", options, NULL)) != -1) {
+		if (cli_run_info_option("synth", c, optarg, &o->info))
+			continue;
+		switch (c) {
+		case OPT_CHANNELS: o->channels = optarg; break;
+		case 'o': o->output = optarg; break;
+		case OPT_SCENARIO: o->scenario = optarg; break;
+		case OPT_DURATION: o->duration = cli_double("synth", "--duration", optarg); break;
+		case OPT_RATE: o->rate = cli_double("synth", "--rate", optarg); break;
+		case OPT_SEED: o->seed = cli_int("synth", "--seed", optarg); break;
+		case OPT_NOISE: o->noise = cli_double("synth", "--noise", optarg); break;
+		case OPT_MAINS: o->mains = cli_double("synth", "--mains", optarg); break;
+		case OPT_MAINS_FREQ: o->mains_freq = cli_double("synth", "--mains-freq", optarg); break;
+		case OPT_LATITUDE: o->latitude = cli_double("synth", "--latitude", optarg); break;
+		case OPT_NO_EARTH: o->no_earth = true; break;
+		case OPT_LIVE: o->pace = cli_double("synth", "--live", optarg); break;
+		case OPT_FORCE: o->force = true; break;
+		case 'q': o->quiet = true; break;
+		case OPT_TONE:
+			if (o->ntone == SYNTH_MAX_TONES)
+				usage_error("synth", "more than %d --tone options", SYNTH_MAX_TONES);
+			o->tone_spec[o->ntone++] = optarg;
+			break;
+		case OPT_GAP:
+			if (o->ngap == SYNTH_MAX_GAPS)
+				usage_error("synth", "more than %d --gap options", SYNTH_MAX_GAPS);
+			o->gap_spec[o->ngap++] = optarg;
+			break;
+		case OPT_GYRO:
+			if (o->ngyro == 64)
+				usage_error("synth", "too many --gyro options");
+			o->gyro_spec[o->ngyro++] = optarg;
+			break;
+		default:
+			usage_error("synth", "unknown option");
+		}
+	}
+	if (optind < argc)
+		usage_error("synth", "unexpected argument '%s'", argv[optind]);
+	if (!o->channels)
+		usage_error("synth", "--channels TABLE is required");
+	if (!o->output)
+		usage_error("synth", "-o RUN.h5 is required");
+	if (o->duration == 0 || (o->duration < 0 && o->duration != -1))
+		usage_error("synth", "--duration must be positive");
+	if (o->seed < -1)
+		usage_error("synth", "--seed must not be negative");
+}
+
+/* Scenario file first, then every command-line setting on top. */
+static void build_scenario(struct synth_cli *o, const struct chantab *t,
+			   struct synth_scenario *sc)
+{
+	struct dl_err err = DL_ERR_INIT;
+
+	synth_scenario_defaults(sc);
+	if (o->scenario && synth_scenario_load(sc, t, o->scenario, &err) < 0)
+		die_err(&err);
+	if (o->duration > 0) sc->duration_s = o->duration;
+	if (o->rate > 0) sc->sample_rate_Hz = o->rate;
+	if (o->seed >= 0) sc->seed = (uint64_t)o->seed;
+	if (o->noise >= 0) sc->noise_rms = o->noise;
+	if (o->mains >= 0) sc->mains_amplitude = o->mains;
+	if (o->mains_freq > 0) sc->mains_Hz = o->mains_freq;
+	if (o->latitude != -1) sc->latitude_deg = o->latitude;
+	if (o->no_earth) sc->earth_rate = false;
+	for (int i = 0; i < o->ntone; i++) {
+		if (sc->n_tones == SYNTH_MAX_TONES)
+			usage_error("synth", "more than %d tones in all", SYNTH_MAX_TONES);
+		if (synth_parse_tone(&sc->tone[sc->n_tones++], t, o->tone_spec[i], &err) < 0)
+			usage_error("synth", "%s", err.msg);
+	}
+	for (int i = 0; i < o->ngap; i++) {
+		if (sc->n_gaps == SYNTH_MAX_GAPS)
+			usage_error("synth", "more than %d gaps in all", SYNTH_MAX_GAPS);
+		if (synth_parse_gap(&sc->gap[sc->n_gaps++], t, o->gap_spec[i], &err) < 0)
+			usage_error("synth", "%s", err.msg);
+	}
+	for (int i = 0; i < o->ngyro; i++)
+		apply_gyro_spec(sc, t->n_gyros, o->gyro_spec[i]);
+}
+
+/* What the run was made from, for /provenance/config_text. */
+static char *config_text(const struct synth_cli *o, const struct chantab *t)
+{
+	char *scen = NULL, *out;
+	size_t len = 0, n;
+	struct dl_err err = DL_ERR_INIT;
+
+	if (o->scenario && inifile_slurp(o->scenario, &scen, &len, &err) < 0)
+		die_err(&err);
+	n = strlen(t->text) + len + strlen(o->channels) + (o->scenario ? strlen(o->scenario) : 0) + 64;
+	out = dl_malloc(n);
+	snprintf(out, n, "; channel table %s\n%s%s%s%s%s", o->channels, t->text,
+		 o->scenario ? "\n; scenario " : "", o->scenario ? o->scenario : "",
+		 o->scenario ? "\n" : "", scen ? scen : "");
+	free(scen);
+	return out;
+}
+
+int cmd_synth(int argc, char **argv)
+{
+	struct synth_cli *o = dl_calloc(1, sizeof(*o));
+	struct synth_scenario *sc = dl_calloc(1, sizeof(*sc));
+	struct dl_err err = DL_ERR_INIT;
+	struct synth_write_opts wo = { 0 };
+	struct rf_provenance prov = { 0 };
+	struct chantab *t = dl_calloc(1, sizeof(*t));
+	struct synth *s;
+	char hash[65], *config;
+
+	parse_options(o, argc, argv);
+	if (cht_load(t, o->channels, &err) < 0)
+		die_err(&err);
+	build_scenario(o, t, sc);
+	s = synth_create(sc, t, &err);
+	if (!s)
+		die_err(&err);
+	if (sha256_file(o->channels, hash, &err) < 0)
+		die_err(&err);
+	prov.command_line = cli_command_line();
+	prov.source_kind = "synth";
+	prov.source_file = o->channels;
+	prov.source_sha256 = hash;
+	prov.config_text = config = config_text(o, t);
+	wo.rf_flags = (o->force ? RF_CREATE_FORCE : 0) | (o->pace > 0 ? RF_CREATE_SWMR : 0);
+	wo.quiet = o->quiet;
+	wo.pace_s = o->pace > 0 ? o->pace : 0;
+	if (synth_write_run(s, o->output, &o->info, &prov, &wo, &err) < 0)
+		die_err(&err);
+	if (!o->quiet)
+		fprintf(stderr, "ditherlab: wrote %s: %lld rows x %d channels at %g S/s, %lld gyro seconds\n",
+			o->output, (long long)synth_total_rows(s), t->n_channels,
+			synth_sample_rate(s), (long long)synth_total_seconds(s));
+	synth_destroy(s);
+	free(config);
+	cht_release(t);
+	free(t);
+	free(sc);
+	free(o);
+	return EXIT_OK;
+}

@@ -1,0 +1,447 @@
+/*
+ * runfile_validate.c - checks a file against run-file schema v1 and says
+ * exactly what is wrong (see rf_validate in runfile.h).
+ *
+ * It deliberately does not use the reader: the reader stops at the first
+ * problem, the validator goes on and lists them all.  It also reads every
+ * sample chunk, so a file whose data was cut short (a copy interrupted, a
+ * disk full) is caught even when its metadata is intact, and it checks that
+ * every missing sample is accounted for by a gap record.
+ */
+#include "runfile_schema.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct vstate {
+	hid_t file;
+	void (*report)(const char *problem, void *ctx);
+	void *ctx;
+	int problems;
+	int64_t n_channels, n_gyros, rows, seconds;
+};
+
+static void problem(struct vstate *v, const char *fmt, ...)
+	__attribute__((format(printf, 2, 3)));
+
+static void problem(struct vstate *v, const char *fmt, ...)
+{
+	char buf[1024];
+	va_list ap;
+
+	va_start(ap, fmt);
+	vsnprintf(buf, sizeof(buf), fmt, ap);
+	va_end(ap);
+	v->problems++;
+	if (v->report)
+		v->report(buf, v->ctx);
+}
+
+static const char *class_name(H5T_class_t c, size_t size, bool is_signed)
+{
+	static char buf[32];
+	switch (c) {
+	case H5T_INTEGER:
+		snprintf(buf, sizeof(buf), "%sint%zu", is_signed ? "" : "u", 8 * size);
+		return buf;
+	case H5T_FLOAT:
+		snprintf(buf, sizeof(buf), "float%zu", 8 * size);
+		return buf;
+	case H5T_STRING: return "string";
+	case H5T_COMPOUND: return "compound";
+	default: return "other";
+	}
+}
+
+/*
+ * Opens dataset `path` and checks its element type (class, size, and for
+ * integers signedness: sign < 0 signed, > 0 unsigned, 0 either) and rank.
+ * Fills dims.  Returns the open dataset, or -1 after reporting.
+ */
+static hid_t check_dataset(struct vstate *v, const char *path, H5T_class_t cls,
+			   size_t size, int sign, int rank, hsize_t dims[2])
+{
+	hid_t d, t, sp;
+	H5T_class_t c;
+	size_t sz;
+	bool is_signed = false, ok;
+	int r;
+
+	if (H5Lexists(v->file, path, H5P_DEFAULT) <= 0 ||
+	    (d = H5Dopen2(v->file, path, H5P_DEFAULT)) < 0) {
+		problem(v, "%s: required dataset is missing", path);
+		return -1;
+	}
+	t = H5Dget_type(d);
+	c = H5Tget_class(t);
+	sz = H5Tget_size(t);
+	if (c == H5T_INTEGER)
+		is_signed = H5Tget_sign(t) == H5T_SGN_2;
+	H5Tclose(t);
+	ok = c == cls && (!size || sz == size) &&
+	     (c != H5T_INTEGER || sign == 0 || (sign < 0) == is_signed);
+	if (!ok) {
+		char want[32];
+		dl_strlcpy(want, class_name(cls, size, sign < 0), sizeof(want));
+		problem(v, "%s: type is %s, expected %s", path, class_name(c, sz, is_signed), want);
+		H5Dclose(d);
+		return -1;
+	}
+	sp = H5Dget_space(d);
+	r = H5Sget_simple_extent_ndims(sp);
+	dims[0] = dims[1] = 0;
+	if (r == rank && r > 0)
+		H5Sget_simple_extent_dims(sp, dims, NULL);
+	H5Sclose(sp);
+	if (r != rank) {
+		problem(v, "%s: has %d dimensions, expected %d", path, r, rank);
+		H5Dclose(d);
+		return -1;
+	}
+	return d;
+}
+
+/* Checks that a compound dataset has the named members. */
+static void check_members(struct vstate *v, hid_t d, const char *path,
+			  const char *const *names)
+{
+	hid_t t = H5Dget_type(d);
+	for (int i = 0; names[i]; i++)
+		if (H5Tget_member_index(t, names[i]) < 0)
+			problem(v, "%s: member '%s' is missing", path, names[i]);
+	H5Tclose(t);
+}
+
+static bool read_int_attr(hid_t loc, const char *name, hid_t type, void *out)
+{
+	hid_t a;
+	herr_t rc;
+	if (H5Aexists(loc, name) <= 0 || (a = H5Aopen(loc, name, H5P_DEFAULT)) < 0)
+		return false;
+	rc = H5Aread(a, type, out);
+	H5Aclose(a);
+	return rc >= 0;
+}
+
+static bool read_string_attr(hid_t loc, const char *name, char *buf, size_t n)
+{
+	hid_t a, t, mt;
+	bool ok = false;
+
+	buf[0] = '\0';
+	if (H5Aexists(loc, name) <= 0 || (a = H5Aopen(loc, name, H5P_DEFAULT)) < 0)
+		return false;
+	t = H5Aget_type(a);
+	if (H5Tget_class(t) == H5T_STRING && !H5Tis_variable_str(t)) {
+		size_t sz = H5Tget_size(t);
+		char *tmp = dl_calloc(sz + 1, 1);
+		mt = rfs_string_type(sz + 1);
+		ok = H5Aread(a, mt, tmp) >= 0;
+		dl_strlcpy(buf, tmp, n);
+		H5Tclose(mt);
+		free(tmp);
+	}
+	H5Tclose(t);
+	H5Aclose(a);
+	return ok;
+}
+
+static void check_root(struct vstate *v)
+{
+	char fmt[64], ver[64];
+	int32_t version = 0;
+
+	if (!read_string_attr(v->file, "format", fmt, sizeof(fmt)))
+		problem(v, "/: attribute 'format' is missing or not a fixed-length string");
+	else if (strcmp(fmt, RF_FORMAT_NAME))
+		problem(v, "/: attribute 'format' is '%s', expected '%s'", fmt, RF_FORMAT_NAME);
+	if (!read_int_attr(v->file, "format_version", H5T_NATIVE_INT32, &version))
+		problem(v, "/: attribute 'format_version' is missing");
+	else if (version != RF_FORMAT_VERSION)
+		problem(v, "/: format_version is %d, this validator checks version %d", version, RF_FORMAT_VERSION);
+	if (!read_string_attr(v->file, "ditherlab_version", ver, sizeof(ver)))
+		problem(v, "/: attribute 'ditherlab_version' is missing");
+	static const char *const groups[] = { RFP_RUN, RFP_ACCEL, RFP_RLG, RFP_QUALITY, RFP_PROV, NULL };
+	for (int i = 0; groups[i]; i++)
+		if (H5Lexists(v->file, groups[i], H5P_DEFAULT) <= 0)
+			problem(v, "%s: required group is missing", groups[i]);
+}
+
+static void check_group_attrs(struct vstate *v)
+{
+	double rate = 0;
+	int32_t n = 0;
+	hid_t g;
+
+	if (H5Lexists(v->file, RFP_ACCEL, H5P_DEFAULT) > 0 &&
+	    (g = H5Gopen2(v->file, RFP_ACCEL, H5P_DEFAULT)) >= 0) {
+		if (!read_int_attr(g, "sample_rate_Hz", H5T_NATIVE_DOUBLE, &rate))
+			problem(v, "/accel: attribute 'sample_rate_Hz' is missing");
+		else if (!(rate > 0) || !isfinite(rate))
+			problem(v, "/accel: sample_rate_Hz is %g, must be positive", rate);
+		if (!read_int_attr(g, "n_channels", H5T_NATIVE_INT32, &n))
+			problem(v, "/accel: attribute 'n_channels' is missing");
+		v->n_channels = n;
+		H5Gclose(g);
+	}
+	if (H5Lexists(v->file, RFP_RLG, H5P_DEFAULT) > 0 &&
+	    (g = H5Gopen2(v->file, RFP_RLG, H5P_DEFAULT)) >= 0) {
+		if (!read_int_attr(g, "rate_Hz", H5T_NATIVE_DOUBLE, &rate))
+			problem(v, "/rlg: attribute 'rate_Hz' is missing");
+		else if (!(rate > 0))
+			problem(v, "/rlg: rate_Hz is %g, must be positive", rate);
+		if (!read_int_attr(g, "n_gyros", H5T_NATIVE_INT32, &n))
+			problem(v, "/rlg: attribute 'n_gyros' is missing");
+		v->n_gyros = n;
+		H5Gclose(g);
+	}
+}
+
+/* Reads every chunk of /accel/counts; counts fully-missing rows per point. */
+static void check_counts_data(struct vstate *v, hid_t d, int64_t *missing)
+{
+	size_t nch = (size_t)v->n_channels, block = 8192;
+	int32_t *buf = dl_malloc(block * nch * sizeof(*buf));
+	int64_t bad_values = 0, first_bad = -1;
+
+	for (int64_t r0 = 0; r0 < v->rows; r0 += (int64_t)block) {
+		hsize_t start[2] = { (hsize_t)r0, 0 }, count[2] = { block, nch };
+		hid_t fsp, msp;
+		herr_t rc;
+		if (r0 + (int64_t)block > v->rows)
+			count[0] = (hsize_t)(v->rows - r0);
+		fsp = H5Dget_space(d);
+		H5Sselect_hyperslab(fsp, H5S_SELECT_SET, start, NULL, count, NULL);
+		msp = H5Screate_simple(2, count, NULL);
+		rc = H5Dread(d, H5T_NATIVE_INT32, msp, fsp, H5P_DEFAULT, buf);
+		H5Sclose(msp);
+		H5Sclose(fsp);
+		if (rc < 0) {
+			problem(v, "/accel/counts: rows %lld..%lld cannot be read (file truncated or corrupt)",
+				(long long)r0, (long long)(r0 + (int64_t)count[0]));
+			break;
+		}
+		for (hsize_t i = 0; i < count[0]; i++) {
+			const int32_t *row = buf + i * nch;
+			for (size_t c = 0; c < nch; c++)
+				if (row[c] != RF_MISSING && (row[c] > 8388607 || row[c] < -8388608)) {
+					if (first_bad < 0)
+						first_bad = r0 + (int64_t)i;
+					bad_values++;
+				}
+			for (size_t p = 0; p + 2 < nch; p += 3)
+				if (row[p] == RF_MISSING && row[p + 1] == RF_MISSING && row[p + 2] == RF_MISSING)
+					missing[p / 3 + 1]++;
+		}
+	}
+	if (bad_values)
+		problem(v, "/accel/counts: %lld values outside the 24-bit range (first in row %lld)",
+			(long long)bad_values, (long long)first_bad);
+	free(buf);
+}
+
+static void check_accel(struct vstate *v, int64_t *missing)
+{
+	static const char *const members[] = { "index", "name", "point", "axis", "sign",
+		"sensitivity_mV_per_g", "position_mm", "serial", "signal", "conversion", "offset", NULL };
+	hsize_t dims[2];
+	hid_t d;
+
+	d = check_dataset(v, RFP_COUNTS, H5T_INTEGER, 4, -1, 2, dims);
+	if (d >= 0) {
+		v->rows = (int64_t)dims[0];
+		if (v->n_channels && (int64_t)dims[1] != v->n_channels)
+			problem(v, "/accel/counts: %llu columns, /accel n_channels says %lld",
+				(unsigned long long)dims[1], (long long)v->n_channels);
+		else if (dims[1] > 0 && dims[1] <= CHT_MAX_CHANNELS) {
+			v->n_channels = (int64_t)dims[1];
+			check_counts_data(v, d, missing);
+		}
+		H5Dclose(d);
+	}
+	const char *vecs[] = { RFP_CONVERSION, RFP_OFFSET };
+	for (int i = 0; i < 2; i++) {
+		d = check_dataset(v, vecs[i], H5T_FLOAT, 8, 0, 1, dims);
+		if (d < 0)
+			continue;
+		if ((int64_t)dims[0] != v->n_channels)
+			problem(v, "%s: %llu values, expected one per channel (%lld)", vecs[i],
+				(unsigned long long)dims[0], (long long)v->n_channels);
+		else if (i == 0 && dims[0] > 0) {
+			double *c = dl_malloc(dims[0] * sizeof(double));
+			if (H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, c) >= 0)
+				for (hsize_t k = 0; k < dims[0]; k++)
+					if (!isfinite(c[k]) || c[k] == 0) {
+						problem(v, "/accel/conversion[%llu] is %g: must be finite and non-zero",
+							(unsigned long long)k, c[k]);
+						break;
+					}
+			free(c);
+		}
+		H5Dclose(d);
+	}
+	d = check_dataset(v, RFP_CHANNELS, H5T_COMPOUND, 0, 0, 1, dims);
+	if (d >= 0) {
+		check_members(v, d, RFP_CHANNELS, members);
+		if ((int64_t)dims[0] != v->n_channels)
+			problem(v, "/accel/channels: %llu rows, expected %lld channels",
+				(unsigned long long)dims[0], (long long)v->n_channels);
+		H5Dclose(d);
+	}
+}
+
+static void check_rlg(struct vstate *v)
+{
+	static const char *const members[] = { "index", "name", "axis", "dither_Hz", "scale_arcsec_per_count", NULL };
+	hsize_t dc[2], dv[2], ds[2], dg[2];
+	hid_t c = check_dataset(v, RFP_RLG_COUNTS, H5T_INTEGER, 4, -1, 2, dc);
+	hid_t val = check_dataset(v, RFP_RLG_VALID, H5T_INTEGER, 1, 1, 2, dv);
+	hid_t s = check_dataset(v, RFP_RLG_SECOND, H5T_INTEGER, 8, -1, 1, ds);
+	hid_t g = check_dataset(v, RFP_GYROS, H5T_COMPOUND, 0, 0, 1, dg);
+
+	if (c >= 0 && val >= 0 && (dc[0] != dv[0] || dc[1] != dv[1]))
+		problem(v, "/rlg/valid: shape %llux%llu differs from /rlg/counts %llux%llu",
+			(unsigned long long)dv[0], (unsigned long long)dv[1],
+			(unsigned long long)dc[0], (unsigned long long)dc[1]);
+	if (c >= 0 && s >= 0 && dc[0] != ds[0])
+		problem(v, "/rlg/second_index: %llu rows, /rlg/counts has %llu",
+			(unsigned long long)ds[0], (unsigned long long)dc[0]);
+	if (c >= 0 && v->n_gyros && (int64_t)dc[1] != v->n_gyros)
+		problem(v, "/rlg/counts: %llu columns, /rlg n_gyros says %lld",
+			(unsigned long long)dc[1], (long long)v->n_gyros);
+	if (g >= 0) {
+		check_members(v, g, RFP_GYROS, members);
+		if ((int64_t)dg[0] != v->n_gyros)
+			problem(v, "/rlg/gyros: %llu rows, /rlg n_gyros says %lld",
+				(unsigned long long)dg[0], (long long)v->n_gyros);
+	}
+	if (s >= 0 && ds[0] > 0 && ds[0] < 100000000) {
+		int64_t *sec = dl_malloc(ds[0] * sizeof(*sec));
+		if (H5Dread(s, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, sec) < 0)
+			problem(v, "/rlg/second_index: cannot be read (truncated or corrupt)");
+		else
+			for (hsize_t i = 1; i < ds[0]; i++)
+				if (sec[i] != sec[i - 1] + 1) {
+					problem(v, "/rlg/second_index: row %llu is %lld after %lld (must count up by one)",
+						(unsigned long long)i, (long long)sec[i], (long long)sec[i - 1]);
+					break;
+				}
+		free(sec);
+	}
+	v->seconds = c >= 0 ? (int64_t)dc[0] : 0;
+	if (c >= 0) H5Dclose(c);
+	if (val >= 0) H5Dclose(val);
+	if (s >= 0) H5Dclose(s);
+	if (g >= 0) H5Dclose(g);
+}
+
+/* Gap records: inside the run, and covering exactly the missing samples. */
+static void check_gaps(struct vstate *v, const int64_t *missing)
+{
+	static const char *const members[] = { "group", "first", "count", NULL };
+	int64_t covered[CHT_MAX_POINTS + 1] = { 0 };
+	hsize_t dims[2];
+	hid_t d = check_dataset(v, RFP_GAPS, H5T_COMPOUND, 0, 0, 1, dims);
+	hid_t t;
+	struct rf_gap *g;
+	int npoints = (int)(v->n_channels / 3);
+
+	if (d < 0)
+		return;
+	check_members(v, d, RFP_GAPS, members);
+	t = rfs_gap_type();
+	g = dl_calloc(dims[0] ? dims[0] : 1, sizeof(*g));
+	if (dims[0] && H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, g) < 0) {
+		problem(v, "/quality/gaps: cannot be read");
+		dims[0] = 0;
+	}
+	for (hsize_t i = 0; i < dims[0]; i++) {
+		bool gyro = g[i].group >= RF_GROUP_GYRO_BASE;
+		int64_t len = gyro ? v->seconds : v->rows;
+		if (g[i].count <= 0 || g[i].first < 0 || g[i].first + g[i].count > len)
+			problem(v, "/quality/gaps[%llu]: samples %lld..%lld of group %d are outside the run (%lld)",
+				(unsigned long long)i, (long long)g[i].first,
+				(long long)(g[i].first + g[i].count), g[i].group, (long long)len);
+		else if (!gyro && g[i].group >= 1 && g[i].group <= npoints)
+			covered[g[i].group] += g[i].count;
+		else if (!gyro || g[i].group >= RF_GROUP_GYRO_BASE + v->n_gyros)
+			problem(v, "/quality/gaps[%llu]: unknown channel group %d", (unsigned long long)i, g[i].group);
+	}
+	for (int p = 1; p <= npoints && p <= CHT_MAX_POINTS; p++)
+		if (covered[p] != missing[p])
+			problem(v, "point %d: %lld samples are missing from /accel/counts but gap records cover %lld",
+				p, (long long)missing[p], (long long)covered[p]);
+	free(g);
+	H5Tclose(t);
+	H5Dclose(d);
+}
+
+static void check_quality(struct vstate *v)
+{
+	hsize_t dims[2];
+	hid_t d;
+	struct rfs_status st;
+	hid_t t;
+
+	const struct { const char *path; const char *const *members; } tables[] = {
+		{ RFP_FRAMES, (const char *const[]){ "cause", "count", NULL } },
+		{ RFP_REJECTS, (const char *const[]){ "record", "cause", "text", NULL } },
+		{ RFP_COMPLETE, (const char *const[]){ "group", "expected", "received", "fraction", NULL } },
+		{ RFP_EVENTS, (const char *const[]){ "time_s", "kind", "text", NULL } },
+	};
+	for (size_t i = 0; i < sizeof(tables) / sizeof(tables[0]); i++) {
+		d = check_dataset(v, tables[i].path, H5T_COMPOUND, 0, 0, 1, dims);
+		if (d >= 0) {
+			check_members(v, d, tables[i].path, tables[i].members);
+			H5Dclose(d);
+		}
+	}
+	d = check_dataset(v, RFP_STATUS, H5T_COMPOUND, 0, 0, 0, dims);
+	if (d < 0)
+		return;
+	t = rfs_status_type();
+	if (H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, &st) < 0) {
+		problem(v, "/quality/status: cannot be read (wrong members?)");
+	} else {
+		if (st.accel_rows != v->rows)
+			problem(v, "/quality/status: accel_rows is %lld but /accel/counts has %lld rows (file cut short?)",
+				(long long)st.accel_rows, (long long)v->rows);
+		if (st.rlg_seconds != v->seconds)
+			problem(v, "/quality/status: rlg_seconds is %lld but /rlg/counts has %lld rows",
+				(long long)st.rlg_seconds, (long long)v->seconds);
+	}
+	H5Tclose(t);
+	H5Dclose(d);
+}
+
+int rf_validate(const char *path,
+		void (*report)(const char *problem, void *ctx), void *ctx,
+		struct dl_err *err)
+{
+	struct vstate v = { .report = report, .ctx = ctx };
+	int64_t missing[CHT_MAX_POINTS + 2] = { 0 };
+	FILE *f;
+
+	rfs_quiet_hdf5();
+	if (!(f = fopen(path, "rb")))
+		return dl_fail(err, DL_EIO, "%s: cannot open: no such file or not readable", path);
+	fclose(f);
+	if (H5Fis_hdf5(path) <= 0)
+		return dl_fail(err, DL_EINVAL, "%s: not an HDF5 file (or its superblock is truncated)", path);
+	v.file = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+	if (v.file < 0)
+		return dl_fail(err, DL_EINVAL, "%s: HDF5 cannot open it (truncated, or left open by a crashed writer: 'h5clear -s %s')", path, path);
+	check_root(&v);
+	check_group_attrs(&v);
+	check_accel(&v, missing);
+	check_rlg(&v);
+	check_gaps(&v, missing);
+	check_quality(&v);
+	if (H5Lexists(v.file, RFP_CONFIG, H5P_DEFAULT) <= 0)
+		problem(&v, "%s: required dataset is missing", RFP_CONFIG);
+	H5Fclose(v.file);
+	return v.problems;
+}
