@@ -12,4 +12,8 @@
 
 DECLARE_CMD(model);
 
+DECLARE_CMD(synth);
+DECLARE_CMD(info);
+DECLARE_CMD(validate);
+
 #endif
