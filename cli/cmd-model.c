@@ -13,6 +13,8 @@
 #include "../model/decouple.h"
 #include "../common/outfile.h"
 #include "../common/progress.h"
+#include "../model/imusim.h"
+#include "runinfo.h"
 
 #include <errno.h>
 #include <getopt.h>
@@ -711,9 +713,179 @@ static int sub_optimize(struct model_args *a, int argc, char **argv)
 	return EXIT_OK;
 }
 
-/* ---- dispatch ---- */
+/* ---- simulate ---- */
 
-static int sub_simulate(struct model_args *a, int argc, char **argv);
+/* "G:VALUE" or "VALUE" (every gyro) into per-gyro values. */
+static void per_gyro(const struct imu_desc *d, const char *opt, const char *spec,
+		     double *vals, bool *set)
+{
+	const char *colon = strchr(spec, ':');
+	double v = cli_double(SUB, opt, colon ? colon + 1 : spec);
+
+	if (!(v > 0))
+		usage_error(SUB, "%s: value must be > 0", opt);
+	for (int g = 0; g < d->n_gyros; g++)
+		if (!colon || (strlen(d->gyro[g].name) == (size_t)(colon - spec) &&
+			       !strncmp(d->gyro[g].name, spec, (size_t)(colon - spec)))) {
+			vals[g] = v;
+			set[g] = true;
+			if (colon)
+				return;
+		}
+	if (colon)
+		usage_error(SUB, "%s: the IMU file has no gyro '%.*s'", opt, (int)(colon - spec), spec);
+}
+
+/* Warns where the channel table's gyros disagree with the IMU file's. */
+static void check_gyros(const struct imu_desc *d, const struct chantab *t)
+{
+	for (int g = 0; g < d->n_gyros; g++) {
+		const double *ax = d->gyro[g].axis;
+		for (int k = 0; k < 3; k++) {
+			int tg;
+			if (fabs(fabs(ax[k]) - 1) > 1e-9)
+				continue;
+			tg = cht_gyro_on_axis(t, (char)('x' + k));
+			if (tg < 0)
+				warn("%s: no gyro on axis %c, the IMU file's gyro %s dithers about it",
+				     t->path, 'x' + k, d->gyro[g].name);
+			else if (fabs(t->gyro[tg].dither_Hz - d->gyro[g].dither_Hz) > 10)
+				warn("%s: gyro on axis %c dithers at %g Hz, the IMU file's at %g Hz",
+				     t->path, 'x' + k, t->gyro[tg].dither_Hz, d->gyro[g].dither_Hz);
+		}
+	}
+}
+
+struct sim_args {
+	const char *channels;
+	const char *amp[IMU_MAX_GYROS * 2], *torque[IMU_MAX_GYROS * 2];
+	int n_amp, n_torque;
+	double duration, noise;
+	long long seed;
+	struct rf_run_info info;
+};
+
+static void parse_sim_args(struct model_args *a, struct sim_args *sa, int argc, char **argv)
+{
+	static const struct option own[] = {
+		{ "channels", required_argument, NULL, O_CHANNELS },
+		{ "dither-amplitude", required_argument, NULL, O_AMP },
+		{ "dither-torque", required_argument, NULL, O_TORQUE },
+		{ "duration", required_argument, NULL, O_DURATION },
+		{ "noise", required_argument, NULL, O_NOISE },
+		{ "seed", required_argument, NULL, O_SEED },
+		CLI_RUN_INFO_OPTIONS,
+	};
+	struct option opts[32];
+	int c;
+
+	make_opts(opts, own, (int)(sizeof(own) / sizeof(own[0])));
+	sa->duration = 60, sa->noise = -1, sa->seed = 1;
+	cli_run_info_init(&sa->info);
+	while ((c = getopt_long(argc, argv, "o:", opts, NULL)) != -1) {
+		if (common_opt(a, c) || cli_run_info_option(SUB, c, optarg, &sa->info))
+			continue;
+		switch (c) {
+		case O_CHANNELS: sa->channels = optarg; break;
+		case O_AMP:
+			if (sa->n_amp == IMU_MAX_GYROS * 2)
+				usage_error(SUB, "too many --dither-amplitude");
+			sa->amp[sa->n_amp++] = optarg;
+			break;
+		case O_TORQUE:
+			if (sa->n_torque == IMU_MAX_GYROS * 2)
+				usage_error(SUB, "too many --dither-torque");
+			sa->torque[sa->n_torque++] = optarg;
+			break;
+		case O_DURATION: sa->duration = cli_double(SUB, "--duration", optarg); break;
+		case O_NOISE: sa->noise = cli_double(SUB, "--noise", optarg); break;
+		case O_SEED: sa->seed = cli_int(SUB, "--seed", optarg); break;
+		default: usage_error(SUB, "simulate: unknown option");
+		}
+	}
+	if (optind != argc - 1)
+		usage_error(SUB, "simulate needs one IMU file");
+	if (!a->out)
+		usage_error(SUB, "simulate needs -o RUN.h5");
+	if (!sa->channels)
+		usage_error(SUB, "simulate needs --channels TABLE (where the accelerometers are)");
+	if (!(sa->duration > 0) || sa->seed < 0)
+		usage_error(SUB, "--duration must be > 0 and --seed >= 0");
+}
+
+static char *sim_config_text(const struct imu_desc *d, const struct chantab *t)
+{
+	size_t n = strlen(d->text) + strlen(t->text) + strlen(d->path) + strlen(t->path) + 64;
+	char *out = dl_malloc(n);
+
+	snprintf(out, n, "; IMU description %s\n%s\n; channel table %s\n%s", d->path, d->text,
+		 t->path, t->text);
+	return out;
+}
+
+static int sub_simulate(struct model_args *a, int argc, char **argv)
+{
+	struct sim_args sa = { 0 };
+	struct imu_desc d;
+	struct chantab *t = dl_calloc(1, sizeof(*t));
+	struct synth_scenario *sc = dl_calloc(1, sizeof(*sc));
+	struct imsim_drive drv;
+	struct imsim_report rep;
+	struct synth_write_opts wo = { 0 };
+	struct rf_provenance prov = { 0 };
+	struct dl_err err = DL_ERR_INIT;
+	struct imodel *m;
+	struct synth *s;
+	bool set[IMU_MAX_GYROS] = { false };
+	char *config;
+
+	parse_sim_args(a, &sa, argc, argv);
+	load(&d, argv[optind]);
+	if (cht_load(t, sa.channels, &err) < 0)
+		die_err(&err);
+	imsim_drive_defaults(&drv);
+	for (int i = 0; i < sa.n_amp; i++)
+		per_gyro(&d, "--dither-amplitude", sa.amp[i], drv.amplitude_arcsec, set);
+	memset(set, 0, sizeof(set));
+	for (int i = 0; i < sa.n_torque; i++)
+		per_gyro(&d, "--dither-torque", sa.torque[i], drv.torque_Nm, set);
+	check_gyros(&d, t);
+	m = build(&d, a);
+	synth_scenario_defaults(sc);
+	sc->duration_s = sa.duration;
+	sc->seed = (uint64_t)sa.seed;
+	if (sa.noise >= 0)
+		sc->noise_rms = sa.noise;
+	if (imsim_tones(m, t, &drv, sc, &rep, &err))
+		die("%s: %s", d.path, err.msg);
+	s = synth_create(sc, t, &err);
+	if (!s)
+		die_err(&err);
+	prov.command_line = cli_command_line();
+	prov.source_kind = "model";
+	prov.source_file = d.path;
+	prov.source_sha256 = d.sha256;
+	prov.config_text = config = sim_config_text(&d, t);
+	wo.rf_flags = a->force ? RF_CREATE_FORCE : 0;
+	wo.quiet = a->quiet;
+	if (synth_write_run(s, a->out, &sa.info, &prov, &wo, &err) < 0)
+		die_err(&err);
+	for (int g = 0; g < d.n_gyros; g++)
+		printf("gyro %s: %.3f Hz in-system, dither %.2f arcsec peak, torque %.4g N m peak\n",
+		       d.gyro[g].name, rep.f_Hz[g], rep.amplitude_arcsec[g], rep.torque_Nm[g]);
+	printf("wrote %s: %lld rows x %d channels at %g S/s\n", a->out,
+	       (long long)synth_total_rows(s), t->n_channels, synth_sample_rate(s));
+	synth_destroy(s);
+	free(config);
+	imodel_destroy(m);
+	imu_release(&d);
+	cht_release(t);
+	free(t);
+	free(sc);
+	return EXIT_OK;
+}
+
+/* ---- dispatch ---- */
 
 static const struct {
 	const char *name;
@@ -740,10 +912,4 @@ int cmd_model(int argc, char **argv)
 		}
 	usage_error(SUB, "'%s' is not a model sub-command (modes, frf, peaks, optimize, simulate)",
 		    argv[1]);
-}
-
-static int sub_simulate(struct model_args *a, int argc, char **argv)
-{
-	(void)a, (void)argc, (void)argv;
-	die("model simulate: not built yet");
 }

@@ -1,0 +1,79 @@
+/*
+ * imusim.c - model-predicted accelerations as synth tones (model/imusim.h).
+ */
+#include "imusim.h"
+
+#include <math.h>
+#include <string.h>
+
+#define ARCSEC (M_PI / (180.0 * 3600.0))
+
+void imsim_drive_defaults(struct imsim_drive *drv)
+{
+	memset(drv, 0, sizeof(*drv));
+	for (int g = 0; g < IMU_MAX_GYROS; g++)
+		drv->amplitude_arcsec[g] = 60;
+}
+
+/* Displacement functional of channel ch of the table. */
+static void channel_row(const struct imodel *m, const struct cht_channel *ch, double *row)
+{
+	double p[3], a[3] = { 0, 0, 0 };
+
+	for (int i = 0; i < 3; i++)
+		p[i] = ch->position_mm[i] * 1e-3;
+	a[ch->axis - 'x'] = 1;
+	imodel_point_translation(m, p, a, row);
+}
+
+int imsim_tones(const struct imodel *m, const struct chantab *t,
+		const struct imsim_drive *drv, struct synth_scenario *sc,
+		struct imsim_report *rep, struct dl_err *err)
+{
+	int n = imodel_ndof(m), ng = imodel_ngyros(m), rc;
+	double complex X[IMODEL_MAX_DOF * IMU_MAX_GYROS];
+	double row[IMODEL_MAX_DOF];
+	double fs = sc->sample_rate_Hz > 0 ? sc->sample_rate_Hz : t->sample_rate_Hz;
+
+	memset(rep, 0, sizeof(*rep));
+	if (sc->n_tones + ng * t->n_channels > SYNTH_MAX_TONES)
+		return dl_fail(err, DL_EINVAL, "%d gyros x %d channels is more than the %d tones "
+			       "a synthetic run can hold", ng, t->n_channels, SYNTH_MAX_TONES);
+	rc = imodel_dither_freqs(m, rep->f_Hz, err);
+	if (rc)
+		return rc;
+	for (int g = 0; g < ng; g++) {
+		double w = 2 * M_PI * rep->f_Hz[g];
+		double complex T;
+		if (rep->f_Hz[g] >= fs / 2)
+			return dl_fail(err, DL_EINVAL, "gyro %s dithers at %.1f Hz, not below the "
+				       "Nyquist frequency %.1f Hz of %s", imodel_gyro(m, g)->name,
+				       rep->f_Hz[g], fs / 2, t->path);
+		rc = imodel_dither_response(m, w, X, err);
+		if (rc)
+			return rc;
+		/* torque for the requested dither amplitude, phi phase 0 */
+		if (drv->torque_Nm[g] > 0)
+			T = drv->torque_Nm[g];
+		else
+			T = drv->amplitude_arcsec[g] * ARCSEC / X[g * n + 6 + g];
+		rep->torque_Nm[g] = cabs(T);
+		rep->amplitude_arcsec[g] = cabs(T * X[g * n + 6 + g]) / ARCSEC;
+		for (int c = 0; c < t->n_channels; c++) {
+			double complex a = 0;
+			struct synth_tone *tn = &sc->tone[sc->n_tones++];
+			channel_row(m, &t->ch[c], row);
+			for (int k = 0; k < n; k++)
+				a += row[k] * X[g * n + k];
+			a *= -w * w * T;
+			memset(tn, 0, sizeof(*tn));
+			tn->channel = c;
+			tn->freq_Hz = rep->f_Hz[g];
+			tn->amplitude = cabs(a);
+			/* synth writes A sin(w t + phase); Re(a e^{iwt}) is
+			 * |a| sin(w t + arg a + pi/2) */
+			tn->phase_rad = carg(a) + M_PI / 2;
+		}
+	}
+	return 0;
+}

@@ -1,0 +1,48 @@
+/*
+ * imusim.h - synthetic test runs that come from the IMU model: the
+ * accelerations the model predicts at a channel table's accelerometer
+ * points when the gyros dither with given amplitudes, as tones for
+ * model/synth.h (which adds noise, gyro data and writes the run file).
+ *
+ * Each gyro g dithers at its in-system resonance w_g (the coupled model's
+ * eigenfrequency; a real dither loop tracks resonance).  Its drive torque
+ * T_g is set so that the dither angle phi_g (relative to the block) has
+ * the requested peak amplitude and phase 0, or given directly in N m.
+ * Channel c then gets one tone per gyro: Re(a_cg e^{i w_g t}) with
+ * a_cg = -w_g^2 * (displacement of c's point along c's axis per N m) * T_g.
+ */
+#ifndef DL_IMUSIM_H
+#define DL_IMUSIM_H
+
+#include <stdbool.h>
+#include "imumodel.h"
+#include "synth.h"
+
+struct imsim_drive {
+	/* per IMU gyro: peak dither amplitude (arcsec), used when torque_Nm
+	 * is 0; or the peak drive torque (N m) when > 0 */
+	double amplitude_arcsec[IMU_MAX_GYROS];
+	double torque_Nm[IMU_MAX_GYROS];
+};
+
+/* 60 arcsec peak for every gyro.  Cannot fail. */
+void imsim_drive_defaults(struct imsim_drive *drv);
+
+/* What imsim_tones computed, for reports and tests. */
+struct imsim_report {
+	double f_Hz[IMU_MAX_GYROS];          /* in-system dither frequencies */
+	double torque_Nm[IMU_MAX_GYROS];     /* peak drive torque */
+	double amplitude_arcsec[IMU_MAX_GYROS];
+};
+
+/*
+ * Appends to sc one tone per channel of t per gyro of m (the accelerations
+ * predicted at t's channel positions and axes).  Fails with DL_EINVAL if
+ * sc has no room for them, a dither frequency is not below t's Nyquist
+ * frequency or a solve fails.  Returns 0 / on error a DL_E* code.
+ */
+int imsim_tones(const struct imodel *m, const struct chantab *t,
+		const struct imsim_drive *drv, struct synth_scenario *sc,
+		struct imsim_report *rep, struct dl_err *err);
+
+#endif
