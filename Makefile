@@ -51,6 +51,7 @@ PROG     := $(BUILD)/ditherlab
 DEPS_OK  := $(BUILD)/.deps-ok
 
 .PHONY: all test demo bench fuzz clean deps check-style
+.SECONDARY:
 all: ditherlab
 
 # The Debian packages are checked once per build directory.

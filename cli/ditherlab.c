@@ -77,9 +77,8 @@ int main(int argc, char **argv)
 		printf("ditherlab version %s\n", DITHERLAB_VERSION);
 		return EXIT_OK;
 	}
-	if (!strcmp(argv[1], "help") || !strcmp(argv[1], "--help") ||
-	    !strcmp(argv[1], "-h"))
-		return cmd_help(argc - 1, argv + 1);
+	if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h"))
+		return cmd_help(1, argv);
 	c = cli_find(argv[1]);
 	if (!c)
 		usage_error(NULL, "'%s' is not a ditherlab command", argv[1]);

@@ -299,6 +299,12 @@ struct rf_reader *rf_open(const char *path, unsigned flags,
 		goto fail;
 	}
 	r->file = H5Fopen(path, mode, H5P_DEFAULT);
+	if (r->file < 0 && !r->swmr) {
+		/* A capture still writing the file holds it in SWMR mode, and
+		 * only a SWMR reader may open it then. */
+		r->swmr = true;
+		r->file = H5Fopen(path, mode | H5F_ACC_SWMR_READ, H5P_DEFAULT);
+	}
 	if (r->file < 0) {
 		dl_fail(err, DL_EINVAL, "%s: HDF5 cannot open it (truncated, or still open by a crashed writer: try 'h5clear -s %s')", path, path);
 		goto fail;

@@ -1,5 +1,5 @@
 /*
- * test_main.c - runner linked into every tests/<module>/*_test program:
+ * test_main.c - runner linked into every tests/MODULE/NAME_test program:
  * runs each registered TEST and prints TAP lines.  An optional argument
  * runs only the tests whose name contains it.
  */
