@@ -44,6 +44,8 @@ CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/%.o)
 TEST_SRC := $(wildcard tests/*/*_test.c)
 TEST_BIN := $(TEST_SRC:%.c=$(BUILD)/%)
 TEST_MAIN := $(BUILD)/tests/test_main.o
+BENCH_SRC := $(wildcard tests/bench/*_bench.c)
+BENCH_BIN := $(BENCH_SRC:%.c=$(BUILD)/%)
 FUZZ_SRC := $(wildcard tests/fuzz/*_fuzz.c)
 
 LIB      := $(BUILD)/libditherlab.a
@@ -81,13 +83,18 @@ $(BUILD)/tests/%_test: tests/%_test.c $(TEST_MAIN) $(LIB) $(DEPS_OK)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -MMD -MP $(LDFLAGS) -o $@ $< $(TEST_MAIN) $(LIB) $(LDLIBS)
 
+# Benchmark helpers: tests/bench/NAME_bench.c, one program each.
+$(BUILD)/tests/bench/%_bench: tests/bench/%_bench.c $(LIB) $(DEPS_OK)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -MMD -MP $(LDFLAGS) -o $@ $< $(LIB) $(LDLIBS)
+
 test: $(PROG) $(TEST_BIN)
 	@BUILD=$(BUILD) PYTHON=$(PYTHON) DITHERLAB=$(CURDIR)/$(PROG) tests/run
 
 demo: $(PROG)
 	@BUILD=$(BUILD) DITHERLAB=$(CURDIR)/$(PROG) scripts/demo
 
-bench: $(PROG) $(TEST_BIN)
+bench: $(PROG) $(TEST_BIN) $(BENCH_BIN)
 	@BUILD=$(BUILD) PYTHON=$(PYTHON) DITHERLAB=$(CURDIR)/$(PROG) scripts/bench
 
 # Fuzz targets are built with clang's libFuzzer against the library sources.
