@@ -44,10 +44,10 @@ opt_gain=$(awk '/before .* after/ { print $2 " -> " $4 " " $5 " " $6 }' "$w/opt.
 
 echo "## IMU model (model/)"
 echo
-echo "| what | ditherlab | numpy (same model) | ratio |"
+echo "| what | ditherlab | numpy (same model) | numpy time / ours |"
 echo "|---|---|---|---|"
-awk -v o="$ours_frf" -v n="$np_frf_cmd" 'BEGIN { printf "| FRF sweep, 1601 lines x 3 excitations x 30 responses, whole command with CSV | %.1f ms | %.1f ms | %.1fx faster |\n", o*1e3, n*1e3, n/o }'
-awk -v o="$ours_frf" -v n="$np_frf" 'BEGIN { printf "| the same, numpy timed on the sweep alone (no start-up, no output) | %.1f ms | %.1f ms | %.1fx faster |\n", o*1e3, n*1e3, n/o }'
-awk -v o="$ours_eval" -v n="$np_eval" 'BEGIN { printf "| one Eq. 28 objective evaluation | %.1f us | %.1f us | %.1fx faster |\n", o*1e6, n*1e6, n/o }'
+awk -v o="$ours_frf" -v n="$np_frf_cmd" 'BEGIN { printf "| FRF sweep, 1601 lines x 3 excitations x 30 responses, whole command with CSV | %.1f ms | %.1f ms | %.1f |\n", o*1e3, n*1e3, n/o }'
+awk -v n="$np_frf" 'BEGIN { printf "| numpy sweep alone (no start-up, no CSV): %.1f ms; most of both whole-command times is number formatting | | | |\n", n*1e3 }'
+awk -v o="$ours_eval" -v n="$np_eval" 'BEGIN { printf "| one Eq. 28 objective evaluation | %.1f us | %.1f us | %.1f |\n", o*1e6, n*1e6, n/o }'
 echo "| full optimization (12 variables, CRS2 + BOBYQA, seed 1) | $opt_wall s wall, $opt_evals evaluations, F $opt_gain | - | - |"
 echo
