@@ -462,31 +462,54 @@ static void peaks_of(const struct imodel *m, double pk[IMU_MAX_GYROS][IMU_MAX_GY
 		die("%s: %s", path, err.msg);
 }
 
-static void print_table4_header(FILE *f, const struct imodel *m)
+/* Table 4's columns: every coupled pair (i, j), in the order of their
+ * names (H_xry, H_xrz, H_yrx, ... as in the paper). */
+static int table4_pairs(const struct imodel *m, int pairs[][2])
 {
-	int ng = imodel_ngyros(m);
-	char name[32];
+	int ng = imodel_ngyros(m), n = 0;
+	char a[32], b[32];
 
-	fprintf(f, "%-34s", "coupled response peaks (dB)");
 	for (int i = 0; i < ng; i++)
 		for (int j = 0; j < ng; j++)
 			if (i != j) {
-				dcp_peak_name(m, i, j, name, sizeof(name));
-				fprintf(f, " %8s", name);
+				int k = n++;
+				pairs[k][0] = i, pairs[k][1] = j;
+				/* insertion by name */
+				dcp_peak_name(m, i, j, a, sizeof(a));
+				while (k > 0) {
+					dcp_peak_name(m, pairs[k - 1][0], pairs[k - 1][1], b, sizeof(b));
+					if (strcmp(b, a) <= 0)
+						break;
+					int t0 = pairs[k - 1][0], t1 = pairs[k - 1][1];
+					pairs[k - 1][0] = pairs[k][0], pairs[k - 1][1] = pairs[k][1];
+					pairs[k][0] = t0, pairs[k][1] = t1;
+					k--;
+				}
 			}
+	return n;
+}
+
+static void print_table4_header(FILE *f, const struct imodel *m)
+{
+	int pairs[IMU_MAX_GYROS * IMU_MAX_GYROS][2], n = table4_pairs(m, pairs);
+	char name[32];
+
+	fprintf(f, "%-34s", "coupled response peaks (dB)");
+	for (int k = 0; k < n; k++) {
+		dcp_peak_name(m, pairs[k][0], pairs[k][1], name, sizeof(name));
+		fprintf(f, " %8s", name);
+	}
 	fputc('\n', f);
 }
 
 static void print_table4_row(FILE *f, const struct imodel *m, const char *label,
 			     double pk[IMU_MAX_GYROS][IMU_MAX_GYROS])
 {
-	int ng = imodel_ngyros(m);
+	int pairs[IMU_MAX_GYROS * IMU_MAX_GYROS][2], n = table4_pairs(m, pairs);
 
 	fprintf(f, "%-34.34s", label);
-	for (int i = 0; i < ng; i++)
-		for (int j = 0; j < ng; j++)
-			if (i != j)
-				fprintf(f, " %8.2f", pk[i][j]);
+	for (int k = 0; k < n; k++)
+		fprintf(f, " %8.2f", pk[pairs[k][0]][pairs[k][1]]);
 	fputc('\n', f);
 }
 
@@ -494,13 +517,11 @@ static void print_table4_change(FILE *f, const struct imodel *m,
 				double a[IMU_MAX_GYROS][IMU_MAX_GYROS],
 				double b[IMU_MAX_GYROS][IMU_MAX_GYROS])
 {
-	int ng = imodel_ngyros(m);
+	int pairs[IMU_MAX_GYROS * IMU_MAX_GYROS][2], n = table4_pairs(m, pairs);
 
 	fprintf(f, "%-34s", "  change (dB)");
-	for (int i = 0; i < ng; i++)
-		for (int j = 0; j < ng; j++)
-			if (i != j)
-				fprintf(f, " %+8.2f", b[i][j] - a[i][j]);
+	for (int k = 0; k < n; k++)
+		fprintf(f, " %+8.2f", b[pairs[k][0]][pairs[k][1]] - a[pairs[k][0]][pairs[k][1]]);
 	fputc('\n', f);
 }
 

@@ -41,6 +41,31 @@ f = np.array(j["f_Hz"])[np.argmax(r["dB"])]
 assert abs(f - 491.5) <= 0.25, f
 EOF
 
+# A skewed redundant layout: 4 gyros on a cone, not along the axes.
+"$PYTHON" - "$B" "$T/skew.imu" <<'EOF'
+import re, sys, math
+t = open(sys.argv[1]).read()
+t = t[:t.index("[gyro 1]")]
+c = 1 / math.sqrt(3)
+for g, (ax, f, p) in enumerate([((c, c, c), 490, (30, 30, 30)), ((c, -c, -c), 530, (30, -30, -30)),
+                                 ((-c, c, -c), 610, (-30, 30, -30)), ((-c, -c, c), 670, (-30, -30, 30))]):
+    t += f"[gyro {g+1}]\naxis = {ax[0]}, {ax[1]}, {ax[2]}\ndither_Hz = {f}\nposition_mm = {p[0]}, {p[1]}, {p[2]}\n\n"
+t += "[accel 1]\nposition_mm = 75, -70, 55\n[accel 2]\nposition_mm = -75, 70, -55\naxes = zy\n"
+open(sys.argv[2], "w").write(t)
+EOF
+"$DITHERLAB" model frf "$T/skew.imu" --fmin 400 --fmax 700 --step 1 -o "$T/skew.csv" --quiet
+"$PYTHON" "$REF" frf "$T/skew.imu" 400 700 1 >"$T/skewref.csv"
+check "skewed 4-gyro layout: 10 DOF, FRFs equal numpy's" "$PYTHON" - "$T/skew.csv" "$T/skewref.csv" <<'EOF'
+import sys, numpy as np
+a = np.loadtxt(sys.argv[1], delimiter=",", comments="#", skiprows=4)
+b = np.loadtxt(sys.argv[2], delimiter=",")
+assert a.shape == b.shape == (301, 1 + 2 * 4 * 11), a.shape
+m = b[:, 1::2] > -250
+assert np.abs(a[:, 1::2] - b[:, 1::2])[m].max() < 1e-5
+assert np.abs((a[:, 2::2] - b[:, 2::2] + 180) % 360 - 180)[m].max() < 1e-3
+EOF
+check "skewed layout: modes and peaks run" sh -c '"$0" model modes "$1" | grep -q "10 DOF" && "$0" model peaks "$1" | grep -q H_g1r2' "$DITHERLAB" "$T/skew.imu"
+
 # Objective and dither resonances against numpy.
 "$DITHERLAB" model peaks "$B" >"$T/peaks.txt"
 "$PYTHON" "$REF" objective "$B" >"$T/obj.txt"
