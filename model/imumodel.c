@@ -220,25 +220,8 @@ static void assemble_b(struct imodel *m)
 	}
 }
 
-/* Bt X B for a real (M0) or complex (K0) unconstrained matrix. */
-static void reduce_real(const struct imodel *m, const double *X, double *out)
-{
-	int n = m->n, nf = m->nf;
-
-	for (int i = 0; i < n; i++)
-		for (int j = 0; j < n; j++) {
-			double v = 0;
-			for (int a = 0; a < nf; a++) {
-				double ba = m->B[a * n + i];
-				if (ba == 0)
-					continue;
-				for (int b = 0; b < nf; b++)
-					v += ba * X[a * nf + b] * m->B[b * n + j];
-			}
-			out[i * n + j] = v;
-		}
-}
-
+/* Bt X B for an unconstrained matrix X (complex: K0; M0 goes through a
+ * complex copy once). */
 static void reduce_complex(const struct imodel *m, const double complex *X,
 			   double complex *out)
 {
@@ -313,7 +296,16 @@ struct imodel *imodel_create(const struct imu_desc *d, unsigned flags,
 				m->M0[(o + i) * m->nf + o + j] = Mc[i][j];
 	}
 	assemble_b(m);
-	reduce_real(m, m->M0, m->M);
+	{
+		double complex *M0c = dl_malloc(sizeof(double complex) * NF_MAX * NF_MAX);
+		double complex Mc[IMODEL_MAX_DOF * IMODEL_MAX_DOF];
+		for (int i = 0; i < m->nf * m->nf; i++)
+			M0c[i] = m->M0[i];
+		reduce_complex(m, M0c, Mc);
+		for (int i = 0; i < m->n * m->n; i++)
+			m->M[i] = creal(Mc[i]);
+		free(M0c);
+	}
 	assemble_stiffness(m);
 	return m;
 }

@@ -138,6 +138,21 @@ for i in range(1, 9):
     lo, hi = (43, 63) if i in (1, 2, 5, 6) else (-51, -31)
     assert lo - 1e-9 <= z <= hi + 1e-9, (i, z)
 EOF
+check "README's reading: Table 3 positions move peaks < 0.2 dB; products of inertia drive the change" \
+	"$PYTHON" - "$DITHERLAB" "$B" "$A" "$T/t3.imu" <<'EOF'
+import sys, subprocess, re, math
+out = subprocess.run([sys.argv[1], "model", "peaks"] + sys.argv[2:5], check=True,
+                     capture_output=True, text=True).stdout
+names = out.splitlines()[1].split()[4:]
+ch = [dict(zip(names, map(float, l.split()[2:]))) for l in out.splitlines() if "change (dB)" in l]
+after, t3 = ch
+assert all(abs(v) < 0.2 for v in t3.values()), t3
+# coupled peak ~ product of inertia: Pyz 355 -> 209, Pxz 661 -> 569, Pxy 109 -> 124 kg mm^2
+for k, r in (("H_yrz", 209 / 355), ("H_zry", 209 / 355), ("H_xrz", 569 / 661),
+             ("H_zrx", 569 / 661), ("H_xry", 124 / 109), ("H_yrx", 124 / 109)):
+    assert abs(after[k] - 20 * math.log10(r)) < 0.5, (k, after[k], 20 * math.log10(r))
+EOF
+check "ISRES and ESCH run too" sh -c '"$0" model optimize "$1" --algorithm isres --max-global 300 --max-local 50 --quiet -o "$2/i.imu" >/dev/null && "$0" model optimize "$1" --algorithm esch --max-global 300 --max-local 0 --free x1-4 --bounds x1-4=85:95 --quiet -o "$2/e.imu" >/dev/null' "$DITHERLAB" "$B" "$T"
 check "optimized file records provenance and marks changes" \
 	grep -q "written by ditherlab.*model optimize" "$T/r1/opt.imu"
 check "Table 3 and Table 4 printed" grep -q "change (dB)" "$T/r1/out.txt"
