@@ -126,6 +126,9 @@ static struct imodel *build(const struct imu_desc *d, const struct model_args *a
 
 	if (!m)
 		die_err(&err);
+	if (strcmp(a->sub, "modes") && d->n_gyros == 0)
+		die("%s: no [gyro N] sections: there is no dither excitation to %s",
+		    d->path, !strcmp(a->sub, "frf") ? "respond to" : "decouple");
 	return m;
 }
 

@@ -97,6 +97,9 @@ EOF
 printf '[imu]\nmass_kg = 9.1\ninertia_kg_mm2 = 1,2\n' >"$T/bad.imu"
 check_fails "bad IMU file names FILE:LINE" 1 "bad.imu:3: 'inertia_kg_mm2' needs 9 numbers" \
 	"$DITHERLAB" model modes "$T/bad.imu"
+sed '/^\[gyros\]/,$d' "$B" >"$T/nogyro.imu"
+check "modes of an IMU without gyros: 6 DOF" sh -c '"$0" model modes "$1" | grep -q "6 DOF"' "$DITHERLAB" "$T/nogyro.imu"
+check_fails "no gyros, nothing to decouple" 1 "no \[gyro N\] sections" "$DITHERLAB" model peaks "$T/nogyro.imu"
 check_fails "missing file" 1 "cannot open" "$DITHERLAB" model modes "$T/nope.imu"
 check_fails "unknown sub-command" 2 "not a model sub-command" "$DITHERLAB" model bogus "$B"
 check_fails "bad sweep" 2 "step" "$DITHERLAB" model frf "$B" --step 0
