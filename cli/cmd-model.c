@@ -272,8 +272,6 @@ static int sub_modes(struct model_args *a, int argc, char **argv)
 
 /* ---- frf ---- */
 
-static const char *t2_name[IMR_TABLE2] = { "tx", "ty", "tz", "rx", "ry", "rz" };
-
 struct sweep {
 	double fmin, fmax, step;
 	int n;
@@ -294,45 +292,25 @@ static void json_string(FILE *f, const char *s)
 	fputc('"', f);
 }
 
-/* Runs the sweep: out[line][excitation][response] complex. */
-static double complex *run_sweep(const struct imu_desc *d, const struct imodel *m,
-				 const struct sweep *s, int nr, bool quiet)
+static void sweep_progress(void *user, int done)
 {
-	int ng = imodel_ngyros(m), na = imr_n_accel(d);
-	double complex *out = dl_malloc(sizeof(double complex) * (size_t)s->n * (size_t)(ng * nr));
-	double complex t2[IMU_MAX_GYROS][IMR_TABLE2];
-	double complex *acc = dl_malloc(sizeof(double complex) * (size_t)(ng * (na + 1)));
-	struct dl_err err = DL_ERR_INIT;
-	struct progress p;
-
-	progress_start(&p, "frf", (uint64_t)s->n, quiet);
-	for (int l = 0; l < s->n; l++) {
-		double fHz = s->fmin + l * s->step;
-		if (imr_respond(m, d, 2 * M_PI * fHz, t2, acc, NULL, &err))
-			die("%s: %s", d->path, err.msg);
-		for (int g = 0; g < ng; g++) {
-			double complex *o = &out[((size_t)l * ng + g) * nr];
-			for (int k = 0; k < IMR_TABLE2; k++)
-				o[k] = t2[g][k];
-			for (int k = 0; k < na; k++)
-				o[IMR_TABLE2 + k] = acc[g * na + k];
-		}
-		progress_update(&p, (uint64_t)l + 1);
-	}
-	progress_finish(&p);
-	free(acc);
-	return out;
+	progress_update(user, (uint64_t)done);
 }
 
-static void response_name(const struct imu_desc *d, int r, char *buf, size_t n)
+/* Runs the sweep: out[line][excitation][response] complex. */
+static double complex *run_sweep(const struct imu_desc *d, const struct imodel *m,
+				 const struct sweep *s, bool quiet)
 {
-	if (r < IMR_TABLE2)
-		snprintf(buf, n, "%s", t2_name[r]);
-	else {
-		char an[40];
-		imr_accel_name(d, r - IMR_TABLE2, an, sizeof(an));
-		snprintf(buf, n, "acc%s", an);
-	}
+	struct dl_err err = DL_ERR_INIT;
+	struct progress p;
+	double complex *H;
+
+	progress_start(&p, "frf", (uint64_t)s->n, quiet);
+	H = imr_sweep(m, d, s->fmin, s->step, s->n, sweep_progress, &p, &err);
+	progress_finish(&p);
+	if (!H)
+		die("%s: %s", d->path, err.msg);
+	return H;
 }
 
 static void write_csv(FILE *f, const struct imu_desc *d, const struct imodel *m,
@@ -348,7 +326,7 @@ static void write_csv(FILE *f, const struct imu_desc *d, const struct imodel *m,
 	fprintf(f, "f_Hz");
 	for (int g = 0; g < ng; g++)
 		for (int r = 0; r < nr; r++) {
-			response_name(d, r, name, sizeof(name));
+			imr_response_name(d, r, name, sizeof(name));
 			fprintf(f, ",g%s.%s_dB,g%s.%s_deg", imodel_gyro(m, g)->name, name,
 				imodel_gyro(m, g)->name, name);
 		}
@@ -382,7 +360,7 @@ static void write_json(FILE *f, const struct imu_desc *d, const struct imodel *m
 	fprintf(f, "],\n  \"responses\": [\n");
 	for (int g = 0; g < ng; g++)
 		for (int r = 0; r < nr; r++) {
-			response_name(d, r, name, sizeof(name));
+			imr_response_name(d, r, name, sizeof(name));
 			fprintf(f, "    {\"excitation\": \"g%s\", \"response\": \"%s\", \"unit\": \"%s\",\n      \"dB\": [",
 				imodel_gyro(m, g)->name, name,
 				r < 3 ? "m/(N m)" : r < 6 ? "rad/(N m)" : "(m/s^2)/(N m)");
@@ -441,7 +419,7 @@ static int sub_frf(struct model_args *a, int argc, char **argv)
 	load(&d, argv[optind]);
 	m = build(&d, a);
 	nr = IMR_TABLE2 + imr_n_accel(&d);
-	H = run_sweep(&d, m, &s, nr, a->quiet);
+	H = run_sweep(&d, m, &s, a->quiet);
 	f = open_out(&of, a);
 	if (s.json)
 		write_json(f, &d, m, &s, H, nr);

@@ -7,6 +7,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 int imr_n_accel(const struct imu_desc *d)
@@ -106,4 +107,47 @@ double imr_db(double complex z)
 	double a = cabs(z);
 
 	return a > 0 ? 20 * log10(a) : -400;
+}
+
+double complex *imr_sweep(const struct imodel *m, const struct imu_desc *d,
+			  double fmin_Hz, double step_Hz, int n,
+			  void (*progress)(void *, int), void *user,
+			  struct dl_err *err)
+{
+	int ng = imodel_ngyros(m), na = imr_n_accel(d), nr = IMR_TABLE2 + na;
+	double complex *out = dl_malloc(sizeof(double complex) * (size_t)n * (size_t)(ng * nr) + 1);
+	double complex t2[IMU_MAX_GYROS][IMR_TABLE2];
+	double complex *acc = dl_malloc(sizeof(double complex) * (size_t)(ng * na + 1));
+
+	for (int l = 0; l < n; l++) {
+		if (imr_respond(m, d, 2 * M_PI * (fmin_Hz + l * step_Hz), t2, acc, NULL, err)) {
+			free(out);
+			free(acc);
+			return NULL;
+		}
+		for (int g = 0; g < ng; g++) {
+			double complex *o = &out[((size_t)l * ng + g) * nr];
+			for (int k = 0; k < IMR_TABLE2; k++)
+				o[k] = t2[g][k];
+			for (int k = 0; k < na; k++)
+				o[IMR_TABLE2 + k] = acc[g * na + k];
+		}
+		if (progress)
+			progress(user, l + 1);
+	}
+	free(acc);
+	return out;
+}
+
+void imr_response_name(const struct imu_desc *d, int r, char *buf, size_t n)
+{
+	static const char *t2[IMR_TABLE2] = { "tx", "ty", "tz", "rx", "ry", "rz" };
+	char an[48];
+
+	if (r < IMR_TABLE2) {
+		snprintf(buf, n, "%s", t2[r]);
+		return;
+	}
+	imr_accel_name(d, r - IMR_TABLE2, an, sizeof(an));
+	snprintf(buf, n, "acc%s", an);
 }

@@ -52,6 +52,21 @@ double complex imr_coupled(const struct imodel *m, const double complex *q, int 
 /* Direct response of excitation g: cavity g's rotation about n_g. */
 double complex imr_direct(const struct imodel *m, const double complex *q, int g);
 
+/*
+ * A frequency sweep of every response of every excitation: n lines from
+ * fmin_Hz in steps of step_Hz; H[(line * gyros + g) * nr + r] with
+ * nr = IMR_TABLE2 + imr_n_accel(d) responses (Table 2 first).  progress
+ * (may be NULL) is called with the number of lines done.  Returns the
+ * array (free() it) / NULL on error with detail in err.
+ */
+double complex *imr_sweep(const struct imodel *m, const struct imu_desc *d,
+			  double fmin_Hz, double step_Hz, int n,
+			  void (*progress)(void *, int), void *user,
+			  struct dl_err *err);
+
+/* Short name of response r of a sweep: "tx".."rz", "acc1x" ... */
+void imr_response_name(const struct imu_desc *d, int r, char *buf, size_t n);
+
 /* 20 log10 |z|, -400 for 0. */
 double imr_db(double complex z);
 
