@@ -344,7 +344,13 @@ struct rf_reader *rf_open(const char *path, unsigned flags,
 	r->tab.rlg_rate_Hz = r->meta.rlg_rate_Hz;
 	r->meta.n_channels = r->tab.n_channels;
 	r->meta.n_gyros = r->tab.n_gyros;
-	r->counts = H5Dopen2(r->file, RFP_COUNTS, H5P_DEFAULT);
+	/* A 32 MiB chunk cache holds tens of one-second chunks, so reading
+	 * one channel at a time, or blocks that straddle chunk boundaries,
+	 * decompresses each chunk once instead of once per read. */
+	hid_t dapl = H5Pcreate(H5P_DATASET_ACCESS);
+	H5Pset_chunk_cache(dapl, 12421, 32u << 20, 1.0);
+	r->counts = H5Dopen2(r->file, RFP_COUNTS, dapl);
+	H5Pclose(dapl);
 	if (r->counts < 0) {
 		dl_fail(err, DL_EINVAL, "%s: /accel/counts is missing", path);
 		goto fail;
