@@ -502,49 +502,45 @@ int rf_read_rlg_rate(struct rf_reader *r, int g, double *out,
 	return rc;
 }
 
+/* Re-reads a record table into *store (owned by the reader): a SWMR
+ * writer may have appended since the last call. */
+static int reload_records(struct rf_reader *r, const char *path,
+			  hid_t (*type)(void), size_t recsize, void **store,
+			  struct dl_err *err)
+{
+	hid_t t = type();
+	int64_t n;
+
+	free(*store);
+	n = read_table(r->file, path, t, recsize, store);
+	H5Tclose(t);
+	if (n < 0)
+		return dl_fail(err, DL_EINVAL, "%s: %s is missing or unreadable", r->path, path);
+	return (int)n;
+}
+
 int rf_gaps(struct rf_reader *r, const struct rf_gap **gaps,
 	    struct dl_err *err)
 {
-	hid_t t = rfs_gap_type();
-	int64_t n;
-
-	free(r->gaps);
-	n = read_table(r->file, RFP_GAPS, t, sizeof(struct rf_gap), (void **)&r->gaps);
-	H5Tclose(t);
+	int n = reload_records(r, RFP_GAPS, rfs_gap_type, sizeof(**gaps), (void **)&r->gaps, err);
 	*gaps = r->gaps;
-	if (n < 0)
-		return dl_fail(err, DL_EINVAL, "%s: /quality/gaps is missing or unreadable", r->path);
-	return (int)n;
+	return n;
 }
 
 int rf_events(struct rf_reader *r, const struct rf_event **events,
 	      struct dl_err *err)
 {
-	hid_t t = rfs_event_type();
-	int64_t n;
-
-	free(r->events);
-	n = read_table(r->file, RFP_EVENTS, t, sizeof(struct rf_event), (void **)&r->events);
-	H5Tclose(t);
+	int n = reload_records(r, RFP_EVENTS, rfs_event_type, sizeof(**events), (void **)&r->events, err);
 	*events = r->events;
-	if (n < 0)
-		return dl_fail(err, DL_EINVAL, "%s: /events is missing or unreadable", r->path);
-	return (int)n;
+	return n;
 }
 
 int rf_rejects(struct rf_reader *r, const struct rf_reject **rejects,
 	       struct dl_err *err)
 {
-	hid_t t = rfs_reject_type();
-	int64_t n;
-
-	free(r->rejects);
-	n = read_table(r->file, RFP_REJECTS, t, sizeof(struct rf_reject), (void **)&r->rejects);
-	H5Tclose(t);
+	int n = reload_records(r, RFP_REJECTS, rfs_reject_type, sizeof(**rejects), (void **)&r->rejects, err);
 	*rejects = r->rejects;
-	if (n < 0)
-		return dl_fail(err, DL_EINVAL, "%s: /quality/rejects is missing or unreadable", r->path);
-	return (int)n;
+	return n;
 }
 
 int rf_frame_counts(struct rf_reader *r, uint64_t counts[RF_FRAMES_NCAUSES],
