@@ -448,3 +448,59 @@ TEST(reader_errors_name_file_and_line)
 		imu_release(&d);
 	}
 }
+
+TEST(euler_orientation_equals_axis)
+{
+	static const char head[] =
+		"[imu]\nmass_kg = 5\ninertia_kg_m2 = 0.02,0,0, 0,0.025,0, 0,0,0.03\n"
+		"[isolators]\nk_axial_N_per_mm = 58\nk_radial_N_per_mm = 65\n"
+		"k_radial2_N_per_mm = 65\n";
+	static const char *orient[2] = { "axis = 0, 0, 1", "euler_zyx_deg = 30, -90, 0" };
+	double K[2][36];
+
+	for (int v = 0; v < 2; v++) {
+		char t[2048];
+		int len = snprintf(t, sizeof(t), "%s", head);
+		struct imu_desc d;
+		struct imodel *m;
+		for (int k = 0; k < 4; k++)
+			len += snprintf(t + len, sizeof(t) - (size_t)len,
+					"[isolator %d]\n%s\nposition_mm = %d, %d, %d\n", k + 1,
+					orient[v], k & 1 ? 90 : -90, k & 2 ? 80 : -70, 30 + 10 * k);
+		m = model_of(t, &d, 0);
+		ASSERT(m);
+		imodel_stiffness(m, K[v]);
+		imodel_destroy(m);
+		imu_release(&d);
+	}
+	for (int i = 0; i < 36; i++)
+		ASSERT_NEAR(K[1][i], K[0][i], 1e-9 * fabs(K[0][0]));
+}
+
+TEST(rewritten_description_round_trips)
+{
+	struct imu_desc d, o, r;
+	struct dl_err err = DL_ERR_INIT;
+	const char *out = test_path("moved.imu");
+	struct imodel *m = paper_model(&d, 0);
+
+	ASSERT(m);
+	imodel_destroy(m);
+	o = d;
+	o.iso[2].pos[0] = 0.0912345;
+	o.iso[5].pos[2] = -0.0333333;
+	ASSERT_INT(imu_write(&o, &d, out, "a header\nof two lines", false, &err), 0);
+	ASSERT_INT(imu_write(&o, &d, out, "again", false, &err), DL_EEXIST);
+	ASSERT_INT(imu_load(&r, out, &err), 0);
+	ASSERT_INT(r.n_isolators, d.n_isolators);
+	for (int j = 0; j < d.n_isolators; j++)
+		for (int a = 0; a < 3; a++)
+			ASSERT_NEAR(r.iso[j].pos[a], o.iso[j].pos[a], 1e-7);
+	ASSERT_NEAR(r.iso[2].pos[0], 0.0912345, 1e-7);
+	ASSERT(strstr(r.text, "; a header\n; of two lines\n") == r.text);
+	ASSERT(strstr(r.text, "; optimized, was 100.1000, -87.6000, -51.2000"));
+	ASSERT_INT(r.n_gyros, 3);
+	ASSERT_NEAR(r.gyro[1].k_dither, d.gyro[1].k_dither, 1e-9);
+	imu_release(&r);
+	imu_release(&d);
+}
