@@ -419,6 +419,9 @@ static int sub_frf(struct model_args *a, int argc, char **argv)
 	load(&d, argv[optind]);
 	m = build(&d, a);
 	nr = IMR_TABLE2 + imr_n_accel(&d);
+	if ((double)s.n * d.n_gyros * nr > 2e7)
+		usage_error(SUB, "%d lines x %d excitations x %d responses is more than 2e7 values; "
+			    "use a larger --step or a narrower band", s.n, d.n_gyros, nr);
 	H = run_sweep(&d, m, &s, a->quiet);
 	f = open_out(&of, a);
 	if (s.json)
