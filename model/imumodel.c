@@ -446,6 +446,8 @@ int imodel_solve(const struct imodel *m, double omega, int nrhs,
 	lapack_int ipiv[IMODEL_MAX_DOF];
 	double w2 = omega * omega;
 
+	/* K* and M are (complex) symmetric, so the row-major A is also its
+	 * column-major self; F and X are column-major n x nrhs. */
 	for (int i = 0; i < n * n; i++)
 		A[i] = m->Ks[i] - w2 * m->M[i];
 	if (X != F)
