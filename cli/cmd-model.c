@@ -39,6 +39,7 @@ const char cmd_model_usage[] =
 	"      --format csv|json  -o FILE   (default csv on stdout)\n"
 	"  peaks IMU [IMU2 ...]    Table 4: coupled peaks in dB at the in-system\n"
 	"                          dither resonances, and the change from the first\n"
+	"      --format text|json -o FILE   (default text on stdout)\n"
 	"  optimize IMU -o IMU-OPT minimise Eq. 28 over isolator coordinates\n"
 	"      --free LIST         e.g. x1-4,z1-8 (default: the paper's Section 4.2 set)\n"
 	"      --bounds VARS=LO:HI mm, repeatable (default: the paper's ranges)\n"
@@ -517,7 +518,7 @@ static void print_resonances(FILE *f, const struct imodel *m, const double *fr)
 	fputc('\n', f);
 }
 
-static void print_objective(FILE *f, const struct imodel *m, const char *path)
+static double objective_of(const struct imodel *m, const char *path)
 {
 	struct dcp_weights w = { 1, 1 };
 	struct dl_err err = DL_ERR_INIT;
@@ -525,22 +526,63 @@ static void print_objective(FILE *f, const struct imodel *m, const char *path)
 
 	if (dcp_objective(m, &w, &F, NULL, &err))
 		die("%s: %s", path, err.msg);
-	fprintf(f, "  objective Eq. 28 (beta1 = beta2 = 1): F = %.12g\n", F);
+	return F;
+}
+
+/* One file's Table 4 as a JSON object. */
+static void peaks_json(FILE *f, const struct imu_desc *d, const struct imodel *m,
+		       double pk[IMU_MAX_GYROS][IMU_MAX_GYROS], const double *fr, bool last)
+{
+	int pairs[IMU_MAX_GYROS * IMU_MAX_GYROS][2], n = table4_pairs(m, pairs);
+	char name[32];
+
+	fprintf(f, "    {\"imu\": ");
+	json_string(f, d->path);
+	fprintf(f, ", \"sha256\": \"%s\",\n     \"dither_resonances_Hz\": {", d->sha256);
+	for (int g = 0; g < imodel_ngyros(m); g++) {
+		fprintf(f, "%s", g ? ", " : "");
+		json_string(f, imodel_gyro(m, g)->name);
+		fprintf(f, ": %.6f", fr[g]);
+	}
+	fprintf(f, "},\n     \"coupled_peaks_dB\": {");
+	for (int k = 0; k < n; k++) {
+		dcp_peak_name(m, pairs[k][0], pairs[k][1], name, sizeof(name));
+		fprintf(f, "%s\"%s\": %.4f", k ? ", " : "", name, pk[pairs[k][0]][pairs[k][1]]);
+	}
+	fprintf(f, "},\n     \"direct_peaks_dB\": {");
+	for (int g = 0; g < imodel_ngyros(m); g++) {
+		fprintf(f, "%s", g ? ", " : "");
+		json_string(f, imodel_gyro(m, g)->name);
+		fprintf(f, ": %.4f", pk[g][g]);
+	}
+	fprintf(f, "},\n     \"objective_eq28\": %.12g}%s\n", objective_of(m, d->path), last ? "" : ",");
 }
 
 static int sub_peaks(struct model_args *a, int argc, char **argv)
 {
+	static const struct option own[] = {
+		{ "format", required_argument, NULL, O_FORMAT },
+	};
 	struct option opts[8];
 	double first[IMU_MAX_GYROS][IMU_MAX_GYROS], pk[IMU_MAX_GYROS][IMU_MAX_GYROS];
 	double fr[IMU_MAX_GYROS];
+	struct outfile of;
+	bool json = false;
 	int c, ng0 = -1;
+	FILE *f;
 
-	make_opts(opts, NULL, 0);
-	while ((c = getopt_long(argc, argv, "o:", opts, NULL)) != -1)
-		if (!common_opt(a, c) || c == 'o')
-			usage_error(SUB, "peaks: unknown option");
+	make_opts(opts, own, 1);
+	while ((c = getopt_long(argc, argv, "o:", opts, NULL)) != -1) {
+		if (common_opt(a, c))
+			continue;
+		if (c == O_FORMAT && (!strcmp(optarg, "json") || !strcmp(optarg, "text")))
+			json = !strcmp(optarg, "json");
+		else
+			usage_error(SUB, "peaks: unknown option (--format text|json, -o FILE)");
+	}
 	if (optind >= argc)
 		usage_error(SUB, "peaks needs at least one IMU file");
+	f = open_out(&of, a);
 	for (int k = optind; k < argc; k++) {
 		struct imu_desc d;
 		struct imodel *m;
@@ -552,18 +594,35 @@ static int sub_peaks(struct model_args *a, int argc, char **argv)
 		peaks_of(m, pk, fr, argv[k]);
 		if (k == optind) {
 			ng0 = imodel_ngyros(m);
-			printf("damping %s\n", damping_text(m));
-			print_table4_header(stdout, m);
+			if (json) {
+				fprintf(f, "{\n  \"provenance\": {\"ditherlab\": \"%s\", \"command\": ",
+					DITHERLAB_VERSION);
+				json_string(f, cli_command_line());
+				fprintf(f, "},\n  \"damping\": \"%s\",\n  \"unit\": \"dB re 1 rad/(N m), "
+					   "at the in-system dither resonances\",\n  \"files\": [\n",
+					imodel_paper_damping(m) ? "paper" : "per-element");
+			} else {
+				fprintf(f, "damping %s\n", damping_text(m));
+				print_table4_header(f, m);
+			}
 			memcpy(first, pk, sizeof(pk));
 		}
-		print_table4_row(stdout, m, argv[k], pk);
-		if (k > optind)
-			print_table4_change(stdout, m, first, pk);
-		print_resonances(stdout, m, fr);
-		print_objective(stdout, m, argv[k]);
+		if (json) {
+			peaks_json(f, &d, m, pk, fr, k == argc - 1);
+		} else {
+			print_table4_row(f, m, argv[k], pk);
+			if (k > optind)
+				print_table4_change(f, m, first, pk);
+			print_resonances(f, m, fr);
+			fprintf(f, "  objective Eq. 28 (beta1 = beta2 = 1): F = %.12g\n",
+				objective_of(m, argv[k]));
+		}
 		imodel_destroy(m);
 		imu_release(&d);
 	}
+	if (json)
+		fprintf(f, "  ]\n}\n");
+	close_out(f, &of, a);
 	return EXIT_OK;
 }
 

@@ -41,6 +41,20 @@ f = np.array(j["f_Hz"])[np.argmax(r["dB"])]
 assert abs(f - 491.5) <= 0.25, f
 EOF
 
+"$DITHERLAB" model peaks --format json "$B" "$A" -o "$T/peaks.json"
+check "peaks as JSON: the same numbers as the text table" "$PYTHON" - "$T/peaks.json" "$DITHERLAB" "$B" "$A" <<'EOF'
+import sys, json, subprocess
+j = json.load(open(sys.argv[1]))
+txt = subprocess.run([sys.argv[2], "model", "peaks", sys.argv[3], sys.argv[4]], check=True,
+                     capture_output=True, text=True).stdout.splitlines()
+names = txt[1].split()[4:]
+for f, line in zip(j["files"], [l for l in txt if l.startswith(("/", "t")) and "change" not in l]):
+    vals = dict(zip(names, map(float, line.split()[1:])))
+    for k, v in vals.items():
+        assert abs(f["coupled_peaks_dB"][k] - v) < 0.006, (k, v)
+assert len(j["files"]) == 2 and j["damping"] == "per-element"
+EOF
+
 # A skewed redundant layout: 4 gyros on a cone, not along the axes.
 "$PYTHON" - "$B" "$T/skew.imu" <<'EOF'
 import re, sys, math
