@@ -1,0 +1,1300 @@
+/*
+ * dbc.c - DBC reader: a small tokenizer over the whole text (strings may
+ * span lines, as CM_ comments do), one parser function per statement kind
+ * that ditherlab uses, and a skipper for the rest.  Signal layouts are
+ * checked against the message size and turned into (first byte, byte
+ * count, shift) so that extraction is a few loads and shifts, not a loop
+ * over bits: the importer decodes millions of 24-bit samples per second.
+ */
+#include "dbc.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* ------------------------------------------------------------ storage */
+
+struct attr_def {
+	char *name;
+	enum dbc_obj obj;
+	bool is_enum;
+	int n_enums;
+	char **enums;
+	char *def;             /* BA_DEF_DEF_ value, or NULL */
+};
+
+struct attr_val {
+	int def;
+	enum dbc_obj obj;
+	int msg, sig;          /* indices, -1 when not applicable */
+	char *node;            /* BU_/EV_ name */
+	char *value;
+};
+
+struct msg_key {
+	uint32_t key;          /* id | extended << 31 */
+	int index;
+};
+
+struct dbc {
+	int n_msgs, cap_msgs;
+	struct dbc_message *msgs;
+	int n_defs, cap_defs;
+	struct attr_def *defs;
+	int n_vals, cap_vals;
+	struct attr_val *vals;
+	struct msg_key *keys;  /* sorted, for dbc_find_message */
+	char *comment;
+};
+
+/* ------------------------------------------------------------ tokenizer */
+
+enum tok_type { T_EOF, T_IDENT, T_NUM, T_STR, T_PUNCT };
+
+struct tok {
+	enum tok_type type;
+	const char *s;
+	size_t n;
+	int line;
+	bool bol;              /* first token on its line */
+	bool indented;         /* ... and preceded by white space */
+};
+
+struct lexer {
+	const char *p, *end;
+	int line;
+	bool bol, indented;
+	struct tok cur;
+	bool have;
+	const char *name;
+	struct dl_err *err;
+};
+
+static int lex_fail(struct lexer *lx, int line, const char *fmt, ...)
+	__attribute__((format(printf, 3, 4)));
+
+static int lex_fail(struct lexer *lx, int line, const char *fmt, ...)
+{
+	char buf[768];
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(buf, sizeof(buf), fmt, ap);
+	va_end(ap);
+	return dl_fail(lx->err, DL_EINVAL, "%s:%d: %s", lx->name, line, buf);
+}
+
+static bool is_ident_start(int c) { return isalpha(c) || c == '_'; }
+static bool is_ident_char(int c) { return isalnum(c) || c == '_'; }
+
+static const char *scan_number(const char *p, const char *end)
+{
+	while (p < end && isdigit((unsigned char)*p))
+		p++;
+	if (p < end && *p == '.') {
+		p++;
+		while (p < end && isdigit((unsigned char)*p))
+			p++;
+	}
+	if (p < end && (*p == 'e' || *p == 'E')) {
+		const char *q = p + 1;
+		if (q < end && (*q == '+' || *q == '-'))
+			q++;
+		if (q < end && isdigit((unsigned char)*q)) {
+			while (q < end && isdigit((unsigned char)*q))
+				q++;
+			p = q;
+		}
+	}
+	return p;
+}
+
+/* Reads the next token into lx->cur.  Returns 0 / DL_EINVAL for an
+ * unterminated string. */
+static int lex_read(struct lexer *lx)
+{
+	const char *p = lx->p;
+	while (p < lx->end) {
+		if (*p == '\n') {
+			lx->line++;
+			lx->bol = true;
+			lx->indented = false;
+		} else if (*p == ' ' || *p == '\t' || *p == '\r' || *p == '\f' ||
+			   *p == '\v') {
+			if (lx->bol)
+				lx->indented = true;
+		} else {
+			break;
+		}
+		p++;
+	}
+	struct tok *t = &lx->cur;
+	t->line = lx->line;
+	t->bol = lx->bol;
+	t->indented = lx->indented;
+	t->s = p;
+	lx->bol = false;
+	if (p >= lx->end) {
+		t->type = T_EOF;
+		t->n = 0;
+		lx->p = p;
+		return 0;
+	}
+	unsigned char c = (unsigned char)*p;
+	if (is_ident_start(c)) {
+		const char *q = p + 1;
+		while (q < lx->end && is_ident_char((unsigned char)*q))
+			q++;
+		t->type = T_IDENT;
+		t->n = (size_t)(q - p);
+	} else if (isdigit(c) ||
+		   (c == '.' && p + 1 < lx->end && isdigit((unsigned char)p[1]))) {
+		const char *q = scan_number(p, lx->end);
+		t->type = T_NUM;
+		t->n = (size_t)(q - p);
+	} else if (c == '"') {
+		const char *q = p + 1;
+		int line = lx->line;
+		while (q < lx->end && *q != '"') {
+			if (*q == '\\' && q + 1 < lx->end)
+				q++;
+			if (*q == '\n')
+				lx->line++;
+			q++;
+		}
+		if (q >= lx->end)
+			return lex_fail(lx, line, "string is not terminated");
+		t->type = T_STR;
+		t->s = p + 1;
+		t->n = (size_t)(q - p - 1);
+		p = q;          /* the closing quote is consumed below */
+		t->line = line;
+		lx->p = p + 1;
+		return 0;
+	} else {
+		t->type = T_PUNCT;
+		t->n = 1;
+	}
+	lx->p = p + t->n;
+	return 0;
+}
+
+static int peek(struct lexer *lx, struct tok **t)
+{
+	if (!lx->have) {
+		int rc = lex_read(lx);
+		if (rc)
+			return rc;
+		lx->have = true;
+	}
+	*t = &lx->cur;
+	return 0;
+}
+
+static int next(struct lexer *lx, struct tok *out)
+{
+	struct tok *t;
+	int rc = peek(lx, &t);
+	if (rc)
+		return rc;
+	*out = *t;
+	lx->have = false;
+	return 0;
+}
+
+static bool tok_is(const struct tok *t, const char *s)
+{
+	return t->n == strlen(s) && !memcmp(t->s, s, t->n);
+}
+
+static bool tok_punct(const struct tok *t, char c)
+{
+	return t->type == T_PUNCT && t->s[0] == c;
+}
+
+static const char *tok_desc(const struct tok *t, char *buf, size_t n)
+{
+	if (t->type == T_EOF)
+		return "end of file";
+	snprintf(buf, n, "'%.*s'", (int)(t->n > 40 ? 40 : t->n), t->s);
+	return buf;
+}
+
+static int expect_punct(struct lexer *lx, char c, const char *what)
+{
+	struct tok t;
+	char b[64];
+	int rc = next(lx, &t);
+	if (rc)
+		return rc;
+	if (!tok_punct(&t, c))
+		return lex_fail(lx, t.line, "%s: expected '%c', got %s", what, c,
+				tok_desc(&t, b, sizeof(b)));
+	return 0;
+}
+
+static int expect_ident(struct lexer *lx, char *out, size_t n,
+			const char *what)
+{
+	struct tok t;
+	char b[64];
+	int rc = next(lx, &t);
+	if (rc)
+		return rc;
+	if (t.type != T_IDENT)
+		return lex_fail(lx, t.line, "%s: expected a name, got %s", what,
+				tok_desc(&t, b, sizeof(b)));
+	if (t.n >= n)
+		return lex_fail(lx, t.line, "%s: name '%.40s...' is longer than %zu characters",
+				what, t.s, n - 1);
+	memcpy(out, t.s, t.n);
+	out[t.n] = 0;
+	return 0;
+}
+
+/* Unescaped copy of a string token. */
+static char *tok_strdup(const struct tok *t)
+{
+	char *s = dl_malloc(t->n + 1), *o = s;
+	for (size_t i = 0; i < t->n; i++) {
+		if (t->s[i] == '\\' && i + 1 < t->n)
+			i++;
+		*o++ = t->s[i];
+	}
+	*o = 0;
+	return s;
+}
+
+static int expect_string(struct lexer *lx, char **out, const char *what)
+{
+	struct tok t;
+	char b[64];
+	int rc = next(lx, &t);
+	if (rc)
+		return rc;
+	if (t.type != T_STR)
+		return lex_fail(lx, t.line, "%s: expected a quoted string, got %s",
+				what, tok_desc(&t, b, sizeof(b)));
+	*out = tok_strdup(&t);
+	return 0;
+}
+
+/* A number with an optional sign: the sign is a separate token. */
+static int expect_number(struct lexer *lx, double *v, char *text, size_t n,
+			 const char *what)
+{
+	struct tok t;
+	char b[64], buf[80];
+	int rc = next(lx, &t);
+	bool neg = false;
+	if (rc)
+		return rc;
+	if (tok_punct(&t, '-') || tok_punct(&t, '+')) {
+		neg = t.s[0] == '-';
+		if ((rc = next(lx, &t)))
+			return rc;
+	}
+	if (t.type != T_NUM || t.n >= sizeof(buf) - 2)
+		return lex_fail(lx, t.line, "%s: expected a number, got %s", what,
+				tok_desc(&t, b, sizeof(b)));
+	snprintf(buf, sizeof(buf), "%s%.*s", neg ? "-" : "", (int)t.n, t.s);
+	*v = strtod(buf, NULL);
+	if (text)
+		dl_strlcpy(text, buf, n);
+	return 0;
+}
+
+/* A non-negative integer that fits in 32 bits (IDs, sizes, bit numbers). */
+static int expect_uint(struct lexer *lx, uint64_t max, uint64_t *v,
+		       const char *what)
+{
+	struct tok t;
+	char b[64];
+	int rc = next(lx, &t);
+	if (rc)
+		return rc;
+	if (t.type != T_NUM)
+		return lex_fail(lx, t.line, "%s: expected an integer, got %s", what,
+				tok_desc(&t, b, sizeof(b)));
+	uint64_t x = 0;
+	for (size_t i = 0; i < t.n; i++) {
+		if (!isdigit((unsigned char)t.s[i]))
+			return lex_fail(lx, t.line, "%s: %.*s is not an integer",
+					what, (int)t.n, t.s);
+		x = x * 10 + (uint64_t)(t.s[i] - '0');
+		if (x > max)
+			return lex_fail(lx, t.line, "%s: %.*s is out of range (max %llu)",
+					what, (int)t.n, t.s, (unsigned long long)max);
+	}
+	*v = x;
+	return 0;
+}
+
+/* Skips the rest of a statement: up to and including ';', or up to the
+ * next line that starts with a keyword. */
+static bool looks_like_keyword(const struct tok *t)
+{
+	if (t->type != T_IDENT || !t->bol)
+		return false;
+	if (tok_is(t, "VERSION"))
+		return true;
+	for (size_t i = 0; i < t->n; i++)
+		if (!isupper((unsigned char)t->s[i]) && t->s[i] != '_')
+			return false;
+	return t->s[t->n - 1] == '_';
+}
+
+static int skip_statement(struct lexer *lx)
+{
+	struct tok *t;
+	int rc;
+	for (;;) {
+		if ((rc = peek(lx, &t)))
+			return rc;
+		if (t->type == T_EOF || looks_like_keyword(t))
+			return 0;
+		lx->have = false;
+		if (tok_punct(t, ';'))
+			return 0;
+	}
+}
+
+/* Skips tokens until the next token at the start of a line. */
+static int skip_line(struct lexer *lx, bool stop_at_unindented_only)
+{
+	struct tok *t;
+	int rc;
+	for (;;) {
+		if ((rc = peek(lx, &t)))
+			return rc;
+		if (t->type == T_EOF)
+			return 0;
+		if (t->bol && (!stop_at_unindented_only || !t->indented))
+			return 0;
+		lx->have = false;
+	}
+}
+
+static int end_statement(struct lexer *lx, const char *what)
+{
+	return expect_punct(lx, ';', what);
+}
+
+/* ------------------------------------------------------------ parsing */
+
+struct parser {
+	struct lexer lx;
+	struct dbc *db;
+	int cur_msg;           /* message that SG_ lines belong to, or -1 */
+};
+
+static void *grow(void *p, int *cap, int need, size_t size)
+{
+	if (need <= *cap)
+		return p;
+	int n = *cap ? *cap * 2 : 16;
+	while (n < need)
+		n *= 2;
+	*cap = n;
+	return dl_realloc(p, (size_t)n * size);
+}
+
+static int find_msg_index(const struct dbc *db, uint64_t file_id)
+{
+	uint32_t id = (uint32_t)(file_id & 0x1FFFFFFFu);
+	bool ext = (file_id & 0x80000000u) != 0;
+	for (int i = 0; i < db->n_msgs; i++)
+		if (db->msgs[i].id == id && db->msgs[i].extended == ext)
+			return i;
+	return -1;
+}
+
+/* Message id then signal name, as in CM_ SG_, VAL_, SIG_VALTYPE_, BA_. */
+static int parse_msg_ref(struct parser *ps, const char *what, int *mi)
+{
+	uint64_t id;
+	struct tok *t;
+	int rc = peek(&ps->lx, &t);
+	int line = rc ? 0 : t->line;
+	if (rc || (rc = expect_uint(&ps->lx, 0xFFFFFFFFu, &id, what)))
+		return rc;
+	*mi = find_msg_index(ps->db, id);
+	if (*mi < 0)
+		return lex_fail(&ps->lx, line, "%s refers to message %llu, which is not defined by a BO_ line",
+				what, (unsigned long long)id);
+	return 0;
+}
+
+static int parse_sig_ref(struct parser *ps, const char *what, int *mi,
+			 int *si)
+{
+	char name[DBC_NAME_LEN];
+	int rc = parse_msg_ref(ps, what, mi);
+	int line = ps->lx.cur.line;
+	if (rc || (rc = expect_ident(&ps->lx, name, sizeof(name), what)))
+		return rc;
+	struct dbc_message *m = &ps->db->msgs[*mi];
+	for (int i = 0; i < m->n_signals; i++)
+		if (!strcmp(m->sig[i].name, name)) {
+			*si = i;
+			return 0;
+		}
+	return lex_fail(&ps->lx, line, "%s refers to signal %s, which message %s does not have",
+			what, name, m->name);
+}
+
+static int parse_bo(struct parser *ps, int line)
+{
+	struct dbc *db = ps->db;
+	uint64_t id, size;
+	int rc;
+	struct dbc_message m = { 0 };
+	m.line = line;
+	m.mux_switch = -1;
+	if ((rc = expect_uint(&ps->lx, 0xFFFFFFFFu, &id, "BO_")) ||
+	    (rc = expect_ident(&ps->lx, m.name, sizeof(m.name), "BO_")) ||
+	    (rc = expect_punct(&ps->lx, ':', "BO_")) ||
+	    (rc = expect_uint(&ps->lx, 0xFFFF, &size, "BO_ size")))
+		return rc;
+	struct tok *t;
+	if ((rc = peek(&ps->lx, &t)))
+		return rc;
+	if (t->type == T_IDENT && !t->bol &&
+	    (rc = expect_ident(&ps->lx, m.transmitter, sizeof(m.transmitter),
+			       "BO_ transmitter")))
+		return rc;
+	m.extended = (id & 0x80000000u) != 0;
+	m.id = (uint32_t)(id & 0x1FFFFFFFu);
+	if (!m.extended && m.id > 0x7FF)
+		return lex_fail(&ps->lx, line, "BO_ %s: standard ID 0x%X is above 0x7FF (set bit 31 for an extended ID)",
+				m.name, m.id);
+	if (!m.extended && (id & 0x60000000u))
+		return lex_fail(&ps->lx, line, "BO_ %s: ID %llu has flag bits set",
+				m.name, (unsigned long long)id);
+	if (size > DBC_MAX_PAYLOAD)
+		return lex_fail(&ps->lx, line, "BO_ %s: size %llu bytes is more than 64",
+				m.name, (unsigned long long)size);
+	m.size = (int)size;
+	if (!strcmp(m.name, "VECTOR__INDEPENDENT_SIG_MSG")) {
+		/* pseudo-message holding unused signals: parse its SG_ lines
+		 * into nothing */
+		ps->cur_msg = -2;
+		return 0;
+	}
+	if (find_msg_index(db, id) >= 0)
+		return lex_fail(&ps->lx, line, "BO_ %s: ID %llu is defined twice",
+				m.name, (unsigned long long)id);
+	db->msgs = grow(db->msgs, &db->cap_msgs, db->n_msgs + 1, sizeof(m));
+	db->msgs[db->n_msgs] = m;
+	ps->cur_msg = db->n_msgs++;
+	return 0;
+}
+
+static int parse_mux_indicator(struct parser *ps, const struct tok *t,
+			       struct dbc_signal *s)
+{
+	if (tok_is(t, "M")) {
+		s->mux_switch = true;
+		return 0;
+	}
+	if (t->n >= 2 && t->s[0] == 'm' && isdigit((unsigned char)t->s[1])) {
+		size_t i = 1;
+		int64_t v = 0;
+		while (i < t->n && isdigit((unsigned char)t->s[i]) && v < (1LL << 40))
+			v = v * 10 + (t->s[i++] - '0');
+		if (i == t->n || (i + 1 == t->n && t->s[i] == 'M')) {
+			s->mux_value = v;
+			s->mux_switch = i + 1 == t->n;
+			return 0;
+		}
+	}
+	return lex_fail(&ps->lx, t->line, "SG_ %s: '%.*s' is not a multiplexer indicator (M, mN or mNM)",
+			s->name, (int)t->n, t->s);
+}
+
+/* The receivers: names separated by commas, up to the end of the line. */
+static int parse_receivers(struct parser *ps, struct dbc_signal *s)
+{
+	char buf[1024] = "";
+	size_t len = 0;
+	struct tok *t;
+	int rc;
+	for (;;) {
+		if ((rc = peek(&ps->lx, &t)))
+			return rc;
+		if (t->type == T_EOF || t->bol)
+			break;
+		if (t->type == T_IDENT && len + t->n + 2 < sizeof(buf)) {
+			if (len)
+				buf[len++] = ',';
+			memcpy(buf + len, t->s, t->n);
+			len += t->n;
+			buf[len] = 0;
+		} else if (!tok_punct(t, ',') && t->type != T_IDENT) {
+			return lex_fail(&ps->lx, t->line, "SG_ %s: unexpected '%.*s' in the receiver list",
+					s->name, (int)(t->n > 20 ? 20 : t->n), t->s);
+		}
+		ps->lx.have = false;
+	}
+	s->receivers = dl_strdup(buf);
+	return 0;
+}
+
+static int parse_sg(struct parser *ps, int line)
+{
+	struct dbc_signal s = { 0 };
+	struct tok t, *pt;
+	uint64_t start, len, order;
+	char *unit = NULL;
+	int rc;
+	s.line = line;
+	s.mux_value = -1;
+	if (ps->cur_msg == -1)
+		return lex_fail(&ps->lx, line, "SG_ outside a message (no BO_ line before it)");
+	if ((rc = expect_ident(&ps->lx, s.name, sizeof(s.name), "SG_")) ||
+	    (rc = peek(&ps->lx, &pt)))
+		return rc;
+	if (pt->type == T_IDENT) {
+		if ((rc = next(&ps->lx, &t)) ||
+		    (rc = parse_mux_indicator(ps, &t, &s)))
+			return rc;
+	}
+	if ((rc = expect_punct(&ps->lx, ':', "SG_")) ||
+	    (rc = expect_uint(&ps->lx, 511, &start, "SG_ start bit")) ||
+	    (rc = expect_punct(&ps->lx, '|', "SG_")) ||
+	    (rc = expect_uint(&ps->lx, 64, &len, "SG_ length")) ||
+	    (rc = expect_punct(&ps->lx, '@', "SG_")) ||
+	    (rc = expect_uint(&ps->lx, 1, &order, "SG_ byte order")))
+		return rc;
+	if ((rc = next(&ps->lx, &t)))
+		return rc;
+	if (!tok_punct(&t, '+') && !tok_punct(&t, '-'))
+		return lex_fail(&ps->lx, t.line, "SG_ %s: expected '+' or '-' after the byte order",
+				s.name);
+	s.is_signed = t.s[0] == '-';
+	if ((rc = expect_punct(&ps->lx, '(', "SG_")) ||
+	    (rc = expect_number(&ps->lx, &s.factor, NULL, 0, "SG_ factor")) ||
+	    (rc = expect_punct(&ps->lx, ',', "SG_")) ||
+	    (rc = expect_number(&ps->lx, &s.offset, NULL, 0, "SG_ offset")) ||
+	    (rc = expect_punct(&ps->lx, ')', "SG_")) ||
+	    (rc = expect_punct(&ps->lx, '[', "SG_")) ||
+	    (rc = expect_number(&ps->lx, &s.min, NULL, 0, "SG_ minimum")) ||
+	    (rc = expect_punct(&ps->lx, '|', "SG_")) ||
+	    (rc = expect_number(&ps->lx, &s.max, NULL, 0, "SG_ maximum")) ||
+	    (rc = expect_punct(&ps->lx, ']', "SG_")) ||
+	    (rc = expect_string(&ps->lx, &unit, "SG_ unit")))
+		return rc;
+	dl_strlcpy(s.unit, unit, sizeof(s.unit));
+	free(unit);
+	if (len == 0)
+		return lex_fail(&ps->lx, line, "SG_ %s: length 0", s.name);
+	s.start = (int)start;
+	s.length = (int)len;
+	s.big_endian = order == 0;
+	if ((rc = parse_receivers(ps, &s)))
+		return rc;
+	if (ps->cur_msg == -2) {
+		free(s.receivers);
+		return 0;
+	}
+	struct dbc_message *m = &ps->db->msgs[ps->cur_msg];
+	if (dbc_message_signal(m, s.name)) {
+		free(s.receivers);
+		return lex_fail(&ps->lx, line, "SG_ %s: defined twice in message %s",
+				s.name, m->name);
+	}
+	m->sig = dl_realloc(m->sig, (size_t)(m->n_signals + 1) * sizeof(s));
+	m->sig[m->n_signals++] = s;
+	return 0;
+}
+
+static int parse_cm(struct parser *ps)
+{
+	struct tok t;
+	char name[DBC_NAME_LEN];
+	char **dst = NULL, *text = NULL;
+	int mi, si, rc;
+	struct tok *pt;
+	if ((rc = peek(&ps->lx, &pt)))
+		return rc;
+	if (pt->type == T_STR) {
+		dst = &ps->db->comment;
+	} else {
+		if ((rc = next(&ps->lx, &t)))
+			return rc;
+		if (tok_is(&t, "BO_")) {
+			if ((rc = parse_msg_ref(ps, "CM_ BO_", &mi)))
+				return rc;
+			dst = &ps->db->msgs[mi].comment;
+		} else if (tok_is(&t, "SG_")) {
+			if ((rc = parse_sig_ref(ps, "CM_ SG_", &mi, &si)))
+				return rc;
+			dst = &ps->db->msgs[mi].sig[si].comment;
+		} else if (tok_is(&t, "BU_") || tok_is(&t, "EV_")) {
+			if ((rc = expect_ident(&ps->lx, name, sizeof(name), "CM_")))
+				return rc;
+		} else {
+			return lex_fail(&ps->lx, t.line, "CM_: expected BU_, BO_, SG_, EV_ or a string");
+		}
+	}
+	if ((rc = expect_string(&ps->lx, &text, "CM_")))
+		return rc;
+	if (dst) {
+		free(*dst);
+		*dst = text;
+	} else {
+		free(text);
+	}
+	return end_statement(&ps->lx, "CM_");
+}
+
+static enum dbc_obj obj_kind(const struct tok *t, bool *ok)
+{
+	*ok = true;
+	if (tok_is(t, "BU_"))
+		return DBC_OBJ_NODE;
+	if (tok_is(t, "BO_"))
+		return DBC_OBJ_MSG;
+	if (tok_is(t, "SG_"))
+		return DBC_OBJ_SIG;
+	if (tok_is(t, "EV_"))
+		return DBC_OBJ_ENV;
+	*ok = false;
+	return DBC_OBJ_NET;
+}
+
+static int find_def(const struct dbc *db, const char *name)
+{
+	for (int i = 0; i < db->n_defs; i++)
+		if (!strcmp(db->defs[i].name, name))
+			return i;
+	return -1;
+}
+
+static int parse_ba_def(struct parser *ps, int line)
+{
+	struct attr_def d = { 0 };
+	struct tok t, *pt;
+	char type[16];
+	bool ok;
+	int rc;
+	if ((rc = peek(&ps->lx, &pt)))
+		return rc;
+	if (pt->type == T_IDENT) {
+		d.obj = obj_kind(pt, &ok);
+		if (!ok)
+			return lex_fail(&ps->lx, pt->line, "BA_DEF_: unknown object type '%.*s'",
+					(int)pt->n, pt->s);
+		ps->lx.have = false;
+	}
+	if ((rc = expect_string(&ps->lx, &d.name, "BA_DEF_")))
+		return rc;
+	if ((rc = expect_ident(&ps->lx, type, sizeof(type), "BA_DEF_ type")))
+		goto fail;
+	if (!strcmp(type, "ENUM")) {
+		d.is_enum = true;
+		for (;;) {
+			if ((rc = next(&ps->lx, &t)))
+				goto fail;
+			if (tok_punct(&t, ';'))
+				break;
+			if (tok_punct(&t, ','))
+				continue;
+			if (t.type != T_STR) {
+				rc = lex_fail(&ps->lx, t.line, "BA_DEF_ %s: expected an enum label", d.name);
+				goto fail;
+			}
+			d.enums = dl_realloc(d.enums, (size_t)(d.n_enums + 1) * sizeof(char *));
+			d.enums[d.n_enums++] = tok_strdup(&t);
+		}
+	} else if (!strcmp(type, "INT") || !strcmp(type, "HEX") ||
+		   !strcmp(type, "FLOAT") || !strcmp(type, "STRING")) {
+		if ((rc = skip_statement(&ps->lx)))
+			goto fail;
+	} else {
+		rc = lex_fail(&ps->lx, line, "BA_DEF_ %s: unknown type %s", d.name, type);
+		goto fail;
+	}
+	if (find_def(ps->db, d.name) >= 0) {
+		rc = lex_fail(&ps->lx, line, "BA_DEF_ %s: defined twice", d.name);
+		goto fail;
+	}
+	ps->db->defs = grow(ps->db->defs, &ps->db->cap_defs, ps->db->n_defs + 1,
+			    sizeof(d));
+	ps->db->defs[ps->db->n_defs++] = d;
+	return 0;
+fail:
+	free(d.name);
+	for (int i = 0; i < d.n_enums; i++)
+		free(d.enums[i]);
+	free(d.enums);
+	return rc;
+}
+
+/* An attribute value: a string or a number (kept as text). */
+static int parse_attr_value(struct parser *ps, char **out, const char *what)
+{
+	struct tok *pt;
+	char text[80];
+	double v;
+	int rc = peek(&ps->lx, &pt);
+	if (rc)
+		return rc;
+	if (pt->type == T_STR)
+		return expect_string(&ps->lx, out, what);
+	if ((rc = expect_number(&ps->lx, &v, text, sizeof(text), what)))
+		return rc;
+	*out = dl_strdup(text);
+	return 0;
+}
+
+static int parse_ba_def_def(struct parser *ps, int line)
+{
+	char *name = NULL, *value = NULL;
+	int rc;
+	if ((rc = expect_string(&ps->lx, &name, "BA_DEF_DEF_")))
+		return rc;
+	if ((rc = parse_attr_value(ps, &value, "BA_DEF_DEF_")) ||
+	    (rc = end_statement(&ps->lx, "BA_DEF_DEF_")))
+		goto out;
+	int d = find_def(ps->db, name);
+	if (d < 0) {
+		rc = lex_fail(&ps->lx, line, "BA_DEF_DEF_ %s: attribute has no BA_DEF_", name);
+		goto out;
+	}
+	free(ps->db->defs[d].def);
+	ps->db->defs[d].def = value;
+	value = NULL;
+out:
+	free(name);
+	free(value);
+	return rc;
+}
+
+static int parse_ba(struct parser *ps, int line)
+{
+	struct attr_val a = { .msg = -1, .sig = -1 };
+	char *name = NULL, node[DBC_NAME_LEN];
+	struct tok *pt;
+	bool ok;
+	int rc;
+	if ((rc = expect_string(&ps->lx, &name, "BA_")) ||
+	    (rc = peek(&ps->lx, &pt)))
+		goto out;
+	a.obj = DBC_OBJ_NET;
+	if (pt->type == T_IDENT) {
+		a.obj = obj_kind(pt, &ok);
+		if (!ok) {
+			rc = lex_fail(&ps->lx, pt->line, "BA_ %s: unknown object type '%.*s'",
+				      name, (int)pt->n, pt->s);
+			goto out;
+		}
+		ps->lx.have = false;
+		if (a.obj == DBC_OBJ_MSG)
+			rc = parse_msg_ref(ps, "BA_ BO_", &a.msg);
+		else if (a.obj == DBC_OBJ_SIG)
+			rc = parse_sig_ref(ps, "BA_ SG_", &a.msg, &a.sig);
+		else if (!(rc = expect_ident(&ps->lx, node, sizeof(node), "BA_")))
+			a.node = dl_strdup(node);
+		if (rc)
+			goto out;
+	}
+	if ((rc = parse_attr_value(ps, &a.value, "BA_")) ||
+	    (rc = end_statement(&ps->lx, "BA_")))
+		goto out;
+	a.def = find_def(ps->db, name);
+	if (a.def < 0) {
+		rc = lex_fail(&ps->lx, line, "BA_ %s: attribute has no BA_DEF_", name);
+		goto out;
+	}
+	ps->db->vals = grow(ps->db->vals, &ps->db->cap_vals, ps->db->n_vals + 1,
+			    sizeof(a));
+	ps->db->vals[ps->db->n_vals++] = a;
+	a.node = a.value = NULL;
+out:
+	free(name);
+	free(a.node);
+	free(a.value);
+	return rc;
+}
+
+static int parse_val(struct parser *ps)
+{
+	struct tok *pt;
+	int mi, si, rc;
+	if ((rc = peek(&ps->lx, &pt)))
+		return rc;
+	if (pt->type != T_NUM)          /* environment variable values */
+		return skip_statement(&ps->lx);
+	if ((rc = parse_sig_ref(ps, "VAL_", &mi, &si)))
+		return rc;
+	struct dbc_signal *s = &ps->db->msgs[mi].sig[si];
+	for (;;) {
+		double v;
+		char *text;
+		if ((rc = peek(&ps->lx, &pt)))
+			return rc;
+		if (tok_punct(pt, ';')) {
+			ps->lx.have = false;
+			return 0;
+		}
+		if ((rc = expect_number(&ps->lx, &v, NULL, 0, "VAL_")) ||
+		    (rc = expect_string(&ps->lx, &text, "VAL_")))
+			return rc;
+		s->values = dl_realloc(s->values, (size_t)(s->n_values + 1) * sizeof(*s->values));
+		s->values[s->n_values].value = (int64_t)v;
+		s->values[s->n_values++].text = text;
+	}
+}
+
+static int parse_sig_valtype(struct parser *ps)
+{
+	struct tok *pt;
+	uint64_t v;
+	int mi, si, rc;
+	if ((rc = parse_sig_ref(ps, "SIG_VALTYPE_", &mi, &si)) ||
+	    (rc = peek(&ps->lx, &pt)))
+		return rc;
+	if (tok_punct(pt, ':'))
+		ps->lx.have = false;
+	if ((rc = expect_uint(&ps->lx, 2, &v, "SIG_VALTYPE_")))
+		return rc;
+	ps->db->msgs[mi].sig[si].valtype = (enum dbc_valtype)v;
+	return end_statement(&ps->lx, "SIG_VALTYPE_");
+}
+
+static int parse_sg_mul_val(struct parser *ps)
+{
+	struct tok *pt;
+	int mi, si, rc;
+	if ((rc = parse_sig_ref(ps, "SG_MUL_VAL_", &mi, &si)))
+		return rc;
+	struct dbc_signal *s = &ps->db->msgs[mi].sig[si];
+	if ((rc = expect_ident(&ps->lx, s->mux_switch_name,
+			       sizeof(s->mux_switch_name), "SG_MUL_VAL_")))
+		return rc;
+	for (;;) {
+		uint64_t lo, hi;
+		if ((rc = peek(&ps->lx, &pt)))
+			return rc;
+		if (tok_punct(pt, ';')) {
+			ps->lx.have = false;
+			return 0;
+		}
+		if (tok_punct(pt, ',')) {
+			ps->lx.have = false;
+			continue;
+		}
+		if ((rc = expect_uint(&ps->lx, UINT64_MAX / 10, &lo, "SG_MUL_VAL_")) ||
+		    (rc = expect_punct(&ps->lx, '-', "SG_MUL_VAL_")) ||
+		    (rc = expect_uint(&ps->lx, UINT64_MAX / 10, &hi, "SG_MUL_VAL_")))
+			return rc;
+		s->mux_ranges = dl_realloc(s->mux_ranges,
+					   (size_t)(s->n_mux_ranges + 1) * sizeof(*s->mux_ranges));
+		s->mux_ranges[s->n_mux_ranges].lo = lo;
+		s->mux_ranges[s->n_mux_ranges++].hi = hi;
+	}
+}
+
+static int parse_statement(struct parser *ps, const struct tok *kw)
+{
+	struct lexer *lx = &ps->lx;
+	char *s = NULL;
+	int rc;
+	if (tok_is(kw, "BO_"))
+		return parse_bo(ps, kw->line);
+	if (tok_is(kw, "SG_"))
+		return parse_sg(ps, kw->line);
+	ps->cur_msg = -1;
+	if (tok_is(kw, "VERSION")) {
+		if ((rc = expect_string(lx, &s, "VERSION")))
+			return rc;
+		free(s);
+		return 0;
+	}
+	if (tok_is(kw, "NS_"))
+		return skip_line(lx, true);
+	if (tok_is(kw, "BS_") || tok_is(kw, "BU_"))
+		return skip_line(lx, false);
+	if (tok_is(kw, "CM_"))
+		return parse_cm(ps);
+	if (tok_is(kw, "BA_DEF_"))
+		return parse_ba_def(ps, kw->line);
+	if (tok_is(kw, "BA_DEF_DEF_"))
+		return parse_ba_def_def(ps, kw->line);
+	if (tok_is(kw, "BA_"))
+		return parse_ba(ps, kw->line);
+	if (tok_is(kw, "VAL_"))
+		return parse_val(ps);
+	if (tok_is(kw, "SIG_VALTYPE_"))
+		return parse_sig_valtype(ps);
+	if (tok_is(kw, "SG_MUL_VAL_"))
+		return parse_sg_mul_val(ps);
+	if (kw->n && kw->s[kw->n - 1] == '_')
+		return skip_statement(lx);   /* VAL_TABLE_, EV_, BO_TX_BU_, ... */
+	return lex_fail(lx, kw->line, "'%.*s' is not a DBC keyword",
+			(int)(kw->n > 40 ? 40 : kw->n), kw->s);
+}
+
+/* ------------------------------------------------------------ checking */
+
+static bool valid_fd_size(int n)
+{
+	return n <= 8 || n == 12 || n == 16 || n == 20 || n == 24 || n == 32 ||
+	       n == 48 || n == 64;
+}
+
+static int layout_signal(struct parser *ps, const struct dbc_message *m,
+			 struct dbc_signal *s)
+{
+	int bits = 8 * m->size;
+	if (s->valtype == DBC_FLOAT32 && s->length != 32)
+		return lex_fail(&ps->lx, s->line, "SG_ %s: float signal is %d bits, not 32",
+				s->name, s->length);
+	if (s->valtype == DBC_FLOAT64 && s->length != 64)
+		return lex_fail(&ps->lx, s->line, "SG_ %s: double signal is %d bits, not 64",
+				s->name, s->length);
+	if (s->big_endian) {
+		int msb = 8 * (s->start / 8) + 7 - s->start % 8;
+		int lsb = msb + s->length - 1;
+		if (lsb >= bits)
+			return lex_fail(&ps->lx, s->line, "SG_ %s: Motorola bits %d|%d run past the %d-byte message %s",
+					s->name, s->start, s->length, m->size, m->name);
+		s->first_byte = msb / 8;
+		s->n_bytes = lsb / 8 - msb / 8 + 1;
+		s->shift = 7 - lsb % 8;
+	} else {
+		if (s->start + s->length > bits)
+			return lex_fail(&ps->lx, s->line, "SG_ %s: Intel bits %d|%d run past the %d-byte message %s",
+					s->name, s->start, s->length, m->size, m->name);
+		s->first_byte = s->start / 8;
+		s->shift = s->start % 8;
+		s->n_bytes = (s->shift + s->length + 7) / 8;
+	}
+	return 0;
+}
+
+static int finish(struct parser *ps)
+{
+	struct dbc *db = ps->db;
+	for (int i = 0; i < db->n_msgs; i++) {
+		struct dbc_message *m = &db->msgs[i];
+		const char *ff = dbc_attr(db, "VFrameFormat", DBC_OBJ_MSG, m, NULL);
+		m->fd = m->size > 8 || (ff && strstr(ff, "_FD"));
+		if (!valid_fd_size(m->size))
+			return lex_fail(&ps->lx, m->line, "BO_ %s: %d bytes is not a CAN FD payload length (0-8, 12, 16, 20, 24, 32, 48, 64)",
+					m->name, m->size);
+		for (int k = 0; k < m->n_signals; k++) {
+			int rc = layout_signal(ps, m, &m->sig[k]);
+			if (rc)
+				return rc;
+			if (m->sig[k].mux_switch && m->mux_switch < 0 &&
+			    m->sig[k].mux_value < 0)
+				m->mux_switch = k;
+		}
+		for (int k = 0; k < m->n_signals; k++) {
+			struct dbc_signal *s = &m->sig[k];
+			if (s->mux_value >= 0 && m->mux_switch < 0 &&
+			    !s->mux_switch_name[0])
+				return lex_fail(&ps->lx, s->line, "SG_ %s: multiplexed signal in message %s, which has no M signal",
+						s->name, m->name);
+		}
+	}
+	db->keys = dl_malloc((size_t)(db->n_msgs ? db->n_msgs : 1) * sizeof(*db->keys));
+	for (int i = 0; i < db->n_msgs; i++) {
+		db->keys[i].key = db->msgs[i].id | (db->msgs[i].extended ? 1u << 31 : 0);
+		db->keys[i].index = i;
+	}
+	return 0;
+}
+
+static int key_cmp(const void *a, const void *b)
+{
+	uint32_t x = ((const struct msg_key *)a)->key;
+	uint32_t y = ((const struct msg_key *)b)->key;
+	return x < y ? -1 : x > y;
+}
+
+struct dbc *dbc_parse(const char *text, size_t len, const char *name,
+		      struct dl_err *err)
+{
+	struct parser ps = { 0 };
+	ps.lx.p = text;
+	ps.lx.end = text + len;
+	ps.lx.line = 1;
+	ps.lx.bol = true;
+	ps.lx.name = name;
+	ps.lx.err = err;
+	ps.db = dl_calloc(1, sizeof(*ps.db));
+	ps.cur_msg = -1;
+	int rc = 0;
+	for (;;) {
+		struct tok kw;
+		char b[64];
+		if ((rc = next(&ps.lx, &kw)))
+			break;
+		if (kw.type == T_EOF)
+			break;
+		if (kw.type != T_IDENT) {
+			rc = lex_fail(&ps.lx, kw.line, "expected a DBC keyword, got %s",
+				      tok_desc(&kw, b, sizeof(b)));
+			break;
+		}
+		if ((rc = parse_statement(&ps, &kw)))
+			break;
+	}
+	if (!rc)
+		rc = finish(&ps);
+	if (rc) {
+		dbc_free(ps.db);
+		return NULL;
+	}
+	qsort(ps.db->keys, (size_t)ps.db->n_msgs, sizeof(*ps.db->keys), key_cmp);
+	return ps.db;
+}
+
+struct dbc *dbc_load(const char *path, struct dl_err *err)
+{
+	FILE *f = fopen(path, "rb");
+	if (!f) {
+		dl_fail(err, DL_EIO, "cannot open '%s': %s", path, strerror(errno));
+		return NULL;
+	}
+	size_t cap = 1 << 16, n = 0, got;
+	char *buf = dl_malloc(cap);
+	while ((got = fread(buf + n, 1, cap - n, f)) > 0) {
+		n += got;
+		if (n == cap)
+			buf = dl_realloc(buf, cap *= 2);
+	}
+	bool bad = ferror(f);
+	fclose(f);
+	struct dbc *db = NULL;
+	if (bad)
+		dl_fail(err, DL_EIO, "cannot read '%s'", path);
+	else
+		db = dbc_parse(buf, n, path, err);
+	free(buf);
+	return db;
+}
+
+void dbc_free(struct dbc *db)
+{
+	if (!db)
+		return;
+	for (int i = 0; i < db->n_msgs; i++) {
+		struct dbc_message *m = &db->msgs[i];
+		for (int k = 0; k < m->n_signals; k++) {
+			struct dbc_signal *s = &m->sig[k];
+			free(s->receivers);
+			free(s->comment);
+			free(s->mux_ranges);
+			for (int v = 0; v < s->n_values; v++)
+				free(s->values[v].text);
+			free(s->values);
+		}
+		free(m->sig);
+		free(m->comment);
+	}
+	for (int i = 0; i < db->n_defs; i++) {
+		free(db->defs[i].name);
+		free(db->defs[i].def);
+		for (int e = 0; e < db->defs[i].n_enums; e++)
+			free(db->defs[i].enums[e]);
+		free(db->defs[i].enums);
+	}
+	for (int i = 0; i < db->n_vals; i++) {
+		free(db->vals[i].node);
+		free(db->vals[i].value);
+	}
+	free(db->msgs);
+	free(db->defs);
+	free(db->vals);
+	free(db->keys);
+	free(db->comment);
+	free(db);
+}
+
+/* ------------------------------------------------------------ lookups */
+
+int dbc_n_messages(const struct dbc *db) { return db->n_msgs; }
+
+const struct dbc_message *dbc_message(const struct dbc *db, int i)
+{
+	return i >= 0 && i < db->n_msgs ? &db->msgs[i] : NULL;
+}
+
+const struct dbc_message *dbc_find_message(const struct dbc *db, uint32_t id,
+					   bool extended)
+{
+	struct msg_key k = { (id & 0x1FFFFFFFu) | (extended ? 1u << 31 : 0), 0 };
+	const struct msg_key *hit = bsearch(&k, db->keys, (size_t)db->n_msgs,
+					    sizeof(k), key_cmp);
+	return hit ? &db->msgs[hit->index] : NULL;
+}
+
+const struct dbc_signal *dbc_message_signal(const struct dbc_message *m,
+					    const char *name)
+{
+	for (int i = 0; i < m->n_signals; i++)
+		if (!strcmp(m->sig[i].name, name))
+			return &m->sig[i];
+	return NULL;
+}
+
+const struct dbc_signal *dbc_find_signal(const struct dbc *db,
+					 const char *name,
+					 const struct dbc_message **msg)
+{
+	for (int i = 0; i < db->n_msgs; i++) {
+		const struct dbc_signal *s = dbc_message_signal(&db->msgs[i], name);
+		if (s) {
+			if (msg)
+				*msg = &db->msgs[i];
+			return s;
+		}
+	}
+	return NULL;
+}
+
+static const char *enum_label(const struct attr_def *d, const char *v)
+{
+	if (!d->is_enum || !v)
+		return v;
+	char *end;
+	long i = strtol(v, &end, 10);
+	if (*v && !*end)
+		return i >= 0 && i < d->n_enums ? d->enums[i] : NULL;
+	return v;
+}
+
+const char *dbc_attr(const struct dbc *db, const char *attr, enum dbc_obj kind,
+		     const struct dbc_message *m, const struct dbc_signal *s)
+{
+	int d = find_def(db, attr);
+	if (d < 0)
+		return NULL;
+	int mi = m ? (int)(m - db->msgs) : -1;
+	int si = m && s ? (int)(s - m->sig) : -1;
+	for (int i = db->n_vals - 1; i >= 0; i--) {
+		const struct attr_val *a = &db->vals[i];
+		if (a->def != d || a->obj != kind)
+			continue;
+		if ((kind == DBC_OBJ_MSG && a->msg != mi) ||
+		    (kind == DBC_OBJ_SIG && (a->msg != mi || a->sig != si)))
+			continue;
+		return enum_label(&db->defs[d], a->value);
+	}
+	return enum_label(&db->defs[d], db->defs[d].def);
+}
+
+const char *dbc_comment(const struct dbc *db) { return db->comment; }
+
+/* ------------------------------------------------------------ bits */
+
+typedef unsigned __int128 u128;
+
+static u128 load_bytes(const struct dbc_signal *s, const uint8_t *data)
+{
+	const uint8_t *p = data + s->first_byte;
+	u128 v = 0;
+	if (s->big_endian)
+		for (int i = 0; i < s->n_bytes; i++)
+			v = v << 8 | p[i];
+	else
+		for (int i = s->n_bytes - 1; i >= 0; i--)
+			v = v << 8 | p[i];
+	return v;
+}
+
+static void store_bytes(const struct dbc_signal *s, uint8_t *data, u128 v)
+{
+	uint8_t *p = data + s->first_byte;
+	if (s->big_endian)
+		for (int i = s->n_bytes - 1; i >= 0; i--, v >>= 8)
+			p[i] = (uint8_t)v;
+	else
+		for (int i = 0; i < s->n_bytes; i++, v >>= 8)
+			p[i] = (uint8_t)v;
+}
+
+static uint64_t low_mask(int len)
+{
+	return len >= 64 ? UINT64_MAX : (UINT64_C(1) << len) - 1;
+}
+
+uint64_t dbc_get_raw(const struct dbc_signal *s, const uint8_t *data)
+{
+	return (uint64_t)(load_bytes(s, data) >> s->shift) & low_mask(s->length);
+}
+
+void dbc_set_raw(const struct dbc_signal *s, uint8_t *data, uint64_t raw)
+{
+	u128 m = (u128)low_mask(s->length) << s->shift;
+	u128 v = load_bytes(s, data);
+	v = (v & ~m) | (((u128)(raw & low_mask(s->length))) << s->shift);
+	store_bytes(s, data, v);
+}
+
+int64_t dbc_raw_to_int(const struct dbc_signal *s, uint64_t raw)
+{
+	if (s->is_signed && s->length < 64 && (raw >> (s->length - 1)) & 1)
+		raw |= ~low_mask(s->length);
+	return s->is_signed ? (int64_t)raw : (int64_t)(raw & INT64_MAX);
+}
+
+double dbc_raw_to_phys(const struct dbc_signal *s, uint64_t raw)
+{
+	if (s->valtype == DBC_FLOAT32) {
+		uint32_t u = (uint32_t)raw;
+		float f;
+		memcpy(&f, &u, sizeof(f));
+		return (double)f * s->factor + s->offset;
+	}
+	if (s->valtype == DBC_FLOAT64) {
+		double d;
+		memcpy(&d, &raw, sizeof(d));
+		return d * s->factor + s->offset;
+	}
+	if (s->is_signed)
+		return (double)dbc_raw_to_int(s, raw) * s->factor + s->offset;
+	return (double)raw * s->factor + s->offset;
+}
+
+static bool present(const struct dbc_message *m, const struct dbc_signal *s,
+		    const uint8_t *data, int depth)
+{
+	if (s->mux_value < 0 && !s->n_mux_ranges)
+		return true;
+	if (depth > 8)
+		return false;
+	const struct dbc_signal *sw = s->mux_switch_name[0]
+		? dbc_message_signal(m, s->mux_switch_name)
+		: (m->mux_switch >= 0 ? &m->sig[m->mux_switch] : NULL);
+	if (!sw || sw == s || !present(m, sw, data, depth + 1))
+		return false;
+	uint64_t v = dbc_get_raw(sw, data);
+	if (s->n_mux_ranges) {
+		for (int i = 0; i < s->n_mux_ranges; i++)
+			if (v >= s->mux_ranges[i].lo && v <= s->mux_ranges[i].hi)
+				return true;
+		return false;
+	}
+	return v == (uint64_t)s->mux_value;
+}
+
+bool dbc_signal_present(const struct dbc_message *m,
+			const struct dbc_signal *s, const uint8_t *data)
+{
+	return present(m, s, data, 0);
+}
+
+const char *dbc_value_text(const struct dbc_signal *s, int64_t value)
+{
+	for (int i = 0; i < s->n_values; i++)
+		if (s->values[i].value == value)
+			return s->values[i].text;
+	return NULL;
+}
