@@ -8,6 +8,11 @@
 #include "../common/sha256.h"
 #include "../formats/inifile.h"
 #include "../model/synth.h"
+#include "../acquire/audio.h"
+#include "../acquire/encode.h"
+#include "../acquire/import.h"
+#include "../formats/candump.h"
+#include "../formats/dbc.h"
 
 #include <getopt.h>
 #include <stdio.h>
@@ -16,7 +21,7 @@
 #include <strings.h>
 
 const char cmd_synth_usage[] =
-	"usage: ditherlab synth --channels TABLE -o RUN.h5 [options]\n"
+	"usage: ditherlab synth --channels TABLE [-o RUN.h5] [--candump LOG] [--audio WAV] [options]\n"
 	"\n"
 	"Generates a run: per channel tones, harmonics, broadband noise and mains\n"
 	"hum; per gyro the five-term error model plus Earth rate; optional gaps.\n"
@@ -48,6 +53,16 @@ const char cmd_synth_usage[] =
 	"                         from START for LEN seconds; repeatable\n"
 	"    --live PACE          write in place with SWMR, flush every second of\n"
 	"                         data and sleep PACE seconds (a live-capture stand-in)\n"
+	"    --candump FILE       also (or instead) write the run as a candump log, as\n"
+	"                         the DAQ would send it (formats/can-protocol.md)\n"
+	"    --dbc FILE           protocol for --candump (default: built-in\n"
+	"                         formats/ditherlab.dbc)\n"
+	"    --iface NAME         interface name in the log (default can0)\n"
+	"    --audio FILE         also write the accelerometer data as a 24-bit\n"
+	"                         audio file (.wav .rf64 .w64 .flac); one count = one\n"
+	"                         LSB, file channel = the table's audio_channel\n"
+	"    --audio-rlg FILE     the gyro data as CSV (second,g1,g2,...), the side\n"
+	"                         file of an audio recording\n"
 	"    --force              overwrite an existing output\n"
 	"    -q, --quiet          no progress line\n"
 	CLI_RUN_INFO_USAGE
@@ -73,6 +88,11 @@ enum {
 	OPT_GAP,
 	OPT_LIVE,
 	OPT_FORCE,
+	OPT_CANDUMP,
+	OPT_DBC,
+	OPT_IFACE,
+	OPT_AUDIO,
+	OPT_AUDIO_RLG,
 };
 
 static const struct option options[] = {
@@ -92,6 +112,11 @@ static const struct option options[] = {
 	{ "gap", required_argument, NULL, OPT_GAP },
 	{ "live", required_argument, NULL, OPT_LIVE },
 	{ "force", no_argument, NULL, OPT_FORCE },
+	{ "candump", required_argument, NULL, OPT_CANDUMP },
+	{ "dbc", required_argument, NULL, OPT_DBC },
+	{ "iface", required_argument, NULL, OPT_IFACE },
+	{ "audio", required_argument, NULL, OPT_AUDIO },
+	{ "audio-rlg", required_argument, NULL, OPT_AUDIO_RLG },
 	{ "quiet", no_argument, NULL, 'q' },
 	CLI_RUN_INFO_OPTIONS,
 	{ NULL, 0, NULL, 0 },
@@ -101,6 +126,7 @@ static const struct option options[] = {
  * be applied after a --scenario file is read, in either option order. */
 struct synth_cli {
 	const char *channels, *output, *scenario;
+	const char *candump, *dbc, *iface, *audio, *audio_rlg;
 	struct synth_scenario over;  /* tones/gaps/gyro terms from options */
 	double duration, rate, noise, mains, mains_freq, latitude, pace;
 	long long seed;
@@ -185,6 +211,15 @@ static void parse_options(struct synth_cli *o, int argc, char **argv)
 		case OPT_NO_EARTH: o->no_earth = true; break;
 		case OPT_LIVE: o->pace = cli_double("synth", "--live", optarg); break;
 		case OPT_FORCE: o->force = true; break;
+		case OPT_CANDUMP: o->candump = optarg; break;
+		case OPT_DBC: o->dbc = optarg; break;
+		case OPT_IFACE:
+			if (!optarg[0] || strlen(optarg) >= CD_IFNAME_LEN || strpbrk(optarg, " \t"))
+				usage_error("synth", "--iface: '%s' is not an interface name", optarg);
+			o->iface = optarg;
+			break;
+		case OPT_AUDIO: o->audio = optarg; break;
+		case OPT_AUDIO_RLG: o->audio_rlg = optarg; break;
 		case 'q': o->quiet = true; break;
 		case OPT_TONE:
 			if (o->ntone == SYNTH_MAX_TONES)
@@ -209,8 +244,8 @@ static void parse_options(struct synth_cli *o, int argc, char **argv)
 		usage_error("synth", "unexpected argument '%s'", argv[optind]);
 	if (!o->channels)
 		usage_error("synth", "--channels TABLE is required");
-	if (!o->output)
-		usage_error("synth", "-o RUN.h5 is required");
+	if (!o->output && !o->candump && !o->audio && !o->audio_rlg)
+		usage_error("synth", "-o RUN.h5 (or --candump, --audio, --audio-rlg) is required");
 	if (o->duration == 0 || (o->duration < 0 && o->duration != -1))
 		usage_error("synth", "--duration must be positive");
 	if (o->seed < -1)
@@ -268,6 +303,69 @@ static char *config_text(const struct synth_cli *o, const struct chantab *t)
 	return out;
 }
 
+/* A fresh generator: the same scenario gives the same data, so each output
+ * (run file, candump log, audio file) gets its own pass. */
+static struct synth *new_synth(const struct synth_scenario *sc, const struct chantab *t)
+{
+	struct dl_err err = DL_ERR_INIT;
+	struct synth *s = synth_create(sc, t, &err);
+	if (!s)
+		die_err(&err);
+	return s;
+}
+
+static void write_candump(const struct synth_cli *o, const struct chantab *t,
+			  const struct synth_scenario *sc)
+{
+	struct dl_err err = DL_ERR_INIT;
+	struct enc_stats st;
+	struct dbc *db = o->dbc ? dbc_load(o->dbc, &err)
+		: dbc_parse(import_default_dbc, strlen(import_default_dbc), "built-in DBC", &err);
+	if (!db)
+		die_err(&err);
+	struct synth *s = new_synth(sc, t);
+	int64_t start = o->info.start_unix_ns ? o->info.start_unix_ns : sc->start_unix_ns;
+	if (enc_write_candump(s, t, db, o->candump, o->iface ? o->iface : "can0", start,
+			      o->force, &st, &err) < 0)
+		die_err(&err);
+	if (st.skipped_blocks)
+		warn("%s: %llu sample blocks with missing samples not sent (gaps)", o->candump,
+		     (unsigned long long)st.skipped_blocks);
+	if (st.trailing_rows)
+		warn("%s: the last %lld rows do not fill a frame and were not sent", o->candump,
+		     (long long)st.trailing_rows);
+	if (!o->quiet)
+		fprintf(stderr, "ditherlab: wrote %s: %llu frames\n", o->candump,
+			(unsigned long long)st.frames);
+	synth_destroy(s);
+	dbc_free(db);
+}
+
+static void write_other_outputs(const struct synth_cli *o, const struct chantab *t,
+				const struct synth_scenario *sc)
+{
+	struct dl_err err = DL_ERR_INIT;
+	if (o->candump)
+		write_candump(o, t, sc);
+	if (o->audio) {
+		struct synth *s = new_synth(sc, t);
+		int64_t missing;
+		if (audio_write_synth(s, t, o->audio, o->force, &missing, &err) < 0)
+			die_err(&err);
+		if (missing)
+			warn("%s: %lld missing samples (gaps) written as 0", o->audio, (long long)missing);
+		if (!o->quiet)
+			fprintf(stderr, "ditherlab: wrote %s\n", o->audio);
+		synth_destroy(s);
+	}
+	if (o->audio_rlg) {
+		struct synth *s = new_synth(sc, t);
+		if (audio_write_rlg_csv(s, t, o->audio_rlg, o->force, &err) < 0)
+			die_err(&err);
+		synth_destroy(s);
+	}
+}
+
 int cmd_synth(int argc, char **argv)
 {
 	struct synth_cli *o = dl_calloc(1, sizeof(*o));
@@ -296,13 +394,16 @@ int cmd_synth(int argc, char **argv)
 	wo.rf_flags = (o->force ? RF_CREATE_FORCE : 0) | (o->pace > 0 ? RF_CREATE_SWMR : 0);
 	wo.quiet = o->quiet;
 	wo.pace_s = o->pace > 0 ? o->pace : 0;
-	if (synth_write_run(s, o->output, &o->info, &prov, &wo, &err) < 0)
-		die_err(&err);
-	if (!o->quiet)
-		fprintf(stderr, "ditherlab: wrote %s: %lld rows x %d channels at %g S/s, %lld gyro seconds\n",
-			o->output, (long long)synth_total_rows(s), t->n_channels,
-			synth_sample_rate(s), (long long)synth_total_seconds(s));
+	if (o->output) {
+		if (synth_write_run(s, o->output, &o->info, &prov, &wo, &err) < 0)
+			die_err(&err);
+		if (!o->quiet)
+			fprintf(stderr, "ditherlab: wrote %s: %lld rows x %d channels at %g S/s, %lld gyro seconds\n",
+				o->output, (long long)synth_total_rows(s), t->n_channels,
+				synth_sample_rate(s), (long long)synth_total_seconds(s));
+	}
 	synth_destroy(s);
+	write_other_outputs(o, t, sc);
 	free(config);
 	cht_release(t);
 	free(t);

@@ -16,5 +16,6 @@
 DECLARE_CMD(synth);
 DECLARE_CMD(info);
 DECLARE_CMD(validate);
+DECLARE_CMD(acquire);
 
 #endif

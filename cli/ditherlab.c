@@ -24,6 +24,7 @@ static const char cmd_help_usage[] =
 static const struct cmd commands[] = {
 	/* name, function, summary, usage: one row per cli/cmd-<name>.c */
 	{ "help", cmd_help, "list commands, or show one command's usage", cmd_help_usage },
+	{ "acquire", cmd_acquire, "import a candump log or audio file into a run file", cmd_acquire_usage },
 	{ "synth", cmd_synth, "generate a synthetic run (tones, noise, gyro errors, gaps)", cmd_synth_usage },
 	{ "info", cmd_info, "summarise a run file", cmd_info_usage },
 	{ "validate", cmd_validate, "check run files against the schema", cmd_validate_usage },

@@ -1,0 +1,68 @@
+/*
+ * assemble.h - the sample assembler: places decoded sample blocks and RLG
+ * seconds by their index into run-file rows, in bounded memory.
+ *
+ * Blocks may arrive out of order, twice, or never.  The assembler keeps a
+ * reorder window of `window_rows` rows (a ring indexed by sample index);
+ * when a block lands beyond the window, the oldest rows are written to the
+ * run file.  A row a stream never delivered holds RF_MISSING and becomes
+ * part of a gap record (one per point of the stream).  A block is
+ *     stored     - its rows were free and inside the window,
+ *     duplicate  - some of its rows were already received,
+ *     late       - its rows were already written (as a gap),
+ *     malformed  - its index jumps more than max_jump_rows past the newest.
+ * Row 0 is the smallest sample index seen before the window first fills.
+ * Memory is O(window), independent of the run length; the same code serves
+ * a live capture.  RLG seconds go through a second, smaller window.
+ */
+#ifndef DL_ASSEMBLE_H
+#define DL_ASSEMBLE_H
+
+#include <stdint.h>
+#include "../common/dl.h"
+#include "../formats/runfile.h"
+#include "decode.h"
+
+struct asm_opts {
+	int64_t window_rows;     /* power of two; 0 = 32768 */
+	int64_t max_jump_rows;   /* 0 = 10 minutes of samples */
+	int64_t window_seconds;  /* power of two; 0 = 64 */
+};
+
+struct assembler;
+
+/* Creates an assembler writing to w, for the streams of decoder d.
+ * Cannot fail (allocation aborts). */
+struct assembler *asm_create(struct rf_writer *w, const struct chantab *t,
+			     const struct decoder *d,
+			     const struct asm_opts *opts);
+
+/* Frees an assembler (without flushing).  Accepts NULL.  Cannot fail. */
+void asm_destroy(struct assembler *a);
+
+/*
+ * Takes a DEC_ACCEL or DEC_RLG result.  *cause says what became of it
+ * (RF_FRAMES_STORED, _DUPLICATE, _LATE, _MALFORMED); the frame is counted
+ * in the run file under that cause.  Returns 0 / on error (writing the run
+ * file failed) a DL_E* code.
+ */
+int asm_put(struct assembler *a, const struct dec_result *r,
+	    enum rf_frame_cause *cause, struct dl_err *err);
+
+/* Writes every row and second still in the windows and closes open gaps.
+ * Returns 0 / on error a DL_E* code. */
+int asm_finish(struct assembler *a, struct dl_err *err);
+
+/* Gap records written so far and the samples they cover: accelerometer
+ * (per point, so a 2-point stream counts twice) and RLG.  Cannot fail. */
+void asm_gap_totals(const struct assembler *a, int64_t *acc_gaps,
+		    int64_t *acc_missing, int64_t *rlg_gaps,
+		    int64_t *rlg_missing);
+
+/* DAQ sample index of row 0 (-1 while not yet known). */
+int64_t asm_base_index(const struct assembler *a);
+
+/* Overload/fault status bits seen (OR of all stored status words). */
+uint32_t asm_status_seen(const struct assembler *a);
+
+#endif

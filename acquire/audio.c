@@ -1,0 +1,368 @@
+/*
+ * audio.c - multichannel audio files through libsndfile: the importer
+ * (file channels -> channel-table channels, volts -> counts through the
+ * documented full-scale setting, RLG data from a side file) and the
+ * writer `ditherlab synth --audio` uses.  Samples are read normalised to
+ * +-1.0 as doubles, which is exact for 16- and 24-bit integer files.
+ */
+#include "audio.h"
+#include "import_priv.h"
+#include "../common/outfile.h"
+#include "../common/progress.h"
+#include "../formats/candump.h"
+
+#include <errno.h>
+#include <math.h>
+#include <sndfile.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <sys/stat.h>
+
+#define AUDIO_BLOCK 4096
+#define FULL_COUNTS 8388608.0    /* 2^23: full scale of the 24-bit ADC */
+
+static bool ends_with(const char *s, const char *ext)
+{
+	size_t n = strlen(s), k = strlen(ext);
+	return n > k && !strcasecmp(s + n - k, ext);
+}
+
+/* Highest audio_channel of the table: the file must have that many. */
+static int channels_needed(const struct chantab *t)
+{
+	int n = 0;
+	for (int i = 0; i < t->n_channels; i++)
+		if (t->ch[i].audio_channel > n)
+			n = t->ch[i].audio_channel;
+	return n;
+}
+
+/* ------------------------------------------------------------ RLG side file */
+
+/* "second,g1,g2,..." then one line per second; an empty field = missing. */
+static int rlg_from_csv(struct imp *im, struct assembler *a, const char *path,
+			struct dl_err *err)
+{
+	const struct chantab *t = im->o->t;
+	FILE *f = fopen(path, "r");
+	char line[4096];
+	int64_t ln = 0;
+	int rc = 0;
+	if (!f)
+		return dl_fail(err, DL_EIO, "cannot open '%s': %s", path, strerror(errno));
+	while (!rc && fgets(line, sizeof(line), f)) {
+		ln++;
+		line[strcspn(line, "\r\n")] = 0;
+		if (!line[0] || line[0] == '#')
+			continue;
+		if (ln == 1 || !strncmp(line, "second", 6)) {
+			int fields = 1;
+			for (char *p = line; *p; p++)
+				fields += *p == ',';
+			if (strncmp(line, "second", 6) || fields != 1 + t->n_gyros)
+				rc = dl_fail(err, DL_EINVAL, "%s:%lld: header must be 'second' and %d gyro columns",
+					     path, (long long)ln, t->n_gyros);
+			continue;
+		}
+		char *p = line, *end;
+		struct dec_result r = { .kind = DEC_RLG };
+		long long sec = strtoll(p, &end, 10);
+		if (end == p || *end != ',' || sec < 0) {
+			rc = dl_fail(err, DL_EINVAL, "%s:%lld: expected 'SECOND,COUNTS,...'", path, (long long)ln);
+			break;
+		}
+		r.first = sec;
+		p = end + 1;
+		for (int g = 0; g < t->n_gyros && !rc; g++) {
+			if (*p == ',' || !*p) {          /* missing */
+				p += *p == ',';
+				continue;
+			}
+			long long v = strtoll(p, &end, 10);
+			if (end == p || (*end && *end != ',') || v < INT32_MIN || v > INT32_MAX) {
+				rc = dl_fail(err, DL_EINVAL, "%s:%lld: gyro %d: bad count", path, (long long)ln, g + 1);
+				break;
+			}
+			r.gyro = g;
+			r.angle = (int32_t)v;
+			enum rf_frame_cause cause;
+			rc = asm_put(a, &r, &cause, err);
+			if (!rc && cause != RF_FRAMES_STORED)
+				rc = imp_reject(im, cause, 1, ln, "RLG second repeated or out of order",
+						line, true, err);
+			p = *end ? end + 1 : end;
+		}
+	}
+	fclose(f);
+	return rc;
+}
+
+static int rlg_from_candump(struct imp *im, struct assembler *a,
+			    struct decoder *d, const char *path,
+			    struct dl_err *err)
+{
+	struct cd_reader *r = cd_open(path, err);
+	struct dec_result *res = dl_malloc(sizeof(*res));
+	int rc = r ? 0 : err->code;
+	while (!rc) {
+		struct cd_frame f;
+		uint64_t dropped = 0;
+		struct dl_err e2 = DL_ERR_INIT;
+		int k = cd_next(r, &f, &dropped, &e2);
+		if (k == 0)
+			break;
+		if (k == DL_EIO) {
+			rc = dl_fail(err, DL_EIO, "%s", e2.msg);
+		} else if (k == DL_EINVAL) {
+			rc = imp_reject(im, RF_FRAMES_MALFORMED, 1, cd_line(r), e2.msg,
+					cd_line_text(r), false, err);
+		} else if (k == CD_DROPCOUNT) {
+			rc = imp_reject(im, RF_FRAMES_DROPPED, dropped, cd_line(r), "",
+					cd_line_text(r), false, err);
+		} else if (dec_frame(d, &f, res) == DEC_RLG) {
+			enum rf_frame_cause cause;
+			rc = asm_put(a, res, &cause, err);
+			if (!rc && cause != RF_FRAMES_STORED)
+				rc = imp_reject(im, cause, 1, cd_line(r), "RLG frame",
+						cd_line_text(r), true, err);
+		} else {
+			rc = imp_reject(im, RF_FRAMES_UNKNOWN_ID, 1, cd_line(r),
+					"not an RLG frame", cd_line_text(r), false, err);
+		}
+	}
+	free(res);
+	cd_close(r);
+	return rc;
+}
+
+/* ------------------------------------------------------------ import */
+
+static int read_samples(struct imp *im, SNDFILE *sf, const SF_INFO *fi,
+			double full_scale, struct dl_err *err)
+{
+	const struct chantab *t = im->o->t;
+	int nfc = fi->channels;
+	double *buf = dl_malloc((size_t)AUDIO_BLOCK * (size_t)nfc * sizeof(double));
+	int32_t *rows = dl_malloc((size_t)AUDIO_BLOCK * (size_t)t->n_channels * sizeof(int32_t));
+	double scale[CHT_MAX_CHANNELS];
+	struct progress pr;
+	int rc = 0;
+	for (int c = 0; c < t->n_channels; c++)
+		scale[c] = (full_scale > 0 ? full_scale / t->ch[c].full_scale_V : 1.0) * FULL_COUNTS;
+	progress_start(&pr, "import", (uint64_t)fi->frames, im->o->quiet);
+	int64_t done = 0;
+	for (;;) {
+		sf_count_t n = sf_readf_double(sf, buf, AUDIO_BLOCK);
+		if (n <= 0)
+			break;
+		for (sf_count_t i = 0; i < n; i++)
+			for (int c = 0; c < t->n_channels; c++) {
+				double v = nearbyint(buf[i * nfc + t->ch[c].audio_channel - 1] * scale[c]);
+				if (v > INT32_MAX)
+					v = INT32_MAX;
+				if (v < -INT32_MAX)
+					v = -INT32_MAX;
+				rows[i * t->n_channels + c] = (int32_t)v;
+			}
+		if ((rc = rf_append_accel(im->w, rows, (size_t)n, err)))
+			break;
+		done += n;
+		progress_update(&pr, (uint64_t)done);
+	}
+	progress_finish(&pr);
+	if (!rc && sf_error(sf))
+		rc = dl_fail(err, DL_EINVAL, "%s: %s after %lld sample frames", im->o->source,
+			     sf_strerror(sf), (long long)done);
+	if (!rc && done < fi->frames)
+		im->st->truncated = fi->frames - done;
+	free(buf);
+	free(rows);
+	return rc;
+}
+
+int import_audio(const struct import_opts *o, struct import_stats *st,
+		 struct dl_err *err)
+{
+	SF_INFO fi = { 0 };
+	struct imp im = { 0 };
+	struct import_opts oo = *o;
+	struct chantab *t = dl_malloc(sizeof(*t));
+	struct decoder *d = NULL;
+	struct assembler *a = NULL;
+	struct stat sb;
+	int rc;
+
+	*t = *o->t;
+	oo.t = t;
+	SNDFILE *sf = sf_open(o->source, SFM_READ, &fi);
+	if (!sf) {
+		rc = dl_fail(err, DL_EINVAL, "%s: cannot read as an audio file: %s", o->source,
+			     sf_strerror(NULL));
+		goto out;
+	}
+	int need = channels_needed(t);
+	if (fi.channels < need) {
+		rc = dl_fail(err, DL_EINVAL, "%s: the file has %d channels, the channel table needs %d (audio_channel up to %d)",
+			     o->source, fi.channels, need, need);
+		goto out;
+	}
+	if (fi.samplerate <= 0) {
+		rc = dl_fail(err, DL_EINVAL, "%s: sample rate %d", o->source, fi.samplerate);
+		goto out;
+	}
+	t->sample_rate_Hz = fi.samplerate;
+	sf_command(sf, SFC_SET_NORM_DOUBLE, NULL, SF_TRUE);
+	if (o->rlg_file && !ends_with(o->rlg_file, ".csv") &&
+	    !(d = dec_create(o->db, o->t, err))) {
+		rc = err->code;
+		goto out;
+	}
+	int64_t start = 0;
+	if (!stat(o->source, &sb))
+		start = (int64_t)sb.st_mtime * 1000000000LL -
+			llround((double)fi.frames / fi.samplerate * 1e9);
+	if ((rc = imp_begin(&im, &oo, "audio", start, st, err)))
+		goto out;
+	st->extra_channels = fi.channels - need;
+	if ((rc = read_samples(&im, sf, &fi, o->audio_full_scale_V, err)))
+		goto out;
+	if (o->rlg_file) {
+		a = asm_create(im.w, t, d, &o->asm_opts);
+		rc = d ? rlg_from_candump(&im, a, d, o->rlg_file, err)
+		       : rlg_from_csv(&im, a, o->rlg_file, err);
+		if (rc)
+			goto out;
+	} else if (t->n_gyros) {
+		struct rf_event ev = { 0, "note", "no RLG data in the source (audio file without a side file)" };
+		st->no_rlg = true;
+		rf_set_expected(im.w, rf_accel_rows(im.w),
+				(int64_t)floor(rf_accel_rows(im.w) / t->sample_rate_Hz * t->rlg_rate_Hz));
+		if ((rc = rf_record_event(im.w, &ev, err)))
+			goto out;
+	}
+	rc = imp_end(&im, a, err);
+out:
+	rf_abort(im.w);
+	asm_destroy(a);
+	dec_destroy(d);
+	if (sf)
+		sf_close(sf);
+	free(t);
+	return rc;
+}
+
+/* ------------------------------------------------------------ writer */
+
+static int audio_format(const char *path, int channels)
+{
+	if (ends_with(path, ".rf64"))
+		return SF_FORMAT_RF64 | SF_FORMAT_PCM_24;
+	if (ends_with(path, ".w64"))
+		return SF_FORMAT_W64 | SF_FORMAT_PCM_24;
+	if (ends_with(path, ".flac"))
+		return SF_FORMAT_FLAC | SF_FORMAT_PCM_24;
+	if (ends_with(path, ".wav"))
+		return (channels > 2 ? SF_FORMAT_WAVEX : SF_FORMAT_WAV) | SF_FORMAT_PCM_24;
+	return 0;
+}
+
+int audio_write_synth(struct synth *s, const struct chantab *t,
+		      const char *path, bool force, int64_t *missing,
+		      struct dl_err *err)
+{
+	struct outfile of = { .active = false };
+	SF_INFO fi = { 0 };
+	int nfc = channels_needed(t);
+	int rc = outfile_begin(&of, path, force, err);
+	if (rc)
+		return rc;
+	fi.channels = nfc;
+	fi.samplerate = (int)llround(synth_sample_rate(s));
+	fi.format = audio_format(path, nfc);
+	if (!fi.format) {
+		outfile_abort(&of);
+		return dl_fail(err, DL_EUSAGE, "%s: unknown audio extension (.wav .rf64 .w64 .flac)", path);
+	}
+	SNDFILE *sf = sf_open(of.tmp_path, SFM_WRITE, &fi);
+	if (!sf) {
+		outfile_abort(&of);
+		return dl_fail(err, DL_EINVAL, "%s: cannot write this format with %d channels at %d S/s: %s",
+			       path, nfc, fi.samplerate, sf_strerror(NULL));
+	}
+	int32_t *rows = dl_malloc((size_t)AUDIO_BLOCK * (size_t)t->n_channels * sizeof(int32_t));
+	int *out = dl_calloc((size_t)AUDIO_BLOCK * (size_t)nfc, sizeof(int));
+	size_t n;
+	*missing = 0;
+	while (!rc && (n = synth_accel_block(s, AUDIO_BLOCK, rows)) > 0) {
+		for (size_t i = 0; i < n; i++)
+			for (int c = 0; c < t->n_channels; c++) {
+				int32_t v = rows[i * t->n_channels + c];
+				if (v == RF_MISSING)
+					(*missing)++, v = 0;
+				if (v > 8388607)
+					v = 8388607;
+				if (v < -8388608)
+					v = -8388608;
+				/* libsndfile's int is left-justified 32-bit */
+				out[i * nfc + t->ch[c].audio_channel - 1] = (int)((uint32_t)v << 8);
+			}
+		if (sf_writef_int(sf, out, (sf_count_t)n) != (sf_count_t)n)
+			rc = dl_fail(err, DL_EIO, "%s: write failed: %s", path, sf_strerror(sf));
+	}
+	free(rows);
+	free(out);
+	if (sf_close(sf) && !rc)
+		rc = dl_fail(err, DL_EIO, "%s: close failed", path);
+	if (rc) {
+		outfile_abort(&of);
+		return rc;
+	}
+	return outfile_commit(&of, err);
+}
+
+int audio_write_rlg_csv(struct synth *s, const struct chantab *t,
+			const char *path, bool force, struct dl_err *err)
+{
+	struct outfile of = { .active = false };
+	int64_t ns = synth_total_seconds(s);
+	int ng = t->n_gyros;
+	int rc = outfile_begin(&of, path, force, err);
+	if (rc)
+		return rc;
+	int32_t *counts = dl_malloc((size_t)(ns * ng + 1) * sizeof(int32_t));
+	uint8_t *valid = dl_malloc((size_t)(ns * ng + 1));
+	FILE *f = NULL;
+	if ((rc = synth_rlg(s, counts, valid, err)))
+		goto out;
+	f = fopen(of.tmp_path, "w");
+	if (!f) {
+		rc = dl_fail(err, DL_EIO, "cannot create '%s': %s", path, strerror(errno));
+		goto out;
+	}
+	fprintf(f, "second");
+	for (int g = 0; g < ng; g++)
+		fprintf(f, ",%s", t->gyro[g].name);
+	fprintf(f, "\n");
+	for (int64_t i = 0; i < ns; i++) {
+		fprintf(f, "%lld", (long long)i);
+		for (int g = 0; g < ng; g++)
+			if (valid[i * ng + g])
+				fprintf(f, ",%d", counts[i * ng + g]);
+			else
+				fprintf(f, ",");
+		fprintf(f, "\n");
+	}
+	if (fclose(f))
+		rc = dl_fail(err, DL_EIO, "%s: write failed", path);
+	f = NULL;
+out:
+	free(counts);
+	free(valid);
+	if (rc) {
+		outfile_abort(&of);
+		return rc;
+	}
+	return outfile_commit(&of, err);
+}

@@ -1,0 +1,32 @@
+/*
+ * audio.h - writing synthetic runs as multichannel audio files (what a
+ * 24-bit multichannel recorder produces), plus the per-second RLG CSV
+ * side file.  The importer is import_audio() in import.h.
+ */
+#ifndef DL_AUDIO_H
+#define DL_AUDIO_H
+
+#include <stdbool.h>
+#include <stdint.h>
+#include "../common/dl.h"
+#include "../formats/chantab.h"
+#include "../model/synth.h"
+
+/*
+ * Writes the accelerometer rows of s as 24-bit PCM: file channel
+ * audio_channel-1 holds the channel's counts (a count is one 24-bit LSB).
+ * Format by extension: .wav (WAVE_FORMAT_EXTENSIBLE above 2 channels),
+ * .rf64, .w64, .flac (FLAC allows at most 8 channels).  Missing samples
+ * are written as 0 and counted in *missing.  Consumes the synth's rows.
+ * Returns 0 / on error a DL_E* code (no file left under `path`).
+ */
+int audio_write_synth(struct synth *s, const struct chantab *t,
+		      const char *path, bool force, int64_t *missing,
+		      struct dl_err *err);
+
+/* Writes the synth's gyro counts as "second,g1,g2,..." CSV (empty field =
+ * missing second).  Returns 0 / on error a DL_E* code. */
+int audio_write_rlg_csv(struct synth *s, const struct chantab *t,
+			const char *path, bool force, struct dl_err *err);
+
+#endif

@@ -1,0 +1,263 @@
+/*
+ * import.c - the candump importer: a pre-pass over the first frames for
+ * the run's start time, then one streaming pass: read a line, decode the
+ * frame, hand data frames to the assembler, count and sample everything
+ * else.  Shared helpers (writer setup, rejection bookkeeping) are used by
+ * the audio importer in audio.c too.
+ */
+#include "import.h"
+#include "import_priv.h"
+#include "../common/progress.h"
+#include "../common/sha256.h"
+#include "../formats/candump.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <sys/stat.h>
+
+#define SHA_MAX_BYTES (256u << 20)   /* hash inputs up to this size */
+#define PRESCAN_RECORDS 100000
+
+bool import_is_audio(const char *path)
+{
+	static const char *const ext[] = { ".wav", ".rf64", ".w64", ".flac",
+					   ".aif", ".aiff", ".caf", ".ogg" };
+	size_t n = strlen(path);
+	for (size_t i = 0; i < sizeof(ext) / sizeof(ext[0]); i++) {
+		size_t k = strlen(ext[i]);
+		if (n > k && !strcasecmp(path + n - k, ext[i]))
+			return true;
+	}
+	return false;
+}
+
+/* ------------------------------------------------------------ shared */
+
+int imp_begin(struct imp *im, const struct import_opts *o,
+	      const char *kind, int64_t start_ns, struct import_stats *st,
+	      struct dl_err *err)
+{
+	struct rf_run_info info = o->info;
+	struct rf_provenance prov = { 0 };
+	struct stat sb;
+	char hash[65] = "";
+	memset(st, 0, sizeof(*st));
+	im->o = o;
+	im->st = st;
+	if (!info.start_unix_ns)
+		info.start_unix_ns = start_ns;
+	if (!stat(o->source, &sb) && (uint64_t)sb.st_size <= SHA_MAX_BYTES &&
+	    sha256_file(o->source, hash, err) < 0)
+		return err->code;
+	size_t n = strlen(o->t->text ? o->t->text : "") + 256;
+	char *config = dl_malloc(n);
+	snprintf(config, n, "; channel table %s\n; DBC %s\n%s", o->t->path,
+		 o->dbc_name ? o->dbc_name : "none", o->t->text ? o->t->text : "");
+	prov.command_line = o->command_line;
+	prov.source_kind = kind;
+	prov.source_file = o->source;
+	prov.source_sha256 = hash[0] ? hash : NULL;
+	prov.config_text = config;
+	im->w = rf_create(o->output, o->t, &info, &prov,
+			  o->force ? RF_CREATE_FORCE : 0, err);
+	free(config);
+	return im->w ? 0 : err->code;
+}
+
+static const char *const cause_words[RF_FRAMES_NCAUSES] = {
+	"stored", "duplicate frame", "late frame", "unknown CAN ID",
+	"malformed", "CAN error frame", "dropped frames",
+};
+
+int imp_reject(struct imp *im, enum rf_frame_cause cause, uint64_t n,
+	       int64_t line, const char *why, const char *text,
+	       bool counted, struct dl_err *err)
+{
+	struct import_stats *st = im->st;
+	st->frames[cause] += n;
+	if (!counted)
+		rf_count_frames(im->w, cause, n);
+	if (cause == RF_FRAMES_MALFORMED && !st->first_bad_line) {
+		st->first_bad_line = line;
+		snprintf(st->first_bad, sizeof(st->first_bad), "%s", why);
+	}
+	if (im->o->strict)
+		return dl_fail(err, DL_EINVAL, "%s:%lld: %s%s%s (--strict)", im->o->source,
+			       (long long)line, cause_words[cause], why[0] ? ": " : "", why);
+	bool keep = cause == RF_FRAMES_MALFORMED ? im->n_examples[cause] < 16
+						 : im->n_examples[cause] < 1;
+	if (!keep)
+		return 0;
+	im->n_examples[cause]++;
+	struct rf_reject r = { .record = line };
+	dl_strlcpy(r.cause, rf_frame_cause_names[cause], sizeof(r.cause));
+	snprintf(r.text, sizeof(r.text), "%s%s%s", why, why[0] ? ": " : "", text);
+	return rf_record_reject(im->w, &r, err);
+}
+
+int imp_end(struct imp *im, struct assembler *a, struct dl_err *err)
+{
+	struct import_stats *st = im->st;
+	int rc = a ? asm_finish(a, err) : 0;
+	if (rc)
+		return rc;
+	if (a) {
+		asm_gap_totals(a, &st->gaps, &st->missing, &st->gyro_gaps,
+			       &st->missing_seconds);
+		st->status_bits = asm_status_seen(a);
+	}
+	st->rows = rf_accel_rows(im->w);
+	st->seconds = rf_rlg_seconds(im->w);
+	if (im->o->strict && (st->gaps || st->gyro_gaps))
+		return dl_fail(err, DL_EINVAL, "%s: %lld accelerometer and %lld RLG gap(s) (--strict)",
+			       im->o->source, (long long)st->gaps, (long long)st->gyro_gaps);
+	rc = rf_close(im->w, err);
+	im->w = NULL;
+	return rc;
+}
+
+/* ------------------------------------------------------------ candump */
+
+static int64_t frame_ns(const struct cd_frame *f)
+{
+	return f->ts_sec * 1000000000LL + f->ts_nsec;
+}
+
+/* Time of sample 0: the first sample block's timestamp is taken as the
+ * moment its last sample was complete.  0 if the log has no block in its
+ * first records. */
+static int64_t prescan_start(const struct import_opts *o, struct dl_err *err)
+{
+	struct cd_reader *r = cd_open(o->source, err);
+	struct decoder *d = r ? dec_create(o->db, o->t, err) : NULL;
+	struct dec_result *res = dl_malloc(sizeof(*res));
+	int64_t start = 0, first_ts = 0;
+	for (int i = 0; d && i < PRESCAN_RECORDS; i++) {
+		struct cd_frame f;
+		uint64_t dropped;
+		struct dl_err e2 = DL_ERR_INIT;
+		int rc = cd_next(r, &f, &dropped, &e2);
+		if (rc == 0 || rc == DL_EIO)
+			break;
+		if (rc != CD_FRAME)
+			continue;
+		if (!first_ts)
+			first_ts = frame_ns(&f);
+		if (dec_frame(d, &f, res) == DEC_ACCEL) {
+			int n = dec_stream(d, res->stream)->n_samples;
+			start = frame_ns(&f) - llround(n / o->t->sample_rate_Hz * 1e9);
+			break;
+		}
+	}
+	free(res);
+	dec_destroy(d);
+	cd_close(r);
+	return start ? start : first_ts;
+}
+
+static int feed_frame(struct imp *im, struct decoder *d, struct assembler *a,
+		      struct cd_reader *r, const struct cd_frame *f,
+		      struct dec_result *res, struct dl_err *err)
+{
+	enum rf_frame_cause cause;
+	char why[128];
+	switch (dec_frame(d, f, res)) {
+	case DEC_ACCEL:
+	case DEC_RLG: {
+		int rc = asm_put(a, res, &cause, err);
+		if (!rc && cause == RF_FRAMES_STORED)
+			im->st->frames[cause]++;
+		if (rc || cause == RF_FRAMES_STORED)
+			return rc;
+		snprintf(why, sizeof(why), "%s index %lld",
+			 res->kind == DEC_ACCEL ? dec_stream(d, res->stream)->msg->name
+						: dec_gyro(d, res->gyro)->msg->name,
+			 (long long)res->first);
+		if (cause == RF_FRAMES_MALFORMED)
+			strcat(why, " jumps too far ahead");
+		return imp_reject(im, cause, 1, cd_line(r), why, cd_line_text(r), true, err);
+	}
+	case DEC_UNKNOWN:
+		snprintf(why, sizeof(why), "ID 0x%X%s", f->id, f->extended ? " (extended)" : "");
+		return imp_reject(im, RF_FRAMES_UNKNOWN_ID, 1, cd_line(r), why,
+				  cd_line_text(r), false, err);
+	case DEC_ERROR_FRAME:
+		snprintf(why, sizeof(why), "error class 0x%X", f->id);
+		return imp_reject(im, RF_FRAMES_ERROR, 1, cd_line(r), why,
+				  cd_line_text(r), false, err);
+	case DEC_MALFORMED:
+		return imp_reject(im, RF_FRAMES_MALFORMED, 1, cd_line(r), res->why,
+				  cd_line_text(r), false, err);
+	}
+	return 0;
+}
+
+int import_candump(const struct import_opts *o, struct import_stats *st,
+		   struct dl_err *err)
+{
+	struct imp im = { 0 };
+	struct progress pr;
+	struct decoder *d = NULL;
+	struct assembler *a = NULL;
+	struct cd_reader *r = NULL;
+	struct dec_result *res = dl_malloc(sizeof(*res));
+	int rc;
+
+	if (!o->db) {
+		rc = dl_fail(err, DL_EUSAGE, "import_candump: no DBC");
+		goto out;
+	}
+	int64_t start = prescan_start(o, err);
+	d = dec_create(o->db, o->t, err);
+	r = d ? cd_open(o->source, err) : NULL;
+	if (!r) {
+		rc = err->code;
+		goto out;
+	}
+	if ((rc = imp_begin(&im, o, "candump", start, st, err)))
+		goto out;
+	a = asm_create(im.w, o->t, d, &o->asm_opts);
+	progress_start(&pr, "import", cd_file_size(r), o->quiet);
+	for (;;) {
+		struct cd_frame f;
+		uint64_t dropped = 0;
+		struct dl_err e2 = DL_ERR_INIT;
+		int k = cd_next(r, &f, &dropped, &e2);
+		if (k == 0)
+			break;
+		if ((++st->lines & 0xFFFF) == 0)
+			progress_update(&pr, cd_bytes_read(r));
+		if (k == DL_EIO) {
+			rc = dl_fail(err, DL_EIO, "%s", e2.msg);
+			break;
+		}
+		if (k == DL_EINVAL) {
+			/* e2 is "FILE:LINE: why"; keep the why */
+			const char *why = strstr(e2.msg, ": ");
+			why = why ? strstr(why + 2, ": ") : NULL;
+			rc = imp_reject(&im, RF_FRAMES_MALFORMED, 1, cd_line(r),
+					why ? why + 2 : e2.msg, cd_line_text(r), false, err);
+		} else if (k == CD_DROPCOUNT) {
+			rc = dropped ? imp_reject(&im, RF_FRAMES_DROPPED, dropped, cd_line(r), "",
+						  cd_line_text(r), false, err) : 0;
+		} else {
+			rc = feed_frame(&im, d, a, r, &f, res, err);
+		}
+		if (rc)
+			break;
+	}
+	progress_finish(&pr);
+	st->lines = (uint64_t)cd_line(r);
+	if (!rc)
+		rc = imp_end(&im, a, err);
+out:
+	rf_abort(im.w);
+	asm_destroy(a);
+	cd_close(r);
+	dec_destroy(d);
+	free(res);
+	return rc;
+}

@@ -1,0 +1,33 @@
+/*
+ * import_priv.h - what the candump and audio importers share inside
+ * acquire/: writer setup with provenance, rejection bookkeeping, closing.
+ */
+#ifndef DL_IMPORT_PRIV_H
+#define DL_IMPORT_PRIV_H
+
+#include "import.h"
+
+struct imp {
+	const struct import_opts *o;
+	struct import_stats *st;
+	struct rf_writer *w;
+	int n_examples[RF_FRAMES_NCAUSES];
+};
+
+/* Creates the run file (start time start_ns unless the options give one).
+ * Returns 0 / on error a DL_E* code. */
+int imp_begin(struct imp *im, const struct import_opts *o, const char *kind,
+	      int64_t start_ns, struct import_stats *st, struct dl_err *err);
+
+/* Counts n records of `cause` (in the run file too unless `counted`, i.e.
+ * the assembler did), keeps an example, and fails under --strict.
+ * Returns 0 / on error a DL_E* code. */
+int imp_reject(struct imp *im, enum rf_frame_cause cause, uint64_t n,
+	       int64_t line, const char *why, const char *text, bool counted,
+	       struct dl_err *err);
+
+/* Finishes the assembler (may be NULL), fills the stats, closes the run
+ * file under its final name.  Returns 0 / on error a DL_E* code. */
+int imp_end(struct imp *im, struct assembler *a, struct dl_err *err);
+
+#endif

@@ -1,0 +1,251 @@
+/*
+ * cmd-acquire.c - `ditherlab acquire --from FILE`: import a recorded
+ * candump log or audio file into a run file (acquire/import.h does the
+ * work), and the DBC inspection helpers --dump-dbc and --decode that show
+ * how ditherlab reads a lab's DBC file.
+ */
+#include "cli.h"
+#include "commands.h"
+#include "runinfo.h"
+#include "../acquire/decode.h"
+#include "../acquire/import.h"
+#include "../formats/candump.h"
+#include "../formats/dbc.h"
+
+#include <getopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+const char cmd_acquire_usage[] =
+	"usage: ditherlab acquire --from FILE --channels TABLE [--dbc FILE] -o RUN.h5 [options]\n"
+	"       ditherlab acquire [--dbc FILE] --dump-dbc\n"
+	"       ditherlab acquire [--dbc FILE] --decode LOG\n"
+	"\n"
+	"Imports a recorded capture into a run file: a candump log (can-utils\n"
+	"syntax, classic and CAN FD) decoded with the DBC, or a multichannel\n"
+	"audio file (WAV, RF64, W64, FLAC, ...; file channel i is the channel\n"
+	"with audio_channel = i).  Samples are placed by their sample index;\n"
+	"missing ones are recorded as gaps; duplicate, late, unknown and\n"
+	"malformed frames are counted (warnings) and the first ones kept in the\n"
+	"run file.  The output appears only when complete.\n"
+	"\n"
+	"    --from FILE          candump log, or audio file (by extension)\n"
+	"    --channels FILE      channel table (formats/channel-table.md)\n"
+	"    --dbc FILE           the DAQ's DBC (default: formats/ditherlab.dbc,\n"
+	"                         built in; formats/can-protocol.md)\n"
+	"    -o, --output FILE    run file to write\n"
+	"    --rlg FILE           audio only: RLG data from a candump log or a CSV\n"
+	"                         (second,<gyro 1 counts>,<gyro 2 counts>,...)\n"
+	"    --full-scale V       audio only: input volts that read digital full\n"
+	"                         scale (default: each channel's full_scale_V, so\n"
+	"                         24-bit samples are the ADC counts)\n"
+	"    --window ROWS        reorder window in samples (default 32768)\n"
+	"    --strict             every warning is an error (no output written)\n"
+	"    --force              overwrite an existing run file\n"
+	"    -q, --quiet          no progress line, no summary\n"
+	"    --dump-dbc           print the DBC's messages and signals as read\n"
+	"    --decode LOG         print every frame of LOG decoded with the DBC\n"
+	CLI_RUN_INFO_USAGE
+	"\n"
+	"examples:\n"
+	"    ditherlab acquire --from run42.log --channels testdata/paper-imu.channels \\\n"
+	"        --label before -o run42.h5\n"
+	"    ditherlab acquire --from rec.wav --rlg rec-rlg.log \\\n"
+	"        --channels testdata/paper-imu.channels -o rec.h5\n";
+
+enum {
+	OPT_FROM = 1, OPT_CHANNELS, OPT_DBC, OPT_RLG, OPT_FULL_SCALE, OPT_WINDOW,
+	OPT_STRICT, OPT_FORCE, OPT_DUMP, OPT_DECODE,
+};
+
+static const struct option options[] = {
+	{ "from", required_argument, NULL, OPT_FROM },
+	{ "channels", required_argument, NULL, OPT_CHANNELS },
+	{ "dbc", required_argument, NULL, OPT_DBC },
+	{ "output", required_argument, NULL, 'o' },
+	{ "rlg", required_argument, NULL, OPT_RLG },
+	{ "full-scale", required_argument, NULL, OPT_FULL_SCALE },
+	{ "window", required_argument, NULL, OPT_WINDOW },
+	{ "strict", no_argument, NULL, OPT_STRICT },
+	{ "force", no_argument, NULL, OPT_FORCE },
+	{ "quiet", no_argument, NULL, 'q' },
+	{ "dump-dbc", no_argument, NULL, OPT_DUMP },
+	{ "decode", required_argument, NULL, OPT_DECODE },
+	CLI_RUN_INFO_OPTIONS,
+	{ NULL, 0, NULL, 0 },
+};
+
+static struct dbc *load_dbc(const char *path)
+{
+	struct dl_err err = DL_ERR_INIT;
+	struct dbc *db = path ? dbc_load(path, &err)
+		: dbc_parse(import_default_dbc, strlen(import_default_dbc),
+			    "formats/ditherlab.dbc (built in)", &err);
+	if (!db)
+		die_err(&err);
+	return db;
+}
+
+/* One line per message and signal, stable, for people and for the
+ * canmatrix cross-check (tests/acquire/t020-dbc-canmatrix.sh). */
+static void dump_dbc(const struct dbc *db)
+{
+	for (int i = 0; i < dbc_n_messages(db); i++) {
+		const struct dbc_message *m = dbc_message(db, i);
+		printf("message %s id=0x%X extended=%d fd=%d size=%d\n", m->name, m->id,
+		       m->extended, m->fd, m->size);
+		for (int k = 0; k < m->n_signals; k++) {
+			const struct dbc_signal *s = &m->sig[k];
+			printf("  signal %s start=%d length=%d order=%s signed=%d float=%d factor=%.17g offset=%.17g min=%.17g max=%.17g unit=\"%s\" mux=%s%lld\n",
+			       s->name, s->start, s->length, s->big_endian ? "motorola" : "intel",
+			       s->is_signed, (int)s->valtype, s->factor, s->offset, s->min, s->max,
+			       s->unit, s->mux_switch ? "M" : "", (long long)s->mux_value);
+		}
+	}
+}
+
+static void decode_log(const struct dbc *db, const char *path)
+{
+	struct dl_err err = DL_ERR_INIT;
+	struct cd_reader *r = cd_open(path, &err);
+	struct cd_frame f;
+	uint64_t dropped;
+	int rc;
+	if (!r)
+		die_err(&err);
+	while ((rc = cd_next(r, &f, &dropped, &err)) != 0) {
+		if (rc < 0) {
+			warn("%s", err.msg);
+			continue;
+		}
+		if (rc != CD_FRAME)
+			continue;
+		const struct dbc_message *m = dbc_find_message(db, f.id, f.extended);
+		if (!m || f.error) {
+			printf("%lld unknown\n", (long long)cd_line(r));
+			continue;
+		}
+		if (f.len < m->size) {
+			printf("%lld %s short\n", (long long)cd_line(r), m->name);
+			continue;
+		}
+		printf("%lld %s", (long long)cd_line(r), m->name);
+		for (int k = 0; k < m->n_signals; k++)
+			if (dbc_signal_present(m, &m->sig[k], f.data))
+				printf(" %s=%.17g", m->sig[k].name,
+				       dbc_raw_to_phys(&m->sig[k], dbc_get_raw(&m->sig[k], f.data)));
+		printf("\n");
+	}
+	cd_close(r);
+}
+
+static void report(const struct import_opts *o, const struct import_stats *st)
+{
+	static const char *const what[RF_FRAMES_NCAUSES] = {
+		NULL, "duplicate frames dropped", "late frames dropped",
+		"frames with IDs not in use ignored", "malformed lines/frames rejected",
+		"CAN error frames", "frames dropped before the log (DROPCOUNT)",
+	};
+	for (int c = 1; c < RF_FRAMES_NCAUSES; c++)
+		if (st->frames[c])
+			warn("%s: %llu %s", o->source, (unsigned long long)st->frames[c], what[c]);
+	if (st->first_bad_line)
+		warn("%s:%lld: first malformed: %s", o->source, (long long)st->first_bad_line,
+		     st->first_bad);
+	if (st->gaps)
+		warn("%s: %lld gap(s), %lld samples missing (recorded in the run file)", o->source,
+		     (long long)st->gaps, (long long)st->missing);
+	if (st->gyro_gaps)
+		warn("%s: %lld RLG gap(s), %lld seconds missing", o->source,
+		     (long long)st->gyro_gaps, (long long)st->missing_seconds);
+	if (st->status_bits)
+		warn("%s: DAQ status bits 0x%X were set (overload or fault; see formats/can-protocol.md)",
+		     o->source, st->status_bits);
+	if (st->extra_channels)
+		warn("%s: %d audio channel(s) not in the channel table ignored", o->source, st->extra_channels);
+	if (st->truncated)
+		warn("%s: file is truncated: %lld sample frames the header announces are missing",
+		     o->source, (long long)st->truncated);
+	if (st->no_rlg)
+		warn("%s: no RLG data (use --rlg FILE); the run file records it as absent", o->source);
+	if (!o->quiet)
+		fprintf(stderr, "ditherlab: wrote %s: %lld rows x %d channels, %lld RLG seconds, %llu frames stored\n",
+			o->output, (long long)st->rows, o->t->n_channels, (long long)st->seconds,
+			(unsigned long long)st->frames[RF_FRAMES_STORED]);
+}
+
+int cmd_acquire(int argc, char **argv)
+{
+	struct import_opts o = { 0 };
+	struct import_stats st;
+	struct dl_err err = DL_ERR_INIT;
+	const char *channels = NULL, *dbc_path = NULL, *decode = NULL;
+	bool dump = false;
+	int c;
+
+	cli_run_info_init(&o.info);
+	while ((c = getopt_long(argc, argv, "o:q", options, NULL)) != -1) {
+		if (cli_run_info_option("acquire", c, optarg, &o.info))
+			continue;
+		switch (c) {
+		case OPT_FROM: o.source = optarg; break;
+		case OPT_CHANNELS: channels = optarg; break;
+		case OPT_DBC: dbc_path = optarg; break;
+		case 'o': o.output = optarg; break;
+		case OPT_RLG: o.rlg_file = optarg; break;
+		case OPT_FULL_SCALE:
+			o.audio_full_scale_V = cli_double("acquire", "--full-scale", optarg);
+			if (!(o.audio_full_scale_V > 0))
+				usage_error("acquire", "--full-scale must be positive");
+			break;
+		case OPT_WINDOW:
+			o.asm_opts.window_rows = cli_int("acquire", "--window", optarg);
+			if (o.asm_opts.window_rows < 64 || o.asm_opts.window_rows > (1 << 24))
+				usage_error("acquire", "--window must be 64..16777216 samples");
+			break;
+		case OPT_STRICT: o.strict = true; break;
+		case OPT_FORCE: o.force = true; break;
+		case 'q': o.quiet = true; break;
+		case OPT_DUMP: dump = true; break;
+		case OPT_DECODE: decode = optarg; break;
+		default: usage_error("acquire", "unknown option");
+		}
+	}
+	if (optind < argc)
+		usage_error("acquire", "unexpected argument '%s'", argv[optind]);
+	if (dump || decode) {
+		struct dbc *db = load_dbc(dbc_path);
+		if (dump)
+			dump_dbc(db);
+		if (decode)
+			decode_log(db, decode);
+		dbc_free(db);
+		return EXIT_OK;
+	}
+	if (!o.source)
+		usage_error("acquire", "--from FILE is required (live SocketCAN capture is not built yet)");
+	if (!channels)
+		usage_error("acquire", "--channels TABLE is required");
+	if (!o.output)
+		usage_error("acquire", "-o RUN.h5 is required");
+
+	struct chantab *t = dl_calloc(1, sizeof(*t));
+	if (cht_load(t, channels, &err) < 0)
+		die_err(&err);
+	bool audio = import_is_audio(o.source);
+	bool need_dbc = !audio || o.rlg_file;
+	struct dbc *db = need_dbc ? load_dbc(dbc_path) : NULL;
+	o.t = t;
+	o.db = db;
+	o.dbc_name = need_dbc ? (dbc_path ? dbc_path : "formats/ditherlab.dbc (built in)") : NULL;
+	o.command_line = cli_command_line();
+	int rc = audio ? import_audio(&o, &st, &err) : import_candump(&o, &st, &err);
+	if (rc < 0)
+		die_err(&err);
+	report(&o, &st);
+	dbc_free(db);
+	cht_release(t);
+	free(t);
+	return EXIT_OK;
+}
