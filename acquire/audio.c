@@ -116,8 +116,8 @@ static int rlg_from_candump(struct imp *im, struct assembler *a,
 		if (k == DL_EIO) {
 			rc = dl_fail(err, DL_EIO, "%s", e2.msg);
 		} else if (k == DL_EINVAL) {
-			rc = imp_reject(im, RF_FRAMES_MALFORMED, 1, cd_line(r), e2.msg,
-					cd_line_text(r), false, err);
+			rc = imp_reject(im, RF_FRAMES_MALFORMED, 1, cd_line(r),
+					cd_error_reason(r), cd_line_text(r), false, err);
 		} else if (k == CD_DROPCOUNT) {
 			rc = imp_reject(im, RF_FRAMES_DROPPED, dropped, cd_line(r), "",
 					cd_line_text(r), false, err);

@@ -235,11 +235,8 @@ int import_candump(const struct import_opts *o, struct import_stats *st,
 			break;
 		}
 		if (k == DL_EINVAL) {
-			/* e2 is "FILE:LINE: why"; keep the why */
-			const char *why = strstr(e2.msg, ": ");
-			why = why ? strstr(why + 2, ": ") : NULL;
 			rc = imp_reject(&im, RF_FRAMES_MALFORMED, 1, cd_line(r),
-					why ? why + 2 : e2.msg, cd_line_text(r), false, err);
+					cd_error_reason(r), cd_line_text(r), false, err);
 		} else if (k == CD_DROPCOUNT) {
 			rc = dropped ? imp_reject(&im, RF_FRAMES_DROPPED, dropped, cd_line(r), "",
 						  cd_line_text(r), false, err) : 0;
@@ -251,6 +248,12 @@ int import_candump(const struct import_opts *o, struct import_stats *st,
 	}
 	progress_finish(&pr);
 	st->lines = (uint64_t)cd_line(r);
+	if (!rc && !st->frames[RF_FRAMES_STORED])
+		rc = dl_fail(err, DL_EINVAL, "%s: no frame of the protocol in %llu lines (%llu malformed, %llu unknown IDs)%s%s",
+			     o->source, (unsigned long long)st->lines,
+			     (unsigned long long)st->frames[RF_FRAMES_MALFORMED],
+			     (unsigned long long)st->frames[RF_FRAMES_UNKNOWN_ID],
+			     st->first_bad_line ? "; first malformed: " : "", st->first_bad);
 	if (!rc)
 		rc = imp_end(&im, a, err);
 out:

@@ -315,6 +315,7 @@ struct cd_reader {
 	int64_t line;
 	uint64_t consumed, size;
 	char text[CD_MAX_LINE + 1];
+	char why[256];
 	char path[1024];
 };
 
@@ -446,22 +447,25 @@ int cd_next(struct cd_reader *r, struct cd_frame *f, uint64_t *dropped,
 		while (keep && r->text[keep - 1] == '\r')
 			keep--;
 		r->text[keep] = 0;
-		if (toolong)
-			return dl_fail(err, DL_EINVAL, "%s:%lld: line is longer than %d characters",
-				       r->path, (long long)r->line, CD_MAX_LINE);
 		struct dl_err e2 = DL_ERR_INIT;
-		rc = cd_parse_line(s, n, f, dropped, &e2);
+		if (toolong)
+			rc = dl_fail(&e2, DL_EINVAL, "line is longer than %d characters", CD_MAX_LINE);
+		else
+			rc = cd_parse_line(s, n, f, dropped, &e2);
 		if (rc == CD_BLANK)
 			continue;
-		if (rc < 0)
-			return dl_fail(err, rc, "%s:%lld: %s%s", r->path,
-				       (long long)r->line, e2.msg,
-				       truncated ? " (last line is truncated)" : "");
+		if (rc < 0) {
+			snprintf(r->why, sizeof(r->why), "%s%s", e2.msg,
+				 truncated ? " (last line is truncated)" : "");
+			return dl_fail(err, rc, "%s:%lld: %s", r->path,
+				       (long long)r->line, r->why);
+		}
 		return rc;
 	}
 }
 
 int64_t cd_line(const struct cd_reader *r) { return r->line; }
+const char *cd_error_reason(const struct cd_reader *r) { return r->why; }
 const char *cd_line_text(const struct cd_reader *r) { return r->text; }
 uint64_t cd_bytes_read(const struct cd_reader *r) { return r->consumed; }
 uint64_t cd_file_size(const struct cd_reader *r) { return r->size; }

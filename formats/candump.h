@@ -98,6 +98,9 @@ int64_t cd_line(const struct cd_reader *r);
  * removed), for reject records. */
 const char *cd_line_text(const struct cd_reader *r);
 
+/* The reason of the last DL_EINVAL from cd_next, without file and line. */
+const char *cd_error_reason(const struct cd_reader *r);
+
 /* Bytes consumed so far and the file size (0 if unknown), for progress. */
 uint64_t cd_bytes_read(const struct cd_reader *r);
 uint64_t cd_file_size(const struct cd_reader *r);
