@@ -274,9 +274,10 @@ struct assembler *asm_create(struct rf_writer *w, const struct chantab *t,
 	a->d = d;
 	int64_t jump = o.max_jump_rows > 0 ? o.max_jump_rows
 		: (int64_t)(600 * t->sample_rate_Hz);
+	int n_streams = d ? dec_n_streams(d) : 0;
 	win_init(&a->acc, pow2_at_least(o.window_rows, 32768), jump,
-		 dec_n_streams(d), t->n_channels);
-	for (int s = 0; s < dec_n_streams(d); s++) {
+		 n_streams, t->n_channels);
+	for (int s = 0; s < n_streams; s++) {
 		const struct dec_stream *st = dec_stream(d, s);
 		a->acc.ncols[s] = st->n_ch;
 		a->acc.cols[s] = dl_malloc((size_t)st->n_ch * sizeof(int));
@@ -310,7 +311,7 @@ int asm_put(struct assembler *a, const struct dec_result *r,
 {
 	int rc;
 	*cause = RF_FRAMES_MALFORMED;
-	if (r->kind == DEC_ACCEL) {
+	if (r->kind == DEC_ACCEL && a->d) {
 		const struct dec_stream *st = dec_stream(a->d, r->stream);
 		rc = win_put(a, &a->acc, r->stream, r->first, st->n_samples,
 			     r->values, cause, err);

@@ -31,8 +31,8 @@ struct asm_opts {
 
 struct assembler;
 
-/* Creates an assembler writing to w, for the streams of decoder d.
- * Cannot fail (allocation aborts). */
+/* Creates an assembler writing to w, for the streams of decoder d (NULL:
+ * RLG seconds only).  Cannot fail (allocation aborts). */
 struct assembler *asm_create(struct rf_writer *w, const struct chantab *t,
 			     const struct decoder *d,
 			     const struct asm_opts *opts);

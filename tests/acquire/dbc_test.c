@@ -172,3 +172,19 @@ TEST(ditherlab_dbc)
 	ASSERT(s && m->id == 0x81 && !m->fd && m->size == 8 && s->is_signed);
 	dbc_free(db);
 }
+
+/* acquire/default_dbc.c is formats/ditherlab.dbc compiled in. */
+#include "../../acquire/import.h"
+TEST(default_dbc_matches_file)
+{
+	char path[1024];
+	snprintf(path, sizeof(path), "%s/formats/ditherlab.dbc", test_srcdir());
+	FILE *f = fopen(path, "rb");
+	ASSERT(f);
+	static char buf[1 << 17];
+	size_t n = fread(buf, 1, sizeof(buf) - 1, f);
+	fclose(f);
+	buf[n] = 0;
+	ASSERT_MSG(!strcmp(buf, import_default_dbc),
+		   "acquire/default_dbc.c is stale: regenerate it from formats/ditherlab.dbc");
+}
