@@ -18,7 +18,7 @@
 #include <strings.h>
 #include <sys/stat.h>
 
-#define SHA_MAX_BYTES (256u << 20)   /* hash inputs up to this size */
+#define SHA_MAX_BYTES (64u << 20)    /* hash inputs up to this size */
 #define PRESCAN_RECORDS 100000
 
 bool import_is_audio(const char *path)

@@ -16,14 +16,17 @@
 
 /* ------------------------------------------------------------ parsing */
 
+/* Hex digit values plus one; 0 = not a hex digit. */
+static const uint8_t hex1[256] = {
+	['0'] = 1, ['1'] = 2, ['2'] = 3, ['3'] = 4, ['4'] = 5, ['5'] = 6,
+	['6'] = 7, ['7'] = 8, ['8'] = 9, ['9'] = 10,
+	['A'] = 11, ['B'] = 12, ['C'] = 13, ['D'] = 14, ['E'] = 15, ['F'] = 16,
+	['a'] = 11, ['b'] = 12, ['c'] = 13, ['d'] = 14, ['e'] = 15, ['f'] = 16,
+};
+
 static int hexval(unsigned char c)
 {
-	if (c >= '0' && c <= '9')
-		return c - '0';
-	c |= 0x20;
-	if (c >= 'a' && c <= 'f')
-		return c - 'a' + 10;
-	return -1;
+	return hex1[c] - 1;
 }
 
 static bool valid_fd_len(int n)
@@ -91,6 +94,14 @@ static int parse_data(const char **pp, const char *e, struct cd_frame *f,
 {
 	const char *p = *pp;
 	int n = 0;
+	/* fast path: plain hex pairs */
+	while (p + 1 < e && n < max) {
+		unsigned hi = hex1[(unsigned char)p[0]], lo = hex1[(unsigned char)p[1]];
+		if (!hi || !lo)
+			break;
+		f->data[n++] = (uint8_t)((hi - 1) << 4 | (lo - 1));
+		p += 2;
+	}
 	while (p < e && !is_space(*p) && *p != '_') {
 		if (*p == '.') {
 			p++;

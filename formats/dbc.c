@@ -9,6 +9,7 @@
 #include "dbc.h"
 
 #include <ctype.h>
+#include <endian.h>
 #include <errno.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -1227,6 +1228,11 @@ static uint64_t low_mask(int len)
 
 uint64_t dbc_get_raw(const struct dbc_signal *s, const uint8_t *data)
 {
+	if (!s->big_endian && s->n_bytes <= 8) {
+		uint64_t v = 0;
+		memcpy(&v, data + s->first_byte, (size_t)s->n_bytes);
+		return le64toh(v) >> s->shift & low_mask(s->length);
+	}
 	return (uint64_t)(load_bytes(s, data) >> s->shift) & low_mask(s->length);
 }
 
