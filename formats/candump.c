@@ -110,7 +110,7 @@ static int parse_data(const char **pp, const char *e, struct cd_frame *f,
 		int hi = hexval((unsigned char)*p);
 		int lo = p + 1 < e ? hexval((unsigned char)p[1]) : -1;
 		if (hi < 0 || lo < 0)
-			return dl_fail(err, DL_EINVAL, "bad payload byte '%.2s'", p);
+			return dl_fail(err, DL_EINVAL, "bad payload byte '%.*s'", e - p >= 2 ? 2 : 1, p);
 		if (n == max)
 			return dl_fail(err, DL_EINVAL, "payload longer than %d bytes", max);
 		f->data[n++] = (uint8_t)(hi << 4 | lo);

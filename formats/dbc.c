@@ -248,8 +248,8 @@ static int expect_ident(struct lexer *lx, char *out, size_t n,
 		return lex_fail(lx, t.line, "%s: expected a name, got %s", what,
 				tok_desc(&t, b, sizeof(b)));
 	if (t.n >= n)
-		return lex_fail(lx, t.line, "%s: name '%.40s...' is longer than %zu characters",
-				what, t.s, n - 1);
+		return lex_fail(lx, t.line, "%s: name '%.*s...' is longer than %zu characters",
+				what, 40, t.s, n - 1);
 	memcpy(out, t.s, t.n);
 	out[t.n] = 0;
 	return 0;
