@@ -149,6 +149,8 @@ static int64_t prescan_start(const struct import_opts *o, struct dl_err *err)
 		if (dec_frame(d, &f, res) == DEC_ACCEL) {
 			int n = dec_stream(d, res->stream)->n_samples;
 			start = frame_ns(&f) - llround(n / o->t->sample_rate_Hz * 1e9);
+			if (!f.ts_ns_digits)   /* the log's resolution is 1 us */
+				start = (start + 500) / 1000 * 1000;
 			break;
 		}
 	}

@@ -170,9 +170,12 @@ static void report(const struct import_opts *o, const struct import_stats *st)
 	if (st->no_rlg)
 		warn("%s: no RLG data (use --rlg FILE); the run file records it as absent", o->source);
 	if (!o->quiet)
-		fprintf(stderr, "ditherlab: wrote %s: %lld rows x %d channels, %lld RLG seconds, %llu frames stored\n",
+		fprintf(stderr, "ditherlab: wrote %s: %lld rows x %d channels, %lld RLG seconds%s",
 			o->output, (long long)st->rows, o->t->n_channels, (long long)st->seconds,
-			(unsigned long long)st->frames[RF_FRAMES_STORED]);
+			st->lines ? "" : "\n");
+	if (!o->quiet && st->lines)
+		fprintf(stderr, ", %llu frames stored from %llu lines\n",
+			(unsigned long long)st->frames[RF_FRAMES_STORED], (unsigned long long)st->lines);
 }
 
 int cmd_acquire(int argc, char **argv)
