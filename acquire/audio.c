@@ -108,25 +108,19 @@ static int rlg_from_candump(struct imp *im, struct assembler *a,
 	int rc = r ? 0 : err->code;
 	while (!rc) {
 		struct cd_frame f;
-		uint64_t dropped = 0;
-		struct dl_err e2 = DL_ERR_INIT;
-		int k = cd_next(r, &f, &dropped, &e2);
-		if (k == 0)
+		int k = imp_read_frame(im, r, &f, err);
+		if (k <= 0) {
+			rc = k;
 			break;
-		if (k == DL_EIO) {
-			rc = dl_fail(err, DL_EIO, "%s", e2.msg);
-		} else if (k == DL_EINVAL) {
-			rc = imp_reject(im, RF_FRAMES_MALFORMED, 1, cd_line(r),
-					cd_error_reason(r), cd_line_text(r), false, err);
-		} else if (k == CD_DROPCOUNT) {
-			rc = imp_reject(im, RF_FRAMES_DROPPED, dropped, cd_line(r), "",
-					cd_line_text(r), false, err);
-		} else if (dec_frame(d, &f, res) == DEC_RLG) {
+		}
+		if (dec_frame(d, &f, res) == DEC_RLG) {
 			enum rf_frame_cause cause;
 			rc = asm_put(a, res, &cause, err);
 			if (!rc && cause != RF_FRAMES_STORED)
 				rc = imp_reject(im, cause, 1, cd_line(r), "RLG frame",
 						cd_line_text(r), true, err);
+			else if (!rc)
+				im->st->frames[cause]++;
 		} else {
 			rc = imp_reject(im, RF_FRAMES_UNKNOWN_ID, 1, cd_line(r),
 					"not an RLG frame", cd_line_text(r), false, err);

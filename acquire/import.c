@@ -121,6 +121,28 @@ int imp_end(struct imp *im, struct assembler *a, struct dl_err *err)
 
 /* ------------------------------------------------------------ candump */
 
+int imp_read_frame(struct imp *im, struct cd_reader *r, struct cd_frame *f,
+		   struct dl_err *err)
+{
+	for (;;) {
+		uint64_t dropped = 0;
+		struct dl_err e2 = DL_ERR_INIT;
+		int k = cd_next(r, f, &dropped, &e2), rc = 0;
+		if (k == 0 || k == CD_FRAME)
+			return k;
+		if (k == DL_EIO)
+			return dl_fail(err, DL_EIO, "%s", e2.msg);
+		if (k == DL_EINVAL)
+			rc = imp_reject(im, RF_FRAMES_MALFORMED, 1, cd_line(r),
+					cd_error_reason(r), cd_line_text(r), false, err);
+		else if (k == CD_DROPCOUNT && dropped)
+			rc = imp_reject(im, RF_FRAMES_DROPPED, dropped, cd_line(r), "",
+					cd_line_text(r), false, err);
+		if (rc)
+			return rc;
+	}
+}
+
 static int64_t frame_ns(const struct cd_frame *f)
 {
 	return f->ts_sec * 1000000000LL + f->ts_nsec;
@@ -225,27 +247,14 @@ int import_candump(const struct import_opts *o, struct import_stats *st,
 	progress_start(&pr, "import", cd_file_size(r), o->quiet);
 	for (;;) {
 		struct cd_frame f;
-		uint64_t dropped = 0;
-		struct dl_err e2 = DL_ERR_INIT;
-		int k = cd_next(r, &f, &dropped, &e2);
-		if (k == 0)
+		int k = imp_read_frame(&im, r, &f, err);
+		if (k <= 0) {
+			rc = k;
 			break;
+		}
 		if ((++st->lines & 0xFFFF) == 0)
 			progress_update(&pr, cd_bytes_read(r));
-		if (k == DL_EIO) {
-			rc = dl_fail(err, DL_EIO, "%s", e2.msg);
-			break;
-		}
-		if (k == DL_EINVAL) {
-			rc = imp_reject(&im, RF_FRAMES_MALFORMED, 1, cd_line(r),
-					cd_error_reason(r), cd_line_text(r), false, err);
-		} else if (k == CD_DROPCOUNT) {
-			rc = dropped ? imp_reject(&im, RF_FRAMES_DROPPED, dropped, cd_line(r), "",
-						  cd_line_text(r), false, err) : 0;
-		} else {
-			rc = feed_frame(&im, d, a, r, &f, res, err);
-		}
-		if (rc)
+		if ((rc = feed_frame(&im, d, a, r, &f, res, err)))
 			break;
 	}
 	progress_finish(&pr);

@@ -6,6 +6,7 @@
 #define DL_IMPORT_PRIV_H
 
 #include "import.h"
+#include "../formats/candump.h"
 
 struct imp {
 	const struct import_opts *o;
@@ -25,6 +26,12 @@ int imp_begin(struct imp *im, const struct import_opts *o, const char *kind,
 int imp_reject(struct imp *im, enum rf_frame_cause cause, uint64_t n,
 	       int64_t line, const char *why, const char *text, bool counted,
 	       struct dl_err *err);
+
+/* The next frame of a candump log; malformed lines and DROPCOUNT lines
+ * on the way are counted (imp_reject).  Returns 1 with *f, 0 at the end,
+ * or a DL_E* code. */
+int imp_read_frame(struct imp *im, struct cd_reader *r, struct cd_frame *f,
+		   struct dl_err *err);
 
 /* Finishes the assembler (may be NULL), fills the stats, closes the run
  * file under its final name.  Returns 0 / on error a DL_E* code. */
