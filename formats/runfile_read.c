@@ -299,6 +299,12 @@ struct rf_reader *rf_open(const char *path, unsigned flags,
 		goto fail;
 	}
 	r->file = H5Fopen(path, mode, H5P_DEFAULT);
+	if (r->file < 0 && !r->swmr) {
+		/* A capture still writing the file holds it in SWMR mode, and
+		 * only a SWMR reader may open it then. */
+		r->swmr = true;
+		r->file = H5Fopen(path, mode | H5F_ACC_SWMR_READ, H5P_DEFAULT);
+	}
 	if (r->file < 0) {
 		dl_fail(err, DL_EINVAL, "%s: HDF5 cannot open it (truncated, or still open by a crashed writer: try 'h5clear -s %s')", path, path);
 		goto fail;
@@ -338,7 +344,13 @@ struct rf_reader *rf_open(const char *path, unsigned flags,
 	r->tab.rlg_rate_Hz = r->meta.rlg_rate_Hz;
 	r->meta.n_channels = r->tab.n_channels;
 	r->meta.n_gyros = r->tab.n_gyros;
-	r->counts = H5Dopen2(r->file, RFP_COUNTS, H5P_DEFAULT);
+	/* A 32 MiB chunk cache holds tens of one-second chunks, so reading
+	 * one channel at a time, or blocks that straddle chunk boundaries,
+	 * decompresses each chunk once instead of once per read. */
+	hid_t dapl = H5Pcreate(H5P_DATASET_ACCESS);
+	H5Pset_chunk_cache(dapl, 12421, 32u << 20, 1.0);
+	r->counts = H5Dopen2(r->file, RFP_COUNTS, dapl);
+	H5Pclose(dapl);
 	if (r->counts < 0) {
 		dl_fail(err, DL_EINVAL, "%s: /accel/counts is missing", path);
 		goto fail;
@@ -490,49 +502,45 @@ int rf_read_rlg_rate(struct rf_reader *r, int g, double *out,
 	return rc;
 }
 
+/* Re-reads a record table into *store (owned by the reader): a SWMR
+ * writer may have appended since the last call. */
+static int reload_records(struct rf_reader *r, const char *path,
+			  hid_t (*type)(void), size_t recsize, void **store,
+			  struct dl_err *err)
+{
+	hid_t t = type();
+	int64_t n;
+
+	free(*store);
+	n = read_table(r->file, path, t, recsize, store);
+	H5Tclose(t);
+	if (n < 0)
+		return dl_fail(err, DL_EINVAL, "%s: %s is missing or unreadable", r->path, path);
+	return (int)n;
+}
+
 int rf_gaps(struct rf_reader *r, const struct rf_gap **gaps,
 	    struct dl_err *err)
 {
-	hid_t t = rfs_gap_type();
-	int64_t n;
-
-	free(r->gaps);
-	n = read_table(r->file, RFP_GAPS, t, sizeof(struct rf_gap), (void **)&r->gaps);
-	H5Tclose(t);
+	int n = reload_records(r, RFP_GAPS, rfs_gap_type, sizeof(**gaps), (void **)&r->gaps, err);
 	*gaps = r->gaps;
-	if (n < 0)
-		return dl_fail(err, DL_EINVAL, "%s: /quality/gaps is missing or unreadable", r->path);
-	return (int)n;
+	return n;
 }
 
 int rf_events(struct rf_reader *r, const struct rf_event **events,
 	      struct dl_err *err)
 {
-	hid_t t = rfs_event_type();
-	int64_t n;
-
-	free(r->events);
-	n = read_table(r->file, RFP_EVENTS, t, sizeof(struct rf_event), (void **)&r->events);
-	H5Tclose(t);
+	int n = reload_records(r, RFP_EVENTS, rfs_event_type, sizeof(**events), (void **)&r->events, err);
 	*events = r->events;
-	if (n < 0)
-		return dl_fail(err, DL_EINVAL, "%s: /events is missing or unreadable", r->path);
-	return (int)n;
+	return n;
 }
 
 int rf_rejects(struct rf_reader *r, const struct rf_reject **rejects,
 	       struct dl_err *err)
 {
-	hid_t t = rfs_reject_type();
-	int64_t n;
-
-	free(r->rejects);
-	n = read_table(r->file, RFP_REJECTS, t, sizeof(struct rf_reject), (void **)&r->rejects);
-	H5Tclose(t);
+	int n = reload_records(r, RFP_REJECTS, rfs_reject_type, sizeof(**rejects), (void **)&r->rejects, err);
 	*rejects = r->rejects;
-	if (n < 0)
-		return dl_fail(err, DL_EINVAL, "%s: /quality/rejects is missing or unreadable", r->path);
-	return (int)n;
+	return n;
 }
 
 int rf_frame_counts(struct rf_reader *r, uint64_t counts[RF_FRAMES_NCAUSES],
