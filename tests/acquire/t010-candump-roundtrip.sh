@@ -16,6 +16,7 @@ check "synth run file and candump log" \
 	--gap 3:1.5:0.75 --gap g2:2:1 -o $T/ref.h5 --candump $T/syn.log
 check "import of our log" $DITHERLAB acquire -q --from $T/syn.log --channels $TAB -o $T/imp.h5
 check "same run as synth wrote" $CMP $T/ref.h5 $T/imp.h5
+check "imported run passes the schema validator" $DITHERLAB validate $T/imp.h5
 
 # python-can: CanutilsLogReader -> CanutilsLogWriter
 cat >$T/pc.py <<'PY'

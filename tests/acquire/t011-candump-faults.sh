@@ -11,6 +11,7 @@ check "mangle" $PYTHON $SRC/tests/acquire/mangle.py $T/clean.log $T/bad.log $T/e
 $DITHERLAB acquire --from $T/bad.log --channels $TAB --window 1024 -o $T/bad.h5 2>$T/warn
 st=$?
 [ $st = 0 ] && ok "import succeeds with warnings" || not_ok "import exit $st"
+check "damaged import passes the schema validator" $DITHERLAB validate $T/bad.h5
 check "gaps, counts and reject lines exact" $PYTHON $SRC/tests/acquire/checkrun.py $T/bad.h5 $T/expect.json
 grep -q "warning: .*bad.log: 3 duplicate frames dropped" $T/warn && ok "warns about duplicates" || not_ok "no duplicate warning"
 grep -q "warning: .*bad.log: 5 frames dropped before the log" $T/warn && ok "warns about DROPCOUNT drops" || not_ok "no drop warning"

@@ -13,6 +13,7 @@ args=""
 for i in $(seq 0 23); do args="$args sine $((20 + 10 * i))"; done
 check "sox writes a 24-channel 24-bit WAV" sox -D -n -r 2048 -b 24 -c 24 $T/tones.wav synth 3 $args vol 0.5
 check "import" $DITHERLAB acquire -q --from $T/tones.wav --channels $TAB -o $T/tones.h5
+check "audio import passes the schema validator" $DITHERLAB validate $T/tones.h5
 check "each channel's tone at 490.3325 m/s^2" $PYTHON $SRC/tests/acquire/tones.py $T/tones.h5 20 10 490.3325
 check "--full-scale 2 V doubles it" $DITHERLAB acquire -q --full-scale 2 --from $T/tones.wav --channels $TAB -o $T/fs2.h5
 check "... to 980.665 m/s^2" $PYTHON $SRC/tests/acquire/tones.py $T/fs2.h5 20 10 980.665
