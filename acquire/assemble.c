@@ -232,12 +232,16 @@ static int emit_accel(struct assembler *a, int64_t first, int64_t pos,
 		      int64_t n, struct dl_err *err)
 {
 	(void)first;
+	if (!a->w)
+		return 0;
 	return rf_append_accel(a->w, a->acc.val + pos * a->acc.width, (size_t)n, err);
 }
 
 static int emit_rlg(struct assembler *a, int64_t first, int64_t pos,
 		    int64_t n, struct dl_err *err)
 {
+	if (!a->w)
+		return 0;
 	return rf_append_rlg(a->w, first, a->rlg.val + pos * a->rlg.width,
 			     a->rlg.got + pos * a->rlg.n_slots, (size_t)n, err);
 }
@@ -246,7 +250,7 @@ static int gap_accel(struct assembler *a, int s, int64_t first, int64_t count,
 		     struct dl_err *err)
 {
 	const struct dec_stream *st = dec_stream(a->d, s);
-	for (int p = 0; p < st->n_points; p++) {
+	for (int p = 0; a->w && p < st->n_points; p++) {
 		struct rf_gap g = { st->points[p], first, count };
 		int rc = rf_record_gap(a->w, &g, err);
 		if (rc)
@@ -259,7 +263,7 @@ static int gap_rlg(struct assembler *a, int s, int64_t first, int64_t count,
 		   struct dl_err *err)
 {
 	struct rf_gap g = { RF_GROUP_GYRO_BASE + s, first, count };
-	return rf_record_gap(a->w, &g, err);
+	return a->w ? rf_record_gap(a->w, &g, err) : 0;
 }
 
 /* ------------------------------------------------------------ API */
@@ -322,7 +326,7 @@ int asm_put(struct assembler *a, const struct dec_result *r,
 	} else {
 		return dl_fail(err, DL_EUSAGE, "asm_put: not a data frame");
 	}
-	if (!rc)
+	if (!rc && a->w)
 		rf_count_frames(a->w, *cause, 1);
 	return rc;
 }
@@ -334,6 +338,12 @@ int asm_finish(struct assembler *a, struct dl_err *err)
 }
 
 int64_t asm_base_index(const struct assembler *a) { return a->acc.base; }
+
+void asm_lengths(const struct assembler *a, int64_t *rows, int64_t *seconds)
+{
+	*rows = a->acc.base >= 0 ? a->acc.next - a->acc.base : 0;
+	*seconds = a->rlg.base >= 0 ? a->rlg.next - a->rlg.base : 0;
+}
 
 uint32_t asm_status_seen(const struct assembler *a) { return a->status; }
 

@@ -31,8 +31,9 @@ struct asm_opts {
 
 struct assembler;
 
-/* Creates an assembler writing to w, for the streams of decoder d (NULL:
- * RLG seconds only).  Cannot fail (allocation aborts). */
+/* Creates an assembler writing to w (NULL: a dry run that assembles and
+ * counts but writes nothing), for the streams of decoder d (NULL: RLG
+ * seconds only).  Cannot fail (allocation aborts). */
 struct assembler *asm_create(struct rf_writer *w, const struct chantab *t,
 			     const struct decoder *d,
 			     const struct asm_opts *opts);
@@ -58,6 +59,10 @@ int asm_finish(struct assembler *a, struct dl_err *err);
 void asm_gap_totals(const struct assembler *a, int64_t *acc_gaps,
 		    int64_t *acc_missing, int64_t *rlg_gaps,
 		    int64_t *rlg_missing);
+
+/* Rows and RLG seconds written (or, in a dry run, passed) so far.
+ * Cannot fail. */
+void asm_lengths(const struct assembler *a, int64_t *rows, int64_t *seconds);
 
 /* DAQ sample index of row 0 (-1 while not yet known). */
 int64_t asm_base_index(const struct assembler *a);

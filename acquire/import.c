@@ -49,7 +49,7 @@ int imp_begin(struct imp *im, const struct import_opts *o,
 	im->st = st;
 	if (!info.start_unix_ns)
 		info.start_unix_ns = start_ns;
-	if (!stat(o->source, &sb) && (uint64_t)sb.st_size <= SHA_MAX_BYTES &&
+	if (!o->dry_run && !stat(o->source, &sb) && (uint64_t)sb.st_size <= SHA_MAX_BYTES &&
 	    sha256_file(o->source, hash, err) < 0)
 		return err->code;
 	size_t n = strlen(o->t->text ? o->t->text : "") + 256;
@@ -61,6 +61,10 @@ int imp_begin(struct imp *im, const struct import_opts *o,
 	prov.source_file = o->source;
 	prov.source_sha256 = hash[0] ? hash : NULL;
 	prov.config_text = config;
+	if (o->dry_run) {
+		free(config);
+		return 0;
+	}
 	im->w = rf_create(o->output, o->t, &info, &prov,
 			  o->force ? RF_CREATE_FORCE : 0, err);
 	free(config);
@@ -78,7 +82,7 @@ int imp_reject(struct imp *im, enum rf_frame_cause cause, uint64_t n,
 {
 	struct import_stats *st = im->st;
 	st->frames[cause] += n;
-	if (!counted)
+	if (!counted && im->w)
 		rf_count_frames(im->w, cause, n);
 	if (cause == RF_FRAMES_MALFORMED && !st->first_bad_line) {
 		st->first_bad_line = line;
@@ -89,7 +93,7 @@ int imp_reject(struct imp *im, enum rf_frame_cause cause, uint64_t n,
 			       (long long)line, cause_words[cause], why[0] ? ": " : "", why);
 	bool keep = cause == RF_FRAMES_MALFORMED ? im->n_examples[cause] < 16
 						 : im->n_examples[cause] < 1;
-	if (!keep)
+	if (!keep || !im->w)
 		return 0;
 	im->n_examples[cause]++;
 	struct rf_reject r = { .record = line };
@@ -109,12 +113,16 @@ int imp_end(struct imp *im, struct assembler *a, struct dl_err *err)
 			       &st->missing_seconds);
 		st->status_bits = asm_status_seen(a);
 	}
-	st->rows = rf_accel_rows(im->w);
-	st->seconds = rf_rlg_seconds(im->w);
+	if (im->w) {
+		st->rows = rf_accel_rows(im->w);
+		st->seconds = rf_rlg_seconds(im->w);
+	} else if (a) {
+		asm_lengths(a, &st->rows, &st->seconds);
+	}
 	if (im->o->strict && (st->gaps || st->gyro_gaps))
 		return dl_fail(err, DL_EINVAL, "%s: %lld accelerometer and %lld RLG gap(s) (--strict)",
 			       im->o->source, (long long)st->gaps, (long long)st->gyro_gaps);
-	rc = rf_close(im->w, err);
+	rc = im->w ? rf_close(im->w, err) : 0;
 	im->w = NULL;
 	return rc;
 }

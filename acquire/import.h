@@ -38,6 +38,8 @@ struct import_opts {
 	const char *command_line;
 	struct asm_opts asm_opts;
 	bool force, strict, quiet;
+	bool dry_run;                /* candump: decode, assemble and count;
+				      * write no run file */
 };
 
 struct import_stats {

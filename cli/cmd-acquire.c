@@ -42,6 +42,8 @@ const char cmd_acquire_usage[] =
 	"                         24-bit samples are the ADC counts)\n"
 	"    --window ROWS        reorder window in samples (default 32768)\n"
 	"    --strict             every warning is an error (no output written)\n"
+	"    --dry-run            decode and assemble, report counts and gaps,\n"
+	"                         write nothing (candump logs)\n"
 	"    --force              overwrite an existing run file\n"
 	"    -q, --quiet          no progress line, no summary\n"
 	"    --dump-dbc           print the DBC's messages and signals as read\n"
@@ -56,7 +58,7 @@ const char cmd_acquire_usage[] =
 
 enum {
 	OPT_FROM = 1, OPT_CHANNELS, OPT_DBC, OPT_RLG, OPT_FULL_SCALE, OPT_WINDOW,
-	OPT_STRICT, OPT_FORCE, OPT_DUMP, OPT_DECODE,
+	OPT_STRICT, OPT_FORCE, OPT_DUMP, OPT_DECODE, OPT_DRY_RUN,
 };
 
 static const struct option options[] = {
@@ -68,6 +70,7 @@ static const struct option options[] = {
 	{ "full-scale", required_argument, NULL, OPT_FULL_SCALE },
 	{ "window", required_argument, NULL, OPT_WINDOW },
 	{ "strict", no_argument, NULL, OPT_STRICT },
+	{ "dry-run", no_argument, NULL, OPT_DRY_RUN },
 	{ "force", no_argument, NULL, OPT_FORCE },
 	{ "quiet", no_argument, NULL, 'q' },
 	{ "dump-dbc", no_argument, NULL, OPT_DUMP },
@@ -169,13 +172,18 @@ static void report(const struct import_opts *o, const struct import_stats *st)
 		     o->source, (long long)st->truncated);
 	if (st->no_rlg)
 		warn("%s: no RLG data (use --rlg FILE); the run file records it as absent", o->source);
-	if (!o->quiet)
-		fprintf(stderr, "ditherlab: wrote %s: %lld rows x %d channels, %lld RLG seconds%s",
-			o->output, (long long)st->rows, o->t->n_channels, (long long)st->seconds,
-			st->lines ? "" : "\n");
-	if (!o->quiet && st->lines)
-		fprintf(stderr, ", %llu frames stored from %llu lines\n",
+	if (o->quiet)
+		return;
+	if (o->dry_run)
+		fprintf(stderr, "ditherlab: dry run, nothing written: ");
+	else
+		fprintf(stderr, "ditherlab: wrote %s: ", o->output);
+	fprintf(stderr, "%lld rows x %d channels, %lld RLG seconds", (long long)st->rows,
+		o->t->n_channels, (long long)st->seconds);
+	if (st->lines)
+		fprintf(stderr, ", %llu frames stored from %llu lines",
 			(unsigned long long)st->frames[RF_FRAMES_STORED], (unsigned long long)st->lines);
+	fprintf(stderr, "\n");
 }
 
 int cmd_acquire(int argc, char **argv)
@@ -208,6 +216,7 @@ int cmd_acquire(int argc, char **argv)
 				usage_error("acquire", "--window must be 64..16777216 samples");
 			break;
 		case OPT_STRICT: o.strict = true; break;
+		case OPT_DRY_RUN: o.dry_run = true; break;
 		case OPT_FORCE: o.force = true; break;
 		case 'q': o.quiet = true; break;
 		case OPT_DUMP: dump = true; break;
@@ -230,13 +239,17 @@ int cmd_acquire(int argc, char **argv)
 		usage_error("acquire", "--from FILE is required (live SocketCAN capture is not built yet)");
 	if (!channels)
 		usage_error("acquire", "--channels TABLE is required");
-	if (!o.output)
+	if (!o.output && !o.dry_run)
 		usage_error("acquire", "-o RUN.h5 is required");
+	if (o.dry_run && o.output)
+		usage_error("acquire", "--dry-run writes nothing: drop -o");
 
 	struct chantab *t = dl_calloc(1, sizeof(*t));
 	if (cht_load(t, channels, &err) < 0)
 		die_err(&err);
 	bool audio = import_is_audio(o.source);
+	if (audio && o.dry_run)
+		usage_error("acquire", "--dry-run is for candump logs");
 	bool need_dbc = !audio || o.rlg_file;
 	struct dbc *db = need_dbc ? load_dbc(dbc_path) : NULL;
 	o.t = t;
