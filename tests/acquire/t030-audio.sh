@@ -3,7 +3,7 @@
 # independent writer; tone 20 + 10 i Hz on file channel i+1, half full
 # scale) imports with each tone at the right amplitude in m/s^2: 0.5 x
 # 1.0 V full scale / 10 mV/g = 50 g = 490.3325 m/s^2, twice that with
-# --full-scale 2; 32-bit float from sox too.  synth --audio in RF64, W64
+# --full-scale 2; 16- and 32-bit integer and 32-bit float from sox too.  synth --audio in RF64, W64
 # and FLAC imports sample for sample; RLG data come from a CSV or candump
 # side file, or are recorded as absent.
 . "$(dirname "$0")/../lib.sh"
@@ -20,6 +20,11 @@ check "... to 980.665 m/s^2" $PYTHON $SRC/tests/acquire/tones.py $T/fs2.h5 20 10
 check "sox writes 32-bit float" sox -D -n -r 2048 -e floating-point -b 32 -c 24 $T/float.wav synth 3 $args vol 0.5
 check "float WAV imports" $DITHERLAB acquire -q --from $T/float.wav --channels $TAB -o $T/float.h5
 check "float tones at 490.3325 m/s^2" $PYTHON $SRC/tests/acquire/tones.py $T/float.h5 20 10 490.3325
+for bits in 16 32; do
+	sox -D -n -r 2048 -b $bits -c 24 $T/i$bits.wav synth 3 $args vol 0.5
+	$DITHERLAB acquire -q --from $T/i$bits.wav --channels $TAB -o $T/i$bits.h5 2>/dev/null
+	check "$bits-bit integer WAV tones at 490.3325 m/s^2" $PYTHON $SRC/tests/acquire/tones.py $T/i$bits.h5 20 10 490.3325
+done
 cat >$T/absent.py <<'PY'
 import sys, h5py
 f = h5py.File(sys.argv[1], "r")
