@@ -222,6 +222,13 @@ int import_audio(const struct import_opts *o, struct import_stats *st,
 	st->extra_channels = fi.channels - need;
 	if ((rc = read_samples(&im, sf, &fi, o->audio_full_scale_V, err)))
 		goto out;
+	if (o->strict && (st->extra_channels || st->truncated || (!o->rlg_file && t->n_gyros))) {
+		rc = dl_fail(err, DL_EINVAL, "%s: %s (--strict)", o->source,
+			     st->truncated ? "the file is shorter than its header says"
+			     : st->extra_channels ? "the file has channels the channel table does not use"
+			     : "no RLG data (--rlg FILE)");
+		goto out;
+	}
 	if (o->rlg_file) {
 		a = asm_create(im.w, t, d, &o->asm_opts);
 		rc = d ? rlg_from_candump(&im, a, d, o->rlg_file, err)

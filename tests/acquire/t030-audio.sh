@@ -35,6 +35,9 @@ ok = all(comp[1000 + g] == 0 for g in range(3)) and any(b"no RLG data" in e for 
 sys.exit(0 if ok else 1)
 PY
 check "no side file: RLG recorded as absent" $PYTHON $T/absent.py $T/tones.h5
+check_fails "--strict: no RLG data is an error" 1 "tones.wav: no RLG data .*--strict" \
+	$DITHERLAB acquire --strict --from $T/tones.wav --channels $TAB -o $T/strict.h5
+[ ! -e $T/strict.h5 ] && ok "--strict left no file" || not_ok "--strict left a file"
 
 # synth --audio: every container, sample for sample (24-bit keeps counts)
 check "synth run, W64, RF64, RLG CSV, candump" $DITHERLAB synth -q --channels $TAB --duration 3 \
