@@ -133,6 +133,34 @@ static int rlg_from_candump(struct imp *im, struct assembler *a,
 
 /* ------------------------------------------------------------ import */
 
+/* Sample frames a header announces but the file lacks.  libsndfile
+ * silently shortens such files; its log says "data : N (should be M)". */
+static int64_t truncated_frames(SNDFILE *sf, const SF_INFO *fi)
+{
+	static const struct { int sub, bytes; } width[] = {
+		{ SF_FORMAT_PCM_S8, 1 }, { SF_FORMAT_PCM_U8, 1 }, { SF_FORMAT_PCM_16, 2 },
+		{ SF_FORMAT_PCM_24, 3 }, { SF_FORMAT_PCM_32, 4 }, { SF_FORMAT_FLOAT, 4 },
+		{ SF_FORMAT_DOUBLE, 8 },
+	};
+	char log[8192] = "";
+	sf_command(sf, SFC_GET_LOG_INFO, log, sizeof(log));
+	for (char *p = log; (p = strstr(p, "\ndata")); p++) {
+		long long n, m;
+		char *q = strchr(p, ':');
+		if (!q || sscanf(q, ": %lld (should be %lld)", &n, &m) != 2 || n <= m)
+			continue;
+		int bytes = 0;
+		for (size_t i = 0; i < sizeof(width) / sizeof(width[0]); i++)
+			if ((fi->format & SF_FORMAT_SUBMASK) == width[i].sub)
+				bytes = width[i].bytes;
+		if (!bytes)
+			return 1;
+		int64_t announced = n / ((int64_t)bytes * fi->channels);
+		return announced > fi->frames ? announced - fi->frames : 1;
+	}
+	return 0;
+}
+
 static int read_samples(struct imp *im, SNDFILE *sf, const SF_INFO *fi,
 			double full_scale, struct dl_err *err)
 {
@@ -169,8 +197,9 @@ static int read_samples(struct imp *im, SNDFILE *sf, const SF_INFO *fi,
 	if (!rc && sf_error(sf))
 		rc = dl_fail(err, DL_EINVAL, "%s: %s after %lld sample frames", im->o->source,
 			     sf_strerror(sf), (long long)done);
-	if (!rc && done < fi->frames)
-		im->st->truncated = fi->frames - done;
+	if (!rc)
+		im->st->truncated = done < fi->frames ? fi->frames - done
+						      : truncated_frames(sf, fi);
 	free(buf);
 	free(rows);
 	return rc;

@@ -36,6 +36,11 @@ check_fails "missing input" 1 "cannot open '$T/nope.log'" \
 sox -n -r 2048 -b 24 -c 4 $T/four.wav synth 1 sine 10
 check_fails "audio with too few channels" 1 "four.wav: the file has 4 channels, the channel table needs 24" \
 	$DITHERLAB acquire --from $T/four.wav --channels $TAB -o $T/a.h5
+sox -D -n -r 2048 -b 24 -c 24 $T/full.wav synth 3 sine 100
+head -c 200000 $T/full.wav >$T/cut.wav
+$DITHERLAB acquire --from $T/cut.wav --channels $TAB -o $T/cut.h5 2>$T/err
+[ $? = 0 ] && grep -q "cut.wav: file is truncated: 3368 sample frames" $T/err && ok "truncated WAV: imported, missing frames counted" ||
+	{ not_ok "truncated WAV"; sed 's/^/# /' $T/err; }
 head -c 4000 /dev/urandom >$T/corrupt.wav
 check_fails "audio with a corrupt header" 1 "corrupt.wav: cannot read as an audio file" \
 	$DITHERLAB acquire --from $T/corrupt.wav --channels $TAB -o $T/c.h5
