@@ -237,6 +237,8 @@ int cmd_acquire(int argc, char **argv)
 	}
 	if (!o.source)
 		usage_error("acquire", "--from FILE is required (live SocketCAN capture is not built yet)");
+	if (!strcmp(o.source, "-"))
+		usage_error("acquire", "--from needs a file (the log is read twice: start time, then data)");
 	if (!channels)
 		usage_error("acquire", "--channels TABLE is required");
 	if (!o.output && !o.dry_run)
