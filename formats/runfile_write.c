@@ -3,14 +3,18 @@
  *
  * Every object of the schema is created in rf_create, before SWMR writing
  * starts, because a SWMR writer may only append to existing datasets or
- * overwrite their data.  Accelerometer rows are buffered up to one chunk
- * (one second of data) and written as whole chunks, so each chunk is
- * compressed once; rf_flush writes the partial chunk too, so that a crash
- * loses at most what came after the last flush.  Counters, completeness and
- * the status record are small fixed-size datasets rewritten at each flush.
+ * overwrite their data.  Accelerometer rows fill one chunk (one second of
+ * data) at a time; full chunks are shuffled and deflated on worker threads
+ * (chunkpack.h) and written in order with H5Dwrite_chunk, so the caller's
+ * thread does not wait for compression.  rf_flush also writes the partial
+ * chunk (padded with the fill value, rewritten whole once it fills), so a
+ * crash loses at most what came after the last flush.  Counters,
+ * completeness and the status record are small fixed-size datasets
+ * rewritten at each flush.
  */
 #include "runfile_schema.h"
 #include "../common/outfile.h"
+#include "chunkpack.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -28,9 +32,13 @@ struct rf_writer {
 	bool swmr;
 	int nch, ngyro, npoints;
 	size_t chunk_rows;
-	int32_t *buf;              /* rows not yet written to HDF5 */
-	size_t nbuf;
-	int64_t rows_written;      /* rows in the dataset */
+	struct chunkpack *pack;    /* compresses full chunks on threads */
+	int32_t *buf;              /* the chunk being filled */
+	size_t nbuf;               /* rows in it */
+	int64_t chunk_index;       /* which chunk of the dataset it is */
+	int64_t rows_written;      /* extent of the dataset */
+	uint8_t *partial;          /* compressed partial chunk (flush) */
+	int32_t *padded;           /* partial chunk padded with fill */
 	int64_t rlg_seconds;
 	int64_t rlg_next_second;   /* expected DAQ second of the next row */
 	int64_t expected_rows, expected_seconds;
@@ -42,6 +50,12 @@ struct rf_writer {
 };
 
 /* ---- small HDF5 helpers ---- */
+
+static size_t chunk_bytes(const struct rf_writer *w)
+{
+	return w->chunk_rows * (size_t)w->nch * sizeof(int32_t);
+}
+
 
 static int h5fail(struct dl_err *err, const char *path, const char *what)
 {
@@ -350,7 +364,9 @@ static void close_handles(struct rf_writer *w)
 
 static void free_writer(struct rf_writer *w)
 {
-	free(w->buf);
+	chunkpack_destroy(w->pack);
+	free(w->partial);
+	free(w->padded);
 	free(w->gap_samples);
 	free(w->gyro_valid);
 	free(w);
@@ -384,7 +400,15 @@ struct rf_writer *rf_create(const char *path, const struct chantab *t,
 	w->chunk_rows = (size_t)llround(t->sample_rate_Hz);
 	if (w->chunk_rows < 256)
 		w->chunk_rows = 256;
-	w->buf = dl_malloc(w->chunk_rows * (size_t)w->nch * sizeof(int32_t));
+	w->pack = chunkpack_create(chunk_bytes(w), sizeof(int32_t), RF_DEFLATE_LEVEL, 0);
+	if (!w->pack) {
+		dl_fail(err, DL_EIO, "%s: cannot start compression threads", path);
+		free_writer(w);
+		return NULL;
+	}
+	w->buf = chunkpack_slot(w->pack);
+	w->partial = dl_malloc(2 * chunk_bytes(w) + 1024);
+	w->padded = dl_malloc(chunk_bytes(w));
 	w->gap_samples = dl_calloc((size_t)w->npoints + 1, sizeof(int64_t));
 	w->gyro_valid = dl_calloc((size_t)w->ngyro + 1, sizeof(int64_t));
 	dl_strlcpy(w->path, path, sizeof(w->path));
@@ -449,16 +473,72 @@ fail:
 
 /* ---- appending ---- */
 
+/* Puts compressed chunk `index` into /accel/counts, growing the dataset to
+ * `rows` rows if it is shorter. */
+static int put_chunk(struct rf_writer *w, int64_t index, const void *data,
+		     size_t size, int64_t rows, struct dl_err *err)
+{
+	hsize_t offset[2] = { (hsize_t)index * w->chunk_rows, 0 };
+	hsize_t dims[2] = { (hsize_t)rows, (hsize_t)w->nch };
+
+	if (size == 0)
+		return h5fail(err, w->path, "compress a sample chunk");
+	if (rows > w->rows_written) {
+		if (H5Dset_extent(w->counts, dims) < 0)
+			return h5fail(err, w->path, "extend /accel/counts");
+		w->rows_written = rows;
+	}
+	if (H5Dwrite_chunk(w->counts, H5P_DEFAULT, 0, offset, size, data) < 0)
+		return h5fail(err, w->path, "write accelerometer samples");
+	return 0;
+}
+
+/* Writes the chunks the threads have finished, in order; with wait, all
+ * of them. */
+static int collect_chunks(struct rf_writer *w, int wait, struct dl_err *err)
+{
+	struct chunkpack_result res;
+
+	while (chunkpack_done(w->pack, wait, &res)) {
+		int rc = put_chunk(w, res.index, res.data, res.size,
+				   (res.index + 1) * (int64_t)w->chunk_rows, err);
+		chunkpack_release(w->pack);
+		if (rc)
+			return rc;
+	}
+	return 0;
+}
+
+/* The chunk being filled is full: queue it and take a fresh buffer. */
+static int submit_chunk(struct rf_writer *w, struct dl_err *err)
+{
+	int rc;
+
+	chunkpack_submit(w->pack, w->chunk_index);
+	w->chunk_index++;
+	w->nbuf = 0;
+	rc = collect_chunks(w, 0, err);
+	while (rc == 0 && !(w->buf = chunkpack_slot(w->pack)))
+		rc = collect_chunks(w, 1, err);
+	return rc;
+}
+
+/* Writes everything appended so far, the partial chunk included (padded
+ * with the fill value; it is written again, whole, once it fills up). */
 static int write_buffer(struct rf_writer *w, struct dl_err *err)
 {
-	if (w->nbuf == 0)
-		return 0;
-	if (append_rows(w->counts, H5T_NATIVE_INT32, w->rows_written, w->nbuf,
-			(hsize_t)w->nch, w->buf) < 0)
-		return h5fail(err, w->path, "write accelerometer samples");
-	w->rows_written += (int64_t)w->nbuf;
-	w->nbuf = 0;
-	return 0;
+	size_t nb = chunk_bytes(w), used = w->nbuf * (size_t)w->nch, size;
+	int rc = collect_chunks(w, 1, err);
+
+	if (rc || w->nbuf == 0)
+		return rc;
+	memcpy(w->padded, w->buf, used * sizeof(int32_t));
+	for (size_t i = used; i < nb / sizeof(int32_t); i++)
+		w->padded[i] = RF_MISSING;
+	size = chunkpack_one(w->padded, nb, sizeof(int32_t), RF_DEFLATE_LEVEL,
+			     w->partial, 2 * nb + 1024);
+	return put_chunk(w, w->chunk_index, w->partial, size,
+			 w->chunk_index * (int64_t)w->chunk_rows + (int64_t)w->nbuf, err);
 }
 
 int rf_append_accel(struct rf_writer *w, const int32_t *rows, size_t nrows,
@@ -467,20 +547,15 @@ int rf_append_accel(struct rf_writer *w, const int32_t *rows, size_t nrows,
 	size_t rowsz = (size_t)w->nch;
 
 	while (nrows > 0) {
-		/* Fill up to the next chunk boundary of the dataset: after a
-		 * flush wrote a partial chunk, this realigns so every later
-		 * chunk is written (and compressed) once, whole. */
-		int64_t filled = w->rows_written + (int64_t)w->nbuf;
-		size_t take = w->chunk_rows - (size_t)(filled % (int64_t)w->chunk_rows);
+		size_t take = w->chunk_rows - w->nbuf;
 		if (take > nrows)
 			take = nrows;
 		memcpy(w->buf + w->nbuf * rowsz, rows, take * rowsz * sizeof(int32_t));
 		w->nbuf += take;
 		rows += take * rowsz;
 		nrows -= take;
-		if ((w->rows_written + (int64_t)w->nbuf) % (int64_t)w->chunk_rows == 0)
-			if (write_buffer(w, err) < 0)
-				return err ? err->code : DL_EIO;
+		if (w->nbuf == w->chunk_rows && submit_chunk(w, err) < 0)
+			return err ? err->code : DL_EIO;
 	}
 	return 0;
 }
@@ -587,7 +662,7 @@ void rf_set_expected(struct rf_writer *w, int64_t accel_rows,
 
 int64_t rf_accel_rows(const struct rf_writer *w)
 {
-	return w->rows_written + (int64_t)w->nbuf;
+	return w->chunk_index * (int64_t)w->chunk_rows + (int64_t)w->nbuf;
 }
 
 int64_t rf_rlg_seconds(const struct rf_writer *w)
