@@ -1,0 +1,487 @@
+/*
+ * allan.c - the Allan-family deviations of a rate series with gaps,
+ * each O(N) per tau; EDF and confidence intervals per point.  See allan.h.
+ *
+ * Layout: allan_open() keeps one phase array per gap-free segment, all in
+ * one allocation.  A deviation at averaging factor m is a sum of squared
+ * phase differences over each segment (never across a gap), divided by
+ * the total number of terms.  The hot kernels (OADEV / OHDEV second and
+ * third differences) use 4-wide vectors with independent accumulators and
+ * an AVX2 clone chosen at load time; the result does not depend on the
+ * thread count, so tables are reproducible.
+ */
+#include "allan.h"
+#include "chisq.h"
+#include "edf.h"
+#include "noiseid.h"
+
+#include <math.h>
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct segment {
+	size_t first;   /* index of the first sample in the input */
+	size_t n;       /* samples; the phase has n + 1 points */
+	size_t off;     /* offset of the phase in a->x */
+};
+
+struct allan {
+	struct allan_info info;
+	struct segment *seg;
+	double *x;
+};
+
+static const char *const dev_names[ALLAN_NDEV] = {
+	"adev", "oadev", "mdev", "tdev", "hdev", "ohdev", "totdev"
+};
+
+const char *allan_dev_name(enum allan_dev dev)
+{
+	return (unsigned)dev < ALLAN_NDEV ? dev_names[dev] : "?";
+}
+
+int allan_dev_parse(const char *name)
+{
+	for (int i = 0; i < ALLAN_NDEV; i++)
+		if (!strcmp(name, dev_names[i]))
+			return i;
+	return -1;
+}
+
+/* Counts segments and valid samples; the mean in long double. */
+static size_t scan_segments(const double *rate, size_t n, struct allan_info *in,
+			    long double *sum)
+{
+	size_t nseg = 0, run = 0;
+
+	*sum = 0;
+	for (size_t i = 0; i < n; i++) {
+		if (isnan(rate[i])) {
+			run = 0;
+			continue;
+		}
+		if (run++ == 0)
+			nseg++;
+		if (run > in->longest)
+			in->longest = run;
+		in->n_valid++;
+		*sum += rate[i];
+	}
+	return nseg;
+}
+
+struct allan *allan_open(const double *rate, size_t n, double tau0,
+			 struct dl_err *err)
+{
+	struct allan *a;
+	long double sum, acc = 0;
+	size_t s = 0, off = 0;
+	bool open_seg = false;
+
+	if (!(tau0 > 0) || !isfinite(tau0)) {
+		dl_fail(err, DL_EINVAL, "sample interval %g s is not positive", tau0);
+		return NULL;
+	}
+	for (size_t i = 0; i < n; i++)
+		if (isinf(rate[i])) {
+			dl_fail(err, DL_EINVAL, "sample %zu is infinite", i);
+			return NULL;
+		}
+	a = dl_calloc(1, sizeof *a);
+	a->info.n = n;
+	a->info.tau0 = tau0;
+	a->info.n_segments = scan_segments(rate, n, &a->info, &sum);
+	if (a->info.n_valid < 2) {
+		dl_fail(err, DL_EINVAL, "%zu valid samples: at least 2 are needed",
+			a->info.n_valid);
+		free(a);
+		return NULL;
+	}
+	a->info.mean = (double)(sum / a->info.n_valid);
+	a->seg = dl_calloc(a->info.n_segments, sizeof *a->seg);
+	a->x = dl_malloc((a->info.n_valid + a->info.n_segments) * sizeof *a->x);
+	for (size_t i = 0; i < n; i++) {
+		if (isnan(rate[i])) {
+			if (open_seg)
+				s++;
+			open_seg = false;
+			continue;
+		}
+		if (!open_seg) {
+			open_seg = true;
+			a->seg[s].first = i;
+			a->seg[s].off = off;
+			a->x[off++] = 0;
+			acc = 0;
+		}
+		acc += ((long double)rate[i] - a->info.mean) * tau0;
+		a->x[off++] = (double)acc;
+		a->seg[s].n++;
+	}
+	return a;
+}
+
+void allan_close(struct allan *a)
+{
+	if (!a)
+		return;
+	free(a->seg);
+	free(a->x);
+	free(a);
+}
+
+void allan_get_info(const struct allan *a, struct allan_info *info)
+{
+	*info = a->info;
+}
+
+const double *allan_segment(const struct allan *a, size_t s, size_t *len,
+			    size_t *first)
+{
+	if (s >= a->info.n_segments)
+		return NULL;
+	*len = a->seg[s].n + 1;
+	if (first)
+		*first = a->seg[s].first;
+	return a->x + a->seg[s].off;
+}
+
+size_t allan_taus(enum allan_taus kind, const struct allan *a, size_t *m,
+		  size_t cap)
+{
+	size_t max = a->info.longest, k = 0;
+	static const size_t dec[3] = { 1, 2, 4 };
+
+	if (kind == ALLAN_TAUS_ALL) {
+		for (size_t v = 1; v <= max; v++, k++)
+			if (m && k < cap)
+				m[k] = v;
+		return k;
+	}
+	if (kind == ALLAN_TAUS_OCTAVE) {
+		for (size_t v = 1; v <= max; v *= 2, k++)
+			if (m && k < cap)
+				m[k] = v;
+		return k;
+	}
+	for (size_t p = 1; p <= max; p *= 10) {
+		for (int j = 0; j < 3 && p * dec[j] <= max; j++, k++)
+			if (m && k < cap)
+				m[k] = p * dec[j];
+		if (p > max / 10)
+			break;
+	}
+	return k;
+}
+
+/* ---- kernels: sums of squared differences over one segment ---- */
+
+typedef double v4d __attribute__((vector_size(32)));
+/* the same with 8-byte alignment, for unaligned loads (vector types may
+ * alias their element type) */
+typedef double v4du __attribute__((vector_size(32), aligned(8)));
+#define load4(p) (*(const v4du *)(p))
+
+/* the four lanes of two accumulators, added in a fixed order */
+#define HSUM(a, b) \
+	((double)(((long double)(a)[0] + (b)[0]) + ((long double)(a)[1] + (b)[1]) + \
+		  ((long double)(a)[2] + (b)[2]) + ((long double)(a)[3] + (b)[3])))
+
+/* sum over i < n of (x[i+2m] - 2 x[i+m] + x[i])^2 */
+__attribute__((target_clones("avx2", "default")))
+static double sum_d2(const double *x, size_t m, size_t n)
+{
+	v4d a0 = { 0 }, a1 = { 0 };
+	const double *y = x + m, *z = x + 2 * m;
+	size_t i = 0;
+	double s;
+
+	for (; i + 8 <= n; i += 8) {
+		v4d d0 = load4(z + i) - 2 * load4(y + i) + load4(x + i);
+		v4d d1 = load4(z + i + 4) - 2 * load4(y + i + 4) + load4(x + i + 4);
+
+		a0 += d0 * d0;
+		a1 += d1 * d1;
+	}
+	s = HSUM(a0, a1);
+	for (; i < n; i++) {
+		double d = z[i] - 2 * y[i] + x[i];
+		s += d * d;
+	}
+	return s;
+}
+
+/* sum over i < n of (x[i+3m] - 3 x[i+2m] + 3 x[i+m] - x[i])^2 */
+__attribute__((target_clones("avx2", "default")))
+static double sum_d3(const double *x, size_t m, size_t n)
+{
+	v4d a0 = { 0 }, a1 = { 0 };
+	const double *y = x + m, *z = x + 2 * m, *w = x + 3 * m;
+	size_t i = 0;
+	double s;
+
+	for (; i + 8 <= n; i += 8) {
+		v4d d0 = load4(w + i) - 3 * load4(z + i) + 3 * load4(y + i) - load4(x + i);
+		v4d d1 = load4(w + i + 4) - 3 * load4(z + i + 4) +
+			 3 * load4(y + i + 4) - load4(x + i + 4);
+
+		a0 += d0 * d0;
+		a1 += d1 * d1;
+	}
+	s = HSUM(a0, a1);
+	for (; i < n; i++) {
+		double d = w[i] - 3 * z[i] + 3 * y[i] - x[i];
+		s += d * d;
+	}
+	return s;
+}
+
+/* Non-overlapping: terms at i = 0, m, 2m ...; order 2 or 3. */
+static long double sum_stride(const double *x, size_t m, size_t terms, int order)
+{
+	long double s = 0;
+
+	for (size_t k = 0; k < terms; k++) {
+		const double *p = x + k * m;
+		double d = order == 2 ? p[2 * m] - 2 * p[m] + p[0]
+				      : p[3 * m] - 3 * p[2 * m] + 3 * p[m] - p[0];
+		s += d * d;
+	}
+	return s;
+}
+
+/* MDEV: squares of the m-sums of second differences, sliding window. */
+static long double sum_mod(const double *x, size_t m, size_t terms)
+{
+	long double w = 0, s = 0;
+
+	for (size_t i = 0; i < m; i++)
+		w += x[i + 2 * m] - 2 * x[i + m] + x[i];
+	for (size_t j = 0; j < terms; j++) {
+		s += w * w;
+		if (j + 1 < terms) {
+			size_t k = j + m;
+			w += (x[k + 2 * m] - 2 * x[k + m] + x[k]) -
+			     (x[j + 2 * m] - 2 * x[j + m] + x[j]);
+		}
+	}
+	return s;
+}
+
+/* TOTDEV: second differences of the doubly reflected phase around i = 1..L-2 */
+static inline double reflect(const double *x, size_t L, long k)
+{
+	if (k < 0)
+		return 2 * x[0] - x[-k];
+	if (k > (long)L - 1)
+		return 2 * x[L - 1] - x[2 * ((long)L - 1) - k];
+	return x[k];
+}
+
+static long double sum_tot(const double *x, size_t L, size_t m)
+{
+	long double s = 0;
+
+	for (long i = 1; i <= (long)L - 2; i++) {
+		double d = reflect(x, L, i - (long)m) - 2 * x[i] + reflect(x, L, i + (long)m);
+		s += d * d;
+	}
+	return s;
+}
+
+/* Terms of `dev` at m in a segment of n samples (phase n + 1 points). */
+static size_t seg_terms(enum allan_dev dev, size_t m, size_t n)
+{
+	size_t L = n + 1, K = n / m;
+
+	switch (dev) {
+	case ALLAN_ADEV: return K >= 2 ? K - 1 : 0;
+	case ALLAN_OADEV: return L > 2 * m ? L - 2 * m : 0;
+	case ALLAN_MDEV:
+	case ALLAN_TDEV: return L + 1 > 3 * m ? L + 1 - 3 * m : 0;
+	case ALLAN_HDEV: return K >= 3 ? K - 2 : 0;
+	case ALLAN_OHDEV: return L > 3 * m ? L - 3 * m : 0;
+	case ALLAN_TOTDEV: return m <= n && L >= 3 ? L - 2 : 0;
+	default: return 0;
+	}
+}
+
+static long double seg_sum(enum allan_dev dev, const double *x, size_t L,
+			   size_t m, size_t terms)
+{
+	switch (dev) {
+	case ALLAN_ADEV: return sum_stride(x, m, terms, 2);
+	case ALLAN_OADEV: return sum_d2(x, m, terms);
+	case ALLAN_MDEV:
+	case ALLAN_TDEV: return sum_mod(x, m, terms);
+	case ALLAN_HDEV: return sum_stride(x, m, terms, 3);
+	case ALLAN_OHDEV: return sum_d3(x, m, terms);
+	case ALLAN_TOTDEV: return sum_tot(x, L, m);
+	default: return NAN;
+	}
+}
+
+double allan_deviation(const struct allan *a, enum allan_dev dev, size_t m,
+		       size_t *n_terms)
+{
+	long double sum = 0;
+	size_t total = 0;
+	double tau = m * a->info.tau0, var;
+
+	for (size_t s = 0; s < a->info.n_segments; s++) {
+		size_t t = seg_terms(dev, m, a->seg[s].n);
+
+		if (!t)
+			continue;
+		sum += seg_sum(dev, a->x + a->seg[s].off, a->seg[s].n + 1, m, t);
+		total += t;
+	}
+	*n_terms = total;
+	if (!total)
+		return NAN;
+	switch (dev) {
+	case ALLAN_MDEV: var = sum / (2.0L * m * m * tau * tau * total); break;
+	case ALLAN_TDEV: var = sum / (6.0L * m * m * total); break;
+	case ALLAN_HDEV:
+	case ALLAN_OHDEV: var = sum / (6.0L * tau * tau * total); break;
+	default: var = sum / (2.0L * tau * tau * total); break;
+	}
+	return sqrt(var);
+}
+
+static double seg_edf(enum allan_dev dev, size_t m, size_t L, int alpha)
+{
+	switch (dev) {
+	case ALLAN_ADEV: return edf_greenhall(alpha, 2, m, L, false, false);
+	case ALLAN_OADEV: return edf_greenhall(alpha, 2, m, L, true, false);
+	case ALLAN_MDEV:
+	case ALLAN_TDEV: return edf_greenhall(alpha, 2, m, L, true, true);
+	case ALLAN_HDEV: return edf_greenhall(alpha, 3, m, L, false, false);
+	case ALLAN_OHDEV: return edf_greenhall(alpha, 3, m, L, true, false);
+	case ALLAN_TOTDEV: return edf_totdev(alpha, m, L);
+	default: return NAN;
+	}
+}
+
+double allan_edf(const struct allan *a, enum allan_dev dev, size_t m, int alpha)
+{
+	double tot = 0, inv = 0;
+
+	for (size_t s = 0; s < a->info.n_segments; s++) {
+		size_t t = seg_terms(dev, m, a->seg[s].n);
+		double e;
+
+		if (!t)
+			continue;
+		e = seg_edf(dev, m, a->seg[s].n + 1, alpha);
+		if (!(e > 0))
+			return NAN;
+		tot += t;
+		inv += (double)t * t / e;
+	}
+	return inv > 0 ? tot * tot / inv : NAN;
+}
+
+/* ---- threads: taus handed out one at a time ---- */
+
+struct job {
+	const struct allan *a;
+	enum allan_dev dev;
+	const size_t *m;
+	size_t nm;
+	struct allan_point *out;
+	size_t next;   /* atomic */
+};
+
+static void *worker(void *arg)
+{
+	struct job *j = arg;
+	size_t k;
+
+	while ((k = __atomic_fetch_add(&j->next, 1, __ATOMIC_RELAXED)) < j->nm) {
+		struct allan_point *p = &j->out[k];
+
+		p->m = j->m[k];
+		p->tau = p->m * j->a->info.tau0;
+		p->dev = allan_deviation(j->a, j->dev, p->m, &p->n_terms);
+	}
+	return NULL;
+}
+
+static void run_jobs(struct job *j, int threads)
+{
+	pthread_t tid[16];
+	int started = 0;
+
+	if (threads > 16)
+		threads = 16;
+	for (int t = 1; t < threads; t++)
+		if (pthread_create(&tid[started], NULL, worker, j) == 0)
+			started++;
+	worker(j);
+	for (int t = 0; t < started; t++)
+		pthread_join(tid[t], NULL);
+}
+
+/* alpha ranges the EDF method covers: alpha + 2d > 1 */
+static int clamp_alpha(enum allan_dev dev, int alpha)
+{
+	int d = dev == ALLAN_HDEV || dev == ALLAN_OHDEV ? 3 : 2;
+	int lo = dev == ALLAN_TOTDEV ? -2 : 2 - 2 * d;
+
+	return alpha < lo ? lo : alpha > 2 ? 2 : alpha;
+}
+
+static void add_intervals(const struct allan *a, enum allan_dev dev,
+			  struct allan_point *p, size_t n, double conf)
+{
+	int d = dev == ALLAN_HDEV || dev == ALLAN_OHDEV ? 3 : 2;
+	int alpha = 0;
+	bool have = false;
+
+	for (size_t k = 0; k < n; k++) {
+		int al;
+
+		if (noiseid_alpha(a, p[k].m, d - 1, &al, NULL) == 0) {
+			alpha = al;
+			have = true;
+			p[k].alpha_measured = true;
+		}
+		p[k].alpha = clamp_alpha(dev, have ? alpha : 0);
+		p[k].edf = allan_edf(a, dev, p[k].m, p[k].alpha);
+		chisq_dev_interval(p[k].dev, p[k].edf, conf, &p[k].lo, &p[k].hi);
+	}
+}
+
+int allan_compute(const struct allan *a, enum allan_dev dev, const size_t *m,
+		  size_t nm, const struct allan_opts *opts,
+		  struct allan_point *out, size_t *nout, struct dl_err *err)
+{
+	struct job j = { a, dev, m, nm, out, 0 };
+	double conf = opts && opts->confidence > 0 ? opts->confidence : erf(M_SQRT1_2);
+	size_t k = 0;
+
+	*nout = 0;
+	if ((unsigned)dev >= ALLAN_NDEV)
+		return dl_fail(err, DL_EUSAGE, "unknown deviation %d", (int)dev);
+	if (!(conf > 0 && conf < 1))
+		return dl_fail(err, DL_EUSAGE, "confidence %g is not in (0, 1)", conf);
+	for (size_t i = 0; i < nm; i++)
+		if (m[i] < 1 || (i && m[i] <= m[i - 1]))
+			return dl_fail(err, DL_EUSAGE,
+				       "averaging factors must be ascending and >= 1");
+	memset(out, 0, nm * sizeof *out);
+	run_jobs(&j, opts ? opts->threads : 1);
+	for (size_t i = 0; i < nm; i++)
+		if (out[i].n_terms >= 2)  /* one term has no spread: as allantools */
+			out[k++] = out[i];
+	*nout = k;
+	if (opts && opts->no_ci) {
+		for (size_t i = 0; i < k; i++)
+			out[i].edf = out[i].lo = out[i].hi = NAN;
+		return 0;
+	}
+	add_intervals(a, dev, out, k, conf);
+	return 0;
+}

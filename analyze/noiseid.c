@@ -1,0 +1,342 @@
+/*
+ * noiseid.c - power-law noise identification (lag-1 autocorrelation) and
+ * the IEEE 952/647 five-term gyro model: slope reading and NNLS fit.
+ * See noiseid.h.
+ */
+#include "noiseid.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define MIN_AVERAGES 32
+#define BI_FACTOR 0.6642824702679861   /* sqrt(2 ln 2 / pi) */
+
+/* m-averages of every segment, NAN between segments; returns the count of
+ * values (separators excluded) and the array length in *len. */
+static double *averages(const struct allan *a, size_t m, size_t *len, size_t *nv)
+{
+	struct allan_info in;
+	double *v;
+	size_t k = 0;
+
+	allan_get_info(a, &in);
+	v = dl_malloc((in.n_valid / m + in.n_segments + 1) * sizeof *v);
+	*nv = 0;
+	for (size_t s = 0; s < in.n_segments; s++) {
+		size_t L;
+		const double *x = allan_segment(a, s, &L, NULL);
+		size_t K = (L - 1) / m;
+
+		for (size_t j = 0; j < K; j++)
+			v[k++] = (x[(j + 1) * m] - x[j * m]) / (m * in.tau0);
+		*nv += K;
+		v[k++] = NAN;
+	}
+	*len = k;
+	return v;
+}
+
+/* lag-1 autocorrelation over pairs that are both present */
+static double lag1(const double *v, size_t len)
+{
+	long double mean = 0, num = 0, den = 0;
+	size_t n = 0;
+
+	for (size_t i = 0; i < len; i++)
+		if (!isnan(v[i])) {
+			mean += v[i];
+			n++;
+		}
+	mean /= n;
+	for (size_t i = 0; i < len; i++) {
+		if (isnan(v[i]))
+			continue;
+		den += (v[i] - mean) * (v[i] - mean);
+		if (i + 1 < len && !isnan(v[i + 1]))
+			num += (v[i] - mean) * (v[i + 1] - mean);
+	}
+	return den > 0 ? (double)(num / den) : 0;
+}
+
+/* first differences in place, within segments; returns the new count */
+static size_t difference(double *v, size_t len)
+{
+	size_t n = 0;
+
+	for (size_t i = 0; i < len; i++) {
+		if (isnan(v[i]))
+			continue;
+		if (i + 1 < len && !isnan(v[i + 1])) {
+			v[i] = v[i + 1] - v[i];
+			n++;
+		} else {
+			v[i] = NAN;
+		}
+	}
+	return n;
+}
+
+int noiseid_alpha(const struct allan *a, size_t m, int dmax, int *alpha,
+		  struct dl_err *err)
+{
+	size_t len, nv;
+	double *v = averages(a, m, &len, &nv);
+	int d = 0, rc = 0;
+
+	for (;;) {
+		double r1, rho;
+
+		if (nv < MIN_AVERAGES) {
+			rc = dl_fail(err, DL_EINVAL, "%zu averages at m = %zu: too few "
+				     "to identify the noise", nv, m);
+			break;
+		}
+		r1 = lag1(v, len);
+		rho = r1 / (1 + r1);
+		if (rho < 0.25 || d >= dmax) {
+			*alpha = (int)(-lround(2 * rho)) - 2 * d;
+			break;
+		}
+		nv = difference(v, len);
+		d++;
+	}
+	free(v);
+	return rc;
+}
+
+/* ---- the five-term model ---- */
+
+static const char *const term_names[NOISE_NTERMS] = {
+	"quantization", "angle random walk", "bias instability",
+	"rate random walk", "rate ramp"
+};
+static const char *const term_units[NOISE_NTERMS] = {
+	"arcsec", "deg/sqrt(h)", "deg/h", "deg/h/sqrt(h)", "deg/h/h"
+};
+static const double term_slope[NOISE_NTERMS] = { -1, -0.5, 0, 0.5, 1 };
+
+const char *noiseid_term_name(enum noise_term t)
+{
+	return (unsigned)t < NOISE_NTERMS ? term_names[t] : "?";
+}
+
+const char *noiseid_term_unit(enum noise_term t)
+{
+	return (unsigned)t < NOISE_NTERMS ? term_units[t] : "?";
+}
+
+/* ADEV in deg/h at tau s; 1 deg/h x 1 s = 1 arcsec, 1 h = 3600 s */
+double noiseid_term_adev(enum noise_term t, double c, double tau)
+{
+	switch (t) {
+	case NOISE_Q: return sqrt(3.0) * c / tau;
+	case NOISE_ARW: return c * 60.0 / sqrt(tau);
+	case NOISE_BI: return BI_FACTOR * c;
+	case NOISE_RRW: return c * sqrt(tau / 3600.0 / 3.0);
+	case NOISE_RAMP: return c * (tau / 3600.0) / M_SQRT2;
+	default: return NAN;
+	}
+}
+
+static void model_clear(struct noise_model *out)
+{
+	for (int t = 0; t < NOISE_NTERMS; t++)
+		out->coef[t] = out->sigma[t] = out->tau_read[t] = NAN;
+}
+
+/* local log-log slope at point i (mean of the two neighbouring chords) */
+static double local_slope(const struct allan_point *p, size_t n, size_t i)
+{
+	double s = 0;
+	int k = 0;
+
+	if (i > 0) {
+		s += log(p[i].dev / p[i - 1].dev) / log(p[i].tau / p[i - 1].tau);
+		k++;
+	}
+	if (i + 1 < n) {
+		s += log(p[i + 1].dev / p[i].dev) / log(p[i + 1].tau / p[i].tau);
+		k++;
+	}
+	return k ? s / k : NAN;
+}
+
+static double rel_halfwidth(const struct allan_point *p)
+{
+	return isfinite(p->lo) && isfinite(p->hi) ? 0.5 * (p->hi - p->lo) / p->dev : NAN;
+}
+
+void noiseid_read_slopes(const struct allan_point *pts, size_t n,
+			 struct noise_model *out)
+{
+	model_clear(out);
+	for (int t = 0; t < NOISE_NTERMS; t++) {
+		double lsum = 0, best_edf = -1, best_rel = NAN, best_tau = NAN;
+		double min = INFINITY;
+		int k = 0;
+
+		for (size_t i = 0; i < n; i++) {
+			if (!(pts[i].dev > 0) || fabs(local_slope(pts, n, i) - term_slope[t]) > 0.125)
+				continue;
+			lsum += log(pts[i].dev / noiseid_term_adev(t, 1, pts[i].tau));
+			if (pts[i].dev < min)
+				min = pts[i].dev;
+			if (!(pts[i].edf <= best_edf)) {
+				best_edf = pts[i].edf;
+				best_rel = rel_halfwidth(&pts[i]);
+				best_tau = pts[i].tau;
+			}
+			k++;
+		}
+		if (!k)
+			continue;
+		out->coef[t] = t == NOISE_BI ? min / BI_FACTOR : exp(lsum / k);
+		out->sigma[t] = out->coef[t] * best_rel;
+		out->tau_read[t] = best_tau;
+	}
+}
+
+/* Solves the k x k system G th = h (Gauss-Jordan, partial pivoting) and
+ * leaves G^-1 in inv.  Returns false if singular. */
+static bool solve(int k, long double G[5][5], long double h[5], long double th[5],
+		  long double inv[5][5])
+{
+	long double A[5][10];
+
+	for (int i = 0; i < k; i++)
+		for (int j = 0; j < 2 * k; j++)
+			A[i][j] = j < k ? G[i][j] : (j - k == i);
+	for (int c = 0; c < k; c++) {
+		int p = c;
+		for (int r = c + 1; r < k; r++)
+			if (fabsl(A[r][c]) > fabsl(A[p][c]))
+				p = r;
+		if (fabsl(A[p][c]) < 1e-300L)
+			return false;
+		for (int j = 0; j < 2 * k; j++) {
+			long double t = A[c][j];
+			A[c][j] = A[p][j];
+			A[p][j] = t;
+		}
+		for (int r = 0; r < k; r++) {
+			long double f;
+			if (r == c)
+				continue;
+			f = A[r][c] / A[c][c];
+			for (int j = 0; j < 2 * k; j++)
+				A[r][j] -= f * A[c][j];
+		}
+	}
+	for (int i = 0; i < k; i++) {
+		th[i] = 0;
+		for (int j = 0; j < k; j++) {
+			inv[i][j] = A[i][k + j] / A[i][i];
+			th[i] += inv[i][j] * h[j];
+		}
+	}
+	return true;
+}
+
+struct fit_data {
+	size_t n;
+	double *A;   /* n x 5, weighted and column-scaled */
+	double *b;   /* n */
+	double scale[NOISE_NTERMS];
+};
+
+/* Least squares on the columns in `set` (bit mask).  Returns the residual
+ * sum of squares, or INFINITY if the solution is not >= 0. */
+static double fit_subset(const struct fit_data *f, unsigned set, double th_out[5],
+			 double var_out[5])
+{
+	int idx[5], k = 0;
+	long double G[5][5] = { { 0 } }, h[5] = { 0 }, th[5], inv[5][5];
+	long double rss = 0;
+
+	for (int t = 0; t < NOISE_NTERMS; t++)
+		if (set & (1u << t))
+			idx[k++] = t;
+	for (size_t i = 0; i < f->n; i++) {
+		const double *row = f->A + i * NOISE_NTERMS;
+		for (int r = 0; r < k; r++) {
+			h[r] += (long double)row[idx[r]] * f->b[i];
+			for (int c = 0; c < k; c++)
+				G[r][c] += (long double)row[idx[r]] * row[idx[c]];
+		}
+	}
+	if (!solve(k, G, h, th, inv))
+		return INFINITY;
+	for (int r = 0; r < k; r++)
+		if (th[r] < 0)
+			return INFINITY;
+	for (size_t i = 0; i < f->n; i++) {
+		long double e = -f->b[i];
+		for (int r = 0; r < k; r++)
+			e += th[r] * f->A[i * NOISE_NTERMS + idx[r]];
+		rss += e * e;
+	}
+	for (int t = 0; t < NOISE_NTERMS; t++)
+		th_out[t] = var_out[t] = 0;
+	for (int r = 0; r < k; r++) {
+		th_out[idx[r]] = (double)th[r];
+		var_out[idx[r]] = (double)inv[r][r];
+	}
+	return (double)rss;
+}
+
+int noiseid_fit(const struct allan_point *pts, size_t n, struct noise_model *out,
+		struct dl_err *err)
+{
+	struct fit_data f = { 0 };
+	double best = INFINITY, th[5], var[5], bth[5] = { 0 }, bvar[5] = { 0 };
+
+	model_clear(out);
+	f.A = dl_calloc(n ? n : 1, NOISE_NTERMS * sizeof *f.A);
+	f.b = dl_calloc(n ? n : 1, sizeof *f.b);
+	for (size_t i = 0; i < n; i++) {
+		/* relative residual (model - s2) / s2 weighted by sqrt(edf / 2) */
+		double s2 = pts[i].dev * pts[i].dev, w;
+
+		if (!(s2 > 0) || !(pts[i].edf > 0))
+			continue;
+		w = sqrt(pts[i].edf / 2) / s2;
+		for (int t = 0; t < NOISE_NTERMS; t++) {
+			double g = noiseid_term_adev(t, 1, pts[i].tau);
+			f.A[f.n * NOISE_NTERMS + t] = g * g * w;
+		}
+		f.b[f.n++] = sqrt(pts[i].edf / 2);
+	}
+	if (f.n < 2) {
+		free(f.A);
+		free(f.b);
+		return dl_fail(err, DL_EINVAL, "%zu usable points: the model fit needs 2", f.n);
+	}
+	/* scale columns to unit norm so the normal equations are balanced */
+	for (int t = 0; t < NOISE_NTERMS; t++) {
+		long double s = 0;
+		for (size_t i = 0; i < f.n; i++)
+			s += (long double)f.A[i * NOISE_NTERMS + t] * f.A[i * NOISE_NTERMS + t];
+		f.scale[t] = s > 0 ? (double)sqrtl(s) : 1;
+		for (size_t i = 0; i < f.n; i++)
+			f.A[i * NOISE_NTERMS + t] /= f.scale[t];
+	}
+	for (unsigned set = 1; set < (1u << NOISE_NTERMS); set++) {
+		double r = fit_subset(&f, set, th, var);
+		if (r < best) {
+			best = r;
+			memcpy(bth, th, sizeof th);
+			memcpy(bvar, var, sizeof var);
+		}
+	}
+	for (int t = 0; t < NOISE_NTERMS; t++) {
+		double theta = bth[t] / f.scale[t], sd = sqrt(bvar[t]) / f.scale[t];
+
+		out->coef[t] = sqrt(theta);
+		/* delta method: d sqrt(theta) = d theta / (2 sqrt(theta)) */
+		out->sigma[t] = theta > 0 ? sd / (2 * out->coef[t]) : NAN;
+	}
+	free(f.A);
+	free(f.b);
+	return isfinite(best) ? 0 : dl_fail(err, DL_EINVAL, "the model fit found no solution");
+}
