@@ -4,6 +4,7 @@
  */
 #include "accuracy.h"
 #include "chisq.h"
+#include "ksum.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -35,7 +36,8 @@ int accuracy_compute(const double *rate, size_t n, double tau0,
 	struct accuracy_opts o = opts ? *opts : (struct accuracy_opts){ 0 };
 	double mf, conf;
 	size_t m, i0 = 0, i1 = 0, nw, k = 0;
-	long double sum = 0, msum = 0, ss = 0;
+	struct ksum sum = { 0, 0 }, msum = { 0, 0 };
+	double ss = 0;
 	double *means;
 	int rc;
 
@@ -55,37 +57,37 @@ int accuracy_compute(const double *rate, size_t n, double tau0,
 		.t_start_s = i0 * tau0, .t_end_s = i1 * tau0 };
 	for (size_t i = i0; i < i1; i++)
 		if (!isnan(rate[i])) {
-			sum += rate[i];
+			ksum_add(&sum, rate[i]);
 			res->n_valid++;
 		}
 	if (!res->n_valid)
 		return dl_fail(err, DL_EINVAL, "no valid sample in %g..%g s",
 			       res->t_start_s, res->t_end_s);
-	res->bias = (double)(sum / res->n_valid);
+	res->bias = ksum_value(&sum) / res->n_valid;
 	nw = (i1 - i0) / m;
 	res->tail_samples = (i1 - i0) - nw * m;
 	means = dl_malloc((nw ? nw : 1) * sizeof *means);
 	for (size_t w = 0; w < nw; w++) {
-		long double s = 0;
+		struct ksum s = { 0, 0 };
 		size_t j;
 
 		for (j = 0; j < m && !isnan(rate[i0 + w * m + j]); j++)
-			s += rate[i0 + w * m + j] - res->bias;
+			ksum_add(&s, rate[i0 + w * m + j] - res->bias);
 		if (j < m) {
 			res->n_gapped++;
 			continue;
 		}
-		means[k] = (double)(s / m);
-		msum += means[k++];
+		means[k] = ksum_value(&s) / m;
+		ksum_add(&msum, means[k++]);
 	}
 	res->n_windows = k;
 	res->accuracy = res->lo = res->hi = NAN;
 	if (k >= 2) {
-		long double mean = msum / k;
+		double mean = ksum_value(&msum) / k;
 
 		for (size_t w = 0; w < k; w++)
 			ss += (means[w] - mean) * (means[w] - mean);
-		res->accuracy = (double)sqrtl(ss / (k - 1));
+		res->accuracy = sqrt(ss / (k - 1));
 		chisq_dev_interval(res->accuracy, (double)(k - 1), conf, &res->lo, &res->hi);
 	}
 	free(means);

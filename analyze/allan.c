@@ -14,11 +14,13 @@
 #include "chisq.h"
 #include "edf.h"
 #include "noiseid.h"
+#include "ksum.h"
 
 #include <math.h>
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 
 struct segment {
 	size_t first;   /* index of the first sample in the input */
@@ -49,75 +51,147 @@ int allan_dev_parse(const char *name)
 	return -1;
 }
 
-/* Counts segments and valid samples; the mean in long double. */
-static size_t scan_segments(const double *rate, size_t n, struct allan_info *in,
-			    long double *sum)
+/*
+ * Large arrays get transparent huge pages where the kernel offers them: on
+ * the lab's virtual machines a 4 KiB page fault costs ~10 us, so touching
+ * 80 MB of fresh memory would otherwise cost more than the statistics.
+ */
+static void *big_alloc(size_t bytes)
 {
-	size_t nseg = 0, run = 0;
+	void *p = NULL;
 
-	*sum = 0;
-	for (size_t i = 0; i < n; i++) {
+	if (bytes >= (64u << 20) && posix_memalign(&p, 2u << 20, bytes) == 0) {
+		madvise(p, bytes, MADV_HUGEPAGE);
+		return p;
+	}
+	return dl_malloc(bytes);
+}
+
+#define SCAN_BLOCK 256
+#define PHASE_BLOCK 64
+
+struct scan {
+	struct ksum sum;
+	size_t run;
+	size_t cap;
+};
+
+static void seg_start(struct allan *a, struct scan *sc, size_t i)
+{
+	if (a->info.n_segments == sc->cap) {
+		sc->cap = sc->cap ? 2 * sc->cap : 16;
+		a->seg = dl_realloc(a->seg, sc->cap * sizeof *a->seg);
+	}
+	a->seg[a->info.n_segments++] = (struct segment){ .first = i };
+}
+
+/* One sample at a time: the path for blocks that hold a gap. */
+static int scan_scalar(struct allan *a, struct scan *sc, const double *rate,
+		       size_t i0, size_t i1, struct dl_err *err)
+{
+	for (size_t i = i0; i < i1; i++) {
+		if (isinf(rate[i]))
+			return dl_fail(err, DL_EINVAL, "sample %zu is infinite", i);
 		if (isnan(rate[i])) {
-			run = 0;
+			sc->run = 0;
 			continue;
 		}
-		if (run++ == 0)
-			nseg++;
-		if (run > in->longest)
-			in->longest = run;
-		in->n_valid++;
-		*sum += rate[i];
+		if (sc->run++ == 0)
+			seg_start(a, sc, i);
+		a->seg[a->info.n_segments - 1].n++;
+		ksum_add(&sc->sum, rate[i]);
 	}
-	return nseg;
+	return 0;
+}
+
+/* Finds the gap-free segments and the mean.  Whole blocks without a gap
+ * take the fast path (four plain partial sums, one compensated add). */
+static int scan_segments(struct allan *a, const double *rate, size_t n,
+			 struct dl_err *err)
+{
+	struct scan sc = { { 0, 0 }, 0, 0 };
+	int rc = 0;
+
+	for (size_t b = 0; b < n && !rc; b += SCAN_BLOCK) {
+		size_t e = b + SCAN_BLOCK < n ? b + SCAN_BLOCK : n;
+		double p0 = 0, p1 = 0, p2 = 0, p3 = 0, bs;
+		size_t i = b;
+
+		for (; i + 4 <= e; i += 4) {
+			p0 += rate[i];
+			p1 += rate[i + 1];
+			p2 += rate[i + 2];
+			p3 += rate[i + 3];
+		}
+		for (; i < e; i++)
+			p0 += rate[i];
+		bs = (p0 + p1) + (p2 + p3);
+		if (!isfinite(bs)) {
+			rc = scan_scalar(a, &sc, rate, b, e, err);
+			continue;
+		}
+		if (sc.run == 0)
+			seg_start(a, &sc, b);
+		sc.run += e - b;
+		a->seg[a->info.n_segments - 1].n += e - b;
+		ksum_add(&sc.sum, bs);
+	}
+	for (size_t s = 0; s < a->info.n_segments; s++) {
+		a->info.n_valid += a->seg[s].n;
+		if (a->seg[s].n > a->info.longest)
+			a->info.longest = a->seg[s].n;
+	}
+	if (a->info.n_valid)
+		a->info.mean = ksum_value(&sc.sum) / a->info.n_valid;
+	return rc;
+}
+
+/* Phase of one segment: x[0] = 0, x[k] = tau0 sum_{j<k} (r_j - mean).
+ * Two levels: plain sums inside blocks of PHASE_BLOCK samples on top of a
+ * compensated running offset, so rounding does not build up with N. */
+static void integrate(const double *r, size_t n, double mean, double tau0, double *x)
+{
+	struct ksum off = { 0, 0 };
+
+	x[0] = 0;
+	for (size_t b = 0; b < n; b += PHASE_BLOCK) {
+		size_t e = b + PHASE_BLOCK < n ? b + PHASE_BLOCK : n;
+		double base = ksum_value(&off), t = 0;
+
+		for (size_t i = b; i < e; i++) {
+			t += (r[i] - mean) * tau0;
+			x[i + 1] = base + t;
+		}
+		ksum_add(&off, t);
+	}
 }
 
 struct allan *allan_open(const double *rate, size_t n, double tau0,
 			 struct dl_err *err)
 {
 	struct allan *a;
-	long double sum, acc = 0;
-	size_t s = 0, off = 0;
-	bool open_seg = false;
+	size_t off = 0;
 
 	if (!(tau0 > 0) || !isfinite(tau0)) {
 		dl_fail(err, DL_EINVAL, "sample interval %g s is not positive", tau0);
 		return NULL;
 	}
-	for (size_t i = 0; i < n; i++)
-		if (isinf(rate[i])) {
-			dl_fail(err, DL_EINVAL, "sample %zu is infinite", i);
-			return NULL;
-		}
 	a = dl_calloc(1, sizeof *a);
 	a->info.n = n;
 	a->info.tau0 = tau0;
-	a->info.n_segments = scan_segments(rate, n, &a->info, &sum);
-	if (a->info.n_valid < 2) {
-		dl_fail(err, DL_EINVAL, "%zu valid samples: at least 2 are needed",
-			a->info.n_valid);
-		free(a);
+	if (scan_segments(a, rate, n, err) || a->info.n_valid < 2) {
+		if (a->info.n_valid < 2 && !(err && err->code))
+			dl_fail(err, DL_EINVAL, "%zu valid samples: at least 2 are needed",
+				a->info.n_valid);
+		allan_close(a);
 		return NULL;
 	}
-	a->info.mean = (double)(sum / a->info.n_valid);
-	a->seg = dl_calloc(a->info.n_segments, sizeof *a->seg);
-	a->x = dl_malloc((a->info.n_valid + a->info.n_segments) * sizeof *a->x);
-	for (size_t i = 0; i < n; i++) {
-		if (isnan(rate[i])) {
-			if (open_seg)
-				s++;
-			open_seg = false;
-			continue;
-		}
-		if (!open_seg) {
-			open_seg = true;
-			a->seg[s].first = i;
-			a->seg[s].off = off;
-			a->x[off++] = 0;
-			acc = 0;
-		}
-		acc += ((long double)rate[i] - a->info.mean) * tau0;
-		a->x[off++] = (double)acc;
-		a->seg[s].n++;
+	a->x = big_alloc((a->info.n_valid + a->info.n_segments) * sizeof *a->x);
+	for (size_t s = 0; s < a->info.n_segments; s++) {
+		a->seg[s].off = off;
+		integrate(rate + a->seg[s].first, a->seg[s].n, a->info.mean, tau0,
+			  a->x + off);
+		off += a->seg[s].n + 1;
 	}
 	return a;
 }
@@ -185,8 +259,7 @@ typedef double v4du __attribute__((vector_size(32), aligned(8)));
 
 /* the four lanes of two accumulators, added in a fixed order */
 #define HSUM(a, b) \
-	((double)(((long double)(a)[0] + (b)[0]) + ((long double)(a)[1] + (b)[1]) + \
-		  ((long double)(a)[2] + (b)[2]) + ((long double)(a)[3] + (b)[3])))
+	((((a)[0] + (b)[0]) + ((a)[1] + (b)[1])) + (((a)[2] + (b)[2]) + ((a)[3] + (b)[3])))
 
 /* sum over i < n of (x[i+2m] - 2 x[i+m] + x[i])^2 */
 __attribute__((target_clones("avx2", "default")))
@@ -238,9 +311,9 @@ static double sum_d3(const double *x, size_t m, size_t n)
 }
 
 /* Non-overlapping: terms at i = 0, m, 2m ...; order 2 or 3. */
-static long double sum_stride(const double *x, size_t m, size_t terms, int order)
+static double sum_stride(const double *x, size_t m, size_t terms, int order)
 {
-	long double s = 0;
+	double s = 0;
 
 	for (size_t k = 0; k < terms; k++) {
 		const double *p = x + k * m;
@@ -252,18 +325,21 @@ static long double sum_stride(const double *x, size_t m, size_t terms, int order
 }
 
 /* MDEV: squares of the m-sums of second differences, sliding window. */
-static long double sum_mod(const double *x, size_t m, size_t terms)
+static double sum_mod(const double *x, size_t m, size_t terms)
 {
-	long double w = 0, s = 0;
+	struct ksum w = { 0, 0 };
+	double s = 0;
 
 	for (size_t i = 0; i < m; i++)
-		w += x[i + 2 * m] - 2 * x[i + m] + x[i];
+		ksum_add(&w, x[i + 2 * m] - 2 * x[i + m] + x[i]);
 	for (size_t j = 0; j < terms; j++) {
-		s += w * w;
+		double v = ksum_value(&w);
+
+		s += v * v;
 		if (j + 1 < terms) {
 			size_t k = j + m;
-			w += (x[k + 2 * m] - 2 * x[k + m] + x[k]) -
-			     (x[j + 2 * m] - 2 * x[j + m] + x[j]);
+			ksum_add(&w, x[k + 2 * m] - 2 * x[k + m] + x[k]);
+			ksum_add(&w, -(x[j + 2 * m] - 2 * x[j + m] + x[j]));
 		}
 	}
 	return s;
@@ -279,9 +355,9 @@ static inline double reflect(const double *x, size_t L, long k)
 	return x[k];
 }
 
-static long double sum_tot(const double *x, size_t L, size_t m)
+static double sum_tot(const double *x, size_t L, size_t m)
 {
-	long double s = 0;
+	double s = 0;
 
 	for (long i = 1; i <= (long)L - 2; i++) {
 		double d = reflect(x, L, i - (long)m) - 2 * x[i] + reflect(x, L, i + (long)m);
@@ -307,7 +383,7 @@ static size_t seg_terms(enum allan_dev dev, size_t m, size_t n)
 	}
 }
 
-static long double seg_sum(enum allan_dev dev, const double *x, size_t L,
+static double seg_sum(enum allan_dev dev, const double *x, size_t L,
 			   size_t m, size_t terms)
 {
 	switch (dev) {
@@ -325,7 +401,7 @@ static long double seg_sum(enum allan_dev dev, const double *x, size_t L,
 double allan_deviation(const struct allan *a, enum allan_dev dev, size_t m,
 		       size_t *n_terms)
 {
-	long double sum = 0;
+	double sum = 0;
 	size_t total = 0;
 	double tau = m * a->info.tau0, var;
 
@@ -341,11 +417,11 @@ double allan_deviation(const struct allan *a, enum allan_dev dev, size_t m,
 	if (!total)
 		return NAN;
 	switch (dev) {
-	case ALLAN_MDEV: var = sum / (2.0L * m * m * tau * tau * total); break;
-	case ALLAN_TDEV: var = sum / (6.0L * m * m * total); break;
+	case ALLAN_MDEV: var = sum / (2.0 * m * m * tau * tau * total); break;
+	case ALLAN_TDEV: var = sum / (6.0 * m * m * total); break;
 	case ALLAN_HDEV:
-	case ALLAN_OHDEV: var = sum / (6.0L * tau * tau * total); break;
-	default: var = sum / (2.0L * tau * tau * total); break;
+	case ALLAN_OHDEV: var = sum / (6.0 * tau * tau * total); break;
+	default: var = sum / (2.0 * tau * tau * total); break;
 	}
 	return sqrt(var);
 }
@@ -409,7 +485,56 @@ static void *worker(void *arg)
 	return NULL;
 }
 
-static void run_jobs(struct job *j, int threads)
+/*
+ * Overlapping ADEV/HDEV: the hot case.  The phase is cut into chunks of
+ * consecutive terms, and one work item computes every tau over one chunk,
+ * so the chunk and its neighbours are read from cache for all taus
+ * instead of once per tau from memory.  Partial sums are kept per (chunk,
+ * tau) and added in chunk order, so the result does not depend on the
+ * number of threads.
+ */
+#define CHUNK_MIN 8192
+#define PART_MAX (1u << 22)   /* partial sums kept at most (32 MiB) */
+
+struct chunk {
+	const double *x;   /* phase of its segment */
+	size_t len;        /* phase points in the segment */
+	size_t i0, i1;     /* term range */
+};
+
+struct ojob {
+	const size_t *m;
+	size_t nm;
+	int order;         /* 2 for OADEV, 3 for OHDEV */
+	struct chunk *ch;
+	size_t nch;
+	double *part;      /* nch x nm */
+	size_t next;       /* atomic */
+};
+
+static void *overlap_worker(void *arg)
+{
+	struct ojob *j = arg;
+	size_t c;
+
+	while ((c = __atomic_fetch_add(&j->next, 1, __ATOMIC_RELAXED)) < j->nch) {
+		const struct chunk *ch = &j->ch[c];
+
+		for (size_t k = 0; k < j->nm; k++) {
+			size_t span = j->order * j->m[k], end;
+
+			if (ch->len <= span || ch->i0 >= ch->len - span)
+				break;  /* m ascending: no longer tau has terms here */
+			end = ch->i1 < ch->len - span ? ch->i1 : ch->len - span;
+			j->part[c * j->nm + k] = j->order == 2
+				? sum_d2(ch->x + ch->i0, j->m[k], end - ch->i0)
+				: sum_d3(ch->x + ch->i0, j->m[k], end - ch->i0);
+		}
+	}
+	return NULL;
+}
+
+static void run_threads(void *(*fn)(void *), void *arg, int threads)
 {
 	pthread_t tid[16];
 	int started = 0;
@@ -417,11 +542,52 @@ static void run_jobs(struct job *j, int threads)
 	if (threads > 16)
 		threads = 16;
 	for (int t = 1; t < threads; t++)
-		if (pthread_create(&tid[started], NULL, worker, j) == 0)
+		if (pthread_create(&tid[started], NULL, fn, arg) == 0)
 			started++;
-	worker(j);
+	fn(arg);
 	for (int t = 0; t < started; t++)
 		pthread_join(tid[t], NULL);
+}
+
+static void compute_overlapping(const struct allan *a, enum allan_dev dev,
+				const size_t *m, size_t nm, struct allan_point *out,
+				int threads)
+{
+	struct ojob j = { m, nm, dev == ALLAN_OHDEV ? 3 : 2, NULL, 0, NULL, 0 };
+	size_t terms = 0, chunk, k = 0;
+
+	for (size_t s = 0; s < a->info.n_segments; s++)
+		terms += seg_terms(dev, m[0], a->seg[s].n);
+	chunk = terms / (PART_MAX / nm + 1) + 1;
+	if (chunk < CHUNK_MIN)
+		chunk = CHUNK_MIN;
+	for (size_t s = 0; s < a->info.n_segments; s++)
+		j.nch += (seg_terms(dev, m[0], a->seg[s].n) + chunk - 1) / chunk;
+	j.ch = dl_malloc((j.nch ? j.nch : 1) * sizeof *j.ch);
+	j.part = dl_calloc(j.nch ? j.nch * nm : 1, sizeof *j.part);
+	for (size_t s = 0; s < a->info.n_segments; s++) {
+		size_t t = seg_terms(dev, m[0], a->seg[s].n);
+
+		for (size_t i = 0; i < t; i += chunk)
+			j.ch[k++] = (struct chunk){ a->x + a->seg[s].off, a->seg[s].n + 1,
+						    i, i + chunk < t ? i + chunk : t };
+	}
+	run_threads(overlap_worker, &j, threads);
+	for (size_t t = 0; t < nm; t++) {
+		double sum = 0, tau = m[t] * a->info.tau0;
+		size_t nt = 0;
+
+		for (size_t c = 0; c < j.nch; c++)
+			sum += j.part[c * nm + t];
+		for (size_t s = 0; s < a->info.n_segments; s++)
+			nt += seg_terms(dev, m[t], a->seg[s].n);
+		out[t].m = m[t];
+		out[t].tau = tau;
+		out[t].n_terms = nt;
+		out[t].dev = nt ? sqrt(sum / ((j.order == 2 ? 2.0 : 6.0) * tau * tau * nt)) : NAN;
+	}
+	free(j.ch);
+	free(j.part);
 }
 
 /* alpha ranges the EDF method covers: alpha + 2d > 1 */
@@ -472,7 +638,10 @@ int allan_compute(const struct allan *a, enum allan_dev dev, const size_t *m,
 			return dl_fail(err, DL_EUSAGE,
 				       "averaging factors must be ascending and >= 1");
 	memset(out, 0, nm * sizeof *out);
-	run_jobs(&j, opts ? opts->threads : 1);
+	if (nm && (dev == ALLAN_OADEV || dev == ALLAN_OHDEV))
+		compute_overlapping(a, dev, m, nm, out, opts ? opts->threads : 1);
+	else
+		run_threads(worker, &j, opts ? opts->threads : 1);
 	for (size_t i = 0; i < nm; i++)
 		if (out[i].n_terms >= 2)  /* one term has no spread: as allantools */
 			out[k++] = out[i];

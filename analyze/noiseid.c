@@ -4,6 +4,7 @@
  * See noiseid.h.
  */
 #include "noiseid.h"
+#include "ksum.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -12,26 +13,55 @@
 #define MIN_AVERAGES 32
 #define BI_FACTOR 0.6642824702679861   /* sqrt(2 ln 2 / pi) */
 
-/* m-averages of every segment, NAN between segments; returns the count of
- * values (separators excluded) and the array length in *len. */
+/*
+ * The m-averages the identification looks at, NAN between runs of
+ * consecutive ones.  Long records are sampled: at most NOISEID_BLOCKS
+ * blocks of NOISEID_BLOCK consecutive averages spread evenly over the
+ * record (the lag-1 estimate then has a standard error of ~0.008, far
+ * below the 0.25 steps it must resolve).  *nv counts the averages kept.
+ */
+#define NOISEID_BLOCK 1024
+#define NOISEID_BLOCKS 16
+
 static double *averages(const struct allan *a, size_t m, size_t *len, size_t *nv)
 {
 	struct allan_info in;
+	size_t total = 0, stride, k = 0, g = 0;
 	double *v;
-	size_t k = 0;
 
 	allan_get_info(a, &in);
-	v = dl_malloc((in.n_valid / m + in.n_segments + 1) * sizeof *v);
+	for (size_t s = 0; s < in.n_segments; s++) {
+		size_t L;
+		allan_segment(a, s, &L, NULL);
+		total += (L - 1) / m;
+	}
+	stride = total > (size_t)NOISEID_BLOCK * NOISEID_BLOCKS ?
+		 total / NOISEID_BLOCKS : total + 1;
+	/* values kept, plus one separator per block and per segment */
+	v = dl_malloc(((stride > total ? total : NOISEID_BLOCK * NOISEID_BLOCKS) +
+		       NOISEID_BLOCKS + in.n_segments + 1) * sizeof *v);
 	*nv = 0;
 	for (size_t s = 0; s < in.n_segments; s++) {
 		size_t L;
 		const double *x = allan_segment(a, s, &L, NULL);
 		size_t K = (L - 1) / m;
 
-		for (size_t j = 0; j < K; j++)
-			v[k++] = (x[(j + 1) * m] - x[j * m]) / (m * in.tau0);
-		*nv += K;
-		v[k++] = NAN;
+		/* blocks [q stride, q stride + BLOCK) of the global index g */
+		for (size_t q = 0; q < (stride > total ? 1 : NOISEID_BLOCKS); q++) {
+			size_t b0 = stride > total ? 0 : q * stride;
+			size_t b1 = stride > total ? total : b0 + NOISEID_BLOCK;
+			size_t j0 = b0 > g ? b0 - g : 0, j1 = b1 > g ? b1 - g : 0;
+
+			if (j1 > K)
+				j1 = K;
+			for (size_t j = j0; j < j1; j++)
+				v[k++] = (x[(j + 1) * m] - x[j * m]) / (m * in.tau0);
+			if (j1 > j0) {
+				*nv += j1 - j0;
+				v[k++] = NAN;
+			}
+		}
+		g += K;
 	}
 	*len = k;
 	return v;
@@ -40,15 +70,16 @@ static double *averages(const struct allan *a, size_t m, size_t *len, size_t *nv
 /* lag-1 autocorrelation over pairs that are both present */
 static double lag1(const double *v, size_t len)
 {
-	long double mean = 0, num = 0, den = 0;
+	struct ksum ms = { 0, 0 };
+	double mean, num = 0, den = 0;
 	size_t n = 0;
 
 	for (size_t i = 0; i < len; i++)
 		if (!isnan(v[i])) {
-			mean += v[i];
+			ksum_add(&ms, v[i]);
 			n++;
 		}
-	mean /= n;
+	mean = ksum_value(&ms) / n;
 	for (size_t i = 0; i < len; i++) {
 		if (isnan(v[i]))
 			continue;
@@ -199,10 +230,10 @@ void noiseid_read_slopes(const struct allan_point *pts, size_t n,
 
 /* Solves the k x k system G th = h (Gauss-Jordan, partial pivoting) and
  * leaves G^-1 in inv.  Returns false if singular. */
-static bool solve(int k, long double G[5][5], long double h[5], long double th[5],
-		  long double inv[5][5])
+static bool solve(int k, double G[5][5], double h[5], double th[5],
+		  double inv[5][5])
 {
-	long double A[5][10];
+	double A[5][10];
 
 	for (int i = 0; i < k; i++)
 		for (int j = 0; j < 2 * k; j++)
@@ -210,17 +241,17 @@ static bool solve(int k, long double G[5][5], long double h[5], long double th[5
 	for (int c = 0; c < k; c++) {
 		int p = c;
 		for (int r = c + 1; r < k; r++)
-			if (fabsl(A[r][c]) > fabsl(A[p][c]))
+			if (fabs(A[r][c]) > fabs(A[p][c]))
 				p = r;
-		if (fabsl(A[p][c]) < 1e-300L)
+		if (fabs(A[p][c]) < 1e-300)
 			return false;
 		for (int j = 0; j < 2 * k; j++) {
-			long double t = A[c][j];
+			double t = A[c][j];
 			A[c][j] = A[p][j];
 			A[p][j] = t;
 		}
 		for (int r = 0; r < k; r++) {
-			long double f;
+			double f;
 			if (r == c)
 				continue;
 			f = A[r][c] / A[c][c];
@@ -251,8 +282,8 @@ static double fit_subset(const struct fit_data *f, unsigned set, double th_out[5
 			 double var_out[5])
 {
 	int idx[5], k = 0;
-	long double G[5][5] = { { 0 } }, h[5] = { 0 }, th[5], inv[5][5];
-	long double rss = 0;
+	double G[5][5] = { { 0 } }, h[5] = { 0 }, th[5], inv[5][5];
+	double rss = 0;
 
 	for (int t = 0; t < NOISE_NTERMS; t++)
 		if (set & (1u << t))
@@ -260,9 +291,9 @@ static double fit_subset(const struct fit_data *f, unsigned set, double th_out[5
 	for (size_t i = 0; i < f->n; i++) {
 		const double *row = f->A + i * NOISE_NTERMS;
 		for (int r = 0; r < k; r++) {
-			h[r] += (long double)row[idx[r]] * f->b[i];
+			h[r] += row[idx[r]] * f->b[i];
 			for (int c = 0; c < k; c++)
-				G[r][c] += (long double)row[idx[r]] * row[idx[c]];
+				G[r][c] += row[idx[r]] * row[idx[c]];
 		}
 	}
 	if (!solve(k, G, h, th, inv))
@@ -271,7 +302,7 @@ static double fit_subset(const struct fit_data *f, unsigned set, double th_out[5
 		if (th[r] < 0)
 			return INFINITY;
 	for (size_t i = 0; i < f->n; i++) {
-		long double e = -f->b[i];
+		double e = -f->b[i];
 		for (int r = 0; r < k; r++)
 			e += th[r] * f->A[i * NOISE_NTERMS + idx[r]];
 		rss += e * e;
@@ -314,10 +345,10 @@ int noiseid_fit(const struct allan_point *pts, size_t n, struct noise_model *out
 	}
 	/* scale columns to unit norm so the normal equations are balanced */
 	for (int t = 0; t < NOISE_NTERMS; t++) {
-		long double s = 0;
+		double s = 0;
 		for (size_t i = 0; i < f.n; i++)
-			s += (long double)f.A[i * NOISE_NTERMS + t] * f.A[i * NOISE_NTERMS + t];
-		f.scale[t] = s > 0 ? (double)sqrtl(s) : 1;
+			s += (double)f.A[i * NOISE_NTERMS + t] * f.A[i * NOISE_NTERMS + t];
+		f.scale[t] = s > 0 ? (double)sqrt(s) : 1;
 		for (size_t i = 0; i < f.n; i++)
 			f.A[i * NOISE_NTERMS + t] /= f.scale[t];
 	}

@@ -1,0 +1,558 @@
+/*
+ * gyroseries.c - loading gyro rate series: run files through the run-file
+ * reader, text/CSV and .npy parsed here.  See gyroseries.h.
+ */
+#include "gyroseries.h"
+#include "../formats/runfile.h"
+#include "../formats/chantab.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+#define GS_MAX_COLS 64
+
+int gyroseries_units_parse(const char *text)
+{
+	static const char *const names[] = { "deg/h", "deg/s", "arcsec", "counts" };
+
+	for (int i = 0; i < 4; i++)
+		if (!strcmp(text, names[i]))
+			return i;
+	return -1;
+}
+
+void gyroseries_free(struct gyro_series *s, int n)
+{
+	if (!s)
+		return;
+	for (int i = 0; i < n; i++)
+		free(s[i].rate);
+	free(s);
+}
+
+/* factor from the file's unit to deg/h */
+static int unit_factor(const struct gyroseries_opts *o, const char *name,
+		       double *f, double *tau0, struct dl_err *err)
+{
+	double rate = o && o->rate_Hz > 0 ? o->rate_Hz : 1.0;
+	double scale = o && o->scale ? o->scale : 1.0;
+	int u = o ? o->units : GS_DEG_H;
+
+	*tau0 = 1.0 / rate;
+	switch (u) {
+	case GS_DEG_H: *f = scale; return 0;
+	case GS_DEG_S: *f = 3600.0 * scale; return 0;
+	case GS_ARCSEC: *f = rate * scale; return 0;
+	case GS_COUNTS:
+		if (!o || !o->scale)
+			return dl_fail(err, DL_EUSAGE, "%s: counts need a scale "
+				       "(arcsec per count)", name);
+		*f = rate * scale;
+		return 0;
+	}
+	return dl_fail(err, DL_EUSAGE, "%s: unknown units %d", name, u);
+}
+
+static void finish_series(struct gyro_series *s, const char *name, const char *src,
+			  double tau0)
+{
+	dl_strlcpy(s->name, name, sizeof s->name);
+	dl_strlcpy(s->source, src, sizeof s->source);
+	s->tau0 = tau0;
+	s->n_missing = 0;
+	for (size_t i = 0; i < s->n; i++)
+		s->n_missing += isnan(s->rate[i]);
+}
+
+/* ---------------------------------------------------------------- text */
+
+struct text_parse {
+	const char *name;
+	char delim;            /* ',', ';', '\t' or ' ' (any blank run) */
+	int ncols;
+	char names[GS_MAX_COLS][64];
+	bool header;
+	double *col[GS_MAX_COLS];
+	size_t n, cap;
+};
+
+/* Splits one line (NUL-terminated, modified) into fields. */
+static int split_fields(char *line, char delim, char **f, int max)
+{
+	int n = 0;
+	char *p = line;
+
+	if (delim == ' ') {
+		while (*p) {
+			while (*p == ' ' || *p == '\t')
+				p++;
+			if (!*p)
+				break;
+			if (n == max)
+				return max + 1;
+			f[n++] = p;
+			while (*p && *p != ' ' && *p != '\t')
+				p++;
+			if (*p)
+				*p++ = 0;
+		}
+		return n;
+	}
+	for (;;) {
+		char *e = strchr(p, delim);
+		if (n == max)
+			return max + 1;
+		f[n++] = p;
+		if (!e)
+			break;
+		*e = 0;
+		p = e + 1;
+	}
+	return n;
+}
+
+static char *trim(char *s)
+{
+	char *e;
+
+	while (isspace((unsigned char)*s))
+		s++;
+	e = s + strlen(s);
+	while (e > s && isspace((unsigned char)e[-1]))
+		*--e = 0;
+	if (*s == '"' && e - s >= 2 && e[-1] == '"') {
+		e[-1] = 0;
+		s++;
+	}
+	return s;
+}
+
+static bool is_missing_token(const char *s)
+{
+	return !*s || !strcasecmp(s, "nan") || !strcasecmp(s, "na") || !strcmp(s, "-");
+}
+
+/* A number, or NAN for a missing token.  Returns false if it is neither. */
+static bool parse_value(const char *s, double *v)
+{
+	char *end;
+
+	if (is_missing_token(s)) {
+		*v = NAN;
+		return true;
+	}
+	errno = 0;
+	*v = strtod(s, &end);
+	if (end == s || *end || errno == ERANGE || isinf(*v))
+		return false;
+	return true;
+}
+
+static char pick_delim(const char *line)
+{
+	if (strchr(line, ','))
+		return ',';
+	if (strchr(line, ';'))
+		return ';';
+	if (strchr(line, '\t'))
+		return '\t';
+	return ' ';
+}
+
+static int first_line(struct text_parse *tp, char *line, int lineno,
+		      struct dl_err *err)
+{
+	char *f[GS_MAX_COLS + 1];
+	int n;
+	double v;
+
+	tp->delim = pick_delim(line);
+	n = split_fields(line, tp->delim, f, GS_MAX_COLS);
+	if (n > GS_MAX_COLS)
+		return dl_fail(err, DL_EINVAL, "%s:%d: more than %d columns",
+			       tp->name, lineno, GS_MAX_COLS);
+	tp->ncols = n;
+	for (int i = 0; i < n; i++) {
+		char *s = trim(f[i]);
+		if (!parse_value(s, &v) || (*s && isalpha((unsigned char)*s) &&
+					     strcasecmp(s, "nan") && strcasecmp(s, "na")))
+			tp->header = true;
+	}
+	for (int i = 0; i < n; i++) {
+		char *s = trim(f[i]);
+		if (tp->header)
+			dl_strlcpy(tp->names[i], *s ? s : "?", sizeof tp->names[i]);
+		else
+			snprintf(tp->names[i], sizeof tp->names[i], "col%d", i + 1);
+		tp->col[i] = NULL;
+	}
+	return 0;
+}
+
+static int data_line(struct text_parse *tp, char *line, int lineno,
+		     struct dl_err *err)
+{
+	char *f[GS_MAX_COLS + 1];
+	int n = split_fields(line, tp->delim, f, GS_MAX_COLS);
+
+	if (n != tp->ncols)
+		return dl_fail(err, DL_EINVAL, "%s:%d: %d fields, the file has %d "
+			       "columns", tp->name, lineno, n > GS_MAX_COLS ? n - 1 : n,
+			       tp->ncols);
+	if (tp->n == tp->cap) {
+		tp->cap = tp->cap ? 2 * tp->cap : 4096;
+		for (int i = 0; i < tp->ncols; i++)
+			tp->col[i] = dl_realloc(tp->col[i], tp->cap * sizeof(double));
+	}
+	for (int i = 0; i < n; i++) {
+		char *s = trim(f[i]);
+		double v;
+
+		if (tp->ncols == 1 && !*s)
+			return dl_fail(err, DL_EINVAL, "%s:%d: empty value", tp->name, lineno);
+		if (!parse_value(s, &v))
+			return dl_fail(err, DL_EINVAL, "%s:%d: column %d: '%.40s' is not "
+				       "a number", tp->name, lineno, i + 1, s);
+		tp->col[i][tp->n] = v;
+	}
+	tp->n++;
+	return 0;
+}
+
+static bool is_time_name(const char *s)
+{
+	static const char *const t[] = { "t", "time", "t_s", "time_s", "second",
+					 "seconds", "timestamp", "sec" };
+
+	for (size_t i = 0; i < sizeof t / sizeof t[0]; i++)
+		if (!strcasecmp(s, t[i]))
+			return true;
+	return false;
+}
+
+/* Which columns become series: the named/numbered one, or all but time. */
+static int select_columns(const struct text_parse *tp, const char *column,
+			  int *sel, struct dl_err *err)
+{
+	int k = 0;
+
+	if (column) {
+		char *end;
+		long c = strtol(column, &end, 10);
+
+		for (int i = 0; i < tp->ncols; i++)
+			if (tp->header && !strcmp(tp->names[i], column)) {
+				sel[0] = i;
+				return 1;
+			}
+		if (*column && !*end && c >= 1 && c <= tp->ncols) {
+			sel[0] = (int)c - 1;
+			return 1;
+		}
+		return dl_fail(err, DL_EINVAL, "%s: no column '%s' (the file has %d)",
+			       tp->name, column, tp->ncols);
+	}
+	for (int i = 0; i < tp->ncols; i++)
+		if (!(tp->header && tp->ncols > 1 && is_time_name(tp->names[i])))
+			sel[k++] = i;
+	return k;
+}
+
+static int text_to_series(struct text_parse *tp, const struct gyroseries_opts *o,
+			  struct gyro_series **out, int *n_out, struct dl_err *err)
+{
+	int sel[GS_MAX_COLS], k, rc;
+	double f, tau0;
+	struct gyro_series *s;
+
+	if ((rc = unit_factor(o, tp->name, &f, &tau0, err)))
+		return rc;
+	if (tp->n == 0)
+		return dl_fail(err, DL_EINVAL, "%s: no data lines", tp->name);
+	if ((k = select_columns(tp, o ? o->column : NULL, sel, err)) < 0)
+		return k;
+	if (k == 0)
+		return dl_fail(err, DL_EINVAL, "%s: only a time column", tp->name);
+	s = dl_calloc(k, sizeof *s);
+	for (int j = 0; j < k; j++) {
+		s[j].n = tp->n;
+		s[j].rate = tp->col[sel[j]];
+		tp->col[sel[j]] = NULL;
+		for (size_t i = 0; i < tp->n; i++)
+			s[j].rate[i] *= f;
+		finish_series(&s[j], tp->names[sel[j]], tp->name, tau0);
+	}
+	*out = s;
+	*n_out = k;
+	return 0;
+}
+
+int gyroseries_parse_text(const char *text, size_t len, const char *name,
+			  const struct gyroseries_opts *opts,
+			  struct gyro_series **out, int *n_out,
+			  struct dl_err *err)
+{
+	struct text_parse tp = { .name = name };
+	char *buf = dl_malloc(len + 1), *p = buf, *end = buf + len;
+	int lineno = 0, rc = 0;
+	bool first = true;
+
+	memcpy(buf, text, len);
+	buf[len] = 0;
+	while (p < end && !rc) {
+		char *nl = memchr(p, '\n', end - p), *line = p;
+
+		if (nl)
+			*nl = 0;
+		p = nl ? nl + 1 : end;
+		lineno++;
+		if (strlen(line) != (size_t)((nl ? nl : end) - line)) {
+			rc = dl_fail(err, DL_EINVAL, "%s:%d: NUL byte in a text file",
+				     name, lineno);
+			break;
+		}
+		line[strcspn(line, "\r")] = 0;
+		if (!*trim(line) || *trim(line) == '#')
+			continue;
+		if (first) {
+			/* first_line splits the line in place: keep a copy in
+			 * case it turns out to be data, not a header */
+			char *copy = dl_strdup(line);
+
+			first = false;
+			rc = first_line(&tp, line, lineno, err);
+			if (!rc && !tp.header)
+				rc = data_line(&tp, copy, lineno, err);
+			free(copy);
+			continue;
+		}
+		rc = data_line(&tp, line, lineno, err);
+	}
+	if (!rc && first)
+		rc = dl_fail(err, DL_EINVAL, "%s: no data lines", name);
+	if (!rc)
+		rc = text_to_series(&tp, opts, out, n_out, err);
+	for (int i = 0; i < tp.ncols; i++)
+		free(tp.col[i]);
+	free(buf);
+	return rc;
+}
+
+/* ----------------------------------------------------------------- npy */
+
+struct npy_header {
+	char type;        /* 'f' or 'i' */
+	int size;         /* bytes per value */
+	size_t rows, cols;
+	size_t data_off;
+};
+
+static int npy_header_parse(const unsigned char *b, size_t len, const char *name,
+			    struct npy_header *h, struct dl_err *err)
+{
+	size_t hl, off;
+	char dict[4096], *d, *sh;
+	unsigned long long r = 0, c = 1;
+	int n;
+
+	if (len < 10 || memcmp(b, "\x93NUMPY", 6))
+		return dl_fail(err, DL_EINVAL, "%s: not a .npy file", name);
+	if (b[6] == 1) {
+		hl = b[8] | (size_t)b[9] << 8;
+		off = 10;
+	} else if (b[6] == 2 || b[6] == 3) {
+		if (len < 12)
+			return dl_fail(err, DL_EINVAL, "%s: truncated .npy header", name);
+		hl = b[8] | (size_t)b[9] << 8 | (size_t)b[10] << 16 | (size_t)b[11] << 24;
+		off = 12;
+	} else {
+		return dl_fail(err, DL_EINVAL, "%s: .npy version %d is not supported",
+			       name, b[6]);
+	}
+	if (hl >= sizeof dict || off + hl > len)
+		return dl_fail(err, DL_EINVAL, "%s: .npy header is truncated or too long", name);
+	memcpy(dict, b + off, hl);
+	dict[hl] = 0;
+	h->data_off = off + hl;
+	d = strstr(dict, "'descr':");
+	if (!d || sscanf(d + 8, " '%*[<|]%c%d'", &h->type, &h->size) != 2 ||
+	    !((h->type == 'f' && (h->size == 4 || h->size == 8)) ||
+	      (h->type == 'i' && (h->size == 2 || h->size == 4 || h->size == 8))))
+		return dl_fail(err, DL_EINVAL, "%s: .npy dtype must be little-endian "
+			       "float32/64 or int16/32/64", name);
+	if (!strstr(dict, "'fortran_order': False"))
+		return dl_fail(err, DL_EINVAL, "%s: Fortran-order .npy is not supported", name);
+	sh = strstr(dict, "'shape':");
+	if (!sh || (n = sscanf(sh + 8, " (%llu, %llu", &r, &c)) < 1 || r == 0 || c == 0 ||
+	    c > GS_MAX_COLS)
+		return dl_fail(err, DL_EINVAL, "%s: .npy shape must be (N,) or (N, k) "
+			       "with k <= %d", name, GS_MAX_COLS);
+	if (n == 1)
+		c = 1;
+	h->rows = r;
+	h->cols = c;
+	if (r > (len - h->data_off) / c / h->size)
+		return dl_fail(err, DL_EINVAL, "%s: .npy data is shorter than its "
+			       "shape (%llu x %llu)", name, r, c);
+	return 0;
+}
+
+static double npy_value(const unsigned char *p, const struct npy_header *h)
+{
+	if (h->type == 'f') {
+		if (h->size == 8) {
+			double v;
+			memcpy(&v, p, 8);
+			return v;
+		}
+		float v;
+		memcpy(&v, p, 4);
+		return v;
+	}
+	if (h->size == 2) {
+		int16_t v;
+		memcpy(&v, p, 2);
+		return v;
+	}
+	if (h->size == 4) {
+		int32_t v;
+		memcpy(&v, p, 4);
+		return v;
+	}
+	int64_t v;
+	memcpy(&v, p, 8);
+	return (double)v;
+}
+
+int gyroseries_parse_npy(const unsigned char *buf, size_t len, const char *name,
+			 const struct gyroseries_opts *opts,
+			 struct gyro_series **out, int *n_out, struct dl_err *err)
+{
+	struct npy_header h;
+	struct gyro_series *s;
+	double f, tau0;
+	int rc;
+
+	if ((rc = npy_header_parse(buf, len, name, &h, err)) ||
+	    (rc = unit_factor(opts, name, &f, &tau0, err)))
+		return rc;
+	if (opts && opts->column)
+		return dl_fail(err, DL_EUSAGE, "%s: --column applies to text files", name);
+	s = dl_calloc(h.cols, sizeof *s);
+	for (size_t c = 0; c < h.cols; c++) {
+		char nm[32];
+
+		s[c].n = h.rows;
+		s[c].rate = dl_malloc(h.rows * sizeof(double));
+		for (size_t i = 0; i < h.rows; i++) {
+			double v = npy_value(buf + h.data_off + (i * h.cols + c) * h.size, &h);
+			if (isinf(v)) {
+				gyroseries_free(s, (int)h.cols);
+				return dl_fail(err, DL_EINVAL, "%s: row %zu column %zu is "
+					       "infinite", name, i, c + 1);
+			}
+			s[c].rate[i] = v * f;
+		}
+		snprintf(nm, sizeof nm, "col%zu", c + 1);
+		finish_series(&s[c], nm, name, tau0);
+	}
+	*out = s;
+	*n_out = (int)h.cols;
+	return 0;
+}
+
+/* ------------------------------------------------------------ run file */
+
+static int load_runfile(const char *path, struct gyro_series **out, int *n_out,
+			struct dl_err *err)
+{
+	struct rf_reader *r = rf_open(path, 0, err);
+	const struct rf_meta *m;
+	const struct chantab *t;
+	struct gyro_series *s;
+	int rc = 0;
+
+	if (!r)
+		return err && err->code ? err->code : DL_EIO;
+	m = rf_meta(r);
+	t = rf_chantab(r);
+	if (m->n_gyros < 1 || m->n_rlg_seconds < 1 || !(m->rlg_rate_Hz > 0)) {
+		rf_close_reader(r);
+		return dl_fail(err, DL_EINVAL, "%s: the run has no gyro data", path);
+	}
+	s = dl_calloc(m->n_gyros, sizeof *s);
+	for (int g = 0; g < m->n_gyros && !rc; g++) {
+		s[g].n = (size_t)m->n_rlg_seconds;
+		s[g].rate = dl_malloc(s[g].n * sizeof(double));
+		rc = rf_read_rlg_rate(r, g, s[g].rate, err);
+		finish_series(&s[g], t && t->gyro[g].name[0] ? t->gyro[g].name : "g?",
+			      path, 1.0 / m->rlg_rate_Hz);
+		if (t) {
+			s[g].dither_Hz = t->gyro[g].dither_Hz;
+			s[g].axis = t->gyro[g].axis;
+		}
+	}
+	rf_close_reader(r);
+	if (rc) {
+		gyroseries_free(s, m->n_gyros);
+		return rc;
+	}
+	*out = s;
+	*n_out = m->n_gyros;
+	return 0;
+}
+
+/* ---------------------------------------------------------------- files */
+
+static int read_whole(const char *path, unsigned char **buf, size_t *len,
+		      struct dl_err *err)
+{
+	FILE *f = fopen(path, "rb");
+	size_t cap = 1 << 16, n = 0, got;
+	unsigned char *b;
+
+	if (!f)
+		return dl_fail(err, DL_EINVAL, "%s: %s", path, strerror(errno));
+	b = dl_malloc(cap);
+	while ((got = fread(b + n, 1, cap - n, f)) > 0) {
+		n += got;
+		if (n == cap)
+			b = dl_realloc(b, cap *= 2);
+	}
+	if (ferror(f)) {
+		fclose(f);
+		free(b);
+		return dl_fail(err, DL_EIO, "%s: read error", path);
+	}
+	fclose(f);
+	*buf = b;
+	*len = n;
+	return 0;
+}
+
+int gyroseries_load(const char *path, const struct gyroseries_opts *opts,
+		    struct gyro_series **out, int *n_out, struct dl_err *err)
+{
+	unsigned char *buf = NULL;
+	size_t len = 0;
+	int rc = read_whole(path, &buf, &len, err);
+
+	if (rc)
+		return rc;
+	if (len >= 8 && !memcmp(buf, "\x89HDF\r\n\x1a\n", 8)) {
+		free(buf);
+		return load_runfile(path, out, n_out, err);
+	}
+	if (len >= 6 && !memcmp(buf, "\x93NUMPY", 6))
+		rc = gyroseries_parse_npy(buf, len, path, opts, out, n_out, err);
+	else
+		rc = gyroseries_parse_text((const char *)buf, len, path, opts, out,
+					   n_out, err);
+	free(buf);
+	return rc;
+}
