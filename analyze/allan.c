@@ -459,32 +459,6 @@ double allan_edf(const struct allan *a, enum allan_dev dev, size_t m, int alpha)
 	return inv > 0 ? tot * tot / inv : NAN;
 }
 
-/* ---- threads: taus handed out one at a time ---- */
-
-struct job {
-	const struct allan *a;
-	enum allan_dev dev;
-	const size_t *m;
-	size_t nm;
-	struct allan_point *out;
-	size_t next;   /* atomic */
-};
-
-static void *worker(void *arg)
-{
-	struct job *j = arg;
-	size_t k;
-
-	while ((k = __atomic_fetch_add(&j->next, 1, __ATOMIC_RELAXED)) < j->nm) {
-		struct allan_point *p = &j->out[k];
-
-		p->m = j->m[k];
-		p->tau = p->m * j->a->info.tau0;
-		p->dev = allan_deviation(j->a, j->dev, p->m, &p->n_terms);
-	}
-	return NULL;
-}
-
 /*
  * Overlapping ADEV/HDEV: the hot case.  The phase is cut into chunks of
  * consecutive terms, and one work item computes every tau over one chunk,
@@ -590,41 +564,98 @@ static void compute_overlapping(const struct allan *a, enum allan_dev dev,
 	free(j.part);
 }
 
+/* ---- threads: a parallel for over point indices ---- */
+
+struct pfor {
+	const struct allan *a;
+	enum allan_dev dev;
+	struct allan_point *p;
+	size_t n;
+	double conf;
+	void (*fn)(struct pfor *f, size_t k, struct noiseid_work *w);
+	size_t next;   /* atomic */
+};
+
+static void *pfor_worker(void *arg)
+{
+	struct pfor *f = arg;
+	struct noiseid_work w = { NULL, 0 };
+	size_t k;
+
+	while ((k = __atomic_fetch_add(&f->next, 1, __ATOMIC_RELAXED)) < f->n)
+		f->fn(f, k, &w);
+	noiseid_work_free(&w);
+	return NULL;
+}
+
+static void point_deviation(struct pfor *f, size_t k, struct noiseid_work *w)
+{
+	struct allan_point *p = &f->p[k];
+
+	p->tau = p->m * f->a->info.tau0;
+	p->dev = allan_deviation(f->a, f->dev, p->m, &p->n_terms);
+}
+
+static int diff_order(enum allan_dev dev)
+{
+	return dev == ALLAN_HDEV || dev == ALLAN_OHDEV ? 3 : 2;
+}
+
+/* noise ID; a failure (too few averages) is marked by alpha_measured */
+static void point_noise(struct pfor *f, size_t k, struct noiseid_work *w)
+{
+	struct allan_point *p = &f->p[k];
+
+	p->alpha_measured = noiseid_alpha(f->a, p->m, diff_order(f->dev) - 1,
+					  &p->alpha, w, NULL) == 0;
+}
+
+static void point_interval(struct pfor *f, size_t k, struct noiseid_work *w)
+{
+	struct allan_point *p = &f->p[k];
+
+	p->edf = allan_edf(f->a, f->dev, p->m, p->alpha);
+	chisq_dev_interval(p->dev, p->edf, f->conf, &p->lo, &p->hi);
+}
+
+static void run_pfor(struct pfor *f,
+		     void (*fn)(struct pfor *, size_t, struct noiseid_work *), int threads)
+{
+	f->fn = fn;
+	f->next = 0;
+	run_threads(pfor_worker, f, threads);
+}
+
 /* alpha ranges the EDF method covers: alpha + 2d > 1 */
 static int clamp_alpha(enum allan_dev dev, int alpha)
 {
-	int d = dev == ALLAN_HDEV || dev == ALLAN_OHDEV ? 3 : 2;
-	int lo = dev == ALLAN_TOTDEV ? -2 : 2 - 2 * d;
+	int lo = dev == ALLAN_TOTDEV ? -2 : 2 - 2 * diff_order(dev);
 
 	return alpha < lo ? lo : alpha > 2 ? 2 : alpha;
 }
 
-static void add_intervals(const struct allan *a, enum allan_dev dev,
-			  struct allan_point *p, size_t n, double conf)
+/* Noise ID per tau; where it fails (too few averages) the last
+ * identified alpha is carried on (white FM before the first); then EDF
+ * and interval. */
+static void add_intervals(struct pfor *f, int threads)
 {
-	int d = dev == ALLAN_HDEV || dev == ALLAN_OHDEV ? 3 : 2;
 	int alpha = 0;
-	bool have = false;
 
-	for (size_t k = 0; k < n; k++) {
-		int al;
-
-		if (noiseid_alpha(a, p[k].m, d - 1, &al, NULL) == 0) {
-			alpha = al;
-			have = true;
-			p[k].alpha_measured = true;
-		}
-		p[k].alpha = clamp_alpha(dev, have ? alpha : 0);
-		p[k].edf = allan_edf(a, dev, p[k].m, p[k].alpha);
-		chisq_dev_interval(p[k].dev, p[k].edf, conf, &p[k].lo, &p[k].hi);
+	run_pfor(f, point_noise, threads);
+	for (size_t k = 0; k < f->n; k++) {
+		if (f->p[k].alpha_measured)
+			alpha = f->p[k].alpha;
+		f->p[k].alpha = clamp_alpha(f->dev, alpha);
 	}
+	run_pfor(f, point_interval, threads);
 }
 
 int allan_compute(const struct allan *a, enum allan_dev dev, const size_t *m,
 		  size_t nm, const struct allan_opts *opts,
 		  struct allan_point *out, size_t *nout, struct dl_err *err)
 {
-	struct job j = { a, dev, m, nm, out, 0 };
+	struct pfor f = { .a = a, .dev = dev, .p = out, .n = nm };
+	int threads = opts ? opts->threads : 1;
 	double conf = opts && opts->confidence > 0 ? opts->confidence : erf(M_SQRT1_2);
 	size_t k = 0;
 
@@ -638,10 +669,12 @@ int allan_compute(const struct allan *a, enum allan_dev dev, const size_t *m,
 			return dl_fail(err, DL_EUSAGE,
 				       "averaging factors must be ascending and >= 1");
 	memset(out, 0, nm * sizeof *out);
+	for (size_t i = 0; i < nm; i++)
+		out[i].m = m[i];
 	if (nm && (dev == ALLAN_OADEV || dev == ALLAN_OHDEV))
-		compute_overlapping(a, dev, m, nm, out, opts ? opts->threads : 1);
+		compute_overlapping(a, dev, m, nm, out, threads);
 	else
-		run_threads(worker, &j, opts ? opts->threads : 1);
+		run_pfor(&f, point_deviation, threads);
 	for (size_t i = 0; i < nm; i++)
 		if (out[i].n_terms >= 2)  /* one term has no spread: as allantools */
 			out[k++] = out[i];
@@ -651,6 +684,8 @@ int allan_compute(const struct allan *a, enum allan_dev dev, const size_t *m,
 			out[i].edf = out[i].lo = out[i].hi = NAN;
 		return 0;
 	}
-	add_intervals(a, dev, out, k, conf);
+	f.n = k;
+	f.conf = conf;
+	add_intervals(&f, threads);
 	return 0;
 }

@@ -11,6 +11,7 @@
 #include <string.h>
 
 #define MIN_AVERAGES 32
+#define NOISEID_MIN_EDF 10
 #define BI_FACTOR 0.6642824702679861   /* sqrt(2 ln 2 / pi) */
 
 /*
@@ -23,10 +24,11 @@
 #define NOISEID_BLOCK 1024
 #define NOISEID_BLOCKS 16
 
-static double *averages(const struct allan *a, size_t m, size_t *len, size_t *nv)
+static double *averages(const struct allan *a, size_t m, struct noiseid_work *w,
+		       size_t *len, size_t *nv)
 {
 	struct allan_info in;
-	size_t total = 0, stride, k = 0, g = 0;
+	size_t total = 0, stride, k = 0, g = 0, need;
 	double *v;
 
 	allan_get_info(a, &in);
@@ -38,8 +40,14 @@ static double *averages(const struct allan *a, size_t m, size_t *len, size_t *nv
 	stride = total > (size_t)NOISEID_BLOCK * NOISEID_BLOCKS ?
 		 total / NOISEID_BLOCKS : total + 1;
 	/* values kept, plus one separator per block and per segment */
-	v = dl_malloc(((stride > total ? total : NOISEID_BLOCK * NOISEID_BLOCKS) +
-		       NOISEID_BLOCKS + in.n_segments + 1) * sizeof *v);
+	need = (stride > total ? total : NOISEID_BLOCK * NOISEID_BLOCKS) +
+	       NOISEID_BLOCKS + in.n_segments + 1;
+	if (w->cap < need) {
+		free(w->v);
+		w->v = dl_malloc(need * sizeof *w->v);
+		w->cap = need;
+	}
+	v = w->v;
 	*nv = 0;
 	for (size_t s = 0; s < in.n_segments; s++) {
 		size_t L;
@@ -108,11 +116,21 @@ static size_t difference(double *v, size_t len)
 	return n;
 }
 
-int noiseid_alpha(const struct allan *a, size_t m, int dmax, int *alpha,
-		  struct dl_err *err)
+void noiseid_work_free(struct noiseid_work *w)
 {
+	if (w) {
+		free(w->v);
+		w->v = NULL;
+		w->cap = 0;
+	}
+}
+
+int noiseid_alpha(const struct allan *a, size_t m, int dmax, int *alpha,
+		  struct noiseid_work *w, struct dl_err *err)
+{
+	struct noiseid_work own = { NULL, 0 };
 	size_t len, nv;
-	double *v = averages(a, m, &len, &nv);
+	double *v = averages(a, m, w ? w : &own, &len, &nv);
 	int d = 0, rc = 0;
 
 	for (;;) {
@@ -132,7 +150,7 @@ int noiseid_alpha(const struct allan *a, size_t m, int dmax, int *alpha,
 		nv = difference(v, len);
 		d++;
 	}
-	free(v);
+	noiseid_work_free(&own);
 	return rc;
 }
 
@@ -208,7 +226,10 @@ void noiseid_read_slopes(const struct allan_point *pts, size_t n,
 		int k = 0;
 
 		for (size_t i = 0; i < n; i++) {
-			if (!(pts[i].dev > 0) || fabs(local_slope(pts, n, i) - term_slope[t]) > 0.125)
+			/* points with few degrees of freedom have slopes that
+			 * wander by chance: they are not read */
+			if (!(pts[i].dev > 0) || !(pts[i].edf >= NOISEID_MIN_EDF) ||
+			    fabs(local_slope(pts, n, i) - term_slope[t]) > 0.125)
 				continue;
 			lsum += log(pts[i].dev / noiseid_term_adev(t, 1, pts[i].tau));
 			if (pts[i].dev < min)
@@ -220,7 +241,7 @@ void noiseid_read_slopes(const struct allan_point *pts, size_t n,
 			}
 			k++;
 		}
-		if (!k)
+		if (k < 2)
 			continue;
 		out->coef[t] = t == NOISE_BI ? min / BI_FACTOR : exp(lsum / k);
 		out->sigma[t] = out->coef[t] * best_rel;

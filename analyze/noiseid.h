@@ -16,14 +16,22 @@
 
 #include "allan.h"
 
+/* Scratch memory for noiseid_alpha, reused across calls (one per thread).
+ * Start zeroed; release with noiseid_work_free. */
+struct noiseid_work {
+	double *v;
+	size_t cap;
+};
+void noiseid_work_free(struct noiseid_work *w);
+
 /*
  * alpha (2 white PM ... -4) of the rate averaged over m samples, from the
  * lag-1 autocorrelation of the m-averages, differencing at most dmax
- * times.  Needs at least 32 averages.  Returns 0 / DL_EINVAL when there
- * are too few.
+ * times.  Needs at least 32 averages.  `w` may be NULL.  Returns 0 /
+ * DL_EINVAL when there are too few.
  */
 int noiseid_alpha(const struct allan *a, size_t m, int dmax, int *alpha,
-		  struct dl_err *err);
+		  struct noiseid_work *w, struct dl_err *err);
 
 enum noise_term { NOISE_Q, NOISE_ARW, NOISE_BI, NOISE_RRW, NOISE_RAMP, NOISE_NTERMS };
 
@@ -42,10 +50,10 @@ struct noise_model {
 
 /*
  * Slope reading: for each term, the taus where the local log-log slope of
- * the curve is within 1/8 of the term's slope (-1, -1/2, 0, +1/2, +1); the
- * coefficient is the fixed-slope line through those points (for bias
- * instability, the minimum of the curve / 0.664).  Terms with no such
- * region are NAN.  pts must be an ADEV-type curve (ADEV or OADEV).
+ * the curve is within 1/8 of the term's slope (-1, -1/2, 0, +1/2, +1) and
+ * the EDF is at least 10; the coefficient is the fixed-slope line through
+ * those points (for bias instability, their minimum / 0.664).  Terms with
+ * fewer than two such points are NAN.  pts must be an ADEV-type curve (ADEV or OADEV).
  */
 void noiseid_read_slopes(const struct allan_point *pts, size_t n,
 			 struct noise_model *out);

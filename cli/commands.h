@@ -9,8 +9,7 @@
 	int cmd_##name(int argc, char **argv); \
 	extern const char cmd_##name##_usage[]
 
-
-
-
+DECLARE_CMD(allan);
+DECLARE_CMD(accuracy);
 
 #endif

@@ -24,6 +24,8 @@ static const char cmd_help_usage[] =
 static const struct cmd commands[] = {
 	/* name, function, summary, usage: one row per cli/cmd-<name>.c */
 	{ "help", cmd_help, "list commands, or show one command's usage", cmd_help_usage },
+	{ "accuracy", cmd_accuracy, "gyro accuracy (std of 100 s means), bias, Table 10", cmd_accuracy_usage },
+	{ "allan", cmd_allan, "Allan deviations with EDF/CI, gyro noise coefficients", cmd_allan_usage },
 };
 
 #define NCOMMANDS (sizeof(commands) / sizeof(commands[0]))

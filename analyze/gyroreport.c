@@ -1,0 +1,207 @@
+/*
+ * gyroreport.c - result tables of the gyro analysis.  See gyroreport.h.
+ */
+#include "gyroreport.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+const char *gyroreport_alpha_name(int alpha)
+{
+	switch (alpha) {
+	case 2: return "white PM (quantization)";
+	case 1: return "flicker PM";
+	case 0: return "white FM (angle random walk)";
+	case -1: return "flicker FM (bias instability)";
+	case -2: return "random walk FM (rate random walk)";
+	case -3: return "flicker walk FM";
+	case -4: return "random run FM (rate ramp)";
+	}
+	return "?";
+}
+
+struct restab *gyroreport_allan_table(const char *input, const char *gyro,
+				      enum allan_dev dev,
+				      const struct allan_point *p, size_t n,
+				      const struct allan_info *info)
+{
+	static const char *const cols[] = {
+		"tau_s", "m", "dev_deg_h", "lo_deg_h", "hi_deg_h", "edf", "alpha",
+		"noise", "n_terms"
+	};
+	char title[1200];
+	struct restab *t;
+
+	snprintf(title, sizeof title, "%s %s %s", input, gyro, allan_dev_name(dev));
+	t = restab_new(title, 9, cols);
+	for (size_t i = 0; i < n; i++)
+		restab_row(t, "%.7g\t%zu\t%.7g\t%.7g\t%.7g\t%.4g\t%d\t%s%s\t%zu",
+			   p[i].tau, p[i].m, p[i].dev, p[i].lo, p[i].hi, p[i].edf,
+			   p[i].alpha, gyroreport_alpha_name(p[i].alpha),
+			   p[i].alpha_measured ? "" : " (carried)", p[i].n_terms);
+	restab_note(t, "%zu samples (%zu missing, %zu gap-free segments), tau0 %g s, "
+		    "mean %.7g deg/h; deviations in deg/h; interval: chi-square on the "
+		    "Greenhall EDF for the noise identified at each tau",
+		    info->n, info->n - info->n_valid, info->n_segments, info->tau0,
+		    info->mean);
+	return t;
+}
+
+int gyroreport_noise(const struct allan *a, int threads,
+		     struct noise_model *slopes, struct noise_model *fit,
+		     struct dl_err *err)
+{
+	size_t nm = allan_taus(ALLAN_TAUS_OCTAVE, a, NULL, 0), np;
+	size_t *m = dl_malloc((nm ? nm : 1) * sizeof *m);
+	struct allan_point *p = dl_malloc((nm ? nm : 1) * sizeof *p);
+	struct allan_opts o = { 0, threads, false };
+	int rc;
+
+	allan_taus(ALLAN_TAUS_OCTAVE, a, m, nm);
+	rc = allan_compute(a, ALLAN_OADEV, m, nm, &o, p, &np, err);
+	if (!rc) {
+		noiseid_read_slopes(p, np, slopes);
+		rc = noiseid_fit(p, np, fit, err);
+	}
+	free(m);
+	free(p);
+	return rc;
+}
+
+struct restab *gyroreport_noise_table(const char *gyro,
+				      const struct noise_model *slopes,
+				      const struct noise_model *fit)
+{
+	static const char *const cols[] = {
+		"term", "unit", "slope_reading", "slope_sigma", "read_at_tau_s",
+		"fit", "fit_sigma"
+	};
+	char title[200];
+	struct restab *t;
+
+	snprintf(title, sizeof title, "%s noise coefficients (IEEE 952/647)", gyro);
+	t = restab_new(title, 7, cols);
+	for (int k = 0; k < NOISE_NTERMS; k++)
+		restab_row(t, "%s\t%s\t%.5g\t%.2g\t%.6g\t%.5g\t%.2g", noiseid_term_name(k),
+			   noiseid_term_unit(k), slopes->coef[k], slopes->sigma[k],
+			   slopes->tau_read[k], fit->coef[k], fit->sigma[k]);
+	restab_note(t, "slope reading: fixed-slope line through the OADEV points whose "
+		    "local slope is within 1/8 of the term's (bias instability: minimum "
+		    "/ 0.664); fit: EDF-weighted non-negative least squares of the "
+		    "five-term Allan variance; sigmas ignore the correlation between "
+		    "overlapping taus (optimistic)");
+	return t;
+}
+
+struct restab *gyroreport_summary_new(void)
+{
+	static const char *const cols[] = {
+		"input", "gyro", "bias_deg_h", "bias_instability_deg_h",
+		"arw_deg_rt_h", "rrw_deg_h_rt_h", "accuracy_deg_h", "accuracy_window_s"
+	};
+
+	return restab_new("Gyro summary (Table 6 style)", 8, cols);
+}
+
+void gyroreport_summary_row(struct restab *t, const char *input,
+			    const char *gyro, const struct noise_model *fit,
+			    const struct accuracy_result *acc)
+{
+	restab_row(t, "%s\t%s\t%.7g\t%.5g\t%.5g\t%.5g\t%.5g\t%g", input, gyro,
+		   acc->bias, fit->coef[NOISE_BI], fit->coef[NOISE_ARW],
+		   fit->coef[NOISE_RRW], acc->accuracy, acc->window_s);
+}
+
+struct restab *gyroreport_accuracy_new(double confidence)
+{
+	static const char *const cols[] = {
+		"input", "gyro", "span_s", "windows", "gapped_windows", "accuracy_deg_h",
+		"lo_deg_h", "hi_deg_h", "bias_deg_h"
+	};
+	struct restab *t = restab_new("Gyro accuracy", 9, cols);
+
+	restab_note(t, "accuracy: standard deviation (N-1) of the non-overlapping "
+		    "window means; interval: chi-square with N-1 dof at %.4g %% "
+		    "confidence; bias: mean rate", 100 * confidence);
+	return t;
+}
+
+void gyroreport_accuracy_row(struct restab *t, const char *input,
+			     const char *gyro, const char *span,
+			     const struct accuracy_result *r)
+{
+	restab_row(t, "%s\t%s\t%s\t%zu\t%zu\t%.7g\t%.7g\t%.7g\t%.7g", input, gyro, span,
+		   r->n_windows, r->n_gapped, r->accuracy, r->lo, r->hi, r->bias);
+}
+
+static struct restab *table10_rows(const struct t10_entry *e, int n,
+				   double threshold)
+{
+	static const char *const cols[] = {
+		"test", "gyro", "before_deg_h", "after_deg_h", "change_deg_h", "trend"
+	};
+	struct restab *t = restab_new("Repeatability of the measured accuracy "
+				      "(Table 10)", 6, cols);
+
+	for (int i = 0; i < n; i++)
+		restab_row(t, "%d\t%s\t%.4e\t%.4e\t%.3e\t%s", e[i].test, e[i].gyro,
+			   e[i].before, e[i].after, e[i].after - e[i].before,
+			   accuracy_trend_name(accuracy_trend(e[i].before, e[i].after,
+							      threshold)));
+	restab_note(t, "trend: Improvement if the accuracy improved by at least "
+		    "%g deg/h, Degradation if it got worse by more, else Small "
+		    "perturbation", threshold);
+	return t;
+}
+
+/* per-gyro aggregates of the Table 10 rows */
+struct t10_gyro {
+	const char *name;
+	int n, trend[3];
+	double before, after;
+};
+
+static struct restab *table10_summary(const struct t10_entry *e, int n,
+				      double threshold)
+{
+	static const char *const cols[] = {
+		"gyro", "tests", "mean_before_deg_h", "mean_after_deg_h",
+		"mean_change_deg_h", "improvement", "small_perturbation", "degradation"
+	};
+	struct t10_gyro *g = dl_calloc(n ? n : 1, sizeof *g);
+	int ng = 0, tot[3] = { 0, 0, 0 };
+	struct restab *t = restab_new("Table 10 summary", 8, cols);
+
+	for (int i = 0; i < n; i++) {
+		int k = 0, tr = accuracy_trend(e[i].before, e[i].after, threshold);
+
+		while (k < ng && strcmp(g[k].name, e[i].gyro))
+			k++;
+		if (k == ng)
+			g[ng++].name = e[i].gyro;
+		g[k].n++;
+		g[k].trend[tr]++;
+		tot[tr]++;
+		g[k].before += e[i].before;
+		g[k].after += e[i].after;
+	}
+	for (int k = 0; k < ng; k++)
+		restab_row(t, "%s\t%d\t%.4e\t%.4e\t%.3e\t%d\t%d\t%d", g[k].name, g[k].n,
+			   g[k].before / g[k].n, g[k].after / g[k].n,
+			   (g[k].after - g[k].before) / g[k].n, g[k].trend[TREND_IMPROVEMENT],
+			   g[k].trend[TREND_SMALL], g[k].trend[TREND_DEGRADATION]);
+	restab_note(t, "%d improvement, %d small perturbation, %d degradation of %d "
+		    "comparisons (threshold %g deg/h)", tot[TREND_IMPROVEMENT],
+		    tot[TREND_SMALL], tot[TREND_DEGRADATION], n, threshold);
+	free(g);
+	return t;
+}
+
+void gyroreport_table10(const struct t10_entry *e, int n, double threshold,
+			struct restab **table, struct restab **summary)
+{
+	*table = table10_rows(e, n, threshold);
+	*summary = table10_summary(e, n, threshold);
+}

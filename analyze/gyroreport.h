@@ -1,0 +1,61 @@
+/*
+ * gyroreport.h - the gyro side of the report as result tables: Allan
+ * points with EDF and intervals, the five-term noise coefficients (slope
+ * reading and fit), the Table 6-style per-gyro summary, per-run accuracy
+ * rows and Table 10.  Shared by `ditherlab allan` and `ditherlab
+ * accuracy`; numbers are printed with 7 significant digits.
+ */
+#ifndef DL_GYROREPORT_H
+#define DL_GYROREPORT_H
+
+#include "allan.h"
+#include "accuracy.h"
+#include "noiseid.h"
+#include "restab.h"
+
+/* Noise name of a power-law exponent: "white PM (quantization)", ... */
+const char *gyroreport_alpha_name(int alpha);
+
+/* One deviation curve of one gyro. */
+struct restab *gyroreport_allan_table(const char *input, const char *gyro,
+				      enum allan_dev dev,
+				      const struct allan_point *p, size_t n,
+				      const struct allan_info *info);
+
+/*
+ * The five-term model of one series: OADEV at octave taus (2 threads),
+ * then slope reading and NNLS fit.  Returns 0 / on error a DL_E* code.
+ */
+int gyroreport_noise(const struct allan *a, int threads,
+		     struct noise_model *slopes, struct noise_model *fit,
+		     struct dl_err *err);
+
+/* Coefficients of one gyro by both methods. */
+struct restab *gyroreport_noise_table(const char *gyro,
+				      const struct noise_model *slopes,
+				      const struct noise_model *fit);
+
+/* Table 6-style summary: one row per gyro, added with _summary_row. */
+struct restab *gyroreport_summary_new(void);
+void gyroreport_summary_row(struct restab *t, const char *input,
+			    const char *gyro, const struct noise_model *fit,
+			    const struct accuracy_result *acc);
+
+/* Per-run accuracy table: one row per (input, gyro), span rows marked. */
+struct restab *gyroreport_accuracy_new(double confidence);
+void gyroreport_accuracy_row(struct restab *t, const char *input,
+			     const char *gyro, const char *span,
+			     const struct accuracy_result *r);
+
+/* Table 10: one entry per (test, gyro); makes the table (test, gyro,
+ * before, after, change, trend) and its summary (per gyro: means and trend
+ * counts; a note with the totals). */
+struct t10_entry {
+	int test;
+	char gyro[64];
+	double before, after;   /* accuracy, deg/h */
+};
+void gyroreport_table10(const struct t10_entry *e, int n, double threshold,
+			struct restab **table, struct restab **summary);
+
+#endif

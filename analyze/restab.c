@@ -1,0 +1,275 @@
+/*
+ * restab.c - result tables in Markdown, CSV and JSON.  See restab.h.
+ */
+#include "restab.h"
+#include "../common/dl.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct restab {
+	char *title;
+	int ncol;
+	char **cols;
+	char **cells;     /* nrow x ncol */
+	size_t nrow, cap;
+	char **notes;
+	int nnote;
+};
+
+int restab_format_parse(const char *text)
+{
+	if (!strcmp(text, "md"))
+		return RESTAB_MD;
+	if (!strcmp(text, "csv"))
+		return RESTAB_CSV;
+	if (!strcmp(text, "json"))
+		return RESTAB_JSON;
+	return -1;
+}
+
+struct restab *restab_new(const char *title, int ncol, const char *const *cols)
+{
+	struct restab *t = dl_calloc(1, sizeof *t);
+
+	t->title = dl_strdup(title);
+	t->ncol = ncol;
+	t->cols = dl_calloc(ncol, sizeof *t->cols);
+	for (int i = 0; i < ncol; i++)
+		t->cols[i] = dl_strdup(cols[i]);
+	return t;
+}
+
+void restab_free(struct restab *t)
+{
+	if (!t)
+		return;
+	for (size_t i = 0; i < t->nrow * t->ncol; i++)
+		free(t->cells[i]);
+	for (int i = 0; i < t->ncol; i++)
+		free(t->cols[i]);
+	for (int i = 0; i < t->nnote; i++)
+		free(t->notes[i]);
+	free(t->cells);
+	free(t->cols);
+	free(t->notes);
+	free(t->title);
+	free(t);
+}
+
+static char *vformat(const char *fmt, va_list ap)
+{
+	char *s;
+
+	if (vasprintf(&s, fmt, ap) < 0) {
+		fputs("ditherlab: out of memory\n", stderr);
+		abort();
+	}
+	return s;
+}
+
+void restab_row(struct restab *t, const char *fmt, ...)
+{
+	va_list ap;
+	char *line, *p;
+
+	va_start(ap, fmt);
+	line = vformat(fmt, ap);
+	va_end(ap);
+	if (t->nrow == t->cap) {
+		t->cap = t->cap ? 2 * t->cap : 16;
+		t->cells = dl_realloc(t->cells, t->cap * t->ncol * sizeof *t->cells);
+	}
+	p = line;
+	for (int i = 0; i < t->ncol; i++) {
+		char *e = p ? strchr(p, '\t') : NULL;
+
+		if (e)
+			*e = 0;
+		t->cells[t->nrow * t->ncol + i] = dl_strdup(p ? p : "");
+		p = e ? e + 1 : NULL;
+	}
+	t->nrow++;
+	free(line);
+}
+
+void restab_note(struct restab *t, const char *fmt, ...)
+{
+	va_list ap;
+
+	t->notes = dl_realloc(t->notes, (t->nnote + 1) * sizeof *t->notes);
+	va_start(ap, fmt);
+	t->notes[t->nnote++] = vformat(fmt, ap);
+	va_end(ap);
+}
+
+static void print_md(FILE *f, const struct restab *t)
+{
+	fprintf(f, "## %s\n\n|", t->title);
+	for (int i = 0; i < t->ncol; i++)
+		fprintf(f, " %s |", t->cols[i]);
+	fputs("\n|", f);
+	for (int i = 0; i < t->ncol; i++)
+		fputs("---|", f);
+	fputc('\n', f);
+	for (size_t r = 0; r < t->nrow; r++) {
+		fputc('|', f);
+		for (int i = 0; i < t->ncol; i++)
+			fprintf(f, " %s |", t->cells[r * t->ncol + i]);
+		fputc('\n', f);
+	}
+	for (int i = 0; i < t->nnote; i++)
+		fprintf(f, "%s%s\n", i ? "" : "\n", t->notes[i]);
+	fputc('\n', f);
+}
+
+static void csv_cell(FILE *f, const char *s)
+{
+	if (!strpbrk(s, ",\"\n")) {
+		fputs(s, f);
+		return;
+	}
+	fputc('"', f);
+	for (; *s; s++) {
+		if (*s == '"')
+			fputc('"', f);
+		fputc(*s, f);
+	}
+	fputc('"', f);
+}
+
+static void print_csv(FILE *f, const struct restab *t)
+{
+	for (int i = 0; i < t->nnote; i++)
+		fprintf(f, "# %s\n", t->notes[i]);
+	for (int i = 0; i < t->ncol; i++) {
+		if (i)
+			fputc(',', f);
+		csv_cell(f, t->cols[i]);
+	}
+	fputc('\n', f);
+	for (size_t r = 0; r < t->nrow; r++) {
+		for (int i = 0; i < t->ncol; i++) {
+			if (i)
+				fputc(',', f);
+			csv_cell(f, t->cells[r * t->ncol + i]);
+		}
+		fputc('\n', f);
+	}
+}
+
+static void json_string(FILE *f, const char *s)
+{
+	fputc('"', f);
+	for (; *s; s++) {
+		unsigned char c = (unsigned char)*s;
+
+		if (c == '"' || c == '\\')
+			fprintf(f, "\\%c", c);
+		else if (c < 0x20)
+			fprintf(f, "\\u%04x", c);
+		else
+			fputc(c, f);
+	}
+	fputc('"', f);
+}
+
+static void json_value(FILE *f, const char *s)
+{
+	char *end;
+	double v;
+
+	if (!*s || !strcasecmp(s, "nan") || !strcmp(s, "-")) {
+		fputs("null", f);
+		return;
+	}
+	v = strtod(s, &end);
+	if (end != s && !*end && isfinite(v))
+		fputs(s, f);
+	else
+		json_string(f, s);
+}
+
+static void print_json_table(FILE *f, const struct restab *t)
+{
+	fputs("{\"title\": ", f);
+	json_string(f, t->title);
+	fputs(", \"columns\": [", f);
+	for (int i = 0; i < t->ncol; i++) {
+		fputs(i ? ", " : "", f);
+		json_string(f, t->cols[i]);
+	}
+	fputs("], \"rows\": [", f);
+	for (size_t r = 0; r < t->nrow; r++) {
+		fputs(r ? ",\n    {" : "\n    {", f);
+		for (int i = 0; i < t->ncol; i++) {
+			fputs(i ? ", " : "", f);
+			json_string(f, t->cols[i]);
+			fputs(": ", f);
+			json_value(f, t->cells[r * t->ncol + i]);
+		}
+		fputc('}', f);
+	}
+	fputs("], \"notes\": [", f);
+	for (int i = 0; i < t->nnote; i++) {
+		fputs(i ? ", " : "", f);
+		json_string(f, t->notes[i]);
+	}
+	fputs("]}", f);
+}
+
+int restab_print(FILE *f, enum restab_format fmt, struct restab *const *tabs,
+		 int ntab, const char *command_line)
+{
+	if (fmt == RESTAB_JSON) {
+		fprintf(f, "{\"ditherlab_version\": \"%s\", \"command\": ", DITHERLAB_VERSION);
+		json_string(f, command_line ? command_line : "");
+		fputs(",\n \"tables\": [", f);
+	}
+	for (int i = 0; i < ntab; i++) {
+		if (fmt == RESTAB_MD)
+			print_md(f, tabs[i]);
+		else if (fmt == RESTAB_CSV) {
+			if (i)
+				fputc('\n', f);
+			print_csv(f, tabs[i]);
+		} else {
+			fputs(i ? ",\n  " : "\n  ", f);
+			print_json_table(f, tabs[i]);
+		}
+	}
+	if (fmt == RESTAB_JSON)
+		fputs("]}\n", f);
+	return ferror(f) ? -1 : 0;
+}
+
+
+void restab_shape(const struct restab *t, const char **title, int *ncol,
+		  size_t *nrow)
+{
+	*title = t->title;
+	*ncol = t->ncol;
+	*nrow = t->nrow;
+}
+
+const char *restab_col(const struct restab *t, int c)
+{
+	return t->cols[c];
+}
+
+const char *restab_cell(const struct restab *t, size_t r, int c)
+{
+	return t->cells[r * t->ncol + c];
+}
+
+int restab_nnotes(const struct restab *t)
+{
+	return t->nnote;
+}
+
+const char *restab_note_text(const struct restab *t, int i)
+{
+	return t->notes[i];
+}

@@ -1,0 +1,253 @@
+/*
+ * cmd-accuracy.c - `ditherlab accuracy`: the paper's gyro accuracy figure
+ * (standard deviation of the 100 s means) with its interval and the bias,
+ * per gyro and run; with --before/--after, the repeatability comparison
+ * of Table 10 with its trend column and a summary.
+ */
+#include "cli.h"
+#include "commands.h"
+#include "gyroin.h"
+#include "../analyze/gyroreport.h"
+
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+const char cmd_accuracy_usage[] =
+	"usage: ditherlab accuracy RUN... [options]\n"
+	"       ditherlab accuracy --before RUN... --after RUN... [options]\n\n"
+	"The gyro accuracy of the paper: the standard deviation (N-1) of the\n"
+	"non-overlapping window means (100 s) over the run, with a chi-square\n"
+	"interval, and the bias (mean rate), per gyro, in deg/h.  Windows with a\n"
+	"missing sample are skipped and counted.  With --before and --after, the\n"
+	"i-th before run is compared with the i-th after run gyro by gyro (Table\n"
+	"10): trend Improvement when the accuracy improved by at least the\n"
+	"threshold, Degradation when it got worse by more, else Small perturbation.\n"
+	"RUN is a run file, a text/CSV series or a .npy array.\n\n"
+	"options:\n"
+	"  --window S       window length, s (default 100)\n"
+	"  --span A:B       also the same over the time span A..B s from the start\n"
+	"  --before         the runs that follow are 'before' runs\n"
+	"  --after          the runs that follow are 'after' runs\n"
+	"  --threshold T    Table 10 trend threshold, deg/h (default 1e-4)\n"
+	"  --confidence C   two-sided confidence of the interval (default 0.6827)\n"
+	"  --format F       md (default), csv, json\n"
+	"  --output FILE    also write the tables to an HDF5 result file\n"
+	"  --force          overwrite --output\n"
+	GYROIN_USAGE
+	"\nexamples:\n"
+	"    ditherlab accuracy run1.h5 --span 0:3600\n"
+	"    ditherlab accuracy --before b1.h5 b2.h5 --after a1.h5 a2.h5\n";
+
+struct acc_cli {
+	struct gyroin in;
+	struct accuracy_opts ao;
+	double span[2];
+	bool has_span, force;
+	double threshold;
+	int format;
+	const char *output;
+	const char **runs[3];   /* plain, before, after */
+	int nruns[3];
+};
+
+static void add_run(struct acc_cli *c, int list, const char *path)
+{
+	c->runs[list] = dl_realloc(c->runs[list], (c->nruns[list] + 1) * sizeof(char *));
+	c->runs[list][c->nruns[list]++] = path;
+}
+
+static void parse_span(struct acc_cli *c, char *arg)
+{
+	char *f[3];
+
+	if (cli_split(arg, ':', f, 3) != 2)
+		usage_error("accuracy", "--span must be START:END in seconds");
+	c->span[0] = cli_double("accuracy", "--span", f[0]);
+	c->span[1] = cli_double("accuracy", "--span", f[1]);
+	if (!(c->span[0] >= 0 && c->span[1] > c->span[0]))
+		usage_error("accuracy", "--span: need 0 <= START < END");
+	c->has_span = true;
+}
+
+static void parse_args(struct acc_cli *c, int argc, char **argv)
+{
+	static const struct option lo[] = {
+		{ "window", required_argument, NULL, 'w' },
+		{ "span", required_argument, NULL, 's' },
+		{ "before", no_argument, NULL, 'b' },
+		{ "after", no_argument, NULL, 'a' },
+		{ "threshold", required_argument, NULL, 'T' },
+		{ "confidence", required_argument, NULL, 'c' },
+		{ "format", required_argument, NULL, 'f' },
+		{ "output", required_argument, NULL, 'o' },
+		{ "force", no_argument, NULL, 'F' },
+		GYROIN_LONGOPTS,
+		{ NULL, 0, NULL, 0 }
+	};
+	int opt, list = 0;
+
+	c->ao.window_s = 100;
+	c->threshold = 1e-4;
+	/* leading '-': runs come back in order as option 1, so --before and
+	 * --after can switch the list they go to */
+	while ((opt = getopt_long(argc, argv, "-w:s:f:o:" GYROIN_SHORTOPTS, lo, NULL)) != -1) {
+		if (gyroin_option(&c->in, "accuracy", opt, optarg))
+			continue;
+		switch (opt) {
+		case 1: add_run(c, list, optarg); break;
+		case 'w':
+			c->ao.window_s = cli_double("accuracy", "--window", optarg);
+			if (!(c->ao.window_s > 0))
+				usage_error("accuracy", "--window must be positive");
+			break;
+		case 's': parse_span(c, optarg); break;
+		case 'b': list = 1; break;
+		case 'a': list = 2; break;
+		case 'T':
+			c->threshold = cli_double("accuracy", "--threshold", optarg);
+			if (!(c->threshold >= 0))
+				usage_error("accuracy", "--threshold must be >= 0");
+			break;
+		case 'c':
+			c->ao.confidence = cli_double("accuracy", "--confidence", optarg);
+			if (!(c->ao.confidence > 0 && c->ao.confidence < 1))
+				usage_error("accuracy", "--confidence must be between 0 and 1");
+			break;
+		case 'f':
+			if ((c->format = restab_format_parse(optarg)) < 0)
+				usage_error("accuracy", "--format must be md, csv or json");
+			break;
+		case 'o': c->output = optarg; break;
+		case 'F': c->force = true; break;
+		default: usage_error("accuracy", "unknown option");
+		}
+	}
+	if (c->nruns[1] != c->nruns[2])
+		usage_error("accuracy", "%d --before runs but %d --after runs: they are "
+			    "compared in pairs", c->nruns[1], c->nruns[2]);
+	if (c->nruns[0] + c->nruns[1] == 0)
+		usage_error("accuracy", "no run given");
+	if (c->nruns[0] && c->nruns[1])
+		usage_error("accuracy", "give either runs or --before/--after runs");
+}
+
+static void accuracy_of(const struct acc_cli *c, const struct gyro_series *s,
+			const struct accuracy_opts *o, struct accuracy_result *r)
+{
+	struct dl_err err = DL_ERR_INIT;
+
+	if (accuracy_compute(s->rate, s->n, s->tau0, o, r, &err))
+		die("%s: %s: %s", s->source, s->name, err.msg);
+	if (r->n_windows < 2)
+		die("%s: %s: %zu whole %g s windows without a gap: the accuracy needs 2",
+		    s->source, s->name, r->n_windows, o->window_s);
+	if (r->n_gapped)
+		warn("%s: %s: %zu of %zu windows skipped for missing samples", s->source,
+		     s->name, r->n_gapped, r->n_gapped + r->n_windows);
+}
+
+/* accuracy rows of one run; returns its full-run accuracies (caller frees) */
+static double *run_rows(const struct acc_cli *c, const char *path, struct restab *t,
+			char (**names)[64], int *ng)
+{
+	struct gyro_series *s;
+	double *acc;
+
+	gyroin_load(&c->in, path, &s, ng);
+	acc = dl_malloc(*ng * sizeof *acc);
+	*names = dl_malloc(*ng * sizeof **names);
+	for (int g = 0; g < *ng; g++) {
+		struct accuracy_result r;
+		char span[64];
+
+		accuracy_of(c, &s[g], &c->ao, &r);
+		snprintf(span, sizeof span, "%g:%g", r.t_start_s, r.t_end_s);
+		gyroreport_accuracy_row(t, path, s[g].name, span, &r);
+		acc[g] = r.accuracy;
+		dl_strlcpy((*names)[g], s[g].name, sizeof (*names)[g]);
+		if (c->has_span) {
+			struct accuracy_opts o = c->ao;
+
+			o.t_start_s = c->span[0];
+			o.t_end_s = c->span[1];
+			accuracy_of(c, &s[g], &o, &r);
+			snprintf(span, sizeof span, "%g:%g", r.t_start_s, r.t_end_s);
+			gyroreport_accuracy_row(t, path, s[g].name, span, &r);
+		}
+	}
+	gyroseries_free(s, *ng);
+	return acc;
+}
+
+static void table10(const struct acc_cli *c, struct restab *acc_tab,
+		    struct restab **tab, struct restab **sum)
+{
+	int n = c->nruns[1], ne = 0;
+	struct t10_entry *e = NULL;
+
+	for (int i = 0; i < n; i++) {
+		char (*nb)[64], (*na)[64];
+		int gb, ga;
+		double *b = run_rows(c, c->runs[1][i], acc_tab, &nb, &gb);
+		double *a = run_rows(c, c->runs[2][i], acc_tab, &na, &ga);
+
+		if (gb != ga)
+			die("test %d: %s has %d gyros, %s has %d", i + 1, c->runs[1][i], gb,
+			    c->runs[2][i], ga);
+		e = dl_realloc(e, (ne + gb) * sizeof *e);
+		for (int g = 0; g < gb; g++) {
+			e[ne].test = i + 1;
+			dl_strlcpy(e[ne].gyro, nb[g], sizeof e[ne].gyro);
+			e[ne].before = b[g];
+			e[ne++].after = a[g];
+		}
+		free(b);
+		free(a);
+		free(nb);
+		free(na);
+	}
+	gyroreport_table10(e, ne, c->threshold, tab, sum);
+	free(e);
+}
+
+int cmd_accuracy(int argc, char **argv)
+{
+	struct acc_cli c = { 0 };
+	struct restab *t[3];
+	int nt = 1, ninputs = 0;
+	struct dl_err err = DL_ERR_INIT;
+	const char **inputs;
+
+	parse_args(&c, argc, argv);
+	t[0] = gyroreport_accuracy_new(c.ao.confidence > 0 ? c.ao.confidence : erf(M_SQRT1_2));
+	if (c.nruns[1]) {
+		table10(&c, t[0], &t[1], &t[2]);
+		nt = 3;
+	} else {
+		for (int i = 0; i < c.nruns[0]; i++) {
+			char (*names)[64];
+			int ng;
+
+			free(run_rows(&c, c.runs[0][i], t[0], &names, &ng));
+			free(names);
+		}
+	}
+	if (restab_print(stdout, c.format, t, nt, cli_command_line()))
+		die("writing the tables failed");
+	inputs = dl_malloc((c.nruns[0] + 2 * c.nruns[1] + 1) * sizeof *inputs);
+	for (int l = 0; l < 3; l++)
+		for (int i = 0; i < c.nruns[l]; i++)
+			inputs[ninputs++] = c.runs[l][i];
+	if (c.output && restab_write_h5(c.output, c.force, t, nt, cli_command_line(),
+					inputs, ninputs, &err))
+		die_err(&err);
+	for (int i = 0; i < nt; i++)
+		restab_free(t[i]);
+	for (int l = 0; l < 3; l++)
+		free(c.runs[l]);
+	free(inputs);
+	return EXIT_OK;
+}
