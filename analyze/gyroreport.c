@@ -36,11 +36,16 @@ struct restab *gyroreport_allan_table(const char *input, const char *gyro,
 
 	snprintf(title, sizeof title, "%s %s %s", input, gyro, allan_dev_name(dev));
 	t = restab_new(title, 9, cols);
-	for (size_t i = 0; i < n; i++)
-		restab_row(t, "%.7g\t%zu\t%.7g\t%.7g\t%.7g\t%.4g\t%d\t%s%s\t%zu",
+	for (size_t i = 0; i < n; i++) {
+		char al[16];
+		bool none = isnan(p[i].edf) && !p[i].alpha_measured;  /* --no-ci */
+
+		snprintf(al, sizeof al, "%d", p[i].alpha);
+		restab_row(t, "%.7g\t%zu\t%.7g\t%.7g\t%.7g\t%.4g\t%s\t%s%s\t%zu",
 			   p[i].tau, p[i].m, p[i].dev, p[i].lo, p[i].hi, p[i].edf,
-			   p[i].alpha, gyroreport_alpha_name(p[i].alpha),
-			   p[i].alpha_measured ? "" : " (carried)", p[i].n_terms);
+			   none ? "-" : al, none ? "-" : gyroreport_alpha_name(p[i].alpha),
+			   none || p[i].alpha_measured ? "" : " (carried)", p[i].n_terms);
+	}
 	restab_note(t, "%zu samples (%zu missing, %zu gap-free segments), tau0 %g s, "
 		    "mean %.7g deg/h; deviations in deg/h; interval: chi-square on the "
 		    "Greenhall EDF for the noise identified at each tau",

@@ -1,0 +1,219 @@
+/*
+ * allan_gaps_test.c - the O(N) engine against a direct transcription of
+ * the SP 1065 formulas (O(N m), written independently here) on random
+ * data with gaps: each gap-free run is its own phase record and the terms
+ * of all runs are pooled.  Also: gaps are not zeros, the thread count does
+ * not change a bit of the result, tau lists, bad input.
+ */
+#include "../test.h"
+#include "../../analyze/allan.h"
+#include "../../common/rng.h"
+
+#include <stdlib.h>
+
+#define N 3000
+
+/* direct formulas on one phase record x[0..L) (L = samples + 1) */
+static void ref_segment(enum allan_dev dev, const double *x, long L, long m,
+			double *sum, long *cnt)
+{
+	if (dev == ALLAN_ADEV || dev == ALLAN_OADEV) {
+		long stride = dev == ALLAN_ADEV ? m : 1;
+		for (long i = 0; i + 2 * m <= L - 1; i += stride) {
+			double d = x[i + 2 * m] - 2 * x[i + m] + x[i];
+			*sum += d * d;
+			++*cnt;
+		}
+	} else if (dev == ALLAN_HDEV || dev == ALLAN_OHDEV) {
+		long stride = dev == ALLAN_HDEV ? m : 1;
+		for (long i = 0; i + 3 * m <= L - 1; i += stride) {
+			double d = x[i + 3 * m] - 3 * x[i + 2 * m] + 3 * x[i + m] - x[i];
+			*sum += d * d;
+			++*cnt;
+		}
+	} else if (dev == ALLAN_MDEV || dev == ALLAN_TDEV) {
+		for (long j = 0; j + 3 * m <= L; j++) {
+			double s = 0;
+			for (long i = j; i < j + m; i++)
+				s += x[i + 2 * m] - 2 * x[i + m] + x[i];
+			*sum += s * s;
+			++*cnt;
+		}
+	} else if (dev == ALLAN_TOTDEV && m <= L - 1 && L >= 3) {
+		/* extended record: x*(-j) = 2x(0) - x(j), x*(L-1+j) = 2x(L-1) - x(L-1-j) */
+		double *e = malloc((3 * L) * sizeof *e);
+		for (long k = -L + 1; k < 2 * L - 1; k++) {
+			double v = k < 0 ? 2 * x[0] - x[-k]
+				   : k > L - 1 ? 2 * x[L - 1] - x[2 * (L - 1) - k] : x[k];
+			e[k + L - 1] = v;
+		}
+		for (long i = 1; i <= L - 2; i++) {
+			double d = e[i - m + L - 1] - 2 * e[i + L - 1] + e[i + m + L - 1];
+			*sum += d * d;
+			++*cnt;
+		}
+		free(e);
+	}
+}
+
+static double ref_dev(enum allan_dev dev, const double *y, long n, long m)
+{
+	double sum = 0, mean = 0, tau = m;
+	long cnt = 0, nv = 0;
+	double *x = malloc((n + 1) * sizeof *x);
+
+	for (long i = 0; i < n; i++)
+		if (!isnan(y[i])) {
+			mean += y[i];
+			nv++;
+		}
+	mean /= nv;
+	for (long i = 0; i < n;) {
+		long L = 1;
+		if (isnan(y[i])) {
+			i++;
+			continue;
+		}
+		x[0] = 0;
+		for (; i < n && !isnan(y[i]); i++, L++)
+			x[L] = x[L - 1] + (y[i] - mean);
+		ref_segment(dev, x, L, m, &sum, &cnt);
+	}
+	free(x);
+	if (cnt < 1)
+		return NAN;
+	switch (dev) {
+	case ALLAN_MDEV: return sqrt(sum / (2.0 * m * m * tau * tau * cnt));
+	case ALLAN_TDEV: return sqrt(sum / (6.0 * m * m * cnt));
+	case ALLAN_HDEV:
+	case ALLAN_OHDEV: return sqrt(sum / (6.0 * tau * tau * cnt));
+	default: return sqrt(sum / (2.0 * tau * tau * cnt));
+	}
+}
+
+static double *gappy_series(void)
+{
+	static double y[N];
+	struct rng r;
+
+	rng_seed(&r, 42);
+	for (int i = 0; i < N; i++)
+		y[i] = 1000.0 + rng_gauss(&r) + 1e-3 * i;   /* offset + drift */
+	for (int i = 700; i < 713; i++)   /* gaps of 13, 1 and 40 samples */
+		y[i] = NAN;
+	y[1500] = NAN;
+	for (int i = 2200; i < 2240; i++)
+		y[i] = NAN;
+	return y;
+}
+
+TEST(matches_direct_formulas_across_gaps)
+{
+	double *y = gappy_series();
+	struct dl_err err = DL_ERR_INIT;
+	struct allan *a = allan_open(y, N, 1.0, &err);
+	static const size_t ms[] = { 1, 2, 3, 7, 16, 50, 128, 333 };
+	struct allan_info in;
+
+	ASSERT(a);
+	allan_get_info(a, &in);
+	ASSERT_INT(in.n_segments, 4);
+	ASSERT_INT(in.n_valid, N - 54);
+	ASSERT_INT(in.longest, 787);
+	for (int d = 0; d < ALLAN_NDEV; d++)
+		for (size_t k = 0; k < sizeof ms / sizeof ms[0]; k++) {
+			size_t nt;
+			double ours = allan_deviation(a, d, ms[k], &nt);
+			double ref = ref_dev(d, y, N, ms[k]);
+
+			if (isnan(ref) && isnan(ours))
+				continue;
+			ASSERT_MSG(fabs(ours - ref) <= 1e-10 * ref, "%s m=%zu: %.15g vs %.15g",
+				   allan_dev_name(d), ms[k], ours, ref);
+		}
+	allan_close(a);
+}
+
+TEST(gaps_are_not_zeros)
+{
+	double *y = gappy_series(), z[N];
+	struct dl_err err = DL_ERR_INIT;
+	struct allan *a = allan_open(y, N, 1.0, &err), *b;
+	size_t nt;
+
+	for (int i = 0; i < N; i++)
+		z[i] = isnan(y[i]) ? 0 : y[i];
+	b = allan_open(z, N, 1.0, &err);
+	ASSERT(a && b);
+	/* zero-filling a 1000 deg/h series would add huge steps */
+	ASSERT(allan_deviation(b, ALLAN_OADEV, 1, &nt) > 10 * allan_deviation(a, ALLAN_OADEV, 1, &nt));
+	allan_close(a);
+	allan_close(b);
+}
+
+TEST(threads_do_not_change_results)
+{
+	double *y = gappy_series();
+	struct dl_err err = DL_ERR_INIT;
+	struct allan *a = allan_open(y, N, 0.5, &err);
+	size_t m[800], nm = allan_taus(ALLAN_TAUS_ALL, a, m, 800), n1, n2;
+	struct allan_point p1[800], p2[800];
+
+	ASSERT(a);
+	ASSERT_INT(nm, 787);
+	for (int d = 0; d < ALLAN_NDEV; d++) {
+		struct allan_opts o1 = { 0, 1, false }, o2 = { 0, 2, false };
+
+		ASSERT_INT(allan_compute(a, d, m, nm, &o1, p1, &n1, &err), 0);
+		ASSERT_INT(allan_compute(a, d, m, nm, &o2, p2, &n2, &err), 0);
+		ASSERT_INT(n1, n2);
+		ASSERT(n1 > 100);
+		ASSERT(memcmp(p1, p2, n1 * sizeof *p1) == 0);
+		ASSERT_NEAR(p1[0].tau, 0.5, 0);
+	}
+	allan_close(a);
+}
+
+TEST(tau_lists)
+{
+	double y[1000];
+	struct dl_err err = DL_ERR_INIT;
+	struct allan *a;
+	size_t m[64], n;
+
+	for (int i = 0; i < 1000; i++)
+		y[i] = i % 7;
+	a = allan_open(y, 1000, 1.0, &err);
+	ASSERT(a);
+	n = allan_taus(ALLAN_TAUS_OCTAVE, a, m, 64);
+	ASSERT_INT(n, 10);
+	ASSERT_INT(m[9], 512);
+	n = allan_taus(ALLAN_TAUS_DECADE, a, m, 64);
+	ASSERT_INT(n, 10);
+	ASSERT_INT(m[3], 10);
+	ASSERT_INT(m[9], 1000);
+	ASSERT_INT(allan_taus(ALLAN_TAUS_ALL, a, NULL, 0), 1000);
+	allan_close(a);
+}
+
+TEST(bad_input)
+{
+	double y[4] = { 1, NAN, NAN, NAN }, z[3] = { 1, INFINITY, 2 };
+	struct dl_err err = DL_ERR_INIT;
+	struct allan *a;
+	size_t m[2] = { 2, 1 }, np;
+	struct allan_point p[2];
+
+	ASSERT(allan_open(y, 4, 1.0, &err) == NULL);
+	ASSERT(strstr(err.msg, "1 valid samples: at least 2"));
+	ASSERT(allan_open(z, 3, 1.0, &err) == NULL);
+	ASSERT(strstr(err.msg, "sample 1 is infinite"));
+	ASSERT(allan_open(y, 4, 0, &err) == NULL);
+	y[1] = 3;
+	y[2] = 2;
+	a = allan_open(y, 3, 1.0, &err);
+	ASSERT(a);
+	ASSERT_INT(allan_compute(a, ALLAN_ADEV, m, 2, NULL, p, &np, &err), DL_EUSAGE);
+	allan_close(a);
+	allan_close(NULL);
+}
