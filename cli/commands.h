@@ -12,4 +12,8 @@
 DECLARE_CMD(allan);
 DECLARE_CMD(accuracy);
 
+DECLARE_CMD(synth);
+DECLARE_CMD(info);
+DECLARE_CMD(validate);
+
 #endif

@@ -26,6 +26,9 @@ static const struct cmd commands[] = {
 	{ "help", cmd_help, "list commands, or show one command's usage", cmd_help_usage },
 	{ "accuracy", cmd_accuracy, "gyro accuracy (std of 100 s means), bias, Table 10", cmd_accuracy_usage },
 	{ "allan", cmd_allan, "Allan deviations with EDF/CI, gyro noise coefficients", cmd_allan_usage },
+	{ "synth", cmd_synth, "generate a synthetic run (tones, noise, gyro errors, gaps)", cmd_synth_usage },
+	{ "info", cmd_info, "summarise a run file", cmd_info_usage },
+	{ "validate", cmd_validate, "check run files against the schema", cmd_validate_usage },
 };
 
 #define NCOMMANDS (sizeof(commands) / sizeof(commands[0]))
@@ -76,9 +79,8 @@ int main(int argc, char **argv)
 		printf("ditherlab version %s\n", DITHERLAB_VERSION);
 		return EXIT_OK;
 	}
-	if (!strcmp(argv[1], "help") || !strcmp(argv[1], "--help") ||
-	    !strcmp(argv[1], "-h"))
-		return cmd_help(argc - 1, argv + 1);
+	if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h"))
+		return cmd_help(1, argv);
 	c = cli_find(argv[1]);
 	if (!c)
 		usage_error(NULL, "'%s' is not a ditherlab command", argv[1]);
