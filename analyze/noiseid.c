@@ -216,25 +216,53 @@ static double rel_halfwidth(const struct allan_point *p)
 	return isfinite(p->lo) && isfinite(p->hi) ? 0.5 * (p->hi - p->lo) / p->dev : NAN;
 }
 
+/* usable for reading: a positive point with enough degrees of freedom */
+static bool readable(const struct allan_point *p)
+{
+	return p->dev > 0 && p->edf >= NOISEID_MIN_EDF;
+}
+
+/* Bias instability: the minimum of the readable part of the curve, if the
+ * curve turns up after it (else the floor is not reached) and its local
+ * slope is within 1/4 of flat. */
+static void read_floor(const struct allan_point *pts, size_t n, struct noise_model *out)
+{
+	size_t best = n, last = n;
+
+	for (size_t i = 0; i < n; i++) {
+		if (!readable(&pts[i]))
+			continue;
+		last = i;
+		if (best == n || pts[i].dev < pts[best].dev)
+			best = i;
+	}
+	if (best == n || best == last || fabs(local_slope(pts, n, best)) > 0.25)
+		return;
+	out->coef[NOISE_BI] = pts[best].dev / BI_FACTOR;
+	out->sigma[NOISE_BI] = out->coef[NOISE_BI] * rel_halfwidth(&pts[best]);
+	out->tau_read[NOISE_BI] = pts[best].tau;
+}
+
 void noiseid_read_slopes(const struct allan_point *pts, size_t n,
 			 struct noise_model *out)
 {
 	model_clear(out);
 	for (int t = 0; t < NOISE_NTERMS; t++) {
-		double lsum = 0, best_edf = -1, best_rel = NAN, best_tau = NAN;
-		double min = INFINITY;
+		double lsum = 0, wsum = 0, best_edf = -1, best_rel = NAN, best_tau = NAN;
 		int k = 0;
 
+		if (t == NOISE_BI)
+			continue;
 		for (size_t i = 0; i < n; i++) {
 			/* points with few degrees of freedom have slopes that
 			 * wander by chance: they are not read */
-			if (!(pts[i].dev > 0) || !(pts[i].edf >= NOISEID_MIN_EDF) ||
+			if (!readable(&pts[i]) ||
 			    fabs(local_slope(pts, n, i) - term_slope[t]) > 0.125)
 				continue;
-			lsum += log(pts[i].dev / noiseid_term_adev(t, 1, pts[i].tau));
-			if (pts[i].dev < min)
-				min = pts[i].dev;
-			if (!(pts[i].edf <= best_edf)) {
+			/* weighted by EDF: the best-determined points lead */
+			lsum += pts[i].edf * log(pts[i].dev / noiseid_term_adev(t, 1, pts[i].tau));
+			wsum += pts[i].edf;
+			if (pts[i].edf > best_edf) {
 				best_edf = pts[i].edf;
 				best_rel = rel_halfwidth(&pts[i]);
 				best_tau = pts[i].tau;
@@ -243,10 +271,11 @@ void noiseid_read_slopes(const struct allan_point *pts, size_t n,
 		}
 		if (k < 2)
 			continue;
-		out->coef[t] = t == NOISE_BI ? min / BI_FACTOR : exp(lsum / k);
+		out->coef[t] = exp(lsum / wsum);
 		out->sigma[t] = out->coef[t] * best_rel;
 		out->tau_read[t] = best_tau;
 	}
+	read_floor(pts, n, out);
 }
 
 /* Solves the k x k system G th = h (Gauss-Jordan, partial pivoting) and

@@ -52,8 +52,9 @@ struct noise_model {
  * Slope reading: for each term, the taus where the local log-log slope of
  * the curve is within 1/8 of the term's slope (-1, -1/2, 0, +1/2, +1) and
  * the EDF is at least 10; the coefficient is the fixed-slope line through
- * those points (for bias instability, their minimum / 0.664).  Terms with
- * fewer than two such points are NAN.  pts must be an ADEV-type curve (ADEV or OADEV).
+ * those points, weighted by EDF.  Bias instability is the minimum of the
+ * curve / 0.664 where the curve turns up after it.  Terms with fewer than
+ * two such points (no floor) are NAN.  pts must be an ADEV-type curve (ADEV or OADEV).
  */
 void noiseid_read_slopes(const struct allan_point *pts, size_t n,
 			 struct noise_model *out);
