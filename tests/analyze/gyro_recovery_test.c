@@ -113,9 +113,13 @@ static void check_seed(uint64_t seed, int *bad)
 				++*bad;
 		}
 	}
-	/* no quantization and no ramp were put in: the fit keeps them small */
+	/* no quantization was put in: the fit may give it only the ~1 % of the
+	 * tau = 1 s variance that the white part of discrete Kasdin flicker
+	 * adds there (below 0.15 of ARW in deviation, 2.25 % in variance) */
+	printf("# seed %llu quantization %.3g arcsec, ramp %.3g deg/h/h\n",
+	       (unsigned long long)seed, fit.coef[NOISE_Q], fit.coef[NOISE_RAMP]);
 	if (!(noiseid_term_adev(NOISE_Q, fit.coef[NOISE_Q], 1) <
-	      0.05 * noiseid_term_adev(NOISE_ARW, truth.arw_deg_rt_h, 1)))
+	      0.15 * noiseid_term_adev(NOISE_ARW, truth.arw_deg_rt_h, 1)))
 		++*bad;
 	allan_close(a);
 	free(y);
