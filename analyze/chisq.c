@@ -172,8 +172,14 @@ double chisq_gamma_p_inv(double a, double p)
 		} else {
 			xn = NAN;
 		}
-		if (!(xn > lo && xn < hi))  /* outside the bracket: bisect */
+		if (!(xn > lo && xn < hi)) {  /* outside the bracket: bisect */
 			xn = isinf(hi) ? 2.0 * x + 1.0 : 0.5 * (lo + hi);
+		} else if (fabs(xn - x) <= 1e-9 * xn) {
+			/* Halley converges cubically: after a step this small
+			 * the error is far below rounding, so stop here rather
+			 * than pay one more evaluation to see it */
+			return xn;
+		}
 		if (fabs(xn - x) <= 4 * DBL_EPSILON * xn)
 			return xn;
 		x = xn;

@@ -13,19 +13,20 @@
 
 #define J_MAX 100
 
-/* eq. 7: s_w(t) for the frequency exponent alpha */
+/* eq. 7: s_w(t) for the frequency exponent alpha (powers by products:
+ * this is evaluated thousands of times per tau) */
 static double sw(double t, int alpha)
 {
-	double at = fabs(t);
+	double at = fabs(t), t2 = t * t;
 
 	switch (alpha) {
 	case 2: return -at;
-	case 1: return t == 0 ? 0 : t * t * log(at);
-	case 0: return at * at * at;
-	case -1: return t == 0 ? 0 : pow(t, 4) * log(at);
-	case -2: return pow(at, 5);
-	case -3: return t == 0 ? 0 : pow(t, 6) * log(at);
-	case -4: return pow(at, 7);
+	case 1: return t == 0 ? 0 : t2 * log(at);
+	case 0: return t2 * at;
+	case -1: return t == 0 ? 0 : t2 * t2 * log(at);
+	case -2: return t2 * t2 * at;
+	case -3: return t == 0 ? 0 : t2 * t2 * t2 * log(at);
+	case -4: return t2 * t2 * t2 * at;
 	}
 	return NAN;
 }

@@ -41,7 +41,7 @@ struct restab *gyroreport_allan_table(const char *input, const char *gyro,
 		bool none = isnan(p[i].edf) && !p[i].alpha_measured;  /* --no-ci */
 
 		snprintf(al, sizeof al, "%d", p[i].alpha);
-		restab_row(t, "%.7g\t%zu\t%.7g\t%.7g\t%.7g\t%.4g\t%s\t%s%s\t%zu",
+		restab_row(t, "%.7g\t%zu\t%.12g\t%.7g\t%.7g\t%.4g\t%s\t%s%s\t%zu",
 			   p[i].tau, p[i].m, p[i].dev, p[i].lo, p[i].hi, p[i].edf,
 			   none ? "-" : al, none ? "-" : gyroreport_alpha_name(p[i].alpha),
 			   none || p[i].alpha_measured ? "" : " (carried)", p[i].n_terms);
