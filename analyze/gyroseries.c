@@ -159,7 +159,9 @@ static char pick_delim(const char *line)
 		return ',';
 	if (strchr(line, ';'))
 		return ';';
-	if (strchr(line, '\t'))
+	/* tabs alone: TSV (empty fields are missing values); tabs mixed
+	 * with spaces: any run of blanks separates */
+	if (strchr(line, '\t') && !strchr(line, ' '))
 		return '\t';
 	return ' ';
 }
@@ -178,13 +180,13 @@ static int first_line(struct text_parse *tp, char *line, int lineno,
 			       tp->name, lineno, GS_MAX_COLS);
 	tp->ncols = n;
 	for (int i = 0; i < n; i++) {
-		char *s = trim(f[i]);
+		char *s = f[i] = trim(f[i]);
 		if (!parse_value(s, &v) || (*s && isalpha((unsigned char)*s) &&
 					     strcasecmp(s, "nan") && strcasecmp(s, "na")))
 			tp->header = true;
 	}
 	for (int i = 0; i < n; i++) {
-		char *s = trim(f[i]);
+		char *s = f[i];
 		if (tp->header)
 			dl_strlcpy(tp->names[i], *s ? s : "?", sizeof tp->names[i]);
 		else

@@ -142,6 +142,7 @@ static void csv_cell(FILE *f, const char *s)
 
 static void print_csv(FILE *f, const struct restab *t)
 {
+	fprintf(f, "# %s\n", t->title);
 	for (int i = 0; i < t->nnote; i++)
 		fprintf(f, "# %s\n", t->notes[i]);
 	for (int i = 0; i < t->ncol; i++) {

@@ -32,8 +32,8 @@ void restab_note(struct restab *t, const char *fmt, ...)
 	__attribute__((format(printf, 2, 3)));
 
 /*
- * Prints tables in order.  md: "## title", a pipe table, notes; csv: the
- * header and rows of each table, tables separated by a blank line; json:
+ * Prints tables in order.  md: "## title", a pipe table, notes; csv: "# title",
+ * "# note" lines, the header and rows of each table, tables separated by a blank line; json:
  * one object {"ditherlab_version", "command", "tables": [{"title",
  * "columns", "rows": [{col: value}], "notes"}]}.  Returns 0 / -1 on a
  * write error.
