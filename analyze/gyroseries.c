@@ -477,11 +477,12 @@ static int load_runfile(const char *path, struct gyro_series **out, int *n_out,
 	const struct rf_meta *m;
 	const struct chantab *t;
 	struct gyro_series *s;
-	int rc = 0;
+	int rc = 0, ng;
 
 	if (!r)
 		return err && err->code ? err->code : DL_EIO;
 	m = rf_meta(r);
+	ng = m->n_gyros;
 	t = rf_chantab(r);
 	if (m->n_gyros < 1 || m->n_rlg_seconds < 1 || !(m->rlg_rate_Hz > 0)) {
 		rf_close_reader(r);
@@ -499,13 +500,13 @@ static int load_runfile(const char *path, struct gyro_series **out, int *n_out,
 			s[g].axis = t->gyro[g].axis;
 		}
 	}
-	rf_close_reader(r);
+	rf_close_reader(r);   /* m and t die with the reader */
 	if (rc) {
-		gyroseries_free(s, m->n_gyros);
+		gyroseries_free(s, ng);
 		return rc;
 	}
 	*out = s;
-	*n_out = m->n_gyros;
+	*n_out = ng;
 	return 0;
 }
 

@@ -223,20 +223,20 @@ static bool readable(const struct allan_point *p)
 }
 
 /* Bias instability: the minimum of the readable part of the curve, if the
- * curve turns up after it (else the floor is not reached) and its local
- * slope is within 1/4 of flat. */
+ * curve turns up after it significantly (a later point's lower confidence
+ * bound above the minimum; else the floor is not reached, or it is noise)
+ * and its local slope is within 1/4 of flat. */
 static void read_floor(const struct allan_point *pts, size_t n, struct noise_model *out)
 {
-	size_t best = n, last = n;
+	size_t best = n;
+	bool rises = false;
 
-	for (size_t i = 0; i < n; i++) {
-		if (!readable(&pts[i]))
-			continue;
-		last = i;
-		if (best == n || pts[i].dev < pts[best].dev)
+	for (size_t i = 0; i < n; i++)
+		if (readable(&pts[i]) && (best == n || pts[i].dev < pts[best].dev))
 			best = i;
-	}
-	if (best == n || best == last || fabs(local_slope(pts, n, best)) > 0.25)
+	for (size_t i = best + 1; i < n && best < n; i++)
+		rises |= readable(&pts[i]) && pts[i].lo > pts[best].dev;
+	if (best == n || !rises || fabs(local_slope(pts, n, best)) > 0.25)
 		return;
 	out->coef[NOISE_BI] = pts[best].dev / BI_FACTOR;
 	out->sigma[NOISE_BI] = out->coef[NOISE_BI] * rel_halfwidth(&pts[best]);

@@ -53,7 +53,8 @@ struct noise_model {
  * the curve is within 1/8 of the term's slope (-1, -1/2, 0, +1/2, +1) and
  * the EDF is at least 10; the coefficient is the fixed-slope line through
  * those points, weighted by EDF.  Bias instability is the minimum of the
- * curve / 0.664 where the curve turns up after it.  Terms with fewer than
+ * curve / 0.664 where the curve turns up significantly after it (a later
+ * point's lower confidence bound above the minimum).  Terms with fewer than
  * two such points (no floor) are NAN.  pts must be an ADEV-type curve (ADEV or OADEV).
  */
 void noiseid_read_slopes(const struct allan_point *pts, size_t n,

@@ -189,9 +189,9 @@ TEST(nbs1000_phase_form)
 		acc += nbs1000[i] - mean;
 		worst = fmax(worst, fabs(x[i + 1] - (double)acc));
 	}
+	ASSERT(x[0] == 0);
 	allan_close(a);
 	ASSERT(worst < 1e-13);
-	ASSERT(x[0] == 0);
 }
 
 TEST(edf_worked_numbers)
