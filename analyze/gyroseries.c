@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/stat.h>
 
 #define GS_MAX_COLS 64
 
@@ -451,14 +452,19 @@ int gyroseries_parse_npy(const unsigned char *buf, size_t len, const char *name,
 
 		s[c].n = h.rows;
 		s[c].rate = dl_malloc(h.rows * sizeof(double));
+		if (h.type == 'f' && h.size == 8 && h.cols == 1)   /* the common case */
+			memcpy(s[c].rate, buf + h.data_off, h.rows * sizeof(double));
+		else
+			for (size_t i = 0; i < h.rows; i++)
+				s[c].rate[i] = npy_value(buf + h.data_off +
+							 (i * h.cols + c) * h.size, &h);
 		for (size_t i = 0; i < h.rows; i++) {
-			double v = npy_value(buf + h.data_off + (i * h.cols + c) * h.size, &h);
-			if (isinf(v)) {
+			if (isinf(s[c].rate[i])) {
 				gyroseries_free(s, (int)h.cols);
 				return dl_fail(err, DL_EINVAL, "%s: row %zu column %zu is "
 					       "infinite", name, i, c + 1);
 			}
-			s[c].rate[i] = v * f;
+			s[c].rate[i] *= f;
 		}
 		snprintf(nm, sizeof nm, "col%zu", c + 1);
 		finish_series(&s[c], nm, name, tau0);
@@ -513,14 +519,18 @@ static int load_runfile(const char *path, struct gyro_series **out, int *n_out,
 /* ---------------------------------------------------------------- files */
 
 static int read_whole(const char *path, unsigned char **buf, size_t *len,
-		      struct dl_err *err)
+		     struct dl_err *err)
 {
 	FILE *f = fopen(path, "rb");
-	size_t cap = 1 << 16, n = 0, got;
+	struct stat st;
+	size_t cap, n = 0, got;
 	unsigned char *b;
 
 	if (!f)
 		return dl_fail(err, DL_EINVAL, "%s: %s", path, strerror(errno));
+	/* one read of the known size for regular files; grow for pipes */
+	cap = fstat(fileno(f), &st) == 0 && S_ISREG(st.st_mode) ? (size_t)st.st_size + 1
+								  : 1 << 16;
 	b = dl_malloc(cap);
 	while ((got = fread(b + n, 1, cap - n, f)) > 0) {
 		n += got;
