@@ -126,8 +126,9 @@ static double gamma_inv_guess(double a, double p)
 
 		if (p >= 0.5)
 			z = -z;
-		/* z is now the standard normal quantile of p (approx.) */
-		w = 1.0 - 1.0 / (9.0 * a) - z / (3.0 * sqrt(a));
+		/* z is now the standard normal quantile of p (approx.);
+		 * Wilson-Hilferty: (x/a)^(1/3) ~ normal(1 - 1/9a, 1/9a) */
+		w = 1.0 - 1.0 / (9.0 * a) + z / (3.0 * sqrt(a));
 		return w > 0.01 ? a * w * w * w : 1e-3 * a;
 	} else {
 		double t = 1.0 - a * (0.253 + a * 0.12);
