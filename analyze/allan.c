@@ -467,6 +467,9 @@ double allan_edf(const struct allan *a, enum allan_dev dev, size_t m, int alpha)
  * tau) and added in chunk order, so the result does not depend on the
  * number of threads.
  */
+struct pfor;
+static void pfor_drain(struct pfor *f, struct noiseid_work *w);
+
 #define CHUNK_MIN 8192
 #define PART_MAX (1u << 22)   /* partial sums kept at most (32 MiB) */
 
@@ -484,6 +487,7 @@ struct ojob {
 	size_t nch;
 	double *part;      /* nch x nm */
 	size_t next;       /* atomic */
+	struct pfor *then; /* per-tau work to take on afterwards, or NULL */
 };
 
 static void *overlap_worker(void *arg)
@@ -505,6 +509,12 @@ static void *overlap_worker(void *arg)
 				: sum_d3(ch->x + ch->i0, j->m[k], end - ch->i0);
 		}
 	}
+	if (j->then) {
+		struct noiseid_work w = { NULL, 0 };
+
+		pfor_drain(j->then, &w);
+		noiseid_work_free(&w);
+	}
 	return NULL;
 }
 
@@ -525,9 +535,9 @@ static void run_threads(void *(*fn)(void *), void *arg, int threads)
 
 static void compute_overlapping(const struct allan *a, enum allan_dev dev,
 				const size_t *m, size_t nm, struct allan_point *out,
-				int threads)
+				int threads, struct pfor *then)
 {
-	struct ojob j = { m, nm, dev == ALLAN_OHDEV ? 3 : 2, NULL, 0, NULL, 0 };
+	struct ojob j = { m, nm, dev == ALLAN_OHDEV ? 3 : 2, NULL, 0, NULL, 0, then };
 	size_t terms = 0, chunk, k = 0;
 
 	for (size_t s = 0; s < a->info.n_segments; s++)
@@ -574,16 +584,25 @@ struct pfor {
 	double conf;
 	void (*fn)(struct pfor *f, size_t k, struct noiseid_work *w);
 	size_t next;   /* atomic */
+	struct pfor *then;  /* more work the same threads take on after this */
 };
+
+/* Runs f's items, then those of f->then ..., sharing the scratch memory. */
+static void pfor_drain(struct pfor *f, struct noiseid_work *w)
+{
+	for (; f; f = f->then) {
+		size_t k;
+
+		while ((k = __atomic_fetch_add(&f->next, 1, __ATOMIC_RELAXED)) < f->n)
+			f->fn(f, k, w);
+	}
+}
 
 static void *pfor_worker(void *arg)
 {
-	struct pfor *f = arg;
 	struct noiseid_work w = { NULL, 0 };
-	size_t k;
 
-	while ((k = __atomic_fetch_add(&f->next, 1, __ATOMIC_RELAXED)) < f->n)
-		f->fn(f, k, &w);
+	pfor_drain(arg, &w);
 	noiseid_work_free(&w);
 	return NULL;
 }
@@ -626,6 +645,8 @@ static void run_pfor(struct pfor *f,
 	run_threads(pfor_worker, f, threads);
 }
 
+#define SERIAL_INTERVALS 512   /* fewer points: not worth waking a thread */
+
 /* alpha ranges the EDF method covers: alpha + 2d > 1 */
 static int clamp_alpha(enum allan_dev dev, int alpha)
 {
@@ -634,20 +655,24 @@ static int clamp_alpha(enum allan_dev dev, int alpha)
 	return alpha < lo ? lo : alpha > 2 ? 2 : alpha;
 }
 
-/* Noise ID per tau; where it fails (too few averages) the last
+/* After the noise ID per tau: where it failed (too few averages) the last
  * identified alpha is carried on (white FM before the first); then EDF
  * and interval. */
 static void add_intervals(struct pfor *f, int threads)
 {
 	int alpha = 0;
 
-	run_pfor(f, point_noise, threads);
 	for (size_t k = 0; k < f->n; k++) {
 		if (f->p[k].alpha_measured)
 			alpha = f->p[k].alpha;
 		f->p[k].alpha = clamp_alpha(f->dev, alpha);
 	}
-	run_pfor(f, point_interval, threads);
+	if (f->n > SERIAL_INTERVALS) {
+		run_pfor(f, point_interval, threads);
+		return;
+	}
+	for (size_t k = 0; k < f->n; k++)
+		point_interval(f, k, NULL);
 }
 
 int allan_compute(const struct allan *a, enum allan_dev dev, const size_t *m,
@@ -655,6 +680,8 @@ int allan_compute(const struct allan *a, enum allan_dev dev, const size_t *m,
 		  struct allan_point *out, size_t *nout, struct dl_err *err)
 {
 	struct pfor f = { .a = a, .dev = dev, .p = out, .n = nm };
+	struct pfor id = { .a = a, .dev = dev, .p = out, .n = nm, .fn = point_noise };
+	bool ci = !(opts && opts->no_ci);
 	int threads = opts ? opts->threads : 1;
 	double conf = opts && opts->confidence > 0 ? opts->confidence : erf(M_SQRT1_2);
 	size_t k = 0;
@@ -671,19 +698,23 @@ int allan_compute(const struct allan *a, enum allan_dev dev, const size_t *m,
 	memset(out, 0, nm * sizeof *out);
 	for (size_t i = 0; i < nm; i++)
 		out[i].m = m[i];
-	if (nm && (dev == ALLAN_OADEV || dev == ALLAN_OHDEV))
-		compute_overlapping(a, dev, m, nm, out, threads);
-	else
+	/* the noise ID per tau runs in the same threads, after the sums */
+	if (nm && (dev == ALLAN_OADEV || dev == ALLAN_OHDEV)) {
+		compute_overlapping(a, dev, m, nm, out, threads, ci ? &id : NULL);
+	} else {
+		f.then = ci ? &id : NULL;
 		run_pfor(&f, point_deviation, threads);
+	}
 	for (size_t i = 0; i < nm; i++)
 		if (out[i].n_terms >= 2)  /* one term has no spread: as allantools */
 			out[k++] = out[i];
 	*nout = k;
-	if (opts && opts->no_ci) {
+	if (!ci) {
 		for (size_t i = 0; i < k; i++)
 			out[i].edf = out[i].lo = out[i].hi = NAN;
 		return 0;
 	}
+	f.then = NULL;
 	f.n = k;
 	f.conf = conf;
 	add_intervals(&f, threads);
