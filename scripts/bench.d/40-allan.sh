@@ -3,7 +3,7 @@
 # cumulative-sum algorithm of allantools: phase = cumsum of the mean-removed
 # rate, then per tau the overlapping second-difference sum): octave taus on
 # 1e6 and 1e7 points, all taus on 1e5 points.  Both sides are timed
-# in-process, best of 3 (the 'all' case: numpy once), on the same data;
+# in-process, best of N (the shared machine is noisy), on the same data;
 # ditherlab with 2 threads and its full output (EDF, noise ID, intervals),
 # and also end to end as a process (reading the .npy, printing).  Results
 # must agree within 1e-9 relative at every tau.
@@ -41,16 +41,16 @@ for r in range(reps):
 json.dump({"time": best, "m": ms, "dev": devs}, open(sys.argv[4], "w"))
 PY
 
-run_case() {   # n kind numpy_reps
+run_case() {   # n kind reps
 	n=$1; kind=$2; reps=$3
 	"$PYTHON" "$W/np_oadev.py" "$W/y$n.npy" "$kind" "$reps" "$W/np$n$kind.json"
 	t0=$(date +%s.%N)
 	"$DITHERLAB" allan "$W/y$n.npy" --dev oadev --taus "$kind" --format csv \
-		--no-summary --threads 2 --timing --repeat 3 >"$W/dl$n$kind.csv" 2>"$W/dl$n$kind.err"
+		--no-summary --threads 2 --timing --repeat "$reps" >"$W/dl$n$kind.csv" 2>"$W/dl$n$kind.err"
 	t1=$(date +%s.%N)
-	"$PYTHON" - "$W" "$n" "$kind" "$t0" "$t1" <<'PY'
+	"$PYTHON" - "$W" "$n" "$kind" "$t0" "$t1" "$reps" <<'PY'
 import sys, json, csv, re
-w, n, kind, t0, t1 = sys.argv[1], int(sys.argv[2]), sys.argv[3], float(sys.argv[4]), float(sys.argv[5])
+w, n, kind, t0, t1, reps = sys.argv[1], int(sys.argv[2]), sys.argv[3], float(sys.argv[4]), float(sys.argv[5]), int(sys.argv[6])
 ref = json.load(open("%s/np%d%s.json" % (w, n, kind)))
 rows = [r for r in csv.DictReader(l for l in open("%s/dl%d%s.csv" % (w, n, kind)) if not l.startswith("#"))]
 ours_m = [int(r["m"]) for r in rows]
@@ -58,8 +58,8 @@ assert ours_m == ref["m"], "tau lists differ: %d vs %d taus" % (len(ours_m), len
 worst = max(abs(float(r["dev_deg_h"]) / d - 1) for r, d in zip(rows, ref["dev"]))
 assert worst < 1e-9, "results differ by %g relative" % worst
 t_ours = float(re.search(r"analysis ([0-9.]+) s", open("%s/dl%d%s.err" % (w, n, kind)).read()).group(1))
-# the end-to-end process ran the analysis 3 times: count one
-e2e = (t1 - t0) - 2 * t_ours
+# the end-to-end process ran the analysis reps times: count one
+e2e = (t1 - t0) - (reps - 1) * t_ours
 print("| OADEV %s taus, %.0e points (%d taus) | %.1f ms | %.1f ms | %.1fx | %.0f ms, %.1fx | %.1e |" % (
     kind, n, len(ours_m), 1e3 * t_ours, 1e3 * ref["time"], ref["time"] / t_ours,
     1e3 * e2e, ref["time"] / e2e, worst))
@@ -70,7 +70,7 @@ echo "## Allan deviation (OADEV) against numpy (allantools' cumulative-sum algor
 echo
 echo "| case | ditherlab (analysis, 2 threads, with EDF/CI) | numpy (same estimator, no CI) | ratio | ditherlab end to end (process), ratio | max rel. difference |"
 echo "|---|---|---|---|---|---|"
-run_case 1000000 octave 3
+run_case 1000000 octave 7
 run_case 10000000 octave 3
-run_case 100000 all 1
+run_case 100000 all 2
 echo
