@@ -4,6 +4,7 @@
 #include "restab.h"
 #include "../common/dl.h"
 
+#include <ctype.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
@@ -177,17 +178,40 @@ static void json_string(FILE *f, const char *s)
 	fputc('"', f);
 }
 
+/* true if s is a number in JSON's grammar: -?digits[.digits][(e|E)[+-]digits] */
+static bool json_number(const char *s)
+{
+	const char *p = s;
+
+	if (*p == '-')
+		p++;
+	if (!isdigit((unsigned char)*p))
+		return false;
+	while (isdigit((unsigned char)*p))
+		p++;
+	if (*p == '.') {
+		if (!isdigit((unsigned char)*++p))
+			return false;
+		while (isdigit((unsigned char)*p))
+			p++;
+	}
+	if (*p == 'e' || *p == 'E') {
+		p++;
+		if (*p == '+' || *p == '-')
+			p++;
+		if (!isdigit((unsigned char)*p))
+			return false;
+		while (isdigit((unsigned char)*p))
+			p++;
+	}
+	return !*p && isfinite(strtod(s, NULL));
+}
+
 static void json_value(FILE *f, const char *s)
 {
-	char *end;
-	double v;
-
-	if (!*s || !strcasecmp(s, "nan") || !strcmp(s, "-")) {
+	if (!*s || !strcasecmp(s, "nan") || !strcmp(s, "-"))
 		fputs("null", f);
-		return;
-	}
-	v = strtod(s, &end);
-	if (end != s && !*end && isfinite(v))
+	else if (json_number(s))
 		fputs(s, f);
 	else
 		json_string(f, s);
