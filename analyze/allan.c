@@ -285,6 +285,39 @@ static double sum_d2(const double *x, size_t m, size_t n)
 	return s;
 }
 
+/* The same for the four consecutive factors m .. m+3 at once (tau lists
+ * like "all"): x[i] is loaded once and the shifted loads of neighbouring
+ * factors overlap, so the four cost little more memory traffic than one. */
+__attribute__((target_clones("avx2", "default")))
+static void sum_d2_x4(const double *x, size_t m, size_t n, double out[4])
+{
+	v4d a0 = { 0 }, a1 = { 0 }, a2 = { 0 }, a3 = { 0 };
+	const double *y = x + m, *z = x + 2 * m;
+	size_t i = 0;
+
+	for (; i + 4 <= n; i += 4) {
+		v4d x0 = load4(x + i);
+		v4d d0 = load4(z + i) - 2 * load4(y + i) + x0;
+		v4d d1 = load4(z + i + 2) - 2 * load4(y + i + 1) + x0;
+		v4d d2 = load4(z + i + 4) - 2 * load4(y + i + 2) + x0;
+		v4d d3 = load4(z + i + 6) - 2 * load4(y + i + 3) + x0;
+
+		a0 += d0 * d0;
+		a1 += d1 * d1;
+		a2 += d2 * d2;
+		a3 += d3 * d3;
+	}
+	out[0] = (a0[0] + a0[1]) + (a0[2] + a0[3]);
+	out[1] = (a1[0] + a1[1]) + (a1[2] + a1[3]);
+	out[2] = (a2[0] + a2[1]) + (a2[2] + a2[3]);
+	out[3] = (a3[0] + a3[1]) + (a3[2] + a3[3]);
+	for (; i < n; i++)
+		for (int g = 0; g < 4; g++) {
+			double d = z[i + 2 * g] - 2 * y[i + g] + x[i];
+			out[g] += d * d;
+		}
+}
+
 /* sum over i < n of (x[i+3m] - 3 x[i+2m] + 3 x[i+m] - x[i])^2 */
 __attribute__((target_clones("avx2", "default")))
 static double sum_d3(const double *x, size_t m, size_t n)
@@ -504,6 +537,14 @@ static void *overlap_worker(void *arg)
 			if (ch->len <= span || ch->i0 >= ch->len - span)
 				break;  /* m ascending: no longer tau has terms here */
 			end = ch->i1 < ch->len - span ? ch->i1 : ch->len - span;
+			if (j->order == 2 && k + 3 < j->nm && j->m[k + 3] == j->m[k] + 3 &&
+			    ch->i1 + 2 * j->m[k + 3] <= ch->len) {
+				/* four consecutive factors, all with terms to i1 */
+				sum_d2_x4(ch->x + ch->i0, j->m[k], ch->i1 - ch->i0,
+					  &j->part[c * j->nm + k]);
+				k += 3;
+				continue;
+			}
 			j->part[c * j->nm + k] = j->order == 2
 				? sum_d2(ch->x + ch->i0, j->m[k], end - ch->i0)
 				: sum_d3(ch->x + ch->i0, j->m[k], end - ch->i0);

@@ -217,3 +217,29 @@ TEST(bad_input)
 	allan_close(a);
 	allan_close(NULL);
 }
+
+TEST(chunked_kernels_match_per_tau_sums)
+{
+	/* allan_compute takes the chunked (and, for consecutive factors, the
+	 * four-at-once) path for OADEV/OHDEV; allan_deviation sums per tau */
+	double *y = gappy_series();
+	struct dl_err err = DL_ERR_INIT;
+	struct allan *a = allan_open(y, N, 1.0, &err);
+	size_t m[800], nm = allan_taus(ALLAN_TAUS_ALL, a, m, 800), np;
+	struct allan_point p[800];
+	struct allan_opts o = { 0, 2, true };
+
+	ASSERT(a);
+	for (int d = ALLAN_OADEV; d <= ALLAN_OHDEV; d += ALLAN_OHDEV - ALLAN_OADEV) {
+		ASSERT_INT(allan_compute(a, d, m, nm, &o, p, &np, &err), 0);
+		for (size_t k = 0; k < np; k++) {
+			size_t nt;
+			double ref = allan_deviation(a, d, p[k].m, &nt);
+
+			ASSERT_INT(nt, p[k].n_terms);
+			ASSERT_MSG(fabs(p[k].dev - ref) <= 1e-12 * ref, "%s m=%zu: %.17g vs %.17g",
+				   allan_dev_name(d), p[k].m, p[k].dev, ref);
+		}
+	}
+	allan_close(a);
+}
