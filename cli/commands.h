@@ -15,5 +15,6 @@ DECLARE_CMD(accuracy);
 DECLARE_CMD(synth);
 DECLARE_CMD(info);
 DECLARE_CMD(validate);
+DECLARE_CMD(acquire);
 
 #endif
