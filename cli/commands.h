@@ -9,9 +9,8 @@
 	int cmd_##name(int argc, char **argv); \
 	extern const char cmd_##name##_usage[]
 
-
-
-
+DECLARE_CMD(allan);
+DECLARE_CMD(accuracy);
 
 DECLARE_CMD(synth);
 DECLARE_CMD(info);

@@ -1,0 +1,763 @@
+/*
+ * allan.c - the Allan-family deviations of a rate series with gaps,
+ * each O(N) per tau; EDF and confidence intervals per point.  See allan.h.
+ *
+ * Layout: allan_open() keeps one phase array per gap-free segment, all in
+ * one allocation.  A deviation at averaging factor m is a sum of squared
+ * phase differences over each segment (never across a gap), divided by
+ * the total number of terms.  The hot kernels (OADEV / OHDEV second and
+ * third differences) use 4-wide vectors with independent accumulators and
+ * an AVX2 clone chosen at load time; the result does not depend on the
+ * thread count, so tables are reproducible.
+ */
+#include "allan.h"
+#include "chisq.h"
+#include "edf.h"
+#include "noiseid.h"
+#include "ksum.h"
+
+#include <math.h>
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/mman.h>
+
+struct segment {
+	size_t first;   /* index of the first sample in the input */
+	size_t n;       /* samples; the phase has n + 1 points */
+	size_t off;     /* offset of the phase in a->x */
+};
+
+struct allan {
+	struct allan_info info;
+	struct segment *seg;
+	double *x;
+};
+
+static const char *const dev_names[ALLAN_NDEV] = {
+	"adev", "oadev", "mdev", "tdev", "hdev", "ohdev", "totdev"
+};
+
+const char *allan_dev_name(enum allan_dev dev)
+{
+	return (unsigned)dev < ALLAN_NDEV ? dev_names[dev] : "?";
+}
+
+int allan_dev_parse(const char *name)
+{
+	for (int i = 0; i < ALLAN_NDEV; i++)
+		if (!strcmp(name, dev_names[i]))
+			return i;
+	return -1;
+}
+
+/*
+ * Large arrays get transparent huge pages where the kernel offers them: on
+ * the lab's virtual machines a 4 KiB page fault costs ~10 us, so touching
+ * 80 MB of fresh memory would otherwise cost more than the statistics.
+ */
+static void *big_alloc(size_t bytes)
+{
+	void *p = NULL;
+
+	if (bytes >= (64u << 20) && posix_memalign(&p, 2u << 20, bytes) == 0) {
+		madvise(p, bytes, MADV_HUGEPAGE);
+		return p;
+	}
+	return dl_malloc(bytes);
+}
+
+#define SCAN_BLOCK 256
+#define PHASE_BLOCK 64
+
+struct scan {
+	struct ksum sum;
+	size_t run;
+	size_t cap;
+};
+
+static void seg_start(struct allan *a, struct scan *sc, size_t i)
+{
+	if (a->info.n_segments == sc->cap) {
+		sc->cap = sc->cap ? 2 * sc->cap : 16;
+		a->seg = dl_realloc(a->seg, sc->cap * sizeof *a->seg);
+	}
+	a->seg[a->info.n_segments++] = (struct segment){ .first = i };
+}
+
+/* One sample at a time: the path for blocks that hold a gap. */
+static int scan_scalar(struct allan *a, struct scan *sc, const double *rate,
+		       size_t i0, size_t i1, struct dl_err *err)
+{
+	for (size_t i = i0; i < i1; i++) {
+		if (isinf(rate[i]))
+			return dl_fail(err, DL_EINVAL, "sample %zu is infinite", i);
+		if (isnan(rate[i])) {
+			sc->run = 0;
+			continue;
+		}
+		if (sc->run++ == 0)
+			seg_start(a, sc, i);
+		a->seg[a->info.n_segments - 1].n++;
+		ksum_add(&sc->sum, rate[i]);
+	}
+	return 0;
+}
+
+/* Finds the gap-free segments and the mean.  Whole blocks without a gap
+ * take the fast path (four plain partial sums, one compensated add). */
+static int scan_segments(struct allan *a, const double *rate, size_t n,
+			 struct dl_err *err)
+{
+	struct scan sc = { { 0, 0 }, 0, 0 };
+	int rc = 0;
+
+	for (size_t b = 0; b < n && !rc; b += SCAN_BLOCK) {
+		size_t e = b + SCAN_BLOCK < n ? b + SCAN_BLOCK : n;
+		double p0 = 0, p1 = 0, p2 = 0, p3 = 0, bs;
+		size_t i = b;
+
+		for (; i + 4 <= e; i += 4) {
+			p0 += rate[i];
+			p1 += rate[i + 1];
+			p2 += rate[i + 2];
+			p3 += rate[i + 3];
+		}
+		for (; i < e; i++)
+			p0 += rate[i];
+		bs = (p0 + p1) + (p2 + p3);
+		if (!isfinite(bs)) {
+			rc = scan_scalar(a, &sc, rate, b, e, err);
+			continue;
+		}
+		if (sc.run == 0)
+			seg_start(a, &sc, b);
+		sc.run += e - b;
+		a->seg[a->info.n_segments - 1].n += e - b;
+		ksum_add(&sc.sum, bs);
+	}
+	for (size_t s = 0; s < a->info.n_segments; s++) {
+		a->info.n_valid += a->seg[s].n;
+		if (a->seg[s].n > a->info.longest)
+			a->info.longest = a->seg[s].n;
+	}
+	if (a->info.n_valid)
+		a->info.mean = ksum_value(&sc.sum) / a->info.n_valid;
+	return rc;
+}
+
+/* Phase of one segment: x[0] = 0, x[k] = tau0 sum_{j<k} (r_j - mean).
+ * Two levels: plain sums inside blocks of PHASE_BLOCK samples on top of a
+ * compensated running offset, so rounding does not build up with N. */
+static void integrate(const double *r, size_t n, double mean, double tau0, double *x)
+{
+	struct ksum off = { 0, 0 };
+
+	x[0] = 0;
+	for (size_t b = 0; b < n; b += PHASE_BLOCK) {
+		size_t e = b + PHASE_BLOCK < n ? b + PHASE_BLOCK : n;
+		double base = ksum_value(&off), t = 0;
+
+		for (size_t i = b; i < e; i++) {
+			t += (r[i] - mean) * tau0;
+			x[i + 1] = base + t;
+		}
+		ksum_add(&off, t);
+	}
+}
+
+struct allan *allan_open(const double *rate, size_t n, double tau0,
+			 struct dl_err *err)
+{
+	struct allan *a;
+	size_t off = 0;
+
+	if (!(tau0 > 0) || !isfinite(tau0)) {
+		dl_fail(err, DL_EINVAL, "sample interval %g s is not positive", tau0);
+		return NULL;
+	}
+	a = dl_calloc(1, sizeof *a);
+	a->info.n = n;
+	a->info.tau0 = tau0;
+	if (scan_segments(a, rate, n, err) || a->info.n_valid < 2) {
+		if (a->info.n_valid < 2 && !(err && err->code))
+			dl_fail(err, DL_EINVAL, "%zu valid samples: at least 2 are needed",
+				a->info.n_valid);
+		allan_close(a);
+		return NULL;
+	}
+	a->x = big_alloc((a->info.n_valid + a->info.n_segments) * sizeof *a->x);
+	for (size_t s = 0; s < a->info.n_segments; s++) {
+		a->seg[s].off = off;
+		integrate(rate + a->seg[s].first, a->seg[s].n, a->info.mean, tau0,
+			  a->x + off);
+		off += a->seg[s].n + 1;
+	}
+	return a;
+}
+
+void allan_close(struct allan *a)
+{
+	if (!a)
+		return;
+	free(a->seg);
+	free(a->x);
+	free(a);
+}
+
+void allan_get_info(const struct allan *a, struct allan_info *info)
+{
+	*info = a->info;
+}
+
+const double *allan_segment(const struct allan *a, size_t s, size_t *len,
+			    size_t *first)
+{
+	if (s >= a->info.n_segments)
+		return NULL;
+	*len = a->seg[s].n + 1;
+	if (first)
+		*first = a->seg[s].first;
+	return a->x + a->seg[s].off;
+}
+
+size_t allan_taus(enum allan_taus kind, const struct allan *a, size_t *m,
+		  size_t cap)
+{
+	size_t max = a->info.longest, k = 0;
+	static const size_t dec[3] = { 1, 2, 4 };
+
+	if (kind == ALLAN_TAUS_ALL) {
+		for (size_t v = 1; v <= max; v++, k++)
+			if (m && k < cap)
+				m[k] = v;
+		return k;
+	}
+	if (kind == ALLAN_TAUS_OCTAVE) {
+		for (size_t v = 1; v <= max; v *= 2, k++)
+			if (m && k < cap)
+				m[k] = v;
+		return k;
+	}
+	for (size_t p = 1; p <= max; p *= 10) {
+		for (int j = 0; j < 3 && p * dec[j] <= max; j++, k++)
+			if (m && k < cap)
+				m[k] = p * dec[j];
+		if (p > max / 10)
+			break;
+	}
+	return k;
+}
+
+/* ---- kernels: sums of squared differences over one segment ---- */
+
+typedef double v4d __attribute__((vector_size(32)));
+/* the same with 8-byte alignment, for unaligned loads (vector types may
+ * alias their element type) */
+typedef double v4du __attribute__((vector_size(32), aligned(8)));
+#define load4(p) (*(const v4du *)(p))
+
+/* the four lanes of two accumulators, added in a fixed order */
+#define HSUM(a, b) \
+	((((a)[0] + (b)[0]) + ((a)[1] + (b)[1])) + (((a)[2] + (b)[2]) + ((a)[3] + (b)[3])))
+
+/* sum over i < n of (x[i+2m] - 2 x[i+m] + x[i])^2 */
+__attribute__((target_clones("avx2", "default")))
+static double sum_d2(const double *x, size_t m, size_t n)
+{
+	v4d a0 = { 0 }, a1 = { 0 };
+	const double *y = x + m, *z = x + 2 * m;
+	size_t i = 0;
+	double s;
+
+	for (; i + 8 <= n; i += 8) {
+		v4d d0 = load4(z + i) - 2 * load4(y + i) + load4(x + i);
+		v4d d1 = load4(z + i + 4) - 2 * load4(y + i + 4) + load4(x + i + 4);
+
+		a0 += d0 * d0;
+		a1 += d1 * d1;
+	}
+	s = HSUM(a0, a1);
+	for (; i < n; i++) {
+		double d = z[i] - 2 * y[i] + x[i];
+		s += d * d;
+	}
+	return s;
+}
+
+/* The same for the four consecutive factors m .. m+3 at once (tau lists
+ * like "all"): x[i] is loaded once and the shifted loads of neighbouring
+ * factors overlap, so the four cost little more memory traffic than one. */
+__attribute__((target_clones("avx2", "default")))
+static void sum_d2_x4(const double *x, size_t m, size_t n, double out[4])
+{
+	v4d a0 = { 0 }, a1 = { 0 }, a2 = { 0 }, a3 = { 0 };
+	const double *y = x + m, *z = x + 2 * m;
+	size_t i = 0;
+
+	for (; i + 4 <= n; i += 4) {
+		v4d x0 = load4(x + i);
+		v4d d0 = load4(z + i) - 2 * load4(y + i) + x0;
+		v4d d1 = load4(z + i + 2) - 2 * load4(y + i + 1) + x0;
+		v4d d2 = load4(z + i + 4) - 2 * load4(y + i + 2) + x0;
+		v4d d3 = load4(z + i + 6) - 2 * load4(y + i + 3) + x0;
+
+		a0 += d0 * d0;
+		a1 += d1 * d1;
+		a2 += d2 * d2;
+		a3 += d3 * d3;
+	}
+	out[0] = (a0[0] + a0[1]) + (a0[2] + a0[3]);
+	out[1] = (a1[0] + a1[1]) + (a1[2] + a1[3]);
+	out[2] = (a2[0] + a2[1]) + (a2[2] + a2[3]);
+	out[3] = (a3[0] + a3[1]) + (a3[2] + a3[3]);
+	for (; i < n; i++)
+		for (int g = 0; g < 4; g++) {
+			double d = z[i + 2 * g] - 2 * y[i + g] + x[i];
+			out[g] += d * d;
+		}
+}
+
+/* sum over i < n of (x[i+3m] - 3 x[i+2m] + 3 x[i+m] - x[i])^2 */
+__attribute__((target_clones("avx2", "default")))
+static double sum_d3(const double *x, size_t m, size_t n)
+{
+	v4d a0 = { 0 }, a1 = { 0 };
+	const double *y = x + m, *z = x + 2 * m, *w = x + 3 * m;
+	size_t i = 0;
+	double s;
+
+	for (; i + 8 <= n; i += 8) {
+		v4d d0 = load4(w + i) - 3 * load4(z + i) + 3 * load4(y + i) - load4(x + i);
+		v4d d1 = load4(w + i + 4) - 3 * load4(z + i + 4) +
+			 3 * load4(y + i + 4) - load4(x + i + 4);
+
+		a0 += d0 * d0;
+		a1 += d1 * d1;
+	}
+	s = HSUM(a0, a1);
+	for (; i < n; i++) {
+		double d = w[i] - 3 * z[i] + 3 * y[i] - x[i];
+		s += d * d;
+	}
+	return s;
+}
+
+/* Non-overlapping: terms at i = 0, m, 2m ...; order 2 or 3. */
+static double sum_stride(const double *x, size_t m, size_t terms, int order)
+{
+	double s = 0;
+
+	for (size_t k = 0; k < terms; k++) {
+		const double *p = x + k * m;
+		double d = order == 2 ? p[2 * m] - 2 * p[m] + p[0]
+				      : p[3 * m] - 3 * p[2 * m] + 3 * p[m] - p[0];
+		s += d * d;
+	}
+	return s;
+}
+
+/* MDEV: squares of the m-sums of second differences, sliding window. */
+static double sum_mod(const double *x, size_t m, size_t terms)
+{
+	struct ksum w = { 0, 0 };
+	double s = 0;
+
+	for (size_t i = 0; i < m; i++)
+		ksum_add(&w, x[i + 2 * m] - 2 * x[i + m] + x[i]);
+	for (size_t j = 0; j < terms; j++) {
+		double v = ksum_value(&w);
+
+		s += v * v;
+		if (j + 1 < terms) {
+			size_t k = j + m;
+			ksum_add(&w, x[k + 2 * m] - 2 * x[k + m] + x[k]);
+			ksum_add(&w, -(x[j + 2 * m] - 2 * x[j + m] + x[j]));
+		}
+	}
+	return s;
+}
+
+/* TOTDEV: second differences of the doubly reflected phase around i = 1..L-2 */
+static inline double reflect(const double *x, size_t L, long k)
+{
+	if (k < 0)
+		return 2 * x[0] - x[-k];
+	if (k > (long)L - 1)
+		return 2 * x[L - 1] - x[2 * ((long)L - 1) - k];
+	return x[k];
+}
+
+static double sum_tot(const double *x, size_t L, size_t m)
+{
+	double s = 0;
+
+	for (long i = 1; i <= (long)L - 2; i++) {
+		double d = reflect(x, L, i - (long)m) - 2 * x[i] + reflect(x, L, i + (long)m);
+		s += d * d;
+	}
+	return s;
+}
+
+/* Terms of `dev` at m in a segment of n samples (phase n + 1 points). */
+static size_t seg_terms(enum allan_dev dev, size_t m, size_t n)
+{
+	size_t L = n + 1, K = n / m;
+
+	switch (dev) {
+	case ALLAN_ADEV: return K >= 2 ? K - 1 : 0;
+	case ALLAN_OADEV: return L > 2 * m ? L - 2 * m : 0;
+	case ALLAN_MDEV:
+	case ALLAN_TDEV: return L + 1 > 3 * m ? L + 1 - 3 * m : 0;
+	case ALLAN_HDEV: return K >= 3 ? K - 2 : 0;
+	case ALLAN_OHDEV: return L > 3 * m ? L - 3 * m : 0;
+	case ALLAN_TOTDEV: return m <= n && L >= 3 ? L - 2 : 0;
+	default: return 0;
+	}
+}
+
+static double seg_sum(enum allan_dev dev, const double *x, size_t L,
+			   size_t m, size_t terms)
+{
+	switch (dev) {
+	case ALLAN_ADEV: return sum_stride(x, m, terms, 2);
+	case ALLAN_OADEV: return sum_d2(x, m, terms);
+	case ALLAN_MDEV:
+	case ALLAN_TDEV: return sum_mod(x, m, terms);
+	case ALLAN_HDEV: return sum_stride(x, m, terms, 3);
+	case ALLAN_OHDEV: return sum_d3(x, m, terms);
+	case ALLAN_TOTDEV: return sum_tot(x, L, m);
+	default: return NAN;
+	}
+}
+
+double allan_deviation(const struct allan *a, enum allan_dev dev, size_t m,
+		       size_t *n_terms)
+{
+	double sum = 0;
+	size_t total = 0;
+	double tau = m * a->info.tau0, var;
+
+	for (size_t s = 0; s < a->info.n_segments; s++) {
+		size_t t = seg_terms(dev, m, a->seg[s].n);
+
+		if (!t)
+			continue;
+		sum += seg_sum(dev, a->x + a->seg[s].off, a->seg[s].n + 1, m, t);
+		total += t;
+	}
+	*n_terms = total;
+	if (!total)
+		return NAN;
+	switch (dev) {
+	case ALLAN_MDEV: var = sum / (2.0 * m * m * tau * tau * total); break;
+	case ALLAN_TDEV: var = sum / (6.0 * m * m * total); break;
+	case ALLAN_HDEV:
+	case ALLAN_OHDEV: var = sum / (6.0 * tau * tau * total); break;
+	default: var = sum / (2.0 * tau * tau * total); break;
+	}
+	return sqrt(var);
+}
+
+static double seg_edf(enum allan_dev dev, size_t m, size_t L, int alpha)
+{
+	switch (dev) {
+	case ALLAN_ADEV: return edf_greenhall(alpha, 2, m, L, false, false);
+	case ALLAN_OADEV: return edf_greenhall(alpha, 2, m, L, true, false);
+	case ALLAN_MDEV:
+	case ALLAN_TDEV: return edf_greenhall(alpha, 2, m, L, true, true);
+	case ALLAN_HDEV: return edf_greenhall(alpha, 3, m, L, false, false);
+	case ALLAN_OHDEV: return edf_greenhall(alpha, 3, m, L, true, false);
+	case ALLAN_TOTDEV: return edf_totdev(alpha, m, L);
+	default: return NAN;
+	}
+}
+
+double allan_edf(const struct allan *a, enum allan_dev dev, size_t m, int alpha)
+{
+	double tot = 0, inv = 0;
+
+	for (size_t s = 0; s < a->info.n_segments; s++) {
+		size_t t = seg_terms(dev, m, a->seg[s].n);
+		double e;
+
+		if (!t)
+			continue;
+		e = seg_edf(dev, m, a->seg[s].n + 1, alpha);
+		if (!(e > 0))
+			return NAN;
+		tot += t;
+		inv += (double)t * t / e;
+	}
+	return inv > 0 ? tot * tot / inv : NAN;
+}
+
+/*
+ * Overlapping ADEV/HDEV: the hot case.  The phase is cut into chunks of
+ * consecutive terms, and one work item computes every tau over one chunk,
+ * so the chunk and its neighbours are read from cache for all taus
+ * instead of once per tau from memory.  Partial sums are kept per (chunk,
+ * tau) and added in chunk order, so the result does not depend on the
+ * number of threads.
+ */
+struct pfor;
+static void pfor_drain(struct pfor *f, struct noiseid_work *w);
+
+#define CHUNK_MIN 8192
+#define PART_MAX (1u << 22)   /* partial sums kept at most (32 MiB) */
+
+struct chunk {
+	const double *x;   /* phase of its segment */
+	size_t len;        /* phase points in the segment */
+	size_t i0, i1;     /* term range */
+};
+
+struct ojob {
+	const size_t *m;
+	size_t nm;
+	int order;         /* 2 for OADEV, 3 for OHDEV */
+	struct chunk *ch;
+	size_t nch;
+	double *part;      /* nch x nm */
+	size_t next;       /* atomic */
+	struct pfor *then; /* per-tau work to take on afterwards, or NULL */
+};
+
+static void *overlap_worker(void *arg)
+{
+	struct ojob *j = arg;
+	size_t c;
+
+	while ((c = __atomic_fetch_add(&j->next, 1, __ATOMIC_RELAXED)) < j->nch) {
+		const struct chunk *ch = &j->ch[c];
+
+		for (size_t k = 0; k < j->nm; k++) {
+			size_t span = j->order * j->m[k], end;
+
+			if (ch->len <= span || ch->i0 >= ch->len - span)
+				break;  /* m ascending: no longer tau has terms here */
+			end = ch->i1 < ch->len - span ? ch->i1 : ch->len - span;
+			if (j->order == 2 && k + 3 < j->nm && j->m[k + 3] == j->m[k] + 3 &&
+			    ch->i1 + 2 * j->m[k + 3] <= ch->len) {
+				/* four consecutive factors, all with terms to i1 */
+				sum_d2_x4(ch->x + ch->i0, j->m[k], ch->i1 - ch->i0,
+					  &j->part[c * j->nm + k]);
+				k += 3;
+				continue;
+			}
+			j->part[c * j->nm + k] = j->order == 2
+				? sum_d2(ch->x + ch->i0, j->m[k], end - ch->i0)
+				: sum_d3(ch->x + ch->i0, j->m[k], end - ch->i0);
+		}
+	}
+	if (j->then) {
+		struct noiseid_work w = { NULL, 0 };
+
+		pfor_drain(j->then, &w);
+		noiseid_work_free(&w);
+	}
+	return NULL;
+}
+
+static void run_threads(void *(*fn)(void *), void *arg, int threads)
+{
+	pthread_t tid[16];
+	int started = 0;
+
+	if (threads > 16)
+		threads = 16;
+	for (int t = 1; t < threads; t++)
+		if (pthread_create(&tid[started], NULL, fn, arg) == 0)
+			started++;
+	fn(arg);
+	for (int t = 0; t < started; t++)
+		pthread_join(tid[t], NULL);
+}
+
+static void compute_overlapping(const struct allan *a, enum allan_dev dev,
+				const size_t *m, size_t nm, struct allan_point *out,
+				int threads, struct pfor *then)
+{
+	struct ojob j = { m, nm, dev == ALLAN_OHDEV ? 3 : 2, NULL, 0, NULL, 0, then };
+	size_t terms = 0, chunk, k = 0;
+
+	for (size_t s = 0; s < a->info.n_segments; s++)
+		terms += seg_terms(dev, m[0], a->seg[s].n);
+	chunk = terms / (PART_MAX / nm + 1) + 1;
+	if (chunk < CHUNK_MIN)
+		chunk = CHUNK_MIN;
+	for (size_t s = 0; s < a->info.n_segments; s++)
+		j.nch += (seg_terms(dev, m[0], a->seg[s].n) + chunk - 1) / chunk;
+	j.ch = dl_malloc((j.nch ? j.nch : 1) * sizeof *j.ch);
+	j.part = dl_calloc(j.nch ? j.nch * nm : 1, sizeof *j.part);
+	for (size_t s = 0; s < a->info.n_segments; s++) {
+		size_t t = seg_terms(dev, m[0], a->seg[s].n);
+
+		for (size_t i = 0; i < t; i += chunk)
+			j.ch[k++] = (struct chunk){ a->x + a->seg[s].off, a->seg[s].n + 1,
+						    i, i + chunk < t ? i + chunk : t };
+	}
+	run_threads(overlap_worker, &j, threads);
+	for (size_t t = 0; t < nm; t++) {
+		double sum = 0, tau = m[t] * a->info.tau0;
+		size_t nt = 0;
+
+		for (size_t c = 0; c < j.nch; c++)
+			sum += j.part[c * nm + t];
+		for (size_t s = 0; s < a->info.n_segments; s++)
+			nt += seg_terms(dev, m[t], a->seg[s].n);
+		out[t].m = m[t];
+		out[t].tau = tau;
+		out[t].n_terms = nt;
+		out[t].dev = nt ? sqrt(sum / ((j.order == 2 ? 2.0 : 6.0) * tau * tau * nt)) : NAN;
+	}
+	free(j.ch);
+	free(j.part);
+}
+
+/* ---- threads: a parallel for over point indices ---- */
+
+struct pfor {
+	const struct allan *a;
+	enum allan_dev dev;
+	struct allan_point *p;
+	size_t n;
+	double conf;
+	void (*fn)(struct pfor *f, size_t k, struct noiseid_work *w);
+	size_t next;   /* atomic */
+	struct pfor *then;  /* more work the same threads take on after this */
+};
+
+/* Runs f's items, then those of f->then ..., sharing the scratch memory. */
+static void pfor_drain(struct pfor *f, struct noiseid_work *w)
+{
+	for (; f; f = f->then) {
+		size_t k;
+
+		while ((k = __atomic_fetch_add(&f->next, 1, __ATOMIC_RELAXED)) < f->n)
+			f->fn(f, k, w);
+	}
+}
+
+static void *pfor_worker(void *arg)
+{
+	struct noiseid_work w = { NULL, 0 };
+
+	pfor_drain(arg, &w);
+	noiseid_work_free(&w);
+	return NULL;
+}
+
+static void point_deviation(struct pfor *f, size_t k, struct noiseid_work *w)
+{
+	struct allan_point *p = &f->p[k];
+
+	p->tau = p->m * f->a->info.tau0;
+	p->dev = allan_deviation(f->a, f->dev, p->m, &p->n_terms);
+}
+
+static int diff_order(enum allan_dev dev)
+{
+	return dev == ALLAN_HDEV || dev == ALLAN_OHDEV ? 3 : 2;
+}
+
+/* noise ID; a failure (too few averages) is marked by alpha_measured */
+static void point_noise(struct pfor *f, size_t k, struct noiseid_work *w)
+{
+	struct allan_point *p = &f->p[k];
+
+	p->alpha_measured = noiseid_alpha(f->a, p->m, diff_order(f->dev) - 1,
+					  &p->alpha, w, NULL) == 0;
+}
+
+static void point_interval(struct pfor *f, size_t k, struct noiseid_work *w)
+{
+	struct allan_point *p = &f->p[k];
+
+	p->edf = allan_edf(f->a, f->dev, p->m, p->alpha);
+	chisq_dev_interval(p->dev, p->edf, f->conf, &p->lo, &p->hi);
+}
+
+static void run_pfor(struct pfor *f,
+		     void (*fn)(struct pfor *, size_t, struct noiseid_work *), int threads)
+{
+	f->fn = fn;
+	f->next = 0;
+	run_threads(pfor_worker, f, threads);
+}
+
+#define SERIAL_INTERVALS 512   /* fewer points: not worth waking a thread */
+
+/* alpha ranges the EDF method covers: alpha + 2d > 1 */
+static int clamp_alpha(enum allan_dev dev, int alpha)
+{
+	int lo = dev == ALLAN_TOTDEV ? -2 : 2 - 2 * diff_order(dev);
+
+	return alpha < lo ? lo : alpha > 2 ? 2 : alpha;
+}
+
+/* After the noise ID per tau: where it failed (too few averages) the last
+ * identified alpha is carried on (white FM before the first); then EDF
+ * and interval. */
+static void add_intervals(struct pfor *f, int threads)
+{
+	int alpha = 0;
+
+	for (size_t k = 0; k < f->n; k++) {
+		if (f->p[k].alpha_measured)
+			alpha = f->p[k].alpha;
+		f->p[k].alpha = clamp_alpha(f->dev, alpha);
+	}
+	if (f->n > SERIAL_INTERVALS) {
+		run_pfor(f, point_interval, threads);
+		return;
+	}
+	for (size_t k = 0; k < f->n; k++)
+		point_interval(f, k, NULL);
+}
+
+int allan_compute(const struct allan *a, enum allan_dev dev, const size_t *m,
+		  size_t nm, const struct allan_opts *opts,
+		  struct allan_point *out, size_t *nout, struct dl_err *err)
+{
+	struct pfor f = { .a = a, .dev = dev, .p = out, .n = nm };
+	struct pfor id = { .a = a, .dev = dev, .p = out, .n = nm, .fn = point_noise };
+	bool ci = !(opts && opts->no_ci);
+	int threads = opts ? opts->threads : 1;
+	double conf = opts && opts->confidence > 0 ? opts->confidence : erf(M_SQRT1_2);
+	size_t k = 0;
+
+	*nout = 0;
+	if ((unsigned)dev >= ALLAN_NDEV)
+		return dl_fail(err, DL_EUSAGE, "unknown deviation %d", (int)dev);
+	if (!(conf > 0 && conf < 1))
+		return dl_fail(err, DL_EUSAGE, "confidence %g is not in (0, 1)", conf);
+	for (size_t i = 0; i < nm; i++)
+		if (m[i] < 1 || (i && m[i] <= m[i - 1]))
+			return dl_fail(err, DL_EUSAGE,
+				       "averaging factors must be ascending and >= 1");
+	memset(out, 0, nm * sizeof *out);
+	for (size_t i = 0; i < nm; i++)
+		out[i].m = m[i];
+	/* the noise ID per tau runs in the same threads, after the sums */
+	if (nm && (dev == ALLAN_OADEV || dev == ALLAN_OHDEV)) {
+		compute_overlapping(a, dev, m, nm, out, threads, ci ? &id : NULL);
+	} else {
+		f.then = ci ? &id : NULL;
+		run_pfor(&f, point_deviation, threads);
+	}
+	for (size_t i = 0; i < nm; i++)
+		if (out[i].n_terms >= 2)  /* one term has no spread: as allantools */
+			out[k++] = out[i];
+	*nout = k;
+	if (!ci) {
+		for (size_t i = 0; i < k; i++)
+			out[i].edf = out[i].lo = out[i].hi = NAN;
+		return 0;
+	}
+	f.then = NULL;
+	f.n = k;
+	f.conf = conf;
+	add_intervals(&f, threads);
+	return 0;
+}
