@@ -11,9 +11,12 @@
 
 
 DECLARE_CMD(model);
+DECLARE_CMD(allan);
+DECLARE_CMD(accuracy);
 
 DECLARE_CMD(synth);
 DECLARE_CMD(info);
 DECLARE_CMD(validate);
+DECLARE_CMD(acquire);
 
 #endif
