@@ -78,7 +78,7 @@ struct model_args {
 enum {
 	O_PAPER = 1000, O_FORCE, O_QUIET, O_FMIN, O_FMAX, O_STEP, O_FORMAT,
 	O_FREE, O_BOUNDS, O_ALG, O_MAXG, O_MAXL, O_B1, O_B2, O_SEED,
-	O_CHANNELS, O_AMP, O_TORQUE, O_DURATION, O_NOISE,
+	O_CHANNELS, O_AMP, O_TORQUE, O_DURATION, O_NOISE, O_SCEN,
 };
 
 static const struct option common_opts[] = {
@@ -821,7 +821,7 @@ static void check_gyros(const struct imu_desc *d, const struct chantab *t)
 }
 
 struct sim_args {
-	const char *channels;
+	const char *channels, *scenario_out;
 	const char *amp[IMU_MAX_GYROS * 2], *torque[IMU_MAX_GYROS * 2];
 	int n_amp, n_torque;
 	double duration, noise;
@@ -838,6 +838,7 @@ static void parse_sim_args(struct model_args *a, struct sim_args *sa, int argc, 
 		{ "duration", required_argument, NULL, O_DURATION },
 		{ "noise", required_argument, NULL, O_NOISE },
 		{ "seed", required_argument, NULL, O_SEED },
+		{ "scenario-out", required_argument, NULL, O_SCEN },
 		CLI_RUN_INFO_OPTIONS,
 	};
 	struct option opts[32];
@@ -864,13 +865,14 @@ static void parse_sim_args(struct model_args *a, struct sim_args *sa, int argc, 
 		case O_DURATION: sa->duration = cli_double(SUB, "--duration", optarg); break;
 		case O_NOISE: sa->noise = cli_double(SUB, "--noise", optarg); break;
 		case O_SEED: sa->seed = cli_int(SUB, "--seed", optarg); break;
+		case O_SCEN: sa->scenario_out = optarg; break;
 		default: usage_error(SUB, "simulate: unknown option");
 		}
 	}
 	if (optind != argc - 1)
 		usage_error(SUB, "simulate needs one IMU file");
-	if (!a->out)
-		usage_error(SUB, "simulate needs -o RUN.h5");
+	if (!a->out && !sa->scenario_out)
+		usage_error(SUB, "simulate needs -o RUN.h5 (or --scenario-out FILE)");
 	if (!sa->channels)
 		usage_error(SUB, "simulate needs --channels TABLE (where the accelerometers are)");
 	if (!(sa->duration > 0) || sa->seed < 0)
@@ -925,6 +927,18 @@ static int sub_simulate(struct model_args *a, int argc, char **argv)
 	s = synth_create(sc, t, &err);
 	if (!s)
 		die_err(&err);
+	if (sa.scenario_out) {
+		char header[4096];
+		/* short lines: libinih reads at most 200 characters a line */
+		snprintf(header, sizeof(header),
+			 "written by ditherlab %s model simulate\n"
+			 "the accelerations that the IMU model of\n  %.150s\n"
+			 "  (sha256 %s)\npredicts at the points of\n  %.150s\n"
+			 "use: ditherlab synth --channels TABLE --scenario THIS [--candump LOG] [--audio WAV]",
+			 DITHERLAB_VERSION, d.path, d.sha256, t->path);
+		if (imsim_write_scenario(sc, t, sa.scenario_out, header, a->force, &err))
+			die_err(&err);
+	}
 	prov.command_line = cli_command_line();
 	prov.source_kind = "model";
 	prov.source_file = d.path;
@@ -932,13 +946,16 @@ static int sub_simulate(struct model_args *a, int argc, char **argv)
 	prov.config_text = config = sim_config_text(&d, t);
 	wo.rf_flags = a->force ? RF_CREATE_FORCE : 0;
 	wo.quiet = a->quiet;
-	if (synth_write_run(s, a->out, &sa.info, &prov, &wo, &err) < 0)
+	if (a->out && synth_write_run(s, a->out, &sa.info, &prov, &wo, &err) < 0)
 		die_err(&err);
 	for (int g = 0; g < d.n_gyros; g++)
 		printf("gyro %s: %.3f Hz in-system, dither %.2f arcsec peak, torque %.4g N m peak\n",
 		       d.gyro[g].name, rep.f_Hz[g], rep.amplitude_arcsec[g], rep.torque_Nm[g]);
-	printf("wrote %s: %lld rows x %d channels at %g S/s\n", a->out,
-	       (long long)synth_total_rows(s), t->n_channels, synth_sample_rate(s));
+	if (a->out)
+		printf("wrote %s: %lld rows x %d channels at %g S/s\n", a->out,
+		       (long long)synth_total_rows(s), t->n_channels, synth_sample_rate(s));
+	if (sa.scenario_out)
+		printf("wrote %s: %d tones\n", sa.scenario_out, sc->n_tones);
 	synth_destroy(s);
 	free(config);
 	imodel_destroy(m);

@@ -2,8 +2,11 @@
  * imusim.c - model-predicted accelerations as synth tones (model/imusim.h).
  */
 #include "imusim.h"
+#include "../common/outfile.h"
 
+#include <errno.h>
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #define ARCSEC (M_PI / (180.0 * 3600.0))
@@ -76,4 +79,53 @@ int imsim_tones(const struct imodel *m, const struct chantab *t,
 		}
 	}
 	return 0;
+}
+
+static void write_tones(FILE *f, const struct synth_scenario *sc, const struct chantab *t)
+{
+	for (int i = 0; i < sc->n_tones; i++) {
+		const struct synth_tone *tn = &sc->tone[i];
+		const char *ch = tn->channel >= 0 ? t->ch[tn->channel].name : "all";
+		int k = 1;
+		/* number of this channel's tone: the k-th gyro */
+		for (int j = 0; j < i; j++)
+			k += sc->tone[j].channel == tn->channel;
+		fprintf(f, "\n[tone %s-g%d]\nchannel = %s\nfreq_Hz = %.9f\namplitude = %.9g\n"
+			   "phase_deg = %.9f\n", ch, k, ch, tn->freq_Hz, tn->amplitude,
+			tn->phase_rad * 180 / M_PI);
+	}
+}
+
+int imsim_write_scenario(const struct synth_scenario *sc, const struct chantab *t,
+			 const char *path, const char *header, bool force,
+			 struct dl_err *err)
+{
+	struct outfile of;
+	FILE *f;
+	int rc = outfile_begin(&of, path, force, err);
+
+	if (rc)
+		return rc;
+	f = fopen(of.tmp_path, "w");
+	if (!f) {
+		outfile_abort(&of);
+		return dl_fail(err, DL_EIO, "%s: cannot create: %s", of.tmp_path, strerror(errno));
+	}
+	for (const char *h = header; h && *h;) {
+		size_t l = strcspn(h, "\n");
+		fprintf(f, "; %.*s\n", (int)l, h);
+		h += l + (h[l] == '\n');
+	}
+	fprintf(f, "\n[run]\nduration_s = %.9g\nseed = %llu\nnoise_rms = %.9g\n",
+		sc->duration_s, (unsigned long long)sc->seed, sc->noise_rms);
+	if (sc->sample_rate_Hz > 0)
+		fprintf(f, "sample_rate_Hz = %.9g\n", sc->sample_rate_Hz);
+	write_tones(f, sc, t);
+	if (fflush(f) || ferror(f)) {
+		fclose(f);
+		outfile_abort(&of);
+		return dl_fail(err, DL_EIO, "%s: write error", of.tmp_path);
+	}
+	fclose(f);
+	return outfile_commit(&of, err);
 }

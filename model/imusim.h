@@ -45,4 +45,15 @@ int imsim_tones(const struct imodel *m, const struct chantab *t,
 		const struct imsim_drive *drv, struct synth_scenario *sc,
 		struct imsim_report *rep, struct dl_err *err);
 
+/*
+ * Writes the run settings and tones of sc as a synth scenario file
+ * (formats/scenario.md) after `header` as comment lines, so that
+ * `ditherlab synth --scenario FILE` makes the same data as a candump log
+ * or an audio file.  Tones are named "<channel>-g<k>".  Written through
+ * common/outfile.h.  Returns 0 / on error a DL_E* code.
+ */
+int imsim_write_scenario(const struct synth_scenario *sc, const struct chantab *t,
+			 const char *path, const char *header, bool force,
+			 struct dl_err *err);
+
 #endif

@@ -60,6 +60,17 @@ a = h5py.File(sys.argv[1])["accel/counts"][:]
 b = h5py.File(sys.argv[5] + "/again.h5")["accel/counts"][:]
 assert (a == b).all()
 EOF2
+"$DITHERLAB" model simulate "$B" --channels "$CH" --duration 2 --noise 0 --quiet \
+	--scenario-out "$T/model.scenario" >/dev/null
+"$DITHERLAB" synth --channels "$CH" --scenario "$T/model.scenario" -q -o "$T/via-synth.h5" \
+	--candump "$T/via-synth.log" --audio "$T/via-synth.wav" 2>/dev/null
+check "--scenario-out: synth makes the same counts from it" "$PYTHON" - "$T/before.h5" "$T/via-synth.h5" <<'EOF2'
+import sys, h5py, numpy as np
+a = h5py.File(sys.argv[1])["accel/counts"][:].astype(np.int64)
+b = h5py.File(sys.argv[2])["accel/counts"][:].astype(np.int64)
+assert a.shape == b.shape and np.abs(a - b).max() <= 1, np.abs(a - b).max()
+EOF2
+check "--scenario-out: and a candump log and an audio file" test -s "$T/via-synth.log" -a -s "$T/via-synth.wav"
 check_fails "simulate without --channels is a usage error" 2 "needs --channels" \
 	"$DITHERLAB" model simulate "$B" -o "$T/x.h5"
 check_fails "unknown gyro" 2 "no gyro '7'" \
