@@ -49,7 +49,10 @@ int imp_begin(struct imp *im, const struct import_opts *o,
 	im->st = st;
 	if (!info.start_unix_ns)
 		info.start_unix_ns = start_ns;
-	if (!o->dry_run && !stat(o->source, &sb) && (uint64_t)sb.st_size <= SHA_MAX_BYTES &&
+	/* candump logs are hashed while they are read (import_candump);
+	 * other sources here, if not too large to read twice */
+	if (!o->dry_run && strcmp(kind, "candump") && !stat(o->source, &sb) &&
+	    (uint64_t)sb.st_size <= SHA_MAX_BYTES &&
 	    sha256_file(o->source, hash, err) < 0)
 		return err->code;
 	size_t n = strlen(o->t->text ? o->t->text : "") + 256;
@@ -273,6 +276,10 @@ int import_candump(const struct import_opts *o, struct import_stats *st,
 			     (unsigned long long)st->frames[RF_FRAMES_MALFORMED],
 			     (unsigned long long)st->frames[RF_FRAMES_UNKNOWN_ID],
 			     st->first_bad_line ? "; first malformed: " : "", st->first_bad);
+	/* The log is hashed as it is read: large logs too, in one pass. */
+	char hex[65];
+	if (!rc && im.w && cd_digest(r, hex))
+		rc = rf_set_source_sha256(im.w, hex, err);
 	if (!rc)
 		rc = imp_end(&im, a, err);
 out:

@@ -1,118 +1,66 @@
 /*
- * sha256.c - SHA-256 per FIPS 180-4.  Small and dependency-free because
- * provenance hashing must work wherever the importer works.
+ * sha256.c - SHA-256 through libcrypto's EVP interface (see sha256.h).
  */
 #include "sha256.h"
 
 #include <errno.h>
+#include <openssl/evp.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
-
-static const uint32_t K[64] = {
-	0x428a2f98, 0x71374491, 0xb5c0fbcf, 0xe9b5dba5, 0x3956c25b, 0x59f111f1,
-	0x923f82a4, 0xab1c5ed5, 0xd807aa98, 0x12835b01, 0x243185be, 0x550c7dc3,
-	0x72be5d74, 0x80deb1fe, 0x9bdc06a7, 0xc19bf174, 0xe49b69c1, 0xefbe4786,
-	0x0fc19dc6, 0x240ca1cc, 0x2de92c6f, 0x4a7484aa, 0x5cb0a9dc, 0x76f988da,
-	0x983e5152, 0xa831c66d, 0xb00327c8, 0xbf597fc7, 0xc6e00bf3, 0xd5a79147,
-	0x06ca6351, 0x14292967, 0x27b70a85, 0x2e1b2138, 0x4d2c6dfc, 0x53380d13,
-	0x650a7354, 0x766a0abb, 0x81c2c92e, 0x92722c85, 0xa2bfe8a1, 0xa81a664b,
-	0xc24b8b70, 0xc76c51a3, 0xd192e819, 0xd6990624, 0xf40e3585, 0x106aa070,
-	0x19a4c116, 0x1e376c08, 0x2748774c, 0x34b0bcb5, 0x391c0cb3, 0x4ed8aa4a,
-	0x5b9cca4f, 0x682e6ff3, 0x748f82ee, 0x78a5636f, 0x84c87814, 0x8cc70208,
-	0x90befffa, 0xa4506ceb, 0xbef9a3f7, 0xc67178f2,
-};
-
-#define ROR(x, n) (((x) >> (n)) | ((x) << (32 - (n))))
-
-static void compress(uint32_t h[8], const uint8_t p[64])
-{
-	uint32_t w[64], a, b, c, d, e, f, g, hh;
-	int i;
-
-	for (i = 0; i < 16; i++)
-		w[i] = (uint32_t)p[4 * i] << 24 | (uint32_t)p[4 * i + 1] << 16 |
-		       (uint32_t)p[4 * i + 2] << 8 | p[4 * i + 3];
-	for (i = 16; i < 64; i++) {
-		uint32_t s0 = ROR(w[i - 15], 7) ^ ROR(w[i - 15], 18) ^ (w[i - 15] >> 3);
-		uint32_t s1 = ROR(w[i - 2], 17) ^ ROR(w[i - 2], 19) ^ (w[i - 2] >> 10);
-		w[i] = w[i - 16] + s0 + w[i - 7] + s1;
-	}
-	a = h[0]; b = h[1]; c = h[2]; d = h[3];
-	e = h[4]; f = h[5]; g = h[6]; hh = h[7];
-	for (i = 0; i < 64; i++) {
-		uint32_t t1 = hh + (ROR(e, 6) ^ ROR(e, 11) ^ ROR(e, 25)) +
-			      ((e & f) ^ (~e & g)) + K[i] + w[i];
-		uint32_t t2 = (ROR(a, 2) ^ ROR(a, 13) ^ ROR(a, 22)) +
-			      ((a & b) ^ (a & c) ^ (b & c));
-		hh = g; g = f; f = e; e = d + t1;
-		d = c; c = b; b = a; a = t1 + t2;
-	}
-	h[0] += a; h[1] += b; h[2] += c; h[3] += d;
-	h[4] += e; h[5] += f; h[6] += g; h[7] += hh;
-}
 
 void sha256_init(struct sha256 *s)
 {
-	static const uint32_t h0[8] = {
-		0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
-		0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19,
-	};
-	memcpy(s->h, h0, sizeof(h0));
-	s->nbytes = 0;
-	s->nbuf = 0;
+	EVP_MD_CTX *c = EVP_MD_CTX_new();
+	if (!c || EVP_DigestInit_ex(c, EVP_sha256(), NULL) != 1) {
+		fprintf(stderr, "ditherlab: fatal: libcrypto cannot start a SHA-256 digest\n");
+		abort();
+	}
+	s->ctx = c;
 }
 
 void sha256_update(struct sha256 *s, const void *data, size_t n)
 {
-	const uint8_t *p = data;
-
-	s->nbytes += n;
-	while (n > 0) {
-		size_t take = 64 - s->nbuf;
-		if (take > n)
-			take = n;
-		memcpy(s->buf + s->nbuf, p, take);
-		s->nbuf += take;
-		p += take;
-		n -= take;
-		if (s->nbuf == 64) {
-			compress(s->h, s->buf);
-			s->nbuf = 0;
-		}
-	}
+	if (s->ctx && n)
+		EVP_DigestUpdate(s->ctx, data, n);
 }
 
 void sha256_final_hex(struct sha256 *s, char hex[65])
 {
-	uint64_t bits = s->nbytes * 8;
-	uint8_t pad = 0x80, zero = 0, len[8];
-	int i;
+	unsigned char md[EVP_MAX_MD_SIZE];
+	unsigned int n = 0;
 
-	sha256_update(s, &pad, 1);
-	while (s->nbuf != 56)
-		sha256_update(s, &zero, 1);
-	for (i = 0; i < 8; i++)
-		len[i] = (uint8_t)(bits >> (56 - 8 * i));
-	sha256_update(s, len, 8);
-	for (i = 0; i < 8; i++)
-		snprintf(hex + 8 * i, 9, "%08x", s->h[i]);
+	hex[0] = '\0';
+	if (!s->ctx)
+		return;
+	EVP_DigestFinal_ex(s->ctx, md, &n);
+	for (unsigned int i = 0; i < n && i < 32; i++)
+		snprintf(hex + 2 * i, 3, "%02x", md[i]);
+	sha256_discard(s);
+}
+
+void sha256_discard(struct sha256 *s)
+{
+	if (s->ctx)
+		EVP_MD_CTX_free(s->ctx);
+	s->ctx = NULL;
 }
 
 int sha256_file(const char *path, char hex[65], struct dl_err *err)
 {
 	struct sha256 s;
-	char buf[65536];
+	char buf[1 << 16];
 	size_t n;
 	FILE *f = fopen(path, "rb");
 
 	if (!f)
-		return dl_fail(err, DL_EIO, "%s: cannot open: %s", path,
-			       strerror(errno));
+		return dl_fail(err, DL_EIO, "%s: cannot open: %s", path, strerror(errno));
 	sha256_init(&s);
 	while ((n = fread(buf, 1, sizeof(buf), f)) > 0)
 		sha256_update(&s, buf, n);
 	if (ferror(f)) {
 		fclose(f);
+		sha256_discard(&s);
 		return dl_fail(err, DL_EIO, "%s: read error", path);
 	}
 	fclose(f);

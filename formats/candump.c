@@ -5,6 +5,7 @@
  * out of 1 MiB read(2) blocks.
  */
 #include "candump.h"
+#include "../common/sha256.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -328,6 +329,7 @@ struct cd_reader {
 	char text[CD_MAX_LINE + 1];
 	char why[256];
 	char path[1024];
+	struct sha256 digest;      /* of every byte read, for provenance */
 };
 
 struct cd_reader *cd_open(const char *path, struct dl_err *err)
@@ -338,6 +340,7 @@ struct cd_reader *cd_open(const char *path, struct dl_err *err)
 		return NULL;
 	}
 	struct cd_reader *r = dl_calloc(1, sizeof(*r));
+	sha256_init(&r->digest);
 	r->fd = fd;
 	r->own_fd = fd != 0;
 	r->buf = dl_malloc(CD_BUF);
@@ -355,8 +358,18 @@ void cd_close(struct cd_reader *r)
 		return;
 	if (r->own_fd)
 		close(r->fd);
+	sha256_discard(&r->digest);
 	free(r->buf);
 	free(r);
+}
+
+bool cd_digest(struct cd_reader *r, char hex[65])
+{
+	hex[0] = '\0';
+	if (!r->eof || !r->digest.ctx)
+		return false;
+	sha256_final_hex(&r->digest, hex);
+	return true;
 }
 
 /* Makes room and reads more.  Returns bytes read, 0 at EOF, -1 on error. */
@@ -371,8 +384,10 @@ static ssize_t refill(struct cd_reader *r)
 	do
 		got = read(r->fd, r->buf + r->end, CD_BUF - r->end);
 	while (got < 0 && errno == EINTR);
-	if (got > 0)
+	if (got > 0) {
+		sha256_update(&r->digest, r->buf + r->end, (size_t)got);
 		r->end += (size_t)got;
+	}
 	return got;
 }
 

@@ -105,4 +105,9 @@ const char *cd_error_reason(const struct cd_reader *r);
 uint64_t cd_bytes_read(const struct cd_reader *r);
 uint64_t cd_file_size(const struct cd_reader *r);
 
+/* Once cd_next has returned 0 (end of file): the SHA-256 of every byte
+ * read, as 64 hex digits.  Returns false (and "") before the end, or if
+ * called twice. */
+bool cd_digest(struct cd_reader *r, char hex[65]);
+
 #endif

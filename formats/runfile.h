@@ -141,6 +141,12 @@ int rf_record_event(struct rf_writer *w, const struct rf_event *e,
 int rf_record_reject(struct rf_writer *w, const struct rf_reject *r,
 		     struct dl_err *err);
 
+/* Sets /provenance source_sha256 after the fact, for sources hashed while
+ * they are read.  Not for RF_CREATE_SWMR files (DL_EUSAGE).  Returns 0 / on
+ * error a DL_E* code. */
+int rf_set_source_sha256(struct rf_writer *w, const char *hex,
+			 struct dl_err *err);
+
 /* Adds to the frame counters.  Cannot fail (written at flush/close). */
 void rf_count_frames(struct rf_writer *w, enum rf_frame_cause cause,
 		     uint64_t n);

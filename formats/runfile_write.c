@@ -646,6 +646,24 @@ int rf_record_reject(struct rf_writer *w, const struct rf_reject *r,
 	return 0;
 }
 
+int rf_set_source_sha256(struct rf_writer *w, const char *hex,
+			 struct dl_err *err)
+{
+	hid_t g;
+	int rc;
+
+	if (w->swmr)
+		return dl_fail(err, DL_EUSAGE, "%s: provenance is fixed once SWMR writing has started", w->path);
+	g = H5Gopen2(w->file, RFP_PROV, H5P_DEFAULT);
+	if (g < 0)
+		return h5fail(err, w->path, "open /provenance");
+	if (H5Aexists(g, "source_sha256") > 0)
+		H5Adelete(g, "source_sha256");
+	rc = attr_string(g, "source_sha256", hex);
+	H5Gclose(g);
+	return rc < 0 ? h5fail(err, w->path, "write /provenance source_sha256") : 0;
+}
+
 void rf_count_frames(struct rf_writer *w, enum rf_frame_cause cause,
 		     uint64_t n)
 {
