@@ -1,0 +1,219 @@
+/*
+ * peakfmt.c - writes peak tables as Markdown, CSV, JSON or HTML, laid out
+ * and rounded as the paper's Table 9 (see peaks.h).
+ */
+#include "peaks.h"
+
+#include <math.h>
+#include <string.h>
+
+int pk_format_parse(const char *s, enum pk_format *f, struct dl_err *err)
+{
+	static const char *const names[] = { "md", "csv", "json", "html" };
+
+	for (int i = 0; i < 4; i++)
+		if (!strcmp(s, names[i])) {
+			*f = (enum pk_format)i;
+			return 0;
+		}
+	if (!strcmp(s, "markdown")) {
+		*f = PK_FMT_MD;
+		return 0;
+	}
+	return dl_fail(err, DL_EINVAL, "unknown table format '%s' (use md, csv, json or html)", s);
+}
+
+/* "X-axis" */
+static const char *axis_label(char a)
+{
+	return a == 'x' ? "X-axis" : a == 'y' ? "Y-axis" : a == 'z' ? "Z-axis" : "?";
+}
+
+/* Rounds to 0.1 percent, never printing "-0.0". */
+static double pct(double ratio)
+{
+	double v = round(ratio * 1000.0) / 10.0;
+	return v == 0 ? 0.0 : v;
+}
+
+static void summary_text(FILE *f, const struct pk_table *t)
+{
+	const struct pk_row *m = t->max_row >= 0 ? &t->rows[t->max_row] : NULL;
+
+	fprintf(f, "%d of %d groups attenuated; %d of %d attenuated by more than 50%%",
+		t->n_attenuated, t->n_coupled, t->n_over_half, t->n_coupled);
+	if (m)
+		fprintf(f, "; largest attenuation %.1f%% (point %d %s, %.2f Hz)",
+			pct(t->max_reduction), m->point, axis_label(m->axis),
+			m->before.freq_Hz);
+}
+
+static void settings_text(FILE *f, const struct pk_table *t)
+{
+	fprintf(f, "window %s, resolution %g Hz, peak searched within +-%g Hz of the nominal frequency, at least %lld averages",
+		t->window, t->resolution_Hz, t->search_Hz,
+		(long long)t->min_averages);
+}
+
+/* One table section (coupled or same-direction rows) in md or html. */
+static void write_rows(FILE *f, const struct pk_table *t, bool coupled,
+		       bool html)
+{
+	const char *c0 = html ? "<tr><td>" : "| ", *cs = html ? "</td><td>" : " | ";
+	const char *ce = html ? "</td></tr>\n" : " |\n";
+
+	if (html) {
+		fputs("<table>\n<tr><th>Measuring point</th><th>Axis</th><th>Nominal (Hz)</th><th>Frequency (Hz)</th>", f);
+		fputs(t->compare ? "<th>Before (m/s&sup2;)</th><th>After (m/s&sup2;)</th><th>Reduction ratio</th></tr>\n"
+				 : "<th>Amplitude (m/s&sup2; peak)</th><th>RMS (m/s&sup2;)</th></tr>\n", f);
+	} else {
+		fputs("| Measuring point | Axis | Nominal (Hz) | Frequency (Hz) | ", f);
+		fputs(t->compare ? "Before (m/s²) | After (m/s²) | Reduction ratio |\n|---:|---|---:|---:|---:|---:|---:|\n"
+				 : "Amplitude (m/s² peak) | RMS (m/s²) |\n|---:|---|---:|---:|---:|---:|\n", f);
+	}
+	for (int i = 0; i < t->n_rows; i++) {
+		const struct pk_row *r = &t->rows[i];
+		if (r->coupled != coupled)
+			continue;
+		fprintf(f, "%s%d%s%s%s%g%s%.2f%s", c0, r->point, cs,
+			axis_label(r->axis), cs, r->nominal_Hz, cs,
+			r->before.freq_Hz, cs);
+		if (t->compare)
+			fprintf(f, "%.3f%s%.3f%s%.1f%%%s", r->before.amplitude, cs,
+				r->after.amplitude, cs, pct(r->reduction), ce);
+		else
+			fprintf(f, "%.3f%s%.3f%s", r->before.amplitude, cs,
+				r->before.amplitude_rms, ce);
+	}
+	if (html)
+		fputs("</table>\n", f);
+}
+
+static void write_md(FILE *f, const struct pk_table *t, const char *prov)
+{
+	fprintf(f, "# %s\n\n", t->compare ? "Coupled vibration peaks before and after"
+					  : "Dither peaks of one run");
+	if (t->compare)
+		fprintf(f, "before: `%s`  \nafter: `%s`  \n", t->before_file, t->after_file);
+	else
+		fprintf(f, "run: `%s`  \n", t->before_file);
+	settings_text(f, t);
+	fputs("\n\n## Coupled components\n\n", f);
+	write_rows(f, t, true, false);
+	if (t->compare) {
+		fputs("\nSummary: ", f);
+		summary_text(f, t);
+		fputs(".\n", f);
+	}
+	fputs("\n## Same-direction components\n\n", f);
+	write_rows(f, t, false, false);
+	if (prov)
+		fprintf(f, "\n<!-- %s -->\n", prov);
+}
+
+static void write_html(FILE *f, const struct pk_table *t, const char *prov)
+{
+	fputs("<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>ditherlab peaks</title>\n"
+	      "<style>table{border-collapse:collapse}td,th{border:1px solid #999;padding:2px 8px;text-align:right}</style>\n"
+	      "</head><body>\n", f);
+	if (prov)
+		fprintf(f, "<!-- %s -->\n", prov);
+	fprintf(f, "<h1>%s</h1>\n<p>", t->compare ? "Coupled vibration peaks before and after"
+						 : "Dither peaks of one run");
+	settings_text(f, t);
+	fputs("</p>\n<h2>Coupled components</h2>\n", f);
+	write_rows(f, t, true, true);
+	if (t->compare) {
+		fputs("<p>Summary: ", f);
+		summary_text(f, t);
+		fputs(".</p>\n", f);
+	}
+	fputs("<h2>Same-direction components</h2>\n", f);
+	write_rows(f, t, false, true);
+	fputs("</body></html>\n", f);
+}
+
+static void write_csv(FILE *f, const struct pk_table *t, const char *prov)
+{
+	if (prov)
+		fprintf(f, "# %s\n", prov);
+	fputs(t->compare ? "component,point,axis,nominal_Hz,frequency_Hz,before_m_s2,after_m_s2,reduction_percent\n"
+			 : "component,point,axis,nominal_Hz,frequency_Hz,amplitude_m_s2,rms_m_s2\n", f);
+	for (int pass = 0; pass < 2; pass++)
+		for (int i = 0; i < t->n_rows; i++) {
+			const struct pk_row *r = &t->rows[i];
+			if (r->coupled != (pass == 0))
+				continue;
+			fprintf(f, "%s,%d,%c,%g,%.2f,", r->coupled ? "coupled" : "same",
+				r->point, r->axis, r->nominal_Hz, r->before.freq_Hz);
+			if (t->compare)
+				fprintf(f, "%.3f,%.3f,%.1f\n", r->before.amplitude,
+					r->after.amplitude, pct(r->reduction));
+			else
+				fprintf(f, "%.3f,%.3f\n", r->before.amplitude,
+					r->before.amplitude_rms);
+		}
+}
+
+static void json_str(FILE *f, const char *s)
+{
+	fputc('"', f);
+	for (; *s; s++) {
+		if (*s == '"' || *s == '\\')
+			fprintf(f, "\\%c", *s);
+		else if ((unsigned char)*s < 0x20)
+			fprintf(f, "\\u%04x", *s);
+		else
+			fputc(*s, f);
+	}
+	fputc('"', f);
+}
+
+static void json_est(FILE *f, const char *key, const struct pk_estimate *e)
+{
+	fprintf(f, "\"%s\": {\"frequency_Hz\": %.6f, \"amplitude_m_s2\": %.9g, \"rms_m_s2\": %.9g}",
+		key, e->freq_Hz, e->amplitude, e->amplitude_rms);
+}
+
+static void write_json(FILE *f, const struct pk_table *t, const char *prov)
+{
+	fputs("{\n  \"provenance\": ", f);
+	json_str(f, prov ? prov : "");
+	fputs(",\n  \"before_file\": ", f);
+	json_str(f, t->before_file);
+	if (t->compare) {
+		fputs(",\n  \"after_file\": ", f);
+		json_str(f, t->after_file);
+	}
+	fprintf(f, ",\n  \"window\": \"%s\", \"resolution_Hz\": %g, \"search_Hz\": %g, \"min_averages\": %lld,\n  \"rows\": [\n",
+		t->window, t->resolution_Hz, t->search_Hz, (long long)t->min_averages);
+	for (int i = 0; i < t->n_rows; i++) {
+		const struct pk_row *r = &t->rows[i];
+		fprintf(f, "    {\"component\": \"%s\", \"point\": %d, \"axis\": \"%c\", \"channel\": \"%s\", \"nominal_Hz\": %g, ",
+			r->coupled ? "coupled" : "same", r->point, r->axis, r->name, r->nominal_Hz);
+		json_est(f, "before", &r->before);
+		if (t->compare) {
+			fputs(", ", f);
+			json_est(f, "after", &r->after);
+			fprintf(f, ", \"reduction\": %.9g", r->reduction);
+		}
+		fprintf(f, "}%s\n", i + 1 < t->n_rows ? "," : "");
+	}
+	fputs("  ]", f);
+	if (t->compare)
+		fprintf(f, ",\n  \"summary\": {\"groups\": %d, \"attenuated\": %d, \"over_50_percent\": %d, \"max_reduction\": %.9g}",
+			t->n_coupled, t->n_attenuated, t->n_over_half, t->max_reduction);
+	fputs("\n}\n", f);
+}
+
+int pk_table_write(FILE *f, const struct pk_table *t, enum pk_format fmt,
+		   const char *provenance)
+{
+	switch (fmt) {
+	case PK_FMT_CSV: write_csv(f, t, provenance); break;
+	case PK_FMT_JSON: write_json(f, t, provenance); break;
+	case PK_FMT_HTML: write_html(f, t, provenance); break;
+	default: write_md(f, t, provenance);
+	}
+	return ferror(f) ? DL_EIO : 0;
+}
