@@ -1,0 +1,53 @@
+/*
+ * specrun.h - spectra of a whole run file, streamed: the glue between the
+ * Welch engine (spectrum.h), the run-file reader (formats/runfile.h) and
+ * the spectrum result file (formats/specfile.h).
+ *
+ * specrun_compute() reads the run in blocks of rows (rf_read_counts), so
+ * memory is a few blocks plus one segment per channel whatever the run's
+ * length, and feeds the channels' accumulators from n_threads threads
+ * (channels split between them) while the next block is read.
+ */
+#ifndef DL_SPECRUN_H
+#define DL_SPECRUN_H
+
+#include <stdbool.h>
+#include "../common/progress.h"
+#include "../formats/runfile.h"
+#include "../formats/specfile.h"
+#include "spectrum.h"
+
+/*
+ * Fills the settings and the spectra of s (allocated by the caller with
+ * sf_alloc for n channels and spec_plan_lines(p) lines) from a plan and n
+ * accumulators, channel i from acc[i].  Channel and provenance fields are
+ * left alone.  Cannot fail.
+ */
+void specrun_collect(struct specfile *s, const struct spec_plan *p,
+		     struct spec_acc *const *acc, int n);
+
+struct specrun_opts {
+	struct spec_config cfg;   /* sample_rate_Hz is taken from the run */
+	double from_s;            /* start of the span, seconds (>= 0) */
+	double to_s;              /* end of the span; <= 0: end of the run */
+	int n_channels;           /* 0: all channels */
+	int channels[CHT_MAX_CHANNELS];
+	bool with_asd;
+	int n_threads;            /* 1 or more; 0 means 2 */
+	size_t block_rows;        /* rows per read; 0: 65536 */
+};
+
+void specrun_opts_defaults(struct specrun_opts *o);
+
+/*
+ * Computes the spectra of the selected channels over [from_s, to_s) of
+ * the open run `r` into *out (allocated here; release with sf_release in
+ * every case).  Provenance fields are filled from the run (source file
+ * name from `path`; command line and version by the caller).  progress
+ * may be NULL.  Returns 0 / on error a DL_E* code with detail in err.
+ */
+int specrun_compute(struct rf_reader *r, const char *path,
+		    const struct specrun_opts *o, struct specfile *out,
+		    struct progress *progress, struct dl_err *err);
+
+#endif
