@@ -43,11 +43,11 @@ void specrun_opts_defaults(struct specrun_opts *o);
  * Computes the spectra of the selected channels over [from_s, to_s) of
  * the open run `r` into *out (allocated here; release with sf_release in
  * every case).  Provenance fields are filled from the run (source file
- * name from `path`; command line and version by the caller).  progress
- * may be NULL.  Returns 0 / on error a DL_E* code with detail in err.
+ * name from `path`; command line by the caller).  A progress line is
+ * shown on a terminal unless quiet.  Returns 0 / on error a DL_E* code with detail in err.
  */
 int specrun_compute(struct rf_reader *r, const char *path,
 		    const struct specrun_opts *o, struct specfile *out,
-		    struct progress *progress, struct dl_err *err);
+		    bool quiet, struct dl_err *err);
 
 #endif

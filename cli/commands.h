@@ -13,4 +13,7 @@
 
 
 
+DECLARE_CMD(spectrum);
+DECLARE_CMD(peaks);
+
 #endif

@@ -24,6 +24,8 @@ static const char cmd_help_usage[] =
 static const struct cmd commands[] = {
 	/* name, function, summary, usage: one row per cli/cmd-<name>.c */
 	{ "help", cmd_help, "list commands, or show one command's usage", cmd_help_usage },
+	{ "spectrum", cmd_spectrum, "Welch spectra of a run (HDF5, CSV, UFF 58)", cmd_spectrum_usage },
+	{ "peaks", cmd_peaks, "coupled-vibration peak tables (the paper's Table 9)", cmd_peaks_usage },
 };
 
 #define NCOMMANDS (sizeof(commands) / sizeof(commands[0]))

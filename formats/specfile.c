@@ -508,8 +508,15 @@ static int read_body(hid_t f, struct specfile *s, const char *path,
 	}
 	memset(&hdr, 0, sizeof(hdr));
 	rc = read_settings(g, &hdr);
+	/* keep the provenance read_root() stored; sf_alloc clears *s */
+	memcpy((char *)&hdr + offsetof(struct specfile, ditherlab_version),
+	       (char *)s + offsetof(struct specfile, ditherlab_version),
+	       sizeof(*s) - offsetof(struct specfile, ditherlab_version));
 	sf_alloc(s, (int)nch, (size_t)nl, H5Lexists(g, "asd", H5P_DEFAULT) > 0);
 	memcpy(s, &hdr, offsetof(struct specfile, n_lines));
+	memcpy((char *)s + offsetof(struct specfile, ditherlab_version),
+	       (char *)&hdr + offsetof(struct specfile, ditherlab_version),
+	       sizeof(*s) - offsetof(struct specfile, ditherlab_version));
 	hsize_t d1[1] = { (hsize_t)nl }, d2[2] = { (hsize_t)nch, (hsize_t)nl };
 	rc |= read_array(g, "frequency_Hz", 1, d1, s->freq_Hz);
 	rc |= read_array(g, "peak", 2, d2, s->peak);

@@ -109,6 +109,16 @@ bool sf_probe(const char *path);
 int sf_write_csv(const char *path, const struct specfile *s,
 		 const char *quantity, bool force, struct dl_err *err);
 
+/* UFF export: datasets 151 and 164, then one dataset 58 per channel
+ * (response node = point, direction +1/2/3 for x/y/z, even abscissa from
+ * 0 Hz).  quantity "peak" or "rms" writes function type 12 (spectrum),
+ * "psd" type 9 (PSD), ordinate acceleration; ID lines record the
+ * quantity, window, ENBW, overlap, averages and source.  binary selects
+ * 58b.  Returns 0 / on error a DL_E* code. */
+int sf_write_uff(const char *path, const struct specfile *s,
+		 const char *quantity, bool binary, bool force,
+		 struct dl_err *err);
+
 /* The array for "peak" / "rms" / "psd" / "asd" and its unit, or NULL. */
 const double *sf_quantity(const struct specfile *s, const char *quantity,
 			  const char **unit);
