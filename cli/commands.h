@@ -13,6 +13,9 @@
 
 
 
+DECLARE_CMD(synth);
+DECLARE_CMD(info);
+DECLARE_CMD(validate);
 DECLARE_CMD(spectrum);
 DECLARE_CMD(peaks);
 
