@@ -4,6 +4,7 @@
  */
 #include "specfile.h"
 #include "../common/outfile.h"
+#include "h5attr.h"
 
 #include <hdf5.h>
 #include <math.h>
@@ -78,49 +79,6 @@ struct gyro_rec {
 	double dither_Hz;
 };
 
-static hid_t str_type(size_t n)
-{
-	hid_t t = H5Tcopy(H5T_C_S1);
-	H5Tset_size(t, n);
-	H5Tset_strpad(t, H5T_STR_NULLTERM);
-	return t;
-}
-
-static int attr_write(hid_t loc, const char *name, hid_t type,
-		      const void *v)
-{
-	hid_t sp = H5Screate(H5S_SCALAR), a;
-	int rc = -1;
-
-	a = H5Acreate2(loc, name, type, sp, H5P_DEFAULT, H5P_DEFAULT);
-	if (a >= 0) {
-		rc = H5Awrite(a, type, v) < 0 ? -1 : 0;
-		H5Aclose(a);
-	}
-	H5Sclose(sp);
-	return rc;
-}
-
-static int attr_str(hid_t loc, const char *name, const char *v)
-{
-	size_t n = strlen(v) + 1;
-	hid_t t = str_type(n);
-	int rc = attr_write(loc, name, t, v);
-
-	H5Tclose(t);
-	return rc;
-}
-
-static int attr_f64(hid_t loc, const char *name, double v)
-{
-	return attr_write(loc, name, H5T_NATIVE_DOUBLE, &v);
-}
-
-static int attr_i64(hid_t loc, const char *name, int64_t v)
-{
-	return attr_write(loc, name, H5T_NATIVE_INT64, &v);
-}
-
 static int write_array(hid_t g, const char *name, const double *v, int rank,
 		       const hsize_t *dims, const char *unit, const char *what)
 {
@@ -139,8 +97,8 @@ static int write_array(hid_t g, const char *name, const double *v, int rank,
 	d = H5Dcreate2(g, name, H5T_IEEE_F64LE, sp, H5P_DEFAULT, dcpl, H5P_DEFAULT);
 	if (d >= 0) {
 		rc = H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0 ? -1 : 0;
-		rc |= attr_str(d, "unit", unit);
-		rc |= attr_str(d, "description", what);
+		rc |= h5a_write_str(d, "unit", unit);
+		rc |= h5a_write_str(d, "description", what);
 		H5Dclose(d);
 	}
 	H5Pclose(dcpl);
@@ -151,7 +109,7 @@ static int write_array(hid_t g, const char *name, const double *v, int rank,
 static hid_t ch_type(void)
 {
 	hid_t t = H5Tcreate(H5T_COMPOUND, sizeof(struct ch_rec));
-	hid_t s2 = str_type(2), s16 = str_type(16);
+	hid_t s2 = h5a_string_type(2), s16 = h5a_string_type(16);
 
 	H5Tinsert(t, "index", HOFFSET(struct ch_rec, index), H5T_NATIVE_INT32);
 	H5Tinsert(t, "point", HOFFSET(struct ch_rec, point), H5T_NATIVE_INT32);
@@ -167,7 +125,7 @@ static hid_t ch_type(void)
 static hid_t gyro_type(void)
 {
 	hid_t t = H5Tcreate(H5T_COMPOUND, sizeof(struct gyro_rec));
-	hid_t s2 = str_type(2), s16 = str_type(16);
+	hid_t s2 = h5a_string_type(2), s16 = h5a_string_type(16);
 
 	H5Tinsert(t, "name", HOFFSET(struct gyro_rec, name), s16);
 	H5Tinsert(t, "axis", HOFFSET(struct gyro_rec, axis), s2);
@@ -195,40 +153,40 @@ static int write_table(hid_t f, const char *name, hid_t type, size_t n,
 
 static int write_root(hid_t f, const struct specfile *s)
 {
-	int rc = attr_str(f, "format", SF_FORMAT_NAME);
+	int rc = h5a_write_str(f, "format", SF_FORMAT_NAME);
 
-	rc |= attr_i64(f, "format_version", SF_FORMAT_VERSION);
-	rc |= attr_str(f, "ditherlab_version", DITHERLAB_VERSION);
-	rc |= attr_str(f, "created_utc", s->created_utc);
-	rc |= attr_str(f, "command_line", s->command_line);
-	rc |= attr_str(f, "source_file", s->source_file);
-	rc |= attr_str(f, "source_sha256", s->source_sha256);
-	rc |= attr_str(f, "run_label", s->run_label);
-	rc |= attr_str(f, "imu_serial", s->imu_serial);
+	rc |= h5a_write_i64(f, "format_version", SF_FORMAT_VERSION);
+	rc |= h5a_write_str(f, "ditherlab_version", DITHERLAB_VERSION);
+	rc |= h5a_write_str(f, "created_utc", s->created_utc);
+	rc |= h5a_write_str(f, "command_line", s->command_line);
+	rc |= h5a_write_str(f, "source_file", s->source_file);
+	rc |= h5a_write_str(f, "source_sha256", s->source_sha256);
+	rc |= h5a_write_str(f, "run_label", s->run_label);
+	rc |= h5a_write_str(f, "imu_serial", s->imu_serial);
 	return rc;
 }
 
 static int write_settings(hid_t g, const struct specfile *s)
 {
-	int rc = attr_f64(g, "sample_rate_Hz", s->sample_rate_Hz);
+	int rc = h5a_write_f64(g, "sample_rate_Hz", s->sample_rate_Hz);
 
-	rc |= attr_f64(g, "resolution_Hz", s->resolution_Hz);
-	rc |= attr_f64(g, "fmax_Hz", s->fmax_Hz);
-	rc |= attr_f64(g, "overlap", s->overlap);
-	rc |= attr_str(g, "window", s->window);
-	rc |= attr_str(g, "averaging", s->averaging);
-	rc |= attr_str(g, "detrend", s->detrend);
-	rc |= attr_i64(g, "exp_averages", s->exp_averages);
-	rc |= attr_i64(g, "segment_length", s->segment_length);
-	rc |= attr_i64(g, "hop", s->hop);
-	rc |= attr_f64(g, "enbw_Hz", s->enbw_Hz);
-	rc |= attr_f64(g, "nenbw_bins", s->nenbw_bins);
-	rc |= attr_f64(g, "coherent_gain", s->coherent_gain);
-	rc |= attr_f64(g, "window_sum", s->window_sum);
-	rc |= attr_f64(g, "window_sum_sq", s->window_sum_sq);
-	rc |= attr_f64(g, "time_from_s", s->time_from_s);
-	rc |= attr_f64(g, "time_to_s", s->time_to_s);
-	rc |= attr_str(g, "unit", s->unit);
+	rc |= h5a_write_f64(g, "resolution_Hz", s->resolution_Hz);
+	rc |= h5a_write_f64(g, "fmax_Hz", s->fmax_Hz);
+	rc |= h5a_write_f64(g, "overlap", s->overlap);
+	rc |= h5a_write_str(g, "window", s->window);
+	rc |= h5a_write_str(g, "averaging", s->averaging);
+	rc |= h5a_write_str(g, "detrend", s->detrend);
+	rc |= h5a_write_i64(g, "exp_averages", s->exp_averages);
+	rc |= h5a_write_i64(g, "segment_length", s->segment_length);
+	rc |= h5a_write_i64(g, "hop", s->hop);
+	rc |= h5a_write_f64(g, "enbw_Hz", s->enbw_Hz);
+	rc |= h5a_write_f64(g, "nenbw_bins", s->nenbw_bins);
+	rc |= h5a_write_f64(g, "coherent_gain", s->coherent_gain);
+	rc |= h5a_write_f64(g, "window_sum", s->window_sum);
+	rc |= h5a_write_f64(g, "window_sum_sq", s->window_sum_sq);
+	rc |= h5a_write_f64(g, "time_from_s", s->time_from_s);
+	rc |= h5a_write_f64(g, "time_to_s", s->time_to_s);
+	rc |= h5a_write_str(g, "unit", s->unit);
 	return rc;
 }
 
@@ -312,71 +270,29 @@ int sf_write(const char *path, const struct specfile *s, bool force,
 
 /* ------------------------------------------------------------ reading */
 
-static int attr_read(hid_t loc, const char *name, hid_t type, void *v)
-{
-	hid_t a;
-	int rc;
-
-	if (H5Aexists(loc, name) <= 0)
-		return -1;
-	a = H5Aopen(loc, name, H5P_DEFAULT);
-	if (a < 0)
-		return -1;
-	rc = H5Aread(a, type, v) < 0 ? -1 : 0;
-	H5Aclose(a);
-	return rc;
-}
-
-static int attr_read_str(hid_t loc, const char *name, char *buf, size_t n)
-{
-	hid_t a, t, mt;
-	size_t sz;
-	char *tmp;
-	int rc = -1;
-
-	if (H5Aexists(loc, name) <= 0)
-		return -1;
-	a = H5Aopen(loc, name, H5P_DEFAULT);
-	t = H5Aget_type(a);
-	if (H5Tget_class(t) == H5T_STRING && !H5Tis_variable_str(t)) {
-		sz = H5Tget_size(t);
-		tmp = dl_calloc(sz + 1, 1);
-		mt = str_type(sz + 1);
-		if (H5Aread(a, mt, tmp) >= 0) {
-			dl_strlcpy(buf, tmp, n);
-			rc = 0;
-		}
-		H5Tclose(mt);
-		free(tmp);
-	}
-	H5Tclose(t);
-	H5Aclose(a);
-	return rc;
-}
-
 static int read_settings(hid_t g, struct specfile *s)
 {
 	int64_t i64;
-	int rc = attr_read(g, "sample_rate_Hz", H5T_NATIVE_DOUBLE, &s->sample_rate_Hz);
+	int rc = h5a_read(g, "sample_rate_Hz", H5T_NATIVE_DOUBLE, &s->sample_rate_Hz);
 
-	rc |= attr_read(g, "resolution_Hz", H5T_NATIVE_DOUBLE, &s->resolution_Hz);
-	rc |= attr_read(g, "fmax_Hz", H5T_NATIVE_DOUBLE, &s->fmax_Hz);
-	rc |= attr_read(g, "overlap", H5T_NATIVE_DOUBLE, &s->overlap);
-	rc |= attr_read_str(g, "window", s->window, sizeof(s->window));
-	rc |= attr_read_str(g, "averaging", s->averaging, sizeof(s->averaging));
-	rc |= attr_read_str(g, "detrend", s->detrend, sizeof(s->detrend));
-	rc |= attr_read(g, "exp_averages", H5T_NATIVE_INT64, &i64);
+	rc |= h5a_read(g, "resolution_Hz", H5T_NATIVE_DOUBLE, &s->resolution_Hz);
+	rc |= h5a_read(g, "fmax_Hz", H5T_NATIVE_DOUBLE, &s->fmax_Hz);
+	rc |= h5a_read(g, "overlap", H5T_NATIVE_DOUBLE, &s->overlap);
+	rc |= h5a_read_str(g, "window", s->window, sizeof(s->window));
+	rc |= h5a_read_str(g, "averaging", s->averaging, sizeof(s->averaging));
+	rc |= h5a_read_str(g, "detrend", s->detrend, sizeof(s->detrend));
+	rc |= h5a_read(g, "exp_averages", H5T_NATIVE_INT64, &i64);
 	s->exp_averages = (int)i64;
-	rc |= attr_read(g, "segment_length", H5T_NATIVE_INT64, &s->segment_length);
-	rc |= attr_read(g, "hop", H5T_NATIVE_INT64, &s->hop);
-	rc |= attr_read(g, "enbw_Hz", H5T_NATIVE_DOUBLE, &s->enbw_Hz);
-	rc |= attr_read(g, "nenbw_bins", H5T_NATIVE_DOUBLE, &s->nenbw_bins);
-	rc |= attr_read(g, "coherent_gain", H5T_NATIVE_DOUBLE, &s->coherent_gain);
-	rc |= attr_read(g, "window_sum", H5T_NATIVE_DOUBLE, &s->window_sum);
-	rc |= attr_read(g, "window_sum_sq", H5T_NATIVE_DOUBLE, &s->window_sum_sq);
-	rc |= attr_read(g, "time_from_s", H5T_NATIVE_DOUBLE, &s->time_from_s);
-	rc |= attr_read(g, "time_to_s", H5T_NATIVE_DOUBLE, &s->time_to_s);
-	rc |= attr_read_str(g, "unit", s->unit, sizeof(s->unit));
+	rc |= h5a_read(g, "segment_length", H5T_NATIVE_INT64, &s->segment_length);
+	rc |= h5a_read(g, "hop", H5T_NATIVE_INT64, &s->hop);
+	rc |= h5a_read(g, "enbw_Hz", H5T_NATIVE_DOUBLE, &s->enbw_Hz);
+	rc |= h5a_read(g, "nenbw_bins", H5T_NATIVE_DOUBLE, &s->nenbw_bins);
+	rc |= h5a_read(g, "coherent_gain", H5T_NATIVE_DOUBLE, &s->coherent_gain);
+	rc |= h5a_read(g, "window_sum", H5T_NATIVE_DOUBLE, &s->window_sum);
+	rc |= h5a_read(g, "window_sum_sq", H5T_NATIVE_DOUBLE, &s->window_sum_sq);
+	rc |= h5a_read(g, "time_from_s", H5T_NATIVE_DOUBLE, &s->time_from_s);
+	rc |= h5a_read(g, "time_to_s", H5T_NATIVE_DOUBLE, &s->time_to_s);
+	rc |= h5a_read_str(g, "unit", s->unit, sizeof(s->unit));
 	return rc;
 }
 
@@ -474,19 +390,19 @@ static int read_root(hid_t f, struct specfile *s, const char *path,
 	char fmt[64] = "";
 	int64_t ver = 0;
 
-	if (attr_read_str(f, "format", fmt, sizeof(fmt)) || strcmp(fmt, SF_FORMAT_NAME))
+	if (h5a_read_str(f, "format", fmt, sizeof(fmt)) || strcmp(fmt, SF_FORMAT_NAME))
 		return dl_fail(err, DL_EINVAL, "%s: not a ditherlab spectrum file (root attribute format is '%s')",
 			       path, fmt);
-	if (attr_read(f, "format_version", H5T_NATIVE_INT64, &ver) || ver != SF_FORMAT_VERSION)
+	if (h5a_read(f, "format_version", H5T_NATIVE_INT64, &ver) || ver != SF_FORMAT_VERSION)
 		return dl_fail(err, DL_EINVAL, "%s: unsupported spectrum file version %lld",
 			       path, (long long)ver);
-	attr_read_str(f, "ditherlab_version", s->ditherlab_version, sizeof(s->ditherlab_version));
-	attr_read_str(f, "created_utc", s->created_utc, sizeof(s->created_utc));
-	attr_read_str(f, "command_line", s->command_line, sizeof(s->command_line));
-	attr_read_str(f, "source_file", s->source_file, sizeof(s->source_file));
-	attr_read_str(f, "source_sha256", s->source_sha256, sizeof(s->source_sha256));
-	attr_read_str(f, "run_label", s->run_label, sizeof(s->run_label));
-	attr_read_str(f, "imu_serial", s->imu_serial, sizeof(s->imu_serial));
+	h5a_read_str(f, "ditherlab_version", s->ditherlab_version, sizeof(s->ditherlab_version));
+	h5a_read_str(f, "created_utc", s->created_utc, sizeof(s->created_utc));
+	h5a_read_str(f, "command_line", s->command_line, sizeof(s->command_line));
+	h5a_read_str(f, "source_file", s->source_file, sizeof(s->source_file));
+	h5a_read_str(f, "source_sha256", s->source_sha256, sizeof(s->source_sha256));
+	h5a_read_str(f, "run_label", s->run_label, sizeof(s->run_label));
+	h5a_read_str(f, "imu_serial", s->imu_serial, sizeof(s->imu_serial));
 	return 0;
 }
 
@@ -562,7 +478,7 @@ bool sf_probe(const char *path)
 	f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
 	if (f < 0)
 		return false;
-	attr_read_str(f, "format", fmt, sizeof(fmt));
+	h5a_read_str(f, "format", fmt, sizeof(fmt));
 	H5Fclose(f);
 	return !strcmp(fmt, SF_FORMAT_NAME);
 }
