@@ -24,7 +24,7 @@ with h5py.File(run, 'r') as f:
     counts = f['/accel/counts']
     conv = f['/accel/conversion'][()]
     off = f['/accel/offset'][()]
-    fs = float(f['/run'].attrs['sample_rate_Hz']) if 'sample_rate_Hz' in f['/run'].attrs else 2048.0
+    fs = float(f['/accel'].attrs['sample_rate_Hz'])
     x = counts[()] * conv + off
 with h5py.File(spec, 'r') as s:
     g = s['/spectrum']
