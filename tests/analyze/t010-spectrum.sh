@@ -4,6 +4,8 @@
 # relative), the CSV and UFF 58/58b exports read back independently, gap
 # skipping, provenance, and bad input.
 . "$(dirname "$0")/../lib.sh"
+# FFTW wisdom goes to the scratch directory, not the user's cache
+export DITHERLAB_FFTW_WISDOM="$T/fftw-wisdom"
 
 CH="$SRC/testdata/paper-imu.channels"
 run="$T/run.h5"
@@ -79,6 +81,15 @@ for i, c in enumerate([0, 6, 7, 8]):
     assert np.max(np.abs(psd[i, 1:] - p[1:]) / p[1:]) < 1e-6
     assert np.allclose(asd[i], np.sqrt(psd[i]), rtol=1e-12)
 PY
+
+# FFTW wisdom is saved after planning and reused
+check "spectrum with wisdom" "$DITHERLAB" spectrum "$run" -o "$T/w1.h5" --quiet
+if grep -q "fftw_wisdom" "$T/fftw-wisdom" 2>/dev/null; then ok "FFTW wisdom saved"; else not_ok "FFTW wisdom saved"; fi
+check "second run with the cached wisdom" "$DITHERLAB" spectrum "$run" -o "$T/w2.h5" --quiet
+check "spectra with and without wisdom agree" $PYTHON -c "
+import h5py, numpy as np, sys
+a = h5py.File('$T/w1.h5')['/spectrum/psd'][()]; b = h5py.File('$T/spec-hann.h5')['/spectrum/psd'][()]
+assert np.allclose(a[:, 1:], b[:, 1:], rtol=1e-9, atol=0)"
 
 # exports
 check "spectrum with CSV and UFF exports" "$DITHERLAB" spectrum "$run" -o "$T/e.h5" \

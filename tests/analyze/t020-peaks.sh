@@ -4,6 +4,8 @@
 # comes back (amplitudes to 3 decimals, reduction ratios to 0.1 point) with
 # its summary, from run files and from spectrum files, in every format.
 . "$(dirname "$0")/../lib.sh"
+# FFTW wisdom goes to the scratch directory, not the user's cache
+export DITHERLAB_FFTW_WISDOM="$T/fftw-wisdom"
 
 CH="$SRC/testdata/paper-imu.channels"
 # point 1 X,Y,Z ... point 8 X,Y,Z (Table 9)
