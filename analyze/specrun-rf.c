@@ -1,9 +1,12 @@
 /*
  * specrun-rf.c - spectra of a run file, streamed in row blocks with the
  * channels split between worker threads while the next block is read
- * (see specrun.h).
+ * (see specrun.h).  When the run file has the standard layout the
+ * reading thread only fetches compressed chunks and the workers inflate
+ * them too (formats/rfchunks.h), so both cores share all the work.
  */
 #include "specrun.h"
+#include "../formats/rfchunks.h"
 
 #include <math.h>
 #include <pthread.h>
@@ -29,15 +32,23 @@ struct worker {
 	size_t stride;
 };
 
+/* Rows per tile: a tile of all channels stays in the L2 cache while each
+ * of this worker's channels takes its column from it. */
+#define TILE_ROWS 1024
+
 static void *work(void *arg)
 {
 	struct worker *w = arg;
 
-	for (int i = w->first; i < w->n; i += w->step) {
-		const struct cht_channel *c = &w->tab->ch[w->chan[i]];
-		spec_acc_feed_counts(w->acc[i], w->rows + w->chan[i], w->nrows,
-				     w->stride, c->conversion, c->offset,
-				     RF_MISSING);
+	for (size_t r0 = 0; r0 < w->nrows; r0 += TILE_ROWS) {
+		size_t nr = w->nrows - r0 < TILE_ROWS ? w->nrows - r0 : TILE_ROWS;
+		const int32_t *tile = w->rows + r0 * w->stride;
+		for (int i = w->first; i < w->n; i += w->step) {
+			const struct cht_channel *c = &w->tab->ch[w->chan[i]];
+			spec_acc_feed_counts(w->acc[i], tile + w->chan[i], nr,
+					     w->stride, c->conversion, c->offset,
+					     RF_MISSING);
+		}
 	}
 	return NULL;
 }
@@ -119,6 +130,150 @@ static void pass_join(struct pass *p)
 			pthread_join(p->w[i].tid, NULL);
 }
 
+/* Decoding phase of the chunked path: worker t inflates chunks t, t+nt... */
+struct decoder {
+	pthread_t tid;
+	const struct rfc *c;
+	struct rfc_raw *raw;
+	int32_t *rows;
+	unsigned char *scratch;
+	int first, step, n;
+	int failed;
+};
+
+static void *decode(void *arg)
+{
+	struct decoder *d = arg;
+	size_t per = rfc_chunk_rows(d->c) * (size_t)rfc_channels(d->c);
+
+	for (int i = d->first; i < d->n; i += d->step)
+		if (rfc_decode(d->c, &d->raw[i], d->rows + (size_t)i * per, d->scratch))
+			d->failed = 1;
+	return NULL;
+}
+
+static int decode_all(struct decoder *d, int nt, const struct rfc *c,
+		      struct rfc_raw *raw, int n, int32_t *rows)
+{
+	int failed = 0;
+
+	for (int t = 0; t < nt; t++) {
+		d[t].c = c;
+		d[t].raw = raw;
+		d[t].rows = rows;
+		d[t].first = t;
+		d[t].step = nt;
+		d[t].n = n;
+		d[t].failed = 0;
+		if (pthread_create(&d[t].tid, NULL, decode, &d[t]))
+			decode(&d[t]), d[t].tid = 0;
+	}
+	for (int t = 0; t < nt; t++) {
+		if (d[t].tid)
+			pthread_join(d[t].tid, NULL);
+		failed |= d[t].failed;
+	}
+	return failed ? -1 : 0;
+}
+
+/* Reads the raw chunks [c0, c0+n); false if any is not stored. */
+static bool read_raws(struct rfc *c, int64_t c0, int n, struct rfc_raw *raw)
+{
+	for (int i = 0; i < n; i++)
+		if (rfc_read(c, c0 + i, &raw[i]))
+			return false;
+	return true;
+}
+
+struct chunked {
+	struct rfc *c;
+	size_t C;                  /* rows per chunk */
+	int per_block;             /* chunks per block */
+	struct rfc_raw *raw[2];
+	int32_t *rows;
+	struct decoder dec[8];
+};
+
+static void chunked_free(struct chunked *k, int nt)
+{
+	for (int b = 0; b < 2; b++) {
+		for (int i = 0; i < k->per_block; i++)
+			free(k->raw[b][i].buf);
+		free(k->raw[b]);
+	}
+	for (int t = 0; t < nt; t++)
+		free(k->dec[t].scratch);
+	free(k->rows);
+}
+
+static int stream_chunked(struct rf_reader *r, struct chunked *k,
+			  struct spec_acc **acc, const int *chan, int n,
+			  int64_t first, int64_t end, int nt,
+			  struct progress *prog, struct dl_err *err)
+{
+	const struct rf_meta *m = rf_meta(r);
+	size_t C = k->C, nc = (size_t)m->n_channels;
+	int64_t c0 = first / (int64_t)C, c_end = (end + (int64_t)C - 1) / (int64_t)C;
+	struct pass p = { .nt = nt };
+	int cur = 0, nb = (int)(c_end - c0 < k->per_block ? c_end - c0 : k->per_block);
+	bool ok = read_raws(k->c, c0, nb, k->raw[cur]);
+
+	while (nb > 0) {
+		int64_t r0 = c0 * (int64_t)C, lo = first > r0 ? first : r0;
+		int64_t hi = r0 + (int64_t)nb * (int64_t)C, nc0 = c0 + nb;
+		int nn = (int)(c_end - nc0 < k->per_block ? c_end - nc0 : k->per_block);
+		if (hi > end)
+			hi = end;
+		if (!ok && rf_read_counts(r, r0, (size_t)(hi - r0), k->rows, err))
+			return err->code;
+		if (ok && decode_all(k->dec, nt, k->c, k->raw[cur], nb, k->rows))
+			return dl_fail(err, DL_EINVAL, "%s: /accel/counts: corrupt chunk in rows %lld..%lld",
+				       m->source_file[0] ? m->source_file : "run file",
+				       (long long)r0, (long long)hi);
+		pass_start(&p, acc, chan, n, rf_chantab(r), k->rows + (size_t)(lo - r0) * nc,
+			   (size_t)(hi - lo), nc);
+		if (nn > 0)
+			ok = read_raws(k->c, nc0, nn, k->raw[1 - cur]);
+		pass_join(&p);
+		progress_update(prog, (uint64_t)(hi - first));
+		c0 = nc0;
+		nb = nn;
+		cur = 1 - cur;
+	}
+	return 0;
+}
+
+/* The chunked path, if the file allows it: returns 1 when not applicable. */
+static int try_chunked(struct rf_reader *r, const char *path,
+		       struct spec_acc **acc, const int *chan, int n,
+		       int64_t first, int64_t end, const struct specrun_opts *o,
+		       struct progress *prog, struct dl_err *err)
+{
+	const struct rf_meta *m = rf_meta(r);
+	size_t B = o->block_rows ? o->block_rows : 65536;
+	int nt = o->n_threads < 1 ? 2 : o->n_threads > 8 ? 8 : o->n_threads, rc;
+	struct chunked k;
+
+	memset(&k, 0, sizeof(k));
+	if (!(k.c = rfc_open(path)))
+		return 1;
+	if (rfc_channels(k.c) != m->n_channels) {
+		rfc_close(k.c);
+		return 1;
+	}
+	k.C = rfc_chunk_rows(k.c);
+	k.per_block = (int)(B / k.C) > 0 ? (int)(B / k.C) : 1;
+	for (int b = 0; b < 2; b++)
+		k.raw[b] = dl_calloc((size_t)k.per_block, sizeof(struct rfc_raw));
+	k.rows = dl_malloc((size_t)k.per_block * k.C * (size_t)m->n_channels * sizeof(int32_t));
+	for (int t = 0; t < nt; t++)
+		k.dec[t].scratch = dl_malloc(k.C * (size_t)m->n_channels * 4);
+	rc = stream_chunked(r, &k, acc, chan, n, first, end, nt, prog, err);
+	chunked_free(&k, nt);
+	rfc_close(k.c);
+	return rc;
+}
+
 static int stream(struct rf_reader *r, struct spec_acc **acc, const int *chan,
 		  int n, int64_t first, int64_t end, const struct specrun_opts *o,
 		  struct progress *prog, struct dl_err *err)
@@ -178,7 +333,9 @@ int specrun_compute(struct rf_reader *r, const char *path,
 	for (int i = 0; i < n; i++)
 		acc[i] = spec_acc_create(plan);
 	progress_start(prog, "spectrum", (uint64_t)(end - first), quiet);
-	rc = stream(r, acc, chan, n, first, end, o, prog, err);
+	rc = o->plain_reads ? 1 : try_chunked(r, path, acc, chan, n, first, end, o, prog, err);
+	if (rc == 1)
+		rc = stream(r, acc, chan, n, first, end, o, prog, err);
 	progress_finish(prog);
 	if (!rc) {
 		sf_alloc(out, n, spec_plan_lines(plan), o->with_asd);

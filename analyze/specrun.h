@@ -35,6 +35,7 @@ struct specrun_opts {
 	bool with_asd;
 	int n_threads;            /* 1 or more; 0 means 2 */
 	size_t block_rows;        /* rows per read; 0: 65536 */
+	bool plain_reads;         /* always rf_read_counts (no parallel inflate) */
 };
 
 void specrun_opts_defaults(struct specrun_opts *o);

@@ -368,35 +368,66 @@ static void process_segment(struct spec_acc *a)
 	}
 }
 
-static inline void push(struct spec_acc *a, double v)
+/* Called when the segment buffer is full: average it, keep the overlap. */
+static void segment_full(struct spec_acc *a)
 {
 	const struct spec_plan *p = a->p;
 
-	if (isnan(v))
-		a->last_nan = a->fed;
-	a->buf[a->have++] = v;
-	a->fed++;
-	if (a->have == p->n) {
-		process_segment(a);
-		memmove(a->buf, a->buf + p->hop, (p->n - p->hop) * sizeof(double));
-		a->have = p->n - p->hop;
-	}
+	process_segment(a);
+	memmove(a->buf, a->buf + p->hop, (p->n - p->hop) * sizeof(double));
+	a->have = p->n - p->hop;
 }
 
 void spec_acc_feed(struct spec_acc *a, const double *x, size_t n,
 		   size_t stride)
 {
-	for (size_t i = 0; i < n; i++)
-		push(a, x[i * stride]);
+	size_t i = 0;
+
+	while (i < n) {
+		size_t k = a->p->n - a->have, j;
+		double *dst = a->buf + a->have;
+		if (k > n - i)
+			k = n - i;
+		for (j = 0; j < k; j++) {
+			double v = x[(i + j) * stride];
+			if (isnan(v))
+				a->last_nan = a->fed + (int64_t)j;
+			dst[j] = v;
+		}
+		a->have += k;
+		a->fed += (int64_t)k;
+		i += k;
+		if (a->have == a->p->n)
+			segment_full(a);
+	}
 }
 
 void spec_acc_feed_counts(struct spec_acc *a, const int32_t *rows, size_t n,
 			  size_t stride, double conversion, double offset,
 			  int32_t missing)
 {
-	for (size_t i = 0; i < n; i++) {
-		int32_t c = rows[i * stride];
-		push(a, c == missing ? NAN : (double)c * conversion + offset);
+	size_t i = 0;
+
+	while (i < n) {
+		size_t k = a->p->n - a->have, j;
+		double *dst = a->buf + a->have;
+		const int32_t *src = rows + i * stride;
+		if (k > n - i)
+			k = n - i;
+		for (j = 0; j < k; j++) {
+			int32_t c = src[j * stride];
+			if (c == missing) {
+				a->last_nan = a->fed + (int64_t)j;
+				dst[j] = NAN;
+			} else {
+				dst[j] = (double)c * conversion + offset;
+			}
+		}
+		a->have += k;
+		a->fed += (int64_t)k;
+		i += k;
+		if (a->have == a->p->n)
+			segment_full(a);
 	}
 }
 

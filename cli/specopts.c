@@ -31,6 +31,7 @@ bool specopts_handle(struct specopts *s, const char *cmd, int c,
 	case SO_THREADS: s->run.n_threads = (int)cli_int(cmd, "--threads", arg); break;
 	case SO_NO_WISDOM: s->no_wisdom = true; break;
 	case SO_QUIET: s->quiet = true; break;
+	case SO_PLAIN_READS: s->run.plain_reads = true; break;
 	case SO_WINDOW:
 		if (win_parse(arg, &cfg->window, &err))
 			usage_error(cmd, "--window: %s", err.msg);

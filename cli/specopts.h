@@ -13,7 +13,7 @@
 enum {
 	SO_RESOLUTION = 1000, SO_FMAX, SO_WINDOW, SO_OVERLAP, SO_AVERAGE,
 	SO_EXP_AVERAGES, SO_DETREND, SO_FROM, SO_TO, SO_CHANNELS, SO_THREADS,
-	SO_NO_WISDOM, SO_QUIET,
+	SO_NO_WISDOM, SO_QUIET, SO_PLAIN_READS,
 };
 
 /* The getopt_long entries of the shared options (spread into a table). */
@@ -30,7 +30,8 @@ enum {
 	{ "channels", required_argument, NULL, SO_CHANNELS },           \
 	{ "threads", required_argument, NULL, SO_THREADS },             \
 	{ "no-wisdom", no_argument, NULL, SO_NO_WISDOM },               \
-	{ "quiet", no_argument, NULL, SO_QUIET }
+	{ "quiet", no_argument, NULL, SO_QUIET },                       \
+	{ "plain-reads", no_argument, NULL, SO_PLAIN_READS }
 
 /* Usage lines of the shared options (a string literal). */
 #define SPECOPTS_USAGE                                                                      \
@@ -45,7 +46,8 @@ enum {
 	"  --channels LIST     channels: names (1x,3z), point numbers (2 = 2x,2y,2z)\n"       \
 	"  --threads N         worker threads (default 2)\n"                                  \
 	"  --no-wisdom         do not load or save FFTW wisdom\n"                             \
-	"  --quiet             no progress line\n"
+	"  --quiet             no progress line\n"                                            \
+	"  --plain-reads       inflate on the reading thread only (slower; for checks)\n"
 
 struct specopts {
 	struct specrun_opts run;

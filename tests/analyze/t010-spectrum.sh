@@ -82,6 +82,12 @@ for i, c in enumerate([0, 6, 7, 8]):
     assert np.allclose(asd[i], np.sqrt(psd[i]), rtol=1e-12)
 PY
 
+# the parallel-inflate reader and the plain HDF5 reads give the same bits
+check "spectrum --plain-reads" "$DITHERLAB" spectrum "$run" -o "$T/plain.h5" --plain-reads --no-wisdom --quiet
+check "plain and parallel reads identical" $PYTHON -c "
+import h5py, numpy as np
+a = h5py.File('$T/plain.h5')['/spectrum/psd'][()]; b = h5py.File('$T/spec-hann.h5')['/spectrum/psd'][()]
+assert np.array_equal(a, b)"
 # FFTW wisdom is saved after planning and reused
 check "spectrum with wisdom" "$DITHERLAB" spectrum "$run" -o "$T/w1.h5" --quiet
 if grep -q "fftw_wisdom" "$T/fftw-wisdom" 2>/dev/null; then ok "FFTW wisdom saved"; else not_ok "FFTW wisdom saved"; fi
@@ -137,6 +143,13 @@ sk, av = list(c['n_skipped']), list(c['n_averages'])
 assert sk == [0, 0, 0, 2, 2, 2] + [0] * 18, sk
 assert av == [9, 9, 9, 7, 7, 7] + [9] * 18, av
 PY
+
+check "spectrum of the gap run with --plain-reads" "$DITHERLAB" spectrum "$T/gap.h5" -o "$T/gap-p.h5" --plain-reads --quiet
+check "gap run: plain and parallel reads identical" $PYTHON -c "
+import h5py, numpy as np
+a = h5py.File('$T/gap-p.h5'); b = h5py.File('$T/gap-s.h5')
+assert np.array_equal(a['/spectrum/psd'][()], b['/spectrum/psd'][()])
+assert list(a['/channels']['n_skipped']) == list(b['/channels']['n_skipped'])"
 
 # bad input
 check_fails "missing run file" 1 "nonexistent.h5" "$DITHERLAB" spectrum "$T/nonexistent.h5" -o "$T/x.h5"

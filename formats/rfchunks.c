@@ -1,0 +1,133 @@
+/*
+ * rfchunks.c - raw chunk reads of /accel/counts and their thread-safe
+ * decoding (inflate, unshuffle, little-endian int32); see rfchunks.h.
+ */
+#include "rfchunks.h"
+#include "../common/dl.h"
+
+#include <hdf5.h>
+#include <stdlib.h>
+#include <string.h>
+#include <zlib.h>
+
+struct rfc {
+	hid_t file, dset;
+	size_t chunk_rows;
+	int nc;
+	bool shuffle;            /* filter pipeline: [shuffle,] deflate */
+	int deflate_index;
+};
+
+/* Checks the filter pipeline: (shuffle, deflate) or (deflate). */
+static bool filters_ok(hid_t dcpl, struct rfc *c)
+{
+	int n = H5Pget_nfilters(dcpl);
+	unsigned flags, cd[8];
+	size_t ncd;
+	H5Z_filter_t f[2];
+
+	if (n < 1 || n > 2)
+		return false;
+	for (int i = 0; i < n; i++) {
+		ncd = 8;
+		f[i] = H5Pget_filter2(dcpl, (unsigned)i, &flags, &ncd, cd, 0, NULL, NULL);
+	}
+	c->shuffle = n == 2;
+	c->deflate_index = n - 1;
+	return (n == 1 || f[0] == H5Z_FILTER_SHUFFLE) && f[n - 1] == H5Z_FILTER_DEFLATE;
+}
+
+static bool layout_ok(struct rfc *c)
+{
+	hid_t type = H5Dget_type(c->dset), dcpl = H5Dget_create_plist(c->dset);
+	hid_t sp = H5Dget_space(c->dset);
+	hsize_t chunk[2], dims[2];
+	bool ok = H5Tequal(type, H5T_STD_I32LE) > 0 &&
+		  H5Sget_simple_extent_ndims(sp) == 2 &&
+		  H5Pget_layout(dcpl) == H5D_CHUNKED &&
+		  H5Pget_chunk(dcpl, 2, chunk) == 2 && filters_ok(dcpl, c);
+
+	if (ok) {
+		H5Sget_simple_extent_dims(sp, dims, NULL);
+		ok = chunk[1] == dims[1] && chunk[0] > 0 && dims[1] > 0;
+		c->chunk_rows = (size_t)chunk[0];
+		c->nc = (int)dims[1];
+	}
+	H5Sclose(sp);
+	H5Pclose(dcpl);
+	H5Tclose(type);
+	return ok;
+}
+
+struct rfc *rfc_open(const char *path)
+{
+	struct rfc *c = dl_calloc(1, sizeof(*c));
+
+	H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+	c->file = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+	c->dset = c->file >= 0 ? H5Dopen2(c->file, "/accel/counts", H5P_DEFAULT) : -1;
+	if (c->dset < 0 || !layout_ok(c)) {
+		rfc_close(c);
+		return NULL;
+	}
+	return c;
+}
+
+void rfc_close(struct rfc *c)
+{
+	if (!c)
+		return;
+	if (c->dset >= 0)
+		H5Dclose(c->dset);
+	if (c->file >= 0)
+		H5Fclose(c->file);
+	free(c);
+}
+
+size_t rfc_chunk_rows(const struct rfc *c) { return c->chunk_rows; }
+int rfc_channels(const struct rfc *c) { return c->nc; }
+
+int rfc_read(struct rfc *c, int64_t chunk, struct rfc_raw *raw)
+{
+	hsize_t off[2] = { (hsize_t)chunk * c->chunk_rows, 0 }, n = 0;
+
+	if (H5Dget_chunk_storage_size(c->dset, off, &n) < 0 || n == 0)
+		return -1;
+	if (n > raw->cap) {
+		raw->buf = dl_realloc(raw->buf, (size_t)n);
+		raw->cap = (size_t)n;
+	}
+	if (H5Dread_chunk(c->dset, H5P_DEFAULT, off, &raw->filter_mask, raw->buf) < 0)
+		return -1;
+	raw->size = (size_t)n;
+	return 0;
+}
+
+int rfc_decode(const struct rfc *c, const struct rfc_raw *raw,
+	       int32_t *rows, unsigned char *scratch)
+{
+	size_t nv = c->chunk_rows * (size_t)c->nc, nb = nv * 4;
+	const unsigned char *bytes = raw->buf;
+	uLongf out = (uLongf)nb;
+	bool inflate_it = !(raw->filter_mask & (1u << c->deflate_index));
+	bool unshuffle = c->shuffle && !(raw->filter_mask & 1u);
+
+	if (inflate_it) {
+		if (uncompress(scratch, &out, bytes, (uLong)raw->size) != Z_OK || out != nb)
+			return -1;
+		bytes = scratch;
+	} else if (raw->size != nb) {
+		return -1;
+	}
+	for (size_t i = 0; i < nv; i++) {
+		uint32_t u;
+		if (unshuffle)
+			u = (uint32_t)bytes[i] | (uint32_t)bytes[nv + i] << 8 |
+			    (uint32_t)bytes[2 * nv + i] << 16 | (uint32_t)bytes[3 * nv + i] << 24;
+		else
+			u = (uint32_t)bytes[4 * i] | (uint32_t)bytes[4 * i + 1] << 8 |
+			    (uint32_t)bytes[4 * i + 2] << 16 | (uint32_t)bytes[4 * i + 3] << 24;
+		rows[i] = (int32_t)u;
+	}
+	return 0;
+}
