@@ -206,7 +206,7 @@ static void chunked_free(struct chunked *k, int nt)
 	free(k->rows);
 }
 
-static int stream_chunked(struct rf_reader *r, struct chunked *k,
+static int stream_chunked(struct rf_reader *r, const char *path, struct chunked *k,
 			  struct spec_acc **acc, const int *chan, int n,
 			  int64_t first, int64_t end, int nt,
 			  struct progress *prog, struct dl_err *err)
@@ -228,7 +228,7 @@ static int stream_chunked(struct rf_reader *r, struct chunked *k,
 			return err->code;
 		if (ok && decode_all(k->dec, nt, k->c, k->raw[cur], nb, k->rows))
 			return dl_fail(err, DL_EINVAL, "%s: /accel/counts: corrupt chunk in rows %lld..%lld",
-				       m->source_file[0] ? m->source_file : "run file",
+				       path,
 				       (long long)r0, (long long)hi);
 		pass_start(&p, acc, chan, n, rf_chantab(r), k->rows + (size_t)(lo - r0) * nc,
 			   (size_t)(hi - lo), nc);
@@ -268,7 +268,7 @@ static int try_chunked(struct rf_reader *r, const char *path,
 	k.rows = dl_malloc((size_t)k.per_block * k.C * (size_t)m->n_channels * sizeof(int32_t));
 	for (int t = 0; t < nt; t++)
 		k.dec[t].scratch = dl_malloc(k.C * (size_t)m->n_channels * 4);
-	rc = stream_chunked(r, &k, acc, chan, n, first, end, nt, prog, err);
+	rc = stream_chunked(r, path, &k, acc, chan, n, first, end, nt, prog, err);
 	chunked_free(&k, nt);
 	rfc_close(k.c);
 	return rc;

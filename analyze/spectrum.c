@@ -24,6 +24,10 @@ struct spec_plan {
 	double *window;
 	struct win_metrics wm;
 	fftw_plan fft;
+	/* DFT lines 0..lines-1 of w[i] and of (i - (n-1)/2) w[i]: detrending
+	 * after the transform, X = DFT(x w) - a W - b T, saves a pass */
+	fftw_complex *wdft, *tdft;
+	double t_sq;        /* sum (i - (n-1)/2)^2 */
 };
 
 struct spec_acc {
@@ -205,6 +209,33 @@ static int check_config(const struct spec_config *c, size_t *n,
 	return 0;
 }
 
+/* DFTs of the window and of the window times a centred ramp. */
+static void trend_transforms(struct spec_plan *p)
+{
+	double *in = fftw_malloc(p->n * sizeof(double));
+	fftw_complex *out = fftw_malloc((p->n / 2 + 1) * sizeof(fftw_complex));
+	double c = 0.5 * ((double)p->n - 1.0);
+
+	if (!in || !out) {
+		fprintf(stderr, "ditherlab: out of memory\n");
+		abort();
+	}
+	p->wdft = fftw_malloc(p->lines * sizeof(fftw_complex));
+	p->tdft = fftw_malloc(p->lines * sizeof(fftw_complex));
+	p->t_sq = 0;
+	memcpy(in, p->window, p->n * sizeof(double));
+	fftw_execute_dft_r2c(p->fft, in, out);
+	memcpy(p->wdft, out, p->lines * sizeof(fftw_complex));
+	for (size_t i = 0; i < p->n; i++) {
+		in[i] = ((double)i - c) * p->window[i];
+		p->t_sq += ((double)i - c) * ((double)i - c);
+	}
+	fftw_execute_dft_r2c(p->fft, in, out);
+	memcpy(p->tdft, out, p->lines * sizeof(fftw_complex));
+	fftw_free(in);
+	fftw_free(out);
+}
+
 struct spec_plan *spec_plan_create(const struct spec_config *c,
 				   struct dl_err *err)
 {
@@ -241,6 +272,7 @@ struct spec_plan *spec_plan_create(const struct spec_config *c,
 		spec_plan_destroy(p);
 		return NULL;
 	}
+	trend_transforms(p);
 	return p;
 }
 
@@ -253,6 +285,8 @@ void spec_plan_destroy(struct spec_plan *p)
 		fftw_destroy_plan(p->fft);
 		pthread_mutex_unlock(&planner_lock);
 	}
+	fftw_free(p->wdft);
+	fftw_free(p->tdft);
 	free(p->window);
 	free(p);
 }
@@ -306,47 +340,55 @@ void spec_acc_reset(struct spec_acc *a)
 	memset(a->acc, 0, a->p->lines * sizeof(double));
 }
 
-/* in = window * (segment - trend). */
-static void detrend_window(const struct spec_plan *p, const double *x,
-			   double *in)
+/* in = window * segment, returning the trend (mean a, slope b) that
+ * subtract_trend() removes from the transform. */
+static void window_segment(const struct spec_plan *p, const double *x,
+			   double *in, double *a, double *b)
 {
 	size_t n = p->n;
-	double a = 0, b = 0;
+	double sx = 0, stx = 0, c = 0.5 * ((double)n - 1.0);
+	const double *w = p->window;
 
-	if (p->cfg.detrend != SPEC_DETREND_NONE) {
-		double sx = 0;
-		for (size_t i = 0; i < n; i++)
-			sx += x[i];
-		a = sx / (double)n;
-	}
 	if (p->cfg.detrend == SPEC_DETREND_LINEAR) {
-		/* least squares on t = i - (n-1)/2, where sum t = 0 */
-		double c = 0.5 * ((double)n - 1.0), stx = 0, stt = 0;
 		for (size_t i = 0; i < n; i++) {
-			double t = (double)i - c;
-			stx += t * x[i];
-			stt += t * t;
+			sx += x[i];
+			stx += ((double)i - c) * x[i];
+			in[i] = x[i] * w[i];
 		}
-		b = stx / stt;
-		for (size_t i = 0; i < n; i++)
-			in[i] = (x[i] - a - b * ((double)i - c)) * p->window[i];
-		return;
+	} else {
+		for (size_t i = 0; i < n; i++) {
+			sx += x[i];
+			in[i] = x[i] * w[i];
+		}
 	}
-	for (size_t i = 0; i < n; i++)
-		in[i] = (x[i] - a) * p->window[i];
+	*a = p->cfg.detrend == SPEC_DETREND_NONE ? 0.0 : sx / (double)n;
+	*b = p->cfg.detrend == SPEC_DETREND_LINEAR ? stx / p->t_sq : 0.0;
+}
+
+/* The DFT of a window times a line a + b (i - c), subtracted. */
+static void subtract_trend(const struct spec_plan *p, fftw_complex *out,
+			   double a, double b)
+{
+	for (size_t k = 0; k < p->lines; k++) {
+		out[k][0] -= a * p->wdft[k][0] + b * p->tdft[k][0];
+		out[k][1] -= a * p->wdft[k][1] + b * p->tdft[k][1];
+	}
 }
 
 static void process_segment(struct spec_acc *a)
 {
 	const struct spec_plan *p = a->p;
 	int64_t start = a->fed - (int64_t)p->n;
+	double ta, tb;
 
 	if (a->last_nan >= start) {
 		a->n_skip++;
 		return;
 	}
-	detrend_window(p, a->buf, a->in);
+	window_segment(p, a->buf, a->in, &ta, &tb);
 	fftw_execute_dft_r2c(p->fft, a->in, a->out);
+	if (ta != 0 || tb != 0)
+		subtract_trend(p, a->out, ta, tb);
 	a->n_avg++;
 	for (size_t k = 0; k < p->lines; k++) {
 		double re = a->out[k][0], im = a->out[k][1];
