@@ -342,25 +342,43 @@ void spec_acc_reset(struct spec_acc *a)
 
 /* in = window * segment, returning the trend (mean a, slope b) that
  * subtract_trend() removes from the transform. */
+/* in = x w; returns sum x.  Four partial sums and restrict pointers let
+ * the compiler vectorise the loop. */
+static double window_sum(const double *restrict x, const double *restrict w,
+			 double *restrict in, size_t n)
+{
+	double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+	size_t i = 0;
+
+	for (; i + 4 <= n; i += 4) {
+		in[i] = x[i] * w[i];
+		in[i + 1] = x[i + 1] * w[i + 1];
+		in[i + 2] = x[i + 2] * w[i + 2];
+		in[i + 3] = x[i + 3] * w[i + 3];
+		s0 += x[i];
+		s1 += x[i + 1];
+		s2 += x[i + 2];
+		s3 += x[i + 3];
+	}
+	for (; i < n; i++) {
+		in[i] = x[i] * w[i];
+		s0 += x[i];
+	}
+	return (s0 + s1) + (s2 + s3);
+}
+
+/* in = window * segment, returning the trend (mean a, slope b) that
+ * subtract_trend() removes from the transform. */
 static void window_segment(const struct spec_plan *p, const double *x,
 			   double *in, double *a, double *b)
 {
 	size_t n = p->n;
-	double sx = 0, stx = 0, c = 0.5 * ((double)n - 1.0);
-	const double *w = p->window;
+	double sx, stx = 0, c = 0.5 * ((double)n - 1.0);
 
-	if (p->cfg.detrend == SPEC_DETREND_LINEAR) {
-		for (size_t i = 0; i < n; i++) {
-			sx += x[i];
+	sx = window_sum(x, p->window, in, n);
+	if (p->cfg.detrend == SPEC_DETREND_LINEAR)
+		for (size_t i = 0; i < n; i++)
 			stx += ((double)i - c) * x[i];
-			in[i] = x[i] * w[i];
-		}
-	} else {
-		for (size_t i = 0; i < n; i++) {
-			sx += x[i];
-			in[i] = x[i] * w[i];
-		}
-	}
 	*a = p->cfg.detrend == SPEC_DETREND_NONE ? 0.0 : sx / (double)n;
 	*b = p->cfg.detrend == SPEC_DETREND_LINEAR ? stx / p->t_sq : 0.0;
 }

@@ -12,10 +12,7 @@
 
 struct rfc {
 	hid_t file, dset;
-	size_t chunk_rows;
-	int nc;
-	bool shuffle;            /* filter pipeline: [shuffle,] deflate */
-	int deflate_index;
+	struct rfc_layout l;     /* filter pipeline: [shuffle,] deflate */
 };
 
 /* Checks the filter pipeline: (shuffle, deflate) or (deflate). */
@@ -32,8 +29,8 @@ static bool filters_ok(hid_t dcpl, struct rfc *c)
 		ncd = 8;
 		f[i] = H5Pget_filter2(dcpl, (unsigned)i, &flags, &ncd, cd, 0, NULL, NULL);
 	}
-	c->shuffle = n == 2;
-	c->deflate_index = n - 1;
+	c->l.shuffle = n == 2;
+	c->l.deflate_index = n - 1;
 	return (n == 1 || f[0] == H5Z_FILTER_SHUFFLE) && f[n - 1] == H5Z_FILTER_DEFLATE;
 }
 
@@ -50,8 +47,8 @@ static bool layout_ok(struct rfc *c)
 	if (ok) {
 		H5Sget_simple_extent_dims(sp, dims, NULL);
 		ok = chunk[1] == dims[1] && chunk[0] > 0 && dims[1] > 0;
-		c->chunk_rows = (size_t)chunk[0];
-		c->nc = (int)dims[1];
+		c->l.chunk_rows = (size_t)chunk[0];
+		c->l.channels = (int)dims[1];
 	}
 	H5Sclose(sp);
 	H5Pclose(dcpl);
@@ -84,12 +81,12 @@ void rfc_close(struct rfc *c)
 	free(c);
 }
 
-size_t rfc_chunk_rows(const struct rfc *c) { return c->chunk_rows; }
-int rfc_channels(const struct rfc *c) { return c->nc; }
+size_t rfc_chunk_rows(const struct rfc *c) { return c->l.chunk_rows; }
+int rfc_channels(const struct rfc *c) { return c->l.channels; }
 
 int rfc_read(struct rfc *c, int64_t chunk, struct rfc_raw *raw)
 {
-	hsize_t off[2] = { (hsize_t)chunk * c->chunk_rows, 0 }, n = 0;
+	hsize_t off[2] = { (hsize_t)chunk * c->l.chunk_rows, 0 }, n = 0;
 
 	if (H5Dget_chunk_storage_size(c->dset, off, &n) < 0 || n == 0)
 		return -1;
@@ -106,11 +103,17 @@ int rfc_read(struct rfc *c, int64_t chunk, struct rfc_raw *raw)
 int rfc_decode(const struct rfc *c, const struct rfc_raw *raw,
 	       int32_t *rows, unsigned char *scratch)
 {
-	size_t nv = c->chunk_rows * (size_t)c->nc, nb = nv * 4;
+	return rfc_decode_layout(&c->l, raw, rows, scratch);
+}
+
+int rfc_decode_layout(const struct rfc_layout *l, const struct rfc_raw *raw,
+		      int32_t *rows, unsigned char *scratch)
+{
+	size_t nv = l->chunk_rows * (size_t)l->channels, nb = nv * 4;
 	const unsigned char *bytes = raw->buf;
 	uLongf out = (uLongf)nb;
-	bool inflate_it = !(raw->filter_mask & (1u << c->deflate_index));
-	bool unshuffle = c->shuffle && !(raw->filter_mask & 1u);
+	bool inflate_it = !(raw->filter_mask & (1u << l->deflate_index));
+	bool unshuffle = l->shuffle && !(raw->filter_mask & 1u);
 
 	if (inflate_it) {
 		if (uncompress(scratch, &out, bytes, (uLong)raw->size) != Z_OK || out != nb)

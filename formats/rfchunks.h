@@ -18,6 +18,7 @@
 #ifndef DL_RFCHUNKS_H
 #define DL_RFCHUNKS_H
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -46,5 +47,18 @@ int rfc_read(struct rfc *c, int64_t chunk, struct rfc_raw *raw);
  * Returns 0 / -1 for corrupt data. */
 int rfc_decode(const struct rfc *c, const struct rfc_raw *raw,
 	       int32_t *rows, unsigned char *scratch);
+
+/* The layout rfc_decode() assumes, for decoding without a file (tests,
+ * fuzzing): chunk shape, and whether shuffle precedes deflate. */
+struct rfc_layout {
+	size_t chunk_rows;
+	int channels;
+	bool shuffle;
+	int deflate_index;        /* position of deflate in the pipeline */
+};
+
+/* rfc_decode() for an explicit layout.  Thread-safe.  Returns 0 / -1. */
+int rfc_decode_layout(const struct rfc_layout *l, const struct rfc_raw *raw,
+		      int32_t *rows, unsigned char *scratch);
 
 #endif

@@ -37,15 +37,18 @@ with h5py.File(sys.argv[1], 'r') as s:
 print('%.1e' % np.max(np.abs(psd[:, 1:] - ref[:, 1:]) / ref[:, 1:]))
 PY
 
-# "seconds peak_MiB" of a command
+# "seconds peak_MiB" of a command: the faster of two runs (the machine
+# may be shared), the larger memory
 measure() {
-	/usr/bin/time -f '%e %M' -o "$W/time" "$@" >/dev/null 2>"$W/err" || { cat "$W/err" >&2; exit 1; }
-	awk '{ printf "%s %.0f\n", $1, $2 / 1024 }' "$W/time"
+	for i in 1 2; do
+		/usr/bin/time -f '%e %M' -o "$W/time$i" "$@" >/dev/null 2>"$W/err" || { cat "$W/err" >&2; exit 1; }
+	done
+	cat "$W/time1" "$W/time2" | awk 'NR == 1 || $1 < t { t = $1 } $2 > m { m = $2 } END { printf "%s %.0f\n", t, m / 1024 }'
 }
 
 echo "## Spectra: ditherlab spectrum vs scipy.signal.welch (h5py read)"
 echo
-echo "24 channels, Hann, 50 % overlap, 0.5 Hz lines to 800 Hz, RMS averaging; times are wall seconds, memory is peak RSS."
+echo "24 channels, Hann, 50 % overlap, 0.5 Hz lines to 800 Hz, RMS averaging; wall seconds (the faster of two runs each), peak RSS; load average at start: $(cut -d' ' -f1 /proc/loadavg)."
 echo
 echo "| run | ditherlab | scipy.signal.welch | speed ratio | memory ratio | max PSD difference |"
 echo "|---|---|---|---|---|---|"
