@@ -10,6 +10,7 @@
 
 #include <math.h>
 #include <pthread.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -130,50 +131,102 @@ static void pass_join(struct pass *p)
 			pthread_join(p->w[i].tid, NULL);
 }
 
-/* Decoding phase of the chunked path: worker t inflates chunks t, t+nt... */
-struct decoder {
-	pthread_t tid;
+/*
+ * The chunked path works in phases per block: decode the block's chunks,
+ * then feed the channels.  Each phase is a list of items that the threads
+ * (the reading thread included) take one at a time from a shared counter,
+ * so a thread the scheduler holds back on a busy machine delays the
+ * phase by one item, not by its whole share.
+ */
+#define GROUP_CHANNELS 4     /* channels per feeding item */
+
+struct phase {
+	atomic_int next;
+	int n_items;
+	void (*fn)(struct phase *ph, int item);
+	/* decoding */
 	const struct rfc *c;
 	struct rfc_raw *raw;
-	int32_t *rows;
-	unsigned char *scratch;
-	int first, step, n;
-	int failed;
+	unsigned char **scratch;   /* one per thread */
+	atomic_int failed;
+	/* feeding */
+	struct spec_acc **acc;
+	const int *chan;
+	int n_acc;
+	const struct chantab *tab;
+	const int32_t *rows;
+	size_t nrows, stride;
+	/* rows of the block */
+	int32_t *block;
 };
 
-static void *decode(void *arg)
-{
-	struct decoder *d = arg;
-	size_t per = rfc_chunk_rows(d->c) * (size_t)rfc_channels(d->c);
+struct phase_thread {
+	pthread_t tid;
+	struct phase *ph;
+	int id;
+};
 
-	for (int i = d->first; i < d->n; i += d->step)
-		if (rfc_decode(d->c, &d->raw[i], d->rows + (size_t)i * per, d->scratch))
-			d->failed = 1;
+static _Thread_local int thread_id;
+
+static void *phase_worker(void *arg)
+{
+	struct phase_thread *t = arg;
+	struct phase *ph = t->ph;
+	int i;
+
+	thread_id = t->id;
+	while ((i = atomic_fetch_add(&ph->next, 1)) < ph->n_items)
+		ph->fn(ph, i);
 	return NULL;
 }
 
-static int decode_all(struct decoder *d, int nt, const struct rfc *c,
-		      struct rfc_raw *raw, int n, int32_t *rows)
+/* Runs a phase on nt threads: nt-1 spawned, plus the caller, which first
+ * calls before(ctx) (reading the next block) when given. */
+static void phase_run(struct phase *ph, int nt, void (*before)(void *),
+		      void *ctx)
 {
-	int failed = 0;
+	struct phase_thread t[8];
 
-	for (int t = 0; t < nt; t++) {
-		d[t].c = c;
-		d[t].raw = raw;
-		d[t].rows = rows;
-		d[t].first = t;
-		d[t].step = nt;
-		d[t].n = n;
-		d[t].failed = 0;
-		if (pthread_create(&d[t].tid, NULL, decode, &d[t]))
-			decode(&d[t]), d[t].tid = 0;
+	atomic_store(&ph->next, 0);
+	for (int i = 1; i < nt; i++) {
+		t[i] = (struct phase_thread){ .ph = ph, .id = i };
+		if (pthread_create(&t[i].tid, NULL, phase_worker, &t[i]))
+			t[i].tid = 0;
 	}
-	for (int t = 0; t < nt; t++) {
-		if (d[t].tid)
-			pthread_join(d[t].tid, NULL);
-		failed |= d[t].failed;
+	if (before)
+		before(ctx);
+	t[0] = (struct phase_thread){ .ph = ph, .id = 0 };
+	phase_worker(&t[0]);
+	for (int i = 1; i < nt; i++)
+		if (t[i].tid)
+			pthread_join(t[i].tid, NULL);
+}
+
+static void decode_item(struct phase *ph, int i)
+{
+	size_t per = rfc_chunk_rows(ph->c) * (size_t)rfc_channels(ph->c);
+
+	if (rfc_decode(ph->c, &ph->raw[i], ph->block + (size_t)i * per,
+		       ph->scratch[thread_id]))
+		atomic_store(&ph->failed, 1);
+}
+
+static void feed_item(struct phase *ph, int g)
+{
+	int i0 = g * GROUP_CHANNELS, i1 = i0 + GROUP_CHANNELS;
+
+	if (i1 > ph->n_acc)
+		i1 = ph->n_acc;
+	for (size_t r0 = 0; r0 < ph->nrows; r0 += TILE_ROWS) {
+		size_t nr = ph->nrows - r0 < TILE_ROWS ? ph->nrows - r0 : TILE_ROWS;
+		const int32_t *tile = ph->rows + r0 * ph->stride;
+		for (int i = i0; i < i1; i++) {
+			const struct cht_channel *c = &ph->tab->ch[ph->chan[i]];
+			spec_acc_feed_counts(ph->acc[i], tile + ph->chan[i], nr,
+					     ph->stride, c->conversion, c->offset,
+					     RF_MISSING);
+		}
 	}
-	return failed ? -1 : 0;
 }
 
 /* Reads the raw chunks [c0, c0+n); false if any is not stored. */
@@ -191,8 +244,21 @@ struct chunked {
 	int per_block;             /* chunks per block */
 	struct rfc_raw *raw[2];
 	int32_t *rows;
-	struct decoder dec[8];
+	unsigned char *scratch[8];
+	/* the read of the next block, done by the caller of phase_run */
+	int64_t next_c0;
+	int next_n;
+	int next_buf;
+	bool next_ok;
 };
+
+static void read_next(void *arg)
+{
+	struct chunked *k = arg;
+
+	if (k->next_n > 0)
+		k->next_ok = read_raws(k->c, k->next_c0, k->next_n, k->raw[k->next_buf]);
+}
 
 static void chunked_free(struct chunked *k, int nt)
 {
@@ -202,7 +268,7 @@ static void chunked_free(struct chunked *k, int nt)
 		free(k->raw[b]);
 	}
 	for (int t = 0; t < nt; t++)
-		free(k->dec[t].scratch);
+		free(k->scratch[t]);
 	free(k->rows);
 }
 
@@ -214,10 +280,19 @@ static int stream_chunked(struct rf_reader *r, const char *path, struct chunked 
 	const struct rf_meta *m = rf_meta(r);
 	size_t C = k->C, nc = (size_t)m->n_channels;
 	int64_t c0 = first / (int64_t)C, c_end = (end + (int64_t)C - 1) / (int64_t)C;
-	struct pass p = { .nt = nt };
 	int cur = 0, nb = (int)(c_end - c0 < k->per_block ? c_end - c0 : k->per_block);
 	bool ok = read_raws(k->c, c0, nb, k->raw[cur]);
+	struct phase ph;
 
+	memset(&ph, 0, sizeof(ph));
+	ph.c = k->c;
+	ph.scratch = k->scratch;
+	ph.block = k->rows;
+	ph.acc = acc;
+	ph.chan = chan;
+	ph.n_acc = n;
+	ph.tab = rf_chantab(r);
+	ph.stride = nc;
 	while (nb > 0) {
 		int64_t r0 = c0 * (int64_t)C, lo = first > r0 ? first : r0;
 		int64_t hi = r0 + (int64_t)nb * (int64_t)C, nc0 = c0 + nb;
@@ -226,15 +301,26 @@ static int stream_chunked(struct rf_reader *r, const char *path, struct chunked 
 			hi = end;
 		if (!ok && rf_read_counts(r, r0, (size_t)(hi - r0), k->rows, err))
 			return err->code;
-		if (ok && decode_all(k->dec, nt, k->c, k->raw[cur], nb, k->rows))
-			return dl_fail(err, DL_EINVAL, "%s: /accel/counts: corrupt chunk in rows %lld..%lld",
-				       path,
-				       (long long)r0, (long long)hi);
-		pass_start(&p, acc, chan, n, rf_chantab(r), k->rows + (size_t)(lo - r0) * nc,
-			   (size_t)(hi - lo), nc);
-		if (nn > 0)
-			ok = read_raws(k->c, nc0, nn, k->raw[1 - cur]);
-		pass_join(&p);
+		if (ok) {
+			ph.fn = decode_item;
+			ph.n_items = nb;
+			ph.raw = k->raw[cur];
+			atomic_store(&ph.failed, 0);
+			phase_run(&ph, nt, NULL, NULL);
+			if (atomic_load(&ph.failed))
+				return dl_fail(err, DL_EINVAL, "%s: /accel/counts: corrupt chunk in rows %lld..%lld",
+					       path, (long long)r0, (long long)hi);
+		}
+		ph.fn = feed_item;
+		ph.n_items = (n + GROUP_CHANNELS - 1) / GROUP_CHANNELS;
+		ph.rows = k->rows + (size_t)(lo - r0) * nc;
+		ph.nrows = (size_t)(hi - lo);
+		k->next_c0 = nc0;
+		k->next_n = nn;
+		k->next_buf = 1 - cur;
+		k->next_ok = true;
+		phase_run(&ph, nt, read_next, k);
+		ok = k->next_ok;
 		progress_update(prog, (uint64_t)(hi - first));
 		c0 = nc0;
 		nb = nn;
@@ -267,7 +353,7 @@ static int try_chunked(struct rf_reader *r, const char *path,
 		k.raw[b] = dl_calloc((size_t)k.per_block, sizeof(struct rfc_raw));
 	k.rows = dl_malloc((size_t)k.per_block * k.C * (size_t)m->n_channels * sizeof(int32_t));
 	for (int t = 0; t < nt; t++)
-		k.dec[t].scratch = dl_malloc(k.C * (size_t)m->n_channels * 4);
+		k.scratch[t] = dl_malloc(k.C * (size_t)m->n_channels * 4);
 	rc = stream_chunked(r, path, &k, acc, chan, n, first, end, nt, prog, err);
 	chunked_free(&k, nt);
 	rfc_close(k.c);

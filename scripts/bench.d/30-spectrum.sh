@@ -52,7 +52,7 @@ echo "24 channels, Hann, 50 % overlap, 0.5 Hz lines to 800 Hz, RMS averaging; wa
 echo
 echo "| run | ditherlab | scipy.signal.welch | speed ratio | memory ratio | max PSD difference |"
 echo "|---|---|---|---|---|---|"
-for rate in 2048 8192; do
+for rate in ${RATES:-2048 8192}; do
 	run="$W/run-$rate.h5"
 	short="$W/short-$rate.h5"
 	"$DITHERLAB" synth --channels "$CH" --rate $rate --duration 3600 --noise 0.05 \

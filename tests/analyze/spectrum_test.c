@@ -137,6 +137,8 @@ TEST(parseval_psd_integral_equals_variance)
 		spec_acc_result(acc, SPEC_Q_PSD, psd);
 		for (size_t k = 0; k < lines; k++)
 			integral += psd[k] * 0.5;
+		printf("# %-15s PSD integral / variance - 1 = %+.2e\n",
+		       win_name((enum win_type)t), integral / var - 1);
 		ASSERT_MSG(fabs(integral / var - 1) < 0.005,
 			   "%s: integral %g variance %g", win_name((enum win_type)t),
 			   integral, var);
