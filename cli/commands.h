@@ -18,5 +18,6 @@ DECLARE_CMD(info);
 DECLARE_CMD(validate);
 DECLARE_CMD(spectrum);
 DECLARE_CMD(peaks);
+DECLARE_CMD(acquire);
 
 #endif
