@@ -180,15 +180,16 @@ static void *phase_worker(void *arg)
 	return NULL;
 }
 
-/* Runs a phase on nt threads: nt-1 spawned, plus the caller, which first
- * calls before(ctx) (reading the next block) when given. */
+/* Runs a phase on nt worker threads plus the caller, which first calls
+ * before(ctx) (reading the next block) when given and then takes items
+ * too. */
 static void phase_run(struct phase *ph, int nt, void (*before)(void *),
 		      void *ctx)
 {
-	struct phase_thread t[8];
+	struct phase_thread t[9];
 
 	atomic_store(&ph->next, 0);
-	for (int i = 1; i < nt; i++) {
+	for (int i = 1; i <= nt; i++) {
 		t[i] = (struct phase_thread){ .ph = ph, .id = i };
 		if (pthread_create(&t[i].tid, NULL, phase_worker, &t[i]))
 			t[i].tid = 0;
@@ -197,7 +198,7 @@ static void phase_run(struct phase *ph, int nt, void (*before)(void *),
 		before(ctx);
 	t[0] = (struct phase_thread){ .ph = ph, .id = 0 };
 	phase_worker(&t[0]);
-	for (int i = 1; i < nt; i++)
+	for (int i = 1; i <= nt; i++)
 		if (t[i].tid)
 			pthread_join(t[i].tid, NULL);
 }
@@ -244,7 +245,7 @@ struct chunked {
 	int per_block;             /* chunks per block */
 	struct rfc_raw *raw[2];
 	int32_t *rows;
-	unsigned char *scratch[8];
+	unsigned char *scratch[9];
 	/* the read of the next block, done by the caller of phase_run */
 	int64_t next_c0;
 	int next_n;
@@ -267,7 +268,7 @@ static void chunked_free(struct chunked *k, int nt)
 			free(k->raw[b][i].buf);
 		free(k->raw[b]);
 	}
-	for (int t = 0; t < nt; t++)
+	for (int t = 0; t <= nt; t++)
 		free(k->scratch[t]);
 	free(k->rows);
 }
@@ -352,7 +353,7 @@ static int try_chunked(struct rf_reader *r, const char *path,
 	for (int b = 0; b < 2; b++)
 		k.raw[b] = dl_calloc((size_t)k.per_block, sizeof(struct rfc_raw));
 	k.rows = dl_malloc((size_t)k.per_block * k.C * (size_t)m->n_channels * sizeof(int32_t));
-	for (int t = 0; t < nt; t++)
+	for (int t = 0; t <= nt; t++)
 		k.scratch[t] = dl_malloc(k.C * (size_t)m->n_channels * 4);
 	rc = stream_chunked(r, path, &k, acc, chan, n, first, end, nt, prog, err);
 	chunked_free(&k, nt);

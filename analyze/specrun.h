@@ -33,7 +33,7 @@ struct specrun_opts {
 	int n_channels;           /* 0: all channels */
 	int channels[CHT_MAX_CHANNELS];
 	bool with_asd;
-	int n_threads;            /* 1 or more; 0 means 2 */
+	int n_threads;            /* worker threads besides the reading one; 0 means 2 */
 	size_t block_rows;        /* rows per read; 0: 65536 */
 	bool plain_reads;         /* always rf_read_counts (no parallel inflate) */
 };

@@ -44,7 +44,7 @@ enum {
 	"  --detrend D         none, mean (default), linear\n"                                \
 	"  --from S, --to S    analyse only this span of the run, seconds\n"                  \
 	"  --channels LIST     channels: names (1x,3z), point numbers (2 = 2x,2y,2z)\n"       \
-	"  --threads N         worker threads (default 2)\n"                                  \
+	"  --threads N         worker threads besides the reading one (default 2)\n"                                  \
 	"  --no-wisdom         do not load or save FFTW wisdom\n"                             \
 	"  --quiet             no progress line\n"                                            \
 	"  --plain-reads       inflate on the reading thread only (slower; for checks)\n"
