@@ -3,10 +3,14 @@
  * Welch engine (spectrum.h), the run-file reader (formats/runfile.h) and
  * the spectrum result file (formats/specfile.h).
  *
- * specrun_compute() reads the run in blocks of rows (rf_read_counts), so
- * memory is a few blocks plus one segment per channel whatever the run's
- * length, and feeds the channels' accumulators from n_threads threads
- * (channels split between them) while the next block is read.
+ * specrun_compute() reads the run in blocks of rows, so memory is a few
+ * blocks plus one segment per channel whatever the run's length.  When
+ * the run file has the standard chunk layout (formats/rfchunks.h) the
+ * reading thread only fetches compressed chunks; n_threads workers and the
+ * reading thread then inflate them and feed the channels (in groups),
+ * taking work items from a shared counter, while the next block is read.
+ * Otherwise rf_read_counts() inflates on the reading thread and the
+ * workers share the channels.  Both paths give identical results.
  */
 #ifndef DL_SPECRUN_H
 #define DL_SPECRUN_H
