@@ -10,7 +10,7 @@
 # Sources are found by wildcard: a new .c file in a module folder is part of
 # libditherlab.a, a new tests/<module>/*_test.c is a new test program.
 
-PKGS     := hdf5 fftw3 sndfile lapacke nlopt inih openblas libdeflate libcrypto zlib
+PKGS     := hdf5 fftw3 sndfile lapacke nlopt inih openblas libdeflate libcrypto
 CC       ?= cc
 PYTHON   ?= /usr/bin/python3
 FUZZ_TIME ?= 20

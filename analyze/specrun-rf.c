@@ -147,7 +147,7 @@ struct phase {
 	/* decoding */
 	const struct rfc *c;
 	struct rfc_raw *raw;
-	unsigned char **scratch;   /* one per thread */
+	struct rfc_scratch *scratch;   /* one per thread */
 	atomic_int failed;
 	/* feeding */
 	struct spec_acc **acc;
@@ -208,7 +208,7 @@ static void decode_item(struct phase *ph, int i)
 	size_t per = rfc_chunk_rows(ph->c) * (size_t)rfc_channels(ph->c);
 
 	if (rfc_decode(ph->c, &ph->raw[i], ph->block + (size_t)i * per,
-		       ph->scratch[thread_id]))
+		       &ph->scratch[thread_id]))
 		atomic_store(&ph->failed, 1);
 }
 
@@ -245,7 +245,7 @@ struct chunked {
 	int per_block;             /* chunks per block */
 	struct rfc_raw *raw[2];
 	int32_t *rows;
-	unsigned char *scratch[9];
+	struct rfc_scratch scratch[9];
 	/* the read of the next block, done by the caller of phase_run */
 	int64_t next_c0;
 	int next_n;
@@ -269,7 +269,7 @@ static void chunked_free(struct chunked *k, int nt)
 		free(k->raw[b]);
 	}
 	for (int t = 0; t <= nt; t++)
-		free(k->scratch[t]);
+		rfc_scratch_release(&k->scratch[t]);
 	free(k->rows);
 }
 
@@ -354,7 +354,11 @@ static int try_chunked(struct rf_reader *r, const char *path,
 		k.raw[b] = dl_calloc((size_t)k.per_block, sizeof(struct rfc_raw));
 	k.rows = dl_malloc((size_t)k.per_block * k.C * (size_t)m->n_channels * sizeof(int32_t));
 	for (int t = 0; t <= nt; t++)
-		k.scratch[t] = dl_malloc(k.C * (size_t)m->n_channels * 4);
+		if (rfc_scratch_init(&k.scratch[t], k.C, m->n_channels)) {
+			chunked_free(&k, nt);
+			rfc_close(k.c);
+			return 1;
+		}
 	rc = stream_chunked(r, path, &k, acc, chan, n, first, end, nt, prog, err);
 	chunked_free(&k, nt);
 	rfc_close(k.c);

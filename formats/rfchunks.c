@@ -1,6 +1,7 @@
 /*
  * rfchunks.c - raw chunk reads of /accel/counts and their thread-safe
- * decoding (inflate, unshuffle, little-endian int32); see rfchunks.h.
+ * decoding (inflate with libdeflate, unshuffle, little-endian int32); see
+ * rfchunks.h.
  */
 #include "rfchunks.h"
 #include "../common/dl.h"
@@ -8,7 +9,7 @@
 #include <hdf5.h>
 #include <stdlib.h>
 #include <string.h>
-#include <zlib.h>
+#include <libdeflate.h>
 
 struct rfc {
 	hid_t file, dset;
@@ -100,25 +101,48 @@ int rfc_read(struct rfc *c, int64_t chunk, struct rfc_raw *raw)
 	return 0;
 }
 
+int rfc_scratch_init(struct rfc_scratch *s, size_t chunk_rows, int channels)
+{
+	s->size = chunk_rows * (size_t)channels * 4;
+	s->buf = malloc(s->size ? s->size : 1);
+	s->inflater = libdeflate_alloc_decompressor();
+	if (!s->buf || !s->inflater) {
+		rfc_scratch_release(s);
+		return -1;
+	}
+	return 0;
+}
+
+void rfc_scratch_release(struct rfc_scratch *s)
+{
+	free(s->buf);
+	if (s->inflater)
+		libdeflate_free_decompressor(s->inflater);
+	s->buf = NULL;
+	s->inflater = NULL;
+}
+
 int rfc_decode(const struct rfc *c, const struct rfc_raw *raw,
-	       int32_t *rows, unsigned char *scratch)
+	       int32_t *rows, struct rfc_scratch *scratch)
 {
 	return rfc_decode_layout(&c->l, raw, rows, scratch);
 }
 
 int rfc_decode_layout(const struct rfc_layout *l, const struct rfc_raw *raw,
-		      int32_t *rows, unsigned char *scratch)
+		      int32_t *rows, struct rfc_scratch *scratch)
 {
-	size_t nv = l->chunk_rows * (size_t)l->channels, nb = nv * 4;
+	size_t nv = l->chunk_rows * (size_t)l->channels, nb = nv * 4, out = 0;
 	const unsigned char *bytes = raw->buf;
-	uLongf out = (uLongf)nb;
 	bool inflate_it = !(raw->filter_mask & (1u << l->deflate_index));
 	bool unshuffle = l->shuffle && !(raw->filter_mask & 1u);
 
 	if (inflate_it) {
-		if (uncompress(scratch, &out, bytes, (uLong)raw->size) != Z_OK || out != nb)
+		if (nb > scratch->size ||
+		    libdeflate_zlib_decompress(scratch->inflater, bytes, raw->size,
+					       scratch->buf, nb, &out) != LIBDEFLATE_SUCCESS ||
+		    out != nb)
 			return -1;
-		bytes = scratch;
+		bytes = scratch->buf;
 	} else if (raw->size != nb) {
 		return -1;
 	}

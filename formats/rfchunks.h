@@ -7,10 +7,13 @@
  * work of a spectrum.  The run-file schema (formats/runfile.md) stores
  * /accel/counts as int32 in chunks of (rows_per_chunk, n_channels) with the
  * shuffle and deflate filters; rfc_read() fetches a chunk's stored bytes
- * (H5Dread_chunk, cheap) on the HDF5 thread and rfc_decode() - pure zlib
- * and byte shuffling, safe in any thread - turns them into rows.
+ * (H5Dread_chunk, cheap) on the HDF5 thread and rfc_decode() - inflating
+ * (libdeflate, zlib format, Adler-32 checked) and byte shuffling, safe in
+ * any thread with its own scratch - turns them into rows.
  *
- *     rfc_open -> { rfc_read (HDF5 thread) ; rfc_decode (any thread) } -> rfc_close
+ *     rfc_open -> rfc_scratch_init (one per thread)
+ *              -> { rfc_read (HDF5 thread) ; rfc_decode (any thread) }
+ *              -> rfc_scratch_release, rfc_close
  *
  * rfc_open() returns NULL when the file's layout is anything else (other
  * filters, chunk shape, type); callers then use rf_read_counts().
@@ -42,11 +45,24 @@ struct rfc_raw {
 };
 int rfc_read(struct rfc *c, int64_t chunk, struct rfc_raw *raw);
 
+/* What one decoding thread needs: an output buffer of one chunk and an
+ * inflater. */
+struct rfc_scratch {
+	unsigned char *buf;
+	size_t size;
+	struct libdeflate_decompressor *inflater;
+};
+
+/* Prepares a scratch for chunks of chunk_rows x channels int32.  Returns
+ * 0 / -1 (out of memory).  rfc_scratch_release accepts a zeroed one. */
+int rfc_scratch_init(struct rfc_scratch *s, size_t chunk_rows, int channels);
+void rfc_scratch_release(struct rfc_scratch *s);
+
 /* Decodes a chunk into rows[rfc_chunk_rows][channels] (host int32).
- * `scratch` must hold chunk_rows * channels * 4 bytes.  Thread-safe.
- * Returns 0 / -1 for corrupt data. */
+ * Thread-safe with a scratch per thread.  Returns 0 / -1 for corrupt
+ * data. */
 int rfc_decode(const struct rfc *c, const struct rfc_raw *raw,
-	       int32_t *rows, unsigned char *scratch);
+	       int32_t *rows, struct rfc_scratch *scratch);
 
 /* The layout rfc_decode() assumes, for decoding without a file (tests,
  * fuzzing): chunk shape, and whether shuffle precedes deflate. */
@@ -59,6 +75,6 @@ struct rfc_layout {
 
 /* rfc_decode() for an explicit layout.  Thread-safe.  Returns 0 / -1. */
 int rfc_decode_layout(const struct rfc_layout *l, const struct rfc_raw *raw,
-		      int32_t *rows, unsigned char *scratch);
+		      int32_t *rows, struct rfc_scratch *scratch);
 
 #endif

@@ -15,7 +15,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	struct rfc_layout l = { 16, 3, true, 1 };
 	struct rfc_raw raw;
 	int32_t rows[16 * 3 + 1];
-	unsigned char scratch[16 * 3 * 4];
+	struct rfc_scratch scratch;
 
 	if (size < 1)
 		return 0;
@@ -27,7 +27,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	raw.size = size - 1;
 	raw.buf = malloc(size);
 	memcpy(raw.buf, data + 1, size - 1);
-	rfc_decode_layout(&l, &raw, rows, scratch);
+	if (rfc_scratch_init(&scratch, l.chunk_rows, l.channels) == 0)
+		rfc_decode_layout(&l, &raw, rows, &scratch);
+	rfc_scratch_release(&scratch);
 	free(raw.buf);
 	return 0;
 }
