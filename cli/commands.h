@@ -17,6 +17,8 @@ DECLARE_CMD(accuracy);
 DECLARE_CMD(synth);
 DECLARE_CMD(info);
 DECLARE_CMD(validate);
+DECLARE_CMD(spectrum);
+DECLARE_CMD(peaks);
 DECLARE_CMD(acquire);
 
 #endif

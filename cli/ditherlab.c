@@ -31,6 +31,8 @@ static const struct cmd commands[] = {
 	{ "info", cmd_info, "summarise a run file", cmd_info_usage },
 	{ "validate", cmd_validate, "check run files against the schema", cmd_validate_usage },
 	{ "model", cmd_model, "IMU dynamic model: modes, FRFs, decoupling optimizer, simulated runs", cmd_model_usage },
+	{ "spectrum", cmd_spectrum, "Welch spectra of a run (HDF5, CSV, UFF 58)", cmd_spectrum_usage },
+	{ "peaks", cmd_peaks, "coupled-vibration peak tables (the paper's Table 9)", cmd_peaks_usage },
 };
 
 #define NCOMMANDS (sizeof(commands) / sizeof(commands[0]))
