@@ -37,6 +37,8 @@ const char cmd_model_usage[] =
 	"                          (m/s^2 per N m), dB and phase\n"
 	"      --fmin F --fmax F --step F   sweep in Hz (default 0:800:0.5, 1601 lines)\n"
 	"      --format csv|json  -o FILE   (default csv on stdout)\n"
+	"      --uff FILE [--uff-binary]    also every FRF (complex) as UFF dataset 58\n"
+	"                          (function type 4), ASCII or binary 58b\n"
 	"  peaks IMU [IMU2 ...]    Table 4: coupled peaks in dB at the in-system\n"
 	"                          dither resonances, and the change from the first\n"
 	"      --format text|json -o FILE   (default text on stdout)\n"
@@ -78,7 +80,7 @@ struct model_args {
 enum {
 	O_PAPER = 1000, O_FORCE, O_QUIET, O_FMIN, O_FMAX, O_STEP, O_FORMAT,
 	O_FREE, O_BOUNDS, O_ALG, O_MAXG, O_MAXL, O_B1, O_B2, O_SEED,
-	O_CHANNELS, O_AMP, O_TORQUE, O_DURATION, O_NOISE, O_SCEN,
+	O_CHANNELS, O_AMP, O_TORQUE, O_DURATION, O_NOISE, O_SCEN, O_UFF, O_UFFB,
 };
 
 static const struct option common_opts[] = {
@@ -383,8 +385,12 @@ static int sub_frf(struct model_args *a, int argc, char **argv)
 		{ "fmax", required_argument, NULL, O_FMAX },
 		{ "step", required_argument, NULL, O_STEP },
 		{ "format", required_argument, NULL, O_FORMAT },
+		{ "uff", required_argument, NULL, O_UFF },
+		{ "uff-binary", no_argument, NULL, O_UFFB },
 	};
 	struct option opts[12];
+	const char *uff = NULL;
+	bool uff_binary = false;
 	struct sweep s = { 0, 800, 0.5, 0, false };
 	struct imu_desc d;
 	struct imodel *m;
@@ -393,11 +399,13 @@ static int sub_frf(struct model_args *a, int argc, char **argv)
 	FILE *f;
 	int c, nr;
 
-	make_opts(opts, own, 4);
+	make_opts(opts, own, 6);
 	while ((c = getopt_long(argc, argv, "o:", opts, NULL)) != -1) {
 		if (common_opt(a, c))
 			continue;
 		switch (c) {
+		case O_UFF: uff = optarg; break;
+		case O_UFFB: uff_binary = true; break;
 		case O_FMIN: s.fmin = cli_double(SUB, "--fmin", optarg); break;
 		case O_FMAX: s.fmax = cli_double(SUB, "--fmax", optarg); break;
 		case O_STEP: s.step = cli_double(SUB, "--step", optarg); break;
@@ -412,6 +420,8 @@ static int sub_frf(struct model_args *a, int argc, char **argv)
 	}
 	if (optind != argc - 1)
 		usage_error(SUB, "frf needs one IMU file");
+	if (uff_binary && !uff)
+		usage_error(SUB, "--uff-binary needs --uff FILE");
 	if (!(s.fmin >= 0 && s.fmax >= s.fmin && s.step > 0))
 		usage_error(SUB, "need 0 <= --fmin <= --fmax and --step > 0");
 	s.n = (int)floor((s.fmax - s.fmin) / s.step + 1e-9) + 1;
@@ -424,6 +434,12 @@ static int sub_frf(struct model_args *a, int argc, char **argv)
 		usage_error(SUB, "%d lines x %d excitations x %d responses is more than 2e7 values; "
 			    "use a larger --step or a narrower band", s.n, d.n_gyros, nr);
 	H = run_sweep(&d, m, &s, a->quiet);
+	if (uff) {
+		struct dl_err err = DL_ERR_INIT;
+		if (imr_write_uff(uff, m, &d, s.fmin, s.step, s.n, H, uff_binary, a->force,
+				  cli_command_line(), &err))
+			die_err(&err);
+	}
 	f = open_out(&of, a);
 	if (s.json)
 		write_json(f, &d, m, &s, H, nr);

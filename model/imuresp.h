@@ -19,6 +19,7 @@
 #define DL_IMURESP_H
 
 #include <complex.h>
+#include <stdbool.h>
 #include "imumodel.h"
 
 #define IMR_TABLE2 6
@@ -66,6 +67,16 @@ double complex *imr_sweep(const struct imodel *m, const struct imu_desc *d,
 
 /* Short name of response r of a sweep: "tx".."rz", "acc1x" ... */
 void imr_response_name(const struct imu_desc *d, int r, char *buf, size_t n);
+
+/*
+ * Writes a sweep from imr_sweep as UFF dataset 58 functions (FRF,
+ * complex), one per excitation and response (node/direction scheme in
+ * model/imuresp-uff.c), ASCII or binary 58b, through formats/uff.h;
+ * `command` goes into ID line 4.  Returns 0 / on error a DL_E* code.
+ */
+int imr_write_uff(const char *path, const struct imodel *m, const struct imu_desc *d,
+		  double fmin_Hz, double step_Hz, int n, const double complex *H,
+		  bool binary, bool force, const char *command, struct dl_err *err);
 
 /* 20 log10 |z|, -400 for 0. */
 double imr_db(double complex z);
