@@ -585,29 +585,52 @@ static int iso_on_line(const struct imu_desc *d, int line)
 	return -1;
 }
 
+FILE *imu_text_begin(struct outfile *of, const char *path, const char *header,
+		     bool force, struct dl_err *err)
+{
+	FILE *f;
+
+	if (outfile_begin(of, path, force, err))
+		return NULL;
+	f = fopen(of->tmp_path, "w");
+	if (!f) {
+		outfile_abort(of);
+		dl_fail(err, DL_EIO, "%s: cannot create: %s", of->tmp_path, strerror(errno));
+		return NULL;
+	}
+	for (const char *h = header; h && *h;) {
+		size_t l = strcspn(h, "\n");
+		fprintf(f, "; %.*s\n", (int)l, h);
+		h += l + (h[l] == '\n');
+	}
+	return f;
+}
+
+int imu_text_end(FILE *f, struct outfile *of, struct dl_err *err)
+{
+	if (fflush(f) || ferror(f)) {
+		fclose(f);
+		outfile_abort(of);
+		return dl_fail(err, DL_EIO, "%s: write error", of->tmp_path);
+	}
+	if (fclose(f)) {
+		outfile_abort(of);
+		return dl_fail(err, DL_EIO, "%s: write error", of->tmp_path);
+	}
+	return outfile_commit(of, err);
+}
+
 int imu_write(const struct imu_desc *d, const struct imu_desc *orig,
 	      const char *path, const char *header, bool force,
 	      struct dl_err *err)
 {
 	struct outfile of;
-	FILE *f;
-	int rc, line = 1;
+	FILE *f = imu_text_begin(&of, path, header, force, err);
+	int line = 1;
 	const char *p = d->text ? d->text : "";
 
-	rc = outfile_begin(&of, path, force, err);
-	if (rc)
-		return rc;
-	f = fopen(of.tmp_path, "w");
-	if (!f) {
-		outfile_abort(&of);
-		return dl_fail(err, DL_EIO, "%s: cannot create: %s", of.tmp_path, strerror(errno));
-	}
-	for (const char *h = header; h && *h;) {
-		const char *e = strchr(h, '\n');
-		size_t l = e ? (size_t)(e - h) : strlen(h);
-		fprintf(f, "; %.*s\n", (int)l, h);
-		h += l + (e ? 1 : 0);
-	}
+	if (!f)
+		return err->code ? err->code : DL_EIO;
 	while (*p) {
 		const char *e = strchr(p, '\n');
 		size_t l = e ? (size_t)(e - p) : strlen(p);
@@ -630,11 +653,5 @@ int imu_write(const struct imu_desc *d, const struct imu_desc *orig,
 		p += l + (e ? 1 : 0);
 		line++;
 	}
-	if (fflush(f) || ferror(f)) {
-		fclose(f);
-		outfile_abort(&of);
-		return dl_fail(err, DL_EIO, "%s: write error", of.tmp_path);
-	}
-	fclose(f);
-	return outfile_commit(&of, err);
+	return imu_text_end(f, &of, err);
 }

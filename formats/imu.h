@@ -14,7 +14,9 @@
 #define DL_IMU_H
 
 #include <stdbool.h>
+#include <stdio.h>
 #include "../common/dl.h"
+#include "../common/outfile.h"
 
 #define IMU_MAX_ISOLATORS 32
 #define IMU_MAX_GYROS 8
@@ -100,6 +102,19 @@ void imu_release(struct imu_desc *d);
 int imu_write(const struct imu_desc *d, const struct imu_desc *orig,
 	      const char *path, const char *header, bool force,
 	      struct dl_err *err);
+
+/*
+ * Starts an INI-style text output (an IMU file, a synth scenario): the
+ * temporary file of `of` for `path`, opened, with `header` written as
+ * "; " comment lines.  Returns the stream / NULL with detail in err.
+ * Finish with imu_text_end, which closes, and commits or aborts.
+ */
+FILE *imu_text_begin(struct outfile *of, const char *path, const char *header,
+		     bool force, struct dl_err *err);
+
+/* Closes f and renames the file into place, or removes it if a write
+ * failed.  Returns 0 / on error DL_EIO. */
+int imu_text_end(FILE *f, struct outfile *of, struct dl_err *err);
 
 /* Index of the isolator named `name` ("1", "front-left"), or -1. */
 int imu_find_isolator(const struct imu_desc *d, const char *name);

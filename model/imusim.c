@@ -2,9 +2,7 @@
  * imusim.c - model-predicted accelerations as synth tones (model/imusim.h).
  */
 #include "imusim.h"
-#include "../common/outfile.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -101,31 +99,14 @@ int imsim_write_scenario(const struct synth_scenario *sc, const struct chantab *
 			 struct dl_err *err)
 {
 	struct outfile of;
-	FILE *f;
-	int rc = outfile_begin(&of, path, force, err);
+	FILE *f = imu_text_begin(&of, path, header, force, err);
 
-	if (rc)
-		return rc;
-	f = fopen(of.tmp_path, "w");
-	if (!f) {
-		outfile_abort(&of);
-		return dl_fail(err, DL_EIO, "%s: cannot create: %s", of.tmp_path, strerror(errno));
-	}
-	for (const char *h = header; h && *h;) {
-		size_t l = strcspn(h, "\n");
-		fprintf(f, "; %.*s\n", (int)l, h);
-		h += l + (h[l] == '\n');
-	}
+	if (!f)
+		return err->code ? err->code : DL_EIO;
 	fprintf(f, "\n[run]\nduration_s = %.9g\nseed = %llu\nnoise_rms = %.9g\n",
 		sc->duration_s, (unsigned long long)sc->seed, sc->noise_rms);
 	if (sc->sample_rate_Hz > 0)
 		fprintf(f, "sample_rate_Hz = %.9g\n", sc->sample_rate_Hz);
 	write_tones(f, sc, t);
-	if (fflush(f) || ferror(f)) {
-		fclose(f);
-		outfile_abort(&of);
-		return dl_fail(err, DL_EIO, "%s: write error", of.tmp_path);
-	}
-	fclose(f);
-	return outfile_commit(&of, err);
+	return imu_text_end(f, &of, err);
 }
