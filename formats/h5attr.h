@@ -1,8 +1,7 @@
 /*
  * h5attr.h - small HDF5 attribute helpers for the result-file formats:
  * scalar numeric and fixed-length string attributes, written and read
- * back by name.  (formats/runfile_read.c has private copies of the two
- * readers; they can move here.)
+ * back by name.  Used by the run file and every result file.
  */
 #ifndef DL_H5ATTR_H
 #define DL_H5ATTR_H

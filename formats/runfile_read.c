@@ -8,6 +8,7 @@
  * rf_refresh() picks up what the writer has flushed since.
  */
 #include "runfile_schema.h"
+#include "h5attr.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -30,50 +31,6 @@ struct rf_reader {
 static int h5fail(struct dl_err *err, const char *path, const char *what)
 {
 	return dl_fail(err, DL_EINVAL, "%s: %s", path, what);
-}
-
-/* Reads a string attribute of any fixed or variable length into buf. */
-static int read_attr_string(hid_t loc, const char *name, char *buf, size_t n)
-{
-	hid_t a, t, mt;
-	int rc = -1;
-
-	buf[0] = '\0';
-	if (H5Aexists(loc, name) <= 0)
-		return -1;
-	a = H5Aopen(loc, name, H5P_DEFAULT);
-	if (a < 0)
-		return -1;
-	t = H5Aget_type(a);
-	if (H5Tget_class(t) == H5T_STRING && !H5Tis_variable_str(t)) {
-		size_t sz = H5Tget_size(t);
-		char *tmp = dl_calloc(sz + 1, 1);
-		mt = rfs_string_type(sz + 1);
-		if (H5Aread(a, mt, tmp) >= 0) {
-			dl_strlcpy(buf, tmp, n);
-			rc = 0;
-		}
-		H5Tclose(mt);
-		free(tmp);
-	}
-	H5Tclose(t);
-	H5Aclose(a);
-	return rc;
-}
-
-static int read_attr(hid_t loc, const char *name, hid_t mtype, void *out)
-{
-	hid_t a;
-	herr_t rc;
-
-	if (H5Aexists(loc, name) <= 0)
-		return -1;
-	a = H5Aopen(loc, name, H5P_DEFAULT);
-	if (a < 0)
-		return -1;
-	rc = H5Aread(a, mtype, out);
-	H5Aclose(a);
-	return rc < 0 ? -1 : 0;
 }
 
 /* Number of rows (first dimension) of a dataset, or -1. */
@@ -200,15 +157,15 @@ static void load_run_info(struct rf_reader *r)
 	ri->temperature_C = NAN;
 	if (g < 0)
 		return;
-	read_attr_string(g, "imu_serial", ri->imu_serial, sizeof(ri->imu_serial));
-	read_attr_string(g, "label", ri->label, sizeof(ri->label));
-	read_attr_string(g, "operator", ri->operator_name, sizeof(ri->operator_name));
-	read_attr_string(g, "test_number", ri->test_number, sizeof(ri->test_number));
-	read_attr_string(g, "location", ri->location, sizeof(ri->location));
-	read_attr_string(g, "description", ri->description, sizeof(ri->description));
-	read_attr(g, "temperature_C", H5T_NATIVE_DOUBLE, &ri->temperature_C);
-	read_attr(g, "start_time_unix_ns", H5T_NATIVE_INT64, &ri->start_unix_ns);
-	read_attr_string(g, "start_time_utc", r->meta.start_iso, sizeof(r->meta.start_iso));
+	h5a_read_str(g, "imu_serial", ri->imu_serial, sizeof(ri->imu_serial));
+	h5a_read_str(g, "label", ri->label, sizeof(ri->label));
+	h5a_read_str(g, "operator", ri->operator_name, sizeof(ri->operator_name));
+	h5a_read_str(g, "test_number", ri->test_number, sizeof(ri->test_number));
+	h5a_read_str(g, "location", ri->location, sizeof(ri->location));
+	h5a_read_str(g, "description", ri->description, sizeof(ri->description));
+	h5a_read(g, "temperature_C", H5T_NATIVE_DOUBLE, &ri->temperature_C);
+	h5a_read(g, "start_time_unix_ns", H5T_NATIVE_INT64, &ri->start_unix_ns);
+	h5a_read_str(g, "start_time_utc", r->meta.start_iso, sizeof(r->meta.start_iso));
 	H5Gclose(g);
 }
 
@@ -217,10 +174,10 @@ static void load_provenance(struct rf_reader *r)
 	hid_t g = H5Gopen2(r->file, RFP_PROV, H5P_DEFAULT);
 	if (g < 0)
 		return;
-	read_attr_string(g, "source_kind", r->meta.source_kind, sizeof(r->meta.source_kind));
-	read_attr_string(g, "source_file", r->meta.source_file, sizeof(r->meta.source_file));
-	read_attr_string(g, "source_sha256", r->meta.source_sha256, sizeof(r->meta.source_sha256));
-	read_attr_string(g, "command_line", r->meta.command_line, sizeof(r->meta.command_line));
+	h5a_read_str(g, "source_kind", r->meta.source_kind, sizeof(r->meta.source_kind));
+	h5a_read_str(g, "source_file", r->meta.source_file, sizeof(r->meta.source_file));
+	h5a_read_str(g, "source_sha256", r->meta.source_sha256, sizeof(r->meta.source_sha256));
+	h5a_read_str(g, "command_line", r->meta.command_line, sizeof(r->meta.command_line));
 	H5Gclose(g);
 }
 
@@ -310,13 +267,13 @@ struct rf_reader *rf_open(const char *path, unsigned flags,
 		goto fail;
 	}
 	root = H5Gopen2(r->file, "/", H5P_DEFAULT);
-	if (read_attr_string(root, "format", fmt, sizeof(fmt)) < 0 || strcmp(fmt, RF_FORMAT_NAME)) {
+	if (h5a_read_str(root, "format", fmt, sizeof(fmt)) < 0 || strcmp(fmt, RF_FORMAT_NAME)) {
 		H5Gclose(root);
 		dl_fail(err, DL_EINVAL, "%s: not a ditherlab run file (root attribute format is not '%s')", path, RF_FORMAT_NAME);
 		goto fail;
 	}
-	read_attr(root, "format_version", H5T_NATIVE_INT32, &ver);
-	read_attr_string(root, "ditherlab_version", r->meta.ditherlab_version, sizeof(r->meta.ditherlab_version));
+	h5a_read(root, "format_version", H5T_NATIVE_INT32, &ver);
+	h5a_read_str(root, "ditherlab_version", r->meta.ditherlab_version, sizeof(r->meta.ditherlab_version));
 	H5Gclose(root);
 	if (ver != RF_FORMAT_VERSION) {
 		dl_fail(err, DL_EINVAL, "%s: run-file format version %d is not supported (this ditherlab reads version %d)", path, ver, RF_FORMAT_VERSION);
@@ -324,7 +281,7 @@ struct rf_reader *rf_open(const char *path, unsigned flags,
 	}
 	r->meta.format_version = ver;
 	g = H5Gopen2(r->file, RFP_ACCEL, H5P_DEFAULT);
-	if (g < 0 || read_attr(g, "sample_rate_Hz", H5T_NATIVE_DOUBLE, &r->meta.sample_rate_Hz) < 0 ||
+	if (g < 0 || h5a_read(g, "sample_rate_Hz", H5T_NATIVE_DOUBLE, &r->meta.sample_rate_Hz) < 0 ||
 	    !(r->meta.sample_rate_Hz > 0)) {
 		if (g >= 0)
 			H5Gclose(g);
@@ -335,7 +292,7 @@ struct rf_reader *rf_open(const char *path, unsigned flags,
 	g = H5Gopen2(r->file, RFP_RLG, H5P_DEFAULT);
 	r->meta.rlg_rate_Hz = 1.0;
 	if (g >= 0) {
-		read_attr(g, "rate_Hz", H5T_NATIVE_DOUBLE, &r->meta.rlg_rate_Hz);
+		h5a_read(g, "rate_Hz", H5T_NATIVE_DOUBLE, &r->meta.rlg_rate_Hz);
 		H5Gclose(g);
 	}
 	if (load_channels(r, err) < 0 || load_conversion(r, err) < 0)

@@ -2,6 +2,7 @@
  * runfile_schema.c - the HDF5 compound types of run-file schema v1.
  */
 #include "runfile_schema.h"
+#include "h5attr.h"
 
 #include <stdio.h>
 
@@ -15,18 +16,9 @@ const char *const rf_frame_cause_names[RF_FRAMES_NCAUSES] = {
 	[RF_FRAMES_DROPPED] = "dropped",
 };
 
-hid_t rfs_string_type(size_t size)
-{
-	hid_t t = H5Tcopy(H5T_C_S1);
-	H5Tset_size(t, size);
-	H5Tset_strpad(t, H5T_STR_NULLTERM);
-	H5Tset_cset(t, H5T_CSET_ASCII);
-	return t;
-}
-
 static void add_string(hid_t t, const char *name, size_t off, size_t size)
 {
-	hid_t s = rfs_string_type(size);
+	hid_t s = h5a_string_type(size);
 	H5Tinsert(t, name, off, s);
 	H5Tclose(s);
 }

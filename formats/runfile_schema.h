@@ -95,8 +95,6 @@ hid_t rfs_reject_type(void);
 hid_t rfs_frames_type(void);
 hid_t rfs_complete_type(void);
 hid_t rfs_status_type(void);
-/* A fixed-length NUL-terminated ASCII string type of `size` bytes. */
-hid_t rfs_string_type(size_t size);
 
 /* Silence the HDF5 error stack printer once per process: failures reach
  * the user through struct dl_err instead. */

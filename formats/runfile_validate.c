@@ -9,6 +9,7 @@
  * every missing sample is accounted for by a gap record.
  */
 #include "runfile_schema.h"
+#include "h5attr.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -115,54 +116,20 @@ static void check_members(struct vstate *v, hid_t d, const char *path,
 	H5Tclose(t);
 }
 
-static bool read_int_attr(hid_t loc, const char *name, hid_t type, void *out)
-{
-	hid_t a;
-	herr_t rc;
-	if (H5Aexists(loc, name) <= 0 || (a = H5Aopen(loc, name, H5P_DEFAULT)) < 0)
-		return false;
-	rc = H5Aread(a, type, out);
-	H5Aclose(a);
-	return rc >= 0;
-}
-
-static bool read_string_attr(hid_t loc, const char *name, char *buf, size_t n)
-{
-	hid_t a, t, mt;
-	bool ok = false;
-
-	buf[0] = '\0';
-	if (H5Aexists(loc, name) <= 0 || (a = H5Aopen(loc, name, H5P_DEFAULT)) < 0)
-		return false;
-	t = H5Aget_type(a);
-	if (H5Tget_class(t) == H5T_STRING && !H5Tis_variable_str(t)) {
-		size_t sz = H5Tget_size(t);
-		char *tmp = dl_calloc(sz + 1, 1);
-		mt = rfs_string_type(sz + 1);
-		ok = H5Aread(a, mt, tmp) >= 0;
-		dl_strlcpy(buf, tmp, n);
-		H5Tclose(mt);
-		free(tmp);
-	}
-	H5Tclose(t);
-	H5Aclose(a);
-	return ok;
-}
-
 static void check_root(struct vstate *v)
 {
 	char fmt[64], ver[64];
 	int32_t version = 0;
 
-	if (!read_string_attr(v->file, "format", fmt, sizeof(fmt)))
+	if (h5a_read_str(v->file, "format", fmt, sizeof(fmt)))
 		problem(v, "/: attribute 'format' is missing or not a fixed-length string");
 	else if (strcmp(fmt, RF_FORMAT_NAME))
 		problem(v, "/: attribute 'format' is '%s', expected '%s'", fmt, RF_FORMAT_NAME);
-	if (!read_int_attr(v->file, "format_version", H5T_NATIVE_INT32, &version))
+	if (h5a_read(v->file, "format_version", H5T_NATIVE_INT32, &version))
 		problem(v, "/: attribute 'format_version' is missing");
 	else if (version != RF_FORMAT_VERSION)
 		problem(v, "/: format_version is %d, this validator checks version %d", version, RF_FORMAT_VERSION);
-	if (!read_string_attr(v->file, "ditherlab_version", ver, sizeof(ver)))
+	if (h5a_read_str(v->file, "ditherlab_version", ver, sizeof(ver)))
 		problem(v, "/: attribute 'ditherlab_version' is missing");
 	static const char *const groups[] = { RFP_RUN, RFP_ACCEL, RFP_RLG, RFP_QUALITY, RFP_PROV, NULL };
 	for (int i = 0; groups[i]; i++)
@@ -178,22 +145,22 @@ static void check_group_attrs(struct vstate *v)
 
 	if (H5Lexists(v->file, RFP_ACCEL, H5P_DEFAULT) > 0 &&
 	    (g = H5Gopen2(v->file, RFP_ACCEL, H5P_DEFAULT)) >= 0) {
-		if (!read_int_attr(g, "sample_rate_Hz", H5T_NATIVE_DOUBLE, &rate))
+		if (h5a_read(g, "sample_rate_Hz", H5T_NATIVE_DOUBLE, &rate))
 			problem(v, "/accel: attribute 'sample_rate_Hz' is missing");
 		else if (!(rate > 0) || !isfinite(rate))
 			problem(v, "/accel: sample_rate_Hz is %g, must be positive", rate);
-		if (!read_int_attr(g, "n_channels", H5T_NATIVE_INT32, &n))
+		if (h5a_read(g, "n_channels", H5T_NATIVE_INT32, &n))
 			problem(v, "/accel: attribute 'n_channels' is missing");
 		v->n_channels = n;
 		H5Gclose(g);
 	}
 	if (H5Lexists(v->file, RFP_RLG, H5P_DEFAULT) > 0 &&
 	    (g = H5Gopen2(v->file, RFP_RLG, H5P_DEFAULT)) >= 0) {
-		if (!read_int_attr(g, "rate_Hz", H5T_NATIVE_DOUBLE, &rate))
+		if (h5a_read(g, "rate_Hz", H5T_NATIVE_DOUBLE, &rate))
 			problem(v, "/rlg: attribute 'rate_Hz' is missing");
 		else if (!(rate > 0))
 			problem(v, "/rlg: rate_Hz is %g, must be positive", rate);
-		if (!read_int_attr(g, "n_gyros", H5T_NATIVE_INT32, &n))
+		if (h5a_read(g, "n_gyros", H5T_NATIVE_INT32, &n))
 			problem(v, "/rlg: attribute 'n_gyros' is missing");
 		v->n_gyros = n;
 		H5Gclose(g);

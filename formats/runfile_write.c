@@ -15,6 +15,7 @@
 #include "runfile_schema.h"
 #include "../common/outfile.h"
 #include "chunkpack.h"
+#include "h5attr.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -64,43 +65,12 @@ static int h5fail(struct dl_err *err, const char *path, const char *what)
 
 static int attr_string(hid_t loc, const char *name, const char *value)
 {
-	const char *v = value ? value : "";
-	hid_t t = rfs_string_type(strlen(v) + 1);
-	hid_t sp = H5Screate(H5S_SCALAR);
-	hid_t a = H5Acreate2(loc, name, t, sp, H5P_DEFAULT, H5P_DEFAULT);
-	herr_t rc = a < 0 ? -1 : H5Awrite(a, t, v);
-	if (a >= 0)
-		H5Aclose(a);
-	H5Sclose(sp);
-	H5Tclose(t);
-	return rc < 0 ? -1 : 0;
-}
-
-static int attr_scalar(hid_t loc, const char *name, hid_t type,
-		       const void *value)
-{
-	hid_t sp = H5Screate(H5S_SCALAR);
-	hid_t a = H5Acreate2(loc, name, type, sp, H5P_DEFAULT, H5P_DEFAULT);
-	herr_t rc = a < 0 ? -1 : H5Awrite(a, type, value);
-	if (a >= 0)
-		H5Aclose(a);
-	H5Sclose(sp);
-	return rc < 0 ? -1 : 0;
-}
-
-static int attr_double(hid_t loc, const char *name, double v)
-{
-	return attr_scalar(loc, name, H5T_NATIVE_DOUBLE, &v);
-}
-
-static int attr_int64(hid_t loc, const char *name, int64_t v)
-{
-	return attr_scalar(loc, name, H5T_NATIVE_INT64, &v);
+	return h5a_write_str(loc, name, value ? value : "");
 }
 
 static int attr_int32(hid_t loc, const char *name, int32_t v)
 {
-	return attr_scalar(loc, name, H5T_NATIVE_INT32, &v);
+	return h5a_write(loc, name, H5T_NATIVE_INT32, &v);
 }
 
 /* A growable chunked dataset, rank 1 or 2 (second dim fixed). */
@@ -184,9 +154,9 @@ static int write_run_group(hid_t file, const struct rf_run_info *info)
 	rc |= attr_string(g, "test_number", info->test_number);
 	rc |= attr_string(g, "location", info->location);
 	rc |= attr_string(g, "description", info->description);
-	rc |= attr_double(g, "temperature_C", info->temperature_C);
+	rc |= h5a_write_f64(g, "temperature_C", info->temperature_C);
 	rc |= attr_string(g, "start_time_utc", iso);
-	rc |= attr_int64(g, "start_time_unix_ns", info->start_unix_ns);
+	rc |= h5a_write_i64(g, "start_time_unix_ns", info->start_unix_ns);
 	H5Gclose(g);
 	return rc;
 }
@@ -214,7 +184,7 @@ static int write_provenance(hid_t file, const struct rf_provenance *prov)
 	H5Gclose(g);
 	/* The configuration text can be long: a scalar string dataset. */
 	cfg = prov->config_text ? prov->config_text : "";
-	t = rfs_string_type(strlen(cfg) + 1);
+	t = h5a_string_type(strlen(cfg) + 1);
 	d = create_fixed(file, RFP_CONFIG, t, 0, NULL, cfg);
 	H5Tclose(t);
 	if (d < 0)
@@ -287,7 +257,7 @@ static int create_groups(struct rf_writer *w, const struct chantab *t)
 	g = H5Gcreate2(w->file, RFP_ACCEL, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
 	if (g < 0)
 		return -1;
-	rc |= attr_double(g, "sample_rate_Hz", t->sample_rate_Hz);
+	rc |= h5a_write_f64(g, "sample_rate_Hz", t->sample_rate_Hz);
 	rc |= attr_int32(g, "n_channels", t->n_channels);
 	rc |= attr_int32(g, "missing_value", missing);
 	rc |= attr_string(g, "unit", "m/s^2");
@@ -295,7 +265,7 @@ static int create_groups(struct rf_writer *w, const struct chantab *t)
 	g = H5Gcreate2(w->file, RFP_RLG, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
 	if (g < 0)
 		return -1;
-	rc |= attr_double(g, "rate_Hz", t->rlg_rate_Hz);
+	rc |= h5a_write_f64(g, "rate_Hz", t->rlg_rate_Hz);
 	rc |= attr_int32(g, "n_gyros", t->n_gyros);
 	rc |= attr_string(g, "unit", "counts per interval; x scale_arcsec_per_count / interval = deg/h");
 	H5Gclose(g);
