@@ -3,6 +3,7 @@
  * and rounded as the paper's Table 9 (see peaks.h).
  */
 #include "peaks.h"
+#include "../common/json.h"
 
 #include <math.h>
 #include <string.h>
@@ -155,20 +156,6 @@ static void write_csv(FILE *f, const struct pk_table *t, const char *prov)
 		}
 }
 
-static void json_str(FILE *f, const char *s)
-{
-	fputc('"', f);
-	for (; *s; s++) {
-		if (*s == '"' || *s == '\\')
-			fprintf(f, "\\%c", *s);
-		else if ((unsigned char)*s < 0x20)
-			fprintf(f, "\\u%04x", *s);
-		else
-			fputc(*s, f);
-	}
-	fputc('"', f);
-}
-
 static void json_est(FILE *f, const char *key, const struct pk_estimate *e)
 {
 	fprintf(f, "\"%s\": {\"frequency_Hz\": %.6f, \"amplitude_m_s2\": %.9g, \"rms_m_s2\": %.9g}",
@@ -178,12 +165,12 @@ static void json_est(FILE *f, const char *key, const struct pk_estimate *e)
 static void write_json(FILE *f, const struct pk_table *t, const char *prov)
 {
 	fputs("{\n  \"provenance\": ", f);
-	json_str(f, prov ? prov : "");
+	dl_json_string(f, prov ? prov : "");
 	fputs(",\n  \"before_file\": ", f);
-	json_str(f, t->before_file);
+	dl_json_string(f, t->before_file);
 	if (t->compare) {
 		fputs(",\n  \"after_file\": ", f);
-		json_str(f, t->after_file);
+		dl_json_string(f, t->after_file);
 	}
 	fprintf(f, ",\n  \"window\": \"%s\", \"resolution_Hz\": %g, \"search_Hz\": %g, \"min_averages\": %lld,\n  \"rows\": [\n",
 		t->window, t->resolution_Hz, t->search_Hz, (long long)t->min_averages);

@@ -2,6 +2,7 @@
  * restab.c - result tables in Markdown, CSV and JSON.  See restab.h.
  */
 #include "restab.h"
+#include "../common/json.h"
 #include "../common/dl.h"
 
 #include <ctype.h>
@@ -162,22 +163,6 @@ static void print_csv(FILE *f, const struct restab *t)
 	}
 }
 
-static void json_string(FILE *f, const char *s)
-{
-	fputc('"', f);
-	for (; *s; s++) {
-		unsigned char c = (unsigned char)*s;
-
-		if (c == '"' || c == '\\')
-			fprintf(f, "\\%c", c);
-		else if (c < 0x20)
-			fprintf(f, "\\u%04x", c);
-		else
-			fputc(c, f);
-	}
-	fputc('"', f);
-}
-
 /* true if s is a number in JSON's grammar: -?digits[.digits][(e|E)[+-]digits] */
 static bool json_number(const char *s)
 {
@@ -214,24 +199,24 @@ static void json_value(FILE *f, const char *s)
 	else if (json_number(s))
 		fputs(s, f);
 	else
-		json_string(f, s);
+		dl_json_string(f, s);
 }
 
 static void print_json_table(FILE *f, const struct restab *t)
 {
 	fputs("{\"title\": ", f);
-	json_string(f, t->title);
+	dl_json_string(f, t->title);
 	fputs(", \"columns\": [", f);
 	for (int i = 0; i < t->ncol; i++) {
 		fputs(i ? ", " : "", f);
-		json_string(f, t->cols[i]);
+		dl_json_string(f, t->cols[i]);
 	}
 	fputs("], \"rows\": [", f);
 	for (size_t r = 0; r < t->nrow; r++) {
 		fputs(r ? ",\n    {" : "\n    {", f);
 		for (int i = 0; i < t->ncol; i++) {
 			fputs(i ? ", " : "", f);
-			json_string(f, t->cols[i]);
+			dl_json_string(f, t->cols[i]);
 			fputs(": ", f);
 			json_value(f, t->cells[r * t->ncol + i]);
 		}
@@ -240,7 +225,7 @@ static void print_json_table(FILE *f, const struct restab *t)
 	fputs("], \"notes\": [", f);
 	for (int i = 0; i < t->nnote; i++) {
 		fputs(i ? ", " : "", f);
-		json_string(f, t->notes[i]);
+		dl_json_string(f, t->notes[i]);
 	}
 	fputs("]}", f);
 }
@@ -250,7 +235,7 @@ int restab_print(FILE *f, enum restab_format fmt, struct restab *const *tabs,
 {
 	if (fmt == RESTAB_JSON) {
 		fprintf(f, "{\"ditherlab_version\": \"%s\", \"command\": ", DITHERLAB_VERSION);
-		json_string(f, command_line ? command_line : "");
+		dl_json_string(f, command_line ? command_line : "");
 		fputs(",\n \"tables\": [", f);
 	}
 	for (int i = 0; i < ntab; i++) {

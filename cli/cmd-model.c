@@ -6,6 +6,7 @@
  * model/imuresp and model/decouple.
  */
 #include "cli.h"
+#include "../common/json.h"
 #include "commands.h"
 #include "../formats/imu.h"
 #include "../model/imumodel.h"
@@ -281,20 +282,6 @@ struct sweep {
 	bool json;
 };
 
-static void json_string(FILE *f, const char *s)
-{
-	fputc('"', f);
-	for (; *s; s++) {
-		if (*s == '"' || *s == '\\')
-			fprintf(f, "\\%c", *s);
-		else if ((unsigned char)*s < 0x20)
-			fprintf(f, "\\u%04x", *s);
-		else
-			fputc(*s, f);
-	}
-	fputc('"', f);
-}
-
 static void sweep_progress(void *user, int done)
 {
 	progress_update(user, (uint64_t)done);
@@ -352,9 +339,9 @@ static void write_json(FILE *f, const struct imu_desc *d, const struct imodel *m
 	char name[64];
 
 	fprintf(f, "{\n  \"provenance\": {\"ditherlab\": \"%s\", \"command\": ", DITHERLAB_VERSION);
-	json_string(f, cli_command_line());
+	dl_json_string(f, cli_command_line());
 	fprintf(f, ", \"imu\": ");
-	json_string(f, d->path);
+	dl_json_string(f, d->path);
 	fprintf(f, ", \"imu_sha256\": \"%s\", \"damping\": \"%s\"},\n", d->sha256,
 		imodel_paper_damping(m) ? "paper" : "per-element");
 	fprintf(f, "  \"f_Hz\": [");
@@ -553,11 +540,11 @@ static void peaks_json(FILE *f, const struct imu_desc *d, const struct imodel *m
 	char name[32];
 
 	fprintf(f, "    {\"imu\": ");
-	json_string(f, d->path);
+	dl_json_string(f, d->path);
 	fprintf(f, ", \"sha256\": \"%s\",\n     \"dither_resonances_Hz\": {", d->sha256);
 	for (int g = 0; g < imodel_ngyros(m); g++) {
 		fprintf(f, "%s", g ? ", " : "");
-		json_string(f, imodel_gyro(m, g)->name);
+		dl_json_string(f, imodel_gyro(m, g)->name);
 		fprintf(f, ": %.6f", fr[g]);
 	}
 	fprintf(f, "},\n     \"coupled_peaks_dB\": {");
@@ -568,7 +555,7 @@ static void peaks_json(FILE *f, const struct imu_desc *d, const struct imodel *m
 	fprintf(f, "},\n     \"direct_peaks_dB\": {");
 	for (int g = 0; g < imodel_ngyros(m); g++) {
 		fprintf(f, "%s", g ? ", " : "");
-		json_string(f, imodel_gyro(m, g)->name);
+		dl_json_string(f, imodel_gyro(m, g)->name);
 		fprintf(f, ": %.4f", pk[g][g]);
 	}
 	fprintf(f, "},\n     \"objective_eq28\": %.12g}%s\n", objective_of(m, d->path), last ? "" : ",");
@@ -613,7 +600,7 @@ static int sub_peaks(struct model_args *a, int argc, char **argv)
 			if (json) {
 				fprintf(f, "{\n  \"provenance\": {\"ditherlab\": \"%s\", \"command\": ",
 					DITHERLAB_VERSION);
-				json_string(f, cli_command_line());
+				dl_json_string(f, cli_command_line());
 				fprintf(f, "},\n  \"damping\": \"%s\",\n  \"unit\": \"dB re 1 rad/(N m), "
 					   "at the in-system dither resonances\",\n  \"files\": [\n",
 					imodel_paper_damping(m) ? "paper" : "per-element");

@@ -974,6 +974,7 @@ static int layout_signal(struct parser *ps, const struct dbc_message *m,
 		s->shift = s->start % 8;
 		s->n_bytes = (s->shift + s->length + 7) / 8;
 	}
+	s->load8 = s->first_byte + 8 <= m->size;
 	return 0;
 }
 
@@ -1230,7 +1231,13 @@ uint64_t dbc_get_raw(const struct dbc_signal *s, const uint8_t *data)
 {
 	if (!s->big_endian && s->n_bytes <= 8) {
 		uint64_t v = 0;
-		memcpy(&v, data + s->first_byte, (size_t)s->n_bytes);
+		/* A fixed 8-byte load is one instruction; the bytes past the
+		 * signal are masked off.  Only where 8 bytes fit in the
+		 * message. */
+		if (s->load8)
+			memcpy(&v, data + s->first_byte, 8);
+		else
+			memcpy(&v, data + s->first_byte, (size_t)s->n_bytes);
 		return le64toh(v) >> s->shift & low_mask(s->length);
 	}
 	return (uint64_t)(load_bytes(s, data) >> s->shift) & low_mask(s->length);

@@ -65,6 +65,7 @@ struct dbc_signal {
 	/* precomputed by the reader */
 	int first_byte, n_bytes; /* payload bytes the signal touches */
 	int shift;             /* right shift after loading those bytes */
+	bool load8;            /* 8 bytes from first_byte lie in the message */
 };
 
 struct dbc_message {

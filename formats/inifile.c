@@ -25,6 +25,7 @@ struct ini_state {
 	void *user;
 	struct dl_err *err;
 	int rc;
+	int fail_line;         /* line of the handler's first failure */
 };
 
 int inifile_bad(struct dl_err *err, const char *name, int line,
@@ -64,19 +65,25 @@ static int handler(void *user, const char *section, const char *key,
 {
 	struct ini_state *st = user;
 
-	st->rc = st->fn(st->user, section, key, value, st->line);
-	return st->rc == 0;
+	int rc = st->fn(st->user, section, key, value, st->line);
+	if (rc && !st->rc) {
+		st->rc = rc;
+		st->fail_line = st->line;
+	}
+	return rc == 0;
 }
 
 int inifile_parse(const char *text, size_t len, const char *name,
 		  inifile_handler fn, void *user, struct dl_err *err)
 {
-	struct ini_state st = { text, len, 0, 0, name, fn, user, err, 0 };
+	struct ini_state st = { text, len, 0, 0, name, fn, user, err, 0, 0 };
 	int line = ini_parse_stream(reader, &st, handler, &st);
 
 	if (line == 0)
 		return 0;
-	if (st.rc)
+	/* inih reports its first error, which may be a syntax error (say a
+	 * section header without ']') before the key our handler refused */
+	if (st.rc && st.fail_line == line)
 		return st.rc;
 	return inifile_bad(err, name, line, "syntax error (expected [section], key = value or ; comment)");
 }

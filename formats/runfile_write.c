@@ -50,6 +50,14 @@ struct rf_writer {
 	char path[4096];
 };
 
+/* The caller's thread is busy producing the data (a capture or an import
+ * parsing its input), so compression gets the other cores, at least one. */
+static int compress_threads(void)
+{
+	long n = sysconf(_SC_NPROCESSORS_ONLN) - 1;
+	return n < 1 ? 1 : n > 4 ? 4 : (int)n;
+}
+
 /* ---- small HDF5 helpers ---- */
 
 static size_t chunk_bytes(const struct rf_writer *w)
@@ -370,7 +378,7 @@ struct rf_writer *rf_create(const char *path, const struct chantab *t,
 	w->chunk_rows = (size_t)llround(t->sample_rate_Hz);
 	if (w->chunk_rows < 256)
 		w->chunk_rows = 256;
-	w->pack = chunkpack_create(chunk_bytes(w), sizeof(int32_t), RF_DEFLATE_LEVEL, 0);
+	w->pack = chunkpack_create(chunk_bytes(w), sizeof(int32_t), RF_DEFLATE_LEVEL, compress_threads());
 	if (!w->pack) {
 		dl_fail(err, DL_EIO, "%s: cannot start compression threads", path);
 		free_writer(w);

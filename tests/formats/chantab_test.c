@@ -87,6 +87,7 @@ TEST(errors_name_the_line)
 	expect_error("[daq]\nsample_rate_Hz = 2048\n[point 1]\nx_sign = 2\n", "t.channels:4: x_sign: '2' must be +1 or -1");
 	expect_error("[daq]\nsample_rate_Hz = 2048\n[point 99]\nserial = a\n", "point number must be 1..64");
 	expect_error("[bogus]\nk = v\n", "t.channels:2: unknown section [bogus]");
+	expect_error("[daq]\nsample_rate_Hz = 2048\n[point 1\nserial = a\n", "t.channels:3: syntax error");
 }
 
 TEST(missing_file)
