@@ -22,17 +22,18 @@ static const char cmd_help_usage[] =
 	"example:\n    ditherlab help synth\n";
 
 static const struct cmd commands[] = {
-	/* name, function, summary, usage: one row per cli/cmd-<name>.c */
-	{ "help", cmd_help, "list commands, or show one command's usage", cmd_help_usage },
-	{ "accuracy", cmd_accuracy, "gyro accuracy (std of 100 s means), bias, Table 10", cmd_accuracy_usage },
-	{ "allan", cmd_allan, "Allan deviations with EDF/CI, gyro noise coefficients", cmd_allan_usage },
+	/* name, function, summary, usage: one row per cli/cmd-<name>.c,
+	 * in the order of the workflow (what `ditherlab help` lists) */
 	{ "acquire", cmd_acquire, "import a candump log or audio file into a run file", cmd_acquire_usage },
 	{ "synth", cmd_synth, "generate a synthetic run (tones, noise, gyro errors, gaps)", cmd_synth_usage },
 	{ "info", cmd_info, "summarise a run file", cmd_info_usage },
 	{ "validate", cmd_validate, "check run files against the schema", cmd_validate_usage },
-	{ "model", cmd_model, "IMU dynamic model: modes, FRFs, decoupling optimizer, simulated runs", cmd_model_usage },
 	{ "spectrum", cmd_spectrum, "Welch spectra of a run (HDF5, CSV, UFF 58)", cmd_spectrum_usage },
 	{ "peaks", cmd_peaks, "coupled-vibration peak tables (the paper's Table 9)", cmd_peaks_usage },
+	{ "accuracy", cmd_accuracy, "gyro accuracy (std of 100 s means), bias, Table 10", cmd_accuracy_usage },
+	{ "allan", cmd_allan, "Allan deviations with EDF/CI, gyro noise coefficients", cmd_allan_usage },
+	{ "model", cmd_model, "IMU dynamic model: modes, FRFs, decoupling optimizer, simulated runs", cmd_model_usage },
+	{ "help", cmd_help, "list commands, or show one command's usage", cmd_help_usage },
 };
 
 #define NCOMMANDS (sizeof(commands) / sizeof(commands[0]))
