@@ -52,23 +52,77 @@ int allan_dev_parse(const char *name)
 }
 
 /*
- * Large arrays get transparent huge pages where the kernel offers them: on
- * the lab's virtual machines a 4 KiB page fault costs ~10 us, so touching
- * 80 MB of fresh memory would otherwise cost more than the statistics.
+ * The phase arrays start on cache lines (X_ALIGN doubles): the kernels'
+ * shifted vector loads at factors that are multiples of X_ALIGN then never
+ * straddle two lines, which halves their cost.  Large arrays get
+ * transparent huge pages where the kernel offers them: on the lab's
+ * virtual machines a 4 KiB page fault costs ~10 us, so touching 80 MB of
+ * fresh memory would otherwise cost more than the statistics.
  */
+#define X_ALIGN 8
+
 static void *big_alloc(size_t bytes)
 {
+	size_t align = bytes >= (64u << 20) ? 2u << 20 : X_ALIGN * sizeof(double);
 	void *p = NULL;
 
-	if (bytes >= (64u << 20) && posix_memalign(&p, 2u << 20, bytes) == 0) {
+	if (posix_memalign(&p, align, bytes))
+		return dl_malloc(bytes);  /* out of memory: dl_malloc reports it */
+	if (align > X_ALIGN * sizeof(double))
 		madvise(p, bytes, MADV_HUGEPAGE);
-		return p;
-	}
-	return dl_malloc(bytes);
+	return p;
 }
+
+/* ---- threads ---- */
+
+/* Runs fn(arg) on `threads` threads (the caller's included) and waits. */
+static void run_threads(void *(*fn)(void *), void *arg, int threads)
+{
+	pthread_t tid[16];
+	int started = 0;
+
+	if (threads > 16)
+		threads = 16;
+	for (int t = 1; t < threads; t++)
+		if (pthread_create(&tid[started], NULL, fn, arg) == 0)
+			started++;
+	fn(arg);
+	for (int t = 0; t < started; t++)
+		pthread_join(tid[t], NULL);
+}
+
+/* A parallel for over [0, n) in pieces of `step` indices. */
+struct ranges {
+	void (*fn)(void *ctx, size_t lo, size_t hi);
+	void *ctx;
+	size_t n, step;
+	size_t next;   /* atomic */
+};
+
+static void *ranges_worker(void *arg)
+{
+	struct ranges *r = arg;
+	size_t lo;
+
+	while ((lo = __atomic_fetch_add(&r->next, r->step, __ATOMIC_RELAXED)) < r->n)
+		r->fn(r->ctx, lo, lo + r->step < r->n ? lo + r->step : r->n);
+	return NULL;
+}
+
+static void run_ranges(void (*fn)(void *, size_t, size_t), void *ctx, size_t n,
+		       size_t step, int threads)
+{
+	struct ranges r = { fn, ctx, n, step, 0 };
+	size_t pieces = (n + step - 1) / step;
+
+	run_threads(ranges_worker, &r, (size_t)threads < pieces ? threads : (int)pieces);
+}
+
+/* ---- allan_open: segments, mean, phase ---- */
 
 #define SCAN_BLOCK 256
 #define PHASE_BLOCK 64
+#define OPEN_PIECE (1u << 16)   /* samples per work item of allan_open */
 
 struct scan {
 	struct ksum sum;
@@ -104,17 +158,21 @@ static int scan_scalar(struct allan *a, struct scan *sc, const double *rate,
 	return 0;
 }
 
-/* Finds the gap-free segments and the mean.  Whole blocks without a gap
- * take the fast path (four plain partial sums, one compensated add). */
-static int scan_segments(struct allan *a, const double *rate, size_t n,
-			 struct dl_err *err)
-{
-	struct scan sc = { { 0, 0 }, 0, 0 };
-	int rc = 0;
+struct block_sums {
+	const double *rate;
+	size_t n;
+	double *bs;
+};
 
-	for (size_t b = 0; b < n && !rc; b += SCAN_BLOCK) {
-		size_t e = b + SCAN_BLOCK < n ? b + SCAN_BLOCK : n;
-		double p0 = 0, p1 = 0, p2 = 0, p3 = 0, bs;
+/* plain sums of blocks [lo, hi) of SCAN_BLOCK samples, four partial sums each */
+static void block_sums(void *ctx, size_t lo, size_t hi)
+{
+	const struct block_sums *c = ctx;
+	const double *rate = c->rate;
+
+	for (size_t k = lo; k < hi; k++) {
+		size_t b = k * SCAN_BLOCK, e = b + SCAN_BLOCK < c->n ? b + SCAN_BLOCK : c->n;
+		double p0 = 0, p1 = 0, p2 = 0, p3 = 0;
 		size_t i = b;
 
 		for (; i + 4 <= e; i += 4) {
@@ -125,8 +183,27 @@ static int scan_segments(struct allan *a, const double *rate, size_t n,
 		}
 		for (; i < e; i++)
 			p0 += rate[i];
-		bs = (p0 + p1) + (p2 + p3);
-		if (!isfinite(bs)) {
+		c->bs[k] = (p0 + p1) + (p2 + p3);
+	}
+}
+
+/* Finds the gap-free segments and the mean.  The block sums are taken in
+ * parallel; then, in order, whole blocks without a gap take the fast
+ * path (one compensated add of the block sum), blocks with one are
+ * scanned sample by sample. */
+static int scan_segments(struct allan *a, const double *rate, size_t n,
+			 int threads, struct dl_err *err)
+{
+	struct scan sc = { { 0, 0 }, 0, 0 };
+	size_t nb = (n + SCAN_BLOCK - 1) / SCAN_BLOCK;
+	struct block_sums c = { rate, n, dl_malloc((nb ? nb : 1) * sizeof *c.bs) };
+	int rc = 0;
+
+	run_ranges(block_sums, &c, nb, OPEN_PIECE / SCAN_BLOCK, threads);
+	for (size_t k = 0; k < nb && !rc; k++) {
+		size_t b = k * SCAN_BLOCK, e = b + SCAN_BLOCK < n ? b + SCAN_BLOCK : n;
+
+		if (!isfinite(c.bs[k])) {
 			rc = scan_scalar(a, &sc, rate, b, e, err);
 			continue;
 		}
@@ -134,8 +211,9 @@ static int scan_segments(struct allan *a, const double *rate, size_t n,
 			seg_start(a, &sc, b);
 		sc.run += e - b;
 		a->seg[a->info.n_segments - 1].n += e - b;
-		ksum_add(&sc.sum, bs);
+		ksum_add(&sc.sum, c.bs[k]);
 	}
+	free(c.bs);
 	for (size_t s = 0; s < a->info.n_segments; s++) {
 		a->info.n_valid += a->seg[s].n;
 		if (a->seg[s].n > a->info.longest)
@@ -146,28 +224,118 @@ static int scan_segments(struct allan *a, const double *rate, size_t n,
 	return rc;
 }
 
-/* Phase of one segment: x[0] = 0, x[k] = tau0 sum_{j<k} (r_j - mean).
+/*
+ * Phase of each segment: x[0] = 0, x[k] = tau0 sum_{j<k} (r_j - mean).
  * Two levels: plain sums inside blocks of PHASE_BLOCK samples on top of a
- * compensated running offset, so rounding does not build up with N. */
-static void integrate(const double *r, size_t n, double mean, double tau0, double *x)
+ * compensated running offset, so rounding does not build up with N.  A
+ * running sum is one chain of dependent adds, so it is done in three
+ * steps that let threads share it with the same result for any number of
+ * them: every block's own running sum (blocks in parallel), the offsets
+ * of the blocks (in order, one compensated add per block), the offsets
+ * added to the blocks (in parallel).
+ */
+struct piece {
+	size_t seg, b0, b1;  /* blocks [b0, b1) of segment seg */
+	size_t g0;           /* index of block b0 over all segments */
+};
+
+struct phase_job {
+	struct allan *a;
+	const double *rate;
+	struct piece *pc;
+	double *blk;         /* per block: its sum, then its offset */
+};
+
+static void phase_local(void *ctx, size_t lo, size_t hi)
 {
-	struct ksum off = { 0, 0 };
+	struct phase_job *j = ctx;
+	double mean = j->a->info.mean, tau0 = j->a->info.tau0;
 
-	x[0] = 0;
-	for (size_t b = 0; b < n; b += PHASE_BLOCK) {
-		size_t e = b + PHASE_BLOCK < n ? b + PHASE_BLOCK : n;
-		double base = ksum_value(&off), t = 0;
+	for (const struct piece *p = j->pc + lo; p < j->pc + hi; p++) {
+		const struct segment *sg = &j->a->seg[p->seg];
+		const double *r = j->rate + sg->first;
+		double *x = j->a->x + sg->off + 1;
 
-		for (size_t i = b; i < e; i++) {
-			t += (r[i] - mean) * tau0;
-			x[i + 1] = base + t;
+		for (size_t b = p->b0, g = p->g0; b < p->b1; b++, g++) {
+			size_t i = b * PHASE_BLOCK, e = i + PHASE_BLOCK < sg->n ? i + PHASE_BLOCK : sg->n;
+			double t = 0;
+
+			for (; i < e; i++) {
+				t += (r[i] - mean) * tau0;
+				x[i] = t;
+			}
+			j->blk[g] = t;
 		}
-		ksum_add(&off, t);
 	}
+}
+
+static void phase_shift(void *ctx, size_t lo, size_t hi)
+{
+	struct phase_job *j = ctx;
+
+	for (const struct piece *p = j->pc + lo; p < j->pc + hi; p++) {
+		const struct segment *sg = &j->a->seg[p->seg];
+		double *x = j->a->x + sg->off + 1;
+
+		for (size_t b = p->b0, g = p->g0; b < p->b1; b++, g++) {
+			size_t i = b * PHASE_BLOCK, e = i + PHASE_BLOCK < sg->n ? i + PHASE_BLOCK : sg->n;
+
+			for (; i < e; i++)
+				x[i] += j->blk[g];
+		}
+	}
+}
+
+static size_t seg_blocks(const struct segment *sg)
+{
+	return (sg->n + PHASE_BLOCK - 1) / PHASE_BLOCK;
+}
+
+static void integrate(struct allan *a, const double *rate, int threads)
+{
+	const size_t per = OPEN_PIECE / PHASE_BLOCK;
+	struct phase_job j = { a, rate, NULL, NULL };
+	size_t nb = 0, npc = 0;
+
+	for (size_t s = 0; s < a->info.n_segments; s++)
+		npc += (seg_blocks(&a->seg[s]) + per - 1) / per;
+	j.pc = dl_malloc(npc * sizeof *j.pc);
+	npc = 0;
+	for (size_t s = 0; s < a->info.n_segments; s++) {
+		size_t bs = seg_blocks(&a->seg[s]);
+
+		for (size_t b = 0; b < bs; b += per)
+			j.pc[npc++] = (struct piece){ s, b, b + per < bs ? b + per : bs, nb + b };
+		nb += bs;
+	}
+	j.blk = dl_malloc(nb * sizeof *j.blk);
+	run_ranges(phase_local, &j, npc, 1, threads);
+	nb = 0;
+	for (size_t s = 0; s < a->info.n_segments; s++) {
+		struct ksum off = { 0, 0 };
+
+		a->x[a->seg[s].off] = 0;
+		for (size_t b = nb; b < nb + seg_blocks(&a->seg[s]); b++) {
+			double t = j.blk[b];
+
+			j.blk[b] = ksum_value(&off);
+			ksum_add(&off, t);
+		}
+		nb += seg_blocks(&a->seg[s]);
+	}
+	run_ranges(phase_shift, &j, npc, 1, threads);
+	free(j.pc);
+	free(j.blk);
 }
 
 struct allan *allan_open(const double *rate, size_t n, double tau0,
 			 struct dl_err *err)
+{
+	return allan_open_threads(rate, n, tau0, 1, err);
+}
+
+struct allan *allan_open_threads(const double *rate, size_t n, double tau0,
+				 int threads, struct dl_err *err)
 {
 	struct allan *a;
 	size_t off = 0;
@@ -179,20 +347,19 @@ struct allan *allan_open(const double *rate, size_t n, double tau0,
 	a = dl_calloc(1, sizeof *a);
 	a->info.n = n;
 	a->info.tau0 = tau0;
-	if (scan_segments(a, rate, n, err) || a->info.n_valid < 2) {
+	if (scan_segments(a, rate, n, threads, err) || a->info.n_valid < 2) {
 		if (a->info.n_valid < 2 && !(err && err->code))
 			dl_fail(err, DL_EINVAL, "%zu valid samples: at least 2 are needed",
 				a->info.n_valid);
 		allan_close(a);
 		return NULL;
 	}
-	a->x = big_alloc((a->info.n_valid + a->info.n_segments) * sizeof *a->x);
 	for (size_t s = 0; s < a->info.n_segments; s++) {
 		a->seg[s].off = off;
-		integrate(rate + a->seg[s].first, a->seg[s].n, a->info.mean, tau0,
-			  a->x + off);
-		off += a->seg[s].n + 1;
+		off += (a->seg[s].n + X_ALIGN) / X_ALIGN * X_ALIGN;  /* n + 1 rounded up */
 	}
+	a->x = big_alloc(off * sizeof *a->x);
+	integrate(a, rate, threads);
 	return a;
 }
 
@@ -316,6 +483,52 @@ static void sum_d2_x4(const double *x, size_t m, size_t n, double out[4])
 			double d = z[i + 2 * g] - 2 * y[i + g] + x[i];
 			out[g] += d * d;
 		}
+}
+
+/*
+ * The same for g <= OCT_G doubling factors m, 2m ... 2^(g-1) m at once
+ * (octave tau lists): tau 2^k m reads x[i], x[i + 2^k m] and
+ * x[i + 2^(k+1) m], so the far point of one tau is the middle point of the
+ * next, and the g taus need g + 2 loads per i instead of 3 g.  A group
+ * shorter than OCT_G repeats its last stream (work thrown away) so that
+ * the loop is always the same unrolled one.  Sums all n terms of every tau
+ * (the caller checks they exist).
+ */
+#define OCT_G 4
+typedef double v8d __attribute__((vector_size(64)));
+typedef double v8du __attribute__((vector_size(64), aligned(8)));
+#define load8(p) (*(const v8du *)(p))
+
+__attribute__((target_clones("avx512f", "fma", "default"), optimize("fp-contract=fast")))
+static void sum_d2_doubling(const double *x, size_t m, int g, size_t n, double *out)
+{
+	v8d acc[OCT_G] = { { 0 } };
+	const double *far[OCT_G + 1];
+	size_t i = 0;
+
+#pragma GCC unroll 8
+	for (int k = 0; k <= OCT_G; k++)
+		far[k] = x + (m << (k < g ? k : g));
+	for (; i + 8 <= n; i += 8) {
+		v8d x0 = load8(x + i), mid = load8(far[0] + i);
+
+#pragma GCC unroll 8
+		for (int k = 0; k < OCT_G; k++) {
+			v8d f = load8(far[k + 1] + i), d = f - 2 * mid + x0;
+
+			acc[k] += d * d;
+			mid = f;
+		}
+	}
+	for (int k = 0; k < g; k++) {
+		v8d a = acc[k];
+
+		out[k] = ((a[0] + a[4]) + (a[1] + a[5])) + ((a[2] + a[6]) + (a[3] + a[7]));
+		for (size_t t = i; t < n; t++) {
+			double d = far[k + 1][t] - 2 * far[k][t] + x[t];
+			out[k] += d * d;
+		}
+	}
 }
 
 /* sum over i < n of (x[i+3m] - 3 x[i+2m] + 3 x[i+m] - x[i])^2 */
@@ -523,6 +736,18 @@ struct ojob {
 	struct pfor *then; /* per-tau work to take on afterwards, or NULL */
 };
 
+/* How many of m[0..nm), at most OCT_G, are m[0], 2 m[0], 4 m[0] ... with
+ * terms up to i1 in a segment of len phase points. */
+static int doubling_run(const size_t *m, size_t nm, size_t i1, size_t len)
+{
+	int g = 0;
+
+	while (g < OCT_G && (size_t)g < nm && i1 + 2 * m[g] <= len &&
+	       (g == 0 || m[g] == 2 * m[g - 1]))
+		g++;
+	return g;
+}
+
 static void *overlap_worker(void *arg)
 {
 	struct ojob *j = arg;
@@ -533,6 +758,7 @@ static void *overlap_worker(void *arg)
 
 		for (size_t k = 0; k < j->nm; k++) {
 			size_t span = j->order * j->m[k], end;
+			int g;
 
 			if (ch->len <= span || ch->i0 >= ch->len - span)
 				break;  /* m ascending: no longer tau has terms here */
@@ -543,6 +769,13 @@ static void *overlap_worker(void *arg)
 				sum_d2_x4(ch->x + ch->i0, j->m[k], ch->i1 - ch->i0,
 					  &j->part[c * j->nm + k]);
 				k += 3;
+				continue;
+			}
+			g = j->order == 2 ? doubling_run(j->m + k, j->nm - k, ch->i1, ch->len) : 0;
+			if (g >= 2) {
+				sum_d2_doubling(ch->x + ch->i0, j->m[k], g, ch->i1 - ch->i0,
+						&j->part[c * j->nm + k]);
+				k += g - 1;
 				continue;
 			}
 			j->part[c * j->nm + k] = j->order == 2
@@ -557,21 +790,6 @@ static void *overlap_worker(void *arg)
 		noiseid_work_free(&w);
 	}
 	return NULL;
-}
-
-static void run_threads(void *(*fn)(void *), void *arg, int threads)
-{
-	pthread_t tid[16];
-	int started = 0;
-
-	if (threads > 16)
-		threads = 16;
-	for (int t = 1; t < threads; t++)
-		if (pthread_create(&tid[started], NULL, fn, arg) == 0)
-			started++;
-	fn(arg);
-	for (int t = 0; t < started; t++)
-		pthread_join(tid[t], NULL);
 }
 
 static void compute_overlapping(const struct allan *a, enum allan_dev dev,

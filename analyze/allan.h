@@ -43,6 +43,10 @@ struct allan;
  */
 struct allan *allan_open(const double *rate, size_t n, double tau0,
 			 struct dl_err *err);
+/* The same, integrating the phase on `threads` threads (<= 1: serial); the
+ * result does not depend on the number. */
+struct allan *allan_open_threads(const double *rate, size_t n, double tau0,
+				 int threads, struct dl_err *err);
 void allan_close(struct allan *a);
 
 struct allan_info {

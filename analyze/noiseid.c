@@ -29,9 +29,10 @@ static double *averages(const struct allan *a, size_t m, struct noiseid_work *w,
 {
 	struct allan_info in;
 	size_t total = 0, stride, k = 0, g = 0, need;
-	double *v;
+	double *v, scale;
 
 	allan_get_info(a, &in);
+	scale = 1 / (m * in.tau0);
 	for (size_t s = 0; s < in.n_segments; s++) {
 		size_t L;
 		allan_segment(a, s, &L, NULL);
@@ -63,7 +64,7 @@ static double *averages(const struct allan *a, size_t m, struct noiseid_work *w,
 			if (j1 > K)
 				j1 = K;
 			for (size_t j = j0; j < j1; j++)
-				v[k++] = (x[(j + 1) * m] - x[j * m]) / (m * in.tau0);
+				v[k++] = (x[(j + 1) * m] - x[j * m]) * scale;
 			if (j1 > j0) {
 				*nv += j1 - j0;
 				v[k++] = NAN;
@@ -75,25 +76,38 @@ static double *averages(const struct allan *a, size_t m, struct noiseid_work *w,
 	return v;
 }
 
-/* lag-1 autocorrelation over pairs that are both present */
+/* lag-1 autocorrelation over pairs that are both present: runs of values
+ * between NANs, plain sums inside a run (at most a block), compensated
+ * across runs */
 static double lag1(const double *v, size_t len)
 {
 	struct ksum ms = { 0, 0 };
 	double mean, num = 0, den = 0;
 	size_t n = 0;
 
-	for (size_t i = 0; i < len; i++)
-		if (!isnan(v[i])) {
-			ksum_add(&ms, v[i]);
-			n++;
-		}
+	for (size_t i = 0; i < len; i++) {
+		size_t i0 = i;
+		double s = 0;
+
+		for (; i < len && !isnan(v[i]); i++)
+			s += v[i];
+		ksum_add(&ms, s);
+		n += i - i0;
+	}
 	mean = ksum_value(&ms) / n;
 	for (size_t i = 0; i < len; i++) {
-		if (isnan(v[i]))
+		double d = v[i] - mean;
+
+		if (isnan(d))
 			continue;
-		den += (v[i] - mean) * (v[i] - mean);
-		if (i + 1 < len && !isnan(v[i + 1]))
-			num += (v[i] - mean) * (v[i + 1] - mean);
+		for (; i + 1 < len && !isnan(v[i + 1]); i++) {
+			double e = v[i + 1] - mean;
+
+			den += d * d;
+			num += d * e;
+			d = e;
+		}
+		den += d * d;
 	}
 	return den > 0 ? (double)(num / den) : 0;
 }

@@ -197,7 +197,7 @@ static double analyse_devs(const struct allan_cli *c, const struct gyro_series *
 
 	for (int r = 0; r < c->repeat; r++) {
 		double t0 = dl_monotonic();
-		struct allan *a = allan_open(s->rate, s->n, s->tau0, &err);
+		struct allan *a = allan_open_threads(s->rate, s->n, s->tau0, c->threads, &err);
 		size_t nm, np, *m;
 		struct allan_point *p;
 		struct allan_info info;

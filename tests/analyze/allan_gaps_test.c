@@ -243,3 +243,80 @@ TEST(chunked_kernels_match_per_tau_sums)
 	}
 	allan_close(a);
 }
+
+/* points of allan_compute equal the per-tau sums of allan_deviation */
+static int check_against_per_tau(const struct allan *a, const size_t *m, size_t nm,
+				 int threads, struct allan_point *p, size_t *np)
+{
+	struct dl_err err = DL_ERR_INIT;
+	struct allan_opts o = { 0, threads, true };
+	int bad = 0;
+
+	if (allan_compute(a, ALLAN_OADEV, m, nm, &o, p, np, &err))
+		return -1;
+	for (size_t k = 0; k < *np; k++) {
+		size_t nt;
+		double ref = allan_deviation(a, ALLAN_OADEV, p[k].m, &nt);
+
+		if (nt != p[k].n_terms || !(fabs(p[k].dev - ref) <= 1e-12 * ref)) {
+			printf("# m=%zu: %.17g (%zu terms) vs %.17g (%zu)\n", p[k].m,
+			       p[k].dev, p[k].n_terms, ref, nt);
+			bad++;
+		}
+	}
+	return bad;
+}
+
+TEST(octave_kernels_on_a_long_record)
+{
+	/* long enough for many chunks, with segments in which the longest
+	 * octave taus end inside a chunk; factor lists with doubling runs of
+	 * every length, broken by other factors */
+	enum { NL = 200000 };
+	static const size_t mixed[] = { 1, 2, 4, 6, 12, 24, 48, 96, 100, 200, 300,
+					600, 1200, 2400, 4800, 9600, 19200, 38400 };
+	double *y = malloc(NL * sizeof *y);
+	size_t m[64], nm, np1, np2;
+	struct allan_point p1[64], p2[64];
+	struct dl_err err = DL_ERR_INIT;
+	struct allan *a, *b;
+	struct rng r;
+
+	rng_seed(&r, 7);
+	for (int i = 0; i < NL; i++)
+		y[i] = 10.0 + 0.03 * rng_gauss(&r);
+	for (int i = 50000; i < 50007; i++)
+		y[i] = NAN;
+	y[130001] = NAN;
+	a = allan_open(y, NL, 1.0, &err);
+	b = allan_open_threads(y, NL, 1.0, 2, &err);
+	ASSERT(a && b);
+	/* the phase integrated on two threads is the same to the bit */
+	for (size_t s = 0; s < 3; s++) {
+		size_t l1, l2;
+		const double *x1 = allan_segment(a, s, &l1, NULL), *x2 = allan_segment(b, s, &l2, NULL);
+
+		ASSERT_INT(l1, l2);
+		ASSERT(memcmp(x1, x2, l1 * sizeof *x1) == 0);
+	}
+	ASSERT(allan_segment(a, 3, &np1, NULL) == NULL);
+	nm = allan_taus(ALLAN_TAUS_OCTAVE, a, m, 64);
+	ASSERT_INT(nm, 17);
+	ASSERT_INT(check_against_per_tau(a, m, nm, 1, p1, &np1), 0);
+	ASSERT_INT(check_against_per_tau(a, m, nm, 2, p2, &np2), 0);
+	ASSERT_INT(np1, np2);
+	ASSERT(memcmp(p1, p2, np1 * sizeof *p1) == 0);
+	/* and the direct formulas at a short, a middle and the longest tau */
+	for (size_t k = 0; k < np1; k += 8) {
+		double ref = ref_dev(ALLAN_OADEV, y, NL, (long)p1[k].m);
+
+		ASSERT_MSG(fabs(p1[k].dev - ref) <= 1e-10 * ref, "m=%zu: %.15g vs %.15g",
+			   p1[k].m, p1[k].dev, ref);
+	}
+	nm = sizeof mixed / sizeof mixed[0];
+	ASSERT_INT(check_against_per_tau(a, mixed, nm, 2, p1, &np1), 0);
+	ASSERT_INT(np1, nm);
+	allan_close(a);
+	allan_close(b);
+	free(y);
+}
