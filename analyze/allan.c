@@ -15,9 +15,10 @@
 #include "edf.h"
 #include "noiseid.h"
 #include "ksum.h"
+#include "../common/workers.h"
 
 #include <math.h>
-#include <pthread.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/mman.h>
@@ -32,6 +33,7 @@ struct allan {
 	struct allan_info info;
 	struct segment *seg;
 	double *x;
+	void *xbuf;     /* the allocation x lies in */
 };
 
 static const char *const dev_names[ALLAN_NDEV] = {
@@ -54,42 +56,32 @@ int allan_dev_parse(const char *name)
 /*
  * The phase arrays start on cache lines (X_ALIGN doubles): the kernels'
  * shifted vector loads at factors that are multiples of X_ALIGN then never
- * straddle two lines, which halves their cost.  Large arrays get
- * transparent huge pages where the kernel offers them: on the lab's
- * virtual machines a 4 KiB page fault costs ~10 us, so touching 80 MB of
- * fresh memory would otherwise cost more than the statistics.
+ * straddle two lines, which halves their cost.  The line is found inside a
+ * plain allocation (not posix_memalign, whose larger internal request
+ * never fits the hole the previous handle left, so every allan_open would
+ * touch fresh pages).  Large arrays get transparent huge pages where the
+ * kernel offers them: on the lab's virtual machines a 4 KiB page fault
+ * costs ~10 us, so touching 80 MB of fresh memory would otherwise cost
+ * more than the statistics.
  */
 #define X_ALIGN 8
 
-static void *big_alloc(size_t bytes)
+static double *big_alloc(size_t n, void **base)
 {
-	size_t align = bytes >= (64u << 20) ? 2u << 20 : X_ALIGN * sizeof(double);
+	const size_t line = X_ALIGN * sizeof(double), huge = 2u << 20;
+	size_t bytes = n * sizeof(double);
 	void *p = NULL;
 
-	if (posix_memalign(&p, align, bytes))
-		return dl_malloc(bytes);  /* out of memory: dl_malloc reports it */
-	if (align > X_ALIGN * sizeof(double))
+	if (bytes >= (64u << 20) && posix_memalign(&p, huge, bytes) == 0) {
 		madvise(p, bytes, MADV_HUGEPAGE);
-	return p;
+		*base = p;
+		return p;
+	}
+	*base = dl_malloc(bytes + line);
+	return (double *)(((uintptr_t)*base + line - 1) & ~(uintptr_t)(line - 1));
 }
 
 /* ---- threads ---- */
-
-/* Runs fn(arg) on `threads` threads (the caller's included) and waits. */
-static void run_threads(void *(*fn)(void *), void *arg, int threads)
-{
-	pthread_t tid[16];
-	int started = 0;
-
-	if (threads > 16)
-		threads = 16;
-	for (int t = 1; t < threads; t++)
-		if (pthread_create(&tid[started], NULL, fn, arg) == 0)
-			started++;
-	fn(arg);
-	for (int t = 0; t < started; t++)
-		pthread_join(tid[t], NULL);
-}
 
 /* A parallel for over [0, n) in pieces of `step` indices. */
 struct ranges {
@@ -99,14 +91,13 @@ struct ranges {
 	size_t next;   /* atomic */
 };
 
-static void *ranges_worker(void *arg)
+static void ranges_worker(void *arg)
 {
 	struct ranges *r = arg;
 	size_t lo;
 
 	while ((lo = __atomic_fetch_add(&r->next, r->step, __ATOMIC_RELAXED)) < r->n)
 		r->fn(r->ctx, lo, lo + r->step < r->n ? lo + r->step : r->n);
-	return NULL;
 }
 
 static void run_ranges(void (*fn)(void *, size_t, size_t), void *ctx, size_t n,
@@ -115,7 +106,7 @@ static void run_ranges(void (*fn)(void *, size_t, size_t), void *ctx, size_t n,
 	struct ranges r = { fn, ctx, n, step, 0 };
 	size_t pieces = (n + step - 1) / step;
 
-	run_threads(ranges_worker, &r, (size_t)threads < pieces ? threads : (int)pieces);
+	workers_run(ranges_worker, &r, (size_t)threads < pieces ? threads : (int)pieces);
 }
 
 /* ---- allan_open: segments, mean, phase ---- */
@@ -358,7 +349,7 @@ struct allan *allan_open_threads(const double *rate, size_t n, double tau0,
 		a->seg[s].off = off;
 		off += (a->seg[s].n + X_ALIGN) / X_ALIGN * X_ALIGN;  /* n + 1 rounded up */
 	}
-	a->x = big_alloc(off * sizeof *a->x);
+	a->x = big_alloc(off, &a->xbuf);
 	integrate(a, rate, threads);
 	return a;
 }
@@ -368,7 +359,7 @@ void allan_close(struct allan *a)
 	if (!a)
 		return;
 	free(a->seg);
-	free(a->x);
+	free(a->xbuf);
 	free(a);
 }
 
@@ -748,7 +739,7 @@ static int doubling_run(const size_t *m, size_t nm, size_t i1, size_t len)
 	return g;
 }
 
-static void *overlap_worker(void *arg)
+static void overlap_worker(void *arg)
 {
 	struct ojob *j = arg;
 	size_t c;
@@ -789,7 +780,6 @@ static void *overlap_worker(void *arg)
 		pfor_drain(j->then, &w);
 		noiseid_work_free(&w);
 	}
-	return NULL;
 }
 
 static void compute_overlapping(const struct allan *a, enum allan_dev dev,
@@ -815,7 +805,7 @@ static void compute_overlapping(const struct allan *a, enum allan_dev dev,
 			j.ch[k++] = (struct chunk){ a->x + a->seg[s].off, a->seg[s].n + 1,
 						    i, i + chunk < t ? i + chunk : t };
 	}
-	run_threads(overlap_worker, &j, threads);
+	workers_run(overlap_worker, &j, threads);
 	for (size_t t = 0; t < nm; t++) {
 		double sum = 0, tau = m[t] * a->info.tau0;
 		size_t nt = 0;
@@ -857,13 +847,12 @@ static void pfor_drain(struct pfor *f, struct noiseid_work *w)
 	}
 }
 
-static void *pfor_worker(void *arg)
+static void pfor_worker(void *arg)
 {
 	struct noiseid_work w = { NULL, 0 };
 
 	pfor_drain(arg, &w);
 	noiseid_work_free(&w);
-	return NULL;
 }
 
 static void point_deviation(struct pfor *f, size_t k, struct noiseid_work *w)
@@ -901,7 +890,7 @@ static void run_pfor(struct pfor *f,
 {
 	f->fn = fn;
 	f->next = 0;
-	run_threads(pfor_worker, f, threads);
+	workers_run(pfor_worker, f, threads);
 }
 
 #define SERIAL_INTERVALS 512   /* fewer points: not worth waking a thread */
