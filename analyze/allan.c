@@ -217,46 +217,86 @@ static int scan_segments(struct allan *a, const double *rate, size_t n,
 
 /*
  * Phase of each segment: x[0] = 0, x[k] = tau0 sum_{j<k} (r_j - mean).
- * Two levels: plain sums inside blocks of PHASE_BLOCK samples on top of a
- * compensated running offset, so rounding does not build up with N.  A
- * running sum is one chain of dependent adds, so it is done in three
- * steps that let threads share it with the same result for any number of
- * them: every block's own running sum (blocks in parallel), the offsets
- * of the blocks (in order, one compensated add per block), the offsets
- * added to the blocks (in parallel).
+ * Two levels: plain sums inside blocks of PHASE_BLOCK samples on top of
+ * compensated offsets, so rounding does not build up with N.  A running
+ * sum is one chain of dependent adds, so it is cut into pieces of
+ * OPEN_PIECE samples that threads take in any order: each piece's blocks
+ * get their running sums and their compensated offsets within the piece;
+ * then (in order, one add per piece) the offsets of the pieces; then the
+ * offsets are added in.  The pieces are fixed, so the result does not
+ * depend on the number of threads.
  */
 struct piece {
 	size_t seg, b0, b1;  /* blocks [b0, b1) of segment seg */
 	size_t g0;           /* index of block b0 over all segments */
+	double sum;          /* of the piece, then its offset in the segment */
 };
 
 struct phase_job {
 	struct allan *a;
 	const double *rate;
 	struct piece *pc;
-	double *blk;         /* per block: its sum, then its offset */
+	double *blk;         /* per block: its offset in its piece */
 };
+
+/* 8-double vectors (unaligned access through v8du); the kernels below and
+ * the phase integration use them */
+typedef double v8d __attribute__((vector_size(64)));
+typedef double v8du __attribute__((vector_size(64), aligned(8)));
+typedef long long v8l __attribute__((vector_size(64)));
+#define load8(p) (*(const v8du *)(p))
+
+/*
+ * x[i] = sum_{j<=i} (r[j] - mean) tau0 for i < n (n <= PHASE_BLOCK);
+ * returns the sum.  Eight at a time: the running sum inside a vector in
+ * three shifted adds, plus the last sum of the vector before, so the chain
+ * of dependent adds is one per eight samples instead of one per sample.
+ */
+__attribute__((target_clones("avx512f", "default")))
+static double block_prefix(const double *r, double *x, size_t n, double mean, double tau0)
+{
+	static const v8l sh1 = { 0, 8, 9, 10, 11, 12, 13, 14 }, sh2 = { 0, 1, 8, 9, 10, 11, 12, 13 },
+			 sh4 = { 0, 1, 2, 3, 8, 9, 10, 11 }, last = { 7, 7, 7, 7, 7, 7, 7, 7 };
+	const v8d zero = { 0 };
+	v8d carry = zero;
+	size_t i = 0;
+	double t;
+
+	for (; i + 8 <= n; i += 8) {
+		v8d v = (load8(r + i) - mean) * tau0;
+
+		v += __builtin_shuffle(zero, v, sh1);
+		v += __builtin_shuffle(zero, v, sh2);
+		v += __builtin_shuffle(zero, v, sh4);
+		v += carry;
+		*(v8du *)(x + i) = v;
+		carry = __builtin_shuffle(v, last);
+	}
+	for (t = carry[0]; i < n; i++) {
+		t += (r[i] - mean) * tau0;
+		x[i] = t;
+	}
+	return t;
+}
 
 static void phase_local(void *ctx, size_t lo, size_t hi)
 {
 	struct phase_job *j = ctx;
 	double mean = j->a->info.mean, tau0 = j->a->info.tau0;
 
-	for (const struct piece *p = j->pc + lo; p < j->pc + hi; p++) {
+	for (struct piece *p = j->pc + lo; p < j->pc + hi; p++) {
 		const struct segment *sg = &j->a->seg[p->seg];
 		const double *r = j->rate + sg->first;
 		double *x = j->a->x + sg->off + 1;
+		struct ksum off = { 0, 0 };
 
 		for (size_t b = p->b0, g = p->g0; b < p->b1; b++, g++) {
 			size_t i = b * PHASE_BLOCK, e = i + PHASE_BLOCK < sg->n ? i + PHASE_BLOCK : sg->n;
-			double t = 0;
 
-			for (; i < e; i++) {
-				t += (r[i] - mean) * tau0;
-				x[i] = t;
-			}
-			j->blk[g] = t;
+			j->blk[g] = ksum_value(&off);
+			ksum_add(&off, block_prefix(r + i, x + i, e - i, mean, tau0));
 		}
+		p->sum = ksum_value(&off);
 	}
 }
 
@@ -270,9 +310,10 @@ static void phase_shift(void *ctx, size_t lo, size_t hi)
 
 		for (size_t b = p->b0, g = p->g0; b < p->b1; b++, g++) {
 			size_t i = b * PHASE_BLOCK, e = i + PHASE_BLOCK < sg->n ? i + PHASE_BLOCK : sg->n;
+			double base = p->sum + j->blk[g];
 
 			for (; i < e; i++)
-				x[i] += j->blk[g];
+				x[i] += base;
 		}
 	}
 }
@@ -286,6 +327,7 @@ static void integrate(struct allan *a, const double *rate, int threads)
 {
 	const size_t per = OPEN_PIECE / PHASE_BLOCK;
 	struct phase_job j = { a, rate, NULL, NULL };
+	struct ksum off = { 0, 0 };
 	size_t nb = 0, npc = 0;
 
 	for (size_t s = 0; s < a->info.n_segments; s++)
@@ -296,23 +338,20 @@ static void integrate(struct allan *a, const double *rate, int threads)
 		size_t bs = seg_blocks(&a->seg[s]);
 
 		for (size_t b = 0; b < bs; b += per)
-			j.pc[npc++] = (struct piece){ s, b, b + per < bs ? b + per : bs, nb + b };
+			j.pc[npc++] = (struct piece){ s, b, b + per < bs ? b + per : bs, nb + b, 0 };
 		nb += bs;
 	}
 	j.blk = dl_malloc(nb * sizeof *j.blk);
 	run_ranges(phase_local, &j, npc, 1, threads);
-	nb = 0;
-	for (size_t s = 0; s < a->info.n_segments; s++) {
-		struct ksum off = { 0, 0 };
+	for (size_t k = 0; k < npc; k++) {
+		double t = j.pc[k].sum;
 
-		a->x[a->seg[s].off] = 0;
-		for (size_t b = nb; b < nb + seg_blocks(&a->seg[s]); b++) {
-			double t = j.blk[b];
-
-			j.blk[b] = ksum_value(&off);
-			ksum_add(&off, t);
+		if (j.pc[k].b0 == 0) {
+			off = (struct ksum){ 0, 0 };
+			a->x[a->seg[j.pc[k].seg].off] = 0;
 		}
-		nb += seg_blocks(&a->seg[s]);
+		j.pc[k].sum = ksum_value(&off);
+		ksum_add(&off, t);
 	}
 	run_ranges(phase_shift, &j, npc, 1, threads);
 	free(j.pc);
@@ -486,9 +525,6 @@ static void sum_d2_x4(const double *x, size_t m, size_t n, double out[4])
  * (the caller checks they exist).
  */
 #define OCT_G 4
-typedef double v8d __attribute__((vector_size(64)));
-typedef double v8du __attribute__((vector_size(64), aligned(8)));
-#define load8(p) (*(const v8du *)(p))
 
 __attribute__((target_clones("avx512f", "fma", "default"), optimize("fp-contract=fast")))
 static void sum_d2_doubling(const double *x, size_t m, int g, size_t n, double *out)

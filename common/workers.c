@@ -3,24 +3,45 @@
  * generation counter wakes the sleeping threads, `want` limits how many
  * of them join, `open` closes the job when the caller's share is done and
  * `active` counts the threads still inside fn.
+ *
+ * After a job a worker watches the counter for SPIN_S before it sleeps:
+ * parallel steps usually come in series with short serial work between
+ * them, and a sleeping thread takes 10-30 us to wake on an idle machine
+ * (milliseconds on a busy one), longer than many of the steps.
  */
 #include "workers.h"
+
+#include "progress.h"
 
 #include <pthread.h>
 
 #define WORKERS_MAX 15
+#define SPIN_S 50e-6
 
 static pthread_mutex_t run_lock = PTHREAD_MUTEX_INITIALIZER;  /* one job */
 static pthread_mutex_t lock = PTHREAD_MUTEX_INITIALIZER;      /* the state below */
 static pthread_cond_t wake = PTHREAD_COND_INITIALIZER, done = PTHREAD_COND_INITIALIZER;
 static int started;
-static unsigned long generation;
+static unsigned long generation;   /* changed under lock, read atomically */
 static struct {
 	void (*fn)(void *);
 	void *arg;
 	int want, active;
 	int open;
 } job;
+
+/* waits, unlocked, up to SPIN_S for the generation to move on from seen */
+static void spin(unsigned long seen)
+{
+	double t0 = dl_monotonic();
+
+	while (__atomic_load_n(&generation, __ATOMIC_ACQUIRE) == seen &&
+	       dl_monotonic() - t0 < SPIN_S) {
+#if defined(__x86_64__) || defined(__i386__)
+		__builtin_ia32_pause();
+#endif
+	}
+}
 
 static void *worker(void *unused)
 {
@@ -32,6 +53,11 @@ static void *worker(void *unused)
 		void (*fn)(void *);
 		void *arg;
 
+		if (generation == seen) {
+			pthread_mutex_unlock(&lock);
+			spin(seen);
+			pthread_mutex_lock(&lock);
+		}
 		while (generation == seen)
 			pthread_cond_wait(&wake, &lock);
 		seen = generation;
@@ -71,7 +97,7 @@ void workers_run(void (*fn)(void *arg), void *arg, int threads)
 	job.arg = arg;
 	job.want = threads - 1;
 	job.open = 1;
-	generation++;
+	__atomic_store_n(&generation, generation + 1, __ATOMIC_RELEASE);
 	pthread_cond_broadcast(&wake);
 	pthread_mutex_unlock(&lock);
 	fn(arg);
