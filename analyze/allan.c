@@ -454,6 +454,9 @@ typedef double v4d __attribute__((vector_size(32)));
 typedef double v4du __attribute__((vector_size(32), aligned(8)));
 #define load4(p) (*(const v4du *)(p))
 
+/* the eight lanes of one accumulator, added in a fixed order */
+#define HSUM8(a) ((((a)[0] + (a)[4]) + ((a)[1] + (a)[5])) + (((a)[2] + (a)[6]) + ((a)[3] + (a)[7])))
+
 /* the four lanes of two accumulators, added in a fixed order */
 #define HSUM(a, b) \
 	((((a)[0] + (b)[0]) + ((a)[1] + (b)[1])) + (((a)[2] + (b)[2]) + ((a)[3] + (b)[3])))
@@ -485,29 +488,29 @@ static double sum_d2(const double *x, size_t m, size_t n)
 /* The same for the four consecutive factors m .. m+3 at once (tau lists
  * like "all"): x[i] is loaded once and the shifted loads of neighbouring
  * factors overlap, so the four cost little more memory traffic than one. */
-__attribute__((target_clones("avx2", "default")))
+__attribute__((target_clones("avx512f", "avx2", "default")))
 static void sum_d2_x4(const double *x, size_t m, size_t n, double out[4])
 {
-	v4d a0 = { 0 }, a1 = { 0 }, a2 = { 0 }, a3 = { 0 };
+	v8d a0 = { 0 }, a1 = { 0 }, a2 = { 0 }, a3 = { 0 };
 	const double *y = x + m, *z = x + 2 * m;
 	size_t i = 0;
 
-	for (; i + 4 <= n; i += 4) {
-		v4d x0 = load4(x + i);
-		v4d d0 = load4(z + i) - 2 * load4(y + i) + x0;
-		v4d d1 = load4(z + i + 2) - 2 * load4(y + i + 1) + x0;
-		v4d d2 = load4(z + i + 4) - 2 * load4(y + i + 2) + x0;
-		v4d d3 = load4(z + i + 6) - 2 * load4(y + i + 3) + x0;
+	for (; i + 8 <= n; i += 8) {
+		v8d x0 = load8(x + i);
+		v8d d0 = load8(z + i) - 2 * load8(y + i) + x0;
+		v8d d1 = load8(z + i + 2) - 2 * load8(y + i + 1) + x0;
+		v8d d2 = load8(z + i + 4) - 2 * load8(y + i + 2) + x0;
+		v8d d3 = load8(z + i + 6) - 2 * load8(y + i + 3) + x0;
 
 		a0 += d0 * d0;
 		a1 += d1 * d1;
 		a2 += d2 * d2;
 		a3 += d3 * d3;
 	}
-	out[0] = (a0[0] + a0[1]) + (a0[2] + a0[3]);
-	out[1] = (a1[0] + a1[1]) + (a1[2] + a1[3]);
-	out[2] = (a2[0] + a2[1]) + (a2[2] + a2[3]);
-	out[3] = (a3[0] + a3[1]) + (a3[2] + a3[3]);
+	out[0] = HSUM8(a0);
+	out[1] = HSUM8(a1);
+	out[2] = HSUM8(a2);
+	out[3] = HSUM8(a3);
 	for (; i < n; i++)
 		for (int g = 0; g < 4; g++) {
 			double d = z[i + 2 * g] - 2 * y[i + g] + x[i];
@@ -526,7 +529,7 @@ static void sum_d2_x4(const double *x, size_t m, size_t n, double out[4])
  */
 #define OCT_G 4
 
-__attribute__((target_clones("avx512f", "fma", "default"), optimize("fp-contract=fast")))
+__attribute__((target_clones("avx512f", "avx2", "default")))
 static void sum_d2_doubling(const double *x, size_t m, int g, size_t n, double *out)
 {
 	v8d acc[OCT_G] = { { 0 } };
@@ -550,7 +553,7 @@ static void sum_d2_doubling(const double *x, size_t m, int g, size_t n, double *
 	for (int k = 0; k < g; k++) {
 		v8d a = acc[k];
 
-		out[k] = ((a[0] + a[4]) + (a[1] + a[5])) + ((a[2] + a[6]) + (a[3] + a[7]));
+		out[k] = HSUM8(a);
 		for (size_t t = i; t < n; t++) {
 			double d = far[k + 1][t] - 2 * far[k][t] + x[t];
 			out[k] += d * d;

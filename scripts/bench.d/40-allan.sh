@@ -70,7 +70,7 @@ echo "## Allan deviation (OADEV) against numpy (allantools' cumulative-sum algor
 echo
 echo "| case | ditherlab (analysis, 2 threads, with EDF/CI) | numpy (same estimator, no CI) | ratio | ditherlab end to end (process), ratio | max rel. difference |"
 echo "|---|---|---|---|---|---|"
-run_case 1000000 octave 7
+run_case 1000000 octave 20
 run_case 10000000 octave 3
 run_case 100000 all 2
 echo
