@@ -76,8 +76,61 @@ static double *averages(const struct allan *a, size_t m, struct noiseid_work *w,
 	return v;
 }
 
+/* Sums over one run v[0..n) of values (four partial sums each, so the
+ * adds do not wait on each other): of v, and of (v_i - mean)^2 and of the
+ * neighbour products (v_i - mean)(v_{i+1} - mean). */
+static double run_sum(const double *v, size_t n)
+{
+	double p0 = 0, p1 = 0, p2 = 0, p3 = 0;
+	size_t i = 0;
+
+	for (; i + 4 <= n; i += 4) {
+		p0 += v[i];
+		p1 += v[i + 1];
+		p2 += v[i + 2];
+		p3 += v[i + 3];
+	}
+	for (; i < n; i++)
+		p0 += v[i];
+	return (p0 + p1) + (p2 + p3);
+}
+
+static void run_moments(const double *v, size_t n, double mean, double *den,
+			double *num)
+{
+	double d[4] = { 0 }, c[4] = { 0 };
+	size_t i = 0;
+
+	for (; i + 5 <= n; i += 4)
+		for (int k = 0; k < 4; k++) {
+			double a = v[i + k] - mean;
+
+			d[k] += a * a;
+			c[k] += a * (v[i + k + 1] - mean);
+		}
+	for (; i < n; i++) {
+		double a = v[i] - mean;
+
+		d[0] += a * a;
+		if (i + 1 < n)
+			c[0] += a * (v[i + 1] - mean);
+	}
+	*den += (d[0] + d[1]) + (d[2] + d[3]);
+	*num += (c[0] + c[1]) + (c[2] + c[3]);
+}
+
+/* end of the run of values that starts at i (four at a time first) */
+static size_t run_end(const double *v, size_t i, size_t len)
+{
+	while (i + 4 <= len && !(isnan(v[i]) | isnan(v[i + 1]) | isnan(v[i + 2]) | isnan(v[i + 3])))
+		i += 4;
+	while (i < len && !isnan(v[i]))
+		i++;
+	return i;
+}
+
 /* lag-1 autocorrelation over pairs that are both present: runs of values
- * between NANs, plain sums inside a run (at most a block), compensated
+ * between NANs (at most a block), plain sums inside a run, compensated
  * across runs */
 static double lag1(const double *v, size_t len)
 {
@@ -85,29 +138,15 @@ static double lag1(const double *v, size_t len)
 	double mean, num = 0, den = 0;
 	size_t n = 0;
 
-	for (size_t i = 0; i < len; i++) {
-		size_t i0 = i;
-		double s = 0;
-
-		for (; i < len && !isnan(v[i]); i++)
-			s += v[i];
-		ksum_add(&ms, s);
-		n += i - i0;
+	for (size_t i = 0, e; i < len; i = e + 1) {
+		e = run_end(v, i, len);
+		ksum_add(&ms, run_sum(v + i, e - i));
+		n += e - i;
 	}
 	mean = ksum_value(&ms) / n;
-	for (size_t i = 0; i < len; i++) {
-		double d = v[i] - mean;
-
-		if (isnan(d))
-			continue;
-		for (; i + 1 < len && !isnan(v[i + 1]); i++) {
-			double e = v[i + 1] - mean;
-
-			den += d * d;
-			num += d * e;
-			d = e;
-		}
-		den += d * d;
+	for (size_t i = 0, e; i < len; i = e + 1) {
+		e = run_end(v, i, len);
+		run_moments(v + i, e - i, mean, &den, &num);
 	}
 	return den > 0 ? (double)(num / den) : 0;
 }
