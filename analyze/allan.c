@@ -3,12 +3,18 @@
  * each O(N) per tau; EDF and confidence intervals per point.  See allan.h.
  *
  * Layout: allan_open() keeps one phase array per gap-free segment, all in
- * one allocation.  A deviation at averaging factor m is a sum of squared
- * phase differences over each segment (never across a gap), divided by
- * the total number of terms.  The hot kernels (OADEV / OHDEV second and
- * third differences) use 4-wide vectors with independent accumulators and
- * an AVX2 clone chosen at load time; the result does not depend on the
- * thread count, so tables are reproducible.
+ * one allocation, each starting on a cache line; it integrates the rate
+ * on the caller's threads.  A deviation at averaging factor m is a sum of
+ * squared phase differences over each segment (never across a gap),
+ * divided by the total number of terms.  The hot kernels (OADEV / OHDEV
+ * second and third differences) use 4- and 8-wide vectors with
+ * independent accumulators and AVX2 / AVX-512 clones chosen at load time;
+ * several factors share one pass where their loads overlap (consecutive
+ * factors for "all", doubling ones for octave lists).  Parallel steps run
+ * on the process's worker pool (common/workers.h).  Every sum is cut into
+ * fixed pieces whatever the thread count, and no clone contracts
+ * multiply-adds, so the result does not depend on the number of threads
+ * or on the CPU: tables are reproducible.
  */
 #include "allan.h"
 #include "chisq.h"
