@@ -938,7 +938,7 @@ static void run_pfor(struct pfor *f,
 	workers_run(pfor_worker, f, threads);
 }
 
-#define SERIAL_INTERVALS 512   /* fewer points: not worth waking a thread */
+#define SERIAL_INTERVALS 8   /* fewer points (~5 us each): not worth a job */
 
 /* alpha ranges the EDF method covers: alpha + 2d > 1 */
 static int clamp_alpha(enum allan_dev dev, int alpha)
