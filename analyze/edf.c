@@ -52,11 +52,49 @@ static double sz(double t, double F, int alpha, int d)
 	return s;
 }
 
+/*
+ * eq. 10 when F = S (unmodified overlapping estimators, and the alpha = 1
+ * large-J case): the points t +- 1/F that s_x(t) needs at t = j/S are the
+ * neighbours (j +- 1)/S on the same grid, so s_w is evaluated once per
+ * grid point and shift k instead of three times per lag (a third of the
+ * logarithms).  Needs an integer J <= J_MAX.
+ */
+static double basic_sum_grid(double J, double M, double S, int alpha, int d)
+{
+	static const double c[4][4] = {
+		{ 0 }, { 2, -1 }, { 6, -4, 1 }, { 20, -15, 6, -1 }
+	};
+	double w[7][J_MAX + 3];   /* w[k + d][i + 1] = s_w(i/S + k), i = -1 .. J + 1 */
+	double sum = 0;
+	int n = (int)J;
+
+	for (int k = -d; k <= d; k++)
+		for (int i = -1; i <= n + 1; i++)
+			w[k + d][i + 1] = sw(i / S + k, alpha);
+	for (int j = 0; j <= n; j++) {
+		double z = 0, wt;
+
+		for (int k = -d; k <= d; k++) {
+			const double *r = w[k + d] + j + 1;
+
+			z += c[d][k < 0 ? -k : k] * (S * S * (2 * r[0] - r[-1] - r[1]));
+		}
+		wt = j == 0 ? 1 : j == n ? 1 - J / M : 2 * (1 - j / M);
+		sum += wt * z * z;
+	}
+	return sum;
+}
+
 /* eq. 10 */
 static double basic_sum(double J, double M, double S, double F, int alpha, int d)
 {
-	double s0 = sz(0, F, alpha, d), sJ = sz(J / S, F, alpha, d);
-	double sum = s0 * s0 + (1 - J / M) * sJ * sJ;
+	double s0, sJ, sum;
+
+	if (F == S && J == floor(J) && J <= J_MAX)
+		return basic_sum_grid(J, M, S, alpha, d);
+	s0 = sz(0, F, alpha, d);
+	sJ = sz(J / S, F, alpha, d);
+	sum = s0 * s0 + (1 - J / M) * sJ * sJ;
 
 	for (int j = 1; j < (int)J; j++) {
 		double z = sz(j / S, F, alpha, d);
