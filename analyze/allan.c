@@ -12,9 +12,9 @@
  * several factors share one pass where their loads overlap (consecutive
  * factors for "all", doubling ones for octave lists).  Parallel steps run
  * on the process's worker pool (common/workers.h).  Every sum is cut into
- * fixed pieces whatever the thread count, and no clone contracts
- * multiply-adds, so the result does not depend on the number of threads
- * or on the CPU: tables are reproducible.
+ * fixed pieces whatever the thread count, so no result depends on the
+ * number of threads; no clone contracts multiply-adds, so the deviations
+ * do not depend on the CPU either: tables are reproducible.
  */
 #include "allan.h"
 #include "chisq.h"
@@ -253,13 +253,15 @@ typedef long long v8l __attribute__((vector_size(64)));
 #define load8(p) (*(const v8du *)(p))
 
 /*
- * x[i] = sum_{j<=i} (r[j] - mean) tau0 for i < n (n <= PHASE_BLOCK);
- * returns the sum.  Eight at a time: the running sum inside a vector in
- * three shifted adds, plus the last sum of the vector before, so the chain
- * of dependent adds is one per eight samples instead of one per sample.
+ * The running sum of (r[j] - mean) tau0 over j < n (n <= PHASE_BLOCK):
+ * returns the total and, if x is not NULL, stores base + the sum up to j
+ * in x[j].  Eight at a time: the running sum inside a vector in three
+ * shifted adds, plus the last sum of the vector before, so the chain of
+ * dependent adds is one per eight samples instead of one per sample.
  */
 __attribute__((target_clones("avx512f", "default")))
-static double block_prefix(const double *r, double *x, size_t n, double mean, double tau0)
+static double block_prefix(const double *r, double *x, size_t n, double mean, double tau0,
+			   double base)
 {
 	static const v8l sh1 = { 0, 8, 9, 10, 11, 12, 13, 14 }, sh2 = { 0, 1, 8, 9, 10, 11, 12, 13 },
 			 sh4 = { 0, 1, 2, 3, 8, 9, 10, 11 }, last = { 7, 7, 7, 7, 7, 7, 7, 7 };
@@ -275,17 +277,20 @@ static double block_prefix(const double *r, double *x, size_t n, double mean, do
 		v += __builtin_shuffle(zero, v, sh2);
 		v += __builtin_shuffle(zero, v, sh4);
 		v += carry;
-		*(v8du *)(x + i) = v;
+		if (x)
+			*(v8du *)(x + i) = v + base;
 		carry = __builtin_shuffle(v, last);
 	}
 	for (t = carry[0]; i < n; i++) {
 		t += (r[i] - mean) * tau0;
-		x[i] = t;
+		if (x)
+			x[i] = t + base;
 	}
 	return t;
 }
 
-static void phase_local(void *ctx, size_t lo, size_t hi)
+/* step 1: the sums of the blocks, and their offsets within their piece */
+static void phase_sums(void *ctx, size_t lo, size_t hi)
 {
 	struct phase_job *j = ctx;
 	double mean = j->a->info.mean, tau0 = j->a->info.tau0;
@@ -293,33 +298,33 @@ static void phase_local(void *ctx, size_t lo, size_t hi)
 	for (struct piece *p = j->pc + lo; p < j->pc + hi; p++) {
 		const struct segment *sg = &j->a->seg[p->seg];
 		const double *r = j->rate + sg->first;
-		double *x = j->a->x + sg->off + 1;
 		struct ksum off = { 0, 0 };
 
 		for (size_t b = p->b0, g = p->g0; b < p->b1; b++, g++) {
 			size_t i = b * PHASE_BLOCK, e = i + PHASE_BLOCK < sg->n ? i + PHASE_BLOCK : sg->n;
 
 			j->blk[g] = ksum_value(&off);
-			ksum_add(&off, block_prefix(r + i, x + i, e - i, mean, tau0));
+			ksum_add(&off, block_prefix(r + i, NULL, e - i, mean, tau0, 0));
 		}
 		p->sum = ksum_value(&off);
 	}
 }
 
-static void phase_shift(void *ctx, size_t lo, size_t hi)
+/* step 3: the phase, each block's running sum on its offset */
+static void phase_write(void *ctx, size_t lo, size_t hi)
 {
 	struct phase_job *j = ctx;
+	double mean = j->a->info.mean, tau0 = j->a->info.tau0;
 
 	for (const struct piece *p = j->pc + lo; p < j->pc + hi; p++) {
 		const struct segment *sg = &j->a->seg[p->seg];
+		const double *r = j->rate + sg->first;
 		double *x = j->a->x + sg->off + 1;
 
 		for (size_t b = p->b0, g = p->g0; b < p->b1; b++, g++) {
 			size_t i = b * PHASE_BLOCK, e = i + PHASE_BLOCK < sg->n ? i + PHASE_BLOCK : sg->n;
-			double base = p->sum + j->blk[g];
 
-			for (; i < e; i++)
-				x[i] += base;
+			block_prefix(r + i, x + i, e - i, mean, tau0, p->sum + j->blk[g]);
 		}
 	}
 }
@@ -348,7 +353,7 @@ static void integrate(struct allan *a, const double *rate, int threads)
 		nb += bs;
 	}
 	j.blk = dl_malloc(nb * sizeof *j.blk);
-	run_ranges(phase_local, &j, npc, 1, threads);
+	run_ranges(phase_sums, &j, npc, 1, threads);
 	for (size_t k = 0; k < npc; k++) {
 		double t = j.pc[k].sum;
 
@@ -359,7 +364,7 @@ static void integrate(struct allan *a, const double *rate, int threads)
 		j.pc[k].sum = ksum_value(&off);
 		ksum_add(&off, t);
 	}
-	run_ranges(phase_shift, &j, npc, 1, threads);
+	run_ranges(phase_write, &j, npc, 1, threads);
 	free(j.pc);
 	free(j.blk);
 }
