@@ -32,7 +32,7 @@ const char cmd_allan_usage[] =
 	"  --force          overwrite --output\n"
 	"  --confidence C   two-sided confidence of the intervals (default 0.6827)\n"
 	"  --window S       accuracy window of the summary, s (default 100)\n"
-	"  --threads N      threads for the taus (default 2)\n"
+	"  --threads N      threads for the phase and the taus (default 2)\n"
 	"  --no-ci          deviations only: no noise ID, EDF or intervals\n"
 	"  --no-summary     no noise coefficients or summary tables\n"
 	"  --timing         print the analysis time on stderr (--repeat N: best of N)\n"
