@@ -28,6 +28,7 @@ struct window {
 	int32_t *val;            /* [size][width] */
 	uint8_t *got;            /* [size][n_slots] */
 	struct gapset *gaps;     /* per slot */
+	int n_open;              /* slots with an open gap */
 	int (*emit)(struct assembler *a, int64_t first, int64_t pos,
 		    int64_t n, struct dl_err *err);
 	int (*gap)(struct assembler *a, int slot, int64_t first,
@@ -121,6 +122,7 @@ static int close_gap(struct assembler *a, struct window *wn, int s,
 		return 0;
 	int64_t first = g->open;
 	g->open = -1;
+	wn->n_open--;
 	gap_push(g, first, end - first);
 	return wn->gap(a, s, first, end - first, err);
 }
@@ -134,7 +136,10 @@ static int win_flush(struct assembler *a, struct window *wn, int64_t upto,
 		int64_t n = upto - wn->next;
 		if (n > wn->size - pos)
 			n = wn->size - pos;
-		for (int64_t i = 0; i < n; i++) {
+		/* the usual case, every slot present and no gap open, in one scan */
+		bool complete = wn->n_open == 0 &&
+			!memchr(wn->got + pos * wn->n_slots, 0, (size_t)(n * wn->n_slots));
+		for (int64_t i = 0; i < n && !complete; i++) {
 			int64_t row = wn->next + i - wn->base;
 			const uint8_t *got = wn->got + (pos + i) * wn->n_slots;
 			for (int s = 0; s < wn->n_slots; s++) {
@@ -145,6 +150,7 @@ static int win_flush(struct assembler *a, struct window *wn, int64_t upto,
 						return rc;
 				} else if (g->open < 0) {
 					g->open = row;
+					wn->n_open++;
 				}
 			}
 		}

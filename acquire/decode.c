@@ -220,6 +220,16 @@ static int add_gyro(struct decoder *d, const struct cht_gyro *g,
 	return table_add(d, dg->msg, SLOT_GYRO, g->index, err);
 }
 
+/* The sample signals compiled, in the order dec_frame stores them. */
+static void compile_stream(struct dec_stream *s)
+{
+	s->fast = dl_calloc((size_t)(s->n_ch * s->n_samples), sizeof(*s->fast));
+	for (int c = 0; c < s->n_ch; c++)
+		for (int k = 0; k < s->n_samples; k++)
+			dbc_fast_signal_init(&s->fast[k * s->n_ch + c],
+					     s->sig[c * s->n_samples + k]);
+}
+
 struct decoder *dec_create(const struct dbc *db, const struct chantab *t,
 			   struct dl_err *err)
 {
@@ -235,6 +245,8 @@ struct decoder *dec_create(const struct dbc *db, const struct chantab *t,
 		if (add_gyro(d, &t->gyro[g], err))
 			goto fail;
 	d->n_gyros = t->n_gyros;
+	for (int i = 0; i < d->n_streams; i++)
+		compile_stream(&d->stream[i]);
 	return d;
 fail:
 	dec_destroy(d);
@@ -245,8 +257,10 @@ void dec_destroy(struct decoder *d)
 {
 	if (!d)
 		return;
-	for (int i = 0; i < d->n_streams; i++)
+	for (int i = 0; i < d->n_streams; i++) {
 		free(d->stream[i].sig);
+		free(d->stream[i].fast);
+	}
 	free(d);
 }
 
@@ -337,12 +351,8 @@ enum dec_kind dec_frame(struct decoder *d, const struct cd_frame *f,
 	r->first = unwrap(&d->sw[sl->index], dbc_get_raw(s->index_sig, f->data),
 			  s->index_sig->length);
 	r->status = s->status_sig ? (uint32_t)dbc_get_raw(s->status_sig, f->data) : 0;
-	for (int c = 0; c < s->n_ch; c++)
-		for (int k = 0; k < s->n_samples; k++) {
-			const struct dbc_signal *sg = s->sig[c * s->n_samples + k];
-			r->values[k * s->n_ch + c] =
-				(int32_t)dbc_raw_to_int(sg, dbc_get_raw(sg, f->data));
-		}
+	for (int j = 0, n = s->n_ch * s->n_samples; j < n; j++)
+		r->values[j] = (int32_t)dbc_fast_get_int(&s->fast[j], f->data);
 	return r->kind;
 }
 

@@ -43,6 +43,8 @@ struct dec_stream {
 	int points[CHT_MAX_POINTS]; /* measuring points carried (1-based) */
 	/* sig[c * n_samples + k]: sample k of the stream's channel c */
 	const struct dbc_signal **sig;
+	/* the same signals compiled, in dec_result.values order (k * n_ch + c) */
+	struct dbc_fast_signal *fast;
 };
 
 struct dec_gyro {

@@ -137,7 +137,8 @@ int imp_read_frame(struct imp *im, struct cd_reader *r, struct cd_frame *f,
 {
 	for (;;) {
 		uint64_t dropped = 0;
-		struct dl_err e2 = DL_ERR_INIT;
+		struct dl_err e2;
+		dl_err_reset(&e2);
 		int k = cd_next(r, f, &dropped, &e2), rc = 0;
 		if (k == 0 || k == CD_FRAME)
 			return k;

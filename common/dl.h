@@ -33,6 +33,14 @@ struct dl_err {
 };
 #define DL_ERR_INIT { 0, "" }
 
+/* Empties err without writing all of msg, as DL_ERR_INIT would: for an
+ * error slot declared once per line or frame in a parsing loop. */
+static inline void dl_err_reset(struct dl_err *err)
+{
+	err->code = 0;
+	err->msg[0] = 0;
+}
+
 /*
  * Record a failure: formats msg printf-style into err (if err is not NULL)
  * and returns code, so callers can write `return dl_fail(err, DL_EINVAL, ...)`.

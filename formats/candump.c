@@ -14,6 +14,9 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 /* ------------------------------------------------------------ parsing */
 
@@ -88,6 +91,36 @@ static int parse_timestamp(const char **pp, const char *e, struct cd_frame *f,
 	return 0;
 }
 
+#ifdef __SSE2__
+/*
+ * 32 hex digits to 16 bytes, or -1 if any of them is not a hex digit
+ * (then nothing is stored and the scalar loop takes over, and reports it
+ * if it is an error).  CAN FD payloads are 128 digits, so this is where a
+ * candump import spends much of its parsing time.
+ */
+static int hex32(const char *in, uint8_t *out)
+{
+	for (int h = 0; h < 2; h++) {
+		__m128i c = _mm_loadu_si128((const __m128i *)(in + 16 * h));
+		__m128i d = _mm_sub_epi8(c, _mm_set1_epi8('0'));
+		__m128i l = _mm_sub_epi8(_mm_or_si128(c, _mm_set1_epi8(0x20)),
+					 _mm_set1_epi8('a'));
+		/* unsigned x < k as min(x, k - 1) == x */
+		__m128i is_d = _mm_cmpeq_epi8(_mm_min_epu8(d, _mm_set1_epi8(9)), d);
+		__m128i is_l = _mm_cmpeq_epi8(_mm_min_epu8(l, _mm_set1_epi8(5)), l);
+		if (_mm_movemask_epi8(_mm_or_si128(is_d, is_l)) != 0xFFFF)
+			return -1;
+		__m128i v = _mm_or_si128(_mm_and_si128(is_d, d),
+					 _mm_andnot_si128(is_d, _mm_add_epi8(l, _mm_set1_epi8(10))));
+		/* each 16-bit lane holds (high digit, low digit): make it one byte */
+		__m128i b = _mm_or_si128(_mm_slli_epi16(_mm_and_si128(v, _mm_set1_epi16(0xFF)), 4),
+					 _mm_srli_epi16(v, 8));
+		_mm_storel_epi64((__m128i *)(out + 8 * h), _mm_packus_epi16(b, b));
+	}
+	return 0;
+}
+#endif
+
 /* Hex bytes with optional '.' separators, up to `max`; stops at '_',
  * white space or the end. */
 static int parse_data(const char **pp, const char *e, struct cd_frame *f,
@@ -95,7 +128,13 @@ static int parse_data(const char **pp, const char *e, struct cd_frame *f,
 {
 	const char *p = *pp;
 	int n = 0;
-	/* fast path: plain hex pairs */
+#ifdef __SSE2__
+	while (e - p >= 32 && n + 16 <= max && hex32(p, f->data + n) == 0) {
+		n += 16;
+		p += 32;
+	}
+#endif
+	/* plain hex pairs */
 	while (p + 1 < e && n < max) {
 		unsigned hi = hex1[(unsigned char)p[0]], lo = hex1[(unsigned char)p[1]];
 		if (!hi || !lo)
@@ -326,6 +365,9 @@ struct cd_reader {
 	bool eof;
 	int64_t line;
 	uint64_t consumed, size;
+	const char *cur;           /* the last line, in buf until the next read */
+	size_t cur_len;
+	bool text_ready;           /* text holds the last line */
 	char text[CD_MAX_LINE + 1];
 	char why[256];
 	char path[1024];
@@ -468,12 +510,12 @@ int cd_next(struct cd_reader *r, struct cd_frame *f, uint64_t *dropped,
 		if (rc == 0)
 			return 0;
 		r->line++;
-		size_t keep = n > CD_MAX_LINE ? CD_MAX_LINE : n;
-		memcpy(r->text, s, keep);
-		while (keep && r->text[keep - 1] == '\r')
-			keep--;
-		r->text[keep] = 0;
-		struct dl_err e2 = DL_ERR_INIT;
+		/* the text is copied out only if someone asks for it */
+		r->cur = s;
+		r->cur_len = n;
+		r->text_ready = false;
+		struct dl_err e2;
+		dl_err_reset(&e2);
 		if (toolong)
 			rc = dl_fail(&e2, DL_EINVAL, "line is longer than %d characters", CD_MAX_LINE);
 		else
@@ -492,6 +534,18 @@ int cd_next(struct cd_reader *r, struct cd_frame *f, uint64_t *dropped,
 
 int64_t cd_line(const struct cd_reader *r) { return r->line; }
 const char *cd_error_reason(const struct cd_reader *r) { return r->why; }
-const char *cd_line_text(const struct cd_reader *r) { return r->text; }
+const char *cd_line_text(struct cd_reader *r)
+{
+	if (!r->text_ready) {
+		size_t keep = r->cur_len > CD_MAX_LINE ? CD_MAX_LINE : r->cur_len;
+		if (keep)
+			memcpy(r->text, r->cur, keep);
+		while (keep && r->text[keep - 1] == '\r')
+			keep--;
+		r->text[keep] = 0;
+		r->text_ready = true;
+	}
+	return r->text;
+}
 uint64_t cd_bytes_read(const struct cd_reader *r) { return r->consumed; }
 uint64_t cd_file_size(const struct cd_reader *r) { return r->size; }

@@ -95,8 +95,9 @@ int cd_next(struct cd_reader *r, struct cd_frame *f, uint64_t *dropped,
 int64_t cd_line(const struct cd_reader *r);
 
 /* The text of that line (NUL-terminated, at most CD_MAX_LINE bytes, CR
- * removed), for reject records. */
-const char *cd_line_text(const struct cd_reader *r);
+ * removed), for reject records; valid until the next cd_next.  Copied out
+ * of the read buffer on the first call only, so clean lines cost nothing. */
+const char *cd_line_text(struct cd_reader *r);
 
 /* The reason of the last DL_EINVAL from cd_next, without file and line. */
 const char *cd_error_reason(const struct cd_reader *r);

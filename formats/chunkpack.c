@@ -36,6 +36,7 @@ struct chunkpack {
 	int count;             /* slots between head and tail */
 	bool collected;        /* head has been handed out by _done */
 	bool stop;
+	struct libdeflate_compressor *caller;  /* for chunks the caller packs */
 	pthread_mutex_t mu;
 	pthread_cond_t work, done;
 	pthread_t thread[4];
@@ -82,6 +83,31 @@ size_t chunkpack_one(const void *in, size_t nbytes, size_t elem_size,
 	return n;
 }
 
+/* The oldest queued slot, or NULL.  Called with the lock held. */
+static struct slot *next_queued(struct chunkpack *p)
+{
+	for (int k = 0; k < p->count; k++) {
+		struct slot *t = &p->slot[(p->head + k) % NSLOTS];
+		if (t->state == QUEUED)
+			return t;
+	}
+	return NULL;
+}
+
+/* Packs slot s with compressor c outside the lock.  Called, and returns,
+ * with the lock held. */
+static void pack_slot(struct chunkpack *p, struct slot *s,
+		      struct libdeflate_compressor *c)
+{
+	s->state = WORKING;
+	pthread_mutex_unlock(&p->mu);
+	s->packed_size = c ? pack(c, s->raw, p->chunk_bytes, p->elem_size,
+				  s->shuffled, s->packed, p->packed_cap) : 0;
+	pthread_mutex_lock(&p->mu);
+	s->state = DONE;
+	pthread_cond_broadcast(&p->done);
+}
+
 static void *worker(void *arg)
 {
 	struct chunkpack *p = arg;
@@ -89,25 +115,13 @@ static void *worker(void *arg)
 
 	pthread_mutex_lock(&p->mu);
 	for (;;) {
-		struct slot *s = NULL;
-		for (int k = 0; k < p->count && !s; k++) {
-			struct slot *t = &p->slot[(p->head + k) % NSLOTS];
-			if (t->state == QUEUED)
-				s = t;
-		}
-		if (!s) {
-			if (p->stop)
-				break;
+		struct slot *s = next_queued(p);
+		if (s)
+			pack_slot(p, s, c);
+		else if (p->stop)
+			break;
+		else
 			pthread_cond_wait(&p->work, &p->mu);
-			continue;
-		}
-		s->state = WORKING;
-		pthread_mutex_unlock(&p->mu);
-		s->packed_size = c ? pack(c, s->raw, p->chunk_bytes, p->elem_size,
-					  s->shuffled, s->packed, p->packed_cap) : 0;
-		pthread_mutex_lock(&p->mu);
-		s->state = DONE;
-		pthread_cond_broadcast(&p->done);
 	}
 	pthread_mutex_unlock(&p->mu);
 	if (c)
@@ -137,6 +151,7 @@ struct chunkpack *chunkpack_create(size_t chunk_bytes, size_t elem_size,
 	pthread_mutex_init(&p->mu, NULL);
 	pthread_cond_init(&p->work, NULL);
 	pthread_cond_init(&p->done, NULL);
+	p->caller = libdeflate_alloc_compressor(level);
 	for (int i = 0; i < nthreads; i++) {
 		if (pthread_create(&p->thread[i], NULL, worker, p) != 0)
 			break;
@@ -183,8 +198,15 @@ int chunkpack_done(struct chunkpack *p, int wait, struct chunkpack_result *out)
 	pthread_mutex_lock(&p->mu);
 	if (p->count > 0 && !p->collected) {
 		s = &p->slot[p->head];
-		while (wait && s->state != DONE)
-			pthread_cond_wait(&p->done, &p->mu);
+		/* A caller that must wait packs queued chunks itself rather than
+		 * sleep: when producing outruns the threads, all cores compress. */
+		while (wait && s->state != DONE) {
+			struct slot *q = p->caller ? next_queued(p) : NULL;
+			if (q)
+				pack_slot(p, q, p->caller);
+			else
+				pthread_cond_wait(&p->done, &p->mu);
+		}
 		if (s->state == DONE) {
 			out->index = s->index;
 			out->data = s->packed;
@@ -227,6 +249,8 @@ void chunkpack_destroy(struct chunkpack *p)
 	pthread_mutex_destroy(&p->mu);
 	pthread_cond_destroy(&p->work);
 	pthread_cond_destroy(&p->done);
+	if (p->caller)
+		libdeflate_free_compressor(p->caller);
 	for (int i = 0; i < NSLOTS; i++) {
 		free(p->slot[i].raw);
 		free(p->slot[i].shuffled);

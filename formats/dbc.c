@@ -1243,6 +1243,22 @@ uint64_t dbc_get_raw(const struct dbc_signal *s, const uint8_t *data)
 	return (uint64_t)(load_bytes(s, data) >> s->shift) & low_mask(s->length);
 }
 
+void dbc_fast_signal_init(struct dbc_fast_signal *fs, const struct dbc_signal *s)
+{
+	memset(fs, 0, sizeof(*fs));
+	fs->s = s;
+	/* an unsigned 64-bit signal is masked to 63 bits by dbc_raw_to_int:
+	 * leave that to the general path */
+	fs->fast = !s->big_endian && s->load8 && s->valtype == DBC_INT &&
+		   s->length < 64 && s->shift + s->length <= 64;
+	if (!fs->fast)
+		return;
+	fs->byte = (uint8_t)s->first_byte;
+	fs->lsh = (uint8_t)(64 - s->shift - s->length);
+	fs->rsh = (uint8_t)(64 - s->length);
+	fs->is_signed = s->is_signed;
+}
+
 void dbc_set_raw(const struct dbc_signal *s, uint8_t *data, uint64_t raw)
 {
 	u128 m = (u128)low_mask(s->length) << s->shift;

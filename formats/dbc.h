@@ -22,6 +22,8 @@
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <string.h>
+#include <endian.h>
 #include "../common/dl.h"
 
 #define DBC_NAME_LEN 64
@@ -134,6 +136,34 @@ uint64_t dbc_get_raw(const struct dbc_signal *s, const uint8_t *data);
 /* The raw bits as a signed integer (sign-extended when the signal is
  * signed).  Cannot fail. */
 int64_t dbc_raw_to_int(const struct dbc_signal *s, uint64_t raw);
+
+/*
+ * A signal compiled for reading at a high rate (each sample of a stream
+ * of accelerometer frames): an Intel signal that lies within 8 loadable
+ * bytes becomes one unaligned load and two shifts, instead of the general
+ * byte walk of dbc_get_raw.  Others keep the general path.  The value is
+ * that of dbc_raw_to_int(s, dbc_get_raw(s, data)) in every case.
+ */
+struct dbc_fast_signal {
+	const struct dbc_signal *s;
+	uint8_t byte;          /* first payload byte loaded */
+	uint8_t lsh, rsh;      /* value = (load << lsh) >> rsh */
+	bool is_signed;
+	bool fast;             /* false: dbc_get_raw and dbc_raw_to_int */
+};
+
+void dbc_fast_signal_init(struct dbc_fast_signal *fs, const struct dbc_signal *s);
+
+static inline int64_t dbc_fast_get_int(const struct dbc_fast_signal *fs,
+				       const uint8_t *data)
+{
+	uint64_t v;
+	if (!fs->fast)
+		return dbc_raw_to_int(fs->s, dbc_get_raw(fs->s, data));
+	memcpy(&v, data + fs->byte, sizeof(v));
+	v = le64toh(v) << fs->lsh;
+	return fs->is_signed ? (int64_t)v >> fs->rsh : (int64_t)(v >> fs->rsh);
+}
 
 /* Physical value: raw*factor+offset, or the float value for float
  * signals.  Cannot fail. */

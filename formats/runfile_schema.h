@@ -32,7 +32,8 @@
 #define RFP_PROV "/provenance"
 #define RFP_CONFIG "/provenance/config_text"
 
-#define RF_DEFLATE_LEVEL 4
+/* packs accelerometer data as tightly as 3-4 for 30% less CPU (runfile.md) */
+#define RF_DEFLATE_LEVEL 2
 
 /* One row of /accel/channels. */
 struct rfs_channel {

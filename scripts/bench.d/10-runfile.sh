@@ -1,7 +1,7 @@
 #!/bin/sh
 # Run-file writing: samples/s into a compressed run file (24 channels,
 # 2048 S/s, one-second appends) against h5py writing the same data with the
-# same chunks (one second x 24 channels) and filters (shuffle + deflate 4).
+# same chunks (one second x 24 channels) and filters (shuffle + deflate 2).
 set -eu
 SECONDS_OF_DATA=${BENCH_RUNFILE_SECONDS:-1200}
 W="$BENCH_DIR/runfile"
@@ -17,7 +17,7 @@ def write(path, per_second, sync=False):
     t0 = time.perf_counter()
     with h5py.File(path, "w", libver=("v110", "v110")) as f:
         d = f.create_dataset("counts", shape=(0, 24), maxshape=(None, 24), dtype=np.int32,
-                             chunks=(2048, 24), shuffle=True, compression="gzip", compression_opts=4)
+                             chunks=(2048, 24), shuffle=True, compression="gzip", compression_opts=2)
         if per_second:
             for r in range(0, len(data), 2048):
                 blk = data[r:r + 2048]

@@ -57,6 +57,43 @@ TEST(fd_flags_old_and_new)
 	ASSERT(f.len == 64 && f.data[63] == 63 && f.extended);
 }
 
+/* Long payloads take a 32-digit block path: every digit value in both
+ * cases, a bad digit inside a block, and separators and suffixes right
+ * after one, against a byte-by-byte reference. */
+TEST(long_payloads_every_digit)
+{
+	static const char digits[] = "0123456789abcdefABCDEF";
+	struct cd_frame f;
+	struct dl_err err = DL_ERR_INIT;
+	char line[300];
+	uint8_t want[64];
+	for (int rot = 0; rot < 22; rot++) {
+		int k = sprintf(line, "(1.000001) can0 123##1");
+		for (int i = 0; i < 128; i++) {
+			char c = digits[(i * 7 + rot) % 22];
+			int v = c <= '9' ? c - '0' : (c | 0x20) - 'a' + 10;
+			line[k++] = c;
+			want[i / 2] = i % 2 ? (uint8_t)(want[i / 2] | v) : (uint8_t)(v << 4);
+		}
+		line[k] = 0;
+		ASSERT_INT(parse(line, &f, &err), CD_FRAME);
+		ASSERT(f.len == 64 && !memcmp(f.data, want, 64));
+	}
+	/* a non-digit at every place of the first two blocks */
+	for (int pos = 0; pos < 64; pos++) {
+		int k = sprintf(line, "(1.000001) can0 123##1");
+		for (int i = 0; i < 128; i++)
+			line[k + i] = i == pos ? (pos % 3 ? 'g' : '/') : 'F';
+		line[k + 128] = 0;
+		ASSERT_INT(parse(line, &f, &err), DL_EINVAL);
+		ASSERT(strstr(err.msg, "bad payload byte") != NULL);
+	}
+	ASSERT_INT(parse("(1.000001) can0 123##10011223344556677.8899AABBCCDDEEFF0011223344556677 T", &f, &err), CD_FRAME);
+	ASSERT(f.len == 24 && f.data[7] == 0x77 && f.data[8] == 0x88 && f.data[23] == 0x77 && f.dir == 'T');
+	ASSERT_INT(parse("(1.000001) can0 123##100112233445566778899AABBCCDDEEFF", &f, &err), CD_FRAME);
+	ASSERT(f.len == 16 && f.data[15] == 0xFF);
+}
+
 static void bad(const char *s, const char *want)
 {
 	struct cd_frame f;
