@@ -8,6 +8,7 @@
  * order they were appended whatever order the threads finish them in.
  */
 #include "chunkpack.h"
+#include "../common/byteshuffle.h"
 #include "../common/dl.h"
 
 #include <libdeflate.h>
@@ -47,12 +48,7 @@ static void shuffle(const uint8_t *in, uint8_t *out, size_t nbytes, size_t es)
 	size_t n = nbytes / es;
 
 	if (es == 4) {
-		for (size_t i = 0; i < n; i++) {
-			out[i] = in[4 * i];
-			out[n + i] = in[4 * i + 1];
-			out[2 * n + i] = in[4 * i + 2];
-			out[3 * n + i] = in[4 * i + 3];
-		}
+		shuffle4(in, n, out);
 	} else {
 		for (size_t b = 0; b < es; b++)
 			for (size_t i = 0; i < n; i++)

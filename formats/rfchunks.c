@@ -4,6 +4,7 @@
  * rfchunks.h.
  */
 #include "rfchunks.h"
+#include "../common/byteshuffle.h"
 #include "../common/dl.h"
 
 #include <hdf5.h>
@@ -146,15 +147,12 @@ int rfc_decode_layout(const struct rfc_layout *l, const struct rfc_raw *raw,
 	} else if (raw->size != nb) {
 		return -1;
 	}
-	for (size_t i = 0; i < nv; i++) {
-		uint32_t u;
-		if (unshuffle)
-			u = (uint32_t)bytes[i] | (uint32_t)bytes[nv + i] << 8 |
-			    (uint32_t)bytes[2 * nv + i] << 16 | (uint32_t)bytes[3 * nv + i] << 24;
-		else
-			u = (uint32_t)bytes[4 * i] | (uint32_t)bytes[4 * i + 1] << 8 |
-			    (uint32_t)bytes[4 * i + 2] << 16 | (uint32_t)bytes[4 * i + 3] << 24;
-		rows[i] = (int32_t)u;
+	if (unshuffle) {
+		unshuffle4_le32(bytes, nv, rows);
+		return 0;
 	}
+	for (size_t i = 0; i < nv; i++)
+		rows[i] = (int32_t)((uint32_t)bytes[4 * i] | (uint32_t)bytes[4 * i + 1] << 8 |
+				    (uint32_t)bytes[4 * i + 2] << 16 | (uint32_t)bytes[4 * i + 3] << 24);
 	return 0;
 }
