@@ -51,7 +51,7 @@ int imp_begin(struct imp *im, const struct import_opts *o,
 		info.start_unix_ns = start_ns;
 	/* candump logs are hashed while they are read (import_candump);
 	 * other sources here, if not too large to read twice */
-	if (!o->dry_run && strcmp(kind, "candump") && !stat(o->source, &sb) &&
+	if (!o->dry_run && !o->live && strcmp(kind, "candump") && !stat(o->source, &sb) &&
 	    (uint64_t)sb.st_size <= SHA_MAX_BYTES &&
 	    sha256_file(o->source, hash, err) < 0)
 		return err->code;
@@ -69,7 +69,7 @@ int imp_begin(struct imp *im, const struct import_opts *o,
 		return 0;
 	}
 	im->w = rf_create(o->output, o->t, &info, &prov,
-			  o->force ? RF_CREATE_FORCE : 0, err);
+			  (o->force ? RF_CREATE_FORCE : 0) | (o->live ? RF_CREATE_SWMR : 0), err);
 	free(config);
 	return im->w ? 0 : err->code;
 }
@@ -160,9 +160,18 @@ static int64_t frame_ns(const struct cd_frame *f)
 	return f->ts_sec * 1000000000LL + f->ts_nsec;
 }
 
-/* Time of sample 0: the first sample block's timestamp is taken as the
- * moment its last sample was complete.  0 if the log has no block in its
- * first records. */
+int64_t imp_block_start_ns(const struct chantab *t, const struct decoder *d,
+			   const struct cd_frame *f, const struct dec_result *res)
+{
+	int n = dec_stream(d, res->stream)->n_samples;
+	int64_t start = frame_ns(f) - llround(n / t->sample_rate_Hz * 1e9);
+	if (!f->ts_ns_digits)   /* the log's resolution is 1 us */
+		start = (start + 500) / 1000 * 1000;
+	return start;
+}
+
+/* Time of sample 0 (imp_block_start_ns of the first sample block).  0 if
+ * the log has no block in its first records. */
 static int64_t prescan_start(const struct import_opts *o, struct dl_err *err)
 {
 	struct cd_reader *r = cd_open(o->source, err);
@@ -181,10 +190,7 @@ static int64_t prescan_start(const struct import_opts *o, struct dl_err *err)
 		if (!first_ts)
 			first_ts = frame_ns(&f);
 		if (dec_frame(d, &f, res) == DEC_ACCEL) {
-			int n = dec_stream(d, res->stream)->n_samples;
-			start = frame_ns(&f) - llround(n / o->t->sample_rate_Hz * 1e9);
-			if (!f.ts_ns_digits)   /* the log's resolution is 1 us */
-				start = (start + 500) / 1000 * 1000;
+			start = imp_block_start_ns(o->t, d, &f, res);
 			break;
 		}
 	}
@@ -194,12 +200,27 @@ static int64_t prescan_start(const struct import_opts *o, struct dl_err *err)
 	return start ? start : first_ts;
 }
 
-static int feed_frame(struct imp *im, struct decoder *d, struct assembler *a,
-		      struct cd_reader *r, const struct cd_frame *f,
-		      struct dec_result *res, struct dl_err *err)
+/* The text kept with a rejected frame: the log line, or for a frame that
+ * came from a socket, the frame as candump would log it. */
+static const char *record_text(struct cd_reader *r, const struct cd_frame *f,
+			       char *buf, size_t n)
+{
+	if (r)
+		return cd_line_text(r);
+	size_t k = cd_format_line(buf, n, f);
+	if (k)
+		buf[k - 1] = 0;   /* no '\n' */
+	else
+		buf[0] = 0;
+	return buf;
+}
+
+int imp_feed_frame(struct imp *im, struct decoder *d, struct assembler *a,
+		   const struct cd_frame *f, int64_t record, struct cd_reader *r,
+		   struct dec_result *res, struct dl_err *err)
 {
 	enum rf_frame_cause cause;
-	char why[128];
+	char why[128], text[CD_MAX_LINE + 2];
 	switch (dec_frame(d, f, res)) {
 	case DEC_ACCEL:
 	case DEC_RLG: {
@@ -214,19 +235,20 @@ static int feed_frame(struct imp *im, struct decoder *d, struct assembler *a,
 			 (long long)res->first);
 		if (cause == RF_FRAMES_MALFORMED)
 			strcat(why, " jumps too far ahead");
-		return imp_reject(im, cause, 1, cd_line(r), why, cd_line_text(r), true, err);
+		return imp_reject(im, cause, 1, record, why,
+				  record_text(r, f, text, sizeof(text)), true, err);
 	}
 	case DEC_UNKNOWN:
 		snprintf(why, sizeof(why), "ID 0x%X%s", f->id, f->extended ? " (extended)" : "");
-		return imp_reject(im, RF_FRAMES_UNKNOWN_ID, 1, cd_line(r), why,
-				  cd_line_text(r), false, err);
+		return imp_reject(im, RF_FRAMES_UNKNOWN_ID, 1, record, why,
+				  record_text(r, f, text, sizeof(text)), false, err);
 	case DEC_ERROR_FRAME:
 		snprintf(why, sizeof(why), "error class 0x%X", f->id);
-		return imp_reject(im, RF_FRAMES_ERROR, 1, cd_line(r), why,
-				  cd_line_text(r), false, err);
+		return imp_reject(im, RF_FRAMES_ERROR, 1, record, why,
+				  record_text(r, f, text, sizeof(text)), false, err);
 	case DEC_MALFORMED:
-		return imp_reject(im, RF_FRAMES_MALFORMED, 1, cd_line(r), res->why,
-				  cd_line_text(r), false, err);
+		return imp_reject(im, RF_FRAMES_MALFORMED, 1, record, res->why,
+				  record_text(r, f, text, sizeof(text)), false, err);
 	}
 	return 0;
 }
@@ -266,7 +288,7 @@ int import_candump(const struct import_opts *o, struct import_stats *st,
 		}
 		if ((++st->lines & 0xFFFF) == 0)
 			progress_update(&pr, cd_bytes_read(r));
-		if ((rc = feed_frame(&im, d, a, r, &f, res, err)))
+		if ((rc = imp_feed_frame(&im, d, a, &f, cd_line(r), r, res, err)))
 			break;
 	}
 	progress_finish(&pr);

@@ -40,6 +40,8 @@ struct import_opts {
 	bool force, strict, quiet;
 	bool dry_run;                /* candump: decode, assemble and count;
 				      * write no run file */
+	bool live;                   /* a live capture: the run file is written
+				      * in place with SWMR, readable as it grows */
 };
 
 struct import_stats {

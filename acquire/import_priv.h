@@ -33,6 +33,21 @@ int imp_reject(struct imp *im, enum rf_frame_cause cause, uint64_t n,
 int imp_read_frame(struct imp *im, struct cd_reader *r, struct cd_frame *f,
 		   struct dl_err *err);
 
+/* Decodes one frame and stores it (asm_put) or counts it by cause, as
+ * record number `record` (a log line, or a frame count for a socket); r is
+ * the log it came from, for the text of rejected lines, or NULL (then the
+ * frame is formatted as candump would log it).  Returns 0 / on error a
+ * DL_E* code. */
+int imp_feed_frame(struct imp *im, struct decoder *d, struct assembler *a,
+		   const struct cd_frame *f, int64_t record, struct cd_reader *r,
+		   struct dec_result *res, struct dl_err *err);
+
+/* Time of the first sample of the block in f (decoded into res, a
+ * DEC_ACCEL): the frame's timestamp is taken as the moment the block's
+ * last sample was complete. */
+int64_t imp_block_start_ns(const struct chantab *t, const struct decoder *d,
+			   const struct cd_frame *f, const struct dec_result *res);
+
 /* Finishes the assembler (may be NULL), fills the stats, closes the run
  * file under its final name.  Returns 0 / on error a DL_E* code. */
 int imp_end(struct imp *im, struct assembler *a, struct dl_err *err);

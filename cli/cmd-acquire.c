@@ -6,6 +6,7 @@
  */
 #include "cli.h"
 #include "commands.h"
+#include "acqshared.h"
 #include "runinfo.h"
 #include "../acquire/decode.h"
 #include "../acquire/import.h"
@@ -79,17 +80,6 @@ static const struct option options[] = {
 	{ NULL, 0, NULL, 0 },
 };
 
-static struct dbc *load_dbc(const char *path)
-{
-	struct dl_err err = DL_ERR_INIT;
-	struct dbc *db = path ? dbc_load(path, &err)
-		: dbc_parse(import_default_dbc, strlen(import_default_dbc),
-			    "formats/ditherlab.dbc (built in)", &err);
-	if (!db)
-		die_err(&err);
-	return db;
-}
-
 /* One line per message and signal, stable, for people and for the
  * canmatrix cross-check (tests/acquire/t020-dbc-canmatrix.sh). */
 static void dump_dbc(const struct dbc *db)
@@ -143,49 +133,6 @@ static void decode_log(const struct dbc *db, const char *path)
 	cd_close(r);
 }
 
-static void report(const struct import_opts *o, const struct import_stats *st)
-{
-	static const char *const what[RF_FRAMES_NCAUSES] = {
-		NULL, "duplicate frames dropped", "late frames dropped",
-		"frames with IDs not in use ignored", "malformed lines/frames rejected",
-		"CAN error frames", "frames dropped before the log (DROPCOUNT)",
-	};
-	for (int c = 1; c < RF_FRAMES_NCAUSES; c++)
-		if (st->frames[c])
-			warn("%s: %llu %s", o->source, (unsigned long long)st->frames[c], what[c]);
-	if (st->first_bad_line)
-		warn("%s:%lld: first malformed: %s", o->source, (long long)st->first_bad_line,
-		     st->first_bad);
-	if (st->gaps)
-		warn("%s: %lld gap(s), %lld samples missing (recorded in the run file)", o->source,
-		     (long long)st->gaps, (long long)st->missing);
-	if (st->gyro_gaps)
-		warn("%s: %lld RLG gap(s), %lld seconds missing", o->source,
-		     (long long)st->gyro_gaps, (long long)st->missing_seconds);
-	if (st->status_bits)
-		warn("%s: DAQ status bits 0x%X were set (overload or fault; see formats/can-protocol.md)",
-		     o->source, st->status_bits);
-	if (st->extra_channels)
-		warn("%s: %d audio channel(s) not in the channel table ignored", o->source, st->extra_channels);
-	if (st->truncated)
-		warn("%s: file is truncated: %lld sample frames the header announces are missing",
-		     o->source, (long long)st->truncated);
-	if (st->no_rlg)
-		warn("%s: no RLG data (use --rlg FILE); the run file records it as absent", o->source);
-	if (o->quiet)
-		return;
-	if (o->dry_run)
-		fprintf(stderr, "ditherlab: dry run, nothing written: ");
-	else
-		fprintf(stderr, "ditherlab: wrote %s: ", o->output);
-	fprintf(stderr, "%lld rows x %d channels, %lld RLG seconds", (long long)st->rows,
-		o->t->n_channels, (long long)st->seconds);
-	if (st->lines)
-		fprintf(stderr, ", %llu frames stored from %llu lines",
-			(unsigned long long)st->frames[RF_FRAMES_STORED], (unsigned long long)st->lines);
-	fprintf(stderr, "\n");
-}
-
 int cmd_acquire(int argc, char **argv)
 {
 	struct import_opts o = { 0 };
@@ -227,7 +174,7 @@ int cmd_acquire(int argc, char **argv)
 	if (optind < argc)
 		usage_error("acquire", "unexpected argument '%s'", argv[optind]);
 	if (dump || decode) {
-		struct dbc *db = load_dbc(dbc_path);
+		struct dbc *db = acq_load_dbc(dbc_path);
 		if (dump)
 			dump_dbc(db);
 		if (decode)
@@ -236,7 +183,7 @@ int cmd_acquire(int argc, char **argv)
 		return EXIT_OK;
 	}
 	if (!o.source)
-		usage_error("acquire", "--from FILE is required (live SocketCAN capture is not built yet)");
+		usage_error("acquire", "--from FILE is required (for a live bus: ditherlab capture)");
 	if (!strcmp(o.source, "-"))
 		usage_error("acquire", "--from needs a file (the log is read twice: start time, then data)");
 	if (!channels)
@@ -253,7 +200,7 @@ int cmd_acquire(int argc, char **argv)
 	if (audio && o.dry_run)
 		usage_error("acquire", "--dry-run is for candump logs");
 	bool need_dbc = !audio || o.rlg_file;
-	struct dbc *db = need_dbc ? load_dbc(dbc_path) : NULL;
+	struct dbc *db = need_dbc ? acq_load_dbc(dbc_path) : NULL;
 	o.t = t;
 	o.db = db;
 	o.dbc_name = need_dbc ? (dbc_path ? dbc_path : "formats/ditherlab.dbc (built in)") : NULL;
@@ -261,7 +208,7 @@ int cmd_acquire(int argc, char **argv)
 	int rc = audio ? import_audio(&o, &st, &err) : import_candump(&o, &st, &err);
 	if (rc < 0)
 		die_err(&err);
-	report(&o, &st);
+	acq_print_summary(&o, &st);
 	dbc_free(db);
 	cht_release(t);
 	free(t);

@@ -20,5 +20,6 @@ DECLARE_CMD(validate);
 DECLARE_CMD(spectrum);
 DECLARE_CMD(peaks);
 DECLARE_CMD(acquire);
+DECLARE_CMD(capture);
 
 #endif

@@ -24,6 +24,7 @@ static const char cmd_help_usage[] =
 static const struct cmd commands[] = {
 	/* name, function, summary, usage: one row per cli/cmd-<name>.c,
 	 * in the order of the workflow (what `ditherlab help` lists) */
+	{ "capture", cmd_capture, "record a live test from SocketCAN into a run file", cmd_capture_usage },
 	{ "acquire", cmd_acquire, "import a candump log or audio file into a run file", cmd_acquire_usage },
 	{ "synth", cmd_synth, "generate a synthetic run (tones, noise, gyro errors, gaps)", cmd_synth_usage },
 	{ "info", cmd_info, "summarise a run file", cmd_info_usage },
