@@ -195,6 +195,10 @@ static int end_run(struct cap *c, int rc, struct dl_err *err)
 	struct rf_event e = { 0 };
 	if (c->im.w) {
 		int64_t rows, secs;
+		struct cansrc_news nw;
+		cansrc_sync_drops(c->src, &nw);
+		if (take_news(c, &nw, rc ? &e2 : err) && !rc)
+			rc = err->code;
 		asm_lengths(c->a, &rows, &secs);
 		e.time_s = (double)rows / c->o->io.t->sample_rate_Hz;
 		dl_strlcpy(e.kind, "stop", sizeof(e.kind));

@@ -12,6 +12,7 @@
 #include <errno.h>
 #include <linux/can.h>
 #include <linux/can/raw.h>
+#include <linux/sock_diag.h>
 #include <net/if.h>
 #include <poll.h>
 #include <stdio.h>
@@ -177,6 +178,30 @@ static void to_frame(const struct canfd_frame *cf, ssize_t nbytes,
 		memcpy(f->data, cf->data, f->len);
 }
 
+/* The socket's drop counter (sk_drops, cumulative) read as d: frames
+ * still queued carry older values, so only an increase counts. */
+static void take_drops(struct iface *ic, uint32_t d, struct cansrc_news *nw)
+{
+	if ((int32_t)(d - ic->drops) > 0) {
+		nw->dropped += d - ic->drops;
+		ic->drops = d;
+	}
+}
+
+/* Drops after the last frame queued reach no frame's SO_RXQ_OVFL, so the
+ * counter is also read directly (SO_MEMINFO, the same sk_drops). */
+static void poll_drops(struct cansrc *s, struct cansrc_news *nw)
+{
+	for (int i = 0; i < s->n; i++) {
+		uint32_t mem[SK_MEMINFO_VARS];
+		socklen_t len = sizeof(mem);
+		if (s->ifc[i].fd >= 0 &&
+		    getsockopt(s->ifc[i].fd, SOL_SOCKET, SO_MEMINFO, mem, &len) == 0 &&
+		    len > SK_MEMINFO_DROPS * sizeof(uint32_t))
+			take_drops(&s->ifc[i], mem[SK_MEMINFO_DROPS], nw);
+	}
+}
+
 /* Timestamp and drop count from one message's control data. */
 static void read_cmsgs(struct msghdr *mh, struct cd_frame *f, struct iface *ic,
 		       struct cansrc_news *nw)
@@ -194,8 +219,7 @@ static void read_cmsgs(struct msghdr *mh, struct cd_frame *f, struct iface *ic,
 		} else if (c->cmsg_type == SO_RXQ_OVFL) {
 			uint32_t d;
 			memcpy(&d, CMSG_DATA(c), sizeof(d));
-			nw->dropped += (uint32_t)(d - ic->drops);
-			ic->drops = d;
+			take_drops(ic, d, nw);
 		}
 	}
 	if (!stamped) {
@@ -290,5 +314,14 @@ int cansrc_read(struct cansrc *s, struct cd_frame *f, int max, int timeout_ms,
 			return got;
 		n += got;
 	}
+	if (n == 0)   /* the queue is empty: every drop so far is counted now */
+		poll_drops(s, news);
 	return n;
+}
+
+void cansrc_sync_drops(struct cansrc *s, struct cansrc_news *news)
+{
+	news->dropped = 0;
+	news->n_notes = 0;
+	poll_drops(s, news);
 }

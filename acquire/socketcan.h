@@ -55,6 +55,10 @@ struct cansrc *cansrc_open(const char *const *ifaces, int n, int rcvbuf,
 int cansrc_read(struct cansrc *s, struct cd_frame *f, int max, int timeout_ms,
 		struct cansrc_news *news, struct dl_err *err);
 
+/* Clears news and counts the drops no frame has reported yet (at the end
+ * of a capture, after the last read).  Cannot fail. */
+void cansrc_sync_drops(struct cansrc *s, struct cansrc_news *news);
+
 /* The receive buffer the kernel granted on the first interface (bytes). */
 int cansrc_rcvbuf(const struct cansrc *s);
 
