@@ -161,26 +161,15 @@ struct block_sums {
 	double *bs;
 };
 
-/* plain sums of blocks [lo, hi) of SCAN_BLOCK samples, four partial sums each */
+/* plain sums of the blocks [lo, hi) of SCAN_BLOCK samples */
 static void block_sums(void *ctx, size_t lo, size_t hi)
 {
 	const struct block_sums *c = ctx;
-	const double *rate = c->rate;
 
 	for (size_t k = lo; k < hi; k++) {
 		size_t b = k * SCAN_BLOCK, e = b + SCAN_BLOCK < c->n ? b + SCAN_BLOCK : c->n;
-		double p0 = 0, p1 = 0, p2 = 0, p3 = 0;
-		size_t i = b;
 
-		for (; i + 4 <= e; i += 4) {
-			p0 += rate[i];
-			p1 += rate[i + 1];
-			p2 += rate[i + 2];
-			p3 += rate[i + 3];
-		}
-		for (; i < e; i++)
-			p0 += rate[i];
-		c->bs[k] = (p0 + p1) + (p2 + p3);
+		c->bs[k] = sum4(c->rate + b, e - b);
 	}
 }
 

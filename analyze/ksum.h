@@ -10,6 +10,7 @@
 #define DL_KSUM_H
 
 #include <math.h>
+#include <stddef.h>
 
 struct ksum {
 	double s, c;   /* sum and running compensation */
@@ -29,6 +30,24 @@ static inline void ksum_add(struct ksum *k, double v)
 static inline double ksum_value(const struct ksum *k)
 {
 	return k->s + k->c;
+}
+
+/* Plain sum of a short run v[0..n), the kind fed to ksum_add: four
+ * partial sums, so the adds do not wait on each other. */
+static inline double sum4(const double *v, size_t n)
+{
+	double p0 = 0, p1 = 0, p2 = 0, p3 = 0;
+	size_t i = 0;
+
+	for (; i + 4 <= n; i += 4) {
+		p0 += v[i];
+		p1 += v[i + 1];
+		p2 += v[i + 2];
+		p3 += v[i + 3];
+	}
+	for (; i < n; i++)
+		p0 += v[i];
+	return (p0 + p1) + (p2 + p3);
 }
 
 #endif

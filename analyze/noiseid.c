@@ -76,25 +76,9 @@ static double *averages(const struct allan *a, size_t m, struct noiseid_work *w,
 	return v;
 }
 
-/* Sums over one run v[0..n) of values (four partial sums each, so the
- * adds do not wait on each other): of v, and of (v_i - mean)^2 and of the
+/* Sums over one run v[0..n) of values, four partial sums each (so the
+ * adds do not wait on each other): of (v_i - mean)^2 and of the
  * neighbour products (v_i - mean)(v_{i+1} - mean). */
-static double run_sum(const double *v, size_t n)
-{
-	double p0 = 0, p1 = 0, p2 = 0, p3 = 0;
-	size_t i = 0;
-
-	for (; i + 4 <= n; i += 4) {
-		p0 += v[i];
-		p1 += v[i + 1];
-		p2 += v[i + 2];
-		p3 += v[i + 3];
-	}
-	for (; i < n; i++)
-		p0 += v[i];
-	return (p0 + p1) + (p2 + p3);
-}
-
 static void run_moments(const double *v, size_t n, double mean, double *den,
 			double *num)
 {
@@ -140,7 +124,7 @@ static double lag1(const double *v, size_t len)
 
 	for (size_t i = 0, e; i < len; i = e + 1) {
 		e = run_end(v, i, len);
-		ksum_add(&ms, run_sum(v + i, e - i));
+		ksum_add(&ms, sum4(v + i, e - i));
 		n += e - i;
 	}
 	mean = ksum_value(&ms) / n;
