@@ -318,6 +318,34 @@ static void phase_write(void *ctx, size_t lo, size_t hi)
 	}
 }
 
+/* On one thread, steps 1-3 in one pass: each block is written as soon as
+ * its offset is known (the same offsets, added the same way). */
+static void phase_serial(struct phase_job *j, size_t npc)
+{
+	double mean = j->a->info.mean, tau0 = j->a->info.tau0;
+	struct ksum pieces = { 0, 0 };
+
+	for (const struct piece *p = j->pc; p < j->pc + npc; p++) {
+		const struct segment *sg = &j->a->seg[p->seg];
+		const double *r = j->rate + sg->first;
+		double *x = j->a->x + sg->off + 1, base;
+		struct ksum off = { 0, 0 };
+
+		if (p->b0 == 0) {
+			pieces = (struct ksum){ 0, 0 };
+			x[-1] = 0;
+		}
+		base = ksum_value(&pieces);
+		for (size_t b = p->b0; b < p->b1; b++) {
+			size_t i = b * PHASE_BLOCK, e = i + PHASE_BLOCK < sg->n ? i + PHASE_BLOCK : sg->n;
+
+			ksum_add(&off, block_prefix(r + i, x + i, e - i, mean, tau0,
+						    base + ksum_value(&off)));
+		}
+		ksum_add(&pieces, ksum_value(&off));
+	}
+}
+
 static size_t seg_blocks(const struct segment *sg)
 {
 	return (sg->n + PHASE_BLOCK - 1) / PHASE_BLOCK;
@@ -340,6 +368,11 @@ static void integrate(struct allan *a, const double *rate, int threads)
 		for (size_t b = 0; b < bs; b += per)
 			j.pc[npc++] = (struct piece){ s, b, b + per < bs ? b + per : bs, nb + b, 0 };
 		nb += bs;
+	}
+	if (threads <= 1 || npc < 2) {
+		phase_serial(&j, npc);
+		free(j.pc);
+		return;
 	}
 	j.blk = dl_malloc(nb * sizeof *j.blk);
 	run_ranges(phase_sums, &j, npc, 1, threads);
