@@ -518,37 +518,48 @@ static double sum_d2(const double *x, size_t m, size_t n)
 	return s;
 }
 
-/* The same for the four consecutive factors m .. m+3 at once (tau lists
- * like "all"): x[i] is loaded once and the shifted loads of neighbouring
- * factors overlap, so the four cost little more memory traffic than one. */
+/*
+ * The same for the eight consecutive factors m .. m+7 at once (tau lists
+ * like "all"): x[i] is loaded once, and the points x[i + m + g] and
+ * x[i + 2m + 2g] of factor m + g are cut out of two and three loads by
+ * vector shifts, so the eight cost about the memory traffic of one.  The
+ * last of those loads reaches two points past the longest term, hence the
+ * vector loop stops 10 (not 8) before n.
+ */
 __attribute__((target_clones("avx512f", "avx2", "default")))
-static void sum_d2_x4(const double *x, size_t m, size_t n, double out[4])
+static void sum_d2_x8(const double *x, size_t m, size_t n, double out[8])
 {
-	v8d a0 = { 0 }, a1 = { 0 }, a2 = { 0 }, a3 = { 0 };
+	static const v8l shift[8] = {
+		{ 0, 1, 2, 3, 4, 5, 6, 7 }, { 1, 2, 3, 4, 5, 6, 7, 8 },
+		{ 2, 3, 4, 5, 6, 7, 8, 9 }, { 3, 4, 5, 6, 7, 8, 9, 10 },
+		{ 4, 5, 6, 7, 8, 9, 10, 11 }, { 5, 6, 7, 8, 9, 10, 11, 12 },
+		{ 6, 7, 8, 9, 10, 11, 12, 13 }, { 7, 8, 9, 10, 11, 12, 13, 14 },
+	};
+	v8d acc[8] = { { 0 } };
 	const double *y = x + m, *z = x + 2 * m;
 	size_t i = 0;
 
-	for (; i + 8 <= n; i += 8) {
-		v8d x0 = load8(x + i);
-		v8d d0 = load8(z + i) - 2 * load8(y + i) + x0;
-		v8d d1 = load8(z + i + 2) - 2 * load8(y + i + 1) + x0;
-		v8d d2 = load8(z + i + 4) - 2 * load8(y + i + 2) + x0;
-		v8d d3 = load8(z + i + 6) - 2 * load8(y + i + 3) + x0;
+	for (; i + 10 <= n; i += 8) {
+		v8d x0 = load8(x + i), y0 = load8(y + i), y1 = load8(y + i + 8);
+		v8d z0 = load8(z + i), z1 = load8(z + i + 8), z2 = load8(z + i + 16);
 
-		a0 += d0 * d0;
-		a1 += d1 * d1;
-		a2 += d2 * d2;
-		a3 += d3 * d3;
+#pragma GCC unroll 8
+		for (int g = 0; g < 8; g++) {
+			v8d mid = __builtin_shuffle(y0, y1, shift[g]);
+			v8d far = g < 4 ? __builtin_shuffle(z0, z1, shift[2 * g])
+					: __builtin_shuffle(z1, z2, shift[2 * g - 8]);
+			v8d d = far - 2 * mid + x0;
+
+			acc[g] += d * d;
+		}
 	}
-	out[0] = HSUM8(a0);
-	out[1] = HSUM8(a1);
-	out[2] = HSUM8(a2);
-	out[3] = HSUM8(a3);
-	for (; i < n; i++)
-		for (int g = 0; g < 4; g++) {
-			double d = z[i + 2 * g] - 2 * y[i + g] + x[i];
+	for (int g = 0; g < 8; g++) {
+		out[g] = HSUM8(acc[g]);
+		for (size_t t = i; t < n; t++) {
+			double d = z[t + 2 * g] - 2 * y[t + g] + x[t];
 			out[g] += d * d;
 		}
+	}
 }
 
 /*
@@ -826,12 +837,12 @@ static void overlap_worker(void *arg)
 			if (ch->len <= span || ch->i0 >= ch->len - span)
 				break;  /* m ascending: no longer tau has terms here */
 			end = ch->i1 < ch->len - span ? ch->i1 : ch->len - span;
-			if (j->order == 2 && k + 3 < j->nm && j->m[k + 3] == j->m[k] + 3 &&
-			    ch->i1 + 2 * j->m[k + 3] <= ch->len) {
-				/* four consecutive factors, all with terms to i1 */
-				sum_d2_x4(ch->x + ch->i0, j->m[k], ch->i1 - ch->i0,
+			if (j->order == 2 && k + 7 < j->nm && j->m[k + 7] == j->m[k] + 7 &&
+			    ch->i1 + 2 * j->m[k + 7] <= ch->len) {
+				/* eight consecutive factors, all with terms to i1 */
+				sum_d2_x8(ch->x + ch->i0, j->m[k], ch->i1 - ch->i0,
 					  &j->part[c * j->nm + k]);
-				k += 3;
+				k += 7;
 				continue;
 			}
 			g = j->order == 2 ? doubling_run(j->m + k, j->nm - k, ch->i1, ch->len) : 0;

@@ -221,7 +221,7 @@ TEST(bad_input)
 TEST(chunked_kernels_match_per_tau_sums)
 {
 	/* allan_compute takes the chunked (and, for consecutive factors, the
-	 * four-at-once) path for OADEV/OHDEV; allan_deviation sums per tau */
+	 * eight-at-once) path for OADEV/OHDEV; allan_deviation sums per tau */
 	double *y = gappy_series();
 	struct dl_err err = DL_ERR_INIT;
 	struct allan *a = allan_open(y, N, 1.0, &err);
