@@ -24,6 +24,7 @@
 #include "../common/workers.h"
 
 #include <math.h>
+#include <pthread.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -213,13 +214,16 @@ static int scan_segments(struct allan *a, const double *rate, size_t n,
 /*
  * Phase of each segment: x[0] = 0, x[k] = tau0 sum_{j<k} (r_j - mean).
  * Two levels: plain sums inside blocks of PHASE_BLOCK samples on top of
- * compensated offsets, so rounding does not build up with N.  A running
- * sum is one chain of dependent adds, so it is cut into pieces of
- * OPEN_PIECE samples that threads take in any order: each piece's blocks
- * get their running sums and their compensated offsets within the piece;
- * then (in order, one add per piece) the offsets of the pieces; then the
- * offsets are added in.  The pieces are fixed, so the result does not
- * depend on the number of threads.
+ * compensated offsets, so rounding does not build up with N.  The blocks
+ * are grouped in fixed pieces of OPEN_PIECE samples; a block's offset is
+ * the compensated sum of the pieces before it in its segment plus that
+ * of the blocks before it in its piece, so the result does not depend on
+ * who computes what.  A running sum is one chain of dependent adds, and
+ * doing it in one pass needs each piece's offset before the piece, so the
+ * caller writes pieces from the front in one pass while pool threads, if
+ * they come, take pieces from the back and only sum them (read only);
+ * where the two meet the offsets of the back pieces are known, and all
+ * threads write those.  Alone, the caller does everything in one pass.
  */
 struct piece {
 	size_t seg, b0, b1;  /* blocks [b0, b1) of segment seg */
@@ -318,31 +322,62 @@ static void phase_write(void *ctx, size_t lo, size_t hi)
 	}
 }
 
-/* On one thread, steps 1-3 in one pass: each block is written as soon as
- * its offset is known (the same offsets, added the same way). */
-static void phase_serial(struct phase_job *j, size_t npc)
+/* Piece p in one pass: each block written as soon as its offset is known
+ * (the same offsets, added the same way as in the two-pass route);
+ * *pieces is the sum of the pieces before p in its segment. */
+static void phase_onepass(struct phase_job *j, const struct piece *p, struct ksum *pieces)
 {
-	double mean = j->a->info.mean, tau0 = j->a->info.tau0;
-	struct ksum pieces = { 0, 0 };
+	const struct segment *sg = &j->a->seg[p->seg];
+	const double *r = j->rate + sg->first;
+	double *x = j->a->x + sg->off + 1, mean = j->a->info.mean, tau0 = j->a->info.tau0, base;
+	struct ksum off = { 0, 0 };
 
-	for (const struct piece *p = j->pc; p < j->pc + npc; p++) {
-		const struct segment *sg = &j->a->seg[p->seg];
-		const double *r = j->rate + sg->first;
-		double *x = j->a->x + sg->off + 1, base;
-		struct ksum off = { 0, 0 };
+	if (p->b0 == 0) {
+		*pieces = (struct ksum){ 0, 0 };
+		x[-1] = 0;
+	}
+	base = ksum_value(pieces);
+	for (size_t b = p->b0; b < p->b1; b++) {
+		size_t i = b * PHASE_BLOCK, e = i + PHASE_BLOCK < sg->n ? i + PHASE_BLOCK : sg->n;
 
-		if (p->b0 == 0) {
-			pieces = (struct ksum){ 0, 0 };
-			x[-1] = 0;
-		}
-		base = ksum_value(&pieces);
-		for (size_t b = p->b0; b < p->b1; b++) {
-			size_t i = b * PHASE_BLOCK, e = i + PHASE_BLOCK < sg->n ? i + PHASE_BLOCK : sg->n;
+		ksum_add(&off, block_prefix(r + i, x + i, e - i, mean, tau0, base + ksum_value(&off)));
+	}
+	ksum_add(pieces, ksum_value(&off));
+}
 
-			ksum_add(&off, block_prefix(r + i, x + i, e - i, mean, tau0,
-						    base + ksum_value(&off)));
-		}
-		ksum_add(&pieces, ksum_value(&off));
+/* who does which piece: the caller [0, front), pool threads [back, npc) */
+struct phase_split {
+	struct phase_job *j;
+	size_t npc;
+	pthread_t caller;
+	pthread_mutex_t lock;
+	size_t front, back;
+	struct ksum pieces;  /* the caller's: sum of its segment's pieces so far */
+};
+
+/* next piece from the front (caller) or the back (pool); npc when none */
+static size_t phase_take(struct phase_split *sp, bool front)
+{
+	size_t k = sp->npc;
+
+	pthread_mutex_lock(&sp->lock);
+	if (sp->front < sp->back)
+		k = front ? sp->front++ : --sp->back;
+	pthread_mutex_unlock(&sp->lock);
+	return k;
+}
+
+static void phase_split(void *arg)
+{
+	struct phase_split *sp = arg;
+	bool front = pthread_equal(pthread_self(), sp->caller);
+	size_t k;
+
+	while ((k = phase_take(sp, front)) < sp->npc) {
+		if (front)
+			phase_onepass(sp->j, &sp->j->pc[k], &sp->pieces);
+		else
+			phase_sums(sp->j, k, k + 1);
 	}
 }
 
@@ -355,7 +390,7 @@ static void integrate(struct allan *a, const double *rate, int threads)
 {
 	const size_t per = OPEN_PIECE / PHASE_BLOCK;
 	struct phase_job j = { a, rate, NULL, NULL };
-	struct ksum off = { 0, 0 };
+	struct phase_split sp = { .j = &j, .caller = pthread_self() };
 	size_t nb = 0, npc = 0;
 
 	for (size_t s = 0; s < a->info.n_segments; s++)
@@ -369,25 +404,25 @@ static void integrate(struct allan *a, const double *rate, int threads)
 			j.pc[npc++] = (struct piece){ s, b, b + per < bs ? b + per : bs, nb + b, 0 };
 		nb += bs;
 	}
-	if (threads <= 1 || npc < 2) {
-		phase_serial(&j, npc);
-		free(j.pc);
-		return;
-	}
 	j.blk = dl_malloc(nb * sizeof *j.blk);
-	run_ranges(phase_sums, &j, npc, 1, threads);
-	for (size_t k = 0; k < npc; k++) {
+	sp.npc = sp.back = npc;
+	pthread_mutex_init(&sp.lock, NULL);
+	workers_run(phase_split, &sp, threads);
+	pthread_mutex_destroy(&sp.lock);
+	/* the back pieces: their offsets, in order, then written by all */
+	for (size_t k = sp.back; k < npc; k++) {
 		double t = j.pc[k].sum;
 
 		if (j.pc[k].b0 == 0) {
-			off = (struct ksum){ 0, 0 };
+			sp.pieces = (struct ksum){ 0, 0 };
 			a->x[a->seg[j.pc[k].seg].off] = 0;
 		}
-		j.pc[k].sum = ksum_value(&off);
-		ksum_add(&off, t);
+		j.pc[k].sum = ksum_value(&sp.pieces);
+		ksum_add(&sp.pieces, t);
 	}
-	run_ranges(phase_write, &j, npc, 1, threads);
-	free(j.pc);
+	j.pc += sp.back;
+	run_ranges(phase_write, &j, npc - sp.back, 1, threads);
+	free(j.pc - sp.back);
 	free(j.blk);
 }
 
