@@ -289,15 +289,22 @@ TEST(octave_kernels_on_a_long_record)
 		y[i] = NAN;
 	y[130001] = NAN;
 	a = allan_open(y, NL, 1.0, &err);
-	b = allan_open_threads(y, NL, 1.0, 2, &err);
-	ASSERT(a && b);
-	/* the phase integrated on two threads is the same to the bit */
-	for (size_t s = 0; s < 3; s++) {
-		size_t l1, l2;
-		const double *x1 = allan_segment(a, s, &l1, NULL), *x2 = allan_segment(b, s, &l2, NULL);
+	ASSERT(a);
+	/* the phase integrated on two threads is the same to the bit, however
+	 * the pieces fell between the one-pass and the two-pass route */
+	for (int rep = 0; rep < 8; rep++) {
+		b = allan_open_threads(y, NL, 1.0, 2, &err);
+		ASSERT(b);
+		for (size_t s = 0; s < 3; s++) {
+			size_t l1, l2;
+			const double *x1 = allan_segment(a, s, &l1, NULL);
+			const double *x2 = allan_segment(b, s, &l2, NULL);
 
-		ASSERT_INT(l1, l2);
-		ASSERT(memcmp(x1, x2, l1 * sizeof *x1) == 0);
+			ASSERT_INT(l1, l2);
+			ASSERT(memcmp(x1, x2, l1 * sizeof *x1) == 0);
+		}
+		if (rep < 7)
+			allan_close(b);
 	}
 	ASSERT(allan_segment(a, 3, &np1, NULL) == NULL);
 	nm = allan_taus(ALLAN_TAUS_OCTAVE, a, m, 64);
