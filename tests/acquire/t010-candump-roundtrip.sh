@@ -60,7 +60,7 @@ if canplayer -t -I $T/syn.log -n 1 stdout=can0 >/dev/null 2>&1; then
 	check "canplayer output imports" $DITHERLAB acquire -q --from $T/cp.log --channels $TAB -o $T/cp.h5
 	check "canplayer round trip: same data" $CMP $T/ref.h5 $T/cp.h5 --ignore-start
 else
-	ok "canplayer round trip # SKIP no AF_CAN socket in this kernel (canplayer opens one even for stdout=)"
+	ok "canplayer round trip # SKIP no AF_CAN socket in this kernel (canplayer opens one even for stdout=); t016 runs it in a VM"
 fi
 
 # syntax of other writers: new can-utils FD flags, CRLF, padded names
