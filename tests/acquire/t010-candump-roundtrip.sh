@@ -54,7 +54,9 @@ check "asc round trip imports" $DITHERLAB acquire -q --from $T/back.log --channe
 check "asc round trip: same data" $CMP $T/ref.h5 $T/asc.h5 --ignore-start
 
 # canplayer needs an AF_CAN socket even for stdout=; skip where there is none
-if canplayer -t -I $T/syn.log -n 1 stdout=can0 >/dev/null 2>&1; then
+# (probe without -n: can-utils 2020.11 canplayer has no -n and would
+# always fail the probe)
+if canplayer -t -I /dev/null stdout=can0 >/dev/null 2>&1; then
 	check "canplayer replays" sh -c "canplayer -t -I $T/syn.log stdout=can0 >$T/cp.out"
 	sed -E 's/^\(([0-9.]+)\) +stdout /(\1) can0 /' $T/cp.out >$T/cp.log
 	check "canplayer output imports" $DITHERLAB acquire -q --from $T/cp.log --channels $TAB -o $T/cp.h5

@@ -61,7 +61,7 @@ while read -r what rest; do
 	vm-fail) not_ok "in the VM: $rest" ;;
 	esac
 done <$T/vm.out
-[ "$(grep -c '^vm-ok' $T/vm.out)" = 3 ] && ok "all three VM steps reported" || not_ok "VM steps missing: $(cat $T/vm.out)"
+[ "$(grep -c '^vm-ok' $T/vm.out)" = 3 ] && ok "all three VM steps reported" || not_ok "VM steps missing: $(tr '\n' ';' <$T/vm.out)"
 
 # (a) canplayer's replay: same lines, same run (time stamps kept with -t)
 check "stdout replay imports" $DITHERLAB acquire -q --from $T/cp.log --channels $TAB -o $T/cp.h5
