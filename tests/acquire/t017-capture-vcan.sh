@@ -90,5 +90,11 @@ else
 	diff $T/cap.n $T/bus.n | head -6 | sed 's/^/# /'
 fi
 check "candump's log imports" $DITHERLAB acquire -q --from $T/bus.log --channels $TAB -o $T/bus.h5
-check "candump's capture: same run as ditherlab's, start time included" $CMP $T/cap.h5 $T/bus.h5
+check "candump's capture: same samples as ditherlab's" $CMP $T/cap.h5 $T/bus.h5 --ignore-start
+# start = first block's stamp - 6 samples; candump's stamps are truncated
+# to the us and a us log's start is rounded to the us: within 1.5 us
+d=$($PYTHON -c 'import sys, h5py
+a, b = (int(h5py.File(f, "r")["run"].attrs["start_time_unix_ns"]) for f in sys.argv[1:])
+print(a - b)' $T/cap.h5 $T/bus.h5)
+[ "${d#-}" -le 1500 ] 2>/dev/null && ok "start times agree ($d ns apart)" || not_ok "start times $d ns apart (want <= 1500)"
 done_testing
