@@ -17,6 +17,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #define BATCH_FRAMES 256
@@ -187,6 +188,13 @@ static int run_loop(struct cap *c, struct dl_err *err)
 	return rc;
 }
 
+static int64_t now_unix_ns(void)
+{
+	struct timespec t;
+	clock_gettime(CLOCK_REALTIME, &t);
+	return t.tv_sec * 1000000000LL + t.tv_nsec;
+}
+
 /* Ends the run file whatever happened: a capture is never deleted.  The
  * first error is the one reported. */
 static int end_run(struct cap *c, int rc, struct dl_err *err)
@@ -194,13 +202,12 @@ static int end_run(struct cap *c, int rc, struct dl_err *err)
 	struct dl_err e2 = DL_ERR_INIT;
 	struct rf_event e = { 0 };
 	if (c->im.w) {
-		int64_t rows, secs;
 		struct cansrc_news nw;
 		cansrc_sync_drops(c->src, &nw);
 		if (take_news(c, &nw, rc ? &e2 : err) && !rc)
 			rc = err->code;
-		asm_lengths(c->a, &rows, &secs);
-		e.time_s = (double)rows / c->o->io.t->sample_rate_Hz;
+		/* the moment it stopped, on the clock the frames' stamps use */
+		e.time_s = (double)(now_unix_ns() - c->start_ns) * 1e-9;
 		dl_strlcpy(e.kind, "stop", sizeof(e.kind));
 		dl_strlcpy(e.text, rc ? "capture ended by an error" : "capture stopped", sizeof(e.text));
 		(void)rf_record_event(c->im.w, &e, &e2);

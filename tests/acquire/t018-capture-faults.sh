@@ -1,0 +1,143 @@
+#!/bin/bash
+# t018-capture-faults.sh - `ditherlab capture` on a real SocketCAN stack: inside
+# the qemu VM of scripts/vcan-vm (the host kernel has no AF_CAN), canplayer
+# sends a synthetic run on vcan0 while capture records it.
+#   (a) the captured run equals the synth run sample for sample, its raw
+#       log re-imports to the same run, the file validates, h5py reads it,
+#       and it was readable (SWMR) while the capture ran;
+#   (b) a link taken down and up mid-capture is recorded as events and the
+#       capture carries on;
+#   (c) a receive buffer far too small for a burst: the kernel drops
+#       frames, and stored + dropped is exactly what was sent (SO_RXQ_OVFL
+#       accounting), with the lost samples recorded as gaps.
+# On the host: the clean "SocketCAN is not available" error, no file left.
+# The program under test runs in the VM (with its shared libraries); under
+# `make SAN=1 test` that is the ASan build.
+. "$(dirname "$0")/../lib.sh"
+TAB=$SRC/testdata/paper-imu.channels
+CMP="$PYTHON $SRC/tests/acquire/runcmp.py"
+export VCAN_VM_CACHE=${VCAN_VM_CACHE:-$SRC/build/vcan-vm}
+
+# ---- on the host: no SocketCAN here (or, on a host with it, no vcan9) ----
+check_fails "host: capture without SocketCAN or interface fails cleanly" 1 \
+	'^ditherlab: error: vcan9: (SocketCAN is not available in this kernel|no such network interface)' \
+	$DITHERLAB capture --iface vcan9 --channels $TAB -o $T/none.h5 --log $T/none.log
+[ ! -e $T/none.h5 ] && [ ! -e $T/none.log ] && ok "host: no run file or log left behind" \
+	|| not_ok "host: files left behind"
+check_fails "capture needs --iface" 2 'iface' $DITHERLAB capture --channels $TAB -o $T/x.h5
+
+check "synth run file and candump log" \
+	$DITHERLAB synth -q --channels $TAB --duration 3 --seed 17 \
+	--tone all:490:0.3 --tone 2y:570.37:0.5 --noise 0.05 \
+	--gap 4:1.5:0.75 --gap g3:1:1 -o $T/ref.h5 --candump $T/syn.log
+n=$(grep -c '^(' $T/syn.log)
+
+# the VM sees only $T (and the programs given with --with)
+cp $TAB $T/imu.channels
+cat >$T/vm.sh <<EOF
+DL=$DITHERLAB
+TAB=imu.channels
+EOF
+cat >>$T/vm.sh <<'EOF'
+res() { if [ "$1" = 0 ]; then echo "vm-ok $2"; else echo "vm-fail $2 (status $1)"; fi; }
+bound() {   # wait until $1 raw sockets listen on vcan0
+	i=0
+	while [ "$(grep -c '^ *vcan0 .* raw$' /proc/net/can/rcvlist_all)" -lt "$1" ]; do
+		i=$((i + 1)); [ $i -le 200 ] || { echo "vm-fail capture never bound to vcan0"; return 1; }
+		sleep 0.05
+	done
+}
+# (a) + (b): capture; mid-way the link goes down and up; then the run
+$DL capture -q --iface vcan0 --channels $TAB -o cap.h5 --log cap.log --wait 60 \
+	--label vm-capture >cap.out 2>cap.err &
+pid=$!
+bound 1
+ip link set vcan0 down; sleep 0.3; ip link set vcan0 up; sleep 0.3
+canplayer -t -g 0 -I syn.log vcan0=can0
+res $? "canplayer sent the run"
+sleep 0.5
+$DL info cap.h5 >live-info.txt 2>&1
+res $? "info reads the growing run file (SWMR)"
+sleep 1.2
+kill -INT $pid
+wait $pid
+res $? "capture ended by SIGINT, exit 0"
+cat cap.err
+# (c): 4 KiB receive buffer, a burst of the whole log
+$DL capture -q --iface vcan0 --channels $TAB -o drop.h5 --rcvbuf 4096 --wait 60 \
+	>drop.out 2>drop.err &
+pid=$!
+bound 1
+canplayer -t -g 0 -I syn.log vcan0=can0
+res $? "canplayer burst"
+sleep 1.5
+kill -TERM $pid
+wait $pid
+res $? "capture ended by SIGTERM, exit 0"
+cat drop.err
+EOF
+$SRC/scripts/vcan-vm --share $T --with $DITHERLAB --with canplayer --timeout 200 \
+	$T/vm.sh >$T/vm.out 2>$T/vm.err
+st=$?
+if [ $st != 0 ]; then
+	why=$(grep -m1 -E '^vcan-vm: (cannot run|timed out)' $T/vm.err || tail -1 $T/vm.err)
+	not_ok "VM run (scripts/vcan-vm, status $st): $why"
+	sed 's/^/# /' $T/vm.err $T/vm.out | head -30
+	done_testing
+fi
+while read -r what rest; do
+	case "$what" in
+	vm-ok) ok "in the VM: $rest" ;;
+	vm-fail) not_ok "in the VM: $rest" ;;
+	esac
+done <$T/vm.out
+[ "$(grep -c '^vm-ok' $T/vm.out)" = 5 ] && ok "all five VM steps reported" \
+	|| { not_ok "VM steps missing"; sed 's/^/# /' $T/vm.out | head -20; }
+
+# (a) the captured run
+grep -q 'still writing' $T/live-info.txt && grep -q 'samples per channel' $T/live-info.txt \
+	&& ok "info during the capture: a growing file with samples" || not_ok "live info: $(head -3 $T/live-info.txt)"
+check "captured run validates" $DITHERLAB validate $T/cap.h5
+check "captured run: same samples as synth" $CMP $T/ref.h5 $T/cap.h5 --ignore-start
+got=$(grep -c '^(' $T/cap.log)
+[ "$got" = "$n" ] && ok "raw log has all $n frames" || not_ok "raw log has $got of $n frames"
+check "raw log re-imports" $DITHERLAB acquire -q --from $T/cap.log --channels $TAB -o $T/relog.h5
+check "raw log: same samples" $CMP $T/ref.h5 $T/relog.h5 --ignore-start
+# (b) events and the file's own account of itself, read with h5py;
+# (c) every frame sent is stored or counted as dropped by the kernel
+cat >$T/check.py <<'EOF'
+import sys, h5py
+path, n, want_drops = sys.argv[1], int(sys.argv[2]), sys.argv[3] == "drops"
+f = h5py.File(path, "r")
+s = lambda v: v.decode() if isinstance(v, bytes) else v
+ev = [(s(e["kind"]), s(e["text"])) for e in f["events"][()]]
+assert ev and ev[-1][0] == "stop", "last event is not the stop: %s" % ev
+assert f["quality/status"][()]["closed_cleanly"] == 1, "not closed cleanly"
+assert s(f["provenance"].attrs["source_kind"]) == "socketcan"
+fc = {s(r["cause"]): int(r["count"]) for r in f["quality/frame_counts"][()]}
+total = sum(fc.values())
+assert total == n, "frames accounted %d, sent %d: %s" % (total, n, fc)
+if want_drops:
+    assert fc["dropped"] > 0 and fc["stored"] + fc["dropped"] == n, fc
+    miss = sum(int(g["count"]) for g in f["quality/gaps"][()])
+    assert miss > 0, "drops but no gap records"
+    print("stored %d + dropped %d = %d sent; %d samples in gaps" % (fc["stored"], fc["dropped"], n, miss))
+else:
+    assert fc["stored"] == n, fc
+    texts = " | ".join(t for _, t in ev)
+    assert any(k == "link" and "link down" in t for k, t in ev), "no link-down event: %s" % ev
+    assert any(k == "link" and "link up" in t for k, t in ev), "no link-up event: %s" % ev
+    stop = ev[-1]
+    dur = f["accel/counts"].shape[0] / f["accel"].attrs["sample_rate_Hz"]
+    t_stop = f["events"][-1]["time_s"]
+    assert t_stop >= dur, "stop event at %.3f s, before the last sample (%.3f s)" % (t_stop, dur)
+    print("events:", texts)
+EOF
+check "capture: link down recorded, stop event last, all $n frames stored (h5py)" \
+	$PYTHON $T/check.py $T/cap.h5 $n events
+check "drop run validates" $DITHERLAB validate $T/drop.h5
+check "4 KiB buffer: stored + kernel-dropped = sent, gaps recorded (h5py)" \
+	$PYTHON $T/check.py $T/drop.h5 $n drops
+grep -q 'frames dropped by the kernel' $T/vm.out && ok "capture warned about the kernel drops" \
+	|| not_ok "no drop warning in the capture's summary"
+done_testing
