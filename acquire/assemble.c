@@ -351,6 +351,13 @@ void asm_lengths(const struct assembler *a, int64_t *rows, int64_t *seconds)
 	*seconds = a->rlg.base >= 0 ? a->rlg.next - a->rlg.base : 0;
 }
 
+int64_t asm_rows_received(const struct assembler *a)
+{
+	const struct window *wn = &a->acc;
+	int64_t base = wn->base >= 0 ? wn->base : wn->lo;
+	return base >= 0 && wn->hi > base ? wn->hi - base : 0;
+}
+
 uint32_t asm_status_seen(const struct assembler *a) { return a->status; }
 
 static void win_totals(const struct window *wn, const struct decoder *d,

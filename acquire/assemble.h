@@ -64,6 +64,10 @@ void asm_gap_totals(const struct assembler *a, int64_t *acc_gaps,
  * Cannot fail. */
 void asm_lengths(const struct assembler *a, int64_t *rows, int64_t *seconds);
 
+/* Rows up to the newest sample received, the window included (what the
+ * file will hold once asm_finish has written the window).  Cannot fail. */
+int64_t asm_rows_received(const struct assembler *a);
+
 /* DAQ sample index of row 0 (-1 while not yet known). */
 int64_t asm_base_index(const struct assembler *a);
 

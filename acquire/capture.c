@@ -206,8 +206,11 @@ static int end_run(struct cap *c, int rc, struct dl_err *err)
 		cansrc_sync_drops(c->src, &nw);
 		if (take_news(c, &nw, rc ? &e2 : err) && !rc)
 			rc = err->code;
-		/* the moment it stopped, on the clock the frames' stamps use */
-		e.time_s = (double)(now_unix_ns() - c->start_ns) * 1e-9;
+		/* the moment it stopped, on the clock the frames' stamps use, but
+		 * never before the last sample (a replay can outrun the clock) */
+		double clock_s = (double)(now_unix_ns() - c->start_ns) * 1e-9;
+		double data_s = (double)asm_rows_received(c->a) / c->o->io.t->sample_rate_Hz;
+		e.time_s = clock_s > data_s ? clock_s : data_s;
 		dl_strlcpy(e.kind, "stop", sizeof(e.kind));
 		dl_strlcpy(e.text, rc ? "capture ended by an error" : "capture stopped", sizeof(e.text));
 		(void)rf_record_event(c->im.w, &e, &e2);

@@ -35,4 +35,30 @@ check_fails() {
 		not_ok "$name"; echo "# exit $st (wanted $want), stderr:"; sed 's/^/# /' "$T/.err" | head -10; fi
 }
 
+# vm_run STEPS ARGS... : runs scripts/vcan-vm --share $T ARGS (a SocketCAN
+# VM; its script prints "vm-ok WHAT" / "vm-fail WHAT" lines) with output in
+# $T/vm.out and $T/vm.err; each such line becomes a TAP line, and STEPS
+# vm-ok lines must come.  A VM that cannot run fails the test with the
+# reason and ends it.  The kernel cache is shared by the normal and SAN runs.
+vm_run() {
+	steps=$1; shift
+	VCAN_VM_CACHE=${VCAN_VM_CACHE:-$SRC/build/vcan-vm} \
+		"$SRC/scripts/vcan-vm" --share "$T" "$@" >"$T/vm.out" 2>"$T/vm.err"
+	st=$?
+	if [ $st != 0 ]; then
+		why=$(grep -m1 -E '^vcan-vm: (cannot run|timed out)' "$T/vm.err" || tail -1 "$T/vm.err")
+		not_ok "VM run (scripts/vcan-vm, status $st): $why"
+		sed 's/^/# /' "$T/vm.err" "$T/vm.out" | head -30
+		done_testing
+	fi
+	while read -r what rest; do
+		case "$what" in
+		vm-ok) ok "in the VM: $rest" ;;
+		vm-fail) not_ok "in the VM: $rest" ;;
+		esac
+	done <"$T/vm.out"
+	if [ "$(grep -c '^vm-ok' "$T/vm.out")" = "$steps" ]; then ok "all $steps VM steps reported"; else
+		not_ok "VM steps missing"; sed 's/^/# /' "$T/vm.out" | head -20; fi
+}
+
 done_testing() { echo "1..$_n"; exit $_failed; }

@@ -13,7 +13,6 @@
 TAB=$SRC/testdata/paper-imu.channels
 CMP="$PYTHON $SRC/tests/acquire/runcmp.py"
 # the kernel cache is shared by the normal and the SAN build
-export VCAN_VM_CACHE=${VCAN_VM_CACHE:-$SRC/build/vcan-vm}
 
 # 3 s at 2048 S/s (1024 whole blocks of 6 samples: synth does not send a
 # partial last block), a frame-aligned gap on point 3, a missing RLG second
@@ -46,22 +45,7 @@ wait $pid
 res $? "candump -L -d -n $n vcan0"
 cat candump.err
 EOF
-$SRC/scripts/vcan-vm --share $T --with canplayer --with candump --timeout 100 \
-	$T/vm.sh >$T/vm.out 2>$T/vm.err
-st=$?
-if [ $st != 0 ]; then
-	why=$(grep -m1 -E '^vcan-vm: (cannot run|timed out)' $T/vm.err || tail -1 $T/vm.err)
-	not_ok "VM run (scripts/vcan-vm, status $st): $why"
-	sed 's/^/# /' $T/vm.err $T/vm.out | head -20
-	done_testing
-fi
-while read -r what rest; do
-	case "$what" in
-	vm-ok) ok "in the VM: $rest" ;;
-	vm-fail) not_ok "in the VM: $rest" ;;
-	esac
-done <$T/vm.out
-[ "$(grep -c '^vm-ok' $T/vm.out)" = 3 ] && ok "all three VM steps reported" || not_ok "VM steps missing: $(tr '\n' ';' <$T/vm.out)"
+vm_run 3 --with canplayer --with candump --timeout 100 $T/vm.sh
 
 # (a) canplayer's replay: same lines, same run (time stamps kept with -t)
 check "stdout replay imports" $DITHERLAB acquire -q --from $T/cp.log --channels $TAB -o $T/cp.h5

@@ -10,7 +10,6 @@
 . "$(dirname "$0")/../lib.sh"
 TAB=$SRC/testdata/paper-imu.channels
 CMP="$PYTHON $SRC/tests/acquire/runcmp.py"
-export VCAN_VM_CACHE=${VCAN_VM_CACHE:-$SRC/build/vcan-vm}
 
 # 3 s at 2048 S/s (whole blocks), a gap on point 3, a missing RLG second
 check "synth run file and candump log" \
@@ -51,22 +50,8 @@ res $? "ditherlab capture ended cleanly on SIGINT"
 cp /tmp/cap.h5 /tmp/cap.log .
 res $? "run file and log copied out"
 EOF
-$SRC/scripts/vcan-vm --share $T --with $DITHERLAB --with canplayer --with candump \
-	--timeout 150 $T/vm.sh $DITHERLAB $n >$T/vm.out 2>$T/vm.err
-st=$?
-if [ $st != 0 ]; then
-	why=$(grep -m1 -E '^vcan-vm: (cannot run|timed out)' $T/vm.err || tail -1 $T/vm.err)
-	not_ok "VM run (scripts/vcan-vm, status $st): $why"
-	sed 's/^/# /' $T/vm.err $T/vm.out $T/capture.out 2>/dev/null | head -20
-	done_testing
-fi
-while read -r what rest; do
-	case "$what" in
-	vm-ok) ok "in the VM: $rest" ;;
-	vm-fail) not_ok "in the VM: $rest"; sed 's/^/# /' $T/capture.out | head -5 ;;
-	esac
-done <$T/vm.out
-[ "$(grep -c '^vm-ok' $T/vm.out)" = 4 ] && ok "all four VM steps reported" || not_ok "VM steps missing: $(tr '\n' ';' <$T/vm.out)"
+vm_run 4 --with $DITHERLAB --with canplayer --with candump --timeout 150 $T/vm.sh $DITHERLAB $n
+grep -q '^vm-fail' $T/vm.out && sed 's/^/# /' $T/capture.out | head -5
 
 # the captured run: the synthetic samples (the start is the VM's clock)
 check "captured run passes the schema validator" $DITHERLAB validate $T/cap.h5

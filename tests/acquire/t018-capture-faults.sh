@@ -16,7 +16,6 @@
 . "$(dirname "$0")/../lib.sh"
 TAB=$SRC/testdata/paper-imu.channels
 CMP="$PYTHON $SRC/tests/acquire/runcmp.py"
-export VCAN_VM_CACHE=${VCAN_VM_CACHE:-$SRC/build/vcan-vm}
 
 # ---- on the host: no SocketCAN here (or, on a host with it, no vcan9) ----
 check_fails "host: capture without SocketCAN or interface fails cleanly" 1 \
@@ -76,23 +75,7 @@ wait $pid
 res $? "capture ended by SIGTERM, exit 0"
 cat drop.err
 EOF
-$SRC/scripts/vcan-vm --share $T --with $DITHERLAB --with canplayer --timeout 200 \
-	$T/vm.sh >$T/vm.out 2>$T/vm.err
-st=$?
-if [ $st != 0 ]; then
-	why=$(grep -m1 -E '^vcan-vm: (cannot run|timed out)' $T/vm.err || tail -1 $T/vm.err)
-	not_ok "VM run (scripts/vcan-vm, status $st): $why"
-	sed 's/^/# /' $T/vm.err $T/vm.out | head -30
-	done_testing
-fi
-while read -r what rest; do
-	case "$what" in
-	vm-ok) ok "in the VM: $rest" ;;
-	vm-fail) not_ok "in the VM: $rest" ;;
-	esac
-done <$T/vm.out
-[ "$(grep -c '^vm-ok' $T/vm.out)" = 5 ] && ok "all five VM steps reported" \
-	|| { not_ok "VM steps missing"; sed 's/^/# /' $T/vm.out | head -20; }
+vm_run 5 --with $DITHERLAB --with canplayer --timeout 200 $T/vm.sh
 
 # (a) the captured run
 grep -q 'still writing' $T/live-info.txt && grep -q 'samples per channel' $T/live-info.txt \
