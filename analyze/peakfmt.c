@@ -112,6 +112,24 @@ static void write_md(FILE *f, const struct pk_table *t, const char *prov)
 		fprintf(f, "\n<!-- %s -->\n", prov);
 }
 
+int pk_table_write_html_fragment(FILE *f, const struct pk_table *t, int hlevel)
+{
+	int h = hlevel < 1 ? 1 : hlevel > 6 ? 6 : hlevel;
+
+	fputs("<p>", f);
+	settings_text(f, t);
+	fprintf(f, "</p>\n<h%d>Coupled components</h%d>\n", h, h);
+	write_rows(f, t, true, true);
+	if (t->compare) {
+		fputs("<p>Summary: ", f);
+		summary_text(f, t);
+		fputs(".</p>\n", f);
+	}
+	fprintf(f, "<h%d>Same-direction components</h%d>\n", h, h);
+	write_rows(f, t, false, true);
+	return ferror(f) ? DL_EIO : 0;
+}
+
 static void write_html(FILE *f, const struct pk_table *t, const char *prov)
 {
 	fputs("<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>ditherlab peaks</title>\n"
@@ -119,18 +137,9 @@ static void write_html(FILE *f, const struct pk_table *t, const char *prov)
 	      "</head><body>\n", f);
 	if (prov)
 		fprintf(f, "<!-- %s -->\n", prov);
-	fprintf(f, "<h1>%s</h1>\n<p>", t->compare ? "Coupled vibration peaks before and after"
-						 : "Dither peaks of one run");
-	settings_text(f, t);
-	fputs("</p>\n<h2>Coupled components</h2>\n", f);
-	write_rows(f, t, true, true);
-	if (t->compare) {
-		fputs("<p>Summary: ", f);
-		summary_text(f, t);
-		fputs(".</p>\n", f);
-	}
-	fputs("<h2>Same-direction components</h2>\n", f);
-	write_rows(f, t, false, true);
+	fprintf(f, "<h1>%s</h1>\n", t->compare ? "Coupled vibration peaks before and after"
+					   : "Dither peaks of one run");
+	pk_table_write_html_fragment(f, t, 2);
 	fputs("</body></html>\n", f);
 }
 

@@ -120,4 +120,12 @@ int pk_format_parse(const char *s, enum pk_format *f, struct dl_err *err);
 int pk_table_write(FILE *f, const struct pk_table *t, enum pk_format fmt,
 		   const char *provenance);
 
+/*
+ * The body of the HTML format without the page around it, for embedding
+ * in a larger document (the report): the settings paragraph, the coupled
+ * table with its summary and the same-direction table, headings at level
+ * hlevel (1..6).  Returns 0 / DL_EIO.
+ */
+int pk_table_write_html_fragment(FILE *f, const struct pk_table *t, int hlevel);
+
 #endif
