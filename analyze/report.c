@@ -176,7 +176,7 @@ static int load_gyros(struct rpt_run *u, const struct rpt_options *o,
 		rc = gyro_stats(&u->g[i], &s[i], o, err);
 		u->n_g = i + 1;
 		if (rc) {
-			char msg[2 * sizeof err->msg + 64];
+			char msg[sizeof u->path + sizeof s[i].name + sizeof err->msg + 8];
 
 			snprintf(msg, sizeof msg, "%s: %s: %s", u->path, s[i].name, err->msg);
 			dl_strlcpy(err->msg, msg, sizeof err->msg);

@@ -33,6 +33,7 @@
 #include "../formats/specfile.h"
 #include "../formats/imu.h"
 #include "accuracy.h"
+#include "gyroreport.h"
 #include "allan.h"
 #include "noiseid.h"
 #include "peaks.h"

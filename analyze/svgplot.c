@@ -111,11 +111,14 @@ struct tick {
 };
 
 /* Ticks of a linear axis: about five steps of 1, 2 or 5 x 10^k. */
-static int linear_ticks(double lo, double hi, struct tick *t)
+static int linear_ticks(double lo, double hi, bool integer, struct tick *t)
 {
 	double raw = (hi - lo) / 5, mag = pow(10, floor(log10(raw))), norm = raw / mag;
 	double step = (norm < 1.5 ? 1 : norm < 3 ? 2 : norm < 7 ? 5 : 10) * mag;
 	int n = 0;
+
+	if (integer && step < 1)
+		step = 1;
 
 	for (double v = ceil(lo / step - 1e-9) * step; v <= hi + step * 1e-9 && n < MAX_TICKS;
 	     v += step) {
@@ -172,7 +175,7 @@ static void tick_label(FILE *f, double v, bool logscale)
 static void axis_x(FILE *f, const struct svgplot *p, double top, double bottom)
 {
 	struct tick t[MAX_TICKS];
-	int n = p->xlog ? log_ticks(p->x0, p->x1, t) : linear_ticks(p->x0, p->x1, t);
+	int n = p->xlog ? log_ticks(p->x0, p->x1, t) : linear_ticks(p->x0, p->x1, p->xinteger, t);
 
 	for (int i = 0; i < n; i++) {
 		double x = px_x(p, t[i].v);
@@ -192,7 +195,7 @@ static void axis_x(FILE *f, const struct svgplot *p, double top, double bottom)
 static void axis_y(FILE *f, const struct svgplot *p, double left, double right)
 {
 	struct tick t[MAX_TICKS];
-	int n = p->ylog ? log_ticks(p->y0, p->y1, t) : linear_ticks(p->y0, p->y1, t);
+	int n = p->ylog ? log_ticks(p->y0, p->y1, t) : linear_ticks(p->y0, p->y1, false, t);
 
 	for (int i = 0; i < n; i++) {
 		double y = px_y(p, t[i].v);

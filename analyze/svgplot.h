@@ -36,6 +36,7 @@ struct svgplot {
 	double ml, mr, mt, mb;        /* margins, px */
 	double x0, x1, y0, y1;        /* data range */
 	bool xlog, ylog;
+	bool xinteger;                /* linear x ticks at whole numbers only */
 	const char *title;            /* NULL: none */
 	const char *xlabel, *ylabel;
 	const char *id;               /* id attribute of the <svg>, or NULL */

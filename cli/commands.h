@@ -11,6 +11,7 @@
 
 
 DECLARE_CMD(model);
+DECLARE_CMD(report);
 DECLARE_CMD(allan);
 DECLARE_CMD(accuracy);
 

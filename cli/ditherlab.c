@@ -33,6 +33,7 @@ static const struct cmd commands[] = {
 	{ "accuracy", cmd_accuracy, "gyro accuracy (std of 100 s means), bias, Table 10", cmd_accuracy_usage },
 	{ "allan", cmd_allan, "Allan deviations with EDF/CI, gyro noise coefficients", cmd_allan_usage },
 	{ "model", cmd_model, "IMU dynamic model: modes, FRFs, decoupling optimizer, simulated runs", cmd_model_usage },
+	{ "report", cmd_report, "before/after comparison report (HTML: Tables 9, 10, 6, 4, spectra, Allan)", cmd_report_usage },
 	{ "help", cmd_help, "list commands, or show one command's usage", cmd_help_usage },
 };
 
