@@ -321,6 +321,13 @@ static void accuracy_rows(struct report *r, const struct rpt_run *u)
 	}
 }
 
+static void summary_rows(struct report *r, const struct rpt_run *u)
+{
+	for (int g = 0; g < u->n_g; g++)
+		gyroreport_summary_row(r->summary, u->path, u->g[g].name, &u->g[g].fit,
+				       &u->g[g].acc);
+}
+
 static int build_gyro(struct report *r, struct dl_err *err)
 {
 	int *b = dl_malloc((r->n_runs + 1) * sizeof *b), *a = dl_malloc((r->n_runs + 1) * sizeof *a);
@@ -348,6 +355,8 @@ static int build_gyro(struct report *r, struct dl_err *err)
 		}
 		accuracy_rows(r, ub);
 		accuracy_rows(r, ua);
+		summary_rows(r, ub);
+		summary_rows(r, ua);
 		r->t10 = dl_realloc(r->t10, (r->n_t10 + ub->n_g) * sizeof *r->t10);
 		for (int g = 0; g < ub->n_g; g++) {
 			struct t10_entry *e = &r->t10[r->n_t10++];
@@ -359,10 +368,6 @@ static int build_gyro(struct report *r, struct dl_err *err)
 			r->t10_trend[accuracy_trend(e->before, e->after, r->opt.threshold)]++;
 		}
 	}
-	for (int i = 0; i < r->n_runs; i++)
-		for (int g = 0; r->run[i].gyro && g < r->run[i].n_g; g++)
-			gyroreport_summary_row(r->summary, r->run[i].path, r->run[i].g[g].name,
-					       &r->run[i].g[g].fit, &r->run[i].g[g].acc);
 	gyroreport_table10(r->t10, r->n_t10, r->opt.threshold, &r->t10_tab, &r->t10_sum);
 done:
 	free(b);
