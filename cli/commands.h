@@ -21,5 +21,6 @@ DECLARE_CMD(validate);
 DECLARE_CMD(spectrum);
 DECLARE_CMD(peaks);
 DECLARE_CMD(acquire);
+DECLARE_CMD(capture);
 
 #endif
