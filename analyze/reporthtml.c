@@ -265,8 +265,25 @@ static void verdict_vib(FILE *f, const struct report *r)
 				r->vib[i].table.n_coupled);
 }
 
+/* Mean ARW of gyro g over the runs of one side with gyro statistics. */
+static double mean_arw(const struct report *r, enum rpt_side side, int g)
+{
+	double sum = 0;
+	int n = 0;
+
+	for (int i = 0; i < r->n_runs; i++)
+		if (r->run[i].side == side && r->run[i].gyro && g < r->run[i].n_g &&
+		    isfinite(r->run[i].g[g].fit.coef[NOISE_ARW])) {
+			sum += r->run[i].g[g].fit.coef[NOISE_ARW];
+			n++;
+		}
+	return n ? sum / n : NAN;
+}
+
 static void verdict_gyro(FILE *f, const struct report *r)
 {
+	int imp = r->t10_trend[TREND_IMPROVEMENT], ng;
+
 	if (!r->n_t10) {
 		fputs("<li>No pair of runs with enough gyro data: no accuracy comparison "
 		      "(see Data quality).</li>\n", f);
@@ -275,11 +292,17 @@ static void verdict_gyro(FILE *f, const struct report *r)
 	fprintf(f, "<li id=\"verdict-gyro\"><b>Gyro accuracy %s:</b> improved on "
 		"<span class=\"n-improved\">%d</span> of <span class=\"n-compared\">%d</span> "
 		"comparisons, small perturbation on <span class=\"n-small\">%d</span>, degraded on "
-		"<span class=\"n-degraded\">%d</span> (Table 10, threshold %g &#176;/h).</li>\n",
-		r->t10_trend[TREND_DEGRADATION] ? "mixed" :
-		r->t10_trend[TREND_IMPROVEMENT] * 2 > r->n_t10 ? "improved" : "about the same",
-		r->t10_trend[TREND_IMPROVEMENT], r->n_t10, r->t10_trend[TREND_SMALL],
-		r->t10_trend[TREND_DEGRADATION], r->opt.threshold);
+		"<span class=\"n-degraded\">%d</span> (Table 10, threshold %g \xc2\xb0/h).</li>\n",
+		r->t10_trend[TREND_DEGRADATION] > imp ? "worse after" :
+		imp * 2 > r->n_t10 ? "better after" : "about the same",
+		imp, r->n_t10, r->t10_trend[TREND_SMALL], r->t10_trend[TREND_DEGRADATION],
+		r->opt.threshold);
+	ng = r->n_t10 / r->n_t10_pairs;
+	fputs("<li><b>Angle random walk</b> (five-term fit, mean before \xe2\x86\x92 after):", f);
+	for (int g = 0; g < ng; g++)
+		fprintf(f, "%s %s %.3g \xe2\x86\x92 %.3g", g ? ";" : "", r->t10[g].gyro,
+			mean_arw(r, RPT_BEFORE, g), mean_arw(r, RPT_AFTER, g));
+	fputs(" \xc2\xb0/\xe2\x88\x9ah.</li>\n", f);
 }
 
 static void verdict_model(FILE *f, const struct report *r)
@@ -442,14 +465,14 @@ static void section_quality(FILE *f, const struct report *r)
 	fputs("<section id=\"quality\">\n<h2>Data quality</h2>\n<p>Completeness per channel group "
 	      "(received / expected samples, %) as the run file records it; frames rejected are "
 	      "duplicates, late, unknown, malformed, error and dropped frames together.</p>\n"
-	      "<table id=\"quality-table\">\n<tr><th class=\"l\">run</th><th>duration</th>"
+	      "<table id=\"quality-table\">\n<tr><th class=\"l\">run</th><th class=\"w\">duration</th>"
 	      "<th>S/s</th>", f);
 	for (int p = 1; p <= mp; p++)
 		fprintf(f, "<th>P%d</th>", p);
 	for (int g = 1; g <= mg; g++)
 		fprintf(f, "<th>G%d</th>", g);
-	fputs("<th>gaps</th><th>frames stored</th><th>frames rejected</th><th class=\"l\">closed"
-	      "</th></tr>\n", f);
+	fputs("<th>gaps</th><th class=\"w\">frames stored</th><th class=\"w\">frames rejected</th>"
+	      "<th class=\"l\">closed</th></tr>\n", f);
 	for (int i = 0; i < r->n_runs; i++)
 		quality_row(f, &r->run[i], mp, mg);
 	fputs("</table>\n<h3>What each run shows</h3>\n", f);
