@@ -258,4 +258,24 @@ h = open('gyro.html').read()
 s = re.findall(r'<svg\b.*?</svg>', h, re.S)
 assert len(s) == 6, len(s)
 [ET.fromstring(x) for x in s]"
+# two test pairs: two Table 9 sections, the verdict counts both
+check "two vibration pairs" "$DITHERLAB" report --before before.h5 before.h5 --after after.h5 after.h5 \
+	--quiet -o two.html
+check "two pairs: 48 components, 40 over half, two tables" "$PYTHON" -c "
+import re
+h = open('two.html').read()
+assert 'id=\"table9-2\"' in h and 'id=\"spectra-2\"' in h
+assert re.search(r'class=\"n-coupled\">48<', h) and re.search(r'class=\"n-over-half\">40<', h)"
+
+# a run imported from an audio file has no RLG data
+"$DITHERLAB" synth --channels "$CH" --scenario "$SRC/testdata/paper-before.scenario" --duration 4 \
+	-q -o wb.h5 --audio wb.wav
+"$DITHERLAB" synth --channels "$CH" --scenario "$SRC/testdata/paper-after.scenario" --duration 4 \
+	-q -o wa.h5 --audio wa.wav
+"$DITHERLAB" acquire --from wb.wav --channels "$CH" -o wavb.h5 2>/dev/null
+"$DITHERLAB" acquire --from wa.wav --channels "$CH" -o wava.h5 2>/dev/null
+check "report of runs without RLG data" "$DITHERLAB" report --before wavb.h5 --after wava.h5 --quiet -o wav.html
+if grep -q '<td class="l w">no RLG data</td>' wav.html && grep -q 'id="table9-1"' wav.html &&
+	! grep -q 'id="table10"' wav.html; then ok "no RLG data: noted, gyro sections skipped"
+else not_ok "no RLG data: noted, gyro sections skipped"; fi
 done_testing
