@@ -246,6 +246,25 @@ static int runs_with(const struct report *r, enum rpt_side side, bool vib,
 	return n;
 }
 
+/* Fails for unequal pair counts, naming a run that was left out and why. */
+static int pair_mismatch(const struct report *r, int nb, int na, bool vib,
+			 struct dl_err *err)
+{
+	for (int i = 0; i < r->n_runs; i++) {
+		const struct rpt_run *u = &r->run[i];
+
+		if (vib ? u->vib : u->gyro)
+			continue;
+		return dl_fail(err, DL_EINVAL, "%d before run%s but %d after run%s have %s: runs are "
+			       "compared in pairs, in the order given (%s: %s)", nb, nb == 1 ? "" : "s",
+			       na, na == 1 ? "" : "s", vib ? "dither spectra" : "gyro data", u->path,
+			       vib ? u->vib_note : u->gyro_note);
+	}
+	return dl_fail(err, DL_EINVAL, "%d before run%s but %d after run%s have %s: runs are "
+		       "compared in pairs, in the order given", nb, nb == 1 ? "" : "s", na,
+		       na == 1 ? "" : "s", vib ? "dither spectra" : "gyro data");
+}
+
 /* Median of the peak spectrum within FLOOR_BAND_HZ of f. */
 static double floor_near(const struct specfile *s, int ch, double f)
 {
@@ -272,9 +291,7 @@ static int build_vib(struct report *r, struct dl_err *err)
 	int nb = runs_with(r, RPT_BEFORE, true, b), na = runs_with(r, RPT_AFTER, true, a), rc = 0;
 
 	if (nb != na) {
-		rc = dl_fail(err, DL_EINVAL, "%d before run%s but %d after run%s have dither "
-			     "spectra: vibration runs are compared in pairs, in the order given",
-			     nb, nb == 1 ? "" : "s", na, na == 1 ? "" : "s");
+		rc = pair_mismatch(r, nb, na, true, err);
 		goto done;
 	}
 	r->vib = dl_calloc(nb ? nb : 1, sizeof *r->vib);
@@ -335,9 +352,7 @@ static int build_gyro(struct report *r, struct dl_err *err)
 	double conf = r->opt.confidence > 0 ? r->opt.confidence : erf(M_SQRT1_2);
 
 	if (nb != na) {
-		rc = dl_fail(err, DL_EINVAL, "%d before run%s but %d after run%s have gyro data: "
-			     "gyro runs are compared in pairs, in the order given",
-			     nb, nb == 1 ? "" : "s", na, na == 1 ? "" : "s");
+		rc = pair_mismatch(r, nb, na, false, err);
 		goto done;
 	}
 	if (nb == 0)
