@@ -43,7 +43,8 @@ static const char css[] =
 	".charts{display:flex;flex-wrap:wrap;gap:4px}.charts svg{break-inside:avoid}\n"
 	"svg.chart{border:1px solid #ddd;background:#fff}\n"
 	".mono{font-family:Menlo,Consolas,monospace;font-size:7.5pt;word-break:break-all}\n"
-	".key{display:inline-block;width:14px;height:3px;vertical-align:middle;margin:0 4px}\n"
+	".key{display:inline-block;width:14px;height:3px;vertical-align:middle;margin:0 4px;"
+	"overflow:hidden;font-size:3px;line-height:3px}\n"
 	"section{break-inside:auto}\n"
 	"@page{size:A4;margin:14mm 12mm}\n"
 	"@media print{body{margin:0;max-width:none;font-size:9.5pt}h2{break-before:auto}"
@@ -602,8 +603,8 @@ static void section_spectra(FILE *f, const struct report *r)
 		pair_heading(f, r, v->before, v->after, "Test pair", i + 1);
 		fprintf(f, "<p>Peak-amplitude spectra, %s window, %g Hz lines, %g&#8211;%g Hz; dotted "
 			"lines mark the dither components of Table 9. <span class=\"key\" "
-			"style=\"background:%s\"></span>before <span class=\"key\" style=\"background:%s\">"
-			"</span>after</p>\n<div class=\"charts\">\n", b->window, b->resolution_Hz, lo, hi,
+			"style=\"background:%s\">&nbsp;</span>before <span class=\"key\" "
+			"style=\"background:%s\">&nbsp;</span>after</p>\n<div class=\"charts\">\n", b->window, b->resolution_Hz, lo, hi,
 			C_BEFORE, C_AFTER);
 		for (int c = 0; c < b->n_channels; c++)
 			overlay_chart(f, v, b, a, c, lo, hi);

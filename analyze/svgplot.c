@@ -218,7 +218,7 @@ void svgplot_begin(FILE *f, const struct svgplot *p)
 
 	clip_seq++;
 	fprintf(f, "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"chart\" width=\"%g\" height=\"%g\" "
-		"viewBox=\"0 0 %g %g\" font-family=\"Helvetica, Arial, sans-serif\" font-size=\"10\"",
+		"viewBox=\"0 0 %g %g\" style=\"font-family:Helvetica,Arial,sans-serif;font-size:10px\"",
 		p->width, p->height, p->width, p->height);
 	if (p->id) {
 		fputs(" id=\"", f);
