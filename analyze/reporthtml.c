@@ -902,9 +902,10 @@ static void model_vs_measured(FILE *f, const struct report *r)
 		"measuring axis at its coupled gyro's in-system dither frequency, for %g arcsec peak "
 		"dither of every gyro (the measured dither amplitude is not in the run file, so "
 		"compare the reduction ratios first).</p>\n<table id=\"model-vs-measured\">\n<tr>"
-		"<th>point</th><th class=\"l\">axis</th><th>measured before (m/s&sup2;)</th>"
-		"<th>measured after (m/s&sup2;)</th><th>measured reduction</th><th>model before "
-		"(m/s&sup2;)</th><th>model after (m/s&sup2;)</th><th>model reduction</th></tr>\n",
+		"<th>point</th><th class=\"l\">axis</th><th class=\"w\">measured before (m/s&sup2;)</th>"
+		"<th class=\"w\">measured after (m/s&sup2;)</th><th class=\"w\">measured reduction</th>"
+		"<th class=\"w\">model before (m/s&sup2;)</th><th class=\"w\">model after (m/s&sup2;)"
+		"</th><th class=\"w\">model reduction</th></tr>\n",
 		r->m[0].drive_arcsec);
 	for (int k = 0; k < v->table.n_rows; k++) {
 		const struct pk_row *row = &v->table.rows[k];
@@ -918,7 +919,7 @@ static void model_vs_measured(FILE *f, const struct report *r)
 		pb = r->m[0].pred[ch * r->m[0].n_gyros + g0];
 		pa = r->m[1].pred[ch * r->m[1].n_gyros + g1];
 		fprintf(f, "<tr><td>%d</td><td class=\"l\">%c-axis</td><td>%.3f</td><td>%.3f</td>"
-			"<td>%.1f%%</td><td>%.3f</td><td>%.3f</td><td>%.1f%%</td></tr>\n", row->point,
+			"<td>%.1f%%</td><td>%.3g</td><td>%.3g</td><td>%.1f%%</td></tr>\n", row->point,
 			row->axis - 32, row->before.amplitude, row->after.amplitude,
 			100 * row->reduction, pb, pa, pb > 0 ? 100 * (pb - pa) / pb : 0);
 	}
