@@ -363,7 +363,7 @@ static int build_gyro(struct report *r, struct dl_err *err)
 	for (int i = 0; i < nb; i++) {
 		const struct rpt_run *ub = &r->run[b[i]], *ua = &r->run[a[i]];
 
-		if (ub->n_g != ua->n_g) {
+		if (ub->n_g != ua->n_g || ub->n_g != r->run[b[0]].n_g) {
 			rc = dl_fail(err, DL_EINVAL, "test %d: %s has %d gyros, %s has %d", i + 1,
 				     ub->path, ub->n_g, ua->path, ua->n_g);
 			goto done;
