@@ -65,6 +65,8 @@ static void read_quality(struct rpt_run *u, struct rf_reader *r)
 	u->n_events = rf_events(r, &ev, &err);
 	if (u->n_events < 0)
 		u->n_events = 0;
+	for (int i = 0; i < u->n_events && i < RPT_MAX_EVENTS_SHOWN; i++)
+		u->events[i] = ev[i];
 }
 
 /* Whether the run's accelerometer data can show the dither tones; if not,

@@ -41,6 +41,7 @@
 #include "specrun.h"
 
 #define RPT_MAX_GAPS_SHOWN 12
+#define RPT_MAX_EVENTS_SHOWN 20
 #define RPT_NOTE 320
 
 enum rpt_side { RPT_BEFORE = 0, RPT_AFTER = 1 };
@@ -87,6 +88,7 @@ struct rpt_run {
 	int64_t gap_samples, gap_seconds;   /* accelerometer / gyro totals */
 	uint64_t frames[RF_FRAMES_NCAUSES];
 	int n_events;
+	struct rf_event events[RPT_MAX_EVENTS_SHOWN];   /* the first ones */
 	/* dither spectra */
 	bool vib;
 	char vib_note[RPT_NOTE];

@@ -394,10 +394,14 @@ static void quality_row(FILE *f, const struct rpt_run *u, int max_points, int ma
 				100 * u->complete[u->n_points + g]);
 		else
 			fputs("<td>-</td>", f);
-	fprintf(f, "<td>%d</td><td>%llu</td><td%s>%llu</td><td class=\"l%s\">%s</td></tr>\n",
-		u->n_gaps, (unsigned long long)u->frames[RF_FRAMES_STORED],
-		rejected ? " class=\"bad\"" : "", (unsigned long long)rejected,
-		u->meta.closed_cleanly ? "" : " bad", u->meta.closed_cleanly ? "yes" : "NO");
+	fprintf(f, "<td>%d</td><td>%llu</td><td", u->n_gaps,
+		(unsigned long long)u->frames[RF_FRAMES_STORED]);
+	for (int c = 1, k = 0; c < RF_FRAMES_NCAUSES; c++)
+		if (u->frames[c])
+			fprintf(f, "%s%s %llu", k++ ? ", " : " class=\"bad\" title=\"",
+				rf_frame_cause_names[c], (unsigned long long)u->frames[c]);
+	fprintf(f, "%s>%llu</td>", rejected ? "\"" : "", (unsigned long long)rejected);
+	fprintf(f, "<td class=\"l%s\">%s</td></tr>\n", u->meta.closed_cleanly ? "" : " bad", u->meta.closed_cleanly ? "yes" : "NO");
 }
 
 static void quality_uses(FILE *f, const struct report *r)
@@ -453,6 +457,34 @@ static void quality_gaps(FILE *f, const struct report *r)
 	fputs("</table>\n", f);
 }
 
+static void quality_events(FILE *f, const struct report *r)
+{
+	bool any = false;
+
+	for (int i = 0; i < r->n_runs; i++)
+		any |= r->run[i].n_events > 0;
+	if (!any)
+		return;
+	fputs("<h3>Events and notes</h3>\n<table id=\"events\">\n<tr><th class=\"l\">run</th>"
+	      "<th>time (s)</th><th class=\"l\">kind</th><th class=\"l\">text</th></tr>\n", f);
+	for (int i = 0; i < r->n_runs; i++) {
+		const struct rpt_run *u = &r->run[i];
+
+		for (int k = 0; k < u->n_events && k < RPT_MAX_EVENTS_SHOWN; k++) {
+			fputs("<tr>", f);
+			td_text(f, "l", base(u->path));
+			fprintf(f, "<td>%.3f</td>", u->events[k].time_s);
+			td_text(f, "l", u->events[k].kind);
+			td_text(f, "l w", u->events[k].text);
+			fputs("</tr>\n", f);
+		}
+		if (u->n_events > RPT_MAX_EVENTS_SHOWN)
+			fprintf(f, "<tr><td class=\"l\" colspan=\"4\">... %d more events in %s</td></tr>\n",
+				u->n_events - RPT_MAX_EVENTS_SHOWN, base(u->path));
+	}
+	fputs("</table>\n", f);
+}
+
 static void section_quality(FILE *f, const struct report *r)
 {
 	int mp = 0, mg = 0;
@@ -479,6 +511,7 @@ static void section_quality(FILE *f, const struct report *r)
 	fputs("</table>\n<h3>What each run shows</h3>\n", f);
 	quality_uses(f, r);
 	quality_gaps(f, r);
+	quality_events(f, r);
 	fputs("</section>\n", f);
 }
 

@@ -278,4 +278,15 @@ check "report of runs without RLG data" "$DITHERLAB" report --before wavb.h5 --a
 if grep -q '<td class="l w">no RLG data</td>' wav.html && grep -q 'id="table9-1"' wav.html &&
 	! grep -q 'id="table10"' wav.html; then ok "no RLG data: noted, gyro sections skipped"
 else not_ok "no RLG data: noted, gyro sections skipped"; fi
+# a damaged candump import (lines 500 and 900 twice, one garbage line):
+# rejected frames by cause, and the run's events
+"$DITHERLAB" synth --channels "$CH" --scenario "$SRC/testdata/paper-before.scenario" --duration 4 \
+	-q --candump cb.log 2>/dev/null
+awk 'NR == 500 { print; print "garbage" } NR == 900 { print } { print }' cb.log >cb-damaged.log
+"$DITHERLAB" acquire --from cb-damaged.log --channels "$CH" -o cb.h5 2>/dev/null
+check "report of an imported log" "$DITHERLAB" report --before cb.h5 --after wava.h5 --quiet -o cb.html
+if grep -q '<td class="bad" title="duplicate 2, malformed 1">3</td>' cb.html &&
+	grep -q 'id="events"' cb.html && grep -q "no RLG data in the source" cb.html; then
+	ok "rejected frames by cause, events listed"
+else not_ok "rejected frames by cause, events listed"; grep -o '<td class="bad"[^<]*</td>' cb.html | head -3; fi
 done_testing
