@@ -7,7 +7,9 @@
  * No JavaScript, no fonts to load, no external references: the SVG is
  * plain XML text that browsers render inline and that prints crisply.
  * Coordinates are written with one decimal (a chart is a few hundred
- * pixels wide), so output is byte-identical for identical data.
+ * pixels wide), so output is byte-identical for identical data.  Each
+ * chart's clip path gets the next number of a process-wide counter (ids
+ * must be unique in a page), so charts are drawn from one thread at a time.
  *
  *     struct svgplot p;
  *     svgplot_init(&p, 560, 300);
