@@ -220,6 +220,10 @@ check_fails "refuses to overwrite" 1 "report.html: file exists \(use --force" \
 if [ "$(sha256sum report.html)" = "$sha" ]; then ok "report untouched"; else not_ok "report untouched"; fi
 check "--force overwrites" "$DITHERLAB" report --before before.h5 --after after.h5 --quiet \
 	--force -o report.html
+sha=$(sha256sum report.html)
+"$DITHERLAB" report --before before.h5 --after after.h5 --quiet --force -o report.html 2>/dev/null
+if [ "$(sha256sum report.html)" = "$sha" ]; then ok "same inputs, same command: byte-identical page"
+else not_ok "same inputs, same command: byte-identical page"; fi
 if ! grep -q 'id="table10"' report.html && grep -q "No before/after pair of runs holds enough RLG data" report.html &&
 	grep -q 'id="table9-1"' report.html; then
 	ok "vibration runs only: Table 9, gyro sections skipped with a note"
