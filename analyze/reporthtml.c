@@ -584,6 +584,7 @@ static void overlay_chart(FILE *f, const struct rpt_vib *v, const struct specfil
 	struct svgplot p;
 	char title[64];
 	const struct svgplot_style *st[2] = { style_of(RPT_BEFORE, 0, 1), style_of(RPT_AFTER, 0, 1) };
+	const char *names[2] = { "before", "after" };
 
 	for (int c = 0; c < a->n_channels; c++)
 		if (!strcmp(a->ch[c].name, b->ch[cb].name))
@@ -610,6 +611,7 @@ static void overlay_chart(FILE *f, const struct rpt_vib *v, const struct specfil
 	p.title = title;
 	p.xlabel = "frequency (Hz)";
 	p.ylabel = "m/s\xc2\xb2 peak";
+	p.legend_top = true;
 	svgplot_begin(f, &p);
 	for (int k = 0; k < v->table.n_rows; k++)
 		if (v->table.rows[k].channel == cb)
@@ -618,6 +620,7 @@ static void overlay_chart(FILE *f, const struct rpt_vib *v, const struct specfil
 	for (int i = 0; i < 2; i++)
 		svgplot_line(f, &p, s[i]->freq_Hz + k0, y[i] + k0,
 			     k1 <= s[i]->n_lines ? k1 - k0 : 0, st[i]);
+	svgplot_legend(f, &p, names, st, 2);
 	svgplot_end(f, &p);
 }
 

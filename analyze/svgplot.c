@@ -235,8 +235,9 @@ void svgplot_begin(FILE *f, const struct svgplot *p)
 	fprintf(f, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" "
 		"stroke=\"#333\"/>\n", l, t, r - l, b - t);
 	if (p->title) {
-		fprintf(f, "<text x=\"%.1f\" y=\"16\" text-anchor=\"middle\" font-size=\"12\" "
-			"font-weight=\"bold\">", (l + r) / 2);
+		fprintf(f, "<text x=\"%.1f\" y=\"16\" text-anchor=\"%s\" font-size=\"12\" "
+			"font-weight=\"bold\">", p->legend_top ? l : (l + r) / 2,
+			p->legend_top ? "start" : "middle");
 		svgplot_escape(f, p->title);
 		fputs("</text>\n", f);
 	}
@@ -344,12 +345,14 @@ void svgplot_legend(FILE *f, const struct svgplot *p,
 		if (strlen(names[i]) > longest)
 			longest = strlen(names[i]);
 	w = 30 + 5.6 * (double)longest;
-	x = p->width - p->mr - w - 6;
-	y = p->mt + 6;
-	fprintf(f, "<g class=\"legend\"><rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%d\" "
-		"fill=\"#fff\" fill-opacity=\"0.85\" stroke=\"#bbb\"/>\n", x, y, w, 6 + 13 * n);
+	x = p->width - p->mr - w - (p->legend_top ? -4 : 6);
+	y = p->legend_top ? -1 : p->mt + 6;
+	fputs("<g class=\"legend\">", f);
+	if (!p->legend_top)
+		fprintf(f, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%d\" fill=\"#fff\" "
+			"fill-opacity=\"0.85\" stroke=\"#bbb\"/>\n", x, y, w, 6 + 13 * n);
 	for (int i = 0; i < n; i++) {
-		double ly = y + 12 + 13 * i;
+		double ly = y + 12 + (p->legend_top ? 10 : 13) * i;
 
 		fprintf(f, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" fill=\"none\"",
 			x + 5, ly - 3, x + 23, ly - 3);

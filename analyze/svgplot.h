@@ -39,6 +39,7 @@ struct svgplot {
 	double x0, x1, y0, y1;        /* data range */
 	bool xlog, ylog;
 	bool xinteger;                /* linear x ticks at whole numbers only */
+	bool legend_top;              /* legend in the top margin, title left */
 	const char *title;            /* NULL: none */
 	const char *xlabel, *ylabel;
 	const char *id;               /* id attribute of the <svg>, or NULL */
@@ -79,7 +80,8 @@ void svgplot_errbars(FILE *f, const struct svgplot *p, const double *x,
 void svgplot_vmark(FILE *f, const struct svgplot *p, double x,
 		   const char *label);
 
-/* A legend box in the top right corner of the plot area. */
+/* A legend box in the top right corner of the plot area (with
+ * legend_top: unboxed, in the top margin; room for two entries). */
 void svgplot_legend(FILE *f, const struct svgplot *p,
 		    const char *const *names,
 		    const struct svgplot_style *const *styles, int n);
