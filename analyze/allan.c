@@ -407,7 +407,7 @@ static void integrate(struct allan *a, const double *rate, int threads)
 	j.blk = dl_malloc(nb * sizeof *j.blk);
 	sp.npc = sp.back = npc;
 	pthread_mutex_init(&sp.lock, NULL);
-	workers_run(phase_split, &sp, threads);
+	workers_run(phase_split, &sp, npc < 2 ? 1 : threads);  /* one piece: one pass */
 	pthread_mutex_destroy(&sp.lock);
 	/* the back pieces: their offsets, in order, then written by all */
 	for (size_t k = sp.back; k < npc; k++) {
