@@ -43,8 +43,10 @@ void *chunkpack_slot(struct chunkpack *p);
 void chunkpack_submit(struct chunkpack *p, int64_t index);
 
 /* The oldest submitted chunk if it is compressed (wait = 0), or once it is
- * (wait = 1).  Returns 1 with *out filled, 0 if none is ready or pending.
- * The data stays valid until chunkpack_release. */
+ * (wait = 1; meanwhile the caller packs queued chunks itself instead of
+ * sleeping, so a producer that outruns the threads lends them its core).
+ * Returns 1 with *out filled, 0 if none is ready or pending.  The data
+ * stays valid until chunkpack_release. */
 int chunkpack_done(struct chunkpack *p, int wait, struct chunkpack_result *out);
 
 /* Gives the oldest collected chunk's slot back to the pool. */
