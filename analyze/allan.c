@@ -245,6 +245,17 @@ typedef double v8du __attribute__((vector_size(64), aligned(8)));
 typedef long long v8l __attribute__((vector_size(64)));
 #define load8(p) (*(const v8du *)(p))
 
+/* Lane shuffles with constant indices: GCC's __builtin_shuffle takes a mask
+ * vector, clang (which builds the fuzz targets) has __builtin_shufflevector
+ * with the indices as arguments; both give the same lanes. */
+#ifdef __clang__
+#define SHUF2(a, b, ...) __builtin_shufflevector(a, b, __VA_ARGS__)
+#define SHUF1(a, ...) __builtin_shufflevector(a, a, __VA_ARGS__)
+#else
+#define SHUF2(a, b, ...) __builtin_shuffle(a, b, (v8l){ __VA_ARGS__ })
+#define SHUF1(a, ...) __builtin_shuffle(a, (v8l){ __VA_ARGS__ })
+#endif
+
 /*
  * The running sum of (r[j] - mean) tau0 over j < n (n <= PHASE_BLOCK):
  * returns the total and, if x is not NULL, stores base + the sum up to j
@@ -256,8 +267,6 @@ __attribute__((target_clones("avx512f", "default")))
 static double block_prefix(const double *r, double *x, size_t n, double mean, double tau0,
 			   double base)
 {
-	static const v8l sh1 = { 0, 8, 9, 10, 11, 12, 13, 14 }, sh2 = { 0, 1, 8, 9, 10, 11, 12, 13 },
-			 sh4 = { 0, 1, 2, 3, 8, 9, 10, 11 }, last = { 7, 7, 7, 7, 7, 7, 7, 7 };
 	const v8d zero = { 0 };
 	v8d carry = zero;
 	size_t i = 0;
@@ -266,13 +275,13 @@ static double block_prefix(const double *r, double *x, size_t n, double mean, do
 	for (; i + 8 <= n; i += 8) {
 		v8d v = (load8(r + i) - mean) * tau0;
 
-		v += __builtin_shuffle(zero, v, sh1);
-		v += __builtin_shuffle(zero, v, sh2);
-		v += __builtin_shuffle(zero, v, sh4);
+		v += SHUF2(zero, v, 0, 8, 9, 10, 11, 12, 13, 14);
+		v += SHUF2(zero, v, 0, 1, 8, 9, 10, 11, 12, 13);
+		v += SHUF2(zero, v, 0, 1, 2, 3, 8, 9, 10, 11);
 		v += carry;
 		if (x)
 			*(v8du *)(x + i) = v + base;
-		carry = __builtin_shuffle(v, last);
+		carry = SHUF1(v, 7, 7, 7, 7, 7, 7, 7, 7);
 	}
 	for (t = carry[0]; i < n; i++) {
 		t += (r[i] - mean) * tau0;
@@ -580,9 +589,15 @@ static void sum_d2_x8(const double *x, size_t m, size_t n, double out[8])
 
 #pragma GCC unroll 8
 		for (int g = 0; g < 8; g++) {
+#ifdef __clang__
+			/* no mask-vector shuffle in clang: load the shifted points */
+			v8d mid = load8(y + i + g), far = load8(z + i + 2 * g);
+			(void)y0; (void)y1; (void)z0; (void)z1; (void)z2; (void)shift;
+#else
 			v8d mid = __builtin_shuffle(y0, y1, shift[g]);
 			v8d far = g < 4 ? __builtin_shuffle(z0, z1, shift[2 * g])
 					: __builtin_shuffle(z1, z2, shift[2 * g - 8]);
+#endif
 			v8d d = far - 2 * mid + x0;
 
 			acc[g] += d * d;
