@@ -17,7 +17,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <unistd.h>
 
 #define BATCH_FRAMES 256
@@ -188,13 +187,6 @@ static int run_loop(struct cap *c, struct dl_err *err)
 	return rc;
 }
 
-static int64_t now_unix_ns(void)
-{
-	struct timespec t;
-	clock_gettime(CLOCK_REALTIME, &t);
-	return t.tv_sec * 1000000000LL + t.tv_nsec;
-}
-
 /* Ends the run file whatever happened: a capture is never deleted.  The
  * first error is the one reported. */
 static int end_run(struct cap *c, int rc, struct dl_err *err)
@@ -208,7 +200,7 @@ static int end_run(struct cap *c, int rc, struct dl_err *err)
 			rc = err->code;
 		/* the moment it stopped, on the clock the frames' stamps use, but
 		 * never before the last sample (a replay can outrun the clock) */
-		double clock_s = (double)(now_unix_ns() - c->start_ns) * 1e-9;
+		double clock_s = (double)(dl_realtime_ns() - c->start_ns) * 1e-9;
 		double data_s = (double)asm_rows_received(c->a) / c->o->io.t->sample_rate_Hz;
 		e.time_s = clock_s > data_s ? clock_s : data_s;
 		dl_strlcpy(e.kind, "stop", sizeof(e.kind));

@@ -49,18 +49,11 @@ struct cansrc {
 	union ctl ctl[BATCH];
 };
 
-static int64_t now_ns(void)
-{
-	struct timespec t;
-	clock_gettime(CLOCK_REALTIME, &t);
-	return t.tv_sec * 1000000000LL + t.tv_nsec;
-}
-
 static void note(struct cansrc_news *nw, const char *ifname, const char *what)
 {
 	if (nw->n_notes >= (int)(sizeof(nw->note) / sizeof(nw->note[0])))
 		return;
-	nw->note[nw->n_notes].unix_ns = now_ns();
+	nw->note[nw->n_notes].unix_ns = dl_realtime_ns();
 	snprintf(nw->note[nw->n_notes].text, sizeof(nw->note[0].text), "%s: %s", ifname, what);
 	nw->n_notes++;
 }
@@ -223,7 +216,7 @@ static void read_cmsgs(struct msghdr *mh, struct cd_frame *f, struct iface *ic,
 		}
 	}
 	if (!stamped) {
-		int64_t t = now_ns();
+		int64_t t = dl_realtime_ns();
 		f->ts_sec = t / 1000000000LL;
 		f->ts_nsec = (int32_t)(t % 1000000000LL);
 	}

@@ -105,13 +105,18 @@ void dl_utc_format(int64_t unix_ns, char iso[40])
 		snprintf(iso, 40, "%.20sZ", date);
 }
 
-void dl_utc_now(char iso[32], int64_t *unix_ns)
+int64_t dl_realtime_ns(void)
 {
 	struct timespec ts;
-	char buf[40];
 	clock_gettime(CLOCK_REALTIME, &ts);
-	int64_t ns = (int64_t)ts.tv_sec * 1000000000 + ts.tv_nsec;
-	dl_utc_format((int64_t)ts.tv_sec * 1000000000, buf);
+	return (int64_t)ts.tv_sec * 1000000000 + ts.tv_nsec;
+}
+
+void dl_utc_now(char iso[32], int64_t *unix_ns)
+{
+	char buf[40];
+	int64_t ns = dl_realtime_ns();
+	dl_utc_format(ns / 1000000000 * 1000000000, buf);
 	if (iso)
 		dl_strlcpy(iso, buf, 32);
 	if (unix_ns)

@@ -62,6 +62,10 @@ char *dl_strdup(const char *s);
  * true if nothing was cut. */
 bool dl_strlcpy(char *dst, const char *src, size_t n);
 
+/* Now, in nanoseconds since 1970 (CLOCK_REALTIME, the clock of kernel
+ * receive timestamps).  Cannot fail. */
+int64_t dl_realtime_ns(void);
+
 /* Current UTC time as ISO 8601 with seconds ("2026-12-14T19:39:27Z") and as
  * Unix nanoseconds. */
 void dl_utc_now(char iso[32], int64_t *unix_ns);

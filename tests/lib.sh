@@ -36,12 +36,14 @@ check_fails() {
 }
 
 # vm_run STEPS ARGS... : runs scripts/vcan-vm --share $T ARGS (a SocketCAN
-# VM; its script prints "vm-ok WHAT" / "vm-fail WHAT" lines) with output in
+# VM; its script sources ./vmsteps.sh, copied into $T here, and prints
+# "vm-ok WHAT" / "vm-fail WHAT" lines) with output in
 # $T/vm.out and $T/vm.err; each such line becomes a TAP line, and STEPS
 # vm-ok lines must come.  A VM that cannot run fails the test with the
 # reason and ends it.  The kernel cache is shared by the normal and SAN runs.
 vm_run() {
 	steps=$1; shift
+	cp "$SRC/tests/vmsteps.sh" "$T/vmsteps.sh"
 	VCAN_VM_CACHE=${VCAN_VM_CACHE:-$SRC/build/vcan-vm} \
 		"$SRC/scripts/vcan-vm" --share "$T" "$@" >"$T/vm.out" 2>"$T/vm.err"
 	st=$?

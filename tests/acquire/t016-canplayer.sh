@@ -24,7 +24,7 @@ n=$(grep -c '^(' $T/syn.log)
 
 # runs in the VM, in $T; prints "vm-ok WHAT" / "vm-fail WHAT" lines
 cat >$T/vm.sh <<'EOF'
-res() { if [ "$1" = 0 ]; then echo "vm-ok $2"; else echo "vm-fail $2 (status $1)"; fi; }
+. ./vmsteps.sh
 n=$(grep -c '^(' syn.log)
 # (a) stdout= hook: prints the lines logged on can0 instead of sending
 canplayer -t -g 0 -I syn.log stdout=can0 >cp.log
@@ -33,12 +33,7 @@ res $? "canplayer -t -I syn.log stdout=can0"
 # n frames or 10 s of silence) records what canplayer sends on vcan0
 candump -L -d -r 16777216 -n "$n" -T 10000 vcan0 >bus.log 2>candump.err &
 pid=$!
-i=0
-until grep -q '^ *vcan0 .* raw$' /proc/net/can/rcvlist_all; do
-	i=$((i + 1))
-	[ $i -le 100 ] || { echo "vm-fail candump never bound to vcan0"; break; }
-	sleep 0.05
-done
+wait_bound 1 candump
 canplayer -t -g 0 -I syn.log vcan0=can0
 res $? "canplayer -t -g 0 -I syn.log vcan0=can0"
 wait $pid

@@ -24,19 +24,14 @@ n=$(grep -c '^(' $T/syn.log)
 # shares do not lock) and copied out after.
 cat >$T/vm.sh <<'EOF'
 D=$1 n=$2
-res() { if [ "$1" = 0 ]; then echo "vm-ok $2"; else echo "vm-fail $2 (status $1)"; fi; }
+. ./vmsteps.sh
 $D capture -q --iface vcan0 --channels imu.channels --rcvbuf 33554432 \
 	--log /tmp/cap.log -o /tmp/cap.h5 --wait 60 >capture.out 2>&1 &
 dl=$!
 candump -L -d -r 33554432 -n "$n" -T 10000 vcan0 >bus.log 2>candump.err &
 cd_pid=$!
 # both sockets in vcan0's receive list
-i=0
-until [ "$(grep -c '^ *vcan0 .* raw$' /proc/net/can/rcvlist_all)" = 2 ]; do
-	i=$((i + 1))
-	[ $i -le 200 ] || { echo "vm-fail capture and candump not both bound to vcan0"; break; }
-	sleep 0.05
-done
+wait_bound 2 "capture and candump"
 canplayer -t -g 0 -I syn.log vcan0=can0
 res $? "canplayer -t -g 0 -I syn.log vcan0=can0"
 wait $cd_pid

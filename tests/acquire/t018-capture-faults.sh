@@ -38,19 +38,12 @@ DL=$DITHERLAB
 TAB=imu.channels
 EOF
 cat >>$T/vm.sh <<'EOF'
-res() { if [ "$1" = 0 ]; then echo "vm-ok $2"; else echo "vm-fail $2 (status $1)"; fi; }
-bound() {   # wait until $1 raw sockets listen on vcan0
-	i=0
-	while [ "$(grep -c '^ *vcan0 .* raw$' /proc/net/can/rcvlist_all)" -lt "$1" ]; do
-		i=$((i + 1)); [ $i -le 200 ] || { echo "vm-fail capture never bound to vcan0"; return 1; }
-		sleep 0.05
-	done
-}
+. ./vmsteps.sh
 # (a) + (b): capture; mid-way the link goes down and up; then the run
 $DL capture -q --iface vcan0 --channels $TAB -o cap.h5 --log cap.log --wait 60 \
 	--label vm-capture >cap.out 2>cap.err &
 pid=$!
-bound 1
+wait_bound 1 capture
 ip link set vcan0 down; sleep 0.3; ip link set vcan0 up; sleep 0.3
 canplayer -t -g 0 -I syn.log vcan0=can0
 res $? "canplayer sent the run"
@@ -66,7 +59,7 @@ cat cap.err
 $DL capture -q --iface vcan0 --channels $TAB -o drop.h5 --rcvbuf 4096 --wait 60 \
 	>drop.out 2>drop.err &
 pid=$!
-bound 1
+wait_bound 1 capture
 canplayer -t -g 0 -I syn.log vcan0=can0
 res $? "canplayer burst"
 sleep 1.5
