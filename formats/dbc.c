@@ -5,6 +5,10 @@
  * checked against the message size and turned into (first byte, byte
  * count, shift) so that extraction is a few loads and shifts, not a loop
  * over bits: the importer decodes millions of 24-bit samples per second.
+ * Every lookup while parsing (message by ID or name, signal by name,
+ * attribute value by object) goes through a hash table, so a DBC of 100k
+ * signals parses in linear time; signals that share payload bits in the
+ * same frame (over the sample index, say) are refused.
  */
 #include "dbc.h"
 
@@ -40,9 +44,20 @@ struct msg_key {
 	int index;
 };
 
+/* Open addressing from a 64-bit hash to a value (an index, or a message
+ * and signal index packed); the caller compares keys, so one kind of
+ * table serves IDs, names and attribute objects. */
+struct htab {
+	uint64_t *hash;
+	int64_t *val;
+	size_t cap, n;
+};
+
 struct dbc {
 	int n_msgs, cap_msgs;
 	struct dbc_message *msgs;
+	int *cap_sigs;         /* allocated signals of each message */
+	struct htab by_id, by_name, sigs, attrs;
 	int n_defs, cap_defs;
 	struct attr_def *defs;
 	int n_vals, cap_vals;
@@ -50,6 +65,121 @@ struct dbc {
 	struct msg_key *keys;  /* sorted, for dbc_find_message */
 	char *comment;
 };
+
+/* ------------------------------------------------------------ hashing */
+
+static uint64_t mix(uint64_t h)
+{
+	h ^= h >> 33;
+	h *= 0xff51afd7ed558ccdULL;
+	h ^= h >> 33;
+	return h | 1;              /* 0 marks a free slot */
+}
+
+static uint64_t hash_str(const char *s, uint64_t seed)
+{
+	uint64_t h = 1469598103934665603ULL ^ seed;
+
+	while (*s)
+		h = (h ^ (unsigned char)*s++) * 1099511628211ULL;
+	return mix(h);
+}
+
+/* Index of the first slot for hash hv that is free or whose value is the
+ * key (eq); the table has free slots. */
+static size_t ht_slot(const struct htab *h, uint64_t hv,
+		      bool (*eq)(const struct dbc *, int64_t, const void *),
+		      const struct dbc *db, const void *key)
+{
+	size_t i = hv & (h->cap - 1);
+
+	while (h->hash[i] && !(h->hash[i] == hv && eq(db, h->val[i], key)))
+		i = (i + 1) & (h->cap - 1);
+	return i;
+}
+
+/* The value stored for key, or -1. */
+static int64_t ht_get(const struct htab *h, uint64_t hv,
+		      bool (*eq)(const struct dbc *, int64_t, const void *),
+		      const struct dbc *db, const void *key)
+{
+	size_t i;
+
+	if (!h->cap)
+		return -1;
+	i = ht_slot(h, hv, eq, db, key);
+	return h->hash[i] ? h->val[i] : -1;
+}
+
+static void ht_grow(struct htab *h)
+{
+	struct htab old = *h;
+
+	h->cap = old.cap ? 2 * old.cap : 64;
+	h->hash = dl_calloc(h->cap, sizeof(*h->hash));
+	h->val = dl_calloc(h->cap, sizeof(*h->val));
+	for (size_t i = 0; i < old.cap; i++)
+		if (old.hash[i]) {
+			size_t j = old.hash[i] & (h->cap - 1);
+			while (h->hash[j])
+				j = (j + 1) & (h->cap - 1);
+			h->hash[j] = old.hash[i];
+			h->val[j] = old.val[i];
+		}
+	free(old.hash);
+	free(old.val);
+}
+
+/* Stores val for key, replacing what was stored for it. */
+static void ht_put(struct htab *h, uint64_t hv,
+		   bool (*eq)(const struct dbc *, int64_t, const void *),
+		   const struct dbc *db, const void *key, int64_t val)
+{
+	size_t i;
+
+	if (2 * (h->n + 1) > h->cap)
+		ht_grow(h);
+	i = ht_slot(h, hv, eq, db, key);
+	h->n += !h->hash[i];
+	h->hash[i] = hv;
+	h->val[i] = val;
+}
+
+static void ht_free(struct htab *h)
+{
+	free(h->hash);
+	free(h->val);
+}
+
+/* Keys: a message ID (id | extended << 31), a message name, a signal of a
+ * message (packed mi << 32 | si), an attribute value's object. */
+struct sig_key { int mi; const char *name; };
+
+static uint32_t msg_key_of(const struct dbc_message *m)
+{
+	return m->id | (m->extended ? 1u << 31 : 0);
+}
+
+static bool eq_id(const struct dbc *db, int64_t v, const void *key)
+{
+	return msg_key_of(&db->msgs[v]) == *(const uint32_t *)key;
+}
+
+static bool eq_name(const struct dbc *db, int64_t v, const void *key)
+{
+	return !strcmp(db->msgs[v].name, key);
+}
+
+static bool eq_sig(const struct dbc *db, int64_t v, const void *key)
+{
+	const struct sig_key *k = key;
+	return (int)(v >> 32) == k->mi && !strcmp(db->msgs[k->mi].sig[v & 0xFFFFFFFF].name, k->name);
+}
+
+static uint64_t sig_hash(int mi, const char *name)
+{
+	return hash_str(name, mix((uint64_t)mi + 1));
+}
 
 /* ------------------------------------------------------------ tokenizer */
 
@@ -404,12 +534,16 @@ static void *grow(void *p, int *cap, int need, size_t size)
 
 static int find_msg_index(const struct dbc *db, uint64_t file_id)
 {
-	uint32_t id = (uint32_t)(file_id & 0x1FFFFFFFu);
-	bool ext = (file_id & 0x80000000u) != 0;
-	for (int i = 0; i < db->n_msgs; i++)
-		if (db->msgs[i].id == id && db->msgs[i].extended == ext)
-			return i;
-	return -1;
+	uint32_t key = (uint32_t)(file_id & 0x9FFFFFFFu);
+	return (int)ht_get(&db->by_id, mix(key), eq_id, db, &key);
+}
+
+/* Index of signal `name` of message mi, or -1. */
+static int find_sig_index(const struct dbc *db, int mi, const char *name)
+{
+	struct sig_key k = { mi, name };
+	int64_t v = ht_get(&db->sigs, sig_hash(mi, name), eq_sig, db, &k);
+	return v < 0 ? -1 : (int)(v & 0xFFFFFFFF);
 }
 
 /* Message id then signal name, as in CM_ SG_, VAL_, SIG_VALTYPE_, BA_. */
@@ -436,14 +570,10 @@ static int parse_sig_ref(struct parser *ps, const char *what, int *mi,
 	int line = ps->lx.cur.line;
 	if (rc || (rc = expect_ident(&ps->lx, name, sizeof(name), what)))
 		return rc;
-	struct dbc_message *m = &ps->db->msgs[*mi];
-	for (int i = 0; i < m->n_signals; i++)
-		if (!strcmp(m->sig[i].name, name)) {
-			*si = i;
-			return 0;
-		}
+	if ((*si = find_sig_index(ps->db, *mi, name)) >= 0)
+		return 0;
 	return lex_fail(&ps->lx, line, "%s refers to signal %s, which message %s does not have",
-			what, name, m->name);
+			what, name, ps->db->msgs[*mi].name);
 }
 
 static int parse_bo(struct parser *ps, int line)
@@ -487,8 +617,19 @@ static int parse_bo(struct parser *ps, int line)
 	if (find_msg_index(db, id) >= 0)
 		return lex_fail(&ps->lx, line, "BO_ %s: ID %llu is defined twice",
 				m.name, (unsigned long long)id);
+	int other = (int)ht_get(&db->by_name, hash_str(m.name, 0), eq_name, db, m.name);
+	if (other >= 0)
+		return lex_fail(&ps->lx, line, "BO_ %s: message name is defined twice (also ID %u at line %d)",
+				m.name, db->msgs[other].id, db->msgs[other].line);
+	int cap = db->cap_msgs;
 	db->msgs = grow(db->msgs, &db->cap_msgs, db->n_msgs + 1, sizeof(m));
+	if (db->cap_msgs != cap)
+		db->cap_sigs = dl_realloc(db->cap_sigs, (size_t)db->cap_msgs * sizeof(*db->cap_sigs));
 	db->msgs[db->n_msgs] = m;
+	db->cap_sigs[db->n_msgs] = 0;
+	uint32_t key = msg_key_of(&m);
+	ht_put(&db->by_id, mix(key), eq_id, db, &key, db->n_msgs);
+	ht_put(&db->by_name, hash_str(m.name, 0), eq_name, db, m.name, db->n_msgs);
 	ps->cur_msg = db->n_msgs++;
 	return 0;
 }
@@ -600,14 +741,19 @@ static int parse_sg(struct parser *ps, int line)
 		free(s.receivers);
 		return 0;
 	}
-	struct dbc_message *m = &ps->db->msgs[ps->cur_msg];
-	if (dbc_message_signal(m, s.name)) {
+	struct dbc *db = ps->db;
+	struct dbc_message *m = &db->msgs[ps->cur_msg];
+	if (find_sig_index(db, ps->cur_msg, s.name) >= 0) {
 		free(s.receivers);
 		return lex_fail(&ps->lx, line, "SG_ %s: defined twice in message %s",
 				s.name, m->name);
 	}
-	m->sig = dl_realloc(m->sig, (size_t)(m->n_signals + 1) * sizeof(s));
-	m->sig[m->n_signals++] = s;
+	m->sig = grow(m->sig, &db->cap_sigs[ps->cur_msg], m->n_signals + 1, sizeof(s));
+	m->sig[m->n_signals] = s;
+	struct sig_key k = { ps->cur_msg, m->sig[m->n_signals].name };
+	ht_put(&db->sigs, sig_hash(ps->cur_msg, s.name), eq_sig, db, &k,
+	       (int64_t)ps->cur_msg << 32 | m->n_signals);
+	m->n_signals++;
 	return 0;
 }
 
@@ -774,6 +920,18 @@ out:
 	return rc;
 }
 
+static uint64_t attr_hash(const struct attr_val *a)
+{
+	return mix(((uint64_t)a->def * 8 + a->obj) * 0x9E3779B97F4A7C15ULL ^
+		   ((uint64_t)(a->msg + 1) << 32 | (uint32_t)(a->sig + 1)));
+}
+
+static bool eq_attr(const struct dbc *db, int64_t v, const void *key)
+{
+	const struct attr_val *a = &db->vals[v], *k = key;
+	return a->def == k->def && a->obj == k->obj && a->msg == k->msg && a->sig == k->sig;
+}
+
 static int parse_ba(struct parser *ps, int line)
 {
 	struct attr_val a = { .msg = -1, .sig = -1 };
@@ -812,7 +970,10 @@ static int parse_ba(struct parser *ps, int line)
 	}
 	ps->db->vals = grow(ps->db->vals, &ps->db->cap_vals, ps->db->n_vals + 1,
 			    sizeof(a));
-	ps->db->vals[ps->db->n_vals++] = a;
+	ps->db->vals[ps->db->n_vals] = a;
+	/* the last value given for an object is the one that counts */
+	ht_put(&ps->db->attrs, attr_hash(&a), eq_attr, ps->db, &a, ps->db->n_vals);
+	ps->db->n_vals++;
 	a.node = a.value = NULL;
 out:
 	free(name);
@@ -978,6 +1139,92 @@ static int layout_signal(struct parser *ps, const struct dbc_message *m,
 	return 0;
 }
 
+/* Payload bits of a laid-out signal, in Intel numbering (bit b is bit
+ * b % 8 of byte b / 8), into bits[]; returns how many. */
+static int signal_bits(const struct dbc_signal *s, int bits[64])
+{
+	for (int i = 0; i < s->length; i++) {
+		if (s->big_endian) {
+			int lin = 8 * (s->start / 8) + 7 - s->start % 8 + i;  /* MSB first */
+			bits[i] = 8 * (lin / 8) + 7 - lin % 8;
+		} else {
+			bits[i] = s->start + i;
+		}
+	}
+	return s->length;
+}
+
+/* Marks signal k's bits in own[] (the signal on each bit; with stamp[],
+ * only where stamp[] == tag, else where own[] >= 0), after checking them
+ * against base[] too when given; fails naming both signals on a bit
+ * already taken. */
+static int claim_bits(struct parser *ps, const struct dbc_message *m, int k,
+		      int *own, int *stamp, int tag, const int *base)
+{
+	int bits[64], n = signal_bits(&m->sig[k], bits);
+
+	for (int i = 0; i < n; i++) {
+		int b = bits[i], other = -1;
+		if (base && base[b] >= 0)
+			other = base[b];
+		else if (own && (stamp ? stamp[b] == tag : own[b] >= 0))
+			other = own[b];
+		if (other >= 0)
+			return lex_fail(&ps->lx, m->sig[k].line, "SG_ %s overlaps SG_ %s in message %s (bit %d): "
+					"both would be decoded from the same payload bits",
+					m->sig[k].name, m->sig[other].name, m->name, b);
+		if (own)
+			own[b] = k;
+		if (stamp)
+			stamp[b] = tag;
+	}
+	return 0;
+}
+
+static int by_mux_value(const void *a, const void *b, void *sig)
+{
+	const struct dbc_signal *s = sig;
+	int64_t x = s[*(const int *)a].mux_value, y = s[*(const int *)b].mux_value;
+	return x < y ? -1 : x > y;
+}
+
+/*
+ * Signals of a message that are in the same frame must not share bits:
+ * the plain ones (and the multiplexer) with each other and with every
+ * multiplexed one, multiplexed ones with those of the same switch value.
+ * (Extended multiplexing, SG_MUL_VAL_ ranges, is checked against the plain
+ * signals only.)  Sorting by switch value keeps this O(n log n).
+ */
+static int check_overlaps(struct parser *ps, const struct dbc_message *m)
+{
+	enum { BITS = 8 * DBC_MAX_PAYLOAD };
+	int base[BITS], owner[BITS], stamp[BITS], nmux = 0, rc = 0;
+	int *mux = dl_malloc((size_t)(m->n_signals ? m->n_signals : 1) * sizeof(*mux));
+
+	for (int b = 0; b < BITS; b++)
+		base[b] = stamp[b] = -1;
+	for (int k = 0; k < m->n_signals && !rc; k++) {
+		const struct dbc_signal *s = &m->sig[k];
+		if (s->mux_value < 0 && !s->n_mux_ranges && !s->mux_switch_name[0])
+			rc = claim_bits(ps, m, k, base, NULL, 0, NULL);
+		else
+			mux[nmux++] = k;
+	}
+	qsort_r(mux, (size_t)nmux, sizeof(*mux), by_mux_value, m->sig);
+	/* tag = the group's ordinal, so groups never share a stamp */
+	for (int i = 0, tag = 0; i < nmux && !rc; i++) {
+		const struct dbc_signal *s = &m->sig[mux[i]];
+		if (i && s->mux_value != m->sig[mux[i - 1]].mux_value)
+			tag++;
+		if (s->n_mux_ranges || s->mux_switch_name[0])
+			rc = claim_bits(ps, m, mux[i], NULL, NULL, 0, base);
+		else
+			rc = claim_bits(ps, m, mux[i], owner, stamp, tag, base);
+	}
+	free(mux);
+	return rc;
+}
+
 static int finish(struct parser *ps)
 {
 	struct dbc *db = ps->db;
@@ -996,6 +1243,9 @@ static int finish(struct parser *ps)
 			    m->sig[k].mux_value < 0)
 				m->mux_switch = k;
 		}
+		int rc = check_overlaps(ps, m);
+		if (rc)
+			return rc;
 		for (int k = 0; k < m->n_signals; k++) {
 			struct dbc_signal *s = &m->sig[k];
 			if (s->mux_value >= 0 && m->mux_switch < 0 &&
@@ -1112,6 +1362,11 @@ void dbc_free(struct dbc *db)
 		free(db->vals[i].value);
 	}
 	free(db->msgs);
+	free(db->cap_sigs);
+	ht_free(&db->by_id);
+	ht_free(&db->by_name);
+	ht_free(&db->sigs);
+	ht_free(&db->attrs);
 	free(db->defs);
 	free(db->vals);
 	free(db->keys);
@@ -1178,18 +1433,13 @@ const char *dbc_attr(const struct dbc *db, const char *attr, enum dbc_obj kind,
 	int d = find_def(db, attr);
 	if (d < 0)
 		return NULL;
-	int mi = m ? (int)(m - db->msgs) : -1;
-	int si = m && s ? (int)(s - m->sig) : -1;
-	for (int i = db->n_vals - 1; i >= 0; i--) {
-		const struct attr_val *a = &db->vals[i];
-		if (a->def != d || a->obj != kind)
-			continue;
-		if ((kind == DBC_OBJ_MSG && a->msg != mi) ||
-		    (kind == DBC_OBJ_SIG && (a->msg != mi || a->sig != si)))
-			continue;
-		return enum_label(&db->defs[d], a->value);
-	}
-	return enum_label(&db->defs[d], db->defs[d].def);
+	struct attr_val k = { .def = d, .obj = kind, .msg = -1, .sig = -1 };
+	if (kind == DBC_OBJ_MSG || kind == DBC_OBJ_SIG)
+		k.msg = m ? (int)(m - db->msgs) : -1;
+	if (kind == DBC_OBJ_SIG)
+		k.sig = m && s ? (int)(s - m->sig) : -1;
+	int64_t i = ht_get(&db->attrs, attr_hash(&k), eq_attr, db, &k);
+	return enum_label(&db->defs[d], i >= 0 ? db->vals[i].value : db->defs[d].def);
 }
 
 const char *dbc_comment(const struct dbc *db) { return db->comment; }

@@ -64,13 +64,24 @@ rnd = random.Random(5)
 lines = ['VERSION ""', "", "BU_: X", ""]
 for mi, (size, fd) in enumerate([(8, False), (8, False), (64, True), (64, True), (32, True)]):
     lines.append("BO_ %d M%d: %d X" % (0x200 + mi, mi, size))
-    bit, k = rnd.randrange(0, 5), 0
+    bit, k, used = rnd.randrange(0, 5), 0, set()
     while True:
         ln = rnd.choice([1, 3, 7, 8, 12, 16, 20, 24, 31, 32])
         if bit + ln > 8 * size:
             break
         motorola = rnd.random() < 0.5
         signed = rnd.random() < 0.5 and ln > 1
+        # payload bits (Intel numbering) of each order: the two numberings
+        # can make signals overlap, which a DBC reader must refuse, so the
+        # other order is tried, then the next position
+        net = {8 * (b // 8) + 7 - b % 8 for b in range(bit, bit + ln)}
+        lsb = set(range(bit, bit + ln))
+        if (net if motorola else lsb) & used:
+            motorola = not motorola
+        if (net if motorola else lsb) & used:
+            bit += 1
+            continue
+        used |= net if motorola else lsb
         if motorola:        # bits bit..bit+ln-1 in network order, MSB first
             start = 8 * (bit // 8) + 7 - bit % 8
             order = 0
@@ -94,8 +105,7 @@ for n in range(300):
     for s in f.signals:
         lo, hi = (-(1 << (s.size - 1)), (1 << (s.size - 1)) - 1) if s.is_signed else (0, (1 << s.size) - 1)
         vals[s.name] = rnd.randint(lo, hi)
-    # the two numberings can make signals overlap: canmatrix's bytes are
-    # still compared decode against decode
+    # canmatrix's bytes are compared decode against decode
     data = f.encode(vals)
     line = "(1.%06d) can0 %03X#%s%s" % (n, f.arbitration_id.id, "#1" if f.is_fd else "", bytes(data).hex().upper())
     log.append(line)

@@ -140,7 +140,7 @@ TEST(errors_name_the_line)
 		     "bad.dbc:2: SG_ S: Intel bits 60|8 run past");
 	expect_error("BO_ 1 M: 8 X\n\n SG_ S : 0|8@1+ (1,0 [0|0] \"\" X\n",
 		     "bad.dbc:3: SG_: expected ')'");
-	expect_error("BO_ 1 M: 8 X\n SG_ S : 3|8@0+ (1,0) [0|0] \"\" X\n SG_ T : 2|4@0+ (1,0) [0|0] \"\" X\n BO_ 2 N: 9 X\n",
+	expect_error("BO_ 1 M: 8 X\n SG_ S : 3|8@0+ (1,0) [0|0] \"\" X\n SG_ T : 16|4@1+ (1,0) [0|0] \"\" X\n BO_ 2 N: 9 X\n",
 		     "bad.dbc:4: BO_ N: 9 bytes is not a CAN FD payload length");
 	expect_error("BO_ 1 M: 8 X\nCM_ SG_ 1 Nope \"x\";\n", "bad.dbc:2: CM_ SG_ refers to signal Nope");
 	expect_error("BO_ 1 M: 8 X\nBO_ 1 N: 8 X\n", "bad.dbc:2: BO_ N: ID 1 is defined twice");
@@ -152,6 +152,38 @@ TEST(errors_name_the_line)
 		     "bad.dbc:2: SG_ S: float signal is 8 bits");
 	expect_error("BO_ 1 M: 8 X\n SG_ S : 0|8@2+ (1,0) [0|0] \"\" X\n", "bad.dbc:2: SG_ byte order: 2 is out of range");
 	expect_error("BO_ 1 M: 8 X\n 123\n", "bad.dbc:2: expected a DBC keyword");
+}
+
+static void expect_ok(const char *text)
+{
+	struct dl_err err = DL_ERR_INIT;
+	struct dbc *db = dbc_parse(text, strlen(text), "good.dbc", &err);
+	if (!db)
+		test_fail_here(__FILE__, __LINE__, "refused (%s): %s", err.msg, text);
+	dbc_free(db);
+}
+
+TEST(overlaps_and_duplicate_names)
+{
+	/* a channel laid over the sample index would carry index bits */
+	expect_error("BO_ 256 A: 8 X\n SG_ IDX : 0|32@1+ (1,0) [0|0] \"\" X\n"
+		     " SG_ CH : 24|16@1- (1,0) [0|0] \"\" X\n",
+		     "bad.dbc:3: SG_ CH overlaps SG_ IDX in message A (bit 24)");
+	/* Motorola 7|8 is byte 0, as Intel 0|8 */
+	expect_error("BO_ 1 M: 8 X\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" X\n SG_ T : 7|8@0+ (1,0) [0|0] \"\" X\n",
+		     "bad.dbc:3: SG_ T overlaps SG_ S in message M");
+	expect_ok("BO_ 1 M: 8 X\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" X\n SG_ T : 15|8@0+ (1,0) [0|0] \"\" X\n");
+	/* multiplexed: the same bits for different switch values, not for one */
+	const char *mux = "BO_ 1 M: 8 X\n SG_ SW M : 0|8@1+ (1,0) [0|0] \"\" X\n"
+			  " SG_ A m1 : 8|16@1+ (1,0) [0|0] \"\" X\n SG_ B m2 : 8|16@1+ (1,0) [0|0] \"\" X\n";
+	expect_ok(mux);
+	char buf[512];
+	snprintf(buf, sizeof(buf), "%s SG_ C m1 : 20|8@1+ (1,0) [0|0] \"\" X\n", mux);
+	expect_error(buf, "bad.dbc:5: SG_ C overlaps SG_ A in message M (bit 20)");
+	snprintf(buf, sizeof(buf), "%s SG_ D m7 : 4|8@1+ (1,0) [0|0] \"\" X\n", mux);
+	expect_error(buf, "bad.dbc:5: SG_ D overlaps SG_ SW in message M (bit 4)");
+	expect_error("BO_ 1 M: 8 X\nBO_ 2 M: 8 X\n",
+		     "bad.dbc:2: BO_ M: message name is defined twice (also ID 1 at line 1)");
 }
 
 TEST(ditherlab_dbc)
