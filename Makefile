@@ -52,7 +52,9 @@ LIB      := $(BUILD)/libditherlab.a
 PROG     := $(BUILD)/ditherlab
 DEPS_OK  := $(BUILD)/.deps-ok
 
-.PHONY: all test demo bench fuzz clean deps check-style
+# ditherlab (the link) is phony: with SAN=1 after a plain build the link is
+# newer than everything, and make would not look at build-san/ at all.
+.PHONY: all test demo bench fuzz fuzz-build clean deps check-style ditherlab
 .SECONDARY:
 all: ditherlab
 
@@ -97,13 +99,28 @@ demo: $(PROG)
 bench: $(PROG) $(TEST_BIN) $(BENCH_BIN)
 	@BUILD=$(BUILD) PYTHON=$(PYTHON) DITHERLAB=$(CURDIR)/$(PROG) scripts/bench
 
-# Fuzz targets are built with clang's libFuzzer against the library sources.
+# Fuzz targets are built with clang's libFuzzer against the library, compiled
+# once into build-fuzz/ (objects with -fsanitize=fuzzer-no-link, so only the
+# targets carry libFuzzer's main).  -fno-sanitize-recover=all: a UBSan report
+# ends the run with an error like an ASan one, so scripts/run-fuzz (and CI's
+# smoke run) fails on any sanitizer report.
 FUZZ_BUILD := build-fuzz
 FUZZ_BIN := $(FUZZ_SRC:tests/fuzz/%.c=$(FUZZ_BUILD)/%)
-FUZZ_FLAGS := -std=c11 -D_GNU_SOURCE -g -O1 -fsanitize=fuzzer,address,undefined $(PKG_CFLAGS) -I.
-$(FUZZ_BUILD)/%_fuzz: tests/fuzz/%_fuzz.c $(LIB_SRC) $(DEPS_OK)
+FUZZ_SAN := -fsanitize=address,undefined -fno-sanitize-recover=all
+FUZZ_FLAGS := -std=c11 -D_GNU_SOURCE -g -O1 -pthread $(FUZZ_SAN) $(PKG_CFLAGS) -I.
+FUZZ_OBJ := $(LIB_SRC:%.c=$(FUZZ_BUILD)/%.o)
+FUZZ_LIB := $(FUZZ_BUILD)/libditherlab.a
+$(FUZZ_BUILD)/%.o: %.c $(DEPS_OK)
+	@mkdir -p $(dir $@)
+	clang $(FUZZ_FLAGS) -fsanitize=fuzzer-no-link -MMD -MP -c $< -o $@
+$(FUZZ_LIB): $(FUZZ_OBJ)
+	@rm -f $@
+	ar rcs $@ $^
+$(FUZZ_BUILD)/%_fuzz: tests/fuzz/%_fuzz.c tests/fuzz/fuzzutil.h $(FUZZ_LIB) $(DEPS_OK)
 	@mkdir -p $(FUZZ_BUILD)
-	clang $(FUZZ_FLAGS) -o $@ $< $(LIB_SRC) $(PKG_LIBS) -lm -pthread
+	clang $(FUZZ_FLAGS) -fsanitize=fuzzer -MMD -MP -o $@ $< $(FUZZ_LIB) $(PKG_LIBS) -lhdf5_hl -lm -pthread
+
+fuzz-build: $(FUZZ_BIN)
 
 fuzz: $(FUZZ_BIN)
 	@FUZZ_TIME=$(FUZZ_TIME) FUZZ_BUILD=$(FUZZ_BUILD) scripts/run-fuzz $(FUZZ_BIN)
@@ -114,4 +131,4 @@ check-style:
 clean:
 	rm -rf build build-san build-fuzz ditherlab
 
--include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(TEST_BIN:=.d)
+-include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(TEST_BIN:=.d) $(FUZZ_OBJ:.o=.d) $(FUZZ_BIN:=.d)

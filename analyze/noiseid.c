@@ -162,6 +162,21 @@ void noiseid_work_free(struct noiseid_work *w)
 	}
 }
 
+/* Divides the averages by the largest of them: the lag-1 autocorrelation
+ * does not change, and its sums of products cannot overflow (a series of
+ * +-1e300 made them inf and the ratio NAN). */
+static void normalise(double *v, size_t len)
+{
+	double big = 0;
+
+	for (size_t i = 0; i < len; i++)
+		if (fabs(v[i]) > big)
+			big = fabs(v[i]);
+	if (big > 0 && isfinite(big))
+		for (size_t i = 0; i < len; i++)
+			v[i] /= big;
+}
+
 int noiseid_alpha(const struct allan *a, size_t m, int dmax, int *alpha,
 		  struct noiseid_work *w, struct dl_err *err)
 {
@@ -169,6 +184,8 @@ int noiseid_alpha(const struct allan *a, size_t m, int dmax, int *alpha,
 	size_t len, nv;
 	double *v = averages(a, m, w ? w : &own, &len, &nv);
 	int d = 0, rc = 0;
+
+	normalise(v, len);
 
 	for (;;) {
 		double r1, rho;
@@ -180,6 +197,14 @@ int noiseid_alpha(const struct allan *a, size_t m, int dmax, int *alpha,
 		}
 		r1 = lag1(v, len);
 		rho = r1 / (1 + r1);
+		if (isnan(rho)) {
+			rc = dl_fail(err, DL_EINVAL, "averages at m = %zu are not finite: "
+				     "cannot identify the noise", m);
+			break;
+		}
+		/* r1 = -1 (a strictly alternating series) gives -inf: the
+		 * bluest noise there is, alpha = 2 */
+		rho = fmax(rho, -1.0);
 		if (rho < 0.25 || d >= dmax) {
 			*alpha = (int)(-lround(2 * rho)) - 2 * d;
 			break;

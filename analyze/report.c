@@ -62,9 +62,8 @@ static void read_quality(struct rpt_run *u, struct rf_reader *r)
 	}
 	if (rf_frame_counts(r, u->frames, &err))
 		memset(u->frames, 0, sizeof u->frames);
-	u->n_events = rf_events(r, &ev, &err);
-	if (u->n_events < 0)
-		u->n_events = 0;
+	int64_t ne = rf_events(r, RPT_MAX_EVENTS_SHOWN, &ev, &err);
+	u->n_events = ne < 0 ? 0 : ne > INT32_MAX ? INT32_MAX : (int)ne;
 	for (int i = 0; i < u->n_events && i < RPT_MAX_EVENTS_SHOWN; i++)
 		u->events[i] = ev[i];
 }

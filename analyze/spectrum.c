@@ -3,6 +3,7 @@
  * streaming accumulator per channel (see spectrum.h for the scaling).
  */
 #include "spectrum.h"
+#include "../formats/specfile.h"
 
 #include <fftw3.h>
 #include <math.h>
@@ -193,10 +194,10 @@ static int check_config(const struct spec_config *c, size_t *n,
 			       "resolution %g Hz does not divide the sample rate %g Hz (segment length %.4f; use e.g. %g Hz)",
 			       c->resolution_Hz, c->sample_rate_Hz, ratio,
 			       c->sample_rate_Hz / round(ratio));
-	if (ratio < 8 || ratio > 1 << 26)
+	if (ratio < 8 || ratio > SF_MAX_SEGMENT)
 		return dl_fail(err, DL_EINVAL,
 			       "segment length %.0f samples (sample rate / resolution) is out of range 8..%d",
-			       ratio, 1 << 26);
+			       ratio, SF_MAX_SEGMENT);
 	if (!(c->overlap >= 0 && c->overlap < 1))
 		return dl_fail(err, DL_EINVAL, "overlap %g is not in [0, 1)",
 			       c->overlap);

@@ -101,21 +101,23 @@ static void print_completeness(struct rf_reader *r, const struct chantab *t)
 	printf("\n");
 }
 
-static void print_quality(struct rf_reader *r, const struct rf_meta *m)
+/* events listed; the rest are counted (a file may hold millions) */
+#define INFO_MAX_EVENTS 50
+
+static void print_gaps(struct rf_reader *r, const struct rf_meta *m)
 {
 	struct dl_err err = DL_ERR_INIT;
 	const struct rf_gap *gaps;
-	const struct rf_event *ev;
-	const struct rf_reject *rej;
-	uint64_t fc[RF_FRAMES_NCAUSES];
-	int ng = rf_gaps(r, &gaps, &err), ne, nr;
+	int ng = rf_gaps(r, &gaps, &err);
 	char name[32];
 
+	if (ng < 0)
+		die_err(&err);
 	printf("  gyro data:  %lld seconds", (long long)m->n_rlg_seconds);
 	if (m->n_rlg_seconds)
 		printf(" (DAQ seconds %lld..%lld)", (long long)m->rlg_first_second,
 		       (long long)(m->rlg_first_second + m->n_rlg_seconds - 1));
-	printf("\n  gaps:       %d\n", ng < 0 ? 0 : ng);
+	printf("\n  gaps:       %d\n", ng);
 	for (int i = 0; i < ng && i < 20; i++) {
 		bool gyro = gaps[i].group >= RF_GROUP_GYRO_BASE;
 		double rate = gyro ? m->rlg_rate_Hz : m->sample_rate_Hz;
@@ -126,25 +128,40 @@ static void print_quality(struct rf_reader *r, const struct rf_meta *m)
 	}
 	if (ng > 20)
 		printf("    ... %d more\n", ng - 20);
-	if (rf_frame_counts(r, fc, &err) == 0) {
-		uint64_t total = 0;
+}
+
+static void print_quality(struct rf_reader *r, const struct rf_meta *m)
+{
+	struct dl_err err = DL_ERR_INIT;
+	const struct rf_event *ev;
+	const struct rf_reject *rej;
+	uint64_t fc[RF_FRAMES_NCAUSES], total = 0;
+	int64_t ne;
+	int nr;
+
+	print_gaps(r, m);
+	if (rf_frame_counts(r, fc, &err))
+		die_err(&err);
+	for (int c = 0; c < RF_FRAMES_NCAUSES; c++)
+		total += fc[c];
+	if (total) {
+		printf("  frames:    ");
 		for (int c = 0; c < RF_FRAMES_NCAUSES; c++)
-			total += fc[c];
-		if (total) {
-			printf("  frames:    ");
-			for (int c = 0; c < RF_FRAMES_NCAUSES; c++)
-				if (fc[c])
-					printf(" %s %llu", rf_frame_cause_names[c], (unsigned long long)fc[c]);
-			printf("\n");
-		}
+			if (fc[c])
+				printf(" %s %llu", rf_frame_cause_names[c], (unsigned long long)fc[c]);
+		printf("\n");
 	}
-	nr = rf_rejects(r, &rej, &err);
+	if ((nr = rf_rejects(r, &rej, &err)) < 0)
+		die_err(&err);
 	for (int i = 0; i < nr; i++)
 		printf("    rejected record %lld (%s): %s\n", (long long)rej[i].record, rej[i].cause, rej[i].text);
-	ne = rf_events(r, &ev, &err);
-	printf("  events:     %d\n", ne < 0 ? 0 : ne);
-	for (int i = 0; i < ne && i < 50; i++)
+	if ((ne = rf_events(r, INFO_MAX_EVENTS, &ev, &err)) < 0)
+		die_err(&err);
+	printf("  events:     %lld\n", (long long)ne);
+	for (int64_t i = 0; i < ne && i < INFO_MAX_EVENTS; i++)
 		printf("    %10.3f s  %-10s %s\n", ev[i].time_s, ev[i].kind, ev[i].text);
+	if (ne > INFO_MAX_EVENTS)
+		printf("    ... %lld more\n", (long long)(ne - INFO_MAX_EVENTS));
 }
 
 int cmd_info(int argc, char **argv)

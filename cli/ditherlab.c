@@ -10,6 +10,7 @@
 #include "cli.h"
 #include "commands.h"
 
+#include <hdf5.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -73,6 +74,23 @@ static int cmd_help(int argc, char **argv)
 	return EXIT_OK;
 }
 
+/*
+ * HDF5's own exit handler closes every file still open.  After a write
+ * failed (a full disk) the writer's H5Fclose fails too and leaves the file
+ * half closed; die() then exits and HDF5's handler crashed on it.  So HDF5
+ * registers no exit handler: a command that returns closes the library
+ * here, one that dies leaves nothing to save (its output was aborted).
+ */
+static int run(const struct cmd *c, int argc, char **argv)
+{
+	int rc;
+
+	H5dont_atexit();
+	rc = c->fn(argc, argv);
+	H5close();
+	return rc;
+}
+
 int main(int argc, char **argv)
 {
 	const struct cmd *c;
@@ -95,5 +113,5 @@ int main(int argc, char **argv)
 		fputs(c->usage, stdout);
 		return EXIT_OK;
 	}
-	return c->fn(argc - 1, argv + 1);
+	return run(c, argc - 1, argv + 1);
 }

@@ -1,11 +1,24 @@
 /*
  * h5attr.c - scalar HDF5 attribute helpers (see h5attr.h).
+ *
+ * Files come from outside, so nothing about an attribute is assumed: it is
+ * read only when its dataspace holds exactly one element and its type class
+ * is the one asked for.  An attribute written as an array, a compound, or a
+ * string of an unexpected length would otherwise overflow the caller's
+ * buffer (H5Aread writes every element it has).  Datasets likewise: type
+ * class and rank are checked before anything is read, and an extent is
+ * believed only when the bytes stored could hold it.
  */
 #include "h5attr.h"
 #include "../common/dl.h"
 
+#include <stdbool.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+/* longest string attribute read (a command line, a file path) */
+#define H5A_MAX_STR (1u << 20)
 
 hid_t h5a_string_type(size_t size)
 {
@@ -49,43 +62,213 @@ int h5a_write_i64(hid_t loc, const char *name, int64_t value)
 	return h5a_write(loc, name, H5T_NATIVE_INT64, &value);
 }
 
-int h5a_read(hid_t loc, const char *name, hid_t mtype, void *out)
+/* Opens attribute `name` if it exists and holds exactly one element.
+ * Returns the attribute (>= 0), H5A_MISSING or H5A_BAD. */
+static hid_t open_single(hid_t loc, const char *name)
 {
-	hid_t a;
-	int rc;
+	hid_t a, sp;
+	hssize_t n;
 
 	if (H5Aexists(loc, name) <= 0)
-		return -1;
+		return H5A_MISSING;
 	if ((a = H5Aopen(loc, name, H5P_DEFAULT)) < 0)
-		return -1;
-	rc = H5Aread(a, mtype, out) < 0 ? -1 : 0;
+		return H5A_BAD;
+	sp = H5Aget_space(a);
+	n = sp < 0 ? -1 : H5Sget_simple_extent_npoints(sp);
+	if (sp >= 0)
+		H5Sclose(sp);
+	if (n != 1) {
+		H5Aclose(a);
+		return H5A_BAD;
+	}
+	return a;
+}
+
+int h5a_read(hid_t loc, const char *name, hid_t mtype, void *out)
+{
+	hid_t a = open_single(loc, name), t;
+	H5T_class_t c;
+	int rc = H5A_BAD;
+
+	if (a < 0)
+		return (int)a;
+	t = H5Aget_type(a);
+	c = H5Tget_class(t);
+	if ((c == H5T_INTEGER || c == H5T_FLOAT) && H5Aread(a, mtype, out) >= 0)
+		rc = H5A_OK;
+	H5Tclose(t);
 	H5Aclose(a);
+	return rc;
+}
+
+/* A variable-length string: HDF5 allocates it, we copy and free it.  The
+ * memory type takes the file's character set (h5py writes UTF-8), as HDF5
+ * converts no string between sets. */
+static int read_vlen_str(hid_t a, H5T_cset_t cset, char *buf, size_t n)
+{
+	hid_t mt = H5Tcopy(H5T_C_S1);
+	char *s = NULL;
+	int rc = H5A_BAD;
+
+	H5Tset_size(mt, H5T_VARIABLE);
+	H5Tset_cset(mt, cset);
+	if (H5Aread(a, mt, &s) >= 0) {
+		if (s)
+			dl_strlcpy(buf, s, n);
+		rc = H5A_OK;
+	}
+	if (s)
+		H5free_memory(s);
+	H5Tclose(mt);
+	return rc;
+}
+
+/* A fixed-length string of any padding, converted to NUL-terminated. */
+static int read_fixed_str(hid_t a, H5T_cset_t cset, size_t sz, char *buf,
+			  size_t n)
+{
+	char *tmp;
+	hid_t mt;
+	int rc = H5A_BAD;
+
+	if (sz == 0 || sz > H5A_MAX_STR)
+		return H5A_BAD;
+	tmp = dl_calloc(sz + 1, 1);
+	mt = h5a_string_type(sz + 1);
+	H5Tset_cset(mt, cset);
+	if (H5Aread(a, mt, tmp) >= 0) {
+		tmp[sz] = '\0';
+		dl_strlcpy(buf, tmp, n);
+		rc = H5A_OK;
+	}
+	H5Tclose(mt);
+	free(tmp);
 	return rc;
 }
 
 int h5a_read_str(hid_t loc, const char *name, char *buf, size_t n)
 {
 	hid_t a, t;
-	int rc = -1;
+	int rc = H5A_BAD;
 
 	buf[0] = '\0';
-	if (H5Aexists(loc, name) <= 0)
-		return -1;
-	if ((a = H5Aopen(loc, name, H5P_DEFAULT)) < 0)
-		return -1;
+	if ((a = open_single(loc, name)) < 0)
+		return (int)a;
 	t = H5Aget_type(a);
-	if (H5Tget_class(t) == H5T_STRING && !H5Tis_variable_str(t)) {
-		size_t sz = H5Tget_size(t);
-		char *tmp = dl_calloc(sz + 1, 1);
-		hid_t mt = h5a_string_type(sz + 1);
-		if (H5Aread(a, mt, tmp) >= 0) {
-			dl_strlcpy(buf, tmp, n);
-			rc = 0;
-		}
-		H5Tclose(mt);
-		free(tmp);
+	if (H5Tget_class(t) == H5T_STRING) {
+		H5T_cset_t cs = H5Tget_cset(t);
+		rc = H5Tis_variable_str(t) > 0 ? read_vlen_str(a, cs, buf, n)
+					       : read_fixed_str(a, cs, H5Tget_size(t), buf, n);
 	}
 	H5Tclose(t);
 	H5Aclose(a);
+	if (rc != H5A_OK)
+		buf[0] = '\0';
 	return rc;
+}
+
+/* ------------------------------------------------------------ datasets */
+
+static const char *class_name(H5T_class_t c, size_t size, bool is_signed,
+			      char *buf, size_t n)
+{
+	switch (c) {
+	case H5T_INTEGER:
+		snprintf(buf, n, "%sint%zu", is_signed ? "" : "u", 8 * size);
+		return buf;
+	case H5T_FLOAT:
+		snprintf(buf, n, "float%zu", 8 * size);
+		return buf;
+	case H5T_STRING: return "string";
+	case H5T_COMPOUND: return "compound";
+	default: return "other";
+	}
+}
+
+/* Whether the element type of d is the one wanted; else says why. */
+static bool type_ok(hid_t d, const char *path, const struct h5d_want *w,
+		    char *why, size_t n)
+{
+	hid_t t = H5Dget_type(d);
+	H5T_class_t c = H5Tget_class(t);
+	size_t sz = H5Tget_size(t);
+	bool is_signed = c == H5T_INTEGER && H5Tget_sign(t) == H5T_SGN_2, ok;
+	char got[32], want[32];
+
+	H5Tclose(t);
+	ok = c == w->cls && (!w->size || sz == w->size) &&
+	     (c != H5T_INTEGER || w->sign == 0 || (w->sign < 0) == is_signed);
+	if (!ok)
+		snprintf(why, n, "%s: type is %s, expected %s", path,
+			 class_name(c, sz, is_signed, got, sizeof(got)),
+			 class_name(w->cls, w->size, w->sign < 0, want, sizeof(want)));
+	return ok;
+}
+
+hid_t h5d_open_checked(hid_t loc, const char *path, const struct h5d_want *w,
+		       hsize_t dims[2], char *why, size_t n)
+{
+	hid_t d, sp;
+	int r;
+
+	dims[0] = dims[1] = 0;
+	if (H5Lexists(loc, path, H5P_DEFAULT) <= 0 || (d = H5Dopen2(loc, path, H5P_DEFAULT)) < 0) {
+		snprintf(why, n, "%s: required dataset is missing", path);
+		return -1;
+	}
+	if (!type_ok(d, path, w, why, n)) {
+		H5Dclose(d);
+		return -1;
+	}
+	sp = H5Dget_space(d);
+	r = sp < 0 ? -1 : H5Sget_simple_extent_ndims(sp);
+	if (r == w->rank && r > 0)
+		H5Sget_simple_extent_dims(sp, dims, NULL);
+	if (sp >= 0)
+		H5Sclose(sp);
+	if (r != w->rank) {
+		snprintf(why, n, "%s: has %d dimensions, expected %d", path, r, w->rank);
+		H5Dclose(d);
+		return -1;
+	}
+	return d;
+}
+
+int h5d_plausible(hid_t d, const char *path, const hsize_t *dims, int rank,
+		  char *why, size_t n)
+{
+	hid_t t = H5Dget_type(d);
+	double bytes = (double)H5Tget_size(t), held;
+
+	H5Tclose(t);
+	for (int i = 0; i < rank; i++)
+		bytes *= (double)dims[i];
+	held = (double)H5Dget_storage_size(d) * H5D_MAX_RATIO + H5D_SLACK_BYTES;
+	if (bytes <= held)
+		return 0;
+	if (rank == 2)
+		snprintf(why, n, "%s: extent %llux%llu is more than the file holds (%llu bytes stored)",
+			 path, (unsigned long long)dims[0], (unsigned long long)dims[1],
+			 (unsigned long long)H5Dget_storage_size(d));
+	else
+		snprintf(why, n, "%s: extent %llu is more than the file holds (%llu bytes stored)",
+			 path, (unsigned long long)(rank ? dims[0] : 1),
+			 (unsigned long long)H5Dget_storage_size(d));
+	return -1;
+}
+
+int h5d_read_rows(hid_t d, hid_t mtype, hsize_t first, hsize_t n, void *out)
+{
+	hid_t fsp = H5Dget_space(d), msp;
+	herr_t rc = -1;
+
+	if (fsp < 0)
+		return -1;
+	if (H5Sselect_hyperslab(fsp, H5S_SELECT_SET, &first, NULL, &n, NULL) >= 0) {
+		msp = H5Screate_simple(1, &n, NULL);
+		rc = H5Dread(d, mtype, msp, fsp, H5P_DEFAULT, out);
+		H5Sclose(msp);
+	}
+	H5Sclose(fsp);
+	return rc < 0 ? -1 : 0;
 }

@@ -1,12 +1,16 @@
 /*
- * h5attr.h - small HDF5 attribute helpers for the result-file formats:
- * scalar numeric and fixed-length string attributes, written and read
- * back by name.  Used by the run file and every result file.
+ * h5attr.h - small HDF5 helpers for the result-file formats: scalar
+ * numeric and string attributes, written and read back by name, and
+ * datasets opened only when their type, rank and extent are what a reader
+ * expects.  Used by the run file and every result file; every reader of
+ * outside files goes through them, so a hostile file cannot make H5Aread
+ * or H5Dread write past a buffer.
  */
 #ifndef DL_H5ATTR_H
 #define DL_H5ATTR_H
 
 #include <hdf5.h>
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -20,12 +24,50 @@ int h5a_write_str(hid_t loc, const char *name, const char *value);
 int h5a_write_f64(hid_t loc, const char *name, double value);
 int h5a_write_i64(hid_t loc, const char *name, int64_t value);
 
-/* Reads a scalar attribute converted to `mtype`.  Returns 0 / -1 when it
- * is missing or not convertible. */
+/* What the readers return: read, absent, or present but not one value of
+ * the expected class (an array, a compound, a string where a number is
+ * due, a string longer than 1 MiB) or unreadable. */
+enum { H5A_OK = 0, H5A_MISSING = -1, H5A_BAD = -2 };
+
+/* Reads a one-element integer or float attribute converted to `mtype`.
+ * Returns H5A_OK, H5A_MISSING or H5A_BAD. */
 int h5a_read(hid_t loc, const char *name, hid_t mtype, void *out);
 
-/* Reads a fixed-length string attribute into buf (truncated to n-1
- * characters).  Returns 0 / -1 when missing or not a fixed string. */
+/* Reads a one-element string attribute (fixed-length with any padding, or
+ * variable-length) into buf, truncated to n-1 characters; buf is "" unless
+ * H5A_OK.  Returns H5A_OK, H5A_MISSING or H5A_BAD. */
 int h5a_read_str(hid_t loc, const char *name, char *buf, size_t n);
+
+/* ------------------------------------------------------------ datasets */
+
+/* What a dataset must be: element class, size in bytes (0: any), for
+ * integers the sign (< 0 signed, > 0 unsigned, 0 either), and rank. */
+struct h5d_want {
+	H5T_class_t cls;
+	size_t size;
+	int sign;
+	int rank;
+};
+
+/* Opens dataset `path` of loc when it exists and has the wanted type and
+ * rank, and fills dims (zero beyond the rank).  Returns it, or -1 with
+ * "PATH: problem" in why. */
+hid_t h5d_open_checked(hid_t loc, const char *path, const struct h5d_want *w,
+		       hsize_t dims[2], char *why, size_t n);
+
+/* The most a stored byte expands to (deflate's limit is 1032:1), and what
+ * a file still being written may hold beyond its stored chunks. */
+#define H5D_MAX_RATIO 1100.0
+#define H5D_SLACK_BYTES (64.0 * 1024 * 1024)
+
+/* 0 when the file stores enough bytes for an extent dims (rank 0..2) of d
+ * (an extent of 2^40 rows with nothing written reads as fill values and
+ * would be allocated in full), else -1 with the reason in why. */
+int h5d_plausible(hid_t d, const char *path, const hsize_t *dims, int rank,
+		  char *why, size_t n);
+
+/* Reads rows [first, first+n) of a 1-D dataset into out, converted to
+ * mtype; n > 0.  Returns 0 / -1 (outside the extent, unreadable). */
+int h5d_read_rows(hid_t d, hid_t mtype, hsize_t first, hsize_t n, void *out);
 
 #endif

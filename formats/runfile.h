@@ -31,6 +31,7 @@
 
 #define RF_FORMAT_NAME "ditherlab-run"
 #define RF_FORMAT_VERSION 1
+#define RF_MAX_RATE_HZ 1e6     /* highest sample rate (the channel table's limit) */
 #define RF_MISSING INT32_MIN   /* fill value of never-received samples */
 
 /* Length of the fixed-size strings used in compound records. */
@@ -244,11 +245,12 @@ int rf_read_rlg_counts(struct rf_reader *r, int32_t *counts, uint8_t *valid,
 
 /* Gap, event and reject-example records, and frame counters.  The arrays
  * are owned by the reader.  Return the number of records (>= 0) or a
- * DL_E* code. */
+ * DL_E* code.  rf_events reads only the first `max` events (a file may
+ * hold millions) and returns how many the file has. */
 int rf_gaps(struct rf_reader *r, const struct rf_gap **gaps,
 	    struct dl_err *err);
-int rf_events(struct rf_reader *r, const struct rf_event **events,
-	      struct dl_err *err);
+int64_t rf_events(struct rf_reader *r, size_t max,
+		  const struct rf_event **events, struct dl_err *err);
 int rf_rejects(struct rf_reader *r, const struct rf_reject **rejects,
 	       struct dl_err *err);
 int rf_frame_counts(struct rf_reader *r, uint64_t counts[RF_FRAMES_NCAUSES],

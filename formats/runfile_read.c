@@ -33,45 +33,68 @@ static int h5fail(struct dl_err *err, const char *path, const char *what)
 	return dl_fail(err, DL_EINVAL, "%s: %s", path, what);
 }
 
-/* Number of rows (first dimension) of a dataset, or -1. */
-static int64_t rows_of(hid_t d)
+/* Current extent of a dataset whose rank was checked. */
+static void dims_of(hid_t d, hsize_t dims[2])
 {
-	hsize_t dims[2] = { 0, 0 };
 	hid_t sp = H5Dget_space(d);
-	int rank = sp < 0 ? -1 : H5Sget_simple_extent_ndims(sp);
 
-	if (rank < 1 || rank > 2) {
-		if (sp >= 0)
-			H5Sclose(sp);
-		return rank == 0 ? 1 : -1;
-	}
 	H5Sget_simple_extent_dims(sp, dims, NULL);
 	H5Sclose(sp);
-	return (int64_t)dims[0];
 }
 
-/* Reads a whole 1-D compound dataset into a new array; returns rows or -1. */
-static int64_t read_table(hid_t file, const char *path, hid_t mtype,
-			  size_t recsize, void **out)
+/* Opens a dataset of the schema after checking its type and rank
+ * (rfs_want, as the validator does) and, when it is read whole, that the
+ * file stores enough bytes for its extent.  Fills dims.  Returns it, or
+ * -1 with "FILE: PATH: problem" in err. */
+static hid_t open_checked(struct rf_reader *r, const char *path, bool whole,
+			  hsize_t dims[2], struct dl_err *err)
 {
-	hid_t d = H5Dopen2(file, path, H5P_DEFAULT);
-	int64_t n;
+	const struct h5d_want *w = rfs_want(path);
+	char why[512];
+	hid_t d = h5d_open_checked(r->file, path, w, dims, why, sizeof(why));
+
+	if (d >= 0 && r->swmr && H5Drefresh(d) >= 0 && w->rank > 0)
+		dims_of(d, dims);
+	if (d >= 0 && whole && h5d_plausible(d, path, dims, w->rank, why, sizeof(why))) {
+		H5Dclose(d);
+		d = -1;
+	}
+	if (d < 0)
+		h5fail(err, r->path, why);
+	return d;
+}
+
+/*
+ * Reads a whole table of the schema (1-D, or the scalar status) into a new
+ * array after open_checked; more than max_rows rows is an error (the
+ * schema's limit, or what the caller can use).  Returns rows, or -1 with
+ * the problem in err.
+ */
+static int64_t read_table(struct rf_reader *r, const char *path, hid_t mtype,
+			  size_t recsize, int64_t max_rows, void **out,
+			  struct dl_err *err)
+{
+	hsize_t dims[2];
+	hid_t d = open_checked(r, path, true, dims, err);
+	int64_t n = rfs_want(path)->rank == 0 ? 1 : (int64_t)dims[0];
+	char why[512];
 
 	*out = NULL;
 	if (d < 0)
 		return -1;
-	H5Drefresh(d);
-	n = rows_of(d);
-	if (n < 0 || n > 100000000) {
+	if (n > max_rows) {
 		H5Dclose(d);
-		return -1;
+		snprintf(why, sizeof(why), "%s: %lld rows, at most %lld expected", path,
+			 (long long)n, (long long)max_rows);
+		return h5fail(err, r->path, why), -1;
 	}
 	*out = dl_calloc((size_t)(n ? n : 1), recsize);
 	if (n > 0 && H5Dread(d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, *out) < 0) {
 		H5Dclose(d);
 		free(*out);
 		*out = NULL;
-		return -1;
+		snprintf(why, sizeof(why), "%s: cannot be read (wrong member types, truncated or corrupt)", path);
+		return h5fail(err, r->path, why), -1;
 	}
 	H5Dclose(d);
 	return n;
@@ -82,14 +105,18 @@ static int load_channels(struct rf_reader *r, struct dl_err *err)
 	hid_t ct = rfs_channel_type(), gt = rfs_gyro_type();
 	struct rfs_channel *ch = NULL;
 	struct rfs_gyro *gy = NULL;
-	int64_t n = read_table(r->file, RFP_CHANNELS, ct, sizeof(*ch), (void **)&ch);
-	int64_t ng = read_table(r->file, RFP_GYROS, gt, sizeof(*gy), (void **)&gy);
+	int64_t n = read_table(r, RFP_CHANNELS, ct, sizeof(*ch), CHT_MAX_CHANNELS, (void **)&ch, err);
+	int64_t ng = n < 0 ? -1 : read_table(r, RFP_GYROS, gt, sizeof(*gy), CHT_MAX_GYROS, (void **)&gy, err);
 	int rc = 0;
 
 	H5Tclose(ct);
 	H5Tclose(gt);
-	if (n < 1 || n > CHT_MAX_CHANNELS || ng < 0 || ng > CHT_MAX_GYROS) {
-		rc = h5fail(err, r->path, "cannot read /accel/channels and /rlg/gyros (missing, wrong type or size)");
+	if (n < 0 || ng < 0) {
+		rc = err ? err->code : DL_EINVAL;
+		goto out;
+	}
+	if (n < 1) {
+		rc = h5fail(err, r->path, "/accel/channels: no channels");
 		goto out;
 	}
 	r->tab.n_channels = (int)n;
@@ -133,12 +160,14 @@ static int load_conversion(struct rf_reader *r, struct dl_err *err)
 {
 	int n = r->tab.n_channels;
 	double *conv = NULL, *off = NULL;
-	int64_t nc = read_table(r->file, RFP_CONVERSION, H5T_NATIVE_DOUBLE, sizeof(double), (void **)&conv);
-	int64_t no = read_table(r->file, RFP_OFFSET, H5T_NATIVE_DOUBLE, sizeof(double), (void **)&off);
+	int64_t nc = read_table(r, RFP_CONVERSION, H5T_NATIVE_DOUBLE, sizeof(double), CHT_MAX_CHANNELS, (void **)&conv, err);
+	int64_t no = nc < 0 ? -1 : read_table(r, RFP_OFFSET, H5T_NATIVE_DOUBLE, sizeof(double), CHT_MAX_CHANNELS, (void **)&off, err);
 	int rc = 0;
 
-	if (nc != n || no != n)
-		rc = h5fail(err, r->path, "/accel/conversion or /accel/offset missing or not one value per channel");
+	if (nc < 0 || no < 0)
+		rc = err ? err->code : DL_EINVAL;
+	else if (nc != n || no != n)
+		rc = h5fail(err, r->path, "/accel/conversion or /accel/offset: not one value per channel");
 	else
 		for (int i = 0; i < n; i++) {
 			r->tab.ch[i].conversion = conv[i];
@@ -149,48 +178,84 @@ static int load_conversion(struct rf_reader *r, struct dl_err *err)
 	return rc;
 }
 
-static void load_run_info(struct rf_reader *r)
+/* An attribute that is present must be what the schema says; absent is
+ * allowed for these (what they default to is the caller's). */
+static int bad_attr(struct rf_reader *r, const char *group, const char *name,
+		    const char *what, struct dl_err *err)
+{
+	return dl_fail(err, DL_EINVAL, "%s: %s: attribute '%s' is not %s", r->path, group, name, what);
+}
+
+static int opt_str(struct rf_reader *r, hid_t g, const char *group,
+		   const char *name, char *buf, size_t n, struct dl_err *err)
+{
+	if (h5a_read_str(g, name, buf, n) == H5A_BAD)
+		return bad_attr(r, group, name, "a single string", err);
+	return 0;
+}
+
+static int opt_num(struct rf_reader *r, hid_t g, const char *group,
+		   const char *name, hid_t mtype, void *out, struct dl_err *err)
+{
+	if (h5a_read(g, name, mtype, out) == H5A_BAD)
+		return bad_attr(r, group, name, "a single number", err);
+	return 0;
+}
+
+/* Opens group `path` if present; -1 when absent (not an error here). */
+static hid_t open_group(struct rf_reader *r, const char *path)
+{
+	return H5Lexists(r->file, path, H5P_DEFAULT) > 0 ? H5Gopen2(r->file, path, H5P_DEFAULT) : -1;
+}
+
+static int load_run_info(struct rf_reader *r, struct dl_err *err)
 {
 	struct rf_run_info *ri = &r->meta.run;
-	hid_t g = H5Gopen2(r->file, RFP_RUN, H5P_DEFAULT);
+	hid_t g = open_group(r, RFP_RUN);
+	int rc;
 
 	ri->temperature_C = NAN;
 	if (g < 0)
-		return;
-	h5a_read_str(g, "imu_serial", ri->imu_serial, sizeof(ri->imu_serial));
-	h5a_read_str(g, "label", ri->label, sizeof(ri->label));
-	h5a_read_str(g, "operator", ri->operator_name, sizeof(ri->operator_name));
-	h5a_read_str(g, "test_number", ri->test_number, sizeof(ri->test_number));
-	h5a_read_str(g, "location", ri->location, sizeof(ri->location));
-	h5a_read_str(g, "description", ri->description, sizeof(ri->description));
-	h5a_read(g, "temperature_C", H5T_NATIVE_DOUBLE, &ri->temperature_C);
-	h5a_read(g, "start_time_unix_ns", H5T_NATIVE_INT64, &ri->start_unix_ns);
-	h5a_read_str(g, "start_time_utc", r->meta.start_iso, sizeof(r->meta.start_iso));
+		return 0;
+	rc = opt_str(r, g, RFP_RUN, "imu_serial", ri->imu_serial, sizeof(ri->imu_serial), err) ||
+	     opt_str(r, g, RFP_RUN, "label", ri->label, sizeof(ri->label), err) ||
+	     opt_str(r, g, RFP_RUN, "operator", ri->operator_name, sizeof(ri->operator_name), err) ||
+	     opt_str(r, g, RFP_RUN, "test_number", ri->test_number, sizeof(ri->test_number), err) ||
+	     opt_str(r, g, RFP_RUN, "location", ri->location, sizeof(ri->location), err) ||
+	     opt_str(r, g, RFP_RUN, "description", ri->description, sizeof(ri->description), err) ||
+	     opt_num(r, g, RFP_RUN, "temperature_C", H5T_NATIVE_DOUBLE, &ri->temperature_C, err) ||
+	     opt_num(r, g, RFP_RUN, "start_time_unix_ns", H5T_NATIVE_INT64, &ri->start_unix_ns, err) ||
+	     opt_str(r, g, RFP_RUN, "start_time_utc", r->meta.start_iso, sizeof(r->meta.start_iso), err);
 	H5Gclose(g);
+	return rc ? err ? err->code : DL_EINVAL : 0;
 }
 
-static void load_provenance(struct rf_reader *r)
+static int load_provenance(struct rf_reader *r, struct dl_err *err)
 {
-	hid_t g = H5Gopen2(r->file, RFP_PROV, H5P_DEFAULT);
+	hid_t g = open_group(r, RFP_PROV);
+	struct rf_meta *m = &r->meta;
+	int rc;
+
 	if (g < 0)
-		return;
-	h5a_read_str(g, "source_kind", r->meta.source_kind, sizeof(r->meta.source_kind));
-	h5a_read_str(g, "source_file", r->meta.source_file, sizeof(r->meta.source_file));
-	h5a_read_str(g, "source_sha256", r->meta.source_sha256, sizeof(r->meta.source_sha256));
-	h5a_read_str(g, "command_line", r->meta.command_line, sizeof(r->meta.command_line));
+		return 0;
+	rc = opt_str(r, g, RFP_PROV, "source_kind", m->source_kind, sizeof(m->source_kind), err) ||
+	     opt_str(r, g, RFP_PROV, "source_file", m->source_file, sizeof(m->source_file), err) ||
+	     opt_str(r, g, RFP_PROV, "source_sha256", m->source_sha256, sizeof(m->source_sha256), err) ||
+	     opt_str(r, g, RFP_PROV, "command_line", m->command_line, sizeof(m->command_line), err);
 	H5Gclose(g);
+	return rc ? err ? err->code : DL_EINVAL : 0;
 }
 
-static int load_status(struct rf_reader *r)
+static int load_status(struct rf_reader *r, struct dl_err *err)
 {
 	hid_t st = rfs_status_type();
 	struct rfs_status *s = NULL;
-	int64_t n = read_table(r->file, RFP_STATUS, st, sizeof(*s), (void **)&s);
+	int64_t n = read_table(r, RFP_STATUS, st, sizeof(*s), 1, (void **)&s, err);
 
 	H5Tclose(st);
 	if (n != 1) {
 		free(s);
-		return -1;
+		return err ? err->code : DL_EINVAL;
 	}
 	r->meta.closed_cleanly = s->closed_cleanly;
 	r->meta.expected_rows = s->expected_rows;
@@ -199,45 +264,148 @@ static int load_status(struct rf_reader *r)
 	return 0;
 }
 
-int rf_refresh(struct rf_reader *r, struct dl_err *err)
+/* /accel/counts: n_channels columns, rows the file can hold. */
+static int refresh_counts(struct rf_reader *r, struct dl_err *err)
 {
-	hid_t d;
-	int64_t first = 0;
+	hsize_t dims[2];
+	char why[512];
 
 	if (r->swmr && H5Drefresh(r->counts) < 0)
 		return h5fail(err, r->path, "cannot refresh /accel/counts");
-	r->meta.n_rows = rows_of(r->counts);
-	d = H5Dopen2(r->file, RFP_RLG_SECOND, H5P_DEFAULT);
-	if (d < 0)
-		return h5fail(err, r->path, "/rlg/second_index is missing");
-	if (r->swmr)
-		H5Drefresh(d);
-	r->meta.n_rlg_seconds = rows_of(d);
-	if (r->meta.n_rlg_seconds > 0) {
-		hsize_t start = 0, count = 1;
-		hid_t fsp = H5Dget_space(d), msp = H5Screate_simple(1, &count, NULL);
-		H5Sselect_hyperslab(fsp, H5S_SELECT_SET, &start, NULL, &count, NULL);
-		H5Dread(d, H5T_NATIVE_INT64, msp, fsp, H5P_DEFAULT, &first);
-		H5Sclose(msp);
-		H5Sclose(fsp);
+	dims_of(r->counts, dims);
+	if ((int64_t)dims[1] != r->meta.n_channels) {
+		snprintf(why, sizeof(why), "%s: %llu columns, /accel/channels has %d channels", RFP_COUNTS,
+			 (unsigned long long)dims[1], r->meta.n_channels);
+		return h5fail(err, r->path, why);
 	}
-	r->meta.rlg_first_second = first;
-	H5Dclose(d);
-	if (load_status(r) < 0)
-		return h5fail(err, r->path, "/quality/status is missing or unreadable");
-	if (r->meta.n_rows < 0 || r->meta.n_rlg_seconds < 0)
-		return h5fail(err, r->path, "sample datasets have the wrong shape");
+	if (h5d_plausible(r->counts, RFP_COUNTS, dims, 2, why, sizeof(why)))
+		return h5fail(err, r->path, why);
+	r->meta.n_rows = (int64_t)dims[0];
 	return 0;
+}
+
+/* /rlg/counts and /rlg/valid: S x n_gyros, read whole by the analyses, so
+ * the file must hold them; /rlg/second_index: S rows. */
+static int refresh_rlg(struct rf_reader *r, struct dl_err *err)
+{
+	static const char *const paths[] = { RFP_RLG_COUNTS, RFP_RLG_VALID };
+	hsize_t ds[2], dims[2];
+	char why[512];
+	hid_t d = open_checked(r, RFP_RLG_SECOND, true, ds, err);
+	int64_t first = 0;
+
+	if (d < 0)
+		return err ? err->code : DL_EINVAL;
+	if (ds[0] > 0 && h5d_read_rows(d, H5T_NATIVE_INT64, 0, 1, &first) < 0) {
+		H5Dclose(d);
+		return h5fail(err, r->path, "/rlg/second_index: cannot be read (truncated or corrupt)");
+	}
+	H5Dclose(d);
+	for (int i = 0; i < 2; i++) {
+		if ((d = open_checked(r, paths[i], true, dims, err)) < 0)
+			return err ? err->code : DL_EINVAL;
+		H5Dclose(d);
+		if (dims[0] != ds[0] || (int64_t)dims[1] != r->meta.n_gyros) {
+			snprintf(why, sizeof(why), "%s: shape %llux%llu, expected %llux%d (second_index rows x gyros)",
+				 paths[i], (unsigned long long)dims[0], (unsigned long long)dims[1],
+				 (unsigned long long)ds[0], r->meta.n_gyros);
+			return h5fail(err, r->path, why);
+		}
+	}
+	r->meta.n_rlg_seconds = (int64_t)ds[0];
+	r->meta.rlg_first_second = first;
+	return 0;
+}
+
+int rf_refresh(struct rf_reader *r, struct dl_err *err)
+{
+	int rc = refresh_counts(r, err);
+
+	if (!rc)
+		rc = refresh_rlg(r, err);
+	if (!rc)
+		rc = load_status(r, err);
+	return rc;
+}
+
+/* The record tables read later on demand: the schema's type and rank now,
+ * so every command refuses a malformed file at once; those read whole must
+ * also fit what the file stores. */
+static int check_tables(struct rf_reader *r, struct dl_err *err)
+{
+	static const struct { const char *path; bool whole; } tables[] = {
+		{ RFP_GAPS, true }, { RFP_FRAMES, true }, { RFP_REJECTS, true },
+		{ RFP_COMPLETE, true }, { RFP_EVENTS, true },
+	};
+	hsize_t dims[2];
+
+	for (size_t i = 0; i < sizeof(tables) / sizeof(tables[0]); i++) {
+		hid_t d = open_checked(r, tables[i].path, tables[i].whole, dims, err);
+		if (d < 0)
+			return err ? err->code : DL_EINVAL;
+		H5Dclose(d);
+	}
+	return 0;
+}
+
+/* Root attributes: format name and version. */
+static int check_root(struct rf_reader *r, struct dl_err *err)
+{
+	hid_t root = H5Gopen2(r->file, "/", H5P_DEFAULT);
+	char fmt[64];
+	int32_t ver = 0;
+	int rc = 0;
+
+	if (h5a_read_str(root, "format", fmt, sizeof(fmt)) != H5A_OK || strcmp(fmt, RF_FORMAT_NAME))
+		rc = dl_fail(err, DL_EINVAL, "%s: not a ditherlab run file (root attribute format is not '%s')", r->path, RF_FORMAT_NAME);
+	else if (h5a_read(root, "format_version", H5T_NATIVE_INT32, &ver) == H5A_BAD)
+		rc = bad_attr(r, "/", "format_version", "a single integer", err);
+	else if (ver != RF_FORMAT_VERSION)
+		rc = dl_fail(err, DL_EINVAL, "%s: run-file format version %d is not supported (this ditherlab reads version %d)", r->path, ver, RF_FORMAT_VERSION);
+	else
+		rc = opt_str(r, root, "/", "ditherlab_version", r->meta.ditherlab_version, sizeof(r->meta.ditherlab_version), err);
+	H5Gclose(root);
+	r->meta.format_version = ver;
+	return rc;
+}
+
+/* Rates: sample_rate_Hz required, rate_Hz defaults to 1; both within the
+ * channel table's (0, 1e6]. */
+static int load_rates(struct rf_reader *r, struct dl_err *err)
+{
+	hid_t g = open_group(r, RFP_ACCEL);
+	double *fs = &r->meta.sample_rate_Hz;
+	int rc;
+
+	if (g < 0 || h5a_read(g, "sample_rate_Hz", H5T_NATIVE_DOUBLE, fs) != H5A_OK || !(*fs > 0) || *fs > RF_MAX_RATE_HZ) {
+		if (g >= 0)
+			H5Gclose(g);
+		return dl_fail(err, DL_EINVAL, "%s: /accel: attribute sample_rate_Hz is missing, not a single number or not in (0, %g]",
+			       r->path, RF_MAX_RATE_HZ);
+	}
+	H5Gclose(g);
+	r->meta.rlg_rate_Hz = 1.0;
+	if ((g = open_group(r, RFP_RLG)) < 0)
+		return 0;
+	rc = opt_num(r, g, RFP_RLG, "rate_Hz", H5T_NATIVE_DOUBLE, &r->meta.rlg_rate_Hz, err);
+	H5Gclose(g);
+	if (!rc && (!(r->meta.rlg_rate_Hz > 0) || r->meta.rlg_rate_Hz > RF_MAX_RATE_HZ))
+		rc = dl_fail(err, DL_EINVAL, "%s: /rlg: rate_Hz %g is not in (0, %g]", r->path, r->meta.rlg_rate_Hz, RF_MAX_RATE_HZ);
+	return rc;
 }
 
 struct rf_reader *rf_open(const char *path, unsigned flags,
 			  struct dl_err *err)
 {
+	return rfs_open_fapl(path, flags, H5P_DEFAULT, err);
+}
+
+struct rf_reader *rfs_open_fapl(const char *path, unsigned flags, hid_t fapl,
+				struct dl_err *err)
+{
 	struct rf_reader *r = dl_calloc(1, sizeof(*r));
-	hid_t root, g;
-	char fmt[64];
-	int32_t ver = 0;
 	unsigned mode = H5F_ACC_RDONLY;
+	hsize_t dims[2];
 
 	rfs_quiet_hdf5();
 	dl_strlcpy(r->path, path, sizeof(r->path));
@@ -245,7 +413,7 @@ struct rf_reader *rf_open(const char *path, unsigned flags,
 	r->swmr = flags & RF_OPEN_SWMR;
 	if (r->swmr)
 		mode |= H5F_ACC_SWMR_READ;
-	if (H5Fis_hdf5(path) <= 0) {
+	if (fapl == H5P_DEFAULT && H5Fis_hdf5(path) <= 0) {
 		FILE *f = fopen(path, "rb");
 		if (!f)
 			dl_fail(err, DL_EIO, "%s: cannot open: no such file or not readable", path);
@@ -255,47 +423,18 @@ struct rf_reader *rf_open(const char *path, unsigned flags,
 		}
 		goto fail;
 	}
-	r->file = H5Fopen(path, mode, H5P_DEFAULT);
+	r->file = H5Fopen(path, mode, fapl);
 	if (r->file < 0 && !r->swmr) {
 		/* A capture still writing the file holds it in SWMR mode, and
 		 * only a SWMR reader may open it then. */
 		r->swmr = true;
-		r->file = H5Fopen(path, mode | H5F_ACC_SWMR_READ, H5P_DEFAULT);
+		r->file = H5Fopen(path, mode | H5F_ACC_SWMR_READ, fapl);
 	}
 	if (r->file < 0) {
 		dl_fail(err, DL_EINVAL, "%s: HDF5 cannot open it (truncated, or still open by a crashed writer: try 'h5clear -s %s')", path, path);
 		goto fail;
 	}
-	root = H5Gopen2(r->file, "/", H5P_DEFAULT);
-	if (h5a_read_str(root, "format", fmt, sizeof(fmt)) < 0 || strcmp(fmt, RF_FORMAT_NAME)) {
-		H5Gclose(root);
-		dl_fail(err, DL_EINVAL, "%s: not a ditherlab run file (root attribute format is not '%s')", path, RF_FORMAT_NAME);
-		goto fail;
-	}
-	h5a_read(root, "format_version", H5T_NATIVE_INT32, &ver);
-	h5a_read_str(root, "ditherlab_version", r->meta.ditherlab_version, sizeof(r->meta.ditherlab_version));
-	H5Gclose(root);
-	if (ver != RF_FORMAT_VERSION) {
-		dl_fail(err, DL_EINVAL, "%s: run-file format version %d is not supported (this ditherlab reads version %d)", path, ver, RF_FORMAT_VERSION);
-		goto fail;
-	}
-	r->meta.format_version = ver;
-	g = H5Gopen2(r->file, RFP_ACCEL, H5P_DEFAULT);
-	if (g < 0 || h5a_read(g, "sample_rate_Hz", H5T_NATIVE_DOUBLE, &r->meta.sample_rate_Hz) < 0 ||
-	    !(r->meta.sample_rate_Hz > 0)) {
-		if (g >= 0)
-			H5Gclose(g);
-		dl_fail(err, DL_EINVAL, "%s: /accel or its sample_rate_Hz attribute is missing or invalid", path);
-		goto fail;
-	}
-	H5Gclose(g);
-	g = H5Gopen2(r->file, RFP_RLG, H5P_DEFAULT);
-	r->meta.rlg_rate_Hz = 1.0;
-	if (g >= 0) {
-		h5a_read(g, "rate_Hz", H5T_NATIVE_DOUBLE, &r->meta.rlg_rate_Hz);
-		H5Gclose(g);
-	}
-	if (load_channels(r, err) < 0 || load_conversion(r, err) < 0)
+	if (check_root(r, err) || load_rates(r, err) || load_channels(r, err) || load_conversion(r, err))
 		goto fail;
 	r->tab.sample_rate_Hz = r->meta.sample_rate_Hz;
 	r->tab.rlg_rate_Hz = r->meta.rlg_rate_Hz;
@@ -304,17 +443,18 @@ struct rf_reader *rf_open(const char *path, unsigned flags,
 	/* A 32 MiB chunk cache holds tens of one-second chunks, so reading
 	 * one channel at a time, or blocks that straddle chunk boundaries,
 	 * decompresses each chunk once instead of once per read. */
+	if ((r->counts = open_checked(r, RFP_COUNTS, false, dims, err)) < 0)
+		goto fail;
+	H5Dclose(r->counts);
 	hid_t dapl = H5Pcreate(H5P_DATASET_ACCESS);
 	H5Pset_chunk_cache(dapl, 12421, 32u << 20, 1.0);
 	r->counts = H5Dopen2(r->file, RFP_COUNTS, dapl);
 	H5Pclose(dapl);
 	if (r->counts < 0) {
-		dl_fail(err, DL_EINVAL, "%s: /accel/counts is missing", path);
+		dl_fail(err, DL_EINVAL, "%s: /accel/counts cannot be opened", path);
 		goto fail;
 	}
-	load_run_info(r);
-	load_provenance(r);
-	if (rf_refresh(r, err) < 0)
+	if (load_run_info(r, err) || load_provenance(r, err) || rf_refresh(r, err) || check_tables(r, err))
 		goto fail;
 	return r;
 fail:
@@ -459,43 +599,70 @@ int rf_read_rlg_rate(struct rf_reader *r, int g, double *out,
 	return rc;
 }
 
+/* Most gap records a run can have: each covers at least one sample of one
+ * group, and the records of a group do not overlap. */
+static int64_t max_gaps(const struct rf_reader *r)
+{
+	double n = (double)r->meta.n_rows * r->tab.n_points + (double)r->meta.n_rlg_seconds * r->meta.n_gyros;
+
+	return n > 1e15 ? (int64_t)1e15 : (int64_t)n;
+}
+
 /* Re-reads a record table into *store (owned by the reader): a SWMR
  * writer may have appended since the last call. */
 static int reload_records(struct rf_reader *r, const char *path,
-			  hid_t (*type)(void), size_t recsize, void **store,
-			  struct dl_err *err)
+			  hid_t (*type)(void), size_t recsize, int64_t max_rows,
+			  void **store, struct dl_err *err)
 {
 	hid_t t = type();
 	int64_t n;
 
 	free(*store);
-	n = read_table(r->file, path, t, recsize, store);
+	n = read_table(r, path, t, recsize, max_rows, store, err);
 	H5Tclose(t);
 	if (n < 0)
-		return dl_fail(err, DL_EINVAL, "%s: %s is missing or unreadable", r->path, path);
-	return (int)n;
+		return err ? err->code : DL_EINVAL;
+	return n > INT32_MAX ? h5fail(err, r->path, "/quality/gaps: more records than can be listed") : (int)n;
 }
 
 int rf_gaps(struct rf_reader *r, const struct rf_gap **gaps,
 	    struct dl_err *err)
 {
-	int n = reload_records(r, RFP_GAPS, rfs_gap_type, sizeof(**gaps), (void **)&r->gaps, err);
+	int n = reload_records(r, RFP_GAPS, rfs_gap_type, sizeof(**gaps), max_gaps(r), (void **)&r->gaps, err);
 	*gaps = r->gaps;
 	return n;
 }
 
-int rf_events(struct rf_reader *r, const struct rf_event **events,
-	      struct dl_err *err)
+int64_t rf_events(struct rf_reader *r, size_t max,
+		  const struct rf_event **events, struct dl_err *err)
 {
-	int n = reload_records(r, RFP_EVENTS, rfs_event_type, sizeof(**events), (void **)&r->events, err);
+	hsize_t dims[2];
+	hid_t t, d = open_checked(r, RFP_EVENTS, true, dims, err);
+	hsize_t n;
+
+	*events = NULL;
+	if (d < 0)
+		return err ? err->code : DL_EINVAL;
+	n = dims[0] < max ? dims[0] : max;
+	free(r->events);
+	r->events = dl_calloc(n ? n : 1, sizeof(*r->events));
+	t = rfs_event_type();
+	if (n && h5d_read_rows(d, t, 0, n, r->events) < 0) {
+		H5Tclose(t);
+		H5Dclose(d);
+		return h5fail(err, r->path, "/events: cannot be read (wrong member types, truncated or corrupt)");
+	}
+	H5Tclose(t);
+	H5Dclose(d);
 	*events = r->events;
-	return n;
+	return (int64_t)dims[0];
 }
 
 int rf_rejects(struct rf_reader *r, const struct rf_reject **rejects,
 	       struct dl_err *err)
 {
-	int n = reload_records(r, RFP_REJECTS, rfs_reject_type, sizeof(**rejects), (void **)&r->rejects, err);
+	int n = reload_records(r, RFP_REJECTS, rfs_reject_type, sizeof(**rejects), RF_MAX_REJECT_EXAMPLES,
+			       (void **)&r->rejects, err);
 	*rejects = r->rejects;
 	return n;
 }
@@ -505,13 +672,13 @@ int rf_frame_counts(struct rf_reader *r, uint64_t counts[RF_FRAMES_NCAUSES],
 {
 	hid_t t = rfs_frames_type();
 	struct rfs_frames *fr = NULL;
-	int64_t n = read_table(r->file, RFP_FRAMES, t, sizeof(*fr), (void **)&fr);
+	int64_t n = read_table(r, RFP_FRAMES, t, sizeof(*fr), RF_FRAMES_NCAUSES, (void **)&fr, err);
 
 	H5Tclose(t);
 	memset(counts, 0, RF_FRAMES_NCAUSES * sizeof(uint64_t));
 	if (n < 0) {
 		free(fr);
-		return dl_fail(err, DL_EINVAL, "%s: /quality/frame_counts is missing or unreadable", r->path);
+		return err ? err->code : DL_EINVAL;
 	}
 	/* Matched by name, so a file with causes in another order still reads. */
 	for (int64_t i = 0; i < n; i++)
@@ -528,7 +695,8 @@ double rf_completeness(struct rf_reader *r, int32_t group)
 
 	if (!r->complete) {
 		t = rfs_complete_type();
-		int64_t n = read_table(r->file, RFP_COMPLETE, t, sizeof(*r->complete), (void **)&r->complete);
+		int64_t n = read_table(r, RFP_COMPLETE, t, sizeof(*r->complete),
+				       CHT_MAX_POINTS + CHT_MAX_GYROS, (void **)&r->complete, NULL);
 		H5Tclose(t);
 		r->n_complete = n < 0 ? 0 : (int)n;
 	}

@@ -5,6 +5,7 @@
 #include "h5attr.h"
 
 #include <stdio.h>
+#include <string.h>
 
 const char *const rf_frame_cause_names[RF_FRAMES_NCAUSES] = {
 	[RF_FRAMES_STORED] = "stored",
@@ -15,6 +16,46 @@ const char *const rf_frame_cause_names[RF_FRAMES_NCAUSES] = {
 	[RF_FRAMES_ERROR] = "error_frame",
 	[RF_FRAMES_DROPPED] = "dropped",
 };
+
+/* Element type and rank of every dataset of the schema (runfile.md). */
+static const struct { const char *path; struct h5d_want want; } datasets[] = {
+	{ RFP_COUNTS, { H5T_INTEGER, 4, -1, 2 } },
+	{ RFP_CONVERSION, { H5T_FLOAT, 8, 0, 1 } },
+	{ RFP_OFFSET, { H5T_FLOAT, 8, 0, 1 } },
+	{ RFP_CHANNELS, { H5T_COMPOUND, 0, 0, 1 } },
+	{ RFP_RLG_COUNTS, { H5T_INTEGER, 4, -1, 2 } },
+	{ RFP_RLG_VALID, { H5T_INTEGER, 1, 1, 2 } },
+	{ RFP_RLG_SECOND, { H5T_INTEGER, 8, -1, 1 } },
+	{ RFP_GYROS, { H5T_COMPOUND, 0, 0, 1 } },
+	{ RFP_GAPS, { H5T_COMPOUND, 0, 0, 1 } },
+	{ RFP_FRAMES, { H5T_COMPOUND, 0, 0, 1 } },
+	{ RFP_REJECTS, { H5T_COMPOUND, 0, 0, 1 } },
+	{ RFP_COMPLETE, { H5T_COMPOUND, 0, 0, 1 } },
+	{ RFP_STATUS, { H5T_COMPOUND, 0, 0, 0 } },
+	{ RFP_EVENTS, { H5T_COMPOUND, 0, 0, 1 } },
+};
+
+const struct rfs_attr rfs_meta_attrs[] = {
+	{ RFP_RUN, "imu_serial", true }, { RFP_RUN, "label", true },
+	{ RFP_RUN, "operator", true }, { RFP_RUN, "test_number", true },
+	{ RFP_RUN, "location", true }, { RFP_RUN, "description", true },
+	{ RFP_RUN, "temperature_C", false }, { RFP_RUN, "start_time_utc", true },
+	{ RFP_RUN, "start_time_unix_ns", false },
+	{ RFP_PROV, "ditherlab_version", true }, { RFP_PROV, "created_utc", true },
+	{ RFP_PROV, "command_line", true }, { RFP_PROV, "source_kind", true },
+	{ RFP_PROV, "source_file", true }, { RFP_PROV, "source_sha256", true },
+	{ NULL, NULL, false },
+};
+
+const struct h5d_want *rfs_want(const char *path)
+{
+	static const struct h5d_want none = { H5T_NO_CLASS, 0, 0, -1 };
+
+	for (size_t i = 0; i < sizeof(datasets) / sizeof(datasets[0]); i++)
+		if (!strcmp(datasets[i].path, path))
+			return &datasets[i].want;
+	return &none;
+}
 
 static void add_string(hid_t t, const char *name, size_t off, size_t size)
 {

@@ -9,6 +9,7 @@
 
 #include <hdf5.h>
 #include "runfile.h"
+#include "h5attr.h"
 
 /* Object paths. */
 #define RFP_RUN "/run"
@@ -86,6 +87,19 @@ struct rfs_status {
 	int64_t last_flush_unix_ns;
 };
 
+/* The element type and rank a dataset of the schema must have (reader and
+ * validator check the same); an unknown path matches nothing. */
+const struct h5d_want *rfs_want(const char *path);
+
+/* The metadata attributes of /run and /provenance (runfile.md): each a
+ * single string or number when present.  Ends with a NULL group. */
+struct rfs_attr {
+	const char *group;
+	const char *name;
+	bool is_string;
+};
+extern const struct rfs_attr rfs_meta_attrs[];
+
 /* Memory (= file) compound types.  Each returns a new type id to close
  * with H5Tclose. */
 hid_t rfs_channel_type(void);
@@ -96,6 +110,15 @@ hid_t rfs_reject_type(void);
 hid_t rfs_frames_type(void);
 hid_t rfs_complete_type(void);
 hid_t rfs_status_type(void);
+
+/* rf_open and rf_validate through a file-access property list: HDF5's
+ * core driver with a file image lets the fuzz targets read files from
+ * memory.  Same contracts as rf_open and rf_validate. */
+struct rf_reader *rfs_open_fapl(const char *path, unsigned flags, hid_t fapl,
+				struct dl_err *err);
+int rfs_validate_fapl(const char *path, hid_t fapl,
+		      void (*report)(const char *problem, void *ctx), void *ctx,
+		      struct dl_err *err);
 
 /* Silence the HDF5 error stack printer once per process: failures reach
  * the user through struct dl_err instead. */

@@ -41,67 +41,18 @@ static void problem(struct vstate *v, const char *fmt, ...)
 		v->report(buf, v->ctx);
 }
 
-static const char *class_name(H5T_class_t c, size_t size, bool is_signed)
-{
-	static char buf[32];
-	switch (c) {
-	case H5T_INTEGER:
-		snprintf(buf, sizeof(buf), "%sint%zu", is_signed ? "" : "u", 8 * size);
-		return buf;
-	case H5T_FLOAT:
-		snprintf(buf, sizeof(buf), "float%zu", 8 * size);
-		return buf;
-	case H5T_STRING: return "string";
-	case H5T_COMPOUND: return "compound";
-	default: return "other";
-	}
-}
-
 /*
- * Opens dataset `path` and checks its element type (class, size, and for
- * integers signedness: sign < 0 signed, > 0 unsigned, 0 either) and rank.
- * Fills dims.  Returns the open dataset, or -1 after reporting.
+ * Opens dataset `path` and checks its element type and rank against the
+ * schema (rfs_want), the same check the reader makes.  Fills dims.
+ * Returns the open dataset, or -1 after reporting.
  */
-static hid_t check_dataset(struct vstate *v, const char *path, H5T_class_t cls,
-			   size_t size, int sign, int rank, hsize_t dims[2])
+static hid_t check_dataset(struct vstate *v, const char *path, hsize_t dims[2])
 {
-	hid_t d, t, sp;
-	H5T_class_t c;
-	size_t sz;
-	bool is_signed = false, ok;
-	int r;
+	char why[512];
+	hid_t d = h5d_open_checked(v->file, path, rfs_want(path), dims, why, sizeof(why));
 
-	if (H5Lexists(v->file, path, H5P_DEFAULT) <= 0 ||
-	    (d = H5Dopen2(v->file, path, H5P_DEFAULT)) < 0) {
-		problem(v, "%s: required dataset is missing", path);
-		return -1;
-	}
-	t = H5Dget_type(d);
-	c = H5Tget_class(t);
-	sz = H5Tget_size(t);
-	if (c == H5T_INTEGER)
-		is_signed = H5Tget_sign(t) == H5T_SGN_2;
-	H5Tclose(t);
-	ok = c == cls && (!size || sz == size) &&
-	     (c != H5T_INTEGER || sign == 0 || (sign < 0) == is_signed);
-	if (!ok) {
-		char want[32];
-		dl_strlcpy(want, class_name(cls, size, sign < 0), sizeof(want));
-		problem(v, "%s: type is %s, expected %s", path, class_name(c, sz, is_signed), want);
-		H5Dclose(d);
-		return -1;
-	}
-	sp = H5Dget_space(d);
-	r = H5Sget_simple_extent_ndims(sp);
-	dims[0] = dims[1] = 0;
-	if (r == rank && r > 0)
-		H5Sget_simple_extent_dims(sp, dims, NULL);
-	H5Sclose(sp);
-	if (r != rank) {
-		problem(v, "%s: has %d dimensions, expected %d", path, r, rank);
-		H5Dclose(d);
-		return -1;
-	}
+	if (d < 0)
+		problem(v, "%s", why);
 	return d;
 }
 
@@ -137,6 +88,25 @@ static void check_root(struct vstate *v)
 			problem(v, "%s: required group is missing", groups[i]);
 }
 
+/* Metadata attributes: optional, but one string or number when present
+ * (an array of them overflowed readers). */
+static void check_meta_attrs(struct vstate *v)
+{
+	for (const struct rfs_attr *a = rfs_meta_attrs; a->group; a++) {
+		char buf[64];
+		double x;
+		hid_t g;
+		if (H5Lexists(v->file, a->group, H5P_DEFAULT) <= 0 ||
+		    (g = H5Gopen2(v->file, a->group, H5P_DEFAULT)) < 0)
+			continue;
+		if ((a->is_string ? h5a_read_str(g, a->name, buf, sizeof(buf))
+				  : h5a_read(g, a->name, H5T_NATIVE_DOUBLE, &x)) == H5A_BAD)
+			problem(v, "%s: attribute '%s' is not a single %s", a->group, a->name,
+				a->is_string ? "string" : "number");
+		H5Gclose(g);
+	}
+}
+
 static void check_group_attrs(struct vstate *v)
 {
 	double rate = 0;
@@ -147,8 +117,8 @@ static void check_group_attrs(struct vstate *v)
 	    (g = H5Gopen2(v->file, RFP_ACCEL, H5P_DEFAULT)) >= 0) {
 		if (h5a_read(g, "sample_rate_Hz", H5T_NATIVE_DOUBLE, &rate))
 			problem(v, "/accel: attribute 'sample_rate_Hz' is missing");
-		else if (!(rate > 0) || !isfinite(rate))
-			problem(v, "/accel: sample_rate_Hz is %g, must be positive", rate);
+		else if (!(rate > 0) || rate > RF_MAX_RATE_HZ)
+			problem(v, "/accel: sample_rate_Hz is %g, must be in (0, %g]", rate, RF_MAX_RATE_HZ);
 		if (h5a_read(g, "n_channels", H5T_NATIVE_INT32, &n))
 			problem(v, "/accel: attribute 'n_channels' is missing");
 		v->n_channels = n;
@@ -215,9 +185,15 @@ static void check_accel(struct vstate *v, int64_t *missing)
 	static const char *const members[] = { "index", "name", "point", "axis", "sign",
 		"sensitivity_mV_per_g", "position_mm", "serial", "signal", "conversion", "offset", NULL };
 	hsize_t dims[2];
+	char why[512];
 	hid_t d;
 
-	d = check_dataset(v, RFP_COUNTS, H5T_INTEGER, 4, -1, 2, dims);
+	d = check_dataset(v, RFP_COUNTS, dims);
+	if (d >= 0 && h5d_plausible(d, RFP_COUNTS, dims, 2, why, sizeof(why))) {
+		problem(v, "%s", why);
+		H5Dclose(d);
+		d = -1;
+	}
 	if (d >= 0) {
 		v->rows = (int64_t)dims[0];
 		if (v->n_channels && (int64_t)dims[1] != v->n_channels)
@@ -231,10 +207,10 @@ static void check_accel(struct vstate *v, int64_t *missing)
 	}
 	const char *vecs[] = { RFP_CONVERSION, RFP_OFFSET };
 	for (int i = 0; i < 2; i++) {
-		d = check_dataset(v, vecs[i], H5T_FLOAT, 8, 0, 1, dims);
+		d = check_dataset(v, vecs[i], dims);
 		if (d < 0)
 			continue;
-		if ((int64_t)dims[0] != v->n_channels)
+		if ((int64_t)dims[0] != v->n_channels || dims[0] > CHT_MAX_CHANNELS)
 			problem(v, "%s: %llu values, expected one per channel (%lld)", vecs[i],
 				(unsigned long long)dims[0], (long long)v->n_channels);
 		else if (i == 0 && dims[0] > 0) {
@@ -250,7 +226,7 @@ static void check_accel(struct vstate *v, int64_t *missing)
 		}
 		H5Dclose(d);
 	}
-	d = check_dataset(v, RFP_CHANNELS, H5T_COMPOUND, 0, 0, 1, dims);
+	d = check_dataset(v, RFP_CHANNELS, dims);
 	if (d >= 0) {
 		check_members(v, d, RFP_CHANNELS, members);
 		if ((int64_t)dims[0] != v->n_channels)
@@ -260,14 +236,48 @@ static void check_accel(struct vstate *v, int64_t *missing)
 	}
 }
 
+/* Rows a streamed check reads at a time: bounded memory for any extent. */
+#define VBLOCK 65536
+
+/* /rlg/second_index counts up by one, read in blocks. */
+static void check_seconds(struct vstate *v, hid_t s, hsize_t n)
+{
+	int64_t *sec = dl_malloc(VBLOCK * sizeof(*sec)), prev = 0;
+	char why[512];
+
+	if (h5d_plausible(s, RFP_RLG_SECOND, &n, 1, why, sizeof(why))) {
+		problem(v, "%s", why);
+		n = 0;
+	}
+	for (hsize_t r0 = 0; r0 < n; r0 += VBLOCK) {
+		hsize_t k = n - r0 < VBLOCK ? n - r0 : VBLOCK;
+		if (h5d_read_rows(s, H5T_NATIVE_INT64, r0, k, sec) < 0) {
+			problem(v, "/rlg/second_index: cannot be read (truncated or corrupt)");
+			break;
+		}
+		hsize_t i;
+		for (i = 0; i < k; i++) {
+			if ((r0 || i) && (prev == INT64_MAX || sec[i] != prev + 1))
+				break;
+			prev = sec[i];
+		}
+		if (i < k) {
+			problem(v, "/rlg/second_index: row %llu is %lld after %lld (must count up by one)",
+				(unsigned long long)(r0 + i), (long long)sec[i], (long long)prev);
+			break;
+		}
+	}
+	free(sec);
+}
+
 static void check_rlg(struct vstate *v)
 {
 	static const char *const members[] = { "index", "name", "axis", "dither_Hz", "scale_arcsec_per_count", NULL };
 	hsize_t dc[2], dv[2], ds[2], dg[2];
-	hid_t c = check_dataset(v, RFP_RLG_COUNTS, H5T_INTEGER, 4, -1, 2, dc);
-	hid_t val = check_dataset(v, RFP_RLG_VALID, H5T_INTEGER, 1, 1, 2, dv);
-	hid_t s = check_dataset(v, RFP_RLG_SECOND, H5T_INTEGER, 8, -1, 1, ds);
-	hid_t g = check_dataset(v, RFP_GYROS, H5T_COMPOUND, 0, 0, 1, dg);
+	hid_t c = check_dataset(v, RFP_RLG_COUNTS, dc);
+	hid_t val = check_dataset(v, RFP_RLG_VALID, dv);
+	hid_t s = check_dataset(v, RFP_RLG_SECOND, ds);
+	hid_t g = check_dataset(v, RFP_GYROS, dg);
 
 	if (c >= 0 && val >= 0 && (dc[0] != dv[0] || dc[1] != dv[1]))
 		problem(v, "/rlg/valid: shape %llux%llu differs from /rlg/counts %llux%llu",
@@ -285,24 +295,43 @@ static void check_rlg(struct vstate *v)
 			problem(v, "/rlg/gyros: %llu rows, /rlg n_gyros says %lld",
 				(unsigned long long)dg[0], (long long)v->n_gyros);
 	}
-	if (s >= 0 && ds[0] > 0 && ds[0] < 100000000) {
-		int64_t *sec = dl_malloc(ds[0] * sizeof(*sec));
-		if (H5Dread(s, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, sec) < 0)
-			problem(v, "/rlg/second_index: cannot be read (truncated or corrupt)");
-		else
-			for (hsize_t i = 1; i < ds[0]; i++)
-				if (sec[i] != sec[i - 1] + 1) {
-					problem(v, "/rlg/second_index: row %llu is %lld after %lld (must count up by one)",
-						(unsigned long long)i, (long long)sec[i], (long long)sec[i - 1]);
-					break;
-				}
-		free(sec);
-	}
+	if (s >= 0)
+		check_seconds(v, s, ds[0]);
 	v->seconds = c >= 0 ? (int64_t)dc[0] : 0;
 	if (c >= 0) H5Dclose(c);
 	if (val >= 0) H5Dclose(val);
 	if (s >= 0) H5Dclose(s);
 	if (g >= 0) H5Dclose(g);
+}
+
+/* the first bad gap records listed; the rest are counted */
+#define MAX_GAP_PROBLEMS 20
+
+/* One gap record: inside the run (no overflow on any values), of a known
+ * group; adds what it covers to covered[point]. */
+static void check_gap(struct vstate *v, const struct rf_gap *g, hsize_t i,
+		      int64_t *covered, int *shown)
+{
+	bool gyro = g->group >= RF_GROUP_GYRO_BASE;
+	int64_t len = gyro ? v->seconds : v->rows;
+	int npoints = (int)(v->n_channels / 3);
+	bool quiet = ++*shown > MAX_GAP_PROBLEMS;
+
+	if (g->count <= 0 || g->first < 0 || g->first > len || g->count > len - g->first) {
+		if (!quiet)
+			problem(v, "/quality/gaps[%llu]: %lld samples from %lld of group %d are outside the run (%lld)",
+				(unsigned long long)i, (long long)g->count, (long long)g->first, g->group,
+				(long long)len);
+	} else if (!gyro && g->group >= 1 && g->group <= npoints && g->group <= CHT_MAX_POINTS) {
+		covered[g->group] = g->count > INT64_MAX - covered[g->group] ? INT64_MAX
+									      : covered[g->group] + g->count;
+		--*shown;
+	} else if (!gyro || g->group >= RF_GROUP_GYRO_BASE + v->n_gyros) {
+		if (!quiet)
+			problem(v, "/quality/gaps[%llu]: unknown channel group %d", (unsigned long long)i, g->group);
+	} else {
+		--*shown;
+	}
 }
 
 /* Gap records: inside the run, and covering exactly the missing samples. */
@@ -311,32 +340,32 @@ static void check_gaps(struct vstate *v, const int64_t *missing)
 	static const char *const members[] = { "group", "first", "count", NULL };
 	int64_t covered[CHT_MAX_POINTS + 1] = { 0 };
 	hsize_t dims[2];
-	hid_t d = check_dataset(v, RFP_GAPS, H5T_COMPOUND, 0, 0, 1, dims);
+	hid_t d = check_dataset(v, RFP_GAPS, dims);
 	hid_t t;
 	struct rf_gap *g;
-	int npoints = (int)(v->n_channels / 3);
+	int npoints = (int)(v->n_channels / 3), shown = 0;
+	char why[512];
 
 	if (d < 0)
 		return;
-	check_members(v, d, RFP_GAPS, members);
-	t = rfs_gap_type();
-	g = dl_calloc(dims[0] ? dims[0] : 1, sizeof(*g));
-	if (dims[0] && H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, g) < 0) {
-		problem(v, "/quality/gaps: cannot be read");
+	if (h5d_plausible(d, RFP_GAPS, dims, 1, why, sizeof(why))) {
+		problem(v, "%s", why);
 		dims[0] = 0;
 	}
-	for (hsize_t i = 0; i < dims[0]; i++) {
-		bool gyro = g[i].group >= RF_GROUP_GYRO_BASE;
-		int64_t len = gyro ? v->seconds : v->rows;
-		if (g[i].count <= 0 || g[i].first < 0 || g[i].first + g[i].count > len)
-			problem(v, "/quality/gaps[%llu]: samples %lld..%lld of group %d are outside the run (%lld)",
-				(unsigned long long)i, (long long)g[i].first,
-				(long long)(g[i].first + g[i].count), g[i].group, (long long)len);
-		else if (!gyro && g[i].group >= 1 && g[i].group <= npoints)
-			covered[g[i].group] += g[i].count;
-		else if (!gyro || g[i].group >= RF_GROUP_GYRO_BASE + v->n_gyros)
-			problem(v, "/quality/gaps[%llu]: unknown channel group %d", (unsigned long long)i, g[i].group);
+	check_members(v, d, RFP_GAPS, members);
+	t = rfs_gap_type();
+	g = dl_malloc(VBLOCK * sizeof(*g));
+	for (hsize_t r0 = 0; r0 < dims[0]; r0 += VBLOCK) {
+		hsize_t k = dims[0] - r0 < VBLOCK ? dims[0] - r0 : VBLOCK;
+		if (h5d_read_rows(d, t, r0, k, g) < 0) {
+			problem(v, "/quality/gaps: cannot be read");
+			break;
+		}
+		for (hsize_t i = 0; i < k; i++)
+			check_gap(v, &g[i], r0 + i, covered, &shown);
 	}
+	if (shown > MAX_GAP_PROBLEMS)
+		problem(v, "/quality/gaps: %d more bad records", shown - MAX_GAP_PROBLEMS);
 	for (int p = 1; p <= npoints && p <= CHT_MAX_POINTS; p++)
 		if (covered[p] != missing[p])
 			problem(v, "point %d: %lld samples are missing from /accel/counts but gap records cover %lld",
@@ -348,6 +377,7 @@ static void check_gaps(struct vstate *v, const int64_t *missing)
 
 static void check_quality(struct vstate *v)
 {
+	char why[512];
 	hsize_t dims[2];
 	hid_t d;
 	struct rfs_status st;
@@ -360,13 +390,15 @@ static void check_quality(struct vstate *v)
 		{ RFP_EVENTS, (const char *const[]){ "time_s", "kind", "text", NULL } },
 	};
 	for (size_t i = 0; i < sizeof(tables) / sizeof(tables[0]); i++) {
-		d = check_dataset(v, tables[i].path, H5T_COMPOUND, 0, 0, 1, dims);
+		d = check_dataset(v, tables[i].path, dims);
 		if (d >= 0) {
+			if (h5d_plausible(d, tables[i].path, dims, 1, why, sizeof(why)))
+				problem(v, "%s", why);
 			check_members(v, d, tables[i].path, tables[i].members);
 			H5Dclose(d);
 		}
 	}
-	d = check_dataset(v, RFP_STATUS, H5T_COMPOUND, 0, 0, 0, dims);
+	d = check_dataset(v, RFP_STATUS, dims);
 	if (d < 0)
 		return;
 	t = rfs_status_type();
@@ -388,8 +420,6 @@ int rf_validate(const char *path,
 		void (*report)(const char *problem, void *ctx), void *ctx,
 		struct dl_err *err)
 {
-	struct vstate v = { .report = report, .ctx = ctx };
-	int64_t missing[CHT_MAX_POINTS + 2] = { 0 };
 	FILE *f;
 
 	rfs_quiet_hdf5();
@@ -398,11 +428,23 @@ int rf_validate(const char *path,
 	fclose(f);
 	if (H5Fis_hdf5(path) <= 0)
 		return dl_fail(err, DL_EINVAL, "%s: not an HDF5 file (or its superblock is truncated)", path);
-	v.file = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+	return rfs_validate_fapl(path, H5P_DEFAULT, report, ctx, err);
+}
+
+int rfs_validate_fapl(const char *path, hid_t fapl,
+		      void (*report)(const char *problem, void *ctx), void *ctx,
+		      struct dl_err *err)
+{
+	struct vstate v = { .report = report, .ctx = ctx };
+	int64_t missing[CHT_MAX_POINTS + 2] = { 0 };
+
+	rfs_quiet_hdf5();
+	v.file = H5Fopen(path, H5F_ACC_RDONLY, fapl);
 	if (v.file < 0)
 		return dl_fail(err, DL_EINVAL, "%s: HDF5 cannot open it (truncated, or left open by a crashed writer: 'h5clear -s %s')", path, path);
 	check_root(&v);
 	check_group_attrs(&v);
+	check_meta_attrs(&v);
 	check_accel(&v, missing);
 	check_rlg(&v);
 	check_gaps(&v, missing);

@@ -270,75 +270,115 @@ int sf_write(const char *path, const struct specfile *s, bool force,
 
 /* ------------------------------------------------------------ reading */
 
-static int read_settings(hid_t g, struct specfile *s)
-{
-	int64_t i64;
-	int rc = h5a_read(g, "sample_rate_Hz", H5T_NATIVE_DOUBLE, &s->sample_rate_Hz);
+/* An attribute of the spectrum file: its name, kind and place in struct
+ * specfile (exp_averages, an int, is read through i64 and narrowed). */
+enum attr_kind { A_F64, A_I64, A_STR };
+struct attr_field {
+	const char *name;
+	enum attr_kind kind;
+	size_t off, size;
+};
+#define F(name, kind) { #name, kind, offsetof(struct specfile, name), sizeof(((struct specfile *)0)->name) }
 
-	rc |= h5a_read(g, "resolution_Hz", H5T_NATIVE_DOUBLE, &s->resolution_Hz);
-	rc |= h5a_read(g, "fmax_Hz", H5T_NATIVE_DOUBLE, &s->fmax_Hz);
-	rc |= h5a_read(g, "overlap", H5T_NATIVE_DOUBLE, &s->overlap);
-	rc |= h5a_read_str(g, "window", s->window, sizeof(s->window));
-	rc |= h5a_read_str(g, "averaging", s->averaging, sizeof(s->averaging));
-	rc |= h5a_read_str(g, "detrend", s->detrend, sizeof(s->detrend));
-	rc |= h5a_read(g, "exp_averages", H5T_NATIVE_INT64, &i64);
-	s->exp_averages = (int)i64;
-	rc |= h5a_read(g, "segment_length", H5T_NATIVE_INT64, &s->segment_length);
-	rc |= h5a_read(g, "hop", H5T_NATIVE_INT64, &s->hop);
-	rc |= h5a_read(g, "enbw_Hz", H5T_NATIVE_DOUBLE, &s->enbw_Hz);
-	rc |= h5a_read(g, "nenbw_bins", H5T_NATIVE_DOUBLE, &s->nenbw_bins);
-	rc |= h5a_read(g, "coherent_gain", H5T_NATIVE_DOUBLE, &s->coherent_gain);
-	rc |= h5a_read(g, "window_sum", H5T_NATIVE_DOUBLE, &s->window_sum);
-	rc |= h5a_read(g, "window_sum_sq", H5T_NATIVE_DOUBLE, &s->window_sum_sq);
-	rc |= h5a_read(g, "time_from_s", H5T_NATIVE_DOUBLE, &s->time_from_s);
-	rc |= h5a_read(g, "time_to_s", H5T_NATIVE_DOUBLE, &s->time_to_s);
-	rc |= h5a_read_str(g, "unit", s->unit, sizeof(s->unit));
-	return rc;
+static const struct attr_field settings[] = {
+	F(sample_rate_Hz, A_F64), F(resolution_Hz, A_F64), F(fmax_Hz, A_F64),
+	F(overlap, A_F64), F(window, A_STR), F(averaging, A_STR), F(detrend, A_STR),
+	F(segment_length, A_I64), F(hop, A_I64), F(enbw_Hz, A_F64),
+	F(nenbw_bins, A_F64), F(coherent_gain, A_F64), F(window_sum, A_F64),
+	F(window_sum_sq, A_F64), F(time_from_s, A_F64), F(time_to_s, A_F64),
+	F(unit, A_STR),
+};
+static const struct attr_field provenance[] = {
+	F(ditherlab_version, A_STR), F(created_utc, A_STR), F(command_line, A_STR),
+	F(source_file, A_STR), F(source_sha256, A_STR), F(run_label, A_STR),
+	F(imu_serial, A_STR),
+};
+#undef F
+
+/* Reads the attributes of a table into s; all required, or absent is
+ * allowed.  Returns 0, or -1 with "LOC: attribute 'NAME' ..." in why. */
+static int read_attrs(hid_t loc, const char *where, const struct attr_field *a,
+		      size_t n, bool required, struct specfile *s, char *why,
+		      size_t wn)
+{
+	for (size_t i = 0; i < n; i++) {
+		char *p = (char *)s + a[i].off;
+		int rc = a[i].kind == A_STR ? h5a_read_str(loc, a[i].name, p, a[i].size)
+			 : h5a_read(loc, a[i].name, a[i].kind == A_F64 ? H5T_NATIVE_DOUBLE : H5T_NATIVE_INT64, p);
+		if (rc == H5A_BAD || (rc == H5A_MISSING && required)) {
+			snprintf(why, wn, "%s: attribute '%s' is %s", where, a[i].name,
+				 rc == H5A_MISSING ? "missing"
+				 : a[i].kind == A_STR ? "not a single string" : "not a single number");
+			return -1;
+		}
+	}
+	return 0;
 }
 
-/* Reads a dataset of exactly the given shape. */
-static int read_array(hid_t g, const char *name, int rank,
-		      const hsize_t *want, double *out)
+static int read_settings(hid_t g, struct specfile *s, char *why, size_t n)
 {
-	hid_t d, sp;
-	hsize_t dims[2] = { 0, 0 };
+	int64_t i64 = 0;
+
+	if (read_attrs(g, "/spectrum", settings, sizeof(settings) / sizeof(settings[0]), true, s, why, n))
+		return -1;
+	if (h5a_read(g, "exp_averages", H5T_NATIVE_INT64, &i64) != H5A_OK || i64 < 0 || i64 > INT32_MAX) {
+		snprintf(why, n, "/spectrum: attribute 'exp_averages' is missing or not a single number in range");
+		return -1;
+	}
+	s->exp_averages = (int)i64;
+	return 0;
+}
+
+/* Opens a dataset of class cls and the given rank, that the file holds
+ * (h5d_plausible) when it is read whole; dims filled.  -1 with the
+ * problem in why. */
+static hid_t open_dataset(hid_t loc, const char *name, H5T_class_t cls,
+			  int rank, hsize_t dims[2], char *why, size_t n)
+{
+	struct h5d_want w = { cls, 0, 0, rank };
+	hid_t d = h5d_open_checked(loc, name, &w, dims, why, n);
+
+	if (d >= 0 && h5d_plausible(d, name, dims, rank, why, n)) {
+		H5Dclose(d);
+		return -1;
+	}
+	return d;
+}
+
+/* Reads a float dataset of exactly the given shape. */
+static int read_array(hid_t g, const char *name, int rank,
+		      const hsize_t *want, double *out, char *why, size_t n)
+{
+	hsize_t dims[2];
+	hid_t d = open_dataset(g, name, H5T_FLOAT, rank, dims, why, n);
 	int rc = -1;
 
-	if (H5Lexists(g, name, H5P_DEFAULT) <= 0)
-		return -1;
-	d = H5Dopen2(g, name, H5P_DEFAULT);
 	if (d < 0)
 		return -1;
-	sp = H5Dget_space(d);
-	if (H5Sget_simple_extent_ndims(sp) == rank) {
-		H5Sget_simple_extent_dims(sp, dims, NULL);
-		if (dims[0] == want[0] && (rank == 1 || dims[1] == want[1]))
-			rc = H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL,
-				     H5P_DEFAULT, out) < 0 ? -1 : 0;
-	}
-	H5Sclose(sp);
+	if (dims[0] != want[0] || (rank == 2 && dims[1] != want[1]))
+		snprintf(why, n, "%s: shape does not match /channels and frequency_Hz", name);
+	else if (H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out) < 0)
+		snprintf(why, n, "%s: cannot be read (truncated or corrupt)", name);
+	else
+		rc = 0;
 	H5Dclose(d);
 	return rc;
 }
 
-/* Number of records of a 1-D table, or -1. */
-static long table_len(hid_t f, const char *name)
+/* Number of records of a 1-D compound table, at most max, or -1. */
+static long table_len(hid_t f, const char *name, long max, char *why, size_t n)
 {
-	hid_t d, sp;
-	hsize_t n = 0;
-	long r = -1;
+	hsize_t dims[2];
+	hid_t d = open_dataset(f, name, H5T_COMPOUND, 1, dims, why, n);
 
-	if (H5Lexists(f, name, H5P_DEFAULT) <= 0)
+	if (d < 0)
 		return -1;
-	d = H5Dopen2(f, name, H5P_DEFAULT);
-	sp = H5Dget_space(d);
-	if (H5Sget_simple_extent_ndims(sp) == 1) {
-		H5Sget_simple_extent_dims(sp, &n, NULL);
-		r = (long)n;
-	}
-	H5Sclose(sp);
 	H5Dclose(d);
-	return r;
+	if (dims[0] > (hsize_t)max) {
+		snprintf(why, n, "%s: %llu records, at most %ld expected", name, (unsigned long long)dims[0], max);
+		return -1;
+	}
+	return (long)dims[0];
 }
 
 static int read_table(hid_t f, const char *name, hid_t type, void *recs)
@@ -387,43 +427,71 @@ static int read_meta_tables(hid_t f, struct specfile *s, long nch, long ng)
 static int read_root(hid_t f, struct specfile *s, const char *path,
 		     struct dl_err *err)
 {
-	char fmt[64] = "";
+	char fmt[64] = "", why[256];
 	int64_t ver = 0;
 
 	if (h5a_read_str(f, "format", fmt, sizeof(fmt)) || strcmp(fmt, SF_FORMAT_NAME))
 		return dl_fail(err, DL_EINVAL, "%s: not a ditherlab spectrum file (root attribute format is '%s')",
 			       path, fmt);
-	if (h5a_read(f, "format_version", H5T_NATIVE_INT64, &ver) || ver != SF_FORMAT_VERSION)
+	if (h5a_read(f, "format_version", H5T_NATIVE_INT64, &ver))
+		return dl_fail(err, DL_EINVAL, "%s: /: attribute 'format_version' is missing or not a single number", path);
+	if (ver != SF_FORMAT_VERSION)
 		return dl_fail(err, DL_EINVAL, "%s: unsupported spectrum file version %lld",
 			       path, (long long)ver);
-	h5a_read_str(f, "ditherlab_version", s->ditherlab_version, sizeof(s->ditherlab_version));
-	h5a_read_str(f, "created_utc", s->created_utc, sizeof(s->created_utc));
-	h5a_read_str(f, "command_line", s->command_line, sizeof(s->command_line));
-	h5a_read_str(f, "source_file", s->source_file, sizeof(s->source_file));
-	h5a_read_str(f, "source_sha256", s->source_sha256, sizeof(s->source_sha256));
-	h5a_read_str(f, "run_label", s->run_label, sizeof(s->run_label));
-	h5a_read_str(f, "imu_serial", s->imu_serial, sizeof(s->imu_serial));
+	if (read_attrs(f, "/", provenance, sizeof(provenance) / sizeof(provenance[0]), false, s, why, sizeof(why)))
+		return dl_fail(err, DL_EINVAL, "%s: %s", path, why);
 	return 0;
+}
+
+/* The number of lines: frequency_Hz's length, at least 3 and no more than
+ * a segment of the spectrum command's longest gives. */
+static long line_count(hid_t g, char *why, size_t n)
+{
+	hsize_t dims[2];
+	hid_t d = open_dataset(g, "/spectrum/frequency_Hz", H5T_FLOAT, 1, dims, why, n);
+
+	if (d < 0)
+		return -1;
+	H5Dclose(d);
+	if (dims[0] < 3 || dims[0] > SF_MAX_SEGMENT / 2 + 1) {
+		snprintf(why, n, "/spectrum/frequency_Hz: %llu lines, expected 3..%d",
+			 (unsigned long long)dims[0], SF_MAX_SEGMENT / 2 + 1);
+		return -1;
+	}
+	return (long)dims[0];
+}
+
+static int read_arrays(hid_t g, struct specfile *s, char *why, size_t n)
+{
+	hsize_t d1[1] = { s->n_lines }, d2[2] = { (hsize_t)s->n_channels, s->n_lines };
+
+	return read_array(g, "/spectrum/frequency_Hz", 1, d1, s->freq_Hz, why, n) ||
+	       read_array(g, "/spectrum/peak", 2, d2, s->peak, why, n) ||
+	       read_array(g, "/spectrum/rms", 2, d2, s->rms, why, n) ||
+	       read_array(g, "/spectrum/psd", 2, d2, s->psd, why, n) ||
+	       (s->asd && read_array(g, "/spectrum/asd", 2, d2, s->asd, why, n));
 }
 
 static int read_body(hid_t f, struct specfile *s, const char *path,
 		     struct dl_err *err)
 {
 	struct specfile hdr;
-	long nch = table_len(f, "channels"), ng = table_len(f, "gyros"), nl;
+	char why[512];
+	long nch, ng, nl;
 	hid_t g;
 	int rc;
 
-	if (nch < 0 || ng < 0 || ng > CHT_MAX_GYROS || H5Lexists(f, "spectrum", H5P_DEFAULT) <= 0)
-		return dl_fail(err, DL_EINVAL, "%s: /channels, /gyros or /spectrum missing or malformed", path);
-	g = H5Gopen2(f, "spectrum", H5P_DEFAULT);
-	nl = table_len(g, "frequency_Hz");
-	if (nl < 3) {
+	if ((nch = table_len(f, "/channels", CHT_MAX_CHANNELS, why, sizeof(why))) < 0 ||
+	    (ng = table_len(f, "/gyros", CHT_MAX_GYROS, why, sizeof(why))) < 0)
+		return dl_fail(err, DL_EINVAL, "%s: %s", path, why);
+	if (H5Lexists(f, "spectrum", H5P_DEFAULT) <= 0 || (g = H5Gopen2(f, "spectrum", H5P_DEFAULT)) < 0)
+		return dl_fail(err, DL_EINVAL, "%s: /spectrum: required group is missing", path);
+	if ((nl = line_count(g, why, sizeof(why))) < 0) {
 		H5Gclose(g);
-		return dl_fail(err, DL_EINVAL, "%s: /spectrum/frequency_Hz missing or shorter than 3 lines", path);
+		return dl_fail(err, DL_EINVAL, "%s: %s", path, why);
 	}
 	memset(&hdr, 0, sizeof(hdr));
-	rc = read_settings(g, &hdr);
+	rc = read_settings(g, &hdr, why, sizeof(why));
 	/* keep the provenance read_root() stored; sf_alloc clears *s */
 	memcpy((char *)&hdr + offsetof(struct specfile, ditherlab_version),
 	       (char *)s + offsetof(struct specfile, ditherlab_version),
@@ -433,31 +501,31 @@ static int read_body(hid_t f, struct specfile *s, const char *path,
 	memcpy((char *)s + offsetof(struct specfile, ditherlab_version),
 	       (char *)&hdr + offsetof(struct specfile, ditherlab_version),
 	       sizeof(*s) - offsetof(struct specfile, ditherlab_version));
-	hsize_t d1[1] = { (hsize_t)nl }, d2[2] = { (hsize_t)nch, (hsize_t)nl };
-	rc |= read_array(g, "frequency_Hz", 1, d1, s->freq_Hz);
-	rc |= read_array(g, "peak", 2, d2, s->peak);
-	rc |= read_array(g, "rms", 2, d2, s->rms);
-	rc |= read_array(g, "psd", 2, d2, s->psd);
-	if (s->asd)
-		rc |= read_array(g, "asd", 2, d2, s->asd);
+	if (rc) {
+		H5Gclose(g);
+		return dl_fail(err, DL_EINVAL, "%s: %s", path, why);
+	}
+	rc = read_arrays(g, s, why, sizeof(why));
 	H5Gclose(g);
 	if (rc)
-		return dl_fail(err, DL_EINVAL, "%s: /spectrum attributes or arrays missing or of the wrong shape", path);
+		return dl_fail(err, DL_EINVAL, "%s: %s", path, why);
 	if (read_meta_tables(f, s, nch, ng))
-		return dl_fail(err, DL_EINVAL, "%s: cannot read /channels or /gyros", path);
-	if (!(s->resolution_Hz > 0) || s->segment_length < 3)
-		return dl_fail(err, DL_EINVAL, "%s: resolution or segment length out of range", path);
+		return dl_fail(err, DL_EINVAL, "%s: cannot read /channels or /gyros (wrong member types?)", path);
+	if (!(s->resolution_Hz > 0) || s->segment_length < 3 || s->segment_length > SF_MAX_SEGMENT ||
+	    (int64_t)s->n_lines > s->segment_length / 2 + 1)
+		return dl_fail(err, DL_EINVAL, "%s: /spectrum: resolution, segment length or number of lines out of range", path);
 	return 0;
 }
 
-int sf_read(const char *path, struct specfile *s, struct dl_err *err)
+int sf_read_fapl(const char *path, hid_t fapl, struct specfile *s,
+		 struct dl_err *err)
 {
 	hid_t f;
 	int rc;
 
 	memset(s, 0, sizeof(*s));
 	H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
-	f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+	f = H5Fopen(path, H5F_ACC_RDONLY, fapl);
 	if (f < 0)
 		return dl_fail(err, DL_EINVAL, "%s: cannot open as an HDF5 file", path);
 	rc = read_root(f, s, path, err);
@@ -465,6 +533,11 @@ int sf_read(const char *path, struct specfile *s, struct dl_err *err)
 		rc = read_body(f, s, path, err);
 	H5Fclose(f);
 	return rc;
+}
+
+int sf_read(const char *path, struct specfile *s, struct dl_err *err)
+{
+	return sf_read_fapl(path, H5P_DEFAULT, s, err);
 }
 
 bool sf_probe(const char *path)

@@ -15,6 +15,7 @@
 #ifndef DL_SPECFILE_H
 #define DL_SPECFILE_H
 
+#include <hdf5.h>
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -24,6 +25,7 @@
 #define SF_FORMAT_NAME "ditherlab-spectrum"
 #define SF_FORMAT_VERSION 1
 #define SF_STR 32
+#define SF_MAX_SEGMENT (1 << 26)  /* longest segment, samples (the spectrum command's) */
 
 struct sf_channel {
 	int index;               /* channel index in the run file */
@@ -98,6 +100,11 @@ int sf_write(const char *path, const struct specfile *s, bool force,
  * "FILE: problem" in err; s must be released with sf_release in every
  * case.  Returns 0 / on error a DL_E* code. */
 int sf_read(const char *path, struct specfile *s, struct dl_err *err);
+
+/* sf_read through a file-access property list (HDF5's core driver with a
+ * file image, for the fuzz target).  Same contract as sf_read. */
+int sf_read_fapl(const char *path, hid_t fapl, struct specfile *s,
+		 struct dl_err *err);
 
 /* True if path is an HDF5 file whose root says format=ditherlab-spectrum.
  * Cannot fail. */

@@ -43,6 +43,7 @@ struct synth {
 	int nterms;
 	struct rng noise;
 	double *row;       /* one row in m/s^2 */
+	struct rf_gap gap[SYNTH_MAX_GAPS];  /* the scenario's gaps in rows/seconds, inside the run */
 };
 
 void synth_scenario_defaults(struct synth_scenario *sc)
@@ -80,21 +81,50 @@ static void add_term(struct synth *s, int ch, double f, double amp, double ph)
 	tm->rot_im = sin(tm->omega);
 }
 
+/* A gap of the scenario in rows (or seconds) of the run, cut to the run:
+ * start and length may be any number of seconds, their product with the
+ * rate is not converted to an integer unless it fits. */
+static struct rf_gap clip_gap(const struct synth_gap *g, double rate, int64_t total)
+{
+	struct rf_gap r = { g->group, total, 0 };
+	double first = g->start_s * rate, end = first + g->length_s * rate;
+
+	if (!(first < (double)total))
+		return r;
+	r.first = (int64_t)llround(first);
+	r.count = end < (double)total ? (int64_t)llround(end) - r.first : total - r.first;
+	if (r.count < 0 || r.first >= total)
+		r.count = 0;
+	else if (r.count > total - r.first)
+		r.count = total - r.first;
+	return r;
+}
+
 struct synth *synth_create(const struct synth_scenario *sc,
 			   const struct chantab *t, struct dl_err *err)
 {
 	struct synth *s;
+	double fs = sc->sample_rate_Hz > 0 ? sc->sample_rate_Hz : t->sample_rate_Hz;
 
 	if (!(sc->duration_s > 0) || sc->duration_s > 30 * 86400.0) {
 		dl_fail(err, DL_EUSAGE, "synth: duration must be in (0, 30 days]");
 		return NULL;
 	}
+	if (!(fs > 0) || fs > RF_MAX_RATE_HZ) {
+		dl_fail(err, DL_EUSAGE, "synth: sample rate %g S/s is not in (0, %g] (the channel table's limit)",
+			fs, RF_MAX_RATE_HZ);
+		return NULL;
+	}
 	s = dl_calloc(1, sizeof(*s));
 	s->sc = *sc;
 	s->t = t;
-	s->fs = sc->sample_rate_Hz > 0 ? sc->sample_rate_Hz : t->sample_rate_Hz;
+	s->fs = fs;
 	s->rows = (int64_t)floor(sc->duration_s * s->fs + 0.5);
 	s->seconds = t->n_gyros ? (int64_t)floor(sc->duration_s * t->rlg_rate_Hz + 1e-9) : 0;
+	for (int i = 0; i < sc->n_gaps; i++) {
+		bool gyro = sc->gap[i].group >= RF_GROUP_GYRO_BASE;
+		s->gap[i] = clip_gap(&sc->gap[i], gyro ? t->rlg_rate_Hz : s->fs, gyro ? s->seconds : s->rows);
+	}
 	s->terms = dl_calloc(MAX_TERMS, sizeof(*s->terms));
 	for (int i = 0; i < sc->n_tones; i++) {
 		const struct synth_tone *tn = &sc->tone[i];
@@ -134,11 +164,8 @@ double synth_sample_rate(const struct synth *s) { return s->fs; }
 bool synth_in_gap(const struct synth *s, int32_t group, int64_t index)
 {
 	for (int i = 0; i < s->sc.n_gaps; i++) {
-		const struct synth_gap *g = &s->sc.gap[i];
-		double rate = group >= RF_GROUP_GYRO_BASE ? s->t->rlg_rate_Hz : s->fs;
-		int64_t first = (int64_t)llround(g->start_s * rate);
-		int64_t count = (int64_t)llround(g->length_s * rate);
-		if (g->group == group && index >= first && index < first + count)
+		const struct rf_gap *g = &s->gap[i];
+		if (g->group == group && index >= g->first && index - g->first < g->count)
 			return true;
 	}
 	return false;
@@ -520,20 +547,9 @@ int synth_scenario_load(struct synth_scenario *sc, const struct chantab *t,
 
 static int record_gaps(struct synth *s, struct rf_writer *w, struct dl_err *err)
 {
-	for (int i = 0; i < s->sc.n_gaps; i++) {
-		const struct synth_gap *g = &s->sc.gap[i];
-		bool gyro = g->group >= RF_GROUP_GYRO_BASE;
-		double rate = gyro ? s->t->rlg_rate_Hz : s->fs;
-		int64_t total = gyro ? s->seconds : s->rows;
-		struct rf_gap rec = { g->group, (int64_t)llround(g->start_s * rate),
-				      (int64_t)llround(g->length_s * rate) };
-		if (rec.first >= total)
-			continue;
-		if (rec.first + rec.count > total)
-			rec.count = total - rec.first;
-		if (rec.count > 0 && rf_record_gap(w, &rec, err) < 0)
+	for (int i = 0; i < s->sc.n_gaps; i++)
+		if (s->gap[i].count > 0 && rf_record_gap(w, &s->gap[i], err) < 0)
 			return err ? err->code : DL_EIO;
-	}
 	return 0;
 }
 

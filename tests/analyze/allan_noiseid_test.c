@@ -93,3 +93,18 @@ TEST(edf_closed_forms)
 	ASSERT_NEAR(edf_totdev(0, 10, 1001), 1.5 * 100.1, 1e-12);
 	ASSERT_NEAR(edf_totdev(-2, 10, 1001), 0.93 * 100.1 - 0.36, 1e-12);
 }
+
+TEST(alternating_extremes)
+{
+	/* +-1e300 in turn: the sums of the lag-1 estimate overflowed to inf
+	 * and lround(NAN) was undefined; the estimate is scale-free, so the
+	 * series reads as +-1 does, the bluest noise there is (alpha 2). */
+	static double y[N];
+
+	for (int i = 0; i < N; i++)
+		y[i] = i % 2 ? 1e300 : -1e300;
+	ASSERT_INT(alpha_of(y, 1, 1), 2);
+	for (int i = 0; i < N; i++)
+		y[i] = i % 2 ? 1 : -1;
+	ASSERT_INT(alpha_of(y, 1, 1), 2);
+}

@@ -121,7 +121,7 @@ TEST(write_read_round_trip)
 	ASSERT_INT(rf_gaps(r, &gaps, &err), 1);
 	ASSERT_INT(gaps[0].first, 1200);
 	const struct rf_event *evs;
-	ASSERT_INT(rf_events(r, &evs, &err), 1);
+	ASSERT_INT(rf_events(r, 10, &evs, &err), 1);
 	ASSERT_STR(evs[0].text, "isolator 3 re-torqued");
 	const struct rf_reject *rjs;
 	ASSERT_INT(rf_rejects(r, &rjs, &err), 1);

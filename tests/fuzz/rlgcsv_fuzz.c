@@ -1,0 +1,39 @@
+/*
+ * rlgcsv_fuzz.c - libFuzzer target for the RLG side file of an audio
+ * import (`acquire --from rec.wav --rlg rec-rlg.csv`, acquire/audio.c):
+ * the input is the CSV, read beside a small valid WAV made once, through
+ * the sample assembler into a run file (memory-backed scratch files).
+ */
+#include "fuzzutil.h"
+
+#include <sndfile.h>
+
+/* 3 channels at 256 S/s for 4 s, the table's rate and points. */
+static const char *wav(void)
+{
+	static char path[256];
+	SF_INFO fi = { .samplerate = 256, .channels = 3, .format = SF_FORMAT_WAV | SF_FORMAT_PCM_24 };
+	static int frames[256 * 4 * 3];
+	SNDFILE *sf;
+
+	if (path[0])
+		return path;
+	fuzz_path("in.wav", path, sizeof(path));
+	for (size_t i = 0; i < sizeof(frames) / sizeof(frames[0]); i++)
+		frames[i] = (int)(i * 7919 % 65536) << 8;
+	if (!(sf = sf_open(path, SFM_WRITE, &fi)) || sf_writef_int(sf, frames, 256 * 4) != 256 * 4)
+		abort();
+	sf_close(sf);
+	return path;
+}
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+	char csv[256];
+
+	if (!fuzz_file("rlg.csv", data, size, csv, sizeof(csv)))
+		return 0;
+	fuzz_import_audio(wav(), csv);
+	unlink(csv);
+	return 0;
+}
