@@ -88,10 +88,11 @@ $(BUILD)/tests/bench/%_bench: tests/bench/%_bench.c $(LIB) $(DEPS_OK)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -MMD -MP $(LDFLAGS) -o $@ $< $(LIB) $(LDLIBS)
 
-test: $(PROG) $(TEST_BIN)
+# test and demo make the ./ditherlab link too: the README's examples use it
+test: ditherlab $(TEST_BIN)
 	@BUILD=$(BUILD) PYTHON=$(PYTHON) DITHERLAB=$(CURDIR)/$(PROG) tests/run
 
-demo: $(PROG)
+demo: ditherlab
 	@BUILD=$(BUILD) DITHERLAB=$(CURDIR)/$(PROG) scripts/demo
 
 bench: $(PROG) $(TEST_BIN) $(BENCH_BIN)

@@ -22,6 +22,7 @@
 
 #define AUDIO_BLOCK 4096
 #define FULL_COUNTS 8388608.0    /* 2^23: full scale of the 24-bit ADC */
+#define FLAC_MAX_CHANNELS 8      /* the FLAC format's limit */
 
 static bool ends_with(const char *s, const char *ext)
 {
@@ -48,10 +49,11 @@ static int rlg_from_csv(struct imp *im, struct assembler *a, const char *path,
 	const struct chantab *t = im->o->t;
 	FILE *f = fopen(path, "r");
 	char line[4096];
-	int64_t ln = 0;
+	int64_t ln = 0, rows = 0;
 	int rc = 0;
 	if (!f)
 		return dl_fail(err, DL_EIO, "cannot open '%s': %s", path, strerror(errno));
+	im->file = path;
 	while (!rc && fgets(line, sizeof(line), f)) {
 		ln++;
 		line[strcspn(line, "\r\n")] = 0;
@@ -74,6 +76,7 @@ static int rlg_from_csv(struct imp *im, struct assembler *a, const char *path,
 			break;
 		}
 		r.first = sec;
+		rows++;
 		p = end + 1;
 		for (int g = 0; g < t->n_gyros && !rc; g++) {
 			if (*p == ',' || !*p) {          /* missing */
@@ -96,6 +99,10 @@ static int rlg_from_csv(struct imp *im, struct assembler *a, const char *path,
 		}
 	}
 	fclose(f);
+	if (!rc && !rows)
+		rc = dl_fail(err, DL_EINVAL, "%s: no RLG data: %lld line(s), no 'SECOND,COUNTS,...' row", path,
+			     (long long)ln);
+	im->file = NULL;
 	return rc;
 }
 
@@ -106,6 +113,7 @@ static int rlg_from_candump(struct imp *im, struct assembler *a,
 	struct cd_reader *r = cd_open(path, err);
 	struct dec_result *res = dl_malloc(sizeof(*res));
 	int rc = r ? 0 : err->code;
+	im->file = path;
 	while (!rc) {
 		struct cd_frame f;
 		int k = imp_read_frame(im, r, &f, err);
@@ -128,6 +136,7 @@ static int rlg_from_candump(struct imp *im, struct assembler *a,
 	}
 	free(res);
 	cd_close(r);
+	im->file = NULL;
 	return rc;
 }
 
@@ -135,13 +144,30 @@ static int rlg_from_candump(struct imp *im, struct assembler *a,
 
 /* Sample frames a header announces but the file lacks.  libsndfile
  * silently shortens such files; its log says "data : N (should be M)". */
-static int64_t truncated_frames(SNDFILE *sf, const SF_INFO *fi)
+/* Bytes per sample of an uncompressed container's subtype, 0 for the
+ * others (FLAC, Ogg, ... say PCM_24 of what they decode to). */
+static int sample_bytes(int format)
 {
+	static const int plain[] = { SF_FORMAT_WAV, SF_FORMAT_WAVEX, SF_FORMAT_RF64,
+				     SF_FORMAT_W64, SF_FORMAT_AIFF, SF_FORMAT_CAF };
+	bool uncompressed = false;
+	for (size_t i = 0; i < sizeof(plain) / sizeof(plain[0]); i++)
+		uncompressed |= (format & SF_FORMAT_TYPEMASK) == plain[i];
+	if (!uncompressed)
+		return 0;
 	static const struct { int sub, bytes; } width[] = {
 		{ SF_FORMAT_PCM_S8, 1 }, { SF_FORMAT_PCM_U8, 1 }, { SF_FORMAT_PCM_16, 2 },
 		{ SF_FORMAT_PCM_24, 3 }, { SF_FORMAT_PCM_32, 4 }, { SF_FORMAT_FLOAT, 4 },
 		{ SF_FORMAT_DOUBLE, 8 },
 	};
+	for (size_t i = 0; i < sizeof(width) / sizeof(width[0]); i++)
+		if ((format & SF_FORMAT_SUBMASK) == width[i].sub)
+			return width[i].bytes;
+	return 0;
+}
+
+static int64_t truncated_frames(SNDFILE *sf, const SF_INFO *fi)
+{
 	char log[8192] = "";
 	sf_command(sf, SFC_GET_LOG_INFO, log, sizeof(log));
 	for (char *p = log; (p = strstr(p, "\ndata")); p++) {
@@ -149,16 +175,110 @@ static int64_t truncated_frames(SNDFILE *sf, const SF_INFO *fi)
 		char *q = strchr(p, ':');
 		if (!q || sscanf(q, ": %lld (should be %lld)", &n, &m) != 2 || n <= m)
 			continue;
-		int bytes = 0;
-		for (size_t i = 0; i < sizeof(width) / sizeof(width[0]); i++)
-			if ((fi->format & SF_FORMAT_SUBMASK) == width[i].sub)
-				bytes = width[i].bytes;
+		int bytes = sample_bytes(fi->format);
 		if (!bytes)
 			return 1;
 		int64_t announced = n / ((int64_t)bytes * fi->channels);
 		return announced > fi->frames ? announced - fi->frames : 1;
 	}
 	return 0;
+}
+
+/* What the sample loop finds besides plain samples: NaN (no value: a gap
+ * of the channel's point, since gap records are per point) and values
+ * beyond the 24-bit range (clipped and counted). */
+struct audio_scan {
+	int64_t gap_start[CHT_MAX_POINTS + 1];   /* open gap per point, or -1 */
+	int64_t first_clip_frame;
+	int first_clip_channel;
+	double first_clip_value;
+};
+
+#define MAX_COUNT 8388607.0
+
+/* One file sample (normalised to +-1.0) as counts; *nan / *clip report
+ * a missing or out-of-range value.  Exactly full scale (+1.0, one LSB
+ * above the 24-bit maximum) saturates without being counted. */
+static int32_t to_count(double x, double scale, bool *nan, bool *clip)
+{
+	double v = nearbyint(x * scale);
+	*nan = isnan(v);
+	*clip = !*nan && (v > MAX_COUNT + 1 || v < -MAX_COUNT - 1);
+	if (*nan)
+		return RF_MISSING;
+	return (int32_t)(v > MAX_COUNT ? MAX_COUNT : v < -MAX_COUNT - 1 ? -MAX_COUNT - 1 : v);
+}
+
+/* Opens or closes the gap of point p at row r. */
+static int track_gap(struct imp *im, struct audio_scan *sc, int p, bool missing,
+		     int64_t r, struct dl_err *err)
+{
+	int64_t *g0 = &sc->gap_start[p];
+	if (missing && *g0 < 0)
+		*g0 = r;
+	if (missing || *g0 < 0)
+		return 0;
+	struct rf_gap gap = { p, *g0, r - *g0 };
+	im->st->gaps++;
+	im->st->missing += gap.count;
+	*g0 = -1;
+	return rf_record_gap(im->w, &gap, err);
+}
+
+/* Converts n file frames into table rows, the NaN rows of a point made
+ * missing as a whole and recorded as gaps from row `row0` on. */
+static int convert_block(struct imp *im, struct audio_scan *sc, const double *buf,
+			 int nfc, sf_count_t n, const double *scale, int64_t row0,
+			 int32_t *rows, struct dl_err *err)
+{
+	const struct chantab *t = im->o->t;
+	int nch = t->n_channels, rc = 0;
+	for (sf_count_t i = 0; i < n && !rc; i++) {
+		bool gap[CHT_MAX_POINTS + 1] = { false };
+		int32_t *row = rows + i * nch;
+		for (int c = 0; c < nch; c++) {
+			const struct cht_channel *ch = &t->ch[c];
+			double x = buf[i * nfc + ch->audio_channel - 1];
+			bool nan, clip;
+			row[c] = to_count(x, scale[c], &nan, &clip);
+			gap[ch->point] |= nan;
+			im->st->nan_samples += nan;
+			if (clip && !im->st->clipped++) {
+				sc->first_clip_frame = row0 + i + 1;
+				sc->first_clip_channel = ch->audio_channel;
+				sc->first_clip_value = x;
+			}
+		}
+		for (int c = 0; c < nch; c++)
+			if (gap[t->ch[c].point])
+				row[c] = RF_MISSING;
+		for (int p = 1; p <= t->n_points && !rc; p++)
+			rc = track_gap(im, sc, p, gap[p], row0 + i, err);
+	}
+	return rc;
+}
+
+/* Clipping goes into /quality/rejects (one record with the count) as
+ * well as a warning, so the run says what was done to its samples. */
+static int record_clipping(struct imp *im, const struct audio_scan *sc,
+			   double full_scale, struct dl_err *err)
+{
+	struct import_stats *st = im->st;
+	if (!st->clipped)
+		return 0;
+	char fs[48] = "";
+	if (full_scale > 0)
+		snprintf(fs, sizeof(fs), " at --full-scale %g V", full_scale);
+	snprintf(st->clip_text, sizeof(st->clip_text),
+		 "%lld samples beyond the 24-bit range clipped%s (first: frame %lld, file channel %d, value %g)",
+		 (long long)st->clipped, fs, (long long)sc->first_clip_frame,
+		 sc->first_clip_channel, sc->first_clip_value);
+	if (im->o->strict)
+		return dl_fail(err, DL_EINVAL, "%s: %s (--strict)", im->o->source, st->clip_text);
+	struct rf_reject r = { .record = sc->first_clip_frame };
+	dl_strlcpy(r.cause, "clipped", sizeof(r.cause));
+	dl_strlcpy(r.text, st->clip_text, sizeof(r.text));
+	return rf_record_reject(im->w, &r, err);
 }
 
 static int read_samples(struct imp *im, SNDFILE *sf, const SF_INFO *fi,
@@ -169,8 +289,11 @@ static int read_samples(struct imp *im, SNDFILE *sf, const SF_INFO *fi,
 	double *buf = dl_malloc((size_t)AUDIO_BLOCK * (size_t)nfc * sizeof(double));
 	int32_t *rows = dl_malloc((size_t)AUDIO_BLOCK * (size_t)t->n_channels * sizeof(int32_t));
 	double scale[CHT_MAX_CHANNELS];
+	struct audio_scan sc = { .first_clip_frame = 0 };
 	struct progress pr;
 	int rc = 0;
+	for (int p = 0; p <= CHT_MAX_POINTS; p++)
+		sc.gap_start[p] = -1;
 	for (int c = 0; c < t->n_channels; c++)
 		scale[c] = (full_scale > 0 ? full_scale / t->ch[c].full_scale_V : 1.0) * FULL_COUNTS;
 	progress_start(&pr, "import", (uint64_t)fi->frames, im->o->quiet);
@@ -179,30 +302,51 @@ static int read_samples(struct imp *im, SNDFILE *sf, const SF_INFO *fi,
 		sf_count_t n = sf_readf_double(sf, buf, AUDIO_BLOCK);
 		if (n <= 0)
 			break;
-		for (sf_count_t i = 0; i < n; i++)
-			for (int c = 0; c < t->n_channels; c++) {
-				double v = nearbyint(buf[i * nfc + t->ch[c].audio_channel - 1] * scale[c]);
-				if (v > INT32_MAX)
-					v = INT32_MAX;
-				if (v < -INT32_MAX)
-					v = -INT32_MAX;
-				rows[i * t->n_channels + c] = (int32_t)v;
-			}
-		if ((rc = rf_append_accel(im->w, rows, (size_t)n, err)))
+		if ((rc = convert_block(im, &sc, buf, nfc, n, scale, done, rows, err)) ||
+		    (rc = rf_append_accel(im->w, rows, (size_t)n, err)))
 			break;
 		done += n;
 		progress_update(&pr, (uint64_t)done);
 	}
 	progress_finish(&pr);
+	for (int p = 1; p <= t->n_points && !rc; p++)
+		rc = track_gap(im, &sc, p, false, done, err);
 	if (!rc && sf_error(sf))
 		rc = dl_fail(err, DL_EINVAL, "%s: %s after %lld sample frames", im->o->source,
 			     sf_strerror(sf), (long long)done);
+	if (!rc && !done)
+		rc = dl_fail(err, DL_EINVAL, "%s: the file holds no sample frames", im->o->source);
+	if (!rc)
+		rc = record_clipping(im, &sc, full_scale, err);
 	if (!rc)
 		im->st->truncated = done < fi->frames ? fi->frames - done
 						      : truncated_frames(sf, fi);
 	free(buf);
 	free(rows);
 	return rc;
+}
+
+/* Sizes taken from the header, bounded before anything is allocated
+ * from them: a rate within the schema's (the channel table's) limit, a
+ * frame count the file can hold, at least one frame. */
+static int check_header(const struct import_opts *o, const SF_INFO *fi,
+			struct dl_err *err)
+{
+	struct stat sb;
+	if (fi->samplerate <= 0 || fi->samplerate > CHT_MAX_RATE_HZ)
+		return dl_fail(err, DL_EINVAL, "%s: the header's sample rate %d S/s is out of range (0, %g]",
+			       o->source, fi->samplerate, CHT_MAX_RATE_HZ);
+	if (fi->frames <= 0)
+		return dl_fail(err, DL_EINVAL, "%s: the file holds no sample frames", o->source);
+	int bytes = sample_bytes(fi->format);
+	if (bytes && !stat(o->source, &sb) &&
+	    fi->frames > sb.st_size / bytes / fi->channels)
+		return dl_fail(err, DL_EINVAL, "%s: the header claims %lld sample frames of %d channels, more than its %lld bytes hold",
+			       o->source, (long long)fi->frames, fi->channels, (long long)sb.st_size);
+	if ((double)fi->frames / fi->samplerate > (double)DL_TIME_MAX_S)
+		return dl_fail(err, DL_EINVAL, "%s: the header claims %lld sample frames at %d S/s, a run of more than %lld s",
+			       o->source, (long long)fi->frames, fi->samplerate, DL_TIME_MAX_S);
+	return 0;
 }
 
 int import_audio(const struct import_opts *o, struct import_stats *st,
@@ -231,10 +375,9 @@ int import_audio(const struct import_opts *o, struct import_stats *st,
 			     o->source, fi.channels, need, need);
 		goto out;
 	}
-	if (fi.samplerate <= 0) {
-		rc = dl_fail(err, DL_EINVAL, "%s: sample rate %d", o->source, fi.samplerate);
+	if ((rc = check_header(o, &fi, err)))
 		goto out;
-	}
+	double table_rate = t->sample_rate_Hz;
 	t->sample_rate_Hz = fi.samplerate;
 	sf_command(sf, SFC_SET_NORM_DOUBLE, NULL, SF_TRUE);
 	if (o->rlg_file && !ends_with(o->rlg_file, ".csv") &&
@@ -249,6 +392,15 @@ int import_audio(const struct import_opts *o, struct import_stats *st,
 	if ((rc = imp_begin(&im, &oo, "audio", start, st, err)))
 		goto out;
 	st->extra_channels = fi.channels - need;
+	if (table_rate != fi.samplerate) {
+		st->table_rate_Hz = table_rate;
+		st->file_rate_Hz = fi.samplerate;
+		if (o->strict) {
+			rc = dl_fail(err, DL_EINVAL, "%s: the file's sample rate %d S/s is not the channel table's %g S/s (%s) (--strict)",
+				     o->source, fi.samplerate, table_rate, o->t->path);
+			goto out;
+		}
+	}
 	if ((rc = read_samples(&im, sf, &fi, o->audio_full_scale_V, err)))
 		goto out;
 	if (o->strict && (st->extra_channels || st->truncated || (!o->rlg_file && t->n_gyros))) {
@@ -293,8 +445,22 @@ static int audio_format(const char *path, int channels)
 		return SF_FORMAT_W64 | SF_FORMAT_PCM_24;
 	if (ends_with(path, ".flac"))
 		return SF_FORMAT_FLAC | SF_FORMAT_PCM_24;
+	if (ends_with(path, ".caf"))
+		return SF_FORMAT_CAF | SF_FORMAT_PCM_24;
 	if (ends_with(path, ".wav"))
 		return (channels > 2 ? SF_FORMAT_WAVEX : SF_FORMAT_WAV) | SF_FORMAT_PCM_24;
+	return 0;
+}
+
+int audio_check_writable(const char *path, const struct chantab *t,
+			 struct dl_err *err)
+{
+	int nfc = channels_needed(t), format = audio_format(path, nfc);
+	if (!format)
+		return dl_fail(err, DL_EUSAGE, "%s: unknown audio extension (.wav .rf64 .w64 .caf .flac)", path);
+	if ((format & SF_FORMAT_TYPEMASK) == SF_FORMAT_FLAC && nfc > FLAC_MAX_CHANNELS)
+		return dl_fail(err, DL_EINVAL, "%s: FLAC holds at most %d channels, the channel table needs %d (audio_channel up to %d); use .wav, .w64 or .caf",
+			       path, FLAC_MAX_CHANNELS, nfc, nfc);
 	return 0;
 }
 
@@ -311,9 +477,9 @@ int audio_write_synth(struct synth *s, const struct chantab *t,
 	fi.channels = nfc;
 	fi.samplerate = (int)llround(synth_sample_rate(s));
 	fi.format = audio_format(path, nfc);
-	if (!fi.format) {
+	if ((rc = audio_check_writable(path, t, err))) {
 		outfile_abort(&of);
-		return dl_fail(err, DL_EUSAGE, "%s: unknown audio extension (.wav .rf64 .w64 .flac)", path);
+		return rc;
 	}
 	SNDFILE *sf = sf_open(of.tmp_path, SFM_WRITE, &fi);
 	if (!sf) {

@@ -47,7 +47,7 @@ int imp_begin(struct imp *im, const struct import_opts *o,
 	memset(st, 0, sizeof(*st));
 	im->o = o;
 	im->st = st;
-	if (!info.start_unix_ns)
+	if (!info.start_given)
 		info.start_unix_ns = start_ns;
 	/* candump logs are hashed while they are read (import_candump);
 	 * other sources here, if not too large to read twice */
@@ -87,12 +87,14 @@ int imp_reject(struct imp *im, enum rf_frame_cause cause, uint64_t n,
 	st->frames[cause] += n;
 	if (!counted && im->w)
 		rf_count_frames(im->w, cause, n);
+	const char *file = im->file ? im->file : im->o->source;
 	if (cause == RF_FRAMES_MALFORMED && !st->first_bad_line) {
 		st->first_bad_line = line;
+		st->first_bad_file = file;
 		snprintf(st->first_bad, sizeof(st->first_bad), "%s", why);
 	}
 	if (im->o->strict)
-		return dl_fail(err, DL_EINVAL, "%s:%lld: %s%s%s (--strict)", im->o->source,
+		return dl_fail(err, DL_EINVAL, "%s:%lld: %s%s%s (--strict)", file,
 			       (long long)line, cause_words[cause], why[0] ? ": " : "", why);
 	bool keep = cause == RF_FRAMES_MALFORMED ? im->n_examples[cause] < 16
 						 : im->n_examples[cause] < 1;
@@ -112,8 +114,11 @@ int imp_end(struct imp *im, struct assembler *a, struct dl_err *err)
 	if (rc)
 		return rc;
 	if (a) {
-		asm_gap_totals(a, &st->gaps, &st->missing, &st->gyro_gaps,
+		int64_t gaps, missing;   /* added to gaps the caller found */
+		asm_gap_totals(a, &gaps, &missing, &st->gyro_gaps,
 			       &st->missing_seconds);
+		st->gaps += gaps;
+		st->missing += missing;
 		st->status_bits = asm_status_seen(a);
 	}
 	if (im->w) {

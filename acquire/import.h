@@ -54,6 +54,12 @@ struct import_stats {
 	bool no_rlg;                 /* the source had no RLG data */
 	int extra_channels;          /* audio channels not in the table */
 	int64_t truncated;           /* audio sample frames the header promised but the file lacks */
+	int64_t nan_samples;         /* audio: NaN samples (their point's rows are gaps) */
+	int64_t clipped;             /* audio: samples beyond the 24-bit range, clipped */
+	char clip_text[RF_STR_TEXT]; /* ... what /quality/rejects says about them */
+	double table_rate_Hz;        /* audio: the channel table's rate and the */
+	double file_rate_Hz;         /* file's, set when they differ */
+	const char *first_bad_file;  /* the file of first_bad_line (a side file) */
 	int64_t first_bad_line;      /* first malformed line, or 0 */
 	char first_bad[256];         /* its message */
 };

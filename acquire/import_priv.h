@@ -13,6 +13,8 @@ struct imp {
 	struct import_stats *st;
 	struct rf_writer *w;
 	int n_examples[RF_FRAMES_NCAUSES];
+	const char *file;      /* the file records come from now, if not
+				* o->source (an RLG side file) */
 };
 
 /* Creates the run file (start time start_ns unless the options give one).

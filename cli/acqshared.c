@@ -30,15 +30,26 @@ void acq_print_summary(const struct import_opts *o, const struct import_stats *s
 		"CAN error frames", o->live ? "frames dropped by the kernel (socket queue overrun)"
 				     : "frames dropped before the log (DROPCOUNT)",
 	};
+	/* an audio file's frames are the RLG side file's */
+	const char *frames_file = o->rlg_file && import_is_audio(o->source) ? o->rlg_file : o->source;
 	for (int c = 1; c < RF_FRAMES_NCAUSES; c++)
 		if (st->frames[c])
-			warn("%s: %llu %s", o->source, (unsigned long long)st->frames[c], what[c]);
+			warn("%s: %llu %s", frames_file, (unsigned long long)st->frames[c], what[c]);
 	if (st->first_bad_line)
-		warn("%s:%lld: first malformed: %s", o->source, (long long)st->first_bad_line,
-		     st->first_bad);
+		warn("%s:%lld: first malformed: %s", st->first_bad_file ? st->first_bad_file : o->source,
+		     (long long)st->first_bad_line, st->first_bad);
+	if (st->file_rate_Hz)
+		warn("%s: the file's sample rate %g S/s is not the channel table's %g S/s (%s); the run has the file's rate",
+		     o->source, st->file_rate_Hz, st->table_rate_Hz, o->t->path);
+	if (st->nan_samples)
+		warn("%s: %lld NaN samples (no value): their points' rows are gaps", o->source,
+		     (long long)st->nan_samples);
+	if (st->clipped)
+		warn("%s: %s (recorded in /quality/rejects)", o->source, st->clip_text);
 	if (st->gaps)
-		warn("%s: %lld gap(s), %lld samples missing (recorded in the run file)", o->source,
-		     (long long)st->gaps, (long long)st->missing);
+		warn("%s: %lld gap(s), %lld samples missing (%s)", o->source,
+		     (long long)st->gaps, (long long)st->missing,
+		     o->dry_run ? "dry run: no run file written" : "recorded in the run file");
 	if (st->gyro_gaps)
 		warn("%s: %lld RLG gap(s), %lld seconds missing", o->source,
 		     (long long)st->gyro_gaps, (long long)st->missing_seconds);

@@ -59,7 +59,8 @@ const char cmd_synth_usage[] =
 	"                         formats/ditherlab.dbc)\n"
 	"    --iface NAME         interface name in the log (default can0)\n"
 	"    --audio FILE         also write the accelerometer data as a 24-bit\n"
-	"                         audio file (.wav .rf64 .w64 .flac); one count = one\n"
+	"                         audio file (.wav .rf64 .w64 .caf, or .flac up to 8\n"
+	"                         channels); one count = one\n"
 	"                         LSB, file channel = the table's audio_channel\n"
 	"    --audio-rlg FILE     the gyro data as CSV (second,g1,g2,...), the side\n"
 	"                         file of an audio recording\n"
@@ -324,7 +325,7 @@ static void write_candump(const struct synth_cli *o, const struct chantab *t,
 	if (!db)
 		die_err(&err);
 	struct synth *s = new_synth(sc, t);
-	int64_t start = o->info.start_unix_ns ? o->info.start_unix_ns : sc->start_unix_ns;
+	int64_t start = o->info.start_given ? o->info.start_unix_ns : sc->start_unix_ns;
 	if (enc_write_candump(s, t, db, o->candump, o->iface ? o->iface : "can0", start,
 			      o->force, &st, &err) < 0)
 		die_err(&err);
@@ -381,6 +382,8 @@ int cmd_synth(int argc, char **argv)
 	if (cht_load(t, o->channels, &err) < 0)
 		die_err(&err);
 	build_scenario(o, t, sc);
+	if (o->audio && audio_check_writable(o->audio, t, &err) < 0)
+		die_err(&err);   /* before any output is written */
 	s = synth_create(sc, t, &err);
 	if (!s)
 		die_err(&err);

@@ -29,14 +29,18 @@ static int64_t parse_time(const char *cmd, const char *arg)
 	char *end;
 	double s;
 
+	int64_t ns;
+
 	memset(&tm, 0, sizeof(tm));
 	end = strptime(arg, "%Y-%m-%dT%H:%M:%S", &tm);
 	if (end && (*end == 'Z' || *end == '\0') && (!*end || !end[1]))
-		return (int64_t)timegm(&tm) * 1000000000LL;
-	s = strtod(arg, &end);
-	if (end != arg && !*end && s >= 0)
-		return (int64_t)llround(s * 1e9);
-	usage_error(cmd, "--start-time: '%s' is neither YYYY-MM-DDTHH:MM:SSZ nor Unix seconds", arg);
+		s = (double)timegm(&tm);
+	else if ((s = strtod(arg, &end)), end == arg || *end)
+		usage_error(cmd, "--start-time: '%s' is neither YYYY-MM-DDTHH:MM:SSZ nor Unix seconds", arg);
+	if (!dl_time_from_s(s, &ns))
+		usage_error(cmd, "--start-time: '%s' is outside 1970-01-01 .. 2200-01-01 (0 .. %lld s)",
+			    arg, DL_TIME_MAX_S);
+	return ns;
 }
 
 bool cli_run_info_option(const char *cmd, int opt, const char *arg,
@@ -66,6 +70,7 @@ bool cli_run_info_option(const char *cmd, int opt, const char *arg,
 		return true;
 	case OPT_RI_START_TIME:
 		ri->start_unix_ns = parse_time(cmd, arg);
+		ri->start_given = true;
 		return true;
 	}
 	return false;

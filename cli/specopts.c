@@ -4,6 +4,7 @@
 #include "specopts.h"
 #include "cli.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -22,7 +23,10 @@ bool specopts_handle(struct specopts *s, const char *cmd, int c,
 
 	switch (c) {
 	case SO_RESOLUTION: cfg->resolution_Hz = cli_double(cmd, "--resolution", arg); break;
-	case SO_FMAX: cfg->fmax_Hz = cli_double(cmd, "--fmax", arg); break;
+	case SO_FMAX:
+		cfg->fmax_Hz = cli_double(cmd, "--fmax", arg);
+		s->fmax_given = true;
+		break;
 	case SO_OVERLAP: cfg->overlap = cli_double(cmd, "--overlap", arg); break;
 	case SO_EXP_AVERAGES: cfg->exp_averages = (int)cli_int(cmd, "--exp-averages", arg); break;
 	case SO_FROM: s->run.from_s = cli_double(cmd, "--from", arg); break;
@@ -87,6 +91,20 @@ static void parse_channels(const char *cmd, const char *list,
 	}
 }
 
+/* Options a run cannot honour are said, not cut silently: --to past its
+ * end, --fmax above its Nyquist frequency (0 = "up to Nyquist"). */
+static void warn_beyond_run(const struct specopts *s, const char *path,
+			    const struct rf_meta *m)
+{
+	double fs = m->sample_rate_Hz;
+	if (s->run.to_s > 0 && llround(s->run.to_s * fs) > m->n_rows)
+		warn("%s: --to %g s is past the end of the run (%.3f s); the spectra end there",
+		     path, s->run.to_s, (double)m->n_rows / fs);
+	if (s->fmax_given && s->run.cfg.fmax_Hz > fs / 2)
+		warn("%s: --fmax %g Hz is above the Nyquist frequency %g Hz (%g S/s); the spectra end there",
+		     path, s->run.cfg.fmax_Hz, fs / 2, fs);
+}
+
 void specopts_load(struct specopts *s, const char *cmd, const char *path,
 		   struct specfile *out)
 {
@@ -102,6 +120,7 @@ void specopts_load(struct specopts *s, const char *cmd, const char *path,
 	}
 	if (!(r = rf_open(path, 0, &err)))
 		die("%s", err.msg);
+	warn_beyond_run(s, path, rf_meta(r));
 	if (s->channels)
 		parse_channels(cmd, s->channels, rf_chantab(r), &o);
 	o.cfg.wisdom_path = wis && *wis ? wis : NULL;

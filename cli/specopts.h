@@ -54,6 +54,7 @@ struct specopts {
 	const char *channels;     /* --channels text, applied per input */
 	bool quiet;
 	bool no_wisdom;
+	bool fmax_given;          /* --fmax given (checked against the run) */
 };
 
 void specopts_init(struct specopts *s);

@@ -3,6 +3,7 @@
  */
 #include "dl.h"
 
+#include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -83,6 +84,14 @@ bool dl_strlcpy(char *dst, const char *src, size_t n)
 		return false;
 	}
 	memcpy(dst, src, len + 1);
+	return true;
+}
+
+bool dl_time_from_s(double s, int64_t *ns)
+{
+	if (!(s >= 0 && s <= (double)DL_TIME_MAX_S))   /* NaN fails too */
+		return false;
+	*ns = (int64_t)llround(s * 1e9);
 	return true;
 }
 

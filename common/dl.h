@@ -70,6 +70,16 @@ int64_t dl_realtime_ns(void);
  * Unix nanoseconds. */
 void dl_utc_now(char iso[32], int64_t *unix_ns);
 
+/* The span of times ditherlab accepts on input (log time stamps, start
+ * times, scenario epochs): 1970-01-01 up to 2200-01-01 UTC.  Anything
+ * later would be a typo, and a time plus a run's length then stays far
+ * from the int64 nanosecond limit (2262). */
+#define DL_TIME_MAX_S 7258118400LL   /* 2200-01-01T00:00:00Z */
+
+/* Seconds since 1970 to ns if s is finite and in [0, DL_TIME_MAX_S];
+ * false (and *ns untouched) otherwise. */
+bool dl_time_from_s(double s, int64_t *ns);
+
 /* ISO 8601 text for a Unix-ns time. */
 void dl_utc_format(int64_t unix_ns, char iso[40]);
 

@@ -67,17 +67,26 @@ static int parse_timestamp(const char **pp, const char *e, struct cd_frame *f,
 	if (p >= e || *p != '(')
 		return dl_fail(err, DL_EINVAL, "line does not start with '(' (timestamp)");
 	p++;
-	while (p < e && *p >= '0' && *p <= '9' && nd < 18) {
-		sec = sec * 10 + (*p++ - '0');
+	/* digits are counted past what is kept, so that an overlong number
+	 * is reported rather than overflowing (18 digits fit in int64) */
+	while (p < e && *p >= '0' && *p <= '9') {
+		if (nd < 18)
+			sec = sec * 10 + (*p - '0');
+		p++;
 		nd++;
 	}
 	if (!nd || p >= e || *p != '.')
 		return dl_fail(err, DL_EINVAL, "bad timestamp: expected (SECONDS.FRACTION)");
+	if (nd > 18 || sec > DL_TIME_MAX_S)
+		return dl_fail(err, DL_EINVAL, "timestamp %.*s s is after 2200-01-01 (%lld s)",
+			       nd > 24 ? 24 : nd, p - nd, DL_TIME_MAX_S);
 	p++;
 	int32_t frac = 0;
 	nd = 0;
-	while (p < e && *p >= '0' && *p <= '9' && nd < 10) {
-		frac = frac * 10 + (*p++ - '0');
+	while (p < e && *p >= '0' && *p <= '9') {
+		if (nd < 9)
+			frac = frac * 10 + (*p - '0');
+		p++;
 		nd++;
 	}
 	if (nd != 6 && nd != 9)

@@ -27,6 +27,7 @@ struct parse_state {
 	bool sens_set[CHT_MAX_CHANNELS];
 	bool fs_set[CHT_MAX_CHANNELS];
 	bool gyro_axis_set[CHT_MAX_GYROS];
+	int audio_line[CHT_MAX_CHANNELS];   /* line of x_audio_channel, 0 = default */
 	bool rate_set;
 	int line;
 };
@@ -67,8 +68,8 @@ static int daq_key(struct parse_state *ps, const char *key, const char *val)
 	if (!inifile_double(val, &d))
 		return BAD(ps, "[daq] %s: '%s' is not a number", key, val);
 	if (!strcmp(key, "sample_rate_Hz")) {
-		if (d <= 0 || d > 1e6)
-			return BAD(ps, "[daq] sample_rate_Hz: %s is out of range (0, 1e6]", val);
+		if (d <= 0 || d > CHT_MAX_RATE_HZ)
+			return BAD(ps, "[daq] sample_rate_Hz: %s is out of range (0, %g]", val, CHT_MAX_RATE_HZ);
 		ps->t->sample_rate_Hz = d;
 		ps->rate_set = true;
 	} else if (!strcmp(key, "rlg_rate_Hz")) {
@@ -118,6 +119,7 @@ static int axis_key(struct parse_state *ps, struct cht_channel *c,
 		if (!inifile_long(val, &n) || n < 1 || n > 4096)
 			return BAD(ps, "%s: '%s' must be a channel number 1..4096", key, val);
 		c->audio_channel = (int)n;
+		ps->audio_line[c->index] = ps->line;
 	} else if (!strcmp(k, "offset_m_per_s2")) {
 		if (!inifile_double(val, &d))
 			return BAD(ps, "%s: '%s' is not a number", key, val);
@@ -264,6 +266,42 @@ static int check_gyros(struct parse_state *ps)
 	return 0;
 }
 
+/* Each recorded source (DBC signal, audio file channel) feeds one
+ * channel or gyro: two readers of one source would silently get the same
+ * data.  Reported at the second user's key (or section) line. */
+static int check_unique_sources(struct parse_state *ps)
+{
+	const struct chantab *t = ps->t;
+	for (int i = 0; i < t->n_channels; i++) {
+		const struct cht_channel *c = &t->ch[i];
+		for (int j = 0; j < i; j++) {
+			if (!strcmp(t->ch[j].signal, c->signal))
+				return inifile_bad(ps->err, ps->name, ps->point_line[c->point],
+						   "channel %s uses signal %s, already used by channel %s",
+						   c->name, c->signal, t->ch[j].name);
+			if (t->ch[j].audio_channel == c->audio_channel)
+				return inifile_bad(ps->err, ps->name,
+						   ps->audio_line[i] ? ps->audio_line[i] : ps->point_line[c->point],
+						   "channel %s uses audio_channel %d, already used by channel %s",
+						   c->name, c->audio_channel, t->ch[j].name);
+		}
+	}
+	for (int g = 0; g < t->n_gyros; g++) {
+		const struct cht_gyro *gy = &t->gyro[g];
+		for (int j = 0; j < g; j++)
+			if (!strcmp(t->gyro[j].signal, gy->signal))
+				return inifile_bad(ps->err, ps->name, ps->gyro_line[g + 1],
+						   "gyros %s and %s both use signal %s",
+						   t->gyro[j].name, gy->name, gy->signal);
+		for (int i = 0; i < t->n_channels; i++)
+			if (!strcmp(t->ch[i].signal, gy->signal))
+				return inifile_bad(ps->err, ps->name, ps->gyro_line[g + 1],
+						   "gyro %s uses signal %s, already used by channel %s",
+						   gy->name, gy->signal, t->ch[i].name);
+	}
+	return 0;
+}
+
 /* Cross-section checks once everything is read. */
 static int check_table(struct parse_state *ps)
 {
@@ -284,14 +322,9 @@ static int check_table(struct parse_state *ps)
 	t->n_gyros = ps->max_gyro;
 	for (int i = 0; i < t->n_channels; i++) {
 		struct cht_channel *c = &t->ch[i];
-		for (int j = 0; j < i; j++)
-			if (!strcmp(t->ch[j].signal, c->signal))
-				return inifile_bad(ps->err, ps->name, ps->point_line[c->point],
-						   "channel %s uses signal %s, already used by channel %s",
-						   c->name, c->signal, t->ch[j].name);
 		c->conversion = cht_conversion(c->full_scale_V, c->sensitivity_mV_per_g, c->sign);
 	}
-	return 0;
+	return check_unique_sources(ps);
 }
 
 int cht_parse(struct chantab *t, const char *text, size_t len,

@@ -13,6 +13,7 @@
 #include <stdint.h>
 #include "../common/dl.h"
 
+#define CHT_MAX_RATE_HZ 1e6     /* highest sample rate a table (and a run) may have */
 #define CHT_MAX_POINTS 64
 #define CHT_MAX_CHANNELS (3 * CHT_MAX_POINTS)
 #define CHT_MAX_GYROS 16

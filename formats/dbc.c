@@ -84,6 +84,9 @@ static int lex_fail(struct lexer *lx, int line, const char *fmt, ...)
 	va_start(ap, fmt);
 	vsnprintf(buf, sizeof(buf), fmt, ap);
 	va_end(ap);
+	for (char *c = buf; *c; c++)   /* an error is one line */
+		if (*c == '\n' || *c == '\r')
+			*c = ' ';
 	return dl_fail(lx->err, DL_EINVAL, "%s:%d: %s", lx->name, line, buf);
 }
 
@@ -215,18 +218,33 @@ static bool tok_punct(const struct tok *t, char c)
 	return t->type == T_PUNCT && t->s[0] == c;
 }
 
+/* A token for a one-line message: at most 40 characters, line breaks
+ * and other control characters as \n, \r, \xNN; a string that runs over
+ * a line end says so (most likely its closing quote is missing). */
 static const char *tok_desc(const struct tok *t, char *buf, size_t n)
 {
+	size_t k = 0, shown = t->n > 40 ? 40 : t->n;
+	bool spans = t->type == T_STR && memchr(t->s, '\n', t->n);
 	if (t->type == T_EOF)
 		return "end of file";
-	snprintf(buf, n, "'%.*s'", (int)(t->n > 40 ? 40 : t->n), t->s);
+	buf[k++] = '\'';
+	for (size_t i = 0; i < shown && k + 8 < n; i++) {
+		unsigned char c = (unsigned char)t->s[i];
+		if (c == '\n' || c == '\r')
+			k += (size_t)snprintf(buf + k, n - k, "\\%c", c == '\n' ? 'n' : 'r');
+		else if (c < 0x20 || c == 0x7F)
+			k += (size_t)snprintf(buf + k, n - k, "\\x%02X", c);
+		else
+			buf[k++] = (char)c;
+	}
+	snprintf(buf + k, n - k, "'%s", spans ? " (a string from this line runs past its end: missing '\"'?)" : "");
 	return buf;
 }
 
 static int expect_punct(struct lexer *lx, char c, const char *what)
 {
 	struct tok t;
-	char b[64];
+	char b[256];
 	int rc = next(lx, &t);
 	if (rc)
 		return rc;
@@ -240,7 +258,7 @@ static int expect_ident(struct lexer *lx, char *out, size_t n,
 			const char *what)
 {
 	struct tok t;
-	char b[64];
+	char b[256];
 	int rc = next(lx, &t);
 	if (rc)
 		return rc;
@@ -271,7 +289,7 @@ static char *tok_strdup(const struct tok *t)
 static int expect_string(struct lexer *lx, char **out, const char *what)
 {
 	struct tok t;
-	char b[64];
+	char b[256];
 	int rc = next(lx, &t);
 	if (rc)
 		return rc;
@@ -287,7 +305,7 @@ static int expect_number(struct lexer *lx, double *v, char *text, size_t n,
 			 const char *what)
 {
 	struct tok t;
-	char b[64], buf[80];
+	char b[256], buf[80];
 	int rc = next(lx, &t);
 	bool neg = false;
 	if (rc)
@@ -312,7 +330,7 @@ static int expect_uint(struct lexer *lx, uint64_t max, uint64_t *v,
 		       const char *what)
 {
 	struct tok t;
-	char b[64];
+	char b[256];
 	int rc = next(lx, &t);
 	if (rc)
 		return rc;
@@ -518,7 +536,7 @@ static int parse_mux_indicator(struct parser *ps, const struct tok *t,
 /* The receivers: names separated by commas, up to the end of the line. */
 static int parse_receivers(struct parser *ps, struct dbc_signal *s)
 {
-	char buf[1024] = "";
+	char buf[1024] = "", b[256];
 	size_t len = 0;
 	struct tok *t;
 	int rc;
@@ -534,8 +552,8 @@ static int parse_receivers(struct parser *ps, struct dbc_signal *s)
 			len += t->n;
 			buf[len] = 0;
 		} else if (!tok_punct(t, ',') && t->type != T_IDENT) {
-			return lex_fail(&ps->lx, t->line, "SG_ %s: unexpected '%.*s' in the receiver list",
-					s->name, (int)(t->n > 20 ? 20 : t->n), t->s);
+			return lex_fail(&ps->lx, t->line, "SG_ %s: unexpected %s in the receiver list",
+					s->name, tok_desc(t, b, sizeof(b)));
 		}
 		ps->lx.have = false;
 	}
@@ -1034,7 +1052,7 @@ struct dbc *dbc_parse(const char *text, size_t len, const char *name,
 	int rc = 0;
 	for (;;) {
 		struct tok kw;
-		char b[64];
+		char b[256];
 		if ((rc = next(&ps.lx, &kw)))
 			break;
 		if (kw.type == T_EOF)

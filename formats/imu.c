@@ -79,6 +79,7 @@ struct sec_vals {
 	double v[F_NFIELDS][9];
 	char text[F_NFIELDS][64];
 	int line[F_NFIELDS];
+	const char *key[F_NFIELDS];   /* the key (unit variant) that set it */
 	int header_line;
 	char name[IMU_NAME_LEN];
 };
@@ -205,9 +206,12 @@ static int handle_key(struct parse_state *ps, const char *section,
 		}
 	if (!kd)
 		return fail_at(ps, ps->line, "unknown key '%s' in [%s]", name, section);
-	if (ps->cur->set[kd->field])
+	if (ps->cur->set[kd->field] && !strcmp(ps->cur->key[kd->field], name))
 		return fail_at(ps, ps->line, "'%s' given twice in [%s] (first on line %d)",
 			       name, section, ps->cur->line[kd->field]);
+	if (ps->cur->set[kd->field])
+		return fail_at(ps, ps->line, "'%s' and '%s' (line %d) in [%s] set the same value in different units: give one",
+			       name, ps->cur->key[kd->field], ps->cur->line[kd->field], section);
 	if (kd->n == 0) {
 		if (!dl_strlcpy(ps->cur->text[kd->field], value,
 				sizeof(ps->cur->text[0])))
@@ -221,6 +225,7 @@ static int handle_key(struct parse_state *ps, const char *section,
 	}
 	ps->cur->set[kd->field] = true;
 	ps->cur->line[kd->field] = ps->line;
+	ps->cur->key[kd->field] = kd->key;
 	return 1;
 }
 
@@ -257,7 +262,8 @@ static int need(struct parse_state *ps, const struct sec_vals *s,
 	const double *v;
 
 	if (!get(s, def, f, &v, line))
-		return fail_at(ps, s->header_line, "[%s %s]: missing %s", sec, s->name, what);
+		return fail_at(ps, s->header_line, "[%s%s%s]: missing %s", sec,
+			       strcmp(sec, s->name) ? " " : "", strcmp(sec, s->name) ? s->name : "", what);
 	if (!(v[0] > lo))
 		return fail_at(ps, *line, "%s must be > %g, got %g", what, lo, v[0]);
 	*out = v[0];
@@ -438,7 +444,7 @@ static int finish_imu(struct parse_state *ps, struct imu_desc *d)
 	if (!s->header_line)
 		return fail_at(ps, 1, "no [imu] section");
 	dl_strlcpy(d->name, s->set[F_NAME] ? s->text[F_NAME] : "", sizeof(d->name));
-	if (!need(ps, s, NULL, F_MASS, "mass_kg", "imu", 0, &d->mass, &line))
+	if (!need(ps, s, NULL, F_MASS, "mass_kg (or mass_g)", "imu", 0, &d->mass, &line))
 		return 0;
 	if (get(s, NULL, F_CENTROID, &v, &line))
 		memcpy(d->centroid, v, sizeof(d->centroid));

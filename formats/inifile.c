@@ -26,6 +26,8 @@ struct ini_state {
 	struct dl_err *err;
 	int rc;
 	int fail_line;         /* line of the handler's first failure */
+	int too_long;          /* a line inih cannot take, or 0 */
+	int max_line;          /* ... the longest it can */
 };
 
 int inifile_bad(struct dl_err *err, const char *name, int line,
@@ -40,23 +42,53 @@ int inifile_bad(struct dl_err *err, const char *name, int line,
 	return dl_fail(err, DL_EINVAL, "%s:%d: %s", name, line, msg);
 }
 
+/* Length of a line without its comment: 0 for a comment line, else up to
+ * the first ';' after white space (inih's inline comment rule), blanks
+ * before it dropped. */
+static size_t without_comment(const char *l, size_t n)
+{
+	size_t i = 0, end;
+	while (i < n && isspace((unsigned char)l[i]))
+		i++;
+	if (i == n || l[i] == ';' || l[i] == '#')
+		return 0;
+	for (end = i; end < n; end++)
+		if (l[end] == ';' && isspace((unsigned char)l[end - 1]))
+			break;
+	while (end > i && isspace((unsigned char)l[end - 1]))
+		end--;
+	return end;
+}
+
+/*
+ * inih's line reader: one line per call, counted.  inih reads into a
+ * buffer of `num` bytes (INI_MAX_LINE, 200 in Debian's build) and would
+ * take the rest of a longer line for a new line, so a long line is handed
+ * over without its comment (comments may be any length), and a line that
+ * is still too long stops the parse with st->too_long set.
+ */
 static char *reader(char *str, int num, void *stream)
 {
 	struct ini_state *st = stream;
-	int n = 0;
+	const char *l = st->text + st->pos;
+	size_t n = 0, take;
 
-	if (st->pos >= st->len || num < 2)
+	if (st->pos >= st->len || num < 3 || st->too_long)
 		return NULL;
-	while (n < num - 1 && st->pos < st->len) {
-		char c = st->text[st->pos++];
-		if (c == '\0')
-			c = ' '; /* a NUL would silently cut the line */
-		str[n++] = c;
-		if (c == '\n')
-			break;
-	}
-	str[n] = '\0';
+	while (st->pos + n < st->len && l[n] != '\n')
+		n++;
+	st->pos += n + (st->pos + n < st->len);   /* past the '\n' */
 	st->line++;
+	take = n;
+	if (n + 2 > (size_t)num && (take = without_comment(l, n)) + 2 > (size_t)num) {
+		st->too_long = st->line;
+		st->max_line = num - 3;   /* inih also needs '\r', '\n', NUL */
+		return NULL;
+	}
+	for (size_t i = 0; i < take; i++)
+		str[i] = l[i] ? l[i] : ' ';   /* a NUL would silently cut the line */
+	str[take] = '\n';
+	str[take + 1] = '\0';
 	return str;
 }
 
@@ -65,8 +97,10 @@ static int handler(void *user, const char *section, const char *key,
 {
 	struct ini_state *st = user;
 
+	if (st->rc)   /* inih goes on after an error; the first one is told */
+		return 0;
 	int rc = st->fn(st->user, section, key, value, st->line);
-	if (rc && !st->rc) {
+	if (rc) {
 		st->rc = rc;
 		st->fail_line = st->line;
 	}
@@ -76,15 +110,19 @@ static int handler(void *user, const char *section, const char *key,
 int inifile_parse(const char *text, size_t len, const char *name,
 		  inifile_handler fn, void *user, struct dl_err *err)
 {
-	struct ini_state st = { text, len, 0, 0, name, fn, user, err, 0, 0 };
+	struct ini_state st = { text, len, 0, 0, name, fn, user, err, 0, 0, 0, 0 };
 	int line = ini_parse_stream(reader, &st, handler, &st);
 
-	if (line == 0)
+	if (line == 0 && !st.too_long)
 		return 0;
 	/* inih reports its first error, which may be a syntax error (say a
 	 * section header without ']') before the key our handler refused */
 	if (st.rc && st.fail_line == line)
 		return st.rc;
+	if (line == 0 || (st.too_long && line > st.too_long))
+		return inifile_bad(err, name, st.too_long,
+				   "line is longer than %d characters without its comment (the INI reader's limit)",
+				   st.max_line);
 	return inifile_bad(err, name, line, "syntax error (expected [section], key = value or ; comment)");
 }
 

@@ -46,6 +46,8 @@ struct rf_run_info {
 	char location[RF_STR_SHORT];
 	double temperature_C;            /* NAN when not given */
 	int64_t start_unix_ns;           /* time of sample 0 */
+	bool start_given;                /* start_unix_ns was set by the user
+					  * (0 = 1970 is a time, not "unset") */
 	char description[RF_STR_TEXT];
 };
 

@@ -85,8 +85,13 @@ struct synth *synth_create(const struct synth_scenario *sc,
 {
 	struct synth *s;
 
-	if (!(sc->duration_s > 0) || sc->duration_s > 30 * 86400.0) {
+	if (!(sc->duration_s > 0) || sc->duration_s > SYNTH_MAX_DURATION_S) {
 		dl_fail(err, DL_EUSAGE, "synth: duration must be in (0, 30 days]");
+		return NULL;
+	}
+	if (sc->sample_rate_Hz < 0 || sc->sample_rate_Hz > CHT_MAX_RATE_HZ) {
+		dl_fail(err, DL_EUSAGE, "synth: sample rate %g S/s is out of range (0, %g]",
+			sc->sample_rate_Hz, CHT_MAX_RATE_HZ);
 		return NULL;
 	}
 	s = dl_calloc(1, sizeof(*s));
@@ -100,8 +105,12 @@ struct synth *synth_create(const struct synth_scenario *sc,
 		const struct synth_tone *tn = &sc->tone[i];
 		if (tn->channel >= t->n_channels || tn->freq_Hz < 0 ||
 		    tn->freq_Hz >= s->fs / 2) {
-			dl_fail(err, DL_EUSAGE, "synth: tone %d (%g Hz on channel %d) is not below Nyquist (%g Hz) on a channel of the table",
-				i + 1, tn->freq_Hz, tn->channel + 1, s->fs / 2);
+			if (tn->file)   /* from a scenario: bad input at its line */
+				dl_fail(err, DL_EINVAL, "%s:%d: tone freq_Hz %g is not below the Nyquist frequency %g Hz (%g S/s)",
+					tn->file, tn->line, tn->freq_Hz, s->fs / 2, s->fs);
+			else
+				dl_fail(err, DL_EUSAGE, "synth: tone %d (%g Hz on channel %d) is not below Nyquist (%g Hz) on a channel of the table",
+					i + 1, tn->freq_Hz, tn->channel + 1, s->fs / 2);
 			synth_destroy(s);
 			return NULL;
 		}
@@ -346,6 +355,38 @@ static int section_slot(char names[][64], int first, int *count, int max,
 	return (*count)++;
 }
 
+/* The numeric [run] keys with their ranges, checked here so that a bad
+ * value is reported at its line (exit 1), not later as a usage error. */
+static int run_number(struct scenario_state *st, const char *key,
+		      const char *val, double d, int line)
+{
+	struct synth_scenario *sc = st->sc;
+	static const struct { const char *key; double lo, hi; bool open_lo; } lim[] = {
+		{ "duration_s", 0, SYNTH_MAX_DURATION_S, true },
+		{ "sample_rate_Hz", 0, CHT_MAX_RATE_HZ, true },
+		{ "noise_rms", 0, 1e9, false },
+		{ "mains_amplitude", 0, 1e9, false },
+		{ "mains_Hz", 0, CHT_MAX_RATE_HZ, true },
+		{ "latitude_deg", -90, 90, false },
+		{ "start_unix_s", 0, (double)DL_TIME_MAX_S, false },
+	};
+	double *dst[] = { &sc->duration_s, &sc->sample_rate_Hz, &sc->noise_rms,
+			  &sc->mains_amplitude, &sc->mains_Hz, &sc->latitude_deg, NULL };
+	for (size_t i = 0; i < sizeof(lim) / sizeof(lim[0]); i++) {
+		if (strcmp(key, lim[i].key))
+			continue;
+		if (!(lim[i].open_lo ? d > lim[i].lo : d >= lim[i].lo) || d > lim[i].hi)
+			return inifile_bad(st->err, st->name, line, "[run] %s = %s is out of range %c%.10g, %.10g]",
+					   key, val, lim[i].open_lo ? '(' : '[', lim[i].lo, lim[i].hi);
+		if (dst[i])
+			*dst[i] = d;
+		else
+			dl_time_from_s(d, &sc->start_unix_ns);
+		return 0;
+	}
+	return inifile_bad(st->err, st->name, line, "[run]: unknown key '%s'", key);
+}
+
 static int run_key(struct scenario_state *st, const char *key, const char *val, int line)
 {
 	struct synth_scenario *sc = st->sc;
@@ -365,23 +406,7 @@ static int run_key(struct scenario_state *st, const char *key, const char *val, 
 	}
 	if (!inifile_double(val, &d))
 		return inifile_bad(st->err, st->name, line, "%s: '%s' is not a number", key, val);
-	if (!strcmp(key, "duration_s") && d > 0)
-		sc->duration_s = d;
-	else if (!strcmp(key, "sample_rate_Hz") && d > 0)
-		sc->sample_rate_Hz = d;
-	else if (!strcmp(key, "noise_rms") && d >= 0)
-		sc->noise_rms = d;
-	else if (!strcmp(key, "mains_amplitude") && d >= 0)
-		sc->mains_amplitude = d;
-	else if (!strcmp(key, "mains_Hz") && d > 0)
-		sc->mains_Hz = d;
-	else if (!strcmp(key, "latitude_deg") && fabs(d) <= 90)
-		sc->latitude_deg = d;
-	else if (!strcmp(key, "start_unix_s"))
-		sc->start_unix_ns = (int64_t)llround(d * 1e9);
-	else
-		return inifile_bad(st->err, st->name, line, "[run] %s = %s: unknown key or value out of range", key, val);
-	return 0;
+	return run_number(st, key, val, d, line);
 }
 
 static int tone_key(struct scenario_state *st, const char *sec, const char *key,
@@ -406,6 +431,8 @@ static int tone_key(struct scenario_state *st, const char *sec, const char *key,
 		return inifile_bad(st->err, st->name, line, "%s: '%s' is not a number", key, val);
 	} else if (!strcmp(key, "freq_Hz") && d >= 0) {
 		tn->freq_Hz = d;
+		tn->file = st->name;
+		tn->line = line;
 	} else if (!strcmp(key, "amplitude")) {
 		tn->amplitude = d;
 	} else if (!strcmp(key, "phase_deg")) {
@@ -553,7 +580,7 @@ int synth_write_run(struct synth *s, const char *path,
 	int rc = 0;
 
 	tab.sample_rate_Hz = s->fs;
-	if (!ri.start_unix_ns)
+	if (!ri.start_given)
 		ri.start_unix_ns = s->sc.start_unix_ns;
 	w = rf_create(path, &tab, &ri, prov, opt->rf_flags, err);
 	if (!w)

@@ -26,6 +26,7 @@
 #define SYNTH_MAX_TONES 512
 #define SYNTH_MAX_HARMONICS 8
 #define SYNTH_MAX_GAPS 64
+#define SYNTH_MAX_DURATION_S (30 * 86400.0)
 
 struct synth_tone {
 	int channel;                /* channel index, or -1 for every channel */
@@ -34,6 +35,8 @@ struct synth_tone {
 	double phase_rad;
 	int n_harmonics;            /* relative amplitudes of 2f, 3f, ... */
 	double harmonic[SYNTH_MAX_HARMONICS];
+	const char *file;           /* scenario file and line of freq_Hz, for */
+	int line;                   /* errors; NULL / 0 for a --tone option */
 };
 
 struct synth_gap {

@@ -35,6 +35,13 @@ check_fails() {
 		not_ok "$name"; echo "# exit $st (wanted $want), stderr:"; sed 's/^/# /' "$T/.err" | head -10; fi
 }
 
+# check_warns NAME PATTERN CMD... : CMD must exit 0 and print a line
+# matching PATTERN (grep -E) on stderr (a warning).
+check_warns() {
+	name=$1; pat=$2; shift 2
+	check_fails "$name" 0 "$pat" "$@"
+}
+
 # vm_run STEPS ARGS... : runs scripts/vcan-vm --share $T ARGS (a SocketCAN
 # VM; its script sources ./vmsteps.sh, copied into $T here, and prints
 # "vm-ok WHAT" / "vm-fail WHAT" lines) with output in

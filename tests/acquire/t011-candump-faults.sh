@@ -18,8 +18,9 @@ grep -q "warning: .*bad.log: 5 frames dropped before the log" $T/warn && ok "war
 l=$($PYTHON -c "import json;print(json.load(open('$T/expect.json'))['malformed_lines'][0])")
 grep -q "bad.log:$l: first malformed:" $T/warn && ok "first malformed line named ($l)" || { not_ok "first malformed line"; sed 's/^/# /' $T/warn; }
 $DITHERLAB acquire --dry-run --from $T/bad.log --channels $TAB --window 1024 2>$T/dry
-sed 's/: wrote .*//; s/: dry run.*//' $T/warn >$T/w1
-sed 's/: wrote .*//; s/: dry run.*//' $T/dry >$T/w2
+# the same warnings, except that a dry run says it wrote no run file
+sed 's/: wrote .*//; s/: dry run.*//; s/ (recorded in the run file)//' $T/warn >$T/w1
+sed 's/: wrote .*//; s/: dry run.*//; s/ (dry run: no run file written)//' $T/dry >$T/w2
 cmp -s $T/w1 $T/w2 && grep -q "dry run, nothing written: 6144 rows" $T/dry && ok "--dry-run reports the same, writes nothing" || { not_ok "--dry-run"; diff $T/w1 $T/w2 | sed 's/^/# /'; }
 check_fails "--strict makes the first problem an error" 1 "bad.log:[0-9]+: .*\(--strict\)" \
 	$DITHERLAB acquire -q --strict --from $T/bad.log --channels $TAB --window 1024 -o $T/strict.h5

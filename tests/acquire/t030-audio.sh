@@ -54,6 +54,6 @@ check "synth FLAC (6 channels)" $DITHERLAB synth -q --channels $T/two.channels -
 	--tone all:100:3 -o $T/ref2.h5 --audio $T/s.flac
 check "FLAC imports" $DITHERLAB acquire -q --from $T/s.flac --channels $T/two.channels -o $T/flac.h5
 check "FLAC: same samples" $CMP $T/ref2.h5 $T/flac.h5 --ignore-start
-check_fails "24 channels do not fit FLAC" 1 "cannot write this format with 24 channels" \
+check_fails "24 channels do not fit FLAC" 1 "x.flac: FLAC holds at most 8 channels, the channel table needs 24" \
 	$DITHERLAB synth -q --channels $TAB --duration 1 --audio $T/x.flac
 done_testing
