@@ -10,7 +10,22 @@
 # Sources are found by wildcard: a new .c file in a module folder is part of
 # libditherlab.a, a new tests/<module>/*_test.c is a new test program.
 
-PKGS     := hdf5 fftw3 sndfile lapacke nlopt inih openblas libdeflate libcrypto
+# Linked dynamically through pkg-config.
+PKGS     := fftw3 sndfile nlopt inih libdeflate
+# Linked statically, because each process paid for them at start-up:
+# libhdf5.so drags in libcurl and its ~25 TLS/LDAP/Kerberos libraries
+# (30 ms of relocations before main), OpenBLAS spun up its thread pool
+# (20 ms, 0.1 s on a loaded machine) for a model whose largest matrix is
+# 9 x 9.  The model's four LAPACK calls go to the reference LAPACK/BLAS
+# (Debian liblapack-dev, libblas-dev), which is as fast as OpenBLAS at that
+# size (zgesv 9 x 9: 1.5 us both; dsygv 7.5 vs 9.8 us); libcrypto.a adds
+# only its SHA-256.  `make bench` measures the start-up (scripts/bench.d/05-startup.sh).
+STATIC_PKGS := hdf5 lapacke libcrypto
+LIBDIR   := /usr/lib/x86_64-linux-gnu
+STATIC_LIBS = $(shell pkg-config --libs-only-L hdf5 2>/dev/null | sed 's/^-L//;s/ *$$//')/libhdf5.a \
+	$(LIBDIR)/liblapacke.a $(LIBDIR)/lapack/liblapack.a $(LIBDIR)/blas/libblas.a \
+	$(shell gcc -print-file-name=libgfortran.a) $(shell gcc -print-file-name=libquadmath.a) \
+	$(LIBDIR)/libcrypto.a -lsz -lz -ldl
 CC       ?= cc
 PYTHON   ?= /usr/bin/python3
 FUZZ_TIME ?= 20
@@ -28,8 +43,8 @@ ifeq ($(CI),true)
 WARN     += -Werror
 endif
 
-PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
-PKG_LIBS   = $(shell pkg-config --libs $(PKGS) 2>/dev/null)
+PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS) $(STATIC_PKGS) 2>/dev/null)
+PKG_LIBS   = $(STATIC_LIBS) $(shell pkg-config --libs $(PKGS) 2>/dev/null)
 
 CFLAGS   ?= -O2 -g
 CFLAGS   += -std=c11 -D_GNU_SOURCE -pthread $(WARN) $(SANFLAGS) $(PKG_CFLAGS) -I.

@@ -15,6 +15,7 @@
 #include "../common/outfile.h"
 #include "../common/progress.h"
 #include "../model/imusim.h"
+#include "../analyze/restab.h"
 #include "runinfo.h"
 
 #include <errno.h>
@@ -33,15 +34,20 @@ const char cmd_model_usage[] =
 	"\n"
 	"  modes IMU               natural frequencies, mode shapes, kinetic-energy\n"
 	"                          distribution, elastic centre, Eqs. 24/25 residuals\n"
+	"      --format text|json|csv  -o FILE   (default text on stdout: 3 decimals;\n"
+	"                          json and csv carry every number at full precision)\n"
 	"  frf IMU                 FRFs of every dither excitation: Table 2 responses\n"
 	"                          (m or rad per N m) and accelerometer points\n"
 	"                          (m/s^2 per N m), dB and phase\n"
-	"      --fmin F --fmax F --step F   sweep in Hz (default 0:800:0.5, 1601 lines)\n"
+	"      --fmin F --fmax F --step F   sweep in Hz (default 0:800:0.5, 1601 lines);\n"
+	"                          f_Hz is printed with the digits the grid needs\n"
 	"      --format csv|json  -o FILE   (default csv on stdout)\n"
 	"      --uff FILE [--uff-binary]    also every FRF (complex) as UFF dataset 58\n"
 	"                          (function type 4), ASCII or binary 58b\n"
-	"  peaks IMU [IMU2 ...]    Table 4: coupled peaks in dB at the in-system\n"
-	"                          dither resonances, and the change from the first\n"
+	"  peaks IMU [IMU2 ...]    Table 4: coupled peaks in dB re 1 rad/(N m) (the\n"
+	"                          block's rotation about gyro j's axis per N m of\n"
+	"                          gyro i's dither torque) at the in-system dither\n"
+	"                          resonances, and the change from the first\n"
 	"      --format text|json -o FILE   (default text on stdout)\n"
 	"  optimize IMU -o IMU-OPT minimise Eq. 28 over isolator coordinates\n"
 	"      --free LIST         e.g. x1-4,z1-8 (default: the paper's Section 4.2 set)\n"
@@ -50,24 +56,33 @@ const char cmd_model_usage[] =
 	"      --max-global N --max-local N  evaluations (default 6000, 1500)\n"
 	"      --beta1 B --beta2 B weights of Eq. 28 (default 1, 1)\n"
 	"      --seed N            NLopt seed (default 1); same seed, same layout\n"
-	"  simulate IMU -o RUN.h5  a synthetic run of the predicted accelerations\n"
-	"      --channels FILE     channel table (default testdata/paper-imu.channels)\n"
-	"      --dither-amplitude G:ARCSEC  dither amplitude of gyro G (repeatable,\n"
-	"                          default 60 arcsec each); or --dither-torque G:NM\n"
+	"                          (warns naming every variable that ends on a bound)\n"
+	"  simulate IMU --channels TABLE -o RUN.h5\n"
+	"                          a synthetic run of the predicted accelerations\n"
+	"      --channels FILE     channel table: where the accelerometers are (required)\n"
+	"      --dither-amplitude [G:]ARCSEC  peak dither amplitude of gyro G, or of\n"
+	"                          every gyro (repeatable; default 60 arcsec each)\n"
+	"      --dither-torque [G:]NM  peak drive torque instead (N m); 0 switches\n"
+	"                          a gyro's dither off (so does an amplitude of 0)\n"
+	"      --scenario-out FILE also (or instead of -o) write the tones as a synth\n"
+	"                          scenario: `ditherlab synth --channels TABLE\n"
+	"                          --scenario FILE` gives the same data\n"
 	"      --duration S --seed N --noise RMS   as for ditherlab synth\n"
+	"      --label, --imu-serial, ... run metadata as for ditherlab synth\n"
 	"\n"
 	"common options:\n"
 	"  --paper-damping         one loss factor on the whole stiffness (Eq. 15)\n"
 	"                          instead of per element (isolators 0.2, dither 1/Q)\n"
 	"  --force                 overwrite an existing output\n"
-	"  --quiet                 no progress line\n"
+	"  -q, --quiet             no progress line\n"
 	"\n"
 	"examples:\n"
 	"    ditherlab model modes testdata/paper-imu-before.imu\n"
 	"    ditherlab model frf testdata/paper-imu-before.imu --format json -o frf.json\n"
 	"    ditherlab model peaks testdata/paper-imu-before.imu testdata/paper-imu-after.imu\n"
 	"    ditherlab model optimize testdata/paper-imu-before.imu --seed 7 -o opt.imu\n"
-	"    ditherlab model simulate testdata/paper-imu-after.imu -o after.h5\n";
+	"    ditherlab model simulate testdata/paper-imu-after.imu \\\n"
+	"        --channels testdata/paper-imu.channels -o after.h5\n";
 
 /* Options every sub-subcommand shares. */
 struct model_args {
@@ -79,7 +94,7 @@ struct model_args {
 #define SUB "model"
 
 enum {
-	O_PAPER = 1000, O_FORCE, O_QUIET, O_FMIN, O_FMAX, O_STEP, O_FORMAT,
+	O_PAPER = 1000, O_FORCE, O_FMIN, O_FMAX, O_STEP, O_FORMAT,
 	O_FREE, O_BOUNDS, O_ALG, O_MAXG, O_MAXL, O_B1, O_B2, O_SEED,
 	O_CHANNELS, O_AMP, O_TORQUE, O_DURATION, O_NOISE, O_SCEN, O_UFF, O_UFFB,
 };
@@ -87,7 +102,7 @@ enum {
 static const struct option common_opts[] = {
 	{ "paper-damping", no_argument, NULL, O_PAPER },
 	{ "force", no_argument, NULL, O_FORCE },
-	{ "quiet", no_argument, NULL, O_QUIET },
+	{ "quiet", no_argument, NULL, 'q' },
 	{ "output", required_argument, NULL, 'o' },
 };
 
@@ -109,7 +124,7 @@ static bool common_opt(struct model_args *a, int c)
 	switch (c) {
 	case O_PAPER: a->paper_damping = true; return true;
 	case O_FORCE: a->force = true; return true;
-	case O_QUIET: a->quiet = true; return true;
+	case 'q': a->quiet = true; return true;
 	case 'o': a->out = optarg; return true;
 	default: return false;
 	}
@@ -242,8 +257,108 @@ static void print_decoupling(FILE *f, const struct imodel_decoupling *dc)
 		dc->locked_inertia[2][2] * 1e6);
 }
 
+/* The modes as result tables (restab: csv, json, md), every number with
+ * 17 significant digits so that it reads back to the same double. */
+#define FULL "%.17g"
+
+static struct restab *modes_table(const struct imodel *m, const struct imodel_modes *md,
+				  bool shapes)
+{
+	const char *cols[2 + IMODEL_MAX_DOF + 1];
+	char names[IMODEL_MAX_DOF][32], row[64 * (IMODEL_MAX_DOF + 3)];
+	int n = md->n, nc = 0;
+	struct restab *t;
+
+	cols[nc++] = "mode";
+	if (!shapes) {
+		cols[nc++] = "f_Hz";
+		cols[nc++] = "dominant";
+	}
+	for (int k = 0; k < n; k++) {
+		snprintf(names[k], sizeof(names[k]), "%s_%s", shapes ? "shape" : "ked_percent",
+			 imodel_dof_name(m, k));
+		cols[nc++] = names[k];
+	}
+	t = restab_new(shapes ? "mode shapes" : "modes", nc, cols);
+	if (shapes)
+		restab_note(t, "mass-normalised: m or rad per sqrt(kg)");
+	else
+		restab_note(t, "kinetic-energy distribution of each mode over the DOF, percent");
+	for (int r = 0; r < n; r++) {
+		int l = snprintf(row, sizeof(row), "%d", r + 1);
+		if (!shapes)
+			l += snprintf(row + l, sizeof(row) - l, "\t" FULL "\t%s", md->freq_Hz[r],
+				      imodel_dof_name(m, md->dominant[r]));
+		for (int k = 0; k < n; k++)
+			l += snprintf(row + l, sizeof(row) - l, "\t" FULL,
+				      shapes ? md->shape[r][k] : md->ked[r][k]);
+		restab_row(t, "%s", row);
+	}
+	return t;
+}
+
+static struct restab *dither_table(const struct imodel *m, const struct imodel_modes *md)
+{
+	static const char *cols[] = { "gyro", "fixed_base_Hz", "in_system_Hz", "mode",
+				      "decoupling_rate_percent" };
+	struct restab *t = restab_new("dither modes", 5, cols);
+
+	restab_note(t, "decoupling rate = kinetic energy of the mode in the gyro's dither DOF");
+	for (int g = 0; g < imodel_ngyros(m); g++) {
+		int r = md->dither_mode[g];
+		restab_row(t, "%s\t" FULL "\t" FULL "\t%d\t" FULL, imodel_gyro(m, g)->name,
+			   imodel_gyro(m, g)->dither_Hz, md->freq_Hz[r], r + 1, md->ked[r][6 + g]);
+	}
+	return t;
+}
+
+static struct restab *decoupling_table(const struct imodel_decoupling *dc)
+{
+	static const char *cols[] = { "quantity", "value", "unit" };
+	static const char *eq24[] = { "eq24_sum_x", "eq24_sum_y", "eq24_sum_z",
+				      "eq24_sum_xy", "eq24_sum_xz", "eq24_sum_yz" };
+	static const char *eq25[] = { "eq25_Pxy", "eq25_Pxz", "eq25_Pyz" };
+	struct restab *t = restab_new("decoupling", 3, cols);
+
+	restab_note(t, "positions relative to the centroid; Eq. 24 and Eq. 25 are met at 0");
+	for (int k = 0; k < 3; k++)
+		restab_row(t, "elastic_centre_%c\t" FULL "\tm", 'x' + k, dc->elastic_centre[k]);
+	restab_row(t, "coupling_at_centroid\t" FULL "\tN/rad", dc->coupling_at_c);
+	restab_row(t, "coupling_at_elastic_centre\t" FULL "\tN/rad", dc->coupling_at_ec);
+	for (int k = 0; k < 6; k++)
+		restab_row(t, "%s\t" FULL "\t%s", eq24[k], dc->eq24[k], k < 3 ? "m" : "m^2");
+	for (int k = 0; k < 3; k++)
+		restab_row(t, "%s\t" FULL "\tkg m^2", eq25[k], dc->eq25[k]);
+	restab_row(t, "eq25_largest_over_smallest_moment\t" FULL "\t1", dc->eq25_rel);
+	restab_row(t, "locked_mass\t" FULL "\tkg", dc->locked_mass);
+	for (int i = 0; i < 3; i++)
+		for (int j = i; j < 3; j++)
+			restab_row(t, "locked_inertia_%c%c\t" FULL "\tkg m^2", 'x' + i, 'x' + j,
+				   dc->locked_inertia[i][j]);
+	return t;
+}
+
+static void print_modes_tables(FILE *f, int format, const struct imu_desc *d,
+			       const struct imodel *m, const struct imodel_modes *md,
+			       const struct imodel_decoupling *dc)
+{
+	struct restab *t[4] = { modes_table(m, md, false), modes_table(m, md, true),
+				dither_table(m, md), decoupling_table(dc) };
+
+	restab_note(t[0], "imu %s sha256 %s; %d DOF; damping %s", d->path, d->sha256, md->n,
+		    damping_text(m));
+
+	if (restab_print(f, format, t, 4, cli_command_line()))
+		die("writing the tables failed");
+	for (int i = 0; i < 4; i++)
+		restab_free(t[i]);
+}
+
 static int sub_modes(struct model_args *a, int argc, char **argv)
 {
+	static const struct option own[] = {
+		{ "format", required_argument, NULL, O_FORMAT },
+	};
 	struct option opts[8];
 	struct imu_desc d;
 	struct imodel *m;
@@ -252,12 +367,18 @@ static int sub_modes(struct model_args *a, int argc, char **argv)
 	struct dl_err err = DL_ERR_INIT;
 	struct outfile of;
 	FILE *f;
-	int c;
+	int c, format = -1;   /* -1: the text report */
 
-	make_opts(opts, NULL, 0);
-	while ((c = getopt_long(argc, argv, "o:", opts, NULL)) != -1)
-		if (!common_opt(a, c))
+	make_opts(opts, own, 1);
+	while ((c = getopt_long(argc, argv, "o:q", opts, NULL)) != -1) {
+		if (common_opt(a, c))
+			continue;
+		if (c != O_FORMAT)
 			usage_error(SUB, "modes: unknown option");
+		format = strcmp(optarg, "text") ? restab_format_parse(optarg) : -1;
+		if (format < 0 && strcmp(optarg, "text"))
+			usage_error(SUB, "modes: --format must be text, csv, json or md");
+	}
 	if (optind != argc - 1)
 		usage_error(SUB, "modes needs one IMU file");
 	load(&d, argv[optind]);
@@ -266,8 +387,12 @@ static int sub_modes(struct model_args *a, int argc, char **argv)
 		die("%s: %s", d.path, err.msg);
 	imodel_decoupling(m, &dc);
 	f = open_out(&of, a);
-	print_modes(f, &d, m, &md);
-	print_decoupling(f, &dc);
+	if (format >= 0) {
+		print_modes_tables(f, format, &d, m, &md, &dc);
+	} else {
+		print_modes(f, &d, m, &md);
+		print_decoupling(f, &dc);
+	}
 	close_out(f, &of, a);
 	imodel_destroy(m);
 	imu_release(&d);
@@ -280,7 +405,37 @@ struct sweep {
 	double fmin, fmax, step;
 	int n;
 	bool json;
+	int decimals;    /* of the f_Hz column: what fmin and step need */
 };
+
+/* The fewest decimals (up to 15) that write x back within a billionth
+ * of a step: the grid's own resolution, so --fmin 493.8203 --step 1e-4
+ * labels lines 493.8203, 493.8204 (not 493.82 twice, nor 493.82040000000001). */
+static int grid_decimals(double x, double step)
+{
+	char buf[64];
+
+	for (int d = 0; d < 15; d++) {
+		snprintf(buf, sizeof(buf), "%.*f", d, x);
+		if (fabs(strtod(buf, NULL) - x) <= 1e-9 * step)
+			return d;
+	}
+	return 15;
+}
+
+/* Line l's frequency with the grid's decimals, trailing zeros dropped. */
+static const char *line_freq(const struct sweep *s, int l, char *buf, size_t n)
+{
+	size_t k = (size_t)snprintf(buf, n, "%.*f", s->decimals, s->fmin + l * s->step);
+
+	if (s->decimals > 0 && k < n) {
+		while (buf[k - 1] == '0')
+			buf[--k] = 0;
+		if (buf[k - 1] == '.')
+			buf[--k] = 0;
+	}
+	return buf;
+}
 
 static void sweep_progress(void *user, int done)
 {
@@ -307,7 +462,7 @@ static void write_csv(FILE *f, const struct imu_desc *d, const struct imodel *m,
 		      const struct sweep *s, const double complex *H, int nr)
 {
 	int ng = imodel_ngyros(m);
-	char name[64];
+	char name[64], fb[64];
 
 	fprintf(f, "# ditherlab %s model frf; command: %s\n", DITHERLAB_VERSION, cli_command_line());
 	fprintf(f, "# imu: %s sha256 %s; damping %s\n", d->path, d->sha256, damping_text(m));
@@ -322,7 +477,7 @@ static void write_csv(FILE *f, const struct imu_desc *d, const struct imodel *m,
 		}
 	fputc('\n', f);
 	for (int l = 0; l < s->n; l++) {
-		fprintf(f, "%.6g", s->fmin + l * s->step);
+		fputs(line_freq(s, l, fb, sizeof(fb)), f);
 		for (int g = 0; g < ng; g++)
 			for (int r = 0; r < nr; r++) {
 				double complex h = H[((size_t)l * ng + g) * nr + r];
@@ -336,7 +491,7 @@ static void write_json(FILE *f, const struct imu_desc *d, const struct imodel *m
 		       const struct sweep *s, const double complex *H, int nr)
 {
 	int ng = imodel_ngyros(m);
-	char name[64];
+	char name[64], fb[64];
 
 	fprintf(f, "{\n  \"provenance\": {\"ditherlab\": \"%s\", \"command\": ", DITHERLAB_VERSION);
 	dl_json_string(f, cli_command_line());
@@ -346,7 +501,7 @@ static void write_json(FILE *f, const struct imu_desc *d, const struct imodel *m
 		imodel_paper_damping(m) ? "paper" : "per-element");
 	fprintf(f, "  \"f_Hz\": [");
 	for (int l = 0; l < s->n; l++)
-		fprintf(f, "%s%.6g", l ? ", " : "", s->fmin + l * s->step);
+		fprintf(f, "%s%s", l ? ", " : "", line_freq(s, l, fb, sizeof(fb)));
 	fprintf(f, "],\n  \"responses\": [\n");
 	for (int g = 0; g < ng; g++)
 		for (int r = 0; r < nr; r++) {
@@ -378,7 +533,7 @@ static int sub_frf(struct model_args *a, int argc, char **argv)
 	struct option opts[12];
 	const char *uff = NULL;
 	bool uff_binary = false;
-	struct sweep s = { 0, 800, 0.5, 0, false };
+	struct sweep s = { 0, 800, 0.5, 0, false, 0 };
 	struct imu_desc d;
 	struct imodel *m;
 	struct outfile of;
@@ -387,7 +542,7 @@ static int sub_frf(struct model_args *a, int argc, char **argv)
 	int c, nr;
 
 	make_opts(opts, own, 6);
-	while ((c = getopt_long(argc, argv, "o:", opts, NULL)) != -1) {
+	while ((c = getopt_long(argc, argv, "o:q", opts, NULL)) != -1) {
 		if (common_opt(a, c))
 			continue;
 		switch (c) {
@@ -412,6 +567,9 @@ static int sub_frf(struct model_args *a, int argc, char **argv)
 	if (!(s.fmin >= 0 && s.fmax >= s.fmin && s.step > 0))
 		usage_error(SUB, "need 0 <= --fmin <= --fmax and --step > 0");
 	s.n = (int)floor((s.fmax - s.fmin) / s.step + 1e-9) + 1;
+	s.decimals = grid_decimals(s.fmin, s.step);
+	if (grid_decimals(s.step, s.step) > s.decimals)
+		s.decimals = grid_decimals(s.step, s.step);
 	if (s.n > 1000000)
 		usage_error(SUB, "more than 10^6 frequency lines; use a larger --step");
 	load(&d, argv[optind]);
@@ -488,6 +646,8 @@ static void print_table4_header(FILE *f, const struct imodel *m)
 		fprintf(f, " %8s", name);
 	}
 	fputc('\n', f);
+	fprintf(f, "  dB re 1 rad/(N m): H_irj is the block's rotation about gyro j's axis per N m\n"
+		   "  of gyro i's dither torque, at gyro j's in-system dither resonance\n");
 }
 
 static void print_table4_row(FILE *f, const struct imodel *m, const char *label,
@@ -575,7 +735,7 @@ static int sub_peaks(struct model_args *a, int argc, char **argv)
 	FILE *f;
 
 	make_opts(opts, own, 1);
-	while ((c = getopt_long(argc, argv, "o:", opts, NULL)) != -1) {
+	while ((c = getopt_long(argc, argv, "o:q", opts, NULL)) != -1) {
 		if (common_opt(a, c))
 			continue;
 		if (c == O_FORMAT && (!strcmp(optarg, "json") || !strcmp(optarg, "text")))
@@ -676,7 +836,7 @@ static void parse_opt_args(struct model_args *a, struct opt_args *oa, int argc, 
 	int c;
 
 	make_opts(opts, own, 8);
-	while ((c = getopt_long(argc, argv, "o:", opts, NULL)) != -1) {
+	while ((c = getopt_long(argc, argv, "o:q", opts, NULL)) != -1) {
 		if (common_opt(a, c))
 			continue;
 		switch (c) {
@@ -712,6 +872,40 @@ static void parse_opt_args(struct model_args *a, struct opt_args *oa, int argc, 
 		usage_error(SUB, "--max-global and --max-local must be >= 0, not both 0");
 	if (oa->o.w.beta1 < 0 || oa->o.w.beta2 < 0)
 		usage_error(SUB, "--beta1 and --beta2 must be >= 0");
+}
+
+/* An NLopt result code by its name, as NLopt's documentation gives it. */
+static const char *stage_result(int code, int evals)
+{
+	if (evals == 0)
+		return "not run";
+	return dcp_result_name(code);
+}
+
+/* Names every variable the optimizer left on one of its bounds: there the
+ * optimum may lie outside the bounds, which only the user can widen. */
+static void warn_on_bounds(const struct imu_desc *d, const struct dcp_var *v, int nv,
+			   const double *x)
+{
+	char list[2048];
+	size_t l = 0;
+	int on = 0;
+
+	list[0] = 0;
+	for (int i = 0; i < nv; i++) {
+		double tol = 1e-6 * (v[i].hi - v[i].lo);
+		bool lo = x[i] <= v[i].lo + tol, hi = x[i] >= v[i].hi - tol;
+		if (!lo && !hi)
+			continue;
+		on++;
+		if (l < sizeof(list))
+			l += (size_t)snprintf(list + l, sizeof(list) - l, "%s%c%s = %g mm (%s)",
+					      on > 1 ? ", " : "", 'x' + v[i].coord, d->iso[v[i].iso].name,
+					      x[i] * 1e3, lo ? "lower bound" : "upper bound");
+	}
+	if (on)
+		warn("%d of %d variables ended on a bound: %s; the optimum may lie outside the "
+		     "bounds (widen them with --bounds)", on, nv, list);
 }
 
 static int sub_optimize(struct model_args *a, int argc, char **argv)
@@ -765,8 +959,11 @@ static int sub_optimize(struct model_args *a, int argc, char **argv)
 	printf("objective Eq. 28 (beta1 %g, beta2 %g; evaluated at the in-system dither resonances)\n",
 	       oa.o.w.beta1, oa.o.w.beta2);
 	printf("  before %.6g  after %.6g  (%.2f dB)\n", res.F0, res.F, 20 * log10(res.F / res.F0));
-	printf("  %d free variables; %d global + %d BOBYQA evaluations in %.2f s (nlopt codes %d, %d)\n",
-	       nv, res.evals_global, res.evals_local, res.seconds, res.nlopt_global, res.nlopt_local);
+	printf("  %d free variables; %d global + %d BOBYQA evaluations in %.2f s\n"
+	       "  NLopt: global stage %s, BOBYQA %s\n", nv, res.evals_global, res.evals_local,
+	       res.seconds, stage_result(res.nlopt_global, res.evals_global),
+	       stage_result(res.nlopt_local, res.evals_local));
+	warn_on_bounds(&d, v, nv, res.x);
 	print_table3(stdout, &d, &od);
 	printf("\nTable 4: ");
 	print_table4_header(stdout, m);
@@ -789,8 +986,8 @@ static void per_gyro(const struct imu_desc *d, const char *opt, const char *spec
 	const char *colon = strchr(spec, ':');
 	double v = cli_double(SUB, opt, colon ? colon + 1 : spec);
 
-	if (!(v > 0))
-		usage_error(SUB, "%s: value must be > 0", opt);
+	if (!(v >= 0))
+		usage_error(SUB, "%s: value must be >= 0 (0 switches a gyro's dither off)", opt);
 	for (int g = 0; g < d->n_gyros; g++)
 		if (!colon || (strlen(d->gyro[g].name) == (size_t)(colon - spec) &&
 			       !strncmp(d->gyro[g].name, spec, (size_t)(colon - spec)))) {
@@ -850,7 +1047,7 @@ static void parse_sim_args(struct model_args *a, struct sim_args *sa, int argc, 
 	make_opts(opts, own, (int)(sizeof(own) / sizeof(own[0])));
 	sa->duration = 60, sa->noise = -1, sa->seed = 1;
 	cli_run_info_init(&sa->info);
-	while ((c = getopt_long(argc, argv, "o:", opts, NULL)) != -1) {
+	while ((c = getopt_long(argc, argv, "o:q", opts, NULL)) != -1) {
 		if (common_opt(a, c) || cli_run_info_option(SUB, c, optarg, &sa->info))
 			continue;
 		switch (c) {
@@ -915,9 +1112,8 @@ static int sub_simulate(struct model_args *a, int argc, char **argv)
 	imsim_drive_defaults(&drv);
 	for (int i = 0; i < sa.n_amp; i++)
 		per_gyro(&d, "--dither-amplitude", sa.amp[i], drv.amplitude_arcsec, set);
-	memset(set, 0, sizeof(set));
 	for (int i = 0; i < sa.n_torque; i++)
-		per_gyro(&d, "--dither-torque", sa.torque[i], drv.torque_Nm, set);
+		per_gyro(&d, "--dither-torque", sa.torque[i], drv.torque_Nm, drv.torque_given);
 	check_gyros(&d, t);
 	m = build(&d, a);
 	synth_scenario_defaults(sc);
@@ -952,8 +1148,11 @@ static int sub_simulate(struct model_args *a, int argc, char **argv)
 	if (a->out && synth_write_run(s, a->out, &sa.info, &prov, &wo, &err) < 0)
 		die_err(&err);
 	for (int g = 0; g < d.n_gyros; g++)
-		printf("gyro %s: %.3f Hz in-system, dither %.2f arcsec peak, torque %.4g N m peak\n",
-		       d.gyro[g].name, rep.f_Hz[g], rep.amplitude_arcsec[g], rep.torque_Nm[g]);
+		if (rep.torque_Nm[g] == 0)
+			printf("gyro %s: %.3f Hz in-system, dither off\n", d.gyro[g].name, rep.f_Hz[g]);
+		else
+			printf("gyro %s: %.3f Hz in-system, dither %.2f arcsec peak, torque %.4g N m peak\n",
+			       d.gyro[g].name, rep.f_Hz[g], rep.amplitude_arcsec[g], rep.torque_Nm[g]);
 	if (a->out)
 		printf("wrote %s: %lld rows x %d channels at %g S/s\n", a->out,
 		       (long long)synth_total_rows(s), t->n_channels, synth_sample_rate(s));

@@ -1,18 +1,27 @@
 /*
- * sha256.c - SHA-256 through libcrypto's EVP interface (see sha256.h).
+ * sha256.c - SHA-256 through libcrypto (see sha256.h).
+ *
+ * The low-level SHA256_* calls, not EVP: in OpenSSL 3 the first EVP
+ * digest initialises the library context and its default provider
+ * (name tables, ~5 ms of CPU), which every small command paid before its
+ * first line of work.  SHA256_Update runs the same assembly as EVP (SHA
+ * instructions where the CPU has them), so large files hash as fast.
+ * OpenSSL 3 marks these calls deprecated, not removed.
  */
+#define OPENSSL_SUPPRESS_DEPRECATED
 #include "sha256.h"
 
 #include <errno.h>
-#include <openssl/evp.h>
+#include <openssl/sha.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 void sha256_init(struct sha256 *s)
 {
-	EVP_MD_CTX *c = EVP_MD_CTX_new();
-	if (!c || EVP_DigestInit_ex(c, EVP_sha256(), NULL) != 1) {
+	SHA256_CTX *c = malloc(sizeof(*c));
+
+	if (!c || SHA256_Init(c) != 1) {
 		fprintf(stderr, "ditherlab: fatal: libcrypto cannot start a SHA-256 digest\n");
 		abort();
 	}
@@ -22,27 +31,29 @@ void sha256_init(struct sha256 *s)
 void sha256_update(struct sha256 *s, const void *data, size_t n)
 {
 	if (s->ctx && n)
-		EVP_DigestUpdate(s->ctx, data, n);
+		SHA256_Update(s->ctx, data, n);
 }
 
 void sha256_final_hex(struct sha256 *s, char hex[65])
 {
-	unsigned char md[EVP_MAX_MD_SIZE];
-	unsigned int n = 0;
+	static const char digits[] = "0123456789abcdef";
+	unsigned char md[SHA256_DIGEST_LENGTH];
 
 	hex[0] = '\0';
 	if (!s->ctx)
 		return;
-	EVP_DigestFinal_ex(s->ctx, md, &n);
-	for (unsigned int i = 0; i < n && i < 32; i++)
-		snprintf(hex + 2 * i, 3, "%02x", md[i]);
+	SHA256_Final(md, s->ctx);
+	for (int i = 0; i < SHA256_DIGEST_LENGTH; i++) {
+		hex[2 * i] = digits[md[i] >> 4];
+		hex[2 * i + 1] = digits[md[i] & 15];
+	}
+	hex[64] = '\0';
 	sha256_discard(s);
 }
 
 void sha256_discard(struct sha256 *s)
 {
-	if (s->ctx)
-		EVP_MD_CTX_free(s->ctx);
+	free(s->ctx);
 	s->ctx = NULL;
 }
 

@@ -13,7 +13,7 @@
 #include "dl.h"
 
 struct sha256 {
-	void *ctx;  /* EVP_MD_CTX */
+	void *ctx;  /* SHA256_CTX */
 };
 
 /* Starts a digest.  Cannot fail (aborts if libcrypto cannot allocate). */

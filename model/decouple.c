@@ -335,6 +335,28 @@ static int run_stage(nlopt_algorithm alg, struct opt_ctx *c, const double *lb,
 	return 0;
 }
 
+const char *dcp_result_name(int code)
+{
+	static const struct { int code; const char *text; } names[] = {
+		{ NLOPT_SUCCESS, "NLOPT_SUCCESS (converged)" },
+		{ NLOPT_STOPVAL_REACHED, "NLOPT_STOPVAL_REACHED (reached the stop value)" },
+		{ NLOPT_FTOL_REACHED, "NLOPT_FTOL_REACHED (converged: F changed less than its tolerance)" },
+		{ NLOPT_XTOL_REACHED, "NLOPT_XTOL_REACHED (converged: the positions moved less than 0.1 um)" },
+		{ NLOPT_MAXEVAL_REACHED, "NLOPT_MAXEVAL_REACHED (stopped at its evaluation limit)" },
+		{ NLOPT_MAXTIME_REACHED, "NLOPT_MAXTIME_REACHED (stopped at its time limit)" },
+		{ NLOPT_FAILURE, "NLOPT_FAILURE" },
+		{ NLOPT_INVALID_ARGS, "NLOPT_INVALID_ARGS" },
+		{ NLOPT_OUT_OF_MEMORY, "NLOPT_OUT_OF_MEMORY" },
+		{ NLOPT_ROUNDOFF_LIMITED, "NLOPT_ROUNDOFF_LIMITED (stopped: roundoff limits progress)" },
+		{ NLOPT_FORCED_STOP, "NLOPT_FORCED_STOP" },
+	};
+
+	for (size_t i = 0; i < sizeof(names) / sizeof(names[0]); i++)
+		if (names[i].code == code)
+			return names[i].text;
+	return "unknown NLopt result";
+}
+
 int dcp_optimize(struct imodel *m, const struct imu_desc *d,
 		 const struct dcp_var *v, int nv, const struct dcp_options *o,
 		 struct dcp_result *res, struct dl_err *err)
@@ -373,9 +395,11 @@ int dcp_optimize(struct imodel *m, const struct imu_desc *d,
 	res->evals_global = e1;
 	res->evals_local = c.evals - e1;
 	if (res->nlopt_global < 0 && res->nlopt_global != NLOPT_ROUNDOFF_LIMITED)
-		return dl_fail(err, DL_EIO, "NLopt global stage failed (code %d)", res->nlopt_global);
+		return dl_fail(err, DL_EIO, "NLopt global stage failed: %s",
+			       dcp_result_name(res->nlopt_global));
 	if (res->nlopt_local < 0 && res->nlopt_local != NLOPT_ROUNDOFF_LIMITED)
-		return dl_fail(err, DL_EIO, "NLopt BOBYQA failed (code %d)", res->nlopt_local);
+		return dl_fail(err, DL_EIO, "NLopt BOBYQA failed: %s",
+			       dcp_result_name(res->nlopt_local));
 	/* Leave the model at the best point and recompute F there. */
 	for (int i = 0; i < nv; i++) {
 		res->x[i] = x[i] * 1e-3;

@@ -104,6 +104,10 @@ struct dcp_result {
 	double seconds;
 };
 
+/* An nlopt_result code as text: "NLOPT_MAXEVAL_REACHED (stopped at its
+ * evaluation limit)".  Static storage; never NULL. */
+const char *dcp_result_name(int code);
+
 /*
  * Minimises F over the variables v (starting point: the model's current
  * positions, clamped into the bounds) and leaves the model at the best

@@ -11,7 +11,9 @@
  * against the direct 9-DOF derivation of ../shared/reference/imu-model.md.
  *
  * Matrices are row-major n x n unless said otherwise; LAPACK is called
- * through LAPACKE in row-major layout.
+ * through LAPACKE in row-major layout.  The LAPACK is the reference one,
+ * linked statically (see the Makefile): no thread pool to start or to
+ * contend with for 9 x 9 problems.
  */
 #include "imumodel.h"
 
@@ -22,12 +24,6 @@
 #include <string.h>
 
 #define NF_MAX (6 * (1 + IMU_MAX_GYROS))
-
-/* OpenBLAS (the LAPACK under LAPACKE here) threads even a 9 x 9 solve; on
- * a loaded 2-core machine that made one objective evaluation 10x slower
- * (measured: 2.2 s vs 0.2 s for 6000).  The model's matrices are tiny, so
- * it runs single-threaded. */
-void openblas_set_num_threads(int num_threads);
 
 struct imodel {
 	int ng, n, nf;              /* gyros, reduced DOF, unconstrained DOF */
@@ -261,7 +257,6 @@ struct imodel *imodel_create(const struct imu_desc *d, unsigned flags,
 		dl_fail(err, DL_EINVAL, "%s: too many gyros or isolators", d->path);
 		return NULL;
 	}
-	openblas_set_num_threads(1);
 	m = dl_calloc(1, sizeof(*m));
 	m->ng = d->n_gyros;
 	m->n = 6 + m->ng;

@@ -46,6 +46,9 @@ int imsim_tones(const struct imodel *m, const struct chantab *t,
 	for (int g = 0; g < ng; g++) {
 		double w = 2 * M_PI * rep->f_Hz[g];
 		double complex T;
+		bool by_torque = drv->torque_given[g] || drv->torque_Nm[g] > 0;
+		if (by_torque ? drv->torque_Nm[g] == 0 : drv->amplitude_arcsec[g] == 0)
+			continue;   /* switched off: no drive, no tones */
 		if (rep->f_Hz[g] >= fs / 2)
 			return dl_fail(err, DL_EINVAL, "gyro %s dithers at %.1f Hz, not below the "
 				       "Nyquist frequency %.1f Hz of %s", imodel_gyro(m, g)->name,
@@ -54,7 +57,7 @@ int imsim_tones(const struct imodel *m, const struct chantab *t,
 		if (rc)
 			return rc;
 		/* torque for the requested dither amplitude, phi phase 0 */
-		if (drv->torque_Nm[g] > 0)
+		if (by_torque)
 			T = drv->torque_Nm[g];
 		else
 			T = drv->amplitude_arcsec[g] * ARCSEC / X[g * n + 6 + g];

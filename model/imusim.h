@@ -19,10 +19,13 @@
 #include "synth.h"
 
 struct imsim_drive {
-	/* per IMU gyro: peak dither amplitude (arcsec), used when torque_Nm
-	 * is 0; or the peak drive torque (N m) when > 0 */
+	/* per IMU gyro: peak dither amplitude (arcsec), used unless the
+	 * torque is given; or the peak drive torque (N m), used when
+	 * torque_given[g] or torque_Nm[g] > 0.  An amplitude or a given
+	 * torque of 0 switches the gyro's dither off: it adds no tones. */
 	double amplitude_arcsec[IMU_MAX_GYROS];
 	double torque_Nm[IMU_MAX_GYROS];
+	bool torque_given[IMU_MAX_GYROS];
 };
 
 /* 60 arcsec peak for every gyro.  Cannot fail. */
@@ -36,10 +39,10 @@ struct imsim_report {
 };
 
 /*
- * Appends to sc one tone per channel of t per gyro of m (the accelerations
- * predicted at t's channel positions and axes).  Fails with DL_EINVAL if
- * sc has no room for them, a dither frequency is not below t's Nyquist
- * frequency or a solve fails.  Returns 0 / on error a DL_E* code.
+ * Appends to sc one tone per channel of t per dithering gyro of m (the
+ * accelerations predicted at t's channel positions and axes).  Fails with
+ * DL_EINVAL if sc has no room for them, the dither frequency of a
+ * dithering gyro is not below t's Nyquist frequency or a solve fails.  Returns 0 / on error a DL_E* code.
  */
 int imsim_tones(const struct imodel *m, const struct chantab *t,
 		const struct imsim_drive *drv, struct synth_scenario *sc,
