@@ -133,6 +133,14 @@ static char *trim(char *s)
 	return s;
 }
 
+/* True for a line holding only blanks, or a '#' comment. */
+static bool blank_or_comment(const char *s)
+{
+	while (isspace((unsigned char)*s))
+		s++;
+	return !*s || *s == '#';
+}
+
 static bool is_missing_token(const char *s)
 {
 	return !*s || !strcasecmp(s, "nan") || !strcasecmp(s, "na") || !strcmp(s, "-");
@@ -320,7 +328,10 @@ int gyroseries_parse_text(const char *text, size_t len, const char *name,
 			break;
 		}
 		line[strcspn(line, "\r")] = 0;
-		if (!*trim(line) || *trim(line) == '#')
+		/* blank and comment lines are looked at, not trimmed: trimming
+		 * in place would eat a TSV's empty last field and the closing
+		 * quote of the last quoted CSV field */
+		if (blank_or_comment(line))
 			continue;
 		if (first) {
 			/* first_line splits the line in place: keep a copy in
@@ -355,12 +366,67 @@ struct npy_header {
 	size_t data_off;
 };
 
+/*
+ * The dimensions of a .npy 'shape' tuple at s ("(100,)", "(100, 3)",
+ * "(2, 3, 4)", "()"): up to max of them into dims.  Returns how many the
+ * tuple has (so a caller sees a 3-D array as 3, not as its first two), or
+ * -1 if it is not a tuple of integers.
+ */
+static int npy_shape(const char *s, unsigned long long *dims, int max)
+{
+	int n = 0;
+
+	while (*s == ' ')
+		s++;
+	if (*s++ != '(')
+		return -1;
+	for (;;) {
+		char *end;
+		unsigned long long v;
+
+		while (*s == ' ')
+			s++;
+		if (*s == ')')
+			return n;
+		if (!isdigit((unsigned char)*s))
+			return -1;
+		v = strtoull(s, &end, 10);
+		if (n < max)
+			dims[n] = v;
+		n++;
+		s = end;
+		while (*s == ' ')
+			s++;
+		if (*s == ',')
+			s++;
+		else if (*s != ')')
+			return -1;
+	}
+}
+
+/* The shape tuple as written in the header, for messages. */
+static const char *npy_shape_text(const char *sh, char *buf, size_t n)
+{
+	size_t k = 0;
+
+	if (!sh)
+		return "(missing)";
+	for (sh += 8; *sh == ' '; sh++)
+		;
+	while (k + 1 < n && *sh && *sh != ')')
+		buf[k++] = *sh++;
+	if (k + 1 < n && *sh == ')')
+		buf[k++] = ')';
+	buf[k] = 0;
+	return buf;
+}
+
 static int npy_header_parse(const unsigned char *b, size_t len, const char *name,
 			    struct npy_header *h, struct dl_err *err)
 {
 	size_t hl, off;
-	char dict[4096], *d, *sh;
-	unsigned long long r = 0, c = 1;
+	char dict[4096], *d, *sh, shape[64];
+	unsigned long long r = 0, c = 1, dims[3];
 	int n;
 
 	if (len < 10 || memcmp(b, "\x93NUMPY", 6))
@@ -391,12 +457,13 @@ static int npy_header_parse(const unsigned char *b, size_t len, const char *name
 	if (!strstr(dict, "'fortran_order': False"))
 		return dl_fail(err, DL_EINVAL, "%s: Fortran-order .npy is not supported", name);
 	sh = strstr(dict, "'shape':");
-	if (!sh || (n = sscanf(sh + 8, " (%llu, %llu", &r, &c)) < 1 || r == 0 || c == 0 ||
-	    c > GS_MAX_COLS)
-		return dl_fail(err, DL_EINVAL, "%s: .npy shape must be (N,) or (N, k) "
-			       "with k <= %d", name, GS_MAX_COLS);
-	if (n == 1)
-		c = 1;
+	n = sh ? npy_shape(sh + 8, dims, 3) : -1;
+	if (n < 1 || n > 2 || dims[0] == 0 || (n == 2 && (dims[1] == 0 || dims[1] > GS_MAX_COLS)))
+		return dl_fail(err, DL_EINVAL, "%s: .npy shape %s must be (N,) or (N, k) "
+			       "with k <= %d", name, npy_shape_text(sh, shape, sizeof shape),
+			       GS_MAX_COLS);
+	r = dims[0];
+	c = n == 2 ? dims[1] : 1;
 	h->rows = r;
 	h->cols = c;
 	if (r > (len - h->data_off) / c / h->size)
@@ -548,6 +615,31 @@ static int read_whole(const char *path, unsigned char **buf, size_t *len,
 	return 0;
 }
 
+/* HDF5's signature at offset 0 or after a user block (512, 1024, ...). */
+static bool hdf5_signature(const unsigned char *buf, size_t len)
+{
+	for (size_t off = 0; off + 8 <= len; off = off ? 2 * off : 512)
+		if (!memcmp(buf + off, "\x89HDF\r\n\x1a\n", 8))
+			return true;
+	return false;
+}
+
+/* A name that says HDF5 (.h5, .hdf5, .hdf, .he5): such a file is never
+ * parsed as text, so a damaged run file is not read as numbers. */
+static bool hdf5_name(const char *path)
+{
+	static const char *const ext[] = { ".h5", ".hdf5", ".hdf", ".he5" };
+	size_t n = strlen(path);
+
+	for (size_t i = 0; i < sizeof ext / sizeof ext[0]; i++) {
+		size_t k = strlen(ext[i]);
+
+		if (n > k && !strcasecmp(path + n - k, ext[i]))
+			return true;
+	}
+	return false;
+}
+
 int gyroseries_load(const char *path, const struct gyroseries_opts *opts,
 		    struct gyro_series **out, int *n_out, struct dl_err *err)
 {
@@ -557,9 +649,14 @@ int gyroseries_load(const char *path, const struct gyroseries_opts *opts,
 
 	if (rc)
 		return rc;
-	if (len >= 8 && !memcmp(buf, "\x89HDF\r\n\x1a\n", 8)) {
+	if (hdf5_signature(buf, len)) {
 		free(buf);
 		return load_runfile(path, out, n_out, err);
+	}
+	if (hdf5_name(path)) {
+		free(buf);
+		return dl_fail(err, DL_EINVAL, "%s: not an HDF5 file (no HDF5 signature at "
+			       "offset 0, 512, 1024, ...): damaged, or not a run file", path);
 	}
 	if (len >= 6 && !memcmp(buf, "\x93NUMPY", 6))
 		rc = gyroseries_parse_npy(buf, len, path, opts, out, n_out, err);
