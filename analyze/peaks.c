@@ -210,6 +210,39 @@ static void summarise(struct pk_table *t)
 	}
 }
 
+int pk_check_spectrum(const struct specfile *s, const char *name,
+		      struct dl_err *err)
+{
+	for (int c = 0; c < s->n_channels; c++) {
+		const double *amp = s->peak + (size_t)c * s->n_lines;
+
+		if (s->ch[c].n_averages < 1)
+			return dl_fail(err, DL_EINVAL, "%s: channel %s: no segment averaged: "
+				       "%.3f s of data (%.3f..%.3f s) against a segment of %lld "
+				       "samples (%g s at %g Hz resolution)%s", name, s->ch[c].name,
+				       s->time_to_s - s->time_from_s, s->time_from_s, s->time_to_s,
+				       (long long)s->segment_length,
+				       s->sample_rate_Hz > 0 ? (double)s->segment_length / s->sample_rate_Hz : 0,
+				       s->resolution_Hz, s->ch[c].n_skipped ? "; every segment touches a gap" : "");
+		for (size_t k = 0; k < s->n_lines; k++)
+			if (!(amp[k] >= 0) || isinf(amp[k]))
+				return dl_fail(err, DL_EINVAL, "%s: channel %s: amplitude %g at "
+					       "%g Hz is not a finite non-negative number", name,
+					       s->ch[c].name, amp[k], s->freq_Hz ? s->freq_Hz[k]
+					       : (double)k * s->resolution_Hz);
+	}
+	return 0;
+}
+
+/* The fewest averages of any channel of s (INT64_MAX for none). */
+static int64_t fewest_averages(const struct specfile *s, int64_t least)
+{
+	for (int i = 0; s && i < s->n_channels; i++)
+		if (s->ch[i].n_averages < least)
+			least = s->ch[i].n_averages;
+	return least;
+}
+
 int pk_table_build(const struct specfile *before, const struct specfile *after,
 		   const struct pk_options *o, struct pk_table *t,
 		   struct dl_err *err)
@@ -223,10 +256,13 @@ int pk_table_build(const struct specfile *before, const struct specfile *after,
 	t->search_Hz = o->search_Hz;
 	memcpy(t->window, before->window, sizeof(t->window));
 	t->resolution_Hz = before->resolution_Hz;
-	t->min_averages = INT64_MAX;
-	for (int i = 0; i < before->n_channels; i++)
-		if (before->ch[i].n_averages < t->min_averages)
-			t->min_averages = before->ch[i].n_averages;
+	/* "at least N averages" holds for both inputs */
+	t->min_averages = fewest_averages(after, fewest_averages(before, INT64_MAX));
+	if ((rc = pk_check_spectrum(before, *before->source_file ? before->source_file
+				    : "the first spectrum", err)) ||
+	    (after && (rc = pk_check_spectrum(after, *after->source_file ? after->source_file
+					      : "the second spectrum", err))))
+		return rc;
 	if (after && fabs(after->resolution_Hz - before->resolution_Hz) > 1e-9)
 		return dl_fail(err, DL_EINVAL,
 			       "the spectra have different resolutions (%g and %g Hz)",

@@ -101,6 +101,16 @@ struct pk_table {
  * Returns 0 / on error a DL_E* code with detail in err; release the table
  * with pk_table_release in every case.
  */
+/*
+ * Refuses a spectrum a table cannot be read from: a channel with no
+ * averaged segment (a run or span shorter than one segment, or every
+ * segment touching a gap: its spectrum is all zeros) or with an amplitude
+ * that is NaN, infinite or negative.  `name` heads the message.  Returns
+ * 0 / DL_EINVAL.  pk_table_build calls it on both inputs.
+ */
+int pk_check_spectrum(const struct specfile *s, const char *name,
+		      struct dl_err *err);
+
 int pk_table_build(const struct specfile *before, const struct specfile *after,
 		   const struct pk_options *o, struct pk_table *t,
 		   struct dl_err *err);

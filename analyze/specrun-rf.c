@@ -72,6 +72,26 @@ static int span_rows(const struct rf_meta *m, const struct specrun_opts *o,
 	return 0;
 }
 
+/* A span shorter than one segment averages nothing: refused, with the
+ * lengths and the coarsest resolution that would fit. */
+static int span_holds_segment(const struct rf_meta *m, const struct specrun_opts *o,
+			      const char *path, int64_t rows, const struct spec_plan *p,
+			      struct dl_err *err)
+{
+	double fs = m->sample_rate_Hz;
+	size_t seg = spec_plan_segment_length(p);
+
+	if (rows >= (int64_t)seg)
+		return 0;
+	return dl_fail(err, DL_EINVAL, "%s: %s %.3f s (%lld samples at %g S/s), shorter than "
+		       "one spectral segment of %zu samples (%g s at %g Hz resolution)%s%.10g Hz",
+		       path, o->from_s > 0 || o->to_s > 0 ? "the span analysed holds" : "the run holds",
+		       (double)rows / fs, (long long)rows, fs, seg, (double)seg / fs,
+		       spec_plan_config(p)->resolution_Hz,
+		       rows >= 8 ? "; a resolution that fits: --resolution " : "; too short for any spectrum, e.g. ",
+		       fs / (double)(rows >= 8 ? rows : 8));
+}
+
 static void fill_meta(struct specfile *s, const struct rf_reader *r,
 		      const char *path, const int *chan, int n)
 {
@@ -420,6 +440,10 @@ int specrun_compute(struct rf_reader *r, const char *path,
 	cfg.sample_rate_Hz = m->sample_rate_Hz;
 	if (!(plan = spec_plan_create(&cfg, err)))
 		return err->code ? err->code : DL_EINVAL;
+	if ((rc = span_holds_segment(m, o, path, end - first, plan, err))) {
+		spec_plan_destroy(plan);
+		return rc;
+	}
 	acc = dl_calloc((size_t)n, sizeof(*acc));
 	for (int i = 0; i < n; i++)
 		acc[i] = spec_acc_create(plan);

@@ -188,11 +188,18 @@ static int check_config(const struct spec_config *c, size_t *n,
 		return dl_fail(err, DL_EINVAL, "resolution %g Hz is not positive",
 			       c->resolution_Hz);
 	ratio = c->sample_rate_Hz / c->resolution_Hz;
-	if (fabs(ratio - round(ratio)) > 1e-6 * ratio)
+	if (fabs(ratio - round(ratio)) > SPEC_RESOLUTION_TOL * ratio) {
+		/* the two whole segment lengths around the asked one; printed
+		 * with 10 digits, each is within the tolerance of fs / N */
+		double lo = floor(ratio) >= 1 ? floor(ratio) : 1, hi = ceil(ratio);
+
 		return dl_fail(err, DL_EINVAL,
-			       "resolution %g Hz does not divide the sample rate %g Hz (segment length %.4f; use e.g. %g Hz)",
-			       c->resolution_Hz, c->sample_rate_Hz, ratio,
-			       c->sample_rate_Hz / round(ratio));
+			       "resolution %g Hz does not divide the sample rate %g Hz (segment length %.4f samples); "
+			       "use %.10g Hz (%.0f samples) or %.10g Hz (%.0f samples): a resolution within %g relative "
+			       "of sample rate / N is taken as exactly that",
+			       c->resolution_Hz, c->sample_rate_Hz, ratio, c->sample_rate_Hz / hi, hi,
+			       c->sample_rate_Hz / lo, lo, SPEC_RESOLUTION_TOL);
+	}
 	if (ratio < 8 || ratio > 1 << 26)
 		return dl_fail(err, DL_EINVAL,
 			       "segment length %.0f samples (sample rate / resolution) is out of range 8..%d",
@@ -248,6 +255,9 @@ struct spec_plan *spec_plan_create(const struct spec_config *c,
 	p = dl_calloc(1, sizeof(*p));
 	p->cfg = *c;
 	p->cfg.wisdom_path = NULL;   /* not kept: caller's string */
+	/* the resolution used is exactly fs / N (the asked one is within
+	 * SPEC_RESOLUTION_TOL of it): line frequencies are k fs / N */
+	p->cfg.resolution_Hz = c->sample_rate_Hz / (double)n;
 	p->n = n;
 	p->hop = (size_t)llround((double)n * (1.0 - c->overlap));
 	if (p->hop < 1)
@@ -257,7 +267,7 @@ struct spec_plan *spec_plan_create(const struct spec_config *c,
 	nyq_lines = n / 2 + 1;
 	p->lines = nyq_lines;
 	if (c->fmax_Hz > 0) {
-		size_t l = (size_t)floor(c->fmax_Hz / c->resolution_Hz + 1e-9) + 1;
+		size_t l = (size_t)floor(c->fmax_Hz / p->cfg.resolution_Hz + 1e-9) + 1;
 		if (l < p->lines)
 			p->lines = l;
 	}

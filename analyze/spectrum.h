@@ -93,6 +93,10 @@ const char *spec_default_wisdom_path(void);
 
 struct spec_plan;
 
+/* A resolution within this relative distance of sample rate / N (N
+ * whole) is taken as exactly fs / N, which spec_plan_config() reports. */
+#define SPEC_RESOLUTION_TOL 1e-6
+
 /*
  * Checks the configuration (fs/resolution a whole number >= 8, overlap,
  * fmax) and plans the FFT (loading wisdom first and saving it after when

@@ -130,6 +130,8 @@ int cmd_peaks(int argc, char **argv)
 		usage_error("peaks", "expected one or two run or spectrum files");
 	for (int i = 0; i < n; i++) {
 		specopts_load(&so, "peaks", argv[optind + i], &s[i]);
+		if (pk_check_spectrum(&s[i], argv[optind + i], &err))
+			die("%s", err.msg);
 		describe_input(argv[optind + i], in[i], sizeof(in[i]));
 	}
 	if (pk_table_build(&s[0], n == 2 ? &s[1] : NULL, &po, &t, &err))

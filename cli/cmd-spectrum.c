@@ -89,9 +89,13 @@ int cmd_spectrum(int argc, char **argv)
 	if (sf_probe(argv[optind]))
 		die("%s: is a spectrum file; give a run file", argv[optind]);
 	specopts_load(&so, "spectrum", argv[optind], &s);
+	if (s.resolution_Hz != so.run.cfg.resolution_Hz && !so.quiet)
+		fprintf(stderr, "%s: resolution %g Hz taken as %.17g Hz (%g S/s / %lld samples)\n",
+			argv[optind], so.run.cfg.resolution_Hz, s.resolution_Hz, s.sample_rate_Hz,
+			(long long)s.segment_length);
 	for (int i = 0; i < s.n_channels; i++)
 		if (s.ch[i].n_averages == 0)
-			warn("%s: channel %s: no complete segment without a gap (spectrum is zero)",
+			warn("%s: channel %s: every segment touches a gap (spectrum is zero)",
 			     argv[optind], s.ch[i].name);
 		else if (s.ch[i].n_skipped)
 			warn("%s: channel %s: %lld segments skipped because they touch a gap",
