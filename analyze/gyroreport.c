@@ -1,5 +1,12 @@
 /*
  * gyroreport.c - result tables of the gyro analysis.  See gyroreport.h.
+ *
+ * Numbers go into the tables at full precision (%.17g) and each column
+ * rounds them for display (restab_col_format), so the HDF5 result file
+ * keeps every digit while the printed tables stay readable.  A fitted
+ * noise term the data do not resolve (NNLS puts it at 0, or the slope
+ * reading finds no region) is stored as NaN and shown as "not resolved",
+ * never as a 0 that reads like a measured value.
  */
 #include "gyroreport.h"
 
@@ -7,6 +14,32 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+#define NOT_RESOLVED "not resolved"
+
+/* Display formats of columns first..first+n-1 of t. */
+static void formats(struct restab *t, int first, const char *const *fmt, int n)
+{
+	for (int i = 0; i < n; i++)
+		if (fmt[i])
+			restab_col_format(t, first + i, fmt[i], NULL);
+}
+
+/* A fitted coefficient, or NaN when the fit gives the term no weight. */
+static double resolved(double c)
+{
+	return c > 0 && isfinite(c) ? c : NAN;
+}
+
+void gyroreport_confidence_text(double confidence, char *buf, size_t n)
+{
+	double one_sigma = erf(M_SQRT1_2);
+
+	if (!(confidence > 0) || fabs(confidence - one_sigma) < 1e-12)
+		snprintf(buf, n, "%.7g %% (1 sigma, erf(1/sqrt 2))", 100 * one_sigma);
+	else
+		snprintf(buf, n, "%.10g %%", 100 * confidence);
+}
 
 const char *gyroreport_alpha_name(int alpha)
 {
@@ -25,8 +58,10 @@ const char *gyroreport_alpha_name(int alpha)
 struct restab *gyroreport_allan_table(const char *input, const char *gyro,
 				      enum allan_dev dev,
 				      const struct allan_point *p, size_t n,
-				      const struct allan_info *info)
+				      const struct allan_info *info, double confidence)
 {
+	static const char *const fmt[] = { "%.7g", NULL, "%.12g", "%.7g", "%.7g", "%.4g" };
+	char conf[64];
 	static const char *const cols[] = {
 		"tau_s", "m", "dev_deg_h", "lo_deg_h", "hi_deg_h", "edf", "alpha",
 		"noise", "n_terms"
@@ -36,21 +71,23 @@ struct restab *gyroreport_allan_table(const char *input, const char *gyro,
 
 	snprintf(title, sizeof title, "%s %s %s", input, gyro, allan_dev_name(dev));
 	t = restab_new(title, 9, cols);
+	formats(t, 0, fmt, 6);
 	for (size_t i = 0; i < n; i++) {
 		char al[16];
 		bool none = isnan(p[i].edf) && !p[i].alpha_measured;  /* --no-ci */
 
 		snprintf(al, sizeof al, "%d", p[i].alpha);
-		restab_row(t, "%.7g\t%zu\t%.12g\t%.7g\t%.7g\t%.4g\t%s\t%s%s\t%zu",
+		restab_row(t, "%.17g\t%zu\t%.17g\t%.17g\t%.17g\t%.17g\t%s\t%s%s\t%zu",
 			   p[i].tau, p[i].m, p[i].dev, p[i].lo, p[i].hi, p[i].edf,
 			   none ? "-" : al, none ? "-" : gyroreport_alpha_name(p[i].alpha),
 			   none || p[i].alpha_measured ? "" : " (carried)", p[i].n_terms);
 	}
+	gyroreport_confidence_text(confidence, conf, sizeof conf);
 	restab_note(t, "%zu samples (%zu missing, %zu gap-free segments), tau0 %g s, "
 		    "mean %.7g deg/h; deviations in deg/h; interval: chi-square on the "
-		    "Greenhall EDF for the noise identified at each tau",
+		    "Greenhall EDF for the noise identified at each tau, at %s confidence",
 		    info->n, info->n - info->n_valid, info->n_segments, info->tau0,
-		    info->mean);
+		    info->mean, conf);
 	return t;
 }
 
@@ -75,28 +112,35 @@ int gyroreport_noise(const struct allan *a, int threads,
 	return rc;
 }
 
-struct restab *gyroreport_noise_table(const char *gyro,
+struct restab *gyroreport_noise_table(const char *input, const char *gyro,
 				      const struct noise_model *slopes,
 				      const struct noise_model *fit)
 {
+	static const char *const fmt[] = { "%.5g", "%.2g", "%.6g", "%.5g", "%.2g" };
 	static const char *const cols[] = {
 		"term", "unit", "slope_reading", "slope_sigma", "read_at_tau_s",
 		"fit", "fit_sigma"
 	};
-	char title[200];
+	char title[1200];
 	struct restab *t;
 
-	snprintf(title, sizeof title, "%s noise coefficients (IEEE 952/647)", gyro);
+	snprintf(title, sizeof title, "%s %s noise coefficients (IEEE 952/647)", input, gyro);
 	t = restab_new(title, 7, cols);
+	formats(t, 2, fmt, 5);
+	restab_col_format(t, 2, "%.5g", NOT_RESOLVED);
+	restab_col_format(t, 5, "%.5g", NOT_RESOLVED);
 	for (int k = 0; k < NOISE_NTERMS; k++)
-		restab_row(t, "%s\t%s\t%.5g\t%.2g\t%.6g\t%.5g\t%.2g", noiseid_term_name(k),
+		restab_row(t, "%s\t%s\t%.17g\t%.17g\t%.17g\t%.17g\t%.17g", noiseid_term_name(k),
 			   noiseid_term_unit(k), slopes->coef[k], slopes->sigma[k],
-			   slopes->tau_read[k], fit->coef[k], fit->sigma[k]);
+			   slopes->tau_read[k], resolved(fit->coef[k]),
+			   isnan(resolved(fit->coef[k])) ? NAN : fit->sigma[k]);
 	restab_note(t, "slope reading: fixed-slope line through the OADEV points whose "
 		    "local slope is within 1/8 of the term's (bias instability: minimum "
 		    "/ 0.664); fit: EDF-weighted non-negative least squares of the "
 		    "five-term Allan variance; sigmas ignore the correlation between "
-		    "overlapping taus (optimistic)");
+		    "overlapping taus (optimistic); not resolved: the slope reading "
+		    "found no region, or the fit gives the term no weight (NaN in "
+		    "HDF5, null in JSON)");
 	return t;
 }
 
@@ -106,17 +150,25 @@ struct restab *gyroreport_summary_new(void)
 		"input", "gyro", "bias_deg_h", "bias_instability_deg_h",
 		"arw_deg_rt_h", "rrw_deg_h_rt_h", "accuracy_deg_h", "accuracy_window_s"
 	};
+	struct restab *t = restab_new("Gyro summary (Table 6 style)", 8, cols);
 
-	return restab_new("Gyro summary (Table 6 style)", 8, cols);
+	restab_col_format(t, 2, "%.7g", NULL);
+	for (int c = 3; c < 6; c++)
+		restab_col_format(t, c, "%.5g", NOT_RESOLVED);
+	restab_col_format(t, 6, "%.5g", NULL);
+	restab_col_format(t, 7, "%g", NULL);
+	restab_note(t, "bias instability, ARW, RRW: the five-term fit; not resolved: "
+		    "the fit gives the term no weight (the data do not show it)");
+	return t;
 }
 
 void gyroreport_summary_row(struct restab *t, const char *input,
 			    const char *gyro, const struct noise_model *fit,
 			    const struct accuracy_result *acc)
 {
-	restab_row(t, "%s\t%s\t%.7g\t%.5g\t%.5g\t%.5g\t%.5g\t%g", input, gyro,
-		   acc->bias, fit->coef[NOISE_BI], fit->coef[NOISE_ARW],
-		   fit->coef[NOISE_RRW], acc->accuracy, acc->window_s);
+	restab_row(t, "%s\t%s\t%.17g\t%.17g\t%.17g\t%.17g\t%.17g\t%.17g", input, gyro,
+		   acc->bias, resolved(fit->coef[NOISE_BI]), resolved(fit->coef[NOISE_ARW]),
+		   resolved(fit->coef[NOISE_RRW]), acc->accuracy, acc->window_s);
 }
 
 struct restab *gyroreport_accuracy_new(double confidence)
@@ -125,11 +177,15 @@ struct restab *gyroreport_accuracy_new(double confidence)
 		"input", "gyro", "span_s", "windows", "gapped_windows", "accuracy_deg_h",
 		"lo_deg_h", "hi_deg_h", "bias_deg_h"
 	};
+	static const char *const fmt[] = { "%.7g", "%.7g", "%.7g", "%.7g" };
 	struct restab *t = restab_new("Gyro accuracy", 9, cols);
+	char conf[64];
 
+	formats(t, 5, fmt, 4);
+	gyroreport_confidence_text(confidence, conf, sizeof conf);
 	restab_note(t, "accuracy: standard deviation (N-1) of the non-overlapping "
-		    "window means; interval: chi-square with N-1 dof at %.4g %% "
-		    "confidence; bias: mean rate", 100 * confidence);
+		    "window means; interval: chi-square with N-1 dof at %s "
+		    "confidence; bias: mean rate", conf);
 	return t;
 }
 
@@ -137,7 +193,7 @@ void gyroreport_accuracy_row(struct restab *t, const char *input,
 			     const char *gyro, const char *span,
 			     const struct accuracy_result *r)
 {
-	restab_row(t, "%s\t%s\t%s\t%zu\t%zu\t%.7g\t%.7g\t%.7g\t%.7g", input, gyro, span,
+	restab_row(t, "%s\t%s\t%s\t%zu\t%zu\t%.17g\t%.17g\t%.17g\t%.17g", input, gyro, span,
 		   r->n_windows, r->n_gapped, r->accuracy, r->lo, r->hi, r->bias);
 }
 
@@ -149,9 +205,12 @@ static struct restab *table10_rows(const struct t10_entry *e, int n,
 	};
 	struct restab *t = restab_new("Repeatability of the measured accuracy "
 				      "(Table 10)", 6, cols);
+	static const char *const fmt[] = { "%.4e", "%.4e", "%.3e" };
+
+	formats(t, 2, fmt, 3);
 
 	for (int i = 0; i < n; i++)
-		restab_row(t, "%d\t%s\t%.4e\t%.4e\t%.3e\t%s", e[i].test, e[i].gyro,
+		restab_row(t, "%d\t%s\t%.17g\t%.17g\t%.17g\t%s", e[i].test, e[i].gyro,
 			   e[i].before, e[i].after, e[i].after - e[i].before,
 			   accuracy_trend_name(accuracy_trend(e[i].before, e[i].after,
 							      threshold)));
@@ -178,6 +237,9 @@ static struct restab *table10_summary(const struct t10_entry *e, int n,
 	struct t10_gyro *g = dl_calloc(n ? n : 1, sizeof *g);
 	int ng = 0, tot[3] = { 0, 0, 0 };
 	struct restab *t = restab_new("Table 10 summary", 8, cols);
+	static const char *const fmt[] = { "%.4e", "%.4e", "%.3e" };
+
+	formats(t, 2, fmt, 3);
 
 	for (int i = 0; i < n; i++) {
 		int k = 0, tr = accuracy_trend(e[i].before, e[i].after, threshold);
@@ -193,7 +255,7 @@ static struct restab *table10_summary(const struct t10_entry *e, int n,
 		g[k].after += e[i].after;
 	}
 	for (int k = 0; k < ng; k++)
-		restab_row(t, "%s\t%d\t%.4e\t%.4e\t%.3e\t%d\t%d\t%d", g[k].name, g[k].n,
+		restab_row(t, "%s\t%d\t%.17g\t%.17g\t%.17g\t%d\t%d\t%d", g[k].name, g[k].n,
 			   g[k].before / g[k].n, g[k].after / g[k].n,
 			   (g[k].after - g[k].before) / g[k].n, g[k].trend[TREND_IMPROVEMENT],
 			   g[k].trend[TREND_SMALL], g[k].trend[TREND_DEGRADATION]);

@@ -3,7 +3,8 @@
  * points with EDF and intervals, the five-term noise coefficients (slope
  * reading and fit), the Table 6-style per-gyro summary, per-run accuracy
  * rows and Table 10.  Shared by `ditherlab allan` and `ditherlab
- * accuracy`; numbers are printed with 7 significant digits.
+ * accuracy`; numbers are kept at full precision (the HDF5 output) and
+ * printed with 7 significant digits (Table 10: 4 decimals in e-format).
  */
 #ifndef DL_GYROREPORT_H
 #define DL_GYROREPORT_H
@@ -13,6 +14,10 @@
 #include "noiseid.h"
 #include "restab.h"
 
+/* The confidence level as text: the 1-sigma default (0 or erf(1/sqrt 2))
+ * as "68.26895 % (1 sigma, erf(1/sqrt 2))", any other to 10 digits. */
+void gyroreport_confidence_text(double confidence, char *buf, size_t n);
+
 /* Noise name of a power-law exponent: "white PM (quantization)", ... */
 const char *gyroreport_alpha_name(int alpha);
 
@@ -20,7 +25,7 @@ const char *gyroreport_alpha_name(int alpha);
 struct restab *gyroreport_allan_table(const char *input, const char *gyro,
 				      enum allan_dev dev,
 				      const struct allan_point *p, size_t n,
-				      const struct allan_info *info);
+				      const struct allan_info *info, double confidence);
 
 /*
  * The five-term model of one series: OADEV at octave taus (2 threads),
@@ -31,7 +36,7 @@ int gyroreport_noise(const struct allan *a, int threads,
 		     struct dl_err *err);
 
 /* Coefficients of one gyro by both methods. */
-struct restab *gyroreport_noise_table(const char *gyro,
+struct restab *gyroreport_noise_table(const char *input, const char *gyro,
 				      const struct noise_model *slopes,
 				      const struct noise_model *fit);
 

@@ -1017,17 +1017,18 @@ static void provenance_row(FILE *f, const char *role, const char *path, const ch
 static void section_provenance(FILE *f, const struct report *r)
 {
 	const struct specrun_opts *so = &r->opt.spec;
+	char conf[64];
 
+	gyroreport_confidence_text(r->opt.confidence, conf, sizeof conf);
 	fprintf(f, "<h2 id=\"provenance\">Provenance</h2>\n<p>Made by ditherlab %s on %s. Command:</p>\n"
 		"<p class=\"mono\" id=\"command-line\">", DITHERLAB_VERSION, r->created_utc);
 	esc(f, or_dash(r->opt.command_line));
 	fprintf(f, "</p>\n<p>Settings: spectra %s window, %g Hz lines, %g overlap, %s averaging, "
 		"%s detrend; peaks searched within &#177;%g Hz of the nominal frequency; accuracy "
-		"windows %g s; Table 10 threshold %g &#176;/h; intervals at %.4g%% confidence.</p>\n",
+		"windows %g s; Table 10 threshold %g &#176;/h; intervals at %s confidence.</p>\n",
 		win_name(so->cfg.window), so->cfg.resolution_Hz, so->cfg.overlap,
 		spec_average_name(so->cfg.average), spec_detrend_name(so->cfg.detrend),
-		r->opt.peaks.search_Hz, r->opt.accuracy_window_s, r->opt.threshold,
-		100 * (r->opt.confidence > 0 ? r->opt.confidence : erf(M_SQRT1_2)));
+		r->opt.peaks.search_Hz, r->opt.accuracy_window_s, r->opt.threshold, conf);
 	fputs("<table id=\"inputs\">\n<tr><th class=\"l\">role</th><th class=\"l\">file (below: its own "
 	      "recorded provenance)</th><th class=\"l\">SHA-256</th></tr>\n", f);
 	for (int i = 0; i < r->n_runs; i++)

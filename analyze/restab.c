@@ -15,7 +15,10 @@ struct restab {
 	char *title;
 	int ncol;
 	char **cols;
-	char **cells;     /* nrow x ncol */
+	char **fmt;       /* per column: display format of numbers, or NULL */
+	char **nan_text;  /* per column: what a NaN shows as, or NULL */
+	char **raw;       /* nrow x ncol, as given (full precision) */
+	char **cells;     /* nrow x ncol, as displayed */
 	size_t nrow, cap;
 	char **notes;
 	int nnote;
@@ -39,19 +42,68 @@ struct restab *restab_new(const char *title, int ncol, const char *const *cols)
 	t->title = dl_strdup(title);
 	t->ncol = ncol;
 	t->cols = dl_calloc(ncol, sizeof *t->cols);
+	t->fmt = dl_calloc(ncol, sizeof *t->fmt);
+	t->nan_text = dl_calloc(ncol, sizeof *t->nan_text);
 	for (int i = 0; i < ncol; i++)
 		t->cols[i] = dl_strdup(cols[i]);
 	return t;
+}
+
+void restab_col_format(struct restab *t, int c, const char *fmt,
+		       const char *nan_text)
+{
+	free(t->fmt[c]);
+	free(t->nan_text[c]);
+	t->fmt[c] = fmt ? dl_strdup(fmt) : NULL;
+	t->nan_text[c] = nan_text ? dl_strdup(nan_text) : NULL;
+}
+
+/* A cell that is entirely a number (or "nan"), in *v. */
+static bool cell_value(const char *s, double *v)
+{
+	char *end;
+
+	if (!*s)
+		return false;
+	*v = strtod(s, &end);
+	return !*end;
+}
+
+/* The displayed text of a raw cell of column c (allocated). */
+static char *display(const struct restab *t, int c, const char *raw)
+{
+	double v;
+	char *s;
+
+	if (!cell_value(raw, &v) || (!t->fmt[c] && !t->nan_text[c]))
+		return dl_strdup(raw);
+	if (isnan(v) && t->nan_text[c])
+		return dl_strdup(t->nan_text[c]);
+	if (!t->fmt[c])
+		return dl_strdup(raw);
+	if (asprintf(&s, t->fmt[c], v) < 0) {
+		fputs("ditherlab: out of memory\n", stderr);
+		abort();
+	}
+	return s;
 }
 
 void restab_free(struct restab *t)
 {
 	if (!t)
 		return;
-	for (size_t i = 0; i < t->nrow * t->ncol; i++)
+	for (size_t i = 0; i < t->nrow * t->ncol; i++) {
 		free(t->cells[i]);
-	for (int i = 0; i < t->ncol; i++)
+		free(t->raw[i]);
+	}
+	for (int i = 0; i < t->ncol; i++) {
 		free(t->cols[i]);
+		free(t->fmt[i]);
+		free(t->nan_text[i]);
+	}
+	free(t->fmt);
+	free(t->nan_text);
+	free(t->raw);
 	for (int i = 0; i < t->nnote; i++)
 		free(t->notes[i]);
 	free(t->cells);
@@ -83,14 +135,17 @@ void restab_row(struct restab *t, const char *fmt, ...)
 	if (t->nrow == t->cap) {
 		t->cap = t->cap ? 2 * t->cap : 16;
 		t->cells = dl_realloc(t->cells, t->cap * t->ncol * sizeof *t->cells);
+		t->raw = dl_realloc(t->raw, t->cap * t->ncol * sizeof *t->raw);
 	}
 	p = line;
 	for (int i = 0; i < t->ncol; i++) {
 		char *e = p ? strchr(p, '\t') : NULL;
+		size_t k = t->nrow * t->ncol + i;
 
 		if (e)
 			*e = 0;
-		t->cells[t->nrow * t->ncol + i] = dl_strdup(p ? p : "");
+		t->raw[k] = dl_strdup(p ? p : "");
+		t->cells[k] = display(t, i, t->raw[k]);
 		p = e ? e + 1 : NULL;
 	}
 	t->nrow++;
@@ -192,6 +247,14 @@ static bool json_number(const char *s)
 	return !*p && isfinite(strtod(s, NULL));
 }
 
+/* A cell given as NaN: null in JSON whatever it displays as. */
+static bool isnan_cell(const char *raw)
+{
+	double v;
+
+	return cell_value(raw, &v) && isnan(v);
+}
+
 static void json_value(FILE *f, const char *s)
 {
 	if (!*s || !strcasecmp(s, "nan") || !strcmp(s, "-"))
@@ -218,7 +281,8 @@ static void print_json_table(FILE *f, const struct restab *t)
 			fputs(i ? ", " : "", f);
 			dl_json_string(f, t->cols[i]);
 			fputs(": ", f);
-			json_value(f, t->cells[r * t->ncol + i]);
+			json_value(f, isnan_cell(t->raw[r * t->ncol + i]) ? "nan"
+				   : t->cells[r * t->ncol + i]);
 		}
 		fputc('}', f);
 	}
@@ -272,6 +336,11 @@ const char *restab_col(const struct restab *t, int c)
 const char *restab_cell(const struct restab *t, size_t r, int c)
 {
 	return t->cells[r * t->ncol + c];
+}
+
+const char *restab_cell_raw(const struct restab *t, size_t r, int c)
+{
+	return t->raw[r * t->ncol + c];
 }
 
 int restab_nnotes(const struct restab *t)

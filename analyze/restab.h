@@ -21,6 +21,16 @@ struct restab;
 struct restab *restab_new(const char *title, int ncol, const char *const *cols);
 void restab_free(struct restab *t);
 
+/*
+ * Display format of column c: a cell that is entirely a number is shown
+ * as printf(fmt, value) (NULL: as given), a NaN cell as nan_text (NULL:
+ * as formatted).  Set before adding rows.  Cells keep the text they were
+ * given too: give numbers at full precision ("%.17g") and let the column
+ * round them for display; restab_write_h5 stores the full values.
+ */
+void restab_col_format(struct restab *t, int c, const char *fmt,
+		       const char *nan_text);
+
 /* Appends a row of ncol cells given printf-style: one format with exactly
  * ncol fields separated by '\t'. */
 void restab_row(struct restab *t, const char *fmt, ...)
@@ -49,7 +59,8 @@ int restab_print(FILE *f, enum restab_format fmt, struct restab *const *tabs,
 void restab_shape(const struct restab *t, const char **title, int *ncol,
 		  size_t *nrow);
 const char *restab_col(const struct restab *t, int c);
-const char *restab_cell(const struct restab *t, size_t r, int c);
+const char *restab_cell(const struct restab *t, size_t r, int c);      /* as displayed */
+const char *restab_cell_raw(const struct restab *t, size_t r, int c);  /* as given */
 int restab_nnotes(const struct restab *t);
 const char *restab_note_text(const struct restab *t, int i);
 

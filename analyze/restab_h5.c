@@ -73,7 +73,7 @@ static int write_column(hid_t g, const struct restab *t, int c, size_t nrow)
 	int rc = 0;
 
 	for (size_t r = 0; r < nrow && numeric; r++)
-		numeric = cell_number(restab_cell(t, r, c), &v[r]);
+		numeric = cell_number(restab_cell_raw(t, r, c), &v[r]);
 	if (numeric) {
 		rc = dataset_double(g, restab_col(t, c), dim, v);
 	} else {

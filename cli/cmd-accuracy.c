@@ -32,7 +32,8 @@ const char cmd_accuracy_usage[] =
 	"  --before         the runs that follow are 'before' runs\n"
 	"  --after          the runs that follow are 'after' runs\n"
 	"  --threshold T    Table 10 trend threshold, deg/h (default 1e-4)\n"
-	"  --confidence C   two-sided confidence of the interval (default 0.6827)\n"
+	"  --confidence C   two-sided confidence of the interval (default 1 sigma,\n"
+	"                   erf(1/sqrt 2) = 0.682689492)\n"
 	"  --format F       md (default), csv, json\n"
 	"  --output FILE    also write the tables to an HDF5 result file\n"
 	"  --force          overwrite --output\n"
@@ -134,6 +135,23 @@ static void parse_args(struct acc_cli *c, int argc, char **argv)
 		usage_error("accuracy", "give either runs or --before/--after runs");
 }
 
+/* What to do about too few windows: a --window that gives two, when the
+ * span is long enough for one of at least two samples. */
+static const char *window_advice(const struct gyro_series *s,
+				 const struct accuracy_result *r)
+{
+	static char buf[128];
+	double half = floor((r->t_end_s - r->t_start_s) / 2 / s->tau0) * s->tau0;
+
+	if (r->n_gapped)
+		snprintf(buf, sizeof buf, " (%zu windows hold a gap)", r->n_gapped);
+	else if (half >= 2 * s->tau0)
+		snprintf(buf, sizeof buf, "; use --window %g or shorter", half);
+	else
+		snprintf(buf, sizeof buf, "; the series is too short for any window");
+	return buf;
+}
+
 static void accuracy_of(const struct acc_cli *c, const struct gyro_series *s,
 			const struct accuracy_opts *o, struct accuracy_result *r)
 {
@@ -142,8 +160,9 @@ static void accuracy_of(const struct acc_cli *c, const struct gyro_series *s,
 	if (accuracy_compute(s->rate, s->n, s->tau0, o, r, &err))
 		die("%s: %s: %s", s->source, s->name, err.msg);
 	if (r->n_windows < 2)
-		die("%s: %s: %zu whole %g s windows without a gap: the accuracy needs 2",
-		    s->source, s->name, r->n_windows, o->window_s);
+		die("%s: %s: %zu whole %g s windows without a gap in %g s: the accuracy "
+		    "needs 2%s", s->source, s->name, r->n_windows, o->window_s,
+		    r->t_end_s - r->t_start_s, window_advice(s, r));
 	if (r->n_gapped)
 		warn("%s: %s: %zu of %zu windows skipped for missing samples", s->source,
 		     s->name, r->n_gapped, r->n_gapped + r->n_windows);

@@ -30,7 +30,8 @@ const char cmd_allan_usage[] =
 	"  --format F       md (default), csv, json\n"
 	"  --output FILE    also write the tables to an HDF5 result file\n"
 	"  --force          overwrite --output\n"
-	"  --confidence C   two-sided confidence of the intervals (default 0.6827)\n"
+	"  --confidence C   two-sided confidence of the intervals (default 1 sigma,\n"
+	"                   erf(1/sqrt 2) = 0.682689492)\n"
 	"  --window S       accuracy window of the summary, s (default 100)\n"
 	"  --threads N      threads for the phase and the taus (default 2)\n"
 	"  --no-ci          deviations only: no noise ID, EDF or intervals\n"
@@ -187,6 +188,29 @@ static void add_table(struct outputs *o, struct restab *t)
 	o->t[o->n++] = t;
 }
 
+/* Listed taus a deviation has no term for (longer than the series or its
+ * longest gap-free segment supports) are named, one warning each; when
+ * none is left the table would be empty, so that is an error. */
+static void check_dropped(const struct allan_cli *c, const struct gyro_series *s,
+			  enum allan_dev d, const size_t *m, size_t nm,
+			  const struct allan_point *p, size_t np,
+			  const struct allan_info *info)
+{
+	for (size_t i = 0, k = 0; i < nm && c->taus_kind < 0; i++) {
+		if (k < np && p[k].m == m[i]) {
+			k++;
+			continue;
+		}
+		warn("%s: %s: %s at tau %g s: no term (the longest gap-free segment is "
+		     "%zu samples, %g s): left out", s->source, s->name, allan_dev_name(d),
+		     (double)m[i] * info->tau0, info->longest, (double)info->longest * info->tau0);
+	}
+	if (np == 0)
+		die("%s: %s: %s: no tau the series supports (the longest gap-free segment "
+		    "is %g s)", s->source, s->name, allan_dev_name(d),
+		    (double)info->longest * info->tau0);
+}
+
 /* the deviations of one series; returns the analysis time */
 static double analyse_devs(const struct allan_cli *c, const struct gyro_series *s,
 			   struct outputs *out, struct allan **keep)
@@ -212,9 +236,11 @@ static double analyse_devs(const struct allan_cli *c, const struct gyro_series *
 				continue;
 			if (allan_compute(a, d, m, nm, &o, p, &np, &err))
 				die_err(&err);
-			if (r == c->repeat - 1)
+			if (r == c->repeat - 1) {
+				check_dropped(c, s, d, m, nm, p, np, &info);
 				add_table(out, gyroreport_allan_table(s->source, s->name, d, p,
-								      np, &info));
+								      np, &info, c->confidence));
+			}
 		}
 		if (dl_monotonic() - t0 < best)
 			best = dl_monotonic() - t0;
@@ -238,7 +264,7 @@ static void summarise(const struct allan_cli *c, const struct gyro_series *s,
 
 	if (gyroreport_noise(a, c->threads, &slopes, &fit, &err))
 		die("%s: %s: %s", s->source, s->name, err.msg);
-	add_table(out, gyroreport_noise_table(s->name, &slopes, &fit));
+	add_table(out, gyroreport_noise_table(s->source, s->name, &slopes, &fit));
 	if (accuracy_compute(s->rate, s->n, s->tau0, &ao, &acc, &err))
 		die("%s: %s: %s", s->source, s->name, err.msg);
 	gyroreport_summary_row(sum, s->source, s->name, &fit, &acc);

@@ -43,7 +43,8 @@ const char cmd_report_usage[] =
 	"  --coupled SPEC       coupled frequency per axis, e.g. x=570,y=490,z=670\n"
 	"  --accuracy-window S  accuracy window, s (default 100)\n"
 	"  --threshold T        Table 10 trend threshold, deg/h (default 1e-4)\n"
-	"  --confidence C       two-sided confidence of the intervals (default 0.6827)\n"
+	"  --confidence C       two-sided confidence of the intervals (default 1 sigma,\n"
+	"                       erf(1/sqrt 2) = 0.682689492)\n"
 	"spectrum options (as for `ditherlab peaks`):\n"
 	SPECOPTS_USAGE
 	"\nexample:\n"
