@@ -197,6 +197,76 @@ void gyroreport_accuracy_row(struct restab *t, const char *input,
 		   r->n_windows, r->n_gapped, r->accuracy, r->lo, r->hi, r->bias);
 }
 
+/* "g1 (y axis, 490 Hz), g2 (x axis, 570 Hz)" */
+static void describe_gyros(const struct gyro_id *g, int n, char *buf, size_t len)
+{
+	size_t k = 0;
+
+	buf[0] = 0;
+	for (int i = 0; i < n && k < len; i++) {
+		k += snprintf(buf + k, len - k, "%s%s", i ? ", " : "", g[i].name);
+		if (k < len && (g[i].axis || g[i].dither_Hz > 0))
+			k += snprintf(buf + k, len - k, " (%c axis, %g Hz)",
+				      g[i].axis ? g[i].axis : '?', g[i].dither_Hz);
+	}
+}
+
+/* Every gyro has an axis. */
+static bool all_axes(const struct gyro_id *g, int n)
+{
+	for (int i = 0; i < n; i++)
+		if (!g[i].axis)
+			return false;
+	return true;
+}
+
+/* No axis twice (two gyros on one axis cannot pair by axis). */
+static bool distinct_axes(const struct gyro_id *g, int n)
+{
+	for (int i = 0; i < n; i++)
+		for (int j = 0; j < i; j++)
+			if (g[j].axis == g[i].axis)
+				return false;
+	return true;
+}
+
+int gyroreport_pair_gyros(const char *ref_path, const struct gyro_id *ref, int nref,
+			  const char *other_path, const struct gyro_id *other,
+			  int nother, int *perm, struct dl_err *err)
+{
+	/* axes known on both sides: by axis or not at all; names only pair
+	 * series that carry no axis (text and .npy inputs) */
+	bool by_axis = all_axes(ref, nref) && all_axes(other, nother);
+	bool can = !by_axis || (distinct_axes(ref, nref) && distinct_axes(other, nother));
+	char a[512], b[512];
+
+	if (nref == 0 && nother == 0)
+		return 0;
+	for (int i = 0; i < nref && nref == nother && can; i++) {
+		perm[i] = -1;
+		for (int j = 0; j < nother && perm[i] < 0; j++)
+			if (by_axis ? ref[i].axis == other[j].axis : !strcmp(ref[i].name, other[j].name))
+				perm[i] = j;
+		if (perm[i] < 0)
+			break;
+		if (i == nref - 1)
+			return 0;
+	}
+	describe_gyros(ref, nref, a, sizeof a);
+	describe_gyros(other, nother, b, sizeof b);
+	return dl_fail(err, DL_EINVAL, "%s and %s: the gyros do not pair by %s: %s has %s; %s has %s",
+		       ref_path, other_path, by_axis ? "sensitive axis" : "name", ref_path, a,
+		       other_path, b);
+}
+
+void gyroreport_pair_name(char *out, size_t n, const char *before, const char *after)
+{
+	if (!strcmp(before, after))
+		snprintf(out, n, "%s", before);
+	else
+		snprintf(out, n, "%s / %s", before, after);
+}
+
 static struct restab *table10_rows(const struct t10_entry *e, int n,
 				   double threshold)
 {
@@ -210,7 +280,7 @@ static struct restab *table10_rows(const struct t10_entry *e, int n,
 	formats(t, 2, fmt, 3);
 
 	for (int i = 0; i < n; i++)
-		restab_row(t, "%d\t%s\t%.17g\t%.17g\t%.17g\t%s", e[i].test, e[i].gyro,
+		restab_row(t, "%s\t%s\t%.17g\t%.17g\t%.17g\t%s", e[i].test, e[i].gyro,
 			   e[i].before, e[i].after, e[i].after - e[i].before,
 			   accuracy_trend_name(accuracy_trend(e[i].before, e[i].after,
 							      threshold)));

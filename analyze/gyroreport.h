@@ -52,12 +52,33 @@ void gyroreport_accuracy_row(struct restab *t, const char *input,
 			     const char *gyro, const char *span,
 			     const struct accuracy_result *r);
 
+/*
+ * Which gyro of one run compares with which gyro of another.  Gyros pair
+ * by sensitive axis when every gyro of both runs has one (distinct within
+ * each run), else by name; position alone never pairs them, so two
+ * channel tables with the gyros' axes and dither frequencies swapped
+ * compare y with y.  perm[i] is the index in `other` of ref[i]'s partner.
+ * Returns 0 / DL_EINVAL naming both runs and describing their gyros.
+ */
+struct gyro_id {
+	const char *name;
+	char axis;            /* 'x'.., 0 unknown */
+	double dither_Hz;     /* 0 unknown */
+};
+int gyroreport_pair_gyros(const char *ref_path, const struct gyro_id *ref, int nref,
+			  const char *other_path, const struct gyro_id *other,
+			  int nother, int *perm, struct dl_err *err);
+
+/* Table 10's gyro column: the name, or "before / after" names when the
+ * paired gyros are named differently. */
+void gyroreport_pair_name(char *out, size_t n, const char *before, const char *after);
+
 /* Table 10: one entry per (test, gyro); makes the table (test, gyro,
  * before, after, change, trend) and its summary (per gyro: means and trend
  * counts; a note with the totals). */
 struct t10_entry {
-	int test;
-	char gyro[64];
+	char test[32];          /* the runs' test number, or the pair's position */
+	char gyro[136];         /* gyroreport_pair_name */
 	double before, after;   /* accuracy, deg/h */
 };
 void gyroreport_table10(const struct t10_entry *e, int n, double threshold,

@@ -624,6 +624,19 @@ static bool hdf5_signature(const unsigned char *buf, size_t len)
 	return false;
 }
 
+bool gyroseries_is_hdf5(const char *path)
+{
+	unsigned char buf[4096 + 8];
+	FILE *f = fopen(path, "rb");
+	size_t n;
+
+	if (!f)
+		return false;
+	n = fread(buf, 1, sizeof buf, f);
+	fclose(f);
+	return hdf5_signature(buf, n);
+}
+
 /* A name that says HDF5 (.h5, .hdf5, .hdf, .he5): such a file is never
  * parsed as text, so a damaged run file is not read as numbers. */
 static bool hdf5_name(const char *path)

@@ -17,6 +17,7 @@
 #ifndef DL_GYROSERIES_H
 #define DL_GYROSERIES_H
 
+#include <stdbool.h>
 #include <stddef.h>
 #include "../common/dl.h"
 
@@ -62,6 +63,9 @@ int gyroseries_parse_npy(const unsigned char *buf, size_t len, const char *name,
 			 const struct gyroseries_opts *opts,
 			 struct gyro_series **out, int *n_out,
 			 struct dl_err *err);
+
+/* Whether `path` starts with HDF5's signature (at 0, 512, 1024, ...). */
+bool gyroseries_is_hdf5(const char *path);
 
 /* Frees n series and the array.  Accepts NULL. */
 void gyroseries_free(struct gyro_series *s, int n);

@@ -267,6 +267,57 @@ static int pair_mismatch(const struct report *r, int nb, int na, bool vib,
 		       na == 1 ? "" : "s", vib ? "dither spectra" : "gyro data");
 }
 
+static bool has_test(const struct rpt_run_id *r)
+{
+	return r->test && *r->test;
+}
+
+/* Every run has a test number, none twice. */
+static bool distinct_tests(const struct rpt_run_id *r, int n)
+{
+	for (int i = 0; i < n; i++) {
+		if (!has_test(&r[i]))
+			return false;
+		for (int j = 0; j < i; j++)
+			if (!strcmp(r[i].test, r[j].test))
+				return false;
+	}
+	return true;
+}
+
+int rpt_pair_runs(const struct rpt_run_id *before, int nb,
+		  const struct rpt_run_id *after, int na, int *perm,
+		  struct dl_err *err)
+{
+	bool by_test = nb == na && distinct_tests(before, nb) && distinct_tests(after, na);
+
+	for (int i = 0; i < nb; i++) {
+		perm[i] = by_test ? -1 : i;
+		for (int j = 0; j < na && perm[i] < 0; j++)
+			if (!strcmp(before[i].test, after[j].test))
+				perm[i] = j;
+		if (perm[i] < 0) {
+			char tests[512];
+			size_t k = 0;
+
+			tests[0] = 0;
+			for (int j = 0; j < na && k < sizeof tests; j++)
+				k += snprintf(tests + k, sizeof tests - k, "%s%s", j ? ", " : "", after[j].test);
+			return dl_fail(err, DL_EINVAL, "%s is test %s, but no after run is (the after "
+				       "runs are tests %s): runs are paired by test number", before[i].path,
+				       before[i].test, tests);
+		}
+	}
+	return by_test;
+}
+
+const char *rpt_label_contradicts(const char *label, enum rpt_side side)
+{
+	const char *word = side == RPT_BEFORE ? "after" : "before";
+
+	return label && strcasestr(label, word) ? word : NULL;
+}
+
 /* Median of the peak spectrum within FLOOR_BAND_HZ of f. */
 static double floor_near(const struct specfile *s, int ch, double f)
 {
@@ -287,6 +338,30 @@ static double floor_near(const struct specfile *s, int ch, double f)
 	return med;
 }
 
+/* Pairs the before runs b[0..n) with the after runs a[0..n) (by test
+ * number when they carry one: a[] is reordered so that a[i] pairs with
+ * b[i]).  Returns 0, 1 when paired by test number, or a DL_E* code. */
+static int pair_runs(const struct report *r, const int *b, int *a, int n,
+		     struct dl_err *err)
+{
+	struct rpt_run_id *ib = dl_calloc(n + 1, sizeof *ib), *ia = dl_calloc(n + 1, sizeof *ia);
+	int *perm = dl_malloc((n + 1) * sizeof *perm), *a0 = dl_malloc((n + 1) * sizeof *a0), rc;
+
+	for (int i = 0; i < n; i++) {
+		ib[i] = (struct rpt_run_id){ r->run[b[i]].path, r->run[b[i]].meta.run.test_number };
+		ia[i] = (struct rpt_run_id){ r->run[a[i]].path, r->run[a[i]].meta.run.test_number };
+		a0[i] = a[i];
+	}
+	rc = rpt_pair_runs(ib, n, ia, n, perm, err);
+	for (int i = 0; rc >= 0 && i < n; i++)
+		a[i] = a0[perm[i]];
+	free(ib);
+	free(ia);
+	free(perm);
+	free(a0);
+	return rc;
+}
+
 static int build_vib(struct report *r, struct dl_err *err)
 {
 	int *b = dl_malloc((r->n_runs + 1) * sizeof *b), *a = dl_malloc((r->n_runs + 1) * sizeof *a);
@@ -296,6 +371,9 @@ static int build_vib(struct report *r, struct dl_err *err)
 		rc = pair_mismatch(r, nb, na, true, err);
 		goto done;
 	}
+	if ((rc = pair_runs(r, b, a, nb, err)) < 0)
+		goto done;
+	rc = 0;
 	r->vib = dl_calloc(nb ? nb : 1, sizeof *r->vib);
 	r->coupled_max = -INFINITY;
 	for (int i = 0; i < nb; i++) {
@@ -347,11 +425,39 @@ static void summary_rows(struct report *r, const struct rpt_run *u)
 				       &u->g[g].acc);
 }
 
+/* Puts the gyros of run u in the order of the reference run's (paired
+ * by sensitive axis, else by name), so that gyro g of every run is the
+ * same gyro.  Returns 0 / DL_EINVAL naming both runs. */
+static int align_gyros(const struct rpt_run *ref, struct rpt_run *u, struct dl_err *err)
+{
+	struct gyro_id *gr = dl_calloc(ref->n_g + 1, sizeof *gr), *gu = dl_calloc(u->n_g + 1, sizeof *gu);
+	int *perm = dl_malloc((ref->n_g + 1) * sizeof *perm), rc;
+
+	for (int g = 0; g < ref->n_g; g++)
+		gr[g] = (struct gyro_id){ ref->g[g].name, ref->g[g].axis, ref->g[g].dither_Hz };
+	for (int g = 0; g < u->n_g; g++)
+		gu[g] = (struct gyro_id){ u->g[g].name, u->g[g].axis, u->g[g].dither_Hz };
+	rc = gyroreport_pair_gyros(ref->path, gr, ref->n_g, u->path, gu, u->n_g, perm, err);
+	if (!rc) {
+		struct rpt_gyro *old = dl_malloc((u->n_g + 1) * sizeof *old);
+
+		memcpy(old, u->g, u->n_g * sizeof *old);
+		for (int g = 0; g < u->n_g; g++)
+			u->g[g] = old[perm[g]];
+		free(old);
+	}
+	free(gr);
+	free(gu);
+	free(perm);
+	return rc;
+}
+
 static int build_gyro(struct report *r, struct dl_err *err)
 {
 	int *b = dl_malloc((r->n_runs + 1) * sizeof *b), *a = dl_malloc((r->n_runs + 1) * sizeof *a);
 	int nb = runs_with(r, RPT_BEFORE, false, b), na = runs_with(r, RPT_AFTER, false, a), rc = 0;
 	double conf = r->opt.confidence > 0 ? r->opt.confidence : erf(M_SQRT1_2);
+	bool by_test;
 
 	if (nb != na) {
 		rc = pair_mismatch(r, nb, na, false, err);
@@ -359,17 +465,28 @@ static int build_gyro(struct report *r, struct dl_err *err)
 	}
 	if (nb == 0)
 		goto done;
+	if ((rc = pair_runs(r, b, a, nb, err)) < 0)
+		goto done;
+	by_test = rc == 1;
+	rc = 0;
+	for (int i = 0; i < nb && !rc; i++) {
+		if (i)
+			rc = align_gyros(&r->run[b[0]], &r->run[b[i]], err);
+		if (!rc)
+			rc = align_gyros(&r->run[b[0]], &r->run[a[i]], err);
+	}
+	if (rc)
+		goto done;
 	r->n_t10_pairs = nb;
+	r->gyro_run[0] = dl_malloc(nb * sizeof *r->gyro_run[0]);
+	r->gyro_run[1] = dl_malloc(nb * sizeof *r->gyro_run[1]);
 	r->acc_tab = gyroreport_accuracy_new(conf);
 	r->summary = gyroreport_summary_new();
 	for (int i = 0; i < nb; i++) {
 		const struct rpt_run *ub = &r->run[b[i]], *ua = &r->run[a[i]];
 
-		if (ub->n_g != ua->n_g || ub->n_g != r->run[b[0]].n_g) {
-			rc = dl_fail(err, DL_EINVAL, "test %d: %s has %d gyros, %s has %d", i + 1,
-				     ub->path, ub->n_g, ua->path, ua->n_g);
-			goto done;
-		}
+		r->gyro_run[0][i] = b[i];
+		r->gyro_run[1][i] = a[i];
 		accuracy_rows(r, ub);
 		accuracy_rows(r, ua);
 		summary_rows(r, ub);
@@ -378,8 +495,11 @@ static int build_gyro(struct report *r, struct dl_err *err)
 		for (int g = 0; g < ub->n_g; g++) {
 			struct t10_entry *e = &r->t10[r->n_t10++];
 
-			e->test = i + 1;
-			dl_strlcpy(e->gyro, ub->g[g].name, sizeof e->gyro);
+			if (by_test)
+				dl_strlcpy(e->test, ub->meta.run.test_number, sizeof e->test);
+			else
+				snprintf(e->test, sizeof e->test, "%d", i + 1);
+			gyroreport_pair_name(e->gyro, sizeof e->gyro, ub->g[g].name, ua->g[g].name);
 			e->before = ub->g[g].acc.accuracy;
 			e->after = ua->g[g].acc.accuracy;
 			r->t10_trend[accuracy_trend(e->before, e->after, r->opt.threshold)]++;
@@ -611,6 +731,8 @@ void report_release(struct report *r)
 	}
 	free(r->vib);
 	free(r->t10);
+	free(r->gyro_run[0]);
+	free(r->gyro_run[1]);
 	restab_free(r->acc_tab);
 	restab_free(r->t10_tab);
 	restab_free(r->t10_sum);

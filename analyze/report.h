@@ -139,6 +139,7 @@ struct report {
 	struct rpt_vib *vib;
 	/* Table 10 and the gyro summaries */
 	int n_t10_pairs;
+	int *gyro_run[2];            /* run indices of each gyro pair, before / after */
 	int n_t10;
 	struct t10_entry *t10;
 	struct restab *acc_tab, *t10_tab, *t10_sum, *summary;
@@ -162,6 +163,26 @@ int report_gather(struct report *r, const struct rpt_options *o,
 		  const char *const *after, int n_after, struct dl_err *err);
 
 void report_release(struct report *r);   /* accepts a zeroed report */
+
+/*
+ * Pairing before runs with after runs (Table 9, Table 10, accuracy
+ * --before/--after): by test number when every run of both sides carries
+ * one, none twice on a side; in the order given otherwise.  perm[i] is
+ * the after run paired with before run i.  Returns 1 when paired by test
+ * number, 0 by order, or DL_EINVAL when the test numbers do not match
+ * (a before test with no after run of that number: named in err).
+ */
+struct rpt_run_id {
+	const char *path;
+	const char *test;     /* "" or NULL: none */
+};
+int rpt_pair_runs(const struct rpt_run_id *before, int nb,
+		  const struct rpt_run_id *after, int na, int *perm,
+		  struct dl_err *err);
+
+/* The word of a run's label that contradicts its side ("after" on a
+ * before run, "before" on an after run), or NULL. */
+const char *rpt_label_contradicts(const char *label, enum rpt_side side);
 
 /*
  * Writes the report as one HTML page to path (a temporary name renamed

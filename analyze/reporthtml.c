@@ -650,15 +650,13 @@ static void section_spectra(FILE *f, const struct report *r)
 
 /* ------------------------------------------------------------ gyro accuracy */
 
-/* Runs of one side with gyro statistics, in order (the Table 10 tests). */
+/* Runs of one side with gyro statistics, in the order of the Table 10
+ * pairs (by test number when the runs carry one). */
 static int gyro_runs(const struct report *r, enum rpt_side side, const struct rpt_run **out)
 {
-	int n = 0;
-
-	for (int i = 0; i < r->n_runs; i++)
-		if (r->run[i].side == side && r->run[i].gyro)
-			out[n++] = &r->run[i];
-	return n;
+	for (int i = 0; i < r->n_t10_pairs; i++)
+		out[i] = &r->run[r->gyro_run[side][i]];
+	return r->n_t10_pairs;
 }
 
 /* Figure 12: accuracy of gyro g per test, before and after, with intervals. */
@@ -669,7 +667,7 @@ static void accuracy_chart(FILE *f, const struct report *r, int g)
 	double *x = dl_malloc((r->n_runs + 1) * 4 * sizeof *x), *y = x + r->n_runs + 1;
 	double *lo = y + r->n_runs + 1, *hi = lo + r->n_runs + 1, ylo = INFINITY, yhi = -INFINITY;
 	struct svgplot p;
-	char title[96];
+	char title[200];
 	const char *names[2] = { "before", "after" };
 	const struct svgplot_style *st[2] = { style_of(RPT_BEFORE, 0, 1.4), style_of(RPT_AFTER, 0, 1.4) };
 
@@ -746,7 +744,7 @@ static void allan_chart(FILE *f, const struct report *r, int g)
 	char (*nm)[48] = dl_malloc(2 * (r->n_runs + 1) * sizeof *nm);
 	int nl = 0;
 	struct svgplot p;
-	char title[96];
+	char title[200];
 
 	for (int s = 0; s < 2; s++) {
 		int n = gyro_runs(r, (enum rpt_side)s, u);
@@ -870,7 +868,7 @@ static void frf_chart(FILE *f, const struct report *r, int i)
 	const struct svgplot_style *st[2 * IMU_MAX_GYROS];
 	char nm[2 * IMU_MAX_GYROS][48];
 	struct svgplot p;
-	char title[96];
+	char title[200];
 
 	for (int s = 0; s < 2; s++) {
 		const struct rpt_model *m = &r->m[s];

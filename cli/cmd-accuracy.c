@@ -8,6 +8,7 @@
 #include "commands.h"
 #include "gyroin.h"
 #include "../analyze/gyroreport.h"
+#include "../analyze/report.h"
 
 #include <getopt.h>
 #include <math.h>
@@ -168,16 +169,23 @@ static void accuracy_of(const struct acc_cli *c, const struct gyro_series *s,
 		     s->name, r->n_gapped, r->n_gapped + r->n_windows);
 }
 
-/* accuracy rows of one run; returns its full-run accuracies (caller frees) */
-static double *run_rows(const struct acc_cli *c, const char *path, struct restab *t,
-			char (**names)[64], int *ng)
+/* One gyro of one run: what pairs it and its full-run accuracy. */
+struct run_gyro {
+	char name[64];
+	char axis;
+	double dither_Hz;
+	double accuracy;
+};
+
+/* accuracy rows of one run; returns its gyros (caller frees) */
+static struct run_gyro *run_rows(const struct acc_cli *c, const char *path, struct restab *t,
+				 int *ng)
 {
 	struct gyro_series *s;
-	double *acc;
+	struct run_gyro *rg;
 
 	gyroin_load(&c->in, path, &s, ng);
-	acc = dl_malloc(*ng * sizeof *acc);
-	*names = dl_malloc(*ng * sizeof **names);
+	rg = dl_calloc(*ng + 1, sizeof *rg);
 	for (int g = 0; g < *ng; g++) {
 		struct accuracy_result r;
 		char span[64];
@@ -185,8 +193,10 @@ static double *run_rows(const struct acc_cli *c, const char *path, struct restab
 		accuracy_of(c, &s[g], &c->ao, &r);
 		snprintf(span, sizeof span, "%g:%g", r.t_start_s, r.t_end_s);
 		gyroreport_accuracy_row(t, path, s[g].name, span, &r);
-		acc[g] = r.accuracy;
-		dl_strlcpy((*names)[g], s[g].name, sizeof (*names)[g]);
+		rg[g].accuracy = r.accuracy;
+		rg[g].axis = s[g].axis;
+		rg[g].dither_Hz = s[g].dither_Hz;
+		dl_strlcpy(rg[g].name, s[g].name, sizeof rg[g].name);
 		if (c->has_span) {
 			struct accuracy_opts o = c->ao;
 
@@ -198,36 +208,99 @@ static double *run_rows(const struct acc_cli *c, const char *path, struct restab
 		}
 	}
 	gyroseries_free(s, *ng);
-	return acc;
+	return rg;
+}
+
+/* Gyro pairs of one before and one after run, appended to e[*ne..]. */
+static struct t10_entry *pair_entries(const char *bpath, const struct run_gyro *b, int gb,
+				      const char *apath, const struct run_gyro *a, int ga,
+				      const char *test, struct t10_entry *e, int *ne)
+{
+	struct gyro_id *ib = dl_calloc(gb + 1, sizeof *ib), *ia = dl_calloc(ga + 1, sizeof *ia);
+	int *perm = dl_malloc((gb + 1) * sizeof *perm);
+	struct dl_err err = DL_ERR_INIT;
+
+	for (int g = 0; g < gb; g++)
+		ib[g] = (struct gyro_id){ b[g].name, b[g].axis, b[g].dither_Hz };
+	for (int g = 0; g < ga; g++)
+		ia[g] = (struct gyro_id){ a[g].name, a[g].axis, a[g].dither_Hz };
+	if (gyroreport_pair_gyros(bpath, ib, gb, apath, ia, ga, perm, &err))
+		die("%s", err.msg);
+	e = dl_realloc(e, (*ne + gb) * sizeof *e);
+	for (int g = 0; g < gb; g++) {
+		struct t10_entry *x = &e[(*ne)++];
+		const struct run_gyro *y = &a[perm[g]];
+
+		dl_strlcpy(x->test, test, sizeof x->test);
+		gyroreport_pair_name(x->gyro, sizeof x->gyro, b[g].name, y->name);
+		x->before = b[g].accuracy;
+		x->after = y->accuracy;
+	}
+	free(ib);
+	free(ia);
+	free(perm);
+	return e;
+}
+
+/* The before/after pairs: by the run files' test numbers when every run
+ * has one, else in the order given; a label that names the other side is
+ * warned about.  perm[i] is the after run of before run i. */
+static bool pair_tests(const struct acc_cli *c, int *perm, char (*test)[RF_STR_SHORT])
+{
+	int n = c->nruns[1];
+	struct rpt_run_id *id[2];
+	struct rf_run_info *ri[2];
+	struct dl_err err = DL_ERR_INIT;
+	int rc;
+
+	for (int l = 0; l < 2; l++) {
+		id[l] = dl_calloc(n + 1, sizeof *id[l]);
+		ri[l] = dl_calloc(n + 1, sizeof *ri[l]);
+		for (int i = 0; i < n; i++) {
+			const char *w;
+
+			id[l][i].path = c->runs[l + 1][i];
+			if (gyroin_run_info(id[l][i].path, &ri[l][i]))
+				id[l][i].test = ri[l][i].test_number;
+			if ((w = rpt_label_contradicts(ri[l][i].label, l ? RPT_AFTER : RPT_BEFORE)))
+				warn("%s: given as a%s run, but its label is '%s'", id[l][i].path,
+				     l ? "n after" : " before", ri[l][i].label);
+		}
+	}
+	if ((rc = rpt_pair_runs(id[0], n, id[1], n, perm, &err)) < 0)
+		die("%s", err.msg);
+	for (int i = 0; i < n; i++)
+		if (rc == 1)
+			dl_strlcpy(test[i], ri[0][i].test_number, sizeof test[i]);
+		else
+			snprintf(test[i], sizeof test[i], "%d", i + 1);
+	for (int l = 0; l < 2; l++) {
+		free(id[l]);
+		free(ri[l]);
+	}
+	return rc == 1;
 }
 
 static void table10(const struct acc_cli *c, struct restab *acc_tab,
 		    struct restab **tab, struct restab **sum)
 {
-	int n = c->nruns[1], ne = 0;
+	int n = c->nruns[1], ne = 0, *perm = dl_malloc((n + 1) * sizeof *perm);
+	char (*test)[RF_STR_SHORT] = dl_calloc(n + 1, sizeof *test);
 	struct t10_entry *e = NULL;
 
+	pair_tests(c, perm, test);
 	for (int i = 0; i < n; i++) {
-		char (*nb)[64], (*na)[64];
+		const char *bp = c->runs[1][i], *ap = c->runs[2][perm[i]];
 		int gb, ga;
-		double *b = run_rows(c, c->runs[1][i], acc_tab, &nb, &gb);
-		double *a = run_rows(c, c->runs[2][i], acc_tab, &na, &ga);
+		struct run_gyro *b = run_rows(c, bp, acc_tab, &gb);
+		struct run_gyro *a = run_rows(c, ap, acc_tab, &ga);
 
-		if (gb != ga)
-			die("test %d: %s has %d gyros, %s has %d", i + 1, c->runs[1][i], gb,
-			    c->runs[2][i], ga);
-		e = dl_realloc(e, (ne + gb) * sizeof *e);
-		for (int g = 0; g < gb; g++) {
-			e[ne].test = i + 1;
-			dl_strlcpy(e[ne].gyro, nb[g], sizeof e[ne].gyro);
-			e[ne].before = b[g];
-			e[ne++].after = a[g];
-		}
+		e = pair_entries(bp, b, gb, ap, a, ga, test[i], e, &ne);
 		free(b);
 		free(a);
-		free(nb);
-		free(na);
 	}
+	free(perm);
+	free(test);
 	gyroreport_table10(e, ne, c->threshold, tab, sum);
 	free(e);
 }
@@ -247,11 +320,9 @@ int cmd_accuracy(int argc, char **argv)
 		nt = 3;
 	} else {
 		for (int i = 0; i < c.nruns[0]; i++) {
-			char (*names)[64];
 			int ng;
 
-			free(run_rows(&c, c.runs[0][i], t[0], &names, &ng));
-			free(names);
+			free(run_rows(&c, c.runs[0][i], t[0], &ng));
 		}
 	}
 	if (restab_print(stdout, c.format, t, nt, cli_command_line()))

@@ -4,8 +4,10 @@
  */
 #include "cli.h"
 #include "commands.h"
+#include "gyroin.h"
 #include "specopts.h"
 #include "../analyze/peaks.h"
+#include "../analyze/report.h"
 #include "../common/outfile.h"
 #include "../common/sha256.h"
 
@@ -51,6 +53,25 @@ static void describe_input(const char *path, char *buf, size_t n)
 		snprintf(buf, n, "%s (sha256 %s)", path, hex);
 	else
 		snprintf(buf, n, "%s", path);
+}
+
+/* Inputs given the wrong way round, or of different tests, are compared
+ * as given but warned about: a label that names the other side, or two
+ * run files with different test numbers. */
+static void check_sides(char *const *path, const struct specfile *s, int n)
+{
+	struct rf_run_info ri[2];
+
+	for (int i = 0; i < n; i++) {
+		if (n == 2 && rpt_label_contradicts(s[i].run_label, i ? RPT_AFTER : RPT_BEFORE))
+			warn("%s: given as the %s input, but its label is '%s'", path[i],
+			     i ? "after" : "before", s[i].run_label);
+		gyroin_run_info(path[i], &ri[i]);
+	}
+	if (n == 2 && ri[0].test_number[0] && ri[1].test_number[0] &&
+	    strcmp(ri[0].test_number, ri[1].test_number))
+		warn("%s is test %s but %s is test %s: compared as given", path[0],
+		     ri[0].test_number, path[1], ri[1].test_number);
 }
 
 static void write_table(const struct pk_table *t, enum pk_format fmt,
@@ -134,6 +155,7 @@ int cmd_peaks(int argc, char **argv)
 			die("%s", err.msg);
 		describe_input(argv[optind + i], in[i], sizeof(in[i]));
 	}
+	check_sides(argv + optind, s, n);
 	if (pk_table_build(&s[0], n == 2 ? &s[1] : NULL, &po, &t, &err))
 		die("%s", err.msg);
 	dl_strlcpy(t.before_file, argv[optind], sizeof(t.before_file));

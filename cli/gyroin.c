@@ -65,3 +65,16 @@ void gyroin_load(const struct gyroin *g, const char *path,
 		free((*s)[i].rate);
 	*n = 1;
 }
+
+bool gyroin_run_info(const char *path, struct rf_run_info *out)
+{
+	struct dl_err err = DL_ERR_INIT;
+	struct rf_reader *r;
+
+	memset(out, 0, sizeof *out);
+	if (!gyroseries_is_hdf5(path) || !(r = rf_open(path, 0, &err)))
+		return false;
+	*out = rf_meta(r)->run;
+	rf_close_reader(r);
+	return true;
+}

@@ -8,6 +8,7 @@
 
 #include <stdbool.h>
 #include "../analyze/gyroseries.h"
+#include "../formats/runfile.h"
 
 struct gyroin {
 	struct gyroseries_opts so;
@@ -36,5 +37,9 @@ bool gyroin_option(struct gyroin *g, const char *cmd, int opt, const char *arg);
 /* Loads `path` and keeps the --gyro selection; dies on bad input. */
 void gyroin_load(const struct gyroin *g, const char *path,
 		 struct gyro_series **s, int *n);
+
+/* The run metadata of `path` when it is a run file (label, test number,
+ * ...); false for other inputs.  Never fails the command. */
+bool gyroin_run_info(const char *path, struct rf_run_info *out);
 
 #endif
