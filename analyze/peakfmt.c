@@ -37,16 +37,31 @@ static double pct(double ratio)
 	return v == 0 ? 0.0 : v;
 }
 
+int pk_amp_decimals(double before, double after, double reduction)
+{
+	int d = 3;
+
+	/* 3 decimals as the paper prints them, more while a change that
+	 * shows as a percentage would not show in the amplitudes */
+	while (d < 9 && pct(reduction) != 0 && isfinite(before) && isfinite(after) &&
+	       round(before * pow(10, d)) == round(after * pow(10, d)))
+		d++;
+	return d;
+}
+
 static void summary_text(FILE *f, const struct pk_table *t)
 {
 	const struct pk_row *m = t->max_row >= 0 ? &t->rows[t->max_row] : NULL;
 
 	fprintf(f, "%d of %d groups attenuated; %d of %d attenuated by more than 50%%",
 		t->n_attenuated, t->n_coupled, t->n_over_half, t->n_coupled);
-	if (m)
+	if (m && t->max_reduction > 0)
 		fprintf(f, "; largest attenuation %.1f%% (point %d %s, %.2f Hz)",
 			pct(t->max_reduction), m->point, axis_label(m->axis),
 			m->before.freq_Hz);
+	else if (m)   /* a negative "largest attenuation" reads as a result */
+		fprintf(f, "; none attenuated: the smallest increase is point %d %s, after = "
+			"%.3g x before", m->point, axis_label(m->axis), 1 - t->max_reduction);
 }
 
 static void settings_text(FILE *f, const struct pk_table *t)
@@ -54,6 +69,11 @@ static void settings_text(FILE *f, const struct pk_table *t)
 	fprintf(f, "window %s, resolution %g Hz, peak searched within +-%g Hz of the nominal frequency, at least %lld averages",
 		t->window, t->resolution_Hz, t->search_Hz,
 		(long long)t->min_averages);
+}
+
+static int amp_decimals(const struct pk_row *r)
+{
+	return pk_amp_decimals(r->before.amplitude, r->after.amplitude, r->reduction);
 }
 
 /* One table section (coupled or same-direction rows) in md or html. */
@@ -80,8 +100,8 @@ static void write_rows(FILE *f, const struct pk_table *t, bool coupled,
 			axis_label(r->axis), cs, r->nominal_Hz, cs,
 			r->before.freq_Hz, cs);
 		if (t->compare)
-			fprintf(f, "%.3f%s%.3f%s%.1f%%%s", r->before.amplitude, cs,
-				r->after.amplitude, cs, pct(r->reduction), ce);
+			fprintf(f, "%.*f%s%.*f%s%.1f%%%s", amp_decimals(r), r->before.amplitude, cs,
+				amp_decimals(r), r->after.amplitude, cs, pct(r->reduction), ce);
 		else
 			fprintf(f, "%.3f%s%.3f%s", r->before.amplitude, cs,
 				r->before.amplitude_rms, ce);
@@ -157,8 +177,8 @@ static void write_csv(FILE *f, const struct pk_table *t, const char *prov)
 			fprintf(f, "%s,%d,%c,%g,%.2f,", r->coupled ? "coupled" : "same",
 				r->point, r->axis, r->nominal_Hz, r->before.freq_Hz);
 			if (t->compare)
-				fprintf(f, "%.3f,%.3f,%.1f\n", r->before.amplitude,
-					r->after.amplitude, pct(r->reduction));
+				fprintf(f, "%.*f,%.*f,%.1f\n", amp_decimals(r), r->before.amplitude,
+					amp_decimals(r), r->after.amplitude, pct(r->reduction));
 			else
 				fprintf(f, "%.3f,%.3f\n", r->before.amplitude,
 					r->before.amplitude_rms);

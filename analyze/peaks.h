@@ -118,11 +118,17 @@ void pk_table_release(struct pk_table *t);  /* accepts a zeroed table */
 
 enum pk_format { PK_FMT_MD = 0, PK_FMT_CSV, PK_FMT_JSON, PK_FMT_HTML };
 
+/* Decimals for a before/after pair of amplitudes: 3 (the paper's), more
+ * (up to 9) while the two would print alike though their reduction ratio
+ * shows in percent ("0.005 -> 0.005" beside "-6.4 %"). */
+int pk_amp_decimals(double before, double after, double reduction);
+
 int pk_format_parse(const char *s, enum pk_format *f, struct dl_err *err);
 
 /*
  * Writes the table.  Comparison tables are laid out and rounded as the
- * paper's Table 9 (amplitudes to 3 decimals in m/s^2, reduction ratio in
+ * paper's Table 9 (amplitudes to 3 decimals in m/s^2, more when needed
+ * to show the change (pk_amp_decimals), reduction ratio in
  * percent to 1 decimal, coupled components first, then the
  * same-direction components), followed by the summary.  `provenance` is
  * printed as a comment/metadata line (NULL for none).  Returns 0 / DL_EIO.

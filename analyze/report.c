@@ -49,8 +49,10 @@ static void read_quality(struct rpt_run *u, struct rf_reader *r)
 
 	for (int p = 1; p <= u->n_points && p < CHT_MAX_CHANNELS / 3 + 1; p++)
 		u->complete[p - 1] = rf_completeness(r, p);
+	/* a run without RLG data has no gyro completeness (NaN), not 0 % */
 	for (int g = 0; g < u->n_gyros; g++)
-		u->complete[u->n_points + g] = rf_completeness(r, RF_GROUP_GYRO_BASE + g);
+		u->complete[u->n_points + g] = u->meta.n_rlg_seconds > 0 ?
+			rf_completeness(r, RF_GROUP_GYRO_BASE + g) : NAN;
 	u->n_gaps = ng > 0 ? ng : 0;
 	for (int i = 0; i < u->n_gaps; i++) {
 		if (i < RPT_MAX_GAPS_SHOWN)
@@ -186,8 +188,9 @@ static int load_gyros(struct rpt_run *u, const struct rpt_options *o,
 		}
 		if (u->g[i].acc.n_windows < 2) {
 			snprintf(u->gyro_note, sizeof u->gyro_note, "%s: %zu whole %g s windows "
-				 "without a gap; the accuracy needs 2", s[i].name,
-				 u->g[i].acc.n_windows, u->g[i].acc.window_s);
+				 "without a gap; the accuracy needs 2 (%zu windows hold a gap)",
+				 s[i].name, u->g[i].acc.n_windows, u->g[i].acc.window_s,
+				 u->g[i].acc.n_gapped);
 			rc = 1;
 			break;
 		}
@@ -219,12 +222,15 @@ static int load_run(struct rpt_run *u, const char *path, enum rpt_side side,
 	rf_close_reader(r);
 	if (rc)
 		return rc;
-	if (u->meta.n_gyros < 1 || u->meta.n_rlg_seconds < 1)
+	if (o->no_gyro)
+		snprintf(u->gyro_note, sizeof u->gyro_note, "gyro statistics left out (--no-gyro)");
+	else if (u->meta.n_gyros < 1 || u->meta.n_rlg_seconds < 1)
 		snprintf(u->gyro_note, sizeof u->gyro_note, "no RLG data");
 	else if ((double)u->meta.n_rlg_seconds / u->meta.rlg_rate_Hz < 2 * win)
 		snprintf(u->gyro_note, sizeof u->gyro_note,
-			 "%lld s of RLG data is shorter than two %g s accuracy windows",
-			 (long long)u->meta.n_rlg_seconds, win);
+			 "%lld s of RLG data is shorter than two %g s accuracy windows "
+			 "(--accuracy-window %g would fit)", (long long)u->meta.n_rlg_seconds, win,
+			 floor((double)u->meta.n_rlg_seconds / u->meta.rlg_rate_Hz / 2));
 	else if ((rc = load_gyros(u, o, err)) == 0)
 		u->gyro = true;
 	if (rc == 1)
@@ -248,23 +254,29 @@ static int runs_with(const struct report *r, enum rpt_side side, bool vib,
 	return n;
 }
 
-/* Fails for unequal pair counts, naming a run that was left out and why. */
+/* Fails for unequal pair counts, naming the side with fewer such runs,
+ * that side's runs left out and why, and what to do. */
 static int pair_mismatch(const struct report *r, int nb, int na, bool vib,
 			 struct dl_err *err)
 {
-	for (int i = 0; i < r->n_runs; i++) {
+	enum rpt_side few = nb < na ? RPT_BEFORE : RPT_AFTER;
+	const char *what = vib ? "dither spectra" : "gyro data", *side = few == RPT_BEFORE ? "before" : "after";
+	char why[600];
+	size_t k = 0;
+
+	why[0] = 0;
+	for (int i = 0; i < r->n_runs && k < sizeof why; i++) {
 		const struct rpt_run *u = &r->run[i];
 
-		if (vib ? u->vib : u->gyro)
-			continue;
-		return dl_fail(err, DL_EINVAL, "%d before run%s but %d after run%s have %s: runs are "
-			       "compared in pairs, in the order given (%s: %s)", nb, nb == 1 ? "" : "s",
-			       na, na == 1 ? "" : "s", vib ? "dither spectra" : "gyro data", u->path,
-			       vib ? u->vib_note : u->gyro_note);
+		if (u->side == few && !(vib ? u->vib : u->gyro))
+			k += snprintf(why + k, sizeof why - k, "%s%s: %s", k ? "; " : "", u->path,
+				      vib ? u->vib_note : u->gyro_note);
 	}
-	return dl_fail(err, DL_EINVAL, "%d before run%s but %d after run%s have %s: runs are "
-		       "compared in pairs, in the order given", nb, nb == 1 ? "" : "s", na,
-		       na == 1 ? "" : "s", vib ? "dither spectra" : "gyro data");
+	return dl_fail(err, DL_EINVAL, "%d before run%s but %d after run%s have %s: the %s side "
+		       "lacks %s (%s); runs are compared in pairs: give %s runs with %s%s",
+		       nb, nb == 1 ? "" : "s", na, na == 1 ? "" : "s", what, side, what,
+		       *why ? why : "no run", side, what,
+		       vib ? "" : ", or --no-gyro to leave the gyro sections out");
 }
 
 static bool has_test(const struct rpt_run_id *r)
@@ -452,6 +464,45 @@ static int align_gyros(const struct rpt_run *ref, struct rpt_run *u, struct dl_e
 	return rc;
 }
 
+/*
+ * The gyro verdict: per gyro, the trend of its mean accuracy over the
+ * tests (accuracy_trend on the means, the Table 10 threshold); better
+ * after only when every gyro's mean improved by at least the threshold,
+ * worse after when every gyro's got worse by more, about the same when
+ * no gyro's mean moved beyond it, and mixed otherwise.  A count of
+ * improved comparisons is no verdict: 7 of 12 improved with g2's mean
+ * worse is mixed.
+ */
+static void gyro_verdict(struct report *r)
+{
+	int ng = r->n_t10_pairs ? r->n_t10 / r->n_t10_pairs : 0;
+
+	memset(r->gyro_trend, 0, sizeof r->gyro_trend);
+	r->gyro_verdict = RPT_SAME;
+	if (ng == 0)
+		return;
+	for (int g = 0; g < ng; g++) {
+		double b = 0, a = 0;
+
+		for (int i = 0; i < r->n_t10_pairs; i++) {
+			b += r->t10[i * ng + g].before;
+			a += r->t10[i * ng + g].after;
+		}
+		r->gyro_trend[accuracy_trend(b / r->n_t10_pairs, a / r->n_t10_pairs,
+					     r->opt.threshold)]++;
+	}
+	r->gyro_verdict = r->gyro_trend[TREND_IMPROVEMENT] == ng ? RPT_BETTER
+			  : r->gyro_trend[TREND_DEGRADATION] == ng ? RPT_WORSE
+			  : r->gyro_trend[TREND_SMALL] == ng ? RPT_SAME : RPT_MIXED;
+}
+
+const char *rpt_verdict_name(enum rpt_verdict v)
+{
+	static const char *const n[] = { "better after", "worse after", "about the same", "mixed" };
+
+	return n[v];
+}
+
 static int build_gyro(struct report *r, struct dl_err *err)
 {
 	int *b = dl_malloc((r->n_runs + 1) * sizeof *b), *a = dl_malloc((r->n_runs + 1) * sizeof *a);
@@ -506,6 +557,7 @@ static int build_gyro(struct report *r, struct dl_err *err)
 		}
 	}
 	gyroreport_table10(r->t10, r->n_t10, r->opt.threshold, &r->t10_tab, &r->t10_sum);
+	gyro_verdict(r);
 done:
 	free(b);
 	free(a);

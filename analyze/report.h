@@ -46,6 +46,10 @@
 
 enum rpt_side { RPT_BEFORE = 0, RPT_AFTER = 1 };
 
+/* The gyro verdict (see gyro_verdict in report.c for the rule). */
+enum rpt_verdict { RPT_BETTER, RPT_WORSE, RPT_SAME, RPT_MIXED };
+const char *rpt_verdict_name(enum rpt_verdict v);
+
 struct rpt_options {
 	const char *title;           /* NULL: a default from the IMU serial */
 	struct specrun_opts spec;    /* spectra (window, resolution, ...) */
@@ -57,6 +61,7 @@ struct rpt_options {
 	const char *command_line;    /* recorded in the provenance section */
 	const char *created_utc;     /* "" or NULL: now (or SOURCE_DATE_EPOCH) */
 	bool quiet;                  /* no progress lines */
+	bool no_gyro;                /* leave the gyro statistics out */
 };
 
 /* Defaults: Hann, 0.5 Hz, search 5 Hz, 100 s windows, threshold 1e-4. */
@@ -150,6 +155,9 @@ struct report {
 	int coupled_total, coupled_attenuated, coupled_over_half;
 	double coupled_max;
 	int t10_trend[3];
+	/* gyro verdict: per gyro, the trend of its mean accuracy over the tests */
+	int gyro_trend[3];
+	enum rpt_verdict gyro_verdict;
 };
 
 /*

@@ -252,9 +252,14 @@ static void verdict_vib(FILE *f, const struct report *r)
 		head = "After does not couple less";
 	fprintf(f, "<li id=\"verdict-coupled\"><b>%s:</b> <span class=\"n-over-half\">%d</span> of "
 		"<span class=\"n-coupled\">%d</span> coupled components reduced by more than 50%%, "
-		"<span class=\"n-attenuated\">%d</span> reduced at all; largest reduction "
-		"<span class=\"max-reduction\">%.1f</span>%%", head, r->coupled_over_half,
-		r->coupled_total, r->coupled_attenuated, round(r->coupled_max * 1000) / 10);
+		"<span class=\"n-attenuated\">%d</span> reduced at all", head, r->coupled_over_half,
+		r->coupled_total, r->coupled_attenuated);
+	if (r->coupled_max > 0)
+		fprintf(f, "; largest reduction <span class=\"max-reduction\">%.1f</span>%%",
+			round(r->coupled_max * 1000) / 10);
+	else   /* a negative "largest reduction" would read as a result */
+		fprintf(f, "; none reduced: the smallest increase is after = <span "
+			"class=\"min-increase\">%.3g</span> &#215; before", 1 - r->coupled_max);
 	if (r->n_vib > 1)
 		fprintf(f, " (%d test pairs)", r->n_vib);
 	fputs(" (Table 9).</li>\n", f);
@@ -290,15 +295,19 @@ static void verdict_gyro(FILE *f, const struct report *r)
 		      "(see Data quality).</li>\n", f);
 		return;
 	}
-	fprintf(f, "<li id=\"verdict-gyro\"><b>Gyro accuracy %s:</b> improved on "
-		"<span class=\"n-improved\">%d</span> of <span class=\"n-compared\">%d</span> "
-		"comparisons, small perturbation on <span class=\"n-small\">%d</span>, degraded on "
-		"<span class=\"n-degraded\">%d</span> (Table 10, threshold %g \xc2\xb0/h).</li>\n",
-		r->t10_trend[TREND_DEGRADATION] > imp ? "worse after" :
-		imp * 2 > r->n_t10 ? "better after" : "about the same",
+	ng = r->n_t10 / r->n_t10_pairs;
+	fprintf(f, "<li id=\"verdict-gyro\"><b>Gyro accuracy <span class=\"gyro-verdict\">%s</span>:"
+		"</b> the mean accuracy over the tests improved on <span class=\"n-gyros-improved\">%d"
+		"</span> of %d gyros, got worse on <span class=\"n-gyros-degraded\">%d</span>; per "
+		"comparison improved on <span class=\"n-improved\">%d</span> of <span "
+		"class=\"n-compared\">%d</span>, small perturbation on <span class=\"n-small\">%d"
+		"</span>, degraded on <span class=\"n-degraded\">%d</span> (Table 10, threshold %g "
+		"\xc2\xb0/h). Rule: better after when every gyro's mean accuracy improved by at least "
+		"the threshold, worse after when every gyro's got worse by more, about the same when "
+		"none moved by more, else mixed.</li>\n", rpt_verdict_name(r->gyro_verdict),
+		r->gyro_trend[TREND_IMPROVEMENT], ng, r->gyro_trend[TREND_DEGRADATION],
 		imp, r->n_t10, r->t10_trend[TREND_SMALL], r->t10_trend[TREND_DEGRADATION],
 		r->opt.threshold);
-	ng = r->n_t10 / r->n_t10_pairs;
 	fputs("<li><b>Angle random walk</b> (five-term fit, mean before \xe2\x86\x92 after):", f);
 	for (int g = 0; g < ng; g++)
 		fprintf(f, "%s %s %.3g \xe2\x86\x92 %.3g", g ? ";" : "", r->t10[g].gyro,
@@ -952,9 +961,11 @@ static void model_vs_measured(FILE *f, const struct report *r)
 			continue;
 		pb = r->m[0].pred[ch * r->m[0].n_gyros + g0];
 		pa = r->m[1].pred[ch * r->m[1].n_gyros + g1];
-		fprintf(f, "<tr><td>%d</td><td class=\"l\">%c-axis</td><td>%.3f</td><td>%.3f</td>"
+		int d = pk_amp_decimals(row->before.amplitude, row->after.amplitude, row->reduction);
+
+		fprintf(f, "<tr><td>%d</td><td class=\"l\">%c-axis</td><td>%.*f</td><td>%.*f</td>"
 			"<td>%.1f%%</td><td>%.3g</td><td>%.3g</td><td>%.1f%%</td></tr>\n", row->point,
-			row->axis - 32, row->before.amplitude, row->after.amplitude,
+			row->axis - 32, d, row->before.amplitude, d, row->after.amplitude,
 			100 * row->reduction, pb, pa, pb > 0 ? 100 * (pb - pa) / pb : 0);
 	}
 	fputs("</table>\n", f);

@@ -43,6 +43,7 @@ const char cmd_report_usage[] =
 	"  --coupled SPEC       coupled frequency per axis, e.g. x=570,y=490,z=670\n"
 	"  --accuracy-window S  accuracy window, s (default 100)\n"
 	"  --threshold T        Table 10 trend threshold, deg/h (default 1e-4)\n"
+	"  --no-gyro            leave the gyro statistics out (Table 10, Allan)\n"
 	"  --confidence C       two-sided confidence of the intervals (default 1 sigma,\n"
 	"                       erf(1/sqrt 2) = 0.682689492)\n"
 	"spectrum options (as for `ditherlab peaks`):\n"
@@ -52,7 +53,7 @@ const char cmd_report_usage[] =
 	"        --before-imu before.imu --after-imu after.imu --window flattop -o report.html\n";
 
 enum { O_BEFORE = 3000, O_AFTER, O_BIMU, O_AIMU, O_TITLE, O_SEARCH, O_COUPLED,
-       O_AWIN, O_THRESHOLD, O_CONF };
+       O_AWIN, O_THRESHOLD, O_CONF, O_NO_GYRO };
 
 struct report_cli {
 	struct specopts so;
@@ -95,6 +96,7 @@ static void parse_args(struct report_cli *c, int argc, char **argv)
 		{ "accuracy-window", required_argument, NULL, O_AWIN },
 		{ "threshold", required_argument, NULL, O_THRESHOLD },
 		{ "confidence", required_argument, NULL, O_CONF },
+		{ "no-gyro", no_argument, NULL, O_NO_GYRO },
 		SPECOPTS_LONGOPTS,
 		{ NULL, 0, NULL, 0 }
 	};
@@ -114,6 +116,7 @@ static void parse_args(struct report_cli *c, int argc, char **argv)
 		case 'o': c->out = optarg; break;
 		case 'f': c->force = true; break;
 		case O_TITLE: c->ro.title = optarg; break;
+		case O_NO_GYRO: c->ro.no_gyro = true; break;
 		case O_SEARCH: c->ro.peaks.search_Hz = positive("--search", optarg); break;
 		case O_COUPLED:
 			if (pk_parse_coupled(&c->ro.peaks, optarg, &err))
