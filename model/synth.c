@@ -94,6 +94,17 @@ struct synth *synth_create(const struct synth_scenario *sc,
 			sc->sample_rate_Hz, CHT_MAX_RATE_HZ);
 		return NULL;
 	}
+	for (int i = 0; i < sc->n_gaps; i++)
+		if (!(sc->gap[i].start_s < sc->duration_s)) {   /* it would be dropped */
+			const struct synth_gap *g = &sc->gap[i];
+			if (g->file)
+				dl_fail(err, DL_EINVAL, "%s:%d: gap start_s %g is not inside the run (%g s)",
+					g->file, g->line, g->start_s, sc->duration_s);
+			else
+				dl_fail(err, DL_EUSAGE, "synth: a --gap starting at %g s is not inside the run (%g s)",
+					g->start_s, sc->duration_s);
+			return NULL;
+		}
 	s = dl_calloc(1, sizeof(*s));
 	s->sc = *sc;
 	s->t = t;
@@ -322,6 +333,8 @@ int synth_parse_gap(struct synth_gap *gap, const struct chantab *t,
 			       spec, t->n_points, t->n_gyros);
 	*a++ = '\0';
 	*b++ = '\0';
+	gap->file = NULL;
+	gap->line = 0;
 	if (parse_group(t, buf, &gap->group) < 0)
 		return dl_fail(err, DL_EINVAL, "--gap '%s': no channel group '%s' (point 1..%d or g1..g%d)",
 			       spec, buf, t->n_points, t->n_gyros);
@@ -486,6 +499,8 @@ static int gap_key(struct scenario_state *st, const char *sec, const char *key,
 		return inifile_bad(st->err, st->name, line, "%s: '%s' is not a number >= 0", key, val);
 	} else if (!strcmp(key, "start_s")) {
 		g->start_s = d;
+		g->file = st->name;
+		g->line = line;
 	} else if (!strcmp(key, "length_s")) {
 		g->length_s = d;
 	} else {

@@ -43,6 +43,8 @@ struct synth_gap {
 	int32_t group;              /* point 1..n, or RF_GROUP_GYRO_BASE + g */
 	double start_s;
 	double length_s;
+	const char *file;           /* scenario file and line of start_s, for */
+	int line;                   /* errors; NULL / 0 for a --gap option */
 };
 
 struct synth_scenario {

@@ -147,7 +147,8 @@ start=$($PYTHON -c "import h5py,sys; print(h5py.File(sys.argv[1],'r')['run'].att
 	case $start in 2027-01-01T*) true ;; *) false ;; esac &&
 	ok "a 999999999999999999 s time stamp is a malformed line; the start is the log's real one ($start)" ||
 	{ not_ok "huge time stamp (exit $st, start '$start')"; sed 's/^/# /' $T/err; }
-head -1 $T/huge.log.body | sed -E 's/^\(([0-9]+)\.([0-9]{6})\)/(\1.\20000)/' >$T/frac.log
+# 10 digits, above 2^31: an int32 accumulator would overflow
+head -1 $T/huge.log.body | sed -E 's/^\(([0-9]+)\.[0-9]{6}\)/(\1.9999999999)/' >$T/frac.log
 cat $T/huge.log.body >>$T/frac.log
 $DITHERLAB acquire --strict --from $T/frac.log --channels $TAB -o $T/frac.h5 2>$T/err
 grep -q "frac.log:1: malformed: timestamp has 10 decimal places, not 6 or 9" $T/err && [ "$(wc -l <$T/err)" = 1 ] &&

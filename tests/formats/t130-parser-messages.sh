@@ -62,6 +62,12 @@ printf '[run]\nduration_s = 2\n\n[tone hi]\nchannel = 1x\nfreq_Hz = 5000\namplit
 check_fails "a tone above Nyquist: FILE:LINE with the frequency and Nyquist" 1 \
 	"n.scenario:6: tone freq_Hz 5000 is not below the Nyquist frequency 1024 Hz \(2048 S/s\)" \
 	$DITHERLAB synth -q --channels $TAB --scenario $T/n.scenario -o $T/n.h5
+printf '[run]\nduration_s = 10\n\n[gap late]\ngroup = 3\nstart_s = 700\nlength_s = 1\n' >$T/g.scenario
+check_fails "a gap after the end of the run: FILE:LINE, not dropped silently" 1 \
+	"g.scenario:6: gap start_s 700 is not inside the run \(10 s\)" \
+	$DITHERLAB synth -q --channels $TAB --scenario $T/g.scenario -o $T/g.h5
+check_fails "... and as --gap, a usage error" 2 "a --gap starting at 7 s is not inside the run \(5 s\)" \
+	$DITHERLAB synth -q --channels $TAB --duration 5 --gap 3:7:1 -o $T/g.h5
 
 # ---- IMU files
 mline=$(grep -n '^mass_kg' $IMU | head -1 | cut -d: -f1)
