@@ -13,7 +13,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #define GS_MAX_COLS 64
 
@@ -421,8 +423,9 @@ static const char *npy_shape_text(const char *sh, char *buf, size_t n)
 	return buf;
 }
 
-static int npy_header_parse(const unsigned char *b, size_t len, const char *name,
-			    struct npy_header *h, struct dl_err *err)
+/* b holds the first len bytes of a .npy of total bytes. */
+static int npy_header_parse(const unsigned char *b, size_t len, size_t total,
+			    const char *name, struct npy_header *h, struct dl_err *err)
 {
 	size_t hl, off;
 	char dict[4096], *d, *sh, shape[64];
@@ -466,7 +469,7 @@ static int npy_header_parse(const unsigned char *b, size_t len, const char *name
 	c = n == 2 ? dims[1] : 1;
 	h->rows = r;
 	h->cols = c;
-	if (r > (len - h->data_off) / c / h->size)
+	if (r > (total - h->data_off) / c / h->size)
 		return dl_fail(err, DL_EINVAL, "%s: .npy data is shorter than its "
 			       "shape (%llu x %llu)", name, r, c);
 	return 0;
@@ -499,46 +502,135 @@ static double npy_value(const unsigned char *p, const struct npy_header *h)
 	return (double)v;
 }
 
-int gyroseries_parse_npy(const unsigned char *buf, size_t len, const char *name,
-			 const struct gyroseries_opts *opts,
-			 struct gyro_series **out, int *n_out, struct dl_err *err)
+/*
+ * Where the bytes of a .npy come from: a buffer in memory, or a file read
+ * with pread straight into the series (no copy of the whole file in
+ * memory, no page faults on a mapping: 80 MB of float64 load at the speed
+ * of the page cache).
+ */
+struct npy_src {
+	const unsigned char *buf;   /* or NULL: read from fd */
+	int fd;
+	size_t len;
+	const char *name;
+};
+
+static int npy_read(const struct npy_src *src, size_t off, void *dst, size_t n,
+		    struct dl_err *err)
 {
+	if (src->buf) {
+		memcpy(dst, src->buf + off, n);
+		return 0;
+	}
+	while (n) {
+		ssize_t got = pread(src->fd, dst, n, (off_t)off);
+		if (got <= 0)
+			return dl_fail(err, DL_EIO, "%s: read error at byte %zu%s%s", src->name, off,
+				       got < 0 ? ": " : " (the file shrank)",
+				       got < 0 ? strerror(errno) : "");
+		dst = (unsigned char *)dst + got;
+		off += (size_t)got;
+		n -= (size_t)got;
+	}
+	return 0;
+}
+
+/* Converts rows [r0, r0 + nr) of raw little-endian values into the series. */
+static void npy_convert(const struct npy_header *h, const unsigned char *raw,
+			size_t r0, size_t nr, struct gyro_series *s)
+{
+	for (size_t i = 0; i < nr; i++)
+		for (size_t c = 0; c < h->cols; c++)
+			s[c].rate[r0 + i] = npy_value(raw + (i * h->cols + c) * h->size, h);
+}
+
+/* Fills every series with the data: float64 of one column read in place,
+ * anything else through a 1 MiB buffer of whole rows. */
+static int npy_fill(const struct npy_src *src, const struct npy_header *h,
+		    struct gyro_series *s, struct dl_err *err)
+{
+	size_t row = h->cols * (size_t)h->size, chunk = (1u << 20) / row;
+	unsigned char *raw;
+	int rc = 0;
+
+	if (h->type == 'f' && h->size == 8 && h->cols == 1)   /* the common case */
+		return npy_read(src, h->data_off, s[0].rate, h->rows * sizeof(double), err);
+	raw = dl_malloc(chunk * row);
+	for (size_t r = 0; r < h->rows && !rc; r += chunk) {
+		size_t nr = h->rows - r < chunk ? h->rows - r : chunk;
+		rc = npy_read(src, h->data_off + r * row, raw, nr * row, err);
+		if (!rc)
+			npy_convert(h, raw, r, nr, s);
+	}
+	free(raw);
+	return rc;
+}
+
+/* Refuses infinities, converts to deg/h (factor f), names the series. */
+static int npy_finish(const struct npy_header *h, struct gyro_series *s, double f,
+		      double tau0, const char *name, struct dl_err *err)
+{
+	for (size_t c = 0; c < h->cols; c++) {
+		char nm[32];
+		double *x = s[c].rate;
+
+		int inf = 0;
+
+		/* one branch-free pass (it vectorises); the row only on failure */
+		for (size_t i = 0; i < h->rows; i++) {
+			inf |= fabs(x[i]) == INFINITY;
+			x[i] *= f;
+		}
+		for (size_t i = 0; inf && i < h->rows; i++)
+			if (isinf(x[i]))
+				return dl_fail(err, DL_EINVAL, "%s: row %zu column %zu is "
+					       "infinite", name, i, c + 1);
+		snprintf(nm, sizeof nm, "col%zu", c + 1);
+		finish_series(&s[c], nm, name, tau0);
+	}
+	return 0;
+}
+
+static int npy_load(const struct npy_src *src, const struct gyroseries_opts *opts,
+		    struct gyro_series **out, int *n_out, struct dl_err *err)
+{
+	unsigned char head[8192];
+	size_t hn = src->len < sizeof head ? src->len : sizeof head;
 	struct npy_header h;
 	struct gyro_series *s;
 	double f, tau0;
 	int rc;
 
-	if ((rc = npy_header_parse(buf, len, name, &h, err)) ||
-	    (rc = unit_factor(opts, name, &f, &tau0, err)))
+	if ((rc = npy_read(src, 0, head, hn, err)) ||
+	    (rc = npy_header_parse(head, hn, src->len, src->name, &h, err)) ||
+	    (rc = unit_factor(opts, src->name, &f, &tau0, err)))
 		return rc;
 	if (opts && opts->column)
-		return dl_fail(err, DL_EUSAGE, "%s: --column applies to text files", name);
+		return dl_fail(err, DL_EUSAGE, "%s: --column applies to text files", src->name);
 	s = dl_calloc(h.cols, sizeof *s);
 	for (size_t c = 0; c < h.cols; c++) {
-		char nm[32];
-
 		s[c].n = h.rows;
-		s[c].rate = dl_malloc(h.rows * sizeof(double));
-		if (h.type == 'f' && h.size == 8 && h.cols == 1)   /* the common case */
-			memcpy(s[c].rate, buf + h.data_off, h.rows * sizeof(double));
-		else
-			for (size_t i = 0; i < h.rows; i++)
-				s[c].rate[i] = npy_value(buf + h.data_off +
-							 (i * h.cols + c) * h.size, &h);
-		for (size_t i = 0; i < h.rows; i++) {
-			if (isinf(s[c].rate[i])) {
-				gyroseries_free(s, (int)h.cols);
-				return dl_fail(err, DL_EINVAL, "%s: row %zu column %zu is "
-					       "infinite", name, i, c + 1);
-			}
-			s[c].rate[i] *= f;
-		}
-		snprintf(nm, sizeof nm, "col%zu", c + 1);
-		finish_series(&s[c], nm, name, tau0);
+		s[c].rate = dl_malloc_huge(h.rows * sizeof(double));
+	}
+	rc = npy_fill(src, &h, s, err);
+	if (!rc)
+		rc = npy_finish(&h, s, f, tau0, src->name, err);
+	if (rc) {
+		gyroseries_free(s, (int)h.cols);
+		return rc;
 	}
 	*out = s;
 	*n_out = (int)h.cols;
 	return 0;
+}
+
+int gyroseries_parse_npy(const unsigned char *buf, size_t len, const char *name,
+			 const struct gyroseries_opts *opts,
+			 struct gyro_series **out, int *n_out, struct dl_err *err)
+{
+	struct npy_src src = { buf, -1, len, name };
+
+	return npy_load(&src, opts, out, n_out, err);
 }
 
 /* ------------------------------------------------------------ run file */
@@ -640,14 +732,80 @@ static bool hdf5_name(const char *path)
 	return false;
 }
 
+/* The first bytes of path and, for a regular file, its size (else 0). */
+static int peek_file(const char *path, unsigned char *head, size_t *n, size_t *size,
+		     bool *regular, struct dl_err *err)
+{
+	int fd = open(path, O_RDONLY);
+	struct stat st;
+	ssize_t got;
+
+	if (fd < 0)
+		return dl_fail(err, DL_EINVAL, "%s: %s", path, strerror(errno));
+	*regular = fstat(fd, &st) == 0 && S_ISREG(st.st_mode);
+	*size = *regular ? (size_t)st.st_size : 0;
+	got = *regular ? pread(fd, head, *n, 0) : 0;
+	close(fd);
+	if (got < 0)
+		return dl_fail(err, DL_EIO, "%s: read error: %s", path, strerror(errno));
+	*n = (size_t)got;
+	return 0;
+}
+
+/* HDF5's signature in a regular file, read at each candidate offset. */
+static bool hdf5_signature_at(const char *path, size_t size)
+{
+	unsigned char sig[8];
+	int fd = open(path, O_RDONLY);
+	bool found = false;
+
+	for (size_t off = 0; fd >= 0 && !found && off + 8 <= size; off = off ? 2 * off : 512)
+		found = pread(fd, sig, 8, (off_t)off) == 8 && hdf5_signature(sig, 8);
+	if (fd >= 0)
+		close(fd);
+	return found;
+}
+
+/* A regular .npy file: read from its descriptor, never whole into memory. */
+static int load_npy_file(const char *path, size_t size, const struct gyroseries_opts *opts,
+			 struct gyro_series **out, int *n_out, struct dl_err *err)
+{
+	struct npy_src src = { NULL, open(path, O_RDONLY), size, path };
+	int rc;
+
+	if (src.fd < 0)
+		return dl_fail(err, DL_EINVAL, "%s: %s", path, strerror(errno));
+	posix_fadvise(src.fd, 0, 0, POSIX_FADV_SEQUENTIAL);
+	rc = npy_load(&src, opts, out, n_out, err);
+	close(src.fd);
+	return rc;
+}
+
+static int not_hdf5(const char *path, struct dl_err *err)
+{
+	return dl_fail(err, DL_EINVAL, "%s: not an HDF5 file (no HDF5 signature at offset 0, "
+		       "512, 1024, ...): damaged, or not a run file", path);
+}
+
 int gyroseries_load(const char *path, const struct gyroseries_opts *opts,
 		    struct gyro_series **out, int *n_out, struct dl_err *err)
 {
-	unsigned char *buf = NULL;
-	size_t len = 0;
-	int rc = read_whole(path, &buf, &len, err);
+	unsigned char head[16], *buf = NULL;
+	size_t hn = sizeof head, size = 0, len = 0;
+	bool regular;
+	int rc = peek_file(path, head, &hn, &size, &regular, err);
 
 	if (rc)
+		return rc;
+	/* Run files and .npy arrays are read where they lie; only text (and
+	 * what comes through a pipe) is read whole. */
+	if (regular && hdf5_signature_at(path, size))
+		return load_runfile(path, out, n_out, err);
+	if (regular && hdf5_name(path))
+		return not_hdf5(path, err);
+	if (regular && hn >= 6 && !memcmp(head, "\x93NUMPY", 6))
+		return load_npy_file(path, size, opts, out, n_out, err);
+	if ((rc = read_whole(path, &buf, &len, err)))
 		return rc;
 	if (hdf5_signature(buf, len)) {
 		free(buf);
@@ -655,8 +813,7 @@ int gyroseries_load(const char *path, const struct gyroseries_opts *opts,
 	}
 	if (hdf5_name(path)) {
 		free(buf);
-		return dl_fail(err, DL_EINVAL, "%s: not an HDF5 file (no HDF5 signature at "
-			       "offset 0, 512, 1024, ...): damaged, or not a run file", path);
+		return not_hdf5(path, err);
 	}
 	if (len >= 6 && !memcmp(buf, "\x93NUMPY", 6))
 		rc = gyroseries_parse_npy(buf, len, path, opts, out, n_out, err);

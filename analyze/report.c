@@ -231,7 +231,7 @@ static int load_run(struct rpt_run *u, const char *path, enum rpt_side side,
 		rc = 0;   /* not enough gap-free data: noted */
 	if (rc)
 		return rc;
-	return sha256_file(path, u->sha256, err);
+	return sha256_file_progress(path, u->sha256, o->quiet, err);
 }
 
 /* ------------------------------------------------------------ pairs */

@@ -11,6 +11,7 @@
 #include <math.h>
 #include <pthread.h>
 #include <stdatomic.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -422,6 +423,7 @@ int specrun_compute(struct rf_reader *r, const char *path,
 {
 	const struct rf_meta *m = rf_meta(r);
 	struct progress progress, *prog = &progress;
+	char label[4200];
 	struct spec_config cfg = o->cfg;
 	struct spec_plan *plan;
 	struct spec_acc **acc;
@@ -447,7 +449,9 @@ int specrun_compute(struct rf_reader *r, const char *path,
 	acc = dl_calloc((size_t)n, sizeof(*acc));
 	for (int i = 0; i < n; i++)
 		acc[i] = spec_acc_create(plan);
-	progress_start(prog, "spectrum", (uint64_t)(end - first), quiet);
+	/* named, so that a report over many runs says which one it reads */
+	snprintf(label, sizeof(label), "spectrum %s", path);
+	progress_start(prog, label, (uint64_t)(end - first), quiet);
 	rc = o->plain_reads ? 1 : try_chunked(r, path, acc, chan, n, first, end, o, prog, err);
 	if (rc == 1)
 		rc = stream(r, acc, chan, n, first, end, o, prog, err);

@@ -37,6 +37,7 @@ const char cmd_allan_usage[] =
 	"  --no-ci          deviations only: no noise ID, EDF or intervals\n"
 	"  --no-summary     no noise coefficients or summary tables\n"
 	"  --timing         print the analysis time on stderr (--repeat N: best of N)\n"
+	"                   and the time loading the input took\n"
 	GYROIN_USAGE
 	"\nexample:\n"
 	"    ditherlab allan run.h5 --gyro 1 --dev adev,oadev,mdev --taus decade\n";
@@ -276,7 +277,8 @@ int cmd_allan(int argc, char **argv)
 	struct outputs out = { NULL, 0 };
 	struct restab *sum = NULL;
 	struct dl_err err = DL_ERR_INIT;
-	double total = 0;
+	double total = 0, load = 0;
+	size_t values = 0;
 
 	parse_args(&c, argc, argv);
 	if (!c.no_summary)
@@ -285,8 +287,12 @@ int cmd_allan(int argc, char **argv)
 		struct gyro_series *s;
 		int n;
 
+		double t0 = dl_monotonic();
+
 		gyroin_load(&c.in, argv[f], &s, &n);
+		load += dl_monotonic() - t0;
 		for (int g = 0; g < n; g++) {
+			values += s[g].n;
 			struct allan *a = NULL;
 
 			if (s[g].n_missing)
@@ -302,8 +308,8 @@ int cmd_allan(int argc, char **argv)
 	if (sum)
 		add_table(&out, sum);
 	if (c.timing)
-		fprintf(stderr, "ditherlab allan: analysis %.6f s (best of %d)\n", total,
-			c.repeat);
+		fprintf(stderr, "ditherlab allan: analysis %.6f s (best of %d); "
+			"loading the input %.6f s (%zu values)\n", total, c.repeat, load, values);
 	if (restab_print(stdout, c.format, out.t, out.n, cli_command_line()))
 		die("writing the tables failed");
 	if (c.output && restab_write_h5(c.output, c.force, out.t, out.n,

@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 #include <time.h>
 
 int dl_fail(struct dl_err *err, int code, const char *fmt, ...)
@@ -45,6 +46,19 @@ void *dl_malloc(size_t n)
 	void *p = malloc(n ? n : 1);
 	if (!p)
 		out_of_memory(n);
+	return p;
+}
+
+void *dl_malloc_huge(size_t n)
+{
+	const size_t huge = 2u << 20;
+	void *p = NULL;
+
+	if (n < (8u << 20))
+		return dl_malloc(n);
+	if (posix_memalign(&p, huge, n))
+		out_of_memory(n);
+	madvise(p, n, MADV_HUGEPAGE);
 	return p;
 }
 

@@ -56,6 +56,11 @@ const char *dl_strerror(int code);
 void *dl_malloc(size_t n);
 void *dl_calloc(size_t n, size_t size);
 void *dl_realloc(void *p, size_t n);
+/* dl_malloc for large arrays (freed with free()): from 8 MiB up, aligned
+ * to 2 MiB and advised to transparent huge pages, so that filling it
+ * takes one page fault per 2 MiB instead of per 4 KiB (on the lab's
+ * virtual machines a fault costs ~10 us: 80 MB of 4 KiB pages ~0.2 s). */
+void *dl_malloc_huge(size_t n);
 char *dl_strdup(const char *s);
 
 /* Copy src into dst of size n, always NUL-terminated, truncating.  Returns

@@ -10,12 +10,14 @@
  */
 #define OPENSSL_SUPPRESS_DEPRECATED
 #include "sha256.h"
+#include "progress.h"
 
 #include <errno.h>
 #include <openssl/sha.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 void sha256_init(struct sha256 *s)
 {
@@ -59,16 +61,29 @@ void sha256_discard(struct sha256 *s)
 
 int sha256_file(const char *path, char hex[65], struct dl_err *err)
 {
+	return sha256_file_progress(path, hex, true, err);
+}
+
+int sha256_file_progress(const char *path, char hex[65], bool quiet, struct dl_err *err)
+{
 	struct sha256 s;
-	char buf[1 << 16];
+	struct progress p;
+	struct stat st;
+	char buf[1 << 16], label[4200];
 	size_t n;
+	uint64_t done = 0;
 	FILE *f = fopen(path, "rb");
 
 	if (!f)
 		return dl_fail(err, DL_EIO, "%s: cannot open: %s", path, strerror(errno));
+	snprintf(label, sizeof(label), "sha256 %s", path);
+	progress_start(&p, label, fstat(fileno(f), &st) == 0 ? (uint64_t)st.st_size : 0, quiet);
 	sha256_init(&s);
-	while ((n = fread(buf, 1, sizeof(buf), f)) > 0)
+	while ((n = fread(buf, 1, sizeof(buf), f)) > 0) {
 		sha256_update(&s, buf, n);
+		progress_update(&p, done += n);
+	}
+	progress_finish(&p);
 	if (ferror(f)) {
 		fclose(f);
 		sha256_discard(&s);

@@ -8,6 +8,7 @@
 #ifndef DL_SHA256_H
 #define DL_SHA256_H
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 #include "dl.h"
@@ -27,5 +28,9 @@ void sha256_discard(struct sha256 *s);
 
 /* Digest of a whole file.  Returns 0 / on error DL_EIO with detail. */
 int sha256_file(const char *path, char hex[65], struct dl_err *err);
+
+/* The same, with a progress line "sha256 PATH" (common/progress.h) unless
+ * quiet: a multi-gigabyte run takes seconds. */
+int sha256_file_progress(const char *path, char hex[65], bool quiet, struct dl_err *err);
 
 #endif
