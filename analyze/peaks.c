@@ -159,6 +159,11 @@ static int add_rows(struct pk_table *t, const struct specfile *b,
 		return dl_fail(err, DL_EINVAL,
 			       "channel %s of the first spectrum is not in the second",
 			       c->name);
+	if (coupled && a && fabs(coupled_freq(a, o, c->axis) - fc) > 1e-9)
+		return dl_fail(err, DL_EINVAL, "the spectra's gyro tables put different dither "
+			       "frequencies on the %c axis (%g Hz before, %g Hz after): the coupled "
+			       "components would not compare; give them with --coupled",
+			       c->axis, fc, coupled_freq(a, o, c->axis));
 	if (coupled && !(fc > 0))
 		return dl_fail(err, DL_EINVAL,
 			       "no gyro has sensitive axis %c: give the coupled frequency with --coupled",

@@ -8,11 +8,11 @@
  * metadata and data-quality records, and decides what each run can show:
  *   - dither spectra, when its accelerometer rate is high enough for the
  *     gyros' dither frequencies and it holds at least one whole segment;
- *     the i-th such before run is compared with the i-th such after run
- *     (Table 9, spectra overlays);
+ *     before and after runs pair by test number, in the order given when
+ *     a run carries none (rpt_pair_runs; Table 9, spectra overlays);
  *   - gyro statistics, when it holds at least two whole accuracy windows
- *     of RLG data; the i-th such before run is compared with the i-th such
- *     after run (Table 10) and each has its Allan curves and noise
+ *     of RLG data; runs pair the same way and gyros by sensitive axis
+ *     (gyroreport_pair_gyros; Table 10), and each has its Allan curves and noise
  *     coefficients (Table 6 summary).
  * A run that cannot show one of them gets a note saying why.  With the two
  * IMU descriptions the model's Table 4, its coupled FRFs (Figure 7) and

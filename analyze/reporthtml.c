@@ -729,8 +729,9 @@ static void section_accuracy(FILE *f, const struct report *r)
 	}
 	ng = r->n_t10 / r->n_t10_pairs;
 	fprintf(f, "<p>Accuracy: standard deviation (N&#8722;1) of the non-overlapping %g s means "
-		"of the gyro rate, per run and gyro; the i-th before run is compared with the i-th "
-		"after run.</p>\n", r->opt.accuracy_window_s);
+		"of the gyro rate, per run and gyro; each before run is compared with the after run "
+		"of the same test number (in the order given when a run has none), gyros paired by "
+		"sensitive axis.</p>\n", r->opt.accuracy_window_s);
 	restab_html(f, r->t10_tab, "table10");
 	fputs("<h3>Per gyro</h3>\n", f);
 	restab_html(f, r->t10_sum, "table10-summary");

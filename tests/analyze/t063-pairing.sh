@@ -116,4 +116,24 @@ if grep -q "va2.h5: given as the before input, but its label is 'after'" peaks.e
    grep -q "va2.h5 is test 2 but vb1.h5 is test 1" peaks.err; then
 	ok "peaks warns about inputs the wrong way round and of different tests"; else
 	not_ok "peaks warns about inputs the wrong way round and of different tests"; sed 's/^/# /' peaks.err; fi
+# report: vibration pairs by test number too (after runs given 2, 1)
+syn --channels "$CH" --seed 3 --label before --test-number 2 --duration 8 --rate 2048 -o vb2.h5
+syn --channels "$CH" --seed 4 --label after --test-number 1 --duration 8 --rate 2048 -o va1.h5
+"$DITHERLAB" report --before vb1.h5 vb2.h5 --after va2.h5 va1.h5 --no-gyro --quiet -o v.html 2>/dev/null
+if grep -q "Test pair 1: vb1.h5 (before) vs va1.h5 (after)" v.html &&
+   grep -q "Test pair 2: vb2.h5 (before) vs va2.h5 (after)" v.html; then
+	ok "report pairs vibration runs by test number"; else
+	not_ok "report pairs vibration runs by test number"; grep -o "Test pair [^<]*" v.html | sed 's/^/# /'; fi
+
+# peaks: after's gyro table puts 490 Hz on x (before's has 570 Hz there)
+"$PYTHON" - "$CH" <<'PY' || exit 1
+import sys
+t = open(sys.argv[1]).read()
+t = t.replace("[gyro 1]\naxis = y", "[gyro 1]\naxis = @").replace("[gyro 2]\naxis = x", "[gyro 2]\naxis = y")
+open("axes.channels", "w").write(t.replace("axis = @", "axis = x"))
+PY
+"$DITHERLAB" synth --channels axes.channels --duration 8 -q --seed 3 --label after -o vx.h5 || exit 1
+check_fails "peaks refuses spectra whose gyro tables put different dithers on an axis" 1 \
+	"different dither frequencies on the x axis \(570 Hz before, 490 Hz after\)" \
+	"$DITHERLAB" peaks vb1.h5 vx.h5 --quiet
 done_testing
