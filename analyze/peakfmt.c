@@ -56,17 +56,29 @@ static void settings_text(FILE *f, const struct pk_table *t)
 		(long long)t->min_averages);
 }
 
-/* One table section (coupled or same-direction rows) in md or html. */
-static void write_rows(FILE *f, const struct pk_table *t, bool coupled,
-		       bool html)
+/* The HTML header row; data-col names are the CSV's columns. */
+static void html_header(FILE *f, const struct pk_table *t, const char *id, bool coupled)
 {
+	fprintf(f, "<table id=\"%s-%s\">\n<tr><th data-col=\"point\">Measuring point</th>"
+		"<th data-col=\"axis\">Axis</th><th data-col=\"nominal_Hz\">Nominal (Hz)</th>"
+		"<th data-col=\"frequency_Hz\">Frequency (Hz)</th>", id, coupled ? "coupled" : "same");
+	fputs(t->compare ? "<th data-col=\"before_m_s2\">Before (m/s&sup2;)</th><th data-col=\"after_m_s2\">"
+			   "After (m/s&sup2;)</th><th data-col=\"reduction_percent\">Reduction ratio</th></tr>\n"
+			 : "<th data-col=\"amplitude_m_s2\">Amplitude (m/s&sup2; peak)</th>"
+			   "<th data-col=\"rms_m_s2\">RMS (m/s&sup2;)</th></tr>\n", f);
+}
+
+/* One table section (coupled or same-direction rows) in md or html (then
+ * with table id `id`-coupled / -same). */
+static void write_rows(FILE *f, const struct pk_table *t, bool coupled,
+		       const char *id)
+{
+	bool html = id != NULL;
 	const char *c0 = html ? "<tr><td>" : "| ", *cs = html ? "</td><td>" : " | ";
 	const char *ce = html ? "</td></tr>\n" : " |\n";
 
 	if (html) {
-		fputs("<table>\n<tr><th>Measuring point</th><th>Axis</th><th>Nominal (Hz)</th><th>Frequency (Hz)</th>", f);
-		fputs(t->compare ? "<th>Before (m/s&sup2;)</th><th>After (m/s&sup2;)</th><th>Reduction ratio</th></tr>\n"
-				 : "<th>Amplitude (m/s&sup2; peak)</th><th>RMS (m/s&sup2;)</th></tr>\n", f);
+		html_header(f, t, id, coupled);
 	} else {
 		fputs("| Measuring point | Axis | Nominal (Hz) | Frequency (Hz) | ", f);
 		fputs(t->compare ? "Before (m/s²) | After (m/s²) | Reduction ratio |\n|---:|---|---:|---:|---:|---:|---:|\n"
@@ -100,33 +112,55 @@ static void write_md(FILE *f, const struct pk_table *t, const char *prov)
 		fprintf(f, "run: `%s`  \n", t->before_file);
 	settings_text(f, t);
 	fputs("\n\n## Coupled components\n\n", f);
-	write_rows(f, t, true, false);
+	write_rows(f, t, true, NULL);
 	if (t->compare) {
 		fputs("\nSummary: ", f);
 		summary_text(f, t);
 		fputs(".\n", f);
 	}
 	fputs("\n## Same-direction components\n\n", f);
-	write_rows(f, t, false, false);
+	write_rows(f, t, false, NULL);
 	if (prov)
 		fprintf(f, "\n<!-- %s -->\n", prov);
 }
 
-int pk_table_write_html_fragment(FILE *f, const struct pk_table *t, int hlevel)
+/* Same-direction rows of a comparison, and whether all show 0.0 %. */
+static int same_unchanged(const struct pk_table *t, bool *all)
 {
-	int h = hlevel < 1 ? 1 : hlevel > 6 ? 6 : hlevel;
+	int n = 0;
+
+	*all = t->compare;
+	for (int i = 0; i < t->n_rows; i++)
+		if (!t->rows[i].coupled) {
+			n++;
+			*all &= pct(t->rows[i].reduction) == 0;
+		}
+	return n;
+}
+
+int pk_table_write_html_fragment(FILE *f, const struct pk_table *t, int hlevel,
+				 const char *id)
+{
+	int h = hlevel < 1 ? 1 : hlevel > 6 ? 6 : hlevel, n_same;
+	bool fold;
 
 	fputs("<p>", f);
 	settings_text(f, t);
 	fprintf(f, "</p>\n<h%d>Coupled components</h%d>\n", h, h);
-	write_rows(f, t, true, true);
+	write_rows(f, t, true, id);
 	if (t->compare) {
 		fputs("<p>Summary: ", f);
 		summary_text(f, t);
 		fputs(".</p>\n", f);
 	}
 	fprintf(f, "<h%d>Same-direction components</h%d>\n", h, h);
-	write_rows(f, t, false, true);
+	n_same = same_unchanged(t, &fold);
+	if (fold && n_same)
+		fprintf(f, "<details id=\"%s-same-folded\"><summary>All %d same-direction components "
+			"unchanged: reduction 0.0%% on every one (show the table)</summary>\n", id, n_same);
+	write_rows(f, t, false, id);
+	if (fold && n_same)
+		fputs("</details>\n", f);
 	return ferror(f) ? DL_EIO : 0;
 }
 
@@ -139,7 +173,7 @@ static void write_html(FILE *f, const struct pk_table *t, const char *prov)
 		fprintf(f, "<!-- %s -->\n", prov);
 	fprintf(f, "<h1>%s</h1>\n", t->compare ? "Coupled vibration peaks before and after"
 					   : "Dither peaks of one run");
-	pk_table_write_html_fragment(f, t, 2);
+	pk_table_write_html_fragment(f, t, 2, "table9");
 	fputs("</body></html>\n", f);
 }
 

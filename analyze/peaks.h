@@ -124,8 +124,13 @@ int pk_table_write(FILE *f, const struct pk_table *t, enum pk_format fmt,
  * The body of the HTML format without the page around it, for embedding
  * in a larger document (the report): the settings paragraph, the coupled
  * table with its summary and the same-direction table, headings at level
- * hlevel (1..6).  Returns 0 / DL_EIO.
+ * hlevel (1..6).  The tables get ids "<id>-coupled" and "<id>-same", their
+ * header cells data-col names (the CSV columns).  When a comparison's
+ * same-direction table shows 0.0 % on every row, it is folded into a
+ * <details> under a one-line summary (a reader sees one line, a script
+ * still finds every row).  Returns 0 / DL_EIO.
  */
-int pk_table_write_html_fragment(FILE *f, const struct pk_table *t, int hlevel);
+int pk_table_write_html_fragment(FILE *f, const struct pk_table *t, int hlevel,
+				 const char *id);
 
 #endif

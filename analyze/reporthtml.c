@@ -33,21 +33,23 @@ static const char css[] =
 	"break-after:avoid}\n"
 	"table{border-collapse:collapse;margin:.4em 0 .6em;font-size:8.5pt;break-inside:auto}\n"
 	"th,td{border:1px solid #bbb;padding:2px 6px;text-align:right;vertical-align:top;white-space:nowrap}\n"
-	"td.w,th.w{white-space:normal}\n"
-	"#quality-table{font-size:7.5pt}#quality-table td,#quality-table th{padding:2px 3px}\n"
+	"th,td.w,th.w,td.mono{white-space:normal}\n"
+	"#quality-table,#runs{font-size:7.5pt}#quality-table td,#quality-table th,#runs td,#runs th"
+	"{padding:2px 3px}\n"
 	"th{background:#eef3f8;font-weight:600}tr{break-inside:avoid}\n"
 	"td.l,th.l{text-align:left}td.bad{background:#fde6d8}td.good{background:#e3f3e6}\n"
 	".sub{color:#555;margin:0 0 .8em}.note{color:#555;font-size:8.5pt}\n"
 	".verdict{border:1px solid #0072b2;background:#f3f8fc;padding:.5em 1em;margin:.6em 0}\n"
 	".verdict li{margin:.2em 0}.verdict b{color:#0b3d66}\n"
-	".charts{display:flex;flex-wrap:wrap;gap:4px}.charts svg{break-inside:avoid}\n"
+	".charts{display:flex;flex-wrap:wrap;gap:4px}.charts svg,.grid svg{break-inside:avoid}\n"
+	".grid{display:grid;gap:4px;justify-content:start}\n"
 	"svg.chart{border:1px solid #ddd;background:#fff}\n"
 	".mono{font-family:Menlo,Consolas,monospace;font-size:7.5pt;word-break:break-all}\n"
 	".key{display:inline-block;width:14px;height:3px;vertical-align:middle;margin:0 4px;"
 	"overflow:hidden;font-size:3px;line-height:3px}\n"
 	"section{break-inside:auto}\n"
 	"@page{size:A4;margin:14mm 12mm}\n"
-	"@media print{body{margin:0;max-width:none;font-size:9.5pt}h2{break-before:auto}"
+	"@media print{body{margin:0;padding:0;max-width:none;font-size:9.5pt}h2{break-before:auto}"
 	".verdict{break-inside:avoid}}\n";
 
 static void esc(FILE *f, const char *s)
@@ -370,6 +372,18 @@ static void section_verdict(FILE *f, const struct report *r)
 
 /* ------------------------------------------------------------ data quality */
 
+/* A completeness cell: "100" when whole (short, so 8 points and 3 gyros
+ * fit the page), else the percentage to 0.01 marked bad; NAN: "-". */
+static void completeness_cell(FILE *f, double c)
+{
+	if (isnan(c))
+		fputs("<td>-</td>", f);
+	else if (c >= 1)
+		fputs("<td>100</td>", f);
+	else
+		fprintf(f, "<td class=\"bad\">%.2f</td>", 100 * c);
+}
+
 static void quality_row(FILE *f, const struct rpt_run *u, int max_points, int max_gyros)
 {
 	uint64_t rejected = 0;
@@ -383,17 +397,10 @@ static void quality_row(FILE *f, const struct rpt_run *u, int max_points, int ma
 	td_text(f, NULL, dur);
 	fprintf(f, "<td>%g</td>", u->meta.sample_rate_Hz);
 	for (int p = 0; p < max_points; p++)
-		if (p < u->n_points)
-			fprintf(f, "<td%s>%.2f</td>", u->complete[p] < 1 ? " class=\"bad\"" : "",
-				100 * u->complete[p]);
-		else
-			fputs("<td>-</td>", f);
+		completeness_cell(f, p < u->n_points ? u->complete[p] : NAN);
 	for (int g = 0; g < max_gyros; g++)
-		if (g < u->n_gyros && u->meta.n_rlg_seconds)
-			fprintf(f, "<td%s>%.2f</td>", u->complete[u->n_points + g] < 1 ? " class=\"bad\"" : "",
-				100 * u->complete[u->n_points + g]);
-		else
-			fputs("<td>-</td>", f);
+		completeness_cell(f, g < u->n_gyros && u->meta.n_rlg_seconds
+				  ? u->complete[u->n_points + g] : NAN);
 	fprintf(f, "<td>%d</td><td>%llu</td><td", u->n_gaps,
 		(unsigned long long)u->frames[RF_FRAMES_STORED]);
 	for (int c = 1, k = 0; c < RF_FRAMES_NCAUSES; c++)
@@ -537,10 +544,12 @@ static void section_table9(FILE *f, const struct report *r)
 	      "the Welch spectrum; reduction ratio = (before &#8722; after) / before.</p>\n", f);
 	for (int i = 0; i < r->n_vib; i++) {
 		const struct rpt_vib *v = &r->vib[i];
+		char id[32];
 
-		fprintf(f, "<section id=\"table9-%d\">\n", i + 1);
+		snprintf(id, sizeof id, "table9-%d", i + 1);
+		fprintf(f, "<section id=\"%s\">\n", id);
 		pair_heading(f, r, v->before, v->after, "Test pair", i + 1);
-		pk_table_write_html_fragment(f, &v->table, 4);
+		pk_table_write_html_fragment(f, &v->table, 4, id);
 		if (v->n_detected < v->table.n_coupled) {
 			fputs("<p class=\"note\">Less than 10 dB over the spectrum floor before "
 			      "(amplitude is a noise estimate):", f);
@@ -611,7 +620,7 @@ static void overlay_chart(FILE *f, const struct rpt_vib *v, const struct specfil
 	p.title = title;
 	p.xlabel = "frequency (Hz)";
 	p.ylabel = "m/s\xc2\xb2 peak";
-	p.legend_top = true;
+	svgplot_legend_reserve(&p, names, 2);
 	svgplot_begin(f, &p);
 	for (int k = 0; k < v->table.n_rows; k++)
 		if (v->table.rows[k].channel == cb)
@@ -691,6 +700,7 @@ static void accuracy_chart(FILE *f, const struct report *r, int g)
 	p.xlabel = "test";
 	p.ylabel = "accuracy (\xc2\xb0/h)";
 	p.ml = 66;
+	svgplot_legend_reserve(&p, names, 2);
 	svgplot_begin(f, &p);
 	for (int s = 0; s < 2; s++) {
 		n = gyro_runs(r, (enum rpt_side)s, u);
@@ -737,16 +747,32 @@ static void section_accuracy(FILE *f, const struct report *r)
 
 /* ------------------------------------------------------------ Allan */
 
-static void allan_chart(FILE *f, const struct report *r, int g)
+/* The legend of an Allan chart: "before, test 1", ... "after, test N",
+ * each with its side's colour and its test's dash. */
+static int allan_legend(const struct report *r, const char **names,
+			const struct svgplot_style **st, char (*nm)[48])
+{
+	const struct rpt_run **u = dl_malloc((r->n_runs + 1) * sizeof *u);
+	int nl = 0;
+
+	for (int s = 0; s < 2; s++) {
+		int n = gyro_runs(r, (enum rpt_side)s, u);
+
+		for (int i = 0; i < n; i++, nl++) {
+			snprintf(nm[nl], sizeof nm[nl], "%s, test %d", side_name((enum rpt_side)s), i + 1);
+			names[nl] = nm[nl];
+			st[nl] = style_of((enum rpt_side)s, i, 1.3);
+		}
+	}
+	free(u);
+	return nl;
+}
+
+/* Decades that take every tau, deviation and interval end of gyro g. */
+static void allan_range(const struct report *r, int g, struct svgplot *p)
 {
 	const struct rpt_run **u = dl_malloc((r->n_runs + 1) * sizeof *u);
 	double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
-	const char **names = dl_malloc(2 * (r->n_runs + 1) * sizeof *names);
-	const struct svgplot_style **st = dl_malloc(2 * (r->n_runs + 1) * sizeof *st);
-	char (*nm)[48] = dl_malloc(2 * (r->n_runs + 1) * sizeof *nm);
-	int nl = 0;
-	struct svgplot p;
-	char title[96];
 
 	for (int s = 0; s < 2; s++) {
 		int n = gyro_runs(r, (enum rpt_side)s, u);
@@ -761,38 +787,54 @@ static void allan_chart(FILE *f, const struct report *r, int g)
 			}
 		}
 	}
-	svgplot_init(&p, 345, 250);
-	p.xlog = p.ylog = true;
-	svgplot_range(&p, pow(10, floor(log10(xlo))), pow(10, ceil(log10(xhi))),
+	free(u);
+	p->xlog = p->ylog = true;
+	svgplot_range(p, pow(10, floor(log10(xlo))), pow(10, ceil(log10(xhi))),
 		      pow(10, floor(log10(ylo))), pow(10, ceil(log10(yhi))));
+}
+
+/* One gyro's OADEV curve with its interval bars. */
+static void allan_curve(FILE *f, const struct svgplot *p, const struct rpt_gyro *gy,
+			const struct svgplot_style *line, const struct svgplot_style *bars)
+{
+	size_t np = gy->n_pts;
+	double *x = dl_malloc((np + 1) * 4 * sizeof *x), *y = x + np + 1;
+	double *lo = y + np + 1, *hi = lo + np + 1;
+
+	for (size_t k = 0; k < np; k++) {
+		x[k] = gy->pts[k].tau;
+		y[k] = gy->pts[k].dev;
+		lo[k] = gy->pts[k].lo;
+		hi[k] = gy->pts[k].hi;
+	}
+	svgplot_errbars(f, p, x, lo, hi, np, bars);
+	svgplot_line(f, p, x, y, np, line);
+	free(x);
+}
+
+static void allan_chart(FILE *f, const struct report *r, int g)
+{
+	const struct rpt_run **u = dl_malloc((r->n_runs + 1) * sizeof *u);
+	const char **names = dl_malloc(2 * (r->n_runs + 1) * sizeof *names);
+	const struct svgplot_style **st = dl_malloc(2 * (r->n_runs + 1) * sizeof *st);
+	char (*nm)[48] = dl_malloc(2 * (r->n_runs + 1) * sizeof *nm);
+	int nl = allan_legend(r, names, st, nm), k = 0;
+	struct svgplot p;
+	char title[96];
+
+	svgplot_init(&p, 345, 250);
+	allan_range(r, g, &p);
 	snprintf(title, sizeof title, "%s overlapping Allan deviation", r->t10[g].gyro);
 	p.title = title;
 	p.xlabel = "averaging time \xcf\x84 (s)";
 	p.ylabel = "OADEV (\xc2\xb0/h)";
+	svgplot_legend_reserve(&p, names, nl);
 	svgplot_begin(f, &p);
 	for (int s = 0; s < 2; s++) {
 		int n = gyro_runs(r, (enum rpt_side)s, u);
 
-		for (int i = 0; i < n; i++) {
-			const struct rpt_gyro *gy = &u[i]->g[g];
-			size_t np = gy->n_pts;
-			double *x = dl_malloc((np + 1) * 4 * sizeof *x), *y = x + np + 1;
-			double *lo = y + np + 1, *hi = lo + np + 1;
-
-			for (size_t k = 0; k < np; k++) {
-				x[k] = gy->pts[k].tau;
-				y[k] = gy->pts[k].dev;
-				lo[k] = gy->pts[k].lo;
-				hi[k] = gy->pts[k].hi;
-			}
-			st[nl] = style_of((enum rpt_side)s, i, 1.3);
-			svgplot_errbars(f, &p, x, lo, hi, np, style_of((enum rpt_side)s, 0, 0.7));
-			svgplot_line(f, &p, x, y, np, st[nl]);
-			snprintf(nm[nl], sizeof nm[nl], "%s, test %d", side_name((enum rpt_side)s), i + 1);
-			names[nl] = nm[nl];
-			nl++;
-			free(x);
-		}
+		for (int i = 0; i < n; i++)
+			allan_curve(f, &p, &u[i]->g[g], st[k++], style_of((enum rpt_side)s, 0, 0.7));
 	}
 	svgplot_legend(f, &p, names, st, nl);
 	svgplot_end(f, &p);
@@ -861,63 +903,72 @@ static void table4(FILE *f, const struct report *r)
 	fputs("</table>\n", f);
 }
 
-/* Figure 7: the coupled FRFs of excitation i, before and after. */
-static void frf_chart(FILE *f, const struct report *r, int i)
+/* A gyro as the Figure 7 titles name it: its dither axis, else its name. */
+static void gyro_label(const struct rpt_model *m, int g, char *buf, size_t n)
 {
-	int ng = r->m[0].n_gyros, nl = 0;
-	double ylo = INFINITY, yhi = -INFINITY;
-	const char *names[2 * IMU_MAX_GYROS];
-	const struct svgplot_style *st[2 * IMU_MAX_GYROS];
-	char nm[2 * IMU_MAX_GYROS][48];
+	if (m->gyro_axis[g])
+		snprintf(buf, n, "%c", m->gyro_axis[g]);
+	else
+		snprintf(buf, n, "%s", m->gyro_name[g]);
+}
+
+/* |H_ij| of build s over the grid, dB, into y. */
+static void frf_column(const struct rpt_model *m, int i, int j, double *y)
+{
+	for (int k = 0; k < m->n_lines; k++)
+		y[k] = m->frf_dB[((size_t)k * m->n_gyros + i) * m->n_gyros + j];
+}
+
+/* One cell of Figure 7: the response about gyro j's axis to gyro i's
+ * dither torque (direct when i == j), before and after, the in-system
+ * dither resonances of gyro i marked. */
+static void frf_chart(FILE *f, const struct report *r, int i, int j)
+{
+	double ylo = INFINITY, yhi = -INFINITY, *y[2];
+	const char *names[2] = { "before", "after" };
+	const struct svgplot_style *st[2] = { style_of(RPT_BEFORE, 0, 1.1), style_of(RPT_AFTER, 2, 1.1) };
 	struct svgplot p;
-	char title[96];
+	char title[96], a[IMU_NAME_LEN], b[IMU_NAME_LEN];
 
 	for (int s = 0; s < 2; s++) {
-		const struct rpt_model *m = &r->m[s];
-		double *y = dl_malloc(m->n_lines * sizeof *y);
-
-		for (int j = 0; j < ng; j++) {
-			if (j == i)
-				continue;
-			for (int k = 0; k < m->n_lines; k++)
-				y[k] = m->frf_dB[((size_t)k * ng + i) * ng + j];
-			svgplot_extent(y, m->n_lines, false, &ylo, &yhi);
-		}
-		free(y);
+		y[s] = dl_malloc(r->m[s].n_lines * sizeof *y[s]);
+		frf_column(&r->m[s], i, j, y[s]);
+		svgplot_extent(y[s], r->m[s].n_lines, false, &ylo, &yhi);
 	}
-	svgplot_init(&p, 345, 230);
+	svgplot_init(&p, 228, 190);
 	if (ylo < yhi - 120)
 		ylo = yhi - 120;   /* the static end falls off to -inf dB */
-	svgplot_range(&p, 0, 800, floor(ylo / 20) * 20, ceil(yhi / 20) * 20 + 20);
-	snprintf(title, sizeof title, "coupled responses to the dither of %s%s",
-		 strspn(r->m[0].gyro_name[i], "0123456789") == strlen(r->m[0].gyro_name[i])
-		 ? "gyro " : "", r->m[0].gyro_name[i]);
+	svgplot_range(&p, 0, 800, floor(ylo / 20) * 20, ceil(yhi / 20) * 20 + 10);
+	gyro_label(&r->m[0], i, a, sizeof a);
+	gyro_label(&r->m[0], j, b, sizeof b);
+	snprintf(title, sizeof title, "%s dither \xe2\x86\x92 %s (%s)", a, b, i == j ? "direct" : "coupled");
 	p.title = title;
 	p.xlabel = "frequency (Hz)";
-	p.ylabel = "|C| (dB re 1 rad/N\xc2\xb7m)";
+	p.ylabel = "|H| (dB re 1 rad/N\xc2\xb7m)";
+	svgplot_legend_reserve(&p, names, 2);
 	svgplot_begin(f, &p);
+	for (int s = 0; s < 2; s++)
+		svgplot_vmark(f, &p, r->m[s].f_Hz[i], NULL);
 	for (int s = 0; s < 2; s++) {
-		const struct rpt_model *m = &r->m[s];
-		double *y = dl_malloc(m->n_lines * sizeof *y);
-		int k2 = 0;
-
-		svgplot_vmark(f, &p, m->f_Hz[i], NULL);
-		for (int j = 0; j < ng; j++) {
-			if (j == i)
-				continue;
-			for (int k = 0; k < m->n_lines; k++)
-				y[k] = m->frf_dB[((size_t)k * ng + i) * ng + j];
-			st[nl] = style_of((enum rpt_side)s, k2++ ? 2 : 0, 1.1);
-			svgplot_line(f, &p, m->freq_Hz, y, m->n_lines, st[nl]);
-			snprintf(nm[nl], sizeof nm[nl], "%s %s", side_name((enum rpt_side)s),
-				 m->peak_name[i][j]);
-			names[nl] = nm[nl];
-			nl++;
-		}
-		free(y);
+		svgplot_line(f, &p, r->m[s].freq_Hz, y[s], r->m[s].n_lines, st[s]);
+		free(y[s]);
 	}
-	svgplot_legend(f, &p, names, st, nl);
+	svgplot_legend(f, &p, names, st, 2);
 	svgplot_end(f, &p);
+}
+
+/* Figure 7: the 3 x 3 array of FRFs, rows the response directions,
+ * columns the gyros' dither torques, the direct terms on the diagonal. */
+static void figure7(FILE *f, const struct report *r)
+{
+	int ng = r->m[0].n_gyros;
+
+	fprintf(f, "<div class=\"grid\" id=\"figure7\" style=\"grid-template-columns:repeat(%d,auto)\">\n",
+		ng);
+	for (int j = 0; j < ng; j++)
+		for (int i = 0; i < ng; i++)
+			frf_chart(f, r, i, j);
+	fputs("</div>\n", f);
 }
 
 /* IMU gyro whose dither axis is `axis`, or -1. */
@@ -974,10 +1025,11 @@ static void section_model(FILE *f, const struct report *r)
 	fputs("): coupled response peaks |C<sub>ij</sub>| at each gyro's in-system dither resonance "
 	      "(the block's rotation about gyro j's axis per N&#183;m of gyro i's dither torque).</p>\n", f);
 	table4(f, r);
-	fputs("<div class=\"charts\">\n", f);
-	for (int i = 0; i < r->m[0].n_gyros; i++)
-		frf_chart(f, r, i);
-	fputs("</div>\n", f);
+	fputs("<h3>Frequency responses (Figure 7)</h3>\n<p>Column: the gyro whose dither torque "
+	      "excites the block; row: the axis of the rotation that responds; the diagonal holds "
+	      "the direct terms, the rest the couplings Table 4 takes its peaks from. Dotted lines "
+	      "mark the exciting gyro's in-system dither resonance before and after.</p>\n", f);
+	figure7(f, r);
 	if (r->n_vib && r->m[0].pred && r->m[1].pred)
 		model_vs_measured(f, r);
 }

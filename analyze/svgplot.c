@@ -2,7 +2,9 @@
  * svgplot.c - line charts as inline SVG for the HTML report.  See
  * svgplot.h.  Ticks: 1-2-5 steps on a linear axis, decades (minor ticks
  * at 2..9, labelled at 2 and 5 when less than two decades show) on a log
- * axis.
+ * axis.  An axis's labels are all plain numbers or all powers of ten
+ * (a reader compares 0.001 with 10^-4 badly).  The legend lives in its own
+ * strip under the x label, so the plot area is data only.
  */
 #include "svgplot.h"
 
@@ -10,6 +12,9 @@
 #include <string.h>
 
 #define MAX_TICKS 64
+#define LEGEND_ROW 13     /* px per legend row */
+#define LEGEND_PAD 4      /* px between the x label and the legend box */
+#define CHAR_W 5.6        /* px, a generous mean glyph width at 10 px */
 
 /* Each chart gets its own clip path id: inline SVGs share the page's ids. */
 static unsigned clip_seq;
@@ -80,12 +85,17 @@ static double px_x(const struct svgplot *p, double x)
 	return p->ml + (axis_t(x, p->xlog) - a) / (b - a) * (p->width - p->ml - p->mr);
 }
 
+/* The plot area's bottom edge: above the x axis margin and the legend. */
+static double plot_bottom(const struct svgplot *p)
+{
+	return p->height - p->mb - p->legend_h;
+}
+
 static double px_y(const struct svgplot *p, double y)
 {
 	double a = axis_t(p->y0, p->ylog), b = axis_t(p->y1, p->ylog);
 
-	return p->height - p->mb - (axis_t(y, p->ylog) - a) / (b - a) *
-	       (p->height - p->mt - p->mb);
+	return plot_bottom(p) - (axis_t(y, p->ylog) - a) / (b - a) * (plot_bottom(p) - p->mt);
 }
 
 static bool drawable(const struct svgplot *p, double x, double y)
@@ -154,21 +164,49 @@ static int log_ticks(double lo, double hi, struct tick *t)
 	return n;
 }
 
-static void tick_label(FILE *f, double v, bool logscale)
+/* Decade exponent of v > 0. */
+static int decade(double v)
 {
+	return (int)floor(log10(v) + 1e-9);
+}
+
+/* Whether plain %g would print v with an exponent ("1e-05"), or, on a log
+ * axis, v is outside 0.001..99999 where plain numbers stay short. */
+static bool needs_power(double v, bool logscale)
+{
+	char buf[32];
+
+	if (v == 0)
+		return false;
+	if (logscale)
+		return decade(v) < -3 || decade(v) > 4;
+	snprintf(buf, sizeof buf, "%g", v);
+	return strchr(buf, 'e') != NULL;
+}
+
+/* One notation for an axis: powers of ten when any label needs them. */
+static bool axis_powers(const struct tick *t, int n, bool logscale)
+{
+	for (int i = 0; i < n; i++)
+		if (t[i].label && needs_power(fabs(t[i].v), logscale))
+			return true;
+	return false;
+}
+
+/* "0.002", or with `powers` "2&#215;10^-3" / "10^-3" (superscript tspan). */
+static void tick_label(FILE *f, double v, bool powers)
+{
+	double m;
 	int k;
 
-	if (!logscale || v == 0) {
+	if (!powers || v == 0) {
 		fprintf(f, "%g", v);
 		return;
 	}
-	k = (int)floor(log10(v) + 1e-9);
-	if (k >= -3 && k <= 4) {
-		fprintf(f, "%g", v);
-		return;
-	}
-	if (fabs(v / pow(10, k) - 1) > 1e-6)
-		fprintf(f, "%g&#215;", v / pow(10, k));
+	k = decade(fabs(v));
+	m = v / pow(10, k);
+	if (fabs(m - 1) > 1e-6)
+		fprintf(f, "%g&#215;", round(m * 1e6) / 1e6);
 	fprintf(f, "10<tspan dy=\"-5\" font-size=\"8\">%d</tspan>", k);
 }
 
@@ -176,6 +214,7 @@ static void axis_x(FILE *f, const struct svgplot *p, double top, double bottom)
 {
 	struct tick t[MAX_TICKS];
 	int n = p->xlog ? log_ticks(p->x0, p->x1, t) : linear_ticks(p->x0, p->x1, p->xinteger, t);
+	bool powers = axis_powers(t, n, p->xlog);
 
 	for (int i = 0; i < n; i++) {
 		double x = px_x(p, t[i].v);
@@ -185,8 +224,9 @@ static void axis_x(FILE *f, const struct svgplot *p, double top, double bottom)
 		fprintf(f, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#333\"/>\n",
 			x, bottom, x, bottom + (t[i].major ? 5 : 3));
 		if (t[i].label) {
-			fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">", x, bottom + 16);
-			tick_label(f, t[i].v, p->xlog);
+			fprintf(f, "<text class=\"xtick\" x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">",
+				x, bottom + 16);
+			tick_label(f, t[i].v, powers);
 			fputs("</text>\n", f);
 		}
 	}
@@ -196,6 +236,7 @@ static void axis_y(FILE *f, const struct svgplot *p, double left, double right)
 {
 	struct tick t[MAX_TICKS];
 	int n = p->ylog ? log_ticks(p->y0, p->y1, t) : linear_ticks(p->y0, p->y1, false, t);
+	bool powers = axis_powers(t, n, p->ylog);
 
 	for (int i = 0; i < n; i++) {
 		double y = px_y(p, t[i].v);
@@ -205,8 +246,9 @@ static void axis_y(FILE *f, const struct svgplot *p, double left, double right)
 		fprintf(f, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#333\"/>\n",
 			left - (t[i].major ? 5 : 3), y, left, y);
 		if (t[i].label) {
-			fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"end\">", left - 7, y + 4);
-			tick_label(f, t[i].v, p->ylog);
+			fprintf(f, "<text class=\"ytick\" x=\"%.1f\" y=\"%.1f\" text-anchor=\"end\">",
+				left - 7, y + 4);
+			tick_label(f, t[i].v, powers);
 			fputs("</text>\n", f);
 		}
 	}
@@ -214,7 +256,7 @@ static void axis_y(FILE *f, const struct svgplot *p, double left, double right)
 
 void svgplot_begin(FILE *f, const struct svgplot *p)
 {
-	double l = p->ml, r = p->width - p->mr, t = p->mt, b = p->height - p->mb;
+	double l = p->ml, r = p->width - p->mr, t = p->mt, b = plot_bottom(p);
 
 	clip_seq++;
 	fprintf(f, "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"chart\" width=\"%g\" height=\"%g\" "
@@ -235,15 +277,14 @@ void svgplot_begin(FILE *f, const struct svgplot *p)
 	fprintf(f, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" "
 		"stroke=\"#333\"/>\n", l, t, r - l, b - t);
 	if (p->title) {
-		fprintf(f, "<text x=\"%.1f\" y=\"16\" text-anchor=\"%s\" font-size=\"12\" "
-			"font-weight=\"bold\">", p->legend_top ? l : (l + r) / 2,
-			p->legend_top ? "start" : "middle");
+		fprintf(f, "<text class=\"title\" x=\"%.1f\" y=\"16\" text-anchor=\"middle\" "
+			"font-size=\"12\" font-weight=\"bold\">", (l + r) / 2);
 		svgplot_escape(f, p->title);
 		fputs("</text>\n", f);
 	}
 	if (p->xlabel) {
-		fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">", (l + r) / 2,
-			p->height - 6);
+		fprintf(f, "<text class=\"xlabel\" x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">",
+			(l + r) / 2, b + p->mb - 6);
 		svgplot_escape(f, p->xlabel);
 		fputs("</text>\n", f);
 	}
@@ -323,7 +364,7 @@ void svgplot_vmark(FILE *f, const struct svgplot *p, double x,
 		return;
 	xp = px_x(p, x);
 	fprintf(f, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#888\" "
-		"stroke-dasharray=\"1 3\"/>\n", xp, p->mt, xp, p->height - p->mb);
+		"stroke-dasharray=\"1 3\"/>\n", xp, p->mt, xp, plot_bottom(p));
 	if (label) {
 		fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\" font-size=\"8\" "
 			"fill=\"#555\">", xp, p->mt - 3);
@@ -332,30 +373,62 @@ void svgplot_vmark(FILE *f, const struct svgplot *p, double x,
 	}
 }
 
+/* Width of one legend column: the sample line, a gap, the longest name. */
+static double legend_colw(const char *const *names, int n)
+{
+	size_t longest = 0;
+
+	for (int i = 0; i < n; i++)
+		if (strlen(names[i]) > longest)
+			longest = strlen(names[i]);
+	return 36 + CHAR_W * (double)longest;
+}
+
+void svgplot_legend_reserve(struct svgplot *p, const char *const *names, int n)
+{
+	double avail = p->width - 8;
+
+	p->height -= p->legend_h;
+	p->legend_rows = p->legend_cols = 0;
+	p->legend_h = 0;
+	if (n <= 0)
+		return;
+	p->legend_colw = legend_colw(names, n);
+	p->legend_cols = (int)(avail / p->legend_colw);
+	if (p->legend_cols < 1)
+		p->legend_cols = 1;
+	if (p->legend_cols > n)
+		p->legend_cols = n;
+	p->legend_rows = (n + p->legend_cols - 1) / p->legend_cols;
+	p->legend_cols = (n + p->legend_rows - 1) / p->legend_rows;   /* no empty column */
+	p->legend_h = LEGEND_PAD + 6 + LEGEND_ROW * p->legend_rows + 2;
+	p->height += p->legend_h;
+}
+
 void svgplot_legend(FILE *f, const struct svgplot *p,
 		    const char *const *names,
 		    const struct svgplot_style *const *styles, int n)
 {
-	size_t longest = 0;
-	double w, x, y;
+	double w = p->legend_cols * p->legend_colw, x0, y0;
 
-	if (n <= 0)
+	if (n <= 0 || !p->legend_rows || n > p->legend_rows * p->legend_cols)
 		return;
-	for (int i = 0; i < n; i++)
-		if (strlen(names[i]) > longest)
-			longest = strlen(names[i]);
-	w = 30 + 5.6 * (double)longest;
-	x = p->width - p->mr - w - (p->legend_top ? -4 : 6);
-	y = p->legend_top ? -1 : p->mt + 6;
-	fputs("<g class=\"legend\">", f);
-	if (!p->legend_top)
-		fprintf(f, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%d\" fill=\"#fff\" "
-			"fill-opacity=\"0.85\" stroke=\"#bbb\"/>\n", x, y, w, 6 + 13 * n);
+	/* centred under the plot area, kept inside the chart */
+	x0 = (p->ml + p->width - p->mr) / 2 - w / 2;
+	if (x0 + w > p->width - 4)
+		x0 = p->width - 4 - w;
+	if (x0 < 4)
+		x0 = 4;
+	y0 = p->height - p->legend_h + LEGEND_PAD;
+	fprintf(f, "<g class=\"legend\"><rect class=\"legend-box\" x=\"%.1f\" y=\"%.1f\" "
+		"width=\"%.1f\" height=\"%d\" fill=\"none\" stroke=\"#ccc\"/>\n", x0, y0, w,
+		6 + LEGEND_ROW * p->legend_rows);
 	for (int i = 0; i < n; i++) {
-		double ly = y + 12 + (p->legend_top ? 10 : 13) * i;
+		double x = x0 + (i / p->legend_rows) * p->legend_colw;
+		double ly = y0 + 13 + LEGEND_ROW * (i % p->legend_rows);
 
 		fprintf(f, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" fill=\"none\"",
-			x + 5, ly - 3, x + 23, ly - 3);
+			x + 5, ly - 3.5, x + 23, ly - 3.5);
 		style_attrs(f, styles[i]);
 		fprintf(f, "/>\n<text x=\"%.1f\" y=\"%.1f\">", x + 27, ly);
 		svgplot_escape(f, names[i]);

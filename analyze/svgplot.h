@@ -4,6 +4,12 @@
  * ticks), grid, axis labels, a title, polylines (broken at NAN and, on a
  * log axis, at values <= 0), markers, vertical error bars and a legend.
  *
+ * The legend never sits on the data: svgplot_legend_reserve() makes room
+ * for it below the x-axis label (the chart grows, the plot area keeps its
+ * size), so no curve, marker or bar can be under it.  Each axis writes its
+ * tick labels in one notation: plain numbers, or powers of ten for all of
+ * them when any one would need an exponent.
+ *
  * No JavaScript, no fonts to load, no external references: the SVG is
  * plain XML text that browsers render inline and that prints crisply.
  * Coordinates are written with one decimal (a chart is a few hundred
@@ -15,8 +21,9 @@
  *     svgplot_init(&p, 560, 300);
  *     p.xlog = p.ylog = true; svgplot_range(&p, 1, 1e4, 1e-4, 1e-1);
  *     p.title = "..."; p.xlabel = "tau (s)"; p.ylabel = "deg/h";
+ *     svgplot_legend_reserve(&p, names, 2);
  *     svgplot_begin(f, &p);
- *     svgplot_line(f, &p, x, y, n, &svgplot_styles[0]);
+ *     svgplot_line(f, &p, x, y, n, &style);
  *     svgplot_legend(f, &p, names, styles, 2);
  *     svgplot_end(f, &p);
  */
@@ -39,7 +46,9 @@ struct svgplot {
 	double x0, x1, y0, y1;        /* data range */
 	bool xlog, ylog;
 	bool xinteger;                /* linear x ticks at whole numbers only */
-	bool legend_top;              /* legend in the top margin, title left */
+	/* the legend's room below the x label (svgplot_legend_reserve) */
+	int legend_rows, legend_cols;
+	double legend_colw, legend_h; /* column width, reserved height, px */
 	const char *title;            /* NULL: none */
 	const char *xlabel, *ylabel;
 	const char *id;               /* id attribute of the <svg>, or NULL */
@@ -80,8 +89,15 @@ void svgplot_errbars(FILE *f, const struct svgplot *p, const double *x,
 void svgplot_vmark(FILE *f, const struct svgplot *p, double x,
 		   const char *label);
 
-/* A legend box in the top right corner of the plot area (with
- * legend_top: unboxed, in the top margin; room for two entries). */
+/* Makes room for a legend of names[0..n) below the x-axis label: entries
+ * in as many columns as the chart's width takes (filled column by column,
+ * so n/2 before and n/2 after entries stand in two columns), p->height
+ * grows by the rows it needs.  Call before svgplot_begin; n <= 0: none. */
+void svgplot_legend_reserve(struct svgplot *p, const char *const *names, int n);
+
+/* Draws the legend (a <g class="legend"> with a <rect class="legend-box">
+ * around it) in the room svgplot_legend_reserve made for the same names;
+ * draws nothing when no room was made. */
 void svgplot_legend(FILE *f, const struct svgplot *p,
 		    const char *const *names,
 		    const struct svgplot_style *const *styles, int n);

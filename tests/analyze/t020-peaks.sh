@@ -81,7 +81,7 @@ for r in d['rows']:
 assert 'ditherlab' in d['provenance'] and 'sha256' in d['provenance']
 PY
 check "peaks --format html" "$DITHERLAB" peaks "$T/before.h5" "$T/after.h5" --quiet --format html -o "$T/t9.html"
-if grep -q "<td>93.4%</td>" "$T/t9.html" && grep -q "<table>" "$T/t9.html"; then ok "html table"; else not_ok "html table"; fi
+if grep -q "<td>93.4%</td>" "$T/t9.html" && grep -q "<table id=\"table9-coupled\">" "$T/t9.html"; then ok "html table"; else not_ok "html table"; fi
 
 # from spectrum files (flat-top this time): the same table
 check "spectrum before (flattop)" "$DITHERLAB" spectrum "$T/before.h5" -o "$T/b.h5" --window flattop --quiet

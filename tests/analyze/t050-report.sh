@@ -120,7 +120,7 @@ check(not p.errors, "HTML tags balanced: %s" % p.errors[:3])
 check(not p.stack, "all tags closed: %s" % p.stack)
 check(not p.external, "no external references or scripts: %s" % p.external[:3])
 svgs = re.findall(r"<svg\b.*?</svg>", html, re.S)
-check(len(svgs) >= 24 + 3 + 3 + 3, "charts: 24 spectra, 3 accuracy, 3 Allan, 3 FRF (%d)" % len(svgs))
+check(len(svgs) == 24 + 3 + 3 + 9, "charts: 24 spectra, 3 accuracy, 3 Allan, 9 FRF (%d)" % len(svgs))
 for i, s in enumerate(svgs):
     try:
         ET.fromstring(s)
@@ -135,7 +135,7 @@ check("A. Tester" in html and "IMU-T50" in html, "operator and serial in the hea
 rows = list(csv.DictReader(l for l in open("t9.csv") if not l.startswith("#")))
 coupled = [r for r in rows if r["component"] == "coupled"]
 same = [r for r in rows if r["component"] == "same"]
-t9c, t9s = p.tables["table9-1#0"][1:], p.tables["table9-1#1"][1:]
+t9c, t9s = p.tables["table9-1-coupled"][1:], p.tables["table9-1-same"][1:]
 check(len(t9c) == 24 and len(t9s) == 48, "Table 9 has 24 coupled and 48 same-direction rows")
 for html_rows, csv_rows, what in ((t9c, coupled, "coupled"), (t9s, same, "same-direction")):
     for h, c in zip(html_rows, csv_rows):
@@ -195,7 +195,7 @@ for h, c in zip(mv, coupled):
 q = p.tables["quality-table"]
 hdr = q[0]
 row = [r for r in q if r[0] == "before.h5"][0]
-check(row[hdr.index("P4")] == "96.88" and row[hdr.index("P1")] == "100.00", "completeness of point 4: %s" % row)
+check(row[hdr.index("P4")] == "96.88" and row[hdr.index("P1")] == "100", "completeness of point 4: %s" % row)
 use = {r[0]: r for r in p.tables["run-use"][1:]}
 check("Nyquist" in use["gb1.h5"][1] and use["gb1.h5"][2].startswith("used"), "gyro run: no spectra, gyro used")
 check(use["before.h5"][1] == "used" and "shorter than two" in use["before.h5"][2], "vibration run: spectra, no gyro")
