@@ -157,7 +157,7 @@ int pk_table_write_html_fragment(FILE *f, const struct pk_table *t, int hlevel,
 	n_same = same_unchanged(t, &fold);
 	if (fold && n_same)
 		fprintf(f, "<details id=\"%s-same-folded\"><summary>All %d same-direction components "
-			"unchanged: reduction 0.0%% on every one (show the table)</summary>\n", id, n_same);
+			"unchanged: reduction 0.0%% on every one</summary>\n", id, n_same);
 	write_rows(f, t, false, id);
 	if (fold && n_same)
 		fputs("</details>\n", f);

@@ -4,10 +4,14 @@
  * charts (svgplot.h), no scripts and no external references.  Table 9 is
  * written by the peak-table formatter (peakfmt.c), the gyro tables from
  * the same result tables `ditherlab accuracy` and `allan` print, so the
- * numbers are theirs.  Tables carry ids (table9-N, table10,
- * table10-summary, accuracy-runs, table6, table4, model-vs-measured) and
- * their header cells data-col names, for tests and for anyone who scrapes
- * the page.
+ * numbers are theirs.  Every table carries an id and every header cell a
+ * data-col name (the list is in the README, t053 holds the page to it),
+ * for tests and for anyone who scrapes the page.
+ *
+ * Written for a reader who prints it: everything fits the A4 text column
+ * (header cells wrap, wide tables use small type), legends stand under
+ * their charts (svgplot), Figure 7 is the paper's 3 x 3 array and an
+ * unchanged same-direction table folds to one line.
  */
 #include "report.h"
 #include "svgplot.h"
@@ -21,6 +25,10 @@
 #define C_BEFORE "#0072b2"
 #define C_AFTER "#d55e00"
 #define N_DASH 4
+/* Chart widths: three small or two half charts in a row (1 px borders,
+ * 4 px gaps) fit the 186 mm - 2 x 2 mm print column, 688 px. */
+#define SMALL_W 224
+#define HALF_W 340
 
 static const char *const dashes[N_DASH] = { NULL, "6 3", "2 2", "8 3 2 3" };
 
@@ -49,7 +57,7 @@ static const char css[] =
 	"overflow:hidden;font-size:3px;line-height:3px}\n"
 	"section{break-inside:auto}\n"
 	"@page{size:A4;margin:14mm 12mm}\n"
-	"@media print{body{margin:0;padding:0;max-width:none;font-size:9.5pt}h2{break-before:auto}"
+	"@media print{body{margin:0;padding:0 2mm;max-width:none;font-size:9.5pt}h2{break-before:auto}"
 	".verdict{break-inside:avoid}}\n";
 
 static void esc(FILE *f, const char *s)
@@ -205,10 +213,10 @@ static void section_header(FILE *f, const struct report *r)
 			}
 		fputs(s ? ".</p>\n" : "; after: ", f);
 	}
-	fputs("<table id=\"runs\">\n<tr><th class=\"l\">run</th><th class=\"l\">side</th>"
-	      "<th class=\"l\">label</th><th class=\"l\">IMU serial</th><th>test</th>"
-	      "<th class=\"l\">start (UTC)</th><th>duration</th><th class=\"l\">operator</th>"
-	      "<th class=\"l\">location</th><th>temp. (&#176;C)</th><th class=\"l\">notes</th></tr>\n", f);
+	fputs("<table id=\"runs\">\n<tr><th data-col=\"run\" class=\"l\">run</th><th data-col=\"side\" class=\"l\">side</th>"
+	      "<th data-col=\"label\" class=\"l\">label</th><th data-col=\"imu_serial\" class=\"l\">IMU serial</th><th data-col=\"test\">test</th>"
+	      "<th data-col=\"start_utc\" class=\"l\">start (UTC)</th><th data-col=\"duration\">duration</th><th data-col=\"operator\" class=\"l\">operator</th>"
+	      "<th data-col=\"location\" class=\"l\">location</th><th data-col=\"temperature_C\">temp. (&#176;C)</th><th data-col=\"notes\" class=\"l\">notes</th></tr>\n", f);
 	for (int i = 0; i < r->n_runs; i++) {
 		const struct rpt_run *u = &r->run[i];
 		const struct rf_run_info *ri = &u->meta.run;
@@ -413,8 +421,8 @@ static void quality_row(FILE *f, const struct rpt_run *u, int max_points, int ma
 
 static void quality_uses(FILE *f, const struct report *r)
 {
-	fputs("<table id=\"run-use\">\n<tr><th class=\"l\">run</th><th class=\"l\">dither spectra "
-	      "(Table 9)</th><th class=\"l\">gyro statistics (Table 10, Allan)</th></tr>\n", f);
+	fputs("<table id=\"run-use\">\n<tr><th data-col=\"run\" class=\"l\">run</th><th data-col=\"spectra\" class=\"l\">dither spectra "
+	      "(Table 9)</th><th data-col=\"gyro\" class=\"l\">gyro statistics (Table 10, Allan)</th></tr>\n", f);
 	for (int i = 0; i < r->n_runs; i++) {
 		const struct rpt_run *u = &r->run[i];
 		char gy[RPT_NOTE + 64];
@@ -439,8 +447,8 @@ static void quality_gaps(FILE *f, const struct report *r)
 		any |= r->run[i].n_gaps > 0;
 	if (!any)
 		return;
-	fputs("<h3>Gaps</h3>\n<table id=\"gaps\">\n<tr><th class=\"l\">run</th><th class=\"l\">"
-	      "group</th><th>from (s)</th><th>missing</th></tr>\n", f);
+	fputs("<h3>Gaps</h3>\n<table id=\"gaps\">\n<tr><th data-col=\"run\" class=\"l\">run</th><th data-col=\"group\" class=\"l\">"
+	      "group</th><th data-col=\"from_s\">from (s)</th><th data-col=\"missing\">missing</th></tr>\n", f);
 	for (int i = 0; i < r->n_runs; i++) {
 		const struct rpt_run *u = &r->run[i];
 
@@ -472,8 +480,8 @@ static void quality_events(FILE *f, const struct report *r)
 		any |= r->run[i].n_events > 0;
 	if (!any)
 		return;
-	fputs("<h3>Events and notes</h3>\n<table id=\"events\">\n<tr><th class=\"l\">run</th>"
-	      "<th>time (s)</th><th class=\"l\">kind</th><th class=\"l\">text</th></tr>\n", f);
+	fputs("<h3>Events and notes</h3>\n<table id=\"events\">\n<tr><th data-col=\"run\" class=\"l\">run</th>"
+	      "<th data-col=\"time_s\">time (s)</th><th data-col=\"kind\" class=\"l\">kind</th><th data-col=\"text\" class=\"l\">text</th></tr>\n", f);
 	for (int i = 0; i < r->n_runs; i++) {
 		const struct rpt_run *u = &r->run[i];
 
@@ -505,14 +513,14 @@ static void section_quality(FILE *f, const struct report *r)
 	fputs("<section id=\"quality\">\n<h2>Data quality</h2>\n<p>Completeness per channel group "
 	      "(received / expected samples, %) as the run file records it; frames rejected are "
 	      "duplicates, late, unknown, malformed, error and dropped frames together.</p>\n"
-	      "<table id=\"quality-table\">\n<tr><th class=\"l\">run</th><th class=\"w\">duration</th>"
-	      "<th>S/s</th>", f);
+	      "<table id=\"quality-table\">\n<tr><th data-col=\"run\" class=\"l\">run</th><th data-col=\"duration\" class=\"w\">duration</th>"
+	      "<th data-col=\"rate_Hz\">S/s</th>", f);
 	for (int p = 1; p <= mp; p++)
-		fprintf(f, "<th>P%d</th>", p);
+		fprintf(f, "<th data-col=\"P%d\">P%d</th>", p, p);
 	for (int g = 1; g <= mg; g++)
-		fprintf(f, "<th>G%d</th>", g);
-	fputs("<th>gaps</th><th class=\"w\">frames stored</th><th class=\"w\">frames rejected</th>"
-	      "<th class=\"l\">closed</th></tr>\n", f);
+		fprintf(f, "<th data-col=\"G%d\">G%d</th>", g, g);
+	fputs("<th data-col=\"gaps\">gaps</th><th data-col=\"frames_stored\" class=\"w\">frames stored</th><th data-col=\"frames_rejected\" class=\"w\">frames rejected</th>"
+	      "<th data-col=\"closed\" class=\"l\">closed</th></tr>\n", f);
 	for (int i = 0; i < r->n_runs; i++)
 		quality_row(f, &r->run[i], mp, mg);
 	fputs("</table>\n<h3>What each run shows</h3>\n", f);
@@ -610,7 +618,7 @@ static void overlay_chart(FILE *f, const struct rpt_vib *v, const struct specfil
 	svgplot_extent(y[1] + k0, k1 > a->n_lines ? 0 : k1 - k0, true, &ylo, &yhi);
 	if (ylo < yhi * 1e-5)
 		ylo = yhi * 1e-5;
-	svgplot_init(&p, 228, 172);
+	svgplot_init(&p, SMALL_W, 172);
 	p.ml = 50;
 	p.mt = 32;
 	p.mb = 32;
@@ -682,7 +690,7 @@ static void accuracy_chart(FILE *f, const struct report *r, int g)
 	const char *names[2] = { "before", "after" };
 	const struct svgplot_style *st[2] = { style_of(RPT_BEFORE, 0, 1.4), style_of(RPT_AFTER, 0, 1.4) };
 
-	svgplot_init(&p, 228, 190);
+	svgplot_init(&p, SMALL_W, 190);
 	for (int s = 0; s < 2; s++) {
 		n = gyro_runs(r, (enum rpt_side)s, u);
 		for (int i = 0; i < n; i++) {
@@ -822,7 +830,7 @@ static void allan_chart(FILE *f, const struct report *r, int g)
 	struct svgplot p;
 	char title[96];
 
-	svgplot_init(&p, 345, 250);
+	svgplot_init(&p, HALF_W, 250);
 	allan_range(r, g, &p);
 	snprintf(title, sizeof title, "%s overlapping Allan deviation", r->t10[g].gyro);
 	p.title = title;
@@ -867,14 +875,14 @@ static void table4(FILE *f, const struct report *r)
 {
 	int ng = r->m[0].n_gyros;
 
-	fputs("<table id=\"table4\">\n<tr><th class=\"l\">coupled response peaks (dB re 1 rad/N&#183;m)"
+	fputs("<table id=\"table4\">\n<tr><th data-col=\"build\" class=\"l\">coupled response peaks (dB re 1 rad/N&#183;m)"
 	      "</th>", f);
 	for (int i = 0; i < ng; i++)
 		for (int j = 0; j < ng; j++)
 			if (i != j)
 				fprintf(f, "<th data-col=\"%s\">%s</th>", r->m[0].peak_name[i][j],
 					r->m[0].peak_name[i][j]);
-	fputs("<th>dither resonances (Hz)</th></tr>\n", f);
+	fputs("<th data-col=\"resonances_Hz\">dither resonances (Hz)</th></tr>\n", f);
 	for (int s = 0; s < 3; s++) {
 		fputs("<tr>", f);
 		if (s < 2) {
@@ -920,8 +928,9 @@ static void frf_column(const struct rpt_model *m, int i, int j, double *y)
 }
 
 /* One cell of Figure 7: the response about gyro j's axis to gyro i's
- * dither torque (direct when i == j), before and after, the in-system
- * dither resonances of gyro i marked. */
+ * dither torque (direct when i == j), before and after, with the point
+ * Table 4 reads (gyro j's in-system dither resonance) marked by a dotted
+ * line and a dot on each curve. */
 static void frf_chart(FILE *f, const struct report *r, int i, int j)
 {
 	double ylo = INFINITY, yhi = -INFINITY, *y[2];
@@ -935,7 +944,7 @@ static void frf_chart(FILE *f, const struct report *r, int i, int j)
 		frf_column(&r->m[s], i, j, y[s]);
 		svgplot_extent(y[s], r->m[s].n_lines, false, &ylo, &yhi);
 	}
-	svgplot_init(&p, 228, 190);
+	svgplot_init(&p, SMALL_W, 190);
 	if (ylo < yhi - 120)
 		ylo = yhi - 120;   /* the static end falls off to -inf dB */
 	svgplot_range(&p, 0, 800, floor(ylo / 20) * 20, ceil(yhi / 20) * 20 + 10);
@@ -948,9 +957,10 @@ static void frf_chart(FILE *f, const struct report *r, int i, int j)
 	svgplot_legend_reserve(&p, names, 2);
 	svgplot_begin(f, &p);
 	for (int s = 0; s < 2; s++)
-		svgplot_vmark(f, &p, r->m[s].f_Hz[i], NULL);
+		svgplot_vmark(f, &p, r->m[s].f_Hz[j], NULL);
 	for (int s = 0; s < 2; s++) {
 		svgplot_line(f, &p, r->m[s].freq_Hz, y[s], r->m[s].n_lines, st[s]);
+		svgplot_markers(f, &p, &r->m[s].f_Hz[j], &r->m[s].peak_dB[i][j], 1, 2.5, st[s]);
 		free(y[s]);
 	}
 	svgplot_legend(f, &p, names, st, 2);
@@ -989,10 +999,10 @@ static void model_vs_measured(FILE *f, const struct report *r)
 		"measuring axis at its coupled gyro's in-system dither frequency, for %g arcsec peak "
 		"dither of every gyro (the measured dither amplitude is not in the run file, so "
 		"compare the reduction ratios first).</p>\n<table id=\"model-vs-measured\">\n<tr>"
-		"<th>point</th><th class=\"l\">axis</th><th class=\"w\">measured before (m/s&sup2;)</th>"
-		"<th class=\"w\">measured after (m/s&sup2;)</th><th class=\"w\">measured reduction</th>"
-		"<th class=\"w\">model before (m/s&sup2;)</th><th class=\"w\">model after (m/s&sup2;)"
-		"</th><th class=\"w\">model reduction</th></tr>\n",
+		"<th data-col=\"point\">point</th><th data-col=\"axis\" class=\"l\">axis</th><th data-col=\"measured_before_m_s2\" class=\"w\">measured before (m/s&sup2;)</th>"
+		"<th data-col=\"measured_after_m_s2\" class=\"w\">measured after (m/s&sup2;)</th><th data-col=\"measured_reduction_percent\" class=\"w\">measured reduction</th>"
+		"<th data-col=\"model_before_m_s2\" class=\"w\">model before (m/s&sup2;)</th><th data-col=\"model_after_m_s2\" class=\"w\">model after (m/s&sup2;)"
+		"</th><th data-col=\"model_reduction_percent\" class=\"w\">model reduction</th></tr>\n",
 		r->m[0].drive_arcsec);
 	for (int k = 0; k < v->table.n_rows; k++) {
 		const struct pk_row *row = &v->table.rows[k];
@@ -1027,8 +1037,8 @@ static void section_model(FILE *f, const struct report *r)
 	table4(f, r);
 	fputs("<h3>Frequency responses (Figure 7)</h3>\n<p>Column: the gyro whose dither torque "
 	      "excites the block; row: the axis of the rotation that responds; the diagonal holds "
-	      "the direct terms, the rest the couplings Table 4 takes its peaks from. Dotted lines "
-	      "mark the exciting gyro's in-system dither resonance before and after.</p>\n", f);
+	      "the direct terms, the rest the couplings of Table 4. Dotted lines and dots: where "
+	      "Table 4 reads each curve, at the responding gyro's in-system dither resonance.</p>\n", f);
 	figure7(f, r);
 	if (r->n_vib && r->m[0].pred && r->m[1].pred)
 		model_vs_measured(f, r);
@@ -1080,8 +1090,8 @@ static void section_provenance(FILE *f, const struct report *r)
 		spec_average_name(so->cfg.average), spec_detrend_name(so->cfg.detrend),
 		r->opt.peaks.search_Hz, r->opt.accuracy_window_s, r->opt.threshold,
 		100 * (r->opt.confidence > 0 ? r->opt.confidence : erf(M_SQRT1_2)));
-	fputs("<table id=\"inputs\">\n<tr><th class=\"l\">role</th><th class=\"l\">file (below: its own "
-	      "recorded provenance)</th><th class=\"l\">SHA-256</th></tr>\n", f);
+	fputs("<table id=\"inputs\">\n<tr><th data-col=\"role\" class=\"l\">role</th><th data-col=\"file\" class=\"l\">file (below: its own "
+	      "recorded provenance)</th><th data-col=\"sha256\" class=\"l\">SHA-256</th></tr>\n", f);
 	for (int i = 0; i < r->n_runs; i++)
 		provenance_row(f, side_name(r->run[i].side), r->run[i].path, r->run[i].sha256,
 			       &r->run[i].meta);
