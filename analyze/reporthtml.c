@@ -667,15 +667,13 @@ static void section_spectra(FILE *f, const struct report *r)
 
 /* ------------------------------------------------------------ gyro accuracy */
 
-/* Runs of one side with gyro statistics, in order (the Table 10 tests). */
+/* Runs of one side with gyro statistics, in the order of the Table 10
+ * pairs (by test number when the runs carry one). */
 static int gyro_runs(const struct report *r, enum rpt_side side, const struct rpt_run **out)
 {
-	int n = 0;
-
-	for (int i = 0; i < r->n_runs; i++)
-		if (r->run[i].side == side && r->run[i].gyro)
-			out[n++] = &r->run[i];
-	return n;
+	for (int i = 0; i < r->n_t10_pairs; i++)
+		out[i] = &r->run[r->gyro_run[side][i]];
+	return r->n_t10_pairs;
 }
 
 /* Figure 12: accuracy of gyro g per test, before and after, with intervals. */
@@ -686,7 +684,7 @@ static void accuracy_chart(FILE *f, const struct report *r, int g)
 	double *x = dl_malloc((r->n_runs + 1) * 4 * sizeof *x), *y = x + r->n_runs + 1;
 	double *lo = y + r->n_runs + 1, *hi = lo + r->n_runs + 1, ylo = INFINITY, yhi = -INFINITY;
 	struct svgplot p;
-	char title[96];
+	char title[200];
 	const char *names[2] = { "before", "after" };
 	const struct svgplot_style *st[2] = { style_of(RPT_BEFORE, 0, 1.4), style_of(RPT_AFTER, 0, 1.4) };
 
@@ -828,7 +826,7 @@ static void allan_chart(FILE *f, const struct report *r, int g)
 	char (*nm)[48] = dl_malloc(2 * (r->n_runs + 1) * sizeof *nm);
 	int nl = allan_legend(r, names, st, nm), k = 0;
 	struct svgplot p;
-	char title[96];
+	char title[200];
 
 	svgplot_init(&p, HALF_W, 250);
 	allan_range(r, g, &p);
@@ -937,7 +935,7 @@ static void frf_chart(FILE *f, const struct report *r, int i, int j)
 	const char *names[2] = { "before", "after" };
 	const struct svgplot_style *st[2] = { style_of(RPT_BEFORE, 0, 1.1), style_of(RPT_AFTER, 2, 1.1) };
 	struct svgplot p;
-	char title[96], a[IMU_NAME_LEN], b[IMU_NAME_LEN];
+	char title[200], a[IMU_NAME_LEN], b[IMU_NAME_LEN];
 
 	for (int s = 0; s < 2; s++) {
 		y[s] = dl_malloc(r->m[s].n_lines * sizeof *y[s]);
@@ -1079,17 +1077,18 @@ static void provenance_row(FILE *f, const char *role, const char *path, const ch
 static void section_provenance(FILE *f, const struct report *r)
 {
 	const struct specrun_opts *so = &r->opt.spec;
+	char conf[64];
 
+	gyroreport_confidence_text(r->opt.confidence, conf, sizeof conf);
 	fprintf(f, "<h2 id=\"provenance\">Provenance</h2>\n<p>Made by ditherlab %s on %s. Command:</p>\n"
 		"<p class=\"mono\" id=\"command-line\">", DITHERLAB_VERSION, r->created_utc);
 	esc(f, or_dash(r->opt.command_line));
 	fprintf(f, "</p>\n<p>Settings: spectra %s window, %g Hz lines, %g overlap, %s averaging, "
 		"%s detrend; peaks searched within &#177;%g Hz of the nominal frequency; accuracy "
-		"windows %g s; Table 10 threshold %g &#176;/h; intervals at %.4g%% confidence.</p>\n",
+		"windows %g s; Table 10 threshold %g &#176;/h; intervals at %s confidence.</p>\n",
 		win_name(so->cfg.window), so->cfg.resolution_Hz, so->cfg.overlap,
 		spec_average_name(so->cfg.average), spec_detrend_name(so->cfg.detrend),
-		r->opt.peaks.search_Hz, r->opt.accuracy_window_s, r->opt.threshold,
-		100 * (r->opt.confidence > 0 ? r->opt.confidence : erf(M_SQRT1_2)));
+		r->opt.peaks.search_Hz, r->opt.accuracy_window_s, r->opt.threshold, conf);
 	fputs("<table id=\"inputs\">\n<tr><th data-col=\"role\" class=\"l\">role</th><th data-col=\"file\" class=\"l\">file (below: its own "
 	      "recorded provenance)</th><th data-col=\"sha256\" class=\"l\">SHA-256</th></tr>\n", f);
 	for (int i = 0; i < r->n_runs; i++)
