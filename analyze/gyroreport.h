@@ -3,7 +3,8 @@
  * points with EDF and intervals, the five-term noise coefficients (slope
  * reading and fit), the Table 6-style per-gyro summary, per-run accuracy
  * rows and Table 10.  Shared by `ditherlab allan` and `ditherlab
- * accuracy`; numbers are printed with 7 significant digits.
+ * accuracy`; numbers are kept at full precision (the HDF5 output) and
+ * printed with 7 significant digits (Table 10: 4 decimals in e-format).
  */
 #ifndef DL_GYROREPORT_H
 #define DL_GYROREPORT_H
@@ -13,6 +14,10 @@
 #include "noiseid.h"
 #include "restab.h"
 
+/* The confidence level as text: the 1-sigma default (0 or erf(1/sqrt 2))
+ * as "68.26895 % (1 sigma, erf(1/sqrt 2))", any other to 10 digits. */
+void gyroreport_confidence_text(double confidence, char *buf, size_t n);
+
 /* Noise name of a power-law exponent: "white PM (quantization)", ... */
 const char *gyroreport_alpha_name(int alpha);
 
@@ -20,7 +25,7 @@ const char *gyroreport_alpha_name(int alpha);
 struct restab *gyroreport_allan_table(const char *input, const char *gyro,
 				      enum allan_dev dev,
 				      const struct allan_point *p, size_t n,
-				      const struct allan_info *info);
+				      const struct allan_info *info, double confidence);
 
 /*
  * The five-term model of one series: OADEV at octave taus (2 threads),
@@ -31,7 +36,7 @@ int gyroreport_noise(const struct allan *a, int threads,
 		     struct dl_err *err);
 
 /* Coefficients of one gyro by both methods. */
-struct restab *gyroreport_noise_table(const char *gyro,
+struct restab *gyroreport_noise_table(const char *input, const char *gyro,
 				      const struct noise_model *slopes,
 				      const struct noise_model *fit);
 
@@ -47,12 +52,33 @@ void gyroreport_accuracy_row(struct restab *t, const char *input,
 			     const char *gyro, const char *span,
 			     const struct accuracy_result *r);
 
+/*
+ * Which gyro of one run compares with which gyro of another.  Gyros pair
+ * by sensitive axis when every gyro of both runs has one (distinct within
+ * each run), else by name; position alone never pairs them, so two
+ * channel tables with the gyros' axes and dither frequencies swapped
+ * compare y with y.  perm[i] is the index in `other` of ref[i]'s partner.
+ * Returns 0 / DL_EINVAL naming both runs and describing their gyros.
+ */
+struct gyro_id {
+	const char *name;
+	char axis;            /* 'x'.., 0 unknown */
+	double dither_Hz;     /* 0 unknown */
+};
+int gyroreport_pair_gyros(const char *ref_path, const struct gyro_id *ref, int nref,
+			  const char *other_path, const struct gyro_id *other,
+			  int nother, int *perm, struct dl_err *err);
+
+/* Table 10's gyro column: the name, or "before / after" names when the
+ * paired gyros are named differently. */
+void gyroreport_pair_name(char *out, size_t n, const char *before, const char *after);
+
 /* Table 10: one entry per (test, gyro); makes the table (test, gyro,
  * before, after, change, trend) and its summary (per gyro: means and trend
  * counts; a note with the totals). */
 struct t10_entry {
-	int test;
-	char gyro[64];
+	char test[32];          /* the runs' test number, or the pair's position */
+	char gyro[136];         /* gyroreport_pair_name */
 	double before, after;   /* accuracy, deg/h */
 };
 void gyroreport_table10(const struct t10_entry *e, int n, double threshold,

@@ -49,8 +49,10 @@ static void read_quality(struct rpt_run *u, struct rf_reader *r)
 
 	for (int p = 1; p <= u->n_points && p < CHT_MAX_CHANNELS / 3 + 1; p++)
 		u->complete[p - 1] = rf_completeness(r, p);
+	/* a run without RLG data has no gyro completeness (NaN), not 0 % */
 	for (int g = 0; g < u->n_gyros; g++)
-		u->complete[u->n_points + g] = rf_completeness(r, RF_GROUP_GYRO_BASE + g);
+		u->complete[u->n_points + g] = u->meta.n_rlg_seconds > 0 ?
+			rf_completeness(r, RF_GROUP_GYRO_BASE + g) : NAN;
 	u->n_gaps = ng > 0 ? ng : 0;
 	for (int i = 0; i < u->n_gaps; i++) {
 		if (i < RPT_MAX_GAPS_SHOWN)
@@ -185,8 +187,9 @@ static int load_gyros(struct rpt_run *u, const struct rpt_options *o,
 		}
 		if (u->g[i].acc.n_windows < 2) {
 			snprintf(u->gyro_note, sizeof u->gyro_note, "%s: %zu whole %g s windows "
-				 "without a gap; the accuracy needs 2", s[i].name,
-				 u->g[i].acc.n_windows, u->g[i].acc.window_s);
+				 "without a gap; the accuracy needs 2 (%zu windows hold a gap)",
+				 s[i].name, u->g[i].acc.n_windows, u->g[i].acc.window_s,
+				 u->g[i].acc.n_gapped);
 			rc = 1;
 			break;
 		}
@@ -218,19 +221,22 @@ static int load_run(struct rpt_run *u, const char *path, enum rpt_side side,
 	rf_close_reader(r);
 	if (rc)
 		return rc;
-	if (u->meta.n_gyros < 1 || u->meta.n_rlg_seconds < 1)
+	if (o->no_gyro)
+		snprintf(u->gyro_note, sizeof u->gyro_note, "gyro statistics left out (--no-gyro)");
+	else if (u->meta.n_gyros < 1 || u->meta.n_rlg_seconds < 1)
 		snprintf(u->gyro_note, sizeof u->gyro_note, "no RLG data");
 	else if ((double)u->meta.n_rlg_seconds / u->meta.rlg_rate_Hz < 2 * win)
 		snprintf(u->gyro_note, sizeof u->gyro_note,
-			 "%lld s of RLG data is shorter than two %g s accuracy windows",
-			 (long long)u->meta.n_rlg_seconds, win);
+			 "%lld s of RLG data is shorter than two %g s accuracy windows "
+			 "(--accuracy-window %g would fit)", (long long)u->meta.n_rlg_seconds, win,
+			 floor((double)u->meta.n_rlg_seconds / u->meta.rlg_rate_Hz / 2));
 	else if ((rc = load_gyros(u, o, err)) == 0)
 		u->gyro = true;
 	if (rc == 1)
 		rc = 0;   /* not enough gap-free data: noted */
 	if (rc)
 		return rc;
-	return sha256_file(path, u->sha256, err);
+	return sha256_file_progress(path, u->sha256, o->quiet, err);
 }
 
 /* ------------------------------------------------------------ pairs */
@@ -247,23 +253,80 @@ static int runs_with(const struct report *r, enum rpt_side side, bool vib,
 	return n;
 }
 
-/* Fails for unequal pair counts, naming a run that was left out and why. */
+/* Fails for unequal pair counts, naming the side with fewer such runs,
+ * that side's runs left out and why, and what to do. */
 static int pair_mismatch(const struct report *r, int nb, int na, bool vib,
 			 struct dl_err *err)
 {
-	for (int i = 0; i < r->n_runs; i++) {
+	enum rpt_side few = nb < na ? RPT_BEFORE : RPT_AFTER;
+	const char *what = vib ? "dither spectra" : "gyro data", *side = few == RPT_BEFORE ? "before" : "after";
+	char why[600];
+	size_t k = 0;
+
+	why[0] = 0;
+	for (int i = 0; i < r->n_runs && k < sizeof why; i++) {
 		const struct rpt_run *u = &r->run[i];
 
-		if (vib ? u->vib : u->gyro)
-			continue;
-		return dl_fail(err, DL_EINVAL, "%d before run%s but %d after run%s have %s: runs are "
-			       "compared in pairs, in the order given (%s: %s)", nb, nb == 1 ? "" : "s",
-			       na, na == 1 ? "" : "s", vib ? "dither spectra" : "gyro data", u->path,
-			       vib ? u->vib_note : u->gyro_note);
+		if (u->side == few && !(vib ? u->vib : u->gyro))
+			k += snprintf(why + k, sizeof why - k, "%s%s: %s", k ? "; " : "", u->path,
+				      vib ? u->vib_note : u->gyro_note);
 	}
-	return dl_fail(err, DL_EINVAL, "%d before run%s but %d after run%s have %s: runs are "
-		       "compared in pairs, in the order given", nb, nb == 1 ? "" : "s", na,
-		       na == 1 ? "" : "s", vib ? "dither spectra" : "gyro data");
+	return dl_fail(err, DL_EINVAL, "%d before run%s but %d after run%s have %s: the %s side "
+		       "lacks %s (%s); runs are compared in pairs: give %s runs with %s%s",
+		       nb, nb == 1 ? "" : "s", na, na == 1 ? "" : "s", what, side, what,
+		       *why ? why : "no run", side, what,
+		       vib ? "" : ", or --no-gyro to leave the gyro sections out");
+}
+
+static bool has_test(const struct rpt_run_id *r)
+{
+	return r->test && *r->test;
+}
+
+/* Every run has a test number, none twice. */
+static bool distinct_tests(const struct rpt_run_id *r, int n)
+{
+	for (int i = 0; i < n; i++) {
+		if (!has_test(&r[i]))
+			return false;
+		for (int j = 0; j < i; j++)
+			if (!strcmp(r[i].test, r[j].test))
+				return false;
+	}
+	return true;
+}
+
+int rpt_pair_runs(const struct rpt_run_id *before, int nb,
+		  const struct rpt_run_id *after, int na, int *perm,
+		  struct dl_err *err)
+{
+	bool by_test = nb == na && distinct_tests(before, nb) && distinct_tests(after, na);
+
+	for (int i = 0; i < nb; i++) {
+		perm[i] = by_test ? -1 : i;
+		for (int j = 0; j < na && perm[i] < 0; j++)
+			if (!strcmp(before[i].test, after[j].test))
+				perm[i] = j;
+		if (perm[i] < 0) {
+			char tests[512];
+			size_t k = 0;
+
+			tests[0] = 0;
+			for (int j = 0; j < na && k < sizeof tests; j++)
+				k += snprintf(tests + k, sizeof tests - k, "%s%s", j ? ", " : "", after[j].test);
+			return dl_fail(err, DL_EINVAL, "%s is test %s, but no after run is (the after "
+				       "runs are tests %s): runs are paired by test number", before[i].path,
+				       before[i].test, tests);
+		}
+	}
+	return by_test;
+}
+
+const char *rpt_label_contradicts(const char *label, enum rpt_side side)
+{
+	const char *word = side == RPT_BEFORE ? "after" : "before";
+
+	return label && strcasestr(label, word) ? word : NULL;
 }
 
 /* Median of the peak spectrum within FLOOR_BAND_HZ of f. */
@@ -286,6 +349,30 @@ static double floor_near(const struct specfile *s, int ch, double f)
 	return med;
 }
 
+/* Pairs the before runs b[0..n) with the after runs a[0..n) (by test
+ * number when they carry one: a[] is reordered so that a[i] pairs with
+ * b[i]).  Returns 0, 1 when paired by test number, or a DL_E* code. */
+static int pair_runs(const struct report *r, const int *b, int *a, int n,
+		     struct dl_err *err)
+{
+	struct rpt_run_id *ib = dl_calloc(n + 1, sizeof *ib), *ia = dl_calloc(n + 1, sizeof *ia);
+	int *perm = dl_malloc((n + 1) * sizeof *perm), *a0 = dl_malloc((n + 1) * sizeof *a0), rc;
+
+	for (int i = 0; i < n; i++) {
+		ib[i] = (struct rpt_run_id){ r->run[b[i]].path, r->run[b[i]].meta.run.test_number };
+		ia[i] = (struct rpt_run_id){ r->run[a[i]].path, r->run[a[i]].meta.run.test_number };
+		a0[i] = a[i];
+	}
+	rc = rpt_pair_runs(ib, n, ia, n, perm, err);
+	for (int i = 0; rc >= 0 && i < n; i++)
+		a[i] = a0[perm[i]];
+	free(ib);
+	free(ia);
+	free(perm);
+	free(a0);
+	return rc;
+}
+
 static int build_vib(struct report *r, struct dl_err *err)
 {
 	int *b = dl_malloc((r->n_runs + 1) * sizeof *b), *a = dl_malloc((r->n_runs + 1) * sizeof *a);
@@ -295,6 +382,9 @@ static int build_vib(struct report *r, struct dl_err *err)
 		rc = pair_mismatch(r, nb, na, true, err);
 		goto done;
 	}
+	if ((rc = pair_runs(r, b, a, nb, err)) < 0)
+		goto done;
+	rc = 0;
 	r->vib = dl_calloc(nb ? nb : 1, sizeof *r->vib);
 	r->coupled_max = -INFINITY;
 	for (int i = 0; i < nb; i++) {
@@ -346,11 +436,78 @@ static void summary_rows(struct report *r, const struct rpt_run *u)
 				       &u->g[g].acc);
 }
 
+/* Puts the gyros of run u in the order of the reference run's (paired
+ * by sensitive axis, else by name), so that gyro g of every run is the
+ * same gyro.  Returns 0 / DL_EINVAL naming both runs. */
+static int align_gyros(const struct rpt_run *ref, struct rpt_run *u, struct dl_err *err)
+{
+	struct gyro_id *gr = dl_calloc(ref->n_g + 1, sizeof *gr), *gu = dl_calloc(u->n_g + 1, sizeof *gu);
+	int *perm = dl_malloc((ref->n_g + 1) * sizeof *perm), rc;
+
+	for (int g = 0; g < ref->n_g; g++)
+		gr[g] = (struct gyro_id){ ref->g[g].name, ref->g[g].axis, ref->g[g].dither_Hz };
+	for (int g = 0; g < u->n_g; g++)
+		gu[g] = (struct gyro_id){ u->g[g].name, u->g[g].axis, u->g[g].dither_Hz };
+	rc = gyroreport_pair_gyros(ref->path, gr, ref->n_g, u->path, gu, u->n_g, perm, err);
+	if (!rc) {
+		struct rpt_gyro *old = dl_malloc((u->n_g + 1) * sizeof *old);
+
+		memcpy(old, u->g, u->n_g * sizeof *old);
+		for (int g = 0; g < u->n_g; g++)
+			u->g[g] = old[perm[g]];
+		free(old);
+	}
+	free(gr);
+	free(gu);
+	free(perm);
+	return rc;
+}
+
+/*
+ * The gyro verdict: per gyro, the trend of its mean accuracy over the
+ * tests (accuracy_trend on the means, the Table 10 threshold); better
+ * after only when every gyro's mean improved by at least the threshold,
+ * worse after when every gyro's got worse by more, about the same when
+ * no gyro's mean moved beyond it, and mixed otherwise.  A count of
+ * improved comparisons is no verdict: 7 of 12 improved with g2's mean
+ * worse is mixed.
+ */
+static void gyro_verdict(struct report *r)
+{
+	int ng = r->n_t10_pairs ? r->n_t10 / r->n_t10_pairs : 0;
+
+	memset(r->gyro_trend, 0, sizeof r->gyro_trend);
+	r->gyro_verdict = RPT_SAME;
+	if (ng == 0)
+		return;
+	for (int g = 0; g < ng; g++) {
+		double b = 0, a = 0;
+
+		for (int i = 0; i < r->n_t10_pairs; i++) {
+			b += r->t10[i * ng + g].before;
+			a += r->t10[i * ng + g].after;
+		}
+		r->gyro_trend[accuracy_trend(b / r->n_t10_pairs, a / r->n_t10_pairs,
+					     r->opt.threshold)]++;
+	}
+	r->gyro_verdict = r->gyro_trend[TREND_IMPROVEMENT] == ng ? RPT_BETTER
+			  : r->gyro_trend[TREND_DEGRADATION] == ng ? RPT_WORSE
+			  : r->gyro_trend[TREND_SMALL] == ng ? RPT_SAME : RPT_MIXED;
+}
+
+const char *rpt_verdict_name(enum rpt_verdict v)
+{
+	static const char *const n[] = { "better after", "worse after", "about the same", "mixed" };
+
+	return n[v];
+}
+
 static int build_gyro(struct report *r, struct dl_err *err)
 {
 	int *b = dl_malloc((r->n_runs + 1) * sizeof *b), *a = dl_malloc((r->n_runs + 1) * sizeof *a);
 	int nb = runs_with(r, RPT_BEFORE, false, b), na = runs_with(r, RPT_AFTER, false, a), rc = 0;
 	double conf = r->opt.confidence > 0 ? r->opt.confidence : erf(M_SQRT1_2);
+	bool by_test;
 
 	if (nb != na) {
 		rc = pair_mismatch(r, nb, na, false, err);
@@ -358,17 +515,28 @@ static int build_gyro(struct report *r, struct dl_err *err)
 	}
 	if (nb == 0)
 		goto done;
+	if ((rc = pair_runs(r, b, a, nb, err)) < 0)
+		goto done;
+	by_test = rc == 1;
+	rc = 0;
+	for (int i = 0; i < nb && !rc; i++) {
+		if (i)
+			rc = align_gyros(&r->run[b[0]], &r->run[b[i]], err);
+		if (!rc)
+			rc = align_gyros(&r->run[b[0]], &r->run[a[i]], err);
+	}
+	if (rc)
+		goto done;
 	r->n_t10_pairs = nb;
+	r->gyro_run[0] = dl_malloc(nb * sizeof *r->gyro_run[0]);
+	r->gyro_run[1] = dl_malloc(nb * sizeof *r->gyro_run[1]);
 	r->acc_tab = gyroreport_accuracy_new(conf);
 	r->summary = gyroreport_summary_new();
 	for (int i = 0; i < nb; i++) {
 		const struct rpt_run *ub = &r->run[b[i]], *ua = &r->run[a[i]];
 
-		if (ub->n_g != ua->n_g || ub->n_g != r->run[b[0]].n_g) {
-			rc = dl_fail(err, DL_EINVAL, "test %d: %s has %d gyros, %s has %d", i + 1,
-				     ub->path, ub->n_g, ua->path, ua->n_g);
-			goto done;
-		}
+		r->gyro_run[0][i] = b[i];
+		r->gyro_run[1][i] = a[i];
 		accuracy_rows(r, ub);
 		accuracy_rows(r, ua);
 		summary_rows(r, ub);
@@ -377,14 +545,18 @@ static int build_gyro(struct report *r, struct dl_err *err)
 		for (int g = 0; g < ub->n_g; g++) {
 			struct t10_entry *e = &r->t10[r->n_t10++];
 
-			e->test = i + 1;
-			dl_strlcpy(e->gyro, ub->g[g].name, sizeof e->gyro);
+			if (by_test)
+				dl_strlcpy(e->test, ub->meta.run.test_number, sizeof e->test);
+			else
+				snprintf(e->test, sizeof e->test, "%d", i + 1);
+			gyroreport_pair_name(e->gyro, sizeof e->gyro, ub->g[g].name, ua->g[g].name);
 			e->before = ub->g[g].acc.accuracy;
 			e->after = ua->g[g].acc.accuracy;
 			r->t10_trend[accuracy_trend(e->before, e->after, r->opt.threshold)]++;
 		}
 	}
 	gyroreport_table10(r->t10, r->n_t10, r->opt.threshold, &r->t10_tab, &r->t10_sum);
+	gyro_verdict(r);
 done:
 	free(b);
 	free(a);
@@ -610,6 +782,8 @@ void report_release(struct report *r)
 	}
 	free(r->vib);
 	free(r->t10);
+	free(r->gyro_run[0]);
+	free(r->gyro_run[1]);
 	restab_free(r->acc_tab);
 	restab_free(r->t10_tab);
 	restab_free(r->t10_sum);

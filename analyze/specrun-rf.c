@@ -11,6 +11,7 @@
 #include <math.h>
 #include <pthread.h>
 #include <stdatomic.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -70,6 +71,26 @@ static int span_rows(const struct rf_meta *m, const struct specrun_opts *o,
 			       "%s: time span %g..%g s is empty (the run is %.3f s long)",
 			       path, o->from_s, o->to_s, (double)m->n_rows / fs);
 	return 0;
+}
+
+/* A span shorter than one segment averages nothing: refused, with the
+ * lengths and the coarsest resolution that would fit. */
+static int span_holds_segment(const struct rf_meta *m, const struct specrun_opts *o,
+			      const char *path, int64_t rows, const struct spec_plan *p,
+			      struct dl_err *err)
+{
+	double fs = m->sample_rate_Hz;
+	size_t seg = spec_plan_segment_length(p);
+
+	if (rows >= (int64_t)seg)
+		return 0;
+	return dl_fail(err, DL_EINVAL, "%s: %s %.3f s (%lld samples at %g S/s), shorter than "
+		       "one spectral segment of %zu samples (%g s at %g Hz resolution)%s%.10g Hz",
+		       path, o->from_s > 0 || o->to_s > 0 ? "the span analysed holds" : "the run holds",
+		       (double)rows / fs, (long long)rows, fs, seg, (double)seg / fs,
+		       spec_plan_config(p)->resolution_Hz,
+		       rows >= 8 ? "; a resolution that fits: --resolution " : "; too short for any spectrum, e.g. ",
+		       fs / (double)(rows >= 8 ? rows : 8));
 }
 
 static void fill_meta(struct specfile *s, const struct rf_reader *r,
@@ -402,6 +423,7 @@ int specrun_compute(struct rf_reader *r, const char *path,
 {
 	const struct rf_meta *m = rf_meta(r);
 	struct progress progress, *prog = &progress;
+	char label[4200];
 	struct spec_config cfg = o->cfg;
 	struct spec_plan *plan;
 	struct spec_acc **acc;
@@ -420,10 +442,16 @@ int specrun_compute(struct rf_reader *r, const char *path,
 	cfg.sample_rate_Hz = m->sample_rate_Hz;
 	if (!(plan = spec_plan_create(&cfg, err)))
 		return err->code ? err->code : DL_EINVAL;
+	if ((rc = span_holds_segment(m, o, path, end - first, plan, err))) {
+		spec_plan_destroy(plan);
+		return rc;
+	}
 	acc = dl_calloc((size_t)n, sizeof(*acc));
 	for (int i = 0; i < n; i++)
 		acc[i] = spec_acc_create(plan);
-	progress_start(prog, "spectrum", (uint64_t)(end - first), quiet);
+	/* named, so that a report over many runs says which one it reads */
+	snprintf(label, sizeof(label), "spectrum %s", path);
+	progress_start(prog, label, (uint64_t)(end - first), quiet);
 	rc = o->plain_reads ? 1 : try_chunked(r, path, acc, chan, n, first, end, o, prog, err);
 	if (rc == 1)
 		rc = stream(r, acc, chan, n, first, end, o, prog, err);

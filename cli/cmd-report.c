@@ -28,7 +28,8 @@ const char cmd_report_usage[] =
 	"provenance of every input (SHA-256, its own recorded origin).\n\n"
 	"A run shows dither spectra when its accelerometer rate reaches the dither\n"
 	"frequencies, and gyro statistics when it holds two accuracy windows of RLG\n"
-	"data; the i-th such before run is compared with the i-th such after run.\n"
+	"data; before and after runs pair by test number (in the order given when a\n"
+	"run has none), gyros by sensitive axis.\n"
 	"A run may show both.  The numbers equal those of `ditherlab peaks`,\n"
 	"`accuracy` and `allan` with the same settings.\n\n"
 	"options:\n"
@@ -43,7 +44,9 @@ const char cmd_report_usage[] =
 	"  --coupled SPEC       coupled frequency per axis, e.g. x=570,y=490,z=670\n"
 	"  --accuracy-window S  accuracy window, s (default 100)\n"
 	"  --threshold T        Table 10 trend threshold, deg/h (default 1e-4)\n"
-	"  --confidence C       two-sided confidence of the intervals (default 0.6827)\n"
+	"  --no-gyro            leave the gyro statistics out (Table 10, Allan)\n"
+	"  --confidence C       two-sided confidence of the intervals (default 1 sigma,\n"
+	"                       erf(1/sqrt 2) = 0.682689492)\n"
 	"spectrum options (as for `ditherlab peaks`):\n"
 	SPECOPTS_USAGE
 	"\nexample:\n"
@@ -51,7 +54,7 @@ const char cmd_report_usage[] =
 	"        --before-imu before.imu --after-imu after.imu --window flattop -o report.html\n";
 
 enum { O_BEFORE = 3000, O_AFTER, O_BIMU, O_AIMU, O_TITLE, O_SEARCH, O_COUPLED,
-       O_AWIN, O_THRESHOLD, O_CONF };
+       O_AWIN, O_THRESHOLD, O_CONF, O_NO_GYRO };
 
 struct report_cli {
 	struct specopts so;
@@ -94,6 +97,7 @@ static void parse_args(struct report_cli *c, int argc, char **argv)
 		{ "accuracy-window", required_argument, NULL, O_AWIN },
 		{ "threshold", required_argument, NULL, O_THRESHOLD },
 		{ "confidence", required_argument, NULL, O_CONF },
+		{ "no-gyro", no_argument, NULL, O_NO_GYRO },
 		SPECOPTS_LONGOPTS,
 		{ NULL, 0, NULL, 0 }
 	};
@@ -113,6 +117,7 @@ static void parse_args(struct report_cli *c, int argc, char **argv)
 		case 'o': c->out = optarg; break;
 		case 'f': c->force = true; break;
 		case O_TITLE: c->ro.title = optarg; break;
+		case O_NO_GYRO: c->ro.no_gyro = true; break;
 		case O_SEARCH: c->ro.peaks.search_Hz = positive("--search", optarg); break;
 		case O_COUPLED:
 			if (pk_parse_coupled(&c->ro.peaks, optarg, &err))
@@ -172,6 +177,9 @@ int cmd_report(int argc, char **argv)
 		long long skipped = 0;
 		int nch = 0;
 
+		if (rpt_label_contradicts(u->meta.run.label, u->side))
+			warn("%s: given as a%s run, but its label is '%s'", u->path,
+			     u->side == RPT_AFTER ? "n after" : " before", u->meta.run.label);
 		if (!u->vib && !u->gyro)
 			warn("%s: shows neither dither spectra (%s) nor gyro statistics (%s)",
 			     u->path, u->vib_note, u->gyro_note);

@@ -3,10 +3,12 @@
  */
 #include "dl.h"
 
+#include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 #include <time.h>
 
 int dl_fail(struct dl_err *err, int code, const char *fmt, ...)
@@ -48,6 +50,19 @@ void *dl_malloc(size_t n)
 	return p;
 }
 
+void *dl_malloc_huge(size_t n)
+{
+	const size_t huge = 2u << 20;
+	void *p = NULL;
+
+	if (n < (8u << 20))
+		return dl_malloc(n);
+	if (posix_memalign(&p, huge, n))
+		out_of_memory(n);
+	madvise(p, n, MADV_HUGEPAGE);
+	return p;
+}
+
 void *dl_calloc(size_t n, size_t size)
 {
 	void *p = calloc(n ? n : 1, size ? size : 1);
@@ -83,6 +98,14 @@ bool dl_strlcpy(char *dst, const char *src, size_t n)
 		return false;
 	}
 	memcpy(dst, src, len + 1);
+	return true;
+}
+
+bool dl_time_from_s(double s, int64_t *ns)
+{
+	if (!(s >= 0 && s <= (double)DL_TIME_MAX_S))   /* NaN fails too */
+		return false;
+	*ns = (int64_t)llround(s * 1e9);
 	return true;
 }
 

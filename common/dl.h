@@ -56,6 +56,11 @@ const char *dl_strerror(int code);
 void *dl_malloc(size_t n);
 void *dl_calloc(size_t n, size_t size);
 void *dl_realloc(void *p, size_t n);
+/* dl_malloc for large arrays (freed with free()): from 8 MiB up, aligned
+ * to 2 MiB and advised to transparent huge pages, so that filling it
+ * takes one page fault per 2 MiB instead of per 4 KiB (on the lab's
+ * virtual machines a fault costs ~10 us: 80 MB of 4 KiB pages ~0.2 s). */
+void *dl_malloc_huge(size_t n);
 char *dl_strdup(const char *s);
 
 /* Copy src into dst of size n, always NUL-terminated, truncating.  Returns
@@ -69,6 +74,16 @@ int64_t dl_realtime_ns(void);
 /* Current UTC time as ISO 8601 with seconds ("2026-12-14T19:39:27Z") and as
  * Unix nanoseconds. */
 void dl_utc_now(char iso[32], int64_t *unix_ns);
+
+/* The span of times ditherlab accepts on input (log time stamps, start
+ * times, scenario epochs): 1970-01-01 up to 2200-01-01 UTC.  Anything
+ * later would be a typo, and a time plus a run's length then stays far
+ * from the int64 nanosecond limit (2262). */
+#define DL_TIME_MAX_S 7258118400LL   /* 2200-01-01T00:00:00Z */
+
+/* Seconds since 1970 to ns if s is finite and in [0, DL_TIME_MAX_S];
+ * false (and *ns untouched) otherwise. */
+bool dl_time_from_s(double s, int64_t *ns);
 
 /* ISO 8601 text for a Unix-ns time. */
 void dl_utc_format(int64_t unix_ns, char iso[40]);

@@ -31,7 +31,6 @@
 
 #define RF_FORMAT_NAME "ditherlab-run"
 #define RF_FORMAT_VERSION 1
-#define RF_MAX_RATE_HZ 1e6     /* highest sample rate (the channel table's limit) */
 #define RF_MISSING INT32_MIN   /* fill value of never-received samples */
 
 /* Length of the fixed-size strings used in compound records. */
@@ -47,6 +46,8 @@ struct rf_run_info {
 	char location[RF_STR_SHORT];
 	double temperature_C;            /* NAN when not given */
 	int64_t start_unix_ns;           /* time of sample 0 */
+	bool start_given;                /* start_unix_ns was set by the user
+					  * (0 = 1970 is a time, not "unset") */
 	char description[RF_STR_TEXT];
 };
 

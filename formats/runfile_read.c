@@ -377,11 +377,11 @@ static int load_rates(struct rf_reader *r, struct dl_err *err)
 	double *fs = &r->meta.sample_rate_Hz;
 	int rc;
 
-	if (g < 0 || h5a_read(g, "sample_rate_Hz", H5T_NATIVE_DOUBLE, fs) != H5A_OK || !(*fs > 0) || *fs > RF_MAX_RATE_HZ) {
+	if (g < 0 || h5a_read(g, "sample_rate_Hz", H5T_NATIVE_DOUBLE, fs) != H5A_OK || !(*fs > 0) || *fs > CHT_MAX_RATE_HZ) {
 		if (g >= 0)
 			H5Gclose(g);
 		return dl_fail(err, DL_EINVAL, "%s: /accel: attribute sample_rate_Hz is missing, not a single number or not in (0, %g]",
-			       r->path, RF_MAX_RATE_HZ);
+			       r->path, CHT_MAX_RATE_HZ);
 	}
 	H5Gclose(g);
 	r->meta.rlg_rate_Hz = 1.0;
@@ -389,8 +389,8 @@ static int load_rates(struct rf_reader *r, struct dl_err *err)
 		return 0;
 	rc = opt_num(r, g, RFP_RLG, "rate_Hz", H5T_NATIVE_DOUBLE, &r->meta.rlg_rate_Hz, err);
 	H5Gclose(g);
-	if (!rc && (!(r->meta.rlg_rate_Hz > 0) || r->meta.rlg_rate_Hz > RF_MAX_RATE_HZ))
-		rc = dl_fail(err, DL_EINVAL, "%s: /rlg: rate_Hz %g is not in (0, %g]", r->path, r->meta.rlg_rate_Hz, RF_MAX_RATE_HZ);
+	if (!rc && (!(r->meta.rlg_rate_Hz > 0) || r->meta.rlg_rate_Hz > CHT_MAX_RATE_HZ))
+		rc = dl_fail(err, DL_EINVAL, "%s: /rlg: rate_Hz %g is not in (0, %g]", r->path, r->meta.rlg_rate_Hz, CHT_MAX_RATE_HZ);
 	return rc;
 }
 

@@ -117,8 +117,8 @@ static void check_group_attrs(struct vstate *v)
 	    (g = H5Gopen2(v->file, RFP_ACCEL, H5P_DEFAULT)) >= 0) {
 		if (h5a_read(g, "sample_rate_Hz", H5T_NATIVE_DOUBLE, &rate))
 			problem(v, "/accel: attribute 'sample_rate_Hz' is missing");
-		else if (!(rate > 0) || rate > RF_MAX_RATE_HZ)
-			problem(v, "/accel: sample_rate_Hz is %g, must be in (0, %g]", rate, RF_MAX_RATE_HZ);
+		else if (!(rate > 0) || rate > CHT_MAX_RATE_HZ)
+			problem(v, "/accel: sample_rate_Hz is %g, must be in (0, %g]", rate, CHT_MAX_RATE_HZ);
 		if (h5a_read(g, "n_channels", H5T_NATIVE_INT32, &n))
 			problem(v, "/accel: attribute 'n_channels' is missing");
 		v->n_channels = n;

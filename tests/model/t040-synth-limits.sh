@@ -8,7 +8,7 @@
 . "$(dirname "$0")/../lib.sh"
 
 CH="$SRC/testdata/paper-imu.channels"
-check_fails "--rate 1e12 is refused" 2 "sample rate 1e\+12 S/s is not in \(0, 1e\+06\]" \
+check_fails "--rate 1e12 is refused" 2 "sample rate 1e\+12 S/s is out of range \(0, 1e\+06\]" \
 	"$DITHERLAB" synth --channels "$CH" --duration 1 --rate 1e12 -q -o "$T/r.h5"
 
 # gaps GOOD_RUN WANT : h5py's list of (group, first, count) must be WANT
@@ -19,7 +19,7 @@ g = [tuple(int(v) for v in r) for r in h5py.File(sys.argv[1], "r")["quality/gaps
 sys.exit(0 if repr(g) == sys.argv[2] else print(g) or 1)
 PY
 }
-"$DITHERLAB" synth --channels "$CH" --duration 10 -q --gap 1:5:1e300 --gap 2:1e300:1 \
+"$DITHERLAB" synth --channels "$CH" --duration 10 -q --gap 1:5:1e300 \
 	--gap g1:3:1e300 -o "$T/g.h5" >/dev/null 2>&1
 check "huge gaps: the run is valid" "$DITHERLAB" validate "$T/g.h5"
 check "huge gaps are cut to the run" gaps "$T/g.h5" "[(1, 10240, 10240), (1000, 3, 7)]"
