@@ -7,8 +7,17 @@
  */
 #include "assemble.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
+
+/* Indices beyond this are garbage whatever the DBC (2^52 samples is
+ * 70 000 years at 2048 S/s); checking first keeps index arithmetic
+ * far from int64 overflow. */
+#define INDEX_LIMIT (INT64_C(1) << 52)
+#define HOLD_MAX 8          /* far-ahead frames held at once */
+#define JUMP_CONFIRM 4      /* frames near each other that confirm a jump */
+#define STRAY_AFTER 64      /* near frames after which a held one is a stray */
 
 struct gapset {
 	int64_t open;            /* first missing row of the open gap, or -1 */
@@ -35,11 +44,29 @@ struct window {
 		   int64_t count, struct dl_err *err);
 };
 
+/* A frame far ahead of its stream, held until more frames say whether
+ * the stream jumped (then it is placed) or it was a stray (an outlier). */
+struct held {
+	bool rlg;                /* which window */
+	int slot;
+	int64_t first, record;
+	uint32_t status;
+	int n_after;             /* frames near the stream since it was held */
+	int32_t vals[DEC_MAX_VALUES];
+};
+
 struct assembler {
 	struct rf_writer *w;
 	const struct decoder *d;
 	struct window acc, rlg;
+	int64_t per_second;      /* samples per RLG interval */
 	uint32_t status;
+	const char *reason;      /* why the last frame was not stored */
+	struct held held[HOLD_MAX];
+	int n_held;
+	struct asm_resolved *done;   /* held frames decided, for the caller */
+	int n_done, cap_done, head_done;
+	bool rlg_follows;        /* RLG rows start with the accelerometer base */
 };
 
 /* ------------------------------------------------------------ windows */
@@ -165,10 +192,25 @@ static int win_flush(struct assembler *a, struct window *wn, int64_t upto,
 	return 0;
 }
 
-static void win_fix_base(struct window *wn)
+static void win_fix_base(struct window *wn, int64_t base)
 {
-	wn->base = wn->lo;
-	wn->next = wn->lo;
+	wn->base = wn->next = base;
+	if (wn->lo < 0)
+		wn->lo = wn->hi = base;
+}
+
+/* The first row at or after `next` that some slot has not received (or
+ * hi): rows before it can be written without deciding any gap. */
+static int64_t win_complete_end(const struct window *wn)
+{
+	int64_t r = wn->next;
+	while (r < wn->hi) {
+		int64_t pos = r & (wn->size - 1);
+		if (memchr(wn->got + pos * wn->n_slots, 0, (size_t)wn->n_slots))
+			break;
+		r++;
+	}
+	return r;
 }
 
 /* Puts n consecutive rows of slot s starting at absolute index first;
@@ -179,6 +221,12 @@ static int win_put(struct assembler *a, struct window *wn, int s,
 {
 	int64_t end = first + n;
 	if (wn->hi >= 0 && end > wn->hi + wn->max_jump) {
+		a->reason = "jumps too far ahead";
+		*cause = RF_FRAMES_MALFORMED;
+		return 0;
+	}
+	if (wn->base >= 0 && end <= wn->base - wn->size) {
+		a->reason = "is an outlier: far before the run's first sample";
 		*cause = RF_FRAMES_MALFORMED;
 		return 0;
 	}
@@ -186,7 +234,7 @@ static int win_put(struct assembler *a, struct window *wn, int s,
 		int64_t lo = first < wn->lo ? first : wn->lo;
 		int64_t hi = end > wn->hi ? end : wn->hi;
 		if (hi - lo > wn->size)
-			win_fix_base(wn);
+			win_fix_base(wn, wn->lo);
 	}
 	if (wn->base >= 0 && first < wn->next) {
 		*cause = first < wn->base || in_gap(&wn->gaps[s], first - wn->base, n)
@@ -219,16 +267,20 @@ static int win_put(struct assembler *a, struct window *wn, int s,
 	return 0;
 }
 
-static int win_finish(struct assembler *a, struct window *wn,
+/* Writes the window out up to absolute index `end` (at least its newest
+ * row) and closes the gaps still open there. */
+static int win_finish(struct assembler *a, struct window *wn, int64_t end,
 		      struct dl_err *err)
 {
 	if (wn->lo < 0)
 		return 0;
 	if (wn->base < 0)
-		win_fix_base(wn);
-	int rc = win_flush(a, wn, wn->hi, err);
+		win_fix_base(wn, wn->lo);
+	if (end < wn->hi)
+		end = wn->hi;
+	int rc = win_flush(a, wn, end, err);
 	for (int s = 0; !rc && s < wn->n_slots; s++)
-		rc = close_gap(a, wn, s, wn->hi - wn->base, err);
+		rc = close_gap(a, wn, s, end - wn->base, err);
 	return rc;
 }
 
@@ -272,6 +324,134 @@ static int gap_rlg(struct assembler *a, int s, int64_t first, int64_t count,
 	return a->w ? rf_record_gap(a->w, &g, err) : 0;
 }
 
+/* ------------------------------------------------------------ strays */
+
+static struct window *win_of(struct assembler *a, bool rlg)
+{
+	return rlg ? &a->rlg : &a->acc;
+}
+
+static int rows_per_frame(const struct assembler *a, bool rlg, int slot)
+{
+	return rlg ? 1 : dec_stream(a->d, slot)->n_samples;
+}
+
+/* More than a window ahead of everything seen (but not a wild jump,
+ * which win_put calls malformed at once). */
+static bool is_far(const struct window *wn, int64_t end)
+{
+	return wn->hi >= 0 && end > wn->hi + wn->size && end <= wn->hi + wn->max_jump;
+}
+
+/* Counts a held frame whose fate is now decided and queues it for the
+ * caller (asm_next_resolved). */
+static void resolve(struct assembler *a, const struct held *h,
+		    enum rf_frame_cause cause, const char *reason)
+{
+	if (a->w)
+		rf_count_frames(a->w, cause, 1);
+	if (a->n_done == a->cap_done) {
+		a->cap_done = a->cap_done ? 2 * a->cap_done : 16;
+		a->done = dl_realloc(a->done, (size_t)a->cap_done * sizeof(*a->done));
+	}
+	a->done[a->n_done++] = (struct asm_resolved){
+		.record = h->record, .cause = cause, .rlg = h->rlg,
+		.slot = h->slot, .first = h->first, .reason = reason,
+	};
+}
+
+static struct held take_held(struct assembler *a, int i)
+{
+	struct held h = a->held[i];
+	memmove(&a->held[i], &a->held[i + 1], (size_t)(a->n_held - i - 1) * sizeof(h));
+	a->n_held--;
+	return h;
+}
+
+/* Held frame i goes into its window after all (the stream reached it or
+ * jumped to it). */
+static int place_held(struct assembler *a, int i, struct dl_err *err)
+{
+	struct held h = take_held(a, i);
+	enum rf_frame_cause cause;
+	a->reason = "";
+	int rc = win_put(a, win_of(a, h.rlg), h.slot, h.first,
+			 rows_per_frame(a, h.rlg, h.slot), h.vals, &cause, err);
+	if (rc)
+		return rc;
+	if (!h.rlg && cause == RF_FRAMES_STORED)
+		a->status |= h.status;
+	resolve(a, &h, cause, a->reason);
+	return 0;
+}
+
+static void drop_held(struct assembler *a, int i)
+{
+	struct held h = take_held(a, i);
+	resolve(a, &h, RF_FRAMES_MALFORMED,
+		"is an outlier: far ahead of its stream, and no frame came near it");
+}
+
+/* A frame near its stream arrived: held frames the stream has caught up
+ * with are placed, those it keeps ignoring are strays. */
+static int age_held(struct assembler *a, bool rlg, struct dl_err *err)
+{
+	const struct window *wn = win_of(a, rlg);
+	for (int i = 0; i < a->n_held;) {
+		struct held *h = &a->held[i];
+		int rc = 0;
+		if (h->rlg != rlg)
+			i++;
+		else if (!is_far(wn, h->first + rows_per_frame(a, rlg, h->slot)))
+			rc = place_held(a, i, err);
+		else if (++h->n_after >= STRAY_AFTER)
+			drop_held(a, i);
+		else
+			i++;
+		if (rc)
+			return rc;
+	}
+	return 0;
+}
+
+/* A frame far ahead: held until JUMP_CONFIRM frames near each other say
+ * the stream really jumped there (a long outage); then they are placed. */
+static int hold_far(struct assembler *a, bool rlg, int slot,
+		    const struct dec_result *r, int64_t record,
+		    enum rf_frame_cause *cause, struct dl_err *err)
+{
+	struct window *wn = win_of(a, rlg);
+	int near = 0;
+	for (int i = 0; i < a->n_held; i++)
+		near += a->held[i].rlg == rlg && llabs(a->held[i].first - r->first) <= wn->size;
+	if (near + 1 >= JUMP_CONFIRM) {
+		for (int i = 0; i < a->n_held;) {
+			int rc = 0;
+			if (a->held[i].rlg == rlg && llabs(a->held[i].first - r->first) <= wn->size)
+				rc = place_held(a, i, err);
+			else
+				i++;
+			if (rc)
+				return rc;
+		}
+		a->reason = "";
+		const int32_t *vals = rlg ? &r->angle : r->values;
+		int rc = win_put(a, wn, slot, r->first, rows_per_frame(a, rlg, slot), vals, cause, err);
+		if (!rc && !rlg && *cause == RF_FRAMES_STORED)
+			a->status |= r->status;
+		return rc;
+	}
+	if (a->n_held == HOLD_MAX)
+		drop_held(a, 0);
+	struct held *h = &a->held[a->n_held++];
+	*h = (struct held){ .rlg = rlg, .slot = slot, .first = r->first,
+			    .record = record, .status = r->status };
+	int nv = rlg ? 1 : dec_stream(a->d, slot)->n_ch * rows_per_frame(a, rlg, slot);
+	memcpy(h->vals, rlg ? &r->angle : r->values, (size_t)nv * sizeof(int32_t));
+	*cause = ASM_HELD;
+	return 0;
+}
+
 /* ------------------------------------------------------------ API */
 
 struct assembler *asm_create(struct rf_writer *w, const struct chantab *t,
@@ -282,6 +462,7 @@ struct assembler *asm_create(struct rf_writer *w, const struct chantab *t,
 	struct assembler *a = dl_calloc(1, sizeof(*a));
 	a->w = w;
 	a->d = d;
+	a->reason = "";
 	int64_t jump = o.max_jump_rows > 0 ? o.max_jump_rows
 		: (int64_t)(600 * t->sample_rate_Hz);
 	int n_streams = d ? dec_n_streams(d) : 0;
@@ -304,6 +485,7 @@ struct assembler *asm_create(struct rf_writer *w, const struct chantab *t,
 	}
 	a->rlg.emit = emit_rlg;
 	a->rlg.gap = gap_rlg;
+	a->per_second = t->rlg_rate_Hz > 0 ? llround(t->sample_rate_Hz / t->rlg_rate_Hz) : 0;
 	return a;
 }
 
@@ -313,34 +495,133 @@ void asm_destroy(struct assembler *a)
 		return;
 	win_free(&a->acc);
 	win_free(&a->rlg);
+	free(a->done);
 	free(a);
+}
+
+/* floor(x / y) for y > 0 */
+static int64_t floor_div(int64_t x, int64_t y)
+{
+	return x >= 0 ? x / y : -((-x + y - 1) / y);
+}
+
+void asm_fix_base(struct assembler *a, int64_t base)
+{
+	if (base < 0 || base > INDEX_LIMIT)
+		return;
+	win_fix_base(&a->acc, base);
+	if (a->rlg.n_slots && a->per_second > 0) {
+		win_fix_base(&a->rlg, floor_div(base, a->per_second));
+		a->rlg_follows = true;
+	}
+}
+
+static int put_frame(struct assembler *a, const struct dec_result *r,
+		     int64_t record, bool may_hold, enum rf_frame_cause *cause,
+		     struct dl_err *err)
+{
+	bool rlg;
+	int slot, n, rc = 0;
+	*cause = RF_FRAMES_MALFORMED;
+	a->reason = "";
+	if (r->kind == DEC_ACCEL && a->d) {
+		rlg = false;
+		slot = r->stream;
+	} else if (r->kind == DEC_RLG && r->gyro >= 0 && r->gyro < a->rlg.n_slots) {
+		rlg = true;
+		slot = r->gyro;
+	} else {
+		return dl_fail(err, DL_EUSAGE, "asm_put: not a data frame");
+	}
+	n = rows_per_frame(a, rlg, slot);
+	struct window *wn = win_of(a, rlg);
+	if (r->first < 0 || r->first > INDEX_LIMIT) {
+		a->reason = "is out of range";
+	} else if (may_hold && is_far(wn, r->first + n)) {
+		rc = hold_far(a, rlg, slot, r, record, cause, err);
+	} else {
+		rc = win_put(a, wn, slot, r->first, n, rlg ? &r->angle : r->values, cause, err);
+		if (!rc && !rlg && *cause == RF_FRAMES_STORED)
+			a->status |= r->status;
+		if (!rc && *cause != RF_FRAMES_MALFORMED)
+			rc = age_held(a, rlg, err);
+	}
+	if (!rc && a->w && *cause != ASM_HELD)
+		rf_count_frames(a->w, *cause, 1);
+	return rc;
+}
+
+int asm_put_rec(struct assembler *a, const struct dec_result *r,
+		int64_t record, enum rf_frame_cause *cause, struct dl_err *err)
+{
+	return put_frame(a, r, record, true, cause, err);
 }
 
 int asm_put(struct assembler *a, const struct dec_result *r,
 	    enum rf_frame_cause *cause, struct dl_err *err)
 {
-	int rc;
-	*cause = RF_FRAMES_MALFORMED;
-	if (r->kind == DEC_ACCEL && a->d) {
-		const struct dec_stream *st = dec_stream(a->d, r->stream);
-		rc = win_put(a, &a->acc, r->stream, r->first, st->n_samples,
-			     r->values, cause, err);
-		if (!rc && *cause == RF_FRAMES_STORED)
-			a->status |= r->status;
-	} else if (r->kind == DEC_RLG) {
-		rc = win_put(a, &a->rlg, r->gyro, r->first, 1, &r->angle, cause, err);
-	} else {
-		return dl_fail(err, DL_EUSAGE, "asm_put: not a data frame");
-	}
-	if (!rc && a->w)
-		rf_count_frames(a->w, *cause, 1);
+	return put_frame(a, r, -1, false, cause, err);
+}
+
+const char *asm_reason(const struct assembler *a)
+{
+	return a->reason;
+}
+
+const struct asm_resolved *asm_next_resolved(struct assembler *a)
+{
+	if (a->head_done < a->n_done)
+		return &a->done[a->head_done++];
+	a->head_done = a->n_done = 0;
+	return NULL;
+}
+
+int asm_flush_ready(struct assembler *a, struct dl_err *err)
+{
+	int rc = 0;
+	if (a->acc.base >= 0)
+		rc = win_flush(a, &a->acc, win_complete_end(&a->acc), err);
+	if (!rc && a->rlg.base >= 0)
+		rc = win_flush(a, &a->rlg, win_complete_end(&a->rlg), err);
 	return rc;
 }
 
 int asm_finish(struct assembler *a, struct dl_err *err)
 {
-	int rc = win_finish(a, &a->acc, err);
-	return rc ? rc : win_finish(a, &a->rlg, err);
+	int rc = 0;
+	/* what the stream reached goes in; the rest were strays */
+	for (int i = 0; !rc && i < a->n_held;) {
+		const struct held *h = &a->held[i];
+		if (!is_far(win_of(a, h->rlg), h->first + rows_per_frame(a, h->rlg, h->slot)))
+			rc = place_held(a, i, err);
+		else
+			drop_held(a, i);
+	}
+	if (!rc)
+		rc = win_finish(a, &a->acc, a->acc.hi, err);
+	/* every RLG interval that ended within the run is a row, stored or a gap */
+	int64_t rlg_end = a->rlg_follows && a->acc.hi >= 0 ? floor_div(a->acc.hi, a->per_second) : -1;
+	return rc ? rc : win_finish(a, &a->rlg, rlg_end, err);
+}
+
+int asm_pick_base(const struct asm_opts *o, const int64_t *first, int n)
+{
+	int64_t window = pow2_at_least(o ? o->window_rows : 0, 32768);
+	int best = -1, lowest = -1;
+	for (int i = 0; i < n; i++) {
+		if (first[i] < 0 || first[i] > INDEX_LIMIT)
+			continue;
+		if (lowest < 0 || first[i] < first[lowest])
+			lowest = i;
+		if (best >= 0 && first[i] >= first[best])
+			continue;
+		int near = 0;
+		for (int j = 0; j < n && near < JUMP_CONFIRM - 1; j++)
+			near += j != i && llabs(first[j] - first[i]) <= window;
+		if (near >= JUMP_CONFIRM - 1)
+			best = i;
+	}
+	return best >= 0 ? best : lowest;
 }
 
 int64_t asm_base_index(const struct assembler *a) { return a->acc.base; }

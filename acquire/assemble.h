@@ -10,8 +10,18 @@
  *     stored     - its rows were free and inside the window,
  *     duplicate  - some of its rows were already received,
  *     late       - its rows were already written (as a gap),
- *     malformed  - its index jumps more than max_jump_rows past the newest.
- * Row 0 is the smallest sample index seen before the window first fills.
+ *     malformed  - its index jumps more than max_jump_rows past the newest,
+ *                  lies outside 0..2^52, or is an outlier (below).
+ * Row 0 is the base: given by the caller (asm_fix_base, from asm_pick_base
+ * over the first blocks: the smallest index that is not isolated), or else
+ * the smallest index seen before the window first fills.
+ * A frame more than a window ahead of everything seen is held: if
+ * JUMP_CONFIRM frames land near each other there, the stream jumped (a
+ * long outage) and they are placed; if the stream goes on without it, it
+ * was a stray and is counted malformed (an outlier).  Such late decisions
+ * are counted in the run file and reported through asm_next_resolved.
+ * With a base, RLG row 0 is the interval holding sample `base`, and every
+ * interval that ended by the last sample is a row, stored or a gap.
  * Memory is O(window), independent of the run length; the same code serves
  * a live capture.  RLG seconds go through a second, smaller window.
  */
@@ -38,6 +48,16 @@ struct assembler *asm_create(struct rf_writer *w, const struct chantab *t,
 			     const struct decoder *d,
 			     const struct asm_opts *opts);
 
+/* Fixes row 0 at DAQ sample index `base` (and RLG row 0 at the interval
+ * holding it), before the first asm_put.  Ignores base < 0.  Cannot fail. */
+void asm_fix_base(struct assembler *a, int64_t base);
+
+/* Which of n block indices first[] is the base: the smallest that has at
+ * least JUMP_CONFIRM - 1 others within the window of o (isolated indices
+ * are strays); the smallest of all if every one is isolated; -1 if n = 0.
+ * Returns its position in first[]. */
+int asm_pick_base(const struct asm_opts *o, const int64_t *first, int n);
+
 /* Frees an assembler (without flushing).  Accepts NULL.  Cannot fail. */
 void asm_destroy(struct assembler *a);
 
@@ -49,6 +69,38 @@ void asm_destroy(struct assembler *a);
  */
 int asm_put(struct assembler *a, const struct dec_result *r,
 	    enum rf_frame_cause *cause, struct dl_err *err);
+
+/* *cause of a frame held far ahead: not counted yet; its fate comes later
+ * through asm_next_resolved. */
+#define ASM_HELD RF_FRAMES_NCAUSES
+
+/* asm_put with the caller's record number (log line, frame count), kept
+ * for a held frame; only this one holds frames far ahead (asm_put places
+ * them at once), so *cause may be ASM_HELD. */
+int asm_put_rec(struct assembler *a, const struct dec_result *r,
+		int64_t record, enum rf_frame_cause *cause, struct dl_err *err);
+
+/* Why the last asm_put's frame was malformed (e.g. "jumps too far ahead");
+ * "" otherwise.  Cannot fail. */
+const char *asm_reason(const struct assembler *a);
+
+/* A held frame whose fate was decided later (counted in the run file
+ * already), oldest first; NULL when there is none left. */
+struct asm_resolved {
+	int64_t record, first;
+	enum rf_frame_cause cause;
+	bool rlg;
+	int slot;                /* stream, or gyro */
+	const char *reason;      /* as asm_reason */
+};
+const struct asm_resolved *asm_next_resolved(struct assembler *a);
+
+/* Writes every row of the windows that all slots have received, from the
+ * oldest on (the complete prefix): a live capture calls it before each
+ * flush, so a crash loses only what came since, unless a block is still
+ * missing (then rows after it wait until it comes or the window passes).
+ * Returns 0 / on error a DL_E* code. */
+int asm_flush_ready(struct assembler *a, struct dl_err *err);
 
 /* Writes every row and second still in the windows and closes open gaps.
  * Returns 0 / on error a DL_E* code. */

@@ -3,9 +3,12 @@
  *
  * Frames are read in batches, copied to the raw log first (so a frame is
  * on disk in some form before anything can reject it), then decoded and
- * assembled by the importer's code.  Until the first sample block fixes
- * the run's start time the frames wait in a bounded list; once a second
- * the run file and the raw log are flushed.
+ * assembled by the importer's code.  The frames wait in a bounded list
+ * until START_BLOCKS sample blocks (or START_HOLD_S after the first) show
+ * the run's first sample, as in an import: the smallest block index that
+ * is not a stray, and its block's time.  Every FLUSH_S the complete rows
+ * of the reorder window, the run file and the raw log are flushed, so a
+ * kill loses less than a second (formats/runfile.md, Crash safety).
  */
 #include "capture.h"
 #include "import_priv.h"
@@ -20,8 +23,10 @@
 #include <unistd.h>
 
 #define BATCH_FRAMES 256
-#define PENDING_MAX 65536        /* frames held before the first sample block */
-#define FLUSH_S 1.0
+#define PENDING_MAX 65536        /* frames held before the run begins */
+#define START_BLOCKS 64          /* sample blocks that decide the run's start */
+#define START_HOLD_S 0.2         /* or this long after the first one */
+#define FLUSH_S 0.9              /* < 1 s with the flush's own time */
 #define POLL_MS 200
 
 struct cap {
@@ -33,10 +38,12 @@ struct cap {
 	struct assembler *a;
 	struct dec_result *res;
 	FILE *log;
+	char *log_abs;               /* realpath of the raw log */
 	char source[256];
 	uint64_t record;             /* frames received */
 	struct cd_frame *pending;
-	int n_pending;
+	int n_pending, n_pending_blocks;
+	double first_block_t;        /* monotonic time of the first block */
 	uint64_t pending_drops;
 	struct cansrc_news notes;    /* link changes before the run file exists */
 	int64_t start_ns;
@@ -54,6 +61,9 @@ static int open_raw_log(struct cap *c, struct dl_err *err)
 		return dl_fail(err, DL_EIO, "cannot create '%s': %s", path, strerror(errno));
 	}
 	setvbuf(c->log, NULL, _IOFBF, 1 << 20);
+	/* the run file names it, absolute, so `info` can find it from anywhere */
+	c->log_abs = realpath(path, NULL);
+	c->o->io.raw_log = c->log_abs ? c->log_abs : path;
 	return 0;
 }
 
@@ -92,16 +102,18 @@ static int take_news(struct cap *c, const struct cansrc_news *nw, struct dl_err 
 	return rc;
 }
 
-/* The first sample block: the run starts, the file is created, and what
- * waited is stored or counted. */
-static int begin_run(struct cap *c, const struct cd_frame *f, struct dl_err *err)
+/* The run's first blocks are in: the run starts, the file is created,
+ * and what waited is stored or counted. */
+static int begin_run(struct cap *c, struct dl_err *err)
 {
 	struct import_opts *io = &c->o->io;
-	c->start_ns = imp_block_start_ns(io->t, c->d, f, c->res);
+	int64_t base;
+	c->start_ns = imp_pick_start(io, c->d, c->pending, c->n_pending, &base);
 	int rc = imp_begin(&c->im, io, "socketcan", c->start_ns, c->st, err);
 	if (rc)
 		return rc;
 	c->a = asm_create(c->im.w, io->t, c->d, &io->asm_opts);
+	asm_fix_base(c->a, base);
 	struct cansrc_news held = c->notes;
 	held.dropped = c->pending_drops;
 	rc = take_news(c, &held, err);
@@ -119,15 +131,25 @@ static int take_frame(struct cap *c, const struct cd_frame *f, struct dl_err *er
 		return err->code;
 	if (c->im.w)
 		return imp_feed_frame(&c->im, c->d, c->a, f, (int64_t)c->record, NULL, c->res, err);
-	if (dec_frame(c->d, f, c->res) == DEC_ACCEL) {
-		int rc = begin_run(c, f, err);
-		return rc ? rc : imp_feed_frame(&c->im, c->d, c->a, f, (int64_t)c->record,
-						NULL, c->res, err);
-	}
-	if (c->n_pending == PENDING_MAX)
+	if (c->n_pending == PENDING_MAX && !c->n_pending_blocks)
 		return dl_fail(err, DL_EINVAL, "%s: %d frames and no sample block of the channel table's streams: check --channels and --dbc%s",
 			       c->source, PENDING_MAX, c->log ? " (the raw log has every frame)" : "");
 	c->pending[c->n_pending++] = *f;
+	if (dec_frame(c->d, f, c->res) == DEC_ACCEL && !c->n_pending_blocks++)
+		c->first_block_t = dl_monotonic();
+	if (c->n_pending_blocks >= START_BLOCKS || c->n_pending == PENDING_MAX)
+		return begin_run(c, err);
+	return 0;
+}
+
+/* Begins the run once the first block has waited START_HOLD_S (or at the
+ * end, with whatever blocks came). */
+static int begin_if_due(struct cap *c, bool ending, struct dl_err *err)
+{
+	if (c->im.w || !c->n_pending_blocks)
+		return 0;
+	if (ending || dl_monotonic() - c->first_block_t >= START_HOLD_S)
+		return begin_run(c, err);
 	return 0;
 }
 
@@ -135,7 +157,10 @@ static int flush_all(struct cap *c, struct dl_err *err)
 {
 	if (c->log && fflush(c->log) != 0)
 		return dl_fail(err, DL_EIO, "%s: write failed: %s", c->o->raw_log, strerror(errno));
-	return c->im.w ? rf_flush(c->im.w, err) : 0;
+	if (!c->im.w)
+		return 0;
+	int rc = asm_flush_ready(c->a, err);
+	return rc ? rc : rf_flush(c->im.w, err);
 }
 
 /* The counts so far, for the status callback. */
@@ -177,6 +202,8 @@ static int run_loop(struct cap *c, struct dl_err *err)
 		rc = take_news(c, &nw, err);
 		for (int i = 0; !rc && i < n; i++)
 			rc = take_frame(c, &f[i], err);
+		if (!rc)
+			rc = begin_if_due(c, false, err);
 		if (!rc && now - last_flush >= FLUSH_S) {
 			rc = flush_all(c, err);
 			last_flush = now;
@@ -241,6 +268,8 @@ int capture_run(struct capture_opts *o, struct import_stats *st,
 	c.res = dl_malloc(sizeof(*c.res));
 	c.pending = dl_malloc(PENDING_MAX * sizeof(*c.pending));
 	rc = run_loop(&c, err);
+	if (!rc)
+		rc = begin_if_due(&c, true, err);
 	if (!rc && !c.im.w)
 		rc = dl_fail(err, DL_EINVAL, "%s: stopped before any sample block arrived (%llu frames received)",
 			     c.source, (unsigned long long)c.record);
@@ -257,5 +286,7 @@ out:
 	cansrc_close(c.src);
 	free(c.res);
 	free(c.pending);
+	o->io.raw_log = NULL;
+	free(c.log_abs);
 	return rc;
 }

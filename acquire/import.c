@@ -20,6 +20,7 @@
 
 #define SHA_MAX_BYTES (64u << 20)    /* hash inputs up to this size */
 #define PRESCAN_RECORDS 100000
+#define PRESCAN_BLOCKS 4096      /* sample blocks that decide the base */
 
 bool import_is_audio(const char *path)
 {
@@ -35,6 +36,9 @@ bool import_is_audio(const char *path)
 }
 
 /* ------------------------------------------------------------ shared */
+
+static int take_resolved(struct imp *im, struct decoder *d, struct assembler *a,
+			 struct dl_err *err);
 
 int imp_begin(struct imp *im, const struct import_opts *o,
 	      const char *kind, int64_t start_ns, struct import_stats *st,
@@ -64,6 +68,7 @@ int imp_begin(struct imp *im, const struct import_opts *o,
 	prov.source_file = o->source;
 	prov.source_sha256 = hash[0] ? hash : NULL;
 	prov.config_text = config;
+	prov.raw_log = o->raw_log;
 	if (o->dry_run) {
 		free(config);
 		return 0;
@@ -109,6 +114,8 @@ int imp_end(struct imp *im, struct assembler *a, struct dl_err *err)
 {
 	struct import_stats *st = im->st;
 	int rc = a ? asm_finish(a, err) : 0;
+	if (!rc && a && im->d)
+		rc = take_resolved(im, im->d, a, err);
 	if (rc)
 		return rc;
 	if (a) {
@@ -170,30 +177,63 @@ int64_t imp_block_start_ns(const struct chantab *t, const struct decoder *d,
 	return start;
 }
 
-/* Time of sample 0 (imp_block_start_ns of the first sample block).  0 if
- * the log has no block in its first records. */
-static int64_t prescan_start(const struct import_opts *o, struct dl_err *err)
+int64_t imp_pick_start(const struct import_opts *o, const struct decoder *d,
+		       const struct cd_frame *f, int n, int64_t *base)
+{
+	int64_t *first = dl_malloc((size_t)(n ? n : 1) * sizeof(int64_t));
+	int *at = dl_malloc((size_t)(n ? n : 1) * sizeof(int));
+	struct dec_result *res = dl_malloc(sizeof(*res));
+	struct decoder *d2 = dec_create(o->db, o->t, NULL);   /* its own unwrapping */
+	int nb = 0, k;
+	for (int i = 0; d2 && i < n; i++)
+		if (dec_frame(d2, &f[i], res) == DEC_ACCEL) {
+			first[nb] = res->first;
+			at[nb++] = i;
+		}
+	k = asm_pick_base(&o->asm_opts, first, nb);
+	int64_t start = 0;
+	*base = -1;
+	if (k >= 0) {
+		dec_frame(d2, &f[at[k]], res);
+		start = imp_block_start_ns(o->t, d, &f[at[k]], res);
+		*base = first[k];
+	}
+	dec_destroy(d2);
+	free(res);
+	free(first);
+	free(at);
+	return start;
+}
+
+/* Time of sample 0 and its index (*base, -1 if unknown), from the sample
+ * blocks among the log's first records (imp_pick_start); the first
+ * record's time if there is none. */
+static int64_t prescan_start(const struct import_opts *o, int64_t *base,
+			     struct dl_err *err)
 {
 	struct cd_reader *r = cd_open(o->source, err);
 	struct decoder *d = r ? dec_create(o->db, o->t, err) : NULL;
 	struct dec_result *res = dl_malloc(sizeof(*res));
+	struct cd_frame *blocks = dl_malloc(PRESCAN_BLOCKS * sizeof(*blocks));
 	int64_t start = 0, first_ts = 0;
-	for (int i = 0; d && i < PRESCAN_RECORDS; i++) {
-		struct cd_frame f;
+	int nb = 0;
+	*base = -1;
+	for (int i = 0; d && i < PRESCAN_RECORDS && nb < PRESCAN_BLOCKS; i++) {
 		uint64_t dropped;
 		struct dl_err e2 = DL_ERR_INIT;
-		int rc = cd_next(r, &f, &dropped, &e2);
+		int rc = cd_next(r, &blocks[nb], &dropped, &e2);
 		if (rc == 0 || rc == DL_EIO)
 			break;
 		if (rc != CD_FRAME)
 			continue;
 		if (!first_ts)
-			first_ts = frame_ns(&f);
-		if (dec_frame(d, &f, res) == DEC_ACCEL) {
-			start = imp_block_start_ns(o->t, d, &f, res);
-			break;
-		}
+			first_ts = frame_ns(&blocks[nb]);
+		if (dec_frame(d, &blocks[nb], res) == DEC_ACCEL)
+			nb++;
 	}
+	if (nb)
+		start = imp_pick_start(o, d, blocks, nb, base);
+	free(blocks);
 	free(res);
 	dec_destroy(d);
 	cd_close(r);
@@ -215,26 +255,59 @@ static const char *record_text(struct cd_reader *r, const struct cd_frame *f,
 	return buf;
 }
 
+/* "ACC1_BLOCK index 123" */
+static void frame_name(const struct decoder *d, bool rlg, int slot, int64_t first,
+		       char *buf, size_t n)
+{
+	snprintf(buf, n, "%s index %lld",
+		 rlg ? dec_gyro(d, slot)->msg->name : dec_stream(d, slot)->msg->name,
+		 (long long)first);
+}
+
+/* Frames the assembler held and has now decided about: counted here as
+ * they would have been when they came. */
+static int take_resolved(struct imp *im, struct decoder *d, struct assembler *a,
+			 struct dl_err *err)
+{
+	const struct asm_resolved *q;
+	int rc = 0;
+	char why[160];
+	while ((q = asm_next_resolved(a))) {
+		if (rc)
+			continue;       /* drain the queue anyway */
+		if (q->cause == RF_FRAMES_STORED) {
+			im->st->frames[q->cause]++;
+			continue;
+		}
+		frame_name(d, q->rlg, q->slot, q->first, why, sizeof(why));
+		if (q->reason[0])
+			snprintf(why + strlen(why), sizeof(why) - strlen(why), " %s", q->reason);
+		rc = imp_reject(im, q->cause, 1, q->record, why, "", true, err);
+	}
+	return rc;
+}
+
 int imp_feed_frame(struct imp *im, struct decoder *d, struct assembler *a,
 		   const struct cd_frame *f, int64_t record, struct cd_reader *r,
 		   struct dec_result *res, struct dl_err *err)
 {
 	enum rf_frame_cause cause;
-	char why[128], text[CD_MAX_LINE + 2];
+	char why[160], text[CD_MAX_LINE + 2];
+	im->d = d;
 	switch (dec_frame(d, f, res)) {
 	case DEC_ACCEL:
 	case DEC_RLG: {
-		int rc = asm_put(a, res, &cause, err);
+		int rc = asm_put_rec(a, res, record, &cause, err);
+		if (!rc)
+			rc = take_resolved(im, d, a, err);
 		if (!rc && cause == RF_FRAMES_STORED)
 			im->st->frames[cause]++;
-		if (rc || cause == RF_FRAMES_STORED)
+		if (rc || cause == RF_FRAMES_STORED || cause == ASM_HELD)
 			return rc;
-		snprintf(why, sizeof(why), "%s index %lld",
-			 res->kind == DEC_ACCEL ? dec_stream(d, res->stream)->msg->name
-						: dec_gyro(d, res->gyro)->msg->name,
-			 (long long)res->first);
-		if (cause == RF_FRAMES_MALFORMED)
-			strcat(why, " jumps too far ahead");
+		bool rlg = res->kind == DEC_RLG;
+		frame_name(d, rlg, rlg ? res->gyro : res->stream, res->first, why, sizeof(why));
+		if (asm_reason(a)[0])
+			snprintf(why + strlen(why), sizeof(why) - strlen(why), " %s", asm_reason(a));
 		return imp_reject(im, cause, 1, record, why,
 				  record_text(r, f, text, sizeof(text)), true, err);
 	}
@@ -268,7 +341,8 @@ int import_candump(const struct import_opts *o, struct import_stats *st,
 		rc = dl_fail(err, DL_EUSAGE, "import_candump: no DBC");
 		goto out;
 	}
-	int64_t start = prescan_start(o, err);
+	int64_t base;
+	int64_t start = prescan_start(o, &base, err);
 	d = dec_create(o->db, o->t, err);
 	r = d ? cd_open(o->source, err) : NULL;
 	if (!r) {
@@ -278,6 +352,7 @@ int import_candump(const struct import_opts *o, struct import_stats *st,
 	if ((rc = imp_begin(&im, o, "candump", start, st, err)))
 		goto out;
 	a = asm_create(im.w, o->t, d, &o->asm_opts);
+	asm_fix_base(a, base);
 	progress_start(&pr, "import", cd_file_size(r), o->quiet);
 	for (;;) {
 		struct cd_frame f;

@@ -36,6 +36,7 @@ struct import_opts {
 				      * 0 = each channel's full_scale_V */
 	struct rf_run_info info;
 	const char *command_line;
+	const char *raw_log;         /* capture: its --log, absolute, or NULL */
 	struct asm_opts asm_opts;
 	bool force, strict, quiet;
 	bool dry_run;                /* candump: decode, assemble and count;

@@ -12,6 +12,7 @@ struct imp {
 	const struct import_opts *o;
 	struct import_stats *st;
 	struct rf_writer *w;
+	struct decoder *d;           /* for naming frames decided late; may be NULL */
 	int n_examples[RF_FRAMES_NCAUSES];
 };
 
@@ -47,6 +48,13 @@ int imp_feed_frame(struct imp *im, struct decoder *d, struct assembler *a,
  * last sample was complete. */
 int64_t imp_block_start_ns(const struct chantab *t, const struct decoder *d,
 			   const struct cd_frame *f, const struct dec_result *res);
+
+/* Time of sample 0 and, in *base, its DAQ index, from the n frames f
+ * (sample blocks among them): the base is asm_pick_base's, the time that
+ * of the block with that index (imp_block_start_ns).  0 and -1 without a
+ * block.  d names the streams (its unwrapping state is not touched). */
+int64_t imp_pick_start(const struct import_opts *o, const struct decoder *d,
+		       const struct cd_frame *f, int n, int64_t *base);
 
 /* Finishes the assembler (may be NULL), fills the stats, closes the run
  * file under its final name.  Returns 0 / on error a DL_E* code. */

@@ -12,6 +12,7 @@
 #include "../acquire/socketcan.h"
 
 #include <getopt.h>
+#include <math.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -39,8 +40,10 @@ const char cmd_capture_usage[] =
 	"    --wait S             fail if no sample block arrives within S seconds\n"
 	"                         (default 30; 0 waits for ever)\n"
 	"    --rcvbuf BYTES       socket receive buffer (default 8 MiB)\n"
-	"    --window ROWS        reorder window in samples (default 4096, about 2 s\n"
-	"                         at 2048 S/s: what a crash can lose besides 1 s)\n"
+	"    --window ROWS        reorder window in samples (default 4096, 2 s at\n"
+	"                         2048 S/s; the RLG window is as many seconds).  A\n"
+	"                         kill loses under 1 s; a block still missing holds\n"
+	"                         back the rows after it for up to this window\n"
 	"    --strict             every warning is an error (the file is still\n"
 	"                         closed cleanly with what was captured)\n"
 	"    --force              overwrite an existing run file / log\n"
@@ -126,7 +129,6 @@ int cmd_capture(int argc, char **argv)
 
 	cli_run_info_init(&o.io.info);
 	o.io.asm_opts.window_rows = 4096;
-	o.io.asm_opts.window_seconds = 4;
 	while ((c = getopt_long(argc, argv, "o:q", options, NULL)) != -1) {
 		if (cli_run_info_option("capture", c, optarg, &o.io.info))
 			continue;
@@ -174,6 +176,11 @@ int cmd_capture(int argc, char **argv)
 	struct chantab *t = dl_calloc(1, sizeof(*t));
 	if (cht_load(t, channels, &err) < 0)
 		die_err(&err);
+	/* the RLG window spans the same time as the sample window */
+	o.io.asm_opts.window_seconds = (int64_t)ceil((double)o.io.asm_opts.window_rows /
+						     t->sample_rate_Hz * t->rlg_rate_Hz);
+	if (o.io.asm_opts.window_seconds < 1)
+		o.io.asm_opts.window_seconds = 1;
 	struct dbc *db = acq_load_dbc(dbc_path);
 	o.ifaces = ifaces;
 	o.n_ifaces = n_ifaces;

@@ -32,13 +32,44 @@ static void print_duration(double s)
 		printf("%.3fs", s);
 }
 
+/* A file not closed cleanly: still being written, or left by a writer
+ * that died, and then what to do with it. */
+static void print_open_state(const struct rf_meta *m, const char *path)
+{
+	int pid = m->closed_cleanly ? 0 : rf_writer_pid(path);
+	if (m->closed_cleanly)
+		printf("\n");
+	else if (pid)
+		printf("  ** not closed: still writing (process %d) **\n", pid);
+	else
+		printf("  ** not closed: its writer crashed or was killed **\n"
+		       "  after a crash: ditherlab reads and validates it as it is (all up to\n"
+		       "              its last flush); before other HDF5 tools open it, run\n"
+		       "              h5clear -s %s\n", path);
+}
+
+/* A log whose last line has no newline was cut (its writer was killed):
+ * that line is counted malformed when the log is imported. */
+static void print_log_end(const char *what, const char *log)
+{
+	FILE *f = log[0] ? fopen(log, "rb") : NULL;
+	int c = EOF;
+	if (f && fseek(f, -1, SEEK_END) == 0)
+		c = fgetc(f);
+	if (f)
+		fclose(f);
+	if (c != EOF && c != '\n')
+		printf("  %-11s %s ends mid-line: its last line was cut (writer killed); an\n"
+		       "              import counts that line as malformed\n", what, log);
+}
+
 static void print_header(const struct rf_meta *m, const char *path)
 {
 	const struct rf_run_info *ri = &m->run;
 
-	printf("%s: ditherlab run file v%d (written by ditherlab %s)%s\n", path,
-	       m->format_version, m->ditherlab_version,
-	       m->closed_cleanly ? "" : "  ** not closed: writer crashed or still writing **");
+	printf("%s: ditherlab run file v%d (written by ditherlab %s)", path,
+	       m->format_version, m->ditherlab_version);
+	print_open_state(m, path);
 	if (ri->label[0] || ri->imu_serial[0] || ri->test_number[0])
 		printf("  run:        label '%s', IMU %s, test %s\n", ri->label,
 		       ri->imu_serial[0] ? ri->imu_serial : "-", ri->test_number[0] ? ri->test_number : "-");
@@ -56,6 +87,11 @@ static void print_header(const struct rf_meta *m, const char *path)
 	print_duration((double)m->n_rows / m->sample_rate_Hz);
 	printf(" (%lld samples per channel at %g S/s)\n", (long long)m->n_rows, m->sample_rate_Hz);
 	printf("  source:     %s%s%s\n", m->source_kind, m->source_file[0] ? " " : "", m->source_file);
+	if (m->raw_log[0])
+		printf("  raw log:    %s\n", m->raw_log);
+	print_log_end("raw log:", m->raw_log);
+	if (!strcmp(m->source_kind, "candump"))
+		print_log_end("source:", m->source_file);
 }
 
 static void print_channels(const struct chantab *t, bool all)

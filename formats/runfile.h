@@ -56,6 +56,8 @@ struct rf_provenance {
 	const char *source_file;     /* NULL if none */
 	const char *source_sha256;   /* hex, NULL if none */
 	const char *config_text;     /* channel table / scenario text */
+	const char *raw_log;         /* a capture's candump log of every frame
+				      * (absolute path), NULL if none */
 };
 
 /* A gap: `count` consecutive samples of a channel group never received.
@@ -165,8 +167,10 @@ int rf_flush(struct rf_writer *w, struct dl_err *err);
  * Returns 0 / on error a DL_E* code; the handle is freed in every case. */
 int rf_close(struct rf_writer *w, struct dl_err *err);
 
-/* Closes and deletes the partial file (for failed imports).  Accepts NULL.
- * Cannot fail. */
+/* Gives up on a file: a temporary one (imports) is deleted; one written
+ * in place (RF_CREATE_SWMR), which readers may have seen, is never deleted
+ * but written as far as it goes and left with closed_cleanly = 0.
+ * Accepts NULL.  Cannot fail. */
 void rf_abort(struct rf_writer *w);
 
 /* Rows / seconds appended so far. */
@@ -197,6 +201,7 @@ struct rf_meta {
 	char source_file[1024];
 	char source_sha256[72];
 	char command_line[1024];
+	char raw_log[1024];       /* /provenance raw_log, "" if none */
 };
 
 enum rf_open_flags {
@@ -268,10 +273,18 @@ void rf_group_name(int32_t group, char *buf, size_t n);
  * documented type and shape, lengths consistent, attributes in range.  For
  * each problem calls report(problem, ctx).  Returns the number of problems
  * found (0 = valid), or a negative DL_E* code if the file cannot be opened
- * at all (then err says why).
+ * at all or a writer still has it open (then err says why).  A file left
+ * by a crashed writer (closed_cleanly = 0) is checked as it is, through a
+ * SWMR read as the reader does; its status may count fewer rows than it
+ * holds (the rows after the last status write), never more.
  */
 int rf_validate(const char *path,
 		void (*report)(const char *problem, void *ctx), void *ctx,
 		struct dl_err *err);
+
+/* The id of a process on this machine that has `path` open for writing
+ * (a capture or `synth --live` still writing it), or 0.  Reads /proc;
+ * 0 where it cannot tell.  Cannot fail. */
+int rf_writer_pid(const char *path);
 
 #endif

@@ -178,6 +178,8 @@ static void load_provenance(struct rf_reader *r)
 	h5a_read_str(g, "source_file", r->meta.source_file, sizeof(r->meta.source_file));
 	h5a_read_str(g, "source_sha256", r->meta.source_sha256, sizeof(r->meta.source_sha256));
 	h5a_read_str(g, "command_line", r->meta.command_line, sizeof(r->meta.command_line));
+	if (H5Aexists(g, "raw_log") > 0)
+		h5a_read_str(g, "raw_log", r->meta.raw_log, sizeof(r->meta.raw_log));
 	H5Gclose(g);
 }
 

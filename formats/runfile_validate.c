@@ -11,11 +11,15 @@
 #include "runfile_schema.h"
 #include "h5attr.h"
 
+#include <dirent.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 struct vstate {
 	hid_t file;
@@ -373,10 +377,13 @@ static void check_quality(struct vstate *v)
 	if (H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, &st) < 0) {
 		problem(v, "/quality/status: cannot be read (wrong members?)");
 	} else {
-		if (st.accel_rows != v->rows)
+		/* not closed cleanly: the status is the last flush's, and the
+		 * rows written after it may be there too */
+		bool open_end = !st.closed_cleanly;
+		if (open_end ? st.accel_rows > v->rows : st.accel_rows != v->rows)
 			problem(v, "/quality/status: accel_rows is %lld but /accel/counts has %lld rows (file cut short?)",
 				(long long)st.accel_rows, (long long)v->rows);
-		if (st.rlg_seconds != v->seconds)
+		if (open_end ? st.rlg_seconds > v->seconds : st.rlg_seconds != v->seconds)
 			problem(v, "/quality/status: rlg_seconds is %lld but /rlg/counts has %lld rows",
 				(long long)st.rlg_seconds, (long long)v->seconds);
 	}
@@ -398,9 +405,17 @@ int rf_validate(const char *path,
 	fclose(f);
 	if (H5Fis_hdf5(path) <= 0)
 		return dl_fail(err, DL_EINVAL, "%s: not an HDF5 file (or its superblock is truncated)", path);
+	int pid = rf_writer_pid(path);
+	if (pid)
+		return dl_fail(err, DL_EINVAL, "%s: being written (process %d has it open); run validate after it closes", path, pid);
 	v.file = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+	if (v.file < 0) {
+		/* a crashed SWMR writer leaves its superblock marked open; a SWMR
+		 * read takes the file as it is, as the reader does */
+		v.file = H5Fopen(path, H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT);
+	}
 	if (v.file < 0)
-		return dl_fail(err, DL_EINVAL, "%s: HDF5 cannot open it (truncated, or left open by a crashed writer: 'h5clear -s %s')", path, path);
+		return dl_fail(err, DL_EINVAL, "%s: HDF5 cannot open it (truncated or damaged)", path);
 	check_root(&v);
 	check_group_attrs(&v);
 	check_accel(&v, missing);
@@ -411,4 +426,56 @@ int rf_validate(const char *path,
 		problem(&v, "%s: required dataset is missing", RFP_CONFIG);
 	H5Fclose(v.file);
 	return v.problems;
+}
+
+/* Whether process `pid`'s descriptor `fd` is open for writing. */
+static bool fd_writes(const char *pid, const char *fd)
+{
+	char p[600], line[128];
+	snprintf(p, sizeof(p), "/proc/%s/fdinfo/%s", pid, fd);
+	FILE *f = fopen(p, "r");
+	bool w = false;
+	while (f && fgets(line, sizeof(line), f))
+		if (!strncmp(line, "flags:", 6))
+			w = (strtoul(line + 6, NULL, 8) & O_ACCMODE) != O_RDONLY;
+	if (f)
+		fclose(f);
+	return w;
+}
+
+/* Whether process `pid` has the file (dev, ino) open for writing. */
+static bool pid_writes(const char *pid, const struct stat *sb)
+{
+	char p[600];
+	snprintf(p, sizeof(p), "/proc/%s/fd", pid);
+	DIR *d = opendir(p);
+	struct dirent *e;
+	bool w = false;
+	while (d && !w && (e = readdir(d))) {
+		struct stat fs;
+		snprintf(p, sizeof(p), "/proc/%s/fd/%s", pid, e->d_name);
+		if (e->d_name[0] != '.' && !stat(p, &fs) && fs.st_dev == sb->st_dev &&
+		    fs.st_ino == sb->st_ino)
+			w = fd_writes(pid, e->d_name);
+	}
+	if (d)
+		closedir(d);
+	return w;
+}
+
+int rf_writer_pid(const char *path)
+{
+	struct stat sb;
+	DIR *d;
+	struct dirent *e;
+	int found = 0, self = (int)getpid();
+	if (stat(path, &sb) || !(d = opendir("/proc")))
+		return 0;
+	while (!found && (e = readdir(d))) {
+		int pid = atoi(e->d_name);
+		if (pid > 0 && pid != self && pid_writes(e->d_name, &sb))
+			found = pid;
+	}
+	closedir(d);
+	return found;
 }

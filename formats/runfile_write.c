@@ -189,6 +189,8 @@ static int write_provenance(hid_t file, const struct rf_provenance *prov)
 	rc |= attr_string(g, "source_kind", prov->source_kind);
 	rc |= attr_string(g, "source_file", prov->source_file);
 	rc |= attr_string(g, "source_sha256", prov->source_sha256);
+	if (prov->raw_log)
+		rc |= attr_string(g, "raw_log", prov->raw_log);
 	H5Gclose(g);
 	/* The configuration text can be long: a scalar string dataset. */
 	cfg = prov->config_text ? prov->config_text : "";
@@ -725,10 +727,16 @@ static int write_summaries(struct rf_writer *w, bool closing)
 	return rc;
 }
 
+/* Two flushes: the samples (and the datasets' new extents) are on disk
+ * before the status record that counts them is written, so a kill at
+ * any moment leaves status rows <= dataset rows, never more (a kill
+ * between the two leaves the previous status: fewer rows than stored). */
 int rf_flush(struct rf_writer *w, struct dl_err *err)
 {
 	if (write_buffer(w, err) < 0)
 		return err ? err->code : DL_EIO;
+	if (H5Fflush(w->file, H5F_SCOPE_GLOBAL) < 0)
+		return h5fail(err, w->path, "flush");
 	if (write_summaries(w, false) < 0)
 		return h5fail(err, w->path, "write the quality records");
 	if (H5Fflush(w->file, H5F_SCOPE_GLOBAL) < 0)
@@ -757,14 +765,20 @@ int rf_close(struct rf_writer *w, struct dl_err *err)
 	return rc;
 }
 
+/* An in-place (SWMR) file may have been read already: it is never
+ * deleted, only brought as far as it goes (samples, then the status,
+ * still closed_cleanly = 0) and closed. */
 void rf_abort(struct rf_writer *w)
 {
 	if (!w)
 		return;
+	if (w->swmr) {
+		struct dl_err e2 = DL_ERR_INIT;
+		if (write_buffer(w, &e2) == 0 && H5Fflush(w->file, H5F_SCOPE_GLOBAL) >= 0)
+			(void)write_summaries(w, false);
+	}
 	close_handles(w);
-	if (w->swmr)
-		unlink(w->path);
-	else
+	if (!w->swmr)
 		outfile_abort(&w->out);
 	free_writer(w);
 }
