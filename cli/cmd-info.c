@@ -45,7 +45,7 @@ static void print_open_state(const struct rf_meta *m, const char *path)
 		printf("  ** not closed: its writer crashed or was killed **\n"
 		       "  after a crash: ditherlab reads and validates it as it is (all up to\n"
 		       "              its last flush); before other HDF5 tools open it, run\n"
-		       "              h5clear -s %s\n", path);
+		       "              h5clear -s --increment=0 %s\n", path);
 }
 
 /* A log whose last line has no newline was cut (its writer was killed):

@@ -120,6 +120,10 @@ void rfs_quiet_hdf5(void)
 {
 	static int done;
 	if (!done) {
+		/* before the library starts: no exit hook closing files left
+		 * open, which crashes libhdf5 1.10 on a file whose flush failed
+		 * (every file is closed by its owner; rf_abort leaves that one) */
+		H5dont_atexit();
 		H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
 		done = 1;
 	}

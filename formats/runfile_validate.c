@@ -27,6 +27,9 @@ struct vstate {
 	void *ctx;
 	int problems;
 	int64_t n_channels, n_gyros, rows, seconds;
+	int64_t vouched, vouched_s; /* not closed cleanly: rows and RLG
+				  * seconds its last flush counted (the rules
+				  * hold up to there); else INT64_MAX */
 };
 
 static void problem(struct vstate *v, const char *fmt, ...)
@@ -203,7 +206,7 @@ static void check_counts_data(struct vstate *v, hid_t d, int64_t *missing)
 						first_bad = r0 + (int64_t)i;
 					bad_values++;
 				}
-			for (size_t p = 0; p + 2 < nch; p += 3)
+			for (size_t p = 0; p + 2 < nch && r0 + (int64_t)i < v->vouched; p += 3)
 				if (row[p] == RF_MISSING && row[p + 1] == RF_MISSING && row[p + 2] == RF_MISSING)
 					missing[p / 3 + 1]++;
 		}
@@ -212,6 +215,24 @@ static void check_counts_data(struct vstate *v, hid_t d, int64_t *missing)
 		problem(v, "/accel/counts: %lld values outside the 24-bit range (first in row %lld)",
 			(long long)bad_values, (long long)first_bad);
 	free(buf);
+}
+
+/* A file its writer did not close: rows after its last flush may lack
+ * their gap records yet (they were never vouched for). */
+static void read_vouched(struct vstate *v)
+{
+	struct rfs_status st;
+	hid_t d = H5Lexists(v->file, RFP_STATUS, H5P_DEFAULT) > 0
+		? H5Dopen2(v->file, RFP_STATUS, H5P_DEFAULT) : -1;
+	hid_t t = rfs_status_type();
+	if (d >= 0 && H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, &st) >= 0 &&
+	    !st.closed_cleanly && st.accel_rows >= 0 && st.rlg_seconds >= 0) {
+		v->vouched = st.accel_rows;
+		v->vouched_s = st.rlg_seconds;
+	}
+	H5Tclose(t);
+	if (d >= 0)
+		H5Dclose(d);
 }
 
 static void check_accel(struct vstate *v, int64_t *missing)
@@ -294,7 +315,7 @@ static void check_rlg(struct vstate *v)
 		if (H5Dread(s, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, sec) < 0)
 			problem(v, "/rlg/second_index: cannot be read (truncated or corrupt)");
 		else
-			for (hsize_t i = 1; i < ds[0]; i++)
+			for (hsize_t i = 1; i < ds[0] && (int64_t)i < v->vouched_s; i++)
 				if (sec[i] != sec[i - 1] + 1) {
 					problem(v, "/rlg/second_index: row %llu is %lld after %lld (must count up by one)",
 						(unsigned long long)i, (long long)sec[i], (long long)sec[i - 1]);
@@ -408,6 +429,7 @@ int rf_validate(const char *path,
 	int pid = rf_writer_pid(path);
 	if (pid)
 		return dl_fail(err, DL_EINVAL, "%s: being written (process %d has it open); run validate after it closes", path, pid);
+	v.vouched = v.vouched_s = INT64_MAX;
 	v.file = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
 	if (v.file < 0) {
 		/* a crashed SWMR writer leaves its superblock marked open; a SWMR
@@ -417,6 +439,7 @@ int rf_validate(const char *path,
 	if (v.file < 0)
 		return dl_fail(err, DL_EINVAL, "%s: HDF5 cannot open it (truncated or damaged)", path);
 	check_root(&v);
+	read_vouched(&v);
 	check_group_attrs(&v);
 	check_accel(&v, missing);
 	check_rlg(&v);

@@ -393,22 +393,15 @@ struct rf_writer *rf_create(const char *path, const struct chantab *t,
 	w->gyro_valid = dl_calloc((size_t)w->ngyro + 1, sizeof(int64_t));
 	dl_strlcpy(w->path, path, sizeof(w->path));
 
-	/* A live capture is written in place so readers can follow it; any
-	 * other output only appears under its name once complete. */
-	if (w->swmr) {
-		target = path;
-		if (!(flags & RF_CREATE_FORCE) && access(path, F_OK) == 0) {
-			dl_fail(err, DL_EEXIST, "%s: file exists (use --force to overwrite)", path);
-			free_writer(w);
-			return NULL;
-		}
-	} else {
-		if (outfile_begin(&w->out, path, flags & RF_CREATE_FORCE, err) < 0) {
-			free_writer(w);
-			return NULL;
-		}
-		target = w->out.tmp_path;
+	/* Every output is made under a temporary name.  A live capture's
+	 * file takes its name once its schema is complete and SWMR writing
+	 * has begun, and is then written in place so readers can follow it;
+	 * any other output only appears under its name once complete. */
+	if (outfile_begin(&w->out, path, flags & RF_CREATE_FORCE, err) < 0) {
+		free_writer(w);
+		return NULL;
 	}
+	target = w->out.tmp_path;
 	fapl = H5Pcreate(H5P_FILE_ACCESS);
 	H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_V110);
 	fcpl = H5Pcreate(H5P_FILE_CREATE);
@@ -440,13 +433,13 @@ struct rf_writer *rf_create(const char *path, const struct chantab *t,
 		h5fail(err, path, "start SWMR writing");
 		goto fail;
 	}
+	/* the open file keeps its descriptor across the rename */
+	if (w->swmr && outfile_commit(&w->out, err) < 0)
+		goto fail;
 	return w;
 fail:
 	close_handles(w);
-	if (w->swmr)
-		unlink(path);
-	else
-		outfile_abort(&w->out);
+	outfile_abort(&w->out);
 	free_writer(w);
 	return NULL;
 }
@@ -767,15 +760,23 @@ int rf_close(struct rf_writer *w, struct dl_err *err)
 
 /* An in-place (SWMR) file may have been read already: it is never
  * deleted, only brought as far as it goes (samples, then the status,
- * still closed_cleanly = 0) and closed. */
+ * still closed_cleanly = 0) and closed.  If writing fails (a full disk),
+ * the file is left as its last flush made it: closing it would write a
+ * superblock claiming space that never reached the disk (a "truncated"
+ * file no reader opens), and libhdf5 1.10 crashes closing a file whose
+ * flush failed; its handles are dropped instead (rfs_quiet_hdf5 turns off
+ * the library's exit hook, which would close it). */
 void rf_abort(struct rf_writer *w)
 {
 	if (!w)
 		return;
 	if (w->swmr) {
 		struct dl_err e2 = DL_ERR_INIT;
-		if (write_buffer(w, &e2) == 0 && H5Fflush(w->file, H5F_SCOPE_GLOBAL) >= 0)
-			(void)write_summaries(w, false);
+		if (write_buffer(w, &e2) < 0 || H5Fflush(w->file, H5F_SCOPE_GLOBAL) < 0 ||
+		    write_summaries(w, false) < 0 || H5Fflush(w->file, H5F_SCOPE_GLOBAL) < 0)
+			w->file = w->counts = w->rlg_counts = w->rlg_valid = w->rlg_second =
+				w->gaps = w->events = w->rejects = w->frames = w->complete =
+				w->status = -1;
 	}
 	close_handles(w);
 	if (!w->swmr)
