@@ -14,6 +14,8 @@ struct imp {
 	struct rf_writer *w;
 	struct decoder *d;           /* for naming frames decided late; may be NULL */
 	int n_examples[RF_FRAMES_NCAUSES];
+	const char *file;      /* the file records come from now, if not
+				* o->source (an RLG side file) */
 };
 
 /* Creates the run file (start time start_ns unless the options give one).
