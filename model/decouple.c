@@ -19,6 +19,13 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* |z| without hypot's overflow care: the model's responses are far from
+ * both ends of the double range, and hypot was 6 % of an evaluation. */
+static double mag(double complex z)
+{
+	return sqrt(creal(z) * creal(z) + cimag(z) * cimag(z));
+}
+
 int dcp_objective(const struct imodel *m, const struct dcp_weights *w,
 		  double *F, double *f_Hz, struct dl_err *err)
 {
@@ -45,12 +52,12 @@ int dcp_objective(const struct imodel *m, const struct dcp_weights *w,
 				imodel_point_translation(m, p, e, row);
 				for (int l = 0; l < n; l++)
 					t += row[l] * q[l];
-				num += w->beta1 * cabs(t);
+				num += w->beta1 * mag(t);
 			}
 			for (int j = 0; j < ng; j++)
 				if (j != i)
-					num += w->beta2 * cabs(imr_coupled(m, q, j));
-			sum += num / cabs(imr_direct(m, q, i));
+					num += w->beta2 * mag(imr_coupled(m, q, j));
+			sum += num / mag(imr_direct(m, q, i));
 		}
 	}
 	*F = sum;

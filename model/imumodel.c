@@ -16,6 +16,7 @@
  * contend with for 9 x 9 problems.
  */
 #include "imumodel.h"
+#include "smallmat.h"
 
 #include <lapacke.h>
 #include <math.h>
@@ -37,8 +38,15 @@ struct imodel {
 	double complex K0[NF_MAX * NF_MAX];     /* unconstrained K* */
 	double B[NF_MAX * IMODEL_MAX_DOF];      /* constraint matrix */
 	double M[IMODEL_MAX_DOF * IMODEL_MAX_DOF];
+	double U[IMODEL_MAX_DOF * IMODEL_MAX_DOF];  /* M = Ut U, for the modes */
 	double K[IMODEL_MAX_DOF * IMODEL_MAX_DOF];          /* Re K* */
 	double complex Ks[IMODEL_MAX_DOF * IMODEL_MAX_DOF]; /* K* */
+	/* What moving isolators does not change (imodel_set_isolators): the
+	 * reduced K* and Re K* of everything but the isolators, and each
+	 * isolator's stiffness in global axes. */
+	double K_fixed[IMODEL_MAX_DOF * IMODEL_MAX_DOF];
+	double complex Ks_fixed[IMODEL_MAX_DOF * IMODEL_MAX_DOF];
+	double kg[IMU_MAX_ISOLATORS][3][3];
 	char dof_names[IMODEL_MAX_DOF][16];
 };
 
@@ -157,13 +165,14 @@ static void isolator_k(const struct imu_isolator *o, double kg[3][3])
 				   o->k_radial2 * r2[i] * r2[j];
 }
 
-/* Unconstrained K*: isolators on the block, dither springs block-cavity. */
-static void assemble_k0(struct imodel *m)
+/* Unconstrained K*: isolators on the block (unless without_isolators),
+ * dither springs block-cavity. */
+static void assemble_k0(struct imodel *m, bool without_isolators)
 {
 	int nf = m->nf;
 
 	memset(m->K0, 0, sizeof(m->K0));
-	for (int j = 0; j < m->niso; j++) {
+	for (int j = 0; j < m->niso && !without_isolators; j++) {
 		const struct imu_isolator *o = &m->iso[j];
 		double T[6][6], X[6][6] = { { 0 } }, kg[3][3], r[3], tmp[36] = { 0 };
 		double complex f = m->paper ? 1 : 1 + I * o->loss_factor;
@@ -237,13 +246,77 @@ static void reduce_complex(const struct imodel *m, const double complex *X,
 		}
 }
 
+/* Re K* (K* without the loss factors) of a reduced K*. */
+static void real_part(const struct imodel *m, const double complex *Ks, double *K)
+{
+	for (int i = 0; i < m->n * m->n; i++)
+		K[i] = m->paper ? creal(Ks[i] / (1 + I * m->paper_eta)) : creal(Ks[i]);
+}
+
 static void assemble_stiffness(struct imodel *m)
 {
-	assemble_k0(m);
+	assemble_k0(m, false);
 	reduce_complex(m, m->K0, m->Ks);
-	for (int i = 0; i < m->n * m->n; i++)
-		m->K[i] = m->paper ? creal(m->Ks[i] / (1 + I * m->paper_eta))
-				   : creal(m->Ks[i]);
+	real_part(m, m->Ks, m->K);
+}
+
+/*
+ * The optimizer's path (thousands of layouts): isolators tie the block to
+ * the ground, so in K0 they touch only the block's 6 x 6 and B's block
+ * rows are [I 0]: Bt K0 B is the fixed part plus the isolators' 6 x 6 at
+ * the centroid, T(r)t kg T(r) = [kg, -kg S; S kg, -S kg S] with S = S(r),
+ * each times its loss factor.  The same numbers as assemble_stiffness
+ * (tests/model/imumodel_test.c checks it) at ~1/50 of the work.
+ */
+static void prepare_fast_stiffness(struct imodel *m)
+{
+	assemble_k0(m, true);
+	reduce_complex(m, m->K0, m->Ks_fixed);
+	real_part(m, m->Ks_fixed, m->K_fixed);
+	for (int j = 0; j < m->niso; j++)
+		isolator_k(&m->iso[j], m->kg[j]);
+	assemble_stiffness(m);   /* K0 and the matrices of the full model */
+}
+
+/* Isolator j's (real) 6 x 6 at the centroid, in closed form. */
+static void isolator_block(const struct imodel *m, int j, double blk[6][6])
+{
+	double r[3], S[3][3], kS[3][3], Sk[3][3];
+	const double (*kg)[3] = m->kg[j];
+
+	sub3(m->iso[j].pos, m->c, r);
+	skew(r, S);
+	for (int a = 0; a < 3; a++)
+		for (int b = 0; b < 3; b++) {
+			kS[a][b] = kg[a][0] * S[0][b] + kg[a][1] * S[1][b] + kg[a][2] * S[2][b];
+			Sk[a][b] = S[a][0] * kg[0][b] + S[a][1] * kg[1][b] + S[a][2] * kg[2][b];
+		}
+	for (int a = 0; a < 3; a++)
+		for (int b = 0; b < 3; b++) {
+			blk[a][b] = kg[a][b];
+			blk[a][3 + b] = -kS[a][b];
+			blk[3 + a][b] = Sk[a][b];
+			blk[3 + a][3 + b] = -(S[a][0] * kS[0][b] + S[a][1] * kS[1][b] + S[a][2] * kS[2][b]);
+		}
+}
+
+static void fast_stiffness(struct imodel *m)
+{
+	int n = m->n;
+	double complex pf = m->paper ? 1 + I * m->paper_eta : 1;
+
+	memcpy(m->Ks, m->Ks_fixed, sizeof(double complex) * (size_t)(n * n));
+	memcpy(m->K, m->K_fixed, sizeof(double) * (size_t)(n * n));
+	for (int j = 0; j < m->niso; j++) {
+		double blk[6][6];
+		double complex f = pf * (m->paper ? 1 : 1 + I * m->iso[j].loss_factor);
+		isolator_block(m, j, blk);
+		for (int a = 0; a < 6; a++)
+			for (int b = 0; b < 6; b++) {
+				m->K[a * n + b] += blk[a][b];
+				m->Ks[a * n + b] += f * blk[a][b];
+			}
+	}
 }
 
 struct imodel *imodel_create(const struct imu_desc *d, unsigned flags,
@@ -301,7 +374,12 @@ struct imodel *imodel_create(const struct imu_desc *d, unsigned flags,
 			m->M[i] = creal(Mc[i]);
 		free(M0c);
 	}
-	assemble_stiffness(m);
+	if (!sm_cholesky(m->n, m->M, m->U)) {
+		dl_fail(err, DL_EINVAL, "%s: the model's mass matrix is not positive definite", d->path);
+		free(m);
+		return NULL;
+	}
+	prepare_fast_stiffness(m);
 	return m;
 }
 
@@ -360,7 +438,7 @@ void imodel_set_isolators(struct imodel *m, const double (*pos)[3])
 {
 	for (int j = 0; j < m->niso; j++)
 		memcpy(m->iso[j].pos, pos[j], sizeof(m->iso[j].pos));
-	assemble_stiffness(m);
+	fast_stiffness(m);
 }
 
 /* Assigns each gyro the mode with the most kinetic energy in its dither
@@ -384,35 +462,26 @@ static void assign_dither_modes(struct imodel_modes *o, int ng)
 int imodel_modes(const struct imodel *m, struct imodel_modes *o,
 		 struct dl_err *err)
 {
-	int n = m->n, info;
-	double A[IMODEL_MAX_DOF * IMODEL_MAX_DOF], Bm[IMODEL_MAX_DOF * IMODEL_MAX_DOF];
-	double w[IMODEL_MAX_DOF];
+	int n = m->n;
+	double w[IMODEL_MAX_DOF], Mphi[IMODEL_MAX_DOF][SM_MAX], phi[IMODEL_MAX_DOF][SM_MAX];
 
-	memcpy(A, m->K, sizeof(double) * (size_t)(n * n));
-	memcpy(Bm, m->M, sizeof(double) * (size_t)(n * n));
-	info = LAPACKE_dsygv(LAPACK_ROW_MAJOR, 1, 'V', 'U', n, A, n, Bm, n, w);
-	if (info)
-		return dl_fail(err, DL_EINVAL, "eigenproblem failed (dsygv info %d): "
-			       "mass matrix not positive definite", info);
+	/* K phi = w M phi with M's Cholesky factor from imodel_create (M
+	 * does not change with the isolator layout) */
+	sm_sygv(n, m->K, m->U, w, phi, Mphi);
 	memset(o, 0, sizeof(*o));
 	o->n = n;
 	for (int r = 0; r < n; r++) {
-		double Mphi[IMODEL_MAX_DOF], tot = 0, big = -1;
+		double tot = 0, big = -1;
 		if (w[r] <= 0)
 			return dl_fail(err, DL_EINVAL, "mode %d has w^2 = %g <= 0: the isolators "
 				       "leave a rigid-body mechanism", r + 1, w[r]);
 		o->freq_Hz[r] = sqrt(w[r]) / (2 * M_PI);
-		/* Row-major: eigenvector r is column r of A. */
-		for (int k = 0; k < n; k++)
-			o->shape[r][k] = A[k * n + r];
 		for (int k = 0; k < n; k++) {
-			Mphi[k] = 0;
-			for (int l = 0; l < n; l++)
-				Mphi[k] += m->M[k * n + l] * o->shape[r][l];
-			tot += o->shape[r][k] * Mphi[k];
+			o->shape[r][k] = phi[r][k];
+			tot += phi[r][k] * Mphi[r][k];
 		}
 		for (int k = 0; k < n; k++) {
-			o->ked[r][k] = 100 * o->shape[r][k] * Mphi[k] / tot;
+			o->ked[r][k] = 100 * phi[r][k] * Mphi[r][k] / tot;
 			if (o->ked[r][k] > big)
 				big = o->ked[r][k], o->dominant[r] = k;
 		}
@@ -436,9 +505,8 @@ int imodel_dither_freqs(const struct imodel *m, double *f_Hz, struct dl_err *err
 int imodel_solve(const struct imodel *m, double omega, int nrhs,
 		 const double complex *F, double complex *X, struct dl_err *err)
 {
-	int n = m->n, info;
+	int n = m->n;
 	double complex A[IMODEL_MAX_DOF * IMODEL_MAX_DOF];
-	lapack_int ipiv[IMODEL_MAX_DOF];
 	double w2 = omega * omega;
 
 	/* K* and M are (complex) symmetric, so the row-major A is also its
@@ -447,8 +515,7 @@ int imodel_solve(const struct imodel *m, double omega, int nrhs,
 		A[i] = m->Ks[i] - w2 * m->M[i];
 	if (X != F)
 		memcpy(X, F, sizeof(double complex) * (size_t)(n * nrhs));
-	info = LAPACKE_zgesv(LAPACK_COL_MAJOR, n, nrhs, A, n, ipiv, X, n);
-	if (info)
+	if (!sm_zsolve(n, nrhs, A, X))
 		return dl_fail(err, DL_EINVAL, "dynamic stiffness is singular at %g Hz "
 			       "(undamped resonance?)", omega / (2 * M_PI));
 	return 0;
@@ -501,14 +568,10 @@ static void isolator_k6(const struct imodel *m, double K6[6][6])
 {
 	memset(K6, 0, sizeof(double) * 36);
 	for (int j = 0; j < m->niso; j++) {
-		double T[6][6], X[6][6] = { { 0 } }, kg[3][3], r[3];
-		sub3(m->iso[j].pos, m->c, r);
-		transfer(r, T);
-		isolator_k(&m->iso[j], kg);
-		for (int a = 0; a < 3; a++)
-			for (int b = 0; b < 3; b++)
-				X[a][b] = kg[a][b];
-		add_congruence(&K6[0][0], 6, 0, 0, T, X, T, 1);
+		double blk[6][6];
+		isolator_block(m, j, blk);
+		for (int a = 0; a < 36; a++)
+			K6[a / 6][a % 6] += blk[a / 6][a % 6];
 	}
 }
 

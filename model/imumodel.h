@@ -68,7 +68,9 @@ void imodel_kstar(const struct imodel *m, double complex *Ks);
 /*
  * The 24-DOF-style unconstrained matrices and B, for inspection and
  * tests: N = 6 * (1 + gyros) rows; M0, K0 are N x N (K0 complex), B is
- * N x n.  Cannot fail.
+ * N x n; K0 of the isolator layout imodel_create was given (moving them
+ * with imodel_set_isolators updates only the reduced matrices).  Cannot
+ * fail.
  */
 int imodel_nfull(const struct imodel *m);
 void imodel_unconstrained(const struct imodel *m, double *M0,
