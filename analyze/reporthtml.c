@@ -286,6 +286,22 @@ static double mean_arw(const struct report *r, enum rpt_side side, int g)
 	return n ? sum / n : NAN;
 }
 
+/* Significant digits (3 or more, up to 7) that print two different
+ * values differently, so "a -> b" never shows a change as none. */
+static int sig_digits(double a, double b)
+{
+	char x[32], y[32];
+	int d = 3;
+
+	for (; d < 7 && a != b; d++) {
+		snprintf(x, sizeof x, "%.*g", d, a);
+		snprintf(y, sizeof y, "%.*g", d, b);
+		if (strcmp(x, y))
+			break;
+	}
+	return d;
+}
+
 static void verdict_gyro(FILE *f, const struct report *r)
 {
 	int imp = r->t10_trend[TREND_IMPROVEMENT], ng;
@@ -309,9 +325,12 @@ static void verdict_gyro(FILE *f, const struct report *r)
 		imp, r->n_t10, r->t10_trend[TREND_SMALL], r->t10_trend[TREND_DEGRADATION],
 		r->opt.threshold);
 	fputs("<li><b>Angle random walk</b> (five-term fit, mean before \xe2\x86\x92 after):", f);
-	for (int g = 0; g < ng; g++)
-		fprintf(f, "%s %s %.3g \xe2\x86\x92 %.3g", g ? ";" : "", r->t10[g].gyro,
-			mean_arw(r, RPT_BEFORE, g), mean_arw(r, RPT_AFTER, g));
+	for (int g = 0; g < ng; g++) {
+		double b = mean_arw(r, RPT_BEFORE, g), a = mean_arw(r, RPT_AFTER, g);
+		int d = sig_digits(b, a);
+
+		fprintf(f, "%s %s %.*g \xe2\x86\x92 %.*g", g ? ";" : "", r->t10[g].gyro, d, b, d, a);
+	}
 	fputs(" \xc2\xb0/\xe2\x88\x9ah.</li>\n", f);
 }
 
