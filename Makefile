@@ -134,7 +134,7 @@ $(FUZZ_LIB): $(FUZZ_OBJ)
 	ar rcs $@ $^
 $(FUZZ_BUILD)/%_fuzz: tests/fuzz/%_fuzz.c tests/fuzz/fuzzutil.h $(FUZZ_LIB) $(DEPS_OK)
 	@mkdir -p $(FUZZ_BUILD)
-	clang $(FUZZ_FLAGS) -fsanitize=fuzzer -MMD -MP -o $@ $< $(FUZZ_LIB) $(PKG_LIBS) -lhdf5_hl -lm -pthread
+	clang $(FUZZ_FLAGS) -fsanitize=fuzzer -MMD -MP -o $@ $< $(FUZZ_LIB) $(PKG_LIBS) -lm -pthread
 
 fuzz-build: $(FUZZ_BIN)
 

@@ -241,7 +241,8 @@ static int load_provenance(struct rf_reader *r, struct dl_err *err)
 	rc = opt_str(r, g, RFP_PROV, "source_kind", m->source_kind, sizeof(m->source_kind), err) ||
 	     opt_str(r, g, RFP_PROV, "source_file", m->source_file, sizeof(m->source_file), err) ||
 	     opt_str(r, g, RFP_PROV, "source_sha256", m->source_sha256, sizeof(m->source_sha256), err) ||
-	     opt_str(r, g, RFP_PROV, "command_line", m->command_line, sizeof(m->command_line), err);
+	     opt_str(r, g, RFP_PROV, "command_line", m->command_line, sizeof(m->command_line), err) ||
+	     opt_str(r, g, RFP_PROV, "raw_log", m->raw_log, sizeof(m->raw_log), err);
 	H5Gclose(g);
 	return rc ? err ? err->code : DL_EINVAL : 0;
 }

@@ -48,7 +48,7 @@ TEST(write_read_round_trip)
 	struct dl_err err = DL_ERR_INIT;
 	const char *path = test_path("rt.h5");
 	struct rf_run_info info = { .temperature_C = 21.5, .start_unix_ns = 1700000000123456789LL };
-	struct rf_provenance prov = { "ditherlab test", "test", "in.log", "abc", "cfg" };
+	struct rf_provenance prov = { "ditherlab test", "test", "in.log", "abc", "cfg", NULL };
 	size_t nrows = 5000, nch = 6;
 	int32_t *rows = malloc(nrows * nch * sizeof(int32_t));
 
