@@ -34,7 +34,8 @@ check "report" report_page report.html
 
 # ---- print: nothing wider than the page
 chrome --print-to-pdf="$T/report.pdf" report.html
-check "Chromium prints the page to PDF" test -s report.pdf
+if [ -s report.pdf ]; then ok "Chromium prints the page to PDF"; else
+	not_ok "Chromium prints the page to PDF"; tail -5 "$T/chrome.log" | sed 's/^/# /'; fi
 pdftoppm -r 96 -gray report.pdf page
 cat >print.py <<'PY'
 import glob, re, sys
