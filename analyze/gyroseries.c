@@ -61,12 +61,18 @@ static int unit_factor(const struct gyroseries_opts *o, const char *name,
 	return dl_fail(err, DL_EUSAGE, "%s: unknown units %d", name, u);
 }
 
-static void finish_series(struct gyro_series *s, const char *name, const char *src,
-			  double tau0)
+static void name_series(struct gyro_series *s, const char *name, const char *src,
+			double tau0)
 {
 	dl_strlcpy(s->name, name, sizeof s->name);
 	dl_strlcpy(s->source, src, sizeof s->source);
 	s->tau0 = tau0;
+}
+
+static void finish_series(struct gyro_series *s, const char *name, const char *src,
+			  double tau0)
+{
+	name_series(s, name, src, tau0);
 	s->n_missing = 0;
 	for (size_t i = 0; i < s->n; i++)
 		s->n_missing += isnan(s->rate[i]);
@@ -544,51 +550,56 @@ static void npy_convert(const struct npy_header *h, const unsigned char *raw,
 			s[c].rate[r0 + i] = npy_value(raw + (i * h->cols + c) * h->size, h);
 }
 
-/* Fills every series with the data: float64 of one column read in place,
- * anything else through a 1 MiB buffer of whole rows. */
-static int npy_fill(const struct npy_src *src, const struct npy_header *h,
-		    struct gyro_series *s, struct dl_err *err)
+/* Rows [r0, r0 + nr) of every series, just filled (still in cache): to
+ * deg/h, missing values counted; false at an infinity (*bad: its row). */
+static bool npy_scale(const struct npy_header *h, struct gyro_series *s, size_t r0,
+		      size_t nr, double f, size_t *bad)
 {
-	size_t row = h->cols * (size_t)h->size, chunk = (1u << 20) / row;
-	unsigned char *raw;
+	for (size_t c = 0; c < h->cols; c++) {
+		double *x = s[c].rate + r0;
+		size_t nan = 0;
+		int inf = 0;
+
+		for (size_t i = 0; i < nr; i++) {    /* branch-free */
+			inf |= fabs(x[i]) == INFINITY;
+			nan += x[i] != x[i];
+			x[i] *= f;
+		}
+		s[c].n_missing += nan;
+		for (size_t i = 0; inf && i < nr; i++)
+			if (isinf(x[i])) {
+				bad[0] = r0 + i, bad[1] = c;
+				return false;
+			}
+	}
+	return true;
+}
+
+/* Fills every series with the data in 1 MiB pieces, each converted to
+ * deg/h while it is in cache: float64 of one column read in place,
+ * anything else through a buffer of whole rows. */
+static int npy_fill(const struct npy_src *src, const struct npy_header *h,
+		    struct gyro_series *s, double f, struct dl_err *err)
+{
+	size_t row = h->cols * (size_t)h->size, chunk = (1u << 20) / row, bad[2];
+	bool in_place = h->type == 'f' && h->size == 8 && h->cols == 1;   /* the common case */
+	unsigned char *raw = in_place ? NULL : dl_malloc(chunk * row);
 	int rc = 0;
 
-	if (h->type == 'f' && h->size == 8 && h->cols == 1)   /* the common case */
-		return npy_read(src, h->data_off, s[0].rate, h->rows * sizeof(double), err);
-	raw = dl_malloc(chunk * row);
 	for (size_t r = 0; r < h->rows && !rc; r += chunk) {
 		size_t nr = h->rows - r < chunk ? h->rows - r : chunk;
-		rc = npy_read(src, h->data_off + r * row, raw, nr * row, err);
-		if (!rc)
+		rc = npy_read(src, h->data_off + r * row, in_place ? (void *)(s[0].rate + r) : raw,
+			      nr * row, err);
+		if (rc)
+			break;
+		if (!in_place)
 			npy_convert(h, raw, r, nr, s);
+		if (!npy_scale(h, s, r, nr, f, bad))
+			rc = dl_fail(err, DL_EINVAL, "%s: row %zu column %zu is infinite", src->name,
+				     bad[0], bad[1] + 1);
 	}
 	free(raw);
 	return rc;
-}
-
-/* Refuses infinities, converts to deg/h (factor f), names the series. */
-static int npy_finish(const struct npy_header *h, struct gyro_series *s, double f,
-		      double tau0, const char *name, struct dl_err *err)
-{
-	for (size_t c = 0; c < h->cols; c++) {
-		char nm[32];
-		double *x = s[c].rate;
-
-		int inf = 0;
-
-		/* one branch-free pass (it vectorises); the row only on failure */
-		for (size_t i = 0; i < h->rows; i++) {
-			inf |= fabs(x[i]) == INFINITY;
-			x[i] *= f;
-		}
-		for (size_t i = 0; inf && i < h->rows; i++)
-			if (isinf(x[i]))
-				return dl_fail(err, DL_EINVAL, "%s: row %zu column %zu is "
-					       "infinite", name, i, c + 1);
-		snprintf(nm, sizeof nm, "col%zu", c + 1);
-		finish_series(&s[c], nm, name, tau0);
-	}
-	return 0;
 }
 
 static int npy_load(const struct npy_src *src, const struct gyroseries_opts *opts,
@@ -612,9 +623,12 @@ static int npy_load(const struct npy_src *src, const struct gyroseries_opts *opt
 		s[c].n = h.rows;
 		s[c].rate = dl_malloc_huge(h.rows * sizeof(double));
 	}
-	rc = npy_fill(src, &h, s, err);
-	if (!rc)
-		rc = npy_finish(&h, s, f, tau0, src->name, err);
+	rc = npy_fill(src, &h, s, f, err);
+	for (size_t c = 0; c < h.cols; c++) {
+		char nm[32];
+		snprintf(nm, sizeof nm, "col%zu", c + 1);
+		name_series(&s[c], nm, src->name, tau0);
+	}
 	if (rc) {
 		gyroseries_free(s, (int)h.cols);
 		return rc;
