@@ -217,24 +217,28 @@ static void init_gyro(struct parse_state *ps, int g)
 }
 
 static int handler(void *user, const char *section, const char *key,
-		   const char *val, int line)
+		   const char *val, int line, int section_line)
 {
 	struct parse_state *ps = user;
 	int p, g;
 
-	ps->line = line;
-	if (!strcasecmp(section, "daq"))
+	/* what is wrong with a whole section is told at its header */
+	ps->line = section_line ? section_line : line;
+	if (!strcasecmp(section, "daq")) {
+		ps->line = line;
 		return daq_key(ps, key, val);
+	}
 	p = section_number(section, "point");
 	if (p < 0 || p > CHT_MAX_POINTS)
 		return BAD(ps, "[%s]: point number must be 1..%d", section, CHT_MAX_POINTS);
 	if (p > 0) {
 		if (!ps->point_line[p]) {
-			ps->point_line[p] = line;
+			ps->point_line[p] = ps->line;
 			init_point(ps, p);
 			if (p > ps->max_point)
 				ps->max_point = p;
 		}
+		ps->line = line;
 		return point_key(ps, p, key, val);
 	}
 	g = section_number(section, "gyro");
@@ -242,11 +246,12 @@ static int handler(void *user, const char *section, const char *key,
 		return BAD(ps, "[%s]: gyro number must be 1..%d", section, CHT_MAX_GYROS);
 	if (g > 0) {
 		if (!ps->gyro_line[g]) {
-			ps->gyro_line[g] = line;
+			ps->gyro_line[g] = ps->line;
 			init_gyro(ps, g);
 			if (g > ps->max_gyro)
 				ps->max_gyro = g;
 		}
+		ps->line = line;
 		return gyro_key(ps, g, key, val);
 	}
 	return BAD(ps, "unknown section [%s] (expected [daq], [point N] or [gyro N])", section);

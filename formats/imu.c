@@ -86,6 +86,7 @@ struct sec_vals {
 
 struct parse_state {
 	int line;
+	int section_line;      /* of the current section's header */
 	const char *file;
 	struct dl_err *err;
 	int rc;
@@ -142,31 +143,31 @@ static int enter_section(struct parse_state *ps, const char *section)
 		s = grow(&ps->iso, &ps->n_iso, IMU_MAX_ISOLATORS);
 		ps->cur_kind = S_ISO;
 		if (!s)
-			return fail_at(ps, ps->line, "more than %d isolators",
+			return fail_at(ps, ps->section_line, "more than %d isolators",
 				       IMU_MAX_ISOLATORS);
 	} else if (arg && *arg && kl == 4 && !strncmp(section, "gyro", 4)) {
 		s = grow(&ps->gyro, &ps->n_gyro, IMU_MAX_GYROS);
 		ps->cur_kind = S_GYRO;
 		if (!s)
-			return fail_at(ps, ps->line, "more than %d gyros",
+			return fail_at(ps, ps->section_line, "more than %d gyros",
 				       IMU_MAX_GYROS);
 	} else if (arg && *arg && kl == 5 && !strncmp(section, "accel", 5)) {
 		s = grow(&ps->acc, &ps->n_acc, IMU_MAX_ACCELS);
 		ps->cur_kind = S_ACC;
 		if (!s)
-			return fail_at(ps, ps->line, "more than %d accelerometer points",
+			return fail_at(ps, ps->section_line, "more than %d accelerometer points",
 				       IMU_MAX_ACCELS);
 	} else {
-		return fail_at(ps, ps->line,
+		return fail_at(ps, ps->section_line,
 			       "unknown section [%s] (expected [imu], [isolators], "
 			       "[isolator N], [gyros], [gyro N] or [accel N])",
 			       section);
 	}
 	if (s->header_line && s != &ps->imu && s != &ps->iso_def &&
 	    s != &ps->gyro_def)
-		return fail_at(ps, ps->line, "duplicate section [%s]", section);
+		return fail_at(ps, ps->section_line, "duplicate section [%s]", section);
 	if (!s->header_line) {
-		s->header_line = ps->line;
+		s->header_line = ps->section_line;
 		dl_strlcpy(s->name, arg ? arg : section, sizeof(s->name));
 	}
 	ps->cur = s;
@@ -197,7 +198,7 @@ static int handle_key(struct parse_state *ps, const char *section,
 		if ((ps->cur_kind == S_ISO && same_named(ps->iso, ps->n_iso, ps->cur->name)) ||
 		    (ps->cur_kind == S_GYRO && same_named(ps->gyro, ps->n_gyro, ps->cur->name)) ||
 		    (ps->cur_kind == S_ACC && same_named(ps->acc, ps->n_acc, ps->cur->name)))
-			return fail_at(ps, ps->line, "duplicate section [%s]", section);
+			return fail_at(ps, ps->section_line, "duplicate section [%s]", section);
 	}
 	for (size_t i = 0; i < sizeof(keys) / sizeof(keys[0]); i++)
 		if (!strcmp(keys[i].key, name) && (keys[i].sections & ps->cur_kind)) {
@@ -230,11 +231,12 @@ static int handle_key(struct parse_state *ps, const char *section,
 }
 
 static int handler(void *user, const char *section, const char *name,
-		   const char *value, int line)
+		   const char *value, int line, int section_line)
 {
 	struct parse_state *ps = user;
 
 	ps->line = line;
+	ps->section_line = section_line ? section_line : line;
 	handle_key(ps, section, name, value);
 	return ps->rc;
 }

@@ -26,6 +26,7 @@ struct ini_state {
 	struct dl_err *err;
 	int rc;
 	int fail_line;         /* line of the handler's first failure */
+	int section_line;      /* line of the last [section] header */
 	int too_long;          /* a line inih cannot take, or 0 */
 	int max_line;          /* ... the longest it can */
 };
@@ -80,6 +81,11 @@ static char *reader(char *str, int num, void *stream)
 	st->pos += n + (st->pos + n < st->len);   /* past the '\n' */
 	st->line++;
 	take = n;
+	for (size_t i = 0; i < n && (l[i] == '[' || isspace((unsigned char)l[i])); i++)
+		if (l[i] == '[') {
+			st->section_line = st->line;
+			break;
+		}
 	if (n + 2 > (size_t)num && (take = without_comment(l, n)) + 2 > (size_t)num) {
 		st->too_long = st->line;
 		st->max_line = num - 3;   /* inih also needs '\r', '\n', NUL */
@@ -99,7 +105,7 @@ static int handler(void *user, const char *section, const char *key,
 
 	if (st->rc)   /* inih goes on after an error; the first one is told */
 		return 0;
-	int rc = st->fn(st->user, section, key, value, st->line);
+	int rc = st->fn(st->user, section, key, value, st->line, st->section_line);
 	if (rc) {
 		st->rc = rc;
 		st->fail_line = st->line;
@@ -110,7 +116,7 @@ static int handler(void *user, const char *section, const char *key,
 int inifile_parse(const char *text, size_t len, const char *name,
 		  inifile_handler fn, void *user, struct dl_err *err)
 {
-	struct ini_state st = { text, len, 0, 0, name, fn, user, err, 0, 0, 0, 0 };
+	struct ini_state st = { text, len, 0, 0, name, fn, user, err, 0, 0, 0, 0, 0 };
 	int line = ini_parse_stream(reader, &st, handler, &st);
 
 	if (line == 0 && !st.too_long)

@@ -15,10 +15,12 @@
 #include <stddef.h>
 #include "../common/dl.h"
 
-/* Called for each key; returns 0 to accept, or a DL_E* code after filling
- * err (use inifile_bad) to stop parsing. */
+/* Called for each key, with its line and the line of its [section]
+ * header (0 before any header); returns 0 to accept, or a DL_E* code
+ * after filling err (use inifile_bad) to stop parsing. */
 typedef int (*inifile_handler)(void *user, const char *section,
-			       const char *key, const char *value, int line);
+			       const char *key, const char *value, int line,
+			       int section_line);
 
 /* Parses text; `name` is the file name for messages.  Returns 0 / on error
  * a DL_E* code with "NAME:LINE: ..." in err. */

@@ -351,13 +351,15 @@ struct scenario_state {
 	struct dl_err *err;
 	char tone_section[SYNTH_MAX_TONES][64];
 	char gap_section[SYNTH_MAX_GAPS][64];
+	int tone_line[SYNTH_MAX_TONES], gap_line[SYNTH_MAX_GAPS];   /* headers */
 	int first_tone, first_gap;
+	int section_line;          /* header line of the key being read */
 };
 
 /* The index of the tone (gap) that section `sec` describes, adding one
- * the first time the section is seen. */
-static int section_slot(char names[][64], int first, int *count, int max,
-			const char *sec)
+ * (and noting its header line) the first time the section is seen. */
+static int section_slot(struct scenario_state *st, char names[][64], int *lines,
+			int first, int *count, int max, const char *sec)
 {
 	for (int i = first; i < *count; i++)
 		if (!strcmp(names[i], sec))
@@ -365,6 +367,7 @@ static int section_slot(char names[][64], int first, int *count, int max,
 	if (*count >= max)
 		return -1;
 	dl_strlcpy(names[*count], sec, 64);
+	lines[*count] = st->section_line;
 	return (*count)++;
 }
 
@@ -425,7 +428,8 @@ static int run_key(struct scenario_state *st, const char *key, const char *val, 
 static int tone_key(struct scenario_state *st, const char *sec, const char *key,
 		    const char *val, int line)
 {
-	int i = section_slot(st->tone_section, st->first_tone, &st->sc->n_tones, SYNTH_MAX_TONES, sec);
+	int i = section_slot(st, st->tone_section, st->tone_line, st->first_tone, &st->sc->n_tones,
+			     SYNTH_MAX_TONES, sec);
 	struct synth_tone *tn;
 	double d;
 
@@ -484,7 +488,8 @@ static int gyro_key(struct scenario_state *st, int g, const char *key,
 static int gap_key(struct scenario_state *st, const char *sec, const char *key,
 		   const char *val, int line)
 {
-	int i = section_slot(st->gap_section, st->first_gap, &st->sc->n_gaps, SYNTH_MAX_GAPS, sec);
+	int i = section_slot(st, st->gap_section, st->gap_line, st->first_gap, &st->sc->n_gaps,
+			     SYNTH_MAX_GAPS, sec);
 	struct synth_gap *g;
 	double d;
 
@@ -510,11 +515,12 @@ static int gap_key(struct scenario_state *st, const char *sec, const char *key,
 }
 
 static int scenario_handler(void *user, const char *sec, const char *key,
-			    const char *val, int line)
+			    const char *val, int line, int section_line)
 {
 	struct scenario_state *st = user;
 	long g;
 
+	st->section_line = section_line;
 	if (!strcasecmp(sec, "run"))
 		return run_key(st, key, val, line);
 	if (!strncasecmp(sec, "tone", 4) && (sec[4] == '\0' || sec[4] == ' '))
@@ -523,10 +529,10 @@ static int scenario_handler(void *user, const char *sec, const char *key,
 		return gap_key(st, sec, key, val, line);
 	if (!strncasecmp(sec, "gyro ", 5)) {
 		if (!inifile_long(sec + 5, &g) || g < 1 || g > CHT_MAX_GYROS)
-			return inifile_bad(st->err, st->name, line, "[%s]: gyro number must be 1..%d", sec, CHT_MAX_GYROS);
+			return inifile_bad(st->err, st->name, section_line, "[%s]: gyro number must be 1..%d", sec, CHT_MAX_GYROS);
 		return gyro_key(st, (int)g - 1, key, val, line);
 	}
-	return inifile_bad(st->err, st->name, line, "unknown section [%s] (expected [run], [tone ...], [gyro N] or [gap ...])", sec);
+	return inifile_bad(st->err, st->name, section_line, "unknown section [%s] (expected [run], [tone ...], [gyro N] or [gap ...])", sec);
 }
 
 int synth_scenario_load(struct synth_scenario *sc, const struct chantab *t,
@@ -550,10 +556,10 @@ int synth_scenario_load(struct synth_scenario *sc, const struct chantab *t,
 	}
 	for (int i = first_tone; rc == 0 && i < sc->n_tones; i++)
 		if (sc->tone[i].freq_Hz <= 0)
-			rc = dl_fail(err, DL_EINVAL, "%s: [%s] has no freq_Hz", path, st->tone_section[i]);
+			rc = inifile_bad(err, path, st->tone_line[i], "[%s] has no freq_Hz", st->tone_section[i]);
 	for (int i = first_gap; rc == 0 && i < sc->n_gaps; i++)
 		if (sc->gap[i].group == 0 || sc->gap[i].length_s <= 0)
-			rc = dl_fail(err, DL_EINVAL, "%s: [%s] needs group and length_s", path, st->gap_section[i]);
+			rc = inifile_bad(err, path, st->gap_line[i], "[%s] needs group and length_s", st->gap_section[i]);
 	free(st);
 	return rc;
 }

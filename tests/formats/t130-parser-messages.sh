@@ -48,7 +48,7 @@ check_warns "RLG candump side log: the first malformed line is named in the side
 sed 's/^\[gyro 2\]$/[gyro 2]\nsignal = RLG1_ANGLE/' $TAB >$T/g2.channels
 line=$(grep -n '^\[gyro 2\]' $T/g2.channels | cut -d: -f1)
 check_fails "two gyros sharing a signal: which two, which signal, where" 1 \
-	"g2.channels:$((line + 1)): gyros g1 and g2 both use signal RLG1_ANGLE" \
+	"g2.channels:$line: gyros g1 and g2 both use signal RLG1_ANGLE" \
 	$DITHERLAB synth -q --channels $T/g2.channels --duration 1 -o $T/g2.h5
 
 # ---- scenario values: exit 1 with FILE:LINE (not a usage error)
@@ -80,11 +80,12 @@ $DITHERLAB model modes $T/nomass.imu 2>$T/err
 grep -q "nomass.imu:[0-9]*: \[imu\]: missing mass_kg" $T/err && ! grep -q "imu imu" $T/err &&
 	ok "missing mass: [imu], not [imu imu]" || { not_ok "missing mass"; sed 's/^/# /' $T/err; }
 first=$(grep -n '^\[' $IMU | head -1 | cut -d: -f1)
-second=$(grep -n '^\[' $IMU | sed -n 2p | cut -d: -f1)
-$DITHERLAB synth -q --channels $IMU --duration 1 -o $T/imu.h5 2>$T/err
-l=$(sed -nE 's/.*paper-imu-before.imu:([0-9]+): unknown section \[imu\].*/\1/p' $T/err)
-[ -n "$l" ] && [ "$l" -gt "$first" ] && [ "$l" -lt "$second" ] &&
-	ok "an IMU file as a channel table: the first bad section ([imu], line $l)" || { not_ok "IMU as table"; sed 's/^/# /' $T/err; }
+check_fails "an IMU file as a channel table: the first bad section's header line" 1 \
+	"paper-imu-before.imu:$first: unknown section \[imu\]" \
+	$DITHERLAB synth -q --channels $IMU --duration 1 -o $T/imu.h5
+printf '[run]\nduration_s = 2\n\n[tone a]\nchannel = 1x\namplitude = 1\n' >$T/nf.scenario
+check_fails "a tone without freq_Hz: its section's line" 1 "nf.scenario:4: \[tone a\] has no freq_Hz" \
+	$DITHERLAB synth -q --channels $TAB --scenario $T/nf.scenario -o $T/nf.h5
 
 # ---- --dry-run writes no run file and says so
 $DITHERLAB synth -q --channels $TAB --duration 3 --gap 2:1:0.5 --candump $T/gap.log

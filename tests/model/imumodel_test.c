@@ -429,12 +429,12 @@ TEST(reader_errors_name_file_and_line)
 		     "bad.imu:3: inertia tensor is not positive definite");
 	snprintf(t, sizeof(t), "%s[gyro 1]\naxis = 1,0,0\nposition_mm = 0,0,0\nQ = 100\n"
 		 "inertia_kg_mm2 = 400\n", base);
-	expect_error(t, "bad.imu:11: [gyro 1]: missing dither_Hz");
+	expect_error(t, "bad.imu:10: [gyro 1]: missing dither_Hz");   /* its header */
 	snprintf(t, sizeof(t), "%s[isolator 2]\naxis = 0,0,0\nposition_mm = 1,2,3\n", base);
 	expect_error(t, "bad.imu:11: axis must not be the zero vector");
 	snprintf(t, sizeof(t), "%s[isolator 2]\nposition_mm = 1,2,3\n[isolator 1]\nposition_mm = 1,2,3\n", base);
 	expect_error(t, "duplicate section [isolator 1]");
-	expect_error("[imu]\nmass_kg = 5\n[bogus]\nx = 1\n", "bad.imu:4: unknown section [bogus]");
+	expect_error("[imu]\nmass_kg = 5\n[bogus]\nx = 1\n", "bad.imu:3: unknown section [bogus]");
 	expect_error("[imu]\nmass_kg 5\n", "bad.imu:2: syntax error");
 	/* cavities heavier than the locked total they belong to */
 	snprintf(t, sizeof(t), "%s[gyro 1]\naxis = 1,0,0\nposition_mm = 0,0,0\nQ = 100\n"
