@@ -77,7 +77,7 @@ void gyroreport_pair_name(char *out, size_t n, const char *before, const char *a
  * before, after, change, trend) and its summary (per gyro: means and trend
  * counts; a note with the totals). */
 struct t10_entry {
-	char test[32];          /* the runs' test number, or the pair's position */
+	char test[72];          /* the runs' test number, or the pair's position */
 	char gyro[136];         /* gyroreport_pair_name */
 	double before, after;   /* accuracy, deg/h */
 };

@@ -301,8 +301,19 @@ int rpt_pair_runs(const struct rpt_run_id *before, int nb,
 		  const struct rpt_run_id *after, int na, int *perm,
 		  struct dl_err *err)
 {
-	bool by_test = nb == na && distinct_tests(before, nb) && distinct_tests(after, na);
+	bool by_test = nb > 0 && nb == na && distinct_tests(before, nb) && distinct_tests(after, na);
+	bool shared = false;
 
+	/* numbering that goes on across the builds (before tests 1-3, after
+	 * 4-6) names no pair: then in order, and the caller says so */
+	for (int i = 0; by_test && i < nb; i++)
+		for (int j = 0; j < na; j++)
+			shared |= !strcmp(before[i].test, after[j].test);
+	if (by_test && !shared) {
+		for (int i = 0; i < nb; i++)
+			perm[i] = i;
+		return RPT_PAIRED_IN_ORDER_TESTS_DIFFER;
+	}
 	for (int i = 0; i < nb; i++) {
 		perm[i] = by_test ? -1 : i;
 		for (int j = 0; j < na && perm[i] < 0; j++)
@@ -321,6 +332,17 @@ int rpt_pair_runs(const struct rpt_run_id *before, int nb,
 		}
 	}
 	return by_test;
+}
+
+void rpt_test_label(char *out, size_t n, int how, int i, const char *before,
+		    const char *after)
+{
+	if (how == 1)
+		snprintf(out, n, "%s", before);
+	else if (how == RPT_PAIRED_IN_ORDER_TESTS_DIFFER)
+		snprintf(out, n, "%s / %s", before, after);
+	else
+		snprintf(out, n, "%d", i + 1);
 }
 
 const char *rpt_label_contradicts(const char *label, enum rpt_side side)
@@ -352,8 +374,9 @@ static double floor_near(const struct specfile *s, int ch, double f)
 
 /* Pairs the before runs b[0..n) with the after runs a[0..n) (by test
  * number when they carry one: a[] is reordered so that a[i] pairs with
- * b[i]).  Returns 0, 1 when paired by test number, or a DL_E* code. */
-static int pair_runs(const struct report *r, const int *b, int *a, int n,
+ * b[i]).  Returns what rpt_pair_runs does; a pairing in order despite
+ * test numbers is noted in r->pair_warning. */
+static int pair_runs(struct report *r, const int *b, int *a, int n,
 		     struct dl_err *err)
 {
 	struct rpt_run_id *ib = dl_calloc(n + 1, sizeof *ib), *ia = dl_calloc(n + 1, sizeof *ia);
@@ -367,6 +390,11 @@ static int pair_runs(const struct report *r, const int *b, int *a, int n,
 	rc = rpt_pair_runs(ib, n, ia, n, perm, err);
 	for (int i = 0; rc >= 0 && i < n; i++)
 		a[i] = a0[perm[i]];
+	if (rc == RPT_PAIRED_IN_ORDER_TESTS_DIFFER)
+		snprintf(r->pair_warning, sizeof r->pair_warning,
+			 "the before and after runs share no test number (%s is test %s, %s test "
+			 "%s): paired in the order given", r->run[b[0]].path, ib[0].test,
+			 r->run[a[0]].path, ia[0].test);
 	free(ib);
 	free(ia);
 	free(perm);
@@ -508,7 +536,7 @@ static int build_gyro(struct report *r, struct dl_err *err)
 	int *b = dl_malloc((r->n_runs + 1) * sizeof *b), *a = dl_malloc((r->n_runs + 1) * sizeof *a);
 	int nb = runs_with(r, RPT_BEFORE, false, b), na = runs_with(r, RPT_AFTER, false, a), rc = 0;
 	double conf = r->opt.confidence > 0 ? r->opt.confidence : erf(M_SQRT1_2);
-	bool by_test;
+	int how;
 
 	if (nb != na) {
 		rc = pair_mismatch(r, nb, na, false, err);
@@ -518,7 +546,7 @@ static int build_gyro(struct report *r, struct dl_err *err)
 		goto done;
 	if ((rc = pair_runs(r, b, a, nb, err)) < 0)
 		goto done;
-	by_test = rc == 1;
+	how = rc;
 	rc = 0;
 	for (int i = 0; i < nb && !rc; i++) {
 		if (i)
@@ -546,10 +574,8 @@ static int build_gyro(struct report *r, struct dl_err *err)
 		for (int g = 0; g < ub->n_g; g++) {
 			struct t10_entry *e = &r->t10[r->n_t10++];
 
-			if (by_test)
-				dl_strlcpy(e->test, ub->meta.run.test_number, sizeof e->test);
-			else
-				snprintf(e->test, sizeof e->test, "%d", i + 1);
+			rpt_test_label(e->test, sizeof e->test, how, i, ub->meta.run.test_number,
+				       ua->meta.run.test_number);
 			gyroreport_pair_name(e->gyro, sizeof e->gyro, ub->g[g].name, ua->g[g].name);
 			e->before = ub->g[g].acc.accuracy;
 			e->after = ua->g[g].acc.accuracy;

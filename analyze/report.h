@@ -145,6 +145,7 @@ struct report {
 	/* Table 10 and the gyro summaries */
 	int n_t10_pairs;
 	int *gyro_run[2];            /* run indices of each gyro pair, before / after */
+	char pair_warning[2400];     /* pairs made in order though runs carry test numbers */
 	int n_t10;
 	struct t10_entry *t10;
 	struct restab *acc_tab, *t10_tab, *t10_sum, *summary;
@@ -177,9 +178,12 @@ void report_release(struct report *r);   /* accepts a zeroed report */
  * --before/--after): by test number when every run of both sides carries
  * one, none twice on a side; in the order given otherwise.  perm[i] is
  * the after run paired with before run i.  Returns 1 when paired by test
- * number, 0 by order, or DL_EINVAL when the test numbers do not match
- * (a before test with no after run of that number: named in err).
+ * number, 0 by order, RPT_PAIRED_IN_ORDER_TESTS_DIFFER by order because
+ * the two sides share no test number (numbered on across the builds: the
+ * caller warns), or DL_EINVAL when only some match (a before test with no
+ * after run of that number: named in err).
  */
+#define RPT_PAIRED_IN_ORDER_TESTS_DIFFER 2
 struct rpt_run_id {
 	const char *path;
 	const char *test;     /* "" or NULL: none */
@@ -187,6 +191,11 @@ struct rpt_run_id {
 int rpt_pair_runs(const struct rpt_run_id *before, int nb,
 		  const struct rpt_run_id *after, int na, int *perm,
 		  struct dl_err *err);
+
+/* Table 10's test column for pair i made the way `how` (rpt_pair_runs)
+ * says: the test number, "before / after" numbers, or the position. */
+void rpt_test_label(char *out, size_t n, int how, int i, const char *before,
+		    const char *after);
 
 /* The word of a run's label that contradicts its side ("after" on a
  * before run, "before" on an after run), or NULL. */

@@ -246,7 +246,7 @@ static struct t10_entry *pair_entries(const char *bpath, const struct run_gyro *
 /* The before/after pairs: by the run files' test numbers when every run
  * has one, else in the order given; a label that names the other side is
  * warned about.  perm[i] is the after run of before run i. */
-static bool pair_tests(const struct acc_cli *c, int *perm, char (*test)[RF_STR_SHORT])
+static bool pair_tests(const struct acc_cli *c, int *perm, char (*test)[72])
 {
 	int n = c->nruns[1];
 	struct rpt_run_id *id[2];
@@ -270,11 +270,13 @@ static bool pair_tests(const struct acc_cli *c, int *perm, char (*test)[RF_STR_S
 	}
 	if ((rc = rpt_pair_runs(id[0], n, id[1], n, perm, &err)) < 0)
 		die("%s", err.msg);
+	if (rc == RPT_PAIRED_IN_ORDER_TESTS_DIFFER)
+		warn("the before and after runs share no test number (%s is test %s, %s test %s): "
+		     "paired in the order given", id[0][0].path, id[0][0].test, id[1][0].path,
+		     id[1][0].test);
 	for (int i = 0; i < n; i++)
-		if (rc == 1)
-			dl_strlcpy(test[i], ri[0][i].test_number, sizeof test[i]);
-		else
-			snprintf(test[i], sizeof test[i], "%d", i + 1);
+		rpt_test_label(test[i], sizeof test[i], rc, i, ri[0][i].test_number,
+			       ri[1][perm[i]].test_number);
 	for (int l = 0; l < 2; l++) {
 		free(id[l]);
 		free(ri[l]);
@@ -286,7 +288,7 @@ static void table10(const struct acc_cli *c, struct restab *acc_tab,
 		    struct restab **tab, struct restab **sum)
 {
 	int n = c->nruns[1], ne = 0, *perm = dl_malloc((n + 1) * sizeof *perm);
-	char (*test)[RF_STR_SHORT] = dl_calloc(n + 1, sizeof *test);
+	char (*test)[72] = dl_calloc(n + 1, sizeof *test);
 	struct t10_entry *e = NULL;
 
 	pair_tests(c, perm, test);

@@ -172,6 +172,8 @@ int cmd_report(int argc, char **argv)
 		report_release(&r);
 		die_err(&err);
 	}
+	if (*r.pair_warning)
+		warn("%s", r.pair_warning);
 	for (int i = 0; i < r.n_runs; i++) {
 		const struct rpt_run *u = &r.run[i];
 		long long skipped = 0;

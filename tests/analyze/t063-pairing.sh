@@ -88,6 +88,16 @@ PY
 "$PYTHON" pair.py html >pair-html.out 2>&1 && ok "report Table 10 pairs gyros by axis and runs by test number (numpy)" ||
 	{ not_ok "report Table 10 pairs gyros by axis and runs by test number (numpy)"; cat pair-html.out | head; }
 
+# numbering that goes on across the builds (after runs are tests 4, 5): in order, warned
+syn --channels "$CH" --seed 21 --label after --test-number 4 -o a4.h5
+syn --channels "$CH" --seed 22 --label after --test-number 5 -o a5.h5
+"$DITHERLAB" accuracy --before b7.h5 b9.h5 --after a4.h5 a5.h5 --format csv >t45.csv 2>t45.err
+if grep -q "share no test number (b7.h5 is test 7, a4.h5 test 4): paired in the order given" t45.err &&
+   grep -q "^7 / 4,g1," t45.csv && grep -q "^9 / 5,g3," t45.csv; then
+	ok "runs numbered on across builds pair in order, with a warning and both numbers"; else
+	not_ok "runs numbered on across builds pair in order, with a warning and both numbers"
+	sed 's/^/# /' t45.err; grep '/' t45.csv | sed 's/^/# /' | head -3; fi
+
 # gyros that cannot pair by axis (two on x): refused with both descriptions
 "$DITHERLAB" synth --channels swapped.channels --duration 1000 --rate 8 -q --seed 8 -o q2.h5 || exit 1
 "$PYTHON" -c "
@@ -97,9 +107,9 @@ with h5py.File('q2.h5', 'r+') as f:
 check_fails "gyros that do not pair by axis are refused, naming both" 1 \
 	"b7.h5 and q2.h5: the gyros do not pair by sensitive axis: b7.h5 has g1 \(y axis, 490 Hz\), g2 \(x axis, 570 Hz\), g3 \(z axis, 670 Hz\); q2.h5 has g1 \(x axis, 570 Hz\), g2 \(y axis, 490 Hz\), g3 \(x axis, 670 Hz\)" \
 	"$DITHERLAB" accuracy --before b7.h5 --after q2.h5
-check_fails "runs whose test numbers do not match are refused" 1 \
-	"b7.h5 is test 7, but no after run is \(the after runs are tests 9\)" \
-	"$DITHERLAB" accuracy --before b7.h5 --after a9.h5
+check_fails "runs whose test numbers match only in part are refused" 1 \
+	"b9.h5 is test 9, but no after run is \(the after runs are tests 7, 4\)" \
+	"$DITHERLAB" accuracy --before b7.h5 b9.h5 --after a7.h5 a4.h5
 
 # labels that contradict the side; runs of different tests
 check_fails "accuracy warns when an after run's label says before" 0 \
