@@ -189,6 +189,8 @@ static int write_provenance(hid_t file, const struct rf_provenance *prov)
 	rc |= attr_string(g, "source_kind", prov->source_kind);
 	rc |= attr_string(g, "source_file", prov->source_file);
 	rc |= attr_string(g, "source_sha256", prov->source_sha256);
+	if (prov->raw_log)
+		rc |= attr_string(g, "raw_log", prov->raw_log);
 	H5Gclose(g);
 	/* The configuration text can be long: a scalar string dataset. */
 	cfg = prov->config_text ? prov->config_text : "";
@@ -391,22 +393,15 @@ struct rf_writer *rf_create(const char *path, const struct chantab *t,
 	w->gyro_valid = dl_calloc((size_t)w->ngyro + 1, sizeof(int64_t));
 	dl_strlcpy(w->path, path, sizeof(w->path));
 
-	/* A live capture is written in place so readers can follow it; any
-	 * other output only appears under its name once complete. */
-	if (w->swmr) {
-		target = path;
-		if (!(flags & RF_CREATE_FORCE) && access(path, F_OK) == 0) {
-			dl_fail(err, DL_EEXIST, "%s: file exists (use --force to overwrite)", path);
-			free_writer(w);
-			return NULL;
-		}
-	} else {
-		if (outfile_begin(&w->out, path, flags & RF_CREATE_FORCE, err) < 0) {
-			free_writer(w);
-			return NULL;
-		}
-		target = w->out.tmp_path;
+	/* Every output is made under a temporary name.  A live capture's
+	 * file takes its name once its schema is complete and SWMR writing
+	 * has begun, and is then written in place so readers can follow it;
+	 * any other output only appears under its name once complete. */
+	if (outfile_begin(&w->out, path, flags & RF_CREATE_FORCE, err) < 0) {
+		free_writer(w);
+		return NULL;
 	}
+	target = w->out.tmp_path;
 	fapl = H5Pcreate(H5P_FILE_ACCESS);
 	H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_V110);
 	fcpl = H5Pcreate(H5P_FILE_CREATE);
@@ -438,13 +433,13 @@ struct rf_writer *rf_create(const char *path, const struct chantab *t,
 		h5fail(err, path, "start SWMR writing");
 		goto fail;
 	}
+	/* the open file keeps its descriptor across the rename */
+	if (w->swmr && outfile_commit(&w->out, err) < 0)
+		goto fail;
 	return w;
 fail:
 	close_handles(w);
-	if (w->swmr)
-		unlink(path);
-	else
-		outfile_abort(&w->out);
+	outfile_abort(&w->out);
 	free_writer(w);
 	return NULL;
 }
@@ -725,10 +720,16 @@ static int write_summaries(struct rf_writer *w, bool closing)
 	return rc;
 }
 
+/* Two flushes: the samples (and the datasets' new extents) are on disk
+ * before the status record that counts them is written, so a kill at
+ * any moment leaves status rows <= dataset rows, never more (a kill
+ * between the two leaves the previous status: fewer rows than stored). */
 int rf_flush(struct rf_writer *w, struct dl_err *err)
 {
 	if (write_buffer(w, err) < 0)
 		return err ? err->code : DL_EIO;
+	if (H5Fflush(w->file, H5F_SCOPE_GLOBAL) < 0)
+		return h5fail(err, w->path, "flush");
 	if (write_summaries(w, false) < 0)
 		return h5fail(err, w->path, "write the quality records");
 	if (H5Fflush(w->file, H5F_SCOPE_GLOBAL) < 0)
@@ -757,14 +758,28 @@ int rf_close(struct rf_writer *w, struct dl_err *err)
 	return rc;
 }
 
+/* An in-place (SWMR) file may have been read already: it is never
+ * deleted, only brought as far as it goes (samples, then the status,
+ * still closed_cleanly = 0) and closed.  If writing fails (a full disk),
+ * the file is left as its last flush made it: closing it would write a
+ * superblock claiming space that never reached the disk (a "truncated"
+ * file no reader opens), and libhdf5 1.10 crashes closing a file whose
+ * flush failed; its handles are dropped instead (rfs_quiet_hdf5 turns off
+ * the library's exit hook, which would close it). */
 void rf_abort(struct rf_writer *w)
 {
 	if (!w)
 		return;
+	if (w->swmr) {
+		struct dl_err e2 = DL_ERR_INIT;
+		if (write_buffer(w, &e2) < 0 || H5Fflush(w->file, H5F_SCOPE_GLOBAL) < 0 ||
+		    write_summaries(w, false) < 0 || H5Fflush(w->file, H5F_SCOPE_GLOBAL) < 0)
+			w->file = w->counts = w->rlg_counts = w->rlg_valid = w->rlg_second =
+				w->gaps = w->events = w->rejects = w->frames = w->complete =
+				w->status = -1;
+	}
 	close_handles(w);
-	if (w->swmr)
-		unlink(w->path);
-	else
+	if (!w->swmr)
 		outfile_abort(&w->out);
 	free_writer(w);
 }
