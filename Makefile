@@ -6,6 +6,7 @@
 #   make bench    benchmarks against the tools users would otherwise use
 #   make fuzz     libFuzzer targets for every parser of outside input
 #   make SAN=1 test   the same tests under AddressSanitizer + UBSan
+#   make install  binary, capture service unit and its system user (root)
 #
 # Sources are found by wildcard: a new .c file in a module folder is part of
 # libditherlab.a, a new tests/<module>/*_test.c is a new test program.
@@ -52,7 +53,7 @@ LIB      := $(BUILD)/libditherlab.a
 PROG     := $(BUILD)/ditherlab
 DEPS_OK  := $(BUILD)/.deps-ok
 
-.PHONY: all test demo bench fuzz clean deps check-style
+.PHONY: all test demo bench fuzz clean deps check-style install
 .SECONDARY:
 all: ditherlab
 
@@ -107,6 +108,20 @@ $(FUZZ_BUILD)/%_fuzz: tests/fuzz/%_fuzz.c $(LIB_SRC) $(DEPS_OK)
 
 fuzz: $(FUZZ_BIN)
 	@FUZZ_TIME=$(FUZZ_TIME) FUZZ_BUILD=$(FUZZ_BUILD) scripts/run-fuzz $(FUZZ_BIN)
+
+# The binary, the capture service and the `ditherlab` system user it runs
+# as (systemd-sysusers, or useradd where there is no systemd).
+PREFIX  ?= /usr/local
+UNITDIR ?= /etc/systemd/system
+install: $(PROG)
+	install -D -m 0755 $(PROG) $(DESTDIR)$(PREFIX)/bin/ditherlab
+	install -D -m 0644 scripts/ditherlab-capture@.service $(DESTDIR)$(UNITDIR)/ditherlab-capture@.service
+	install -D -m 0644 scripts/ditherlab.sysusers $(DESTDIR)/usr/lib/sysusers.d/ditherlab.conf
+	@if [ -z "$(DESTDIR)" ]; then \
+		systemd-sysusers /usr/lib/sysusers.d/ditherlab.conf 2>/dev/null || \
+		id ditherlab >/dev/null 2>&1 || \
+		useradd --system --home-dir /var/lib/ditherlab --shell /usr/sbin/nologin ditherlab; \
+	fi
 
 check-style:
 	@clang-format --dry-run --Werror $(LIB_SRC) $(CLI_SRC) 2>&1 | head -50

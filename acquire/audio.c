@@ -16,6 +16,7 @@
 #include <sndfile.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <unistd.h>
 #include <string.h>
 #include <strings.h>
 #include <sys/stat.h>
@@ -315,7 +316,10 @@ int audio_write_synth(struct synth *s, const struct chantab *t,
 		outfile_abort(&of);
 		return dl_fail(err, DL_EUSAGE, "%s: unknown audio extension (.wav .rf64 .w64 .flac)", path);
 	}
-	SNDFILE *sf = sf_open(of.tmp_path, SFM_WRITE, &fi);
+	int fd = outfile_open_fd(&of);
+	SNDFILE *sf = fd < 0 ? NULL : sf_open_fd(fd, SFM_WRITE, &fi, SF_TRUE);
+	if (!sf && fd >= 0)
+		close(fd);
 	if (!sf) {
 		outfile_abort(&of);
 		return dl_fail(err, DL_EINVAL, "%s: cannot write this format with %d channels at %d S/s: %s",
@@ -358,7 +362,7 @@ int audio_write_rlg_csv(struct synth *s, const struct chantab *t,
 	struct outfile of = { .active = false };
 	int64_t ns = synth_total_seconds(s);
 	int ng = t->n_gyros;
-	int rc = outfile_begin(&of, path, force, err);
+	int rc = outfile_begin_stream(&of, path, force, err);
 	if (rc)
 		return rc;
 	int32_t *counts = dl_malloc((size_t)(ns * ng + 1) * sizeof(int32_t));
@@ -366,7 +370,7 @@ int audio_write_rlg_csv(struct synth *s, const struct chantab *t,
 	FILE *f = NULL;
 	if ((rc = synth_rlg(s, counts, valid, err)))
 		goto out;
-	f = fopen(of.tmp_path, "w");
+	f = outfile_fopen(&of);
 	if (!f) {
 		rc = dl_fail(err, DL_EIO, "cannot create '%s': %s", path, strerror(errno));
 		goto out;

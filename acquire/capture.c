@@ -10,6 +10,7 @@
 #include "capture.h"
 #include "import_priv.h"
 #include "socketcan.h"
+#include "../common/outfile.h"
 #include "../common/progress.h"
 
 #include <errno.h>
@@ -45,10 +46,11 @@ struct cap {
 static int open_raw_log(struct cap *c, struct dl_err *err)
 {
 	const char *path = c->o->raw_log;
-	int fd = open(path, O_WRONLY | O_CREAT | O_CLOEXEC | (c->o->io.force ? O_TRUNC : O_EXCL), 0644);
-	if (fd < 0 && errno == EEXIST)
-		return dl_fail(err, DL_EEXIST, "%s: exists (use --force to overwrite)", path);
-	if (fd < 0 || !(c->log = fdopen(fd, "w"))) {
+	/* in place, never through a symlink (outfile.h) */
+	int fd = outfile_inplace_open(path, c->o->io.force, err);
+	if (fd < 0)
+		return err ? err->code : DL_EIO;
+	if (!(c->log = fdopen(fd, "w"))) {
 		if (fd >= 0)
 			close(fd);
 		return dl_fail(err, DL_EIO, "cannot create '%s': %s", path, strerror(errno));

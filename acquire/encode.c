@@ -114,7 +114,7 @@ int enc_write_candump(struct synth *s, const struct chantab *t,
 	e.d = dec_create(db, t, err);
 	if (!e.d)
 		return err->code;
-	if ((rc = outfile_begin(&of, path, force, err)))
+	if ((rc = outfile_begin_stream(&of, path, force, err)))
 		goto out;
 	e.t = t;
 	e.st = st;
@@ -134,7 +134,7 @@ int enc_write_candump(struct synth *s, const struct chantab *t,
 	}
 	int64_t block = lcm * ((4096 + lcm - 1) / lcm);
 	rows = dl_malloc((size_t)(block * t->n_channels) * sizeof(int32_t));
-	e.f = fopen(of.tmp_path, "w");
+	e.f = outfile_fopen(&of);
 	if (!e.f) {
 		rc = dl_fail(err, DL_EIO, "cannot create '%s': %s", path, strerror(errno));
 		goto out;

@@ -1066,10 +1066,10 @@ int report_write_html(const struct report *r, const char *path, bool force,
 	FILE *f;
 	int rc;
 
-	rc = outfile_begin(&of, path, force, err);
+	rc = outfile_begin_stream(&of, path, force, err);
 	if (rc)
 		return rc;
-	if (!(f = fopen(of.tmp_path, "w"))) {
+	if (!(f = outfile_fopen(&of))) {
 		outfile_abort(&of);
 		return dl_fail(err, DL_EIO, "%s: cannot create", path);
 	}

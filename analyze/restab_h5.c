@@ -175,7 +175,7 @@ int restab_write_h5(const char *path, bool force, struct restab *const *tabs,
 
 	if ((rc = outfile_begin(&of, path, force, err)))
 		return rc;
-	file = H5Fcreate(of.tmp_path, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+	file = H5Fcreate(of.tmp_path, H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT);
 	if (file < 0) {
 		outfile_abort(&of);
 		return dl_fail(err, DL_EIO, "%s: cannot create the HDF5 file", path);

@@ -103,6 +103,52 @@ bool cli_wants_help(int argc, char **argv)
 	return false;
 }
 
+void cli_input(const char *path)
+{
+	outfile_add_input(path);
+}
+
+void cli_output(const char *path, bool force, unsigned how)
+{
+	struct dl_err err = DL_ERR_INIT;
+
+	if (path && outfile_claim(path, force, how, &err))
+		die_err(&err);
+}
+
+static void warn_temp(const char *tmp, long pid, bool running, void *ctx)
+{
+	warn("%s: temporary file of an unfinished write of %s: %s", tmp, (const char *)ctx,
+	     running ? "its process is still running" :
+	     "its process is gone (interrupted or killed); remove it");
+	(void)pid;
+}
+
+void cli_warn_temps(const char *path)
+{
+	outfile_find_temps(path, warn_temp, (void *)path);
+}
+
+int cli_finish(int status)
+{
+	struct dl_err err = DL_ERR_INIT;
+	int bad = fflush(stdout) != 0, e = errno;
+
+	if (bad || ferror(stdout)) {
+		fprintf(stderr, "ditherlab: error: standard output: write error%s%s\n",
+			bad ? ": " : "", bad ? strerror(e) : "");
+		return EXIT_FAIL;  /* the exit cleanup removes deferred outputs */
+	}
+	if (status == EXIT_OK && outfile_commit_all(&err))
+		die_err(&err);
+	if (fclose(stdout) != 0) {
+		fprintf(stderr, "ditherlab: error: standard output: write error: %s\n",
+			strerror(errno));
+		return EXIT_FAIL;
+	}
+	return status;
+}
+
 double cli_double(const char *cmd, const char *opt, const char *text)
 {
 	char *end;

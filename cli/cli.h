@@ -14,6 +14,7 @@
 #include <stdbool.h>
 #include <stdnoreturn.h>
 #include "../common/dl.h"
+#include "../common/outfile.h"
 
 enum { EXIT_OK = 0, EXIT_FAIL = 1, EXIT_USAGE = 2 };
 
@@ -50,6 +51,24 @@ bool cli_wants_help(int argc, char **argv);
 
 /* The whole command line as given, for provenance records. */
 const char *cli_command_line(void);
+
+/*
+ * Inputs and outputs, declared right after option parsing, before any
+ * work (common/outfile.h does the checks).  cli_input: a file the command
+ * reads (NULL: none), which no output may be.  cli_output: an output
+ * (NULL: none) written as `how` (OF_FILE, OF_STREAM, OF_INPLACE); exits
+ * with a one-line error if it exists without force, is an input, or
+ * cannot be written that way.  Declare the inputs first.
+ */
+void cli_input(const char *path);
+void cli_output(const char *path, bool force, unsigned how);
+
+/* Warns about temporary files of unfinished writes beside `path`. */
+void cli_warn_temps(const char *path);
+
+/* The end of every command: stdout written out (else exit 1 with one line),
+ * then every deferred output renamed into place.  Returns status. */
+int cli_finish(int status);
 
 /* Number parsing for options: the whole string must be a number.  On bad
  * text they call usage_error naming the option. */

@@ -222,6 +222,10 @@ int cmd_accuracy(int argc, char **argv)
 	const char **inputs;
 
 	parse_args(&c, argc, argv);
+	for (int l = 0; l < 3; l++)
+		for (int i = 0; i < c.nruns[l]; i++)
+			cli_input(c.runs[l][i]);
+	cli_output(c.output, c.force, OF_FILE);
 	t[0] = gyroreport_accuracy_new(c.ao.confidence > 0 ? c.ao.confidence : erf(M_SQRT1_2));
 	if (c.nruns[1]) {
 		table10(&c, t[0], &t[1], &t[2]);

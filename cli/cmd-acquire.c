@@ -173,6 +173,11 @@ int cmd_acquire(int argc, char **argv)
 	}
 	if (optind < argc)
 		usage_error("acquire", "unexpected argument '%s'", argv[optind]);
+	cli_input(o.source);
+	cli_input(channels);
+	cli_input(dbc_path);
+	cli_input(o.rlg_file);
+	cli_output(o.output, o.force, OF_FILE);
 	if (dump || decode) {
 		struct dbc *db = acq_load_dbc(dbc_path);
 		if (dump)

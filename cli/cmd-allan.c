@@ -253,6 +253,9 @@ int cmd_allan(int argc, char **argv)
 	double total = 0;
 
 	parse_args(&c, argc, argv);
+	for (int f = optind; f < argc; f++)
+		cli_input(argv[f]);
+	cli_output(c.output, c.force, OF_FILE);
 	if (!c.no_summary)
 		sum = gyroreport_summary_new();
 	for (int f = optind; f < argc; f++) {

@@ -171,6 +171,11 @@ int cmd_capture(int argc, char **argv)
 	if (!o.io.output)
 		usage_error("capture", "-o RUN.h5 is required");
 
+	cli_input(channels);
+	cli_input(dbc_path);
+	cli_output(o.io.output, o.io.force, OF_INPLACE);
+	cli_output(o.raw_log, o.io.force, OF_INPLACE);
+
 	struct chantab *t = dl_calloc(1, sizeof(*t));
 	if (cht_load(t, channels, &err) < 0)
 		die_err(&err);

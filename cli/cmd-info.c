@@ -161,6 +161,7 @@ int cmd_info(int argc, char **argv)
 	for (int i = first; i < argc; i++) {
 		struct dl_err err = DL_ERR_INIT;
 		struct rf_reader *r = rf_open(argv[i], 0, &err);
+		cli_warn_temps(argv[i]);
 		if (!r)
 			die_err(&err);
 		if (i > first)

@@ -115,6 +115,14 @@ static bool common_opt(struct model_args *a, int c)
 	}
 }
 
+/* Before any work: the files argv[optind..] are inputs, -o an output. */
+static void claim(const struct model_args *a, int argc, char **argv, unsigned how)
+{
+	for (int k = optind; k < argc; k++)
+		cli_input(argv[k]);
+	cli_output(a->out, a->force, how);
+}
+
 static void load(struct imu_desc *d, const char *path)
 {
 	struct dl_err err = DL_ERR_INIT;
@@ -144,9 +152,9 @@ static FILE *open_out(struct outfile *of, const struct model_args *a)
 
 	if (!a->out)
 		return stdout;
-	if (outfile_begin(of, a->out, a->force, &err))
+	if (outfile_begin_stream(of, a->out, a->force, &err))
 		die_err(&err);
-	f = fopen(of->tmp_path, "w");
+	f = outfile_fopen(of);
 	if (!f) {
 		outfile_abort(of);
 		die("%s: cannot create: %s", a->out, strerror(errno));
@@ -260,6 +268,7 @@ static int sub_modes(struct model_args *a, int argc, char **argv)
 			usage_error(SUB, "modes: unknown option");
 	if (optind != argc - 1)
 		usage_error(SUB, "modes needs one IMU file");
+	claim(a, argc, argv, OF_STREAM);
 	load(&d, argv[optind]);
 	m = build(&d, a);
 	if (imodel_modes(m, &md, &err))
@@ -411,6 +420,8 @@ static int sub_frf(struct model_args *a, int argc, char **argv)
 		usage_error(SUB, "--uff-binary needs --uff FILE");
 	if (!(s.fmin >= 0 && s.fmax >= s.fmin && s.step > 0))
 		usage_error(SUB, "need 0 <= --fmin <= --fmax and --step > 0");
+	claim(a, argc, argv, OF_STREAM);
+	cli_output(uff, a->force, OF_STREAM);
 	s.n = (int)floor((s.fmax - s.fmin) / s.step + 1e-9) + 1;
 	if (s.n > 1000000)
 		usage_error(SUB, "more than 10^6 frequency lines; use a larger --step");
@@ -585,6 +596,7 @@ static int sub_peaks(struct model_args *a, int argc, char **argv)
 	}
 	if (optind >= argc)
 		usage_error(SUB, "peaks needs at least one IMU file");
+	claim(a, argc, argv, OF_STREAM);
 	f = open_out(&of, a);
 	for (int k = optind; k < argc; k++) {
 		struct imu_desc d;
@@ -730,6 +742,7 @@ static int sub_optimize(struct model_args *a, int argc, char **argv)
 
 	dcp_options_defaults(&oa.o);
 	parse_opt_args(a, &oa, argc, argv);
+	claim(a, argc, argv, OF_STREAM);
 	load(&d, argv[optind]);
 	nv = oa.free_spec ? dcp_parse_free(&d, oa.free_spec, v, DCP_MAX_VARS, &err)
 			  : dcp_paper_vars(&d, v, &err);
@@ -909,6 +922,9 @@ static int sub_simulate(struct model_args *a, int argc, char **argv)
 	char *config;
 
 	parse_sim_args(a, &sa, argc, argv);
+	cli_input(sa.channels);
+	claim(a, argc, argv, OF_FILE);
+	cli_output(sa.scenario_out, a->force, OF_STREAM);
 	load(&d, argv[optind]);
 	if (cht_load(t, sa.channels, &err) < 0)
 		die_err(&err);

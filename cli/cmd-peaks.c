@@ -65,9 +65,9 @@ static void write_table(const struct pk_table *t, enum pk_format fmt,
 			die("cannot write the table to standard output");
 		return;
 	}
-	if (outfile_begin(&of, out, force, &err))
+	if (outfile_begin_stream(&of, out, force, &err))
 		die_err(&err);
-	if (!(f = fopen(of.tmp_path, "w"))) {
+	if (!(f = outfile_fopen(&of))) {
 		outfile_abort(&of);
 		die("%s: cannot create", out);
 	}
@@ -128,6 +128,9 @@ int cmd_peaks(int argc, char **argv)
 	n = argc - optind;
 	if (n < 1 || n > 2)
 		usage_error("peaks", "expected one or two run or spectrum files");
+	for (int i = 0; i < n; i++)
+		cli_input(argv[optind + i]);
+	cli_output(out, force, OF_STREAM);
 	for (int i = 0; i < n; i++) {
 		specopts_load(&so, "peaks", argv[optind + i], &s[i]);
 		describe_input(argv[optind + i], in[i], sizeof(in[i]));

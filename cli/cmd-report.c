@@ -147,15 +147,18 @@ int cmd_report(int argc, char **argv)
 	struct report_cli c;
 	struct report r;
 	struct dl_err err = DL_ERR_INIT;
-	struct stat st;
 	const char *wis;
 
 	memset(&c, 0, sizeof c);
 	specopts_init(&c.so);
 	rpt_options_defaults(&c.ro);
 	parse_args(&c, argc, argv);
-	if (!c.force && stat(c.out, &st) == 0)   /* before the work, not after */
-		die("%s: file exists (use --force to overwrite)", c.out);
+	for (int s = 0; s < 2; s++) {
+		for (int i = 0; i < c.nruns[s]; i++)
+			cli_input(c.runs[s][i]);
+		cli_input(c.ro.imu[s]);
+	}
+	cli_output(c.out, c.force, OF_STREAM);   /* before the work, not after */
 	wis = c.so.no_wisdom ? NULL : spec_default_wisdom_path();
 	c.ro.spec = c.so.run;
 	c.ro.spec.cfg.wisdom_path = wis && *wis ? wis : NULL;

@@ -86,6 +86,10 @@ int cmd_spectrum(int argc, char **argv)
 		so.run.with_asd = true;
 	if (strcmp(uff_q, "peak") && strcmp(uff_q, "rms") && strcmp(uff_q, "psd"))
 		usage_error("spectrum", "--uff-quantity must be peak, rms or psd");
+	cli_input(argv[optind]);
+	cli_output(out, force, OF_FILE);
+	cli_output(csv, force, OF_STREAM);
+	cli_output(uff, force, OF_STREAM);
 	if (sf_probe(argv[optind]))
 		die("%s: is a spectrum file; give a run file", argv[optind]);
 	specopts_load(&so, "spectrum", argv[optind], &s);

@@ -250,6 +250,13 @@ static void parse_options(struct synth_cli *o, int argc, char **argv)
 		usage_error("synth", "--duration must be positive");
 	if (o->seed < -1)
 		usage_error("synth", "--seed must not be negative");
+	cli_input(o->channels);
+	cli_input(o->scenario);
+	cli_input(o->dbc);
+	cli_output(o->output, o->force, o->pace > 0 ? OF_INPLACE : OF_FILE);
+	cli_output(o->candump, o->force, OF_STREAM);
+	cli_output(o->audio, o->force, OF_FILE);
+	cli_output(o->audio_rlg, o->force, OF_STREAM);
 }
 
 /* Scenario file first, then every command-line setting on top. */

@@ -40,6 +40,7 @@ int cmd_validate(int argc, char **argv)
 		struct dl_err err = DL_ERR_INIT;
 		struct report_ctx ctx = { argv[i] };
 		int n = rf_validate(argv[i], print_problem, &ctx, &err);
+		cli_warn_temps(argv[i]);
 		if (n < 0) {
 			fprintf(stderr, "ditherlab: error: %s\n", err.msg);
 			status = EXIT_FAIL;

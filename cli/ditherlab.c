@@ -78,22 +78,26 @@ int main(int argc, char **argv)
 	const struct cmd *c;
 
 	cli_set_command_line(argc, argv);
+	/* every output is renamed into place only when the command succeeds;
+	 * temporary files go at exit and on SIGINT/SIGTERM (outfile.h) */
+	outfile_defer_commits(true);
+	outfile_install_cleanup();
 	if (argc < 2) {
 		list_commands(stderr);
 		return EXIT_USAGE;
 	}
 	if (!strcmp(argv[1], "--version") || !strcmp(argv[1], "version")) {
 		printf("ditherlab version %s\n", DITHERLAB_VERSION);
-		return EXIT_OK;
+		return cli_finish(EXIT_OK);
 	}
 	if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h"))
-		return cmd_help(1, argv);
+		return cli_finish(cmd_help(1, argv));
 	c = cli_find(argv[1]);
 	if (!c)
 		usage_error(NULL, "'%s' is not a ditherlab command", argv[1]);
 	if (cli_wants_help(argc - 1, argv + 1)) {
 		fputs(c->usage, stdout);
-		return EXIT_OK;
+		return cli_finish(EXIT_OK);
 	}
-	return c->fn(argc - 1, argv + 1);
+	return cli_finish(c->fn(argc - 1, argv + 1));
 }

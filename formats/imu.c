@@ -590,12 +590,12 @@ FILE *imu_text_begin(struct outfile *of, const char *path, const char *header,
 {
 	FILE *f;
 
-	if (outfile_begin(of, path, force, err))
+	if (outfile_begin_stream(of, path, force, err))
 		return NULL;
-	f = fopen(of->tmp_path, "w");
+	f = outfile_fopen(of);
 	if (!f) {
 		outfile_abort(of);
-		dl_fail(err, DL_EIO, "%s: cannot create: %s", of->tmp_path, strerror(errno));
+		dl_fail(err, DL_EIO, "%s: cannot create: %s", of->final_path, strerror(errno));
 		return NULL;
 	}
 	for (const char *h = header; h && *h;) {
@@ -611,11 +611,11 @@ int imu_text_end(FILE *f, struct outfile *of, struct dl_err *err)
 	if (fflush(f) || ferror(f)) {
 		fclose(f);
 		outfile_abort(of);
-		return dl_fail(err, DL_EIO, "%s: write error", of->tmp_path);
+		return dl_fail(err, DL_EIO, "%s: write error", of->final_path);
 	}
 	if (fclose(f)) {
 		outfile_abort(of);
-		return dl_fail(err, DL_EIO, "%s: write error", of->tmp_path);
+		return dl_fail(err, DL_EIO, "%s: write error", of->final_path);
 	}
 	return outfile_commit(of, err);
 }

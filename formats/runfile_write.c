@@ -395,8 +395,8 @@ struct rf_writer *rf_create(const char *path, const struct chantab *t,
 	 * other output only appears under its name once complete. */
 	if (w->swmr) {
 		target = path;
-		if (!(flags & RF_CREATE_FORCE) && access(path, F_OK) == 0) {
-			dl_fail(err, DL_EEXIST, "%s: file exists (use --force to overwrite)", path);
+		/* no symlink followed: the name is created exclusively below */
+		if (outfile_inplace_prepare(path, flags & RF_CREATE_FORCE, err) < 0) {
 			free_writer(w);
 			return NULL;
 		}
@@ -410,7 +410,8 @@ struct rf_writer *rf_create(const char *path, const struct chantab *t,
 	fapl = H5Pcreate(H5P_FILE_ACCESS);
 	H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_V110);
 	fcpl = H5Pcreate(H5P_FILE_CREATE);
-	w->file = H5Fcreate(target, H5F_ACC_TRUNC, fcpl, fapl);
+	/* exclusive: never through a symlink planted at the name */
+	w->file = H5Fcreate(target, H5F_ACC_EXCL, fcpl, fapl);
 	H5Pclose(fapl);
 	H5Pclose(fcpl);
 	if (w->file < 0) {

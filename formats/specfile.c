@@ -496,9 +496,9 @@ int sf_write_csv(const char *path, const struct specfile *s,
 
 	if (!v)
 		return dl_fail(err, DL_EINVAL, "no '%s' spectrum to export (use peak, rms, psd or asd)", quantity);
-	if ((rc = outfile_begin(&of, path, force, err)))
+	if ((rc = outfile_begin_stream(&of, path, force, err)))
 		return rc;
-	f = fopen(of.tmp_path, "w");
+	f = outfile_fopen(&of);
 	if (!f) {
 		outfile_abort(&of);
 		return dl_fail(err, DL_EIO, "%s: cannot create", path);

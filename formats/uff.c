@@ -100,11 +100,11 @@ struct uff_writer *uff_create(const char *path, enum uff_encoding enc,
 	struct uff_writer *w = dl_calloc(1, sizeof(*w));
 
 	w->enc = enc;
-	if (outfile_begin(&w->of, path, force, err)) {
+	if (outfile_begin_stream(&w->of, path, force, err)) {
 		free(w);
 		return NULL;
 	}
-	w->f = fopen(w->of.tmp_path, "wb");
+	w->f = outfile_fopen(&w->of);
 	if (!w->f) {
 		dl_fail(err, DL_EIO, "%s: cannot create", path);
 		outfile_abort(&w->of);
