@@ -37,16 +37,31 @@ static double pct(double ratio)
 	return v == 0 ? 0.0 : v;
 }
 
+int pk_amp_decimals(double before, double after, double reduction)
+{
+	int d = 3;
+
+	/* 3 decimals as the paper prints them, more while a change that
+	 * shows as a percentage would not show in the amplitudes */
+	while (d < 9 && pct(reduction) != 0 && isfinite(before) && isfinite(after) &&
+	       round(before * pow(10, d)) == round(after * pow(10, d)))
+		d++;
+	return d;
+}
+
 static void summary_text(FILE *f, const struct pk_table *t)
 {
 	const struct pk_row *m = t->max_row >= 0 ? &t->rows[t->max_row] : NULL;
 
 	fprintf(f, "%d of %d groups attenuated; %d of %d attenuated by more than 50%%",
 		t->n_attenuated, t->n_coupled, t->n_over_half, t->n_coupled);
-	if (m)
+	if (m && t->max_reduction > 0)
 		fprintf(f, "; largest attenuation %.1f%% (point %d %s, %.2f Hz)",
 			pct(t->max_reduction), m->point, axis_label(m->axis),
 			m->before.freq_Hz);
+	else if (m)   /* a negative "largest attenuation" reads as a result */
+		fprintf(f, "; none attenuated: the smallest increase is point %d %s, after = "
+			"%.3g x before", m->point, axis_label(m->axis), 1 - t->max_reduction);
 }
 
 static void settings_text(FILE *f, const struct pk_table *t)
@@ -56,17 +71,34 @@ static void settings_text(FILE *f, const struct pk_table *t)
 		(long long)t->min_averages);
 }
 
-/* One table section (coupled or same-direction rows) in md or html. */
-static void write_rows(FILE *f, const struct pk_table *t, bool coupled,
-		       bool html)
+static int amp_decimals(const struct pk_row *r)
 {
+	return pk_amp_decimals(r->before.amplitude, r->after.amplitude, r->reduction);
+}
+
+/* The HTML header row; data-col names are the CSV's columns. */
+static void html_header(FILE *f, const struct pk_table *t, const char *id, bool coupled)
+{
+	fprintf(f, "<table id=\"%s-%s\">\n<tr><th data-col=\"point\">Measuring point</th>"
+		"<th data-col=\"axis\">Axis</th><th data-col=\"nominal_Hz\">Nominal (Hz)</th>"
+		"<th data-col=\"frequency_Hz\">Frequency (Hz)</th>", id, coupled ? "coupled" : "same");
+	fputs(t->compare ? "<th data-col=\"before_m_s2\">Before (m/s&sup2;)</th><th data-col=\"after_m_s2\">"
+			   "After (m/s&sup2;)</th><th data-col=\"reduction_percent\">Reduction ratio</th></tr>\n"
+			 : "<th data-col=\"amplitude_m_s2\">Amplitude (m/s&sup2; peak)</th>"
+			   "<th data-col=\"rms_m_s2\">RMS (m/s&sup2;)</th></tr>\n", f);
+}
+
+/* One table section (coupled or same-direction rows) in md or html (then
+ * with table id `id`-coupled / -same). */
+static void write_rows(FILE *f, const struct pk_table *t, bool coupled,
+		       const char *id)
+{
+	bool html = id != NULL;
 	const char *c0 = html ? "<tr><td>" : "| ", *cs = html ? "</td><td>" : " | ";
 	const char *ce = html ? "</td></tr>\n" : " |\n";
 
 	if (html) {
-		fputs("<table>\n<tr><th>Measuring point</th><th>Axis</th><th>Nominal (Hz)</th><th>Frequency (Hz)</th>", f);
-		fputs(t->compare ? "<th>Before (m/s&sup2;)</th><th>After (m/s&sup2;)</th><th>Reduction ratio</th></tr>\n"
-				 : "<th>Amplitude (m/s&sup2; peak)</th><th>RMS (m/s&sup2;)</th></tr>\n", f);
+		html_header(f, t, id, coupled);
 	} else {
 		fputs("| Measuring point | Axis | Nominal (Hz) | Frequency (Hz) | ", f);
 		fputs(t->compare ? "Before (m/s²) | After (m/s²) | Reduction ratio |\n|---:|---|---:|---:|---:|---:|---:|\n"
@@ -80,8 +112,8 @@ static void write_rows(FILE *f, const struct pk_table *t, bool coupled,
 			axis_label(r->axis), cs, r->nominal_Hz, cs,
 			r->before.freq_Hz, cs);
 		if (t->compare)
-			fprintf(f, "%.3f%s%.3f%s%.1f%%%s", r->before.amplitude, cs,
-				r->after.amplitude, cs, pct(r->reduction), ce);
+			fprintf(f, "%.*f%s%.*f%s%.1f%%%s", amp_decimals(r), r->before.amplitude, cs,
+				amp_decimals(r), r->after.amplitude, cs, pct(r->reduction), ce);
 		else
 			fprintf(f, "%.3f%s%.3f%s", r->before.amplitude, cs,
 				r->before.amplitude_rms, ce);
@@ -100,33 +132,55 @@ static void write_md(FILE *f, const struct pk_table *t, const char *prov)
 		fprintf(f, "run: `%s`  \n", t->before_file);
 	settings_text(f, t);
 	fputs("\n\n## Coupled components\n\n", f);
-	write_rows(f, t, true, false);
+	write_rows(f, t, true, NULL);
 	if (t->compare) {
 		fputs("\nSummary: ", f);
 		summary_text(f, t);
 		fputs(".\n", f);
 	}
 	fputs("\n## Same-direction components\n\n", f);
-	write_rows(f, t, false, false);
+	write_rows(f, t, false, NULL);
 	if (prov)
 		fprintf(f, "\n<!-- %s -->\n", prov);
 }
 
-int pk_table_write_html_fragment(FILE *f, const struct pk_table *t, int hlevel)
+/* Same-direction rows of a comparison, and whether all show 0.0 %. */
+static int same_unchanged(const struct pk_table *t, bool *all)
 {
-	int h = hlevel < 1 ? 1 : hlevel > 6 ? 6 : hlevel;
+	int n = 0;
+
+	*all = t->compare;
+	for (int i = 0; i < t->n_rows; i++)
+		if (!t->rows[i].coupled) {
+			n++;
+			*all &= pct(t->rows[i].reduction) == 0;
+		}
+	return n;
+}
+
+int pk_table_write_html_fragment(FILE *f, const struct pk_table *t, int hlevel,
+				 const char *id)
+{
+	int h = hlevel < 1 ? 1 : hlevel > 6 ? 6 : hlevel, n_same;
+	bool fold;
 
 	fputs("<p>", f);
 	settings_text(f, t);
 	fprintf(f, "</p>\n<h%d>Coupled components</h%d>\n", h, h);
-	write_rows(f, t, true, true);
+	write_rows(f, t, true, id);
 	if (t->compare) {
 		fputs("<p>Summary: ", f);
 		summary_text(f, t);
 		fputs(".</p>\n", f);
 	}
 	fprintf(f, "<h%d>Same-direction components</h%d>\n", h, h);
-	write_rows(f, t, false, true);
+	n_same = same_unchanged(t, &fold);
+	if (fold && n_same)
+		fprintf(f, "<details id=\"%s-same-folded\"><summary>All %d same-direction components "
+			"unchanged: reduction 0.0%% on every one</summary>\n", id, n_same);
+	write_rows(f, t, false, id);
+	if (fold && n_same)
+		fputs("</details>\n", f);
 	return ferror(f) ? DL_EIO : 0;
 }
 
@@ -139,7 +193,7 @@ static void write_html(FILE *f, const struct pk_table *t, const char *prov)
 		fprintf(f, "<!-- %s -->\n", prov);
 	fprintf(f, "<h1>%s</h1>\n", t->compare ? "Coupled vibration peaks before and after"
 					   : "Dither peaks of one run");
-	pk_table_write_html_fragment(f, t, 2);
+	pk_table_write_html_fragment(f, t, 2, "table9");
 	fputs("</body></html>\n", f);
 }
 
@@ -157,8 +211,8 @@ static void write_csv(FILE *f, const struct pk_table *t, const char *prov)
 			fprintf(f, "%s,%d,%c,%g,%.2f,", r->coupled ? "coupled" : "same",
 				r->point, r->axis, r->nominal_Hz, r->before.freq_Hz);
 			if (t->compare)
-				fprintf(f, "%.3f,%.3f,%.1f\n", r->before.amplitude,
-					r->after.amplitude, pct(r->reduction));
+				fprintf(f, "%.*f,%.*f,%.1f\n", amp_decimals(r), r->before.amplitude,
+					amp_decimals(r), r->after.amplitude, pct(r->reduction));
 			else
 				fprintf(f, "%.3f,%.3f\n", r->before.amplitude,
 					r->before.amplitude_rms);

@@ -101,6 +101,16 @@ struct pk_table {
  * Returns 0 / on error a DL_E* code with detail in err; release the table
  * with pk_table_release in every case.
  */
+/*
+ * Refuses a spectrum a table cannot be read from: a channel with no
+ * averaged segment (a run or span shorter than one segment, or every
+ * segment touching a gap: its spectrum is all zeros) or with an amplitude
+ * that is NaN, infinite or negative.  `name` heads the message.  Returns
+ * 0 / DL_EINVAL.  pk_table_build calls it on both inputs.
+ */
+int pk_check_spectrum(const struct specfile *s, const char *name,
+		      struct dl_err *err);
+
 int pk_table_build(const struct specfile *before, const struct specfile *after,
 		   const struct pk_options *o, struct pk_table *t,
 		   struct dl_err *err);
@@ -108,11 +118,17 @@ void pk_table_release(struct pk_table *t);  /* accepts a zeroed table */
 
 enum pk_format { PK_FMT_MD = 0, PK_FMT_CSV, PK_FMT_JSON, PK_FMT_HTML };
 
+/* Decimals for a before/after pair of amplitudes: 3 (the paper's), more
+ * (up to 9) while the two would print alike though their reduction ratio
+ * shows in percent ("0.005 -> 0.005" beside "-6.4 %"). */
+int pk_amp_decimals(double before, double after, double reduction);
+
 int pk_format_parse(const char *s, enum pk_format *f, struct dl_err *err);
 
 /*
  * Writes the table.  Comparison tables are laid out and rounded as the
- * paper's Table 9 (amplitudes to 3 decimals in m/s^2, reduction ratio in
+ * paper's Table 9 (amplitudes to 3 decimals in m/s^2, more when needed
+ * to show the change (pk_amp_decimals), reduction ratio in
  * percent to 1 decimal, coupled components first, then the
  * same-direction components), followed by the summary.  `provenance` is
  * printed as a comment/metadata line (NULL for none).  Returns 0 / DL_EIO.
@@ -124,8 +140,13 @@ int pk_table_write(FILE *f, const struct pk_table *t, enum pk_format fmt,
  * The body of the HTML format without the page around it, for embedding
  * in a larger document (the report): the settings paragraph, the coupled
  * table with its summary and the same-direction table, headings at level
- * hlevel (1..6).  Returns 0 / DL_EIO.
+ * hlevel (1..6).  The tables get ids "<id>-coupled" and "<id>-same", their
+ * header cells data-col names (the CSV columns).  When a comparison's
+ * same-direction table shows 0.0 % on every row, it is folded into a
+ * <details> under a one-line summary (a reader sees one line, a script
+ * still finds every row).  Returns 0 / DL_EIO.
  */
-int pk_table_write_html_fragment(FILE *f, const struct pk_table *t, int hlevel);
+int pk_table_write_html_fragment(FILE *f, const struct pk_table *t, int hlevel,
+				 const char *id);
 
 #endif

@@ -8,11 +8,11 @@
  * metadata and data-quality records, and decides what each run can show:
  *   - dither spectra, when its accelerometer rate is high enough for the
  *     gyros' dither frequencies and it holds at least one whole segment;
- *     the i-th such before run is compared with the i-th such after run
- *     (Table 9, spectra overlays);
+ *     before and after runs pair by test number, in the order given when
+ *     a run carries none (rpt_pair_runs; Table 9, spectra overlays);
  *   - gyro statistics, when it holds at least two whole accuracy windows
- *     of RLG data; the i-th such before run is compared with the i-th such
- *     after run (Table 10) and each has its Allan curves and noise
+ *     of RLG data; runs pair the same way and gyros by sensitive axis
+ *     (gyroreport_pair_gyros; Table 10), and each has its Allan curves and noise
  *     coefficients (Table 6 summary).
  * A run that cannot show one of them gets a note saying why.  With the two
  * IMU descriptions the model's Table 4, its coupled FRFs (Figure 7) and
@@ -46,6 +46,10 @@
 
 enum rpt_side { RPT_BEFORE = 0, RPT_AFTER = 1 };
 
+/* The gyro verdict (see gyro_verdict in report.c for the rule). */
+enum rpt_verdict { RPT_BETTER, RPT_WORSE, RPT_SAME, RPT_MIXED };
+const char *rpt_verdict_name(enum rpt_verdict v);
+
 struct rpt_options {
 	const char *title;           /* NULL: a default from the IMU serial */
 	struct specrun_opts spec;    /* spectra (window, resolution, ...) */
@@ -57,6 +61,7 @@ struct rpt_options {
 	const char *command_line;    /* recorded in the provenance section */
 	const char *created_utc;     /* "" or NULL: now (or SOURCE_DATE_EPOCH) */
 	bool quiet;                  /* no progress lines */
+	bool no_gyro;                /* leave the gyro statistics out */
 };
 
 /* Defaults: Hann, 0.5 Hz, search 5 Hz, 100 s windows, threshold 1e-4. */
@@ -139,6 +144,7 @@ struct report {
 	struct rpt_vib *vib;
 	/* Table 10 and the gyro summaries */
 	int n_t10_pairs;
+	int *gyro_run[2];            /* run indices of each gyro pair, before / after */
 	int n_t10;
 	struct t10_entry *t10;
 	struct restab *acc_tab, *t10_tab, *t10_sum, *summary;
@@ -149,6 +155,9 @@ struct report {
 	int coupled_total, coupled_attenuated, coupled_over_half;
 	double coupled_max;
 	int t10_trend[3];
+	/* gyro verdict: per gyro, the trend of its mean accuracy over the tests */
+	int gyro_trend[3];
+	enum rpt_verdict gyro_verdict;
 };
 
 /*
@@ -162,6 +171,26 @@ int report_gather(struct report *r, const struct rpt_options *o,
 		  const char *const *after, int n_after, struct dl_err *err);
 
 void report_release(struct report *r);   /* accepts a zeroed report */
+
+/*
+ * Pairing before runs with after runs (Table 9, Table 10, accuracy
+ * --before/--after): by test number when every run of both sides carries
+ * one, none twice on a side; in the order given otherwise.  perm[i] is
+ * the after run paired with before run i.  Returns 1 when paired by test
+ * number, 0 by order, or DL_EINVAL when the test numbers do not match
+ * (a before test with no after run of that number: named in err).
+ */
+struct rpt_run_id {
+	const char *path;
+	const char *test;     /* "" or NULL: none */
+};
+int rpt_pair_runs(const struct rpt_run_id *before, int nb,
+		  const struct rpt_run_id *after, int na, int *perm,
+		  struct dl_err *err);
+
+/* The word of a run's label that contradicts its side ("after" on a
+ * before run, "before" on an after run), or NULL. */
+const char *rpt_label_contradicts(const char *label, enum rpt_side side);
 
 /*
  * Writes the report as one HTML page to path (a temporary name renamed

@@ -8,6 +8,7 @@
 #include "commands.h"
 #include "gyroin.h"
 #include "../analyze/gyroreport.h"
+#include "../analyze/report.h"
 
 #include <getopt.h>
 #include <math.h>
@@ -21,9 +22,10 @@ const char cmd_accuracy_usage[] =
 	"The gyro accuracy of the paper: the standard deviation (N-1) of the\n"
 	"non-overlapping window means (100 s) over the run, with a chi-square\n"
 	"interval, and the bias (mean rate), per gyro, in deg/h.  Windows with a\n"
-	"missing sample are skipped and counted.  With --before and --after, the\n"
-	"i-th before run is compared with the i-th after run gyro by gyro (Table\n"
-	"10): trend Improvement when the accuracy improved by at least the\n"
+	"missing sample are skipped and counted.  With --before and --after, each\n"
+	"before run is compared with the after run of the same test number (in the\n"
+	"order given when a run has none), gyro by gyro, gyros paired by sensitive\n"
+	"axis (Table 10): trend Improvement when the accuracy improved by at least the\n"
 	"threshold, Degradation when it got worse by more, else Small perturbation.\n"
 	"RUN is a run file, a text/CSV series or a .npy array.\n\n"
 	"options:\n"
@@ -32,7 +34,8 @@ const char cmd_accuracy_usage[] =
 	"  --before         the runs that follow are 'before' runs\n"
 	"  --after          the runs that follow are 'after' runs\n"
 	"  --threshold T    Table 10 trend threshold, deg/h (default 1e-4)\n"
-	"  --confidence C   two-sided confidence of the interval (default 0.6827)\n"
+	"  --confidence C   two-sided confidence of the interval (default 1 sigma,\n"
+	"                   erf(1/sqrt 2) = 0.682689492)\n"
 	"  --format F       md (default), csv, json\n"
 	"  --output FILE    also write the tables to an HDF5 result file\n"
 	"  --force          overwrite --output\n"
@@ -134,6 +137,23 @@ static void parse_args(struct acc_cli *c, int argc, char **argv)
 		usage_error("accuracy", "give either runs or --before/--after runs");
 }
 
+/* What to do about too few windows: a --window that gives two, when the
+ * span is long enough for one of at least two samples. */
+static const char *window_advice(const struct gyro_series *s,
+				 const struct accuracy_result *r)
+{
+	static char buf[128];
+	double half = floor((r->t_end_s - r->t_start_s) / 2 / s->tau0) * s->tau0;
+
+	if (r->n_gapped)
+		snprintf(buf, sizeof buf, " (%zu windows hold a gap)", r->n_gapped);
+	else if (half >= 2 * s->tau0)
+		snprintf(buf, sizeof buf, "; use --window %g or shorter", half);
+	else
+		snprintf(buf, sizeof buf, "; the series is too short for any window");
+	return buf;
+}
+
 static void accuracy_of(const struct acc_cli *c, const struct gyro_series *s,
 			const struct accuracy_opts *o, struct accuracy_result *r)
 {
@@ -142,23 +162,31 @@ static void accuracy_of(const struct acc_cli *c, const struct gyro_series *s,
 	if (accuracy_compute(s->rate, s->n, s->tau0, o, r, &err))
 		die("%s: %s: %s", s->source, s->name, err.msg);
 	if (r->n_windows < 2)
-		die("%s: %s: %zu whole %g s windows without a gap: the accuracy needs 2",
-		    s->source, s->name, r->n_windows, o->window_s);
+		die("%s: %s: %zu whole %g s windows without a gap in %g s: the accuracy "
+		    "needs 2%s", s->source, s->name, r->n_windows, o->window_s,
+		    r->t_end_s - r->t_start_s, window_advice(s, r));
 	if (r->n_gapped)
 		warn("%s: %s: %zu of %zu windows skipped for missing samples", s->source,
 		     s->name, r->n_gapped, r->n_gapped + r->n_windows);
 }
 
-/* accuracy rows of one run; returns its full-run accuracies (caller frees) */
-static double *run_rows(const struct acc_cli *c, const char *path, struct restab *t,
-			char (**names)[64], int *ng)
+/* One gyro of one run: what pairs it and its full-run accuracy. */
+struct run_gyro {
+	char name[64];
+	char axis;
+	double dither_Hz;
+	double accuracy;
+};
+
+/* accuracy rows of one run; returns its gyros (caller frees) */
+static struct run_gyro *run_rows(const struct acc_cli *c, const char *path, struct restab *t,
+				 int *ng)
 {
 	struct gyro_series *s;
-	double *acc;
+	struct run_gyro *rg;
 
 	gyroin_load(&c->in, path, &s, ng);
-	acc = dl_malloc(*ng * sizeof *acc);
-	*names = dl_malloc(*ng * sizeof **names);
+	rg = dl_calloc(*ng + 1, sizeof *rg);
 	for (int g = 0; g < *ng; g++) {
 		struct accuracy_result r;
 		char span[64];
@@ -166,8 +194,10 @@ static double *run_rows(const struct acc_cli *c, const char *path, struct restab
 		accuracy_of(c, &s[g], &c->ao, &r);
 		snprintf(span, sizeof span, "%g:%g", r.t_start_s, r.t_end_s);
 		gyroreport_accuracy_row(t, path, s[g].name, span, &r);
-		acc[g] = r.accuracy;
-		dl_strlcpy((*names)[g], s[g].name, sizeof (*names)[g]);
+		rg[g].accuracy = r.accuracy;
+		rg[g].axis = s[g].axis;
+		rg[g].dither_Hz = s[g].dither_Hz;
+		dl_strlcpy(rg[g].name, s[g].name, sizeof rg[g].name);
 		if (c->has_span) {
 			struct accuracy_opts o = c->ao;
 
@@ -179,36 +209,99 @@ static double *run_rows(const struct acc_cli *c, const char *path, struct restab
 		}
 	}
 	gyroseries_free(s, *ng);
-	return acc;
+	return rg;
+}
+
+/* Gyro pairs of one before and one after run, appended to e[*ne..]. */
+static struct t10_entry *pair_entries(const char *bpath, const struct run_gyro *b, int gb,
+				      const char *apath, const struct run_gyro *a, int ga,
+				      const char *test, struct t10_entry *e, int *ne)
+{
+	struct gyro_id *ib = dl_calloc(gb + 1, sizeof *ib), *ia = dl_calloc(ga + 1, sizeof *ia);
+	int *perm = dl_malloc((gb + 1) * sizeof *perm);
+	struct dl_err err = DL_ERR_INIT;
+
+	for (int g = 0; g < gb; g++)
+		ib[g] = (struct gyro_id){ b[g].name, b[g].axis, b[g].dither_Hz };
+	for (int g = 0; g < ga; g++)
+		ia[g] = (struct gyro_id){ a[g].name, a[g].axis, a[g].dither_Hz };
+	if (gyroreport_pair_gyros(bpath, ib, gb, apath, ia, ga, perm, &err))
+		die("%s", err.msg);
+	e = dl_realloc(e, (*ne + gb) * sizeof *e);
+	for (int g = 0; g < gb; g++) {
+		struct t10_entry *x = &e[(*ne)++];
+		const struct run_gyro *y = &a[perm[g]];
+
+		dl_strlcpy(x->test, test, sizeof x->test);
+		gyroreport_pair_name(x->gyro, sizeof x->gyro, b[g].name, y->name);
+		x->before = b[g].accuracy;
+		x->after = y->accuracy;
+	}
+	free(ib);
+	free(ia);
+	free(perm);
+	return e;
+}
+
+/* The before/after pairs: by the run files' test numbers when every run
+ * has one, else in the order given; a label that names the other side is
+ * warned about.  perm[i] is the after run of before run i. */
+static bool pair_tests(const struct acc_cli *c, int *perm, char (*test)[RF_STR_SHORT])
+{
+	int n = c->nruns[1];
+	struct rpt_run_id *id[2];
+	struct rf_run_info *ri[2];
+	struct dl_err err = DL_ERR_INIT;
+	int rc;
+
+	for (int l = 0; l < 2; l++) {
+		id[l] = dl_calloc(n + 1, sizeof *id[l]);
+		ri[l] = dl_calloc(n + 1, sizeof *ri[l]);
+		for (int i = 0; i < n; i++) {
+			const char *w;
+
+			id[l][i].path = c->runs[l + 1][i];
+			if (gyroin_run_info(id[l][i].path, &ri[l][i]))
+				id[l][i].test = ri[l][i].test_number;
+			if ((w = rpt_label_contradicts(ri[l][i].label, l ? RPT_AFTER : RPT_BEFORE)))
+				warn("%s: given as a%s run, but its label is '%s'", id[l][i].path,
+				     l ? "n after" : " before", ri[l][i].label);
+		}
+	}
+	if ((rc = rpt_pair_runs(id[0], n, id[1], n, perm, &err)) < 0)
+		die("%s", err.msg);
+	for (int i = 0; i < n; i++)
+		if (rc == 1)
+			dl_strlcpy(test[i], ri[0][i].test_number, sizeof test[i]);
+		else
+			snprintf(test[i], sizeof test[i], "%d", i + 1);
+	for (int l = 0; l < 2; l++) {
+		free(id[l]);
+		free(ri[l]);
+	}
+	return rc == 1;
 }
 
 static void table10(const struct acc_cli *c, struct restab *acc_tab,
 		    struct restab **tab, struct restab **sum)
 {
-	int n = c->nruns[1], ne = 0;
+	int n = c->nruns[1], ne = 0, *perm = dl_malloc((n + 1) * sizeof *perm);
+	char (*test)[RF_STR_SHORT] = dl_calloc(n + 1, sizeof *test);
 	struct t10_entry *e = NULL;
 
+	pair_tests(c, perm, test);
 	for (int i = 0; i < n; i++) {
-		char (*nb)[64], (*na)[64];
+		const char *bp = c->runs[1][i], *ap = c->runs[2][perm[i]];
 		int gb, ga;
-		double *b = run_rows(c, c->runs[1][i], acc_tab, &nb, &gb);
-		double *a = run_rows(c, c->runs[2][i], acc_tab, &na, &ga);
+		struct run_gyro *b = run_rows(c, bp, acc_tab, &gb);
+		struct run_gyro *a = run_rows(c, ap, acc_tab, &ga);
 
-		if (gb != ga)
-			die("test %d: %s has %d gyros, %s has %d", i + 1, c->runs[1][i], gb,
-			    c->runs[2][i], ga);
-		e = dl_realloc(e, (ne + gb) * sizeof *e);
-		for (int g = 0; g < gb; g++) {
-			e[ne].test = i + 1;
-			dl_strlcpy(e[ne].gyro, nb[g], sizeof e[ne].gyro);
-			e[ne].before = b[g];
-			e[ne++].after = a[g];
-		}
+		e = pair_entries(bp, b, gb, ap, a, ga, test[i], e, &ne);
 		free(b);
 		free(a);
-		free(nb);
-		free(na);
 	}
+	free(perm);
+	free(test);
 	gyroreport_table10(e, ne, c->threshold, tab, sum);
 	free(e);
 }
@@ -232,11 +325,9 @@ int cmd_accuracy(int argc, char **argv)
 		nt = 3;
 	} else {
 		for (int i = 0; i < c.nruns[0]; i++) {
-			char (*names)[64];
 			int ng;
 
-			free(run_rows(&c, c.runs[0][i], t[0], &names, &ng));
-			free(names);
+			free(run_rows(&c, c.runs[0][i], t[0], &ng));
 		}
 	}
 	if (restab_print(stdout, c.format, t, nt, cli_command_line()))
