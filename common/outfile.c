@@ -270,7 +270,7 @@ static int rename_slot(struct slot *s)
 	return rename(s->tmp, s->final);
 }
 
-int outfile_commit(struct outfile *of, struct dl_err *err)
+static int commit(struct outfile *of, bool defer, struct dl_err *err)
 {
 	struct slot *s;
 	int fd, e;
@@ -291,7 +291,7 @@ int outfile_commit(struct outfile *of, struct dl_err *err)
 		return dl_fail(err, DL_EIO, "%s: cannot sync: %s", of->final_path, strerror(e));
 	}
 	close(fd);
-	if (deferred) {
+	if (defer) {
 		s->state = SLOT_READY;  /* outfile_commit_all renames it */
 		of->slot = -1;
 		of->active = false;
@@ -305,6 +305,16 @@ int outfile_commit(struct outfile *of, struct dl_err *err)
 	}
 	release(of);
 	return 0;
+}
+
+int outfile_commit(struct outfile *of, struct dl_err *err)
+{
+	return commit(of, deferred, err);
+}
+
+int outfile_commit_now(struct outfile *of, struct dl_err *err)
+{
+	return commit(of, false, err);
 }
 
 void outfile_abort(struct outfile *of)

@@ -88,6 +88,10 @@ int outfile_open_fd(struct outfile *of);
  * a DL_E* code (and the temporary file is removed). */
 int outfile_commit(struct outfile *of, struct dl_err *err);
 
+/* outfile_commit, renamed at once even when commits are deferred: for a
+ * file that readers follow while it is written (a live SWMR run). */
+int outfile_commit_now(struct outfile *of, struct dl_err *err);
+
 /* Removes the temporary file, if any.  Safe to call twice.  Cannot fail. */
 void outfile_abort(struct outfile *of);
 

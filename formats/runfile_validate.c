@@ -11,11 +11,15 @@
 #include "runfile_schema.h"
 #include "h5attr.h"
 
+#include <dirent.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 struct vstate {
 	hid_t file;
@@ -23,6 +27,9 @@ struct vstate {
 	void *ctx;
 	int problems;
 	int64_t n_channels, n_gyros, rows, seconds;
+	int64_t vouched, vouched_s; /* not closed cleanly: rows and RLG
+				  * seconds its last flush counted (the rules
+				  * hold up to there); else INT64_MAX */
 };
 
 static void problem(struct vstate *v, const char *fmt, ...)
@@ -199,7 +206,7 @@ static void check_counts_data(struct vstate *v, hid_t d, int64_t *missing)
 						first_bad = r0 + (int64_t)i;
 					bad_values++;
 				}
-			for (size_t p = 0; p + 2 < nch; p += 3)
+			for (size_t p = 0; p + 2 < nch && r0 + (int64_t)i < v->vouched; p += 3)
 				if (row[p] == RF_MISSING && row[p + 1] == RF_MISSING && row[p + 2] == RF_MISSING)
 					missing[p / 3 + 1]++;
 		}
@@ -208,6 +215,24 @@ static void check_counts_data(struct vstate *v, hid_t d, int64_t *missing)
 		problem(v, "/accel/counts: %lld values outside the 24-bit range (first in row %lld)",
 			(long long)bad_values, (long long)first_bad);
 	free(buf);
+}
+
+/* A file its writer did not close: rows after its last flush may lack
+ * their gap records yet (they were never vouched for). */
+static void read_vouched(struct vstate *v)
+{
+	struct rfs_status st;
+	hid_t d = H5Lexists(v->file, RFP_STATUS, H5P_DEFAULT) > 0
+		? H5Dopen2(v->file, RFP_STATUS, H5P_DEFAULT) : -1;
+	hid_t t = rfs_status_type();
+	if (d >= 0 && H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, &st) >= 0 &&
+	    !st.closed_cleanly && st.accel_rows >= 0 && st.rlg_seconds >= 0) {
+		v->vouched = st.accel_rows;
+		v->vouched_s = st.rlg_seconds;
+	}
+	H5Tclose(t);
+	if (d >= 0)
+		H5Dclose(d);
 }
 
 static void check_accel(struct vstate *v, int64_t *missing)
@@ -290,7 +315,7 @@ static void check_rlg(struct vstate *v)
 		if (H5Dread(s, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, sec) < 0)
 			problem(v, "/rlg/second_index: cannot be read (truncated or corrupt)");
 		else
-			for (hsize_t i = 1; i < ds[0]; i++)
+			for (hsize_t i = 1; i < ds[0] && (int64_t)i < v->vouched_s; i++)
 				if (sec[i] != sec[i - 1] + 1) {
 					problem(v, "/rlg/second_index: row %llu is %lld after %lld (must count up by one)",
 						(unsigned long long)i, (long long)sec[i], (long long)sec[i - 1]);
@@ -373,10 +398,13 @@ static void check_quality(struct vstate *v)
 	if (H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, &st) < 0) {
 		problem(v, "/quality/status: cannot be read (wrong members?)");
 	} else {
-		if (st.accel_rows != v->rows)
+		/* not closed cleanly: the status is the last flush's, and the
+		 * rows written after it may be there too */
+		bool open_end = !st.closed_cleanly;
+		if (open_end ? st.accel_rows > v->rows : st.accel_rows != v->rows)
 			problem(v, "/quality/status: accel_rows is %lld but /accel/counts has %lld rows (file cut short?)",
 				(long long)st.accel_rows, (long long)v->rows);
-		if (st.rlg_seconds != v->seconds)
+		if (open_end ? st.rlg_seconds > v->seconds : st.rlg_seconds != v->seconds)
 			problem(v, "/quality/status: rlg_seconds is %lld but /rlg/counts has %lld rows",
 				(long long)st.rlg_seconds, (long long)v->seconds);
 	}
@@ -398,10 +426,20 @@ int rf_validate(const char *path,
 	fclose(f);
 	if (H5Fis_hdf5(path) <= 0)
 		return dl_fail(err, DL_EINVAL, "%s: not an HDF5 file (or its superblock is truncated)", path);
+	int pid = rf_writer_pid(path);
+	if (pid)
+		return dl_fail(err, DL_EINVAL, "%s: being written (process %d has it open); run validate after it closes", path, pid);
+	v.vouched = v.vouched_s = INT64_MAX;
 	v.file = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+	if (v.file < 0) {
+		/* a crashed SWMR writer leaves its superblock marked open; a SWMR
+		 * read takes the file as it is, as the reader does */
+		v.file = H5Fopen(path, H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT);
+	}
 	if (v.file < 0)
-		return dl_fail(err, DL_EINVAL, "%s: HDF5 cannot open it (truncated, or left open by a crashed writer: 'h5clear -s %s')", path, path);
+		return dl_fail(err, DL_EINVAL, "%s: HDF5 cannot open it (truncated or damaged)", path);
 	check_root(&v);
+	read_vouched(&v);
 	check_group_attrs(&v);
 	check_accel(&v, missing);
 	check_rlg(&v);
@@ -411,4 +449,56 @@ int rf_validate(const char *path,
 		problem(&v, "%s: required dataset is missing", RFP_CONFIG);
 	H5Fclose(v.file);
 	return v.problems;
+}
+
+/* Whether process `pid`'s descriptor `fd` is open for writing. */
+static bool fd_writes(const char *pid, const char *fd)
+{
+	char p[600], line[128];
+	snprintf(p, sizeof(p), "/proc/%s/fdinfo/%s", pid, fd);
+	FILE *f = fopen(p, "r");
+	bool w = false;
+	while (f && fgets(line, sizeof(line), f))
+		if (!strncmp(line, "flags:", 6))
+			w = (strtoul(line + 6, NULL, 8) & O_ACCMODE) != O_RDONLY;
+	if (f)
+		fclose(f);
+	return w;
+}
+
+/* Whether process `pid` has the file (dev, ino) open for writing. */
+static bool pid_writes(const char *pid, const struct stat *sb)
+{
+	char p[600];
+	snprintf(p, sizeof(p), "/proc/%s/fd", pid);
+	DIR *d = opendir(p);
+	struct dirent *e;
+	bool w = false;
+	while (d && !w && (e = readdir(d))) {
+		struct stat fs;
+		snprintf(p, sizeof(p), "/proc/%s/fd/%s", pid, e->d_name);
+		if (e->d_name[0] != '.' && !stat(p, &fs) && fs.st_dev == sb->st_dev &&
+		    fs.st_ino == sb->st_ino)
+			w = fd_writes(pid, e->d_name);
+	}
+	if (d)
+		closedir(d);
+	return w;
+}
+
+int rf_writer_pid(const char *path)
+{
+	struct stat sb;
+	DIR *d;
+	struct dirent *e;
+	int found = 0, self = (int)getpid();
+	if (stat(path, &sb) || !(d = opendir("/proc")))
+		return 0;
+	while (!found && (e = readdir(d))) {
+		int pid = atoi(e->d_name);
+		if (pid > 0 && pid != self && pid_writes(e->d_name, &sb))
+			found = pid;
+	}
+	closedir(d);
+	return found;
 }
