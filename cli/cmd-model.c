@@ -149,13 +149,15 @@ static void load(struct imu_desc *d, const char *path)
 static struct imodel *build(const struct imu_desc *d, const struct model_args *a)
 {
 	struct dl_err err = DL_ERR_INIT;
-	struct imodel *m = imodel_create(d, a->paper_damping ? IMODEL_PAPER_DAMPING : 0, &err);
+	struct imodel *m;
 
-	if (!m)
-		die_err(&err);
+	/* checked before the model exists: dying with it held only here
+	 * left LeakSanitizer a lost block to report */
 	if (strcmp(a->sub, "modes") && d->n_gyros == 0)
 		die("%s: no [gyro N] sections: there is no dither excitation to %s",
 		    d->path, !strcmp(a->sub, "frf") ? "respond to" : "decouple");
+	if (!(m = imodel_create(d, a->paper_damping ? IMODEL_PAPER_DAMPING : 0, &err)))
+		die_err(&err);
 	return m;
 }
 
