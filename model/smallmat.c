@@ -7,6 +7,12 @@
 #include <math.h>
 #include <string.h>
 
+/* glibc defines CMPLX for GCC only; clang (the fuzz build) takes the
+ * initialiser form, which keeps signed zeros and infinities the same way */
+#if !defined(CMPLX) && defined(__clang__)
+#define CMPLX(x, y) ((double _Complex){ (x), (y) })
+#endif
+
 bool sm_cholesky(int n, const double *M, double *U)
 {
 	memset(U, 0, sizeof(double) * (size_t)(n * n));
