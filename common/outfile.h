@@ -22,10 +22,12 @@
  *     on SIGINT/SIGTERM/SIGHUP/SIGQUIT/SIGPIPE by an async-signal-safe
  *     handler (outfile_install_cleanup).
  *
- * In-place outputs (SWMR run files, the capture's raw log) are created
- * under their final name with outfile_inplace_prepare(): a symlink there
- * is refused, an existing file removed only with force, and the caller
- * then creates the name exclusively.
+ * A live SWMR run file is made under a temporary name too and renamed
+ * with outfile_commit_now() as soon as readers may follow it.  Outputs
+ * written under their final name from the start (the capture's raw log)
+ * use outfile_inplace_open(): a symlink there is refused, an existing
+ * file removed only with force, and the name created exclusively.  The
+ * CLI refuses a symlink at either kind (OF_INPLACE).
  *
  * The registry is not thread-safe: outputs are begun and committed from
  * one thread (worker threads only fill buffers).
