@@ -71,9 +71,11 @@ svc=$!
 wait_bound 1 "the service's capture"
 # setpriv and sh exec: $svc is the capture process now
 grep -E '^(Name|Uid|Gid|CapInh|CapPrm|CapEff|CapBnd|CapAmb|NoNewPrivs)' /proc/$svc/status >proc.status
-canplayer -t -g 0 -I syn.log vcan0=can0
+# at the log's own pace, as a DAQ sends (3 s), so the capture keeps up
+# however loaded the host is; then a moment to drain the socket
+canplayer -I syn.log vcan0=can0
 res $? "canplayer sent the log"
-sleep 1
+sleep 2
 kill -INT $svc
 wait $svc
 res $? "the service's capture ended cleanly on SIGINT (KillSignal)"

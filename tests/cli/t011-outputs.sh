@@ -139,10 +139,12 @@ cp "$T/pristine.h5" "$T/in.h5"
 # kill_mid_write SIG OUT CMD... : sends SIG once OUT's temporary file exists
 kill_mid_write() {
 	sig=$1 out=$2; shift 2
-	set -m   # a background job with SIGINT not ignored
-	"$@" >/dev/null 2>&1 &
+	# as a foreground command would: SIGINT not ignored, even when this
+	# test runs in the background (a shell cannot un-ignore it)
+	$PYTHON -c 'import os, signal, sys
+signal.signal(signal.SIGINT, signal.SIG_DFL)
+os.execv(sys.argv[1], sys.argv[1:])' "$@" >/dev/null 2>&1 &
 	pid=$!
-	set +m
 	seen=0
 	for ((i = 0; i < 200000; i++)); do
 		tmps=("$out".tmp-*)

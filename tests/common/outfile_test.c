@@ -254,6 +254,9 @@ static void killed_while_writing(int sig, const char *name)
 	pid_t pid = fork();
 
 	if (pid == 0) {
+		/* as a foreground command: a background job inherits SIGINT ignored,
+		 * which outfile_install_cleanup rightly leaves ignored */
+		signal(sig, SIG_DFL);
 		outfile_install_cleanup();
 		if (outfile_begin(&of, test_path(name), false, &err) == 0) {
 			FILE *f = outfile_fopen(&of);
