@@ -88,6 +88,11 @@ if grep -q "none attenuated: the smallest increase is point [0-9] [XYZ]-axis, af
    ! grep -q "largest attenuation -" up.md; then ok "peaks: a pair where everything grew says none attenuated (after = 50 x before)"; else
 	not_ok "peaks: a pair where everything grew says none attenuated (after = 50 x before)"; grep -i summary up.md | sed 's/^/# /'; fi
 
+"$DITHERLAB" report --before ub.h5 --after ua.h5 --quiet -o up.html 2>/dev/null
+if grep -q 'none reduced: the smallest increase is after = <span class="min-increase">50</span> &#215; before' up.html &&
+   ! grep -q 'largest reduction' up.html; then ok "report: a pair where everything grew says none reduced"; else
+	not_ok "report: a pair where everything grew says none reduced"; grep -o 'id="verdict-coupled".\{0,300\}' up.html | sed 's/^/# /'; fi
+
 # a run without RLG data (audio import): no 0.000 % gyro completeness
 syn --duration 8 --tone all:490.13:0.3 --tone all:570.37:0.2 --tone all:670.2:0.1 --noise 0.01 --audio x.wav -o xa.h5
 "$DITHERLAB" acquire --from x.wav --channels "$CH" --label after -q -o norlg.h5 2>/dev/null || exit 1
