@@ -6,6 +6,7 @@
 #   make bench    benchmarks against the tools users would otherwise use
 #   make fuzz     libFuzzer targets for every parser of outside input
 #   make SAN=1 test   the same tests under AddressSanitizer + UBSan
+#   make install  binary, capture service unit and its system user (root)
 #
 # Sources are found by wildcard: a new .c file in a module folder is part of
 # libditherlab.a, a new tests/<module>/*_test.c is a new test program.
@@ -67,7 +68,9 @@ LIB      := $(BUILD)/libditherlab.a
 PROG     := $(BUILD)/ditherlab
 DEPS_OK  := $(BUILD)/.deps-ok
 
-.PHONY: all test demo bench fuzz clean deps check-style
+# ditherlab (the link) is phony: with SAN=1 after a plain build the link is
+# newer than everything, and make would not look at build-san/ at all.
+.PHONY: all test demo bench fuzz fuzz-build clean deps check-style install ditherlab
 .SECONDARY:
 all: ditherlab
 
@@ -113,16 +116,45 @@ demo: ditherlab
 bench: $(PROG) $(TEST_BIN) $(BENCH_BIN)
 	@BUILD=$(BUILD) PYTHON=$(PYTHON) DITHERLAB=$(CURDIR)/$(PROG) scripts/bench
 
-# Fuzz targets are built with clang's libFuzzer against the library sources.
+# Fuzz targets are built with clang's libFuzzer against the library, compiled
+# once into build-fuzz/ (objects with -fsanitize=fuzzer-no-link, so only the
+# targets carry libFuzzer's main).  -fno-sanitize-recover=all: a UBSan report
+# ends the run with an error like an ASan one, so scripts/run-fuzz (and CI's
+# smoke run) fails on any sanitizer report.
 FUZZ_BUILD := build-fuzz
 FUZZ_BIN := $(FUZZ_SRC:tests/fuzz/%.c=$(FUZZ_BUILD)/%)
-FUZZ_FLAGS := -std=c11 -D_GNU_SOURCE -g -O1 -fsanitize=fuzzer,address,undefined $(PKG_CFLAGS) -I.
-$(FUZZ_BUILD)/%_fuzz: tests/fuzz/%_fuzz.c $(LIB_SRC) $(DEPS_OK)
+FUZZ_SAN := -fsanitize=address,undefined -fno-sanitize-recover=all
+FUZZ_FLAGS := -std=c11 -D_GNU_SOURCE -g -O1 -pthread $(FUZZ_SAN) $(PKG_CFLAGS) -I.
+FUZZ_OBJ := $(LIB_SRC:%.c=$(FUZZ_BUILD)/%.o)
+FUZZ_LIB := $(FUZZ_BUILD)/libditherlab.a
+$(FUZZ_BUILD)/%.o: %.c $(DEPS_OK)
+	@mkdir -p $(dir $@)
+	clang $(FUZZ_FLAGS) -fsanitize=fuzzer-no-link -MMD -MP -c $< -o $@
+$(FUZZ_LIB): $(FUZZ_OBJ)
+	@rm -f $@
+	ar rcs $@ $^
+$(FUZZ_BUILD)/%_fuzz: tests/fuzz/%_fuzz.c tests/fuzz/fuzzutil.h $(FUZZ_LIB) $(DEPS_OK)
 	@mkdir -p $(FUZZ_BUILD)
-	clang $(FUZZ_FLAGS) -o $@ $< $(LIB_SRC) $(PKG_LIBS) -lm -pthread
+	clang $(FUZZ_FLAGS) -fsanitize=fuzzer -MMD -MP -o $@ $< $(FUZZ_LIB) $(PKG_LIBS) -lm -pthread
+
+fuzz-build: $(FUZZ_BIN)
 
 fuzz: $(FUZZ_BIN)
 	@FUZZ_TIME=$(FUZZ_TIME) FUZZ_BUILD=$(FUZZ_BUILD) scripts/run-fuzz $(FUZZ_BIN)
+
+# The binary, the capture service and the `ditherlab` system user it runs
+# as (systemd-sysusers, or useradd where there is no systemd).
+PREFIX  ?= /usr/local
+UNITDIR ?= /etc/systemd/system
+install: $(PROG)
+	install -D -m 0755 $(PROG) $(DESTDIR)$(PREFIX)/bin/ditherlab
+	install -D -m 0644 scripts/ditherlab-capture@.service $(DESTDIR)$(UNITDIR)/ditherlab-capture@.service
+	install -D -m 0644 scripts/ditherlab.sysusers $(DESTDIR)/usr/lib/sysusers.d/ditherlab.conf
+	@if [ -z "$(DESTDIR)" ]; then \
+		systemd-sysusers /usr/lib/sysusers.d/ditherlab.conf 2>/dev/null || \
+		id ditherlab >/dev/null 2>&1 || \
+		useradd --system --home-dir /var/lib/ditherlab --shell /usr/sbin/nologin ditherlab; \
+	fi
 
 check-style:
 	@clang-format --dry-run --Werror $(LIB_SRC) $(CLI_SRC) 2>&1 | head -50
@@ -130,4 +162,4 @@ check-style:
 clean:
 	rm -rf build build-san build-fuzz ditherlab
 
--include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(TEST_BIN:=.d)
+-include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(TEST_BIN:=.d) $(FUZZ_OBJ:.o=.d) $(FUZZ_BIN:=.d)
