@@ -131,6 +131,12 @@ struct synth *synth_create(const struct synth_scenario *sc,
 				add_term(s, tn->channel, tn->freq_Hz * (h + 2),
 					 tn->amplitude * tn->harmonic[h], tn->phase_rad * (h + 2));
 	}
+	if (sc->mains_amplitude > 0 && !(sc->mains_Hz < s->fs / 2)) {   /* it would alias */
+		dl_fail(err, DL_EUSAGE, "synth: mains %g Hz is not below the Nyquist frequency %g Hz (%g S/s)",
+			sc->mains_Hz, s->fs / 2, s->fs);
+		synth_destroy(s);
+		return NULL;
+	}
 	if (sc->mains_amplitude > 0)
 		add_term(s, -1, sc->mains_Hz, sc->mains_amplitude, 0);
 	rng_seed(&s->noise, sc->seed);

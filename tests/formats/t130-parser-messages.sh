@@ -68,6 +68,8 @@ check_fails "a gap after the end of the run: FILE:LINE, not dropped silently" 1 
 	$DITHERLAB synth -q --channels $TAB --scenario $T/g.scenario -o $T/g.h5
 check_fails "... and as --gap, a usage error" 2 "a --gap starting at 7 s is not inside the run \(5 s\)" \
 	$DITHERLAB synth -q --channels $TAB --duration 5 --gap 3:7:1 -o $T/g.h5
+check_fails "mains hum above Nyquist is refused, not aliased" 2 "mains 1500 Hz is not below the Nyquist frequency 1024 Hz" \
+	$DITHERLAB synth -q --channels $TAB --duration 1 --mains 0.1 --mains-freq 1500 -o $T/m.h5
 
 # ---- IMU files
 mline=$(grep -n '^mass_kg' $IMU | head -1 | cut -d: -f1)
