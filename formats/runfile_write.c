@@ -405,7 +405,8 @@ struct rf_writer *rf_create(const char *path, const struct chantab *t,
 	fapl = H5Pcreate(H5P_FILE_ACCESS);
 	H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_V110);
 	fcpl = H5Pcreate(H5P_FILE_CREATE);
-	w->file = H5Fcreate(target, H5F_ACC_TRUNC, fcpl, fapl);
+	/* exclusive: never through a symlink planted at the name */
+	w->file = H5Fcreate(target, H5F_ACC_EXCL, fcpl, fapl);
 	H5Pclose(fapl);
 	H5Pclose(fcpl);
 	if (w->file < 0) {
@@ -433,8 +434,9 @@ struct rf_writer *rf_create(const char *path, const struct chantab *t,
 		h5fail(err, path, "start SWMR writing");
 		goto fail;
 	}
-	/* the open file keeps its descriptor across the rename */
-	if (w->swmr && outfile_commit(&w->out, err) < 0)
+	/* the open file keeps its descriptor across the rename; now, not
+	 * at the command's end: readers follow a live file */
+	if (w->swmr && outfile_commit_now(&w->out, err) < 0)
 		goto fail;
 	return w;
 fail:
