@@ -192,8 +192,11 @@ static void check_counts_data(struct vstate *v, hid_t d, int64_t *missing)
 static void read_vouched(struct vstate *v)
 {
 	struct rfs_status st;
-	hid_t d = H5Lexists(v->file, RFP_STATUS, H5P_DEFAULT) > 0
-		? H5Dopen2(v->file, RFP_STATUS, H5P_DEFAULT) : -1;
+	hsize_t dims[2];
+	char why[512];
+	/* checked as the schema says first: a 2-D status read into one
+	 * struct overflowed the stack (check_quality reports the problem) */
+	hid_t d = h5d_open_checked(v->file, RFP_STATUS, rfs_want(RFP_STATUS), dims, why, sizeof(why));
 	hid_t t = rfs_status_type();
 	if (d >= 0 && H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, &st) >= 0 &&
 	    !st.closed_cleanly && st.accel_rows >= 0 && st.rlg_seconds >= 0) {
