@@ -234,6 +234,19 @@ hid_t h5d_open_checked(hid_t loc, const char *path, const struct h5d_want *w,
 	return d;
 }
 
+/* A compact dataset keeps its data in the object header: HDF5 1.10 copies
+ * the extent's bytes from it without checking that they are there (an
+ * over-read the spectrum fuzz target found), so they must be. */
+static bool compact_short(hid_t d, double bytes)
+{
+	hid_t dcpl = H5Dget_create_plist(d);
+	bool compact = dcpl >= 0 && H5Pget_layout(dcpl) == H5D_COMPACT;
+
+	if (dcpl >= 0)
+		H5Pclose(dcpl);
+	return compact && (double)H5Dget_storage_size(d) < bytes;
+}
+
 int h5d_plausible(hid_t d, const char *path, const hsize_t *dims, int rank,
 		  char *why, size_t n)
 {
@@ -244,6 +257,11 @@ int h5d_plausible(hid_t d, const char *path, const hsize_t *dims, int rank,
 	for (int i = 0; i < rank; i++)
 		bytes *= (double)dims[i];
 	held = (double)H5Dget_storage_size(d) * H5D_MAX_RATIO + H5D_SLACK_BYTES;
+	if (compact_short(d, bytes)) {
+		snprintf(why, n, "%s: compact data of %llu bytes is shorter than its extent needs (%.0f)", path,
+			 (unsigned long long)H5Dget_storage_size(d), bytes);
+		return -1;
+	}
 	if (bytes <= held)
 		return 0;
 	if (rank == 2)

@@ -241,6 +241,8 @@ static void check_accel(struct vstate *v, int64_t *missing)
 		if ((int64_t)dims[0] != v->n_channels || dims[0] > CHT_MAX_CHANNELS)
 			problem(v, "%s: %llu values, expected one per channel (%lld)", vecs[i],
 				(unsigned long long)dims[0], (long long)v->n_channels);
+		else if (i == 0 && dims[0] > 0 && h5d_plausible(d, vecs[i], dims, 1, why, sizeof(why)))
+			problem(v, "%s", why);
 		else if (i == 0 && dims[0] > 0) {
 			double *c = dl_malloc(dims[0] * sizeof(double));
 			if (H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, c) >= 0)
