@@ -1,7 +1,8 @@
 #!/bin/sh
 # 45-gyroio.sh - reading gyro inputs: the load rate of a 1e7-point float64
 # .npy (80 MB) by `ditherlab allan --timing` against numpy.load of the
-# same file, both with the file in the page cache, best of 5; and the peak
+# same file, both once in a fresh process with the file in the page
+# cache, best of 5 processes; and the peak
 # memory (RSS) and wall time of accuracy, allan and report on a 10-minute
 # and on a 3-hour run (24 channels at 2048 S/s + 3 RLG): flat, because the
 # run's accelerometer data is streamed (spectra) or never read (gyro
@@ -22,12 +23,15 @@ for i in 1 2 3 4 5; do
 	t=$(sed -n 's/.*loading the input \([0-9.]*\) s.*/\1/p' "$w/t.err")
 	ours=$(echo "$ours $t" | awk '{ print ($2 < $1) ? $2 : $1 }')
 done
-np=$("$PYTHON" -c "
+# numpy likewise once per process (a script loads its file once; later
+# loads in one process reuse memory the first one faulted in)
+np=99
+for i in 1 2 3 4 5; do
+	t=$("$PYTHON" -c "
 import numpy as np, time
-best = 99
-for i in range(5):
-    t = time.perf_counter(); y = np.load('$w/y.npy'); best = min(best, time.perf_counter() - t)
-print(best)")
+t = time.perf_counter(); y = np.load('$w/y.npy'); print(time.perf_counter() - t)")
+	np=$(echo "$np $t" | awk '{ print ($2 < $1) ? $2 : $1 }')
+done
 rm -f "$w/y.npy"
 
 # "seconds peak_MB" of a command
@@ -52,7 +56,7 @@ echo
 echo "| what | ditherlab | numpy.load | ratio |"
 echo "|---|---|---|---|"
 awk -v o="$ours" -v n="$np" -v b="$bytes" 'BEGIN {
-	printf "| load a 1e7-point float64 .npy (%.0f MB, page cache), best of 5 | %.1f ms, %.2f GB/s | %.1f ms, %.2f GB/s | %.2fx |\n", b / 1e6, o * 1e3, b / o / 1e9, n * 1e3, b / n / 1e9, n / o }'
+	printf "| load a 1e7-point float64 .npy (%.0f MB, page cache), once per process, best of 5 | %.1f ms, %.2f GB/s | %.1f ms, %.2f GB/s | %.2fx |\n", b / 1e6, o * 1e3, b / o / 1e9, n * 1e3, b / n / 1e9, n / o }'
 echo
 echo "| command (wall time, peak RSS) | 10-minute run ($((size600 / 1000000)) MB) | 3-hour run ($((size10800 / 1000000)) MB) |"
 echo "|---|---|---|"
