@@ -26,7 +26,7 @@
 #define PENDING_MAX 65536        /* frames held before the run begins */
 #define START_BLOCKS 64          /* sample blocks that decide the run's start */
 #define START_HOLD_S 0.2         /* or this long after the first one */
-#define FLUSH_S 0.9              /* < 1 s with the flush's own time */
+#define FLUSH_S 0.5              /* a kill loses under 1 s, however busy */
 #define POLL_MS 200
 
 struct cap {

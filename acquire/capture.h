@@ -2,11 +2,12 @@
  * capture.h - the live capture: SocketCAN frames in, a run file out,
  * through the same decoder and assembler as a candump import.
  *
- * The run file is created when the first sample block arrives (its time
- * is the run's start) and written in place with SWMR: `ditherlab info`,
- * h5py or a spectrum can read it while it grows, and it is flushed every
- * second, so a crash or a pulled plug loses at most about a second plus
- * the reorder window.  Alongside, every frame received can go to a raw
+ * The run file is created once the first sample blocks show the run's
+ * first sample (its time is the run's start) and written in place with
+ * SWMR: `ditherlab info`, h5py or a spectrum can read it while it grows.
+ * Twice a second the complete rows of the reorder window are written and
+ * flushed, so a crash or a pulled plug loses less than a second (more,
+ * up to the window, only behind a block that has not arrived).  Alongside, every frame received can go to a raw
  * candump log (--log), so even a misconfigured channel table or DBC loses
  * nothing: the log re-imports with `ditherlab acquire --from`.
  *

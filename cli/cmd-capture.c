@@ -25,7 +25,7 @@ const char cmd_capture_usage[] =
 	"Captures the DAQ's CAN (FD) frames from SocketCAN into a run file, through\n"
 	"the same decoder and sample assembler as `acquire`.  The run starts with\n"
 	"the first sample block; the file is written in place with SWMR (readable\n"
-	"by `info`, h5py, ... while it grows) and flushed every second.  Kernel\n"
+	"by `info`, h5py, ... while it grows) and flushed twice a second.  Kernel\n"
 	"drops, error frames, unknown IDs, duplicates and gaps are counted and\n"
 	"recorded; link down/up and a vanished interface are recorded as events\n"
 	"and the capture carries on.  Ctrl-C or SIGTERM ends it cleanly.\n"

@@ -4,7 +4,8 @@
  * gap totals and causes are checked directly): row 0 is the smallest
  * index seen while the window fills, reordering inside the window is
  * free, a block behind the window is late if its rows were a gap and a
- * duplicate otherwise, a wild index jump is malformed.
+ * duplicate otherwise, a wild index jump is malformed; a stray far ahead
+ * is an outlier, a real jump is followed.
  */
 #include "../test.h"
 #include "../../acquire/assemble.h"
@@ -104,6 +105,67 @@ TEST(window_rules)
 	ASSERT_INT(gaps, 1);
 	ASSERT_INT(missing, 6);
 	ASSERT_INT(rows, 204);
+	asm_destroy(a);
+	teardown(&fx);
+}
+
+/* Puts every point's block at index i; returns how many were stored. */
+static int all_points(struct fixture *fx, struct assembler *a, int64_t i,
+		      int64_t record, enum rf_frame_cause want)
+{
+	static struct dec_result r;
+	enum rf_frame_cause c;
+	struct dl_err err = DL_ERR_INIT;
+	int n = 0;
+	for (int p = 1; p <= 8; p++) {
+		block(fx, p, i, &r);
+		if (asm_put_rec(a, &r, record, &c, &err) == 0 && c == want)
+			n++;
+	}
+	return n;
+}
+
+/* A stray far ahead is held, then an outlier once the stream goes on
+ * without it; a real jump (blocks landing together far ahead) is followed
+ * and the held ones placed, none lost. */
+TEST(stray_and_jump)
+{
+	struct fixture fx;
+	ASSERT(setup(&fx) == 0);
+	struct asm_opts o = { .window_rows = 64 };
+	struct assembler *a = asm_create(NULL, &fx.t, fx.d, &o);
+	static struct dec_result r;
+	enum rf_frame_cause c;
+	struct dl_err err = DL_ERR_INIT;
+	const struct asm_resolved *q;
+	int64_t first[] = { 100000, 0, 6, 12, 18 };   /* a stray first */
+	ASSERT_INT(asm_pick_base(&o, first, 5), 1);
+	asm_fix_base(a, 0);
+	block(&fx, 2, 100000, &r);
+	ASSERT(asm_put_rec(a, &r, 1, &c, &err) == 0 && c == ASM_HELD);
+	ASSERT(asm_next_resolved(a) == NULL);
+	for (int64_t i = 0; i < 54; i += 6)                  /* 72 frames */
+		ASSERT_INT(all_points(&fx, a, i, 2, RF_FRAMES_STORED), 8);
+	q = asm_next_resolved(a);
+	ASSERT(q && q->record == 1 && q->cause == RF_FRAMES_MALFORMED && q->first == 100000);
+	ASSERT(strstr(q->reason, "outlier"));
+	ASSERT(asm_next_resolved(a) == NULL);
+	/* the stream jumps 1000 samples (a long outage): 3 held, the 4th places all */
+	for (int p = 1; p <= 3; p++) {
+		block(&fx, p, 1000, &r);
+		ASSERT(asm_put_rec(a, &r, 10 + p, &c, &err) == 0 && c == ASM_HELD);
+	}
+	block(&fx, 4, 1000, &r);
+	ASSERT(asm_put_rec(a, &r, 14, &c, &err) == 0 && c == RF_FRAMES_STORED);
+	for (int k = 1; k <= 3; k++) {
+		q = asm_next_resolved(a);
+		ASSERT(q && q->record == 10 + k && q->cause == RF_FRAMES_STORED);
+	}
+	ASSERT(asm_next_resolved(a) == NULL);
+	ASSERT(asm_finish(a, &err) == 0);
+	int64_t rows, secs;
+	asm_lengths(a, &rows, &secs);
+	ASSERT_INT(rows, 1006);
 	asm_destroy(a);
 	teardown(&fx);
 }

@@ -51,8 +51,9 @@ for k in range(100):
         bad.append("kill %d: validate after h5clear: %s" % (k, v.stderr.strip().splitlines()[:3]))
     os.unlink(path)
 print("100 kills, %d problems; rows past the status at most %d" % (len(bad), worst))
-for b in bad[:10]:
-    print(b)
+for kind in ("as is", "status counts", "after h5clear", "h5py"):
+    for b in [b for b in bad if kind in b][:5]:
+        print(b)
 races = [b for b in bad if "status counts" in b]
 if races:
     print("%d kills left a status counting rows the dataset lacks" % len(races))
