@@ -10,6 +10,7 @@
 #include "cli.h"
 #include "commands.h"
 
+#include <hdf5.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -73,27 +74,48 @@ static int cmd_help(int argc, char **argv)
 	return EXIT_OK;
 }
 
+/*
+ * HDF5's own exit handler closes every file still open.  After a write
+ * failed (a full disk) the writer's H5Fclose fails too and leaves the file
+ * half closed; die() then exits and HDF5's handler crashed on it.  So HDF5
+ * registers no exit handler: a command that returns closes the library
+ * here, one that dies leaves nothing to save (its output was aborted).
+ */
+static int run(const struct cmd *c, int argc, char **argv)
+{
+	int rc;
+
+	H5dont_atexit();
+	rc = c->fn(argc, argv);
+	H5close();
+	return rc;
+}
+
 int main(int argc, char **argv)
 {
 	const struct cmd *c;
 
 	cli_set_command_line(argc, argv);
+	/* every output is renamed into place only when the command succeeds;
+	 * temporary files go at exit and on SIGINT/SIGTERM (outfile.h) */
+	outfile_defer_commits(true);
+	outfile_install_cleanup();
 	if (argc < 2) {
 		list_commands(stderr);
 		return EXIT_USAGE;
 	}
 	if (!strcmp(argv[1], "--version") || !strcmp(argv[1], "version")) {
 		printf("ditherlab version %s\n", DITHERLAB_VERSION);
-		return EXIT_OK;
+		return cli_finish(EXIT_OK);
 	}
 	if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h"))
-		return cmd_help(1, argv);
+		return cli_finish(cmd_help(1, argv));
 	c = cli_find(argv[1]);
 	if (!c)
 		usage_error(NULL, "'%s' is not a ditherlab command", argv[1]);
 	if (cli_wants_help(argc - 1, argv + 1)) {
 		fputs(c->usage, stdout);
-		return EXIT_OK;
+		return cli_finish(EXIT_OK);
 	}
-	return c->fn(argc - 1, argv + 1);
+	return cli_finish(run(c, argc - 1, argv + 1));
 }

@@ -43,6 +43,7 @@ struct synth {
 	int nterms;
 	struct rng noise;
 	double *row;       /* one row in m/s^2 */
+	struct rf_gap gap[SYNTH_MAX_GAPS];  /* the scenario's gaps in rows/seconds, inside the run */
 };
 
 void synth_scenario_defaults(struct synth_scenario *sc)
@@ -80,6 +81,25 @@ static void add_term(struct synth *s, int ch, double f, double amp, double ph)
 	tm->rot_im = sin(tm->omega);
 }
 
+/* A gap of the scenario in rows (or seconds) of the run, cut to the run:
+ * start and length may be any number of seconds, their product with the
+ * rate is not converted to an integer unless it fits. */
+static struct rf_gap clip_gap(const struct synth_gap *g, double rate, int64_t total)
+{
+	struct rf_gap r = { g->group, total, 0 };
+	double first = g->start_s * rate, end = first + g->length_s * rate;
+
+	if (!(first < (double)total))
+		return r;
+	r.first = (int64_t)llround(first);
+	r.count = end < (double)total ? (int64_t)llround(end) - r.first : total - r.first;
+	if (r.count < 0 || r.first >= total)
+		r.count = 0;
+	else if (r.count > total - r.first)
+		r.count = total - r.first;
+	return r;
+}
+
 struct synth *synth_create(const struct synth_scenario *sc,
 			   const struct chantab *t, struct dl_err *err)
 {
@@ -111,6 +131,10 @@ struct synth *synth_create(const struct synth_scenario *sc,
 	s->fs = sc->sample_rate_Hz > 0 ? sc->sample_rate_Hz : t->sample_rate_Hz;
 	s->rows = (int64_t)floor(sc->duration_s * s->fs + 0.5);
 	s->seconds = t->n_gyros ? (int64_t)floor(sc->duration_s * t->rlg_rate_Hz + 1e-9) : 0;
+	for (int i = 0; i < sc->n_gaps; i++) {
+		bool gyro = sc->gap[i].group >= RF_GROUP_GYRO_BASE;
+		s->gap[i] = clip_gap(&sc->gap[i], gyro ? t->rlg_rate_Hz : s->fs, gyro ? s->seconds : s->rows);
+	}
 	s->terms = dl_calloc(MAX_TERMS, sizeof(*s->terms));
 	for (int i = 0; i < sc->n_tones; i++) {
 		const struct synth_tone *tn = &sc->tone[i];
@@ -154,11 +178,8 @@ double synth_sample_rate(const struct synth *s) { return s->fs; }
 bool synth_in_gap(const struct synth *s, int32_t group, int64_t index)
 {
 	for (int i = 0; i < s->sc.n_gaps; i++) {
-		const struct synth_gap *g = &s->sc.gap[i];
-		double rate = group >= RF_GROUP_GYRO_BASE ? s->t->rlg_rate_Hz : s->fs;
-		int64_t first = (int64_t)llround(g->start_s * rate);
-		int64_t count = (int64_t)llround(g->length_s * rate);
-		if (g->group == group && index >= first && index < first + count)
+		const struct rf_gap *g = &s->gap[i];
+		if (g->group == group && index >= g->first && index - g->first < g->count)
 			return true;
 	}
 	return false;
@@ -351,13 +372,15 @@ struct scenario_state {
 	struct dl_err *err;
 	char tone_section[SYNTH_MAX_TONES][64];
 	char gap_section[SYNTH_MAX_GAPS][64];
+	int tone_line[SYNTH_MAX_TONES], gap_line[SYNTH_MAX_GAPS];   /* headers */
 	int first_tone, first_gap;
+	int section_line;          /* header line of the key being read */
 };
 
 /* The index of the tone (gap) that section `sec` describes, adding one
- * the first time the section is seen. */
-static int section_slot(char names[][64], int first, int *count, int max,
-			const char *sec)
+ * (and noting its header line) the first time the section is seen. */
+static int section_slot(struct scenario_state *st, char names[][64], int *lines,
+			int first, int *count, int max, const char *sec)
 {
 	for (int i = first; i < *count; i++)
 		if (!strcmp(names[i], sec))
@@ -365,6 +388,7 @@ static int section_slot(char names[][64], int first, int *count, int max,
 	if (*count >= max)
 		return -1;
 	dl_strlcpy(names[*count], sec, 64);
+	lines[*count] = st->section_line;
 	return (*count)++;
 }
 
@@ -425,7 +449,8 @@ static int run_key(struct scenario_state *st, const char *key, const char *val, 
 static int tone_key(struct scenario_state *st, const char *sec, const char *key,
 		    const char *val, int line)
 {
-	int i = section_slot(st->tone_section, st->first_tone, &st->sc->n_tones, SYNTH_MAX_TONES, sec);
+	int i = section_slot(st, st->tone_section, st->tone_line, st->first_tone, &st->sc->n_tones,
+			     SYNTH_MAX_TONES, sec);
 	struct synth_tone *tn;
 	double d;
 
@@ -484,7 +509,8 @@ static int gyro_key(struct scenario_state *st, int g, const char *key,
 static int gap_key(struct scenario_state *st, const char *sec, const char *key,
 		   const char *val, int line)
 {
-	int i = section_slot(st->gap_section, st->first_gap, &st->sc->n_gaps, SYNTH_MAX_GAPS, sec);
+	int i = section_slot(st, st->gap_section, st->gap_line, st->first_gap, &st->sc->n_gaps,
+			     SYNTH_MAX_GAPS, sec);
 	struct synth_gap *g;
 	double d;
 
@@ -510,11 +536,12 @@ static int gap_key(struct scenario_state *st, const char *sec, const char *key,
 }
 
 static int scenario_handler(void *user, const char *sec, const char *key,
-			    const char *val, int line)
+			    const char *val, int line, int section_line)
 {
 	struct scenario_state *st = user;
 	long g;
 
+	st->section_line = section_line;
 	if (!strcasecmp(sec, "run"))
 		return run_key(st, key, val, line);
 	if (!strncasecmp(sec, "tone", 4) && (sec[4] == '\0' || sec[4] == ' '))
@@ -523,10 +550,10 @@ static int scenario_handler(void *user, const char *sec, const char *key,
 		return gap_key(st, sec, key, val, line);
 	if (!strncasecmp(sec, "gyro ", 5)) {
 		if (!inifile_long(sec + 5, &g) || g < 1 || g > CHT_MAX_GYROS)
-			return inifile_bad(st->err, st->name, line, "[%s]: gyro number must be 1..%d", sec, CHT_MAX_GYROS);
+			return inifile_bad(st->err, st->name, section_line, "[%s]: gyro number must be 1..%d", sec, CHT_MAX_GYROS);
 		return gyro_key(st, (int)g - 1, key, val, line);
 	}
-	return inifile_bad(st->err, st->name, line, "unknown section [%s] (expected [run], [tone ...], [gyro N] or [gap ...])", sec);
+	return inifile_bad(st->err, st->name, section_line, "unknown section [%s] (expected [run], [tone ...], [gyro N] or [gap ...])", sec);
 }
 
 int synth_scenario_load(struct synth_scenario *sc, const struct chantab *t,
@@ -550,10 +577,10 @@ int synth_scenario_load(struct synth_scenario *sc, const struct chantab *t,
 	}
 	for (int i = first_tone; rc == 0 && i < sc->n_tones; i++)
 		if (sc->tone[i].freq_Hz <= 0)
-			rc = dl_fail(err, DL_EINVAL, "%s: [%s] has no freq_Hz", path, st->tone_section[i]);
+			rc = inifile_bad(err, path, st->tone_line[i], "[%s] has no freq_Hz", st->tone_section[i]);
 	for (int i = first_gap; rc == 0 && i < sc->n_gaps; i++)
 		if (sc->gap[i].group == 0 || sc->gap[i].length_s <= 0)
-			rc = dl_fail(err, DL_EINVAL, "%s: [%s] needs group and length_s", path, st->gap_section[i]);
+			rc = inifile_bad(err, path, st->gap_line[i], "[%s] needs group and length_s", st->gap_section[i]);
 	free(st);
 	return rc;
 }
@@ -562,20 +589,9 @@ int synth_scenario_load(struct synth_scenario *sc, const struct chantab *t,
 
 static int record_gaps(struct synth *s, struct rf_writer *w, struct dl_err *err)
 {
-	for (int i = 0; i < s->sc.n_gaps; i++) {
-		const struct synth_gap *g = &s->sc.gap[i];
-		bool gyro = g->group >= RF_GROUP_GYRO_BASE;
-		double rate = gyro ? s->t->rlg_rate_Hz : s->fs;
-		int64_t total = gyro ? s->seconds : s->rows;
-		struct rf_gap rec = { g->group, (int64_t)llround(g->start_s * rate),
-				      (int64_t)llround(g->length_s * rate) };
-		if (rec.first >= total)
-			continue;
-		if (rec.first + rec.count > total)
-			rec.count = total - rec.first;
-		if (rec.count > 0 && rf_record_gap(w, &rec, err) < 0)
+	for (int i = 0; i < s->sc.n_gaps; i++)
+		if (s->gap[i].count > 0 && rf_record_gap(w, &s->gap[i], err) < 0)
 			return err ? err->code : DL_EIO;
-	}
 	return 0;
 }
 

@@ -48,7 +48,7 @@ TEST(write_read_round_trip)
 	struct dl_err err = DL_ERR_INIT;
 	const char *path = test_path("rt.h5");
 	struct rf_run_info info = { .temperature_C = 21.5, .start_unix_ns = 1700000000123456789LL };
-	struct rf_provenance prov = { "ditherlab test", "test", "in.log", "abc", "cfg" };
+	struct rf_provenance prov = { "ditherlab test", "test", "in.log", "abc", "cfg", NULL };
 	size_t nrows = 5000, nch = 6;
 	int32_t *rows = malloc(nrows * nch * sizeof(int32_t));
 
@@ -121,7 +121,7 @@ TEST(write_read_round_trip)
 	ASSERT_INT(rf_gaps(r, &gaps, &err), 1);
 	ASSERT_INT(gaps[0].first, 1200);
 	const struct rf_event *evs;
-	ASSERT_INT(rf_events(r, &evs, &err), 1);
+	ASSERT_INT(rf_events(r, 10, &evs, &err), 1);
 	ASSERT_STR(evs[0].text, "isolator 3 re-torqued");
 	const struct rf_reject *rjs;
 	ASSERT_INT(rf_rejects(r, &rjs, &err), 1);
