@@ -66,12 +66,20 @@ TEST(index_unwraps_past_2_32)
 	teardown(&fx);
 }
 
+/* The fixture and a dry-run assembler with a 64-row window (NULL if the
+ * fixture cannot be built). */
+static struct assembler *open_asm(struct fixture *fx, struct asm_opts *o)
+{
+	*o = (struct asm_opts){ .window_rows = 64 };
+	return setup(fx) == 0 ? asm_create(NULL, &fx->t, fx->d, o) : NULL;
+}
+
 TEST(window_rules)
 {
 	struct fixture fx;
-	ASSERT(setup(&fx) == 0);
-	struct asm_opts o = { .window_rows = 64 };
-	struct assembler *a = asm_create(NULL, &fx.t, fx.d, &o);
+	struct asm_opts o;
+	struct assembler *a = open_asm(&fx, &o);
+	ASSERT(a);
 	static struct dec_result r;
 	enum rf_frame_cause c;
 	struct dl_err err = DL_ERR_INIT;
@@ -131,9 +139,9 @@ static int all_points(struct fixture *fx, struct assembler *a, int64_t i,
 TEST(stray_and_jump)
 {
 	struct fixture fx;
-	ASSERT(setup(&fx) == 0);
-	struct asm_opts o = { .window_rows = 64 };
-	struct assembler *a = asm_create(NULL, &fx.t, fx.d, &o);
+	struct asm_opts o;
+	struct assembler *a = open_asm(&fx, &o);
+	ASSERT(a);
 	static struct dec_result r;
 	enum rf_frame_cause c;
 	struct dl_err err = DL_ERR_INIT;

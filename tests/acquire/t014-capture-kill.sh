@@ -1,5 +1,5 @@
 #!/bin/bash
-# t019-capture-kill.sh - what a kill -9 of `ditherlab capture` costs, on a
+# t014-capture-kill.sh - what a kill -9 of `ditherlab capture` costs, on a
 # real SocketCAN bus in the qemu VM of scripts/vcan-vm.  canplayer sends a
 # 12 s synthetic run in real time on vcan0; capture (with --log) and, as
 # the independent witness, can-utils' candump record it; at a random
