@@ -205,6 +205,16 @@ static void read_vouched(struct vstate *v)
 		H5Dclose(d);
 }
 
+/* Two RLG datasets agree in length: exactly, or in a file its writer did
+ * not close, both up to what its last flush vouched for (they grow one
+ * after the other, and a kill can fall in between). */
+static bool same_rows(const struct vstate *v, hsize_t a, hsize_t b)
+{
+	if (v->vouched_s == INT64_MAX)
+		return a == b;
+	return (int64_t)a >= v->vouched_s && (int64_t)b >= v->vouched_s;
+}
+
 static void check_accel(struct vstate *v, int64_t *missing)
 {
 	static const char *const members[] = { "index", "name", "point", "axis", "sign",
@@ -304,11 +314,11 @@ static void check_rlg(struct vstate *v)
 	hid_t s = check_dataset(v, RFP_RLG_SECOND, ds);
 	hid_t g = check_dataset(v, RFP_GYROS, dg);
 
-	if (c >= 0 && val >= 0 && (dc[0] != dv[0] || dc[1] != dv[1]))
+	if (c >= 0 && val >= 0 && (!same_rows(v, dc[0], dv[0]) || dc[1] != dv[1]))
 		problem(v, "/rlg/valid: shape %llux%llu differs from /rlg/counts %llux%llu",
 			(unsigned long long)dv[0], (unsigned long long)dv[1],
 			(unsigned long long)dc[0], (unsigned long long)dc[1]);
-	if (c >= 0 && s >= 0 && dc[0] != ds[0])
+	if (c >= 0 && s >= 0 && !same_rows(v, dc[0], ds[0]))
 		problem(v, "/rlg/second_index: %llu rows, /rlg/counts has %llu",
 			(unsigned long long)ds[0], (unsigned long long)dc[0]);
 	if (c >= 0 && v->n_gyros && (int64_t)dc[1] != v->n_gyros)
