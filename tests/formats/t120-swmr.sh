@@ -41,6 +41,8 @@ PY
 # ditherlab's own reader on a growing file
 "$DITHERLAB" synth --channels "$CH" --duration 30 -q --live 0.2 -o "$T/live2.h5" &
 w2=$!
+# the file takes its name once its schema is made (a loaded machine: wait)
+for i in $(seq 300); do [ -e "$T/live2.h5" ] && break; sleep 0.05; done
 sleep 1.5
 "$DITHERLAB" info "$T/live2.h5" >"$T/info.txt" 2>&1
 st=$?
