@@ -9,9 +9,11 @@
 . "$(dirname "$0")/../lib.sh"
 CH=$SRC/testdata/paper-imu.channels
 
-# peak RSS in kB of a command
+# peak RSS in kB of a command (under AddressSanitizer without its
+# quarantine of freed memory, which would count every block ever freed)
 rss() {
-	/usr/bin/time -f %M -o "$T/rss" "$@" >/dev/null 2>"$T/rss.err" || { cat "$T/rss.err" >&2; echo 0; return; }
+	ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}quarantine_size_mb=0:thread_local_quarantine_size_kb=0 \
+		/usr/bin/time -f %M -o "$T/rss" "$@" >/dev/null 2>"$T/rss.err" || { cat "$T/rss.err" >&2; echo 0; return; }
 	cat "$T/rss"
 }
 
