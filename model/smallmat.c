@@ -7,6 +7,12 @@
 #include <math.h>
 #include <string.h>
 
+/* glibc defines C11's CMPLX only for GCC >= 4.7; clang (the fuzz build)
+ * identifies itself as GCC 4.2 and gets none, although it has the builtin. */
+#if !defined(CMPLX) && defined(__clang__)
+#define CMPLX(re, im) __builtin_complex((double)(re), (double)(im))
+#endif
+
 bool sm_cholesky(int n, const double *M, double *U)
 {
 	memset(U, 0, sizeof(double) * (size_t)(n * n));
