@@ -8,7 +8,8 @@
  * dither flexures: block to cavity, on the relative rotation about n),
  * the revolute joints as B (cavity q = T(r) q_block + [0; n] phi), and the
  * reduced Bt M B, Bt K* B.  tests/model/imumodel_test.c checks the result
- * against the direct 9-DOF derivation of ../shared/reference/imu-model.md.
+ * against a direct 9-DOF derivation (block plus three cavities, explicit
+ * axis-aligned entries), as tests/model/refmodel.py does independently.
  *
  * Matrices are row-major n x n unless said otherwise; LAPACK is called
  * through LAPACKE in row-major layout.  The LAPACK is the reference one,

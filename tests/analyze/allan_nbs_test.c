@@ -6,7 +6,7 @@
  * The 1000-point set is regenerated here from its published generator
  * (Park-Miller LCG, seed 1234567890 as sample 0, y = n / (2^31 - 1)); the
  * 10-point set is typed in.  Published values: SP 1065 Table 31 / Riley's
- * test suite, as listed in ../shared/reference/allan-variance.md §1.
+ * test suite.
  */
 #include "../test.h"
 #include "../../analyze/allan.h"

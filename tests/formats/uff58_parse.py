@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """uff58_parse.py - an independent reader of UFF datasets 151, 164 and
 58/58b, written from the record layout documented in formats/uff.h and
-../shared/reference/vibration-daq.md section 3 (fixed Fortran columns),
+the public UFF dataset 58 description (fixed Fortran columns),
 not from ditherlab's writer.  Used by the tests to read back what
 ditherlab writes.
 

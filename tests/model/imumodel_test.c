@@ -5,7 +5,7 @@
  *     sqrt(sum k r^2 / I) to 1e-9, zero coupled responses, dither modes of
  *     the block-gyro quartic and of the free-block formula;
  *   - the B^T M B, B^T K B assembly against the direct 9-DOF derivation
- *     (../shared/reference/imu-model.md, explicit axis-aligned entries);
+ *     (block plus three cavities, explicit axis-aligned entries);
  *   - reciprocity H = H^T, static limit H(0) = K*^-1 from the direct K6,
  *     modal superposition = direct solve for one loss factor;
  *   - the IMU file reader's FILE:LINE errors.

@@ -2,8 +2,7 @@
 for tests and benchmarks.
 
 It reads the IMU description file with configparser (not libinih) and
-builds the 9-DOF matrices by the DIRECT derivation of
-../shared/reference/imu-model.md (M = [[M6 locked, C], [C^T, diag J]],
+builds the 9-DOF matrices by the DIRECT derivation (M = [[M6 locked, C], [C^T, diag J]],
 C column g = [0; J_g n_g]; K = sum T^T k_g T (1 + i eta) + diag k_d (1 + i/Q)),
 not by the constrained-multibody route that model/imumodel.c takes.  Only
 what the paper files use is supported: includes_gyros = yes, isolators
