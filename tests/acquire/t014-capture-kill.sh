@@ -23,11 +23,14 @@ RUNS=${RUNS:-5}
 # and at 2048 S/s three programs parsing and formatting every frame can
 # fall behind real time; what the kernel has queued but capture not read
 # yet is lost too, and would measure the emulator, not the capture
-sed 's/^sample_rate_Hz = .*/sample_rate_Hz = 512/' $TAB >$T/imu.channels
+# (the sanitizer build, three times slower, at 256 S/s)
+rate=512
+case "$DITHERLAB" in */build-san/*) rate=256 ;; esac
+sed "s/^sample_rate_Hz = .*/sample_rate_Hz = $rate/" $TAB >$T/imu.channels
 TAB=$T/imu.channels
 check "synth: 12 s, real-time candump log" \
 	$DITHERLAB synth -q --channels $TAB --duration 12 --seed 19 \
-	--tone all:190:0.3 --noise 0.05 -o $T/ref.h5 --candump $T/syn.log
+	--tone all:$((rate / 4)):0.3 --noise 0.05 -o $T/ref.h5 --candump $T/syn.log
 
 cat >$T/vm.sh <<'EOF'
 D=$1 runs=$2
