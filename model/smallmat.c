@@ -7,10 +7,10 @@
 #include <math.h>
 #include <string.h>
 
-/* glibc defines CMPLX for GCC only; clang (the fuzz build) takes the
- * initialiser form, which keeps signed zeros and infinities the same way */
+/* glibc defines C11's CMPLX only for GCC >= 4.7; clang (the fuzz build)
+ * identifies itself as GCC 4.2 and gets none, although it has the builtin. */
 #if !defined(CMPLX) && defined(__clang__)
-#define CMPLX(x, y) ((double _Complex){ (x), (y) })
+#define CMPLX(re, im) __builtin_complex((double)(re), (double)(im))
 #endif
 
 bool sm_cholesky(int n, const double *M, double *U)
