@@ -12,6 +12,7 @@
 #include "h5attr.h"
 #include "../common/dl.h"
 
+#include <libdeflate.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -247,6 +248,107 @@ static bool compact_short(hid_t d, double bytes)
 	return compact && (double)H5Dget_storage_size(d) < bytes;
 }
 
+/* HDF5 1.10 copies a chunk out at its full size even when its filters
+ * gave back fewer bytes (a damaged deflate stream), reading past the end
+ * of its own buffer (found by tests/fuzz/specfile_fuzz).  So before a
+ * filtered dataset is read, every stored chunk is inflated here and must
+ * come to exactly one chunk: shuffle keeps the size, deflate must give it,
+ * any other filter is refused.  Only for datasets small enough to read
+ * twice; the large accelerometer counts are decoded and checked by
+ * rfchunks.c. */
+static int chunk_filters(hid_t dcpl, const char *path, int *deflate_at, char *why, size_t n)
+{
+	int nf = H5Pget_nfilters(dcpl);
+
+	*deflate_at = -1;
+	for (int i = 0; i < nf; i++) {
+		unsigned flags, cd[8];
+		size_t ncd = 8;
+		char name[64] = "";
+		H5Z_filter_t id = H5Pget_filter2(dcpl, (unsigned)i, &flags, &ncd, cd, sizeof name, name, NULL);
+
+		if (id == H5Z_FILTER_DEFLATE)
+			*deflate_at = i;
+		else if (id != H5Z_FILTER_SHUFFLE) {
+			snprintf(why, n, "%s: filter %d (%s) is not supported (only shuffle and deflate)", path, (int)id,
+				 name[0] ? name : "unnamed");
+			return -1;
+		}
+	}
+	return 0;
+}
+
+static int chunk_sound(hid_t d, hsize_t i, int deflate_at, size_t chunk_bytes, void *raw, void *out,
+		       struct libdeflate_decompressor *dec)
+{
+	hsize_t off[H5S_MAX_RANK], size = 0;
+	unsigned mask = 0;
+	uint32_t fmask = 0;
+	haddr_t addr;
+	size_t got = 0;
+	hid_t sp = H5Dget_space(d);
+	herr_t info = H5Dget_chunk_info(d, sp, i, off, &mask, &addr, &size);
+
+	H5Sclose(sp);
+	if (info < 0 || size > chunk_bytes + chunk_bytes / 16 + 1024 ||
+	    H5Dread_chunk(d, H5P_DEFAULT, off, &fmask, raw) < 0)
+		return -1;
+	if (deflate_at < 0 || (fmask & (1u << deflate_at)))
+		return size == chunk_bytes ? 0 : -1;
+	if (libdeflate_zlib_decompress(dec, raw, (size_t)size, out, chunk_bytes, &got) != LIBDEFLATE_SUCCESS)
+		return -1;
+	return got == chunk_bytes ? 0 : -1;
+}
+
+static int chunks_sound(hid_t d, const char *path, char *why, size_t n)
+{
+	hid_t dcpl = H5Dget_create_plist(d), t, sp;
+	hsize_t cdims[H5S_MAX_RANK], nchunks = 0;
+	size_t chunk_bytes;
+	int rank, deflate_at, rc = 0;
+	void *raw, *out;
+	struct libdeflate_decompressor *dec;
+
+	if (dcpl < 0 || H5Pget_layout(dcpl) != H5D_CHUNKED || H5Pget_nfilters(dcpl) <= 0) {
+		if (dcpl >= 0)
+			H5Pclose(dcpl);
+		return 0;
+	}
+	rank = H5Pget_chunk(dcpl, H5S_MAX_RANK, cdims);
+	rc = chunk_filters(dcpl, path, &deflate_at, why, n);
+	H5Pclose(dcpl);
+	if (rc < 0 || rank < 1)
+		return rc;
+	t = H5Dget_type(d);
+	chunk_bytes = H5Tget_size(t);
+	H5Tclose(t);
+	for (int i = 0; i < rank; i++)
+		chunk_bytes *= (size_t)cdims[i];
+	if (chunk_bytes > (64u << 20))
+		return 0;
+	sp = H5Dget_space(d);
+	rc = H5Dget_num_chunks(d, sp, &nchunks) < 0 || chunk_bytes == 0 ? -1 : 0;
+	H5Sclose(sp);
+	if (rc < 0) {
+		snprintf(why, n, "%s: its chunk index cannot be read (damaged)", path);
+		return -1;
+	}
+	raw = dl_malloc(chunk_bytes + chunk_bytes / 16 + 1024);
+	out = dl_malloc(chunk_bytes);
+	dec = libdeflate_alloc_decompressor();
+	for (hsize_t i = 0; i < nchunks && rc == 0 && dec; i++)
+		if (chunk_sound(d, i, deflate_at, chunk_bytes, raw, out, dec) < 0) {
+			snprintf(why, n, "%s: chunk %llu is damaged (its filters do not give one whole chunk)", path,
+				 (unsigned long long)i);
+			rc = -1;
+		}
+	if (dec)
+		libdeflate_free_decompressor(dec);
+	free(raw);
+	free(out);
+	return rc;
+}
+
 int h5d_plausible(hid_t d, const char *path, const hsize_t *dims, int rank,
 		  char *why, size_t n)
 {
@@ -263,7 +365,7 @@ int h5d_plausible(hid_t d, const char *path, const hsize_t *dims, int rank,
 		return -1;
 	}
 	if (bytes <= held)
-		return 0;
+		return bytes <= 256.0 * 1024 * 1024 ? chunks_sound(d, path, why, n) : 0;
 	if (rank == 2)
 		snprintf(why, n, "%s: extent %llux%llu is more than the file holds (%llu bytes stored)",
 			 path, (unsigned long long)dims[0], (unsigned long long)dims[1],

@@ -16,3 +16,15 @@ wait_bound() {
 		sleep 0.05
 	done
 }
+
+# wait_file PATH WHO : waits (up to 10 s) until PATH exists: a capture
+# creates its run file under a temporary name and renames it once the
+# schema is written, a moment after the first frames (slow in the VM)
+wait_file() {
+	i=0
+	while [ ! -e "$1" ]; do
+		i=$((i + 1))
+		[ $i -le 200 ] || { echo "vm-fail $2: $1 never appeared"; return 1; }
+		sleep 0.05
+	done
+}

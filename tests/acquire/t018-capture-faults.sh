@@ -48,6 +48,7 @@ ip link set vcan0 down; sleep 0.3; ip link set vcan0 up; sleep 0.3
 canplayer -t -g 0 -I syn.log vcan0=can0
 res $? "canplayer sent the run"
 sleep 0.5
+wait_file cap.h5 capture
 $DL info cap.h5 >live-info.txt 2>&1
 res $? "info reads the growing run file (SWMR)"
 sleep 1.2
