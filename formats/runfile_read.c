@@ -294,6 +294,7 @@ static int refresh_rlg(struct rf_reader *r, struct dl_err *err)
 	char why[512];
 	hid_t d = open_checked(r, RFP_RLG_SECOND, true, ds, err);
 	int64_t first = 0;
+	hsize_t rows;
 
 	if (d < 0)
 		return err ? err->code : DL_EINVAL;
@@ -302,18 +303,25 @@ static int refresh_rlg(struct rf_reader *r, struct dl_err *err)
 		return h5fail(err, r->path, "/rlg/second_index: cannot be read (truncated or corrupt)");
 	}
 	H5Dclose(d);
+	rows = ds[0];
 	for (int i = 0; i < 2; i++) {
 		if ((d = open_checked(r, paths[i], true, dims, err)) < 0)
 			return err ? err->code : DL_EINVAL;
 		H5Dclose(d);
-		if (dims[0] != ds[0] || (int64_t)dims[1] != r->meta.n_gyros) {
-			snprintf(why, sizeof(why), "%s: shape %llux%llu, expected %llux%d (second_index rows x gyros)",
+		if ((int64_t)dims[1] != r->meta.n_gyros) {
+			snprintf(why, sizeof(why), "%s: shape %llux%llu, expected %d columns (one per gyro)",
 				 paths[i], (unsigned long long)dims[0], (unsigned long long)dims[1],
-				 (unsigned long long)ds[0], r->meta.n_gyros);
+				 r->meta.n_gyros);
 			return h5fail(err, r->path, why);
 		}
+		/* The writer grows the three datasets one after another, so a
+		 * file being written (or killed) may have one a row ahead:
+		 * readers take the rows all three hold; validate reports a
+		 * disagreement in a file that was closed cleanly. */
+		if (dims[0] < rows)
+			rows = dims[0];
 	}
-	r->meta.n_rlg_seconds = (int64_t)ds[0];
+	r->meta.n_rlg_seconds = (int64_t)rows;
 	r->meta.rlg_first_second = first;
 	return 0;
 }
