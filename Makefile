@@ -52,7 +52,7 @@ CFLAGS   += -std=c11 -D_GNU_SOURCE -pthread $(WARN) $(SANFLAGS) $(PKG_CFLAGS) -I
 LDLIBS   += $(PKG_LIBS) -lm -pthread
 LDFLAGS  += $(SANFLAGS)
 
-MODULES  := common formats acquire analyze model
+MODULES  := common formats model acquire analyze sim report
 LIB_SRC  := $(wildcard $(addsuffix /*.c,$(MODULES)))
 LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/%.o)
 CLI_SRC  := $(wildcard cli/*.c)
@@ -70,7 +70,7 @@ DEPS_OK  := $(BUILD)/.deps-ok
 
 # ditherlab (the link) is phony: with SAN=1 after a plain build the link is
 # newer than everything, and make would not look at build-san/ at all.
-.PHONY: all test demo bench fuzz fuzz-build clean deps check-style install ditherlab
+.PHONY: all test demo bench fuzz fuzz-build clean deps check-style check-layers install ditherlab
 .SECONDARY:
 all: ditherlab
 
@@ -155,6 +155,10 @@ install: $(PROG)
 		id ditherlab >/dev/null 2>&1 || \
 		useradd --system --home-dir /var/lib/ditherlab --shell /usr/sbin/nologin ditherlab; \
 	fi
+
+# The include edges between folders (scripts/check-layers says which).
+check-layers:
+	@scripts/check-layers
 
 check-style:
 	@clang-format --dry-run --Werror $(LIB_SRC) $(CLI_SRC) 2>&1 | head -50

@@ -31,7 +31,7 @@
 #include <stdint.h>
 #include "../common/dl.h"
 #include "../formats/runfile.h"
-#include "decode.h"
+#include "../formats/candecode.h"
 
 struct asm_opts {
 	int64_t window_rows;     /* power of two; 0 = 32768 */

@@ -10,7 +10,7 @@
 #include <stdint.h>
 #include "../common/dl.h"
 #include "../formats/chantab.h"
-#include "../model/synth.h"
+#include "../sim/synth.h"
 
 /*
  * Writes the accelerometer rows of s as 24-bit PCM: file channel

@@ -7,8 +7,8 @@
 #include "cli.h"
 #include "commands.h"
 #include "gyroin.h"
-#include "../analyze/gyroreport.h"
-#include "../analyze/report.h"
+#include "../report/gyroreport.h"
+#include "../report/report.h"
 
 #include <getopt.h>
 #include <math.h>

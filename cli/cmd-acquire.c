@@ -8,7 +8,7 @@
 #include "commands.h"
 #include "acqshared.h"
 #include "runinfo.h"
-#include "../acquire/decode.h"
+#include "../formats/candecode.h"
 #include "../acquire/import.h"
 #include "../formats/candump.h"
 #include "../formats/dbc.h"

@@ -6,7 +6,7 @@
 #include "cli.h"
 #include "commands.h"
 #include "gyroin.h"
-#include "../analyze/gyroreport.h"
+#include "../report/gyroreport.h"
 #include "../common/progress.h"
 
 #include <getopt.h>

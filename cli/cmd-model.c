@@ -14,8 +14,8 @@
 #include "../model/decouple.h"
 #include "../common/outfile.h"
 #include "../common/progress.h"
-#include "../model/imusim.h"
-#include "../analyze/restab.h"
+#include "../sim/imusim.h"
+#include "../report/restab.h"
 #include "runinfo.h"
 
 #include <errno.h>

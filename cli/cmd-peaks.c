@@ -7,7 +7,7 @@
 #include "gyroin.h"
 #include "specopts.h"
 #include "../analyze/peaks.h"
-#include "../analyze/report.h"
+#include "../report/report.h"
 #include "../common/outfile.h"
 #include "../common/sha256.h"
 

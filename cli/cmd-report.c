@@ -1,12 +1,12 @@
 /*
  * cmd-report.c - `ditherlab report`: the before/after comparison report
- * of two IMU builds as one self-contained HTML page (analyze/report.h
+ * of two IMU builds as one self-contained HTML page (report/report.h
  * gathers and renders; this file only parses options).
  */
 #include "cli.h"
 #include "commands.h"
 #include "specopts.h"
-#include "../analyze/report.h"
+#include "../report/report.h"
 
 #include <getopt.h>
 #include <math.h>

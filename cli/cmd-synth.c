@@ -1,15 +1,15 @@
 /*
  * cmd-synth.c - `ditherlab synth`: write a synthetic run for tests, demos
- * and dry runs (model/synth.h does the work).
+ * and dry runs (sim/synth.h does the work).
  */
 #include "cli.h"
 #include "commands.h"
 #include "runinfo.h"
 #include "../common/sha256.h"
 #include "../formats/inifile.h"
-#include "../model/synth.h"
+#include "../sim/synth.h"
 #include "../acquire/audio.h"
-#include "../acquire/encode.h"
+#include "../sim/encode.h"
 #include "../acquire/import.h"
 #include "../formats/candump.h"
 #include "../formats/dbc.h"

@@ -53,7 +53,7 @@ sep=$(best_of 3 separate)
 size=$(wc -c <"$w/report.html")
 charts=$(grep -o '<svg ' "$w/report.html" | wc -l)
 
-echo "## Before/after report (analyze/report*.c)"
+echo "## Before/after report (report/report*.c)"
 echo
 echo "| what | ditherlab report | the separate commands for the same tables | separate / report |"
 echo "|---|---|---|---|"

@@ -9,7 +9,7 @@
  */
 #include "../test.h"
 #include "../../acquire/assemble.h"
-#include "../../acquire/decode.h"
+#include "../../formats/candecode.h"
 #include "../../acquire/import.h"
 
 #include <stdlib.h>

@@ -10,7 +10,7 @@
 #include "../../analyze/noiseid.h"
 #include "../../analyze/edf.h"
 #include "../../common/rng.h"
-#include "../../model/gyronoise.h"
+#include "../../sim/gyronoise.h"
 
 #include <stdlib.h>
 

@@ -1,6 +1,6 @@
 /*
  * gyro_recovery_test.c - synthetic gyro data with known angle random walk,
- * bias instability and rate random walk (model/gyronoise.h): the five-term
+ * bias instability and rate random walk (sim/gyronoise.h): the five-term
  * fit and the slope reading must recover them within their statistical
  * uncertainty.
  *
@@ -24,7 +24,7 @@
 #include "../test.h"
 #include "../../analyze/allan.h"
 #include "../../analyze/noiseid.h"
-#include "../../model/gyronoise.h"
+#include "../../sim/gyronoise.h"
 
 #include <stdlib.h>
 

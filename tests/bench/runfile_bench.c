@@ -10,7 +10,7 @@
  * rows go to RAW.bin (int32, row-major) so h5py can write identical data.
  * Prints "seconds samples bytes_on_disk".
  */
-#include "../../model/synth.h"
+#include "../../sim/synth.h"
 #include "../../common/progress.h"
 
 #include <stdio.h>

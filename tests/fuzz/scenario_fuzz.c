@@ -5,7 +5,7 @@
  * records.  Any start, length, rate or duration must be refused or cut to
  * the run, never overflow.  The input is the scenario file.
  */
-#include "../../model/synth.h"
+#include "../../sim/synth.h"
 #include "fuzzutil.h"
 
 static void run(const struct synth_scenario *sc, const struct chantab *t)

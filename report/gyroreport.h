@@ -9,9 +9,9 @@
 #ifndef DL_GYROREPORT_H
 #define DL_GYROREPORT_H
 
-#include "allan.h"
-#include "accuracy.h"
-#include "noiseid.h"
+#include "../analyze/allan.h"
+#include "../analyze/accuracy.h"
+#include "../analyze/noiseid.h"
 #include "restab.h"
 
 /* The confidence level as text: the 1-sigma default (0 or erf(1/sqrt 2))

@@ -1,5 +1,5 @@
 /*
- * decode.h - the frame decoder: CAN frames in, accelerometer sample blocks
+ * candecode.h - the frame decoder: CAN frames in, accelerometer sample blocks
  * and RLG seconds out, as the DBC file and the channel table describe them.
  *
  * The mapping is built once (dec_create, the "plan"): each channel's
@@ -24,9 +24,9 @@
 #include <stdbool.h>
 #include <stdint.h>
 #include "../common/dl.h"
-#include "../formats/candump.h"
-#include "../formats/chantab.h"
-#include "../formats/dbc.h"
+#include "candump.h"
+#include "chantab.h"
+#include "dbc.h"
 
 #define DEC_MAX_SAMPLES 64      /* samples per channel per frame */
 #define DEC_MAX_VALUES 512      /* samples of all channels in one frame */

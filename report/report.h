@@ -32,13 +32,13 @@
 #include "../formats/runfile.h"
 #include "../formats/specfile.h"
 #include "../formats/imu.h"
-#include "accuracy.h"
+#include "../analyze/accuracy.h"
 #include "gyroreport.h"
-#include "allan.h"
-#include "noiseid.h"
-#include "peaks.h"
+#include "../analyze/allan.h"
+#include "../analyze/noiseid.h"
+#include "../analyze/peaks.h"
 #include "restab.h"
-#include "specrun.h"
+#include "../analyze/specrun.h"
 
 #define RPT_MAX_GAPS_SHOWN 12
 #define RPT_MAX_EVENTS_SHOWN 20

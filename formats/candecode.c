@@ -1,12 +1,12 @@
 /*
- * decode.c - builds the channel/gyro -> DBC signal mapping, classifies
+ * candecode.c - builds the channel/gyro -> DBC signal mapping, classifies
  * frames by ID through a small open-addressing table, and moves sample
  * bits with the DBC module's precomputed layouts.  The encoder functions
  * are the same mapping run backwards, so a log we write is by construction
  * one the decoder reads, and the round-trip tests check both against
  * independent tools.
  */
-#include "decode.h"
+#include "candecode.h"
 
 #include <stdio.h>
 #include <stdlib.h>

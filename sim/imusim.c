@@ -1,5 +1,5 @@
 /*
- * imusim.c - model-predicted accelerations as synth tones (model/imusim.h).
+ * imusim.c - model-predicted accelerations as synth tones (sim/imusim.h).
  */
 #include "imusim.h"
 

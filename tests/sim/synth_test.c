@@ -4,7 +4,7 @@
  * amplitudes and phases, and independence from the caller's block size.
  */
 #include "../test.h"
-#include "../../model/synth.h"
+#include "../../sim/synth.h"
 
 #include <stdlib.h>
 #include <string.h>

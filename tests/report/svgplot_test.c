@@ -10,7 +10,7 @@
  * in t052-report-charts.sh.
  */
 #include "../test.h"
-#include "../../analyze/svgplot.h"
+#include "../../report/svgplot.h"
 
 #include <stdlib.h>
 

@@ -7,12 +7,12 @@
  */
 #include "report.h"
 #include "gyroreport.h"
-#include "gyroseries.h"
+#include "../analyze/gyroseries.h"
 #include "../common/sha256.h"
 #include "../model/decouple.h"
 #include "../model/imumodel.h"
 #include "../model/imuresp.h"
-#include "../model/imusim.h"
+#include "../sim/imusim.h"
 
 #include <math.h>
 #include <stdio.h>

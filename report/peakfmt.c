@@ -2,7 +2,7 @@
  * peakfmt.c - writes peak tables as Markdown, CSV, JSON or HTML, laid out
  * and rounded as the paper's Table 9 (see peaks.h).
  */
-#include "peaks.h"
+#include "../analyze/peaks.h"
 #include "../common/json.h"
 
 #include <math.h>

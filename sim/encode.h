@@ -18,7 +18,7 @@
 #include "../common/dl.h"
 #include "../formats/chantab.h"
 #include "../formats/dbc.h"
-#include "../model/synth.h"
+#include "synth.h"
 
 struct enc_stats {
 	uint64_t frames;          /* lines written */

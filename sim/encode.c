@@ -4,7 +4,7 @@
  * 1 MiB stdio buffer into a temporary file renamed on success.
  */
 #include "encode.h"
-#include "decode.h"
+#include "../formats/candecode.h"
 #include "../common/outfile.h"
 #include "../formats/candump.h"
 

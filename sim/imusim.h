@@ -2,7 +2,7 @@
  * imusim.h - synthetic test runs that come from the IMU model: the
  * accelerations the model predicts at a channel table's accelerometer
  * points when the gyros dither with given amplitudes, as tones for
- * model/synth.h (which adds noise, gyro data and writes the run file).
+ * sim/synth.h (which adds noise, gyro data and writes the run file).
  *
  * Each gyro g dithers at its in-system resonance w_g (the coupled model's
  * eigenfrequency; a real dither loop tracks resonance).  Its drive torque
@@ -15,7 +15,7 @@
 #define DL_IMUSIM_H
 
 #include <stdbool.h>
-#include "imumodel.h"
+#include "../model/imumodel.h"
 #include "synth.h"
 
 struct imsim_drive {
