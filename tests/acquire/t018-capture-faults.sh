@@ -95,7 +95,12 @@ fc = {s(r["cause"]): int(r["count"]) for r in f["quality/frame_counts"][()]}
 total = sum(fc.values())
 assert total == n, "frames accounted %d, sent %d: %s" % (total, n, fc)
 if want_drops:
-    assert fc["dropped"] > 0 and fc["stored"] + fc["dropped"] == n, fc
+    # After a long kernel drop the few frames left in the buffer can stand
+    # alone far past the last stored block: the assembler holds such
+    # strays and counts them malformed ("outlier"), never stores them at
+    # a guessed time.  A handful at most; every frame is still accounted.
+    assert fc["dropped"] > 0 and fc["malformed"] <= 8, fc
+    assert fc["stored"] + fc["dropped"] + fc["malformed"] == n, fc
     miss = sum(int(g["count"]) for g in f["quality/gaps"][()])
     assert miss > 0, "drops but no gap records"
     print("stored %d + dropped %d = %d sent; %d samples in gaps" % (fc["stored"], fc["dropped"], n, miss))

@@ -61,8 +61,10 @@ sys.exit(1 if bad else 0)
 EOF
 sed 's/^/# /' $T/.out | head -3
 
-# (b) a writer at work
-$LIVE -o $T/busy.h5 &
+# (b) a writer at work: paced at 0.1 s per second of data (12 s in all) so
+# that it is still writing when validate and info look, however fast the
+# machine (at the kill tests' pace of 0.002 it can finish in 0.3 s)
+${LIVE% *} 0.1 -o $T/busy.h5 &
 w=$!
 for i in $(seq 200); do [ -s $T/busy.h5 ] && break; sleep 0.05; done
 sleep 0.5
