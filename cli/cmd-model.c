@@ -6,7 +6,6 @@
  * model/imuresp and model/decouple.
  */
 #include "cli.h"
-#include "../common/json.h"
 #include "commands.h"
 #include "../formats/imu.h"
 #include "../model/imumodel.h"
@@ -15,7 +14,7 @@
 #include "../common/outfile.h"
 #include "../common/progress.h"
 #include "../sim/imusim.h"
-#include "../report/restab.h"
+#include "../report/modeltab.h"
 #include "runinfo.h"
 
 #include <errno.h>
@@ -198,172 +197,6 @@ static void close_out(FILE *f, struct outfile *of, const struct model_args *a)
 		die_err(&err);
 }
 
-static const char *damping_text(const struct imodel *m)
-{
-	return imodel_paper_damping(m) ? "paper (one factor on the whole K, Eq. 15)"
-				       : "per element (isolators: their loss factor; dither: 1/Q)";
-}
-
-/* ---- modes ---- */
-
-static void print_modes(FILE *f, const struct imu_desc *d, const struct imodel *m,
-			const struct imodel_modes *md)
-{
-	int n = md->n, ng = imodel_ngyros(m);
-
-	fprintf(f, "IMU %s (%s), sha256 %s\n", d->path, d->name, d->sha256);
-	fprintf(f, "model: %d DOF (block 6 + %d gyro dither), damping %s\n\n", n, ng,
-		damping_text(m));
-	fprintf(f, "mode   f (Hz)  dominant  kinetic-energy distribution (%%) per DOF\n");
-	fprintf(f, "                         ");
-	for (int k = 0; k < n; k++)
-		fprintf(f, "%7s", imodel_dof_name(m, k));
-	fputc('\n', f);
-	for (int r = 0; r < n; r++) {
-		fprintf(f, "%4d %9.3f  %-8s ", r + 1, md->freq_Hz[r],
-			imodel_dof_name(m, md->dominant[r]));
-		for (int k = 0; k < n; k++)
-			fprintf(f, "%7.2f", md->ked[r][k]);
-		fputc('\n', f);
-	}
-	fprintf(f, "\nmode shapes (mass-normalised, m / rad per sqrt(kg))\n     ");
-	for (int k = 0; k < n; k++)
-		fprintf(f, " %10s", imodel_dof_name(m, k));
-	fputc('\n', f);
-	for (int r = 0; r < n; r++) {
-		fprintf(f, "%4d ", r + 1);
-		for (int k = 0; k < n; k++)
-			fprintf(f, " %10.3e", md->shape[r][k]);
-		fputc('\n', f);
-	}
-	fprintf(f, "\ndither modes (decoupling rate = kinetic energy in the dither DOF)\n");
-	for (int g = 0; g < ng; g++) {
-		int r = md->dither_mode[g];
-		fprintf(f, "  gyro %-4s fixed-base %8.3f Hz  in-system %8.3f Hz  (mode %d, %.2f%%)\n",
-			imodel_gyro(m, g)->name, imodel_gyro(m, g)->dither_Hz, md->freq_Hz[r],
-			r + 1, md->ked[r][6 + g]);
-	}
-}
-
-static void print_decoupling(FILE *f, const struct imodel_decoupling *dc)
-{
-	const double *e = dc->elastic_centre;
-
-	fprintf(f, "\nelastic centre of the isolators: %.3f %.3f %.3f mm from the centroid\n",
-		e[0] * 1e3, e[1] * 1e3, e[2] * 1e3);
-	fprintf(f, "  ||K_t,theta|| = %.4g N/rad at the centroid, %.4g N/rad at the elastic centre\n",
-		dc->coupling_at_c, dc->coupling_at_ec);
-	fprintf(f, "decoupling condition Eq. 24 (isolator layout about the centroid; 0 = met)\n");
-	fprintf(f, "  sum x = %.3f  sum y = %.3f  sum z = %.3f mm\n", dc->eq24[0] * 1e3,
-		dc->eq24[1] * 1e3, dc->eq24[2] * 1e3);
-	fprintf(f, "  sum xy = %.1f  sum xz = %.1f  sum yz = %.1f mm^2\n", dc->eq24[3] * 1e6,
-		dc->eq24[4] * 1e6, dc->eq24[5] * 1e6);
-	fprintf(f, "decoupling condition Eq. 25 (products of inertia of the locked IMU; 0 = met)\n");
-	fprintf(f, "  Pxy = %.1f  Pxz = %.1f  Pyz = %.1f kg mm^2; largest / smallest moment = 1/%.0f\n",
-		dc->eq25[0] * 1e6, dc->eq25[1] * 1e6, dc->eq25[2] * 1e6,
-		dc->eq25_rel > 0 ? 1 / dc->eq25_rel : INFINITY);
-	fprintf(f, "  locked total: %.4g kg, inertia diag %.4g %.4g %.4g kg mm^2\n",
-		dc->locked_mass, dc->locked_inertia[0][0] * 1e6, dc->locked_inertia[1][1] * 1e6,
-		dc->locked_inertia[2][2] * 1e6);
-}
-
-/* The modes as result tables (restab: csv, json, md), every number with
- * 17 significant digits so that it reads back to the same double. */
-#define FULL "%.17g"
-
-static struct restab *modes_table(const struct imodel *m, const struct imodel_modes *md,
-				  bool shapes)
-{
-	const char *cols[2 + IMODEL_MAX_DOF + 1];
-	char names[IMODEL_MAX_DOF][32], row[64 * (IMODEL_MAX_DOF + 3)];
-	int n = md->n, nc = 0;
-	struct restab *t;
-
-	cols[nc++] = "mode";
-	if (!shapes) {
-		cols[nc++] = "f_Hz";
-		cols[nc++] = "dominant";
-	}
-	for (int k = 0; k < n; k++) {
-		snprintf(names[k], sizeof(names[k]), "%s_%s", shapes ? "shape" : "ked_percent",
-			 imodel_dof_name(m, k));
-		cols[nc++] = names[k];
-	}
-	t = restab_new(shapes ? "mode shapes" : "modes", nc, cols);
-	if (shapes)
-		restab_note(t, "mass-normalised: m or rad per sqrt(kg)");
-	else
-		restab_note(t, "kinetic-energy distribution of each mode over the DOF, percent");
-	for (int r = 0; r < n; r++) {
-		int l = snprintf(row, sizeof(row), "%d", r + 1);
-		if (!shapes)
-			l += snprintf(row + l, sizeof(row) - l, "\t" FULL "\t%s", md->freq_Hz[r],
-				      imodel_dof_name(m, md->dominant[r]));
-		for (int k = 0; k < n; k++)
-			l += snprintf(row + l, sizeof(row) - l, "\t" FULL,
-				      shapes ? md->shape[r][k] : md->ked[r][k]);
-		restab_row(t, "%s", row);
-	}
-	return t;
-}
-
-static struct restab *dither_table(const struct imodel *m, const struct imodel_modes *md)
-{
-	static const char *cols[] = { "gyro", "fixed_base_Hz", "in_system_Hz", "mode",
-				      "decoupling_rate_percent" };
-	struct restab *t = restab_new("dither modes", 5, cols);
-
-	restab_note(t, "decoupling rate = kinetic energy of the mode in the gyro's dither DOF");
-	for (int g = 0; g < imodel_ngyros(m); g++) {
-		int r = md->dither_mode[g];
-		restab_row(t, "%s\t" FULL "\t" FULL "\t%d\t" FULL, imodel_gyro(m, g)->name,
-			   imodel_gyro(m, g)->dither_Hz, md->freq_Hz[r], r + 1, md->ked[r][6 + g]);
-	}
-	return t;
-}
-
-static struct restab *decoupling_table(const struct imodel_decoupling *dc)
-{
-	static const char *cols[] = { "quantity", "value", "unit" };
-	static const char *eq24[] = { "eq24_sum_x", "eq24_sum_y", "eq24_sum_z",
-				      "eq24_sum_xy", "eq24_sum_xz", "eq24_sum_yz" };
-	static const char *eq25[] = { "eq25_Pxy", "eq25_Pxz", "eq25_Pyz" };
-	struct restab *t = restab_new("decoupling", 3, cols);
-
-	restab_note(t, "positions relative to the centroid; Eq. 24 and Eq. 25 are met at 0");
-	for (int k = 0; k < 3; k++)
-		restab_row(t, "elastic_centre_%c\t" FULL "\tm", 'x' + k, dc->elastic_centre[k]);
-	restab_row(t, "coupling_at_centroid\t" FULL "\tN/rad", dc->coupling_at_c);
-	restab_row(t, "coupling_at_elastic_centre\t" FULL "\tN/rad", dc->coupling_at_ec);
-	for (int k = 0; k < 6; k++)
-		restab_row(t, "%s\t" FULL "\t%s", eq24[k], dc->eq24[k], k < 3 ? "m" : "m^2");
-	for (int k = 0; k < 3; k++)
-		restab_row(t, "%s\t" FULL "\tkg m^2", eq25[k], dc->eq25[k]);
-	restab_row(t, "eq25_largest_over_smallest_moment\t" FULL "\t1", dc->eq25_rel);
-	restab_row(t, "locked_mass\t" FULL "\tkg", dc->locked_mass);
-	for (int i = 0; i < 3; i++)
-		for (int j = i; j < 3; j++)
-			restab_row(t, "locked_inertia_%c%c\t" FULL "\tkg m^2", 'x' + i, 'x' + j,
-				   dc->locked_inertia[i][j]);
-	return t;
-}
-
-static void print_modes_tables(FILE *f, int format, const struct imu_desc *d,
-			       const struct imodel *m, const struct imodel_modes *md,
-			       const struct imodel_decoupling *dc)
-{
-	struct restab *t[4] = { modes_table(m, md, false), modes_table(m, md, true),
-				dither_table(m, md), decoupling_table(dc) };
-
-	restab_note(t[0], "imu %s sha256 %s; %d DOF; damping %s", d->path, d->sha256, md->n,
-		    damping_text(m));
-
-	if (restab_print(f, format, t, 4, cli_command_line()))
-		die("writing the tables failed");
-	for (int i = 0; i < 4; i++)
-		restab_free(t[i]);
-}
-
 static int sub_modes(struct model_args *a, int argc, char **argv)
 {
 	static const struct option own[] = {
@@ -398,12 +231,9 @@ static int sub_modes(struct model_args *a, int argc, char **argv)
 		die("%s: %s", d.path, err.msg);
 	imodel_decoupling(m, &dc);
 	f = open_out(&of, a);
-	if (format >= 0) {
-		print_modes_tables(f, format, &d, m, &md, &dc);
-	} else {
-		print_modes(f, &d, m, &md);
-		print_decoupling(f, &dc);
-	}
+	if (format >= 0 ? modeltab_modes_tables(f, format, &d, m, &md, &dc, cli_command_line())
+			: modeltab_modes_text(f, &d, m, &md, &dc))
+		die("writing the tables failed");
 	close_out(f, &of, a);
 	imodel_destroy(m);
 	imu_release(&d);
@@ -412,42 +242,6 @@ static int sub_modes(struct model_args *a, int argc, char **argv)
 
 /* ---- frf ---- */
 
-struct sweep {
-	double fmin, fmax, step;
-	int n;
-	bool json;
-	int decimals;    /* of the f_Hz column: what fmin and step need */
-};
-
-/* The fewest decimals (up to 15) that write x back within a billionth
- * of a step: the grid's own resolution, so --fmin 493.8203 --step 1e-4
- * labels lines 493.8203, 493.8204 (not 493.82 twice, nor 493.82040000000001). */
-static int grid_decimals(double x, double step)
-{
-	char buf[64];
-
-	for (int d = 0; d < 15; d++) {
-		snprintf(buf, sizeof(buf), "%.*f", d, x);
-		if (fabs(strtod(buf, NULL) - x) <= 1e-9 * step)
-			return d;
-	}
-	return 15;
-}
-
-/* Line l's frequency with the grid's decimals, trailing zeros dropped. */
-static const char *line_freq(const struct sweep *s, int l, char *buf, size_t n)
-{
-	size_t k = (size_t)snprintf(buf, n, "%.*f", s->decimals, s->fmin + l * s->step);
-
-	if (s->decimals > 0 && k < n) {
-		while (buf[k - 1] == '0')
-			buf[--k] = 0;
-		if (buf[k - 1] == '.')
-			buf[--k] = 0;
-	}
-	return buf;
-}
-
 static void sweep_progress(void *user, int done)
 {
 	progress_update(user, (uint64_t)done);
@@ -455,7 +249,7 @@ static void sweep_progress(void *user, int done)
 
 /* Runs the sweep: out[line][excitation][response] complex. */
 static double complex *run_sweep(const struct imu_desc *d, const struct imodel *m,
-				 const struct sweep *s, bool quiet)
+				 const struct modeltab_grid *s, bool quiet)
 {
 	struct dl_err err = DL_ERR_INIT;
 	struct progress p;
@@ -467,68 +261,6 @@ static double complex *run_sweep(const struct imu_desc *d, const struct imodel *
 	if (!H)
 		die("%s: %s", d->path, err.msg);
 	return H;
-}
-
-static void write_csv(FILE *f, const struct imu_desc *d, const struct imodel *m,
-		      const struct sweep *s, const double complex *H, int nr)
-{
-	int ng = imodel_ngyros(m);
-	char name[64], fb[64];
-
-	fprintf(f, "# ditherlab %s model frf; command: %s\n", DITHERLAB_VERSION, cli_command_line());
-	fprintf(f, "# imu: %s sha256 %s; damping %s\n", d->path, d->sha256, damping_text(m));
-	fprintf(f, "# excitation gN: unit dither torque (N m) of gyro N; tx..tz: m, rx..rz: rad,"
-		   " accPA: m/s^2 at point P axis A; dB = 20 log10 |H| in those units\n");
-	fprintf(f, "f_Hz");
-	for (int g = 0; g < ng; g++)
-		for (int r = 0; r < nr; r++) {
-			imr_response_name(d, r, name, sizeof(name));
-			fprintf(f, ",g%s.%s_dB,g%s.%s_deg", imodel_gyro(m, g)->name, name,
-				imodel_gyro(m, g)->name, name);
-		}
-	fputc('\n', f);
-	for (int l = 0; l < s->n; l++) {
-		fputs(line_freq(s, l, fb, sizeof(fb)), f);
-		for (int g = 0; g < ng; g++)
-			for (int r = 0; r < nr; r++) {
-				double complex h = H[((size_t)l * ng + g) * nr + r];
-				fprintf(f, ",%.6f,%.4f", imr_db(h), carg(h) * 180 / M_PI);
-			}
-		fputc('\n', f);
-	}
-}
-
-static void write_json(FILE *f, const struct imu_desc *d, const struct imodel *m,
-		       const struct sweep *s, const double complex *H, int nr)
-{
-	int ng = imodel_ngyros(m);
-	char name[64], fb[64];
-
-	fprintf(f, "{\n  \"provenance\": {\"ditherlab\": \"%s\", \"command\": ", DITHERLAB_VERSION);
-	dl_json_string(f, cli_command_line());
-	fprintf(f, ", \"imu\": ");
-	dl_json_string(f, d->path);
-	fprintf(f, ", \"imu_sha256\": \"%s\", \"damping\": \"%s\"},\n", d->sha256,
-		imodel_paper_damping(m) ? "paper" : "per-element");
-	fprintf(f, "  \"f_Hz\": [");
-	for (int l = 0; l < s->n; l++)
-		fprintf(f, "%s%s", l ? ", " : "", line_freq(s, l, fb, sizeof(fb)));
-	fprintf(f, "],\n  \"responses\": [\n");
-	for (int g = 0; g < ng; g++)
-		for (int r = 0; r < nr; r++) {
-			imr_response_name(d, r, name, sizeof(name));
-			fprintf(f, "    {\"excitation\": \"g%s\", \"response\": \"%s\", \"unit\": \"%s\",\n      \"dB\": [",
-				imodel_gyro(m, g)->name, name,
-				r < 3 ? "m/(N m)" : r < 6 ? "rad/(N m)" : "(m/s^2)/(N m)");
-			for (int l = 0; l < s->n; l++)
-				fprintf(f, "%s%.6f", l ? ", " : "", imr_db(H[((size_t)l * ng + g) * nr + r]));
-			fprintf(f, "],\n      \"phase_deg\": [");
-			for (int l = 0; l < s->n; l++)
-				fprintf(f, "%s%.4f", l ? ", " : "",
-					carg(H[((size_t)l * ng + g) * nr + r]) * 180 / M_PI);
-			fprintf(f, "]}%s\n", (g == ng - 1 && r == nr - 1) ? "" : ",");
-		}
-	fprintf(f, "  ]\n}\n");
 }
 
 static int sub_frf(struct model_args *a, int argc, char **argv)
@@ -544,7 +276,9 @@ static int sub_frf(struct model_args *a, int argc, char **argv)
 	struct option opts[12];
 	const char *uff = NULL;
 	bool uff_binary = false;
-	struct sweep s = { 0, 800, 0.5, 0, false, 0 };
+	double fmin = 0, fmax = 800, step = 0.5;
+	bool json = false;
+	struct modeltab_grid s;
 	struct imu_desc d;
 	struct imodel *m;
 	struct outfile of;
@@ -559,12 +293,12 @@ static int sub_frf(struct model_args *a, int argc, char **argv)
 		switch (c) {
 		case O_UFF: uff = optarg; break;
 		case O_UFFB: uff_binary = true; break;
-		case O_FMIN: s.fmin = cli_double(SUB, "--fmin", optarg); break;
-		case O_FMAX: s.fmax = cli_double(SUB, "--fmax", optarg); break;
-		case O_STEP: s.step = cli_double(SUB, "--step", optarg); break;
+		case O_FMIN: fmin = cli_double(SUB, "--fmin", optarg); break;
+		case O_FMAX: fmax = cli_double(SUB, "--fmax", optarg); break;
+		case O_STEP: step = cli_double(SUB, "--step", optarg); break;
 		case O_FORMAT:
 			if (!strcmp(optarg, "json"))
-				s.json = true;
+				json = true;
 			else if (strcmp(optarg, "csv"))
 				usage_error(SUB, "--format must be csv or json");
 			break;
@@ -575,14 +309,11 @@ static int sub_frf(struct model_args *a, int argc, char **argv)
 		usage_error(SUB, "frf needs one IMU file");
 	if (uff_binary && !uff)
 		usage_error(SUB, "--uff-binary needs --uff FILE");
-	if (!(s.fmin >= 0 && s.fmax >= s.fmin && s.step > 0))
+	if (!(fmin >= 0 && fmax >= fmin && step > 0))
 		usage_error(SUB, "need 0 <= --fmin <= --fmax and --step > 0");
 	claim(a, argc, argv, OF_STREAM);
 	cli_output(uff, a->force, OF_STREAM);
-	s.n = (int)floor((s.fmax - s.fmin) / s.step + 1e-9) + 1;
-	s.decimals = grid_decimals(s.fmin, s.step);
-	if (grid_decimals(s.step, s.step) > s.decimals)
-		s.decimals = grid_decimals(s.step, s.step);
+	modeltab_grid_init(&s, fmin, fmax, step);
 	if (s.n > 1000000)
 		usage_error(SUB, "more than 10^6 frequency lines; use a larger --step");
 	load(&d, argv[optind]);
@@ -599,10 +330,8 @@ static int sub_frf(struct model_args *a, int argc, char **argv)
 			die_err(&err);
 	}
 	f = open_out(&of, a);
-	if (s.json)
-		write_json(f, &d, m, &s, H, nr);
-	else
-		write_csv(f, &d, m, &s, H, nr);
+	/* a write error is close_out's to report */
+	(json ? modeltab_frf_json : modeltab_frf_csv)(f, &d, m, &s, H, cli_command_line());
 	close_out(f, &of, a);
 	free(H);
 	imodel_destroy(m);
@@ -621,79 +350,6 @@ static void peaks_of(const struct imodel *m, double pk[IMU_MAX_GYROS][IMU_MAX_GY
 		die("%s: %s", path, err.msg);
 }
 
-/* Table 4's columns: every coupled pair (i, j), in the order of their
- * names (H_xry, H_xrz, H_yrx, ... as in the paper). */
-static int table4_pairs(const struct imodel *m, int pairs[][2])
-{
-	int ng = imodel_ngyros(m), n = 0;
-	char a[32], b[32];
-
-	for (int i = 0; i < ng; i++)
-		for (int j = 0; j < ng; j++)
-			if (i != j) {
-				int k = n++;
-				pairs[k][0] = i, pairs[k][1] = j;
-				/* insertion by name */
-				dcp_peak_name(m, i, j, a, sizeof(a));
-				while (k > 0) {
-					dcp_peak_name(m, pairs[k - 1][0], pairs[k - 1][1], b, sizeof(b));
-					if (strcmp(b, a) <= 0)
-						break;
-					int t0 = pairs[k - 1][0], t1 = pairs[k - 1][1];
-					pairs[k - 1][0] = pairs[k][0], pairs[k - 1][1] = pairs[k][1];
-					pairs[k][0] = t0, pairs[k][1] = t1;
-					k--;
-				}
-			}
-	return n;
-}
-
-static void print_table4_header(FILE *f, const struct imodel *m)
-{
-	int pairs[IMU_MAX_GYROS * IMU_MAX_GYROS][2], n = table4_pairs(m, pairs);
-	char name[32];
-
-	fprintf(f, "%-34s", "coupled response peaks (dB)");
-	for (int k = 0; k < n; k++) {
-		dcp_peak_name(m, pairs[k][0], pairs[k][1], name, sizeof(name));
-		fprintf(f, " %8s", name);
-	}
-	fputc('\n', f);
-	fprintf(f, "  dB re 1 rad/(N m): H_irj is the block's rotation about gyro j's axis per N m\n"
-		   "  of gyro i's dither torque, at gyro j's in-system dither resonance\n");
-}
-
-static void print_table4_row(FILE *f, const struct imodel *m, const char *label,
-			     double pk[IMU_MAX_GYROS][IMU_MAX_GYROS])
-{
-	int pairs[IMU_MAX_GYROS * IMU_MAX_GYROS][2], n = table4_pairs(m, pairs);
-
-	fprintf(f, "%-34.34s", label);
-	for (int k = 0; k < n; k++)
-		fprintf(f, " %8.2f", pk[pairs[k][0]][pairs[k][1]]);
-	fputc('\n', f);
-}
-
-static void print_table4_change(FILE *f, const struct imodel *m,
-				double a[IMU_MAX_GYROS][IMU_MAX_GYROS],
-				double b[IMU_MAX_GYROS][IMU_MAX_GYROS])
-{
-	int pairs[IMU_MAX_GYROS * IMU_MAX_GYROS][2], n = table4_pairs(m, pairs);
-
-	fprintf(f, "%-34s", "  change (dB)");
-	for (int k = 0; k < n; k++)
-		fprintf(f, " %+8.2f", b[pairs[k][0]][pairs[k][1]] - a[pairs[k][0]][pairs[k][1]]);
-	fputc('\n', f);
-}
-
-static void print_resonances(FILE *f, const struct imodel *m, const double *fr)
-{
-	fprintf(f, "  at the in-system dither resonances:");
-	for (int g = 0; g < imodel_ngyros(m); g++)
-		fprintf(f, " gyro %s %.3f Hz", imodel_gyro(m, g)->name, fr[g]);
-	fputc('\n', f);
-}
-
 static double objective_of(const struct imodel *m, const char *path)
 {
 	struct dcp_weights w = { 1, 1 };
@@ -703,35 +359,6 @@ static double objective_of(const struct imodel *m, const char *path)
 	if (dcp_objective(m, &w, &F, NULL, &err))
 		die("%s: %s", path, err.msg);
 	return F;
-}
-
-/* One file's Table 4 as a JSON object. */
-static void peaks_json(FILE *f, const struct imu_desc *d, const struct imodel *m,
-		       double pk[IMU_MAX_GYROS][IMU_MAX_GYROS], const double *fr, bool last)
-{
-	int pairs[IMU_MAX_GYROS * IMU_MAX_GYROS][2], n = table4_pairs(m, pairs);
-	char name[32];
-
-	fprintf(f, "    {\"imu\": ");
-	dl_json_string(f, d->path);
-	fprintf(f, ", \"sha256\": \"%s\",\n     \"dither_resonances_Hz\": {", d->sha256);
-	for (int g = 0; g < imodel_ngyros(m); g++) {
-		fprintf(f, "%s", g ? ", " : "");
-		dl_json_string(f, imodel_gyro(m, g)->name);
-		fprintf(f, ": %.6f", fr[g]);
-	}
-	fprintf(f, "},\n     \"coupled_peaks_dB\": {");
-	for (int k = 0; k < n; k++) {
-		dcp_peak_name(m, pairs[k][0], pairs[k][1], name, sizeof(name));
-		fprintf(f, "%s\"%s\": %.4f", k ? ", " : "", name, pk[pairs[k][0]][pairs[k][1]]);
-	}
-	fprintf(f, "},\n     \"direct_peaks_dB\": {");
-	for (int g = 0; g < imodel_ngyros(m); g++) {
-		fprintf(f, "%s", g ? ", " : "");
-		dl_json_string(f, imodel_gyro(m, g)->name);
-		fprintf(f, ": %.4f", pk[g][g]);
-	}
-	fprintf(f, "},\n     \"objective_eq28\": %.12g}%s\n", objective_of(m, d->path), last ? "" : ",");
 }
 
 static int sub_peaks(struct model_args *a, int argc, char **argv)
@@ -772,25 +399,21 @@ static int sub_peaks(struct model_args *a, int argc, char **argv)
 		if (k == optind) {
 			ng0 = imodel_ngyros(m);
 			if (json) {
-				fprintf(f, "{\n  \"provenance\": {\"ditherlab\": \"%s\", \"command\": ",
-					DITHERLAB_VERSION);
-				dl_json_string(f, cli_command_line());
-				fprintf(f, "},\n  \"damping\": \"%s\",\n  \"unit\": \"dB re 1 rad/(N m), "
-					   "at the in-system dither resonances\",\n  \"files\": [\n",
-					imodel_paper_damping(m) ? "paper" : "per-element");
+				modeltab_peaks_json_begin(f, m, cli_command_line());
 			} else {
-				fprintf(f, "damping %s\n", damping_text(m));
-				print_table4_header(f, m);
+				fprintf(f, "damping %s\n", modeltab_damping_text(m));
+				modeltab_table4_header(f, m);
 			}
 			memcpy(first, pk, sizeof(pk));
 		}
 		if (json) {
-			peaks_json(f, &d, m, pk, fr, k == argc - 1);
+			modeltab_peaks_json_file(f, &d, m, pk, fr, objective_of(m, d.path),
+						 k == argc - 1);
 		} else {
-			print_table4_row(f, m, argv[k], pk);
+			modeltab_table4_row(f, m, argv[k], pk);
 			if (k > optind)
-				print_table4_change(f, m, first, pk);
-			print_resonances(f, m, fr);
+				modeltab_table4_change(f, m, first, pk);
+			modeltab_resonances(f, m, fr);
 			fprintf(f, "  objective Eq. 28 (beta1 = beta2 = 1): F = %.12g\n",
 				objective_of(m, argv[k]));
 		}
@@ -798,7 +421,7 @@ static int sub_peaks(struct model_args *a, int argc, char **argv)
 		imu_release(&d);
 	}
 	if (json)
-		fprintf(f, "  ]\n}\n");
+		modeltab_peaks_json_end(f);
 	close_out(f, &of, a);
 	return EXIT_OK;
 }
@@ -811,20 +434,6 @@ static void opt_progress(void *user, int evals, double best)
 
 	(void)best;
 	progress_update(p, (uint64_t)evals);
-}
-
-static void print_table3(FILE *f, const struct imu_desc *d, const struct imu_desc *o)
-{
-	fprintf(f, "\nTable 3: isolator positions (mm), * = changed by the optimizer\n");
-	fprintf(f, "%-10s %10s %10s %10s\n", "isolator", "x", "y", "z");
-	for (int j = 0; j < d->n_isolators; j++) {
-		fprintf(f, "%-10s", d->iso[j].name);
-		for (int a = 0; a < 3; a++) {
-			bool ch = fabs(o->iso[j].pos[a] - d->iso[j].pos[a]) > 1e-9;
-			fprintf(f, " %9.3f%c", o->iso[j].pos[a] * 1e3, ch ? '*' : ' ');
-		}
-		fputc('\n', f);
-	}
 }
 
 struct opt_args {
@@ -888,35 +497,14 @@ static void parse_opt_args(struct model_args *a, struct opt_args *oa, int argc, 
 		usage_error(SUB, "--beta1 and --beta2 must be >= 0");
 }
 
-/* An NLopt result code by its name, as NLopt's documentation gives it. */
-static const char *stage_result(int code, int evals)
-{
-	if (evals == 0)
-		return "not run";
-	return dcp_result_name(code);
-}
-
 /* Names every variable the optimizer left on one of its bounds: there the
  * optimum may lie outside the bounds, which only the user can widen. */
 static void warn_on_bounds(const struct imu_desc *d, const struct dcp_var *v, int nv,
 			   const double *x)
 {
 	char list[2048];
-	size_t l = 0;
-	int on = 0;
+	int on = dcp_on_bounds(d, v, nv, x, list, sizeof(list));
 
-	list[0] = 0;
-	for (int i = 0; i < nv; i++) {
-		double tol = 1e-6 * (v[i].hi - v[i].lo);
-		bool lo = x[i] <= v[i].lo + tol, hi = x[i] >= v[i].hi - tol;
-		if (!lo && !hi)
-			continue;
-		on++;
-		if (l < sizeof(list))
-			l += (size_t)snprintf(list + l, sizeof(list) - l, "%s%c%s = %g mm (%s)",
-					      on > 1 ? ", " : "", 'x' + v[i].coord, d->iso[v[i].iso].name,
-					      x[i] * 1e3, lo ? "lower bound" : "upper bound");
-	}
 	if (on)
 		warn("%d of %d variables ended on a bound: %s; the optimum may lie outside the "
 		     "bounds (widen them with --bounds)", on, nv, list);
@@ -960,32 +548,18 @@ static int sub_optimize(struct model_args *a, int argc, char **argv)
 	od = d;
 	for (int i = 0; i < nv; i++)
 		od.iso[v[i].iso].pos[v[i].coord] = res.x[i];
-	snprintf(header, sizeof(header),
-		 "written by ditherlab %s: %s\n"
-		 "from %s (sha256 %s)\n"
-		 "objective Eq. 28 (beta1 %g, beta2 %g, at the in-system dither resonances): %.6g -> %.6g\n"
-		 "NLopt %s (%d evaluations) + BOBYQA (%d), seed %llu\n",
-		 DITHERLAB_VERSION, cli_command_line(), d.path, d.sha256, oa.o.w.beta1,
-		 oa.o.w.beta2, res.F0, res.F,
-		 oa.o.global == DCP_ISRES ? "GN_ISRES" : oa.o.global == DCP_ESCH ? "GN_ESCH" : "GN_CRS2_LM",
-		 res.evals_global, res.evals_local, (unsigned long long)oa.o.seed);
+	modeltab_optimize_header(header, sizeof(header), &d, &oa.o, &res, cli_command_line());
 	if (imu_write(&od, &d, a->out, header, a->force, &err))
 		die_err(&err);
-	printf("objective Eq. 28 (beta1 %g, beta2 %g; evaluated at the in-system dither resonances)\n",
-	       oa.o.w.beta1, oa.o.w.beta2);
-	printf("  before %.6g  after %.6g  (%.2f dB)\n", res.F0, res.F, 20 * log10(res.F / res.F0));
-	printf("  %d free variables; %d global + %d BOBYQA evaluations in %.2f s\n"
-	       "  NLopt: global stage %s, BOBYQA %s\n", nv, res.evals_global, res.evals_local,
-	       res.seconds, stage_result(res.nlopt_global, res.evals_global),
-	       stage_result(res.nlopt_local, res.evals_local));
+	modeltab_optimize_summary(stdout, &oa.o, &res, nv);
 	warn_on_bounds(&d, v, nv, res.x);
-	print_table3(stdout, &d, &od);
+	modeltab_table3(stdout, &d, &od);
 	printf("\nTable 4: ");
-	print_table4_header(stdout, m);
-	print_table4_row(stdout, m, "before optimization", pk0);
-	print_table4_row(stdout, m, "after optimization", pk1);
-	print_table4_change(stdout, m, pk0, pk1);
-	print_resonances(stdout, m, f1);
+	modeltab_table4_header(stdout, m);
+	modeltab_table4_row(stdout, m, "before optimization", pk0);
+	modeltab_table4_row(stdout, m, "after optimization", pk1);
+	modeltab_table4_change(stdout, m, pk0, pk1);
+	modeltab_resonances(stdout, m, f1);
 	printf("\nwrote %s\n", a->out);
 	imodel_destroy(m);
 	imu_release(&d);
@@ -1165,12 +739,7 @@ static int sub_simulate(struct model_args *a, int argc, char **argv)
 	wo.quiet = a->quiet;
 	if (a->out && synth_write_run(s, a->out, &sa.info, &prov, &wo, &err) < 0)
 		die_err(&err);
-	for (int g = 0; g < d.n_gyros; g++)
-		if (rep.torque_Nm[g] == 0)
-			printf("gyro %s: %.3f Hz in-system, dither off\n", d.gyro[g].name, rep.f_Hz[g]);
-		else
-			printf("gyro %s: %.3f Hz in-system, dither %.2f arcsec peak, torque %.4g N m peak\n",
-			       d.gyro[g].name, rep.f_Hz[g], rep.amplitude_arcsec[g], rep.torque_Nm[g]);
+	modeltab_simulate_summary(stdout, &d, &rep);
 	if (a->out)
 		printf("wrote %s: %lld rows x %d channels at %g S/s\n", a->out,
 		       (long long)synth_total_rows(s), t->n_channels, synth_sample_rate(s));

@@ -107,6 +107,31 @@ void dcp_peak_name(const struct imodel *m, int i, int j, char *buf, size_t n)
 		snprintf(buf, n, "H_g%dr%d", i + 1, j + 1);
 }
 
+int dcp_peak_columns(const struct imodel *m, int pairs[][2])
+{
+	int ng = imodel_ngyros(m), n = 0;
+	char a[32], b[32];
+
+	for (int i = 0; i < ng; i++)
+		for (int j = 0; j < ng; j++)
+			if (i != j) {
+				int k = n++;
+				pairs[k][0] = i, pairs[k][1] = j;
+				/* insertion by name */
+				dcp_peak_name(m, i, j, a, sizeof(a));
+				while (k > 0) {
+					dcp_peak_name(m, pairs[k - 1][0], pairs[k - 1][1], b, sizeof(b));
+					if (strcmp(b, a) <= 0)
+						break;
+					int t0 = pairs[k - 1][0], t1 = pairs[k - 1][1];
+					pairs[k - 1][0] = pairs[k][0], pairs[k - 1][1] = pairs[k][1];
+					pairs[k][0] = t0, pairs[k][1] = t1;
+					k--;
+				}
+			}
+	return n;
+}
+
 /* ---- design variables ---- */
 
 static int find_iso(const struct imu_desc *d, long k)
@@ -340,6 +365,33 @@ static int run_stage(nlopt_algorithm alg, struct opt_ctx *c, const double *lb,
 	*code = nlopt_optimize(opt, x, f);
 	nlopt_destroy(opt);
 	return 0;
+}
+
+const char *dcp_algorithm_name(enum dcp_algorithm a)
+{
+	return a == DCP_ISRES ? "GN_ISRES" : a == DCP_ESCH ? "GN_ESCH" : "GN_CRS2_LM";
+}
+
+int dcp_on_bounds(const struct imu_desc *d, const struct dcp_var *v, int nv,
+		  const double *x, char *list, size_t n)
+{
+	size_t l = 0;
+	int on = 0;
+
+	if (n)
+		list[0] = 0;
+	for (int i = 0; i < nv; i++) {
+		double tol = 1e-6 * (v[i].hi - v[i].lo);
+		bool lo = x[i] <= v[i].lo + tol, hi = x[i] >= v[i].hi - tol;
+		if (!lo && !hi)
+			continue;
+		on++;
+		if (l < n)
+			l += (size_t)snprintf(list + l, n - l, "%s%c%s = %g mm (%s)",
+					      on > 1 ? ", " : "", 'x' + v[i].coord, d->iso[v[i].iso].name,
+					      x[i] * 1e3, lo ? "lower bound" : "upper bound");
+	}
+	return on;
 }
 
 const char *dcp_result_name(int code)

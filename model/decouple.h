@@ -58,6 +58,15 @@ int dcp_peaks(const struct imodel *m, double peak[IMU_MAX_GYROS][IMU_MAX_GYROS],
 void dcp_peak_name(const struct imodel *m, int i, int j, char *buf, size_t n);
 
 /*
+ * Table 4's columns: every coupled pair (i, j), i != j, in the order of
+ * their names (H_xry, H_xrz, H_yrx, H_yrz, H_zrx, H_zry: the paper's
+ * order, whatever order the IMU file lists its gyros in).  pairs needs
+ * room for ngyros * (ngyros - 1).  Returns the number of columns.  Both
+ * `ditherlab model` and the report lay Table 4 out this way.
+ */
+int dcp_peak_columns(const struct imodel *m, int pairs[][2]);
+
+/*
  * The paper's Section 4.2 design set: x of isolators 1-4 in [80, 100] mm,
  * z of 1, 2, 5, 6 in [43, 63] mm, z of 3, 4, 7, 8 in [-51, -31] mm.
  * Needs isolators named 1..8.  Returns the number of variables / on error
@@ -93,6 +102,9 @@ struct dcp_options {
 	void *user;
 };
 
+/* NLopt's name of the global algorithm: "GN_CRS2_LM", "GN_ISRES", "GN_ESCH". */
+const char *dcp_algorithm_name(enum dcp_algorithm a);
+
 /* Defaults: b1 = b2 = 1, CRS2, 6000 + 1500 evaluations, seed 1. */
 void dcp_options_defaults(struct dcp_options *o);
 
@@ -107,6 +119,15 @@ struct dcp_result {
 /* An nlopt_result code as text: "NLOPT_MAXEVAL_REACHED (stopped at its
  * evaluation limit)".  Static storage; never NULL. */
 const char *dcp_result_name(int code);
+
+/*
+ * The variables that x (m) leaves on one of their bounds (within a
+ * millionth of the range), where the optimum may lie outside them: listed
+ * into list as "x1 = 80 mm (lower bound), ..." (cut at n).  Returns how
+ * many.
+ */
+int dcp_on_bounds(const struct imu_desc *d, const struct dcp_var *v, int nv,
+		  const double *x, char *list, size_t n);
 
 /*
  * Minimises F over the variables v (starting point: the model's current

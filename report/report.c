@@ -686,6 +686,7 @@ static int load_model(struct rpt_model *mo, const char *path,
 	for (int i = 0; !rc && i < mo->n_gyros; i++)
 		for (int j = 0; j < mo->n_gyros; j++)
 			dcp_peak_name(m, i, j, mo->peak_name[i][j], sizeof mo->peak_name[i][j]);
+	mo->n_cols = dcp_peak_columns(m, mo->col);
 	if (!rc)
 		rc = model_frf(mo, m, err);
 	if (!rc && t)

@@ -123,6 +123,8 @@ struct rpt_model {
 	double f_Hz[IMU_MAX_GYROS];           /* in-system dither resonances */
 	double peak_dB[IMU_MAX_GYROS][IMU_MAX_GYROS];  /* Table 4 */
 	char peak_name[IMU_MAX_GYROS][IMU_MAX_GYROS][24];
+	int n_cols;                           /* Table 4's columns (i, j), the */
+	int col[IMU_MAX_GYROS * IMU_MAX_GYROS][2];  /* paper's order: dcp_peak_columns */
 	/* coupled FRF |C_ij| in dB (rad per N m) on a grid */
 	int n_lines;
 	double *freq_Hz;

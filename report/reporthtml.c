@@ -898,17 +898,20 @@ static void section_allan(FILE *f, const struct report *r)
 
 /* ------------------------------------------------------------ the model */
 
+/* Table 4 in the paper's column order, the one `ditherlab model peaks`
+ * prints (dcp_peak_columns). */
 static void table4(FILE *f, const struct report *r)
 {
 	int ng = r->m[0].n_gyros;
 
 	fputs("<table id=\"table4\">\n<tr><th data-col=\"build\" class=\"l\">coupled response peaks (dB re 1 rad/N&#183;m)"
 	      "</th>", f);
-	for (int i = 0; i < ng; i++)
-		for (int j = 0; j < ng; j++)
-			if (i != j)
-				fprintf(f, "<th data-col=\"%s\">%s</th>", r->m[0].peak_name[i][j],
-					r->m[0].peak_name[i][j]);
+	for (int k = 0; k < r->m[0].n_cols; k++) {
+		int i = r->m[0].col[k][0], j = r->m[0].col[k][1];
+
+		fprintf(f, "<th data-col=\"%s\">%s</th>", r->m[0].peak_name[i][j],
+			r->m[0].peak_name[i][j]);
+	}
 	fputs("<th data-col=\"resonances_Hz\">dither resonances (Hz)</th></tr>\n", f);
 	for (int s = 0; s < 3; s++) {
 		fputs("<tr>", f);
@@ -919,17 +922,15 @@ static void table4(FILE *f, const struct report *r)
 		} else {
 			fputs("<td class=\"l\">change (after &#8722; before)</td>", f);
 		}
-		for (int i = 0; i < ng; i++)
-			for (int j = 0; j < ng; j++) {
-				double d = r->m[1].peak_dB[i][j] - r->m[0].peak_dB[i][j];
+		for (int k = 0; k < r->m[0].n_cols; k++) {
+			int i = r->m[0].col[k][0], j = r->m[0].col[k][1];
+			double d = r->m[1].peak_dB[i][j] - r->m[0].peak_dB[i][j];
 
-				if (i == j)
-					continue;
-				if (s < 2)
-					fprintf(f, "<td>%.1f</td>", r->m[s].peak_dB[i][j]);
-				else
-					fprintf(f, "<td class=\"%s\">%+.1f</td>", d < 0 ? "good" : "bad", d);
-			}
+			if (s < 2)
+				fprintf(f, "<td>%.1f</td>", r->m[s].peak_dB[i][j]);
+			else
+				fprintf(f, "<td class=\"%s\">%+.1f</td>", d < 0 ? "good" : "bad", d);
+		}
 		fputs("<td>", f);
 		for (int g = 0; s < 2 && g < ng; g++)
 			fprintf(f, "%s%.1f", g ? " / " : "", r->m[s].f_Hz[g]);

@@ -11,6 +11,7 @@
  *   - the IMU file reader's FILE:LINE errors.
  */
 #include "../test.h"
+#include "papermodel.h"
 #include "../../formats/imu.h"
 #include "../../model/imumodel.h"
 #include "../../model/imuresp.h"
@@ -188,23 +189,6 @@ TEST(free_block_dither_formula)
 	}
 	imodel_destroy(m);
 	imu_release(&d);
-}
-
-static struct imodel *paper_model(struct imu_desc *d, unsigned flags)
-{
-	char path[4096];
-	struct dl_err err = DL_ERR_INIT;
-	struct imodel *m;
-
-	snprintf(path, sizeof(path), "%s/testdata/paper-imu-before.imu", test_srcdir());
-	if (imu_load(d, path, &err)) {
-		fprintf(stderr, "# %s\n", err.msg);
-		return NULL;
-	}
-	m = imodel_create(d, flags, &err);
-	if (!m)
-		fprintf(stderr, "# %s\n", err.msg);
-	return m;
 }
 
 /* The direct derivation: K6 from the explicit axis-aligned entries. */
