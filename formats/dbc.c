@@ -13,6 +13,7 @@
 #include "dbc.h"
 
 #include <ctype.h>
+#include <math.h>
 #include <endian.h>
 #include <errno.h>
 #include <stdarg.h>
@@ -1020,8 +1021,15 @@ static int parse_val(struct parser *ps)
 			ps->lx.have = false;
 			return 0;
 		}
-		if ((rc = expect_number(&ps->lx, &v, NULL, 0, "VAL_")) ||
-		    (rc = expect_string(&ps->lx, &text, "VAL_")))
+		int line = pt->line;
+		if ((rc = expect_number(&ps->lx, &v, NULL, 0, "VAL_")))
+			return rc;
+		/* A value description names a raw value: an integer of the
+		 * signal's width, at most 64 bits (2^63 as a double is the first
+		 * that does not fit). */
+		if (!(v == floor(v) && fabs(v) < 9223372036854775808.0))
+			return lex_fail(&ps->lx, line, "VAL_: value %g is not a 64-bit integer", v);
+		if ((rc = expect_string(&ps->lx, &text, "VAL_")))
 			return rc;
 		s->values = dl_realloc(s->values, (size_t)(s->n_values + 1) * sizeof(*s->values));
 		s->values[s->n_values].value = (int64_t)v;

@@ -152,6 +152,11 @@ TEST(errors_name_the_line)
 		     "bad.dbc:2: SG_ S: float signal is 8 bits");
 	expect_error("BO_ 1 M: 8 X\n SG_ S : 0|8@2+ (1,0) [0|0] \"\" X\n", "bad.dbc:2: SG_ byte order: 2 is out of range");
 	expect_error("BO_ 1 M: 8 X\n 123\n", "bad.dbc:2: expected a DBC keyword");
+	/* found by dbc_fuzz: a value description far past int64 was UB */
+	expect_error("BO_ 1 M: 8 X\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" X\nVAL_ 1 S\n 7.7e34 \"big\" ;\n",
+		     "bad.dbc:4: VAL_: value 7.7e+34 is not a 64-bit integer");
+	expect_error("BO_ 1 M: 8 X\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" X\nVAL_ 1 S 1.5 \"half\" ;\n",
+		     "VAL_: value 1.5 is not a 64-bit integer");
 }
 
 static void expect_ok(const char *text)
