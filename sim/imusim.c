@@ -5,6 +5,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #define ARCSEC (M_PI / (180.0 * 3600.0))
@@ -112,4 +113,56 @@ int imsim_write_scenario(const struct synth_scenario *sc, const struct chantab *
 		fprintf(f, "sample_rate_Hz = %.9g\n", sc->sample_rate_Hz);
 	write_tones(f, sc, t);
 	return imu_text_end(f, &of, err);
+}
+
+int imsim_check_gyros(const struct imu_desc *d, const struct chantab *t,
+		      void (*note)(void *user, const char *msg), void *user)
+{
+	char msg[1400];
+	int n = 0;
+
+	for (int g = 0; g < d->n_gyros; g++) {
+		const double *ax = d->gyro[g].axis;
+		for (int k = 0; k < 3; k++) {
+			int tg;
+			if (fabs(fabs(ax[k]) - 1) > 1e-9)
+				continue;
+			tg = cht_gyro_on_axis(t, (char)('x' + k));
+			if (tg < 0)
+				snprintf(msg, sizeof(msg),
+					 "%s: no gyro on axis %c, the IMU file's gyro %s dithers about it",
+					 t->path, 'x' + k, d->gyro[g].name);
+			else if (fabs(t->gyro[tg].dither_Hz - d->gyro[g].dither_Hz) > 10)
+				snprintf(msg, sizeof(msg),
+					 "%s: gyro on axis %c dithers at %g Hz, the IMU file's at %g Hz",
+					 t->path, 'x' + k, t->gyro[tg].dither_Hz, d->gyro[g].dither_Hz);
+			else
+				continue;
+			note(user, msg);
+			n++;
+		}
+	}
+	return n;
+}
+
+char *imsim_config_text(const struct imu_desc *d, const struct chantab *t)
+{
+	size_t n = strlen(d->text) + strlen(t->text) + strlen(d->path) + strlen(t->path) + 64;
+	char *out = dl_malloc(n);
+
+	snprintf(out, n, "; IMU description %s\n%s\n; channel table %s\n%s", d->path, d->text,
+		 t->path, t->text);
+	return out;
+}
+
+void imsim_scenario_header(char *buf, size_t n, const struct imu_desc *d,
+			   const struct chantab *t)
+{
+	/* short lines: libinih reads at most 200 characters a line */
+	snprintf(buf, n,
+		 "written by ditherlab %s model simulate\n"
+		 "the accelerations that the IMU model of\n  %.150s\n"
+		 "  (sha256 %s)\npredicts at the points of\n  %.150s\n"
+		 "use: ditherlab synth --channels TABLE --scenario THIS [--candump LOG] [--audio WAV]",
+		 DITHERLAB_VERSION, d->path, d->sha256, t->path);
 }

@@ -59,4 +59,22 @@ int imsim_write_scenario(const struct synth_scenario *sc, const struct chantab *
 			 const char *path, const char *header, bool force,
 			 struct dl_err *err);
 
+/*
+ * Where the channel table's gyros disagree with the IMU file's: for each
+ * IMU gyro whose axis is a global axis, the table has no gyro on that
+ * axis, or its gyro there dithers more than 10 Hz away.  Each finding is
+ * one sentence passed to note (the CLI warns with it).  Returns how many.
+ */
+int imsim_check_gyros(const struct imu_desc *d, const struct chantab *t,
+		      void (*note)(void *user, const char *msg), void *user);
+
+/* What a simulated run was made from, for its /provenance/config_text:
+ * the IMU description and the channel table as read.  Caller frees. */
+char *imsim_config_text(const struct imu_desc *d, const struct chantab *t);
+
+/* The header of a scenario written by imsim_write_scenario: what made it
+ * and how to use it, in lines short enough for libinih (200 characters). */
+void imsim_scenario_header(char *buf, size_t n, const struct imu_desc *d,
+			   const struct chantab *t);
+
 #endif

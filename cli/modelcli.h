@@ -1,0 +1,64 @@
+/*
+ * modelcli.h - what the `ditherlab model` sub-commands share: the common
+ * options (--paper-damping, --force, -q, -o), loading the IMU file and
+ * building its model (or exiting with one line), and the output stream
+ * (a temporary file renamed into place, or stdout).  The sub-commands
+ * are cli/cmd-model.c (modes, frf, peaks and the dispatch),
+ * cli/cmd-model-optimize.c and cli/cmd-model-simulate.c.
+ */
+#ifndef DL_MODELCLI_H
+#define DL_MODELCLI_H
+
+#include <getopt.h>
+#include <stdbool.h>
+#include <stdio.h>
+#include "cli.h"
+#include "../formats/imu.h"
+#include "../model/imumodel.h"
+
+/* Options every sub-subcommand shares. */
+struct model_args {
+	const char *sub;
+	bool paper_damping, force, quiet;
+	const char *out;
+};
+
+#define SUB "model"
+
+enum {
+	O_PAPER = 1000, O_FORCE, O_FMIN, O_FMAX, O_STEP, O_FORMAT,
+	O_FREE, O_BOUNDS, O_ALG, O_MAXG, O_MAXL, O_B1, O_B2, O_SEED,
+	O_CHANNELS, O_AMP, O_TORQUE, O_DURATION, O_NOISE, O_SCEN, O_UFF, O_UFFB,
+};
+
+/* Builds the getopt table: common options + the sub's own (room for
+ * 4 + n_own + 1 entries). */
+void model_make_opts(struct option *all, const struct option *own, int n_own);
+
+/* Handles a common option; false if c is not one. */
+bool model_common_opt(struct model_args *a, int c);
+
+/* Before any work: the files argv[optind..] are inputs, -o an output. */
+void model_claim(const struct model_args *a, int argc, char **argv, unsigned how);
+
+/* The IMU description at path, or exit 1 naming the problem. */
+void model_load(struct imu_desc *d, const char *path);
+
+/* Its model (with --paper-damping's damping), or exit 1; a description
+ * without gyros exits for every sub but modes. */
+struct imodel *model_build(const struct imu_desc *d, const struct model_args *a);
+
+/* Table 4's peaks and the in-system resonances they are read at, or exit 1. */
+void model_peaks_of(const struct imodel *m, double pk[IMU_MAX_GYROS][IMU_MAX_GYROS],
+		    double *f, const char *path);
+
+/* The output: -o's temporary file, or stdout without -o.  _close_out
+ * checks for write errors and renames the file into place. */
+FILE *model_open_out(struct outfile *of, const struct model_args *a);
+void model_close_out(FILE *f, struct outfile *of, const struct model_args *a);
+
+/* The sub-commands in their own files. */
+int model_sub_optimize(struct model_args *a, int argc, char **argv);
+int model_sub_simulate(struct model_args *a, int argc, char **argv);
+
+#endif
