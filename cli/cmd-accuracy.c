@@ -170,20 +170,12 @@ static void accuracy_of(const struct acc_cli *c, const struct gyro_series *s,
 		     s->name, r->n_gapped, r->n_gapped + r->n_windows);
 }
 
-/* One gyro of one run: what pairs it and its full-run accuracy. */
-struct run_gyro {
-	char name[64];
-	char axis;
-	double dither_Hz;
-	double accuracy;
-};
-
 /* accuracy rows of one run; returns its gyros (caller frees) */
-static struct run_gyro *run_rows(const struct acc_cli *c, const char *path, struct restab *t,
+static struct t10_gyro *run_rows(const struct acc_cli *c, const char *path, struct restab *t,
 				 int *ng)
 {
 	struct gyro_series *s;
-	struct run_gyro *rg;
+	struct t10_gyro *rg;
 
 	gyroin_load(&c->in, path, &s, ng);
 	rg = dl_calloc(*ng + 1, sizeof *rg);
@@ -212,37 +204,6 @@ static struct run_gyro *run_rows(const struct acc_cli *c, const char *path, stru
 	return rg;
 }
 
-/* Gyro pairs of one before and one after run, appended to e[*ne..]. */
-static struct t10_entry *pair_entries(const char *bpath, const struct run_gyro *b, int gb,
-				      const char *apath, const struct run_gyro *a, int ga,
-				      const char *test, struct t10_entry *e, int *ne)
-{
-	struct gyro_id *ib = dl_calloc(gb + 1, sizeof *ib), *ia = dl_calloc(ga + 1, sizeof *ia);
-	int *perm = dl_malloc((gb + 1) * sizeof *perm);
-	struct dl_err err = DL_ERR_INIT;
-
-	for (int g = 0; g < gb; g++)
-		ib[g] = (struct gyro_id){ b[g].name, b[g].axis, b[g].dither_Hz };
-	for (int g = 0; g < ga; g++)
-		ia[g] = (struct gyro_id){ a[g].name, a[g].axis, a[g].dither_Hz };
-	if (gyroreport_pair_gyros(bpath, ib, gb, apath, ia, ga, perm, &err))
-		die("%s", err.msg);
-	e = dl_realloc(e, (*ne + gb) * sizeof *e);
-	for (int g = 0; g < gb; g++) {
-		struct t10_entry *x = &e[(*ne)++];
-		const struct run_gyro *y = &a[perm[g]];
-
-		dl_strlcpy(x->test, test, sizeof x->test);
-		gyroreport_pair_name(x->gyro, sizeof x->gyro, b[g].name, y->name);
-		x->before = b[g].accuracy;
-		x->after = y->accuracy;
-	}
-	free(ib);
-	free(ia);
-	free(perm);
-	return e;
-}
-
 /* The before/after pairs: by the run files' test numbers when every run
  * has one, else in the order given; a label that names the other side is
  * warned about.  perm[i] is the after run of before run i. */
@@ -252,6 +213,7 @@ static bool pair_tests(const struct acc_cli *c, int *perm, char (*test)[72])
 	struct rpt_run_id *id[2];
 	struct rf_run_info *ri[2];
 	struct dl_err err = DL_ERR_INIT;
+	char warning[2400];
 	int rc;
 
 	for (int l = 0; l < 2; l++) {
@@ -268,15 +230,10 @@ static bool pair_tests(const struct acc_cli *c, int *perm, char (*test)[72])
 				     l ? "n after" : " before", ri[l][i].label);
 		}
 	}
-	if ((rc = rpt_pair_runs(id[0], n, id[1], n, perm, &err)) < 0)
+	if ((rc = rpt_pair_tests(id[0], id[1], n, perm, test, warning, sizeof warning, &err)) < 0)
 		die("%s", err.msg);
-	if (rc == RPT_PAIRED_IN_ORDER_TESTS_DIFFER)
-		warn("the before and after runs share no test number (%s is test %s, %s test %s): "
-		     "paired in the order given", id[0][0].path, id[0][0].test, id[1][0].path,
-		     id[1][0].test);
-	for (int i = 0; i < n; i++)
-		rpt_test_label(test[i], sizeof test[i], rc, i, ri[0][i].test_number,
-			       ri[1][perm[i]].test_number);
+	if (*warning)
+		warn("%s", warning);
 	for (int l = 0; l < 2; l++) {
 		free(id[l]);
 		free(ri[l]);
@@ -290,15 +247,17 @@ static void table10(const struct acc_cli *c, struct restab *acc_tab,
 	int n = c->nruns[1], ne = 0, *perm = dl_malloc((n + 1) * sizeof *perm);
 	char (*test)[72] = dl_calloc(n + 1, sizeof *test);
 	struct t10_entry *e = NULL;
+	struct dl_err err = DL_ERR_INIT;
 
 	pair_tests(c, perm, test);
 	for (int i = 0; i < n; i++) {
 		const char *bp = c->runs[1][i], *ap = c->runs[2][perm[i]];
 		int gb, ga;
-		struct run_gyro *b = run_rows(c, bp, acc_tab, &gb);
-		struct run_gyro *a = run_rows(c, ap, acc_tab, &ga);
+		struct t10_gyro *b = run_rows(c, bp, acc_tab, &gb);
+		struct t10_gyro *a = run_rows(c, ap, acc_tab, &ga);
 
-		e = pair_entries(bp, b, gb, ap, a, ga, test[i], e, &ne);
+		if (gyroreport_t10_pair(bp, b, gb, ap, a, ga, test[i], &e, &ne, &err))
+			die("%s", err.msg);
 		free(b);
 		free(a);
 	}

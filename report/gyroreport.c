@@ -290,8 +290,39 @@ static struct restab *table10_rows(const struct t10_entry *e, int n,
 	return t;
 }
 
+int gyroreport_t10_pair(const char *before_path, const struct t10_gyro *b, int nb,
+			const char *after_path, const struct t10_gyro *a, int na,
+			const char *test, struct t10_entry **e, int *ne,
+			struct dl_err *err)
+{
+	struct gyro_id *ib = dl_calloc(nb + 1, sizeof *ib), *ia = dl_calloc(na + 1, sizeof *ia);
+	int *perm = dl_malloc((nb + 1) * sizeof *perm), rc;
+
+	for (int g = 0; g < nb; g++)
+		ib[g] = (struct gyro_id){ b[g].name, b[g].axis, b[g].dither_Hz };
+	for (int g = 0; g < na; g++)
+		ia[g] = (struct gyro_id){ a[g].name, a[g].axis, a[g].dither_Hz };
+	rc = gyroreport_pair_gyros(before_path, ib, nb, after_path, ia, na, perm, err);
+	if (!rc) {
+		*e = dl_realloc(*e, (*ne + nb + 1) * sizeof **e);
+		for (int g = 0; g < nb; g++) {
+			struct t10_entry *x = &(*e)[(*ne)++];
+			const struct t10_gyro *y = &a[perm[g]];
+
+			dl_strlcpy(x->test, test, sizeof x->test);
+			gyroreport_pair_name(x->gyro, sizeof x->gyro, b[g].name, y->name);
+			x->before = b[g].accuracy;
+			x->after = y->accuracy;
+		}
+	}
+	free(ib);
+	free(ia);
+	free(perm);
+	return rc;
+}
+
 /* per-gyro aggregates of the Table 10 rows */
-struct t10_gyro {
+struct t10_mean {
 	const char *name;
 	int n, trend[3];
 	double before, after;
@@ -304,7 +335,7 @@ static struct restab *table10_summary(const struct t10_entry *e, int n,
 		"gyro", "tests", "mean_before_deg_h", "mean_after_deg_h",
 		"mean_change_deg_h", "improvement", "small_perturbation", "degradation"
 	};
-	struct t10_gyro *g = dl_calloc(n ? n : 1, sizeof *g);
+	struct t10_mean *g = dl_calloc(n ? n : 1, sizeof *g);
 	int ng = 0, tot[3] = { 0, 0, 0 };
 	struct restab *t = restab_new("Table 10 summary", 8, cols);
 	static const char *const fmt[] = { "%.4e", "%.4e", "%.3e" };

@@ -73,6 +73,29 @@ int gyroreport_pair_gyros(const char *ref_path, const struct gyro_id *ref, int n
  * paired gyros are named differently. */
 void gyroreport_pair_name(char *out, size_t n, const char *before, const char *after);
 
+/* One gyro of one run as Table 10 compares it: who it is (to pair it
+ * with the other run's) and its full-run accuracy. */
+struct t10_gyro {
+	char name[64];
+	char axis;            /* 'x'.., 0 unknown */
+	double dither_Hz;     /* 0 unknown */
+	double accuracy;      /* deg/h */
+};
+
+/*
+ * Table 10's entries of one before/after pair of runs: the after run's
+ * gyros paired with the before run's (gyroreport_pair_gyros), one entry
+ * per before gyro in its order, named with gyroreport_pair_name and
+ * labelled test.  Appended to *e (grown with realloc; free it), *ne
+ * counts them.  Used by `ditherlab accuracy` and the report alike.
+ * Returns 0 / DL_EINVAL naming both runs when the gyros do not pair.
+ */
+struct t10_entry;
+int gyroreport_t10_pair(const char *before_path, const struct t10_gyro *b, int nb,
+			const char *after_path, const struct t10_gyro *a, int na,
+			const char *test, struct t10_entry **e, int *ne,
+			struct dl_err *err);
+
 /* Table 10: one entry per (test, gyro); makes the table (test, gyro,
  * before, after, change, trend) and its summary (per gyro: means and trend
  * counts; a note with the totals). */

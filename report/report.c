@@ -344,6 +344,25 @@ void rpt_test_label(char *out, size_t n, int how, int i, const char *before,
 		snprintf(out, n, "%d", i + 1);
 }
 
+int rpt_pair_tests(const struct rpt_run_id *before, const struct rpt_run_id *after,
+		   int n, int *perm, char (*test)[72], char *warning, size_t wn,
+		   struct dl_err *err)
+{
+	int how = rpt_pair_runs(before, n, after, n, perm, err);
+
+	if (wn)
+		warning[0] = 0;
+	if (how < 0)
+		return how;
+	if (how == RPT_PAIRED_IN_ORDER_TESTS_DIFFER)
+		snprintf(warning, wn, "the before and after runs share no test number (%s is test "
+			 "%s, %s test %s): paired in the order given", before[0].path, before[0].test,
+			 after[0].path, after[0].test);
+	for (int i = 0; test && i < n; i++)
+		rpt_test_label(test[i], sizeof test[i], how, i, before[i].test, after[perm[i]].test);
+	return how;
+}
+
 const char *rpt_label_contradicts(const char *label, enum rpt_side side)
 {
 	const char *word = side == RPT_BEFORE ? "after" : "before";
@@ -373,11 +392,13 @@ static double floor_near(const struct specfile *s, int ch, double f)
 
 /* Pairs the before runs b[0..n) with the after runs a[0..n) (by test
  * number when they carry one: a[] is reordered so that a[i] pairs with
- * b[i]).  Returns what rpt_pair_runs does; a pairing in order despite
- * test numbers is noted in r->pair_warning. */
-static int pair_runs(struct report *r, const int *b, int *a, int n,
+ * b[i]), with Table 10's test labels when test is not NULL.  Returns what
+ * rpt_pair_runs does; a pairing in order despite test numbers is noted in
+ * r->pair_warning. */
+static int pair_runs(struct report *r, const int *b, int *a, int n, char (*test)[72],
 		     struct dl_err *err)
 {
+	char warning[sizeof r->pair_warning];
 	struct rpt_run_id *ib = dl_calloc(n + 1, sizeof *ib), *ia = dl_calloc(n + 1, sizeof *ia);
 	int *perm = dl_malloc((n + 1) * sizeof *perm), *a0 = dl_malloc((n + 1) * sizeof *a0), rc;
 
@@ -386,14 +407,11 @@ static int pair_runs(struct report *r, const int *b, int *a, int n,
 		ia[i] = (struct rpt_run_id){ r->run[a[i]].path, r->run[a[i]].meta.run.test_number };
 		a0[i] = a[i];
 	}
-	rc = rpt_pair_runs(ib, n, ia, n, perm, err);
+	rc = rpt_pair_tests(ib, ia, n, perm, test, warning, sizeof warning, err);
 	for (int i = 0; rc >= 0 && i < n; i++)
 		a[i] = a0[perm[i]];
-	if (rc == RPT_PAIRED_IN_ORDER_TESTS_DIFFER)
-		snprintf(r->pair_warning, sizeof r->pair_warning,
-			 "the before and after runs share no test number (%s is test %s, %s test "
-			 "%s): paired in the order given", r->run[b[0]].path, ib[0].test,
-			 r->run[a[0]].path, ia[0].test);
+	if (*warning)
+		dl_strlcpy(r->pair_warning, warning, sizeof r->pair_warning);
 	free(ib);
 	free(ia);
 	free(perm);
@@ -410,7 +428,7 @@ static int build_vib(struct report *r, struct dl_err *err)
 		rc = pair_mismatch(r, nb, na, true, err);
 		goto done;
 	}
-	if ((rc = pair_runs(r, b, a, nb, err)) < 0)
+	if ((rc = pair_runs(r, b, a, nb, NULL, err)) < 0)
 		goto done;
 	rc = 0;
 	r->vib = dl_calloc(nb ? nb : 1, sizeof *r->vib);
@@ -530,12 +548,26 @@ const char *rpt_verdict_name(enum rpt_verdict v)
 	return n[v];
 }
 
+/* A run's gyros as Table 10 compares them (caller frees). */
+static struct t10_gyro *t10_gyros(const struct rpt_run *u)
+{
+	struct t10_gyro *t = dl_calloc(u->n_g + 1, sizeof *t);
+
+	for (int g = 0; g < u->n_g; g++) {
+		dl_strlcpy(t[g].name, u->g[g].name, sizeof t[g].name);
+		t[g].axis = u->g[g].axis;
+		t[g].dither_Hz = u->g[g].dither_Hz;
+		t[g].accuracy = u->g[g].acc.accuracy;
+	}
+	return t;
+}
+
 static int build_gyro(struct report *r, struct dl_err *err)
 {
 	int *b = dl_malloc((r->n_runs + 1) * sizeof *b), *a = dl_malloc((r->n_runs + 1) * sizeof *a);
 	int nb = runs_with(r, RPT_BEFORE, false, b), na = runs_with(r, RPT_AFTER, false, a), rc = 0;
 	double conf = r->opt.confidence > 0 ? r->opt.confidence : erf(M_SQRT1_2);
-	int how;
+	char (*test)[72] = dl_calloc(nb + 1, sizeof *test);
 
 	if (nb != na) {
 		rc = pair_mismatch(r, nb, na, false, err);
@@ -543,9 +575,8 @@ static int build_gyro(struct report *r, struct dl_err *err)
 	}
 	if (nb == 0)
 		goto done;
-	if ((rc = pair_runs(r, b, a, nb, err)) < 0)
+	if ((rc = pair_runs(r, b, a, nb, test, err)) < 0)
 		goto done;
-	how = rc;
 	rc = 0;
 	for (int i = 0; i < nb && !rc; i++) {
 		if (i)
@@ -560,8 +591,9 @@ static int build_gyro(struct report *r, struct dl_err *err)
 	r->gyro_run[1] = dl_malloc(nb * sizeof *r->gyro_run[1]);
 	r->acc_tab = gyroreport_accuracy_new(conf);
 	r->summary = gyroreport_summary_new();
-	for (int i = 0; i < nb; i++) {
+	for (int i = 0; i < nb && !rc; i++) {
 		const struct rpt_run *ub = &r->run[b[i]], *ua = &r->run[a[i]];
+		struct t10_gyro *tb = t10_gyros(ub), *ta = t10_gyros(ua);
 
 		r->gyro_run[0][i] = b[i];
 		r->gyro_run[1][i] = a[i];
@@ -569,23 +601,21 @@ static int build_gyro(struct report *r, struct dl_err *err)
 		accuracy_rows(r, ua);
 		summary_rows(r, ub);
 		summary_rows(r, ua);
-		r->t10 = dl_realloc(r->t10, (r->n_t10 + ub->n_g) * sizeof *r->t10);
-		for (int g = 0; g < ub->n_g; g++) {
-			struct t10_entry *e = &r->t10[r->n_t10++];
-
-			rpt_test_label(e->test, sizeof e->test, how, i, ub->meta.run.test_number,
-				       ua->meta.run.test_number);
-			gyroreport_pair_name(e->gyro, sizeof e->gyro, ub->g[g].name, ua->g[g].name);
-			e->before = ub->g[g].acc.accuracy;
-			e->after = ua->g[g].acc.accuracy;
-			r->t10_trend[accuracy_trend(e->before, e->after, r->opt.threshold)]++;
-		}
+		rc = gyroreport_t10_pair(ub->path, tb, ub->n_g, ua->path, ta, ua->n_g, test[i],
+					 &r->t10, &r->n_t10, err);
+		free(tb);
+		free(ta);
 	}
+	if (rc)
+		goto done;
+	for (int k = 0; k < r->n_t10; k++)
+		r->t10_trend[accuracy_trend(r->t10[k].before, r->t10[k].after, r->opt.threshold)]++;
 	gyroreport_table10(r->t10, r->n_t10, r->opt.threshold, &r->t10_tab, &r->t10_sum);
 	gyro_verdict(r);
 done:
 	free(b);
 	free(a);
+	free(test);
 	return rc;
 }
 

@@ -199,6 +199,17 @@ int rpt_pair_runs(const struct rpt_run_id *before, int nb,
 void rpt_test_label(char *out, size_t n, int how, int i, const char *before,
 		    const char *after);
 
+/*
+ * The pairing both Table 9 and Table 10 use, in one place: rpt_pair_runs
+ * of n before and n after runs, then (test not NULL) each pair's Table 10
+ * label into test[i], and in `warning` (wn bytes; "" when there is none)
+ * the sentence to give when runs that carry test numbers were paired in
+ * the order given.  Returns what rpt_pair_runs does.
+ */
+int rpt_pair_tests(const struct rpt_run_id *before, const struct rpt_run_id *after,
+		   int n, int *perm, char (*test)[72], char *warning, size_t wn,
+		   struct dl_err *err);
+
 /* The word of a run's label that contradicts its side ("after" on a
  * before run, "before" on an after run), or NULL. */
 const char *rpt_label_contradicts(const char *label, enum rpt_side side);
