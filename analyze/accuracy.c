@@ -94,6 +94,13 @@ int accuracy_compute(const double *rate, size_t n, double tau0,
 	return 0;
 }
 
+double accuracy_two_windows(const struct accuracy_result *r, double tau0)
+{
+	double half = floor((r->t_end_s - r->t_start_s) / 2 / tau0) * tau0;
+
+	return half >= 2 * tau0 ? half : 0;
+}
+
 enum accuracy_trend accuracy_trend(double before, double after, double threshold)
 {
 	double slack = 1e-9 * threshold;

@@ -43,6 +43,11 @@ int accuracy_compute(const double *rate, size_t n, double tau0,
 		     const struct accuracy_opts *opts,
 		     struct accuracy_result *res, struct dl_err *err);
 
+/* The longest window (a whole number of samples tau0) that fits twice in
+ * r's span, the advice when a run gave fewer than two windows; 0 when
+ * that window would hold fewer than two samples. */
+double accuracy_two_windows(const struct accuracy_result *r, double tau0);
+
 enum accuracy_trend { TREND_IMPROVEMENT, TREND_SMALL, TREND_DEGRADATION };
 
 /* Table 10's trend: improvement if before - after >= threshold,

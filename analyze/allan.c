@@ -523,6 +523,25 @@ size_t allan_taus(enum allan_taus kind, const struct allan *a, size_t *m,
 	return k;
 }
 
+int allan_taus_list(const struct allan *a, const double *tau, int n, size_t *m,
+		    struct dl_err *err)
+{
+	double tau0 = a->info.tau0;
+
+	for (int i = 0; i < n; i++) {
+		double mf = tau[i] / tau0;
+		size_t v = (size_t)llround(mf);
+
+		if (v < 1 || fabs(mf - v) > 1e-6 * mf)
+			return dl_fail(err, DL_EINVAL, "tau %g s is not a multiple of the %g s "
+				       "sample interval", tau[i], tau0);
+		if (i && v <= m[i - 1])
+			return dl_fail(err, DL_EINVAL, "the list must be ascending (%g s)", tau[i]);
+		m[i] = v;
+	}
+	return n;
+}
+
 /* ---- kernels: sums of squared differences over one segment ---- */
 
 typedef double v4d __attribute__((vector_size(32)));

@@ -77,6 +77,14 @@ enum allan_taus { ALLAN_TAUS_OCTAVE, ALLAN_TAUS_DECADE, ALLAN_TAUS_ALL };
 size_t allan_taus(enum allan_taus kind, const struct allan *a, size_t *m,
 		  size_t cap);
 
+/*
+ * Averaging factors of a list of taus (s): m[i] = tau[i] / tau0, each a
+ * whole multiple of the sample interval (to 1e-6) and the list ascending.
+ * Returns n / on error DL_EINVAL naming the tau.
+ */
+int allan_taus_list(const struct allan *a, const double *tau, int n, size_t *m,
+		    struct dl_err *err);
+
 struct allan_point {
 	double tau;       /* s */
 	size_t m;         /* averaging factor */

@@ -11,7 +11,6 @@
 #include "../report/report.h"
 
 #include <getopt.h>
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -143,11 +142,11 @@ static const char *window_advice(const struct gyro_series *s,
 				 const struct accuracy_result *r)
 {
 	static char buf[128];
-	double half = floor((r->t_end_s - r->t_start_s) / 2 / s->tau0) * s->tau0;
+	double half = accuracy_two_windows(r, s->tau0);
 
 	if (r->n_gapped)
 		snprintf(buf, sizeof buf, " (%zu windows hold a gap)", r->n_gapped);
-	else if (half >= 2 * s->tau0)
+	else if (half > 0)
 		snprintf(buf, sizeof buf, "; use --window %g or shorter", half);
 	else
 		snprintf(buf, sizeof buf, "; the series is too short for any window");
@@ -280,7 +279,7 @@ int cmd_accuracy(int argc, char **argv)
 		for (int i = 0; i < c.nruns[l]; i++)
 			cli_input(c.runs[l][i]);
 	cli_output(c.output, c.force, OF_FILE);
-	t[0] = gyroreport_accuracy_new(c.ao.confidence > 0 ? c.ao.confidence : erf(M_SQRT1_2));
+	t[0] = gyroreport_accuracy_new(c.ao.confidence);
 	if (c.nruns[1]) {
 		table10(&c, t[0], &t[1], &t[2]);
 		nt = 3;

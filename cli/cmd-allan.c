@@ -152,8 +152,9 @@ static void parse_args(struct allan_cli *c, int argc, char **argv)
 static size_t *make_m(const struct allan_cli *c, const struct allan *a,
 		      const char *path, size_t *nm)
 {
-	struct allan_info in;
-	size_t *m, k = 0;
+	struct dl_err err = DL_ERR_INIT;
+	size_t *m;
+	int k;
 
 	if (c->taus_kind >= 0) {
 		*nm = allan_taus(c->taus_kind, a, NULL, 0);
@@ -161,20 +162,10 @@ static size_t *make_m(const struct allan_cli *c, const struct allan *a,
 		allan_taus(c->taus_kind, a, m, *nm);
 		return m;
 	}
-	allan_get_info(a, &in);
 	m = dl_malloc(c->ntau * sizeof *m);
-	for (int i = 0; i < c->ntau; i++) {
-		double mf = c->tau_list[i] / in.tau0;
-		size_t v = (size_t)llround(mf);
-
-		if (v < 1 || fabs(mf - v) > 1e-6 * mf)
-			die("%s: tau %g s is not a multiple of the %g s sample interval",
-			    path, c->tau_list[i], in.tau0);
-		if (k && v <= m[k - 1])
-			die("--taus: the list must be ascending (%g s)", c->tau_list[i]);
-		m[k++] = v;
-	}
-	*nm = k;
+	if ((k = allan_taus_list(a, c->tau_list, c->ntau, m, &err)) < 0)
+		die("%s: --taus: %s", path, err.msg);
+	*nm = (size_t)k;
 	return m;
 }
 

@@ -46,7 +46,8 @@ void gyroreport_summary_row(struct restab *t, const char *input,
 			    const char *gyro, const struct noise_model *fit,
 			    const struct accuracy_result *acc);
 
-/* Per-run accuracy table: one row per (input, gyro), span rows marked. */
+/* Per-run accuracy table: one row per (input, gyro), span rows marked;
+ * confidence 0 is the 1-sigma default. */
 struct restab *gyroreport_accuracy_new(double confidence);
 void gyroreport_accuracy_row(struct restab *t, const char *input,
 			     const char *gyro, const char *span,

@@ -566,7 +566,6 @@ static int build_gyro(struct report *r, struct dl_err *err)
 {
 	int *b = dl_malloc((r->n_runs + 1) * sizeof *b), *a = dl_malloc((r->n_runs + 1) * sizeof *a);
 	int nb = runs_with(r, RPT_BEFORE, false, b), na = runs_with(r, RPT_AFTER, false, a), rc = 0;
-	double conf = r->opt.confidence > 0 ? r->opt.confidence : erf(M_SQRT1_2);
 	char (*test)[72] = dl_calloc(nb + 1, sizeof *test);
 
 	if (nb != na) {
@@ -589,7 +588,7 @@ static int build_gyro(struct report *r, struct dl_err *err)
 	r->n_t10_pairs = nb;
 	r->gyro_run[0] = dl_malloc(nb * sizeof *r->gyro_run[0]);
 	r->gyro_run[1] = dl_malloc(nb * sizeof *r->gyro_run[1]);
-	r->acc_tab = gyroreport_accuracy_new(conf);
+	r->acc_tab = gyroreport_accuracy_new(r->opt.confidence);
 	r->summary = gyroreport_summary_new();
 	for (int i = 0; i < nb && !rc; i++) {
 		const struct rpt_run *ub = &r->run[b[i]], *ua = &r->run[a[i]];

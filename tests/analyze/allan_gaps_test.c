@@ -193,6 +193,18 @@ TEST(tau_lists)
 	ASSERT_INT(m[3], 10);
 	ASSERT_INT(m[9], 1000);
 	ASSERT_INT(allan_taus(ALLAN_TAUS_ALL, a, NULL, 0), 1000);
+	{
+		/* a list in seconds: whole multiples of tau0, ascending */
+		double tl[3] = { 2, 5, 40 }, down[2] = { 5, 2 }, frac[1] = { 1.5 };
+
+		ASSERT_INT(allan_taus_list(a, tl, 3, m, &err), 3);
+		ASSERT(m[0] == 2 && m[1] == 5 && m[2] == 40);
+		ASSERT_INT(allan_taus_list(a, down, 2, m, &err), DL_EINVAL);
+		ASSERT_MSG(strstr(err.msg, "ascending (2 s)"), "%s", err.msg);
+		ASSERT_INT(allan_taus_list(a, frac, 1, m, &err), DL_EINVAL);
+		ASSERT_MSG(strstr(err.msg, "tau 1.5 s is not a multiple of the 1 s sample interval"),
+			   "%s", err.msg);
+	}
 	allan_close(a);
 }
 

@@ -222,3 +222,18 @@ TEST(edf_worked_numbers)
 	ASSERT(matches(hi, 3.70214e-02, 6));
 	allan_close(a);
 }
+
+TEST(two_windows_advice)
+{
+	struct accuracy_result r = { .t_start_s = 0, .t_end_s = 301 };
+
+	/* 301 s at 1 s: two windows of 150 s fit */
+	ASSERT_NEAR(accuracy_two_windows(&r, 1), 150, 0);
+	/* at 0.5 s: 150.5 s is still a whole number of samples */
+	ASSERT_NEAR(accuracy_two_windows(&r, 0.5), 150.5, 1e-12);
+	/* 3 s at 1 s: a window of one sample is no window */
+	r.t_end_s = 3;
+	ASSERT_NEAR(accuracy_two_windows(&r, 1), 0, 0);
+	r.t_end_s = 4;
+	ASSERT_NEAR(accuracy_two_windows(&r, 1), 2, 0);
+}
