@@ -5,8 +5,9 @@
  * Confidence intervals of Allan-type deviations (NIST SP 1065 eq. 45) and
  * of the accuracy figure need chi-square quantiles at non-integer degrees
  * of freedom (equivalent degrees of freedom are real numbers), from below
- * one to millions.  Written here so that ditherlab needs no GSL; checked
- * against scipy.stats.chi2.ppf in tests/analyze/allan_chisq_test.c.
+ * one to millions.  Written here because GSL's inverse fails at a
+ * million (chisq.c says how); checked against scipy.stats.chi2.ppf in
+ * tests/analyze/allan_chisq_test.c.
  */
 #ifndef DL_CHISQ_H
 #define DL_CHISQ_H

@@ -5,6 +5,11 @@
  * unpack instructions move each byte to its plane.  The scalar loops do
  * the tails and non-x86 hosts, and are the reference the tests compare
  * the vector paths against.
+ *
+ * Not HDF5's own shuffle filter: it runs only inside H5Dwrite's filter
+ * pipeline, one chunk at a time on the calling thread, while the run
+ * file's chunks are packed on worker threads and written raw with
+ * H5Dwrite_chunk (formats/chunkpack.c).
  */
 #include "byteshuffle.h"
 

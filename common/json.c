@@ -1,5 +1,10 @@
 /*
  * json.c - JSON string literals (see json.h).
+ *
+ * Not cJSON, jansson or json-c (all in Debian): every JSON output is
+ * streamed with fprintf and only its strings need escaping, which a
+ * document-tree library would do at the cost of holding whole tables in
+ * memory and one more shared library for these few lines.
  */
 #include "json.h"
 

@@ -1,5 +1,9 @@
 /*
  * rng.c - xoshiro256** and a polar-method Gaussian (see rng.h).
+ *
+ * Not GSL's generators: the sequence a seed gives is part of synth's
+ * output (`--seed N` is byte-reproducible), so it must not change with a
+ * library's version, and these few lines keep it in the tree.
  */
 #include "rng.h"
 

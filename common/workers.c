@@ -8,6 +8,10 @@
  * parallel steps usually come in series with short serial work between
  * them, and a sleeping thread takes 10-30 us to wake on an idle machine
  * (milliseconds on a busy one), longer than many of the steps.
+ *
+ * Not OpenMP (libgomp): a parallel region ends only when every thread of
+ * the team has arrived, which is the wait for a late thread that
+ * workers.h sets out to avoid.
  */
 #include "workers.h"
 

@@ -3,6 +3,9 @@
  * an hour of a 24-channel capture is ten million lines), the writer that
  * produces the same syntax candump -L does, and a reader that pulls lines
  * out of 1 MiB read(2) blocks.
+ *
+ * can-utils' parse_canframe (its lib.c) is compiled into each of its
+ * programs; Debian ships it as no library to link.
  */
 #include "candump.h"
 #include "../common/sha256.h"

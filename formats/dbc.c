@@ -9,6 +9,9 @@
  * attribute value by object) goes through a hash table, so a DBC of 100k
  * signals parses in linear time; signals that share payload bits in the
  * same frame (over the sample index, say) are refused.
+ *
+ * Debian packages no DBC parser for C (cantools and canmatrix are Python;
+ * canmatrix reads our DBC back in the tests).
  */
 #include "dbc.h"
 

@@ -5,6 +5,10 @@
  * axis.  An axis's labels are all plain numbers or all powers of ten
  * (a reader compares 0.001 with 10^-4 badly).  The legend lives in its own
  * strip under the x label, so the plot area is data only.
+ *
+ * Not cairo's SVG surface or PLplot: they write text as glyph outlines
+ * (not searchable or selectable in the report) and would add their chain
+ * of shared libraries to every command's start-up; the charts are text.
  */
 #include "svgplot.h"
 
