@@ -151,7 +151,7 @@ static int add_rows(struct pk_table *t, const struct specfile *b,
 		    const struct specfile *a, const struct pk_options *o,
 		    int ch, bool coupled, struct dl_err *err)
 {
-	const struct sf_channel *c = &b->ch[ch];
+	const struct spf_channel *c = &b->ch[ch];
 	double fc = coupled_freq(b, o, c->axis), f0s[CHT_MAX_GYROS + 1];
 	int ach = -1, rc, nf = 0;
 

@@ -87,7 +87,7 @@ struct pk_table {
 	int max_row;
 	/* settings, for the record */
 	double search_Hz;
-	char window[SF_STR];
+	char window[SPF_STR];
 	int64_t min_averages;
 	double resolution_Hz;
 	char before_file[1024];

@@ -457,7 +457,7 @@ int specrun_compute(struct rf_reader *r, const char *path,
 		rc = stream(r, acc, chan, n, first, end, o, prog, err);
 	progress_finish(prog);
 	if (!rc) {
-		sf_alloc(out, n, spec_plan_lines(plan), o->with_asd);
+		spf_init(out, n, spec_plan_lines(plan), o->with_asd);
 		specrun_collect(out, plan, acc, n);
 		fill_meta(out, r, path, chan, n);
 		out->time_from_s = (double)first / m->sample_rate_Hz;

@@ -23,7 +23,7 @@
 
 /*
  * Fills the settings and the spectra of s (allocated by the caller with
- * sf_alloc for n channels and spec_plan_lines(p) lines) from a plan and n
+ * spf_init for n channels and spec_plan_lines(p) lines) from a plan and n
  * accumulators, channel i from acc[i].  Channel and provenance fields are
  * left alone.  Cannot fail.
  */
@@ -46,7 +46,7 @@ void specrun_opts_defaults(struct specrun_opts *o);
 
 /*
  * Computes the spectra of the selected channels over [from_s, to_s) of
- * the open run `r` into *out (allocated here; release with sf_release in
+ * the open run `r` into *out (allocated here; release with spf_release in
  * every case).  Provenance fields are filled from the run (source file
  * name from `path`; command line by the caller).  A progress line is
  * shown on a terminal unless quiet.  Returns 0 / on error a DL_E* code with detail in err.

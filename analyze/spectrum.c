@@ -201,10 +201,10 @@ static int check_config(const struct spec_config *c, size_t *n,
 			       c->resolution_Hz, c->sample_rate_Hz, ratio, c->sample_rate_Hz / hi, hi,
 			       c->sample_rate_Hz / lo, lo, SPEC_RESOLUTION_TOL);
 	}
-	if (ratio < 8 || ratio > SF_MAX_SEGMENT)
+	if (ratio < 8 || ratio > SPF_MAX_SEGMENT)
 		return dl_fail(err, DL_EINVAL,
 			       "segment length %.0f samples (sample rate / resolution) is out of range 8..%d",
-			       ratio, SF_MAX_SEGMENT);
+			       ratio, SPF_MAX_SEGMENT);
 	if (!(c->overlap >= 0 && c->overlap < 1))
 		return dl_fail(err, DL_EINVAL, "overlap %g is not in [0, 1)",
 			       c->overlap);

@@ -170,6 +170,6 @@ int cmd_peaks(int argc, char **argv)
 	write_table(&t, fmt, out, force, prov);
 	pk_table_release(&t);
 	for (int i = 0; i < n; i++)
-		sf_release(&s[i]);
+		spf_release(&s[i]);
 	return EXIT_OK;
 }

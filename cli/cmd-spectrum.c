@@ -90,7 +90,7 @@ int cmd_spectrum(int argc, char **argv)
 	cli_output(out, force, OF_FILE);
 	cli_output(csv, force, OF_STREAM);
 	cli_output(uff, force, OF_STREAM);
-	if (sf_probe(argv[optind]))
+	if (spf_probe(argv[optind]))
 		die("%s: is a spectrum file; give a run file", argv[optind]);
 	specopts_load(&so, "spectrum", argv[optind], &s);
 	if (s.resolution_Hz != so.run.cfg.resolution_Hz && !so.quiet)
@@ -104,10 +104,10 @@ int cmd_spectrum(int argc, char **argv)
 		else if (s.ch[i].n_skipped)
 			warn("%s: channel %s: %lld segments skipped because they touch a gap",
 			     argv[optind], s.ch[i].name, (long long)s.ch[i].n_skipped);
-	if ((out && sf_write(out, &s, force, &err)) ||
-	    (csv && sf_write_csv(csv, &s, csv_q, force, &err)) ||
-	    (uff && sf_write_uff(uff, &s, uff_q, binary, force, &err))) {
-		sf_release(&s);
+	if ((out && spf_write(out, &s, force, &err)) ||
+	    (csv && spf_write_csv(csv, &s, csv_q, force, &err)) ||
+	    (uff && spf_write_uff(uff, &s, uff_q, binary, force, &err))) {
+		spf_release(&s);
 		die_err(&err);
 	}
 	if (!so.quiet)
@@ -115,6 +115,6 @@ int cmd_spectrum(int argc, char **argv)
 			out ? out : csv ? csv : uff, s.n_channels, s.n_lines,
 			s.resolution_Hz, s.window,
 			(long long)(s.n_channels ? s.ch[0].n_averages : 0));
-	sf_release(&s);
+	spf_release(&s);
 	return EXIT_OK;
 }

@@ -113,8 +113,8 @@ void specopts_load(struct specopts *s, const char *cmd, const char *path,
 	struct specrun_opts o = s->run;
 	const char *wis = s->no_wisdom ? NULL : spec_default_wisdom_path();
 
-	if (sf_probe(path)) {
-		if (sf_read(path, out, &err))
+	if (spf_probe(path)) {
+		if (spf_read(path, out, &err))
 			die_err(&err);
 		return;
 	}

@@ -1,6 +1,6 @@
 /*
  * specfile-uff.c - a spectrum file's channels as UFF dataset 58 functions
- * (see sf_write_uff in specfile.h; the writer is formats/uff.h).
+ * (see spf_write_uff in specfile.h; the writer is formats/uff.h).
  */
 #include "specfile.h"
 #include "uff.h"
@@ -21,14 +21,14 @@ static void set_axes(struct uff58 *r, const char *quantity, const char *unit)
 	r->func_type = psd ? UFF_FT_PSD : UFF_FT_SPECTRUM;
 }
 
-int sf_write_uff(const char *path, const struct specfile *s,
+int spf_write_uff(const char *path, const struct specfile *s,
 		 const char *quantity, bool binary, bool force,
 		 struct dl_err *err)
 {
 	char app[64], id1[256], id2[256], id4[1100], id5[256];
 	struct uff_header h = { "ditherlab spectrum", s->source_file, app };
 	const char *unit;
-	const double *v = sf_quantity(s, quantity, &unit);
+	const double *v = spf_quantity(s, quantity, &unit);
 	struct uff_writer *w;
 	struct uff58 r;
 	int rc = 0;
@@ -39,7 +39,7 @@ int sf_write_uff(const char *path, const struct specfile *s,
 	if (!(w = uff_create(path, binary ? UFF_BINARY : UFF_ASCII, &h, force, err)))
 		return err->code;
 	for (int c = 0; c < s->n_channels && !rc; c++) {
-		const struct sf_channel *ch = &s->ch[c];
+		const struct spf_channel *ch = &s->ch[c];
 		uff58_init(&r);
 		snprintf(id1, sizeof(id1), "ditherlab spectrum %s %s amplitude %s",
 			 ch->name, quantity, unit);

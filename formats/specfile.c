@@ -12,7 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-void sf_alloc(struct specfile *s, int n_channels, size_t n_lines,
+void spf_init(struct specfile *s, int n_channels, size_t n_lines,
 	      bool with_asd)
 {
 	size_t n = (size_t)n_channels * n_lines;
@@ -29,7 +29,7 @@ void sf_alloc(struct specfile *s, int n_channels, size_t n_lines,
 	dl_strlcpy(s->unit, "m/s^2", sizeof(s->unit));
 }
 
-void sf_release(struct specfile *s)
+void spf_release(struct specfile *s)
 {
 	free(s->freq_Hz);
 	free(s->peak);
@@ -40,7 +40,7 @@ void sf_release(struct specfile *s)
 	memset(s, 0, sizeof(*s));
 }
 
-const double *sf_quantity(const struct specfile *s, const char *q,
+const double *spf_quantity(const struct specfile *s, const char *q,
 			  const char **unit)
 {
 	static char u2[3][48];
@@ -153,9 +153,9 @@ static int write_table(hid_t f, const char *name, hid_t type, size_t n,
 
 static int write_root(hid_t f, const struct specfile *s)
 {
-	int rc = h5a_write_str(f, "format", SF_FORMAT_NAME);
+	int rc = h5a_write_str(f, "format", SPF_FORMAT_NAME);
 
-	rc |= h5a_write_i64(f, "format_version", SF_FORMAT_VERSION);
+	rc |= h5a_write_i64(f, "format_version", SPF_FORMAT_VERSION);
 	rc |= h5a_write_str(f, "ditherlab_version", DITHERLAB_VERSION);
 	rc |= h5a_write_str(f, "created_utc", s->created_utc);
 	rc |= h5a_write_str(f, "command_line", s->command_line);
@@ -201,11 +201,11 @@ static int write_data(hid_t g, const struct specfile *s)
 			  "peak amplitude of a sinusoid on the line, per channel");
 	rc |= write_array(g, "rms", s->rms, 2, d2, s->unit,
 			  "RMS amplitude per line (square root of the power spectrum)");
-	sf_quantity(s, "psd", &u);
+	spf_quantity(s, "psd", &u);
 	rc |= write_array(g, "psd", s->psd, 2, d2, u,
 			  "one-sided power spectral density");
 	if (s->asd) {
-		sf_quantity(s, "asd", &u);
+		spf_quantity(s, "asd", &u);
 		rc |= write_array(g, "asd", s->asd, 2, d2, u,
 				  "amplitude spectral density, sqrt(psd)");
 	}
@@ -241,7 +241,7 @@ static int write_meta_tables(hid_t f, const struct specfile *s)
 	return rc;
 }
 
-int sf_write(const char *path, const struct specfile *s, bool force,
+int spf_write(const char *path, const struct specfile *s, bool force,
 	     struct dl_err *err)
 {
 	struct outfile of;
@@ -430,12 +430,12 @@ static int read_root(hid_t f, struct specfile *s, const char *path,
 	char fmt[64] = "", why[256];
 	int64_t ver = 0;
 
-	if (h5a_read_str(f, "format", fmt, sizeof(fmt)) || strcmp(fmt, SF_FORMAT_NAME))
+	if (h5a_read_str(f, "format", fmt, sizeof(fmt)) || strcmp(fmt, SPF_FORMAT_NAME))
 		return dl_fail(err, DL_EINVAL, "%s: not a ditherlab spectrum file (root attribute format is '%s')",
 			       path, fmt);
 	if (h5a_read(f, "format_version", H5T_NATIVE_INT64, &ver))
 		return dl_fail(err, DL_EINVAL, "%s: /: attribute 'format_version' is missing or not a single number", path);
-	if (ver != SF_FORMAT_VERSION)
+	if (ver != SPF_FORMAT_VERSION)
 		return dl_fail(err, DL_EINVAL, "%s: unsupported spectrum file version %lld",
 			       path, (long long)ver);
 	if (read_attrs(f, "/", provenance, sizeof(provenance) / sizeof(provenance[0]), false, s, why, sizeof(why)))
@@ -453,9 +453,9 @@ static long line_count(hid_t g, char *why, size_t n)
 	if (d < 0)
 		return -1;
 	H5Dclose(d);
-	if (dims[0] < 3 || dims[0] > SF_MAX_SEGMENT / 2 + 1) {
+	if (dims[0] < 3 || dims[0] > SPF_MAX_SEGMENT / 2 + 1) {
 		snprintf(why, n, "/spectrum/frequency_Hz: %llu lines, expected 3..%d",
-			 (unsigned long long)dims[0], SF_MAX_SEGMENT / 2 + 1);
+			 (unsigned long long)dims[0], SPF_MAX_SEGMENT / 2 + 1);
 		return -1;
 	}
 	return (long)dims[0];
@@ -492,11 +492,11 @@ static int read_body(hid_t f, struct specfile *s, const char *path,
 	}
 	memset(&hdr, 0, sizeof(hdr));
 	rc = read_settings(g, &hdr, why, sizeof(why));
-	/* keep the provenance read_root() stored; sf_alloc clears *s */
+	/* keep the provenance read_root() stored; spf_init clears *s */
 	memcpy((char *)&hdr + offsetof(struct specfile, ditherlab_version),
 	       (char *)s + offsetof(struct specfile, ditherlab_version),
 	       sizeof(*s) - offsetof(struct specfile, ditherlab_version));
-	sf_alloc(s, (int)nch, (size_t)nl, H5Lexists(g, "asd", H5P_DEFAULT) > 0);
+	spf_init(s, (int)nch, (size_t)nl, H5Lexists(g, "asd", H5P_DEFAULT) > 0);
 	memcpy(s, &hdr, offsetof(struct specfile, n_lines));
 	memcpy((char *)s + offsetof(struct specfile, ditherlab_version),
 	       (char *)&hdr + offsetof(struct specfile, ditherlab_version),
@@ -511,13 +511,13 @@ static int read_body(hid_t f, struct specfile *s, const char *path,
 		return dl_fail(err, DL_EINVAL, "%s: %s", path, why);
 	if (read_meta_tables(f, s, nch, ng))
 		return dl_fail(err, DL_EINVAL, "%s: cannot read /channels or /gyros (wrong member types?)", path);
-	if (!(s->resolution_Hz > 0) || s->segment_length < 3 || s->segment_length > SF_MAX_SEGMENT ||
+	if (!(s->resolution_Hz > 0) || s->segment_length < 3 || s->segment_length > SPF_MAX_SEGMENT ||
 	    (int64_t)s->n_lines > s->segment_length / 2 + 1)
 		return dl_fail(err, DL_EINVAL, "%s: /spectrum: resolution, segment length or number of lines out of range", path);
 	return 0;
 }
 
-int sf_read_fapl(const char *path, hid_t fapl, struct specfile *s,
+int spf_read_fapl(const char *path, hid_t fapl, struct specfile *s,
 		 struct dl_err *err)
 {
 	hid_t f;
@@ -535,12 +535,12 @@ int sf_read_fapl(const char *path, hid_t fapl, struct specfile *s,
 	return rc;
 }
 
-int sf_read(const char *path, struct specfile *s, struct dl_err *err)
+int spf_read(const char *path, struct specfile *s, struct dl_err *err)
 {
-	return sf_read_fapl(path, H5P_DEFAULT, s, err);
+	return spf_read_fapl(path, H5P_DEFAULT, s, err);
 }
 
-bool sf_probe(const char *path)
+bool spf_probe(const char *path)
 {
 	char fmt[64] = "";
 	hid_t f;
@@ -553,17 +553,17 @@ bool sf_probe(const char *path)
 		return false;
 	h5a_read_str(f, "format", fmt, sizeof(fmt));
 	H5Fclose(f);
-	return !strcmp(fmt, SF_FORMAT_NAME);
+	return !strcmp(fmt, SPF_FORMAT_NAME);
 }
 
 /* ------------------------------------------------------------ CSV */
 
-int sf_write_csv(const char *path, const struct specfile *s,
+int spf_write_csv(const char *path, const struct specfile *s,
 		 const char *quantity, bool force, struct dl_err *err)
 {
 	struct outfile of;
 	const char *unit;
-	const double *v = sf_quantity(s, quantity, &unit);
+	const double *v = spf_quantity(s, quantity, &unit);
 	FILE *f;
 	int rc;
 

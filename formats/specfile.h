@@ -5,9 +5,10 @@
  * One HDF5 file per spectrum; the schema (format "ditherlab-spectrum",
  * version 1) is documented in formats/spectrum-file.md, which is the
  * contract for outside readers (h5py, MATLAB).  struct specfile is the
- * in-memory form: analyze/specrun.h fills it from a run file, sf_write
- * stores it, sf_read loads it back (for `ditherlab peaks` on spectrum
- * files), sf_write_csv exports it as a table.
+ * in-memory form: analyze/specrun.h fills it from a run file, spf_write
+ * stores it, spf_read loads it back (for `ditherlab peaks` on spectrum
+ * files), spf_write_csv exports it as a table.  The prefix is spf_, not
+ * sf_, which is libsndfile's (the program links both).
  *
  * Arrays are [n_channels][n_lines], row-major, channel index slowest.
  * Amplitudes are in the channel unit ("m/s^2"), PSD in unit^2/Hz.
@@ -22,12 +23,12 @@
 #include "../common/dl.h"
 #include "chantab.h"
 
-#define SF_FORMAT_NAME "ditherlab-spectrum"
-#define SF_FORMAT_VERSION 1
-#define SF_STR 32
-#define SF_MAX_SEGMENT (1 << 26)  /* longest segment, samples (the spectrum command's) */
+#define SPF_FORMAT_NAME "ditherlab-spectrum"
+#define SPF_FORMAT_VERSION 1
+#define SPF_STR 32
+#define SPF_MAX_SEGMENT (1 << 26)  /* longest segment, samples (the spectrum command's) */
 
-struct sf_channel {
+struct spf_channel {
 	int index;               /* channel index in the run file */
 	int point;               /* measuring point, 1-based */
 	char axis;               /* 'x', 'y', 'z' */
@@ -36,7 +37,7 @@ struct sf_channel {
 	int64_t n_skipped;       /* segments skipped because of gaps */
 };
 
-struct sf_gyro {
+struct spf_gyro {
 	char name[16];
 	char axis;               /* sensitive axis */
 	double dither_Hz;
@@ -48,9 +49,9 @@ struct specfile {
 	double resolution_Hz;
 	double fmax_Hz;          /* frequency of the last line */
 	double overlap;
-	char window[SF_STR];
-	char averaging[SF_STR];
-	char detrend[SF_STR];
+	char window[SPF_STR];
+	char averaging[SPF_STR];
+	char detrend[SPF_STR];
 	int exp_averages;
 	int64_t segment_length;
 	int64_t hop;
@@ -61,7 +62,7 @@ struct specfile {
 	double window_sum_sq;    /* S2 */
 	double time_from_s;      /* span of the run analysed */
 	double time_to_s;
-	char unit[SF_STR];       /* "m/s^2" */
+	char unit[SPF_STR];       /* "m/s^2" */
 	/* data */
 	size_t n_lines;
 	int n_channels;
@@ -71,49 +72,49 @@ struct specfile {
 	double *rms;             /* RMS amplitude */
 	double *psd;             /* unit^2/Hz */
 	double *asd;             /* unit/sqrt(Hz), or NULL when not stored */
-	struct sf_channel *ch;   /* n_channels */
-	struct sf_gyro gyro[CHT_MAX_GYROS];
+	struct spf_channel *ch;   /* n_channels */
+	struct spf_gyro gyro[CHT_MAX_GYROS];
 	/* provenance */
-	char ditherlab_version[SF_STR];
+	char ditherlab_version[SPF_STR];
 	char created_utc[40];
 	char command_line[1024];
 	char source_file[1024];
 	char source_sha256[72];
-	char run_label[SF_STR];
-	char imu_serial[SF_STR];
+	char run_label[SPF_STR];
+	char imu_serial[SPF_STR];
 };
 
 /* Allocates the arrays for n_channels x n_lines (asd only if with_asd) and
  * zeroes the rest of *s.  Cannot fail (aborts when out of memory). */
-void sf_alloc(struct specfile *s, int n_channels, size_t n_lines,
+void spf_init(struct specfile *s, int n_channels, size_t n_lines,
 	      bool with_asd);
 
 /* Frees the arrays.  Accepts a zeroed struct.  Cannot fail. */
-void sf_release(struct specfile *s);
+void spf_release(struct specfile *s);
 
 /* Writes s to path (temporary name, renamed when complete).  Fails with
  * DL_EEXIST if path exists and !force.  Returns 0 / on error a DL_E* code. */
-int sf_write(const char *path, const struct specfile *s, bool force,
+int spf_write(const char *path, const struct specfile *s, bool force,
 	     struct dl_err *err);
 
 /* Reads a spectrum file.  On error returns DL_EINVAL/DL_EIO with
- * "FILE: problem" in err; s must be released with sf_release in every
+ * "FILE: problem" in err; s must be released with spf_release in every
  * case.  Returns 0 / on error a DL_E* code. */
-int sf_read(const char *path, struct specfile *s, struct dl_err *err);
+int spf_read(const char *path, struct specfile *s, struct dl_err *err);
 
-/* sf_read through a file-access property list (HDF5's core driver with a
- * file image, for the fuzz target).  Same contract as sf_read. */
-int sf_read_fapl(const char *path, hid_t fapl, struct specfile *s,
+/* spf_read through a file-access property list (HDF5's core driver with a
+ * file image, for the fuzz target).  Same contract as spf_read. */
+int spf_read_fapl(const char *path, hid_t fapl, struct specfile *s,
 		 struct dl_err *err);
 
 /* True if path is an HDF5 file whose root says format=ditherlab-spectrum.
  * Cannot fail. */
-bool sf_probe(const char *path);
+bool spf_probe(const char *path);
 
 /* CSV: a header line "frequency_Hz,<name> <quantity> (<unit>),...", then one
  * row per line.  quantity is "peak", "rms", "psd" or "asd".  Returns 0 / on
  * error a DL_E* code. */
-int sf_write_csv(const char *path, const struct specfile *s,
+int spf_write_csv(const char *path, const struct specfile *s,
 		 const char *quantity, bool force, struct dl_err *err);
 
 /* UFF export: datasets 151 and 164, then one dataset 58 per channel
@@ -122,12 +123,12 @@ int sf_write_csv(const char *path, const struct specfile *s,
  * "psd" type 9 (PSD), ordinate acceleration; ID lines record the
  * quantity, window, ENBW, overlap, averages and source.  binary selects
  * 58b.  Returns 0 / on error a DL_E* code. */
-int sf_write_uff(const char *path, const struct specfile *s,
+int spf_write_uff(const char *path, const struct specfile *s,
 		 const char *quantity, bool binary, bool force,
 		 struct dl_err *err);
 
 /* The array for "peak" / "rms" / "psd" / "asd" and its unit, or NULL. */
-const double *sf_quantity(const struct specfile *s, const char *quantity,
+const double *spf_quantity(const struct specfile *s, const char *quantity,
 			  const char **unit);
 
 #endif

@@ -796,7 +796,7 @@ int report_gather(struct report *r, const struct rpt_options *o,
 void report_release(struct report *r)
 {
 	for (int i = 0; i < r->n_runs; i++) {
-		sf_release(&r->run[i].spec);
+		spf_release(&r->run[i].spec);
 		for (int g = 0; g < r->run[i].n_g; g++)
 			free(r->run[i].g[g].pts);
 		free(r->run[i].g);

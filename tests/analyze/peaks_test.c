@@ -171,8 +171,8 @@ TEST(table9_from_synthetic_before_after_pair)
 		ASSERT(strstr(buf, "24 of 24 groups attenuated; 20 of 24 attenuated by more than 50%; largest attenuation 93.4% (point 1 Y-axis"));
 	}
 	pk_table_release(&tab);
-	sf_release(&b);
-	sf_release(&a);
+	spf_release(&b);
+	spf_release(&a);
 	cht_release(&t);
 }
 
@@ -181,24 +181,24 @@ TEST(spectrum_file_round_trip)
 	struct specfile s, r;
 	struct dl_err err = DL_ERR_INIT;
 
-	sf_alloc(&s, 2, 5, true);
+	spf_init(&s, 2, 5, true);
 	s.sample_rate_Hz = 2048;
 	s.resolution_Hz = 0.5;
 	s.segment_length = 4096;
 	dl_strlcpy(s.window, "flattop", sizeof(s.window));
 	s.n_gyros = 1;
-	s.gyro[0] = (struct sf_gyro){ "g1", 'y', 490 };
+	s.gyro[0] = (struct spf_gyro){ "g1", 'y', 490 };
 	for (int c = 0; c < 2; c++) {
-		s.ch[c] = (struct sf_channel){ c + 3, 2, "xy"[c], "", 17, 1 };
+		s.ch[c] = (struct spf_channel){ c + 3, 2, "xy"[c], "", 17, 1 };
 		snprintf(s.ch[c].name, sizeof(s.ch[c].name), "2%c", "xy"[c]);
 		for (int k = 0; k < 5; k++)
 			s.peak[c * 5 + k] = c + k * 0.25;
 	}
 	dl_strlcpy(s.command_line, "test cmd", sizeof(s.command_line));
-	ASSERT(sf_write(test_path("s.h5"), &s, false, &err) == 0);
-	ASSERT(sf_write(test_path("s.h5"), &s, false, &err) == DL_EEXIST);
-	ASSERT(sf_probe(test_path("s.h5")));
-	ASSERT(sf_read(test_path("s.h5"), &r, &err) == 0);
+	ASSERT(spf_write(test_path("s.h5"), &s, false, &err) == 0);
+	ASSERT(spf_write(test_path("s.h5"), &s, false, &err) == DL_EEXIST);
+	ASSERT(spf_probe(test_path("s.h5")));
+	ASSERT(spf_read(test_path("s.h5"), &r, &err) == 0);
 	ASSERT_INT(r.n_channels, 2);
 	ASSERT_INT(r.n_lines, 5);
 	ASSERT_STR(r.window, "flattop");
@@ -209,16 +209,16 @@ TEST(spectrum_file_round_trip)
 	ASSERT_NEAR(r.peak[9], 2.0, 0);
 	ASSERT_NEAR(r.gyro[0].dither_Hz, 490, 0);
 	ASSERT_STR(r.command_line, "test cmd");
-	sf_release(&r);
-	sf_release(&s);
+	spf_release(&r);
+	spf_release(&s);
 	/* a run file or garbage is refused with the file named */
 	FILE *f = fopen(test_path("junk.h5"), "w");
 	fputs("not hdf5", f);
 	fclose(f);
-	ASSERT(!sf_probe(test_path("junk.h5")));
-	ASSERT(sf_read(test_path("junk.h5"), &r, &err) == DL_EINVAL);
+	ASSERT(!spf_probe(test_path("junk.h5")));
+	ASSERT(spf_read(test_path("junk.h5"), &r, &err) == DL_EINVAL);
 	ASSERT(strstr(err.msg, "junk.h5"));
-	sf_release(&r);
+	spf_release(&r);
 }
 
 TEST(coupled_override_and_bad_spec)

@@ -15,13 +15,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	struct specfile s;
 	char out[256];
 
-	if (sf_read_fapl("fuzz.h5", fapl, &s, &err) == 0 && s.n_lines * (size_t)s.n_channels < 100000) {
+	if (spf_read_fapl("fuzz.h5", fapl, &s, &err) == 0 && s.n_lines * (size_t)s.n_channels < 100000) {
 		const char *unit;
-		sf_quantity(&s, "psd", &unit);
-		sf_write_csv(fuzz_path("out.csv", out, sizeof(out)), &s, "peak", true, &err);
+		spf_quantity(&s, "psd", &unit);
+		spf_write_csv(fuzz_path("out.csv", out, sizeof(out)), &s, "peak", true, &err);
 		unlink(out);
 	}
-	sf_release(&s);
+	spf_release(&s);
 	H5Pclose(fapl);
 	return 0;
 }
