@@ -321,7 +321,7 @@ int cmd_accuracy(int argc, char **argv)
 		for (int i = 0; i < c.nruns[l]; i++)
 			cli_input(c.runs[l][i]);
 	cli_output(c.output, c.force, OF_FILE);
-	t[0] = gyroreport_accuracy_new(c.ao.confidence > 0 ? c.ao.confidence : erf(M_SQRT1_2));
+	t[0] = gyroreport_accuracy_create(c.ao.confidence > 0 ? c.ao.confidence : erf(M_SQRT1_2));
 	if (c.nruns[1]) {
 		table10(&c, t[0], &t[1], &t[2]);
 		nt = 3;
@@ -342,7 +342,7 @@ int cmd_accuracy(int argc, char **argv)
 					inputs, ninputs, &err))
 		die_err(&err);
 	for (int i = 0; i < nt; i++)
-		restab_free(t[i]);
+		restab_destroy(t[i]);
 	for (int l = 0; l < 3; l++)
 		free(c.runs[l]);
 	free(inputs);

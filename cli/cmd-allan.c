@@ -285,7 +285,7 @@ int cmd_allan(int argc, char **argv)
 		cli_input(argv[f]);
 	cli_output(c.output, c.force, OF_FILE);
 	if (!c.no_summary)
-		sum = gyroreport_summary_new();
+		sum = gyroreport_summary_create();
 	for (int f = optind; f < argc; f++) {
 		struct gyro_series *s;
 		int n;
@@ -320,7 +320,7 @@ int cmd_allan(int argc, char **argv)
 					argc - optind, &err))
 		die_err(&err);
 	for (int i = 0; i < out.n; i++)
-		restab_free(out.t[i]);
+		restab_destroy(out.t[i]);
 	free(out.t);
 	free(c.tau_list);
 	return EXIT_OK;

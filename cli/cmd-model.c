@@ -289,7 +289,7 @@ static struct restab *modes_table(const struct imodel *m, const struct imodel_mo
 			 imodel_dof_name(m, k));
 		cols[nc++] = names[k];
 	}
-	t = restab_new(shapes ? "mode shapes" : "modes", nc, cols);
+	t = restab_create(shapes ? "mode shapes" : "modes", nc, cols);
 	if (shapes)
 		restab_note(t, "mass-normalised: m or rad per sqrt(kg)");
 	else
@@ -311,7 +311,7 @@ static struct restab *dither_table(const struct imodel *m, const struct imodel_m
 {
 	static const char *cols[] = { "gyro", "fixed_base_Hz", "in_system_Hz", "mode",
 				      "decoupling_rate_percent" };
-	struct restab *t = restab_new("dither modes", 5, cols);
+	struct restab *t = restab_create("dither modes", 5, cols);
 
 	restab_note(t, "decoupling rate = kinetic energy of the mode in the gyro's dither DOF");
 	for (int g = 0; g < imodel_ngyros(m); g++) {
@@ -328,7 +328,7 @@ static struct restab *decoupling_table(const struct imodel_decoupling *dc)
 	static const char *eq24[] = { "eq24_sum_x", "eq24_sum_y", "eq24_sum_z",
 				      "eq24_sum_xy", "eq24_sum_xz", "eq24_sum_yz" };
 	static const char *eq25[] = { "eq25_Pxy", "eq25_Pxz", "eq25_Pyz" };
-	struct restab *t = restab_new("decoupling", 3, cols);
+	struct restab *t = restab_create("decoupling", 3, cols);
 
 	restab_note(t, "positions relative to the centroid; Eq. 24 and Eq. 25 are met at 0");
 	for (int k = 0; k < 3; k++)
@@ -361,7 +361,7 @@ static void print_modes_tables(FILE *f, int format, const struct imu_desc *d,
 	if (restab_print(f, format, t, 4, cli_command_line()))
 		die("writing the tables failed");
 	for (int i = 0; i < 4; i++)
-		restab_free(t[i]);
+		restab_destroy(t[i]);
 }
 
 static int sub_modes(struct model_args *a, int argc, char **argv)

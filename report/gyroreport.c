@@ -70,7 +70,7 @@ struct restab *gyroreport_allan_table(const char *input, const char *gyro,
 	struct restab *t;
 
 	snprintf(title, sizeof title, "%s %s %s", input, gyro, allan_dev_name(dev));
-	t = restab_new(title, 9, cols);
+	t = restab_create(title, 9, cols);
 	formats(t, 0, fmt, 6);
 	for (size_t i = 0; i < n; i++) {
 		char al[16];
@@ -125,7 +125,7 @@ struct restab *gyroreport_noise_table(const char *input, const char *gyro,
 	struct restab *t;
 
 	snprintf(title, sizeof title, "%s %s noise coefficients (IEEE 952/647)", input, gyro);
-	t = restab_new(title, 7, cols);
+	t = restab_create(title, 7, cols);
 	formats(t, 2, fmt, 5);
 	restab_col_format(t, 2, "%.5g", NOT_RESOLVED);
 	restab_col_format(t, 5, "%.5g", NOT_RESOLVED);
@@ -144,13 +144,13 @@ struct restab *gyroreport_noise_table(const char *input, const char *gyro,
 	return t;
 }
 
-struct restab *gyroreport_summary_new(void)
+struct restab *gyroreport_summary_create(void)
 {
 	static const char *const cols[] = {
 		"input", "gyro", "bias_deg_h", "bias_instability_deg_h",
 		"arw_deg_rt_h", "rrw_deg_h_rt_h", "accuracy_deg_h", "accuracy_window_s"
 	};
-	struct restab *t = restab_new("Gyro summary (Table 6 style)", 8, cols);
+	struct restab *t = restab_create("Gyro summary (Table 6 style)", 8, cols);
 
 	restab_col_format(t, 2, "%.7g", NULL);
 	for (int c = 3; c < 6; c++)
@@ -171,14 +171,14 @@ void gyroreport_summary_row(struct restab *t, const char *input,
 		   resolved(fit->coef[NOISE_RRW]), acc->accuracy, acc->window_s);
 }
 
-struct restab *gyroreport_accuracy_new(double confidence)
+struct restab *gyroreport_accuracy_create(double confidence)
 {
 	static const char *const cols[] = {
 		"input", "gyro", "span_s", "windows", "gapped_windows", "accuracy_deg_h",
 		"lo_deg_h", "hi_deg_h", "bias_deg_h"
 	};
 	static const char *const fmt[] = { "%.7g", "%.7g", "%.7g", "%.7g" };
-	struct restab *t = restab_new("Gyro accuracy", 9, cols);
+	struct restab *t = restab_create("Gyro accuracy", 9, cols);
 	char conf[64];
 
 	formats(t, 5, fmt, 4);
@@ -273,7 +273,7 @@ static struct restab *table10_rows(const struct t10_entry *e, int n,
 	static const char *const cols[] = {
 		"test", "gyro", "before_deg_h", "after_deg_h", "change_deg_h", "trend"
 	};
-	struct restab *t = restab_new("Repeatability of the measured accuracy "
+	struct restab *t = restab_create("Repeatability of the measured accuracy "
 				      "(Table 10)", 6, cols);
 	static const char *const fmt[] = { "%.4e", "%.4e", "%.3e" };
 
@@ -306,7 +306,7 @@ static struct restab *table10_summary(const struct t10_entry *e, int n,
 	};
 	struct t10_gyro *g = dl_calloc(n ? n : 1, sizeof *g);
 	int ng = 0, tot[3] = { 0, 0, 0 };
-	struct restab *t = restab_new("Table 10 summary", 8, cols);
+	struct restab *t = restab_create("Table 10 summary", 8, cols);
 	static const char *const fmt[] = { "%.4e", "%.4e", "%.3e" };
 
 	formats(t, 2, fmt, 3);

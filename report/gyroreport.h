@@ -41,13 +41,13 @@ struct restab *gyroreport_noise_table(const char *input, const char *gyro,
 				      const struct noise_model *fit);
 
 /* Table 6-style summary: one row per gyro, added with _summary_row. */
-struct restab *gyroreport_summary_new(void);
+struct restab *gyroreport_summary_create(void);
 void gyroreport_summary_row(struct restab *t, const char *input,
 			    const char *gyro, const struct noise_model *fit,
 			    const struct accuracy_result *acc);
 
 /* Per-run accuracy table: one row per (input, gyro), span rows marked. */
-struct restab *gyroreport_accuracy_new(double confidence);
+struct restab *gyroreport_accuracy_create(double confidence);
 void gyroreport_accuracy_row(struct restab *t, const char *input,
 			     const char *gyro, const char *span,
 			     const struct accuracy_result *r);

@@ -558,8 +558,8 @@ static int build_gyro(struct report *r, struct dl_err *err)
 	r->n_t10_pairs = nb;
 	r->gyro_run[0] = dl_malloc(nb * sizeof *r->gyro_run[0]);
 	r->gyro_run[1] = dl_malloc(nb * sizeof *r->gyro_run[1]);
-	r->acc_tab = gyroreport_accuracy_new(conf);
-	r->summary = gyroreport_summary_new();
+	r->acc_tab = gyroreport_accuracy_create(conf);
+	r->summary = gyroreport_summary_create();
 	for (int i = 0; i < nb; i++) {
 		const struct rpt_run *ub = &r->run[b[i]], *ua = &r->run[a[i]];
 
@@ -810,10 +810,10 @@ void report_release(struct report *r)
 	free(r->t10);
 	free(r->gyro_run[0]);
 	free(r->gyro_run[1]);
-	restab_free(r->acc_tab);
-	restab_free(r->t10_tab);
-	restab_free(r->t10_sum);
-	restab_free(r->summary);
+	restab_destroy(r->acc_tab);
+	restab_destroy(r->t10_tab);
+	restab_destroy(r->t10_sum);
+	restab_destroy(r->summary);
 	for (int s = 0; s < 2; s++) {
 		free(r->m[s].freq_Hz);
 		free(r->m[s].frf_dB);

@@ -35,7 +35,7 @@ int restab_format_parse(const char *text)
 	return -1;
 }
 
-struct restab *restab_new(const char *title, int ncol, const char *const *cols)
+struct restab *restab_create(const char *title, int ncol, const char *const *cols)
 {
 	struct restab *t = dl_calloc(1, sizeof *t);
 
@@ -88,7 +88,7 @@ static char *display(const struct restab *t, int c, const char *raw)
 	return s;
 }
 
-void restab_free(struct restab *t)
+void restab_destroy(struct restab *t)
 {
 	if (!t)
 		return;

@@ -18,8 +18,8 @@ int restab_format_parse(const char *text);
 struct restab;
 
 /* A table with ncol columns named by cols[] (copied). */
-struct restab *restab_new(const char *title, int ncol, const char *const *cols);
-void restab_free(struct restab *t);
+struct restab *restab_create(const char *title, int ncol, const char *const *cols);
+void restab_destroy(struct restab *t);
 
 /*
  * Display format of column c: a cell that is entirely a number is shown
