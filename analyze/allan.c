@@ -2,7 +2,7 @@
  * allan.c - the Allan-family deviations of a rate series with gaps,
  * each O(N) per tau; EDF and confidence intervals per point.  See allan.h.
  *
- * Layout: allan_open() keeps one phase array per gap-free segment, all in
+ * Layout: allan_create() keeps one phase array per gap-free segment, all in
  * one allocation, each starting on a cache line; it integrates the rate
  * on the caller's threads.  A deviation at averaging factor m is a sum of
  * squared phase differences over each segment (never across a gap),
@@ -65,7 +65,7 @@ int allan_dev_parse(const char *name)
  * shifted vector loads at factors that are multiples of X_ALIGN then never
  * straddle two lines, which halves their cost.  The line is found inside a
  * plain allocation (not posix_memalign, whose larger internal request
- * never fits the hole the previous handle left, so every allan_open would
+ * never fits the hole the previous handle left, so every allan_create would
  * touch fresh pages).  Large arrays get transparent huge pages where the
  * kernel offers them: on the lab's virtual machines a 4 KiB page fault
  * costs ~10 us, so touching 80 MB of fresh memory would otherwise cost
@@ -116,11 +116,11 @@ static void run_ranges(void (*fn)(void *, size_t, size_t), void *ctx, size_t n,
 	workers_run(ranges_worker, &r, (size_t)threads < pieces ? threads : (int)pieces);
 }
 
-/* ---- allan_open: segments, mean, phase ---- */
+/* ---- allan_create: segments, mean, phase ---- */
 
 #define SCAN_BLOCK 256
 #define PHASE_BLOCK 64
-#define OPEN_PIECE (1u << 16)   /* samples per work item of allan_open */
+#define OPEN_PIECE (1u << 16)   /* samples per work item of allan_create */
 
 struct scan {
 	struct ksum sum;
@@ -435,13 +435,13 @@ static void integrate(struct allan *a, const double *rate, int threads)
 	free(j.blk);
 }
 
-struct allan *allan_open(const double *rate, size_t n, double tau0,
+struct allan *allan_create(const double *rate, size_t n, double tau0,
 			 struct dl_err *err)
 {
-	return allan_open_threads(rate, n, tau0, 1, err);
+	return allan_create_threads(rate, n, tau0, 1, err);
 }
 
-struct allan *allan_open_threads(const double *rate, size_t n, double tau0,
+struct allan *allan_create_threads(const double *rate, size_t n, double tau0,
 				 int threads, struct dl_err *err)
 {
 	struct allan *a;
@@ -458,7 +458,7 @@ struct allan *allan_open_threads(const double *rate, size_t n, double tau0,
 		if (a->info.n_valid < 2 && !(err && err->code))
 			dl_fail(err, DL_EINVAL, "%zu valid samples: at least 2 are needed",
 				a->info.n_valid);
-		allan_close(a);
+		allan_destroy(a);
 		return NULL;
 	}
 	for (size_t s = 0; s < a->info.n_segments; s++) {
@@ -470,7 +470,7 @@ struct allan *allan_open_threads(const double *rate, size_t n, double tau0,
 	return a;
 }
 
-void allan_close(struct allan *a)
+void allan_destroy(struct allan *a)
 {
 	if (!a)
 		return;

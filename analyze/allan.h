@@ -5,7 +5,7 @@
  * intervals and the power-law noise type identified per tau.
  *
  * Input is a rate ("frequency") series: gyro rate in deg/h, one value per
- * tau0 seconds, NAN where a sample is missing.  allan_open() splits it
+ * tau0 seconds, NAN where a sample is missing.  allan_create() splits it
  * into gap-free segments and integrates each into a phase (angle) series
  * after removing the overall mean (so an Earth-rate offset of 10 deg/h
  * costs no digits).  Every statistic is then O(N) per tau, summed over
@@ -13,10 +13,10 @@
  * exact gaps, not zeros and not interpolated.  Deviations come out in the
  * unit of the input rate.
  *
- *     a = allan_open(rate, n, tau0, &err);
+ *     a = allan_create(rate, n, tau0, &err);
  *     nm = allan_taus(ALLAN_TAUS_OCTAVE, a, m, cap);
  *     allan_compute(a, ALLAN_OADEV, m, nm, &opts, points, &np, &err);
- *     allan_close(a);
+ *     allan_destroy(a);
  */
 #ifndef DL_ALLAN_H
 #define DL_ALLAN_H
@@ -39,15 +39,15 @@ struct allan;
 /*
  * Prepares rate[0..n) sampled every tau0 s (NAN = missing).  Fails with
  * DL_EINVAL if tau0 is not positive or fewer than 2 samples are valid.
- * The caller's array is not kept.  Returns the handle / NULL on error.
+ * The caller's array is not kept.  Returns the object / NULL on error.
  */
-struct allan *allan_open(const double *rate, size_t n, double tau0,
+struct allan *allan_create(const double *rate, size_t n, double tau0,
 			 struct dl_err *err);
 /* The same, integrating the phase on `threads` threads (<= 1: serial); the
  * result does not depend on the number. */
-struct allan *allan_open_threads(const double *rate, size_t n, double tau0,
+struct allan *allan_create_threads(const double *rate, size_t n, double tau0,
 				 int threads, struct dl_err *err);
-void allan_close(struct allan *a);
+void allan_destroy(struct allan *a);
 
 struct allan_info {
 	size_t n;          /* samples, gaps included */

@@ -222,7 +222,7 @@ static double analyse_devs(const struct allan_cli *c, const struct gyro_series *
 
 	for (int r = 0; r < c->repeat; r++) {
 		double t0 = dl_monotonic();
-		struct allan *a = allan_open_threads(s->rate, s->n, s->tau0, c->threads, &err);
+		struct allan *a = allan_create_threads(s->rate, s->n, s->tau0, c->threads, &err);
 		size_t nm, np, *m;
 		struct allan_point *p;
 		struct allan_info info;
@@ -250,7 +250,7 @@ static double analyse_devs(const struct allan_cli *c, const struct gyro_series *
 		if (r == c->repeat - 1)
 			*keep = a;
 		else
-			allan_close(a);
+			allan_destroy(a);
 	}
 	return best;
 }
@@ -304,7 +304,7 @@ int cmd_allan(int argc, char **argv)
 			total += analyse_devs(&c, &s[g], &out, &a);
 			if (sum)
 				summarise(&c, &s[g], a, &out, sum);
-			allan_close(a);
+			allan_destroy(a);
 		}
 		gyroseries_free(s, n);
 	}

@@ -147,7 +147,7 @@ static int gyro_stats(struct rpt_gyro *g, const struct gyro_series *s,
 	rc = accuracy_compute(s->rate, s->n, s->tau0, &ao, &g->acc, err);
 	if (rc)
 		return rc;
-	if (!(a = allan_open(s->rate, s->n, s->tau0, err)))
+	if (!(a = allan_create(s->rate, s->n, s->tau0, err)))
 		return err->code ? err->code : DL_EINVAL;
 	allan_get_info(a, &g->info);
 	nm = allan_taus(ALLAN_TAUS_OCTAVE, a, NULL, 0);
@@ -158,7 +158,7 @@ static int gyro_stats(struct rpt_gyro *g, const struct gyro_series *s,
 	if (!rc)
 		rc = gyroreport_noise(a, 2, &g->slopes, &g->fit, err);
 	free(m);
-	allan_close(a);
+	allan_destroy(a);
 	return rc;
 }
 

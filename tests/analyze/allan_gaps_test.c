@@ -111,7 +111,7 @@ TEST(matches_direct_formulas_across_gaps)
 {
 	double *y = gappy_series();
 	struct dl_err err = DL_ERR_INIT;
-	struct allan *a = allan_open(y, N, 1.0, &err);
+	struct allan *a = allan_create(y, N, 1.0, &err);
 	static const size_t ms[] = { 1, 2, 3, 7, 16, 50, 128, 333 };
 	struct allan_info in;
 
@@ -131,31 +131,31 @@ TEST(matches_direct_formulas_across_gaps)
 			ASSERT_MSG(fabs(ours - ref) <= 1e-10 * ref, "%s m=%zu: %.15g vs %.15g",
 				   allan_dev_name(d), ms[k], ours, ref);
 		}
-	allan_close(a);
+	allan_destroy(a);
 }
 
 TEST(gaps_are_not_zeros)
 {
 	double *y = gappy_series(), z[N];
 	struct dl_err err = DL_ERR_INIT;
-	struct allan *a = allan_open(y, N, 1.0, &err), *b;
+	struct allan *a = allan_create(y, N, 1.0, &err), *b;
 	size_t nt;
 
 	for (int i = 0; i < N; i++)
 		z[i] = isnan(y[i]) ? 0 : y[i];
-	b = allan_open(z, N, 1.0, &err);
+	b = allan_create(z, N, 1.0, &err);
 	ASSERT(a && b);
 	/* zero-filling a 1000 deg/h series would add huge steps */
 	ASSERT(allan_deviation(b, ALLAN_OADEV, 1, &nt) > 10 * allan_deviation(a, ALLAN_OADEV, 1, &nt));
-	allan_close(a);
-	allan_close(b);
+	allan_destroy(a);
+	allan_destroy(b);
 }
 
 TEST(threads_do_not_change_results)
 {
 	double *y = gappy_series();
 	struct dl_err err = DL_ERR_INIT;
-	struct allan *a = allan_open(y, N, 0.5, &err);
+	struct allan *a = allan_create(y, N, 0.5, &err);
 	size_t m[800], nm = allan_taus(ALLAN_TAUS_ALL, a, m, 800), n1, n2;
 	struct allan_point p1[800], p2[800];
 
@@ -171,7 +171,7 @@ TEST(threads_do_not_change_results)
 		ASSERT(memcmp(p1, p2, n1 * sizeof *p1) == 0);
 		ASSERT_NEAR(p1[0].tau, 0.5, 0);
 	}
-	allan_close(a);
+	allan_destroy(a);
 }
 
 TEST(tau_lists)
@@ -183,7 +183,7 @@ TEST(tau_lists)
 
 	for (int i = 0; i < 1000; i++)
 		y[i] = i % 7;
-	a = allan_open(y, 1000, 1.0, &err);
+	a = allan_create(y, 1000, 1.0, &err);
 	ASSERT(a);
 	n = allan_taus(ALLAN_TAUS_OCTAVE, a, m, 64);
 	ASSERT_INT(n, 10);
@@ -193,7 +193,7 @@ TEST(tau_lists)
 	ASSERT_INT(m[3], 10);
 	ASSERT_INT(m[9], 1000);
 	ASSERT_INT(allan_taus(ALLAN_TAUS_ALL, a, NULL, 0), 1000);
-	allan_close(a);
+	allan_destroy(a);
 }
 
 TEST(bad_input)
@@ -204,18 +204,18 @@ TEST(bad_input)
 	size_t m[2] = { 2, 1 }, np;
 	struct allan_point p[2];
 
-	ASSERT(allan_open(y, 4, 1.0, &err) == NULL);
+	ASSERT(allan_create(y, 4, 1.0, &err) == NULL);
 	ASSERT(strstr(err.msg, "1 valid samples: at least 2"));
-	ASSERT(allan_open(z, 3, 1.0, &err) == NULL);
+	ASSERT(allan_create(z, 3, 1.0, &err) == NULL);
 	ASSERT(strstr(err.msg, "sample 1 is infinite"));
-	ASSERT(allan_open(y, 4, 0, &err) == NULL);
+	ASSERT(allan_create(y, 4, 0, &err) == NULL);
 	y[1] = 3;
 	y[2] = 2;
-	a = allan_open(y, 3, 1.0, &err);
+	a = allan_create(y, 3, 1.0, &err);
 	ASSERT(a);
 	ASSERT_INT(allan_compute(a, ALLAN_ADEV, m, 2, NULL, p, &np, &err), DL_EUSAGE);
-	allan_close(a);
-	allan_close(NULL);
+	allan_destroy(a);
+	allan_destroy(NULL);
 }
 
 TEST(chunked_kernels_match_per_tau_sums)
@@ -224,7 +224,7 @@ TEST(chunked_kernels_match_per_tau_sums)
 	 * eight-at-once) path for OADEV/OHDEV; allan_deviation sums per tau */
 	double *y = gappy_series();
 	struct dl_err err = DL_ERR_INIT;
-	struct allan *a = allan_open(y, N, 1.0, &err);
+	struct allan *a = allan_create(y, N, 1.0, &err);
 	size_t m[800], nm = allan_taus(ALLAN_TAUS_ALL, a, m, 800), np;
 	struct allan_point p[800];
 	struct allan_opts o = { 0, 2, true };
@@ -241,7 +241,7 @@ TEST(chunked_kernels_match_per_tau_sums)
 				   allan_dev_name(d), p[k].m, p[k].dev, ref);
 		}
 	}
-	allan_close(a);
+	allan_destroy(a);
 }
 
 /* points of allan_compute equal the per-tau sums of allan_deviation */
@@ -288,12 +288,12 @@ TEST(octave_kernels_on_a_long_record)
 	for (int i = 50000; i < 50007; i++)
 		y[i] = NAN;
 	y[130001] = NAN;
-	a = allan_open(y, NL, 1.0, &err);
+	a = allan_create(y, NL, 1.0, &err);
 	ASSERT(a);
 	/* the phase integrated on two threads is the same to the bit, however
 	 * the pieces fell between the one-pass and the two-pass route */
 	for (int rep = 0; rep < 8; rep++) {
-		b = allan_open_threads(y, NL, 1.0, 2, &err);
+		b = allan_create_threads(y, NL, 1.0, 2, &err);
 		ASSERT(b);
 		for (size_t s = 0; s < 3; s++) {
 			size_t l1, l2;
@@ -304,7 +304,7 @@ TEST(octave_kernels_on_a_long_record)
 			ASSERT(memcmp(x1, x2, l1 * sizeof *x1) == 0);
 		}
 		if (rep < 7)
-			allan_close(b);
+			allan_destroy(b);
 	}
 	ASSERT(allan_segment(a, 3, &np1, NULL) == NULL);
 	nm = allan_taus(ALLAN_TAUS_OCTAVE, a, m, 64);
@@ -323,7 +323,7 @@ TEST(octave_kernels_on_a_long_record)
 	nm = sizeof mixed / sizeof mixed[0];
 	ASSERT_INT(check_against_per_tau(a, mixed, nm, 2, p1, &np1), 0);
 	ASSERT_INT(np1, nm);
-	allan_close(a);
-	allan_close(b);
+	allan_destroy(a);
+	allan_destroy(b);
 	free(y);
 }

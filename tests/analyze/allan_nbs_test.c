@@ -54,7 +54,7 @@ static int check_rows(const double *y, size_t n, const size_t *m, int nm,
 		      const struct row *rows, int nrows, int digits)
 {
 	struct dl_err err = DL_ERR_INIT;
-	struct allan *a = allan_open(y, n, 1.0, &err);
+	struct allan *a = allan_create(y, n, 1.0, &err);
 	int bad = 0;
 
 	if (!a) {
@@ -72,7 +72,7 @@ static int check_rows(const double *y, size_t n, const size_t *m, int nm,
 				bad++;
 			}
 		}
-	allan_close(a);
+	allan_destroy(a);
 	return bad;
 }
 
@@ -177,7 +177,7 @@ TEST(nbs1000_phase_form)
 	double worst = 0;
 
 	make_nbs1000();
-	a = allan_open(nbs1000, 1000, 1.0, &err);
+	a = allan_create(nbs1000, 1000, 1.0, &err);
 	ASSERT(a);
 	x = allan_segment(a, 0, &len, &first);
 	ASSERT_INT(len, 1001);
@@ -190,7 +190,7 @@ TEST(nbs1000_phase_form)
 		worst = fmax(worst, fabs(x[i + 1] - (double)acc));
 	}
 	ASSERT(x[0] == 0);
-	allan_close(a);
+	allan_destroy(a);
 	ASSERT(worst < 1e-13);
 }
 
@@ -209,7 +209,7 @@ TEST(edf_worked_numbers)
 	ASSERT_NEAR(e1, 782.03, 0.005);
 	ASSERT_NEAR(e128, 9.55, 0.005);
 	make_nbs1000();
-	a = allan_open(nbs1000, 1000, 1.0, &err);
+	a = allan_create(nbs1000, 1000, 1.0, &err);
 	ASSERT(a);
 	ASSERT_REL(allan_edf(a, ALLAN_OADEV, 1, 0), e1, 1e-12);
 	d = allan_deviation(a, ALLAN_OADEV, 1, &nt);
@@ -220,5 +220,5 @@ TEST(edf_worked_numbers)
 	chisq_dev_interval(d, e128, erf(M_SQRT1_2), &lo, &hi);
 	ASSERT(matches(lo, 2.30463e-02, 6));
 	ASSERT(matches(hi, 3.70214e-02, 6));
-	allan_close(a);
+	allan_destroy(a);
 }

@@ -19,12 +19,12 @@
 static int alpha_of(const double *y, size_t m, int dmax)
 {
 	struct dl_err err = DL_ERR_INIT;
-	struct allan *a = allan_open(y, N, 1.0, &err);
+	struct allan *a = allan_create(y, N, 1.0, &err);
 	int alpha = 99;
 
 	if (a && noiseid_alpha(a, m, dmax, &alpha, NULL, &err))
 		alpha = 98;
-	allan_close(a);
+	allan_destroy(a);
 	return alpha;
 }
 
@@ -67,11 +67,11 @@ TEST(too_few_averages)
 
 	for (int i = 0; i < N; i++)
 		y[i] = i % 3;
-	a = allan_open(y, N, 1.0, &err);
+	a = allan_create(y, N, 1.0, &err);
 	ASSERT(a);
 	ASSERT_INT(noiseid_alpha(a, N / 31, 1, &alpha, NULL, &err), DL_EINVAL);
 	ASSERT(strstr(err.msg, "too few"));
-	allan_close(a);
+	allan_destroy(a);
 }
 
 TEST(edf_closed_forms)

@@ -87,7 +87,7 @@ static void check_seed(uint64_t seed, int *bad)
 		free(y);
 		return;
 	}
-	a = allan_open(y, NS, 1.0, &err);
+	a = allan_create(y, NS, 1.0, &err);
 	nm = allan_taus(ALLAN_TAUS_OCTAVE, a, m, 32);
 	allan_compute(a, ALLAN_OADEV, m, nm, &o, p, &np, &err);
 	noiseid_fit(p, np, &fit, &err);
@@ -121,7 +121,7 @@ static void check_seed(uint64_t seed, int *bad)
 	if (!(noiseid_term_adev(NOISE_Q, fit.coef[NOISE_Q], 1) <
 	      0.15 * noiseid_term_adev(NOISE_ARW, truth.arw_deg_rt_h, 1)))
 		++*bad;
-	allan_close(a);
+	allan_destroy(a);
 	free(y);
 }
 

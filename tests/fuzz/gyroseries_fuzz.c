@@ -14,7 +14,7 @@ static void exercise(struct gyro_series *s, int n)
 {
 	for (int i = 0; i < n; i++) {
 		struct dl_err err = DL_ERR_INIT;
-		struct allan *a = allan_open(s[i].rate, s[i].n, s[i].tau0, &err);
+		struct allan *a = allan_create(s[i].rate, s[i].n, s[i].tau0, &err);
 		struct accuracy_result r;
 		struct accuracy_opts o = { .window_s = 2 * s[i].tau0 };
 
@@ -26,7 +26,7 @@ static void exercise(struct gyro_series *s, int n)
 				nm = 64;
 			allan_compute(a, ALLAN_TOTDEV, m, nm, NULL, p, &np, &err);
 			allan_compute(a, ALLAN_OHDEV, m, nm, NULL, p, &np, &err);
-			allan_close(a);
+			allan_destroy(a);
 		}
 		accuracy_compute(s[i].rate, s[i].n, s[i].tau0, &o, &r, &err);
 	}
