@@ -100,7 +100,7 @@ static void win_init(struct window *wn, int64_t size, int64_t max_jump,
 		wn->gaps[s].open = -1;
 }
 
-static void win_free(struct window *wn)
+static void win_release(struct window *wn)
 {
 	for (int s = 0; s < wn->n_slots; s++) {
 		free(wn->cols[s]);
@@ -493,8 +493,8 @@ void asm_destroy(struct assembler *a)
 {
 	if (!a)
 		return;
-	win_free(&a->acc);
-	win_free(&a->rlg);
+	win_release(&a->acc);
+	win_release(&a->rlg);
 	free(a->done);
 	free(a);
 }

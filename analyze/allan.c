@@ -911,7 +911,7 @@ static void overlap_worker(void *arg)
 		struct noiseid_work w = { NULL, 0 };
 
 		pfor_drain(j->then, &w);
-		noiseid_work_free(&w);
+		noiseid_work_release(&w);
 	}
 }
 
@@ -985,7 +985,7 @@ static void pfor_worker(void *arg)
 	struct noiseid_work w = { NULL, 0 };
 
 	pfor_drain(arg, &w);
-	noiseid_work_free(&w);
+	noiseid_work_release(&w);
 }
 
 static void point_deviation(struct pfor *f, size_t k, struct noiseid_work *w)

@@ -29,7 +29,7 @@ int gyroseries_units_parse(const char *text)
 	return -1;
 }
 
-void gyroseries_free(struct gyro_series *s, int n)
+void gyroseries_destroy(struct gyro_series *s, int n)
 {
 	if (!s)
 		return;
@@ -630,7 +630,7 @@ static int npy_load(const struct npy_src *src, const struct gyroseries_opts *opt
 		name_series(&s[c], nm, src->name, tau0);
 	}
 	if (rc) {
-		gyroseries_free(s, (int)h.cols);
+		gyroseries_destroy(s, (int)h.cols);
 		return rc;
 	}
 	*out = s;
@@ -681,7 +681,7 @@ static int load_runfile(const char *path, struct gyro_series **out, int *n_out,
 	}
 	rf_close_reader(r);   /* m and t die with the reader */
 	if (rc) {
-		gyroseries_free(s, ng);
+		gyroseries_destroy(s, ng);
 		return rc;
 	}
 	*out = s;

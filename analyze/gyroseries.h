@@ -46,7 +46,7 @@ struct gyro_series {
 
 /*
  * Reads all gyros of `path` (or the selected column).  On success *out is
- * an array of *n_out series, released with gyroseries_free.  Returns 0 /
+ * an array of *n_out series, released with gyroseries_destroy.  Returns 0 /
  * on error a DL_E* code with "FILE:LINE: problem" in err.
  */
 int gyroseries_load(const char *path, const struct gyroseries_opts *opts,
@@ -68,6 +68,6 @@ int gyroseries_parse_npy(const unsigned char *buf, size_t len, const char *name,
 bool gyroseries_is_hdf5(const char *path);
 
 /* Frees n series and the array.  Accepts NULL. */
-void gyroseries_free(struct gyro_series *s, int n);
+void gyroseries_destroy(struct gyro_series *s, int n);
 
 #endif

@@ -153,7 +153,7 @@ static size_t difference(double *v, size_t len)
 	return n;
 }
 
-void noiseid_work_free(struct noiseid_work *w)
+void noiseid_work_release(struct noiseid_work *w)
 {
 	if (w) {
 		free(w->v);
@@ -212,7 +212,7 @@ int noiseid_alpha(const struct allan *a, size_t m, int dmax, int *alpha,
 		nv = difference(v, len);
 		d++;
 	}
-	noiseid_work_free(&own);
+	noiseid_work_release(&own);
 	return rc;
 }
 

@@ -17,12 +17,12 @@
 #include "allan.h"
 
 /* Scratch memory for noiseid_alpha, reused across calls (one per thread).
- * Start zeroed; release with noiseid_work_free. */
+ * Start zeroed; release with noiseid_work_release. */
 struct noiseid_work {
 	double *v;
 	size_t cap;
 };
-void noiseid_work_free(struct noiseid_work *w);
+void noiseid_work_release(struct noiseid_work *w);
 
 /*
  * alpha (2 white PM ... -4) of the rate averaged over m samples, from the

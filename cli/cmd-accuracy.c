@@ -208,7 +208,7 @@ static struct run_gyro *run_rows(const struct acc_cli *c, const char *path, stru
 			gyroreport_accuracy_row(t, path, s[g].name, span, &r);
 		}
 	}
-	gyroseries_free(s, *ng);
+	gyroseries_destroy(s, *ng);
 	return rg;
 }
 

@@ -184,7 +184,7 @@ int cmd_acquire(int argc, char **argv)
 			dump_dbc(db);
 		if (decode)
 			decode_log(db, decode);
-		dbc_free(db);
+		dbc_destroy(db);
 		return EXIT_OK;
 	}
 	if (!o.source)
@@ -214,7 +214,7 @@ int cmd_acquire(int argc, char **argv)
 	if (rc < 0)
 		die_err(&err);
 	acq_print_summary(&o, &st);
-	dbc_free(db);
+	dbc_destroy(db);
 	cht_release(t);
 	free(t);
 	return EXIT_OK;

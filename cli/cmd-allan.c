@@ -306,7 +306,7 @@ int cmd_allan(int argc, char **argv)
 				summarise(&c, &s[g], a, &out, sum);
 			allan_destroy(a);
 		}
-		gyroseries_free(s, n);
+		gyroseries_destroy(s, n);
 	}
 	if (sum)
 		add_table(&out, sum);

@@ -202,7 +202,7 @@ int cmd_capture(int argc, char **argv)
 	if (rc < 0)
 		die_err(&err);
 	acq_print_summary(&o.io, &st);
-	dbc_free(db);
+	dbc_destroy(db);
 	cht_release(t);
 	free(t);
 	return EXIT_OK;

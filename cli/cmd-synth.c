@@ -346,7 +346,7 @@ static void write_candump(const struct synth_cli *o, const struct chantab *t,
 		fprintf(stderr, "ditherlab: wrote %s: %llu frames\n", o->candump,
 			(unsigned long long)st.frames);
 	synth_destroy(s);
-	dbc_free(db);
+	dbc_destroy(db);
 }
 
 static void write_other_outputs(const struct synth_cli *o, const struct chantab *t,

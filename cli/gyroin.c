@@ -52,7 +52,7 @@ void gyroin_load(const struct gyroin *g, const char *path,
 		for (k = 0; k < *n && strcmp((*s)[k].name, g->gyro); k++)
 			;
 		if (k == *n) {
-			gyroseries_free(*s, *n);
+			gyroseries_destroy(*s, *n);
 			die("%s: no gyro '%s' (it has %d)", path, g->gyro, *n);
 		}
 	}

@@ -7,6 +7,22 @@
  * goes into a caller-owned struct dl_err, so two handles in two threads
  * never race on a global errno-like variable (cf. libsndfile's sf_errno).
  * Only code under cli/ turns these into messages and exit codes.
+ *
+ * Lifecycle names, one meaning each across the library:
+ *   X_create / X_destroy  an object in memory the library allocates
+ *                         (restab_create, allan_create, synth_create);
+ *                         destroy accepts NULL.  Constructors that parse
+ *                         say so (dbc_load, dbc_parse) but still pair
+ *                         with X_destroy.
+ *   X_open / X_close      a handle on a file, socket or device: open an
+ *                         existing one (rf_open, cd_open), create a new
+ *                         file (rf_create, uff_create, like H5Fcreate);
+ *                         close ends either and may fail when writing.
+ *   X_init / X_release    a caller-owned struct whose members the library
+ *                         allocates (spf_init, cht_release, imu_release).
+ *   X_begin / X_end       an operation spanning several calls on a
+ *                         caller's struct (outfile_begin ... commit/abort,
+ *                         imp_begin ... imp_end, svgplot_begin ... end).
  */
 #ifndef DL_H
 #define DL_H

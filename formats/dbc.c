@@ -1318,7 +1318,7 @@ struct dbc *dbc_parse(const char *text, size_t len, const char *name,
 	if (!rc)
 		rc = finish(&ps);
 	if (rc) {
-		dbc_free(ps.db);
+		dbc_destroy(ps.db);
 		return NULL;
 	}
 	qsort(ps.db->keys, (size_t)ps.db->n_msgs, sizeof(*ps.db->keys), key_cmp);
@@ -1350,7 +1350,7 @@ struct dbc *dbc_load(const char *path, struct dl_err *err)
 	return db;
 }
 
-void dbc_free(struct dbc *db)
+void dbc_destroy(struct dbc *db)
 {
 	if (!db)
 		return;

@@ -97,7 +97,7 @@ struct dbc *dbc_parse(const char *text, size_t len, const char *name,
 struct dbc *dbc_load(const char *path, struct dl_err *err);
 
 /* Frees a database.  Accepts NULL.  Cannot fail. */
-void dbc_free(struct dbc *db);
+void dbc_destroy(struct dbc *db);
 
 /* Messages, in file order. */
 int dbc_n_messages(const struct dbc *db);

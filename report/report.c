@@ -194,7 +194,7 @@ static int load_gyros(struct rpt_run *u, const struct rpt_options *o,
 			break;
 		}
 	}
-	gyroseries_free(s, n);
+	gyroseries_destroy(s, n);
 	return rc;
 }
 

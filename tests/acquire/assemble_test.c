@@ -36,7 +36,7 @@ static int setup(struct fixture *fx)
 static void teardown(struct fixture *fx)
 {
 	dec_destroy(fx->d);
-	dbc_free(fx->db);
+	dbc_destroy(fx->db);
 	cht_release(&fx->t);
 }
 

@@ -59,7 +59,7 @@ TEST(motorola_motohawk)
 	ASSERT_INT(w[0], 0xc1);
 	ASSERT_INT(w[1], 0xff);
 	ASSERT_INT(w[2], 0xe0);
-	dbc_free(db);
+	dbc_destroy(db);
 }
 
 static const char fdmux[] =
@@ -120,7 +120,7 @@ TEST(fd_extended_mux_float)
 	dbc_set_raw(wd, d, UINT64_C(0x8123456789ABCDEF));
 	ASSERT(dbc_get_raw(wd, d) == UINT64_C(0x8123456789ABCDEF));
 	ASSERT_INT(dbc_raw_to_phys(f, dbc_get_raw(f, d)) == -1.25, 1);
-	dbc_free(db);
+	dbc_destroy(db);
 }
 
 static void expect_error(const char *text, const char *want)
@@ -131,7 +131,7 @@ static void expect_error(const char *text, const char *want)
 		test_fail_here(__FILE__, __LINE__, "accepted: %s", text);
 	else if (!strstr(err.msg, want))
 		test_fail_here(__FILE__, __LINE__, "error '%s' lacks '%s'", err.msg, want);
-	dbc_free(db);
+	dbc_destroy(db);
 }
 
 TEST(errors_name_the_line)
@@ -160,7 +160,7 @@ static void expect_ok(const char *text)
 	struct dbc *db = dbc_parse(text, strlen(text), "good.dbc", &err);
 	if (!db)
 		test_fail_here(__FILE__, __LINE__, "refused (%s): %s", err.msg, text);
-	dbc_free(db);
+	dbc_destroy(db);
 }
 
 TEST(overlaps_and_duplicate_names)
@@ -202,7 +202,7 @@ TEST(ditherlab_dbc)
 				dbc_message_signal(m, "ACC3_SAMPLE_INDEX")), "sample_index"));
 	s = dbc_find_signal(db, "RLG2_ANGLE", &m);
 	ASSERT(s && m->id == 0x81 && !m->fd && m->size == 8 && s->is_signed);
-	dbc_free(db);
+	dbc_destroy(db);
 }
 
 /* acquire/default_dbc.c is formats/ditherlab.dbc compiled in. */

@@ -30,7 +30,7 @@ TEST(one_value_per_line)
 	ASSERT_NEAR(s[0].rate[3], -2e-3, 0);
 	ASSERT_INT(s[0].n_missing, 1);
 	ASSERT_NEAR(s[0].tau0, 1, 0);
-	gyroseries_free(s, n);
+	gyroseries_destroy(s, n);
 }
 
 TEST(csv_header_time_column_and_gaps)
@@ -47,16 +47,16 @@ TEST(csv_header_time_column_and_gaps)
 	ASSERT_NEAR(s[0].tau0, 0.5, 0);
 	ASSERT(isnan(s[0].rate[1]) && isnan(s[0].rate[2]) && isnan(s[1].rate[2]));
 	ASSERT_NEAR(s[1].rate[1], 4, 0);
-	gyroseries_free(s, n);
+	gyroseries_destroy(s, n);
 	o.column = "g 2";
 	ASSERT_INT(parse("time_s,g1,\"g 2\"\n0,1,2\n", &o, &s, &n, &err), 0);
 	ASSERT_INT(n, 1);
 	ASSERT_NEAR(s[0].rate[0], 2, 0);
-	gyroseries_free(s, n);
+	gyroseries_destroy(s, n);
 	o.column = "1";   /* by number: even the time column */
 	ASSERT_INT(parse("t;g1\n7;1\n", &o, &s, &n, &err), 0);
 	ASSERT_NEAR(s[0].rate[0], 7, 0);
-	gyroseries_free(s, n);
+	gyroseries_destroy(s, n);
 	o.column = "g9";
 	ASSERT_INT(parse("t,g1\n7,1\n", &o, &s, &n, &err), DL_EINVAL);
 	ASSERT(strstr(err.msg, "no column 'g9'"));
@@ -72,7 +72,7 @@ TEST(whitespace_columns_without_header)
 	ASSERT_INT(n, 3);
 	ASSERT_INT(s[2].n, 2);
 	ASSERT_NEAR(s[2].rate[1], 6, 0);
-	gyroseries_free(s, n);
+	gyroseries_destroy(s, n);
 }
 
 TEST(unit_conversions)
@@ -84,18 +84,18 @@ TEST(unit_conversions)
 
 	ASSERT_INT(parse("0.001\n", &o, &s, &n, &err), 0);
 	ASSERT_REL(s[0].rate[0], 3.6, 1e-15);           /* 0.001 deg/s = 3.6 deg/h */
-	gyroseries_free(s, n);
+	gyroseries_destroy(s, n);
 	o.units = GS_ARCSEC;                               /* 0.5 arcsec per 0.1 s */
 	ASSERT_INT(parse("0.5\n", &o, &s, &n, &err), 0);
 	ASSERT_REL(s[0].rate[0], 5.0, 1e-15);
-	gyroseries_free(s, n);
+	gyroseries_destroy(s, n);
 	o.units = GS_COUNTS;
 	ASSERT_INT(parse("3\n", &o, &s, &n, &err), DL_EUSAGE);
 	ASSERT(strstr(err.msg, "counts need a scale"));
 	o.scale = 1.0 / 8;                                 /* 1/8 arcsec per count */
 	ASSERT_INT(parse("3\n", &o, &s, &n, &err), 0);
 	ASSERT_REL(s[0].rate[0], 3.75, 1e-15);
-	gyroseries_free(s, n);
+	gyroseries_destroy(s, n);
 	ASSERT_INT(gyroseries_units_parse("deg/h"), GS_DEG_H);
 	ASSERT_INT(gyroseries_units_parse("rad/s"), -1);
 }
@@ -156,11 +156,11 @@ TEST(npy_arrays)
 	ASSERT_NEAR(s[0].rate[2], 5, 0);
 	ASSERT(isnan(s[0].rate[1]));
 	ASSERT_NEAR(s[1].rate[2], 6, 0);
-	gyroseries_free(s, n);
+	gyroseries_destroy(s, n);
 	len = make_npy(buf, "<i4", 2, 1, c, sizeof c);
 	ASSERT_INT(gyroseries_parse_npy(buf, len, "c.npy", &o, &s, &n, &err), 0);
 	ASSERT_NEAR(s[0].rate[1], -16, 0);
-	gyroseries_free(s, n);
+	gyroseries_destroy(s, n);
 	/* truncated data, big-endian, bad magic */
 	len = make_npy(buf, "<f8", 3, 2, d, sizeof d);
 	ASSERT_INT(gyroseries_parse_npy(buf, len - 8, "a.npy", NULL, &s, &n, &err), DL_EINVAL);

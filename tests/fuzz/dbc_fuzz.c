@@ -32,6 +32,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 		(void)dbc_find_message(db, m->id, m->extended);
 		free(buf);
 	}
-	dbc_free(db);
+	dbc_destroy(db);
 	return 0;
 }

@@ -41,11 +41,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 
 	if (gyroseries_parse_text((const char *)data, size, "fuzz", &o, &s, &n, &err) == 0) {
 		exercise(s, n);
-		gyroseries_free(s, n);
+		gyroseries_destroy(s, n);
 	}
 	if (gyroseries_parse_npy(data, size, "fuzz", &o, &s, &n, &err) == 0) {
 		exercise(s, n);
-		gyroseries_free(s, n);
+		gyroseries_destroy(s, n);
 	}
 	return 0;
 }
