@@ -199,7 +199,7 @@ static struct t10_gyro *run_rows(const struct acc_cli *c, const char *path, stru
 			gyroreport_accuracy_row(t, path, s[g].name, span, &r);
 		}
 	}
-	gyroseries_free(s, *ng);
+	gyroseries_destroy(s, *ng);
 	return rg;
 }
 
@@ -279,7 +279,7 @@ int cmd_accuracy(int argc, char **argv)
 		for (int i = 0; i < c.nruns[l]; i++)
 			cli_input(c.runs[l][i]);
 	cli_output(c.output, c.force, OF_FILE);
-	t[0] = gyroreport_accuracy_new(c.ao.confidence);
+	t[0] = gyroreport_accuracy_create(c.ao.confidence);
 	if (c.nruns[1]) {
 		table10(&c, t[0], &t[1], &t[2]);
 		nt = 3;
@@ -300,7 +300,7 @@ int cmd_accuracy(int argc, char **argv)
 					inputs, ninputs, &err))
 		die_err(&err);
 	for (int i = 0; i < nt; i++)
-		restab_free(t[i]);
+		restab_destroy(t[i]);
 	for (int l = 0; l < 3; l++)
 		free(c.runs[l]);
 	free(inputs);

@@ -213,7 +213,7 @@ static double analyse_devs(const struct allan_cli *c, const struct gyro_series *
 
 	for (int r = 0; r < c->repeat; r++) {
 		double t0 = dl_monotonic();
-		struct allan *a = allan_open_threads(s->rate, s->n, s->tau0, c->threads, &err);
+		struct allan *a = allan_create_threads(s->rate, s->n, s->tau0, c->threads, &err);
 		size_t nm, np, *m;
 		struct allan_point *p;
 		struct allan_info info;
@@ -241,7 +241,7 @@ static double analyse_devs(const struct allan_cli *c, const struct gyro_series *
 		if (r == c->repeat - 1)
 			*keep = a;
 		else
-			allan_close(a);
+			allan_destroy(a);
 	}
 	return best;
 }
@@ -276,7 +276,7 @@ int cmd_allan(int argc, char **argv)
 		cli_input(argv[f]);
 	cli_output(c.output, c.force, OF_FILE);
 	if (!c.no_summary)
-		sum = gyroreport_summary_new();
+		sum = gyroreport_summary_create();
 	for (int f = optind; f < argc; f++) {
 		struct gyro_series *s;
 		int n;
@@ -295,9 +295,9 @@ int cmd_allan(int argc, char **argv)
 			total += analyse_devs(&c, &s[g], &out, &a);
 			if (sum)
 				summarise(&c, &s[g], a, &out, sum);
-			allan_close(a);
+			allan_destroy(a);
 		}
-		gyroseries_free(s, n);
+		gyroseries_destroy(s, n);
 	}
 	if (sum)
 		add_table(&out, sum);
@@ -311,7 +311,7 @@ int cmd_allan(int argc, char **argv)
 					argc - optind, &err))
 		die_err(&err);
 	for (int i = 0; i < out.n; i++)
-		restab_free(out.t[i]);
+		restab_destroy(out.t[i]);
 	free(out.t);
 	free(c.tau_list);
 	return EXIT_OK;

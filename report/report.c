@@ -147,7 +147,7 @@ static int gyro_stats(struct rpt_gyro *g, const struct gyro_series *s,
 	rc = accuracy_compute(s->rate, s->n, s->tau0, &ao, &g->acc, err);
 	if (rc)
 		return rc;
-	if (!(a = allan_open(s->rate, s->n, s->tau0, err)))
+	if (!(a = allan_create(s->rate, s->n, s->tau0, err)))
 		return err->code ? err->code : DL_EINVAL;
 	allan_get_info(a, &g->info);
 	nm = allan_taus(ALLAN_TAUS_OCTAVE, a, NULL, 0);
@@ -158,7 +158,7 @@ static int gyro_stats(struct rpt_gyro *g, const struct gyro_series *s,
 	if (!rc)
 		rc = gyroreport_noise(a, 2, &g->slopes, &g->fit, err);
 	free(m);
-	allan_close(a);
+	allan_destroy(a);
 	return rc;
 }
 
@@ -194,7 +194,7 @@ static int load_gyros(struct rpt_run *u, const struct rpt_options *o,
 			break;
 		}
 	}
-	gyroseries_free(s, n);
+	gyroseries_destroy(s, n);
 	return rc;
 }
 
@@ -588,8 +588,8 @@ static int build_gyro(struct report *r, struct dl_err *err)
 	r->n_t10_pairs = nb;
 	r->gyro_run[0] = dl_malloc(nb * sizeof *r->gyro_run[0]);
 	r->gyro_run[1] = dl_malloc(nb * sizeof *r->gyro_run[1]);
-	r->acc_tab = gyroreport_accuracy_new(r->opt.confidence);
-	r->summary = gyroreport_summary_new();
+	r->acc_tab = gyroreport_accuracy_create(r->opt.confidence);
+	r->summary = gyroreport_summary_create();
 	for (int i = 0; i < nb && !rc; i++) {
 		const struct rpt_run *ub = &r->run[b[i]], *ua = &r->run[a[i]];
 		struct t10_gyro *tb = t10_gyros(ub), *ta = t10_gyros(ua);
@@ -826,7 +826,7 @@ int report_gather(struct report *r, const struct rpt_options *o,
 void report_release(struct report *r)
 {
 	for (int i = 0; i < r->n_runs; i++) {
-		sf_release(&r->run[i].spec);
+		spf_release(&r->run[i].spec);
 		for (int g = 0; g < r->run[i].n_g; g++)
 			free(r->run[i].g[g].pts);
 		free(r->run[i].g);
@@ -840,10 +840,10 @@ void report_release(struct report *r)
 	free(r->t10);
 	free(r->gyro_run[0]);
 	free(r->gyro_run[1]);
-	restab_free(r->acc_tab);
-	restab_free(r->t10_tab);
-	restab_free(r->t10_sum);
-	restab_free(r->summary);
+	restab_destroy(r->acc_tab);
+	restab_destroy(r->t10_tab);
+	restab_destroy(r->t10_sum);
+	restab_destroy(r->summary);
 	for (int s = 0; s < 2; s++) {
 		free(r->m[s].freq_Hz);
 		free(r->m[s].frf_dB);
