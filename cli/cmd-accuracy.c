@@ -219,14 +219,12 @@ static bool pair_tests(const struct acc_cli *c, int *perm, char (*test)[72])
 		id[l] = dl_calloc(n + 1, sizeof *id[l]);
 		ri[l] = dl_calloc(n + 1, sizeof *ri[l]);
 		for (int i = 0; i < n; i++) {
-			const char *w;
-
 			id[l][i].path = c->runs[l + 1][i];
 			if (gyroin_run_info(id[l][i].path, &ri[l][i]))
 				id[l][i].test = ri[l][i].test_number;
-			if ((w = rpt_label_contradicts(ri[l][i].label, l ? RPT_AFTER : RPT_BEFORE)))
-				warn("%s: given as a%s run, but its label is '%s'", id[l][i].path,
-				     l ? "n after" : " before", ri[l][i].label);
+			if (rpt_label_warning(warning, sizeof warning, id[l][i].path, ri[l][i].label,
+					      l ? RPT_AFTER : RPT_BEFORE))
+				warn("%s", warning);
 		}
 	}
 	if ((rc = rpt_pair_tests(id[0], id[1], n, perm, test, warning, sizeof warning, &err)) < 0)

@@ -181,10 +181,10 @@ int cmd_report(int argc, char **argv)
 		const struct rpt_run *u = &r.run[i];
 		long long skipped = 0;
 		int nch = 0;
+		char w[1400];
 
-		if (rpt_label_contradicts(u->meta.run.label, u->side))
-			warn("%s: given as a%s run, but its label is '%s'", u->path,
-			     u->side == RPT_AFTER ? "n after" : " before", u->meta.run.label);
+		if (rpt_label_warning(w, sizeof w, u->path, u->meta.run.label, u->side))
+			warn("%s", w);
 		if (!u->vib && !u->gyro)
 			warn("%s: shows neither dither spectra (%s) nor gyro statistics (%s)",
 			     u->path, u->vib_note, u->gyro_note);

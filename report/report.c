@@ -370,6 +370,16 @@ const char *rpt_label_contradicts(const char *label, enum rpt_side side)
 	return label && strcasestr(label, word) ? word : NULL;
 }
 
+bool rpt_label_warning(char *buf, size_t n, const char *path, const char *label,
+		       enum rpt_side side)
+{
+	if (!rpt_label_contradicts(label, side))
+		return false;
+	snprintf(buf, n, "%s: given as a%s run, but its label is '%s'", path,
+		 side == RPT_AFTER ? "n after" : " before", label);
+	return true;
+}
+
 /* Median of the peak spectrum within FLOOR_BAND_HZ of f. */
 static double floor_near(const struct specfile *s, int ch, double f)
 {

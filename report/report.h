@@ -214,6 +214,12 @@ int rpt_pair_tests(const struct rpt_run_id *before, const struct rpt_run_id *aft
  * before run, "before" on an after run), or NULL. */
 const char *rpt_label_contradicts(const char *label, enum rpt_side side);
 
+/* The warning for a run given on one side whose label names the other
+ * ("FILE: given as an after run, but its label is 'before'") into buf;
+ * false, buf untouched, when the label does not contradict the side. */
+bool rpt_label_warning(char *buf, size_t n, const char *path, const char *label,
+		       enum rpt_side side);
+
 /*
  * Writes the report as one HTML page to path (a temporary name renamed
  * into place; DL_EEXIST when path exists and !force).  Returns 0 / on

@@ -131,3 +131,16 @@ TEST(gyros_without_axes_pair_by_name_or_fail_naming_both_runs)
 	ASSERT_MSG(strstr(err.msg, "b.csv and a.csv: the gyros do not pair by name"), "%s", err.msg);
 	free(e);
 }
+
+TEST(a_label_naming_the_other_side_is_warned_about)
+{
+	char w[256] = "untouched";
+
+	ASSERT(!rpt_label_warning(w, sizeof w, "b1.h5", "before 1", RPT_BEFORE));
+	ASSERT(!rpt_label_warning(w, sizeof w, "b1.h5", NULL, RPT_BEFORE));
+	ASSERT_STR(w, "untouched");
+	ASSERT(rpt_label_warning(w, sizeof w, "b7.h5", "After", RPT_BEFORE));
+	ASSERT_STR(w, "b7.h5: given as a before run, but its label is 'After'");
+	ASSERT(rpt_label_warning(w, sizeof w, "a7.h5", "before", RPT_AFTER));
+	ASSERT_STR(w, "a7.h5: given as an after run, but its label is 'before'");
+}
