@@ -7,6 +7,11 @@
 #   make fuzz     libFuzzer targets for every parser of outside input
 #   make SAN=1 test   the same tests under AddressSanitizer + UBSan
 #   make install  binary, capture service unit and its system user (root)
+#   make check-style / make format   the house style (.clang-format, SPDX lines)
+#   make check-layers                the include edges between folders
+#
+# `make` installs only the Debian packages the build needs; test, demo and
+# bench add the test tools, fuzz adds clang (scripts/install-deps says which).
 #
 # Sources are found by wildcard: a new .c file in a module folder is part of
 # libditherlab.a, a new tests/<module>/*_test.c is a new test program.
@@ -47,10 +52,13 @@ endif
 PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS) $(STATIC_PKGS) 2>/dev/null)
 PKG_LIBS   = $(STATIC_LIBS) $(shell pkg-config --libs $(PKGS) 2>/dev/null)
 
+# `make CFLAGS=-O0` replaces the optimisation only: what the code needs to
+# compile and link at all is added with override, so a command-line
+# CFLAGS, LDFLAGS or LDLIBS cannot drop it.
 CFLAGS   ?= -O2 -g
-CFLAGS   += -std=c11 -D_GNU_SOURCE -pthread $(WARN) $(SANFLAGS) $(PKG_CFLAGS) -I.
-LDLIBS   += $(PKG_LIBS) -lm -pthread
-LDFLAGS  += $(SANFLAGS)
+override CFLAGS  += -std=c11 -D_GNU_SOURCE -pthread $(WARN) $(SANFLAGS) $(PKG_CFLAGS) -I.
+override LDLIBS  += $(PKG_LIBS) -lm -pthread
+override LDFLAGS += $(SANFLAGS)
 
 MODULES  := common formats model acquire analyze sim report
 LIB_SRC  := $(wildcard $(addsuffix /*.c,$(MODULES)))
@@ -67,21 +75,28 @@ FUZZ_SRC := $(wildcard tests/fuzz/*_fuzz.c)
 LIB      := $(BUILD)/libditherlab.a
 PROG     := $(BUILD)/ditherlab
 DEPS_OK  := $(BUILD)/.deps-ok
+TEST_DEPS_OK := $(BUILD)/.test-deps-ok
 
 # ditherlab (the link) is phony: with SAN=1 after a plain build the link is
 # newer than everything, and make would not look at build-san/ at all.
-.PHONY: all test demo bench fuzz fuzz-build clean deps check-style check-layers install ditherlab
+.PHONY: all test demo bench fuzz fuzz-build clean deps check-style format check-layers install ditherlab
 .SECONDARY:
 all: ditherlab
 
-# The Debian packages are checked once per build directory.
+# The Debian packages are checked once per build directory: what the
+# build needs before the first compile, the test tools before the first
+# test, demo or bench run (scripts/install-deps lists both).
 $(DEPS_OK):
 	@mkdir -p $(BUILD)
-	@scripts/install-deps
+	@scripts/install-deps build
+	@touch $@
+$(TEST_DEPS_OK):
+	@mkdir -p $(BUILD)
+	@scripts/install-deps build test
 	@touch $@
 
 deps:
-	@scripts/install-deps
+	@scripts/install-deps build test
 
 ditherlab: $(PROG)
 	@ln -sf $(PROG) ditherlab
@@ -107,33 +122,41 @@ $(BUILD)/tests/bench/%_bench: tests/bench/%_bench.c $(LIB) $(DEPS_OK)
 	$(CC) $(CFLAGS) -MMD -MP $(LDFLAGS) -o $@ $< $(LIB) $(LDLIBS)
 
 # test and demo make the ./ditherlab link too: the README's examples use it
-test: ditherlab $(TEST_BIN)
+test: ditherlab $(TEST_BIN) $(TEST_DEPS_OK)
 	@BUILD=$(BUILD) PYTHON=$(PYTHON) DITHERLAB=$(CURDIR)/$(PROG) tests/run
 
-demo: ditherlab
+demo: ditherlab $(TEST_DEPS_OK)
 	@BUILD=$(BUILD) DITHERLAB=$(CURDIR)/$(PROG) scripts/demo
 
-bench: $(PROG) $(TEST_BIN) $(BENCH_BIN)
+bench: $(PROG) $(TEST_BIN) $(BENCH_BIN) $(TEST_DEPS_OK)
 	@BUILD=$(BUILD) PYTHON=$(PYTHON) DITHERLAB=$(CURDIR)/$(PROG) scripts/bench
 
 # Fuzz targets are built with clang's libFuzzer against the library, compiled
 # once into build-fuzz/ (objects with -fsanitize=fuzzer-no-link, so only the
 # targets carry libFuzzer's main).  -fno-sanitize-recover=all: a UBSan report
 # ends the run with an error like an ASan one, so scripts/run-fuzz (and CI's
-# smoke run) fails on any sanitizer report.
+# smoke run) fails on any sanitizer report.  FUZZ_FLAGS is expanded when a
+# recipe runs (=, not :=), after $(FUZZ_DEPS_OK) has installed the -dev
+# packages that pkg-config reports on: on a bare machine, a := expanded
+# PKG_CFLAGS to nothing and the first build did not find hdf5.h.
 FUZZ_BUILD := build-fuzz
 FUZZ_BIN := $(FUZZ_SRC:tests/fuzz/%.c=$(FUZZ_BUILD)/%)
 FUZZ_SAN := -fsanitize=address,undefined -fno-sanitize-recover=all
-FUZZ_FLAGS := -std=c11 -D_GNU_SOURCE -g -O1 -pthread $(FUZZ_SAN) $(PKG_CFLAGS) -I.
+FUZZ_FLAGS = -std=c11 -D_GNU_SOURCE -g -O1 -pthread $(FUZZ_SAN) $(PKG_CFLAGS) -I.
 FUZZ_OBJ := $(LIB_SRC:%.c=$(FUZZ_BUILD)/%.o)
 FUZZ_LIB := $(FUZZ_BUILD)/libditherlab.a
-$(FUZZ_BUILD)/%.o: %.c $(DEPS_OK)
+FUZZ_DEPS_OK := $(FUZZ_BUILD)/.deps-ok
+$(FUZZ_DEPS_OK):
+	@mkdir -p $(FUZZ_BUILD)
+	@scripts/install-deps build fuzz
+	@touch $@
+$(FUZZ_BUILD)/%.o: %.c $(FUZZ_DEPS_OK)
 	@mkdir -p $(dir $@)
 	clang $(FUZZ_FLAGS) -fsanitize=fuzzer-no-link -MMD -MP -c $< -o $@
 $(FUZZ_LIB): $(FUZZ_OBJ)
 	@rm -f $@
 	ar rcs $@ $^
-$(FUZZ_BUILD)/%_fuzz: tests/fuzz/%_fuzz.c tests/fuzz/fuzzutil.h $(FUZZ_LIB) $(DEPS_OK)
+$(FUZZ_BUILD)/%_fuzz: tests/fuzz/%_fuzz.c tests/fuzz/fuzzutil.h $(FUZZ_LIB) $(FUZZ_DEPS_OK)
 	@mkdir -p $(FUZZ_BUILD)
 	clang $(FUZZ_FLAGS) -fsanitize=fuzzer -MMD -MP -o $@ $< $(FUZZ_LIB) $(PKG_LIBS) -lm -pthread
 
@@ -144,14 +167,22 @@ fuzz: $(FUZZ_BIN)
 
 # The binary, the capture service and the `ditherlab` system user it runs
 # as (systemd-sysusers, or useradd where there is no systemd).
+# The unit in the tree runs /usr/local/bin/ditherlab; the installed one
+# runs the binary where this install put it ($(BINDIR), DESTDIR aside).
+# tests/tooling/t010-tooling.sh installs into a DESTDIR and checks.
 PREFIX  ?= /usr/local
+BINDIR  ?= $(PREFIX)/bin
 UNITDIR ?= /etc/systemd/system
+SYSUSERSDIR ?= /usr/lib/sysusers.d
 install: $(PROG)
-	install -D -m 0755 $(PROG) $(DESTDIR)$(PREFIX)/bin/ditherlab
-	install -D -m 0644 scripts/ditherlab-capture@.service $(DESTDIR)$(UNITDIR)/ditherlab-capture@.service
-	install -D -m 0644 scripts/ditherlab.sysusers $(DESTDIR)/usr/lib/sysusers.d/ditherlab.conf
+	install -D -m 0755 $(PROG) $(DESTDIR)$(BINDIR)/ditherlab
+	@mkdir -p $(DESTDIR)$(UNITDIR)
+	sed 's|/usr/local/bin/ditherlab|$(BINDIR)/ditherlab|g' scripts/ditherlab-capture@.service \
+		>$(DESTDIR)$(UNITDIR)/ditherlab-capture@.service
+	chmod 0644 $(DESTDIR)$(UNITDIR)/ditherlab-capture@.service
+	install -D -m 0644 scripts/ditherlab.sysusers $(DESTDIR)$(SYSUSERSDIR)/ditherlab.conf
 	@if [ -z "$(DESTDIR)" ]; then \
-		systemd-sysusers /usr/lib/sysusers.d/ditherlab.conf 2>/dev/null || \
+		systemd-sysusers $(SYSUSERSDIR)/ditherlab.conf 2>/dev/null || \
 		id ditherlab >/dev/null 2>&1 || \
 		useradd --system --home-dir /var/lib/ditherlab --shell /usr/sbin/nologin ditherlab; \
 	fi
@@ -160,8 +191,15 @@ install: $(PROG)
 check-layers:
 	@scripts/check-layers
 
+# The house style: every C file as clang-format leaves it (.clang-format),
+# every source file with an SPDX license line.  check-style fails with one
+# line per file to fix; format rewrites the C files in place.
 check-style:
-	@clang-format --dry-run --Werror $(LIB_SRC) $(CLI_SRC) 2>&1 | head -50
+	@scripts/install-deps style
+	@scripts/check-style
+format:
+	@scripts/install-deps style
+	@scripts/check-style --format
 
 clean:
 	rm -rf build build-san build-fuzz ditherlab
