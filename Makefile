@@ -166,7 +166,8 @@ fuzz: $(FUZZ_BIN)
 	@FUZZ_TIME=$(FUZZ_TIME) FUZZ_BUILD=$(FUZZ_BUILD) scripts/run-fuzz $(FUZZ_BIN)
 
 # The binary, the capture service and the `ditherlab` system user it runs
-# as (systemd-sysusers, or useradd where there is no systemd).
+# as (systemd-sysusers, or useradd where there is no systemd), and the
+# license the binary is distributed under.
 # The unit in the tree runs /usr/local/bin/ditherlab; the installed one
 # runs the binary where this install put it ($(BINDIR), DESTDIR aside).
 # tests/tooling/t010-tooling.sh installs into a DESTDIR and checks.
@@ -174,6 +175,7 @@ PREFIX  ?= /usr/local
 BINDIR  ?= $(PREFIX)/bin
 UNITDIR ?= /etc/systemd/system
 SYSUSERSDIR ?= /usr/lib/sysusers.d
+DOCDIR  ?= $(PREFIX)/share/doc/ditherlab
 install: $(PROG)
 	install -D -m 0755 $(PROG) $(DESTDIR)$(BINDIR)/ditherlab
 	@mkdir -p $(DESTDIR)$(UNITDIR)
@@ -181,6 +183,8 @@ install: $(PROG)
 		>$(DESTDIR)$(UNITDIR)/ditherlab-capture@.service
 	chmod 0644 $(DESTDIR)$(UNITDIR)/ditherlab-capture@.service
 	install -D -m 0644 scripts/ditherlab.sysusers $(DESTDIR)$(SYSUSERSDIR)/ditherlab.conf
+	install -D -m 0644 LICENSE $(DESTDIR)$(DOCDIR)/LICENSE
+	install -D -m 0644 README.md $(DESTDIR)$(DOCDIR)/README.md
 	@if [ -z "$(DESTDIR)" ]; then \
 		systemd-sysusers $(SYSUSERSDIR)/ditherlab.conf 2>/dev/null || \
 		id ditherlab >/dev/null 2>&1 || \

@@ -97,6 +97,7 @@ unit=$root/etc/systemd/system/ditherlab-capture@.service
 check "the unit runs the installed binary" grep -q '^ExecStart=.* exec /opt/dl/bin/ditherlab capture ' "$unit"
 check "and no other" sh -c '! grep -n "/usr/local/bin" "$1"' sh "$unit"
 check "the sysusers file is installed" grep -q '^u ditherlab ' "$root/usr/lib/sysusers.d/ditherlab.conf"
+check "the license is installed beside the binary's documentation" cmp "$SRC/LICENSE" "$root/opt/dl/share/doc/ditherlab/LICENSE"
 check "make install with the default PREFIX: /usr/local/bin" \
 	make -s -C "$tree" -o "$DITHERLAB" PROG="$DITHERLAB" DESTDIR="$T/root2" install
 check "whose unit runs /usr/local/bin/ditherlab" \
