@@ -528,19 +528,14 @@ int audio_write_rlg_csv(struct synth *s, const struct chantab *t,
 	struct outfile of = { .active = false };
 	int64_t ns = synth_total_seconds(s);
 	int ng = t->n_gyros;
-	int rc = outfile_begin_stream(&of, path, force, err);
-	if (rc)
-		return rc;
+	FILE *f = outfile_open_stream(&of, path, force, err);
+	if (!f)
+		return err->code;
 	int32_t *counts = dl_malloc((size_t)(ns * ng + 1) * sizeof(int32_t));
 	uint8_t *valid = dl_malloc((size_t)(ns * ng + 1));
-	FILE *f = NULL;
-	if ((rc = synth_rlg(s, counts, valid, err)))
+	int rc = synth_rlg(s, counts, valid, err);
+	if (rc)
 		goto out;
-	f = outfile_fopen(&of);
-	if (!f) {
-		rc = dl_fail(err, DL_EIO, "cannot create '%s': %s", path, strerror(errno));
-		goto out;
-	}
 	fprintf(f, "second");
 	for (int g = 0; g < ng; g++)
 		fprintf(f, ",%s", t->gyro[g].name);
@@ -554,15 +549,8 @@ int audio_write_rlg_csv(struct synth *s, const struct chantab *t,
 				fprintf(f, ",");
 		fprintf(f, "\n");
 	}
-	if (fclose(f))
-		rc = dl_fail(err, DL_EIO, "%s: write failed", path);
-	f = NULL;
 out:
 	free(counts);
 	free(valid);
-	if (rc) {
-		outfile_abort(&of);
-		return rc;
-	}
-	return outfile_commit(&of, err);
+	return outfile_close_stream(&of, f, rc, err);
 }

@@ -10,6 +10,7 @@
 #include "../common/progress.h"
 #include "../common/sha256.h"
 #include "../formats/candump.h"
+#include "../formats/provenance.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -45,7 +46,7 @@ int imp_begin(struct imp *im, const struct import_opts *o,
 	      struct dl_err *err)
 {
 	struct rf_run_info info = o->info;
-	struct rf_provenance prov = { 0 };
+	struct provenance prov = { 0 };
 	struct stat sb;
 	char hash[65] = "";
 	memset(st, 0, sizeof(*st));
@@ -65,8 +66,7 @@ int imp_begin(struct imp *im, const struct import_opts *o,
 		 o->dbc_name ? o->dbc_name : "none", o->t->text ? o->t->text : "");
 	prov.command_line = o->command_line;
 	prov.source_kind = kind;
-	prov.source_file = o->source;
-	prov.source_sha256 = hash[0] ? hash : NULL;
+	prov_add_source(&prov, o->source, hash);
 	prov.config_text = config;
 	prov.raw_log = o->raw_log;
 	if (o->dry_run) {

@@ -130,11 +130,14 @@ int pk_format_parse(const char *s, enum pk_format *f, struct dl_err *err);
  * paper's Table 9 (amplitudes to 3 decimals in m/s^2, more when needed
  * to show the change (pk_amp_decimals), reduction ratio in
  * percent to 1 decimal, coupled components first, then the
- * same-direction components), followed by the summary.  `provenance` is
- * printed as a comment/metadata line (NULL for none).  Returns 0 / DL_EIO.
+ * same-direction components), followed by the summary.  `prov` is
+ * written as a comment line in its text form (prov_text) in md, csv and
+ * html, as the "provenance" object in json (NULL: no line, an empty
+ * object).  Returns 0 / DL_EIO.
  */
+struct provenance;
 int pk_table_write(FILE *f, const struct pk_table *t, enum pk_format fmt,
-		   const char *provenance);
+		   const struct provenance *prov);
 
 /*
  * The body of the HTML format without the page around it, for embedding

@@ -4,6 +4,7 @@
  */
 #include "spectrum.h"
 #include "../formats/specfile.h"
+#include "../common/outfile.h"
 
 #include <fftw3.h>
 #include <math.h>
@@ -119,12 +120,16 @@ const char *spec_default_wisdom_path(void)
 	return path;
 }
 
-/* Saves wisdom atomically (temp file + rename), creating the directory.
+/* Saves wisdom through common/outfile (a temporary name created
+ * exclusively, renamed at once when complete), creating the directory.
  * Failure only costs planning time next run, so it is ignored. */
 static void save_wisdom(const char *path)
 {
-	char tmp[4200], dir[4096];
+	struct dl_err err = DL_ERR_INIT;
+	struct outfile of;
+	char dir[4096];
 	char *slash;
+	FILE *f;
 
 	dl_strlcpy(dir, path, sizeof(dir));
 	slash = strrchr(dir, '/');
@@ -138,11 +143,17 @@ static void save_wisdom(const char *path)
 		}
 		mkdir(dir, 0755);
 	}
-	snprintf(tmp, sizeof(tmp), "%s.%ld.tmp", path, (long)getpid());
-	if (fftw_export_wisdom_to_filename(tmp))
-		rename(tmp, path);
+	if (outfile_begin(&of, path, true, &err))
+		return;
+	if (!(f = outfile_fopen(&of))) {
+		outfile_abort(&of);
+		return;
+	}
+	fftw_export_wisdom_to_file(f);
+	if (fclose(f) != 0)
+		outfile_abort(&of);
 	else
-		unlink(tmp);
+		outfile_commit_now(&of, &err);   /* a cache, not one of the command's outputs */
 }
 
 static int make_fft(struct spec_plan *p)

@@ -9,6 +9,7 @@
 #include "gyroin.h"
 #include "../report/gyroreport.h"
 #include "../report/report.h"
+#include "../formats/provenance.h"
 
 #include <getopt.h>
 #include <math.h>
@@ -271,9 +272,9 @@ int cmd_accuracy(int argc, char **argv)
 {
 	struct acc_cli c = { 0 };
 	struct restab *t[3];
-	int nt = 1, ninputs = 0;
+	int nt = 1;
 	struct dl_err err = DL_ERR_INIT;
-	const char **inputs;
+	struct provenance prov = { .command_line = cli_command_line(), .source_kind = "accuracy" };
 
 	parse_args(&c, argc, argv);
 	for (int l = 0; l < 3; l++)
@@ -291,19 +292,18 @@ int cmd_accuracy(int argc, char **argv)
 			free(run_rows(&c, c.runs[0][i], t[0], &ng));
 		}
 	}
-	if (restab_print(stdout, c.format, t, nt, cli_command_line()))
-		die("writing the tables failed");
-	inputs = dl_malloc((c.nruns[0] + 2 * c.nruns[1] + 1) * sizeof *inputs);
-	for (int l = 0; l < 3; l++)
+	/* the inputs are hashed only for outputs that record provenance */
+	for (int l = 0; l < 3 && (c.output || c.format == RESTAB_JSON); l++)
 		for (int i = 0; i < c.nruns[l]; i++)
-			inputs[ninputs++] = c.runs[l][i];
-	if (c.output && restab_write_h5(c.output, c.force, t, nt, cli_command_line(),
-					inputs, ninputs, &err))
+			if (prov_add_hashed(&prov, c.runs[l][i], 0, &err))
+				die_err(&err);
+	if (restab_print(stdout, c.format, t, nt, &prov))
+		die("writing the tables failed");
+	if (c.output && restab_write_h5(c.output, c.force, t, nt, &prov, &err))
 		die_err(&err);
 	for (int i = 0; i < nt; i++)
 		restab_destroy(t[i]);
 	for (int l = 0; l < 3; l++)
 		free(c.runs[l]);
-	free(inputs);
 	return EXIT_OK;
 }

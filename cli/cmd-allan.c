@@ -8,6 +8,7 @@
 #include "gyroin.h"
 #include "../report/gyroreport.h"
 #include "../common/progress.h"
+#include "../formats/provenance.h"
 
 #include <getopt.h>
 #include <math.h>
@@ -277,6 +278,7 @@ int cmd_allan(int argc, char **argv)
 	struct outputs out = { NULL, 0 };
 	struct restab *sum = NULL;
 	struct dl_err err = DL_ERR_INIT;
+	struct provenance prov = { .command_line = cli_command_line(), .source_kind = "allan" };
 	double total = 0, load = 0;
 	size_t values = 0;
 
@@ -313,11 +315,13 @@ int cmd_allan(int argc, char **argv)
 	if (c.timing)
 		fprintf(stderr, "ditherlab allan: analysis %.6f s (best of %d); "
 			"loading the input %.6f s (%zu values)\n", total, c.repeat, load, values);
-	if (restab_print(stdout, c.format, out.t, out.n, cli_command_line()))
+	/* the inputs are hashed only for outputs that record provenance */
+	for (int f = optind; f < argc && (c.output || c.format == RESTAB_JSON); f++)
+		if (prov_add_hashed(&prov, argv[f], 0, &err))
+			die_err(&err);
+	if (restab_print(stdout, c.format, out.t, out.n, &prov))
 		die("writing the tables failed");
-	if (c.output && restab_write_h5(c.output, c.force, out.t, out.n,
-					cli_command_line(), (const char *const *)argv + optind,
-					argc - optind, &err))
+	if (c.output && restab_write_h5(c.output, c.force, out.t, out.n, &prov, &err))
 		die_err(&err);
 	for (int i = 0; i < out.n; i++)
 		restab_destroy(out.t[i]);

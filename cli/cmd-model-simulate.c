@@ -8,6 +8,7 @@
 #include "runinfo.h"
 #include "../report/modeltab.h"
 #include "../sim/imusim.h"
+#include "../formats/provenance.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -108,7 +109,7 @@ int model_sub_simulate(struct model_args *a, int argc, char **argv)
 	struct imsim_drive drv;
 	struct imsim_report rep;
 	struct synth_write_opts wo = { 0 };
-	struct rf_provenance prov = { 0 };
+	struct provenance prov = { 0 };
 	struct dl_err err = DL_ERR_INIT;
 	struct imodel *m;
 	struct synth *s;
@@ -147,8 +148,7 @@ int model_sub_simulate(struct model_args *a, int argc, char **argv)
 	}
 	prov.command_line = cli_command_line();
 	prov.source_kind = "model";
-	prov.source_file = d.path;
-	prov.source_sha256 = d.sha256;
+	prov_add_source(&prov, d.path, d.sha256);
 	prov.config_text = config = imsim_config_text(&d, t);
 	wo.rf_flags = a->force ? RF_CREATE_FORCE : 0;
 	wo.quiet = a->quiet;

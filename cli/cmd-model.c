@@ -12,6 +12,7 @@
 #include "../model/decouple.h"
 #include "../common/progress.h"
 #include "../report/modeltab.h"
+#include "../formats/provenance.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -268,7 +269,13 @@ static int sub_peaks(struct model_args *a, int argc, char **argv)
 		if (k == optind) {
 			ng0 = imodel_ngyros(m);
 			if (json) {
-				modeltab_peaks_json_begin(f, m, cli_command_line());
+				struct provenance prov = { .command_line = cli_command_line(),
+							   .source_kind = "model" };
+				struct dl_err err = DL_ERR_INIT;
+				for (int i = optind; i < argc; i++)
+					if (prov_add_hashed(&prov, argv[i], 0, &err))
+						die_err(&err);
+				modeltab_peaks_json_begin(f, m, &prov);
 			} else {
 				fprintf(f, "damping %s\n", modeltab_damping_text(m));
 				modeltab_table4_header(f, m);

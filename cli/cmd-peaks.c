@@ -9,12 +9,11 @@
 #include "../analyze/peaks.h"
 #include "../report/report.h"
 #include "../common/outfile.h"
-#include "../common/sha256.h"
+#include "../formats/provenance.h"
 
 #include <getopt.h>
 #include <stdio.h>
 #include <string.h>
-#include <sys/stat.h>
 
 const char cmd_peaks_usage[] =
 	"usage: ditherlab peaks BEFORE [AFTER] [-o FILE] [--format md|csv|json|html]\n\n"
@@ -41,20 +40,6 @@ const char cmd_peaks_usage[] =
 
 enum { O_FORMAT = 2000, O_SEARCH, O_COUPLED };
 
-/* "name (sha256 HEX)" for files up to 256 MiB, else just the name. */
-static void describe_input(const char *path, char *buf, size_t n)
-{
-	struct stat st;
-	char hex[65];
-	struct dl_err err = DL_ERR_INIT;
-
-	if (!stat(path, &st) && st.st_size < (256LL << 20) &&
-	    !sha256_file(path, hex, &err))
-		snprintf(buf, n, "%s (sha256 %s)", path, hex);
-	else
-		snprintf(buf, n, "%s", path);
-}
-
 /* Inputs given the wrong way round, or of different tests, are compared
  * as given but warned about: a label that names the other side, or two
  * run files with different test numbers. */
@@ -75,7 +60,7 @@ static void check_sides(char *const *path, const struct specfile *s, int n)
 }
 
 static void write_table(const struct pk_table *t, enum pk_format fmt,
-			const char *out, bool force, const char *prov)
+			const char *out, bool force, const struct provenance *prov)
 {
 	struct outfile of;
 	struct dl_err err = DL_ERR_INIT;
@@ -86,17 +71,8 @@ static void write_table(const struct pk_table *t, enum pk_format fmt,
 			die("cannot write the table to standard output");
 		return;
 	}
-	if (outfile_begin_stream(&of, out, force, &err))
-		die_err(&err);
-	if (!(f = outfile_fopen(&of))) {
-		outfile_abort(&of);
-		die("%s: cannot create", out);
-	}
-	if (pk_table_write(f, t, fmt, prov) || fclose(f)) {
-		outfile_abort(&of);
-		die("%s: write failed", out);
-	}
-	if (outfile_commit(&of, &err))
+	if (!(f = outfile_open_stream(&of, out, force, &err)) ||
+	    outfile_close_stream(&of, f, pk_table_write(f, t, fmt, prov), &err))
 		die_err(&err);
 }
 
@@ -119,7 +95,7 @@ int cmd_peaks(int argc, char **argv)
 	struct specfile s[2];
 	struct pk_table t;
 	struct dl_err err = DL_ERR_INIT;
-	char prov[4096], in[2][1200];
+	struct provenance prov = { .command_line = cli_command_line(), .source_kind = "peaks" };
 	int c, n;
 
 	specopts_init(&so);
@@ -156,7 +132,9 @@ int cmd_peaks(int argc, char **argv)
 		specopts_load(&so, "peaks", argv[optind + i], &s[i]);
 		if (pk_check_spectrum(&s[i], argv[optind + i], &err))
 			die("%s", err.msg);
-		describe_input(argv[optind + i], in[i], sizeof(in[i]));
+		/* hashed up to 256 MiB: a spectrum file, not a gigabyte run */
+		if (prov_add_hashed(&prov, argv[optind + i], 256u << 20, &err))
+			die_err(&err);
 	}
 	check_sides(argv + optind, s, n);
 	if (pk_table_build(&s[0], n == 2 ? &s[1] : NULL, &po, &t, &err))
@@ -164,10 +142,7 @@ int cmd_peaks(int argc, char **argv)
 	dl_strlcpy(t.before_file, argv[optind], sizeof(t.before_file));
 	if (n == 2)
 		dl_strlcpy(t.after_file, argv[optind + 1], sizeof(t.after_file));
-	snprintf(prov, sizeof(prov), "ditherlab %s: %s; inputs: %s%s%s",
-		 DITHERLAB_VERSION, cli_command_line(), in[0], n == 2 ? ", " : "",
-		 n == 2 ? in[1] : "");
-	write_table(&t, fmt, out, force, prov);
+	write_table(&t, fmt, out, force, &prov);
 	pk_table_release(&t);
 	for (int i = 0; i < n; i++)
 		spf_release(&s[i]);

@@ -13,6 +13,7 @@
 #include "../acquire/import.h"
 #include "../formats/candump.h"
 #include "../formats/dbc.h"
+#include "../formats/provenance.h"
 
 #include <getopt.h>
 #include <stdio.h>
@@ -380,7 +381,7 @@ int cmd_synth(int argc, char **argv)
 	struct synth_scenario *sc = dl_calloc(1, sizeof(*sc));
 	struct dl_err err = DL_ERR_INIT;
 	struct synth_write_opts wo = { 0 };
-	struct rf_provenance prov = { 0 };
+	struct provenance prov = { 0 };
 	struct chantab *t = dl_calloc(1, sizeof(*t));
 	struct synth *s;
 	char hash[65], *config;
@@ -398,8 +399,7 @@ int cmd_synth(int argc, char **argv)
 		die_err(&err);
 	prov.command_line = cli_command_line();
 	prov.source_kind = "synth";
-	prov.source_file = o->channels;
-	prov.source_sha256 = hash;
+	prov_add_source(&prov, o->channels, hash);
 	prov.config_text = config = config_text(o, t);
 	wo.rf_flags = (o->force ? RF_CREATE_FORCE : 0) | (o->pace > 0 ? RF_CREATE_SWMR : 0);
 	wo.quiet = o->quiet;

@@ -74,13 +74,8 @@ FILE *model_open_out(struct outfile *of, const struct model_args *a)
 
 	if (!a->out)
 		return stdout;
-	if (outfile_begin_stream(of, a->out, a->force, &err))
+	if (!(f = outfile_open_stream(of, a->out, a->force, &err)))
 		die_err(&err);
-	f = outfile_fopen(of);
-	if (!f) {
-		outfile_abort(of);
-		die("%s: cannot create: %s", a->out, strerror(errno));
-	}
 	return f;
 }
 
@@ -93,13 +88,7 @@ void model_close_out(FILE *f, struct outfile *of, const struct model_args *a)
 			die("stdout: write error");
 		return;
 	}
-	if (fflush(f) || ferror(f)) {
-		fclose(f);
-		outfile_abort(of);
-		die("%s: write error", a->out);
-	}
-	fclose(f);
-	if (outfile_commit(of, &err))
+	if (outfile_close_stream(of, f, 0, &err))
 		die_err(&err);
 }
 

@@ -251,6 +251,40 @@ FILE *outfile_fopen(struct outfile *of)
 	return f;
 }
 
+FILE *outfile_open_stream(struct outfile *of, const char *path, bool force,
+			  struct dl_err *err)
+{
+	FILE *f;
+
+	if (outfile_begin_stream(of, path, force, err))
+		return NULL;
+	if (!(f = outfile_fopen(of))) {
+		dl_fail(err, DL_EIO, "%s: cannot create: %s", path, strerror(errno));
+		outfile_abort(of);
+	}
+	return f;
+}
+
+int outfile_close_stream(struct outfile *of, FILE *f, int rc,
+			 struct dl_err *err)
+{
+	int bad = fflush(f) != 0 || ferror(f);
+	int e = errno;
+
+	if (fclose(f) != 0 && !bad) {
+		bad = 1;
+		e = errno;
+	}
+	if (!rc && bad)
+		rc = dl_fail(err, DL_EIO, "%s: write failed: %s", of->final_path,
+			     e ? strerror(e) : "I/O error");
+	if (rc) {
+		outfile_abort(of);
+		return rc;
+	}
+	return outfile_commit(of, err);
+}
+
 static void release(struct outfile *of)
 {
 	if (of->slot >= 0)

@@ -84,6 +84,27 @@ int outfile_begin_stream(struct outfile *of, const char *path, bool force,
 FILE *outfile_fopen(struct outfile *of);
 int outfile_open_fd(struct outfile *of);
 
+/*
+ * The whole sequence for a writer that streams through stdio, the way
+ * every text, CSV, UFF, candump and HTML output is written:
+ *
+ *     FILE *f = outfile_open_stream(&of, path, force, err);
+ *     if (!f) return err->code;
+ *     rc = ... fprintf(f, ...) ...;
+ *     return outfile_close_stream(&of, f, rc, err);
+ *
+ * outfile_open_stream is outfile_begin_stream + outfile_fopen: NULL with
+ * err set ("PATH: cannot create: REASON") and nothing left behind.
+ * outfile_close_stream flushes and closes f, then commits when rc is 0 and
+ * every write succeeded, else removes the temporary file.  It returns rc
+ * (err is the caller's), DL_EIO ("PATH: write failed: REASON") or the
+ * commit's code.
+ */
+FILE *outfile_open_stream(struct outfile *of, const char *path, bool force,
+			  struct dl_err *err);
+int outfile_close_stream(struct outfile *of, FILE *f, int rc,
+			 struct dl_err *err);
+
 /* fsyncs the temporary file and renames it into place (never over a file
  * that appeared meanwhile unless force).  With outfile_defer_commits() in
  * effect the rename waits for outfile_commit_all().  Returns 0 / on error

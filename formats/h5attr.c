@@ -11,6 +11,7 @@
  */
 #include "h5attr.h"
 #include "../common/dl.h"
+#include "../common/outfile.h"
 
 #include <libdeflate.h>
 #include <stdbool.h>
@@ -391,4 +392,32 @@ int h5d_read_rows(hid_t d, hid_t mtype, hsize_t first, hsize_t n, void *out)
 	}
 	H5Sclose(fsp);
 	return rc < 0 ? -1 : 0;
+}
+
+/* ------------------------------------------------------------ outputs */
+
+hid_t h5f_create_output(struct outfile *of, const char *path, bool force,
+		       hid_t fcpl, hid_t fapl, struct dl_err *err)
+{
+	hid_t f;
+
+	if (outfile_begin(of, path, force, err))
+		return -1;
+	/* exclusive: never through a symlink planted at the name */
+	if ((f = H5Fcreate(of->tmp_path, H5F_ACC_EXCL, fcpl, fapl)) < 0) {
+		outfile_abort(of);
+		dl_fail(err, DL_EIO, "%s: cannot create the HDF5 file", path);
+	}
+	return f;
+}
+
+int h5f_close_output(struct outfile *of, hid_t file, int rc, struct dl_err *err)
+{
+	if (H5Fclose(file) < 0 && !rc)
+		rc = dl_fail(err, DL_EIO, "%s: writing the file failed", of->final_path);
+	if (rc) {
+		outfile_abort(of);
+		return rc;
+	}
+	return outfile_commit(of, err);
 }

@@ -38,6 +38,23 @@ int h5a_read(hid_t loc, const char *name, hid_t mtype, void *out);
  * H5A_OK.  Returns H5A_OK, H5A_MISSING or H5A_BAD. */
 int h5a_read_str(hid_t loc, const char *name, char *buf, size_t n);
 
+/* ------------------------------------------------------------ outputs */
+
+/* An HDF5 output written through common/outfile.h (its promises: a
+ * temporary name beside the target, created exclusively so a planted
+ * symlink is never followed, renamed into place when complete):
+ * outfile_begin, then H5Fcreate(of->tmp_path, H5F_ACC_EXCL, fcpl, fapl)
+ * (either may be H5P_DEFAULT).  Returns the file, or -1 with err set and
+ * nothing left behind. */
+struct outfile;
+struct dl_err;
+hid_t h5f_create_output(struct outfile *of, const char *path, bool force,
+		       hid_t fcpl, hid_t fapl, struct dl_err *err);
+
+/* Closes file and commits it when rc is 0, else removes it.  Returns rc,
+ * DL_EIO ("PATH: writing the file failed") or the commit's code. */
+int h5f_close_output(struct outfile *of, hid_t file, int rc, struct dl_err *err);
+
 /* ------------------------------------------------------------ datasets */
 
 /* What a dataset must be: element class, size in bytes (0: any), for

@@ -598,14 +598,8 @@ FILE *imu_text_begin(struct outfile *of, const char *path, const char *header,
 {
 	FILE *f;
 
-	if (outfile_begin_stream(of, path, force, err))
+	if (!(f = outfile_open_stream(of, path, force, err)))
 		return NULL;
-	f = outfile_fopen(of);
-	if (!f) {
-		outfile_abort(of);
-		dl_fail(err, DL_EIO, "%s: cannot create: %s", of->final_path, strerror(errno));
-		return NULL;
-	}
 	for (const char *h = header; h && *h;) {
 		size_t l = strcspn(h, "\n");
 		fprintf(f, "; %.*s\n", (int)l, h);
@@ -616,16 +610,7 @@ FILE *imu_text_begin(struct outfile *of, const char *path, const char *header,
 
 int imu_text_end(FILE *f, struct outfile *of, struct dl_err *err)
 {
-	if (fflush(f) || ferror(f)) {
-		fclose(f);
-		outfile_abort(of);
-		return dl_fail(err, DL_EIO, "%s: write error", of->final_path);
-	}
-	if (fclose(f)) {
-		outfile_abort(of);
-		return dl_fail(err, DL_EIO, "%s: write error", of->final_path);
-	}
-	return outfile_commit(of, err);
+	return outfile_close_stream(of, f, 0, err);
 }
 
 int imu_write(const struct imu_desc *d, const struct imu_desc *orig,

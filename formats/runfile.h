@@ -29,6 +29,8 @@
 #include "../common/dl.h"
 #include "chantab.h"
 
+struct provenance;   /* provenance.h: where the data came from, under /provenance */
+
 #define RF_FORMAT_NAME "ditherlab-run"
 #define RF_FORMAT_VERSION 1
 #define RF_MISSING INT32_MIN   /* fill value of never-received samples */
@@ -49,17 +51,6 @@ struct rf_run_info {
 	bool start_given;                /* start_unix_ns was set by the user
 					  * (0 = 1970 is a time, not "unset") */
 	char description[RF_STR_TEXT];
-};
-
-/* Where the data came from, stored under /provenance. */
-struct rf_provenance {
-	const char *command_line;
-	const char *source_kind;     /* "synth", "candump", "audio", "socketcan" */
-	const char *source_file;     /* NULL if none */
-	const char *source_sha256;   /* hex, NULL if none */
-	const char *config_text;     /* channel table / scenario text */
-	const char *raw_log;         /* a capture's candump log of every frame
-				      * (absolute path), NULL if none */
 };
 
 /* A gap: `count` consecutive samples of a channel group never received.
@@ -116,7 +107,7 @@ enum rf_create_flags {
  */
 struct rf_writer *rf_create(const char *path, const struct chantab *t,
 			    const struct rf_run_info *info,
-			    const struct rf_provenance *prov, unsigned flags,
+			    const struct provenance *prov, unsigned flags,
 			    struct dl_err *err);
 
 /* Appends `nrows` rows of n_channels raw counts (row-major, channel index

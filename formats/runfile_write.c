@@ -16,6 +16,7 @@
 #include "../common/outfile.h"
 #include "chunkpack.h"
 #include "h5attr.h"
+#include "provenance.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -166,40 +167,6 @@ static int write_run_group(hid_t file, const struct rf_run_info *info)
 	rc |= attr_string(g, "start_time_utc", iso);
 	rc |= h5a_write_i64(g, "start_time_unix_ns", info->start_unix_ns);
 	H5Gclose(g);
-	return rc;
-}
-
-static int write_provenance(hid_t file, const struct rf_provenance *prov)
-{
-	hid_t g = H5Gcreate2(file, RFP_PROV, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-	struct rf_provenance empty = { 0 };
-	char iso[32];
-	const char *cfg;
-	hid_t t, d;
-	int rc = 0;
-
-	if (g < 0)
-		return -1;
-	if (!prov)
-		prov = &empty;
-	dl_utc_now(iso, NULL);
-	rc |= attr_string(g, "ditherlab_version", DITHERLAB_VERSION);
-	rc |= attr_string(g, "created_utc", iso);
-	rc |= attr_string(g, "command_line", prov->command_line);
-	rc |= attr_string(g, "source_kind", prov->source_kind);
-	rc |= attr_string(g, "source_file", prov->source_file);
-	rc |= attr_string(g, "source_sha256", prov->source_sha256);
-	if (prov->raw_log)
-		rc |= attr_string(g, "raw_log", prov->raw_log);
-	H5Gclose(g);
-	/* The configuration text can be long: a scalar string dataset. */
-	cfg = prov->config_text ? prov->config_text : "";
-	t = h5a_string_type(strlen(cfg) + 1);
-	d = create_fixed(file, RFP_CONFIG, t, 0, NULL, cfg);
-	H5Tclose(t);
-	if (d < 0)
-		return -1;
-	H5Dclose(d);
 	return rc;
 }
 
@@ -354,12 +321,11 @@ static void free_writer(struct rf_writer *w)
 
 struct rf_writer *rf_create(const char *path, const struct chantab *t,
 			    const struct rf_run_info *info,
-			    const struct rf_provenance *prov, unsigned flags,
+			    const struct provenance *prov, unsigned flags,
 			    struct dl_err *err)
 {
 	struct rf_writer *w;
 	hid_t fapl, fcpl, root;
-	const char *target;
 	char iso[32];
 	int rc = 0;
 
@@ -397,22 +363,14 @@ struct rf_writer *rf_create(const char *path, const struct chantab *t,
 	 * file takes its name once its schema is complete and SWMR writing
 	 * has begun, and is then written in place so readers can follow it;
 	 * any other output only appears under its name once complete. */
-	if (outfile_begin(&w->out, path, flags & RF_CREATE_FORCE, err) < 0) {
-		free_writer(w);
-		return NULL;
-	}
-	target = w->out.tmp_path;
 	fapl = H5Pcreate(H5P_FILE_ACCESS);
 	H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_V110);
 	fcpl = H5Pcreate(H5P_FILE_CREATE);
-	/* exclusive: never through a symlink planted at the name */
-	w->file = H5Fcreate(target, H5F_ACC_EXCL, fcpl, fapl);
+	w->file = h5f_create_output(&w->out, path, flags & RF_CREATE_FORCE, fcpl, fapl, err);
 	H5Pclose(fapl);
 	H5Pclose(fcpl);
-	if (w->file < 0) {
-		h5fail(err, path, "create the run file");
+	if (w->file < 0)
 		goto fail;
-	}
 	root = H5Gopen2(w->file, "/", H5P_DEFAULT);
 	dl_utc_now(iso, NULL);
 	rc |= attr_string(root, "format", RF_FORMAT_NAME);
@@ -421,7 +379,7 @@ struct rf_writer *rf_create(const char *path, const struct chantab *t,
 	rc |= attr_string(root, "created_utc", iso);
 	H5Gclose(root);
 	rc |= write_run_group(w->file, info);
-	rc |= write_provenance(w->file, prov);
+	rc |= prov_write_h5(w->file, prov);
 	rc |= create_groups(w, t);
 	rc |= write_channel_tables(w, t);
 	rc |= create_datasets(w);
@@ -624,19 +582,9 @@ int rf_record_reject(struct rf_writer *w, const struct rf_reject *r,
 int rf_set_source_sha256(struct rf_writer *w, const char *hex,
 			 struct dl_err *err)
 {
-	hid_t g;
-	int rc;
-
 	if (w->swmr)
 		return dl_fail(err, DL_EUSAGE, "%s: provenance is fixed once SWMR writing has started", w->path);
-	g = H5Gopen2(w->file, RFP_PROV, H5P_DEFAULT);
-	if (g < 0)
-		return h5fail(err, w->path, "open /provenance");
-	if (H5Aexists(g, "source_sha256") > 0)
-		H5Adelete(g, "source_sha256");
-	rc = attr_string(g, "source_sha256", hex);
-	H5Gclose(g);
-	return rc < 0 ? h5fail(err, w->path, "write /provenance source_sha256") : 0;
+	return prov_set_sha256_h5(w->file, hex) < 0 ? h5fail(err, w->path, "write /provenance source_sha256") : 0;
 }
 
 void rf_count_frames(struct rf_writer *w, enum rf_frame_cause cause,

@@ -5,6 +5,7 @@
 #include "specfile.h"
 #include "../common/outfile.h"
 #include "h5attr.h"
+#include "provenance.h"
 
 #include <hdf5.h>
 #include <math.h>
@@ -151,18 +152,19 @@ static int write_table(hid_t f, const char *name, hid_t type, size_t n,
 	return rc;
 }
 
+/* The format and the analysed run's label and serial on the root, where
+ * the file came from in /provenance (formats/provenance.md). */
 static int write_root(hid_t f, const struct specfile *s)
 {
+	struct provenance p = { .command_line = s->command_line, .source_kind = "spectrum",
+				.created_utc = s->created_utc };
 	int rc = h5a_write_str(f, "format", SPF_FORMAT_NAME);
 
 	rc |= h5a_write_i64(f, "format_version", SPF_FORMAT_VERSION);
-	rc |= h5a_write_str(f, "ditherlab_version", DITHERLAB_VERSION);
-	rc |= h5a_write_str(f, "created_utc", s->created_utc);
-	rc |= h5a_write_str(f, "command_line", s->command_line);
-	rc |= h5a_write_str(f, "source_file", s->source_file);
-	rc |= h5a_write_str(f, "source_sha256", s->source_sha256);
 	rc |= h5a_write_str(f, "run_label", s->run_label);
 	rc |= h5a_write_str(f, "imu_serial", s->imu_serial);
+	prov_add_source(&p, s->source_file, s->source_sha256);
+	rc |= prov_write_h5(f, &p);
 	return rc;
 }
 
@@ -248,24 +250,17 @@ int spf_write(const char *path, const struct specfile *s, bool force,
 	hid_t f, g;
 	int rc;
 
-	if ((rc = outfile_begin(&of, path, force, err)))
-		return rc;
-	f = H5Fcreate(of.tmp_path, H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT);
-	if (f < 0) {
-		outfile_abort(&of);
-		return dl_fail(err, DL_EIO, "%s: cannot create HDF5 file", path);
-	}
+	if ((f = h5f_create_output(&of, path, force, H5P_DEFAULT, H5P_DEFAULT, err)) < 0)
+		return err->code;
 	rc = write_root(f, s);
 	g = H5Gcreate2(f, "spectrum", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
 	rc |= g < 0 ? -1 : write_settings(g, s) | write_data(g, s);
 	if (g >= 0)
 		H5Gclose(g);
 	rc |= write_meta_tables(f, s);
-	if (H5Fclose(f) < 0 || rc) {
-		outfile_abort(&of);
-		return dl_fail(err, DL_EIO, "%s: writing the spectrum file failed", path);
-	}
-	return outfile_commit(&of, err);
+	if (rc)
+		rc = dl_fail(err, DL_EIO, "%s: writing the spectrum file failed", path);
+	return h5f_close_output(&of, f, rc, err);
 }
 
 /* ------------------------------------------------------------ reading */
@@ -290,8 +285,10 @@ static const struct attr_field settings[] = {
 };
 static const struct attr_field provenance[] = {
 	F(ditherlab_version, A_STR), F(created_utc, A_STR), F(command_line, A_STR),
-	F(source_file, A_STR), F(source_sha256, A_STR), F(run_label, A_STR),
-	F(imu_serial, A_STR),
+	F(source_file, A_STR), F(source_sha256, A_STR),
+};
+static const struct attr_field run_fields[] = {
+	F(run_label, A_STR), F(imu_serial, A_STR),
 };
 #undef F
 
@@ -429,18 +426,29 @@ static int read_root(hid_t f, struct specfile *s, const char *path,
 {
 	char fmt[64] = "", why[256];
 	int64_t ver = 0;
+	hid_t g;
+	int rc;
 
 	if (h5a_read_str(f, "format", fmt, sizeof(fmt)) || strcmp(fmt, SPF_FORMAT_NAME))
 		return dl_fail(err, DL_EINVAL, "%s: not a ditherlab spectrum file (root attribute format is '%s')",
 			       path, fmt);
 	if (h5a_read(f, "format_version", H5T_NATIVE_INT64, &ver))
 		return dl_fail(err, DL_EINVAL, "%s: /: attribute 'format_version' is missing or not a single number", path);
-	if (ver != SPF_FORMAT_VERSION)
-		return dl_fail(err, DL_EINVAL, "%s: unsupported spectrum file version %lld",
-			       path, (long long)ver);
-	if (read_attrs(f, "/", provenance, sizeof(provenance) / sizeof(provenance[0]), false, s, why, sizeof(why)))
+	if (ver != 1 && ver != SPF_FORMAT_VERSION)
+		return dl_fail(err, DL_EINVAL, "%s: unsupported spectrum file version %lld (this ditherlab reads 1 and %d)",
+			       path, (long long)ver, SPF_FORMAT_VERSION);
+	if (read_attrs(f, "/", run_fields, sizeof(run_fields) / sizeof(run_fields[0]), false, s, why, sizeof(why)))
 		return dl_fail(err, DL_EINVAL, "%s: %s", path, why);
-	return 0;
+	/* version 1 kept the provenance on the root group */
+	if (ver == 1)
+		g = f;
+	else if (H5Lexists(f, "provenance", H5P_DEFAULT) <= 0 || (g = H5Gopen2(f, "provenance", H5P_DEFAULT)) < 0)
+		return dl_fail(err, DL_EINVAL, "%s: /provenance: required group is missing", path);
+	rc = read_attrs(g, ver == 1 ? "/" : PROV_GROUP, provenance, sizeof(provenance) / sizeof(provenance[0]),
+			false, s, why, sizeof(why));
+	if (g != f)
+		H5Gclose(g);
+	return rc ? dl_fail(err, DL_EINVAL, "%s: %s", path, why) : 0;
 }
 
 /* The number of lines: frequency_Hz's length, at least 3 and no more than
@@ -565,17 +573,11 @@ int spf_write_csv(const char *path, const struct specfile *s,
 	const char *unit;
 	const double *v = spf_quantity(s, quantity, &unit);
 	FILE *f;
-	int rc;
 
 	if (!v)
 		return dl_fail(err, DL_EINVAL, "no '%s' spectrum to export (use peak, rms, psd or asd)", quantity);
-	if ((rc = outfile_begin_stream(&of, path, force, err)))
-		return rc;
-	f = outfile_fopen(&of);
-	if (!f) {
-		outfile_abort(&of);
-		return dl_fail(err, DL_EIO, "%s: cannot create", path);
-	}
+	if (!(f = outfile_open_stream(&of, path, force, err)))
+		return err->code;
 	fprintf(f, "frequency_Hz");
 	for (int c = 0; c < s->n_channels; c++)
 		fprintf(f, ",point %d %c %s (%s)", s->ch[c].point, s->ch[c].axis,
@@ -587,9 +589,5 @@ int spf_write_csv(const char *path, const struct specfile *s,
 			fprintf(f, ",%.9e", v[(size_t)c * s->n_lines + k]);
 		fputc('\n', f);
 	}
-	if (fclose(f) != 0) {
-		outfile_abort(&of);
-		return dl_fail(err, DL_EIO, "%s: write failed", path);
-	}
-	return outfile_commit(&of, err);
+	return outfile_close_stream(&of, f, 0, err);
 }

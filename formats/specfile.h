@@ -3,7 +3,7 @@
  * of one run, with the settings that produced them and provenance.
  *
  * One HDF5 file per spectrum; the schema (format "ditherlab-spectrum",
- * version 1) is documented in formats/spectrum-file.md, which is the
+ * version 2) is documented in formats/spectrum-file.md, which is the
  * contract for outside readers (h5py, MATLAB).  struct specfile is the
  * in-memory form: analyze/specrun.h fills it from a run file, spf_write
  * stores it, spf_read loads it back (for `ditherlab peaks` on spectrum
@@ -24,7 +24,7 @@
 #include "chantab.h"
 
 #define SPF_FORMAT_NAME "ditherlab-spectrum"
-#define SPF_FORMAT_VERSION 1
+#define SPF_FORMAT_VERSION 2   /* 2: provenance in /provenance; 1 (root attributes) is read too */
 #define SPF_STR 32
 #define SPF_MAX_SEGMENT (1 << 26)  /* longest segment, samples (the spectrum command's) */
 

@@ -100,14 +100,7 @@ struct uff_writer *uff_create(const char *path, enum uff_encoding enc,
 	struct uff_writer *w = dl_calloc(1, sizeof(*w));
 
 	w->enc = enc;
-	if (outfile_begin_stream(&w->of, path, force, err)) {
-		free(w);
-		return NULL;
-	}
-	w->f = outfile_fopen(&w->of);
-	if (!w->f) {
-		dl_fail(err, DL_EIO, "%s: cannot create", path);
-		outfile_abort(&w->of);
+	if (!(w->f = outfile_open_stream(&w->of, path, force, err))) {
 		free(w);
 		return NULL;
 	}
@@ -229,14 +222,8 @@ int uff58_write(struct uff_writer *w, const struct uff58 *r,
 
 int uff_close(struct uff_writer *w, struct dl_err *err)
 {
-	int rc;
+	int rc = outfile_close_stream(&w->of, w->f, 0, err);
 
-	if (fclose(w->f) != 0) {
-		outfile_abort(&w->of);
-		rc = dl_fail(err, DL_EIO, "%s: write failed", w->of.final_path);
-	} else {
-		rc = outfile_commit(&w->of, err);
-	}
 	free(w);
 	return rc;
 }

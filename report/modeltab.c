@@ -6,6 +6,7 @@
  */
 #include "modeltab.h"
 #include "../common/json.h"
+#include "../formats/provenance.h"
 #include "../model/imuresp.h"
 
 #include <math.h>
@@ -181,11 +182,13 @@ int modeltab_modes_tables(FILE *f, enum restab_format fmt, const struct imu_desc
 {
 	struct restab *t[4] = { modes_table(m, md, false), modes_table(m, md, true),
 				dither_table(m, md), decoupling_table(dc) };
+	struct provenance prov = { .command_line = command_line, .source_kind = "model" };
 	int rc;
 
 	restab_note(t[0], "imu %s sha256 %s; %d DOF; damping %s", d->path, d->sha256, md->n,
 		    modeltab_damping_text(m));
-	rc = restab_print(f, fmt, t, 4, command_line) ? DL_EIO : 0;
+	prov_add_source(&prov, d->path, d->sha256);
+	rc = restab_print(f, fmt, t, 4, &prov) ? DL_EIO : 0;
 	for (int i = 0; i < 4; i++)
 		restab_destroy(t[i]);
 	return rc;
@@ -269,13 +272,12 @@ int modeltab_frf_json(FILE *f, const struct imu_desc *d, const struct imodel *m,
 {
 	int ng = imodel_ngyros(m), nr = IMR_TABLE2 + imr_n_accel(d);
 	char name[64], fb[64];
+	struct provenance prov = { .command_line = command_line, .source_kind = "model" };
 
-	fprintf(f, "{\n  \"provenance\": {\"ditherlab\": \"%s\", \"command\": ", DITHERLAB_VERSION);
-	dl_json_string(f, command_line);
-	fprintf(f, ", \"imu\": ");
-	dl_json_string(f, d->path);
-	fprintf(f, ", \"imu_sha256\": \"%s\", \"damping\": \"%s\"},\n", d->sha256,
-		imodel_paper_damping(m) ? "paper" : "per-element");
+	prov_add_source(&prov, d->path, d->sha256);
+	fputs("{\n  \"provenance\": ", f);
+	prov_write_json(f, &prov);
+	fprintf(f, ",\n  \"damping\": \"%s\",\n", imodel_paper_damping(m) ? "paper" : "per-element");
 	fprintf(f, "  \"f_Hz\": [");
 	for (int l = 0; l < s->n; l++)
 		fprintf(f, "%s%s", l ? ", " : "", modeltab_grid_label(s, l, fb, sizeof(fb)));
@@ -365,11 +367,11 @@ int modeltab_resonances(FILE *f, const struct imodel *m, const double *fr)
 	return status(f);
 }
 
-int modeltab_peaks_json_begin(FILE *f, const struct imodel *m, const char *command_line)
+int modeltab_peaks_json_begin(FILE *f, const struct imodel *m, const struct provenance *prov)
 {
-	fprintf(f, "{\n  \"provenance\": {\"ditherlab\": \"%s\", \"command\": ", DITHERLAB_VERSION);
-	dl_json_string(f, command_line);
-	fprintf(f, "},\n  \"damping\": \"%s\",\n  \"unit\": \"dB re 1 rad/(N m), "
+	fputs("{\n  \"provenance\": ", f);
+	prov_write_json(f, prov);
+	fprintf(f, ",\n  \"damping\": \"%s\",\n  \"unit\": \"dB re 1 rad/(N m), "
 		   "at the in-system dither resonances\",\n  \"files\": [\n",
 		imodel_paper_damping(m) ? "paper" : "per-element");
 	return status(f);

@@ -84,7 +84,8 @@ int modeltab_resonances(FILE *f, const struct imodel *m, const double *f_Hz);
  * damping and unit of the first build), one _file per build (peaks,
  * resonances, direct peaks and the Eq. 28 objective F with beta1 = beta2
  * = 1; last: the final one), _end. */
-int modeltab_peaks_json_begin(FILE *f, const struct imodel *m, const char *command_line);
+struct provenance;
+int modeltab_peaks_json_begin(FILE *f, const struct imodel *m, const struct provenance *prov);
 int modeltab_peaks_json_file(FILE *f, const struct imu_desc *d, const struct imodel *m,
 			     double pk[IMU_MAX_GYROS][IMU_MAX_GYROS], const double *f_Hz,
 			     double objective, bool last);

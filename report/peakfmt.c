@@ -4,6 +4,7 @@
  */
 #include "../analyze/peaks.h"
 #include "../common/json.h"
+#include "../formats/provenance.h"
 
 #include <math.h>
 #include <string.h>
@@ -225,10 +226,10 @@ static void json_est(FILE *f, const char *key, const struct pk_estimate *e)
 		key, e->freq_Hz, e->amplitude, e->amplitude_rms);
 }
 
-static void write_json(FILE *f, const struct pk_table *t, const char *prov)
+static void write_json(FILE *f, const struct pk_table *t, const struct provenance *prov)
 {
 	fputs("{\n  \"provenance\": ", f);
-	dl_json_string(f, prov ? prov : "");
+	prov_write_json(f, prov);
 	fputs(",\n  \"before_file\": ", f);
 	dl_json_string(f, t->before_file);
 	if (t->compare) {
@@ -257,13 +258,20 @@ static void write_json(FILE *f, const struct pk_table *t, const char *prov)
 }
 
 int pk_table_write(FILE *f, const struct pk_table *t, enum pk_format fmt,
-		   const char *provenance)
+		   const struct provenance *prov)
 {
+	char line[8192];
+	const char *text = NULL;
+
+	if (prov && fmt != PK_FMT_JSON) {
+		prov_text(prov, line, sizeof(line));
+		text = line;
+	}
 	switch (fmt) {
-	case PK_FMT_CSV: write_csv(f, t, provenance); break;
-	case PK_FMT_JSON: write_json(f, t, provenance); break;
-	case PK_FMT_HTML: write_html(f, t, provenance); break;
-	default: write_md(f, t, provenance);
+	case PK_FMT_CSV: write_csv(f, t, text); break;
+	case PK_FMT_JSON: write_json(f, t, prov); break;
+	case PK_FMT_HTML: write_html(f, t, text); break;
+	default: write_md(f, t, text);
 	}
 	return ferror(f) ? DL_EIO : 0;
 }

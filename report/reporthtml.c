@@ -1156,20 +1156,11 @@ int report_write_html(const struct report *r, const char *path, bool force,
 		      struct dl_err *err)
 {
 	struct outfile of;
-	FILE *f;
+	FILE *f = outfile_open_stream(&of, path, force, err);
 	int rc;
 
-	rc = outfile_begin_stream(&of, path, force, err);
-	if (rc)
-		return rc;
-	if (!(f = outfile_fopen(&of))) {
-		outfile_abort(&of);
-		return dl_fail(err, DL_EIO, "%s: cannot create", path);
-	}
-	rc = report_render_html(f, r);
-	if (fclose(f) || rc) {
-		outfile_abort(&of);
-		return dl_fail(err, DL_EIO, "%s: write failed", path);
-	}
-	return outfile_commit(&of, err);
+	if (!f)
+		return err->code;
+	rc = report_render_html(f, r) ? dl_fail(err, DL_EIO, "%s: write failed", path) : 0;
+	return outfile_close_stream(&of, f, rc, err);
 }

@@ -4,6 +4,7 @@
 #include "restab.h"
 #include "../common/json.h"
 #include "../common/dl.h"
+#include "../formats/provenance.h"
 
 #include <ctype.h>
 #include <math.h>
@@ -295,11 +296,11 @@ static void print_json_table(FILE *f, const struct restab *t)
 }
 
 int restab_print(FILE *f, enum restab_format fmt, struct restab *const *tabs,
-		 int ntab, const char *command_line)
+		 int ntab, const struct provenance *prov)
 {
 	if (fmt == RESTAB_JSON) {
-		fprintf(f, "{\"ditherlab_version\": \"%s\", \"command\": ", DITHERLAB_VERSION);
-		dl_json_string(f, command_line ? command_line : "");
+		fputs("{\"provenance\": ", f);
+		prov_write_json(f, prov);
 		fputs(",\n \"tables\": [", f);
 	}
 	for (int i = 0; i < ntab; i++) {

@@ -16,6 +16,7 @@ enum restab_format { RESTAB_MD, RESTAB_CSV, RESTAB_JSON };
 int restab_format_parse(const char *text);
 
 struct restab;
+struct provenance;   /* formats/provenance.h */
 
 /* A table with ncol columns named by cols[] (copied). */
 struct restab *restab_create(const char *title, int ncol, const char *const *cols);
@@ -44,12 +45,12 @@ void restab_note(struct restab *t, const char *fmt, ...)
 /*
  * Prints tables in order.  md: "## title", a pipe table, notes; csv: "# title",
  * "# note" lines, the header and rows of each table, tables separated by a blank line; json:
- * one object {"ditherlab_version", "command", "tables": [{"title",
- * "columns", "rows": [{col: value}], "notes"}]}.  Returns 0 / -1 on a
- * write error.
+ * one object {"provenance": {...} (formats/provenance.md), "tables":
+ * [{"title", "columns", "rows": [{col: value}], "notes"}]}; prov may be
+ * NULL (an empty record).  Returns 0 / -1 on a write error.
  */
 int restab_print(FILE *f, enum restab_format fmt, struct restab *const *tabs,
-		 int ntab, const char *command_line);
+		 int ntab, const struct provenance *prov);
 
 #include <stdbool.h>
 #include <stddef.h>
@@ -68,11 +69,9 @@ const char *restab_note_text(const struct restab *t, int i);
  * Writes tables to an HDF5 result file `path` (via a temporary name): one
  * group per table named by its title, one dataset per column (float64 when
  * every cell is a number or empty, else fixed-length strings), the notes
- * as an attribute; root attributes ditherlab_version, command_line,
- * inputs and inputs_sha256 (newline-separated).  Returns 0 / on error a
- * DL_E* code.
+ * as an attribute; the /provenance group of every output (prov may be
+ * NULL).  Returns 0 / on error a DL_E* code.
  */
 int restab_write_h5(const char *path, bool force, struct restab *const *tabs,
-		    int ntab, const char *command_line,
-		    const char *const *inputs, int ninputs, struct dl_err *err);
+		    int ntab, const struct provenance *prov, struct dl_err *err);
 #endif

@@ -1,11 +1,12 @@
 /*
  * restab_h5.c - result tables into an HDF5 file for the report: one group
- * per table, one dataset per column, provenance on the root group.
+ * per table, one dataset per column, /provenance as in every output.
  * See restab.h.
  */
 #include "restab.h"
 #include "../common/outfile.h"
-#include "../common/sha256.h"
+#include "../formats/h5attr.h"
+#include "../formats/provenance.h"
 
 #include <hdf5.h>
 #include <math.h>
@@ -132,63 +133,18 @@ static int write_table(hid_t file, const struct restab *t, int i)
 	return rc;
 }
 
-static int write_provenance(hid_t file, const char *cmd, const char *const *inputs,
-			    int ninputs, struct dl_err *err)
-{
-	size_t len = 1;
-	char *names, *shas;
-	int rc = 0;
-
-	for (int i = 0; i < ninputs; i++)
-		len += strlen(inputs[i]) + 1;
-	names = dl_calloc(1, len);
-	shas = dl_calloc(ninputs + 1, 66);
-	for (int i = 0; i < ninputs; i++) {
-		char hex[65];
-
-		strcat(names, inputs[i]);
-		strcat(names, "\n");
-		if (sha256_file(inputs[i], hex, err)) {
-			rc = -1;
-			break;
-		}
-		strcat(shas, hex);
-		strcat(shas, "\n");
-	}
-	if (!rc)
-		rc = attr_string(file, "ditherlab_version", DITHERLAB_VERSION) |
-		     attr_string(file, "command_line", cmd ? cmd : "") |
-		     attr_string(file, "inputs", names) |
-		     attr_string(file, "inputs_sha256", shas);
-	free(names);
-	free(shas);
-	return rc;
-}
-
 int restab_write_h5(const char *path, bool force, struct restab *const *tabs,
-		    int ntab, const char *command_line,
-		    const char *const *inputs, int ninputs, struct dl_err *err)
+		    int ntab, const struct provenance *prov, struct dl_err *err)
 {
 	struct outfile of;
 	hid_t file;
 	int rc;
 
-	if ((rc = outfile_begin(&of, path, force, err)))
-		return rc;
-	file = H5Fcreate(of.tmp_path, H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT);
-	if (file < 0) {
-		outfile_abort(&of);
-		return dl_fail(err, DL_EIO, "%s: cannot create the HDF5 file", path);
-	}
-	rc = write_provenance(file, command_line, inputs, ninputs, err);
+	if ((file = h5f_create_output(&of, path, force, H5P_DEFAULT, H5P_DEFAULT, err)) < 0)
+		return err->code;
+	rc = prov_write_h5(file, prov) ? dl_fail(err, DL_EIO, "%s: writing /provenance failed", path) : 0;
 	for (int i = 0; i < ntab && !rc; i++)
 		if (write_table(file, tabs[i], i))
 			rc = dl_fail(err, DL_EIO, "%s: writing table '%d' failed", path, i);
-	if (H5Fclose(file) < 0 && !rc)
-		rc = dl_fail(err, DL_EIO, "%s: closing the HDF5 file failed", path);
-	if (rc) {
-		outfile_abort(&of);
-		return rc < 0 ? (err && err->code ? err->code : DL_EIO) : rc;
-	}
-	return outfile_commit(&of, err);
+	return h5f_close_output(&of, file, rc, err);
 }

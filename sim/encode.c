@@ -114,8 +114,10 @@ int enc_write_candump(struct synth *s, const struct chantab *t,
 	e.d = dec_create(db, t, err);
 	if (!e.d)
 		return err->code;
-	if ((rc = outfile_begin_stream(&of, path, force, err)))
+	if (!(e.f = outfile_open_stream(&of, path, force, err))) {
+		rc = err->code;
 		goto out;
+	}
 	e.t = t;
 	e.st = st;
 	e.iface = iface;
@@ -134,11 +136,6 @@ int enc_write_candump(struct synth *s, const struct chantab *t,
 	}
 	int64_t block = lcm * ((4096 + lcm - 1) / lcm);
 	rows = dl_malloc((size_t)(block * t->n_channels) * sizeof(int32_t));
-	e.f = outfile_fopen(&of);
-	if (!e.f) {
-		rc = dl_fail(err, DL_EIO, "cannot create '%s': %s", path, strerror(errno));
-		goto out;
-	}
 	vbuf = dl_malloc(1 << 20);
 	setvbuf(e.f, vbuf, _IOFBF, 1 << 20);
 	int64_t r0 = 0;
@@ -149,18 +146,9 @@ int enc_write_candump(struct synth *s, const struct chantab *t,
 	}
 	st->trailing_rows = r0 % lcm;
 	put_seconds(&e, r0);
-	if (ferror(e.f))
-		rc = dl_fail(err, DL_EIO, "%s: write failed", path);
-	if (fclose(e.f) && !rc)
-		rc = dl_fail(err, DL_EIO, "%s: write failed: %s", path, strerror(errno));
-	e.f = NULL;
-	if (!rc)
-		rc = outfile_commit(&of, err);
 out:
-	if (e.f)
-		fclose(e.f);
-	if (rc)
-		outfile_abort(&of);
+	if (e.f)   /* before free(vbuf): the stream's buffer */
+		rc = outfile_close_stream(&of, e.f, rc, err);
 	free(vbuf);
 	free(rows);
 	free(e.rlg_counts);

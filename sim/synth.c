@@ -603,7 +603,7 @@ static int record_gaps(struct synth *s, struct rf_writer *w, struct dl_err *err)
 
 int synth_write_run(struct synth *s, const char *path,
 		    const struct rf_run_info *info,
-		    const struct rf_provenance *prov,
+		    const struct provenance *prov,
 		    const struct synth_write_opts *opt, struct dl_err *err)
 {
 	struct rf_run_info ri = *info;

@@ -117,7 +117,7 @@ struct synth_write_opts {
  * lengths set).  Returns 0 / on error a DL_E* code. */
 int synth_write_run(struct synth *s, const char *path,
 		    const struct rf_run_info *info,
-		    const struct rf_provenance *prov,
+		    const struct provenance *prov,
 		    const struct synth_write_opts *opt, struct dl_err *err);
 
 #endif

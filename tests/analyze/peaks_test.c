@@ -21,6 +21,7 @@
 #include "../test.h"
 #include "../../analyze/peaks.h"
 #include "../../analyze/specrun.h"
+#include "../../formats/provenance.h"
 #include "../../common/rng.h"
 
 #include <stdlib.h>
@@ -52,7 +53,7 @@ static int write_run(const char *path, const struct chantab *t,
 		     const double *amp, uint64_t seed)
 {
 	struct rf_run_info info = { .temperature_C = NAN };
-	struct rf_provenance prov = { .command_line = "peaks_test", .source_kind = "synth" };
+	struct provenance prov = { .command_line = "peaks_test", .source_kind = "synth" };
 	struct dl_err err = DL_ERR_INIT;
 	struct rf_writer *w = rf_create(path, t, &info, &prov, RF_CREATE_FORCE, &err);
 	size_t rows = 30 * 2048, B = 2048, nc = (size_t)t->n_channels;

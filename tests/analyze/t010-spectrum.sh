@@ -35,7 +35,9 @@ with h5py.File(spec, 'r') as s:
     assert g.attrs['window'].decode() == win, g.attrs['window']
     nper = int(g.attrs['segment_length']); hop = int(g.attrs['hop'])
     assert s.attrs['format'].decode() == 'ditherlab-spectrum'
-    assert 'spectrum' in s.attrs['command_line'].decode()
+    assert 'spectrum' in s['provenance'].attrs['command_line'].decode()   # formats/provenance.md
+    assert s['provenance'].attrs['source_kind'] == b'spectrum' and s.attrs['format_version'] == 2
+    assert s['provenance'].attrs['source_file'].decode() == run
     nav = s['/channels']['n_averages']
 assert nper == 4096 and hop == 2048, (nper, hop)
 worst = 0.0

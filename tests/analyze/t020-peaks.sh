@@ -78,7 +78,9 @@ nom = {490: 490.13, 570: 570.37, 670: 669.81}
 for r in d['rows']:
     for k in ('before', 'after'):
         assert abs(r[k]['frequency_Hz'] - nom[r['nominal_Hz']]) < 0.02, r
-assert 'ditherlab' in d['provenance'] and 'sha256' in d['provenance']
+p = d['provenance']   # formats/provenance.md
+assert p['ditherlab_version'] and p['source_kind'] == 'peaks' and 'peaks' in p['command_line']
+assert len(p['source_file']) == 2 and all(len(h) == 64 for h in p['source_sha256']), p
 PY
 check "peaks --format html" "$DITHERLAB" peaks "$T/before.h5" "$T/after.h5" --quiet --format html -o "$T/t9.html"
 if grep -q "<td>93.4%</td>" "$T/t9.html" && grep -q "<table id=\"table9-coupled\">" "$T/t9.html"; then ok "html table"; else not_ok "html table"; fi

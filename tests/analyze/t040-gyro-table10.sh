@@ -93,10 +93,11 @@ check "result file through h5py" "$PYTHON" - "$T" <<'PY'
 import sys, h5py
 T = sys.argv[1]
 with h5py.File(T + "/t10.h5", "r") as f:
-    assert f.attrs["ditherlab_version"]
-    assert b"--before" in f.attrs["command_line"]
-    assert f.attrs["inputs"].count(b"\n") == 10
-    assert len(f.attrs["inputs_sha256"].split()) == 10
+    p = f["provenance"].attrs   # formats/provenance.md
+    assert p["ditherlab_version"] and p["created_utc"] and p["source_kind"] == b"accuracy"
+    assert b"--before" in p["command_line"]
+    files, shas = p["source_file"].decode().split("\n"), p["source_sha256"].decode().split("\n")
+    assert len(files) == 10 and len(shas) == 10 and all(len(h) == 64 for h in shas), (files, shas)
     g = [k for k in f if "Table 10)" in k][0]
     trend = [t.decode() for t in f[g]["trend"][:]]
     assert trend.count("Improvement") == 12 and trend.count("Small perturbation") == 3

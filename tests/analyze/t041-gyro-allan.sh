@@ -30,7 +30,9 @@ pub = {"adev": (2.922319e-01, 9.965736e-02, 3.897804e-02),
        "ohdev": (2.943883e-01, 9.581083e-02, 3.237638e-02),
        "totdev": (2.922319e-01, 9.134743e-02, 3.406530e-02)}
 d = json.load(open(T + "/nbs.json"))
-assert d["ditherlab_version"] and "--dev" in d["command"]
+p = d["provenance"]   # formats/provenance.md
+assert p["ditherlab_version"] and p["source_kind"] == "allan" and "--dev" in p["command_line"]
+assert len(p["source_file"]) == len(p["source_sha256"]) == 1 and len(p["source_sha256"][0]) == 64
 seen = set()
 for t in d["tables"]:
     dev = t["title"].split()[-1]

@@ -209,9 +209,9 @@ case("run-huge-channels", "run", "bad", "/accel/channels",
 
 # ---- spectrum files ----
 spec_attrs = {
-    "/": ["format", "format_version", "ditherlab_version", "created_utc",
-          "command_line", "source_file", "source_sha256", "run_label",
-          "imu_serial"],
+    "/": ["format", "format_version", "run_label", "imu_serial"],
+    "/provenance": ["ditherlab_version", "created_utc", "command_line",
+                    "source_file", "source_sha256"],
     "/spectrum": ["sample_rate_Hz", "resolution_Hz", "window", "averaging",
                   "segment_length", "unit"],
 }

@@ -5,6 +5,7 @@
  */
 #include "../test.h"
 #include "../../formats/runfile.h"
+#include "../../formats/provenance.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -48,14 +49,17 @@ TEST(write_read_round_trip)
 	struct dl_err err = DL_ERR_INIT;
 	const char *path = test_path("rt.h5");
 	struct rf_run_info info = { .temperature_C = 21.5, .start_unix_ns = 1700000000123456789LL };
-	struct rf_provenance prov = { "ditherlab test", "test", "in.log", "abc", "cfg", NULL };
+	struct provenance prov = { .command_line = "ditherlab test", .source_kind = "test", .config_text = "cfg" };
 	size_t nrows = 5000, nch = 6;
 	int32_t *rows = malloc(nrows * nch * sizeof(int32_t));
 
 	small_table(&t, 2, 2, 1000);
 	strcpy(info.label, "after");
 	strcpy(info.imu_serial, "IMU-7");
-	struct rf_writer *w = rf_create(path, &t, &info, &prov, 0, &err);
+	struct rf_writer *w;
+
+	prov_add_source(&prov, "in.log", "abc");
+	w = rf_create(path, &t, &info, &prov, 0, &err);
 	ASSERT_MSG(w, "%s", err.msg);
 	/* not visible under its final name until closed */
 	ASSERT(access(path, F_OK) != 0);

@@ -30,8 +30,10 @@ check "json and csv carry the same numbers and provenance" "$PYTHON" - "$T/frf.j
 import sys, json, numpy as np
 j = json.load(open(sys.argv[1]))
 c = np.loadtxt(sys.argv[2], delimiter=",", comments="#", skiprows=4)
-assert j["provenance"]["imu"] == sys.argv[3] and len(j["provenance"]["imu_sha256"]) == 64
-assert "model frf" in j["provenance"]["command"]
+p = j["provenance"]   # formats/provenance.md
+assert p["source_file"] == [sys.argv[3]] and len(p["source_sha256"][0]) == 64, p
+assert "model frf" in p["command_line"] and p["source_kind"] == "model" and p["ditherlab_version"]
+assert j["damping"] in ("paper", "per-element")
 assert len(j["f_Hz"]) == 81 and len(j["responses"]) == 90
 for k, r in enumerate(j["responses"]):
     assert np.allclose(r["dB"], c[:, 1 + 2 * k], atol=1e-6)

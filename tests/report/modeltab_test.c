@@ -10,6 +10,7 @@
 #include "../model/papermodel.h"
 #include "../../report/modeltab.h"
 #include "../../model/imuresp.h"
+#include "../../formats/provenance.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -62,11 +63,13 @@ TEST(table4_json_in_the_same_order)
 	char *buf = NULL;
 	size_t len = 0;
 	FILE *f;
+	struct provenance prov = { .command_line = "ditherlab model peaks x", .source_kind = "model" };
 
 	ASSERT(m);
 	tagged(pk);
+	prov_add_source(&prov, "x", "");
 	f = open_memstream(&buf, &len);
-	ASSERT_INT(modeltab_peaks_json_begin(f, m, "ditherlab model peaks x"), 0);
+	ASSERT_INT(modeltab_peaks_json_begin(f, m, &prov), 0);
 	ASSERT_INT(modeltab_peaks_json_file(f, &d, m, pk, fr, 1.5, true), 0);
 	ASSERT_INT(modeltab_peaks_json_end(f), 0);
 	fclose(f);
@@ -76,7 +79,9 @@ TEST(table4_json_in_the_same_order)
 	ASSERT_MSG(strstr(buf, "\"direct_peaks_dB\": {\"1\": 0.0000, \"2\": -11.0000, \"3\": -22.0000}"),
 		   "%s", buf);
 	ASSERT_MSG(strstr(buf, "\"objective_eq28\": 1.5}\n  ]\n}\n"), "%s", buf);
-	ASSERT(strstr(buf, "\"command\": \"ditherlab model peaks x\""));
+	/* the one provenance shape (formats/provenance.md) */
+	ASSERT_MSG(strstr(buf, "\"command_line\": \"ditherlab model peaks x\", \"source_kind\": \"model\", "
+			       "\"source_file\": [\"x\"], \"source_sha256\": [\"\"]}"), "%s", buf);
 	free(buf);
 	imodel_destroy(m);
 	imu_release(&d);
