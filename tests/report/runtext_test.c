@@ -8,6 +8,7 @@
  */
 #include "../test.h"
 #include "../../report/runtext.h"
+#include "../../formats/provenance.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -17,12 +18,13 @@ static void write_run(const char *path)
 	struct chantab t;
 	struct dl_err err = DL_ERR_INIT;
 	struct rf_run_info info = { .temperature_C = 21.5, .start_unix_ns = 1700000000000000000LL };
-	struct rf_provenance prov = { "ditherlab test", "test", "in.log", "abc", "cfg", NULL };
+	struct provenance prov = { .command_line = "ditherlab test", .source_kind = "test", .config_text = "cfg" };
 	struct rf_gap gap = { 2, 100, 50 };
 	struct rf_event ev = { 0.25, "note", "isolator 3 re-torqued" };
 	int32_t *rows = calloc(1000 * 6, sizeof *rows);
 	struct rf_writer *w;
 
+	prov_add_source(&prov, "in.log", "abc");
 	memset(&t, 0, sizeof t);
 	t.sample_rate_Hz = 1000;
 	t.rlg_rate_Hz = 1;
