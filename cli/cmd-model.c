@@ -1134,7 +1134,7 @@ static int sub_simulate(struct model_args *a, int argc, char **argv)
 		per_gyro(&d, "--dither-torque", sa.torque[i], drv.torque_Nm, drv.torque_given);
 	check_gyros(&d, t);
 	m = build(&d, a);
-	synth_scenario_defaults(sc);
+	scenario_defaults(sc);
 	sc->duration_s = sa.duration;
 	sc->seed = (uint64_t)sa.seed;
 	if (sa.noise >= 0)

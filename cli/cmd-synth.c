@@ -8,7 +8,7 @@
 #include "../common/sha256.h"
 #include "../formats/inifile.h"
 #include "../sim/synth.h"
-#include "../acquire/audio.h"
+#include "../sim/audiowrite.h"
 #include "../sim/encode.h"
 #include "../acquire/import.h"
 #include "../formats/candump.h"
@@ -266,8 +266,8 @@ static void build_scenario(struct synth_cli *o, const struct chantab *t,
 {
 	struct dl_err err = DL_ERR_INIT;
 
-	synth_scenario_defaults(sc);
-	if (o->scenario && synth_scenario_load(sc, t, o->scenario, &err) < 0)
+	scenario_defaults(sc);
+	if (o->scenario && scenario_load(sc, t, o->scenario, &err) < 0)
 		die_err(&err);
 	if (o->duration > 0) sc->duration_s = o->duration;
 	if (o->rate > 0) sc->sample_rate_Hz = o->rate;
@@ -280,13 +280,13 @@ static void build_scenario(struct synth_cli *o, const struct chantab *t,
 	for (int i = 0; i < o->ntone; i++) {
 		if (sc->n_tones == SYNTH_MAX_TONES)
 			usage_error("synth", "more than %d tones in all", SYNTH_MAX_TONES);
-		if (synth_parse_tone(&sc->tone[sc->n_tones++], t, o->tone_spec[i], &err) < 0)
+		if (scenario_parse_tone(&sc->tone[sc->n_tones++], t, o->tone_spec[i], &err) < 0)
 			usage_error("synth", "%s", err.msg);
 	}
 	for (int i = 0; i < o->ngap; i++) {
 		if (sc->n_gaps == SYNTH_MAX_GAPS)
 			usage_error("synth", "more than %d gaps in all", SYNTH_MAX_GAPS);
-		if (synth_parse_gap(&sc->gap[sc->n_gaps++], t, o->gap_spec[i], &err) < 0)
+		if (scenario_parse_gap(&sc->gap[sc->n_gaps++], t, o->gap_spec[i], &err) < 0)
 			usage_error("synth", "%s", err.msg);
 	}
 	for (int i = 0; i < o->ngyro; i++)
@@ -358,7 +358,7 @@ static void write_other_outputs(const struct synth_cli *o, const struct chantab 
 	if (o->audio) {
 		struct synth *s = new_synth(sc, t);
 		int64_t missing;
-		if (audio_write_synth(s, t, o->audio, o->force, &missing, &err) < 0)
+		if (audiowrite_synth(s, t, o->audio, o->force, &missing, &err) < 0)
 			die_err(&err);
 		if (missing)
 			warn("%s: %lld missing samples (gaps) written as 0", o->audio, (long long)missing);
@@ -368,7 +368,7 @@ static void write_other_outputs(const struct synth_cli *o, const struct chantab 
 	}
 	if (o->audio_rlg) {
 		struct synth *s = new_synth(sc, t);
-		if (audio_write_rlg_csv(s, t, o->audio_rlg, o->force, &err) < 0)
+		if (audiowrite_rlg_csv(s, t, o->audio_rlg, o->force, &err) < 0)
 			die_err(&err);
 		synth_destroy(s);
 	}
@@ -389,7 +389,7 @@ int cmd_synth(int argc, char **argv)
 	if (cht_load(t, o->channels, &err) < 0)
 		die_err(&err);
 	build_scenario(o, t, sc);
-	if (o->audio && audio_check_writable(o->audio, t, &err) < 0)
+	if (o->audio && audiowrite_check(o->audio, t, &err) < 0)
 		die_err(&err);   /* before any output is written */
 	s = synth_create(sc, t, &err);
 	if (!s)

@@ -393,6 +393,15 @@ int cht_gyro_on_axis(const struct chantab *t, char axis)
 	return -1;
 }
 
+int cht_audio_channels(const struct chantab *t)
+{
+	int n = 0;
+	for (int i = 0; i < t->n_channels; i++)
+		if (t->ch[i].audio_channel > n)
+			n = t->ch[i].audio_channel;
+	return n;
+}
+
 double cht_conversion(double full_scale_V, double sensitivity_mV_per_g,
 		      int sign)
 {

@@ -82,6 +82,10 @@ int cht_find_channel(const struct chantab *t, const char *name);
 /* Index of the gyro whose sensitive axis is `axis`, or -1. */
 int cht_gyro_on_axis(const struct chantab *t, char axis);
 
+/* The highest audio_channel of the table: the channels an audio file
+ * recorded with it must have (0 if none is mapped). */
+int cht_audio_channels(const struct chantab *t);
+
 /* Conversion factor m/s^2 per count for the given parameters (24-bit ADC,
  * full scale = 2^23 counts).  Cannot fail. */
 double cht_conversion(double full_scale_V, double sensitivity_mV_per_g,

@@ -644,7 +644,7 @@ static int model_predict(struct rpt_model *mo, const struct imodel *m,
 	struct imsim_report rep;
 	int rc;
 
-	synth_scenario_defaults(sc);
+	scenario_defaults(sc);
 	sc->n_tones = 0;
 	imsim_drive_defaults(&drv);
 	mo->drive_arcsec = drv.amplitude_arcsec[0];

@@ -18,15 +18,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include "../common/dl.h"
-
-struct gyronoise_params {
-	double bias_deg_h;
-	double quantization_arcsec;
-	double arw_deg_rt_h;
-	double bias_instability_deg_h;
-	double rrw_deg_h_rt_h;
-	double ramp_deg_h_h;
-};
+#include "../formats/scenario.h"   /* struct gyronoise_params */
 
 /*
  * Fills rate[0..n) with a realisation (deg/h, mean over each tau0 interval)

@@ -38,11 +38,11 @@ int main(int argc, char **argv)
 		fprintf(stderr, "%s\n", err.msg);
 		return 1;
 	}
-	synth_scenario_defaults(&sc);
+	scenario_defaults(&sc);
 	sc.duration_s = atof(argv[2]);
 	sc.noise_rms = 0.02;
 	for (int f = 0; f < 3; f++)
-		synth_parse_tone(&sc.tone[sc.n_tones++], &t, f == 0 ? "all:490:0.8" : f == 1 ? "all:570:0.5" : "all:670:0.3", &err);
+		scenario_parse_tone(&sc.tone[sc.n_tones++], &t, f == 0 ? "all:490:0.8" : f == 1 ? "all:570:0.5" : "all:670:0.3", &err);
 	s = synth_create(&sc, &t, &err);
 	rows = (size_t)synth_total_rows(s);
 	fs = (size_t)t.sample_rate_Hz;

@@ -1,11 +1,34 @@
 /*
- * audio_fuzz.c - libFuzzer target for the audio-file import path
- * (acquire/audio.c through libsndfile: header, channel count, rate, frame
- * count against the data really there, sample conversion, run file): the
- * input is the audio file.  libsndfile opens it by path, so it is written
- * to a memory-backed scratch file; the run file goes beside it.
+ * audio_fuzz.c - libFuzzer target for audio files: the input is the file.
+ * libsndfile parses the container; the header's bounds
+ * (formats/audiofile.c: rate, frame count against the bytes really there,
+ * run length) are driven directly, the samples read to the end and the
+ * truncation check run, then the whole import (acquire/audio.c: channel
+ * count, sample conversion, run file).  libsndfile opens files by path,
+ * so the input is written to a memory-backed scratch file; the run file
+ * goes beside it.
  */
 #include "fuzzutil.h"
+#include "../../formats/audiofile.h"
+
+static void read_header(const char *path)
+{
+	struct dl_err err = DL_ERR_INIT;
+	SF_INFO fi = { 0 };
+	SNDFILE *sf = sf_open(path, SFM_READ, &fi);
+	double buf[4096];
+
+	if (!sf)
+		return;
+	if (audiofile_check_header(path, &fi, &err) == 0 && fi.channels <= 64) {
+		sf_count_t n, done = 0;
+		while ((n = sf_readf_double(sf, buf, 4096 / fi.channels)) > 0)
+			done += n;
+		if (done > fi.frames || audiofile_truncated_frames(sf, &fi) < 0)
+			abort();
+	}
+	sf_close(sf);
+}
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
@@ -13,6 +36,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 
 	if (!fuzz_file("in.wav", data, size, in, sizeof(in)))
 		return 0;
+	read_header(in);
 	fuzz_import_audio(in, NULL);
 	unlink(in);
 	return 0;

@@ -1,10 +1,13 @@
 /*
  * rlgcsv_fuzz.c - libFuzzer target for the RLG side file of an audio
- * import (`acquire --from rec.wav --rlg rec-rlg.csv`, acquire/audio.c):
- * the input is the CSV, read beside a small valid WAV made once, through
- * the sample assembler into a run file (memory-backed scratch files).
+ * import (`acquire --from rec.wav --rlg rec-rlg.csv`): the input is the
+ * CSV.  It goes first to the parser itself (formats/rlgcsv.c), whose
+ * every count must be in range, then through the importer
+ * (acquire/audio.c) beside a small valid WAV made once, the sample
+ * assembler and a run file (memory-backed scratch files).
  */
 #include "fuzzutil.h"
+#include "../../formats/rlgcsv.h"
 
 #include <sndfile.h>
 
@@ -27,12 +30,24 @@ static const char *wav(void)
 	return path;
 }
 
+/* What the parser promises of every count it passes on. */
+static int check_count(void *user, int64_t second, int gyro, int32_t count,
+		       int64_t line, const char *text, struct dl_err *err)
+{
+	if (second < 0 || gyro < 0 || gyro >= *(int *)user || line < 1 || !text)
+		abort();
+	return 0;
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
+	struct dl_err err = DL_ERR_INIT;
+	int n_gyros = fuzz_table()->n_gyros;
 	char csv[256];
 
 	if (!fuzz_file("rlg.csv", data, size, csv, sizeof(csv)))
 		return 0;
+	rlgcsv_read(csv, n_gyros, check_count, &n_gyros, &err);
 	fuzz_import_audio(wav(), csv);
 	unlink(csv);
 	return 0;

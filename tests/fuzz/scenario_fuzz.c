@@ -1,10 +1,11 @@
 /*
  * scenario_fuzz.c - libFuzzer target for the synth scenario reader
- * (synth_scenario_load, formats/scenario.md) and what a scenario then
- * drives: synth_create, the first rows, the gyro series and the gap
- * records.  Any start, length, rate or duration must be refused or cut to
+ * (scenario_load in formats/scenario.c, formats/scenario.md) and what a
+ * scenario then drives: synth_create, the first rows, the gyro series and
+ * the gap records.  Any start, length, rate or duration must be refused or cut to
  * the run, never overflow.  The input is the scenario file.
  */
+#include "../../formats/scenario.h"
 #include "../../sim/synth.h"
 #include "fuzzutil.h"
 
@@ -39,9 +40,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 
 	if (!fuzz_file("in.scenario", data, size, path, sizeof(path)))
 		return 0;
-	synth_scenario_defaults(&sc);
+	scenario_defaults(&sc);
 	sc.duration_s = 1;
-	if (synth_scenario_load(&sc, fuzz_table(), path, &err) == 0)
+	if (scenario_load(&sc, fuzz_table(), path, &err) == 0)
 		run(&sc, fuzz_table());
 	unlink(path);
 	return 0;

@@ -116,11 +116,11 @@ TEST(tones_and_block_independence)
 	int32_t *a = malloc(n * 6 * sizeof(int32_t)), *b = malloc(n * 6 * sizeof(int32_t));
 
 	table(&t);
-	synth_scenario_defaults(&sc);
+	scenario_defaults(&sc);
 	sc.duration_s = 10;
 	sc.noise_rms = 0;
-	ASSERT(synth_parse_tone(&sc.tone[sc.n_tones++], &t, "2y:123.456:0.75:60", &err) == 0);
-	ASSERT(synth_parse_tone(&sc.tone[sc.n_tones++], &t, "all:10:0.01", &err) == 0);
+	ASSERT(scenario_parse_tone(&sc.tone[sc.n_tones++], &t, "2y:123.456:0.75:60", &err) == 0);
+	ASSERT(scenario_parse_tone(&sc.tone[sc.n_tones++], &t, "all:10:0.01", &err) == 0);
 	struct synth *s1 = synth_create(&sc, &t, &err), *s2 = synth_create(&sc, &t, &err);
 	ASSERT(s1 && s2);
 	ASSERT_INT(synth_accel_block(s1, n, a), n);
@@ -148,11 +148,11 @@ TEST(earth_rate_and_gaps)
 	uint8_t v[100];
 
 	table(&t);
-	synth_scenario_defaults(&sc);
+	scenario_defaults(&sc);
 	sc.duration_s = 100;
 	sc.latitude_deg = 30;
 	sc.gyro[0] = (struct gyronoise_params){ 0 };
-	ASSERT(synth_parse_gap(&sc.gap[sc.n_gaps++], &t, "g1:10:5", &err) == 0);
+	ASSERT(scenario_parse_gap(&sc.gap[sc.n_gaps++], &t, "g1:10:5", &err) == 0);
 	struct synth *s = synth_create(&sc, &t, &err);
 	ASSERT(synth_rlg(s, c, v, &err) == 0);
 	long long sum = 0;
@@ -163,21 +163,4 @@ TEST(earth_rate_and_gaps)
 	for (int i = 0; i < 100; i++)
 		ASSERT_INT(v[i], i < 10 || i >= 15);
 	synth_destroy(s);
-}
-
-TEST(bad_specs)
-{
-	struct chantab t;
-	struct synth_tone tone;
-	struct synth_gap gap;
-	struct dl_err err = DL_ERR_INIT;
-
-	table(&t);
-	ASSERT(synth_parse_tone(&tone, &t, "9x:100:1", &err) < 0);
-	ASSERT(strstr(err.msg, "no channel '9x'"));
-	ASSERT(synth_parse_tone(&tone, &t, "1x:abc:1", &err) < 0);
-	ASSERT(synth_parse_tone(&tone, &t, "1x:100", &err) < 0);
-	ASSERT(synth_parse_gap(&gap, &t, "3:1:1", &err) < 0);
-	ASSERT(synth_parse_gap(&gap, &t, "g2:1:1", &err) < 0);
-	ASSERT(synth_parse_gap(&gap, &t, "1:1:0", &err) < 0);
 }

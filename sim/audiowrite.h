@@ -1,16 +1,17 @@
 /*
- * audio.h - writing synthetic runs as multichannel audio files (what a
- * 24-bit multichannel recorder produces), plus the per-second RLG CSV
- * side file.  The importer is import_audio() in import.h.
+ * audiowrite.h - writing synthetic runs as multichannel audio files (what
+ * a 24-bit multichannel recorder produces), plus the per-second RLG CSV
+ * side file (formats/rlgcsv.h).  The importer is import_audio() in
+ * acquire/import.h.
  */
-#ifndef DL_AUDIO_H
-#define DL_AUDIO_H
+#ifndef DL_AUDIOWRITE_H
+#define DL_AUDIOWRITE_H
 
 #include <stdbool.h>
 #include <stdint.h>
 #include "../common/dl.h"
 #include "../formats/chantab.h"
-#include "../sim/synth.h"
+#include "synth.h"
 
 /*
  * Writes the accelerometer rows of s as 24-bit PCM: file channel
@@ -21,20 +22,20 @@
  * are written as 0 and counted in *missing.  Consumes the synth's rows.
  * Returns 0 / on error a DL_E* code (no file left under `path`).
  */
-int audio_write_synth(struct synth *s, const struct chantab *t,
-		      const char *path, bool force, int64_t *missing,
-		      struct dl_err *err);
+int audiowrite_synth(struct synth *s, const struct chantab *t,
+		     const char *path, bool force, int64_t *missing,
+		     struct dl_err *err);
 
-/* Whether audio_write_synth can write `path` for table t (a known
+/* Whether audiowrite_synth can write `path` for table t (a known
  * extension; FLAC only up to 8 channels), so a caller can refuse before
  * it writes anything.  Returns 0 / DL_EUSAGE (unknown extension) or
  * DL_EINVAL (more channels than FLAC holds) with detail. */
-int audio_check_writable(const char *path, const struct chantab *t,
-			 struct dl_err *err);
+int audiowrite_check(const char *path, const struct chantab *t,
+		     struct dl_err *err);
 
 /* Writes the synth's gyro counts as "second,g1,g2,..." CSV (empty field =
  * missing second).  Returns 0 / on error a DL_E* code. */
-int audio_write_rlg_csv(struct synth *s, const struct chantab *t,
-			const char *path, bool force, struct dl_err *err);
+int audiowrite_rlg_csv(struct synth *s, const struct chantab *t,
+		       const char *path, bool force, struct dl_err *err);
 
 #endif
