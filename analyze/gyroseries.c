@@ -1,12 +1,15 @@
 /*
  * gyroseries.c - loading gyro rate series: run files through the run-file
- * reader, text/CSV and .npy parsed here.  See gyroseries.h.
+ * reader, text/CSV through formats/gyrotext.h and .npy through
+ * formats/npy.h; here the file is recognised, the columns chosen and
+ * converted to deg/h.  See gyroseries.h.
  */
 #include "gyroseries.h"
 #include "../formats/runfile.h"
 #include "../formats/chantab.h"
+#include "../formats/gyrotext.h"
+#include "../formats/npy.h"
 
-#include <ctype.h>
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -17,7 +20,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#define GS_MAX_COLS 64
+#define GS_MAX_COLS GYROTEXT_MAX_COLS   /* the same for .npy files */
 
 int gyroseries_units_parse(const char *text)
 {
@@ -80,169 +83,6 @@ static void finish_series(struct gyro_series *s, const char *name, const char *s
 
 /* ---------------------------------------------------------------- text */
 
-struct text_parse {
-	const char *name;
-	char delim;            /* ',', ';', '\t' or ' ' (any blank run) */
-	int ncols;
-	char names[GS_MAX_COLS][64];
-	bool header;
-	double *col[GS_MAX_COLS];
-	size_t n, cap;
-};
-
-/* Splits one line (NUL-terminated, modified) into fields. */
-static int split_fields(char *line, char delim, char **f, int max)
-{
-	int n = 0;
-	char *p = line;
-
-	if (delim == ' ') {
-		while (*p) {
-			while (*p == ' ' || *p == '\t')
-				p++;
-			if (!*p)
-				break;
-			if (n == max)
-				return max + 1;
-			f[n++] = p;
-			while (*p && *p != ' ' && *p != '\t')
-				p++;
-			if (*p)
-				*p++ = 0;
-		}
-		return n;
-	}
-	for (;;) {
-		char *e = strchr(p, delim);
-		if (n == max)
-			return max + 1;
-		f[n++] = p;
-		if (!e)
-			break;
-		*e = 0;
-		p = e + 1;
-	}
-	return n;
-}
-
-static char *trim(char *s)
-{
-	char *e;
-
-	while (isspace((unsigned char)*s))
-		s++;
-	e = s + strlen(s);
-	while (e > s && isspace((unsigned char)e[-1]))
-		*--e = 0;
-	if (*s == '"' && e - s >= 2 && e[-1] == '"') {
-		e[-1] = 0;
-		s++;
-	}
-	return s;
-}
-
-/* True for a line holding only blanks, or a '#' comment. */
-static bool blank_or_comment(const char *s)
-{
-	while (isspace((unsigned char)*s))
-		s++;
-	return !*s || *s == '#';
-}
-
-static bool is_missing_token(const char *s)
-{
-	return !*s || !strcasecmp(s, "nan") || !strcasecmp(s, "na") || !strcmp(s, "-");
-}
-
-/* A number, or NAN for a missing token.  Returns false if it is neither. */
-static bool parse_value(const char *s, double *v)
-{
-	char *end;
-
-	if (is_missing_token(s)) {
-		*v = NAN;
-		return true;
-	}
-	errno = 0;
-	*v = strtod(s, &end);
-	if (end == s || *end || errno == ERANGE || isinf(*v))
-		return false;
-	return true;
-}
-
-static char pick_delim(const char *line)
-{
-	if (strchr(line, ','))
-		return ',';
-	if (strchr(line, ';'))
-		return ';';
-	/* tabs alone: TSV (empty fields are missing values); tabs mixed
-	 * with spaces: any run of blanks separates */
-	if (strchr(line, '\t') && !strchr(line, ' '))
-		return '\t';
-	return ' ';
-}
-
-static int first_line(struct text_parse *tp, char *line, int lineno,
-		      struct dl_err *err)
-{
-	char *f[GS_MAX_COLS + 1];
-	int n;
-	double v;
-
-	tp->delim = pick_delim(line);
-	n = split_fields(line, tp->delim, f, GS_MAX_COLS);
-	if (n > GS_MAX_COLS)
-		return dl_fail(err, DL_EINVAL, "%s:%d: more than %d columns",
-			       tp->name, lineno, GS_MAX_COLS);
-	tp->ncols = n;
-	for (int i = 0; i < n; i++) {
-		char *s = f[i] = trim(f[i]);
-		if (!parse_value(s, &v) || (*s && isalpha((unsigned char)*s) &&
-					     strcasecmp(s, "nan") && strcasecmp(s, "na")))
-			tp->header = true;
-	}
-	for (int i = 0; i < n; i++) {
-		char *s = f[i];
-		if (tp->header)
-			dl_strlcpy(tp->names[i], *s ? s : "?", sizeof tp->names[i]);
-		else
-			snprintf(tp->names[i], sizeof tp->names[i], "col%d", i + 1);
-		tp->col[i] = NULL;
-	}
-	return 0;
-}
-
-static int data_line(struct text_parse *tp, char *line, int lineno,
-		     struct dl_err *err)
-{
-	char *f[GS_MAX_COLS + 1];
-	int n = split_fields(line, tp->delim, f, GS_MAX_COLS);
-
-	if (n != tp->ncols)
-		return dl_fail(err, DL_EINVAL, "%s:%d: %d fields, the file has %d "
-			       "columns", tp->name, lineno, n > GS_MAX_COLS ? n - 1 : n,
-			       tp->ncols);
-	if (tp->n == tp->cap) {
-		tp->cap = tp->cap ? 2 * tp->cap : 4096;
-		for (int i = 0; i < tp->ncols; i++)
-			tp->col[i] = dl_realloc(tp->col[i], tp->cap * sizeof(double));
-	}
-	for (int i = 0; i < n; i++) {
-		char *s = trim(f[i]);
-		double v;
-
-		if (tp->ncols == 1 && !*s)
-			return dl_fail(err, DL_EINVAL, "%s:%d: empty value", tp->name, lineno);
-		if (!parse_value(s, &v))
-			return dl_fail(err, DL_EINVAL, "%s:%d: column %d: '%.40s' is not "
-				       "a number", tp->name, lineno, i + 1, s);
-		tp->col[i][tp->n] = v;
-	}
-	tp->n++;
-	return 0;
-}
-
 static bool is_time_name(const char *s)
 {
 	static const char *const t[] = { "t", "time", "t_s", "time_s", "second",
@@ -255,7 +95,7 @@ static bool is_time_name(const char *s)
 }
 
 /* Which columns become series: the named/numbered one, or all but time. */
-static int select_columns(const struct text_parse *tp, const char *column,
+static int select_columns(const struct gyrotext *tp, const char *name, const char *column,
 			  int *sel, struct dl_err *err)
 {
 	int k = 0;
@@ -274,7 +114,7 @@ static int select_columns(const struct text_parse *tp, const char *column,
 			return 1;
 		}
 		return dl_fail(err, DL_EINVAL, "%s: no column '%s' (the file has %d)",
-			       tp->name, column, tp->ncols);
+			       name, column, tp->ncols);
 	}
 	for (int i = 0; i < tp->ncols; i++)
 		if (!(tp->header && tp->ncols > 1 && is_time_name(tp->names[i])))
@@ -282,21 +122,22 @@ static int select_columns(const struct text_parse *tp, const char *column,
 	return k;
 }
 
-static int text_to_series(struct text_parse *tp, const struct gyroseries_opts *o,
+static int text_to_series(struct gyrotext *tp, const char *name,
+			  const struct gyroseries_opts *o,
 			  struct gyro_series **out, int *n_out, struct dl_err *err)
 {
 	int sel[GS_MAX_COLS], k, rc;
 	double f, tau0;
 	struct gyro_series *s;
 
-	if ((rc = unit_factor(o, tp->name, &f, &tau0, err)))
+	if ((rc = unit_factor(o, name, &f, &tau0, err)))
 		return rc;
 	if (tp->n == 0)
-		return dl_fail(err, DL_EINVAL, "%s: no data lines", tp->name);
-	if ((k = select_columns(tp, o ? o->column : NULL, sel, err)) < 0)
+		return dl_fail(err, DL_EINVAL, "%s: no data lines", name);
+	if ((k = select_columns(tp, name, o ? o->column : NULL, sel, err)) < 0)
 		return k;
 	if (k == 0)
-		return dl_fail(err, DL_EINVAL, "%s: only a time column", tp->name);
+		return dl_fail(err, DL_EINVAL, "%s: only a time column", name);
 	s = dl_calloc(k, sizeof *s);
 	for (int j = 0; j < k; j++) {
 		s[j].n = tp->n;
@@ -304,7 +145,7 @@ static int text_to_series(struct text_parse *tp, const struct gyroseries_opts *o
 		tp->col[sel[j]] = NULL;
 		for (size_t i = 0; i < tp->n; i++)
 			s[j].rate[i] *= f;
-		finish_series(&s[j], tp->names[sel[j]], tp->name, tau0);
+		finish_series(&s[j], tp->names[sel[j]], name, tau0);
 	}
 	*out = s;
 	*n_out = k;
@@ -316,245 +157,35 @@ int gyroseries_parse_text(const char *text, size_t len, const char *name,
 			  struct gyro_series **out, int *n_out,
 			  struct dl_err *err)
 {
-	struct text_parse tp = { .name = name };
-	char *buf = dl_malloc(len + 1), *p = buf, *end = buf + len;
-	int lineno = 0, rc = 0;
-	bool first = true;
+	struct gyrotext *tp = dl_malloc(sizeof(*tp));
+	int rc = gyrotext_parse(text, len, name, tp, err);
 
-	memcpy(buf, text, len);
-	buf[len] = 0;
-	while (p < end && !rc) {
-		char *nl = memchr(p, '\n', end - p), *line = p;
-
-		if (nl)
-			*nl = 0;
-		p = nl ? nl + 1 : end;
-		lineno++;
-		if (strlen(line) != (size_t)((nl ? nl : end) - line)) {
-			rc = dl_fail(err, DL_EINVAL, "%s:%d: NUL byte in a text file",
-				     name, lineno);
-			break;
-		}
-		line[strcspn(line, "\r")] = 0;
-		/* blank and comment lines are looked at, not trimmed: trimming
-		 * in place would eat a TSV's empty last field and the closing
-		 * quote of the last quoted CSV field */
-		if (blank_or_comment(line))
-			continue;
-		if (first) {
-			/* first_line splits the line in place: keep a copy in
-			 * case it turns out to be data, not a header */
-			char *copy = dl_strdup(line);
-
-			first = false;
-			rc = first_line(&tp, line, lineno, err);
-			if (!rc && !tp.header)
-				rc = data_line(&tp, copy, lineno, err);
-			free(copy);
-			continue;
-		}
-		rc = data_line(&tp, line, lineno, err);
-	}
-	if (!rc && first)
-		rc = dl_fail(err, DL_EINVAL, "%s: no data lines", name);
 	if (!rc)
-		rc = text_to_series(&tp, opts, out, n_out, err);
-	for (int i = 0; i < tp.ncols; i++)
-		free(tp.col[i]);
-	free(buf);
+		rc = text_to_series(tp, name, opts, out, n_out, err);
+	gyrotext_release(tp);
+	free(tp);
 	return rc;
 }
 
 /* ----------------------------------------------------------------- npy */
 
-struct npy_header {
-	char type;        /* 'f' or 'i' */
-	int size;         /* bytes per value */
-	size_t rows, cols;
-	size_t data_off;
-};
-
-/*
- * The dimensions of a .npy 'shape' tuple at s ("(100,)", "(100, 3)",
- * "(2, 3, 4)", "()"): up to max of them into dims.  Returns how many the
- * tuple has (so a caller sees a 3-D array as 3, not as its first two), or
- * -1 if it is not a tuple of integers.
- */
-static int npy_shape(const char *s, unsigned long long *dims, int max)
-{
-	int n = 0;
-
-	while (*s == ' ')
-		s++;
-	if (*s++ != '(')
-		return -1;
-	for (;;) {
-		char *end;
-		unsigned long long v;
-
-		while (*s == ' ')
-			s++;
-		if (*s == ')')
-			return n;
-		if (!isdigit((unsigned char)*s))
-			return -1;
-		v = strtoull(s, &end, 10);
-		if (n < max)
-			dims[n] = v;
-		n++;
-		s = end;
-		while (*s == ' ')
-			s++;
-		if (*s == ',')
-			s++;
-		else if (*s != ')')
-			return -1;
-	}
-}
-
-/* The shape tuple as written in the header, for messages. */
-static const char *npy_shape_text(const char *sh, char *buf, size_t n)
-{
-	size_t k = 0;
-
-	if (!sh)
-		return "(missing)";
-	for (sh += 8; *sh == ' '; sh++)
-		;
-	while (k + 1 < n && *sh && *sh != ')')
-		buf[k++] = *sh++;
-	if (k + 1 < n && *sh == ')')
-		buf[k++] = ')';
-	buf[k] = 0;
-	return buf;
-}
-
-/* b holds the first len bytes of a .npy of total bytes. */
-static int npy_header_parse(const unsigned char *b, size_t len, size_t total,
-			    const char *name, struct npy_header *h, struct dl_err *err)
-{
-	size_t hl, off;
-	char dict[4096], *d, *sh, shape[64];
-	unsigned long long r = 0, c = 1, dims[3];
-	int n;
-
-	if (len < 10 || memcmp(b, "\x93NUMPY", 6))
-		return dl_fail(err, DL_EINVAL, "%s: not a .npy file", name);
-	if (b[6] == 1) {
-		hl = b[8] | (size_t)b[9] << 8;
-		off = 10;
-	} else if (b[6] == 2 || b[6] == 3) {
-		if (len < 12)
-			return dl_fail(err, DL_EINVAL, "%s: truncated .npy header", name);
-		hl = b[8] | (size_t)b[9] << 8 | (size_t)b[10] << 16 | (size_t)b[11] << 24;
-		off = 12;
-	} else {
-		return dl_fail(err, DL_EINVAL, "%s: .npy version %d is not supported",
-			       name, b[6]);
-	}
-	if (hl >= sizeof dict || off + hl > len)
-		return dl_fail(err, DL_EINVAL, "%s: .npy header is truncated or too long", name);
-	memcpy(dict, b + off, hl);
-	dict[hl] = 0;
-	h->data_off = off + hl;
-	d = strstr(dict, "'descr':");
-	if (!d || sscanf(d + 8, " '%*[<|]%c%d'", &h->type, &h->size) != 2 ||
-	    !((h->type == 'f' && (h->size == 4 || h->size == 8)) ||
-	      (h->type == 'i' && (h->size == 2 || h->size == 4 || h->size == 8))))
-		return dl_fail(err, DL_EINVAL, "%s: .npy dtype must be little-endian "
-			       "float32/64 or int16/32/64", name);
-	if (!strstr(dict, "'fortran_order': False"))
-		return dl_fail(err, DL_EINVAL, "%s: Fortran-order .npy is not supported", name);
-	sh = strstr(dict, "'shape':");
-	n = sh ? npy_shape(sh + 8, dims, 3) : -1;
-	if (n < 1 || n > 2 || dims[0] == 0 || (n == 2 && (dims[1] == 0 || dims[1] > GS_MAX_COLS)))
-		return dl_fail(err, DL_EINVAL, "%s: .npy shape %s must be (N,) or (N, k) "
-			       "with k <= %d", name, npy_shape_text(sh, shape, sizeof shape),
-			       GS_MAX_COLS);
-	r = dims[0];
-	c = n == 2 ? dims[1] : 1;
-	h->rows = r;
-	h->cols = c;
-	if (r > (total - h->data_off) / c / h->size)
-		return dl_fail(err, DL_EINVAL, "%s: .npy data is shorter than its "
-			       "shape (%llu x %llu)", name, r, c);
-	return 0;
-}
-
-static double npy_value(const unsigned char *p, const struct npy_header *h)
-{
-	if (h->type == 'f') {
-		if (h->size == 8) {
-			double v;
-			memcpy(&v, p, 8);
-			return v;
-		}
-		float v;
-		memcpy(&v, p, 4);
-		return v;
-	}
-	if (h->size == 2) {
-		int16_t v;
-		memcpy(&v, p, 2);
-		return v;
-	}
-	if (h->size == 4) {
-		int32_t v;
-		memcpy(&v, p, 4);
-		return v;
-	}
-	int64_t v;
-	memcpy(&v, p, 8);
-	return (double)v;
-}
-
-/*
- * Where the bytes of a .npy come from: a buffer in memory, or a file read
- * with pread straight into the series (no copy of the whole file in
- * memory, no page faults on a mapping: 80 MB of float64 load at the speed
- * of the page cache).
- */
-struct npy_src {
-	const unsigned char *buf;   /* or NULL: read from fd */
-	int fd;
-	size_t len;
+/* A .npy being read into series: the columns, and their factor to deg/h. */
+struct npy_series {
+	const struct npy_header *h;
+	struct gyro_series *s;
+	double f;
 	const char *name;
 };
 
-static int npy_read(const struct npy_src *src, size_t off, void *dst, size_t n,
-		    struct dl_err *err)
-{
-	if (src->buf) {
-		memcpy(dst, src->buf + off, n);
-		return 0;
-	}
-	while (n) {
-		ssize_t got = pread(src->fd, dst, n, (off_t)off);
-		if (got <= 0)
-			return dl_fail(err, DL_EIO, "%s: read error at byte %zu%s%s", src->name, off,
-				       got < 0 ? ": " : " (the file shrank)",
-				       got < 0 ? strerror(errno) : "");
-		dst = (unsigned char *)dst + got;
-		off += (size_t)got;
-		n -= (size_t)got;
-	}
-	return 0;
-}
-
-/* Converts rows [r0, r0 + nr) of raw little-endian values into the series. */
-static void npy_convert(const struct npy_header *h, const unsigned char *raw,
-			size_t r0, size_t nr, struct gyro_series *s)
-{
-	for (size_t i = 0; i < nr; i++)
-		for (size_t c = 0; c < h->cols; c++)
-			s[c].rate[r0 + i] = npy_value(raw + (i * h->cols + c) * h->size, h);
-}
-
 /* Rows [r0, r0 + nr) of every series, just filled (still in cache): to
- * deg/h, missing values counted; false at an infinity (*bad: its row). */
-static bool npy_scale(const struct npy_header *h, struct gyro_series *s, size_t r0,
-		      size_t nr, double f, size_t *bad)
+ * deg/h, missing values counted; an error at an infinity. */
+static int npy_scale(void *user, size_t r0, size_t nr, struct dl_err *err)
 {
+	const struct npy_series *ns = user;
+	const struct npy_header *h = ns->h;
+	struct gyro_series *s = ns->s;
+	double f = ns->f;
+
 	for (size_t c = 0; c < h->cols; c++) {
 		double *x = s[c].rate + r0;
 		size_t nan = 0;
@@ -567,39 +198,11 @@ static bool npy_scale(const struct npy_header *h, struct gyro_series *s, size_t 
 		}
 		s[c].n_missing += nan;
 		for (size_t i = 0; inf && i < nr; i++)
-			if (isinf(x[i])) {
-				bad[0] = r0 + i, bad[1] = c;
-				return false;
-			}
+			if (isinf(x[i]))
+				return dl_fail(err, DL_EINVAL, "%s: row %zu column %zu is infinite", ns->name,
+					       r0 + i, c + 1);
 	}
-	return true;
-}
-
-/* Fills every series with the data in 1 MiB pieces, each converted to
- * deg/h while it is in cache: float64 of one column read in place,
- * anything else through a buffer of whole rows. */
-static int npy_fill(const struct npy_src *src, const struct npy_header *h,
-		    struct gyro_series *s, double f, struct dl_err *err)
-{
-	size_t row = h->cols * (size_t)h->size, chunk = (1u << 20) / row, bad[2];
-	bool in_place = h->type == 'f' && h->size == 8 && h->cols == 1;   /* the common case */
-	unsigned char *raw = in_place ? NULL : dl_malloc(chunk * row);
-	int rc = 0;
-
-	for (size_t r = 0; r < h->rows && !rc; r += chunk) {
-		size_t nr = h->rows - r < chunk ? h->rows - r : chunk;
-		rc = npy_read(src, h->data_off + r * row, in_place ? (void *)(s[0].rate + r) : raw,
-			      nr * row, err);
-		if (rc)
-			break;
-		if (!in_place)
-			npy_convert(h, raw, r, nr, s);
-		if (!npy_scale(h, s, r, nr, f, bad))
-			rc = dl_fail(err, DL_EINVAL, "%s: row %zu column %zu is infinite", src->name,
-				     bad[0], bad[1] + 1);
-	}
-	free(raw);
-	return rc;
+	return 0;
 }
 
 static int npy_load(const struct npy_src *src, const struct gyroseries_opts *opts,
@@ -608,12 +211,13 @@ static int npy_load(const struct npy_src *src, const struct gyroseries_opts *opt
 	unsigned char head[8192];
 	size_t hn = src->len < sizeof head ? src->len : sizeof head;
 	struct npy_header h;
+	struct npy_series ns;
 	struct gyro_series *s;
-	double f, tau0;
+	double *col[GS_MAX_COLS], f, tau0;
 	int rc;
 
 	if ((rc = npy_read(src, 0, head, hn, err)) ||
-	    (rc = npy_header_parse(head, hn, src->len, src->name, &h, err)) ||
+	    (rc = npy_header_parse(head, hn, src->len, src->name, GS_MAX_COLS, &h, err)) ||
 	    (rc = unit_factor(opts, src->name, &f, &tau0, err)))
 		return rc;
 	if (opts && opts->column)
@@ -621,9 +225,10 @@ static int npy_load(const struct npy_src *src, const struct gyroseries_opts *opt
 	s = dl_calloc(h.cols, sizeof *s);
 	for (size_t c = 0; c < h.cols; c++) {
 		s[c].n = h.rows;
-		s[c].rate = dl_malloc_huge(h.rows * sizeof(double));
+		col[c] = s[c].rate = dl_malloc_huge(h.rows * sizeof(double));
 	}
-	rc = npy_fill(src, &h, s, f, err);
+	ns = (struct npy_series){ &h, s, f, src->name };
+	rc = npy_read_columns(src, &h, col, npy_scale, &ns, err);
 	for (size_t c = 0; c < h.cols; c++) {
 		char nm[32];
 		snprintf(nm, sizeof nm, "col%zu", c + 1);

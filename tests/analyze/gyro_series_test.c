@@ -1,10 +1,12 @@
 /*
- * gyro_series_test.c - the gyro series reader: text/CSV layouts, header
- * and column selection, unit conversions (1 arcsec/s = 1 deg/h), missing
- * values kept as NAN, .npy arrays, and the error messages for bad input.
+ * gyro_series_test.c - gyro series from text and .npy: header and column
+ * selection, unit conversions (1 arcsec/s = 1 deg/h), missing values kept
+ * as NAN and counted.  The parsers themselves are tested in
+ * tests/formats/gyrotext_test.c and npy_test.c.
  */
 #include "../test.h"
 #include "../../analyze/gyroseries.h"
+#include "../formats/npymake.h"
 
 #include <stdlib.h>
 
@@ -12,25 +14,6 @@ static int parse(const char *text, const struct gyroseries_opts *o,
 		 struct gyro_series **s, int *n, struct dl_err *err)
 {
 	return gyroseries_parse_text(text, strlen(text), "x.csv", o, s, n, err);
-}
-
-TEST(one_value_per_line)
-{
-	struct gyro_series *s;
-	int n;
-	struct dl_err err = DL_ERR_INIT;
-
-	ASSERT_INT(parse("# comment\n10.5\n\n11\r\nnan\n-2e-3\n", NULL, &s, &n, &err), 0);
-	ASSERT_INT(n, 1);
-	ASSERT_INT(s[0].n, 4);
-	ASSERT_STR(s[0].name, "col1");
-	ASSERT_NEAR(s[0].rate[0], 10.5, 0);
-	ASSERT_NEAR(s[0].rate[1], 11, 0);
-	ASSERT(isnan(s[0].rate[2]));
-	ASSERT_NEAR(s[0].rate[3], -2e-3, 0);
-	ASSERT_INT(s[0].n_missing, 1);
-	ASSERT_NEAR(s[0].tau0, 1, 0);
-	gyroseries_free(s, n);
 }
 
 TEST(csv_header_time_column_and_gaps)
@@ -62,17 +45,27 @@ TEST(csv_header_time_column_and_gaps)
 	ASSERT(strstr(err.msg, "no column 'g9'"));
 }
 
-TEST(whitespace_columns_without_header)
+TEST(series_from_one_column)
 {
 	struct gyro_series *s;
 	int n;
 	struct dl_err err = DL_ERR_INIT;
 
-	ASSERT_INT(parse("  1  2\t3\n4 5 6\n", NULL, &s, &n, &err), 0);
-	ASSERT_INT(n, 3);
-	ASSERT_INT(s[2].n, 2);
-	ASSERT_NEAR(s[2].rate[1], 6, 0);
+	ASSERT_INT(parse("# comment\n10.5\n\n11\r\nnan\n-2e-3\n", NULL, &s, &n, &err), 0);
+	ASSERT_INT(n, 1);
+	ASSERT_INT(s[0].n, 4);
+	ASSERT_STR(s[0].name, "col1");
+	ASSERT_STR(s[0].source, "x.csv");
+	ASSERT(isnan(s[0].rate[2]));
+	ASSERT_INT(s[0].n_missing, 1);
+	ASSERT_NEAR(s[0].tau0, 1, 0);
 	gyroseries_free(s, n);
+	ASSERT_INT(parse("g1\n", NULL, &s, &n, &err), DL_EINVAL);
+	ASSERT(strstr(err.msg, "no data lines"));
+	ASSERT_INT(parse("1\n2\n1.5x\n", NULL, &s, &n, &err), DL_EINVAL);
+	ASSERT_STR(err.msg, "x.csv:3: column 1: '1.5x' is not a number");
+	ASSERT_INT(gyroseries_load("/nonexistent/x.csv", NULL, &s, &n, &err), DL_EINVAL);
+	ASSERT(strstr(err.msg, "/nonexistent/x.csv: No such file"));
 }
 
 TEST(unit_conversions)
@@ -100,45 +93,6 @@ TEST(unit_conversions)
 	ASSERT_INT(gyroseries_units_parse("rad/s"), -1);
 }
 
-TEST(bad_text_names_the_line)
-{
-	struct gyro_series *s;
-	int n;
-	struct dl_err err = DL_ERR_INIT;
-
-	ASSERT_INT(parse("g1,g2\n1,2\n3\n", NULL, &s, &n, &err), DL_EINVAL);
-	ASSERT_STR(err.msg, "x.csv:3: 1 fields, the file has 2 columns");
-	ASSERT_INT(parse("1\n2\n1.5x\n", NULL, &s, &n, &err), DL_EINVAL);
-	ASSERT_STR(err.msg, "x.csv:3: column 1: '1.5x' is not a number");
-	ASSERT_INT(parse("1\ninf\n", NULL, &s, &n, &err), DL_EINVAL);
-	ASSERT_INT(parse("# only a comment\n", NULL, &s, &n, &err), DL_EINVAL);
-	ASSERT(strstr(err.msg, "no data lines"));
-	ASSERT_INT(parse("g1\n", NULL, &s, &n, &err), DL_EINVAL);
-	ASSERT_INT(gyroseries_parse_text("1\n\0002\n", 5, "x.csv", NULL, &s, &n, &err), DL_EINVAL);
-	ASSERT(strstr(err.msg, "x.csv:2: NUL byte"));
-	ASSERT_INT(gyroseries_load("/nonexistent/x.csv", NULL, &s, &n, &err), DL_EINVAL);
-	ASSERT(strstr(err.msg, "/nonexistent/x.csv: No such file"));
-}
-
-/* a .npy v1.0 file: float64, shape (rows, cols) */
-static size_t make_npy(unsigned char *buf, const char *descr, int rows, int cols,
-		       const void *data, size_t bytes)
-{
-	char hdr[128];
-	int hl = snprintf(hdr, sizeof hdr, "{'descr': '%s', 'fortran_order': False, "
-			  "'shape': (%d, %d), }", descr, rows, cols);
-
-	while ((10 + hl + 1) % 64)
-		hdr[hl++] = ' ';
-	hdr[hl++] = '\n';
-	memcpy(buf, "\x93NUMPY\x01\x00", 8);
-	buf[8] = hl & 0xff;
-	buf[9] = hl >> 8;
-	memcpy(buf + 10, hdr, hl);
-	memcpy(buf + 10 + hl, data, bytes);
-	return 10 + hl + bytes;
-}
-
 TEST(npy_arrays)
 {
 	unsigned char buf[512];
@@ -155,19 +109,19 @@ TEST(npy_arrays)
 	ASSERT_INT(s[0].n, 3);
 	ASSERT_NEAR(s[0].rate[2], 5, 0);
 	ASSERT(isnan(s[0].rate[1]));
+	ASSERT_INT(s[0].n_missing, 1);
 	ASSERT_NEAR(s[1].rate[2], 6, 0);
 	gyroseries_free(s, n);
 	len = make_npy(buf, "<i4", 2, 1, c, sizeof c);
 	ASSERT_INT(gyroseries_parse_npy(buf, len, "c.npy", &o, &s, &n, &err), 0);
 	ASSERT_NEAR(s[0].rate[1], -16, 0);
+	ASSERT_INT(s[0].n_missing, 0);
 	gyroseries_free(s, n);
-	/* truncated data, big-endian, bad magic */
+	o.column = "1";
+	ASSERT_INT(gyroseries_parse_npy(buf, len, "c.npy", &o, &s, &n, &err), DL_EUSAGE);
+	ASSERT(strstr(err.msg, "--column applies to text files"));
+	d[3] = INFINITY;
 	len = make_npy(buf, "<f8", 3, 2, d, sizeof d);
-	ASSERT_INT(gyroseries_parse_npy(buf, len - 8, "a.npy", NULL, &s, &n, &err), DL_EINVAL);
-	ASSERT(strstr(err.msg, "shorter than its shape"));
-	len = make_npy(buf, ">f8", 3, 2, d, sizeof d);
 	ASSERT_INT(gyroseries_parse_npy(buf, len, "a.npy", NULL, &s, &n, &err), DL_EINVAL);
-	ASSERT(strstr(err.msg, "dtype"));
-	ASSERT_INT(gyroseries_parse_npy((const unsigned char *)"NUMPY", 5, "a.npy", NULL,
-					&s, &n, &err), DL_EINVAL);
+	ASSERT_STR(err.msg, "a.npy: row 1 column 2 is infinite");
 }

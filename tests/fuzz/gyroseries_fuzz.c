@@ -1,12 +1,19 @@
 /*
- * gyroseries_fuzz.c - libFuzzer target for the text/CSV and .npy gyro
- * series parsers (outside input).  Whatever comes back is run through the
- * Allan and accuracy code too, so NAN/odd lengths reach them.
+ * gyroseries_fuzz.c - libFuzzer target for the gyro series parsers of
+ * outside input: the text/CSV parser (formats/gyrotext.c) and the .npy
+ * parser (formats/npy.c) are driven directly, each column they return
+ * checked against what they promise; then the same bytes go through the
+ * series built from them (analyze/gyroseries.c), and whatever comes back
+ * is run through the Allan and accuracy code too, so NAN/odd lengths
+ * reach them.
  */
 #include "../../analyze/gyroseries.h"
 #include "../../analyze/allan.h"
 #include "../../analyze/accuracy.h"
+#include "../../formats/gyrotext.h"
+#include "../../formats/npy.h"
 
+#include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
 
@@ -32,6 +39,48 @@ static void exercise(struct gyro_series *s, int n)
 	}
 }
 
+/* The text parser alone: every value finite or NAN, the names set. */
+static void text(const uint8_t *data, size_t size)
+{
+	struct gyrotext *t = malloc(sizeof(*t));
+	struct dl_err err = DL_ERR_INIT;
+
+	if (gyrotext_parse((const char *)data, size, "fuzz", t, &err) == 0) {
+		if (t->ncols < 1 || t->ncols > GYROTEXT_MAX_COLS)
+			abort();
+		for (int c = 0; c < t->ncols; c++)
+			for (size_t i = 0; i < t->n; i++)
+				if (isinf(t->col[c][i]) || !t->names[c][0])
+					abort();
+	}
+	gyrotext_release(t);
+	free(t);
+}
+
+static int no_check(void *user, size_t r0, size_t nr, struct dl_err *err)
+{
+	return 0;
+}
+
+/* The .npy parser alone: a shape within the bytes, every value read. */
+static void npy(const uint8_t *data, size_t size)
+{
+	struct npy_header h;
+	struct npy_src src = { data, -1, size, "fuzz" };
+	struct dl_err err = DL_ERR_INIT;
+	double *col[4] = { NULL };
+
+	if (npy_header_parse(data, size, size, "fuzz", 4, &h, &err))
+		return;
+	if (h.rows > (size - h.data_off) / h.cols / (size_t)h.size || h.rows > (1u << 24))
+		abort();
+	for (size_t c = 0; c < h.cols; c++)
+		col[c] = malloc(h.rows * sizeof(double));
+	npy_read_columns(&src, &h, col, no_check, NULL, &err);
+	for (size_t c = 0; c < h.cols; c++)
+		free(col[c]);
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
 	struct gyro_series *s;
@@ -39,6 +88,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	struct dl_err err = DL_ERR_INIT;
 	struct gyroseries_opts o = { .rate_Hz = 1 };
 
+	text(data, size);
+	npy(data, size);
 	if (gyroseries_parse_text((const char *)data, size, "fuzz", &o, &s, &n, &err) == 0) {
 		exercise(s, n);
 		gyroseries_free(s, n);
