@@ -1,6 +1,8 @@
 /*
  * allan.c - the Allan-family deviations of a rate series with gaps,
- * each O(N) per tau; EDF and confidence intervals per point.  See allan.h.
+ * each O(N) per tau; EDF and confidence intervals per point.  See allan.h;
+ * the whole curve with noise ID and intervals (allan_compute) is
+ * allan_compute.c, above the noise ID that reads the phase kept here.
  *
  * Layout: allan_open() keeps one phase array per gap-free segment, all in
  * one allocation, each starting on a cache line; it integrates the rate
@@ -16,10 +18,8 @@
  * number of threads; no clone contracts multiply-adds, so the deviations
  * do not depend on the CPU either: tables are reproducible.
  */
-#include "allan.h"
-#include "chisq.h"
+#include "allan_priv.h"
 #include "edf.h"
-#include "noiseid.h"
 #include "ksum.h"
 #include "../common/workers.h"
 
@@ -837,9 +837,6 @@ double allan_edf(const struct allan *a, enum allan_dev dev, size_t m, int alpha)
  * tau) and added in chunk order, so the result does not depend on the
  * number of threads.
  */
-struct pfor;
-static void pfor_drain(struct pfor *f, struct noiseid_work *w);
-
 #define CHUNK_MIN 8192
 #define PART_MAX (1u << 22)   /* partial sums kept at most (32 MiB) */
 
@@ -857,7 +854,8 @@ struct ojob {
 	size_t nch;
 	double *part;      /* nch x nm */
 	size_t next;       /* atomic */
-	struct pfor *then; /* per-tau work to take on afterwards, or NULL */
+	void (*then)(void *);  /* work to take on afterwards, or NULL */
+	void *then_arg;
 };
 
 /* How many of m[0..nm), at most OCT_G, are m[0], 2 m[0], 4 m[0] ... with
@@ -907,19 +905,15 @@ static void overlap_worker(void *arg)
 				: sum_d3(ch->x + ch->i0, j->m[k], end - ch->i0);
 		}
 	}
-	if (j->then) {
-		struct noiseid_work w = { NULL, 0 };
-
-		pfor_drain(j->then, &w);
-		noiseid_work_free(&w);
-	}
+	if (j->then)
+		j->then(j->then_arg);
 }
 
-static void compute_overlapping(const struct allan *a, enum allan_dev dev,
-				const size_t *m, size_t nm, struct allan_point *out,
-				int threads, struct pfor *then)
+void allan_overlapping(const struct allan *a, enum allan_dev dev,
+		       const size_t *m, size_t nm, struct allan_point *out,
+		       int threads, void (*then)(void *), void *then_arg)
 {
-	struct ojob j = { m, nm, dev == ALLAN_OHDEV ? 3 : 2, NULL, 0, NULL, 0, then };
+	struct ojob j = { m, nm, dev == ALLAN_OHDEV ? 3 : 2, NULL, 0, NULL, 0, then, then_arg };
 	size_t terms = 0, chunk, k = 0;
 
 	for (size_t s = 0; s < a->info.n_segments; s++)
@@ -954,150 +948,4 @@ static void compute_overlapping(const struct allan *a, enum allan_dev dev,
 	}
 	free(j.ch);
 	free(j.part);
-}
-
-/* ---- threads: a parallel for over point indices ---- */
-
-struct pfor {
-	const struct allan *a;
-	enum allan_dev dev;
-	struct allan_point *p;
-	size_t n;
-	double conf;
-	void (*fn)(struct pfor *f, size_t k, struct noiseid_work *w);
-	size_t next;   /* atomic */
-	struct pfor *then;  /* more work the same threads take on after this */
-};
-
-/* Runs f's items, then those of f->then ..., sharing the scratch memory. */
-static void pfor_drain(struct pfor *f, struct noiseid_work *w)
-{
-	for (; f; f = f->then) {
-		size_t k;
-
-		while ((k = __atomic_fetch_add(&f->next, 1, __ATOMIC_RELAXED)) < f->n)
-			f->fn(f, k, w);
-	}
-}
-
-static void pfor_worker(void *arg)
-{
-	struct noiseid_work w = { NULL, 0 };
-
-	pfor_drain(arg, &w);
-	noiseid_work_free(&w);
-}
-
-static void point_deviation(struct pfor *f, size_t k, struct noiseid_work *w)
-{
-	struct allan_point *p = &f->p[k];
-
-	p->tau = p->m * f->a->info.tau0;
-	p->dev = allan_deviation(f->a, f->dev, p->m, &p->n_terms);
-}
-
-static int diff_order(enum allan_dev dev)
-{
-	return dev == ALLAN_HDEV || dev == ALLAN_OHDEV ? 3 : 2;
-}
-
-/* noise ID; a failure (too few averages) is marked by alpha_measured */
-static void point_noise(struct pfor *f, size_t k, struct noiseid_work *w)
-{
-	struct allan_point *p = &f->p[k];
-
-	p->alpha_measured = noiseid_alpha(f->a, p->m, diff_order(f->dev) - 1,
-					  &p->alpha, w, NULL) == 0;
-}
-
-static void point_interval(struct pfor *f, size_t k, struct noiseid_work *w)
-{
-	struct allan_point *p = &f->p[k];
-
-	p->edf = allan_edf(f->a, f->dev, p->m, p->alpha);
-	chisq_dev_interval(p->dev, p->edf, f->conf, &p->lo, &p->hi);
-}
-
-static void run_pfor(struct pfor *f,
-		     void (*fn)(struct pfor *, size_t, struct noiseid_work *), int threads)
-{
-	f->fn = fn;
-	f->next = 0;
-	workers_run(pfor_worker, f, threads);
-}
-
-#define SERIAL_INTERVALS 8   /* fewer points (~5 us each): not worth a job */
-
-/* alpha ranges the EDF method covers: alpha + 2d > 1 */
-static int clamp_alpha(enum allan_dev dev, int alpha)
-{
-	int lo = dev == ALLAN_TOTDEV ? -2 : 2 - 2 * diff_order(dev);
-
-	return alpha < lo ? lo : alpha > 2 ? 2 : alpha;
-}
-
-/* After the noise ID per tau: where it failed (too few averages) the last
- * identified alpha is carried on (white FM before the first); then EDF
- * and interval. */
-static void add_intervals(struct pfor *f, int threads)
-{
-	int alpha = 0;
-
-	for (size_t k = 0; k < f->n; k++) {
-		if (f->p[k].alpha_measured)
-			alpha = f->p[k].alpha;
-		f->p[k].alpha = clamp_alpha(f->dev, alpha);
-	}
-	if (f->n > SERIAL_INTERVALS) {
-		run_pfor(f, point_interval, threads);
-		return;
-	}
-	for (size_t k = 0; k < f->n; k++)
-		point_interval(f, k, NULL);
-}
-
-int allan_compute(const struct allan *a, enum allan_dev dev, const size_t *m,
-		  size_t nm, const struct allan_opts *opts,
-		  struct allan_point *out, size_t *nout, struct dl_err *err)
-{
-	struct pfor f = { .a = a, .dev = dev, .p = out, .n = nm };
-	struct pfor id = { .a = a, .dev = dev, .p = out, .n = nm, .fn = point_noise };
-	bool ci = !(opts && opts->no_ci);
-	int threads = opts ? opts->threads : 1;
-	double conf = opts && opts->confidence > 0 ? opts->confidence : erf(M_SQRT1_2);
-	size_t k = 0;
-
-	*nout = 0;
-	if ((unsigned)dev >= ALLAN_NDEV)
-		return dl_fail(err, DL_EUSAGE, "unknown deviation %d", (int)dev);
-	if (!(conf > 0 && conf < 1))
-		return dl_fail(err, DL_EUSAGE, "confidence %g is not in (0, 1)", conf);
-	for (size_t i = 0; i < nm; i++)
-		if (m[i] < 1 || (i && m[i] <= m[i - 1]))
-			return dl_fail(err, DL_EUSAGE,
-				       "averaging factors must be ascending and >= 1");
-	memset(out, 0, nm * sizeof *out);
-	for (size_t i = 0; i < nm; i++)
-		out[i].m = m[i];
-	/* the noise ID per tau runs in the same threads, after the sums */
-	if (nm && (dev == ALLAN_OADEV || dev == ALLAN_OHDEV)) {
-		compute_overlapping(a, dev, m, nm, out, threads, ci ? &id : NULL);
-	} else {
-		f.then = ci ? &id : NULL;
-		run_pfor(&f, point_deviation, threads);
-	}
-	for (size_t i = 0; i < nm; i++)
-		if (out[i].n_terms >= 2)  /* one term has no spread: as allantools */
-			out[k++] = out[i];
-	*nout = k;
-	if (!ci) {
-		for (size_t i = 0; i < k; i++)
-			out[i].edf = out[i].lo = out[i].hi = NAN;
-		return 0;
-	}
-	f.then = NULL;
-	f.n = k;
-	f.conf = conf;
-	add_intervals(&f, threads);
-	return 0;
 }
