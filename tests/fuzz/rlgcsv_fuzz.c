@@ -2,9 +2,9 @@
  * rlgcsv_fuzz.c - libFuzzer target for the RLG side file of an audio
  * import (`acquire --from rec.wav --rlg rec-rlg.csv`): the input is the
  * CSV.  It goes first to the parser itself (formats/rlgcsv.c), whose
- * every count must be in range, then through the importer
- * (acquire/audio.c) beside a small valid WAV made once, the sample
- * assembler and a run file (memory-backed scratch files).
+ * every count must be in range; a file the parser takes then goes through
+ * the importer (acquire/audio.c) beside a small valid WAV made once, the
+ * sample assembler and a run file (memory-backed scratch files).
  */
 #include "fuzzutil.h"
 #include "../../formats/rlgcsv.h"
@@ -47,8 +47,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 
 	if (!fuzz_file("rlg.csv", data, size, csv, sizeof(csv)))
 		return 0;
-	rlgcsv_read(csv, n_gyros, check_count, &n_gyros, &err);
-	fuzz_import_audio(wav(), csv);
+	/* the import (slow: a run file each time) for what the parser takes */
+	if (rlgcsv_read(csv, n_gyros, check_count, &n_gyros, &err) == 0)
+		fuzz_import_audio(wav(), csv);
 	unlink(csv);
 	return 0;
 }
