@@ -1,10 +1,10 @@
 #!/bin/bash
 # t020-dbc-canmatrix.sh - our DBC reader agrees with canmatrix (an
 # independent reader) on formats/ditherlab.dbc and on the bits of Intel
-# and Motorola signals of every length (tests/acquire/dbc_cross.py).
+# and Motorola signals of every length (tests/formats/dbc_cross.py).
 . "$(dirname "$0")/../lib.sh"
 check "ditherlab.dbc and signal bits agree with canmatrix" \
-	$PYTHON $SRC/tests/acquire/dbc_cross.py $DITHERLAB $SRC $T
+	$PYTHON $SRC/tests/formats/dbc_cross.py $DITHERLAB $SRC $T
 # the log we write decodes the same with canmatrix as with our decoder
 $DITHERLAB synth -q --channels $SRC/testdata/paper-imu.channels --duration 3 \
 	--tone all:100:2 --candump $T/syn.log
