@@ -46,7 +46,7 @@ static void pfor_worker(void *arg)
 	struct noiseid_work w = { NULL, 0 };
 
 	pfor_drain(arg, &w);
-	noiseid_work_free(&w);
+	noiseid_work_release(&w);
 }
 
 static void point_deviation(struct pfor *f, size_t k, struct noiseid_work *w)

@@ -152,8 +152,9 @@ static void parse_args(struct allan_cli *c, int argc, char **argv)
 static size_t *make_m(const struct allan_cli *c, const struct allan *a,
 		      const char *path, size_t *nm)
 {
-	struct allan_info in;
-	size_t *m, k = 0;
+	struct dl_err err = DL_ERR_INIT;
+	size_t *m;
+	int k;
 
 	if (c->taus_kind >= 0) {
 		*nm = allan_taus(c->taus_kind, a, NULL, 0);
@@ -161,20 +162,10 @@ static size_t *make_m(const struct allan_cli *c, const struct allan *a,
 		allan_taus(c->taus_kind, a, m, *nm);
 		return m;
 	}
-	allan_get_info(a, &in);
 	m = dl_malloc(c->ntau * sizeof *m);
-	for (int i = 0; i < c->ntau; i++) {
-		double mf = c->tau_list[i] / in.tau0;
-		size_t v = (size_t)llround(mf);
-
-		if (v < 1 || fabs(mf - v) > 1e-6 * mf)
-			die("%s: tau %g s is not a multiple of the %g s sample interval",
-			    path, c->tau_list[i], in.tau0);
-		if (k && v <= m[k - 1])
-			die("--taus: the list must be ascending (%g s)", c->tau_list[i]);
-		m[k++] = v;
-	}
-	*nm = k;
+	if ((k = allan_taus_list(a, c->tau_list, c->ntau, m, &err)) < 0)
+		die("%s: --taus: %s", path, err.msg);
+	*nm = (size_t)k;
 	return m;
 }
 
@@ -222,7 +213,7 @@ static double analyse_devs(const struct allan_cli *c, const struct gyro_series *
 
 	for (int r = 0; r < c->repeat; r++) {
 		double t0 = dl_monotonic();
-		struct allan *a = allan_open_threads(s->rate, s->n, s->tau0, c->threads, &err);
+		struct allan *a = allan_create_threads(s->rate, s->n, s->tau0, c->threads, &err);
 		size_t nm, np, *m;
 		struct allan_point *p;
 		struct allan_info info;
@@ -250,7 +241,7 @@ static double analyse_devs(const struct allan_cli *c, const struct gyro_series *
 		if (r == c->repeat - 1)
 			*keep = a;
 		else
-			allan_close(a);
+			allan_destroy(a);
 	}
 	return best;
 }
@@ -285,7 +276,7 @@ int cmd_allan(int argc, char **argv)
 		cli_input(argv[f]);
 	cli_output(c.output, c.force, OF_FILE);
 	if (!c.no_summary)
-		sum = gyroreport_summary_new();
+		sum = gyroreport_summary_create();
 	for (int f = optind; f < argc; f++) {
 		struct gyro_series *s;
 		int n;
@@ -304,9 +295,9 @@ int cmd_allan(int argc, char **argv)
 			total += analyse_devs(&c, &s[g], &out, &a);
 			if (sum)
 				summarise(&c, &s[g], a, &out, sum);
-			allan_close(a);
+			allan_destroy(a);
 		}
-		gyroseries_free(s, n);
+		gyroseries_destroy(s, n);
 	}
 	if (sum)
 		add_table(&out, sum);
@@ -320,7 +311,7 @@ int cmd_allan(int argc, char **argv)
 					argc - optind, &err))
 		die_err(&err);
 	for (int i = 0; i < out.n; i++)
-		restab_free(out.t[i]);
+		restab_destroy(out.t[i]);
 	free(out.t);
 	free(c.tau_list);
 	return EXIT_OK;

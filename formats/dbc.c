@@ -9,6 +9,9 @@
  * attribute value by object) goes through a hash table, so a DBC of 100k
  * signals parses in linear time; signals that share payload bits in the
  * same frame (over the sample index, say) are refused.
+ *
+ * Debian packages no DBC parser for C (cantools and canmatrix are Python;
+ * canmatrix reads our DBC back in the tests).
  */
 #include "dbc.h"
 
@@ -1326,7 +1329,7 @@ struct dbc *dbc_parse(const char *text, size_t len, const char *name,
 	if (!rc)
 		rc = finish(&ps);
 	if (rc) {
-		dbc_free(ps.db);
+		dbc_destroy(ps.db);
 		return NULL;
 	}
 	qsort(ps.db->keys, (size_t)ps.db->n_msgs, sizeof(*ps.db->keys), key_cmp);
@@ -1358,7 +1361,7 @@ struct dbc *dbc_load(const char *path, struct dl_err *err)
 	return db;
 }
 
-void dbc_free(struct dbc *db)
+void dbc_destroy(struct dbc *db)
 {
 	if (!db)
 		return;

@@ -116,7 +116,7 @@ static struct restab *modes_table(const struct imodel *m, const struct imodel_mo
 			 imodel_dof_name(m, k));
 		cols[nc++] = names[k];
 	}
-	t = restab_new(shapes ? "mode shapes" : "modes", nc, cols);
+	t = restab_create(shapes ? "mode shapes" : "modes", nc, cols);
 	if (shapes)
 		restab_note(t, "mass-normalised: m or rad per sqrt(kg)");
 	else
@@ -138,7 +138,7 @@ static struct restab *dither_table(const struct imodel *m, const struct imodel_m
 {
 	static const char *cols[] = { "gyro", "fixed_base_Hz", "in_system_Hz", "mode",
 				      "decoupling_rate_percent" };
-	struct restab *t = restab_new("dither modes", 5, cols);
+	struct restab *t = restab_create("dither modes", 5, cols);
 
 	restab_note(t, "decoupling rate = kinetic energy of the mode in the gyro's dither DOF");
 	for (int g = 0; g < imodel_ngyros(m); g++) {
@@ -155,7 +155,7 @@ static struct restab *decoupling_table(const struct imodel_decoupling *dc)
 	static const char *eq24[] = { "eq24_sum_x", "eq24_sum_y", "eq24_sum_z",
 				      "eq24_sum_xy", "eq24_sum_xz", "eq24_sum_yz" };
 	static const char *eq25[] = { "eq25_Pxy", "eq25_Pxz", "eq25_Pyz" };
-	struct restab *t = restab_new("decoupling", 3, cols);
+	struct restab *t = restab_create("decoupling", 3, cols);
 
 	restab_note(t, "positions relative to the centroid; Eq. 24 and Eq. 25 are met at 0");
 	for (int k = 0; k < 3; k++)
@@ -187,7 +187,7 @@ int modeltab_modes_tables(FILE *f, enum restab_format fmt, const struct imu_desc
 		    modeltab_damping_text(m));
 	rc = restab_print(f, fmt, t, 4, command_line) ? DL_EIO : 0;
 	for (int i = 0; i < 4; i++)
-		restab_free(t[i]);
+		restab_destroy(t[i]);
 	return rc;
 }
 
