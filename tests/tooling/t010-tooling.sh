@@ -37,8 +37,9 @@ fi
 # print nothing else than the baseline besides it.
 layers_fail() {
 	check_fails "$1" 2 "$2" m check-layers
-	grep -v -E -e "$2" -e '^make: \*\*\*' "$T/.err" >"$T/layers1.txt" || true
-	grep -v -e '^make: \*\*\*' "$T/layers0.txt" >"$T/layers0b.txt" || true
+	# make's own "make[1]: *** ... Error 1" line is not check-layers' output
+	grep -v -E -e "$2" -e '^make(\[[0-9]+\])?: \*\*\*' "$T/.err" >"$T/layers1.txt" || true
+	grep -v -E -e '^make(\[[0-9]+\])?: \*\*\*' "$T/layers0.txt" >"$T/layers0b.txt" || true
 	if cmp -s "$T/layers0b.txt" "$T/layers1.txt"; then ok "$1: nothing else reported"; else
 		not_ok "$1: nothing else reported"; diff "$T/layers0b.txt" "$T/layers1.txt" | sed 's/^/# /' | head; fi
 }
