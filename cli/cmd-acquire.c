@@ -12,6 +12,7 @@
 #include "../acquire/import.h"
 #include "../formats/candump.h"
 #include "../formats/dbc.h"
+#include "../report/dbctext.h"
 
 #include <getopt.h>
 #include <stdio.h>
@@ -80,57 +81,10 @@ static const struct option options[] = {
 	{ NULL, 0, NULL, 0 },
 };
 
-/* One line per message and signal, stable, for people and for the
- * canmatrix cross-check (tests/acquire/t020-dbc-canmatrix.sh). */
-static void dump_dbc(const struct dbc *db)
+static void warn_line(void *user, const char *msg)
 {
-	for (int i = 0; i < dbc_n_messages(db); i++) {
-		const struct dbc_message *m = dbc_message(db, i);
-		printf("message %s id=0x%X extended=%d fd=%d size=%d\n", m->name, m->id,
-		       m->extended, m->fd, m->size);
-		for (int k = 0; k < m->n_signals; k++) {
-			const struct dbc_signal *s = &m->sig[k];
-			printf("  signal %s start=%d length=%d order=%s signed=%d float=%d factor=%.17g offset=%.17g min=%.17g max=%.17g unit=\"%s\" mux=%s%lld\n",
-			       s->name, s->start, s->length, s->big_endian ? "motorola" : "intel",
-			       s->is_signed, (int)s->valtype, s->factor, s->offset, s->min, s->max,
-			       s->unit, s->mux_switch ? "M" : "", (long long)s->mux_value);
-		}
-	}
-}
-
-static void decode_log(const struct dbc *db, const char *path)
-{
-	struct dl_err err = DL_ERR_INIT;
-	struct cd_reader *r = cd_open(path, &err);
-	struct cd_frame f;
-	uint64_t dropped;
-	int rc;
-	if (!r)
-		die_err(&err);
-	while ((rc = cd_next(r, &f, &dropped, &err)) != 0) {
-		if (rc < 0) {
-			warn("%s", err.msg);
-			continue;
-		}
-		if (rc != CD_FRAME)
-			continue;
-		const struct dbc_message *m = dbc_find_message(db, f.id, f.extended);
-		if (!m || f.error) {
-			printf("%lld unknown\n", (long long)cd_line(r));
-			continue;
-		}
-		if (f.len < m->size) {
-			printf("%lld %s short\n", (long long)cd_line(r), m->name);
-			continue;
-		}
-		printf("%lld %s", (long long)cd_line(r), m->name);
-		for (int k = 0; k < m->n_signals; k++)
-			if (dbc_signal_present(m, &m->sig[k], f.data))
-				printf(" %s=%.17g", m->sig[k].name,
-				       dbc_raw_to_phys(&m->sig[k], dbc_get_raw(&m->sig[k], f.data)));
-		printf("\n");
-	}
-	cd_close(r);
+	(void)user;
+	warn("%s", msg);
 }
 
 int cmd_acquire(int argc, char **argv)
@@ -180,11 +134,16 @@ int cmd_acquire(int argc, char **argv)
 	cli_output(o.output, o.force, OF_FILE);
 	if (dump || decode) {
 		struct dbc *db = acq_load_dbc(dbc_path);
+		int rc = 0;
+
 		if (dump)
-			dump_dbc(db);
-		if (decode)
-			decode_log(db, decode);
+			rc = dbctext_dump(stdout, db);
+		if (decode && !rc)
+			rc = dbctext_decode_log(stdout, db, decode, warn_line, NULL, &err);
 		dbc_destroy(db);
+		/* a write error (no message) is cli_finish's to report */
+		if (rc && err.msg[0])
+			die_err(&err);
 		return EXIT_OK;
 	}
 	if (!o.source)

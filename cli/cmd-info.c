@@ -39,7 +39,8 @@ int cmd_info(int argc, char **argv)
 			die_err(&err);
 		if (i > first)
 			printf("\n");
-		if (runtext_print(stdout, r, argv[i], all, &err)) {
+		/* a write error (no message) is cli_finish's to report */
+		if (runtext_print(stdout, r, argv[i], all, &err) && err.msg[0]) {
 			rf_close_reader(r);
 			die_err(&err);
 		}

@@ -195,7 +195,9 @@ int runtext_print(FILE *f, struct rf_reader *r, const char *path, bool all_chann
 	print_channels(f, rf_chantab(r), all_channels);
 	print_completeness(f, r, rf_chantab(r));
 	rc = print_quality(f, r, rf_meta(r), err);
-	if (!rc && ferror(f))
-		rc = dl_fail(err, DL_EIO, "write error");
+	if (!rc && ferror(f)) {
+		err->msg[0] = 0;   /* the stream's error, for its owner to name */
+		rc = DL_EIO;
+	}
 	return rc;
 }

@@ -16,8 +16,9 @@
 #include "../formats/runfile.h"
 
 /* Writes the description of the open run file r (named path) to f.
- * Returns 0 / on error a DL_E* code (a record that cannot be read,
- * DL_EIO on a write error). */
+ * Returns 0 / on error a DL_E* code: a record that cannot be read (named
+ * in err), or DL_EIO with err->msg empty on a write error to f, which
+ * its owner reports (the CLI: "standard output: write error"). */
 int runtext_print(FILE *f, struct rf_reader *r, const char *path, bool all_channels,
 		  struct dl_err *err);
 

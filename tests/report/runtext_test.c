@@ -107,6 +107,7 @@ TEST(a_full_disk_is_an_error)
 	r = rf_open(path, 0, &err);
 	ASSERT_MSG(r, "%s", err.msg);
 	ASSERT_INT(runtext_print(f, r, path, false, &err), DL_EIO);
+	ASSERT_STR(err.msg, "");
 	rf_close_reader(r);
 	fclose(f);
 }
