@@ -18,7 +18,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <strings.h>
 
 const char cmd_synth_usage[] =
 	"usage: ditherlab synth --channels TABLE [-o RUN.h5] [--candump LOG] [--audio WAV] [options]\n"
@@ -141,52 +140,6 @@ struct synth_cli {
 	struct rf_run_info info;
 };
 
-static double *gyro_term(struct gyronoise_params *p, const char *name)
-{
-	if (!strcmp(name, "bias")) return &p->bias_deg_h;
-	if (!strcmp(name, "arw")) return &p->arw_deg_rt_h;
-	if (!strcmp(name, "bi")) return &p->bias_instability_deg_h;
-	if (!strcmp(name, "rrw")) return &p->rrw_deg_h_rt_h;
-	if (!strcmp(name, "ramp")) return &p->ramp_deg_h_h;
-	if (!strcmp(name, "q")) return &p->quantization_arcsec;
-	return NULL;
-}
-
-/* "--gyro G:TERM=V,..." applied to sc for a table with ngyros gyros. */
-static void apply_gyro_spec(struct synth_scenario *sc, int ngyros, char *spec)
-{
-	char *colon = strchr(spec, ':'), *save = NULL, *item;
-	int g0, g1;
-
-	if (!colon)
-		usage_error("synth", "--gyro '%s': expected G:TERM=VALUE[,TERM=VALUE...]", spec);
-	*colon = '\0';
-	if (!strcasecmp(spec, "all")) {
-		g0 = 0;
-		g1 = ngyros - 1;
-	} else {
-		g0 = g1 = (int)cli_int("synth", "--gyro", spec) - 1;
-		if (g0 < 0 || g0 >= ngyros)
-			usage_error("synth", "--gyro: no gyro %s (the table has %d)", spec, ngyros);
-	}
-	for (item = strtok_r(colon + 1, ",", &save); item; item = strtok_r(NULL, ",", &save)) {
-		char *eq = strchr(item, '=');
-		double v;
-		if (!eq)
-			usage_error("synth", "--gyro: '%s' is not TERM=VALUE", item);
-		*eq = '\0';
-		v = cli_double("synth", "--gyro", eq + 1);
-		for (int g = g0; g <= g1; g++) {
-			double *dst = gyro_term(&sc->gyro[g], item);
-			if (!dst)
-				usage_error("synth", "--gyro: unknown term '%s' (bias, arw, bi, rrw, ramp, q)", item);
-			if (v < 0 && strcmp(item, "bias") && strcmp(item, "ramp"))
-				usage_error("synth", "--gyro: %s must not be negative", item);
-			*dst = v;
-		}
-	}
-}
-
 static void parse_options(struct synth_cli *o, int argc, char **argv)
 {
 	int c;
@@ -290,7 +243,8 @@ static void build_scenario(struct synth_cli *o, const struct chantab *t,
 			usage_error("synth", "%s", err.msg);
 	}
 	for (int i = 0; i < o->ngyro; i++)
-		apply_gyro_spec(sc, t->n_gyros, o->gyro_spec[i]);
+		if (scenario_parse_gyro(sc, t->n_gyros, o->gyro_spec[i], &err))
+			usage_error("synth", "%s", err.msg);
 }
 
 /* What the run was made from, for /provenance/config_text. */

@@ -13,6 +13,7 @@
 #include "inifile.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
@@ -241,29 +242,103 @@ static int tone_key(struct scenario_state *st, const char *sec, const char *key,
 	return 0;
 }
 
+/* The gyro error terms, once for the scenario file and --gyro: the
+ * [gyro N] key, the option's short name, the field, and whether a
+ * negative value means something (a bias or a ramp has a sign, a noise
+ * coefficient has none). */
+static const struct gyro_term {
+	const char *key, *name;
+	size_t offset;
+	bool has_sign;
+} gyro_terms[] = {
+	{ "bias_deg_h", "bias", offsetof(struct gyronoise_params, bias_deg_h), true },
+	{ "arw_deg_rt_h", "arw", offsetof(struct gyronoise_params, arw_deg_rt_h), false },
+	{ "bias_instability_deg_h", "bi",
+	  offsetof(struct gyronoise_params, bias_instability_deg_h), false },
+	{ "rrw_deg_h_rt_h", "rrw", offsetof(struct gyronoise_params, rrw_deg_h_rt_h), false },
+	{ "ramp_deg_h_h", "ramp", offsetof(struct gyronoise_params, ramp_deg_h_h), true },
+	{ "quantization_arcsec", "q", offsetof(struct gyronoise_params, quantization_arcsec), false },
+};
+
+/* The term named s (its key, or its short name); NULL if none is. */
+static const struct gyro_term *gyro_term(const char *s, bool short_name)
+{
+	for (size_t i = 0; i < sizeof gyro_terms / sizeof gyro_terms[0]; i++)
+		if (!strcmp(s, short_name ? gyro_terms[i].name : gyro_terms[i].key))
+			return &gyro_terms[i];
+	return NULL;
+}
+
+static double *term_field(struct gyronoise_params *p, const struct gyro_term *tm)
+{
+	return (double *)((char *)p + tm->offset);
+}
+
 static int gyro_key(struct scenario_state *st, int g, const char *key,
 		    const char *val, int line)
 {
-	struct gyronoise_params *p = &st->sc->gyro[g];
+	const struct gyro_term *tm = gyro_term(key, false);
 	double d;
 
 	if (!inifile_double(val, &d))
 		return inifile_bad(st->err, st->name, line, "%s: '%s' is not a number", key, val);
-	if (!strcmp(key, "bias_deg_h"))
-		p->bias_deg_h = d;
-	else if (!strcmp(key, "arw_deg_rt_h") && d >= 0)
-		p->arw_deg_rt_h = d;
-	else if (!strcmp(key, "bias_instability_deg_h") && d >= 0)
-		p->bias_instability_deg_h = d;
-	else if (!strcmp(key, "rrw_deg_h_rt_h") && d >= 0)
-		p->rrw_deg_h_rt_h = d;
-	else if (!strcmp(key, "ramp_deg_h_h"))
-		p->ramp_deg_h_h = d;
-	else if (!strcmp(key, "quantization_arcsec") && d >= 0)
-		p->quantization_arcsec = d;
-	else
+	if (!tm || (d < 0 && !tm->has_sign))
 		return inifile_bad(st->err, st->name, line, "[gyro %d] %s = %s: unknown key or value out of range", g + 1, key, val);
+	*term_field(&st->sc->gyro[g], tm) = d;
 	return 0;
+}
+
+/* One TERM=VALUE of a --gyro spec, applied to gyros g0..g1. */
+static int gyro_item(struct synth_scenario *sc, int g0, int g1, char *item,
+		     struct dl_err *err)
+{
+	char *eq = strchr(item, '=');
+	const struct gyro_term *tm;
+	double v;
+
+	if (!eq)
+		return dl_fail(err, DL_EINVAL, "--gyro: '%s' is not TERM=VALUE", item);
+	*eq = '\0';
+	if (!inifile_double(eq + 1, &v))
+		return dl_fail(err, DL_EINVAL, "--gyro: '%s' is not a number", eq + 1);
+	if (!(tm = gyro_term(item, true)))
+		return dl_fail(err, DL_EINVAL, "--gyro: unknown term '%s' (bias, arw, bi, rrw, ramp, q)",
+			       item);
+	if (v < 0 && !tm->has_sign)
+		return dl_fail(err, DL_EINVAL, "--gyro: %s must not be negative", item);
+	for (int g = g0; g <= g1; g++)
+		*term_field(&sc->gyro[g], tm) = v;
+	return 0;
+}
+
+int scenario_parse_gyro(struct synth_scenario *sc, int ngyros, const char *spec,
+			struct dl_err *err)
+{
+	char *buf = dl_malloc(strlen(spec) + 1), *colon, *save = NULL, *item;
+	long g;
+	int g0 = 0, g1 = -1, rc = 0;
+
+	strcpy(buf, spec);
+	if (!(colon = strchr(buf, ':'))) {
+		free(buf);
+		return dl_fail(err, DL_EINVAL, "--gyro '%s': expected G:TERM=VALUE[,TERM=VALUE...]",
+			       spec);
+	}
+	*colon = '\0';
+	if (!strcasecmp(buf, "all")) {
+		g0 = 0;
+		g1 = ngyros - 1;
+	} else if (!inifile_long(buf, &g)) {
+		rc = dl_fail(err, DL_EINVAL, "--gyro: '%s' is not an integer", buf);
+	} else if (g < 1 || g > ngyros) {
+		rc = dl_fail(err, DL_EINVAL, "--gyro: no gyro %s (the table has %d)", buf, ngyros);
+	} else {
+		g0 = g1 = (int)g - 1;
+	}
+	for (item = strtok_r(colon + 1, ",", &save); !rc && item; item = strtok_r(NULL, ",", &save))
+		rc = gyro_item(sc, g0, g1, item, err);
+	free(buf);
+	return rc;
 }
 
 static int gap_key(struct scenario_state *st, const char *sec, const char *key,

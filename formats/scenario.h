@@ -89,4 +89,13 @@ int scenario_parse_tone(struct synth_tone *tone, const struct chantab *t,
 int scenario_parse_gap(struct synth_gap *gap, const struct chantab *t,
 		       const char *spec, struct dl_err *err);
 
+/*
+ * Applies a --gyro spec "G:TERM=V[,TERM=V...]" to sc's gyros: G is 1..ngyros
+ * or "all", TERM a short name of the scenario file's [gyro N] keys
+ * (bias, arw, bi, rrw, ramp, q: one table serves both).  Returns 0 / on
+ * error DL_EINVAL (terms before the bad one are applied).
+ */
+int scenario_parse_gyro(struct synth_scenario *sc, int ngyros, const char *spec,
+			struct dl_err *err);
+
 #endif

@@ -124,3 +124,63 @@ TEST(file_errors_name_lines)
 	ASSERT_MSG(strstr(err.msg, "unknown section [bogus]"), "%s", err.msg);
 	free(sc);
 }
+
+/* The gyro error terms: the file's keys and --gyro's short names reach
+ * the same fields; a sign only where a term has one. */
+TEST(gyro_terms_by_key_and_by_short_name)
+{
+	struct chantab t;
+	struct synth_scenario *sc = calloc(1, sizeof(*sc));
+	struct dl_err err = DL_ERR_INIT;
+	const char *path;
+
+	ASSERT(table(&t) == 0);
+	scenario_defaults(sc);
+	path = scenario_file("[gyro 1]\nbias_deg_h = -0.5\narw_deg_rt_h = 0.01\n"
+			     "bias_instability_deg_h = 0.002\nrrw_deg_h_rt_h = 0.003\n"
+			     "ramp_deg_h_h = -0.004\nquantization_arcsec = 0.005\n");
+	ASSERT_MSG(scenario_load(sc, &t, path, &err) == 0, "%s", err.msg);
+	ASSERT(sc->gyro[0].bias_deg_h == -0.5 && sc->gyro[0].arw_deg_rt_h == 0.01);
+	ASSERT(sc->gyro[0].bias_instability_deg_h == 0.002 && sc->gyro[0].rrw_deg_h_rt_h == 0.003);
+	ASSERT(sc->gyro[0].ramp_deg_h_h == -0.004 && sc->gyro[0].quantization_arcsec == 0.005);
+	scenario_defaults(sc);
+	ASSERT_MSG(scenario_parse_gyro(sc, 1, "1:bias=-0.5,arw=0.01,bi=0.002,rrw=0.003,ramp=-0.004,q=0.005",
+				       &err) == 0, "%s", err.msg);
+	ASSERT(sc->gyro[0].bias_deg_h == -0.5 && sc->gyro[0].arw_deg_rt_h == 0.01);
+	ASSERT(sc->gyro[0].bias_instability_deg_h == 0.002 && sc->gyro[0].rrw_deg_h_rt_h == 0.003);
+	ASSERT(sc->gyro[0].ramp_deg_h_h == -0.004 && sc->gyro[0].quantization_arcsec == 0.005);
+	ASSERT(scenario_parse_gyro(sc, 3, "ALL:arw=0.2", &err) == 0);
+	ASSERT(sc->gyro[0].arw_deg_rt_h == 0.2 && sc->gyro[2].arw_deg_rt_h == 0.2);
+	free(sc);
+}
+
+TEST(gyro_spec_errors)
+{
+	struct synth_scenario *sc = calloc(1, sizeof(*sc));
+	struct chantab t;
+	struct dl_err err = DL_ERR_INIT;
+	const char *path;
+
+	scenario_defaults(sc);
+	ASSERT_INT(scenario_parse_gyro(sc, 3, "arw=1", &err), DL_EINVAL);
+	ASSERT_MSG(strstr(err.msg, "expected G:TERM=VALUE"), "%s", err.msg);
+	ASSERT_INT(scenario_parse_gyro(sc, 3, "4:arw=1", &err), DL_EINVAL);
+	ASSERT_MSG(strstr(err.msg, "no gyro 4 (the table has 3)"), "%s", err.msg);
+	ASSERT_INT(scenario_parse_gyro(sc, 3, "x:arw=1", &err), DL_EINVAL);
+	ASSERT_INT(scenario_parse_gyro(sc, 3, "1:arw", &err), DL_EINVAL);
+	ASSERT_MSG(strstr(err.msg, "'arw' is not TERM=VALUE"), "%s", err.msg);
+	ASSERT_INT(scenario_parse_gyro(sc, 3, "1:arw=abc", &err), DL_EINVAL);
+	ASSERT_INT(scenario_parse_gyro(sc, 3, "1:noise=1", &err), DL_EINVAL);
+	ASSERT_MSG(strstr(err.msg, "unknown term 'noise' (bias, arw, bi, rrw, ramp, q)"), "%s", err.msg);
+	ASSERT_INT(scenario_parse_gyro(sc, 3, "1:arw=-1", &err), DL_EINVAL);
+	ASSERT_MSG(strstr(err.msg, "arw must not be negative"), "%s", err.msg);
+	/* the file refuses the same */
+	ASSERT(table(&t) == 0);
+	path = scenario_file("[gyro 1]\nrrw_deg_h_rt_h = -1\n");
+	ASSERT(scenario_load(sc, &t, path, &err) < 0);
+	ASSERT_MSG(strstr(err.msg, "t.scenario:2: [gyro 1] rrw_deg_h_rt_h = -1: unknown key or value out of range"),
+		   "%s", err.msg);
+	path = scenario_file("[gyro 1]\narw = 1\n");
+	ASSERT(scenario_load(sc, &t, path, &err) < 0);
+	free(sc);
+}

@@ -3,7 +3,8 @@
  * (scenario_load in formats/scenario.c, formats/scenario.md) and what a
  * scenario then drives: synth_create, the first rows, the gyro series and
  * the gap records.  Any start, length, rate or duration must be refused or cut to
- * the run, never overflow.  The input is the scenario file.
+ * the run, never overflow.  The input is the scenario file, and the same
+ * bytes as a --gyro spec.
  */
 #include "../../formats/scenario.h"
 #include "../../sim/synth.h"
@@ -45,5 +46,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	if (scenario_load(&sc, fuzz_table(), path, &err) == 0)
 		run(&sc, fuzz_table());
 	unlink(path);
+	/* the same bytes as a --gyro spec (one table serves both) */
+	if (size < 512) {
+		char spec[512];
+
+		memcpy(spec, data, size);
+		spec[size] = 0;
+		scenario_parse_gyro(&sc, fuzz_table()->n_gyros, spec, &err);
+	}
 	return 0;
 }
