@@ -20,7 +20,9 @@ tree=$T/tree
 mkdir -p "$tree"
 (cd "$SRC" && git ls-files -z | xargs -0 tar cf -) | tar xf - -C "$tree"
 check "the copy has the Makefile and the checks" test -x "$tree/scripts/check-layers" -a -x "$tree/scripts/check-style"
-m() { make -s -C "$tree" "$@"; }
+# the copy's make runs as a top-level one even under `make test`: its
+# errors then say "make: ***", not "make[1]: ***"
+m() { env -u MAKELEVEL -u MAKEFLAGS -u MFLAGS make -s -C "$tree" "$@"; }
 
 # ---- layers ----
 # Until every include of the tree follows the layers (issue 13 step 1),
