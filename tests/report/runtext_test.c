@@ -8,6 +8,7 @@
  */
 #include "../test.h"
 #include "../../report/runtext.h"
+#include "../../formats/provenance.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -17,12 +18,13 @@ static void write_run(const char *path)
 	struct chantab t;
 	struct dl_err err = DL_ERR_INIT;
 	struct rf_run_info info = { .temperature_C = 21.5, .start_unix_ns = 1700000000000000000LL };
-	struct rf_provenance prov = { "ditherlab test", "test", "in.log", "abc", "cfg", NULL };
+	struct provenance prov = { .command_line = "ditherlab test", .source_kind = "test", .config_text = "cfg" };
 	struct rf_gap gap = { 2, 100, 50 };
 	struct rf_event ev = { 0.25, "note", "isolator 3 re-torqued" };
 	int32_t *rows = calloc(1000 * 6, sizeof *rows);
 	struct rf_writer *w;
 
+	prov_add_source(&prov, "in.log", "abc");
 	memset(&t, 0, sizeof t);
 	t.sample_rate_Hz = 1000;
 	t.rlg_rate_Hz = 1;
@@ -107,6 +109,7 @@ TEST(a_full_disk_is_an_error)
 	r = rf_open(path, 0, &err);
 	ASSERT_MSG(r, "%s", err.msg);
 	ASSERT_INT(runtext_print(f, r, path, false, &err), DL_EIO);
+	ASSERT_STR(err.msg, "");
 	rf_close_reader(r);
 	fclose(f);
 }
