@@ -25,16 +25,11 @@ check "the copy has the Makefile and the checks" test -x "$tree/scripts/check-la
 m() { env -u MAKELEVEL -u MAKEFLAGS -u MFLAGS make -s -C "$tree" "$@"; }
 
 # ---- layers ----
-# Until every include of the tree follows the layers (issue 13 step 1),
-# the clean copy's violations are the baseline: a plant must add its line
-# to them and removing it must give them back.  Once the tree is clean the
-# baseline is empty and the check is the strict one.
+# The clean copy passes, and says nothing on stderr: that is the baseline
+# a plant must add exactly its own line to.
+check "check-layers passes on the clean copy" m check-layers
 m check-layers >/dev/null 2>"$T/layers0.txt"
-if [ -s "$T/layers0.txt" ]; then
-	ok "check-layers passes on the clean copy # SKIP the tree has $(grep -c '' "$T/layers0.txt") lines of layer violations now"
-else
-	ok "check-layers passes on the clean copy"
-fi
+check "and prints nothing on stderr" test ! -s "$T/layers0.txt"
 # layers_fail NAME PATTERN: check-layers must fail, print PATTERN, and
 # print nothing else than the baseline besides it.
 layers_fail() {
