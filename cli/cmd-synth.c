@@ -6,7 +6,6 @@
 #include "commands.h"
 #include "runinfo.h"
 #include "../common/sha256.h"
-#include "../formats/inifile.h"
 #include "../sim/synth.h"
 #include "../sim/audiowrite.h"
 #include "../sim/encode.h"
@@ -248,24 +247,6 @@ static void build_scenario(struct synth_cli *o, const struct chantab *t,
 			usage_error("synth", "%s", err.msg);
 }
 
-/* What the run was made from, for /provenance/config_text. */
-static char *config_text(const struct synth_cli *o, const struct chantab *t)
-{
-	char *scen = NULL, *out;
-	size_t len = 0, n;
-	struct dl_err err = DL_ERR_INIT;
-
-	if (o->scenario && inifile_slurp(o->scenario, &scen, &len, &err) < 0)
-		die_err(&err);
-	n = strlen(t->text) + len + strlen(o->channels) + (o->scenario ? strlen(o->scenario) : 0) + 64;
-	out = dl_malloc(n);
-	snprintf(out, n, "; channel table %s\n%s%s%s%s%s", o->channels, t->text,
-		 o->scenario ? "\n; scenario " : "", o->scenario ? o->scenario : "",
-		 o->scenario ? "\n" : "", scen ? scen : "");
-	free(scen);
-	return out;
-}
-
 /* A fresh generator: the same scenario gives the same data, so each output
  * (run file, candump log, audio file) gets its own pass. */
 static struct synth *new_synth(const struct synth_scenario *sc, const struct chantab *t)
@@ -354,7 +335,9 @@ int cmd_synth(int argc, char **argv)
 	prov.command_line = cli_command_line();
 	prov.source_kind = "synth";
 	prov_add_source(&prov, o->channels, hash);
-	prov.config_text = config = config_text(o, t);
+	if (!(config = scenario_config_text(o->channels, t, o->scenario, &err)))
+		die_err(&err);
+	prov.config_text = config;
 	wo.rf_flags = (o->force ? RF_CREATE_FORCE : 0) | (o->pace > 0 ? RF_CREATE_SWMR : 0);
 	wo.quiet = o->quiet;
 	wo.pace_s = o->pace > 0 ? o->pace : 0;

@@ -14,6 +14,7 @@
 
 #include <math.h>
 #include <stddef.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
@@ -286,6 +287,24 @@ static int gyro_key(struct scenario_state *st, int g, const char *key,
 		return inifile_bad(st->err, st->name, line, "[gyro %d] %s = %s: unknown key or value out of range", g + 1, key, val);
 	*term_field(&st->sc->gyro[g], tm) = d;
 	return 0;
+}
+
+char *scenario_config_text(const char *channels_path, const struct chantab *t,
+			   const char *scenario_path, struct dl_err *err)
+{
+	char *scen = NULL, *out;
+	size_t len = 0, n;
+
+	if (scenario_path && inifile_slurp(scenario_path, &scen, &len, err) < 0)
+		return NULL;
+	n = strlen(t->text) + len + strlen(channels_path) +
+	    (scenario_path ? strlen(scenario_path) : 0) + 64;
+	out = dl_malloc(n);
+	snprintf(out, n, "; channel table %s\n%s%s%s%s%s", channels_path, t->text,
+		 scenario_path ? "\n; scenario " : "", scenario_path ? scenario_path : "",
+		 scenario_path ? "\n" : "", scen ? scen : "");
+	free(scen);
+	return out;
 }
 
 /* One TERM=VALUE of a --gyro spec, applied to gyros g0..g1. */

@@ -90,6 +90,15 @@ int scenario_parse_gap(struct synth_gap *gap, const struct chantab *t,
 		       const char *spec, struct dl_err *err);
 
 /*
+ * What a synthetic run was made from, for its /provenance/config_text:
+ * the channel table at channels_path as read (t->text) and, when
+ * scenario_path is not NULL, the scenario file as it is on disk.
+ * Returns the text (caller frees) / NULL with the detail in err.
+ */
+char *scenario_config_text(const char *channels_path, const struct chantab *t,
+			   const char *scenario_path, struct dl_err *err);
+
+/*
  * Applies a --gyro spec "G:TERM=V[,TERM=V...]" to sc's gyros: G is 1..ngyros
  * or "all", TERM a short name of the scenario file's [gyro N] keys
  * (bias, arw, bi, rrw, ramp, q: one table serves both).  Returns 0 / on

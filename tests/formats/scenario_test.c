@@ -184,3 +184,24 @@ TEST(gyro_spec_errors)
 	ASSERT(scenario_load(sc, &t, path, &err) < 0);
 	free(sc);
 }
+
+TEST(config_text_holds_both_inputs)
+{
+	struct chantab t;
+	struct dl_err err = DL_ERR_INIT;
+	const char *path;
+	char *s;
+
+	ASSERT(table(&t) == 0);
+	s = scenario_config_text("t.channels", &t, NULL, &err);
+	ASSERT(s && !strncmp(s, "; channel table t.channels\n[daq]\n", 33));
+	ASSERT(!strstr(s, "; scenario"));
+	free(s);
+	path = scenario_file("[run]\nseed = 3\n");
+	s = scenario_config_text("t.channels", &t, path, &err);
+	ASSERT(s && strstr(s, "scale_arcsec_per_count = 0.001\n\n; scenario "));
+	ASSERT(strstr(s, "t.scenario\n[run]\nseed = 3\n"));
+	free(s);
+	ASSERT(!scenario_config_text("t.channels", &t, test_path("none.scenario"), &err));
+	ASSERT(err.code < 0);
+}
