@@ -196,13 +196,12 @@ static int read_samples(struct imp *im, SNDFILE *sf, const SF_INFO *fi,
 	int32_t *rows = dl_malloc((size_t)AUDIO_BLOCK * (size_t)t->n_channels * sizeof(int32_t));
 	double scale[CHT_MAX_CHANNELS];
 	struct audio_scan sc = { .first_clip_frame = 0 };
-	struct progress pr;
 	int rc = 0;
 	for (int p = 0; p <= CHT_MAX_POINTS; p++)
 		sc.gap_start[p] = -1;
 	for (int c = 0; c < t->n_channels; c++)
 		scale[c] = (full_scale > 0 ? full_scale / t->ch[c].full_scale_V : 1.0) * FULL_COUNTS;
-	progress_start(&pr, "import", (uint64_t)fi->frames, im->o->quiet);
+	dl_progress_start(im->o->progress, "import", (uint64_t)fi->frames);
 	int64_t done = 0;
 	for (;;) {
 		sf_count_t n = sf_readf_double(sf, buf, AUDIO_BLOCK);
@@ -212,9 +211,9 @@ static int read_samples(struct imp *im, SNDFILE *sf, const SF_INFO *fi,
 		    (rc = rf_append_accel(im->w, rows, (size_t)n, err)))
 			break;
 		done += n;
-		progress_update(&pr, (uint64_t)done);
+		dl_progress_update(im->o->progress, (uint64_t)done);
 	}
-	progress_finish(&pr);
+	dl_progress_finish(im->o->progress);
 	for (int p = 1; p <= t->n_points && !rc; p++)
 		rc = track_gap(im, &sc, p, false, done, err);
 	if (!rc && sf_error(sf))

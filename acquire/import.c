@@ -335,7 +335,6 @@ int import_candump(const struct import_opts *o, struct import_stats *st,
 		   struct dl_err *err)
 {
 	struct imp im = { 0 };
-	struct progress pr;
 	struct decoder *d = NULL;
 	struct assembler *a = NULL;
 	struct cd_reader *r = NULL;
@@ -358,7 +357,7 @@ int import_candump(const struct import_opts *o, struct import_stats *st,
 		goto out;
 	a = asm_create(im.w, o->t, d, &o->asm_opts);
 	asm_fix_base(a, base);
-	progress_start(&pr, "import", cd_file_size(r), o->quiet);
+	dl_progress_start(o->progress, "import", cd_file_size(r));
 	for (;;) {
 		struct cd_frame f;
 		int k = imp_read_frame(&im, r, &f, err);
@@ -367,11 +366,11 @@ int import_candump(const struct import_opts *o, struct import_stats *st,
 			break;
 		}
 		if ((++st->lines & 0xFFFF) == 0)
-			progress_update(&pr, cd_bytes_read(r));
+			dl_progress_update(o->progress, cd_bytes_read(r));
 		if ((rc = imp_feed_frame(&im, d, a, &f, cd_line(r), r, res, err)))
 			break;
 	}
-	progress_finish(&pr);
+	dl_progress_finish(o->progress);
 	st->lines = (uint64_t)cd_line(r);
 	if (!rc && !st->frames[RF_FRAMES_STORED])
 		rc = dl_fail(err, DL_EINVAL, "%s: no frame of the protocol in %llu lines (%llu malformed, %llu unknown IDs)%s%s",

@@ -17,6 +17,8 @@
 #include <stdbool.h>
 #include <stdint.h>
 #include "../common/dl.h"
+
+struct dl_progress;   /* common/progress.h */
 #include "../formats/chantab.h"
 #include "../formats/dbc.h"
 #include "../formats/runfile.h"
@@ -38,7 +40,9 @@ struct import_opts {
 	const char *command_line;
 	const char *raw_log;         /* capture: its --log, absolute, or NULL */
 	struct asm_opts asm_opts;
-	bool force, strict, quiet;
+	bool force, strict;
+	bool quiet;                  /* the command's --quiet (its summary); not read here */
+	const struct dl_progress *progress;   /* NULL: no reports */
 	bool dry_run;                /* candump: decode, assemble and count;
 				      * write no run file */
 	bool live;                   /* a live capture: the run file is written

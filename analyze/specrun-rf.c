@@ -3,9 +3,12 @@
  * channels split between worker threads while the next block is read
  * (see specrun.h).  When the run file has the standard layout the
  * reading thread only fetches compressed chunks and the workers inflate
- * them too (formats/rfchunks.h), so both cores share all the work.
+ * them too (formats/rfchunks.h), so both cores share all the work.  The
+ * threads are common/workers' pool; every channel is fed by one thread in
+ * row order, so the result does not depend on the number of threads.
  */
 #include "specrun.h"
+#include "../common/workers.h"
 #include "../formats/rfchunks.h"
 
 #include <math.h>
@@ -24,7 +27,6 @@ void specrun_opts_defaults(struct specrun_opts *o)
 }
 
 struct worker {
-	pthread_t tid;
 	struct spec_acc **acc;      /* all accumulators */
 	const int *chan;            /* run-file channel of each accumulator */
 	const struct chantab *tab;
@@ -38,9 +40,8 @@ struct worker {
  * of this worker's channels takes its column from it. */
 #define TILE_ROWS 1024
 
-static void *work(void *arg)
+static void work(struct worker *w)
 {
-	struct worker *w = arg;
 
 	for (size_t r0 = 0; r0 < w->nrows; r0 += TILE_ROWS) {
 		size_t nr = w->nrows - r0 < TILE_ROWS ? w->nrows - r0 : TILE_ROWS;
@@ -52,7 +53,6 @@ static void *work(void *arg)
 					     RF_MISSING);
 		}
 	}
-	return NULL;
 }
 
 /* Row range [*first, *end) of the span asked for. */
@@ -124,32 +124,43 @@ static void fill_meta(struct specfile *s, const struct rf_reader *r,
 	}
 }
 
-/* Feeds block `rows` to all accumulators with nt threads (nt-1 spawned
- * while the caller's `during` callback runs, here: reading the next block). */
+/* Feeds block `rows` to all accumulators in nt shares (share i: channels
+ * i, i+nt, ...) on the pool, while the caller first runs its `during`
+ * callback (here: reading the next block) and then takes shares too. */
 struct pass {
 	struct worker w[8];
 	int nt;
+	atomic_int next;              /* the next share to take */
+	pthread_t caller;
+	void (*during)(void *);
+	void *ctx;
 };
 
-static void pass_start(struct pass *p, struct spec_acc **acc, const int *chan,
-		       int n, const struct chantab *tab, const int32_t *rows,
-		       size_t nrows, size_t stride)
+static void pass_share(void *arg)
 {
-	for (int i = 0; i < p->nt; i++) {
+	struct pass *p = arg;
+	int i;
+
+	if (p->during && pthread_equal(pthread_self(), p->caller))
+		p->during(p->ctx);
+	while ((i = atomic_fetch_add(&p->next, 1)) < p->nt)
+		work(&p->w[i]);
+}
+
+static void pass_run(struct pass *p, struct spec_acc **acc, const int *chan,
+		     int n, const struct chantab *tab, const int32_t *rows,
+		     size_t nrows, size_t stride, void (*during)(void *), void *ctx)
+{
+	for (int i = 0; i < p->nt; i++)
 		p->w[i] = (struct worker){ .acc = acc, .chan = chan, .tab = tab,
 					   .first = i, .step = p->nt, .n = n,
 					   .rows = rows, .nrows = nrows,
 					   .stride = stride };
-		if (pthread_create(&p->w[i].tid, NULL, work, &p->w[i]))
-			work(&p->w[i]), p->w[i].tid = 0;
-	}
-}
-
-static void pass_join(struct pass *p)
-{
-	for (int i = 0; i < p->nt; i++)
-		if (p->w[i].tid)
-			pthread_join(p->w[i].tid, NULL);
+	atomic_store(&p->next, 0);
+	p->caller = pthread_self();
+	p->during = during;
+	p->ctx = ctx;
+	workers_run(pass_share, p, p->nt + 1);
 }
 
 /*
@@ -163,6 +174,10 @@ static void pass_join(struct pass *p)
 
 struct phase {
 	atomic_int next;
+	atomic_int ids;                /* thread ids handed out, the caller's is 0 */
+	pthread_t caller;
+	void (*before)(void *);
+	void *ctx;
 	int n_items;
 	void (*fn)(struct phase *ph, int item);
 	/* decoding */
@@ -181,47 +196,37 @@ struct phase {
 	int32_t *block;
 };
 
-struct phase_thread {
-	pthread_t tid;
-	struct phase *ph;
-	int id;
-};
-
+/* which scratch buffer this thread uses in the current phase (0..nt) */
 static _Thread_local int thread_id;
 
-static void *phase_worker(void *arg)
+static void phase_worker(void *arg)
 {
-	struct phase_thread *t = arg;
-	struct phase *ph = t->ph;
+	struct phase *ph = arg;
 	int i;
 
-	thread_id = t->id;
+	if (pthread_equal(pthread_self(), ph->caller)) {
+		thread_id = 0;
+		if (ph->before)
+			ph->before(ph->ctx);
+	} else {
+		thread_id = atomic_fetch_add(&ph->ids, 1);   /* 1..nt: the pool lends at most nt */
+	}
 	while ((i = atomic_fetch_add(&ph->next, 1)) < ph->n_items)
 		ph->fn(ph, i);
-	return NULL;
 }
 
-/* Runs a phase on nt worker threads plus the caller, which first calls
- * before(ctx) (reading the next block) when given and then takes items
- * too. */
+/* Runs a phase on up to nt pool threads plus the caller, which first
+ * calls before(ctx) (reading the next block) when given and then takes
+ * items too. */
 static void phase_run(struct phase *ph, int nt, void (*before)(void *),
 		      void *ctx)
 {
-	struct phase_thread t[9];
-
 	atomic_store(&ph->next, 0);
-	for (int i = 1; i <= nt; i++) {
-		t[i] = (struct phase_thread){ .ph = ph, .id = i };
-		if (pthread_create(&t[i].tid, NULL, phase_worker, &t[i]))
-			t[i].tid = 0;
-	}
-	if (before)
-		before(ctx);
-	t[0] = (struct phase_thread){ .ph = ph, .id = 0 };
-	phase_worker(&t[0]);
-	for (int i = 1; i <= nt; i++)
-		if (t[i].tid)
-			pthread_join(t[i].tid, NULL);
+	atomic_store(&ph->ids, 1);
+	ph->caller = pthread_self();
+	ph->before = before;
+	ph->ctx = ctx;
+	workers_run(phase_worker, ph, nt + 1);
 }
 
 static void decode_item(struct phase *ph, int i)
@@ -297,7 +302,7 @@ static void chunked_free(struct chunked *k, int nt)
 static int stream_chunked(struct rf_reader *r, const char *path, struct chunked *k,
 			  struct spec_acc **acc, const int *chan, int n,
 			  int64_t first, int64_t end, int nt,
-			  struct progress *prog, struct dl_err *err)
+			  const struct dl_progress *prog, struct dl_err *err)
 {
 	const struct rf_meta *m = rf_meta(r);
 	size_t C = k->C, nc = (size_t)m->n_channels;
@@ -343,7 +348,7 @@ static int stream_chunked(struct rf_reader *r, const char *path, struct chunked 
 		k->next_ok = true;
 		phase_run(&ph, nt, read_next, k);
 		ok = k->next_ok;
-		progress_update(prog, (uint64_t)(hi - first));
+		dl_progress_update(prog, (uint64_t)(hi - first));
 		c0 = nc0;
 		nb = nn;
 		cur = 1 - cur;
@@ -355,7 +360,7 @@ static int stream_chunked(struct rf_reader *r, const char *path, struct chunked 
 static int try_chunked(struct rf_reader *r, const char *path,
 		       struct spec_acc **acc, const int *chan, int n,
 		       int64_t first, int64_t end, const struct specrun_opts *o,
-		       struct progress *prog, struct dl_err *err)
+		       const struct dl_progress *prog, struct dl_err *err)
 {
 	const struct rf_meta *m = rf_meta(r);
 	size_t B = o->block_rows ? o->block_rows : 65536;
@@ -386,9 +391,28 @@ static int try_chunked(struct rf_reader *r, const char *path,
 	return rc;
 }
 
+/* The read of the next block in the plain path, done by the caller of
+ * pass_run while the pool feeds the current one. */
+struct next_read {
+	struct rf_reader *r;
+	int64_t pos;
+	size_t n;
+	int32_t *buf;
+	struct dl_err *err;
+	int rc;
+};
+
+static void read_block(void *arg)
+{
+	struct next_read *nr = arg;
+
+	if (nr->n > 0)
+		nr->rc = rf_read_counts(nr->r, nr->pos, nr->n, nr->buf, nr->err);
+}
+
 static int stream(struct rf_reader *r, struct spec_acc **acc, const int *chan,
 		  int n, int64_t first, int64_t end, const struct specrun_opts *o,
-		  struct progress *prog, struct dl_err *err)
+		  const struct dl_progress *prog, struct dl_err *err)
 {
 	const struct rf_meta *m = rf_meta(r);
 	size_t B = o->block_rows ? o->block_rows : 65536, nc = (size_t)m->n_channels;
@@ -402,12 +426,11 @@ static int stream(struct rf_reader *r, struct spec_acc **acc, const int *chan,
 	while (!rc && got > 0) {
 		int64_t next = pos + (int64_t)got;
 		size_t nn = (size_t)(end - next < (int64_t)B ? end - next : (int64_t)B);
-		pass_start(&p, acc, chan, n, rf_chantab(r), buf[cur], got, nc);
-		if (nn > 0)
-			rc = rf_read_counts(r, next, nn, buf[1 - cur], err);
-		pass_join(&p);
+		struct next_read nr = { r, next, nn, buf[1 - cur], err, 0 };
+		pass_run(&p, acc, chan, n, rf_chantab(r), buf[cur], got, nc, read_block, &nr);
+		rc = nr.rc;
 		if (prog)
-			progress_update(prog, (uint64_t)(next - first));
+			dl_progress_update(prog, (uint64_t)(next - first));
 		pos = next;
 		got = nn;
 		cur = 1 - cur;
@@ -419,10 +442,9 @@ static int stream(struct rf_reader *r, struct spec_acc **acc, const int *chan,
 
 int specrun_compute(struct rf_reader *r, const char *path,
 		    const struct specrun_opts *o, struct specfile *out,
-		    bool quiet, struct dl_err *err)
+		    const struct dl_progress *prog, struct dl_err *err)
 {
 	const struct rf_meta *m = rf_meta(r);
-	struct progress progress, *prog = &progress;
 	char label[4200];
 	struct spec_config cfg = o->cfg;
 	struct spec_plan *plan;
@@ -451,11 +473,11 @@ int specrun_compute(struct rf_reader *r, const char *path,
 		acc[i] = spec_acc_create(plan);
 	/* named, so that a report over many runs says which one it reads */
 	snprintf(label, sizeof(label), "spectrum %s", path);
-	progress_start(prog, label, (uint64_t)(end - first), quiet);
+	dl_progress_start(prog, label, (uint64_t)(end - first));
 	rc = o->plain_reads ? 1 : try_chunked(r, path, acc, chan, n, first, end, o, prog, err);
 	if (rc == 1)
 		rc = stream(r, acc, chan, n, first, end, o, prog, err);
-	progress_finish(prog);
+	dl_progress_finish(prog);
 	if (!rc) {
 		spf_init(out, n, spec_plan_lines(plan), o->with_asd);
 		specrun_collect(out, plan, acc, n);

@@ -48,11 +48,12 @@ void specrun_opts_defaults(struct specrun_opts *o);
  * Computes the spectra of the selected channels over [from_s, to_s) of
  * the open run `r` into *out (allocated here; release with spf_release in
  * every case).  Provenance fields are filled from the run (source file
- * name from `path`; command line by the caller).  A progress line is
- * shown on a terminal unless quiet.  Returns 0 / on error a DL_E* code with detail in err.
+ * name from `path`; command line by the caller).  Reports "spectrum PATH"
+ * through progress (NULL: no reports).  Returns 0 / on error a DL_E* code
+ * with detail in err.
  */
 int specrun_compute(struct rf_reader *r, const char *path,
 		    const struct specrun_opts *o, struct specfile *out,
-		    bool quiet, struct dl_err *err);
+		    const struct dl_progress *progress, struct dl_err *err);
 
 #endif

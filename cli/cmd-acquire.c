@@ -5,6 +5,7 @@
  * how ditherlab reads a lab's DBC file.
  */
 #include "cli.h"
+#include "progline.h"
 #include "commands.h"
 #include "acqshared.h"
 #include "runinfo.h"
@@ -210,6 +211,7 @@ int cmd_acquire(int argc, char **argv)
 	o.db = db;
 	o.dbc_name = need_dbc ? (dbc_path ? dbc_path : "formats/ditherlab.dbc (built in)") : NULL;
 	o.command_line = cli_command_line();
+	o.progress = cli_progress(o.quiet);
 	int rc = audio ? import_audio(&o, &st, &err) : import_candump(&o, &st, &err);
 	if (rc < 0)
 		die_err(&err);

@@ -7,7 +7,7 @@
 #include "commands.h"
 #include "gyroin.h"
 #include "../report/gyroreport.h"
-#include "../common/progress.h"
+#include "progline.h"
 #include "../formats/provenance.h"
 
 #include <getopt.h>

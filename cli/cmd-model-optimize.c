@@ -5,7 +5,7 @@
  * and Table 4 before and after (report/modeltab.h).
  */
 #include "modelcli.h"
-#include "../common/progress.h"
+#include "progline.h"
 #include "../model/decouple.h"
 #include "../report/modeltab.h"
 
@@ -15,10 +15,10 @@
 
 static void opt_progress(void *user, int evals, double best)
 {
-	struct progress *p = user;
+	struct progline *p = user;
 
 	(void)best;
-	progress_update(p, (uint64_t)evals);
+	progline_update(p, (uint64_t)evals);
 }
 
 struct opt_args {
@@ -103,7 +103,7 @@ int model_sub_optimize(struct model_args *a, int argc, char **argv)
 	struct dcp_var v[DCP_MAX_VARS];
 	struct dcp_result res;
 	struct dl_err err = DL_ERR_INIT;
-	struct progress p;
+	struct progline p;
 	double pk0[IMU_MAX_GYROS][IMU_MAX_GYROS], pk1[IMU_MAX_GYROS][IMU_MAX_GYROS];
 	double f0[IMU_MAX_GYROS], f1[IMU_MAX_GYROS];
 	char header[2048];
@@ -122,12 +122,12 @@ int model_sub_optimize(struct model_args *a, int argc, char **argv)
 			die("%s: --bounds: %s", d.path, err.msg);
 	m = model_build(&d, a);
 	model_peaks_of(m, pk0, f0, d.path);
-	progress_start(&p, "optimize: evaluations", (uint64_t)(oa.o.max_global + oa.o.max_local), a->quiet);
+	progline_start(&p, "optimize: evaluations", (uint64_t)(oa.o.max_global + oa.o.max_local), a->quiet);
 	oa.o.progress = opt_progress;
 	oa.o.user = &p;
 	if (dcp_optimize(m, &d, v, nv, &oa.o, &res, &err))
 		die("%s: %s", d.path, err.msg);
-	progress_finish(&p);
+	progline_finish(&p);
 	model_peaks_of(m, pk1, f1, d.path);
 	/* The optimized description: the input with the new positions. */
 	od = d;

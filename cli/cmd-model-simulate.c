@@ -6,6 +6,7 @@
  */
 #include "modelcli.h"
 #include "runinfo.h"
+#include "progline.h"
 #include "../report/modeltab.h"
 #include "../sim/imusim.h"
 #include "../formats/provenance.h"
@@ -151,7 +152,7 @@ int model_sub_simulate(struct model_args *a, int argc, char **argv)
 	prov_add_source(&prov, d.path, d.sha256);
 	prov.config_text = config = imsim_config_text(&d, t);
 	wo.rf_flags = a->force ? RF_CREATE_FORCE : 0;
-	wo.quiet = a->quiet;
+	wo.progress = cli_progress(a->quiet);
 	if (a->out && synth_write_run(s, a->out, &sa.info, &prov, &wo, &err) < 0)
 		die_err(&err);
 	modeltab_simulate_summary(stdout, &d, &rep);

@@ -10,7 +10,7 @@
 #include "commands.h"
 #include "../model/imuresp.h"
 #include "../model/decouple.h"
-#include "../common/progress.h"
+#include "progline.h"
 #include "../report/modeltab.h"
 #include "../formats/provenance.h"
 
@@ -123,7 +123,7 @@ static int sub_modes(struct model_args *a, int argc, char **argv)
 
 static void sweep_progress(void *user, int done)
 {
-	progress_update(user, (uint64_t)done);
+	progline_update(user, (uint64_t)done);
 }
 
 /* Runs the sweep: out[line][excitation][response] complex. */
@@ -131,12 +131,12 @@ static double complex *run_sweep(const struct imu_desc *d, const struct imodel *
 				 const struct modeltab_grid *s, bool quiet)
 {
 	struct dl_err err = DL_ERR_INIT;
-	struct progress p;
+	struct progline p;
 	double complex *H;
 
-	progress_start(&p, "frf", (uint64_t)s->n, quiet);
+	progline_start(&p, "frf", (uint64_t)s->n, quiet);
 	H = imr_sweep(m, d, s->fmin, s->step, s->n, sweep_progress, &p, &err);
-	progress_finish(&p);
+	progline_finish(&p);
 	if (!H)
 		die("%s: %s", d->path, err.msg);
 	return H;

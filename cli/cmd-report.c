@@ -4,6 +4,7 @@
  * gathers and renders; this file only parses options).
  */
 #include "cli.h"
+#include "progline.h"
 #include "commands.h"
 #include "specopts.h"
 #include "../report/report.h"
@@ -168,7 +169,7 @@ int cmd_report(int argc, char **argv)
 	c.ro.spec = c.so.run;
 	c.ro.spec.cfg.wisdom_path = wis && *wis ? wis : NULL;
 	c.ro.spec.cfg.measure = c.ro.spec.cfg.wisdom_path != NULL;
-	c.ro.quiet = c.so.quiet;
+	c.ro.progress = cli_progress(c.so.quiet);
 	c.ro.command_line = cli_command_line();
 	if (report_gather(&r, &c.ro, c.runs[0], c.nruns[0], c.runs[1], c.nruns[1], &err) ||
 	    report_write_html(&r, c.out, c.force, &err)) {

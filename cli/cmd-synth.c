@@ -5,6 +5,7 @@
 #include "cli.h"
 #include "commands.h"
 #include "runinfo.h"
+#include "progline.h"
 #include "../common/sha256.h"
 #include "../formats/inifile.h"
 #include "../sim/synth.h"
@@ -402,7 +403,7 @@ int cmd_synth(int argc, char **argv)
 	prov_add_source(&prov, o->channels, hash);
 	prov.config_text = config = config_text(o, t);
 	wo.rf_flags = (o->force ? RF_CREATE_FORCE : 0) | (o->pace > 0 ? RF_CREATE_SWMR : 0);
-	wo.quiet = o->quiet;
+	wo.progress = cli_progress(o->quiet);
 	wo.pace_s = o->pace > 0 ? o->pace : 0;
 	if (o->output) {
 		if (synth_write_run(s, o->output, &o->info, &prov, &wo, &err) < 0)

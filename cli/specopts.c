@@ -3,6 +3,7 @@
  */
 #include "specopts.h"
 #include "cli.h"
+#include "progline.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -125,7 +126,7 @@ void specopts_load(struct specopts *s, const char *cmd, const char *path,
 		parse_channels(cmd, s->channels, rf_chantab(r), &o);
 	o.cfg.wisdom_path = wis && *wis ? wis : NULL;
 	o.cfg.measure = o.cfg.wisdom_path != NULL;
-	if (specrun_compute(r, path, &o, out, s->quiet, &err)) {
+	if (specrun_compute(r, path, &o, out, cli_progress(s->quiet), &err)) {
 		rf_close_reader(r);
 		die("%s", err.msg);
 	}

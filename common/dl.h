@@ -6,7 +6,9 @@
  * negative DL_E* code; the human-readable detail (file, line, what is wrong)
  * goes into a caller-owned struct dl_err, so two handles in two threads
  * never race on a global errno-like variable (cf. libsndfile's sf_errno).
- * Only code under cli/ turns these into messages and exit codes.
+ * Only code under cli/ turns these into messages and exit codes.  Long
+ * work reports how far it has got through the struct dl_progress its
+ * caller passes (common/progress.h); cli/progline.c draws the line.
  *
  * Lifecycle names, one meaning each across the library:
  *   X_create / X_destroy  an object in memory the library allocates

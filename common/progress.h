@@ -1,29 +1,45 @@
 /*
- * progress.h - the one-line progress display on stderr for long work.
+ * progress.h - how long library work tells its caller how far it has got.
  *
- * Shown only when stderr is a terminal and the user did not ask for
- * --quiet; redrawn at most a few times per second so it costs nothing.
+ * The library never draws anything (dl.h): work that takes seconds (an
+ * import, a synthetic run, a spectrum, hashing a large file) calls the
+ * struct dl_progress its caller passed, and the caller decides what to
+ * show.  cli/progline.h supplies the one that draws the throttled
+ * one-line display on a terminal.  NULL means nobody is listening.
  */
 #ifndef DL_PROGRESS_H
 #define DL_PROGRESS_H
 
-#include <stdbool.h>
 #include <stdint.h>
 
-struct progress {
-	const char *what;
-	uint64_t total;
-	bool enabled;
-	double last_draw;
-	double t0;
+struct dl_progress {
+	/* work named `what` of `total` units (0: unknown) begins */
+	void (*start)(void *user, const char *what, uint64_t total);
+	/* `done` units are complete; called as often as convenient */
+	void (*update)(void *user, uint64_t done);
+	/* the work ended (completed or failed) */
+	void (*finish)(void *user);
+	void *user;
 };
 
-/* quiet=true disables it; otherwise enabled when stderr is a TTY. */
-void progress_start(struct progress *p, const char *what, uint64_t total,
-		    bool quiet);
-void progress_update(struct progress *p, uint64_t done);
-/* Clears the line.  Safe when disabled. */
-void progress_finish(struct progress *p);
+static inline void dl_progress_start(const struct dl_progress *p, const char *what,
+				     uint64_t total)
+{
+	if (p && p->start)
+		p->start(p->user, what, total);
+}
+
+static inline void dl_progress_update(const struct dl_progress *p, uint64_t done)
+{
+	if (p && p->update)
+		p->update(p->user, done);
+}
+
+static inline void dl_progress_finish(const struct dl_progress *p)
+{
+	if (p && p->finish)
+		p->finish(p->user);
+}
 
 /* Monotonic seconds, for timing and throttling. */
 double dl_monotonic(void);

@@ -61,13 +61,13 @@ void sha256_discard(struct sha256 *s)
 
 int sha256_file(const char *path, char hex[65], struct dl_err *err)
 {
-	return sha256_file_progress(path, hex, true, err);
+	return sha256_file_progress(path, hex, NULL, err);
 }
 
-int sha256_file_progress(const char *path, char hex[65], bool quiet, struct dl_err *err)
+int sha256_file_progress(const char *path, char hex[65], const struct dl_progress *progress,
+			 struct dl_err *err)
 {
 	struct sha256 s;
-	struct progress p;
 	struct stat st;
 	char buf[1 << 16], label[4200];
 	size_t n;
@@ -77,13 +77,13 @@ int sha256_file_progress(const char *path, char hex[65], bool quiet, struct dl_e
 	if (!f)
 		return dl_fail(err, DL_EIO, "%s: cannot open: %s", path, strerror(errno));
 	snprintf(label, sizeof(label), "sha256 %s", path);
-	progress_start(&p, label, fstat(fileno(f), &st) == 0 ? (uint64_t)st.st_size : 0, quiet);
+	dl_progress_start(progress, label, fstat(fileno(f), &st) == 0 ? (uint64_t)st.st_size : 0);
 	sha256_init(&s);
 	while ((n = fread(buf, 1, sizeof(buf), f)) > 0) {
 		sha256_update(&s, buf, n);
-		progress_update(&p, done += n);
+		dl_progress_update(progress, done += n);
 	}
-	progress_finish(&p);
+	dl_progress_finish(progress);
 	if (ferror(f)) {
 		fclose(f);
 		sha256_discard(&s);

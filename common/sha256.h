@@ -29,8 +29,10 @@ void sha256_discard(struct sha256 *s);
 /* Digest of a whole file.  Returns 0 / on error DL_EIO with detail. */
 int sha256_file(const char *path, char hex[65], struct dl_err *err);
 
-/* The same, with a progress line "sha256 PATH" (common/progress.h) unless
- * quiet: a multi-gigabyte run takes seconds. */
-int sha256_file_progress(const char *path, char hex[65], bool quiet, struct dl_err *err);
+/* The same, reporting "sha256 PATH" through progress (common/progress.h;
+ * NULL: no reports): a multi-gigabyte run takes seconds. */
+struct dl_progress;
+int sha256_file_progress(const char *path, char hex[65], const struct dl_progress *progress,
+			 struct dl_err *err);
 
 #endif

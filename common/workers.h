@@ -7,6 +7,10 @@
  * even when it did all the work itself.  The pool's threads are started
  * once and sleep between jobs, and a job ends as soon as the work is done:
  * threads that wake too late do not take part and are not waited for.
+ * Every parallel loop of the library runs here (allan, the spectrum's
+ * decode and feed phases); only formats/chunkpack.c keeps threads of its
+ * own, because it compresses in the background while its caller goes on,
+ * which a loop that returns when done cannot do.
  */
 #ifndef DL_WORKERS_H
 #define DL_WORKERS_H

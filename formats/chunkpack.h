@@ -9,6 +9,11 @@
  * threads, with libdeflate, and hands finished chunks to H5Dwrite_chunk in
  * order.  Only the caller's thread ever calls HDF5.
  *
+ * The threads are its own, not common/workers' pool: the pool runs one
+ * parallel loop and returns when it is done, while these threads compress
+ * in the background as the caller goes on (a capture keeps receiving
+ * frames while the last second is deflated); a chunk is collected later.
+ *
  *   chunkpack_create -> chunkpack_slot (fill it) -> chunkpack_submit ...
  *   chunkpack_done (in submission order) -> chunkpack_release ...
  *   chunkpack_destroy

@@ -116,7 +116,7 @@ static int load_spectra(struct rpt_run *u, struct rf_reader *r,
 	/* the spectra must reach the dither tones and the floor band */
 	if (so.cfg.fmax_Hz > 0 && so.cfg.fmax_Hz > u->meta.sample_rate_Hz / 2)
 		so.cfg.fmax_Hz = 0;
-	rc = specrun_compute(r, u->path, &so, &u->spec, o->quiet, err);
+	rc = specrun_compute(r, u->path, &so, &u->spec, o->progress, err);
 	if (rc)
 		return rc;
 	if (o->command_line)
@@ -236,7 +236,7 @@ static int load_run(struct rpt_run *u, const char *path, enum rpt_side side,
 		rc = 0;   /* not enough gap-free data: noted */
 	if (rc)
 		return rc;
-	return sha256_file_progress(path, u->sha256, o->quiet, err);
+	return sha256_file_progress(path, u->sha256, o->progress, err);
 }
 
 /* ------------------------------------------------------------ pairs */

@@ -29,6 +29,8 @@
 #include <stdbool.h>
 #include <stdint.h>
 #include "../common/dl.h"
+
+struct dl_progress;   /* common/progress.h */
 #include "../formats/runfile.h"
 #include "../formats/specfile.h"
 #include "../formats/imu.h"
@@ -60,7 +62,7 @@ struct rpt_options {
 	const char *imu[2];          /* IMU description files, or NULL */
 	const char *command_line;    /* recorded in the provenance section */
 	const char *created_utc;     /* "" or NULL: now (or SOURCE_DATE_EPOCH) */
-	bool quiet;                  /* no progress lines */
+	const struct dl_progress *progress;   /* NULL: no reports */
 	bool no_gyro;                /* leave the gyro statistics out */
 };
 

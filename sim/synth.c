@@ -280,7 +280,6 @@ int synth_write_run(struct synth *s, const char *path,
 	size_t nsec = (size_t)s->seconds, sec_done = 0;
 	int32_t *rows = NULL, *gc = NULL;
 	uint8_t *gv = NULL;
-	struct progress pr;
 	struct rf_writer *w;
 	int rc = 0;
 
@@ -299,7 +298,7 @@ int synth_write_run(struct synth *s, const char *path,
 		rc = record_gaps(s, w, err);
 	rf_set_expected(w, s->rows, s->seconds);
 	rows = dl_malloc(block * (size_t)tab.n_channels * sizeof(*rows));
-	progress_start(&pr, "synth", (uint64_t)s->rows, opt->quiet);
+	dl_progress_start(opt->progress, "synth", (uint64_t)s->rows);
 	/* One second of data per step; the gyro seconds that are complete by
 	 * then go in with it, as a DAQ would deliver them. */
 	while (rc == 0 && (got = synth_accel_block(s, block, rows)) > 0) {
@@ -317,9 +316,9 @@ int synth_write_run(struct synth *s, const char *path,
 			rc = rf_flush(w, err);
 			usleep((useconds_t)(opt->pace_s * 1e6));
 		}
-		progress_update(&pr, (uint64_t)rf_accel_rows(w));
+		dl_progress_update(opt->progress, (uint64_t)rf_accel_rows(w));
 	}
-	progress_finish(&pr);
+	dl_progress_finish(opt->progress);
 	if (rc == 0 && gc && sec_done < nsec)
 		rc = rf_append_rlg(w, (int64_t)sec_done, gc + sec_done * ng,
 				   gv + sec_done * ng, nsec - sec_done, err);

@@ -19,6 +19,8 @@
 #include <stdbool.h>
 #include <stdint.h>
 #include "../common/dl.h"
+
+struct dl_progress;   /* common/progress.h */
 #include "../formats/chantab.h"
 #include "../formats/runfile.h"
 #include "../formats/scenario.h"
@@ -49,7 +51,7 @@ bool synth_in_gap(const struct synth *s, int32_t group, int64_t index);
 
 struct synth_write_opts {
 	unsigned rf_flags;   /* RF_CREATE_FORCE, RF_CREATE_SWMR */
-	bool quiet;          /* no progress line */
+	const struct dl_progress *progress;   /* NULL: no reports */
 	double pace_s;       /* > 0: flush after every second of data and
 			      * sleep this long, like a live capture */
 };

@@ -95,7 +95,7 @@ static int spectra_of(const char *path, struct specfile *s)
 		return -1;
 	specrun_opts_defaults(&o);
 	o.block_rows = 10000;   /* not a multiple of the hop: tests streaming */
-	rc = specrun_compute(r, path, &o, s, true, &err);
+	rc = specrun_compute(r, path, &o, s, NULL, &err);
 	if (rc)
 		printf("# %s\n", err.msg);
 	rf_close_reader(r);

@@ -1,0 +1,73 @@
+/*
+ * progline.c - throttled progress line on stderr (see progline.h).
+ */
+#include "progline.h"
+
+#include <stdio.h>
+#include <string.h>
+#include <unistd.h>
+
+void progline_start(struct progline *p, const char *what, uint64_t total,
+		    bool quiet)
+{
+	p->what = what;
+	p->total = total;
+	p->enabled = !quiet && isatty(STDERR_FILENO);
+	p->t0 = dl_monotonic();
+	p->last_draw = 0;
+}
+
+void progline_update(struct progline *p, uint64_t done)
+{
+	double now;
+
+	if (!p->enabled)
+		return;
+	now = dl_monotonic();
+	if (now - p->last_draw < 0.2 && done < p->total)
+		return;
+	p->last_draw = now;
+	if (p->total)
+		fprintf(stderr, "\r%s: %5.1f%% (%.1f s)", p->what,
+			100.0 * (double)done / (double)p->total, now - p->t0);
+	else
+		fprintf(stderr, "\r%s: %llu (%.1f s)", p->what,
+			(unsigned long long)done, now - p->t0);
+}
+
+void progline_finish(struct progline *p)
+{
+	if (p->enabled)
+		fprintf(stderr, "\r\033[K");
+}
+
+/* The library's reports drawn as the line; the name is copied, the
+ * library's label may not outlive its start call. */
+static struct progline line;
+static char line_what[4200];
+
+static void on_start(void *user, const char *what, uint64_t total)
+{
+	(void)user;
+	snprintf(line_what, sizeof(line_what), "%s", what);
+	progline_start(&line, line_what, total, false);
+}
+
+static void on_update(void *user, uint64_t done)
+{
+	(void)user;
+	progline_update(&line, done);
+}
+
+static void on_finish(void *user)
+{
+	(void)user;
+	progline_finish(&line);
+}
+
+const struct dl_progress *cli_progress(bool quiet)
+{
+	static const struct dl_progress draw = { on_start, on_update, on_finish, NULL };
+
+	return quiet || !isatty(STDERR_FILENO) ? NULL : &draw;
+}
