@@ -153,6 +153,27 @@ a = h5py.File('$T/gap-p.h5'); b = h5py.File('$T/gap-s.h5')
 assert np.array_equal(a['/spectrum/psd'][()], b['/spectrum/psd'][()])
 assert list(a['/channels']['n_skipped']) == list(b['/channels']['n_skipped'])"
 
+# older spectrum files: version 1 kept the provenance on the root group
+check "make version-1 and version-3 copies of a spectrum file" $PYTHON - "$T/spec-hann.h5" "$T/v1.h5" "$T/v3.h5" <<'PY'
+import sys, shutil, h5py
+src, v1, v3 = sys.argv[1:4]
+shutil.copy(src, v1)
+with h5py.File(v1, "r+") as f:
+    for k, v in f["provenance"].attrs.items():
+        if k != "source_kind":
+            f.attrs[k] = v
+    del f["provenance"]
+    f.attrs["format_version"] = 1
+shutil.copy(src, v3)
+with h5py.File(v3, "r+") as f:
+    f.attrs["format_version"] = 3
+PY
+"$DITHERLAB" peaks "$T/spec-hann.h5" 2>/dev/null | grep '^|' >"$T/p2.md"
+"$DITHERLAB" peaks "$T/v1.h5" 2>/dev/null | grep '^|' >"$T/p1.md"
+if [ -s "$T/p2.md" ] && cmp -s "$T/p1.md" "$T/p2.md"; then ok "a version-1 spectrum file gives the same table"; else not_ok "version-1 spectrum file"; fi
+check_fails "an unknown spectrum version is refused, naming the versions read" 1 "unsupported spectrum file version 3 .*reads 1 and 2" \
+	"$DITHERLAB" peaks "$T/v3.h5"
+
 # bad input
 check_fails "missing run file" 1 "nonexistent.h5" "$DITHERLAB" spectrum "$T/nonexistent.h5" -o "$T/x.h5"
 check_fails "resolution that does not divide fs" 1 "does not divide" "$DITHERLAB" spectrum "$run" -o "$T/x.h5" --resolution 0.3
