@@ -201,7 +201,7 @@ static int read_samples(struct imp *im, SNDFILE *sf, const SF_INFO *fi,
 		sc.gap_start[p] = -1;
 	for (int c = 0; c < t->n_channels; c++)
 		scale[c] = (full_scale > 0 ? full_scale / t->ch[c].full_scale_V : 1.0) * FULL_COUNTS;
-	dl_progress_start(im->o->progress, "import", (uint64_t)fi->frames);
+	dl_progress_begin(im->o->progress, "import", (uint64_t)fi->frames);
 	int64_t done = 0;
 	for (;;) {
 		sf_count_t n = sf_readf_double(sf, buf, AUDIO_BLOCK);
@@ -213,7 +213,7 @@ static int read_samples(struct imp *im, SNDFILE *sf, const SF_INFO *fi,
 		done += n;
 		dl_progress_update(im->o->progress, (uint64_t)done);
 	}
-	dl_progress_finish(im->o->progress);
+	dl_progress_end(im->o->progress);
 	for (int p = 1; p <= t->n_points && !rc; p++)
 		rc = track_gap(im, &sc, p, false, done, err);
 	if (!rc && sf_error(sf))

@@ -357,7 +357,7 @@ int import_candump(const struct import_opts *o, struct import_stats *st,
 		goto out;
 	a = asm_create(im.w, o->t, d, &o->asm_opts);
 	asm_fix_base(a, base);
-	dl_progress_start(o->progress, "import", cd_file_size(r));
+	dl_progress_begin(o->progress, "import", cd_file_size(r));
 	for (;;) {
 		struct cd_frame f;
 		int k = imp_read_frame(&im, r, &f, err);
@@ -370,7 +370,7 @@ int import_candump(const struct import_opts *o, struct import_stats *st,
 		if ((rc = imp_feed_frame(&im, d, a, &f, cd_line(r), r, res, err)))
 			break;
 	}
-	dl_progress_finish(o->progress);
+	dl_progress_end(o->progress);
 	st->lines = (uint64_t)cd_line(r);
 	if (!rc && !st->frames[RF_FRAMES_STORED])
 		rc = dl_fail(err, DL_EINVAL, "%s: no frame of the protocol in %llu lines (%llu malformed, %llu unknown IDs)%s%s",

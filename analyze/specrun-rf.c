@@ -473,11 +473,11 @@ int specrun_compute(struct rf_reader *r, const char *path,
 		acc[i] = spec_acc_create(plan);
 	/* named, so that a report over many runs says which one it reads */
 	snprintf(label, sizeof(label), "spectrum %s", path);
-	dl_progress_start(prog, label, (uint64_t)(end - first));
+	dl_progress_begin(prog, label, (uint64_t)(end - first));
 	rc = o->plain_reads ? 1 : try_chunked(r, path, acc, chan, n, first, end, o, prog, err);
 	if (rc == 1)
 		rc = stream(r, acc, chan, n, first, end, o, prog, err);
-	dl_progress_finish(prog);
+	dl_progress_end(prog);
 	if (!rc) {
 		spf_init(out, n, spec_plan_lines(plan), o->with_asd);
 		specrun_collect(out, plan, acc, n);

@@ -122,12 +122,12 @@ int model_sub_optimize(struct model_args *a, int argc, char **argv)
 			die("%s: --bounds: %s", d.path, err.msg);
 	m = model_build(&d, a);
 	model_peaks_of(m, pk0, f0, d.path);
-	progline_start(&p, "optimize: evaluations", (uint64_t)(oa.o.max_global + oa.o.max_local), a->quiet);
+	progline_begin(&p, "optimize: evaluations", (uint64_t)(oa.o.max_global + oa.o.max_local), a->quiet);
 	oa.o.progress = opt_progress;
 	oa.o.user = &p;
 	if (dcp_optimize(m, &d, v, nv, &oa.o, &res, &err))
 		die("%s: %s", d.path, err.msg);
-	progline_finish(&p);
+	progline_end(&p);
 	model_peaks_of(m, pk1, f1, d.path);
 	/* The optimized description: the input with the new positions. */
 	od = d;

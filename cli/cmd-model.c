@@ -134,9 +134,9 @@ static double complex *run_sweep(const struct imu_desc *d, const struct imodel *
 	struct progline p;
 	double complex *H;
 
-	progline_start(&p, "frf", (uint64_t)s->n, quiet);
+	progline_begin(&p, "frf", (uint64_t)s->n, quiet);
 	H = imr_sweep(m, d, s->fmin, s->step, s->n, sweep_progress, &p, &err);
-	progline_finish(&p);
+	progline_end(&p);
 	if (!H)
 		die("%s: %s", d->path, err.msg);
 	return H;

@@ -7,7 +7,7 @@
 #include <string.h>
 #include <unistd.h>
 
-void progline_start(struct progline *p, const char *what, uint64_t total,
+void progline_begin(struct progline *p, const char *what, uint64_t total,
 		    bool quiet)
 {
 	p->what = what;
@@ -35,22 +35,22 @@ void progline_update(struct progline *p, uint64_t done)
 			(unsigned long long)done, now - p->t0);
 }
 
-void progline_finish(struct progline *p)
+void progline_end(struct progline *p)
 {
 	if (p->enabled)
 		fprintf(stderr, "\r\033[K");
 }
 
 /* The library's reports drawn as the line; the name is copied, the
- * library's label may not outlive its start call. */
+ * library's label may not outlive its begin call. */
 static struct progline line;
 static char line_what[4200];
 
-static void on_start(void *user, const char *what, uint64_t total)
+static void on_begin(void *user, const char *what, uint64_t total)
 {
 	(void)user;
 	snprintf(line_what, sizeof(line_what), "%s", what);
-	progline_start(&line, line_what, total, false);
+	progline_begin(&line, line_what, total, false);
 }
 
 static void on_update(void *user, uint64_t done)
@@ -59,15 +59,15 @@ static void on_update(void *user, uint64_t done)
 	progline_update(&line, done);
 }
 
-static void on_finish(void *user)
+static void on_end(void *user)
 {
 	(void)user;
-	progline_finish(&line);
+	progline_end(&line);
 }
 
 const struct dl_progress *cli_progress(bool quiet)
 {
-	static const struct dl_progress draw = { on_start, on_update, on_finish, NULL };
+	static const struct dl_progress draw = { on_begin, on_update, on_end, NULL };
 
 	return quiet || !isatty(STDERR_FILENO) ? NULL : &draw;
 }

@@ -22,11 +22,11 @@ struct progline {
 };
 
 /* quiet=true disables it; otherwise enabled when stderr is a TTY. */
-void progline_start(struct progline *p, const char *what, uint64_t total,
+void progline_begin(struct progline *p, const char *what, uint64_t total,
 		    bool quiet);
 void progline_update(struct progline *p, uint64_t done);
 /* Clears the line.  Safe when disabled. */
-void progline_finish(struct progline *p);
+void progline_end(struct progline *p);
 
 /* A dl_progress that draws the line, for library calls; NULL when quiet
  * or stderr is not a terminal (then the library does not report). */

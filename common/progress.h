@@ -14,19 +14,19 @@
 
 struct dl_progress {
 	/* work named `what` of `total` units (0: unknown) begins */
-	void (*start)(void *user, const char *what, uint64_t total);
+	void (*begin)(void *user, const char *what, uint64_t total);
 	/* `done` units are complete; called as often as convenient */
 	void (*update)(void *user, uint64_t done);
 	/* the work ended (completed or failed) */
-	void (*finish)(void *user);
+	void (*end)(void *user);
 	void *user;
 };
 
-static inline void dl_progress_start(const struct dl_progress *p, const char *what,
+static inline void dl_progress_begin(const struct dl_progress *p, const char *what,
 				     uint64_t total)
 {
-	if (p && p->start)
-		p->start(p->user, what, total);
+	if (p && p->begin)
+		p->begin(p->user, what, total);
 }
 
 static inline void dl_progress_update(const struct dl_progress *p, uint64_t done)
@@ -35,10 +35,10 @@ static inline void dl_progress_update(const struct dl_progress *p, uint64_t done
 		p->update(p->user, done);
 }
 
-static inline void dl_progress_finish(const struct dl_progress *p)
+static inline void dl_progress_end(const struct dl_progress *p)
 {
-	if (p && p->finish)
-		p->finish(p->user);
+	if (p && p->end)
+		p->end(p->user);
 }
 
 /* Monotonic seconds, for timing and throttling. */

@@ -77,13 +77,13 @@ int sha256_file_progress(const char *path, char hex[65], const struct dl_progres
 	if (!f)
 		return dl_fail(err, DL_EIO, "%s: cannot open: %s", path, strerror(errno));
 	snprintf(label, sizeof(label), "sha256 %s", path);
-	dl_progress_start(progress, label, fstat(fileno(f), &st) == 0 ? (uint64_t)st.st_size : 0);
+	dl_progress_begin(progress, label, fstat(fileno(f), &st) == 0 ? (uint64_t)st.st_size : 0);
 	sha256_init(&s);
 	while ((n = fread(buf, 1, sizeof(buf), f)) > 0) {
 		sha256_update(&s, buf, n);
 		dl_progress_update(progress, done += n);
 	}
-	dl_progress_finish(progress);
+	dl_progress_end(progress);
 	if (ferror(f)) {
 		fclose(f);
 		sha256_discard(&s);

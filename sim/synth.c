@@ -298,7 +298,7 @@ int synth_write_run(struct synth *s, const char *path,
 		rc = record_gaps(s, w, err);
 	rf_set_expected(w, s->rows, s->seconds);
 	rows = dl_malloc(block * (size_t)tab.n_channels * sizeof(*rows));
-	dl_progress_start(opt->progress, "synth", (uint64_t)s->rows);
+	dl_progress_begin(opt->progress, "synth", (uint64_t)s->rows);
 	/* One second of data per step; the gyro seconds that are complete by
 	 * then go in with it, as a DAQ would deliver them. */
 	while (rc == 0 && (got = synth_accel_block(s, block, rows)) > 0) {
@@ -318,7 +318,7 @@ int synth_write_run(struct synth *s, const char *path,
 		}
 		dl_progress_update(opt->progress, (uint64_t)rf_accel_rows(w));
 	}
-	dl_progress_finish(opt->progress);
+	dl_progress_end(opt->progress);
 	if (rc == 0 && gc && sec_done < nsec)
 		rc = rf_append_rlg(w, (int64_t)sec_done, gc + sec_done * ng,
 				   gv + sec_done * ng, nsec - sec_done, err);
