@@ -39,8 +39,9 @@ fi
 # print nothing else than the baseline besides it.
 layers_fail() {
 	check_fails "$1" 2 "$2" m check-layers
-	grep -v -E -e "$2" -e '^make: \*\*\*' "$T/.err" >"$T/layers1.txt" || true
-	grep -v -e '^make: \*\*\*' "$T/layers0.txt" >"$T/layers0b.txt" || true
+	# make's own "make[1]: *** ... Error 1" line is not check-layers' output
+	grep -v -E -e "$2" -e '^make(\[[0-9]+\])?: \*\*\*' "$T/.err" >"$T/layers1.txt" || true
+	grep -v -E -e '^make(\[[0-9]+\])?: \*\*\*' "$T/layers0.txt" >"$T/layers0b.txt" || true
 	if cmp -s "$T/layers0b.txt" "$T/layers1.txt"; then ok "$1: nothing else reported"; else
 		not_ok "$1: nothing else reported"; diff "$T/layers0b.txt" "$T/layers1.txt" | sed 's/^/# /' | head; fi
 }
@@ -99,6 +100,7 @@ unit=$root/etc/systemd/system/ditherlab-capture@.service
 check "the unit runs the installed binary" grep -q '^ExecStart=.* exec /opt/dl/bin/ditherlab capture ' "$unit"
 check "and no other" sh -c '! grep -n "/usr/local/bin" "$1"' sh "$unit"
 check "the sysusers file is installed" grep -q '^u ditherlab ' "$root/usr/lib/sysusers.d/ditherlab.conf"
+check "the license is installed beside the binary's documentation" cmp "$SRC/LICENSE" "$root/opt/dl/share/doc/ditherlab/LICENSE"
 check "make install with the default PREFIX: /usr/local/bin" \
 	make -s -C "$tree" -o "$DITHERLAB" PROG="$DITHERLAB" DESTDIR="$T/root2" install
 check "whose unit runs /usr/local/bin/ditherlab" \
