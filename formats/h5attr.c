@@ -279,8 +279,8 @@ static int chunk_filters(hid_t dcpl, const char *path, int *deflate_at, char *wh
 	return 0;
 }
 
-static int chunk_sound(hid_t d, hsize_t i, int deflate_at, size_t chunk_bytes, void *raw, void *out,
-		       struct libdeflate_decompressor *dec)
+static int chunk_sound(hid_t d, hsize_t i, bool filtered, int deflate_at, size_t chunk_bytes,
+		       void *raw, void *out, struct libdeflate_decompressor *dec)
 {
 	hsize_t off[H5S_MAX_RANK], size = 0;
 	unsigned mask = 0;
@@ -291,8 +291,14 @@ static int chunk_sound(hid_t d, hsize_t i, int deflate_at, size_t chunk_bytes, v
 	herr_t info = H5Dget_chunk_info(d, sp, i, off, &mask, &addr, &size);
 
 	H5Sclose(sp);
-	if (info < 0 || size > chunk_bytes + chunk_bytes / 16 + 1024 ||
-	    H5Dread_chunk(d, H5P_DEFAULT, off, &fmask, raw) < 0)
+	if (info < 0 || size > chunk_bytes + chunk_bytes / 16 + 1024)
+		return -1;
+	/* Unfiltered, a chunk is stored whole: HDF5 1.10 reads what the index
+	 * says is stored and copies a whole chunk out of it (an over-read
+	 * specfile_fuzz found with a 31-byte chunk of 136). */
+	if (!filtered)
+		return size == chunk_bytes ? 0 : -1;
+	if (H5Dread_chunk(d, H5P_DEFAULT, off, &fmask, raw) < 0)
 		return -1;
 	if (deflate_at < 0 || (fmask & (1u << deflate_at)))
 		return size == chunk_bytes ? 0 : -1;
@@ -307,15 +313,17 @@ static int chunks_sound(hid_t d, const char *path, char *why, size_t n)
 	hsize_t cdims[H5S_MAX_RANK], nchunks = 0;
 	size_t chunk_bytes;
 	int rank, deflate_at, rc = 0;
+	bool filtered;
 	void *raw, *out;
 	struct libdeflate_decompressor *dec;
 
-	if (dcpl < 0 || H5Pget_layout(dcpl) != H5D_CHUNKED || H5Pget_nfilters(dcpl) <= 0) {
+	if (dcpl < 0 || H5Pget_layout(dcpl) != H5D_CHUNKED) {
 		if (dcpl >= 0)
 			H5Pclose(dcpl);
 		return 0;
 	}
 	rank = H5Pget_chunk(dcpl, H5S_MAX_RANK, cdims);
+	filtered = H5Pget_nfilters(dcpl) > 0;
 	rc = chunk_filters(dcpl, path, &deflate_at, why, n);
 	H5Pclose(dcpl);
 	if (rc < 0 || rank < 1)
@@ -338,8 +346,8 @@ static int chunks_sound(hid_t d, const char *path, char *why, size_t n)
 	out = dl_malloc(chunk_bytes);
 	dec = libdeflate_alloc_decompressor();
 	for (hsize_t i = 0; i < nchunks && rc == 0 && dec; i++)
-		if (chunk_sound(d, i, deflate_at, chunk_bytes, raw, out, dec) < 0) {
-			snprintf(why, n, "%s: chunk %llu is damaged (its filters do not give one whole chunk)", path,
+		if (chunk_sound(d, i, filtered, deflate_at, chunk_bytes, raw, out, dec) < 0) {
+			snprintf(why, n, "%s: chunk %llu is damaged (it does not hold one whole chunk)", path,
 				 (unsigned long long)i);
 			rc = -1;
 		}

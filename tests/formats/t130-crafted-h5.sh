@@ -14,6 +14,10 @@ CH="$SRC/testdata/paper-imu.channels"
 "$DITHERLAB" spectrum "$T/good.h5" -o "$T/spec.h5" >/dev/null 2>&1
 "$PYTHON" "$SRC/tests/formats/crafted_h5.py" "$T/good.h5" "$T/spec.h5" "$T/c" >"$T/manifest" ||
 	not_ok "crafted_h5.py made the cases"
+# found by specfile_fuzz: an unfiltered chunk stored shorter than a chunk,
+# which HDF5 1.10 copies a whole chunk out of (a heap over-read)
+cp "$SRC/tests/fuzz/corpus/specfile/unfiltered-short-chunk.h5" "$T/c/"
+echo "unfiltered-short-chunk spec bad frequency_Hz" >>"$T/manifest"
 
 # the commands that read a run (R) or spectrum (S) file FILE
 run_cmds() {
