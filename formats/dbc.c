@@ -388,17 +388,27 @@ static int expect_punct(struct lexer *lx, char c, const char *what)
 	return 0;
 }
 
+/* The next token, which must be of `type` (desc: "a name", ...). */
+static int expect_type(struct lexer *lx, struct tok *t, enum tok_type type,
+		       const char *desc, const char *what)
+{
+	char b[256];
+	int rc = next(lx, t);
+	if (rc)
+		return rc;
+	if (t->type != type)
+		return lex_fail(lx, t->line, "%s: expected %s, got %s", what, desc,
+				tok_desc(t, b, sizeof(b)));
+	return 0;
+}
+
 static int expect_ident(struct lexer *lx, char *out, size_t n,
 			const char *what)
 {
 	struct tok t;
-	char b[256];
-	int rc = next(lx, &t);
+	int rc = expect_type(lx, &t, T_IDENT, "a name", what);
 	if (rc)
 		return rc;
-	if (t.type != T_IDENT)
-		return lex_fail(lx, t.line, "%s: expected a name, got %s", what,
-				tok_desc(&t, b, sizeof(b)));
 	if (t.n >= n)
 		return lex_fail(lx, t.line, "%s: name '%.*s...' is longer than %zu characters",
 				what, 40, t.s, n - 1);
@@ -423,13 +433,9 @@ static char *tok_strdup(const struct tok *t)
 static int expect_string(struct lexer *lx, char **out, const char *what)
 {
 	struct tok t;
-	char b[256];
-	int rc = next(lx, &t);
+	int rc = expect_type(lx, &t, T_STR, "a quoted string", what);
 	if (rc)
 		return rc;
-	if (t.type != T_STR)
-		return lex_fail(lx, t.line, "%s: expected a quoted string, got %s",
-				what, tok_desc(&t, b, sizeof(b)));
 	*out = tok_strdup(&t);
 	return 0;
 }
@@ -464,13 +470,9 @@ static int expect_uint(struct lexer *lx, uint64_t max, uint64_t *v,
 		       const char *what)
 {
 	struct tok t;
-	char b[256];
-	int rc = next(lx, &t);
+	int rc = expect_type(lx, &t, T_NUM, "an integer", what);
 	if (rc)
 		return rc;
-	if (t.type != T_NUM)
-		return lex_fail(lx, t.line, "%s: expected an integer, got %s", what,
-				tok_desc(&t, b, sizeof(b)));
 	uint64_t x = 0;
 	for (size_t i = 0; i < t.n; i++) {
 		if (!isdigit((unsigned char)t.s[i]))

@@ -429,3 +429,38 @@ int h5f_close_output(struct outfile *of, hid_t file, int rc, struct dl_err *err)
 	}
 	return outfile_commit(of, err);
 }
+
+/* ------------------------------------------------------------ compound types */
+
+static hid_t member_type(const struct h5t_member *m, bool *owned)
+{
+	hsize_t three = 3;
+
+	*owned = m->kind == H5T_M_V3 || m->kind == H5T_M_STR;
+	switch (m->kind) {
+	case H5T_M_I32: return H5T_NATIVE_INT32;
+	case H5T_M_I64: return H5T_NATIVE_INT64;
+	case H5T_M_U64: return H5T_NATIVE_UINT64;
+	case H5T_M_U8: return H5T_NATIVE_UINT8;
+	case H5T_M_F64: return H5T_NATIVE_DOUBLE;
+	case H5T_M_V3: return H5Tarray_create2(H5T_NATIVE_DOUBLE, 1, &three);
+	case H5T_M_STR: break;
+	}
+	return h5a_string_type(m->size);
+}
+
+/* The compound type of a struct of the given size, members in table order. */
+hid_t h5t_compound(size_t size, const struct h5t_member *m, size_t n)
+{
+	hid_t t = H5Tcreate(H5T_COMPOUND, size);
+
+	for (size_t i = 0; i < n; i++) {
+		bool owned;
+		hid_t mt = member_type(&m[i], &owned);
+		H5Tinsert(t, m[i].name, m[i].off, mt);
+		if (owned)
+			H5Tclose(mt);
+	}
+	return t;
+}
+

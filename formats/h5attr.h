@@ -87,4 +87,21 @@ int h5d_plausible(hid_t d, const char *path, const hsize_t *dims, int rank,
  * mtype; n > 0.  Returns 0 / -1 (outside the extent, unreadable). */
 int h5d_read_rows(hid_t d, hid_t mtype, hsize_t first, hsize_t n, void *out);
 
+/* ------------------------------------------------------------ compound types */
+
+/* One member of a compound type: its name, offset (HOFFSET) and element
+ * kind; a string member (H5T_M_STR) carries its size, V3 is double[3]. */
+enum h5t_kind { H5T_M_I32, H5T_M_I64, H5T_M_U64, H5T_M_U8, H5T_M_F64, H5T_M_V3, H5T_M_STR };
+struct h5t_member {
+	const char *name;
+	size_t off;
+	enum h5t_kind kind;
+	size_t size;
+};
+
+/* The compound type of a struct of `size` bytes with the n members in
+ * table order, so that each record layout is written down once as a table;
+ * the caller closes it with H5Tclose. */
+hid_t h5t_compound(size_t size, const struct h5t_member *m, size_t n);
+
 #endif

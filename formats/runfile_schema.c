@@ -57,104 +57,112 @@ const struct h5d_want *rfs_want(const char *path)
 	return &none;
 }
 
-static void add_string(hid_t t, const char *name, size_t off, size_t size)
-{
-	hid_t s = h5a_string_type(size);
-	H5Tinsert(t, name, off, s);
-	H5Tclose(s);
-}
+#define COMPOUND(st, m) h5t_compound(sizeof(st), m, sizeof(m) / sizeof(m[0]))
+
+static const struct h5t_member channel_members[] = {
+	{ "index", HOFFSET(struct rfs_channel, index), H5T_M_I32, 0 },
+	{ "name", HOFFSET(struct rfs_channel, name), H5T_M_STR, 16 },
+	{ "point", HOFFSET(struct rfs_channel, point), H5T_M_I32, 0 },
+	{ "axis", HOFFSET(struct rfs_channel, axis), H5T_M_STR, 2 },
+	{ "sign", HOFFSET(struct rfs_channel, sign), H5T_M_I32, 0 },
+	{ "sensitivity_mV_per_g", HOFFSET(struct rfs_channel, sensitivity_mV_per_g), H5T_M_F64, 0 },
+	{ "full_scale_V", HOFFSET(struct rfs_channel, full_scale_V), H5T_M_F64, 0 },
+	{ "position_mm", HOFFSET(struct rfs_channel, position_mm), H5T_M_V3, 0 },
+	{ "serial", HOFFSET(struct rfs_channel, serial), H5T_M_STR, 32 },
+	{ "signal", HOFFSET(struct rfs_channel, signal), H5T_M_STR, 64 },
+	{ "audio_channel", HOFFSET(struct rfs_channel, audio_channel), H5T_M_I32, 0 },
+	{ "conversion", HOFFSET(struct rfs_channel, conversion), H5T_M_F64, 0 },
+	{ "offset", HOFFSET(struct rfs_channel, offset), H5T_M_F64, 0 },
+};
 
 hid_t rfs_channel_type(void)
 {
-	hsize_t three = 3;
-	hid_t v3 = H5Tarray_create2(H5T_NATIVE_DOUBLE, 1, &three);
-	hid_t t = H5Tcreate(H5T_COMPOUND, sizeof(struct rfs_channel));
-	H5Tinsert(t, "index", HOFFSET(struct rfs_channel, index), H5T_NATIVE_INT32);
-	add_string(t, "name", HOFFSET(struct rfs_channel, name), 16);
-	H5Tinsert(t, "point", HOFFSET(struct rfs_channel, point), H5T_NATIVE_INT32);
-	add_string(t, "axis", HOFFSET(struct rfs_channel, axis), 2);
-	H5Tinsert(t, "sign", HOFFSET(struct rfs_channel, sign), H5T_NATIVE_INT32);
-	H5Tinsert(t, "sensitivity_mV_per_g", HOFFSET(struct rfs_channel, sensitivity_mV_per_g), H5T_NATIVE_DOUBLE);
-	H5Tinsert(t, "full_scale_V", HOFFSET(struct rfs_channel, full_scale_V), H5T_NATIVE_DOUBLE);
-	H5Tinsert(t, "position_mm", HOFFSET(struct rfs_channel, position_mm), v3);
-	add_string(t, "serial", HOFFSET(struct rfs_channel, serial), 32);
-	add_string(t, "signal", HOFFSET(struct rfs_channel, signal), 64);
-	H5Tinsert(t, "audio_channel", HOFFSET(struct rfs_channel, audio_channel), H5T_NATIVE_INT32);
-	H5Tinsert(t, "conversion", HOFFSET(struct rfs_channel, conversion), H5T_NATIVE_DOUBLE);
-	H5Tinsert(t, "offset", HOFFSET(struct rfs_channel, offset), H5T_NATIVE_DOUBLE);
-	H5Tclose(v3);
-	return t;
+	return COMPOUND(struct rfs_channel, channel_members);
 }
+
+static const struct h5t_member gyro_members[] = {
+	{ "index", HOFFSET(struct rfs_gyro, index), H5T_M_I32, 0 },
+	{ "name", HOFFSET(struct rfs_gyro, name), H5T_M_STR, 16 },
+	{ "axis", HOFFSET(struct rfs_gyro, axis), H5T_M_STR, 2 },
+	{ "dither_Hz", HOFFSET(struct rfs_gyro, dither_Hz), H5T_M_F64, 0 },
+	{ "scale_arcsec_per_count", HOFFSET(struct rfs_gyro, scale_arcsec_per_count), H5T_M_F64, 0 },
+	{ "serial", HOFFSET(struct rfs_gyro, serial), H5T_M_STR, 32 },
+	{ "signal", HOFFSET(struct rfs_gyro, signal), H5T_M_STR, 64 },
+};
 
 hid_t rfs_gyro_type(void)
 {
-	hid_t t = H5Tcreate(H5T_COMPOUND, sizeof(struct rfs_gyro));
-	H5Tinsert(t, "index", HOFFSET(struct rfs_gyro, index), H5T_NATIVE_INT32);
-	add_string(t, "name", HOFFSET(struct rfs_gyro, name), 16);
-	add_string(t, "axis", HOFFSET(struct rfs_gyro, axis), 2);
-	H5Tinsert(t, "dither_Hz", HOFFSET(struct rfs_gyro, dither_Hz), H5T_NATIVE_DOUBLE);
-	H5Tinsert(t, "scale_arcsec_per_count", HOFFSET(struct rfs_gyro, scale_arcsec_per_count), H5T_NATIVE_DOUBLE);
-	add_string(t, "serial", HOFFSET(struct rfs_gyro, serial), 32);
-	add_string(t, "signal", HOFFSET(struct rfs_gyro, signal), 64);
-	return t;
+	return COMPOUND(struct rfs_gyro, gyro_members);
 }
+
+static const struct h5t_member gap_members[] = {
+	{ "group", HOFFSET(struct rf_gap, group), H5T_M_I32, 0 },
+	{ "first", HOFFSET(struct rf_gap, first), H5T_M_I64, 0 },
+	{ "count", HOFFSET(struct rf_gap, count), H5T_M_I64, 0 },
+};
 
 hid_t rfs_gap_type(void)
 {
-	hid_t t = H5Tcreate(H5T_COMPOUND, sizeof(struct rf_gap));
-	H5Tinsert(t, "group", HOFFSET(struct rf_gap, group), H5T_NATIVE_INT32);
-	H5Tinsert(t, "first", HOFFSET(struct rf_gap, first), H5T_NATIVE_INT64);
-	H5Tinsert(t, "count", HOFFSET(struct rf_gap, count), H5T_NATIVE_INT64);
-	return t;
+	return COMPOUND(struct rf_gap, gap_members);
 }
+
+static const struct h5t_member event_members[] = {
+	{ "time_s", HOFFSET(struct rf_event, time_s), H5T_M_F64, 0 },
+	{ "kind", HOFFSET(struct rf_event, kind), H5T_M_STR, RF_STR_SHORT },
+	{ "text", HOFFSET(struct rf_event, text), H5T_M_STR, RF_STR_TEXT },
+};
 
 hid_t rfs_event_type(void)
 {
-	hid_t t = H5Tcreate(H5T_COMPOUND, sizeof(struct rf_event));
-	H5Tinsert(t, "time_s", HOFFSET(struct rf_event, time_s), H5T_NATIVE_DOUBLE);
-	add_string(t, "kind", HOFFSET(struct rf_event, kind), RF_STR_SHORT);
-	add_string(t, "text", HOFFSET(struct rf_event, text), RF_STR_TEXT);
-	return t;
+	return COMPOUND(struct rf_event, event_members);
 }
+
+static const struct h5t_member reject_members[] = {
+	{ "record", HOFFSET(struct rf_reject, record), H5T_M_I64, 0 },
+	{ "cause", HOFFSET(struct rf_reject, cause), H5T_M_STR, RF_STR_SHORT },
+	{ "text", HOFFSET(struct rf_reject, text), H5T_M_STR, RF_STR_TEXT },
+};
 
 hid_t rfs_reject_type(void)
 {
-	hid_t t = H5Tcreate(H5T_COMPOUND, sizeof(struct rf_reject));
-	H5Tinsert(t, "record", HOFFSET(struct rf_reject, record), H5T_NATIVE_INT64);
-	add_string(t, "cause", HOFFSET(struct rf_reject, cause), RF_STR_SHORT);
-	add_string(t, "text", HOFFSET(struct rf_reject, text), RF_STR_TEXT);
-	return t;
+	return COMPOUND(struct rf_reject, reject_members);
 }
+
+static const struct h5t_member frames_members[] = {
+	{ "cause", HOFFSET(struct rfs_frames, cause), H5T_M_STR, RF_STR_SHORT },
+	{ "count", HOFFSET(struct rfs_frames, count), H5T_M_U64, 0 },
+};
 
 hid_t rfs_frames_type(void)
 {
-	hid_t t = H5Tcreate(H5T_COMPOUND, sizeof(struct rfs_frames));
-	add_string(t, "cause", HOFFSET(struct rfs_frames, cause), RF_STR_SHORT);
-	H5Tinsert(t, "count", HOFFSET(struct rfs_frames, count), H5T_NATIVE_UINT64);
-	return t;
+	return COMPOUND(struct rfs_frames, frames_members);
 }
+
+static const struct h5t_member complete_members[] = {
+	{ "group", HOFFSET(struct rfs_complete, group), H5T_M_I32, 0 },
+	{ "name", HOFFSET(struct rfs_complete, name), H5T_M_STR, 16 },
+	{ "expected", HOFFSET(struct rfs_complete, expected), H5T_M_I64, 0 },
+	{ "received", HOFFSET(struct rfs_complete, received), H5T_M_I64, 0 },
+	{ "fraction", HOFFSET(struct rfs_complete, fraction), H5T_M_F64, 0 },
+};
 
 hid_t rfs_complete_type(void)
 {
-	hid_t t = H5Tcreate(H5T_COMPOUND, sizeof(struct rfs_complete));
-	H5Tinsert(t, "group", HOFFSET(struct rfs_complete, group), H5T_NATIVE_INT32);
-	add_string(t, "name", HOFFSET(struct rfs_complete, name), 16);
-	H5Tinsert(t, "expected", HOFFSET(struct rfs_complete, expected), H5T_NATIVE_INT64);
-	H5Tinsert(t, "received", HOFFSET(struct rfs_complete, received), H5T_NATIVE_INT64);
-	H5Tinsert(t, "fraction", HOFFSET(struct rfs_complete, fraction), H5T_NATIVE_DOUBLE);
-	return t;
+	return COMPOUND(struct rfs_complete, complete_members);
 }
+
+static const struct h5t_member status_members[] = {
+	{ "closed_cleanly", HOFFSET(struct rfs_status, closed_cleanly), H5T_M_U8, 0 },
+	{ "accel_rows", HOFFSET(struct rfs_status, accel_rows), H5T_M_I64, 0 },
+	{ "rlg_seconds", HOFFSET(struct rfs_status, rlg_seconds), H5T_M_I64, 0 },
+	{ "expected_rows", HOFFSET(struct rfs_status, expected_rows), H5T_M_I64, 0 },
+	{ "expected_rlg_seconds", HOFFSET(struct rfs_status, expected_rlg_seconds), H5T_M_I64, 0 },
+	{ "last_flush_unix_ns", HOFFSET(struct rfs_status, last_flush_unix_ns), H5T_M_I64, 0 },
+};
 
 hid_t rfs_status_type(void)
 {
-	hid_t t = H5Tcreate(H5T_COMPOUND, sizeof(struct rfs_status));
-	H5Tinsert(t, "closed_cleanly", HOFFSET(struct rfs_status, closed_cleanly), H5T_NATIVE_UINT8);
-	H5Tinsert(t, "accel_rows", HOFFSET(struct rfs_status, accel_rows), H5T_NATIVE_INT64);
-	H5Tinsert(t, "rlg_seconds", HOFFSET(struct rfs_status, rlg_seconds), H5T_NATIVE_INT64);
-	H5Tinsert(t, "expected_rows", HOFFSET(struct rfs_status, expected_rows), H5T_NATIVE_INT64);
-	H5Tinsert(t, "expected_rlg_seconds", HOFFSET(struct rfs_status, expected_rlg_seconds), H5T_NATIVE_INT64);
-	H5Tinsert(t, "last_flush_unix_ns", HOFFSET(struct rfs_status, last_flush_unix_ns), H5T_NATIVE_INT64);
-	return t;
+	return COMPOUND(struct rfs_status, status_members);
 }
 
 void rfs_quiet_hdf5(void)

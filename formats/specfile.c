@@ -107,33 +107,29 @@ static int write_array(hid_t g, const char *name, const double *v, int rank,
 	return rc;
 }
 
+static const struct h5t_member ch_members[] = {
+	{ "index", HOFFSET(struct ch_rec, index), H5T_M_I32, 0 },
+	{ "point", HOFFSET(struct ch_rec, point), H5T_M_I32, 0 },
+	{ "axis", HOFFSET(struct ch_rec, axis), H5T_M_STR, 2 },
+	{ "name", HOFFSET(struct ch_rec, name), H5T_M_STR, 16 },
+	{ "n_averages", HOFFSET(struct ch_rec, n_averages), H5T_M_I64, 0 },
+	{ "n_skipped", HOFFSET(struct ch_rec, n_skipped), H5T_M_I64, 0 },
+};
+
 static hid_t ch_type(void)
 {
-	hid_t t = H5Tcreate(H5T_COMPOUND, sizeof(struct ch_rec));
-	hid_t s2 = h5a_string_type(2), s16 = h5a_string_type(16);
-
-	H5Tinsert(t, "index", HOFFSET(struct ch_rec, index), H5T_NATIVE_INT32);
-	H5Tinsert(t, "point", HOFFSET(struct ch_rec, point), H5T_NATIVE_INT32);
-	H5Tinsert(t, "axis", HOFFSET(struct ch_rec, axis), s2);
-	H5Tinsert(t, "name", HOFFSET(struct ch_rec, name), s16);
-	H5Tinsert(t, "n_averages", HOFFSET(struct ch_rec, n_averages), H5T_NATIVE_INT64);
-	H5Tinsert(t, "n_skipped", HOFFSET(struct ch_rec, n_skipped), H5T_NATIVE_INT64);
-	H5Tclose(s2);
-	H5Tclose(s16);
-	return t;
+	return h5t_compound(sizeof(struct ch_rec), ch_members, 6);
 }
+
+static const struct h5t_member gyro_members[] = {
+	{ "name", HOFFSET(struct gyro_rec, name), H5T_M_STR, 16 },
+	{ "axis", HOFFSET(struct gyro_rec, axis), H5T_M_STR, 2 },
+	{ "dither_Hz", HOFFSET(struct gyro_rec, dither_Hz), H5T_M_F64, 0 },
+};
 
 static hid_t gyro_type(void)
 {
-	hid_t t = H5Tcreate(H5T_COMPOUND, sizeof(struct gyro_rec));
-	hid_t s2 = h5a_string_type(2), s16 = h5a_string_type(16);
-
-	H5Tinsert(t, "name", HOFFSET(struct gyro_rec, name), s16);
-	H5Tinsert(t, "axis", HOFFSET(struct gyro_rec, axis), s2);
-	H5Tinsert(t, "dither_Hz", HOFFSET(struct gyro_rec, dither_Hz), H5T_NATIVE_DOUBLE);
-	H5Tclose(s2);
-	H5Tclose(s16);
-	return t;
+	return h5t_compound(sizeof(struct gyro_rec), gyro_members, 3);
 }
 
 static int write_table(hid_t f, const char *name, hid_t type, size_t n,
