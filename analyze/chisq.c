@@ -12,8 +12,8 @@
 #include "chisq.h"
 
 #include <float.h>
-#include <stdbool.h>
 #include <math.h>
+#include <stdbool.h>
 
 #define GAMMA_EPS 1e-16
 #define GAMMA_ITMAX 100000
@@ -94,31 +94,26 @@ static double gamma_q_fraction(double a, double x)
 	return exp(gamma_log_prefactor(a, x)) * h;
 }
 
-double chisq_gamma_p(double a, double x)
+/* P(a, x) or, when upper, Q(a, x) = 1 - P: each from the expansion that
+ * converges at (a, x), the other as its complement. */
+static double gamma_pq(double a, double x, bool upper)
 {
 	if (!(a > 0) || !(x >= 0))
 		return NAN;
 	if (x == 0)
-		return 0;
+		return upper ? 1 : 0;
 	if (isinf(x))
-		return 1;
-	if (x < a + 1.0)
-		return gamma_p_series(a, x);
-	return 1.0 - gamma_q_fraction(a, x);
+		return upper ? 0 : 1;
+	if (x < a + 1.0) {
+		double p = gamma_p_series(a, x);
+		return upper ? 1.0 - p : p;
+	}
+	double q = gamma_q_fraction(a, x);
+	return upper ? q : 1.0 - q;
 }
 
-double chisq_gamma_q(double a, double x)
-{
-	if (!(a > 0) || !(x >= 0))
-		return NAN;
-	if (x == 0)
-		return 1;
-	if (isinf(x))
-		return 0;
-	if (x < a + 1.0)
-		return 1.0 - gamma_p_series(a, x);
-	return gamma_q_fraction(a, x);
-}
+double chisq_gamma_p(double a, double x) { return gamma_pq(a, x, false); }
+double chisq_gamma_q(double a, double x) { return gamma_pq(a, x, true); }
 
 /* Starting point: Wilson-Hilferty for a > 1, the small-a tail forms
  * otherwise.  Only needs to land inside the bracket roughly. */

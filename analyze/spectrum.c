@@ -78,28 +78,38 @@ static int parse_name(const char *s, const char *const *names, int n)
 	return -1;
 }
 
+/* Index of s in the three names, or names[to] when s is alias (an older
+ * spelling); else DL_EINVAL "unknown WHAT 's' (use LIST)". */
+static int parse_choice(const char *s, const char *const *names, const char *alias,
+			int to, const char *what, const char *list, struct dl_err *err)
+{
+	int i = parse_name(s, names, 3);
+
+	if (i < 0 && !strcmp(s, alias))
+		i = to;
+	if (i < 0)
+		return dl_fail(err, DL_EINVAL, "unknown %s '%s' (use %s)", what, s, list);
+	return i;
+}
+
 int spec_average_parse(const char *s, enum spec_average *a, struct dl_err *err)
 {
-	int i = parse_name(s, avg_names, 3);
+	int i = parse_choice(s, avg_names, "linear", SPEC_AVG_RMS, "averaging",
+			     "rms, peak-hold or exponential", err);
 
-	if (i < 0 && !strcmp(s, "linear"))
-		i = SPEC_AVG_RMS;
 	if (i < 0)
-		return dl_fail(err, DL_EINVAL,
-			       "unknown averaging '%s' (use rms, peak-hold or exponential)", s);
+		return i;
 	*a = (enum spec_average)i;
 	return 0;
 }
 
 int spec_detrend_parse(const char *s, enum spec_detrend *d, struct dl_err *err)
 {
-	int i = parse_name(s, detrend_names, 3);
+	int i = parse_choice(s, detrend_names, "constant", SPEC_DETREND_MEAN, "detrend",
+			     "none, mean or linear", err);
 
-	if (i < 0 && !strcmp(s, "constant"))
-		i = SPEC_DETREND_MEAN;
 	if (i < 0)
-		return dl_fail(err, DL_EINVAL,
-			       "unknown detrend '%s' (use none, mean or linear)", s);
+		return i;
 	*d = (enum spec_detrend)i;
 	return 0;
 }

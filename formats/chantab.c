@@ -216,6 +216,30 @@ static void init_gyro(struct parse_state *ps, int g)
 	snprintf(gy->name, sizeof(gy->name), "g%d", g);
 }
 
+/* A [point N] or [gyro N] section (kind "point" or "gyro"): N, 0 when the
+ * section is not of that kind, or DL_EINVAL when N is not 1..max.  The first
+ * time N is seen its header line goes to first_line[N], init fills its
+ * defaults and *max_seen is raised; ps->line is then the key's line. */
+static int numbered_section(struct parse_state *ps, const char *section, const char *kind,
+			    int max, int *first_line, int *max_seen,
+			    void (*init)(struct parse_state *, int), int line)
+{
+	int n = section_number(section, kind);
+
+	if (n < 0 || n > max)
+		return BAD(ps, "[%s]: %s number must be 1..%d", section, kind, max);
+	if (n > 0) {
+		if (!first_line[n]) {
+			first_line[n] = ps->line;
+			init(ps, n);
+			if (n > *max_seen)
+				*max_seen = n;
+		}
+		ps->line = line;
+	}
+	return n;
+}
+
 static int handler(void *user, const char *section, const char *key,
 		   const char *val, int line, int section_line)
 {
@@ -228,32 +252,14 @@ static int handler(void *user, const char *section, const char *key,
 		ps->line = line;
 		return daq_key(ps, key, val);
 	}
-	p = section_number(section, "point");
-	if (p < 0 || p > CHT_MAX_POINTS)
-		return BAD(ps, "[%s]: point number must be 1..%d", section, CHT_MAX_POINTS);
-	if (p > 0) {
-		if (!ps->point_line[p]) {
-			ps->point_line[p] = ps->line;
-			init_point(ps, p);
-			if (p > ps->max_point)
-				ps->max_point = p;
-		}
-		ps->line = line;
-		return point_key(ps, p, key, val);
-	}
-	g = section_number(section, "gyro");
-	if (g < 0 || g > CHT_MAX_GYROS)
-		return BAD(ps, "[%s]: gyro number must be 1..%d", section, CHT_MAX_GYROS);
-	if (g > 0) {
-		if (!ps->gyro_line[g]) {
-			ps->gyro_line[g] = ps->line;
-			init_gyro(ps, g);
-			if (g > ps->max_gyro)
-				ps->max_gyro = g;
-		}
-		ps->line = line;
-		return gyro_key(ps, g, key, val);
-	}
+	p = numbered_section(ps, section, "point", CHT_MAX_POINTS, ps->point_line,
+			     &ps->max_point, init_point, line);
+	if (p)
+		return p < 0 ? p : point_key(ps, p, key, val);
+	g = numbered_section(ps, section, "gyro", CHT_MAX_GYROS, ps->gyro_line,
+			     &ps->max_gyro, init_gyro, line);
+	if (g)
+		return g < 0 ? g : gyro_key(ps, g, key, val);
 	return BAD(ps, "unknown section [%s] (expected [daq], [point N] or [gyro N])", section);
 }
 
