@@ -386,6 +386,22 @@ int h5d_plausible(hid_t d, const char *path, const hsize_t *dims, int rank,
 	return -1;
 }
 
+void h5t_terminate_strings(hid_t mtype, void *buf, size_t nrec)
+{
+	size_t size = H5Tget_size(mtype);
+	int nm = H5Tget_class(mtype) == H5T_COMPOUND ? H5Tget_nmembers(mtype) : 0;
+
+	for (int m = 0; m < nm; m++) {
+		hid_t t = H5Tget_member_type(mtype, (unsigned)m);
+		size_t at = H5Tget_member_offset(mtype, (unsigned)m), len = H5Tget_size(t);
+
+		if (H5Tget_class(t) == H5T_STRING && H5Tis_variable_str(t) == 0 && len > 0)
+			for (size_t i = 0; i < nrec; i++)
+				((char *)buf)[i * size + at + len - 1] = '\0';
+		H5Tclose(t);
+	}
+}
+
 int h5d_read_rows(hid_t d, hid_t mtype, hsize_t first, hsize_t n, void *out)
 {
 	hid_t fsp = H5Dget_space(d), msp;
@@ -399,6 +415,8 @@ int h5d_read_rows(hid_t d, hid_t mtype, hsize_t first, hsize_t n, void *out)
 		H5Sclose(msp);
 	}
 	H5Sclose(fsp);
+	if (rc >= 0)
+		h5t_terminate_strings(mtype, out, (size_t)n);
 	return rc < 0 ? -1 : 0;
 }
 

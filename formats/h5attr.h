@@ -87,4 +87,11 @@ int h5d_plausible(hid_t d, const char *path, const hsize_t *dims, int rank,
  * mtype; n > 0.  Returns 0 / -1 (outside the extent, unreadable). */
 int h5d_read_rows(hid_t d, hid_t mtype, hsize_t first, hsize_t n, void *out);
 
+/* After reading nrec records of compound type mtype into buf: ends every
+ * fixed-length string member with a NUL.  HDF5 copies a string member
+ * byte for byte when file and memory types match, so a crafted file's
+ * 32 non-NUL bytes would reach a 32-byte C string unterminated (found by
+ * runfile_fuzz).  Every compound read of outside data goes through it. */
+void h5t_terminate_strings(hid_t mtype, void *buf, size_t nrec);
+
 #endif

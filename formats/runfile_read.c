@@ -97,6 +97,7 @@ static int64_t read_table(struct rf_reader *r, const char *path, hid_t mtype,
 		return h5fail(err, r->path, why), -1;
 	}
 	H5Dclose(d);
+	h5t_terminate_strings(mtype, *out, (size_t)n);
 	return n;
 }
 

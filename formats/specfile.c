@@ -386,6 +386,14 @@ static int read_table(hid_t f, const char *name, hid_t type, void *recs)
 	if (d < 0)
 		return -1;
 	rc = H5Dread(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, recs) < 0 ? -1 : 0;
+	if (rc == 0) {
+		hid_t sp = H5Dget_space(d);
+		hssize_t n = sp < 0 ? 0 : H5Sget_simple_extent_npoints(sp);
+
+		h5t_terminate_strings(type, recs, n > 0 ? (size_t)n : 0);
+		if (sp >= 0)
+			H5Sclose(sp);
+	}
 	H5Dclose(d);
 	return rc;
 }
