@@ -11,6 +11,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -72,7 +73,7 @@ const char *spec_detrend_name(enum spec_detrend d)
 static int parse_name(const char *s, const char *const *names, int n)
 {
 	for (int i = 0; i < n; i++)
-		if (!strcmp(s, names[i]))
+		if (!strcasecmp(s, names[i]))   /* "Hann" as "hann" */
 			return i;
 	return -1;
 }
@@ -81,7 +82,7 @@ int spec_average_parse(const char *s, enum spec_average *a, struct dl_err *err)
 {
 	int i = parse_name(s, avg_names, 3);
 
-	if (i < 0 && !strcmp(s, "linear"))
+	if (i < 0 && !strcasecmp(s, "linear"))
 		i = SPEC_AVG_RMS;
 	if (i < 0)
 		return dl_fail(err, DL_EINVAL,
@@ -94,7 +95,7 @@ int spec_detrend_parse(const char *s, enum spec_detrend *d, struct dl_err *err)
 {
 	int i = parse_name(s, detrend_names, 3);
 
-	if (i < 0 && !strcmp(s, "constant"))
+	if (i < 0 && !strcasecmp(s, "constant"))
 		i = SPEC_DETREND_MEAN;
 	if (i < 0)
 		return dl_fail(err, DL_EINVAL,

@@ -28,8 +28,8 @@
  * with S1 = sum w, S2 = sum w^2; ENBW = fs S2 / (N S1^2) ... in Hz
  * = nenbw_bins * resolution.
  *
- * The run-file driver spec_run() streams a run file in row blocks and
- * works on channels in parallel.
+ * The run-file driver specrun_compute() (specrun.h) streams a run file in
+ * row blocks and works on channels in parallel.
  */
 #ifndef DL_SPECTRUM_H
 #define DL_SPECTRUM_H

@@ -7,6 +7,7 @@
 #include <complex.h>
 #include <math.h>
 #include <string.h>
+#include <strings.h>
 
 static const char *const names[WIN_NTYPES] = {
 	[WIN_RECT] = "rect",
@@ -24,19 +25,19 @@ const char *win_name(enum win_type t)
 int win_parse(const char *name, enum win_type *t, struct dl_err *err)
 {
 	for (int i = 0; i < WIN_NTYPES; i++)
-		if (!strcmp(name, names[i])) {
+		if (!strcasecmp(name, names[i])) {
 			*t = (enum win_type)i;
 			return 0;
 		}
-	if (!strcmp(name, "rectangular") || !strcmp(name, "boxcar")) {
+	if (!strcasecmp(name, "rectangular") || !strcasecmp(name, "boxcar")) {
 		*t = WIN_RECT;
 		return 0;
 	}
-	if (!strcmp(name, "blackmanharris")) {
+	if (!strcasecmp(name, "blackmanharris")) {
 		*t = WIN_BLACKMAN_HARRIS;
 		return 0;
 	}
-	if (!strcmp(name, "flat-top")) {
+	if (!strcasecmp(name, "flat-top")) {
 		*t = WIN_FLATTOP;
 		return 0;
 	}

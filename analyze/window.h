@@ -39,7 +39,8 @@ enum win_type {
 /* Name as used on the command line and in result files ("hann"). */
 const char *win_name(enum win_type t);
 
-/* Parses a window name (also "rectangular", "boxcar").  Returns 0 and sets
+/* Parses a window name in any case (also "rectangular", "boxcar",
+ * "flat-top", "blackmanharris").  Returns 0 and sets
  * *t, or DL_EINVAL (detail in err) for an unknown name. */
 int win_parse(const char *name, enum win_type *t, struct dl_err *err);
 

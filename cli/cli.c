@@ -11,6 +11,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
+#include <ctype.h>
 
 static char command_line[8192];
 
@@ -81,15 +83,6 @@ noreturn void usage_error(const char *cmd, const char *fmt, ...)
 	fputc('\n', stderr);
 	fprintf(stderr, "see 'ditherlab help%s%s'\n", cmd ? " " : "", cmd ? cmd : "");
 	exit(EXIT_USAGE);
-}
-
-void cli_print_usage(const char *name)
-{
-	const struct cmd *c = cli_find(name);
-
-	if (!c)
-		return;
-	printf("%s", c->usage);
 }
 
 bool cli_wants_help(int argc, char **argv)
@@ -187,4 +180,22 @@ int cli_split(char *text, char sep, char **fields, int max)
 		p = q + 1;
 	}
 	return n;
+}
+
+int cli_gyro(const char *cmd, const char *opt, const char *text, int n_gyros, bool all_ok)
+{
+	char *end;
+	long g;
+
+	if (all_ok && !strcasecmp(text, "all"))
+		return -1;
+	errno = 0;
+	g = (text[0] == 'g' || text[0] == 'G') && isdigit((unsigned char)text[1])
+		? strtol(text + 1, &end, 10) : -1;
+	if (g < 1 || *end || errno)
+		usage_error(cmd, "%s: '%s' is not a gyro: name it g1, g2, ... (the first, the second, ...)%s",
+			    opt, text, all_ok ? " or all" : "");
+	if (n_gyros >= 0 && g > n_gyros)
+		usage_error(cmd, "%s: no gyro '%s' (there are %d)", opt, text, n_gyros);
+	return (int)g - 1;
 }

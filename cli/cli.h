@@ -16,6 +16,8 @@
 #include "../common/dl.h"
 #include "../common/outfile.h"
 
+struct cmd_help;   /* parseopt.h */
+
 enum { EXIT_OK = 0, EXIT_FAIL = 1, EXIT_USAGE = 2 };
 
 /* One entry of the dispatch table. */
@@ -23,7 +25,7 @@ struct cmd {
 	const char *name;
 	int (*fn)(int argc, char **argv);
 	const char *summary;  /* one line for `ditherlab help` */
-	const char *usage;    /* full usage with an example, for --help */
+	const struct cmd_help *help;  /* usage, options and examples, for --help */
 };
 
 /* Finds a command by name (for `help CMD`); NULL if there is none. */
@@ -42,9 +44,6 @@ void warn(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 /* "ditherlab CMD: error: ..." plus a pointer to --help, then exit(2). */
 noreturn void usage_error(const char *cmd, const char *fmt, ...)
 	__attribute__((format(printf, 2, 3)));
-
-/* Prints the usage text of `cmd` on stdout. */
-void cli_print_usage(const char *cmd);
 
 /* True if argv holds -h or --help before any "--". */
 bool cli_wants_help(int argc, char **argv);
@@ -69,6 +68,25 @@ void cli_warn_temps(const char *path);
 /* The end of every command: stdout written out (else exit 1 with one line),
  * then every deferred output renamed into place.  Returns status. */
 int cli_finish(int status);
+
+/*
+ * The output group of an option table, the same in every command that
+ * writes: -o/--output FILE (what it is: `what`), -f/--force, -q/--quiet.
+ * (No command uses -f for anything else.)  Entries of parseopt.h.
+ */
+#define CLI_OUTPUT_OPTIONS(out, force, quiet, what)                               \
+	PO_STRING_OPT('o', "output", out, "FILE", what),                          \
+	PO_FLAG_OPT('f', "force", force, "overwrite existing outputs"),           \
+	PO_FLAG_OPT('q', "quiet", quiet, "no progress line, no summary")
+
+/*
+ * The gyro selector, one syntax for every command: gN, the N-th gyro
+ * (1-based, in the order of the channel table, IMU file or input
+ * columns), or `all` where `all_ok`.  Returns N - 1, or -1 for all; with
+ * n_gyros >= 0 also checks that the gyro exists.  Anything else (a bare
+ * number or a name, the old spellings) is a usage error naming the syntax.
+ */
+int cli_gyro(const char *cmd, const char *opt, const char *text, int n_gyros, bool all_ok);
 
 /* Number parsing for options: the whole string must be a number.  On bad
  * text they call usage_error naming the option. */

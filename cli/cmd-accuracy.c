@@ -6,19 +6,84 @@
  */
 #include "cli.h"
 #include "commands.h"
+#include "parseopt.h"
 #include "gyroin.h"
 #include "../report/gyroreport.h"
 #include "../report/report.h"
 
-#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-const char cmd_accuracy_usage[] =
+struct acc_cli {
+	struct gyroin in;
+	struct accuracy_opts ao;
+	double span[2];
+	bool has_span, force, quiet;
+	double threshold;
+	int format;
+	const char *output;
+	const char **runs[3];   /* plain, before, after */
+	int nruns[3];
+	int list;               /* where the next run goes */
+};
+
+static struct acc_cli cli = { .ao.window_s = 100, .threshold = 1e-4 };
+
+static void add_run(const char *cmd, const char *opt, const char *path, void *value)
+{
+	struct acc_cli *c = value;
+	int list = c->list;
+
+	(void)cmd;
+	(void)opt;
+	c->runs[list] = dl_realloc(c->runs[list], (c->nruns[list] + 1) * sizeof(char *));
+	c->runs[list][c->nruns[list]++] = path;
+}
+
+static void set_list(const char *cmd, const char *opt, const char *arg, void *value)
+{
+	(void)cmd;
+	(void)arg;
+	((struct acc_cli *)value)->list = !strcmp(opt, "--after") ? 2 : 1;
+}
+
+static void parse_span(const char *cmd, const char *opt, const char *arg, void *value)
+{
+	struct acc_cli *c = value;
+	char buf[256], *f[3];
+
+	dl_strlcpy(buf, arg, sizeof buf);
+	if (cli_split(buf, ':', f, 3) != 2)
+		usage_error(cmd, "%s must be START:END in seconds", opt);
+	c->span[0] = cli_double(cmd, opt, f[0]);
+	c->span[1] = cli_double(cmd, opt, f[1]);
+	if (!(c->span[0] >= 0 && c->span[1] > c->span[0]))
+		usage_error(cmd, "%s: need 0 <= START < END", opt);
+	c->has_span = true;
+}
+
+static const struct po_opt options[] = {
+	PO_HEAD("options:"),
+	GYROIN_ACCURACY_WINDOW(&cli.ao.window_s),
+	PO_CALL_OPT(0, "span", &cli, "A:B", parse_span,
+		    "also the same over the time span A..B s from the start"),
+	PO_SWITCH("before", &cli, "RUN...", set_list, "the runs that follow are 'before' runs"),
+	PO_SWITCH("after", &cli, "RUN...", set_list, "the runs that follow are 'after' runs"),
+	GYROIN_THRESHOLD(&cli.threshold),
+	GYROIN_CONFIDENCE(&cli.ao.confidence),
+	PO_ENUM_OPT(0, "format", &cli.format, "F", "md|csv|json", "md (default), csv, json"),
+	CLI_OUTPUT_OPTIONS(&cli.output, &cli.force, &cli.quiet,
+			   "also write the tables to an HDF5 result file"),
+	GYROIN_OPTIONS(cli.in),
+	PO_ARGS_CALL(&cli, add_run),
+	PO_END_OF_TABLE
+};
+
+const struct cmd_help cmd_accuracy_help = {
 	"usage: ditherlab accuracy RUN... [options]\n"
-	"       ditherlab accuracy --before RUN... --after RUN... [options]\n\n"
+	"       ditherlab accuracy --before RUN... --after RUN... [options]\n",
 	"The gyro accuracy of the paper: the standard deviation (N-1) of the\n"
 	"non-overlapping window means (100 s) over the run, with a chi-square\n"
 	"interval, and the bias (mean rate), per gyro, in deg/h.  Windows with a\n"
@@ -27,107 +92,16 @@ const char cmd_accuracy_usage[] =
 	"order given when a run has none), gyro by gyro, gyros paired by sensitive\n"
 	"axis (Table 10): trend Improvement when the accuracy improved by at least the\n"
 	"threshold, Degradation when it got worse by more, else Small perturbation.\n"
-	"RUN is a run file, a text/CSV series or a .npy array.\n\n"
-	"options:\n"
-	"  --window S       window length, s (default 100)\n"
-	"  --span A:B       also the same over the time span A..B s from the start\n"
-	"  --before         the runs that follow are 'before' runs\n"
-	"  --after          the runs that follow are 'after' runs\n"
-	"  --threshold T    Table 10 trend threshold, deg/h (default 1e-4)\n"
-	"  --confidence C   two-sided confidence of the interval (default 1 sigma,\n"
-	"                   erf(1/sqrt 2) = 0.682689492)\n"
-	"  --format F       md (default), csv, json\n"
-	"  --output FILE    also write the tables to an HDF5 result file\n"
-	"  --force          overwrite --output\n"
-	GYROIN_USAGE
-	"\nexamples:\n"
+	"RUN is a run file, a text/CSV series or a .npy array.\n",
+	options,
+	"examples:\n"
 	"    ditherlab accuracy run1.h5 --span 0:3600\n"
-	"    ditherlab accuracy --before b1.h5 b2.h5 --after a1.h5 a2.h5\n";
-
-struct acc_cli {
-	struct gyroin in;
-	struct accuracy_opts ao;
-	double span[2];
-	bool has_span, force;
-	double threshold;
-	int format;
-	const char *output;
-	const char **runs[3];   /* plain, before, after */
-	int nruns[3];
+	"    ditherlab accuracy --before b1.h5 b2.h5 --after a1.h5 a2.h5\n",
 };
-
-static void add_run(struct acc_cli *c, int list, const char *path)
-{
-	c->runs[list] = dl_realloc(c->runs[list], (c->nruns[list] + 1) * sizeof(char *));
-	c->runs[list][c->nruns[list]++] = path;
-}
-
-static void parse_span(struct acc_cli *c, char *arg)
-{
-	char *f[3];
-
-	if (cli_split(arg, ':', f, 3) != 2)
-		usage_error("accuracy", "--span must be START:END in seconds");
-	c->span[0] = cli_double("accuracy", "--span", f[0]);
-	c->span[1] = cli_double("accuracy", "--span", f[1]);
-	if (!(c->span[0] >= 0 && c->span[1] > c->span[0]))
-		usage_error("accuracy", "--span: need 0 <= START < END");
-	c->has_span = true;
-}
 
 static void parse_args(struct acc_cli *c, int argc, char **argv)
 {
-	static const struct option lo[] = {
-		{ "window", required_argument, NULL, 'w' },
-		{ "span", required_argument, NULL, 's' },
-		{ "before", no_argument, NULL, 'b' },
-		{ "after", no_argument, NULL, 'a' },
-		{ "threshold", required_argument, NULL, 'T' },
-		{ "confidence", required_argument, NULL, 'c' },
-		{ "format", required_argument, NULL, 'f' },
-		{ "output", required_argument, NULL, 'o' },
-		{ "force", no_argument, NULL, 'F' },
-		GYROIN_LONGOPTS,
-		{ NULL, 0, NULL, 0 }
-	};
-	int opt, list = 0;
-
-	c->ao.window_s = 100;
-	c->threshold = 1e-4;
-	/* leading '-': runs come back in order as option 1, so --before and
-	 * --after can switch the list they go to */
-	while ((opt = getopt_long(argc, argv, "-w:s:f:o:" GYROIN_SHORTOPTS, lo, NULL)) != -1) {
-		if (gyroin_option(&c->in, "accuracy", opt, optarg))
-			continue;
-		switch (opt) {
-		case 1: add_run(c, list, optarg); break;
-		case 'w':
-			c->ao.window_s = cli_double("accuracy", "--window", optarg);
-			if (!(c->ao.window_s > 0))
-				usage_error("accuracy", "--window must be positive");
-			break;
-		case 's': parse_span(c, optarg); break;
-		case 'b': list = 1; break;
-		case 'a': list = 2; break;
-		case 'T':
-			c->threshold = cli_double("accuracy", "--threshold", optarg);
-			if (!(c->threshold >= 0))
-				usage_error("accuracy", "--threshold must be >= 0");
-			break;
-		case 'c':
-			c->ao.confidence = cli_double("accuracy", "--confidence", optarg);
-			if (!(c->ao.confidence > 0 && c->ao.confidence < 1))
-				usage_error("accuracy", "--confidence must be between 0 and 1");
-			break;
-		case 'f':
-			if ((c->format = restab_format_parse(optarg)) < 0)
-				usage_error("accuracy", "--format must be md, csv or json");
-			break;
-		case 'o': c->output = optarg; break;
-		case 'F': c->force = true; break;
-		default: usage_error("accuracy", "unknown option");
-		}
-	}
+	po_parse("accuracy", options, argc, argv);
 	if (c->nruns[1] != c->nruns[2])
 		usage_error("accuracy", "%d --before runs but %d --after runs: they are "
 			    "compared in pairs", c->nruns[1], c->nruns[2]);
@@ -135,6 +109,8 @@ static void parse_args(struct acc_cli *c, int argc, char **argv)
 		usage_error("accuracy", "no run given");
 	if (c->nruns[0] && c->nruns[1])
 		usage_error("accuracy", "give either runs or --before/--after runs");
+	for (int l = 0; l < 3; l++)
+		gyroin_check_old_f("accuracy", (char **)c->runs[l], c->nruns[l], c->force);
 }
 
 /* What to do about too few windows: a --window that gives two, when the
@@ -148,7 +124,7 @@ static const char *window_advice(const struct gyro_series *s,
 	if (r->n_gapped)
 		snprintf(buf, sizeof buf, " (%zu windows hold a gap)", r->n_gapped);
 	else if (half >= 2 * s->tau0)
-		snprintf(buf, sizeof buf, "; use --window %g or shorter", half);
+		snprintf(buf, sizeof buf, "; use --accuracy-window %g or shorter", half);
 	else
 		snprintf(buf, sizeof buf, "; the series is too short for any window");
 	return buf;
@@ -310,13 +286,14 @@ static void table10(const struct acc_cli *c, struct restab *acc_tab,
 
 int cmd_accuracy(int argc, char **argv)
 {
-	struct acc_cli c = { 0 };
+	struct acc_cli c;
 	struct restab *t[3];
 	int nt = 1, ninputs = 0;
 	struct dl_err err = DL_ERR_INIT;
 	const char **inputs;
 
-	parse_args(&c, argc, argv);
+	parse_args(&cli, argc, argv);
+	c = cli;
 	for (int l = 0; l < 3; l++)
 		for (int i = 0; i < c.nruns[l]; i++)
 			cli_input(c.runs[l][i]);

@@ -6,6 +6,7 @@
  */
 #include "cli.h"
 #include "commands.h"
+#include "parseopt.h"
 #include "acqshared.h"
 #include "runinfo.h"
 #include "../formats/candecode.h"
@@ -13,71 +14,60 @@
 #include "../formats/candump.h"
 #include "../formats/dbc.h"
 
-#include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-const char cmd_acquire_usage[] =
+static struct acquire_cli {
+	struct import_opts o;
+	const char *channels, *dbc_path, *decode;
+	bool dump;
+} cli;
+
+static const struct po_opt options[] = {
+	PO_HEAD("options:"),
+	PO_STRING_OPT(0, "from", &cli.o.source, "FILE", "candump log, or audio file (by extension)"),
+	PO_STRING_OPT(0, "channels", &cli.channels, "FILE", "channel table (formats/channel-table.md)"),
+	PO_STRING_OPT(0, "dbc", &cli.dbc_path, "FILE",
+		      "the DAQ's DBC (default: formats/ditherlab.dbc,\n"
+		      "built in; formats/can-protocol.md)"),
+	CLI_OUTPUT_OPTIONS(&cli.o.output, &cli.o.force, &cli.o.quiet, "run file to write"),
+	PO_STRING_OPT(0, "rlg", &cli.o.rlg_file, "FILE",
+		      "audio only: RLG data from a candump log or a CSV\n"
+		      "(second,<gyro 1 counts>,<gyro 2 counts>,...)"),
+	PO_POSITIVE(0, "full-scale", &cli.o.audio_full_scale_V, "V",
+		    "audio only: input volts that read digital full\n"
+		    "scale (default: each channel's full_scale_V, so\n"
+		    "24-bit samples are the ADC counts)"),
+	ACQ_REORDER_OPTIONS(&cli.o.asm_opts.window_rows,
+			    "reorder window in samples (default 32768)"),
+	PO_FLAG_OPT(0, "strict", &cli.o.strict, "every warning is an error (no output written)"),
+	PO_FLAG_OPT(0, "dry-run", &cli.o.dry_run,
+		    "decode and assemble, report counts and gaps,\n"
+		    "write nothing (candump logs)"),
+	PO_FLAG_OPT(0, "dump-dbc", &cli.dump, "print the DBC's messages and signals as read"),
+	PO_STRING_OPT(0, "decode", &cli.decode, "LOG", "print every frame of LOG decoded with the DBC"),
+	RUNINFO_OPTIONS(cli.o.info),
+	PO_END_OF_TABLE
+};
+
+const struct cmd_help cmd_acquire_help = {
 	"usage: ditherlab acquire --from FILE --channels TABLE [--dbc FILE] -o RUN.h5 [options]\n"
 	"       ditherlab acquire [--dbc FILE] --dump-dbc\n"
-	"       ditherlab acquire [--dbc FILE] --decode LOG\n"
-	"\n"
+	"       ditherlab acquire [--dbc FILE] --decode LOG\n",
 	"Imports a recorded capture into a run file: a candump log (can-utils\n"
 	"syntax, classic and CAN FD) decoded with the DBC, or a multichannel\n"
 	"audio file (WAV, RF64, W64, FLAC, ...; file channel i is the channel\n"
 	"with audio_channel = i).  Samples are placed by their sample index;\n"
 	"missing ones are recorded as gaps; duplicate, late, unknown and\n"
 	"malformed frames are counted (warnings) and the first ones kept in the\n"
-	"run file.  The output appears only when complete.\n"
-	"\n"
-	"    --from FILE          candump log, or audio file (by extension)\n"
-	"    --channels FILE      channel table (formats/channel-table.md)\n"
-	"    --dbc FILE           the DAQ's DBC (default: formats/ditherlab.dbc,\n"
-	"                         built in; formats/can-protocol.md)\n"
-	"    -o, --output FILE    run file to write\n"
-	"    --rlg FILE           audio only: RLG data from a candump log or a CSV\n"
-	"                         (second,<gyro 1 counts>,<gyro 2 counts>,...)\n"
-	"    --full-scale V       audio only: input volts that read digital full\n"
-	"                         scale (default: each channel's full_scale_V, so\n"
-	"                         24-bit samples are the ADC counts)\n"
-	"    --window ROWS        reorder window in samples (default 32768)\n"
-	"    --strict             every warning is an error (no output written)\n"
-	"    --dry-run            decode and assemble, report counts and gaps,\n"
-	"                         write nothing (candump logs)\n"
-	"    --force              overwrite an existing run file\n"
-	"    -q, --quiet          no progress line, no summary\n"
-	"    --dump-dbc           print the DBC's messages and signals as read\n"
-	"    --decode LOG         print every frame of LOG decoded with the DBC\n"
-	CLI_RUN_INFO_USAGE
-	"\n"
+	"run file.  The output appears only when complete.\n",
+	options,
 	"examples:\n"
 	"    ditherlab acquire --from run42.log --channels testdata/paper-imu.channels \\\n"
 	"        --label before -o run42.h5\n"
 	"    ditherlab acquire --from rec.wav --rlg rec-rlg.log \\\n"
-	"        --channels testdata/paper-imu.channels -o rec.h5\n";
-
-enum {
-	OPT_FROM = 1, OPT_CHANNELS, OPT_DBC, OPT_RLG, OPT_FULL_SCALE, OPT_WINDOW,
-	OPT_STRICT, OPT_FORCE, OPT_DUMP, OPT_DECODE, OPT_DRY_RUN,
-};
-
-static const struct option options[] = {
-	{ "from", required_argument, NULL, OPT_FROM },
-	{ "channels", required_argument, NULL, OPT_CHANNELS },
-	{ "dbc", required_argument, NULL, OPT_DBC },
-	{ "output", required_argument, NULL, 'o' },
-	{ "rlg", required_argument, NULL, OPT_RLG },
-	{ "full-scale", required_argument, NULL, OPT_FULL_SCALE },
-	{ "window", required_argument, NULL, OPT_WINDOW },
-	{ "strict", no_argument, NULL, OPT_STRICT },
-	{ "dry-run", no_argument, NULL, OPT_DRY_RUN },
-	{ "force", no_argument, NULL, OPT_FORCE },
-	{ "quiet", no_argument, NULL, 'q' },
-	{ "dump-dbc", no_argument, NULL, OPT_DUMP },
-	{ "decode", required_argument, NULL, OPT_DECODE },
-	CLI_RUN_INFO_OPTIONS,
-	{ NULL, 0, NULL, 0 },
+	"        --channels testdata/paper-imu.channels -o rec.h5\n",
 };
 
 /* One line per message and signal, stable, for people and for the
@@ -135,44 +125,19 @@ static void decode_log(const struct dbc *db, const char *path)
 
 int cmd_acquire(int argc, char **argv)
 {
-	struct import_opts o = { 0 };
+	struct import_opts o;
 	struct import_stats st;
 	struct dl_err err = DL_ERR_INIT;
-	const char *channels = NULL, *dbc_path = NULL, *decode = NULL;
-	bool dump = false;
-	int c;
+	const char *channels, *dbc_path, *decode;
+	bool dump;
+	int n;
 
-	cli_run_info_init(&o.info);
-	while ((c = getopt_long(argc, argv, "o:q", options, NULL)) != -1) {
-		if (cli_run_info_option("acquire", c, optarg, &o.info))
-			continue;
-		switch (c) {
-		case OPT_FROM: o.source = optarg; break;
-		case OPT_CHANNELS: channels = optarg; break;
-		case OPT_DBC: dbc_path = optarg; break;
-		case 'o': o.output = optarg; break;
-		case OPT_RLG: o.rlg_file = optarg; break;
-		case OPT_FULL_SCALE:
-			o.audio_full_scale_V = cli_double("acquire", "--full-scale", optarg);
-			if (!(o.audio_full_scale_V > 0))
-				usage_error("acquire", "--full-scale must be positive");
-			break;
-		case OPT_WINDOW:
-			o.asm_opts.window_rows = cli_int("acquire", "--window", optarg);
-			if (o.asm_opts.window_rows < 64 || o.asm_opts.window_rows > (1 << 24))
-				usage_error("acquire", "--window must be 64..16777216 samples");
-			break;
-		case OPT_STRICT: o.strict = true; break;
-		case OPT_DRY_RUN: o.dry_run = true; break;
-		case OPT_FORCE: o.force = true; break;
-		case 'q': o.quiet = true; break;
-		case OPT_DUMP: dump = true; break;
-		case OPT_DECODE: decode = optarg; break;
-		default: usage_error("acquire", "unknown option");
-		}
-	}
-	if (optind < argc)
-		usage_error("acquire", "unexpected argument '%s'", argv[optind]);
+	cli_run_info_init(&cli.o.info);
+	n = po_parse("acquire", options, argc, argv);
+	if (n)
+		usage_error("acquire", "unexpected argument '%s'", argv[0]);
+	o = cli.o;
+	channels = cli.channels, dbc_path = cli.dbc_path, decode = cli.decode, dump = cli.dump;
 	cli_input(o.source);
 	cli_input(channels);
 	cli_input(dbc_path);

@@ -5,78 +5,98 @@
  */
 #include "cli.h"
 #include "commands.h"
+#include "parseopt.h"
 #include "gyroin.h"
 #include "../report/gyroreport.h"
 #include "../common/progress.h"
 
-#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-const char cmd_allan_usage[] =
-	"usage: ditherlab allan INPUT... [options]\n\n"
+struct allan_cli {
+	struct gyroin in;
+	bool dev[ALLAN_NDEV];
+	bool dev_given;
+	int taus_kind;           /* enum allan_taus, or -1 for a list */
+	double *tau_list;
+	int ntau;
+	int format;
+	const char *output;
+	bool force, quiet, no_ci, no_summary, timing;
+	double confidence, window;
+	int threads, repeat;
+};
+
+static struct allan_cli cli = { .threads = 2, .repeat = 1, .window = 100 };
+
+static po_call_fn parse_devs, parse_taus;
+
+static const struct po_opt options[] = {
+	PO_HEAD("options:"),
+	PO_CALL_OPT(0, "dev", &cli, "LIST", parse_devs,
+		    "adev,oadev,mdev,tdev,hdev,ohdev,totdev (default oadev)"),
+	PO_CALL_OPT(0, "taus", &cli, "T", parse_taus,
+		    "octave (default), decade, all, or a list of taus in s"),
+	PO_ENUM_OPT(0, "format", &cli.format, "F", "md|csv|json", "md (default), csv, json"),
+	CLI_OUTPUT_OPTIONS(&cli.output, &cli.force, &cli.quiet,
+			   "also write the tables to an HDF5 result file"),
+	GYROIN_CONFIDENCE(&cli.confidence),
+	GYROIN_ACCURACY_WINDOW(&cli.window),
+	PO_INT_OPT(0, "threads", &cli.threads, "N", 1, 16,
+		   "threads for the phase and the taus (default 2)"),
+	PO_FLAG_OPT(0, "no-ci", &cli.no_ci, "deviations only: no noise ID, EDF or intervals"),
+	PO_FLAG_OPT(0, "no-summary", &cli.no_summary, "no noise coefficients or summary tables"),
+	PO_FLAG_OPT(0, "timing", &cli.timing,
+		    "print the analysis time on stderr and the time\nloading the input took"),
+	PO_INT_OPT(0, "repeat", &cli.repeat, "N", 1, INFINITY,
+		   "with --timing: the best of N analyses"),
+	GYROIN_OPTIONS(cli.in),
+	PO_END_OF_TABLE
+};
+
+const struct cmd_help cmd_allan_help = {
+	"usage: ditherlab allan INPUT... [options]\n",
 	"Allan statistics of gyro rate series (NIST SP 1065) from run files, text/CSV\n"
 	"or .npy files: each deviation at each tau with its equivalent degrees of\n"
 	"freedom (Greenhall-Riley), chi-square interval and the noise type identified\n"
 	"there; then the IEEE 952/647 noise coefficients (quantization, ARW, bias\n"
 	"instability, RRW, rate ramp) by slope reading and by a five-term fit, and\n"
 	"a per-gyro summary (bias, bias instability, ARW, RRW, accuracy).  Rates\n"
-	"are in deg/h; gaps are never filled.\n\n"
-	"options:\n"
-	"  --dev LIST       adev,oadev,mdev,tdev,hdev,ohdev,totdev (default oadev)\n"
-	"  --taus T         octave (default), decade, all, or a list of taus in s\n"
-	"  --format F       md (default), csv, json\n"
-	"  --output FILE    also write the tables to an HDF5 result file\n"
-	"  --force          overwrite --output\n"
-	"  --confidence C   two-sided confidence of the intervals (default 1 sigma,\n"
-	"                   erf(1/sqrt 2) = 0.682689492)\n"
-	"  --window S       accuracy window of the summary, s (default 100)\n"
-	"  --threads N      threads for the phase and the taus (default 2)\n"
-	"  --no-ci          deviations only: no noise ID, EDF or intervals\n"
-	"  --no-summary     no noise coefficients or summary tables\n"
-	"  --timing         print the analysis time on stderr (--repeat N: best of N)\n"
-	"                   and the time loading the input took\n"
-	GYROIN_USAGE
-	"\nexample:\n"
-	"    ditherlab allan run.h5 --gyro 1 --dev adev,oadev,mdev --taus decade\n";
-
-struct allan_cli {
-	struct gyroin in;
-	bool dev[ALLAN_NDEV];
-	int taus_kind;           /* enum allan_taus, or -1 for a list */
-	double *tau_list;
-	int ntau;
-	int format;
-	const char *output;
-	bool force, no_ci, no_summary, timing;
-	double confidence, window;
-	int threads, repeat;
+	"are in deg/h; gaps are never filled.\n",
+	options,
+	"example:\n"
+	"    ditherlab allan run.h5 --gyro g1 --dev adev,oadev,mdev --taus decade\n",
 };
 
-static void parse_devs(struct allan_cli *c, char *arg)
+static void parse_devs(const char *cmd, const char *opt, const char *text, void *value)
 {
-	char *f[ALLAN_NDEV + 1];
+	struct allan_cli *c = value;
+	char *f[ALLAN_NDEV + 1], *arg = dl_strdup(text);
 	int n = cli_split(arg, ',', f, ALLAN_NDEV + 1);
 
 	memset(c->dev, 0, sizeof c->dev);
 	for (int i = 0; i < n; i++) {
 		int d = allan_dev_parse(f[i]);
 		if (d < 0)
-			usage_error("allan", "--dev: unknown deviation '%s'", f[i]);
+			usage_error(cmd, "%s: unknown deviation '%s'", opt, f[i]);
 		c->dev[d] = true;
 	}
+	c->dev_given = true;
+	free(arg);
 }
 
-static void parse_taus(struct allan_cli *c, char *arg)
+static void parse_taus(const char *cmd, const char *opt, const char *text, void *value)
 {
-	char *f[4096];
+	struct allan_cli *c = value;
+	char *f[4096], *arg = dl_strdup(text);
 	int n;
 
 	if (!strcmp(arg, "octave") || !strcmp(arg, "decade") || !strcmp(arg, "all")) {
 		c->taus_kind = arg[0] == 'o' ? ALLAN_TAUS_OCTAVE
 			       : arg[0] == 'd' ? ALLAN_TAUS_DECADE : ALLAN_TAUS_ALL;
+		free(arg);
 		return;
 	}
 	n = cli_split(arg, ',', f, 4096);
@@ -84,68 +104,22 @@ static void parse_taus(struct allan_cli *c, char *arg)
 	c->tau_list = dl_realloc(c->tau_list, n * sizeof *c->tau_list);
 	c->ntau = n;
 	for (int i = 0; i < n; i++) {
-		c->tau_list[i] = cli_double("allan", "--taus", f[i]);
+		c->tau_list[i] = cli_double(cmd, opt, f[i]);
 		if (!(c->tau_list[i] > 0))
-			usage_error("allan", "--taus: %s is not a positive tau", f[i]);
+			usage_error(cmd, "%s: %s is not a positive tau", opt, f[i]);
 	}
+	free(arg);
 }
 
-static void parse_args(struct allan_cli *c, int argc, char **argv)
+/* The inputs are argv[0..*n-1]. */
+static void parse_args(struct allan_cli *c, int argc, char **argv, int *n)
 {
-	static const struct option lo[] = {
-		{ "dev", required_argument, NULL, 'd' },
-		{ "taus", required_argument, NULL, 't' },
-		{ "format", required_argument, NULL, 'f' },
-		{ "output", required_argument, NULL, 'o' },
-		{ "force", no_argument, NULL, 'F' },
-		{ "confidence", required_argument, NULL, 'c' },
-		{ "window", required_argument, NULL, 'w' },
-		{ "threads", required_argument, NULL, 'j' },
-		{ "no-ci", no_argument, NULL, 'N' },
-		{ "no-summary", no_argument, NULL, 'Q' },
-		{ "timing", no_argument, NULL, 'T' },
-		{ "repeat", required_argument, NULL, 'r' },
-		GYROIN_LONGOPTS,
-		{ NULL, 0, NULL, 0 }
-	};
-	int opt;
-
-	c->dev[ALLAN_OADEV] = true;
-	c->threads = 2;
-	c->repeat = 1;
-	c->window = 100;
-	while ((opt = getopt_long(argc, argv, "d:t:f:o:" GYROIN_SHORTOPTS, lo, NULL)) != -1) {
-		if (gyroin_option(&c->in, "allan", opt, optarg))
-			continue;
-		switch (opt) {
-		case 'd': parse_devs(c, optarg); break;
-		case 't': parse_taus(c, optarg); break;
-		case 'f':
-			if ((c->format = restab_format_parse(optarg)) < 0)
-				usage_error("allan", "--format must be md, csv or json");
-			break;
-		case 'o': c->output = optarg; break;
-		case 'F': c->force = true; break;
-		case 'c':
-			c->confidence = cli_double("allan", "--confidence", optarg);
-			if (!(c->confidence > 0 && c->confidence < 1))
-				usage_error("allan", "--confidence must be between 0 and 1");
-			break;
-		case 'w': c->window = cli_double("allan", "--window", optarg); break;
-		case 'j': c->threads = (int)cli_int("allan", "--threads", optarg); break;
-		case 'N': c->no_ci = true; break;
-		case 'Q': c->no_summary = true; break;
-		case 'T': c->timing = true; break;
-		case 'r': c->repeat = (int)cli_int("allan", "--repeat", optarg); break;
-		default: usage_error("allan", "unknown option");
-		}
-	}
-	if (optind >= argc)
+	*n = po_parse("allan", options, argc, argv);
+	if (!c->dev_given)
+		c->dev[ALLAN_OADEV] = true;
+	if (!*n)
 		usage_error("allan", "no input file");
-	if (c->threads < 1 || c->threads > 16)
-		usage_error("allan", "--threads must be 1..16");
-	if (c->repeat < 1)
-		usage_error("allan", "--repeat must be >= 1");
+	gyroin_check_old_f("allan", argv, *n, c->force);
 }
 
 /* averaging factors of the tau option for one series */
@@ -273,20 +247,23 @@ static void summarise(const struct allan_cli *c, const struct gyro_series *s,
 
 int cmd_allan(int argc, char **argv)
 {
-	struct allan_cli c = { 0 };
+	struct allan_cli c;
 	struct outputs out = { NULL, 0 };
 	struct restab *sum = NULL;
 	struct dl_err err = DL_ERR_INIT;
 	double total = 0, load = 0;
 	size_t values = 0;
 
-	parse_args(&c, argc, argv);
-	for (int f = optind; f < argc; f++)
+	int nin;
+
+	parse_args(&cli, argc, argv, &nin);
+	c = cli;
+	for (int f = 0; f < nin; f++)
 		cli_input(argv[f]);
 	cli_output(c.output, c.force, OF_FILE);
 	if (!c.no_summary)
 		sum = gyroreport_summary_new();
-	for (int f = optind; f < argc; f++) {
+	for (int f = 0; f < nin; f++) {
 		struct gyro_series *s;
 		int n;
 
@@ -316,8 +293,7 @@ int cmd_allan(int argc, char **argv)
 	if (restab_print(stdout, c.format, out.t, out.n, cli_command_line()))
 		die("writing the tables failed");
 	if (c.output && restab_write_h5(c.output, c.force, out.t, out.n,
-					cli_command_line(), (const char *const *)argv + optind,
-					argc - optind, &err))
+					cli_command_line(), (const char *const *)argv, nin, &err))
 		die_err(&err);
 	for (int i = 0; i < out.n; i++)
 		restab_free(out.t[i]);

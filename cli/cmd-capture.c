@@ -6,12 +6,12 @@
  */
 #include "cli.h"
 #include "commands.h"
+#include "parseopt.h"
 #include "acqshared.h"
 #include "runinfo.h"
 #include "../acquire/capture.h"
 #include "../acquire/socketcan.h"
 
-#include <getopt.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -19,65 +19,61 @@
 #include <string.h>
 #include <unistd.h>
 
-const char cmd_capture_usage[] =
-	"usage: ditherlab capture --iface IF[,IF...] --channels TABLE [--dbc FILE] -o RUN.h5 [options]\n"
-	"\n"
+static volatile sig_atomic_t stop_requested;
+
+static struct capture_cli {
+	struct capture_opts o;
+	const char *ifaces[CANSRC_MAX_IFACES], *channels, *dbc_path;
+	int n_ifaces;
+} cli = { .o = { .wait_s = 30, .stop = &stop_requested, .io.asm_opts.window_rows = 4096 } };
+
+static po_call_fn add_ifaces;
+
+static const struct po_opt options[] = {
+	PO_HEAD("options:"),
+	PO_CALL_OPT(0, "iface", &cli, "IF[,IF...]", add_ifaces,
+		    "SocketCAN interfaces (repeatable; at most 8)"),
+	PO_STRING_OPT(0, "channels", &cli.channels, "FILE", "channel table (formats/channel-table.md)"),
+	PO_STRING_OPT(0, "dbc", &cli.dbc_path, "FILE", "the DAQ's DBC (default: formats/ditherlab.dbc)"),
+	CLI_OUTPUT_OPTIONS(&cli.o.io.output, &cli.o.io.force, &cli.o.io.quiet,
+			   "run file to write"),
+	PO_STRING_OPT(0, "log", &cli.o.raw_log, "FILE",
+		      "also write every frame received to FILE as a\n"
+		      "candump log (re-importable with `acquire --from`)"),
+	PO_POSITIVE(0, "duration", &cli.o.duration_s, "S", "stop after S seconds (default: until Ctrl-C)"),
+	PO_DOUBLE_OPT(0, "wait", &cli.o.wait_s, "S", 0, INFINITY,
+		      "fail if no sample block arrives within S seconds\n"
+		      "(default 30; 0 waits for ever)"),
+	PO_INT_OPT(0, "rcvbuf", &cli.o.rcvbuf, "BYTES", 4096, 1 << 30,
+		   "socket receive buffer (default 8 MiB)"),
+	ACQ_REORDER_OPTIONS(&cli.o.io.asm_opts.window_rows,
+			    "reorder window in samples (default 4096, 2 s at\n"
+			    "2048 S/s; the RLG window is as many seconds).  A\n"
+			    "kill loses under 1 s; a block still missing holds\n"
+			    "back the rows after it for up to this window"),
+	PO_FLAG_OPT(0, "strict", &cli.o.io.strict,
+		    "every warning is an error (the file is still\n"
+		    "closed cleanly with what was captured)"),
+	RUNINFO_OPTIONS(cli.o.io.info),
+	PO_END_OF_TABLE
+};
+
+const struct cmd_help cmd_capture_help = {
+	"usage: ditherlab capture --iface IF[,IF...] --channels TABLE [--dbc FILE] -o RUN.h5 [options]\n",
 	"Captures the DAQ's CAN (FD) frames from SocketCAN into a run file, through\n"
 	"the same decoder and sample assembler as `acquire`.  The run starts with\n"
 	"the first sample block; the file is written in place with SWMR (readable\n"
 	"by `info`, h5py, ... while it grows) and flushed twice a second.  Kernel\n"
 	"drops, error frames, unknown IDs, duplicates and gaps are counted and\n"
 	"recorded; link down/up and a vanished interface are recorded as events\n"
-	"and the capture carries on.  Ctrl-C or SIGTERM ends it cleanly.\n"
-	"\n"
-	"    --iface IF[,IF...]   SocketCAN interfaces (repeatable; at most 8)\n"
-	"    --channels FILE      channel table (formats/channel-table.md)\n"
-	"    --dbc FILE           the DAQ's DBC (default: formats/ditherlab.dbc)\n"
-	"    -o, --output FILE    run file to write\n"
-	"    --log FILE           also write every frame received to FILE as a\n"
-	"                         candump log (re-importable with `acquire --from`)\n"
-	"    --duration S         stop after S seconds (default: until Ctrl-C)\n"
-	"    --wait S             fail if no sample block arrives within S seconds\n"
-	"                         (default 30; 0 waits for ever)\n"
-	"    --rcvbuf BYTES       socket receive buffer (default 8 MiB)\n"
-	"    --window ROWS        reorder window in samples (default 4096, 2 s at\n"
-	"                         2048 S/s; the RLG window is as many seconds).  A\n"
-	"                         kill loses under 1 s; a block still missing holds\n"
-	"                         back the rows after it for up to this window\n"
-	"    --strict             every warning is an error (the file is still\n"
-	"                         closed cleanly with what was captured)\n"
-	"    --force              overwrite an existing run file / log\n"
-	"    -q, --quiet          no status line, no summary\n"
-	CLI_RUN_INFO_USAGE
-	"\n"
-	"example:\n"
+	"and the capture carries on.  Ctrl-C or SIGTERM ends it cleanly.\n",
+	options,
+	"example (needs a CAN interface; the help test does not run it):\n"
 	"    ip link set can0 up type can bitrate 1000000 dbitrate 5000000 fd on\n"
 	"    ditherlab capture --iface can0 --channels testdata/paper-imu.channels \\\n"
-	"        --label before --test-number 3 --log run3.log -o run3.h5\n";
-
-enum {
-	OPT_IFACE = 1, OPT_CHANNELS, OPT_DBC, OPT_LOG, OPT_DURATION, OPT_WAIT,
-	OPT_RCVBUF, OPT_WINDOW, OPT_STRICT, OPT_FORCE,
+	"        --label before --test-number 3 --log run3.log -o run3.h5\n",
 };
 
-static const struct option options[] = {
-	{ "iface", required_argument, NULL, OPT_IFACE },
-	{ "channels", required_argument, NULL, OPT_CHANNELS },
-	{ "dbc", required_argument, NULL, OPT_DBC },
-	{ "output", required_argument, NULL, 'o' },
-	{ "log", required_argument, NULL, OPT_LOG },
-	{ "duration", required_argument, NULL, OPT_DURATION },
-	{ "wait", required_argument, NULL, OPT_WAIT },
-	{ "rcvbuf", required_argument, NULL, OPT_RCVBUF },
-	{ "window", required_argument, NULL, OPT_WINDOW },
-	{ "strict", no_argument, NULL, OPT_STRICT },
-	{ "force", no_argument, NULL, OPT_FORCE },
-	{ "quiet", no_argument, NULL, 'q' },
-	CLI_RUN_INFO_OPTIONS,
-	{ NULL, 0, NULL, 0 },
-};
-
-static volatile sig_atomic_t stop_requested;
 
 static void on_signal(int sig)
 {
@@ -108,64 +104,35 @@ static void status_line(void *ctx, const struct import_stats *st, double t)
 		(unsigned long long)lost, (long long)(st->gaps + st->gyro_gaps));
 }
 
-/* Splits a comma list into ifaces[], appending. */
-static void add_ifaces(char *list, const char **ifaces, int *n)
+/* Splits a comma list into ifaces[], appending (cut in place: an argv
+ * string). */
+static void add_ifaces(const char *cmd, const char *opt, const char *arg, void *value)
 {
+	struct capture_cli *c = value;
+	char *list = (char *)arg;
+
+	(void)opt;
 	for (char *save = NULL, *tok = strtok_r(list, ",", &save); tok;
 	     tok = strtok_r(NULL, ",", &save)) {
-		if (*n == CANSRC_MAX_IFACES)
-			usage_error("capture", "at most %d interfaces", CANSRC_MAX_IFACES);
-		ifaces[(*n)++] = tok;
+		if (c->n_ifaces == CANSRC_MAX_IFACES)
+			usage_error(cmd, "at most %d interfaces", CANSRC_MAX_IFACES);
+		c->ifaces[c->n_ifaces++] = tok;
 	}
 }
 
 int cmd_capture(int argc, char **argv)
 {
-	struct capture_opts o = { .wait_s = 30, .stop = &stop_requested };
+	struct capture_opts o;
 	struct import_stats st;
 	struct dl_err err = DL_ERR_INIT;
-	const char *ifaces[CANSRC_MAX_IFACES], *channels = NULL, *dbc_path = NULL;
-	int n_ifaces = 0, c;
+	const char **ifaces = cli.ifaces, *channels, *dbc_path;
+	int n_ifaces;
 
-	cli_run_info_init(&o.io.info);
-	o.io.asm_opts.window_rows = 4096;
-	while ((c = getopt_long(argc, argv, "o:q", options, NULL)) != -1) {
-		if (cli_run_info_option("capture", c, optarg, &o.io.info))
-			continue;
-		switch (c) {
-		case OPT_IFACE: add_ifaces(optarg, ifaces, &n_ifaces); break;
-		case OPT_CHANNELS: channels = optarg; break;
-		case OPT_DBC: dbc_path = optarg; break;
-		case 'o': o.io.output = optarg; break;
-		case OPT_LOG: o.raw_log = optarg; break;
-		case OPT_DURATION:
-			o.duration_s = cli_double("capture", "--duration", optarg);
-			if (!(o.duration_s > 0))
-				usage_error("capture", "--duration must be positive");
-			break;
-		case OPT_WAIT:
-			o.wait_s = cli_double("capture", "--wait", optarg);
-			if (!(o.wait_s >= 0))
-				usage_error("capture", "--wait must be 0 or more seconds");
-			break;
-		case OPT_RCVBUF:
-			o.rcvbuf = cli_int("capture", "--rcvbuf", optarg);
-			if (o.rcvbuf < 4096)
-				usage_error("capture", "--rcvbuf must be at least 4096 bytes");
-			break;
-		case OPT_WINDOW:
-			o.io.asm_opts.window_rows = cli_int("capture", "--window", optarg);
-			if (o.io.asm_opts.window_rows < 64 || o.io.asm_opts.window_rows > (1 << 24))
-				usage_error("capture", "--window must be 64..16777216 samples");
-			break;
-		case OPT_STRICT: o.io.strict = true; break;
-		case OPT_FORCE: o.io.force = true; break;
-		case 'q': o.io.quiet = true; break;
-		default: usage_error("capture", "unknown option");
-		}
-	}
-	if (optind < argc)
-		usage_error("capture", "unexpected argument '%s'", argv[optind]);
+	cli_run_info_init(&cli.o.io.info);
+	if (po_parse("capture", options, argc, argv))
+		usage_error("capture", "unexpected argument '%s'", argv[0]);
+	o = cli.o;
+	channels = cli.channels, dbc_path = cli.dbc_path, n_ifaces = cli.n_ifaces;
 	if (!n_ifaces)
 		usage_error("capture", "--iface IF is required (e.g. can0; see 'ip link show type can')");
 	if (!channels)

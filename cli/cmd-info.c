@@ -4,6 +4,7 @@
  */
 #include "cli.h"
 #include "commands.h"
+#include "parseopt.h"
 #include "../formats/runfile.h"
 
 #include <math.h>
@@ -11,15 +12,25 @@
 #include <stdlib.h>
 #include <string.h>
 
-const char cmd_info_usage[] =
-	"usage: ditherlab info [--channels] RUN.h5...\n"
-	"\n"
+static bool list_channels;
+
+static const struct po_opt options[] = {
+	PO_HEAD("options:"),
+	PO_FLAG_OPT(0, "list-channels", &list_channels,
+		    "list every channel with its conversion"),
+	PO_RENAMED_OPT("channels", "--list-channels (--channels is the channel-table file)"),
+	PO_END_OF_TABLE
+};
+
+const struct cmd_help cmd_info_help = {
+	"usage: ditherlab info [--list-channels] RUN.h5...\n",
 	"Summarises a run file: metadata, duration, rates, channels and gyros,\n"
 	"completeness per channel group, gaps, frame counts, events and where\n"
-	"the data came from.  --channels lists every channel with its conversion.\n"
-	"\n"
+	"the data came from.\n",
+	options,
 	"example:\n"
-	"    ditherlab info before.h5\n";
+	"    ditherlab info before.h5\n",
+};
 
 static void print_duration(double s)
 {
@@ -202,22 +213,18 @@ static void print_quality(struct rf_reader *r, const struct rf_meta *m)
 
 int cmd_info(int argc, char **argv)
 {
-	bool all = false;
-	int first = 1;
+	int n = po_parse("info", options, argc, argv);
+	bool all = list_channels;
 
-	if (argc > 1 && !strcmp(argv[1], "--channels")) {
-		all = true;
-		first = 2;
-	}
-	if (first >= argc)
+	if (!n)
 		usage_error("info", "no run file given");
-	for (int i = first; i < argc; i++) {
+	for (int i = 0; i < n; i++) {
 		struct dl_err err = DL_ERR_INIT;
 		struct rf_reader *r = rf_open(argv[i], 0, &err);
 		cli_warn_temps(argv[i]);
 		if (!r)
 			die_err(&err);
-		if (i > first)
+		if (i > 0)
 			printf("\n");
 		print_header(rf_meta(r), argv[i]);
 		print_channels(rf_chantab(r), all);

@@ -4,6 +4,7 @@
  */
 #include "cli.h"
 #include "commands.h"
+#include "parseopt.h"
 #include "gyroin.h"
 #include "specopts.h"
 #include "../analyze/peaks.h"
@@ -11,13 +12,31 @@
 #include "../common/outfile.h"
 #include "../common/sha256.h"
 
-#include <getopt.h>
 #include <stdio.h>
 #include <string.h>
 #include <sys/stat.h>
 
-const char cmd_peaks_usage[] =
-	"usage: ditherlab peaks BEFORE [AFTER] [-o FILE] [--format md|csv|json|html]\n\n"
+static struct peaks_cli {
+	const char *out;
+	bool force;
+	int format;               /* enum pk_format */
+	struct pk_options po;
+	struct specopts so;
+} cli;
+
+static const struct po_opt options[] = {
+	PO_HEAD("options:"),
+	CLI_OUTPUT_OPTIONS(&cli.out, &cli.force, &cli.so.quiet,
+			   "write the table here (default: standard output)"),
+	PO_ENUM_OPT(0, "format", &cli.format, "F", "md|csv|json|html", "md (default), csv, json or html"),
+	PEAKOPTS_OPTIONS(cli.po),
+	PO_HEAD("spectrum options, for run-file inputs:"),
+	SPECOPTS_OPTIONS(cli.so),
+	PO_END_OF_TABLE
+};
+
+const struct cmd_help cmd_peaks_help = {
+	"usage: ditherlab peaks BEFORE [AFTER] [-o FILE] [--format md|csv|json|html]\n",
 	"For each measuring axis, the amplitude of the coupled dither component\n"
 	"(the gyro whose sensitive axis it is: x -> 570, y -> 490, z -> 670 Hz for\n"
 	"the paper's IMU, Table 8) and of the same-direction components, each\n"
@@ -25,21 +44,12 @@ const char cmd_peaks_usage[] =
 	"(window kernel inversion; Grandke's formula for Hann).  With two inputs\n"
 	"(run files or spectrum files) the table compares them as the paper's\n"
 	"Table 9: before, after and reduction ratio (before - after) / before, and\n"
-	"a summary (groups attenuated, attenuated by more than 50%, the largest).\n\n"
-	"options:\n"
-	"  -o, --output FILE   write the table here (default: standard output)\n"
-	"  -f, --force         overwrite FILE\n"
-	"  --format F          md (default), csv, json or html\n"
-	"  --search HZ         half width of the search band (default 5)\n"
-	"  --coupled SPEC      coupled frequency per axis, e.g. x=570,y=490,z=670\n"
-	"                      (default: from the channel table's gyros)\n"
-	"spectrum options, for run-file inputs:\n"
-	SPECOPTS_USAGE
-	"\nexamples:\n"
+	"a summary (groups attenuated, attenuated by more than 50%, the largest).\n",
+	options,
+	"examples:\n"
 	"    ditherlab peaks before.h5 after.h5 -o table9.md\n"
-	"    ditherlab peaks run.h5 --format csv\n";
-
-enum { O_FORMAT = 2000, O_SEARCH, O_COUPLED };
+	"    ditherlab peaks run.h5 --format csv\n",
+};
 
 /* "name (sha256 HEX)" for files up to 256 MiB, else just the name. */
 static void describe_input(const char *path, char *buf, size_t n)
@@ -102,72 +112,42 @@ static void write_table(const struct pk_table *t, enum pk_format fmt,
 
 int cmd_peaks(int argc, char **argv)
 {
-	static const struct option longopts[] = {
-		{ "output", required_argument, NULL, 'o' },
-		{ "force", no_argument, NULL, 'f' },
-		{ "format", required_argument, NULL, O_FORMAT },
-		{ "search", required_argument, NULL, O_SEARCH },
-		{ "coupled", required_argument, NULL, O_COUPLED },
-		SPECOPTS_LONGOPTS,
-		{ NULL, 0, NULL, 0 }
-	};
-	const char *out = NULL;
-	bool force = false;
-	enum pk_format fmt = PK_FMT_MD;
-	struct pk_options po;
-	struct specopts so;
+	struct specopts *so = &cli.so;
+	struct pk_options *po = &cli.po;
+	const char *out;
+	bool force;
 	struct specfile s[2];
 	struct pk_table t;
 	struct dl_err err = DL_ERR_INIT;
 	char prov[4096], in[2][1200];
-	int c, n;
+	int n;
 
-	specopts_init(&so);
-	pk_options_defaults(&po);
-	while ((c = getopt_long(argc, argv, "o:f", longopts, NULL)) != -1) {
-		if (specopts_handle(&so, "peaks", c, optarg))
-			continue;
-		switch (c) {
-		case 'o': out = optarg; break;
-		case 'f': force = true; break;
-		case O_FORMAT:
-			if (pk_format_parse(optarg, &fmt, &err))
-				usage_error("peaks", "--format: %s", err.msg);
-			break;
-		case O_SEARCH:
-			po.search_Hz = cli_double("peaks", "--search", optarg);
-			if (!(po.search_Hz > 0))
-				usage_error("peaks", "--search must be positive");
-			break;
-		case O_COUPLED:
-			if (pk_parse_coupled(&po, optarg, &err))
-				usage_error("peaks", "--coupled: %s", err.msg);
-			break;
-		default: usage_error("peaks", "unknown option");
-		}
-	}
-	n = argc - optind;
+	specopts_init(so);
+	pk_options_defaults(po);
+	n = po_parse("peaks", options, argc, argv);
+	out = cli.out;
+	force = cli.force;
 	if (n < 1 || n > 2)
 		usage_error("peaks", "expected one or two run or spectrum files");
 	for (int i = 0; i < n; i++)
-		cli_input(argv[optind + i]);
+		cli_input(argv[i]);
 	cli_output(out, force, OF_STREAM);
 	for (int i = 0; i < n; i++) {
-		specopts_load(&so, "peaks", argv[optind + i], &s[i]);
-		if (pk_check_spectrum(&s[i], argv[optind + i], &err))
+		specopts_load(so, "peaks", argv[i], &s[i]);
+		if (pk_check_spectrum(&s[i], argv[i], &err))
 			die("%s", err.msg);
-		describe_input(argv[optind + i], in[i], sizeof(in[i]));
+		describe_input(argv[i], in[i], sizeof(in[i]));
 	}
-	check_sides(argv + optind, s, n);
-	if (pk_table_build(&s[0], n == 2 ? &s[1] : NULL, &po, &t, &err))
+	check_sides(argv, s, n);
+	if (pk_table_build(&s[0], n == 2 ? &s[1] : NULL, po, &t, &err))
 		die("%s", err.msg);
-	dl_strlcpy(t.before_file, argv[optind], sizeof(t.before_file));
+	dl_strlcpy(t.before_file, argv[0], sizeof(t.before_file));
 	if (n == 2)
-		dl_strlcpy(t.after_file, argv[optind + 1], sizeof(t.after_file));
+		dl_strlcpy(t.after_file, argv[1], sizeof(t.after_file));
 	snprintf(prov, sizeof(prov), "ditherlab %s: %s; inputs: %s%s%s",
 		 DITHERLAB_VERSION, cli_command_line(), in[0], n == 2 ? ", " : "",
 		 n == 2 ? in[1] : "");
-	write_table(&t, fmt, out, force, prov);
+	write_table(&t, (enum pk_format)cli.format, out, force, prov);
 	pk_table_release(&t);
 	for (int i = 0; i < n; i++)
 		sf_release(&s[i]);

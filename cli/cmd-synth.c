@@ -4,6 +4,7 @@
  */
 #include "cli.h"
 #include "commands.h"
+#include "parseopt.h"
 #include "runinfo.h"
 #include "../common/sha256.h"
 #include "../formats/inifile.h"
@@ -14,125 +15,19 @@
 #include "../formats/candump.h"
 #include "../formats/dbc.h"
 
-#include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
-
-const char cmd_synth_usage[] =
-	"usage: ditherlab synth --channels TABLE [-o RUN.h5] [--candump LOG] [--audio WAV] [options]\n"
-	"\n"
-	"Generates a run: per channel tones, harmonics, broadband noise and mains\n"
-	"hum; per gyro the five-term error model plus Earth rate; optional gaps.\n"
-	"Seeded: the same options give a byte-identical data set.\n"
-	"\n"
-	"    --channels FILE      channel table (formats/channel-table.md)\n"
-	"    -o, --output FILE    run file to write (HDF5)\n"
-	"    --scenario FILE      scenario file (formats/scenario.md); options below\n"
-	"                         are applied on top of it\n"
-	"    --duration S         run length in seconds (default 60)\n"
-	"    --rate HZ            accelerometer rate (default: the table's)\n"
-	"    --seed N             random seed (default 1)\n"
-	"    --tone CH:F:A[:PH[:H2:H3...]]\n"
-	"                         sinusoid on channel CH (1x, 24 or all) at F Hz,\n"
-	"                         A m/s^2 peak, phase PH degrees, harmonics relative\n"
-	"                         to A; repeatable\n"
-	"    --noise RMS          white noise per channel, m/s^2 RMS (default 0.01)\n"
-	"    --mains A            50 Hz hum of A m/s^2 peak on every channel\n"
-	"    --mains-freq HZ      mains frequency (default 50)\n"
-	"    --gyro G:TERM=V[,TERM=V...]\n"
-	"                         gyro G (1.. or all) error terms: bias (deg/h),\n"
-	"                         arw (deg/rt-h), bi (bias instability, deg/h),\n"
-	"                         rrw (deg/h/rt-h), ramp (deg/h/h), q (arcsec);\n"
-	"                         defaults: bias and arw of the paper's Table 6\n"
-	"    --latitude DEG       for the Earth-rate component (default 28.2;\n"
-	"                         x north, y east, z up)\n"
-	"    --no-earth-rate      no Earth rate on the gyros\n"
-	"    --gap GROUP:START:LEN  samples of point GROUP (1..8) or gyro gN missing\n"
-	"                         from START for LEN seconds; repeatable\n"
-	"    --live PACE          write in place with SWMR, flush every second of\n"
-	"                         data and sleep PACE seconds (a live-capture stand-in)\n"
-	"    --candump FILE       also (or instead) write the run as a candump log, as\n"
-	"                         the DAQ would send it (formats/can-protocol.md)\n"
-	"    --dbc FILE           protocol for --candump (default: built-in\n"
-	"                         formats/ditherlab.dbc)\n"
-	"    --iface NAME         interface name in the log (default can0)\n"
-	"    --audio FILE         also write the accelerometer data as a 24-bit\n"
-	"                         audio file (.wav .rf64 .w64 .caf, or .flac up to 8\n"
-	"                         channels); one count = one\n"
-	"                         LSB, file channel = the table's audio_channel\n"
-	"    --audio-rlg FILE     the gyro data as CSV (second,g1,g2,...), the side\n"
-	"                         file of an audio recording\n"
-	"    --force              overwrite an existing output\n"
-	"    -q, --quiet          no progress line\n"
-	CLI_RUN_INFO_USAGE
-	"\n"
-	"example:\n"
-	"    ditherlab synth --channels testdata/paper-imu.channels --duration 600 \\\n"
-	"        --tone all:490:0.3 --tone 1x:570.37:0.623 --noise 0.02 \\\n"
-	"        --gap 3:100:0.5 --label before -o before.h5\n";
-
-enum {
-	OPT_CHANNELS = 1,
-	OPT_SCENARIO,
-	OPT_DURATION,
-	OPT_RATE,
-	OPT_SEED,
-	OPT_TONE,
-	OPT_NOISE,
-	OPT_MAINS,
-	OPT_MAINS_FREQ,
-	OPT_GYRO,
-	OPT_LATITUDE,
-	OPT_NO_EARTH,
-	OPT_GAP,
-	OPT_LIVE,
-	OPT_FORCE,
-	OPT_CANDUMP,
-	OPT_DBC,
-	OPT_IFACE,
-	OPT_AUDIO,
-	OPT_AUDIO_RLG,
-};
-
-static const struct option options[] = {
-	{ "channels", required_argument, NULL, OPT_CHANNELS },
-	{ "output", required_argument, NULL, 'o' },
-	{ "scenario", required_argument, NULL, OPT_SCENARIO },
-	{ "duration", required_argument, NULL, OPT_DURATION },
-	{ "rate", required_argument, NULL, OPT_RATE },
-	{ "seed", required_argument, NULL, OPT_SEED },
-	{ "tone", required_argument, NULL, OPT_TONE },
-	{ "noise", required_argument, NULL, OPT_NOISE },
-	{ "mains", required_argument, NULL, OPT_MAINS },
-	{ "mains-freq", required_argument, NULL, OPT_MAINS_FREQ },
-	{ "gyro", required_argument, NULL, OPT_GYRO },
-	{ "latitude", required_argument, NULL, OPT_LATITUDE },
-	{ "no-earth-rate", no_argument, NULL, OPT_NO_EARTH },
-	{ "gap", required_argument, NULL, OPT_GAP },
-	{ "live", required_argument, NULL, OPT_LIVE },
-	{ "force", no_argument, NULL, OPT_FORCE },
-	{ "candump", required_argument, NULL, OPT_CANDUMP },
-	{ "dbc", required_argument, NULL, OPT_DBC },
-	{ "iface", required_argument, NULL, OPT_IFACE },
-	{ "audio", required_argument, NULL, OPT_AUDIO },
-	{ "audio-rlg", required_argument, NULL, OPT_AUDIO_RLG },
-	{ "quiet", no_argument, NULL, 'q' },
-	CLI_RUN_INFO_OPTIONS,
-	{ NULL, 0, NULL, 0 },
-};
 
 /* Command-line settings are kept apart from the scenario so that they can
  * be applied after a --scenario file is read, in either option order. */
 struct synth_cli {
 	const char *channels, *output, *scenario;
 	const char *candump, *dbc, *iface, *audio, *audio_rlg;
-	struct synth_scenario over;  /* tones/gaps/gyro terms from options */
 	double duration, rate, noise, mains, mains_freq, latitude, pace;
-	long long seed;
+	int64_t seed;
 	bool no_earth, force, quiet;
-	bool gyro_set[CHT_MAX_GYROS][6];
 	char *tone_spec[SYNTH_MAX_TONES];
 	char *gap_spec[SYNTH_MAX_GAPS];
 	int ntone, ngap;
@@ -140,6 +35,106 @@ struct synth_cli {
 	int ngyro;
 	struct rf_run_info info;
 };
+
+static struct synth_cli cli = {
+	.duration = -1, .rate = -1, .noise = -1, .mains = -1, .mains_freq = -1,
+	.latitude = -1, .seed = -1,
+};
+
+static po_call_fn add_spec, set_iface;
+
+static const struct po_opt options[] = {
+	PO_HEAD("options:"),
+	PO_STRING_OPT(0, "channels", &cli.channels, "FILE", "channel table (formats/channel-table.md)"),
+	CLI_OUTPUT_OPTIONS(&cli.output, &cli.force, &cli.quiet, "run file to write (HDF5)"),
+	PO_STRING_OPT(0, "scenario", &cli.scenario, "FILE",
+		      "scenario file (formats/scenario.md); options below\n"
+		      "are applied on top of it"),
+	PO_POSITIVE(0, "duration", &cli.duration, "S", "run length in seconds (default 60)"),
+	PO_DOUBLE_ANY(0, "rate", &cli.rate, "HZ", "accelerometer rate (default: the table's)"),
+	PO_I64_OPT(0, "seed", &cli.seed, "N", 0, INFINITY, "random seed (default 1)"),
+	PO_CALL_OPT(0, "tone", &cli, "CH:F:A[:PH[:H2:H3...]]", add_spec,
+		    "sinusoid on channel CH (1x, 24 or all) at F Hz,\n"
+		    "A m/s^2 peak, phase PH degrees, harmonics relative\n"
+		    "to A; repeatable"),
+	PO_DOUBLE_ANY(0, "noise", &cli.noise, "RMS",
+		      "white noise per channel, m/s^2 RMS (default 0.01)"),
+	PO_DOUBLE_ANY(0, "mains", &cli.mains, "A", "50 Hz hum of A m/s^2 peak on every channel"),
+	PO_DOUBLE_ANY(0, "mains-freq", &cli.mains_freq, "HZ", "mains frequency (default 50)"),
+	PO_CALL_OPT(0, "gyro-terms", &cli, "G:TERM=V[,TERM=V...]", add_spec,
+		    "gyro G (g1, g2, ... or all) error terms: bias\n"
+		    "(deg/h), arw (deg/rt-h), bi (bias instability,\n"
+		    "deg/h), rrw (deg/h/rt-h), ramp (deg/h/h), q (arcsec);\n"
+		    "defaults: bias and arw of the paper's Table 6"),
+	PO_RENAMED_OPT("gyro", "--gyro-terms (a gyro's error terms; --gyro selects gyros)"),
+	PO_DOUBLE_ANY(0, "latitude", &cli.latitude, "DEG",
+		      "for the Earth-rate component (default 28.2;\n"
+		      "x north, y east, z up)"),
+	PO_FLAG_OPT(0, "no-earth-rate", &cli.no_earth, "no Earth rate on the gyros"),
+	PO_CALL_OPT(0, "gap", &cli, "GROUP:START:LEN", add_spec,
+		    "samples of point GROUP (1..8) or gyro gN missing\n"
+		    "from START for LEN seconds; repeatable"),
+	PO_DOUBLE_ANY(0, "live", &cli.pace, "PACE",
+		      "write in place with SWMR, flush every second of\n"
+		      "data and sleep PACE seconds (a live-capture stand-in)"),
+	PO_STRING_OPT(0, "candump", &cli.candump, "FILE",
+		      "also (or instead) write the run as a candump log, as\n"
+		      "the DAQ would send it (formats/can-protocol.md)"),
+	PO_STRING_OPT(0, "dbc", &cli.dbc, "FILE",
+		      "protocol for --candump (default: built-in\n"
+		      "formats/ditherlab.dbc)"),
+	PO_CALL_OPT(0, "iface", &cli.iface, "NAME", set_iface, "interface name in the log (default can0)"),
+	PO_STRING_OPT(0, "audio", &cli.audio, "FILE",
+		      "also write the accelerometer data as a 24-bit\n"
+		      "audio file (.wav .rf64 .w64 .caf, or .flac up to 8\n"
+		      "channels); one count = one LSB, file channel = the\n"
+		      "table's audio_channel"),
+	PO_STRING_OPT(0, "audio-rlg", &cli.audio_rlg, "FILE",
+		      "the gyro data as CSV (second,g1,g2,...), the side\n"
+		      "file of an audio recording"),
+	RUNINFO_OPTIONS(cli.info),
+	PO_END_OF_TABLE
+};
+
+const struct cmd_help cmd_synth_help = {
+	"usage: ditherlab synth --channels TABLE [-o RUN.h5] [--candump LOG] [--audio WAV] [options]\n",
+	"Generates a run: per channel tones, harmonics, broadband noise and mains\n"
+	"hum; per gyro the five-term error model plus Earth rate; optional gaps.\n"
+	"Seeded: the same options give a byte-identical data set.\n",
+	options,
+	"example:\n"
+	"    ditherlab synth --channels testdata/paper-imu.channels --duration 600 \\\n"
+	"        --tone all:490:0.3 --tone 1x:570.37:0.623 --noise 0.02 \\\n"
+	"        --gap 3:100:0.5 --label before -o before.h5\n",
+};
+
+/* --tone, --gap, --gyro-terms: kept as given, applied to the scenario */
+static void add_spec(const char *cmd, const char *opt, const char *arg, void *value)
+{
+	struct synth_cli *o = value;
+	char *spec = (char *)arg;   /* an argv string: ours to cut up */
+
+	if (!strcmp(opt, "--tone")) {
+		if (o->ntone == SYNTH_MAX_TONES)
+			usage_error(cmd, "more than %d --tone options", SYNTH_MAX_TONES);
+		o->tone_spec[o->ntone++] = spec;
+	} else if (!strcmp(opt, "--gap")) {
+		if (o->ngap == SYNTH_MAX_GAPS)
+			usage_error(cmd, "more than %d --gap options", SYNTH_MAX_GAPS);
+		o->gap_spec[o->ngap++] = spec;
+	} else {
+		if (o->ngyro == 64)
+			usage_error(cmd, "too many %s options", opt);
+		o->gyro_spec[o->ngyro++] = spec;
+	}
+}
+
+static void set_iface(const char *cmd, const char *opt, const char *arg, void *value)
+{
+	if (!arg[0] || strlen(arg) >= CD_IFNAME_LEN || strpbrk(arg, " \t"))
+		usage_error(cmd, "%s: '%s' is not an interface name", opt, arg);
+	*(const char **)value = arg;
+}
 
 static double *gyro_term(struct gyronoise_params *p, const char *name)
 {
@@ -152,36 +147,33 @@ static double *gyro_term(struct gyronoise_params *p, const char *name)
 	return NULL;
 }
 
-/* "--gyro G:TERM=V,..." applied to sc for a table with ngyros gyros. */
+/* "--gyro-terms G:TERM=V,..." applied to sc for a table with ngyros gyros. */
 static void apply_gyro_spec(struct synth_scenario *sc, int ngyros, char *spec)
 {
 	char *colon = strchr(spec, ':'), *save = NULL, *item;
 	int g0, g1;
 
 	if (!colon)
-		usage_error("synth", "--gyro '%s': expected G:TERM=VALUE[,TERM=VALUE...]", spec);
+		usage_error("synth", "--gyro-terms '%s': expected G:TERM=VALUE[,TERM=VALUE...]", spec);
 	*colon = '\0';
-	if (!strcasecmp(spec, "all")) {
+	g0 = g1 = cli_gyro("synth", "--gyro-terms", spec, ngyros, true);
+	if (g0 < 0) {
 		g0 = 0;
 		g1 = ngyros - 1;
-	} else {
-		g0 = g1 = (int)cli_int("synth", "--gyro", spec) - 1;
-		if (g0 < 0 || g0 >= ngyros)
-			usage_error("synth", "--gyro: no gyro %s (the table has %d)", spec, ngyros);
 	}
 	for (item = strtok_r(colon + 1, ",", &save); item; item = strtok_r(NULL, ",", &save)) {
 		char *eq = strchr(item, '=');
 		double v;
 		if (!eq)
-			usage_error("synth", "--gyro: '%s' is not TERM=VALUE", item);
+			usage_error("synth", "--gyro-terms: '%s' is not TERM=VALUE", item);
 		*eq = '\0';
-		v = cli_double("synth", "--gyro", eq + 1);
+		v = cli_double("synth", "--gyro-terms", eq + 1);
 		for (int g = g0; g <= g1; g++) {
 			double *dst = gyro_term(&sc->gyro[g], item);
 			if (!dst)
-				usage_error("synth", "--gyro: unknown term '%s' (bias, arw, bi, rrw, ramp, q)", item);
+				usage_error("synth", "--gyro-terms: unknown term '%s' (bias, arw, bi, rrw, ramp, q)", item);
 			if (v < 0 && strcmp(item, "bias") && strcmp(item, "ramp"))
-				usage_error("synth", "--gyro: %s must not be negative", item);
+				usage_error("synth", "--gyro-terms: %s must not be negative", item);
 			*dst = v;
 		}
 	}
@@ -189,68 +181,13 @@ static void apply_gyro_spec(struct synth_scenario *sc, int ngyros, char *spec)
 
 static void parse_options(struct synth_cli *o, int argc, char **argv)
 {
-	int c;
-
-	memset(o, 0, sizeof(*o));
-	o->duration = o->rate = o->noise = o->mains = o->mains_freq = o->latitude = -1;
-	o->seed = -1;
 	cli_run_info_init(&o->info);
-	while ((c = getopt_long(argc, argv, "o:q", options, NULL)) != -1) {
-		if (cli_run_info_option("synth", c, optarg, &o->info))
-			continue;
-		switch (c) {
-		case OPT_CHANNELS: o->channels = optarg; break;
-		case 'o': o->output = optarg; break;
-		case OPT_SCENARIO: o->scenario = optarg; break;
-		case OPT_DURATION: o->duration = cli_double("synth", "--duration", optarg); break;
-		case OPT_RATE: o->rate = cli_double("synth", "--rate", optarg); break;
-		case OPT_SEED: o->seed = cli_int("synth", "--seed", optarg); break;
-		case OPT_NOISE: o->noise = cli_double("synth", "--noise", optarg); break;
-		case OPT_MAINS: o->mains = cli_double("synth", "--mains", optarg); break;
-		case OPT_MAINS_FREQ: o->mains_freq = cli_double("synth", "--mains-freq", optarg); break;
-		case OPT_LATITUDE: o->latitude = cli_double("synth", "--latitude", optarg); break;
-		case OPT_NO_EARTH: o->no_earth = true; break;
-		case OPT_LIVE: o->pace = cli_double("synth", "--live", optarg); break;
-		case OPT_FORCE: o->force = true; break;
-		case OPT_CANDUMP: o->candump = optarg; break;
-		case OPT_DBC: o->dbc = optarg; break;
-		case OPT_IFACE:
-			if (!optarg[0] || strlen(optarg) >= CD_IFNAME_LEN || strpbrk(optarg, " \t"))
-				usage_error("synth", "--iface: '%s' is not an interface name", optarg);
-			o->iface = optarg;
-			break;
-		case OPT_AUDIO: o->audio = optarg; break;
-		case OPT_AUDIO_RLG: o->audio_rlg = optarg; break;
-		case 'q': o->quiet = true; break;
-		case OPT_TONE:
-			if (o->ntone == SYNTH_MAX_TONES)
-				usage_error("synth", "more than %d --tone options", SYNTH_MAX_TONES);
-			o->tone_spec[o->ntone++] = optarg;
-			break;
-		case OPT_GAP:
-			if (o->ngap == SYNTH_MAX_GAPS)
-				usage_error("synth", "more than %d --gap options", SYNTH_MAX_GAPS);
-			o->gap_spec[o->ngap++] = optarg;
-			break;
-		case OPT_GYRO:
-			if (o->ngyro == 64)
-				usage_error("synth", "too many --gyro options");
-			o->gyro_spec[o->ngyro++] = optarg;
-			break;
-		default:
-			usage_error("synth", "unknown option");
-		}
-	}
-	if (optind < argc)
-		usage_error("synth", "unexpected argument '%s'", argv[optind]);
+	if (po_parse("synth", options, argc, argv))
+		usage_error("synth", "unexpected argument '%s'", argv[0]);
 	if (!o->channels)
 		usage_error("synth", "--channels TABLE is required");
 	if (!o->output && !o->candump && !o->audio && !o->audio_rlg)
 		usage_error("synth", "-o RUN.h5 (or --candump, --audio, --audio-rlg) is required");
-	if (o->duration == 0 || (o->duration < 0 && o->duration != -1))
-		usage_error("synth", "--duration must be positive");
-	if (o->seed < -1)
-		usage_error("synth", "--seed must not be negative");
 	cli_input(o->channels);
 	cli_input(o->scenario);
 	cli_input(o->dbc);
@@ -376,7 +313,7 @@ static void write_other_outputs(const struct synth_cli *o, const struct chantab 
 
 int cmd_synth(int argc, char **argv)
 {
-	struct synth_cli *o = dl_calloc(1, sizeof(*o));
+	struct synth_cli *o = &cli;
 	struct synth_scenario *sc = dl_calloc(1, sizeof(*sc));
 	struct dl_err err = DL_ERR_INIT;
 	struct synth_write_opts wo = { 0 };
@@ -418,6 +355,5 @@ int cmd_synth(int argc, char **argv)
 	cht_release(t);
 	free(t);
 	free(sc);
-	free(o);
 	return EXIT_OK;
 }

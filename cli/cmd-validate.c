@@ -4,21 +4,30 @@
  */
 #include "cli.h"
 #include "commands.h"
+#include "parseopt.h"
 #include "../formats/runfile.h"
 
 #include <stdio.h>
 
-const char cmd_validate_usage[] =
-	"usage: ditherlab validate RUN.h5...\n"
-	"\n"
+static bool quiet;
+
+static const struct po_opt options[] = {
+	PO_HEAD("options:"),
+	PO_FLAG_OPT('q', "quiet", &quiet, "print only the problems, not the valid files"),
+	PO_END_OF_TABLE
+};
+
+const struct cmd_help cmd_validate_help = {
+	"usage: ditherlab validate [-q] RUN.h5...\n",
 	"Checks each run file against the run-file schema (formats/runfile.md):\n"
 	"every required group, dataset and attribute with its type and shape,\n"
 	"consistent lengths, readable sample data, and gap records that account\n"
 	"for every missing sample.  Prints each problem; exits 0 only when all\n"
-	"files are valid, 1 otherwise.\n"
-	"\n"
+	"files are valid, 1 otherwise.\n",
+	options,
 	"example:\n"
-	"    ditherlab validate before.h5 after.h5\n";
+	"    ditherlab validate before.h5 after.h5\n",
+};
 
 struct report_ctx {
 	const char *path;
@@ -32,11 +41,11 @@ static void print_problem(const char *problem, void *ctx)
 
 int cmd_validate(int argc, char **argv)
 {
-	int status = EXIT_OK;
+	int status = EXIT_OK, nfiles = po_parse("validate", options, argc, argv);
 
-	if (argc < 2)
+	if (!nfiles)
 		usage_error("validate", "no run file given");
-	for (int i = 1; i < argc; i++) {
+	for (int i = 0; i < nfiles; i++) {
 		struct dl_err err = DL_ERR_INIT;
 		struct report_ctx ctx = { argv[i] };
 		int n = rf_validate(argv[i], print_problem, &ctx, &err);
@@ -48,7 +57,7 @@ int cmd_validate(int argc, char **argv)
 			fprintf(stderr, "ditherlab: %s: %d problem%s: not a valid run file\n",
 				argv[i], n, n == 1 ? "" : "s");
 			status = EXIT_FAIL;
-		} else {
+		} else if (!quiet) {
 			printf("%s: valid run file (schema v%d)\n", argv[i], RF_FORMAT_VERSION);
 		}
 	}

@@ -5,12 +5,16 @@
 #ifndef DL_COMMANDS_H
 #define DL_COMMANDS_H
 
+#include "parseopt.h"
+
 #define DECLARE_CMD(name) \
 	int cmd_##name(int argc, char **argv); \
-	extern const char cmd_##name##_usage[]
+	extern const struct cmd_help cmd_##name##_help
 
 
-DECLARE_CMD(model);
+/* model: its usage is still one text (cli/cmd-model.c) */
+int cmd_model(int argc, char **argv);
+extern const char cmd_model_usage[];
 DECLARE_CMD(report);
 DECLARE_CMD(allan);
 DECLARE_CMD(accuracy);

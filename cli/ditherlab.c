@@ -17,26 +17,32 @@
 void cli_set_command_line(int argc, char **argv);
 
 static int cmd_help(int argc, char **argv);
-static const char cmd_help_usage[] =
-	"usage: ditherlab help [<command>]\n\n"
-	"Lists the commands, or prints one command's usage with an example.\n\n"
-	"example:\n    ditherlab help synth\n";
+static const struct cmd_help help_help = {
+	"usage: ditherlab help [<command>]\n"
+	"       ditherlab help --options <command>\n",
+	"Lists the commands, or prints one command's usage with an example.\n"
+	"--options lists every option the command takes, one a line (for\n"
+	"completion and for the test that checks the usage against them).\n",
+	NULL,
+	"example:\n    ditherlab help synth\n",
+};
+static const struct cmd_help model_help = { cmd_model_usage, NULL, NULL, NULL };
 
 static const struct cmd commands[] = {
 	/* name, function, summary, usage: one row per cli/cmd-<name>.c,
 	 * in the order of the workflow (what `ditherlab help` lists) */
-	{ "capture", cmd_capture, "record a live test from SocketCAN into a run file", cmd_capture_usage },
-	{ "acquire", cmd_acquire, "import a candump log or audio file into a run file", cmd_acquire_usage },
-	{ "synth", cmd_synth, "generate a synthetic run (tones, noise, gyro errors, gaps)", cmd_synth_usage },
-	{ "info", cmd_info, "summarise a run file", cmd_info_usage },
-	{ "validate", cmd_validate, "check run files against the schema", cmd_validate_usage },
-	{ "spectrum", cmd_spectrum, "Welch spectra of a run (HDF5, CSV, UFF 58)", cmd_spectrum_usage },
-	{ "peaks", cmd_peaks, "coupled-vibration peak tables (the paper's Table 9)", cmd_peaks_usage },
-	{ "accuracy", cmd_accuracy, "gyro accuracy (std of 100 s means), bias, Table 10", cmd_accuracy_usage },
-	{ "allan", cmd_allan, "Allan deviations with EDF/CI, gyro noise coefficients", cmd_allan_usage },
-	{ "model", cmd_model, "IMU dynamic model: modes, FRFs, decoupling optimizer, simulated runs", cmd_model_usage },
-	{ "report", cmd_report, "before/after comparison report (HTML: Tables 9, 10, 6, 4, spectra, Allan)", cmd_report_usage },
-	{ "help", cmd_help, "list commands, or show one command's usage", cmd_help_usage },
+	{ "capture", cmd_capture, "record a live test from SocketCAN into a run file", &cmd_capture_help },
+	{ "acquire", cmd_acquire, "import a candump log or audio file into a run file", &cmd_acquire_help },
+	{ "synth", cmd_synth, "generate a synthetic run (tones, noise, gyro errors, gaps)", &cmd_synth_help },
+	{ "info", cmd_info, "summarise a run file", &cmd_info_help },
+	{ "validate", cmd_validate, "check run files against the schema", &cmd_validate_help },
+	{ "spectrum", cmd_spectrum, "Welch spectra of a run (HDF5, CSV, UFF 58)", &cmd_spectrum_help },
+	{ "peaks", cmd_peaks, "coupled-vibration peak tables (the paper's Table 9)", &cmd_peaks_help },
+	{ "accuracy", cmd_accuracy, "gyro accuracy (std of 100 s means), bias, Table 10", &cmd_accuracy_help },
+	{ "allan", cmd_allan, "Allan deviations with EDF/CI, gyro noise coefficients", &cmd_allan_help },
+	{ "model", cmd_model, "IMU dynamic model: modes, FRFs, decoupling optimizer, simulated runs", &model_help },
+	{ "report", cmd_report, "before/after comparison report (HTML: Tables 9, 10, 6, 4, spectra, Allan)", &cmd_report_help },
+	{ "help", cmd_help, "list commands, or show one command's usage", &help_help },
 };
 
 #define NCOMMANDS (sizeof(commands) / sizeof(commands[0]))
@@ -47,6 +53,19 @@ const struct cmd *cli_find(const char *name)
 		if (!strcmp(commands[i].name, name))
 			return &commands[i];
 	return NULL;
+}
+
+/* "'frobnicate' is not a ditherlab command", with the closest one */
+noreturn static void unknown_command(const char *name)
+{
+	const char *names[NCOMMANDS], *near;
+
+	for (size_t i = 0; i < NCOMMANDS; i++)
+		names[i] = commands[i].name;
+	near = po_closest(name, names, (int)NCOMMANDS);
+	if (near)
+		usage_error(NULL, "'%s' is not a ditherlab command; did you mean '%s'?", name, near);
+	usage_error(NULL, "'%s' is not a ditherlab command", name);
 }
 
 static void list_commands(FILE *out)
@@ -63,14 +82,19 @@ static int cmd_help(int argc, char **argv)
 {
 	const struct cmd *c;
 
-	if (argc < 2) {
+	bool list = argc > 1 && !strcmp(argv[1], "--options");
+
+	if (argc < 2 + list) {
 		list_commands(stdout);
 		return EXIT_OK;
 	}
-	c = cli_find(argv[1]);
+	c = cli_find(argv[1 + list]);
 	if (!c)
-		usage_error(NULL, "'%s' is not a ditherlab command", argv[1]);
-	fputs(c->usage, stdout);
+		unknown_command(argv[1 + list]);
+	if (list)
+		po_list(stdout, c->help->opts);
+	else
+		po_print_help(stdout, c->help);
 	return EXIT_OK;
 }
 
@@ -112,9 +136,9 @@ int main(int argc, char **argv)
 		return cli_finish(cmd_help(1, argv));
 	c = cli_find(argv[1]);
 	if (!c)
-		usage_error(NULL, "'%s' is not a ditherlab command", argv[1]);
+		unknown_command(argv[1]);
 	if (cli_wants_help(argc - 1, argv + 1)) {
-		fputs(c->usage, stdout);
+		po_print_help(stdout, c->help);
 		return cli_finish(EXIT_OK);
 	}
 	return cli_finish(run(c, argc - 1, argv + 1));

@@ -43,35 +43,50 @@ static int64_t parse_time(const char *cmd, const char *arg)
 	return ns;
 }
 
+void cli_run_info_string(const char *cmd, const char *opt, const char *arg, void *value)
+{
+	struct rf_run_info *ri = value;
+	const char *name = opt + 2;
+
+	if (!strcmp(name, "imu-serial"))
+		set_string(cmd, opt, ri->imu_serial, sizeof(ri->imu_serial), arg);
+	else if (!strcmp(name, "label"))
+		set_string(cmd, opt, ri->label, sizeof(ri->label), arg);
+	else if (!strcmp(name, "operator"))
+		set_string(cmd, opt, ri->operator_name, sizeof(ri->operator_name), arg);
+	else if (!strcmp(name, "test-number"))
+		set_string(cmd, opt, ri->test_number, sizeof(ri->test_number), arg);
+	else if (!strcmp(name, "location"))
+		set_string(cmd, opt, ri->location, sizeof(ri->location), arg);
+	else
+		set_string(cmd, opt, ri->description, sizeof(ri->description), arg);
+}
+
+void cli_run_info_time(const char *cmd, const char *opt, const char *arg, void *value)
+{
+	struct rf_run_info *ri = value;
+
+	(void)opt;
+	ri->start_unix_ns = parse_time(cmd, arg);
+	ri->start_given = true;
+}
+
 bool cli_run_info_option(const char *cmd, int opt, const char *arg,
 			 struct rf_run_info *ri)
 {
-	switch (opt) {
-	case OPT_RI_IMU_SERIAL:
-		set_string(cmd, "--imu-serial", ri->imu_serial, sizeof(ri->imu_serial), arg);
-		return true;
-	case OPT_RI_LABEL:
-		set_string(cmd, "--label", ri->label, sizeof(ri->label), arg);
-		return true;
-	case OPT_RI_OPERATOR:
-		set_string(cmd, "--operator", ri->operator_name, sizeof(ri->operator_name), arg);
-		return true;
-	case OPT_RI_TEST_NUMBER:
-		set_string(cmd, "--test-number", ri->test_number, sizeof(ri->test_number), arg);
-		return true;
-	case OPT_RI_LOCATION:
-		set_string(cmd, "--location", ri->location, sizeof(ri->location), arg);
-		return true;
-	case OPT_RI_DESCRIPTION:
-		set_string(cmd, "--description", ri->description, sizeof(ri->description), arg);
-		return true;
-	case OPT_RI_TEMPERATURE:
-		ri->temperature_C = cli_double(cmd, "--temperature", arg);
-		return true;
-	case OPT_RI_START_TIME:
-		ri->start_unix_ns = parse_time(cmd, arg);
-		ri->start_given = true;
-		return true;
-	}
-	return false;
+	static const char *const names[] = {
+		"--imu-serial", "--label", "--operator", "--test-number",
+		"--location", "--temperature", "--description", "--start-time",
+	};
+	int k = opt - OPT_RI_IMU_SERIAL;
+
+	if (k < 0 || k > OPT_RI_START_TIME - OPT_RI_IMU_SERIAL)
+		return false;
+	if (opt == OPT_RI_TEMPERATURE)
+		ri->temperature_C = cli_double(cmd, names[k], arg);
+	else if (opt == OPT_RI_START_TIME)
+		cli_run_info_time(cmd, names[k], arg, ri);
+	else
+		cli_run_info_string(cmd, names[k], arg, ri);
+	return true;
 }

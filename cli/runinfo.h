@@ -3,16 +3,37 @@
  * a run file (synth, acquire, model simulate):
  *   --imu-serial S --label L --operator NAME --test-number N --location L
  *   --temperature C --description TEXT --start-time ISO8601|UNIX_S
- * Append CLI_RUN_INFO_OPTIONS to a getopt_long option table and pass each
- * option code to cli_run_info_option().
+ * Spread RUNINFO_OPTIONS(info) into a command's option table.
  */
 #ifndef DL_CLI_RUNINFO_H
 #define DL_CLI_RUNINFO_H
 
-#include <getopt.h>
 #include <stdbool.h>
 #include "../formats/runfile.h"
+#include "parseopt.h"
 
+/* The run-metadata options as entries of an option table (parseopt.h),
+ * for a struct rf_run_info `ri` of static storage. */
+#define RUNINFO_OPTIONS(ri)                                                        \
+	PO_HEAD("run metadata (stored under /run):"),                                   \
+	PO_CALL_OPT(0, "imu-serial", &(ri), "S", cli_run_info_string, "IMU serial number"), \
+	PO_CALL_OPT(0, "label", &(ri), "L", cli_run_info_string, "before, after, ..."),  \
+	PO_CALL_OPT(0, "operator", &(ri), "NAME", cli_run_info_string, "who ran the test"), \
+	PO_CALL_OPT(0, "test-number", &(ri), "N", cli_run_info_string,                  \
+		    "pairs before and after runs"),                                     \
+	PO_CALL_OPT(0, "location", &(ri), "TEXT", cli_run_info_string, "where"),         \
+	PO_DOUBLE_ANY(0, "temperature", &(ri).temperature_C, "DEG_C",           \
+		      "ambient temperature"),                                           \
+	PO_CALL_OPT(0, "description", &(ri), "TEXT", cli_run_info_string, "free text"),  \
+	PO_CALL_OPT(0, "start-time", &(ri), "T", cli_run_info_time,                     \
+		    "2026-12-14T09:30:00Z or Unix seconds")
+
+po_call_fn cli_run_info_string, cli_run_info_time;
+
+/* The getopt_long form, for `model simulate` until its options are a
+ * table too: CLI_RUN_INFO_OPTIONS in a struct option array, each option
+ * code through cli_run_info_option (false: not one of these). */
+#include <getopt.h>
 enum {
 	OPT_RI_IMU_SERIAL = 0x1000,
 	OPT_RI_LABEL,
@@ -39,13 +60,10 @@ enum {
 	"    --imu-serial S  --label before|after|...  --operator NAME\n"     \
 	"    --test-number N  --location TEXT  --temperature DEG_C\n"         \
 	"    --description TEXT  --start-time 2026-12-14T09:30:00Z|UNIX_S\n"
+bool cli_run_info_option(const char *cmd, int opt, const char *arg,
+			 struct rf_run_info *ri);
 
 /* Empty metadata (temperature NAN, start time 0 = command's default). */
 void cli_run_info_init(struct rf_run_info *ri);
-
-/* Handles option `opt` if it is one of the above; returns false if not.
- * A bad value is a usage error (exit 2) naming `cmd`. */
-bool cli_run_info_option(const char *cmd, int opt, const char *arg,
-			 struct rf_run_info *ri);
 
 #endif

@@ -15,45 +15,59 @@ void specopts_init(struct specopts *s)
 	specrun_opts_defaults(&s->run);
 }
 
-bool specopts_handle(struct specopts *s, const char *cmd, int c,
-		     const char *arg)
+void specopts_coupled(const char *cmd, const char *opt, const char *arg, void *value)
 {
-	struct spec_config *cfg = &s->run.cfg;
 	struct dl_err err = DL_ERR_INIT;
 
-	switch (c) {
-	case SO_RESOLUTION: cfg->resolution_Hz = cli_double(cmd, "--resolution", arg); break;
-	case SO_FMAX:
-		cfg->fmax_Hz = cli_double(cmd, "--fmax", arg);
-		s->fmax_given = true;
-		break;
-	case SO_OVERLAP: cfg->overlap = cli_double(cmd, "--overlap", arg); break;
-	case SO_EXP_AVERAGES: cfg->exp_averages = (int)cli_int(cmd, "--exp-averages", arg); break;
-	case SO_FROM: s->run.from_s = cli_double(cmd, "--from", arg); break;
-	case SO_TO: s->run.to_s = cli_double(cmd, "--to", arg); break;
-	case SO_CHANNELS: s->channels = arg; break;
-	case SO_THREADS: s->run.n_threads = (int)cli_int(cmd, "--threads", arg); break;
-	case SO_NO_WISDOM: s->no_wisdom = true; break;
-	case SO_QUIET: s->quiet = true; break;
-	case SO_PLAIN_READS: s->run.plain_reads = true; break;
-	case SO_WINDOW:
-		if (win_parse(arg, &cfg->window, &err))
-			usage_error(cmd, "--window: %s", err.msg);
-		break;
-	case SO_AVERAGE:
-		if (spec_average_parse(arg, &cfg->average, &err))
-			usage_error(cmd, "--average: %s", err.msg);
-		break;
-	case SO_DETREND:
-		if (spec_detrend_parse(arg, &cfg->detrend, &err))
-			usage_error(cmd, "--detrend: %s", err.msg);
-		break;
-	default:
-		return false;
-	}
-	if (c == SO_THREADS && (s->run.n_threads < 1 || s->run.n_threads > 8))
-		usage_error(cmd, "--threads must be 1..8");
-	return true;
+	if (pk_parse_coupled(value, arg, &err))
+		usage_error(cmd, "%s: %s", opt, err.msg);
+}
+
+/* "A:B", "A:" (to the end), ":B" (from the start) */
+void specopts_span(const char *cmd, const char *opt, const char *arg, void *value)
+{
+	struct specrun_opts *r = value;
+	char buf[256], *f[3];
+
+	dl_strlcpy(buf, arg, sizeof buf);
+	if (cli_split(buf, ':', f, 3) != 2)
+		usage_error(cmd, "%s must be START:END in seconds", opt);
+	r->from_s = *f[0] ? cli_double(cmd, opt, f[0]) : 0;
+	r->to_s = *f[1] ? cli_double(cmd, opt, f[1]) : 0;
+	if (r->from_s < 0 || (*f[1] && !(r->to_s > r->from_s)))
+		usage_error(cmd, "%s: need 0 <= START < END", opt);
+}
+
+void specopts_fmax(const char *cmd, const char *opt, const char *arg, void *value)
+{
+	struct specopts *s = value;
+
+	s->run.cfg.fmax_Hz = cli_double(cmd, opt, arg);
+	s->fmax_given = true;
+}
+
+void specopts_window(const char *cmd, const char *opt, const char *arg, void *value)
+{
+	struct dl_err err = DL_ERR_INIT;
+
+	if (win_parse(arg, value, &err))
+		usage_error(cmd, "%s: %s", opt, err.msg);
+}
+
+void specopts_average(const char *cmd, const char *opt, const char *arg, void *value)
+{
+	struct dl_err err = DL_ERR_INIT;
+
+	if (spec_average_parse(arg, value, &err))
+		usage_error(cmd, "%s: %s", opt, err.msg);
+}
+
+void specopts_detrend(const char *cmd, const char *opt, const char *arg, void *value)
+{
+	struct dl_err err = DL_ERR_INIT;
+
+	if (spec_detrend_parse(arg, value, &err))
+		usage_error(cmd, "%s: %s", opt, err.msg);
 }
 
 /* Adds channel `i` unless already listed. */
@@ -85,20 +99,20 @@ static void parse_channels(const char *cmd, const char *list,
 				if (t->ch[k].point == p)
 					add_channel(o, k);
 		} else {
-			usage_error(cmd, "--channels: no channel '%s' in the run (names look like 1x, points 1..%d)",
+			usage_error(cmd, "--select: no channel '%s' in the run (names look like 1x, points 1..%d)",
 				    fields[i], t->n_points);
 		}
 	}
 }
 
-/* Options a run cannot honour are said, not cut silently: --to past its
+/* Options a run cannot honour are said, not cut silently: --span past its
  * end, --fmax above its Nyquist frequency (0 = "up to Nyquist"). */
 static void warn_beyond_run(const struct specopts *s, const char *path,
 			    const struct rf_meta *m)
 {
 	double fs = m->sample_rate_Hz;
 	if (s->run.to_s > 0 && llround(s->run.to_s * fs) > m->n_rows)
-		warn("%s: --to %g s is past the end of the run (%.3f s); the spectra end there",
+		warn("%s: --span end %g s is past the end of the run (%.3f s); the spectra end there",
 		     path, s->run.to_s, (double)m->n_rows / fs);
 	if (s->fmax_given && s->run.cfg.fmax_Hz > fs / 2)
 		warn("%s: --fmax %g Hz is above the Nyquist frequency %g Hz (%g S/s); the spectra end there",
@@ -121,8 +135,8 @@ void specopts_load(struct specopts *s, const char *cmd, const char *path,
 	if (!(r = rf_open(path, 0, &err)))
 		die("%s", err.msg);
 	warn_beyond_run(s, path, rf_meta(r));
-	if (s->channels)
-		parse_channels(cmd, s->channels, rf_chantab(r), &o);
+	if (s->select)
+		parse_channels(cmd, s->select, rf_chantab(r), &o);
 	o.cfg.wisdom_path = wis && *wis ? wis : NULL;
 	o.cfg.measure = o.cfg.wisdom_path != NULL;
 	if (specrun_compute(r, path, &o, out, s->quiet, &err)) {

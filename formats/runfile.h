@@ -14,8 +14,8 @@
  * flush interval).
  *
  * Reading (analysis):
- *     rf_open -> rf_meta / rf_channels ... rf_read_counts / rf_read_accel /
- *     rf_read_rlg ... -> rf_close_reader
+ *     rf_open -> rf_meta / rf_chantab ... rf_read_counts / rf_read_accel /
+ *     rf_read_rlg_counts / rf_read_rlg_rate ... -> rf_close_reader
  *
  * Accelerometer rows: row r holds sample index r (counted from the start
  * of the run) of every channel; a sample that was never received holds

@@ -18,7 +18,7 @@ done
 for t in 1 2; do
 	"$DITHERLAB" synth --channels "$ch" --duration 10800 --rate 8 --seed $t -q --force -o "$w/gb$t.h5"
 	"$DITHERLAB" synth --channels "$ch" --duration 10800 --rate 8 --seed $((t + 10)) -q --force \
-		--gyro 1:arw=0.00058 --gyro 2:arw=0.00055 --gyro 3:arw=0.00034 -o "$w/ga$t.h5"
+		--gyro-terms g1:arw=0.00058 --gyro-terms g2:arw=0.00055 --gyro-terms g3:arw=0.00034 -o "$w/ga$t.h5"
 done
 
 best_of() { # best wall time of N runs of a command, seconds

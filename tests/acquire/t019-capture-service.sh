@@ -45,7 +45,7 @@ umask_=$(key UMask)
 # ExecStart as systemd runs it for instance vcan0: %i expanded, %% -> %
 exec_start=$(key ExecStart | sed 's/%i/vcan0/g; s/%%/%/g')
 printf '%s\n' "$exec_start" | grep -q '^/bin/sh -c ' || not_ok "ExecStart is not /bin/sh -c: $exec_start"
-printf 'CHANNELS=/etc/ditherlab/imu.channels\nARGS=--label service --window 4096\n' >"$T/capture-vcan0.env"
+printf 'CHANNELS=/etc/ditherlab/imu.channels\nARGS=--label service --reorder-rows 4096\n' >"$T/capture-vcan0.env"
 cp "$TAB" "$T/imu.channels"
 # the command in the VM: the installed path is the binary under test
 printf '%s\n' "${exec_start#/bin/sh -c }" | sed "s|^'||; s|'\$||; s|/usr/local/bin/ditherlab|$DITHERLAB|" >"$T/exec.sh"

@@ -51,8 +51,8 @@ check_fails "duplicated audio_channel: error at its line naming both channels" 1
 
 # ---- spectrum: --to past the end, --fmax above Nyquist
 $DITHERLAB synth -q --channels $TAB --duration 4 -o $T/s4.h5
-check_warns "--to past the end: warning names both times" "s4.h5: --to 10 s is past the end of the run \(4.000 s\)" \
-	$DITHERLAB spectrum --quiet $T/s4.h5 --to 10 -o $T/s4-spec.h5
+check_warns "--span past the end: warning names both times" "s4.h5: --span end 10 s is past the end of the run \(4.000 s\)" \
+	$DITHERLAB spectrum --quiet $T/s4.h5 --span :10 -o $T/s4-spec.h5
 check_warns "--fmax above Nyquist: warning names both frequencies" \
 	"s4.h5: --fmax 5000 Hz is above the Nyquist frequency 1024 Hz \(2048 S/s\)" \
 	$DITHERLAB spectrum --quiet $T/s4.h5 --fmax 5000 -o $T/s4-spec2.h5

@@ -63,7 +63,7 @@ done
 # non-default settings: 1 Hz lines, 75 % overlap, linear detrend, span
 check "spectrum with 1 Hz, 75% overlap, linear detrend, --from/--to" \
 	"$DITHERLAB" spectrum "$run" -o "$T/s1.h5" --resolution 1 --overlap 0.75 --detrend linear \
-	--from 2 --to 12 --channels 1x,3 --fmax 0 --asd --quiet
+	--span 2:12 --select 1x,3 --fmax 0 --asd --quiet
 check "1 Hz spectrum equals scipy (linear detrend, span, channel subset)" $PYTHON - "$run" "$T/s1.h5" <<'PY'
 import sys, h5py, numpy as np, scipy.signal as ss
 with h5py.File(sys.argv[1], 'r') as f:
@@ -155,8 +155,8 @@ assert list(a['/channels']['n_skipped']) == list(b['/channels']['n_skipped'])"
 check_fails "missing run file" 1 "nonexistent.h5" "$DITHERLAB" spectrum "$T/nonexistent.h5" -o "$T/x.h5"
 check_fails "resolution that does not divide fs" 1 "does not divide" "$DITHERLAB" spectrum "$run" -o "$T/x.h5" --resolution 0.3
 check_fails "unknown window" 2 "unknown window" "$DITHERLAB" spectrum "$run" -o "$T/x.h5" --window kaiser
-check_fails "unknown channel" 2 "no channel '9x'" "$DITHERLAB" spectrum "$run" -o "$T/x.h5" --channels 9x
-check_fails "empty span" 1 "time span" "$DITHERLAB" spectrum "$run" -o "$T/x.h5" --from 30
+check_fails "unknown channel" 2 "no channel '9x'" "$DITHERLAB" spectrum "$run" -o "$T/x.h5" --select 9x
+check_fails "empty span" 1 "time span" "$DITHERLAB" spectrum "$run" -o "$T/x.h5" --span 30:
 check_fails "existing output without --force" 1 "exist" "$DITHERLAB" spectrum "$run" -o "$T/e.h5" --quiet
 if [ ! -e "$T/x.h5" ] && ! ls "$T"/x.h5.* >/dev/null 2>&1; then ok "no output left behind after failures"; else not_ok "output left behind"; fi
 printf 'not hdf5\n' >"$T/junk.h5"

@@ -131,6 +131,6 @@ check_fails "before/after must pair" 2 'compared in pairs' \
 check_fails "missing file" 1 'nope\.csv' $DITHERLAB accuracy "$T/nope.csv"
 printf '1\n2\nnan\n4\n' >"$T/short.txt"
 check_fails "too short for two windows" 1 'short\.txt: col1: 1 whole 2 s windows' \
-	$DITHERLAB accuracy "$T/short.txt" --window 2
+	$DITHERLAB accuracy "$T/short.txt" --accuracy-window 2
 check_fails "bad span" 2 'span' $DITHERLAB accuracy "$T/before1.csv" --span 5:1
 done_testing

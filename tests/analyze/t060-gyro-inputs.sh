@@ -26,9 +26,9 @@ open("hello.h5", "w").write("hello\n1\n2\n")
 PY
 
 # bias (mean rate) and valid-sample counts, as numpy computes them
-"$DITHERLAB" accuracy quoted.csv --window 10 --format csv >q.csv 2>q.err
+"$DITHERLAB" accuracy quoted.csv --accuracy-window 10 --format csv >q.csv 2>q.err
 check "quoted CSV fields are read" test -s q.csv
-"$DITHERLAB" accuracy empty-last.tsv --window 10 --format csv >e.csv 2>e.err
+"$DITHERLAB" accuracy empty-last.tsv --accuracy-window 10 --format csv >e.csv 2>e.err
 check "a TSV with an empty last field is read" test -s e.csv
 "$PYTHON" - <<'PY' && ok "quoted CSV and TSV values equal numpy's" || not_ok "quoted CSV and TSV values equal numpy's"
 import csv, numpy as np, sys

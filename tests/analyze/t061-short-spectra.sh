@@ -25,7 +25,7 @@ check_fails "peaks refuses the short run as the after input" 1 "short.h5: the ru
 	"$DITHERLAB" peaks before.h5 short.h5 --quiet
 check_fails "peaks refuses a span shorter than one segment" 1 \
 	"before.h5: the span analysed holds 1.000 s \(2048 samples" \
-	"$DITHERLAB" peaks before.h5 after.h5 --from 2 --to 3 --quiet
+	"$DITHERLAB" peaks before.h5 after.h5 --span 2:3 --quiet
 
 # at least N averages: the fewer of the two (8 s: 7 segments, 4 s: 3)
 "$DITHERLAB" peaks before.h5 after.h5 --quiet >t9.md 2>/dev/null

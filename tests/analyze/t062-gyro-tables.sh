@@ -27,8 +27,8 @@ if [ $st = 0 ] && grep -q "a.txt: col1: oadev at tau 2000 s: no term" taus.err &
 check_fails "allan --taus with no tau the series supports fails" 1 \
 	"a.txt: col1: oadev: no tau the series supports" "$DITHERLAB" allan a.txt --taus 5000
 
-check_fails "accuracy on 60 s suggests a --window" 1 \
-	"short.txt: col1: 0 whole 100 s windows without a gap in 60 s: the accuracy needs 2; use --window 30 or shorter" \
+check_fails "accuracy on 60 s suggests an --accuracy-window" 1 \
+	"short.txt: col1: 0 whole 100 s windows without a gap in 60 s: the accuracy needs 2; use --accuracy-window 30 or shorter" \
 	"$DITHERLAB" accuracy short.txt
 
 "$DITHERLAB" accuracy a.txt b.txt --output acc.h5 >acc.md 2>/dev/null || exit 1

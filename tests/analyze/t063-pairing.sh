@@ -23,10 +23,10 @@ assert t.count("axis = x") >= 1 and "[gyro 1]\naxis = x" in t
 open("swapped.channels", "w").write(t)
 PY
 syn() { "$DITHERLAB" synth --duration 1000 --rate 8 -q "$@" || exit 1; }
-syn --channels "$CH" --seed 1 --label before --test-number 7 --gyro 1:arw=0.004 --gyro 2:arw=0.0005 -o b7.h5
-syn --channels "$CH" --seed 2 --label before --test-number 9 --gyro 1:arw=0.004 --gyro 2:arw=0.0005 -o b9.h5
-syn --channels swapped.channels --seed 3 --label after --test-number 7 --gyro 1:arw=0.0006 --gyro 2:arw=0.003 -o a7.h5
-syn --channels swapped.channels --seed 4 --label after --test-number 9 --gyro 1:arw=0.0006 --gyro 2:arw=0.003 -o a9.h5
+syn --channels "$CH" --seed 1 --label before --test-number 7 --gyro-terms g1:arw=0.004 --gyro-terms g2:arw=0.0005 -o b7.h5
+syn --channels "$CH" --seed 2 --label before --test-number 9 --gyro-terms g1:arw=0.004 --gyro-terms g2:arw=0.0005 -o b9.h5
+syn --channels swapped.channels --seed 3 --label after --test-number 7 --gyro-terms g1:arw=0.0006 --gyro-terms g2:arw=0.003 -o a7.h5
+syn --channels swapped.channels --seed 4 --label after --test-number 9 --gyro-terms g1:arw=0.0006 --gyro-terms g2:arw=0.003 -o a9.h5
 
 # after runs given in the other order: still test 7 with 7, 9 with 9
 "$DITHERLAB" accuracy --before b7.h5 b9.h5 --after a9.h5 a7.h5 --format csv >t10.csv 2>acc.err

@@ -7,7 +7,7 @@
 CH="$SRC/testdata/paper-imu.channels"
 check "synth writes a run" "$DITHERLAB" synth --channels "$CH" --duration 4 -q \
 	--noise 0 --tone 1x:570.37:0.623:30 --tone 8z:490.13:1.839 --tone all:300.5:0.2:0:0.5 \
-	--gyro all:arw=0,bias=0.25 --gyro 2:bias=-0.5 --no-earth-rate \
+	--gyro-terms all:arw=0,bias=0.25 --gyro-terms g2:bias=-0.5 --no-earth-rate \
 	--gap 3:1:0.25 --gap g2:2:1 --label before --imu-serial IMU-001 --temperature 23.5 \
 	-o "$T/run.h5"
 
@@ -60,8 +60,8 @@ PY
 check "h5dump reads the schema" sh -c "h5dump -H '$T/run.h5' | grep -q 'DATASET \"counts\"' && h5dump -d /accel/conversion '$T/run.h5' | grep -q '0.000116'"
 
 check "same seed gives identical data" sh -c "
-	'$DITHERLAB' synth --channels '$CH' --duration 3 -q --seed 7 --tone 2y:100:1 --gyro all:bi=0.01,rrw=0.001 -o '$T/a.h5' &&
-	'$DITHERLAB' synth --channels '$CH' --duration 3 -q --seed 7 --tone 2y:100:1 --gyro all:bi=0.01,rrw=0.001 -o '$T/b.h5' &&
+	'$DITHERLAB' synth --channels '$CH' --duration 3 -q --seed 7 --tone 2y:100:1 --gyro-terms all:bi=0.01,rrw=0.001 -o '$T/a.h5' &&
+	'$DITHERLAB' synth --channels '$CH' --duration 3 -q --seed 7 --tone 2y:100:1 --gyro-terms all:bi=0.01,rrw=0.001 -o '$T/b.h5' &&
 	'$DITHERLAB' synth --channels '$CH' --duration 3 -q --seed 8 --tone 2y:100:1 -o '$T/c.h5' &&
 	h5diff '$T/a.h5' '$T/b.h5' /accel/counts && h5diff '$T/a.h5' '$T/b.h5' /rlg/counts &&
 	! h5diff -q '$T/a.h5' '$T/c.h5' /accel/counts"

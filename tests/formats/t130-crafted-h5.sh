@@ -17,8 +17,8 @@ CH="$SRC/testdata/paper-imu.channels"
 
 # the commands that read a run (R) or spectrum (S) file FILE
 run_cmds() {
-	echo "info R"; echo "info --channels R"; echo "validate R"; echo "spectrum R -o $T/o-spec.h5 --force"
-	echo "peaks R"; echo "accuracy R --window 10"; echo "allan R"
+	echo "info R"; echo "info --list-channels R"; echo "validate R"; echo "spectrum R -o $T/o-spec.h5 --force"
+	echo "peaks R"; echo "accuracy R --accuracy-window 10"; echo "allan R"
 	echo "report --before R --after $T/good.h5 -o $T/o.html --force"
 }
 spec_cmds() { echo "peaks S"; echo "peaks $T/spec.h5 S"; }

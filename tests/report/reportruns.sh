@@ -18,8 +18,8 @@ report_runs() {
 		"$DITHERLAB" synth --channels "$_ch" --duration "$2" --rate 8 --seed $_t --label before \
 			--test-number $_t -q -o gyro-before$_t.h5 || return 1
 		"$DITHERLAB" synth --channels "$_ch" --duration "$2" --rate 8 --seed $((_t + 10)) \
-			--label after --test-number $_t --gyro 1:arw=0.00058 --gyro 2:arw=0.00055 \
-			--gyro 3:arw=0.00034 -q -o gyro-after$_t.h5 || return 1
+			--label after --test-number $_t --gyro-terms g1:arw=0.00058 --gyro-terms g2:arw=0.00055 \
+			--gyro-terms g3:arw=0.00034 -q -o gyro-after$_t.h5 || return 1
 		_t=$((_t + 1))
 	done
 }

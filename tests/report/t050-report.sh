@@ -24,7 +24,7 @@ for t in 1 2; do
 	"$DITHERLAB" synth --channels "$CH" --duration 1000 --rate 8 --seed $t --label before \
 		--test-number $t -q -o gb$t.h5 || exit 1
 	"$DITHERLAB" synth --channels "$CH" --duration 1000 --rate 8 --seed $((t + 10)) --label after \
-		--test-number $t --gyro 1:arw=0.00058 --gyro 2:arw=0.00055 --gyro 3:arw=0.00034 \
+		--test-number $t --gyro-terms g1:arw=0.00058 --gyro-terms g2:arw=0.00055 --gyro-terms g3:arw=0.00034 \
 		-q -o ga$t.h5 || exit 1
 done
 

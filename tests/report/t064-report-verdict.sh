@@ -16,9 +16,9 @@ cd "$T" || exit 1
 syn() { "$DITHERLAB" synth --channels "$CH" -q "$@" || exit 1; }
 for t in 1 2; do
 	syn --duration 2000 --rate 8 --seed $t --label before --test-number $t \
-		--gyro all:arw=0.002 -o gb$t.h5
+		--gyro-terms all:arw=0.002 -o gb$t.h5
 	syn --duration 2000 --rate 8 --seed $((t + 10)) --label after --test-number $t \
-		--gyro 1:arw=0.001 --gyro 2:arw=0.003 --gyro 3:arw=0.001 -o ga$t.h5
+		--gyro-terms g1:arw=0.001 --gyro-terms g2:arw=0.003 --gyro-terms g3:arw=0.001 -o ga$t.h5
 done
 "$DITHERLAB" report --before gb1.h5 gb2.h5 --after ga1.h5 ga2.h5 --quiet -o g.html 2>/dev/null
 cat >verdict.py <<'PY'
