@@ -59,7 +59,7 @@ void gyroin_load(const struct gyroin *g, const char *path,
 	}
 	for (int i = 0; i < g->n_gyro; i++)
 		if (g->gyro[i] >= na) {
-			gyroseries_free(all, na);
+			gyroseries_destroy(all, na);
 			die("%s: no gyro 'g%d' (it has %d)", path, g->gyro[i] + 1, na);
 		}
 	/* the selected ones first, in the order given; the rest freed */
@@ -79,7 +79,7 @@ void gyroin_load(const struct gyroin *g, const char *path,
 		}
 	}
 	*n = g->n_gyro;
-	gyroseries_free(all, na);
+	gyroseries_destroy(all, na);
 }
 
 bool gyroin_run_info(const char *path, struct rf_run_info *out)

@@ -9,10 +9,14 @@
  * attribute value by object) goes through a hash table, so a DBC of 100k
  * signals parses in linear time; signals that share payload bits in the
  * same frame (over the sample index, say) are refused.
+ *
+ * Debian packages no DBC parser for C (cantools and canmatrix are Python;
+ * canmatrix reads our DBC back in the tests).
  */
 #include "dbc.h"
 
 #include <ctype.h>
+#include <math.h>
 #include <endian.h>
 #include <errno.h>
 #include <stdarg.h>
@@ -1020,8 +1024,15 @@ static int parse_val(struct parser *ps)
 			ps->lx.have = false;
 			return 0;
 		}
-		if ((rc = expect_number(&ps->lx, &v, NULL, 0, "VAL_")) ||
-		    (rc = expect_string(&ps->lx, &text, "VAL_")))
+		int line = pt->line;
+		if ((rc = expect_number(&ps->lx, &v, NULL, 0, "VAL_")))
+			return rc;
+		/* A value description names a raw value: an integer of the
+		 * signal's width, at most 64 bits (2^63 as a double is the first
+		 * that does not fit). */
+		if (!(v == floor(v) && fabs(v) < 9223372036854775808.0))
+			return lex_fail(&ps->lx, line, "VAL_: value %g is not a 64-bit integer", v);
+		if ((rc = expect_string(&ps->lx, &text, "VAL_")))
 			return rc;
 		s->values = dl_realloc(s->values, (size_t)(s->n_values + 1) * sizeof(*s->values));
 		s->values[s->n_values].value = (int64_t)v;
@@ -1318,7 +1329,7 @@ struct dbc *dbc_parse(const char *text, size_t len, const char *name,
 	if (!rc)
 		rc = finish(&ps);
 	if (rc) {
-		dbc_free(ps.db);
+		dbc_destroy(ps.db);
 		return NULL;
 	}
 	qsort(ps.db->keys, (size_t)ps.db->n_msgs, sizeof(*ps.db->keys), key_cmp);
@@ -1350,7 +1361,7 @@ struct dbc *dbc_load(const char *path, struct dl_err *err)
 	return db;
 }
 
-void dbc_free(struct dbc *db)
+void dbc_destroy(struct dbc *db)
 {
 	if (!db)
 		return;

@@ -123,6 +123,8 @@ struct rpt_model {
 	double f_Hz[IMU_MAX_GYROS];           /* in-system dither resonances */
 	double peak_dB[IMU_MAX_GYROS][IMU_MAX_GYROS];  /* Table 4 */
 	char peak_name[IMU_MAX_GYROS][IMU_MAX_GYROS][24];
+	int n_cols;                           /* Table 4's columns (i, j), the */
+	int col[IMU_MAX_GYROS * IMU_MAX_GYROS][2];  /* paper's order: dcp_peak_columns */
 	/* coupled FRF |C_ij| in dB (rad per N m) on a grid */
 	int n_lines;
 	double *freq_Hz;
@@ -196,6 +198,17 @@ int rpt_pair_runs(const struct rpt_run_id *before, int nb,
  * says: the test number, "before / after" numbers, or the position. */
 void rpt_test_label(char *out, size_t n, int how, int i, const char *before,
 		    const char *after);
+
+/*
+ * The pairing both Table 9 and Table 10 use, in one place: rpt_pair_runs
+ * of n before and n after runs, then (test not NULL) each pair's Table 10
+ * label into test[i], and in `warning` (wn bytes; "" when there is none)
+ * the sentence to give when runs that carry test numbers were paired in
+ * the order given.  Returns what rpt_pair_runs does.
+ */
+int rpt_pair_tests(const struct rpt_run_id *before, const struct rpt_run_id *after,
+		   int n, int *perm, char (*test)[72], char *warning, size_t wn,
+		   struct dl_err *err);
 
 /* The word of a run's label that contradicts its side ("after" on a
  * before run, "before" on an after run), or NULL. */
