@@ -97,6 +97,7 @@ const struct cmd_help cmd_accuracy_help = {
 	"examples:\n"
 	"    ditherlab accuracy run1.h5 --span 0:3600\n"
 	"    ditherlab accuracy --before b1.h5 b2.h5 --after a1.h5 a2.h5\n",
+	NULL,   /* no sub-commands */
 };
 
 static void parse_args(struct acc_cli *c, int argc, char **argv)

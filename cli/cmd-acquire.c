@@ -68,6 +68,7 @@ const struct cmd_help cmd_acquire_help = {
 	"        --label before -o run42.h5\n"
 	"    ditherlab acquire --from rec.wav --rlg rec-rlg.log \\\n"
 	"        --channels testdata/paper-imu.channels -o rec.h5\n",
+	NULL,   /* no sub-commands */
 };
 
 /* One line per message and signal, stable, for people and for the

@@ -68,6 +68,7 @@ const struct cmd_help cmd_allan_help = {
 	options,
 	"example:\n"
 	"    ditherlab allan run.h5 --gyro g1 --dev adev,oadev,mdev --taus decade\n",
+	NULL,   /* no sub-commands */
 };
 
 static void parse_devs(const char *cmd, const char *opt, const char *text, void *value)

@@ -72,6 +72,7 @@ const struct cmd_help cmd_capture_help = {
 	"    ip link set can0 up type can bitrate 1000000 dbitrate 5000000 fd on\n"
 	"    ditherlab capture --iface can0 --channels testdata/paper-imu.channels \\\n"
 	"        --label before --test-number 3 --log run3.log -o run3.h5\n",
+	NULL,   /* no sub-commands */
 };
 
 

@@ -30,6 +30,7 @@ const struct cmd_help cmd_info_help = {
 	options,
 	"example:\n"
 	"    ditherlab info before.h5\n",
+	NULL,   /* no sub-commands */
 };
 
 static void print_duration(double s)

@@ -21,65 +21,55 @@ static void opt_progress(void *user, int evals, double best)
 	progress_update(p, (uint64_t)evals);
 }
 
-struct opt_args {
+static struct opt_args {
 	struct dcp_options o;
+	int algorithm;            /* of "crs2|isres|esch": enum dcp_algorithm */
+	int64_t seed;
 	const char *free_spec;
 	const char *bounds[DCP_MAX_VARS];
 	int n_bounds;
+} opt = { .seed = 1 };
+
+static void add_bounds(const char *cmd, const char *opt_name, const char *arg, void *value)
+{
+	struct opt_args *oa = value;
+
+	if (oa->n_bounds >= DCP_MAX_VARS)
+		usage_error(cmd, "too many %s", opt_name);
+	oa->bounds[oa->n_bounds++] = arg;
+}
+
+const struct po_opt model_optimize_opts[] = {
+	PO_STRING_OPT(0, "free", &opt.free_spec, "LIST",
+		      "e.g. x1-4,z1-8 (default: the paper's Section 4.2 set)"),
+	PO_CALL_OPT(0, "bounds", &opt, "VARS=LO:HI", add_bounds,
+		    "mm, repeatable (default: the paper's ranges)"),
+	PO_ENUM_OPT(0, "algorithm", &opt.algorithm, "A", "crs2|isres|esch",
+		    "global stage (then BOBYQA): crs2 (default), isres, esch"),
+	PO_INT_OPT(0, "max-global", &opt.o.max_global, "N", 0, 1e9,
+		   "evaluations of the global stage (default 6000)"),
+	PO_INT_OPT(0, "max-local", &opt.o.max_local, "N", 0, 1e9,
+		   "evaluations of the local stage (default 1500)"),
+	PO_DOUBLE_OPT(0, "beta1", &opt.o.w.beta1, "B", 0, INFINITY, "weight of Eq. 28 (default 1)"),
+	PO_DOUBLE_OPT(0, "beta2", &opt.o.w.beta2, "B", 0, INFINITY, "weight of Eq. 28 (default 1)"),
+	PO_I64_OPT(0, "seed", &opt.seed, "N", 0, INFINITY,
+		   "NLopt seed (default 1); same seed, same layout\n"
+		   "(warns naming every variable that ends on a bound)"),
+	PO_INCLUDE_TABLE(model_common_opts),
+	PO_END_OF_TABLE
 };
 
+/* The IMU file is argv[0]. */
 static void parse_opt_args(struct model_args *a, struct opt_args *oa, int argc, char **argv)
 {
-	static const struct option own[] = {
-		{ "free", required_argument, NULL, O_FREE },
-		{ "bounds", required_argument, NULL, O_BOUNDS },
-		{ "algorithm", required_argument, NULL, O_ALG },
-		{ "max-global", required_argument, NULL, O_MAXG },
-		{ "max-local", required_argument, NULL, O_MAXL },
-		{ "beta1", required_argument, NULL, O_B1 },
-		{ "beta2", required_argument, NULL, O_B2 },
-		{ "seed", required_argument, NULL, O_SEED },
-	};
-	struct option opts[16];
-	int c;
-
-	model_make_opts(opts, own, 8);
-	while ((c = getopt_long(argc, argv, "o:q", opts, NULL)) != -1) {
-		if (model_common_opt(a, c))
-			continue;
-		switch (c) {
-		case O_FREE: oa->free_spec = optarg; break;
-		case O_BOUNDS:
-			if (oa->n_bounds >= DCP_MAX_VARS)
-				usage_error(SUB, "too many --bounds");
-			oa->bounds[oa->n_bounds++] = optarg;
-			break;
-		case O_ALG:
-			if (!strcmp(optarg, "crs2"))
-				oa->o.global = DCP_CRS2;
-			else if (!strcmp(optarg, "isres"))
-				oa->o.global = DCP_ISRES;
-			else if (!strcmp(optarg, "esch"))
-				oa->o.global = DCP_ESCH;
-			else
-				usage_error(SUB, "--algorithm must be crs2, isres or esch");
-			break;
-		case O_MAXG: oa->o.max_global = (int)cli_int(SUB, "--max-global", optarg); break;
-		case O_MAXL: oa->o.max_local = (int)cli_int(SUB, "--max-local", optarg); break;
-		case O_B1: oa->o.w.beta1 = cli_double(SUB, "--beta1", optarg); break;
-		case O_B2: oa->o.w.beta2 = cli_double(SUB, "--beta2", optarg); break;
-		case O_SEED: oa->o.seed = (uint64_t)cli_int(SUB, "--seed", optarg); break;
-		default: usage_error(SUB, "optimize: unknown option");
-		}
-	}
-	if (optind != argc - 1)
+	if (model_parse(model_optimize_opts, argc, argv) != 1)
 		usage_error(SUB, "optimize needs one IMU file");
+	oa->o.global = (enum dcp_algorithm)oa->algorithm;
+	oa->o.seed = (uint64_t)oa->seed;
 	if (!a->out)
 		usage_error(SUB, "optimize needs -o IMU-OPT (the optimized description)");
-	if (oa->o.max_global < 0 || oa->o.max_local < 0 || oa->o.max_global + oa->o.max_local < 1)
+	if (oa->o.max_global + oa->o.max_local < 1)
 		usage_error(SUB, "--max-global and --max-local must be >= 0, not both 0");
-	if (oa->o.w.beta1 < 0 || oa->o.w.beta2 < 0)
-		usage_error(SUB, "--beta1 and --beta2 must be >= 0");
 }
 
 /* Names every variable the optimizer left on one of its bounds: there the
@@ -97,7 +87,7 @@ static void warn_on_bounds(const struct imu_desc *d, const struct dcp_var *v, in
 
 int model_sub_optimize(struct model_args *a, int argc, char **argv)
 {
-	struct opt_args oa = { 0 };
+	struct opt_args oa;
 	struct imu_desc d, od;
 	struct imodel *m;
 	struct dcp_var v[DCP_MAX_VARS];
@@ -109,10 +99,11 @@ int model_sub_optimize(struct model_args *a, int argc, char **argv)
 	char header[2048];
 	int nv;
 
-	dcp_options_defaults(&oa.o);
-	parse_opt_args(a, &oa, argc, argv);
-	model_claim(a, argc, argv, OF_STREAM);
-	model_load(&d, argv[optind]);
+	dcp_options_defaults(&opt.o);
+	parse_opt_args(a, &opt, argc, argv);
+	oa = opt;
+	model_claim(a, 1, argv, OF_STREAM);
+	model_load(&d, argv[0]);
 	nv = oa.free_spec ? dcp_parse_free(&d, oa.free_spec, v, DCP_MAX_VARS, &err)
 			  : dcp_paper_vars(&d, v, &err);
 	if (nv < 0)

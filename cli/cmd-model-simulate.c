@@ -13,25 +13,28 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* "G:VALUE" or "VALUE" (every gyro) into per-gyro values. */
+/* "gN:VALUE" (the N-th gyro of the IMU file) or "VALUE" (every gyro)
+ * into per-gyro values. */
 static void per_gyro(const struct imu_desc *d, const char *opt, const char *spec,
 		     double *vals, bool *set)
 {
 	const char *colon = strchr(spec, ':');
 	double v = cli_double(SUB, opt, colon ? colon + 1 : spec);
+	char g[32];
+	int k;
 
 	if (!(v >= 0))
 		usage_error(SUB, "%s: value must be >= 0 (0 switches a gyro's dither off)", opt);
-	for (int g = 0; g < d->n_gyros; g++)
-		if (!colon || (strlen(d->gyro[g].name) == (size_t)(colon - spec) &&
-			       !strncmp(d->gyro[g].name, spec, (size_t)(colon - spec)))) {
-			vals[g] = v;
-			set[g] = true;
-			if (colon)
-				return;
-		}
-	if (colon)
-		usage_error(SUB, "%s: the IMU file has no gyro '%.*s'", opt, (int)(colon - spec), spec);
+	if (!colon) {
+		for (k = 0; k < d->n_gyros; k++)
+			vals[k] = v, set[k] = true;
+		return;
+	}
+	snprintf(g, sizeof g, "%.*s", (int)(colon - spec < 31 ? colon - spec : 31), spec);
+	k = cli_gyro(SUB, opt, g, d->n_gyros, true);
+	for (int i = 0; i < d->n_gyros; i++)
+		if (k < 0 || i == k)
+			vals[i] = v, set[i] = true;
 }
 
 static void warn_note(void *user, const char *msg)
@@ -40,68 +43,63 @@ static void warn_note(void *user, const char *msg)
 	warn("%s", msg);
 }
 
-struct sim_args {
+static struct sim_args {
 	const char *channels, *scenario_out;
 	const char *amp[IMU_MAX_GYROS * 2], *torque[IMU_MAX_GYROS * 2];
 	int n_amp, n_torque;
 	double duration, noise;
-	long long seed;
+	int64_t seed;
 	struct rf_run_info info;
+} sim = { .duration = 60, .noise = -1, .seed = 1 };
+
+/* --dither-amplitude, --dither-torque: kept, applied once the IMU is read */
+static void add_drive(const char *cmd, const char *opt, const char *arg, void *value)
+{
+	struct sim_args *sa = value;
+	bool amp = !strcmp(opt, "--dither-amplitude");
+	int *n = amp ? &sa->n_amp : &sa->n_torque;
+
+	if (*n == IMU_MAX_GYROS * 2)
+		usage_error(cmd, "too many %s", opt);
+	(amp ? sa->amp : sa->torque)[(*n)++] = arg;
+}
+
+const struct po_opt model_simulate_opts[] = {
+	PO_STRING_OPT(0, "channels", &sim.channels, "FILE",
+		      "channel table: where the accelerometers are (required)"),
+	PO_CALL_OPT(0, "dither-amplitude", &sim, "[gN:]ARCSEC", add_drive,
+		    "peak dither amplitude of gyro gN, or of every\n"
+		    "gyro (repeatable; default 60 arcsec each)"),
+	PO_CALL_OPT(0, "dither-torque", &sim, "[gN:]NM", add_drive,
+		    "peak drive torque instead (N m); 0 switches a\n"
+		    "gyro's dither off (so does an amplitude of 0)"),
+	PO_STRING_OPT(0, "scenario-out", &sim.scenario_out, "FILE",
+		      "also (or instead of -o) write the tones as a synth\n"
+		      "scenario: `ditherlab synth --channels TABLE\n"
+		      "--scenario FILE` gives the same data"),
+	PO_POSITIVE(0, "duration", &sim.duration, "S", "run length in seconds (default 60)"),
+	PO_DOUBLE_ANY(0, "noise", &sim.noise, "RMS", "white noise, m/s^2 RMS (as for synth)"),
+	PO_I64_OPT(0, "seed", &sim.seed, "N", 0, INFINITY, "random seed (default 1)"),
+	RUNINFO_OPTIONS(sim.info),
+	PO_INCLUDE_TABLE(model_common_opts),
+	PO_END_OF_TABLE
 };
 
+/* The IMU file is argv[0]. */
 static void parse_sim_args(struct model_args *a, struct sim_args *sa, int argc, char **argv)
 {
-	static const struct option own[] = {
-		{ "channels", required_argument, NULL, O_CHANNELS },
-		{ "dither-amplitude", required_argument, NULL, O_AMP },
-		{ "dither-torque", required_argument, NULL, O_TORQUE },
-		{ "duration", required_argument, NULL, O_DURATION },
-		{ "noise", required_argument, NULL, O_NOISE },
-		{ "seed", required_argument, NULL, O_SEED },
-		{ "scenario-out", required_argument, NULL, O_SCEN },
-		CLI_RUN_INFO_OPTIONS,
-	};
-	struct option opts[32];
-	int c;
-
-	model_make_opts(opts, own, (int)(sizeof(own) / sizeof(own[0])));
-	sa->duration = 60, sa->noise = -1, sa->seed = 1;
 	cli_run_info_init(&sa->info);
-	while ((c = getopt_long(argc, argv, "o:q", opts, NULL)) != -1) {
-		if (model_common_opt(a, c) || cli_run_info_option(SUB, c, optarg, &sa->info))
-			continue;
-		switch (c) {
-		case O_CHANNELS: sa->channels = optarg; break;
-		case O_AMP:
-			if (sa->n_amp == IMU_MAX_GYROS * 2)
-				usage_error(SUB, "too many --dither-amplitude");
-			sa->amp[sa->n_amp++] = optarg;
-			break;
-		case O_TORQUE:
-			if (sa->n_torque == IMU_MAX_GYROS * 2)
-				usage_error(SUB, "too many --dither-torque");
-			sa->torque[sa->n_torque++] = optarg;
-			break;
-		case O_DURATION: sa->duration = cli_double(SUB, "--duration", optarg); break;
-		case O_NOISE: sa->noise = cli_double(SUB, "--noise", optarg); break;
-		case O_SEED: sa->seed = cli_int(SUB, "--seed", optarg); break;
-		case O_SCEN: sa->scenario_out = optarg; break;
-		default: usage_error(SUB, "simulate: unknown option");
-		}
-	}
-	if (optind != argc - 1)
+	if (model_parse(model_simulate_opts, argc, argv) != 1)
 		usage_error(SUB, "simulate needs one IMU file");
 	if (!a->out && !sa->scenario_out)
 		usage_error(SUB, "simulate needs -o RUN.h5 (or --scenario-out FILE)");
 	if (!sa->channels)
 		usage_error(SUB, "simulate needs --channels TABLE (where the accelerometers are)");
-	if (!(sa->duration > 0) || sa->seed < 0)
-		usage_error(SUB, "--duration must be > 0 and --seed >= 0");
 }
 
 int model_sub_simulate(struct model_args *a, int argc, char **argv)
 {
-	struct sim_args sa = { 0 };
+	struct sim_args sa;
 	struct imu_desc d;
 	struct chantab *t = dl_calloc(1, sizeof(*t));
 	struct synth_scenario *sc = dl_calloc(1, sizeof(*sc));
@@ -115,11 +113,12 @@ int model_sub_simulate(struct model_args *a, int argc, char **argv)
 	bool set[IMU_MAX_GYROS] = { false };
 	char *config;
 
-	parse_sim_args(a, &sa, argc, argv);
+	parse_sim_args(a, &sim, argc, argv);
+	sa = sim;
 	cli_input(sa.channels);
-	model_claim(a, argc, argv, OF_FILE);
+	model_claim(a, 1, argv, OF_FILE);
 	cli_output(sa.scenario_out, a->force, OF_STREAM);
-	model_load(&d, argv[optind]);
+	model_load(&d, argv[0]);
 	if (cht_load(t, sa.channels, &err) < 0)
 		die_err(&err);
 	imsim_drive_defaults(&drv);

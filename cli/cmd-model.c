@@ -17,70 +17,78 @@
 #include <stdlib.h>
 #include <string.h>
 
-const char cmd_model_usage[] =
-	"usage: ditherlab model <sub> IMU [options]\n"
-	"\n"
+static int modes_format;   /* of "text|csv|json|md" */
+static int frf_format;     /* 0 csv, 1 json */
+static int peaks_format;   /* 0 text, 1 json */
+static struct frf_cli {
+	double fmin, fmax, step;
+	const char *uff;
+	bool uff_binary;
+} frf = { 0, 800, 0.5, NULL, false };
+
+static const struct po_opt modes_opts[] = {
+	PO_ENUM_OPT(0, "format", &modes_format, "F", "text|csv|json|md",
+		    "text (default: 3 decimals), csv, json or md\n"
+		    "(csv and json carry every number at full precision)"),
+	PO_INCLUDE_TABLE(model_common_opts),
+	PO_END_OF_TABLE
+};
+
+static const struct po_opt frf_opts[] = {
+	PO_DOUBLE_ANY(0, "fmin", &frf.fmin, "F", "lowest line of the sweep, Hz (default 0)"),
+	PO_DOUBLE_ANY(0, "fmax", &frf.fmax, "F", "highest line, Hz (default 800)"),
+	PO_DOUBLE_ANY(0, "step", &frf.step, "F",
+		      "line spacing, Hz (default 0.5: 1601 lines); f_Hz is\n"
+		      "printed with the digits the grid needs"),
+	PO_ENUM_OPT(0, "format", &frf_format, "F", "csv|json", "csv (default) or json"),
+	PO_STRING_OPT(0, "uff", &frf.uff, "FILE",
+		      "also every FRF (complex) as UFF dataset 58\n(function type 4)"),
+	PO_FLAG_OPT(0, "uff-binary", &frf.uff_binary, "the UFF file as binary 58b"),
+	PO_INCLUDE_TABLE(model_common_opts),
+	PO_END_OF_TABLE
+};
+
+static const struct po_opt peaks_opts[] = {
+	PO_ENUM_OPT(0, "format", &peaks_format, "F", "text|json", "text (default) or json"),
+	PO_INCLUDE_TABLE(model_common_opts),
+	PO_END_OF_TABLE
+};
+
+static const struct cmd_sub model_subs[] = {
+	{ "modes IMU", "natural frequencies, mode shapes, kinetic-energy\n"
+		       "distribution, elastic centre, Eqs. 24/25 residuals", modes_opts },
+	{ "frf IMU", "FRFs of every dither excitation: Table 2 responses\n"
+		     "(m or rad per N m) and accelerometer points\n"
+		     "(m/s^2 per N m), dB and phase", frf_opts },
+	{ "peaks IMU [IMU2 ...]", "Table 4: coupled peaks in dB re 1 rad/(N m) (the\n"
+				  "block's rotation about gyro j's axis per N m of\n"
+				  "gyro i's dither torque) at the in-system dither\n"
+				  "resonances, and the change from the first", peaks_opts },
+	{ "optimize IMU -o IMU-OPT", "minimise Eq. 28 over isolator coordinates",
+	  model_optimize_opts },
+	{ "simulate IMU --channels TABLE -o RUN.h5",
+	  "a synthetic run of the predicted accelerations", model_simulate_opts },
+	{ NULL, NULL, NULL },
+};
+
+const struct cmd_help cmd_model_help = {
+	"usage: ditherlab model <sub> IMU [options]\n",
 	"The multi-rigid-body model of a dithered-RLG IMU (paper Sections 3-4).\n"
-	"IMU is an IMU description file (formats/imu-file.md).\n"
-	"\n"
-	"  modes IMU               natural frequencies, mode shapes, kinetic-energy\n"
-	"                          distribution, elastic centre, Eqs. 24/25 residuals\n"
-	"      --format text|json|csv  -o FILE   (default text on stdout: 3 decimals;\n"
-	"                          json and csv carry every number at full precision)\n"
-	"  frf IMU                 FRFs of every dither excitation: Table 2 responses\n"
-	"                          (m or rad per N m) and accelerometer points\n"
-	"                          (m/s^2 per N m), dB and phase\n"
-	"      --fmin F --fmax F --step F   sweep in Hz (default 0:800:0.5, 1601 lines);\n"
-	"                          f_Hz is printed with the digits the grid needs\n"
-	"      --format csv|json  -o FILE   (default csv on stdout)\n"
-	"      --uff FILE [--uff-binary]    also every FRF (complex) as UFF dataset 58\n"
-	"                          (function type 4), ASCII or binary 58b\n"
-	"  peaks IMU [IMU2 ...]    Table 4: coupled peaks in dB re 1 rad/(N m) (the\n"
-	"                          block's rotation about gyro j's axis per N m of\n"
-	"                          gyro i's dither torque) at the in-system dither\n"
-	"                          resonances, and the change from the first\n"
-	"      --format text|json -o FILE   (default text on stdout)\n"
-	"  optimize IMU -o IMU-OPT minimise Eq. 28 over isolator coordinates\n"
-	"      --free LIST         e.g. x1-4,z1-8 (default: the paper's Section 4.2 set)\n"
-	"      --bounds VARS=LO:HI mm, repeatable (default: the paper's ranges)\n"
-	"      --algorithm crs2|isres|esch   global stage (then BOBYQA), default crs2\n"
-	"      --max-global N --max-local N  evaluations (default 6000, 1500)\n"
-	"      --beta1 B --beta2 B weights of Eq. 28 (default 1, 1)\n"
-	"      --seed N            NLopt seed (default 1); same seed, same layout\n"
-	"                          (warns naming every variable that ends on a bound)\n"
-	"  simulate IMU --channels TABLE -o RUN.h5\n"
-	"                          a synthetic run of the predicted accelerations\n"
-	"      --channels FILE     channel table: where the accelerometers are (required)\n"
-	"      --dither-amplitude [G:]ARCSEC  peak dither amplitude of gyro G, or of\n"
-	"                          every gyro (repeatable; default 60 arcsec each)\n"
-	"      --dither-torque [G:]NM  peak drive torque instead (N m); 0 switches\n"
-	"                          a gyro's dither off (so does an amplitude of 0)\n"
-	"      --scenario-out FILE also (or instead of -o) write the tones as a synth\n"
-	"                          scenario: `ditherlab synth --channels TABLE\n"
-	"                          --scenario FILE` gives the same data\n"
-	"      --duration S --seed N --noise RMS   as for ditherlab synth\n"
-	"      --label, --imu-serial, ... run metadata as for ditherlab synth\n"
-	"\n"
-	"common options:\n"
-	"  --paper-damping         one loss factor on the whole stiffness (Eq. 15)\n"
-	"                          instead of per element (isolators 0.2, dither 1/Q)\n"
-	"  --force                 overwrite an existing output\n"
-	"  -q, --quiet             no progress line\n"
-	"\n"
+	"IMU is an IMU description file (formats/imu-file.md).\n",
+	model_common_opts,
 	"examples:\n"
 	"    ditherlab model modes testdata/paper-imu-before.imu\n"
 	"    ditherlab model frf testdata/paper-imu-before.imu --format json -o frf.json\n"
 	"    ditherlab model peaks testdata/paper-imu-before.imu testdata/paper-imu-after.imu\n"
-	"    ditherlab model optimize testdata/paper-imu-before.imu --seed 7 -o opt.imu\n"
+	"    ditherlab model optimize testdata/paper-imu-before.imu --seed 7 --max-global 600 \\\n"
+	"        --max-local 300 -o opt.imu\n"
 	"    ditherlab model simulate testdata/paper-imu-after.imu \\\n"
-	"        --channels testdata/paper-imu.channels -o after.h5\n";
+	"        --channels testdata/paper-imu.channels --dither-amplitude g2:50 -o after.h5\n",
+	model_subs,
+};
 
 static int sub_modes(struct model_args *a, int argc, char **argv)
 {
-	static const struct option own[] = {
-		{ "format", required_argument, NULL, O_FORMAT },
-	};
-	struct option opts[8];
 	struct imu_desc d;
 	struct imodel *m;
 	struct imodel_modes md;
@@ -88,22 +96,14 @@ static int sub_modes(struct model_args *a, int argc, char **argv)
 	struct dl_err err = DL_ERR_INIT;
 	struct outfile of;
 	FILE *f;
-	int c, format = -1;   /* -1: the text report */
+	int n = model_parse(modes_opts, argc, argv);
+	static const int as_restab[] = { -1, RESTAB_CSV, RESTAB_JSON, RESTAB_MD };
+	int format = as_restab[modes_format];   /* -1: the text report */
 
-	model_make_opts(opts, own, 1);
-	while ((c = getopt_long(argc, argv, "o:q", opts, NULL)) != -1) {
-		if (model_common_opt(a, c))
-			continue;
-		if (c != O_FORMAT)
-			usage_error(SUB, "modes: unknown option");
-		format = strcmp(optarg, "text") ? restab_format_parse(optarg) : -1;
-		if (format < 0 && strcmp(optarg, "text"))
-			usage_error(SUB, "modes: --format must be text, csv, json or md");
-	}
-	if (optind != argc - 1)
+	if (n != 1)
 		usage_error(SUB, "modes needs one IMU file");
-	model_claim(a, argc, argv, OF_STREAM);
-	model_load(&d, argv[optind]);
+	model_claim(a, n, argv, OF_STREAM);
+	model_load(&d, argv[0]);
 	m = model_build(&d, a);
 	if (imodel_modes(m, &md, &err))
 		die("%s: %s", d.path, err.msg);
@@ -143,58 +143,30 @@ static double complex *run_sweep(const struct imu_desc *d, const struct imodel *
 
 static int sub_frf(struct model_args *a, int argc, char **argv)
 {
-	static const struct option own[] = {
-		{ "fmin", required_argument, NULL, O_FMIN },
-		{ "fmax", required_argument, NULL, O_FMAX },
-		{ "step", required_argument, NULL, O_STEP },
-		{ "format", required_argument, NULL, O_FORMAT },
-		{ "uff", required_argument, NULL, O_UFF },
-		{ "uff-binary", no_argument, NULL, O_UFFB },
-	};
-	struct option opts[12];
-	const char *uff = NULL;
-	bool uff_binary = false;
-	double fmin = 0, fmax = 800, step = 0.5;
-	bool json = false;
+	int n = model_parse(frf_opts, argc, argv);
+	const char *uff = frf.uff;
+	bool uff_binary = frf.uff_binary, json = frf_format == 1;
+	double fmin = frf.fmin, fmax = frf.fmax, step = frf.step;
 	struct modeltab_grid s;
 	struct imu_desc d;
 	struct imodel *m;
 	struct outfile of;
 	double complex *H;
 	FILE *f;
-	int c, nr;
+	int nr;
 
-	model_make_opts(opts, own, 6);
-	while ((c = getopt_long(argc, argv, "o:q", opts, NULL)) != -1) {
-		if (model_common_opt(a, c))
-			continue;
-		switch (c) {
-		case O_UFF: uff = optarg; break;
-		case O_UFFB: uff_binary = true; break;
-		case O_FMIN: fmin = cli_double(SUB, "--fmin", optarg); break;
-		case O_FMAX: fmax = cli_double(SUB, "--fmax", optarg); break;
-		case O_STEP: step = cli_double(SUB, "--step", optarg); break;
-		case O_FORMAT:
-			if (!strcmp(optarg, "json"))
-				json = true;
-			else if (strcmp(optarg, "csv"))
-				usage_error(SUB, "--format must be csv or json");
-			break;
-		default: usage_error(SUB, "frf: unknown option");
-		}
-	}
-	if (optind != argc - 1)
+	if (n != 1)
 		usage_error(SUB, "frf needs one IMU file");
 	if (uff_binary && !uff)
 		usage_error(SUB, "--uff-binary needs --uff FILE");
 	if (!(fmin >= 0 && fmax >= fmin && step > 0))
 		usage_error(SUB, "need 0 <= --fmin <= --fmax and --step > 0");
-	model_claim(a, argc, argv, OF_STREAM);
+	model_claim(a, n, argv, OF_STREAM);
 	cli_output(uff, a->force, OF_STREAM);
 	modeltab_grid_init(&s, fmin, fmax, step);
 	if (s.n > 1000000)
 		usage_error(SUB, "more than 10^6 frequency lines; use a larger --step");
-	model_load(&d, argv[optind]);
+	model_load(&d, argv[0]);
 	m = model_build(&d, a);
 	nr = IMR_TABLE2 + imr_n_accel(&d);
 	if ((double)s.n * d.n_gyros * nr > 2e7)
@@ -232,40 +204,27 @@ static double objective_of(const struct imodel *m, const char *path)
 
 static int sub_peaks(struct model_args *a, int argc, char **argv)
 {
-	static const struct option own[] = {
-		{ "format", required_argument, NULL, O_FORMAT },
-	};
-	struct option opts[8];
 	double first[IMU_MAX_GYROS][IMU_MAX_GYROS], pk[IMU_MAX_GYROS][IMU_MAX_GYROS];
 	double fr[IMU_MAX_GYROS];
 	struct outfile of;
-	bool json = false;
-	int c, ng0 = -1;
+	int n = model_parse(peaks_opts, argc, argv), ng0 = -1;
+	bool json = peaks_format == 1;
 	FILE *f;
 
-	model_make_opts(opts, own, 1);
-	while ((c = getopt_long(argc, argv, "o:q", opts, NULL)) != -1) {
-		if (model_common_opt(a, c))
-			continue;
-		if (c == O_FORMAT && (!strcmp(optarg, "json") || !strcmp(optarg, "text")))
-			json = !strcmp(optarg, "json");
-		else
-			usage_error(SUB, "peaks: unknown option (--format text|json, -o FILE)");
-	}
-	if (optind >= argc)
+	if (n < 1)
 		usage_error(SUB, "peaks needs at least one IMU file");
-	model_claim(a, argc, argv, OF_STREAM);
+	model_claim(a, n, argv, OF_STREAM);
 	f = model_open_out(&of, a);
-	for (int k = optind; k < argc; k++) {
+	for (int k = 0; k < n; k++) {
 		struct imu_desc d;
 		struct imodel *m;
 		model_load(&d, argv[k]);
 		m = model_build(&d, a);
 		if (ng0 >= 0 && imodel_ngyros(m) != ng0)
 			die("%s: has %d gyros, %s has %d: not comparable", argv[k],
-			    imodel_ngyros(m), argv[optind], ng0);
+			    imodel_ngyros(m), argv[0], ng0);
 		model_peaks_of(m, pk, fr, argv[k]);
-		if (k == optind) {
+		if (k == 0) {
 			ng0 = imodel_ngyros(m);
 			if (json) {
 				modeltab_peaks_json_begin(f, m, cli_command_line());
@@ -277,10 +236,10 @@ static int sub_peaks(struct model_args *a, int argc, char **argv)
 		}
 		if (json) {
 			modeltab_peaks_json_file(f, &d, m, pk, fr, objective_of(m, d.path),
-						 k == argc - 1);
+						 k == n - 1);
 		} else {
 			modeltab_table4_row(f, m, argv[k], pk);
-			if (k > optind)
+			if (k > 0)
 				modeltab_table4_change(f, m, first, pk);
 			modeltab_resonances(f, m, fr);
 			fprintf(f, "  objective Eq. 28 (beta1 = beta2 = 1): F = %.12g\n",
@@ -310,16 +269,18 @@ static const struct {
 
 int cmd_model(int argc, char **argv)
 {
-	struct model_args a = { 0 };
+	const char *names[sizeof(subs) / sizeof(subs[0])], *near;
 
 	if (argc < 2)
 		usage_error(SUB, "which one: modes, frf, peaks, optimize or simulate?");
-	for (size_t i = 0; i < sizeof(subs) / sizeof(subs[0]); i++)
+	for (size_t i = 0; i < sizeof(subs) / sizeof(subs[0]); i++) {
+		names[i] = subs[i].name;
 		if (!strcmp(argv[1], subs[i].name)) {
-			a.sub = subs[i].name;
-			optind = 1;
-			return subs[i].fn(&a, argc - 1, argv + 1);
+			model_args.sub = subs[i].name;
+			return subs[i].fn(&model_args, argc - 1, argv + 1);
 		}
-	usage_error(SUB, "'%s' is not a model sub-command (modes, frf, peaks, optimize, simulate)",
-		    argv[1]);
+	}
+	near = po_closest(argv[1], names, (int)(sizeof(subs) / sizeof(subs[0])));
+	usage_error(SUB, "'%s' is not a model sub-command (modes, frf, peaks, optimize, simulate)%s%s%s",
+		    argv[1], near ? "; did you mean '" : "", near ? near : "", near ? "'?" : "");
 }

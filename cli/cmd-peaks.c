@@ -49,6 +49,7 @@ const struct cmd_help cmd_peaks_help = {
 	"examples:\n"
 	"    ditherlab peaks before.h5 after.h5 -o table9.md\n"
 	"    ditherlab peaks run.h5 --format csv\n",
+	NULL,   /* no sub-commands */
 };
 
 /* "name (sha256 HEX)" for files up to 256 MiB, else just the name. */

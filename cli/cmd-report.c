@@ -87,6 +87,7 @@ const struct cmd_help cmd_report_help = {
 	"example:\n"
 	"    ditherlab report --before before.h5 gyro-b1.h5 --after after.h5 gyro-a1.h5 \\\n"
 	"        --before-imu before.imu --after-imu after.imu --window flattop -o report.html\n",
+	NULL,   /* no sub-commands */
 };
 
 static void check_args(const struct report_cli *c)

@@ -46,6 +46,7 @@ const struct cmd_help cmd_spectrum_help = {
 	options,
 	"example:\n"
 	"    ditherlab spectrum run.h5 -o run-spec.h5 --window flattop --csv run-spec.csv\n",
+	NULL,   /* no sub-commands */
 };
 
 int cmd_spectrum(int argc, char **argv)

@@ -106,6 +106,7 @@ const struct cmd_help cmd_synth_help = {
 	"    ditherlab synth --channels testdata/paper-imu.channels --duration 600 \\\n"
 	"        --tone all:490:0.3 --tone 1x:570.37:0.623 --noise 0.02 \\\n"
 	"        --gap 3:100:0.5 --label before -o before.h5\n",
+	NULL,   /* no sub-commands */
 };
 
 /* --tone, --gap, --gyro-terms: kept as given, applied to the scenario */

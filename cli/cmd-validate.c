@@ -27,6 +27,7 @@ const struct cmd_help cmd_validate_help = {
 	options,
 	"example:\n"
 	"    ditherlab validate before.h5 after.h5\n",
+	NULL,   /* no sub-commands */
 };
 
 struct report_ctx {

@@ -12,9 +12,7 @@
 	extern const struct cmd_help cmd_##name##_help
 
 
-/* model: its usage is still one text (cli/cmd-model.c) */
-int cmd_model(int argc, char **argv);
-extern const char cmd_model_usage[];
+DECLARE_CMD(model);
 DECLARE_CMD(report);
 DECLARE_CMD(allan);
 DECLARE_CMD(accuracy);

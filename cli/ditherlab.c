@@ -25,8 +25,8 @@ static const struct cmd_help help_help = {
 	"completion and for the test that checks the usage against them).\n",
 	NULL,
 	"example:\n    ditherlab help synth\n",
+	NULL,   /* no sub-commands */
 };
-static const struct cmd_help model_help = { cmd_model_usage, NULL, NULL, NULL };
 
 static const struct cmd commands[] = {
 	/* name, function, summary, usage: one row per cli/cmd-<name>.c,
@@ -40,7 +40,7 @@ static const struct cmd commands[] = {
 	{ "peaks", cmd_peaks, "coupled-vibration peak tables (the paper's Table 9)", &cmd_peaks_help },
 	{ "accuracy", cmd_accuracy, "gyro accuracy (std of 100 s means), bias, Table 10", &cmd_accuracy_help },
 	{ "allan", cmd_allan, "Allan deviations with EDF/CI, gyro noise coefficients", &cmd_allan_help },
-	{ "model", cmd_model, "IMU dynamic model: modes, FRFs, decoupling optimizer, simulated runs", &model_help },
+	{ "model", cmd_model, "IMU dynamic model: modes, FRFs, decoupling optimizer, simulated runs", &cmd_model_help },
 	{ "report", cmd_report, "before/after comparison report (HTML: Tables 9, 10, 6, 4, spectra, Allan)", &cmd_report_help },
 	{ "help", cmd_help, "list commands, or show one command's usage", &help_help },
 };
@@ -92,7 +92,7 @@ static int cmd_help(int argc, char **argv)
 	if (!c)
 		unknown_command(argv[1 + list]);
 	if (list)
-		po_list(stdout, c->help->opts);
+		po_list(stdout, c->help);
 	else
 		po_print_help(stdout, c->help);
 	return EXIT_OK;

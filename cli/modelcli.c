@@ -8,38 +8,30 @@
 #include <errno.h>
 #include <string.h>
 
-static const struct option common_opts[] = {
-	{ "paper-damping", no_argument, NULL, O_PAPER },
-	{ "force", no_argument, NULL, O_FORCE },
-	{ "quiet", no_argument, NULL, 'q' },
-	{ "output", required_argument, NULL, 'o' },
+struct model_args model_args;
+
+const struct po_opt model_common_opts[] = {
+	PO_HEAD("common options:"),
+	PO_FLAG_OPT(0, "paper-damping", &model_args.paper_damping,
+		    "one loss factor on the whole stiffness (Eq. 15)\n"
+		    "instead of per element (isolators 0.2, dither 1/Q)"),
+	CLI_OUTPUT_OPTIONS(&model_args.out, &model_args.force, &model_args.quiet,
+			   "the output (default: standard output; for optimize\n"
+			   "the optimized IMU file, for simulate the run file)"),
+	PO_END_OF_TABLE
 };
 
-void model_make_opts(struct option *all, const struct option *own, int n_own)
+int model_parse(const struct po_opt *opts, int argc, char **argv)
 {
-	int k = 0;
+	char cmd[64];
 
-	for (size_t i = 0; i < sizeof(common_opts) / sizeof(common_opts[0]); i++)
-		all[k++] = common_opts[i];
-	for (int i = 0; i < n_own; i++)
-		all[k++] = own[i];
-	memset(&all[k], 0, sizeof(all[k]));
+	snprintf(cmd, sizeof cmd, "%s %s", SUB, argv[0]);
+	return po_parse(cmd, opts, argc, argv);
 }
 
-bool model_common_opt(struct model_args *a, int c)
+void model_claim(const struct model_args *a, int n, char **argv, unsigned how)
 {
-	switch (c) {
-	case O_PAPER: a->paper_damping = true; return true;
-	case O_FORCE: a->force = true; return true;
-	case 'q': a->quiet = true; return true;
-	case 'o': a->out = optarg; return true;
-	default: return false;
-	}
-}
-
-void model_claim(const struct model_args *a, int argc, char **argv, unsigned how)
-{
-	for (int k = optind; k < argc; k++)
+	for (int k = 0; k < n; k++)
 		cli_input(argv[k]);
 	cli_output(a->out, a->force, how);
 }

@@ -9,10 +9,10 @@
 #ifndef DL_MODELCLI_H
 #define DL_MODELCLI_H
 
-#include <getopt.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include "cli.h"
+#include "parseopt.h"
 #include "../formats/imu.h"
 #include "../model/imumodel.h"
 
@@ -25,21 +25,20 @@ struct model_args {
 
 #define SUB "model"
 
-enum {
-	O_PAPER = 1000, O_FORCE, O_FMIN, O_FMAX, O_STEP, O_FORMAT,
-	O_FREE, O_BOUNDS, O_ALG, O_MAXG, O_MAXL, O_B1, O_B2, O_SEED,
-	O_CHANNELS, O_AMP, O_TORQUE, O_DURATION, O_NOISE, O_SCEN, O_UFF, O_UFFB,
-};
+/* The shared settings, and their table (the sub-commands' tables include
+ * it; `help model` shows it once). */
+extern struct model_args model_args;
+extern const struct po_opt model_common_opts[];
 
-/* Builds the getopt table: common options + the sub's own (room for
- * 4 + n_own + 1 entries). */
-void model_make_opts(struct option *all, const struct option *own, int n_own);
+/* Each sub-command's table, for `help model`. */
+extern const struct po_opt model_optimize_opts[], model_simulate_opts[];
 
-/* Handles a common option; false if c is not one. */
-bool model_common_opt(struct model_args *a, int c);
+/* Parses a sub-command's argv (argv[0] its name) with its table; returns
+ * the number of positional arguments, left in argv[0..]. */
+int model_parse(const struct po_opt *opts, int argc, char **argv);
 
-/* Before any work: the files argv[optind..] are inputs, -o an output. */
-void model_claim(const struct model_args *a, int argc, char **argv, unsigned how);
+/* Before any work: the files argv[0..n-1] are inputs, -o an output. */
+void model_claim(const struct model_args *a, int n, char **argv, unsigned how);
 
 /* The IMU description at path, or exit 1 naming the problem. */
 void model_load(struct imu_desc *d, const char *path);

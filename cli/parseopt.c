@@ -19,6 +19,21 @@ static bool parses(const struct po_opt *o)
 	return o->kind != PO_HEADING && o->kind != PO_ARGS && o->long_name;
 }
 
+/* A table with its PO_INCLUDE tables spread in: what parsing looks at. */
+struct flat {
+	const struct po_opt *o[256];
+	int n;
+};
+
+static void flatten(struct flat *f, const struct po_opt *opts)
+{
+	for (const struct po_opt *o = opts; o->kind != PO_END; o++)
+		if (o->kind == PO_INCLUDE)
+			flatten(f, o->value);
+		else if (f->n < 256)
+			f->o[f->n++] = o;
+}
+
 /* whether the option takes a value */
 static bool takes(const struct po_opt *o)
 {
@@ -67,14 +82,14 @@ const char *po_closest(const char *typed, const char *const *names, int n)
 	return bd <= limit ? best : NULL;
 }
 
-noreturn static void unknown_long(const char *cmd, const struct po_opt *opts, const char *name)
+noreturn static void unknown_long(const char *cmd, const struct flat *f, const char *name)
 {
 	const char *names[256], *near;
 	int n = 0;
 
-	for (const struct po_opt *o = opts; o->kind != PO_END && n < 256; o++)
-		if (parses(o) && o->kind != PO_RENAMED && !(o->flags & PO_HIDDEN))
-			names[n++] = o->long_name;
+	for (int i = 0; i < f->n; i++)
+		if (parses(f->o[i]) && f->o[i]->kind != PO_RENAMED && !(f->o[i]->flags & PO_HIDDEN))
+			names[n++] = f->o[i]->long_name;
 	near = po_closest(name, names, n);
 	if (near)
 		usage_error(cmd, "unknown option '--%s'; did you mean '--%s'?", name, near);
@@ -82,16 +97,18 @@ noreturn static void unknown_long(const char *cmd, const struct po_opt *opts, co
 }
 
 /* The entry of "--name" (len characters): exact, else a unique prefix. */
-static const struct po_opt *find_long(const char *cmd, const struct po_opt *opts,
+static const struct po_opt *find_long(const char *cmd, const struct flat *f,
 				      const char *name, size_t len)
 {
 	const struct po_opt *hit = NULL;
 	char typed[128];
 
-	for (const struct po_opt *o = opts; o->kind != PO_END; o++)
-		if (parses(o) && strlen(o->long_name) == len && !strncmp(o->long_name, name, len))
-			return o;
-	for (const struct po_opt *o = opts; o->kind != PO_END; o++) {
+	for (int i = 0; i < f->n; i++)
+		if (parses(f->o[i]) && strlen(f->o[i]->long_name) == len &&
+		    !strncmp(f->o[i]->long_name, name, len))
+			return f->o[i];
+	for (int i = 0; i < f->n; i++) {
+		const struct po_opt *o = f->o[i];
 		if (!parses(o) || strncmp(o->long_name, name, len))
 			continue;
 		if (hit)
@@ -102,14 +119,14 @@ static const struct po_opt *find_long(const char *cmd, const struct po_opt *opts
 	if (hit)
 		return hit;
 	snprintf(typed, sizeof typed, "%.*s", (int)(len < 100 ? len : 100), name);
-	unknown_long(cmd, opts, typed);
+	unknown_long(cmd, f, typed);
 }
 
-static const struct po_opt *find_short(const char *cmd, const struct po_opt *opts, char c)
+static const struct po_opt *find_short(const char *cmd, const struct flat *f, char c)
 {
-	for (const struct po_opt *o = opts; o->kind != PO_END; o++)
-		if (parses(o) && o->short_name == c)
-			return o;
+	for (int i = 0; i < f->n; i++)
+		if (parses(f->o[i]) && f->o[i]->short_name == c)
+			return f->o[i];
 	usage_error(cmd, "unknown option '-%c'", c);
 }
 
@@ -203,7 +220,7 @@ static void apply(const char *cmd, const struct po_opt *o, const char *arg)
 }
 
 /* "--name[=value]" at argv[*i]; takes the next word as value if needed */
-static void parse_long(const char *cmd, const struct po_opt *opts, int argc, char **argv, int *i)
+static void parse_long(const char *cmd, const struct flat *opts, int argc, char **argv, int *i)
 {
 	const char *name = argv[*i] + 2, *eq = strchr(name, '=');
 	const struct po_opt *o = find_long(cmd, opts, name, eq ? (size_t)(eq - name) : strlen(name));
@@ -222,7 +239,7 @@ static void parse_long(const char *cmd, const struct po_opt *opts, int argc, cha
 }
 
 /* "-abc" / "-ovalue" / "-o value" at argv[*i] */
-static void parse_short(const char *cmd, const struct po_opt *opts, int argc, char **argv, int *i)
+static void parse_short(const char *cmd, const struct flat *opts, int argc, char **argv, int *i)
 {
 	for (const char *p = argv[*i] + 1; *p; p++) {
 		const struct po_opt *o = find_short(cmd, opts, *p);
@@ -244,20 +261,22 @@ static void parse_short(const char *cmd, const struct po_opt *opts, int argc, ch
 int po_parse(const char *cmd, const struct po_opt *opts, int argc, char **argv)
 {
 	const struct po_opt *args = NULL;
+	struct flat f = { .n = 0 };
 	bool options = true;
 	int n = 0;
 
-	for (const struct po_opt *o = opts; o->kind != PO_END; o++)
-		if (o->kind == PO_ARGS)
-			args = o;
+	flatten(&f, opts);
+	for (int i = 0; i < f.n; i++)
+		if (f.o[i]->kind == PO_ARGS)
+			args = f.o[i];
 	for (int i = 1; i < argc; i++) {
 		const char *a = argv[i];
 		if (options && !strcmp(a, "--")) {
 			options = false;
 		} else if (options && a[0] == '-' && a[1] == '-') {
-			parse_long(cmd, opts, argc, argv, &i);
+			parse_long(cmd, &f, argc, argv, &i);
 		} else if (options && a[0] == '-' && a[1]) {
-			parse_short(cmd, opts, argc, argv, &i);
+			parse_short(cmd, &f, argc, argv, &i);
 		} else if (args) {
 			args->call(cmd, NULL, argv[i], args->value);
 		} else {
@@ -268,41 +287,53 @@ int po_parse(const char *cmd, const struct po_opt *opts, int argc, char **argv)
 }
 
 /* help text lines after the first, indented to the column */
-static void print_help_text(FILE *out, const char *help)
+static void print_help_text(FILE *out, const char *help, int col)
 {
 	for (const char *p = help; *p;) {
 		size_t len = strcspn(p, "\n");
 		fprintf(out, "%.*s\n", (int)len, p);
 		p += len;
 		if (*p == '\n' && *++p)
-			fprintf(out, "%*s", USAGE_COL, "");
+			fprintf(out, "%*s", col, "");
+	}
+}
+
+/* "  left    help..." with the help at col (on the next line if left is long) */
+static void print_entry(FILE *out, const char *left, const char *help, int col)
+{
+	if ((int)strlen(left) + 1 < col)
+		fprintf(out, "%-*s", col, left);
+	else
+		fprintf(out, "%s\n%*s", left, col, "");
+	print_help_text(out, help ? help : "", col);
+}
+
+static void usage_at(FILE *out, const struct po_opt *opts, int indent)
+{
+	int col = USAGE_COL + indent - 2;
+
+	for (const struct po_opt *o = opts; o->kind != PO_END; o++) {
+		char left[160];
+
+		if (o->kind == PO_HEADING) {
+			fprintf(out, "%s%*s%s\n", o == opts ? "" : "\n", indent - 2, "", o->help);
+			continue;
+		}
+		if (!parses(o) || o->kind == PO_RENAMED || (o->flags & PO_HIDDEN))
+			continue;
+		if (o->short_name)
+			snprintf(left, sizeof left, "%*s-%c, --%s%s%s", indent, "", o->short_name,
+				 o->long_name, o->arg ? " " : "", o->arg ? o->arg : "");
+		else
+			snprintf(left, sizeof left, "%*s--%s%s%s", indent, "", o->long_name,
+				 o->arg ? " " : "", o->arg ? o->arg : "");
+		print_entry(out, left, o->help, col);
 	}
 }
 
 void po_usage(FILE *out, const struct po_opt *opts)
 {
-	for (const struct po_opt *o = opts; o->kind != PO_END; o++) {
-		char left[160];
-		int k;
-
-		if (o->kind == PO_HEADING) {
-			fprintf(out, "%s%s\n", o == opts ? "" : "\n", o->help);
-			continue;
-		}
-		if (!parses(o) || o->kind == PO_RENAMED || (o->flags & PO_HIDDEN))
-			continue;
-		k = snprintf(left, sizeof left, "  %s%c%s--%s%s%s", o->short_name ? "-" : "",
-			     o->short_name ? o->short_name : ' ', o->short_name ? ", " : "   ",
-			     o->long_name, o->arg ? " " : "", o->arg ? o->arg : "");
-		if (!o->short_name) /* "  --name", not "     --name" */
-			k = snprintf(left, sizeof left, "  --%s%s%s", o->long_name, o->arg ? " " : "",
-				     o->arg ? o->arg : "");
-		if (k + 1 < USAGE_COL)
-			fprintf(out, "%-*s", USAGE_COL, left);
-		else
-			fprintf(out, "%s\n%*s", left, USAGE_COL, "");
-		print_help_text(out, o->help ? o->help : "");
-	}
+	usage_at(out, opts, 2);
 }
 
 void po_print_help(FILE *out, const struct cmd_help *h)
@@ -310,6 +341,15 @@ void po_print_help(FILE *out, const struct cmd_help *h)
 	fputs(h->synopsis, out);
 	if (h->about)
 		fprintf(out, "\n%s", h->about);
+	for (const struct cmd_sub *c = h->subs; c && c->synopsis; c++) {
+		char left[160];
+
+		if (c == h->subs)
+			fputs("\nsub-commands:\n", out);
+		snprintf(left, sizeof left, "  %s", c->synopsis);
+		print_entry(out, left, c->about, USAGE_COL);
+		usage_at(out, c->opts, 6);
+	}
 	if (h->opts) {
 		fputc('\n', out);
 		po_usage(out, h->opts);
@@ -318,9 +358,20 @@ void po_print_help(FILE *out, const struct cmd_help *h)
 		fprintf(out, "\n%s", h->examples);
 }
 
-void po_list(FILE *out, const struct po_opt *opts)
+static void list_table(FILE *out, const struct po_opt *opts)
 {
-	for (const struct po_opt *o = opts; o && o->kind != PO_END; o++)
-		if (parses(o) && o->kind != PO_RENAMED && !(o->flags & PO_HIDDEN))
-			fprintf(out, "--%s\n", o->long_name);
+	struct flat f = { .n = 0 };
+
+	if (opts)
+		flatten(&f, opts);
+	for (int i = 0; i < f.n; i++)
+		if (parses(f.o[i]) && f.o[i]->kind != PO_RENAMED && !(f.o[i]->flags & PO_HIDDEN))
+			fprintf(out, "--%s\n", f.o[i]->long_name);
+}
+
+void po_list(FILE *out, const struct cmd_help *h)
+{
+	list_table(out, h->opts);
+	for (const struct cmd_sub *c = h->subs; c && c->synopsis; c++)
+		list_table(out, c->opts);
 }

@@ -22,7 +22,7 @@
 
 enum po_kind {
 	PO_END, PO_HEADING, PO_FLAG, PO_INT, PO_I64, PO_DOUBLE, PO_STRING,
-	PO_ENUM, PO_CALL, PO_RENAMED, PO_ARGS,
+	PO_ENUM, PO_CALL, PO_RENAMED, PO_ARGS, PO_INCLUDE,
 };
 
 /* flags */
@@ -82,17 +82,29 @@ struct po_opt {
 	{ .kind = PO_CALL, .long_name = (l), .arg = (a), .help = (h), .value = (v),       \
 	  .call = (fn), .flags = PO_LIST }
 #define PO_RENAMED_OPT(l, now) { .kind = PO_RENAMED, .long_name = (l), .help = (now) }
+/* every option of another table (a group shared by sub-commands, whose
+ * help shows it once): parsed here, not printed here */
+#define PO_INCLUDE_TABLE(t) { .kind = PO_INCLUDE, .value = (void *)(t) }
 /* positional arguments go to fn in order instead of staying in argv */
 #define PO_ARGS_CALL(v, fn) { .kind = PO_ARGS, .value = (v), .call = (fn) }
 
+/* A sub-command (`model modes`): its synopsis, what it does, its table. */
+struct cmd_sub {
+	const char *synopsis;        /* "modes IMU"; NULL ends a list */
+	const char *about;           /* '\n' continues it */
+	const struct po_opt *opts;
+};
+
 /* Everything `help` prints about a command: the synopsis ("usage: ..."
- * lines), what it does, the options (from the table) and examples (each
- * a line run by tests/cli/t030-help-examples.sh). */
+ * lines), what it does, its sub-commands with their options, the options
+ * (from the table) and examples (each a line run by
+ * tests/cli/t030-help-examples.sh). */
 struct cmd_help {
 	const char *synopsis;
 	const char *about;
 	const struct po_opt *opts;   /* NULL: about says it all */
 	const char *examples;        /* "example:\n    ditherlab ...\n" */
+	const struct cmd_sub *subs;  /* NULL: none */
 };
 
 /*
@@ -111,9 +123,10 @@ void po_usage(FILE *out, const struct po_opt *opts);
 /* Prints a command's whole help (synopsis, about, options, examples). */
 void po_print_help(FILE *out, const struct cmd_help *h);
 
-/* One "--name" per line for every option a table parses (hidden and
- * renamed ones left out): what the help test checks the usage against. */
-void po_list(FILE *out, const struct po_opt *opts);
+/* One "--name" per line for every option a command's tables parse
+ * (hidden and renamed ones left out): what the help test checks the
+ * usage against. */
+void po_list(FILE *out, const struct cmd_help *h);
 
 /* Of the n names, the one closest to `typed` (edit distance at most a
  * third of its length, at least 1, or a name it is a prefix of); NULL if

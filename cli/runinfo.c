@@ -70,23 +70,3 @@ void cli_run_info_time(const char *cmd, const char *opt, const char *arg, void *
 	ri->start_unix_ns = parse_time(cmd, arg);
 	ri->start_given = true;
 }
-
-bool cli_run_info_option(const char *cmd, int opt, const char *arg,
-			 struct rf_run_info *ri)
-{
-	static const char *const names[] = {
-		"--imu-serial", "--label", "--operator", "--test-number",
-		"--location", "--temperature", "--description", "--start-time",
-	};
-	int k = opt - OPT_RI_IMU_SERIAL;
-
-	if (k < 0 || k > OPT_RI_START_TIME - OPT_RI_IMU_SERIAL)
-		return false;
-	if (opt == OPT_RI_TEMPERATURE)
-		ri->temperature_C = cli_double(cmd, names[k], arg);
-	else if (opt == OPT_RI_START_TIME)
-		cli_run_info_time(cmd, names[k], arg, ri);
-	else
-		cli_run_info_string(cmd, names[k], arg, ri);
-	return true;
-}

@@ -30,39 +30,6 @@
 
 po_call_fn cli_run_info_string, cli_run_info_time;
 
-/* The getopt_long form, for `model simulate` until its options are a
- * table too: CLI_RUN_INFO_OPTIONS in a struct option array, each option
- * code through cli_run_info_option (false: not one of these). */
-#include <getopt.h>
-enum {
-	OPT_RI_IMU_SERIAL = 0x1000,
-	OPT_RI_LABEL,
-	OPT_RI_OPERATOR,
-	OPT_RI_TEST_NUMBER,
-	OPT_RI_LOCATION,
-	OPT_RI_TEMPERATURE,
-	OPT_RI_DESCRIPTION,
-	OPT_RI_START_TIME,
-};
-
-#define CLI_RUN_INFO_OPTIONS                                               \
-	{ "imu-serial", required_argument, NULL, OPT_RI_IMU_SERIAL },      \
-	{ "label", required_argument, NULL, OPT_RI_LABEL },                \
-	{ "operator", required_argument, NULL, OPT_RI_OPERATOR },          \
-	{ "test-number", required_argument, NULL, OPT_RI_TEST_NUMBER },    \
-	{ "location", required_argument, NULL, OPT_RI_LOCATION },          \
-	{ "temperature", required_argument, NULL, OPT_RI_TEMPERATURE },    \
-	{ "description", required_argument, NULL, OPT_RI_DESCRIPTION },    \
-	{ "start-time", required_argument, NULL, OPT_RI_START_TIME }
-
-#define CLI_RUN_INFO_USAGE                                                    \
-	"run metadata (stored under /run):\n"                                 \
-	"    --imu-serial S  --label before|after|...  --operator NAME\n"     \
-	"    --test-number N  --location TEXT  --temperature DEG_C\n"         \
-	"    --description TEXT  --start-time 2026-12-14T09:30:00Z|UNIX_S\n"
-bool cli_run_info_option(const char *cmd, int opt, const char *arg,
-			 struct rf_run_info *ri);
-
 /* Empty metadata (temperature NAN, start time 0 = command's default). */
 void cli_run_info_init(struct rf_run_info *ri);
 

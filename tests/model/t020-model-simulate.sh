@@ -9,7 +9,7 @@ B=$SRC/testdata/paper-imu-before.imu
 CH=$SRC/testdata/paper-imu.channels
 
 check "simulate writes a run" "$DITHERLAB" model simulate "$B" --channels "$CH" \
-	--duration 4 --noise 0 --dither-amplitude 80 --dither-amplitude 2:50 \
+	--duration 4 --noise 0 --dither-amplitude 80 --dither-amplitude g2:50 \
 	--label before -o "$T/sim.h5" --quiet
 check "the run validates" "$DITHERLAB" validate "$T/sim.h5"
 check "tones equal the numpy model's predicted accelerations" "$PYTHON" - "$T/sim.h5" "$B" "$SRC/tests/model" <<'EOF2'
@@ -73,7 +73,7 @@ EOF2
 check "--scenario-out: and a candump log and an audio file" test -s "$T/via-synth.log" -a -s "$T/via-synth.wav"
 check_fails "simulate without --channels is a usage error" 2 "needs --channels" \
 	"$DITHERLAB" model simulate "$B" -o "$T/x.h5"
-check_fails "unknown gyro" 2 "no gyro '7'" \
-	"$DITHERLAB" model simulate "$B" --channels "$CH" --dither-amplitude 7:10 -o "$T/x.h5"
+check_fails "unknown gyro" 2 "no gyro 'g7'" \
+	"$DITHERLAB" model simulate "$B" --channels "$CH" --dither-amplitude g7:10 -o "$T/x.h5"
 check "no output left behind" test ! -e "$T/x.h5"
 done_testing

@@ -37,9 +37,9 @@ check "help model documents --scenario-out and -q" sh -c 'grep -q -- "--scenario
 
 # simulate: -q, --dither-torque G:0 switches gyro 2 off, --scenario-out.
 check "simulate -q with gyro 2 switched off" "$DITHERLAB" model simulate "$B" --channels "$CH" \
-	--duration 4 --noise 0 --dither-torque 2:0 -q -o "$T/off.h5" --scenario-out "$T/off.scenario"
+	--duration 4 --noise 0 --dither-torque g2:0 -q -o "$T/off.h5" --scenario-out "$T/off.scenario"
 check_fails "a negative torque is refused" 2 "must be >= 0" "$DITHERLAB" model simulate "$B" \
-	--channels "$CH" --dither-torque 2:-1 -o "$T/neg.h5"
+	--channels "$CH" --dither-torque g2:-1 -o "$T/neg.h5"
 check "the run has gyros 1 and 3's tones and none of gyro 2's (h5py, least squares)" \
 	"$PYTHON" - "$T/off.h5" "$B" "$SRC/tests/model" <<'EOF'
 import sys, numpy as np, h5py
