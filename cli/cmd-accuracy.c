@@ -120,11 +120,11 @@ static const char *window_advice(const struct gyro_series *s,
 				 const struct accuracy_result *r)
 {
 	static char buf[128];
-	double half = floor((r->t_end_s - r->t_start_s) / 2 / s->tau0) * s->tau0;
+	double half = accuracy_two_windows(r, s->tau0);
 
 	if (r->n_gapped)
 		snprintf(buf, sizeof buf, " (%zu windows hold a gap)", r->n_gapped);
-	else if (half >= 2 * s->tau0)
+	else if (half > 0)
 		snprintf(buf, sizeof buf, "; use --accuracy-window %g or shorter", half);
 	else
 		snprintf(buf, sizeof buf, "; the series is too short for any window");
@@ -197,14 +197,12 @@ static bool pair_tests(const struct acc_cli *c, int *perm, char (*test)[72])
 		id[l] = dl_calloc(n + 1, sizeof *id[l]);
 		ri[l] = dl_calloc(n + 1, sizeof *ri[l]);
 		for (int i = 0; i < n; i++) {
-			const char *w;
-
 			id[l][i].path = c->runs[l + 1][i];
 			if (gyroin_run_info(id[l][i].path, &ri[l][i]))
 				id[l][i].test = ri[l][i].test_number;
-			if ((w = rpt_label_contradicts(ri[l][i].label, l ? RPT_AFTER : RPT_BEFORE)))
-				warn("%s: given as a%s run, but its label is '%s'", id[l][i].path,
-				     l ? "n after" : " before", ri[l][i].label);
+			if (rpt_label_warning(warning, sizeof warning, id[l][i].path, ri[l][i].label,
+					      l ? RPT_AFTER : RPT_BEFORE))
+				warn("%s", warning);
 		}
 	}
 	if ((rc = rpt_pair_tests(id[0], id[1], n, perm, test, warning, sizeof warning, &err)) < 0)
@@ -258,7 +256,7 @@ int cmd_accuracy(int argc, char **argv)
 		for (int i = 0; i < c.nruns[l]; i++)
 			cli_input(c.runs[l][i]);
 	cli_output(c.output, c.force, OF_FILE);
-	t[0] = gyroreport_accuracy_create(c.ao.confidence > 0 ? c.ao.confidence : erf(M_SQRT1_2));
+	t[0] = gyroreport_accuracy_create(c.ao.confidence);
 	if (c.nruns[1]) {
 		table10(&c, t[0], &t[1], &t[2]);
 		nt = 3;
