@@ -3,8 +3,9 @@
  *
  * Each subcommand lives in its own cli/cmd-<name>.c as
  *     int cmd_<name>(int argc, char **argv);
- * registered in the table in cli/ditherlab.c.  A command parses its options,
- * calls library code, prints, and returns the exit status:
+ * registered in the table in cli/ditherlab.c with its struct cmd_help.  A
+ * command declares its options in one table (parseopt.h) that parses argv
+ * and is its help, calls library code, prints, and returns the exit status:
  *     0 success, 1 bad input or runtime failure, 2 usage error.
  * Only code under cli/ prints to the user or exits.
  */

@@ -1,6 +1,7 @@
 /*
- * commands.h - every subcommand's entry point and usage text.
- * Add a line pair here and a row in the table of cli/ditherlab.c.
+ * commands.h - every subcommand's entry point and help (its synopsis,
+ * option table and examples).  Add a line here and a row in the table of
+ * cli/ditherlab.c.
  */
 #ifndef DL_COMMANDS_H
 #define DL_COMMANDS_H

@@ -358,20 +358,22 @@ void po_print_help(FILE *out, const struct cmd_help *h)
 		fprintf(out, "\n%s", h->examples);
 }
 
-static void list_table(FILE *out, const struct po_opt *opts)
+void po_list(FILE *out, const struct cmd_help *h)
 {
 	struct flat f = { .n = 0 };
 
-	if (opts)
-		flatten(&f, opts);
-	for (int i = 0; i < f.n; i++)
-		if (parses(f.o[i]) && f.o[i]->kind != PO_RENAMED && !(f.o[i]->flags & PO_HIDDEN))
-			fprintf(out, "--%s\n", f.o[i]->long_name);
-}
-
-void po_list(FILE *out, const struct cmd_help *h)
-{
-	list_table(out, h->opts);
+	if (h->opts)
+		flatten(&f, h->opts);
 	for (const struct cmd_sub *c = h->subs; c && c->synopsis; c++)
-		list_table(out, c->opts);
+		flatten(&f, c->opts);
+	for (int i = 0; i < f.n; i++) {
+		const struct po_opt *o = f.o[i];
+		bool seen = false;
+
+		for (int k = 0; k < i && !seen; k++)   /* a shared group or name: once */
+			seen = f.o[k] == o || (parses(f.o[k]) && parses(o) &&
+					       !strcmp(f.o[k]->long_name, o->long_name));
+		if (!seen && parses(o) && o->kind != PO_RENAMED && !(o->flags & PO_HIDDEN))
+			fprintf(out, "--%s\n", o->long_name);
+	}
 }
