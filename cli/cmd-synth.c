@@ -7,7 +7,6 @@
 #include "parseopt.h"
 #include "runinfo.h"
 #include "../common/sha256.h"
-#include "../formats/inifile.h"
 #include "../sim/synth.h"
 #include "../sim/audiowrite.h"
 #include "../sim/encode.h"
@@ -19,7 +18,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <strings.h>
 
 /* Command-line settings are kept apart from the scenario so that they can
  * be applied after a --scenario file is read, in either option order. */
@@ -138,49 +136,6 @@ static void set_iface(const char *cmd, const char *opt, const char *arg, void *v
 	*(const char **)value = arg;
 }
 
-static double *gyro_term(struct gyronoise_params *p, const char *name)
-{
-	if (!strcmp(name, "bias")) return &p->bias_deg_h;
-	if (!strcmp(name, "arw")) return &p->arw_deg_rt_h;
-	if (!strcmp(name, "bi")) return &p->bias_instability_deg_h;
-	if (!strcmp(name, "rrw")) return &p->rrw_deg_h_rt_h;
-	if (!strcmp(name, "ramp")) return &p->ramp_deg_h_h;
-	if (!strcmp(name, "q")) return &p->quantization_arcsec;
-	return NULL;
-}
-
-/* "--gyro-terms G:TERM=V,..." applied to sc for a table with ngyros gyros. */
-static void apply_gyro_spec(struct synth_scenario *sc, int ngyros, char *spec)
-{
-	char *colon = strchr(spec, ':'), *save = NULL, *item;
-	int g0, g1;
-
-	if (!colon)
-		usage_error("synth", "--gyro-terms '%s': expected G:TERM=VALUE[,TERM=VALUE...]", spec);
-	*colon = '\0';
-	g0 = g1 = cli_gyro("synth", "--gyro-terms", spec, ngyros, true);
-	if (g0 < 0) {
-		g0 = 0;
-		g1 = ngyros - 1;
-	}
-	for (item = strtok_r(colon + 1, ",", &save); item; item = strtok_r(NULL, ",", &save)) {
-		char *eq = strchr(item, '=');
-		double v;
-		if (!eq)
-			usage_error("synth", "--gyro-terms: '%s' is not TERM=VALUE", item);
-		*eq = '\0';
-		v = cli_double("synth", "--gyro-terms", eq + 1);
-		for (int g = g0; g <= g1; g++) {
-			double *dst = gyro_term(&sc->gyro[g], item);
-			if (!dst)
-				usage_error("synth", "--gyro-terms: unknown term '%s' (bias, arw, bi, rrw, ramp, q)", item);
-			if (v < 0 && strcmp(item, "bias") && strcmp(item, "ramp"))
-				usage_error("synth", "--gyro-terms: %s must not be negative", item);
-			*dst = v;
-		}
-	}
-}
-
 static void parse_options(struct synth_cli *o, int argc, char **argv)
 {
 	cli_run_info_init(&o->info);
@@ -229,25 +184,8 @@ static void build_scenario(struct synth_cli *o, const struct chantab *t,
 			usage_error("synth", "%s", err.msg);
 	}
 	for (int i = 0; i < o->ngyro; i++)
-		apply_gyro_spec(sc, t->n_gyros, o->gyro_spec[i]);
-}
-
-/* What the run was made from, for /provenance/config_text. */
-static char *config_text(const struct synth_cli *o, const struct chantab *t)
-{
-	char *scen = NULL, *out;
-	size_t len = 0, n;
-	struct dl_err err = DL_ERR_INIT;
-
-	if (o->scenario && inifile_slurp(o->scenario, &scen, &len, &err) < 0)
-		die_err(&err);
-	n = strlen(t->text) + len + strlen(o->channels) + (o->scenario ? strlen(o->scenario) : 0) + 64;
-	out = dl_malloc(n);
-	snprintf(out, n, "; channel table %s\n%s%s%s%s%s", o->channels, t->text,
-		 o->scenario ? "\n; scenario " : "", o->scenario ? o->scenario : "",
-		 o->scenario ? "\n" : "", scen ? scen : "");
-	free(scen);
-	return out;
+		if (scenario_parse_gyro(sc, t->n_gyros, o->gyro_spec[i], &err))
+			usage_error("synth", "%s", err.msg);
 }
 
 /* A fresh generator: the same scenario gives the same data, so each output
@@ -338,7 +276,9 @@ int cmd_synth(int argc, char **argv)
 	prov.command_line = cli_command_line();
 	prov.source_kind = "synth";
 	prov_add_source(&prov, o->channels, hash);
-	prov.config_text = config = config_text(o, t);
+	if (!(config = scenario_config_text(o->channels, t, o->scenario, &err)))
+		die_err(&err);
+	prov.config_text = config;
 	wo.rf_flags = (o->force ? RF_CREATE_FORCE : 0) | (o->pace > 0 ? RF_CREATE_SWMR : 0);
 	wo.quiet = o->quiet;
 	wo.pace_s = o->pace > 0 ? o->pace : 0;

@@ -124,3 +124,87 @@ TEST(file_errors_name_lines)
 	ASSERT_MSG(strstr(err.msg, "unknown section [bogus]"), "%s", err.msg);
 	free(sc);
 }
+
+/* The gyro error terms: the file's keys and --gyro's short names reach
+ * the same fields; a sign only where a term has one. */
+TEST(gyro_terms_by_key_and_by_short_name)
+{
+	struct chantab t;
+	struct synth_scenario *sc = calloc(1, sizeof(*sc));
+	struct dl_err err = DL_ERR_INIT;
+	const char *path;
+
+	ASSERT(table(&t) == 0);
+	scenario_defaults(sc);
+	path = scenario_file("[gyro 1]\nbias_deg_h = -0.5\narw_deg_rt_h = 0.01\n"
+			     "bias_instability_deg_h = 0.002\nrrw_deg_h_rt_h = 0.003\n"
+			     "ramp_deg_h_h = -0.004\nquantization_arcsec = 0.005\n");
+	ASSERT_MSG(scenario_load(sc, &t, path, &err) == 0, "%s", err.msg);
+	ASSERT(sc->gyro[0].bias_deg_h == -0.5 && sc->gyro[0].arw_deg_rt_h == 0.01);
+	ASSERT(sc->gyro[0].bias_instability_deg_h == 0.002 && sc->gyro[0].rrw_deg_h_rt_h == 0.003);
+	ASSERT(sc->gyro[0].ramp_deg_h_h == -0.004 && sc->gyro[0].quantization_arcsec == 0.005);
+	scenario_defaults(sc);
+	ASSERT_MSG(scenario_parse_gyro(sc, 1, "g1:bias=-0.5,arw=0.01,bi=0.002,rrw=0.003,ramp=-0.004,q=0.005",
+				       &err) == 0, "%s", err.msg);
+	ASSERT(sc->gyro[0].bias_deg_h == -0.5 && sc->gyro[0].arw_deg_rt_h == 0.01);
+	ASSERT(sc->gyro[0].bias_instability_deg_h == 0.002 && sc->gyro[0].rrw_deg_h_rt_h == 0.003);
+	ASSERT(sc->gyro[0].ramp_deg_h_h == -0.004 && sc->gyro[0].quantization_arcsec == 0.005);
+	ASSERT(scenario_parse_gyro(sc, 3, "ALL:arw=0.2", &err) == 0);
+	ASSERT(sc->gyro[0].arw_deg_rt_h == 0.2 && sc->gyro[2].arw_deg_rt_h == 0.2);
+	free(sc);
+}
+
+TEST(gyro_spec_errors)
+{
+	struct synth_scenario *sc = calloc(1, sizeof(*sc));
+	struct chantab t;
+	struct dl_err err = DL_ERR_INIT;
+	const char *path;
+
+	scenario_defaults(sc);
+	ASSERT_INT(scenario_parse_gyro(sc, 3, "arw=1", &err), DL_EINVAL);
+	ASSERT_MSG(strstr(err.msg, "expected G:TERM=VALUE"), "%s", err.msg);
+	ASSERT_INT(scenario_parse_gyro(sc, 3, "g4:arw=1", &err), DL_EINVAL);
+	ASSERT_MSG(strstr(err.msg, "no gyro 'g4' (there are 3)"), "%s", err.msg);
+	ASSERT_INT(scenario_parse_gyro(sc, 3, "x:arw=1", &err), DL_EINVAL);
+	/* a bare number was the old spelling: the one selector is gN */
+	ASSERT_INT(scenario_parse_gyro(sc, 3, "1:arw=1", &err), DL_EINVAL);
+	ASSERT_MSG(strstr(err.msg, "'1' is not a gyro: name it g1"), "%s", err.msg);
+	ASSERT_INT(scenario_parse_gyro(sc, 3, "g1:arw", &err), DL_EINVAL);
+	ASSERT_MSG(strstr(err.msg, "'arw' is not TERM=VALUE"), "%s", err.msg);
+	ASSERT_INT(scenario_parse_gyro(sc, 3, "g1:arw=abc", &err), DL_EINVAL);
+	ASSERT_INT(scenario_parse_gyro(sc, 3, "g1:noise=1", &err), DL_EINVAL);
+	ASSERT_MSG(strstr(err.msg, "unknown term 'noise' (bias, arw, bi, rrw, ramp, q)"), "%s", err.msg);
+	ASSERT_INT(scenario_parse_gyro(sc, 3, "g1:arw=-1", &err), DL_EINVAL);
+	ASSERT_MSG(strstr(err.msg, "arw must not be negative"), "%s", err.msg);
+	/* the file refuses the same */
+	ASSERT(table(&t) == 0);
+	path = scenario_file("[gyro 1]\nrrw_deg_h_rt_h = -1\n");
+	ASSERT(scenario_load(sc, &t, path, &err) < 0);
+	ASSERT_MSG(strstr(err.msg, "t.scenario:2: [gyro 1] rrw_deg_h_rt_h = -1: unknown key or value out of range"),
+		   "%s", err.msg);
+	path = scenario_file("[gyro 1]\narw = 1\n");
+	ASSERT(scenario_load(sc, &t, path, &err) < 0);
+	free(sc);
+}
+
+TEST(config_text_holds_both_inputs)
+{
+	struct chantab t;
+	struct dl_err err = DL_ERR_INIT;
+	const char *path;
+	char *s;
+
+	ASSERT(table(&t) == 0);
+	s = scenario_config_text("t.channels", &t, NULL, &err);
+	ASSERT(s && !strncmp(s, "; channel table t.channels\n[daq]\n", 33));
+	ASSERT(!strstr(s, "; scenario"));
+	free(s);
+	path = scenario_file("[run]\nseed = 3\n");
+	s = scenario_config_text("t.channels", &t, path, &err);
+	ASSERT(s && strstr(s, "scale_arcsec_per_count = 0.001\n\n; scenario "));
+	ASSERT(strstr(s, "t.scenario\n[run]\nseed = 3\n"));
+	free(s);
+	ASSERT(!scenario_config_text("t.channels", &t, test_path("none.scenario"), &err));
+	ASSERT(err.code < 0);
+}
