@@ -8,7 +8,7 @@
 #include "parseopt.h"
 #include "gyroin.h"
 #include "../report/gyroreport.h"
-#include "../common/progress.h"
+#include "progline.h"
 #include "../formats/provenance.h"
 
 #include <math.h>

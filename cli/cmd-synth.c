@@ -6,6 +6,7 @@
 #include "commands.h"
 #include "parseopt.h"
 #include "runinfo.h"
+#include "progline.h"
 #include "../common/sha256.h"
 #include "../sim/synth.h"
 #include "../sim/audiowrite.h"
@@ -280,7 +281,7 @@ int cmd_synth(int argc, char **argv)
 		die_err(&err);
 	prov.config_text = config;
 	wo.rf_flags = (o->force ? RF_CREATE_FORCE : 0) | (o->pace > 0 ? RF_CREATE_SWMR : 0);
-	wo.quiet = o->quiet;
+	wo.progress = cli_progress(o->quiet);
 	wo.pace_s = o->pace > 0 ? o->pace : 0;
 	if (o->output) {
 		if (synth_write_run(s, o->output, &o->info, &prov, &wo, &err) < 0)
