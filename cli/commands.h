@@ -1,13 +1,16 @@
 /*
- * commands.h - every subcommand's entry point and usage text.
- * Add a line pair here and a row in the table of cli/ditherlab.c.
+ * commands.h - every subcommand's entry point and help (its synopsis,
+ * option table and examples).  Add a line here and a row in the table of
+ * cli/ditherlab.c.
  */
 #ifndef DL_COMMANDS_H
 #define DL_COMMANDS_H
 
+#include "parseopt.h"
+
 #define DECLARE_CMD(name) \
 	int cmd_##name(int argc, char **argv); \
-	extern const char cmd_##name##_usage[]
+	extern const struct cmd_help cmd_##name##_help
 
 
 DECLARE_CMD(model);

@@ -99,8 +99,8 @@ char *scenario_config_text(const char *channels_path, const struct chantab *t,
 			   const char *scenario_path, struct dl_err *err);
 
 /*
- * Applies a --gyro spec "G:TERM=V[,TERM=V...]" to sc's gyros: G is 1..ngyros
- * or "all", TERM a short name of the scenario file's [gyro N] keys
+ * Applies a --gyro-terms spec "G:TERM=V[,TERM=V...]" to sc's gyros: G is
+ * g1..gN (the gyro selector of every command) or "all", TERM a short name of the scenario file's [gyro N] keys
  * (bias, arw, bi, rrw, ramp, q: one table serves both).  Returns 0 / on
  * error DL_EINVAL (terms before the bad one are applied).
  */
