@@ -12,6 +12,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -73,7 +74,7 @@ const char *spec_detrend_name(enum spec_detrend d)
 static int parse_name(const char *s, const char *const *names, int n)
 {
 	for (int i = 0; i < n; i++)
-		if (!strcmp(s, names[i]))
+		if (!strcasecmp(s, names[i]))   /* "Hann" as "hann" */
 			return i;
 	return -1;
 }
@@ -85,7 +86,7 @@ static int parse_choice(const char *s, const char *const *names, const char *ali
 {
 	int i = parse_name(s, names, 3);
 
-	if (i < 0 && !strcmp(s, alias))
+	if (i < 0 && !strcasecmp(s, alias))
 		i = to;
 	if (i < 0)
 		return dl_fail(err, DL_EINVAL, "unknown %s '%s' (use %s)", what, s, list);

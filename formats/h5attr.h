@@ -104,4 +104,11 @@ struct h5t_member {
  * the caller closes it with H5Tclose. */
 hid_t h5t_compound(size_t size, const struct h5t_member *m, size_t n);
 
+/* After reading nrec records of compound type mtype into buf: ends every
+ * fixed-length string member with a NUL.  HDF5 copies a string member
+ * byte for byte when file and memory types match, so a crafted file's
+ * 32 non-NUL bytes would reach a 32-byte C string unterminated (found by
+ * runfile_fuzz).  Every compound read of outside data goes through it. */
+void h5t_terminate_strings(hid_t mtype, void *buf, size_t nrec);
+
 #endif

@@ -316,15 +316,15 @@ static int gyro_item(struct synth_scenario *sc, int g0, int g1, char *item,
 	double v;
 
 	if (!eq)
-		return dl_fail(err, DL_EINVAL, "--gyro: '%s' is not TERM=VALUE", item);
+		return dl_fail(err, DL_EINVAL, "--gyro-terms: '%s' is not TERM=VALUE", item);
 	*eq = '\0';
 	if (!inifile_double(eq + 1, &v))
-		return dl_fail(err, DL_EINVAL, "--gyro: '%s' is not a number", eq + 1);
+		return dl_fail(err, DL_EINVAL, "--gyro-terms: '%s' is not a number", eq + 1);
 	if (!(tm = gyro_term(item, true)))
-		return dl_fail(err, DL_EINVAL, "--gyro: unknown term '%s' (bias, arw, bi, rrw, ramp, q)",
+		return dl_fail(err, DL_EINVAL, "--gyro-terms: unknown term '%s' (bias, arw, bi, rrw, ramp, q)",
 			       item);
 	if (v < 0 && !tm->has_sign)
-		return dl_fail(err, DL_EINVAL, "--gyro: %s must not be negative", item);
+		return dl_fail(err, DL_EINVAL, "--gyro-terms: %s must not be negative", item);
 	for (int g = g0; g <= g1; g++)
 		*term_field(&sc->gyro[g], tm) = v;
 	return 0;
@@ -340,17 +340,19 @@ int scenario_parse_gyro(struct synth_scenario *sc, int ngyros, const char *spec,
 	strcpy(buf, spec);
 	if (!(colon = strchr(buf, ':'))) {
 		free(buf);
-		return dl_fail(err, DL_EINVAL, "--gyro '%s': expected G:TERM=VALUE[,TERM=VALUE...]",
+		return dl_fail(err, DL_EINVAL, "--gyro-terms '%s': expected G:TERM=VALUE[,TERM=VALUE...]",
 			       spec);
 	}
 	*colon = '\0';
 	if (!strcasecmp(buf, "all")) {
 		g0 = 0;
 		g1 = ngyros - 1;
-	} else if (!inifile_long(buf, &g)) {
-		rc = dl_fail(err, DL_EINVAL, "--gyro: '%s' is not an integer", buf);
-	} else if (g < 1 || g > ngyros) {
-		rc = dl_fail(err, DL_EINVAL, "--gyro: no gyro %s (the table has %d)", buf, ngyros);
+	} else if ((buf[0] != 'g' && buf[0] != 'G') || !inifile_long(buf + 1, &g) || g < 1) {
+		/* gN, the gyro selector of every command (a bare number was the old one) */
+		rc = dl_fail(err, DL_EINVAL, "--gyro-terms: '%s' is not a gyro: name it g1, g2, ... "
+			     "(the first, the second, ...) or all", buf);
+	} else if (g > ngyros) {
+		rc = dl_fail(err, DL_EINVAL, "--gyro-terms: no gyro '%s' (there are %d)", buf, ngyros);
 	} else {
 		g0 = g1 = (int)g - 1;
 	}

@@ -144,7 +144,7 @@ TEST(gyro_terms_by_key_and_by_short_name)
 	ASSERT(sc->gyro[0].bias_instability_deg_h == 0.002 && sc->gyro[0].rrw_deg_h_rt_h == 0.003);
 	ASSERT(sc->gyro[0].ramp_deg_h_h == -0.004 && sc->gyro[0].quantization_arcsec == 0.005);
 	scenario_defaults(sc);
-	ASSERT_MSG(scenario_parse_gyro(sc, 1, "1:bias=-0.5,arw=0.01,bi=0.002,rrw=0.003,ramp=-0.004,q=0.005",
+	ASSERT_MSG(scenario_parse_gyro(sc, 1, "g1:bias=-0.5,arw=0.01,bi=0.002,rrw=0.003,ramp=-0.004,q=0.005",
 				       &err) == 0, "%s", err.msg);
 	ASSERT(sc->gyro[0].bias_deg_h == -0.5 && sc->gyro[0].arw_deg_rt_h == 0.01);
 	ASSERT(sc->gyro[0].bias_instability_deg_h == 0.002 && sc->gyro[0].rrw_deg_h_rt_h == 0.003);
@@ -164,15 +164,18 @@ TEST(gyro_spec_errors)
 	scenario_defaults(sc);
 	ASSERT_INT(scenario_parse_gyro(sc, 3, "arw=1", &err), DL_EINVAL);
 	ASSERT_MSG(strstr(err.msg, "expected G:TERM=VALUE"), "%s", err.msg);
-	ASSERT_INT(scenario_parse_gyro(sc, 3, "4:arw=1", &err), DL_EINVAL);
-	ASSERT_MSG(strstr(err.msg, "no gyro 4 (the table has 3)"), "%s", err.msg);
+	ASSERT_INT(scenario_parse_gyro(sc, 3, "g4:arw=1", &err), DL_EINVAL);
+	ASSERT_MSG(strstr(err.msg, "no gyro 'g4' (there are 3)"), "%s", err.msg);
 	ASSERT_INT(scenario_parse_gyro(sc, 3, "x:arw=1", &err), DL_EINVAL);
-	ASSERT_INT(scenario_parse_gyro(sc, 3, "1:arw", &err), DL_EINVAL);
+	/* a bare number was the old spelling: the one selector is gN */
+	ASSERT_INT(scenario_parse_gyro(sc, 3, "1:arw=1", &err), DL_EINVAL);
+	ASSERT_MSG(strstr(err.msg, "'1' is not a gyro: name it g1"), "%s", err.msg);
+	ASSERT_INT(scenario_parse_gyro(sc, 3, "g1:arw", &err), DL_EINVAL);
 	ASSERT_MSG(strstr(err.msg, "'arw' is not TERM=VALUE"), "%s", err.msg);
-	ASSERT_INT(scenario_parse_gyro(sc, 3, "1:arw=abc", &err), DL_EINVAL);
-	ASSERT_INT(scenario_parse_gyro(sc, 3, "1:noise=1", &err), DL_EINVAL);
+	ASSERT_INT(scenario_parse_gyro(sc, 3, "g1:arw=abc", &err), DL_EINVAL);
+	ASSERT_INT(scenario_parse_gyro(sc, 3, "g1:noise=1", &err), DL_EINVAL);
 	ASSERT_MSG(strstr(err.msg, "unknown term 'noise' (bias, arw, bi, rrw, ramp, q)"), "%s", err.msg);
-	ASSERT_INT(scenario_parse_gyro(sc, 3, "1:arw=-1", &err), DL_EINVAL);
+	ASSERT_INT(scenario_parse_gyro(sc, 3, "g1:arw=-1", &err), DL_EINVAL);
 	ASSERT_MSG(strstr(err.msg, "arw must not be negative"), "%s", err.msg);
 	/* the file refuses the same */
 	ASSERT(table(&t) == 0);
