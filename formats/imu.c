@@ -123,6 +123,19 @@ static struct sec_vals *grow(struct sec_vals **arr, int *n, int max)
 	return &(*arr)[(*n)++];
 }
 
+/* The next [KIND N] section in arr as the current section kind, or NULL
+ * when there are max of them already (the error is recorded, `what` in it). */
+static struct sec_vals *numbered_section(struct parse_state *ps, struct sec_vals **arr,
+					 int *n, int max, int kind, const char *what)
+{
+	struct sec_vals *s = grow(arr, n, max);
+
+	ps->cur_kind = kind;
+	if (!s)
+		fail_at(ps, ps->section_line, "more than %d %s", max, what);
+	return s;
+}
+
 /* Switches to a new section named `section`. */
 static int enter_section(struct parse_state *ps, const char *section)
 {
@@ -140,23 +153,14 @@ static int enter_section(struct parse_state *ps, const char *section)
 	} else if (!strcmp(section, "gyros")) {
 		s = &ps->gyro_def, ps->cur_kind = S_GYRO;
 	} else if (arg && *arg && kl == 8 && !strncmp(section, "isolator", 8)) {
-		s = grow(&ps->iso, &ps->n_iso, IMU_MAX_ISOLATORS);
-		ps->cur_kind = S_ISO;
-		if (!s)
-			return fail_at(ps, ps->section_line, "more than %d isolators",
-				       IMU_MAX_ISOLATORS);
+		if (!(s = numbered_section(ps, &ps->iso, &ps->n_iso, IMU_MAX_ISOLATORS, S_ISO, "isolators")))
+			return 0;
 	} else if (arg && *arg && kl == 4 && !strncmp(section, "gyro", 4)) {
-		s = grow(&ps->gyro, &ps->n_gyro, IMU_MAX_GYROS);
-		ps->cur_kind = S_GYRO;
-		if (!s)
-			return fail_at(ps, ps->section_line, "more than %d gyros",
-				       IMU_MAX_GYROS);
+		if (!(s = numbered_section(ps, &ps->gyro, &ps->n_gyro, IMU_MAX_GYROS, S_GYRO, "gyros")))
+			return 0;
 	} else if (arg && *arg && kl == 5 && !strncmp(section, "accel", 5)) {
-		s = grow(&ps->acc, &ps->n_acc, IMU_MAX_ACCELS);
-		ps->cur_kind = S_ACC;
-		if (!s)
-			return fail_at(ps, ps->section_line, "more than %d accelerometer points",
-				       IMU_MAX_ACCELS);
+		if (!(s = numbered_section(ps, &ps->acc, &ps->n_acc, IMU_MAX_ACCELS, S_ACC, "accelerometer points")))
+			return 0;
 	} else {
 		return fail_at(ps, ps->section_line,
 			       "unknown section [%s] (expected [imu], [isolators], "

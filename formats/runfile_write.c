@@ -143,6 +143,21 @@ static int append_rows(hid_t d, hid_t type, int64_t at, size_t n, hsize_t cols,
 	return rc < 0 ? -1 : 0;
 }
 
+/* Appends one record of a compound table (gaps, events, rejects) at row
+ * *n and counts it; "cannot WHAT" when HDF5 fails. */
+static int append_record(struct rf_writer *w, hid_t d, hid_t (*type)(void), int64_t *n,
+			 const void *rec, const char *what, struct dl_err *err)
+{
+	hid_t t = type();
+	int rc = append_rows(d, t, *n, 1, 0, rec);
+
+	H5Tclose(t);
+	if (rc < 0)
+		return h5fail(err, w->path, what);
+	(*n)++;
+	return 0;
+}
+
 /* ---- creation ---- */
 
 static int write_run_group(hid_t file, const struct rf_run_info *info)
@@ -541,42 +556,22 @@ int rf_record_gap(struct rf_writer *w, const struct rf_gap *g,
 		w->gap_samples[g->group] += g->count;
 	else if (g->group < RF_GROUP_GYRO_BASE || g->group >= RF_GROUP_GYRO_BASE + w->ngyro)
 		return dl_fail(err, DL_EUSAGE, "%s: gap for unknown channel group %d", w->path, g->group);
-	hid_t t = rfs_gap_type();
-	int rc = append_rows(w->gaps, t, w->n_gaps, 1, 0, g);
-	H5Tclose(t);
-	if (rc < 0)
-		return h5fail(err, w->path, "write a gap record");
-	w->n_gaps++;
-	return 0;
+	return append_record(w, w->gaps, rfs_gap_type, &w->n_gaps, g, "write a gap record", err);
 }
 
 int rf_record_event(struct rf_writer *w, const struct rf_event *e,
 		    struct dl_err *err)
 {
-	hid_t t = rfs_event_type();
-	int rc = append_rows(w->events, t, w->n_events, 1, 0, e);
-	H5Tclose(t);
-	if (rc < 0)
-		return h5fail(err, w->path, "write an event");
-	w->n_events++;
-	return 0;
+	return append_record(w, w->events, rfs_event_type, &w->n_events, e, "write an event", err);
 }
 
 int rf_record_reject(struct rf_writer *w, const struct rf_reject *r,
 		     struct dl_err *err)
 {
-	hid_t t;
-	int rc;
-
 	if (w->n_rejects >= RF_MAX_REJECT_EXAMPLES)
 		return 0;
-	t = rfs_reject_type();
-	rc = append_rows(w->rejects, t, w->n_rejects, 1, 0, r);
-	H5Tclose(t);
-	if (rc < 0)
-		return h5fail(err, w->path, "write a rejected-record example");
-	w->n_rejects++;
-	return 0;
+	return append_record(w, w->rejects, rfs_reject_type, &w->n_rejects, r,
+			     "write a rejected-record example", err);
 }
 
 int rf_set_source_sha256(struct rf_writer *w, const char *hex,
