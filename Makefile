@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # ditherlab - the one build entry point.
 #
 #   make          build ./ditherlab (installs missing Debian packages when root)

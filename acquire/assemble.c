@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * assemble.c - two instances of one reorder window: accelerometer rows
  * (slots = DBC streams, columns = channels) and RLG seconds (slots =
@@ -15,43 +16,41 @@
  * 70 000 years at 2048 S/s); checking first keeps index arithmetic
  * far from int64 overflow. */
 #define INDEX_LIMIT (INT64_C(1) << 52)
-#define HOLD_MAX 8          /* far-ahead frames held at once */
-#define JUMP_CONFIRM 4      /* frames near each other that confirm a jump */
-#define STRAY_AFTER 64      /* near frames after which a held one is a stray */
+#define HOLD_MAX 8     /* far-ahead frames held at once */
+#define JUMP_CONFIRM 4 /* frames near each other that confirm a jump */
+#define STRAY_AFTER 64 /* near frames after which a held one is a stray */
 
 struct gapset {
-	int64_t open;            /* first missing row of the open gap, or -1 */
+	int64_t open; /* first missing row of the open gap, or -1 */
 	int n, cap;
-	int64_t *first, *count;  /* closed gaps, in row order */
+	int64_t *first, *count; /* closed gaps, in row order */
 };
 
 struct window {
-	int64_t size;            /* power of two */
+	int64_t size; /* power of two */
 	int64_t max_jump;
-	int n_slots, width;      /* slots; values per row */
-	int *ncols;              /* per slot */
-	int **cols;              /* per slot: column indices */
-	int64_t base;            /* absolute index of row 0, -1 until fixed */
-	int64_t lo, hi;          /* smallest index / largest end seen, -1 */
-	int64_t next;            /* absolute index of the next row to write */
-	int32_t *val;            /* [size][width] */
-	uint8_t *got;            /* [size][n_slots] */
-	struct gapset *gaps;     /* per slot */
-	int n_open;              /* slots with an open gap */
-	int (*emit)(struct assembler *a, int64_t first, int64_t pos,
-		    int64_t n, struct dl_err *err);
-	int (*gap)(struct assembler *a, int slot, int64_t first,
-		   int64_t count, struct dl_err *err);
+	int n_slots, width;  /* slots; values per row */
+	int *ncols;          /* per slot */
+	int **cols;          /* per slot: column indices */
+	int64_t base;        /* absolute index of row 0, -1 until fixed */
+	int64_t lo, hi;      /* smallest index / largest end seen, -1 */
+	int64_t next;        /* absolute index of the next row to write */
+	int32_t *val;        /* [size][width] */
+	uint8_t *got;        /* [size][n_slots] */
+	struct gapset *gaps; /* per slot */
+	int n_open;          /* slots with an open gap */
+	int (*emit)(struct assembler *a, int64_t first, int64_t pos, int64_t n, struct dl_err *err);
+	int (*gap)(struct assembler *a, int slot, int64_t first, int64_t count, struct dl_err *err);
 };
 
 /* A frame far ahead of its stream, held until more frames say whether
  * the stream jumped (then it is placed) or it was a stray (an outlier). */
 struct held {
-	bool rlg;                /* which window */
+	bool rlg; /* which window */
 	int slot;
 	int64_t first, record;
 	uint32_t status;
-	int n_after;             /* frames near the stream since it was held */
+	int n_after; /* frames near the stream since it was held */
 	int32_t vals[DEC_MAX_VALUES];
 };
 
@@ -59,14 +58,14 @@ struct assembler {
 	struct rf_writer *w;
 	const struct decoder *d;
 	struct window acc, rlg;
-	int64_t per_second;      /* samples per RLG interval */
+	int64_t per_second; /* samples per RLG interval */
 	uint32_t status;
-	const char *reason;      /* why the last frame was not stored */
+	const char *reason; /* why the last frame was not stored */
 	struct held held[HOLD_MAX];
 	int n_held;
-	struct asm_resolved *done;   /* held frames decided, for the caller */
+	struct asm_resolved *done; /* held frames decided, for the caller */
 	int n_done, cap_done, head_done;
-	bool rlg_follows;        /* RLG rows start with the accelerometer base */
+	bool rlg_follows; /* RLG rows start with the accelerometer base */
 };
 
 /* ------------------------------------------------------------ windows */
@@ -81,8 +80,7 @@ static int64_t pow2_at_least(int64_t n, int64_t dflt)
 	return p;
 }
 
-static void win_init(struct window *wn, int64_t size, int64_t max_jump,
-		     int n_slots, int width)
+static void win_init(struct window *wn, int64_t size, int64_t max_jump, int n_slots, int width)
 {
 	wn->size = size;
 	wn->max_jump = max_jump;
@@ -129,7 +127,7 @@ static void gap_push(struct gapset *g, int64_t first, int64_t count)
 static bool in_gap(const struct gapset *g, int64_t first, int64_t n)
 {
 	int lo = 0, hi = g->n;
-	while (lo < hi) {        /* last gap starting at or before first */
+	while (lo < hi) { /* last gap starting at or before first */
 		int mid = (lo + hi) / 2;
 		if (g->first[mid] <= first)
 			lo = mid + 1;
@@ -141,8 +139,7 @@ static bool in_gap(const struct gapset *g, int64_t first, int64_t n)
 	return lo > 0 && first + n <= g->first[lo - 1] + g->count[lo - 1];
 }
 
-static int close_gap(struct assembler *a, struct window *wn, int s,
-		     int64_t end, struct dl_err *err)
+static int close_gap(struct assembler *a, struct window *wn, int s, int64_t end, struct dl_err *err)
 {
 	struct gapset *g = &wn->gaps[s];
 	if (g->open < 0)
@@ -155,8 +152,7 @@ static int close_gap(struct assembler *a, struct window *wn, int s,
 }
 
 /* Writes rows [next, upto) out of the window. */
-static int win_flush(struct assembler *a, struct window *wn, int64_t upto,
-		     struct dl_err *err)
+static int win_flush(struct assembler *a, struct window *wn, int64_t upto, struct dl_err *err)
 {
 	while (wn->next < upto) {
 		int64_t pos = wn->next & (wn->size - 1);
@@ -165,7 +161,7 @@ static int win_flush(struct assembler *a, struct window *wn, int64_t upto,
 			n = wn->size - pos;
 		/* the usual case, every slot present and no gap open, in one scan */
 		bool complete = wn->n_open == 0 &&
-			!memchr(wn->got + pos * wn->n_slots, 0, (size_t)(n * wn->n_slots));
+				!memchr(wn->got + pos * wn->n_slots, 0, (size_t)(n * wn->n_slots));
 		for (int64_t i = 0; i < n && !complete; i++) {
 			int64_t row = wn->next + i - wn->base;
 			const uint8_t *got = wn->got + (pos + i) * wn->n_slots;
@@ -215,9 +211,8 @@ static int64_t win_complete_end(const struct window *wn)
 
 /* Puts n consecutive rows of slot s starting at absolute index first;
  * vals[k * ncols + c]. */
-static int win_put(struct assembler *a, struct window *wn, int s,
-		   int64_t first, int n, const int32_t *vals,
-		   enum rf_frame_cause *cause, struct dl_err *err)
+static int win_put(struct assembler *a, struct window *wn, int s, int64_t first, int n,
+		   const int32_t *vals, enum rf_frame_cause *cause, struct dl_err *err)
 {
 	int64_t end = first + n;
 	if (wn->hi >= 0 && end > wn->hi + wn->max_jump) {
@@ -238,7 +233,8 @@ static int win_put(struct assembler *a, struct window *wn, int s,
 	}
 	if (wn->base >= 0 && first < wn->next) {
 		*cause = first < wn->base || in_gap(&wn->gaps[s], first - wn->base, n)
-			? RF_FRAMES_LATE : RF_FRAMES_DUPLICATE;
+			       ? RF_FRAMES_LATE
+			       : RF_FRAMES_DUPLICATE;
 		return 0;
 	}
 	if (wn->base >= 0 && end > wn->next + wn->size) {
@@ -269,8 +265,7 @@ static int win_put(struct assembler *a, struct window *wn, int s,
 
 /* Writes the window out up to absolute index `end` (at least its newest
  * row) and closes the gaps still open there. */
-static int win_finish(struct assembler *a, struct window *wn, int64_t end,
-		      struct dl_err *err)
+static int win_finish(struct assembler *a, struct window *wn, int64_t end, struct dl_err *err)
 {
 	if (wn->lo < 0)
 		return 0;
@@ -286,8 +281,8 @@ static int win_finish(struct assembler *a, struct window *wn, int64_t end,
 
 /* ------------------------------------------------------------ sinks */
 
-static int emit_accel(struct assembler *a, int64_t first, int64_t pos,
-		      int64_t n, struct dl_err *err)
+static int emit_accel(struct assembler *a, int64_t first, int64_t pos, int64_t n,
+		      struct dl_err *err)
 {
 	(void)first;
 	if (!a->w)
@@ -295,8 +290,7 @@ static int emit_accel(struct assembler *a, int64_t first, int64_t pos,
 	return rf_append_accel(a->w, a->acc.val + pos * a->acc.width, (size_t)n, err);
 }
 
-static int emit_rlg(struct assembler *a, int64_t first, int64_t pos,
-		    int64_t n, struct dl_err *err)
+static int emit_rlg(struct assembler *a, int64_t first, int64_t pos, int64_t n, struct dl_err *err)
 {
 	if (!a->w)
 		return 0;
@@ -304,8 +298,7 @@ static int emit_rlg(struct assembler *a, int64_t first, int64_t pos,
 			     a->rlg.got + pos * a->rlg.n_slots, (size_t)n, err);
 }
 
-static int gap_accel(struct assembler *a, int s, int64_t first, int64_t count,
-		     struct dl_err *err)
+static int gap_accel(struct assembler *a, int s, int64_t first, int64_t count, struct dl_err *err)
 {
 	const struct dec_stream *st = dec_stream(a->d, s);
 	for (int p = 0; a->w && p < st->n_points; p++) {
@@ -317,8 +310,7 @@ static int gap_accel(struct assembler *a, int s, int64_t first, int64_t count,
 	return 0;
 }
 
-static int gap_rlg(struct assembler *a, int s, int64_t first, int64_t count,
-		   struct dl_err *err)
+static int gap_rlg(struct assembler *a, int s, int64_t first, int64_t count, struct dl_err *err)
 {
 	struct rf_gap g = { RF_GROUP_GYRO_BASE + s, first, count };
 	return a->w ? rf_record_gap(a->w, &g, err) : 0;
@@ -345,8 +337,8 @@ static bool is_far(const struct window *wn, int64_t end)
 
 /* Counts a held frame whose fate is now decided and queues it for the
  * caller (asm_next_resolved). */
-static void resolve(struct assembler *a, const struct held *h,
-		    enum rf_frame_cause cause, const char *reason)
+static void resolve(struct assembler *a, const struct held *h, enum rf_frame_cause cause,
+		    const char *reason)
 {
 	if (a->w)
 		rf_count_frames(a->w, cause, 1);
@@ -355,8 +347,12 @@ static void resolve(struct assembler *a, const struct held *h,
 		a->done = dl_realloc(a->done, (size_t)a->cap_done * sizeof(*a->done));
 	}
 	a->done[a->n_done++] = (struct asm_resolved){
-		.record = h->record, .cause = cause, .rlg = h->rlg,
-		.slot = h->slot, .first = h->first, .reason = reason,
+		.record = h->record,
+		.cause = cause,
+		.rlg = h->rlg,
+		.slot = h->slot,
+		.first = h->first,
+		.reason = reason,
 	};
 }
 
@@ -375,8 +371,8 @@ static int place_held(struct assembler *a, int i, struct dl_err *err)
 	struct held h = take_held(a, i);
 	enum rf_frame_cause cause;
 	a->reason = "";
-	int rc = win_put(a, win_of(a, h.rlg), h.slot, h.first,
-			 rows_per_frame(a, h.rlg, h.slot), h.vals, &cause, err);
+	int rc = win_put(a, win_of(a, h.rlg), h.slot, h.first, rows_per_frame(a, h.rlg, h.slot),
+			 h.vals, &cause, err);
 	if (rc)
 		return rc;
 	if (!h.rlg && cause == RF_FRAMES_STORED)
@@ -416,9 +412,8 @@ static int age_held(struct assembler *a, bool rlg, struct dl_err *err)
 
 /* A frame far ahead: held until JUMP_CONFIRM frames near each other say
  * the stream really jumped there (a long outage); then they are placed. */
-static int hold_far(struct assembler *a, bool rlg, int slot,
-		    const struct dec_result *r, int64_t record,
-		    enum rf_frame_cause *cause, struct dl_err *err)
+static int hold_far(struct assembler *a, bool rlg, int slot, const struct dec_result *r,
+		    int64_t record, enum rf_frame_cause *cause, struct dl_err *err)
 {
 	struct window *wn = win_of(a, rlg);
 	int near = 0;
@@ -436,7 +431,8 @@ static int hold_far(struct assembler *a, bool rlg, int slot,
 		}
 		a->reason = "";
 		const int32_t *vals = rlg ? &r->angle : r->values;
-		int rc = win_put(a, wn, slot, r->first, rows_per_frame(a, rlg, slot), vals, cause, err);
+		int rc = win_put(a, wn, slot, r->first, rows_per_frame(a, rlg, slot), vals, cause,
+				 err);
 		if (!rc && !rlg && *cause == RF_FRAMES_STORED)
 			a->status |= r->status;
 		return rc;
@@ -444,8 +440,9 @@ static int hold_far(struct assembler *a, bool rlg, int slot,
 	if (a->n_held == HOLD_MAX)
 		drop_held(a, 0);
 	struct held *h = &a->held[a->n_held++];
-	*h = (struct held){ .rlg = rlg, .slot = slot, .first = r->first,
-			    .record = record, .status = r->status };
+	*h = (struct held){
+		.rlg = rlg, .slot = slot, .first = r->first, .record = record, .status = r->status
+	};
 	int nv = rlg ? 1 : dec_stream(a->d, slot)->n_ch * rows_per_frame(a, rlg, slot);
 	memcpy(h->vals, rlg ? &r->angle : r->values, (size_t)nv * sizeof(int32_t));
 	*cause = ASM_HELD;
@@ -454,8 +451,7 @@ static int hold_far(struct assembler *a, bool rlg, int slot,
 
 /* ------------------------------------------------------------ API */
 
-struct assembler *asm_create(struct rf_writer *w, const struct chantab *t,
-			     const struct decoder *d,
+struct assembler *asm_create(struct rf_writer *w, const struct chantab *t, const struct decoder *d,
 			     const struct asm_opts *opts)
 {
 	struct asm_opts o = opts ? *opts : (struct asm_opts){ 0 };
@@ -463,11 +459,9 @@ struct assembler *asm_create(struct rf_writer *w, const struct chantab *t,
 	a->w = w;
 	a->d = d;
 	a->reason = "";
-	int64_t jump = o.max_jump_rows > 0 ? o.max_jump_rows
-		: (int64_t)(600 * t->sample_rate_Hz);
+	int64_t jump = o.max_jump_rows > 0 ? o.max_jump_rows : (int64_t)(600 * t->sample_rate_Hz);
 	int n_streams = d ? dec_n_streams(d) : 0;
-	win_init(&a->acc, pow2_at_least(o.window_rows, 32768), jump,
-		 n_streams, t->n_channels);
+	win_init(&a->acc, pow2_at_least(o.window_rows, 32768), jump, n_streams, t->n_channels);
 	for (int s = 0; s < n_streams; s++) {
 		const struct dec_stream *st = dec_stream(d, s);
 		a->acc.ncols[s] = st->n_ch;
@@ -476,8 +470,7 @@ struct assembler *asm_create(struct rf_writer *w, const struct chantab *t,
 	}
 	a->acc.emit = emit_accel;
 	a->acc.gap = gap_accel;
-	win_init(&a->rlg, pow2_at_least(o.window_seconds, 64), 3600,
-		 t->n_gyros, t->n_gyros);
+	win_init(&a->rlg, pow2_at_least(o.window_seconds, 64), 3600, t->n_gyros, t->n_gyros);
 	for (int g = 0; g < t->n_gyros; g++) {
 		a->rlg.ncols[g] = 1;
 		a->rlg.cols[g] = dl_malloc(sizeof(int));
@@ -516,9 +509,8 @@ void asm_fix_base(struct assembler *a, int64_t base)
 	}
 }
 
-static int put_frame(struct assembler *a, const struct dec_result *r,
-		     int64_t record, bool may_hold, enum rf_frame_cause *cause,
-		     struct dl_err *err)
+static int put_frame(struct assembler *a, const struct dec_result *r, int64_t record, bool may_hold,
+		     enum rf_frame_cause *cause, struct dl_err *err)
 {
 	bool rlg;
 	int slot, n, rc = 0;
@@ -551,14 +543,14 @@ static int put_frame(struct assembler *a, const struct dec_result *r,
 	return rc;
 }
 
-int asm_put_rec(struct assembler *a, const struct dec_result *r,
-		int64_t record, enum rf_frame_cause *cause, struct dl_err *err)
+int asm_put_rec(struct assembler *a, const struct dec_result *r, int64_t record,
+		enum rf_frame_cause *cause, struct dl_err *err)
 {
 	return put_frame(a, r, record, true, cause, err);
 }
 
-int asm_put(struct assembler *a, const struct dec_result *r,
-	    enum rf_frame_cause *cause, struct dl_err *err)
+int asm_put(struct assembler *a, const struct dec_result *r, enum rf_frame_cause *cause,
+	    struct dl_err *err)
 {
 	return put_frame(a, r, -1, false, cause, err);
 }
@@ -600,7 +592,8 @@ int asm_finish(struct assembler *a, struct dl_err *err)
 	if (!rc)
 		rc = win_finish(a, &a->acc, a->acc.hi, err);
 	/* every RLG interval that ended within the run is a row, stored or a gap */
-	int64_t rlg_end = a->rlg_follows && a->acc.hi >= 0 ? floor_div(a->acc.hi, a->per_second) : -1;
+	int64_t rlg_end = a->rlg_follows && a->acc.hi >= 0 ? floor_div(a->acc.hi, a->per_second)
+							   : -1;
 	return rc ? rc : win_finish(a, &a->rlg, rlg_end, err);
 }
 
@@ -624,7 +617,10 @@ int asm_pick_base(const struct asm_opts *o, const int64_t *first, int n)
 	return best >= 0 ? best : lowest;
 }
 
-int64_t asm_base_index(const struct assembler *a) { return a->acc.base; }
+int64_t asm_base_index(const struct assembler *a)
+{
+	return a->acc.base;
+}
 
 void asm_lengths(const struct assembler *a, int64_t *rows, int64_t *seconds)
 {
@@ -639,10 +635,13 @@ int64_t asm_rows_received(const struct assembler *a)
 	return base >= 0 && wn->hi > base ? wn->hi - base : 0;
 }
 
-uint32_t asm_status_seen(const struct assembler *a) { return a->status; }
+uint32_t asm_status_seen(const struct assembler *a)
+{
+	return a->status;
+}
 
-static void win_totals(const struct window *wn, const struct decoder *d,
-		       int64_t *gaps, int64_t *missing)
+static void win_totals(const struct window *wn, const struct decoder *d, int64_t *gaps,
+		       int64_t *missing)
 {
 	*gaps = *missing = 0;
 	for (int s = 0; s < wn->n_slots; s++) {
@@ -654,9 +653,8 @@ static void win_totals(const struct window *wn, const struct decoder *d,
 	}
 }
 
-void asm_gap_totals(const struct assembler *a, int64_t *acc_gaps,
-		    int64_t *acc_missing, int64_t *rlg_gaps,
-		    int64_t *rlg_missing)
+void asm_gap_totals(const struct assembler *a, int64_t *acc_gaps, int64_t *acc_missing,
+		    int64_t *rlg_gaps, int64_t *rlg_missing)
 {
 	win_totals(&a->acc, a->d, acc_gaps, acc_missing);
 	win_totals(&a->rlg, NULL, rlg_gaps, rlg_missing);

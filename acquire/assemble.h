@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * assemble.h - the sample assembler: places decoded sample blocks and RLG
  * seconds by their index into run-file rows, in bounded memory.
@@ -34,9 +35,9 @@
 #include "../formats/candecode.h"
 
 struct asm_opts {
-	int64_t window_rows;     /* power of two; 0 = 32768 */
-	int64_t max_jump_rows;   /* 0 = 10 minutes of samples */
-	int64_t window_seconds;  /* power of two; 0 = 64 */
+	int64_t window_rows;    /* power of two; 0 = 32768 */
+	int64_t max_jump_rows;  /* 0 = 10 minutes of samples */
+	int64_t window_seconds; /* power of two; 0 = 64 */
 };
 
 struct assembler;
@@ -44,8 +45,7 @@ struct assembler;
 /* Creates an assembler writing to w (NULL: a dry run that assembles and
  * counts but writes nothing), for the streams of decoder d (NULL: RLG
  * seconds only).  Cannot fail (allocation aborts). */
-struct assembler *asm_create(struct rf_writer *w, const struct chantab *t,
-			     const struct decoder *d,
+struct assembler *asm_create(struct rf_writer *w, const struct chantab *t, const struct decoder *d,
 			     const struct asm_opts *opts);
 
 /* Fixes row 0 at DAQ sample index `base` (and RLG row 0 at the interval
@@ -67,8 +67,8 @@ void asm_destroy(struct assembler *a);
  * in the run file under that cause.  Returns 0 / on error (writing the run
  * file failed) a DL_E* code.
  */
-int asm_put(struct assembler *a, const struct dec_result *r,
-	    enum rf_frame_cause *cause, struct dl_err *err);
+int asm_put(struct assembler *a, const struct dec_result *r, enum rf_frame_cause *cause,
+	    struct dl_err *err);
 
 /* *cause of a frame held far ahead: not counted yet; its fate comes later
  * through asm_next_resolved. */
@@ -77,8 +77,8 @@ int asm_put(struct assembler *a, const struct dec_result *r,
 /* asm_put with the caller's record number (log line, frame count), kept
  * for a held frame; only this one holds frames far ahead (asm_put places
  * them at once), so *cause may be ASM_HELD. */
-int asm_put_rec(struct assembler *a, const struct dec_result *r,
-		int64_t record, enum rf_frame_cause *cause, struct dl_err *err);
+int asm_put_rec(struct assembler *a, const struct dec_result *r, int64_t record,
+		enum rf_frame_cause *cause, struct dl_err *err);
 
 /* Why the last asm_put's frame was malformed (e.g. "jumps too far ahead");
  * "" otherwise.  Cannot fail. */
@@ -90,8 +90,8 @@ struct asm_resolved {
 	int64_t record, first;
 	enum rf_frame_cause cause;
 	bool rlg;
-	int slot;                /* stream, or gyro */
-	const char *reason;      /* as asm_reason */
+	int slot;           /* stream, or gyro */
+	const char *reason; /* as asm_reason */
 };
 const struct asm_resolved *asm_next_resolved(struct assembler *a);
 
@@ -108,9 +108,8 @@ int asm_finish(struct assembler *a, struct dl_err *err);
 
 /* Gap records written so far and the samples they cover: accelerometer
  * (per point, so a 2-point stream counts twice) and RLG.  Cannot fail. */
-void asm_gap_totals(const struct assembler *a, int64_t *acc_gaps,
-		    int64_t *acc_missing, int64_t *rlg_gaps,
-		    int64_t *rlg_missing);
+void asm_gap_totals(const struct assembler *a, int64_t *acc_gaps, int64_t *acc_missing,
+		    int64_t *rlg_gaps, int64_t *rlg_missing);
 
 /* Rows and RLG seconds written (or, in a dry run, passed) so far.
  * Cannot fail. */

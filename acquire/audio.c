@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * audio.c - the importer of multichannel audio files through libsndfile
  * (file channels -> channel-table channels, volts -> counts through the
@@ -21,7 +22,7 @@
 #include <sys/stat.h>
 
 #define AUDIO_BLOCK 4096
-#define FULL_COUNTS 8388608.0    /* 2^23: full scale of the 24-bit ADC */
+#define FULL_COUNTS 8388608.0 /* 2^23: full scale of the 24-bit ADC */
 
 /* ------------------------------------------------------------ RLG side file */
 
@@ -31,21 +32,20 @@ struct rlg_csv_sink {
 	struct assembler *a;
 };
 
-static int rlg_csv_count(void *user, int64_t second, int gyro, int32_t count,
-			 int64_t line, const char *text, struct dl_err *err)
+static int rlg_csv_count(void *user, int64_t second, int gyro, int32_t count, int64_t line,
+			 const char *text, struct dl_err *err)
 {
 	struct rlg_csv_sink *k = user;
 	struct dec_result r = { .kind = DEC_RLG, .first = second, .gyro = gyro, .angle = count };
 	enum rf_frame_cause cause;
 	int rc = asm_put(k->a, &r, &cause, err);
 	if (!rc && cause != RF_FRAMES_STORED)
-		rc = imp_reject(k->im, cause, 1, line, "RLG second repeated or out of order",
-				text, true, err);
+		rc = imp_reject(k->im, cause, 1, line, "RLG second repeated or out of order", text,
+				true, err);
 	return rc;
 }
 
-static int rlg_from_csv(struct imp *im, struct assembler *a, const char *path,
-			struct dl_err *err)
+static int rlg_from_csv(struct imp *im, struct assembler *a, const char *path, struct dl_err *err)
 {
 	struct rlg_csv_sink k = { im, a };
 	im->file = path;
@@ -54,9 +54,8 @@ static int rlg_from_csv(struct imp *im, struct assembler *a, const char *path,
 	return rc;
 }
 
-static int rlg_from_candump(struct imp *im, struct assembler *a,
-			    struct decoder *d, const char *path,
-			    struct dl_err *err)
+static int rlg_from_candump(struct imp *im, struct assembler *a, struct decoder *d,
+			    const char *path, struct dl_err *err)
 {
 	struct cd_reader *r = cd_open(path, err);
 	struct dec_result *res = dl_malloc(sizeof(*res));
@@ -78,8 +77,8 @@ static int rlg_from_candump(struct imp *im, struct assembler *a,
 			else if (!rc)
 				im->st->frames[cause]++;
 		} else {
-			rc = imp_reject(im, RF_FRAMES_UNKNOWN_ID, 1, cd_line(r),
-					"not an RLG frame", cd_line_text(r), false, err);
+			rc = imp_reject(im, RF_FRAMES_UNKNOWN_ID, 1, cd_line(r), "not an RLG frame",
+					cd_line_text(r), false, err);
 		}
 	}
 	free(res);
@@ -94,7 +93,7 @@ static int rlg_from_candump(struct imp *im, struct assembler *a,
  * of the channel's point, since gap records are per point) and values
  * beyond the 24-bit range (clipped and counted). */
 struct audio_scan {
-	int64_t gap_start[CHT_MAX_POINTS + 1];   /* open gap per point, or -1 */
+	int64_t gap_start[CHT_MAX_POINTS + 1]; /* open gap per point, or -1 */
 	int64_t first_clip_frame;
 	int first_clip_channel;
 	double first_clip_value;
@@ -116,8 +115,8 @@ static int32_t to_count(double x, double scale, bool *nan, bool *clip)
 }
 
 /* Opens or closes the gap of point p at row r. */
-static int track_gap(struct imp *im, struct audio_scan *sc, int p, bool missing,
-		     int64_t r, struct dl_err *err)
+static int track_gap(struct imp *im, struct audio_scan *sc, int p, bool missing, int64_t r,
+		     struct dl_err *err)
 {
 	int64_t *g0 = &sc->gap_start[p];
 	if (missing && *g0 < 0)
@@ -133,9 +132,9 @@ static int track_gap(struct imp *im, struct audio_scan *sc, int p, bool missing,
 
 /* Converts n file frames into table rows, the NaN rows of a point made
  * missing as a whole and recorded as gaps from row `row0` on. */
-static int convert_block(struct imp *im, struct audio_scan *sc, const double *buf,
-			 int nfc, sf_count_t n, const double *scale, int64_t row0,
-			 int32_t *rows, struct dl_err *err)
+static int convert_block(struct imp *im, struct audio_scan *sc, const double *buf, int nfc,
+			 sf_count_t n, const double *scale, int64_t row0, int32_t *rows,
+			 struct dl_err *err)
 {
 	const struct chantab *t = im->o->t;
 	int nch = t->n_channels, rc = 0;
@@ -166,8 +165,8 @@ static int convert_block(struct imp *im, struct audio_scan *sc, const double *bu
 
 /* Clipping goes into /quality/rejects (one record with the count) as
  * well as a warning, so the run says what was done to its samples. */
-static int record_clipping(struct imp *im, const struct audio_scan *sc,
-			   double full_scale, struct dl_err *err)
+static int record_clipping(struct imp *im, const struct audio_scan *sc, double full_scale,
+			   struct dl_err *err)
 {
 	struct import_stats *st = im->st;
 	if (!st->clipped)
@@ -175,10 +174,11 @@ static int record_clipping(struct imp *im, const struct audio_scan *sc,
 	char fs[48] = "";
 	if (full_scale > 0)
 		snprintf(fs, sizeof(fs), " at --full-scale %g V", full_scale);
-	snprintf(st->clip_text, sizeof(st->clip_text),
-		 "%lld samples beyond the 24-bit range clipped%s (first: frame %lld, file channel %d, value %g)",
-		 (long long)st->clipped, fs, (long long)sc->first_clip_frame,
-		 sc->first_clip_channel, sc->first_clip_value);
+	snprintf(
+		st->clip_text, sizeof(st->clip_text),
+		"%lld samples beyond the 24-bit range clipped%s (first: frame %lld, file channel %d, value %g)",
+		(long long)st->clipped, fs, (long long)sc->first_clip_frame, sc->first_clip_channel,
+		sc->first_clip_value);
 	if (im->o->strict)
 		return dl_fail(err, DL_EINVAL, "%s: %s (--strict)", im->o->source, st->clip_text);
 	struct rf_reject r = { .record = sc->first_clip_frame };
@@ -187,8 +187,8 @@ static int record_clipping(struct imp *im, const struct audio_scan *sc,
 	return rf_record_reject(im->w, &r, err);
 }
 
-static int read_samples(struct imp *im, SNDFILE *sf, const SF_INFO *fi,
-			double full_scale, struct dl_err *err)
+static int read_samples(struct imp *im, SNDFILE *sf, const SF_INFO *fi, double full_scale,
+			struct dl_err *err)
 {
 	const struct chantab *t = im->o->t;
 	int nfc = fi->channels;
@@ -200,7 +200,8 @@ static int read_samples(struct imp *im, SNDFILE *sf, const SF_INFO *fi,
 	for (int p = 0; p <= CHT_MAX_POINTS; p++)
 		sc.gap_start[p] = -1;
 	for (int c = 0; c < t->n_channels; c++)
-		scale[c] = (full_scale > 0 ? full_scale / t->ch[c].full_scale_V : 1.0) * FULL_COUNTS;
+		scale[c] = (full_scale > 0 ? full_scale / t->ch[c].full_scale_V : 1.0) *
+			   FULL_COUNTS;
 	dl_progress_begin(im->o->progress, "import", (uint64_t)fi->frames);
 	int64_t done = 0;
 	for (;;) {
@@ -231,8 +232,7 @@ static int read_samples(struct imp *im, SNDFILE *sf, const SF_INFO *fi,
 	return rc;
 }
 
-int import_audio(const struct import_opts *o, struct import_stats *st,
-		 struct dl_err *err)
+int import_audio(const struct import_opts *o, struct import_stats *st, struct dl_err *err)
 {
 	SF_INFO fi = { 0 };
 	struct imp im = { 0 };
@@ -253,8 +253,10 @@ int import_audio(const struct import_opts *o, struct import_stats *st,
 	}
 	int need = cht_audio_channels(t);
 	if (fi.channels < need) {
-		rc = dl_fail(err, DL_EINVAL, "%s: the file has %d channels, the channel table needs %d (audio_channel up to %d)",
-			     o->source, fi.channels, need, need);
+		rc = dl_fail(
+			err, DL_EINVAL,
+			"%s: the file has %d channels, the channel table needs %d (audio_channel up to %d)",
+			o->source, fi.channels, need, need);
 		goto out;
 	}
 	if ((rc = audiofile_check_header(o->source, &fi, err)))
@@ -262,8 +264,7 @@ int import_audio(const struct import_opts *o, struct import_stats *st,
 	double table_rate = t->sample_rate_Hz;
 	t->sample_rate_Hz = fi.samplerate;
 	sf_command(sf, SFC_SET_NORM_DOUBLE, NULL, SF_TRUE);
-	if (o->rlg_file && !rlgcsv_named(o->rlg_file) &&
-	    !(d = dec_create(o->db, o->t, err))) {
+	if (o->rlg_file && !rlgcsv_named(o->rlg_file) && !(d = dec_create(o->db, o->t, err))) {
 		rc = err->code;
 		goto out;
 	}
@@ -278,8 +279,10 @@ int import_audio(const struct import_opts *o, struct import_stats *st,
 		st->table_rate_Hz = table_rate;
 		st->file_rate_Hz = fi.samplerate;
 		if (o->strict) {
-			rc = dl_fail(err, DL_EINVAL, "%s: the file's sample rate %d S/s is not the channel table's %g S/s (%s) (--strict)",
-				     o->source, fi.samplerate, table_rate, o->t->path);
+			rc = dl_fail(
+				err, DL_EINVAL,
+				"%s: the file's sample rate %d S/s is not the channel table's %g S/s (%s) (--strict)",
+				o->source, fi.samplerate, table_rate, o->t->path);
 			goto out;
 		}
 	}
@@ -288,8 +291,9 @@ int import_audio(const struct import_opts *o, struct import_stats *st,
 	if (o->strict && (st->extra_channels || st->truncated || (!o->rlg_file && t->n_gyros))) {
 		rc = dl_fail(err, DL_EINVAL, "%s: %s (--strict)", o->source,
 			     st->truncated ? "the file is shorter than its header says"
-			     : st->extra_channels ? "the file has channels the channel table does not use"
-			     : "no RLG data (--rlg FILE)");
+			     : st->extra_channels
+				     ? "the file has channels the channel table does not use"
+				     : "no RLG data (--rlg FILE)");
 		goto out;
 	}
 	if (o->rlg_file) {
@@ -299,10 +303,13 @@ int import_audio(const struct import_opts *o, struct import_stats *st,
 		if (rc)
 			goto out;
 	} else if (t->n_gyros) {
-		struct rf_event ev = { 0, "note", "no RLG data in the source (audio file without a side file)" };
+		struct rf_event ev = {
+			0, "note", "no RLG data in the source (audio file without a side file)"
+		};
 		st->no_rlg = true;
 		rf_set_expected(im.w, rf_accel_rows(im.w),
-				(int64_t)floor(rf_accel_rows(im.w) / t->sample_rate_Hz * t->rlg_rate_Hz));
+				(int64_t)floor(rf_accel_rows(im.w) / t->sample_rate_Hz *
+					       t->rlg_rate_Hz));
 		if ((rc = rf_record_event(im.w, &ev, err)))
 			goto out;
 	}

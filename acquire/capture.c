@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * capture.c - the live capture loop (see capture.h).
  *
@@ -24,10 +25,10 @@
 #include <unistd.h>
 
 #define BATCH_FRAMES 256
-#define PENDING_MAX 65536        /* frames held before the run begins */
-#define START_BLOCKS 64          /* sample blocks that decide the run's start */
-#define START_HOLD_S 0.2         /* or this long after the first one */
-#define FLUSH_S 0.5              /* a kill loses under 1 s, however busy */
+#define PENDING_MAX 65536 /* frames held before the run begins */
+#define START_BLOCKS 64   /* sample blocks that decide the run's start */
+#define START_HOLD_S 0.2  /* or this long after the first one */
+#define FLUSH_S 0.5       /* a kill loses under 1 s, however busy */
 #define POLL_MS 200
 
 struct cap {
@@ -39,14 +40,14 @@ struct cap {
 	struct assembler *a;
 	struct dec_result *res;
 	FILE *log;
-	char *log_abs;               /* realpath of the raw log */
+	char *log_abs; /* realpath of the raw log */
 	char source[256];
-	uint64_t record;             /* frames received */
+	uint64_t record; /* frames received */
 	struct cd_frame *pending;
 	int n_pending, n_pending_blocks;
-	double first_block_t;        /* monotonic time of the first block */
+	double first_block_t; /* monotonic time of the first block */
 	uint64_t pending_drops;
-	struct cansrc_news notes;    /* link changes before the run file exists */
+	struct cansrc_news notes; /* link changes before the run file exists */
 	int64_t start_ns;
 };
 
@@ -78,8 +79,7 @@ static int log_frame(struct cap *c, const struct cd_frame *f, struct dl_err *err
 	return 0;
 }
 
-static int record_note(struct cap *c, int64_t unix_ns, const char *text,
-		       struct dl_err *err)
+static int record_note(struct cap *c, int64_t unix_ns, const char *text, struct dl_err *err)
 {
 	struct rf_event e = { .time_s = (double)(unix_ns - c->start_ns) * 1e-9 };
 	dl_strlcpy(e.kind, "link", sizeof(e.kind));
@@ -92,7 +92,10 @@ static int take_news(struct cap *c, const struct cansrc_news *nw, struct dl_err 
 	int rc = 0;
 	if (!c->im.w) {
 		c->pending_drops += nw->dropped;
-		for (int i = 0; i < nw->n_notes && c->notes.n_notes < (int)(sizeof(c->notes.note) / sizeof(c->notes.note[0])); i++)
+		for (int i = 0;
+		     i < nw->n_notes &&
+		     c->notes.n_notes < (int)(sizeof(c->notes.note) / sizeof(c->notes.note[0]));
+		     i++)
 			c->notes.note[c->notes.n_notes++] = nw->note[i];
 		return 0;
 	}
@@ -121,7 +124,8 @@ static int begin_run(struct cap *c, struct dl_err *err)
 	rc = take_news(c, &held, err);
 	for (int i = 0; !rc && i < c->n_pending; i++)
 		rc = imp_feed_frame(&c->im, c->d, c->a, &c->pending[i],
-				    (int64_t)(c->record - (uint64_t)(c->n_pending - i)), NULL, c->res, err);
+				    (int64_t)(c->record - (uint64_t)(c->n_pending - i)), NULL,
+				    c->res, err);
 	c->n_pending = 0;
 	return rc;
 }
@@ -134,8 +138,10 @@ static int take_frame(struct cap *c, const struct cd_frame *f, struct dl_err *er
 	if (c->im.w)
 		return imp_feed_frame(&c->im, c->d, c->a, f, (int64_t)c->record, NULL, c->res, err);
 	if (c->n_pending == PENDING_MAX && !c->n_pending_blocks)
-		return dl_fail(err, DL_EINVAL, "%s: %d frames and no sample block of the channel table's streams: check --channels and --dbc%s",
-			       c->source, PENDING_MAX, c->log ? " (the raw log has every frame)" : "");
+		return dl_fail(
+			err, DL_EINVAL,
+			"%s: %d frames and no sample block of the channel table's streams: check --channels and --dbc%s",
+			c->source, PENDING_MAX, c->log ? " (the raw log has every frame)" : "");
 	c->pending[c->n_pending++] = *f;
 	if (dec_frame(c->d, f, c->res) == DEC_ACCEL && !c->n_pending_blocks++)
 		c->first_block_t = dl_monotonic();
@@ -191,9 +197,11 @@ static int run_loop(struct cap *c, struct dl_err *err)
 		if (o->duration_s > 0 && now - t0 >= o->duration_s)
 			break;
 		if (!c->im.w && o->wait_s > 0 && now - t0 >= o->wait_s) {
-			rc = dl_fail(err, DL_EINVAL, "%s: no sample block in %g s (%llu frames received)%s",
+			rc = dl_fail(err, DL_EINVAL,
+				     "%s: no sample block in %g s (%llu frames received)%s",
 				     c->source, o->wait_s, (unsigned long long)c->record,
-				     c->record ? ": check --channels and --dbc" : ": is the DAQ sending?");
+				     c->record ? ": check --channels and --dbc"
+					       : ": is the DAQ sending?");
 			break;
 		}
 		int n = cansrc_read(c->src, f, BATCH_FRAMES, POLL_MS, &nw, err);
@@ -233,7 +241,8 @@ static int end_run(struct cap *c, int rc, struct dl_err *err)
 		double data_s = (double)asm_rows_received(c->a) / c->o->io.t->sample_rate_Hz;
 		e.time_s = clock_s > data_s ? clock_s : data_s;
 		dl_strlcpy(e.kind, "stop", sizeof(e.kind));
-		dl_strlcpy(e.text, rc ? "capture ended by an error" : "capture stopped", sizeof(e.text));
+		dl_strlcpy(e.text, rc ? "capture ended by an error" : "capture stopped",
+			   sizeof(e.text));
 		(void)rf_record_event(c->im.w, &e, &e2);
 		int rc2 = imp_end(&c->im, c->a, rc ? &e2 : err);
 		if (!rc)
@@ -245,8 +254,7 @@ static int end_run(struct cap *c, int rc, struct dl_err *err)
 	return rc;
 }
 
-int capture_run(struct capture_opts *o, struct import_stats *st,
-		struct dl_err *err)
+int capture_run(struct capture_opts *o, struct import_stats *st, struct dl_err *err)
 {
 	struct cap c = { .o = o, .st = st };
 	size_t k = 0;
@@ -254,7 +262,8 @@ int capture_run(struct capture_opts *o, struct import_stats *st,
 	memset(st, 0, sizeof(*st));
 	k += (size_t)snprintf(c.source, sizeof(c.source), "socketcan:");
 	for (int i = 0; i < o->n_ifaces && k < sizeof(c.source); i++)
-		k += (size_t)snprintf(c.source + k, sizeof(c.source) - k, "%s%s", i ? "," : "", o->ifaces[i]);
+		k += (size_t)snprintf(c.source + k, sizeof(c.source) - k, "%s%s", i ? "," : "",
+				      o->ifaces[i]);
 	o->io.source = c.source;
 	o->io.live = true;
 	if (!o->io.db)
@@ -273,12 +282,13 @@ int capture_run(struct capture_opts *o, struct import_stats *st,
 	if (!rc)
 		rc = begin_if_due(&c, true, err);
 	if (!rc && !c.im.w)
-		rc = dl_fail(err, DL_EINVAL, "%s: stopped before any sample block arrived (%llu frames received)",
+		rc = dl_fail(err, DL_EINVAL,
+			     "%s: stopped before any sample block arrived (%llu frames received)",
 			     c.source, (unsigned long long)c.record);
 	bool had_log = c.log != NULL;
 	rc = end_run(&c, rc, err);
 	if (had_log && !c.record)
-		unlink(o->raw_log);   /* nothing came: leave no empty log behind */
+		unlink(o->raw_log); /* nothing came: leave no empty log behind */
 	st->lines = c.record;
 out:
 	if (c.log)

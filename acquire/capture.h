@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * capture.h - the live capture: SocketCAN frames in, a run file out,
  * through the same decoder and assembler as a candump import.
@@ -24,19 +25,19 @@
 #include "import.h"
 
 struct capture_opts {
-	const char *const *ifaces;   /* SocketCAN interfaces, e.g. "can0" */
+	const char *const *ifaces; /* SocketCAN interfaces, e.g. "can0" */
 	int n_ifaces;
-	const char *raw_log;         /* candump log of every frame, or NULL */
-	int rcvbuf;                  /* socket receive buffer, bytes; 0 = 8 MiB */
-	double duration_s;           /* 0: until *stop */
-	double wait_s;               /* give up if no sample block comes in
+	const char *raw_log; /* candump log of every frame, or NULL */
+	int rcvbuf;          /* socket receive buffer, bytes; 0 = 8 MiB */
+	double duration_s;   /* 0: until *stop */
+	double wait_s;       /* give up if no sample block comes in
 				      * this long (0: wait for ever) */
 	volatile sig_atomic_t *stop;
 	/* called about once a second with the counts so far (rows, seconds,
 	 * gaps and frames by cause in st), e.g. for a status line; may be NULL */
 	void (*status)(void *ctx, const struct import_stats *st, double elapsed_s);
 	void *status_ctx;
-	struct import_opts io;       /* output, table, DBC, metadata, window,
+	struct import_opts io; /* output, table, DBC, metadata, window,
 				      * force, strict, quiet (source is set here) */
 };
 
@@ -47,7 +48,6 @@ struct capture_opts {
  * write error).  A run file already begun is closed cleanly even then,
  * with what was captured.
  */
-int capture_run(struct capture_opts *o, struct import_stats *st,
-		struct dl_err *err);
+int capture_run(struct capture_opts *o, struct import_stats *st, struct dl_err *err);
 
 #endif

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * default_dbc.c - formats/ditherlab.dbc compiled in, so that `ditherlab
  * acquire` works without --dbc.  Generated from the file; a unit test
@@ -323,5 +324,4 @@ const char import_default_dbc[] =
 	"VAL_ 260 ACC5_STATUS 0 \"ok\" 1 \"X overload\" 2 \"Y overload\" 4 \"Z overload\" 8 \"DAQ fault\" 16 \"clock not locked\" ;\n"
 	"VAL_ 261 ACC6_STATUS 0 \"ok\" 1 \"X overload\" 2 \"Y overload\" 4 \"Z overload\" 8 \"DAQ fault\" 16 \"clock not locked\" ;\n"
 	"VAL_ 262 ACC7_STATUS 0 \"ok\" 1 \"X overload\" 2 \"Y overload\" 4 \"Z overload\" 8 \"DAQ fault\" 16 \"clock not locked\" ;\n"
-	"VAL_ 263 ACC8_STATUS 0 \"ok\" 1 \"X overload\" 2 \"Y overload\" 4 \"Z overload\" 8 \"DAQ fault\" 16 \"clock not locked\" ;\n"
-	;
+	"VAL_ 263 ACC8_STATUS 0 \"ok\" 1 \"X overload\" 2 \"Y overload\" 4 \"Z overload\" 8 \"DAQ fault\" 16 \"clock not locked\" ;\n";

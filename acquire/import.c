@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * import.c - the candump importer: a pre-pass over the first frames for
  * the run's start time, then one streaming pass: read a line, decode the
@@ -19,9 +20,9 @@
 #include <strings.h>
 #include <sys/stat.h>
 
-#define SHA_MAX_BYTES (64u << 20)    /* hash inputs up to this size */
+#define SHA_MAX_BYTES (64u << 20) /* hash inputs up to this size */
 #define PRESCAN_RECORDS 100000
-#define PRESCAN_BLOCKS 4096      /* sample blocks that decide the base */
+#define PRESCAN_BLOCKS 4096 /* sample blocks that decide the base */
 
 bool import_is_audio(const char *path)
 {
@@ -41,9 +42,8 @@ bool import_is_audio(const char *path)
 static int take_resolved(struct imp *im, struct decoder *d, struct assembler *a,
 			 struct dl_err *err);
 
-int imp_begin(struct imp *im, const struct import_opts *o,
-	      const char *kind, int64_t start_ns, struct import_stats *st,
-	      struct dl_err *err)
+int imp_begin(struct imp *im, const struct import_opts *o, const char *kind, int64_t start_ns,
+	      struct import_stats *st, struct dl_err *err)
 {
 	struct rf_run_info info = o->info;
 	struct provenance prov = { 0 };
@@ -57,8 +57,7 @@ int imp_begin(struct imp *im, const struct import_opts *o,
 	/* candump logs are hashed while they are read (import_candump);
 	 * other sources here, if not too large to read twice */
 	if (!o->dry_run && !o->live && strcmp(kind, "candump") && !stat(o->source, &sb) &&
-	    (uint64_t)sb.st_size <= SHA_MAX_BYTES &&
-	    sha256_file(o->source, hash, err) < 0)
+	    (uint64_t)sb.st_size <= SHA_MAX_BYTES && sha256_file(o->source, hash, err) < 0)
 		return err->code;
 	size_t n = strlen(o->t->text ? o->t->text : "") + 256;
 	char *config = dl_malloc(n);
@@ -80,13 +79,12 @@ int imp_begin(struct imp *im, const struct import_opts *o,
 }
 
 static const char *const cause_words[RF_FRAMES_NCAUSES] = {
-	"stored", "duplicate frame", "late frame", "unknown CAN ID",
+	"stored",    "duplicate frame", "late frame",     "unknown CAN ID",
 	"malformed", "CAN error frame", "dropped frames",
 };
 
-int imp_reject(struct imp *im, enum rf_frame_cause cause, uint64_t n,
-	       int64_t line, const char *why, const char *text,
-	       bool counted, struct dl_err *err)
+int imp_reject(struct imp *im, enum rf_frame_cause cause, uint64_t n, int64_t line, const char *why,
+	       const char *text, bool counted, struct dl_err *err)
 {
 	struct import_stats *st = im->st;
 	st->frames[cause] += n;
@@ -99,8 +97,8 @@ int imp_reject(struct imp *im, enum rf_frame_cause cause, uint64_t n,
 		snprintf(st->first_bad, sizeof(st->first_bad), "%s", why);
 	}
 	if (im->o->strict)
-		return dl_fail(err, DL_EINVAL, "%s:%lld: %s%s%s (--strict)", file,
-			       (long long)line, cause_words[cause], why[0] ? ": " : "", why);
+		return dl_fail(err, DL_EINVAL, "%s:%lld: %s%s%s (--strict)", file, (long long)line,
+			       cause_words[cause], why[0] ? ": " : "", why);
 	bool keep = cause == RF_FRAMES_MALFORMED ? im->n_examples[cause] < 16
 						 : im->n_examples[cause] < 1;
 	if (!keep || !im->w)
@@ -121,9 +119,8 @@ int imp_end(struct imp *im, struct assembler *a, struct dl_err *err)
 	if (rc)
 		return rc;
 	if (a) {
-		int64_t gaps, missing;   /* added to gaps the caller found */
-		asm_gap_totals(a, &gaps, &missing, &st->gyro_gaps,
-			       &st->missing_seconds);
+		int64_t gaps, missing; /* added to gaps the caller found */
+		asm_gap_totals(a, &gaps, &missing, &st->gyro_gaps, &st->missing_seconds);
 		st->gaps += gaps;
 		st->missing += missing;
 		st->status_bits = asm_status_seen(a);
@@ -135,7 +132,8 @@ int imp_end(struct imp *im, struct assembler *a, struct dl_err *err)
 		asm_lengths(a, &st->rows, &st->seconds);
 	}
 	if (im->o->strict && (st->gaps || st->gyro_gaps))
-		return dl_fail(err, DL_EINVAL, "%s: %lld accelerometer and %lld RLG gap(s) (--strict)",
+		return dl_fail(err, DL_EINVAL,
+			       "%s: %lld accelerometer and %lld RLG gap(s) (--strict)",
 			       im->o->source, (long long)st->gaps, (long long)st->gyro_gaps);
 	rc = im->w ? rf_close(im->w, err) : 0;
 	im->w = NULL;
@@ -144,8 +142,7 @@ int imp_end(struct imp *im, struct assembler *a, struct dl_err *err)
 
 /* ------------------------------------------------------------ candump */
 
-int imp_read_frame(struct imp *im, struct cd_reader *r, struct cd_frame *f,
-		   struct dl_err *err)
+int imp_read_frame(struct imp *im, struct cd_reader *r, struct cd_frame *f, struct dl_err *err)
 {
 	for (;;) {
 		uint64_t dropped = 0;
@@ -157,8 +154,8 @@ int imp_read_frame(struct imp *im, struct cd_reader *r, struct cd_frame *f,
 		if (k == DL_EIO)
 			return dl_fail(err, DL_EIO, "%s", e2.msg);
 		if (k == DL_EINVAL)
-			rc = imp_reject(im, RF_FRAMES_MALFORMED, 1, cd_line(r),
-					cd_error_reason(r), cd_line_text(r), false, err);
+			rc = imp_reject(im, RF_FRAMES_MALFORMED, 1, cd_line(r), cd_error_reason(r),
+					cd_line_text(r), false, err);
 		else if (k == CD_DROPCOUNT && dropped)
 			rc = imp_reject(im, RF_FRAMES_DROPPED, dropped, cd_line(r), "",
 					cd_line_text(r), false, err);
@@ -177,7 +174,7 @@ int64_t imp_block_start_ns(const struct chantab *t, const struct decoder *d,
 {
 	int n = dec_stream(d, res->stream)->n_samples;
 	int64_t start = frame_ns(f) - llround(n / t->sample_rate_Hz * 1e9);
-	if (!f->ts_ns_digits)   /* the log's resolution is 1 us */
+	if (!f->ts_ns_digits) /* the log's resolution is 1 us */
 		start = (start + 500) / 1000 * 1000;
 	return start;
 }
@@ -188,7 +185,7 @@ int64_t imp_pick_start(const struct import_opts *o, const struct decoder *d,
 	int64_t *first = dl_malloc((size_t)(n ? n : 1) * sizeof(int64_t));
 	int *at = dl_malloc((size_t)(n ? n : 1) * sizeof(int));
 	struct dec_result *res = dl_malloc(sizeof(*res));
-	struct decoder *d2 = dec_create(o->db, o->t, NULL);   /* its own unwrapping */
+	struct decoder *d2 = dec_create(o->db, o->t, NULL); /* its own unwrapping */
 	int nb = 0, k;
 	for (int i = 0; d2 && i < n; i++)
 		if (dec_frame(d2, &f[i], res) == DEC_ACCEL) {
@@ -213,8 +210,7 @@ int64_t imp_pick_start(const struct import_opts *o, const struct decoder *d,
 /* Time of sample 0 and its index (*base, -1 if unknown), from the sample
  * blocks among the log's first records (imp_pick_start); the first
  * record's time if there is none. */
-static int64_t prescan_start(const struct import_opts *o, int64_t *base,
-			     struct dl_err *err)
+static int64_t prescan_start(const struct import_opts *o, int64_t *base, struct dl_err *err)
 {
 	struct cd_reader *r = cd_open(o->source, err);
 	struct decoder *d = r ? dec_create(o->db, o->t, err) : NULL;
@@ -247,22 +243,21 @@ static int64_t prescan_start(const struct import_opts *o, int64_t *base,
 
 /* The text kept with a rejected frame: the log line, or for a frame that
  * came from a socket, the frame as candump would log it. */
-static const char *record_text(struct cd_reader *r, const struct cd_frame *f,
-			       char *buf, size_t n)
+static const char *record_text(struct cd_reader *r, const struct cd_frame *f, char *buf, size_t n)
 {
 	if (r)
 		return cd_line_text(r);
 	size_t k = cd_format_line(buf, n, f);
 	if (k)
-		buf[k - 1] = 0;   /* no '\n' */
+		buf[k - 1] = 0; /* no '\n' */
 	else
 		buf[0] = 0;
 	return buf;
 }
 
 /* "ACC1_BLOCK index 123" */
-static void frame_name(const struct decoder *d, bool rlg, int slot, int64_t first,
-		       char *buf, size_t n)
+static void frame_name(const struct decoder *d, bool rlg, int slot, int64_t first, char *buf,
+		       size_t n)
 {
 	snprintf(buf, n, "%s index %lld",
 		 rlg ? dec_gyro(d, slot)->msg->name : dec_stream(d, slot)->msg->name,
@@ -271,15 +266,14 @@ static void frame_name(const struct decoder *d, bool rlg, int slot, int64_t firs
 
 /* Frames the assembler held and has now decided about: counted here as
  * they would have been when they came. */
-static int take_resolved(struct imp *im, struct decoder *d, struct assembler *a,
-			 struct dl_err *err)
+static int take_resolved(struct imp *im, struct decoder *d, struct assembler *a, struct dl_err *err)
 {
 	const struct asm_resolved *q;
 	int rc = 0;
 	char why[160];
 	while ((q = asm_next_resolved(a))) {
 		if (rc)
-			continue;       /* drain the queue anyway */
+			continue; /* drain the queue anyway */
 		if (q->cause == RF_FRAMES_STORED) {
 			im->st->frames[q->cause]++;
 			continue;
@@ -292,9 +286,8 @@ static int take_resolved(struct imp *im, struct decoder *d, struct assembler *a,
 	return rc;
 }
 
-int imp_feed_frame(struct imp *im, struct decoder *d, struct assembler *a,
-		   const struct cd_frame *f, int64_t record, struct cd_reader *r,
-		   struct dec_result *res, struct dl_err *err)
+int imp_feed_frame(struct imp *im, struct decoder *d, struct assembler *a, const struct cd_frame *f,
+		   int64_t record, struct cd_reader *r, struct dec_result *res, struct dl_err *err)
 {
 	enum rf_frame_cause cause;
 	char why[160], text[CD_MAX_LINE + 2];
@@ -312,9 +305,10 @@ int imp_feed_frame(struct imp *im, struct decoder *d, struct assembler *a,
 		bool rlg = res->kind == DEC_RLG;
 		frame_name(d, rlg, rlg ? res->gyro : res->stream, res->first, why, sizeof(why));
 		if (asm_reason(a)[0])
-			snprintf(why + strlen(why), sizeof(why) - strlen(why), " %s", asm_reason(a));
-		return imp_reject(im, cause, 1, record, why,
-				  record_text(r, f, text, sizeof(text)), true, err);
+			snprintf(why + strlen(why), sizeof(why) - strlen(why), " %s",
+				 asm_reason(a));
+		return imp_reject(im, cause, 1, record, why, record_text(r, f, text, sizeof(text)),
+				  true, err);
 	}
 	case DEC_UNKNOWN:
 		snprintf(why, sizeof(why), "ID 0x%X%s", f->id, f->extended ? " (extended)" : "");
@@ -331,8 +325,7 @@ int imp_feed_frame(struct imp *im, struct decoder *d, struct assembler *a,
 	return 0;
 }
 
-int import_candump(const struct import_opts *o, struct import_stats *st,
-		   struct dl_err *err)
+int import_candump(const struct import_opts *o, struct import_stats *st, struct dl_err *err)
 {
 	struct imp im = { 0 };
 	struct decoder *d = NULL;
@@ -373,11 +366,13 @@ int import_candump(const struct import_opts *o, struct import_stats *st,
 	dl_progress_end(o->progress);
 	st->lines = (uint64_t)cd_line(r);
 	if (!rc && !st->frames[RF_FRAMES_STORED])
-		rc = dl_fail(err, DL_EINVAL, "%s: no frame of the protocol in %llu lines (%llu malformed, %llu unknown IDs)%s%s",
-			     o->source, (unsigned long long)st->lines,
-			     (unsigned long long)st->frames[RF_FRAMES_MALFORMED],
-			     (unsigned long long)st->frames[RF_FRAMES_UNKNOWN_ID],
-			     st->first_bad_line ? "; first malformed: " : "", st->first_bad);
+		rc = dl_fail(
+			err, DL_EINVAL,
+			"%s: no frame of the protocol in %llu lines (%llu malformed, %llu unknown IDs)%s%s",
+			o->source, (unsigned long long)st->lines,
+			(unsigned long long)st->frames[RF_FRAMES_MALFORMED],
+			(unsigned long long)st->frames[RF_FRAMES_UNKNOWN_ID],
+			st->first_bad_line ? "; first malformed: " : "", st->first_bad);
 	/* The log is hashed as it is read: large logs too, in one pass. */
 	char hex[65];
 	if (!rc && im.w && cd_digest(r, hex))

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * socketcan.c - live SocketCAN frames (see socketcan.h).
  *
@@ -24,13 +25,13 @@
 
 #define BATCH 64
 #define DEFAULT_RCVBUF (8 << 20)
-#define RETRY_S 1.0              /* how often a vanished interface is looked for */
+#define RETRY_S 1.0 /* how often a vanished interface is looked for */
 
 struct iface {
 	char name[IFNAMSIZ];
-	int fd;                  /* -1 while the interface is gone */
-	uint32_t drops;          /* last SO_RXQ_OVFL value (it is cumulative) */
-	bool down;               /* ENETDOWN seen, no frame since */
+	int fd;         /* -1 while the interface is gone */
+	uint32_t drops; /* last SO_RXQ_OVFL value (it is cumulative) */
+	bool down;      /* ENETDOWN seen, no frame since */
 };
 
 union ctl {
@@ -72,15 +73,20 @@ static int open_iface(struct cansrc *s, struct iface *ic, struct dl_err *err)
 {
 	int fd = socket(PF_CAN, SOCK_RAW | SOCK_CLOEXEC, CAN_RAW), on = 1;
 	if (fd < 0 && errno == EAFNOSUPPORT)
-		return sock_fail(fd, err, "%s: SocketCAN is not available in this kernel "
-				 "(socket(AF_CAN): %s); load it with 'modprobe can-raw'", ic->name);
+		return sock_fail(fd, err,
+				 "%s: SocketCAN is not available in this kernel "
+				 "(socket(AF_CAN): %s); load it with 'modprobe can-raw'",
+				 ic->name);
 	if (fd < 0)
 		return sock_fail(fd, err, "%s: cannot open a CAN socket: %s", ic->name);
 	unsigned idx = if_nametoindex(ic->name);
 	if (!idx)
-		return sock_fail(fd, err, "%s: no such network interface (%s; see 'ip link show')", ic->name);
+		return sock_fail(fd, err, "%s: no such network interface (%s; see 'ip link show')",
+				 ic->name);
 	if (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, &on, sizeof(on)) < 0)
-		return sock_fail(fd, err, "%s: this kernel's CAN_RAW cannot receive CAN FD frames (%s)", ic->name);
+		return sock_fail(fd, err,
+				 "%s: this kernel's CAN_RAW cannot receive CAN FD frames (%s)",
+				 ic->name);
 	can_err_mask_t mask = CAN_ERR_MASK;
 	if (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &mask, sizeof(mask)) < 0)
 		return sock_fail(fd, err, "%s: cannot ask for error frames: %s", ic->name);
@@ -92,7 +98,8 @@ static int open_iface(struct cansrc *s, struct iface *ic, struct dl_err *err)
 		s->rcvbuf_got = 0;
 	if (setsockopt(fd, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof(on)) < 0 ||
 	    setsockopt(fd, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof(on)) < 0)
-		return sock_fail(fd, err, "%s: cannot enable timestamps and drop counts: %s", ic->name);
+		return sock_fail(fd, err, "%s: cannot enable timestamps and drop counts: %s",
+				 ic->name);
 	struct sockaddr_can addr = { .can_family = AF_CAN, .can_ifindex = (int)idx };
 	if (bind(fd, (struct sockaddr *)&addr, sizeof(addr)) < 0) {
 		if (errno == ENODEV)
@@ -105,11 +112,11 @@ static int open_iface(struct cansrc *s, struct iface *ic, struct dl_err *err)
 	return 0;
 }
 
-struct cansrc *cansrc_open(const char *const *ifaces, int n, int rcvbuf,
-			   struct dl_err *err)
+struct cansrc *cansrc_open(const char *const *ifaces, int n, int rcvbuf, struct dl_err *err)
 {
 	if (n < 1 || n > CANSRC_MAX_IFACES) {
-		dl_fail(err, DL_EUSAGE, "between 1 and %d CAN interfaces, not %d", CANSRC_MAX_IFACES, n);
+		dl_fail(err, DL_EUSAGE, "between 1 and %d CAN interfaces, not %d",
+			CANSRC_MAX_IFACES, n);
 		return NULL;
 	}
 	struct cansrc *s = dl_calloc(1, sizeof(*s));
@@ -132,7 +139,10 @@ struct cansrc *cansrc_open(const char *const *ifaces, int n, int rcvbuf,
 	return s;
 }
 
-int cansrc_rcvbuf(const struct cansrc *s) { return s->rcvbuf_got; }
+int cansrc_rcvbuf(const struct cansrc *s)
+{
+	return s->rcvbuf_got;
+}
 
 void cansrc_close(struct cansrc *s)
 {
@@ -145,8 +155,8 @@ void cansrc_close(struct cansrc *s)
 }
 
 /* A received kernel frame as a log frame. */
-static void to_frame(const struct canfd_frame *cf, ssize_t nbytes,
-		     const char *ifname, struct cd_frame *f)
+static void to_frame(const struct canfd_frame *cf, ssize_t nbytes, const char *ifname,
+		     struct cd_frame *f)
 {
 	memset(f, 0, offsetof(struct cd_frame, data));
 	snprintf(f->iface, sizeof(f->iface), "%s", ifname);
@@ -155,7 +165,7 @@ static void to_frame(const struct canfd_frame *cf, ssize_t nbytes,
 	f->extended = !f->error && (cf->can_id & CAN_EFF_FLAG);
 	f->rtr = !f->error && (cf->can_id & CAN_RTR_FLAG);
 	f->id = f->error ? cf->can_id & CAN_ERR_MASK
-		: cf->can_id & (f->extended ? CAN_EFF_MASK : CAN_SFF_MASK);
+			 : cf->can_id & (f->extended ? CAN_EFF_MASK : CAN_SFF_MASK);
 	if (nbytes == CANFD_MTU) {
 		f->fd = true;
 		f->flags = cf->flags & (CANFD_BRS | CANFD_ESI);
@@ -237,15 +247,17 @@ static void reopen_gone(struct cansrc *s, struct cansrc_news *nw)
 }
 
 /* Reads one batch from ic.  Returns frames stored, or a DL_E* code. */
-static int read_batch(struct cansrc *s, struct iface *ic, struct cd_frame *f,
-		      int max, struct cansrc_news *nw, struct dl_err *err)
+static int read_batch(struct cansrc *s, struct iface *ic, struct cd_frame *f, int max,
+		      struct cansrc_news *nw, struct dl_err *err)
 {
 	int want = max < BATCH ? max : BATCH;
 	for (int i = 0; i < want; i++) {
 		s->iov[i] = (struct iovec){ &s->frame[i], sizeof(s->frame[i]) };
 		s->msg[i].msg_hdr = (struct msghdr){
-			.msg_iov = &s->iov[i], .msg_iovlen = 1,
-			.msg_control = s->ctl[i].buf, .msg_controllen = sizeof(s->ctl[i].buf),
+			.msg_iov = &s->iov[i],
+			.msg_iovlen = 1,
+			.msg_control = s->ctl[i].buf,
+			.msg_controllen = sizeof(s->ctl[i].buf),
 		};
 	}
 	int got = recvmmsg(ic->fd, s->msg, (unsigned)want, MSG_DONTWAIT, NULL);
@@ -274,7 +286,7 @@ static int read_batch(struct cansrc *s, struct iface *ic, struct cd_frame *f,
 	for (int i = 0; i < got; i++) {
 		ssize_t nb = s->msg[i].msg_len;
 		if (nb != CAN_MTU && nb != CANFD_MTU)
-			continue;   /* CAN XL is not enabled; nothing else is a frame */
+			continue; /* CAN XL is not enabled; nothing else is a frame */
 		to_frame(&s->frame[i], nb, ic->name, &f[n]);
 		read_cmsgs(&s->msg[i].msg_hdr, &f[n], ic, nw);
 		n++;
@@ -307,7 +319,7 @@ int cansrc_read(struct cansrc *s, struct cd_frame *f, int max, int timeout_ms,
 			return got;
 		n += got;
 	}
-	if (n == 0)   /* the queue is empty: every drop so far is counted now */
+	if (n == 0) /* the queue is empty: every drop so far is counted now */
 		poll_drops(s, news);
 	return n;
 }

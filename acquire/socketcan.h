@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * socketcan.h - frames from live SocketCAN interfaces, the way candump
  * receives them, as the same struct cd_frame a candump log yields.
@@ -29,11 +30,11 @@ struct cansrc;
 
 /* What happened on the interfaces during one cansrc_read besides frames. */
 struct cansrc_news {
-	uint64_t dropped;        /* frames the kernel dropped (socket queue full) */
-	int n_notes;             /* link changes, in order */
+	uint64_t dropped; /* frames the kernel dropped (socket queue full) */
+	int n_notes;      /* link changes, in order */
 	struct {
 		int64_t unix_ns;
-		char text[96];       /* "can0: link down", "can0: interface is back", ... */
+		char text[96]; /* "can0: link down", "can0: interface is back", ... */
 	} note[CANSRC_MAX_IFACES * 2];
 };
 
@@ -44,8 +45,7 @@ struct cansrc_news {
  * a one-line reason in err: SocketCAN missing from the kernel, no such
  * interface, no CAN FD support, permission.
  */
-struct cansrc *cansrc_open(const char *const *ifaces, int n, int rcvbuf,
-			   struct dl_err *err);
+struct cansrc *cansrc_open(const char *const *ifaces, int n, int rcvbuf, struct dl_err *err);
 
 /*
  * Waits up to timeout_ms for frames and returns up to max of them in f

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * accuracy.c - std of non-overlapping window means, bias, Table 10 trend.
  * See accuracy.h.
@@ -11,8 +12,8 @@
 
 /* Sample index range [*i0, *i1) of the span; sample i covers
  * [i tau0, (i + 1) tau0). */
-static int span_indices(size_t n, double tau0, const struct accuracy_opts *o,
-			size_t *i0, size_t *i1, struct dl_err *err)
+static int span_indices(size_t n, double tau0, const struct accuracy_opts *o, size_t *i0,
+			size_t *i1, struct dl_err *err)
 {
 	double t0 = o->t_start_s, t1 = o->t_end_s > 0 ? o->t_end_s : INFINITY;
 	double a, b;
@@ -24,13 +25,14 @@ static int span_indices(size_t n, double tau0, const struct accuracy_opts *o,
 	*i0 = a < (double)n ? (size_t)a : n;
 	*i1 = b < (double)n ? (size_t)b : n;
 	if (*i1 <= *i0)
-		return dl_fail(err, DL_EINVAL, "time span %g..%g s holds no sample of "
-			       "the %g s record", t0, t1, n * tau0);
+		return dl_fail(err, DL_EINVAL,
+			       "time span %g..%g s holds no sample of "
+			       "the %g s record",
+			       t0, t1, n * tau0);
 	return 0;
 }
 
-int accuracy_compute(const double *rate, size_t n, double tau0,
-		     const struct accuracy_opts *opts,
+int accuracy_compute(const double *rate, size_t n, double tau0, const struct accuracy_opts *opts,
 		     struct accuracy_result *res, struct dl_err *err)
 {
 	struct accuracy_opts o = opts ? *opts : (struct accuracy_opts){ 0 };
@@ -48,21 +50,24 @@ int accuracy_compute(const double *rate, size_t n, double tau0,
 		return dl_fail(err, DL_EINVAL, "sample interval %g s is not positive", tau0);
 	mf = o.window_s / tau0;
 	if (!(mf >= 1) || fabs(mf - round(mf)) > 1e-9 * mf)
-		return dl_fail(err, DL_EINVAL, "window %g s is not a whole number of "
-			       "%g s samples", o.window_s, tau0);
+		return dl_fail(err, DL_EINVAL,
+			       "window %g s is not a whole number of "
+			       "%g s samples",
+			       o.window_s, tau0);
 	m = (size_t)round(mf);
 	if ((rc = span_indices(n, tau0, &o, &i0, &i1, err)))
 		return rc;
 	*res = (struct accuracy_result){ .window_s = o.window_s,
-		.t_start_s = i0 * tau0, .t_end_s = i1 * tau0 };
+					 .t_start_s = i0 * tau0,
+					 .t_end_s = i1 * tau0 };
 	for (size_t i = i0; i < i1; i++)
 		if (!isnan(rate[i])) {
 			ksum_add(&sum, rate[i]);
 			res->n_valid++;
 		}
 	if (!res->n_valid)
-		return dl_fail(err, DL_EINVAL, "no valid sample in %g..%g s",
-			       res->t_start_s, res->t_end_s);
+		return dl_fail(err, DL_EINVAL, "no valid sample in %g..%g s", res->t_start_s,
+			       res->t_end_s);
 	res->bias = ksum_value(&sum) / res->n_valid;
 	nw = (i1 - i0) / m;
 	res->tail_samples = (i1 - i0) - nw * m;

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * accuracy.h - the gyro accuracy figure of the paper (Table 6, Table 10):
  * the standard deviation (N-1) of the non-overlapping window means
@@ -16,22 +17,22 @@
 #include "../common/dl.h"
 
 struct accuracy_opts {
-	double window_s;     /* window length, s (0: 100) */
-	double t_start_s;    /* analysed span from the first sample, s */
-	double t_end_s;      /* end of the span (0 or INFINITY: to the end) */
-	double confidence;   /* two-sided (0: 1 sigma, 0.6827) */
+	double window_s;   /* window length, s (0: 100) */
+	double t_start_s;  /* analysed span from the first sample, s */
+	double t_end_s;    /* end of the span (0 or INFINITY: to the end) */
+	double confidence; /* two-sided (0: 1 sigma, 0.6827) */
 };
 
 struct accuracy_result {
 	double window_s;
-	double t_start_s, t_end_s;  /* span actually analysed */
-	size_t n_windows;      /* complete windows used */
-	size_t n_gapped;       /* windows skipped for missing samples */
-	size_t tail_samples;   /* samples after the last whole window */
-	size_t n_valid;        /* valid samples in the span */
-	double accuracy;       /* std (N-1) of the window means; NAN if < 2 */
-	double lo, hi;         /* its confidence interval (dof n_windows - 1) */
-	double bias;           /* mean of the valid samples in the span */
+	double t_start_s, t_end_s; /* span actually analysed */
+	size_t n_windows;          /* complete windows used */
+	size_t n_gapped;           /* windows skipped for missing samples */
+	size_t tail_samples;       /* samples after the last whole window */
+	size_t n_valid;            /* valid samples in the span */
+	double accuracy;           /* std (N-1) of the window means; NAN if < 2 */
+	double lo, hi;             /* its confidence interval (dof n_windows - 1) */
+	double bias;               /* mean of the valid samples in the span */
 };
 
 /*
@@ -39,8 +40,7 @@ struct accuracy_result {
  * The window must be a whole number of samples.  Returns 0 / on error a
  * DL_E* code (bad window or span, no valid data).
  */
-int accuracy_compute(const double *rate, size_t n, double tau0,
-		     const struct accuracy_opts *opts,
+int accuracy_compute(const double *rate, size_t n, double tau0, const struct accuracy_opts *opts,
 		     struct accuracy_result *res, struct dl_err *err);
 
 /* The longest window (a whole number of samples tau0) that fits twice in

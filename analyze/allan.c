@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * allan.c - the Allan-family deviations of a rate series with gaps,
  * each O(N) per tau; EDF and confidence intervals per point.  See allan.h;
@@ -31,21 +32,20 @@
 #include <sys/mman.h>
 
 struct segment {
-	size_t first;   /* index of the first sample in the input */
-	size_t n;       /* samples; the phase has n + 1 points */
-	size_t off;     /* offset of the phase in a->x */
+	size_t first; /* index of the first sample in the input */
+	size_t n;     /* samples; the phase has n + 1 points */
+	size_t off;   /* offset of the phase in a->x */
 };
 
 struct allan {
 	struct allan_info info;
 	struct segment *seg;
 	double *x;
-	void *xbuf;     /* the allocation x lies in */
+	void *xbuf; /* the allocation x lies in */
 };
 
-static const char *const dev_names[ALLAN_NDEV] = {
-	"adev", "oadev", "mdev", "tdev", "hdev", "ohdev", "totdev"
-};
+static const char *const dev_names[ALLAN_NDEV] = { "adev", "oadev", "mdev",  "tdev",
+						   "hdev", "ohdev", "totdev" };
 
 const char *allan_dev_name(enum allan_dev dev)
 {
@@ -95,7 +95,7 @@ struct ranges {
 	void (*fn)(void *ctx, size_t lo, size_t hi);
 	void *ctx;
 	size_t n, step;
-	size_t next;   /* atomic */
+	size_t next; /* atomic */
 };
 
 static void ranges_worker(void *arg)
@@ -107,8 +107,8 @@ static void ranges_worker(void *arg)
 		r->fn(r->ctx, lo, lo + r->step < r->n ? lo + r->step : r->n);
 }
 
-static void run_ranges(void (*fn)(void *, size_t, size_t), void *ctx, size_t n,
-		       size_t step, int threads)
+static void run_ranges(void (*fn)(void *, size_t, size_t), void *ctx, size_t n, size_t step,
+		       int threads)
 {
 	struct ranges r = { fn, ctx, n, step, 0 };
 	size_t pieces = (n + step - 1) / step;
@@ -120,7 +120,7 @@ static void run_ranges(void (*fn)(void *, size_t, size_t), void *ctx, size_t n,
 
 #define SCAN_BLOCK 256
 #define PHASE_BLOCK 64
-#define OPEN_PIECE (1u << 16)   /* samples per work item of allan_create */
+#define OPEN_PIECE (1u << 16) /* samples per work item of allan_create */
 
 struct scan {
 	struct ksum sum;
@@ -138,8 +138,8 @@ static void seg_start(struct allan *a, struct scan *sc, size_t i)
 }
 
 /* One sample at a time: the path for blocks that hold a gap. */
-static int scan_scalar(struct allan *a, struct scan *sc, const double *rate,
-		       size_t i0, size_t i1, struct dl_err *err)
+static int scan_scalar(struct allan *a, struct scan *sc, const double *rate, size_t i0, size_t i1,
+		       struct dl_err *err)
 {
 	for (size_t i = i0; i < i1; i++) {
 		if (isinf(rate[i]))
@@ -178,8 +178,8 @@ static void block_sums(void *ctx, size_t lo, size_t hi)
  * parallel; then, in order, whole blocks without a gap take the fast
  * path (one compensated add of the block sum), blocks with one are
  * scanned sample by sample. */
-static int scan_segments(struct allan *a, const double *rate, size_t n,
-			 int threads, struct dl_err *err)
+static int scan_segments(struct allan *a, const double *rate, size_t n, int threads,
+			 struct dl_err *err)
 {
 	struct scan sc = { { 0, 0 }, 0, 0 };
 	size_t nb = (n + SCAN_BLOCK - 1) / SCAN_BLOCK;
@@ -226,16 +226,16 @@ static int scan_segments(struct allan *a, const double *rate, size_t n,
  * threads write those.  Alone, the caller does everything in one pass.
  */
 struct piece {
-	size_t seg, b0, b1;  /* blocks [b0, b1) of segment seg */
-	size_t g0;           /* index of block b0 over all segments */
-	double sum;          /* of the piece, then its offset in the segment */
+	size_t seg, b0, b1; /* blocks [b0, b1) of segment seg */
+	size_t g0;          /* index of block b0 over all segments */
+	double sum;         /* of the piece, then its offset in the segment */
 };
 
 struct phase_job {
 	struct allan *a;
 	const double *rate;
 	struct piece *pc;
-	double *blk;         /* per block: its offset in its piece */
+	double *blk; /* per block: its offset in its piece */
 };
 
 /* 8-double vectors (unaligned access through v8du); the kernels below and
@@ -263,7 +263,7 @@ typedef long long v8l __attribute__((vector_size(64)));
  * shifted adds, plus the last sum of the vector before, so the chain of
  * dependent adds is one per eight samples instead of one per sample.
  */
-__attribute__((target_clones("avx512f", "default")))
+DL_TARGET_CLONES("avx512f", "default")
 static double block_prefix(const double *r, double *x, size_t n, double mean, double tau0,
 			   double base)
 {
@@ -303,7 +303,8 @@ static void phase_sums(void *ctx, size_t lo, size_t hi)
 		struct ksum off = { 0, 0 };
 
 		for (size_t b = p->b0, g = p->g0; b < p->b1; b++, g++) {
-			size_t i = b * PHASE_BLOCK, e = i + PHASE_BLOCK < sg->n ? i + PHASE_BLOCK : sg->n;
+			size_t i = b * PHASE_BLOCK,
+			       e = i + PHASE_BLOCK < sg->n ? i + PHASE_BLOCK : sg->n;
 
 			j->blk[g] = ksum_value(&off);
 			ksum_add(&off, block_prefix(r + i, NULL, e - i, mean, tau0, 0));
@@ -324,7 +325,8 @@ static void phase_write(void *ctx, size_t lo, size_t hi)
 		double *x = j->a->x + sg->off + 1;
 
 		for (size_t b = p->b0, g = p->g0; b < p->b1; b++, g++) {
-			size_t i = b * PHASE_BLOCK, e = i + PHASE_BLOCK < sg->n ? i + PHASE_BLOCK : sg->n;
+			size_t i = b * PHASE_BLOCK,
+			       e = i + PHASE_BLOCK < sg->n ? i + PHASE_BLOCK : sg->n;
 
 			block_prefix(r + i, x + i, e - i, mean, tau0, p->sum + j->blk[g]);
 		}
@@ -349,7 +351,8 @@ static void phase_onepass(struct phase_job *j, const struct piece *p, struct ksu
 	for (size_t b = p->b0; b < p->b1; b++) {
 		size_t i = b * PHASE_BLOCK, e = i + PHASE_BLOCK < sg->n ? i + PHASE_BLOCK : sg->n;
 
-		ksum_add(&off, block_prefix(r + i, x + i, e - i, mean, tau0, base + ksum_value(&off)));
+		ksum_add(&off,
+			 block_prefix(r + i, x + i, e - i, mean, tau0, base + ksum_value(&off)));
 	}
 	ksum_add(pieces, ksum_value(&off));
 }
@@ -361,7 +364,7 @@ struct phase_split {
 	pthread_t caller;
 	pthread_mutex_t lock;
 	size_t front, back;
-	struct ksum pieces;  /* the caller's: sum of its segment's pieces so far */
+	struct ksum pieces; /* the caller's: sum of its segment's pieces so far */
 };
 
 /* next piece from the front (caller) or the back (pool); npc when none */
@@ -410,13 +413,14 @@ static void integrate(struct allan *a, const double *rate, int threads)
 		size_t bs = seg_blocks(&a->seg[s]);
 
 		for (size_t b = 0; b < bs; b += per)
-			j.pc[npc++] = (struct piece){ s, b, b + per < bs ? b + per : bs, nb + b, 0 };
+			j.pc[npc++] = (struct piece){ s, b, b + per < bs ? b + per : bs, nb + b,
+						      0 };
 		nb += bs;
 	}
 	j.blk = dl_malloc(nb * sizeof *j.blk);
 	sp.npc = sp.back = npc;
 	pthread_mutex_init(&sp.lock, NULL);
-	workers_run(phase_split, &sp, npc < 2 ? 1 : threads);  /* one piece: one pass */
+	workers_run(phase_split, &sp, npc < 2 ? 1 : threads); /* one piece: one pass */
 	pthread_mutex_destroy(&sp.lock);
 	/* the back pieces: their offsets, in order, then written by all */
 	for (size_t k = sp.back; k < npc; k++) {
@@ -435,14 +439,13 @@ static void integrate(struct allan *a, const double *rate, int threads)
 	free(j.blk);
 }
 
-struct allan *allan_create(const double *rate, size_t n, double tau0,
-			 struct dl_err *err)
+struct allan *allan_create(const double *rate, size_t n, double tau0, struct dl_err *err)
 {
 	return allan_create_threads(rate, n, tau0, 1, err);
 }
 
-struct allan *allan_create_threads(const double *rate, size_t n, double tau0,
-				 int threads, struct dl_err *err)
+struct allan *allan_create_threads(const double *rate, size_t n, double tau0, int threads,
+				   struct dl_err *err)
 {
 	struct allan *a;
 	size_t off = 0;
@@ -463,7 +466,7 @@ struct allan *allan_create_threads(const double *rate, size_t n, double tau0,
 	}
 	for (size_t s = 0; s < a->info.n_segments; s++) {
 		a->seg[s].off = off;
-		off += (a->seg[s].n + X_ALIGN) / X_ALIGN * X_ALIGN;  /* n + 1 rounded up */
+		off += (a->seg[s].n + X_ALIGN) / X_ALIGN * X_ALIGN; /* n + 1 rounded up */
 	}
 	a->x = big_alloc(off, &a->xbuf);
 	integrate(a, rate, threads);
@@ -484,8 +487,7 @@ void allan_get_info(const struct allan *a, struct allan_info *info)
 	*info = a->info;
 }
 
-const double *allan_segment(const struct allan *a, size_t s, size_t *len,
-			    size_t *first)
+const double *allan_segment(const struct allan *a, size_t s, size_t *len, size_t *first)
 {
 	if (s >= a->info.n_segments)
 		return NULL;
@@ -495,8 +497,7 @@ const double *allan_segment(const struct allan *a, size_t s, size_t *len,
 	return a->x + a->seg[s].off;
 }
 
-size_t allan_taus(enum allan_taus kind, const struct allan *a, size_t *m,
-		  size_t cap)
+size_t allan_taus(enum allan_taus kind, const struct allan *a, size_t *m, size_t cap)
 {
 	size_t max = a->info.longest, k = 0;
 	static const size_t dec[3] = { 1, 2, 4 };
@@ -523,8 +524,7 @@ size_t allan_taus(enum allan_taus kind, const struct allan *a, size_t *m,
 	return k;
 }
 
-int allan_taus_list(const struct allan *a, const double *tau, int n, size_t *m,
-		    struct dl_err *err)
+int allan_taus_list(const struct allan *a, const double *tau, int n, size_t *m, struct dl_err *err)
 {
 	double tau0 = a->info.tau0;
 
@@ -533,8 +533,10 @@ int allan_taus_list(const struct allan *a, const double *tau, int n, size_t *m,
 		size_t v = (size_t)llround(mf);
 
 		if (v < 1 || fabs(mf - v) > 1e-6 * mf)
-			return dl_fail(err, DL_EINVAL, "tau %g s is not a multiple of the %g s "
-				       "sample interval", tau[i], tau0);
+			return dl_fail(err, DL_EINVAL,
+				       "tau %g s is not a multiple of the %g s "
+				       "sample interval",
+				       tau[i], tau0);
 		if (i && v <= m[i - 1])
 			return dl_fail(err, DL_EINVAL, "the list must be ascending (%g s)", tau[i]);
 		m[i] = v;
@@ -558,7 +560,7 @@ typedef double v4du __attribute__((vector_size(32), aligned(8)));
 	((((a)[0] + (b)[0]) + ((a)[1] + (b)[1])) + (((a)[2] + (b)[2]) + ((a)[3] + (b)[3])))
 
 /* sum over i < n of (x[i+2m] - 2 x[i+m] + x[i])^2 */
-__attribute__((target_clones("avx2", "default")))
+DL_TARGET_CLONES("avx2", "default")
 static double sum_d2(const double *x, size_t m, size_t n)
 {
 	v4d a0 = { 0 }, a1 = { 0 };
@@ -589,13 +591,13 @@ static double sum_d2(const double *x, size_t m, size_t n)
  * last of those loads reaches two points past the longest term, hence the
  * vector loop stops 10 (not 8) before n.
  */
-__attribute__((target_clones("avx512f", "avx2", "default")))
+DL_TARGET_CLONES("avx512f", "avx2", "default")
 static void sum_d2_x8(const double *x, size_t m, size_t n, double out[8])
 {
 	static const v8l shift[8] = {
-		{ 0, 1, 2, 3, 4, 5, 6, 7 }, { 1, 2, 3, 4, 5, 6, 7, 8 },
-		{ 2, 3, 4, 5, 6, 7, 8, 9 }, { 3, 4, 5, 6, 7, 8, 9, 10 },
-		{ 4, 5, 6, 7, 8, 9, 10, 11 }, { 5, 6, 7, 8, 9, 10, 11, 12 },
+		{ 0, 1, 2, 3, 4, 5, 6, 7 },     { 1, 2, 3, 4, 5, 6, 7, 8 },
+		{ 2, 3, 4, 5, 6, 7, 8, 9 },     { 3, 4, 5, 6, 7, 8, 9, 10 },
+		{ 4, 5, 6, 7, 8, 9, 10, 11 },   { 5, 6, 7, 8, 9, 10, 11, 12 },
 		{ 6, 7, 8, 9, 10, 11, 12, 13 }, { 7, 8, 9, 10, 11, 12, 13, 14 },
 	};
 	v8d acc[8] = { { 0 } };
@@ -611,7 +613,12 @@ static void sum_d2_x8(const double *x, size_t m, size_t n, double out[8])
 #ifdef __clang__
 			/* no mask-vector shuffle in clang: load the shifted points */
 			v8d mid = load8(y + i + g), far = load8(z + i + 2 * g);
-			(void)y0; (void)y1; (void)z0; (void)z1; (void)z2; (void)shift;
+			(void)y0;
+			(void)y1;
+			(void)z0;
+			(void)z1;
+			(void)z2;
+			(void)shift;
 #else
 			v8d mid = __builtin_shuffle(y0, y1, shift[g]);
 			v8d far = g < 4 ? __builtin_shuffle(z0, z1, shift[2 * g])
@@ -642,7 +649,7 @@ static void sum_d2_x8(const double *x, size_t m, size_t n, double out[8])
  */
 #define OCT_G 4
 
-__attribute__((target_clones("avx512f", "avx2", "default")))
+DL_TARGET_CLONES("avx512f", "avx2", "default")
 static void sum_d2_doubling(const double *x, size_t m, int g, size_t n, double *out)
 {
 	v8d acc[OCT_G] = { { 0 } };
@@ -675,7 +682,7 @@ static void sum_d2_doubling(const double *x, size_t m, int g, size_t n, double *
 }
 
 /* sum over i < n of (x[i+3m] - 3 x[i+2m] + 3 x[i+m] - x[i])^2 */
-__attribute__((target_clones("avx2", "default")))
+DL_TARGET_CLONES("avx2", "default")
 static double sum_d3(const double *x, size_t m, size_t n)
 {
 	v4d a0 = { 0 }, a1 = { 0 };
@@ -685,8 +692,8 @@ static double sum_d3(const double *x, size_t m, size_t n)
 
 	for (; i + 8 <= n; i += 8) {
 		v4d d0 = load4(w + i) - 3 * load4(z + i) + 3 * load4(y + i) - load4(x + i);
-		v4d d1 = load4(w + i + 4) - 3 * load4(z + i + 4) +
-			 3 * load4(y + i + 4) - load4(x + i + 4);
+		v4d d1 = load4(w + i + 4) - 3 * load4(z + i + 4) + 3 * load4(y + i + 4) -
+			 load4(x + i + 4);
 
 		a0 += d0 * d0;
 		a1 += d1 * d1;
@@ -772,8 +779,7 @@ static size_t seg_terms(enum allan_dev dev, size_t m, size_t n)
 	}
 }
 
-static double seg_sum(enum allan_dev dev, const double *x, size_t L,
-			   size_t m, size_t terms)
+static double seg_sum(enum allan_dev dev, const double *x, size_t L, size_t m, size_t terms)
 {
 	switch (dev) {
 	case ALLAN_ADEV: return sum_stride(x, m, terms, 2);
@@ -787,8 +793,7 @@ static double seg_sum(enum allan_dev dev, const double *x, size_t L,
 	}
 }
 
-double allan_deviation(const struct allan *a, enum allan_dev dev, size_t m,
-		       size_t *n_terms)
+double allan_deviation(const struct allan *a, enum allan_dev dev, size_t m, size_t *n_terms)
 {
 	double sum = 0;
 	size_t total = 0;
@@ -857,23 +862,23 @@ double allan_edf(const struct allan *a, enum allan_dev dev, size_t m, int alpha)
  * number of threads.
  */
 #define CHUNK_MIN 8192
-#define PART_MAX (1u << 22)   /* partial sums kept at most (32 MiB) */
+#define PART_MAX (1u << 22) /* partial sums kept at most (32 MiB) */
 
 struct chunk {
-	const double *x;   /* phase of its segment */
-	size_t len;        /* phase points in the segment */
-	size_t i0, i1;     /* term range */
+	const double *x; /* phase of its segment */
+	size_t len;      /* phase points in the segment */
+	size_t i0, i1;   /* term range */
 };
 
 struct ojob {
 	const size_t *m;
 	size_t nm;
-	int order;         /* 2 for OADEV, 3 for OHDEV */
+	int order; /* 2 for OADEV, 3 for OHDEV */
 	struct chunk *ch;
 	size_t nch;
-	double *part;      /* nch x nm */
-	size_t next;       /* atomic */
-	void (*then)(void *);  /* work to take on afterwards, or NULL */
+	double *part;         /* nch x nm */
+	size_t next;          /* atomic */
+	void (*then)(void *); /* work to take on afterwards, or NULL */
 	void *then_arg;
 };
 
@@ -902,7 +907,7 @@ static void overlap_worker(void *arg)
 			int g;
 
 			if (ch->len <= span || ch->i0 >= ch->len - span)
-				break;  /* m ascending: no longer tau has terms here */
+				break; /* m ascending: no longer tau has terms here */
 			end = ch->i1 < ch->len - span ? ch->i1 : ch->len - span;
 			if (j->order == 2 && k + 7 < j->nm && j->m[k + 7] == j->m[k] + 7 &&
 			    ch->i1 + 2 * j->m[k + 7] <= ch->len) {
@@ -919,18 +924,17 @@ static void overlap_worker(void *arg)
 				k += g - 1;
 				continue;
 			}
-			j->part[c * j->nm + k] = j->order == 2
-				? sum_d2(ch->x + ch->i0, j->m[k], end - ch->i0)
-				: sum_d3(ch->x + ch->i0, j->m[k], end - ch->i0);
+			j->part[c * j->nm + k] =
+				j->order == 2 ? sum_d2(ch->x + ch->i0, j->m[k], end - ch->i0)
+					      : sum_d3(ch->x + ch->i0, j->m[k], end - ch->i0);
 		}
 	}
 	if (j->then)
 		j->then(j->then_arg);
 }
 
-void allan_overlapping(const struct allan *a, enum allan_dev dev,
-		       const size_t *m, size_t nm, struct allan_point *out,
-		       int threads, void (*then)(void *), void *then_arg)
+void allan_overlapping(const struct allan *a, enum allan_dev dev, const size_t *m, size_t nm,
+		       struct allan_point *out, int threads, void (*then)(void *), void *then_arg)
 {
 	struct ojob j = { m, nm, dev == ALLAN_OHDEV ? 3 : 2, NULL, 0, NULL, 0, then, then_arg };
 	size_t terms = 0, chunk, k = 0;
@@ -948,8 +952,8 @@ void allan_overlapping(const struct allan *a, enum allan_dev dev,
 		size_t t = seg_terms(dev, m[0], a->seg[s].n);
 
 		for (size_t i = 0; i < t; i += chunk)
-			j.ch[k++] = (struct chunk){ a->x + a->seg[s].off, a->seg[s].n + 1,
-						    i, i + chunk < t ? i + chunk : t };
+			j.ch[k++] = (struct chunk){ a->x + a->seg[s].off, a->seg[s].n + 1, i,
+						    i + chunk < t ? i + chunk : t };
 	}
 	workers_run(overlap_worker, &j, threads);
 	for (size_t t = 0; t < nm; t++) {

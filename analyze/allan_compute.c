@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * allan_compute.c - a whole Allan curve (allan_compute, see allan.h): the
  * deviations at a list of factors, then per tau the power-law noise type
@@ -26,8 +27,8 @@ struct pfor {
 	size_t n;
 	double conf;
 	void (*fn)(struct pfor *f, size_t k, struct noiseid_work *w);
-	size_t next;   /* atomic */
-	struct pfor *then;  /* more work the same threads take on after this */
+	size_t next;       /* atomic */
+	struct pfor *then; /* more work the same threads take on after this */
 };
 
 /* Runs f's items, then those of f->then ..., sharing the scratch memory. */
@@ -67,8 +68,8 @@ static void point_noise(struct pfor *f, size_t k, struct noiseid_work *w)
 {
 	struct allan_point *p = &f->p[k];
 
-	p->alpha_measured = noiseid_alpha(f->a, p->m, diff_order(f->dev) - 1,
-					  &p->alpha, w, NULL) == 0;
+	p->alpha_measured = noiseid_alpha(f->a, p->m, diff_order(f->dev) - 1, &p->alpha, w, NULL) ==
+			    0;
 }
 
 static void point_interval(struct pfor *f, size_t k, struct noiseid_work *w)
@@ -79,15 +80,15 @@ static void point_interval(struct pfor *f, size_t k, struct noiseid_work *w)
 	chisq_dev_interval(p->dev, p->edf, f->conf, &p->lo, &p->hi);
 }
 
-static void run_pfor(struct pfor *f,
-		     void (*fn)(struct pfor *, size_t, struct noiseid_work *), int threads)
+static void run_pfor(struct pfor *f, void (*fn)(struct pfor *, size_t, struct noiseid_work *),
+		     int threads)
 {
 	f->fn = fn;
 	f->next = 0;
 	workers_run(pfor_worker, f, threads);
 }
 
-#define SERIAL_INTERVALS 8   /* fewer points (~5 us each): not worth a job */
+#define SERIAL_INTERVALS 8 /* fewer points (~5 us each): not worth a job */
 
 /* alpha ranges the EDF method covers: alpha + 2d > 1 */
 static int clamp_alpha(enum allan_dev dev, int alpha)
@@ -117,9 +118,9 @@ static void add_intervals(struct pfor *f, int threads)
 		point_interval(f, k, NULL);
 }
 
-int allan_compute(const struct allan *a, enum allan_dev dev, const size_t *m,
-		  size_t nm, const struct allan_opts *opts,
-		  struct allan_point *out, size_t *nout, struct dl_err *err)
+int allan_compute(const struct allan *a, enum allan_dev dev, const size_t *m, size_t nm,
+		  const struct allan_opts *opts, struct allan_point *out, size_t *nout,
+		  struct dl_err *err)
 {
 	struct allan_info info;
 	struct pfor f, id;
@@ -130,7 +131,9 @@ int allan_compute(const struct allan *a, enum allan_dev dev, const size_t *m,
 
 	allan_get_info(a, &info);
 	f = (struct pfor){ .a = a, .tau0 = info.tau0, .dev = dev, .p = out, .n = nm };
-	id = (struct pfor){ .a = a, .tau0 = info.tau0, .dev = dev, .p = out, .n = nm, .fn = point_noise };
+	id = (struct pfor){
+		.a = a, .tau0 = info.tau0, .dev = dev, .p = out, .n = nm, .fn = point_noise
+	};
 	*nout = 0;
 	if ((unsigned)dev >= ALLAN_NDEV)
 		return dl_fail(err, DL_EUSAGE, "unknown deviation %d", (int)dev);
@@ -151,7 +154,7 @@ int allan_compute(const struct allan *a, enum allan_dev dev, const size_t *m,
 		run_pfor(&f, point_deviation, threads);
 	}
 	for (size_t i = 0; i < nm; i++)
-		if (out[i].n_terms >= 2)  /* one term has no spread: as allantools */
+		if (out[i].n_terms >= 2) /* one term has no spread: as allantools */
 			out[k++] = out[i];
 	*nout = k;
 	if (!ci) {

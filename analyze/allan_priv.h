@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * allan_priv.h - what allan.c (the phase, the kernels, one deviation at a
  * time) gives allan_compute.c (a whole curve on threads, with the noise ID
@@ -18,8 +19,7 @@
  * takes the threads as they come free.  The sums do not depend on the
  * number of threads.
  */
-void allan_overlapping(const struct allan *a, enum allan_dev dev,
-		       const size_t *m, size_t nm, struct allan_point *out,
-		       int threads, void (*then)(void *), void *then_arg);
+void allan_overlapping(const struct allan *a, enum allan_dev dev, const size_t *m, size_t nm,
+		       struct allan_point *out, int threads, void (*then)(void *), void *then_arg);
 
 #endif

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * chisq.c - regularized incomplete gamma function (series and Lentz
  * continued fraction), its inverse (Halley steps inside a bisection
@@ -50,8 +51,7 @@ static double gamma_log_prefactor(double a, double x)
 {
 	if (a < 10.0)
 		return a * log(x) - x - lgamma(a);
-	return 0.5 * log(a / (2 * M_PI)) - stirling_err(a) +
-	       a * log1pmx((x - a) / a);
+	return 0.5 * log(a / (2 * M_PI)) - stirling_err(a) + a * log1pmx((x - a) / a);
 }
 
 /* Series for P(a, x), good for x < a + 1. */
@@ -112,8 +112,14 @@ static double gamma_pq(double a, double x, bool upper)
 	return upper ? q : 1.0 - q;
 }
 
-double chisq_gamma_p(double a, double x) { return gamma_pq(a, x, false); }
-double chisq_gamma_q(double a, double x) { return gamma_pq(a, x, true); }
+double chisq_gamma_p(double a, double x)
+{
+	return gamma_pq(a, x, false);
+}
+double chisq_gamma_q(double a, double x)
+{
+	return gamma_pq(a, x, true);
+}
 
 /* Starting point: Wilson-Hilferty for a > 1, the small-a tail forms
  * otherwise.  Only needs to land inside the bracket roughly. */
@@ -143,7 +149,7 @@ static double gamma_inv_guess(double a, double p)
 double chisq_gamma_p_inv(double a, double p)
 {
 	double lo = 0, hi = INFINITY, x;
-	bool upper = p > 0.5;   /* work on the Q side for accuracy near 1 */
+	bool upper = p > 0.5; /* work on the Q side for accuracy near 1 */
 	double q = 1.0 - p;
 
 	if (!(a > 0) || !(p >= 0) || !(p <= 1))
@@ -174,7 +180,7 @@ double chisq_gamma_p_inv(double a, double p)
 		} else {
 			xn = NAN;
 		}
-		if (!(xn > lo && xn < hi)) {  /* outside the bracket: bisect */
+		if (!(xn > lo && xn < hi)) { /* outside the bracket: bisect */
 			xn = isinf(hi) ? 2.0 * x + 1.0 : 0.5 * (lo + hi);
 		} else if (fabs(xn - x) <= 1e-9 * xn) {
 			/* Halley converges cubically: after a step this small
@@ -196,8 +202,7 @@ double chisq_ppf(double p, double nu)
 	return 2.0 * chisq_gamma_p_inv(0.5 * nu, p);
 }
 
-void chisq_dev_interval(double dev, double edf, double conf, double *lo,
-			double *hi)
+void chisq_dev_interval(double dev, double edf, double conf, double *lo, double *hi)
 {
 	double tail = 0.5 * (1.0 - conf);
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * chisq.h - the regularized incomplete gamma function, its inverse, and
  * the chi-square quantiles built on them.
@@ -35,7 +36,6 @@ double chisq_ppf(double p, double nu);
  * sqrt(edf / chi2((1-conf)/2)) (SP 1065 eq. 45).  NAN bounds when edf
  * is not positive.
  */
-void chisq_dev_interval(double dev, double edf, double conf, double *lo,
-			double *hi);
+void chisq_dev_interval(double dev, double edf, double conf, double *lo, double *hi);
 
 #endif

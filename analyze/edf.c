@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * edf.c - Greenhall-Riley EDF algorithm (2004, eqs. 7-10 and Tables 1-3)
  * and the SP 1065 TOTDEV formula.  See edf.h.
@@ -42,9 +43,7 @@ static double sx(double t, double F, int alpha)
 /* eq. 9: s_z(t) = binomial d-th difference of s_x */
 static double sz(double t, double F, int alpha, int d)
 {
-	static const double c[4][4] = {
-		{ 0 }, { 2, -1 }, { 6, -4, 1 }, { 20, -15, 6, -1 }
-	};
+	static const double c[4][4] = { { 0 }, { 2, -1 }, { 6, -4, 1 }, { 20, -15, 6, -1 } };
 	double s = c[d][0] * sx(t, F, alpha);
 
 	for (int k = 1; k <= d; k++)
@@ -61,10 +60,8 @@ static double sz(double t, double F, int alpha, int d)
  */
 static double basic_sum_grid(double J, double M, double S, int alpha, int d)
 {
-	static const double c[4][4] = {
-		{ 0 }, { 2, -1 }, { 6, -4, 1 }, { 20, -15, 6, -1 }
-	};
-	double w[7][J_MAX + 3];   /* w[k + d][i + 1] = s_w(i/S + k), i = -1 .. J + 1 */
+	static const double c[4][4] = { { 0 }, { 2, -1 }, { 6, -4, 1 }, { 20, -15, 6, -1 } };
+	double w[7][J_MAX + 3]; /* w[k + d][i + 1] = s_w(i/S + k), i = -1 .. J + 1 */
 	double sum = 0;
 	int n = (int)J;
 
@@ -134,8 +131,7 @@ static double binom(int n, int k)
 	return r;
 }
 
-static double edf_modified(int alpha, int d, double M, double J, double S,
-			   double r)
+static double edf_modified(int alpha, int d, double M, double J, double S, double r)
 {
 	const double *a = table1[2 - alpha][d - 1];
 	double s0;
@@ -150,8 +146,7 @@ static double edf_modified(int alpha, int d, double M, double J, double S,
 	return s0 * s0 * J_MAX / basic_sum(J_MAX, J_MAX, J_MAX / r, 1, alpha, d);
 }
 
-static double edf_unmodified(int alpha, int d, double m, double M, double J,
-			     double S, double r)
+static double edf_unmodified(int alpha, int d, double m, double M, double J, double S, double r)
 {
 	const double *a = table2[2 - alpha][d - 1];
 	double s0, Fp;
@@ -186,8 +181,7 @@ static double edf_unmodified(int alpha, int d, double m, double M, double J,
 	return s0 * s0 * J_MAX / basic_sum(J_MAX, J_MAX, J_MAX / r, INFINITY, alpha, d);
 }
 
-double edf_greenhall(int alpha, int d, size_t m_, size_t N_, bool overlapping,
-		     bool modified)
+double edf_greenhall(int alpha, int d, size_t m_, size_t N_, bool overlapping, bool modified)
 {
 	double m = (double)m_, N = (double)N_;
 	double F = modified ? 1 : m, S = overlapping ? m : 1;

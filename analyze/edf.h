@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * edf.h - equivalent degrees of freedom of Allan-type variance estimates.
  *
@@ -20,8 +21,7 @@
  * `modified`: the modified (phase-averaged) variance (F = 1).  Returns the
  * EDF, or NAN when (alpha, d) is outside the method or N is too short.
  */
-double edf_greenhall(int alpha, int d, size_t m, size_t N, bool overlapping,
-		     bool modified);
+double edf_greenhall(int alpha, int d, size_t m, size_t N, bool overlapping, bool modified);
 
 /* EDF of TOTDEV (SP 1065 Table 7: b N/m - c) for N phase points; white
  * and flicker PM use the white-FM row (the table lists only FM noises). */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * gyroseries.c - loading gyro rate series: run files through the run-file
  * reader, text/CSV through formats/gyrotext.h and .npy through
@@ -20,7 +21,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#define GS_MAX_COLS GYROTEXT_MAX_COLS   /* the same for .npy files */
+#define GS_MAX_COLS GYROTEXT_MAX_COLS /* the same for .npy files */
 
 int gyroseries_units_parse(const char *text)
 {
@@ -42,8 +43,8 @@ void gyroseries_destroy(struct gyro_series *s, int n)
 }
 
 /* factor from the file's unit to deg/h */
-static int unit_factor(const struct gyroseries_opts *o, const char *name,
-		       double *f, double *tau0, struct dl_err *err)
+static int unit_factor(const struct gyroseries_opts *o, const char *name, double *f, double *tau0,
+		       struct dl_err *err)
 {
 	double rate = o && o->rate_Hz > 0 ? o->rate_Hz : 1.0;
 	double scale = o && o->scale ? o->scale : 1.0;
@@ -56,24 +57,24 @@ static int unit_factor(const struct gyroseries_opts *o, const char *name,
 	case GS_ARCSEC: *f = rate * scale; return 0;
 	case GS_COUNTS:
 		if (!o || !o->scale)
-			return dl_fail(err, DL_EUSAGE, "%s: counts need a scale "
-				       "(arcsec per count)", name);
+			return dl_fail(err, DL_EUSAGE,
+				       "%s: counts need a scale "
+				       "(arcsec per count)",
+				       name);
 		*f = rate * scale;
 		return 0;
 	}
 	return dl_fail(err, DL_EUSAGE, "%s: unknown units %d", name, u);
 }
 
-static void name_series(struct gyro_series *s, const char *name, const char *src,
-			double tau0)
+static void name_series(struct gyro_series *s, const char *name, const char *src, double tau0)
 {
 	dl_strlcpy(s->name, name, sizeof s->name);
 	dl_strlcpy(s->source, src, sizeof s->source);
 	s->tau0 = tau0;
 }
 
-static void finish_series(struct gyro_series *s, const char *name, const char *src,
-			  double tau0)
+static void finish_series(struct gyro_series *s, const char *name, const char *src, double tau0)
 {
 	name_series(s, name, src, tau0);
 	s->n_missing = 0;
@@ -85,8 +86,8 @@ static void finish_series(struct gyro_series *s, const char *name, const char *s
 
 static bool is_time_name(const char *s)
 {
-	static const char *const t[] = { "t", "time", "t_s", "time_s", "second",
-					 "seconds", "timestamp", "sec" };
+	static const char *const t[] = { "t",      "time",    "t_s",       "time_s",
+					 "second", "seconds", "timestamp", "sec" };
 
 	for (size_t i = 0; i < sizeof t / sizeof t[0]; i++)
 		if (!strcasecmp(s, t[i]))
@@ -95,8 +96,8 @@ static bool is_time_name(const char *s)
 }
 
 /* Which columns become series: the named/numbered one, or all but time. */
-static int select_columns(const struct gyrotext *tp, const char *name, const char *column,
-			  int *sel, struct dl_err *err)
+static int select_columns(const struct gyrotext *tp, const char *name, const char *column, int *sel,
+			  struct dl_err *err)
 {
 	int k = 0;
 
@@ -113,8 +114,8 @@ static int select_columns(const struct gyrotext *tp, const char *name, const cha
 			sel[0] = (int)c - 1;
 			return 1;
 		}
-		return dl_fail(err, DL_EINVAL, "%s: no column '%s' (the file has %d)",
-			       name, column, tp->ncols);
+		return dl_fail(err, DL_EINVAL, "%s: no column '%s' (the file has %d)", name, column,
+			       tp->ncols);
 	}
 	for (int i = 0; i < tp->ncols; i++)
 		if (!(tp->header && tp->ncols > 1 && is_time_name(tp->names[i])))
@@ -122,8 +123,7 @@ static int select_columns(const struct gyrotext *tp, const char *name, const cha
 	return k;
 }
 
-static int text_to_series(struct gyrotext *tp, const char *name,
-			  const struct gyroseries_opts *o,
+static int text_to_series(struct gyrotext *tp, const char *name, const struct gyroseries_opts *o,
 			  struct gyro_series **out, int *n_out, struct dl_err *err)
 {
 	int sel[GS_MAX_COLS], k, rc;
@@ -153,8 +153,7 @@ static int text_to_series(struct gyrotext *tp, const char *name,
 }
 
 int gyroseries_parse_text(const char *text, size_t len, const char *name,
-			  const struct gyroseries_opts *opts,
-			  struct gyro_series **out, int *n_out,
+			  const struct gyroseries_opts *opts, struct gyro_series **out, int *n_out,
 			  struct dl_err *err)
 {
 	struct gyrotext *tp = dl_malloc(sizeof(*tp));
@@ -191,7 +190,7 @@ static int npy_scale(void *user, size_t r0, size_t nr, struct dl_err *err)
 		size_t nan = 0;
 		int inf = 0;
 
-		for (size_t i = 0; i < nr; i++) {    /* branch-free */
+		for (size_t i = 0; i < nr; i++) { /* branch-free */
 			inf |= fabs(x[i]) == INFINITY;
 			nan += x[i] != x[i];
 			x[i] *= f;
@@ -199,8 +198,8 @@ static int npy_scale(void *user, size_t r0, size_t nr, struct dl_err *err)
 		s[c].n_missing += nan;
 		for (size_t i = 0; inf && i < nr; i++)
 			if (isinf(x[i]))
-				return dl_fail(err, DL_EINVAL, "%s: row %zu column %zu is infinite", ns->name,
-					       r0 + i, c + 1);
+				return dl_fail(err, DL_EINVAL, "%s: row %zu column %zu is infinite",
+					       ns->name, r0 + i, c + 1);
 	}
 	return 0;
 }
@@ -244,8 +243,8 @@ static int npy_load(const struct npy_src *src, const struct gyroseries_opts *opt
 }
 
 int gyroseries_parse_npy(const unsigned char *buf, size_t len, const char *name,
-			 const struct gyroseries_opts *opts,
-			 struct gyro_series **out, int *n_out, struct dl_err *err)
+			 const struct gyroseries_opts *opts, struct gyro_series **out, int *n_out,
+			 struct dl_err *err)
 {
 	struct npy_src src = { buf, -1, len, name };
 
@@ -254,8 +253,7 @@ int gyroseries_parse_npy(const unsigned char *buf, size_t len, const char *name,
 
 /* ------------------------------------------------------------ run file */
 
-static int load_runfile(const char *path, struct gyro_series **out, int *n_out,
-			struct dl_err *err)
+static int load_runfile(const char *path, struct gyro_series **out, int *n_out, struct dl_err *err)
 {
 	struct rf_reader *r = rf_open(path, 0, err);
 	const struct rf_meta *m;
@@ -277,14 +275,14 @@ static int load_runfile(const char *path, struct gyro_series **out, int *n_out,
 		s[g].n = (size_t)m->n_rlg_seconds;
 		s[g].rate = dl_malloc(s[g].n * sizeof(double));
 		rc = rf_read_rlg_rate(r, g, s[g].rate, err);
-		finish_series(&s[g], t && t->gyro[g].name[0] ? t->gyro[g].name : "g?",
-			      path, 1.0 / m->rlg_rate_Hz);
+		finish_series(&s[g], t && t->gyro[g].name[0] ? t->gyro[g].name : "g?", path,
+			      1.0 / m->rlg_rate_Hz);
 		if (t) {
 			s[g].dither_Hz = t->gyro[g].dither_Hz;
 			s[g].axis = t->gyro[g].axis;
 		}
 	}
-	rf_close_reader(r);   /* m and t die with the reader */
+	rf_close_reader(r); /* m and t die with the reader */
 	if (rc) {
 		gyroseries_destroy(s, ng);
 		return rc;
@@ -296,8 +294,7 @@ static int load_runfile(const char *path, struct gyro_series **out, int *n_out,
 
 /* ---------------------------------------------------------------- files */
 
-static int read_whole(const char *path, unsigned char **buf, size_t *len,
-		     struct dl_err *err)
+static int read_whole(const char *path, unsigned char **buf, size_t *len, struct dl_err *err)
 {
 	FILE *f = fopen(path, "rb");
 	struct stat st;
@@ -307,8 +304,7 @@ static int read_whole(const char *path, unsigned char **buf, size_t *len,
 	if (!f)
 		return dl_fail(err, DL_EINVAL, "%s: %s", path, strerror(errno));
 	/* one read of the known size for regular files; grow for pipes */
-	cap = fstat(fileno(f), &st) == 0 && S_ISREG(st.st_mode) ? (size_t)st.st_size + 1
-								  : 1 << 16;
+	cap = fstat(fileno(f), &st) == 0 && S_ISREG(st.st_mode) ? (size_t)st.st_size + 1 : 1 << 16;
 	b = dl_malloc(cap);
 	while ((got = fread(b + n, 1, cap - n, f)) > 0) {
 		n += got;
@@ -365,8 +361,8 @@ static bool hdf5_name(const char *path)
 }
 
 /* The first bytes of path and, for a regular file, its size (else 0). */
-static int peek_file(const char *path, unsigned char *head, size_t *n, size_t *size,
-		     bool *regular, struct dl_err *err)
+static int peek_file(const char *path, unsigned char *head, size_t *n, size_t *size, bool *regular,
+		     struct dl_err *err)
 {
 	int fd = open(path, O_RDONLY);
 	struct stat st;
@@ -415,12 +411,14 @@ static int load_npy_file(const char *path, size_t size, const struct gyroseries_
 
 static int not_hdf5(const char *path, struct dl_err *err)
 {
-	return dl_fail(err, DL_EINVAL, "%s: not an HDF5 file (no HDF5 signature at offset 0, "
-		       "512, 1024, ...): damaged, or not a run file", path);
+	return dl_fail(err, DL_EINVAL,
+		       "%s: not an HDF5 file (no HDF5 signature at offset 0, "
+		       "512, 1024, ...): damaged, or not a run file",
+		       path);
 }
 
-int gyroseries_load(const char *path, const struct gyroseries_opts *opts,
-		    struct gyro_series **out, int *n_out, struct dl_err *err)
+int gyroseries_load(const char *path, const struct gyroseries_opts *opts, struct gyro_series **out,
+		    int *n_out, struct dl_err *err)
 {
 	unsigned char head[16], *buf = NULL;
 	size_t hn = sizeof head, size = 0, len = 0;
@@ -450,8 +448,7 @@ int gyroseries_load(const char *path, const struct gyroseries_opts *opts,
 	if (len >= 6 && !memcmp(buf, "\x93NUMPY", 6))
 		rc = gyroseries_parse_npy(buf, len, path, opts, out, n_out, err);
 	else
-		rc = gyroseries_parse_text((const char *)buf, len, path, opts, out,
-					   n_out, err);
+		rc = gyroseries_parse_text((const char *)buf, len, path, opts, out, n_out, err);
 	free(buf);
 	return rc;
 }

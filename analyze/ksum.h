@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * ksum.h - compensated (Neumaier) summation in double precision.
  *
@@ -13,7 +14,7 @@
 #include <stddef.h>
 
 struct ksum {
-	double s, c;   /* sum and running compensation */
+	double s, c; /* sum and running compensation */
 };
 
 static inline void ksum_add(struct ksum *k, double v)

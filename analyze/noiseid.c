@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * noiseid.c - power-law noise identification (lag-1 autocorrelation) and
  * the IEEE 952/647 five-term gyro model: slope reading and NNLS fit.
@@ -12,7 +13,7 @@
 
 #define MIN_AVERAGES 32
 #define NOISEID_MIN_EDF 10
-#define BI_FACTOR 0.6642824702679861   /* sqrt(2 ln 2 / pi) */
+#define BI_FACTOR 0.6642824702679861 /* sqrt(2 ln 2 / pi) */
 
 /*
  * The m-averages the identification looks at, NAN between runs of
@@ -24,8 +25,8 @@
 #define NOISEID_BLOCK 1024
 #define NOISEID_BLOCKS 16
 
-static double *averages(const struct allan *a, size_t m, struct noiseid_work *w,
-		       size_t *len, size_t *nv)
+static double *averages(const struct allan *a, size_t m, struct noiseid_work *w, size_t *len,
+			size_t *nv)
 {
 	struct allan_info in;
 	size_t total = 0, stride, k = 0, g = 0, need;
@@ -38,11 +39,11 @@ static double *averages(const struct allan *a, size_t m, struct noiseid_work *w,
 		allan_segment(a, s, &L, NULL);
 		total += (L - 1) / m;
 	}
-	stride = total > (size_t)NOISEID_BLOCK * NOISEID_BLOCKS ?
-		 total / NOISEID_BLOCKS : total + 1;
+	stride = total > (size_t)NOISEID_BLOCK * NOISEID_BLOCKS ? total / NOISEID_BLOCKS
+								: total + 1;
 	/* values kept, plus one separator per block and per segment */
-	need = (stride > total ? total : NOISEID_BLOCK * NOISEID_BLOCKS) +
-	       NOISEID_BLOCKS + in.n_segments + 1;
+	need = (stride > total ? total : NOISEID_BLOCK * NOISEID_BLOCKS) + NOISEID_BLOCKS +
+	       in.n_segments + 1;
 	if (w->cap < need) {
 		free(w->v);
 		w->v = dl_malloc(need * sizeof *w->v);
@@ -79,8 +80,7 @@ static double *averages(const struct allan *a, size_t m, struct noiseid_work *w,
 /* Sums over one run v[0..n) of values, four partial sums each (so the
  * adds do not wait on each other): of (v_i - mean)^2 and of the
  * neighbour products (v_i - mean)(v_{i+1} - mean). */
-static void run_moments(const double *v, size_t n, double mean, double *den,
-			double *num)
+static void run_moments(const double *v, size_t n, double mean, double *den, double *num)
 {
 	double d[4] = { 0 }, c[4] = { 0 };
 	size_t i = 0;
@@ -177,8 +177,8 @@ static void normalise(double *v, size_t len)
 			v[i] /= big;
 }
 
-int noiseid_alpha(const struct allan *a, size_t m, int dmax, int *alpha,
-		  struct noiseid_work *w, struct dl_err *err)
+int noiseid_alpha(const struct allan *a, size_t m, int dmax, int *alpha, struct noiseid_work *w,
+		  struct dl_err *err)
 {
 	struct noiseid_work own = { NULL, 0 };
 	size_t len, nv;
@@ -191,15 +191,19 @@ int noiseid_alpha(const struct allan *a, size_t m, int dmax, int *alpha,
 		double r1, rho;
 
 		if (nv < MIN_AVERAGES) {
-			rc = dl_fail(err, DL_EINVAL, "%zu averages at m = %zu: too few "
-				     "to identify the noise", nv, m);
+			rc = dl_fail(err, DL_EINVAL,
+				     "%zu averages at m = %zu: too few "
+				     "to identify the noise",
+				     nv, m);
 			break;
 		}
 		r1 = lag1(v, len);
 		rho = r1 / (1 + r1);
 		if (isnan(rho)) {
-			rc = dl_fail(err, DL_EINVAL, "averages at m = %zu are not finite: "
-				     "cannot identify the noise", m);
+			rc = dl_fail(err, DL_EINVAL,
+				     "averages at m = %zu are not finite: "
+				     "cannot identify the noise",
+				     m);
 			break;
 		}
 		/* r1 = -1 (a strictly alternating series) gives -inf: the
@@ -218,13 +222,11 @@ int noiseid_alpha(const struct allan *a, size_t m, int dmax, int *alpha,
 
 /* ---- the five-term model ---- */
 
-static const char *const term_names[NOISE_NTERMS] = {
-	"quantization", "angle random walk", "bias instability",
-	"rate random walk", "rate ramp"
-};
-static const char *const term_units[NOISE_NTERMS] = {
-	"arcsec", "deg/sqrt(h)", "deg/h", "deg/h/sqrt(h)", "deg/h/h"
-};
+static const char *const term_names[NOISE_NTERMS] = { "quantization", "angle random walk",
+						      "bias instability", "rate random walk",
+						      "rate ramp" };
+static const char *const term_units[NOISE_NTERMS] = { "arcsec", "deg/sqrt(h)", "deg/h",
+						      "deg/h/sqrt(h)", "deg/h/h" };
 static const double term_slope[NOISE_NTERMS] = { -1, -0.5, 0, 0.5, 1 };
 
 const char *noiseid_term_name(enum noise_term t)
@@ -305,8 +307,7 @@ static void read_floor(const struct allan_point *pts, size_t n, struct noise_mod
 	out->tau_read[NOISE_BI] = pts[best].tau;
 }
 
-void noiseid_read_slopes(const struct allan_point *pts, size_t n,
-			 struct noise_model *out)
+void noiseid_read_slopes(const struct allan_point *pts, size_t n, struct noise_model *out)
 {
 	model_clear(out);
 	for (int t = 0; t < NOISE_NTERMS; t++) {
@@ -342,8 +343,7 @@ void noiseid_read_slopes(const struct allan_point *pts, size_t n,
 
 /* Solves the k x k system G th = h (Gauss-Jordan, partial pivoting) and
  * leaves G^-1 in inv.  Returns false if singular. */
-static bool solve(int k, double G[5][5], double h[5], double th[5],
-		  double inv[5][5])
+static bool solve(int k, double G[5][5], double h[5], double th[5], double inv[5][5])
 {
 	double A[5][10];
 
@@ -383,8 +383,8 @@ static bool solve(int k, double G[5][5], double h[5], double th[5],
 
 struct fit_data {
 	size_t n;
-	double *A;   /* n x 5, weighted and column-scaled */
-	double *b;   /* n */
+	double *A; /* n x 5, weighted and column-scaled */
+	double *b; /* n */
 	double scale[NOISE_NTERMS];
 };
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * noiseid.h - gyro noise identification.
  *
@@ -30,8 +31,8 @@ void noiseid_work_release(struct noiseid_work *w);
  * times.  Needs at least 32 averages.  `w` may be NULL.  Returns 0 /
  * DL_EINVAL when there are too few.
  */
-int noiseid_alpha(const struct allan *a, size_t m, int dmax, int *alpha,
-		  struct noiseid_work *w, struct dl_err *err);
+int noiseid_alpha(const struct allan *a, size_t m, int dmax, int *alpha, struct noiseid_work *w,
+		  struct dl_err *err);
 
 enum noise_term { NOISE_Q, NOISE_ARW, NOISE_BI, NOISE_RRW, NOISE_RAMP, NOISE_NTERMS };
 
@@ -43,8 +44,8 @@ const char *noiseid_term_unit(enum noise_term t);
 double noiseid_term_adev(enum noise_term t, double c, double tau);
 
 struct noise_model {
-	double coef[NOISE_NTERMS];   /* NAN: not seen (slope reading) */
-	double sigma[NOISE_NTERMS];  /* 1-sigma uncertainty, NAN if unknown */
+	double coef[NOISE_NTERMS];     /* NAN: not seen (slope reading) */
+	double sigma[NOISE_NTERMS];    /* 1-sigma uncertainty, NAN if unknown */
 	double tau_read[NOISE_NTERMS]; /* slope reading: tau it was read at */
 };
 
@@ -57,8 +58,7 @@ struct noise_model {
  * point's lower confidence bound above the minimum).  Terms with fewer than
  * two such points (no floor) are NAN.  pts must be an ADEV-type curve (ADEV or OADEV).
  */
-void noiseid_read_slopes(const struct allan_point *pts, size_t n,
-			 struct noise_model *out);
+void noiseid_read_slopes(const struct allan_point *pts, size_t n, struct noise_model *out);
 
 /*
  * Least-squares fit of the five-term model to the Allan variance, each
@@ -67,7 +67,7 @@ void noiseid_read_slopes(const struct allan_point *pts, size_t n,
  * formal uncertainty from the weighted normal equations.  Returns 0 /
  * DL_EINVAL with fewer than 2 points.
  */
-int noiseid_fit(const struct allan_point *pts, size_t n,
-		struct noise_model *out, struct dl_err *err);
+int noiseid_fit(const struct allan_point *pts, size_t n, struct noise_model *out,
+		struct dl_err *err);
 
 #endif

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * peaks.c - kernel-inversion peak estimates and the coupled-vibration peak
  * tables (see peaks.h).
@@ -28,9 +29,8 @@ static double solve_delta(enum win_type t, size_t n, double r)
 	return 0.5 * (lo + hi);
 }
 
-int pk_estimate(const double *amp, size_t lines, double df, enum win_type t,
-		size_t n, double f_lo, double f_hi, struct pk_estimate *e,
-		struct dl_err *err)
+int pk_estimate(const double *amp, size_t lines, double df, enum win_type t, size_t n, double f_lo,
+		double f_hi, struct pk_estimate *e, struct dl_err *err)
 {
 	long lo = (long)ceil(f_lo / df - 1e-9), hi = (long)floor(f_hi / df + 1e-9);
 	size_t k;
@@ -76,8 +76,7 @@ void pk_options_defaults(struct pk_options *o)
 	o->search_Hz = 5.0;
 }
 
-int pk_parse_coupled(struct pk_options *o, const char *spec,
-		     struct dl_err *err)
+int pk_parse_coupled(struct pk_options *o, const char *spec, struct dl_err *err)
 {
 	const char *p = spec;
 
@@ -85,14 +84,15 @@ int pk_parse_coupled(struct pk_options *o, const char *spec,
 		char axis = p[0], *end;
 		double f;
 		if (!strchr("xyz", axis) || axis == 0 || p[1] != '=')
-			return dl_fail(err, DL_EINVAL,
-				       "coupled frequencies '%s': expected AXIS=HZ[,AXIS=HZ...] with axis x, y or z",
-				       spec);
+			return dl_fail(
+				err, DL_EINVAL,
+				"coupled frequencies '%s': expected AXIS=HZ[,AXIS=HZ...] with axis x, y or z",
+				spec);
 		f = strtod(p + 2, &end);
 		if (end == p + 2 || !(f > 0) || (*end && *end != ','))
 			return dl_fail(err, DL_EINVAL,
-				       "coupled frequencies '%s': bad frequency for axis %c",
-				       spec, axis);
+				       "coupled frequencies '%s': bad frequency for axis %c", spec,
+				       axis);
 		o->coupled_Hz[axis - 'x'] = f;
 		p = *end ? end + 1 : end;
 	}
@@ -113,29 +113,26 @@ static int find_channel(const struct specfile *s, const char *name)
 	return -1;
 }
 
-static int estimate_in(const struct specfile *s, int ch, double f0,
-		       double search, struct pk_estimate *e, struct dl_err *err)
+static int estimate_in(const struct specfile *s, int ch, double f0, double search,
+		       struct pk_estimate *e, struct dl_err *err)
 {
 	enum win_type w;
 	int rc = win_parse(s->window, &w, err);
 
 	if (rc)
 		return rc;
-	rc = pk_estimate(s->peak + (size_t)ch * s->n_lines, s->n_lines,
-			 s->resolution_Hz, w, (size_t)s->segment_length,
-			 f0 - search, f0 + search, e, err);
+	rc = pk_estimate(s->peak + (size_t)ch * s->n_lines, s->n_lines, s->resolution_Hz, w,
+			 (size_t)s->segment_length, f0 - search, f0 + search, e, err);
 	if (rc) {
 		char why[sizeof(err->msg)];
 		dl_strlcpy(why, err->msg, sizeof(why));
-		return dl_fail(err, rc, "channel %s, %g Hz component: %s",
-			       s->ch[ch].name, f0, why);
+		return dl_fail(err, rc, "channel %s, %g Hz component: %s", s->ch[ch].name, f0, why);
 	}
 	return 0;
 }
 
 /* Nominal frequency of the coupled component of `axis`, or 0. */
-static double coupled_freq(const struct specfile *s, const struct pk_options *o,
-			   char axis)
+static double coupled_freq(const struct specfile *s, const struct pk_options *o, char axis)
 {
 	if (axis >= 'x' && axis <= 'z' && o->coupled_Hz[axis - 'x'] > 0)
 		return o->coupled_Hz[axis - 'x'];
@@ -147,9 +144,8 @@ static double coupled_freq(const struct specfile *s, const struct pk_options *o,
 
 /* Appends the rows of one channel: its coupled component, or its
  * same-direction components. */
-static int add_rows(struct pk_table *t, const struct specfile *b,
-		    const struct specfile *a, const struct pk_options *o,
-		    int ch, bool coupled, struct dl_err *err)
+static int add_rows(struct pk_table *t, const struct specfile *b, const struct specfile *a,
+		    const struct pk_options *o, int ch, bool coupled, struct dl_err *err)
 {
 	const struct spf_channel *c = &b->ch[ch];
 	double fc = coupled_freq(b, o, c->axis), f0s[CHT_MAX_GYROS + 1];
@@ -157,17 +153,19 @@ static int add_rows(struct pk_table *t, const struct specfile *b,
 
 	if (a && (ach = find_channel(a, c->name)) < 0)
 		return dl_fail(err, DL_EINVAL,
-			       "channel %s of the first spectrum is not in the second",
-			       c->name);
+			       "channel %s of the first spectrum is not in the second", c->name);
 	if (coupled && a && fabs(coupled_freq(a, o, c->axis) - fc) > 1e-9)
-		return dl_fail(err, DL_EINVAL, "the spectra's gyro tables put different dither "
-			       "frequencies on the %c axis (%g Hz before, %g Hz after): the coupled "
-			       "components would not compare; give them with --coupled",
-			       c->axis, fc, coupled_freq(a, o, c->axis));
+		return dl_fail(
+			err, DL_EINVAL,
+			"the spectra's gyro tables put different dither "
+			"frequencies on the %c axis (%g Hz before, %g Hz after): the coupled "
+			"components would not compare; give them with --coupled",
+			c->axis, fc, coupled_freq(a, o, c->axis));
 	if (coupled && !(fc > 0))
-		return dl_fail(err, DL_EINVAL,
-			       "no gyro has sensitive axis %c: give the coupled frequency with --coupled",
-			       c->axis);
+		return dl_fail(
+			err, DL_EINVAL,
+			"no gyro has sensitive axis %c: give the coupled frequency with --coupled",
+			c->axis);
 	if (coupled)
 		f0s[nf++] = fc;
 	else
@@ -188,8 +186,10 @@ static int add_rows(struct pk_table *t, const struct specfile *b,
 		if (a) {
 			if ((rc = estimate_in(a, ach, f0s[i], o->search_Hz, &r->after, err)))
 				return rc;
-			r->reduction = r->before.amplitude > 0 ?
-				(r->before.amplitude - r->after.amplitude) / r->before.amplitude : 0;
+			r->reduction = r->before.amplitude > 0
+					     ? (r->before.amplitude - r->after.amplitude) /
+						       r->before.amplitude
+					     : 0;
 		}
 		t->n_rows++;
 	}
@@ -215,26 +215,31 @@ static void summarise(struct pk_table *t)
 	}
 }
 
-int pk_check_spectrum(const struct specfile *s, const char *name,
-		      struct dl_err *err)
+int pk_check_spectrum(const struct specfile *s, const char *name, struct dl_err *err)
 {
 	for (int c = 0; c < s->n_channels; c++) {
 		const double *amp = s->peak + (size_t)c * s->n_lines;
 
 		if (s->ch[c].n_averages < 1)
-			return dl_fail(err, DL_EINVAL, "%s: channel %s: no segment averaged: "
+			return dl_fail(err, DL_EINVAL,
+				       "%s: channel %s: no segment averaged: "
 				       "%.3f s of data (%.3f..%.3f s) against a segment of %lld "
-				       "samples (%g s at %g Hz resolution)%s", name, s->ch[c].name,
-				       s->time_to_s - s->time_from_s, s->time_from_s, s->time_to_s,
-				       (long long)s->segment_length,
-				       s->sample_rate_Hz > 0 ? (double)s->segment_length / s->sample_rate_Hz : 0,
-				       s->resolution_Hz, s->ch[c].n_skipped ? "; every segment touches a gap" : "");
+				       "samples (%g s at %g Hz resolution)%s",
+				       name, s->ch[c].name, s->time_to_s - s->time_from_s,
+				       s->time_from_s, s->time_to_s, (long long)s->segment_length,
+				       s->sample_rate_Hz > 0
+					       ? (double)s->segment_length / s->sample_rate_Hz
+					       : 0,
+				       s->resolution_Hz,
+				       s->ch[c].n_skipped ? "; every segment touches a gap" : "");
 		for (size_t k = 0; k < s->n_lines; k++)
 			if (!(amp[k] >= 0) || isinf(amp[k]))
-				return dl_fail(err, DL_EINVAL, "%s: channel %s: amplitude %g at "
-					       "%g Hz is not a finite non-negative number", name,
-					       s->ch[c].name, amp[k], s->freq_Hz ? s->freq_Hz[k]
-					       : (double)k * s->resolution_Hz);
+				return dl_fail(err, DL_EINVAL,
+					       "%s: channel %s: amplitude %g at "
+					       "%g Hz is not a finite non-negative number",
+					       name, s->ch[c].name, amp[k],
+					       s->freq_Hz ? s->freq_Hz[k]
+							  : (double)k * s->resolution_Hz);
 	}
 	return 0;
 }
@@ -249,8 +254,7 @@ static int64_t fewest_averages(const struct specfile *s, int64_t least)
 }
 
 int pk_table_build(const struct specfile *before, const struct specfile *after,
-		   const struct pk_options *o, struct pk_table *t,
-		   struct dl_err *err)
+		   const struct pk_options *o, struct pk_table *t, struct dl_err *err)
 {
 	int rc = 0;
 
@@ -263,10 +267,14 @@ int pk_table_build(const struct specfile *before, const struct specfile *after,
 	t->resolution_Hz = before->resolution_Hz;
 	/* "at least N averages" holds for both inputs */
 	t->min_averages = fewest_averages(after, fewest_averages(before, INT64_MAX));
-	if ((rc = pk_check_spectrum(before, *before->source_file ? before->source_file
-				    : "the first spectrum", err)) ||
-	    (after && (rc = pk_check_spectrum(after, *after->source_file ? after->source_file
-					      : "the second spectrum", err))))
+	if ((rc = pk_check_spectrum(before,
+				    *before->source_file ? before->source_file
+							 : "the first spectrum",
+				    err)) ||
+	    (after && (rc = pk_check_spectrum(after,
+					      *after->source_file ? after->source_file
+								  : "the second spectrum",
+					      err))))
 		return rc;
 	if (after && fabs(after->resolution_Hz - before->resolution_Hz) > 1e-9)
 		return dl_fail(err, DL_EINVAL,

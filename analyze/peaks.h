@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * peaks.h - amplitude-accurate sinusoid estimates from autospectra, and
  * the coupled-vibration peak tables of the paper (Tables 8 and 9).
@@ -32,11 +33,11 @@
 #include "window.h"
 
 struct pk_estimate {
-	double freq_Hz;          /* interpolated peak frequency */
-	double amplitude;        /* peak amplitude, spectrum unit */
-	double amplitude_rms;    /* amplitude / sqrt(2) */
-	size_t line;             /* largest line in the band */
-	double delta_bins;       /* signed offset of the tone from that line */
+	double freq_Hz;       /* interpolated peak frequency */
+	double amplitude;     /* peak amplitude, spectrum unit */
+	double amplitude_rms; /* amplitude / sqrt(2) */
+	size_t line;          /* largest line in the band */
+	double delta_bins;    /* signed offset of the tone from that line */
 };
 
 /*
@@ -45,44 +46,42 @@ struct pk_estimate {
  * window t).  Returns 0 / DL_EINVAL when the band holds no line or the
  * largest line is at the edge of the spectrum (detail in err).
  */
-int pk_estimate(const double *amp, size_t lines, double df, enum win_type t,
-		size_t n, double f_lo, double f_hi, struct pk_estimate *e,
-		struct dl_err *err);
+int pk_estimate(const double *amp, size_t lines, double df, enum win_type t, size_t n, double f_lo,
+		double f_hi, struct pk_estimate *e, struct dl_err *err);
 
 /* ------------------------------------------------------------ tables */
 
 struct pk_options {
-	double search_Hz;        /* half width of the search band (default 5) */
-	double coupled_Hz[3];    /* override per axis x,y,z; 0 = from gyros */
+	double search_Hz;     /* half width of the search band (default 5) */
+	double coupled_Hz[3]; /* override per axis x,y,z; 0 = from gyros */
 };
 
 void pk_options_defaults(struct pk_options *o);
 
 /* Parses "x=570,y=490,z=670" (any subset) into o->coupled_Hz.  Returns 0 /
  * DL_EINVAL. */
-int pk_parse_coupled(struct pk_options *o, const char *spec,
-		     struct dl_err *err);
+int pk_parse_coupled(struct pk_options *o, const char *spec, struct dl_err *err);
 
 struct pk_row {
-	int channel;             /* index in the spectrum file */
+	int channel; /* index in the spectrum file */
 	int point;
 	char axis;
 	char name[16];
 	double nominal_Hz;
-	bool coupled;            /* coupled (Table 9) or same-direction */
+	bool coupled; /* coupled (Table 9) or same-direction */
 	struct pk_estimate before;
-	struct pk_estimate after;   /* only for two-spectrum tables */
-	double reduction;        /* (before - after) / before */
+	struct pk_estimate after; /* only for two-spectrum tables */
+	double reduction;         /* (before - after) / before */
 };
 
 struct pk_table {
-	bool compare;            /* before/after table */
+	bool compare; /* before/after table */
 	int n_rows;
-	struct pk_row *rows;     /* coupled rows first, in channel order */
+	struct pk_row *rows; /* coupled rows first, in channel order */
 	int n_coupled;
 	/* summary of coupled rows (compare only) */
-	int n_attenuated;        /* reduction > 0 */
-	int n_over_half;         /* reduction > 0.5 */
+	int n_attenuated; /* reduction > 0 */
+	int n_over_half;  /* reduction > 0.5 */
 	double max_reduction;
 	int max_row;
 	/* settings, for the record */
@@ -108,13 +107,11 @@ struct pk_table {
  * that is NaN, infinite or negative.  `name` heads the message.  Returns
  * 0 / DL_EINVAL.  pk_table_build calls it on both inputs.
  */
-int pk_check_spectrum(const struct specfile *s, const char *name,
-		      struct dl_err *err);
+int pk_check_spectrum(const struct specfile *s, const char *name, struct dl_err *err);
 
 int pk_table_build(const struct specfile *before, const struct specfile *after,
-		   const struct pk_options *o, struct pk_table *t,
-		   struct dl_err *err);
-void pk_table_release(struct pk_table *t);  /* accepts a zeroed table */
+		   const struct pk_options *o, struct pk_table *t, struct dl_err *err);
+void pk_table_release(struct pk_table *t); /* accepts a zeroed table */
 
 enum pk_format { PK_FMT_MD = 0, PK_FMT_CSV, PK_FMT_JSON, PK_FMT_HTML };
 
@@ -149,7 +146,6 @@ int pk_table_write(FILE *f, const struct pk_table *t, enum pk_format fmt,
  * <details> under a one-line summary (a reader sees one line, a script
  * still finds every row).  Returns 0 / DL_EIO.
  */
-int pk_table_write_html_fragment(FILE *f, const struct pk_table *t, int hlevel,
-				 const char *id);
+int pk_table_write_html_fragment(FILE *f, const struct pk_table *t, int hlevel, const char *id);
 
 #endif

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * specrun-rf.c - spectra of a run file, streamed in row blocks with the
  * channels split between worker threads while the next block is read
@@ -27,10 +28,10 @@ void specrun_opts_defaults(struct specrun_opts *o)
 }
 
 struct worker {
-	struct spec_acc **acc;      /* all accumulators */
-	const int *chan;            /* run-file channel of each accumulator */
+	struct spec_acc **acc; /* all accumulators */
+	const int *chan;       /* run-file channel of each accumulator */
 	const struct chantab *tab;
-	int first, step, n;         /* this worker: first, first+step, ... < n */
+	int first, step, n; /* this worker: first, first+step, ... < n */
 	const int32_t *rows;
 	size_t nrows;
 	size_t stride;
@@ -48,17 +49,15 @@ static void work(struct worker *w)
 		const int32_t *tile = w->rows + r0 * w->stride;
 		for (int i = w->first; i < w->n; i += w->step) {
 			const struct cht_channel *c = &w->tab->ch[w->chan[i]];
-			spec_acc_feed_counts(w->acc[i], tile + w->chan[i], nr,
-					     w->stride, c->conversion, c->offset,
-					     RF_MISSING);
+			spec_acc_feed_counts(w->acc[i], tile + w->chan[i], nr, w->stride,
+					     c->conversion, c->offset, RF_MISSING);
 		}
 	}
 }
 
 /* Row range [*first, *end) of the span asked for. */
-static int span_rows(const struct rf_meta *m, const struct specrun_opts *o,
-		     const char *path, int64_t *first, int64_t *end,
-		     struct dl_err *err)
+static int span_rows(const struct rf_meta *m, const struct specrun_opts *o, const char *path,
+		     int64_t *first, int64_t *end, struct dl_err *err)
 {
 	double fs = m->sample_rate_Hz;
 
@@ -68,8 +67,8 @@ static int span_rows(const struct rf_meta *m, const struct specrun_opts *o,
 		*end = m->n_rows;
 	if (o->from_s < 0 || *first >= *end)
 		return dl_fail(err, DL_EINVAL,
-			       "%s: time span %g..%g s is empty (the run is %.3f s long)",
-			       path, o->from_s, o->to_s, (double)m->n_rows / fs);
+			       "%s: time span %g..%g s is empty (the run is %.3f s long)", path,
+			       o->from_s, o->to_s, (double)m->n_rows / fs);
 	return 0;
 }
 
@@ -84,17 +83,20 @@ static int span_holds_segment(const struct rf_meta *m, const struct specrun_opts
 
 	if (rows >= (int64_t)seg)
 		return 0;
-	return dl_fail(err, DL_EINVAL, "%s: %s %.3f s (%lld samples at %g S/s), shorter than "
+	return dl_fail(err, DL_EINVAL,
+		       "%s: %s %.3f s (%lld samples at %g S/s), shorter than "
 		       "one spectral segment of %zu samples (%g s at %g Hz resolution)%s%.10g Hz",
-		       path, o->from_s > 0 || o->to_s > 0 ? "the span analysed holds" : "the run holds",
+		       path,
+		       o->from_s > 0 || o->to_s > 0 ? "the span analysed holds" : "the run holds",
 		       (double)rows / fs, (long long)rows, fs, seg, (double)seg / fs,
 		       spec_plan_config(p)->resolution_Hz,
-		       rows >= 8 ? "; a resolution that fits: --resolution " : "; too short for any spectrum, e.g. ",
+		       rows >= 8 ? "; a resolution that fits: --resolution "
+				 : "; too short for any spectrum, e.g. ",
 		       fs / (double)(rows >= 8 ? rows : 8));
 }
 
-static void fill_meta(struct specfile *s, const struct rf_reader *r,
-		      const char *path, const int *chan, int n)
+static void fill_meta(struct specfile *s, const struct rf_reader *r, const char *path,
+		      const int *chan, int n)
 {
 	const struct chantab *t = rf_chantab(r);
 	const struct rf_meta *m = rf_meta(r);
@@ -130,7 +132,7 @@ static void fill_meta(struct specfile *s, const struct rf_reader *r,
 struct pass {
 	struct worker w[8];
 	int nt;
-	atomic_int next;              /* the next share to take */
+	atomic_int next; /* the next share to take */
 	pthread_t caller;
 	void (*during)(void *);
 	void *ctx;
@@ -147,14 +149,19 @@ static void pass_share(void *arg)
 		work(&p->w[i]);
 }
 
-static void pass_run(struct pass *p, struct spec_acc **acc, const int *chan,
-		     int n, const struct chantab *tab, const int32_t *rows,
-		     size_t nrows, size_t stride, void (*during)(void *), void *ctx)
+static void pass_run(struct pass *p, struct spec_acc **acc, const int *chan, int n,
+		     const struct chantab *tab, const int32_t *rows, size_t nrows, size_t stride,
+		     void (*during)(void *), void *ctx)
 {
 	for (int i = 0; i < p->nt; i++)
-		p->w[i] = (struct worker){ .acc = acc, .chan = chan, .tab = tab,
-					   .first = i, .step = p->nt, .n = n,
-					   .rows = rows, .nrows = nrows,
+		p->w[i] = (struct worker){ .acc = acc,
+					   .chan = chan,
+					   .tab = tab,
+					   .first = i,
+					   .step = p->nt,
+					   .n = n,
+					   .rows = rows,
+					   .nrows = nrows,
 					   .stride = stride };
 	atomic_store(&p->next, 0);
 	p->caller = pthread_self();
@@ -170,11 +177,11 @@ static void pass_run(struct pass *p, struct spec_acc **acc, const int *chan,
  * so a thread the scheduler holds back on a busy machine delays the
  * phase by one item, not by its whole share.
  */
-#define GROUP_CHANNELS 4     /* channels per feeding item */
+#define GROUP_CHANNELS 4 /* channels per feeding item */
 
 struct phase {
 	atomic_int next;
-	atomic_int ids;                /* thread ids handed out, the caller's is 0 */
+	atomic_int ids; /* thread ids handed out, the caller's is 0 */
 	pthread_t caller;
 	void (*before)(void *);
 	void *ctx;
@@ -183,7 +190,7 @@ struct phase {
 	/* decoding */
 	const struct rfc *c;
 	struct rfc_raw *raw;
-	struct rfc_scratch *scratch;   /* one per thread */
+	struct rfc_scratch *scratch; /* one per thread */
 	atomic_int failed;
 	/* feeding */
 	struct spec_acc **acc;
@@ -209,7 +216,7 @@ static void phase_worker(void *arg)
 		if (ph->before)
 			ph->before(ph->ctx);
 	} else {
-		thread_id = atomic_fetch_add(&ph->ids, 1);   /* 1..nt: the pool lends at most nt */
+		thread_id = atomic_fetch_add(&ph->ids, 1); /* 1..nt: the pool lends at most nt */
 	}
 	while ((i = atomic_fetch_add(&ph->next, 1)) < ph->n_items)
 		ph->fn(ph, i);
@@ -218,8 +225,7 @@ static void phase_worker(void *arg)
 /* Runs a phase on up to nt pool threads plus the caller, which first
  * calls before(ctx) (reading the next block) when given and then takes
  * items too. */
-static void phase_run(struct phase *ph, int nt, void (*before)(void *),
-		      void *ctx)
+static void phase_run(struct phase *ph, int nt, void (*before)(void *), void *ctx)
 {
 	atomic_store(&ph->next, 0);
 	atomic_store(&ph->ids, 1);
@@ -233,8 +239,7 @@ static void decode_item(struct phase *ph, int i)
 {
 	size_t per = rfc_chunk_rows(ph->c) * (size_t)rfc_channels(ph->c);
 
-	if (rfc_decode(ph->c, &ph->raw[i], ph->block + (size_t)i * per,
-		       &ph->scratch[thread_id]))
+	if (rfc_decode(ph->c, &ph->raw[i], ph->block + (size_t)i * per, &ph->scratch[thread_id]))
 		atomic_store(&ph->failed, 1);
 }
 
@@ -249,9 +254,8 @@ static void feed_item(struct phase *ph, int g)
 		const int32_t *tile = ph->rows + r0 * ph->stride;
 		for (int i = i0; i < i1; i++) {
 			const struct cht_channel *c = &ph->tab->ch[ph->chan[i]];
-			spec_acc_feed_counts(ph->acc[i], tile + ph->chan[i], nr,
-					     ph->stride, c->conversion, c->offset,
-					     RF_MISSING);
+			spec_acc_feed_counts(ph->acc[i], tile + ph->chan[i], nr, ph->stride,
+					     c->conversion, c->offset, RF_MISSING);
 		}
 	}
 }
@@ -267,8 +271,8 @@ static bool read_raws(struct rfc *c, int64_t c0, int n, struct rfc_raw *raw)
 
 struct chunked {
 	struct rfc *c;
-	size_t C;                  /* rows per chunk */
-	int per_block;             /* chunks per block */
+	size_t C;      /* rows per chunk */
+	int per_block; /* chunks per block */
 	struct rfc_raw *raw[2];
 	int32_t *rows;
 	struct rfc_scratch scratch[9];
@@ -300,9 +304,8 @@ static void chunked_free(struct chunked *k, int nt)
 }
 
 static int stream_chunked(struct rf_reader *r, const char *path, struct chunked *k,
-			  struct spec_acc **acc, const int *chan, int n,
-			  int64_t first, int64_t end, int nt,
-			  const struct dl_progress *prog, struct dl_err *err)
+			  struct spec_acc **acc, const int *chan, int n, int64_t first, int64_t end,
+			  int nt, const struct dl_progress *prog, struct dl_err *err)
 {
 	const struct rf_meta *m = rf_meta(r);
 	size_t C = k->C, nc = (size_t)m->n_channels;
@@ -335,8 +338,10 @@ static int stream_chunked(struct rf_reader *r, const char *path, struct chunked 
 			atomic_store(&ph.failed, 0);
 			phase_run(&ph, nt, NULL, NULL);
 			if (atomic_load(&ph.failed))
-				return dl_fail(err, DL_EINVAL, "%s: /accel/counts: corrupt chunk in rows %lld..%lld",
-					       path, (long long)r0, (long long)hi);
+				return dl_fail(
+					err, DL_EINVAL,
+					"%s: /accel/counts: corrupt chunk in rows %lld..%lld", path,
+					(long long)r0, (long long)hi);
 		}
 		ph.fn = feed_item;
 		ph.n_items = (n + GROUP_CHANNELS - 1) / GROUP_CHANNELS;
@@ -357,10 +362,10 @@ static int stream_chunked(struct rf_reader *r, const char *path, struct chunked 
 }
 
 /* The chunked path, if the file allows it: returns 1 when not applicable. */
-static int try_chunked(struct rf_reader *r, const char *path,
-		       struct spec_acc **acc, const int *chan, int n,
-		       int64_t first, int64_t end, const struct specrun_opts *o,
-		       const struct dl_progress *prog, struct dl_err *err)
+static int try_chunked(struct rf_reader *r, const char *path, struct spec_acc **acc,
+		       const int *chan, int n, int64_t first, int64_t end,
+		       const struct specrun_opts *o, const struct dl_progress *prog,
+		       struct dl_err *err)
 {
 	const struct rf_meta *m = rf_meta(r);
 	size_t B = o->block_rows ? o->block_rows : 65536;
@@ -410,9 +415,9 @@ static void read_block(void *arg)
 		nr->rc = rf_read_counts(nr->r, nr->pos, nr->n, nr->buf, nr->err);
 }
 
-static int stream(struct rf_reader *r, struct spec_acc **acc, const int *chan,
-		  int n, int64_t first, int64_t end, const struct specrun_opts *o,
-		  const struct dl_progress *prog, struct dl_err *err)
+static int stream(struct rf_reader *r, struct spec_acc **acc, const int *chan, int n, int64_t first,
+		  int64_t end, const struct specrun_opts *o, const struct dl_progress *prog,
+		  struct dl_err *err)
 {
 	const struct rf_meta *m = rf_meta(r);
 	size_t B = o->block_rows ? o->block_rows : 65536, nc = (size_t)m->n_channels;
@@ -440,9 +445,8 @@ static int stream(struct rf_reader *r, struct spec_acc **acc, const int *chan,
 	return rc;
 }
 
-int specrun_compute(struct rf_reader *r, const char *path,
-		    const struct specrun_opts *o, struct specfile *out,
-		    const struct dl_progress *prog, struct dl_err *err)
+int specrun_compute(struct rf_reader *r, const char *path, const struct specrun_opts *o,
+		    struct specfile *out, const struct dl_progress *prog, struct dl_err *err)
 {
 	const struct rf_meta *m = rf_meta(r);
 	char label[4200];

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * specrun.c - copying Welch results into a spectrum-file structure (the
  * part of specrun.h that needs no run file).
@@ -6,8 +7,8 @@
 
 #include <string.h>
 
-void specrun_collect(struct specfile *s, const struct spec_plan *p,
-		     struct spec_acc *const *acc, int n)
+void specrun_collect(struct specfile *s, const struct spec_plan *p, struct spec_acc *const *acc,
+		     int n)
 {
 	const struct spec_config *c = spec_plan_config(p);
 	const struct win_metrics *wm = spec_plan_window(p);

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * specrun.h - spectra of a whole run file, streamed: the glue between the
  * Welch engine (spectrum.h), the run-file reader (formats/runfile.h) and
@@ -27,19 +28,19 @@
  * accumulators, channel i from acc[i].  Channel and provenance fields are
  * left alone.  Cannot fail.
  */
-void specrun_collect(struct specfile *s, const struct spec_plan *p,
-		     struct spec_acc *const *acc, int n);
+void specrun_collect(struct specfile *s, const struct spec_plan *p, struct spec_acc *const *acc,
+		     int n);
 
 struct specrun_opts {
-	struct spec_config cfg;   /* sample_rate_Hz is taken from the run */
-	double from_s;            /* start of the span, seconds (>= 0) */
-	double to_s;              /* end of the span; <= 0: end of the run */
-	int n_channels;           /* 0: all channels */
+	struct spec_config cfg; /* sample_rate_Hz is taken from the run */
+	double from_s;          /* start of the span, seconds (>= 0) */
+	double to_s;            /* end of the span; <= 0: end of the run */
+	int n_channels;         /* 0: all channels */
 	int channels[CHT_MAX_CHANNELS];
 	bool with_asd;
-	int n_threads;            /* worker threads besides the reading one; 0 means 2 */
-	size_t block_rows;        /* rows per read; 0: 65536 */
-	bool plain_reads;         /* always rf_read_counts (no parallel inflate) */
+	int n_threads;     /* worker threads besides the reading one; 0 means 2 */
+	size_t block_rows; /* rows per read; 0: 65536 */
+	bool plain_reads;  /* always rf_read_counts (no parallel inflate) */
 };
 
 void specrun_opts_defaults(struct specrun_opts *o);
@@ -52,8 +53,7 @@ void specrun_opts_defaults(struct specrun_opts *o);
  * through progress (NULL: no reports).  Returns 0 / on error a DL_E* code
  * with detail in err.
  */
-int specrun_compute(struct rf_reader *r, const char *path,
-		    const struct specrun_opts *o, struct specfile *out,
-		    const struct dl_progress *progress, struct dl_err *err);
+int specrun_compute(struct rf_reader *r, const char *path, const struct specrun_opts *o,
+		    struct specfile *out, const struct dl_progress *progress, struct dl_err *err);
 
 #endif

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * spectrum.c - the Welch engine: FFT plan shared by all channels, one
  * streaming accumulator per channel (see spectrum.h for the scaling).
@@ -21,27 +22,27 @@ static pthread_mutex_t planner_lock = PTHREAD_MUTEX_INITIALIZER;
 
 struct spec_plan {
 	struct spec_config cfg;
-	size_t n;            /* segment length */
+	size_t n; /* segment length */
 	size_t hop;
-	size_t lines;        /* kept lines 0..lines-1 */
+	size_t lines; /* kept lines 0..lines-1 */
 	double *window;
 	struct win_metrics wm;
 	fftw_plan fft;
 	/* DFT lines 0..lines-1 of w[i] and of (i - (n-1)/2) w[i]: detrending
 	 * after the transform, X = DFT(x w) - a W - b T, saves a pass */
 	fftw_complex *wdft, *tdft;
-	double t_sq;        /* sum (i - (n-1)/2)^2 */
+	double t_sq; /* sum (i - (n-1)/2)^2 */
 };
 
 struct spec_acc {
 	const struct spec_plan *p;
-	double *buf;         /* current segment: have samples */
+	double *buf; /* current segment: have samples */
 	size_t have;
-	int64_t fed;         /* samples fed so far */
-	int64_t last_nan;    /* absolute index of the last missing sample */
-	double *in;          /* FFT input, fftw_malloc'ed */
+	int64_t fed;      /* samples fed so far */
+	int64_t last_nan; /* absolute index of the last missing sample */
+	double *in;       /* FFT input, fftw_malloc'ed */
 	fftw_complex *out;
-	double *acc;         /* averaged |X|^2, lines values */
+	double *acc; /* averaged |X|^2, lines values */
 	int64_t n_avg;
 	int64_t n_skip;
 };
@@ -74,15 +75,15 @@ const char *spec_detrend_name(enum spec_detrend d)
 static int parse_name(const char *s, const char *const *names, int n)
 {
 	for (int i = 0; i < n; i++)
-		if (!strcasecmp(s, names[i]))   /* "Hann" as "hann" */
+		if (!strcasecmp(s, names[i])) /* "Hann" as "hann" */
 			return i;
 	return -1;
 }
 
 /* Index of s in the three names, or names[to] when s is alias (an older
  * spelling); else DL_EINVAL "unknown WHAT 's' (use LIST)". */
-static int parse_choice(const char *s, const char *const *names, const char *alias,
-			int to, const char *what, const char *list, struct dl_err *err)
+static int parse_choice(const char *s, const char *const *names, const char *alias, int to,
+			const char *what, const char *list, struct dl_err *err)
 {
 	int i = parse_name(s, names, 3);
 
@@ -147,7 +148,7 @@ static void save_wisdom(const char *path)
 	if (slash && slash != dir) {
 		*slash = 0;
 		char *q = strrchr(dir, '/');
-		if (q && q != dir) {   /* ~/.cache, then ~/.cache/ditherlab */
+		if (q && q != dir) { /* ~/.cache, then ~/.cache/ditherlab */
 			*q = 0;
 			mkdir(dir, 0755);
 			*q = '/';
@@ -164,7 +165,7 @@ static void save_wisdom(const char *path)
 	if (fclose(f) != 0)
 		outfile_abort(&of);
 	else
-		outfile_commit_now(&of, &err);   /* a cache, not one of the command's outputs */
+		outfile_commit_now(&of, &err); /* a cache, not one of the command's outputs */
 }
 
 static int make_fft(struct spec_plan *p)
@@ -199,8 +200,7 @@ static int make_fft(struct spec_plan *p)
 	return p->fft ? 0 : DL_EIO;
 }
 
-static int check_config(const struct spec_config *c, size_t *n,
-			struct dl_err *err)
+static int check_config(const struct spec_config *c, size_t *n, struct dl_err *err)
 {
 	double ratio;
 
@@ -216,20 +216,21 @@ static int check_config(const struct spec_config *c, size_t *n,
 		 * with 10 digits, each is within the tolerance of fs / N */
 		double lo = floor(ratio) >= 1 ? floor(ratio) : 1, hi = ceil(ratio);
 
-		return dl_fail(err, DL_EINVAL,
-			       "resolution %g Hz does not divide the sample rate %g Hz (segment length %.4f samples); "
-			       "use %.10g Hz (%.0f samples) or %.10g Hz (%.0f samples): a resolution within %g relative "
-			       "of sample rate / N is taken as exactly that",
-			       c->resolution_Hz, c->sample_rate_Hz, ratio, c->sample_rate_Hz / hi, hi,
-			       c->sample_rate_Hz / lo, lo, SPEC_RESOLUTION_TOL);
+		return dl_fail(
+			err, DL_EINVAL,
+			"resolution %g Hz does not divide the sample rate %g Hz (segment length %.4f samples); "
+			"use %.10g Hz (%.0f samples) or %.10g Hz (%.0f samples): a resolution within %g relative "
+			"of sample rate / N is taken as exactly that",
+			c->resolution_Hz, c->sample_rate_Hz, ratio, c->sample_rate_Hz / hi, hi,
+			c->sample_rate_Hz / lo, lo, SPEC_RESOLUTION_TOL);
 	}
 	if (ratio < 8 || ratio > SPF_MAX_SEGMENT)
-		return dl_fail(err, DL_EINVAL,
-			       "segment length %.0f samples (sample rate / resolution) is out of range 8..%d",
-			       ratio, SPF_MAX_SEGMENT);
+		return dl_fail(
+			err, DL_EINVAL,
+			"segment length %.0f samples (sample rate / resolution) is out of range 8..%d",
+			ratio, SPF_MAX_SEGMENT);
 	if (!(c->overlap >= 0 && c->overlap < 1))
-		return dl_fail(err, DL_EINVAL, "overlap %g is not in [0, 1)",
-			       c->overlap);
+		return dl_fail(err, DL_EINVAL, "overlap %g is not in [0, 1)", c->overlap);
 	if (c->fmax_Hz < 0 || !isfinite(c->fmax_Hz))
 		return dl_fail(err, DL_EINVAL, "fmax %g Hz is negative", c->fmax_Hz);
 	if (c->average == SPEC_AVG_EXPONENTIAL && c->exp_averages < 1)
@@ -266,8 +267,7 @@ static void trend_transforms(struct spec_plan *p)
 	fftw_free(out);
 }
 
-struct spec_plan *spec_plan_create(const struct spec_config *c,
-				   struct dl_err *err)
+struct spec_plan *spec_plan_create(const struct spec_config *c, struct dl_err *err)
 {
 	struct spec_plan *p;
 	size_t n = 0, nyq_lines;
@@ -277,7 +277,7 @@ struct spec_plan *spec_plan_create(const struct spec_config *c,
 		return NULL;
 	p = dl_calloc(1, sizeof(*p));
 	p->cfg = *c;
-	p->cfg.wisdom_path = NULL;   /* not kept: caller's string */
+	p->cfg.wisdom_path = NULL; /* not kept: caller's string */
 	/* the resolution used is exactly fs / N (the asked one is within
 	 * SPEC_RESOLUTION_TOL of it): line frequencies are k fs / N */
 	p->cfg.resolution_Hz = c->sample_rate_Hz / (double)n;
@@ -324,11 +324,26 @@ void spec_plan_destroy(struct spec_plan *p)
 	free(p);
 }
 
-const struct spec_config *spec_plan_config(const struct spec_plan *p) { return &p->cfg; }
-size_t spec_plan_segment_length(const struct spec_plan *p) { return p->n; }
-size_t spec_plan_hop(const struct spec_plan *p) { return p->hop; }
-size_t spec_plan_lines(const struct spec_plan *p) { return p->lines; }
-const struct win_metrics *spec_plan_window(const struct spec_plan *p) { return &p->wm; }
+const struct spec_config *spec_plan_config(const struct spec_plan *p)
+{
+	return &p->cfg;
+}
+size_t spec_plan_segment_length(const struct spec_plan *p)
+{
+	return p->n;
+}
+size_t spec_plan_hop(const struct spec_plan *p)
+{
+	return p->hop;
+}
+size_t spec_plan_lines(const struct spec_plan *p)
+{
+	return p->lines;
+}
+const struct win_metrics *spec_plan_window(const struct spec_plan *p)
+{
+	return &p->wm;
+}
 
 double spec_plan_enbw_Hz(const struct spec_plan *p)
 {
@@ -377,8 +392,8 @@ void spec_acc_reset(struct spec_acc *a)
  * subtract_trend() removes from the transform. */
 /* in = x w; returns sum x.  Four partial sums and restrict pointers let
  * the compiler vectorise the loop. */
-static double window_sum(const double *restrict x, const double *restrict w,
-			 double *restrict in, size_t n)
+static double window_sum(const double *restrict x, const double *restrict w, double *restrict in,
+			 size_t n)
 {
 	double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
 	size_t i = 0;
@@ -402,8 +417,8 @@ static double window_sum(const double *restrict x, const double *restrict w,
 
 /* in = window * segment, returning the trend (mean a, slope b) that
  * subtract_trend() removes from the transform. */
-static void window_segment(const struct spec_plan *p, const double *x,
-			   double *in, double *a, double *b)
+static void window_segment(const struct spec_plan *p, const double *x, double *in, double *a,
+			   double *b)
 {
 	size_t n = p->n;
 	double sx, stx = 0, c = 0.5 * ((double)n - 1.0);
@@ -417,8 +432,7 @@ static void window_segment(const struct spec_plan *p, const double *x,
 }
 
 /* The DFT of a window times a line a + b (i - c), subtracted. */
-static void subtract_trend(const struct spec_plan *p, fftw_complex *out,
-			   double a, double b)
+static void subtract_trend(const struct spec_plan *p, fftw_complex *out, double a, double b)
 {
 	for (size_t k = 0; k < p->lines; k++) {
 		out[k][0] -= a * p->wdft[k][0] + b * p->tdft[k][0];
@@ -450,13 +464,12 @@ static void process_segment(struct spec_acc *a)
 				a->acc[k] = pw;
 			break;
 		case SPEC_AVG_EXPONENTIAL: {
-			int64_t tau = a->n_avg < p->cfg.exp_averages ?
-					      a->n_avg : p->cfg.exp_averages;
+			int64_t tau = a->n_avg < p->cfg.exp_averages ? a->n_avg
+								     : p->cfg.exp_averages;
 			a->acc[k] += (pw - a->acc[k]) / (double)tau;
 			break;
 		}
-		default:
-			a->acc[k] += pw;
+		default: a->acc[k] += pw;
 		}
 	}
 }
@@ -471,8 +484,7 @@ static void segment_full(struct spec_acc *a)
 	a->have = p->n - p->hop;
 }
 
-void spec_acc_feed(struct spec_acc *a, const double *x, size_t n,
-		   size_t stride)
+void spec_acc_feed(struct spec_acc *a, const double *x, size_t n, size_t stride)
 {
 	size_t i = 0;
 
@@ -495,9 +507,8 @@ void spec_acc_feed(struct spec_acc *a, const double *x, size_t n,
 	}
 }
 
-void spec_acc_feed_counts(struct spec_acc *a, const int32_t *rows, size_t n,
-			  size_t stride, double conversion, double offset,
-			  int32_t missing)
+void spec_acc_feed_counts(struct spec_acc *a, const int32_t *rows, size_t n, size_t stride,
+			  double conversion, double offset, int32_t missing)
 {
 	size_t i = 0;
 
@@ -524,11 +535,16 @@ void spec_acc_feed_counts(struct spec_acc *a, const int32_t *rows, size_t n,
 	}
 }
 
-int64_t spec_acc_averages(const struct spec_acc *a) { return a->n_avg; }
-int64_t spec_acc_skipped(const struct spec_acc *a) { return a->n_skip; }
+int64_t spec_acc_averages(const struct spec_acc *a)
+{
+	return a->n_avg;
+}
+int64_t spec_acc_skipped(const struct spec_acc *a)
+{
+	return a->n_skip;
+}
 
-void spec_acc_result(const struct spec_acc *a, enum spec_quantity q,
-		     double *out)
+void spec_acc_result(const struct spec_acc *a, enum spec_quantity q, double *out)
 {
 	const struct spec_plan *p = a->p;
 	double s1 = p->wm.sum, s2 = p->wm.sum_sq, fs = p->cfg.sample_rate_Hz;

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * spectrum.h - Welch-averaged autospectra with exact line spacing.
  *
@@ -54,24 +55,24 @@ enum spec_detrend {
 };
 
 enum spec_quantity {
-	SPEC_Q_PEAK = 0,   /* peak amplitude, unit */
-	SPEC_Q_RMS,        /* RMS amplitude, unit */
-	SPEC_Q_POWER,      /* RMS^2 per line, unit^2 */
-	SPEC_Q_PSD,        /* unit^2/Hz */
-	SPEC_Q_ASD,        /* unit/sqrt(Hz) */
+	SPEC_Q_PEAK = 0, /* peak amplitude, unit */
+	SPEC_Q_RMS,      /* RMS amplitude, unit */
+	SPEC_Q_POWER,    /* RMS^2 per line, unit^2 */
+	SPEC_Q_PSD,      /* unit^2/Hz */
+	SPEC_Q_ASD,      /* unit/sqrt(Hz) */
 };
 
 struct spec_config {
 	double sample_rate_Hz;
-	double resolution_Hz;     /* line spacing; fs/resolution must be whole */
-	double fmax_Hz;           /* highest line kept; 0 or > Nyquist: Nyquist */
+	double resolution_Hz; /* line spacing; fs/resolution must be whole */
+	double fmax_Hz;       /* highest line kept; 0 or > Nyquist: Nyquist */
 	enum win_type window;
-	double overlap;           /* fraction of a segment, 0 <= overlap < 1 */
+	double overlap; /* fraction of a segment, 0 <= overlap < 1 */
 	enum spec_average average;
-	int exp_averages;         /* time constant of exponential averaging */
+	int exp_averages; /* time constant of exponential averaging */
 	enum spec_detrend detrend;
-	const char *wisdom_path;  /* FFTW wisdom file to load/update, or NULL */
-	bool measure;             /* FFTW_MEASURE (with wisdom) instead of ESTIMATE */
+	const char *wisdom_path; /* FFTW wisdom file to load/update, or NULL */
+	bool measure;            /* FFTW_MEASURE (with wisdom) instead of ESTIMATE */
 };
 
 /* Defaults: 0.5 Hz, 800 Hz, Hann, 50 % overlap, rms, mean detrend,
@@ -103,14 +104,13 @@ struct spec_plan;
  * planning learned something; an unwritable wisdom file is not an error).
  * Returns the plan, or NULL with DL_EINVAL detail in err.
  */
-struct spec_plan *spec_plan_create(const struct spec_config *c,
-				   struct dl_err *err);
-void spec_plan_destroy(struct spec_plan *p);   /* accepts NULL */
+struct spec_plan *spec_plan_create(const struct spec_config *c, struct dl_err *err);
+void spec_plan_destroy(struct spec_plan *p); /* accepts NULL */
 
 const struct spec_config *spec_plan_config(const struct spec_plan *p);
 size_t spec_plan_segment_length(const struct spec_plan *p);
 size_t spec_plan_hop(const struct spec_plan *p);
-size_t spec_plan_lines(const struct spec_plan *p);   /* lines 0..fmax */
+size_t spec_plan_lines(const struct spec_plan *p); /* lines 0..fmax */
 const struct win_metrics *spec_plan_window(const struct spec_plan *p);
 double spec_plan_enbw_Hz(const struct spec_plan *p);
 
@@ -118,27 +118,24 @@ double spec_plan_enbw_Hz(const struct spec_plan *p);
 struct spec_acc;
 
 struct spec_acc *spec_acc_create(const struct spec_plan *p);
-void spec_acc_destroy(struct spec_acc *a);     /* accepts NULL */
+void spec_acc_destroy(struct spec_acc *a); /* accepts NULL */
 /* Forget everything fed so far (the next sample starts a segment). */
 void spec_acc_reset(struct spec_acc *a);
 
 /* Feeds n samples x[0], x[stride], ... (NAN = missing).  Cannot fail. */
-void spec_acc_feed(struct spec_acc *a, const double *x, size_t n,
-		   size_t stride);
+void spec_acc_feed(struct spec_acc *a, const double *x, size_t n, size_t stride);
 
 /* Feeds n raw counts rows[0], rows[stride], ... converted as
  * count * conversion + offset; `missing` counts are missing samples.
  * Cannot fail. */
-void spec_acc_feed_counts(struct spec_acc *a, const int32_t *rows, size_t n,
-			  size_t stride, double conversion, double offset,
-			  int32_t missing);
+void spec_acc_feed_counts(struct spec_acc *a, const int32_t *rows, size_t n, size_t stride,
+			  double conversion, double offset, int32_t missing);
 
 int64_t spec_acc_averages(const struct spec_acc *a); /* segments used */
 int64_t spec_acc_skipped(const struct spec_acc *a);  /* segments with gaps */
 
 /* Writes spec_plan_lines() values of quantity q into out (zeros when no
  * segment was averaged).  Cannot fail. */
-void spec_acc_result(const struct spec_acc *a, enum spec_quantity q,
-		     double *out);
+void spec_acc_result(const struct spec_acc *a, enum spec_quantity q, double *out);
 
 #endif

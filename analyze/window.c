@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * window.c - periodic cosine-sum windows, their scaling sums and their
  * exact spectral kernels (see window.h).
@@ -10,10 +11,8 @@
 #include <strings.h>
 
 static const char *const names[WIN_NTYPES] = {
-	[WIN_RECT] = "rect",
-	[WIN_HANN] = "hann",
-	[WIN_HAMMING] = "hamming",
-	[WIN_BLACKMAN_HARRIS] = "blackman-harris",
+	[WIN_RECT] = "rect",       [WIN_HANN] = "hann",
+	[WIN_HAMMING] = "hamming", [WIN_BLACKMAN_HARRIS] = "blackman-harris",
 	[WIN_FLATTOP] = "flattop",
 };
 
@@ -51,16 +50,28 @@ int win_coefficients(enum win_type t, double a[WIN_MAX_TERMS])
 	static const double hann[] = { 0.5, 0.5 };
 	static const double hamming[] = { 0.54, 0.46 };
 	static const double bh[] = { 0.35875, 0.48829, 0.14128, 0.01168 };
-	static const double ft[] = { 0.21557895, 0.41663158, 0.277263158,
-				     0.083578947, 0.006947368 };
+	static const double ft[] = { 0.21557895, 0.41663158, 0.277263158, 0.083578947,
+				     0.006947368 };
 	const double *c;
 	int n;
 
 	switch (t) {
-	case WIN_HANN: c = hann; n = 2; break;
-	case WIN_HAMMING: c = hamming; n = 2; break;
-	case WIN_BLACKMAN_HARRIS: c = bh; n = 4; break;
-	case WIN_FLATTOP: c = ft; n = 5; break;
+	case WIN_HANN:
+		c = hann;
+		n = 2;
+		break;
+	case WIN_HAMMING:
+		c = hamming;
+		n = 2;
+		break;
+	case WIN_BLACKMAN_HARRIS:
+		c = bh;
+		n = 4;
+		break;
+	case WIN_FLATTOP:
+		c = ft;
+		n = 5;
+		break;
 	default: a[0] = 1.0; return 1;
 	}
 	memcpy(a, c, (size_t)n * sizeof(*a));
@@ -111,7 +122,6 @@ double win_kernel(enum win_type t, size_t n, double nu)
 	double complex x = a[0] * dirichlet(nu, dn);
 
 	for (int m = 1; m < nt; m++, sign = -sign)
-		x += 0.5 * sign * a[m] *
-		     (dirichlet(nu - m, dn) + dirichlet(nu + m, dn));
+		x += 0.5 * sign * a[m] * (dirichlet(nu - m, dn) + dirichlet(nu + m, dn));
 	return cabs(x);
 }

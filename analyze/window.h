@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * window.h - spectral windows for Welch spectra and amplitude-accurate
  * peak estimates.
@@ -25,14 +26,7 @@
 #include <stddef.h>
 #include "../common/dl.h"
 
-enum win_type {
-	WIN_RECT = 0,
-	WIN_HANN,
-	WIN_HAMMING,
-	WIN_BLACKMAN_HARRIS,
-	WIN_FLATTOP,
-	WIN_NTYPES
-};
+enum win_type { WIN_RECT = 0, WIN_HANN, WIN_HAMMING, WIN_BLACKMAN_HARRIS, WIN_FLATTOP, WIN_NTYPES };
 
 #define WIN_MAX_TERMS 5
 
@@ -52,10 +46,10 @@ void win_fill(enum win_type t, double *w, size_t n);
 
 /* Sums that fix the scaling of a windowed DFT of length n. */
 struct win_metrics {
-	double sum;          /* S1 = sum w[n]                          */
-	double sum_sq;       /* S2 = sum w[n]^2                        */
-	double coherent_gain;/* S1 / N                                 */
-	double nenbw_bins;   /* N S2 / S1^2: noise bandwidth in bins   */
+	double sum;           /* S1 = sum w[n]                          */
+	double sum_sq;        /* S2 = sum w[n]^2                        */
+	double coherent_gain; /* S1 / N                                 */
+	double nenbw_bins;    /* N S2 / S1^2: noise bandwidth in bins   */
 };
 
 /* Metrics of the n-point window w (as filled by win_fill).  Cannot fail. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * acqshared.h - what `acquire` and `capture` share: the reorder option,
  * DBC loading and the end-of-run summary.
@@ -10,9 +11,9 @@
 
 /* The reorder window of the sample assembler, in rows (acquire, capture).
  * It was --window, which is the spectral window's name now. */
-#define ACQ_REORDER_OPTIONS(v, help)                                            \
-	PO_I64_OPT(0, "reorder-rows", v, "ROWS", 64, 1 << 24, help),            \
-	PO_RENAMED_OPT("window", "--reorder-rows (the reorder window, samples)")
+#define ACQ_REORDER_OPTIONS(v, help) \
+	PO_I64_OPT(0, "reorder-rows", v, "ROWS", 64, 1 << 24, help), \
+		PO_RENAMED_OPT("window", "--reorder-rows (the reorder window, samples)")
 
 /* The DBC at path, or the built-in formats/ditherlab.dbc if path is NULL;
  * dies with the reader's error (file:line) if it cannot be read. */

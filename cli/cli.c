@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * cli.c - the error, warning and option helpers every command uses.
  *
@@ -24,8 +25,8 @@ void cli_set_command_line(int argc, char **argv)
 
 	command_line[0] = '\0';
 	for (int i = 0; i < argc && used + 4 < sizeof(command_line); i++) {
-		int n = snprintf(command_line + used, sizeof(command_line) - used,
-				 "%s%s", i ? " " : "", argv[i]);
+		int n = snprintf(command_line + used, sizeof(command_line) - used, "%s%s",
+				 i ? " " : "", argv[i]);
 		if (n < 0)
 			break;
 		used += (size_t)n;
@@ -112,8 +113,8 @@ void cli_output(const char *path, bool force, unsigned how)
 static void warn_temp(const char *tmp, long pid, bool running, void *ctx)
 {
 	warn("%s: temporary file of an unfinished write of %s: %s", tmp, (const char *)ctx,
-	     running ? "its process is still running" :
-	     "its process is gone (interrupted or killed); remove it");
+	     running ? "its process is still running"
+		     : "its process is gone (interrupted or killed); remove it");
 	(void)pid;
 }
 
@@ -130,7 +131,7 @@ int cli_finish(int status)
 	if (bad || ferror(stdout)) {
 		fprintf(stderr, "ditherlab: error: standard output: write error%s%s\n",
 			bad ? ": " : "", bad ? strerror(e) : "");
-		return EXIT_FAIL;  /* the exit cleanup removes deferred outputs */
+		return EXIT_FAIL; /* the exit cleanup removes deferred outputs */
 	}
 	if (status == EXIT_OK && outfile_commit_all(&err))
 		die_err(&err);
@@ -191,10 +192,13 @@ int cli_gyro(const char *cmd, const char *opt, const char *text, int n_gyros, bo
 		return -1;
 	errno = 0;
 	g = (text[0] == 'g' || text[0] == 'G') && isdigit((unsigned char)text[1])
-		? strtol(text + 1, &end, 10) : -1;
+		  ? strtol(text + 1, &end, 10)
+		  : -1;
 	if (g < 1 || *end || errno)
-		usage_error(cmd, "%s: '%s' is not a gyro: name it g1, g2, ... (the first, the second, ...)%s",
-			    opt, text, all_ok ? " or all" : "");
+		usage_error(
+			cmd,
+			"%s: '%s' is not a gyro: name it g1, g2, ... (the first, the second, ...)%s",
+			opt, text, all_ok ? " or all" : "");
 	if (n_gyros >= 0 && g > n_gyros)
 		usage_error(cmd, "%s: no gyro '%s' (there are %d)", opt, text, n_gyros);
 	return (int)g - 1;

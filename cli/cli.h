@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * cli.h - what every `ditherlab CMD` implementation shares.
  *
@@ -17,7 +18,7 @@
 #include "../common/dl.h"
 #include "../common/outfile.h"
 
-struct cmd_help;   /* parseopt.h */
+struct cmd_help; /* parseopt.h */
 
 enum { EXIT_OK = 0, EXIT_FAIL = 1, EXIT_USAGE = 2 };
 
@@ -25,8 +26,8 @@ enum { EXIT_OK = 0, EXIT_FAIL = 1, EXIT_USAGE = 2 };
 struct cmd {
 	const char *name;
 	int (*fn)(int argc, char **argv);
-	const char *summary;  /* one line for `ditherlab help` */
-	const struct cmd_help *help;  /* usage, options and examples, for --help */
+	const char *summary;         /* one line for `ditherlab help` */
+	const struct cmd_help *help; /* usage, options and examples, for --help */
 };
 
 /* Finds a command by name (for `help CMD`); NULL if there is none. */
@@ -75,10 +76,10 @@ int cli_finish(int status);
  * writes: -o/--output FILE (what it is: `what`), -f/--force, -q/--quiet.
  * (No command uses -f for anything else.)  Entries of parseopt.h.
  */
-#define CLI_OUTPUT_OPTIONS(out, force, quiet, what)                               \
-	PO_STRING_OPT('o', "output", out, "FILE", what),                          \
-	PO_FLAG_OPT('f', "force", force, "overwrite existing outputs"),           \
-	PO_FLAG_OPT('q', "quiet", quiet, "no progress line, no summary")
+#define CLI_OUTPUT_OPTIONS(out, force, quiet, what) \
+	PO_STRING_OPT('o', "output", out, "FILE", what), \
+		PO_FLAG_OPT('f', "force", force, "overwrite existing outputs"), \
+		PO_FLAG_OPT('q', "quiet", quiet, "no progress line, no summary")
 
 /*
  * The gyro selector, one syntax for every command: gN, the N-th gyro

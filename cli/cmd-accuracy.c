@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * cmd-accuracy.c - `ditherlab accuracy`: the paper's gyro accuracy figure
  * (standard deviation of the 100 s means) with its interval and the bias,
@@ -25,9 +26,9 @@ struct acc_cli {
 	double threshold;
 	int format;
 	const char *output;
-	const char **runs[3];   /* plain, before, after */
+	const char **runs[3]; /* plain, before, after */
 	int nruns[3];
-	int list;               /* where the next run goes */
+	int list; /* where the next run goes */
 };
 
 static struct acc_cli cli = { .ao.window_s = 100, .threshold = 1e-4 };
@@ -98,15 +99,17 @@ const struct cmd_help cmd_accuracy_help = {
 	"examples:\n"
 	"    ditherlab accuracy run1.h5 --span 0:3600\n"
 	"    ditherlab accuracy --before b1.h5 b2.h5 --after a1.h5 a2.h5\n",
-	NULL,   /* no sub-commands */
+	NULL, /* no sub-commands */
 };
 
 static void parse_args(struct acc_cli *c, int argc, char **argv)
 {
 	po_parse("accuracy", options, argc, argv);
 	if (c->nruns[1] != c->nruns[2])
-		usage_error("accuracy", "%d --before runs but %d --after runs: they are "
-			    "compared in pairs", c->nruns[1], c->nruns[2]);
+		usage_error("accuracy",
+			    "%d --before runs but %d --after runs: they are "
+			    "compared in pairs",
+			    c->nruns[1], c->nruns[2]);
 	if (c->nruns[0] + c->nruns[1] == 0)
 		usage_error("accuracy", "no run given");
 	if (c->nruns[0] && c->nruns[1])
@@ -117,8 +120,7 @@ static void parse_args(struct acc_cli *c, int argc, char **argv)
 
 /* What to do about too few windows: a --window that gives two, when the
  * span is long enough for one of at least two samples. */
-static const char *window_advice(const struct gyro_series *s,
-				 const struct accuracy_result *r)
+static const char *window_advice(const struct gyro_series *s, const struct accuracy_result *r)
 {
 	static char buf[128];
 	double half = accuracy_two_windows(r, s->tau0);
@@ -141,11 +143,12 @@ static void accuracy_of(const struct acc_cli *c, const struct gyro_series *s,
 		die("%s: %s: %s", s->source, s->name, err.msg);
 	if (r->n_windows < 2)
 		die("%s: %s: %zu whole %g s windows without a gap in %g s: the accuracy "
-		    "needs 2%s", s->source, s->name, r->n_windows, o->window_s,
-		    r->t_end_s - r->t_start_s, window_advice(s, r));
+		    "needs 2%s",
+		    s->source, s->name, r->n_windows, o->window_s, r->t_end_s - r->t_start_s,
+		    window_advice(s, r));
 	if (r->n_gapped)
-		warn("%s: %s: %zu of %zu windows skipped for missing samples", s->source,
-		     s->name, r->n_gapped, r->n_gapped + r->n_windows);
+		warn("%s: %s: %zu of %zu windows skipped for missing samples", s->source, s->name,
+		     r->n_gapped, r->n_gapped + r->n_windows);
 }
 
 /* accuracy rows of one run; returns its gyros (caller frees) */
@@ -201,8 +204,8 @@ static bool pair_tests(const struct acc_cli *c, int *perm, char (*test)[72])
 			id[l][i].path = c->runs[l + 1][i];
 			if (gyroin_run_info(id[l][i].path, &ri[l][i]))
 				id[l][i].test = ri[l][i].test_number;
-			if (rpt_label_warning(warning, sizeof warning, id[l][i].path, ri[l][i].label,
-					      l ? RPT_AFTER : RPT_BEFORE))
+			if (rpt_label_warning(warning, sizeof warning, id[l][i].path,
+					      ri[l][i].label, l ? RPT_AFTER : RPT_BEFORE))
 				warn("%s", warning);
 		}
 	}
@@ -217,11 +220,11 @@ static bool pair_tests(const struct acc_cli *c, int *perm, char (*test)[72])
 	return rc == 1;
 }
 
-static void table10(const struct acc_cli *c, struct restab *acc_tab,
-		    struct restab **tab, struct restab **sum)
+static void table10(const struct acc_cli *c, struct restab *acc_tab, struct restab **tab,
+		    struct restab **sum)
 {
 	int n = c->nruns[1], ne = 0, *perm = dl_malloc((n + 1) * sizeof *perm);
-	char (*test)[72] = dl_calloc(n + 1, sizeof *test);
+	char(*test)[72] = dl_calloc(n + 1, sizeof *test);
 	struct t10_entry *e = NULL;
 	struct dl_err err = DL_ERR_INIT;
 

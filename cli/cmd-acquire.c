@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * cmd-acquire.c - `ditherlab acquire --from FILE`: import a recorded
  * candump log or audio file into a run file (acquire/import.h does the
@@ -28,8 +29,10 @@ static struct acquire_cli {
 
 static const struct po_opt options[] = {
 	PO_HEAD("options:"),
-	PO_STRING_OPT(0, "from", &cli.o.source, "FILE", "candump log, or audio file (by extension)"),
-	PO_STRING_OPT(0, "channels", &cli.channels, "FILE", "channel table (formats/channel-table.md)"),
+	PO_STRING_OPT(0, "from", &cli.o.source, "FILE",
+		      "candump log, or audio file (by extension)"),
+	PO_STRING_OPT(0, "channels", &cli.channels, "FILE",
+		      "channel table (formats/channel-table.md)"),
 	PO_STRING_OPT(0, "dbc", &cli.dbc_path, "FILE",
 		      "the DAQ's DBC (default: formats/ditherlab.dbc,\n"
 		      "built in; formats/can-protocol.md)"),
@@ -48,7 +51,8 @@ static const struct po_opt options[] = {
 		    "decode and assemble, report counts and gaps,\n"
 		    "write nothing (candump logs)"),
 	PO_FLAG_OPT(0, "dump-dbc", &cli.dump, "print the DBC's messages and signals as read"),
-	PO_STRING_OPT(0, "decode", &cli.decode, "LOG", "print every frame of LOG decoded with the DBC"),
+	PO_STRING_OPT(0, "decode", &cli.decode, "LOG",
+		      "print every frame of LOG decoded with the DBC"),
 	RUNINFO_OPTIONS(cli.o.info),
 	PO_END_OF_TABLE
 };
@@ -70,7 +74,7 @@ const struct cmd_help cmd_acquire_help = {
 	"        --label before -o run42.h5\n"
 	"    ditherlab acquire --from rec.wav --rlg rec-rlg.log \\\n"
 	"        --channels testdata/paper-imu.channels -o rec.h5\n",
-	NULL,   /* no sub-commands */
+	NULL, /* no sub-commands */
 };
 
 static void warn_line(void *user, const char *msg)
@@ -114,9 +118,11 @@ int cmd_acquire(int argc, char **argv)
 		return EXIT_OK;
 	}
 	if (!o.source)
-		usage_error("acquire", "--from FILE is required (for a live bus: ditherlab capture)");
+		usage_error("acquire",
+			    "--from FILE is required (for a live bus: ditherlab capture)");
 	if (!strcmp(o.source, "-"))
-		usage_error("acquire", "--from needs a file (the log is read twice: start time, then data)");
+		usage_error("acquire",
+			    "--from needs a file (the log is read twice: start time, then data)");
 	if (!channels)
 		usage_error("acquire", "--channels TABLE is required");
 	if (!o.output && !o.dry_run)

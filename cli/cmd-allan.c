@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * cmd-allan.c - `ditherlab allan`: Allan-family deviations of gyro rate
  * series with EDF, confidence intervals and the noise type per tau, the
@@ -20,7 +21,7 @@ struct allan_cli {
 	struct gyroin in;
 	bool dev[ALLAN_NDEV];
 	bool dev_given;
-	int taus_kind;           /* enum allan_taus, or -1 for a list */
+	int taus_kind; /* enum allan_taus, or -1 for a list */
 	double *tau_list;
 	int ntau;
 	int format;
@@ -69,7 +70,7 @@ const struct cmd_help cmd_allan_help = {
 	options,
 	"example:\n"
 	"    ditherlab allan run.h5 --gyro g1 --dev adev,oadev,mdev --taus decade\n",
-	NULL,   /* no sub-commands */
+	NULL, /* no sub-commands */
 };
 
 static void parse_devs(const char *cmd, const char *opt, const char *text, void *value)
@@ -97,7 +98,8 @@ static void parse_taus(const char *cmd, const char *opt, const char *text, void 
 
 	if (!strcmp(arg, "octave") || !strcmp(arg, "decade") || !strcmp(arg, "all")) {
 		c->taus_kind = arg[0] == 'o' ? ALLAN_TAUS_OCTAVE
-			       : arg[0] == 'd' ? ALLAN_TAUS_DECADE : ALLAN_TAUS_ALL;
+			     : arg[0] == 'd' ? ALLAN_TAUS_DECADE
+					     : ALLAN_TAUS_ALL;
 		free(arg);
 		return;
 	}
@@ -125,8 +127,8 @@ static void parse_args(struct allan_cli *c, int argc, char **argv, int *n)
 }
 
 /* averaging factors of the tau option for one series */
-static size_t *make_m(const struct allan_cli *c, const struct allan *a,
-		      const char *path, size_t *nm)
+static size_t *make_m(const struct allan_cli *c, const struct allan *a, const char *path,
+		      size_t *nm)
 {
 	struct dl_err err = DL_ERR_INIT;
 	size_t *m;
@@ -159,9 +161,8 @@ static void add_table(struct outputs *o, struct restab *t)
 /* Listed taus a deviation has no term for (longer than the series or its
  * longest gap-free segment supports) are named, one warning each; when
  * none is left the table would be empty, so that is an error. */
-static void check_dropped(const struct allan_cli *c, const struct gyro_series *s,
-			  enum allan_dev d, const size_t *m, size_t nm,
-			  const struct allan_point *p, size_t np,
+static void check_dropped(const struct allan_cli *c, const struct gyro_series *s, enum allan_dev d,
+			  const size_t *m, size_t nm, const struct allan_point *p, size_t np,
 			  const struct allan_info *info)
 {
 	for (size_t i = 0, k = 0; i < nm && c->taus_kind < 0; i++) {
@@ -170,13 +171,14 @@ static void check_dropped(const struct allan_cli *c, const struct gyro_series *s
 			continue;
 		}
 		warn("%s: %s: %s at tau %g s: no term (the longest gap-free segment is "
-		     "%zu samples, %g s): left out", s->source, s->name, allan_dev_name(d),
-		     (double)m[i] * info->tau0, info->longest, (double)info->longest * info->tau0);
+		     "%zu samples, %g s): left out",
+		     s->source, s->name, allan_dev_name(d), (double)m[i] * info->tau0,
+		     info->longest, (double)info->longest * info->tau0);
 	}
 	if (np == 0)
 		die("%s: %s: %s: no tau the series supports (the longest gap-free segment "
-		    "is %g s)", s->source, s->name, allan_dev_name(d),
-		    (double)info->longest * info->tau0);
+		    "is %g s)",
+		    s->source, s->name, allan_dev_name(d), (double)info->longest * info->tau0);
 }
 
 /* the deviations of one series; returns the analysis time */
@@ -206,8 +208,8 @@ static double analyse_devs(const struct allan_cli *c, const struct gyro_series *
 				die_err(&err);
 			if (r == c->repeat - 1) {
 				check_dropped(c, s, d, m, nm, p, np, &info);
-				add_table(out, gyroreport_allan_table(s->source, s->name, d, p,
-								      np, &info, c->confidence));
+				add_table(out, gyroreport_allan_table(s->source, s->name, d, p, np,
+								      &info, c->confidence));
 			}
 		}
 		if (dl_monotonic() - t0 < best)
@@ -222,8 +224,8 @@ static double analyse_devs(const struct allan_cli *c, const struct gyro_series *
 	return best;
 }
 
-static void summarise(const struct allan_cli *c, const struct gyro_series *s,
-		      const struct allan *a, struct outputs *out, struct restab *sum)
+static void summarise(const struct allan_cli *c, const struct gyro_series *s, const struct allan *a,
+		      struct outputs *out, struct restab *sum)
 {
 	struct dl_err err = DL_ERR_INIT;
 	struct noise_model slopes, fit;
@@ -282,8 +284,10 @@ int cmd_allan(int argc, char **argv)
 	if (sum)
 		add_table(&out, sum);
 	if (c.timing)
-		fprintf(stderr, "ditherlab allan: analysis %.6f s (best of %d); "
-			"loading the input %.6f s (%zu values)\n", total, c.repeat, load, values);
+		fprintf(stderr,
+			"ditherlab allan: analysis %.6f s (best of %d); "
+			"loading the input %.6f s (%zu values)\n",
+			total, c.repeat, load, values);
 	/* the inputs are hashed only for outputs that record provenance */
 	for (int f = 0; f < nin && (c.output || c.format == RESTAB_JSON); f++)
 		if (prov_add_hashed(&prov, argv[f], 0, &err))

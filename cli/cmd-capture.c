@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * cmd-capture.c - `ditherlab capture --iface can0`: record a live test
  * from SocketCAN into a run file (acquire/capture.h does the work) until
@@ -33,14 +34,16 @@ static const struct po_opt options[] = {
 	PO_HEAD("options:"),
 	PO_CALL_OPT(0, "iface", &cli, "IF[,IF...]", add_ifaces,
 		    "SocketCAN interfaces (repeatable; at most 8)"),
-	PO_STRING_OPT(0, "channels", &cli.channels, "FILE", "channel table (formats/channel-table.md)"),
-	PO_STRING_OPT(0, "dbc", &cli.dbc_path, "FILE", "the DAQ's DBC (default: formats/ditherlab.dbc)"),
-	CLI_OUTPUT_OPTIONS(&cli.o.io.output, &cli.o.io.force, &cli.o.io.quiet,
-			   "run file to write"),
+	PO_STRING_OPT(0, "channels", &cli.channels, "FILE",
+		      "channel table (formats/channel-table.md)"),
+	PO_STRING_OPT(0, "dbc", &cli.dbc_path, "FILE",
+		      "the DAQ's DBC (default: formats/ditherlab.dbc)"),
+	CLI_OUTPUT_OPTIONS(&cli.o.io.output, &cli.o.io.force, &cli.o.io.quiet, "run file to write"),
 	PO_STRING_OPT(0, "log", &cli.o.raw_log, "FILE",
 		      "also write every frame received to FILE as a\n"
 		      "candump log (re-importable with `acquire --from`)"),
-	PO_POSITIVE(0, "duration", &cli.o.duration_s, "S", "stop after S seconds (default: until Ctrl-C)"),
+	PO_POSITIVE(0, "duration", &cli.o.duration_s, "S",
+		    "stop after S seconds (default: until Ctrl-C)"),
 	PO_DOUBLE_OPT(0, "wait", &cli.o.wait_s, "S", 0, INFINITY,
 		      "fail if no sample block arrives within S seconds\n"
 		      "(default 30; 0 waits for ever)"),
@@ -72,7 +75,7 @@ const struct cmd_help cmd_capture_help = {
 	"    ip link set can0 up type can bitrate 1000000 dbitrate 5000000 fd on\n"
 	"    ditherlab capture --iface can0 --channels testdata/paper-imu.channels \\\n"
 	"        --label before --test-number 3 --log run3.log -o run3.h5\n",
-	NULL,   /* no sub-commands */
+	NULL, /* no sub-commands */
 };
 
 
@@ -100,7 +103,8 @@ static void status_line(void *ctx, const struct import_stats *st, double t)
 	uint64_t lost = 0;
 	for (int c = 1; c < RF_FRAMES_NCAUSES; c++)
 		lost += st->frames[c];
-	fprintf(stderr, "\rcapture: %.0f s, %lld rows, %lld RLG s, %llu frames, %llu not stored, %lld gaps  ",
+	fprintf(stderr,
+		"\rcapture: %.0f s, %lld rows, %lld RLG s, %llu frames, %llu not stored, %lld gaps  ",
 		t, (long long)st->rows, (long long)st->seconds, (unsigned long long)st->lines,
 		(unsigned long long)lost, (long long)(st->gaps + st->gyro_gaps));
 }
@@ -135,7 +139,8 @@ int cmd_capture(int argc, char **argv)
 	o = cli.o;
 	channels = cli.channels, dbc_path = cli.dbc_path, n_ifaces = cli.n_ifaces;
 	if (!n_ifaces)
-		usage_error("capture", "--iface IF is required (e.g. can0; see 'ip link show type can')");
+		usage_error("capture",
+			    "--iface IF is required (e.g. can0; see 'ip link show type can')");
 	if (!channels)
 		usage_error("capture", "--channels TABLE is required");
 	if (!o.io.output)

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * cmd-info.c - `ditherlab info RUN.h5`: the human summary of a run file:
  * what, when, how long, which channels, how complete, what went wrong
@@ -15,8 +16,7 @@ static bool list_channels;
 
 static const struct po_opt options[] = {
 	PO_HEAD("options:"),
-	PO_FLAG_OPT(0, "list-channels", &list_channels,
-		    "list every channel with its conversion"),
+	PO_FLAG_OPT(0, "list-channels", &list_channels, "list every channel with its conversion"),
 	PO_RENAMED_OPT("channels", "--list-channels (--channels is the channel-table file)"),
 	PO_END_OF_TABLE
 };
@@ -29,7 +29,7 @@ const struct cmd_help cmd_info_help = {
 	options,
 	"example:\n"
 	"    ditherlab info before.h5\n",
-	NULL,   /* no sub-commands */
+	NULL, /* no sub-commands */
 };
 
 int cmd_info(int argc, char **argv)

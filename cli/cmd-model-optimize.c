@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * cmd-model-optimize.c - `ditherlab model optimize IMU -o IMU-OPT`: the
  * paper's decoupling optimization (Eq. 28 over isolator coordinates,
@@ -23,7 +24,7 @@ static void opt_progress(void *user, int evals, double best)
 
 static struct opt_args {
 	struct dcp_options o;
-	int algorithm;            /* of "crs2|isres|esch": enum dcp_algorithm */
+	int algorithm; /* of "crs2|isres|esch": enum dcp_algorithm */
 	int64_t seed;
 	const char *free_spec;
 	const char *bounds[DCP_MAX_VARS];
@@ -82,7 +83,8 @@ static void warn_on_bounds(const struct imu_desc *d, const struct dcp_var *v, in
 
 	if (on)
 		warn("%d of %d variables ended on a bound: %s; the optimum may lie outside the "
-		     "bounds (widen them with --bounds)", on, nv, list);
+		     "bounds (widen them with --bounds)",
+		     on, nv, list);
 }
 
 int model_sub_optimize(struct model_args *a, int argc, char **argv)
@@ -113,7 +115,8 @@ int model_sub_optimize(struct model_args *a, int argc, char **argv)
 			die("%s: --bounds: %s", d.path, err.msg);
 	m = model_build(&d, a);
 	model_peaks_of(m, pk0, f0, d.path);
-	progline_begin(&p, "optimize: evaluations", (uint64_t)(oa.o.max_global + oa.o.max_local), a->quiet);
+	progline_begin(&p, "optimize: evaluations", (uint64_t)(oa.o.max_global + oa.o.max_local),
+		       a->quiet);
 	oa.o.progress = opt_progress;
 	oa.o.user = &p;
 	if (dcp_optimize(m, &d, v, nv, &oa.o, &res, &err))
@@ -141,4 +144,3 @@ int model_sub_optimize(struct model_args *a, int argc, char **argv)
 	imu_release(&d);
 	return EXIT_OK;
 }
-

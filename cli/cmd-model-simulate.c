@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * cmd-model-simulate.c - `ditherlab model simulate IMU --channels TABLE
  * -o RUN.h5`: a synthetic run of the accelerations the IMU model predicts
@@ -17,8 +18,8 @@
 
 /* "gN:VALUE" (the N-th gyro of the IMU file) or "VALUE" (every gyro)
  * into per-gyro values. */
-static void per_gyro(const struct imu_desc *d, const char *opt, const char *spec,
-		     double *vals, bool *set)
+static void per_gyro(const struct imu_desc *d, const char *opt, const char *spec, double *vals,
+		     bool *set)
 {
 	const char *colon = strchr(spec, ':');
 	double v = cli_double(SUB, opt, colon ? colon + 1 : spec);
@@ -169,4 +170,3 @@ int model_sub_simulate(struct model_args *a, int argc, char **argv)
 	free(sc);
 	return EXIT_OK;
 }
-

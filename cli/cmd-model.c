@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * cmd-model.c - `ditherlab model SUB IMU ...`: the IMU dynamic model from
  * the command line.  One command with sub-subcommands dispatched from the
@@ -18,9 +19,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-static int modes_format;   /* of "text|csv|json|md" */
-static int frf_format;     /* 0 csv, 1 json */
-static int peaks_format;   /* 0 text, 1 json */
+static int modes_format; /* of "text|csv|json|md" */
+static int frf_format;   /* 0 csv, 1 json */
+static int peaks_format; /* 0 text, 1 json */
 static struct frf_cli {
 	double fmin, fmax, step;
 	const char *uff;
@@ -31,8 +32,7 @@ static const struct po_opt modes_opts[] = {
 	PO_ENUM_OPT(0, "format", &modes_format, "F", "text|csv|json|md",
 		    "text (default: 3 decimals), csv, json or md\n"
 		    "(csv and json carry every number at full precision)"),
-	PO_INCLUDE_TABLE(model_common_opts),
-	PO_END_OF_TABLE
+	PO_INCLUDE_TABLE(model_common_opts), PO_END_OF_TABLE
 };
 
 static const struct po_opt frf_opts[] = {
@@ -49,22 +49,26 @@ static const struct po_opt frf_opts[] = {
 	PO_END_OF_TABLE
 };
 
-static const struct po_opt peaks_opts[] = {
-	PO_ENUM_OPT(0, "format", &peaks_format, "F", "text|json", "text (default) or json"),
-	PO_INCLUDE_TABLE(model_common_opts),
-	PO_END_OF_TABLE
-};
+static const struct po_opt peaks_opts[] = { PO_ENUM_OPT(0, "format", &peaks_format, "F",
+							"text|json", "text (default) or json"),
+					    PO_INCLUDE_TABLE(model_common_opts), PO_END_OF_TABLE };
 
 static const struct cmd_sub model_subs[] = {
-	{ "modes IMU", "natural frequencies, mode shapes, kinetic-energy\n"
-		       "distribution, elastic centre, Eqs. 24/25 residuals", modes_opts },
-	{ "frf IMU", "FRFs of every dither excitation: Table 2 responses\n"
-		     "(m or rad per N m) and accelerometer points\n"
-		     "(m/s^2 per N m), dB and phase", frf_opts },
-	{ "peaks IMU [IMU2 ...]", "Table 4: coupled peaks in dB re 1 rad/(N m) (the\n"
-				  "block's rotation about gyro j's axis per N m of\n"
-				  "gyro i's dither torque) at the in-system dither\n"
-				  "resonances, and the change from the first", peaks_opts },
+	{ "modes IMU",
+	  "natural frequencies, mode shapes, kinetic-energy\n"
+	  "distribution, elastic centre, Eqs. 24/25 residuals",
+	  modes_opts },
+	{ "frf IMU",
+	  "FRFs of every dither excitation: Table 2 responses\n"
+	  "(m or rad per N m) and accelerometer points\n"
+	  "(m/s^2 per N m), dB and phase",
+	  frf_opts },
+	{ "peaks IMU [IMU2 ...]",
+	  "Table 4: coupled peaks in dB re 1 rad/(N m) (the\n"
+	  "block's rotation about gyro j's axis per N m of\n"
+	  "gyro i's dither torque) at the in-system dither\n"
+	  "resonances, and the change from the first",
+	  peaks_opts },
 	{ "optimize IMU -o IMU-OPT", "minimise Eq. 28 over isolator coordinates",
 	  model_optimize_opts },
 	{ "simulate IMU --channels TABLE -o RUN.h5",
@@ -99,7 +103,7 @@ static int sub_modes(struct model_args *a, int argc, char **argv)
 	FILE *f;
 	int n = model_parse(modes_opts, argc, argv);
 	static const int as_restab[] = { -1, RESTAB_CSV, RESTAB_JSON, RESTAB_MD };
-	int format = as_restab[modes_format];   /* -1: the text report */
+	int format = as_restab[modes_format]; /* -1: the text report */
 
 	if (n != 1)
 		usage_error(SUB, "modes needs one IMU file");
@@ -171,8 +175,10 @@ static int sub_frf(struct model_args *a, int argc, char **argv)
 	m = model_build(&d, a);
 	nr = IMR_TABLE2 + imr_n_accel(&d);
 	if ((double)s.n * d.n_gyros * nr > 2e7)
-		usage_error(SUB, "%d lines x %d excitations x %d responses is more than 2e7 values; "
-			    "use a larger --step or a narrower band", s.n, d.n_gyros, nr);
+		usage_error(SUB,
+			    "%d lines x %d excitations x %d responses is more than 2e7 values; "
+			    "use a larger --step or a narrower band",
+			    s.n, d.n_gyros, nr);
 	H = run_sweep(&d, m, &s, a->quiet);
 	if (uff) {
 		struct dl_err err = DL_ERR_INIT;
@@ -288,6 +294,7 @@ int cmd_model(int argc, char **argv)
 		}
 	}
 	near = po_closest(argv[1], names, (int)(sizeof(subs) / sizeof(subs[0])));
-	usage_error(SUB, "'%s' is not a model sub-command (modes, frf, peaks, optimize, simulate)%s%s%s",
+	usage_error(SUB,
+		    "'%s' is not a model sub-command (modes, frf, peaks, optimize, simulate)%s%s%s",
 		    argv[1], near ? "; did you mean '" : "", near ? near : "", near ? "'?" : "");
 }

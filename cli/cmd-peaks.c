@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * cmd-peaks.c - `ditherlab peaks`: the coupled-vibration peak table of one
  * run, or the before/after comparison laid out as the paper's Table 9.
@@ -18,7 +19,7 @@
 static struct peaks_cli {
 	const char *out;
 	bool force;
-	int format;               /* enum pk_format */
+	int format; /* enum pk_format */
 	struct pk_options po;
 	struct specopts so;
 } cli;
@@ -27,7 +28,8 @@ static const struct po_opt options[] = {
 	PO_HEAD("options:"),
 	CLI_OUTPUT_OPTIONS(&cli.out, &cli.force, &cli.so.quiet,
 			   "write the table here (default: standard output)"),
-	PO_ENUM_OPT(0, "format", &cli.format, "F", "md|csv|json|html", "md (default), csv, json or html"),
+	PO_ENUM_OPT(0, "format", &cli.format, "F", "md|csv|json|html",
+		    "md (default), csv, json or html"),
 	PEAKOPTS_OPTIONS(cli.po),
 	PO_HEAD("spectrum options, for run-file inputs:"),
 	SPECOPTS_OPTIONS(cli.so),
@@ -48,7 +50,7 @@ const struct cmd_help cmd_peaks_help = {
 	"examples:\n"
 	"    ditherlab peaks before.h5 after.h5 -o table9.md\n"
 	"    ditherlab peaks run.h5 --format csv\n",
-	NULL,   /* no sub-commands */
+	NULL, /* no sub-commands */
 };
 
 /* Inputs given the wrong way round, or of different tests, are compared
@@ -70,8 +72,8 @@ static void check_sides(char *const *path, const struct specfile *s, int n)
 		     ri[0].test_number, path[1], ri[1].test_number);
 }
 
-static void write_table(const struct pk_table *t, enum pk_format fmt,
-			const char *out, bool force, const struct provenance *prov)
+static void write_table(const struct pk_table *t, enum pk_format fmt, const char *out, bool force,
+			const struct provenance *prov)
 {
 	struct outfile of;
 	struct dl_err err = DL_ERR_INIT;

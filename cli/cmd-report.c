@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * cmd-report.c - `ditherlab report`: the before/after comparison report
  * of two IMU builds as one self-contained HTML page (report/report.h
@@ -24,7 +25,7 @@ static struct report_cli {
 	bool force;
 	const char **runs[2];
 	int nruns[2];
-	int side;                /* where the next run goes: -1 not said yet */
+	int side; /* where the next run goes: -1 not said yet */
 } cli = { .side = -1 };
 
 static void add_run(const char *cmd, const char *opt, const char *path, void *value)
@@ -54,12 +55,14 @@ static const struct po_opt options[] = {
 		      "IMU description of the before build (model sections)"),
 	PO_STRING_OPT(0, "after-imu", &cli.ro.imu[1], "FILE", "IMU description of the after build"),
 	CLI_OUTPUT_OPTIONS(&cli.out, &cli.force, &cli.so.quiet, "the HTML report to write"),
-	PO_STRING_OPT(0, "title", &cli.ro.title, "TEXT", "report title (default: from the IMU serial)"),
+	PO_STRING_OPT(0, "title", &cli.ro.title, "TEXT",
+		      "report title (default: from the IMU serial)"),
 	PEAKOPTS_OPTIONS(cli.ro.peaks),
 	PO_POSITIVE(0, "accuracy-window", &cli.ro.accuracy_window_s, "S",
 		    "accuracy window: length of the averaged means, s\n(default 100)"),
 	GYROIN_THRESHOLD(&cli.ro.threshold),
-	PO_FLAG_OPT(0, "no-gyro", &cli.ro.no_gyro, "leave the gyro statistics out (Table 10, Allan)"),
+	PO_FLAG_OPT(0, "no-gyro", &cli.ro.no_gyro,
+		    "leave the gyro statistics out (Table 10, Allan)"),
 	GYROIN_CONFIDENCE(&cli.ro.confidence),
 	PO_HEAD("spectrum options (as for `ditherlab peaks`):"),
 	SPECOPTS_OPTIONS(cli.so),
@@ -88,7 +91,7 @@ const struct cmd_help cmd_report_help = {
 	"example:\n"
 	"    ditherlab report --before before.h5 gyro-b1.h5 --after after.h5 gyro-a1.h5 \\\n"
 	"        --before-imu before.imu --after-imu after.imu --window flattop -o report.html\n",
-	NULL,   /* no sub-commands */
+	NULL, /* no sub-commands */
 };
 
 static void check_args(const struct report_cli *c)
@@ -114,7 +117,7 @@ int cmd_report(int argc, char **argv)
 	specopts_init(&cli.so);
 	rpt_options_defaults(&cli.ro);
 	n = po_parse("report", options, argc, argv);
-	(void)n;   /* the runs went to add_run */
+	(void)n; /* the runs went to add_run */
 	check_args(&cli);
 	c = cli;
 	for (int s = 0; s < 2; s++) {
@@ -122,7 +125,7 @@ int cmd_report(int argc, char **argv)
 			cli_input(c.runs[s][i]);
 		cli_input(c.ro.imu[s]);
 	}
-	cli_output(c.out, c.force, OF_STREAM);   /* before the work, not after */
+	cli_output(c.out, c.force, OF_STREAM); /* before the work, not after */
 	wis = c.so.no_wisdom ? NULL : spec_default_wisdom_path();
 	c.ro.spec = c.so.run;
 	c.ro.spec.cfg.wisdom_path = wis && *wis ? wis : NULL;
@@ -156,9 +159,9 @@ int cmd_report(int argc, char **argv)
 			     u->path, skipped, nch);
 	}
 	if (!c.so.quiet)
-		fprintf(stderr, "%s: %d runs, %d vibration pair%s, %d gyro pair%s%s\n", c.out, r.n_runs,
-			r.n_vib, r.n_vib == 1 ? "" : "s", r.n_t10_pairs, r.n_t10_pairs == 1 ? "" : "s",
-			r.model ? ", model" : "");
+		fprintf(stderr, "%s: %d runs, %d vibration pair%s, %d gyro pair%s%s\n", c.out,
+			r.n_runs, r.n_vib, r.n_vib == 1 ? "" : "s", r.n_t10_pairs,
+			r.n_t10_pairs == 1 ? "" : "s", r.model ? ", model" : "");
 	report_release(&r);
 	free(c.runs[0]);
 	free(c.runs[1]);

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * cmd-spectrum.c - `ditherlab spectrum`: Welch autospectra of a run file
  * into a spectrum result file, with CSV and UFF 58 exports.
@@ -24,11 +25,14 @@ static const struct po_opt options[] = {
 	CLI_OUTPUT_OPTIONS(&cli.out, &cli.force, &cli.so.quiet,
 			   "spectrum file to write (HDF5, formats/spectrum-file.md)"),
 	PO_FLAG_OPT(0, "asd", &cli.asd, "also store the amplitude spectral density"),
-	PO_STRING_OPT(0, "csv", &cli.csv, "FILE", "CSV export: frequency, then one column per channel"),
+	PO_STRING_OPT(0, "csv", &cli.csv, "FILE",
+		      "CSV export: frequency, then one column per channel"),
 	PO_ENUM_OPT(0, "csv-quantity", &cli.csv_q, "Q", "peak|rms|psd|asd",
 		    "peak (default), rms, psd or asd"),
-	PO_STRING_OPT(0, "uff", &cli.uff, "FILE", "UFF export: datasets 151, 164 and one 58 per channel"),
-	PO_ENUM_OPT(0, "uff-format", &cli.uff_fmt, "F", "ascii|binary", "ascii (default) or binary (58b)"),
+	PO_STRING_OPT(0, "uff", &cli.uff, "FILE",
+		      "UFF export: datasets 151, 164 and one 58 per channel"),
+	PO_ENUM_OPT(0, "uff-format", &cli.uff_fmt, "F", "ascii|binary",
+		    "ascii (default) or binary (58b)"),
 	PO_ENUM_OPT(0, "uff-quantity", &cli.uff_q, "Q", "peak|rms|psd",
 		    "peak (default, function type 12), rms or psd (type 9)"),
 	SPECOPTS_OPTIONS(cli.so),
@@ -46,7 +50,7 @@ const struct cmd_help cmd_spectrum_help = {
 	options,
 	"example:\n"
 	"    ditherlab spectrum run.h5 -o run-spec.h5 --window flattop --csv run-spec.csv\n",
-	NULL,   /* no sub-commands */
+	NULL, /* no sub-commands */
 };
 
 int cmd_spectrum(int argc, char **argv)
@@ -94,8 +98,10 @@ int cmd_spectrum(int argc, char **argv)
 	}
 	if (!so->quiet)
 		fprintf(stderr, "%s: %d channels, %zu lines of %g Hz, %s window, %lld averages\n",
-			out ? out : csv ? csv : uff, s.n_channels, s.n_lines,
-			s.resolution_Hz, s.window,
+			out   ? out
+			: csv ? csv
+			      : uff,
+			s.n_channels, s.n_lines, s.resolution_Hz, s.window,
 			(long long)(s.n_channels ? s.ch[0].n_averages : 0));
 	spf_release(&s);
 	return EXIT_OK;

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * cmd-synth.c - `ditherlab synth`: write a synthetic run for tests, demos
  * and dry runs (sim/synth.h does the work).
@@ -37,15 +38,21 @@ struct synth_cli {
 };
 
 static struct synth_cli cli = {
-	.duration = -1, .rate = -1, .noise = -1, .mains = -1, .mains_freq = -1,
-	.latitude = -1, .seed = -1,
+	.duration = -1,
+	.rate = -1,
+	.noise = -1,
+	.mains = -1,
+	.mains_freq = -1,
+	.latitude = -1,
+	.seed = -1,
 };
 
 static po_call_fn add_spec, set_iface;
 
 static const struct po_opt options[] = {
 	PO_HEAD("options:"),
-	PO_STRING_OPT(0, "channels", &cli.channels, "FILE", "channel table (formats/channel-table.md)"),
+	PO_STRING_OPT(0, "channels", &cli.channels, "FILE",
+		      "channel table (formats/channel-table.md)"),
 	CLI_OUTPUT_OPTIONS(&cli.output, &cli.force, &cli.quiet, "run file to write (HDF5)"),
 	PO_STRING_OPT(0, "scenario", &cli.scenario, "FILE",
 		      "scenario file (formats/scenario.md); options below\n"
@@ -83,7 +90,8 @@ static const struct po_opt options[] = {
 	PO_STRING_OPT(0, "dbc", &cli.dbc, "FILE",
 		      "protocol for --candump (default: built-in\n"
 		      "formats/ditherlab.dbc)"),
-	PO_CALL_OPT(0, "iface", &cli.iface, "NAME", set_iface, "interface name in the log (default can0)"),
+	PO_CALL_OPT(0, "iface", &cli.iface, "NAME", set_iface,
+		    "interface name in the log (default can0)"),
 	PO_STRING_OPT(0, "audio", &cli.audio, "FILE",
 		      "also write the accelerometer data as a 24-bit\n"
 		      "audio file (.wav .rf64 .w64 .caf, or .flac up to 8\n"
@@ -106,14 +114,14 @@ const struct cmd_help cmd_synth_help = {
 	"    ditherlab synth --channels testdata/paper-imu.channels --duration 600 \\\n"
 	"        --tone all:490:0.3 --tone 1x:570.37:0.623 --noise 0.02 \\\n"
 	"        --gap 3:100:0.5 --label before -o before.h5\n",
-	NULL,   /* no sub-commands */
+	NULL, /* no sub-commands */
 };
 
 /* --tone, --gap, --gyro-terms: kept as given, applied to the scenario */
 static void add_spec(const char *cmd, const char *opt, const char *arg, void *value)
 {
 	struct synth_cli *o = value;
-	char *spec = (char *)arg;   /* an argv string: ours to cut up */
+	char *spec = (char *)arg; /* an argv string: ours to cut up */
 
 	if (!strcmp(opt, "--tone")) {
 		if (o->ntone == SYNTH_MAX_TONES)
@@ -156,22 +164,29 @@ static void parse_options(struct synth_cli *o, int argc, char **argv)
 }
 
 /* Scenario file first, then every command-line setting on top. */
-static void build_scenario(struct synth_cli *o, const struct chantab *t,
-			   struct synth_scenario *sc)
+static void build_scenario(struct synth_cli *o, const struct chantab *t, struct synth_scenario *sc)
 {
 	struct dl_err err = DL_ERR_INIT;
 
 	scenario_defaults(sc);
 	if (o->scenario && scenario_load(sc, t, o->scenario, &err) < 0)
 		die_err(&err);
-	if (o->duration > 0) sc->duration_s = o->duration;
-	if (o->rate > 0) sc->sample_rate_Hz = o->rate;
-	if (o->seed >= 0) sc->seed = (uint64_t)o->seed;
-	if (o->noise >= 0) sc->noise_rms = o->noise;
-	if (o->mains >= 0) sc->mains_amplitude = o->mains;
-	if (o->mains_freq > 0) sc->mains_Hz = o->mains_freq;
-	if (o->latitude != -1) sc->latitude_deg = o->latitude;
-	if (o->no_earth) sc->earth_rate = false;
+	if (o->duration > 0)
+		sc->duration_s = o->duration;
+	if (o->rate > 0)
+		sc->sample_rate_Hz = o->rate;
+	if (o->seed >= 0)
+		sc->seed = (uint64_t)o->seed;
+	if (o->noise >= 0)
+		sc->noise_rms = o->noise;
+	if (o->mains >= 0)
+		sc->mains_amplitude = o->mains;
+	if (o->mains_freq > 0)
+		sc->mains_Hz = o->mains_freq;
+	if (o->latitude != -1)
+		sc->latitude_deg = o->latitude;
+	if (o->no_earth)
+		sc->earth_rate = false;
 	for (int i = 0; i < o->ntone; i++) {
 		if (sc->n_tones == SYNTH_MAX_TONES)
 			usage_error("synth", "more than %d tones in all", SYNTH_MAX_TONES);
@@ -206,13 +221,14 @@ static void write_candump(const struct synth_cli *o, const struct chantab *t,
 	struct dl_err err = DL_ERR_INIT;
 	struct enc_stats st;
 	struct dbc *db = o->dbc ? dbc_load(o->dbc, &err)
-		: dbc_parse(import_default_dbc, strlen(import_default_dbc), "built-in DBC", &err);
+				: dbc_parse(import_default_dbc, strlen(import_default_dbc),
+					    "built-in DBC", &err);
 	if (!db)
 		die_err(&err);
 	struct synth *s = new_synth(sc, t);
 	int64_t start = o->info.start_given ? o->info.start_unix_ns : sc->start_unix_ns;
-	if (enc_write_candump(s, t, db, o->candump, o->iface ? o->iface : "can0", start,
-			      o->force, &st, &err) < 0)
+	if (enc_write_candump(s, t, db, o->candump, o->iface ? o->iface : "can0", start, o->force,
+			      &st, &err) < 0)
 		die_err(&err);
 	if (st.skipped_blocks)
 		warn("%s: %llu sample blocks with missing samples not sent (gaps)", o->candump,
@@ -239,7 +255,8 @@ static void write_other_outputs(const struct synth_cli *o, const struct chantab 
 		if (audiowrite_synth(s, t, o->audio, o->force, &missing, &err) < 0)
 			die_err(&err);
 		if (missing)
-			warn("%s: %lld missing samples (gaps) written as 0", o->audio, (long long)missing);
+			warn("%s: %lld missing samples (gaps) written as 0", o->audio,
+			     (long long)missing);
 		if (!o->quiet)
 			fprintf(stderr, "ditherlab: wrote %s\n", o->audio);
 		synth_destroy(s);
@@ -268,7 +285,7 @@ int cmd_synth(int argc, char **argv)
 		die_err(&err);
 	build_scenario(o, t, sc);
 	if (o->audio && audiowrite_check(o->audio, t, &err) < 0)
-		die_err(&err);   /* before any output is written */
+		die_err(&err); /* before any output is written */
 	s = synth_create(sc, t, &err);
 	if (!s)
 		die_err(&err);
@@ -287,7 +304,8 @@ int cmd_synth(int argc, char **argv)
 		if (synth_write_run(s, o->output, &o->info, &prov, &wo, &err) < 0)
 			die_err(&err);
 		if (!o->quiet)
-			fprintf(stderr, "ditherlab: wrote %s: %lld rows x %d channels at %g S/s, %lld gyro seconds\n",
+			fprintf(stderr,
+				"ditherlab: wrote %s: %lld rows x %d channels at %g S/s, %lld gyro seconds\n",
 				o->output, (long long)synth_total_rows(s), t->n_channels,
 				synth_sample_rate(s), (long long)synth_total_seconds(s));
 	}

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * cmd-validate.c - `ditherlab validate RUN.h5...`: check run files against
  * schema v1; exit 0 only if every file is valid.
@@ -27,7 +28,7 @@ const struct cmd_help cmd_validate_help = {
 	options,
 	"example:\n"
 	"    ditherlab validate before.h5 after.h5\n",
-	NULL,   /* no sub-commands */
+	NULL, /* no sub-commands */
 };
 
 struct report_ctx {

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * commands.h - every subcommand's entry point and help (its synopsis,
  * option table and examples).  Add a line here and a row in the table of

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * ditherlab.c - the program's entry point: finds the subcommand in the
  * table below and runs it, git-style.
@@ -25,25 +26,37 @@ static const struct cmd_help help_help = {
 	"completion and for the test that checks the usage against them).\n",
 	NULL,
 	"example:\n    ditherlab help synth\n",
-	NULL,   /* no sub-commands */
+	NULL, /* no sub-commands */
 };
 
+/* clang-format off: one row per command reads as the table it is */
 static const struct cmd commands[] = {
 	/* name, function, summary, usage: one row per cli/cmd-<name>.c,
 	 * in the order of the workflow (what `ditherlab help` lists) */
-	{ "capture", cmd_capture, "record a live test from SocketCAN into a run file", &cmd_capture_help },
-	{ "acquire", cmd_acquire, "import a candump log or audio file into a run file", &cmd_acquire_help },
-	{ "synth", cmd_synth, "generate a synthetic run (tones, noise, gyro errors, gaps)", &cmd_synth_help },
+	{ "capture", cmd_capture, "record a live test from SocketCAN into a run file",
+	  &cmd_capture_help },
+	{ "acquire", cmd_acquire, "import a candump log or audio file into a run file",
+	  &cmd_acquire_help },
+	{ "synth", cmd_synth, "generate a synthetic run (tones, noise, gyro errors, gaps)",
+	  &cmd_synth_help },
 	{ "info", cmd_info, "summarise a run file", &cmd_info_help },
 	{ "validate", cmd_validate, "check run files against the schema", &cmd_validate_help },
-	{ "spectrum", cmd_spectrum, "Welch spectra of a run (HDF5, CSV, UFF 58)", &cmd_spectrum_help },
-	{ "peaks", cmd_peaks, "coupled-vibration peak tables (the paper's Table 9)", &cmd_peaks_help },
-	{ "accuracy", cmd_accuracy, "gyro accuracy (std of 100 s means), bias, Table 10", &cmd_accuracy_help },
-	{ "allan", cmd_allan, "Allan deviations with EDF/CI, gyro noise coefficients", &cmd_allan_help },
-	{ "model", cmd_model, "IMU dynamic model: modes, FRFs, decoupling optimizer, simulated runs", &cmd_model_help },
-	{ "report", cmd_report, "before/after comparison report (HTML: Tables 9, 10, 6, 4, spectra, Allan)", &cmd_report_help },
+	{ "spectrum", cmd_spectrum, "Welch spectra of a run (HDF5, CSV, UFF 58)",
+	  &cmd_spectrum_help },
+	{ "peaks", cmd_peaks, "coupled-vibration peak tables (the paper's Table 9)",
+	  &cmd_peaks_help },
+	{ "accuracy", cmd_accuracy, "gyro accuracy (std of 100 s means), bias, Table 10",
+	  &cmd_accuracy_help },
+	{ "allan", cmd_allan, "Allan deviations with EDF/CI, gyro noise coefficients",
+	  &cmd_allan_help },
+	{ "model", cmd_model,
+	  "IMU dynamic model: modes, FRFs, decoupling optimizer, simulated runs", &cmd_model_help },
+	{ "report", cmd_report,
+	  "before/after comparison report (HTML: Tables 9, 10, 6, 4, spectra, Allan)",
+	  &cmd_report_help },
 	{ "help", cmd_help, "list commands, or show one command's usage", &help_help },
 };
+/* clang-format on */
 
 #define NCOMMANDS (sizeof(commands) / sizeof(commands[0]))
 
@@ -64,15 +77,17 @@ noreturn static void unknown_command(const char *name)
 		names[i] = commands[i].name;
 	near = po_closest(name, names, (int)NCOMMANDS);
 	if (near)
-		usage_error(NULL, "'%s' is not a ditherlab command; did you mean '%s'?", name, near);
+		usage_error(NULL, "'%s' is not a ditherlab command; did you mean '%s'?", name,
+			    near);
 	usage_error(NULL, "'%s' is not a ditherlab command", name);
 }
 
 static void list_commands(FILE *out)
 {
-	fprintf(out, "usage: ditherlab [--version] [help] <command> [<args>]\n\n"
-		     "ditherlab: vibration testing of ring-laser-gyro IMUs\n\n"
-		     "commands:\n");
+	fprintf(out,
+		"usage: ditherlab [--version] [help] <command> [<args>]\n\n"
+		"ditherlab: vibration testing of ring-laser-gyro IMUs\n\n"
+		"commands:\n");
 	for (size_t i = 0; i < NCOMMANDS; i++)
 		fprintf(out, "   %-12s %s\n", commands[i].name, commands[i].summary);
 	fprintf(out, "\n'ditherlab help <command>' shows a command's options and an example.\n");

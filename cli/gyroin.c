@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * gyroin.c - shared gyro input options and loading.  See gyroin.h.
  */
@@ -38,13 +39,13 @@ void gyroin_check_old_f(const char *cmd, char **inputs, int n, bool force)
 {
 	for (int i = 0; force && i < n; i++)
 		if ((!strcasecmp(inputs[i], "md") || !strcasecmp(inputs[i], "csv") ||
-		     !strcasecmp(inputs[i], "json")) && access(inputs[i], F_OK))
+		     !strcasecmp(inputs[i], "json")) &&
+		    access(inputs[i], F_OK))
 			usage_error(cmd, "-f is --force now; the table format is --format %s",
 				    inputs[i]);
 }
 
-void gyroin_load(const struct gyroin *g, const char *path,
-		 struct gyro_series **s, int *n)
+void gyroin_load(const struct gyroin *g, const char *path, struct gyro_series **s, int *n)
 {
 	struct dl_err err = DL_ERR_INIT;
 	struct gyro_series *all;
@@ -68,11 +69,11 @@ void gyroin_load(const struct gyroin *g, const char *path,
 		struct gyro_series *a = &all[g->gyro[i]];
 		const double *was = NULL;
 
-		for (int j = 0; j < i; j++)   /* named twice: a copy */
+		for (int j = 0; j < i; j++) /* named twice: a copy */
 			if (g->gyro[j] == g->gyro[i])
 				was = (*s)[j].rate;
 		(*s)[i] = *a;
-		a->rate = NULL;   /* moved, not copied: the series may be large */
+		a->rate = NULL; /* moved, not copied: the series may be large */
 		if (was) {
 			(*s)[i].rate = dl_malloc((a->n ? a->n : 1) * sizeof *was);
 			memcpy((*s)[i].rate, was, a->n * sizeof *was);

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * modelcli.c - what the `ditherlab model` sub-commands share
  * (cli/modelcli.h).
@@ -52,8 +53,8 @@ struct imodel *model_build(const struct imu_desc *d, const struct model_args *a)
 	/* checked before the model exists: dying with it held only here
 	 * left LeakSanitizer a lost block to report */
 	if (strcmp(a->sub, "modes") && d->n_gyros == 0)
-		die("%s: no [gyro N] sections: there is no dither excitation to %s",
-		    d->path, !strcmp(a->sub, "frf") ? "respond to" : "decouple");
+		die("%s: no [gyro N] sections: there is no dither excitation to %s", d->path,
+		    !strcmp(a->sub, "frf") ? "respond to" : "decouple");
 	if (!(m = imodel_create(d, a->paper_damping ? IMODEL_PAPER_DAMPING : 0, &err)))
 		die_err(&err);
 	return m;
@@ -84,12 +85,11 @@ void model_close_out(FILE *f, struct outfile *of, const struct model_args *a)
 		die_err(&err);
 }
 
-void model_peaks_of(const struct imodel *m, double pk[IMU_MAX_GYROS][IMU_MAX_GYROS],
-		     double *f, const char *path)
+void model_peaks_of(const struct imodel *m, double pk[IMU_MAX_GYROS][IMU_MAX_GYROS], double *f,
+		    const char *path)
 {
 	struct dl_err err = DL_ERR_INIT;
 
 	if (dcp_peaks(m, pk, f, &err))
 		die("%s: %s", path, err.msg);
 }
-

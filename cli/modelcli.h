@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * modelcli.h - what the `ditherlab model` sub-commands share: the common
  * options (--paper-damping, --force, -q, -o), loading the IMU file and
@@ -48,8 +49,8 @@ void model_load(struct imu_desc *d, const char *path);
 struct imodel *model_build(const struct imu_desc *d, const struct model_args *a);
 
 /* Table 4's peaks and the in-system resonances they are read at, or exit 1. */
-void model_peaks_of(const struct imodel *m, double pk[IMU_MAX_GYROS][IMU_MAX_GYROS],
-		    double *f, const char *path);
+void model_peaks_of(const struct imodel *m, double pk[IMU_MAX_GYROS][IMU_MAX_GYROS], double *f,
+		    const char *path);
 
 /* The output: -o's temporary file, or stdout without -o.  _close_out
  * checks for write errors and renames the file into place. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * parseopt.c - parsing argv against an option table and printing the
  * table as usage text (parseopt.h).  Own code, not getopt_long: the table
@@ -54,7 +55,8 @@ static int distance(const char *a, const char *b)
 		prev = row[0];
 		row[0] = (int)i;
 		for (size_t j = 1; j <= nb; j++) {
-			int sub = prev + (tolower((unsigned char)a[i - 1]) != tolower((unsigned char)b[j - 1]));
+			int sub = prev + (tolower((unsigned char)a[i - 1]) !=
+					  tolower((unsigned char)b[j - 1]));
 			int best = row[j] + 1 < row[j - 1] + 1 ? row[j] + 1 : row[j - 1] + 1;
 			prev = row[j];
 			row[j] = sub < best ? sub : best;
@@ -97,8 +99,8 @@ noreturn static void unknown_long(const char *cmd, const struct flat *f, const c
 }
 
 /* The entry of "--name" (len characters): exact, else a unique prefix. */
-static const struct po_opt *find_long(const char *cmd, const struct flat *f,
-				      const char *name, size_t len)
+static const struct po_opt *find_long(const char *cmd, const struct flat *f, const char *name,
+				      size_t len)
 {
 	const struct po_opt *hit = NULL;
 	char typed[128];
@@ -137,7 +139,8 @@ static void range_error(const char *cmd, const char *opt, const struct po_opt *o
 	if (o->min == 0 && isinf(o->max))
 		usage_error(cmd, "%s must be >= 0", opt);
 	if (isinf(o->max))
-		usage_error(cmd, "%s must be %s %g", opt, o->flags & PO_MIN_OPEN ? ">" : ">=", o->min);
+		usage_error(cmd, "%s must be %s %g", opt,
+			    o->flags & PO_MIN_OPEN ? ">" : ">=", o->min);
 	if (o->flags & (PO_MIN_OPEN | PO_MAX_OPEN))
 		usage_error(cmd, "%s must be between %g and %g", opt, o->min, o->max);
 	usage_error(cmd, "%s must be %.17g..%.17g", opt, o->min, o->max);
@@ -223,7 +226,8 @@ static void apply(const char *cmd, const struct po_opt *o, const char *arg)
 static void parse_long(const char *cmd, const struct flat *opts, int argc, char **argv, int *i)
 {
 	const char *name = argv[*i] + 2, *eq = strchr(name, '=');
-	const struct po_opt *o = find_long(cmd, opts, name, eq ? (size_t)(eq - name) : strlen(name));
+	const struct po_opt *o = find_long(cmd, opts, name,
+					   eq ? (size_t)(eq - name) : strlen(name));
 	const char *arg = eq ? eq + 1 : NULL;
 
 	if (o->kind == PO_RENAMED)
@@ -370,7 +374,7 @@ void po_list(FILE *out, const struct cmd_help *h)
 		const struct po_opt *o = f.o[i];
 		bool seen = false;
 
-		for (int k = 0; k < i && !seen; k++)   /* a shared group or name: once */
+		for (int k = 0; k < i && !seen; k++) /* a shared group or name: once */
 			seen = f.o[k] == o || (parses(f.o[k]) && parses(o) &&
 					       !strcmp(f.o[k]->long_name, o->long_name));
 		if (!seen && parses(o) && o->kind != PO_RENAMED && !(o->flags & PO_HIDDEN))

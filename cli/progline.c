@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * progline.c - throttled progress line on stderr (see progline.h).
  */
@@ -7,8 +8,7 @@
 #include <string.h>
 #include <unistd.h>
 
-void progline_begin(struct progline *p, const char *what, uint64_t total,
-		    bool quiet)
+void progline_begin(struct progline *p, const char *what, uint64_t total, bool quiet)
 {
 	p->what = what;
 	p->total = total;
@@ -31,8 +31,8 @@ void progline_update(struct progline *p, uint64_t done)
 		fprintf(stderr, "\r%s: %5.1f%% (%.1f s)", p->what,
 			100.0 * (double)done / (double)p->total, now - p->t0);
 	else
-		fprintf(stderr, "\r%s: %llu (%.1f s)", p->what,
-			(unsigned long long)done, now - p->t0);
+		fprintf(stderr, "\r%s: %llu (%.1f s)", p->what, (unsigned long long)done,
+			now - p->t0);
 }
 
 void progline_end(struct progline *p)

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * progline.h - the one-line progress display on stderr for long work.
  *
@@ -22,8 +23,7 @@ struct progline {
 };
 
 /* quiet=true disables it; otherwise enabled when stderr is a TTY. */
-void progline_begin(struct progline *p, const char *what, uint64_t total,
-		    bool quiet);
+void progline_begin(struct progline *p, const char *what, uint64_t total, bool quiet);
 void progline_update(struct progline *p, uint64_t done);
 /* Clears the line.  Safe when disabled. */
 void progline_end(struct progline *p);

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * runinfo.c - parsing of the shared run-metadata options (see runinfo.h).
  */
@@ -15,8 +16,7 @@ void cli_run_info_init(struct rf_run_info *ri)
 	ri->temperature_C = NAN;
 }
 
-static void set_string(const char *cmd, const char *opt, char *dst,
-		       size_t n, const char *arg)
+static void set_string(const char *cmd, const char *opt, char *dst, size_t n, const char *arg)
 {
 	if (!dl_strlcpy(dst, arg, n))
 		usage_error(cmd, "%s: '%s' is longer than %zu characters", opt, arg, n - 1);
@@ -36,9 +36,12 @@ static int64_t parse_time(const char *cmd, const char *arg)
 	if (end && (*end == 'Z' || *end == '\0') && (!*end || !end[1]))
 		s = (double)timegm(&tm);
 	else if ((s = strtod(arg, &end)), end == arg || *end)
-		usage_error(cmd, "--start-time: '%s' is neither YYYY-MM-DDTHH:MM:SSZ nor Unix seconds", arg);
+		usage_error(cmd,
+			    "--start-time: '%s' is neither YYYY-MM-DDTHH:MM:SSZ nor Unix seconds",
+			    arg);
 	if (!dl_time_from_s(s, &ns))
-		usage_error(cmd, "--start-time: '%s' is outside 1970-01-01 .. 2200-01-01 (0 .. %lld s)",
+		usage_error(cmd,
+			    "--start-time: '%s' is outside 1970-01-01 .. 2200-01-01 (0 .. %lld s)",
 			    arg, DL_TIME_MAX_S);
 	return ns;
 }

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * runinfo.h - the run-metadata options shared by every command that writes
  * a run file (synth, acquire, model simulate):
@@ -14,19 +15,21 @@
 
 /* The run-metadata options as entries of an option table (parseopt.h),
  * for a struct rf_run_info `ri` of static storage. */
-#define RUNINFO_OPTIONS(ri)                                                        \
-	PO_HEAD("run metadata (stored under /run):"),                                   \
-	PO_CALL_OPT(0, "imu-serial", &(ri), "S", cli_run_info_string, "IMU serial number"), \
-	PO_CALL_OPT(0, "label", &(ri), "L", cli_run_info_string, "before, after, ..."),  \
-	PO_CALL_OPT(0, "operator", &(ri), "NAME", cli_run_info_string, "who ran the test"), \
-	PO_CALL_OPT(0, "test-number", &(ri), "N", cli_run_info_string,                  \
-		    "pairs before and after runs"),                                     \
-	PO_CALL_OPT(0, "location", &(ri), "TEXT", cli_run_info_string, "where"),         \
-	PO_DOUBLE_ANY(0, "temperature", &(ri).temperature_C, "DEG_C",           \
-		      "ambient temperature"),                                           \
-	PO_CALL_OPT(0, "description", &(ri), "TEXT", cli_run_info_string, "free text"),  \
-	PO_CALL_OPT(0, "start-time", &(ri), "T", cli_run_info_time,                     \
-		    "2026-12-14T09:30:00Z or Unix seconds")
+#define RUNINFO_OPTIONS(ri) \
+	PO_HEAD("run metadata (stored under /run):"), \
+		PO_CALL_OPT(0, "imu-serial", &(ri), "S", cli_run_info_string, \
+			    "IMU serial number"), \
+		PO_CALL_OPT(0, "label", &(ri), "L", cli_run_info_string, "before, after, ..."), \
+		PO_CALL_OPT(0, "operator", &(ri), "NAME", cli_run_info_string, \
+			    "who ran the test"), \
+		PO_CALL_OPT(0, "test-number", &(ri), "N", cli_run_info_string, \
+			    "pairs before and after runs"), \
+		PO_CALL_OPT(0, "location", &(ri), "TEXT", cli_run_info_string, "where"), \
+		PO_DOUBLE_ANY(0, "temperature", &(ri).temperature_C, "DEG_C", \
+			      "ambient temperature"), \
+		PO_CALL_OPT(0, "description", &(ri), "TEXT", cli_run_info_string, "free text"), \
+		PO_CALL_OPT(0, "start-time", &(ri), "T", cli_run_info_time, \
+			    "2026-12-14T09:30:00Z or Unix seconds")
 
 po_call_fn cli_run_info_string, cli_run_info_time;
 

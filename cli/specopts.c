@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * specopts.c - shared spectrum options and input loading (specopts.h).
  */
@@ -80,8 +81,8 @@ static void add_channel(struct specrun_opts *o, int i)
 	o->channels[o->n_channels++] = i;
 }
 
-static void parse_channels(const char *cmd, const char *list,
-			   const struct chantab *t, struct specrun_opts *o)
+static void parse_channels(const char *cmd, const char *list, const struct chantab *t,
+			   struct specrun_opts *o)
 {
 	char buf[2048], *fields[CHT_MAX_CHANNELS];
 	int n;
@@ -100,16 +101,17 @@ static void parse_channels(const char *cmd, const char *list,
 				if (t->ch[k].point == p)
 					add_channel(o, k);
 		} else {
-			usage_error(cmd, "--select: no channel '%s' in the run (names look like 1x, points 1..%d)",
-				    fields[i], t->n_points);
+			usage_error(
+				cmd,
+				"--select: no channel '%s' in the run (names look like 1x, points 1..%d)",
+				fields[i], t->n_points);
 		}
 	}
 }
 
 /* Options a run cannot honour are said, not cut silently: --span past its
  * end, --fmax above its Nyquist frequency (0 = "up to Nyquist"). */
-static void warn_beyond_run(const struct specopts *s, const char *path,
-			    const struct rf_meta *m)
+static void warn_beyond_run(const struct specopts *s, const char *path, const struct rf_meta *m)
 {
 	double fs = m->sample_rate_Hz;
 	if (s->run.to_s > 0 && llround(s->run.to_s * fs) > m->n_rows)
@@ -120,8 +122,7 @@ static void warn_beyond_run(const struct specopts *s, const char *path,
 		     path, s->run.cfg.fmax_Hz, fs / 2, fs);
 }
 
-void specopts_load(struct specopts *s, const char *cmd, const char *path,
-		   struct specfile *out)
+void specopts_load(struct specopts *s, const char *cmd, const char *path, struct specfile *out)
 {
 	struct dl_err err = DL_ERR_INIT;
 	struct rf_reader *r;

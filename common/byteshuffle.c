@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * byteshuffle.c - 4-byte shuffle and unshuffle (see byteshuffle.h).
  *

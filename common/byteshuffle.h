@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * byteshuffle.h - HDF5's shuffle filter for 4-byte elements, both ways.
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * dl.c - error detail, allocation and time helpers shared by every module.
  */
@@ -103,7 +104,7 @@ bool dl_strlcpy(char *dst, const char *src, size_t n)
 
 bool dl_time_from_s(double s, int64_t *ns)
 {
-	if (!(s >= 0 && s <= (double)DL_TIME_MAX_S))   /* NaN fails too */
+	if (!(s >= 0 && s <= (double)DL_TIME_MAX_S)) /* NaN fails too */
 		return false;
 	*ns = (int64_t)llround(s * 1e9);
 	return true;

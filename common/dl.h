@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * dl.h - what every ditherlab module shares: the version, error codes and
  * the error-detail buffer that library calls fill in.
@@ -37,11 +38,11 @@
 
 enum dl_status {
 	DL_OK = 0,
-	DL_EINVAL = -1,   /* bad input: malformed file, value out of range */
-	DL_EIO = -2,      /* the operating system or a library failed */
-	DL_ENOMEM = -3,   /* allocation failed */
-	DL_EEXIST = -4,   /* output exists and overwriting was not asked for */
-	DL_EUSAGE = -5,   /* the caller asked for something meaningless */
+	DL_EINVAL = -1, /* bad input: malformed file, value out of range */
+	DL_EIO = -2,    /* the operating system or a library failed */
+	DL_ENOMEM = -3, /* allocation failed */
+	DL_EEXIST = -4, /* output exists and overwriting was not asked for */
+	DL_EUSAGE = -5, /* the caller asked for something meaningless */
 };
 
 /* Detail of the last failure of a call.  DL_ERR_INIT makes an empty one. */
@@ -49,7 +50,15 @@ struct dl_err {
 	int code;
 	char msg[1024];
 };
-#define DL_ERR_INIT { 0, "" }
+#define DL_ERR_INIT \
+	{ \
+		0, "" \
+	}
+
+/* Compiles a function once per listed instruction set and picks the best
+ * at load time (GCC's function multi-versioning); a macro so that it
+ * stands on its own line above the function, where clang-format keeps it. */
+#define DL_TARGET_CLONES(...) __attribute__((target_clones(__VA_ARGS__)))
 
 /* Empties err without writing all of msg, as DL_ERR_INIT would: for an
  * error slot declared once per line or frame in a parsing loop. */
@@ -97,7 +106,7 @@ void dl_utc_now(char iso[32], int64_t *unix_ns);
  * times, scenario epochs): 1970-01-01 up to 2200-01-01 UTC.  Anything
  * later would be a typo, and a time plus a run's length then stays far
  * from the int64 nanosecond limit (2262). */
-#define DL_TIME_MAX_S 7258118400LL   /* 2200-01-01T00:00:00Z */
+#define DL_TIME_MAX_S 7258118400LL /* 2200-01-01T00:00:00Z */
 
 /* Seconds since 1970 to ns if s is finite and in [0, DL_TIME_MAX_S];
  * false (and *ns untouched) otherwise. */

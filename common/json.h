@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * json.h - the one JSON string writer every --format json output uses, so
  * escaping is done right (and the same) everywhere.

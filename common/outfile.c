@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * outfile.c - safe output files (see outfile.h for the promises).
  *
@@ -38,7 +39,11 @@ struct slot {
 };
 
 static struct slot slots[MAX_SLOTS];
-static struct { dev_t dev; ino_t ino; char path[256]; } inputs[MAX_INPUTS];
+static struct {
+	dev_t dev;
+	ino_t ino;
+	char path[256];
+} inputs[MAX_INPUTS];
 static int n_inputs;
 static char claims[MAX_CLAIMS][PATH_MAX + 256];
 static int n_claims;
@@ -67,10 +72,13 @@ static const char *input_named(const struct stat *st)
 
 static const char *kind_of(mode_t m)
 {
-	return S_ISDIR(m) ? "a directory" : S_ISCHR(m) ? "a character device"
-		: S_ISBLK(m) ? "a block device" : S_ISFIFO(m) ? "a FIFO"
-		: S_ISSOCK(m) ? "a socket" : S_ISLNK(m) ? "a symbolic link"
-		: "not a regular file";
+	return S_ISDIR(m)  ? "a directory"
+	     : S_ISCHR(m)  ? "a character device"
+	     : S_ISBLK(m)  ? "a block device"
+	     : S_ISFIFO(m) ? "a FIFO"
+	     : S_ISSOCK(m) ? "a socket"
+	     : S_ISLNK(m)  ? "a symbolic link"
+			   : "not a regular file";
 }
 
 /*
@@ -78,8 +86,8 @@ static const char *kind_of(mode_t m)
  * written as it is (a device, FIFO or "-" for OF_STREAM), 0 when a new
  * file goes there, else a refusal.
  */
-static int check_target(const char *path, bool force, unsigned how,
-			bool *direct, struct dl_err *err)
+static int check_target(const char *path, bool force, unsigned how, bool *direct,
+			struct dl_err *err)
 {
 	struct stat lst, st;
 	const char *in;
@@ -90,24 +98,32 @@ static int check_target(const char *path, bool force, unsigned how,
 			*direct = true;
 			return 0;
 		}
-		return dl_fail(err, DL_EUSAGE, "-: this output cannot go to standard output (it needs a file)");
+		return dl_fail(err, DL_EUSAGE,
+			       "-: this output cannot go to standard output (it needs a file)");
 	}
 	if (lstat(path, &lst) != 0)
 		return errno == ENOENT ? 0 : dl_fail(err, DL_EIO, "%s: %s", path, strerror(errno));
 	if (S_ISLNK(lst.st_mode) && (how & OF_INPLACE))
-		return dl_fail(err, DL_EINVAL, "%s: is a symbolic link; an output written in place "
-			       "must not be one (give the link's target)", path);
+		return dl_fail(err, DL_EINVAL,
+			       "%s: is a symbolic link; an output written in place "
+			       "must not be one (give the link's target)",
+			       path);
 	if (S_ISLNK(lst.st_mode) && stat(path, &st) != 0)
-		st = lst;  /* dangling: the link itself would be replaced */
+		st = lst; /* dangling: the link itself would be replaced */
 	else if (!S_ISLNK(lst.st_mode))
 		st = lst;
 	if ((in = input_named(&st)) && !strcmp(in, path))
-		return dl_fail(err, DL_EINVAL, "%s: is an input of this command; refusing to "
-			       "overwrite an input (even with --force)", path);
+		return dl_fail(err, DL_EINVAL,
+			       "%s: is an input of this command; refusing to "
+			       "overwrite an input (even with --force)",
+			       path);
 	if (in)
-		return dl_fail(err, DL_EINVAL, "%s: is the same file as the input %s; refusing to "
-			       "overwrite an input (even with --force)", path, in);
-	if ((how & OF_STREAM) && !(how & OF_INPLACE) && (S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode))) {
+		return dl_fail(err, DL_EINVAL,
+			       "%s: is the same file as the input %s; refusing to "
+			       "overwrite an input (even with --force)",
+			       path, in);
+	if ((how & OF_STREAM) && !(how & OF_INPLACE) &&
+	    (S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode))) {
 		*direct = true;
 		return 0;
 	}
@@ -132,8 +148,7 @@ static void identity(const char *path, char *out, size_t n)
 		snprintf(out, n, "%s", path);
 }
 
-int outfile_claim(const char *path, bool force, unsigned how,
-		  struct dl_err *err)
+int outfile_claim(const char *path, bool force, unsigned how, struct dl_err *err)
 {
 	char id[sizeof(claims[0])];
 	bool direct;
@@ -146,7 +161,8 @@ int outfile_claim(const char *path, bool force, unsigned how,
 	identity(path, id, sizeof(id));
 	for (int i = 0; i < n_claims; i++)
 		if (!strcmp(claims[i], id))
-			return dl_fail(err, DL_EINVAL, "%s: named as two outputs of one command", path);
+			return dl_fail(err, DL_EINVAL, "%s: named as two outputs of one command",
+				       path);
 	if (n_claims < MAX_CLAIMS)
 		dl_strlcpy(claims[n_claims++], id, sizeof(claims[0]));
 	return 0;
@@ -177,8 +193,7 @@ static int fresh_name(const char *path, char *out, size_t n, struct dl_err *err)
 	return dl_fail(err, DL_EIO, "%s: no free temporary name", path);
 }
 
-static int begin(struct outfile *of, const char *path, bool force, unsigned how,
-		 struct dl_err *err)
+static int begin(struct outfile *of, const char *path, bool force, unsigned how, struct dl_err *err)
 {
 	struct slot *s;
 	int rc;
@@ -208,14 +223,12 @@ static int begin(struct outfile *of, const char *path, bool force, unsigned how,
 	return 0;
 }
 
-int outfile_begin(struct outfile *of, const char *path, bool force,
-		  struct dl_err *err)
+int outfile_begin(struct outfile *of, const char *path, bool force, struct dl_err *err)
 {
 	return begin(of, path, force, OF_FILE, err);
 }
 
-int outfile_begin_stream(struct outfile *of, const char *path, bool force,
-			 struct dl_err *err)
+int outfile_begin_stream(struct outfile *of, const char *path, bool force, struct dl_err *err)
 {
 	return begin(of, path, force, OF_STREAM, err);
 }
@@ -226,14 +239,15 @@ int outfile_open_fd(struct outfile *of)
 	int fd;
 
 	if (!of->direct)
-		return open(of->tmp_path, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+		return open(of->tmp_path, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC,
+			    0666);
 	if (!strcmp(of->final_path, "-"))
 		return fcntl(STDOUT_FILENO, F_DUPFD_CLOEXEC, 0);
 	/* no O_CREAT, no O_TRUNC: a device or FIFO as it is */
 	fd = open(of->final_path, O_WRONLY | O_NOCTTY | O_CLOEXEC);
 	if (fd >= 0 && (fstat(fd, &st) || !(S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode)))) {
 		close(fd);
-		errno = EEXIST;  /* replaced by a file since the check */
+		errno = EEXIST; /* replaced by a file since the check */
 		return -1;
 	}
 	return fd;
@@ -251,8 +265,7 @@ FILE *outfile_fopen(struct outfile *of)
 	return f;
 }
 
-FILE *outfile_open_stream(struct outfile *of, const char *path, bool force,
-			  struct dl_err *err)
+FILE *outfile_open_stream(struct outfile *of, const char *path, bool force, struct dl_err *err)
 {
 	FILE *f;
 
@@ -265,8 +278,7 @@ FILE *outfile_open_stream(struct outfile *of, const char *path, bool force,
 	return f;
 }
 
-int outfile_close_stream(struct outfile *of, FILE *f, int rc,
-			 struct dl_err *err)
+int outfile_close_stream(struct outfile *of, FILE *f, int rc, struct dl_err *err)
 {
 	int bad = fflush(f) != 0 || ferror(f);
 	int e = errno;
@@ -326,7 +338,7 @@ static int commit(struct outfile *of, bool defer, struct dl_err *err)
 	}
 	close(fd);
 	if (defer) {
-		s->state = SLOT_READY;  /* outfile_commit_all renames it */
+		s->state = SLOT_READY; /* outfile_commit_all renames it */
 		of->slot = -1;
 		of->active = false;
 		return 0;
@@ -334,8 +346,8 @@ static int commit(struct outfile *of, bool defer, struct dl_err *err)
 	if (rename_slot(s) != 0) {
 		e = errno;
 		outfile_abort(of);
-		return dl_fail(err, e == EEXIST ? DL_EEXIST : DL_EIO, "%s: cannot rename into place: %s",
-			       of->final_path, strerror(e));
+		return dl_fail(err, e == EEXIST ? DL_EEXIST : DL_EIO,
+			       "%s: cannot rename into place: %s", of->final_path, strerror(e));
 	}
 	release(of);
 	return 0;
@@ -444,8 +456,7 @@ int outfile_inplace_open(const char *path, bool force, struct dl_err *err)
 }
 
 int outfile_find_temps(const char *path,
-		       void (*fn)(const char *tmp, long pid, bool running, void *ctx),
-		       void *ctx)
+		       void (*fn)(const char *tmp, long pid, bool running, void *ctx), void *ctx)
 {
 	char a[4096], b[4096], prefix[4200], full[8400];
 	const char *dir, *base;

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * outfile.h - every output file of ditherlab goes through here, so that
  * one mechanism keeps these promises for every command:
@@ -41,17 +42,17 @@
 
 /* How an output is written (outfile_claim, outfile_begin_stream). */
 enum {
-	OF_FILE = 0,     /* a regular file, temporary name then rename */
-	OF_STREAM = 1,   /* sequential writer: a device, FIFO or "-" is written directly */
-	OF_INPLACE = 2,  /* written under its final name (no symlink, regular file) */
+	OF_FILE = 0,    /* a regular file, temporary name then rename */
+	OF_STREAM = 1,  /* sequential writer: a device, FIFO or "-" is written directly */
+	OF_INPLACE = 2, /* written under its final name (no symlink, regular file) */
 };
 
 struct outfile {
 	char final_path[4096];
-	char tmp_path[4096];   /* the name to create (final_path when direct) */
-	bool active;           /* begun, not yet committed or aborted */
-	bool direct;           /* a device, FIFO or stdout: no temporary file */
-	int slot;              /* index in the process-wide registry */
+	char tmp_path[4096]; /* the name to create (final_path when direct) */
+	bool active;         /* begun, not yet committed or aborted */
+	bool direct;         /* a device, FIFO or stdout: no temporary file */
+	int slot;            /* index in the process-wide registry */
 };
 
 /* Declares an input of this command: no output may be the same file.
@@ -64,8 +65,7 @@ void outfile_add_input(const char *path);
  * and a non-regular file unless OF_STREAM and it is a character device
  * or FIFO.  Returns 0 / DL_EEXIST / DL_EUSAGE (with a one-line reason).
  */
-int outfile_claim(const char *path, bool force, unsigned how,
-		  struct dl_err *err);
+int outfile_claim(const char *path, bool force, unsigned how, struct dl_err *err);
 
 /*
  * Prepares to write `path` (the checks of outfile_claim again).  On
@@ -74,10 +74,8 @@ int outfile_claim(const char *path, bool force, unsigned how,
  * Non-regular targets are refused; outfile_begin_stream() writes a
  * character device, FIFO or "-" directly (of->direct).
  */
-int outfile_begin(struct outfile *of, const char *path, bool force,
-		  struct dl_err *err);
-int outfile_begin_stream(struct outfile *of, const char *path, bool force,
-			 struct dl_err *err);
+int outfile_begin(struct outfile *of, const char *path, bool force, struct dl_err *err);
+int outfile_begin_stream(struct outfile *of, const char *path, bool force, struct dl_err *err);
 
 /* Creates of->tmp_path exclusively (O_CREAT|O_EXCL|O_NOFOLLOW), or opens
  * the device / duplicates stdout when direct.  NULL / -1 with errno. */
@@ -100,10 +98,8 @@ int outfile_open_fd(struct outfile *of);
  * (err is the caller's), DL_EIO ("PATH: write failed: REASON") or the
  * commit's code.
  */
-FILE *outfile_open_stream(struct outfile *of, const char *path, bool force,
-			  struct dl_err *err);
-int outfile_close_stream(struct outfile *of, FILE *f, int rc,
-			 struct dl_err *err);
+FILE *outfile_open_stream(struct outfile *of, const char *path, bool force, struct dl_err *err);
+int outfile_close_stream(struct outfile *of, FILE *f, int rc, struct dl_err *err);
 
 /* fsyncs the temporary file and renames it into place (never over a file
  * that appeared meanwhile unless force).  With outfile_defer_commits() in
@@ -141,7 +137,6 @@ int outfile_inplace_open(const char *path, bool force, struct dl_err *err);
  * beside `path` (PATH.tmp-PID-...), with the writer's pid and whether
  * that process is still running.  Returns how many there were. */
 int outfile_find_temps(const char *path,
-		       void (*fn)(const char *tmp, long pid, bool running, void *ctx),
-		       void *ctx);
+		       void (*fn)(const char *tmp, long pid, bool running, void *ctx), void *ctx);
 
 #endif

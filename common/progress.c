@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * progress.c - the monotonic clock the library times itself with (the
  * progress interface itself is inline in progress.h).

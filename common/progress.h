@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * progress.h - how long library work tells its caller how far it has got.
  *
@@ -22,8 +23,7 @@ struct dl_progress {
 	void *user;
 };
 
-static inline void dl_progress_begin(const struct dl_progress *p, const char *what,
-				     uint64_t total)
+static inline void dl_progress_begin(const struct dl_progress *p, const char *what, uint64_t total)
 {
 	if (p && p->begin)
 		p->begin(p->user, what, total);

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * rng.c - xoshiro256** and a polar-method Gaussian (see rng.h).
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * rng.h - seeded pseudo-random numbers for synthetic data.
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * sha256.h - SHA-256 for provenance: every output records the digest of
  * the inputs it came from, so a report can be traced to the exact
@@ -14,7 +15,7 @@
 #include "dl.h"
 
 struct sha256 {
-	void *ctx;  /* SHA256_CTX */
+	void *ctx; /* SHA256_CTX */
 };
 
 /* Starts a digest.  Cannot fail (aborts if libcrypto cannot allocate). */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * workers.c - the worker pool (see workers.h).  One job at a time: a
  * generation counter wakes the sleeping threads, `want` limits how many
@@ -22,11 +23,11 @@
 #define WORKERS_MAX 15
 #define SPIN_S 50e-6
 
-static pthread_mutex_t run_lock = PTHREAD_MUTEX_INITIALIZER;  /* one job */
-static pthread_mutex_t lock = PTHREAD_MUTEX_INITIALIZER;      /* the state below */
+static pthread_mutex_t run_lock = PTHREAD_MUTEX_INITIALIZER; /* one job */
+static pthread_mutex_t lock = PTHREAD_MUTEX_INITIALIZER;     /* the state below */
 static pthread_cond_t wake = PTHREAD_COND_INITIALIZER, done = PTHREAD_COND_INITIALIZER;
 static int started;
-static unsigned long generation;   /* changed under lock, read atomically */
+static unsigned long generation; /* changed under lock, read atomically */
 static struct {
 	void (*fn)(void *);
 	void *arg;
@@ -93,7 +94,7 @@ void workers_run(void (*fn)(void *arg), void *arg, int threads)
 		pthread_t t;
 
 		if (pthread_create(&t, NULL, worker, NULL))
-			break;  /* fewer helpers; the caller still does all that is left */
+			break; /* fewer helpers; the caller still does all that is left */
 		pthread_detach(t);
 		started++;
 	}

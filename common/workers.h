@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * workers.h - a process-wide pool of worker threads for parallel loops.
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * audiofile.h - what is checked in a multichannel audio file's header
  * before anything is sized from it.  libsndfile parses the containers
@@ -18,8 +19,7 @@
  * the channel table's limit, at least one frame, no more frames than the
  * file's bytes hold (uncompressed containers), a run of at most
  * DL_TIME_MAX_S.  Returns 0 / DL_EINVAL with detail. */
-int audiofile_check_header(const char *path, const SF_INFO *fi,
-			   struct dl_err *err);
+int audiofile_check_header(const char *path, const SF_INFO *fi, struct dl_err *err);
 
 /* Sample frames the header of sf announces but the file lacks, from
  * libsndfile's log ("data : N (should be M)"); 1 when it says so but the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * candecode.c - builds the channel/gyro -> DBC signal mapping, classifies
  * frames by ID through a small open-addressing table, and moves sample
@@ -12,12 +13,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define DEC_HASH 256            /* power of two, > 2 * messages used */
+#define DEC_HASH 256 /* power of two, > 2 * messages used */
 
 enum slot_kind { SLOT_FREE = 0, SLOT_STREAM, SLOT_GYRO };
 
 struct slot {
-	uint32_t key;           /* id | extended << 31 */
+	uint32_t key; /* id | extended << 31 */
 	uint8_t kind;
 	int index;
 };
@@ -49,8 +50,8 @@ static unsigned hash_key(uint32_t k)
 	return (k * 2654435761u) >> 24 & (DEC_HASH - 1);
 }
 
-static int table_add(struct decoder *d, const struct dbc_message *m,
-		     uint8_t kind, int index, struct dl_err *err)
+static int table_add(struct decoder *d, const struct dbc_message *m, uint8_t kind, int index,
+		     struct dl_err *err)
 {
 	uint32_t k = msg_key(m->id, m->extended);
 	for (unsigned h = hash_key(k), n = 0; n < DEC_HASH; h = (h + 1) & (DEC_HASH - 1), n++) {
@@ -62,9 +63,11 @@ static int table_add(struct decoder *d, const struct dbc_message *m,
 			return 0;
 		}
 		if (s->key == k)
-			return kind == s->kind && index == s->index ? 0
-				: dl_fail(err, DL_EINVAL, "DBC message %s carries both gyro and accelerometer data",
-					  m->name);
+			return kind == s->kind && index == s->index
+				     ? 0
+				     : dl_fail(err, DL_EINVAL,
+					       "DBC message %s carries both gyro and accelerometer data",
+					       m->name);
 	}
 	return dl_fail(err, DL_EINVAL, "too many CAN messages in use");
 }
@@ -83,8 +86,7 @@ static const struct slot *table_find(const struct decoder *d, uint32_t k)
 
 /* The signal of message m with DitherlabRole `role`, else the one whose
  * name ends in `suffix`. */
-static const struct dbc_signal *role_signal(const struct dbc *db,
-					    const struct dbc_message *m,
+static const struct dbc_signal *role_signal(const struct dbc *db, const struct dbc_message *m,
 					    const char *role, const char *suffix)
 {
 	size_t ls = strlen(suffix);
@@ -101,27 +103,30 @@ static const struct dbc_signal *role_signal(const struct dbc *db,
 	return NULL;
 }
 
-static int check_count_signal(const struct dbc_message *m,
-			      const struct dbc_signal *s, const char *what,
-			      struct dl_err *err)
+static int check_count_signal(const struct dbc_message *m, const struct dbc_signal *s,
+			      const char *what, struct dl_err *err)
 {
 	if (s->valtype != DBC_INT)
-		return dl_fail(err, DL_EINVAL, "DBC signal %s (%s): float signals cannot hold raw counts",
-			       s->name, what);
+		return dl_fail(err, DL_EINVAL,
+			       "DBC signal %s (%s): float signals cannot hold raw counts", s->name,
+			       what);
 	if (s->length > 32 || (s->length == 32 && !s->is_signed))
-		return dl_fail(err, DL_EINVAL, "DBC signal %s (%s): %d bits do not fit 32-bit signed counts",
+		return dl_fail(err, DL_EINVAL,
+			       "DBC signal %s (%s): %d bits do not fit 32-bit signed counts",
 			       s->name, what, s->length);
 	if (s->mux_value >= 0 || s->n_mux_ranges)
-		return dl_fail(err, DL_EINVAL, "DBC signal %s (%s) is multiplexed; sample signals must be in every frame of %s",
-			       s->name, what, m->name);
+		return dl_fail(
+			err, DL_EINVAL,
+			"DBC signal %s (%s) is multiplexed; sample signals must be in every frame of %s",
+			s->name, what, m->name);
 	return 0;
 }
 
 /* Finds channel c's signals: S itself, or S_0..S_{N-1}.  Returns N, or a
  * DL_E* code. */
 static int find_channel_signals(const struct dbc *db, const struct cht_channel *c,
-				const struct dbc_message **msg,
-				const struct dbc_signal **sig, struct dl_err *err)
+				const struct dbc_message **msg, const struct dbc_signal **sig,
+				struct dl_err *err)
 {
 	const struct dbc_signal *s = dbc_find_signal(db, c->signal, msg);
 	if (s) {
@@ -137,19 +142,20 @@ static int find_channel_signals(const struct dbc *db, const struct cht_channel *
 		if (!s)
 			break;
 		if (n && m != *msg)
-			return dl_fail(err, DL_EINVAL, "channel %s: DBC signal %s is in message %s, %s_0 in %s",
+			return dl_fail(err, DL_EINVAL,
+				       "channel %s: DBC signal %s is in message %s, %s_0 in %s",
 				       c->name, name, m->name, c->signal, (*msg)->name);
 		*msg = m;
 		sig[n] = s;
 	}
 	if (!n)
-		return dl_fail(err, DL_EINVAL, "channel %s: the DBC has no signal %s (nor %s_0, %s_1, ...)",
+		return dl_fail(err, DL_EINVAL,
+			       "channel %s: the DBC has no signal %s (nor %s_0, %s_1, ...)",
 			       c->name, c->signal, c->signal, c->signal);
 	return n;
 }
 
-static int add_channel(struct decoder *d, const struct cht_channel *c,
-		       struct dl_err *err)
+static int add_channel(struct decoder *d, const struct cht_channel *c, struct dl_err *err)
 {
 	const struct dbc_message *m = NULL;
 	const struct dbc_signal *sig[DEC_MAX_SAMPLES];
@@ -167,17 +173,21 @@ static int add_channel(struct decoder *d, const struct cht_channel *c,
 	struct dec_stream *s = &d->stream[si];
 	if (si == d->n_streams) {
 		if (si == CHT_MAX_POINTS)
-			return dl_fail(err, DL_EINVAL, "more than %d accelerometer messages", CHT_MAX_POINTS);
+			return dl_fail(err, DL_EINVAL, "more than %d accelerometer messages",
+				       CHT_MAX_POINTS);
 		memset(s, 0, sizeof(*s));
 		s->msg = m;
 		s->n_samples = n;
 		s->index_sig = role_signal(d->db, m, "sample_index", "_SAMPLE_INDEX");
 		s->status_sig = role_signal(d->db, m, "status", "_STATUS");
 		if (!s->index_sig)
-			return dl_fail(err, DL_EINVAL, "DBC message %s carries channel %s but no sample index signal (DitherlabRole \"sample_index\" or a name ending in _SAMPLE_INDEX)",
-				       m->name, c->name);
+			return dl_fail(
+				err, DL_EINVAL,
+				"DBC message %s carries channel %s but no sample index signal (DitherlabRole \"sample_index\" or a name ending in _SAMPLE_INDEX)",
+				m->name, c->name);
 		if (s->index_sig->valtype != DBC_INT || s->index_sig->is_signed)
-			return dl_fail(err, DL_EINVAL, "DBC signal %s: a sample index must be an unsigned integer",
+			return dl_fail(err, DL_EINVAL,
+				       "DBC signal %s: a sample index must be an unsigned integer",
 				       s->index_sig->name);
 		s->sig = dl_calloc((size_t)(CHT_MAX_CHANNELS * n), sizeof(*s->sig));
 		d->n_streams++;
@@ -185,10 +195,12 @@ static int add_channel(struct decoder *d, const struct cht_channel *c,
 			return err->code;
 	}
 	if (n != s->n_samples)
-		return dl_fail(err, DL_EINVAL, "channel %s has %d samples per frame in %s, other channels there %d",
+		return dl_fail(err, DL_EINVAL,
+			       "channel %s has %d samples per frame in %s, other channels there %d",
 			       c->name, n, m->name, s->n_samples);
 	if ((s->n_ch + 1) * n > DEC_MAX_VALUES)
-		return dl_fail(err, DL_EINVAL, "DBC message %s carries more than %d samples", m->name, DEC_MAX_VALUES);
+		return dl_fail(err, DL_EINVAL, "DBC message %s carries more than %d samples",
+			       m->name, DEC_MAX_VALUES);
 	for (int k = 0; k < n; k++)
 		s->sig[s->n_ch * n + k] = sig[k];
 	s->ch[s->n_ch++] = c->index;
@@ -203,20 +215,22 @@ static int add_channel(struct decoder *d, const struct cht_channel *c,
 	return 0;
 }
 
-static int add_gyro(struct decoder *d, const struct cht_gyro *g,
-		    struct dl_err *err)
+static int add_gyro(struct decoder *d, const struct cht_gyro *g, struct dl_err *err)
 {
 	struct dec_gyro *dg = &d->gyro[g->index];
 	dg->angle_sig = dbc_find_signal(d->db, g->signal, &dg->msg);
 	if (!dg->angle_sig)
-		return dl_fail(err, DL_EINVAL, "gyro %s: the DBC has no signal %s", g->name, g->signal);
+		return dl_fail(err, DL_EINVAL, "gyro %s: the DBC has no signal %s", g->name,
+			       g->signal);
 	int rc = check_count_signal(dg->msg, dg->angle_sig, g->name, err);
 	if (rc)
 		return rc;
 	dg->second_sig = role_signal(d->db, dg->msg, "second_index", "_SECOND");
 	if (!dg->second_sig || dg->second_sig->valtype != DBC_INT || dg->second_sig->is_signed)
-		return dl_fail(err, DL_EINVAL, "DBC message %s carries gyro %s but no unsigned second index signal (DitherlabRole \"second_index\" or a name ending in _SECOND)",
-			       dg->msg->name, g->name);
+		return dl_fail(
+			err, DL_EINVAL,
+			"DBC message %s carries gyro %s but no unsigned second index signal (DitherlabRole \"second_index\" or a name ending in _SECOND)",
+			dg->msg->name, g->name);
 	return table_add(d, dg->msg, SLOT_GYRO, g->index, err);
 }
 
@@ -230,8 +244,7 @@ static void compile_stream(struct dec_stream *s)
 					     s->sig[c * s->n_samples + k]);
 }
 
-struct decoder *dec_create(const struct dbc *db, const struct chantab *t,
-			   struct dl_err *err)
+struct decoder *dec_create(const struct dbc *db, const struct chantab *t, struct dl_err *err)
 {
 	struct decoder *d = dl_calloc(1, sizeof(*d));
 	d->db = db;
@@ -264,7 +277,10 @@ void dec_destroy(struct decoder *d)
 	free(d);
 }
 
-int dec_n_streams(const struct decoder *d) { return d->n_streams; }
+int dec_n_streams(const struct decoder *d)
+{
+	return d->n_streams;
+}
 
 const struct dec_stream *dec_stream(const struct decoder *d, int i)
 {
@@ -302,16 +318,14 @@ static int64_t unwrap(struct unwrap *u, uint64_t raw, int bits)
 	return v;
 }
 
-static enum dec_kind malformed(struct dec_result *r, const char *fmt, int a,
-			       int b)
+static enum dec_kind malformed(struct dec_result *r, const char *fmt, int a, int b)
 {
 	r->kind = DEC_MALFORMED;
 	snprintf(r->why, sizeof(r->why), fmt, a, b);
 	return r->kind;
 }
 
-static enum dec_kind check_shape(const struct cd_frame *f,
-				 const struct dbc_message *m,
+static enum dec_kind check_shape(const struct cd_frame *f, const struct dbc_message *m,
 				 struct dec_result *r)
 {
 	if (f->rtr)
@@ -319,13 +333,14 @@ static enum dec_kind check_shape(const struct cd_frame *f,
 	if (f->len != m->size)
 		return malformed(r, "payload is %d bytes, DBC says %d", f->len, m->size);
 	if (f->fd != m->fd)
-		return malformed(r, f->fd ? "CAN FD frame for a classic message%.0d%.0d"
-				 : "classic frame for a CAN FD message%.0d%.0d", 0, 0);
+		return malformed(r,
+				 f->fd ? "CAN FD frame for a classic message%.0d%.0d"
+				       : "classic frame for a CAN FD message%.0d%.0d",
+				 0, 0);
 	return 0;
 }
 
-enum dec_kind dec_frame(struct decoder *d, const struct cd_frame *f,
-			struct dec_result *r)
+enum dec_kind dec_frame(struct decoder *d, const struct cd_frame *f, struct dec_result *r)
 {
 	if (f->error)
 		return r->kind = DEC_ERROR_FRAME;
@@ -340,7 +355,8 @@ enum dec_kind dec_frame(struct decoder *d, const struct cd_frame *f,
 		r->gyro = sl->index;
 		r->first = unwrap(&d->gw[sl->index], dbc_get_raw(g->second_sig, f->data),
 				  g->second_sig->length);
-		r->angle = (int32_t)dbc_raw_to_int(g->angle_sig, dbc_get_raw(g->angle_sig, f->data));
+		r->angle = (int32_t)dbc_raw_to_int(g->angle_sig,
+						   dbc_get_raw(g->angle_sig, f->data));
 		return r->kind;
 	}
 	const struct dec_stream *s = &d->stream[sl->index];
@@ -369,9 +385,8 @@ static void frame_shell(const struct dbc_message *m, struct cd_frame *f)
 	f->dir = 0;
 }
 
-void dec_encode_accel(const struct decoder *d, int si, int64_t first,
-		      uint32_t status, const int32_t *values,
-		      struct cd_frame *f)
+void dec_encode_accel(const struct decoder *d, int si, int64_t first, uint32_t status,
+		      const int32_t *values, struct cd_frame *f)
 {
 	const struct dec_stream *s = &d->stream[si];
 	frame_shell(s->msg, f);
@@ -384,8 +399,8 @@ void dec_encode_accel(const struct decoder *d, int si, int64_t first,
 				    (uint64_t)(int64_t)values[k * s->n_ch + c]);
 }
 
-void dec_encode_rlg(const struct decoder *d, int g, int64_t second,
-		    int32_t angle, struct cd_frame *f)
+void dec_encode_rlg(const struct decoder *d, int g, int64_t second, int32_t angle,
+		    struct cd_frame *f)
 {
 	const struct dec_gyro *dg = &d->gyro[g];
 	frame_shell(dg->msg, f);

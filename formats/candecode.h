@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * candecode.h - the frame decoder: CAN frames in, accelerometer sample blocks
  * and RLG seconds out, as the DBC file and the channel table describe them.
@@ -28,17 +29,17 @@
 #include "chantab.h"
 #include "dbc.h"
 
-#define DEC_MAX_SAMPLES 64      /* samples per channel per frame */
-#define DEC_MAX_VALUES 512      /* samples of all channels in one frame */
+#define DEC_MAX_SAMPLES 64 /* samples per channel per frame */
+#define DEC_MAX_VALUES 512 /* samples of all channels in one frame */
 
 /* One accelerometer stream (a DBC message carrying channel samples). */
 struct dec_stream {
 	const struct dbc_message *msg;
 	const struct dbc_signal *index_sig;
-	const struct dbc_signal *status_sig;   /* may be NULL */
-	int n_samples;           /* samples per channel in one frame */
-	int n_ch;                /* channels carried */
-	int ch[CHT_MAX_CHANNELS];   /* their channel indices */
+	const struct dbc_signal *status_sig; /* may be NULL */
+	int n_samples;                       /* samples per channel in one frame */
+	int n_ch;                            /* channels carried */
+	int ch[CHT_MAX_CHANNELS];            /* their channel indices */
 	int n_points;
 	int points[CHT_MAX_POINTS]; /* measuring points carried (1-based) */
 	/* sig[c * n_samples + k]: sample k of the stream's channel c */
@@ -54,22 +55,22 @@ struct dec_gyro {
 };
 
 enum dec_kind {
-	DEC_ACCEL = 1,     /* a sample block: stream, first, values */
-	DEC_RLG,           /* a gyro second: gyro, first, angle */
-	DEC_UNKNOWN,       /* ID not used by the channel table */
-	DEC_MALFORMED,     /* known ID, wrong length/type; why says so */
-	DEC_ERROR_FRAME,   /* CAN error frame */
+	DEC_ACCEL = 1,   /* a sample block: stream, first, values */
+	DEC_RLG,         /* a gyro second: gyro, first, angle */
+	DEC_UNKNOWN,     /* ID not used by the channel table */
+	DEC_MALFORMED,   /* known ID, wrong length/type; why says so */
+	DEC_ERROR_FRAME, /* CAN error frame */
 };
 
 struct dec_result {
 	enum dec_kind kind;
-	int stream;              /* DEC_ACCEL */
-	int gyro;                /* DEC_RLG, 0-based */
-	int64_t first;           /* unwrapped sample index / second index */
-	uint32_t status;         /* status word, 0 if none */
-	int32_t angle;           /* DEC_RLG */
+	int stream;                     /* DEC_ACCEL */
+	int gyro;                       /* DEC_RLG, 0-based */
+	int64_t first;                  /* unwrapped sample index / second index */
+	uint32_t status;                /* status word, 0 if none */
+	int32_t angle;                  /* DEC_RLG */
 	int32_t values[DEC_MAX_VALUES]; /* [k * n_ch + c], sample-major */
-	char why[96];            /* DEC_MALFORMED */
+	char why[96];                   /* DEC_MALFORMED */
 };
 
 struct decoder;
@@ -79,8 +80,7 @@ struct decoder;
  * outlive the decoder.  NULL with detail in err when a signal is missing,
  * split, too wide for 32-bit counts, a float, or a stream lacks its index.
  */
-struct decoder *dec_create(const struct dbc *db, const struct chantab *t,
-			   struct dl_err *err);
+struct decoder *dec_create(const struct dbc *db, const struct chantab *t, struct dl_err *err);
 
 /* Frees a decoder.  Accepts NULL.  Cannot fail. */
 void dec_destroy(struct decoder *d);
@@ -96,20 +96,18 @@ int dec_stream_of_point(const struct decoder *d, int point);
 
 /* Classifies a frame and decodes it into *r.  Returns r->kind.  Cannot
  * fail. */
-enum dec_kind dec_frame(struct decoder *d, const struct cd_frame *f,
-			struct dec_result *r);
+enum dec_kind dec_frame(struct decoder *d, const struct cd_frame *f, struct dec_result *r);
 
 /*
  * The inverse, for encoders: fills `f` (id, flags, len, data; not the
  * timestamp or interface) with stream s's frame holding samples
  * [first, first + n_samples) given as values[k * n_ch + c].  Cannot fail.
  */
-void dec_encode_accel(const struct decoder *d, int s, int64_t first,
-		      uint32_t status, const int32_t *values,
-		      struct cd_frame *f);
+void dec_encode_accel(const struct decoder *d, int s, int64_t first, uint32_t status,
+		      const int32_t *values, struct cd_frame *f);
 
 /* Same for gyro g's datum of one second.  Cannot fail. */
-void dec_encode_rlg(const struct decoder *d, int g, int64_t second,
-		    int32_t angle, struct cd_frame *f);
+void dec_encode_rlg(const struct decoder *d, int g, int64_t second, int32_t angle,
+		    struct cd_frame *f);
 
 #endif

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * candump.c - can-utils log lines: a hand-written byte parser (no scanf:
  * an hour of a 24-channel capture is ten million lines), the writer that
@@ -25,10 +26,10 @@
 
 /* Hex digit values plus one; 0 = not a hex digit. */
 static const uint8_t hex1[256] = {
-	['0'] = 1, ['1'] = 2, ['2'] = 3, ['3'] = 4, ['4'] = 5, ['5'] = 6,
-	['6'] = 7, ['7'] = 8, ['8'] = 9, ['9'] = 10,
-	['A'] = 11, ['B'] = 12, ['C'] = 13, ['D'] = 14, ['E'] = 15, ['F'] = 16,
-	['a'] = 11, ['b'] = 12, ['c'] = 13, ['d'] = 14, ['e'] = 15, ['f'] = 16,
+	['0'] = 1,  ['1'] = 2,  ['2'] = 3,  ['3'] = 4,  ['4'] = 5,  ['5'] = 6,
+	['6'] = 7,  ['7'] = 8,  ['8'] = 9,  ['9'] = 10, ['A'] = 11, ['B'] = 12,
+	['C'] = 13, ['D'] = 14, ['E'] = 15, ['F'] = 16, ['a'] = 11, ['b'] = 12,
+	['c'] = 13, ['d'] = 14, ['e'] = 15, ['f'] = 16,
 };
 
 static int hexval(unsigned char c)
@@ -38,14 +39,15 @@ static int hexval(unsigned char c)
 
 static bool valid_fd_len(int n)
 {
-	return n <= 8 || n == 12 || n == 16 || n == 20 || n == 24 || n == 32 ||
-	       n == 48 || n == 64;
+	return n <= 8 || n == 12 || n == 16 || n == 20 || n == 24 || n == 32 || n == 48 || n == 64;
 }
 
-static bool is_space(char c) { return c == ' ' || c == '\t'; }
+static bool is_space(char c)
+{
+	return c == ' ' || c == '\t';
+}
 
-static int parse_drop(const char *p, const char *e, uint64_t *dropped,
-		      struct dl_err *err)
+static int parse_drop(const char *p, const char *e, uint64_t *dropped, struct dl_err *err)
 {
 	static const char key[] = "dropped ";
 	const char *q = memmem(p, (size_t)(e - p), key, sizeof(key) - 1);
@@ -61,8 +63,7 @@ static int parse_drop(const char *p, const char *e, uint64_t *dropped,
 	return CD_DROPCOUNT;
 }
 
-static int parse_timestamp(const char **pp, const char *e, struct cd_frame *f,
-			   struct dl_err *err)
+static int parse_timestamp(const char **pp, const char *e, struct cd_frame *f, struct dl_err *err)
 {
 	const char *p = *pp;
 	int64_t sec = 0;
@@ -115,15 +116,15 @@ static int hex32(const char *in, uint8_t *out)
 	for (int h = 0; h < 2; h++) {
 		__m128i c = _mm_loadu_si128((const __m128i *)(in + 16 * h));
 		__m128i d = _mm_sub_epi8(c, _mm_set1_epi8('0'));
-		__m128i l = _mm_sub_epi8(_mm_or_si128(c, _mm_set1_epi8(0x20)),
-					 _mm_set1_epi8('a'));
+		__m128i l = _mm_sub_epi8(_mm_or_si128(c, _mm_set1_epi8(0x20)), _mm_set1_epi8('a'));
 		/* unsigned x < k as min(x, k - 1) == x */
 		__m128i is_d = _mm_cmpeq_epi8(_mm_min_epu8(d, _mm_set1_epi8(9)), d);
 		__m128i is_l = _mm_cmpeq_epi8(_mm_min_epu8(l, _mm_set1_epi8(5)), l);
 		if (_mm_movemask_epi8(_mm_or_si128(is_d, is_l)) != 0xFFFF)
 			return -1;
-		__m128i v = _mm_or_si128(_mm_and_si128(is_d, d),
-					 _mm_andnot_si128(is_d, _mm_add_epi8(l, _mm_set1_epi8(10))));
+		__m128i v =
+			_mm_or_si128(_mm_and_si128(is_d, d),
+				     _mm_andnot_si128(is_d, _mm_add_epi8(l, _mm_set1_epi8(10))));
 		/* each 16-bit lane holds (high digit, low digit): make it one byte */
 		__m128i b = _mm_or_si128(_mm_slli_epi16(_mm_and_si128(v, _mm_set1_epi16(0xFF)), 4),
 					 _mm_srli_epi16(v, 8));
@@ -135,8 +136,8 @@ static int hex32(const char *in, uint8_t *out)
 
 /* Hex bytes with optional '.' separators, up to `max`; stops at '_',
  * white space or the end. */
-static int parse_data(const char **pp, const char *e, struct cd_frame *f,
-		      int max, struct dl_err *err)
+static int parse_data(const char **pp, const char *e, struct cd_frame *f, int max,
+		      struct dl_err *err)
 {
 	const char *p = *pp;
 	int n = 0;
@@ -162,7 +163,8 @@ static int parse_data(const char **pp, const char *e, struct cd_frame *f,
 		int hi = hexval((unsigned char)*p);
 		int lo = p + 1 < e ? hexval((unsigned char)p[1]) : -1;
 		if (hi < 0 || lo < 0)
-			return dl_fail(err, DL_EINVAL, "bad payload byte '%.*s'", e - p >= 2 ? 2 : 1, p);
+			return dl_fail(err, DL_EINVAL, "bad payload byte '%.*s'",
+				       e - p >= 2 ? 2 : 1, p);
 		if (n == max)
 			return dl_fail(err, DL_EINVAL, "payload longer than %d bytes", max);
 		f->data[n++] = (uint8_t)(hi << 4 | lo);
@@ -173,8 +175,7 @@ static int parse_data(const char **pp, const char *e, struct cd_frame *f,
 	return 0;
 }
 
-static int parse_raw_dlc(const char **pp, const char *e, struct cd_frame *f,
-			 struct dl_err *err)
+static int parse_raw_dlc(const char **pp, const char *e, struct cd_frame *f, struct dl_err *err)
 {
 	const char *p = *pp;
 	if (p >= e || *p != '_')
@@ -188,8 +189,7 @@ static int parse_raw_dlc(const char **pp, const char *e, struct cd_frame *f,
 	return 0;
 }
 
-static int parse_id(const char **pp, const char *e, struct cd_frame *f,
-		    struct dl_err *err)
+static int parse_id(const char **pp, const char *e, struct cd_frame *f, struct dl_err *err)
 {
 	const char *p = *pp;
 	uint32_t v = 0;
@@ -218,8 +218,7 @@ static int parse_id(const char **pp, const char *e, struct cd_frame *f,
 	return 0;
 }
 
-static int parse_frame(const char **pp, const char *e, struct cd_frame *f,
-		       struct dl_err *err)
+static int parse_frame(const char **pp, const char *e, struct cd_frame *f, struct dl_err *err)
 {
 	const char *p = *pp;
 	int rc = parse_id(&p, e, f, err);
@@ -237,7 +236,8 @@ static int parse_frame(const char **pp, const char *e, struct cd_frame *f,
 		if ((rc = parse_data(&p, e, f, 64, err)))
 			return rc;
 		if (!valid_fd_len(f->len))
-			return dl_fail(err, DL_EINVAL, "CAN FD payload of %d bytes is not a valid FD length",
+			return dl_fail(err, DL_EINVAL,
+				       "CAN FD payload of %d bytes is not a valid FD length",
 				       f->len);
 	} else if (p < e && (*p == 'R' || *p == 'r')) {
 		f->rtr = true;
@@ -247,16 +247,15 @@ static int parse_frame(const char **pp, const char *e, struct cd_frame *f,
 		if ((rc = parse_raw_dlc(&p, e, f, err)))
 			return rc;
 	} else {
-		if ((rc = parse_data(&p, e, f, 8, err)) ||
-		    (rc = parse_raw_dlc(&p, e, f, err)))
+		if ((rc = parse_data(&p, e, f, 8, err)) || (rc = parse_raw_dlc(&p, e, f, err)))
 			return rc;
 	}
 	*pp = p;
 	return 0;
 }
 
-int cd_parse_line(const char *line, size_t len, struct cd_frame *f,
-		  uint64_t *dropped, struct dl_err *err)
+int cd_parse_line(const char *line, size_t len, struct cd_frame *f, uint64_t *dropped,
+		  struct dl_err *err)
 {
 	const char *p = line, *e = line + len;
 	while (e > p && (e[-1] == '\r' || is_space(e[-1])))
@@ -322,10 +321,10 @@ size_t cd_format_line(char *buf, size_t n, const struct cd_frame *f)
 {
 	char tmp[CD_MAX_LINE];
 	int k = f->ts_ns_digits
-		? snprintf(tmp, sizeof(tmp), "(%010lld.%09d) %s ", (long long)f->ts_sec,
-			   (int)f->ts_nsec, f->iface)
-		: snprintf(tmp, sizeof(tmp), "(%010lld.%06d) %s ", (long long)f->ts_sec,
-			   (int)(f->ts_nsec / 1000), f->iface);
+		      ? snprintf(tmp, sizeof(tmp), "(%010lld.%09d) %s ", (long long)f->ts_sec,
+				 (int)f->ts_nsec, f->iface)
+		      : snprintf(tmp, sizeof(tmp), "(%010lld.%06d) %s ", (long long)f->ts_sec,
+				 (int)(f->ts_nsec / 1000), f->iface);
 	char *o = tmp + k;
 	if (f->error)
 		o = put_hex(o, f->id | 0x20000000u, 8);
@@ -377,13 +376,13 @@ struct cd_reader {
 	bool eof;
 	int64_t line;
 	uint64_t consumed, size;
-	const char *cur;           /* the last line, in buf until the next read */
+	const char *cur; /* the last line, in buf until the next read */
 	size_t cur_len;
-	bool text_ready;           /* text holds the last line */
+	bool text_ready; /* text holds the last line */
 	char text[CD_MAX_LINE + 1];
 	char why[256];
 	char path[1024];
-	struct sha256 digest;      /* of every byte read, for provenance */
+	struct sha256 digest; /* of every byte read, for provenance */
 };
 
 struct cd_reader *cd_open(const char *path, struct dl_err *err)
@@ -449,8 +448,7 @@ static ssize_t refill(struct cd_reader *r)
  * read error; *toolong is set for a line longer than CD_MAX_LINE (then
  * the line is skipped up to its '\n'), *truncated for a last line without
  * '\n'. */
-static int next_line(struct cd_reader *r, const char **s, size_t *n,
-		     bool *toolong, bool *truncated)
+static int next_line(struct cd_reader *r, const char **s, size_t *n, bool *toolong, bool *truncated)
 {
 	*toolong = *truncated = false;
 	for (;;) {
@@ -508,8 +506,7 @@ static int next_line(struct cd_reader *r, const char **s, size_t *n,
 	}
 }
 
-int cd_next(struct cd_reader *r, struct cd_frame *f, uint64_t *dropped,
-	    struct dl_err *err)
+int cd_next(struct cd_reader *r, struct cd_frame *f, uint64_t *dropped, struct dl_err *err)
 {
 	for (;;) {
 		const char *s;
@@ -517,8 +514,7 @@ int cd_next(struct cd_reader *r, struct cd_frame *f, uint64_t *dropped,
 		bool toolong, truncated;
 		int rc = next_line(r, &s, &n, &toolong, &truncated);
 		if (rc < 0)
-			return dl_fail(err, DL_EIO, "%s: read error: %s", r->path,
-				       strerror(errno));
+			return dl_fail(err, DL_EIO, "%s: read error: %s", r->path, strerror(errno));
 		if (rc == 0)
 			return 0;
 		r->line++;
@@ -529,7 +525,8 @@ int cd_next(struct cd_reader *r, struct cd_frame *f, uint64_t *dropped,
 		struct dl_err e2;
 		dl_err_reset(&e2);
 		if (toolong)
-			rc = dl_fail(&e2, DL_EINVAL, "line is longer than %d characters", CD_MAX_LINE);
+			rc = dl_fail(&e2, DL_EINVAL, "line is longer than %d characters",
+				     CD_MAX_LINE);
 		else
 			rc = cd_parse_line(s, n, f, dropped, &e2);
 		if (rc == CD_BLANK)
@@ -537,15 +534,20 @@ int cd_next(struct cd_reader *r, struct cd_frame *f, uint64_t *dropped,
 		if (rc < 0) {
 			snprintf(r->why, sizeof(r->why), "%s%s", e2.msg,
 				 truncated ? " (last line is truncated)" : "");
-			return dl_fail(err, rc, "%s:%lld: %s", r->path,
-				       (long long)r->line, r->why);
+			return dl_fail(err, rc, "%s:%lld: %s", r->path, (long long)r->line, r->why);
 		}
 		return rc;
 	}
 }
 
-int64_t cd_line(const struct cd_reader *r) { return r->line; }
-const char *cd_error_reason(const struct cd_reader *r) { return r->why; }
+int64_t cd_line(const struct cd_reader *r)
+{
+	return r->line;
+}
+const char *cd_error_reason(const struct cd_reader *r)
+{
+	return r->why;
+}
 const char *cd_line_text(struct cd_reader *r)
 {
 	if (!r->text_ready) {
@@ -559,5 +561,11 @@ const char *cd_line_text(struct cd_reader *r)
 	}
 	return r->text;
 }
-uint64_t cd_bytes_read(const struct cd_reader *r) { return r->consumed; }
-uint64_t cd_file_size(const struct cd_reader *r) { return r->size; }
+uint64_t cd_bytes_read(const struct cd_reader *r)
+{
+	return r->consumed;
+}
+uint64_t cd_file_size(const struct cd_reader *r)
+{
+	return r->size;
+}

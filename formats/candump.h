@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * candump.h - the can-utils log format (candump -l / -L, canplayer input):
  * a line parser, a buffered file reader, and the matching line writer.
@@ -26,7 +27,7 @@
 #include <stdint.h>
 #include "../common/dl.h"
 
-#define CD_MAX_LINE 512         /* longer lines are malformed */
+#define CD_MAX_LINE 512 /* longer lines are malformed */
 #define CD_IFNAME_LEN 16
 
 /* FD flags, as in <linux/can.h>. */
@@ -35,34 +36,34 @@
 #define CD_FDF 0x04
 
 struct cd_frame {
-	int64_t ts_sec;         /* timestamp, seconds part */
-	int32_t ts_nsec;        /* nanoseconds (6-digit logs: multiple of 1000) */
-	bool ts_ns_digits;      /* the log had 9 fractional digits */
+	int64_t ts_sec;    /* timestamp, seconds part */
+	int32_t ts_nsec;   /* nanoseconds (6-digit logs: multiple of 1000) */
+	bool ts_ns_digits; /* the log had 9 fractional digits */
 	char iface[CD_IFNAME_LEN];
-	uint32_t id;            /* without flags */
+	uint32_t id; /* without flags */
 	bool extended;
 	bool fd;
 	bool rtr;
-	bool error;             /* CAN_ERR_FLAG: id holds the error class */
-	uint8_t flags;          /* FD flags as written (BRS, ESI, FDF) */
-	uint8_t len;            /* payload bytes */
-	uint8_t raw_dlc;        /* len8_dlc 9..15, or 0 */
-	char dir;               /* 'R', 'T' (candump -x) or 0 */
+	bool error;      /* CAN_ERR_FLAG: id holds the error class */
+	uint8_t flags;   /* FD flags as written (BRS, ESI, FDF) */
+	uint8_t len;     /* payload bytes */
+	uint8_t raw_dlc; /* len8_dlc 9..15, or 0 */
+	char dir;        /* 'R', 'T' (candump -x) or 0 */
 	uint8_t data[64];
 };
 
 enum cd_kind {
-	CD_FRAME = 1,           /* a frame, in *f */
-	CD_BLANK = 2,           /* empty line */
-	CD_DROPCOUNT = 3,       /* candump -d drop report; *dropped set */
+	CD_FRAME = 1,     /* a frame, in *f */
+	CD_BLANK = 2,     /* empty line */
+	CD_DROPCOUNT = 3, /* candump -d drop report; *dropped set */
 };
 
 /*
  * Parses one line (without its '\n'; a trailing '\r' is ignored).  Returns
  * a cd_kind, or DL_EINVAL with the reason (no file or line) in err.
  */
-int cd_parse_line(const char *line, size_t len, struct cd_frame *f,
-		  uint64_t *dropped, struct dl_err *err);
+int cd_parse_line(const char *line, size_t len, struct cd_frame *f, uint64_t *dropped,
+		  struct dl_err *err);
 
 /*
  * Formats a frame as a log line with a '\n', the way candump -L writes it
@@ -88,8 +89,7 @@ void cd_close(struct cd_reader *r);
  * read error.  A last line without '\n' is parsed like any other; if it is
  * malformed the message says it is truncated.
  */
-int cd_next(struct cd_reader *r, struct cd_frame *f, uint64_t *dropped,
-	    struct dl_err *err);
+int cd_next(struct cd_reader *r, struct cd_frame *f, uint64_t *dropped, struct dl_err *err);
 
 /* Line number of the record cd_next returned last (1-based). */
 int64_t cd_line(const struct cd_reader *r);

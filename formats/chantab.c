@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * chantab.c - reads the channel table (INI, see formats/channel-table.md).
  *
@@ -19,7 +20,7 @@ struct parse_state {
 	struct chantab *t;
 	const char *name;
 	struct dl_err *err;
-	double full_scale_V;       /* defaults from [daq] */
+	double full_scale_V; /* defaults from [daq] */
 	double sensitivity;
 	int point_line[CHT_MAX_POINTS + 1];
 	int gyro_line[CHT_MAX_GYROS + 1];
@@ -27,7 +28,7 @@ struct parse_state {
 	bool sens_set[CHT_MAX_CHANNELS];
 	bool fs_set[CHT_MAX_CHANNELS];
 	bool gyro_axis_set[CHT_MAX_GYROS];
-	int audio_line[CHT_MAX_CHANNELS];   /* line of x_audio_channel, 0 = default */
+	int audio_line[CHT_MAX_CHANNELS]; /* line of x_audio_channel, 0 = default */
 	bool rate_set;
 	int line;
 };
@@ -69,7 +70,8 @@ static int daq_key(struct parse_state *ps, const char *key, const char *val)
 		return BAD(ps, "[daq] %s: '%s' is not a number", key, val);
 	if (!strcmp(key, "sample_rate_Hz")) {
 		if (d <= 0 || d > CHT_MAX_RATE_HZ)
-			return BAD(ps, "[daq] sample_rate_Hz: %s is out of range (0, %g]", val, CHT_MAX_RATE_HZ);
+			return BAD(ps, "[daq] sample_rate_Hz: %s is out of range (0, %g]", val,
+				   CHT_MAX_RATE_HZ);
 		ps->t->sample_rate_Hz = d;
 		ps->rate_set = true;
 	} else if (!strcmp(key, "rlg_rate_Hz")) {
@@ -82,7 +84,8 @@ static int daq_key(struct parse_state *ps, const char *key, const char *val)
 		ps->full_scale_V = d;
 	} else if (!strcmp(key, "sensitivity_mV_per_g")) {
 		if (d <= 0 || d > 1e6)
-			return BAD(ps, "[daq] sensitivity_mV_per_g: %s is out of range (0, 1e6]", val);
+			return BAD(ps, "[daq] sensitivity_mV_per_g: %s is out of range (0, 1e6]",
+				   val);
 		ps->sensitivity = d;
 	} else {
 		return BAD(ps, "[daq]: unknown key '%s'", key);
@@ -91,8 +94,7 @@ static int daq_key(struct parse_state *ps, const char *key, const char *val)
 }
 
 /* x_sensitivity_mV_per_g, y_sign, z_signal, ...: one axis of a point. */
-static int axis_key(struct parse_state *ps, struct cht_channel *c,
-		    const char *key, const char *val)
+static int axis_key(struct parse_state *ps, struct cht_channel *c, const char *key, const char *val)
 {
 	const char *k = key + 2;
 	double d;
@@ -114,7 +116,8 @@ static int axis_key(struct parse_state *ps, struct cht_channel *c,
 		c->sign = (int)n;
 	} else if (!strcmp(k, "signal")) {
 		if (!val[0] || !dl_strlcpy(c->signal, val, sizeof(c->signal)))
-			return BAD(ps, "%s: '%s' is empty or longer than %d characters", key, val, CHT_SIGNAL_LEN - 1);
+			return BAD(ps, "%s: '%s' is empty or longer than %d characters", key, val,
+				   CHT_SIGNAL_LEN - 1);
 	} else if (!strcmp(k, "audio_channel")) {
 		if (!inifile_long(val, &n) || n < 1 || n > 4096)
 			return BAD(ps, "%s: '%s' must be a channel number 1..4096", key, val);
@@ -130,8 +133,7 @@ static int axis_key(struct parse_state *ps, struct cht_channel *c,
 	return 0;
 }
 
-static int point_key(struct parse_state *ps, int p, const char *key,
-		     const char *val)
+static int point_key(struct parse_state *ps, int p, const char *key, const char *val)
 {
 	struct cht_channel *c = &ps->t->ch[3 * (p - 1)];
 	double d, v3[3];
@@ -162,8 +164,7 @@ static int point_key(struct parse_state *ps, int p, const char *key,
 	return 0;
 }
 
-static int gyro_key(struct parse_state *ps, int g, const char *key,
-		    const char *val)
+static int gyro_key(struct parse_state *ps, int g, const char *key, const char *val)
 {
 	struct cht_gyro *gy = &ps->t->gyro[g - 1];
 	double d;
@@ -178,13 +179,15 @@ static int gyro_key(struct parse_state *ps, int g, const char *key,
 		gy->dither_Hz = d;
 	} else if (!strcmp(key, "scale_arcsec_per_count")) {
 		if (!inifile_double(val, &d) || d <= 0)
-			return BAD(ps, "scale_arcsec_per_count: '%s' is not a positive number", val);
+			return BAD(ps, "scale_arcsec_per_count: '%s' is not a positive number",
+				   val);
 		gy->scale_arcsec_per_count = d;
 	} else if (!strcmp(key, "serial")) {
 		dl_strlcpy(gy->serial, val, sizeof(gy->serial));
 	} else if (!strcmp(key, "signal")) {
 		if (!val[0] || !dl_strlcpy(gy->signal, val, sizeof(gy->signal)))
-			return BAD(ps, "signal: '%s' is empty or longer than %d characters", val, CHT_SIGNAL_LEN - 1);
+			return BAD(ps, "signal: '%s' is empty or longer than %d characters", val,
+				   CHT_SIGNAL_LEN - 1);
 	} else {
 		return BAD(ps, "[gyro]: unknown key '%s'", key);
 	}
@@ -220,9 +223,9 @@ static void init_gyro(struct parse_state *ps, int g)
  * section is not of that kind, or DL_EINVAL when N is not 1..max.  The first
  * time N is seen its header line goes to first_line[N], init fills its
  * defaults and *max_seen is raised; ps->line is then the key's line. */
-static int numbered_section(struct parse_state *ps, const char *section, const char *kind,
-			    int max, int *first_line, int *max_seen,
-			    void (*init)(struct parse_state *, int), int line)
+static int numbered_section(struct parse_state *ps, const char *section, const char *kind, int max,
+			    int *first_line, int *max_seen, void (*init)(struct parse_state *, int),
+			    int line)
 {
 	int n = section_number(section, kind);
 
@@ -240,8 +243,8 @@ static int numbered_section(struct parse_state *ps, const char *section, const c
 	return n;
 }
 
-static int handler(void *user, const char *section, const char *key,
-		   const char *val, int line, int section_line)
+static int handler(void *user, const char *section, const char *key, const char *val, int line,
+		   int section_line)
 {
 	struct parse_state *ps = user;
 	int p, g;
@@ -252,12 +255,12 @@ static int handler(void *user, const char *section, const char *key,
 		ps->line = line;
 		return daq_key(ps, key, val);
 	}
-	p = numbered_section(ps, section, "point", CHT_MAX_POINTS, ps->point_line,
-			     &ps->max_point, init_point, line);
+	p = numbered_section(ps, section, "point", CHT_MAX_POINTS, ps->point_line, &ps->max_point,
+			     init_point, line);
 	if (p)
 		return p < 0 ? p : point_key(ps, p, key, val);
-	g = numbered_section(ps, section, "gyro", CHT_MAX_GYROS, ps->gyro_line,
-			     &ps->max_gyro, init_gyro, line);
+	g = numbered_section(ps, section, "gyro", CHT_MAX_GYROS, ps->gyro_line, &ps->max_gyro,
+			     init_gyro, line);
 	if (g)
 		return g < 0 ? g : gyro_key(ps, g, key, val);
 	return BAD(ps, "unknown section [%s] (expected [daq], [point N] or [gyro N])", section);
@@ -267,12 +270,16 @@ static int check_gyros(struct parse_state *ps)
 {
 	for (int g = 1; g <= ps->max_gyro; g++) {
 		if (!ps->gyro_line[g])
-			return inifile_bad(ps->err, ps->name, ps->gyro_line[ps->max_gyro],
-					   "[gyro %d] is missing (gyros must be numbered 1..%d without holes)", g, ps->max_gyro);
+			return inifile_bad(
+				ps->err, ps->name, ps->gyro_line[ps->max_gyro],
+				"[gyro %d] is missing (gyros must be numbered 1..%d without holes)",
+				g, ps->max_gyro);
 		if (!ps->gyro_axis_set[g - 1])
-			return inifile_bad(ps->err, ps->name, ps->gyro_line[g], "[gyro %d] has no axis", g);
+			return inifile_bad(ps->err, ps->name, ps->gyro_line[g],
+					   "[gyro %d] has no axis", g);
 		if (ps->t->gyro[g - 1].dither_Hz <= 0)
-			return inifile_bad(ps->err, ps->name, ps->gyro_line[g], "[gyro %d] has no dither_Hz", g);
+			return inifile_bad(ps->err, ps->name, ps->gyro_line[g],
+					   "[gyro %d] has no dither_Hz", g);
 	}
 	return 0;
 }
@@ -287,14 +294,17 @@ static int check_unique_sources(struct parse_state *ps)
 		const struct cht_channel *c = &t->ch[i];
 		for (int j = 0; j < i; j++) {
 			if (!strcmp(t->ch[j].signal, c->signal))
-				return inifile_bad(ps->err, ps->name, ps->point_line[c->point],
-						   "channel %s uses signal %s, already used by channel %s",
-						   c->name, c->signal, t->ch[j].name);
+				return inifile_bad(
+					ps->err, ps->name, ps->point_line[c->point],
+					"channel %s uses signal %s, already used by channel %s",
+					c->name, c->signal, t->ch[j].name);
 			if (t->ch[j].audio_channel == c->audio_channel)
-				return inifile_bad(ps->err, ps->name,
-						   ps->audio_line[i] ? ps->audio_line[i] : ps->point_line[c->point],
-						   "channel %s uses audio_channel %d, already used by channel %s",
-						   c->name, c->audio_channel, t->ch[j].name);
+				return inifile_bad(
+					ps->err, ps->name,
+					ps->audio_line[i] ? ps->audio_line[i]
+							  : ps->point_line[c->point],
+					"channel %s uses audio_channel %d, already used by channel %s",
+					c->name, c->audio_channel, t->ch[j].name);
 		}
 	}
 	for (int g = 0; g < t->n_gyros; g++) {
@@ -306,9 +316,10 @@ static int check_unique_sources(struct parse_state *ps)
 						   t->gyro[j].name, gy->name, gy->signal);
 		for (int i = 0; i < t->n_channels; i++)
 			if (!strcmp(t->ch[i].signal, gy->signal))
-				return inifile_bad(ps->err, ps->name, ps->gyro_line[g + 1],
-						   "gyro %s uses signal %s, already used by channel %s",
-						   gy->name, gy->signal, t->ch[i].name);
+				return inifile_bad(
+					ps->err, ps->name, ps->gyro_line[g + 1],
+					"gyro %s uses signal %s, already used by channel %s",
+					gy->name, gy->signal, t->ch[i].name);
 	}
 	return 0;
 }
@@ -319,11 +330,16 @@ static int check_table(struct parse_state *ps)
 	struct chantab *t = ps->t;
 
 	if (ps->max_point == 0)
-		return dl_fail(ps->err, DL_EINVAL, "%s: no [point N] sections: the table lists no accelerometer channels", ps->name);
+		return dl_fail(
+			ps->err, DL_EINVAL,
+			"%s: no [point N] sections: the table lists no accelerometer channels",
+			ps->name);
 	for (int p = 1; p <= ps->max_point; p++)
 		if (!ps->point_line[p])
-			return inifile_bad(ps->err, ps->name, ps->point_line[ps->max_point],
-					   "[point %d] is missing (points must be numbered 1..%d without holes)", p, ps->max_point);
+			return inifile_bad(
+				ps->err, ps->name, ps->point_line[ps->max_point],
+				"[point %d] is missing (points must be numbered 1..%d without holes)",
+				p, ps->max_point);
 	if (check_gyros(ps))
 		return DL_EINVAL;
 	if (!ps->rate_set)
@@ -338,8 +354,7 @@ static int check_table(struct parse_state *ps)
 	return check_unique_sources(ps);
 }
 
-int cht_parse(struct chantab *t, const char *text, size_t len,
-	      const char *name, struct dl_err *err)
+int cht_parse(struct chantab *t, const char *text, size_t len, const char *name, struct dl_err *err)
 {
 	struct parse_state *ps = dl_calloc(1, sizeof(*ps));
 	int rc;
@@ -408,10 +423,9 @@ int cht_audio_channels(const struct chantab *t)
 	return n;
 }
 
-double cht_conversion(double full_scale_V, double sensitivity_mV_per_g,
-		      int sign)
+double cht_conversion(double full_scale_V, double sensitivity_mV_per_g, int sign)
 {
 	/* counts -> volts -> g -> m/s^2 */
-	return (double)sign * (full_scale_V / 8388608.0) /
-	       (sensitivity_mV_per_g / 1000.0) * STANDARD_GRAVITY;
+	return (double)sign * (full_scale_V / 8388608.0) / (sensitivity_mV_per_g / 1000.0) *
+	       STANDARD_GRAVITY;
 }

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * chunkpack.c - shuffle + deflate of run-file chunks on worker threads
  * (see chunkpack.h).
@@ -32,12 +33,12 @@ struct chunkpack {
 	size_t chunk_bytes, elem_size, packed_cap;
 	int level, nthreads;
 	struct slot slot[NSLOTS];
-	int head;              /* oldest submitted, not yet released */
-	int tail;              /* next slot to fill */
-	int count;             /* slots between head and tail */
-	bool collected;        /* head has been handed out by _done */
+	int head;       /* oldest submitted, not yet released */
+	int tail;       /* next slot to fill */
+	int count;      /* slots between head and tail */
+	bool collected; /* head has been handed out by _done */
 	bool stop;
-	struct libdeflate_compressor *caller;  /* for chunks the caller packs */
+	struct libdeflate_compressor *caller; /* for chunks the caller packs */
 	pthread_mutex_t mu;
 	pthread_cond_t work, done;
 	pthread_t thread[4];
@@ -58,16 +59,15 @@ static void shuffle(const uint8_t *in, uint8_t *out, size_t nbytes, size_t es)
 	memcpy(out + n * es, in + n * es, nbytes - n * es);
 }
 
-static size_t pack(struct libdeflate_compressor *c, const void *in,
-		   size_t nbytes, size_t es, uint8_t *tmp, void *out,
-		   size_t out_size)
+static size_t pack(struct libdeflate_compressor *c, const void *in, size_t nbytes, size_t es,
+		   uint8_t *tmp, void *out, size_t out_size)
 {
 	shuffle(in, tmp, nbytes, es);
 	return libdeflate_zlib_compress(c, tmp, nbytes, out, out_size);
 }
 
-size_t chunkpack_one(const void *in, size_t nbytes, size_t elem_size,
-		     int level, void *out, size_t out_size)
+size_t chunkpack_one(const void *in, size_t nbytes, size_t elem_size, int level, void *out,
+		     size_t out_size)
 {
 	struct libdeflate_compressor *c = libdeflate_alloc_compressor(level);
 	uint8_t *tmp = dl_malloc(nbytes);
@@ -92,13 +92,13 @@ static struct slot *next_queued(struct chunkpack *p)
 
 /* Packs slot s with compressor c outside the lock.  Called, and returns,
  * with the lock held. */
-static void pack_slot(struct chunkpack *p, struct slot *s,
-		      struct libdeflate_compressor *c)
+static void pack_slot(struct chunkpack *p, struct slot *s, struct libdeflate_compressor *c)
 {
 	s->state = WORKING;
 	pthread_mutex_unlock(&p->mu);
-	s->packed_size = c ? pack(c, s->raw, p->chunk_bytes, p->elem_size,
-				  s->shuffled, s->packed, p->packed_cap) : 0;
+	s->packed_size = c ? pack(c, s->raw, p->chunk_bytes, p->elem_size, s->shuffled, s->packed,
+				  p->packed_cap)
+			   : 0;
 	pthread_mutex_lock(&p->mu);
 	s->state = DONE;
 	pthread_cond_broadcast(&p->done);
@@ -125,8 +125,7 @@ static void *worker(void *arg)
 	return NULL;
 }
 
-struct chunkpack *chunkpack_create(size_t chunk_bytes, size_t elem_size,
-				   int level, int nthreads)
+struct chunkpack *chunkpack_create(size_t chunk_bytes, size_t elem_size, int level, int nthreads)
 {
 	struct chunkpack *p = dl_calloc(1, sizeof(*p));
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * chunkpack.h - compresses run-file sample chunks on worker threads.
  *
@@ -36,8 +37,7 @@ struct chunkpack_result {
 /* A pool for chunks of `chunk_bytes` bytes of `elem_size`-byte elements,
  * compressed at deflate `level` by `nthreads` threads (0: one per core, at
  * most 4).  NULL if threads cannot be started. */
-struct chunkpack *chunkpack_create(size_t chunk_bytes, size_t elem_size,
-				   int level, int nthreads);
+struct chunkpack *chunkpack_create(size_t chunk_bytes, size_t elem_size, int level, int nthreads);
 
 /* A free chunk buffer to fill (chunk_bytes long); blocks while every slot
  * is busy and finished chunks wait to be collected (then returns NULL: the
@@ -63,8 +63,8 @@ int chunkpack_pending(const struct chunkpack *p);
 /* Shuffle + deflate of one buffer on the calling thread (for the partial
  * chunk of a flush).  Returns the compressed size, or 0 if `out` (of
  * `out_size` bytes) is too small. */
-size_t chunkpack_one(const void *in, size_t nbytes, size_t elem_size,
-		     int level, void *out, size_t out_size);
+size_t chunkpack_one(const void *in, size_t nbytes, size_t elem_size, int level, void *out,
+		     size_t out_size);
 
 /* Stops the threads and frees everything (pending chunks are dropped).
  * Accepts NULL. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * dbc.c - DBC reader: a small tokenizer over the whole text (strings may
  * span lines, as CM_ comments do), one parser function per statement kind
@@ -32,19 +33,19 @@ struct attr_def {
 	bool is_enum;
 	int n_enums;
 	char **enums;
-	char *def;             /* BA_DEF_DEF_ value, or NULL */
+	char *def; /* BA_DEF_DEF_ value, or NULL */
 };
 
 struct attr_val {
 	int def;
 	enum dbc_obj obj;
-	int msg, sig;          /* indices, -1 when not applicable */
-	char *node;            /* BU_/EV_ name */
+	int msg, sig; /* indices, -1 when not applicable */
+	char *node;   /* BU_/EV_ name */
 	char *value;
 };
 
 struct msg_key {
-	uint32_t key;          /* id | extended << 31 */
+	uint32_t key; /* id | extended << 31 */
 	int index;
 };
 
@@ -60,13 +61,13 @@ struct htab {
 struct dbc {
 	int n_msgs, cap_msgs;
 	struct dbc_message *msgs;
-	int *cap_sigs;         /* allocated signals of each message */
+	int *cap_sigs; /* allocated signals of each message */
 	struct htab by_id, by_name, sigs, attrs;
 	int n_defs, cap_defs;
 	struct attr_def *defs;
 	int n_vals, cap_vals;
 	struct attr_val *vals;
-	struct msg_key *keys;  /* sorted, for dbc_find_message */
+	struct msg_key *keys; /* sorted, for dbc_find_message */
 	char *comment;
 };
 
@@ -77,7 +78,7 @@ static uint64_t mix(uint64_t h)
 	h ^= h >> 33;
 	h *= 0xff51afd7ed558ccdULL;
 	h ^= h >> 33;
-	return h | 1;              /* 0 marks a free slot */
+	return h | 1; /* 0 marks a free slot */
 }
 
 static uint64_t hash_str(const char *s, uint64_t seed)
@@ -92,8 +93,8 @@ static uint64_t hash_str(const char *s, uint64_t seed)
 /* Index of the first slot for hash hv that is free or whose value is the
  * key (eq); the table has free slots. */
 static size_t ht_slot(const struct htab *h, uint64_t hv,
-		      bool (*eq)(const struct dbc *, int64_t, const void *),
-		      const struct dbc *db, const void *key)
+		      bool (*eq)(const struct dbc *, int64_t, const void *), const struct dbc *db,
+		      const void *key)
 {
 	size_t i = hv & (h->cap - 1);
 
@@ -104,8 +105,8 @@ static size_t ht_slot(const struct htab *h, uint64_t hv,
 
 /* The value stored for key, or -1. */
 static int64_t ht_get(const struct htab *h, uint64_t hv,
-		      bool (*eq)(const struct dbc *, int64_t, const void *),
-		      const struct dbc *db, const void *key)
+		      bool (*eq)(const struct dbc *, int64_t, const void *), const struct dbc *db,
+		      const void *key)
 {
 	size_t i;
 
@@ -136,8 +137,8 @@ static void ht_grow(struct htab *h)
 
 /* Stores val for key, replacing what was stored for it. */
 static void ht_put(struct htab *h, uint64_t hv,
-		   bool (*eq)(const struct dbc *, int64_t, const void *),
-		   const struct dbc *db, const void *key, int64_t val)
+		   bool (*eq)(const struct dbc *, int64_t, const void *), const struct dbc *db,
+		   const void *key, int64_t val)
 {
 	size_t i;
 
@@ -157,7 +158,10 @@ static void ht_free(struct htab *h)
 
 /* Keys: a message ID (id | extended << 31), a message name, a signal of a
  * message (packed mi << 32 | si), an attribute value's object. */
-struct sig_key { int mi; const char *name; };
+struct sig_key {
+	int mi;
+	const char *name;
+};
 
 static uint32_t msg_key_of(const struct dbc_message *m)
 {
@@ -177,7 +181,8 @@ static bool eq_name(const struct dbc *db, int64_t v, const void *key)
 static bool eq_sig(const struct dbc *db, int64_t v, const void *key)
 {
 	const struct sig_key *k = key;
-	return (int)(v >> 32) == k->mi && !strcmp(db->msgs[k->mi].sig[v & 0xFFFFFFFF].name, k->name);
+	return (int)(v >> 32) == k->mi &&
+	       !strcmp(db->msgs[k->mi].sig[v & 0xFFFFFFFF].name, k->name);
 }
 
 static uint64_t sig_hash(int mi, const char *name)
@@ -194,8 +199,8 @@ struct tok {
 	const char *s;
 	size_t n;
 	int line;
-	bool bol;              /* first token on its line */
-	bool indented;         /* ... and preceded by white space */
+	bool bol;      /* first token on its line */
+	bool indented; /* ... and preceded by white space */
 };
 
 struct lexer {
@@ -218,14 +223,20 @@ static int lex_fail(struct lexer *lx, int line, const char *fmt, ...)
 	va_start(ap, fmt);
 	vsnprintf(buf, sizeof(buf), fmt, ap);
 	va_end(ap);
-	for (char *c = buf; *c; c++)   /* an error is one line */
+	for (char *c = buf; *c; c++) /* an error is one line */
 		if (*c == '\n' || *c == '\r')
 			*c = ' ';
 	return dl_fail(lx->err, DL_EINVAL, "%s:%d: %s", lx->name, line, buf);
 }
 
-static bool is_ident_start(int c) { return isalpha(c) || c == '_'; }
-static bool is_ident_char(int c) { return isalnum(c) || c == '_'; }
+static bool is_ident_start(int c)
+{
+	return isalpha(c) || c == '_';
+}
+static bool is_ident_char(int c)
+{
+	return isalnum(c) || c == '_';
+}
 
 static const char *scan_number(const char *p, const char *end)
 {
@@ -259,8 +270,7 @@ static int lex_read(struct lexer *lx)
 			lx->line++;
 			lx->bol = true;
 			lx->indented = false;
-		} else if (*p == ' ' || *p == '\t' || *p == '\r' || *p == '\f' ||
-			   *p == '\v') {
+		} else if (*p == ' ' || *p == '\t' || *p == '\r' || *p == '\f' || *p == '\v') {
 			if (lx->bol)
 				lx->indented = true;
 		} else {
@@ -287,8 +297,7 @@ static int lex_read(struct lexer *lx)
 			q++;
 		t->type = T_IDENT;
 		t->n = (size_t)(q - p);
-	} else if (isdigit(c) ||
-		   (c == '.' && p + 1 < lx->end && isdigit((unsigned char)p[1]))) {
+	} else if (isdigit(c) || (c == '.' && p + 1 < lx->end && isdigit((unsigned char)p[1]))) {
 		const char *q = scan_number(p, lx->end);
 		t->type = T_NUM;
 		t->n = (size_t)(q - p);
@@ -307,7 +316,7 @@ static int lex_read(struct lexer *lx)
 		t->type = T_STR;
 		t->s = p + 1;
 		t->n = (size_t)(q - p - 1);
-		p = q;          /* the closing quote is consumed below */
+		p = q; /* the closing quote is consumed below */
 		t->line = line;
 		lx->p = p + 1;
 		return 0;
@@ -371,7 +380,8 @@ static const char *tok_desc(const struct tok *t, char *buf, size_t n)
 		else
 			buf[k++] = (char)c;
 	}
-	snprintf(buf + k, n - k, "'%s", spans ? " (a string from this line runs past its end: missing '\"'?)" : "");
+	snprintf(buf + k, n - k, "'%s",
+		 spans ? " (a string from this line runs past its end: missing '\"'?)" : "");
 	return buf;
 }
 
@@ -389,8 +399,8 @@ static int expect_punct(struct lexer *lx, char c, const char *what)
 }
 
 /* The next token, which must be of `type` (desc: "a name", ...). */
-static int expect_type(struct lexer *lx, struct tok *t, enum tok_type type,
-		       const char *desc, const char *what)
+static int expect_type(struct lexer *lx, struct tok *t, enum tok_type type, const char *desc,
+		       const char *what)
 {
 	char b[256];
 	int rc = next(lx, t);
@@ -402,8 +412,7 @@ static int expect_type(struct lexer *lx, struct tok *t, enum tok_type type,
 	return 0;
 }
 
-static int expect_ident(struct lexer *lx, char *out, size_t n,
-			const char *what)
+static int expect_ident(struct lexer *lx, char *out, size_t n, const char *what)
 {
 	struct tok t;
 	int rc = expect_type(lx, &t, T_IDENT, "a name", what);
@@ -441,8 +450,7 @@ static int expect_string(struct lexer *lx, char **out, const char *what)
 }
 
 /* A number with an optional sign: the sign is a separate token. */
-static int expect_number(struct lexer *lx, double *v, char *text, size_t n,
-			 const char *what)
+static int expect_number(struct lexer *lx, double *v, char *text, size_t n, const char *what)
 {
 	struct tok t;
 	char b[256], buf[80];
@@ -466,8 +474,7 @@ static int expect_number(struct lexer *lx, double *v, char *text, size_t n,
 }
 
 /* A non-negative integer that fits in 32 bits (IDs, sizes, bit numbers). */
-static int expect_uint(struct lexer *lx, uint64_t max, uint64_t *v,
-		       const char *what)
+static int expect_uint(struct lexer *lx, uint64_t max, uint64_t *v, const char *what)
 {
 	struct tok t;
 	int rc = expect_type(lx, &t, T_NUM, "an integer", what);
@@ -476,12 +483,12 @@ static int expect_uint(struct lexer *lx, uint64_t max, uint64_t *v,
 	uint64_t x = 0;
 	for (size_t i = 0; i < t.n; i++) {
 		if (!isdigit((unsigned char)t.s[i]))
-			return lex_fail(lx, t.line, "%s: %.*s is not an integer",
-					what, (int)t.n, t.s);
+			return lex_fail(lx, t.line, "%s: %.*s is not an integer", what, (int)t.n,
+					t.s);
 		x = x * 10 + (uint64_t)(t.s[i] - '0');
 		if (x > max)
-			return lex_fail(lx, t.line, "%s: %.*s is out of range (max %llu)",
-					what, (int)t.n, t.s, (unsigned long long)max);
+			return lex_fail(lx, t.line, "%s: %.*s is out of range (max %llu)", what,
+					(int)t.n, t.s, (unsigned long long)max);
 	}
 	*v = x;
 	return 0;
@@ -542,7 +549,7 @@ static int end_statement(struct lexer *lx, const char *what)
 struct parser {
 	struct lexer lx;
 	struct dbc *db;
-	int cur_msg;           /* message that SG_ lines belong to, or -1 */
+	int cur_msg; /* message that SG_ lines belong to, or -1 */
 };
 
 static void *grow(void *p, int *cap, int need, size_t size)
@@ -581,13 +588,13 @@ static int parse_msg_ref(struct parser *ps, const char *what, int *mi)
 		return rc;
 	*mi = find_msg_index(ps->db, id);
 	if (*mi < 0)
-		return lex_fail(&ps->lx, line, "%s refers to message %llu, which is not defined by a BO_ line",
+		return lex_fail(&ps->lx, line,
+				"%s refers to message %llu, which is not defined by a BO_ line",
 				what, (unsigned long long)id);
 	return 0;
 }
 
-static int parse_sig_ref(struct parser *ps, const char *what, int *mi,
-			 int *si)
+static int parse_sig_ref(struct parser *ps, const char *what, int *mi, int *si)
 {
 	char name[DBC_NAME_LEN];
 	int rc = parse_msg_ref(ps, what, mi);
@@ -617,20 +624,21 @@ static int parse_bo(struct parser *ps, int line)
 	if ((rc = peek(&ps->lx, &t)))
 		return rc;
 	if (t->type == T_IDENT && !t->bol &&
-	    (rc = expect_ident(&ps->lx, m.transmitter, sizeof(m.transmitter),
-			       "BO_ transmitter")))
+	    (rc = expect_ident(&ps->lx, m.transmitter, sizeof(m.transmitter), "BO_ transmitter")))
 		return rc;
 	m.extended = (id & 0x80000000u) != 0;
 	m.id = (uint32_t)(id & 0x1FFFFFFFu);
 	if (!m.extended && m.id > 0x7FF)
-		return lex_fail(&ps->lx, line, "BO_ %s: standard ID 0x%X is above 0x7FF (set bit 31 for an extended ID)",
-				m.name, m.id);
+		return lex_fail(
+			&ps->lx, line,
+			"BO_ %s: standard ID 0x%X is above 0x7FF (set bit 31 for an extended ID)",
+			m.name, m.id);
 	if (!m.extended && (id & 0x60000000u))
-		return lex_fail(&ps->lx, line, "BO_ %s: ID %llu has flag bits set",
-				m.name, (unsigned long long)id);
+		return lex_fail(&ps->lx, line, "BO_ %s: ID %llu has flag bits set", m.name,
+				(unsigned long long)id);
 	if (size > DBC_MAX_PAYLOAD)
-		return lex_fail(&ps->lx, line, "BO_ %s: size %llu bytes is more than 64",
-				m.name, (unsigned long long)size);
+		return lex_fail(&ps->lx, line, "BO_ %s: size %llu bytes is more than 64", m.name,
+				(unsigned long long)size);
 	m.size = (int)size;
 	if (!strcmp(m.name, "VECTOR__INDEPENDENT_SIG_MSG")) {
 		/* pseudo-message holding unused signals: parse its SG_ lines
@@ -639,16 +647,18 @@ static int parse_bo(struct parser *ps, int line)
 		return 0;
 	}
 	if (find_msg_index(db, id) >= 0)
-		return lex_fail(&ps->lx, line, "BO_ %s: ID %llu is defined twice",
-				m.name, (unsigned long long)id);
+		return lex_fail(&ps->lx, line, "BO_ %s: ID %llu is defined twice", m.name,
+				(unsigned long long)id);
 	int other = (int)ht_get(&db->by_name, hash_str(m.name, 0), eq_name, db, m.name);
 	if (other >= 0)
-		return lex_fail(&ps->lx, line, "BO_ %s: message name is defined twice (also ID %u at line %d)",
+		return lex_fail(&ps->lx, line,
+				"BO_ %s: message name is defined twice (also ID %u at line %d)",
 				m.name, db->msgs[other].id, db->msgs[other].line);
 	int cap = db->cap_msgs;
 	db->msgs = grow(db->msgs, &db->cap_msgs, db->n_msgs + 1, sizeof(m));
 	if (db->cap_msgs != cap)
-		db->cap_sigs = dl_realloc(db->cap_sigs, (size_t)db->cap_msgs * sizeof(*db->cap_sigs));
+		db->cap_sigs = dl_realloc(db->cap_sigs,
+					  (size_t)db->cap_msgs * sizeof(*db->cap_sigs));
 	db->msgs[db->n_msgs] = m;
 	db->cap_sigs[db->n_msgs] = 0;
 	uint32_t key = msg_key_of(&m);
@@ -658,8 +668,7 @@ static int parse_bo(struct parser *ps, int line)
 	return 0;
 }
 
-static int parse_mux_indicator(struct parser *ps, const struct tok *t,
-			       struct dbc_signal *s)
+static int parse_mux_indicator(struct parser *ps, const struct tok *t, struct dbc_signal *s)
 {
 	if (tok_is(t, "M")) {
 		s->mux_switch = true;
@@ -676,8 +685,9 @@ static int parse_mux_indicator(struct parser *ps, const struct tok *t,
 			return 0;
 		}
 	}
-	return lex_fail(&ps->lx, t->line, "SG_ %s: '%.*s' is not a multiplexer indicator (M, mN or mNM)",
-			s->name, (int)t->n, t->s);
+	return lex_fail(&ps->lx, t->line,
+			"SG_ %s: '%.*s' is not a multiplexer indicator (M, mN or mNM)", s->name,
+			(int)t->n, t->s);
 }
 
 /* The receivers: names separated by commas, up to the end of the line. */
@@ -699,8 +709,9 @@ static int parse_receivers(struct parser *ps, struct dbc_signal *s)
 			len += t->n;
 			buf[len] = 0;
 		} else if (!tok_punct(t, ',') && t->type != T_IDENT) {
-			return lex_fail(&ps->lx, t->line, "SG_ %s: unexpected %s in the receiver list",
-					s->name, tok_desc(t, b, sizeof(b)));
+			return lex_fail(&ps->lx, t->line,
+					"SG_ %s: unexpected %s in the receiver list", s->name,
+					tok_desc(t, b, sizeof(b)));
 		}
 		ps->lx.have = false;
 	}
@@ -723,8 +734,7 @@ static int parse_sg(struct parser *ps, int line)
 	    (rc = peek(&ps->lx, &pt)))
 		return rc;
 	if (pt->type == T_IDENT) {
-		if ((rc = next(&ps->lx, &t)) ||
-		    (rc = parse_mux_indicator(ps, &t, &s)))
+		if ((rc = next(&ps->lx, &t)) || (rc = parse_mux_indicator(ps, &t, &s)))
 			return rc;
 	}
 	if ((rc = expect_punct(&ps->lx, ':', "SG_")) ||
@@ -744,8 +754,7 @@ static int parse_sg(struct parser *ps, int line)
 	    (rc = expect_number(&ps->lx, &s.factor, NULL, 0, "SG_ factor")) ||
 	    (rc = expect_punct(&ps->lx, ',', "SG_")) ||
 	    (rc = expect_number(&ps->lx, &s.offset, NULL, 0, "SG_ offset")) ||
-	    (rc = expect_punct(&ps->lx, ')', "SG_")) ||
-	    (rc = expect_punct(&ps->lx, '[', "SG_")) ||
+	    (rc = expect_punct(&ps->lx, ')', "SG_")) || (rc = expect_punct(&ps->lx, '[', "SG_")) ||
 	    (rc = expect_number(&ps->lx, &s.min, NULL, 0, "SG_ minimum")) ||
 	    (rc = expect_punct(&ps->lx, '|', "SG_")) ||
 	    (rc = expect_number(&ps->lx, &s.max, NULL, 0, "SG_ maximum")) ||
@@ -769,8 +778,8 @@ static int parse_sg(struct parser *ps, int line)
 	struct dbc_message *m = &db->msgs[ps->cur_msg];
 	if (find_sig_index(db, ps->cur_msg, s.name) >= 0) {
 		free(s.receivers);
-		return lex_fail(&ps->lx, line, "SG_ %s: defined twice in message %s",
-				s.name, m->name);
+		return lex_fail(&ps->lx, line, "SG_ %s: defined twice in message %s", s.name,
+				m->name);
 	}
 	m->sig = grow(m->sig, &db->cap_sigs[ps->cur_msg], m->n_signals + 1, sizeof(s));
 	m->sig[m->n_signals] = s;
@@ -807,7 +816,8 @@ static int parse_cm(struct parser *ps)
 			if ((rc = expect_ident(&ps->lx, name, sizeof(name), "CM_")))
 				return rc;
 		} else {
-			return lex_fail(&ps->lx, t.line, "CM_: expected BU_, BO_, SG_, EV_ or a string");
+			return lex_fail(&ps->lx, t.line,
+					"CM_: expected BU_, BO_, SG_, EV_ or a string");
 		}
 	}
 	if ((rc = expect_string(&ps->lx, &text, "CM_")))
@@ -874,14 +884,15 @@ static int parse_ba_def(struct parser *ps, int line)
 			if (tok_punct(&t, ','))
 				continue;
 			if (t.type != T_STR) {
-				rc = lex_fail(&ps->lx, t.line, "BA_DEF_ %s: expected an enum label", d.name);
+				rc = lex_fail(&ps->lx, t.line, "BA_DEF_ %s: expected an enum label",
+					      d.name);
 				goto fail;
 			}
 			d.enums = dl_realloc(d.enums, (size_t)(d.n_enums + 1) * sizeof(char *));
 			d.enums[d.n_enums++] = tok_strdup(&t);
 		}
-	} else if (!strcmp(type, "INT") || !strcmp(type, "HEX") ||
-		   !strcmp(type, "FLOAT") || !strcmp(type, "STRING")) {
+	} else if (!strcmp(type, "INT") || !strcmp(type, "HEX") || !strcmp(type, "FLOAT") ||
+		   !strcmp(type, "STRING")) {
 		if ((rc = skip_statement(&ps->lx)))
 			goto fail;
 	} else {
@@ -892,8 +903,7 @@ static int parse_ba_def(struct parser *ps, int line)
 		rc = lex_fail(&ps->lx, line, "BA_DEF_ %s: defined twice", d.name);
 		goto fail;
 	}
-	ps->db->defs = grow(ps->db->defs, &ps->db->cap_defs, ps->db->n_defs + 1,
-			    sizeof(d));
+	ps->db->defs = grow(ps->db->defs, &ps->db->cap_defs, ps->db->n_defs + 1, sizeof(d));
 	ps->db->defs[ps->db->n_defs++] = d;
 	return 0;
 fail:
@@ -963,15 +973,14 @@ static int parse_ba(struct parser *ps, int line)
 	struct tok *pt;
 	bool ok;
 	int rc;
-	if ((rc = expect_string(&ps->lx, &name, "BA_")) ||
-	    (rc = peek(&ps->lx, &pt)))
+	if ((rc = expect_string(&ps->lx, &name, "BA_")) || (rc = peek(&ps->lx, &pt)))
 		goto out;
 	a.obj = DBC_OBJ_NET;
 	if (pt->type == T_IDENT) {
 		a.obj = obj_kind(pt, &ok);
 		if (!ok) {
-			rc = lex_fail(&ps->lx, pt->line, "BA_ %s: unknown object type '%.*s'",
-				      name, (int)pt->n, pt->s);
+			rc = lex_fail(&ps->lx, pt->line, "BA_ %s: unknown object type '%.*s'", name,
+				      (int)pt->n, pt->s);
 			goto out;
 		}
 		ps->lx.have = false;
@@ -984,16 +993,14 @@ static int parse_ba(struct parser *ps, int line)
 		if (rc)
 			goto out;
 	}
-	if ((rc = parse_attr_value(ps, &a.value, "BA_")) ||
-	    (rc = end_statement(&ps->lx, "BA_")))
+	if ((rc = parse_attr_value(ps, &a.value, "BA_")) || (rc = end_statement(&ps->lx, "BA_")))
 		goto out;
 	a.def = find_def(ps->db, name);
 	if (a.def < 0) {
 		rc = lex_fail(&ps->lx, line, "BA_ %s: attribute has no BA_DEF_", name);
 		goto out;
 	}
-	ps->db->vals = grow(ps->db->vals, &ps->db->cap_vals, ps->db->n_vals + 1,
-			    sizeof(a));
+	ps->db->vals = grow(ps->db->vals, &ps->db->cap_vals, ps->db->n_vals + 1, sizeof(a));
 	ps->db->vals[ps->db->n_vals] = a;
 	/* the last value given for an object is the one that counts */
 	ht_put(&ps->db->attrs, attr_hash(&a), eq_attr, ps->db, &a, ps->db->n_vals);
@@ -1012,7 +1019,7 @@ static int parse_val(struct parser *ps)
 	int mi, si, rc;
 	if ((rc = peek(&ps->lx, &pt)))
 		return rc;
-	if (pt->type != T_NUM)          /* environment variable values */
+	if (pt->type != T_NUM) /* environment variable values */
 		return skip_statement(&ps->lx);
 	if ((rc = parse_sig_ref(ps, "VAL_", &mi, &si)))
 		return rc;
@@ -1047,8 +1054,7 @@ static int parse_sig_valtype(struct parser *ps)
 	struct tok *pt;
 	uint64_t v;
 	int mi, si, rc;
-	if ((rc = parse_sig_ref(ps, "SIG_VALTYPE_", &mi, &si)) ||
-	    (rc = peek(&ps->lx, &pt)))
+	if ((rc = parse_sig_ref(ps, "SIG_VALTYPE_", &mi, &si)) || (rc = peek(&ps->lx, &pt)))
 		return rc;
 	if (tok_punct(pt, ':'))
 		ps->lx.have = false;
@@ -1065,8 +1071,8 @@ static int parse_sg_mul_val(struct parser *ps)
 	if ((rc = parse_sig_ref(ps, "SG_MUL_VAL_", &mi, &si)))
 		return rc;
 	struct dbc_signal *s = &ps->db->msgs[mi].sig[si];
-	if ((rc = expect_ident(&ps->lx, s->mux_switch_name,
-			       sizeof(s->mux_switch_name), "SG_MUL_VAL_")))
+	if ((rc = expect_ident(&ps->lx, s->mux_switch_name, sizeof(s->mux_switch_name),
+			       "SG_MUL_VAL_")))
 		return rc;
 	for (;;) {
 		uint64_t lo, hi;
@@ -1126,21 +1132,19 @@ static int parse_statement(struct parser *ps, const struct tok *kw)
 	if (tok_is(kw, "SG_MUL_VAL_"))
 		return parse_sg_mul_val(ps);
 	if (kw->n && kw->s[kw->n - 1] == '_')
-		return skip_statement(lx);   /* VAL_TABLE_, EV_, BO_TX_BU_, ... */
-	return lex_fail(lx, kw->line, "'%.*s' is not a DBC keyword",
-			(int)(kw->n > 40 ? 40 : kw->n), kw->s);
+		return skip_statement(lx); /* VAL_TABLE_, EV_, BO_TX_BU_, ... */
+	return lex_fail(lx, kw->line, "'%.*s' is not a DBC keyword", (int)(kw->n > 40 ? 40 : kw->n),
+			kw->s);
 }
 
 /* ------------------------------------------------------------ checking */
 
 static bool valid_fd_size(int n)
 {
-	return n <= 8 || n == 12 || n == 16 || n == 20 || n == 24 || n == 32 ||
-	       n == 48 || n == 64;
+	return n <= 8 || n == 12 || n == 16 || n == 20 || n == 24 || n == 32 || n == 48 || n == 64;
 }
 
-static int layout_signal(struct parser *ps, const struct dbc_message *m,
-			 struct dbc_signal *s)
+static int layout_signal(struct parser *ps, const struct dbc_message *m, struct dbc_signal *s)
 {
 	int bits = 8 * m->size;
 	if (s->valtype == DBC_FLOAT32 && s->length != 32)
@@ -1153,14 +1157,17 @@ static int layout_signal(struct parser *ps, const struct dbc_message *m,
 		int msb = 8 * (s->start / 8) + 7 - s->start % 8;
 		int lsb = msb + s->length - 1;
 		if (lsb >= bits)
-			return lex_fail(&ps->lx, s->line, "SG_ %s: Motorola bits %d|%d run past the %d-byte message %s",
-					s->name, s->start, s->length, m->size, m->name);
+			return lex_fail(
+				&ps->lx, s->line,
+				"SG_ %s: Motorola bits %d|%d run past the %d-byte message %s",
+				s->name, s->start, s->length, m->size, m->name);
 		s->first_byte = msb / 8;
 		s->n_bytes = lsb / 8 - msb / 8 + 1;
 		s->shift = 7 - lsb % 8;
 	} else {
 		if (s->start + s->length > bits)
-			return lex_fail(&ps->lx, s->line, "SG_ %s: Intel bits %d|%d run past the %d-byte message %s",
+			return lex_fail(&ps->lx, s->line,
+					"SG_ %s: Intel bits %d|%d run past the %d-byte message %s",
 					s->name, s->start, s->length, m->size, m->name);
 		s->first_byte = s->start / 8;
 		s->shift = s->start % 8;
@@ -1176,7 +1183,7 @@ static int signal_bits(const struct dbc_signal *s, int bits[64])
 {
 	for (int i = 0; i < s->length; i++) {
 		if (s->big_endian) {
-			int lin = 8 * (s->start / 8) + 7 - s->start % 8 + i;  /* MSB first */
+			int lin = 8 * (s->start / 8) + 7 - s->start % 8 + i; /* MSB first */
 			bits[i] = 8 * (lin / 8) + 7 - lin % 8;
 		} else {
 			bits[i] = s->start + i;
@@ -1189,8 +1196,8 @@ static int signal_bits(const struct dbc_signal *s, int bits[64])
  * only where stamp[] == tag, else where own[] >= 0), after checking them
  * against base[] too when given; fails naming both signals on a bit
  * already taken. */
-static int claim_bits(struct parser *ps, const struct dbc_message *m, int k,
-		      int *own, int *stamp, int tag, const int *base)
+static int claim_bits(struct parser *ps, const struct dbc_message *m, int k, int *own, int *stamp,
+		      int tag, const int *base)
 {
 	int bits[64], n = signal_bits(&m->sig[k], bits);
 
@@ -1201,7 +1208,8 @@ static int claim_bits(struct parser *ps, const struct dbc_message *m, int k,
 		else if (own && (stamp ? stamp[b] == tag : own[b] >= 0))
 			other = own[b];
 		if (other >= 0)
-			return lex_fail(&ps->lx, m->sig[k].line, "SG_ %s overlaps SG_ %s in message %s (bit %d): "
+			return lex_fail(&ps->lx, m->sig[k].line,
+					"SG_ %s overlaps SG_ %s in message %s (bit %d): "
 					"both would be decoded from the same payload bits",
 					m->sig[k].name, m->sig[other].name, m->name, b);
 		if (own)
@@ -1264,14 +1272,15 @@ static int finish(struct parser *ps)
 		const char *ff = dbc_attr(db, "VFrameFormat", DBC_OBJ_MSG, m, NULL);
 		m->fd = m->size > 8 || (ff && strstr(ff, "_FD"));
 		if (!valid_fd_size(m->size))
-			return lex_fail(&ps->lx, m->line, "BO_ %s: %d bytes is not a CAN FD payload length (0-8, 12, 16, 20, 24, 32, 48, 64)",
-					m->name, m->size);
+			return lex_fail(
+				&ps->lx, m->line,
+				"BO_ %s: %d bytes is not a CAN FD payload length (0-8, 12, 16, 20, 24, 32, 48, 64)",
+				m->name, m->size);
 		for (int k = 0; k < m->n_signals; k++) {
 			int rc = layout_signal(ps, m, &m->sig[k]);
 			if (rc)
 				return rc;
-			if (m->sig[k].mux_switch && m->mux_switch < 0 &&
-			    m->sig[k].mux_value < 0)
+			if (m->sig[k].mux_switch && m->mux_switch < 0 && m->sig[k].mux_value < 0)
 				m->mux_switch = k;
 		}
 		int rc = check_overlaps(ps, m);
@@ -1279,10 +1288,11 @@ static int finish(struct parser *ps)
 			return rc;
 		for (int k = 0; k < m->n_signals; k++) {
 			struct dbc_signal *s = &m->sig[k];
-			if (s->mux_value >= 0 && m->mux_switch < 0 &&
-			    !s->mux_switch_name[0])
-				return lex_fail(&ps->lx, s->line, "SG_ %s: multiplexed signal in message %s, which has no M signal",
-						s->name, m->name);
+			if (s->mux_value >= 0 && m->mux_switch < 0 && !s->mux_switch_name[0])
+				return lex_fail(
+					&ps->lx, s->line,
+					"SG_ %s: multiplexed signal in message %s, which has no M signal",
+					s->name, m->name);
 		}
 	}
 	db->keys = dl_malloc((size_t)(db->n_msgs ? db->n_msgs : 1) * sizeof(*db->keys));
@@ -1300,8 +1310,7 @@ static int key_cmp(const void *a, const void *b)
 	return x < y ? -1 : x > y;
 }
 
-struct dbc *dbc_parse(const char *text, size_t len, const char *name,
-		      struct dl_err *err)
+struct dbc *dbc_parse(const char *text, size_t len, const char *name, struct dl_err *err)
 {
 	struct parser ps = { 0 };
 	ps.lx.p = text;
@@ -1407,24 +1416,24 @@ void dbc_destroy(struct dbc *db)
 
 /* ------------------------------------------------------------ lookups */
 
-int dbc_n_messages(const struct dbc *db) { return db->n_msgs; }
+int dbc_n_messages(const struct dbc *db)
+{
+	return db->n_msgs;
+}
 
 const struct dbc_message *dbc_message(const struct dbc *db, int i)
 {
 	return i >= 0 && i < db->n_msgs ? &db->msgs[i] : NULL;
 }
 
-const struct dbc_message *dbc_find_message(const struct dbc *db, uint32_t id,
-					   bool extended)
+const struct dbc_message *dbc_find_message(const struct dbc *db, uint32_t id, bool extended)
 {
 	struct msg_key k = { (id & 0x1FFFFFFFu) | (extended ? 1u << 31 : 0), 0 };
-	const struct msg_key *hit = bsearch(&k, db->keys, (size_t)db->n_msgs,
-					    sizeof(k), key_cmp);
+	const struct msg_key *hit = bsearch(&k, db->keys, (size_t)db->n_msgs, sizeof(k), key_cmp);
 	return hit ? &db->msgs[hit->index] : NULL;
 }
 
-const struct dbc_signal *dbc_message_signal(const struct dbc_message *m,
-					    const char *name)
+const struct dbc_signal *dbc_message_signal(const struct dbc_message *m, const char *name)
 {
 	for (int i = 0; i < m->n_signals; i++)
 		if (!strcmp(m->sig[i].name, name))
@@ -1432,8 +1441,7 @@ const struct dbc_signal *dbc_message_signal(const struct dbc_message *m,
 	return NULL;
 }
 
-const struct dbc_signal *dbc_find_signal(const struct dbc *db,
-					 const char *name,
+const struct dbc_signal *dbc_find_signal(const struct dbc *db, const char *name,
 					 const struct dbc_message **msg)
 {
 	for (int i = 0; i < db->n_msgs; i++) {
@@ -1473,7 +1481,10 @@ const char *dbc_attr(const struct dbc *db, const char *attr, enum dbc_obj kind,
 	return enum_label(&db->defs[d], i >= 0 ? db->vals[i].value : db->defs[d].def);
 }
 
-const char *dbc_comment(const struct dbc *db) { return db->comment; }
+const char *dbc_comment(const struct dbc *db)
+{
+	return db->comment;
+}
 
 /* ------------------------------------------------------------ bits */
 
@@ -1530,8 +1541,8 @@ void dbc_fast_signal_init(struct dbc_fast_signal *fs, const struct dbc_signal *s
 	fs->s = s;
 	/* an unsigned 64-bit signal is masked to 63 bits by dbc_raw_to_int:
 	 * leave that to the general path */
-	fs->fast = !s->big_endian && s->load8 && s->valtype == DBC_INT &&
-		   s->length < 64 && s->shift + s->length <= 64;
+	fs->fast = !s->big_endian && s->load8 && s->valtype == DBC_INT && s->length < 64 &&
+		   s->shift + s->length <= 64;
 	if (!fs->fast)
 		return;
 	fs->byte = (uint8_t)s->first_byte;
@@ -1573,16 +1584,16 @@ double dbc_raw_to_phys(const struct dbc_signal *s, uint64_t raw)
 	return (double)raw * s->factor + s->offset;
 }
 
-static bool present(const struct dbc_message *m, const struct dbc_signal *s,
-		    const uint8_t *data, int depth)
+static bool present(const struct dbc_message *m, const struct dbc_signal *s, const uint8_t *data,
+		    int depth)
 {
 	if (s->mux_value < 0 && !s->n_mux_ranges)
 		return true;
 	if (depth > 8)
 		return false;
 	const struct dbc_signal *sw = s->mux_switch_name[0]
-		? dbc_message_signal(m, s->mux_switch_name)
-		: (m->mux_switch >= 0 ? &m->sig[m->mux_switch] : NULL);
+					    ? dbc_message_signal(m, s->mux_switch_name)
+					    : (m->mux_switch >= 0 ? &m->sig[m->mux_switch] : NULL);
 	if (!sw || sw == s || !present(m, sw, data, depth + 1))
 		return false;
 	uint64_t v = dbc_get_raw(sw, data);
@@ -1595,8 +1606,8 @@ static bool present(const struct dbc_message *m, const struct dbc_signal *s,
 	return v == (uint64_t)s->mux_value;
 }
 
-bool dbc_signal_present(const struct dbc_message *m,
-			const struct dbc_signal *s, const uint8_t *data)
+bool dbc_signal_present(const struct dbc_message *m, const struct dbc_signal *s,
+			const uint8_t *data)
 {
 	return present(m, s, data, 0);
 }

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * dbc.h - a runtime reader for Vector CANdb++ DBC files, and bit-exact
  * signal extraction/insertion for the frames they describe.
@@ -32,8 +33,7 @@
 enum dbc_valtype { DBC_INT = 0, DBC_FLOAT32 = 1, DBC_FLOAT64 = 2 };
 
 /* Object kinds that comments and attributes attach to. */
-enum dbc_obj { DBC_OBJ_NET, DBC_OBJ_NODE, DBC_OBJ_MSG, DBC_OBJ_SIG,
-	       DBC_OBJ_ENV };
+enum dbc_obj { DBC_OBJ_NET, DBC_OBJ_NODE, DBC_OBJ_MSG, DBC_OBJ_SIG, DBC_OBJ_ENV };
 
 struct dbc_value_desc {
 	int64_t value;
@@ -46,41 +46,41 @@ struct dbc_mux_range {
 
 struct dbc_signal {
 	char name[DBC_NAME_LEN];
-	int start;             /* start bit as written in the file */
-	int length;            /* 1..64 bits */
-	bool big_endian;       /* @0 Motorola; start is the MSB (sawtooth) */
-	bool is_signed;        /* '-': two's complement over length bits */
+	int start;       /* start bit as written in the file */
+	int length;      /* 1..64 bits */
+	bool big_endian; /* @0 Motorola; start is the MSB (sawtooth) */
+	bool is_signed;  /* '-': two's complement over length bits */
 	enum dbc_valtype valtype;
 	double factor, offset; /* physical = raw * factor + offset */
 	double min, max;       /* both 0: no range given */
 	char unit[32];
-	char *receivers;       /* comma-separated, as in the file */
-	char *comment;         /* CM_ SG_, or NULL */
-	bool mux_switch;       /* M (or mNM): this signal is a multiplexer */
-	int64_t mux_value;     /* mN: present when the switch equals N; -1 */
+	char *receivers;                    /* comma-separated, as in the file */
+	char *comment;                      /* CM_ SG_, or NULL */
+	bool mux_switch;                    /* M (or mNM): this signal is a multiplexer */
+	int64_t mux_value;                  /* mN: present when the switch equals N; -1 */
 	char mux_switch_name[DBC_NAME_LEN]; /* SG_MUL_VAL_ switch, or "" */
-	int n_mux_ranges;      /* SG_MUL_VAL_ ranges (extended multiplexing) */
+	int n_mux_ranges;                   /* SG_MUL_VAL_ ranges (extended multiplexing) */
 	struct dbc_mux_range *mux_ranges;
-	int n_values;          /* VAL_ descriptions */
+	int n_values; /* VAL_ descriptions */
 	struct dbc_value_desc *values;
-	int line;              /* where it was defined */
+	int line; /* where it was defined */
 	/* precomputed by the reader */
 	int first_byte, n_bytes; /* payload bytes the signal touches */
-	int shift;             /* right shift after loading those bytes */
-	bool load8;            /* 8 bytes from first_byte lie in the message */
+	int shift;               /* right shift after loading those bytes */
+	bool load8;              /* 8 bytes from first_byte lie in the message */
 };
 
 struct dbc_message {
-	uint32_t id;           /* CAN ID without flags */
-	bool extended;         /* 29-bit ID (bit 31 set in the file) */
-	bool fd;               /* CAN FD (VFrameFormat, or size > 8) */
-	int size;              /* payload bytes, 0..64 */
+	uint32_t id;   /* CAN ID without flags */
+	bool extended; /* 29-bit ID (bit 31 set in the file) */
+	bool fd;       /* CAN FD (VFrameFormat, or size > 8) */
+	int size;      /* payload bytes, 0..64 */
 	char name[DBC_NAME_LEN];
 	char transmitter[DBC_NAME_LEN];
 	char *comment;
 	int n_signals;
 	struct dbc_signal *sig;
-	int mux_switch;        /* index of the (first) M signal, or -1 */
+	int mux_switch; /* index of the (first) M signal, or -1 */
 	int line;
 };
 
@@ -90,8 +90,7 @@ struct dbc;
  * Parses DBC text of `len` bytes; `name` (the file name) is used in
  * messages.  Returns a database, or NULL with "NAME:LINE: problem" in err.
  */
-struct dbc *dbc_parse(const char *text, size_t len, const char *name,
-		      struct dl_err *err);
+struct dbc *dbc_parse(const char *text, size_t len, const char *name, struct dl_err *err);
 
 /* Reads and parses a DBC file.  NULL with detail in err on failure. */
 struct dbc *dbc_load(const char *path, struct dl_err *err);
@@ -104,18 +103,15 @@ int dbc_n_messages(const struct dbc *db);
 const struct dbc_message *dbc_message(const struct dbc *db, int i);
 
 /* The message with this ID, or NULL. */
-const struct dbc_message *dbc_find_message(const struct dbc *db, uint32_t id,
-					   bool extended);
+const struct dbc_message *dbc_find_message(const struct dbc *db, uint32_t id, bool extended);
 
 /* The signal called `name` in any message (first match in file order), or
  * NULL; *msg (if not NULL) is set to its message. */
-const struct dbc_signal *dbc_find_signal(const struct dbc *db,
-					 const char *name,
+const struct dbc_signal *dbc_find_signal(const struct dbc *db, const char *name,
 					 const struct dbc_message **msg);
 
 /* The signal called `name` in message m, or NULL. */
-const struct dbc_signal *dbc_message_signal(const struct dbc_message *m,
-					    const char *name);
+const struct dbc_signal *dbc_message_signal(const struct dbc_message *m, const char *name);
 
 /*
  * Value of attribute `attr` for an object: the BA_ value if one is given,
@@ -146,16 +142,15 @@ int64_t dbc_raw_to_int(const struct dbc_signal *s, uint64_t raw);
  */
 struct dbc_fast_signal {
 	const struct dbc_signal *s;
-	uint8_t byte;          /* first payload byte loaded */
-	uint8_t lsh, rsh;      /* value = (load << lsh) >> rsh */
+	uint8_t byte;     /* first payload byte loaded */
+	uint8_t lsh, rsh; /* value = (load << lsh) >> rsh */
 	bool is_signed;
-	bool fast;             /* false: dbc_get_raw and dbc_raw_to_int */
+	bool fast; /* false: dbc_get_raw and dbc_raw_to_int */
 };
 
 void dbc_fast_signal_init(struct dbc_fast_signal *fs, const struct dbc_signal *s);
 
-static inline int64_t dbc_fast_get_int(const struct dbc_fast_signal *fs,
-				       const uint8_t *data)
+static inline int64_t dbc_fast_get_int(const struct dbc_fast_signal *fs, const uint8_t *data)
 {
 	uint64_t v;
 	if (!fs->fast)
@@ -175,8 +170,8 @@ void dbc_set_raw(const struct dbc_signal *s, uint8_t *data, uint64_t raw);
 
 /* True if signal s is present in this payload (not multiplexed, or its
  * multiplexer has a matching value).  Cannot fail. */
-bool dbc_signal_present(const struct dbc_message *m,
-			const struct dbc_signal *s, const uint8_t *data);
+bool dbc_signal_present(const struct dbc_message *m, const struct dbc_signal *s,
+			const uint8_t *data);
 
 /* VAL_ text for a raw value, or NULL.  Cannot fail. */
 const char *dbc_value_text(const struct dbc_signal *s, int64_t value);

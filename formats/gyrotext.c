@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * gyrotext.c - parser of gyro series in text (formats/gyrotext.h).  The
  * delimiter is chosen from the first line that is not blank or a
@@ -17,7 +18,7 @@
 /* The parse under way: the columns, and how the file splits them. */
 struct text_parse {
 	const char *name;
-	char delim;            /* ',', ';', '\t' or ' ' (any blank run) */
+	char delim; /* ',', ';', '\t' or ' ' (any blank run) */
 	struct gyrotext *t;
 	size_t cap;
 };
@@ -115,8 +116,7 @@ static char pick_delim(const char *line)
 	return ' ';
 }
 
-static int first_line(struct text_parse *tp, char *line, int lineno,
-		      struct dl_err *err)
+static int first_line(struct text_parse *tp, char *line, int lineno, struct dl_err *err)
 {
 	struct gyrotext *t = tp->t;
 	char *f[GYROTEXT_MAX_COLS + 1];
@@ -126,13 +126,13 @@ static int first_line(struct text_parse *tp, char *line, int lineno,
 	tp->delim = pick_delim(line);
 	n = split_fields(line, tp->delim, f, GYROTEXT_MAX_COLS);
 	if (n > GYROTEXT_MAX_COLS)
-		return dl_fail(err, DL_EINVAL, "%s:%d: more than %d columns",
-			       tp->name, lineno, GYROTEXT_MAX_COLS);
+		return dl_fail(err, DL_EINVAL, "%s:%d: more than %d columns", tp->name, lineno,
+			       GYROTEXT_MAX_COLS);
 	t->ncols = n;
 	for (int i = 0; i < n; i++) {
 		char *s = f[i] = trim(f[i]);
 		if (!parse_value(s, &v) || (*s && isalpha((unsigned char)*s) &&
-					     strcasecmp(s, "nan") && strcasecmp(s, "na")))
+					    strcasecmp(s, "nan") && strcasecmp(s, "na")))
 			t->header = true;
 	}
 	for (int i = 0; i < n; i++) {
@@ -146,17 +146,17 @@ static int first_line(struct text_parse *tp, char *line, int lineno,
 	return 0;
 }
 
-static int data_line(struct text_parse *tp, char *line, int lineno,
-		     struct dl_err *err)
+static int data_line(struct text_parse *tp, char *line, int lineno, struct dl_err *err)
 {
 	struct gyrotext *t = tp->t;
 	char *f[GYROTEXT_MAX_COLS + 1];
 	int n = split_fields(line, tp->delim, f, GYROTEXT_MAX_COLS);
 
 	if (n != t->ncols)
-		return dl_fail(err, DL_EINVAL, "%s:%d: %d fields, the file has %d "
-			       "columns", tp->name, lineno, n > GYROTEXT_MAX_COLS ? n - 1 : n,
-			       t->ncols);
+		return dl_fail(err, DL_EINVAL,
+			       "%s:%d: %d fields, the file has %d "
+			       "columns",
+			       tp->name, lineno, n > GYROTEXT_MAX_COLS ? n - 1 : n, t->ncols);
 	if (t->n == tp->cap) {
 		tp->cap = tp->cap ? 2 * tp->cap : 4096;
 		for (int i = 0; i < t->ncols; i++)
@@ -169,16 +169,18 @@ static int data_line(struct text_parse *tp, char *line, int lineno,
 		if (t->ncols == 1 && !*s)
 			return dl_fail(err, DL_EINVAL, "%s:%d: empty value", tp->name, lineno);
 		if (!parse_value(s, &v))
-			return dl_fail(err, DL_EINVAL, "%s:%d: column %d: '%.40s' is not "
-				       "a number", tp->name, lineno, i + 1, s);
+			return dl_fail(err, DL_EINVAL,
+				       "%s:%d: column %d: '%.40s' is not "
+				       "a number",
+				       tp->name, lineno, i + 1, s);
 		t->col[i][t->n] = v;
 	}
 	t->n++;
 	return 0;
 }
 
-int gyrotext_parse(const char *text, size_t len, const char *name,
-		   struct gyrotext *t, struct dl_err *err)
+int gyrotext_parse(const char *text, size_t len, const char *name, struct gyrotext *t,
+		   struct dl_err *err)
 {
 	struct text_parse tp = { .name = name, .t = t };
 	char *buf = dl_malloc(len + 1), *p = buf, *end = buf + len;
@@ -196,8 +198,8 @@ int gyrotext_parse(const char *text, size_t len, const char *name,
 		p = nl ? nl + 1 : end;
 		lineno++;
 		if (strlen(line) != (size_t)((nl ? nl : end) - line)) {
-			rc = dl_fail(err, DL_EINVAL, "%s:%d: NUL byte in a text file",
-				     name, lineno);
+			rc = dl_fail(err, DL_EINVAL, "%s:%d: NUL byte in a text file", name,
+				     lineno);
 			break;
 		}
 		line[strcspn(line, "\r")] = 0;

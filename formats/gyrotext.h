@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * gyrotext.h - gyro series as engineers bring them in text: one value per
  * line, or columns separated by ',', ';', tabs or blanks, with an
@@ -18,10 +19,10 @@
 
 struct gyrotext {
 	int ncols;
-	bool header;                          /* the first line named the columns */
-	char names[GYROTEXT_MAX_COLS][64];    /* header names, or "col1", "col2", ... */
-	double *col[GYROTEXT_MAX_COLS];       /* n values each (NAN = missing) */
-	size_t n;                             /* data lines */
+	bool header;                       /* the first line named the columns */
+	char names[GYROTEXT_MAX_COLS][64]; /* header names, or "col1", "col2", ... */
+	double *col[GYROTEXT_MAX_COLS];    /* n values each (NAN = missing) */
+	size_t n;                          /* data lines */
 };
 
 /*
@@ -31,8 +32,8 @@ struct gyrotext {
  * Returns 0 / on error a DL_E* code with "NAME:LINE: problem" in err; *t
  * is to be released with gyrotext_release either way.
  */
-int gyrotext_parse(const char *text, size_t len, const char *name,
-		   struct gyrotext *t, struct dl_err *err);
+int gyrotext_parse(const char *text, size_t len, const char *name, struct gyrotext *t,
+		   struct dl_err *err);
 
 /* Frees the columns still in t (a caller may take them, setting the
  * pointer NULL).  Cannot fail. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * h5attr.c - scalar HDF5 attribute helpers (see h5attr.h).
  *
@@ -126,8 +127,7 @@ static int read_vlen_str(hid_t a, H5T_cset_t cset, char *buf, size_t n)
 }
 
 /* A fixed-length string of any padding, converted to NUL-terminated. */
-static int read_fixed_str(hid_t a, H5T_cset_t cset, size_t sz, char *buf,
-			  size_t n)
+static int read_fixed_str(hid_t a, H5T_cset_t cset, size_t sz, char *buf, size_t n)
 {
 	char *tmp;
 	hid_t mt;
@@ -171,16 +171,11 @@ int h5a_read_str(hid_t loc, const char *name, char *buf, size_t n)
 
 /* ------------------------------------------------------------ datasets */
 
-static const char *class_name(H5T_class_t c, size_t size, bool is_signed,
-			      char *buf, size_t n)
+static const char *class_name(H5T_class_t c, size_t size, bool is_signed, char *buf, size_t n)
 {
 	switch (c) {
-	case H5T_INTEGER:
-		snprintf(buf, n, "%sint%zu", is_signed ? "" : "u", 8 * size);
-		return buf;
-	case H5T_FLOAT:
-		snprintf(buf, n, "float%zu", 8 * size);
-		return buf;
+	case H5T_INTEGER: snprintf(buf, n, "%sint%zu", is_signed ? "" : "u", 8 * size); return buf;
+	case H5T_FLOAT: snprintf(buf, n, "float%zu", 8 * size); return buf;
 	case H5T_STRING: return "string";
 	case H5T_COMPOUND: return "compound";
 	default: return "other";
@@ -188,8 +183,7 @@ static const char *class_name(H5T_class_t c, size_t size, bool is_signed,
 }
 
 /* Whether the element type of d is the one wanted; else says why. */
-static bool type_ok(hid_t d, const char *path, const struct h5d_want *w,
-		    char *why, size_t n)
+static bool type_ok(hid_t d, const char *path, const struct h5d_want *w, char *why, size_t n)
 {
 	hid_t t = H5Dget_type(d);
 	H5T_class_t c = H5Tget_class(t);
@@ -207,8 +201,8 @@ static bool type_ok(hid_t d, const char *path, const struct h5d_want *w,
 	return ok;
 }
 
-hid_t h5d_open_checked(hid_t loc, const char *path, const struct h5d_want *w,
-		       hsize_t dims[2], char *why, size_t n)
+hid_t h5d_open_checked(hid_t loc, const char *path, const struct h5d_want *w, hsize_t dims[2],
+		       char *why, size_t n)
 {
 	hid_t d, sp;
 	int r;
@@ -266,13 +260,15 @@ static int chunk_filters(hid_t dcpl, const char *path, int *deflate_at, char *wh
 		unsigned flags, cd[8];
 		size_t ncd = 8;
 		char name[64] = "";
-		H5Z_filter_t id = H5Pget_filter2(dcpl, (unsigned)i, &flags, &ncd, cd, sizeof name, name, NULL);
+		H5Z_filter_t id = H5Pget_filter2(dcpl, (unsigned)i, &flags, &ncd, cd, sizeof name,
+						 name, NULL);
 
 		if (id == H5Z_FILTER_DEFLATE)
 			*deflate_at = i;
 		else if (id != H5Z_FILTER_SHUFFLE) {
-			snprintf(why, n, "%s: filter %d (%s) is not supported (only shuffle and deflate)", path, (int)id,
-				 name[0] ? name : "unnamed");
+			snprintf(why, n,
+				 "%s: filter %d (%s) is not supported (only shuffle and deflate)",
+				 path, (int)id, name[0] ? name : "unnamed");
 			return -1;
 		}
 	}
@@ -302,7 +298,8 @@ static int chunk_sound(hid_t d, hsize_t i, bool filtered, int deflate_at, size_t
 		return -1;
 	if (deflate_at < 0 || (fmask & (1u << deflate_at)))
 		return size == chunk_bytes ? 0 : -1;
-	if (libdeflate_zlib_decompress(dec, raw, (size_t)size, out, chunk_bytes, &got) != LIBDEFLATE_SUCCESS)
+	if (libdeflate_zlib_decompress(dec, raw, (size_t)size, out, chunk_bytes, &got) !=
+	    LIBDEFLATE_SUCCESS)
 		return -1;
 	return got == chunk_bytes ? 0 : -1;
 }
@@ -347,8 +344,9 @@ static int chunks_sound(hid_t d, const char *path, char *why, size_t n)
 	dec = libdeflate_alloc_decompressor();
 	for (hsize_t i = 0; i < nchunks && rc == 0 && dec; i++)
 		if (chunk_sound(d, i, filtered, deflate_at, chunk_bytes, raw, out, dec) < 0) {
-			snprintf(why, n, "%s: chunk %llu is damaged (it does not hold one whole chunk)", path,
-				 (unsigned long long)i);
+			snprintf(why, n,
+				 "%s: chunk %llu is damaged (it does not hold one whole chunk)",
+				 path, (unsigned long long)i);
 			rc = -1;
 		}
 	if (dec)
@@ -358,8 +356,7 @@ static int chunks_sound(hid_t d, const char *path, char *why, size_t n)
 	return rc;
 }
 
-int h5d_plausible(hid_t d, const char *path, const hsize_t *dims, int rank,
-		  char *why, size_t n)
+int h5d_plausible(hid_t d, const char *path, const hsize_t *dims, int rank, char *why, size_t n)
 {
 	hid_t t = H5Dget_type(d);
 	double bytes = (double)H5Tget_size(t), held;
@@ -369,14 +366,16 @@ int h5d_plausible(hid_t d, const char *path, const hsize_t *dims, int rank,
 		bytes *= (double)dims[i];
 	held = (double)H5Dget_storage_size(d) * H5D_MAX_RATIO + H5D_SLACK_BYTES;
 	if (compact_short(d, bytes)) {
-		snprintf(why, n, "%s: compact data of %llu bytes is shorter than its extent needs (%.0f)", path,
-			 (unsigned long long)H5Dget_storage_size(d), bytes);
+		snprintf(why, n,
+			 "%s: compact data of %llu bytes is shorter than its extent needs (%.0f)",
+			 path, (unsigned long long)H5Dget_storage_size(d), bytes);
 		return -1;
 	}
 	if (bytes <= held)
 		return bytes <= 256.0 * 1024 * 1024 ? chunks_sound(d, path, why, n) : 0;
 	if (rank == 2)
-		snprintf(why, n, "%s: extent %llux%llu is more than the file holds (%llu bytes stored)",
+		snprintf(why, n,
+			 "%s: extent %llux%llu is more than the file holds (%llu bytes stored)",
 			 path, (unsigned long long)dims[0], (unsigned long long)dims[1],
 			 (unsigned long long)H5Dget_storage_size(d));
 	else
@@ -422,8 +421,8 @@ int h5d_read_rows(hid_t d, hid_t mtype, hsize_t first, hsize_t n, void *out)
 
 /* ------------------------------------------------------------ outputs */
 
-hid_t h5f_create_output(struct outfile *of, const char *path, bool force,
-		       hid_t fcpl, hid_t fapl, struct dl_err *err)
+hid_t h5f_create_output(struct outfile *of, const char *path, bool force, hid_t fcpl, hid_t fapl,
+			struct dl_err *err)
 {
 	hid_t f;
 
@@ -481,4 +480,3 @@ hid_t h5t_compound(size_t size, const struct h5t_member *m, size_t n)
 	}
 	return t;
 }
-

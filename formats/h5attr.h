@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * h5attr.h - small HDF5 helpers for the result-file formats: scalar
  * numeric and string attributes, written and read back by name, and
@@ -48,8 +49,8 @@ int h5a_read_str(hid_t loc, const char *name, char *buf, size_t n);
  * nothing left behind. */
 struct outfile;
 struct dl_err;
-hid_t h5f_create_output(struct outfile *of, const char *path, bool force,
-		       hid_t fcpl, hid_t fapl, struct dl_err *err);
+hid_t h5f_create_output(struct outfile *of, const char *path, bool force, hid_t fcpl, hid_t fapl,
+			struct dl_err *err);
 
 /* Closes file and commits it when rc is 0, else removes it.  Returns rc,
  * DL_EIO ("PATH: writing the file failed") or the commit's code. */
@@ -69,8 +70,8 @@ struct h5d_want {
 /* Opens dataset `path` of loc when it exists and has the wanted type and
  * rank, and fills dims (zero beyond the rank).  Returns it, or -1 with
  * "PATH: problem" in why. */
-hid_t h5d_open_checked(hid_t loc, const char *path, const struct h5d_want *w,
-		       hsize_t dims[2], char *why, size_t n);
+hid_t h5d_open_checked(hid_t loc, const char *path, const struct h5d_want *w, hsize_t dims[2],
+		       char *why, size_t n);
 
 /* The most a stored byte expands to (deflate's limit is 1032:1), and what
  * a file still being written may hold beyond its stored chunks. */
@@ -80,8 +81,7 @@ hid_t h5d_open_checked(hid_t loc, const char *path, const struct h5d_want *w,
 /* 0 when the file stores enough bytes for an extent dims (rank 0..2) of d
  * (an extent of 2^40 rows with nothing written reads as fill values and
  * would be allocated in full), else -1 with the reason in why. */
-int h5d_plausible(hid_t d, const char *path, const hsize_t *dims, int rank,
-		  char *why, size_t n);
+int h5d_plausible(hid_t d, const char *path, const hsize_t *dims, int rank, char *why, size_t n);
 
 /* Reads rows [first, first+n) of a 1-D dataset into out, converted to
  * mtype; n > 0.  Returns 0 / -1 (outside the extent, unreadable). */

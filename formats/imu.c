@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * imu.c - reader and rewriter of IMU description files (formats/imu.h,
  * syntax in formats/imu-file.md).
@@ -24,9 +25,28 @@
 
 /* What a key sets. */
 enum imu_field {
-	F_NAME, F_MASS, F_CENTROID, F_INERTIA, F_INCLUDES, F_DAMPING,
-	F_PAPER_ETA, F_POS, F_AXIS, F_EULER, F_KAX, F_KRAD, F_KRAD2, F_ETA,
-	F_GMASS, F_J, F_JT, F_KD, F_FD, F_Q, F_AXES, F_NFIELDS
+	F_NAME,
+	F_MASS,
+	F_CENTROID,
+	F_INERTIA,
+	F_INCLUDES,
+	F_DAMPING,
+	F_PAPER_ETA,
+	F_POS,
+	F_AXIS,
+	F_EULER,
+	F_KAX,
+	F_KRAD,
+	F_KRAD2,
+	F_ETA,
+	F_GMASS,
+	F_J,
+	F_JT,
+	F_KD,
+	F_FD,
+	F_Q,
+	F_AXES,
+	F_NFIELDS
 };
 
 /* Which section kinds a key may appear in (bit mask). */
@@ -35,8 +55,8 @@ enum { S_IMU = 1, S_ISO = 2, S_GYRO = 4, S_ACC = 8 };
 struct key_def {
 	const char *key;
 	enum imu_field field;
-	int n;                 /* number of values, 0 for text */
-	double scale;          /* to SI */
+	int n;        /* number of values, 0 for text */
+	double scale; /* to SI */
 	int sections;
 };
 
@@ -79,14 +99,14 @@ struct sec_vals {
 	double v[F_NFIELDS][9];
 	char text[F_NFIELDS][64];
 	int line[F_NFIELDS];
-	const char *key[F_NFIELDS];   /* the key (unit variant) that set it */
+	const char *key[F_NFIELDS]; /* the key (unit variant) that set it */
 	int header_line;
 	char name[IMU_NAME_LEN];
 };
 
 struct parse_state {
 	int line;
-	int section_line;      /* of the current section's header */
+	int section_line; /* of the current section's header */
 	const char *file;
 	struct dl_err *err;
 	int rc;
@@ -125,8 +145,8 @@ static struct sec_vals *grow(struct sec_vals **arr, int *n, int max)
 
 /* The next [KIND N] section in arr as the current section kind, or NULL
  * when there are max of them already (the error is recorded, `what` in it). */
-static struct sec_vals *numbered_section(struct parse_state *ps, struct sec_vals **arr,
-					 int *n, int max, int kind, const char *what)
+static struct sec_vals *numbered_section(struct parse_state *ps, struct sec_vals **arr, int *n,
+					 int max, int kind, const char *what)
 {
 	struct sec_vals *s = grow(arr, n, max);
 
@@ -153,13 +173,16 @@ static int enter_section(struct parse_state *ps, const char *section)
 	} else if (!strcmp(section, "gyros")) {
 		s = &ps->gyro_def, ps->cur_kind = S_GYRO;
 	} else if (arg && *arg && kl == 8 && !strncmp(section, "isolator", 8)) {
-		if (!(s = numbered_section(ps, &ps->iso, &ps->n_iso, IMU_MAX_ISOLATORS, S_ISO, "isolators")))
+		if (!(s = numbered_section(ps, &ps->iso, &ps->n_iso, IMU_MAX_ISOLATORS, S_ISO,
+					   "isolators")))
 			return 0;
 	} else if (arg && *arg && kl == 4 && !strncmp(section, "gyro", 4)) {
-		if (!(s = numbered_section(ps, &ps->gyro, &ps->n_gyro, IMU_MAX_GYROS, S_GYRO, "gyros")))
+		if (!(s = numbered_section(ps, &ps->gyro, &ps->n_gyro, IMU_MAX_GYROS, S_GYRO,
+					   "gyros")))
 			return 0;
 	} else if (arg && *arg && kl == 5 && !strncmp(section, "accel", 5)) {
-		if (!(s = numbered_section(ps, &ps->acc, &ps->n_acc, IMU_MAX_ACCELS, S_ACC, "accelerometer points")))
+		if (!(s = numbered_section(ps, &ps->acc, &ps->n_acc, IMU_MAX_ACCELS, S_ACC,
+					   "accelerometer points")))
 			return 0;
 	} else {
 		return fail_at(ps, ps->section_line,
@@ -167,8 +190,7 @@ static int enter_section(struct parse_state *ps, const char *section)
 			       "[isolator N], [gyros], [gyro N] or [accel N])",
 			       section);
 	}
-	if (s->header_line && s != &ps->imu && s != &ps->iso_def &&
-	    s != &ps->gyro_def)
+	if (s->header_line && s != &ps->imu && s != &ps->iso_def && s != &ps->gyro_def)
 		return fail_at(ps, ps->section_line, "duplicate section [%s]", section);
 	if (!s->header_line) {
 		s->header_line = ps->section_line;
@@ -186,8 +208,8 @@ static bool same_named(const struct sec_vals *arr, int n, const char *name)
 	return false;
 }
 
-static int handle_key(struct parse_state *ps, const char *section,
-		      const char *name, const char *value)
+static int handle_key(struct parse_state *ps, const char *section, const char *name,
+		      const char *value)
 {
 	const struct key_def *kd = NULL;
 
@@ -212,19 +234,20 @@ static int handle_key(struct parse_state *ps, const char *section,
 	if (!kd)
 		return fail_at(ps, ps->line, "unknown key '%s' in [%s]", name, section);
 	if (ps->cur->set[kd->field] && !strcmp(ps->cur->key[kd->field], name))
-		return fail_at(ps, ps->line, "'%s' given twice in [%s] (first on line %d)",
-			       name, section, ps->cur->line[kd->field]);
+		return fail_at(ps, ps->line, "'%s' given twice in [%s] (first on line %d)", name,
+			       section, ps->cur->line[kd->field]);
 	if (ps->cur->set[kd->field])
-		return fail_at(ps, ps->line, "'%s' and '%s' (line %d) in [%s] set the same value in different units: give one",
-			       name, ps->cur->key[kd->field], ps->cur->line[kd->field], section);
+		return fail_at(
+			ps, ps->line,
+			"'%s' and '%s' (line %d) in [%s] set the same value in different units: give one",
+			name, ps->cur->key[kd->field], ps->cur->line[kd->field], section);
 	if (kd->n == 0) {
-		if (!dl_strlcpy(ps->cur->text[kd->field], value,
-				sizeof(ps->cur->text[0])))
+		if (!dl_strlcpy(ps->cur->text[kd->field], value, sizeof(ps->cur->text[0])))
 			return fail_at(ps, ps->line, "value of '%s' is too long", name);
 	} else {
 		if (inifile_doubles(value, ps->cur->v[kd->field], 9) != kd->n)
-			return fail_at(ps, ps->line, "'%s' needs %d number%s, got '%s'",
-				       name, kd->n, kd->n > 1 ? "s" : "", value);
+			return fail_at(ps, ps->line, "'%s' needs %d number%s, got '%s'", name,
+				       kd->n, kd->n > 1 ? "s" : "", value);
 		for (int i = 0; i < kd->n; i++)
 			ps->cur->v[kd->field][i] *= kd->scale;
 	}
@@ -234,8 +257,8 @@ static int handle_key(struct parse_state *ps, const char *section,
 	return 1;
 }
 
-static int handler(void *user, const char *section, const char *name,
-		   const char *value, int line, int section_line)
+static int handler(void *user, const char *section, const char *name, const char *value, int line,
+		   int section_line)
 {
 	struct parse_state *ps = user;
 
@@ -247,8 +270,8 @@ static int handler(void *user, const char *section, const char *name,
 
 /* ---- checks and conversion into struct imu_desc ---- */
 
-static bool get(const struct sec_vals *s, const struct sec_vals *def,
-		enum imu_field f, const double **v, int *line)
+static bool get(const struct sec_vals *s, const struct sec_vals *def, enum imu_field f,
+		const double **v, int *line)
 {
 	if (s->set[f]) {
 		*v = s->v[f], *line = s->line[f];
@@ -261,15 +284,16 @@ static bool get(const struct sec_vals *s, const struct sec_vals *def,
 	return false;
 }
 
-static int need(struct parse_state *ps, const struct sec_vals *s,
-		const struct sec_vals *def, enum imu_field f, const char *what,
-		const char *sec, double lo, double *out, int *line)
+static int need(struct parse_state *ps, const struct sec_vals *s, const struct sec_vals *def,
+		enum imu_field f, const char *what, const char *sec, double lo, double *out,
+		int *line)
 {
 	const double *v;
 
 	if (!get(s, def, f, &v, line))
 		return fail_at(ps, s->header_line, "[%s%s%s]: missing %s", sec,
-			       strcmp(sec, s->name) ? " " : "", strcmp(sec, s->name) ? s->name : "", what);
+			       strcmp(sec, s->name) ? " " : "", strcmp(sec, s->name) ? s->name : "",
+			       what);
 	if (!(v[0] > lo))
 		return fail_at(ps, *line, "%s must be > %g, got %g", what, lo, v[0]);
 	*out = v[0];
@@ -310,8 +334,7 @@ static void euler_axes(const double *e, double x[3], double y[3])
 	y[0] = ca * sb * sc - sa * cc, y[1] = sa * sb * sc + ca * cc, y[2] = cb * sc;
 }
 
-static int finish_isolator(struct parse_state *ps, const struct sec_vals *s,
-			   struct imu_isolator *o)
+static int finish_isolator(struct parse_state *ps, const struct sec_vals *s, struct imu_isolator *o)
 {
 	const double *v;
 	int line;
@@ -351,8 +374,7 @@ static int finish_isolator(struct parse_state *ps, const struct sec_vals *s,
 	return 1;
 }
 
-static int finish_gyro(struct parse_state *ps, const struct sec_vals *s,
-		       struct imu_gyro *o)
+static int finish_gyro(struct parse_state *ps, const struct sec_vals *s, struct imu_gyro *o)
 {
 	const double *v;
 	int line, lf = 0, lk = 0;
@@ -403,8 +425,7 @@ static int finish_gyro(struct parse_state *ps, const struct sec_vals *s,
 	return 1;
 }
 
-static int finish_accel(struct parse_state *ps, const struct sec_vals *s,
-			struct imu_accel *o)
+static int finish_accel(struct parse_state *ps, const struct sec_vals *s, struct imu_accel *o)
 {
 	const double *v;
 	int line;
@@ -430,7 +451,8 @@ static int finish_accel(struct parse_state *ps, const struct sec_vals *s,
 			continue;
 		if (k < 0 || k > 2 || o->n_axes >= 3)
 			return fail_at(ps, s->line[F_AXES],
-				       "axes must be letters from x, y, z (at most 3), got '%s'", ax);
+				       "axes must be letters from x, y, z (at most 3), got '%s'",
+				       ax);
 		memset(o->axis[o->n_axes], 0, sizeof(o->axis[0]));
 		o->axis[o->n_axes][k] = 1;
 		snprintf(o->axis_name[o->n_axes], sizeof(o->axis_name[0]), "%c", *c);
@@ -461,9 +483,11 @@ static int finish_imu(struct parse_state *ps, struct imu_desc *d)
 			d->inertia[i][j] = v[3 * i + j];
 			if (fabs(v[3 * i + j] - v[3 * j + i]) >
 			    1e-9 * (fabs(v[0]) + fabs(v[4]) + fabs(v[8])))
-				return fail_at(ps, line, "inertia tensor is not symmetric "
+				return fail_at(ps, line,
+					       "inertia tensor is not symmetric "
 					       "(element %d,%d = %g but %d,%d = %g)",
-					       i + 1, j + 1, v[3 * i + j], j + 1, i + 1, v[3 * j + i]);
+					       i + 1, j + 1, v[3 * i + j], j + 1, i + 1,
+					       v[3 * j + i]);
 		}
 	/* Positive definite (Sylvester) and the triangle inequality of a
 	 * physical body's principal moments (checked on the diagonal). */
@@ -477,7 +501,8 @@ static int finish_imu(struct parse_state *ps, struct imu_desc *d)
 	if (s->set[F_INCLUDES]) {
 		const char *t = s->text[F_INCLUDES];
 		if (!inifile_bool(t, &d->includes_gyros))
-			return fail_at(ps, s->line[F_INCLUDES], "includes_gyros must be yes or no, got '%s'", t);
+			return fail_at(ps, s->line[F_INCLUDES],
+				       "includes_gyros must be yes or no, got '%s'", t);
 	}
 	d->paper_damping = false;
 	if (s->set[F_DAMPING]) {
@@ -485,12 +510,14 @@ static int finish_imu(struct parse_state *ps, struct imu_desc *d)
 		if (!strcmp(t, "paper"))
 			d->paper_damping = true;
 		else if (strcmp(t, "per-element"))
-			return fail_at(ps, s->line[F_DAMPING], "damping must be per-element or paper, got '%s'", t);
+			return fail_at(ps, s->line[F_DAMPING],
+				       "damping must be per-element or paper, got '%s'", t);
 	}
 	d->paper_loss_factor = 0.2;
 	if (s->set[F_PAPER_ETA]) {
 		if (!(s->v[F_PAPER_ETA][0] >= 0 && s->v[F_PAPER_ETA][0] < 10))
-			return fail_at(ps, s->line[F_PAPER_ETA], "paper_loss_factor must be in [0, 10)");
+			return fail_at(ps, s->line[F_PAPER_ETA],
+				       "paper_loss_factor must be in [0, 10)");
 		d->paper_loss_factor = s->v[F_PAPER_ETA][0];
 	}
 	return 1;
@@ -502,17 +529,20 @@ static int check_defaults(struct parse_state *ps)
 	static const enum imu_field per_elem[] = { F_POS, F_FD, F_KD };
 	for (size_t i = 0; i < 3; i++) {
 		if (ps->iso_def.set[per_elem[i]])
-			return fail_at(ps, ps->iso_def.line[per_elem[i]],
-				       "[isolators] holds defaults; this key belongs in an [isolator N] section");
+			return fail_at(
+				ps, ps->iso_def.line[per_elem[i]],
+				"[isolators] holds defaults; this key belongs in an [isolator N] section");
 		if (ps->gyro_def.set[per_elem[i]] || ps->gyro_def.set[F_AXIS])
-			return fail_at(ps, ps->gyro_def.line[ps->gyro_def.set[F_AXIS] ? F_AXIS : per_elem[i]],
-				       "[gyros] holds defaults; this key belongs in a [gyro N] section");
+			return fail_at(
+				ps,
+				ps->gyro_def.line[ps->gyro_def.set[F_AXIS] ? F_AXIS : per_elem[i]],
+				"[gyros] holds defaults; this key belongs in a [gyro N] section");
 	}
 	return 1;
 }
 
-int imu_parse(struct imu_desc *d, const char *text, size_t len,
-	      const char *name, struct dl_err *err)
+int imu_parse(struct imu_desc *d, const char *text, size_t len, const char *name,
+	      struct dl_err *err)
 {
 	struct parse_state ps;
 	int r;
@@ -531,7 +561,8 @@ int imu_parse(struct imu_desc *d, const char *text, size_t len,
 	if (ps.rc || !finish_imu(&ps, d) || !check_defaults(&ps))
 		goto out;
 	if (!ps.n_iso)
-		fail_at(&ps, ps.imu.header_line, "no [isolator N] sections: the block needs supports");
+		fail_at(&ps, ps.imu.header_line,
+			"no [isolator N] sections: the block needs supports");
 	for (int i = 0; i < ps.n_iso && !ps.rc; i++)
 		finish_isolator(&ps, &ps.iso[i], &d->iso[i]);
 	for (int i = 0; i < ps.n_gyro && !ps.rc; i++)
@@ -597,8 +628,8 @@ static int iso_on_line(const struct imu_desc *d, int line)
 	return -1;
 }
 
-FILE *imu_text_begin(struct outfile *of, const char *path, const char *header,
-		     bool force, struct dl_err *err)
+FILE *imu_text_begin(struct outfile *of, const char *path, const char *header, bool force,
+		     struct dl_err *err)
 {
 	FILE *f;
 
@@ -617,9 +648,8 @@ int imu_text_end(FILE *f, struct outfile *of, struct dl_err *err)
 	return outfile_close_stream(of, f, 0, err);
 }
 
-int imu_write(const struct imu_desc *d, const struct imu_desc *orig,
-	      const char *path, const char *header, bool force,
-	      struct dl_err *err)
+int imu_write(const struct imu_desc *d, const struct imu_desc *orig, const char *path,
+	      const char *header, bool force, struct dl_err *err)
 {
 	struct outfile of;
 	FILE *f = imu_text_begin(&of, path, header, force, err);

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * imu.h - the IMU description file: what the dynamic model of model/
  * needs to know about one IMU build (sensor block mass properties,
@@ -25,55 +26,55 @@
 
 /* One rubber isolator between the ground (outer housing) and the block. */
 struct imu_isolator {
-	char name[IMU_NAME_LEN];    /* the section name after "isolator " */
-	double pos[3];              /* m, in the IMU frame */
-	double axis[3];             /* unit vector: the axial direction */
-	double radial[3];           /* unit vector perpendicular to axis */
-	double k_axial;             /* N/m */
-	double k_radial;            /* N/m, along `radial` */
-	double k_radial2;           /* N/m, along axis x radial */
-	double loss_factor;         /* hysteretic eta */
-	int pos_line;               /* line of the position key, 0 if none */
+	char name[IMU_NAME_LEN]; /* the section name after "isolator " */
+	double pos[3];           /* m, in the IMU frame */
+	double axis[3];          /* unit vector: the axial direction */
+	double radial[3];        /* unit vector perpendicular to axis */
+	double k_axial;          /* N/m */
+	double k_radial;         /* N/m, along `radial` */
+	double k_radial2;        /* N/m, along axis x radial */
+	double loss_factor;      /* hysteretic eta */
+	int pos_line;            /* line of the position key, 0 if none */
 };
 
 /* One mechanically dithered gyro: its cavity turns about `axis` on a
  * torsional flexure fixed to the block. */
 struct imu_gyro {
 	char name[IMU_NAME_LEN];
-	double axis[3];             /* unit dither (= sensitive) axis */
-	double pos[3];              /* m: cavity centroid, on the dither axis */
-	double mass;                /* kg, cavity mass */
-	double J;                   /* kg m^2, cavity inertia about axis */
-	double J_transverse;        /* kg m^2, about axes perpendicular */
-	double k_dither;            /* N m/rad */
-	double dither_Hz;           /* fixed-base sqrt(k/J)/2pi (derived) */
-	double Q;                   /* dither quality factor */
+	double axis[3];      /* unit dither (= sensitive) axis */
+	double pos[3];       /* m: cavity centroid, on the dither axis */
+	double mass;         /* kg, cavity mass */
+	double J;            /* kg m^2, cavity inertia about axis */
+	double J_transverse; /* kg m^2, about axes perpendicular */
+	double k_dither;     /* N m/rad */
+	double dither_Hz;    /* fixed-base sqrt(k/J)/2pi (derived) */
+	double Q;            /* dither quality factor */
 };
 
 /* An accelerometer point (a triaxial sensor, or one axis of it). */
 struct imu_accel {
 	char name[IMU_NAME_LEN];
-	double pos[3];              /* m */
-	int n_axes;                 /* 1..3 */
-	double axis[3][3];          /* unit measuring axes */
-	char axis_name[3][8];       /* "x", "y", "z" or "a1".. */
+	double pos[3];        /* m */
+	int n_axes;           /* 1..3 */
+	double axis[3][3];    /* unit measuring axes */
+	char axis_name[3][8]; /* "x", "y", "z" or "a1".. */
 };
 
 struct imu_desc {
 	char name[64];
-	double mass;                /* kg: the locked total or the bare block */
-	double centroid[3];         /* m: of that mass */
-	double inertia[3][3];       /* kg m^2 tensor about the centroid */
-	bool includes_gyros;        /* mass/inertia include the cavities */
-	bool paper_damping;         /* one factor on the whole K (Eq. 15) */
-	double paper_loss_factor;   /* that factor (default 0.2) */
+	double mass;              /* kg: the locked total or the bare block */
+	double centroid[3];       /* m: of that mass */
+	double inertia[3][3];     /* kg m^2 tensor about the centroid */
+	bool includes_gyros;      /* mass/inertia include the cavities */
+	bool paper_damping;       /* one factor on the whole K (Eq. 15) */
+	double paper_loss_factor; /* that factor (default 0.2) */
 	int n_isolators;
 	struct imu_isolator iso[IMU_MAX_ISOLATORS];
 	int n_gyros;
 	struct imu_gyro gyro[IMU_MAX_GYROS];
 	int n_accels;
 	struct imu_accel acc[IMU_MAX_ACCELS];
-	char *text;                 /* the file as read (for imu_write) */
+	char *text; /* the file as read (for imu_write) */
 	char path[1024];
 	char sha256[65];
 };
@@ -86,8 +87,8 @@ struct imu_desc {
 int imu_load(struct imu_desc *d, const char *path, struct dl_err *err);
 
 /* Same from a memory buffer of `len` bytes; `name` is used in messages. */
-int imu_parse(struct imu_desc *d, const char *text, size_t len,
-	      const char *name, struct dl_err *err);
+int imu_parse(struct imu_desc *d, const char *text, size_t len, const char *name,
+	      struct dl_err *err);
 
 /* Frees what imu_load allocated.  Accepts a zeroed description. */
 void imu_release(struct imu_desc *d);
@@ -99,9 +100,8 @@ void imu_release(struct imu_desc *d);
  * position gets a trailing "; optimized, was X Y Z" comment.  Written
  * through common/outfile.h.  Returns 0 / on error a DL_E* code.
  */
-int imu_write(const struct imu_desc *d, const struct imu_desc *orig,
-	      const char *path, const char *header, bool force,
-	      struct dl_err *err);
+int imu_write(const struct imu_desc *d, const struct imu_desc *orig, const char *path,
+	      const char *header, bool force, struct dl_err *err);
 
 /*
  * Starts an INI-style text output (an IMU file, a synth scenario): the
@@ -109,8 +109,8 @@ int imu_write(const struct imu_desc *d, const struct imu_desc *orig,
  * "; " comment lines.  Returns the stream / NULL with detail in err.
  * Finish with imu_text_end, which closes, and commits or aborts.
  */
-FILE *imu_text_begin(struct outfile *of, const char *path, const char *header,
-		     bool force, struct dl_err *err);
+FILE *imu_text_begin(struct outfile *of, const char *path, const char *header, bool force,
+		     struct dl_err *err);
 
 /* Closes f and renames the file into place, or removes it if a write
  * failed.  Returns 0 / on error DL_EIO. */

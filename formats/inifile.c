@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * inifile.c - libinih with line numbers (see inifile.h).
  *
@@ -25,14 +26,13 @@ struct ini_state {
 	void *user;
 	struct dl_err *err;
 	int rc;
-	int fail_line;         /* line of the handler's first failure */
-	int section_line;      /* line of the last [section] header */
-	int too_long;          /* a line inih cannot take, or 0 */
-	int max_line;          /* ... the longest it can */
+	int fail_line;    /* line of the handler's first failure */
+	int section_line; /* line of the last [section] header */
+	int too_long;     /* a line inih cannot take, or 0 */
+	int max_line;     /* ... the longest it can */
 };
 
-int inifile_bad(struct dl_err *err, const char *name, int line,
-		const char *fmt, ...)
+int inifile_bad(struct dl_err *err, const char *name, int line, const char *fmt, ...)
 {
 	char msg[768];
 	va_list ap;
@@ -78,7 +78,7 @@ static char *reader(char *str, int num, void *stream)
 		return NULL;
 	while (st->pos + n < st->len && l[n] != '\n')
 		n++;
-	st->pos += n + (st->pos + n < st->len);   /* past the '\n' */
+	st->pos += n + (st->pos + n < st->len); /* past the '\n' */
 	st->line++;
 	take = n;
 	for (size_t i = 0; i < n && (l[i] == '[' || isspace((unsigned char)l[i])); i++)
@@ -88,22 +88,21 @@ static char *reader(char *str, int num, void *stream)
 		}
 	if (n + 2 > (size_t)num && (take = without_comment(l, n)) + 2 > (size_t)num) {
 		st->too_long = st->line;
-		st->max_line = num - 3;   /* inih also needs '\r', '\n', NUL */
+		st->max_line = num - 3; /* inih also needs '\r', '\n', NUL */
 		return NULL;
 	}
 	for (size_t i = 0; i < take; i++)
-		str[i] = l[i] ? l[i] : ' ';   /* a NUL would silently cut the line */
+		str[i] = l[i] ? l[i] : ' '; /* a NUL would silently cut the line */
 	str[take] = '\n';
 	str[take + 1] = '\0';
 	return str;
 }
 
-static int handler(void *user, const char *section, const char *key,
-		   const char *value)
+static int handler(void *user, const char *section, const char *key, const char *value)
 {
 	struct ini_state *st = user;
 
-	if (st->rc)   /* inih goes on after an error; the first one is told */
+	if (st->rc) /* inih goes on after an error; the first one is told */
 		return 0;
 	int rc = st->fn(st->user, section, key, value, st->line, st->section_line);
 	if (rc) {
@@ -113,8 +112,8 @@ static int handler(void *user, const char *section, const char *key,
 	return rc == 0;
 }
 
-int inifile_parse(const char *text, size_t len, const char *name,
-		  inifile_handler fn, void *user, struct dl_err *err)
+int inifile_parse(const char *text, size_t len, const char *name, inifile_handler fn, void *user,
+		  struct dl_err *err)
 {
 	struct ini_state st = { text, len, 0, 0, name, fn, user, err, 0, 0, 0, 0, 0 };
 	int line = ini_parse_stream(reader, &st, handler, &st);
@@ -126,14 +125,15 @@ int inifile_parse(const char *text, size_t len, const char *name,
 	if (st.rc && st.fail_line == line)
 		return st.rc;
 	if (line == 0 || (st.too_long && line > st.too_long))
-		return inifile_bad(err, name, st.too_long,
-				   "line is longer than %d characters without its comment (the INI reader's limit)",
-				   st.max_line);
-	return inifile_bad(err, name, line, "syntax error (expected [section], key = value or ; comment)");
+		return inifile_bad(
+			err, name, st.too_long,
+			"line is longer than %d characters without its comment (the INI reader's limit)",
+			st.max_line);
+	return inifile_bad(err, name, line,
+			   "syntax error (expected [section], key = value or ; comment)");
 }
 
-int inifile_slurp(const char *path, char **text, size_t *len,
-		  struct dl_err *err)
+int inifile_slurp(const char *path, char **text, size_t *len, struct dl_err *err)
 {
 	FILE *f = fopen(path, "rb");
 	size_t cap = 0, n;
@@ -149,7 +149,9 @@ int inifile_slurp(const char *path, char **text, size_t *len,
 			if (cap > (64u << 20)) {
 				fclose(f);
 				free(buf);
-				return dl_fail(err, DL_EINVAL, "%s: larger than 64 MiB, not a configuration file", path);
+				return dl_fail(err, DL_EINVAL,
+					       "%s: larger than 64 MiB, not a configuration file",
+					       path);
 			}
 			buf = dl_realloc(buf, cap + 1);
 		}

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * npy.c - reader of NumPy .npy arrays (formats/npy.h).  The header is a
  * Python dict literal; only the three keys NumPy writes are looked at, and
@@ -69,9 +70,8 @@ static const char *npy_shape_text(const char *sh, char *buf, size_t n)
 	return buf;
 }
 
-int npy_header_parse(const unsigned char *b, size_t len, size_t total,
-		     const char *name, size_t max_cols, struct npy_header *h,
-		     struct dl_err *err)
+int npy_header_parse(const unsigned char *b, size_t len, size_t total, const char *name,
+		     size_t max_cols, struct npy_header *h, struct dl_err *err)
 {
 	size_t hl, off;
 	char dict[4096], *d, *sh, shape[64];
@@ -89,8 +89,7 @@ int npy_header_parse(const unsigned char *b, size_t len, size_t total,
 		hl = b[8] | (size_t)b[9] << 8 | (size_t)b[10] << 16 | (size_t)b[11] << 24;
 		off = 12;
 	} else {
-		return dl_fail(err, DL_EINVAL, "%s: .npy version %d is not supported",
-			       name, b[6]);
+		return dl_fail(err, DL_EINVAL, "%s: .npy version %d is not supported", name, b[6]);
 	}
 	if (hl >= sizeof dict || off + hl > len)
 		return dl_fail(err, DL_EINVAL, "%s: .npy header is truncated or too long", name);
@@ -101,23 +100,28 @@ int npy_header_parse(const unsigned char *b, size_t len, size_t total,
 	if (!d || sscanf(d + 8, " '%*[<|]%c%d'", &h->type, &h->size) != 2 ||
 	    !((h->type == 'f' && (h->size == 4 || h->size == 8)) ||
 	      (h->type == 'i' && (h->size == 2 || h->size == 4 || h->size == 8))))
-		return dl_fail(err, DL_EINVAL, "%s: .npy dtype must be little-endian "
-			       "float32/64 or int16/32/64", name);
+		return dl_fail(err, DL_EINVAL,
+			       "%s: .npy dtype must be little-endian "
+			       "float32/64 or int16/32/64",
+			       name);
 	if (!strstr(dict, "'fortran_order': False"))
 		return dl_fail(err, DL_EINVAL, "%s: Fortran-order .npy is not supported", name);
 	sh = strstr(dict, "'shape':");
 	n = sh ? npy_shape(sh + 8, dims, 3) : -1;
 	if (n < 1 || n > 2 || dims[0] == 0 || (n == 2 && (dims[1] == 0 || dims[1] > max_cols)))
-		return dl_fail(err, DL_EINVAL, "%s: .npy shape %s must be (N,) or (N, k) "
-			       "with k <= %zu", name, npy_shape_text(sh, shape, sizeof shape),
-			       max_cols);
+		return dl_fail(err, DL_EINVAL,
+			       "%s: .npy shape %s must be (N,) or (N, k) "
+			       "with k <= %zu",
+			       name, npy_shape_text(sh, shape, sizeof shape), max_cols);
 	r = dims[0];
 	c = n == 2 ? dims[1] : 1;
 	h->rows = r;
 	h->cols = c;
 	if (r > (total - h->data_off) / c / h->size)
-		return dl_fail(err, DL_EINVAL, "%s: .npy data is shorter than its "
-			       "shape (%llu x %llu)", name, r, c);
+		return dl_fail(err, DL_EINVAL,
+			       "%s: .npy data is shorter than its "
+			       "shape (%llu x %llu)",
+			       name, r, c);
 	return 0;
 }
 
@@ -148,8 +152,7 @@ static double npy_value(const unsigned char *p, const struct npy_header *h)
 	return (double)v;
 }
 
-int npy_read(const struct npy_src *src, size_t off, void *dst, size_t n,
-	     struct dl_err *err)
+int npy_read(const struct npy_src *src, size_t off, void *dst, size_t n, struct dl_err *err)
 {
 	if (src->buf) {
 		memcpy(dst, src->buf + off, n);
@@ -158,8 +161,8 @@ int npy_read(const struct npy_src *src, size_t off, void *dst, size_t n,
 	while (n) {
 		ssize_t got = pread(src->fd, dst, n, (off_t)off);
 		if (got <= 0)
-			return dl_fail(err, DL_EIO, "%s: read error at byte %zu%s%s", src->name, off,
-				       got < 0 ? ": " : " (the file shrank)",
+			return dl_fail(err, DL_EIO, "%s: read error at byte %zu%s%s", src->name,
+				       off, got < 0 ? ": " : " (the file shrank)",
 				       got < 0 ? strerror(errno) : "");
 		dst = (unsigned char *)dst + got;
 		off += (size_t)got;
@@ -169,8 +172,8 @@ int npy_read(const struct npy_src *src, size_t off, void *dst, size_t n,
 }
 
 /* Converts rows [r0, r0 + nr) of raw little-endian values into the columns. */
-static void npy_convert(const struct npy_header *h, const unsigned char *raw,
-			size_t r0, size_t nr, double *const *col)
+static void npy_convert(const struct npy_header *h, const unsigned char *raw, size_t r0, size_t nr,
+			double *const *col)
 {
 	for (size_t i = 0; i < nr; i++)
 		for (size_t c = 0; c < h->cols; c++)
@@ -179,12 +182,11 @@ static void npy_convert(const struct npy_header *h, const unsigned char *raw,
 
 /* float64 of one column is read in place, anything else through a
  * buffer of whole rows. */
-int npy_read_columns(const struct npy_src *src, const struct npy_header *h,
-		     double *const *col, npy_chunk_fn fn, void *user,
-		     struct dl_err *err)
+int npy_read_columns(const struct npy_src *src, const struct npy_header *h, double *const *col,
+		     npy_chunk_fn fn, void *user, struct dl_err *err)
 {
 	size_t row = h->cols * (size_t)h->size, chunk = (1u << 20) / row;
-	bool in_place = h->type == 'f' && h->size == 8 && h->cols == 1;   /* the common case */
+	bool in_place = h->type == 'f' && h->size == 8 && h->cols == 1; /* the common case */
 	unsigned char *raw = in_place ? NULL : dl_malloc(chunk * row);
 	int rc = 0;
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * provenance.c - the one provenance record of every output (see
  * provenance.h and formats/provenance.md).
@@ -24,8 +25,7 @@ void prov_add_source(struct provenance *p, const char *file, const char *sha256)
 	p->n_sources++;
 }
 
-int prov_add_hashed(struct provenance *p, const char *file, uint64_t max_bytes,
-		    struct dl_err *err)
+int prov_add_hashed(struct provenance *p, const char *file, uint64_t max_bytes, struct dl_err *err)
 {
 	struct stat st;
 	char *hex;
@@ -169,11 +169,13 @@ void prov_text(const struct provenance *p, char *buf, size_t n)
 {
 	size_t len;
 
-	snprintf(buf, n, "ditherlab %s: %s; inputs: ", DITHERLAB_VERSION, or_empty(p->command_line));
+	snprintf(buf, n, "ditherlab %s: %s; inputs: ", DITHERLAB_VERSION,
+		 or_empty(p->command_line));
 	for (int i = 0; i < p->n_sources && (len = strlen(buf)) + 1 < n; i++) {
 		const struct prov_source *s = &p->source[i];
 		if (*s->sha256)
-			snprintf(buf + len, n - len, "%s%s (sha256 %s)", i ? ", " : "", s->file, s->sha256);
+			snprintf(buf + len, n - len, "%s%s (sha256 %s)", i ? ", " : "", s->file,
+				 s->sha256);
 		else
 			snprintf(buf + len, n - len, "%s%s", i ? ", " : "", s->file);
 	}

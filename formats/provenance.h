@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * provenance.h - where an output came from, recorded the same way in every
  * output ditherlab writes: one HDF5 layout (a /provenance group, the run
@@ -23,21 +24,21 @@
 #define PROV_MAX_SOURCES 64
 
 struct prov_source {
-	const char *file;     /* as given on the command line */
-	const char *sha256;   /* hex SHA-256, "" when not computed */
+	const char *file;   /* as given on the command line */
+	const char *sha256; /* hex SHA-256, "" when not computed */
 };
 
 struct provenance {
 	const char *command_line;
-	const char *source_kind;     /* how the output was made: for a run "synth",
+	const char *source_kind; /* how the output was made: for a run "synth",
 				      * "candump", "audio", "socketcan", "model";
 				      * for a result the analysis, "spectrum", ... */
-	const char *raw_log;         /* a capture's candump log; NULL: no attribute */
-	const char *config_text;     /* configuration the output was made with */
-	const char *created_utc;     /* NULL: now */
+	const char *raw_log;     /* a capture's candump log; NULL: no attribute */
+	const char *config_text; /* configuration the output was made with */
+	const char *created_utc; /* NULL: now */
 	int n_sources;
 	struct prov_source source[PROV_MAX_SOURCES];
-	char hash[PROV_MAX_SOURCES][65];   /* the SHA-256s prov_add_hashed computed */
+	char hash[PROV_MAX_SOURCES][65]; /* the SHA-256s prov_add_hashed computed */
 };
 
 /* Adds a source with a known hash (NULL or "" when none).  Sources beyond
@@ -47,8 +48,7 @@ void prov_add_source(struct provenance *p, const char *file, const char *sha256)
 /* Adds a source and hashes it when it holds at most max_bytes (0: any
  * size; a larger file is listed without a hash).  Returns 0 / on error
  * (unreadable) a DL_E* code. */
-int prov_add_hashed(struct provenance *p, const char *file, uint64_t max_bytes,
-		    struct dl_err *err);
+int prov_add_hashed(struct provenance *p, const char *file, uint64_t max_bytes, struct dl_err *err);
 
 /* Creates the /provenance group of an open HDF5 file: attributes
  * ditherlab_version, created_utc, command_line, source_kind, source_file

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * rfchunks.c - raw chunk reads of /accel/counts and their thread-safe
  * decoding (inflate with libdeflate, unshuffle, little-endian int32); see
@@ -14,7 +15,7 @@
 
 struct rfc {
 	hid_t file, dset;
-	struct rfc_layout l;     /* filter pipeline: [shuffle,] deflate */
+	struct rfc_layout l; /* filter pipeline: [shuffle,] deflate */
 };
 
 /* Checks the filter pipeline: (shuffle, deflate) or (deflate). */
@@ -41,10 +42,9 @@ static bool layout_ok(struct rfc *c)
 	hid_t type = H5Dget_type(c->dset), dcpl = H5Dget_create_plist(c->dset);
 	hid_t sp = H5Dget_space(c->dset);
 	hsize_t chunk[2], dims[2];
-	bool ok = H5Tequal(type, H5T_STD_I32LE) > 0 &&
-		  H5Sget_simple_extent_ndims(sp) == 2 &&
-		  H5Pget_layout(dcpl) == H5D_CHUNKED &&
-		  H5Pget_chunk(dcpl, 2, chunk) == 2 && filters_ok(dcpl, c);
+	bool ok = H5Tequal(type, H5T_STD_I32LE) > 0 && H5Sget_simple_extent_ndims(sp) == 2 &&
+		  H5Pget_layout(dcpl) == H5D_CHUNKED && H5Pget_chunk(dcpl, 2, chunk) == 2 &&
+		  filters_ok(dcpl, c);
 
 	if (ok) {
 		H5Sget_simple_extent_dims(sp, dims, NULL);
@@ -83,8 +83,14 @@ void rfc_close(struct rfc *c)
 	free(c);
 }
 
-size_t rfc_chunk_rows(const struct rfc *c) { return c->l.chunk_rows; }
-int rfc_channels(const struct rfc *c) { return c->l.channels; }
+size_t rfc_chunk_rows(const struct rfc *c)
+{
+	return c->l.chunk_rows;
+}
+int rfc_channels(const struct rfc *c)
+{
+	return c->l.channels;
+}
 
 int rfc_read(struct rfc *c, int64_t chunk, struct rfc_raw *raw)
 {
@@ -123,14 +129,14 @@ void rfc_scratch_release(struct rfc_scratch *s)
 	s->inflater = NULL;
 }
 
-int rfc_decode(const struct rfc *c, const struct rfc_raw *raw,
-	       int32_t *rows, struct rfc_scratch *scratch)
+int rfc_decode(const struct rfc *c, const struct rfc_raw *raw, int32_t *rows,
+	       struct rfc_scratch *scratch)
 {
 	return rfc_decode_layout(&c->l, raw, rows, scratch);
 }
 
-int rfc_decode_layout(const struct rfc_layout *l, const struct rfc_raw *raw,
-		      int32_t *rows, struct rfc_scratch *scratch)
+int rfc_decode_layout(const struct rfc_layout *l, const struct rfc_raw *raw, int32_t *rows,
+		      struct rfc_scratch *scratch)
 {
 	size_t nv = l->chunk_rows * (size_t)l->channels, nb = nv * 4, out = 0;
 	const unsigned char *bytes = raw->buf;
@@ -139,8 +145,8 @@ int rfc_decode_layout(const struct rfc_layout *l, const struct rfc_raw *raw,
 
 	if (inflate_it) {
 		if (nb > scratch->size ||
-		    libdeflate_zlib_decompress(scratch->inflater, bytes, raw->size,
-					       scratch->buf, nb, &out) != LIBDEFLATE_SUCCESS ||
+		    libdeflate_zlib_decompress(scratch->inflater, bytes, raw->size, scratch->buf,
+					       nb, &out) != LIBDEFLATE_SUCCESS ||
 		    out != nb)
 			return -1;
 		bytes = scratch->buf;
@@ -153,6 +159,7 @@ int rfc_decode_layout(const struct rfc_layout *l, const struct rfc_raw *raw,
 	}
 	for (size_t i = 0; i < nv; i++)
 		rows[i] = (int32_t)((uint32_t)bytes[4 * i] | (uint32_t)bytes[4 * i + 1] << 8 |
-				    (uint32_t)bytes[4 * i + 2] << 16 | (uint32_t)bytes[4 * i + 3] << 24);
+				    (uint32_t)bytes[4 * i + 2] << 16 |
+				    (uint32_t)bytes[4 * i + 3] << 24);
 	return 0;
 }

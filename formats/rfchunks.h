@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * rfchunks.h - reading the accelerometer counts of a run file as raw
  * compressed chunks, to be decoded in several threads.
@@ -30,7 +31,7 @@ struct rfc;
 /* Opens /accel/counts of the run file `path` (read-only) if it has the
  * layout described above; NULL otherwise (no error: use rf_read_counts). */
 struct rfc *rfc_open(const char *path);
-void rfc_close(struct rfc *c);           /* accepts NULL */
+void rfc_close(struct rfc *c); /* accepts NULL */
 
 size_t rfc_chunk_rows(const struct rfc *c);
 int rfc_channels(const struct rfc *c);
@@ -41,7 +42,7 @@ struct rfc_raw {
 	void *buf;
 	size_t cap;
 	size_t size;
-	uint32_t filter_mask;     /* bit i set: filter i was skipped */
+	uint32_t filter_mask; /* bit i set: filter i was skipped */
 };
 int rfc_read(struct rfc *c, int64_t chunk, struct rfc_raw *raw);
 
@@ -61,8 +62,8 @@ void rfc_scratch_release(struct rfc_scratch *s);
 /* Decodes a chunk into rows[rfc_chunk_rows][channels] (host int32).
  * Thread-safe with a scratch per thread.  Returns 0 / -1 for corrupt
  * data. */
-int rfc_decode(const struct rfc *c, const struct rfc_raw *raw,
-	       int32_t *rows, struct rfc_scratch *scratch);
+int rfc_decode(const struct rfc *c, const struct rfc_raw *raw, int32_t *rows,
+	       struct rfc_scratch *scratch);
 
 /* The layout rfc_decode() assumes, for decoding without a file (tests,
  * fuzzing): chunk shape, and whether shuffle precedes deflate. */
@@ -70,11 +71,11 @@ struct rfc_layout {
 	size_t chunk_rows;
 	int channels;
 	bool shuffle;
-	int deflate_index;        /* position of deflate in the pipeline */
+	int deflate_index; /* position of deflate in the pipeline */
 };
 
 /* rfc_decode() for an explicit layout.  Thread-safe.  Returns 0 / -1. */
-int rfc_decode_layout(const struct rfc_layout *l, const struct rfc_raw *raw,
-		      int32_t *rows, struct rfc_scratch *scratch);
+int rfc_decode_layout(const struct rfc_layout *l, const struct rfc_raw *raw, int32_t *rows,
+		      struct rfc_scratch *scratch);
 
 #endif

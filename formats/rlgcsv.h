@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * rlgcsv.h - the RLG side file of an audio recording: per-second gyro
  * counts as "second,g1,g2,..." CSV, one line per second, an empty field
@@ -17,8 +18,8 @@
 /* One count: gyro `gyro` (0-based) in second `second` (>= 0), read from
  * line `line` of the file, whose text is `text`.  Returns 0 to go on, or a
  * DL_E* code (with err set) that ends the read with it. */
-typedef int (*rlgcsv_fn)(void *user, int64_t second, int gyro, int32_t count,
-			 int64_t line, const char *text, struct dl_err *err);
+typedef int (*rlgcsv_fn)(void *user, int64_t second, int gyro, int32_t count, int64_t line,
+			 const char *text, struct dl_err *err);
 
 /*
  * Reads `path`: a header "second" and n_gyros column names, then
@@ -26,8 +27,7 @@ typedef int (*rlgcsv_fn)(void *user, int64_t second, int gyro, int32_t count,
  * Calls fn for every count present.  Returns 0 / on error a DL_E* code
  * with "FILE:LINE: problem" (a file without a single row is an error).
  */
-int rlgcsv_read(const char *path, int n_gyros, rlgcsv_fn fn, void *user,
-		struct dl_err *err);
+int rlgcsv_read(const char *path, int n_gyros, rlgcsv_fn fn, void *user, struct dl_err *err);
 
 /* Whether a side file's name says it is this CSV (".csv"; anything else
  * is read as a candump log). */

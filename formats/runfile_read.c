@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * runfile_read.c - the run-file reader (see runfile.h, runfile.md).
  *
@@ -46,8 +47,8 @@ static void dims_of(hid_t d, hsize_t dims[2])
  * (rfs_want, as the validator does) and, when it is read whole, that the
  * file stores enough bytes for its extent.  Fills dims.  Returns it, or
  * -1 with "FILE: PATH: problem" in err. */
-static hid_t open_checked(struct rf_reader *r, const char *path, bool whole,
-			  hsize_t dims[2], struct dl_err *err)
+static hid_t open_checked(struct rf_reader *r, const char *path, bool whole, hsize_t dims[2],
+			  struct dl_err *err)
 {
 	const struct h5d_want *w = rfs_want(path);
 	char why[512];
@@ -70,9 +71,8 @@ static hid_t open_checked(struct rf_reader *r, const char *path, bool whole,
  * schema's limit, or what the caller can use).  Returns rows, or -1 with
  * the problem in err.
  */
-static int64_t read_table(struct rf_reader *r, const char *path, hid_t mtype,
-			  size_t recsize, int64_t max_rows, void **out,
-			  struct dl_err *err)
+static int64_t read_table(struct rf_reader *r, const char *path, hid_t mtype, size_t recsize,
+			  int64_t max_rows, void **out, struct dl_err *err)
 {
 	hsize_t dims[2];
 	hid_t d = open_checked(r, path, true, dims, err);
@@ -93,7 +93,8 @@ static int64_t read_table(struct rf_reader *r, const char *path, hid_t mtype,
 		H5Dclose(d);
 		free(*out);
 		*out = NULL;
-		snprintf(why, sizeof(why), "%s: cannot be read (wrong member types, truncated or corrupt)", path);
+		snprintf(why, sizeof(why),
+			 "%s: cannot be read (wrong member types, truncated or corrupt)", path);
 		return h5fail(err, r->path, why), -1;
 	}
 	H5Dclose(d);
@@ -106,8 +107,11 @@ static int load_channels(struct rf_reader *r, struct dl_err *err)
 	hid_t ct = rfs_channel_type(), gt = rfs_gyro_type();
 	struct rfs_channel *ch = NULL;
 	struct rfs_gyro *gy = NULL;
-	int64_t n = read_table(r, RFP_CHANNELS, ct, sizeof(*ch), CHT_MAX_CHANNELS, (void **)&ch, err);
-	int64_t ng = n < 0 ? -1 : read_table(r, RFP_GYROS, gt, sizeof(*gy), CHT_MAX_GYROS, (void **)&gy, err);
+	int64_t n = read_table(r, RFP_CHANNELS, ct, sizeof(*ch), CHT_MAX_CHANNELS, (void **)&ch,
+			       err);
+	int64_t ng = n < 0 ? -1
+			   : read_table(r, RFP_GYROS, gt, sizeof(*gy), CHT_MAX_GYROS, (void **)&gy,
+					err);
 	int rc = 0;
 
 	H5Tclose(ct);
@@ -161,14 +165,18 @@ static int load_conversion(struct rf_reader *r, struct dl_err *err)
 {
 	int n = r->tab.n_channels;
 	double *conv = NULL, *off = NULL;
-	int64_t nc = read_table(r, RFP_CONVERSION, H5T_NATIVE_DOUBLE, sizeof(double), CHT_MAX_CHANNELS, (void **)&conv, err);
-	int64_t no = nc < 0 ? -1 : read_table(r, RFP_OFFSET, H5T_NATIVE_DOUBLE, sizeof(double), CHT_MAX_CHANNELS, (void **)&off, err);
+	int64_t nc = read_table(r, RFP_CONVERSION, H5T_NATIVE_DOUBLE, sizeof(double),
+				CHT_MAX_CHANNELS, (void **)&conv, err);
+	int64_t no = nc < 0 ? -1
+			    : read_table(r, RFP_OFFSET, H5T_NATIVE_DOUBLE, sizeof(double),
+					 CHT_MAX_CHANNELS, (void **)&off, err);
 	int rc = 0;
 
 	if (nc < 0 || no < 0)
 		rc = err ? err->code : DL_EINVAL;
 	else if (nc != n || no != n)
-		rc = h5fail(err, r->path, "/accel/conversion or /accel/offset: not one value per channel");
+		rc = h5fail(err, r->path,
+			    "/accel/conversion or /accel/offset: not one value per channel");
 	else
 		for (int i = 0; i < n; i++) {
 			r->tab.ch[i].conversion = conv[i];
@@ -181,22 +189,23 @@ static int load_conversion(struct rf_reader *r, struct dl_err *err)
 
 /* An attribute that is present must be what the schema says; absent is
  * allowed for these (what they default to is the caller's). */
-static int bad_attr(struct rf_reader *r, const char *group, const char *name,
-		    const char *what, struct dl_err *err)
+static int bad_attr(struct rf_reader *r, const char *group, const char *name, const char *what,
+		    struct dl_err *err)
 {
-	return dl_fail(err, DL_EINVAL, "%s: %s: attribute '%s' is not %s", r->path, group, name, what);
+	return dl_fail(err, DL_EINVAL, "%s: %s: attribute '%s' is not %s", r->path, group, name,
+		       what);
 }
 
-static int opt_str(struct rf_reader *r, hid_t g, const char *group,
-		   const char *name, char *buf, size_t n, struct dl_err *err)
+static int opt_str(struct rf_reader *r, hid_t g, const char *group, const char *name, char *buf,
+		   size_t n, struct dl_err *err)
 {
 	if (h5a_read_str(g, name, buf, n) == H5A_BAD)
 		return bad_attr(r, group, name, "a single string", err);
 	return 0;
 }
 
-static int opt_num(struct rf_reader *r, hid_t g, const char *group,
-		   const char *name, hid_t mtype, void *out, struct dl_err *err)
+static int opt_num(struct rf_reader *r, hid_t g, const char *group, const char *name, hid_t mtype,
+		   void *out, struct dl_err *err)
 {
 	if (h5a_read(g, name, mtype, out) == H5A_BAD)
 		return bad_attr(r, group, name, "a single number", err);
@@ -206,7 +215,8 @@ static int opt_num(struct rf_reader *r, hid_t g, const char *group,
 /* Opens group `path` if present; -1 when absent (not an error here). */
 static hid_t open_group(struct rf_reader *r, const char *path)
 {
-	return H5Lexists(r->file, path, H5P_DEFAULT) > 0 ? H5Gopen2(r->file, path, H5P_DEFAULT) : -1;
+	return H5Lexists(r->file, path, H5P_DEFAULT) > 0 ? H5Gopen2(r->file, path, H5P_DEFAULT)
+							 : -1;
 }
 
 static int load_run_info(struct rf_reader *r, struct dl_err *err)
@@ -220,13 +230,16 @@ static int load_run_info(struct rf_reader *r, struct dl_err *err)
 		return 0;
 	rc = opt_str(r, g, RFP_RUN, "imu_serial", ri->imu_serial, sizeof(ri->imu_serial), err) ||
 	     opt_str(r, g, RFP_RUN, "label", ri->label, sizeof(ri->label), err) ||
-	     opt_str(r, g, RFP_RUN, "operator", ri->operator_name, sizeof(ri->operator_name), err) ||
+	     opt_str(r, g, RFP_RUN, "operator", ri->operator_name, sizeof(ri->operator_name),
+		     err) ||
 	     opt_str(r, g, RFP_RUN, "test_number", ri->test_number, sizeof(ri->test_number), err) ||
 	     opt_str(r, g, RFP_RUN, "location", ri->location, sizeof(ri->location), err) ||
 	     opt_str(r, g, RFP_RUN, "description", ri->description, sizeof(ri->description), err) ||
 	     opt_num(r, g, RFP_RUN, "temperature_C", H5T_NATIVE_DOUBLE, &ri->temperature_C, err) ||
-	     opt_num(r, g, RFP_RUN, "start_time_unix_ns", H5T_NATIVE_INT64, &ri->start_unix_ns, err) ||
-	     opt_str(r, g, RFP_RUN, "start_time_utc", r->meta.start_iso, sizeof(r->meta.start_iso), err);
+	     opt_num(r, g, RFP_RUN, "start_time_unix_ns", H5T_NATIVE_INT64, &ri->start_unix_ns,
+		     err) ||
+	     opt_str(r, g, RFP_RUN, "start_time_utc", r->meta.start_iso, sizeof(r->meta.start_iso),
+		     err);
 	H5Gclose(g);
 	return rc ? err ? err->code : DL_EINVAL : 0;
 }
@@ -241,8 +254,10 @@ static int load_provenance(struct rf_reader *r, struct dl_err *err)
 		return 0;
 	rc = opt_str(r, g, RFP_PROV, "source_kind", m->source_kind, sizeof(m->source_kind), err) ||
 	     opt_str(r, g, RFP_PROV, "source_file", m->source_file, sizeof(m->source_file), err) ||
-	     opt_str(r, g, RFP_PROV, "source_sha256", m->source_sha256, sizeof(m->source_sha256), err) ||
-	     opt_str(r, g, RFP_PROV, "command_line", m->command_line, sizeof(m->command_line), err) ||
+	     opt_str(r, g, RFP_PROV, "source_sha256", m->source_sha256, sizeof(m->source_sha256),
+		     err) ||
+	     opt_str(r, g, RFP_PROV, "command_line", m->command_line, sizeof(m->command_line),
+		     err) ||
 	     opt_str(r, g, RFP_PROV, "raw_log", m->raw_log, sizeof(m->raw_log), err);
 	H5Gclose(g);
 	return rc ? err ? err->code : DL_EINVAL : 0;
@@ -276,8 +291,8 @@ static int refresh_counts(struct rf_reader *r, struct dl_err *err)
 		return h5fail(err, r->path, "cannot refresh /accel/counts");
 	dims_of(r->counts, dims);
 	if ((int64_t)dims[1] != r->meta.n_channels) {
-		snprintf(why, sizeof(why), "%s: %llu columns, /accel/channels has %d channels", RFP_COUNTS,
-			 (unsigned long long)dims[1], r->meta.n_channels);
+		snprintf(why, sizeof(why), "%s: %llu columns, /accel/channels has %d channels",
+			 RFP_COUNTS, (unsigned long long)dims[1], r->meta.n_channels);
 		return h5fail(err, r->path, why);
 	}
 	if (h5d_plausible(r->counts, RFP_COUNTS, dims, 2, why, sizeof(why)))
@@ -301,7 +316,8 @@ static int refresh_rlg(struct rf_reader *r, struct dl_err *err)
 		return err ? err->code : DL_EINVAL;
 	if (ds[0] > 0 && h5d_read_rows(d, H5T_NATIVE_INT64, 0, 1, &first) < 0) {
 		H5Dclose(d);
-		return h5fail(err, r->path, "/rlg/second_index: cannot be read (truncated or corrupt)");
+		return h5fail(err, r->path,
+			      "/rlg/second_index: cannot be read (truncated or corrupt)");
 	}
 	H5Dclose(d);
 	rows = ds[0];
@@ -310,7 +326,8 @@ static int refresh_rlg(struct rf_reader *r, struct dl_err *err)
 			return err ? err->code : DL_EINVAL;
 		H5Dclose(d);
 		if ((int64_t)dims[1] != r->meta.n_gyros) {
-			snprintf(why, sizeof(why), "%s: shape %llux%llu, expected %d columns (one per gyro)",
+			snprintf(why, sizeof(why),
+				 "%s: shape %llux%llu, expected %d columns (one per gyro)",
 				 paths[i], (unsigned long long)dims[0], (unsigned long long)dims[1],
 				 r->meta.n_gyros);
 			return h5fail(err, r->path, why);
@@ -343,8 +360,11 @@ int rf_refresh(struct rf_reader *r, struct dl_err *err)
  * also fit what the file stores. */
 static int check_tables(struct rf_reader *r, struct dl_err *err)
 {
-	static const struct { const char *path; bool whole; } tables[] = {
-		{ RFP_GAPS, true }, { RFP_FRAMES, true }, { RFP_REJECTS, true },
+	static const struct {
+		const char *path;
+		bool whole;
+	} tables[] = {
+		{ RFP_GAPS, true },     { RFP_FRAMES, true }, { RFP_REJECTS, true },
 		{ RFP_COMPLETE, true }, { RFP_EVENTS, true },
 	};
 	hsize_t dims[2];
@@ -367,13 +387,19 @@ static int check_root(struct rf_reader *r, struct dl_err *err)
 	int rc = 0;
 
 	if (h5a_read_str(root, "format", fmt, sizeof(fmt)) != H5A_OK || strcmp(fmt, RF_FORMAT_NAME))
-		rc = dl_fail(err, DL_EINVAL, "%s: not a ditherlab run file (root attribute format is not '%s')", r->path, RF_FORMAT_NAME);
+		rc = dl_fail(err, DL_EINVAL,
+			     "%s: not a ditherlab run file (root attribute format is not '%s')",
+			     r->path, RF_FORMAT_NAME);
 	else if (h5a_read(root, "format_version", H5T_NATIVE_INT32, &ver) == H5A_BAD)
 		rc = bad_attr(r, "/", "format_version", "a single integer", err);
 	else if (ver != RF_FORMAT_VERSION)
-		rc = dl_fail(err, DL_EINVAL, "%s: run-file format version %d is not supported (this ditherlab reads version %d)", r->path, ver, RF_FORMAT_VERSION);
+		rc = dl_fail(
+			err, DL_EINVAL,
+			"%s: run-file format version %d is not supported (this ditherlab reads version %d)",
+			r->path, ver, RF_FORMAT_VERSION);
 	else
-		rc = opt_str(r, root, "/", "ditherlab_version", r->meta.ditherlab_version, sizeof(r->meta.ditherlab_version), err);
+		rc = opt_str(r, root, "/", "ditherlab_version", r->meta.ditherlab_version,
+			     sizeof(r->meta.ditherlab_version), err);
 	H5Gclose(root);
 	r->meta.format_version = ver;
 	return rc;
@@ -387,11 +413,14 @@ static int load_rates(struct rf_reader *r, struct dl_err *err)
 	double *fs = &r->meta.sample_rate_Hz;
 	int rc;
 
-	if (g < 0 || h5a_read(g, "sample_rate_Hz", H5T_NATIVE_DOUBLE, fs) != H5A_OK || !(*fs > 0) || *fs > CHT_MAX_RATE_HZ) {
+	if (g < 0 || h5a_read(g, "sample_rate_Hz", H5T_NATIVE_DOUBLE, fs) != H5A_OK || !(*fs > 0) ||
+	    *fs > CHT_MAX_RATE_HZ) {
 		if (g >= 0)
 			H5Gclose(g);
-		return dl_fail(err, DL_EINVAL, "%s: /accel: attribute sample_rate_Hz is missing, not a single number or not in (0, %g]",
-			       r->path, CHT_MAX_RATE_HZ);
+		return dl_fail(
+			err, DL_EINVAL,
+			"%s: /accel: attribute sample_rate_Hz is missing, not a single number or not in (0, %g]",
+			r->path, CHT_MAX_RATE_HZ);
 	}
 	H5Gclose(g);
 	r->meta.rlg_rate_Hz = 1.0;
@@ -400,18 +429,17 @@ static int load_rates(struct rf_reader *r, struct dl_err *err)
 	rc = opt_num(r, g, RFP_RLG, "rate_Hz", H5T_NATIVE_DOUBLE, &r->meta.rlg_rate_Hz, err);
 	H5Gclose(g);
 	if (!rc && (!(r->meta.rlg_rate_Hz > 0) || r->meta.rlg_rate_Hz > CHT_MAX_RATE_HZ))
-		rc = dl_fail(err, DL_EINVAL, "%s: /rlg: rate_Hz %g is not in (0, %g]", r->path, r->meta.rlg_rate_Hz, CHT_MAX_RATE_HZ);
+		rc = dl_fail(err, DL_EINVAL, "%s: /rlg: rate_Hz %g is not in (0, %g]", r->path,
+			     r->meta.rlg_rate_Hz, CHT_MAX_RATE_HZ);
 	return rc;
 }
 
-struct rf_reader *rf_open(const char *path, unsigned flags,
-			  struct dl_err *err)
+struct rf_reader *rf_open(const char *path, unsigned flags, struct dl_err *err)
 {
 	return rfs_open_fapl(path, flags, H5P_DEFAULT, err);
 }
 
-struct rf_reader *rfs_open_fapl(const char *path, unsigned flags, hid_t fapl,
-				struct dl_err *err)
+struct rf_reader *rfs_open_fapl(const char *path, unsigned flags, hid_t fapl, struct dl_err *err)
 {
 	struct rf_reader *r = dl_calloc(1, sizeof(*r));
 	unsigned mode = H5F_ACC_RDONLY;
@@ -441,10 +469,13 @@ struct rf_reader *rfs_open_fapl(const char *path, unsigned flags, hid_t fapl,
 		r->file = H5Fopen(path, mode | H5F_ACC_SWMR_READ, fapl);
 	}
 	if (r->file < 0) {
-		dl_fail(err, DL_EINVAL, "%s: HDF5 cannot open it (truncated, or still open by a crashed writer: try 'h5clear -s %s')", path, path);
+		dl_fail(err, DL_EINVAL,
+			"%s: HDF5 cannot open it (truncated, or still open by a crashed writer: try 'h5clear -s %s')",
+			path, path);
 		goto fail;
 	}
-	if (check_root(r, err) || load_rates(r, err) || load_channels(r, err) || load_conversion(r, err))
+	if (check_root(r, err) || load_rates(r, err) || load_channels(r, err) ||
+	    load_conversion(r, err))
 		goto fail;
 	r->tab.sample_rate_Hz = r->meta.sample_rate_Hz;
 	r->tab.rlg_rate_Hz = r->meta.rlg_rate_Hz;
@@ -464,7 +495,8 @@ struct rf_reader *rfs_open_fapl(const char *path, unsigned flags, hid_t fapl,
 		dl_fail(err, DL_EINVAL, "%s: /accel/counts cannot be opened", path);
 		goto fail;
 	}
-	if (load_run_info(r, err) || load_provenance(r, err) || rf_refresh(r, err) || check_tables(r, err))
+	if (load_run_info(r, err) || load_provenance(r, err) || rf_refresh(r, err) ||
+	    check_tables(r, err))
 		goto fail;
 	return r;
 fail:
@@ -498,16 +530,18 @@ const struct chantab *rf_chantab(const struct rf_reader *r)
 }
 
 /* Reads rows [first, first+n), columns [c0, c0+nc) of /accel/counts. */
-static int read_block(struct rf_reader *r, int64_t first, size_t n, int c0,
-		      int nc, int32_t *out, struct dl_err *err)
+static int read_block(struct rf_reader *r, int64_t first, size_t n, int c0, int nc, int32_t *out,
+		      struct dl_err *err)
 {
 	hsize_t start[2] = { (hsize_t)first, (hsize_t)c0 }, count[2] = { n, (hsize_t)nc };
 	hid_t fsp, msp;
 	herr_t rc;
 
 	if (first < 0 || first + (int64_t)n > r->meta.n_rows)
-		return dl_fail(err, DL_EINVAL, "%s: rows %lld..%lld are outside the run (%lld rows)", r->path,
-			       (long long)first, (long long)(first + (int64_t)n), (long long)r->meta.n_rows);
+		return dl_fail(err, DL_EINVAL,
+			       "%s: rows %lld..%lld are outside the run (%lld rows)", r->path,
+			       (long long)first, (long long)(first + (int64_t)n),
+			       (long long)r->meta.n_rows);
 	if (n == 0)
 		return 0;
 	fsp = H5Dget_space(r->counts);
@@ -517,19 +551,19 @@ static int read_block(struct rf_reader *r, int64_t first, size_t n, int c0,
 	H5Sclose(msp);
 	H5Sclose(fsp);
 	if (rc < 0)
-		return dl_fail(err, DL_EIO, "%s: cannot read /accel/counts rows %lld..%lld (corrupt data?)", r->path,
-			       (long long)first, (long long)(first + (int64_t)n));
+		return dl_fail(err, DL_EIO,
+			       "%s: cannot read /accel/counts rows %lld..%lld (corrupt data?)",
+			       r->path, (long long)first, (long long)(first + (int64_t)n));
 	return 0;
 }
 
-int rf_read_counts(struct rf_reader *r, int64_t first, size_t n,
-		   int32_t *rows, struct dl_err *err)
+int rf_read_counts(struct rf_reader *r, int64_t first, size_t n, int32_t *rows, struct dl_err *err)
 {
 	return read_block(r, first, n, 0, r->meta.n_channels, rows, err);
 }
 
-int rf_read_accel(struct rf_reader *r, int channel, int64_t first, size_t n,
-		  double *out, struct dl_err *err)
+int rf_read_accel(struct rf_reader *r, int channel, int64_t first, size_t n, double *out,
+		  struct dl_err *err)
 {
 	int32_t *tmp;
 	const struct cht_channel *c;
@@ -542,13 +576,14 @@ int rf_read_accel(struct rf_reader *r, int channel, int64_t first, size_t n,
 	rc = read_block(r, first, n, channel, 1, tmp, err);
 	if (rc == 0)
 		for (size_t i = 0; i < n; i++)
-			out[i] = tmp[i] == RF_MISSING ? NAN : (double)tmp[i] * c->conversion + c->offset;
+			out[i] = tmp[i] == RF_MISSING ? NAN
+						      : (double)tmp[i] * c->conversion + c->offset;
 	free(tmp);
 	return rc;
 }
 
-static int read_rlg(struct rf_reader *r, const char *path, hid_t mtype,
-		    void *out, struct dl_err *err)
+static int read_rlg(struct rf_reader *r, const char *path, hid_t mtype, void *out,
+		    struct dl_err *err)
 {
 	hid_t d = H5Dopen2(r->file, path, H5P_DEFAULT);
 	hsize_t start[2] = { 0, 0 };
@@ -571,12 +606,12 @@ static int read_rlg(struct rf_reader *r, const char *path, hid_t mtype,
 	H5Sclose(fsp);
 	H5Dclose(d);
 	if (rc < 0)
-		return dl_fail(err, DL_EINVAL, "%s: cannot read %s (wrong shape or corrupt)", r->path, path);
+		return dl_fail(err, DL_EINVAL, "%s: cannot read %s (wrong shape or corrupt)",
+			       r->path, path);
 	return 0;
 }
 
-int rf_read_rlg_counts(struct rf_reader *r, int32_t *counts, uint8_t *valid,
-		       struct dl_err *err)
+int rf_read_rlg_counts(struct rf_reader *r, int32_t *counts, uint8_t *valid, struct dl_err *err)
 {
 	if (read_rlg(r, RFP_RLG_COUNTS, H5T_NATIVE_INT32, counts, err) < 0 ||
 	    read_rlg(r, RFP_RLG_VALID, H5T_NATIVE_UINT8, valid, err) < 0)
@@ -584,8 +619,7 @@ int rf_read_rlg_counts(struct rf_reader *r, int32_t *counts, uint8_t *valid,
 	return 0;
 }
 
-int rf_read_rlg_rate(struct rf_reader *r, int g, double *out,
-		     struct dl_err *err)
+int rf_read_rlg_rate(struct rf_reader *r, int g, double *out, struct dl_err *err)
 {
 	size_t n = (size_t)r->meta.n_rlg_seconds, ng = (size_t)r->meta.n_gyros;
 	int32_t *c;
@@ -603,7 +637,8 @@ int rf_read_rlg_rate(struct rf_reader *r, int g, double *out,
 	scale = r->tab.gyro[g].scale_arcsec_per_count * r->meta.rlg_rate_Hz;
 	if (rc == 0)
 		for (size_t i = 0; i < n; i++)
-			out[i] = v[i * ng + (size_t)g] ? (double)c[i * ng + (size_t)g] * scale : NAN;
+			out[i] = v[i * ng + (size_t)g] ? (double)c[i * ng + (size_t)g] * scale
+						       : NAN;
 	free(c);
 	free(v);
 	return rc;
@@ -613,16 +648,16 @@ int rf_read_rlg_rate(struct rf_reader *r, int g, double *out,
  * group, and the records of a group do not overlap. */
 static int64_t max_gaps(const struct rf_reader *r)
 {
-	double n = (double)r->meta.n_rows * r->tab.n_points + (double)r->meta.n_rlg_seconds * r->meta.n_gyros;
+	double n = (double)r->meta.n_rows * r->tab.n_points +
+		   (double)r->meta.n_rlg_seconds * r->meta.n_gyros;
 
 	return n > 1e15 ? (int64_t)1e15 : (int64_t)n;
 }
 
 /* Re-reads a record table into *store (owned by the reader): a SWMR
  * writer may have appended since the last call. */
-static int reload_records(struct rf_reader *r, const char *path,
-			  hid_t (*type)(void), size_t recsize, int64_t max_rows,
-			  void **store, struct dl_err *err)
+static int reload_records(struct rf_reader *r, const char *path, hid_t (*type)(void),
+			  size_t recsize, int64_t max_rows, void **store, struct dl_err *err)
 {
 	hid_t t = type();
 	int64_t n;
@@ -632,19 +667,21 @@ static int reload_records(struct rf_reader *r, const char *path,
 	H5Tclose(t);
 	if (n < 0)
 		return err ? err->code : DL_EINVAL;
-	return n > INT32_MAX ? h5fail(err, r->path, "/quality/gaps: more records than can be listed") : (int)n;
+	return n > INT32_MAX
+		     ? h5fail(err, r->path, "/quality/gaps: more records than can be listed")
+		     : (int)n;
 }
 
-int rf_gaps(struct rf_reader *r, const struct rf_gap **gaps,
-	    struct dl_err *err)
+int rf_gaps(struct rf_reader *r, const struct rf_gap **gaps, struct dl_err *err)
 {
-	int n = reload_records(r, RFP_GAPS, rfs_gap_type, sizeof(**gaps), max_gaps(r), (void **)&r->gaps, err);
+	int n = reload_records(r, RFP_GAPS, rfs_gap_type, sizeof(**gaps), max_gaps(r),
+			       (void **)&r->gaps, err);
 	*gaps = r->gaps;
 	return n;
 }
 
-int64_t rf_events(struct rf_reader *r, size_t max,
-		  const struct rf_event **events, struct dl_err *err)
+int64_t rf_events(struct rf_reader *r, size_t max, const struct rf_event **events,
+		  struct dl_err *err)
 {
 	hsize_t dims[2];
 	hid_t t, d = open_checked(r, RFP_EVENTS, true, dims, err);
@@ -660,7 +697,8 @@ int64_t rf_events(struct rf_reader *r, size_t max,
 	if (n && h5d_read_rows(d, t, 0, n, r->events) < 0) {
 		H5Tclose(t);
 		H5Dclose(d);
-		return h5fail(err, r->path, "/events: cannot be read (wrong member types, truncated or corrupt)");
+		return h5fail(err, r->path,
+			      "/events: cannot be read (wrong member types, truncated or corrupt)");
 	}
 	H5Tclose(t);
 	H5Dclose(d);
@@ -668,17 +706,15 @@ int64_t rf_events(struct rf_reader *r, size_t max,
 	return (int64_t)dims[0];
 }
 
-int rf_rejects(struct rf_reader *r, const struct rf_reject **rejects,
-	       struct dl_err *err)
+int rf_rejects(struct rf_reader *r, const struct rf_reject **rejects, struct dl_err *err)
 {
-	int n = reload_records(r, RFP_REJECTS, rfs_reject_type, sizeof(**rejects), RF_MAX_REJECT_EXAMPLES,
-			       (void **)&r->rejects, err);
+	int n = reload_records(r, RFP_REJECTS, rfs_reject_type, sizeof(**rejects),
+			       RF_MAX_REJECT_EXAMPLES, (void **)&r->rejects, err);
 	*rejects = r->rejects;
 	return n;
 }
 
-int rf_frame_counts(struct rf_reader *r, uint64_t counts[RF_FRAMES_NCAUSES],
-		    struct dl_err *err)
+int rf_frame_counts(struct rf_reader *r, uint64_t counts[RF_FRAMES_NCAUSES], struct dl_err *err)
 {
 	hid_t t = rfs_frames_type();
 	struct rfs_frames *fr = NULL;

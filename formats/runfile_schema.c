@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * runfile_schema.c - the HDF5 compound types of run-file schema v1.
  */
@@ -8,42 +9,42 @@
 #include <string.h>
 
 const char *const rf_frame_cause_names[RF_FRAMES_NCAUSES] = {
-	[RF_FRAMES_STORED] = "stored",
-	[RF_FRAMES_DUPLICATE] = "duplicate",
-	[RF_FRAMES_LATE] = "late",
-	[RF_FRAMES_UNKNOWN_ID] = "unknown_id",
-	[RF_FRAMES_MALFORMED] = "malformed",
-	[RF_FRAMES_ERROR] = "error_frame",
+	[RF_FRAMES_STORED] = "stored",       [RF_FRAMES_DUPLICATE] = "duplicate",
+	[RF_FRAMES_LATE] = "late",           [RF_FRAMES_UNKNOWN_ID] = "unknown_id",
+	[RF_FRAMES_MALFORMED] = "malformed", [RF_FRAMES_ERROR] = "error_frame",
 	[RF_FRAMES_DROPPED] = "dropped",
 };
 
 /* Element type and rank of every dataset of the schema (runfile.md). */
-static const struct { const char *path; struct h5d_want want; } datasets[] = {
-	{ RFP_COUNTS, { H5T_INTEGER, 4, -1, 2 } },
-	{ RFP_CONVERSION, { H5T_FLOAT, 8, 0, 1 } },
-	{ RFP_OFFSET, { H5T_FLOAT, 8, 0, 1 } },
-	{ RFP_CHANNELS, { H5T_COMPOUND, 0, 0, 1 } },
-	{ RFP_RLG_COUNTS, { H5T_INTEGER, 4, -1, 2 } },
-	{ RFP_RLG_VALID, { H5T_INTEGER, 1, 1, 2 } },
-	{ RFP_RLG_SECOND, { H5T_INTEGER, 8, -1, 1 } },
-	{ RFP_GYROS, { H5T_COMPOUND, 0, 0, 1 } },
-	{ RFP_GAPS, { H5T_COMPOUND, 0, 0, 1 } },
-	{ RFP_FRAMES, { H5T_COMPOUND, 0, 0, 1 } },
-	{ RFP_REJECTS, { H5T_COMPOUND, 0, 0, 1 } },
-	{ RFP_COMPLETE, { H5T_COMPOUND, 0, 0, 1 } },
-	{ RFP_STATUS, { H5T_COMPOUND, 0, 0, 0 } },
-	{ RFP_EVENTS, { H5T_COMPOUND, 0, 0, 1 } },
+static const struct {
+	const char *path;
+	struct h5d_want want;
+} datasets[] = {
+	{ RFP_COUNTS, { H5T_INTEGER, 4, -1, 2 } },     { RFP_CONVERSION, { H5T_FLOAT, 8, 0, 1 } },
+	{ RFP_OFFSET, { H5T_FLOAT, 8, 0, 1 } },        { RFP_CHANNELS, { H5T_COMPOUND, 0, 0, 1 } },
+	{ RFP_RLG_COUNTS, { H5T_INTEGER, 4, -1, 2 } }, { RFP_RLG_VALID, { H5T_INTEGER, 1, 1, 2 } },
+	{ RFP_RLG_SECOND, { H5T_INTEGER, 8, -1, 1 } }, { RFP_GYROS, { H5T_COMPOUND, 0, 0, 1 } },
+	{ RFP_GAPS, { H5T_COMPOUND, 0, 0, 1 } },       { RFP_FRAMES, { H5T_COMPOUND, 0, 0, 1 } },
+	{ RFP_REJECTS, { H5T_COMPOUND, 0, 0, 1 } },    { RFP_COMPLETE, { H5T_COMPOUND, 0, 0, 1 } },
+	{ RFP_STATUS, { H5T_COMPOUND, 0, 0, 0 } },     { RFP_EVENTS, { H5T_COMPOUND, 0, 0, 1 } },
 };
 
 const struct rfs_attr rfs_meta_attrs[] = {
-	{ RFP_RUN, "imu_serial", true }, { RFP_RUN, "label", true },
-	{ RFP_RUN, "operator", true }, { RFP_RUN, "test_number", true },
-	{ RFP_RUN, "location", true }, { RFP_RUN, "description", true },
-	{ RFP_RUN, "temperature_C", false }, { RFP_RUN, "start_time_utc", true },
+	{ RFP_RUN, "imu_serial", true },
+	{ RFP_RUN, "label", true },
+	{ RFP_RUN, "operator", true },
+	{ RFP_RUN, "test_number", true },
+	{ RFP_RUN, "location", true },
+	{ RFP_RUN, "description", true },
+	{ RFP_RUN, "temperature_C", false },
+	{ RFP_RUN, "start_time_utc", true },
 	{ RFP_RUN, "start_time_unix_ns", false },
-	{ RFP_PROV, "ditherlab_version", true }, { RFP_PROV, "created_utc", true },
-	{ RFP_PROV, "command_line", true }, { RFP_PROV, "source_kind", true },
-	{ RFP_PROV, "source_file", true }, { RFP_PROV, "source_sha256", true },
+	{ RFP_PROV, "ditherlab_version", true },
+	{ RFP_PROV, "created_utc", true },
+	{ RFP_PROV, "command_line", true },
+	{ RFP_PROV, "source_kind", true },
+	{ RFP_PROV, "source_file", true },
+	{ RFP_PROV, "source_sha256", true },
 	{ NULL, NULL, false },
 };
 
@@ -85,7 +86,8 @@ static const struct h5t_member gyro_members[] = {
 	{ "name", HOFFSET(struct rfs_gyro, name), H5T_M_STR, 16 },
 	{ "axis", HOFFSET(struct rfs_gyro, axis), H5T_M_STR, 2 },
 	{ "dither_Hz", HOFFSET(struct rfs_gyro, dither_Hz), H5T_M_F64, 0 },
-	{ "scale_arcsec_per_count", HOFFSET(struct rfs_gyro, scale_arcsec_per_count), H5T_M_F64, 0 },
+	{ "scale_arcsec_per_count", HOFFSET(struct rfs_gyro, scale_arcsec_per_count), H5T_M_F64,
+	  0 },
 	{ "serial", HOFFSET(struct rfs_gyro, serial), H5T_M_STR, 32 },
 	{ "signal", HOFFSET(struct rfs_gyro, signal), H5T_M_STR, 64 },
 };

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * runfile_schema.h - private to formats/runfile_*.c: the names, record
  * layouts and HDF5 types of run-file schema v1, shared by the writer, the
@@ -114,11 +115,9 @@ hid_t rfs_status_type(void);
 /* rf_open and rf_validate through a file-access property list: HDF5's
  * core driver with a file image lets the fuzz targets read files from
  * memory.  Same contracts as rf_open and rf_validate. */
-struct rf_reader *rfs_open_fapl(const char *path, unsigned flags, hid_t fapl,
-				struct dl_err *err);
-int rfs_validate_fapl(const char *path, hid_t fapl,
-		      void (*report)(const char *problem, void *ctx), void *ctx,
-		      struct dl_err *err);
+struct rf_reader *rfs_open_fapl(const char *path, unsigned flags, hid_t fapl, struct dl_err *err);
+int rfs_validate_fapl(const char *path, hid_t fapl, void (*report)(const char *problem, void *ctx),
+		      void *ctx, struct dl_err *err);
 
 /* Silence the HDF5 error stack printer once per process: failures reach
  * the user through struct dl_err instead. */

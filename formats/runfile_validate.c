@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * runfile_validate.c - checks a file against run-file schema v1 and says
  * exactly what is wrong (see rf_validate in runfile.h).
@@ -32,8 +33,7 @@ struct vstate {
 				  * hold up to there); else INT64_MAX */
 };
 
-static void problem(struct vstate *v, const char *fmt, ...)
-	__attribute__((format(printf, 2, 3)));
+static void problem(struct vstate *v, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
 static void problem(struct vstate *v, const char *fmt, ...)
 {
@@ -64,8 +64,7 @@ static hid_t check_dataset(struct vstate *v, const char *path, hsize_t dims[2])
 }
 
 /* Checks that a compound dataset has the named members. */
-static void check_members(struct vstate *v, hid_t d, const char *path,
-			  const char *const *names)
+static void check_members(struct vstate *v, hid_t d, const char *path, const char *const *names)
 {
 	hid_t t = H5Dget_type(d);
 	for (int i = 0; names[i]; i++)
@@ -86,10 +85,12 @@ static void check_root(struct vstate *v)
 	if (h5a_read(v->file, "format_version", H5T_NATIVE_INT32, &version))
 		problem(v, "/: attribute 'format_version' is missing");
 	else if (version != RF_FORMAT_VERSION)
-		problem(v, "/: format_version is %d, this validator checks version %d", version, RF_FORMAT_VERSION);
+		problem(v, "/: format_version is %d, this validator checks version %d", version,
+			RF_FORMAT_VERSION);
 	if (h5a_read_str(v->file, "ditherlab_version", ver, sizeof(ver)))
 		problem(v, "/: attribute 'ditherlab_version' is missing");
-	static const char *const groups[] = { RFP_RUN, RFP_ACCEL, RFP_RLG, RFP_QUALITY, RFP_PROV, NULL };
+	static const char *const groups[] = { RFP_RUN,     RFP_ACCEL, RFP_RLG,
+					      RFP_QUALITY, RFP_PROV,  NULL };
 	for (int i = 0; groups[i]; i++)
 		if (H5Lexists(v->file, groups[i], H5P_DEFAULT) <= 0)
 			problem(v, "%s: required group is missing", groups[i]);
@@ -125,7 +126,8 @@ static void check_group_attrs(struct vstate *v)
 		if (h5a_read(g, "sample_rate_Hz", H5T_NATIVE_DOUBLE, &rate))
 			problem(v, "/accel: attribute 'sample_rate_Hz' is missing");
 		else if (!(rate > 0) || rate > CHT_MAX_RATE_HZ)
-			problem(v, "/accel: sample_rate_Hz is %g, must be in (0, %g]", rate, CHT_MAX_RATE_HZ);
+			problem(v, "/accel: sample_rate_Hz is %g, must be in (0, %g]", rate,
+				CHT_MAX_RATE_HZ);
 		if (h5a_read(g, "n_channels", H5T_NATIVE_INT32, &n))
 			problem(v, "/accel: attribute 'n_channels' is missing");
 		v->n_channels = n;
@@ -164,25 +166,29 @@ static void check_counts_data(struct vstate *v, hid_t d, int64_t *missing)
 		H5Sclose(msp);
 		H5Sclose(fsp);
 		if (rc < 0) {
-			problem(v, "/accel/counts: rows %lld..%lld cannot be read (file truncated or corrupt)",
+			problem(v,
+				"/accel/counts: rows %lld..%lld cannot be read (file truncated or corrupt)",
 				(long long)r0, (long long)(r0 + (int64_t)count[0]));
 			break;
 		}
 		for (hsize_t i = 0; i < count[0]; i++) {
 			const int32_t *row = buf + i * nch;
 			for (size_t c = 0; c < nch; c++)
-				if (row[c] != RF_MISSING && (row[c] > 8388607 || row[c] < -8388608)) {
+				if (row[c] != RF_MISSING &&
+				    (row[c] > 8388607 || row[c] < -8388608)) {
 					if (first_bad < 0)
 						first_bad = r0 + (int64_t)i;
 					bad_values++;
 				}
 			for (size_t p = 0; p + 2 < nch && r0 + (int64_t)i < v->vouched; p += 3)
-				if (row[p] == RF_MISSING && row[p + 1] == RF_MISSING && row[p + 2] == RF_MISSING)
+				if (row[p] == RF_MISSING && row[p + 1] == RF_MISSING &&
+				    row[p + 2] == RF_MISSING)
 					missing[p / 3 + 1]++;
 		}
 	}
 	if (bad_values)
-		problem(v, "/accel/counts: %lld values outside the 24-bit range (first in row %lld)",
+		problem(v,
+			"/accel/counts: %lld values outside the 24-bit range (first in row %lld)",
 			(long long)bad_values, (long long)first_bad);
 	free(buf);
 }
@@ -196,7 +202,8 @@ static void read_vouched(struct vstate *v)
 	char why[512];
 	/* checked as the schema says first: a 2-D status read into one
 	 * struct overflowed the stack (check_quality reports the problem) */
-	hid_t d = h5d_open_checked(v->file, RFP_STATUS, rfs_want(RFP_STATUS), dims, why, sizeof(why));
+	hid_t d = h5d_open_checked(v->file, RFP_STATUS, rfs_want(RFP_STATUS), dims, why,
+				   sizeof(why));
 	hid_t t = rfs_status_type();
 	if (d >= 0 && H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, &st) >= 0 &&
 	    !st.closed_cleanly && st.accel_rows >= 0 && st.rlg_seconds >= 0) {
@@ -220,8 +227,10 @@ static bool same_rows(const struct vstate *v, hsize_t a, hsize_t b)
 
 static void check_accel(struct vstate *v, int64_t *missing)
 {
-	static const char *const members[] = { "index", "name", "point", "axis", "sign",
-		"sensitivity_mV_per_g", "position_mm", "serial", "signal", "conversion", "offset", NULL };
+	static const char *const members[] = { "index",       "name",   "point",
+					       "axis",        "sign",   "sensitivity_mV_per_g",
+					       "position_mm", "serial", "signal",
+					       "conversion",  "offset", NULL };
 	hsize_t dims[2];
 	char why[512];
 	hid_t d;
@@ -251,14 +260,16 @@ static void check_accel(struct vstate *v, int64_t *missing)
 		if ((int64_t)dims[0] != v->n_channels || dims[0] > CHT_MAX_CHANNELS)
 			problem(v, "%s: %llu values, expected one per channel (%lld)", vecs[i],
 				(unsigned long long)dims[0], (long long)v->n_channels);
-		else if (i == 0 && dims[0] > 0 && h5d_plausible(d, vecs[i], dims, 1, why, sizeof(why)))
+		else if (i == 0 && dims[0] > 0 &&
+			 h5d_plausible(d, vecs[i], dims, 1, why, sizeof(why)))
 			problem(v, "%s", why);
 		else if (i == 0 && dims[0] > 0) {
 			double *c = dl_malloc(dims[0] * sizeof(double));
 			if (H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, c) >= 0)
 				for (hsize_t k = 0; k < dims[0]; k++)
 					if (!isfinite(c[k]) || c[k] == 0) {
-						problem(v, "/accel/conversion[%llu] is %g: must be finite and non-zero",
+						problem(v,
+							"/accel/conversion[%llu] is %g: must be finite and non-zero",
 							(unsigned long long)k, c[k]);
 						break;
 					}
@@ -302,7 +313,8 @@ static void check_seconds(struct vstate *v, hid_t s, hsize_t n)
 			prev = sec[i];
 		}
 		if (i < k && (int64_t)(r0 + i) < v->vouched_s) {
-			problem(v, "/rlg/second_index: row %llu is %lld after %lld (must count up by one)",
+			problem(v,
+				"/rlg/second_index: row %llu is %lld after %lld (must count up by one)",
 				(unsigned long long)(r0 + i), (long long)sec[i], (long long)prev);
 			break;
 		}
@@ -312,7 +324,9 @@ static void check_seconds(struct vstate *v, hid_t s, hsize_t n)
 
 static void check_rlg(struct vstate *v)
 {
-	static const char *const members[] = { "index", "name", "axis", "dither_Hz", "scale_arcsec_per_count", NULL };
+	static const char *const members[] = {
+		"index", "name", "axis", "dither_Hz", "scale_arcsec_per_count", NULL
+	};
 	hsize_t dc[2], dv[2], ds[2], dg[2];
 	hid_t c = check_dataset(v, RFP_RLG_COUNTS, dc);
 	hid_t val = check_dataset(v, RFP_RLG_VALID, dv);
@@ -338,10 +352,14 @@ static void check_rlg(struct vstate *v)
 	if (s >= 0)
 		check_seconds(v, s, ds[0]);
 	v->seconds = c >= 0 ? (int64_t)dc[0] : 0;
-	if (c >= 0) H5Dclose(c);
-	if (val >= 0) H5Dclose(val);
-	if (s >= 0) H5Dclose(s);
-	if (g >= 0) H5Dclose(g);
+	if (c >= 0)
+		H5Dclose(c);
+	if (val >= 0)
+		H5Dclose(val);
+	if (s >= 0)
+		H5Dclose(s);
+	if (g >= 0)
+		H5Dclose(g);
 }
 
 /* the first bad gap records listed; the rest are counted */
@@ -349,8 +367,8 @@ static void check_rlg(struct vstate *v)
 
 /* One gap record: inside the run (no overflow on any values), of a known
  * group; adds what it covers to covered[point]. */
-static void check_gap(struct vstate *v, const struct rf_gap *g, hsize_t i,
-		      int64_t *covered, int *shown)
+static void check_gap(struct vstate *v, const struct rf_gap *g, hsize_t i, int64_t *covered,
+		      int *shown)
 {
 	bool gyro = g->group >= RF_GROUP_GYRO_BASE;
 	int64_t len = gyro ? v->seconds : v->rows;
@@ -359,16 +377,19 @@ static void check_gap(struct vstate *v, const struct rf_gap *g, hsize_t i,
 
 	if (g->count <= 0 || g->first < 0 || g->first > len || g->count > len - g->first) {
 		if (!quiet)
-			problem(v, "/quality/gaps[%llu]: %lld samples from %lld of group %d are outside the run (%lld)",
-				(unsigned long long)i, (long long)g->count, (long long)g->first, g->group,
-				(long long)len);
+			problem(v,
+				"/quality/gaps[%llu]: %lld samples from %lld of group %d are outside the run (%lld)",
+				(unsigned long long)i, (long long)g->count, (long long)g->first,
+				g->group, (long long)len);
 	} else if (!gyro && g->group >= 1 && g->group <= npoints && g->group <= CHT_MAX_POINTS) {
-		covered[g->group] = g->count > INT64_MAX - covered[g->group] ? INT64_MAX
-									      : covered[g->group] + g->count;
+		covered[g->group] = g->count > INT64_MAX - covered[g->group]
+					  ? INT64_MAX
+					  : covered[g->group] + g->count;
 		--*shown;
 	} else if (!gyro || g->group >= RF_GROUP_GYRO_BASE + v->n_gyros) {
 		if (!quiet)
-			problem(v, "/quality/gaps[%llu]: unknown channel group %d", (unsigned long long)i, g->group);
+			problem(v, "/quality/gaps[%llu]: unknown channel group %d",
+				(unsigned long long)i, g->group);
 	} else {
 		--*shown;
 	}
@@ -408,7 +429,8 @@ static void check_gaps(struct vstate *v, const int64_t *missing)
 		problem(v, "/quality/gaps: %d more bad records", shown - MAX_GAP_PROBLEMS);
 	for (int p = 1; p <= npoints && p <= CHT_MAX_POINTS; p++)
 		if (covered[p] != missing[p])
-			problem(v, "point %d: %lld samples are missing from /accel/counts but gap records cover %lld",
+			problem(v,
+				"point %d: %lld samples are missing from /accel/counts but gap records cover %lld",
 				p, (long long)missing[p], (long long)covered[p]);
 	free(g);
 	H5Tclose(t);
@@ -423,10 +445,14 @@ static void check_quality(struct vstate *v)
 	struct rfs_status st;
 	hid_t t;
 
-	const struct { const char *path; const char *const *members; } tables[] = {
+	const struct {
+		const char *path;
+		const char *const *members;
+	} tables[] = {
 		{ RFP_FRAMES, (const char *const[]){ "cause", "count", NULL } },
 		{ RFP_REJECTS, (const char *const[]){ "record", "cause", "text", NULL } },
-		{ RFP_COMPLETE, (const char *const[]){ "group", "expected", "received", "fraction", NULL } },
+		{ RFP_COMPLETE,
+		  (const char *const[]){ "group", "expected", "received", "fraction", NULL } },
 		{ RFP_EVENTS, (const char *const[]){ "time_s", "kind", "text", NULL } },
 	};
 	for (size_t i = 0; i < sizeof(tables) / sizeof(tables[0]); i++) {
@@ -449,18 +475,19 @@ static void check_quality(struct vstate *v)
 		 * rows written after it may be there too */
 		bool open_end = !st.closed_cleanly;
 		if (open_end ? st.accel_rows > v->rows : st.accel_rows != v->rows)
-			problem(v, "/quality/status: accel_rows is %lld but /accel/counts has %lld rows (file cut short?)",
+			problem(v,
+				"/quality/status: accel_rows is %lld but /accel/counts has %lld rows (file cut short?)",
 				(long long)st.accel_rows, (long long)v->rows);
 		if (open_end ? st.rlg_seconds > v->seconds : st.rlg_seconds != v->seconds)
-			problem(v, "/quality/status: rlg_seconds is %lld but /rlg/counts has %lld rows",
+			problem(v,
+				"/quality/status: rlg_seconds is %lld but /rlg/counts has %lld rows",
 				(long long)st.rlg_seconds, (long long)v->seconds);
 	}
 	H5Tclose(t);
 	H5Dclose(d);
 }
 
-int rf_validate(const char *path,
-		void (*report)(const char *problem, void *ctx), void *ctx,
+int rf_validate(const char *path, void (*report)(const char *problem, void *ctx), void *ctx,
 		struct dl_err *err)
 {
 	FILE *f;
@@ -470,16 +497,19 @@ int rf_validate(const char *path,
 		return dl_fail(err, DL_EIO, "%s: cannot open: no such file or not readable", path);
 	fclose(f);
 	if (H5Fis_hdf5(path) <= 0)
-		return dl_fail(err, DL_EINVAL, "%s: not an HDF5 file (or its superblock is truncated)", path);
+		return dl_fail(err, DL_EINVAL,
+			       "%s: not an HDF5 file (or its superblock is truncated)", path);
 	int pid = rf_writer_pid(path);
 	if (pid)
-		return dl_fail(err, DL_EINVAL, "%s: being written (process %d has it open); run validate after it closes", path, pid);
+		return dl_fail(
+			err, DL_EINVAL,
+			"%s: being written (process %d has it open); run validate after it closes",
+			path, pid);
 	return rfs_validate_fapl(path, H5P_DEFAULT, report, ctx, err);
 }
 
-int rfs_validate_fapl(const char *path, hid_t fapl,
-		      void (*report)(const char *problem, void *ctx), void *ctx,
-		      struct dl_err *err)
+int rfs_validate_fapl(const char *path, hid_t fapl, void (*report)(const char *problem, void *ctx),
+		      void *ctx, struct dl_err *err)
 {
 	struct vstate v = { .report = report, .ctx = ctx };
 	int64_t missing[CHT_MAX_POINTS + 2] = { 0 };
@@ -493,7 +523,8 @@ int rfs_validate_fapl(const char *path, hid_t fapl,
 		v.file = H5Fopen(path, H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, fapl);
 	}
 	if (v.file < 0)
-		return dl_fail(err, DL_EINVAL, "%s: HDF5 cannot open it (truncated or damaged)", path);
+		return dl_fail(err, DL_EINVAL, "%s: HDF5 cannot open it (truncated or damaged)",
+			       path);
 	check_root(&v);
 	read_vouched(&v);
 	check_group_attrs(&v);

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * runfile_write.c - the run-file writer (see runfile.h, runfile.md).
  *
@@ -34,19 +35,19 @@ struct rf_writer {
 	bool swmr;
 	int nch, ngyro, npoints;
 	size_t chunk_rows;
-	struct chunkpack *pack;    /* compresses full chunks on threads */
-	int32_t *buf;              /* the chunk being filled */
-	size_t nbuf;               /* rows in it */
-	int64_t chunk_index;       /* which chunk of the dataset it is */
-	int64_t rows_written;      /* extent of the dataset */
-	uint8_t *partial;          /* compressed partial chunk (flush) */
-	int32_t *padded;           /* partial chunk padded with fill */
+	struct chunkpack *pack; /* compresses full chunks on threads */
+	int32_t *buf;           /* the chunk being filled */
+	size_t nbuf;            /* rows in it */
+	int64_t chunk_index;    /* which chunk of the dataset it is */
+	int64_t rows_written;   /* extent of the dataset */
+	uint8_t *partial;       /* compressed partial chunk (flush) */
+	int32_t *padded;        /* partial chunk padded with fill */
 	int64_t rlg_seconds;
-	int64_t rlg_next_second;   /* expected DAQ second of the next row */
+	int64_t rlg_next_second; /* expected DAQ second of the next row */
 	int64_t expected_rows, expected_seconds;
 	int64_t n_gaps, n_events, n_rejects;
-	int64_t *gap_samples;      /* per group: samples covered by gaps */
-	int64_t *gyro_valid;       /* per gyro: valid seconds */
+	int64_t *gap_samples; /* per group: samples covered by gaps */
+	int64_t *gyro_valid;  /* per gyro: valid seconds */
 	uint64_t frames_by_cause[RF_FRAMES_NCAUSES];
 	char path[4096];
 };
@@ -83,9 +84,8 @@ static int attr_int32(hid_t loc, const char *name, int32_t v)
 }
 
 /* A growable chunked dataset, rank 1 or 2 (second dim fixed). */
-static hid_t create_growable(hid_t file, const char *path, hid_t type,
-			     int rank, hsize_t cols, hsize_t chunk_rows,
-			     bool compress, const void *fill)
+static hid_t create_growable(hid_t file, const char *path, hid_t type, int rank, hsize_t cols,
+			     hsize_t chunk_rows, bool compress, const void *fill)
 {
 	hsize_t dims[2] = { 0, cols }, maxd[2] = { H5S_UNLIMITED, cols };
 	hsize_t chunk[2] = { chunk_rows, cols };
@@ -107,8 +107,8 @@ static hid_t create_growable(hid_t file, const char *path, hid_t type,
 }
 
 /* A fixed-size dataset written now (and possibly rewritten later). */
-static hid_t create_fixed(hid_t file, const char *path, hid_t type,
-			  int rank, const hsize_t *dims, const void *data)
+static hid_t create_fixed(hid_t file, const char *path, hid_t type, int rank, const hsize_t *dims,
+			  const void *data)
 {
 	hid_t sp = rank ? H5Screate_simple(rank, dims, NULL) : H5Screate(H5S_SCALAR);
 	hid_t d = H5Dcreate2(file, path, type, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
@@ -121,8 +121,7 @@ static hid_t create_fixed(hid_t file, const char *path, hid_t type,
 }
 
 /* Appends n rows (of `cols` elements, cols=0 for rank 1) at row `at`. */
-static int append_rows(hid_t d, hid_t type, int64_t at, size_t n, hsize_t cols,
-		       const void *data)
+static int append_rows(hid_t d, hid_t type, int64_t at, size_t n, hsize_t cols, const void *data)
 {
 	int rank = cols ? 2 : 1;
 	hsize_t newd[2] = { (hsize_t)at + n, cols };
@@ -221,16 +220,26 @@ static int write_channel_tables(struct rf_writer *w, const struct chantab *t)
 		dl_strlcpy(grec[g].serial, gy->serial, sizeof(grec[g].serial));
 		dl_strlcpy(grec[g].signal, gy->signal, sizeof(grec[g].signal));
 	}
-	if ((d = create_fixed(w->file, RFP_CHANNELS, ct, 1, &n, rec)) < 0) rc = -1; else H5Dclose(d);
-	if ((d = create_fixed(w->file, RFP_CONVERSION, H5T_NATIVE_DOUBLE, 1, &n, conv)) < 0) rc = -1; else {
+	if ((d = create_fixed(w->file, RFP_CHANNELS, ct, 1, &n, rec)) < 0)
+		rc = -1;
+	else
+		H5Dclose(d);
+	if ((d = create_fixed(w->file, RFP_CONVERSION, H5T_NATIVE_DOUBLE, 1, &n, conv)) < 0)
+		rc = -1;
+	else {
 		rc |= attr_string(d, "unit", "m/s^2 per count");
 		H5Dclose(d);
 	}
-	if ((d = create_fixed(w->file, RFP_OFFSET, H5T_NATIVE_DOUBLE, 1, &n, off)) < 0) rc = -1; else {
+	if ((d = create_fixed(w->file, RFP_OFFSET, H5T_NATIVE_DOUBLE, 1, &n, off)) < 0)
+		rc = -1;
+	else {
 		rc |= attr_string(d, "unit", "m/s^2");
 		H5Dclose(d);
 	}
-	if ((d = create_fixed(w->file, RFP_GYROS, gt, 1, &ng, grec)) < 0) rc = -1; else H5Dclose(d);
+	if ((d = create_fixed(w->file, RFP_GYROS, gt, 1, &ng, grec)) < 0)
+		rc = -1;
+	else
+		H5Dclose(d);
 	H5Tclose(ct);
 	H5Tclose(gt);
 	free(rec);
@@ -259,7 +268,8 @@ static int create_groups(struct rf_writer *w, const struct chantab *t)
 		return -1;
 	rc |= h5a_write_f64(g, "rate_Hz", t->rlg_rate_Hz);
 	rc |= attr_int32(g, "n_gyros", t->n_gyros);
-	rc |= attr_string(g, "unit", "counts per interval; x scale_arcsec_per_count / interval = deg/h");
+	rc |= attr_string(g, "unit",
+			  "counts per interval; x scale_arcsec_per_count / interval = deg/h");
 	H5Gclose(g);
 	g = H5Gcreate2(w->file, RFP_QUALITY, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
 	if (g < 0)
@@ -282,37 +292,41 @@ static int create_datasets(struct rf_writer *w)
 
 	for (int i = 0; i < RF_FRAMES_NCAUSES; i++)
 		dl_strlcpy(fr[i].cause, rf_frame_cause_names[i], sizeof(fr[i].cause));
-	w->counts = create_growable(w->file, RFP_COUNTS, H5T_NATIVE_INT32, 2,
-				    (hsize_t)w->nch, w->chunk_rows, true, &missing);
-	w->rlg_counts = create_growable(w->file, RFP_RLG_COUNTS, H5T_NATIVE_INT32, 2,
-					gcols, RLG_CHUNK, true, NULL);
-	w->rlg_valid = create_growable(w->file, RFP_RLG_VALID, H5T_NATIVE_UINT8, 2,
-				       gcols, RLG_CHUNK, true, NULL);
-	w->rlg_second = create_growable(w->file, RFP_RLG_SECOND, H5T_NATIVE_INT64, 1,
-					0, RLG_CHUNK, true, NULL);
+	w->counts = create_growable(w->file, RFP_COUNTS, H5T_NATIVE_INT32, 2, (hsize_t)w->nch,
+				    w->chunk_rows, true, &missing);
+	w->rlg_counts = create_growable(w->file, RFP_RLG_COUNTS, H5T_NATIVE_INT32, 2, gcols,
+					RLG_CHUNK, true, NULL);
+	w->rlg_valid = create_growable(w->file, RFP_RLG_VALID, H5T_NATIVE_UINT8, 2, gcols,
+				       RLG_CHUNK, true, NULL);
+	w->rlg_second = create_growable(w->file, RFP_RLG_SECOND, H5T_NATIVE_INT64, 1, 0, RLG_CHUNK,
+					true, NULL);
 	w->gaps = create_growable(w->file, RFP_GAPS, gt, 1, 0, TABLE_CHUNK, false, NULL);
 	w->events = create_growable(w->file, RFP_EVENTS, et, 1, 0, TABLE_CHUNK, false, NULL);
 	w->rejects = create_growable(w->file, RFP_REJECTS, rt, 1, 0, TABLE_CHUNK, false, NULL);
 	w->frames = create_fixed(w->file, RFP_FRAMES, ft, 1, &nf, fr);
 	w->complete = create_fixed(w->file, RFP_COMPLETE, ct, 1, &nc, cr);
 	w->status = create_fixed(w->file, RFP_STATUS, st, 0, NULL, &status);
-	if (w->counts < 0 || w->rlg_counts < 0 || w->rlg_valid < 0 ||
-	    w->rlg_second < 0 || w->gaps < 0 || w->events < 0 ||
-	    w->rejects < 0 || w->frames < 0 || w->complete < 0 || w->status < 0)
+	if (w->counts < 0 || w->rlg_counts < 0 || w->rlg_valid < 0 || w->rlg_second < 0 ||
+	    w->gaps < 0 || w->events < 0 || w->rejects < 0 || w->frames < 0 || w->complete < 0 ||
+	    w->status < 0)
 		rc = -1;
 	if (w->counts >= 0)
-		rc |= attr_string(w->counts, "unit", "counts (x /accel/conversion + /accel/offset = m/s^2)");
+		rc |= attr_string(w->counts, "unit",
+				  "counts (x /accel/conversion + /accel/offset = m/s^2)");
 	free(cr);
-	H5Tclose(gt); H5Tclose(et); H5Tclose(rt);
-	H5Tclose(ft); H5Tclose(ct); H5Tclose(st);
+	H5Tclose(gt);
+	H5Tclose(et);
+	H5Tclose(rt);
+	H5Tclose(ft);
+	H5Tclose(ct);
+	H5Tclose(st);
 	return rc;
 }
 
 static void close_handles(struct rf_writer *w)
 {
-	hid_t *ds[] = { &w->counts, &w->rlg_counts, &w->rlg_valid, &w->rlg_second,
-			&w->gaps, &w->events, &w->rejects, &w->frames,
-			&w->complete, &w->status };
+	hid_t *ds[] = { &w->counts, &w->rlg_counts, &w->rlg_valid, &w->rlg_second, &w->gaps,
+			&w->events, &w->rejects,    &w->frames,    &w->complete,   &w->status };
 	for (size_t i = 0; i < sizeof(ds) / sizeof(ds[0]); i++)
 		if (*ds[i] > 0) {
 			H5Dclose(*ds[i]);
@@ -335,9 +349,8 @@ static void free_writer(struct rf_writer *w)
 }
 
 struct rf_writer *rf_create(const char *path, const struct chantab *t,
-			    const struct rf_run_info *info,
-			    const struct provenance *prov, unsigned flags,
-			    struct dl_err *err)
+			    const struct rf_run_info *info, const struct provenance *prov,
+			    unsigned flags, struct dl_err *err)
 {
 	struct rf_writer *w;
 	hid_t fapl, fcpl, root;
@@ -346,7 +359,8 @@ struct rf_writer *rf_create(const char *path, const struct chantab *t,
 
 	rfs_quiet_hdf5();
 	if (t->n_channels <= 0 || t->sample_rate_Hz <= 0) {
-		dl_fail(err, DL_EUSAGE, "%s: channel table has no channels or no sample rate", path);
+		dl_fail(err, DL_EUSAGE, "%s: channel table has no channels or no sample rate",
+			path);
 		return NULL;
 	}
 	w = dl_calloc(1, sizeof(*w));
@@ -361,7 +375,8 @@ struct rf_writer *rf_create(const char *path, const struct chantab *t,
 	w->chunk_rows = (size_t)llround(t->sample_rate_Hz);
 	if (w->chunk_rows < 256)
 		w->chunk_rows = 256;
-	w->pack = chunkpack_create(chunk_bytes(w), sizeof(int32_t), RF_DEFLATE_LEVEL, compress_threads());
+	w->pack = chunkpack_create(chunk_bytes(w), sizeof(int32_t), RF_DEFLATE_LEVEL,
+				   compress_threads());
 	if (!w->pack) {
 		dl_fail(err, DL_EIO, "%s: cannot start compression threads", path);
 		free_writer(w);
@@ -402,8 +417,8 @@ struct rf_writer *rf_create(const char *path, const struct chantab *t,
 		h5fail(err, path, "create the run-file objects");
 		goto fail;
 	}
-	if (w->swmr && (H5Fflush(w->file, H5F_SCOPE_GLOBAL) < 0 ||
-			H5Fstart_swmr_write(w->file) < 0)) {
+	if (w->swmr &&
+	    (H5Fflush(w->file, H5F_SCOPE_GLOBAL) < 0 || H5Fstart_swmr_write(w->file) < 0)) {
 		h5fail(err, path, "start SWMR writing");
 		goto fail;
 	}
@@ -423,8 +438,8 @@ fail:
 
 /* Puts compressed chunk `index` into /accel/counts, growing the dataset to
  * `rows` rows if it is shorter. */
-static int put_chunk(struct rf_writer *w, int64_t index, const void *data,
-		     size_t size, int64_t rows, struct dl_err *err)
+static int put_chunk(struct rf_writer *w, int64_t index, const void *data, size_t size,
+		     int64_t rows, struct dl_err *err)
 {
 	hsize_t offset[2] = { (hsize_t)index * w->chunk_rows, 0 };
 	hsize_t dims[2] = { (hsize_t)rows, (hsize_t)w->nch };
@@ -483,14 +498,13 @@ static int write_buffer(struct rf_writer *w, struct dl_err *err)
 	memcpy(w->padded, w->buf, used * sizeof(int32_t));
 	for (size_t i = used; i < nb / sizeof(int32_t); i++)
 		w->padded[i] = RF_MISSING;
-	size = chunkpack_one(w->padded, nb, sizeof(int32_t), RF_DEFLATE_LEVEL,
-			     w->partial, 2 * nb + 1024);
+	size = chunkpack_one(w->padded, nb, sizeof(int32_t), RF_DEFLATE_LEVEL, w->partial,
+			     2 * nb + 1024);
 	return put_chunk(w, w->chunk_index, w->partial, size,
 			 w->chunk_index * (int64_t)w->chunk_rows + (int64_t)w->nbuf, err);
 }
 
-int rf_append_accel(struct rf_writer *w, const int32_t *rows, size_t nrows,
-		    struct dl_err *err)
+int rf_append_accel(struct rf_writer *w, const int32_t *rows, size_t nrows, struct dl_err *err)
 {
 	size_t rowsz = (size_t)w->nch;
 
@@ -508,9 +522,8 @@ int rf_append_accel(struct rf_writer *w, const int32_t *rows, size_t nrows,
 	return 0;
 }
 
-int rf_append_rlg(struct rf_writer *w, int64_t first_second,
-		  const int32_t *counts, const uint8_t *valid, size_t n,
-		  struct dl_err *err)
+int rf_append_rlg(struct rf_writer *w, int64_t first_second, const int32_t *counts,
+		  const uint8_t *valid, size_t n, struct dl_err *err)
 {
 	size_t ng = (size_t)w->ngyro;
 	int32_t *c;
@@ -522,7 +535,8 @@ int rf_append_rlg(struct rf_writer *w, int64_t first_second,
 	if (ng == 0)
 		return dl_fail(err, DL_EUSAGE, "%s: RLG data for a run without gyros", w->path);
 	if (w->rlg_next_second >= 0 && first_second != w->rlg_next_second)
-		return dl_fail(err, DL_EUSAGE, "%s: RLG second %lld does not continue the series (expected %lld)",
+		return dl_fail(err, DL_EUSAGE,
+			       "%s: RLG second %lld does not continue the series (expected %lld)",
 			       w->path, (long long)first_second, (long long)w->rlg_next_second);
 	c = dl_malloc(n * ng * sizeof(*c));
 	sec = dl_malloc(n * sizeof(*sec));
@@ -547,26 +561,24 @@ int rf_append_rlg(struct rf_writer *w, int64_t first_second,
 	return 0;
 }
 
-int rf_record_gap(struct rf_writer *w, const struct rf_gap *g,
-		  struct dl_err *err)
+int rf_record_gap(struct rf_writer *w, const struct rf_gap *g, struct dl_err *err)
 {
 	if (g->count <= 0 || g->first < 0)
 		return dl_fail(err, DL_EUSAGE, "%s: empty or negative gap", w->path);
 	if (g->group >= 1 && g->group <= w->npoints)
 		w->gap_samples[g->group] += g->count;
 	else if (g->group < RF_GROUP_GYRO_BASE || g->group >= RF_GROUP_GYRO_BASE + w->ngyro)
-		return dl_fail(err, DL_EUSAGE, "%s: gap for unknown channel group %d", w->path, g->group);
+		return dl_fail(err, DL_EUSAGE, "%s: gap for unknown channel group %d", w->path,
+			       g->group);
 	return append_record(w, w->gaps, rfs_gap_type, &w->n_gaps, g, "write a gap record", err);
 }
 
-int rf_record_event(struct rf_writer *w, const struct rf_event *e,
-		    struct dl_err *err)
+int rf_record_event(struct rf_writer *w, const struct rf_event *e, struct dl_err *err)
 {
 	return append_record(w, w->events, rfs_event_type, &w->n_events, e, "write an event", err);
 }
 
-int rf_record_reject(struct rf_writer *w, const struct rf_reject *r,
-		     struct dl_err *err)
+int rf_record_reject(struct rf_writer *w, const struct rf_reject *r, struct dl_err *err)
 {
 	if (w->n_rejects >= RF_MAX_REJECT_EXAMPLES)
 		return 0;
@@ -574,23 +586,23 @@ int rf_record_reject(struct rf_writer *w, const struct rf_reject *r,
 			     "write a rejected-record example", err);
 }
 
-int rf_set_source_sha256(struct rf_writer *w, const char *hex,
-			 struct dl_err *err)
+int rf_set_source_sha256(struct rf_writer *w, const char *hex, struct dl_err *err)
 {
 	if (w->swmr)
-		return dl_fail(err, DL_EUSAGE, "%s: provenance is fixed once SWMR writing has started", w->path);
-	return prov_set_sha256_h5(w->file, hex) < 0 ? h5fail(err, w->path, "write /provenance source_sha256") : 0;
+		return dl_fail(err, DL_EUSAGE,
+			       "%s: provenance is fixed once SWMR writing has started", w->path);
+	return prov_set_sha256_h5(w->file, hex) < 0
+		     ? h5fail(err, w->path, "write /provenance source_sha256")
+		     : 0;
 }
 
-void rf_count_frames(struct rf_writer *w, enum rf_frame_cause cause,
-		     uint64_t n)
+void rf_count_frames(struct rf_writer *w, enum rf_frame_cause cause, uint64_t n)
 {
 	if ((unsigned)cause < RF_FRAMES_NCAUSES)
 		w->frames_by_cause[cause] += n;
 }
 
-void rf_set_expected(struct rf_writer *w, int64_t accel_rows,
-		     int64_t rlg_seconds)
+void rf_set_expected(struct rf_writer *w, int64_t accel_rows, int64_t rlg_seconds)
 {
 	w->expected_rows = accel_rows;
 	w->expected_seconds = rlg_seconds;
@@ -644,7 +656,8 @@ static int write_summaries(struct rf_writer *w, bool closing)
 		c->received = w->gyro_valid[g];
 	}
 	for (size_t i = 0; i < nc; i++)
-		cr[i].fraction = cr[i].expected ? (double)cr[i].received / (double)cr[i].expected : 1.0;
+		cr[i].fraction = cr[i].expected ? (double)cr[i].received / (double)cr[i].expected
+						: 1.0;
 	st.closed_cleanly = closing;
 	st.accel_rows = rows;
 	st.rlg_seconds = w->rlg_seconds;
@@ -721,7 +734,7 @@ void rf_abort(struct rf_writer *w)
 		    write_summaries(w, false) < 0 || H5Fflush(w->file, H5F_SCOPE_GLOBAL) < 0)
 			w->file = w->counts = w->rlg_counts = w->rlg_valid = w->rlg_second =
 				w->gaps = w->events = w->rejects = w->frames = w->complete =
-				w->status = -1;
+					w->status = -1;
 	}
 	close_handles(w);
 	if (!w->swmr)

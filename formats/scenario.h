@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * scenario.h - what a synthetic run is made of, as a scenario file
  * (formats/scenario.md) and the --tone / --gap options give it: run
@@ -35,39 +36,39 @@ struct gyronoise_params {
 #define SYNTH_MAX_DURATION_S (30 * 86400.0)
 
 struct synth_tone {
-	int channel;                /* channel index, or -1 for every channel */
+	int channel; /* channel index, or -1 for every channel */
 	double freq_Hz;
-	double amplitude;           /* peak, m/s^2 */
+	double amplitude; /* peak, m/s^2 */
 	double phase_rad;
-	int n_harmonics;            /* relative amplitudes of 2f, 3f, ... */
+	int n_harmonics; /* relative amplitudes of 2f, 3f, ... */
 	double harmonic[SYNTH_MAX_HARMONICS];
-	const char *file;           /* scenario file and line of freq_Hz, for */
-	int line;                   /* errors; NULL / 0 for a --tone option */
+	const char *file; /* scenario file and line of freq_Hz, for */
+	int line;         /* errors; NULL / 0 for a --tone option */
 };
 
 struct synth_gap {
-	int32_t group;              /* point 1..n, or RF_GROUP_GYRO_BASE + g */
+	int32_t group; /* point 1..n, or RF_GROUP_GYRO_BASE + g */
 	double start_s;
 	double length_s;
-	const char *file;           /* scenario file and line of start_s, for */
-	int line;                   /* errors; NULL / 0 for a --gap option */
+	const char *file; /* scenario file and line of start_s, for */
+	int line;         /* errors; NULL / 0 for a --gap option */
 };
 
 struct synth_scenario {
 	double duration_s;
 	uint64_t seed;
-	double sample_rate_Hz;      /* 0: the channel table's */
-	double noise_rms;           /* white noise per channel, m/s^2 RMS */
-	double mains_amplitude;     /* m/s^2 peak on every channel, 0 = off */
-	double mains_Hz;            /* 50 */
-	double latitude_deg;        /* Earth rate: x north, y east, z up */
+	double sample_rate_Hz;  /* 0: the channel table's */
+	double noise_rms;       /* white noise per channel, m/s^2 RMS */
+	double mains_amplitude; /* m/s^2 peak on every channel, 0 = off */
+	double mains_Hz;        /* 50 */
+	double latitude_deg;    /* Earth rate: x north, y east, z up */
 	bool earth_rate;
 	int n_tones;
 	struct synth_tone tone[SYNTH_MAX_TONES];
 	struct gyronoise_params gyro[CHT_MAX_GYROS];
 	int n_gaps;
 	struct synth_gap gap[SYNTH_MAX_GAPS];
-	int64_t start_unix_ns;      /* 0: a fixed epoch, for reproducibility */
+	int64_t start_unix_ns; /* 0: a fixed epoch, for reproducibility */
 };
 
 /* Defaults: 60 s, seed 1, no tones, noise 0.01 m/s^2, gyros per the paper's
@@ -76,18 +77,18 @@ void scenario_defaults(struct synth_scenario *sc);
 
 /* Reads scenario keys from an INI file on top of what sc holds; `t` names
  * channels.  Errors name FILE:LINE.  Returns 0 / on error a DL_E* code. */
-int scenario_load(struct synth_scenario *sc, const struct chantab *t,
-		  const char *path, struct dl_err *err);
+int scenario_load(struct synth_scenario *sc, const struct chantab *t, const char *path,
+		  struct dl_err *err);
 
 /* Parses a --tone spec "CH:FREQ:AMP[:PHASE_DEG[:H2[:H3...]]]", CH = "1x",
  * a channel index, or "all".  Returns 0 / on error DL_EINVAL. */
-int scenario_parse_tone(struct synth_tone *tone, const struct chantab *t,
-			const char *spec, struct dl_err *err);
+int scenario_parse_tone(struct synth_tone *tone, const struct chantab *t, const char *spec,
+			struct dl_err *err);
 
 /* Parses a --gap spec "GROUP:START_S:LENGTH_S", GROUP = point number or
  * "g1".."gN".  Returns 0 / on error DL_EINVAL. */
-int scenario_parse_gap(struct synth_gap *gap, const struct chantab *t,
-		       const char *spec, struct dl_err *err);
+int scenario_parse_gap(struct synth_gap *gap, const struct chantab *t, const char *spec,
+		       struct dl_err *err);
 
 /*
  * What a synthetic run was made from, for its /provenance/config_text:

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * specfile-uff.c - a spectrum file's channels as UFF dataset 58 functions
  * (see spf_write_uff in specfile.h; the writer is formats/uff.h).
@@ -14,16 +15,15 @@ static void set_axes(struct uff58 *r, const char *quantity, const char *unit)
 
 	r->abscissa = (struct uff58_axis){ UFF_SDT_FREQUENCY, 0, 0, 0, "Frequency", "Hz" };
 	r->ordinate = (struct uff58_axis){ UFF_SDT_ACCELERATION, psd ? 2 : 1, 0, 0,
-					   "Acceleration", unit };
+					   "Acceleration",       unit };
 	if (psd)
-		r->denominator = (struct uff58_axis){ UFF_SDT_FREQUENCY, 0, 0, 0,
-						      "Frequency", "Hz" };
+		r->denominator =
+			(struct uff58_axis){ UFF_SDT_FREQUENCY, 0, 0, 0, "Frequency", "Hz" };
 	r->func_type = psd ? UFF_FT_PSD : UFF_FT_SPECTRUM;
 }
 
-int spf_write_uff(const char *path, const struct specfile *s,
-		 const char *quantity, bool binary, bool force,
-		 struct dl_err *err)
+int spf_write_uff(const char *path, const struct specfile *s, const char *quantity, bool binary,
+		  bool force, struct dl_err *err)
 {
 	char app[64], id1[256], id2[256], id4[1100], id5[256];
 	struct uff_header h = { "ditherlab spectrum", s->source_file, app };
@@ -34,15 +34,17 @@ int spf_write_uff(const char *path, const struct specfile *s,
 	int rc = 0;
 
 	if (!v || !strcmp(quantity, "asd"))
-		return dl_fail(err, DL_EINVAL, "UFF export of '%s' is not supported (use peak, rms or psd)", quantity);
+		return dl_fail(err, DL_EINVAL,
+			       "UFF export of '%s' is not supported (use peak, rms or psd)",
+			       quantity);
 	snprintf(app, sizeof(app), "ditherlab %s", DITHERLAB_VERSION);
 	if (!(w = uff_create(path, binary ? UFF_BINARY : UFF_ASCII, &h, force, err)))
 		return err->code;
 	for (int c = 0; c < s->n_channels && !rc; c++) {
 		const struct spf_channel *ch = &s->ch[c];
 		uff58_init(&r);
-		snprintf(id1, sizeof(id1), "ditherlab spectrum %s %s amplitude %s",
-			 ch->name, quantity, unit);
+		snprintf(id1, sizeof(id1), "ditherlab spectrum %s %s amplitude %s", ch->name,
+			 quantity, unit);
 		snprintf(id2, sizeof(id2), "window %s ENBW %.4g Hz overlap %.0f%% %s averages %lld",
 			 s->window, s->enbw_Hz, 100 * s->overlap, s->averaging,
 			 (long long)ch->n_averages);

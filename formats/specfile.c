@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * specfile.c - reader and writer of the HDF5 spectrum result file
  * (schema in formats/spectrum-file.md) and its CSV export.
@@ -13,8 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-void spf_init(struct specfile *s, int n_channels, size_t n_lines,
-	      bool with_asd)
+void spf_init(struct specfile *s, int n_channels, size_t n_lines, bool with_asd)
 {
 	size_t n = (size_t)n_channels * n_lines;
 
@@ -41,8 +41,7 @@ void spf_release(struct specfile *s)
 	memset(s, 0, sizeof(*s));
 }
 
-const double *spf_quantity(const struct specfile *s, const char *q,
-			  const char **unit)
+const double *spf_quantity(const struct specfile *s, const char *q, const char **unit)
 {
 	static char u2[3][48];
 	static __thread int slot;
@@ -80,8 +79,8 @@ struct gyro_rec {
 	double dither_Hz;
 };
 
-static int write_array(hid_t g, const char *name, const double *v, int rank,
-		       const hsize_t *dims, const char *unit, const char *what)
+static int write_array(hid_t g, const char *name, const double *v, int rank, const hsize_t *dims,
+		       const char *unit, const char *what)
 {
 	hid_t sp = H5Screate_simple(rank, dims, NULL), d, dcpl;
 	int rc = -1;
@@ -132,8 +131,7 @@ static hid_t gyro_type(void)
 	return h5t_compound(sizeof(struct gyro_rec), gyro_members, 3);
 }
 
-static int write_table(hid_t f, const char *name, hid_t type, size_t n,
-		       const void *recs)
+static int write_table(hid_t f, const char *name, hid_t type, size_t n, const void *recs)
 {
 	hsize_t dims[1] = { n };
 	hid_t sp = H5Screate_simple(1, dims, NULL);
@@ -141,7 +139,9 @@ static int write_table(hid_t f, const char *name, hid_t type, size_t n,
 	int rc = -1;
 
 	if (d >= 0) {
-		rc = n == 0 ? 0 : H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, recs) < 0 ? -1 : 0;
+		rc = n == 0                                                     ? 0
+		   : H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, recs) < 0 ? -1
+										: 0;
 		H5Dclose(d);
 	}
 	H5Sclose(sp);
@@ -152,7 +152,8 @@ static int write_table(hid_t f, const char *name, hid_t type, size_t n,
  * the file came from in /provenance (formats/provenance.md). */
 static int write_root(hid_t f, const struct specfile *s)
 {
-	struct provenance p = { .command_line = s->command_line, .source_kind = "spectrum",
+	struct provenance p = { .command_line = s->command_line,
+				.source_kind = "spectrum",
 				.created_utc = s->created_utc };
 	int rc = h5a_write_str(f, "format", SPF_FORMAT_NAME);
 
@@ -192,16 +193,14 @@ static int write_data(hid_t g, const struct specfile *s)
 {
 	hsize_t d1[1] = { s->n_lines }, d2[2] = { (hsize_t)s->n_channels, s->n_lines };
 	const char *u;
-	int rc = write_array(g, "frequency_Hz", s->freq_Hz, 1, d1, "Hz",
-			     "frequency of each line");
+	int rc = write_array(g, "frequency_Hz", s->freq_Hz, 1, d1, "Hz", "frequency of each line");
 
 	rc |= write_array(g, "peak", s->peak, 2, d2, s->unit,
 			  "peak amplitude of a sinusoid on the line, per channel");
 	rc |= write_array(g, "rms", s->rms, 2, d2, s->unit,
 			  "RMS amplitude per line (square root of the power spectrum)");
 	spf_quantity(s, "psd", &u);
-	rc |= write_array(g, "psd", s->psd, 2, d2, u,
-			  "one-sided power spectral density");
+	rc |= write_array(g, "psd", s->psd, 2, d2, u, "one-sided power spectral density");
 	if (s->asd) {
 		spf_quantity(s, "asd", &u);
 		rc |= write_array(g, "asd", s->asd, 2, d2, u,
@@ -239,8 +238,7 @@ static int write_meta_tables(hid_t f, const struct specfile *s)
 	return rc;
 }
 
-int spf_write(const char *path, const struct specfile *s, bool force,
-	     struct dl_err *err)
+int spf_write(const char *path, const struct specfile *s, bool force, struct dl_err *err)
 {
 	struct outfile of;
 	hid_t f, g;
@@ -269,39 +267,46 @@ struct attr_field {
 	enum attr_kind kind;
 	size_t off, size;
 };
-#define F(name, kind) { #name, kind, offsetof(struct specfile, name), sizeof(((struct specfile *)0)->name) }
+#define F(name, kind) \
+	{ \
+#name, kind, offsetof(struct specfile, name), sizeof(((struct specfile *)0)->name) \
+	}
 
 static const struct attr_field settings[] = {
-	F(sample_rate_Hz, A_F64), F(resolution_Hz, A_F64), F(fmax_Hz, A_F64),
-	F(overlap, A_F64), F(window, A_STR), F(averaging, A_STR), F(detrend, A_STR),
-	F(segment_length, A_I64), F(hop, A_I64), F(enbw_Hz, A_F64),
-	F(nenbw_bins, A_F64), F(coherent_gain, A_F64), F(window_sum, A_F64),
-	F(window_sum_sq, A_F64), F(time_from_s, A_F64), F(time_to_s, A_F64),
-	F(unit, A_STR),
+	F(sample_rate_Hz, A_F64), F(resolution_Hz, A_F64),  F(fmax_Hz, A_F64),
+	F(overlap, A_F64),        F(window, A_STR),         F(averaging, A_STR),
+	F(detrend, A_STR),        F(segment_length, A_I64), F(hop, A_I64),
+	F(enbw_Hz, A_F64),        F(nenbw_bins, A_F64),     F(coherent_gain, A_F64),
+	F(window_sum, A_F64),     F(window_sum_sq, A_F64),  F(time_from_s, A_F64),
+	F(time_to_s, A_F64),      F(unit, A_STR),
 };
 static const struct attr_field provenance[] = {
-	F(ditherlab_version, A_STR), F(created_utc, A_STR), F(command_line, A_STR),
-	F(source_file, A_STR), F(source_sha256, A_STR),
+	F(ditherlab_version, A_STR), F(created_utc, A_STR),   F(command_line, A_STR),
+	F(source_file, A_STR),       F(source_sha256, A_STR),
 };
 static const struct attr_field run_fields[] = {
-	F(run_label, A_STR), F(imu_serial, A_STR),
+	F(run_label, A_STR),
+	F(imu_serial, A_STR),
 };
 #undef F
 
 /* Reads the attributes of a table into s; all required, or absent is
  * allowed.  Returns 0, or -1 with "LOC: attribute 'NAME' ..." in why. */
-static int read_attrs(hid_t loc, const char *where, const struct attr_field *a,
-		      size_t n, bool required, struct specfile *s, char *why,
-		      size_t wn)
+static int read_attrs(hid_t loc, const char *where, const struct attr_field *a, size_t n,
+		      bool required, struct specfile *s, char *why, size_t wn)
 {
 	for (size_t i = 0; i < n; i++) {
 		char *p = (char *)s + a[i].off;
-		int rc = a[i].kind == A_STR ? h5a_read_str(loc, a[i].name, p, a[i].size)
-			 : h5a_read(loc, a[i].name, a[i].kind == A_F64 ? H5T_NATIVE_DOUBLE : H5T_NATIVE_INT64, p);
+		int rc = a[i].kind == A_STR
+			       ? h5a_read_str(loc, a[i].name, p, a[i].size)
+			       : h5a_read(loc, a[i].name,
+					  a[i].kind == A_F64 ? H5T_NATIVE_DOUBLE : H5T_NATIVE_INT64,
+					  p);
 		if (rc == H5A_BAD || (rc == H5A_MISSING && required)) {
 			snprintf(why, wn, "%s: attribute '%s' is %s", where, a[i].name,
-				 rc == H5A_MISSING ? "missing"
-				 : a[i].kind == A_STR ? "not a single string" : "not a single number");
+				 rc == H5A_MISSING    ? "missing"
+				 : a[i].kind == A_STR ? "not a single string"
+						      : "not a single number");
 			return -1;
 		}
 	}
@@ -312,10 +317,14 @@ static int read_settings(hid_t g, struct specfile *s, char *why, size_t n)
 {
 	int64_t i64 = 0;
 
-	if (read_attrs(g, "/spectrum", settings, sizeof(settings) / sizeof(settings[0]), true, s, why, n))
+	if (read_attrs(g, "/spectrum", settings, sizeof(settings) / sizeof(settings[0]), true, s,
+		       why, n))
 		return -1;
-	if (h5a_read(g, "exp_averages", H5T_NATIVE_INT64, &i64) != H5A_OK || i64 < 0 || i64 > INT32_MAX) {
-		snprintf(why, n, "/spectrum: attribute 'exp_averages' is missing or not a single number in range");
+	if (h5a_read(g, "exp_averages", H5T_NATIVE_INT64, &i64) != H5A_OK || i64 < 0 ||
+	    i64 > INT32_MAX) {
+		snprintf(
+			why, n,
+			"/spectrum: attribute 'exp_averages' is missing or not a single number in range");
 		return -1;
 	}
 	s->exp_averages = (int)i64;
@@ -325,8 +334,8 @@ static int read_settings(hid_t g, struct specfile *s, char *why, size_t n)
 /* Opens a dataset of class cls and the given rank, that the file holds
  * (h5d_plausible) when it is read whole; dims filled.  -1 with the
  * problem in why. */
-static hid_t open_dataset(hid_t loc, const char *name, H5T_class_t cls,
-			  int rank, hsize_t dims[2], char *why, size_t n)
+static hid_t open_dataset(hid_t loc, const char *name, H5T_class_t cls, int rank, hsize_t dims[2],
+			  char *why, size_t n)
 {
 	struct h5d_want w = { cls, 0, 0, rank };
 	hid_t d = h5d_open_checked(loc, name, &w, dims, why, n);
@@ -339,8 +348,8 @@ static hid_t open_dataset(hid_t loc, const char *name, H5T_class_t cls,
 }
 
 /* Reads a float dataset of exactly the given shape. */
-static int read_array(hid_t g, const char *name, int rank,
-		      const hsize_t *want, double *out, char *why, size_t n)
+static int read_array(hid_t g, const char *name, int rank, const hsize_t *want, double *out,
+		      char *why, size_t n)
 {
 	hsize_t dims[2];
 	hid_t d = open_dataset(g, name, H5T_FLOAT, rank, dims, why, n);
@@ -368,7 +377,8 @@ static long table_len(hid_t f, const char *name, long max, char *why, size_t n)
 		return -1;
 	H5Dclose(d);
 	if (dims[0] > (hsize_t)max) {
-		snprintf(why, n, "%s: %llu records, at most %ld expected", name, (unsigned long long)dims[0], max);
+		snprintf(why, n, "%s: %llu records, at most %ld expected", name,
+			 (unsigned long long)dims[0], max);
 		return -1;
 	}
 	return (long)dims[0];
@@ -425,8 +435,7 @@ static int read_meta_tables(hid_t f, struct specfile *s, long nch, long ng)
 	return rc;
 }
 
-static int read_root(hid_t f, struct specfile *s, const char *path,
-		     struct dl_err *err)
+static int read_root(hid_t f, struct specfile *s, const char *path, struct dl_err *err)
 {
 	char fmt[64] = "", why[256];
 	int64_t ver = 0;
@@ -434,22 +443,30 @@ static int read_root(hid_t f, struct specfile *s, const char *path,
 	int rc;
 
 	if (h5a_read_str(f, "format", fmt, sizeof(fmt)) || strcmp(fmt, SPF_FORMAT_NAME))
-		return dl_fail(err, DL_EINVAL, "%s: not a ditherlab spectrum file (root attribute format is '%s')",
+		return dl_fail(err, DL_EINVAL,
+			       "%s: not a ditherlab spectrum file (root attribute format is '%s')",
 			       path, fmt);
 	if (h5a_read(f, "format_version", H5T_NATIVE_INT64, &ver))
-		return dl_fail(err, DL_EINVAL, "%s: /: attribute 'format_version' is missing or not a single number", path);
+		return dl_fail(
+			err, DL_EINVAL,
+			"%s: /: attribute 'format_version' is missing or not a single number",
+			path);
 	if (ver != 1 && ver != SPF_FORMAT_VERSION)
-		return dl_fail(err, DL_EINVAL, "%s: unsupported spectrum file version %lld (this ditherlab reads 1 and %d)",
-			       path, (long long)ver, SPF_FORMAT_VERSION);
-	if (read_attrs(f, "/", run_fields, sizeof(run_fields) / sizeof(run_fields[0]), false, s, why, sizeof(why)))
+		return dl_fail(
+			err, DL_EINVAL,
+			"%s: unsupported spectrum file version %lld (this ditherlab reads 1 and %d)",
+			path, (long long)ver, SPF_FORMAT_VERSION);
+	if (read_attrs(f, "/", run_fields, sizeof(run_fields) / sizeof(run_fields[0]), false, s,
+		       why, sizeof(why)))
 		return dl_fail(err, DL_EINVAL, "%s: %s", path, why);
 	/* version 1 kept the provenance on the root group */
 	if (ver == 1)
 		g = f;
-	else if (H5Lexists(f, "provenance", H5P_DEFAULT) <= 0 || (g = H5Gopen2(f, "provenance", H5P_DEFAULT)) < 0)
+	else if (H5Lexists(f, "provenance", H5P_DEFAULT) <= 0 ||
+		 (g = H5Gopen2(f, "provenance", H5P_DEFAULT)) < 0)
 		return dl_fail(err, DL_EINVAL, "%s: /provenance: required group is missing", path);
-	rc = read_attrs(g, ver == 1 ? "/" : PROV_GROUP, provenance, sizeof(provenance) / sizeof(provenance[0]),
-			false, s, why, sizeof(why));
+	rc = read_attrs(g, ver == 1 ? "/" : PROV_GROUP, provenance,
+			sizeof(provenance) / sizeof(provenance[0]), false, s, why, sizeof(why));
 	if (g != f)
 		H5Gclose(g);
 	return rc ? dl_fail(err, DL_EINVAL, "%s: %s", path, why) : 0;
@@ -484,8 +501,7 @@ static int read_arrays(hid_t g, struct specfile *s, char *why, size_t n)
 	       (s->asd && read_array(g, "/spectrum/asd", 2, d2, s->asd, why, n));
 }
 
-static int read_body(hid_t f, struct specfile *s, const char *path,
-		     struct dl_err *err)
+static int read_body(hid_t f, struct specfile *s, const char *path, struct dl_err *err)
 {
 	struct specfile hdr;
 	char why[512];
@@ -496,7 +512,8 @@ static int read_body(hid_t f, struct specfile *s, const char *path,
 	if ((nch = table_len(f, "/channels", CHT_MAX_CHANNELS, why, sizeof(why))) < 0 ||
 	    (ng = table_len(f, "/gyros", CHT_MAX_GYROS, why, sizeof(why))) < 0)
 		return dl_fail(err, DL_EINVAL, "%s: %s", path, why);
-	if (H5Lexists(f, "spectrum", H5P_DEFAULT) <= 0 || (g = H5Gopen2(f, "spectrum", H5P_DEFAULT)) < 0)
+	if (H5Lexists(f, "spectrum", H5P_DEFAULT) <= 0 ||
+	    (g = H5Gopen2(f, "spectrum", H5P_DEFAULT)) < 0)
 		return dl_fail(err, DL_EINVAL, "%s: /spectrum: required group is missing", path);
 	if ((nl = line_count(g, why, sizeof(why))) < 0) {
 		H5Gclose(g);
@@ -522,15 +539,18 @@ static int read_body(hid_t f, struct specfile *s, const char *path,
 	if (rc)
 		return dl_fail(err, DL_EINVAL, "%s: %s", path, why);
 	if (read_meta_tables(f, s, nch, ng))
-		return dl_fail(err, DL_EINVAL, "%s: cannot read /channels or /gyros (wrong member types?)", path);
-	if (!(s->resolution_Hz > 0) || s->segment_length < 3 || s->segment_length > SPF_MAX_SEGMENT ||
-	    (int64_t)s->n_lines > s->segment_length / 2 + 1)
-		return dl_fail(err, DL_EINVAL, "%s: /spectrum: resolution, segment length or number of lines out of range", path);
+		return dl_fail(err, DL_EINVAL,
+			       "%s: cannot read /channels or /gyros (wrong member types?)", path);
+	if (!(s->resolution_Hz > 0) || s->segment_length < 3 ||
+	    s->segment_length > SPF_MAX_SEGMENT || (int64_t)s->n_lines > s->segment_length / 2 + 1)
+		return dl_fail(
+			err, DL_EINVAL,
+			"%s: /spectrum: resolution, segment length or number of lines out of range",
+			path);
 	return 0;
 }
 
-int spf_read_fapl(const char *path, hid_t fapl, struct specfile *s,
-		 struct dl_err *err)
+int spf_read_fapl(const char *path, hid_t fapl, struct specfile *s, struct dl_err *err)
 {
 	hid_t f;
 	int rc;
@@ -570,8 +590,8 @@ bool spf_probe(const char *path)
 
 /* ------------------------------------------------------------ CSV */
 
-int spf_write_csv(const char *path, const struct specfile *s,
-		 const char *quantity, bool force, struct dl_err *err)
+int spf_write_csv(const char *path, const struct specfile *s, const char *quantity, bool force,
+		  struct dl_err *err)
 {
 	struct outfile of;
 	const char *unit;
@@ -579,13 +599,13 @@ int spf_write_csv(const char *path, const struct specfile *s,
 	FILE *f;
 
 	if (!v)
-		return dl_fail(err, DL_EINVAL, "no '%s' spectrum to export (use peak, rms, psd or asd)", quantity);
+		return dl_fail(err, DL_EINVAL,
+			       "no '%s' spectrum to export (use peak, rms, psd or asd)", quantity);
 	if (!(f = outfile_open_stream(&of, path, force, err)))
 		return err->code;
 	fprintf(f, "frequency_Hz");
 	for (int c = 0; c < s->n_channels; c++)
-		fprintf(f, ",point %d %c %s (%s)", s->ch[c].point, s->ch[c].axis,
-			quantity, unit);
+		fprintf(f, ",point %d %c %s (%s)", s->ch[c].point, s->ch[c].axis, quantity, unit);
 	fputc('\n', f);
 	for (size_t k = 0; k < s->n_lines; k++) {
 		fprintf(f, "%.6f", s->freq_Hz[k]);

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * specfile.h - the spectrum result file: Welch autospectra of the channels
  * of one run, with the settings that produced them and provenance.
@@ -24,22 +25,22 @@
 #include "chantab.h"
 
 #define SPF_FORMAT_NAME "ditherlab-spectrum"
-#define SPF_FORMAT_VERSION 2   /* 2: provenance in /provenance; 1 (root attributes) is read too */
+#define SPF_FORMAT_VERSION 2 /* 2: provenance in /provenance; 1 (root attributes) is read too */
 #define SPF_STR 32
-#define SPF_MAX_SEGMENT (1 << 26)  /* longest segment, samples (the spectrum command's) */
+#define SPF_MAX_SEGMENT (1 << 26) /* longest segment, samples (the spectrum command's) */
 
 struct spf_channel {
-	int index;               /* channel index in the run file */
-	int point;               /* measuring point, 1-based */
-	char axis;               /* 'x', 'y', 'z' */
-	char name[16];           /* "1x" */
-	int64_t n_averages;      /* segments averaged */
-	int64_t n_skipped;       /* segments skipped because of gaps */
+	int index;          /* channel index in the run file */
+	int point;          /* measuring point, 1-based */
+	char axis;          /* 'x', 'y', 'z' */
+	char name[16];      /* "1x" */
+	int64_t n_averages; /* segments averaged */
+	int64_t n_skipped;  /* segments skipped because of gaps */
 };
 
 struct spf_gyro {
 	char name[16];
-	char axis;               /* sensitive axis */
+	char axis; /* sensitive axis */
 	double dither_Hz;
 };
 
@@ -47,7 +48,7 @@ struct specfile {
 	/* settings */
 	double sample_rate_Hz;
 	double resolution_Hz;
-	double fmax_Hz;          /* frequency of the last line */
+	double fmax_Hz; /* frequency of the last line */
 	double overlap;
 	char window[SPF_STR];
 	char averaging[SPF_STR];
@@ -58,21 +59,21 @@ struct specfile {
 	double enbw_Hz;
 	double nenbw_bins;
 	double coherent_gain;
-	double window_sum;       /* S1 */
-	double window_sum_sq;    /* S2 */
-	double time_from_s;      /* span of the run analysed */
+	double window_sum;    /* S1 */
+	double window_sum_sq; /* S2 */
+	double time_from_s;   /* span of the run analysed */
 	double time_to_s;
-	char unit[SPF_STR];       /* "m/s^2" */
+	char unit[SPF_STR]; /* "m/s^2" */
 	/* data */
 	size_t n_lines;
 	int n_channels;
 	int n_gyros;
-	double *freq_Hz;         /* n_lines */
-	double *peak;            /* peak amplitude */
-	double *rms;             /* RMS amplitude */
-	double *psd;             /* unit^2/Hz */
-	double *asd;             /* unit/sqrt(Hz), or NULL when not stored */
-	struct spf_channel *ch;   /* n_channels */
+	double *freq_Hz;        /* n_lines */
+	double *peak;           /* peak amplitude */
+	double *rms;            /* RMS amplitude */
+	double *psd;            /* unit^2/Hz */
+	double *asd;            /* unit/sqrt(Hz), or NULL when not stored */
+	struct spf_channel *ch; /* n_channels */
 	struct spf_gyro gyro[CHT_MAX_GYROS];
 	/* provenance */
 	char ditherlab_version[SPF_STR];
@@ -86,16 +87,14 @@ struct specfile {
 
 /* Allocates the arrays for n_channels x n_lines (asd only if with_asd) and
  * zeroes the rest of *s.  Cannot fail (aborts when out of memory). */
-void spf_init(struct specfile *s, int n_channels, size_t n_lines,
-	      bool with_asd);
+void spf_init(struct specfile *s, int n_channels, size_t n_lines, bool with_asd);
 
 /* Frees the arrays.  Accepts a zeroed struct.  Cannot fail. */
 void spf_release(struct specfile *s);
 
 /* Writes s to path (temporary name, renamed when complete).  Fails with
  * DL_EEXIST if path exists and !force.  Returns 0 / on error a DL_E* code. */
-int spf_write(const char *path, const struct specfile *s, bool force,
-	     struct dl_err *err);
+int spf_write(const char *path, const struct specfile *s, bool force, struct dl_err *err);
 
 /* Reads a spectrum file.  On error returns DL_EINVAL/DL_EIO with
  * "FILE: problem" in err; s must be released with spf_release in every
@@ -104,8 +103,7 @@ int spf_read(const char *path, struct specfile *s, struct dl_err *err);
 
 /* spf_read through a file-access property list (HDF5's core driver with a
  * file image, for the fuzz target).  Same contract as spf_read. */
-int spf_read_fapl(const char *path, hid_t fapl, struct specfile *s,
-		 struct dl_err *err);
+int spf_read_fapl(const char *path, hid_t fapl, struct specfile *s, struct dl_err *err);
 
 /* True if path is an HDF5 file whose root says format=ditherlab-spectrum.
  * Cannot fail. */
@@ -114,8 +112,8 @@ bool spf_probe(const char *path);
 /* CSV: a header line "frequency_Hz,<name> <quantity> (<unit>),...", then one
  * row per line.  quantity is "peak", "rms", "psd" or "asd".  Returns 0 / on
  * error a DL_E* code. */
-int spf_write_csv(const char *path, const struct specfile *s,
-		 const char *quantity, bool force, struct dl_err *err);
+int spf_write_csv(const char *path, const struct specfile *s, const char *quantity, bool force,
+		  struct dl_err *err);
 
 /* UFF export: datasets 151 and 164, then one dataset 58 per channel
  * (response node = point, direction +1/2/3 for x/y/z, even abscissa from
@@ -123,12 +121,10 @@ int spf_write_csv(const char *path, const struct specfile *s,
  * "psd" type 9 (PSD), ordinate acceleration; ID lines record the
  * quantity, window, ENBW, overlap, averages and source.  binary selects
  * 58b.  Returns 0 / on error a DL_E* code. */
-int spf_write_uff(const char *path, const struct specfile *s,
-		 const char *quantity, bool binary, bool force,
-		 struct dl_err *err);
+int spf_write_uff(const char *path, const struct specfile *s, const char *quantity, bool binary,
+		  bool force, struct dl_err *err);
 
 /* The array for "peak" / "rms" / "psd" / "asd" and its unit, or NULL. */
-const double *spf_quantity(const struct specfile *s, const char *quantity,
-			  const char **unit);
+const double *spf_quantity(const struct specfile *s, const char *quantity, const char **unit);
 
 #endif

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * uff.c - writer of UFF datasets 151, 164 and 58/58b (layout in uff.h).
  */
@@ -14,7 +15,7 @@ struct uff_writer {
 	struct outfile of;
 	FILE *f;
 	enum uff_encoding enc;
-	char date[16], time[16];   /* "14-Dec-26", "19:47:10" */
+	char date[16], time[16]; /* "14-Dec-26", "19:47:10" */
 };
 
 void uff58_init(struct uff58 *r)
@@ -45,10 +46,9 @@ static void stamp(struct uff_writer *w)
 	struct tm tm;
 
 	gmtime_r(&now, &tm);
-	snprintf(w->date, sizeof(w->date), "%02d-%s-%02d", tm.tm_mday,
-		 mon[tm.tm_mon], tm.tm_year % 100);
-	snprintf(w->time, sizeof(w->time), "%02d:%02d:%02d", tm.tm_hour,
-		 tm.tm_min, tm.tm_sec);
+	snprintf(w->date, sizeof(w->date), "%02d-%s-%02d", tm.tm_mday, mon[tm.tm_mon],
+		 tm.tm_year % 100);
+	snprintf(w->time, sizeof(w->time), "%02d:%02d:%02d", tm.tm_hour, tm.tm_min, tm.tm_sec);
 }
 
 static void write_151(struct uff_writer *w, const struct uff_header *h)
@@ -93,9 +93,8 @@ static void write_164(struct uff_writer *w)
 	fprintf(f, "%6d\n", -1);
 }
 
-struct uff_writer *uff_create(const char *path, enum uff_encoding enc,
-			      const struct uff_header *h, bool force,
-			      struct dl_err *err)
+struct uff_writer *uff_create(const char *path, enum uff_encoding enc, const struct uff_header *h,
+			      bool force, struct dl_err *err)
 {
 	struct uff_writer *w = dl_calloc(1, sizeof(*w));
 
@@ -114,9 +113,8 @@ static void write_axis(FILE *f, const struct uff58_axis *a)
 {
 	char l[24], u[24];
 
-	fprintf(f, "%10d%5d%5d%5d %-20s %-20s\n", a->data_type, a->length_exp,
-		a->force_exp, a->temp_exp, field(a->label, 20, l),
-		field(a->units, 20, u));
+	fprintf(f, "%10d%5d%5d%5d %-20s %-20s\n", a->data_type, a->length_exp, a->force_exp,
+		a->temp_exp, field(a->label, 20, l), field(a->units, 20, u));
 }
 
 static int values_per_point(const struct uff58 *r)
@@ -139,27 +137,24 @@ static double value_at(const struct uff58 *r, size_t k)
 	return fabs(v) < 1e-99 ? 0.0 : v;
 }
 
-static void write_header_lines(struct uff_writer *w, const struct uff58 *r,
-			       size_t nvals)
+static void write_header_lines(struct uff_writer *w, const struct uff58 *r, size_t nvals)
 {
 	FILE *f = w->f;
 	char b[96], e1[12], e2[12];
 
 	fprintf(f, "%6d\n", -1);
 	if (w->enc == UFF_BINARY)
-		fprintf(f, "%6db%6d%6d%12d%12zu%6d%6d%12d%12d\n", 58, 1, 2, 11,
-			nvals * 8, 0, 0, 0, 0);
+		fprintf(f, "%6db%6d%6d%12d%12zu%6d%6d%12d%12d\n", 58, 1, 2, 11, nvals * 8, 0, 0, 0,
+			0);
 	else
 		fprintf(f, "%6d\n", 58);
 	for (int i = 0; i < 5; i++)
 		fprintf(f, "%-80s\n", field(r->id[i], 80, b));
-	fprintf(f, "%5d%10d%5d%10d %-10s%10d%4d %-10s%10d%4d\n", r->func_type,
-		r->func_id, r->version, r->load_case,
-		field(r->rsp_entity, 10, e1), r->rsp_node, r->rsp_dir,
+	fprintf(f, "%5d%10d%5d%10d %-10s%10d%4d %-10s%10d%4d\n", r->func_type, r->func_id,
+		r->version, r->load_case, field(r->rsp_entity, 10, e1), r->rsp_node, r->rsp_dir,
 		field(r->ref_entity, 10, e2), r->ref_node, r->ref_dir);
-	fprintf(f, "%10d%10zu%10d%13.5E%13.5E%13.5E\n", r->complex_data ? 6 : 4,
-		r->n, r->x ? 0 : 1, r->x ? 0.0 : r->x_min, r->x ? 0.0 : r->dx,
-		r->z_value);
+	fprintf(f, "%10d%10zu%10d%13.5E%13.5E%13.5E\n", r->complex_data ? 6 : 4, r->n, r->x ? 0 : 1,
+		r->x ? 0.0 : r->x_min, r->x ? 0.0 : r->dx, r->z_value);
 	write_axis(f, &r->abscissa);
 	write_axis(f, &r->ordinate);
 	write_axis(f, &r->denominator);
@@ -174,7 +169,7 @@ static void write_binary(FILE *f, const struct uff58 *r, size_t nvals)
 		uint64_t u;
 		memcpy(&u, &v, 8);
 		for (int i = 0; i < 8; i++)
-			b[i] = (unsigned char)(u >> (8 * i));   /* little endian */
+			b[i] = (unsigned char)(u >> (8 * i)); /* little endian */
 		fwrite(b, 1, 8, f);
 	}
 }
@@ -189,25 +184,25 @@ static void write_ascii(FILE *f, const struct uff58 *r, size_t nvals)
 		bool eol;
 		fprintf(f, abscissa ? "%13.5E" : "%20.12E", value_at(r, k));
 		if (!r->x)
-			eol = k % 4 == 3;             /* 4E20.12 */
+			eol = k % 4 == 3; /* 4E20.12 */
 		else if (!r->complex_data)
-			eol = k % 4 == 3;             /* 2(E13.5,E20.12) */
+			eol = k % 4 == 3; /* 2(E13.5,E20.12) */
 		else
-			eol = j == 2;                 /* E13.5,2E20.12 */
+			eol = j == 2; /* E13.5,2E20.12 */
 		if (eol || k + 1 == nvals)
 			fputc('\n', f);
 	}
 }
 
-int uff58_write(struct uff_writer *w, const struct uff58 *r,
-		struct dl_err *err)
+int uff58_write(struct uff_writer *w, const struct uff58 *r, struct dl_err *err)
 {
 	size_t nvals;
 
 	if (r->n < 1 || !r->re || (r->complex_data && !r->im))
 		return dl_fail(err, DL_EINVAL, "UFF 58: no data values");
 	if (!r->x && !(r->dx > 0))
-		return dl_fail(err, DL_EINVAL, "UFF 58: abscissa increment %g is not positive", r->dx);
+		return dl_fail(err, DL_EINVAL, "UFF 58: abscissa increment %g is not positive",
+			       r->dx);
 	nvals = r->n * (size_t)values_per_point(r);
 	write_header_lines(w, r, nvals);
 	if (w->enc == UFF_BINARY)

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * uff.h - Universal File Format writer: header datasets 151 and 164 and
  * dataset 58 ("function at nodal DOF"), ASCII or binary (58b), so modal
@@ -51,16 +52,27 @@ enum uff_encoding { UFF_ASCII = 0, UFF_BINARY = 1 };
 
 /* Function types (record 6 field 1). */
 enum {
-	UFF_FT_GENERAL = 0, UFF_FT_TIME = 1, UFF_FT_AUTOSPECTRUM = 2,
-	UFF_FT_CROSS_SPECTRUM = 3, UFF_FT_FRF = 4, UFF_FT_TRANSMISSIBILITY = 5,
-	UFF_FT_COHERENCE = 6, UFF_FT_PSD = 9, UFF_FT_SPECTRUM = 12,
+	UFF_FT_GENERAL = 0,
+	UFF_FT_TIME = 1,
+	UFF_FT_AUTOSPECTRUM = 2,
+	UFF_FT_CROSS_SPECTRUM = 3,
+	UFF_FT_FRF = 4,
+	UFF_FT_TRANSMISSIBILITY = 5,
+	UFF_FT_COHERENCE = 6,
+	UFF_FT_PSD = 9,
+	UFF_FT_SPECTRUM = 12,
 };
 
 /* Specific data types (records 8-11 field 1). */
 enum {
-	UFF_SDT_UNKNOWN = 0, UFF_SDT_GENERAL = 1, UFF_SDT_DISPLACEMENT = 8,
-	UFF_SDT_VELOCITY = 11, UFF_SDT_ACCELERATION = 12,
-	UFF_SDT_FORCE = 13, UFF_SDT_TIME = 17, UFF_SDT_FREQUENCY = 18,
+	UFF_SDT_UNKNOWN = 0,
+	UFF_SDT_GENERAL = 1,
+	UFF_SDT_DISPLACEMENT = 8,
+	UFF_SDT_VELOCITY = 11,
+	UFF_SDT_ACCELERATION = 12,
+	UFF_SDT_FORCE = 13,
+	UFF_SDT_TIME = 17,
+	UFF_SDT_FREQUENCY = 18,
 };
 
 /* Direction codes: +-1/2/3 translation X/Y/Z, +-4/5/6 rotation, 0 scalar. */
@@ -69,34 +81,34 @@ enum {
 struct uff_header {
 	const char *model_name;
 	const char *description;
-	const char *application;   /* creating application, e.g. "ditherlab 0.1.0" */
+	const char *application; /* creating application, e.g. "ditherlab 0.1.0" */
 };
 
 /* One axis description (records 8-11). */
 struct uff58_axis {
-	int data_type;             /* UFF_SDT_* */
+	int data_type; /* UFF_SDT_* */
 	int length_exp, force_exp, temp_exp;
-	const char *label;         /* at most 20 characters are written */
+	const char *label; /* at most 20 characters are written */
 	const char *units;
 };
 
 /* One function (dataset 58). */
 struct uff58 {
-	const char *id[5];         /* ID lines 1-5 (NULL: "NONE") */
-	int func_type;             /* UFF_FT_* */
+	const char *id[5]; /* ID lines 1-5 (NULL: "NONE") */
+	int func_type;     /* UFF_FT_* */
 	int func_id, version, load_case;
-	const char *rsp_entity;    /* 10 characters, NULL: "NONE" */
+	const char *rsp_entity; /* 10 characters, NULL: "NONE" */
 	int rsp_node, rsp_dir;
 	const char *ref_entity;
 	int ref_node, ref_dir;
-	bool complex_data;         /* ordinate type 6 (re, im) instead of 4 */
-	size_t n;                  /* number of points */
-	double x_min, dx;          /* even abscissa */
-	const double *x;           /* uneven abscissa (n values), or NULL: even */
+	bool complex_data; /* ordinate type 6 (re, im) instead of 4 */
+	size_t n;          /* number of points */
+	double x_min, dx;  /* even abscissa */
+	const double *x;   /* uneven abscissa (n values), or NULL: even */
 	double z_value;
 	struct uff58_axis abscissa, ordinate, denominator, z_axis;
-	const double *re;          /* n ordinate values (real part) */
-	const double *im;          /* n imaginary parts when complex_data */
+	const double *re; /* n ordinate values (real part) */
+	const double *im; /* n imaginary parts when complex_data */
 };
 
 /* Sets r to an empty real, evenly spaced function with NONE labels and
@@ -108,14 +120,12 @@ struct uff_writer;
 /* Creates the file (temporary name until uff_close) and writes datasets
  * 151 and 164 (SI units).  Returns NULL with detail in err (DL_EEXIST when
  * the file exists and !force). */
-struct uff_writer *uff_create(const char *path, enum uff_encoding enc,
-			      const struct uff_header *h, bool force,
-			      struct dl_err *err);
+struct uff_writer *uff_create(const char *path, enum uff_encoding enc, const struct uff_header *h,
+			      bool force, struct dl_err *err);
 
 /* Writes one dataset 58.  Returns 0 / DL_EINVAL (bad field: n < 1, data
  * NULL, uneven abscissa without x, even abscissa with dx <= 0) or DL_EIO. */
-int uff58_write(struct uff_writer *w, const struct uff58 *r,
-		struct dl_err *err);
+int uff58_write(struct uff_writer *w, const struct uff58 *r, struct dl_err *err);
 
 /* Flushes, closes and renames the file into place; frees w in every case.
  * Returns 0 / on error a DL_E* code (the file is then removed). */

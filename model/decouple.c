@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * decouple.c - Eq. 28 objective, Table 4 coupled peaks and the NLopt
  * search over isolator coordinates (model/decouple.h).
@@ -26,8 +27,8 @@ static double mag(double complex z)
 	return sqrt(creal(z) * creal(z) + cimag(z) * cimag(z));
 }
 
-int dcp_objective(const struct imodel *m, const struct dcp_weights *w,
-		  double *F, double *f_Hz, struct dl_err *err)
+int dcp_objective(const struct imodel *m, const struct dcp_weights *w, double *F, double *f_Hz,
+		  struct dl_err *err)
 {
 	int n = imodel_ndof(m), ng = imodel_ngyros(m), rc;
 	double f[IMU_MAX_GYROS], sum = 0;
@@ -66,8 +67,8 @@ int dcp_objective(const struct imodel *m, const struct dcp_weights *w,
 	return 0;
 }
 
-int dcp_peaks(const struct imodel *m, double peak[IMU_MAX_GYROS][IMU_MAX_GYROS],
-	      double *f_Hz, struct dl_err *err)
+int dcp_peaks(const struct imodel *m, double peak[IMU_MAX_GYROS][IMU_MAX_GYROS], double *f_Hz,
+	      struct dl_err *err)
 {
 	int n = imodel_ndof(m), ng = imodel_ngyros(m), rc;
 	double complex X[IMODEL_MAX_DOF * IMU_MAX_GYROS];
@@ -120,11 +121,13 @@ int dcp_peak_columns(const struct imodel *m, int pairs[][2])
 				/* insertion by name */
 				dcp_peak_name(m, i, j, a, sizeof(a));
 				while (k > 0) {
-					dcp_peak_name(m, pairs[k - 1][0], pairs[k - 1][1], b, sizeof(b));
+					dcp_peak_name(m, pairs[k - 1][0], pairs[k - 1][1], b,
+						      sizeof(b));
 					if (strcmp(b, a) <= 0)
 						break;
 					int t0 = pairs[k - 1][0], t1 = pairs[k - 1][1];
-					pairs[k - 1][0] = pairs[k][0], pairs[k - 1][1] = pairs[k][1];
+					pairs[k - 1][0] = pairs[k][0],
+						  pairs[k - 1][1] = pairs[k][1];
 					pairs[k][0] = t0, pairs[k][1] = t1;
 					k--;
 				}
@@ -168,16 +171,17 @@ int dcp_paper_vars(const struct imu_desc *d, struct dcp_var *v, struct dl_err *e
 /* Parses "x1-4" / "z7" / "yfront" at s (up to ',' or '=' or end).  Calls
  * fn for each (iso, coord).  Returns 0 / DL_EINVAL. */
 static int each_in_term(const struct imu_desc *d, const char *s, size_t len,
-			int (*fn)(void *, int, int, long), void *user,
-			struct dl_err *err)
+			int (*fn)(void *, int, int, long), void *user, struct dl_err *err)
 {
 	char term[64], *dash, *end;
 	int coord;
 	long a, b;
 
 	if (len < 2 || len >= sizeof(term) || !strchr("xyz", s[0]))
-		return dl_fail(err, DL_EINVAL, "'%.*s': a variable is x, y or z followed by "
-			       "isolator names or a range (x1-4)", (int)len, s);
+		return dl_fail(err, DL_EINVAL,
+			       "'%.*s': a variable is x, y or z followed by "
+			       "isolator names or a range (x1-4)",
+			       (int)len, s);
 	memcpy(term, s, len);
 	term[len] = 0;
 	coord = term[0] - 'x';
@@ -192,7 +196,8 @@ static int each_in_term(const struct imu_desc *d, const char *s, size_t len,
 	} else {
 		int k = imu_find_isolator(d, term + 1);
 		if (k < 0)
-			return dl_fail(err, DL_EINVAL, "'%s': no isolator named '%s'", term, term + 1);
+			return dl_fail(err, DL_EINVAL, "'%s': no isolator named '%s'", term,
+				       term + 1);
 		return fn(user, k, coord, -1);
 	}
 	for (long i = a; i <= b; i++) {
@@ -230,8 +235,8 @@ static int add_free(void *user, int k, int coord, long number)
 	return 0;
 }
 
-int dcp_parse_free(const struct imu_desc *d, const char *spec,
-		   struct dcp_var *v, int max, struct dl_err *err)
+int dcp_parse_free(const struct imu_desc *d, const char *spec, struct dcp_var *v, int max,
+		   struct dl_err *err)
 {
 	struct free_ctx c = { d, v, 0, max };
 	const char *p = spec;
@@ -268,8 +273,8 @@ static int set_bound(void *user, int k, int coord, long number)
 	return DL_EUSAGE;
 }
 
-int dcp_parse_bounds(const struct imu_desc *d, const char *spec,
-		     struct dcp_var *v, int nv, struct dl_err *err)
+int dcp_parse_bounds(const struct imu_desc *d, const char *spec, struct dcp_var *v, int nv,
+		     struct dl_err *err)
 {
 	const char *eq = strchr(spec, '=');
 	struct bound_ctx c = { v, nv, 0, 0 };
@@ -287,7 +292,8 @@ int dcp_parse_bounds(const struct imu_desc *d, const char *spec,
 	c.lo *= 1e-3, c.hi *= 1e-3;
 	rc = each_in_term(d, spec, (size_t)(eq - spec), set_bound, &c, err);
 	if (rc == DL_EUSAGE)
-		return dl_fail(err, DL_EINVAL, "bounds '%s': not a free variable (see --free)", spec);
+		return dl_fail(err, DL_EINVAL, "bounds '%s': not a free variable (see --free)",
+			       spec);
 	return rc;
 }
 
@@ -324,7 +330,7 @@ static double eval(unsigned n, const double *x, double *grad, void *data)
 	(void)grad;
 	for (unsigned i = 0; i < n; i++)
 		c->pos[c->v[i].iso][c->v[i].coord] = x[i] * 1e-3;
-	imodel_set_isolators(c->m, (const double (*)[3])c->pos);
+	imodel_set_isolators(c->m, (const double(*)[3])c->pos);
 	if (dcp_objective(c->m, &c->o->w, &F, NULL, c->err)) {
 		c->failed++;
 		F = HUGE_VAL;
@@ -346,9 +352,8 @@ static nlopt_algorithm global_alg(enum dcp_algorithm a)
 	}
 }
 
-static int run_stage(nlopt_algorithm alg, struct opt_ctx *c, const double *lb,
-		     const double *ub, int maxeval, double *x, double *f,
-		     int *code)
+static int run_stage(nlopt_algorithm alg, struct opt_ctx *c, const double *lb, const double *ub,
+		     int maxeval, double *x, double *f, int *code)
 {
 	nlopt_opt opt = nlopt_create(alg, (unsigned)c->nv);
 
@@ -359,7 +364,7 @@ static int run_stage(nlopt_algorithm alg, struct opt_ctx *c, const double *lb,
 	nlopt_set_min_objective(opt, eval, c);
 	nlopt_set_maxeval(opt, maxeval);
 	if (alg == NLOPT_LN_BOBYQA) {
-		nlopt_set_xtol_abs1(opt, 1e-4);   /* 0.1 um */
+		nlopt_set_xtol_abs1(opt, 1e-4); /* 0.1 um */
 		nlopt_set_ftol_rel(opt, 1e-10);
 	}
 	*code = nlopt_optimize(opt, x, f);
@@ -372,8 +377,8 @@ const char *dcp_algorithm_name(enum dcp_algorithm a)
 	return a == DCP_ISRES ? "GN_ISRES" : a == DCP_ESCH ? "GN_ESCH" : "GN_CRS2_LM";
 }
 
-int dcp_on_bounds(const struct imu_desc *d, const struct dcp_var *v, int nv,
-		  const double *x, char *list, size_t n)
+int dcp_on_bounds(const struct imu_desc *d, const struct dcp_var *v, int nv, const double *x,
+		  char *list, size_t n)
 {
 	size_t l = 0;
 	int on = 0;
@@ -388,25 +393,33 @@ int dcp_on_bounds(const struct imu_desc *d, const struct dcp_var *v, int nv,
 		on++;
 		if (l < n)
 			l += (size_t)snprintf(list + l, n - l, "%s%c%s = %g mm (%s)",
-					      on > 1 ? ", " : "", 'x' + v[i].coord, d->iso[v[i].iso].name,
-					      x[i] * 1e3, lo ? "lower bound" : "upper bound");
+					      on > 1 ? ", " : "", 'x' + v[i].coord,
+					      d->iso[v[i].iso].name, x[i] * 1e3,
+					      lo ? "lower bound" : "upper bound");
 	}
 	return on;
 }
 
 const char *dcp_result_name(int code)
 {
-	static const struct { int code; const char *text; } names[] = {
+	static const struct {
+		int code;
+		const char *text;
+	} names[] = {
 		{ NLOPT_SUCCESS, "NLOPT_SUCCESS (converged)" },
 		{ NLOPT_STOPVAL_REACHED, "NLOPT_STOPVAL_REACHED (reached the stop value)" },
-		{ NLOPT_FTOL_REACHED, "NLOPT_FTOL_REACHED (converged: F changed less than its tolerance)" },
-		{ NLOPT_XTOL_REACHED, "NLOPT_XTOL_REACHED (converged: the positions moved less than 0.1 um)" },
-		{ NLOPT_MAXEVAL_REACHED, "NLOPT_MAXEVAL_REACHED (stopped at its evaluation limit)" },
+		{ NLOPT_FTOL_REACHED,
+		  "NLOPT_FTOL_REACHED (converged: F changed less than its tolerance)" },
+		{ NLOPT_XTOL_REACHED,
+		  "NLOPT_XTOL_REACHED (converged: the positions moved less than 0.1 um)" },
+		{ NLOPT_MAXEVAL_REACHED,
+		  "NLOPT_MAXEVAL_REACHED (stopped at its evaluation limit)" },
 		{ NLOPT_MAXTIME_REACHED, "NLOPT_MAXTIME_REACHED (stopped at its time limit)" },
 		{ NLOPT_FAILURE, "NLOPT_FAILURE" },
 		{ NLOPT_INVALID_ARGS, "NLOPT_INVALID_ARGS" },
 		{ NLOPT_OUT_OF_MEMORY, "NLOPT_OUT_OF_MEMORY" },
-		{ NLOPT_ROUNDOFF_LIMITED, "NLOPT_ROUNDOFF_LIMITED (stopped: roundoff limits progress)" },
+		{ NLOPT_ROUNDOFF_LIMITED,
+		  "NLOPT_ROUNDOFF_LIMITED (stopped: roundoff limits progress)" },
 		{ NLOPT_FORCED_STOP, "NLOPT_FORCED_STOP" },
 	};
 
@@ -416,9 +429,8 @@ const char *dcp_result_name(int code)
 	return "unknown NLopt result";
 }
 
-int dcp_optimize(struct imodel *m, const struct imu_desc *d,
-		 const struct dcp_var *v, int nv, const struct dcp_options *o,
-		 struct dcp_result *res, struct dl_err *err)
+int dcp_optimize(struct imodel *m, const struct imu_desc *d, const struct dcp_var *v, int nv,
+		 const struct dcp_options *o, struct dcp_result *res, struct dl_err *err)
 {
 	struct opt_ctx c = { .m = m, .v = v, .nv = nv, .o = o, .best = HUGE_VAL, .err = err };
 	double lb[DCP_MAX_VARS], ub[DCP_MAX_VARS], x[DCP_MAX_VARS], f;
@@ -427,11 +439,11 @@ int dcp_optimize(struct imodel *m, const struct imu_desc *d,
 
 	memset(res, 0, sizeof(*res));
 	if (nv < 2 || nv > DCP_MAX_VARS)
-		return dl_fail(err, DL_EINVAL, "need 2 to %d free variables, got %d",
-			       DCP_MAX_VARS, nv);
+		return dl_fail(err, DL_EINVAL, "need 2 to %d free variables, got %d", DCP_MAX_VARS,
+			       nv);
 	for (int j = 0; j < d->n_isolators; j++)
 		memcpy(c.pos[j], d->iso[j].pos, sizeof(c.pos[j]));
-	imodel_set_isolators(m, (const double (*)[3])c.pos);
+	imodel_set_isolators(m, (const double(*)[3])c.pos);
 	rc = dcp_objective(m, &o->w, &res->F0, NULL, err);
 	if (rc)
 		return rc;
@@ -444,8 +456,7 @@ int dcp_optimize(struct imodel *m, const struct imu_desc *d,
 	nlopt_srand((unsigned long)o->seed);
 	/* (NLopt reads maxeval 0 as "no limit": a stage of 0 is skipped.) */
 	if (o->max_global > 0 &&
-	    run_stage(global_alg(o->global), &c, lb, ub, o->max_global, x, &f,
-		      &res->nlopt_global))
+	    run_stage(global_alg(o->global), &c, lb, ub, o->max_global, x, &f, &res->nlopt_global))
 		return dl_fail(err, DL_EIO, "NLopt could not create the global optimizer");
 	e1 = c.evals;
 	if (o->max_local > 0 &&
@@ -464,7 +475,7 @@ int dcp_optimize(struct imodel *m, const struct imu_desc *d,
 		res->x[i] = x[i] * 1e-3;
 		c.pos[v[i].iso][v[i].coord] = res->x[i];
 	}
-	imodel_set_isolators(m, (const double (*)[3])c.pos);
+	imodel_set_isolators(m, (const double(*)[3])c.pos);
 	rc = dcp_objective(m, &o->w, &res->F, NULL, err);
 	res->seconds = dl_monotonic() - t0;
 	return rc;

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * decouple.h - the paper's dynamic decoupling optimization (Section 4):
  * the objective of Eq. 28, the coupled-peak table (Table 4) and the search
@@ -42,16 +43,16 @@ struct dcp_var {
  * F of the model as it stands (see above).  Fills f_Hz (the in-system
  * dither resonances used) when not NULL.  Returns 0 / on error DL_EINVAL.
  */
-int dcp_objective(const struct imodel *m, const struct dcp_weights *w,
-		  double *F, double *f_Hz, struct dl_err *err);
+int dcp_objective(const struct imodel *m, const struct dcp_weights *w, double *F, double *f_Hz,
+		  struct dl_err *err);
 
 /*
  * Table 4: peak[i][j] = |C_ij| in dB at gyro j's in-system resonance
  * (the coupled peak; on the diagonal the direct response |H_iri| at w_i).
  * f_Hz gets those resonances.  Returns 0 / on error DL_EINVAL.
  */
-int dcp_peaks(const struct imodel *m, double peak[IMU_MAX_GYROS][IMU_MAX_GYROS],
-	      double *f_Hz, struct dl_err *err);
+int dcp_peaks(const struct imodel *m, double peak[IMU_MAX_GYROS][IMU_MAX_GYROS], double *f_Hz,
+	      struct dl_err *err);
 
 /* Table 4 column name of (i, j), "H_xry" for axis-aligned gyros,
  * "H_g1r3" otherwise. */
@@ -72,8 +73,7 @@ int dcp_peak_columns(const struct imodel *m, int pairs[][2]);
  * Needs isolators named 1..8.  Returns the number of variables / on error
  * DL_EINVAL.
  */
-int dcp_paper_vars(const struct imu_desc *d, struct dcp_var *v,
-		   struct dl_err *err);
+int dcp_paper_vars(const struct imu_desc *d, struct dcp_var *v, struct dl_err *err);
 
 /*
  * Parses --free "x1-4,z1-8" (coordinate letter, isolator names or ranges
@@ -81,21 +81,21 @@ int dcp_paper_vars(const struct imu_desc *d, struct dcp_var *v,
  * the variable is in it, else +-10 mm around the current value.  Returns
  * the number of variables / on error DL_EINVAL.
  */
-int dcp_parse_free(const struct imu_desc *d, const char *spec,
-		   struct dcp_var *v, int max, struct dl_err *err);
+int dcp_parse_free(const struct imu_desc *d, const char *spec, struct dcp_var *v, int max,
+		   struct dl_err *err);
 
 /* Applies --bounds "x1-4=80:100" (mm) to the matching variables.
  * Returns 0 / on error DL_EINVAL (no such free variable, lo >= hi). */
-int dcp_parse_bounds(const struct imu_desc *d, const char *spec,
-		     struct dcp_var *v, int nv, struct dl_err *err);
+int dcp_parse_bounds(const struct imu_desc *d, const char *spec, struct dcp_var *v, int nv,
+		     struct dl_err *err);
 
 enum dcp_algorithm { DCP_CRS2, DCP_ISRES, DCP_ESCH };
 
 struct dcp_options {
 	struct dcp_weights w;
 	enum dcp_algorithm global;
-	int max_global;        /* evaluations of the global stage */
-	int max_local;         /* evaluations of the BOBYQA polish */
+	int max_global; /* evaluations of the global stage */
+	int max_local;  /* evaluations of the BOBYQA polish */
 	uint64_t seed;
 	/* called every evaluation with the count and the best F so far */
 	void (*progress)(void *user, int evals, double best);
@@ -109,10 +109,10 @@ const char *dcp_algorithm_name(enum dcp_algorithm a);
 void dcp_options_defaults(struct dcp_options *o);
 
 struct dcp_result {
-	double x[DCP_MAX_VARS];    /* best coordinates, m */
-	double F0, F;              /* objective before and after */
+	double x[DCP_MAX_VARS]; /* best coordinates, m */
+	double F0, F;           /* objective before and after */
 	int evals_global, evals_local;
-	int nlopt_global, nlopt_local;   /* nlopt_result codes */
+	int nlopt_global, nlopt_local; /* nlopt_result codes */
 	double seconds;
 };
 
@@ -126,8 +126,8 @@ const char *dcp_result_name(int code);
  * into list as "x1 = 80 mm (lower bound), ..." (cut at n).  Returns how
  * many.
  */
-int dcp_on_bounds(const struct imu_desc *d, const struct dcp_var *v, int nv,
-		  const double *x, char *list, size_t n);
+int dcp_on_bounds(const struct imu_desc *d, const struct dcp_var *v, int nv, const double *x,
+		  char *list, size_t n);
 
 /*
  * Minimises F over the variables v (starting point: the model's current
@@ -135,8 +135,7 @@ int dcp_on_bounds(const struct imu_desc *d, const struct dcp_var *v, int nv,
  * layout.  Returns 0 / on error DL_EINVAL (bad bounds, a failed solve) or
  * DL_EIO (NLopt failed).
  */
-int dcp_optimize(struct imodel *m, const struct imu_desc *d,
-		 const struct dcp_var *v, int nv, const struct dcp_options *o,
-		 struct dcp_result *res, struct dl_err *err);
+int dcp_optimize(struct imodel *m, const struct imu_desc *d, const struct dcp_var *v, int nv,
+		 const struct dcp_options *o, struct dcp_result *res, struct dl_err *err);
 
 #endif

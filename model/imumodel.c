@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * imumodel.c - assembly and solution of the IMU multi-rigid-body model
  * (model/imumodel.h).
@@ -28,18 +29,18 @@
 #define NF_MAX (6 * (1 + IMU_MAX_GYROS))
 
 struct imodel {
-	int ng, n, nf;              /* gyros, reduced DOF, unconstrained DOF */
-	bool paper;                 /* one loss factor on the whole K */
+	int ng, n, nf; /* gyros, reduced DOF, unconstrained DOF */
+	bool paper;    /* one loss factor on the whole K */
 	double paper_eta;
-	double c[3];                /* reference point */
+	double c[3]; /* reference point */
 	int niso;
 	struct imu_isolator iso[IMU_MAX_ISOLATORS];
 	struct imu_gyro gyro[IMU_MAX_GYROS];
-	double M0[NF_MAX * NF_MAX];             /* unconstrained mass */
-	double complex K0[NF_MAX * NF_MAX];     /* unconstrained K* */
-	double B[NF_MAX * IMODEL_MAX_DOF];      /* constraint matrix */
+	double M0[NF_MAX * NF_MAX];         /* unconstrained mass */
+	double complex K0[NF_MAX * NF_MAX]; /* unconstrained K* */
+	double B[NF_MAX * IMODEL_MAX_DOF];  /* constraint matrix */
 	double M[IMODEL_MAX_DOF * IMODEL_MAX_DOF];
-	double U[IMODEL_MAX_DOF * IMODEL_MAX_DOF];  /* M = Ut U, for the modes */
+	double U[IMODEL_MAX_DOF * IMODEL_MAX_DOF];          /* M = Ut U, for the modes */
 	double K[IMODEL_MAX_DOF * IMODEL_MAX_DOF];          /* Re K* */
 	double complex Ks[IMODEL_MAX_DOF * IMODEL_MAX_DOF]; /* K* */
 	/* What moving isolators does not change (imodel_set_isolators): the
@@ -74,9 +75,8 @@ static void transfer(const double r[3], double T[6][6])
 }
 
 /* A += s * Tt X T for 6x6 X (real). Ta, Tb: transfer of rows, cols. */
-static void add_congruence(double *A, int lda, int ra, int ca,
-			   const double Ta[6][6], const double X[6][6],
-			   const double Tb[6][6], double s)
+static void add_congruence(double *A, int lda, int ra, int ca, const double Ta[6][6],
+			   const double X[6][6], const double Tb[6][6], double s)
 {
 	double XT[6][6];
 
@@ -125,8 +125,8 @@ static bool positive_definite(const double A[6][6])
 
 /* The block body's mass about c: the given mass, less the cavities when
  * the file gives the locked total. */
-static int block_mass(struct imodel *m, const struct imu_desc *d,
-		      double Mb[6][6], struct dl_err *err)
+static int block_mass(struct imodel *m, const struct imu_desc *d, double Mb[6][6],
+		      struct dl_err *err)
 {
 	memset(Mb, 0, sizeof(double) * 36);
 	for (int i = 0; i < 3; i++) {
@@ -147,7 +147,8 @@ static int block_mass(struct imodel *m, const struct imu_desc *d,
 		return dl_fail(err, DL_EINVAL,
 			       "%s: the gyro cavities (mass, inertia, position) do not fit "
 			       "inside the locked total mass properties of [imu]: the bare "
-			       "block left over is not a physical body", d->path);
+			       "block left over is not a physical body",
+			       d->path);
 	return 0;
 }
 
@@ -193,8 +194,8 @@ static void assemble_k0(struct imodel *m, bool without_isolators)
 		double w[NF_MAX] = { 0 };
 		double complex f = m->paper ? 1 : 1 + I / gy->Q;
 		for (int a = 0; a < 3; a++) {
-			w[3 + a] = -gy->axis[a];                 /* block rotation */
-			w[6 * (1 + g) + 3 + a] = gy->axis[a];    /* cavity rotation */
+			w[3 + a] = -gy->axis[a];              /* block rotation */
+			w[6 * (1 + g) + 3 + a] = gy->axis[a]; /* cavity rotation */
 		}
 		for (int a = 0; a < nf; a++)
 			for (int b = 0; b < nf; b++)
@@ -228,8 +229,7 @@ static void assemble_b(struct imodel *m)
 
 /* Bt X B for an unconstrained matrix X (complex: K0; M0 goes through a
  * complex copy once). */
-static void reduce_complex(const struct imodel *m, const double complex *X,
-			   double complex *out)
+static void reduce_complex(const struct imodel *m, const double complex *X, double complex *out)
 {
 	int n = m->n, nf = m->nf;
 
@@ -276,14 +276,14 @@ static void prepare_fast_stiffness(struct imodel *m)
 	real_part(m, m->Ks_fixed, m->K_fixed);
 	for (int j = 0; j < m->niso; j++)
 		isolator_k(&m->iso[j], m->kg[j]);
-	assemble_stiffness(m);   /* K0 and the matrices of the full model */
+	assemble_stiffness(m); /* K0 and the matrices of the full model */
 }
 
 /* Isolator j's (real) 6 x 6 at the centroid, in closed form. */
 static void isolator_block(const struct imodel *m, int j, double blk[6][6])
 {
 	double r[3], S[3][3], kS[3][3], Sk[3][3];
-	const double (*kg)[3] = m->kg[j];
+	const double(*kg)[3] = m->kg[j];
 
 	sub3(m->iso[j].pos, m->c, r);
 	skew(r, S);
@@ -297,7 +297,8 @@ static void isolator_block(const struct imodel *m, int j, double blk[6][6])
 			blk[a][b] = kg[a][b];
 			blk[a][3 + b] = -kS[a][b];
 			blk[3 + a][b] = Sk[a][b];
-			blk[3 + a][3 + b] = -(S[a][0] * kS[0][b] + S[a][1] * kS[1][b] + S[a][2] * kS[2][b]);
+			blk[3 + a][3 + b] =
+				-(S[a][0] * kS[0][b] + S[a][1] * kS[1][b] + S[a][2] * kS[2][b]);
 		}
 }
 
@@ -320,8 +321,7 @@ static void fast_stiffness(struct imodel *m)
 	}
 }
 
-struct imodel *imodel_create(const struct imu_desc *d, unsigned flags,
-			     struct dl_err *err)
+struct imodel *imodel_create(const struct imu_desc *d, unsigned flags, struct dl_err *err)
 {
 	struct imodel *m;
 	double Mb[6][6];
@@ -376,7 +376,8 @@ struct imodel *imodel_create(const struct imu_desc *d, unsigned flags,
 		free(M0c);
 	}
 	if (!sm_cholesky(m->n, m->M, m->U)) {
-		dl_fail(err, DL_EINVAL, "%s: the model's mass matrix is not positive definite", d->path);
+		dl_fail(err, DL_EINVAL, "%s: the model's mass matrix is not positive definite",
+			d->path);
 		free(m);
 		return NULL;
 	}
@@ -389,11 +390,26 @@ void imodel_destroy(struct imodel *m)
 	free(m);
 }
 
-int imodel_ndof(const struct imodel *m) { return m->n; }
-int imodel_ngyros(const struct imodel *m) { return m->ng; }
-int imodel_nfull(const struct imodel *m) { return m->nf; }
-bool imodel_paper_damping(const struct imodel *m) { return m->paper; }
-const struct imu_gyro *imodel_gyro(const struct imodel *m, int g) { return &m->gyro[g]; }
+int imodel_ndof(const struct imodel *m)
+{
+	return m->n;
+}
+int imodel_ngyros(const struct imodel *m)
+{
+	return m->ng;
+}
+int imodel_nfull(const struct imodel *m)
+{
+	return m->nf;
+}
+bool imodel_paper_damping(const struct imodel *m)
+{
+	return m->paper;
+}
+const struct imu_gyro *imodel_gyro(const struct imodel *m, int g)
+{
+	return &m->gyro[g];
+}
 
 const char *imodel_dof_name(const struct imodel *m, int k)
 {
@@ -420,8 +436,7 @@ void imodel_kstar(const struct imodel *m, double complex *Ks)
 	memcpy(Ks, m->Ks, sizeof(double complex) * (size_t)(m->n * m->n));
 }
 
-void imodel_unconstrained(const struct imodel *m, double *M0,
-			  double complex *K0, double *B)
+void imodel_unconstrained(const struct imodel *m, double *M0, double complex *K0, double *B)
 {
 	int nf = m->nf, n = m->n;
 
@@ -460,8 +475,7 @@ static void assign_dither_modes(struct imodel_modes *o, int ng)
 	}
 }
 
-int imodel_modes(const struct imodel *m, struct imodel_modes *o,
-		 struct dl_err *err)
+int imodel_modes(const struct imodel *m, struct imodel_modes *o, struct dl_err *err)
 {
 	int n = m->n;
 	double w[IMODEL_MAX_DOF], Mphi[IMODEL_MAX_DOF][SM_MAX], phi[IMODEL_MAX_DOF][SM_MAX];
@@ -474,8 +488,10 @@ int imodel_modes(const struct imodel *m, struct imodel_modes *o,
 	for (int r = 0; r < n; r++) {
 		double tot = 0, big = -1;
 		if (w[r] <= 0)
-			return dl_fail(err, DL_EINVAL, "mode %d has w^2 = %g <= 0: the isolators "
-				       "leave a rigid-body mechanism", r + 1, w[r]);
+			return dl_fail(err, DL_EINVAL,
+				       "mode %d has w^2 = %g <= 0: the isolators "
+				       "leave a rigid-body mechanism",
+				       r + 1, w[r]);
 		o->freq_Hz[r] = sqrt(w[r]) / (2 * M_PI);
 		for (int k = 0; k < n; k++) {
 			o->shape[r][k] = phi[r][k];
@@ -503,8 +519,8 @@ int imodel_dither_freqs(const struct imodel *m, double *f_Hz, struct dl_err *err
 	return 0;
 }
 
-int imodel_solve(const struct imodel *m, double omega, int nrhs,
-		 const double complex *F, double complex *X, struct dl_err *err)
+int imodel_solve(const struct imodel *m, double omega, int nrhs, const double complex *F,
+		 double complex *X, struct dl_err *err)
 {
 	int n = m->n;
 	double complex A[IMODEL_MAX_DOF * IMODEL_MAX_DOF];
@@ -517,13 +533,15 @@ int imodel_solve(const struct imodel *m, double omega, int nrhs,
 	if (X != F)
 		memcpy(X, F, sizeof(double complex) * (size_t)(n * nrhs));
 	if (!sm_zsolve(n, nrhs, A, X))
-		return dl_fail(err, DL_EINVAL, "dynamic stiffness is singular at %g Hz "
-			       "(undamped resonance?)", omega / (2 * M_PI));
+		return dl_fail(err, DL_EINVAL,
+			       "dynamic stiffness is singular at %g Hz "
+			       "(undamped resonance?)",
+			       omega / (2 * M_PI));
 	return 0;
 }
 
-int imodel_dither_response(const struct imodel *m, double omega,
-			   double complex *X, struct dl_err *err)
+int imodel_dither_response(const struct imodel *m, double omega, double complex *X,
+			   struct dl_err *err)
 {
 	int n = m->n;
 
@@ -533,8 +551,8 @@ int imodel_dither_response(const struct imodel *m, double omega,
 	return imodel_solve(m, omega, m->ng, X, X, err);
 }
 
-void imodel_point_translation(const struct imodel *m, const double p[3],
-			      const double a[3], double *r)
+void imodel_point_translation(const struct imodel *m, const double p[3], const double a[3],
+			      double *r)
 {
 	double d[3], S[3][3];
 
@@ -556,8 +574,7 @@ void imodel_block_rotation(const struct imodel *m, const double a[3], double *r)
 		r[3 + i] = a[i];
 }
 
-void imodel_cavity_rotation(const struct imodel *m, int g, const double a[3],
-			    double *r)
+void imodel_cavity_rotation(const struct imodel *m, int g, const double a[3], double *r)
 {
 	imodel_block_rotation(m, a, r);
 	r[6 + g] = a[0] * m->gyro[g].axis[0] + a[1] * m->gyro[g].axis[1] +
@@ -658,6 +675,7 @@ void imodel_decoupling(const struct imodel *m, struct imodel_decoupling *o)
 	o->eq25[0] = -o->locked_inertia[0][1];
 	o->eq25[1] = -o->locked_inertia[0][2];
 	o->eq25[2] = -o->locked_inertia[1][2];
-	dmin = fmin(o->locked_inertia[0][0], fmin(o->locked_inertia[1][1], o->locked_inertia[2][2]));
+	dmin = fmin(o->locked_inertia[0][0],
+		    fmin(o->locked_inertia[1][1], o->locked_inertia[2][2]));
 	o->eq25_rel = fmax(fabs(o->eq25[0]), fmax(fabs(o->eq25[1]), fabs(o->eq25[2]))) / dmin;
 }

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * imumodel.h - the multi-rigid-body dynamic model of a dithered-RLG IMU
  * (the paper's Section 3.1): the sensor block and one cavity per gyro as
@@ -32,8 +33,8 @@
 #define IMODEL_MAX_DOF (6 + IMU_MAX_GYROS)
 
 enum imodel_flags {
-	IMODEL_PAPER_DAMPING = 1,     /* (1 + i*eta) on the whole K, Eq. 15 */
-	IMODEL_PER_ELEMENT = 2,       /* force per-element even if the file
+	IMODEL_PAPER_DAMPING = 1, /* (1 + i*eta) on the whole K, Eq. 15 */
+	IMODEL_PER_ELEMENT = 2,   /* force per-element even if the file
 	                                 says damping = paper */
 };
 
@@ -45,8 +46,7 @@ struct imodel;
  * masses do not make a physical body, e.g. the cavities weigh more than
  * the locked total they are part of.  Returns NULL on error.
  */
-struct imodel *imodel_create(const struct imu_desc *d, unsigned flags,
-			     struct dl_err *err);
+struct imodel *imodel_create(const struct imu_desc *d, unsigned flags, struct dl_err *err);
 void imodel_destroy(struct imodel *m);
 
 /* Number of DOF (6 + gyros) and of gyros. */
@@ -73,8 +73,7 @@ void imodel_kstar(const struct imodel *m, double complex *Ks);
  * fail.
  */
 int imodel_nfull(const struct imodel *m);
-void imodel_unconstrained(const struct imodel *m, double *M0,
-			  double complex *K0, double *B);
+void imodel_unconstrained(const struct imodel *m, double *M0, double complex *K0, double *B);
 
 /* Moves the isolators to the positions in pos[i][3] (m) and re-assembles
  * the stiffness.  Cannot fail. */
@@ -83,36 +82,33 @@ void imodel_set_isolators(struct imodel *m, const double (*pos)[3]);
 /* Undamped modes: K phi = w^2 M phi. */
 struct imodel_modes {
 	int n;
-	double freq_Hz[IMODEL_MAX_DOF];            /* ascending */
+	double freq_Hz[IMODEL_MAX_DOF];               /* ascending */
 	double shape[IMODEL_MAX_DOF][IMODEL_MAX_DOF]; /* [mode][dof], M-normalised */
 	double ked[IMODEL_MAX_DOF][IMODEL_MAX_DOF];   /* [mode][dof], percent */
-	int dominant[IMODEL_MAX_DOF];              /* dof with the largest KED */
-	int dither_mode[IMU_MAX_GYROS];            /* mode of gyro g's dither */
+	int dominant[IMODEL_MAX_DOF];                 /* dof with the largest KED */
+	int dither_mode[IMU_MAX_GYROS];               /* mode of gyro g's dither */
 };
 
 /* Solves the generalised eigenproblem (dsygv).  Returns 0 / on error
  * DL_EINVAL (matrix not positive definite: a mechanism). */
-int imodel_modes(const struct imodel *m, struct imodel_modes *out,
-		 struct dl_err *err);
+int imodel_modes(const struct imodel *m, struct imodel_modes *out, struct dl_err *err);
 
 /* In-system dither resonances in Hz (the coupled model's eigenfrequency
  * of each gyro's dither mode).  Returns 0 / on error DL_EINVAL. */
-int imodel_dither_freqs(const struct imodel *m, double *f_Hz,
-			struct dl_err *err);
+int imodel_dither_freqs(const struct imodel *m, double *f_Hz, struct dl_err *err);
 
 /*
  * X = H(w) F for the n x nrhs column-major right-hand sides F, where
  * H(w) = (K* - w^2 M)^-1 (zgesv).  X may alias F.  Returns 0 / on error
  * DL_EINVAL (singular: w on an undamped resonance).
  */
-int imodel_solve(const struct imodel *m, double omega, int nrhs,
-		 const double complex *F, double complex *X,
-		 struct dl_err *err);
+int imodel_solve(const struct imodel *m, double omega, int nrhs, const double complex *F,
+		 double complex *X, struct dl_err *err);
 
 /* Response q (n x gyros, column-major: column g for a unit dither torque
  * of gyro g, N m) at angular frequency omega.  Returns 0 / DL_EINVAL. */
-int imodel_dither_response(const struct imodel *m, double omega,
-			   double complex *X, struct dl_err *err);
+int imodel_dither_response(const struct imodel *m, double omega, double complex *X,
+			   struct dl_err *err);
 
 /*
  * Output functionals: row vectors r (length n) such that r . q is a
@@ -121,12 +117,10 @@ int imodel_dither_response(const struct imodel *m, double omega,
  *   cavity_rotation:   rotation of gyro g's cavity about unit vector a
  *   block_rotation:    rotation of the block about a
  */
-void imodel_point_translation(const struct imodel *m, const double p[3],
-			      const double a[3], double *r);
-void imodel_cavity_rotation(const struct imodel *m, int g, const double a[3],
-			    double *r);
-void imodel_block_rotation(const struct imodel *m, const double a[3],
-			   double *r);
+void imodel_point_translation(const struct imodel *m, const double p[3], const double a[3],
+			      double *r);
+void imodel_cavity_rotation(const struct imodel *m, int g, const double a[3], double *r);
+void imodel_block_rotation(const struct imodel *m, const double a[3], double *r);
 
 /* The gyro's description as the model uses it (axis, position). */
 const struct imu_gyro *imodel_gyro(const struct imodel *m, int g);
@@ -135,14 +129,14 @@ void imodel_reference(const struct imodel *m, double c[3]);
 
 /* Decoupling diagnostics (Section 3.2). */
 struct imodel_decoupling {
-	double elastic_centre[3];     /* m, relative to c */
-	double coupling_at_ec;        /* ||K_t,theta(P)||_F at it, N/rad */
-	double coupling_at_c;         /* ||K_t,theta|| at c, N/rad */
-	double eq24[6];               /* sum x, y, z (m); sum xy, xz, yz (m^2) */
-	double eq25[3];               /* products of inertia Pxy, Pxz, Pyz of
+	double elastic_centre[3];    /* m, relative to c */
+	double coupling_at_ec;       /* ||K_t,theta(P)||_F at it, N/rad */
+	double coupling_at_c;        /* ||K_t,theta|| at c, N/rad */
+	double eq24[6];              /* sum x, y, z (m); sum xy, xz, yz (m^2) */
+	double eq25[3];              /* products of inertia Pxy, Pxz, Pyz of
 	                                 the locked total at c, kg m^2 */
-	double eq25_rel;              /* max |P| / min diagonal */
-	double locked_inertia[3][3];  /* tensor at c, kg m^2 */
+	double eq25_rel;             /* max |P| / min diagonal */
+	double locked_inertia[3][3]; /* tensor at c, kg m^2 */
 	double locked_mass;
 };
 void imodel_decoupling(const struct imodel *m, struct imodel_decoupling *out);

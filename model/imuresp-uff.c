@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * imuresp-uff.c - a model FRF sweep as UFF dataset 58 functions (function
  * type 4, FRF), one per excitation and response, through formats/uff.h.
@@ -44,18 +45,20 @@ static void accel_node(const struct imu_desc *d, int k, int *node, int *dir)
 static void set_ordinate(struct uff58 *r, int resp)
 {
 	if (resp < 3)
-		r->ordinate = (struct uff58_axis){ UFF_SDT_DISPLACEMENT, 1, 0, 0, "Displacement", "m" };
+		r->ordinate = (struct uff58_axis){ UFF_SDT_DISPLACEMENT, 1,  0, 0,
+						   "Displacement",       "m" };
 	else if (resp < IMR_TABLE2)
 		r->ordinate = (struct uff58_axis){ UFF_SDT_GENERAL, 0, 0, 0, "Rotation", "rad" };
 	else
-		r->ordinate = (struct uff58_axis){ UFF_SDT_ACCELERATION, 1, 0, 0, "Acceleration", "m/s^2" };
+		r->ordinate = (struct uff58_axis){ UFF_SDT_ACCELERATION, 1,      0, 0,
+						   "Acceleration",       "m/s^2" };
 	r->denominator = (struct uff58_axis){ UFF_SDT_FORCE, 1, 1, 0, "Dither torque", "N m" };
 	r->abscissa = (struct uff58_axis){ UFF_SDT_FREQUENCY, 0, 0, 0, "Frequency", "Hz" };
 }
 
 int imr_write_uff(const char *path, const struct imodel *m, const struct imu_desc *d,
-		  double fmin_Hz, double step_Hz, int n, const double complex *H,
-		  bool binary, bool force, const char *command, struct dl_err *err)
+		  double fmin_Hz, double step_Hz, int n, const double complex *H, bool binary,
+		  bool force, const char *command, struct dl_err *err)
 {
 	int ng = imodel_ngyros(m), nr = IMR_TABLE2 + imr_n_accel(d), rc = 0;
 	char app[64], id1[256], id2[1200], id4[1200], name[64];
@@ -89,7 +92,8 @@ int imr_write_uff(const char *path, const struct imodel *m, const struct imu_des
 				 gy->name, name, gy->name);
 			r.id[0] = id1;
 			r.id[1] = id2;
-			r.id[2] = imodel_paper_damping(m) ? "damping paper (Eq. 15)" : "damping per element";
+			r.id[2] = imodel_paper_damping(m) ? "damping paper (Eq. 15)"
+							  : "damping per element";
 			r.id[3] = id4;
 			r.func_type = UFF_FT_FRF;
 			r.func_id = g * nr + k + 1;

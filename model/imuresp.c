@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * imuresp.c - Table 2 and accelerometer responses of the IMU model
  * (model/imuresp.h): one complex solve per frequency for all dither
@@ -40,8 +41,7 @@ void imr_accel_name(const struct imu_desc *d, int k, char *buf, size_t n)
 	snprintf(buf, n, "%s%s", d->acc[p].name, d->acc[p].axis_name[a]);
 }
 
-void imr_accel_row(const struct imodel *m, const struct imu_desc *d, int k,
-		   double *row)
+void imr_accel_row(const struct imodel *m, const struct imu_desc *d, int k, double *row)
 {
 	int p, a;
 
@@ -59,8 +59,8 @@ static double complex dot(const double *r, const double complex *q, int n)
 }
 
 int imr_respond(const struct imodel *m, const struct imu_desc *d, double omega,
-		double complex t2[][IMR_TABLE2], double complex *acc,
-		double complex *q, struct dl_err *err)
+		double complex t2[][IMR_TABLE2], double complex *acc, double complex *q,
+		struct dl_err *err)
 {
 	int n = imodel_ndof(m), ng = imodel_ngyros(m), na = imr_n_accel(d);
 	double complex X[IMODEL_MAX_DOF * IMU_MAX_GYROS];
@@ -109,9 +109,8 @@ double imr_db(double complex z)
 	return a > 0 ? 20 * log10(a) : -400;
 }
 
-double complex *imr_sweep(const struct imodel *m, const struct imu_desc *d,
-			  double fmin_Hz, double step_Hz, int n,
-			  void (*progress)(void *, int), void *user,
+double complex *imr_sweep(const struct imodel *m, const struct imu_desc *d, double fmin_Hz,
+			  double step_Hz, int n, void (*progress)(void *, int), void *user,
 			  struct dl_err *err)
 {
 	int ng = imodel_ngyros(m), na = imr_n_accel(d), nr = IMR_TABLE2 + na;

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * imuresp.h - the responses engineers read off the IMU model: the
  * paper's Table 2 responses of each gyro cavity to each dither torque, the
@@ -32,8 +33,7 @@ void imr_accel_name(const struct imu_desc *d, int k, char *buf, size_t n);
 
 /* The functional (row of length n) of accelerometer channel k's
  * displacement.  Cannot fail. */
-void imr_accel_row(const struct imodel *m, const struct imu_desc *d, int k,
-		   double *row);
+void imr_accel_row(const struct imodel *m, const struct imu_desc *d, int k, double *row);
 
 /*
  * Responses at angular frequency omega of every excitation g:
@@ -43,8 +43,8 @@ void imr_accel_row(const struct imodel *m, const struct imu_desc *d, int k,
  * Returns 0 / on error DL_EINVAL.
  */
 int imr_respond(const struct imodel *m, const struct imu_desc *d, double omega,
-		double complex t2[][IMR_TABLE2], double complex *acc,
-		double complex *q, struct dl_err *err);
+		double complex t2[][IMR_TABLE2], double complex *acc, double complex *q,
+		struct dl_err *err);
 
 /* Coupled block rotation of excitation i about n_j (see above) from the
  * response q (n values) of excitation i. */
@@ -60,9 +60,8 @@ double complex imr_direct(const struct imodel *m, const double complex *q, int g
  * (may be NULL) is called with the number of lines done.  Returns the
  * array (free() it) / NULL on error with detail in err.
  */
-double complex *imr_sweep(const struct imodel *m, const struct imu_desc *d,
-			  double fmin_Hz, double step_Hz, int n,
-			  void (*progress)(void *, int), void *user,
+double complex *imr_sweep(const struct imodel *m, const struct imu_desc *d, double fmin_Hz,
+			  double step_Hz, int n, void (*progress)(void *, int), void *user,
 			  struct dl_err *err);
 
 /* Short name of response r of a sweep: "tx".."rz", "acc1x" ... */
@@ -75,8 +74,8 @@ void imr_response_name(const struct imu_desc *d, int r, char *buf, size_t n);
  * `command` goes into ID line 4.  Returns 0 / on error a DL_E* code.
  */
 int imr_write_uff(const char *path, const struct imodel *m, const struct imu_desc *d,
-		  double fmin_Hz, double step_Hz, int n, const double complex *H,
-		  bool binary, bool force, const char *command, struct dl_err *err);
+		  double fmin_Hz, double step_Hz, int n, const double complex *H, bool binary,
+		  bool force, const char *command, struct dl_err *err);
 
 /* 20 log10 |z|, -400 for 0. */
 double imr_db(double complex z);

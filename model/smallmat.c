@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * smallmat.c - dense kernels for the IMU model's small matrices (see
  * smallmat.h for why they are not LAPACK calls).
@@ -38,14 +39,14 @@ static void congruence_inverse(int n, const double *K, const double *U, double C
 {
 	double X[SM_MAX][SM_MAX];
 
-	for (int j = 0; j < n; j++)          /* U^T X = K, column by column */
+	for (int j = 0; j < n; j++) /* U^T X = K, column by column */
 		for (int i = 0; i < n; i++) {
 			double v = K[i * n + j];
 			for (int l = 0; l < i; l++)
 				v -= U[l * n + i] * X[l][j];
 			X[i][j] = v / U[i * n + i];
 		}
-	for (int i = 0; i < n; i++)          /* C U = X, row by row */
+	for (int i = 0; i < n; i++) /* C U = X, row by row */
 		for (int j = 0; j < n; j++) {
 			double v = X[i][j];
 			for (int l = 0; l < j; l++)
@@ -109,15 +110,15 @@ static void jacobi(int n, double C[][SM_MAX], double Z[][SM_MAX])
 	}
 }
 
-void sm_sygv(int n, const double *K, const double *U, double *lambda,
-	     double phi[][SM_MAX], double Mphi[][SM_MAX])
+void sm_sygv(int n, const double *K, const double *U, double *lambda, double phi[][SM_MAX],
+	     double Mphi[][SM_MAX])
 {
 	double C[SM_MAX][SM_MAX], Z[SM_MAX][SM_MAX];
 	int order[SM_MAX];
 
 	congruence_inverse(n, K, U, C);
 	jacobi(n, C, Z);
-	for (int i = 0; i < n; i++) {          /* ascending, by insertion */
+	for (int i = 0; i < n; i++) { /* ascending, by insertion */
 		int k = i;
 		while (k > 0 && C[order[k - 1]][order[k - 1]] > C[i][i]) {
 			order[k] = order[k - 1];
@@ -129,13 +130,13 @@ void sm_sygv(int n, const double *K, const double *U, double *lambda,
 		int c = order[r];
 		double big = 0, sign;
 		lambda[r] = C[c][c];
-		for (int k = n - 1; k >= 0; k--) {     /* phi = U^-1 z */
+		for (int k = n - 1; k >= 0; k--) { /* phi = U^-1 z */
 			double v = Z[k][c];
 			for (int l = k + 1; l < n; l++)
 				v -= U[k * n + l] * phi[r][l];
 			phi[r][k] = v / U[k * n + k];
 		}
-		for (int k = 0; k < n; k++) {          /* M phi = Ut z */
+		for (int k = 0; k < n; k++) { /* M phi = Ut z */
 			double v = 0;
 			for (int l = 0; l <= k; l++)
 				v += U[l * n + k] * Z[l][c];
@@ -176,7 +177,8 @@ bool sm_zsolve(int n, int nrhs, double complex *A, double complex *B)
 			}
 		}
 		/* multipliers l_ik = a_ik / a_kk (written out: no __muldc3) */
-		d = creal(A[k + k * n]) * creal(A[k + k * n]) + cimag(A[k + k * n]) * cimag(A[k + k * n]);
+		d = creal(A[k + k * n]) * creal(A[k + k * n]) +
+		    cimag(A[k + k * n]) * cimag(A[k + k * n]);
 		pr = creal(A[k + k * n]) / d, pi = -cimag(A[k + k * n]) / d;
 		for (int i = k + 1; i < n; i++) {
 			double ar = creal(A[i + k * n]), ai = cimag(A[i + k * n]);
@@ -193,7 +195,7 @@ bool sm_zsolve(int n, int nrhs, double complex *A, double complex *B)
 			}
 		}
 	}
-	for (int r = 0; r < nrhs; r++) {       /* back substitution */
+	for (int r = 0; r < nrhs; r++) { /* back substitution */
 		double complex *x = &B[r * n];
 		for (int k = n - 1; k >= 0; k--) {
 			double ur = creal(A[k + k * n]), ui = cimag(A[k + k * n]);

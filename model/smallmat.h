@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * smallmat.h - dense kernels for the IMU model's small matrices (n <= 16:
  * 6 block DOF + one per gyro).
@@ -34,8 +35,8 @@ bool sm_cholesky(int n, const double *M, double *U);
  * M-normalised eigenvector of lambda[r] (phi Mt phi = 1), its largest
  * component positive; Mphi[r] = M phi[r] (for kinetic energies).
  */
-void sm_sygv(int n, const double *K, const double *U, double *lambda,
-	     double phi[][SM_MAX], double Mphi[][SM_MAX]);
+void sm_sygv(int n, const double *K, const double *U, double *lambda, double phi[][SM_MAX],
+	     double Mphi[][SM_MAX]);
 
 /*
  * Solves A X = B in place: A flat n x n complex (destroyed; as A is

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * dbctext.c - a DBC file and a candump log through it, as text
  * (report/dbctext.h).
@@ -12,21 +13,21 @@ int dbctext_dump(FILE *out, const struct dbc *db)
 	for (int i = 0; i < dbc_n_messages(db); i++) {
 		const struct dbc_message *m = dbc_message(db, i);
 		fprintf(out, "message %s id=0x%X extended=%d fd=%d size=%d\n", m->name, m->id,
-		       m->extended, m->fd, m->size);
+			m->extended, m->fd, m->size);
 		for (int k = 0; k < m->n_signals; k++) {
 			const struct dbc_signal *s = &m->sig[k];
-			fprintf(out, "  signal %s start=%d length=%d order=%s signed=%d float=%d factor=%.17g offset=%.17g min=%.17g max=%.17g unit=\"%s\" mux=%s%lld\n",
-			       s->name, s->start, s->length, s->big_endian ? "motorola" : "intel",
-			       s->is_signed, (int)s->valtype, s->factor, s->offset, s->min, s->max,
-			       s->unit, s->mux_switch ? "M" : "", (long long)s->mux_value);
+			fprintf(out,
+				"  signal %s start=%d length=%d order=%s signed=%d float=%d factor=%.17g offset=%.17g min=%.17g max=%.17g unit=\"%s\" mux=%s%lld\n",
+				s->name, s->start, s->length, s->big_endian ? "motorola" : "intel",
+				s->is_signed, (int)s->valtype, s->factor, s->offset, s->min, s->max,
+				s->unit, s->mux_switch ? "M" : "", (long long)s->mux_value);
 		}
 	}
 	return ferror(out) ? DL_EIO : 0;
 }
 
 int dbctext_decode_log(FILE *out, const struct dbc *db, const char *path,
-		       void (*warn)(void *user, const char *msg), void *user,
-		       struct dl_err *err)
+		       void (*warn)(void *user, const char *msg), void *user, struct dl_err *err)
 {
 	struct cd_reader *r = cd_open(path, err);
 	struct cd_frame f;
@@ -54,11 +55,11 @@ int dbctext_decode_log(FILE *out, const struct dbc *db, const char *path,
 		for (int k = 0; k < m->n_signals; k++)
 			if (dbc_signal_present(m, &m->sig[k], f.data))
 				fprintf(out, " %s=%.17g", m->sig[k].name,
-				       dbc_raw_to_phys(&m->sig[k], dbc_get_raw(&m->sig[k], f.data)));
+					dbc_raw_to_phys(&m->sig[k],
+							dbc_get_raw(&m->sig[k], f.data)));
 		fputc('\n', out);
 	}
 	cd_close(r);
 	err->msg[0] = 0;
 	return ferror(out) ? DL_EIO : 0;
 }
-

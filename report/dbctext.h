@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * dbctext.h - how ditherlab reads a lab's DBC file, as text for people
  * and for cross-checks (`ditherlab acquire --dump-dbc`, `--decode LOG`):
@@ -21,7 +22,6 @@ int dbctext_dump(FILE *out, const struct dbc *db);
  * error a DL_E* code (the log cannot be opened; DL_EIO on a write error,
  * err->msg then empty). */
 int dbctext_decode_log(FILE *out, const struct dbc *db, const char *path,
-		       void (*warn)(void *user, const char *msg), void *user,
-		       struct dl_err *err);
+		       void (*warn)(void *user, const char *msg), void *user, struct dl_err *err);
 
 #endif

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * gyroreport.c - result tables of the gyro analysis.  See gyroreport.h.
  *
@@ -55,17 +56,14 @@ const char *gyroreport_alpha_name(int alpha)
 	return "?";
 }
 
-struct restab *gyroreport_allan_table(const char *input, const char *gyro,
-				      enum allan_dev dev,
+struct restab *gyroreport_allan_table(const char *input, const char *gyro, enum allan_dev dev,
 				      const struct allan_point *p, size_t n,
 				      const struct allan_info *info, double confidence)
 {
 	static const char *const fmt[] = { "%.7g", NULL, "%.12g", "%.7g", "%.7g", "%.4g" };
 	char conf[64];
-	static const char *const cols[] = {
-		"tau_s", "m", "dev_deg_h", "lo_deg_h", "hi_deg_h", "edf", "alpha",
-		"noise", "n_terms"
-	};
+	static const char *const cols[] = { "tau_s", "m",     "dev_deg_h", "lo_deg_h", "hi_deg_h",
+					    "edf",   "alpha", "noise",     "n_terms" };
 	char title[1200];
 	struct restab *t;
 
@@ -74,26 +72,26 @@ struct restab *gyroreport_allan_table(const char *input, const char *gyro,
 	formats(t, 0, fmt, 6);
 	for (size_t i = 0; i < n; i++) {
 		char al[16];
-		bool none = isnan(p[i].edf) && !p[i].alpha_measured;  /* --no-ci */
+		bool none = isnan(p[i].edf) && !p[i].alpha_measured; /* --no-ci */
 
 		snprintf(al, sizeof al, "%d", p[i].alpha);
-		restab_row(t, "%.17g\t%zu\t%.17g\t%.17g\t%.17g\t%.17g\t%s\t%s%s\t%zu",
-			   p[i].tau, p[i].m, p[i].dev, p[i].lo, p[i].hi, p[i].edf,
-			   none ? "-" : al, none ? "-" : gyroreport_alpha_name(p[i].alpha),
+		restab_row(t, "%.17g\t%zu\t%.17g\t%.17g\t%.17g\t%.17g\t%s\t%s%s\t%zu", p[i].tau,
+			   p[i].m, p[i].dev, p[i].lo, p[i].hi, p[i].edf, none ? "-" : al,
+			   none ? "-" : gyroreport_alpha_name(p[i].alpha),
 			   none || p[i].alpha_measured ? "" : " (carried)", p[i].n_terms);
 	}
 	gyroreport_confidence_text(confidence, conf, sizeof conf);
-	restab_note(t, "%zu samples (%zu missing, %zu gap-free segments), tau0 %g s, "
+	restab_note(t,
+		    "%zu samples (%zu missing, %zu gap-free segments), tau0 %g s, "
 		    "mean %.7g deg/h; deviations in deg/h; interval: chi-square on the "
 		    "Greenhall EDF for the noise identified at each tau, at %s confidence",
-		    info->n, info->n - info->n_valid, info->n_segments, info->tau0,
-		    info->mean, conf);
+		    info->n, info->n - info->n_valid, info->n_segments, info->tau0, info->mean,
+		    conf);
 	return t;
 }
 
-int gyroreport_noise(const struct allan *a, int threads,
-		     struct noise_model *slopes, struct noise_model *fit,
-		     struct dl_err *err)
+int gyroreport_noise(const struct allan *a, int threads, struct noise_model *slopes,
+		     struct noise_model *fit, struct dl_err *err)
 {
 	size_t nm = allan_taus(ALLAN_TAUS_OCTAVE, a, NULL, 0), np;
 	size_t *m = dl_malloc((nm ? nm : 1) * sizeof *m);
@@ -117,10 +115,8 @@ struct restab *gyroreport_noise_table(const char *input, const char *gyro,
 				      const struct noise_model *fit)
 {
 	static const char *const fmt[] = { "%.5g", "%.2g", "%.6g", "%.5g", "%.2g" };
-	static const char *const cols[] = {
-		"term", "unit", "slope_reading", "slope_sigma", "read_at_tau_s",
-		"fit", "fit_sigma"
-	};
+	static const char *const cols[] = { "term",          "unit", "slope_reading", "slope_sigma",
+					    "read_at_tau_s", "fit",  "fit_sigma" };
 	char title[1200];
 	struct restab *t;
 
@@ -134,7 +130,8 @@ struct restab *gyroreport_noise_table(const char *input, const char *gyro,
 			   noiseid_term_unit(k), slopes->coef[k], slopes->sigma[k],
 			   slopes->tau_read[k], resolved(fit->coef[k]),
 			   isnan(resolved(fit->coef[k])) ? NAN : fit->sigma[k]);
-	restab_note(t, "slope reading: fixed-slope line through the OADEV points whose "
+	restab_note(t,
+		    "slope reading: fixed-slope line through the OADEV points whose "
 		    "local slope is within 1/8 of the term's (bias instability: minimum "
 		    "/ 0.664); fit: EDF-weighted non-negative least squares of the "
 		    "five-term Allan variance; sigmas ignore the correlation between "
@@ -146,10 +143,10 @@ struct restab *gyroreport_noise_table(const char *input, const char *gyro,
 
 struct restab *gyroreport_summary_create(void)
 {
-	static const char *const cols[] = {
-		"input", "gyro", "bias_deg_h", "bias_instability_deg_h",
-		"arw_deg_rt_h", "rrw_deg_h_rt_h", "accuracy_deg_h", "accuracy_window_s"
-	};
+	static const char *const cols[] = { "input",          "gyro",
+					    "bias_deg_h",     "bias_instability_deg_h",
+					    "arw_deg_rt_h",   "rrw_deg_h_rt_h",
+					    "accuracy_deg_h", "accuracy_window_s" };
 	struct restab *t = restab_create("Gyro summary (Table 6 style)", 8, cols);
 
 	restab_col_format(t, 2, "%.7g", NULL);
@@ -157,41 +154,41 @@ struct restab *gyroreport_summary_create(void)
 		restab_col_format(t, c, "%.5g", NOT_RESOLVED);
 	restab_col_format(t, 6, "%.5g", NULL);
 	restab_col_format(t, 7, "%g", NULL);
-	restab_note(t, "bias instability, ARW, RRW: the five-term fit; not resolved: "
+	restab_note(t,
+		    "bias instability, ARW, RRW: the five-term fit; not resolved: "
 		    "the fit gives the term no weight (the data do not show it)");
 	return t;
 }
 
-void gyroreport_summary_row(struct restab *t, const char *input,
-			    const char *gyro, const struct noise_model *fit,
-			    const struct accuracy_result *acc)
+void gyroreport_summary_row(struct restab *t, const char *input, const char *gyro,
+			    const struct noise_model *fit, const struct accuracy_result *acc)
 {
-	restab_row(t, "%s\t%s\t%.17g\t%.17g\t%.17g\t%.17g\t%.17g\t%.17g", input, gyro,
-		   acc->bias, resolved(fit->coef[NOISE_BI]), resolved(fit->coef[NOISE_ARW]),
+	restab_row(t, "%s\t%s\t%.17g\t%.17g\t%.17g\t%.17g\t%.17g\t%.17g", input, gyro, acc->bias,
+		   resolved(fit->coef[NOISE_BI]), resolved(fit->coef[NOISE_ARW]),
 		   resolved(fit->coef[NOISE_RRW]), acc->accuracy, acc->window_s);
 }
 
 struct restab *gyroreport_accuracy_create(double confidence)
 {
-	static const char *const cols[] = {
-		"input", "gyro", "span_s", "windows", "gapped_windows", "accuracy_deg_h",
-		"lo_deg_h", "hi_deg_h", "bias_deg_h"
-	};
+	static const char *const cols[] = { "input",    "gyro",           "span_s",
+					    "windows",  "gapped_windows", "accuracy_deg_h",
+					    "lo_deg_h", "hi_deg_h",       "bias_deg_h" };
 	static const char *const fmt[] = { "%.7g", "%.7g", "%.7g", "%.7g" };
 	struct restab *t = restab_create("Gyro accuracy", 9, cols);
 	char conf[64];
 
 	formats(t, 5, fmt, 4);
 	gyroreport_confidence_text(confidence, conf, sizeof conf);
-	restab_note(t, "accuracy: standard deviation (N-1) of the non-overlapping "
+	restab_note(t,
+		    "accuracy: standard deviation (N-1) of the non-overlapping "
 		    "window means; interval: chi-square with N-1 dof at %s "
-		    "confidence; bias: mean rate", conf);
+		    "confidence; bias: mean rate",
+		    conf);
 	return t;
 }
 
-void gyroreport_accuracy_row(struct restab *t, const char *input,
-			     const char *gyro, const char *span,
-			     const struct accuracy_result *r)
+void gyroreport_accuracy_row(struct restab *t, const char *input, const char *gyro,
+			     const char *span, const struct accuracy_result *r)
 {
 	restab_row(t, "%s\t%s\t%s\t%zu\t%zu\t%.17g\t%.17g\t%.17g\t%.17g", input, gyro, span,
 		   r->n_windows, r->n_gapped, r->accuracy, r->lo, r->hi, r->bias);
@@ -231,8 +228,8 @@ static bool distinct_axes(const struct gyro_id *g, int n)
 }
 
 int gyroreport_pair_gyros(const char *ref_path, const struct gyro_id *ref, int nref,
-			  const char *other_path, const struct gyro_id *other,
-			  int nother, int *perm, struct dl_err *err)
+			  const char *other_path, const struct gyro_id *other, int nother,
+			  int *perm, struct dl_err *err)
 {
 	/* axes known on both sides: by axis or not at all; names only pair
 	 * series that carry no axis (text and .npy inputs) */
@@ -245,7 +242,8 @@ int gyroreport_pair_gyros(const char *ref_path, const struct gyro_id *ref, int n
 	for (int i = 0; i < nref && nref == nother && can; i++) {
 		perm[i] = -1;
 		for (int j = 0; j < nother && perm[i] < 0; j++)
-			if (by_axis ? ref[i].axis == other[j].axis : !strcmp(ref[i].name, other[j].name))
+			if (by_axis ? ref[i].axis == other[j].axis
+				    : !strcmp(ref[i].name, other[j].name))
 				perm[i] = j;
 		if (perm[i] < 0)
 			break;
@@ -254,9 +252,9 @@ int gyroreport_pair_gyros(const char *ref_path, const struct gyro_id *ref, int n
 	}
 	describe_gyros(ref, nref, a, sizeof a);
 	describe_gyros(other, nother, b, sizeof b);
-	return dl_fail(err, DL_EINVAL, "%s and %s: the gyros do not pair by %s: %s has %s; %s has %s",
-		       ref_path, other_path, by_axis ? "sensitive axis" : "name", ref_path, a,
-		       other_path, b);
+	return dl_fail(err, DL_EINVAL,
+		       "%s and %s: the gyros do not pair by %s: %s has %s; %s has %s", ref_path,
+		       other_path, by_axis ? "sensitive axis" : "name", ref_path, a, other_path, b);
 }
 
 void gyroreport_pair_name(char *out, size_t n, const char *before, const char *after)
@@ -267,33 +265,33 @@ void gyroreport_pair_name(char *out, size_t n, const char *before, const char *a
 		snprintf(out, n, "%s / %s", before, after);
 }
 
-static struct restab *table10_rows(const struct t10_entry *e, int n,
-				   double threshold)
+static struct restab *table10_rows(const struct t10_entry *e, int n, double threshold)
 {
-	static const char *const cols[] = {
-		"test", "gyro", "before_deg_h", "after_deg_h", "change_deg_h", "trend"
-	};
-	struct restab *t = restab_create("Repeatability of the measured accuracy "
-				      "(Table 10)", 6, cols);
+	static const char *const cols[] = { "test",        "gyro",         "before_deg_h",
+					    "after_deg_h", "change_deg_h", "trend" };
+	struct restab *t = restab_create(
+		"Repeatability of the measured accuracy "
+		"(Table 10)",
+		6, cols);
 	static const char *const fmt[] = { "%.4e", "%.4e", "%.3e" };
 
 	formats(t, 2, fmt, 3);
 
 	for (int i = 0; i < n; i++)
-		restab_row(t, "%s\t%s\t%.17g\t%.17g\t%.17g\t%s", e[i].test, e[i].gyro,
-			   e[i].before, e[i].after, e[i].after - e[i].before,
-			   accuracy_trend_name(accuracy_trend(e[i].before, e[i].after,
-							      threshold)));
-	restab_note(t, "trend: Improvement if the accuracy improved by at least "
+		restab_row(t, "%s\t%s\t%.17g\t%.17g\t%.17g\t%s", e[i].test, e[i].gyro, e[i].before,
+			   e[i].after, e[i].after - e[i].before,
+			   accuracy_trend_name(accuracy_trend(e[i].before, e[i].after, threshold)));
+	restab_note(t,
+		    "trend: Improvement if the accuracy improved by at least "
 		    "%g deg/h, Degradation if it got worse by more, else Small "
-		    "perturbation", threshold);
+		    "perturbation",
+		    threshold);
 	return t;
 }
 
 int gyroreport_t10_pair(const char *before_path, const struct t10_gyro *b, int nb,
-			const char *after_path, const struct t10_gyro *a, int na,
-			const char *test, struct t10_entry **e, int *ne,
-			struct dl_err *err)
+			const char *after_path, const struct t10_gyro *a, int na, const char *test,
+			struct t10_entry **e, int *ne, struct dl_err *err)
 {
 	struct gyro_id *ib = dl_calloc(nb + 1, sizeof *ib), *ia = dl_calloc(na + 1, sizeof *ia);
 	int *perm = dl_malloc((nb + 1) * sizeof *perm), rc;
@@ -328,13 +326,16 @@ struct t10_mean {
 	double before, after;
 };
 
-static struct restab *table10_summary(const struct t10_entry *e, int n,
-				      double threshold)
+static struct restab *table10_summary(const struct t10_entry *e, int n, double threshold)
 {
-	static const char *const cols[] = {
-		"gyro", "tests", "mean_before_deg_h", "mean_after_deg_h",
-		"mean_change_deg_h", "improvement", "small_perturbation", "degradation"
-	};
+	static const char *const cols[] = { "gyro",
+					    "tests",
+					    "mean_before_deg_h",
+					    "mean_after_deg_h",
+					    "mean_change_deg_h",
+					    "improvement",
+					    "small_perturbation",
+					    "degradation" };
 	struct t10_mean *g = dl_calloc(n ? n : 1, sizeof *g);
 	int ng = 0, tot[3] = { 0, 0, 0 };
 	struct restab *t = restab_create("Table 10 summary", 8, cols);
@@ -360,15 +361,16 @@ static struct restab *table10_summary(const struct t10_entry *e, int n,
 			   g[k].before / g[k].n, g[k].after / g[k].n,
 			   (g[k].after - g[k].before) / g[k].n, g[k].trend[TREND_IMPROVEMENT],
 			   g[k].trend[TREND_SMALL], g[k].trend[TREND_DEGRADATION]);
-	restab_note(t, "%d improvement, %d small perturbation, %d degradation of %d "
-		    "comparisons (threshold %g deg/h)", tot[TREND_IMPROVEMENT],
-		    tot[TREND_SMALL], tot[TREND_DEGRADATION], n, threshold);
+	restab_note(t,
+		    "%d improvement, %d small perturbation, %d degradation of %d "
+		    "comparisons (threshold %g deg/h)",
+		    tot[TREND_IMPROVEMENT], tot[TREND_SMALL], tot[TREND_DEGRADATION], n, threshold);
 	free(g);
 	return t;
 }
 
-void gyroreport_table10(const struct t10_entry *e, int n, double threshold,
-			struct restab **table, struct restab **summary)
+void gyroreport_table10(const struct t10_entry *e, int n, double threshold, struct restab **table,
+			struct restab **summary)
 {
 	*table = table10_rows(e, n, threshold);
 	*summary = table10_summary(e, n, threshold);

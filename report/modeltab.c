@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * modeltab.c - the IMU model's results as text, tables and files
  * (report/modeltab.h).  The text layouts are those `ditherlab model` has
@@ -59,7 +60,8 @@ static void print_modes(FILE *f, const struct imu_desc *d, const struct imodel *
 	fprintf(f, "\ndither modes (decoupling rate = kinetic energy in the dither DOF)\n");
 	for (int g = 0; g < ng; g++) {
 		int r = md->dither_mode[g];
-		fprintf(f, "  gyro %-4s fixed-base %8.3f Hz  in-system %8.3f Hz  (mode %d, %.2f%%)\n",
+		fprintf(f,
+			"  gyro %-4s fixed-base %8.3f Hz  in-system %8.3f Hz  (mode %d, %.2f%%)\n",
 			imodel_gyro(m, g)->name, imodel_gyro(m, g)->dither_Hz, md->freq_Hz[r],
 			r + 1, md->ked[r][6 + g]);
 	}
@@ -71,15 +73,18 @@ static void print_decoupling(FILE *f, const struct imodel_decoupling *dc)
 
 	fprintf(f, "\nelastic centre of the isolators: %.3f %.3f %.3f mm from the centroid\n",
 		e[0] * 1e3, e[1] * 1e3, e[2] * 1e3);
-	fprintf(f, "  ||K_t,theta|| = %.4g N/rad at the centroid, %.4g N/rad at the elastic centre\n",
+	fprintf(f,
+		"  ||K_t,theta|| = %.4g N/rad at the centroid, %.4g N/rad at the elastic centre\n",
 		dc->coupling_at_c, dc->coupling_at_ec);
 	fprintf(f, "decoupling condition Eq. 24 (isolator layout about the centroid; 0 = met)\n");
 	fprintf(f, "  sum x = %.3f  sum y = %.3f  sum z = %.3f mm\n", dc->eq24[0] * 1e3,
 		dc->eq24[1] * 1e3, dc->eq24[2] * 1e3);
 	fprintf(f, "  sum xy = %.1f  sum xz = %.1f  sum yz = %.1f mm^2\n", dc->eq24[3] * 1e6,
 		dc->eq24[4] * 1e6, dc->eq24[5] * 1e6);
-	fprintf(f, "decoupling condition Eq. 25 (products of inertia of the locked IMU; 0 = met)\n");
-	fprintf(f, "  Pxy = %.1f  Pxz = %.1f  Pyz = %.1f kg mm^2; largest / smallest moment = 1/%.0f\n",
+	fprintf(f,
+		"decoupling condition Eq. 25 (products of inertia of the locked IMU; 0 = met)\n");
+	fprintf(f,
+		"  Pxy = %.1f  Pxz = %.1f  Pyz = %.1f kg mm^2; largest / smallest moment = 1/%.0f\n",
 		dc->eq25[0] * 1e6, dc->eq25[1] * 1e6, dc->eq25[2] * 1e6,
 		dc->eq25_rel > 0 ? 1 / dc->eq25_rel : INFINITY);
 	fprintf(f, "  locked total: %.4g kg, inertia diag %.4g %.4g %.4g kg mm^2\n",
@@ -153,7 +158,7 @@ static struct restab *dither_table(const struct imodel *m, const struct imodel_m
 static struct restab *decoupling_table(const struct imodel_decoupling *dc)
 {
 	static const char *cols[] = { "quantity", "value", "unit" };
-	static const char *eq24[] = { "eq24_sum_x", "eq24_sum_y", "eq24_sum_z",
+	static const char *eq24[] = { "eq24_sum_x",  "eq24_sum_y",  "eq24_sum_z",
 				      "eq24_sum_xy", "eq24_sum_xz", "eq24_sum_yz" };
 	static const char *eq25[] = { "eq25_Pxy", "eq25_Pxz", "eq25_Pyz" };
 	struct restab *t = restab_create("decoupling", 3, cols);
@@ -244,8 +249,9 @@ int modeltab_frf_csv(FILE *f, const struct imu_desc *d, const struct imodel *m,
 	fprintf(f, "# ditherlab %s model frf; command: %s\n", DITHERLAB_VERSION, command_line);
 	fprintf(f, "# imu: %s sha256 %s; damping %s\n", d->path, d->sha256,
 		modeltab_damping_text(m));
-	fprintf(f, "# excitation gN: unit dither torque (N m) of gyro N; tx..tz: m, rx..rz: rad,"
-		   " accPA: m/s^2 at point P axis A; dB = 20 log10 |H| in those units\n");
+	fprintf(f,
+		"# excitation gN: unit dither torque (N m) of gyro N; tx..tz: m, rx..rz: rad,"
+		" accPA: m/s^2 at point P axis A; dB = 20 log10 |H| in those units\n");
 	fprintf(f, "f_Hz");
 	for (int g = 0; g < ng; g++)
 		for (int r = 0; r < nr; r++) {
@@ -277,7 +283,8 @@ int modeltab_frf_json(FILE *f, const struct imu_desc *d, const struct imodel *m,
 	prov_add_source(&prov, d->path, d->sha256);
 	fputs("{\n  \"provenance\": ", f);
 	prov_write_json(f, &prov);
-	fprintf(f, ",\n  \"damping\": \"%s\",\n", imodel_paper_damping(m) ? "paper" : "per-element");
+	fprintf(f, ",\n  \"damping\": \"%s\",\n",
+		imodel_paper_damping(m) ? "paper" : "per-element");
 	fprintf(f, "  \"f_Hz\": [");
 	for (int l = 0; l < s->n; l++)
 		fprintf(f, "%s%s", l ? ", " : "", modeltab_grid_label(s, l, fb, sizeof(fb)));
@@ -285,11 +292,15 @@ int modeltab_frf_json(FILE *f, const struct imu_desc *d, const struct imodel *m,
 	for (int g = 0; g < ng; g++)
 		for (int r = 0; r < nr; r++) {
 			imr_response_name(d, r, name, sizeof(name));
-			fprintf(f, "    {\"excitation\": \"g%s\", \"response\": \"%s\", \"unit\": \"%s\",\n      \"dB\": [",
+			fprintf(f,
+				"    {\"excitation\": \"g%s\", \"response\": \"%s\", \"unit\": \"%s\",\n      \"dB\": [",
 				imodel_gyro(m, g)->name, name,
-				r < 3 ? "m/(N m)" : r < 6 ? "rad/(N m)" : "(m/s^2)/(N m)");
+				r < 3   ? "m/(N m)"
+				: r < 6 ? "rad/(N m)"
+					: "(m/s^2)/(N m)");
 			for (int l = 0; l < s->n; l++)
-				fprintf(f, "%s%.6f", l ? ", " : "", imr_db(H[((size_t)l * ng + g) * nr + r]));
+				fprintf(f, "%s%.6f", l ? ", " : "",
+					imr_db(H[((size_t)l * ng + g) * nr + r]));
 			fprintf(f, "],\n      \"phase_deg\": [");
 			for (int l = 0; l < s->n; l++)
 				fprintf(f, "%s%.4f", l ? ", " : "",
@@ -328,8 +339,9 @@ int modeltab_table4_header(FILE *f, const struct imodel *m)
 		fprintf(f, " %8s", name);
 	}
 	fputc('\n', f);
-	fprintf(f, "  dB re 1 rad/(N m): H_irj is the block's rotation about gyro j's axis per N m\n"
-		   "  of gyro i's dither torque, at gyro j's in-system dither resonance\n");
+	fprintf(f,
+		"  dB re 1 rad/(N m): H_irj is the block's rotation about gyro j's axis per N m\n"
+		"  of gyro i's dither torque, at gyro j's in-system dither resonance\n");
 	return status(f);
 }
 
@@ -345,8 +357,7 @@ int modeltab_table4_row(FILE *f, const struct imodel *m, const char *label,
 	return status(f);
 }
 
-int modeltab_table4_change(FILE *f, const struct imodel *m,
-			   double a[IMU_MAX_GYROS][IMU_MAX_GYROS],
+int modeltab_table4_change(FILE *f, const struct imodel *m, double a[IMU_MAX_GYROS][IMU_MAX_GYROS],
 			   double b[IMU_MAX_GYROS][IMU_MAX_GYROS])
 {
 	int pairs[IMU_MAX_GYROS * IMU_MAX_GYROS][2], n = dcp_peak_columns(m, pairs);
@@ -371,8 +382,9 @@ int modeltab_peaks_json_begin(FILE *f, const struct imodel *m, const struct prov
 {
 	fputs("{\n  \"provenance\": ", f);
 	prov_write_json(f, prov);
-	fprintf(f, ",\n  \"damping\": \"%s\",\n  \"unit\": \"dB re 1 rad/(N m), "
-		   "at the in-system dither resonances\",\n  \"files\": [\n",
+	fprintf(f,
+		",\n  \"damping\": \"%s\",\n  \"unit\": \"dB re 1 rad/(N m), "
+		"at the in-system dither resonances\",\n  \"files\": [\n",
 		imodel_paper_damping(m) ? "paper" : "per-element");
 	return status(f);
 }
@@ -420,14 +432,15 @@ void modeltab_optimize_header(char *buf, size_t n, const struct imu_desc *d,
 			      const struct dcp_options *o, const struct dcp_result *res,
 			      const char *command_line)
 {
-	snprintf(buf, n,
-		 "written by ditherlab %s: %s\n"
-		 "from %s (sha256 %s)\n"
-		 "objective Eq. 28 (beta1 %g, beta2 %g, at the in-system dither resonances): %.6g -> %.6g\n"
-		 "NLopt %s (%d evaluations) + BOBYQA (%d), seed %llu\n",
-		 DITHERLAB_VERSION, command_line, d->path, d->sha256, o->w.beta1, o->w.beta2,
-		 res->F0, res->F, dcp_algorithm_name(o->global), res->evals_global,
-		 res->evals_local, (unsigned long long)o->seed);
+	snprintf(
+		buf, n,
+		"written by ditherlab %s: %s\n"
+		"from %s (sha256 %s)\n"
+		"objective Eq. 28 (beta1 %g, beta2 %g, at the in-system dither resonances): %.6g -> %.6g\n"
+		"NLopt %s (%d evaluations) + BOBYQA (%d), seed %llu\n",
+		DITHERLAB_VERSION, command_line, d->path, d->sha256, o->w.beta1, o->w.beta2,
+		res->F0, res->F, dcp_algorithm_name(o->global), res->evals_global, res->evals_local,
+		(unsigned long long)o->seed);
 }
 
 /* An NLopt result code by its name, as NLopt's documentation gives it. */
@@ -438,29 +451,32 @@ static const char *stage_result(int code, int evals)
 	return dcp_result_name(code);
 }
 
-int modeltab_optimize_summary(FILE *f, const struct dcp_options *o,
-			      const struct dcp_result *res, int nv)
+int modeltab_optimize_summary(FILE *f, const struct dcp_options *o, const struct dcp_result *res,
+			      int nv)
 {
-	fprintf(f, "objective Eq. 28 (beta1 %g, beta2 %g; evaluated at the in-system dither resonances)\n",
+	fprintf(f,
+		"objective Eq. 28 (beta1 %g, beta2 %g; evaluated at the in-system dither resonances)\n",
 		o->w.beta1, o->w.beta2);
 	fprintf(f, "  before %.6g  after %.6g  (%.2f dB)\n", res->F0, res->F,
 		20 * log10(res->F / res->F0));
-	fprintf(f, "  %d free variables; %d global + %d BOBYQA evaluations in %.2f s\n"
-		   "  NLopt: global stage %s, BOBYQA %s\n", nv, res->evals_global, res->evals_local,
-		res->seconds, stage_result(res->nlopt_global, res->evals_global),
+	fprintf(f,
+		"  %d free variables; %d global + %d BOBYQA evaluations in %.2f s\n"
+		"  NLopt: global stage %s, BOBYQA %s\n",
+		nv, res->evals_global, res->evals_local, res->seconds,
+		stage_result(res->nlopt_global, res->evals_global),
 		stage_result(res->nlopt_local, res->evals_local));
 	return status(f);
 }
 
-int modeltab_simulate_summary(FILE *f, const struct imu_desc *d,
-			      const struct imsim_report *rep)
+int modeltab_simulate_summary(FILE *f, const struct imu_desc *d, const struct imsim_report *rep)
 {
 	for (int g = 0; g < d->n_gyros; g++)
 		if (rep->torque_Nm[g] == 0)
 			fprintf(f, "gyro %s: %.3f Hz in-system, dither off\n", d->gyro[g].name,
 				rep->f_Hz[g]);
 		else
-			fprintf(f, "gyro %s: %.3f Hz in-system, dither %.2f arcsec peak, torque %.4g N m peak\n",
+			fprintf(f,
+				"gyro %s: %.3f Hz in-system, dither %.2f arcsec peak, torque %.4g N m peak\n",
 				d->gyro[g].name, rep->f_Hz[g], rep->amplitude_arcsec[g],
 				rep->torque_Nm[g]);
 	return status(f);

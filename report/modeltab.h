@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * modeltab.h - the IMU model's results as text, tables and files: the
  * modes report (text, or modes / mode shapes / dither modes / decoupling
@@ -75,8 +76,7 @@ int modeltab_table3(FILE *f, const struct imu_desc *d, const struct imu_desc *o)
 int modeltab_table4_header(FILE *f, const struct imodel *m);
 int modeltab_table4_row(FILE *f, const struct imodel *m, const char *label,
 			double pk[IMU_MAX_GYROS][IMU_MAX_GYROS]);
-int modeltab_table4_change(FILE *f, const struct imodel *m,
-			   double a[IMU_MAX_GYROS][IMU_MAX_GYROS],
+int modeltab_table4_change(FILE *f, const struct imodel *m, double a[IMU_MAX_GYROS][IMU_MAX_GYROS],
 			   double b[IMU_MAX_GYROS][IMU_MAX_GYROS]);
 int modeltab_resonances(FILE *f, const struct imodel *m, const double *f_Hz);
 
@@ -97,12 +97,11 @@ int modeltab_peaks_json_end(FILE *f);
 void modeltab_optimize_header(char *buf, size_t n, const struct imu_desc *d,
 			      const struct dcp_options *o, const struct dcp_result *res,
 			      const char *command_line);
-int modeltab_optimize_summary(FILE *f, const struct dcp_options *o,
-			      const struct dcp_result *res, int nv);
+int modeltab_optimize_summary(FILE *f, const struct dcp_options *o, const struct dcp_result *res,
+			      int nv);
 
 /* `model simulate`: per gyro its in-system frequency and drive (or "dither
  * off"). */
-int modeltab_simulate_summary(FILE *f, const struct imu_desc *d,
-			      const struct imsim_report *rep);
+int modeltab_simulate_summary(FILE *f, const struct imu_desc *d, const struct imsim_report *rep);
 
 #endif

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * peakfmt.c - writes peak tables as Markdown, CSV, JSON or HTML, laid out
  * and rounded as the paper's Table 9 (see peaks.h).
@@ -58,18 +59,19 @@ static void summary_text(FILE *f, const struct pk_table *t)
 		t->n_attenuated, t->n_coupled, t->n_over_half, t->n_coupled);
 	if (m && t->max_reduction > 0)
 		fprintf(f, "; largest attenuation %.1f%% (point %d %s, %.2f Hz)",
-			pct(t->max_reduction), m->point, axis_label(m->axis),
-			m->before.freq_Hz);
-	else if (m)   /* a negative "largest attenuation" reads as a result */
-		fprintf(f, "; none attenuated: the smallest increase is point %d %s, after = "
-			"%.3g x before", m->point, axis_label(m->axis), 1 - t->max_reduction);
+			pct(t->max_reduction), m->point, axis_label(m->axis), m->before.freq_Hz);
+	else if (m) /* a negative "largest attenuation" reads as a result */
+		fprintf(f,
+			"; none attenuated: the smallest increase is point %d %s, after = "
+			"%.3g x before",
+			m->point, axis_label(m->axis), 1 - t->max_reduction);
 }
 
 static void settings_text(FILE *f, const struct pk_table *t)
 {
-	fprintf(f, "window %s, resolution %g Hz, peak searched within +-%g Hz of the nominal frequency, at least %lld averages",
-		t->window, t->resolution_Hz, t->search_Hz,
-		(long long)t->min_averages);
+	fprintf(f,
+		"window %s, resolution %g Hz, peak searched within +-%g Hz of the nominal frequency, at least %lld averages",
+		t->window, t->resolution_Hz, t->search_Hz, (long long)t->min_averages);
 }
 
 static int amp_decimals(const struct pk_row *r)
@@ -80,19 +82,22 @@ static int amp_decimals(const struct pk_row *r)
 /* The HTML header row; data-col names are the CSV's columns. */
 static void html_header(FILE *f, const struct pk_table *t, const char *id, bool coupled)
 {
-	fprintf(f, "<table id=\"%s-%s\">\n<tr><th data-col=\"point\">Measuring point</th>"
+	fprintf(f,
+		"<table id=\"%s-%s\">\n<tr><th data-col=\"point\">Measuring point</th>"
 		"<th data-col=\"axis\">Axis</th><th data-col=\"nominal_Hz\">Nominal (Hz)</th>"
-		"<th data-col=\"frequency_Hz\">Frequency (Hz)</th>", id, coupled ? "coupled" : "same");
-	fputs(t->compare ? "<th data-col=\"before_m_s2\">Before (m/s&sup2;)</th><th data-col=\"after_m_s2\">"
-			   "After (m/s&sup2;)</th><th data-col=\"reduction_percent\">Reduction ratio</th></tr>\n"
-			 : "<th data-col=\"amplitude_m_s2\">Amplitude (m/s&sup2; peak)</th>"
-			   "<th data-col=\"rms_m_s2\">RMS (m/s&sup2;)</th></tr>\n", f);
+		"<th data-col=\"frequency_Hz\">Frequency (Hz)</th>",
+		id, coupled ? "coupled" : "same");
+	fputs(t->compare
+		      ? "<th data-col=\"before_m_s2\">Before (m/s&sup2;)</th><th data-col=\"after_m_s2\">"
+			"After (m/s&sup2;)</th><th data-col=\"reduction_percent\">Reduction ratio</th></tr>\n"
+		      : "<th data-col=\"amplitude_m_s2\">Amplitude (m/s&sup2; peak)</th>"
+			"<th data-col=\"rms_m_s2\">RMS (m/s&sup2;)</th></tr>\n",
+	      f);
 }
 
 /* One table section (coupled or same-direction rows) in md or html (then
  * with table id `id`-coupled / -same). */
-static void write_rows(FILE *f, const struct pk_table *t, bool coupled,
-		       const char *id)
+static void write_rows(FILE *f, const struct pk_table *t, bool coupled, const char *id)
 {
 	bool html = id != NULL;
 	const char *c0 = html ? "<tr><td>" : "| ", *cs = html ? "</td><td>" : " | ";
@@ -102,22 +107,23 @@ static void write_rows(FILE *f, const struct pk_table *t, bool coupled,
 		html_header(f, t, id, coupled);
 	} else {
 		fputs("| Measuring point | Axis | Nominal (Hz) | Frequency (Hz) | ", f);
-		fputs(t->compare ? "Before (m/s²) | After (m/s²) | Reduction ratio |\n|---:|---|---:|---:|---:|---:|---:|\n"
-				 : "Amplitude (m/s² peak) | RMS (m/s²) |\n|---:|---|---:|---:|---:|---:|\n", f);
+		fputs(t->compare
+			      ? "Before (m/s²) | After (m/s²) | Reduction ratio |\n|---:|---|---:|---:|---:|---:|---:|\n"
+			      : "Amplitude (m/s² peak) | RMS (m/s²) |\n|---:|---|---:|---:|---:|---:|\n",
+		      f);
 	}
 	for (int i = 0; i < t->n_rows; i++) {
 		const struct pk_row *r = &t->rows[i];
 		if (r->coupled != coupled)
 			continue;
-		fprintf(f, "%s%d%s%s%s%g%s%.2f%s", c0, r->point, cs,
-			axis_label(r->axis), cs, r->nominal_Hz, cs,
-			r->before.freq_Hz, cs);
+		fprintf(f, "%s%d%s%s%s%g%s%.2f%s", c0, r->point, cs, axis_label(r->axis), cs,
+			r->nominal_Hz, cs, r->before.freq_Hz, cs);
 		if (t->compare)
 			fprintf(f, "%.*f%s%.*f%s%.1f%%%s", amp_decimals(r), r->before.amplitude, cs,
 				amp_decimals(r), r->after.amplitude, cs, pct(r->reduction), ce);
 		else
-			fprintf(f, "%.3f%s%.3f%s", r->before.amplitude, cs,
-				r->before.amplitude_rms, ce);
+			fprintf(f, "%.3f%s%.3f%s", r->before.amplitude, cs, r->before.amplitude_rms,
+				ce);
 	}
 	if (html)
 		fputs("</table>\n", f);
@@ -125,8 +131,9 @@ static void write_rows(FILE *f, const struct pk_table *t, bool coupled,
 
 static void write_md(FILE *f, const struct pk_table *t, const char *prov)
 {
-	fprintf(f, "# %s\n\n", t->compare ? "Coupled vibration peaks before and after"
-					  : "Dither peaks of one run");
+	fprintf(f, "# %s\n\n",
+		t->compare ? "Coupled vibration peaks before and after"
+			   : "Dither peaks of one run");
 	if (t->compare)
 		fprintf(f, "before: `%s`  \nafter: `%s`  \n", t->before_file, t->after_file);
 	else
@@ -159,8 +166,7 @@ static int same_unchanged(const struct pk_table *t, bool *all)
 	return n;
 }
 
-int pk_table_write_html_fragment(FILE *f, const struct pk_table *t, int hlevel,
-				 const char *id)
+int pk_table_write_html_fragment(FILE *f, const struct pk_table *t, int hlevel, const char *id)
 {
 	int h = hlevel < 1 ? 1 : hlevel > 6 ? 6 : hlevel, n_same;
 	bool fold;
@@ -177,8 +183,10 @@ int pk_table_write_html_fragment(FILE *f, const struct pk_table *t, int hlevel,
 	fprintf(f, "<h%d>Same-direction components</h%d>\n", h, h);
 	n_same = same_unchanged(t, &fold);
 	if (fold && n_same)
-		fprintf(f, "<details id=\"%s-same-folded\"><summary>All %d same-direction components "
-			"unchanged: reduction 0.0%% on every one</summary>\n", id, n_same);
+		fprintf(f,
+			"<details id=\"%s-same-folded\"><summary>All %d same-direction components "
+			"unchanged: reduction 0.0%% on every one</summary>\n",
+			id, n_same);
 	write_rows(f, t, false, id);
 	if (fold && n_same)
 		fputs("</details>\n", f);
@@ -189,11 +197,13 @@ static void write_html(FILE *f, const struct pk_table *t, const char *prov)
 {
 	fputs("<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>ditherlab peaks</title>\n"
 	      "<style>table{border-collapse:collapse}td,th{border:1px solid #999;padding:2px 8px;text-align:right}</style>\n"
-	      "</head><body>\n", f);
+	      "</head><body>\n",
+	      f);
 	if (prov)
 		fprintf(f, "<!-- %s -->\n", prov);
-	fprintf(f, "<h1>%s</h1>\n", t->compare ? "Coupled vibration peaks before and after"
-					   : "Dither peaks of one run");
+	fprintf(f, "<h1>%s</h1>\n",
+		t->compare ? "Coupled vibration peaks before and after"
+			   : "Dither peaks of one run");
 	pk_table_write_html_fragment(f, t, 2, "table9");
 	fputs("</body></html>\n", f);
 }
@@ -202,15 +212,17 @@ static void write_csv(FILE *f, const struct pk_table *t, const char *prov)
 {
 	if (prov)
 		fprintf(f, "# %s\n", prov);
-	fputs(t->compare ? "component,point,axis,nominal_Hz,frequency_Hz,before_m_s2,after_m_s2,reduction_percent\n"
-			 : "component,point,axis,nominal_Hz,frequency_Hz,amplitude_m_s2,rms_m_s2\n", f);
+	fputs(t->compare
+		      ? "component,point,axis,nominal_Hz,frequency_Hz,before_m_s2,after_m_s2,reduction_percent\n"
+		      : "component,point,axis,nominal_Hz,frequency_Hz,amplitude_m_s2,rms_m_s2\n",
+	      f);
 	for (int pass = 0; pass < 2; pass++)
 		for (int i = 0; i < t->n_rows; i++) {
 			const struct pk_row *r = &t->rows[i];
 			if (r->coupled != (pass == 0))
 				continue;
-			fprintf(f, "%s,%d,%c,%g,%.2f,", r->coupled ? "coupled" : "same",
-				r->point, r->axis, r->nominal_Hz, r->before.freq_Hz);
+			fprintf(f, "%s,%d,%c,%g,%.2f,", r->coupled ? "coupled" : "same", r->point,
+				r->axis, r->nominal_Hz, r->before.freq_Hz);
 			if (t->compare)
 				fprintf(f, "%.*f,%.*f,%.1f\n", amp_decimals(r), r->before.amplitude,
 					amp_decimals(r), r->after.amplitude, pct(r->reduction));
@@ -236,11 +248,13 @@ static void write_json(FILE *f, const struct pk_table *t, const struct provenanc
 		fputs(",\n  \"after_file\": ", f);
 		dl_json_string(f, t->after_file);
 	}
-	fprintf(f, ",\n  \"window\": \"%s\", \"resolution_Hz\": %g, \"search_Hz\": %g, \"min_averages\": %lld,\n  \"rows\": [\n",
+	fprintf(f,
+		",\n  \"window\": \"%s\", \"resolution_Hz\": %g, \"search_Hz\": %g, \"min_averages\": %lld,\n  \"rows\": [\n",
 		t->window, t->resolution_Hz, t->search_Hz, (long long)t->min_averages);
 	for (int i = 0; i < t->n_rows; i++) {
 		const struct pk_row *r = &t->rows[i];
-		fprintf(f, "    {\"component\": \"%s\", \"point\": %d, \"axis\": \"%c\", \"channel\": \"%s\", \"nominal_Hz\": %g, ",
+		fprintf(f,
+			"    {\"component\": \"%s\", \"point\": %d, \"axis\": \"%c\", \"channel\": \"%s\", \"nominal_Hz\": %g, ",
 			r->coupled ? "coupled" : "same", r->point, r->axis, r->name, r->nominal_Hz);
 		json_est(f, "before", &r->before);
 		if (t->compare) {
@@ -252,7 +266,8 @@ static void write_json(FILE *f, const struct pk_table *t, const struct provenanc
 	}
 	fputs("  ]", f);
 	if (t->compare)
-		fprintf(f, ",\n  \"summary\": {\"groups\": %d, \"attenuated\": %d, \"over_50_percent\": %d, \"max_reduction\": %.9g}",
+		fprintf(f,
+			",\n  \"summary\": {\"groups\": %d, \"attenuated\": %d, \"over_50_percent\": %d, \"max_reduction\": %.9g}",
 			t->n_coupled, t->n_attenuated, t->n_over_half, t->max_reduction);
 	fputs("\n}\n", f);
 }

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * report.c - gathers the before/after comparison report (see report.h):
  * run metadata and data quality, dither spectra and Table 9 per pair of
@@ -51,8 +52,9 @@ static void read_quality(struct rpt_run *u, struct rf_reader *r)
 		u->complete[p - 1] = rf_completeness(r, p);
 	/* a run without RLG data has no gyro completeness (NaN), not 0 % */
 	for (int g = 0; g < u->n_gyros; g++)
-		u->complete[u->n_points + g] = u->meta.n_rlg_seconds > 0 ?
-			rf_completeness(r, RF_GROUP_GYRO_BASE + g) : NAN;
+		u->complete[u->n_points + g] = u->meta.n_rlg_seconds > 0
+						     ? rf_completeness(r, RF_GROUP_GYRO_BASE + g)
+						     : NAN;
 	u->n_gaps = ng > 0 ? ng : 0;
 	for (int i = 0; i < u->n_gaps; i++) {
 		if (i < RPT_MAX_GAPS_SHOWN)
@@ -72,8 +74,7 @@ static void read_quality(struct rpt_run *u, struct rf_reader *r)
 
 /* Whether the run's accelerometer data can show the dither tones; if not,
  * why in u->vib_note. */
-static bool vib_possible(struct rpt_run *u, const struct chantab *t,
-			 const struct rpt_options *o)
+static bool vib_possible(struct rpt_run *u, const struct chantab *t, const struct rpt_options *o)
 {
 	double fmax = 0, fs = u->meta.sample_rate_Hz, res = o->spec.cfg.resolution_Hz;
 
@@ -107,8 +108,8 @@ static bool vib_possible(struct rpt_run *u, const struct chantab *t,
 	return true;
 }
 
-static int load_spectra(struct rpt_run *u, struct rf_reader *r,
-			const struct rpt_options *o, struct dl_err *err)
+static int load_spectra(struct rpt_run *u, struct rf_reader *r, const struct rpt_options *o,
+			struct dl_err *err)
 {
 	struct specrun_opts so = o->spec;
 	int rc;
@@ -123,19 +124,20 @@ static int load_spectra(struct rpt_run *u, struct rf_reader *r,
 		dl_strlcpy(u->spec.command_line, o->command_line, sizeof u->spec.command_line);
 	for (int c = 0; c < u->spec.n_channels; c++)
 		if (u->spec.ch[c].n_averages == 0) {
-			snprintf(u->vib_note, sizeof u->vib_note, "channel %s has no complete "
-				 "segment without a gap", u->spec.ch[c].name);
+			snprintf(u->vib_note, sizeof u->vib_note,
+				 "channel %s has no complete "
+				 "segment without a gap",
+				 u->spec.ch[c].name);
 			u->vib = false;
 			break;
 		}
 	return 0;
 }
 
-static int gyro_stats(struct rpt_gyro *g, const struct gyro_series *s,
-		      const struct rpt_options *o, struct dl_err *err)
+static int gyro_stats(struct rpt_gyro *g, const struct gyro_series *s, const struct rpt_options *o,
+		      struct dl_err *err)
 {
-	struct accuracy_opts ao = { .window_s = o->accuracy_window_s,
-				    .confidence = o->confidence };
+	struct accuracy_opts ao = { .window_s = o->accuracy_window_s, .confidence = o->confidence };
 	struct allan_opts alo = { o->confidence, 2, false };
 	struct allan *a;
 	size_t nm, *m;
@@ -164,8 +166,7 @@ static int gyro_stats(struct rpt_gyro *g, const struct gyro_series *s,
 
 /* Returns 0, 1 when the data is too gappy (noted in u->gyro_note) or a
  * DL_E* code. */
-static int load_gyros(struct rpt_run *u, const struct rpt_options *o,
-		      struct dl_err *err)
+static int load_gyros(struct rpt_run *u, const struct rpt_options *o, struct dl_err *err)
 {
 	struct gyroseries_opts go = { 0 };
 	struct gyro_series *s = NULL;
@@ -186,7 +187,8 @@ static int load_gyros(struct rpt_run *u, const struct rpt_options *o,
 			break;
 		}
 		if (u->g[i].acc.n_windows < 2) {
-			snprintf(u->gyro_note, sizeof u->gyro_note, "%s: %zu whole %g s windows "
+			snprintf(u->gyro_note, sizeof u->gyro_note,
+				 "%s: %zu whole %g s windows "
 				 "without a gap; the accuracy needs 2 (%zu windows hold a gap)",
 				 s[i].name, u->g[i].acc.n_windows, u->g[i].acc.window_s,
 				 u->g[i].acc.n_gapped);
@@ -214,7 +216,8 @@ static int load_run(struct rpt_run *u, const char *path, enum rpt_side side,
 	t = rf_chantab(r);
 	u->n_points = t->n_points;
 	u->n_gyros = t->n_gyros;
-	u->duration_s = u->meta.sample_rate_Hz > 0 ? (double)u->meta.n_rows / u->meta.sample_rate_Hz : 0;
+	u->duration_s = u->meta.sample_rate_Hz > 0 ? (double)u->meta.n_rows / u->meta.sample_rate_Hz
+						   : 0;
 	read_quality(u, r);
 	if ((u->vib = vib_possible(u, t, o)))
 		rc = load_spectra(u, r, o, err);
@@ -228,12 +231,13 @@ static int load_run(struct rpt_run *u, const char *path, enum rpt_side side,
 	else if ((double)u->meta.n_rlg_seconds / u->meta.rlg_rate_Hz < 2 * win)
 		snprintf(u->gyro_note, sizeof u->gyro_note,
 			 "%lld s of RLG data is shorter than two %g s accuracy windows "
-			 "(--accuracy-window %g would fit)", (long long)u->meta.n_rlg_seconds, win,
+			 "(--accuracy-window %g would fit)",
+			 (long long)u->meta.n_rlg_seconds, win,
 			 floor((double)u->meta.n_rlg_seconds / u->meta.rlg_rate_Hz / 2));
 	else if ((rc = load_gyros(u, o, err)) == 0)
 		u->gyro = true;
 	if (rc == 1)
-		rc = 0;   /* not enough gap-free data: noted */
+		rc = 0; /* not enough gap-free data: noted */
 	if (rc)
 		return rc;
 	return sha256_file_progress(path, u->sha256, o->progress, err);
@@ -242,8 +246,7 @@ static int load_run(struct rpt_run *u, const char *path, enum rpt_side side,
 /* ------------------------------------------------------------ pairs */
 
 /* Indices of the runs of one side that can show vib (or gyro) data. */
-static int runs_with(const struct report *r, enum rpt_side side, bool vib,
-		     int *idx)
+static int runs_with(const struct report *r, enum rpt_side side, bool vib, int *idx)
 {
 	int n = 0;
 
@@ -255,11 +258,11 @@ static int runs_with(const struct report *r, enum rpt_side side, bool vib,
 
 /* Fails for unequal pair counts, naming the side with fewer such runs,
  * that side's runs left out and why, and what to do. */
-static int pair_mismatch(const struct report *r, int nb, int na, bool vib,
-			 struct dl_err *err)
+static int pair_mismatch(const struct report *r, int nb, int na, bool vib, struct dl_err *err)
 {
 	enum rpt_side few = nb < na ? RPT_BEFORE : RPT_AFTER;
-	const char *what = vib ? "dither spectra" : "gyro data", *side = few == RPT_BEFORE ? "before" : "after";
+	const char *what = vib ? "dither spectra" : "gyro data",
+		   *side = few == RPT_BEFORE ? "before" : "after";
 	char why[600];
 	size_t k = 0;
 
@@ -271,7 +274,8 @@ static int pair_mismatch(const struct report *r, int nb, int na, bool vib,
 			k += snprintf(why + k, sizeof why - k, "%s%s: %s", k ? "; " : "", u->path,
 				      vib ? u->vib_note : u->gyro_note);
 	}
-	return dl_fail(err, DL_EINVAL, "%d before run%s but %d after run%s have %s: the %s side "
+	return dl_fail(err, DL_EINVAL,
+		       "%d before run%s but %d after run%s have %s: the %s side "
 		       "lacks %s (%s); runs are compared in pairs: give %s runs with %s%s",
 		       nb, nb == 1 ? "" : "s", na, na == 1 ? "" : "s", what, side, what,
 		       *why ? why : "no run", side, what,
@@ -296,11 +300,11 @@ static bool distinct_tests(const struct rpt_run_id *r, int n)
 	return true;
 }
 
-int rpt_pair_runs(const struct rpt_run_id *before, int nb,
-		  const struct rpt_run_id *after, int na, int *perm,
-		  struct dl_err *err)
+int rpt_pair_runs(const struct rpt_run_id *before, int nb, const struct rpt_run_id *after, int na,
+		  int *perm, struct dl_err *err)
 {
-	bool by_test = nb > 0 && nb == na && distinct_tests(before, nb) && distinct_tests(after, na);
+	bool by_test = nb > 0 && nb == na && distinct_tests(before, nb) &&
+		       distinct_tests(after, na);
 	bool shared = false;
 
 	/* numbering that goes on across the builds (before tests 1-3, after
@@ -324,17 +328,18 @@ int rpt_pair_runs(const struct rpt_run_id *before, int nb,
 
 			tests[0] = 0;
 			for (int j = 0; j < na && k < sizeof tests; j++)
-				k += snprintf(tests + k, sizeof tests - k, "%s%s", j ? ", " : "", after[j].test);
-			return dl_fail(err, DL_EINVAL, "%s is test %s, but no after run is (the after "
-				       "runs are tests %s): runs are paired by test number", before[i].path,
-				       before[i].test, tests);
+				k += snprintf(tests + k, sizeof tests - k, "%s%s", j ? ", " : "",
+					      after[j].test);
+			return dl_fail(err, DL_EINVAL,
+				       "%s is test %s, but no after run is (the after "
+				       "runs are tests %s): runs are paired by test number",
+				       before[i].path, before[i].test, tests);
 		}
 	}
 	return by_test;
 }
 
-void rpt_test_label(char *out, size_t n, int how, int i, const char *before,
-		    const char *after)
+void rpt_test_label(char *out, size_t n, int how, int i, const char *before, const char *after)
 {
 	if (how == 1)
 		snprintf(out, n, "%s", before);
@@ -344,9 +349,8 @@ void rpt_test_label(char *out, size_t n, int how, int i, const char *before,
 		snprintf(out, n, "%d", i + 1);
 }
 
-int rpt_pair_tests(const struct rpt_run_id *before, const struct rpt_run_id *after,
-		   int n, int *perm, char (*test)[72], char *warning, size_t wn,
-		   struct dl_err *err)
+int rpt_pair_tests(const struct rpt_run_id *before, const struct rpt_run_id *after, int n,
+		   int *perm, char (*test)[72], char *warning, size_t wn, struct dl_err *err)
 {
 	int how = rpt_pair_runs(before, n, after, n, perm, err);
 
@@ -355,11 +359,13 @@ int rpt_pair_tests(const struct rpt_run_id *before, const struct rpt_run_id *aft
 	if (how < 0)
 		return how;
 	if (how == RPT_PAIRED_IN_ORDER_TESTS_DIFFER)
-		snprintf(warning, wn, "the before and after runs share no test number (%s is test "
-			 "%s, %s test %s): paired in the order given", before[0].path, before[0].test,
-			 after[0].path, after[0].test);
+		snprintf(warning, wn,
+			 "the before and after runs share no test number (%s is test "
+			 "%s, %s test %s): paired in the order given",
+			 before[0].path, before[0].test, after[0].path, after[0].test);
 	for (int i = 0; test && i < n; i++)
-		rpt_test_label(test[i], sizeof test[i], how, i, before[i].test, after[perm[i]].test);
+		rpt_test_label(test[i], sizeof test[i], how, i, before[i].test,
+			       after[perm[i]].test);
 	return how;
 }
 
@@ -370,8 +376,7 @@ const char *rpt_label_contradicts(const char *label, enum rpt_side side)
 	return label && strcasestr(label, word) ? word : NULL;
 }
 
-bool rpt_label_warning(char *buf, size_t n, const char *path, const char *label,
-		       enum rpt_side side)
+bool rpt_label_warning(char *buf, size_t n, const char *path, const char *label, enum rpt_side side)
 {
 	if (!rpt_label_contradicts(label, side))
 		return false;
@@ -389,7 +394,7 @@ static double floor_near(const struct specfile *s, int ch, double f)
 	for (size_t k = 0; k < s->n_lines; k++)
 		if (fabs(s->freq_Hz[k] - f) <= FLOOR_BAND_HZ)
 			v[n++] = s->peak[(size_t)ch * s->n_lines + k];
-	for (size_t i = 1; i < n; i++)   /* insertion sort: ~80 values */
+	for (size_t i = 1; i < n; i++) /* insertion sort: ~80 values */
 		for (size_t j = i; j > 0 && v[j - 1] > v[j]; j--) {
 			double x = v[j];
 			v[j] = v[j - 1];
@@ -431,7 +436,8 @@ static int pair_runs(struct report *r, const int *b, int *a, int n, char (*test)
 
 static int build_vib(struct report *r, struct dl_err *err)
 {
-	int *b = dl_malloc((r->n_runs + 1) * sizeof *b), *a = dl_malloc((r->n_runs + 1) * sizeof *a);
+	int *b = dl_malloc((r->n_runs + 1) * sizeof *b),
+	    *a = dl_malloc((r->n_runs + 1) * sizeof *a);
 	int nb = runs_with(r, RPT_BEFORE, true, b), na = runs_with(r, RPT_AFTER, true, a), rc = 0;
 
 	if (nb != na) {
@@ -497,7 +503,8 @@ static void summary_rows(struct report *r, const struct rpt_run *u)
  * same gyro.  Returns 0 / DL_EINVAL naming both runs. */
 static int align_gyros(const struct rpt_run *ref, struct rpt_run *u, struct dl_err *err)
 {
-	struct gyro_id *gr = dl_calloc(ref->n_g + 1, sizeof *gr), *gu = dl_calloc(u->n_g + 1, sizeof *gu);
+	struct gyro_id *gr = dl_calloc(ref->n_g + 1, sizeof *gr),
+		       *gu = dl_calloc(u->n_g + 1, sizeof *gu);
 	int *perm = dl_malloc((ref->n_g + 1) * sizeof *perm), rc;
 
 	for (int g = 0; g < ref->n_g; g++)
@@ -547,8 +554,9 @@ static void gyro_verdict(struct report *r)
 					     r->opt.threshold)]++;
 	}
 	r->gyro_verdict = r->gyro_trend[TREND_IMPROVEMENT] == ng ? RPT_BETTER
-			  : r->gyro_trend[TREND_DEGRADATION] == ng ? RPT_WORSE
-			  : r->gyro_trend[TREND_SMALL] == ng ? RPT_SAME : RPT_MIXED;
+			: r->gyro_trend[TREND_DEGRADATION] == ng ? RPT_WORSE
+			: r->gyro_trend[TREND_SMALL] == ng       ? RPT_SAME
+								 : RPT_MIXED;
 }
 
 const char *rpt_verdict_name(enum rpt_verdict v)
@@ -574,9 +582,10 @@ static struct t10_gyro *t10_gyros(const struct rpt_run *u)
 
 static int build_gyro(struct report *r, struct dl_err *err)
 {
-	int *b = dl_malloc((r->n_runs + 1) * sizeof *b), *a = dl_malloc((r->n_runs + 1) * sizeof *a);
+	int *b = dl_malloc((r->n_runs + 1) * sizeof *b),
+	    *a = dl_malloc((r->n_runs + 1) * sizeof *a);
 	int nb = runs_with(r, RPT_BEFORE, false, b), na = runs_with(r, RPT_AFTER, false, a), rc = 0;
-	char (*test)[72] = dl_calloc(nb + 1, sizeof *test);
+	char(*test)[72] = dl_calloc(nb + 1, sizeof *test);
 
 	if (nb != na) {
 		rc = pair_mismatch(r, nb, na, false, err);
@@ -649,7 +658,8 @@ static int cmp_double(const void *a, const void *b)
  * resonances exactly (the coupled peaks are sharp). */
 static int model_frf(struct rpt_model *mo, const struct imodel *m, struct dl_err *err)
 {
-	int ng = mo->n_gyros, n = imodel_ndof(m), base = (int)((FRF_FMAX_HZ - FRF_FMIN_HZ) / FRF_STEP_HZ) + 1;
+	int ng = mo->n_gyros, n = imodel_ndof(m),
+	    base = (int)((FRF_FMAX_HZ - FRF_FMIN_HZ) / FRF_STEP_HZ) + 1;
 	double complex X[IMODEL_MAX_DOF * IMU_MAX_GYROS];
 
 	mo->freq_Hz = dl_malloc((base + ng) * sizeof *mo->freq_Hz);
@@ -675,8 +685,8 @@ static int model_frf(struct rpt_model *mo, const struct imodel *m, struct dl_err
 }
 
 /* The accelerations predicted at the channels of `t`. */
-static int model_predict(struct rpt_model *mo, const struct imodel *m,
-			 const struct chantab *t, struct dl_err *err)
+static int model_predict(struct rpt_model *mo, const struct imodel *m, const struct chantab *t,
+			 struct dl_err *err)
 {
 	struct synth_scenario *sc = dl_calloc(1, sizeof *sc);
 	struct imsim_drive drv;
@@ -693,14 +703,15 @@ static int model_predict(struct rpt_model *mo, const struct imodel *m,
 		mo->pred = dl_malloc((size_t)t->n_channels * mo->n_gyros * sizeof *mo->pred);
 		for (int g = 0; g < mo->n_gyros; g++)
 			for (int c = 0; c < t->n_channels; c++)
-				mo->pred[c * mo->n_gyros + g] = sc->tone[g * t->n_channels + c].amplitude;
+				mo->pred[c * mo->n_gyros + g] =
+					sc->tone[g * t->n_channels + c].amplitude;
 	}
 	free(sc);
 	return rc;
 }
 
-static int load_model(struct rpt_model *mo, const char *path,
-		      const struct chantab *t, struct dl_err *err)
+static int load_model(struct rpt_model *mo, const char *path, const struct chantab *t,
+		      struct dl_err *err)
 {
 	struct imu_desc d;
 	struct imodel *m = NULL;
@@ -802,9 +813,8 @@ static void set_title(struct report *r)
 		snprintf(r->title, sizeof r->title, "Before/after vibration test report");
 }
 
-int report_gather(struct report *r, const struct rpt_options *o,
-		  const char *const *before, int n_before,
-		  const char *const *after, int n_after, struct dl_err *err)
+int report_gather(struct report *r, const struct rpt_options *o, const char *const *before,
+		  int n_before, const char *const *after, int n_after, struct dl_err *err)
 {
 	int rc = 0;
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * report.h - the before/after comparison report: two IMU builds tested,
  * several runs each, gathered into one result structure and rendered as
@@ -30,7 +31,7 @@
 #include <stdint.h>
 #include "../common/dl.h"
 
-struct dl_progress;   /* common/progress.h */
+struct dl_progress; /* common/progress.h */
 #include "../formats/runfile.h"
 #include "../formats/specfile.h"
 #include "../formats/imu.h"
@@ -53,17 +54,17 @@ enum rpt_verdict { RPT_BETTER, RPT_WORSE, RPT_SAME, RPT_MIXED };
 const char *rpt_verdict_name(enum rpt_verdict v);
 
 struct rpt_options {
-	const char *title;           /* NULL: a default from the IMU serial */
-	struct specrun_opts spec;    /* spectra (window, resolution, ...) */
-	struct pk_options peaks;     /* Table 9 search band, coupled override */
-	double accuracy_window_s;    /* 0: 100 */
-	double threshold;            /* Table 10 trend threshold, deg/h */
-	double confidence;           /* Allan/accuracy intervals; 0: 1 sigma */
-	const char *imu[2];          /* IMU description files, or NULL */
-	const char *command_line;    /* recorded in the provenance section */
-	const char *created_utc;     /* "" or NULL: now (or SOURCE_DATE_EPOCH) */
-	const struct dl_progress *progress;   /* NULL: no reports */
-	bool no_gyro;                /* leave the gyro statistics out */
+	const char *title;                  /* NULL: a default from the IMU serial */
+	struct specrun_opts spec;           /* spectra (window, resolution, ...) */
+	struct pk_options peaks;            /* Table 9 search band, coupled override */
+	double accuracy_window_s;           /* 0: 100 */
+	double threshold;                   /* Table 10 trend threshold, deg/h */
+	double confidence;                  /* Allan/accuracy intervals; 0: 1 sigma */
+	const char *imu[2];                 /* IMU description files, or NULL */
+	const char *command_line;           /* recorded in the provenance section */
+	const char *created_utc;            /* "" or NULL: now (or SOURCE_DATE_EPOCH) */
+	const struct dl_progress *progress; /* NULL: no reports */
+	bool no_gyro;                       /* leave the gyro statistics out */
 };
 
 /* Defaults: Hann, 0.5 Hz, search 5 Hz, 100 s windows, threshold 1e-4. */
@@ -89,13 +90,13 @@ struct rpt_run {
 	struct rf_meta meta;
 	int n_points, n_gyros;
 	double duration_s;
-	double complete[CHT_MAX_CHANNELS / 3 + 1 + CHT_MAX_GYROS];  /* points 1.., gyros */
+	double complete[CHT_MAX_CHANNELS / 3 + 1 + CHT_MAX_GYROS]; /* points 1.., gyros */
 	int n_gaps;
 	struct rf_gap gaps[RPT_MAX_GAPS_SHOWN];
-	int64_t gap_samples, gap_seconds;   /* accelerometer / gyro totals */
+	int64_t gap_samples, gap_seconds; /* accelerometer / gyro totals */
 	uint64_t frames[RF_FRAMES_NCAUSES];
 	int n_events;
-	struct rf_event events[RPT_MAX_EVENTS_SHOWN];   /* the first ones */
+	struct rf_event events[RPT_MAX_EVENTS_SHOWN]; /* the first ones */
 	/* dither spectra */
 	bool vib;
 	char vib_note[RPT_NOTE];
@@ -109,10 +110,10 @@ struct rpt_run {
 
 /* One before/after pair of vibration runs: its Table 9. */
 struct rpt_vib {
-	int before, after;           /* run indices */
+	int before, after; /* run indices */
 	struct pk_table table;
-	int n_detected;              /* coupled rows whose tone stands out */
-	bool *detected;              /* per table row: > 10 dB over the floor */
+	int n_detected; /* coupled rows whose tone stands out */
+	bool *detected; /* per table row: > 10 dB over the floor */
 };
 
 /* The model of one IMU build. */
@@ -121,20 +122,20 @@ struct rpt_model {
 	char sha256[65];
 	int n_gyros;
 	char gyro_name[IMU_MAX_GYROS][IMU_NAME_LEN];
-	char gyro_axis[IMU_MAX_GYROS];        /* 'x'.. or 0 if skewed */
-	double f_Hz[IMU_MAX_GYROS];           /* in-system dither resonances */
-	double peak_dB[IMU_MAX_GYROS][IMU_MAX_GYROS];  /* Table 4 */
+	char gyro_axis[IMU_MAX_GYROS];                /* 'x'.. or 0 if skewed */
+	double f_Hz[IMU_MAX_GYROS];                   /* in-system dither resonances */
+	double peak_dB[IMU_MAX_GYROS][IMU_MAX_GYROS]; /* Table 4 */
 	char peak_name[IMU_MAX_GYROS][IMU_MAX_GYROS][24];
-	int n_cols;                           /* Table 4's columns (i, j), the */
-	int col[IMU_MAX_GYROS * IMU_MAX_GYROS][2];  /* paper's order: dcp_peak_columns */
+	int n_cols;                                /* Table 4's columns (i, j), the */
+	int col[IMU_MAX_GYROS * IMU_MAX_GYROS][2]; /* paper's order: dcp_peak_columns */
 	/* coupled FRF |C_ij| in dB (rad per N m) on a grid */
 	int n_lines;
 	double *freq_Hz;
-	double *frf_dB;                       /* [(line * g + i) * g + j] */
+	double *frf_dB; /* [(line * g + i) * g + j] */
 	/* predicted peak acceleration of each channel of the first vibration
 	 * run's channel table at each gyro's dither (60 arcsec peak) */
 	int n_channels;
-	double *pred;                         /* [channel * n_gyros + g] */
+	double *pred; /* [channel * n_gyros + g] */
 	double drive_arcsec;
 };
 
@@ -148,8 +149,8 @@ struct report {
 	struct rpt_vib *vib;
 	/* Table 10 and the gyro summaries */
 	int n_t10_pairs;
-	int *gyro_run[2];            /* run indices of each gyro pair, before / after */
-	char pair_warning[2400];     /* pairs made in order though runs carry test numbers */
+	int *gyro_run[2];        /* run indices of each gyro pair, before / after */
+	char pair_warning[2400]; /* pairs made in order though runs carry test numbers */
 	int n_t10;
 	struct t10_entry *t10;
 	struct restab *acc_tab, *t10_tab, *t10_sum, *summary;
@@ -171,11 +172,10 @@ struct report {
  * name in err.  Returns 0 / on error a DL_E* code; release the report with
  * report_release in every case.
  */
-int report_gather(struct report *r, const struct rpt_options *o,
-		  const char *const *before, int n_before,
-		  const char *const *after, int n_after, struct dl_err *err);
+int report_gather(struct report *r, const struct rpt_options *o, const char *const *before,
+		  int n_before, const char *const *after, int n_after, struct dl_err *err);
 
-void report_release(struct report *r);   /* accepts a zeroed report */
+void report_release(struct report *r); /* accepts a zeroed report */
 
 /*
  * Pairing before runs with after runs (Table 9, Table 10, accuracy
@@ -190,16 +190,14 @@ void report_release(struct report *r);   /* accepts a zeroed report */
 #define RPT_PAIRED_IN_ORDER_TESTS_DIFFER 2
 struct rpt_run_id {
 	const char *path;
-	const char *test;     /* "" or NULL: none */
+	const char *test; /* "" or NULL: none */
 };
-int rpt_pair_runs(const struct rpt_run_id *before, int nb,
-		  const struct rpt_run_id *after, int na, int *perm,
-		  struct dl_err *err);
+int rpt_pair_runs(const struct rpt_run_id *before, int nb, const struct rpt_run_id *after, int na,
+		  int *perm, struct dl_err *err);
 
 /* Table 10's test column for pair i made the way `how` (rpt_pair_runs)
  * says: the test number, "before / after" numbers, or the position. */
-void rpt_test_label(char *out, size_t n, int how, int i, const char *before,
-		    const char *after);
+void rpt_test_label(char *out, size_t n, int how, int i, const char *before, const char *after);
 
 /*
  * The pairing both Table 9 and Table 10 use, in one place: rpt_pair_runs
@@ -208,9 +206,8 @@ void rpt_test_label(char *out, size_t n, int how, int i, const char *before,
  * the sentence to give when runs that carry test numbers were paired in
  * the order given.  Returns what rpt_pair_runs does.
  */
-int rpt_pair_tests(const struct rpt_run_id *before, const struct rpt_run_id *after,
-		   int n, int *perm, char (*test)[72], char *warning, size_t wn,
-		   struct dl_err *err);
+int rpt_pair_tests(const struct rpt_run_id *before, const struct rpt_run_id *after, int n,
+		   int *perm, char (*test)[72], char *warning, size_t wn, struct dl_err *err);
 
 /* The word of a run's label that contradicts its side ("after" on a
  * before run, "before" on an after run), or NULL. */
@@ -227,8 +224,7 @@ bool rpt_label_warning(char *buf, size_t n, const char *path, const char *label,
  * into place; DL_EEXIST when path exists and !force).  Returns 0 / on
  * error a DL_E* code.
  */
-int report_write_html(const struct report *r, const char *path, bool force,
-		      struct dl_err *err);
+int report_write_html(const struct report *r, const char *path, bool force, struct dl_err *err);
 
 /* The page to an open stream (for tests).  Returns 0 / DL_EIO. */
 int report_render_html(FILE *f, const struct report *r);

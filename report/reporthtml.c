@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * reporthtml.c - renders a gathered report (report.h) as one
  * self-contained HTML page: inline CSS (screen and A4 print), inline SVG
@@ -120,9 +121,13 @@ static const struct svgplot_style *style_of(enum rpt_side side, int k, double wi
 /* "before_deg_h" -> "before (deg/h)"; the raw name goes into data-col. */
 static void col_label(FILE *f, const char *c)
 {
-	static const struct { const char *suffix, *unit; } units[] = {
-		{ "_deg_h_rt_h", " (&#176;/h/&#8730;h)" }, { "_deg_rt_h", " (&#176;/&#8730;h)" },
-		{ "_deg_h", " (&#176;/h)" }, { "_s", " (s)" },
+	static const struct {
+		const char *suffix, *unit;
+	} units[] = {
+		{ "_deg_h_rt_h", " (&#176;/h/&#8730;h)" },
+		{ "_deg_rt_h", " (&#176;/&#8730;h)" },
+		{ "_deg_h", " (&#176;/h)" },
+		{ "_s", " (s)" },
 	};
 	size_t n = strlen(c);
 
@@ -163,7 +168,9 @@ static void restab_html(FILE *f, const struct restab *t, const char *id)
 	for (int c = 0; c < nc; c++) {
 		fprintf(f, "<th data-col=\"%s\"%s>", restab_col(t, c),
 			strcmp(restab_col(t, c), "input") && strcmp(restab_col(t, c), "gyro") &&
-			strcmp(restab_col(t, c), "trend") ? "" : " class=\"l\"");
+					strcmp(restab_col(t, c), "trend")
+				? ""
+				: " class=\"l\"");
 		col_label(f, restab_col(t, c));
 		fputs("</th>", f);
 	}
@@ -180,8 +187,11 @@ static void restab_html(FILE *f, const struct restab *t, const char *id)
 				esc(f, base(v));
 				fputs("</td>", f);
 			} else if (!strcmp(restab_col(t, c), "trend")) {
-				td_text(f, !strcmp(v, "Improvement") ? "l good" : !strcmp(v, "Degradation")
-					? "l bad" : "l", v);
+				td_text(f,
+					!strcmp(v, "Improvement")   ? "l good"
+					: !strcmp(v, "Degradation") ? "l bad"
+								    : "l",
+					v);
 			} else {
 				td_text(f, is_number(v) ? NULL : "l", v);
 			}
@@ -202,7 +212,8 @@ static void section_header(FILE *f, const struct report *r)
 {
 	fputs("<header>\n<h1>", f);
 	esc(f, r->title);
-	fprintf(f, "</h1>\n<p class=\"sub\">Report made %s by ditherlab %s. Before: ", r->created_utc,
+	fprintf(f,
+		"</h1>\n<p class=\"sub\">Report made %s by ditherlab %s. Before: ", r->created_utc,
 		DITHERLAB_VERSION);
 	for (int s = 0, k; s < 2; s++) {
 		k = 0;
@@ -216,7 +227,8 @@ static void section_header(FILE *f, const struct report *r)
 	fputs("<table id=\"runs\">\n<tr><th data-col=\"run\" class=\"l\">run</th><th data-col=\"side\" class=\"l\">side</th>"
 	      "<th data-col=\"label\" class=\"l\">label</th><th data-col=\"imu_serial\" class=\"l\">IMU serial</th><th data-col=\"test\">test</th>"
 	      "<th data-col=\"start_utc\" class=\"l\">start (UTC)</th><th data-col=\"duration\">duration</th><th data-col=\"operator\" class=\"l\">operator</th>"
-	      "<th data-col=\"location\" class=\"l\">location</th><th data-col=\"temperature_C\">temp. (&#176;C)</th><th data-col=\"notes\" class=\"l\">notes</th></tr>\n", f);
+	      "<th data-col=\"location\" class=\"l\">location</th><th data-col=\"temperature_C\">temp. (&#176;C)</th><th data-col=\"notes\" class=\"l\">notes</th></tr>\n",
+	      f);
 	for (int i = 0; i < r->n_runs; i++) {
 		const struct rpt_run *u = &r->run[i];
 		const struct rf_run_info *ri = &u->meta.run;
@@ -251,7 +263,8 @@ static void verdict_vib(FILE *f, const struct report *r)
 
 	if (!r->n_vib) {
 		fputs("<li>No pair of runs with dither spectra: no coupled-vibration comparison "
-		      "(see Data quality).</li>\n", f);
+		      "(see Data quality).</li>\n",
+		      f);
 		return;
 	}
 	if (r->coupled_total && r->coupled_over_half * 2 > r->coupled_total)
@@ -260,22 +273,26 @@ static void verdict_vib(FILE *f, const struct report *r)
 		head = "After couples somewhat less";
 	else
 		head = "After does not couple less";
-	fprintf(f, "<li id=\"verdict-coupled\"><b>%s:</b> <span class=\"n-over-half\">%d</span> of "
+	fprintf(f,
+		"<li id=\"verdict-coupled\"><b>%s:</b> <span class=\"n-over-half\">%d</span> of "
 		"<span class=\"n-coupled\">%d</span> coupled components reduced by more than 50%%, "
-		"<span class=\"n-attenuated\">%d</span> reduced at all", head, r->coupled_over_half,
-		r->coupled_total, r->coupled_attenuated);
+		"<span class=\"n-attenuated\">%d</span> reduced at all",
+		head, r->coupled_over_half, r->coupled_total, r->coupled_attenuated);
 	if (r->coupled_max > 0)
 		fprintf(f, "; largest reduction <span class=\"max-reduction\">%.1f</span>%%",
 			round(r->coupled_max * 1000) / 10);
-	else   /* a negative "largest reduction" would read as a result */
-		fprintf(f, "; none reduced: the smallest increase is after = <span "
-			"class=\"min-increase\">%.3g</span> &#215; before", 1 - r->coupled_max);
+	else /* a negative "largest reduction" would read as a result */
+		fprintf(f,
+			"; none reduced: the smallest increase is after = <span "
+			"class=\"min-increase\">%.3g</span> &#215; before",
+			1 - r->coupled_max);
 	if (r->n_vib > 1)
 		fprintf(f, " (%d test pairs)", r->n_vib);
 	fputs(" (Table 9).</li>\n", f);
 	for (int i = 0; i < r->n_vib; i++)
 		if (r->vib[i].n_detected < r->vib[i].table.n_coupled)
-			fprintf(f, "<li>Pair %d: %d of %d coupled components stand less than 10 dB over "
+			fprintf(f,
+				"<li>Pair %d: %d of %d coupled components stand less than 10 dB over "
 				"the spectrum floor before; their amplitudes are noise estimates.</li>\n",
 				i + 1, r->vib[i].table.n_coupled - r->vib[i].n_detected,
 				r->vib[i].table.n_coupled);
@@ -318,11 +335,13 @@ static void verdict_gyro(FILE *f, const struct report *r)
 
 	if (!r->n_t10) {
 		fputs("<li>No pair of runs with enough gyro data: no accuracy comparison "
-		      "(see Data quality).</li>\n", f);
+		      "(see Data quality).</li>\n",
+		      f);
 		return;
 	}
 	ng = r->n_t10 / r->n_t10_pairs;
-	fprintf(f, "<li id=\"verdict-gyro\"><b>Gyro accuracy <span class=\"gyro-verdict\">%s</span>:"
+	fprintf(f,
+		"<li id=\"verdict-gyro\"><b>Gyro accuracy <span class=\"gyro-verdict\">%s</span>:"
 		"</b> the mean accuracy over the tests improved on <span class=\"n-gyros-improved\">%d"
 		"</span> of %d gyros, got worse on <span class=\"n-gyros-degraded\">%d</span>; per "
 		"comparison improved on <span class=\"n-improved\">%d</span> of <span "
@@ -330,16 +349,17 @@ static void verdict_gyro(FILE *f, const struct report *r)
 		"</span>, degraded on <span class=\"n-degraded\">%d</span> (Table 10, threshold %g "
 		"\xc2\xb0/h). Rule: better after when every gyro's mean accuracy improved by at least "
 		"the threshold, worse after when every gyro's got worse by more, about the same when "
-		"none moved by more, else mixed.</li>\n", rpt_verdict_name(r->gyro_verdict),
-		r->gyro_trend[TREND_IMPROVEMENT], ng, r->gyro_trend[TREND_DEGRADATION],
-		imp, r->n_t10, r->t10_trend[TREND_SMALL], r->t10_trend[TREND_DEGRADATION],
-		r->opt.threshold);
+		"none moved by more, else mixed.</li>\n",
+		rpt_verdict_name(r->gyro_verdict), r->gyro_trend[TREND_IMPROVEMENT], ng,
+		r->gyro_trend[TREND_DEGRADATION], imp, r->n_t10, r->t10_trend[TREND_SMALL],
+		r->t10_trend[TREND_DEGRADATION], r->opt.threshold);
 	fputs("<li><b>Angle random walk</b> (five-term fit, mean before \xe2\x86\x92 after):", f);
 	for (int g = 0; g < ng; g++) {
 		double b = mean_arw(r, RPT_BEFORE, g), a = mean_arw(r, RPT_AFTER, g);
 		int d = sig_digits(b, a);
 
-		fprintf(f, "%s %s %.*g \xe2\x86\x92 %.*g", g ? ";" : "", r->t10[g].gyro, d, b, d, a);
+		fprintf(f, "%s %s %.*g \xe2\x86\x92 %.*g", g ? ";" : "", r->t10[g].gyro, d, b, d,
+			a);
 	}
 	fputs(" \xc2\xb0/\xe2\x88\x9ah.</li>\n", f);
 }
@@ -359,8 +379,10 @@ static void verdict_model(FILE *f, const struct report *r)
 				sum += d;
 				n++;
 			}
-	fprintf(f, "<li><b>Model:</b> the after build's coupled response peaks are lower on "
-		"%d of %d (mean change %+.1f dB, Table 4).</li>\n", lower, n, n ? sum / n : 0);
+	fprintf(f,
+		"<li><b>Model:</b> the after build's coupled response peaks are lower on "
+		"%d of %d (mean change %+.1f dB, Table 4).</li>\n",
+		lower, n, n ? sum / n : 0);
 }
 
 static void verdict_quality(FILE *f, const struct report *r)
@@ -382,7 +404,8 @@ static void verdict_quality(FILE *f, const struct report *r)
 				wg = k < u->n_points ? k + 1 : RF_GROUP_GYRO_BASE + k - u->n_points;
 			}
 	}
-	fprintf(f, "<li><b>Data:</b> %d run%s, %s; %lld gap%s", r->n_runs, r->n_runs == 1 ? "" : "s",
+	fprintf(f, "<li><b>Data:</b> %d run%s, %s; %lld gap%s", r->n_runs,
+		r->n_runs == 1 ? "" : "s",
 		unclean ? "some NOT closed cleanly" : "all closed cleanly", (long long)gaps,
 		gaps == 1 ? "" : "s");
 	if (wr >= 0) {
@@ -436,7 +459,8 @@ static void quality_row(FILE *f, const struct rpt_run *u, int max_points, int ma
 		completeness_cell(f, p < u->n_points ? u->complete[p] : NAN);
 	for (int g = 0; g < max_gyros; g++)
 		completeness_cell(f, g < u->n_gyros && u->meta.n_rlg_seconds
-				  ? u->complete[u->n_points + g] : NAN);
+					     ? u->complete[u->n_points + g]
+					     : NAN);
 	fprintf(f, "<td>%d</td><td>%llu</td><td", u->n_gaps,
 		(unsigned long long)u->frames[RF_FRAMES_STORED]);
 	for (int c = 1, k = 0; c < RF_FRAMES_NCAUSES; c++)
@@ -444,13 +468,15 @@ static void quality_row(FILE *f, const struct rpt_run *u, int max_points, int ma
 			fprintf(f, "%s%s %llu", k++ ? ", " : " class=\"bad\" title=\"",
 				rf_frame_cause_names[c], (unsigned long long)u->frames[c]);
 	fprintf(f, "%s>%llu</td>", rejected ? "\"" : "", (unsigned long long)rejected);
-	fprintf(f, "<td class=\"l%s\">%s</td></tr>\n", u->meta.closed_cleanly ? "" : " bad", u->meta.closed_cleanly ? "yes" : "NO");
+	fprintf(f, "<td class=\"l%s\">%s</td></tr>\n", u->meta.closed_cleanly ? "" : " bad",
+		u->meta.closed_cleanly ? "yes" : "NO");
 }
 
 static void quality_uses(FILE *f, const struct report *r)
 {
 	fputs("<table id=\"run-use\">\n<tr><th data-col=\"run\" class=\"l\">run</th><th data-col=\"spectra\" class=\"l\">dither spectra "
-	      "(Table 9)</th><th data-col=\"gyro\" class=\"l\">gyro statistics (Table 10, Allan)</th></tr>\n", f);
+	      "(Table 9)</th><th data-col=\"gyro\" class=\"l\">gyro statistics (Table 10, Allan)</th></tr>\n",
+	      f);
 	for (int i = 0; i < r->n_runs; i++) {
 		const struct rpt_run *u = &r->run[i];
 		char gy[RPT_NOTE + 64];
@@ -476,7 +502,8 @@ static void quality_gaps(FILE *f, const struct report *r)
 	if (!any)
 		return;
 	fputs("<h3>Gaps</h3>\n<table id=\"gaps\">\n<tr><th data-col=\"run\" class=\"l\">run</th><th data-col=\"group\" class=\"l\">"
-	      "group</th><th data-col=\"from_s\">from (s)</th><th data-col=\"missing\">missing</th></tr>\n", f);
+	      "group</th><th data-col=\"from_s\">from (s)</th><th data-col=\"missing\">missing</th></tr>\n",
+	      f);
 	for (int i = 0; i < r->n_runs; i++) {
 		const struct rpt_run *u = &r->run[i];
 
@@ -490,11 +517,13 @@ static void quality_gaps(FILE *f, const struct report *r)
 			fputs("<tr>", f);
 			td_text(f, "l", base(u->path));
 			td_text(f, "l", name);
-			fprintf(f, "<td>%.3f</td><td>%lld %s</td></tr>\n", rate > 0 ? g->first / rate : 0,
-				(long long)g->count, gyro ? "s" : "samples");
+			fprintf(f, "<td>%.3f</td><td>%lld %s</td></tr>\n",
+				rate > 0 ? g->first / rate : 0, (long long)g->count,
+				gyro ? "s" : "samples");
 		}
 		if (u->n_gaps > RPT_MAX_GAPS_SHOWN)
-			fprintf(f, "<tr><td class=\"l\" colspan=\"4\">... %d more gaps in %s</td></tr>\n",
+			fprintf(f,
+				"<tr><td class=\"l\" colspan=\"4\">... %d more gaps in %s</td></tr>\n",
 				u->n_gaps - RPT_MAX_GAPS_SHOWN, base(u->path));
 	}
 	fputs("</table>\n", f);
@@ -509,7 +538,8 @@ static void quality_events(FILE *f, const struct report *r)
 	if (!any)
 		return;
 	fputs("<h3>Events and notes</h3>\n<table id=\"events\">\n<tr><th data-col=\"run\" class=\"l\">run</th>"
-	      "<th data-col=\"time_s\">time (s)</th><th data-col=\"kind\" class=\"l\">kind</th><th data-col=\"text\" class=\"l\">text</th></tr>\n", f);
+	      "<th data-col=\"time_s\">time (s)</th><th data-col=\"kind\" class=\"l\">kind</th><th data-col=\"text\" class=\"l\">text</th></tr>\n",
+	      f);
 	for (int i = 0; i < r->n_runs; i++) {
 		const struct rpt_run *u = &r->run[i];
 
@@ -522,7 +552,8 @@ static void quality_events(FILE *f, const struct report *r)
 			fputs("</tr>\n", f);
 		}
 		if (u->n_events > RPT_MAX_EVENTS_SHOWN)
-			fprintf(f, "<tr><td class=\"l\" colspan=\"4\">... %d more events in %s</td></tr>\n",
+			fprintf(f,
+				"<tr><td class=\"l\" colspan=\"4\">... %d more events in %s</td></tr>\n",
 				u->n_events - RPT_MAX_EVENTS_SHOWN, base(u->path));
 	}
 	fputs("</table>\n", f);
@@ -542,13 +573,15 @@ static void section_quality(FILE *f, const struct report *r)
 	      "(received / expected samples, %) as the run file records it; frames rejected are "
 	      "duplicates, late, unknown, malformed, error and dropped frames together.</p>\n"
 	      "<table id=\"quality-table\">\n<tr><th data-col=\"run\" class=\"l\">run</th><th data-col=\"duration\" class=\"w\">duration</th>"
-	      "<th data-col=\"rate_Hz\">S/s</th>", f);
+	      "<th data-col=\"rate_Hz\">S/s</th>",
+	      f);
 	for (int p = 1; p <= mp; p++)
 		fprintf(f, "<th data-col=\"P%d\">P%d</th>", p, p);
 	for (int g = 1; g <= mg; g++)
 		fprintf(f, "<th data-col=\"G%d\">G%d</th>", g, g);
 	fputs("<th data-col=\"gaps\">gaps</th><th data-col=\"frames_stored\" class=\"w\">frames stored</th><th data-col=\"frames_rejected\" class=\"w\">frames rejected</th>"
-	      "<th data-col=\"closed\" class=\"l\">closed</th></tr>\n", f);
+	      "<th data-col=\"closed\" class=\"l\">closed</th></tr>\n",
+	      f);
 	for (int i = 0; i < r->n_runs; i++)
 		quality_row(f, &r->run[i], mp, mg);
 	fputs("</table>\n<h3>What each run shows</h3>\n", f);
@@ -560,8 +593,8 @@ static void section_quality(FILE *f, const struct report *r)
 
 /* ------------------------------------------------------------ Table 9 */
 
-static void pair_heading(FILE *f, const struct report *r, int before, int after,
-			 const char *what, int k)
+static void pair_heading(FILE *f, const struct report *r, int before, int after, const char *what,
+			 int k)
 {
 	fprintf(f, "<h3>%s %d: ", what, k);
 	esc(f, base(r->run[before].path));
@@ -577,7 +610,8 @@ static void section_table9(FILE *f, const struct report *r)
 	fputs("<h2 id=\"coupled\">Coupled-vibration peaks (Table 9)</h2>\n<p>For each measuring axis "
 	      "the amplitude of the coupled dither component (the gyro whose sensitive axis it is) and "
 	      "of the same-direction components, peak m/s&sup2;, estimated exactly for a sinusoid from "
-	      "the Welch spectrum; reduction ratio = (before &#8722; after) / before.</p>\n", f);
+	      "the Welch spectrum; reduction ratio = (before &#8722; after) / before.</p>\n",
+	      f);
 	for (int i = 0; i < r->n_vib; i++) {
 		const struct rpt_vib *v = &r->vib[i];
 		char id[32];
@@ -588,7 +622,8 @@ static void section_table9(FILE *f, const struct report *r)
 		pk_table_write_html_fragment(f, &v->table, 4, id);
 		if (v->n_detected < v->table.n_coupled) {
 			fputs("<p class=\"note\">Less than 10 dB over the spectrum floor before "
-			      "(amplitude is a noise estimate):", f);
+			      "(amplitude is a noise estimate):",
+			      f);
 			for (int k = 0; k < v->table.n_rows; k++)
 				if (v->table.rows[k].coupled && !v->detected[k])
 					fprintf(f, " %s", v->table.rows[k].name);
@@ -628,7 +663,8 @@ static void overlay_chart(FILE *f, const struct rpt_vib *v, const struct specfil
 	int ca = -1;
 	struct svgplot p;
 	char title[64];
-	const struct svgplot_style *st[2] = { style_of(RPT_BEFORE, 0, 1), style_of(RPT_AFTER, 0, 1) };
+	const struct svgplot_style *st[2] = { style_of(RPT_BEFORE, 0, 1),
+					      style_of(RPT_AFTER, 0, 1) };
 	const char *names[2] = { "before", "after" };
 
 	for (int c = 0; c < a->n_channels; c++)
@@ -682,11 +718,12 @@ static void section_spectra(FILE *f, const struct report *r)
 		overlay_band(v, &lo, &hi);
 		fprintf(f, "<section id=\"spectra-%d\">\n", i + 1);
 		pair_heading(f, r, v->before, v->after, "Test pair", i + 1);
-		fprintf(f, "<p>Peak-amplitude spectra, %s window, %g Hz lines, %g&#8211;%g Hz; dotted "
+		fprintf(f,
+			"<p>Peak-amplitude spectra, %s window, %g Hz lines, %g&#8211;%g Hz; dotted "
 			"lines mark the dither components of Table 9. <span class=\"key\" "
 			"style=\"background:%s\">&nbsp;</span>before <span class=\"key\" "
-			"style=\"background:%s\">&nbsp;</span>after</p>\n<div class=\"charts\">\n", b->window, b->resolution_Hz, lo, hi,
-			C_BEFORE, C_AFTER);
+			"style=\"background:%s\">&nbsp;</span>after</p>\n<div class=\"charts\">\n",
+			b->window, b->resolution_Hz, lo, hi, C_BEFORE, C_AFTER);
 		for (int c = 0; c < b->n_channels; c++)
 			overlay_chart(f, v, b, a, c, lo, hi);
 		fputs("</div>\n</section>\n", f);
@@ -714,7 +751,8 @@ static void accuracy_chart(FILE *f, const struct report *r, int g)
 	struct svgplot p;
 	char title[200];
 	const char *names[2] = { "before", "after" };
-	const struct svgplot_style *st[2] = { style_of(RPT_BEFORE, 0, 1.4), style_of(RPT_AFTER, 0, 1.4) };
+	const struct svgplot_style *st[2] = { style_of(RPT_BEFORE, 0, 1.4),
+					      style_of(RPT_AFTER, 0, 1.4) };
 
 	svgplot_init(&p, SMALL_W, 190);
 	for (int s = 0; s < 2; s++) {
@@ -761,14 +799,17 @@ static void section_accuracy(FILE *f, const struct report *r)
 	fputs("<h2 id=\"accuracy\">Gyro accuracy repeatability (Table 10, Figure 12)</h2>\n", f);
 	if (!r->n_t10) {
 		fputs("<p class=\"note\">No before/after pair of runs holds enough RLG data; see "
-		      "Data quality for why each run was not used.</p>\n", f);
+		      "Data quality for why each run was not used.</p>\n",
+		      f);
 		return;
 	}
 	ng = r->n_t10 / r->n_t10_pairs;
-	fprintf(f, "<p>Accuracy: standard deviation (N&#8722;1) of the non-overlapping %g s means "
+	fprintf(f,
+		"<p>Accuracy: standard deviation (N&#8722;1) of the non-overlapping %g s means "
 		"of the gyro rate, per run and gyro; each before run is compared with the after run "
 		"of the same test number (in the order given when a run has none), gyros paired by "
-		"sensitive axis.</p>\n", r->opt.accuracy_window_s);
+		"sensitive axis.</p>\n",
+		r->opt.accuracy_window_s);
 	restab_html(f, r->t10_tab, "table10");
 	fputs("<h3>Per gyro</h3>\n", f);
 	restab_html(f, r->t10_sum, "table10-summary");
@@ -776,7 +817,8 @@ static void section_accuracy(FILE *f, const struct report *r)
 	for (int g = 0; g < ng; g++)
 		accuracy_chart(f, r, g);
 	fputs("</div>\n<p class=\"note\">Bars: the accuracy's confidence interval (chi-square, "
-	      "N&#8722;1 degrees of freedom).</p>\n<h3>Per run</h3>\n", f);
+	      "N&#8722;1 degrees of freedom).</p>\n<h3>Per run</h3>\n",
+	      f);
 	restab_html(f, r->acc_tab, "accuracy-runs");
 }
 
@@ -784,8 +826,8 @@ static void section_accuracy(FILE *f, const struct report *r)
 
 /* The legend of an Allan chart: "before, test 1", ... "after, test N",
  * each with its side's colour and its test's dash. */
-static int allan_legend(const struct report *r, const char **names,
-			const struct svgplot_style **st, char (*nm)[48])
+static int allan_legend(const struct report *r, const char **names, const struct svgplot_style **st,
+			char (*nm)[48])
 {
 	const struct rpt_run **u = dl_malloc((r->n_runs + 1) * sizeof *u);
 	int nl = 0;
@@ -794,7 +836,8 @@ static int allan_legend(const struct report *r, const char **names,
 		int n = gyro_runs(r, (enum rpt_side)s, u);
 
 		for (int i = 0; i < n; i++, nl++) {
-			snprintf(nm[nl], sizeof nm[nl], "%s, test %d", side_name((enum rpt_side)s), i + 1);
+			snprintf(nm[nl], sizeof nm[nl], "%s, test %d", side_name((enum rpt_side)s),
+				 i + 1);
 			names[nl] = nm[nl];
 			st[nl] = style_of((enum rpt_side)s, i, 1.3);
 		}
@@ -852,7 +895,7 @@ static void allan_chart(FILE *f, const struct report *r, int g)
 	const struct rpt_run **u = dl_malloc((r->n_runs + 1) * sizeof *u);
 	const char **names = dl_malloc(2 * (r->n_runs + 1) * sizeof *names);
 	const struct svgplot_style **st = dl_malloc(2 * (r->n_runs + 1) * sizeof *st);
-	char (*nm)[48] = dl_malloc(2 * (r->n_runs + 1) * sizeof *nm);
+	char(*nm)[48] = dl_malloc(2 * (r->n_runs + 1) * sizeof *nm);
 	int nl = allan_legend(r, names, st, nm), k = 0;
 	struct svgplot p;
 	char title[200];
@@ -869,7 +912,8 @@ static void allan_chart(FILE *f, const struct report *r, int g)
 		int n = gyro_runs(r, (enum rpt_side)s, u);
 
 		for (int i = 0; i < n; i++)
-			allan_curve(f, &p, &u[i]->g[g], st[k++], style_of((enum rpt_side)s, 0, 0.7));
+			allan_curve(f, &p, &u[i]->g[g], st[k++],
+				    style_of((enum rpt_side)s, 0, 0.7));
 	}
 	svgplot_legend(f, &p, names, st, nl);
 	svgplot_end(f, &p);
@@ -889,7 +933,8 @@ static void section_allan(FILE *f, const struct report *r)
 	fputs("<h2 id=\"allan\">Allan deviations and noise coefficients</h2>\n<p>Overlapping Allan "
 	      "deviation of each gyro's rate at octave averaging times (NIST SP 1065), bars the "
 	      "confidence interval from the equivalent degrees of freedom of the noise identified "
-	      "at each &#964;. Coefficients: five-term IEEE 952/647 fit.</p>\n<div class=\"charts\">\n", f);
+	      "at each &#964;. Coefficients: five-term IEEE 952/647 fit.</p>\n<div class=\"charts\">\n",
+	      f);
 	for (int g = 0; g < ng; g++)
 		allan_chart(f, r, g);
 	fputs("</div>\n<h3>Gyro summary (Table 6 style)</h3>\n", f);
@@ -905,7 +950,8 @@ static void table4(FILE *f, const struct report *r)
 	int ng = r->m[0].n_gyros;
 
 	fputs("<table id=\"table4\">\n<tr><th data-col=\"build\" class=\"l\">coupled response peaks (dB re 1 rad/N&#183;m)"
-	      "</th>", f);
+	      "</th>",
+	      f);
 	for (int k = 0; k < r->m[0].n_cols; k++) {
 		int i = r->m[0].col[k][0], j = r->m[0].col[k][1];
 
@@ -929,7 +975,8 @@ static void table4(FILE *f, const struct report *r)
 			if (s < 2)
 				fprintf(f, "<td>%.1f</td>", r->m[s].peak_dB[i][j]);
 			else
-				fprintf(f, "<td class=\"%s\">%+.1f</td>", d < 0 ? "good" : "bad", d);
+				fprintf(f, "<td class=\"%s\">%+.1f</td>", d < 0 ? "good" : "bad",
+					d);
 		}
 		fputs("<td>", f);
 		for (int g = 0; s < 2 && g < ng; g++)
@@ -963,7 +1010,8 @@ static void frf_chart(FILE *f, const struct report *r, int i, int j)
 {
 	double ylo = INFINITY, yhi = -INFINITY, *y[2];
 	const char *names[2] = { "before", "after" };
-	const struct svgplot_style *st[2] = { style_of(RPT_BEFORE, 0, 1.1), style_of(RPT_AFTER, 2, 1.1) };
+	const struct svgplot_style *st[2] = { style_of(RPT_BEFORE, 0, 1.1),
+					      style_of(RPT_AFTER, 2, 1.1) };
 	struct svgplot p;
 	char title[200], a[IMU_NAME_LEN], b[IMU_NAME_LEN];
 
@@ -974,11 +1022,12 @@ static void frf_chart(FILE *f, const struct report *r, int i, int j)
 	}
 	svgplot_init(&p, SMALL_W, 190);
 	if (ylo < yhi - 120)
-		ylo = yhi - 120;   /* the static end falls off to -inf dB */
+		ylo = yhi - 120; /* the static end falls off to -inf dB */
 	svgplot_range(&p, 0, 800, floor(ylo / 20) * 20, ceil(yhi / 20) * 20 + 10);
 	gyro_label(&r->m[0], i, a, sizeof a);
 	gyro_label(&r->m[0], j, b, sizeof b);
-	snprintf(title, sizeof title, "%s dither \xe2\x86\x92 %s (%s)", a, b, i == j ? "direct" : "coupled");
+	snprintf(title, sizeof title, "%s dither \xe2\x86\x92 %s (%s)", a, b,
+		 i == j ? "direct" : "coupled");
 	p.title = title;
 	p.xlabel = "frequency (Hz)";
 	p.ylabel = "|H| (dB re 1 rad/N\xc2\xb7m)";
@@ -1001,7 +1050,8 @@ static void figure7(FILE *f, const struct report *r)
 {
 	int ng = r->m[0].n_gyros;
 
-	fprintf(f, "<div class=\"grid\" id=\"figure7\" style=\"grid-template-columns:repeat(%d,auto)\">\n",
+	fprintf(f,
+		"<div class=\"grid\" id=\"figure7\" style=\"grid-template-columns:repeat(%d,auto)\">\n",
 		ng);
 	for (int j = 0; j < ng; j++)
 		for (int i = 0; i < ng; i++)
@@ -1023,7 +1073,8 @@ static void model_vs_measured(FILE *f, const struct report *r)
 	const struct rpt_vib *v = &r->vib[0];
 	const struct specfile *sb = &r->run[v->before].spec;
 
-	fprintf(f, "<h3>Predicted beside measured (pair 1)</h3>\n<p>The model's acceleration at each "
+	fprintf(f,
+		"<h3>Predicted beside measured (pair 1)</h3>\n<p>The model's acceleration at each "
 		"measuring axis at its coupled gyro's in-system dither frequency, for %g arcsec peak "
 		"dither of every gyro (the measured dither amplitude is not in the run file, so "
 		"compare the reduction ratios first).</p>\n<table id=\"model-vs-measured\">\n<tr>"
@@ -1043,12 +1094,15 @@ static void model_vs_measured(FILE *f, const struct report *r)
 			continue;
 		pb = r->m[0].pred[ch * r->m[0].n_gyros + g0];
 		pa = r->m[1].pred[ch * r->m[1].n_gyros + g1];
-		int d = pk_amp_decimals(row->before.amplitude, row->after.amplitude, row->reduction);
+		int d = pk_amp_decimals(row->before.amplitude, row->after.amplitude,
+					row->reduction);
 
-		fprintf(f, "<tr><td>%d</td><td class=\"l\">%c-axis</td><td>%.*f</td><td>%.*f</td>"
-			"<td>%.1f%%</td><td>%.3g</td><td>%.3g</td><td>%.1f%%</td></tr>\n", row->point,
-			row->axis - 32, d, row->before.amplitude, d, row->after.amplitude,
-			100 * row->reduction, pb, pa, pb > 0 ? 100 * (pb - pa) / pb : 0);
+		fprintf(f,
+			"<tr><td>%d</td><td class=\"l\">%c-axis</td><td>%.*f</td><td>%.*f</td>"
+			"<td>%.1f%%</td><td>%.3g</td><td>%.3g</td><td>%.1f%%</td></tr>\n",
+			row->point, row->axis - 32, d, row->before.amplitude, d,
+			row->after.amplitude, 100 * row->reduction, pb, pa,
+			pb > 0 ? 100 * (pb - pa) / pb : 0);
 	}
 	fputs("</table>\n", f);
 }
@@ -1058,17 +1112,20 @@ static void section_model(FILE *f, const struct report *r)
 	if (!r->model)
 		return;
 	fputs("<h2 id=\"model\">Model prediction (Table 4, Figure 7)</h2>\n<p>The multi-rigid-body "
-	      "model of each build (", f);
+	      "model of each build (",
+	      f);
 	esc(f, base(r->m[0].path));
 	fputs(", ", f);
 	esc(f, base(r->m[1].path));
 	fputs("): coupled response peaks |C<sub>ij</sub>| at each gyro's in-system dither resonance "
-	      "(the block's rotation about gyro j's axis per N&#183;m of gyro i's dither torque).</p>\n", f);
+	      "(the block's rotation about gyro j's axis per N&#183;m of gyro i's dither torque).</p>\n",
+	      f);
 	table4(f, r);
 	fputs("<h3>Frequency responses (Figure 7)</h3>\n<p>Column: the gyro whose dither torque "
 	      "excites the block; row: the axis of the rotation that responds; the diagonal holds "
 	      "the direct terms, the rest the couplings of Table 4. Dotted lines and dots: where "
-	      "Table 4 reads each curve, at the responding gyro's in-system dither resonance.</p>\n", f);
+	      "Table 4 reads each curve, at the responding gyro's in-system dither resonance.</p>\n",
+	      f);
 	figure7(f, r);
 	if (r->n_vib && r->m[0].pred && r->m[1].pred)
 		model_vs_measured(f, r);
@@ -1112,22 +1169,27 @@ static void section_provenance(FILE *f, const struct report *r)
 	char conf[64];
 
 	gyroreport_confidence_text(r->opt.confidence, conf, sizeof conf);
-	fprintf(f, "<h2 id=\"provenance\">Provenance</h2>\n<p>Made by ditherlab %s on %s. Command:</p>\n"
-		"<p class=\"mono\" id=\"command-line\">", DITHERLAB_VERSION, r->created_utc);
+	fprintf(f,
+		"<h2 id=\"provenance\">Provenance</h2>\n<p>Made by ditherlab %s on %s. Command:</p>\n"
+		"<p class=\"mono\" id=\"command-line\">",
+		DITHERLAB_VERSION, r->created_utc);
 	esc(f, or_dash(r->opt.command_line));
-	fprintf(f, "</p>\n<p>Settings: spectra %s window, %g Hz lines, %g overlap, %s averaging, "
+	fprintf(f,
+		"</p>\n<p>Settings: spectra %s window, %g Hz lines, %g overlap, %s averaging, "
 		"%s detrend; peaks searched within &#177;%g Hz of the nominal frequency; accuracy "
 		"windows %g s; Table 10 threshold %g &#176;/h; intervals at %s confidence.</p>\n",
 		win_name(so->cfg.window), so->cfg.resolution_Hz, so->cfg.overlap,
 		spec_average_name(so->cfg.average), spec_detrend_name(so->cfg.detrend),
 		r->opt.peaks.search_Hz, r->opt.accuracy_window_s, r->opt.threshold, conf);
 	fputs("<table id=\"inputs\">\n<tr><th data-col=\"role\" class=\"l\">role</th><th data-col=\"file\" class=\"l\">file (below: its own "
-	      "recorded provenance)</th><th data-col=\"sha256\" class=\"l\">SHA-256</th></tr>\n", f);
+	      "recorded provenance)</th><th data-col=\"sha256\" class=\"l\">SHA-256</th></tr>\n",
+	      f);
 	for (int i = 0; i < r->n_runs; i++)
 		provenance_row(f, side_name(r->run[i].side), r->run[i].path, r->run[i].sha256,
 			       &r->run[i].meta);
 	for (int s = 0; r->model && s < 2; s++)
-		provenance_row(f, s ? "after IMU" : "before IMU", r->m[s].path, r->m[s].sha256, NULL);
+		provenance_row(f, s ? "after IMU" : "before IMU", r->m[s].path, r->m[s].sha256,
+			       NULL);
 	fputs("</table>\n", f);
 }
 
@@ -1137,8 +1199,10 @@ int report_render_html(FILE *f, const struct report *r)
 {
 	fputs("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>", f);
 	esc(f, r->title);
-	fprintf(f, "</title>\n<meta name=\"generator\" content=\"ditherlab %s\">\n<style>\n%s</style>\n"
-		"</head>\n<body>\n", DITHERLAB_VERSION, css);
+	fprintf(f,
+		"</title>\n<meta name=\"generator\" content=\"ditherlab %s\">\n<style>\n%s</style>\n"
+		"</head>\n<body>\n",
+		DITHERLAB_VERSION, css);
 	section_header(f, r);
 	section_verdict(f, r);
 	section_quality(f, r);
@@ -1152,8 +1216,7 @@ int report_render_html(FILE *f, const struct report *r)
 	return ferror(f) ? DL_EIO : 0;
 }
 
-int report_write_html(const struct report *r, const char *path, bool force,
-		      struct dl_err *err)
+int report_write_html(const struct report *r, const char *path, bool force, struct dl_err *err)
 {
 	struct outfile of;
 	FILE *f = outfile_open_stream(&of, path, force, err);

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * restab.c - result tables in Markdown, CSV and JSON.  See restab.h.
  */
@@ -16,10 +17,10 @@ struct restab {
 	char *title;
 	int ncol;
 	char **cols;
-	char **fmt;       /* per column: display format of numbers, or NULL */
-	char **nan_text;  /* per column: what a NaN shows as, or NULL */
-	char **raw;       /* nrow x ncol, as given (full precision) */
-	char **cells;     /* nrow x ncol, as displayed */
+	char **fmt;      /* per column: display format of numbers, or NULL */
+	char **nan_text; /* per column: what a NaN shows as, or NULL */
+	char **raw;      /* nrow x ncol, as given (full precision) */
+	char **cells;    /* nrow x ncol, as displayed */
 	size_t nrow, cap;
 	char **notes;
 	int nnote;
@@ -50,8 +51,7 @@ struct restab *restab_create(const char *title, int ncol, const char *const *col
 	return t;
 }
 
-void restab_col_format(struct restab *t, int c, const char *fmt,
-		       const char *nan_text)
+void restab_col_format(struct restab *t, int c, const char *fmt, const char *nan_text)
 {
 	free(t->fmt[c]);
 	free(t->nan_text[c]);
@@ -282,8 +282,9 @@ static void print_json_table(FILE *f, const struct restab *t)
 			fputs(i ? ", " : "", f);
 			dl_json_string(f, t->cols[i]);
 			fputs(": ", f);
-			json_value(f, isnan_cell(t->raw[r * t->ncol + i]) ? "nan"
-				   : t->cells[r * t->ncol + i]);
+			json_value(f, isnan_cell(t->raw[r * t->ncol + i])
+					      ? "nan"
+					      : t->cells[r * t->ncol + i]);
 		}
 		fputc('}', f);
 	}
@@ -295,8 +296,8 @@ static void print_json_table(FILE *f, const struct restab *t)
 	fputs("]}", f);
 }
 
-int restab_print(FILE *f, enum restab_format fmt, struct restab *const *tabs,
-		 int ntab, const struct provenance *prov)
+int restab_print(FILE *f, enum restab_format fmt, struct restab *const *tabs, int ntab,
+		 const struct provenance *prov)
 {
 	if (fmt == RESTAB_JSON) {
 		fputs("{\"provenance\": ", f);
@@ -321,8 +322,7 @@ int restab_print(FILE *f, enum restab_format fmt, struct restab *const *tabs,
 }
 
 
-void restab_shape(const struct restab *t, const char **title, int *ncol,
-		  size_t *nrow)
+void restab_shape(const struct restab *t, const char **title, int *ncol, size_t *nrow)
 {
 	*title = t->title;
 	*ncol = t->ncol;

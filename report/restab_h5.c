@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * restab_h5.c - result tables into an HDF5 file for the report: one group
  * per table, one dataset per column, /provenance as in every output.
@@ -133,8 +134,8 @@ static int write_table(hid_t file, const struct restab *t, int i)
 	return rc;
 }
 
-int restab_write_h5(const char *path, bool force, struct restab *const *tabs,
-		    int ntab, const struct provenance *prov, struct dl_err *err)
+int restab_write_h5(const char *path, bool force, struct restab *const *tabs, int ntab,
+		    const struct provenance *prov, struct dl_err *err)
 {
 	struct outfile of;
 	hid_t file;
@@ -142,7 +143,9 @@ int restab_write_h5(const char *path, bool force, struct restab *const *tabs,
 
 	if ((file = h5f_create_output(&of, path, force, H5P_DEFAULT, H5P_DEFAULT, err)) < 0)
 		return err->code;
-	rc = prov_write_h5(file, prov) ? dl_fail(err, DL_EIO, "%s: writing /provenance failed", path) : 0;
+	rc = prov_write_h5(file, prov)
+		   ? dl_fail(err, DL_EIO, "%s: writing /provenance failed", path)
+		   : 0;
 	for (int i = 0; i < ntab && !rc; i++)
 		if (write_table(file, tabs[i], i))
 			rc = dl_fail(err, DL_EIO, "%s: writing table '%d' failed", path, i);

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * runtext.h - a run file described for a person, as `ditherlab info`
  * prints it: what (format and writer version, label, IMU, test, operator,

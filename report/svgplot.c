@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * svgplot.c - line charts as inline SVG for the HTML report.  See
  * svgplot.h.  Ticks: 1-2-5 steps on a linear axis, decades (minor ticks
@@ -16,9 +17,9 @@
 #include <string.h>
 
 #define MAX_TICKS 64
-#define LEGEND_ROW 13     /* px per legend row */
-#define LEGEND_PAD 4      /* px between the x label and the legend box */
-#define CHAR_W 5.6        /* px, a generous mean glyph width at 10 px */
+#define LEGEND_ROW 13 /* px per legend row */
+#define LEGEND_PAD 4  /* px between the x label and the legend box */
+#define CHAR_W 5.6    /* px, a generous mean glyph width at 10 px */
 
 /* Each chart gets its own clip path id: inline SVGs share the page's ids. */
 static unsigned clip_seq;
@@ -53,8 +54,7 @@ static void fix_range(double *lo, double *hi, bool logscale)
 	}
 }
 
-void svgplot_range(struct svgplot *p, double x0, double x1, double y0,
-		   double y1)
+void svgplot_range(struct svgplot *p, double x0, double x1, double y0, double y1)
 {
 	fix_range(&x0, &x1, p->xlog);
 	fix_range(&y0, &y1, p->ylog);
@@ -64,8 +64,7 @@ void svgplot_range(struct svgplot *p, double x0, double x1, double y0,
 	p->y1 = y1;
 }
 
-void svgplot_extent(const double *y, size_t n, bool logscale, double *lo,
-		    double *hi)
+void svgplot_extent(const double *y, size_t n, bool logscale, double *lo, double *hi)
 {
 	for (size_t i = 0; i < n; i++) {
 		if (!isfinite(y[i]) || (logscale && !(y[i] > 0)))
@@ -159,7 +158,7 @@ static int log_ticks(double lo, double hi, struct tick *t)
 			if (v < lo * (1 - 1e-9) || v > hi * (1 + 1e-9))
 				continue;
 			if (k1 - k0 > 8 && m > 1)
-				continue;   /* many decades: majors only */
+				continue; /* many decades: majors only */
 			t[n].v = v;
 			t[n].major = m == 1;
 			t[n].label = m == 1 || (few && (m == 2 || m == 5));
@@ -223,12 +222,15 @@ static void axis_x(FILE *f, const struct svgplot *p, double top, double bottom)
 	for (int i = 0; i < n; i++) {
 		double x = px_x(p, t[i].v);
 
-		fprintf(f, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"%s\"/>\n",
+		fprintf(f,
+			"<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"%s\"/>\n",
 			x, top, x, bottom, t[i].major ? "#d8d8d8" : "#efefef");
-		fprintf(f, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#333\"/>\n",
+		fprintf(f,
+			"<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#333\"/>\n",
 			x, bottom, x, bottom + (t[i].major ? 5 : 3));
 		if (t[i].label) {
-			fprintf(f, "<text class=\"xtick\" x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">",
+			fprintf(f,
+				"<text class=\"xtick\" x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">",
 				x, bottom + 16);
 			tick_label(f, t[i].v, powers);
 			fputs("</text>\n", f);
@@ -245,12 +247,15 @@ static void axis_y(FILE *f, const struct svgplot *p, double left, double right)
 	for (int i = 0; i < n; i++) {
 		double y = px_y(p, t[i].v);
 
-		fprintf(f, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"%s\"/>\n",
+		fprintf(f,
+			"<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"%s\"/>\n",
 			left, y, right, y, t[i].major ? "#d8d8d8" : "#efefef");
-		fprintf(f, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#333\"/>\n",
+		fprintf(f,
+			"<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#333\"/>\n",
 			left - (t[i].major ? 5 : 3), y, left, y);
 		if (t[i].label) {
-			fprintf(f, "<text class=\"ytick\" x=\"%.1f\" y=\"%.1f\" text-anchor=\"end\">",
+			fprintf(f,
+				"<text class=\"ytick\" x=\"%.1f\" y=\"%.1f\" text-anchor=\"end\">",
 				left - 7, y + 4);
 			tick_label(f, t[i].v, powers);
 			fputs("</text>\n", f);
@@ -263,7 +268,8 @@ void svgplot_begin(FILE *f, const struct svgplot *p)
 	double l = p->ml, r = p->width - p->mr, t = p->mt, b = plot_bottom(p);
 
 	clip_seq++;
-	fprintf(f, "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"chart\" width=\"%g\" height=\"%g\" "
+	fprintf(f,
+		"<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"chart\" width=\"%g\" height=\"%g\" "
 		"viewBox=\"0 0 %g %g\" style=\"font-family:Helvetica,Arial,sans-serif;font-size:10px\"",
 		p->width, p->height, p->width, p->height);
 	if (p->id) {
@@ -272,17 +278,23 @@ void svgplot_begin(FILE *f, const struct svgplot *p)
 		fputc('"', f);
 	}
 	fputs(">\n", f);
-	fprintf(f, "<defs><clipPath id=\"dlclip%u\"><rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" "
-		"height=\"%.1f\"/></clipPath></defs>\n", clip_seq, l, t, r - l, b - t);
-	fprintf(f, "<rect x=\"0\" y=\"0\" width=\"%g\" height=\"%g\" fill=\"#fff\"/>\n",
-		p->width, p->height);
+	fprintf(f,
+		"<defs><clipPath id=\"dlclip%u\"><rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" "
+		"height=\"%.1f\"/></clipPath></defs>\n",
+		clip_seq, l, t, r - l, b - t);
+	fprintf(f, "<rect x=\"0\" y=\"0\" width=\"%g\" height=\"%g\" fill=\"#fff\"/>\n", p->width,
+		p->height);
 	axis_x(f, p, t, b);
 	axis_y(f, p, l, r);
-	fprintf(f, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" "
-		"stroke=\"#333\"/>\n", l, t, r - l, b - t);
+	fprintf(f,
+		"<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" "
+		"stroke=\"#333\"/>\n",
+		l, t, r - l, b - t);
 	if (p->title) {
-		fprintf(f, "<text class=\"title\" x=\"%.1f\" y=\"16\" text-anchor=\"middle\" "
-			"font-size=\"12\" font-weight=\"bold\">", (l + r) / 2);
+		fprintf(f,
+			"<text class=\"title\" x=\"%.1f\" y=\"16\" text-anchor=\"middle\" "
+			"font-size=\"12\" font-weight=\"bold\">",
+			(l + r) / 2);
 		svgplot_escape(f, p->title);
 		fputs("</text>\n", f);
 	}
@@ -293,7 +305,8 @@ void svgplot_begin(FILE *f, const struct svgplot *p)
 		fputs("</text>\n", f);
 	}
 	if (p->ylabel) {
-		fprintf(f, "<text transform=\"translate(13,%.1f) rotate(-90)\" text-anchor=\"middle\">",
+		fprintf(f,
+			"<text transform=\"translate(13,%.1f) rotate(-90)\" text-anchor=\"middle\">",
 			(t + b) / 2);
 		svgplot_escape(f, p->ylabel);
 		fputs("</text>\n", f);
@@ -307,12 +320,13 @@ static void style_attrs(FILE *f, const struct svgplot_style *s)
 		fprintf(f, " stroke-dasharray=\"%s\"", s->dash);
 }
 
-void svgplot_line(FILE *f, const struct svgplot *p, const double *x,
-		  const double *y, size_t n, const struct svgplot_style *s)
+void svgplot_line(FILE *f, const struct svgplot *p, const double *x, const double *y, size_t n,
+		  const struct svgplot_style *s)
 {
 	bool pen = false;
 
-	fprintf(f, "<path clip-path=\"url(#dlclip%u)\" fill=\"none\" stroke-linejoin=\"round\"", clip_seq);
+	fprintf(f, "<path clip-path=\"url(#dlclip%u)\" fill=\"none\" stroke-linejoin=\"round\"",
+		clip_seq);
 	style_attrs(f, s);
 	fputs(" d=\"", f);
 	for (size_t i = 0; i < n; i++) {
@@ -326,9 +340,8 @@ void svgplot_line(FILE *f, const struct svgplot *p, const double *x,
 	fputs("\"/>\n", f);
 }
 
-void svgplot_markers(FILE *f, const struct svgplot *p, const double *x,
-		     const double *y, size_t n, double r,
-		     const struct svgplot_style *s)
+void svgplot_markers(FILE *f, const struct svgplot *p, const double *x, const double *y, size_t n,
+		     double r, const struct svgplot_style *s)
 {
 	fprintf(f, "<g clip-path=\"url(#dlclip%u)\" fill=\"%s\">\n", clip_seq, s->color);
 	for (size_t i = 0; i < n; i++)
@@ -338,9 +351,8 @@ void svgplot_markers(FILE *f, const struct svgplot *p, const double *x,
 	fputs("</g>\n", f);
 }
 
-void svgplot_errbars(FILE *f, const struct svgplot *p, const double *x,
-		     const double *lo, const double *hi, size_t n,
-		     const struct svgplot_style *s)
+void svgplot_errbars(FILE *f, const struct svgplot *p, const double *x, const double *lo,
+		     const double *hi, size_t n, const struct svgplot_style *s)
 {
 	fprintf(f, "<g clip-path=\"url(#dlclip%u)\" fill=\"none\"", clip_seq);
 	style_attrs(f, s);
@@ -359,19 +371,22 @@ void svgplot_errbars(FILE *f, const struct svgplot *p, const double *x,
 	fputs("</g>\n", f);
 }
 
-void svgplot_vmark(FILE *f, const struct svgplot *p, double x,
-		   const char *label)
+void svgplot_vmark(FILE *f, const struct svgplot *p, double x, const char *label)
 {
 	double xp;
 
 	if (!drawable(p, x, p->y0) || x < p->x0 || x > p->x1)
 		return;
 	xp = px_x(p, x);
-	fprintf(f, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#888\" "
-		"stroke-dasharray=\"1 3\"/>\n", xp, p->mt, xp, plot_bottom(p));
+	fprintf(f,
+		"<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#888\" "
+		"stroke-dasharray=\"1 3\"/>\n",
+		xp, p->mt, xp, plot_bottom(p));
 	if (label) {
-		fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\" font-size=\"8\" "
-			"fill=\"#555\">", xp, p->mt - 3);
+		fprintf(f,
+			"<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\" font-size=\"8\" "
+			"fill=\"#555\">",
+			xp, p->mt - 3);
 		svgplot_escape(f, label);
 		fputs("</text>\n", f);
 	}
@@ -404,13 +419,12 @@ void svgplot_legend_reserve(struct svgplot *p, const char *const *names, int n)
 	if (p->legend_cols > n)
 		p->legend_cols = n;
 	p->legend_rows = (n + p->legend_cols - 1) / p->legend_cols;
-	p->legend_cols = (n + p->legend_rows - 1) / p->legend_rows;   /* no empty column */
+	p->legend_cols = (n + p->legend_rows - 1) / p->legend_rows; /* no empty column */
 	p->legend_h = LEGEND_PAD + 6 + LEGEND_ROW * p->legend_rows + 2;
 	p->height += p->legend_h;
 }
 
-void svgplot_legend(FILE *f, const struct svgplot *p,
-		    const char *const *names,
+void svgplot_legend(FILE *f, const struct svgplot *p, const char *const *names,
 		    const struct svgplot_style *const *styles, int n)
 {
 	double w = p->legend_cols * p->legend_colw, x0, y0;
@@ -424,9 +438,10 @@ void svgplot_legend(FILE *f, const struct svgplot *p,
 	if (x0 < 4)
 		x0 = 4;
 	y0 = p->height - p->legend_h + LEGEND_PAD;
-	fprintf(f, "<g class=\"legend\"><rect class=\"legend-box\" x=\"%.1f\" y=\"%.1f\" "
-		"width=\"%.1f\" height=\"%d\" fill=\"none\" stroke=\"#ccc\"/>\n", x0, y0, w,
-		6 + LEGEND_ROW * p->legend_rows);
+	fprintf(f,
+		"<g class=\"legend\"><rect class=\"legend-box\" x=\"%.1f\" y=\"%.1f\" "
+		"width=\"%.1f\" height=\"%d\" fill=\"none\" stroke=\"#ccc\"/>\n",
+		x0, y0, w, 6 + LEGEND_ROW * p->legend_rows);
 	for (int i = 0; i < n; i++) {
 		double x = x0 + (i / p->legend_rows) * p->legend_colw;
 		double ly = y0 + 13 + LEGEND_ROW * (i % p->legend_rows);

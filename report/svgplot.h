@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * svgplot.h - small line charts as inline SVG, for the HTML report: linear
  * or logarithmic axes with "nice" ticks (1-2-5 steps, decades with minor
@@ -35,23 +36,23 @@
 #include <stdio.h>
 
 struct svgplot_style {
-	const char *color;   /* CSS colour, e.g. "#0072b2" */
-	const char *dash;    /* stroke-dasharray, NULL for solid */
-	double width;        /* stroke width, px */
+	const char *color; /* CSS colour, e.g. "#0072b2" */
+	const char *dash;  /* stroke-dasharray, NULL for solid */
+	double width;      /* stroke width, px */
 };
 
 struct svgplot {
-	double width, height;         /* px */
-	double ml, mr, mt, mb;        /* margins, px */
-	double x0, x1, y0, y1;        /* data range */
+	double width, height;  /* px */
+	double ml, mr, mt, mb; /* margins, px */
+	double x0, x1, y0, y1; /* data range */
 	bool xlog, ylog;
-	bool xinteger;                /* linear x ticks at whole numbers only */
+	bool xinteger; /* linear x ticks at whole numbers only */
 	/* the legend's room below the x label (svgplot_legend_reserve) */
 	int legend_rows, legend_cols;
 	double legend_colw, legend_h; /* column width, reserved height, px */
 	const char *title;            /* NULL: none */
 	const char *xlabel, *ylabel;
-	const char *id;               /* id attribute of the <svg>, or NULL */
+	const char *id; /* id attribute of the <svg>, or NULL */
 };
 
 /* Zeroes p and sets the size and default margins.  Cannot fail. */
@@ -59,35 +60,30 @@ void svgplot_init(struct svgplot *p, double width, double height);
 
 /* Sets the data range; widens an empty range and, on a log axis, clamps
  * to positive values.  Cannot fail. */
-void svgplot_range(struct svgplot *p, double x0, double x1, double y0,
-		   double y1);
+void svgplot_range(struct svgplot *p, double x0, double x1, double y0, double y1);
 
 /* Expands [*lo, *hi] to take y[0..n) (finite values; positive ones only if
  * `logscale`).  Start with *lo = INFINITY, *hi = -INFINITY. */
-void svgplot_extent(const double *y, size_t n, bool logscale, double *lo,
-		    double *hi);
+void svgplot_extent(const double *y, size_t n, bool logscale, double *lo, double *hi);
 
 /* Opens the <svg> and draws frame, grid, ticks, tick labels, axis labels
  * and title.  Cannot fail (write errors show in ferror(f)). */
 void svgplot_begin(FILE *f, const struct svgplot *p);
 
 /* A polyline through (x[i], y[i]) clipped to the plot area. */
-void svgplot_line(FILE *f, const struct svgplot *p, const double *x,
-		  const double *y, size_t n, const struct svgplot_style *s);
+void svgplot_line(FILE *f, const struct svgplot *p, const double *x, const double *y, size_t n,
+		  const struct svgplot_style *s);
 
 /* Circle markers of radius r at (x[i], y[i]) (filled with the colour). */
-void svgplot_markers(FILE *f, const struct svgplot *p, const double *x,
-		     const double *y, size_t n, double r,
-		     const struct svgplot_style *s);
+void svgplot_markers(FILE *f, const struct svgplot *p, const double *x, const double *y, size_t n,
+		     double r, const struct svgplot_style *s);
 
 /* Vertical bars from lo[i] to hi[i] at x[i], with short caps. */
-void svgplot_errbars(FILE *f, const struct svgplot *p, const double *x,
-		     const double *lo, const double *hi, size_t n,
-		     const struct svgplot_style *s);
+void svgplot_errbars(FILE *f, const struct svgplot *p, const double *x, const double *lo,
+		     const double *hi, size_t n, const struct svgplot_style *s);
 
 /* A dotted vertical marker line at x with a small label at the top. */
-void svgplot_vmark(FILE *f, const struct svgplot *p, double x,
-		   const char *label);
+void svgplot_vmark(FILE *f, const struct svgplot *p, double x, const char *label);
 
 /* Makes room for a legend of names[0..n) below the x-axis label: entries
  * in as many columns as the chart's width takes (filled column by column,
@@ -98,8 +94,7 @@ void svgplot_legend_reserve(struct svgplot *p, const char *const *names, int n);
 /* Draws the legend (a <g class="legend"> with a <rect class="legend-box">
  * around it) in the room svgplot_legend_reserve made for the same names;
  * draws nothing when no room was made. */
-void svgplot_legend(FILE *f, const struct svgplot *p,
-		    const char *const *names,
+void svgplot_legend(FILE *f, const struct svgplot *p, const char *const *names,
 		    const struct svgplot_style *const *styles, int n);
 
 /* Closes the <svg>. */

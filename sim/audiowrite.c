@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * audiowrite.c - synthetic runs as multichannel audio files through
  * libsndfile (sim/audiowrite.h), and the RLG CSV side file
@@ -17,7 +18,7 @@
 #include <unistd.h>
 
 #define AUDIO_BLOCK 4096
-#define FLAC_MAX_CHANNELS 8      /* the FLAC format's limit */
+#define FLAC_MAX_CHANNELS 8 /* the FLAC format's limit */
 
 static bool ends_with(const char *s, const char *ext)
 {
@@ -40,21 +41,22 @@ static int audio_format(const char *path, int channels)
 	return 0;
 }
 
-int audiowrite_check(const char *path, const struct chantab *t,
-		     struct dl_err *err)
+int audiowrite_check(const char *path, const struct chantab *t, struct dl_err *err)
 {
 	int nfc = cht_audio_channels(t), format = audio_format(path, nfc);
 	if (!format)
-		return dl_fail(err, DL_EUSAGE, "%s: unknown audio extension (.wav .rf64 .w64 .caf .flac)", path);
+		return dl_fail(err, DL_EUSAGE,
+			       "%s: unknown audio extension (.wav .rf64 .w64 .caf .flac)", path);
 	if ((format & SF_FORMAT_TYPEMASK) == SF_FORMAT_FLAC && nfc > FLAC_MAX_CHANNELS)
-		return dl_fail(err, DL_EINVAL, "%s: FLAC holds at most %d channels, the channel table needs %d (audio_channel up to %d); use .wav, .w64 or .caf",
-			       path, FLAC_MAX_CHANNELS, nfc, nfc);
+		return dl_fail(
+			err, DL_EINVAL,
+			"%s: FLAC holds at most %d channels, the channel table needs %d (audio_channel up to %d); use .wav, .w64 or .caf",
+			path, FLAC_MAX_CHANNELS, nfc, nfc);
 	return 0;
 }
 
-int audiowrite_synth(struct synth *s, const struct chantab *t,
-		     const char *path, bool force, int64_t *missing,
-		     struct dl_err *err)
+int audiowrite_synth(struct synth *s, const struct chantab *t, const char *path, bool force,
+		     int64_t *missing, struct dl_err *err)
 {
 	struct outfile of = { .active = false };
 	SF_INFO fi = { 0 };
@@ -75,8 +77,9 @@ int audiowrite_synth(struct synth *s, const struct chantab *t,
 		close(fd);
 	if (!sf) {
 		outfile_abort(&of);
-		return dl_fail(err, DL_EINVAL, "%s: cannot write this format with %d channels at %d S/s: %s",
-			       path, nfc, fi.samplerate, sf_strerror(NULL));
+		return dl_fail(err, DL_EINVAL,
+			       "%s: cannot write this format with %d channels at %d S/s: %s", path,
+			       nfc, fi.samplerate, sf_strerror(NULL));
 	}
 	int32_t *rows = dl_malloc((size_t)AUDIO_BLOCK * (size_t)t->n_channels * sizeof(int32_t));
 	int *out = dl_calloc((size_t)AUDIO_BLOCK * (size_t)nfc, sizeof(int));
@@ -109,8 +112,8 @@ int audiowrite_synth(struct synth *s, const struct chantab *t,
 	return outfile_commit(&of, err);
 }
 
-int audiowrite_rlg_csv(struct synth *s, const struct chantab *t,
-		       const char *path, bool force, struct dl_err *err)
+int audiowrite_rlg_csv(struct synth *s, const struct chantab *t, const char *path, bool force,
+		       struct dl_err *err)
 {
 	struct outfile of = { .active = false };
 	int64_t ns = synth_total_seconds(s);

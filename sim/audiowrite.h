@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * audiowrite.h - writing synthetic runs as multichannel audio files (what
  * a 24-bit multichannel recorder produces), plus the per-second RLG CSV
@@ -22,20 +23,18 @@
  * are written as 0 and counted in *missing.  Consumes the synth's rows.
  * Returns 0 / on error a DL_E* code (no file left under `path`).
  */
-int audiowrite_synth(struct synth *s, const struct chantab *t,
-		     const char *path, bool force, int64_t *missing,
-		     struct dl_err *err);
+int audiowrite_synth(struct synth *s, const struct chantab *t, const char *path, bool force,
+		     int64_t *missing, struct dl_err *err);
 
 /* Whether audiowrite_synth can write `path` for table t (a known
  * extension; FLAC only up to 8 channels), so a caller can refuse before
  * it writes anything.  Returns 0 / DL_EUSAGE (unknown extension) or
  * DL_EINVAL (more channels than FLAC holds) with detail. */
-int audiowrite_check(const char *path, const struct chantab *t,
-		     struct dl_err *err);
+int audiowrite_check(const char *path, const struct chantab *t, struct dl_err *err);
 
 /* Writes the synth's gyro counts as "second,g1,g2,..." CSV (empty field =
  * missing second).  Returns 0 / on error a DL_E* code. */
-int audiowrite_rlg_csv(struct synth *s, const struct chantab *t,
-		       const char *path, bool force, struct dl_err *err);
+int audiowrite_rlg_csv(struct synth *s, const struct chantab *t, const char *path, bool force,
+		       struct dl_err *err);
 
 #endif

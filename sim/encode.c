@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * encode.c - synth rows -> CAN frames (through the decoder's mapping run
  * backwards, dec_encode_*) -> candump lines, in time order, through a
@@ -40,7 +41,7 @@ struct enc {
 static void put_frame(struct enc *e, struct cd_frame *f, int64_t ns)
 {
 	char line[CD_MAX_LINE];
-	ns = (ns + 500) / 1000 * 1000;          /* candump writes microseconds */
+	ns = (ns + 500) / 1000 * 1000; /* candump writes microseconds */
 	f->ts_sec = ns / 1000000000LL;
 	f->ts_nsec = (int32_t)(ns % 1000000000LL);
 	f->ts_ns_digits = false;
@@ -70,8 +71,7 @@ static void put_seconds(struct enc *e, int64_t row_end)
 
 /* Frames of every stream whose block ends in rows [r0, r0 + n) of `rows`
  * (absolute row index r0). */
-static void put_blocks(struct enc *e, const int32_t *rows, int64_t r0,
-		       int64_t n, int32_t *vals)
+static void put_blocks(struct enc *e, const int32_t *rows, int64_t r0, int64_t n, int32_t *vals)
 {
 	int nch = e->t->n_channels;
 	for (int64_t i = 0; i < n; i++) {
@@ -100,9 +100,8 @@ static void put_blocks(struct enc *e, const int32_t *rows, int64_t r0,
 	}
 }
 
-int enc_write_candump(struct synth *s, const struct chantab *t,
-		      const struct dbc *db, const char *path,
-		      const char *iface, int64_t start_unix_ns, bool force,
+int enc_write_candump(struct synth *s, const struct chantab *t, const struct dbc *db,
+		      const char *path, const char *iface, int64_t start_unix_ns, bool force,
 		      struct enc_stats *st, struct dl_err *err)
 {
 	struct enc e = { 0 };
@@ -147,7 +146,7 @@ int enc_write_candump(struct synth *s, const struct chantab *t,
 	st->trailing_rows = r0 % lcm;
 	put_seconds(&e, r0);
 out:
-	if (e.f)   /* before free(vbuf): the stream's buffer */
+	if (e.f) /* before free(vbuf): the stream's buffer */
 		rc = outfile_close_stream(&of, e.f, rc, err);
 	free(vbuf);
 	free(rows);

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * encode.h - the DAQ side of the protocol: a run turned into the CAN
  * frames the front end would send, written as a candump log.  Used by
@@ -21,9 +22,9 @@
 #include "synth.h"
 
 struct enc_stats {
-	uint64_t frames;          /* lines written */
-	uint64_t skipped_blocks;  /* blocks with missing samples, not sent */
-	int64_t trailing_rows;    /* rows after the last full block, not sent */
+	uint64_t frames;         /* lines written */
+	uint64_t skipped_blocks; /* blocks with missing samples, not sent */
+	int64_t trailing_rows;   /* rows after the last full block, not sent */
 };
 
 /*
@@ -31,9 +32,8 @@ struct enc_stats {
  * interface `iface`, sample 0 at start_unix_ns.  Consumes the synth's
  * rows.  Returns 0 / on error a DL_E* code (no file left under `path`).
  */
-int enc_write_candump(struct synth *s, const struct chantab *t,
-		      const struct dbc *db, const char *path,
-		      const char *iface, int64_t start_unix_ns, bool force,
+int enc_write_candump(struct synth *s, const struct chantab *t, const struct dbc *db,
+		      const char *path, const char *iface, int64_t start_unix_ns, bool force,
 		      struct enc_stats *st, struct dl_err *err);
 
 #endif

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * gyronoise.c - the five-term RLG error model as a time series (see
  * gyronoise.h for the coefficient definitions).
@@ -26,8 +27,7 @@ static uint64_t term_seed(uint64_t seed, int term)
 }
 
 /* Adds Kasdin flicker with innovation sigma `b` to rate[0..n). */
-static int add_flicker(double *rate, size_t n, double b, uint64_t seed,
-		       struct dl_err *err)
+static int add_flicker(double *rate, size_t n, double b, uint64_t seed, struct dl_err *err)
 {
 	size_t len = 1, nc;
 	double *x, *h;
@@ -43,7 +43,10 @@ static int add_flicker(double *rate, size_t n, double b, uint64_t seed,
 	X = fftw_alloc_complex(nc);
 	H = fftw_alloc_complex(nc);
 	if (!x || !h || !X || !H) {
-		fftw_free(x); fftw_free(h); fftw_free(X); fftw_free(H);
+		fftw_free(x);
+		fftw_free(h);
+		fftw_free(X);
+		fftw_free(H);
 		return dl_fail(err, DL_ENOMEM, "flicker noise: cannot allocate %zu points", len);
 	}
 	px = fftw_plan_dft_r2c_1d((int)len, x, X, FFTW_ESTIMATE);
@@ -72,14 +75,16 @@ static int add_flicker(double *rate, size_t n, double b, uint64_t seed,
 	fftw_destroy_plan(px);
 	fftw_destroy_plan(ph);
 	fftw_destroy_plan(pinv);
-	fftw_free(x); fftw_free(h); fftw_free(X); fftw_free(H);
+	fftw_free(x);
+	fftw_free(h);
+	fftw_free(X);
+	fftw_free(H);
 	return 0;
 }
 
 /* Quantizes the integrated angle to pulses of size S = sqrt(12) Q, as a
  * pulse counter does; the rate is then pulses x S / tau0. */
-static void quantize(double *rate, size_t n, double q_arcsec, double tau0,
-		     uint64_t seed)
+static void quantize(double *rate, size_t n, double q_arcsec, double tau0, uint64_t seed)
 {
 	double pulse = sqrt(12.0) * q_arcsec, angle;
 	double prev;
@@ -97,17 +102,16 @@ static void quantize(double *rate, size_t n, double q_arcsec, double tau0,
 	}
 }
 
-int gyronoise_generate(const struct gyronoise_params *p, double tau0,
-		       uint64_t seed, size_t n, double *rate,
-		       struct dl_err *err)
+int gyronoise_generate(const struct gyronoise_params *p, double tau0, uint64_t seed, size_t n,
+		       double *rate, struct dl_err *err)
 {
 	struct rng r;
 	double sigma_w, k_step, walk = 0;
 
 	if (!(tau0 > 0))
 		return dl_fail(err, DL_EUSAGE, "gyro noise: sample interval must be positive");
-	if (p->quantization_arcsec < 0 || p->arw_deg_rt_h < 0 ||
-	    p->bias_instability_deg_h < 0 || p->rrw_deg_h_rt_h < 0)
+	if (p->quantization_arcsec < 0 || p->arw_deg_rt_h < 0 || p->bias_instability_deg_h < 0 ||
+	    p->rrw_deg_h_rt_h < 0)
 		return dl_fail(err, DL_EUSAGE, "gyro noise: coefficients must not be negative");
 	/* ARW N: ADEV(tau) = N*60/sqrt(tau s) deg/h, so white samples of
 	 * interval tau0 have sigma N*60/sqrt(tau0).  RRW K: the rate walks

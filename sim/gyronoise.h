@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * gyronoise.h - synthetic RLG rate errors with the five IEEE Std 952/647
  * noise terms, for synthetic runs and for tests of the Allan analysis.
@@ -18,14 +19,13 @@
 #include <stddef.h>
 #include <stdint.h>
 #include "../common/dl.h"
-#include "../formats/scenario.h"   /* struct gyronoise_params */
+#include "../formats/scenario.h" /* struct gyronoise_params */
 
 /*
  * Fills rate[0..n) with a realisation (deg/h, mean over each tau0 interval)
  * from the given seed.  Returns 0 / on error a DL_E* code.
  */
-int gyronoise_generate(const struct gyronoise_params *p, double tau0,
-		       uint64_t seed, size_t n, double *rate,
-		       struct dl_err *err);
+int gyronoise_generate(const struct gyronoise_params *p, double tau0, uint64_t seed, size_t n,
+		       double *rate, struct dl_err *err);
 
 #endif

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * imusim.c - model-predicted accelerations as synth tones (sim/imusim.h).
  */
@@ -28,9 +29,8 @@ static void channel_row(const struct imodel *m, const struct cht_channel *ch, do
 	imodel_point_translation(m, p, a, row);
 }
 
-int imsim_tones(const struct imodel *m, const struct chantab *t,
-		const struct imsim_drive *drv, struct synth_scenario *sc,
-		struct imsim_report *rep, struct dl_err *err)
+int imsim_tones(const struct imodel *m, const struct chantab *t, const struct imsim_drive *drv,
+		struct synth_scenario *sc, struct imsim_report *rep, struct dl_err *err)
 {
 	int n = imodel_ndof(m), ng = imodel_ngyros(m), rc;
 	double complex X[IMODEL_MAX_DOF * IMU_MAX_GYROS];
@@ -39,8 +39,10 @@ int imsim_tones(const struct imodel *m, const struct chantab *t,
 
 	memset(rep, 0, sizeof(*rep));
 	if (sc->n_tones + ng * t->n_channels > SYNTH_MAX_TONES)
-		return dl_fail(err, DL_EINVAL, "%d gyros x %d channels is more than the %d tones "
-			       "a synthetic run can hold", ng, t->n_channels, SYNTH_MAX_TONES);
+		return dl_fail(err, DL_EINVAL,
+			       "%d gyros x %d channels is more than the %d tones "
+			       "a synthetic run can hold",
+			       ng, t->n_channels, SYNTH_MAX_TONES);
 	rc = imodel_dither_freqs(m, rep->f_Hz, err);
 	if (rc)
 		return rc;
@@ -49,11 +51,12 @@ int imsim_tones(const struct imodel *m, const struct chantab *t,
 		double complex T;
 		bool by_torque = drv->torque_given[g] || drv->torque_Nm[g] > 0;
 		if (by_torque ? drv->torque_Nm[g] == 0 : drv->amplitude_arcsec[g] == 0)
-			continue;   /* switched off: no drive, no tones */
+			continue; /* switched off: no drive, no tones */
 		if (rep->f_Hz[g] >= fs / 2)
-			return dl_fail(err, DL_EINVAL, "gyro %s dithers at %.1f Hz, not below the "
-				       "Nyquist frequency %.1f Hz of %s", imodel_gyro(m, g)->name,
-				       rep->f_Hz[g], fs / 2, t->path);
+			return dl_fail(err, DL_EINVAL,
+				       "gyro %s dithers at %.1f Hz, not below the "
+				       "Nyquist frequency %.1f Hz of %s",
+				       imodel_gyro(m, g)->name, rep->f_Hz[g], fs / 2, t->path);
 		rc = imodel_dither_response(m, w, X, err);
 		if (rc)
 			return rc;
@@ -92,23 +95,23 @@ static void write_tones(FILE *f, const struct synth_scenario *sc, const struct c
 		/* number of this channel's tone: the k-th gyro */
 		for (int j = 0; j < i; j++)
 			k += sc->tone[j].channel == tn->channel;
-		fprintf(f, "\n[tone %s-g%d]\nchannel = %s\nfreq_Hz = %.9f\namplitude = %.9g\n"
-			   "phase_deg = %.9f\n", ch, k, ch, tn->freq_Hz, tn->amplitude,
-			tn->phase_rad * 180 / M_PI);
+		fprintf(f,
+			"\n[tone %s-g%d]\nchannel = %s\nfreq_Hz = %.9f\namplitude = %.9g\n"
+			"phase_deg = %.9f\n",
+			ch, k, ch, tn->freq_Hz, tn->amplitude, tn->phase_rad * 180 / M_PI);
 	}
 }
 
-int imsim_write_scenario(const struct synth_scenario *sc, const struct chantab *t,
-			 const char *path, const char *header, bool force,
-			 struct dl_err *err)
+int imsim_write_scenario(const struct synth_scenario *sc, const struct chantab *t, const char *path,
+			 const char *header, bool force, struct dl_err *err)
 {
 	struct outfile of;
 	FILE *f = imu_text_begin(&of, path, header, force, err);
 
 	if (!f)
 		return err->code ? err->code : DL_EIO;
-	fprintf(f, "\n[run]\nduration_s = %.9g\nseed = %llu\nnoise_rms = %.9g\n",
-		sc->duration_s, (unsigned long long)sc->seed, sc->noise_rms);
+	fprintf(f, "\n[run]\nduration_s = %.9g\nseed = %llu\nnoise_rms = %.9g\n", sc->duration_s,
+		(unsigned long long)sc->seed, sc->noise_rms);
 	if (sc->sample_rate_Hz > 0)
 		fprintf(f, "sample_rate_Hz = %.9g\n", sc->sample_rate_Hz);
 	write_tones(f, sc, t);
@@ -129,13 +132,16 @@ int imsim_check_gyros(const struct imu_desc *d, const struct chantab *t,
 				continue;
 			tg = cht_gyro_on_axis(t, (char)('x' + k));
 			if (tg < 0)
-				snprintf(msg, sizeof(msg),
-					 "%s: no gyro on axis %c, the IMU file's gyro %s dithers about it",
-					 t->path, 'x' + k, d->gyro[g].name);
+				snprintf(
+					msg, sizeof(msg),
+					"%s: no gyro on axis %c, the IMU file's gyro %s dithers about it",
+					t->path, 'x' + k, d->gyro[g].name);
 			else if (fabs(t->gyro[tg].dither_Hz - d->gyro[g].dither_Hz) > 10)
-				snprintf(msg, sizeof(msg),
-					 "%s: gyro on axis %c dithers at %g Hz, the IMU file's at %g Hz",
-					 t->path, 'x' + k, t->gyro[tg].dither_Hz, d->gyro[g].dither_Hz);
+				snprintf(
+					msg, sizeof(msg),
+					"%s: gyro on axis %c dithers at %g Hz, the IMU file's at %g Hz",
+					t->path, 'x' + k, t->gyro[tg].dither_Hz,
+					d->gyro[g].dither_Hz);
 			else
 				continue;
 			note(user, msg);
@@ -155,14 +161,14 @@ char *imsim_config_text(const struct imu_desc *d, const struct chantab *t)
 	return out;
 }
 
-void imsim_scenario_header(char *buf, size_t n, const struct imu_desc *d,
-			   const struct chantab *t)
+void imsim_scenario_header(char *buf, size_t n, const struct imu_desc *d, const struct chantab *t)
 {
 	/* short lines: libinih reads at most 200 characters a line */
-	snprintf(buf, n,
-		 "written by ditherlab %s model simulate\n"
-		 "the accelerations that the IMU model of\n  %.150s\n"
-		 "  (sha256 %s)\npredicts at the points of\n  %.150s\n"
-		 "use: ditherlab synth --channels TABLE --scenario THIS [--candump LOG] [--audio WAV]",
-		 DITHERLAB_VERSION, d->path, d->sha256, t->path);
+	snprintf(
+		buf, n,
+		"written by ditherlab %s model simulate\n"
+		"the accelerations that the IMU model of\n  %.150s\n"
+		"  (sha256 %s)\npredicts at the points of\n  %.150s\n"
+		"use: ditherlab synth --channels TABLE --scenario THIS [--candump LOG] [--audio WAV]",
+		DITHERLAB_VERSION, d->path, d->sha256, t->path);
 }

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * imusim.h - synthetic test runs that come from the IMU model: the
  * accelerations the model predicts at a channel table's accelerometer
@@ -33,8 +34,8 @@ void imsim_drive_defaults(struct imsim_drive *drv);
 
 /* What imsim_tones computed, for reports and tests. */
 struct imsim_report {
-	double f_Hz[IMU_MAX_GYROS];          /* in-system dither frequencies */
-	double torque_Nm[IMU_MAX_GYROS];     /* peak drive torque */
+	double f_Hz[IMU_MAX_GYROS];      /* in-system dither frequencies */
+	double torque_Nm[IMU_MAX_GYROS]; /* peak drive torque */
 	double amplitude_arcsec[IMU_MAX_GYROS];
 };
 
@@ -44,9 +45,8 @@ struct imsim_report {
  * DL_EINVAL if sc has no room for them, the dither frequency of a
  * dithering gyro is not below t's Nyquist frequency or a solve fails.  Returns 0 / on error a DL_E* code.
  */
-int imsim_tones(const struct imodel *m, const struct chantab *t,
-		const struct imsim_drive *drv, struct synth_scenario *sc,
-		struct imsim_report *rep, struct dl_err *err);
+int imsim_tones(const struct imodel *m, const struct chantab *t, const struct imsim_drive *drv,
+		struct synth_scenario *sc, struct imsim_report *rep, struct dl_err *err);
 
 /*
  * Writes the run settings and tones of sc as a synth scenario file
@@ -55,9 +55,8 @@ int imsim_tones(const struct imodel *m, const struct chantab *t,
  * or an audio file.  Tones are named "<channel>-g<k>".  Written through
  * common/outfile.h.  Returns 0 / on error a DL_E* code.
  */
-int imsim_write_scenario(const struct synth_scenario *sc, const struct chantab *t,
-			 const char *path, const char *header, bool force,
-			 struct dl_err *err);
+int imsim_write_scenario(const struct synth_scenario *sc, const struct chantab *t, const char *path,
+			 const char *header, bool force, struct dl_err *err);
 
 /*
  * Where the channel table's gyros disagree with the IMU file's: for each
@@ -74,7 +73,6 @@ char *imsim_config_text(const struct imu_desc *d, const struct chantab *t);
 
 /* The header of a scenario written by imsim_write_scenario: what made it
  * and how to use it, in lines short enough for libinih (200 characters). */
-void imsim_scenario_header(char *buf, size_t n, const struct imu_desc *d,
-			   const struct chantab *t);
+void imsim_scenario_header(char *buf, size_t n, const struct imu_desc *d, const struct chantab *t);
 
 #endif

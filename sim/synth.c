@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * synth.c - synthetic runs (see synth.h): tones, noise and mains on the
  * accelerometer channels, five-term error models plus Earth rate on the
@@ -24,11 +25,11 @@
 
 /* One sinusoid on one channel (a tone, one of its harmonics, or mains). */
 struct term {
-	int channel;       /* -1: all channels */
-	double omega;      /* rad per sample */
+	int channel;  /* -1: all channels */
+	double omega; /* rad per sample */
 	double amplitude;
 	double phase;
-	double re, im;     /* current phasor value */
+	double re, im; /* current phasor value */
 	double rot_re, rot_im;
 };
 
@@ -40,8 +41,8 @@ struct synth {
 	struct term *terms;
 	int nterms;
 	struct rng noise;
-	double *row;       /* one row in m/s^2 */
-	struct rf_gap gap[SYNTH_MAX_GAPS];  /* the scenario's gaps in rows/seconds, inside the run */
+	double *row;                       /* one row in m/s^2 */
+	struct rf_gap gap[SYNTH_MAX_GAPS]; /* the scenario's gaps in rows/seconds, inside the run */
 };
 
 static void add_term(struct synth *s, int ch, double f, double amp, double ph)
@@ -78,8 +79,8 @@ static struct rf_gap clip_gap(const struct synth_gap *g, double rate, int64_t to
 	return r;
 }
 
-struct synth *synth_create(const struct synth_scenario *sc,
-			   const struct chantab *t, struct dl_err *err)
+struct synth *synth_create(const struct synth_scenario *sc, const struct chantab *t,
+			   struct dl_err *err)
 {
 	struct synth *s;
 
@@ -93,13 +94,15 @@ struct synth *synth_create(const struct synth_scenario *sc,
 		return NULL;
 	}
 	for (int i = 0; i < sc->n_gaps; i++)
-		if (!(sc->gap[i].start_s < sc->duration_s)) {   /* it would be dropped */
+		if (!(sc->gap[i].start_s < sc->duration_s)) { /* it would be dropped */
 			const struct synth_gap *g = &sc->gap[i];
 			if (g->file)
-				dl_fail(err, DL_EINVAL, "%s:%d: gap start_s %g is not inside the run (%g s)",
+				dl_fail(err, DL_EINVAL,
+					"%s:%d: gap start_s %g is not inside the run (%g s)",
 					g->file, g->line, g->start_s, sc->duration_s);
 			else
-				dl_fail(err, DL_EUSAGE, "synth: a --gap starting at %g s is not inside the run (%g s)",
+				dl_fail(err, DL_EUSAGE,
+					"synth: a --gap starting at %g s is not inside the run (%g s)",
 					g->start_s, sc->duration_s);
 			return NULL;
 		}
@@ -111,18 +114,20 @@ struct synth *synth_create(const struct synth_scenario *sc,
 	s->seconds = t->n_gyros ? (int64_t)floor(sc->duration_s * t->rlg_rate_Hz + 1e-9) : 0;
 	for (int i = 0; i < sc->n_gaps; i++) {
 		bool gyro = sc->gap[i].group >= RF_GROUP_GYRO_BASE;
-		s->gap[i] = clip_gap(&sc->gap[i], gyro ? t->rlg_rate_Hz : s->fs, gyro ? s->seconds : s->rows);
+		s->gap[i] = clip_gap(&sc->gap[i], gyro ? t->rlg_rate_Hz : s->fs,
+				     gyro ? s->seconds : s->rows);
 	}
 	s->terms = dl_calloc(MAX_TERMS, sizeof(*s->terms));
 	for (int i = 0; i < sc->n_tones; i++) {
 		const struct synth_tone *tn = &sc->tone[i];
-		if (tn->channel >= t->n_channels || tn->freq_Hz < 0 ||
-		    tn->freq_Hz >= s->fs / 2) {
-			if (tn->file)   /* from a scenario: bad input at its line */
-				dl_fail(err, DL_EINVAL, "%s:%d: tone freq_Hz %g is not below the Nyquist frequency %g Hz (%g S/s)",
+		if (tn->channel >= t->n_channels || tn->freq_Hz < 0 || tn->freq_Hz >= s->fs / 2) {
+			if (tn->file) /* from a scenario: bad input at its line */
+				dl_fail(err, DL_EINVAL,
+					"%s:%d: tone freq_Hz %g is not below the Nyquist frequency %g Hz (%g S/s)",
 					tn->file, tn->line, tn->freq_Hz, s->fs / 2, s->fs);
 			else
-				dl_fail(err, DL_EUSAGE, "synth: tone %d (%g Hz on channel %d) is not below Nyquist (%g Hz) on a channel of the table",
+				dl_fail(err, DL_EUSAGE,
+					"synth: tone %d (%g Hz on channel %d) is not below Nyquist (%g Hz) on a channel of the table",
 					i + 1, tn->freq_Hz, tn->channel + 1, s->fs / 2);
 			synth_destroy(s);
 			return NULL;
@@ -133,8 +138,9 @@ struct synth *synth_create(const struct synth_scenario *sc,
 				add_term(s, tn->channel, tn->freq_Hz * (h + 2),
 					 tn->amplitude * tn->harmonic[h], tn->phase_rad * (h + 2));
 	}
-	if (sc->mains_amplitude > 0 && !(sc->mains_Hz < s->fs / 2)) {   /* it would alias */
-		dl_fail(err, DL_EUSAGE, "synth: mains %g Hz is not below the Nyquist frequency %g Hz (%g S/s)",
+	if (sc->mains_amplitude > 0 && !(sc->mains_Hz < s->fs / 2)) { /* it would alias */
+		dl_fail(err, DL_EUSAGE,
+			"synth: mains %g Hz is not below the Nyquist frequency %g Hz (%g S/s)",
 			sc->mains_Hz, s->fs / 2, s->fs);
 		synth_destroy(s);
 		return NULL;
@@ -155,9 +161,18 @@ void synth_destroy(struct synth *s)
 	free(s);
 }
 
-int64_t synth_total_rows(const struct synth *s) { return s->rows; }
-int64_t synth_total_seconds(const struct synth *s) { return s->seconds; }
-double synth_sample_rate(const struct synth *s) { return s->fs; }
+int64_t synth_total_rows(const struct synth *s)
+{
+	return s->rows;
+}
+int64_t synth_total_seconds(const struct synth *s)
+{
+	return s->seconds;
+}
+double synth_sample_rate(const struct synth *s)
+{
+	return s->fs;
+}
 
 bool synth_in_gap(const struct synth *s, int32_t group, int64_t index)
 {
@@ -201,7 +216,8 @@ size_t synth_accel_block(struct synth *s, size_t n, int32_t *rows)
 		if (r % ANCHOR == 0)
 			anchor_terms(s, r);
 		for (int c = 0; c < nch; c++)
-			s->row[c] = s->sc.noise_rms > 0 ? s->sc.noise_rms * rng_gauss(&s->noise) : 0;
+			s->row[c] = s->sc.noise_rms > 0 ? s->sc.noise_rms * rng_gauss(&s->noise)
+							: 0;
 		for (int k = 0; k < s->nterms; k++) {
 			struct term *tm = &s->terms[k];
 			double v = tm->amplitude * tm->im;
@@ -226,8 +242,7 @@ size_t synth_accel_block(struct synth *s, size_t n, int32_t *rows)
 	return done;
 }
 
-int synth_rlg(struct synth *s, int32_t *counts, uint8_t *valid,
-	      struct dl_err *err)
+int synth_rlg(struct synth *s, int32_t *counts, uint8_t *valid, struct dl_err *err)
 {
 	const struct chantab *t = s->t;
 	size_t n = (size_t)s->seconds, ng = (size_t)t->n_gyros;
@@ -241,9 +256,11 @@ int synth_rlg(struct synth *s, int32_t *counts, uint8_t *valid,
 		double prev_count = 0;
 
 		if (s->sc.earth_rate)
-			earth = gy->axis == 'x' ? EARTH_RATE_DEG_H * cos(lat) :
-				gy->axis == 'z' ? EARTH_RATE_DEG_H * sin(lat) : 0;
-		rc = gyronoise_generate(&s->sc.gyro[g], tau0, s->sc.seed * 1000003ULL + g, n, rate, err);
+			earth = gy->axis == 'x' ? EARTH_RATE_DEG_H * cos(lat)
+			      : gy->axis == 'z' ? EARTH_RATE_DEG_H * sin(lat)
+						: 0;
+		rc = gyronoise_generate(&s->sc.gyro[g], tau0, s->sc.seed * 1000003ULL + g, n, rate,
+					err);
 		/* The DAQ counts the integrated angle in units of `scale`; the
 		 * per-interval datum is the difference of the counter. */
 		for (size_t i = 0; i < n && rc == 0; i++) {
@@ -252,7 +269,8 @@ int synth_rlg(struct synth *s, int32_t *counts, uint8_t *valid,
 			c = floor(angle / scale);
 			counts[i * ng + g] = (int32_t)(c - prev_count);
 			prev_count = c;
-			valid[i * ng + g] = !synth_in_gap(s, RF_GROUP_GYRO_BASE + (int32_t)g, (int64_t)i);
+			valid[i * ng + g] = !synth_in_gap(s, RF_GROUP_GYRO_BASE + (int32_t)g,
+							  (int64_t)i);
 		}
 	}
 	free(rate);
@@ -269,10 +287,9 @@ static int record_gaps(struct synth *s, struct rf_writer *w, struct dl_err *err)
 	return 0;
 }
 
-int synth_write_run(struct synth *s, const char *path,
-		    const struct rf_run_info *info,
-		    const struct provenance *prov,
-		    const struct synth_write_opts *opt, struct dl_err *err)
+int synth_write_run(struct synth *s, const char *path, const struct rf_run_info *info,
+		    const struct provenance *prov, const struct synth_write_opts *opt,
+		    struct dl_err *err)
 {
 	struct rf_run_info ri = *info;
 	struct chantab tab = *s->t;
@@ -320,8 +337,8 @@ int synth_write_run(struct synth *s, const char *path,
 	}
 	dl_progress_end(opt->progress);
 	if (rc == 0 && gc && sec_done < nsec)
-		rc = rf_append_rlg(w, (int64_t)sec_done, gc + sec_done * ng,
-				   gv + sec_done * ng, nsec - sec_done, err);
+		rc = rf_append_rlg(w, (int64_t)sec_done, gc + sec_done * ng, gv + sec_done * ng,
+				   nsec - sec_done, err);
 	free(rows);
 	free(gc);
 	free(gv);

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # lib.sh - helpers for the shell tests tests/<module>/t*.sh.
 #
 # A shell test is a script of checks; each `check NAME CMD...` or

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * test.h - the tiny test framework of ditherlab's C tests.
  *
@@ -30,70 +31,68 @@ const char *test_path(const char *name);
 /* Directory of the source tree (from the SRCDIR env, default "."). */
 const char *test_srcdir(void);
 
-#define TEST(name)                                                      \
-	static void test_##name(void);                                  \
-	__attribute__((constructor)) static void register_##name(void)  \
-	{                                                               \
-		test_register(#name, test_##name);                      \
-	}                                                               \
+#define TEST(name) \
+	static void test_##name(void); \
+	__attribute__((constructor)) static void register_##name(void) \
+	{ \
+		test_register(#name, test_##name); \
+	} \
 	static void test_##name(void)
 
-#define ASSERT(cond)                                                    \
-	do {                                                            \
-		if (!(cond)) {                                          \
+#define ASSERT(cond) \
+	do { \
+		if (!(cond)) { \
 			test_fail_here(__FILE__, __LINE__, "%s", #cond); \
-			return;                                         \
-		}                                                       \
+			return; \
+		} \
 	} while (0)
 
-#define ASSERT_MSG(cond, ...)                                           \
-	do {                                                            \
-		if (!(cond)) {                                          \
+#define ASSERT_MSG(cond, ...) \
+	do { \
+		if (!(cond)) { \
 			test_fail_here(__FILE__, __LINE__, __VA_ARGS__); \
-			return;                                         \
-		}                                                       \
+			return; \
+		} \
 	} while (0)
 
-#define ASSERT_INT(a, b)                                                \
-	do {                                                            \
-		long long a_ = (long long)(a), b_ = (long long)(b);     \
-		if (a_ != b_) {                                         \
-			test_fail_here(__FILE__, __LINE__,              \
-				       "%s == %lld, expected %lld", #a, a_, b_); \
-			return;                                         \
-		}                                                       \
+#define ASSERT_INT(a, b) \
+	do { \
+		long long a_ = (long long)(a), b_ = (long long)(b); \
+		if (a_ != b_) { \
+			test_fail_here(__FILE__, __LINE__, "%s == %lld, expected %lld", #a, a_, \
+				       b_); \
+			return; \
+		} \
 	} while (0)
 
-#define ASSERT_NEAR(a, b, tol)                                          \
-	do {                                                            \
-		double a_ = (a), b_ = (b), t_ = (tol);                  \
-		if (!(fabs(a_ - b_) <= t_)) {                           \
-			test_fail_here(__FILE__, __LINE__,              \
-				       "%s == %.12g, expected %.12g +- %g", \
-				       #a, a_, b_, t_);                  \
-			return;                                         \
-		}                                                       \
+#define ASSERT_NEAR(a, b, tol) \
+	do { \
+		double a_ = (a), b_ = (b), t_ = (tol); \
+		if (!(fabs(a_ - b_) <= t_)) { \
+			test_fail_here(__FILE__, __LINE__, "%s == %.12g, expected %.12g +- %g", \
+				       #a, a_, b_, t_); \
+			return; \
+		} \
 	} while (0)
 
-#define ASSERT_REL(a, b, rel)                                           \
-	do {                                                            \
-		double a_ = (a), b_ = (b), r_ = (rel);                  \
-		if (!(fabs(a_ - b_) <= r_ * fabs(b_))) {                \
-			test_fail_here(__FILE__, __LINE__,              \
-				       "%s == %.12g, expected %.12g (rel %g)", \
-				       #a, a_, b_, r_);                  \
-			return;                                         \
-		}                                                       \
+#define ASSERT_REL(a, b, rel) \
+	do { \
+		double a_ = (a), b_ = (b), r_ = (rel); \
+		if (!(fabs(a_ - b_) <= r_ * fabs(b_))) { \
+			test_fail_here(__FILE__, __LINE__, "%s == %.12g, expected %.12g (rel %g)", \
+				       #a, a_, b_, r_); \
+			return; \
+		} \
 	} while (0)
 
-#define ASSERT_STR(a, b)                                                \
-	do {                                                            \
-		const char *a_ = (a), *b_ = (b);                        \
-		if (strcmp(a_, b_)) {                                   \
-			test_fail_here(__FILE__, __LINE__,              \
-				       "%s == \"%s\", expected \"%s\"", #a, a_, b_); \
-			return;                                         \
-		}                                                       \
+#define ASSERT_STR(a, b) \
+	do { \
+		const char *a_ = (a), *b_ = (b); \
+		if (strcmp(a_, b_)) { \
+			test_fail_here(__FILE__, __LINE__, "%s == \"%s\", expected \"%s\"", #a, \
+				       a_, b_); \
+			return; \
+		} \
 	} while (0)
 
 #endif

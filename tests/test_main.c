@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * test_main.c - runner linked into every tests/MODULE/NAME_test program:
  * runs each registered TEST and prints TAP lines.  An optional argument
@@ -83,8 +84,7 @@ int main(int argc, char **argv)
 		fflush(stdout);
 		cases[i].fn();
 		run++;
-		printf("%sok %d - %s\n", test_failed_flag ? "not " : "", run,
-		       cases[i].name);
+		printf("%sok %d - %s\n", test_failed_flag ? "not " : "", run, cases[i].name);
 		fflush(stdout);
 		failed += test_failed_flag;
 	}

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # vmsteps.sh - helpers for the scripts that tests run inside the SocketCAN
 # VM (tests/lib.sh vm_run copies this file into the shared directory, so
 # a VM script starts with `. ./vmsteps.sh`).  Each step prints one line

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: GPL-3.0-or-later
 # 05-startup.sh - what a process pays before it does any work: the wall
 # time of `ditherlab --version` and of a one-line `model frf` (loads the
 # IMU file, assembles the model, one LAPACK solve), over that of

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Run-file writing: samples/s into a compressed run file (24 channels,
 # 2048 S/s, one-second appends) against h5py writing the same data with the
 # same chunks (one second x 24 channels) and filters (shuffle + deflate 2).

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: GPL-3.0-or-later
 # 20-acquire.sh - candump import speed and memory: a 1-hour, 24-channel,
 # 2048 S/s capture with its RLG frames (9.8 million CAN FD frames), written
 # by `ditherlab synth --candump`, imported into a run file (parse, decode,

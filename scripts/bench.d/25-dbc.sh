@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: GPL-3.0-or-later
 # 25-dbc.sh - DBC reading speed at 100k signals, the size where the old
 # linear lookups made it quadratic (49 s): one CAN FD message multiplexing
 # 100 000 signals with a comment each, and 12 500 messages of 8 signals

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: GPL-3.0-or-later
 # 30-spectrum.sh - spectra of a 1-hour, 24-channel run at 2048 and 8192 S/s:
 # `ditherlab spectrum` against scipy.signal.welch on the same data read with
 # h5py (same window, overlap and segment length; Hann, 50 %, 0.5 Hz

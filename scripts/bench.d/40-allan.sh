@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: GPL-3.0-or-later
 # OADEV against a numpy implementation of the same estimator (the
 # cumulative-sum algorithm of allantools: phase = cumsum of the mean-removed
 # rate, then per tau the overlapping second-difference sum): octave taus on

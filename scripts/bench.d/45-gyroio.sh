@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: GPL-3.0-or-later
 # 45-gyroio.sh - reading gyro inputs: the load rate of a 1e7-point float64
 # .npy (80 MB) by `ditherlab allan --timing` against numpy.load of the
 # same file, both once in a fresh process with the file in the page

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: GPL-3.0-or-later
 # 50-model.sh - the IMU model (model/): one Eq. 28 objective evaluation and
 # a 1601-line FRF sweep against a numpy implementation of the same model
 # (tests/model/refmodel.py), and a full default optimization.

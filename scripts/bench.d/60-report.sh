@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: GPL-3.0-or-later
 # 60-report.sh - `ditherlab report` on the demo's inputs (two 120 s
 # vibration runs from the Table 9 scenarios, four 3 h gyro runs at 8 S/s,
 # both IMU files) against what an engineer would otherwise run for the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * assemble_test.c - the decoder's 32-bit index unwrapping and the
  * assembler's placement rules on hand-made frames (dry-run assembler, so
@@ -83,7 +84,7 @@ TEST(window_rules)
 	static struct dec_result r;
 	enum rf_frame_cause c;
 	struct dl_err err = DL_ERR_INIT;
-	int64_t order[] = { 30, 0, 24, 6, 12, 18 };   /* reordered start */
+	int64_t order[] = { 30, 0, 24, 6, 12, 18 }; /* reordered start */
 	for (int p = 1; p <= 8; p++)
 		for (int i = 0; i < 6; i++) {
 			block(&fx, p, order[i], &r);
@@ -100,11 +101,11 @@ TEST(window_rules)
 			ASSERT(asm_put(a, &r, &c, &err) == 0 && c == RF_FRAMES_STORED);
 		}
 	ASSERT_INT(asm_base_index(a), 0);
-	block(&fx, 3, 36, &r);                /* its rows were written as a gap */
+	block(&fx, 3, 36, &r); /* its rows were written as a gap */
 	ASSERT(asm_put(a, &r, &c, &err) == 0 && c == RF_FRAMES_LATE);
-	block(&fx, 4, 36, &r);                /* written, and had been received */
+	block(&fx, 4, 36, &r); /* written, and had been received */
 	ASSERT(asm_put(a, &r, &c, &err) == 0 && c == RF_FRAMES_DUPLICATE);
-	block(&fx, 5, 204 + 600 * 2048, &r);  /* 10 minutes ahead */
+	block(&fx, 5, 204 + 600 * 2048, &r); /* 10 minutes ahead */
 	ASSERT(asm_put(a, &r, &c, &err) == 0 && c == RF_FRAMES_MALFORMED);
 	ASSERT(asm_finish(a, &err) == 0);
 	int64_t gaps, missing, rg, rm, rows, secs;
@@ -118,8 +119,8 @@ TEST(window_rules)
 }
 
 /* Puts every point's block at index i; returns how many were stored. */
-static int all_points(struct fixture *fx, struct assembler *a, int64_t i,
-		      int64_t record, enum rf_frame_cause want)
+static int all_points(struct fixture *fx, struct assembler *a, int64_t i, int64_t record,
+		      enum rf_frame_cause want)
 {
 	static struct dec_result r;
 	enum rf_frame_cause c;
@@ -146,13 +147,13 @@ TEST(stray_and_jump)
 	enum rf_frame_cause c;
 	struct dl_err err = DL_ERR_INIT;
 	const struct asm_resolved *q;
-	int64_t first[] = { 100000, 0, 6, 12, 18 };   /* a stray first */
+	int64_t first[] = { 100000, 0, 6, 12, 18 }; /* a stray first */
 	ASSERT_INT(asm_pick_base(&o, first, 5), 1);
 	asm_fix_base(a, 0);
 	block(&fx, 2, 100000, &r);
 	ASSERT(asm_put_rec(a, &r, 1, &c, &err) == 0 && c == ASM_HELD);
 	ASSERT(asm_next_resolved(a) == NULL);
-	for (int64_t i = 0; i < 54; i += 6)                  /* 72 frames */
+	for (int64_t i = 0; i < 54; i += 6) /* 72 frames */
 		ASSERT_INT(all_points(&fx, a, i, 2, RF_FRAMES_STORED), 8);
 	q = asm_next_resolved(a);
 	ASSERT(q && q->record == 1 && q->cause == RF_FRAMES_MALFORMED && q->first == 100000);

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """checkrun.py RUN.h5 EXPECT.json - the run file's gap records, frame
 counts and rejected-line examples must be exactly as expected (h5py)."""
 import json

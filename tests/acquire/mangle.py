@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """mangle.py IN.log OUT.log EXPECT.json - damages a clean candump log of
 the default protocol in known ways (drops, duplicates, reordering, a late
 frame, garbage, a DROPCOUNT line, unknown IDs, an error frame, a wrong

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """runcmp.py A.h5 B.h5 [--ignore-start] - exit 0 if two run files hold the
 same data sample for sample (accelerometer counts, RLG counts/validity/
 second indices, gap records, channel conversions), read with h5py (an

@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # t010-candump-roundtrip.sh - synth -> candump log -> import gives the same
 # run, sample for sample, as synth -> run file; and so does the same log
 # after passing through independent tools: python-can's candump reader and

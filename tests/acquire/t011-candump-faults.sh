@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # t011-candump-faults.sh - a log with deliberately dropped, duplicated,
 # reordered and late frames, garbage and bad frames imports with exactly
 # those gaps and counts recorded (tests/acquire/mangle.py says what was

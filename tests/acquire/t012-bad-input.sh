@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # t012-bad-input.sh - bad input gets one clear line naming file and line,
 # exit 1, and never a partial or overwritten output: a DBC with errors, a
 # channel table whose signals the DBC lacks, logs that are garbage or

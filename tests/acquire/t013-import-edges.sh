@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # t013-import-edges.sh - how the assembler places a log's first frames and
 # accounts for what is missing at the edges of a run (issue 10):
 #   (a) RLG seconds missing at the start are gap records, and completeness

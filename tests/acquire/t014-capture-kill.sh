@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # t014-capture-kill.sh - what a kill -9 of `ditherlab capture` costs, on a
 # real SocketCAN bus in the qemu VM of scripts/vcan-vm.  canplayer sends a
 # 12 s synthetic run in real time on vcan0; capture (with --log) and, as

@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # An imported run records where it came from: the log's name and its
 # SHA-256 (hashed while it is read, so large logs too), checked against
 # sha256sum; the command line and the channel table text.

@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # t016-canplayer.sh - the same synthetic log played through can-utils'
 # canplayer imports identically: (a) `canplayer stdout=can0` replay, and
 # (b) a real bus pass, canplayer sending on vcan0 while candump records it.

@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # t017-capture-vcan.sh - `ditherlab capture` on a real SocketCAN bus: in a
 # qemu VM (scripts/vcan-vm; the host kernel may have no AF_CAN) canplayer
 # sends a synthetic run's candump log on vcan0 while `ditherlab capture`

@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # t018-capture-faults.sh - `ditherlab capture` on a real SocketCAN stack: inside
 # the qemu VM of scripts/vcan-vm (the host kernel has no AF_CAN), canplayer
 # sends a synthetic run on vcan0 while capture records it.

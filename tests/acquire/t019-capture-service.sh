@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # t019-capture-service.sh - scripts/ditherlab-capture@.service: its
 # sandbox figure (`systemd-analyze security`, offline, on this host) is
 # at most 3.0 and is the one the README states; and the unit still

@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # t030-audio.sh - audio files: a 24-channel WAV written by sox (an
 # independent writer; tone 20 + 10 i Hz on file channel i+1, half full
 # scale) imports with each tone at the right amplitude in m/s^2: 0.5 x

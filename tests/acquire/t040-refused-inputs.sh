@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # t040-refused-inputs.sh - inputs that used to be accepted silently (issue
 # 10): each is now an error, or is imported with a warning naming both
 # values and a run file that our own validator accepts.  The inputs come

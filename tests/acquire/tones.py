@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """tones.py RUN.h5 F0 DF A_MS2 - channel i (0-based) of the run must hold
 a sine of F0 + i*DF Hz with peak amplitude A_MS2 m/s^2 (least-squares fit
 at the known frequency, from the counts and conversions read with h5py)."""

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * allan_chisq_test.c - the incomplete gamma function and chi-square
  * quantiles of analyze/chisq.c against scipy.stats.chi2 (run at test time
@@ -9,10 +10,10 @@
 #include <stdlib.h>
 
 /* Grid of (p, nu) the EDF code meets: fractional, tiny and huge nu. */
-static const double grid_p[] = { 1e-10, 1e-4, 0.0005, 0.01, 0.025, 0.1585, 0.5,
-				 0.8415, 0.975, 0.99, 0.9999, 1 - 1e-10 };
-static const double grid_nu[] = { 0.3, 0.5, 1, 1.5, 2, 3, 4.7, 9.55, 10, 30,
-				  99.5, 107, 782.03, 5000, 1e5, 3e6 };
+static const double grid_p[] = { 1e-10, 1e-4,   0.0005, 0.01, 0.025,  0.1585,
+				 0.5,   0.8415, 0.975,  0.99, 0.9999, 1 - 1e-10 };
+static const double grid_nu[] = { 0.3, 0.5, 1,    1.5, 2,      3,    4.7, 9.55,
+				  10,  30,  99.5, 107, 782.03, 5000, 1e5, 3e6 };
 #define NP (sizeof grid_p / sizeof grid_p[0])
 #define NNU (sizeof grid_nu / sizeof grid_nu[0])
 
@@ -26,15 +27,13 @@ TEST(chisq_ppf_matches_scipy)
 
 	if (!py)
 		py = "/usr/bin/python3";
-	len = snprintf(cmd, sizeof cmd,
-		       "%s -c 'import scipy.stats as s\nfor nu in [", py);
+	len = snprintf(cmd, sizeof cmd, "%s -c 'import scipy.stats as s\nfor nu in [", py);
 	for (size_t j = 0; j < NNU; j++)
 		len += snprintf(cmd + len, sizeof cmd - len, "%.17g,", grid_nu[j]);
 	len += snprintf(cmd + len, sizeof cmd - len, "]:\n for p in [");
 	for (size_t i = 0; i < NP; i++)
 		len += snprintf(cmd + len, sizeof cmd - len, "%.17g,", grid_p[i]);
-	snprintf(cmd + len, sizeof cmd - len,
-		 "]:\n  print(repr(float(s.chi2.ppf(p, nu))))'");
+	snprintf(cmd + len, sizeof cmd - len, "]:\n  print(repr(float(s.chi2.ppf(p, nu))))'");
 	f = popen(cmd, "r");
 	ASSERT(f != NULL);
 	for (size_t j = 0; j < NNU; j++) {
@@ -49,8 +48,8 @@ TEST(chisq_ppf_matches_scipy)
 			/* scipy itself is off by ~1e-9 at millions of dof in the
 			 * far tail: see chisq_large_nu_poisson below */
 			ASSERT_MSG(rel < (grid_nu[j] > 1e6 ? 1e-9 : 1e-11),
-				   "chi2.ppf(%g, %g): ours %.17g scipy %.17g",
-				   grid_p[i], grid_nu[j], ours, ref);
+				   "chi2.ppf(%g, %g): ours %.17g scipy %.17g", grid_p[i],
+				   grid_nu[j], ours, ref);
 		}
 	}
 	printf("# worst relative difference to scipy: %.3g\n", worst);
@@ -77,8 +76,7 @@ TEST(gamma_inverse_round_trip)
 	for (double a = 0.05; a < 2e6; a *= 2.3)
 		for (double p = 1e-12; p < 1; p = p < 0.5 ? p * 7 : 1 - (1 - p) / 7) {
 			double x = chisq_gamma_p_inv(a, p);
-			double back = p < 0.5 ? chisq_gamma_p(a, x)
-					      : 1 - chisq_gamma_q(a, x);
+			double back = p < 0.5 ? chisq_gamma_p(a, x) : 1 - chisq_gamma_q(a, x);
 
 			ASSERT_MSG(fabs(back - p) <= 1e-10 * (p < 0.5 ? p : 1 - p) + 1e-300,
 				   "a=%g p=%.17g x=%.17g back=%.17g", a, p, x, back);

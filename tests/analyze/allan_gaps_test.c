@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * allan_gaps_test.c - the O(N) engine against a direct transcription of
  * the SP 1065 formulas (O(N m), written independently here) on random
@@ -14,8 +15,7 @@
 #define N 3000
 
 /* direct formulas on one phase record x[0..L) (L = samples + 1) */
-static void ref_segment(enum allan_dev dev, const double *x, long L, long m,
-			double *sum, long *cnt)
+static void ref_segment(enum allan_dev dev, const double *x, long L, long m, double *sum, long *cnt)
 {
 	if (dev == ALLAN_ADEV || dev == ALLAN_OADEV) {
 		long stride = dev == ALLAN_ADEV ? m : 1;
@@ -43,8 +43,9 @@ static void ref_segment(enum allan_dev dev, const double *x, long L, long m,
 		/* extended record: x*(-j) = 2x(0) - x(j), x*(L-1+j) = 2x(L-1) - x(L-1-j) */
 		double *e = malloc((3 * L) * sizeof *e);
 		for (long k = -L + 1; k < 2 * L - 1; k++) {
-			double v = k < 0 ? 2 * x[0] - x[-k]
-				   : k > L - 1 ? 2 * x[L - 1] - x[2 * (L - 1) - k] : x[k];
+			double v = k < 0     ? 2 * x[0] - x[-k]
+				 : k > L - 1 ? 2 * x[L - 1] - x[2 * (L - 1) - k]
+					     : x[k];
 			e[k + L - 1] = v;
 		}
 		for (long i = 1; i <= L - 2; i++) {
@@ -98,8 +99,8 @@ static double *gappy_series(void)
 
 	rng_seed(&r, 42);
 	for (int i = 0; i < N; i++)
-		y[i] = 1000.0 + rng_gauss(&r) + 1e-3 * i;   /* offset + drift */
-	for (int i = 700; i < 713; i++)   /* gaps of 13, 1 and 40 samples */
+		y[i] = 1000.0 + rng_gauss(&r) + 1e-3 * i; /* offset + drift */
+	for (int i = 700; i < 713; i++)                   /* gaps of 13, 1 and 40 samples */
 		y[i] = NAN;
 	y[1500] = NAN;
 	for (int i = 2200; i < 2240; i++)
@@ -146,7 +147,8 @@ TEST(gaps_are_not_zeros)
 	b = allan_create(z, N, 1.0, &err);
 	ASSERT(a && b);
 	/* zero-filling a 1000 deg/h series would add huge steps */
-	ASSERT(allan_deviation(b, ALLAN_OADEV, 1, &nt) > 10 * allan_deviation(a, ALLAN_OADEV, 1, &nt));
+	ASSERT(allan_deviation(b, ALLAN_OADEV, 1, &nt) >
+	       10 * allan_deviation(a, ALLAN_OADEV, 1, &nt));
 	allan_destroy(a);
 	allan_destroy(b);
 }
@@ -202,7 +204,8 @@ TEST(tau_lists)
 		ASSERT_INT(allan_taus_list(a, down, 2, m, &err), DL_EINVAL);
 		ASSERT_MSG(strstr(err.msg, "ascending (2 s)"), "%s", err.msg);
 		ASSERT_INT(allan_taus_list(a, frac, 1, m, &err), DL_EINVAL);
-		ASSERT_MSG(strstr(err.msg, "tau 1.5 s is not a multiple of the 1 s sample interval"),
+		ASSERT_MSG(strstr(err.msg,
+				  "tau 1.5 s is not a multiple of the 1 s sample interval"),
 			   "%s", err.msg);
 	}
 	allan_destroy(a);
@@ -257,8 +260,8 @@ TEST(chunked_kernels_match_per_tau_sums)
 }
 
 /* points of allan_compute equal the per-tau sums of allan_deviation */
-static int check_against_per_tau(const struct allan *a, const size_t *m, size_t nm,
-				 int threads, struct allan_point *p, size_t *np)
+static int check_against_per_tau(const struct allan *a, const size_t *m, size_t nm, int threads,
+				 struct allan_point *p, size_t *np)
 {
 	struct dl_err err = DL_ERR_INIT;
 	struct allan_opts o = { 0, threads, true };
@@ -271,8 +274,8 @@ static int check_against_per_tau(const struct allan *a, const size_t *m, size_t 
 		double ref = allan_deviation(a, ALLAN_OADEV, p[k].m, &nt);
 
 		if (nt != p[k].n_terms || !(fabs(p[k].dev - ref) <= 1e-12 * ref)) {
-			printf("# m=%zu: %.17g (%zu terms) vs %.17g (%zu)\n", p[k].m,
-			       p[k].dev, p[k].n_terms, ref, nt);
+			printf("# m=%zu: %.17g (%zu terms) vs %.17g (%zu)\n", p[k].m, p[k].dev,
+			       p[k].n_terms, ref, nt);
 			bad++;
 		}
 	}
@@ -285,8 +288,8 @@ TEST(octave_kernels_on_a_long_record)
 	 * octave taus end inside a chunk; factor lists with doubling runs of
 	 * every length, broken by other factors */
 	enum { NL = 200000 };
-	static const size_t mixed[] = { 1, 2, 4, 6, 12, 24, 48, 96, 100, 200, 300,
-					600, 1200, 2400, 4800, 9600, 19200, 38400 };
+	static const size_t mixed[] = { 1,   2,   4,   6,    12,   24,   48,   96,    100,
+					200, 300, 600, 1200, 2400, 4800, 9600, 19200, 38400 };
 	double *y = malloc(NL * sizeof *y);
 	size_t m[64], nm, np1, np2;
 	struct allan_point p1[64], p2[64];
@@ -329,8 +332,8 @@ TEST(octave_kernels_on_a_long_record)
 	for (size_t k = 0; k < np1; k += 8) {
 		double ref = ref_dev(ALLAN_OADEV, y, NL, (long)p1[k].m);
 
-		ASSERT_MSG(fabs(p1[k].dev - ref) <= 1e-10 * ref, "m=%zu: %.15g vs %.15g",
-			   p1[k].m, p1[k].dev, ref);
+		ASSERT_MSG(fabs(p1[k].dev - ref) <= 1e-10 * ref, "m=%zu: %.15g vs %.15g", p1[k].m,
+			   p1[k].dev, ref);
 	}
 	nm = sizeof mixed / sizeof mixed[0];
 	ASSERT_INT(check_against_per_tau(a, mixed, nm, 2, p1, &np1), 0);

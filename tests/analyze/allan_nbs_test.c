@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * allan_nbs_test.c - the NBS-14 / NIST SP 1065 reference data sets: every
  * deviation at every published tau, to the published digits, and the
@@ -50,8 +51,8 @@ struct row {
 	double v[3];
 };
 
-static int check_rows(const double *y, size_t n, const size_t *m, int nm,
-		      const struct row *rows, int nrows, int digits)
+static int check_rows(const double *y, size_t n, const size_t *m, int nm, const struct row *rows,
+		      int nrows, int digits)
 {
 	struct dl_err err = DL_ERR_INIT;
 	struct allan *a = allan_create(y, n, 1.0, &err);
@@ -120,12 +121,9 @@ TEST(nbs10_all_deviations)
 {
 	static const size_t m[2] = { 1, 2 };
 	static const struct row rows[] = {
-		{ ALLAN_ADEV, { 91.22945, 115.8082 } },
-		{ ALLAN_OADEV, { 91.22945, 85.95287 } },
-		{ ALLAN_MDEV, { 91.22945, 74.78849 } },
-		{ ALLAN_TDEV, { 52.67135, 86.35831 } },
-		{ ALLAN_HDEV, { 70.80608, 116.7980 } },
-		{ ALLAN_OHDEV, { 70.80607, 85.61487 } },
+		{ ALLAN_ADEV, { 91.22945, 115.8082 } },   { ALLAN_OADEV, { 91.22945, 85.95287 } },
+		{ ALLAN_MDEV, { 91.22945, 74.78849 } },   { ALLAN_TDEV, { 52.67135, 86.35831 } },
+		{ ALLAN_HDEV, { 70.80608, 116.7980 } },   { ALLAN_OHDEV, { 70.80607, 85.61487 } },
 		{ ALLAN_TOTDEV, { 91.22945, 93.90379 } },
 	};
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * allan_noiseid_test.c - power-law noise identification by lag-1
  * autocorrelation on series of known type: white PM (differenced white
@@ -43,12 +44,12 @@ TEST(identifies_power_laws)
 			y[i] = w[i];
 		ASSERT_INT(alpha_of(y, m, 1), 0);
 		for (int i = 0; i < N; i++)
-			y[i] = w[i + 1] - w[i];           /* white PM */
-		if (m == 1)   /* averaging white PM over m turns it towards FM-like */
+			y[i] = w[i + 1] - w[i]; /* white PM */
+		if (m == 1) /* averaging white PM over m turns it towards FM-like */
 			ASSERT_INT(alpha_of(y, m, 1), 2);
 		y[0] = w[0];
 		for (int i = 1; i < N; i++)
-			y[i] = y[i - 1] + w[i];           /* random walk FM */
+			y[i] = y[i - 1] + w[i]; /* random walk FM */
 		ASSERT_INT(alpha_of(y, m, 1), -2);
 	}
 	ASSERT_INT(gyronoise_generate(&fl, 1.0, 3, N, y, &err), 0);
@@ -89,7 +90,7 @@ TEST(edf_closed_forms)
 		ASSERT_REL(e, r / (2.0 / 3 - 1.0 / 3 / r), 1e-12);
 	}
 	ASSERT(isnan(edf_greenhall(-3, 2, 1, 1000, true, false)));   /* alpha + 2d <= 1 */
-	ASSERT(isnan(edf_greenhall(0, 2, 600, 1000, false, false)));  /* N < L */
+	ASSERT(isnan(edf_greenhall(0, 2, 600, 1000, false, false))); /* N < L */
 	ASSERT_NEAR(edf_totdev(0, 10, 1001), 1.5 * 100.1, 1e-12);
 	ASSERT_NEAR(edf_totdev(-2, 10, 1001), 0.93 * 100.1 - 0.36, 1e-12);
 }

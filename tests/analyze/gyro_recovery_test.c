@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * gyro_recovery_test.c - synthetic gyro data with known angle random walk,
  * bias instability and rate random walk (sim/gyronoise.h): the five-term
@@ -31,14 +32,16 @@
 #define NS (1u << 20)
 
 static const struct gyronoise_params truth = {
-	.bias_deg_h = 10, .arw_deg_rt_h = 0.0003, .bias_instability_deg_h = 0.003,
+	.bias_deg_h = 10,
+	.arw_deg_rt_h = 0.0003,
+	.bias_instability_deg_h = 0.003,
 	.rrw_deg_h_rt_h = 0.002,
 };
 
 static double model_var(int term, double tau)
 {
-	static const double *const c[3] = { &truth.arw_deg_rt_h,
-		&truth.bias_instability_deg_h, &truth.rrw_deg_h_rt_h };
+	static const double *const c[3] = { &truth.arw_deg_rt_h, &truth.bias_instability_deg_h,
+					    &truth.rrw_deg_h_rt_h };
 	double v = noiseid_term_adev(term, *c[term - NOISE_ARW], tau);
 
 	return v * v;
@@ -46,8 +49,7 @@ static double model_var(int term, double tau)
 
 /* relative standard uncertainty of a term's coefficient: the best over
  * octave taus of 1 / (f sqrt(2 edf)) */
-static double rel_unc(const struct allan *a, const size_t *m, size_t nm,
-		      int term, int alpha)
+static double rel_unc(const struct allan *a, const size_t *m, size_t nm, int term, int alpha)
 {
 	double best = INFINITY;
 
@@ -75,7 +77,10 @@ static void check_seed(uint64_t seed, int *bad)
 	struct allan_opts o = { 0, 2, false };
 	struct noise_model fit, sl;
 	/* term, its noise type alpha, true value */
-	struct { int term, alpha; double v; } t[3] = {
+	struct {
+		int term, alpha;
+		double v;
+	} t[3] = {
 		{ NOISE_ARW, 0, truth.arw_deg_rt_h },
 		{ NOISE_BI, -1, truth.bias_instability_deg_h },
 		{ NOISE_RRW, -2, truth.rrw_deg_h_rt_h },
@@ -98,9 +103,9 @@ static void check_seed(uint64_t seed, int *bad)
 		double es = sl.coef[t[k].term] / t[k].v - 1;
 
 		printf("# seed %llu %s: fit %.5g (%+.1f %%) slopes %.5g (%+.1f %%) "
-		       "true %.5g, tolerance %.1f %%\n", (unsigned long long)seed,
-		       noiseid_term_name(t[k].term), fit.coef[t[k].term], 100 * ef,
-		       sl.coef[t[k].term], 100 * es, t[k].v, 100 * tol);
+		       "true %.5g, tolerance %.1f %%\n",
+		       (unsigned long long)seed, noiseid_term_name(t[k].term), fit.coef[t[k].term],
+		       100 * ef, sl.coef[t[k].term], 100 * es, t[k].v, 100 * tol);
 		if (!(fabs(ef) <= tol))
 			++*bad;
 		/* slope reading: RRW only shows at the last octave or two */

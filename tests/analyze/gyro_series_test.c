@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * gyro_series_test.c - gyro series from text and .npy: header and column
  * selection, unit conversions (1 arcsec/s = 1 deg/h), missing values kept
@@ -10,8 +11,8 @@
 
 #include <stdlib.h>
 
-static int parse(const char *text, const struct gyroseries_opts *o,
-		 struct gyro_series **s, int *n, struct dl_err *err)
+static int parse(const char *text, const struct gyroseries_opts *o, struct gyro_series **s, int *n,
+		 struct dl_err *err)
 {
 	return gyroseries_parse_text(text, strlen(text), "x.csv", o, s, n, err);
 }
@@ -36,7 +37,7 @@ TEST(csv_header_time_column_and_gaps)
 	ASSERT_INT(n, 1);
 	ASSERT_NEAR(s[0].rate[0], 2, 0);
 	gyroseries_destroy(s, n);
-	o.column = "1";   /* by number: even the time column */
+	o.column = "1"; /* by number: even the time column */
 	ASSERT_INT(parse("t;g1\n7;1\n", &o, &s, &n, &err), 0);
 	ASSERT_NEAR(s[0].rate[0], 7, 0);
 	gyroseries_destroy(s, n);
@@ -76,16 +77,16 @@ TEST(unit_conversions)
 	struct gyroseries_opts o = { .rate_Hz = 10, .units = GS_DEG_S };
 
 	ASSERT_INT(parse("0.001\n", &o, &s, &n, &err), 0);
-	ASSERT_REL(s[0].rate[0], 3.6, 1e-15);           /* 0.001 deg/s = 3.6 deg/h */
+	ASSERT_REL(s[0].rate[0], 3.6, 1e-15); /* 0.001 deg/s = 3.6 deg/h */
 	gyroseries_destroy(s, n);
-	o.units = GS_ARCSEC;                               /* 0.5 arcsec per 0.1 s */
+	o.units = GS_ARCSEC; /* 0.5 arcsec per 0.1 s */
 	ASSERT_INT(parse("0.5\n", &o, &s, &n, &err), 0);
 	ASSERT_REL(s[0].rate[0], 5.0, 1e-15);
 	gyroseries_destroy(s, n);
 	o.units = GS_COUNTS;
 	ASSERT_INT(parse("3\n", &o, &s, &n, &err), DL_EUSAGE);
 	ASSERT(strstr(err.msg, "counts need a scale"));
-	o.scale = 1.0 / 8;                                 /* 1/8 arcsec per count */
+	o.scale = 1.0 / 8; /* 1/8 arcsec per count */
 	ASSERT_INT(parse("3\n", &o, &s, &n, &err), 0);
 	ASSERT_REL(s[0].rate[0], 3.75, 1e-15);
 	gyroseries_destroy(s, n);

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * peaks_test.c - the paper's Table 9 from a synthetic before/after pair.
  *
@@ -27,30 +28,28 @@
 #include <stdlib.h>
 
 /* Table 9, point 1 X,Y,Z ... point 8 X,Y,Z. */
-static const double before9[24] = {
-	1.976, 0.623, 0.846, 0.201, 0.305, 0.704, 0.631, 0.754, 0.451,
-	0.655, 0.189, 0.594, 0.571, 5.631, 0.455, 0.268, 0.539, 0.318,
-	1.034, 0.463, 2.069, 1.455, 0.433, 1.839 };
-static const double after9[24] = {
-	0.208, 0.041, 0.338, 0.175, 0.104, 0.326, 0.354, 0.223, 0.139,
-	0.318, 0.047, 0.240, 0.168, 2.702, 0.254, 0.058, 0.140, 0.208,
-	0.166, 0.101, 0.649, 0.176, 0.111, 0.507 };
-static const double ratio9[24] = {
-	89.5, 93.4, 54.1, 12.9, 65.9, 53.7, 43.9, 70.4, 69.2, 51.5, 75.1, 59.6,
-	70.6, 52.0, 44.2, 78.4, 74.0, 34.6, 83.9, 78.2, 68.6, 87.9, 74.4, 72.4 };
+static const double before9[24] = { 1.976, 0.623, 0.846, 0.201, 0.305, 0.704, 0.631, 0.754,
+				    0.451, 0.655, 0.189, 0.594, 0.571, 5.631, 0.455, 0.268,
+				    0.539, 0.318, 1.034, 0.463, 2.069, 1.455, 0.433, 1.839 };
+static const double after9[24] = { 0.208, 0.041, 0.338, 0.175, 0.104, 0.326, 0.354, 0.223,
+				   0.139, 0.318, 0.047, 0.240, 0.168, 2.702, 0.254, 0.058,
+				   0.140, 0.208, 0.166, 0.101, 0.649, 0.176, 0.111, 0.507 };
+static const double ratio9[24] = { 89.5, 93.4, 54.1, 12.9, 65.9, 53.7, 43.9, 70.4,
+				   69.2, 51.5, 75.1, 59.6, 70.6, 52.0, 44.2, 78.4,
+				   74.0, 34.6, 83.9, 78.2, 68.6, 87.9, 74.4, 72.4 };
 
 /* Actual dither frequencies of gyros 1..3 (490, 570, 670 nominal). */
 static const double dither[3] = { 490.13, 570.37, 669.81 };
 
 static double tone_freq(const struct chantab *t, int ch, int g)
 {
-	(void)t; (void)ch;
+	(void)t;
+	(void)ch;
 	return dither[g];
 }
 
 /* Writes a 30 s run whose coupled amplitudes are amp[24]. */
-static int write_run(const char *path, const struct chantab *t,
-		     const double *amp, uint64_t seed)
+static int write_run(const char *path, const struct chantab *t, const double *amp, uint64_t seed)
 {
 	struct rf_run_info info = { .temperature_C = NAN };
 	struct provenance prov = { .command_line = "peaks_test", .source_kind = "synth" };
@@ -72,7 +71,8 @@ static int write_run(const char *path, const struct chantab *t,
 				double v = 1e-4 * rng_gauss(&r);
 				for (int g = 0; g < t->n_gyros; g++) {
 					double a = g == cg ? amp[c] : 0.8 + 0.1 * g;
-					v += a * sin(2 * M_PI * tone_freq(t, (int)c, g) * time + 0.1 * (double)c + g);
+					v += a * sin(2 * M_PI * tone_freq(t, (int)c, g) * time +
+						     0.1 * (double)c + g);
 				}
 				buf[i * nc + c] = (int32_t)lrint((v - ch->offset) / ch->conversion);
 			}
@@ -94,7 +94,7 @@ static int spectra_of(const char *path, struct specfile *s)
 	if (!r)
 		return -1;
 	specrun_opts_defaults(&o);
-	o.block_rows = 10000;   /* not a multiple of the hop: tests streaming */
+	o.block_rows = 10000; /* not a multiple of the hop: tests streaming */
 	rc = specrun_compute(r, path, &o, s, NULL, &err);
 	if (rc)
 		printf("# %s\n", err.msg);
@@ -130,16 +130,21 @@ TEST(table9_from_synthetic_before_after_pair)
 		double nominal = axis == 'x' ? 570 : axis == 'y' ? 490 : 670;
 		ASSERT(r->coupled && r->point == i / 3 + 1 && r->axis == axis);
 		ASSERT_NEAR(r->nominal_Hz, nominal, 0);
-		ASSERT_NEAR(r->before.freq_Hz, dither[nominal == 490 ? 0 : nominal == 570 ? 1 : 2], 0.02);
+		ASSERT_NEAR(r->before.freq_Hz,
+			    dither[nominal == 490   ? 0
+				   : nominal == 570 ? 1
+						    : 2],
+			    0.02);
 		ASSERT_NEAR(round(r->before.amplitude * 1000), before9[i] * 1000, 1e-6);
 		ASSERT_NEAR(round(r->after.amplitude * 1000), after9[i] * 1000, 1e-6);
 		ASSERT_NEAR(round(r->reduction * 1000) / 10,
 			    round(1000 * (1 - after9[i] / before9[i])) / 10, 1e-9);
-		if (i != 2)   /* point 1 Z: see the note at the top */
+		if (i != 2) /* point 1 Z: see the note at the top */
 			ASSERT_NEAR(round(r->reduction * 1000) / 10, ratio9[i], 1e-9);
 		worst_a = fmax(worst_a, fabs(r->before.amplitude / before9[i] - 1));
 		worst_a = fmax(worst_a, fabs(r->after.amplitude / after9[i] - 1));
-		worst_r = fmax(worst_r, fabs(100 * r->reduction - 100 * (1 - after9[i] / before9[i])));
+		worst_r = fmax(worst_r,
+			       fabs(100 * r->reduction - 100 * (1 - after9[i] / before9[i])));
 	}
 	printf("# worst amplitude error %.2e relative, worst ratio error %.2e percentage points\n",
 	       worst_a, worst_r);
@@ -169,7 +174,9 @@ TEST(table9_from_synthetic_before_after_pair)
 		ASSERT(strstr(buf, "| 1 | Y-axis | 490 | 490.13 | 0.623 | 0.041 | 93.4% |"));
 		ASSERT(strstr(buf, "| 4 | Z-axis | 670 | 669.81 | 0.594 | 0.240 | 59.6% |"));
 		ASSERT(strstr(buf, "| 5 | Y-axis | 490 | 490.13 | 5.631 | 2.702 | 52.0% |"));
-		ASSERT(strstr(buf, "24 of 24 groups attenuated; 20 of 24 attenuated by more than 50%; largest attenuation 93.4% (point 1 Y-axis"));
+		ASSERT(strstr(
+			buf,
+			"24 of 24 groups attenuated; 20 of 24 attenuated by more than 50%; largest attenuation 93.4% (point 1 Y-axis"));
 	}
 	pk_table_release(&tab);
 	spf_release(&b);

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * spectrum_test.c - the window sums against published values, the window
  * kernel against a direct DFT, Welch scaling (Parseval, on-bin tones),
@@ -15,8 +16,8 @@
 #define FS 2048.0
 
 /* x[i] = sum of tones + gaussian noise (seeded). */
-static double *make_signal(size_t n, const double *f, const double *a,
-			   int ntones, double noise, uint64_t seed)
+static double *make_signal(size_t n, const double *f, const double *a, int ntones, double noise,
+			   uint64_t seed)
 {
 	double *x = malloc(n * sizeof(double));
 	struct rng r;
@@ -47,7 +48,10 @@ static struct spec_plan *plan_for(enum win_type w, double fmax, double res)
 TEST(window_metrics_match_published_values)
 {
 	/* Heinzel et al. 2002 / MATLAB: NENBW in bins, coherent gain */
-	static const struct { enum win_type t; double nenbw, cg; } ref[] = {
+	static const struct {
+		enum win_type t;
+		double nenbw, cg;
+	} ref[] = {
 		{ WIN_RECT, 1.0, 1.0 },
 		{ WIN_HANN, 1.5, 0.5 },
 		{ WIN_HAMMING, 1.3628, 0.54 },
@@ -80,8 +84,7 @@ TEST(window_kernel_equals_direct_dft)
 			double complex x = 0;
 			for (size_t i = 0; i < n; i++)
 				x += w[i] * cexp(-2 * M_PI * I * nu * (double)i / (double)n);
-			ASSERT_NEAR(win_kernel((enum win_type)t, n, nu), cabs(x),
-				    1e-9 * (double)n);
+			ASSERT_NEAR(win_kernel((enum win_type)t, n, nu), cabs(x), 1e-9 * (double)n);
 		}
 	}
 }
@@ -109,7 +112,10 @@ TEST(on_bin_tone_amplitude_and_psd_scaling)
 	ASSERT_REL(rms[200], 2.5 / sqrt(2.0), 1e-9);
 	/* on-bin: RMS^2 = PSD * ENBW */
 	ASSERT_REL(psd[200] * spec_plan_enbw_Hz(p), rms[200] * rms[200], 1e-9);
-	free(x); free(pk); free(rms); free(psd);
+	free(x);
+	free(pk);
+	free(rms);
+	free(psd);
 	spec_acc_destroy(acc);
 	spec_plan_destroy(p);
 }
@@ -137,11 +143,10 @@ TEST(parseval_psd_integral_equals_variance)
 		spec_acc_result(acc, SPEC_Q_PSD, psd);
 		for (size_t k = 0; k < lines; k++)
 			integral += psd[k] * 0.5;
-		printf("# %-15s PSD integral / variance - 1 = %+.2e\n",
-		       win_name((enum win_type)t), integral / var - 1);
-		ASSERT_MSG(fabs(integral / var - 1) < 0.005,
-			   "%s: integral %g variance %g", win_name((enum win_type)t),
-			   integral, var);
+		printf("# %-15s PSD integral / variance - 1 = %+.2e\n", win_name((enum win_type)t),
+		       integral / var - 1);
+		ASSERT_MSG(fabs(integral / var - 1) < 0.005, "%s: integral %g variance %g",
+			   win_name((enum win_type)t), integral, var);
 		free(psd);
 		spec_acc_destroy(acc);
 		spec_plan_destroy(p);
@@ -167,13 +172,12 @@ TEST(off_bin_sinusoids_in_noise_every_window)
 		for (int k = 0; k < 3; k++) {
 			struct pk_estimate e;
 			ASSERT(pk_estimate(pk, lines, 0.5, (enum win_type)t,
-					   spec_plan_segment_length(p), f[k] - 5,
-					   f[k] + 5, &e, &err) == 0);
+					   spec_plan_segment_length(p), f[k] - 5, f[k] + 5, &e,
+					   &err) == 0);
 			ASSERT_MSG(fabs(e.amplitude / a[k] - 1) < 0.005 &&
 					   fabs(e.freq_Hz - f[k]) < 0.02,
 				   "%s %g Hz: got %.6f Hz amplitude %.6f (want %g)",
-				   win_name((enum win_type)t), f[k], e.freq_Hz,
-				   e.amplitude, a[k]);
+				   win_name((enum win_type)t), f[k], e.freq_Hz, e.amplitude, a[k]);
 			ea = fmax(ea, fabs(e.amplitude / a[k] - 1));
 			ef = fmax(ef, fabs(e.freq_Hz - f[k]));
 		}
@@ -188,7 +192,7 @@ TEST(off_bin_sinusoids_in_noise_every_window)
 
 TEST(hann_and_flattop_estimates_are_exact_without_noise)
 {
-	double f[] = { 490.25 }, a[] = { 1.0 };  /* half a bin off: -15 % raw */
+	double f[] = { 490.25 }, a[] = { 1.0 }; /* half a bin off: -15 % raw */
 	size_t n = 4 * 4096;
 	double *x = make_signal(n, f, a, 1, 0.0, 1);
 	enum win_type ws[] = { WIN_HANN, WIN_FLATTOP };
@@ -201,8 +205,8 @@ TEST(hann_and_flattop_estimates_are_exact_without_noise)
 		struct dl_err err = DL_ERR_INIT;
 		spec_acc_feed(acc, x, n, 1);
 		spec_acc_result(acc, SPEC_Q_PEAK, pk);
-		ASSERT(pk_estimate(pk, spec_plan_lines(p), 0.5, ws[i], 4096,
-				   485, 495, &e, &err) == 0);
+		ASSERT(pk_estimate(pk, spec_plan_lines(p), 0.5, ws[i], 4096, 485, 495, &e, &err) ==
+		       0);
 		ASSERT_NEAR(e.amplitude, 1.0, 1e-5);
 		ASSERT_NEAR(e.freq_Hz, 490.25, 1e-5);
 		if (ws[i] == WIN_HANN) /* the raw line is 15 % low */
@@ -235,7 +239,9 @@ TEST(streaming_in_chunks_equals_one_call)
 	spec_acc_result(many, SPEC_Q_PSD, r2);
 	ASSERT_INT(spec_acc_averages(one), (20000 - 4096) / 2048 + 1);
 	ASSERT(memcmp(r1, r2, lines * sizeof(double)) == 0);
-	free(x); free(r1); free(r2);
+	free(x);
+	free(r1);
+	free(r2);
 	spec_acc_destroy(one);
 	spec_acc_destroy(many);
 	spec_plan_destroy(p);
@@ -244,19 +250,20 @@ TEST(streaming_in_chunks_equals_one_call)
 TEST(segments_touching_a_gap_are_skipped_and_counted)
 {
 	double f[] = { 100 }, a[] = { 1.0 };
-	size_t n = 10 * 4096;   /* 19 segments at 50 % overlap */
+	size_t n = 10 * 4096; /* 19 segments at 50 % overlap */
 	double *x = make_signal(n, f, a, 1, 0.0, 1);
 	struct spec_plan *p = plan_for(WIN_HANN, 800, 0.5);
 	struct spec_acc *acc = spec_acc_create(p);
 	double *pk = malloc(spec_plan_lines(p) * sizeof(double));
 
-	x[5000] = NAN;   /* in segments starting at 2048 and 4096 */
+	x[5000] = NAN; /* in segments starting at 2048 and 4096 */
 	spec_acc_feed(acc, x, n, 1);
 	ASSERT_INT(spec_acc_averages(acc), 17);
 	ASSERT_INT(spec_acc_skipped(acc), 2);
 	spec_acc_result(acc, SPEC_Q_PEAK, pk);
 	ASSERT_REL(pk[200], 1.0, 1e-9);
-	free(x); free(pk);
+	free(x);
+	free(pk);
 	spec_acc_destroy(acc);
 	spec_plan_destroy(p);
 }

@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # t010-spectrum.sh - `ditherlab spectrum` against scipy.signal.welch on the
 # same data read with h5py (every window, PSD and power scaling, 1e-6
 # relative), the CSV and UFF 58/58b exports read back independently, gap

@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # t020-peaks.sh - `ditherlab peaks` on a synthetic before/after pair whose
 # coupled amplitudes are the columns of the paper's Table 9: the table
 # comes back (amplitudes to 3 decimals, reduction ratios to 0.1 point) with

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: GPL-3.0-or-later
 # t040-gyro-table10.sh - `ditherlab accuracy`: Table 10 of the paper
 # reproduced from per-run accuracies equal to the paper's numbers (five
 # before/after test pairs, three gyros, 3 h at 1 Hz), trend column and

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: GPL-3.0-or-later
 # t041-gyro-allan.sh - `ditherlab allan` end to end: the NBS 1000-point
 # set as a text file against the published values (all seven deviations),
 # run-file input from `ditherlab synth` (a gap, three gyros) with the

@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # t060-gyro-inputs.sh - gyro series inputs that used to be read wrongly or
 # refused (issue 11): quoted CSV fields, a TSV whose last field is empty
 # (a missing sample), a 3-D .npy array (refused, not read as 2-D), and a

@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # t061-short-spectra.sh - spectra that used to come out empty or wrong
 # without a word (issue 11): a run shorter than one segment is refused by
 # `spectrum` and `peaks` with its length and the segment it needs (it was

@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # t062-gyro-tables.sh - gyro tables that were silently short, rounded or
 # unclear (issue 11): `allan --taus` names each tau the series cannot
 # support (warning) and fails when none is left (it printed an empty

@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # t063-pairing.sh - what is compared with what (issue 11).  Gyros pair by
 # sensitive axis, not by position: with two channel tables whose gyros'
 # axes and dither frequencies are swapped, `accuracy --before/--after` and

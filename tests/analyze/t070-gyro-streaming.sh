@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # t070-gyro-streaming.sh - accuracy, allan and report read a run file
 # where it lies: their peak memory (RSS, /usr/bin/time) does not grow with
 # the run's accelerometer data (they used to read the whole file into

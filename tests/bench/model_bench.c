@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * model_bench.c - the cost of one Eq. 28 objective evaluation as the
  * optimizer pays it, for scripts/bench.d/50-model.sh.
@@ -47,9 +48,12 @@ int main(int argc, char **argv)
 			for (int j = 0; j < d.n_isolators; j++)
 				for (int a = 0; a < 3; a++) {
 					rng = rng * 6364136223846793005ULL + 1442695040888963407ULL;
-					pos[j][a] = d.iso[j].pos[a] + 5e-3 * ((double)(rng >> 11) / 9007199254740992.0 - 0.5);
+					pos[j][a] =
+						d.iso[j].pos[a] +
+						5e-3 * ((double)(rng >> 11) / 9007199254740992.0 -
+							0.5);
 				}
-			imodel_set_isolators(m, (const double (*)[3])pos);
+			imodel_set_isolators(m, (const double(*)[3])pos);
 			if (dcp_objective(m, &w, &F, NULL, &err)) {
 				fprintf(stderr, "%s\n", err.msg);
 				return 1;

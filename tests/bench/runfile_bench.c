@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * runfile_bench.c - write throughput of the run-file writer, for
  * scripts/bench.d/10-runfile.sh.
@@ -42,7 +43,11 @@ int main(int argc, char **argv)
 	sc.duration_s = atof(argv[2]);
 	sc.noise_rms = 0.02;
 	for (int f = 0; f < 3; f++)
-		scenario_parse_tone(&sc.tone[sc.n_tones++], &t, f == 0 ? "all:490:0.8" : f == 1 ? "all:570:0.5" : "all:670:0.3", &err);
+		scenario_parse_tone(&sc.tone[sc.n_tones++], &t,
+				    f == 0   ? "all:490:0.8"
+				    : f == 1 ? "all:570:0.5"
+					     : "all:670:0.3",
+				    &err);
 	s = synth_create(&sc, &t, &err);
 	rows = (size_t)synth_total_rows(s);
 	fs = (size_t)t.sample_rate_Hz;

@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # The command line: help, version, per-command usage, exit codes, errors.
 . "$(dirname "$0")/../lib.sh"
 

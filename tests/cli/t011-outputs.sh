@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # t011-outputs.sh - every command's outputs go through common/outfile: an
 # input is never overwritten (same file, hard link or symlink, --force or
 # not), a device or FIFO is written as it is and never replaced, a symlink

@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # t020-startup.sh - what every process pays before main(): the program must
 # not load OpenBLAS (its thread pool started at load took ~0.1 s on a busy
 # machine, for 9 x 9 solves) nor the libcurl/TLS/Kerberos chain that the

@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # t030-help-examples.sh - the help is the first manual a technician reads,
 # so it must not lie: every `example:` line of every command's help runs
 # and exits 0 on demo data made here (small and fast, the way scripts/demo

@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # t031-option-names.sh - one meaning per option name: the spellings that
 # changed meaning are usage errors naming the new one, a mistyped command
 # or option gets "did you mean", one gyro selector syntax, -f/-q the same

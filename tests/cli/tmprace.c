@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * tmprace.c - tmprace VICTIM OUT CMD...: runs CMD and, while it runs,
  * plants a symlink to VICTIM at OUT.tmp-PID (the temporary name ditherlab

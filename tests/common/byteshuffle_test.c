@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * byteshuffle_test.c - the 4-byte shuffle against its definition (byte b
  * of element i at b * n + i, as HDF5's H5Z_FILTER_SHUFFLE lays it out),
@@ -42,7 +43,7 @@ TEST(unshuffle_inverts_shuffle)
 		uint8_t *planes = malloc(4 * n + 1), *bytes = malloc(4 * n + 1);
 		for (size_t i = 0; i < n; i++) {
 			v[i] = (int32_t)(uint32_t)rng_u64(&rng);
-			uint32_t u = (uint32_t)v[i];   /* little-endian bytes */
+			uint32_t u = (uint32_t)v[i]; /* little-endian bytes */
 			for (int b = 0; b < 4; b++)
 				bytes[4 * i + b] = (uint8_t)(u >> (8 * b));
 		}

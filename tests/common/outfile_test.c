@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * outfile_test.c - the output-file guarantees of common/outfile.h, checked
  * on the file system: what exists, with what content and type, after each
@@ -75,7 +76,11 @@ TEST(temp_name_symlink_is_never_followed)
 	ASSERT_INT(errno, EEXIST);
 	ASSERT_STR(get(victim), "precious\n");
 	/* the HDF5 writers create with H5F_ACC_EXCL: refused the same way */
-	H5E_BEGIN_TRY { ASSERT(H5Fcreate(of.tmp_path, H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT) < 0); } H5E_END_TRY;
+	H5E_BEGIN_TRY
+	{
+		ASSERT(H5Fcreate(of.tmp_path, H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT) < 0);
+	}
+	H5E_END_TRY;
 	ASSERT_STR(get(victim), "precious\n");
 	unlink(of.tmp_path);
 	outfile_abort(&of);
@@ -90,7 +95,7 @@ TEST(temp_names_are_not_predictable)
 	snprintf(old, sizeof(old), "%s.tmp-%ld", test_path("p.csv"), (long)getpid());
 	ASSERT(outfile_begin(&a, test_path("p.csv"), false, &err) == 0);
 	ASSERT(outfile_begin(&b, test_path("q.csv"), false, &err) == 0);
-	ASSERT(strcmp(a.tmp_path, old) != 0);   /* the old PATH.tmp-PID */
+	ASSERT(strcmp(a.tmp_path, old) != 0); /* the old PATH.tmp-PID */
 	ASSERT(strlen(a.tmp_path) == strlen(old) + 9);
 	outfile_abort(&a);
 	outfile_abort(&b);
@@ -100,7 +105,8 @@ TEST(an_input_is_never_an_output)
 {
 	struct outfile of;
 	struct dl_err err = DL_ERR_INIT;
-	const char *in = test_path("in.h5"), *hard = test_path("hard.h5"), *soft = test_path("soft.h5");
+	const char *in = test_path("in.h5"), *hard = test_path("hard.h5"),
+		   *soft = test_path("soft.h5");
 
 	put(in, "raw run\n");
 	ASSERT(link(in, hard) == 0);
@@ -138,7 +144,7 @@ TEST(existing_output_needs_force)
 	ASSERT((f = outfile_fopen(&of)) != NULL);
 	fputs("new\n", f);
 	fclose(f);
-	ASSERT_STR(get(out), "old\n");           /* not before the commit */
+	ASSERT_STR(get(out), "old\n"); /* not before the commit */
 	ASSERT(outfile_commit(&of, &err) == 0);
 	ASSERT_STR(get(out), "new\n");
 	ASSERT_INT(count_prefix("old.csv.tmp-"), 0);
@@ -196,7 +202,7 @@ TEST(fifo_is_written_directly)
 
 	ASSERT(mkfifo(fifo, 0600) == 0);
 	pid = fork();
-	if (pid == 0) {   /* the reader: copies what comes to fifo.got */
+	if (pid == 0) { /* the reader: copies what comes to fifo.got */
 		fd = open(fifo, O_RDONLY);
 		ssize_t n = read(fd, buf, sizeof(buf) - 1);
 		put(test_path("fifo.got"), n > 0 ? buf : "");
@@ -224,7 +230,7 @@ TEST(deferred_commits_all_or_nothing)
 		ASSERT((f = outfile_fopen(&a)) != NULL);
 		fclose(f);
 		ASSERT(outfile_commit(&a, &err) == 0);
-		ASSERT(!exists(test_path("d1.h5")));     /* waits for the others */
+		ASSERT(!exists(test_path("d1.h5"))); /* waits for the others */
 		ASSERT(outfile_begin(&b, test_path("d2.csv"), false, &err) == 0);
 		ASSERT((f = outfile_fopen(&b)) != NULL);
 		fclose(f);
@@ -289,7 +295,7 @@ TEST(in_place_outputs_refuse_symlinks)
 	ASSERT(symlink(target, dang) == 0);
 	ASSERT_INT(outfile_inplace_prepare(dang, true, &err), DL_EINVAL);
 	ASSERT(strstr(err.msg, "symbolic link") != NULL);
-	ASSERT(!exists(target));                 /* nothing created through it */
+	ASSERT(!exists(target)); /* nothing created through it */
 	put(target, "someone's file\n");
 	ASSERT(symlink(target, link_) == 0);
 	ASSERT(outfile_inplace_open(link_, true, &err) < 0);
@@ -303,7 +309,10 @@ TEST(in_place_outputs_refuse_symlinks)
 	ASSERT_STR(get(plain), "");
 }
 
-struct seen { int n, running; char last[4200]; };
+struct seen {
+	int n, running;
+	char last[4200];
+};
 
 static void note(const char *tmp, long pid, bool running, void *ctx)
 {
@@ -322,7 +331,7 @@ TEST(temporary_files_beside_a_run_are_found)
 
 	if (dead == 0)
 		_exit(0);
-	waitpid(dead, NULL, 0);                  /* a pid that is surely gone */
+	waitpid(dead, NULL, 0); /* a pid that is surely gone */
 	snprintf(name, sizeof(name), "%s.tmp-%ld-0badf00d", test_path("run.h5"), (long)dead);
 	put(name, "");
 	put(test_path("run.h5"), "");

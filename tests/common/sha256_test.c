@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * sha256_test.c - SHA-256 against the FIPS 180-4 example digests.
  */

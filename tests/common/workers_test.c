@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * workers_test.c - the worker pool: every item of a job is done exactly
  * once whatever the thread count, a pool thread really takes part, a call from
@@ -14,10 +15,10 @@
 #define ITEMS 4000
 
 struct job {
-	size_t next;          /* atomic */
+	size_t next; /* atomic */
 	int hits[ITEMS];
 	pthread_t who[ITEMS];
-	int nested;           /* items that start a job of their own */
+	int nested; /* items that start a job of their own */
 };
 
 static void slow_item(void)
@@ -37,9 +38,10 @@ static void job_fn(void *arg)
 		if (j->nested && i % 1000 == 0) {
 			struct job *inner = calloc(1, sizeof *inner);
 
-			workers_run(job_fn, inner, 2);  /* runs here, on this thread */
+			workers_run(job_fn, inner, 2); /* runs here, on this thread */
 			for (int k = 0; k < ITEMS; k++)
-				if (inner->hits[k] != 1 || !pthread_equal(inner->who[k], pthread_self()))
+				if (inner->hits[k] != 1 ||
+				    !pthread_equal(inner->who[k], pthread_self()))
 					__atomic_fetch_add(&j->hits[i], 100, __ATOMIC_RELAXED);
 			free(inner);
 		}
@@ -80,7 +82,8 @@ TEST(every_item_once_on_any_thread_count)
 
 			workers_run(job_fn, j, threads[t]);
 			ns = check_job(j, &bad);
-			ASSERT_MSG(bad == 0, "%d threads: %d items not done exactly once", threads[t], bad);
+			ASSERT_MSG(bad == 0, "%d threads: %d items not done exactly once",
+				   threads[t], bad);
 			if (threads[t] <= 1)
 				ASSERT_INT(ns, 1);
 			free(j);

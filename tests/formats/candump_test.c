@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * candump_test.c - the candump line parser on every syntax can-utils'
  * lib.h documents (the examples are from there), the writer's output
@@ -88,9 +89,14 @@ TEST(long_payloads_every_digit)
 		ASSERT_INT(parse(line, &f, &err), DL_EINVAL);
 		ASSERT(strstr(err.msg, "bad payload byte") != NULL);
 	}
-	ASSERT_INT(parse("(1.000001) can0 123##10011223344556677.8899AABBCCDDEEFF0011223344556677 T", &f, &err), CD_FRAME);
-	ASSERT(f.len == 24 && f.data[7] == 0x77 && f.data[8] == 0x88 && f.data[23] == 0x77 && f.dir == 'T');
-	ASSERT_INT(parse("(1.000001) can0 123##100112233445566778899AABBCCDDEEFF", &f, &err), CD_FRAME);
+	ASSERT_INT(
+		parse("(1.000001) can0 123##10011223344556677.8899AABBCCDDEEFF0011223344556677 T",
+		      &f, &err),
+		CD_FRAME);
+	ASSERT(f.len == 24 && f.data[7] == 0x77 && f.data[8] == 0x88 && f.data[23] == 0x77 &&
+	       f.dir == 'T');
+	ASSERT_INT(parse("(1.000001) can0 123##100112233445566778899AABBCCDDEEFF", &f, &err),
+		   CD_FRAME);
 	ASSERT(f.len == 16 && f.data[15] == 0xFF);
 }
 
@@ -181,7 +187,8 @@ TEST(reader_lines)
 	ASSERT_INT(cd_next(r, &f, &d, &err), DL_EINVAL);
 	ASSERT(cd_line(r) == 6 && !strcmp(cd_line_text(r), "garbage"));
 	ASSERT_INT(cd_next(r, &f, &d, &err), DL_EINVAL);
-	ASSERT_MSG(strstr(err.msg, ":7: bad payload byte") && strstr(err.msg, "truncated"), "%s", err.msg);
+	ASSERT_MSG(strstr(err.msg, ":7: bad payload byte") && strstr(err.msg, "truncated"), "%s",
+		   err.msg);
 	ASSERT_INT(cd_next(r, &f, &d, &err), 0);
 	cd_close(r);
 }

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * chantab_test.c - the channel-table reader: the paper's example table,
  * conversion factors against the closed form, and errors that name lines.
@@ -75,20 +76,32 @@ static void expect_error(const char *text, const char *want)
 
 TEST(errors_name_the_line)
 {
-	expect_error("[daq]\nsample_rate_Hz = fast\n", "t.channels:2: [daq] sample_rate_Hz: 'fast' is not a number");
-	expect_error("[daq]\nsample_rate_Hz = 2048\n[point 1]\ncolour = red\n", "t.channels:4: [point]: unknown key 'colour'");
-	expect_error("[daq]\nsample_rate_Hz = 2048\n[point 1]\nserial=a\n[point 3]\nserial=b\n", "t.channels:5: [point 2] is missing");
-	expect_error("[daq]\nsample_rate_Hz = 2048\n[point 1]\n[gyro 1]\naxis = w\n", "t.channels:5: axis: 'w' must be x, y or z");
-	expect_error("[daq]\nsample_rate_Hz = 2048\n[point 1]\nserial=a\n[gyro 1]\ndither_Hz = 490\n", "t.channels:5: [gyro 1] has no axis");
-	expect_error("[daq]\nsample_rate_Hz=1\n[point 1]\nx_signal = S\ny_signal = S\n", "channel 1y uses signal S, already used by channel 1x");
-	expect_error("[daq]\nsample_rate_Hz = 2048\nthis is not ini\n", "t.channels:3: syntax error");
+	expect_error("[daq]\nsample_rate_Hz = fast\n",
+		     "t.channels:2: [daq] sample_rate_Hz: 'fast' is not a number");
+	expect_error("[daq]\nsample_rate_Hz = 2048\n[point 1]\ncolour = red\n",
+		     "t.channels:4: [point]: unknown key 'colour'");
+	expect_error("[daq]\nsample_rate_Hz = 2048\n[point 1]\nserial=a\n[point 3]\nserial=b\n",
+		     "t.channels:5: [point 2] is missing");
+	expect_error("[daq]\nsample_rate_Hz = 2048\n[point 1]\n[gyro 1]\naxis = w\n",
+		     "t.channels:5: axis: 'w' must be x, y or z");
+	expect_error(
+		"[daq]\nsample_rate_Hz = 2048\n[point 1]\nserial=a\n[gyro 1]\ndither_Hz = 490\n",
+		"t.channels:5: [gyro 1] has no axis");
+	expect_error("[daq]\nsample_rate_Hz=1\n[point 1]\nx_signal = S\ny_signal = S\n",
+		     "channel 1y uses signal S, already used by channel 1x");
+	expect_error("[daq]\nsample_rate_Hz = 2048\nthis is not ini\n",
+		     "t.channels:3: syntax error");
 	expect_error("[point 1]\nserial = a\n", "sample_rate_Hz is missing");
 	expect_error("[daq]\nsample_rate_Hz = 2048\n", "no [point N] sections");
-	expect_error("[daq]\nsample_rate_Hz = 2048\n[point 1]\nposition_mm = 1, 2\n", "t.channels:4: position_mm: '1, 2' is not three numbers");
-	expect_error("[daq]\nsample_rate_Hz = 2048\n[point 1]\nx_sign = 2\n", "t.channels:4: x_sign: '2' must be +1 or -1");
-	expect_error("[daq]\nsample_rate_Hz = 2048\n[point 99]\nserial = a\n", "point number must be 1..64");
+	expect_error("[daq]\nsample_rate_Hz = 2048\n[point 1]\nposition_mm = 1, 2\n",
+		     "t.channels:4: position_mm: '1, 2' is not three numbers");
+	expect_error("[daq]\nsample_rate_Hz = 2048\n[point 1]\nx_sign = 2\n",
+		     "t.channels:4: x_sign: '2' must be +1 or -1");
+	expect_error("[daq]\nsample_rate_Hz = 2048\n[point 99]\nserial = a\n",
+		     "point number must be 1..64");
 	expect_error("[bogus]\nk = v\n", "t.channels:1: unknown section [bogus]");
-	expect_error("[daq]\nsample_rate_Hz = 2048\n[point 1\nserial = a\n", "t.channels:3: syntax error");
+	expect_error("[daq]\nsample_rate_Hz = 2048\n[point 1\nserial = a\n",
+		     "t.channels:3: syntax error");
 }
 
 TEST(missing_file)

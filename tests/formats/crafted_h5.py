@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """crafted_h5.py - hostile copies of a good run file and a good spectrum
 file, made with h5py, for tests/formats/t130-crafted-h5.sh.
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """dbc_cross.py DITHERLAB SRC TMP - cross-checks ditherlab's DBC reader
 against canmatrix (python3-canmatrix, an independent DBC reader):
 1. formats/ditherlab.dbc: the same messages, IDs, sizes, FD flags,

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * dbc_test.c - the DBC reader against hand-checked layouts: both byte
  * orders (the Motorola example of cantools' motohawk.dbc, whose encoding
@@ -63,7 +64,7 @@ TEST(motorola_motohawk)
 }
 
 static const char fdmux[] =
-	"BO_ 2147484672 Big: 64 DAQ\n"       /* extended 0x400 */
+	"BO_ 2147484672 Big: 64 DAQ\n" /* extended 0x400 */
 	" SG_ Mux M : 0|8@1+ (1,0) [0|0] \"\" Vector__XXX\n"
 	" SG_ A m1 : 8|24@1- (0.5,-1) [0|0] \"\" Vector__XXX\n"
 	" SG_ B m2 : 8|32@1- (1,0) [0|0] \"\" Vector__XXX\n"
@@ -91,7 +92,7 @@ TEST(fd_extended_mux_float)
 	ASSERT(m && m->fd && m->size == 64);
 	ASSERT(!dbc_find_message(db, 0x400, false));
 	const struct dbc_message *s = dbc_find_message(db, 17, false);
-	ASSERT(s && s->fd);   /* from VFrameFormat = 14 */
+	ASSERT(s && s->fd); /* from VFrameFormat = 14 */
 	ASSERT(!strcmp(dbc_attr(db, "VFrameFormat", DBC_OBJ_MSG, s, NULL), "StandardCAN_FD"));
 	ASSERT(!strcmp(dbc_attr(db, "VFrameFormat", DBC_OBJ_MSG, m, NULL), "StandardCAN"));
 	ASSERT(!strcmp(dbc_attr(db, "GenMsgCycleTime", DBC_OBJ_MSG, m, NULL), "100"));
@@ -140,9 +141,11 @@ TEST(errors_name_the_line)
 		     "bad.dbc:2: SG_ S: Intel bits 60|8 run past");
 	expect_error("BO_ 1 M: 8 X\n\n SG_ S : 0|8@1+ (1,0 [0|0] \"\" X\n",
 		     "bad.dbc:3: SG_: expected ')'");
-	expect_error("BO_ 1 M: 8 X\n SG_ S : 3|8@0+ (1,0) [0|0] \"\" X\n SG_ T : 16|4@1+ (1,0) [0|0] \"\" X\n BO_ 2 N: 9 X\n",
-		     "bad.dbc:4: BO_ N: 9 bytes is not a CAN FD payload length");
-	expect_error("BO_ 1 M: 8 X\nCM_ SG_ 1 Nope \"x\";\n", "bad.dbc:2: CM_ SG_ refers to signal Nope");
+	expect_error(
+		"BO_ 1 M: 8 X\n SG_ S : 3|8@0+ (1,0) [0|0] \"\" X\n SG_ T : 16|4@1+ (1,0) [0|0] \"\" X\n BO_ 2 N: 9 X\n",
+		"bad.dbc:4: BO_ N: 9 bytes is not a CAN FD payload length");
+	expect_error("BO_ 1 M: 8 X\nCM_ SG_ 1 Nope \"x\";\n",
+		     "bad.dbc:2: CM_ SG_ refers to signal Nope");
 	expect_error("BO_ 1 M: 8 X\nBO_ 1 N: 8 X\n", "bad.dbc:2: BO_ N: ID 1 is defined twice");
 	expect_error("BO_ 4096 M: 8 X\n", "standard ID 0x1000 is above 0x7FF");
 	expect_error("CM_ \"unterminated\n\n", "bad.dbc:1: string is not terminated");
@@ -150,11 +153,13 @@ TEST(errors_name_the_line)
 	expect_error("BO_ 1 M: 8 X\n SG_ S m1 : 0|8@1+ (1,0) [0|0] \"\" X\n", "no M signal");
 	expect_error("BO_ 1 M: 8 X\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" X\nSIG_VALTYPE_ 1 S : 1;\n",
 		     "bad.dbc:2: SG_ S: float signal is 8 bits");
-	expect_error("BO_ 1 M: 8 X\n SG_ S : 0|8@2+ (1,0) [0|0] \"\" X\n", "bad.dbc:2: SG_ byte order: 2 is out of range");
+	expect_error("BO_ 1 M: 8 X\n SG_ S : 0|8@2+ (1,0) [0|0] \"\" X\n",
+		     "bad.dbc:2: SG_ byte order: 2 is out of range");
 	expect_error("BO_ 1 M: 8 X\n 123\n", "bad.dbc:2: expected a DBC keyword");
 	/* found by dbc_fuzz: a value description far past int64 was UB */
-	expect_error("BO_ 1 M: 8 X\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" X\nVAL_ 1 S\n 7.7e34 \"big\" ;\n",
-		     "bad.dbc:4: VAL_: value 7.7e+34 is not a 64-bit integer");
+	expect_error(
+		"BO_ 1 M: 8 X\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" X\nVAL_ 1 S\n 7.7e34 \"big\" ;\n",
+		"bad.dbc:4: VAL_: value 7.7e+34 is not a 64-bit integer");
 	expect_error("BO_ 1 M: 8 X\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" X\nVAL_ 1 S 1.5 \"half\" ;\n",
 		     "VAL_: value 1.5 is not a 64-bit integer");
 }
@@ -171,16 +176,20 @@ static void expect_ok(const char *text)
 TEST(overlaps_and_duplicate_names)
 {
 	/* a channel laid over the sample index would carry index bits */
-	expect_error("BO_ 256 A: 8 X\n SG_ IDX : 0|32@1+ (1,0) [0|0] \"\" X\n"
-		     " SG_ CH : 24|16@1- (1,0) [0|0] \"\" X\n",
-		     "bad.dbc:3: SG_ CH overlaps SG_ IDX in message A (bit 24)");
+	expect_error(
+		"BO_ 256 A: 8 X\n SG_ IDX : 0|32@1+ (1,0) [0|0] \"\" X\n"
+		" SG_ CH : 24|16@1- (1,0) [0|0] \"\" X\n",
+		"bad.dbc:3: SG_ CH overlaps SG_ IDX in message A (bit 24)");
 	/* Motorola 7|8 is byte 0, as Intel 0|8 */
-	expect_error("BO_ 1 M: 8 X\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" X\n SG_ T : 7|8@0+ (1,0) [0|0] \"\" X\n",
-		     "bad.dbc:3: SG_ T overlaps SG_ S in message M");
-	expect_ok("BO_ 1 M: 8 X\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" X\n SG_ T : 15|8@0+ (1,0) [0|0] \"\" X\n");
+	expect_error(
+		"BO_ 1 M: 8 X\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" X\n SG_ T : 7|8@0+ (1,0) [0|0] \"\" X\n",
+		"bad.dbc:3: SG_ T overlaps SG_ S in message M");
+	expect_ok(
+		"BO_ 1 M: 8 X\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" X\n SG_ T : 15|8@0+ (1,0) [0|0] \"\" X\n");
 	/* multiplexed: the same bits for different switch values, not for one */
-	const char *mux = "BO_ 1 M: 8 X\n SG_ SW M : 0|8@1+ (1,0) [0|0] \"\" X\n"
-			  " SG_ A m1 : 8|16@1+ (1,0) [0|0] \"\" X\n SG_ B m2 : 8|16@1+ (1,0) [0|0] \"\" X\n";
+	const char *mux =
+		"BO_ 1 M: 8 X\n SG_ SW M : 0|8@1+ (1,0) [0|0] \"\" X\n"
+		" SG_ A m1 : 8|16@1+ (1,0) [0|0] \"\" X\n SG_ B m2 : 8|16@1+ (1,0) [0|0] \"\" X\n";
 	expect_ok(mux);
 	char buf[512];
 	snprintf(buf, sizeof(buf), "%s SG_ C m1 : 20|8@1+ (1,0) [0|0] \"\" X\n", mux);
@@ -204,7 +213,8 @@ TEST(ditherlab_dbc)
 	ASSERT(s && m->id == 0x102 && m->fd && m->size == 64);
 	ASSERT_INT(s->start, 48 + 24 * 17);
 	ASSERT(!strcmp(dbc_attr(db, "DitherlabRole", DBC_OBJ_SIG, m,
-				dbc_message_signal(m, "ACC3_SAMPLE_INDEX")), "sample_index"));
+				dbc_message_signal(m, "ACC3_SAMPLE_INDEX")),
+		       "sample_index"));
 	s = dbc_find_signal(db, "RLG2_ANGLE", &m);
 	ASSERT(s && m->id == 0x81 && !m->fd && m->size == 8 && s->is_signed);
 	dbc_destroy(db);

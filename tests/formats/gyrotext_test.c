@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * gyrotext_test.c - the text parser of gyro series (formats/gyrotext.h):
  * delimiters, headers, missing values, and the errors that name the line.
@@ -44,7 +45,7 @@ TEST(header_quotes_and_missing_fields)
 	ASSERT(isnan(t.col[1][1]) && isnan(t.col[1][2]) && isnan(t.col[2][2]));
 	ASSERT_NEAR(t.col[2][1], 4, 0);
 	gyrotext_release(&t);
-	ASSERT_INT(parse("a\tb\n1\t\n", &t, &err), 0);      /* TSV: empty last field */
+	ASSERT_INT(parse("a\tb\n1\t\n", &t, &err), 0); /* TSV: empty last field */
 	ASSERT(isnan(t.col[1][0]));
 	gyrotext_release(&t);
 }
@@ -81,7 +82,8 @@ TEST(bad_text_names_the_line)
 	gyrotext_release(&t);
 	ASSERT_INT(parse("1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,"
 			 "1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1\n",
-			 &t, &err), DL_EINVAL);
+			 &t, &err),
+		   DL_EINVAL);
 	ASSERT_STR(err.msg, "x.csv:1: more than 64 columns");
 	/* a header alone parses: that it holds no data is the caller's to say */
 	ASSERT_INT(parse("g1\n", &t, &err), 0);

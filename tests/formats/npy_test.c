@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * npy_test.c - the .npy parser (formats/npy.h): header fields, the bounds
  * on the shape, and values of every dtype read as double columns, from a
@@ -20,8 +21,7 @@ static int count_chunks(void *user, size_t r0, size_t nr, struct dl_err *err)
 	return 0;
 }
 
-static int parse(const unsigned char *buf, size_t len, struct npy_header *h,
-		 struct dl_err *err)
+static int parse(const unsigned char *buf, size_t len, struct npy_header *h, struct dl_err *err)
 {
 	return npy_header_parse(buf, len, len, "a.npy", 64, h, err);
 }
@@ -38,7 +38,7 @@ TEST(header_and_columns)
 
 	ASSERT_INT(parse(buf, len, &h, &err), 0);
 	ASSERT(h.type == 'f' && h.size == 8 && h.rows == 3 && h.cols == 2);
-	ASSERT_INT(h.data_off, 128);   /* 10 bytes and the dict, padded to 64 */
+	ASSERT_INT(h.data_off, 128); /* 10 bytes and the dict, padded to 64 */
 	ASSERT_INT(npy_read_columns(&src, &h, col, count_chunks, &rows, &err), 0);
 	ASSERT_INT(rows, 3);
 	ASSERT_NEAR(c0[2], 5, 0);

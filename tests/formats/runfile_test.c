@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * runfile_test.c - run-file writer and reader round trips: samples, RLG
  * data, gaps, events, rejects, counters, completeness, partial flushes,
@@ -49,7 +50,9 @@ TEST(write_read_round_trip)
 	struct dl_err err = DL_ERR_INIT;
 	const char *path = test_path("rt.h5");
 	struct rf_run_info info = { .temperature_C = 21.5, .start_unix_ns = 1700000000123456789LL };
-	struct provenance prov = { .command_line = "ditherlab test", .source_kind = "test", .config_text = "cfg" };
+	struct provenance prov = { .command_line = "ditherlab test",
+				   .source_kind = "test",
+				   .config_text = "cfg" };
 	size_t nrows = 5000, nch = 6;
 	int32_t *rows = malloc(nrows * nch * sizeof(int32_t));
 
@@ -120,7 +123,7 @@ TEST(write_read_round_trip)
 	double rate[10];
 	ASSERT(rf_read_rlg_rate(r, 1, rate, &err) == 0);
 	ASSERT_NEAR(rate[0], 1001 * 0.5, 1e-12); /* counts x arcsec/count per s = deg/h */
-	ASSERT(isnan(rate[3])); /* gv[7] is gyro 1 of second 3 */
+	ASSERT(isnan(rate[3]));                  /* gv[7] is gyro 1 of second 3 */
 	const struct rf_gap *gaps;
 	ASSERT_INT(rf_gaps(r, &gaps, &err), 1);
 	ASSERT_INT(gaps[0].first, 1200);

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * scenario_test.c - the scenario reader (formats/scenario.h): the --tone
  * and --gap specs, a scenario file's keys on top of the defaults, and
@@ -61,7 +62,8 @@ TEST(specs)
 	struct dl_err err = DL_ERR_INIT;
 
 	ASSERT(table(&t) == 0);
-	ASSERT_MSG(scenario_parse_tone(&tone, &t, "2y:123.5:0.75:90:0.1:0.02", &err) == 0, "%s", err.msg);
+	ASSERT_MSG(scenario_parse_tone(&tone, &t, "2y:123.5:0.75:90:0.1:0.02", &err) == 0, "%s",
+		   err.msg);
 	ASSERT_INT(tone.channel, 4);
 	ASSERT_NEAR(tone.freq_Hz, 123.5, 0);
 	ASSERT_NEAR(tone.amplitude, 0.75, 0);
@@ -84,9 +86,10 @@ TEST(file_on_top_of_defaults)
 	ASSERT(table(&t) == 0);
 	scenario_defaults(sc);
 	ASSERT_NEAR(sc->gyro[1].bias_deg_h, 0.11, 0);
-	path = scenario_file("[run]\nduration_s = 5\nseed = 7\n\n[tone a]\nchannel = 1z\n"
-		      "freq_Hz = 50\namplitude = 2\nharmonics = 0.5, 0.25\n\n"
-		      "[gyro 1]\narw_deg_rt_h = 0.01\n\n[gap g]\ngroup = g1\nstart_s = 1\nlength_s = 2\n");
+	path = scenario_file(
+		"[run]\nduration_s = 5\nseed = 7\n\n[tone a]\nchannel = 1z\n"
+		"freq_Hz = 50\namplitude = 2\nharmonics = 0.5, 0.25\n\n"
+		"[gyro 1]\narw_deg_rt_h = 0.01\n\n[gap g]\ngroup = g1\nstart_s = 1\nlength_s = 2\n");
 	ASSERT_MSG(scenario_load(sc, &t, path, &err) == 0, "%s", err.msg);
 	ASSERT_NEAR(sc->duration_s, 5, 0);
 	ASSERT(sc->seed == 7);
@@ -117,7 +120,8 @@ TEST(file_errors_name_lines)
 	scenario_defaults(sc);
 	path = scenario_file("[run]\nlatitude_deg = 91\n");
 	ASSERT(scenario_load(sc, &t, path, &err) < 0);
-	ASSERT_MSG(strstr(err.msg, "t.scenario:2: [run] latitude_deg = 91 is out of range"), "%s", err.msg);
+	ASSERT_MSG(strstr(err.msg, "t.scenario:2: [run] latitude_deg = 91 is out of range"), "%s",
+		   err.msg);
 	scenario_defaults(sc);
 	path = scenario_file("[bogus]\nx = 1\n");
 	ASSERT(scenario_load(sc, &t, path, &err) < 0);
@@ -136,16 +140,19 @@ TEST(gyro_terms_by_key_and_by_short_name)
 
 	ASSERT(table(&t) == 0);
 	scenario_defaults(sc);
-	path = scenario_file("[gyro 1]\nbias_deg_h = -0.5\narw_deg_rt_h = 0.01\n"
-			     "bias_instability_deg_h = 0.002\nrrw_deg_h_rt_h = 0.003\n"
-			     "ramp_deg_h_h = -0.004\nquantization_arcsec = 0.005\n");
+	path = scenario_file(
+		"[gyro 1]\nbias_deg_h = -0.5\narw_deg_rt_h = 0.01\n"
+		"bias_instability_deg_h = 0.002\nrrw_deg_h_rt_h = 0.003\n"
+		"ramp_deg_h_h = -0.004\nquantization_arcsec = 0.005\n");
 	ASSERT_MSG(scenario_load(sc, &t, path, &err) == 0, "%s", err.msg);
 	ASSERT(sc->gyro[0].bias_deg_h == -0.5 && sc->gyro[0].arw_deg_rt_h == 0.01);
 	ASSERT(sc->gyro[0].bias_instability_deg_h == 0.002 && sc->gyro[0].rrw_deg_h_rt_h == 0.003);
 	ASSERT(sc->gyro[0].ramp_deg_h_h == -0.004 && sc->gyro[0].quantization_arcsec == 0.005);
 	scenario_defaults(sc);
-	ASSERT_MSG(scenario_parse_gyro(sc, 1, "g1:bias=-0.5,arw=0.01,bi=0.002,rrw=0.003,ramp=-0.004,q=0.005",
-				       &err) == 0, "%s", err.msg);
+	ASSERT_MSG(scenario_parse_gyro(
+			   sc, 1, "g1:bias=-0.5,arw=0.01,bi=0.002,rrw=0.003,ramp=-0.004,q=0.005",
+			   &err) == 0,
+		   "%s", err.msg);
 	ASSERT(sc->gyro[0].bias_deg_h == -0.5 && sc->gyro[0].arw_deg_rt_h == 0.01);
 	ASSERT(sc->gyro[0].bias_instability_deg_h == 0.002 && sc->gyro[0].rrw_deg_h_rt_h == 0.003);
 	ASSERT(sc->gyro[0].ramp_deg_h_h == -0.004 && sc->gyro[0].quantization_arcsec == 0.005);
@@ -174,15 +181,18 @@ TEST(gyro_spec_errors)
 	ASSERT_MSG(strstr(err.msg, "'arw' is not TERM=VALUE"), "%s", err.msg);
 	ASSERT_INT(scenario_parse_gyro(sc, 3, "g1:arw=abc", &err), DL_EINVAL);
 	ASSERT_INT(scenario_parse_gyro(sc, 3, "g1:noise=1", &err), DL_EINVAL);
-	ASSERT_MSG(strstr(err.msg, "unknown term 'noise' (bias, arw, bi, rrw, ramp, q)"), "%s", err.msg);
+	ASSERT_MSG(strstr(err.msg, "unknown term 'noise' (bias, arw, bi, rrw, ramp, q)"), "%s",
+		   err.msg);
 	ASSERT_INT(scenario_parse_gyro(sc, 3, "g1:arw=-1", &err), DL_EINVAL);
 	ASSERT_MSG(strstr(err.msg, "arw must not be negative"), "%s", err.msg);
 	/* the file refuses the same */
 	ASSERT(table(&t) == 0);
 	path = scenario_file("[gyro 1]\nrrw_deg_h_rt_h = -1\n");
 	ASSERT(scenario_load(sc, &t, path, &err) < 0);
-	ASSERT_MSG(strstr(err.msg, "t.scenario:2: [gyro 1] rrw_deg_h_rt_h = -1: unknown key or value out of range"),
-		   "%s", err.msg);
+	ASSERT_MSG(
+		strstr(err.msg,
+		       "t.scenario:2: [gyro 1] rrw_deg_h_rt_h = -1: unknown key or value out of range"),
+		"%s", err.msg);
 	path = scenario_file("[gyro 1]\narw = 1\n");
 	ASSERT(scenario_load(sc, &t, path, &err) < 0);
 	free(sc);

@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # t020-dbc-canmatrix.sh - our DBC reader agrees with canmatrix (an
 # independent reader) on formats/ditherlab.dbc and on the bits of Intel
 # and Motorola signals of every length (tests/formats/dbc_cross.py).

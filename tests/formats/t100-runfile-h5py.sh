@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # A run written by `ditherlab synth` read by independent tools: h5py (the
 # values, converted with the documented attributes, equal what synth was
 # asked for) and h5dump.

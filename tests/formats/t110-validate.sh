@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # `ditherlab validate` accepts a good run and rejects damaged ones, each
 # with a message that says what is wrong, and never crashes.
 . "$(dirname "$0")/../lib.sh"

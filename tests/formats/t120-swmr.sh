@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # SWMR: a reader opened while another process appends sees the data grow,
 # both h5py in SWMR mode (an independent reader) and `ditherlab info`.
 . "$(dirname "$0")/../lib.sh"

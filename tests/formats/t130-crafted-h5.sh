@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Hostile run and spectrum files (tests/formats/crafted_h5.py: scalar
 # attributes written as arrays, wrong type classes and ranks, extents the
 # file does not hold, files cut short) through every command that reads

@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # t130-parser-messages.sh - what the input parsers say (issue 11): one
 # line, `FILE:LINE: problem`, the right file and line, both values or both
 # keys; long comment lines accepted in every INI file (inih reads 200-byte

@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # t130-swmr-kill.sh - an in-place (SWMR) run file after its writer dies:
 #   (a) `synth --live` killed (SIGKILL) at 100 random moments: each file
 #       validates as it is (a SWMR read, as the reader does), its status

@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # A disk that fills up while `synth` or `acquire` writes a run file: the
 # command says so in one line and exits 1, never with a signal (HDF5's exit
 # handler used to crash on the writer's failed close), and leaves no file

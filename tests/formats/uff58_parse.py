@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """uff58_parse.py - an independent reader of UFF datasets 151, 164 and
 58/58b, written from the record layout documented in formats/uff.h and
 the public UFF dataset 58 description (fixed Fortran columns),

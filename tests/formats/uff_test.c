@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * uff_test.c - UFF 58/58b files written by formats/uff.c are read back by
  * an independent parser of the documented record layout
@@ -21,7 +22,7 @@ static void fill(void)
 		im[i] = -cos(0.7 * i) / (1 + i);
 		xs[i] = 0.5 * i * i + 1;
 	}
-	re[5] = 1e-200;   /* written as 0 */
+	re[5] = 1e-200; /* written as 0 */
 	re[6] = 0;
 }
 
@@ -60,7 +61,9 @@ static int write_case(const char *uff, const char *json, enum uff_encoding enc)
 	r.re = re;
 	if (uff58_write(w, &r, &err))
 		return -1;
-	fprintf(f, "{\"func_type\": 2, \"rsp_node\": 3, \"rsp_dir\": 2, \"rsp_entity\": \"IMU\", \"n\": %d, \"ord_type\": 4, \"even\": 1, \"id1\": \"autospectrum 3y peak\", \"ordinate\": {\"data_type\": 12, \"length_exp\": 1, \"units\": \"m/s^2\"}, \"abscissa\": {\"data_type\": 18, \"units\": \"Hz\"}", N);
+	fprintf(f,
+		"{\"func_type\": 2, \"rsp_node\": 3, \"rsp_dir\": 2, \"rsp_entity\": \"IMU\", \"n\": %d, \"ord_type\": 4, \"even\": 1, \"id1\": \"autospectrum 3y peak\", \"ordinate\": {\"data_type\": 12, \"length_exp\": 1, \"units\": \"m/s^2\"}, \"abscissa\": {\"data_type\": 18, \"units\": \"Hz\"}",
+		N);
 	json_array(f, "re", re, true);
 	fputs("},\n", f);
 	/* 2: complex accelerance FRF, response 8 -Z over reference 1 +X */
@@ -76,7 +79,9 @@ static int write_case(const char *uff, const char *json, enum uff_encoding enc)
 	r.im = im;
 	if (uff58_write(w, &r, &err))
 		return -1;
-	fprintf(f, "{\"func_type\": 4, \"rsp_node\": 8, \"rsp_dir\": -3, \"ref_node\": 1, \"ref_dir\": 1, \"ref_entity\": \"IMU\", \"n\": %d, \"ord_type\": 6, \"even\": 1, \"denominator\": {\"data_type\": 13, \"force_exp\": 1}", N);
+	fprintf(f,
+		"{\"func_type\": 4, \"rsp_node\": 8, \"rsp_dir\": -3, \"ref_node\": 1, \"ref_dir\": 1, \"ref_entity\": \"IMU\", \"n\": %d, \"ord_type\": 6, \"even\": 1, \"denominator\": {\"data_type\": 13, \"force_exp\": 1}",
+		N);
 	json_array(f, "re", re, true);
 	json_array(f, "im", im, true);
 	fputs("},\n", f);

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * audio_fuzz.c - libFuzzer target for audio files: the input is the file.
  * libsndfile parses the container; the header's bounds

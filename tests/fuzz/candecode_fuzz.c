@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * candecode_fuzz.c - libFuzzer target for the CAN frame decoder
  * (formats/candecode.c: dec_frame), the parser of every frame a capture
@@ -20,15 +21,15 @@ static struct decoder *decoder(void)
 	struct decoder *d;
 
 	if (!db)
-		db = dbc_parse(import_default_dbc, strlen(import_default_dbc), "built-in DBC", &err);
+		db = dbc_parse(import_default_dbc, strlen(import_default_dbc), "built-in DBC",
+			       &err);
 	if (!db || !(d = dec_create(db, fuzz_table(), &err)))
 		abort();
 	return d;
 }
 
 /* The frame the next record of the input describes; false at the end. */
-static bool next_frame(const uint8_t **p, const uint8_t *e, struct decoder *d,
-		       struct cd_frame *f)
+static bool next_frame(const uint8_t **p, const uint8_t *e, struct decoder *d, struct cd_frame *f)
 {
 	uint8_t sel, len;
 
@@ -39,12 +40,8 @@ static bool next_frame(const uint8_t **p, const uint8_t *e, struct decoder *d,
 	*p += 2;
 	memset(f, 0, sizeof(*f));
 	switch (sel & 3) {
-	case 0:
-		f->id = dec_stream(d, (sel >> 2) % dec_n_streams(d))->msg->id;
-		break;
-	case 1:
-		f->id = dec_gyro(d, 0) ? dec_gyro(d, 0)->msg->id : 0;
-		break;
+	case 0: f->id = dec_stream(d, (sel >> 2) % dec_n_streams(d))->msg->id; break;
+	case 1: f->id = dec_gyro(d, 0) ? dec_gyro(d, 0)->msg->id : 0; break;
 	default:
 		if (e - *p < 4)
 			return false;
@@ -85,8 +82,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 			if (!memchr(r.why, 0, sizeof(r.why)))
 				abort();
 			break;
-		default:
-			break;
+		default: break;
 		}
 	}
 	dec_destroy(d);

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * candump_fuzz.c - libFuzzer target for the candump line parser: every
  * input line is parsed; a frame that parses must format and parse back to

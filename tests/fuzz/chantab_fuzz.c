@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * chantab_fuzz.c - libFuzzer target for the channel-table reader
  * (cht_parse on the input bytes).

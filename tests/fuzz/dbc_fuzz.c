@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * dbc_fuzz.c - libFuzzer target for the DBC reader: parse the input; if
  * it is a valid DBC, get and set every signal of every message on a
@@ -25,7 +26,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 			(void)dbc_signal_present(m, s, buf);
 			(void)dbc_value_text(s, dbc_raw_to_int(s, raw));
 			dbc_set_raw(s, buf, ~raw);
-			if (dbc_get_raw(s, buf) != (~raw & (s->length == 64 ? UINT64_MAX : (UINT64_C(1) << s->length) - 1)))
+			if (dbc_get_raw(s, buf) !=
+			    (~raw &
+			     (s->length == 64 ? UINT64_MAX : (UINT64_C(1) << s->length) - 1)))
 				abort();
 		}
 		(void)dbc_attr(db, "VFrameFormat", DBC_OBJ_MSG, m, NULL);

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * fuzzutil.h - what the fuzz targets that read files share: an HDF5 file
  * image opened through the core driver (no disk), and for parsers that
@@ -41,8 +42,8 @@ static inline const char *fuzz_path(const char *name, char *buf, size_t n)
 }
 
 /* Writes data to scratch file `name`; returns its path in buf, or NULL. */
-static inline const char *fuzz_file(const char *name, const void *data,
-				    size_t size, char *buf, size_t n)
+static inline const char *fuzz_file(const char *name, const void *data, size_t size, char *buf,
+				    size_t n)
 {
 	FILE *f = fopen(fuzz_path(name, buf, n), "wb");
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * gyroseries_fuzz.c - libFuzzer target for the gyro series parsers of
  * outside input: the text/CSV parser (formats/gyrotext.c) and the .npy

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * imu_fuzz.c - libFuzzer target for the IMU description reader
  * (formats/imu.c) and, when a file parses, the model built from it: no

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * rfchunk_fuzz.c - libFuzzer target for the run-file chunk decoder
  * (formats/rfchunks.h): the stored bytes of a chunk come from a file, so

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * rlgcsv_fuzz.c - libFuzzer target for the RLG side file of an audio
  * import (`acquire --from rec.wav --rlg rec-rlg.csv`): the input is the
@@ -15,7 +16,9 @@
 static const char *wav(void)
 {
 	static char path[256];
-	SF_INFO fi = { .samplerate = 256, .channels = 3, .format = SF_FORMAT_WAV | SF_FORMAT_PCM_24 };
+	SF_INFO fi = { .samplerate = 256,
+		       .channels = 3,
+		       .format = SF_FORMAT_WAV | SF_FORMAT_PCM_24 };
 	static int frames[256 * 4 * 3];
 	SNDFILE *sf;
 
@@ -31,8 +34,8 @@ static const char *wav(void)
 }
 
 /* What the parser promises of every count it passes on. */
-static int check_count(void *user, int64_t second, int gyro, int32_t count,
-		       int64_t line, const char *text, struct dl_err *err)
+static int check_count(void *user, int64_t second, int gyro, int32_t count, int64_t line,
+		       const char *text, struct dl_err *err)
 {
 	if (second < 0 || gyro < 0 || gyro >= *(int *)user || line < 1 || !text)
 		abort();

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * runfile_fuzz.c - libFuzzer target for the run-file reader and validator
  * (formats/runfile_read.c, runfile_validate.c): the input is an HDF5 file

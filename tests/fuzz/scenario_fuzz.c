@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * scenario_fuzz.c - libFuzzer target for the synth scenario reader
  * (scenario_load in formats/scenario.c, formats/scenario.md) and what a

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * specfile_fuzz.c - libFuzzer target for the spectrum-file reader
  * (formats/specfile.c, what `peaks` and `report` read): the input is an
@@ -15,7 +16,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	struct specfile s;
 	char out[256];
 
-	if (spf_read_fapl("fuzz.h5", fapl, &s, &err) == 0 && s.n_lines * (size_t)s.n_channels < 100000) {
+	if (spf_read_fapl("fuzz.h5", fapl, &s, &err) == 0 &&
+	    s.n_lines * (size_t)s.n_channels < 100000) {
 		const char *unit;
 		spf_quantity(&s, "psd", &unit);
 		spf_write_csv(fuzz_path("out.csv", out, sizeof(out)), &s, "peak", true, &err);

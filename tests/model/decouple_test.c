@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * decouple_test.c - the parts of model/decouple.h that lay results out
  * for people: Table 4's column order (the paper's, H_xry H_xrz H_yrx
@@ -102,8 +103,8 @@ TEST(variables_on_their_bounds_are_named)
 	ASSERT(m);
 	nv = dcp_parse_free(&d, "x1-2", v, DCP_MAX_VARS, &err);
 	ASSERT_INT(nv, 2);
-	x[0] = v[0].lo;                       /* on the lower bound */
-	x[1] = (v[1].lo + v[1].hi) / 2;       /* inside */
+	x[0] = v[0].lo;                 /* on the lower bound */
+	x[1] = (v[1].lo + v[1].hi) / 2; /* inside */
 	ASSERT_INT(dcp_on_bounds(&d, v, nv, x, list, sizeof list), 1);
 	ASSERT_MSG(strstr(list, "x1 = ") && strstr(list, "(lower bound)"), "%s", list);
 	x[1] = v[1].hi;

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * imumodel_test.c - the IMU model against closed forms and independent
  * derivations:
@@ -86,12 +87,12 @@ TEST(symmetric_layout_uncoupled_frequencies)
 	ASSERT(m);
 	ASSERT_INT(imodel_ndof(m), 6);
 	ASSERT_INT(imodel_modes(m, &md, &err), 0);
-	ref[0] = sqrt(8 * KR / 5);                              /* x */
-	ref[1] = sqrt(8 * KR / 5);                              /* y */
-	ref[2] = sqrt(8 * KP / 5);                              /* z */
-	ref[3] = sqrt(8 * (KR * h * h + KP * b * b) / 0.020);   /* rx */
-	ref[4] = sqrt(8 * (KR * h * h + KP * a * a) / 0.025);   /* ry */
-	ref[5] = sqrt(8 * (KR * b * b + KR * a * a) / 0.030);   /* rz */
+	ref[0] = sqrt(8 * KR / 5);                            /* x */
+	ref[1] = sqrt(8 * KR / 5);                            /* y */
+	ref[2] = sqrt(8 * KP / 5);                            /* z */
+	ref[3] = sqrt(8 * (KR * h * h + KP * b * b) / 0.020); /* rx */
+	ref[4] = sqrt(8 * (KR * h * h + KP * a * a) / 0.025); /* ry */
+	ref[5] = sqrt(8 * (KR * b * b + KR * a * a) / 0.030); /* rz */
 	for (int i = 0; i < 6; i++)
 		ref[i] /= 2 * M_PI;
 	qsort(ref, 6, sizeof(double), cmp_double);
@@ -111,7 +112,7 @@ static void quartic(double J, double In, double Kr, double kd, double w2[2])
 	double s = sqrt(B * B - 4 * A * C);
 
 	w2[1] = (-B + s) / (2 * A);
-	w2[0] = C / (A * w2[1]);   /* product of the roots: no cancellation */
+	w2[0] = C / (A * w2[1]); /* product of the roots: no cancellation */
 }
 
 TEST(symmetric_layout_dither_modes_and_zero_coupling)
@@ -157,10 +158,11 @@ TEST(symmetric_layout_dither_modes_and_zero_coupling)
 			double direct = cabs(imr_direct(m, &q[i * 9], i));
 			for (int j = 0; j < 3; j++)
 				if (j != i)
-					ASSERT_MSG(cabs(imr_coupled(m, &q[i * 9], j)) < 1e-14 * direct,
+					ASSERT_MSG(cabs(imr_coupled(m, &q[i * 9], j)) <
+							   1e-14 * direct,
 						   "coupled %d->%d = %g", i, j,
 						   cabs(imr_coupled(m, &q[i * 9], j)));
-			for (int k = 0; k < 3; k++)   /* gyros at the centroid: no translation */
+			for (int k = 0; k < 3; k++) /* gyros at the centroid: no translation */
 				ASSERT(cabs(t2[i][k]) < 1e-14 * direct);
 		}
 	}
@@ -223,7 +225,7 @@ TEST(reduced_matrices_match_direct_derivation)
 
 	ASSERT(m);
 	ASSERT_INT(imodel_ndof(m), 9);
-	ASSERT(fabs(d.iso[0].axis[2] - 1) < 1e-15);   /* axial z: the explicit form applies */
+	ASSERT(fabs(d.iso[0].axis[2] - 1) < 1e-15); /* axial z: the explicit form applies */
 	imodel_mass(m, M);
 	imodel_stiffness(m, K);
 	imodel_kstar(m, Ks);
@@ -254,7 +256,8 @@ TEST(reduced_matrices_match_direct_derivation)
 				   "K[%d][%d] = %.15g, direct %.15g", i, j, K[i * 9 + j], k6 + kd);
 			ASSERT_MSG(cabs(Ks[i * 9 + j] - ks) <= 1e-12 * scaleK,
 				   "K*[%d][%d] = %.15g%+.15gi, direct %.15g%+.15gi", i, j,
-				   creal(Ks[i * 9 + j]), cimag(Ks[i * 9 + j]), creal(ks), cimag(ks));
+				   creal(Ks[i * 9 + j]), cimag(Ks[i * 9 + j]), creal(ks),
+				   cimag(ks));
 		}
 	imodel_destroy(m);
 	imu_release(&d);
@@ -319,12 +322,13 @@ TEST(static_limit)
 	}
 	for (int i = 0; i < 6; i++)
 		for (int j = 0; j < 6; j++)
-			ASSERT_MSG(cabs(H[i * 9 + j] - A[i * 6 + j]) <= 1e-9 * cabs(A[i * 6 + i]) + 1e-15,
+			ASSERT_MSG(cabs(H[i * 9 + j] - A[i * 6 + j]) <=
+					   1e-9 * cabs(A[i * 6 + i]) + 1e-15,
 				   "H(0)[%d][%d]", i, j);
 	for (int g = 0; g < 3; g++) {
 		double complex kd = d.gyro[g].k_dither * (1 + I / d.gyro[g].Q);
 		ASSERT(cabs(H[(6 + g) * 9 + 6 + g] - 1 / kd) <= 1e-12 * cabs(1 / kd));
-		for (int k = 0; k < 6; k++)  /* an internal torque moves nothing statically */
+		for (int k = 0; k < 6; k++) /* an internal torque moves nothing statically */
 			ASSERT(cabs(H[k * 9 + 6 + g]) <= 1e-12 * cabs(1 / kd));
 	}
 	imodel_destroy(m);
@@ -393,7 +397,8 @@ static void expect_error(const char *text, const char *want)
 
 	imu_release(&d);
 	if (rc != DL_EINVAL || !strstr(err.msg, want))
-		test_fail_here(__FILE__, __LINE__, "rc %d msg '%s', wanted '%s'", rc, err.msg, want);
+		test_fail_here(__FILE__, __LINE__, "rc %d msg '%s', wanted '%s'", rc, err.msg,
+			       want);
 }
 
 TEST(reader_errors_name_file_and_line)
@@ -406,23 +411,29 @@ TEST(reader_errors_name_file_and_line)
 
 	expect_error("[imu]\nmass_kg = five\n", "bad.imu:2: 'mass_kg' needs 1 number");
 	expect_error("[imu]\nmass_kg = 5\nfoo = 1\n", "bad.imu:3: unknown key 'foo' in [imu]");
-	expect_error("[imu]\nmass_kg = 5\ninertia_kg_m2 = 1,2,3\n", "bad.imu:3: 'inertia_kg_m2' needs 9");
+	expect_error("[imu]\nmass_kg = 5\ninertia_kg_m2 = 1,2,3\n",
+		     "bad.imu:3: 'inertia_kg_m2' needs 9");
 	expect_error("[imu]\nmass_kg = 5\ninertia_kg_m2 = 1,0.5,0, 0,1,0, 0,0,1\n",
 		     "bad.imu:3: inertia tensor is not symmetric");
 	expect_error("[imu]\nmass_kg = 5\ninertia_kg_m2 = 1,0,0, 0,-1,0, 0,0,1\n",
 		     "bad.imu:3: inertia tensor is not positive definite");
-	snprintf(t, sizeof(t), "%s[gyro 1]\naxis = 1,0,0\nposition_mm = 0,0,0\nQ = 100\n"
-		 "inertia_kg_mm2 = 400\n", base);
-	expect_error(t, "bad.imu:10: [gyro 1]: missing dither_Hz");   /* its header */
+	snprintf(t, sizeof(t),
+		 "%s[gyro 1]\naxis = 1,0,0\nposition_mm = 0,0,0\nQ = 100\n"
+		 "inertia_kg_mm2 = 400\n",
+		 base);
+	expect_error(t, "bad.imu:10: [gyro 1]: missing dither_Hz"); /* its header */
 	snprintf(t, sizeof(t), "%s[isolator 2]\naxis = 0,0,0\nposition_mm = 1,2,3\n", base);
 	expect_error(t, "bad.imu:11: axis must not be the zero vector");
-	snprintf(t, sizeof(t), "%s[isolator 2]\nposition_mm = 1,2,3\n[isolator 1]\nposition_mm = 1,2,3\n", base);
+	snprintf(t, sizeof(t),
+		 "%s[isolator 2]\nposition_mm = 1,2,3\n[isolator 1]\nposition_mm = 1,2,3\n", base);
 	expect_error(t, "duplicate section [isolator 1]");
 	expect_error("[imu]\nmass_kg = 5\n[bogus]\nx = 1\n", "bad.imu:3: unknown section [bogus]");
 	expect_error("[imu]\nmass_kg 5\n", "bad.imu:2: syntax error");
 	/* cavities heavier than the locked total they belong to */
-	snprintf(t, sizeof(t), "%s[gyro 1]\naxis = 1,0,0\nposition_mm = 0,0,0\nQ = 100\n"
-		 "inertia_kg_mm2 = 400\ndither_Hz = 500\nmass_kg = 9\n", base);
+	snprintf(t, sizeof(t),
+		 "%s[gyro 1]\naxis = 1,0,0\nposition_mm = 0,0,0\nQ = 100\n"
+		 "inertia_kg_mm2 = 400\ndither_Hz = 500\nmass_kg = 9\n",
+		 base);
 	{
 		struct imu_desc d;
 		struct dl_err err = DL_ERR_INIT;

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * papermodel.h - the model of the paper's IMU before optimization
  * (testdata/paper-imu-before.imu, Table 1 layout), for the C tests of

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """refmodel.py - an independent numpy implementation of ditherlab's IMU model,
 for tests and benchmarks.
 

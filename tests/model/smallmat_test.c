@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * smallmat_test.c - the model's fast paths against the slow, independent
  * ones they replace:
@@ -37,7 +38,8 @@ TEST(sygv_equals_lapack_dsygv)
 	struct imu_desc d;
 	struct imodel *m = paper_model(&d, 0);
 	double K[SM_MAX * SM_MAX], M[SM_MAX * SM_MAX], U[SM_MAX * SM_MAX], A[SM_MAX * SM_MAX],
-	       B[SM_MAX * SM_MAX], w[SM_MAX], lam[SM_MAX], phi[SM_MAX][SM_MAX], Mphi[SM_MAX][SM_MAX];
+		B[SM_MAX * SM_MAX], w[SM_MAX], lam[SM_MAX], phi[SM_MAX][SM_MAX],
+		Mphi[SM_MAX][SM_MAX];
 	int n;
 
 	ASSERT(m);
@@ -51,19 +53,22 @@ TEST(sygv_equals_lapack_dsygv)
 	ASSERT_INT(LAPACKE_dsygv(LAPACK_ROW_MAJOR, 1, 'V', 'U', n, A, n, B, n, w), 0);
 	for (int r = 0; r < n; r++) {
 		double dot = 0, s;
-		ASSERT_MSG(fabs(lam[r] / w[r] - 1) < 1e-12, "eigenvalue %d: %.17g vs %.17g", r, lam[r], w[r]);
+		ASSERT_MSG(fabs(lam[r] / w[r] - 1) < 1e-12, "eigenvalue %d: %.17g vs %.17g", r,
+			   lam[r], w[r]);
 		for (int k = 0; k < n; k++)
 			dot += phi[r][k] * A[k * n + r];
 		s = dot < 0 ? -1 : 1;
 		for (int k = 0; k < n; k++) {
 			double mk = 0;
-			ASSERT_MSG(fabs(phi[r][k] - s * A[k * n + r]) < 1e-9 * sqrt(1 / M[0]) + 1e-9 * fabs(A[k * n + r]),
+			ASSERT_MSG(fabs(phi[r][k] - s * A[k * n + r]) <
+					   1e-9 * sqrt(1 / M[0]) + 1e-9 * fabs(A[k * n + r]),
 				   "mode %d dof %d", r, k);
 			for (int l = 0; l < n; l++)
 				mk += M[k * n + l] * phi[r][l];
-			ASSERT_MSG(fabs(mk - Mphi[r][k]) < 1e-12 * (1 + fabs(mk)), "M phi %d %d", r, k);
+			ASSERT_MSG(fabs(mk - Mphi[r][k]) < 1e-12 * (1 + fabs(mk)), "M phi %d %d", r,
+				   k);
 		}
-		for (int q = 0; q < n; q++) {   /* M-orthonormal */
+		for (int q = 0; q < n; q++) { /* M-orthonormal */
 			double v = 0;
 			for (int k = 0; k < n; k++)
 				v += phi[r][k] * Mphi[q][k];
@@ -88,12 +93,14 @@ TEST(zsolve_equals_lapack_zgesv)
 	imodel_mass(m, M);
 	for (size_t f = 0; f < sizeof(freqs) / sizeof(freqs[0]); f++) {
 		double w2 = pow(2 * M_PI * freqs[f], 2);
-		double complex A[SM_MAX * SM_MAX], A2[SM_MAX * SM_MAX], X[SM_MAX * 3], Y[SM_MAX * 3];
+		double complex A[SM_MAX * SM_MAX], A2[SM_MAX * SM_MAX], X[SM_MAX * 3],
+			Y[SM_MAX * 3];
 		lapack_int ipiv[SM_MAX];
 		for (int i = 0; i < n * n; i++)
 			A[i] = A2[i] = Ks[i] - w2 * M[i];
-		for (int i = 0; i < n * 3; i++)   /* unit torques and a dense column */
-			X[i] = Y[i] = (i % n == 6 + i / n) + (i / n == 2 ? 0.3 - 0.1 * I * (i % n) : 0);
+		for (int i = 0; i < n * 3; i++) /* unit torques and a dense column */
+			X[i] = Y[i] = (i % n == 6 + i / n) +
+				      (i / n == 2 ? 0.3 - 0.1 * I * (i % n) : 0);
 		ASSERT(sm_zsolve(n, 3, A, X));
 		ASSERT_INT(LAPACKE_zgesv(LAPACK_COL_MAJOR, n, 3, A2, n, ipiv, Y, n), 0);
 		for (int r = 0; r < 3; r++) {
@@ -127,8 +134,9 @@ static void compare_moved(unsigned flags)
 	moved = d;
 	for (int j = 0; j < d.n_isolators; j++)
 		for (int a = 0; a < 3; a++)
-			pos[j][a] = moved.iso[j].pos[a] = d.iso[j].pos[a] + 1e-3 * (3 * j - 2 * a + 1);
-	imodel_set_isolators(m, (const double (*)[3])pos);
+			pos[j][a] = moved.iso[j].pos[a] = d.iso[j].pos[a] +
+							  1e-3 * (3 * j - 2 * a + 1);
+	imodel_set_isolators(m, (const double(*)[3])pos);
 	ref = imodel_create(&moved, flags, &err);
 	ASSERT(ref);
 	imodel_stiffness(m, K1);
@@ -137,7 +145,8 @@ static void compare_moved(unsigned flags)
 	imodel_kstar(ref, Ks2);
 	for (int i = 0; i < n * n; i++) {
 		double scale = fabs(K2[(i / n) * n + i / n]);
-		ASSERT_MSG(fabs(K1[i] - K2[i]) <= 1e-12 * scale, "K[%d]: %.17g vs %.17g", i, K1[i], K2[i]);
+		ASSERT_MSG(fabs(K1[i] - K2[i]) <= 1e-12 * scale, "K[%d]: %.17g vs %.17g", i, K1[i],
+			   K2[i]);
 		ASSERT_MSG(cabs(Ks1[i] - Ks2[i]) <= 1e-12 * scale, "K*[%d]", i);
 	}
 	imodel_destroy(ref);

@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # t010-model-cli.sh - `ditherlab model` against an independent numpy model
 # (tests/model/refmodel.py: configparser + the direct 9-DOF derivation),
 # output formats, bad input, and the optimizer's reproducibility and

@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # t020-model-simulate.sh - `ditherlab model simulate`: the run file read
 # back with h5py holds, on every channel, the accelerations the numpy
 # reference model (tests/model/refmodel.py) predicts at the channel

@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # t030-model-uff.sh - `ditherlab model frf --uff`: UFF dataset 58 FRFs read
 # back with the independent parser tests/formats/uff58_parse.py equal the
 # numpy reference model's complex FRFs; ASCII and binary.

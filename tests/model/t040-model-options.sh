@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # t040-model-options.sh - what `ditherlab model` promises in its help and
 # prints: every example of `help model` runs as written; simulate takes -q,
 # --scenario-out and a dither switched off (the run then carries no tone at

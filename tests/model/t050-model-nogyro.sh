@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # An IMU file without [gyro N] sections where a command needs the dither
 # excitation (frf, optimize): a one-line error and exit 1, and under
 # `make SAN=1 test` no LeakSanitizer report (the model was built and then

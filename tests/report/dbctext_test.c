@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * dbctext_test.c - a DBC and a candump log through it as text
  * (report/dbctext.h): every signal field as parsed, frames decoded to
@@ -46,8 +47,10 @@ TEST(dump_lists_every_field)
 	ASSERT_INT(dbctext_dump(f, db), 0);
 	fclose(f);
 	ASSERT_MSG(strstr(buf, "message M1 id=0x100 extended=0 fd=0 size=2\n"), "%s", buf);
-	ASSERT_MSG(strstr(buf, "  signal a start=0 length=8 order=intel signed=0 float=0 factor=0.5 "
-			       "offset=1 min=0 max=128.5 unit=\"m\" mux=-1\n"), "%s", buf);
+	ASSERT_MSG(strstr(buf,
+			  "  signal a start=0 length=8 order=intel signed=0 float=0 factor=0.5 "
+			  "offset=1 min=0 max=128.5 unit=\"m\" mux=-1\n"),
+		   "%s", buf);
 	ASSERT(strstr(buf, "  signal b start=8 length=8 order=intel signed=1 "));
 	free(buf);
 	dbc_destroy(db);
@@ -63,10 +66,11 @@ TEST(log_frames_decoded_to_physical_units)
 	FILE *f = fopen(log, "w");
 
 	ASSERT(db && f);
-	fputs("(1.000000) can0 100#04FE\n"     /* a = 4 * 0.5 + 1 = 3, b = -2 */
-	      "(1.100000) can0 200#00\n"       /* not in the DBC */
-	      "(1.200000) can0 100#04\n"       /* shorter than M1 */
-	      "garbage\n", f);
+	fputs("(1.000000) can0 100#04FE\n" /* a = 4 * 0.5 + 1 = 3, b = -2 */
+	      "(1.100000) can0 200#00\n"   /* not in the DBC */
+	      "(1.200000) can0 100#04\n"   /* shorter than M1 */
+	      "garbage\n",
+	      f);
 	fclose(f);
 	f = open_memstream(&buf, &len);
 	nwarn = 0;

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * modeltab_test.c - the IMU model's tables (report/modeltab.h): Table 4's
  * text and JSON in the paper's column order (each value under its own
@@ -39,13 +40,14 @@ TEST(table4_text_in_the_papers_column_order)
 	ASSERT_INT(modeltab_table4_row(f, m, "before", pk), 0);
 	ASSERT_INT(modeltab_table4_change(f, m, z, pk), 0);
 	fclose(f);
-	snprintf(want, sizeof want, "%-34s %8s %8s %8s %8s %8s %8s\n", "coupled response peaks (dB)",
-		 "H_xry", "H_xrz", "H_yrx", "H_yrz", "H_zrx", "H_zry");
+	snprintf(want, sizeof want, "%-34s %8s %8s %8s %8s %8s %8s\n",
+		 "coupled response peaks (dB)", "H_xry", "H_xrz", "H_yrx", "H_yrz", "H_zrx",
+		 "H_zry");
 	ASSERT_MSG(!strncmp(buf, want, strlen(want)), "%s", buf);
 	/* gyro 1 is on y, gyro 2 on x, gyro 3 on z: H_xry = pk[1][0],
 	 * H_zrx = pk[2][1], ... */
-	snprintf(want, sizeof want, "%-34s %8.2f %8.2f %8.2f %8.2f %8.2f %8.2f\n", "before",
-		 -10.0, -12.0, -1.0, -2.0, -21.0, -20.0);
+	snprintf(want, sizeof want, "%-34s %8.2f %8.2f %8.2f %8.2f %8.2f %8.2f\n", "before", -10.0,
+		 -12.0, -1.0, -2.0, -21.0, -20.0);
 	ASSERT_MSG(strstr(buf, want), "%s", buf);
 	snprintf(want, sizeof want, "%-34s %+8.2f %+8.2f %+8.2f %+8.2f %+8.2f %+8.2f\n",
 		 "  change (dB)", -10.0, -12.0, -1.0, -2.0, -21.0, -20.0);
@@ -63,7 +65,8 @@ TEST(table4_json_in_the_same_order)
 	char *buf = NULL;
 	size_t len = 0;
 	FILE *f;
-	struct provenance prov = { .command_line = "ditherlab model peaks x", .source_kind = "model" };
+	struct provenance prov = { .command_line = "ditherlab model peaks x",
+				   .source_kind = "model" };
 
 	ASSERT(m);
 	tagged(pk);
@@ -73,15 +76,21 @@ TEST(table4_json_in_the_same_order)
 	ASSERT_INT(modeltab_peaks_json_file(f, &d, m, pk, fr, 1.5, true), 0);
 	ASSERT_INT(modeltab_peaks_json_end(f), 0);
 	fclose(f);
-	ASSERT_MSG(strstr(buf, "\"coupled_peaks_dB\": {\"H_xry\": -10.0000, \"H_xrz\": -12.0000, "
-			       "\"H_yrx\": -1.0000, \"H_yrz\": -2.0000, \"H_zrx\": -21.0000, "
-			       "\"H_zry\": -20.0000}"), "%s", buf);
-	ASSERT_MSG(strstr(buf, "\"direct_peaks_dB\": {\"1\": 0.0000, \"2\": -11.0000, \"3\": -22.0000}"),
+	ASSERT_MSG(strstr(buf,
+			  "\"coupled_peaks_dB\": {\"H_xry\": -10.0000, \"H_xrz\": -12.0000, "
+			  "\"H_yrx\": -1.0000, \"H_yrz\": -2.0000, \"H_zrx\": -21.0000, "
+			  "\"H_zry\": -20.0000}"),
+		   "%s", buf);
+	ASSERT_MSG(strstr(buf,
+			  "\"direct_peaks_dB\": {\"1\": 0.0000, \"2\": -11.0000, \"3\": -22.0000}"),
 		   "%s", buf);
 	ASSERT_MSG(strstr(buf, "\"objective_eq28\": 1.5}\n  ]\n}\n"), "%s", buf);
 	/* the one provenance shape (formats/provenance.md) */
-	ASSERT_MSG(strstr(buf, "\"command_line\": \"ditherlab model peaks x\", \"source_kind\": \"model\", "
-			       "\"source_file\": [\"x\"], \"source_sha256\": [\"\"]}"), "%s", buf);
+	ASSERT_MSG(
+		strstr(buf,
+		       "\"command_line\": \"ditherlab model peaks x\", \"source_kind\": \"model\", "
+		       "\"source_file\": [\"x\"], \"source_sha256\": [\"\"]}"),
+		"%s", buf);
 	free(buf);
 	imodel_destroy(m);
 	imu_release(&d);
@@ -126,7 +135,8 @@ TEST(frf_csv_has_a_column_pair_per_excitation_and_response)
 	f = open_memstream(&buf, &len);
 	ASSERT_INT(modeltab_frf_csv(f, &d, m, &g, H, "cmd"), 0);
 	fclose(f);
-	ASSERT_MSG(!strncmp(buf, "# ditherlab " DITHERLAB_VERSION " model frf; command: cmd\n", 30), "%s", buf);
+	ASSERT_MSG(!strncmp(buf, "# ditherlab " DITHERLAB_VERSION " model frf; command: cmd\n", 30),
+		   "%s", buf);
 	line = strstr(buf, "\nf_Hz,");
 	ASSERT(line);
 	for (char *p = line + 1; *p && *p != '\n'; p++)
@@ -187,6 +197,7 @@ TEST(optimize_header_names_the_algorithm_and_seed)
 	o.seed = 7;
 	res.F0 = 2, res.F = 1, res.evals_global = 10, res.evals_local = 5;
 	modeltab_optimize_header(buf, sizeof buf, &d, &o, &res, "ditherlab model optimize");
-	ASSERT_MSG(strstr(buf, "NLopt GN_ISRES (10 evaluations) + BOBYQA (5), seed 7\n"), "%s", buf);
+	ASSERT_MSG(strstr(buf, "NLopt GN_ISRES (10 evaluations) + BOBYQA (5), seed 7\n"), "%s",
+		   buf);
 	ASSERT(strstr(buf, ": 2 -> 1\n"));
 }

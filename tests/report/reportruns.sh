@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # reportruns.sh - sourced by the report's page tests (t051-t053): makes in
 # the current directory a before/after pair of 8 s vibration runs with the
 # paper's Table 9 amplitudes (testdata/paper-*.scenario, a 0.25 s gap in

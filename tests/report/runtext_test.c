@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * runtext_test.c - the run-file description `ditherlab info` prints
  * (report/runtext.h): a small run written here with a label, a gap and
@@ -18,7 +19,9 @@ static void write_run(const char *path)
 	struct chantab t;
 	struct dl_err err = DL_ERR_INIT;
 	struct rf_run_info info = { .temperature_C = 21.5, .start_unix_ns = 1700000000000000000LL };
-	struct provenance prov = { .command_line = "ditherlab test", .source_kind = "test", .config_text = "cfg" };
+	struct provenance prov = { .command_line = "ditherlab test",
+				   .source_kind = "test",
+				   .config_text = "cfg" };
 	struct rf_gap gap = { 2, 100, 50 };
 	struct rf_event ev = { 0.25, "note", "isolator 3 re-torqued" };
 	int32_t *rows = calloc(1000 * 6, sizeof *rows);
@@ -81,12 +84,22 @@ TEST(a_run_described_for_a_person)
 	s = describe(path, false, &rc);
 	ASSERT_INT(rc, 0);
 	ASSERT_MSG(strstr(s, "  run:        label 'before', IMU -, test 3\n"), "%s", s);
-	ASSERT_MSG(strstr(s, "  duration:   1.000s (1000 samples per channel at 1000 S/s)\n"), "%s", s);
-	ASSERT_MSG(strstr(s, "  channels:   6 accelerometer (2 triaxial points), 1 gyros\n    gyro 1:   axis y, dither 490 Hz, 0.5 arcsec/count, serial -\n"), "%s", s);
-	ASSERT_MSG(strstr(s, "  complete:   accelerometers 95.0000% (worst: point 2), gyros 100.0000%\n"), "%s", s);
-	ASSERT_MSG(strstr(s, "  gaps:       1\n    point 2   50 samples missing from 0.100 s (index 100)\n"),
-		   "%s", s);
-	ASSERT_MSG(strstr(s, "  events:     1\n         0.250 s  note       isolator 3 re-torqued\n"),
+	ASSERT_MSG(strstr(s, "  duration:   1.000s (1000 samples per channel at 1000 S/s)\n"), "%s",
+		   s);
+	ASSERT_MSG(
+		strstr(s,
+		       "  channels:   6 accelerometer (2 triaxial points), 1 gyros\n    gyro 1:   axis y, dither 490 Hz, 0.5 arcsec/count, serial -\n"),
+		"%s", s);
+	ASSERT_MSG(
+		strstr(s,
+		       "  complete:   accelerometers 95.0000% (worst: point 2), gyros 100.0000%\n"),
+		"%s", s);
+	ASSERT_MSG(
+		strstr(s,
+		       "  gaps:       1\n    point 2   50 samples missing from 0.100 s (index 100)\n"),
+		"%s", s);
+	ASSERT_MSG(strstr(s,
+			  "  events:     1\n         0.250 s  note       isolator 3 re-torqued\n"),
 		   "%s", s);
 	ASSERT(!strstr(s, "m/s^2/count"));
 	free(s);

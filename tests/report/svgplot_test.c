@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * svgplot_test.c - the report's SVG charts: data-to-pixel mapping on
  * linear and log axes (corners and the geometric middle land where the
@@ -60,7 +61,7 @@ TEST(log_axes_put_the_geometric_middle_in_the_middle)
 	double x[1] = { 100 }, y[1] = { 1e-3 };
 	char *s;
 
-	svgplot_init(&p, 462, 340);   /* plot area 386 x 274 */
+	svgplot_init(&p, 462, 340); /* plot area 386 x 274 */
 	p.xlog = p.ylog = true;
 	svgplot_range(&p, 1, 1e4, 1e-5, 1e-1);
 	s = render(&p, x, y, 1);
@@ -118,7 +119,8 @@ TEST(log_ticks_label_decades)
 	p.xlog = p.ylog = true;
 	svgplot_range(&p, 1, 1e4, 1e-6, 1e-3);
 	s = render(&p, NULL, NULL, 0);
-	ASSERT(strstr(s, "\">1</text>") && strstr(s, "\">100</text>") && strstr(s, "\">10000</text>"));
+	ASSERT(strstr(s, "\">1</text>") && strstr(s, "\">100</text>") &&
+	       strstr(s, "\">10000</text>"));
 	ASSERT(strstr(s, "10<tspan dy=\"-5\" font-size=\"8\">-6</tspan>"));
 	/* 10^-6 needs a power, so the whole y axis is written in powers */
 	ASSERT(strstr(s, "\">10<tspan dy=\"-5\" font-size=\"8\">-3</tspan></text>"));
@@ -129,7 +131,8 @@ TEST(log_ticks_label_decades)
 	/* less than two decades: 2 and 5 are labelled too */
 	svgplot_range(&p, 2, 60, 0.3, 4);
 	s = render(&p, NULL, NULL, 0);
-	ASSERT(strstr(s, "\">20</text>") && strstr(s, "\">50</text>") && strstr(s, "\">0.5</text>"));
+	ASSERT(strstr(s, "\">20</text>") && strstr(s, "\">50</text>") &&
+	       strstr(s, "\">0.5</text>"));
 	free(s);
 }
 
@@ -186,7 +189,7 @@ TEST(one_notation_per_axis)
 
 	svgplot_init(&p, 400, 300);
 	p.xlog = p.ylog = true;
-	svgplot_range(&p, 1, 100, 1e-4, 1e-1);   /* y: 10^-4 cannot be plain */
+	svgplot_range(&p, 1, 100, 1e-4, 1e-1); /* y: 10^-4 cannot be plain */
 	s = render(&p, NULL, NULL, 0);
 	n = labels(s, "ytick", l, 16);
 	ASSERT_INT(n, 4);
@@ -206,7 +209,8 @@ TEST(one_notation_per_axis)
 	s = render(&p, NULL, NULL, 0);
 	n = labels(s, "ytick", l, 16);
 	ASSERT_INT(n, 3);
-	ASSERT_MSG(!strcmp(l[1], "2&#215;10<tspan dy=\"-5\" font-size=\"8\">-5</tspan>"), "%s", l[1]);
+	ASSERT_MSG(!strcmp(l[1], "2&#215;10<tspan dy=\"-5\" font-size=\"8\">-5</tspan>"), "%s",
+		   l[1]);
 	free(s);
 	/* a linear axis that %g would write as 1e-05: powers there too, 0 as 0 */
 	p.xlog = p.ylog = false;
@@ -216,7 +220,8 @@ TEST(one_notation_per_axis)
 	n = labels(s, "ytick", l, 16);
 	ASSERT_INT(n, 6);
 	ASSERT(!strcmp(l[0], "0"));
-	ASSERT_MSG(!strcmp(l[5], "5&#215;10<tspan dy=\"-5\" font-size=\"8\">-5</tspan>"), "%s", l[5]);
+	ASSERT_MSG(!strcmp(l[5], "5&#215;10<tspan dy=\"-5\" font-size=\"8\">-5</tspan>"), "%s",
+		   l[5]);
 	free(s);
 }
 
@@ -248,7 +253,8 @@ static const char *text_of(const char *s, const char *what)
 TEST(legend_stands_below_the_plot_area)
 {
 	static const char *const names[8] = { "before, test 1", "before, test 2", "before, test 3",
-		"before, test 4", "after, test 1", "after, test 2", "after, test 3", "after, test 4" };
+					      "before, test 4", "after, test 1",  "after, test 2",
+					      "after, test 3",  "after, test 4" };
 	const struct svgplot_style *st[8];
 	double x[2] = { 1, 1e4 }, y[2] = { 1e-1, 1e-4 };
 	struct svgplot p;
@@ -286,7 +292,8 @@ TEST(legend_stands_below_the_plot_area)
 	ASSERT(attr(box, "y") + attr(box, "height") <= p.height);
 	/* column by column: "after, test 1" heads the second column */
 	ASSERT(text_of(box, "before, test 1") && text_of(box, "after, test 1"));
-	ASSERT_NEAR(attr(text_of(box, "after, test 1"), "x") - attr(text_of(box, "before, test 1"), "x"),
+	ASSERT_NEAR(attr(text_of(box, "after, test 1"), "x") -
+			    attr(text_of(box, "before, test 1"), "x"),
 		    114.4, 0.05);
 	ASSERT_NEAR(attr(text_of(box, "after, test 1"), "y"), 254 + 13, 1e-9);
 	ASSERT_NEAR(attr(text_of(box, "before, test 4"), "y"), 254 + 13 + 3 * 13, 1e-9);
@@ -305,7 +312,7 @@ TEST(no_legend_without_room)
 	svgplot_init(&p, 200, 100);
 	svgplot_range(&p, 0, 1, 0, 1);
 	svgplot_begin(f, &p);
-	svgplot_legend(f, &p, names, st, 1);   /* no svgplot_legend_reserve */
+	svgplot_legend(f, &p, names, st, 1); /* no svgplot_legend_reserve */
 	svgplot_end(f, &p);
 	fclose(f);
 	ASSERT(!strstr(buf, "legend"));

@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # t050-report.sh - `ditherlab report`: a before/after pair of vibration runs
 # (the paper's Table 9 amplitudes, testdata/paper-*.scenario), two gyro runs
 # per side and the two IMU files make one HTML page.  Checked with the

@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # t051-report-print.sh - the report as Chromium renders and prints it.
 #   print: `chromium --headless --print-to-pdf` of the page, every PDF page
 #   rasterised by pdftoppm at 96 dpi; Chromium clips what is wider than the

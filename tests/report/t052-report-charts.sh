@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # t052-report-charts.sh - the report's charts as a reader sees them, read
 # back from the SVG with xml.etree (no rendering): in every chart the
 # legend lies outside the plot area, inside the chart and clear of the

@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # t053-report-tables.sh - the report's tables against what the README
 # promises, and the folding of unchanged same-direction tables.
 #   README: the table of ids and `data-col` names in its report section is

@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # t064-report-verdict.sh - summary figures that misled (issue 11).  The
 # gyro verdict follows a stated rule (better after only when every gyro's
 # mean accuracy improved by at least the threshold; here g2 got worse

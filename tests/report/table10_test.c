@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * table10_test.c - Table 10's pairing, the one place `ditherlab accuracy
  * --before/--after` and the report share: runs pair by test number
@@ -49,8 +50,9 @@ TEST(runs_numbered_on_across_builds_pair_in_order_with_a_warning)
 	ASSERT(perm[0] == 0 && perm[1] == 1);
 	ASSERT_STR(test[0], "1 / 3");
 	ASSERT_STR(test[1], "2 / 4");
-	ASSERT_STR(w, "the before and after runs share no test number (b1.h5 is test 1, "
-		      "a1.h5 test 3): paired in the order given");
+	ASSERT_STR(w,
+		   "the before and after runs share no test number (b1.h5 is test 1, "
+		   "a1.h5 test 3): paired in the order given");
 }
 
 TEST(runs_without_test_numbers_pair_in_order)
@@ -95,7 +97,8 @@ static struct t10_gyro gy(const char *name, char axis, double acc)
 TEST(gyros_pair_by_axis_and_keep_their_own_accuracy)
 {
 	struct t10_gyro b[3] = { gy("g1", 'y', 1e-3), gy("g2", 'x', 2e-3), gy("g3", 'z', 3e-3) };
-	struct t10_gyro a[3] = { gy("a", 'x', 2.5e-3), gy("b", 'y', 1.5e-3), gy("g3", 'z', 3.5e-3) };
+	struct t10_gyro a[3] = { gy("a", 'x', 2.5e-3), gy("b", 'y', 1.5e-3),
+				 gy("g3", 'z', 3.5e-3) };
 	struct t10_entry *e = NULL;
 	struct dl_err err = DL_ERR_INIT;
 	int ne = 0;
@@ -126,9 +129,11 @@ TEST(gyros_without_axes_pair_by_name_or_fail_naming_both_runs)
 	ASSERT_INT(gyroreport_t10_pair("b.csv", b, 2, "a.csv", a, 2, "1", &e, &ne, &err), 0);
 	ASSERT(ne == 2 && e[0].after == 10 && e[1].after == 20);
 	snprintf(a[1].name, sizeof a[1].name, "g9");
-	ASSERT_INT(gyroreport_t10_pair("b.csv", b, 2, "a.csv", a, 2, "2", &e, &ne, &err), DL_EINVAL);
+	ASSERT_INT(gyroreport_t10_pair("b.csv", b, 2, "a.csv", a, 2, "2", &e, &ne, &err),
+		   DL_EINVAL);
 	ASSERT_INT(ne, 2);
-	ASSERT_MSG(strstr(err.msg, "b.csv and a.csv: the gyros do not pair by name"), "%s", err.msg);
+	ASSERT_MSG(strstr(err.msg, "b.csv and a.csv: the gyros do not pair by name"), "%s",
+		   err.msg);
 	free(e);
 }
 

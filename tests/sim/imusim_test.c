@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * imusim_test.c - the checks and records around a model-driven run
  * (sim/imusim.h): the IMU file's gyros against the channel table's (a
@@ -50,10 +51,11 @@ TEST(gyros_of_the_imu_file_checked_against_the_table)
 	ASSERT_INT(load_table(t), 0);
 	ASSERT_INT(imsim_check_gyros(&d, t, note, &n), 0);
 	ASSERT_INT(n.n, 0);
-	d.gyro[1].dither_Hz += 50;   /* gyro 2, on x */
+	d.gyro[1].dither_Hz += 50; /* gyro 2, on x */
 	ASSERT_INT(imsim_check_gyros(&d, t, note, &n), 1);
 	ASSERT_INT(n.n, 1);
-	ASSERT_MSG(strstr(n.last, "gyro on axis x dithers at ") && strstr(n.last, "the IMU file's at 620 Hz"),
+	ASSERT_MSG(strstr(n.last, "gyro on axis x dithers at ") &&
+			   strstr(n.last, "the IMU file's at 620 Hz"),
 		   "%s", n.last);
 	imodel_destroy(m);
 	imu_release(&d);

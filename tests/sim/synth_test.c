@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * synth_test.c - the synthetic-data generators against closed forms: the
  * Allan deviation of each gyro noise term (IEEE Std 952 formulas), tone
@@ -67,7 +68,9 @@ TEST(quantization)
 	/* Quantization errors are only random when the angle moves by more
 	 * than a pulse between readings, so a white term of 2 arcsec/s runs
 	 * under it; the two add in variance: ADEV^2 = (N*60)^2 + 3 Q^2. */
-	struct gyronoise_params p = { .bias_deg_h = 10.3, .arw_deg_rt_h = 2.0 / 60, .quantization_arcsec = 0.5 };
+	struct gyronoise_params p = { .bias_deg_h = 10.3,
+				      .arw_deg_rt_h = 2.0 / 60,
+				      .quantization_arcsec = 0.5 };
 	size_t n = 1 << 18;
 	double *y = malloc(n * sizeof(double)), a1;
 	ASSERT(gyronoise_generate(&p, 1.0, 5, n, y, NULL) == 0);
@@ -129,7 +132,8 @@ TEST(tones_and_block_independence)
 	ASSERT(memcmp(a, b, n * 6 * sizeof(int32_t)) == 0);
 	for (size_t r = 0; r < n; r += 997) {
 		double tt = (double)r / 1000;
-		double want = 0.75 * sin(2 * M_PI * 123.456 * tt + M_PI / 3) + 0.01 * sin(2 * M_PI * 10 * tt);
+		double want = 0.75 * sin(2 * M_PI * 123.456 * tt + M_PI / 3) +
+			      0.01 * sin(2 * M_PI * 10 * tt);
 		ASSERT_NEAR(a[r * 6 + 4] * 1e-5, want, 0.5e-5 + 1e-12);
 	}
 	ASSERT_INT(synth_accel_block(s1, 10, a), 0); /* end of the run */

@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # synth's sizes come from the command line and scenario files: a sample
 # rate past the channel table's 1e6 S/s limit is a usage error (it was an
 # out-of-memory abort), and gaps of any start and length are cut to the
