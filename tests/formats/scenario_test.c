@@ -52,6 +52,7 @@ TEST(bad_specs)
 	ASSERT(scenario_parse_gap(&gap, &t, "3:1:1", &err) < 0);
 	ASSERT(scenario_parse_gap(&gap, &t, "g2:1:1", &err) < 0);
 	ASSERT(scenario_parse_gap(&gap, &t, "1:1:0", &err) < 0);
+	cht_release(&t);
 }
 
 TEST(specs)
@@ -74,6 +75,7 @@ TEST(specs)
 	ASSERT(scenario_parse_gap(&gap, &t, "g1:10:5", &err) == 0);
 	ASSERT_INT(gap.group, RF_GROUP_GYRO_BASE);
 	ASSERT(scenario_parse_gap(&gap, &t, "2:0:0.5", &err) == 0 && gap.group == 2);
+	cht_release(&t);
 }
 
 TEST(file_on_top_of_defaults)
@@ -103,6 +105,7 @@ TEST(file_on_top_of_defaults)
 	ASSERT_INT(sc->gap[0].group, RF_GROUP_GYRO_BASE);
 	ASSERT_NEAR(sc->gap[0].length_s, 2, 0);
 	free(sc);
+	cht_release(&t);
 }
 
 TEST(file_errors_name_lines)
@@ -127,6 +130,7 @@ TEST(file_errors_name_lines)
 	ASSERT(scenario_load(sc, &t, path, &err) < 0);
 	ASSERT_MSG(strstr(err.msg, "unknown section [bogus]"), "%s", err.msg);
 	free(sc);
+	cht_release(&t);
 }
 
 /* The gyro error terms: the file's keys and --gyro's short names reach
@@ -159,6 +163,7 @@ TEST(gyro_terms_by_key_and_by_short_name)
 	ASSERT(scenario_parse_gyro(sc, 3, "ALL:arw=0.2", &err) == 0);
 	ASSERT(sc->gyro[0].arw_deg_rt_h == 0.2 && sc->gyro[2].arw_deg_rt_h == 0.2);
 	free(sc);
+	cht_release(&t);
 }
 
 TEST(gyro_spec_errors)
@@ -196,6 +201,7 @@ TEST(gyro_spec_errors)
 	path = scenario_file("[gyro 1]\narw = 1\n");
 	ASSERT(scenario_load(sc, &t, path, &err) < 0);
 	free(sc);
+	cht_release(&t);
 }
 
 TEST(config_text_holds_both_inputs)
@@ -217,4 +223,5 @@ TEST(config_text_holds_both_inputs)
 	free(s);
 	ASSERT(!scenario_config_text("t.channels", &t, test_path("none.scenario"), &err));
 	ASSERT(err.code < 0);
+	cht_release(&t);
 }
