@@ -22,7 +22,7 @@ mkdir -p "$tree"
 check "the copy has the Makefile and the checks" test -x "$tree/scripts/check-layers" -a -x "$tree/scripts/check-style"
 # the copy's make runs as a top-level one even under `make test`: its
 # errors then say "make: ***", not "make[1]: ***"
-m() { env -u MAKELEVEL -u MAKEFLAGS -u MFLAGS -u BUILD make -s -C "$tree" "$@"; }
+m() { env -u MAKELEVEL -u MAKEFLAGS -u MFLAGS -u BUILD -u SAN make -s -C "$tree" "$@"; }
 
 # ---- layers ----
 # The clean copy passes, and says nothing on stderr: that is the baseline
