@@ -18,7 +18,7 @@
 # libditherlab.a, a new tests/<module>/*_test.c is a new test program.
 
 # Linked dynamically through pkg-config.
-PKGS     := fftw3 sndfile nlopt inih libdeflate
+PKGS     := fftw3 sndfile nlopt inih libdeflate sqlite3 libmicrohttpd
 # Linked statically, because each process paid for them at start-up:
 # libhdf5.so drags in libcurl and its ~25 TLS/LDAP/Kerberos libraries
 # (30 ms of relocations before main), OpenBLAS spun up its thread pool
@@ -61,7 +61,7 @@ override CFLAGS  += -std=c11 -D_GNU_SOURCE -pthread $(WARN) $(SANFLAGS) $(PKG_CF
 override LDLIBS  += $(PKG_LIBS) -lm -pthread
 override LDFLAGS += $(SANFLAGS)
 
-MODULES  := common formats model acquire analyze sim report
+MODULES  := common formats model acquire analyze sim report campaign monitor
 LIB_SRC  := $(wildcard $(addsuffix /*.c,$(MODULES)))
 LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/%.o)
 CLI_SRC  := $(wildcard cli/*.c)
