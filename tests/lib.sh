@@ -71,4 +71,30 @@ vm_run() {
 		not_ok "VM steps missing"; sed 's/^/# /' "$T/vm.out" | head -20; fi
 }
 
+# slurm_up : starts a single-node Slurm cluster (tests/campaign/
+# slurm-cluster.sh) with its state in $SLURM_DIR=$T/slurm, exports
+# SLURM_CONF, and stops it when the test exits.  Where slurmd cannot run
+# here the whole test is skipped with the harness's reason on the plan
+# line (tests/run shows it), so call it before the first check; any
+# other failure to start fails the test.
+slurm_up() {
+	SLURM_DIR=$T/slurm
+	SLURM_HARNESS=$SRC/tests/campaign/slurm-cluster.sh
+	out=$(bash "$SLURM_HARNESS" start "$SLURM_DIR" 2>"$T/.slurm.err")
+	st=$?
+	if [ $st = 77 ]; then
+		echo "1..0 # SKIP ${out#skip: }"
+		exit 0
+	fi
+	if [ $st != 0 ]; then
+		not_ok "start a single-node Slurm cluster (status $st)"
+		sed 's/^/# /' "$T/.slurm.err" | head -40
+		done_testing
+	fi
+	trap 'bash "$SLURM_HARNESS" stop "$SLURM_DIR"; rm -rf "$T"' EXIT
+	trap 'exit 1' INT TERM HUP
+	eval "$out"
+	ok "single-node Slurm cluster up ($SLURM_CONF)"
+}
+
 done_testing() { echo "1..$_n"; exit $_failed; }
