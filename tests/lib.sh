@@ -71,7 +71,7 @@ vm_run() {
 		not_ok "VM steps missing"; sed 's/^/# /' "$T/vm.out" | head -20; fi
 }
 
-# slurm_up : starts a single-node Slurm cluster (tests/campaign/
+# slurm_up [CONF-LINE...] : starts a single-node Slurm cluster (tests/campaign/
 # slurm-cluster.sh) with its state in $SLURM_DIR=$T/slurm, exports
 # SLURM_CONF, and stops it when the test exits.  Where slurmd cannot run
 # here the whole test is skipped with the harness's reason on the plan
@@ -80,7 +80,7 @@ vm_run() {
 slurm_up() {
 	SLURM_DIR=$T/slurm
 	SLURM_HARNESS=$SRC/tests/campaign/slurm-cluster.sh
-	out=$(bash "$SLURM_HARNESS" start "$SLURM_DIR" 2>"$T/.slurm.err")
+	out=$(bash "$SLURM_HARNESS" start "$SLURM_DIR" "$@" 2>"$T/.slurm.err")
 	st=$?
 	if [ $st = 77 ]; then
 		echo "1..0 # SKIP ${out#skip: }"

@@ -14,13 +14,16 @@
 # theirs), and the ports are free ones picked at start, so two test runs
 # on one machine (a worktree each) get two independent clusters.
 #
-#   slurm-cluster.sh start DIR    DIR must not exist; prints the line
+#   slurm-cluster.sh start DIR [CONF-LINE...]
+#                                 DIR must not exist; prints the line
 #                                 "export SLURM_CONF=DIR/slurm.conf" on
 #                                 success (exit 0).  Exit 77 with one
 #                                 line "skip: WHY" where slurmd cannot run
 #                                 here (not root; cgroups or privileges a
 #                                 container withholds); any other failure
 #                                 exits 1 with the reason and the logs.
+#                                 CONF-LINEs ("MaxArraySize=3") are added
+#                                 to slurm.conf, for a site's limits.
 #   slurm-cluster.sh wait DIR SECONDS JOBID...
 #                                 waits until the jobs left the queue, then
 #                                 prints "JOBID STATE EXITCODE" per job (per
@@ -100,6 +103,7 @@ node_idle() { [ "$(sinfo -h -N -o %t 2>/dev/null)" = idle ]; }
 
 cmd_start() {
 	d=$1
+	shift
 	[ -e "$d" ] && die "$d exists: start makes a fresh state directory"
 	[ "$(id -u)" = 0 ] || skip "slurmd must run as root to start jobs as their users, and we are uid $(id -u)"
 	for p in /usr/sbin/munged /usr/sbin/slurmctld /usr/sbin/slurmd sbatch sinfo squeue scontrol munge; do
@@ -164,9 +168,13 @@ SlurmdPidFile=$d/spool/slurmd.pid
 ReturnToService=2
 # finished jobs stay visible to scontrol for 10 minutes (there is no sacct)
 MinJobAge=600
+# a test cluster schedules at once: no 3 s batch delay, no 2 s between
+# scheduler passes (the defaults suit a busy cluster, not a 1-minute test)
+SchedulerParameters=batch_sched_delay=0,sched_min_interval=100000
 $node State=UNKNOWN
 PartitionName=dltest Nodes=$host Default=YES MaxTime=INFINITE State=UP
 EOF
+	for line in "$@"; do echo "$line" >>"$d/slurm.conf"; done
 	export SLURM_CONF=$d/slurm.conf
 	start_daemon "$d" slurmctld /usr/sbin/slurmctld -D -f "$SLURM_CONF"
 	if ! poll 20 scontrol ping; then
@@ -245,7 +253,7 @@ cmd_stop() {
 }
 
 case ${1:-} in
-start) [ $# = 2 ] || die "usage: slurm-cluster.sh start DIR"; cmd_start "$2" ;;
+start) [ $# -ge 2 ] || die "usage: slurm-cluster.sh start DIR [CONF-LINE...]"; shift; cmd_start "$@" ;;
 wait) [ $# -ge 4 ] || die "usage: slurm-cluster.sh wait DIR SECONDS JOBID..."; shift; cmd_wait "$@" ;;
 stop) [ $# = 2 ] || die "usage: slurm-cluster.sh stop DIR"; cmd_stop "$2" ;;
 *) die "usage: slurm-cluster.sh start|wait|stop DIR ..." ;;
