@@ -33,13 +33,10 @@ extern char **environ;
 static const struct {
 	const char *key, *allowed;
 } opt_keys[] = {
-	{"partition", "A-Za-z0-9_.-"},
-	{"time", "0-9:-"},
-	{"mem", "0-9KMGTkmgt"},
-	{"account", "A-Za-z0-9_.-"},
-	{"qos", "A-Za-z0-9_.-"},
-	{"constraint", "A-Za-z0-9_.&|!*()[]:-"},
-	{"cpus-per-task", "0-9"},
+	{ "partition", "A-Za-z0-9_.-" }, { "time", "0-9:-" },
+	{ "mem", "0-9KMGTkmgt" },        { "account", "A-Za-z0-9_.-" },
+	{ "qos", "A-Za-z0-9_.-" },       { "constraint", "A-Za-z0-9_.&|!*()[]:-" },
+	{ "cpus-per-task", "0-9" },
 };
 
 /* c is in a set written as ranges and characters, "A-Za-z0-9_.-"
@@ -78,7 +75,8 @@ static int add_item(struct cslurm_opts *o, const char *item, size_t len, struct 
 		long k = strtol(val, &end, 10);
 		if (*end || errno || k < 1 || k > 100000)
 			return dl_fail(err, DL_EINVAL,
-				       "--slurm-opt: max-running=%s is not a count of 1 or more", val);
+				       "--slurm-opt: max-running=%s is not a count of 1 or more",
+				       val);
 		o->max_running = (int)k;
 		return 0;
 	}
@@ -88,8 +86,8 @@ static int add_item(struct cslurm_opts *o, const char *item, size_t len, struct 
 		for (const char *c = val; *c; c++)
 			if (!in_set(*c, opt_keys[i].allowed))
 				return dl_fail(err, DL_EINVAL,
-					       "--slurm-opt: %s=%s: '%c' is not allowed in a %s", key,
-					       val, *c, key);
+					       "--slurm-opt: %s=%s: '%c' is not allowed in a %s",
+					       key, val, *c, key);
 		if (o->n == CSLURM_MAX_ARGS)
 			return dl_fail(err, DL_EINVAL, "--slurm-opt: more than %d options",
 				       CSLURM_MAX_ARGS);
@@ -174,7 +172,7 @@ static int run_capture(char *const argv[], char *out, size_t cap, struct dl_err 
 			return dl_fail(err, DL_EIO, "%s: wait: %s", argv[0], strerror(errno)), -1;
 	if (!WIFEXITED(st))
 		return dl_fail(err, DL_EIO, "%s was killed by signal %d", argv[0], WTERMSIG(st)),
-		       -1;
+		     -1;
 	return WEXITSTATUS(st);
 }
 
@@ -230,7 +228,7 @@ static int max_array_size(void)
 {
 	char out[65536];
 	struct dl_err e = DL_ERR_INIT;
-	char *argv[] = {"scontrol", "show", "config", NULL};
+	char *argv[] = { "scontrol", "show", "config", NULL };
 	if (run_capture(argv, out, sizeof out, &e) != 0)
 		return 1001;
 	const char *l = strstr(out, "MaxArraySize");
@@ -266,8 +264,8 @@ static int mkdir_p(char *path, struct dl_err *err)
 		int e = errno;
 		*p = c;
 		if (rc && e != EEXIST)
-			return dl_fail(err, DL_EIO, "%.*s: cannot create: %s", (int)(p - path), path,
-				       strerror(e));
+			return dl_fail(err, DL_EIO, "%.*s: cannot create: %s", (int)(p - path),
+				       path, strerror(e));
 		if (!c)
 			return 0;
 	}
@@ -361,8 +359,8 @@ static int sbatch(char **argv, char id[32], struct dl_err *err)
  * no logs yet since no job ran), so a failure leaves nothing behind. */
 static void cancel(const struct cslurm_jobs *j)
 {
-	static const char *const files[] = {"plan.tsv", "tasks.list", "task.sbatch",
-					    "finish.sbatch"};
+	static const char *const files[] = { "plan.tsv", "tasks.list", "task.sbatch",
+					     "finish.sbatch" };
 	char path[4200];
 	for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {
 		snprintf(path, sizeof path, "%s/%s", j->dir, files[i]);
@@ -372,7 +370,7 @@ static void cancel(const struct cslurm_jobs *j)
 	for (int i = 0; i < j->n_arrays; i++) {
 		char out[4096];
 		struct dl_err e = DL_ERR_INIT;
-		char *argv[] = {"scancel", (char *)j->array_id[i], NULL};
+		char *argv[] = { "scancel", (char *)j->array_id[i], NULL };
 		run_capture(argv, out, sizeof out, &e);
 	}
 }
@@ -467,7 +465,8 @@ static int submit(const struct cslurm_plan *p, const struct camp_plan *record,
 		int off = part * j->max_array_size;
 		int n = p->n_tasks - off < j->max_array_size ? p->n_tasks - off : j->max_array_size;
 		if (o->max_running > 0)
-			snprintf(a_array, sizeof a_array, "--array=0-%d%%%d", n - 1, o->max_running);
+			snprintf(a_array, sizeof a_array, "--array=0-%d%%%d", n - 1,
+				 o->max_running);
 		else
 			snprintf(a_array, sizeof a_array, "--array=0-%d", n - 1);
 		snprintf(offset, sizeof offset, "%d", off);
@@ -521,8 +520,8 @@ static int submit(const struct cslurm_plan *p, const struct camp_plan *record,
 	return 0;
 }
 
-int cslurm_submit(const struct cslurm_plan *p, const struct cslurm_opts *o,
-		  struct cslurm_jobs *j, struct dl_err *err)
+int cslurm_submit(const struct cslurm_plan *p, const struct cslurm_opts *o, struct cslurm_jobs *j,
+		  struct dl_err *err)
 {
 	return submit(p, NULL, o, j, err);
 }

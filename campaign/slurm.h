@@ -61,8 +61,8 @@ struct cslurm_plan {
 
 /* What was submitted. */
 struct cslurm_jobs {
-	char dir[4096];     /* the submission's directory: tasks, scripts, logs */
-	int n_arrays;       /* arrays of at most MaxArraySize elements */
+	char dir[4096]; /* the submission's directory: tasks, scripts, logs */
+	int n_arrays;   /* arrays of at most MaxArraySize elements */
 	char array_id[CSLURM_MAX_ARRAYS][32];
 	int array_size[CSLURM_MAX_ARRAYS];
 	char finish_id[32]; /* the afterok job running --finish */

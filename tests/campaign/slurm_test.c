@@ -10,7 +10,7 @@
 
 TEST(options_become_sbatch_spellings)
 {
-	struct cslurm_opts o = {0};
+	struct cslurm_opts o = { 0 };
 	struct dl_err err = DL_ERR_INIT;
 	ASSERT_INT(cslurm_opts_add(&o, "partition=debug,time=1:30:00", &err), 0);
 	ASSERT_INT(cslurm_opts_add(&o, "mem=2G", &err), 0);
@@ -35,24 +35,24 @@ TEST(bad_items_are_refused_by_name)
 	static const struct {
 		const char *spec, *says;
 	} bad[] = {
-		{"partition", "'partition' is not KEY=VALUE"},
-		{"partition=", "'partition=' is not KEY=VALUE"},
-		{"=debug", "'=debug' is not KEY=VALUE"},
-		{"nodes=4", "unknown key 'nodes'"},
-		{"partition=de bug", "' ' is not allowed in a partition"},
-		{"partition=a'b", "''' is not allowed in a partition"},
-		{"time=1h", "'h' is not allowed in a time"},
-		{"mem=2G=3", "'=' is not allowed in a mem"},
-		{"max-running=0", "max-running=0 is not a count"},
-		{"max-running=x", "max-running=x is not a count"},
-		{"time=1:00,,mem=1G", "an empty item"},
+		{ "partition", "'partition' is not KEY=VALUE" },
+		{ "partition=", "'partition=' is not KEY=VALUE" },
+		{ "=debug", "'=debug' is not KEY=VALUE" },
+		{ "nodes=4", "unknown key 'nodes'" },
+		{ "partition=de bug", "' ' is not allowed in a partition" },
+		{ "partition=a'b", "''' is not allowed in a partition" },
+		{ "time=1h", "'h' is not allowed in a time" },
+		{ "mem=2G=3", "'=' is not allowed in a mem" },
+		{ "max-running=0", "max-running=0 is not a count" },
+		{ "max-running=x", "max-running=x is not a count" },
+		{ "time=1:00,,mem=1G", "an empty item" },
 	};
 	for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
-		struct cslurm_opts o = {0};
+		struct cslurm_opts o = { 0 };
 		struct dl_err err = DL_ERR_INIT;
 		ASSERT_MSG(cslurm_opts_add(&o, bad[i].spec, &err) == DL_EINVAL, "%s accepted",
 			   bad[i].spec);
-		ASSERT_MSG(strstr(err.msg, bad[i].says), "%s: '%s' does not say \"%s\"", bad[i].spec,
-			   err.msg, bad[i].says);
+		ASSERT_MSG(strstr(err.msg, bad[i].says), "%s: '%s' does not say \"%s\"",
+			   bad[i].spec, err.msg, bad[i].says);
 	}
 }
