@@ -27,4 +27,8 @@ DECLARE_CMD(peaks);
 DECLARE_CMD(acquire);
 DECLARE_CMD(capture);
 
+/* campaigns: the run catalog and batch reprocessing */
+DECLARE_CMD(catalog);
+DECLARE_CMD(campaign);
+
 #endif

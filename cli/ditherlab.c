@@ -54,6 +54,11 @@ static const struct cmd commands[] = {
 	{ "report", cmd_report,
 	  "before/after comparison report (HTML: Tables 9, 10, 6, 4, spectra, Allan)",
 	  &cmd_report_help },
+	{ "catalog", cmd_catalog, "the run catalog (SQLite): index runs, list, show, forget",
+	  &cmd_catalog_help },
+	{ "campaign", cmd_campaign,
+	  "reprocess a test campaign: only what changed, on every core; campaign tables",
+	  &cmd_campaign_help },
 	{ "help", cmd_help, "list commands, or show one command's usage", &help_help },
 };
 /* clang-format on */

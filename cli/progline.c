@@ -35,6 +35,21 @@ void progline_update(struct progline *p, uint64_t done)
 			now - p->t0);
 }
 
+void progline_tasks(struct progline *p, uint64_t done, const char *current)
+{
+	double now, el;
+
+	if (!p->enabled)
+		return;
+	now = dl_monotonic();
+	el = now - p->t0;
+	p->last_draw = now;
+	fprintf(stderr, "\r\033[K%s: %llu/%llu done, %s", p->what, (unsigned long long)done,
+		(unsigned long long)p->total, current);
+	if (done && done < p->total)
+		fprintf(stderr, ", ETA %.0f s", el / (double)done * (double)(p->total - done));
+}
+
 void progline_end(struct progline *p)
 {
 	if (p->enabled)

@@ -25,6 +25,9 @@ struct progline {
 /* quiet=true disables it; otherwise enabled when stderr is a TTY. */
 void progline_begin(struct progline *p, const char *what, uint64_t total, bool quiet);
 void progline_update(struct progline *p, uint64_t done);
+/* The line of work made of tasks: "what: DONE/TOTAL, CURRENT, ETA S"
+ * (the ETA from the mean time per task so far). */
+void progline_tasks(struct progline *p, uint64_t done, const char *current);
 /* Clears the line.  Safe when disabled. */
 void progline_end(struct progline *p);
 

@@ -30,6 +30,9 @@ cp testdata/paper-imu-before.imu before.imu
 cp testdata/paper-imu-after.imu after.imu
 syn --duration 3 --tone all:490:0.3 --candump run42.log
 syn --duration 3 --tone all:490:0.3 --audio rec.wav --candump rec-rlg.log
+# catalog and campaign: a catalog of the two runs, a campaign pairing them
+"$DITHERLAB" catalog runs.db add -q before.h5 after.h5 || not_ok "demo data: catalog"
+printf '[campaign]\ncatalog = camp.db\noutput = camp-out\npairs = explicit\n[pair t1]\nbefore = before.h5\nafter = after.h5\n[spectrum]\n[peaks]\nwindow = flattop\n' >camp.ini
 ok "demo data made"
 
 # The example lines of one command's help, continuation lines joined.
