@@ -277,6 +277,26 @@ struct names {
 	char campaign[PATH_MAX], program[PATH_MAX], cwd[PATH_MAX], jobname[64];
 };
 
+/* Ends a file of the submission: renamed into place now, whether or not
+ * the command defers its outputs to its end (cli/ditherlab.c does), as
+ * sbatch reads it before this process ends. */
+static int close_now(struct outfile *of, FILE *f, int rc, struct dl_err *err)
+{
+	bool bad = ferror(f) != 0;
+	int e = errno;
+	if (fclose(f)) {
+		bad = true;
+		e = errno;
+	}
+	if (rc || bad) {
+		outfile_abort(of);
+		return rc ? rc
+			  : dl_fail(err, DL_EIO, "%s: write failed: %s", of->final_path,
+				    strerror(e));
+	}
+	return outfile_commit_now(of, err);
+}
+
 static int write_tasks(const char *dir, const struct cslurm_plan *p, struct dl_err *err)
 {
 	char path[4200];
@@ -287,7 +307,7 @@ static int write_tasks(const char *dir, const struct cslurm_plan *p, struct dl_e
 		return err->code;
 	for (int i = 0; i < p->n_tasks; i++)
 		fprintf(f, "%s\n", p->task[i]);
-	return outfile_close_stream(&of, f, 0, err);
+	return close_now(&of, f, 0, err);
 }
 
 static int write_script(const char *dir, const char *file, const struct names *nm,
@@ -331,7 +351,7 @@ static int write_script(const char *dir, const char *file, const struct names *n
 		sh_quote(f, nm->campaign);
 		fputs(" --finish\n", f);
 	}
-	return outfile_close_stream(&of, f, 0, err);
+	return close_now(&of, f, 0, err);
 }
 
 /* sbatch ARGS...: the job id in id, or DL_EIO with sbatch's reason. */
@@ -409,7 +429,7 @@ static int write_plan(const char *dir, const struct camp_plan *cp, struct dl_err
 	if (!f)
 		return err->code;
 	int rc = camp_plan_write(f, cp) ? dl_fail(err, DL_EIO, "%s: write failed", path) : 0;
-	return outfile_close_stream(&of, f, rc, err);
+	return close_now(&of, f, rc, err);
 }
 
 static int submit(const struct cslurm_plan *p, const struct camp_plan *record,

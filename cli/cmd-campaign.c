@@ -13,6 +13,7 @@
 #include "commands.h"
 #include "parseopt.h"
 #include "progline.h"
+#include "slurmcli.h"
 #include "../campaign/plan.h"
 #include "../formats/inifile.h"
 
@@ -27,6 +28,7 @@ static struct campaign_cli {
 	bool dry_run, quiet;
 	const char *plan_out;
 } cli = { .jobs = 0, .task = -1 };
+static struct slurmcli slurm;
 
 static const struct po_opt options[] = {
 	PO_HEAD("options:"),
@@ -39,11 +41,13 @@ static const struct po_opt options[] = {
 	PO_STRING_OPT(0, "plan-out", &cli.plan_out, "FILE",
 		      "write the plan as a tab-separated task list\n(formats/campaign.md) and run nothing"),
 	PO_FLAG_OPT('q', "quiet", &cli.quiet, "no progress line, no summary"),
+	SLURMCLI_OPTIONS(slurm),
 	PO_END_OF_TABLE,
 };
 
 const struct cmd_help cmd_campaign_help = {
-	"usage: ditherlab campaign CAMPAIGN.ini [-j N] [--dry-run] [--task N] [--plan-out FILE]\n",
+	"usage: ditherlab campaign CAMPAIGN.ini [-j N] [--dry-run] [--task N] [--plan-out FILE]\n"
+	"       ditherlab campaign CAMPAIGN.ini --slurm [--slurm-opt KEY=VALUE,...]\n",
 	"Runs a campaign's analyses over its runs and before/after pairs: each task\n"
 	"a ditherlab command (spectrum, allan per run; peaks, accuracy, report per\n"
 	"pair) in a process of its own, its result recorded in the catalog, so a\n"
@@ -209,6 +213,8 @@ int cmd_campaign(int argc, char **argv)
 
 	if (n != 1)
 		usage_error("campaign", "expected one campaign file");
+	slurmcli_check("campaign", &slurm,
+		       cli.task >= 0 ? "--task" : cli.jobs ? "-j" : NULL);
 	if (cli.jobs == 0)
 		cli.jobs = (int)sysconf(_SC_NPROCESSORS_ONLN) > 0 ? (int)sysconf(_SC_NPROCESSORS_ONLN)
 								   : 1;
@@ -237,6 +243,14 @@ int cmd_campaign(int argc, char **argv)
 		camp_plan_release(&p);
 		camp_release(&cf);
 		return EXIT_OK;
+	}
+	if (slurm.on) {
+		int st = slurmcli_submit(&slurm, &p, todo, cli.quiet);
+
+		cat_close(db, NULL);
+		camp_plan_release(&p);
+		camp_release(&cf);
+		return st;
 	}
 	if (cli.task >= 0) {
 		todo = p.tasks[cli.task].state == CAMP_TODO;

@@ -52,5 +52,5 @@ int slurmcli_submit(const struct slurmcli *s, const struct camp_plan *p, int nto
 			"the tables job, and running --slurm again submits only what failed\n",
 			j.finish_id, j.n_arrays == 1 ? "it" : "them", j.dir);
 	}
-	return cli_finish(EXIT_OK);
+	return EXIT_OK; /* main() flushes stdout (cli_finish) */
 }

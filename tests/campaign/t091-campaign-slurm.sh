@@ -26,7 +26,7 @@ seed=1
 for r in A1:1 A1:2 B2:1; do
 	imu=${r%:*} t=${r#*:}
 	for label in before after; do
-		"$DITHERLAB" synth --channels "$CH" --duration 4 --seed $seed -q \
+		"$DITHERLAB" synth --channels "$CH" --duration 20 --seed $seed -q \
 			--imu-serial "$imu" --label "$label" --test-number "$t" \
 			-o "runs/$imu-t$t-$label.h5" || not_ok "synth $imu $t $label"
 		seed=$((seed + 1))
@@ -44,6 +44,7 @@ runs = runs/*.h5
 [peaks]
 window = flattop
 [accuracy]
+accuracy-window = 5
 [report]
 EOF
 
@@ -110,7 +111,7 @@ if diff "$T/local.rows" "$T/slurm.rows" >"$T/rows.diff"; then ok "catalog rows e
 	not_ok "catalog rows differ"; sed 's/^/# /' "$T/rows.diff" | head -20; fi
 check "slurm: recorded SHA-256s are the files'" sha_ok
 check "every output equals the local one up to provenance" $PYTHON - "$T/local-out" out <<'PY'
-import os, sys, h5py, numpy as np
+import os, re, sys, h5py, numpy as np
 a, b = sys.argv[1], sys.argv[2]
 def files(root):
     out = set()
@@ -145,9 +146,12 @@ for rel in sorted(fa):
         bad = [k for k in ia if ia[k] != ib[k]]
         assert not bad, (rel, bad[:5])
     else:
-        # text: the one-line provenance has the time; all else is equal
-        la = [l for l in open(pa, "rb") if b"created" not in l]
-        lb = [l for l in open(pb, "rb") if b"created" not in l]
+        # text: only the lines with the time it was made may differ (the
+        # provenance line of a table, the "made at" lines of a report)
+        made = re.compile(rb"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ")
+        la = [l for l in open(pa, "rb") if not made.search(l)]
+        lb = [l for l in open(pb, "rb") if not made.search(l)]
+        assert len(la) > 3, (rel, "nearly empty")
         assert la == lb, (rel, [x for x in zip(la, lb) if x[0] != x[1]][:2])
 print(len(fa), "files")
 PY
