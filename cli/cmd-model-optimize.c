@@ -3,12 +3,19 @@
  * cmd-model-optimize.c - `ditherlab model optimize IMU -o IMU-OPT`: the
  * paper's decoupling optimization (Eq. 28 over isolator coordinates,
  * model/decouple.h); writes the optimized description and prints Table 3
- * and Table 4 before and after (report/modeltab.h).
+ * and Table 4 before and after (report/modeltab.h).  With the variables
+ * that drive coupling at the dither frequencies (trim masses, isolator
+ * stiffness) or identified torques, it minimises the predicted coupled
+ * accelerations instead and says what to change, component by component
+ * (model/designchange.h, report/recommend.h).
  */
 #include "modelcli.h"
 #include "progline.h"
+#include "../formats/provenance.h"
 #include "../model/decouple.h"
+#include "../model/designchange.h"
 #include "../report/modeltab.h"
+#include "../report/recommend.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -29,7 +36,10 @@ static struct opt_args {
 	const char *free_spec;
 	const char *bounds[DCP_MAX_VARS];
 	int n_bounds;
-} opt = { .seed = 1 };
+	int objective; /* of "auto|eq28|coupled" */
+	const char *torques, *changes;
+	int best;
+} opt = { .seed = 1, .best = 3 };
 
 static void add_bounds(const char *cmd, const char *opt_name, const char *arg, void *value)
 {
@@ -56,6 +66,18 @@ const struct po_opt model_optimize_opts[] = {
 	PO_I64_OPT(0, "seed", &opt.seed, "N", 0, INFINITY,
 		   "NLopt seed (default 1); same seed, same layout\n"
 		   "(warns naming every variable that ends on a bound)"),
+	PO_ENUM_OPT(0, "objective", &opt.objective, "OBJ", "auto|eq28|coupled",
+		    "eq28, or coupled: the RMS predicted coupled\n"
+		    "acceleration of every channel at every dither\n"
+		    "frequency (auto: coupled with --torques or trim\n"
+		    "or stiffness variables, else eq28)"),
+	PO_STRING_OPT(0, "torques", &opt.torques, "FILE",
+		      "identified torques (JSON of `model torque`) to\n"
+		      "predict with (default: 60 arcsec dither assumed)"),
+	PO_STRING_OPT(0, "changes", &opt.changes, "FILE",
+		      "also write every component's change and the\n"
+		      "recommended changes as JSON"),
+	PO_INT_OPT(0, "best", &opt.best, "N", 1, 100, "changes named in words (default 3)"),
 	PO_INCLUDE_TABLE(model_common_opts),
 	PO_END_OF_TABLE
 };
@@ -71,6 +93,53 @@ static void parse_opt_args(struct model_args *a, struct opt_args *oa, int argc, 
 		usage_error(SUB, "optimize needs -o IMU-OPT (the optimized description)");
 	if (oa->o.max_global + oa->o.max_local < 1)
 		usage_error(SUB, "--max-global and --max-local must be >= 0, not both 0");
+	if (oa->objective == 1 && oa->torques)
+		usage_error(SUB, "--objective eq28 uses unit torques: --torques needs coupled");
+}
+
+/* The coupled objective: asked for, or implied by identified torques or
+ * by variables Eq. 28 was not made for. */
+static bool coupled_objective(const struct opt_args *oa, const struct dcp_var *v, int nv)
+{
+	if (oa->objective)
+		return oa->objective == 2;
+	if (oa->torques || oa->changes)
+		return true;
+	for (int i = 0; i < nv; i++)
+		if (v[i].kind != DCP_POSITION)
+			return true;
+	return false;
+}
+
+/* Every coupled component's change, the best changes in words, and the
+ * JSON of both. */
+static void report_changes(const struct model_args *a, const struct opt_args *oa,
+			   const struct imu_desc *d, const struct dcp_var *v, int nv,
+			   const double *x, const struct rec_drive *drv)
+{
+	struct dch_eval *e = dl_calloc(1, sizeof(*e));
+	struct dl_err err = DL_ERR_INIT;
+	struct provenance prov = { 0 };
+	struct outfile of;
+	FILE *f;
+
+	if (dch_evaluate(d, a->paper_damping ? IMODEL_PAPER_DAMPING : 0, v, nv, x, drv->torque, e,
+			 &err))
+		die("%s: %s", d->path, err.msg);
+	rec_text(stdout, d, v, e, drv, oa->best);
+	if (oa->changes) {
+		prov.command_line = cli_command_line();
+		prov.source_kind = "model optimize";
+		prov_add_source(&prov, d->path, d->sha256);
+		if (oa->torques)
+			prov_add_source(&prov, oa->torques, NULL);
+		if (!(f = outfile_open_stream(&of, oa->changes, a->force, &err)))
+			die_err(&err);
+		if (outfile_close_stream(&of, f, rec_json(f, d, v, e, drv, &prov), &err))
+			die_err(&err);
+		printf("wrote %s\n", oa->changes);
+	}
+	free(e);
 }
 
 /* Names every variable the optimizer left on one of its bounds: there the
@@ -96,15 +165,19 @@ int model_sub_optimize(struct model_args *a, int argc, char **argv)
 	struct dcp_result res;
 	struct dl_err err = DL_ERR_INIT;
 	struct progline p;
+	struct rec_drive drv;
 	double pk0[IMU_MAX_GYROS][IMU_MAX_GYROS], pk1[IMU_MAX_GYROS][IMU_MAX_GYROS];
 	double f0[IMU_MAX_GYROS], f1[IMU_MAX_GYROS];
-	char header[2048];
+	char header[2048], source[1200];
+	bool coupled;
 	int nv;
 
 	dcp_options_defaults(&opt.o);
 	parse_opt_args(a, &opt, argc, argv);
 	oa = opt;
 	model_claim(a, 1, argv, OF_STREAM);
+	cli_input(oa.torques);
+	cli_output(oa.changes, a->force, OF_STREAM);
 	model_load(&d, argv[0]);
 	nv = oa.free_spec ? dcp_parse_free(&d, oa.free_spec, v, DCP_MAX_VARS, &err)
 			  : dcp_paper_vars(&d, v, &err);
@@ -115,6 +188,16 @@ int model_sub_optimize(struct model_args *a, int argc, char **argv)
 			die("%s: --bounds: %s", d.path, err.msg);
 	m = model_build(&d, a);
 	model_peaks_of(m, pk0, f0, d.path);
+	coupled = coupled_objective(&oa, v, nv);
+	if (coupled) {
+		model_torques(&d, m, oa.torques, drv.torque, source, sizeof(source));
+		drv.source = source;
+		oa.o.objective = DCP_COUPLED;
+		oa.o.d = &d;
+		memcpy(oa.o.torque, drv.torque, sizeof(drv.torque));
+		if (!oa.torques)
+			warn("torques %s", source);
+	}
 	progline_begin(&p, "optimize: evaluations", (uint64_t)(oa.o.max_global + oa.o.max_local),
 		       a->quiet);
 	oa.o.progress = opt_progress;
@@ -123,22 +206,24 @@ int model_sub_optimize(struct model_args *a, int argc, char **argv)
 		die("%s: %s", d.path, err.msg);
 	progline_end(&p);
 	model_peaks_of(m, pk1, f1, d.path);
-	/* The optimized description: the input with the new positions. */
+	/* The optimized description: the input with the new design. */
 	od = d;
-	for (int i = 0; i < nv; i++)
-		od.iso[v[i].iso].pos[v[i].coord] = res.x[i];
+	dcp_design_desc(&od, v, nv, res.x);
 	modeltab_optimize_header(header, sizeof(header), &d, &oa.o, &res, cli_command_line());
 	if (imu_write(&od, &d, a->out, header, a->force, &err))
 		die_err(&err);
 	modeltab_optimize_summary(stdout, &oa.o, &res, nv);
 	warn_on_bounds(&d, v, nv, res.x);
 	modeltab_table3(stdout, &d, &od);
+	modeltab_design_extra(stdout, &d, &od);
 	printf("\nTable 4: ");
 	modeltab_table4_header(stdout, m);
 	modeltab_table4_row(stdout, m, "before optimization", pk0);
 	modeltab_table4_row(stdout, m, "after optimization", pk1);
 	modeltab_table4_change(stdout, m, pk0, pk1);
 	modeltab_resonances(stdout, m, f1);
+	if (coupled)
+		report_changes(a, &oa, &d, v, nv, res.x, &drv);
 	printf("\nwrote %s\n", a->out);
 	imodel_destroy(m);
 	imu_release(&d);

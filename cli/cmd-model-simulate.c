@@ -11,7 +11,9 @@
 #include "../report/modeltab.h"
 #include "../sim/imusim.h"
 #include "../formats/provenance.h"
+#include "../formats/torques.h"
 
+#include <complex.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -40,6 +42,23 @@ static void per_gyro(const struct imu_desc *d, const char *opt, const char *spec
 			vals[i] = v, set[i] = true;
 }
 
+/* The identified complex torques of every gyro, or exit naming the file. */
+static void drive_identified(const struct imu_desc *d, const char *path, struct imsim_drive *drv,
+			     char sha[65])
+{
+	struct torque_set ts;
+	struct dl_err err = DL_ERR_INIT;
+
+	if (torques_load(&ts, path, d->n_gyros, &err))
+		die_err(&err);
+	for (int g = 0; g < d->n_gyros; g++) {
+		drv->torque_Nm[g] = cabs(ts.torque_Nm[g]);
+		drv->torque_phase_rad[g] = carg(ts.torque_Nm[g]);
+		drv->torque_given[g] = true;
+	}
+	memcpy(sha, ts.sha256, 65);
+}
+
 static void warn_note(void *user, const char *msg)
 {
 	(void)user;
@@ -47,7 +66,7 @@ static void warn_note(void *user, const char *msg)
 }
 
 static struct sim_args {
-	const char *channels, *scenario_out;
+	const char *channels, *scenario_out, *torques;
 	const char *amp[IMU_MAX_GYROS * 2], *torque[IMU_MAX_GYROS * 2];
 	int n_amp, n_torque;
 	double duration, noise;
@@ -76,6 +95,9 @@ const struct po_opt model_simulate_opts[] = {
 	PO_CALL_OPT(0, "dither-torque", &sim, "[gN:]NM", add_drive,
 		    "peak drive torque instead (N m); 0 switches a\n"
 		    "gyro's dither off (so does an amplitude of 0)"),
+	PO_STRING_OPT(0, "torques", &sim.torques, "FILE",
+		      "the complex torques `model torque` identified\n"
+		      "(JSON), for every gyro, instead of the above"),
 	PO_STRING_OPT(0, "scenario-out", &sim.scenario_out, "FILE",
 		      "also (or instead of -o) write the tones as a synth\n"
 		      "scenario: `ditherlab synth --channels TABLE\n"
@@ -98,6 +120,10 @@ static void parse_sim_args(struct model_args *a, struct sim_args *sa, int argc, 
 		usage_error(SUB, "simulate needs -o RUN.h5 (or --scenario-out FILE)");
 	if (!sa->channels)
 		usage_error(SUB, "simulate needs --channels TABLE (where the accelerometers are)");
+	if (sa->torques && (sa->n_amp || sa->n_torque))
+		usage_error(SUB,
+			    "--torques gives every gyro's drive: no --dither-amplitude or "
+			    "--dither-torque with it");
 }
 
 int model_sub_simulate(struct model_args *a, int argc, char **argv)
@@ -114,11 +140,12 @@ int model_sub_simulate(struct model_args *a, int argc, char **argv)
 	struct imodel *m;
 	struct synth *s;
 	bool set[IMU_MAX_GYROS] = { false };
-	char *config;
+	char *config, torques_sha[65] = "";
 
 	parse_sim_args(a, &sim, argc, argv);
 	sa = sim;
 	cli_input(sa.channels);
+	cli_input(sa.torques);
 	model_claim(a, 1, argv, OF_FILE);
 	cli_output(sa.scenario_out, a->force, OF_STREAM);
 	model_load(&d, argv[0]);
@@ -129,6 +156,8 @@ int model_sub_simulate(struct model_args *a, int argc, char **argv)
 		per_gyro(&d, "--dither-amplitude", sa.amp[i], drv.amplitude_arcsec, set);
 	for (int i = 0; i < sa.n_torque; i++)
 		per_gyro(&d, "--dither-torque", sa.torque[i], drv.torque_Nm, drv.torque_given);
+	if (sa.torques)
+		drive_identified(&d, sa.torques, &drv, torques_sha);
 	imsim_check_gyros(&d, t, warn_note, NULL);
 	m = model_build(&d, a);
 	scenario_defaults(sc);
@@ -150,6 +179,8 @@ int model_sub_simulate(struct model_args *a, int argc, char **argv)
 	prov.command_line = cli_command_line();
 	prov.source_kind = "model";
 	prov_add_source(&prov, d.path, d.sha256);
+	if (sa.torques)
+		prov_add_source(&prov, sa.torques, torques_sha);
 	prov.config_text = config = imsim_config_text(&d, t);
 	wo.rf_flags = a->force ? RF_CREATE_FORCE : 0;
 	wo.progress = cli_progress(a->quiet);

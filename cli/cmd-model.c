@@ -69,7 +69,11 @@ static const struct cmd_sub model_subs[] = {
 	  "gyro i's dither torque) at the in-system dither\n"
 	  "resonances, and the change from the first",
 	  peaks_opts },
-	{ "optimize IMU -o IMU-OPT", "minimise Eq. 28 over isolator coordinates",
+	{ "optimize IMU -o IMU-OPT",
+	  "minimise Eq. 28 over isolator coordinates; or,\n"
+	  "with trim masses (m), isolator stiffness (k) or\n"
+	  "--torques, the predicted coupled components, and\n"
+	  "say what to change",
 	  model_optimize_opts },
 	{ "simulate IMU --channels TABLE -o RUN.h5",
 	  "a synthetic run of the predicted accelerations", model_simulate_opts },
@@ -87,6 +91,8 @@ const struct cmd_help cmd_model_help = {
 	"    ditherlab model peaks testdata/paper-imu-before.imu testdata/paper-imu-after.imu\n"
 	"    ditherlab model optimize testdata/paper-imu-before.imu --seed 7 --max-global 600 \\\n"
 	"        --max-local 300 -o opt.imu\n"
+	"    ditherlab model optimize testdata/paper-imu-before.imu --free m,k1-8 \\\n"
+	"        --max-global 600 --max-local 300 -o trim.imu\n"
 	"    ditherlab model simulate testdata/paper-imu-after.imu \\\n"
 	"        --channels testdata/paper-imu.channels --dither-amplitude g2:50 -o after.h5\n",
 	model_subs,

@@ -5,8 +5,10 @@
  */
 #include "modelcli.h"
 #include "../model/decouple.h"
+#include "../formats/torques.h"
 
 #include <errno.h>
+#include <stdio.h>
 #include <string.h>
 
 struct model_args model_args;
@@ -83,6 +85,27 @@ void model_close_out(FILE *f, struct outfile *of, const struct model_args *a)
 	}
 	if (outfile_close_stream(of, f, 0, &err))
 		die_err(&err);
+}
+
+void model_torques(const struct imu_desc *d, const struct imodel *m, const char *torques_path,
+		   double complex *torque, char *source, size_t n)
+{
+	struct dl_err err = DL_ERR_INIT;
+	struct torque_set ts;
+
+	if (!torques_path) {
+		if (dcp_amplitude_torques(m, 60, torque, &err))
+			die("%s: %s", d->path, err.msg);
+		snprintf(source, n,
+			 "assumed: each gyro driven for 60 arcsec peak dither in %s (no --torques: "
+			 "give the identified ones of `ditherlab model torque`)",
+			 d->path);
+		return;
+	}
+	if (torques_load(&ts, torques_path, d->n_gyros, &err))
+		die_err(&err);
+	memcpy(torque, ts.torque_Nm, sizeof(ts.torque_Nm[0]) * (size_t)d->n_gyros);
+	snprintf(source, n, "%s (identified)", torques_path);
 }
 
 void model_peaks_of(const struct imodel *m, double pk[IMU_MAX_GYROS][IMU_MAX_GYROS], double *f,

@@ -16,6 +16,7 @@
 #include "parseopt.h"
 #include "../formats/imu.h"
 #include "../model/imumodel.h"
+#include <complex.h>
 
 /* Options every sub-subcommand shares. */
 struct model_args {
@@ -51,6 +52,13 @@ struct imodel *model_build(const struct imu_desc *d, const struct model_args *a)
 /* Table 4's peaks and the in-system resonances they are read at, or exit 1. */
 void model_peaks_of(const struct imodel *m, double pk[IMU_MAX_GYROS][IMU_MAX_GYROS], double *f,
 		    const char *path);
+
+/* The torques a design's coupled responses are predicted with: the
+ * identified ones of torques_path (formats/torques.h; NULL: none), or the
+ * assumption (each gyro driven for 60 arcsec peak dither in m's design),
+ * whose words go into source (n bytes).  Exits 1 naming a bad file. */
+void model_torques(const struct imu_desc *d, const struct imodel *m, const char *torques_path,
+		   double complex *torque, char *source, size_t n);
 
 /* The output: -o's temporary file, or stdout without -o.  _close_out
  * checks for write errors and renames the file into place. */

@@ -46,11 +46,13 @@ enum imu_field {
 	F_FD,
 	F_Q,
 	F_AXES,
+	F_TMASS,
+	F_TRANGE,
 	F_NFIELDS
 };
 
 /* Which section kinds a key may appear in (bit mask). */
-enum { S_IMU = 1, S_ISO = 2, S_GYRO = 4, S_ACC = 8 };
+enum { S_IMU = 1, S_ISO = 2, S_GYRO = 4, S_ACC = 8, S_TRIM = 16 };
 
 struct key_def {
 	const char *key;
@@ -71,8 +73,8 @@ static const struct key_def keys[] = {
 	{ "includes_gyros", F_INCLUDES, 0, 1, S_IMU },
 	{ "damping", F_DAMPING, 0, 1, S_IMU },
 	{ "paper_loss_factor", F_PAPER_ETA, 1, 1, S_IMU },
-	{ "position_mm", F_POS, 3, 1e-3, S_ISO | S_GYRO | S_ACC },
-	{ "position_m", F_POS, 3, 1, S_ISO | S_GYRO | S_ACC },
+	{ "position_mm", F_POS, 3, 1e-3, S_ISO | S_GYRO | S_ACC | S_TRIM },
+	{ "position_m", F_POS, 3, 1, S_ISO | S_GYRO | S_ACC | S_TRIM },
 	{ "axis", F_AXIS, 3, 1, S_ISO | S_GYRO | S_ACC },
 	{ "euler_zyx_deg", F_EULER, 3, M_PI / 180, S_ISO },
 	{ "k_axial_N_per_mm", F_KAX, 1, 1e3, S_ISO },
@@ -91,6 +93,10 @@ static const struct key_def keys[] = {
 	{ "dither_Hz", F_FD, 1, 1, S_GYRO },
 	{ "Q", F_Q, 1, 1, S_GYRO },
 	{ "axes", F_AXES, 0, 1, S_ACC },
+	{ "mass_g", F_TMASS, 1, 1e-3, S_TRIM },
+	{ "mass_kg", F_TMASS, 1, 1, S_TRIM },
+	{ "mass_range_g", F_TRANGE, 2, 1e-3, S_TRIM },
+	{ "mass_range_kg", F_TRANGE, 2, 1, S_TRIM },
 };
 
 /* Values of one section as read, before defaults are applied. */
@@ -111,8 +117,8 @@ struct parse_state {
 	struct dl_err *err;
 	int rc;
 	struct sec_vals imu, iso_def, gyro_def;
-	int n_iso, n_gyro, n_acc;
-	struct sec_vals *iso, *gyro, *acc;
+	int n_iso, n_gyro, n_acc, n_trim;
+	struct sec_vals *iso, *gyro, *acc, *trim;
 	char cur_section[128];
 	struct sec_vals *cur;
 	int cur_kind;
@@ -184,10 +190,14 @@ static int enter_section(struct parse_state *ps, const char *section)
 		if (!(s = numbered_section(ps, &ps->acc, &ps->n_acc, IMU_MAX_ACCELS, S_ACC,
 					   "accelerometer points")))
 			return 0;
+	} else if (arg && *arg && kl == 4 && !strncmp(section, "trim", 4)) {
+		if (!(s = numbered_section(ps, &ps->trim, &ps->n_trim, IMU_MAX_TRIMS, S_TRIM,
+					   "trim sites")))
+			return 0;
 	} else {
 		return fail_at(ps, ps->section_line,
 			       "unknown section [%s] (expected [imu], [isolators], "
-			       "[isolator N], [gyros], [gyro N] or [accel N])",
+			       "[isolator N], [gyros], [gyro N], [accel N] or [trim NAME])",
 			       section);
 	}
 	if (s->header_line && s != &ps->imu && s != &ps->iso_def && s != &ps->gyro_def)
@@ -223,7 +233,8 @@ static int handle_key(struct parse_state *ps, const char *section, const char *n
 			return 0;
 		if ((ps->cur_kind == S_ISO && same_named(ps->iso, ps->n_iso, ps->cur->name)) ||
 		    (ps->cur_kind == S_GYRO && same_named(ps->gyro, ps->n_gyro, ps->cur->name)) ||
-		    (ps->cur_kind == S_ACC && same_named(ps->acc, ps->n_acc, ps->cur->name)))
+		    (ps->cur_kind == S_ACC && same_named(ps->acc, ps->n_acc, ps->cur->name)) ||
+		    (ps->cur_kind == S_TRIM && same_named(ps->trim, ps->n_trim, ps->cur->name)))
 			return fail_at(ps, ps->section_line, "duplicate section [%s]", section);
 	}
 	for (size_t i = 0; i < sizeof(keys) / sizeof(keys[0]); i++)
@@ -364,7 +375,12 @@ static int finish_isolator(struct parse_state *ps, const struct sec_vals *s, str
 		if (!(v[0] > 0))
 			return fail_at(ps, line, "k_radial2 must be > 0, got %g", v[0]);
 		o->k_radial2 = v[0];
+		o->k_radial2_given = true;
 	}
+	/* where an optimized stiffness is written back (imu_write) */
+	o->k_line[0] = s->set[F_KAX] ? s->line[F_KAX] : 0;
+	o->k_line[1] = s->set[F_KRAD] ? s->line[F_KRAD] : 0;
+	o->k_line[2] = s->set[F_KRAD2] ? s->line[F_KRAD2] : 0;
 	o->loss_factor = 0;
 	if (get(s, &ps->iso_def, F_ETA, &v, &line)) {
 		if (!(v[0] >= 0 && v[0] < 10))
@@ -460,6 +476,86 @@ static int finish_accel(struct parse_state *ps, const struct sec_vals *s, struct
 	}
 	if (!o->n_axes)
 		return fail_at(ps, s->line[F_AXES], "axes is empty");
+	return 1;
+}
+
+/* The box the file's isolators, gyros and accelerometer points span (m);
+ * returns the margin beyond it where a trim site on the block can still
+ * sensibly be: 20 % of the box's largest side. */
+static double block_extent(const struct imu_desc *d, double lo[3], double hi[3])
+{
+	const double *pts[IMU_MAX_ISOLATORS + IMU_MAX_GYROS + IMU_MAX_ACCELS + 1];
+	int n = 0;
+	double big = 0;
+
+	pts[n++] = d->centroid;
+	for (int i = 0; i < d->n_isolators; i++)
+		pts[n++] = d->iso[i].pos;
+	for (int i = 0; i < d->n_gyros; i++)
+		pts[n++] = d->gyro[i].pos;
+	for (int i = 0; i < d->n_accels; i++)
+		pts[n++] = d->acc[i].pos;
+	for (int a = 0; a < 3; a++) {
+		lo[a] = hi[a] = pts[0][a];
+		for (int i = 1; i < n; i++)
+			lo[a] = fmin(lo[a], pts[i][a]), hi[a] = fmax(hi[a], pts[i][a]);
+		big = fmax(big, hi[a] - lo[a]);
+	}
+	return 0.2 * big;
+}
+
+/* A trim site: position on the block, a mass range a balancing weight can
+ * have (at most a tenth of the IMU's mass: more is a redesign, not a
+ * trim), the installed mass 0 or in that range. */
+static int finish_trim(struct parse_state *ps, const struct sec_vals *s, const struct imu_desc *d,
+		       struct imu_trim *o)
+{
+	const double *v;
+	double lo[3], hi[3], margin;
+	int line;
+
+	dl_strlcpy(o->name, s->name, sizeof(o->name));
+	if (!get(s, NULL, F_POS, &v, &line))
+		return fail_at(ps, s->header_line, "[trim %s]: missing position_mm", s->name);
+	memcpy(o->pos, v, sizeof(o->pos));
+	o->pos_line = line;
+	margin = block_extent(d, lo, hi);
+	for (int a = 0; a < 3; a++)
+		if (!(v[a] >= lo[a] - margin && v[a] <= hi[a] + margin))
+			return fail_at(
+				ps, line,
+				"trim site %s: %c = %g mm is off the block (its isolators, "
+				"gyros and accelerometer points span %c = %g to %g mm, and a "
+				"trim site may lie at most %g mm beyond)",
+				s->name, 'x' + a, v[a] * 1e3, 'x' + a, lo[a] * 1e3, hi[a] * 1e3,
+				margin * 1e3);
+	if (!get(s, NULL, F_TRANGE, &v, &line))
+		return fail_at(ps, s->header_line,
+			       "[trim %s]: missing mass_range_g (the lightest and heaviest "
+			       "mass that may be installed there)",
+			       s->name);
+	if (!(v[0] >= 0 && v[1] > v[0]))
+		return fail_at(ps, line,
+			       "mass_range must be MIN, MAX with 0 <= MIN < MAX, got %g, %g g",
+			       v[0] * 1e3, v[1] * 1e3);
+	if (v[1] > 0.1 * d->mass)
+		return fail_at(
+			ps, line,
+			"mass_range up to %g g is more than a tenth of the IMU's mass (%g g): "
+			"that is a redesign, not a trim mass",
+			v[1] * 1e3, d->mass * 1e3);
+	o->mass_min = v[0], o->mass_max = v[1];
+	o->mass = 0;
+	o->mass_line = 0;
+	if (get(s, NULL, F_TMASS, &v, &line)) {
+		if (!(v[0] == 0 || (v[0] >= o->mass_min && v[0] <= o->mass_max)))
+			return fail_at(ps, line,
+				       "installed mass %g g is neither 0 nor in the site's "
+				       "mass_range %g to %g g",
+				       v[0] * 1e3, o->mass_min * 1e3, o->mass_max * 1e3);
+		o->mass = v[0];
+		o->mass_line = line;
+	}
 	return 1;
 }
 
@@ -572,6 +668,10 @@ int imu_parse(struct imu_desc *d, const char *text, size_t len, const char *name
 	d->n_isolators = ps.n_iso;
 	d->n_gyros = ps.n_gyro;
 	d->n_accels = ps.n_acc;
+	/* trim sites last: their bounds are the extent of everything else */
+	for (int i = 0; i < ps.n_trim && !ps.rc; i++)
+		finish_trim(&ps, &ps.trim[i], d, &d->trim[i]);
+	d->n_trims = ps.n_trim;
 	d->text = dl_malloc(len + 1);
 	memcpy(d->text, text, len);
 	d->text[len] = 0;
@@ -585,6 +685,7 @@ out:
 	free(ps.iso);
 	free(ps.gyro);
 	free(ps.acc);
+	free(ps.trim);
 	return ps.rc;
 }
 
@@ -619,6 +720,14 @@ int imu_find_isolator(const struct imu_desc *d, const char *name)
 	return -1;
 }
 
+int imu_find_trim(const struct imu_desc *d, const char *name)
+{
+	for (int i = 0; i < d->n_trims; i++)
+		if (!strcmp(d->trim[i].name, name))
+			return i;
+	return -1;
+}
+
 /* The isolator whose position key is on `line`, or -1. */
 static int iso_on_line(const struct imu_desc *d, int line)
 {
@@ -648,6 +757,67 @@ int imu_text_end(FILE *f, struct outfile *of, struct dl_err *err)
 	return outfile_close_stream(of, f, 0, err);
 }
 
+/* ---- values the optimizer changes besides positions ---- */
+
+static const char *const k_key[3] = { "k_axial_N_per_mm", "k_radial_N_per_mm",
+				      "k_radial2_N_per_mm" };
+
+static double iso_k(const struct imu_isolator *o, int which)
+{
+	return which == 0 ? o->k_axial : which == 1 ? o->k_radial : o->k_radial2;
+}
+
+static bool differs(double a, double b)
+{
+	return fabs(a - b) > 1e-12 * fmax(fabs(a), fabs(b));
+}
+
+/* Whether isolator k's stiffness `which` is one orig does not have (and
+ * so must be written: k_radial2 only if it is set apart from k_radial). */
+static bool k_changed(const struct imu_desc *d, const struct imu_desc *orig, int k, int which)
+{
+	if (!orig || k >= orig->n_isolators || (which == 2 && !d->iso[k].k_radial2_given))
+		return false;
+	return differs(iso_k(&d->iso[k], which), iso_k(&orig->iso[k], which));
+}
+
+static bool trim_changed(const struct imu_desc *d, const struct imu_desc *orig, int t)
+{
+	return orig && t < orig->n_trims && differs(d->trim[t].mass, orig->trim[t].mass);
+}
+
+/*
+ * The stiffness and trim-mass lines of line `line` of d->text: a changed
+ * value's own line is replaced; a changed value that came from a default
+ * (or was not given) gets a new line after its section's position.
+ * Returns true when the text line itself was replaced.
+ */
+static bool write_changed_values(FILE *f, const struct imu_desc *d, const struct imu_desc *orig,
+				 int line, bool after_position)
+{
+	for (int k = 0; k < d->n_isolators; k++)
+		for (int w = 0; w < 3; w++) {
+			int own = d->iso[k].k_line[w];
+			if (!k_changed(d, orig, k, w) ||
+			    (after_position ? own || d->iso[k].pos_line != line : own != line))
+				continue;
+			fprintf(f, "%s = %.4f   ; optimized, was %.4f\n", k_key[w],
+				iso_k(&d->iso[k], w) * 1e-3, iso_k(&orig->iso[k], w) * 1e-3);
+			if (!after_position)
+				return true;
+		}
+	for (int t = 0; t < d->n_trims; t++) {
+		const struct imu_trim *o = &d->trim[t];
+		if (!trim_changed(d, orig, t) ||
+		    (after_position ? o->mass_line || o->pos_line != line : o->mass_line != line))
+			continue;
+		fprintf(f, "mass_g = %.3f   ; optimized, was %.3f\n", o->mass * 1e3,
+			orig->trim[t].mass * 1e3);
+		return !after_position;
+	}
+	return false;
+}
+
 int imu_write(const struct imu_desc *d, const struct imu_desc *orig, const char *path,
 	      const char *header, bool force, struct dl_err *err)
 {
@@ -674,9 +844,10 @@ int imu_write(const struct imu_desc *d, const struct imu_desc *orig, const char 
 					orig->iso[k].pos[0] * 1e3, orig->iso[k].pos[1] * 1e3,
 					orig->iso[k].pos[2] * 1e3);
 			fputc('\n', f);
-		} else {
+		} else if (!write_changed_values(f, d, orig, line, false)) {
 			fprintf(f, "%.*s\n", (int)l, p);
 		}
+		write_changed_values(f, d, orig, line, true);
 		p += l + (e ? 1 : 0);
 		line++;
 	}

@@ -23,6 +23,7 @@
 #define IMU_MAX_GYROS 8
 #define IMU_MAX_ACCELS 32
 #define IMU_NAME_LEN 32
+#define IMU_MAX_TRIMS 16
 
 /* One rubber isolator between the ground (outer housing) and the block. */
 struct imu_isolator {
@@ -35,6 +36,21 @@ struct imu_isolator {
 	double k_radial2;        /* N/m, along axis x radial */
 	double loss_factor;      /* hysteretic eta */
 	int pos_line;            /* line of the position key, 0 if none */
+	int k_line[3];           /* lines of this section's own k_axial, k_radial,
+	                  k_radial2 keys (0: from [isolators] or derived) */
+	bool k_radial2_given;    /* k_radial2 set (else it equals k_radial) */
+};
+
+/* A trim site: a place on the block where a point mass may be bolted
+ * (a balancing weight).  The installed mass is part of the block's mass
+ * properties (model/trim.h folds it in); the range is what the optimizer
+ * may choose from. */
+struct imu_trim {
+	char name[IMU_NAME_LEN];   /* the section name after "trim " */
+	double pos[3];             /* m, in the IMU frame */
+	double mass_min, mass_max; /* kg: what may be installed there */
+	double mass;               /* kg: installed now (default 0) */
+	int pos_line, mass_line;   /* lines of those keys (mass: 0 if none) */
 };
 
 /* One mechanically dithered gyro: its cavity turns about `axis` on a
@@ -74,6 +90,8 @@ struct imu_desc {
 	struct imu_gyro gyro[IMU_MAX_GYROS];
 	int n_accels;
 	struct imu_accel acc[IMU_MAX_ACCELS];
+	int n_trims;
+	struct imu_trim trim[IMU_MAX_TRIMS];
 	char *text; /* the file as read (for imu_write) */
 	char path[1024];
 	char sha256[65];
@@ -97,8 +115,11 @@ void imu_release(struct imu_desc *d);
  * Writes the description as read (d->text: comments and assumptions kept),
  * with every isolator position line replaced by the position d now holds,
  * after `header` as comment lines.  When `orig` is given, a changed
- * position gets a trailing "; optimized, was X Y Z" comment.  Written
- * through common/outfile.h.  Returns 0 / on error a DL_E* code.
+ * position gets a trailing "; optimized, was X Y Z" comment, and an
+ * isolator stiffness or installed trim mass that differs from orig's is
+ * written in its own section (its line replaced, or a new line after the
+ * section's position), marked the same way.  Written through
+ * common/outfile.h.  Returns 0 / on error a DL_E* code.
  */
 int imu_write(const struct imu_desc *d, const struct imu_desc *orig, const char *path,
 	      const char *header, bool force, struct dl_err *err);
@@ -118,5 +139,8 @@ int imu_text_end(FILE *f, struct outfile *of, struct dl_err *err);
 
 /* Index of the isolator named `name` ("1", "front-left"), or -1. */
 int imu_find_isolator(const struct imu_desc *d, const char *name);
+
+/* Index of the trim site named `name` ("A"), or -1. */
+int imu_find_trim(const struct imu_desc *d, const char *name);
 
 #endif

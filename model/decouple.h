@@ -25,18 +25,27 @@
 #include <stdint.h>
 #include "imumodel.h"
 
-#define DCP_MAX_VARS (3 * IMU_MAX_ISOLATORS)
+#define DCP_MAX_VARS (4 * IMU_MAX_ISOLATORS + IMU_MAX_TRIMS)
 
 struct dcp_weights {
 	double beta1, beta2;
 };
 
-/* One design variable: coordinate `coord` (0 x, 1 y, 2 z) of isolator
- * `iso`, bounded in [lo, hi] (m). */
+/* What a design variable changes. */
+enum dcp_kind {
+	DCP_POSITION,  /* coordinate `coord` of isolator `iso`, m */
+	DCP_STIFFNESS, /* isolator `iso`'s stiffnesses, all scaled by one
+	                  factor (1 = as in the file): a softer or harder
+	                  compound of the same part */
+	DCP_TRIM,      /* the mass at trim site `iso`, kg */
+};
+
+/* One design variable of `kind`, bounded in [lo, hi] (its unit). */
 struct dcp_var {
-	int iso;
-	int coord;
+	int iso;   /* the isolator, or for DCP_TRIM the trim site */
+	int coord; /* 0 x, 1 y, 2 z for DCP_POSITION */
 	double lo, hi;
+	enum dcp_kind kind;
 };
 
 /*
@@ -76,20 +85,54 @@ int dcp_peak_columns(const struct imodel *m, int pairs[][2]);
 int dcp_paper_vars(const struct imu_desc *d, struct dcp_var *v, struct dl_err *err);
 
 /*
- * Parses --free "x1-4,z1-8" (coordinate letter, isolator names or ranges
- * of numeric names) into v[0..], bounds taken from the paper's set where
- * the variable is in it, else +-10 mm around the current value.  Returns
- * the number of variables / on error DL_EINVAL.
+ * Parses --free "x1-4,z1-8,k1-8,mA,m" into v[0..]: a coordinate letter
+ * with isolator names or ranges of numeric names (bounds from the paper's
+ * set where the variable is in it, else +-10 mm around the current
+ * value); k with isolators: their stiffness factor (bounds 0.5 to 2); m
+ * with a trim site's name, or m alone for every site: its mass (bounds:
+ * 0, or the site's minimum, to its maximum).  Returns the number of
+ * variables / on error DL_EINVAL.
  */
 int dcp_parse_free(const struct imu_desc *d, const char *spec, struct dcp_var *v, int max,
 		   struct dl_err *err);
 
-/* Applies --bounds "x1-4=80:100" (mm) to the matching variables.
- * Returns 0 / on error DL_EINVAL (no such free variable, lo >= hi). */
+/* Applies --bounds "x1-4=80:100" (mm; k: percent, m: grams) to the
+ * matching variables.  Returns 0 / on error DL_EINVAL (no such free
+ * variable, lo >= hi, a stiffness factor <= 0 or a trim mass outside the
+ * site's range). */
 int dcp_parse_bounds(const struct imu_desc *d, const char *spec, struct dcp_var *v, int nv,
 		     struct dl_err *err);
 
 enum dcp_algorithm { DCP_CRS2, DCP_ISRES, DCP_ESCH };
+
+/* What is minimised: Eq. 28 (unit torques, coupled over direct), or the
+ * RMS of the coupled components (dcp_coupled) with each gyro driven by
+ * a given complex torque. */
+enum dcp_objective_kind { DCP_EQ28, DCP_COUPLED };
+
+/*
+ * The gyro whose coupled component accelerometer channel k of d
+ * measures: the one whose dither axis is most nearly along the channel's
+ * axis.  A rotation about that axis moves no point along it, so what the
+ * channel sees at that gyro's frequency is coupling (the paper's Table 8:
+ * x -> the x-gyro's 570 Hz, ...).  Cannot fail (the model has gyros).
+ */
+int dcp_channel_gyro(const struct imodel *m, const struct imu_desc *d, int k);
+
+/*
+ * The coupled components: acc[k] (m/s^2 peak, complex) at accelerometer
+ * channel k of d (k < imr_n_accel(d)) at the in-system resonance of its
+ * gyro g = dcp_channel_gyro (f_Hz[g], may be NULL), g driven by
+ * torque[g] (N m); *rms (may be NULL) their RMS.  Returns 0 / DL_EINVAL.
+ */
+int dcp_coupled(const struct imodel *m, const struct imu_desc *d, const double complex *torque,
+		double complex *acc, double *f_Hz, double *rms, struct dl_err *err);
+
+/* The torques of the assumption used without identified ones: each gyro
+ * driven so that its dither (relative to the block) is `arcsec` peak in
+ * the model as it stands.  Returns 0 / DL_EINVAL. */
+int dcp_amplitude_torques(const struct imodel *m, double arcsec, double complex *torque,
+			  struct dl_err *err);
 
 struct dcp_options {
 	struct dcp_weights w;
@@ -100,6 +143,11 @@ struct dcp_options {
 	/* called every evaluation with the count and the best F so far */
 	void (*progress)(void *user, int evals, double best);
 	void *user;
+	/* DCP_COUPLED: the torques, and the description whose accelerometer
+	 * channels count */
+	enum dcp_objective_kind objective;
+	double complex torque[IMU_MAX_GYROS];
+	const struct imu_desc *d;
 };
 
 /* NLopt's name of the global algorithm: "GN_CRS2_LM", "GN_ISRES", "GN_ESCH". */
@@ -109,7 +157,7 @@ const char *dcp_algorithm_name(enum dcp_algorithm a);
 void dcp_options_defaults(struct dcp_options *o);
 
 struct dcp_result {
-	double x[DCP_MAX_VARS]; /* best coordinates, m */
+	double x[DCP_MAX_VARS]; /* best values (m, factor, kg) */
 	double F0, F;           /* objective before and after */
 	int evals_global, evals_local;
 	int nlopt_global, nlopt_local; /* nlopt_result codes */
@@ -129,10 +177,25 @@ const char *dcp_result_name(int code);
 int dcp_on_bounds(const struct imu_desc *d, const struct dcp_var *v, int nv, const double *x,
 		  char *list, size_t n);
 
+/* The value of variable v in description d (m, factor 1, kg). */
+double dcp_var_value(const struct imu_desc *d, const struct dcp_var *v);
+
+/* The variable's name as --free spells it ("z3", "k2", "mB") into buf. */
+void dcp_var_name(const struct imu_desc *d, const struct dcp_var *v, char *buf, size_t n);
+
+/* Sets the model to the design x of the variables (every other value as
+ * in d: the model must have been built from d).  Returns 0 / DL_EINVAL. */
+int dcp_apply(struct imodel *m, const struct imu_desc *d, const struct dcp_var *v, int nv,
+	      const double *x, struct dl_err *err);
+
+/* Writes the design x into od (a copy of d): positions, stiffnesses,
+ * installed trim masses.  Cannot fail. */
+void dcp_design_desc(struct imu_desc *od, const struct dcp_var *v, int nv, const double *x);
+
 /*
  * Minimises F over the variables v (starting point: the model's current
- * positions, clamped into the bounds) and leaves the model at the best
- * layout.  Returns 0 / on error DL_EINVAL (bad bounds, a failed solve) or
+ * values, clamped into the bounds) and leaves the model at the best
+ * design.  Returns 0 / on error DL_EINVAL (bad bounds, a failed solve) or
  * DL_EIO (NLopt failed).
  */
 int dcp_optimize(struct imodel *m, const struct imu_desc *d, const struct dcp_var *v, int nv,

@@ -19,6 +19,7 @@
  */
 #include "imumodel.h"
 #include "smallmat.h"
+#include "trim.h"
 
 #include <lapacke.h>
 #include <math.h>
@@ -50,6 +51,11 @@ struct imodel {
 	double complex Ks_fixed[IMODEL_MAX_DOF * IMODEL_MAX_DOF];
 	double kg[IMU_MAX_ISOLATORS][3][3];
 	char dof_names[IMODEL_MAX_DOF][16];
+	/* Trim masses: M as imodel_create made it (with the installed
+	 * masses), which imodel_set_trims changes by the difference. */
+	int ntrim;
+	struct imu_trim trim[IMU_MAX_TRIMS];
+	double M_created[IMODEL_MAX_DOF * IMODEL_MAX_DOF];
 };
 
 /* S(r) v = r x v */
@@ -123,16 +129,17 @@ static bool positive_definite(const double A[6][6])
 	return LAPACKE_dpotrf(LAPACK_ROW_MAJOR, 'U', 6, L, 6) == 0;
 }
 
-/* The block body's mass about c: the given mass, less the cavities when
- * the file gives the locked total. */
-static int block_mass(struct imodel *m, const struct imu_desc *d, double Mb[6][6],
-		      struct dl_err *err)
+/* The block body's mass about c: the given mass with the installed trim
+ * masses (c is their combined centroid, model/trim.h), less the cavities
+ * when the file gives the locked total. */
+static int block_mass(struct imodel *m, const struct imu_desc *d, const struct trim_mass *tm,
+		      double Mb[6][6], struct dl_err *err)
 {
 	memset(Mb, 0, sizeof(double) * 36);
 	for (int i = 0; i < 3; i++) {
-		Mb[i][i] = d->mass;
+		Mb[i][i] = tm->mass;
 		for (int j = 0; j < 3; j++)
-			Mb[3 + i][3 + j] = d->inertia[i][j];
+			Mb[3 + i][3 + j] = tm->inertia[i][j];
 	}
 	if (!d->includes_gyros)
 		return 0;
@@ -325,6 +332,7 @@ struct imodel *imodel_create(const struct imu_desc *d, unsigned flags, struct dl
 {
 	struct imodel *m;
 	double Mb[6][6];
+	struct trim_mass tm;
 	static const char *names[6] = { "x", "y", "z", "rx", "ry", "rz" };
 
 	if (d->n_gyros > IMU_MAX_GYROS || d->n_isolators > IMU_MAX_ISOLATORS) {
@@ -338,7 +346,10 @@ struct imodel *imodel_create(const struct imu_desc *d, unsigned flags, struct dl
 	m->paper = (d->paper_damping || (flags & IMODEL_PAPER_DAMPING)) &&
 		   !(flags & IMODEL_PER_ELEMENT);
 	m->paper_eta = d->paper_loss_factor;
-	memcpy(m->c, d->centroid, sizeof(m->c));
+	trim_mass_properties(d, NULL, &tm);
+	memcpy(m->c, tm.centroid, sizeof(m->c));
+	m->ntrim = d->n_trims;
+	memcpy(m->trim, d->trim, sizeof(m->trim[0]) * (size_t)m->ntrim);
 	m->niso = d->n_isolators;
 	memcpy(m->iso, d->iso, sizeof(m->iso[0]) * (size_t)m->niso);
 	memcpy(m->gyro, d->gyro, sizeof(m->gyro[0]) * (size_t)m->ng);
@@ -348,7 +359,7 @@ struct imodel *imodel_create(const struct imu_desc *d, unsigned flags, struct dl
 		else
 			snprintf(m->dof_names[k], sizeof(m->dof_names[k]), "phi%d", k - 5);
 	}
-	if (block_mass(m, d, Mb, err)) {
+	if (block_mass(m, d, &tm, Mb, err)) {
 		free(m);
 		return NULL;
 	}
@@ -375,6 +386,7 @@ struct imodel *imodel_create(const struct imu_desc *d, unsigned flags, struct dl
 			m->M[i] = creal(Mc[i]);
 		free(M0c);
 	}
+	memcpy(m->M_created, m->M, sizeof(m->M));
 	if (!sm_cholesky(m->n, m->M, m->U)) {
 		dl_fail(err, DL_EINVAL, "%s: the model's mass matrix is not positive definite",
 			d->path);
@@ -455,6 +467,36 @@ void imodel_set_isolators(struct imodel *m, const double (*pos)[3])
 	for (int j = 0; j < m->niso; j++)
 		memcpy(m->iso[j].pos, pos[j], sizeof(m->iso[j].pos));
 	fast_stiffness(m);
+}
+
+void imodel_set_isolator_stiffness(struct imodel *m, const double (*k)[3])
+{
+	for (int j = 0; j < m->niso; j++) {
+		m->iso[j].k_axial = k[j][0];
+		m->iso[j].k_radial = k[j][1];
+		m->iso[j].k_radial2 = k[j][2];
+		isolator_k(&m->iso[j], m->kg[j]);
+	}
+	fast_stiffness(m);
+}
+
+int imodel_set_trims(struct imodel *m, const double *mass, struct dl_err *err)
+{
+	double M6[6][6] = { { 0 } };
+	int n = m->n;
+
+	/* M is linear in the point masses: add what differs from the
+	 * installed ones, at the reference point imodel_create chose */
+	for (int k = 0; k < m->ntrim; k++)
+		trim_add_point_mass(M6, m->c, m->trim[k].pos, mass[k] - m->trim[k].mass);
+	memcpy(m->M, m->M_created, sizeof(m->M));
+	for (int i = 0; i < 6; i++)
+		for (int j = 0; j < 6; j++)
+			m->M[i * n + j] += M6[i][j];
+	if (!sm_cholesky(n, m->M, m->U))
+		return dl_fail(err, DL_EINVAL,
+			       "the trim masses leave a mass matrix that is not positive definite");
+	return 0;
 }
 
 /* Assigns each gyro the mode with the most kinetic energy in its dither

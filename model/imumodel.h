@@ -9,7 +9,8 @@
  * Coordinates of the reduced model, all SI:
  *     q = [x y z  theta_x theta_y theta_z  phi_1 .. phi_n]
  * x..theta_z are the block's small translations and rotations at the
- * reference point c (the centroid given in the IMU file), phi_g is gyro
+ * reference point c (the centroid given in the IMU file, moved to the
+ * combined centroid when trim masses are installed: model/trim.h), phi_g is gyro
  * g's dither angle RELATIVE to the block about its unit axis n_g.  The
  * dither drive is an internal torque pair (cavity +T, block -T), so it
  * enters only row 6+g.  Damping is hysteretic (complex stiffness): per
@@ -78,6 +79,19 @@ void imodel_unconstrained(const struct imodel *m, double *M0, double complex *K0
 /* Moves the isolators to the positions in pos[i][3] (m) and re-assembles
  * the stiffness.  Cannot fail. */
 void imodel_set_isolators(struct imodel *m, const double (*pos)[3]);
+
+/* Sets every isolator's stiffness to k[i] = {axial, radial, radial2}
+ * (N/m) and re-assembles the stiffness.  Cannot fail. */
+void imodel_set_isolator_stiffness(struct imodel *m, const double (*k)[3]);
+
+/*
+ * Sets the mass at every trim site of the IMU file to mass[k] (kg) in
+ * place of the installed one and updates the mass matrix (the reference
+ * point stays where imodel_create put it: the centroid with the
+ * installed masses).  Returns 0 / on error DL_EINVAL (a mass matrix that
+ * is not positive definite: negative masses).
+ */
+int imodel_set_trims(struct imodel *m, const double *mass, struct dl_err *err);
 
 /* Undamped modes: K phi = w^2 M phi. */
 struct imodel_modes {

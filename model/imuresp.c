@@ -33,6 +33,11 @@ static void channel(const struct imu_desc *d, int k, int *pt, int *ax)
 	*pt = *ax = 0;
 }
 
+void imr_accel_channel(const struct imu_desc *d, int k, int *point, int *axis)
+{
+	channel(d, k, point, axis);
+}
+
 void imr_accel_name(const struct imu_desc *d, int k, char *buf, size_t n)
 {
 	int p, a;

@@ -28,6 +28,9 @@
 /* Number of accelerometer channels of d (sum of the points' axes). */
 int imr_n_accel(const struct imu_desc *d);
 
+/* Point (index into d->acc) and axis (into its axes) of channel k. */
+void imr_accel_channel(const struct imu_desc *d, int k, int *point, int *axis);
+
 /* Name of accelerometer channel k ("1x", "3a") into buf. */
 void imr_accel_name(const struct imu_desc *d, int k, char *buf, size_t n);
 

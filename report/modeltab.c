@@ -328,6 +328,40 @@ int modeltab_table3(FILE *f, const struct imu_desc *d, const struct imu_desc *o)
 	return status(f);
 }
 
+int modeltab_design_extra(FILE *f, const struct imu_desc *d, const struct imu_desc *o)
+{
+	bool any = false;
+
+	for (int j = 0; j < d->n_isolators; j++)
+		if (fabs(o->iso[j].k_axial / d->iso[j].k_axial - 1) > 1e-12) {
+			if (!any)
+				fprintf(f,
+					"\nisolator stiffness (N/mm), changed by the optimizer\n"
+					"%-10s %21s %21s\n",
+					"isolator", "k_axial", "k_radial");
+			any = true;
+			fprintf(f, "%-10s %9.2f -> %8.2f %9.2f -> %8.2f\n", d->iso[j].name,
+				d->iso[j].k_axial * 1e-3, o->iso[j].k_axial * 1e-3,
+				d->iso[j].k_radial * 1e-3, o->iso[j].k_radial * 1e-3);
+		}
+	any = false;
+	for (int t = 0; t < d->n_trims; t++)
+		if (o->trim[t].mass != d->trim[t].mass) {
+			if (!any)
+				fprintf(f,
+					"\ntrim masses (g), changed by the optimizer\n"
+					"%-10s %28s %9s %16s\n",
+					"site", "position mm", "range g", "mass g");
+			any = true;
+			fprintf(f, "%-10s %8.1f %8.1f %8.1f %4.0f-%-4.0f %7.2f -> %6.2f\n",
+				d->trim[t].name, d->trim[t].pos[0] * 1e3, d->trim[t].pos[1] * 1e3,
+				d->trim[t].pos[2] * 1e3, d->trim[t].mass_min * 1e3,
+				d->trim[t].mass_max * 1e3, d->trim[t].mass * 1e3,
+				o->trim[t].mass * 1e3);
+		}
+	return status(f);
+}
+
 int modeltab_table4_header(FILE *f, const struct imodel *m)
 {
 	int pairs[IMU_MAX_GYROS * IMU_MAX_GYROS][2], n = dcp_peak_columns(m, pairs);
@@ -428,19 +462,34 @@ int modeltab_peaks_json_end(FILE *f)
 
 /* ---- optimize and simulate ---- */
 
+/* "Eq. 28 (beta1 1, beta2 1<sep>" or the coupled objective's words, up
+ * to where "the in-system dither resonances)" follows. */
+static void objective_name(char *buf, size_t n, const struct dcp_options *o, const char *sep)
+{
+	if (o->objective == DCP_COUPLED)
+		snprintf(buf, n,
+			 "RMS coupled acceleration, m/s^2 (every accelerometer channel, "
+			 "torques held%s",
+			 sep);
+	else
+		snprintf(buf, n, "Eq. 28 (beta1 %g, beta2 %g%s", o->w.beta1, o->w.beta2, sep);
+}
+
 void modeltab_optimize_header(char *buf, size_t n, const struct imu_desc *d,
 			      const struct dcp_options *o, const struct dcp_result *res,
 			      const char *command_line)
 {
-	snprintf(
-		buf, n,
-		"written by ditherlab %s: %s\n"
-		"from %s (sha256 %s)\n"
-		"objective Eq. 28 (beta1 %g, beta2 %g, at the in-system dither resonances): %.6g -> %.6g\n"
-		"NLopt %s (%d evaluations) + BOBYQA (%d), seed %llu\n",
-		DITHERLAB_VERSION, command_line, d->path, d->sha256, o->w.beta1, o->w.beta2,
-		res->F0, res->F, dcp_algorithm_name(o->global), res->evals_global, res->evals_local,
-		(unsigned long long)o->seed);
+	char obj[160];
+
+	objective_name(obj, sizeof(obj), o, ", at");
+	snprintf(buf, n,
+		 "written by ditherlab %s: %s\n"
+		 "from %s (sha256 %s)\n"
+		 "objective %s the in-system dither resonances): %.6g -> %.6g\n"
+		 "NLopt %s (%d evaluations) + BOBYQA (%d), seed %llu\n",
+		 DITHERLAB_VERSION, command_line, d->path, d->sha256, obj, res->F0, res->F,
+		 dcp_algorithm_name(o->global), res->evals_global, res->evals_local,
+		 (unsigned long long)o->seed);
 }
 
 /* An NLopt result code by its name, as NLopt's documentation gives it. */
@@ -454,9 +503,10 @@ static const char *stage_result(int code, int evals)
 int modeltab_optimize_summary(FILE *f, const struct dcp_options *o, const struct dcp_result *res,
 			      int nv)
 {
-	fprintf(f,
-		"objective Eq. 28 (beta1 %g, beta2 %g; evaluated at the in-system dither resonances)\n",
-		o->w.beta1, o->w.beta2);
+	char obj[160];
+
+	objective_name(obj, sizeof(obj), o, "; evaluated at");
+	fprintf(f, "objective %s the in-system dither resonances)\n", obj);
 	fprintf(f, "  before %.6g  after %.6g  (%.2f dB)\n", res->F0, res->F,
 		20 * log10(res->F / res->F0));
 	fprintf(f,

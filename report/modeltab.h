@@ -73,6 +73,10 @@ int modeltab_table3(FILE *f, const struct imu_desc *d, const struct imu_desc *o)
 /* Table 4 as text, columns in the paper's order: the header (with the dB
  * reference), a row of peaks pk (dcp_peaks) under a label, the change
  * b - a, and the in-system dither resonances the peaks are read at. */
+/* The isolator stiffnesses and trim masses o changed from d, as tables
+ * (nothing when none changed).  Returns 0 / DL_EIO. */
+int modeltab_design_extra(FILE *f, const struct imu_desc *d, const struct imu_desc *o);
+
 int modeltab_table4_header(FILE *f, const struct imodel *m);
 int modeltab_table4_row(FILE *f, const struct imodel *m, const char *label,
 			double pk[IMU_MAX_GYROS][IMU_MAX_GYROS]);

@@ -62,7 +62,7 @@ int imsim_tones(const struct imodel *m, const struct chantab *t, const struct im
 			return rc;
 		/* torque for the requested dither amplitude, phi phase 0 */
 		if (by_torque)
-			T = drv->torque_Nm[g];
+			T = drv->torque_Nm[g] * cexp(I * drv->torque_phase_rad[g]);
 		else
 			T = drv->amplitude_arcsec[g] * ARCSEC / X[g * n + 6 + g];
 		rep->torque_Nm[g] = cabs(T);

@@ -27,6 +27,9 @@ struct imsim_drive {
 	double amplitude_arcsec[IMU_MAX_GYROS];
 	double torque_Nm[IMU_MAX_GYROS];
 	bool torque_given[IMU_MAX_GYROS];
+	/* phase of a given torque (rad; 0 by default): an identified torque
+	 * is complex, and its phase sets the tones' phases */
+	double torque_phase_rad[IMU_MAX_GYROS];
 };
 
 /* 60 arcsec peak for every gyro.  Cannot fail. */

@@ -13,7 +13,14 @@ given by `axis`.
     refmodel.py objective IMU               Eq. 28 F and the dither resonances
     refmodel.py bench-frf IMU N             seconds for N sweeps of 1601 lines
     refmodel.py bench-objective IMU N       seconds for N objective evaluations
+    refmodel.py coupled IMU TORQUES.json    the coupled component of every
+                                            accelerometer channel, JSON
+
+Trim masses ([trim NAME] sections, installed mass_g) are point masses on
+the block, added here as T^T m T at the centroid of the [imu] section
+(ditherlab instead moves the centroid and uses the parallel-axis theorem).
 """
+import json
 import configparser
 import sys
 import time
@@ -63,6 +70,8 @@ class Imu:
         self.iso = []
         self.gyro = []
         self.acc = []
+        self.acc_names = []
+        self.trim = []
         for name in cp.sections():
             sec = cp[name]
             if name.startswith("isolator "):
@@ -83,6 +92,9 @@ class Imu:
                     e = np.zeros(3)
                     e["xyz".index(a)] = 1
                     self.acc.append((np.array(get(sec, "position")), e))
+                    self.acc_names.append(name.split(" ", 1)[1] + a)
+            elif name.startswith("trim "):
+                self.trim.append((np.array(get(sec, "position")), get(sec, "mass", 0.0)))
         self.build()
 
     def k6(self, positions=None):
@@ -106,6 +118,9 @@ class Imu:
         M = np.zeros((n, n))
         M[:3, :3] = self.m * np.eye(3)
         M[3:6, 3:6] = self.IG
+        for p, mt in self.trim:
+            T = np.hstack([np.eye(3), -skew(p - self.c)])
+            M[:6, :6] += mt * T.T @ T
         for g, gy in enumerate(self.gyro):
             M[3:6, 6 + g] = M[6 + g, 3:6] = gy["J"] * gy["n"]
             M[6 + g, 6 + g] = gy["J"]
@@ -185,6 +200,18 @@ class Imu:
             res.append(f[got[g]])
         return np.array(res)
 
+    def coupled(self, torque):
+        """Per channel: the acceleration at the in-system resonance of the
+        gyro whose axis is along the channel's (the paper's Table 8)."""
+        fd = self.dither_freqs()
+        out = {}
+        for name, (p, e) in zip(self.acc_names, self.acc):
+            g = int(np.argmax([abs(gy["n"] @ e) for gy in self.gyro]))
+            w = 2 * np.pi * fd[g]
+            q = self.response(w)[:, g]
+            out[name] = (f"g{g + 1}", fd[g], -w * w * (self.point_row(p, e) @ q) * torque[g])
+        return out
+
     def objective(self, beta1=1.0, beta2=1.0):
         fd = self.dither_freqs()
         F = 0.0
@@ -237,6 +264,14 @@ def main():
             imu.build()
             imu.objective()
         print(f"{(time.perf_counter() - t) / reps:.9f}")
+    elif cmd == "coupled":
+        recs = json.load(open(sys.argv[3]))
+        if isinstance(recs, dict):
+            recs = recs["torques"]
+        T = {r["gyro"]: complex(*r["torque_Nm"]) for r in recs}
+        res = imu.coupled([T[f"g{g + 1}"] for g in range(imu.ng)])
+        print(json.dumps({k: {"gyro": g, "f_Hz": f, "acc": [a.real, a.imag]}
+                          for k, (g, f, a) in res.items()}))
     else:
         sys.exit("unknown command " + cmd)
 

@@ -33,7 +33,7 @@ while read -r args; do
 	check "help model example $n runs: ditherlab $*" sh -c 'cd "$0" && "$@" --quiet >/dev/null' \
 		"$SRC" "$DITHERLAB" "$@"
 done <"$T/examples.sh"
-check "help model has 5 examples" test "$n" = 5
+check "help model has 6 examples" test "$n" = 6
 check "help model documents --scenario-out and -q" sh -c 'grep -q -- "--scenario-out FILE" "$0" && grep -q -- "-q, --quiet" "$0"' "$T/help.txt"
 
 # simulate: -q, --dither-torque G:0 switches gyro 2 off, --scenario-out.
