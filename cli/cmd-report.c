@@ -54,6 +54,12 @@ static const struct po_opt options[] = {
 	PO_STRING_OPT(0, "before-imu", &cli.ro.imu[0], "FILE",
 		      "IMU description of the before build (model sections)"),
 	PO_STRING_OPT(0, "after-imu", &cli.ro.imu[1], "FILE", "IMU description of the after build"),
+	PO_STRING_OPT(0, "design", &cli.ro.design, "FILE",
+		      "a design `model optimize` wrote from --before-imu:\n"
+		      "the recommendation section"),
+	PO_STRING_OPT(0, "torques", &cli.ro.torques, "FILE",
+		      "identified torques (JSON of `model torque`) the\n"
+		      "recommendation is predicted with"),
 	CLI_OUTPUT_OPTIONS(&cli.out, &cli.force, &cli.so.quiet, "the HTML report to write"),
 	PO_STRING_OPT(0, "title", &cli.ro.title, "TEXT",
 		      "report title (default: from the IMU serial)"),
@@ -79,7 +85,8 @@ const struct cmd_help cmd_report_help = {
 	"vibration runs, gyro accuracy per test (Table 10, Figure 12), Allan\n"
 	"deviation curves and noise coefficients (Table 6 style) for each pair of\n"
 	"gyro runs, the model's Table 4 and coupled FRFs with the accelerations it\n"
-	"predicts beside the measured ones (with --before-imu/--after-imu), and the\n"
+	"predicts beside the measured ones (with --before-imu/--after-imu), what to\n"
+	"change (with --design: a design `model optimize` wrote), and the\n"
 	"provenance of every input (SHA-256, its own recorded origin).\n\n"
 	"A run shows dither spectra when its accelerometer rate reaches the dither\n"
 	"frequencies, and gyro statistics when it holds two accuracy windows of RLG\n"
@@ -102,6 +109,11 @@ static void check_args(const struct report_cli *c)
 		usage_error("report", "give the report file with -o REPORT.html");
 	if (!c->ro.imu[0] != !c->ro.imu[1])
 		usage_error("report", "give both --before-imu and --after-imu, or neither");
+	if ((c->ro.design || c->ro.torques) && !c->ro.imu[0])
+		usage_error("report",
+			    "--design and --torques need --before-imu (the build it changes)");
+	if (c->ro.torques && !c->ro.design)
+		usage_error("report", "--torques is for the recommendation: give --design too");
 	if (c->so.select)
 		usage_error("report", "--select is not supported: the report covers every channel");
 }
@@ -125,6 +137,8 @@ int cmd_report(int argc, char **argv)
 			cli_input(c.runs[s][i]);
 		cli_input(c.ro.imu[s]);
 	}
+	cli_input(c.ro.design);
+	cli_input(c.ro.torques);
 	cli_output(c.out, c.force, OF_STREAM); /* before the work, not after */
 	wis = c.so.no_wisdom ? NULL : spec_default_wisdom_path();
 	c.ro.spec = c.so.run;

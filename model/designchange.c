@@ -27,7 +27,7 @@ static void rank_top(struct dch_single *s, const double complex *a0, const doubl
 	s->n_top = 0;
 	for (int c = 0; c < nc; c++) {
 		double db = cabs(a0[c]) > 0 && cabs(a[c]) > 0 ? 20 * log10(cabs(a[c]) / cabs(a0[c]))
-							       : 0;
+							      : 0;
 		int k = s->n_top < DCH_TOP ? s->n_top++ : DCH_TOP;
 		if (k == DCH_TOP && db >= s->top_db[DCH_TOP - 1])
 			continue;
@@ -97,6 +97,25 @@ static bool same(double a, double b)
 	return fabs(a - b) <= 1e-9 * fmax(fabs(a), fabs(b)) + 1e-12;
 }
 
+/* The same block and gyros: what a design change does not touch. */
+static bool same_body(const struct imu_desc *d0, const struct imu_desc *d1)
+{
+	bool ok = same(d0->mass, d1->mass);
+
+	for (int a = 0; a < 3; a++) {
+		ok = ok && same(d0->centroid[a], d1->centroid[a]);
+		for (int b = 0; b < 3; b++)
+			ok = ok && same(d0->inertia[a][b], d1->inertia[a][b]);
+	}
+	for (int g = 0; g < d0->n_gyros; g++)
+		for (int a = 0; a < 3; a++)
+			ok = ok && same(d0->gyro[g].pos[a], d1->gyro[g].pos[a]) &&
+			     same(d0->gyro[g].axis[a], d1->gyro[g].axis[a]) &&
+			     same(d0->gyro[g].J, d1->gyro[g].J) &&
+			     same(d0->gyro[g].k_dither, d1->gyro[g].k_dither);
+	return ok;
+}
+
 int dch_vars_between(const struct imu_desc *d0, const struct imu_desc *d1, struct dcp_var *v,
 		     double *x, struct dl_err *err)
 {
@@ -108,19 +127,29 @@ int dch_vars_between(const struct imu_desc *d0, const struct imu_desc *d1, struc
 			       "%s and %s are not versions of one IMU build (different isolators, "
 			       "gyros, accelerometer points or trim sites)",
 			       d0->path, d1->path);
+	if (!same_body(d0, d1))
+		return dl_fail(err, DL_EINVAL,
+			       "%s and %s: the [imu] mass properties or the gyros differ: not a "
+			       "design change of isolators and trim masses (as `model optimize` "
+			       "writes)",
+			       d0->path, d1->path);
 	for (int j = 0; j < d0->n_isolators; j++) {
 		const struct imu_isolator *a = &d0->iso[j], *b = &d1->iso[j];
 		double f = b->k_axial / a->k_axial;
 		if (strcmp(a->name, b->name))
-			return dl_fail(err, DL_EINVAL, "%s and %s: isolator %d is '%s' in one, '%s' "
-				       "in the other", d0->path, d1->path, j + 1, a->name, b->name);
+			return dl_fail(err, DL_EINVAL,
+				       "%s and %s: isolator %d is '%s' in one, '%s' "
+				       "in the other",
+				       d0->path, d1->path, j + 1, a->name, b->name);
 		for (int c = 0; c < 3; c++)
 			if (!same(a->pos[c], b->pos[c])) {
 				v[n] = (struct dcp_var){ j, c, -HUGE_VAL, HUGE_VAL, DCP_POSITION };
 				x[n++] = b->pos[c];
 			}
 		if (!same(f, 1)) {
-			if (!same(b->k_radial / a->k_radial, f) || !same(b->k_radial2 / a->k_radial2, f))
+			/* the file holds stiffnesses to 4 decimals of N/mm */
+			if (fabs(b->k_radial / a->k_radial - f) > 1e-5 * f ||
+			    fabs(b->k_radial2 / a->k_radial2 - f) > 1e-5 * f)
 				return dl_fail(err, DL_EINVAL,
 					       "%s: isolator %s's stiffnesses change by different "
 					       "factors (a design change scales them together)",
@@ -134,8 +163,10 @@ int dch_vars_between(const struct imu_desc *d0, const struct imu_desc *d1, struc
 		    !same(d0->trim[t].pos[0], d1->trim[t].pos[0]) ||
 		    !same(d0->trim[t].pos[1], d1->trim[t].pos[1]) ||
 		    !same(d0->trim[t].pos[2], d1->trim[t].pos[2]))
-			return dl_fail(err, DL_EINVAL, "%s and %s: trim site %d differs in name or "
-				       "position", d0->path, d1->path, t + 1);
+			return dl_fail(err, DL_EINVAL,
+				       "%s and %s: trim site %d differs in name or "
+				       "position",
+				       d0->path, d1->path, t + 1);
 		if (!same(d0->trim[t].mass, d1->trim[t].mass)) {
 			v[n] = (struct dcp_var){ t, 4, d1->trim[t].mass_min, d1->trim[t].mass_max,
 						 DCP_TRIM };

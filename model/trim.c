@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * trim.c - mass properties of the block with trim masses (model/trim.h).
  *

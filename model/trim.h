@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
  * trim.h - the block's mass properties with trim masses installed: the
  * [imu] section's mass, centroid and inertia tensor plus point masses at

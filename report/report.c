@@ -838,6 +838,8 @@ int report_gather(struct report *r, const struct rpt_options *o, const char *con
 		rc = build_gyro(r, err);
 	if (!rc)
 		rc = build_model(r, err);
+	if (!rc)
+		rc = rpt_rec_gather(r, err);
 	set_created(r);
 	set_title(r);
 	return rc;
@@ -845,6 +847,7 @@ int report_gather(struct report *r, const struct rpt_options *o, const char *con
 
 void report_release(struct report *r)
 {
+	rpt_rec_release(r);
 	for (int i = 0; i < r->n_runs; i++) {
 		spf_release(&r->run[i].spec);
 		for (int g = 0; g < r->run[i].n_g; g++)

@@ -65,6 +65,9 @@ struct rpt_options {
 	const char *created_utc;            /* "" or NULL: now (or SOURCE_DATE_EPOCH) */
 	const struct dl_progress *progress; /* NULL: no reports */
 	bool no_gyro;                       /* leave the gyro statistics out */
+	/* the recommendation: a design `model optimize` wrote from imu[0]
+	 * (NULL: no section), predicted with these torques (NULL: assumed) */
+	const char *design, *torques;
 };
 
 /* Defaults: Hann, 0.5 Hz, search 5 Hz, 100 s windows, threshold 1e-4. */
@@ -157,6 +160,7 @@ struct report {
 	/* the model */
 	bool model;
 	struct rpt_model m[2];
+	struct rpt_rec *rec; /* the recommendation (report/reportrec.c), or NULL */
 	/* verdict counts */
 	int coupled_total, coupled_attenuated, coupled_over_half;
 	double coupled_max;
@@ -165,6 +169,13 @@ struct report {
 	int gyro_trend[3];
 	enum rpt_verdict gyro_verdict;
 };
+
+/* The recommendation section (report/reportrec.c): gathered when
+ * opt.design is set (0 / a DL_E* code), rendered, released. */
+struct rpt_rec;
+int rpt_rec_gather(struct report *r, struct dl_err *err);
+void rpt_rec_html(FILE *f, const struct report *r);
+void rpt_rec_release(struct report *r);
 
 /*
  * Gathers everything for the report of the before runs and after runs.

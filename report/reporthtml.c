@@ -1211,6 +1211,7 @@ int report_render_html(FILE *f, const struct report *r)
 	section_accuracy(f, r);
 	section_allan(f, r);
 	section_model(f, r);
+	rpt_rec_html(f, r);
 	section_provenance(f, r);
 	fputs("</body>\n</html>\n", f);
 	return ferror(f) ? DL_EIO : 0;

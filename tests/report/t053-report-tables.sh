@@ -21,7 +21,10 @@ cd "$T" || exit 1
 CH="$SRC/testdata/paper-imu.channels"
 
 check "runs: a vibration pair, two gyro tests per side" report_runs 2 1000
-check "report" report_page report.html
+# a design to recommend (the recommendation section's table)
+"$DITHERLAB" model optimize "$SRC/testdata/paper-imu-before.imu" --free m --max-global 300 \
+	--max-local 50 -q -o design.imu >/dev/null 2>&1
+check "report" report_page report.html --design design.imu
 "$DITHERLAB" peaks before.h5 after.h5 --format csv --quiet -o t9.csv
 # events: a run imported from an audio file notes that it has no RLG data
 "$DITHERLAB" synth --channels "$CH" --scenario "$SRC/testdata/paper-after.scenario" --duration 4 \
@@ -112,7 +115,7 @@ for l in rows:
     cols = re.findall(r"`([^`]+)`", cells[2])
     for i in ids:
         listed.append((i, re.compile(pattern(i) + "$"), cols))
-check(len(listed) == 14, "README lists the report's tables (%d)" % len(listed))
+check(len(listed) == 15, "README lists the report's tables (%d)" % len(listed))
 
 def cols_match(have, want):
     """have (data-col names) against want (README tokens, <n> = 1+ columns)."""
