@@ -34,6 +34,8 @@ struct synth_cli {
 	int ntone, ngap;
 	char *gyro_spec[64];
 	int ngyro;
+	char *dead_spec[CHT_MAX_CHANNELS];
+	int ndead;
 	struct rf_run_info info;
 };
 
@@ -81,6 +83,9 @@ static const struct po_opt options[] = {
 	PO_CALL_OPT(0, "gap", &cli, "GROUP:START:LEN", add_spec,
 		    "samples of point GROUP (1..8) or gyro gN missing\n"
 		    "from START for LEN seconds; repeatable"),
+	PO_CALL_OPT(0, "dead", &cli, "CH", add_spec,
+		    "channel CH (1x, 24) reads 0 counts throughout, as a\n"
+		    "disconnected sensor does; repeatable"),
 	PO_DOUBLE_ANY(0, "live", &cli.pace, "PACE",
 		      "write in place with SWMR, flush every second of\n"
 		      "data and sleep PACE seconds (a live-capture stand-in)"),
@@ -127,6 +132,10 @@ static void add_spec(const char *cmd, const char *opt, const char *arg, void *va
 		if (o->ntone == SYNTH_MAX_TONES)
 			usage_error(cmd, "more than %d --tone options", SYNTH_MAX_TONES);
 		o->tone_spec[o->ntone++] = spec;
+	} else if (!strcmp(opt, "--dead")) {
+		if (o->ndead == CHT_MAX_CHANNELS)
+			usage_error(cmd, "more than %d --dead options", CHT_MAX_CHANNELS);
+		o->dead_spec[o->ndead++] = spec;
 	} else if (!strcmp(opt, "--gap")) {
 		if (o->ngap == SYNTH_MAX_GAPS)
 			usage_error(cmd, "more than %d --gap options", SYNTH_MAX_GAPS);
@@ -199,6 +208,9 @@ static void build_scenario(struct synth_cli *o, const struct chantab *t, struct 
 		if (scenario_parse_gap(&sc->gap[sc->n_gaps++], t, o->gap_spec[i], &err) < 0)
 			usage_error("synth", "%s", err.msg);
 	}
+	for (int i = 0; i < o->ndead; i++)
+		if (scenario_parse_dead(sc, t, o->dead_spec[i], &err) < 0)
+			usage_error("synth", "%s", err.msg);
 	for (int i = 0; i < o->ngyro; i++)
 		if (scenario_parse_gyro(sc, t->n_gyros, o->gyro_spec[i], &err))
 			usage_error("synth", "%s", err.msg);

@@ -180,6 +180,12 @@ struct rf_meta {
 	int64_t expected_rows;
 	int64_t expected_rlg_seconds;
 	bool closed_cleanly; /* false: writer crashed or is still writing */
+	/* What the last flush's /quality/status vouched for: while a writer
+	 * is at work the datasets may already hold rows past these (written
+	 * but not yet flushed), never fewer. */
+	int64_t status_rows;
+	int64_t status_rlg_seconds;
+	int64_t last_flush_unix_ns; /* 0 when the writer never said */
 	struct rf_run_info run;
 	char start_iso[40];
 	char source_kind[RF_STR_SHORT];
@@ -228,6 +234,12 @@ int rf_read_rlg_rate(struct rf_reader *r, int g, double *out, struct dl_err *err
 /* Raw gyro counts and validity, n_rlg_seconds x n_gyros each. */
 int rf_read_rlg_counts(struct rf_reader *r, int32_t *counts, uint8_t *valid, struct dl_err *err);
 
+/* The same for RLG rows [first, first+n) only (n x n_gyros each), so a
+ * reader that follows a growing file reads each second once.  Returns 0 /
+ * on error a DL_E* code (DL_EINVAL past the end). */
+int rf_read_rlg_rows(struct rf_reader *r, int64_t first, size_t n, int32_t *counts,
+		     uint8_t *valid, struct dl_err *err);
+
 /* Gap, event and reject-example records, and frame counters.  The arrays
  * are owned by the reader.  Return the number of records (>= 0) or a
  * DL_E* code.  rf_events reads only the first `max` events (a file may
@@ -236,10 +248,20 @@ int rf_gaps(struct rf_reader *r, const struct rf_gap **gaps, struct dl_err *err)
 int64_t rf_events(struct rf_reader *r, size_t max, const struct rf_event **events,
 		  struct dl_err *err);
 int rf_rejects(struct rf_reader *r, const struct rf_reject **rejects, struct dl_err *err);
+
+/* Gap / event records [first, first+max) into the caller's array (fewer
+ * when the table ends sooner), for readers that follow a growing file and
+ * must not re-read a table that may hold millions of records.  Return how
+ * many records the table holds in all (>= 0), or a DL_E* code. */
+int64_t rf_gaps_range(struct rf_reader *r, int64_t first, size_t max, struct rf_gap *out,
+		      struct dl_err *err);
+int64_t rf_events_range(struct rf_reader *r, int64_t first, size_t max, struct rf_event *out,
+			struct dl_err *err);
 int rf_frame_counts(struct rf_reader *r, uint64_t counts[RF_FRAMES_NCAUSES], struct dl_err *err);
 
 /* Completeness of a channel group (point 1..n, or RF_GROUP_GYRO_BASE+g):
- * received samples / expected samples, 0..1. */
+ * received samples / expected samples, 0..1, as of the last rf_open or
+ * rf_refresh (a writer rewrites the table at every flush). */
 double rf_completeness(struct rf_reader *r, int32_t group);
 
 /* "point 3" or "gyro 2" for a channel group.  Cannot fail. */

@@ -275,6 +275,9 @@ static int load_status(struct rf_reader *r, struct dl_err *err)
 		return err ? err->code : DL_EINVAL;
 	}
 	r->meta.closed_cleanly = s->closed_cleanly;
+	r->meta.status_rows = s->accel_rows;
+	r->meta.status_rlg_seconds = s->rlg_seconds;
+	r->meta.last_flush_unix_ns = s->last_flush_unix_ns;
 	r->meta.expected_rows = s->expected_rows;
 	r->meta.expected_rlg_seconds = s->expected_rlg_seconds;
 	free(s);
@@ -352,6 +355,9 @@ int rf_refresh(struct rf_reader *r, struct dl_err *err)
 		rc = refresh_rlg(r, err);
 	if (!rc)
 		rc = load_status(r, err);
+	/* the writer rewrites completeness at every flush: read it anew */
+	free(r->complete);
+	r->complete = NULL;
 	return rc;
 }
 
@@ -582,16 +588,22 @@ int rf_read_accel(struct rf_reader *r, int channel, int64_t first, size_t n, dou
 	return rc;
 }
 
-static int read_rlg(struct rf_reader *r, const char *path, hid_t mtype, void *out,
-		    struct dl_err *err)
+/* Rows [first, first+n) of one of the RLG datasets (range checked). */
+static int read_rlg(struct rf_reader *r, const char *path, hid_t mtype, int64_t first, size_t n,
+		    void *out, struct dl_err *err)
 {
-	hid_t d = H5Dopen2(r->file, path, H5P_DEFAULT);
-	hsize_t start[2] = { 0, 0 };
-	hsize_t count[2] = { (hsize_t)r->meta.n_rlg_seconds, (hsize_t)r->meta.n_gyros };
+	hid_t d;
+	hsize_t start[2] = { (hsize_t)first, 0 };
+	hsize_t count[2] = { (hsize_t)n, (hsize_t)r->meta.n_gyros };
 	hid_t fsp, msp;
 	herr_t rc;
 
-	if (d < 0)
+	if (first < 0 || first + (int64_t)n > r->meta.n_rlg_seconds)
+		return dl_fail(err, DL_EINVAL,
+			       "%s: RLG rows %lld..%lld are outside the run (%lld rows)", r->path,
+			       (long long)first, (long long)(first + (int64_t)n),
+			       (long long)r->meta.n_rlg_seconds);
+	if ((d = H5Dopen2(r->file, path, H5P_DEFAULT)) < 0)
 		return dl_fail(err, DL_EINVAL, "%s: %s is missing", r->path, path);
 	if (count[0] == 0 || count[1] == 0) {
 		H5Dclose(d);
@@ -611,12 +623,18 @@ static int read_rlg(struct rf_reader *r, const char *path, hid_t mtype, void *ou
 	return 0;
 }
 
-int rf_read_rlg_counts(struct rf_reader *r, int32_t *counts, uint8_t *valid, struct dl_err *err)
+int rf_read_rlg_rows(struct rf_reader *r, int64_t first, size_t n, int32_t *counts,
+		     uint8_t *valid, struct dl_err *err)
 {
-	if (read_rlg(r, RFP_RLG_COUNTS, H5T_NATIVE_INT32, counts, err) < 0 ||
-	    read_rlg(r, RFP_RLG_VALID, H5T_NATIVE_UINT8, valid, err) < 0)
+	if (read_rlg(r, RFP_RLG_COUNTS, H5T_NATIVE_INT32, first, n, counts, err) < 0 ||
+	    read_rlg(r, RFP_RLG_VALID, H5T_NATIVE_UINT8, first, n, valid, err) < 0)
 		return err ? err->code : DL_EINVAL;
 	return 0;
+}
+
+int rf_read_rlg_counts(struct rf_reader *r, int32_t *counts, uint8_t *valid, struct dl_err *err)
+{
+	return rf_read_rlg_rows(r, 0, (size_t)r->meta.n_rlg_seconds, counts, valid, err);
 }
 
 int rf_read_rlg_rate(struct rf_reader *r, int g, double *out, struct dl_err *err)
@@ -704,6 +722,47 @@ int64_t rf_events(struct rf_reader *r, size_t max, const struct rf_event **event
 	H5Dclose(d);
 	*events = r->events;
 	return (int64_t)dims[0];
+}
+
+/* Records [first, first+max) of a record table of type `type` into out. */
+static int64_t read_range(struct rf_reader *r, const char *path, hid_t (*type)(void),
+			  int64_t first, size_t max, void *out, struct dl_err *err)
+{
+	hsize_t dims[2];
+	hid_t t, d = open_checked(r, path, false, dims, err);
+	int64_t n;
+	int rc = 0;
+
+	if (d < 0)
+		return err ? err->code : DL_EINVAL;
+	if (first < 0)
+		first = 0;
+	n = (int64_t)dims[0] - first;
+	if (n > (int64_t)max)
+		n = (int64_t)max;
+	if (n > 0) {
+		t = type();
+		rc = h5d_read_rows(d, t, (hsize_t)first, (hsize_t)n, out);
+		H5Tclose(t);
+	}
+	H5Dclose(d);
+	if (rc < 0)
+		return dl_fail(err, DL_EINVAL,
+			       "%s: %s: records %lld..%lld cannot be read (truncated or corrupt)",
+			       r->path, path, (long long)first, (long long)(first + n));
+	return (int64_t)dims[0];
+}
+
+int64_t rf_gaps_range(struct rf_reader *r, int64_t first, size_t max, struct rf_gap *out,
+		      struct dl_err *err)
+{
+	return read_range(r, RFP_GAPS, rfs_gap_type, first, max, out, err);
+}
+
+int64_t rf_events_range(struct rf_reader *r, int64_t first, size_t max, struct rf_event *out,
+			struct dl_err *err)
+{
+	return read_range(r, RFP_EVENTS, rfs_event_type, first, max, out, err);
 }
 
 int rf_rejects(struct rf_reader *r, const struct rf_reject **rejects, struct dl_err *err)

@@ -53,6 +53,19 @@ static int parse_channel_spec(const struct chantab *t, const char *spec)
 	return -2;
 }
 
+int scenario_parse_dead(struct synth_scenario *sc, const struct chantab *t, const char *spec,
+			struct dl_err *err)
+{
+	int c = parse_channel_spec(t, spec);
+
+	if (c < 0)
+		return dl_fail(err, DL_EINVAL,
+			       "--dead: no channel '%s' (name one channel: 1x, or 1..%d)", spec,
+			       t->n_channels);
+	sc->dead[c] = true;
+	return 0;
+}
+
 int scenario_parse_tone(struct synth_tone *tone, const struct chantab *t, const char *spec,
 			struct dl_err *err)
 {

@@ -69,6 +69,9 @@ struct synth_scenario {
 	int n_gaps;
 	struct synth_gap gap[SYNTH_MAX_GAPS];
 	int64_t start_unix_ns; /* 0: a fixed epoch, for reproducibility */
+	/* Channels that read 0 counts throughout: a disconnected or dead
+	 * sensor, for the checks that must flag one (ditherlab monitor). */
+	bool dead[CHT_MAX_CHANNELS];
 };
 
 /* Defaults: 60 s, seed 1, no tones, noise 0.01 m/s^2, gyros per the paper's
@@ -83,6 +86,12 @@ int scenario_load(struct synth_scenario *sc, const struct chantab *t, const char
 /* Parses a --tone spec "CH:FREQ:AMP[:PHASE_DEG[:H2[:H3...]]]", CH = "1x",
  * a channel index, or "all".  Returns 0 / on error DL_EINVAL. */
 int scenario_parse_tone(struct synth_tone *tone, const struct chantab *t, const char *spec,
+			struct dl_err *err);
+
+/* Parses a --dead spec "CH" (a channel name such as 1x, or a 1-based
+ * channel index) and marks that channel dead.  Returns 0 / on error
+ * DL_EINVAL. */
+int scenario_parse_dead(struct synth_scenario *sc, const struct chantab *t, const char *spec,
 			struct dl_err *err);
 
 /* Parses a --gap spec "GROUP:START_S:LENGTH_S", GROUP = point number or

@@ -231,7 +231,7 @@ size_t synth_accel_block(struct synth *s, size_t n, int32_t *rows)
 				s->row[tm->channel] += v;
 		}
 		for (int c = 0; c < nch; c++)
-			out[c] = to_counts(s->row[c], &s->t->ch[c]);
+			out[c] = s->sc.dead[c] ? 0 : to_counts(s->row[c], &s->t->ch[c]);
 		for (int p = 1; p <= s->t->n_points && s->sc.n_gaps; p++)
 			if (synth_in_gap(s, p, r))
 				for (int a = 0; a < 3; a++)
