@@ -13,6 +13,7 @@
 #ifndef DL_CLI_H
 #define DL_CLI_H
 
+#include <signal.h>
 #include <stdbool.h>
 #include <stdnoreturn.h>
 #include "../common/dl.h"
@@ -70,6 +71,11 @@ void cli_warn_temps(const char *path);
 /* The end of every command: stdout written out (else exit 1 with one line),
  * then every deferred output renamed into place.  Returns status. */
 int cli_finish(int status);
+
+/* SIGINT, SIGTERM and SIGHUP set *flag instead of killing the process, so
+ * a long-running command (capture, monitor) ends at its next poll with
+ * its files closed.  Cannot fail. */
+void cli_catch_stop_signals(volatile sig_atomic_t *flag);
 
 /*
  * The output group of an option table, the same in every command that

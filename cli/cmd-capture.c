@@ -79,23 +79,6 @@ const struct cmd_help cmd_capture_help = {
 };
 
 
-static void on_signal(int sig)
-{
-	(void)sig;
-	stop_requested = 1;
-}
-
-/* SIGINT/SIGTERM end the capture at the next poll (at most 0.2 s) instead
- * of killing the process with the file open. */
-static void catch_stop_signals(void)
-{
-	struct sigaction sa = { .sa_handler = on_signal };
-	sigemptyset(&sa.sa_mask);
-	sigaction(SIGINT, &sa, NULL);
-	sigaction(SIGTERM, &sa, NULL);
-	sigaction(SIGHUP, &sa, NULL);
-}
-
 /* The status line: redrawn in place on a terminal, nothing otherwise. */
 static void status_line(void *ctx, const struct import_stats *st, double t)
 {
@@ -168,7 +151,7 @@ int cmd_capture(int argc, char **argv)
 	o.io.command_line = cli_command_line();
 	if (!o.io.quiet && isatty(2))
 		o.status = status_line;
-	catch_stop_signals();
+	cli_catch_stop_signals(&stop_requested);
 	int rc = capture_run(&o, &st, &err);
 	if (o.status)
 		fputc('\n', stderr);

@@ -26,5 +26,6 @@ DECLARE_CMD(spectrum);
 DECLARE_CMD(peaks);
 DECLARE_CMD(acquire);
 DECLARE_CMD(capture);
+DECLARE_CMD(monitor);
 
 #endif

@@ -35,6 +35,8 @@ static const struct cmd commands[] = {
 	 * in the order of the workflow (what `ditherlab help` lists) */
 	{ "capture", cmd_capture, "record a live test from SocketCAN into a run file",
 	  &cmd_capture_help },
+	{ "monitor", cmd_monitor, "serve a live view of a run file being written (browser, JSON)",
+	  &cmd_monitor_help },
 	{ "acquire", cmd_acquire, "import a candump log or audio file into a run file",
 	  &cmd_acquire_help },
 	{ "synth", cmd_synth, "generate a synthetic run (tones, noise, gyro errors, gaps)",

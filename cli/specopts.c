@@ -72,41 +72,15 @@ void specopts_detrend(const char *cmd, const char *opt, const char *arg, void *v
 		usage_error(cmd, "%s: %s", opt, err.msg);
 }
 
-/* Adds channel `i` unless already listed. */
-static void add_channel(struct specrun_opts *o, int i)
-{
-	for (int k = 0; k < o->n_channels; k++)
-		if (o->channels[k] == i)
-			return;
-	o->channels[o->n_channels++] = i;
-}
-
 static void parse_channels(const char *cmd, const char *list, const struct chantab *t,
 			   struct specrun_opts *o)
 {
-	char buf[2048], *fields[CHT_MAX_CHANNELS];
-	int n;
+	struct dl_err err = DL_ERR_INIT;
+	int n = cht_select(t, list, o->channels, &err);
 
-	dl_strlcpy(buf, list, sizeof(buf));
-	n = cli_split(buf, ',', fields, CHT_MAX_CHANNELS);
-	o->n_channels = 0;
-	for (int i = 0; i < n; i++) {
-		char *end;
-		long p = strtol(fields[i], &end, 10);
-		int c = cht_find_channel(t, fields[i]);
-		if (c >= 0) {
-			add_channel(o, c);
-		} else if (*end == 0 && end != fields[i] && p >= 1 && p <= t->n_points) {
-			for (int k = 0; k < t->n_channels; k++)
-				if (t->ch[k].point == p)
-					add_channel(o, k);
-		} else {
-			usage_error(
-				cmd,
-				"--select: no channel '%s' in the run (names look like 1x, points 1..%d)",
-				fields[i], t->n_points);
-		}
-	}
+	if (n < 0)
+		usage_error(cmd, "--select: %s", err.msg);
+	o->n_channels = n;
 }
 
 /* Options a run cannot honour are said, not cut silently: --span past its

@@ -406,6 +406,54 @@ int cht_find_channel(const struct chantab *t, const char *name)
 	return -1;
 }
 
+/* Adds channel i to idx[0..*n) unless it is there. */
+static void select_add(int *idx, int *n, int i)
+{
+	for (int k = 0; k < *n; k++)
+		if (idx[k] == i)
+			return;
+	idx[(*n)++] = i;
+}
+
+int cht_select(const struct chantab *t, const char *list, int idx[CHT_MAX_CHANNELS],
+	       struct dl_err *err)
+{
+	int n = 0;
+	const char *p = list;
+
+	for (;;) {
+		size_t len = strcspn(p, ",");
+		char field[24];
+		char *end;
+		long pt;
+		int c = -1;
+		if (len > 0 && len < sizeof(field)) {
+			memcpy(field, p, len);
+			field[len] = 0;
+			c = cht_find_channel(t, field);
+			pt = strtol(field, &end, 10);
+			if (c >= 0)
+				select_add(idx, &n, c);
+			else if (*end == 0 && end != field && pt >= 1 && pt <= t->n_points) {
+				for (int k = 0; k < t->n_channels; k++)
+					if (t->ch[k].point == pt)
+						select_add(idx, &n, k);
+			} else {
+				len = 0; /* an unknown name: the error below */
+			}
+		}
+		if (len == 0 || len >= sizeof(field))
+			return dl_fail(
+				err, DL_EINVAL,
+				"no channel '%.*s' in the run (names look like 1x, points 1..%d)",
+				(int)(strcspn(p, ",") < 32 ? strcspn(p, ",") : 32), p, t->n_points);
+		p += len;
+		if (!*p)
+			return n;
+		p++;
+	}
+}
+
 int cht_gyro_on_axis(const struct chantab *t, char axis)
 {
 	for (int g = 0; g < t->n_gyros; g++)

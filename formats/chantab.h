@@ -77,6 +77,15 @@ int cht_parse(struct chantab *t, const char *text, size_t len, const char *name,
 /* Frees what cht_load allocated.  Accepts a zeroed table.  Cannot fail. */
 void cht_release(struct chantab *t);
 
+/*
+ * Parses a channel selection "1x,3z,2" (names, or point numbers for all
+ * three axes of a point; duplicates kept once, in the order given) into
+ * idx[0..].  Returns how many channels (>= 1), or DL_EINVAL naming the
+ * first unknown entry.  Cannot overrun: idx holds CHT_MAX_CHANNELS.
+ */
+int cht_select(const struct chantab *t, const char *list, int idx[CHT_MAX_CHANNELS],
+	       struct dl_err *err);
+
 /* Index of a channel named like "3y" (point 3, axis y), or -1. */
 int cht_find_channel(const struct chantab *t, const char *name);
 

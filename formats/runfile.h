@@ -237,8 +237,8 @@ int rf_read_rlg_counts(struct rf_reader *r, int32_t *counts, uint8_t *valid, str
 /* The same for RLG rows [first, first+n) only (n x n_gyros each), so a
  * reader that follows a growing file reads each second once.  Returns 0 /
  * on error a DL_E* code (DL_EINVAL past the end). */
-int rf_read_rlg_rows(struct rf_reader *r, int64_t first, size_t n, int32_t *counts,
-		     uint8_t *valid, struct dl_err *err);
+int rf_read_rlg_rows(struct rf_reader *r, int64_t first, size_t n, int32_t *counts, uint8_t *valid,
+		     struct dl_err *err);
 
 /* Gap, event and reject-example records, and frame counters.  The arrays
  * are owned by the reader.  Return the number of records (>= 0) or a

@@ -623,8 +623,8 @@ static int read_rlg(struct rf_reader *r, const char *path, hid_t mtype, int64_t 
 	return 0;
 }
 
-int rf_read_rlg_rows(struct rf_reader *r, int64_t first, size_t n, int32_t *counts,
-		     uint8_t *valid, struct dl_err *err)
+int rf_read_rlg_rows(struct rf_reader *r, int64_t first, size_t n, int32_t *counts, uint8_t *valid,
+		     struct dl_err *err)
 {
 	if (read_rlg(r, RFP_RLG_COUNTS, H5T_NATIVE_INT32, first, n, counts, err) < 0 ||
 	    read_rlg(r, RFP_RLG_VALID, H5T_NATIVE_UINT8, first, n, valid, err) < 0)
@@ -725,8 +725,8 @@ int64_t rf_events(struct rf_reader *r, size_t max, const struct rf_event **event
 }
 
 /* Records [first, first+max) of a record table of type `type` into out. */
-static int64_t read_range(struct rf_reader *r, const char *path, hid_t (*type)(void),
-			  int64_t first, size_t max, void *out, struct dl_err *err)
+static int64_t read_range(struct rf_reader *r, const char *path, hid_t (*type)(void), int64_t first,
+			  size_t max, void *out, struct dl_err *err)
 {
 	hsize_t dims[2];
 	hid_t t, d = open_checked(r, path, false, dims, err);
