@@ -18,7 +18,12 @@
 # libditherlab.a, a new tests/<module>/*_test.c is a new test program.
 
 # Linked dynamically through pkg-config.
-PKGS     := fftw3 sndfile nlopt inih libdeflate sqlite3 libmicrohttpd
+PKGS     := fftw3 sndfile nlopt inih libdeflate sqlite3
+# Compiled against, not linked: libmicrohttpd is loaded by `monitor` alone
+# (dlopen, monitor/monserver.c says how), since Debian's is built with
+# HTTPS and linking it would load GnuTLS and its ~10 libraries into every
+# command at start (tests/cli/t020-startup.sh).
+DLOPEN_PKGS := libmicrohttpd
 # Linked statically, because each process paid for them at start-up:
 # libhdf5.so drags in libcurl and its ~25 TLS/LDAP/Kerberos libraries
 # (30 ms of relocations before main), OpenBLAS spun up its thread pool
@@ -50,7 +55,7 @@ ifeq ($(CI),true)
 WARN     += -Werror
 endif
 
-PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS) $(STATIC_PKGS) 2>/dev/null)
+PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS) $(DLOPEN_PKGS) $(STATIC_PKGS) 2>/dev/null)
 PKG_LIBS   = $(STATIC_LIBS) $(shell pkg-config --libs $(PKGS) 2>/dev/null)
 
 # `make CFLAGS=-O0` replaces the optimisation only: what the code needs to

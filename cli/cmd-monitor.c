@@ -48,15 +48,17 @@ static const struct po_opt options[] = {
 	PO_STRING_OPT(0, "select", &opts.select, "LIST",
 		      "channels to show spectra and levels of: names\n"
 		      "(1x,3z), point numbers (2 = 2x,2y,2z); default all"),
-	PO_RENAMED_OPT("channels", "--select (the channels to monitor; --channels is the "
-				   "channel-table file)"),
+	PO_RENAMED_OPT("channels",
+		       "--select (the channels to monitor; --channels is the "
+		       "channel-table file)"),
 	PO_STRING_OPT(0, "reference", &opts.reference, "FILE",
 		      "run file or spectrum file (ditherlab spectrum) whose\n"
 		      "coupled levels are shown beside the live ones"),
 	PO_STRING_OPT(0, "print", &print_url, "URL",
 		      "answer one API request (e.g. /api/levels) on\n"
 		      "stdout and exit, without serving"),
-	PO_POSITIVE(0, "duration", &duration_s, "S", "stop after S seconds (default: at SIGINT/SIGTERM)"),
+	PO_POSITIVE(0, "duration", &duration_s, "S",
+		    "stop after S seconds (default: at SIGINT/SIGTERM)"),
 	PO_FLAG_OPT('q', "quiet", &quiet, "do not print the address served on"),
 	PO_END_OF_TABLE
 };

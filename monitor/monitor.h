@@ -35,7 +35,8 @@ struct mon_opts {
 	double resolution_Hz; /* Welch line spacing (0.5) */
 	enum win_type window; /* Hann */
 	double overlap;       /* 0.5 */
-	const char *select;   /* monitored channels (spectra, levels), "1x,3": cht_select; NULL: all */
+	const char
+		*select; /* monitored channels (spectra, levels), "1x,3": cht_select; NULL: all */
 	const char *reference; /* run file whose coupled levels are shown beside, or NULL */
 };
 

@@ -19,7 +19,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define MON_STALL_S 5.0	  /* a live writer silent this long is "stalled" */
+#define MON_STALL_S 5.0 /* a live writer silent this long is "stalled" */
 
 static void jnum(FILE *f, double x)
 {
@@ -49,8 +49,7 @@ static FILE *begin(char **buf, size_t *len)
 	return f;
 }
 
-static void finish(struct mon_reply *rep, int status, FILE *f, char *const *buf,
-		   const size_t *len)
+static void finish(struct mon_reply *rep, int status, FILE *f, char *const *buf, const size_t *len)
 {
 	fclose(f);
 	rep->status = status;
@@ -119,7 +118,8 @@ static void status_body(struct mon *m, FILE *f)
 	fprintf(f, ",\"last_flush_unix_ns\":%lld,\"last_flush_age_s\":",
 		(long long)mt->last_flush_unix_ns);
 	jnum(f, age);
-	fprintf(f, "},\"closed_cleanly\":%s,\"sample_rate_Hz\":", mt->closed_cleanly ? "true" : "false");
+	fprintf(f, "},\"closed_cleanly\":%s,\"sample_rate_Hz\":",
+		mt->closed_cleanly ? "true" : "false");
 	jnum(f, fs);
 	fprintf(f, ",\"rows\":%lld,\"rows_in_file\":%lld,\"expected_rows\":%lld,\"seconds\":",
 		(long long)m->usable_rows, (long long)mt->n_rows, (long long)mt->expected_rows);
@@ -147,7 +147,8 @@ static void status_body(struct mon *m, FILE *f)
 			(unsigned long long)m->frames[c]);
 	fputs("},\"completeness\":[", f);
 	for (int p = 1; p <= m->tab->n_points + m->tab->n_gyros; p++) {
-		int32_t g = p <= m->tab->n_points ? p : RF_GROUP_GYRO_BASE + p - m->tab->n_points - 1;
+		int32_t g = p <= m->tab->n_points ? p
+						  : RF_GROUP_GYRO_BASE + p - m->tab->n_points - 1;
 		group_name(g, name, sizeof(name));
 		fprintf(f, "%s{", p > 1 ? "," : "");
 		jstr(f, "group", name);
@@ -259,8 +260,8 @@ static const struct {
 	const char *name, *unit;
 	enum spec_quantity q;
 } quantities[] = {
-	{ "psd", "(m/s^2)^2/Hz", SPEC_Q_PSD },	{ "asd", "m/s^2/sqrt(Hz)", SPEC_Q_ASD },
-	{ "peak", "m/s^2", SPEC_Q_PEAK },	{ "rms", "m/s^2", SPEC_Q_RMS },
+	{ "psd", "(m/s^2)^2/Hz", SPEC_Q_PSD },  { "asd", "m/s^2/sqrt(Hz)", SPEC_Q_ASD },
+	{ "peak", "m/s^2", SPEC_Q_PEAK },       { "rms", "m/s^2", SPEC_Q_RMS },
 	{ "power", "(m/s^2)^2", SPEC_Q_POWER },
 };
 
@@ -275,14 +276,16 @@ static int monitored_channel(const struct mon *m, const char *arg, struct mon_re
 		return -1;
 	}
 	if (strlen(arg) > 15 || (c = cht_find_channel(m->tab, arg)) < 0) {
-		snprintf(msg, sizeof(msg), "no channel '%.32s' in the run (names look like 1x)", arg);
+		snprintf(msg, sizeof(msg), "no channel '%.32s' in the run (names look like 1x)",
+			 arg);
 		error_reply(rep, 404, msg);
 		return -1;
 	}
 	for (int k = 0; k < m->n_sel; k++)
 		if (m->sel[k].index == c)
 			return k;
-	snprintf(msg, sizeof(msg), "channel %s is not monitored (see --channels)", m->tab->ch[c].name);
+	snprintf(msg, sizeof(msg), "channel %s is not monitored (see --channels)",
+		 m->tab->ch[c].name);
 	error_reply(rep, 404, msg);
 	return -1;
 }
@@ -349,7 +352,8 @@ static void spectrum(struct mon *m, mon_arg_fn arg, void *ctx, struct mon_reply 
 			if (!strcmp(qs, quantities[qi].name))
 				break;
 		if (qi == sizeof(quantities) / sizeof(quantities[0]))
-			return error_reply(rep, 400, "quantity must be psd, asd, peak, rms or power");
+			return error_reply(rep, 400,
+					   "quantity must be psd, asd, peak, rms or power");
 	}
 	if (av && strcmp(av, "block") && !(expo = !strcmp(av, "exponential")))
 		return error_reply(rep, 400, "average must be block or exponential");
@@ -551,7 +555,8 @@ static void health(struct mon *m, struct mon_reply *rep)
 		jnum(f, mean);
 		fputs(",\"peak\":", f);
 		jnum(f, peak);
-		fprintf(f, ",\"peak_to_peak_counts\":%lld,\"clipped\":%lld,\"zeros\":%lld,\"flags\":[",
+		fprintf(f,
+			",\"peak_to_peak_counts\":%lld,\"clipped\":%lld,\"zeros\":%lld,\"flags\":[",
 			h.n ? (long long)h.max - h.min : 0LL, (long long)h.clipped,
 			(long long)h.zeros);
 		flag(f, !h.n, "no_data", &first);

@@ -11,10 +11,10 @@
 #include "../analyze/spectrum.h"
 #include "../formats/runfile.h"
 
-#define MON_CLIP_HI 8388607  /* a 24-bit ADC at full scale */
+#define MON_CLIP_HI 8388607 /* a 24-bit ADC at full scale */
 #define MON_CLIP_LO -8388608
 #define MON_GYRO_SECONDS 120 /* gyro rate history served by /api/gyros */
-#define MON_BATCH 256	     /* gap/event records read per call */
+#define MON_BATCH 256        /* gap/event records read per call */
 #define MON_LAST_RECORDS 20  /* latest gap/event records served */
 /* Largest spectral ring (segments x lines x channels, doubles): 64 Mi
  * values = 512 MB would be a mistake of options, not a monitor. */
@@ -23,14 +23,14 @@
 #define MON_SEARCH_HZ 5.0 /* half band searched around a dither frequency */
 
 /* Health thresholds (documented in formats/monitor-api.md). */
-#define MON_FLAT_COUNTS 2	 /* peak-to-peak at most this: a stuck sensor */
-#define MON_DC_FRACTION 0.01	 /* |mean| above this part of full scale */
+#define MON_FLAT_COUNTS 2    /* peak-to-peak at most this: a stuck sensor */
+#define MON_DC_FRACTION 0.01 /* |mean| above this part of full scale */
 
 /* Statistics of raw counts over a bin of rows. */
 struct mon_hstat {
-	int64_t n;	 /* samples received */
+	int64_t n;       /* samples received */
 	int64_t missing; /* RF_MISSING samples */
-	int64_t zeros;	 /* samples reading exactly 0 */
+	int64_t zeros;   /* samples reading exactly 0 */
 	int64_t clipped; /* at either full-scale count */
 	double mean, m2; /* of the received counts (Welford / Chan) */
 	int32_t min, max;
@@ -40,9 +40,9 @@ void mon_hstat_merge(struct mon_hstat *a, const struct mon_hstat *b);
 
 /* One monitored channel: its segments' power spectra. */
 struct mon_chan {
-	int index;	/* in the channel table */
-	double *seg;	/* n_segs x lines, SPEC_Q_POWER per segment */
-	bool *seg_ok;	/* segment had no missing sample */
+	int index;      /* in the channel table */
+	double *seg;    /* n_segs x lines, SPEC_Q_POWER per segment */
+	bool *seg_ok;   /* segment had no missing sample */
 	double *expavg; /* exponential average of the ok segments */
 	int64_t n_exp;
 };
@@ -61,14 +61,14 @@ struct mon {
 	struct spec_plan *plan;
 	struct spec_acc *acc;
 	size_t seg_len, hop, lines;
-	int n_segs;	    /* segments kept: those of one span */
+	int n_segs; /* segments kept: those of one span */
 	int64_t span_rows;
-	int64_t seg_next;   /* index of the next segment to complete */
-	int64_t consumed;   /* rows taken in */
-	int64_t origin;	    /* first row taken in since the last restart */
-	int32_t *hist;	    /* last seg_len rows, ring by row % seg_len */
-	int32_t *gather;    /* one channel's segment in order */
-	int32_t *block;	    /* rows read at once */
+	int64_t seg_next; /* index of the next segment to complete */
+	int64_t consumed; /* rows taken in */
+	int64_t origin;   /* first row taken in since the last restart */
+	int32_t *hist;    /* last seg_len rows, ring by row % seg_len */
+	int32_t *gather;  /* one channel's segment in order */
+	int32_t *block;   /* rows read at once */
 	size_t block_rows;
 	int n_sel;
 	struct mon_chan sel[CHT_MAX_CHANNELS];

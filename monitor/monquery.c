@@ -36,7 +36,8 @@ static void decode(char *s)
 			*o++ = ' ';
 		} else if (*s == '%' && isxdigit((unsigned char)s[1]) &&
 			   isxdigit((unsigned char)s[2])) {
-			*o++ = (char)(hexval((unsigned char)s[1]) * 16 + hexval((unsigned char)s[2]));
+			*o++ = (char)(hexval((unsigned char)s[1]) * 16 +
+				      hexval((unsigned char)s[2]));
 			s += 2;
 		} else {
 			*o++ = *s;

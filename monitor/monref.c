@@ -62,16 +62,17 @@ int mon_reference_load(struct mon *m, const char *path, struct dl_err *err)
 			continue;
 		double f0 = m->tab->gyro[g].dither_Hz;
 		if (!pk_estimate(s.peak + (size_t)k * s.n_lines, s.n_lines, s.resolution_Hz, w,
-				 (size_t)s.segment_length, f0 - MON_SEARCH_HZ, f0 + MON_SEARCH_HZ, &e,
-				 &perr)) {
+				 (size_t)s.segment_length, f0 - MON_SEARCH_HZ, f0 + MON_SEARCH_HZ,
+				 &e, &perr)) {
 			m->ref_level[c] = e.amplitude;
 			found++;
 		}
 	}
 	if (!found)
-		rc = dl_fail(err, DL_EINVAL,
-			     "%s: no channel of the monitored run has a coupled level there (no channel of the same name with a complete segment and a peak at its dither frequency)",
-			     path);
+		rc = dl_fail(
+			err, DL_EINVAL,
+			"%s: no channel of the monitored run has a coupled level there (no channel of the same name with a complete segment and a peak at its dither frequency)",
+			path);
 	else {
 		m->have_reference = true;
 		dl_strlcpy(m->reference, path, sizeof(m->reference));

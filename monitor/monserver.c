@@ -18,6 +18,12 @@
  * memory under the mutex that also covers mon_update, which only the
  * caller's thread runs (HDF5 is not built thread-safe here).
  *
+ * Loading: Debian's libmicrohttpd is built with HTTPS, so linking it
+ * would load GnuTLS and its libraries into every ditherlab command at
+ * start; it is opened with dlopen when a server starts, and called
+ * through the table `mhd` below (the functions' own types, so the
+ * compiler still checks every call).
+ *
  * Only our routes are served: "/" (the page), the API of
  * formats/monitor-api.md; nothing maps a request to a file.  Paths with
  * "..", control or non-ASCII bytes get 400, other paths 404, methods
@@ -28,21 +34,78 @@
 
 #include <arpa/inet.h>
 #include <ctype.h>
+#include <dlfcn.h>
 #include <microhttpd.h>
 #include <netinet/in.h>
 #include <pthread.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/socket.h>
 #include <time.h>
 
+#define MHD_SONAME "libmicrohttpd.so.12" /* the ABI of Debian 12's 0.9.75 */
+
+/* The libmicrohttpd functions used, loaded once. */
+static struct {
+	__typeof__(MHD_start_daemon) *start_daemon;
+	__typeof__(MHD_stop_daemon) *stop_daemon;
+	__typeof__(MHD_get_daemon_info) *get_daemon_info;
+	__typeof__(MHD_create_response_from_buffer) *create_response_from_buffer;
+	__typeof__(MHD_create_response_from_callback) *create_response_from_callback;
+	__typeof__(MHD_add_response_header) *add_response_header;
+	__typeof__(MHD_queue_response) *queue_response;
+	__typeof__(MHD_destroy_response) *destroy_response;
+	__typeof__(MHD_lookup_connection_value) *lookup_connection_value;
+} mhd;
+
+/* Opens libmicrohttpd and fills `mhd` (once; the handle is never closed,
+ * the library is needed until exit).  Returns 0 / DL_EIO. */
+static int load_mhd(struct dl_err *err)
+{
+	static void *lib;
+	static const struct {
+		const char *name;
+		size_t off;
+	} fns[] = {
+#define FN(f) { "MHD_" #f, offsetof(__typeof__(mhd), f) }
+		FN(start_daemon),
+		FN(stop_daemon),
+		FN(get_daemon_info),
+		FN(create_response_from_buffer),
+		FN(create_response_from_callback),
+		FN(add_response_header),
+		FN(queue_response),
+		FN(destroy_response),
+		FN(lookup_connection_value),
+#undef FN
+	};
+
+	if (lib)
+		return 0;
+	if (!(lib = dlopen(MHD_SONAME, RTLD_NOW | RTLD_LOCAL)))
+		return dl_fail(err, DL_EIO, "cannot load %s (install libmicrohttpd12): %s",
+			       MHD_SONAME, dlerror());
+	for (size_t i = 0; i < sizeof(fns) / sizeof(fns[0]); i++) {
+		void *f = dlsym(lib, fns[i].name);
+		if (!f) {
+			dlclose(lib);
+			lib = NULL;
+			return dl_fail(err, DL_EIO, "%s has no %s: not the libmicrohttpd expected",
+				       MHD_SONAME, fns[i].name);
+		}
+		memcpy((char *)&mhd + fns[i].off, &f, sizeof(f));
+	}
+	return 0;
+}
+
 struct mon_server {
 	struct MHD_Daemon *d;
 	struct mon *m;
 	pthread_mutex_t lock;
 	pthread_cond_t cond; /* a new event, or stopping */
-	char *event;	     /* the current status event, "id:...data:...\n\n" */
+	char *event;         /* the current status event, "id:...data:...\n\n" */
 	size_t event_len;
 	uint64_t event_seq;
 	int64_t pushed_ns;
@@ -68,16 +131,17 @@ int mon_parse_listen(const char *text, struct sockaddr_storage *sa, struct dl_er
 
 	memset(sa, 0, sizeof(*sa));
 	if (!*port || strlen(port) > 5)
-		return dl_fail(err, DL_EINVAL, "--listen '%.80s': expected HOST:PORT, e.g. 127.0.0.1:8080",
-			       text);
+		return dl_fail(err, DL_EINVAL,
+			       "--listen '%.80s': expected HOST:PORT, e.g. 127.0.0.1:8080", text);
 	for (const char *c = port; *c; c++) {
 		if (!isdigit((unsigned char)*c))
-			return dl_fail(err, DL_EINVAL, "--listen '%.80s': port '%s' is not a number",
-				       text, port);
+			return dl_fail(err, DL_EINVAL,
+				       "--listen '%.80s': port '%s' is not a number", text, port);
 		p = p * 10 + (*c - '0');
 	}
 	if (p > 65535)
-		return dl_fail(err, DL_EINVAL, "--listen '%.80s': port %ld is above 65535", text, p);
+		return dl_fail(err, DL_EINVAL, "--listen '%.80s': port %ld is above 65535", text,
+			       p);
 	if (hl >= sizeof(host))
 		return dl_fail(err, DL_EINVAL, "--listen '%.80s': host too long", text);
 	memcpy(host, text, hl);
@@ -88,17 +152,19 @@ int mon_parse_listen(const char *text, struct sockaddr_storage *sa, struct dl_er
 		struct sockaddr_in6 *s6 = (struct sockaddr_in6 *)sa;
 		host[hl - 1] = 0;
 		if (inet_pton(AF_INET6, host + 1, &s6->sin6_addr) != 1)
-			return dl_fail(err, DL_EINVAL, "--listen '%.80s': '%s' is not an IPv6 address",
-				       text, host + 1);
+			return dl_fail(err, DL_EINVAL,
+				       "--listen '%.80s': '%s' is not an IPv6 address", text,
+				       host + 1);
 		s6->sin6_family = AF_INET6;
 		s6->sin6_port = htons((uint16_t)p);
 		return 0;
 	}
 	struct sockaddr_in *s4 = (struct sockaddr_in *)sa;
 	if (inet_pton(AF_INET, host, &s4->sin_addr) != 1)
-		return dl_fail(err, DL_EINVAL,
-			       "--listen '%.80s': '%s' is not an IPv4 address (or [IPv6], localhost)",
-			       text, host);
+		return dl_fail(
+			err, DL_EINVAL,
+			"--listen '%.80s': '%s' is not an IPv4 address (or [IPv6], localhost)",
+			text, host);
 	s4->sin_family = AF_INET;
 	s4->sin_port = htons((uint16_t)p);
 	return 0;
@@ -107,20 +173,20 @@ int mon_parse_listen(const char *text, struct sockaddr_storage *sa, struct dl_er
 static enum MHD_Result send_reply(struct MHD_Connection *c, int status, const char *type,
 				  void *body, size_t len, enum MHD_ResponseMemoryMode mode)
 {
-	struct MHD_Response *r = MHD_create_response_from_buffer(len, body, mode);
+	struct MHD_Response *r = mhd.create_response_from_buffer(len, body, mode);
 	enum MHD_Result rc;
 
 	if (!r)
 		return MHD_NO;
-	MHD_add_response_header(r, "Content-Type", type);
-	MHD_add_response_header(r, "Cache-Control", "no-store");
-	MHD_add_response_header(r, "X-Content-Type-Options", "nosniff");
+	mhd.add_response_header(r, "Content-Type", type);
+	mhd.add_response_header(r, "Cache-Control", "no-store");
+	mhd.add_response_header(r, "X-Content-Type-Options", "nosniff");
 	/* The page is self-contained: nothing from elsewhere may load. */
-	MHD_add_response_header(r, "Content-Security-Policy",
+	mhd.add_response_header(r, "Content-Security-Policy",
 				"default-src 'none'; script-src 'unsafe-inline'; "
 				"style-src 'unsafe-inline'; img-src data:; connect-src 'self'");
-	rc = MHD_queue_response(c, (unsigned)status, r);
-	MHD_destroy_response(r);
+	rc = mhd.queue_response(c, (unsigned)status, r);
+	mhd.destroy_response(r);
 	return rc;
 }
 
@@ -206,23 +272,22 @@ static enum MHD_Result events(struct mon_server *s, struct MHD_Connection *c)
 	st->s = s;
 	stream_take(st); /* a new client gets the current status at once */
 	pthread_mutex_unlock(&s->lock);
-	r = MHD_create_response_from_callback(MHD_SIZE_UNKNOWN, 4096, stream_read, st,
-					      stream_free);
+	r = mhd.create_response_from_callback(MHD_SIZE_UNKNOWN, 4096, stream_read, st, stream_free);
 	if (!r) {
 		stream_free(st);
 		return MHD_NO;
 	}
-	MHD_add_response_header(r, "Content-Type", "text/event-stream");
-	MHD_add_response_header(r, "Cache-Control", "no-store");
-	MHD_add_response_header(r, "X-Content-Type-Options", "nosniff");
-	rc = MHD_queue_response(c, MHD_HTTP_OK, r);
-	MHD_destroy_response(r);
+	mhd.add_response_header(r, "Content-Type", "text/event-stream");
+	mhd.add_response_header(r, "Cache-Control", "no-store");
+	mhd.add_response_header(r, "X-Content-Type-Options", "nosniff");
+	rc = mhd.queue_response(c, MHD_HTTP_OK, r);
+	mhd.destroy_response(r);
 	return rc;
 }
 
 static const char *get_arg(void *ctx, const char *name)
 {
-	return MHD_lookup_connection_value(ctx, MHD_GET_ARGUMENT_KIND, name);
+	return mhd.lookup_connection_value(ctx, MHD_GET_ARGUMENT_KIND, name);
 }
 
 /* A path we could ever serve: printable ASCII, no "..", not too long. */
@@ -270,7 +335,8 @@ static enum MHD_Result handle(void *cls, struct MHD_Connection *c, const char *u
 		return send_error(c, 404,
 				  "no such page: the monitor serves /, /api/status, /api/spectrum, "
 				  "/api/levels, /api/health, /api/gyros and /api/events");
-	return send_reply(c, rep.status, rep.content_type, rep.body, rep.len, MHD_RESPMEM_MUST_FREE);
+	return send_reply(c, rep.status, rep.content_type, rep.body, rep.len,
+			  MHD_RESPMEM_MUST_FREE);
 }
 
 /* The status as one event (under the lock): its JSON on one data line. */
@@ -309,7 +375,7 @@ struct mon_server *mon_server_open(struct mon *m, const char *listen, struct dl_
 	struct mon_server *s;
 	const union MHD_DaemonInfo *info;
 
-	if (mon_parse_listen(listen, &sa, err))
+	if (mon_parse_listen(listen, &sa, err) || load_mhd(err))
 		return NULL;
 	s = dl_calloc(1, sizeof(*s));
 	s->m = m;
@@ -318,19 +384,20 @@ struct mon_server *mon_server_open(struct mon *m, const char *listen, struct dl_
 	make_event(s);
 	unsigned flags = MHD_USE_THREAD_PER_CONNECTION | MHD_USE_INTERNAL_POLLING_THREAD |
 			 MHD_USE_POLL | (sa.ss_family == AF_INET6 ? MHD_USE_IPv6 : 0);
-	s->d = MHD_start_daemon(
-		flags, 0, NULL, NULL, handle, s, MHD_OPTION_SOCK_ADDR, (struct sockaddr *)&sa,
-		MHD_OPTION_CONNECTION_LIMIT, (unsigned)MON_MAX_CONNECTIONS,
-		MHD_OPTION_CONNECTION_TIMEOUT, (unsigned)MON_CONNECTION_TIMEOUT_S,
-		MHD_OPTION_CONNECTION_MEMORY_LIMIT, (size_t)MON_CONNECTION_MEMORY,
-		MHD_OPTION_THREAD_STACK_SIZE, (size_t)(256 * 1024), MHD_OPTION_END);
+	s->d = mhd.start_daemon(flags, 0, NULL, NULL, handle, s, MHD_OPTION_SOCK_ADDR,
+				(struct sockaddr *)&sa, MHD_OPTION_CONNECTION_LIMIT,
+				(unsigned)MON_MAX_CONNECTIONS, MHD_OPTION_CONNECTION_TIMEOUT,
+				(unsigned)MON_CONNECTION_TIMEOUT_S,
+				MHD_OPTION_CONNECTION_MEMORY_LIMIT, (size_t)MON_CONNECTION_MEMORY,
+				MHD_OPTION_THREAD_STACK_SIZE, (size_t)(256 * 1024), MHD_OPTION_END);
 	if (!s->d) {
-		dl_fail(err, DL_EIO, "--listen %s: cannot listen there (address in use or not this machine's)",
+		dl_fail(err, DL_EIO,
+			"--listen %s: cannot listen there (address in use or not this machine's)",
 			listen);
 		mon_server_close(s);
 		return NULL;
 	}
-	info = MHD_get_daemon_info(s->d, MHD_DAEMON_INFO_BIND_PORT);
+	info = mhd.get_daemon_info(s->d, MHD_DAEMON_INFO_BIND_PORT);
 	s->port = info ? info->port : 0;
 	return s;
 }
@@ -349,7 +416,7 @@ void mon_server_close(struct mon_server *s)
 	pthread_cond_broadcast(&s->cond);
 	pthread_mutex_unlock(&s->lock);
 	if (s->d)
-		MHD_stop_daemon(s->d);
+		mhd.stop_daemon(s->d);
 	pthread_cond_destroy(&s->cond);
 	pthread_mutex_destroy(&s->lock);
 	free(s->event);

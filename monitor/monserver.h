@@ -19,10 +19,10 @@
 #include "monitor.h"
 
 /* Limits on what clients may ask of the server (safe defaults). */
-#define MON_MAX_CONNECTIONS 64	      /* open connections; more are refused */
-#define MON_MAX_STREAMS 16	      /* of those, /api/events streams */
-#define MON_CONNECTION_MEMORY 32768   /* per connection: headers larger get 431 */
-#define MON_CONNECTION_TIMEOUT_S 30   /* idle (or never-reading) clients dropped */
+#define MON_MAX_CONNECTIONS 64      /* open connections; more are refused */
+#define MON_MAX_STREAMS 16          /* of those, /api/events streams */
+#define MON_CONNECTION_MEMORY 32768 /* per connection: headers larger get 431 */
+#define MON_CONNECTION_TIMEOUT_S 30 /* idle (or never-reading) clients dropped */
 
 struct mon_server;
 

@@ -80,7 +80,8 @@ static void take_health(struct mon *m, const int32_t *rows, size_t n)
 	int nch = m->meta.n_channels;
 
 	for (size_t i = 0; i < n; i++) {
-		struct mon_hstat *bin = m->hbins + (size_t)(m->hbin_next % m->n_hbins) * (size_t)nch;
+		struct mon_hstat *bin = m->hbins +
+					(size_t)(m->hbin_next % m->n_hbins) * (size_t)nch;
 		for (int c = 0; c < nch; c++)
 			hstat_add(&bin[c], rows[i * (size_t)nch + (size_t)c]);
 		if (++m->hbin_fill == m->bin_rows) {
@@ -106,8 +107,7 @@ static void take_segment(struct mon *m, int64_t j)
 			m->gather[i] = m->hist[((size_t)(first + (int64_t)i) % N) * nch +
 					       (size_t)mc->index];
 		spec_acc_reset(m->acc);
-		spec_acc_feed_counts(m->acc, m->gather, N, 1, c->conversion, c->offset,
-				     RF_MISSING);
+		spec_acc_feed_counts(m->acc, m->gather, N, 1, c->conversion, c->offset, RF_MISSING);
 		double *p = mc->seg + slot * m->lines;
 		mc->seg_ok[slot] = spec_acc_averages(m->acc) == 1;
 		spec_acc_result(m->acc, SPEC_Q_POWER, p);
@@ -138,8 +138,8 @@ static void take_rows(struct mon *m, const int32_t *rows, size_t n)
 		if (seg_end > m->consumed && (int64_t)take > seg_end - m->consumed)
 			take = (size_t)(seg_end - m->consumed);
 		for (size_t i = 0; i < take; i++)
-			memcpy(m->hist + ((size_t)(m->consumed + (int64_t)i) % N) * nch, rows + i * nch,
-			       nch * sizeof(*rows));
+			memcpy(m->hist + ((size_t)(m->consumed + (int64_t)i) % N) * nch,
+			       rows + i * nch, nch * sizeof(*rows));
 		m->consumed += (int64_t)take;
 		rows += take * nch;
 		n -= take;
@@ -239,8 +239,9 @@ static int update_records(struct mon *m, struct dl_err *err)
 		got = total - m->n_gaps < MON_BATCH ? total - m->n_gaps : MON_BATCH;
 		for (int64_t i = 0; i < got; i++) {
 			int32_t grp = g[i].group;
-			int slot = grp >= RF_GROUP_GYRO_BASE ? CHT_MAX_POINTS + grp - RF_GROUP_GYRO_BASE
-							     : grp - 1;
+			int slot = grp >= RF_GROUP_GYRO_BASE
+					 ? CHT_MAX_POINTS + grp - RF_GROUP_GYRO_BASE
+					 : grp - 1;
 			if (slot >= 0 && slot < CHT_MAX_POINTS + CHT_MAX_GYROS)
 				m->gap_missing[slot] += g[i].count;
 			m->last_gaps[(m->n_gaps + i) % MON_LAST_RECORDS] = g[i];
@@ -334,10 +335,11 @@ static int size_rings(struct mon *m, const struct mon_opts *o, struct dl_err *er
 	m->lines = spec_plan_lines(m->plan);
 	int64_t span_rows = llround(o->span_s * fs);
 	if (!(o->span_s > 0) || span_rows < (int64_t)m->seg_len)
-		return dl_fail(err, DL_EINVAL,
-			       "--span %g s is shorter than one segment (%zu samples = %g s at %g Hz resolution)",
-			       o->span_s, m->seg_len, (double)m->seg_len / fs,
-			       spec_plan_config(m->plan)->resolution_Hz);
+		return dl_fail(
+			err, DL_EINVAL,
+			"--span %g s is shorter than one segment (%zu samples = %g s at %g Hz resolution)",
+			o->span_s, m->seg_len, (double)m->seg_len / fs,
+			spec_plan_config(m->plan)->resolution_Hz);
 	m->n_segs = (int)((span_rows - (int64_t)m->seg_len) / (int64_t)m->hop) + 1;
 	int idx[CHT_MAX_CHANNELS];
 	m->n_sel = (int)nch;
@@ -347,10 +349,11 @@ static int size_rings(struct mon *m, const struct mon_opts *o, struct dl_err *er
 		return dl_fail(err, DL_EINVAL, "--select: %s", why);
 	}
 	if ((double)m->n_segs * (double)m->lines * m->n_sel > MON_MAX_RING_VALUES)
-		return dl_fail(err, DL_EINVAL,
-			       "--span %g s at %g Hz resolution keeps %d segments of %zu lines per channel: more than the monitor's %g values; shorten the span or coarsen the resolution",
-			       o->span_s, o->resolution_Hz, m->n_segs, m->lines,
-			       (double)MON_MAX_RING_VALUES);
+		return dl_fail(
+			err, DL_EINVAL,
+			"--span %g s at %g Hz resolution keeps %d segments of %zu lines per channel: more than the monitor's %g values; shorten the span or coarsen the resolution",
+			o->span_s, o->resolution_Hz, m->n_segs, m->lines,
+			(double)MON_MAX_RING_VALUES);
 	m->bin_rows = llround(fs) > 0 ? llround(fs) : 1;
 	/* the span's bins, one more for the bin being filled */
 	m->n_hbins = (int)((span_rows + m->bin_rows - 1) / m->bin_rows) + 1;
