@@ -18,7 +18,7 @@
 # libditherlab.a, a new tests/<module>/*_test.c is a new test program.
 
 # Linked dynamically through pkg-config.
-PKGS     := fftw3 sndfile nlopt inih libdeflate sqlite3
+PKGS     := fftw3 sndfile nlopt inih libdeflate sqlite3 jansson
 # Compiled against, not linked: libmicrohttpd is loaded by `monitor` alone
 # (dlopen, monitor/monserver.c says how), since Debian's is built with
 # HTTPS and linking it would load GnuTLS and its ~10 libraries into every
