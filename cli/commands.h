@@ -24,6 +24,7 @@ DECLARE_CMD(info);
 DECLARE_CMD(validate);
 DECLARE_CMD(spectrum);
 DECLARE_CMD(peaks);
+DECLARE_CMD(ods);
 DECLARE_CMD(acquire);
 DECLARE_CMD(capture);
 

@@ -45,6 +45,8 @@ static const struct cmd commands[] = {
 	  &cmd_spectrum_help },
 	{ "peaks", cmd_peaks, "coupled-vibration peak tables (the paper's Table 9)",
 	  &cmd_peaks_help },
+	{ "ods", cmd_ods, "operating deflection shapes at the gyros' dither frequencies",
+	  &cmd_ods_help },
 	{ "accuracy", cmd_accuracy, "gyro accuracy (std of 100 s means), bias, Table 10",
 	  &cmd_accuracy_help },
 	{ "allan", cmd_allan, "Allan deviations with EDF/CI, gyro noise coefficients",

@@ -109,6 +109,12 @@ static void parse_channels(const char *cmd, const char *list, const struct chant
 	}
 }
 
+void specopts_select(const char *cmd, const char *list, const struct chantab *t,
+		     struct specrun_opts *o)
+{
+	parse_channels(cmd, list, t, o);
+}
+
 /* Options a run cannot honour are said, not cut silently: --span past its
  * end, --fmax above its Nyquist frequency (0 = "up to Nyquist"). */
 static void warn_beyond_run(const struct specopts *s, const char *path, const struct rf_meta *m)

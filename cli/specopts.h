@@ -71,6 +71,11 @@ struct specopts {
 
 void specopts_init(struct specopts *s);
 
+/* Applies a --select list (names, point numbers) against the run's
+ * channel table to o.  A name not in the table is a usage error. */
+void specopts_select(const char *cmd, const char *list, const struct chantab *t,
+		     struct specrun_opts *o);
+
 /* Loads `path`: a spectrum file as it is, a run file through Welch with
  * the options.  Exits with a one-line error on failure. */
 void specopts_load(struct specopts *s, const char *cmd, const char *path, struct specfile *out);

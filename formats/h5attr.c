@@ -480,3 +480,41 @@ hid_t h5t_compound(size_t size, const struct h5t_member *m, size_t n)
 	}
 	return t;
 }
+
+/* ------------------------------------------------------------ tables */
+
+int h5a_read_fields(hid_t loc, const char *where, const struct h5a_field *a, size_t n,
+		    bool required, void *base, char *why, size_t wn)
+{
+	for (size_t i = 0; i < n; i++) {
+		char *p = (char *)base + a[i].off;
+		int rc = a[i].kind == H5A_STR ? h5a_read_str(loc, a[i].name, p, a[i].size)
+					      : h5a_read(loc, a[i].name,
+							 a[i].kind == H5A_F64 ? H5T_NATIVE_DOUBLE
+									      : H5T_NATIVE_INT64,
+							 p);
+		if (rc == H5A_BAD || (rc == H5A_MISSING && required)) {
+			snprintf(why, wn, "%s: attribute '%s' is %s", where, a[i].name,
+				 rc == H5A_MISSING      ? "missing"
+				 : a[i].kind == H5A_STR ? "not a single string"
+							: "not a single number");
+			return -1;
+		}
+	}
+	return 0;
+}
+
+int h5d_write_table(hid_t loc, const char *name, hid_t type, size_t n, const void *recs)
+{
+	hsize_t dims[1] = { n };
+	hid_t sp = H5Screate_simple(1, dims, NULL);
+	hid_t d = H5Dcreate2(loc, name, type, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+	int rc = -1;
+
+	if (d >= 0) {
+		rc = n && H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, recs) < 0 ? -1 : 0;
+		H5Dclose(d);
+	}
+	H5Sclose(sp);
+	return rc;
+}

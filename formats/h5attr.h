@@ -39,6 +39,24 @@ int h5a_read(hid_t loc, const char *name, hid_t mtype, void *out);
  * H5A_OK.  Returns H5A_OK, H5A_MISSING or H5A_BAD. */
 int h5a_read_str(hid_t loc, const char *name, char *buf, size_t n);
 
+/* A table of attributes read into the fields of a struct: each entry
+ * names the attribute, its kind and where it goes (offsetof, sizeof), so a
+ * format's header is written down once as a table. */
+enum h5a_kind { H5A_F64, H5A_I64, H5A_STR };
+struct h5a_field {
+	const char *name;
+	enum h5a_kind kind;
+	size_t off, size;
+};
+
+/* Reads the n attributes of table a from loc into the struct at base:
+ * floats as double, integers as int64_t, strings truncated to the field.
+ * An absent attribute is an error only when `required`.  Returns 0, or -1
+ * with "WHERE: attribute 'NAME' is missing / not a single string|number"
+ * in why. */
+int h5a_read_fields(hid_t loc, const char *where, const struct h5a_field *a, size_t n,
+		    bool required, void *base, char *why, size_t wn);
+
 /* ------------------------------------------------------------ outputs */
 
 /* An HDF5 output written through common/outfile.h (its promises: a
@@ -86,6 +104,10 @@ int h5d_plausible(hid_t d, const char *path, const hsize_t *dims, int rank, char
 /* Reads rows [first, first+n) of a 1-D dataset into out, converted to
  * mtype; n > 0.  Returns 0 / -1 (outside the extent, unreadable). */
 int h5d_read_rows(hid_t d, hid_t mtype, hsize_t first, hsize_t n, void *out);
+
+/* Writes a 1-D dataset `name` of n records of compound type `type` (n may
+ * be 0: an empty table).  Returns 0 / -1 on an HDF5 failure. */
+int h5d_write_table(hid_t loc, const char *name, hid_t type, size_t n, const void *recs);
 
 /* ------------------------------------------------------------ compound types */
 

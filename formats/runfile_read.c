@@ -325,7 +325,10 @@ static int refresh_rlg(struct rf_reader *r, struct dl_err *err)
 		if ((d = open_checked(r, paths[i], true, dims, err)) < 0)
 			return err ? err->code : DL_EINVAL;
 		H5Dclose(d);
-		if ((int64_t)dims[1] != r->meta.n_gyros) {
+		/* without gyros the writer keeps one placeholder column: HDF5
+		 * cannot chunk a dataset with a zero-sized dimension */
+		if ((int64_t)dims[1] != r->meta.n_gyros &&
+		    !(r->meta.n_gyros == 0 && dims[1] == 1)) {
 			snprintf(why, sizeof(why),
 				 "%s: shape %llux%llu, expected %d columns (one per gyro)",
 				 paths[i], (unsigned long long)dims[0], (unsigned long long)dims[1],

@@ -131,23 +131,6 @@ static hid_t gyro_type(void)
 	return h5t_compound(sizeof(struct gyro_rec), gyro_members, 3);
 }
 
-static int write_table(hid_t f, const char *name, hid_t type, size_t n, const void *recs)
-{
-	hsize_t dims[1] = { n };
-	hid_t sp = H5Screate_simple(1, dims, NULL);
-	hid_t d = H5Dcreate2(f, name, type, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-	int rc = -1;
-
-	if (d >= 0) {
-		rc = n == 0                                                     ? 0
-		   : H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, recs) < 0 ? -1
-										: 0;
-		H5Dclose(d);
-	}
-	H5Sclose(sp);
-	return rc;
-}
-
 /* The format and the analysed run's label and serial on the root, where
  * the file came from in /provenance (formats/provenance.md). */
 static int write_root(hid_t f, const struct specfile *s)
@@ -230,8 +213,8 @@ static int write_meta_tables(hid_t f, const struct specfile *s)
 		gr[i].axis[0] = s->gyro[i].axis;
 		gr[i].dither_Hz = s->gyro[i].dither_Hz;
 	}
-	rc = write_table(f, "channels", ct, (size_t)s->n_channels, cr);
-	rc |= write_table(f, "gyros", gt, (size_t)s->n_gyros, gr);
+	rc = h5d_write_table(f, "channels", ct, (size_t)s->n_channels, cr);
+	rc |= h5d_write_table(f, "gyros", gt, (size_t)s->n_gyros, gr);
 	H5Tclose(ct);
 	H5Tclose(gt);
 	free(cr);
@@ -259,66 +242,37 @@ int spf_write(const char *path, const struct specfile *s, bool force, struct dl_
 
 /* ------------------------------------------------------------ reading */
 
-/* An attribute of the spectrum file: its name, kind and place in struct
- * specfile (exp_averages, an int, is read through i64 and narrowed). */
-enum attr_kind { A_F64, A_I64, A_STR };
-struct attr_field {
-	const char *name;
-	enum attr_kind kind;
-	size_t off, size;
-};
+/* The attributes of the spectrum file and their places in struct specfile
+ * (exp_averages, an int, is read through i64 and narrowed). */
 #define F(name, kind) \
 	{ \
 #name, kind, offsetof(struct specfile, name), sizeof(((struct specfile *)0)->name) \
 	}
 
-static const struct attr_field settings[] = {
-	F(sample_rate_Hz, A_F64), F(resolution_Hz, A_F64),  F(fmax_Hz, A_F64),
-	F(overlap, A_F64),        F(window, A_STR),         F(averaging, A_STR),
-	F(detrend, A_STR),        F(segment_length, A_I64), F(hop, A_I64),
-	F(enbw_Hz, A_F64),        F(nenbw_bins, A_F64),     F(coherent_gain, A_F64),
-	F(window_sum, A_F64),     F(window_sum_sq, A_F64),  F(time_from_s, A_F64),
-	F(time_to_s, A_F64),      F(unit, A_STR),
+static const struct h5a_field settings[] = {
+	F(sample_rate_Hz, H5A_F64), F(resolution_Hz, H5A_F64),  F(fmax_Hz, H5A_F64),
+	F(overlap, H5A_F64),        F(window, H5A_STR),         F(averaging, H5A_STR),
+	F(detrend, H5A_STR),        F(segment_length, H5A_I64), F(hop, H5A_I64),
+	F(enbw_Hz, H5A_F64),        F(nenbw_bins, H5A_F64),     F(coherent_gain, H5A_F64),
+	F(window_sum, H5A_F64),     F(window_sum_sq, H5A_F64),  F(time_from_s, H5A_F64),
+	F(time_to_s, H5A_F64),      F(unit, H5A_STR),
 };
-static const struct attr_field provenance[] = {
-	F(ditherlab_version, A_STR), F(created_utc, A_STR),   F(command_line, A_STR),
-	F(source_file, A_STR),       F(source_sha256, A_STR),
+static const struct h5a_field provenance[] = {
+	F(ditherlab_version, H5A_STR), F(created_utc, H5A_STR),   F(command_line, H5A_STR),
+	F(source_file, H5A_STR),       F(source_sha256, H5A_STR),
 };
-static const struct attr_field run_fields[] = {
-	F(run_label, A_STR),
-	F(imu_serial, A_STR),
+static const struct h5a_field run_fields[] = {
+	F(run_label, H5A_STR),
+	F(imu_serial, H5A_STR),
 };
 #undef F
-
-/* Reads the attributes of a table into s; all required, or absent is
- * allowed.  Returns 0, or -1 with "LOC: attribute 'NAME' ..." in why. */
-static int read_attrs(hid_t loc, const char *where, const struct attr_field *a, size_t n,
-		      bool required, struct specfile *s, char *why, size_t wn)
-{
-	for (size_t i = 0; i < n; i++) {
-		char *p = (char *)s + a[i].off;
-		int rc = a[i].kind == A_STR
-			       ? h5a_read_str(loc, a[i].name, p, a[i].size)
-			       : h5a_read(loc, a[i].name,
-					  a[i].kind == A_F64 ? H5T_NATIVE_DOUBLE : H5T_NATIVE_INT64,
-					  p);
-		if (rc == H5A_BAD || (rc == H5A_MISSING && required)) {
-			snprintf(why, wn, "%s: attribute '%s' is %s", where, a[i].name,
-				 rc == H5A_MISSING    ? "missing"
-				 : a[i].kind == A_STR ? "not a single string"
-						      : "not a single number");
-			return -1;
-		}
-	}
-	return 0;
-}
 
 static int read_settings(hid_t g, struct specfile *s, char *why, size_t n)
 {
 	int64_t i64 = 0;
 
-	if (read_attrs(g, "/spectrum", settings, sizeof(settings) / sizeof(settings[0]), true, s,
-		       why, n))
+	if (h5a_read_fields(g, "/spectrum", settings, sizeof(settings) / sizeof(settings[0]), true,
+			    s, why, n))
 		return -1;
 	if (h5a_read(g, "exp_averages", H5T_NATIVE_INT64, &i64) != H5A_OK || i64 < 0 ||
 	    i64 > INT32_MAX) {
@@ -456,8 +410,8 @@ static int read_root(hid_t f, struct specfile *s, const char *path, struct dl_er
 			err, DL_EINVAL,
 			"%s: unsupported spectrum file version %lld (this ditherlab reads 1 and %d)",
 			path, (long long)ver, SPF_FORMAT_VERSION);
-	if (read_attrs(f, "/", run_fields, sizeof(run_fields) / sizeof(run_fields[0]), false, s,
-		       why, sizeof(why)))
+	if (h5a_read_fields(f, "/", run_fields, sizeof(run_fields) / sizeof(run_fields[0]), false,
+			    s, why, sizeof(why)))
 		return dl_fail(err, DL_EINVAL, "%s: %s", path, why);
 	/* version 1 kept the provenance on the root group */
 	if (ver == 1)
@@ -465,8 +419,9 @@ static int read_root(hid_t f, struct specfile *s, const char *path, struct dl_er
 	else if (H5Lexists(f, "provenance", H5P_DEFAULT) <= 0 ||
 		 (g = H5Gopen2(f, "provenance", H5P_DEFAULT)) < 0)
 		return dl_fail(err, DL_EINVAL, "%s: /provenance: required group is missing", path);
-	rc = read_attrs(g, ver == 1 ? "/" : PROV_GROUP, provenance,
-			sizeof(provenance) / sizeof(provenance[0]), false, s, why, sizeof(why));
+	rc = h5a_read_fields(g, ver == 1 ? "/" : PROV_GROUP, provenance,
+			     sizeof(provenance) / sizeof(provenance[0]), false, s, why,
+			     sizeof(why));
 	if (g != f)
 		H5Gclose(g);
 	return rc ? dl_fail(err, DL_EINVAL, "%s: %s", path, why) : 0;
