@@ -183,6 +183,32 @@ static const char *class_name(H5T_class_t c, size_t size, bool is_signed, char *
 }
 
 /* Whether the element type of d is the one wanted; else says why. */
+/* Whether every member of compound type t lies inside it.  HDF5 1.10
+ * decodes member offsets without that check and its conversion then
+ * copies from outside the buffer (a use after free odsfile_fuzz found);
+ * a member that overlaps its record's end is refused before any read. */
+static bool members_inside(hid_t t)
+{
+	size_t size = H5Tget_size(t);
+	int nm = H5Tget_nmembers(t);
+
+	if (nm < 1)
+		return false;
+	for (int m = 0; m < nm; m++) {
+		hid_t mt = H5Tget_member_type(t, (unsigned)m);
+		size_t off = H5Tget_member_offset(t, (unsigned)m),
+		       ms = mt >= 0 ? H5Tget_size(mt) : 0;
+		bool nested = mt >= 0 && H5Tget_class(mt) == H5T_COMPOUND;
+		bool in = mt >= 0 && ms > 0 && off <= size && ms <= size - off &&
+			  (!nested || members_inside(mt));
+		if (mt >= 0)
+			H5Tclose(mt);
+		if (!in)
+			return false;
+	}
+	return true;
+}
+
 static bool type_ok(hid_t d, const char *path, const struct h5d_want *w, char *why, size_t n)
 {
 	hid_t t = H5Dget_type(d);
@@ -191,9 +217,15 @@ static bool type_ok(hid_t d, const char *path, const struct h5d_want *w, char *w
 	bool is_signed = c == H5T_INTEGER && H5Tget_sign(t) == H5T_SGN_2, ok;
 	char got[32], want[32];
 
-	H5Tclose(t);
 	ok = c == w->cls && (!w->size || sz == w->size) &&
 	     (c != H5T_INTEGER || w->sign == 0 || (w->sign < 0) == is_signed);
+	if (ok && c == H5T_COMPOUND && !members_inside(t)) {
+		H5Tclose(t);
+		snprintf(why, n, "%s: compound type with a member outside its %zu-byte record",
+			 path, sz);
+		return false;
+	}
+	H5Tclose(t);
 	if (!ok)
 		snprintf(why, n, "%s: type is %s, expected %s", path,
 			 class_name(c, sz, is_signed, got, sizeof(got)),
