@@ -27,5 +27,6 @@ DECLARE_CMD(peaks);
 DECLARE_CMD(ods);
 DECLARE_CMD(acquire);
 DECLARE_CMD(capture);
+DECLARE_CMD(monitor);
 
 #endif
