@@ -38,7 +38,8 @@ static int rec_drive_of(struct rpt_rec *rc, const char *torques, struct dl_err *
 		if ((st = torques_load(&ts, torques, rc->base.n_gyros, err)))
 			return st;
 		memcpy(rc->drv.torque, ts.torque_Nm, sizeof(ts.torque_Nm));
-		snprintf(rc->source, sizeof(rc->source), "%s (identified by model torque)", torques);
+		snprintf(rc->source, sizeof(rc->source), "%s (identified by model torque)",
+			 torques);
 		return 0;
 	}
 	if (!(m = imodel_create(&rc->base, 0, err)))
@@ -59,7 +60,8 @@ int rpt_rec_gather(struct report *r, struct dl_err *err)
 	if (!r->opt.design)
 		return 0;
 	if (!r->opt.imu[0])
-		return dl_fail(err, DL_EUSAGE, "a design to recommend needs the before build's IMU file");
+		return dl_fail(err, DL_EUSAGE,
+			       "a design to recommend needs the before build's IMU file");
 	r->rec = rc = dl_calloc(1, sizeof(*rc));
 	if ((st = imu_load(&rc->base, r->opt.imu[0], err)) ||
 	    (st = imu_load(&rc->design, r->opt.design, err)))
