@@ -5,7 +5,7 @@
 # given torques, checked against the numpy reference model
 # (tests/model/refmodel.py: the trim masses added as point masses there,
 # by another route), and the loop closed: both designs simulated with the
-# same torques and analysed by `spectrum` + `peaks` show the predicted
+# same torques and analysed by `spectrum` + `peaks`, and by `ods`, show the predicted
 # per-component changes within 1 dB.  Then bad input, each one line.
 . "$(dirname "$0")/../lib.sh"
 B=$SRC/testdata/paper-imu-before.imu
@@ -74,8 +74,7 @@ check "measured per-component changes (peaks) equal the predicted ones within 1 
 import sys, json, math
 c = json.load(open(sys.argv[1]))
 rows = {r["channel"]: r for r in json.load(open(sys.argv[2]))["rows"] if r["component"] == "coupled"}
-floor = max(r["amplitude_m_s2"] if "amplitude_m_s2" in r else r["before"]["amplitude_m_s2"]
-            for r in json.load(open(sys.argv[3]))["rows"])
+floor = max(r["before"]["amplitude_m_s2"] for r in json.load(open(sys.argv[3]))["rows"])
 worst, n = 0, 0
 for k in c["components"]:
     r = rows[k["channel"]]
@@ -92,6 +91,28 @@ for k in c["components"]:
     n += 1
 print(f"{n} of 24 components 20 dB above the noise floor {floor:.2e} m/s^2;"
       f" worst |measured - predicted| {worst:.3f} dB")
+assert n >= 16 and worst < 1.0
+EOF2
+
+for n in before opt; do
+	"$D" ods "$T/$n.h5" --format json -q >"$T/$n-ods.json" || not_ok "ods of $n"
+done
+check "and the operating shapes (ods) show them too, within 1 dB" \
+	"$PYTHON" - "$T/changes.json" "$T/before-ods.json" "$T/opt-ods.json" "$T/floor.json" <<'EOF2'
+import sys, json, math
+c = json.load(open(sys.argv[1]))
+amp = [{(r["gyro"], r["channel"]): r["amp"] for r in json.load(open(f))["records"]}
+       for f in sys.argv[2:4]]
+floor = max(r["before"]["amplitude_m_s2"] for r in json.load(open(sys.argv[4]))["rows"])
+worst, n = 0, 0
+for k in c["components"]:
+    key = (k["gyro"], k["channel"])
+    if abs(complex(*k["after"])) < 10 * floor:
+        continue
+    meas = 20 * math.log10(amp[1][key] / amp[0][key])
+    worst = max(worst, abs(meas - k["change_dB"]))
+    n += 1
+print(n, "components; worst", worst, "dB")
 assert n >= 16 and worst < 1.0
 EOF2
 
