@@ -210,6 +210,9 @@ int model_sub_optimize(struct model_args *a, int argc, char **argv)
 	od = d;
 	dcp_design_desc(&od, v, nv, res.x);
 	modeltab_optimize_header(header, sizeof(header), &d, &oa.o, &res, cli_command_line());
+	if (coupled) /* the design holds only for the drive it was found with */
+		snprintf(header + strlen(header), sizeof(header) - strlen(header),
+			 "predicted with the torques of %s\n", source);
 	if (imu_write(&od, &d, a->out, header, a->force, &err))
 		die_err(&err);
 	modeltab_optimize_summary(stdout, &oa.o, &res, nv);

@@ -104,7 +104,7 @@ int torques_parse(struct torque_set *ts, const char *text, size_t len, const cha
 	while (!rc) {
 		json_error_t je;
 		json_t *v;
-		while (off < len && strchr(" \t\r\n", text[off]))
+		while (off < len && text[off] && strchr(" \t\r\n", text[off]))
 			off++;
 		if (off >= len)
 			break;

@@ -39,8 +39,8 @@ void rec_component_name(char *buf, size_t n, const struct imu_desc *d, const str
 int rec_text(FILE *f, const struct imu_desc *d, const struct dcp_var *v, const struct dch_eval *e,
 	     const struct rec_drive *drv, int n_best);
 
-/* The same as one JSON object (formats/design-change.md), with
- * provenance.  Returns 0 / DL_EIO. */
+/* The same as one JSON object (formats/design-change.md; its "torques"
+ * are formats/torques.md records), with provenance.  Returns 0 / DL_EIO. */
 int rec_json(FILE *f, const struct imu_desc *d, const struct dcp_var *v, const struct dch_eval *e,
 	     const struct rec_drive *drv, const struct provenance *prov);
 
