@@ -106,6 +106,15 @@ $(BUILD)/%.o: %.c $(DEPS_OK)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -MMD -MP -c $< -o $@
 
+# The monitor's page (monitor/page.html) as the byte list monitor/page.c
+# includes: od and sed are in every Debian base system, so the build needs
+# no xxd.  Built in each build folder (build, build-san, build-fuzz).
+%/monitor/page-html.inc: monitor/page.html
+	@mkdir -p $(dir $@)
+	od -An -v -tx1 $< | sed 's/\([0-9a-f][0-9a-f]\)/0x\1,/g' >$@.tmp && mv $@.tmp $@
+$(BUILD)/monitor/page.o: $(BUILD)/monitor/page-html.inc
+$(BUILD)/monitor/page.o: override CFLAGS += -I$(BUILD)/monitor
+
 $(LIB): $(LIB_OBJ)
 	@rm -f $@
 	ar rcs $@ $^
@@ -154,6 +163,8 @@ $(FUZZ_DEPS_OK):
 $(FUZZ_BUILD)/%.o: %.c $(FUZZ_DEPS_OK)
 	@mkdir -p $(dir $@)
 	clang $(FUZZ_FLAGS) -fsanitize=fuzzer-no-link -MMD -MP -c $< -o $@
+$(FUZZ_BUILD)/monitor/page.o: $(FUZZ_BUILD)/monitor/page-html.inc
+$(FUZZ_BUILD)/monitor/page.o: FUZZ_FLAGS += -I$(FUZZ_BUILD)/monitor
 $(FUZZ_LIB): $(FUZZ_OBJ)
 	@rm -f $@
 	ar rcs $@ $^
