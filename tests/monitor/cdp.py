@@ -39,7 +39,7 @@ class Browser:
         self.wfd, self.rfd = to_chrome, from_chrome
         self.buf = b""
         self.next_id = 0
-        self.session = None
+        self.session = self.target = None
         self.errors = []  # what the page reported as going wrong, one line each
         self.width, self.height = width, height
 
@@ -108,7 +108,12 @@ class Browser:
 
     # ---- what the tests use
     def open(self, url):
-        target = self.call("Target.createTarget", {"url": "about:blank"}, session=False)["targetId"]
+        """Loads url in a new page, which the calls below then talk to (a
+        page opened before is closed)."""
+        if self.session:
+            self.call("Target.closeTarget", {"targetId": self.target}, session=False)
+            self.session = None
+        self.target = target = self.call("Target.createTarget", {"url": "about:blank"}, session=False)["targetId"]
         self.session = self.call("Target.attachToTarget", {"targetId": target, "flatten": True},
                                  session=False)["sessionId"]
         for domain in ("Runtime", "Log", "Network", "Page"):

@@ -46,8 +46,8 @@ TEST(page_loads_nothing_from_outside)
 	monitor_page(&body, &len);
 	const char *p = body;
 	while ((p = strstr(p, "http")) != NULL) {
-		ASSERT_MSG(strncmp(p, "http://www.w3.org/2000/svg", 26) == 0, "external reference at byte %td: %.40s",
-			   p - body, p);
+		ASSERT_MSG(strncmp(p, "http://www.w3.org/2000/svg", 26) == 0,
+			   "external reference at byte %td: %.40s", p - body, p);
 		p += 4;
 	}
 	ASSERT(strstr(body, "src=") == NULL);

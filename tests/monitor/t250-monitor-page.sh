@@ -28,6 +28,7 @@
 #   - a writer frozen with SIGSTOP is shown stalled, one killed with
 #     SIGKILL stopped, each in a banner, and the last data stay drawn;
 #     after the monitor itself stops, a lost-connection banner;
+#   - a finished run (closed cleanly) is said to be finished, and drawn;
 #   - no console error, exception or failed request while the server runs.
 # MONITOR_SCREENSHOT=PATH keeps the screenshot (docs/monitor.png is one).
 . "$(dirname "$0")/../lib.sh"
@@ -58,6 +59,12 @@ for _ in $(seq 100); do [ -f run.h5 ] && break; sleep 0.1; done
 "$DITHERLAB" monitor run.h5 --listen "127.0.0.1:$port" 2>monitor.err &
 monitor=$!
 pids="$pids $monitor"
+# and a finished run, closed cleanly, on a second monitor
+port2=$("$PYTHON" -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+"$DITHERLAB" synth --channels "$SRC/testdata/paper-imu.channels" --scenario "$SRC/testdata/paper-before.scenario" \
+	--duration 8 -q -o done.h5
+"$DITHERLAB" monitor done.h5 --listen "127.0.0.1:$port2" 2>monitor2.err &
+pids="$pids $!"
 
 cat >page.py <<'PY'
 import json, os, re, signal, sys, time, urllib.request
@@ -120,6 +127,16 @@ while file_seconds() < 5 and time.time() < end + 10:
 
 b = Browser(os.environ["CHROMIUM"], os.path.abspath("profile"), os.path.abspath("chrome.log"))
 try:
+    # ---- a finished run: said so, its data drawn
+    b.open("http://127.0.0.1:%s/" % os.environ["PORT2"])
+    fin = b.wait_for("document.body.dataset.writer === 'finished' && "
+                     "Number(document.getElementById('spectrum').dataset.points) > 0 && "
+                     "Number(document.getElementById('levels').dataset.points) > 0 && "
+                     "document.getElementById('banner').textContent", 20)
+    check(bool(fin) and "finished" in fin, "a finished run: %r" % fin)
+    check(not b.errors, "no console error on the finished run's page: %s" % (b.errors[:5],))
+
+    # ---- the live run
     t_open = file_seconds()
     b.open(base + "/")
     DATA = "(id) => Object.assign({}, document.getElementById(id).dataset)"
@@ -319,7 +336,7 @@ finally:
     b.close()
 sys.exit(1 if fails else 0)
 PY
-PORT=$port SYNTH_PID=$synth MONITOR_PID=$monitor CHROMIUM=$CHROMIUM SRC=$SRC timeout 240 "$PYTHON" page.py >page.out 2>&1
+PORT=$port PORT2=$port2 SYNTH_PID=$synth MONITOR_PID=$monitor CHROMIUM=$CHROMIUM SRC=$SRC timeout 240 "$PYTHON" page.py >page.out 2>&1
 st=$?
 while read -r word rest; do
 	case $word in
