@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
- * page.c - the monitor's page as bytes in the binary.
+ * page.c - the page the monitor serves at "/" (monitor.h, monitor_page),
+ * as bytes in the binary, so an installed ditherlab needs no data files.
  *
  * monitor/page.html stays a real HTML file (edited, linted and viewed as
  * one); the Makefile's page rule dumps it with od into page-html.inc, a
@@ -8,7 +9,7 @@
  * string literal: no escaping of quotes, backslashes or C trigraphs in the
  * page's JavaScript, and no limit on string-literal length.
  */
-#include "page.h"
+#include "monitor.h"
 
 static const char page_html[] = {
 #include "page-html.inc"

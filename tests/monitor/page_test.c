@@ -1,12 +1,12 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
 /*
- * page_test.c - the page the monitor serves (monitor/page.h) is the file
- * monitor/page.html byte for byte: the build's od/sed rule loses, adds or
- * reorders nothing, and the length excludes the trailing NUL.  That the
+ * page_test.c - the page the monitor serves (monitor.h, monitor_page) is
+ * the file monitor/page.html byte for byte: the build's od/sed rule
+ * loses, adds or reorders nothing, and the length excludes the NUL.  That the
  * page works in a browser against a live server: t250-monitor-page.sh.
  */
 #include "../test.h"
-#include "../../monitor/page.h"
+#include "../../monitor/monitor.h"
 
 #include <stdio.h>
 #include <stdlib.h>
