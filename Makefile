@@ -18,7 +18,12 @@
 # libditherlab.a, a new tests/<module>/*_test.c is a new test program.
 
 # Linked dynamically through pkg-config.
-PKGS     := fftw3 sndfile nlopt inih libdeflate sqlite3 libmicrohttpd
+PKGS     := fftw3 sndfile nlopt inih libdeflate sqlite3 jansson
+# Compiled against, not linked: libmicrohttpd is loaded by `monitor` alone
+# (dlopen, monitor/monserver.c says how), since Debian's is built with
+# HTTPS and linking it would load GnuTLS and its ~10 libraries into every
+# command at start (tests/cli/t020-startup.sh).
+DLOPEN_PKGS := libmicrohttpd
 # Linked statically, because each process paid for them at start-up:
 # libhdf5.so drags in libcurl and its ~25 TLS/LDAP/Kerberos libraries
 # (30 ms of relocations before main), OpenBLAS spun up its thread pool
@@ -50,7 +55,7 @@ ifeq ($(CI),true)
 WARN     += -Werror
 endif
 
-PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS) $(STATIC_PKGS) 2>/dev/null)
+PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS) $(DLOPEN_PKGS) $(STATIC_PKGS) 2>/dev/null)
 PKG_LIBS   = $(STATIC_LIBS) $(shell pkg-config --libs $(PKGS) 2>/dev/null)
 
 # `make CFLAGS=-O0` replaces the optimisation only: what the code needs to
@@ -106,6 +111,15 @@ $(BUILD)/%.o: %.c $(DEPS_OK)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -MMD -MP -c $< -o $@
 
+# The monitor's page (monitor/page.html) as the byte list monitor/page.c
+# includes: od and sed are in every Debian base system, so the build needs
+# no xxd.  Built in each build folder (build, build-san, build-fuzz).
+%/monitor/page-html.inc: monitor/page.html
+	@mkdir -p $(dir $@)
+	od -An -v -tx1 $< | sed 's/\([0-9a-f][0-9a-f]\)/0x\1,/g' >$@.tmp && mv $@.tmp $@
+$(BUILD)/monitor/page.o: $(BUILD)/monitor/page-html.inc
+$(BUILD)/monitor/page.o: override CFLAGS += -I$(BUILD)/monitor
+
 $(LIB): $(LIB_OBJ)
 	@rm -f $@
 	ar rcs $@ $^
@@ -154,6 +168,8 @@ $(FUZZ_DEPS_OK):
 $(FUZZ_BUILD)/%.o: %.c $(FUZZ_DEPS_OK)
 	@mkdir -p $(dir $@)
 	clang $(FUZZ_FLAGS) -fsanitize=fuzzer-no-link -MMD -MP -c $< -o $@
+$(FUZZ_BUILD)/monitor/page.o: $(FUZZ_BUILD)/monitor/page-html.inc
+$(FUZZ_BUILD)/monitor/page.o: FUZZ_FLAGS += -I$(FUZZ_BUILD)/monitor
 $(FUZZ_LIB): $(FUZZ_OBJ)
 	@rm -f $@
 	ar rcs $@ $^

@@ -35,6 +35,8 @@ static const struct cmd commands[] = {
 	 * in the order of the workflow (what `ditherlab help` lists) */
 	{ "capture", cmd_capture, "record a live test from SocketCAN into a run file",
 	  &cmd_capture_help },
+	{ "monitor", cmd_monitor, "serve a live view of a run file being written (browser, JSON)",
+	  &cmd_monitor_help },
 	{ "acquire", cmd_acquire, "import a candump log or audio file into a run file",
 	  &cmd_acquire_help },
 	{ "synth", cmd_synth, "generate a synthetic run (tones, noise, gyro errors, gaps)",
@@ -45,6 +47,8 @@ static const struct cmd commands[] = {
 	  &cmd_spectrum_help },
 	{ "peaks", cmd_peaks, "coupled-vibration peak tables (the paper's Table 9)",
 	  &cmd_peaks_help },
+	{ "ods", cmd_ods, "operating deflection shapes at the gyros' dither frequencies",
+	  &cmd_ods_help },
 	{ "accuracy", cmd_accuracy, "gyro accuracy (std of 100 s means), bias, Table 10",
 	  &cmd_accuracy_help },
 	{ "allan", cmd_allan, "Allan deviations with EDF/CI, gyro noise coefficients",
