@@ -24,8 +24,10 @@ DECLARE_CMD(info);
 DECLARE_CMD(validate);
 DECLARE_CMD(spectrum);
 DECLARE_CMD(peaks);
+DECLARE_CMD(ods);
 DECLARE_CMD(acquire);
 DECLARE_CMD(capture);
+DECLARE_CMD(monitor);
 
 /* campaigns: the run catalog and batch reprocessing */
 DECLARE_CMD(catalog);
