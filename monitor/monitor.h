@@ -92,8 +92,10 @@ bool mon_route_url(struct mon *m, const char *url, struct mon_reply *rep);
  * Caller frees.  Cannot fail. */
 char *mon_status_json(struct mon *m, size_t *len);
 
-/* The page served at "/": self-contained HTML (monitor/page.c).  The
- * string is static.  Cannot fail. */
+/* The page served at "/": self-contained HTML (monitor/page.html, which
+ * the build embeds in page.c), drawing its charts from the API above.
+ * The string is static and NUL-terminated; *len excludes the NUL.
+ * Cannot fail. */
 void monitor_page(const char **body, size_t *len);
 
 #endif
