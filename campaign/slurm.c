@@ -343,8 +343,9 @@ static int write_script(const char *dir, const char *file, const struct names *n
 		sh_quote(f, nm->campaign);
 		fputs(" --task \"$task\"\n", f);
 	} else {
-		fputs(".\n# The finish job: after every element succeeded (afterok), the\n"
-		      "# campaign tables and report from the catalog's rows.\nset -eu\nexec ",
+		fputs(".\n# The finish job: the campaign tables and report from the catalog's\n"
+		      "# rows, after every array element succeeded (afterok), or alone\n"
+		      "# when only the tables were out of date.\nset -eu\nexec ",
 		      f);
 		sh_quote(f, nm->program);
 		fputs(" campaign ", f);
@@ -436,8 +437,8 @@ static int submit(const struct cslurm_plan *p, const struct camp_plan *record,
 		  const struct cslurm_opts *o, struct cslurm_jobs *j, struct dl_err *err)
 {
 	memset(j, 0, sizeof *j);
-	if (p->n_tasks <= 0)
-		return dl_fail(err, DL_EUSAGE, "no tasks to submit");
+	if (p->n_tasks < 0 || (p->n_tasks == 0 && !p->tables))
+		return dl_fail(err, DL_EUSAGE, "nothing to submit");
 	struct names nm;
 	int rc = resolve(p, &nm, err);
 	if (rc)
@@ -469,8 +470,8 @@ static int submit(const struct cslurm_plan *p, const struct camp_plan *record,
 		return dl_fail(err, DL_EIO, "%s: %s", dir, strerror(errno));
 	if ((record && (rc = write_plan(j->dir, record, err))) ||
 	    (rc = write_tasks(j->dir, p, err)) ||
-	    (rc = write_script(j->dir, "task.sbatch", &nm, iso, true, err)) ||
-	    (rc = write_script(j->dir, "finish.sbatch", &nm, iso, false, err))) {
+	    (p->n_tasks && (rc = write_script(j->dir, "task.sbatch", &nm, iso, true, err))) ||
+	    (p->tables && (rc = write_script(j->dir, "finish.sbatch", &nm, iso, false, err)))) {
 		cancel(j);
 		return rc;
 	}
@@ -511,6 +512,8 @@ static int submit(const struct cslurm_plan *p, const struct camp_plan *record,
 		j->n_arrays++;
 	}
 
+	if (!p->tables)
+		return 0;
 	/* the finish job: afterok on every array, and cancelled (not left
 	 * pending for ever) when an element fails */
 	size_t d = (size_t)snprintf(a_dep, sizeof a_dep, "--dependency=afterok");
@@ -526,8 +529,10 @@ static int submit(const struct cslurm_plan *p, const struct camp_plan *record,
 	argv[k++] = a_name;
 	argv[k++] = a_chdir;
 	argv[k++] = a_out;
-	argv[k++] = a_dep;
-	argv[k++] = "--kill-on-invalid-dep=yes";
+	if (j->n_arrays) {
+		argv[k++] = a_dep;
+		argv[k++] = "--kill-on-invalid-dep=yes";
+	}
 	for (int i = 0; i < o->n; i++)
 		if (strncmp(o->arg[i], "--cpus-per-task=", 16))
 			argv[k++] = (char *)o->arg[i];
@@ -546,18 +551,16 @@ int cslurm_submit(const struct cslurm_plan *p, const struct cslurm_opts *o, stru
 	return submit(p, NULL, o, j, err);
 }
 
-int cslurm_submit_plan(const struct camp_plan *p, const struct cslurm_opts *o,
+int cslurm_submit_plan(const struct camp_plan *p, bool tables, const struct cslurm_opts *o,
 		       struct cslurm_jobs *j, struct dl_err *err)
 {
 	int n = 0;
 	for (int i = 0; i < p->ntasks; i++)
 		n += p->tasks[i].state == CAMP_TODO;
-	if (n == 0)
-		return dl_fail(err, DL_EUSAGE, "no tasks to submit");
 	/* the IDs --task takes: the tasks' indices in the plan, which every
 	 * process reading the same campaign and catalog makes alike */
-	char(*ids)[16] = dl_malloc((size_t)n * sizeof *ids);
-	const char **task = dl_malloc((size_t)n * sizeof *task);
+	char(*ids)[16] = dl_malloc((size_t)(n ? n : 1) * sizeof *ids);
+	const char **task = dl_malloc((size_t)(n ? n : 1) * sizeof *task);
 	int k = 0;
 	for (int i = 0; i < p->ntasks; i++)
 		if (p->tasks[i].state == CAMP_TODO) {
@@ -571,6 +574,7 @@ int cslurm_submit_plan(const struct camp_plan *p, const struct cslurm_opts *o,
 		.name = p->cf ? p->cf->name : NULL,
 		.task = task,
 		.n_tasks = n,
+		.tables = tables,
 	};
 	int rc = submit(&sp, p, o, j, err);
 	free(task);

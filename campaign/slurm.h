@@ -56,7 +56,8 @@ struct cslurm_plan {
 	const char *name;        /* the jobs' name (the campaign's), or NULL */
 	const char *program;     /* the ditherlab the jobs run; NULL: this one */
 	const char *const *task; /* the IDs `--task` takes, of the tasks to run */
-	int n_tasks;             /* > 0: with nothing to do, submit nothing */
+	int n_tasks;             /* may be 0 when only the tables need work */
+	bool tables;             /* submit the --finish job (after the array) */
 };
 
 /* What was submitted. */
@@ -65,7 +66,7 @@ struct cslurm_jobs {
 	int n_arrays;   /* arrays of at most MaxArraySize elements */
 	char array_id[CSLURM_MAX_ARRAYS][32];
 	int array_size[CSLURM_MAX_ARRAYS];
-	char finish_id[32]; /* the afterok job running --finish */
+	char finish_id[32]; /* the job running --finish ("" if none) */
 	int max_array_size; /* the site's limit the split used */
 };
 
@@ -73,8 +74,10 @@ struct cslurm_jobs {
  * Writes the task list and the batch scripts and submits the arrays and
  * the finish job.  sbatch not on PATH, or refusing a job, is DL_EIO with
  * its reason (and any arrays already submitted are cancelled, so no
- * half-submission is left queued).  n_tasks == 0 is DL_EUSAGE: the
- * caller says "nothing to do" instead of submitting an empty array.
+ * half-submission is left queued).  With tasks the finish job depends
+ * on the arrays (afterok); with none (only the tables are out of date)
+ * it is the one job.  Neither tasks nor tables is DL_EUSAGE: the caller
+ * says "nothing to do" instead of submitting an empty array.
  */
 int cslurm_submit(const struct cslurm_plan *p, const struct cslurm_opts *o,
 		  struct cslurm_jobs *jobs, struct dl_err *err);
@@ -83,9 +86,9 @@ int cslurm_submit(const struct cslurm_plan *p, const struct cslurm_opts *o,
  * cslurm_submit for a checked campaign plan (campaign/plan.h): its tasks
  * in state CAMP_TODO, by index, and the whole plan beside them as
  * plan.tsv (camp_plan_write's task list) for the record of what was
- * submitted and why.
+ * submitted and why; tables as in struct cslurm_plan.
  */
-int cslurm_submit_plan(const struct camp_plan *p, const struct cslurm_opts *o,
+int cslurm_submit_plan(const struct camp_plan *p, bool tables, const struct cslurm_opts *o,
 		       struct cslurm_jobs *jobs, struct dl_err *err);
 
 #endif

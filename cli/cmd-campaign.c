@@ -245,7 +245,7 @@ int cmd_campaign(int argc, char **argv)
 		return EXIT_OK;
 	}
 	if (slurm.on) {
-		int st = slurmcli_submit(&slurm, &p, todo, cli.quiet);
+		int st = slurmcli_submit(&slurm, &p, todo, false, cli.quiet);
 
 		cat_close(db, NULL);
 		camp_plan_release(&p);

@@ -27,30 +27,42 @@ void slurmcli_check(const char *cmd, const struct slurmcli *s, const char *confl
 		usage_error(cmd, "--slurm submits the tasks to Slurm: %s runs them here", conflict);
 }
 
-int slurmcli_submit(const struct slurmcli *s, const struct camp_plan *p, int ntodo, bool quiet)
+int slurmcli_submit(const struct slurmcli *s, const struct camp_plan *p, int ntodo, bool tables,
+		    bool quiet)
 {
-	if (ntodo == 0) {
+	if (ntodo == 0 && !tables) {
 		fprintf(stderr, "campaign: 0 tasks to run: nothing submitted to Slurm\n");
 		return EXIT_OK;
 	}
 	struct cslurm_jobs j;
 	struct dl_err err = DL_ERR_INIT;
-	if (cslurm_submit_plan(p, &s->opts, &j, &err))
+	if (cslurm_submit_plan(p, tables, &s->opts, &j, &err))
 		die_err(&err);
 	for (int i = 0; i < j.n_arrays; i++)
 		printf("array %s\n", j.array_id[i]);
-	printf("finish %s\n", j.finish_id);
-	if (!quiet) {
-		fprintf(stderr, "campaign: %d task%s to run, submitted to Slurm as ", ntodo,
-			ntodo == 1 ? "" : "s");
+	if (tables)
+		printf("finish %s\n", j.finish_id);
+	if (quiet)
+		return EXIT_OK; /* main() flushes stdout (cli_finish) */
+	fprintf(stderr, "campaign: %d task%s to run", ntodo, ntodo == 1 ? "" : "s");
+	if (ntodo) {
+		fprintf(stderr, ", submitted to Slurm as ");
 		for (int i = 0; i < j.n_arrays; i++)
 			fprintf(stderr, "%sarray %s (%d elements)", i ? ", " : "", j.array_id[i],
 				j.array_size[i]);
-		fprintf(stderr,
-			"; job %s makes the campaign tables after all of %s succeeded\n"
-			"campaign: task list, scripts and logs in %s/; a failed task cancels "
-			"the tables job, and running --slurm again submits only what failed\n",
-			j.finish_id, j.n_arrays == 1 ? "it" : "them", j.dir);
 	}
-	return EXIT_OK; /* main() flushes stdout (cli_finish) */
+	if (tables && ntodo)
+		fprintf(stderr, "; job %s makes the campaign tables after all of %s succeeded",
+			j.finish_id, j.n_arrays == 1 ? "it" : "them");
+	else if (tables)
+		fprintf(stderr, "; only the campaign tables are out of date: job %s makes them",
+			j.finish_id);
+	fprintf(stderr, "\ncampaign: task list, scripts and logs in %s/", j.dir);
+	if (ntodo)
+		fprintf(stderr,
+			"; a failed task fails its element%s, and running --slurm again "
+			"submits only what failed",
+			tables ? " and cancels the tables job" : "");
+	fputc('\n', stderr);
+	return EXIT_OK;
 }

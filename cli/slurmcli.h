@@ -38,9 +38,11 @@ void slurmcli_check(const char *cmd, const struct slurmcli *s, const char *confl
 
 /*
  * Submits the plan's tasks that need work (ntodo of them, from
- * camp_plan_check) and prints the job ids, or says that there is nothing
- * to submit.  Returns the exit status.
+ * camp_plan_check) and, with tables, the job for the campaign tables
+ * after them; prints the job ids, or says that there is nothing to
+ * submit.  Returns the exit status.
  */
-int slurmcli_submit(const struct slurmcli *s, const struct camp_plan *p, int ntodo, bool quiet);
+int slurmcli_submit(const struct slurmcli *s, const struct camp_plan *p, int ntodo, bool tables,
+		    bool quiet);
 
 #endif
