@@ -16,6 +16,17 @@ D=$DITHERLAB
 
 check "the known-truth run (numpy model, WAV, acquire)" truth_run $T/t
 R=$T/t/run.h5
+# the perturbed block reads the same in both models: what `model torque` and
+# `model fit` are tested against is the block the run came from
+check "truth IMU: ditherlab model frf equals refmodel's (1e-5 dB, 1e-3 deg)" sh -c \
+	"$D model frf $T/t/true.imu --fmin 480 --fmax 680 --step 0.5 --quiet -o $T/frf.csv &&
+	 $PYTHON $SRC/tests/model/refmodel.py frf $T/t/true.imu 480 680 0.5 >$T/ref.csv &&
+	 $PYTHON -c \"import numpy as np, sys
+a = np.loadtxt('$T/frf.csv', delimiter=',', comments='#', skiprows=4)
+b = np.loadtxt('$T/ref.csv', delimiter=',')
+m = b[:, 1::2] > -250
+sys.exit(not (a.shape == b.shape and np.abs(a[:, 1::2] - b[:, 1::2])[m].max() < 1e-5 and
+              np.abs((a[:, 2::2] - b[:, 2::2] + 180) % 360 - 180)[m].max() < 1e-3))\""
 check "ods -o ODS.h5 --format json" sh -c "$D ods -q $R -o $T/ods.h5 --format json >$T/ods.json"
 check "amplitudes within 0.5 %, phases within 0.5 deg of the truth" $CHK truth $T/t/run-truth.json $T/ods.json
 sed 's/^/# /' $T/.out
