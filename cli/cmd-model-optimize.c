@@ -93,8 +93,6 @@ static void parse_opt_args(struct model_args *a, struct opt_args *oa, int argc, 
 		usage_error(SUB, "optimize needs -o IMU-OPT (the optimized description)");
 	if (oa->o.max_global + oa->o.max_local < 1)
 		usage_error(SUB, "--max-global and --max-local must be >= 0, not both 0");
-	if (oa->objective == 1 && oa->torques)
-		usage_error(SUB, "--objective eq28 uses unit torques: --torques needs coupled");
 }
 
 /* The coupled objective: asked for, or implied by identified torques or
@@ -169,7 +167,7 @@ int model_sub_optimize(struct model_args *a, int argc, char **argv)
 	double pk0[IMU_MAX_GYROS][IMU_MAX_GYROS], pk1[IMU_MAX_GYROS][IMU_MAX_GYROS];
 	double f0[IMU_MAX_GYROS], f1[IMU_MAX_GYROS];
 	char header[2048], source[1200];
-	bool coupled;
+	bool coupled, report;
 	int nv;
 
 	dcp_options_defaults(&opt.o);
@@ -189,14 +187,19 @@ int model_sub_optimize(struct model_args *a, int argc, char **argv)
 	m = model_build(&d, a);
 	model_peaks_of(m, pk0, f0, d.path);
 	coupled = coupled_objective(&oa, v, nv);
-	if (coupled) {
+	/* the components are reported for a coupled objective, and for an
+	 * Eq. 28 one (unit torques) when --changes or --torques ask for them */
+	report = coupled || oa.changes || oa.torques;
+	if (report) {
 		model_torques(&d, m, oa.torques, drv.torque, source, sizeof(source));
 		drv.source = source;
+		if (!oa.torques)
+			warn("torques %s", source);
+	}
+	if (coupled) {
 		oa.o.objective = DCP_COUPLED;
 		oa.o.d = &d;
 		memcpy(oa.o.torque, drv.torque, sizeof(drv.torque));
-		if (!oa.torques)
-			warn("torques %s", source);
 	}
 	progline_begin(&p, "optimize: evaluations", (uint64_t)(oa.o.max_global + oa.o.max_local),
 		       a->quiet);
@@ -225,7 +228,7 @@ int model_sub_optimize(struct model_args *a, int argc, char **argv)
 	modeltab_table4_row(stdout, m, "after optimization", pk1);
 	modeltab_table4_change(stdout, m, pk0, pk1);
 	modeltab_resonances(stdout, m, f1);
-	if (coupled)
+	if (report)
 		report_changes(a, &oa, &d, v, nv, res.x, &drv);
 	printf("\nwrote %s\n", a->out);
 	imodel_destroy(m);

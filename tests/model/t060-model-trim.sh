@@ -123,6 +123,11 @@ check_warns "without --torques the assumed drive is named" \
 check "and today's Eq. 28 optimize says nothing of components" sh -c \
 	"'$D' model optimize '$B' --max-global 100 --max-local 10 -q -o '$T/o4.imu' | grep -c 'coupled components' | grep -qx 0"
 
+"$D" model optimize "$B" --objective eq28 --torques "$T/torques.json" --max-global 1000 \
+	--max-local 200 -q -o "$T/o5.imu" --changes "$T/eq28.json" >/dev/null 2>&1
+check "today's isolator-position optimum (Eq. 28) moves the coupled components by < 1 dB RMS" \
+	"$PYTHON" -c 'import json, sys; c = json.load(open(sys.argv[1])); print(c["rms_change_dB"]); assert abs(c["rms_change_dB"]) < 1 and c["changes"][0]["variable"][0] in "xz"' "$T/eq28.json"
+
 # ---- bad input: one line each, naming the file and the problem ----
 bad_torques() { # NAME PATTERN JSON
 	printf '%s\n' "$3" >"$T/bad.json"
