@@ -38,16 +38,17 @@ static int take_record(struct torque_set *ts, json_t *r, int k, bool seen[], con
 			       name, k, gs, ts->n_gyros);
 	if (seen[n - 1])
 		return dl_fail(err, DL_EINVAL, "%s: record %d: gyro '%s' given twice", name, k, gs);
-	if (!json_is_array(t) || json_array_size(t) != 2 ||
-	    !json_is_number(json_array_get(t, 0)) || !json_is_number(json_array_get(t, 1)))
+	if (!json_is_array(t) || json_array_size(t) != 2 || !json_is_number(json_array_get(t, 0)) ||
+	    !json_is_number(json_array_get(t, 1)))
 		return dl_fail(err, DL_EINVAL,
-			       "%s: record %d (%s): \"torque_Nm\" must be [re, im] in N m", name,
-			       k, gs);
+			       "%s: record %d (%s): \"torque_Nm\" must be [re, im] in N m", name, k,
+			       gs);
 	double re = json_number_value(json_array_get(t, 0));
 	double im = json_number_value(json_array_get(t, 1));
 	if (!isfinite(re) || !isfinite(im) || fabs(re) > 1e6 || fabs(im) > 1e6)
-		return dl_fail(err, DL_EINVAL, "%s: record %d (%s): torque %g%+gi N m is not sensible",
-			       name, k, gs, re, im);
+		return dl_fail(err, DL_EINVAL,
+			       "%s: record %d (%s): torque %g%+gi N m is not sensible", name, k, gs,
+			       re, im);
 	seen[n - 1] = true;
 	ts->torque_Nm[n - 1] = re + I * im;
 	return 0;
@@ -107,8 +108,8 @@ int torques_parse(struct torque_set *ts, const char *text, size_t len, const cha
 			off++;
 		if (off >= len)
 			break;
-		v = json_loadb(text + off, len - off, JSON_DISABLE_EOF_CHECK | JSON_REJECT_DUPLICATES,
-			       &je);
+		v = json_loadb(text + off, len - off,
+			       JSON_DISABLE_EOF_CHECK | JSON_REJECT_DUPLICATES, &je);
 		if (!v)
 			return dl_fail(err, DL_EINVAL, "%s: not JSON: %s (near byte %zu)", name,
 				       je.text, off + (size_t)je.position);
@@ -120,10 +121,11 @@ int torques_parse(struct torque_set *ts, const char *text, size_t len, const cha
 		return rc;
 	for (int g = 0; g < n_gyros; g++)
 		if (!seen[g])
-			return dl_fail(err, DL_EINVAL,
-				       "%s: no torque for gyro g%d (the IMU file has %d gyros; give "
-				       "every one, 0 for a gyro that does not dither)",
-				       name, g + 1, n_gyros);
+			return dl_fail(
+				err, DL_EINVAL,
+				"%s: no torque for gyro g%d (the IMU file has %d gyros; give "
+				"every one, 0 for a gyro that does not dither)",
+				name, g + 1, n_gyros);
 	{
 		struct sha256 h;
 		sha256_init(&h);

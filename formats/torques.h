@@ -20,7 +20,7 @@
 #include "imu.h"
 
 struct torque_set {
-	int n_gyros;                           /* of the IMU file it was checked against */
+	int n_gyros;                             /* of the IMU file it was checked against */
 	double complex torque_Nm[IMU_MAX_GYROS]; /* peak complex torque of gyro g */
 	char path[1024];
 	char sha256[65];

@@ -27,7 +27,7 @@ static void rank_top(struct dch_single *s, const double complex *a0, const doubl
 	s->n_top = 0;
 	for (int c = 0; c < nc; c++) {
 		double db = cabs(a0[c]) > 0 && cabs(a[c]) > 0 ? 20 * log10(cabs(a[c]) / cabs(a0[c]))
-							       : 0;
+							      : 0;
 		int k = s->n_top < DCH_TOP ? s->n_top++ : DCH_TOP;
 		if (k == DCH_TOP && db >= s->top_db[DCH_TOP - 1])
 			continue;
@@ -112,15 +112,18 @@ int dch_vars_between(const struct imu_desc *d0, const struct imu_desc *d1, struc
 		const struct imu_isolator *a = &d0->iso[j], *b = &d1->iso[j];
 		double f = b->k_axial / a->k_axial;
 		if (strcmp(a->name, b->name))
-			return dl_fail(err, DL_EINVAL, "%s and %s: isolator %d is '%s' in one, '%s' "
-				       "in the other", d0->path, d1->path, j + 1, a->name, b->name);
+			return dl_fail(err, DL_EINVAL,
+				       "%s and %s: isolator %d is '%s' in one, '%s' "
+				       "in the other",
+				       d0->path, d1->path, j + 1, a->name, b->name);
 		for (int c = 0; c < 3; c++)
 			if (!same(a->pos[c], b->pos[c])) {
 				v[n] = (struct dcp_var){ j, c, -HUGE_VAL, HUGE_VAL, DCP_POSITION };
 				x[n++] = b->pos[c];
 			}
 		if (!same(f, 1)) {
-			if (!same(b->k_radial / a->k_radial, f) || !same(b->k_radial2 / a->k_radial2, f))
+			if (!same(b->k_radial / a->k_radial, f) ||
+			    !same(b->k_radial2 / a->k_radial2, f))
 				return dl_fail(err, DL_EINVAL,
 					       "%s: isolator %s's stiffnesses change by different "
 					       "factors (a design change scales them together)",
@@ -134,8 +137,10 @@ int dch_vars_between(const struct imu_desc *d0, const struct imu_desc *d1, struc
 		    !same(d0->trim[t].pos[0], d1->trim[t].pos[0]) ||
 		    !same(d0->trim[t].pos[1], d1->trim[t].pos[1]) ||
 		    !same(d0->trim[t].pos[2], d1->trim[t].pos[2]))
-			return dl_fail(err, DL_EINVAL, "%s and %s: trim site %d differs in name or "
-				       "position", d0->path, d1->path, t + 1);
+			return dl_fail(err, DL_EINVAL,
+				       "%s and %s: trim site %d differs in name or "
+				       "position",
+				       d0->path, d1->path, t + 1);
 		if (!same(d0->trim[t].mass, d1->trim[t].mass)) {
 			v[n] = (struct dcp_var){ t, 4, d1->trim[t].mass_min, d1->trim[t].mass_max,
 						 DCP_TRIM };

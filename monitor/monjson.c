@@ -153,7 +153,7 @@ static void status_body(struct mon *m, FILE *f)
 		fprintf(f, "%s{", p > 1 ? "," : "");
 		jstr(f, "group", name);
 		fputs(",\"fraction\":", f);
-		jnum(f, rf_completeness(m->r, g));
+		jnum(f, m->complete[p - 1]);
 		fputc('}', f);
 	}
 	fprintf(f, "],\"gaps\":%lld,\"events\":%lld,\"last_events\":[", (long long)m->n_gaps,

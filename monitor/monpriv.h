@@ -92,6 +92,7 @@ struct mon {
 	struct rf_gap last_gaps[MON_LAST_RECORDS];
 	struct rf_event last_events[MON_LAST_RECORDS];
 	uint64_t frames[RF_FRAMES_NCAUSES];
+	double complete[CHT_MAX_POINTS + CHT_MAX_GYROS]; /* points, then gyros */
 
 	/* writer */
 	int writer_pid;

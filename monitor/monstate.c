@@ -278,7 +278,15 @@ int mon_update(struct mon *m, struct dl_err *err)
 
 	if (rc)
 		return rc;
-	m->meta = *rf_meta(m->r);
+	/* Nothing flushed since the last call (most ticks): only the writer
+	 * may have gone; the records and counters are as they were. */
+	const struct rf_meta *now = rf_meta(m->r);
+	if (m->generation && now->last_flush_unix_ns == m->meta.last_flush_unix_ns &&
+	    now->n_rows == m->meta.n_rows && now->closed_cleanly == m->meta.closed_cleanly) {
+		update_writer(m);
+		return 0;
+	}
+	m->meta = *now;
 	/* While the file is being written, only what the last flush
 	 * vouched for: rows past it may be extended but not yet filled. */
 	int64_t rows = m->meta.n_rows, secs = m->meta.n_rlg_seconds;
@@ -295,6 +303,12 @@ int mon_update(struct mon *m, struct dl_err *err)
 		return rc;
 	if ((rc = rf_frame_counts(m->r, m->frames, err)))
 		return rc;
+	/* read here, so that answering never touches HDF5 */
+	for (int p = 0; p < m->tab->n_points + m->tab->n_gyros; p++)
+		m->complete[p] =
+			rf_completeness(m->r, p < m->tab->n_points
+						      ? p + 1
+						      : RF_GROUP_GYRO_BASE + p - m->tab->n_points);
 	update_writer(m);
 	if (m->consumed != before || m->rlg_consumed != rlg_before || m->n_gaps != gaps) {
 		m->generation++;
@@ -394,8 +408,12 @@ struct mon *mon_open(const char *path, const struct mon_opts *o, struct dl_err *
 	if (size_rings(m, o, err))
 		goto fail;
 	restart_at(m, 0);
-	if (o->reference && mon_reference_load(m, o->reference, err))
+	if (o->reference && mon_reference_load(m, o->reference, err)) {
+		char why[sizeof(err->msg)];
+		dl_strlcpy(why, err->msg, sizeof(why));
+		dl_fail(err, err->code, "--reference: %s", why);
 		goto fail;
+	}
 	if (mon_update(m, err) < 0)
 		goto fail;
 	return m;

@@ -40,8 +40,7 @@ void rec_sentence(char *buf, size_t n, const struct imu_desc *d, const struct dc
 	}
 }
 
-static void channel_parts(const struct imu_desc *d, int k, const char **point, char *axis,
-			  size_t n)
+static void channel_parts(const struct imu_desc *d, int k, const char **point, char *axis, size_t n)
 {
 	int p, a;
 
@@ -86,13 +85,14 @@ static double rms_db(const struct dch_eval *e)
 	return 20 * log10(e->rms1 / e->rms0);
 }
 
-int rec_text(FILE *f, const struct imu_desc *d, const struct dcp_var *v,
-	     const struct dch_eval *e, const struct rec_drive *drv, int n_best)
+int rec_text(FILE *f, const struct imu_desc *d, const struct dcp_var *v, const struct dch_eval *e,
+	     const struct rec_drive *drv, int n_best)
 {
 	char name[32], line[1024];
 
-	fprintf(f, "\nPredicted coupled components (m/s^2 peak; each channel at the in-system\n"
-		   "resonance of the gyro along its axis)\n");
+	fprintf(f,
+		"\nPredicted coupled components (m/s^2 peak; each channel at the in-system\n"
+		"resonance of the gyro along its axis)\n");
 	fprintf(f, "torques: %s\n", drv->source);
 	fprintf(f, "%-8s %-5s %17s %11s %11s %10s\n", "channel", "gyro", "frequency Hz", "before",
 		"after", "change dB");
@@ -131,8 +131,8 @@ static const char *unit_name(enum dcp_kind k)
 	return k == DCP_TRIM ? "kg" : k == DCP_STIFFNESS ? "factor" : "m";
 }
 
-int rec_json(FILE *f, const struct imu_desc *d, const struct dcp_var *v,
-	     const struct dch_eval *e, const struct rec_drive *drv, const struct provenance *prov)
+int rec_json(FILE *f, const struct imu_desc *d, const struct dcp_var *v, const struct dch_eval *e,
+	     const struct rec_drive *drv, const struct provenance *prov)
 {
 	char name[64], ax[8], line[1024];
 	const char *pt;
@@ -171,8 +171,9 @@ int rec_json(FILE *f, const struct imu_desc *d, const struct dcp_var *v,
 	for (int i = 0; i < e->n_single; i++) {
 		const struct dch_single *s = &e->single[i];
 		dcp_var_name(d, &v[s->var], name, sizeof(name));
-		fprintf(f, "    {\"rank\": %d, \"variable\": \"%s\", \"unit\": \"%s\", \"from\": %.17g, "
-			   "\"to\": %.17g, \"rms_change_dB\": %.17g, \"text\": ",
+		fprintf(f,
+			"    {\"rank\": %d, \"variable\": \"%s\", \"unit\": \"%s\", \"from\": %.17g, "
+			"\"to\": %.17g, \"rms_change_dB\": %.17g, \"text\": ",
 			i + 1, name, unit_name(v[s->var].kind), s->from, s->to, s->rms_db);
 		single_text(line, sizeof(line), d, v, e, s);
 		dl_json_string(f, line);
@@ -203,16 +204,18 @@ void rec_html(FILE *f, const struct imu_desc *d, const char *design_path, const 
 {
 	char name[32], line[1024];
 
-	fprintf(f, "<section id=\"recommendation\">\n<h2>What to change: the recommended design</h2>\n");
+	fprintf(f,
+		"<section id=\"recommendation\">\n<h2>What to change: the recommended design</h2>\n");
 	fprintf(f, "<p>The model's prediction for <code>");
 	html_esc(f, design_path);
 	fprintf(f, "</code> against <code>");
 	html_esc(f, d->path);
 	fprintf(f, "</code>, each gyro driven by the torques of ");
 	html_esc(f, drv->source);
-	fprintf(f, "; each accelerometer channel read at the in-system dither resonance of the "
-		   "gyro along its axis (the coupled component, the paper's Table 8).  RMS of the "
-		   "%d coupled components: %.3e &rarr; %.3e m/s&sup2; (<b>%+.1f dB</b>).</p>\n",
+	fprintf(f,
+		"; each accelerometer channel read at the in-system dither resonance of the "
+		"gyro along its axis (the coupled component, the paper's Table 8).  RMS of the "
+		"%d coupled components: %.3e &rarr; %.3e m/s&sup2; (<b>%+.1f dB</b>).</p>\n",
 		e->na, e->rms0, e->rms1, rms_db(e));
 	if (!e->n_single)
 		fprintf(f, "<p>The design changes nothing: no recommendation.</p>\n");
@@ -226,16 +229,18 @@ void rec_html(FILE *f, const struct imu_desc *d, const char *design_path, const 
 	}
 	if (e->n_single)
 		fprintf(f, "</ol>\n");
-	fprintf(f, "<table class=\"num\"><thead><tr><th>channel</th><th>gyro</th>"
-		   "<th>frequency Hz</th><th>before m/s&sup2;</th><th>after m/s&sup2;</th>"
-		   "<th>change dB</th></tr></thead><tbody>\n");
+	fprintf(f,
+		"<table class=\"num\"><thead><tr><th>channel</th><th>gyro</th>"
+		"<th>frequency Hz</th><th>before m/s&sup2;</th><th>after m/s&sup2;</th>"
+		"<th>change dB</th></tr></thead><tbody>\n");
 	for (int k = 0; k < e->na; k++) {
 		int g = e->gyro[k];
 		imr_accel_name(d, k, name, sizeof(name));
 		fprintf(f, "<tr><td>");
 		html_esc(f, name);
-		fprintf(f, "</td><td>g%d</td><td>%.2f &rarr; %.2f</td><td>%.3e</td><td>%.3e</td>"
-			   "<td>%+.2f</td></tr>\n",
+		fprintf(f,
+			"</td><td>g%d</td><td>%.2f &rarr; %.2f</td><td>%.3e</td><td>%.3e</td>"
+			"<td>%+.2f</td></tr>\n",
 			g + 1, e->f0_Hz[g], e->f1_Hz[g], cabs(e->a0[k]), cabs(e->a1[k]),
 			dch_change_db(e, k));
 	}

@@ -36,13 +36,13 @@ void rec_component_name(char *buf, size_t n, const struct imu_desc *d, const str
  * The per-component table and the best n_best single changes as text.
  * Returns 0 / on a write error DL_EIO.
  */
-int rec_text(FILE *f, const struct imu_desc *d, const struct dcp_var *v,
-	     const struct dch_eval *e, const struct rec_drive *drv, int n_best);
+int rec_text(FILE *f, const struct imu_desc *d, const struct dcp_var *v, const struct dch_eval *e,
+	     const struct rec_drive *drv, int n_best);
 
 /* The same as one JSON object (formats/design-change.md), with
  * provenance.  Returns 0 / DL_EIO. */
-int rec_json(FILE *f, const struct imu_desc *d, const struct dcp_var *v,
-	     const struct dch_eval *e, const struct rec_drive *drv, const struct provenance *prov);
+int rec_json(FILE *f, const struct imu_desc *d, const struct dcp_var *v, const struct dch_eval *e,
+	     const struct rec_drive *drv, const struct provenance *prov);
 
 /* The report's recommendation section (an HTML fragment). */
 void rec_html(FILE *f, const struct imu_desc *d, const char *design_path, const struct dcp_var *v,

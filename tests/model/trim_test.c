@@ -23,20 +23,21 @@
  * isolators, one gyro, two points, and two trim sites. */
 static const char *block_text(double mass_a_g, char *buf, size_t n)
 {
-	snprintf(buf, n,
-		 "[imu]\nmass_kg = 4\ncentroid_mm = 10, 0, -5\n"
-		 "inertia_kg_mm2 = 20000, 0, 0,  0, 30000, 0,  0, 0, 40000\n"
-		 "includes_gyros = no\n"
-		 "[isolators]\naxis = 0, 0, 1\nk_axial_N_per_mm = 50\nk_radial_N_per_mm = 60\n"
-		 "loss_factor = 0.2\n"
-		 "[isolator 1]\nposition_mm = 80, 70, 50\n[isolator 2]\nposition_mm = -80, 70, -50\n"
-		 "[isolator 3]\nposition_mm = 80, -70, -50\n[isolator 4]\nposition_mm = -80, -70, 50\n"
-		 "[gyro 1]\naxis = 0, 0, 1\ndither_Hz = 500\nposition_mm = 0, 10, 0\n"
-		 "inertia_kg_mm2 = 400\nmass_kg = 0.3\nQ = 100\n"
-		 "[accel 1]\nposition_mm = 70, -60, 40\n[accel 2]\nposition_mm = -70, 60, -40\n"
-		 "[trim A]\nposition_mm = 60, 40, 30\nmass_range_g = 0, 200\nmass_g = %g\n"
-		 "[trim B]\nposition_mm = -50, -20, 45\nmass_range_g = 5, 100\n",
-		 mass_a_g);
+	snprintf(
+		buf, n,
+		"[imu]\nmass_kg = 4\ncentroid_mm = 10, 0, -5\n"
+		"inertia_kg_mm2 = 20000, 0, 0,  0, 30000, 0,  0, 0, 40000\n"
+		"includes_gyros = no\n"
+		"[isolators]\naxis = 0, 0, 1\nk_axial_N_per_mm = 50\nk_radial_N_per_mm = 60\n"
+		"loss_factor = 0.2\n"
+		"[isolator 1]\nposition_mm = 80, 70, 50\n[isolator 2]\nposition_mm = -80, 70, -50\n"
+		"[isolator 3]\nposition_mm = 80, -70, -50\n[isolator 4]\nposition_mm = -80, -70, 50\n"
+		"[gyro 1]\naxis = 0, 0, 1\ndither_Hz = 500\nposition_mm = 0, 10, 0\n"
+		"inertia_kg_mm2 = 400\nmass_kg = 0.3\nQ = 100\n"
+		"[accel 1]\nposition_mm = 70, -60, 40\n[accel 2]\nposition_mm = -70, 60, -40\n"
+		"[trim A]\nposition_mm = 60, 40, 30\nmass_range_g = 0, 200\nmass_g = %g\n"
+		"[trim B]\nposition_mm = -50, -20, 45\nmass_range_g = 5, 100\n",
+		mass_a_g);
 	return buf;
 }
 
@@ -70,7 +71,8 @@ TEST(parallel_axis_theorem_closed_form)
 	/* 150 g at A (60, 40, 30), 50 g at B (-50, -20, 45), mm */
 	const double M = 4, ma = 0.15, mb = 0.05, c[3] = { 10, 0, -5 };
 	const double pa[3] = { 60, 40, 30 }, pb[3] = { -50, -20, 45 };
-	double tot = M + ma + mb, g[3], Iref[3][3] = { { 20000, 0, 0 }, { 0, 30000, 0 }, { 0, 0, 40000 } };
+	double tot = M + ma + mb, g[3],
+	       Iref[3][3] = { { 20000, 0, 0 }, { 0, 30000, 0 }, { 0, 0, 40000 } };
 	double mt[2] = { ma, mb };
 
 	ASSERT(parse(&d, block_text(150, buf, sizeof buf), &err) == 0);

@@ -9,6 +9,7 @@
 # writer is killed with SIGKILL: the status must say so and the last data
 # still be served.  No server is left running (trap).
 . "$(dirname "$0")/../lib.sh"
+. "$(dirname "$0")/monlib.sh"
 
 D=$DITHERLAB
 CH=$SRC/testdata/paper-imu.channels
@@ -22,12 +23,8 @@ trap 'kill -9 $W $M 2>/dev/null; rm -rf "$T"' EXIT
 	--live 0.25 -o live.h5 &
 W=$!
 for _ in $(seq 50); do [ -s live.h5 ] && break; sleep 0.1; done
-"$D" monitor live.h5 --listen 127.0.0.1:0 --span 8 2>mon.err &
-M=$!
-for _ in $(seq 50); do grep -q 'serving' mon.err && break; sleep 0.1; done
-PORT=$(grep -oE 'http://127.0.0.1:[0-9]+/' mon.err | grep -oE '[0-9]+/$' | tr -d /)
+mon_start live.h5 --span 8
 check "the monitor says where it serves" test -n "$PORT"
-export PORT
 
 cat >get.py <<'PY'
 import json, os, sys, urllib.request, urllib.error
