@@ -53,7 +53,8 @@ static const struct po_opt options[] = {
 		       "channel-table file)"),
 	PO_STRING_OPT(0, "reference", &opts.reference, "FILE",
 		      "run file or spectrum file (ditherlab spectrum) whose\n"
-		      "coupled levels are shown beside the live ones"),
+		      "coupled levels are shown beside the live ones, or a\n"
+		      "level-limits table (formats/level-limits.md)"),
 	PO_STRING_OPT(0, "print", &print_url, "URL",
 		      "answer one API request (e.g. /api/levels) on\n"
 		      "stdout and exit, without serving"),
@@ -65,7 +66,7 @@ static const struct po_opt options[] = {
 
 const struct cmd_help cmd_monitor_help = {
 	"usage: ditherlab monitor RUN.h5 [--listen HOST:PORT] [--span S] [--resolution HZ]\n"
-	"       [--select LIST] [--reference RUN.h5] [--print URL]\n",
+	"       [--select LIST] [--reference RUN.h5|TABLE] [--print URL]\n",
 	"Serves a live view of a run file that capture or synth --live is writing\n"
 	"(or a finished one): open http://127.0.0.1:8080/ in a browser.  The page\n"
 	"shows spectra, the coupled dither level of every axis, channel health\n"

@@ -192,6 +192,8 @@ static void status_body(struct mon *m, FILE *f)
 	fprintf(f, ",\"segment_length\":%zu,\"hop\":%zu,\"segments_in_span\":%d,", m->seg_len,
 		m->hop, m->n_segs);
 	jstr(f, "reference", m->have_reference ? m->reference : "");
+	fputc(',', f);
+	jstr(f, "reference_kind", m->have_reference ? m->reference_kind : "");
 	fputs("}\n", f);
 }
 
@@ -412,7 +414,8 @@ static void spectrum(struct mon *m, mon_arg_fn arg, void *ctx, struct mon_reply 
 
 /* ---------------------------------------------------------- /api/levels */
 
-static void component(const struct mon *m, FILE *f, const double *amp, int g)
+/* Writes one component and returns its amplitude (NAN: no estimate). */
+static double component(const struct mon *m, FILE *f, const double *amp, int g)
 {
 	struct dl_err err = DL_ERR_INIT;
 	struct pk_estimate e;
@@ -433,6 +436,7 @@ static void component(const struct mon *m, FILE *f, const double *amp, int g)
 		jnum(f, e.amplitude);
 	}
 	fputc('}', f);
+	return err.msg[0] ? NAN : e.amplitude;
 }
 
 static void levels(struct mon *m, struct mon_reply *rep)
@@ -462,7 +466,8 @@ static void levels(struct mon *m, struct mon_reply *rep)
 		fprintf(f, ",\"point\":%d,\"axis\":\"%c\",\"averages\":%d,\"skipped\":%d", c->point,
 			c->axis, used, skipped);
 		if (!used) {
-			fputs(",\"coupled\":null,\"others\":[],", f);
+			fputs(",\"coupled\":null,\"others\":[],\"limit\":null,\"over_limit\":null,",
+			      f);
 			jstr(f, "why", "every segment of the span has missing samples (a gap)");
 			fputc('}', f);
 			continue;
@@ -470,12 +475,18 @@ static void levels(struct mon *m, struct mon_reply *rep)
 		for (size_t l = 0; l < m->lines; l++)
 			pw[l] = power_to(m, SPEC_Q_PEAK, l, pw[l]);
 		fputs(",\"coupled\":", f);
+		double level = cg < 0 ? NAN : component(m, f, pw, cg);
 		if (cg < 0)
 			fputs("null", f);
-		else
-			component(m, f, pw, cg);
 		fputs(",\"reference\":", f);
 		jnum(f, m->have_reference ? m->ref_level[c->index] : NAN);
+		double lim = m->have_reference ? m->limit[c->index] : NAN;
+		fputs(",\"limit\":", f);
+		jnum(f, lim);
+		fprintf(f, ",\"over_limit\":%s",
+			isnan(lim) || isnan(level) ? "null"
+			: level > lim              ? "true"
+						   : "false");
 		fputs(",\"others\":[", f);
 		for (int g = 0, first = 1; g < m->tab->n_gyros; g++) {
 			if (g == cg)

@@ -98,14 +98,17 @@ struct mon {
 	int writer_pid;
 	int64_t writer_checked_ns;
 
-	/* reference levels, by channel index of this run (NAN: none) */
+	/* reference levels or limits, by channel index of this run (NAN: none) */
 	bool have_reference;
 	char reference[1024];
+	const char *reference_kind; /* "run", "spectrum", "limits"; "" */
 	double ref_level[CHT_MAX_CHANNELS];
+	double limit[CHT_MAX_CHANNELS];
 };
 
-/* Loads the coupled levels of a reference run file (monref.c).  Returns
- * 0 / on error a DL_E* code. */
+/* Loads the coupled levels of a reference run or spectrum file, or the
+ * limits of a level-limits table (monref.c).  Returns 0 / on error a
+ * DL_E* code. */
 int mon_reference_load(struct mon *m, const char *path, struct dl_err *err);
 
 /* The span the spectra cover now: segments [*j0, m->seg_next).  Returns

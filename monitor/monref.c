@@ -9,11 +9,14 @@
  * settings as the live spectra) or a spectrum file that `ditherlab
  * spectrum` wrote; either way the level is the same amplitude-exact peak
  * estimate /api/levels gives (analyze/peaks.h), at the dither frequency
- * of the gyro coupled to the channel's axis in the live run's table.
+ * of the gyro coupled to the channel's axis in the live run's table.  Or
+ * it is a level-limits table (formats/level-limits.md): the most each
+ * axis may show, flagged when the live level exceeds it.
  */
 #include "monpriv.h"
 #include "../analyze/peaks.h"
 #include "../analyze/specrun.h"
+#include "../formats/levlimits.h"
 
 #include <math.h>
 #include <string.h>
@@ -47,7 +50,16 @@ int mon_reference_load(struct mon *m, const char *path, struct dl_err *err)
 
 	memset(&s, 0, sizeof(s));
 	for (int c = 0; c < CHT_MAX_CHANNELS; c++)
-		m->ref_level[c] = NAN;
+		m->ref_level[c] = m->limit[c] = NAN;
+	dl_strlcpy(m->reference, path, sizeof(m->reference));
+	if (lim_probe(path)) {
+		if ((rc = lim_load(path, m->tab, m->limit, err)) < 0)
+			return rc;
+		m->have_reference = true;
+		m->reference_kind = "limits";
+		return 0;
+	}
+	m->reference_kind = spf_probe(path) ? "spectrum" : "run";
 	if ((rc = load_spectra(m, path, &s, err)) || (rc = win_parse(s.window, &w, err)))
 		goto out;
 	for (int c = 0; c < m->tab->n_channels; c++) {
@@ -73,10 +85,8 @@ int mon_reference_load(struct mon *m, const char *path, struct dl_err *err)
 			err, DL_EINVAL,
 			"%s: no channel of the monitored run has a coupled level there (no channel of the same name with a complete segment and a peak at its dither frequency)",
 			path);
-	else {
+	else
 		m->have_reference = true;
-		dl_strlcpy(m->reference, path, sizeof(m->reference));
-	}
 out:
 	spf_release(&s);
 	return rc;

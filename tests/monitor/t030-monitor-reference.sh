@@ -3,8 +3,9 @@
 # t030-monitor-reference.sh - the before-build levels beside the live ones
 # (--reference) and the channel selection (--select), through --print:
 # the reference's coupled levels are the amplitudes it was synthesised
-# with (1 %), the same from the run file or from its spectrum file, and
-# only the selected channels have spectra and levels.
+# with (1 %), the same from the run file or from its spectrum file; a
+# level-limits table gives each channel the limit its lines say and flags
+# the levels above it; only the selected channels have spectra and levels.
 . "$(dirname "$0")/../lib.sh"
 
 D=$DITHERLAB
@@ -32,8 +33,43 @@ check "--reference SPECTRUM.h5: the same from a spectrum file" sh -c \
 	"'$D' monitor after.h5 --reference before-spec.h5 --print /api/levels >l2.json && '$PYTHON' ref.py l2.json before-spec.h5"
 check_fails "--reference that is missing: one line, exit 1" 1 "no-such.h5" \
 	"$D" monitor after.h5 --reference no-such.h5 --print /api/levels
-check_fails "--reference that is not a run or spectrum file" 1 "paper-imu.channels" \
+check_fails "--reference that is no run, spectrum file or limits table: FILE:LINE" 1 "paper-imu.channels:1: expected" \
 	"$D" monitor after.h5 --reference "$CH" --print /api/levels
+
+# ---- a level-limits table (formats/level-limits.md) ----
+cat >limits.txt <<'LIM'
+# coupled dither level limits, m/s^2 peak
+all  1.0
+y    0.15      # every y axis
+1    0.7       # every axis of point 1
+1x,  0.5
+LIM
+cat >lim.py <<'PY'
+import json, sys
+L = json.load(open(sys.argv[1]))
+lv = {c["name"]: c for c in L["channels"]}
+want = {"1x": 0.5, "1y": 0.7, "1z": 0.7, "2x": 1.0, "2y": 0.15, "3y": 0.15, "8z": 1.0}
+for ch, lim in want.items():
+    assert lv[ch]["limit"] == lim, (ch, lv[ch]["limit"], lim)
+# live levels: 1x 0.6 > 0.5, 2y 0.2 > 0.15; the rest is noise, far below
+over = sorted(c for c in lv if lv[c]["over_limit"])
+assert over == ["1x", "2y"], over
+assert all(lv[c]["reference"] is None for c in lv)
+print("limits", {c: lv[c]["limit"] for c in want}, "over:", over)
+PY
+check "--reference TABLE: limits per channel, point, axis, all; levels above flagged" sh -c \
+	"'$D' monitor after.h5 --reference limits.txt --print /api/levels >l3.json && '$PYTHON' lim.py l3.json"
+# bad tables: one line naming FILE:LINE, exit 1
+while IFS='|' read -r name text pat; do
+	printf "$text" >bad.txt
+	check_fails "limits table with $name" 1 "bad.txt:$pat" \
+		"$D" monitor after.h5 --reference bad.txt --print /api/levels
+done <<'BAD'
+a name that is no channel of the run|all 1.0\n9z 0.5\n|2: '9z' names no channel
+a limit that is not positive|1x -0.5\n|1: limit '-0.5' is not a positive number
+three fields on a line|1x 0.5 0.6\n|1: expected 'CHANNEL LIMIT'
+no limits at all|# nothing\n\n| no limits in it
+BAD
 
 cat >sel.py <<'PY'
 import json, subprocess, sys
