@@ -97,6 +97,25 @@ static bool same(double a, double b)
 	return fabs(a - b) <= 1e-9 * fmax(fabs(a), fabs(b)) + 1e-12;
 }
 
+/* The same block and gyros: what a design change does not touch. */
+static bool same_body(const struct imu_desc *d0, const struct imu_desc *d1)
+{
+	bool ok = same(d0->mass, d1->mass);
+
+	for (int a = 0; a < 3; a++) {
+		ok = ok && same(d0->centroid[a], d1->centroid[a]);
+		for (int b = 0; b < 3; b++)
+			ok = ok && same(d0->inertia[a][b], d1->inertia[a][b]);
+	}
+	for (int g = 0; g < d0->n_gyros; g++)
+		for (int a = 0; a < 3; a++)
+			ok = ok && same(d0->gyro[g].pos[a], d1->gyro[g].pos[a]) &&
+			     same(d0->gyro[g].axis[a], d1->gyro[g].axis[a]) &&
+			     same(d0->gyro[g].J, d1->gyro[g].J) &&
+			     same(d0->gyro[g].k_dither, d1->gyro[g].k_dither);
+	return ok;
+}
+
 int dch_vars_between(const struct imu_desc *d0, const struct imu_desc *d1, struct dcp_var *v,
 		     double *x, struct dl_err *err)
 {
@@ -107,6 +126,12 @@ int dch_vars_between(const struct imu_desc *d0, const struct imu_desc *d1, struc
 		return dl_fail(err, DL_EINVAL,
 			       "%s and %s are not versions of one IMU build (different isolators, "
 			       "gyros, accelerometer points or trim sites)",
+			       d0->path, d1->path);
+	if (!same_body(d0, d1))
+		return dl_fail(err, DL_EINVAL,
+			       "%s and %s: the [imu] mass properties or the gyros differ: not a "
+			       "design change of isolators and trim masses (as `model optimize` "
+			       "writes)",
 			       d0->path, d1->path);
 	for (int j = 0; j < d0->n_isolators; j++) {
 		const struct imu_isolator *a = &d0->iso[j], *b = &d1->iso[j];
@@ -122,8 +147,9 @@ int dch_vars_between(const struct imu_desc *d0, const struct imu_desc *d1, struc
 				x[n++] = b->pos[c];
 			}
 		if (!same(f, 1)) {
-			if (!same(b->k_radial / a->k_radial, f) ||
-			    !same(b->k_radial2 / a->k_radial2, f))
+			/* the file holds stiffnesses to 4 decimals of N/mm */
+			if (fabs(b->k_radial / a->k_radial - f) > 1e-5 * f ||
+			    fabs(b->k_radial2 / a->k_radial2 - f) > 1e-5 * f)
 				return dl_fail(err, DL_EINVAL,
 					       "%s: isolator %s's stiffnesses change by different "
 					       "factors (a design change scales them together)",

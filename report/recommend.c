@@ -137,14 +137,17 @@ int rec_json(FILE *f, const struct imu_desc *d, const struct dcp_var *v, const s
 	char name[64], ax[8], line[1024];
 	const char *pt;
 
-	fprintf(f, "{\n  \"torques\": {\"source\": ");
+	/* the torques as formats/torques.md records, so that this file
+	 * drives `model simulate --torques` of both designs */
+	fprintf(f, "{\n  \"torques_source\": ");
 	dl_json_string(f, drv->source);
-	fprintf(f, ", \"torque_Nm\": [");
+	fprintf(f, ",\n  \"torques\": [");
 	for (int g = 0; g < e->ng; g++) {
-		fprintf(f, "%s", g ? ", " : "");
+		fprintf(f, "%s{\"gyro\": \"g%d\", \"torque_Nm\": ", g ? ", " : "", g + 1);
 		json_complex(f, drv->torque[g]);
+		fputc('}', f);
 	}
-	fprintf(f, "]},\n  \"gyros\": [");
+	fprintf(f, "],\n  \"gyros\": [");
 	for (int g = 0; g < e->ng; g++)
 		fprintf(f, "%s{\"gyro\": \"g%d\", \"f_before_Hz\": %.17g, \"f_after_Hz\": %.17g}",
 			g ? ", " : "", g + 1, e->f0_Hz[g], e->f1_Hz[g]);
@@ -230,9 +233,12 @@ void rec_html(FILE *f, const struct imu_desc *d, const char *design_path, const 
 	if (e->n_single)
 		fprintf(f, "</ol>\n");
 	fprintf(f,
-		"<table class=\"num\"><thead><tr><th>channel</th><th>gyro</th>"
-		"<th>frequency Hz</th><th>before m/s&sup2;</th><th>after m/s&sup2;</th>"
-		"<th>change dB</th></tr></thead><tbody>\n");
+		"<table class=\"num\" id=\"recommendation-components\"><thead><tr>"
+		"<th data-col=\"channel\">channel</th><th data-col=\"gyro\">gyro</th>"
+		"<th data-col=\"frequency_Hz\">frequency Hz</th>"
+		"<th data-col=\"before_m_s2\">before m/s&sup2;</th>"
+		"<th data-col=\"after_m_s2\">after m/s&sup2;</th>"
+		"<th data-col=\"change_dB\">change dB</th></tr></thead><tbody>\n");
 	for (int k = 0; k < e->na; k++) {
 		int g = e->gyro[k];
 		imr_accel_name(d, k, name, sizeof(name));
