@@ -25,10 +25,11 @@ static int resolve(const struct chantab *t, const char *who, bool on[CHT_MAX_CHA
 	memset(on, 0, CHT_MAX_CHANNELS * sizeof(bool));
 	for (int k = 0; k < t->n_channels; k++) {
 		const struct cht_channel *ch = &t->ch[k];
-		bool hit = c >= 0 ? k == c
-		     : !strcasecmp(who, "all") ? true
-		     : (*end == 0 && end != who) ? ch->point == p
-		     : strlen(who) == 1 && (who[0] | 0x20) == ch->axis;
+		bool hit = c >= 0                  ? k == c
+			 : !strcasecmp(who, "all") ? true
+			 : (*end == 0 && end != who)
+				 ? ch->point == p
+				 : strlen(who) == 1 && (who[0] | 0x20) == ch->axis;
 		if (hit) {
 			on[k] = true;
 			n++;
@@ -52,8 +53,8 @@ int lim_parse(const char *text, size_t len, const char *name, const struct chant
 		char buf[256], who[64], val[64], extra[8];
 		line++;
 		if (ll >= sizeof(buf))
-			return dl_fail(err, DL_EINVAL, "%s:%d: line longer than %zu characters", name,
-				       line, sizeof(buf) - 1);
+			return dl_fail(err, DL_EINVAL, "%s:%d: line longer than %zu characters",
+				       name, line, sizeof(buf) - 1);
 		memcpy(buf, p, ll);
 		buf[ll] = 0;
 		p += ll + (nl != NULL);
@@ -71,14 +72,15 @@ int lim_parse(const char *text, size_t len, const char *name, const struct chant
 			continue; /* blank or comment */
 		if (f != 2)
 			return dl_fail(err, DL_EINVAL,
-				       "%s:%d: expected 'CHANNEL LIMIT' (e.g. '1x 0.8'), got %s", name,
-				       line, f == 1 ? "a name alone" : "more than two fields");
+				       "%s:%d: expected 'CHANNEL LIMIT' (e.g. '1x 0.8'), got %s",
+				       name, line,
+				       f == 1 ? "a name alone" : "more than two fields");
 		char *e;
 		double v = strtod(val, &e);
 		if (*e || !isfinite(v) || v <= 0)
 			return dl_fail(err, DL_EINVAL,
-				       "%s:%d: limit '%s' is not a positive number (m/s^2 peak)", name,
-				       line, val);
+				       "%s:%d: limit '%s' is not a positive number (m/s^2 peak)",
+				       name, line, val);
 		if (!resolve(t, who, on))
 			return dl_fail(
 				err, DL_EINVAL,
@@ -91,7 +93,8 @@ int lim_parse(const char *text, size_t len, const char *name, const struct chant
 	for (int k = 0; k < t->n_channels; k++)
 		n += !isnan(limit[k]);
 	if (!n)
-		return dl_fail(err, DL_EINVAL, "%s: no limits in it (lines look like '1x 0.8')", name);
+		return dl_fail(err, DL_EINVAL, "%s: no limits in it (lines look like '1x 0.8')",
+			       name);
 	return n;
 }
 
