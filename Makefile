@@ -18,7 +18,7 @@
 # libditherlab.a, a new tests/<module>/*_test.c is a new test program.
 
 # Linked dynamically through pkg-config.
-PKGS     := fftw3 sndfile nlopt inih libdeflate sqlite3 libmicrohttpd
+PKGS     := fftw3 sndfile nlopt inih libdeflate sqlite3 libmicrohttpd cminpack
 # Linked statically, because each process paid for them at start-up:
 # libhdf5.so drags in libcurl and its ~25 TLS/LDAP/Kerberos libraries
 # (30 ms of relocations before main), OpenBLAS spun up its thread pool

@@ -2,8 +2,8 @@
 /*
  * cmd-model.c - `ditherlab model SUB IMU ...`: the IMU dynamic model from
  * the command line.  One command with sub-subcommands dispatched from the
- * table below (modes, frf, peaks here; optimize and simulate in
- * cmd-model-optimize.c and cmd-model-simulate.c); each parses its
+ * table below (modes, frf, peaks here; optimize, simulate, torque and
+ * fit in cmd-model-<sub>.c); each parses its
  * options, calls model/ for the numbers and report/modeltab for the
  * tables and files.
  */
@@ -73,6 +73,16 @@ static const struct cmd_sub model_subs[] = {
 	  model_optimize_opts },
 	{ "simulate IMU --channels TABLE -o RUN.h5",
 	  "a synthetic run of the predicted accelerations", model_simulate_opts },
+	{ "torque IMU RUN.h5|ODS.h5",
+	  "each gyro's dither torque identified from the measured\n"
+	  "operating shape (weighted least squares on the model's\n"
+	  "FRFs), and the per-channel residual",
+	  model_torque_opts },
+	{ "fit IMU RUN.h5 [RUN2.h5 ...] --free LIST -o FITTED.imu",
+	  "model updating: fit the free parameters so the model\n"
+	  "reproduces the measured shapes (torques by variable\n"
+	  "projection, MINPACK Levenberg-Marquardt)",
+	  model_fit_opts },
 	{ NULL, NULL, NULL },
 };
 
@@ -278,6 +288,8 @@ static const struct {
 	{ "peaks", sub_peaks },
 	{ "optimize", model_sub_optimize },
 	{ "simulate", model_sub_simulate },
+	{ "torque", model_sub_torque },
+	{ "fit", model_sub_fit },
 };
 
 int cmd_model(int argc, char **argv)
@@ -285,7 +297,8 @@ int cmd_model(int argc, char **argv)
 	const char *names[sizeof(subs) / sizeof(subs[0])], *near;
 
 	if (argc < 2)
-		usage_error(SUB, "which one: modes, frf, peaks, optimize or simulate?");
+		usage_error(SUB,
+			    "which one: modes, frf, peaks, optimize, simulate, torque or fit?");
 	for (size_t i = 0; i < sizeof(subs) / sizeof(subs[0]); i++) {
 		names[i] = subs[i].name;
 		if (!strcmp(argv[1], subs[i].name)) {
@@ -295,6 +308,7 @@ int cmd_model(int argc, char **argv)
 	}
 	near = po_closest(argv[1], names, (int)(sizeof(subs) / sizeof(subs[0])));
 	usage_error(SUB,
-		    "'%s' is not a model sub-command (modes, frf, peaks, optimize, simulate)%s%s%s",
+		    "'%s' is not a model sub-command (modes, frf, peaks, optimize, simulate, "
+		    "torque, fit)%s%s%s",
 		    argv[1], near ? "; did you mean '" : "", near ? near : "", near ? "'?" : "");
 }

@@ -4,6 +4,8 @@
  * (cli/modelcli.h).
  */
 #include "modelcli.h"
+#include "progline.h"
+#include "../analyze/ods.h"
 #include "../model/decouple.h"
 
 #include <errno.h>
@@ -92,4 +94,28 @@ void model_peaks_of(const struct imodel *m, double pk[IMU_MAX_GYROS][IMU_MAX_GYR
 
 	if (dcp_peaks(m, pk, f, &err))
 		die("%s: %s", path, err.msg);
+}
+
+void model_measure(const struct imu_desc *d, const char *path, const char *reference, bool quiet,
+		   struct tqid_meas *out)
+{
+	struct dl_err err = DL_ERR_INIT;
+	struct ods_set s;
+	int rc;
+
+	memset(&s, 0, sizeof s);
+	if (ods_file_probe(path)) {
+		rc = ods_file_read(path, &s, &err);
+	} else {
+		struct ods_options o;
+		ods_options_defaults(&o);
+		if (reference)
+			dl_strlcpy(o.reference, reference, sizeof o.reference);
+		rc = ods_compute(path, &o, &s, cli_progress(quiet), &err);
+	}
+	if (!rc)
+		rc = tqid_from_ods(d, &s, path, out, &err);
+	ods_set_release(&s);
+	if (rc)
+		die("%s", err.msg);
 }

@@ -16,6 +16,7 @@
 #include "parseopt.h"
 #include "../formats/imu.h"
 #include "../model/imumodel.h"
+#include "../model/torqueid.h"
 
 /* Options every sub-subcommand shares. */
 struct model_args {
@@ -32,7 +33,8 @@ extern struct model_args model_args;
 extern const struct po_opt model_common_opts[];
 
 /* Each sub-command's table, for `help model`. */
-extern const struct po_opt model_optimize_opts[], model_simulate_opts[];
+extern const struct po_opt model_optimize_opts[], model_simulate_opts[], model_torque_opts[],
+	model_fit_opts[];
 
 /* Parses a sub-command's argv (argv[0] its name) with its table; returns
  * the number of positional arguments, left in argv[0..]. */
@@ -57,8 +59,19 @@ void model_peaks_of(const struct imodel *m, double pk[IMU_MAX_GYROS][IMU_MAX_GYR
 FILE *model_open_out(struct outfile *of, const struct model_args *a);
 void model_close_out(FILE *f, struct outfile *of, const struct model_args *a);
 
+/*
+ * The measured operating shapes of `path` matched to d's gyros and
+ * accelerometer channels (model/torqueid.h): an ODS file as it is, a run
+ * file through analyze/ods.h with its defaults and `reference` (NULL:
+ * the largest channel per gyro).  Exits with one line on error.
+ */
+void model_measure(const struct imu_desc *d, const char *path, const char *reference, bool quiet,
+		   struct tqid_meas *out);
+
 /* The sub-commands in their own files. */
 int model_sub_optimize(struct model_args *a, int argc, char **argv);
 int model_sub_simulate(struct model_args *a, int argc, char **argv);
+int model_sub_torque(struct model_args *a, int argc, char **argv);
+int model_sub_fit(struct model_args *a, int argc, char **argv);
 
 #endif

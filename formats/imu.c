@@ -682,3 +682,76 @@ int imu_write(const struct imu_desc *d, const struct imu_desc *orig, const char 
 	}
 	return imu_text_end(f, &of, err);
 }
+
+/* Where imu_write_edits finds the lines it rewrites. */
+struct edit_scan {
+	const struct imu_edit *e;
+	int n;
+	int *key_line;     /* per edit: the line of its key, 0 if none */
+	int *section_line; /* per edit: its section's header line */
+};
+
+static int edit_scan_key(void *user, const char *section, const char *key, const char *value,
+			 int line, int section_line)
+{
+	struct edit_scan *s = user;
+
+	(void)value;
+	for (int i = 0; i < s->n; i++) {
+		if (strcmp(section, s->e[i].section))
+			continue;
+		s->section_line[i] = section_line;
+		for (int k = 0; k < 3 && s->e[i].keys[k]; k++)
+			if (!strcmp(key, s->e[i].keys[k]))
+				s->key_line[i] = line;
+	}
+	return 0;
+}
+
+/* The edited line of edit e: "key = value   ; comment". */
+static void edit_line(FILE *f, const struct imu_edit *e)
+{
+	fprintf(f, "%s = %s", e->keys[0], e->value);
+	if (e->was[0])
+		fprintf(f, "   ; %s", e->was);
+	fputc('\n', f);
+}
+
+int imu_write_edits(const struct imu_desc *d, const struct imu_edit *e, int n, const char *path,
+		    const char *header, bool force, struct dl_err *err)
+{
+	const char *p = d->text ? d->text : "";
+	int *lines = dl_calloc((size_t)(2 * n + 1), sizeof *lines), line = 1, rc;
+	struct edit_scan s = { e, n, lines, lines + n };
+	struct outfile of;
+	FILE *f;
+
+	rc = inifile_parse(p, strlen(p), d->path, edit_scan_key, &s, err);
+	for (int i = 0; !rc && i < n; i++)
+		if (!s.section_line[i])
+			rc = dl_fail(err, DL_EINVAL, "%s: no [%s] section with keys to put %s in",
+				     d->path, e[i].section, e[i].keys[0]);
+	if (rc || !(f = imu_text_begin(&of, path, header, force, err))) {
+		free(lines);
+		return rc ? rc : (err->code ? err->code : DL_EIO);
+	}
+	while (*p) {
+		const char *nl = strchr(p, '\n');
+		size_t l = nl ? (size_t)(nl - p) : strlen(p);
+		int done = 0;
+		for (int i = 0; i < n; i++)
+			if (s.key_line[i] == line && !done++)
+				edit_line(f, &e[i]);
+		if (!done)
+			fprintf(f, "%.*s\n", (int)l, p);
+		/* a key the section does not set yet goes right below its
+		 * header, so it overrides the [gyros]/[isolators] default */
+		for (int i = 0; i < n; i++)
+			if (!s.key_line[i] && s.section_line[i] == line)
+				edit_line(f, &e[i]);
+		p += l + (nl ? 1 : 0);
+		line++;
+	}
+	free(lines);
+	return imu_text_end(f, &of, err);
+}

@@ -116,6 +116,27 @@ FILE *imu_text_begin(struct outfile *of, const char *path, const char *header, b
  * failed.  Returns 0 / on error DL_EIO. */
 int imu_text_end(FILE *f, struct outfile *of, struct dl_err *err);
 
+/* One rewritten key of imu_write_edits. */
+struct imu_edit {
+	char section[IMU_NAME_LEN + 16]; /* "imu", "gyro 1", "isolator 3" */
+	const char *keys[3];             /* the key's spellings (one per unit)
+	                                    it replaces, NULL-ended; keys[0],
+	                                    whose unit value is in, is written */
+	char value[320];                 /* the new value text */
+	char was[320];                   /* trailing comment ("" for none) */
+};
+
+/*
+ * Writes the description as read (d->text) with each edit applied: the
+ * line of the edit's key in its section replaced, or, where the section
+ * does not set the key (it came from a default section), a new line right
+ * below the section header.  `header` as comment lines first; through
+ * common/outfile.h.  Returns 0 / on error a DL_E* code (DL_EINVAL: an
+ * edit's section is not in the file).
+ */
+int imu_write_edits(const struct imu_desc *d, const struct imu_edit *e, int n, const char *path,
+		    const char *header, bool force, struct dl_err *err);
+
 /* Index of the isolator named `name` ("1", "front-left"), or -1. */
 int imu_find_isolator(const struct imu_desc *d, const char *name);
 

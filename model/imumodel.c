@@ -29,8 +29,9 @@
 #define NF_MAX (6 * (1 + IMU_MAX_GYROS))
 
 struct imodel {
-	int ng, n, nf; /* gyros, reduced DOF, unconstrained DOF */
-	bool paper;    /* one loss factor on the whole K */
+	int ng, n, nf;  /* gyros, reduced DOF, unconstrained DOF */
+	unsigned flags; /* of imodel_create */
+	bool paper;     /* one loss factor on the whole K */
 	double paper_eta;
 	double c[3]; /* reference point */
 	int niso;
@@ -228,22 +229,33 @@ static void assemble_b(struct imodel *m)
 }
 
 /* Bt X B for an unconstrained matrix X (complex: K0; M0 goes through a
- * complex copy once). */
+ * complex copy once).  B is sparse (an identity, the cavities' transfer
+ * matrices and one axis per dither DOF: about 3 entries a row), so the
+ * product runs over its non-zeros: (Bt X) first, then times B.  This is
+ * what keeps a whole re-assembly (imodel_update, the model fit's inner
+ * loop) in microseconds. */
 static void reduce_complex(const struct imodel *m, const double complex *X, double complex *out)
 {
 	int n = m->n, nf = m->nf;
+	double complex BX[IMODEL_MAX_DOF * NF_MAX] = { 0 }; /* Bt X, n x nf */
 
-	for (int i = 0; i < n; i++)
+	for (int a = 0; a < nf; a++)
+		for (int i = 0; i < n; i++) {
+			double ba = m->B[a * n + i];
+			if (ba == 0)
+				continue;
+			for (int b = 0; b < nf; b++)
+				BX[i * nf + b] += ba * X[a * nf + b];
+		}
+	for (int i = 0; i < n * n; i++)
+		out[i] = 0;
+	for (int b = 0; b < nf; b++)
 		for (int j = 0; j < n; j++) {
-			double complex v = 0;
-			for (int a = 0; a < nf; a++) {
-				double ba = m->B[a * n + i];
-				if (ba == 0)
-					continue;
-				for (int b = 0; b < nf; b++)
-					v += ba * X[a * nf + b] * m->B[b * n + j];
-			}
-			out[i * n + j] = v;
+			double bb = m->B[b * n + j];
+			if (bb == 0)
+				continue;
+			for (int i = 0; i < n; i++)
+				out[i * n + j] += BX[i * nf + b] * bb;
 		}
 }
 
@@ -321,38 +333,23 @@ static void fast_stiffness(struct imodel *m)
 	}
 }
 
-struct imodel *imodel_create(const struct imu_desc *d, unsigned flags, struct dl_err *err)
+/* (Re)builds every matrix of m from d; m->ng, n, nf and flags are set.
+ * Returns 0 / DL_EINVAL (the masses do not make a physical body). */
+static int assemble(struct imodel *m, const struct imu_desc *d, struct dl_err *err)
 {
-	struct imodel *m;
 	double Mb[6][6];
-	static const char *names[6] = { "x", "y", "z", "rx", "ry", "rz" };
 
-	if (d->n_gyros > IMU_MAX_GYROS || d->n_isolators > IMU_MAX_ISOLATORS) {
-		dl_fail(err, DL_EINVAL, "%s: too many gyros or isolators", d->path);
-		return NULL;
-	}
-	m = dl_calloc(1, sizeof(*m));
-	m->ng = d->n_gyros;
-	m->n = 6 + m->ng;
-	m->nf = 6 * (1 + m->ng);
-	m->paper = (d->paper_damping || (flags & IMODEL_PAPER_DAMPING)) &&
-		   !(flags & IMODEL_PER_ELEMENT);
+	m->paper = (d->paper_damping || (m->flags & IMODEL_PAPER_DAMPING)) &&
+		   !(m->flags & IMODEL_PER_ELEMENT);
 	m->paper_eta = d->paper_loss_factor;
 	memcpy(m->c, d->centroid, sizeof(m->c));
 	m->niso = d->n_isolators;
 	memcpy(m->iso, d->iso, sizeof(m->iso[0]) * (size_t)m->niso);
 	memcpy(m->gyro, d->gyro, sizeof(m->gyro[0]) * (size_t)m->ng);
-	for (int k = 0; k < m->n; k++) {
-		if (k < 6)
-			dl_strlcpy(m->dof_names[k], names[k], sizeof(m->dof_names[k]));
-		else
-			snprintf(m->dof_names[k], sizeof(m->dof_names[k]), "phi%d", k - 5);
-	}
-	if (block_mass(m, d, Mb, err)) {
-		free(m);
-		return NULL;
-	}
+	if (block_mass(m, d, Mb, err))
+		return err->code;
 	/* Unconstrained mass: block at c, each cavity at its centroid. */
+	memset(m->M0, 0, sizeof(m->M0));
 	for (int i = 0; i < 6; i++)
 		for (int j = 0; j < 6; j++)
 			m->M0[i * m->nf + j] = Mb[i][j];
@@ -375,14 +372,46 @@ struct imodel *imodel_create(const struct imu_desc *d, unsigned flags, struct dl
 			m->M[i] = creal(Mc[i]);
 		free(M0c);
 	}
-	if (!sm_cholesky(m->n, m->M, m->U)) {
-		dl_fail(err, DL_EINVAL, "%s: the model's mass matrix is not positive definite",
-			d->path);
+	if (!sm_cholesky(m->n, m->M, m->U))
+		return dl_fail(err, DL_EINVAL,
+			       "%s: the model's mass matrix is not positive definite", d->path);
+	prepare_fast_stiffness(m);
+	return 0;
+}
+
+struct imodel *imodel_create(const struct imu_desc *d, unsigned flags, struct dl_err *err)
+{
+	struct imodel *m;
+	static const char *names[6] = { "x", "y", "z", "rx", "ry", "rz" };
+
+	if (d->n_gyros > IMU_MAX_GYROS || d->n_isolators > IMU_MAX_ISOLATORS) {
+		dl_fail(err, DL_EINVAL, "%s: too many gyros or isolators", d->path);
+		return NULL;
+	}
+	m = dl_calloc(1, sizeof(*m));
+	m->ng = d->n_gyros;
+	m->n = 6 + m->ng;
+	m->nf = 6 * (1 + m->ng);
+	m->flags = flags;
+	for (int k = 0; k < m->n; k++) {
+		if (k < 6)
+			dl_strlcpy(m->dof_names[k], names[k], sizeof(m->dof_names[k]));
+		else
+			snprintf(m->dof_names[k], sizeof(m->dof_names[k]), "phi%d", k - 5);
+	}
+	if (assemble(m, d, err)) {
 		free(m);
 		return NULL;
 	}
-	prepare_fast_stiffness(m);
 	return m;
+}
+
+int imodel_update(struct imodel *m, const struct imu_desc *d, struct dl_err *err)
+{
+	if (d->n_gyros != m->ng || d->n_isolators > IMU_MAX_ISOLATORS)
+		return dl_fail(err, DL_EINVAL, "%s: %d gyros, the model was built with %d", d->path,
+			       d->n_gyros, m->ng);
+	return assemble(m, d, err);
 }
 
 void imodel_destroy(struct imodel *m)

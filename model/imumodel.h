@@ -49,6 +49,15 @@ struct imodel;
 struct imodel *imodel_create(const struct imu_desc *d, unsigned flags, struct dl_err *err);
 void imodel_destroy(struct imodel *m);
 
+/*
+ * Re-assembles m from `d`, a description with the same gyros (the model
+ * fit's inner loop: new mass properties, centroid, dither or isolator
+ * stiffnesses, without a new allocation).  The flags of imodel_create
+ * stay.  On DL_EINVAL (as imodel_create) m must not be used until an
+ * update succeeds.
+ */
+int imodel_update(struct imodel *m, const struct imu_desc *d, struct dl_err *err);
+
 /* Number of DOF (6 + gyros) and of gyros. */
 int imodel_ndof(const struct imodel *m);
 int imodel_ngyros(const struct imodel *m);

@@ -13,6 +13,12 @@ given by `axis`.
     refmodel.py objective IMU               Eq. 28 F and the dither resonances
     refmodel.py bench-frf IMU N             seconds for N sweeps of 1601 lines
     refmodel.py bench-objective IMU N       seconds for N objective evaluations
+    refmodel.py fit-cost IMU ODS.h5[,ODS2.h5..] [NAME=VALUE ...]
+                                            the model fit's cost (variable
+                                            projection, model/modelfit.h) at
+                                            the parameters given
+    refmodel.py bench-fit-cost IMU ODS.h5[,..] N NAME=VALUE ...
+                                            seconds per fit-cost evaluation
 """
 import configparser
 import sys
@@ -63,6 +69,7 @@ class Imu:
         self.iso = []
         self.gyro = []
         self.acc = []
+        self.acc_names = []
         for name in cp.sections():
             sec = cp[name]
             if name.startswith("isolator "):
@@ -83,6 +90,7 @@ class Imu:
                     e = np.zeros(3)
                     e["xyz".index(a)] = 1
                     self.acc.append((np.array(get(sec, "position")), e))
+                    self.acc_names.append(name[len("accel "):] + a)
         self.build()
 
     def k6(self, positions=None):
@@ -202,10 +210,111 @@ class Imu:
         return F, fd
 
 
+def read_ods(path, imu):
+    """An ODS file (formats/ods-file.md) read with h5py: per IMU gyro (the
+    ODS gyro on its axis) the frequency found, and the IMU channels'
+    responses and coherences."""
+    import h5py
+    with h5py.File(path, "r") as f:
+        G = f["gyros"][()]
+        L = f["lines"][()]
+    out = []
+    for gy in imu.gyro:
+        ax = "xyz"[int(np.argmax(np.abs(gy["n"])))]
+        k = [i for i in range(len(G)) if G["axis"][i].decode() == ax][0]
+        sel = L["gyro"] == k
+        names = [c.decode() for c in L["channel"][sel]]
+        A = (L["resp_re"] + 1j * L["resp_im"])[sel]
+        coh = L["coherence"][sel]
+        idx, y, w = [], [], []
+        for c, nm in enumerate(imu.acc_names):
+            if nm in names:
+                j = names.index(nm)
+                idx.append(c)
+                y.append(A[j])
+                w.append(coh[j])
+        out.append((float(G["f_Hz"][k]), np.array(idx), np.array(y), np.array(w)))
+    return out
+
+
+class FitCost:
+    """The model fit's objective, written from its definition: the model
+    with the free parameters set, per measurement and gyro the weighted
+    least-squares torque and the squared residual relative to the
+    measured shape's weighted norm, summed."""
+
+    def __init__(self, path, meas):
+        self.imu = Imu(path)
+        self.meas = meas
+        self.IG0 = self.imu.IG.copy()
+        self.c0 = self.imu.c.copy()
+        self.iso0 = [(o["ka"], o["kr"]) for o in self.imu.iso]
+        self.gy0 = [(g["J"], g["kd"]) for g in self.imu.gyro]
+
+    def set(self, params):
+        imu = self.imu
+        imu.IG = self.IG0.copy()
+        imu.c = self.c0.copy()
+        for o, (ka, kr) in zip(imu.iso, self.iso0):
+            o["ka"], o["kr"] = ka, kr
+        for g, (J, kd) in zip(imu.gyro, self.gy0):
+            g["J"], g["kd"] = J, kd
+        for name, v in params:
+            if name in ("pxy", "pxz", "pyz"):
+                i, j = {"pxy": (0, 1), "pxz": (0, 2), "pyz": (1, 2)}[name]
+                imu.IG[i, j] = imu.IG[j, i] = -v * 1e-6
+            elif name in ("cx", "cy", "cz"):
+                imu.c["xyz".index(name[1])] = v * 1e-3
+            elif name == "kiso":
+                for o in imu.iso:
+                    o["ka"] *= v
+                    o["kr"] *= v
+            elif name[0] == "J":  # the flexure held
+                imu.gyro[int(name[1:]) - 1]["J"] = v * 1e-6
+            elif name[0] == "f":
+                g = imu.gyro[int(name[1:]) - 1]
+                g["kd"] = g["J"] * (2 * np.pi * v) ** 2
+            else:
+                raise SystemExit("unknown parameter " + name)
+        imu.build()
+
+    def cost(self, params):
+        self.set(params)
+        imu = self.imu
+        A = np.array([imu.point_row(p, a) for p, a in imu.acc])
+        total = 0.0
+        for meas in self.meas:
+            for g, (f, idx, y, w) in enumerate(meas):
+                wv = 2 * np.pi * f
+                F = np.zeros(imu.n, complex)
+                F[6 + g] = 1
+                q = np.linalg.solve(imu.Kc - wv * wv * imu.M, F)
+                a = -wv * wv * (A[idx] @ q)
+                T = np.sum(w * np.conj(a) * y) / np.sum(w * np.abs(a) ** 2)
+                total += np.sum(w * np.abs(y - a * T) ** 2) / np.sum(w * np.abs(y) ** 2)
+        return total
+
+
+def parse_params(args):
+    return [(a.split("=")[0], float(a.split("=")[1])) for a in args]
+
+
 def main():
     cmd, path = sys.argv[1], sys.argv[2]
     imu = Imu(path)
-    if cmd == "frf":
+    if cmd in ("fit-cost", "bench-fit-cost"):
+        fc = FitCost(path, [read_ods(p, imu) for p in sys.argv[3].split(",")])
+        if cmd == "fit-cost":
+            print(f"{fc.cost(parse_params(sys.argv[4:])):.12g}")
+            return
+        reps = int(sys.argv[4])
+        params = parse_params(sys.argv[5:])
+        rng = np.random.default_rng(1)
+        t = time.perf_counter()
+        for _ in range(reps):
+            fc.cost([(n, v * (1 + 0.01 * rng.standard_normal())) for n, v in params])
+        print(f"{(time.perf_counter() - t) / reps:.9f}")
+    elif cmd == "frf":
         fmin, fmax, step = map(float, sys.argv[3:6])
         n = int(np.floor((fmax - fmin) / step + 1e-9)) + 1
         freqs = fmin + step * np.arange(n)
