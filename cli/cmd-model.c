@@ -98,7 +98,10 @@ const struct cmd_help cmd_model_help = {
 	"    ditherlab model optimize testdata/paper-imu-before.imu --seed 7 --max-global 600 \\\n"
 	"        --max-local 300 -o opt.imu\n"
 	"    ditherlab model simulate testdata/paper-imu-after.imu \\\n"
-	"        --channels testdata/paper-imu.channels --dither-amplitude g2:50 -o after.h5\n",
+	"        --channels testdata/paper-imu.channels --dither-amplitude g2:50 -o after.h5\n"
+	"    ditherlab model torque testdata/paper-imu-before.imu before.h5 --format json\n"
+	"    ditherlab model fit testdata/paper-imu-before.imu before.h5 --free products,com \\\n"
+	"        -o fitted.imu\n",
 	model_subs,
 };
 

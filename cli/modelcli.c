@@ -20,7 +20,8 @@ const struct po_opt model_common_opts[] = {
 		    "instead of per element (isolators 0.2, dither 1/Q)"),
 	CLI_OUTPUT_OPTIONS(&model_args.out, &model_args.force, &model_args.quiet,
 			   "the output (default: standard output; for optimize\n"
-			   "the optimized IMU file, for simulate the run file)"),
+			   "the optimized IMU file, for fit the fitted one, for\n"
+			   "simulate the run file)"),
 	PO_END_OF_TABLE
 };
 

@@ -162,10 +162,6 @@ int mfit_parse_bounds(const char *spec, struct mfit_param *p, int np, struct dl_
 					   (k == 4 && p[i].kind == MFIT_KISO);
 		if (!in_group && strcmp(name, p[i].name))
 			continue;
-		if (!(p[i].x0 >= lo && p[i].x0 <= hi))
-			return dl_fail(err, DL_EINVAL,
-				       "'%s': the file's value of %s, %g %s, is outside", spec,
-				       p[i].name, p[i].x0, p[i].unit);
 		p[i].lo = lo, p[i].hi = hi;
 		hits++;
 	}
@@ -446,8 +442,11 @@ int mfit_fit(const struct imu_desc *d, const struct tqid_meas *meas, int nmeas,
 	for (int s = 0; s < (o->starts > 0 ? o->starts : 1); s++) {
 		double x[MFIT_MAX_PARAMS], c;
 		int info, it0 = e->iterations, ev0 = e->evals;
+		/* the first start is the file's values, moved into the bounds
+		 * where --bounds excluded them */
 		for (int i = 0; i < np; i++)
-			x[i] = s == 0 ? x0[i] : p[i].lo + (p[i].hi - p[i].lo) * rng_uniform(&rng);
+			x[i] = s == 0 ? fmax(p[i].lo, fmin(p[i].hi, x0[i]))
+				      : p[i].lo + (p[i].hi - p[i].lo) * rng_uniform(&rng);
 		c = lm_run(e, x, o->max_eval, &info);
 		if (c < best) {
 			best = c;

@@ -71,8 +71,8 @@ int mfit_parse_free(const struct imu_desc *d, const char *spec, struct mfit_para
 		    struct dl_err *err);
 
 /* Applies --bounds "NAME=LO:HI" (the parameter's unit; a group name sets
- * all its members).  Returns 0 / DL_EINVAL (not free, lo >= hi, the
- * file's value outside). */
+ * all its members).  Bounds that exclude the file's value move the first
+ * start onto the nearer bound.  Returns 0 / DL_EINVAL (not free, lo >= hi). */
 int mfit_parse_bounds(const char *spec, struct mfit_param *p, int np, struct dl_err *err);
 
 /* Writes the parameter values x (their units) into d.  Cannot fail. */

@@ -8,6 +8,7 @@
  */
 #include "report.h"
 #include "gyroreport.h"
+#include "reportident.h"
 #include "../analyze/gyroseries.h"
 #include "../common/sha256.h"
 #include "../model/decouple.h"
@@ -711,7 +712,7 @@ static int model_predict(struct rpt_model *mo, const struct imodel *m, const str
 }
 
 static int load_model(struct rpt_model *mo, const char *path, const struct chantab *t,
-		      struct dl_err *err)
+		      const char *run, const struct specrun_opts *spec, struct dl_err *err)
 {
 	struct imu_desc d;
 	struct imodel *m = NULL;
@@ -741,6 +742,8 @@ static int load_model(struct rpt_model *mo, const char *path, const struct chant
 		rc = model_frf(mo, m, err);
 	if (!rc && t)
 		rc = model_predict(mo, m, t, err);
+	if (!rc && run)
+		mo->ident = rpt_ident_create(&d, m, run, spec);
 done:
 	if (rc && !strstr(err->msg, path)) {
 		char msg[2 * sizeof err->msg + 64];
@@ -768,8 +771,12 @@ static int build_model(struct report *r, struct dl_err *err)
 			return err->code ? err->code : DL_EIO;
 		t = rf_chantab(rd);
 	}
+	/* each build's torques from its own run of the first pair */
 	for (int s = 0; s < 2 && !rc; s++)
-		rc = load_model(&r->m[s], r->opt.imu[s], t, err);
+		rc = load_model(&r->m[s], r->opt.imu[s], t,
+				r->n_vib ? r->run[s ? r->vib[0].after : r->vib[0].before].path
+					 : NULL,
+				&r->opt.spec, err);
 	if (!rc && r->m[0].n_gyros != r->m[1].n_gyros)
 		rc = dl_fail(err, DL_EINVAL, "%s has %d gyros, %s has %d", r->m[0].path,
 			     r->m[0].n_gyros, r->m[1].path, r->m[1].n_gyros);
@@ -868,6 +875,7 @@ void report_release(struct report *r)
 		free(r->m[s].freq_Hz);
 		free(r->m[s].frf_dB);
 		free(r->m[s].pred);
+		rpt_ident_destroy(r->m[s].ident);
 	}
 	memset(r, 0, sizeof *r);
 }

@@ -32,6 +32,7 @@
 #include "../common/dl.h"
 
 struct dl_progress; /* common/progress.h */
+struct rpt_ident;   /* reportident.h */
 #include "../formats/runfile.h"
 #include "../formats/specfile.h"
 #include "../formats/imu.h"
@@ -137,6 +138,9 @@ struct rpt_model {
 	int n_channels;
 	double *pred; /* [channel * n_gyros + g] */
 	double drive_arcsec;
+	/* the torques identified from this build's vibration run (first
+	 * pair), the model fitted to it, what they predict (reportident.h) */
+	struct rpt_ident *ident;
 };
 
 struct report {

@@ -15,6 +15,7 @@
  * unchanged same-direction table folds to one line.
  */
 #include "report.h"
+#include "reportident.h"
 #include "svgplot.h"
 #include "../common/outfile.h"
 
@@ -1073,6 +1074,18 @@ static void model_vs_measured(FILE *f, const struct report *r)
 	const struct rpt_vib *v = &r->vib[0];
 	const struct specfile *sb = &r->run[v->before].spec;
 
+	/* issue 14: at the torques identified from the runs when both could
+	 * be; at an assumed dither amplitude otherwise, saying why */
+	if (r->m[0].ident && r->m[1].ident && !r->m[0].ident->note[0] && !r->m[1].ident->note[0]) {
+		rpt_ident_html(f, r);
+		return;
+	}
+	for (int s = 0; s < 2; s++)
+		if (r->m[s].ident && r->m[s].ident->note[0]) {
+			fputs("<p class=\"note\">No dither torques identified: ", f);
+			esc(f, r->m[s].ident->note);
+			fputs("</p>\n", f);
+		}
 	fprintf(f,
 		"<h3>Predicted beside measured (pair 1)</h3>\n<p>The model's acceleration at each "
 		"measuring axis at its coupled gyro's in-system dither frequency, for %g arcsec peak "

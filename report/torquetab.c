@@ -122,12 +122,12 @@ int tqtab_fit_text(FILE *f, const struct mfit_param *p, const struct tqid_meas *
 	int flagged = 0;
 
 	fprintf(f,
-		"model fit: %d free parameters, %d runs, torques by variable projection; "
+		"model fit: %d free parameters, %d run%s, torques by variable projection; "
 		"MINPACK Levenberg-Marquardt (lmdif), %d start%s (seed %llu), best start %d\n"
 		"  %d iterations, %d evaluations, MINPACK info %d; Jacobian rank %d of %d\n",
-		res->np, res->nmeas, o->starts, o->starts == 1 ? "" : "s",
-		(unsigned long long)o->seed, res->best_start + 1, res->iterations, res->evaluations,
-		res->info, res->rank, res->np);
+		res->np, res->nmeas, res->nmeas == 1 ? "" : "s", o->starts,
+		o->starts == 1 ? "" : "s", (unsigned long long)o->seed, res->best_start + 1,
+		res->iterations, res->evaluations, res->info, res->rank, res->np);
 	fprintf(f, "residual (RMS relative, all gyros): before %.2f dB, after %.2f dB (%+.2f dB)\n",
 		res->residual0_dB, res->residual_dB, res->residual_dB - res->residual0_dB);
 	for (int k = 0; k < res->nmeas; k++)
@@ -170,7 +170,7 @@ void tqtab_fit_header(char *buf, size_t n, const struct imu_desc *d, const struc
 				      p[i].name, res->x[i], res->se[i], p[i].unit, p[i].x0);
 	if (l < n)
 		snprintf(buf + l, n - l,
-			 "\nresidual %.2f dB -> %.2f dB; MINPACK lmdif, %d iterations, %d starts, "
+			 "\nresidual %.2f dB -> %.2f dB; MINPACK lmdif, %d iterations, starts %d, "
 			 "seed %llu\n",
 			 res->residual0_dB, res->residual_dB, res->iterations, o->starts,
 			 (unsigned long long)o->seed);

@@ -112,7 +112,7 @@ for l in rows:
     cols = re.findall(r"`([^`]+)`", cells[2])
     for i in ids:
         listed.append((i, re.compile(pattern(i) + "$"), cols))
-check(len(listed) == 14, "README lists the report's tables (%d)" % len(listed))
+check(len(listed) == 15, "README lists the report's tables (%d)" % len(listed))
 
 def cols_match(have, want):
     """have (data-col names) against want (README tokens, <n> = 1+ columns)."""
