@@ -174,7 +174,7 @@ static void assemble_k0(struct imodel *m, bool without_isolators)
 {
 	int nf = m->nf;
 
-	memset(m->K0, 0, sizeof(m->K0));
+	memset(m->K0, 0, sizeof(m->K0[0]) * (size_t)(nf * nf));
 	for (int j = 0; j < m->niso && !without_isolators; j++) {
 		const struct imu_isolator *o = &m->iso[j];
 		double T[6][6], X[6][6] = { { 0 } }, kg[3][3], r[3], tmp[36] = { 0 };
@@ -192,15 +192,18 @@ static void assemble_k0(struct imodel *m, bool without_isolators)
 	}
 	for (int g = 0; g < m->ng; g++) {
 		const struct imu_gyro *gy = &m->gyro[g];
-		double w[NF_MAX] = { 0 };
+		/* the spring acts on the relative rotation about n: its six
+		 * non-zero coordinates, block (-n) and cavity (+n) */
+		int at[6];
+		double w[6];
 		double complex f = m->paper ? 1 : 1 + I / gy->Q;
 		for (int a = 0; a < 3; a++) {
-			w[3 + a] = -gy->axis[a];              /* block rotation */
-			w[6 * (1 + g) + 3 + a] = gy->axis[a]; /* cavity rotation */
+			at[a] = 3 + a, w[a] = -gy->axis[a];
+			at[3 + a] = 6 * (1 + g) + 3 + a, w[3 + a] = gy->axis[a];
 		}
-		for (int a = 0; a < nf; a++)
-			for (int b = 0; b < nf; b++)
-				m->K0[a * nf + b] += f * gy->k_dither * w[a] * w[b];
+		for (int a = 0; a < 6; a++)
+			for (int b = 0; b < 6; b++)
+				m->K0[at[a] * nf + at[b]] += f * gy->k_dither * w[a] * w[b];
 	}
 	if (m->paper)
 		for (int a = 0; a < nf * nf; a++)
@@ -237,8 +240,9 @@ static void assemble_b(struct imodel *m)
 static void reduce_complex(const struct imodel *m, const double complex *X, double complex *out)
 {
 	int n = m->n, nf = m->nf;
-	double complex BX[IMODEL_MAX_DOF * NF_MAX] = { 0 }; /* Bt X, n x nf */
+	double complex BX[IMODEL_MAX_DOF * NF_MAX]; /* Bt X, n x nf */
 
+	memset(BX, 0, sizeof(BX[0]) * (size_t)(n * nf));
 	for (int a = 0; a < nf; a++)
 		for (int i = 0; i < n; i++) {
 			double ba = m->B[a * n + i];
@@ -349,7 +353,7 @@ static int assemble(struct imodel *m, const struct imu_desc *d, struct dl_err *e
 	if (block_mass(m, d, Mb, err))
 		return err->code;
 	/* Unconstrained mass: block at c, each cavity at its centroid. */
-	memset(m->M0, 0, sizeof(m->M0));
+	memset(m->M0, 0, sizeof(m->M0[0]) * (size_t)(m->nf * m->nf));
 	for (int i = 0; i < 6; i++)
 		for (int j = 0; j < 6; j++)
 			m->M0[i * m->nf + j] = Mb[i][j];

@@ -226,6 +226,7 @@ struct mfit_eval {
 	int nmeas, nres, ngyros;
 	const struct mfit_param *p;
 	int np;
+	tqid_rows_t R; /* the accelerometer functionals of the current model */
 	/* the box change of variable: x = lo + span (1 + sin u) / 2 */
 	double lo[MFIT_MAX_PARAMS], span[MFIT_MAX_PARAMS];
 	int evals, iterations;
@@ -284,13 +285,15 @@ static double residual(struct mfit_eval *e, const double *x, double *r, double *
 	mfit_apply(&e->work, e->p, e->np, x);
 	if (imodel_update(e->m, &e->work, &err))
 		return -1;
+	tqid_rows(e->m, &e->work, e->R);
 	for (int k = 0; k < e->nmeas; k++) {
 		double s = 0;
 		for (int g = 0; g < e->meas[k].ng; g++) {
 			const struct tqid_gyro_meas *mg = &e->meas[k].g[g];
 			double complex a[TQID_MAX_CH], T;
 			double rel;
-			if (tqid_frf(e->m, &e->work, mg, a, NULL, &err))
+			if (tqid_frf(e->m, (const double(*)[IMODEL_MAX_DOF])e->R, mg, a, NULL,
+				     &err))
 				return -1;
 			rel = tqid_project(mg, a, &T, r ? r + o : NULL);
 			o += 2 * mg->n;

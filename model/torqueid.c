@@ -14,11 +14,17 @@
 
 #define ARCSEC (M_PI / (180.0 * 3600.0))
 
-int tqid_frf(const struct imodel *m, const struct imu_desc *d, const struct tqid_gyro_meas *mg,
+void tqid_rows(const struct imodel *m, const struct imu_desc *d, tqid_rows_t R)
+{
+	for (int k = 0; k < imr_n_accel(d) && k < TQID_MAX_CH; k++)
+		imr_accel_row(m, d, k, R[k]);
+}
+
+int tqid_frf(const struct imodel *m, const tqid_rows_t R, const struct tqid_gyro_meas *mg,
 	     double complex *a, double complex *phi, struct dl_err *err)
 {
 	int n = imodel_ndof(m);
-	double omega = 2 * M_PI * mg->f_Hz, row[IMODEL_MAX_DOF];
+	double omega = 2 * M_PI * mg->f_Hz;
 	double complex x[IMODEL_MAX_DOF] = { 0 };
 	int rc;
 
@@ -27,8 +33,8 @@ int tqid_frf(const struct imodel *m, const struct imu_desc *d, const struct tqid
 	if ((rc = imodel_solve(m, omega, 1, x, x, err)))
 		return rc;
 	for (int k = 0; k < mg->n; k++) {
+		const double *row = R[mg->chan[k]];
 		double complex s = 0;
-		imr_accel_row(m, d, mg->chan[k], row);
 		for (int i = 0; i < n; i++)
 			s += row[i] * x[i];
 		a[k] = -omega * omega * s;
@@ -134,17 +140,19 @@ int tqid_identify(const struct imodel *m, const struct imu_desc *d, const struct
 		  struct tqid_result *res, struct dl_err *err)
 {
 	int rc = tqid_check(m, d, meas, err);
+	static _Thread_local tqid_rows_t R;
 
 	memset(res, 0, sizeof *res);
 	if (rc)
 		return rc;
+	tqid_rows(m, d, R);
 	res->ng = meas->ng;
 	for (int g = 0; g < meas->ng; g++) {
 		const struct tqid_gyro_meas *mg = &meas->g[g];
 		struct tqid_gyro_result *o = &res->g[g];
 		double complex a[TQID_MAX_CH], phi;
 
-		if ((rc = tqid_frf(m, d, mg, a, &phi, err)))
+		if ((rc = tqid_frf(m, (const double(*)[IMODEL_MAX_DOF])R, mg, a, &phi, err)))
 			return rc;
 		o->f_Hz = mg->f_Hz;
 		o->rel = tqid_project(mg, a, &o->torque, NULL);

@@ -77,12 +77,19 @@ struct tqid_result {
 	struct tqid_gyro_result g[IMU_MAX_GYROS];
 };
 
+/* The displacement functionals of every accelerometer channel of d
+ * (imr_accel_row), R[k] for channel k: what tqid_frf needs, computed once
+ * per model.  Cannot fail. */
+typedef double tqid_rows_t[TQID_MAX_CH][IMODEL_MAX_DOF];
+void tqid_rows(const struct imodel *m, const struct imu_desc *d, tqid_rows_t R);
+
 /*
  * The model's acceleration per N m of gyro mg->gyro's dither torque at
  * mg's frequency, at each of its channels (a[k] for mg->chan[k]), and
- * optionally the dither angle per N m (*phi, rad).  Returns 0 / DL_EINVAL.
+ * optionally the dither angle per N m (*phi, rad).  R: tqid_rows of m.
+ * Returns 0 / DL_EINVAL.
  */
-int tqid_frf(const struct imodel *m, const struct imu_desc *d, const struct tqid_gyro_meas *mg,
+int tqid_frf(const struct imodel *m, const tqid_rows_t R, const struct tqid_gyro_meas *mg,
 	     double complex *a, double complex *phi, struct dl_err *err);
 
 /*

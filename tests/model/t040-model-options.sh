@@ -26,14 +26,19 @@ for line in t.splitlines():
             w[i + 1] = sys.argv[2] + "/" + w[i + 1]
     print(" ".join(shlex.quote(x) for x in w[1:]))
 EOF
+# the examples' run (torque, fit): a short run of the demo's before build,
+# beside the source tree's testdata
+mkdir "$T/ex" && ln -s "$SRC/testdata" "$T/ex/testdata"
+"$DITHERLAB" synth -q --channels "$CH" --scenario "$SRC/testdata/paper-before.scenario" \
+	--duration 8 -o "$T/ex/before.h5"
 n=0
 while read -r args; do
 	n=$((n + 1))
 	eval "set -- $args"
 	check "help model example $n runs: ditherlab $*" sh -c 'cd "$0" && "$@" --quiet >/dev/null' \
-		"$SRC" "$DITHERLAB" "$@"
+		"$T/ex" "$DITHERLAB" "$@"
 done <"$T/examples.sh"
-check "help model has 5 examples" test "$n" = 5
+check "help model has 7 examples" test "$n" = 7
 check "help model documents --scenario-out and -q" sh -c 'grep -q -- "--scenario-out FILE" "$0" && grep -q -- "-q, --quiet" "$0"' "$T/help.txt"
 
 # simulate: -q, --dither-torque G:0 switches gyro 2 off, --scenario-out.

@@ -51,12 +51,14 @@ static int measure(const struct imu_desc *t, struct tqid_meas *ms, double comple
 	for (int g = 0; g < t->n_gyros; g++) {
 		struct tqid_gyro_meas *mg = &ms->g[g];
 		double complex a[TQID_MAX_CH], ref;
+		static tqid_rows_t R;
 		mg->gyro = g;
 		mg->f_Hz = f[g] + 0.3 * (g - 1);
 		mg->n = na;
 		for (int k = 0; k < na; k++)
 			mg->chan[k] = k, mg->w[k] = 1;
-		if (tqid_frf(m, t, mg, a, NULL, &err))
+		tqid_rows(m, t, R);
+		if (tqid_frf(m, (const double(*)[IMODEL_MAX_DOF])R, mg, a, NULL, &err))
 			return -1;
 		ref = a[g + 2] * true_T[g]; /* some channel as the reference */
 		ref /= cabs(ref);
