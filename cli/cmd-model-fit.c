@@ -56,11 +56,12 @@ const struct po_opt model_fit_opts[] = {
 int model_sub_fit(struct model_args *a, int argc, char **argv)
 {
 	struct imu_desc d;
-	struct imodel *m;
 	struct dl_err err = DL_ERR_INIT;
 	struct mfit_param p[MFIT_MAX_PARAMS];
-	struct mfit_result *res = dl_calloc(1, sizeof *res);
-	struct tqid_meas *meas;
+	/* static: a die() on the way leaves nothing allocated behind */
+	static struct mfit_result res_s;
+	static struct tqid_meas meas[MFIT_MAX_RUNS];
+	struct mfit_result *res = &res_s;
 	char header[4096];
 	int n, np;
 
@@ -83,8 +84,7 @@ int model_sub_fit(struct model_args *a, int argc, char **argv)
 	for (int i = 0; i < fit.n_bounds; i++)
 		if (mfit_parse_bounds(fit.bounds[i], p, np, &err))
 			die("%s: --bounds: %s", d.path, err.msg);
-	m = model_build(&d, a);
-	meas = dl_calloc((size_t)(n - 1), sizeof *meas);
+	imodel_destroy(model_build(&d, a)); /* a physical body with gyros, or exit */
 	for (int k = 1; k < n; k++)
 		model_measure(&d, argv[k], fit.reference, a->quiet, &meas[k - 1]);
 	if (mfit_fit(&d, meas, n - 1, p, np, &fit.o, res, &err))
@@ -100,9 +100,6 @@ int model_sub_fit(struct model_args *a, int argc, char **argv)
 			     "with --bounds",
 			     p[i].name, res->x[i], p[i].unit);
 	printf("\nwrote %s\n", a->out);
-	free(meas);
-	free(res);
-	imodel_destroy(m);
 	imu_release(&d);
 	return EXIT_OK;
 }

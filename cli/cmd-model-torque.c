@@ -45,28 +45,32 @@ int model_sub_torque(struct model_args *a, int argc, char **argv)
 {
 	struct imu_desc d;
 	struct imodel *m;
+	int rc;
 	struct dl_err err = DL_ERR_INIT;
 	struct outfile of;
-	struct tqid_meas *meas = dl_calloc(1, sizeof *meas);
-	struct tqid_result *res = dl_calloc(1, sizeof *res);
+	/* static: a die() on the way leaves nothing allocated behind */
+	static struct tqid_meas meas_s;
+	static struct tqid_result res_s;
+	struct tqid_meas *meas = &meas_s;
+	struct tqid_result *res = &res_s;
 	FILE *f;
 
 	if (model_parse(model_torque_opts, argc, argv) != 2)
 		usage_error(SUB, "torque needs an IMU file and a run or ODS file");
 	model_claim(a, 2, argv, OF_STREAM);
 	model_load(&d, argv[0]);
-	m = model_build(&d, a);
+	imodel_destroy(model_build(&d, a)); /* a physical body with gyros, or exit */
 	model_measure(&d, argv[1], tq.reference, a->quiet, meas);
-	if (tqid_identify(m, &d, meas, res, &err))
+	m = model_build(&d, a);
+	rc = tqid_identify(m, &d, meas, res, &err);
+	imodel_destroy(m);
+	if (rc)
 		die("%s", err.msg);
 	f = model_open_out(&of, a);
 	if (tq.format ? tqtab_torque_json(f, &d, meas, res) : tqtab_torque_text(f, &d, meas, res))
 		die("writing the table failed");
 	model_close_out(f, &of, a);
 	warn_fit(meas, res);
-	free(meas);
-	free(res);
-	imodel_destroy(m);
 	imu_release(&d);
 	return EXIT_OK;
 }

@@ -57,7 +57,9 @@ struct imodel *model_build(const struct imu_desc *d, const struct model_args *a)
 	 * left LeakSanitizer a lost block to report */
 	if (strcmp(a->sub, "modes") && d->n_gyros == 0)
 		die("%s: no [gyro N] sections: there is no dither excitation to %s", d->path,
-		    !strcmp(a->sub, "frf") ? "respond to" : "decouple");
+		    !strcmp(a->sub, "frf")                                ? "respond to"
+		    : !strcmp(a->sub, "torque") || !strcmp(a->sub, "fit") ? "identify"
+									  : "decouple");
 	if (!(m = imodel_create(d, a->paper_damping ? IMODEL_PAPER_DAMPING : 0, &err)))
 		die_err(&err);
 	return m;
@@ -106,6 +108,10 @@ void model_measure(const struct imu_desc *d, const char *path, const char *refer
 
 	memset(&s, 0, sizeof s);
 	if (ods_file_probe(path)) {
+		if (reference)
+			warn("%s: an ODS file keeps the reference it was made with; --reference "
+			     "applies to runs",
+			     path);
 		rc = ods_file_read(path, &s, &err);
 	} else {
 		struct ods_options o;
