@@ -38,7 +38,7 @@ while read -r args; do
 	check "help model example $n runs: ditherlab $*" sh -c 'cd "$0" && "$@" --quiet >/dev/null' \
 		"$T/ex" "$DITHERLAB" "$@"
 done <"$T/examples.sh"
-check "help model has 7 examples" test "$n" = 7
+check "help model has 8 examples" test "$n" = 8
 check "help model documents --scenario-out and -q" sh -c 'grep -q -- "--scenario-out FILE" "$0" && grep -q -- "-q, --quiet" "$0"' "$T/help.txt"
 
 # simulate: -q, --dither-torque G:0 switches gyro 2 off, --scenario-out.
