@@ -41,8 +41,9 @@ int tqtab_torque_json(FILE *f, const struct imu_desc *d, const struct tqid_meas 
 	for (int g = 0; g < res->ng; g++) {
 		const struct tqid_gyro_meas *mg = &meas->g[g];
 		const struct tqid_gyro_result *o = &res->g[g];
-		fputs("  {\"gyro\": ", f);
-		dl_json_string(f, mg->name);
+		/* "gN": the N-th gyro of the IMU file, as formats/torques.md
+		 * reads it back (the run may name its gyros otherwise) */
+		fprintf(f, "  {\"gyro\": \"g%d\"", mg->gyro + 1);
 		fputs(", \"torque_Nm\": ", f);
 		jcomplex(f, o->torque);
 		fputs(", \"dither_arcsec\": ", f);
