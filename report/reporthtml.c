@@ -15,6 +15,7 @@
  * unchanged same-direction table folds to one line.
  */
 #include "report.h"
+#include "identhtml.h"
 #include "reportident.h"
 #include "svgplot.h"
 #include "../common/outfile.h"

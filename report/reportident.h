@@ -14,8 +14,6 @@
 #include "../model/modelfit.h"
 #include "../analyze/specrun.h"
 
-#include <stdio.h>
-
 /* The free set the report fits: what issue 14 found to drive coupling. */
 #define RPT_IDENT_FREE "products,com"
 /* A coupled component the model misses by more than this (dB) is named
@@ -48,11 +46,5 @@ void rpt_ident_destroy(struct rpt_ident *id);
 
 /* Index into id->meas.g[g] of the channel named `channel` ("1x"), or -1. */
 int rpt_ident_find(const struct rpt_ident *id, int g, const char *channel);
-
-/* The report's "Identified dither torques" and "Predicted beside measured"
- * sections for a report whose two models both identified (r->m[s].ident
- * without a note). */
-struct report;
-void rpt_ident_html(FILE *f, const struct report *r);
 
 #endif
