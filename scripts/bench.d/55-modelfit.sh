@@ -38,7 +38,7 @@ best_of() { # best wall time of N runs of a command, seconds
 }
 fit_ods=$(best_of 3 "$DITHERLAB" model fit "$nom" "$w/ods1.h5" "$w/ods2.h5" "$w/ods3.h5" \
 	--free "$free" -o "$w/fitted.imu" --force --quiet)
-fit_info=$(awk '/iterations,/ { print $1 " iterations, " $3 " evaluations" } /^residual/ { print "residual " $6 " -> " $9 " dB" }' "$w/fit.txt" | paste -sd';' -)
+fit_info=$(awk '/iterations,/ { it = $1 " iterations, " $3 " evaluations" } /^residual/ { r = "residual " $7 " -> " $10 " dB" } END { print it "; " r }' "$w/fit.txt")
 fit_run=$(best_of 1 "$DITHERLAB" model fit "$nom" "$w/run1.h5" "$w/run2.h5" "$w/run3.h5" \
 	--free "$free" -o "$w/fitted-runs.imu" --force --quiet)
 
