@@ -400,8 +400,8 @@ static double lm_run(struct mfit_eval *e, double *x, int max_eval, int *info)
 	double *fjac = dl_malloc(sizeof(double) * m * n), cost;
 
 	to_u(e, x, u);
-	*info = lmdif(lm_fcn, e, m, n, u, fvec, 1e-12, 1e-10, 0, max_eval, 0, diag, 1, 1, 1,
-		      &nfev, fjac, m, ipvt, qtf, wa1, wa2, wa3, wa4);
+	*info = lmdif(lm_fcn, e, m, n, u, fvec, 1e-12, 1e-10, 0, max_eval, 0, diag, 1, 1, 1, &nfev,
+		      fjac, m, ipvt, qtf, wa1, wa2, wa3, wa4);
 	to_x(e, u, x);
 	cost = residual(e, x, NULL, NULL);
 	free(fvec);
