@@ -4,6 +4,8 @@
  * (cli/modelcli.h).
  */
 #include "modelcli.h"
+#include "progline.h"
+#include "../analyze/ods.h"
 #include "../model/decouple.h"
 #include "../formats/torques.h"
 
@@ -20,7 +22,8 @@ const struct po_opt model_common_opts[] = {
 		    "instead of per element (isolators 0.2, dither 1/Q)"),
 	CLI_OUTPUT_OPTIONS(&model_args.out, &model_args.force, &model_args.quiet,
 			   "the output (default: standard output; for optimize\n"
-			   "the optimized IMU file, for simulate the run file)"),
+			   "the optimized IMU file, for fit the fitted one, for\n"
+			   "simulate the run file)"),
 	PO_END_OF_TABLE
 };
 
@@ -56,7 +59,9 @@ struct imodel *model_build(const struct imu_desc *d, const struct model_args *a)
 	 * left LeakSanitizer a lost block to report */
 	if (strcmp(a->sub, "modes") && d->n_gyros == 0)
 		die("%s: no [gyro N] sections: there is no dither excitation to %s", d->path,
-		    !strcmp(a->sub, "frf") ? "respond to" : "decouple");
+		    !strcmp(a->sub, "frf")                                ? "respond to"
+		    : !strcmp(a->sub, "torque") || !strcmp(a->sub, "fit") ? "identify"
+									  : "decouple");
 	if (!(m = imodel_create(d, a->paper_damping ? IMODEL_PAPER_DAMPING : 0, &err)))
 		die_err(&err);
 	return m;
@@ -115,4 +120,32 @@ void model_peaks_of(const struct imodel *m, double pk[IMU_MAX_GYROS][IMU_MAX_GYR
 
 	if (dcp_peaks(m, pk, f, &err))
 		die("%s: %s", path, err.msg);
+}
+
+void model_measure(const struct imu_desc *d, const char *path, const char *reference, bool quiet,
+		   struct tqid_meas *out)
+{
+	struct dl_err err = DL_ERR_INIT;
+	struct ods_set s;
+	int rc;
+
+	memset(&s, 0, sizeof s);
+	if (ods_file_probe(path)) {
+		if (reference)
+			warn("%s: an ODS file keeps the reference it was made with; --reference "
+			     "applies to runs",
+			     path);
+		rc = ods_file_read(path, &s, &err);
+	} else {
+		struct ods_options o;
+		ods_options_defaults(&o);
+		if (reference)
+			dl_strlcpy(o.reference, reference, sizeof o.reference);
+		rc = ods_compute(path, &o, &s, cli_progress(quiet), &err);
+	}
+	if (!rc)
+		rc = tqid_from_ods(d, &s, path, out, &err);
+	ods_set_release(&s);
+	if (rc)
+		die("%s", err.msg);
 }
