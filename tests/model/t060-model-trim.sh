@@ -5,7 +5,7 @@
 # given torques, checked against the numpy reference model
 # (tests/model/refmodel.py: the trim masses added as point masses there,
 # by another route), and the loop closed: both designs simulated with the
-# same torques and analysed by `spectrum` + `peaks` show the predicted
+# same torques and analysed by `spectrum` + `peaks`, and by `ods`, show the predicted
 # per-component changes within 1 dB.  Then bad input, each one line.
 . "$(dirname "$0")/../lib.sh"
 B=$SRC/testdata/paper-imu-before.imu
@@ -74,8 +74,7 @@ check "measured per-component changes (peaks) equal the predicted ones within 1 
 import sys, json, math
 c = json.load(open(sys.argv[1]))
 rows = {r["channel"]: r for r in json.load(open(sys.argv[2]))["rows"] if r["component"] == "coupled"}
-floor = max(r["amplitude_m_s2"] if "amplitude_m_s2" in r else r["before"]["amplitude_m_s2"]
-            for r in json.load(open(sys.argv[3]))["rows"])
+floor = max(r["before"]["amplitude_m_s2"] for r in json.load(open(sys.argv[3]))["rows"])
 worst, n = 0, 0
 for k in c["components"]:
     r = rows[k["channel"]]
@@ -95,12 +94,39 @@ print(f"{n} of 24 components 20 dB above the noise floor {floor:.2e} m/s^2;"
 assert n >= 16 and worst < 1.0
 EOF2
 
+for n in before opt; do
+	"$D" ods "$T/$n.h5" --format json -q >"$T/$n-ods.json" || not_ok "ods of $n"
+done
+check "and the operating shapes (ods) show them too, within 1 dB" \
+	"$PYTHON" - "$T/changes.json" "$T/before-ods.json" "$T/opt-ods.json" "$T/floor.json" <<'EOF2'
+import sys, json, math
+c = json.load(open(sys.argv[1]))
+amp = [{(r["gyro"], r["channel"]): r["amp"] for r in json.load(open(f))["records"]}
+       for f in sys.argv[2:4]]
+floor = max(r["before"]["amplitude_m_s2"] for r in json.load(open(sys.argv[4]))["rows"])
+worst, n = 0, 0
+for k in c["components"]:
+    key = (k["gyro"], k["channel"])
+    if abs(complex(*k["after"])) < 10 * floor:
+        continue
+    meas = 20 * math.log10(amp[1][key] / amp[0][key])
+    worst = max(worst, abs(meas - k["change_dB"]))
+    n += 1
+print(n, "components; worst", worst, "dB")
+assert n >= 16 and worst < 1.0
+EOF2
+
 # ---- without identified torques: the assumption is said ----
 check_warns "without --torques the assumed drive is named" \
 	"torques assumed: each gyro driven for 60 arcsec peak dither" \
 	"$D" model optimize "$B" --free mA,mC --max-global 200 --max-local 50 -q -o "$T/o3.imu"
 check "and today's Eq. 28 optimize says nothing of components" sh -c \
 	"'$D' model optimize '$B' --max-global 100 --max-local 10 -q -o '$T/o4.imu' | grep -c 'coupled components' | grep -qx 0"
+
+"$D" model optimize "$B" --objective eq28 --torques "$T/torques.json" --max-global 1000 \
+	--max-local 200 -q -o "$T/o5.imu" --changes "$T/eq28.json" >/dev/null 2>&1
+check "today's isolator-position optimum (Eq. 28) moves the coupled components by < 1 dB RMS" \
+	"$PYTHON" -c 'import json, sys; c = json.load(open(sys.argv[1])); print(c["rms_change_dB"]); assert abs(c["rms_change_dB"]) < 1 and c["changes"][0]["variable"][0] in "xz"' "$T/eq28.json"
 
 # ---- bad input: one line each, naming the file and the problem ----
 bad_torques() { # NAME PATTERN JSON
