@@ -18,6 +18,9 @@ references (t080-ods.sh):
                                    (a gap in one point's channels)
   peaks ODS.json PEAKS.json        amplitudes equal those of `peaks` (the
                                    same estimator) to 1e-9 where >= 1e-3
+  scipy RUN.h5 ODS.json [A:B]      phases and coherences equal those of
+                                   scipy.signal.csd / coherence on the
+                                   samples read with h5py (span A:B s)
 """
 import csv
 import hashlib
@@ -160,7 +163,39 @@ def check_peaks(js, pk):
     return ok and n >= 60
 
 
+def check_scipy(run, js, span=None):
+    from scipy import signal
+    o = load(js)
+    f = h5py.File(run, "r")
+    fs = float(f["accel"].attrs["sample_rate_Hz"])
+    x = f["accel/counts"][()].astype(float) * f["accel/conversion"][()]
+    names = [c["name"].decode() for c in f["accel/channels"][()]]
+    if span:
+        a, b = (float(v) for v in span.split(":"))
+        x = x[int(round(a * fs)):int(round(b * fs))]
+    N = int(round(fs / float(o["resolution_Hz"])))
+    kw = dict(fs=fs, window="hann", nperseg=N, noverlap=N // 2, detrend="constant")
+    rec, worst_ph, worst_coh, n = by_key(o), 0.0, 0.0, 0
+    for g in o["gyros"]:
+        r = names.index(g["reference"])
+        fr, prr = signal.welch(x[:, r], **kw)
+        band = np.abs(fr - g["freq_Hz"]) < 1.5 * fr[1]
+        k = np.flatnonzero(band)[np.argmax(prr[band])]
+        for c, name in enumerate(names):
+            # scipy's csd(x, y) is conj(X) Y: the reference goes first
+            _, pxy = signal.csd(x[:, r], x[:, c], **kw)
+            _, coh = signal.coherence(x[:, r], x[:, c], **kw)
+            e = rec[(g["gyro"], name)]
+            worst_coh = max(worst_coh, abs(coh[k] - e["coherence"]))
+            if c != r:
+                worst_ph = max(worst_ph, abs(wrap(np.angle(pxy[k], deg=True) - e["phase_deg"])))
+            n += 1
+    print(f"scipy: {n} channels: phases within {worst_ph:.2e} deg, coherences within {worst_coh:.2e}")
+    # the JSON keeps 9 significant digits
+    return worst_ph < 1e-5 and worst_coh < 2e-9
+
+
 if __name__ == "__main__":
     fn = {"truth": check_truth, "h5": check_h5, "shapes": check_shapes, "gaps": check_gaps,
-          "peaks": check_peaks}[sys.argv[1]]
+          "peaks": check_peaks, "scipy": check_scipy}[sys.argv[1]]
     sys.exit(0 if fn(*sys.argv[2:]) else 1)

@@ -6,7 +6,8 @@
 # independent numpy model (tests/model/truthrun.py), the run from a WAV
 # through `acquire`.  Amplitudes within 0.5 % and phases within 0.5 deg;
 # the ODS file read by h5py equals the JSON; CSV and Markdown hold the
-# same records; amplitudes are `peaks`'s; gap segments are `spectrum`'s;
+# same records; amplitudes are `peaks`'s, phases and coherences scipy's;
+# gap segments are `spectrum`'s;
 # bad input is a one-line error.
 . "$(dirname "$0")/../lib.sh"
 . "$SRC/tests/model/knowntruth.sh"
@@ -40,6 +41,14 @@ check "ods ODS.h5 prints the file's shapes" sh -c "$D ods $T/ods.h5 --format jso
 check "... the records of the run's" $PYTHON -c "import json,sys; a,b=(json.load(open(p))['records'] for p in sys.argv[1:]); sys.exit(a!=b)" $T/ods.json $T/back.json
 check "csv and md" sh -c "$D ods -q $R --format csv >$T/ods.csv && $D ods -q $R >$T/ods.md"
 check "json, csv and md hold the same records" $CHK shapes $T/ods.json $T/ods.csv $T/ods.md
+check "phases and coherences equal scipy.signal.csd / coherence" $CHK scipy $R $T/ods.json
+check "--span 5:25" sh -c "$D ods -q $R --span 5:25 --format json >$T/span.json"
+check "... equal scipy's on samples 5..25 s" $CHK scipy $R $T/span.json 5:25
+check "a noisy run (1 m/s^2 RMS, coherence down to 0.3)" $D synth -q --channels $TAB --duration 12 \
+	--tone 1x:490.3:0.6 --tone 1x:570.6:0.6 --tone 1x:669.8:0.6 --tone all:490.3:0.05 \
+	--tone all:570.6:0.05:90 --tone all:669.8:0.05:-45 --noise 1.0 -o $T/noisy.h5
+check "... ods" sh -c "$D ods -q $T/noisy.h5 --format json >$T/noisy.json"
+check "... phases and coherences equal scipy's" $CHK scipy $T/noisy.h5 $T/noisy.json
 check "peaks of the same run" sh -c "$D peaks -q $R --format json >$T/peaks.json"
 check "amplitudes are the peaks estimator's" $CHK peaks $T/ods.json $T/peaks.json
 
