@@ -118,8 +118,8 @@ static int select_runs(struct camp_plan *p, struct cat_db *db, struct dl_err *er
 		rc = cat_list_runs(db, &f, collect_path, &ps, err);
 		if (rc == 0)
 			rc = dl_fail(err, DL_EINVAL,
-				     "%s:%d: runs: the catalog query matches no run in %s", cf->path,
-				     cf->query_line, p->catalog_path);
+				     "%s:%d: runs: the catalog query matches no run in %s",
+				     cf->path, cf->query_line, p->catalog_path);
 		for (int i = 0; rc > 0 && i < ps.n; i++)
 			if ((rc = add_run(p, db, ps.v[i], cf->query_line, err)) >= 0)
 				rc = 1;
@@ -153,8 +153,7 @@ static void gyro_axes(const struct cat_run *r, char *out, size_t n)
 	out[k] = 0;
 }
 
-static int check_pair(struct camp_plan *p, const struct camp_pair *pr, int line,
-		      struct dl_err *err)
+static int check_pair(struct camp_plan *p, const struct camp_pair *pr, int line, struct dl_err *err)
 {
 	const struct camp_run *b = &p->runs[pr->before], *a = &p->runs[pr->after];
 	char gb[256], ga[256];
@@ -228,10 +227,11 @@ static int pair_auto(struct camp_plan *p, struct dl_err *err)
 			    strcmp(o->test_number, r->test_number))
 				continue;
 			if (!strcmp(o->label, cf->before_label))
-				return dl_fail(err, DL_EINVAL,
-					       "%s:%d: two before runs of IMU %s test %s: %s and %s",
-					       cf->path, line, r->imu_serial, r->test_number,
-					       p->runs[i].path, p->runs[j].path);
+				return dl_fail(
+					err, DL_EINVAL,
+					"%s:%d: two before runs of IMU %s test %s: %s and %s",
+					cf->path, line, r->imu_serial, r->test_number,
+					p->runs[i].path, p->runs[j].path);
 			if (partner >= 0)
 				return dl_fail(err, DL_EINVAL,
 					       "%s:%d: two after runs of IMU %s test %s: %s and %s",
@@ -326,8 +326,8 @@ static void arg(struct camp_task *t, const char *s)
 
 static void add_input(struct camp_task *t, const char *path, const char *sha)
 {
-	if (t->n_inputs == CAT_MAX_INPUTS)
-		return;
+	if (t->n_inputs == CAMP_MAX_INPUTS)
+		return; /* add_options refuses more */
 	dl_strlcpy(t->input_path[t->n_inputs], path, sizeof t->input_path[0]);
 	dl_strlcpy(t->input_sha256[t->n_inputs++], sha, 65);
 }
@@ -356,6 +356,9 @@ static int add_options(const struct camp_plan *p, struct camp_task *t,
 			continue;
 		camp_resolve(p->cf, v, path, sizeof path);
 		if (v[0] && stat(path, &st) == 0 && S_ISREG(st.st_mode) && realpath(path, real)) {
+			if (t->n_inputs == CAMP_MAX_INPUTS)
+				return dl_fail(err, DL_EINVAL, "%s:%d: more than %d input files",
+					       p->cf->path, o->line, CAMP_MAX_INPUTS - 2);
 			if (sha256_file(real, sha, err))
 				return dl_fail(err, err->code, "%s:%d: %s", p->cf->path, o->line,
 					       err->msg);
@@ -377,8 +380,7 @@ static int add_options(const struct camp_plan *p, struct camp_task *t,
 
 static const char *const kind_ext[CAMP_NKINDS] = { "h5", "csv", "csv", "csv", "html" };
 
-static int plan_task(struct camp_plan *p, enum camp_kind k, int run, int pair,
-		     struct dl_err *err)
+static int plan_task(struct camp_plan *p, enum camp_kind k, int run, int pair, struct dl_err *err)
 {
 	const struct camp_analysis *a = &p->cf->an[k];
 	struct camp_task *t;
@@ -526,12 +528,14 @@ static void explain(struct camp_task *t, const struct cat_result *last, bool hav
 		return;
 	}
 	if (strcmp(last->options, t->options)) {
-		snprintf(t->reason, sizeof t->reason, "options changed (were '%.400s')", last->options);
+		snprintf(t->reason, sizeof t->reason, "options changed (were '%.400s')",
+			 last->options);
 		return;
 	}
 	for (int i = 0; i < t->n_inputs; i++)
-		if (i >= last->n_inputs || strcmp(last->input_sha256[i], t->input_sha256[i])) {
-			snprintf(t->reason, sizeof t->reason, "input changed: %s", t->input_path[i]);
+		if (i >= last->n_inputs || strcmp(last->inputs[i].sha256, t->input_sha256[i])) {
+			snprintf(t->reason, sizeof t->reason, "input changed: %s",
+				 t->input_path[i]);
 			return;
 		}
 	dl_strlcpy(t->reason, "output missing or changed since it was made", sizeof t->reason);
@@ -554,7 +558,7 @@ static bool output_intact(const struct cat_result *r)
 
 int camp_plan_check(struct camp_plan *p, struct cat_db *db, struct dl_err *err)
 {
-	struct cat_result *r = dl_malloc(sizeof *r), *last = dl_malloc(sizeof *last);
+	struct cat_result *r = dl_calloc(1, sizeof *r), *last = dl_calloc(1, sizeof *last);
 	int todo = 0, rc = 0;
 
 	for (int i = 0; i < p->ntasks; i++) {
@@ -578,6 +582,8 @@ int camp_plan_check(struct camp_plan *p, struct cat_db *db, struct dl_err *err)
 		explain(t, last, have);
 		todo++;
 	}
+	cat_result_release(r);
+	cat_result_release(last);
 	free(r);
 	free(last);
 	return rc ? rc : todo;

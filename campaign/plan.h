@@ -35,13 +35,14 @@ struct camp_run {
 };
 
 struct camp_pair {
-	char name[64]; /* "A1-t3", or the [pair NAME] */
+	char name[64];     /* "A1-t3", or the [pair NAME] */
 	int before, after; /* indices into runs */
 };
 
 enum camp_state { CAMP_TODO, CAMP_UPTODATE };
 
 #define CAMP_MAX_ARGS 96
+#define CAMP_MAX_INPUTS 16 /* two runs and the files the options name */
 
 struct camp_task {
 	int index;
@@ -54,8 +55,8 @@ struct camp_task {
 	char output[4096];
 	bool to_stdout; /* the command prints its tables: the runner captures them */
 	int n_inputs;
-	char input_path[CAT_MAX_INPUTS][4096];
-	char input_sha256[CAT_MAX_INPUTS][65];
+	char input_path[CAMP_MAX_INPUTS][4096];
+	char input_sha256[CAMP_MAX_INPUTS][65];
 	char key[65];
 	enum camp_state state;
 	char reason[600]; /* why it runs (or "up to date") */
@@ -119,5 +120,31 @@ struct camp_events {
  */
 int camp_plan_run(struct camp_plan *p, struct cat_db *db, const char *exe, int jobs, int only,
 		  const struct camp_events *ev, struct dl_err *err);
+
+/* ------------------------------------------------------------ finish */
+
+#define CAMP_FINISH_OUTPUTS 4 /* campaign.md, .csv, .json, .html */
+
+/* The campaign tables (campaign/tables.h) as the last step: made from
+ * the per-pair results the catalog holds, recorded like a task. */
+struct camp_finish {
+	bool applicable; /* the campaign has [peaks] or [accuracy] */
+	enum camp_state state;
+	char reason[600];
+	char key[65];
+	char output[CAMP_FINISH_OUTPUTS][4096];
+	int missing; /* pairs without a current peaks/accuracy result */
+	char missing_text[1024];
+};
+
+/* Decides whether the tables are up to date (call after camp_plan_check,
+ * which says which pair results are current).  Returns 0 / DL_E*. */
+int camp_finish_check(struct camp_plan *p, struct cat_db *db, struct camp_finish *fin,
+		      struct dl_err *err);
+
+/* Writes the tables and the HTML report (OUTPUT/campaign.{md,csv,json,html})
+ * and records them.  Returns 0 / DL_E*. */
+int camp_finish_run(struct camp_plan *p, struct cat_db *db, struct camp_finish *fin,
+		    const char *command_line, struct dl_err *err);
 
 #endif

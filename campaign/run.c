@@ -85,8 +85,7 @@ static void last_error(const char *log, char *out, size_t n)
 }
 
 /* Starts task t in slot s.  Returns 0 / DL_E* (the runner cannot fork). */
-static int start(struct camp_plan *p, struct slot *s, int ti, const char *exe,
-		 struct dl_err *err)
+static int start(struct camp_plan *p, struct slot *s, int ti, const char *exe, struct dl_err *err)
 {
 	struct camp_task *t = &p->tasks[ti];
 	sigset_t all, old;
@@ -164,6 +163,7 @@ static int finish(struct camp_plan *p, struct cat_db *db, struct slot *s, int ws
 	struct dl_err e = DL_ERR_INIT;
 	int64_t ino;
 
+	cat_result_release(r);
 	memset(r, 0, sizeof *r);
 	dl_strlcpy(r->task, t->id, sizeof r->task);
 	dl_strlcpy(r->campaign, p->campaign_path, sizeof r->campaign);
@@ -173,11 +173,8 @@ static int finish(struct camp_plan *p, struct cat_db *db, struct slot *s, int ws
 	dl_strlcpy(r->output, t->output, sizeof r->output);
 	dl_strlcpy(r->version, DITHERLAB_VERSION, sizeof r->version);
 	dl_strlcpy(r->started_utc, s->started, sizeof r->started_utc);
-	r->n_inputs = t->n_inputs;
-	for (int i = 0; i < t->n_inputs; i++) {
-		dl_strlcpy(r->input_path[i], t->input_path[i], sizeof r->input_path[0]);
-		dl_strlcpy(r->input_sha256[i], t->input_sha256[i], 65);
-	}
+	for (int i = 0; i < t->n_inputs; i++)
+		cat_result_add_input(r, t->input_path[i], t->input_sha256[i]);
 	r->wall_s = dl_monotonic() - s->t0;
 	if (WIFEXITED(ws))
 		r->exit_status = WEXITSTATUS(ws);
@@ -195,8 +192,8 @@ static int finish(struct camp_plan *p, struct cat_db *db, struct slot *s, int ws
 		if (e.code)
 			dl_strlcpy(r->error, e.msg, sizeof r->error);
 		else if (WIFSIGNALED(ws))
-			snprintf(r->error, sizeof r->error, "killed by signal %d (%s)", WTERMSIG(ws),
-				 strsignal(WTERMSIG(ws)));
+			snprintf(r->error, sizeof r->error, "killed by signal %d (%s)",
+				 WTERMSIG(ws), strsignal(WTERMSIG(ws)));
 		else
 			last_error(s->log, r->error, sizeof r->error);
 		if (!r->error[0])
@@ -211,7 +208,7 @@ int camp_plan_run(struct camp_plan *p, struct cat_db *db, const char *exe, int j
 		  const struct camp_events *ev, struct dl_err *err)
 {
 	struct slot *slots;
-	struct cat_result *r = dl_malloc(sizeof *r);
+	struct cat_result *r = dl_calloc(1, sizeof *r);
 	int next = 0, running = 0, failed = 0, rc = 0;
 
 	if (jobs < 1)
@@ -269,6 +266,7 @@ int camp_plan_run(struct camp_plan *p, struct cat_db *db, const char *exe, int j
 				outfile_abort(&slots[k].of);
 		}
 	free(slots);
+	cat_result_release(r);
 	free(r);
 	return rc ? rc : failed;
 }

@@ -24,7 +24,7 @@
 
 static struct campaign_cli {
 	int jobs, task;
-	bool dry_run, quiet;
+	bool dry_run, quiet, finish;
 	const char *plan_out;
 } cli = { .jobs = 0, .task = -1 };
 
@@ -36,8 +36,12 @@ static const struct po_opt options[] = {
 	PO_INT_OPT(0, "task", &cli.task, "N", 0, 1e9,
 		   "run planned task N only (0-based, as --plan-out lists)\n"
 		   "and record its result: one Slurm array element"),
-	PO_STRING_OPT(0, "plan-out", &cli.plan_out, "FILE",
-		      "write the plan as a tab-separated task list\n(formats/campaign.md) and run nothing"),
+	PO_FLAG_OPT(0, "finish", &cli.finish,
+		    "only the campaign tables and report, from the results\n"
+		    "the catalog holds (the job after a Slurm array)"),
+	PO_STRING_OPT(
+		0, "plan-out", &cli.plan_out, "FILE",
+		"write the plan as a tab-separated task list\n(formats/campaign.md) and run nothing"),
 	PO_FLAG_OPT('q', "quiet", &cli.quiet, "no progress line, no summary"),
 	PO_END_OF_TABLE,
 };
@@ -59,8 +63,8 @@ const struct cmd_help cmd_campaign_help = {
 
 /* The entry of a command's option table named `name` (included tables
  * too), or NULL; names[] collects every name for "did you mean". */
-static const struct po_opt *find_opt(const struct po_opt *t, const char *name,
-				     const char **names, int *n)
+static const struct po_opt *find_opt(const struct po_opt *t, const char *name, const char **names,
+				     int *n)
 {
 	for (; t && t->kind != PO_END; t++) {
 		const struct po_opt *o;
@@ -84,8 +88,8 @@ static const struct po_opt *find_opt(const struct po_opt *t, const char *name,
  * campaign sets itself. */
 static void check_options(struct campaign *cf)
 {
-	static const char *const reserved[] = { "output", "force",  "quiet", "format",
-						"before", "after",  "help" };
+	static const char *const reserved[] = { "output", "force", "quiet", "format",
+						"before", "after", "help" };
 
 	for (int k = 0; k < CAMP_NKINDS; k++) {
 		struct camp_analysis *a = &cf->an[k];
@@ -100,8 +104,8 @@ static void check_options(struct campaign *cf)
 
 			for (unsigned r = 0; r < sizeof reserved / sizeof reserved[0]; r++)
 				if (!strcmp(o->key, reserved[r]))
-					die("%s:%d: [%s] %s: the campaign sets it", cf->path, o->line,
-					    camp_kind_name(k), o->key);
+					die("%s:%d: [%s] %s: the campaign sets it", cf->path,
+					    o->line, camp_kind_name(k), o->key);
 			po = find_opt(c->help->opts, o->key, names, &n);
 			if (!po) {
 				near = po_closest(o->key, names, n);
@@ -121,8 +125,8 @@ static void check_options(struct campaign *cf)
 			if (po->kind == PO_FLAG) {
 				on = true;
 				if (o->value[0] && !inifile_bool(o->value, &on))
-					die("%s:%d: [%s] %s is a flag: yes or no", cf->path, o->line,
-					    camp_kind_name(k), o->key);
+					die("%s:%d: [%s] %s is a flag: yes or no", cf->path,
+					    o->line, camp_kind_name(k), o->key);
 				o->flag = true;
 				if (!on) /* "no": as if not given */
 					memmove(o, o + 1, (size_t)(--a->nopts - i--) * sizeof *o);
@@ -184,7 +188,7 @@ static void write_plan(const struct camp_plan *p, const char *path)
 		die_err(&err);
 }
 
-static void dry_run(const struct camp_plan *p, int todo)
+static void dry_run(const struct camp_plan *p, const struct camp_finish *fin, int todo, int total)
 {
 	for (int i = 0; i < p->ntasks; i++) {
 		const struct camp_task *t = &p->tasks[i];
@@ -192,26 +196,48 @@ static void dry_run(const struct camp_plan *p, int todo)
 		printf("%4d  %-5s %-28s %s\n", t->index, t->state == CAMP_TODO ? "run" : "skip",
 		       t->id, t->reason);
 	}
-	printf("%d tasks to run, %d up to date\n", todo, p->ntasks - todo);
+	printf("   -  %-5s %-28s %s\n", fin->state == CAMP_TODO ? "run" : "skip", "campaign tables",
+	       fin->reason);
+	printf("%d tasks to run, %d up to date\n", todo, total - todo);
+}
+
+/* The campaign tables, when they are not up to date; a warning names
+ * the pairs they had to do without. */
+static bool finish(struct camp_plan *p, struct cat_db *db, struct camp_finish *fin)
+{
+	struct dl_err err = DL_ERR_INIT;
+
+	if (!fin->applicable || fin->state == CAMP_UPTODATE)
+		return false;
+	if (fin->missing)
+		warn("the campaign tables lack %d pair results (failed or not run): %s",
+		     fin->missing, fin->missing_text);
+	if (camp_finish_run(p, db, fin, cli_command_line(), &err))
+		die_err(&err);
+	if (!cli.quiet)
+		fprintf(stderr, "campaign: tables in %s\n", fin->output[CAMP_FINISH_OUTPUTS - 1]);
+	return true;
 }
 
 int cmd_campaign(int argc, char **argv)
 {
 	struct campaign cf;
 	struct camp_plan p;
+	struct camp_finish fin;
 	struct cat_db *db;
 	struct dl_err err = DL_ERR_INIT;
 	struct watch w = { .quiet = false };
 	struct camp_events ev = { on_started, on_finished, &w };
 	char exe[PATH_MAX];
 	double t0 = dl_monotonic();
-	int n = po_parse("campaign", options, argc, argv), todo, failed;
+	int n = po_parse("campaign", options, argc, argv), todo, failed, total;
 
 	if (n != 1)
 		usage_error("campaign", "expected one campaign file");
 	if (cli.jobs == 0)
-		cli.jobs = (int)sysconf(_SC_NPROCESSORS_ONLN) > 0 ? (int)sysconf(_SC_NPROCESSORS_ONLN)
-								   : 1;
+		cli.jobs = (int)sysconf(_SC_NPROCESSORS_ONLN) > 0
+				 ? (int)sysconf(_SC_NPROCESSORS_ONLN)
+				 : 1;
 	if (camp_load(&cf, argv[0], &err))
 		die_err(&err);
 	check_options(&cf);
@@ -223,8 +249,19 @@ int cmd_campaign(int argc, char **argv)
 		if (!db)
 			die_err(&err);
 	}
-	if (camp_plan_build(&p, &cf, db, &err) || (todo = camp_plan_check(&p, db, &err)) < 0)
+	if (camp_plan_build(&p, &cf, db, &err) || (todo = camp_plan_check(&p, db, &err)) < 0 ||
+	    camp_finish_check(&p, db, &fin, &err))
 		die_err(&err);
+	total = p.ntasks + fin.applicable;
+	if (cli.finish) {
+		if (fin.state == CAMP_UPTODATE && !cli.quiet)
+			fprintf(stderr, "campaign: %s\n", fin.reason);
+		finish(&p, db, &fin);
+		cat_close(db, NULL);
+		camp_plan_release(&p);
+		camp_release(&cf);
+		return fin.missing ? EXIT_FAIL : EXIT_OK;
+	}
 	if (cli.task >= p.ntasks)
 		die("%s: --task %d: the plan has %d tasks (0..%d)", cf.path, cli.task, p.ntasks,
 		    p.ntasks - 1);
@@ -232,7 +269,7 @@ int cmd_campaign(int argc, char **argv)
 		if (cli.plan_out)
 			write_plan(&p, cli.plan_out);
 		if (cli.dry_run)
-			dry_run(&p, cli.task >= 0 ? p.tasks[cli.task].state == CAMP_TODO : todo);
+			dry_run(&p, &fin, todo + (fin.state == CAMP_TODO), total);
 		cat_close(db, NULL);
 		camp_plan_release(&p);
 		camp_release(&cf);
@@ -252,8 +289,15 @@ int cmd_campaign(int argc, char **argv)
 	progline_end(&w.line);
 	if (failed < 0)
 		die_err(&err);
+	if (cli.task < 0 && todo &&
+	    (camp_plan_check(&p, db, &err) < 0 || camp_finish_check(&p, db, &fin, &err)))
+		die_err(&err);
+	if (cli.task < 0) {
+		todo += fin.state == CAMP_TODO;
+		w.done += finish(&p, db, &fin);
+	}
 	if (!cli.quiet && cli.task < 0) {
-		fprintf(stderr, "campaign: %d tasks to run, %d up to date", todo, p.ntasks - todo);
+		fprintf(stderr, "campaign: %d tasks to run, %d up to date", todo, total - todo);
 		if (todo)
 			fprintf(stderr, "; %d done, %d failed (%.1f s, -j %d)", w.done - w.failed,
 				w.failed, dl_monotonic() - t0, cli.jobs);

@@ -134,8 +134,8 @@ static int check_or_create(struct cat_db *c, bool writable, struct dl_err *err)
 				       "ditherlab's (%d): refused",
 				       c->path, (long long)ver, CAT_SCHEMA_VERSION);
 		if (ver < 1)
-			return dl_fail(err, DL_EINVAL, "%s: catalog without a schema version: refused",
-				       c->path);
+			return dl_fail(err, DL_EINVAL,
+				       "%s: catalog without a schema version: refused", c->path);
 		return 0;
 	}
 	if (ntab > 0 || app != 0)
@@ -187,8 +187,8 @@ struct cat_db *cat_open(const char *path, unsigned flags, struct dl_err *err)
 		if (!f || fread(head, 1, 16, f) != 16 || memcmp(head, "SQLite format 3", 16)) {
 			if (f)
 				fclose(f);
-			dl_fail(err, DL_EINVAL, "%s: not an SQLite database: refused, left as it is",
-				path);
+			dl_fail(err, DL_EINVAL,
+				"%s: not an SQLite database: refused, left as it is", path);
 			return NULL;
 		}
 		fclose(f);
@@ -233,8 +233,7 @@ const char *cat_add_outcome_name(enum cat_add_outcome o)
 	return (unsigned)o < 5 ? names[o] : "?";
 }
 
-int cat_stat(const char *path, int64_t *size, int64_t *mtime_ns, int64_t *inode,
-	     struct dl_err *err)
+int cat_stat(const char *path, int64_t *size, int64_t *mtime_ns, int64_t *inode, struct dl_err *err)
 {
 	struct stat st;
 
@@ -262,8 +261,9 @@ static void col_text(sqlite3_stmt *st, int i, char *dst, size_t n)
 
 static int read_groups(struct cat_db *c, struct cat_run *r, struct dl_err *err)
 {
-	sqlite3_stmt *st = prepare(
-		c, "SELECT grp, completeness FROM run_groups WHERE run_id=? ORDER BY rowid", err);
+	sqlite3_stmt *st =
+		prepare(c, "SELECT grp, completeness FROM run_groups WHERE run_id=? ORDER BY rowid",
+			err);
 
 	if (!st)
 		return DL_EIO;
@@ -358,8 +358,7 @@ static int read_run_meta(const char *path, struct cat_run *r, struct dl_err *err
 	r->gyros[0] = 0;
 	for (int g = 0; g < t->n_gyros && len < sizeof r->gyros - 40; g++)
 		len += (size_t)snprintf(r->gyros + len, sizeof r->gyros - len, "%sg%d:%c:%g",
-					g ? "," : "", g + 1, t->gyro[g].axis,
-					t->gyro[g].dither_Hz);
+					g ? "," : "", g + 1, t->gyro[g].axis, t->gyro[g].dither_Hz);
 	r->n_groups = 0;
 	for (int p = 1; p <= t->n_points && r->n_groups < CAT_MAX_GROUPS; p++) {
 		snprintf(r->group[r->n_groups], sizeof r->group[0], "P%d", p);
@@ -518,7 +517,8 @@ int cat_list_runs(struct cat_db *c, const struct cat_filter *f,
 {
 	sqlite3_stmt *st = prepare(
 		c,
-		"SELECT " RUN_COLS " FROM runs WHERE (?1='' OR imu_serial=?1) AND"
+		"SELECT " RUN_COLS
+		" FROM runs WHERE (?1='' OR imu_serial=?1) AND"
 		" (?2='' OR label=?2) AND (?3='' OR test_number=?3) AND (?4='' OR start_utc>=?4)"
 		" ORDER BY start_utc, path",
 		err);
@@ -614,6 +614,14 @@ int cat_add_result(struct cat_db *c, struct cat_result *r, struct dl_err *err)
 		goto sqlfail;
 	sqlite3_finalize(st);
 	r->id = sqlite3_last_insert_rowid(c->db);
+	/* rows a DELETE without foreign keys (the sqlite3 shell's default)
+	 * left behind must not be taken for this result's */
+	if (!(st = prepare(c, "DELETE FROM result_inputs WHERE result_id=?", err)))
+		goto fail;
+	sqlite3_bind_int64(st, 1, r->id);
+	if (sqlite3_step(st) != SQLITE_DONE)
+		goto sqlfail;
+	sqlite3_finalize(st);
 	if (!(st = prepare(c,
 			   "INSERT INTO result_inputs(result_id, position, path, sha256)"
 			   " VALUES(?,?,?,?)",
@@ -623,8 +631,8 @@ int cat_add_result(struct cat_db *c, struct cat_result *r, struct dl_err *err)
 		sqlite3_reset(st);
 		sqlite3_bind_int64(st, 1, r->id);
 		sqlite3_bind_int(st, 2, k);
-		sqlite3_bind_text(st, 3, r->input_path[k], -1, SQLITE_TRANSIENT);
-		sqlite3_bind_text(st, 4, r->input_sha256[k], -1, SQLITE_TRANSIENT);
+		sqlite3_bind_text(st, 3, r->inputs[k].path, -1, SQLITE_TRANSIENT);
+		sqlite3_bind_text(st, 4, r->inputs[k].sha256, -1, SQLITE_TRANSIENT);
 		if (sqlite3_step(st) != SQLITE_DONE)
 			goto sqlfail;
 	}
@@ -648,17 +656,34 @@ static int read_inputs(struct cat_db *c, struct cat_result *r, struct dl_err *er
 		return DL_EIO;
 	sqlite3_bind_int64(st, 1, r->id);
 	r->n_inputs = 0;
-	while (sqlite3_step(st) == SQLITE_ROW && r->n_inputs < CAT_MAX_INPUTS) {
-		col_text(st, 0, r->input_path[r->n_inputs], sizeof r->input_path[0]);
-		col_text(st, 1, r->input_sha256[r->n_inputs], sizeof r->input_sha256[0]);
-		r->n_inputs++;
+	while (sqlite3_step(st) == SQLITE_ROW) {
+		char path[4096], sha[65];
+
+		col_text(st, 0, path, sizeof path);
+		col_text(st, 1, sha, sizeof sha);
+		cat_result_add_input(r, path, sha);
 	}
 	sqlite3_finalize(st);
 	return 0;
 }
 
+void cat_result_add_input(struct cat_result *r, const char *path, const char *sha256)
+{
+	r->inputs = dl_realloc(r->inputs, (size_t)(r->n_inputs + 1) * sizeof *r->inputs);
+	dl_strlcpy(r->inputs[r->n_inputs].path, path, sizeof r->inputs[0].path);
+	dl_strlcpy(r->inputs[r->n_inputs++].sha256, sha256, sizeof r->inputs[0].sha256);
+}
+
+void cat_result_release(struct cat_result *r)
+{
+	free(r->inputs);
+	r->inputs = NULL;
+	r->n_inputs = 0;
+}
+
 static void result_from_row(sqlite3_stmt *st, struct cat_result *r)
 {
+	cat_result_release(r);
 	memset(r, 0, sizeof *r);
 	r->id = sqlite3_column_int64(st, 0);
 	col_text(st, 1, r->task, sizeof r->task);
@@ -685,7 +710,7 @@ static int results_where(struct cat_db *c, const char *where, const char *a1, co
 {
 	char sql[512];
 	sqlite3_stmt *st;
-	struct cat_result *r = one ? one : dl_malloc(sizeof *r);
+	struct cat_result *r = one ? one : dl_calloc(1, sizeof *r);
 	int n = 0, step;
 
 	snprintf(sql, sizeof sql, "SELECT " RES_COLS " FROM results WHERE %s ORDER BY id DESC%s",
@@ -712,19 +737,20 @@ static int results_where(struct cat_db *c, const char *where, const char *a1, co
 	if (n >= 0 && step != SQLITE_ROW && step != SQLITE_DONE)
 		n = sql_fail(c, err, "cannot read the catalog");
 	sqlite3_finalize(st);
-	if (!one)
+	if (!one) {
+		cat_result_release(r);
 		free(r);
+	}
 	return n;
 }
 
-int cat_last_result(struct cat_db *c, const char *task, struct cat_result *r,
-		    struct dl_err *err)
+int cat_last_result(struct cat_db *c, const char *task, struct cat_result *r, struct dl_err *err)
 {
 	return results_where(c, "task=?1", task, NULL, 1, NULL, NULL, r, err);
 }
 
-int cat_result_by_key(struct cat_db *c, const char *key, const char *output,
-		      struct cat_result *r, struct dl_err *err)
+int cat_result_by_key(struct cat_db *c, const char *key, const char *output, struct cat_result *r,
+		      struct dl_err *err)
 {
 	return results_where(c, "key=?1 AND output=?2 AND exit_status=0", key, output, 1, NULL,
 			     NULL, r, err);

@@ -42,55 +42,107 @@ window = flattop
 [accuracy]
 EOF
 
-check "campaign -j 2 runs the 12 tasks" sh -c "
-	'$DITHERLAB' campaign camp.ini -j 2 2>err && grep -q '12 tasks to run, 0 up to date; 12 done, 0 failed' err"
+check "campaign -j 2 runs the 12 tasks and the campaign tables" sh -c "
+	'$DITHERLAB' campaign camp.ini -j 2 2>err && grep -q '13 tasks to run, 0 up to date; 13 done, 0 failed' err"
 check "per-pair peaks tables equal ditherlab peaks run by hand" sh -c "
 	for p in IMU-A:1 IMU-A:2 IMU-B:1; do s=\${p%:*} t=\${p#*:}
-		'$DITHERLAB' peaks runs/before-\$s-\$t.h5 runs/after-\$s-\$t.h5 --window flattop --format csv | tail -n +2 >hand.csv &&
-		f=\$(ls out/peaks/\$s-t\$t-*.csv) && tail -n +2 \$f | cmp - hand.csv || exit 1
+		'$DITHERLAB' peaks runs/before-\$s-\$t.h5 runs/after-\$s-\$t.h5 --window flattop --format csv | tail -n +2 >hand-peaks-\$s-t\$t.csv &&
+		f=\$(ls out/peaks/\$s-t\$t-*.csv) && tail -n +2 \$f | cmp - hand-peaks-\$s-t\$t.csv || exit 1
 	done"
 check "per-pair accuracy tables equal ditherlab accuracy run by hand" sh -c "
 	for p in IMU-A:1 IMU-A:2 IMU-B:1; do s=\${p%:*} t=\${p#*:}
-		'$DITHERLAB' accuracy --before \$PWD/runs/before-\$s-\$t.h5 --after \$PWD/runs/after-\$s-\$t.h5 --format csv >hand.csv &&
-		cmp out/accuracy/\$s-t\$t.csv hand.csv || exit 1
+		'$DITHERLAB' accuracy --before \$PWD/runs/before-\$s-\$t.h5 --after \$PWD/runs/after-\$s-\$t.h5 --format csv >hand-acc-\$s-t\$t.csv &&
+		cmp out/accuracy/\$s-t\$t.csv hand-acc-\$s-t\$t.csv || exit 1
 	done"
+check "campaign Table 9 and Table 10: the pair values and numpy/scipy statistics of them" "$PYTHON" - <<'PY'
+import csv, json, numpy as np
+from scipy import stats
+pairs = ['IMU-A-t1', 'IMU-A-t2', 'IMU-B-t1']
+def rows(path):  # the rows of every table of one of our CSV files (blank-line separated)
+    out, block = [], []
+    for l in open(path).read().split('\n') + ['']:
+        if l.strip():
+            if not l.startswith('#'): block.append(l)
+        elif block:
+            out += list(csv.DictReader(block)); block = []
+    return out
+peaks = {p: [r for r in rows('hand-peaks-%s.csv' % p) if r['component'] == 'coupled'] for p in pairs}
+tabs = {t['title']: t for t in json.load(open('out/campaign.json'))['tables']}
+t9 = tabs['Table 9 across pairs: reduction ratio of the coupled component']['rows']
+assert len(t9) == 24
+for i, row in enumerate(t9):
+    x = np.array([float(peaks[p][i]['reduction_percent']) for p in pairs])
+    assert (str(row['point']), row['axis']) == (peaks['IMU-A-t1'][i]['point'], peaks['IMU-A-t1'][i]['axis'])
+    assert [row[p + '_percent'] for p in pairs] == list(x), (row, x)
+    assert np.isclose(row['mean_percent'], x.mean(), rtol=1e-9, atol=1e-9)
+    assert np.isclose(row['std_percent'], x.std(ddof=1), rtol=1e-9, atol=1e-9)
+    assert row['min_percent'] == x.min() and row['max_percent'] == x.max()
+t10 = {}
+for p in pairs:
+    acc = [r for r in rows('hand-acc-%s.csv' % p) if 'change_deg_h' in r and r.get('trend')]
+    for r in acc:
+        t10.setdefault(r['gyro'], []).append(float(r['change_deg_h']))
+g = tabs['Table 10 across tests per gyro']['rows']
+assert [r['gyro'] for r in g] == ['g1', 'g2', 'g3']
+for r in g:
+    d = np.array(t10[r['gyro']])
+    lo, hi = stats.t.interval(0.95, len(d) - 1, loc=d.mean(), scale=d.std(ddof=1) / np.sqrt(len(d)))
+    assert r['comparisons'] == 3 and np.isclose(r['mean_change_deg_h'], d.mean(), rtol=1e-9)
+    assert np.isclose(r['std_change_deg_h'], d.std(ddof=1), rtol=1e-9)
+    assert np.isclose(r['ci_lo_deg_h'], lo, rtol=1e-8) and np.isclose(r['ci_hi_deg_h'], hi, rtol=1e-8), (r, lo, hi)
+    assert r['verdict'] == ('better after' if hi < 0 else 'worse after' if lo > 0 else 'no significant change')
+b = {r['imu_serial']: r for r in tabs['Per IMU build']['rows']}
+assert b['IMU-A']['pairs'] == 2 and b['IMU-B']['pairs'] == 1
+xa = [float(r['reduction_percent']) for p in pairs[:2] for r in peaks[p]]
+assert np.isclose(b['IMU-A']['coupled_mean_percent'], np.mean(xa), rtol=1e-9)
+PY
+check "the campaign report: verdict, tables with data-col names, charts, pair links" sh -c "
+	grep -q 'id=\"verdict\"' out/campaign.html && grep -q 'id=\"campaign-table9\"' out/campaign.html &&
+	grep -q 'id=\"campaign-table10\"' out/campaign.html && grep -q 'id=\"chart-table9\"' out/campaign.html &&
+	grep -q 'data-col=\"mean_percent\"' out/campaign.html && grep -q 'href=\"peaks/IMU-B-t1-' out/campaign.html &&
+	! grep -qi '<script' out/campaign.html"
+check "--finish alone remakes the tables from the catalog" sh -c "
+	cp out/campaign.md first.md && rm out/campaign.md &&
+	'$DITHERLAB' campaign camp.ini --dry-run | grep -q 'run   campaign tables  *output missing' &&
+	'$DITHERLAB' campaign camp.ini --finish -q && cmp first.md out/campaign.md"
 check "the spectra equal ditherlab spectrum run by hand (h5diff)" sh -c "
 	'$DITHERLAB' spectrum runs/after-IMU-B-1.h5 --resolution 1 -q -o hand.h5 &&
 	h5diff -q hand.h5 out/spectrum/after-IMU-B-1-*.h5 /spectrum"
-check "every result row names its file with its SHA-256 (sqlite3, sha256sum)" sh -c "
-	test \$(sqlite3 camp.db 'SELECT count(*) FROM results WHERE exit_status = 0') = 12 &&
-	sqlite3 -separator '  ' camp.db 'SELECT output_sha256, output FROM results' | sha256sum -c --quiet &&
+check "every output's newest result row has its SHA-256 (sqlite3, sha256sum)" sh -c "
+	test \$(sqlite3 camp.db \"SELECT count(*) FROM results WHERE exit_status = 0 AND kind NOT LIKE 'campaign-%'\") = 12 &&
+	test \$(sqlite3 camp.db \"SELECT count(DISTINCT output) FROM results WHERE kind LIKE 'campaign-%'\") = 4 &&
+	sqlite3 -separator '  ' camp.db 'SELECT output_sha256, output FROM results r WHERE id = (SELECT max(id) FROM results WHERE output = r.output)' | sha256sum -c --quiet &&
 	test \$(sqlite3 camp.db \"SELECT count(*) FROM result_inputs i JOIN results r ON r.id = i.result_id WHERE r.kind = 'peaks'\") = 6"
 t0=$(date +%s%N)
 "$DITHERLAB" campaign camp.ini -j 2 2>second.err
 t1=$(date +%s%N)
-check "a second run has nothing to do" grep -q '^campaign: 0 tasks to run, 12 up to date$' second.err
+check "a second run has nothing to do" grep -q '^campaign: 0 tasks to run, 13 up to date$' second.err
 ms=$(((t1 - t0) / 1000000))
 if [ $ms -lt 1000 ]; then ok "... in under a second ($ms ms)"; else not_ok "... took $ms ms"; fi
 
 # one option changed: exactly the peaks tasks, with the reason
 sed -i 's/^window = flattop/window = flattop\nsearch = 4/' camp.ini
-check "one changed option: exactly the three peaks tasks, with the reason" sh -c "
+check "one changed option: exactly the three peaks tasks (and the tables), with the reason" sh -c "
 	'$DITHERLAB' campaign camp.ini --dry-run >dry &&
-	test \$(grep -c ' run ' dry) = 3 && test \$(grep ' run ' dry | grep -c 'peaks/.*options changed') = 3 &&
-	grep -q '^3 tasks to run, 9 up to date' dry"
+	test \$(grep -c ' run ' dry) = 4 && test \$(grep ' run ' dry | grep -c 'peaks/.*options changed') = 3 &&
+	grep -q ' run   campaign tables' dry && grep -q '^4 tasks to run, 9 up to date' dry"
 check "... and the run does exactly those" sh -c "
 	'$DITHERLAB' campaign camp.ini -q &&
 	test \$(sqlite3 camp.db \"SELECT count(*) FROM results WHERE kind = 'peaks'\") = 6 &&
-	test \$(sqlite3 camp.db \"SELECT count(*) FROM results WHERE kind != 'peaks'\") = 9"
+	test \$(sqlite3 camp.db \"SELECT count(*) FROM results WHERE kind != 'peaks' AND kind NOT LIKE 'campaign-%'\") = 9"
 # one input changed: its spectrum and the pair's tasks
 rm runs/after-IMU-A-2.h5
 synth_run IMU-A 2 after 44
 check "one changed input: exactly its spectrum and its pair's tasks" sh -c "
 	'$DITHERLAB' campaign camp.ini --dry-run >dry &&
-	grep ' run ' dry | awk '{print \$3}' | tr '\n' ' ' | grep -qx 'spectrum/after-IMU-A-2 peaks/IMU-A-t2 accuracy/IMU-A-t2 ' &&
+	grep ' run ' dry | awk '{print \$3}' | tr '\n' ' ' | grep -qx 'spectrum/after-IMU-A-2 peaks/IMU-A-t2 accuracy/IMU-A-t2 campaign ' &&
 	grep -q 'input changed: .*after-IMU-A-2.h5' dry"
 check "--plan-out writes the task list; --task N runs one task" sh -c "
 	'$DITHERLAB' campaign camp.ini --plan-out plan.tsv &&
 	grep -q '^# tasks	12$' plan.tsv && n=\$(awk -F'\t' '\$2 == \"peaks/IMU-A-t2\" {print \$1}' plan.tsv) &&
 	test \"\$(awk -F'\t' '\$3 == \"todo\" {print \$2}' plan.tsv | tr '\n' ' ')\" = 'spectrum/after-IMU-A-2 peaks/IMU-A-t2 accuracy/IMU-A-t2 ' &&
 	'$DITHERLAB' campaign camp.ini --task \$n &&
-	'$DITHERLAB' campaign camp.ini --dry-run | grep -q '^2 tasks to run, 10 up to date'"
+	'$DITHERLAB' campaign camp.ini --dry-run | grep -q '^3 tasks to run, 10 up to date'"
 "$DITHERLAB" campaign camp.ini -q
 
 # a task killed with SIGKILL midway: recorded as killed, no output under
@@ -134,7 +186,7 @@ sleep 1
 check "a runner killed with SIGKILL: its tasks end too, nothing partial stays" sh -c "
 	! pgrep -f '[d]itherlab report.*$T' >/dev/null &&
 	'$DITHERLAB' campaign camp.ini -q && test -z \"\$(find out -name '*.tmp-*')\" &&
-	'$DITHERLAB' campaign camp.ini 2>&1 | grep -q '0 tasks to run'"
+	'$DITHERLAB' campaign camp.ini 2>&1 | grep -q '0 tasks to run' && grep -q 'href=\"report/IMU-A-t1.html\"' out/campaign.html"
 
 # bad campaign files: one line naming the file and line
 bad() { # NAME PATTERN: the campaign in bad.ini must fail with PATTERN
