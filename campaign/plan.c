@@ -378,7 +378,7 @@ static int add_options(const struct camp_plan *p, struct camp_task *t,
 	return 0;
 }
 
-static const char *const kind_ext[CAMP_NKINDS] = { "h5", "csv", "csv", "csv", "html" };
+static const char *const kind_ext[CAMP_NKINDS] = { "h5", "csv", "h5", "csv", "csv", "html" };
 
 static int plan_task(struct camp_plan *p, enum camp_kind k, int run, int pair, struct dl_err *err)
 {
@@ -406,7 +406,7 @@ static int plan_task(struct camp_plan *p, enum camp_kind k, int run, int pair, s
 	if (af)
 		add_input(t, af->path, af->cat.sha256);
 	/* the inputs first: the per-run commands take the run before options */
-	if (k == CAMP_SPECTRUM || k == CAMP_ALLAN)
+	if (k == CAMP_SPECTRUM || k == CAMP_ALLAN || k == CAMP_ODS)
 		arg(t, b->path);
 	if (k == CAMP_PEAKS) {
 		arg(t, b->path);

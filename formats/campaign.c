@@ -18,8 +18,8 @@
 #include <string.h>
 #include <strings.h>
 
-static const char *const kind_names[CAMP_NKINDS] = { "spectrum", "allan", "peaks", "accuracy",
-						     "report" };
+static const char *const kind_names[CAMP_NKINDS] = { "spectrum", "allan",    "ods",
+						     "peaks",    "accuracy", "report" };
 
 const char *camp_kind_name(enum camp_kind k)
 {
@@ -306,10 +306,11 @@ static int scan_sections(struct parse *p, const char *text, size_t len)
 			c->an[k].enabled = true;
 			c->an[k].line = line;
 		} else {
-			return inifile_bad(p->err, p->name, line,
-					   "unknown analysis [%s] (known: spectrum, allan, peaks, "
-					   "accuracy, report; also [campaign] and [pair NAME])",
-					   sec);
+			return inifile_bad(
+				p->err, p->name, line,
+				"unknown analysis [%s] (known: spectrum, allan, ods, peaks, "
+				"accuracy, report; also [campaign] and [pair NAME])",
+				sec);
 		}
 	}
 	if (!have_campaign)
@@ -326,9 +327,10 @@ static int check(struct parse *p)
 	for (int k = 0; k < CAMP_NKINDS; k++)
 		any |= c->an[k].enabled;
 	if (!any)
-		return inifile_bad(p->err, p->name, 1,
-				   "no analysis: add a section [spectrum], [allan], [peaks], "
-				   "[accuracy] or [report]");
+		return inifile_bad(
+			p->err, p->name, 1,
+			"no analysis: add a section [spectrum], [allan], [ods], [peaks], "
+			"[accuracy] or [report]");
 	if (!c->catalog[0])
 		return inifile_bad(p->err, p->name, 1, "[campaign] needs catalog = FILE.db");
 	if (!c->output[0])

@@ -16,7 +16,15 @@
 #include "../common/dl.h"
 
 /* The analyses, in the order tasks are planned. */
-enum camp_kind { CAMP_SPECTRUM, CAMP_ALLAN, CAMP_PEAKS, CAMP_ACCURACY, CAMP_REPORT, CAMP_NKINDS };
+enum camp_kind {
+	CAMP_SPECTRUM,
+	CAMP_ALLAN,
+	CAMP_ODS,
+	CAMP_PEAKS,
+	CAMP_ACCURACY,
+	CAMP_REPORT,
+	CAMP_NKINDS
+};
 
 /* "spectrum", ...; and whether the analysis takes a before/after pair
  * (else one run). */
