@@ -3,7 +3,7 @@
 # t250-monitor-page.sh - the monitor's page in a real browser, against a
 # live server on a run being written.
 #
-# `ditherlab synth --live` writes the paper's before run in real time (a
+# `ditherlab synth --live` writes the paper's after run in real time (a
 # 0.5 s gap on point 3, channel 5y dead); `ditherlab monitor` serves it;
 # headless Chromium, driven over the DevTools protocol (cdp.py, stdlib
 # only), loads the page and runs its scripts.  Checked from the DOM and
@@ -18,7 +18,8 @@
 #     dither markers sit at the file's /rlg/gyros dither frequencies; the
 #     channel selector changes what is drawn;
 #   - the bar chart has a bar per measuring axis whose height, mapped
-#     back, is the scenario's coupled amplitude;
+#     back, is the scenario's coupled amplitude, and a mark at the
+#     reference run's (--reference, a finished run of the before build);
 #   - the health table flags the dead channel and only it;
 #   - completeness so far: point 3's is the file's share of rows not
 #     missing, every other group's 100 %; the gap count is the file's;
@@ -29,6 +30,7 @@
 #     SIGKILL stopped, each in a banner, and the last data stay drawn;
 #     after the monitor itself stops, a lost-connection banner;
 #   - a finished run (closed cleanly) is said to be finished, and drawn;
+#     with --select 1,2 the selector and the bars have those 6 channels;
 #   - no console error, exception or failed request while the server runs.
 # MONITOR_SCREENSHOT=PATH keeps the screenshot (docs/monitor.png is one).
 . "$(dirname "$0")/../lib.sh"
@@ -49,22 +51,26 @@ stop_all() {
 }
 trap stop_all EXIT
 
-port=$("$PYTHON" -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+free_port() { "$PYTHON" -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'; }
+# A finished run (closed cleanly) of the before build: the reference whose
+# levels the live page shows beside the after build's, and served by a
+# second monitor showing points 1 and 2 only.
 "$DITHERLAB" synth --channels "$SRC/testdata/paper-imu.channels" --scenario "$SRC/testdata/paper-before.scenario" \
+	--duration 8 -q -o done.h5
+port2=$(free_port)
+"$DITHERLAB" monitor done.h5 --listen "127.0.0.1:$port2" --select 1,2 2>monitor2.err &
+pids="$pids $!"
+# The live run, the after build.
+port=$(free_port)
+"$DITHERLAB" synth --channels "$SRC/testdata/paper-imu.channels" --scenario "$SRC/testdata/paper-after.scenario" \
 	--duration 600 --live 1 --gap 3:3:0.5 --dead 5y -q -o run.h5 2>synth.err &
 synth=$!
 pids="$pids $synth"
 # The monitor opens a file that exists; synth names it once its schema is in.
 for _ in $(seq 100); do [ -f run.h5 ] && break; sleep 0.1; done
-"$DITHERLAB" monitor run.h5 --listen "127.0.0.1:$port" 2>monitor.err &
+"$DITHERLAB" monitor run.h5 --listen "127.0.0.1:$port" --reference done.h5 2>monitor.err &
 monitor=$!
 pids="$pids $monitor"
-# and a finished run, closed cleanly, on a second monitor
-port2=$("$PYTHON" -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
-"$DITHERLAB" synth --channels "$SRC/testdata/paper-imu.channels" --scenario "$SRC/testdata/paper-before.scenario" \
-	--duration 8 -q -o done.h5
-"$DITHERLAB" monitor done.h5 --listen "127.0.0.1:$port2" 2>monitor2.err &
-pids="$pids $!"
 
 cat >page.py <<'PY'
 import json, os, re, signal, sys, time, urllib.request
@@ -100,15 +106,18 @@ with h5py.File("run.h5", "r", libver="latest", swmr=True) as f:
     fs = float(f["accel"].attrs["sample_rate_Hz"])
 
 # the scenario's coupled amplitude of every measuring axis
-coupled, sec = {}, None
-for line in open(os.environ["SRC"] + "/testdata/paper-before.scenario"):
-    m = re.match(r"\[tone (\w+)-coupled\]", line)
-    if m:
-        sec = m.group(1)
-    m = re.match(r"amplitude = ([\d.]+)", line)
-    if m and sec:
-        coupled[sec] = float(m.group(1))
-        sec = None
+def coupled_of(build):
+    out, sec = {}, None
+    for line in open(os.environ["SRC"] + "/testdata/paper-%s.scenario" % build):
+        m = re.match(r"\[tone (\w+)-coupled\]", line)
+        if m:
+            sec = m.group(1)
+        m = re.match(r"amplitude = ([\d.]+)", line)
+        if m and sec:
+            out[sec] = float(m.group(1))
+            sec = None
+    return out
+coupled, coupled_ref = coupled_of("after"), coupled_of("before")
 
 # the server answers, the first spectrum segment is in, and the file
 # holds a few seconds (the page is opened on a run well under way)
@@ -134,6 +143,10 @@ try:
                      "Number(document.getElementById('levels').dataset.points) > 0 && "
                      "document.getElementById('banner').textContent", 20)
     check(bool(fin) and "finished" in fin, "a finished run: %r" % fin)
+    listed = b.eval("[...document.querySelectorAll('#chsel input')].map((c) => c.value)")
+    nbars = b.eval("document.querySelectorAll('#levels rect[data-channel]').length")
+    check(listed == ["1x", "1y", "1z", "2x", "2y", "2z"] and nbars == 6,
+          "--select 1,2: the selector lists %s, %d bars" % (listed, nbars))
     check(not b.errors, "no console error on the finished run's page: %s" % (b.errors[:5],))
 
     # ---- the live run
@@ -226,6 +239,15 @@ try:
         if abs(got - want) > 0.01 * want + 1.0 / px_per_unit:
             bad.append("%s %.3f (scenario %.3f)" % (ch, got, want))
     check(not bad, "bar heights are the scenario's coupled amplitudes to 1%% + 1 px: %s" % bad[:4])
+    refs = b.eval("[...document.querySelectorAll('#levels line.reference')].map((l) => "
+                  "Number(l.getAttribute('y1')))")
+    bad = []
+    for (ch, _, _), y in zip(bars, refs):
+        got, want = level(y), coupled_ref[ch]
+        if abs(got - want) > 0.01 * want + 1.0 / px_per_unit:
+            bad.append("%s %.3f (before scenario %.3f)" % (ch, got, want))
+    check(len(refs) == len(bars) and not bad,
+          "a reference mark per axis at the before run's coupled amplitude to 1%% + 1 px: %s" % bad[:4])
 
     # ---- health: the dead channel flagged, the others not flat
     rows = b.eval("[...document.querySelectorAll('#health tbody tr')].map((r) => "
