@@ -29,4 +29,8 @@ DECLARE_CMD(acquire);
 DECLARE_CMD(capture);
 DECLARE_CMD(monitor);
 
+/* campaigns: the run catalog and batch reprocessing */
+DECLARE_CMD(catalog);
+DECLARE_CMD(campaign);
+
 #endif

@@ -30,8 +30,9 @@
 #define NF_MAX (6 * (1 + IMU_MAX_GYROS))
 
 struct imodel {
-	int ng, n, nf; /* gyros, reduced DOF, unconstrained DOF */
-	bool paper;    /* one loss factor on the whole K */
+	int ng, n, nf;  /* gyros, reduced DOF, unconstrained DOF */
+	unsigned flags; /* of imodel_create */
+	bool paper;     /* one loss factor on the whole K */
 	double paper_eta;
 	double c[3]; /* reference point */
 	int niso;
@@ -180,7 +181,7 @@ static void assemble_k0(struct imodel *m, bool without_isolators)
 {
 	int nf = m->nf;
 
-	memset(m->K0, 0, sizeof(m->K0));
+	memset(m->K0, 0, sizeof(m->K0[0]) * (size_t)(nf * nf));
 	for (int j = 0; j < m->niso && !without_isolators; j++) {
 		const struct imu_isolator *o = &m->iso[j];
 		double T[6][6], X[6][6] = { { 0 } }, kg[3][3], r[3], tmp[36] = { 0 };
@@ -198,15 +199,18 @@ static void assemble_k0(struct imodel *m, bool without_isolators)
 	}
 	for (int g = 0; g < m->ng; g++) {
 		const struct imu_gyro *gy = &m->gyro[g];
-		double w[NF_MAX] = { 0 };
+		/* the spring acts on the relative rotation about n: its six
+		 * non-zero coordinates, block (-n) and cavity (+n) */
+		int at[6];
+		double w[6];
 		double complex f = m->paper ? 1 : 1 + I / gy->Q;
 		for (int a = 0; a < 3; a++) {
-			w[3 + a] = -gy->axis[a];              /* block rotation */
-			w[6 * (1 + g) + 3 + a] = gy->axis[a]; /* cavity rotation */
+			at[a] = 3 + a, w[a] = -gy->axis[a];
+			at[3 + a] = 6 * (1 + g) + 3 + a, w[3 + a] = gy->axis[a];
 		}
-		for (int a = 0; a < nf; a++)
-			for (int b = 0; b < nf; b++)
-				m->K0[a * nf + b] += f * gy->k_dither * w[a] * w[b];
+		for (int a = 0; a < 6; a++)
+			for (int b = 0; b < 6; b++)
+				m->K0[at[a] * nf + at[b]] += f * gy->k_dither * w[a] * w[b];
 	}
 	if (m->paper)
 		for (int a = 0; a < nf * nf; a++)
@@ -235,22 +239,34 @@ static void assemble_b(struct imodel *m)
 }
 
 /* Bt X B for an unconstrained matrix X (complex: K0; M0 goes through a
- * complex copy once). */
+ * complex copy once).  B is sparse (an identity, the cavities' transfer
+ * matrices and one axis per dither DOF: about 3 entries a row), so the
+ * product runs over its non-zeros: (Bt X) first, then times B.  This is
+ * what keeps a whole re-assembly (imodel_update, the model fit's inner
+ * loop) in microseconds. */
 static void reduce_complex(const struct imodel *m, const double complex *X, double complex *out)
 {
 	int n = m->n, nf = m->nf;
+	double complex BX[IMODEL_MAX_DOF * NF_MAX]; /* Bt X, n x nf */
 
-	for (int i = 0; i < n; i++)
+	memset(BX, 0, sizeof(BX[0]) * (size_t)(n * nf));
+	for (int a = 0; a < nf; a++)
+		for (int i = 0; i < n; i++) {
+			double ba = m->B[a * n + i];
+			if (ba == 0)
+				continue;
+			for (int b = 0; b < nf; b++)
+				BX[i * nf + b] += ba * X[a * nf + b];
+		}
+	for (int i = 0; i < n * n; i++)
+		out[i] = 0;
+	for (int b = 0; b < nf; b++)
 		for (int j = 0; j < n; j++) {
-			double complex v = 0;
-			for (int a = 0; a < nf; a++) {
-				double ba = m->B[a * n + i];
-				if (ba == 0)
-					continue;
-				for (int b = 0; b < nf; b++)
-					v += ba * X[a * nf + b] * m->B[b * n + j];
-			}
-			out[i * n + j] = v;
+			double bb = m->B[b * n + j];
+			if (bb == 0)
+				continue;
+			for (int i = 0; i < n; i++)
+				out[i * n + j] += BX[i * nf + b] * bb;
 		}
 }
 
@@ -328,23 +344,15 @@ static void fast_stiffness(struct imodel *m)
 	}
 }
 
-struct imodel *imodel_create(const struct imu_desc *d, unsigned flags, struct dl_err *err)
+/* (Re)builds every matrix of m from d; m->ng, n, nf and flags are set.
+ * Returns 0 / DL_EINVAL (the masses do not make a physical body). */
+static int assemble(struct imodel *m, const struct imu_desc *d, struct dl_err *err)
 {
-	struct imodel *m;
 	double Mb[6][6];
 	struct trim_mass tm;
-	static const char *names[6] = { "x", "y", "z", "rx", "ry", "rz" };
 
-	if (d->n_gyros > IMU_MAX_GYROS || d->n_isolators > IMU_MAX_ISOLATORS) {
-		dl_fail(err, DL_EINVAL, "%s: too many gyros or isolators", d->path);
-		return NULL;
-	}
-	m = dl_calloc(1, sizeof(*m));
-	m->ng = d->n_gyros;
-	m->n = 6 + m->ng;
-	m->nf = 6 * (1 + m->ng);
-	m->paper = (d->paper_damping || (flags & IMODEL_PAPER_DAMPING)) &&
-		   !(flags & IMODEL_PER_ELEMENT);
+	m->paper = (d->paper_damping || (m->flags & IMODEL_PAPER_DAMPING)) &&
+		   !(m->flags & IMODEL_PER_ELEMENT);
 	m->paper_eta = d->paper_loss_factor;
 	trim_mass_properties(d, NULL, &tm);
 	memcpy(m->c, tm.centroid, sizeof(m->c));
@@ -353,17 +361,10 @@ struct imodel *imodel_create(const struct imu_desc *d, unsigned flags, struct dl
 	m->niso = d->n_isolators;
 	memcpy(m->iso, d->iso, sizeof(m->iso[0]) * (size_t)m->niso);
 	memcpy(m->gyro, d->gyro, sizeof(m->gyro[0]) * (size_t)m->ng);
-	for (int k = 0; k < m->n; k++) {
-		if (k < 6)
-			dl_strlcpy(m->dof_names[k], names[k], sizeof(m->dof_names[k]));
-		else
-			snprintf(m->dof_names[k], sizeof(m->dof_names[k]), "phi%d", k - 5);
-	}
-	if (block_mass(m, d, &tm, Mb, err)) {
-		free(m);
-		return NULL;
-	}
+	if (block_mass(m, d, &tm, Mb, err))
+		return err->code;
 	/* Unconstrained mass: block at c, each cavity at its centroid. */
+	memset(m->M0, 0, sizeof(m->M0[0]) * (size_t)(m->nf * m->nf));
 	for (int i = 0; i < 6; i++)
 		for (int j = 0; j < 6; j++)
 			m->M0[i * m->nf + j] = Mb[i][j];
@@ -387,14 +388,46 @@ struct imodel *imodel_create(const struct imu_desc *d, unsigned flags, struct dl
 		free(M0c);
 	}
 	memcpy(m->M_created, m->M, sizeof(m->M));
-	if (!sm_cholesky(m->n, m->M, m->U)) {
-		dl_fail(err, DL_EINVAL, "%s: the model's mass matrix is not positive definite",
-			d->path);
+	if (!sm_cholesky(m->n, m->M, m->U))
+		return dl_fail(err, DL_EINVAL,
+			       "%s: the model's mass matrix is not positive definite", d->path);
+	prepare_fast_stiffness(m);
+	return 0;
+}
+
+struct imodel *imodel_create(const struct imu_desc *d, unsigned flags, struct dl_err *err)
+{
+	struct imodel *m;
+	static const char *names[6] = { "x", "y", "z", "rx", "ry", "rz" };
+
+	if (d->n_gyros > IMU_MAX_GYROS || d->n_isolators > IMU_MAX_ISOLATORS) {
+		dl_fail(err, DL_EINVAL, "%s: too many gyros or isolators", d->path);
+		return NULL;
+	}
+	m = dl_calloc(1, sizeof(*m));
+	m->ng = d->n_gyros;
+	m->n = 6 + m->ng;
+	m->nf = 6 * (1 + m->ng);
+	m->flags = flags;
+	for (int k = 0; k < m->n; k++) {
+		if (k < 6)
+			dl_strlcpy(m->dof_names[k], names[k], sizeof(m->dof_names[k]));
+		else
+			snprintf(m->dof_names[k], sizeof(m->dof_names[k]), "phi%d", k - 5);
+	}
+	if (assemble(m, d, err)) {
 		free(m);
 		return NULL;
 	}
-	prepare_fast_stiffness(m);
 	return m;
+}
+
+int imodel_update(struct imodel *m, const struct imu_desc *d, struct dl_err *err)
+{
+	if (d->n_gyros != m->ng || d->n_isolators > IMU_MAX_ISOLATORS)
+		return dl_fail(err, DL_EINVAL, "%s: %d gyros, the model was built with %d", d->path,
+			       d->n_gyros, m->ng);
+	return assemble(m, d, err);
 }
 
 void imodel_destroy(struct imodel *m)
