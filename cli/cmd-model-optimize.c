@@ -36,7 +36,7 @@ static struct opt_args {
 	const char *free_spec;
 	const char *bounds[DCP_MAX_VARS];
 	int n_bounds;
-	int objective; /* of "auto|eq28|coupled" */
+	int objective; /* of "auto|eq28|coupled|coupled-max" */
 	const char *torques, *changes;
 	int best;
 } opt = { .seed = 1, .best = 3 };
@@ -66,11 +66,12 @@ const struct po_opt model_optimize_opts[] = {
 	PO_I64_OPT(0, "seed", &opt.seed, "N", 0, INFINITY,
 		   "NLopt seed (default 1); same seed, same layout\n"
 		   "(warns naming every variable that ends on a bound)"),
-	PO_ENUM_OPT(0, "objective", &opt.objective, "OBJ", "auto|eq28|coupled",
-		    "eq28, or coupled: the RMS predicted coupled\n"
-		    "acceleration of every channel at every dither\n"
-		    "frequency (auto: coupled with --torques or trim\n"
-		    "or stiffness variables, else eq28)"),
+	PO_ENUM_OPT(0, "objective", &opt.objective, "OBJ", "auto|eq28|coupled|coupled-max",
+		    "eq28; coupled: the RMS of the predicted coupled\n"
+		    "components (each channel at the dither frequency\n"
+		    "of the gyro along its axis); coupled-max: the\n"
+		    "largest of them (auto: coupled with --torques or\n"
+		    "trim or stiffness variables, else eq28)"),
 	PO_STRING_OPT(0, "torques", &opt.torques, "FILE",
 		      "identified torques (JSON of `model torque`) to\n"
 		      "predict with (default: 60 arcsec dither assumed)"),
@@ -100,7 +101,7 @@ static void parse_opt_args(struct model_args *a, struct opt_args *oa, int argc, 
 static bool coupled_objective(const struct opt_args *oa, const struct dcp_var *v, int nv)
 {
 	if (oa->objective)
-		return oa->objective == 2;
+		return oa->objective >= 2;
 	if (oa->torques || oa->changes)
 		return true;
 	for (int i = 0; i < nv; i++)
@@ -197,7 +198,7 @@ int model_sub_optimize(struct model_args *a, int argc, char **argv)
 			warn("torques %s", source);
 	}
 	if (coupled) {
-		oa.o.objective = DCP_COUPLED;
+		oa.o.objective = oa.objective == 3 ? DCP_COUPLED_MAX : DCP_COUPLED;
 		oa.o.d = &d;
 		memcpy(oa.o.torque, drv.torque, sizeof(drv.torque));
 	}

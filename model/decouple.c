@@ -85,10 +85,10 @@ int dcp_channel_gyro(const struct imodel *m, const struct imu_desc *d, int k)
 }
 
 int dcp_coupled(const struct imodel *m, const struct imu_desc *d, const double complex *torque,
-		double complex *acc, double *f_Hz, double *rms, struct dl_err *err)
+		double complex *acc, double *f_Hz, double *rms, double *worst, struct dl_err *err)
 {
 	int n = imodel_ndof(m), ng = imodel_ngyros(m), na = imr_n_accel(d), rc;
-	double f[IMU_MAX_GYROS], sum = 0;
+	double f[IMU_MAX_GYROS], sum = 0, big = 0;
 	double complex X[IMU_MAX_GYROS][IMODEL_MAX_DOF * IMU_MAX_GYROS];
 	double row[IMODEL_MAX_DOF];
 
@@ -112,7 +112,10 @@ int dcp_coupled(const struct imodel *m, const struct imu_desc *d, const double c
 		if (acc)
 			acc[k] = a;
 		sum += creal(a) * creal(a) + cimag(a) * cimag(a);
+		big = fmax(big, mag(a));
 	}
+	if (worst)
+		*worst = big;
 	if (f_Hz)
 		memcpy(f_Hz, f, sizeof(double) * (size_t)ng);
 	if (rms)
@@ -531,7 +534,9 @@ static int set_model(struct opt_ctx *c)
 static int objective(struct opt_ctx *c, double *F)
 {
 	if (c->o->objective == DCP_COUPLED)
-		return dcp_coupled(c->m, c->o->d, c->o->torque, NULL, NULL, F, c->err);
+		return dcp_coupled(c->m, c->o->d, c->o->torque, NULL, NULL, F, NULL, c->err);
+	if (c->o->objective == DCP_COUPLED_MAX)
+		return dcp_coupled(c->m, c->o->d, c->o->torque, NULL, NULL, NULL, F, c->err);
 	return dcp_objective(c->m, &c->o->w, F, NULL, c->err);
 }
 
@@ -697,7 +702,7 @@ int dcp_optimize(struct imodel *m, const struct imu_desc *d, const struct dcp_va
 	if (nv < 2 || nv > DCP_MAX_VARS)
 		return dl_fail(err, DL_EINVAL, "need 2 to %d free variables, got %d", DCP_MAX_VARS,
 			       nv);
-	if (o->objective == DCP_COUPLED && !o->d)
+	if (o->objective != DCP_EQ28 && !o->d)
 		return dl_fail(err, DL_EUSAGE, "the coupled objective needs the IMU description");
 	init_ctx(&c, d, v, nv);
 	for (int i = 0; i < nv; i++)

@@ -107,8 +107,9 @@ enum dcp_algorithm { DCP_CRS2, DCP_ISRES, DCP_ESCH };
 
 /* What is minimised: Eq. 28 (unit torques, coupled over direct), or the
  * RMS of the coupled components (dcp_coupled) with each gyro driven by
- * a given complex torque. */
-enum dcp_objective_kind { DCP_EQ28, DCP_COUPLED };
+ * a given complex torque, or the largest of them (no component may grow
+ * past it: the RMS lets a small one grow while the large ones fall). */
+enum dcp_objective_kind { DCP_EQ28, DCP_COUPLED, DCP_COUPLED_MAX };
 
 /*
  * The gyro whose coupled component accelerometer channel k of d
@@ -123,10 +124,11 @@ int dcp_channel_gyro(const struct imodel *m, const struct imu_desc *d, int k);
  * The coupled components: acc[k] (m/s^2 peak, complex) at accelerometer
  * channel k of d (k < imr_n_accel(d)) at the in-system resonance of its
  * gyro g = dcp_channel_gyro (f_Hz[g], may be NULL), g driven by
- * torque[g] (N m); *rms (may be NULL) their RMS.  Returns 0 / DL_EINVAL.
+ * torque[g] (N m); *rms and *worst (either may be NULL) their RMS and
+ * the largest magnitude.  Returns 0 / DL_EINVAL.
  */
 int dcp_coupled(const struct imodel *m, const struct imu_desc *d, const double complex *torque,
-		double complex *acc, double *f_Hz, double *rms, struct dl_err *err);
+		double complex *acc, double *f_Hz, double *rms, double *worst, struct dl_err *err);
 
 /* The torques of the assumption used without identified ones: each gyro
  * driven so that its dither (relative to the block) is `arcsec` peak in

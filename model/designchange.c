@@ -67,9 +67,9 @@ int dch_evaluate(const struct imu_desc *d, unsigned flags, const struct dcp_var 
 		out->gyro[k] = dcp_channel_gyro(m, d, k);
 	for (int i = 0; i < nv; i++)
 		x0[i] = dcp_var_value(d, &v[i]);
-	rc = dcp_coupled(m, d, torque, out->a0, out->f0_Hz, &out->rms0, err);
+	rc = dcp_coupled(m, d, torque, out->a0, out->f0_Hz, &out->rms0, &out->worst0, err);
 	if (!rc && !(rc = dcp_apply(m, d, v, nv, x, err)))
-		rc = dcp_coupled(m, d, torque, out->a1, out->f1_Hz, &out->rms1, err);
+		rc = dcp_coupled(m, d, torque, out->a1, out->f1_Hz, &out->rms1, &out->worst1, err);
 	a = dl_malloc(sizeof(*a) * (size_t)(nc > 0 ? nc : 1));
 	for (int i = 0; i < nv && !rc; i++) {
 		struct dch_single *s = &out->single[out->n_single];
@@ -79,7 +79,7 @@ int dch_evaluate(const struct imu_desc *d, unsigned flags, const struct dcp_var 
 		memcpy(xs, x0, sizeof(double) * (size_t)nv);
 		xs[i] = x[i];
 		if ((rc = dcp_apply(m, d, v, nv, xs, err)) ||
-		    (rc = dcp_coupled(m, d, torque, a, NULL, &rms, err)))
+		    (rc = dcp_coupled(m, d, torque, a, NULL, &rms, NULL, err)))
 			break;
 		s->var = i, s->from = x0[i], s->to = x[i];
 		s->rms_db = 20 * log10(rms / out->rms0);

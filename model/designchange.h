@@ -38,6 +38,7 @@ struct dch_eval {
 	double f0_Hz[IMU_MAX_GYROS], f1_Hz[IMU_MAX_GYROS];
 	double complex a0[DCH_MAX_COMP], a1[DCH_MAX_COMP]; /* m/s^2 peak */
 	double rms0, rms1;                                 /* m/s^2 */
+	double worst0, worst1;                             /* the largest component, m/s^2 */
 	int n_single;                                      /* variables that changed */
 	struct dch_single single[DCP_MAX_VARS];            /* largest reduction first */
 };

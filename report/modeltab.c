@@ -466,11 +466,11 @@ int modeltab_peaks_json_end(FILE *f)
  * to where "the in-system dither resonances)" follows. */
 static void objective_name(char *buf, size_t n, const struct dcp_options *o, const char *sep)
 {
-	if (o->objective == DCP_COUPLED)
+	if (o->objective != DCP_EQ28)
 		snprintf(buf, n,
-			 "RMS coupled acceleration, m/s^2 (every accelerometer channel, "
+			 "%s coupled acceleration, m/s^2 (every accelerometer channel, "
 			 "torques held%s",
-			 sep);
+			 o->objective == DCP_COUPLED ? "RMS" : "largest", sep);
 	else
 		snprintf(buf, n, "Eq. 28 (beta1 %g, beta2 %g%s", o->w.beta1, o->w.beta2, sep);
 }

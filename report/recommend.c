@@ -104,8 +104,10 @@ int rec_text(FILE *f, const struct imu_desc *d, const struct dcp_var *v, const s
 		fprintf(f, "%-8s g%-4d %17s %11.4e %11.4e %+10.2f\n", name, g + 1, fr,
 			cabs(e->a0[k]), cabs(e->a1[k]), dch_change_db(e, k));
 	}
-	fprintf(f, "RMS over the %d components: %.4e -> %.4e m/s^2 (%+.2f dB)\n", e->na, e->rms0,
-		e->rms1, rms_db(e));
+	fprintf(f,
+		"RMS over the %d components: %.4e -> %.4e m/s^2 (%+.2f dB); the largest: "
+		"%.4e -> %.4e m/s^2\n",
+		e->na, e->rms0, e->rms1, rms_db(e), e->worst0, e->worst1);
 	if (!e->n_single) {
 		fprintf(f, "\nThe design changes nothing: no recommendation.\n");
 		return ferror(f) ? DL_EIO : 0;
@@ -153,6 +155,7 @@ int rec_json(FILE *f, const struct imu_desc *d, const struct dcp_var *v, const s
 			g ? ", " : "", g + 1, e->f0_Hz[g], e->f1_Hz[g]);
 	fprintf(f, "],\n  \"rms_before\": %.17g, \"rms_after\": %.17g, \"rms_change_dB\": %.17g,\n",
 		e->rms0, e->rms1, rms_db(e));
+	fprintf(f, "  \"max_before\": %.17g, \"max_after\": %.17g,\n", e->worst0, e->worst1);
 	fprintf(f, "  \"components\": [\n");
 	for (int c = 0; c < e->na; c++) {
 		imr_accel_name(d, c, name, sizeof(name));

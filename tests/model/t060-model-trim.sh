@@ -55,6 +55,17 @@ assert c["rms_change_dB"] < -10, c["rms_change_dB"]
 assert c["changes"][0]["variable"][0] == "m" and c["changes"][0]["rms_change_dB"] < 0
 EOF2
 
+"$D" model optimize "$B" --free m,k1-8 --torques "$T/torques.json" --objective coupled-max \
+	--max-global 3000 --max-local 800 -q -o "$T/optmax.imu" --changes "$T/changes-max.json" >/dev/null
+check "coupled-max: a lower largest component than the RMS design, a higher RMS" \
+	"$PYTHON" - "$T/changes.json" "$T/changes-max.json" <<'EOF2'
+import sys, json
+r, m = (json.load(open(f)) for f in sys.argv[1:3])
+print(r["max_after"], m["max_after"], r["rms_after"], m["rms_after"])
+assert m["max_after"] <= r["max_after"] and r["rms_after"] <= m["rms_after"]
+assert abs(max(abs(complex(*k["after"])) for k in m["components"]) / m["max_after"] - 1) < 1e-9
+EOF2
+
 # ---- closing the loop: simulate both designs with the same torques ----
 for n in before opt; do
 	imu=$B
