@@ -62,14 +62,15 @@ static int collect(const struct cat_run *r, void *ctx)
 }
 
 static const char *const run_cols[] = {
-	"path",     "sha256",    "size",       "imu_serial",     "label",       "test",
-	"operator", "start_utc", "duration_s", "sample_rate_Hz", "rlg_rate_Hz", "channels",
-	"gyros",    "gyro_axes", "gaps",       "closed_cleanly", "writing",     "indexed_utc",
+	"path",	     "sha256",	       "size",	   "imu_serial", "label",	 "test",
+	"operator",  "start_utc",      "duration_s", "sample_rate_Hz", "rlg_rate_Hz",
+	"channels",  "gyros",	       "gyro_axes", "gaps",	      "closed_cleanly",
+	"writing",   "indexed_utc",
 };
 #define NRUNCOLS ((int)(sizeof run_cols / sizeof run_cols[0]))
 
-int cattab_list(FILE *f, struct cat_db *db, const struct cat_filter *flt, enum restab_format fmt,
-		const char *command_line, struct dl_err *err)
+int cattab_list(FILE *f, struct cat_db *db, const struct cat_filter *flt,
+		enum restab_format fmt, const char *command_line, struct dl_err *err)
 {
 	struct lister l = { 0 };
 	const char *cols[NRUNCOLS + CAT_MAX_GROUPS * 2];
@@ -85,8 +86,7 @@ int cattab_list(FILE *f, struct cat_db *db, const struct cat_filter *flt, enum r
 	for (int g = 0; g < l.ngroups; g++)
 		cols[NRUNCOLS + g] = l.groups[g];
 	t = restab_create("Runs", NRUNCOLS + l.ngroups, cols);
-	restab_note(t,
-		    "completeness per channel group (P: measuring point, G: gyro) as a fraction");
+	restab_note(t, "completeness per channel group (P: measuring point, G: gyro) as a fraction");
 	for (int i = 0; i < l.n; i++) {
 		const struct cat_run *r = &l.runs[i];
 

@@ -25,8 +25,8 @@ void cattab_add(struct restab *t, struct cattab_row *r);
 
 /* Prints the runs that match f as one table (columns in catalog.md).
  * Returns how many were listed, or a DL_E* code. */
-int cattab_list(FILE *f, struct cat_db *db, const struct cat_filter *flt, enum restab_format fmt,
-		const char *command_line, struct dl_err *err);
+int cattab_list(FILE *f, struct cat_db *db, const struct cat_filter *flt,
+		enum restab_format fmt, const char *command_line, struct dl_err *err);
 
 /* Prints one run (by path or SHA-256 prefix) field by field, then every
  * result whose inputs include it.  Returns 1 / 0 not found / DL_E*. */

@@ -118,8 +118,8 @@ static int select_runs(struct camp_plan *p, struct cat_db *db, struct dl_err *er
 		rc = cat_list_runs(db, &f, collect_path, &ps, err);
 		if (rc == 0)
 			rc = dl_fail(err, DL_EINVAL,
-				     "%s:%d: runs: the catalog query matches no run in %s",
-				     cf->path, cf->query_line, p->catalog_path);
+				     "%s:%d: runs: the catalog query matches no run in %s", cf->path,
+				     cf->query_line, p->catalog_path);
 		for (int i = 0; rc > 0 && i < ps.n; i++)
 			if ((rc = add_run(p, db, ps.v[i], cf->query_line, err)) >= 0)
 				rc = 1;
@@ -153,7 +153,8 @@ static void gyro_axes(const struct cat_run *r, char *out, size_t n)
 	out[k] = 0;
 }
 
-static int check_pair(struct camp_plan *p, const struct camp_pair *pr, int line, struct dl_err *err)
+static int check_pair(struct camp_plan *p, const struct camp_pair *pr, int line,
+		      struct dl_err *err)
 {
 	const struct camp_run *b = &p->runs[pr->before], *a = &p->runs[pr->after];
 	char gb[256], ga[256];
@@ -227,11 +228,10 @@ static int pair_auto(struct camp_plan *p, struct dl_err *err)
 			    strcmp(o->test_number, r->test_number))
 				continue;
 			if (!strcmp(o->label, cf->before_label))
-				return dl_fail(
-					err, DL_EINVAL,
-					"%s:%d: two before runs of IMU %s test %s: %s and %s",
-					cf->path, line, r->imu_serial, r->test_number,
-					p->runs[i].path, p->runs[j].path);
+				return dl_fail(err, DL_EINVAL,
+					       "%s:%d: two before runs of IMU %s test %s: %s and %s",
+					       cf->path, line, r->imu_serial, r->test_number,
+					       p->runs[i].path, p->runs[j].path);
 			if (partner >= 0)
 				return dl_fail(err, DL_EINVAL,
 					       "%s:%d: two after runs of IMU %s test %s: %s and %s",
@@ -377,7 +377,8 @@ static int add_options(const struct camp_plan *p, struct camp_task *t,
 
 static const char *const kind_ext[CAMP_NKINDS] = { "h5", "csv", "csv", "csv", "html" };
 
-static int plan_task(struct camp_plan *p, enum camp_kind k, int run, int pair, struct dl_err *err)
+static int plan_task(struct camp_plan *p, enum camp_kind k, int run, int pair,
+		     struct dl_err *err)
 {
 	const struct camp_analysis *a = &p->cf->an[k];
 	struct camp_task *t;
@@ -525,14 +526,12 @@ static void explain(struct camp_task *t, const struct cat_result *last, bool hav
 		return;
 	}
 	if (strcmp(last->options, t->options)) {
-		snprintf(t->reason, sizeof t->reason, "options changed (were '%.400s')",
-			 last->options);
+		snprintf(t->reason, sizeof t->reason, "options changed (were '%.400s')", last->options);
 		return;
 	}
 	for (int i = 0; i < t->n_inputs; i++)
 		if (i >= last->n_inputs || strcmp(last->input_sha256[i], t->input_sha256[i])) {
-			snprintf(t->reason, sizeof t->reason, "input changed: %s",
-				 t->input_path[i]);
+			snprintf(t->reason, sizeof t->reason, "input changed: %s", t->input_path[i]);
 			return;
 		}
 	dl_strlcpy(t->reason, "output missing or changed since it was made", sizeof t->reason);

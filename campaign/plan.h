@@ -35,7 +35,7 @@ struct camp_run {
 };
 
 struct camp_pair {
-	char name[64];     /* "A1-t3", or the [pair NAME] */
+	char name[64]; /* "A1-t3", or the [pair NAME] */
 	int before, after; /* indices into runs */
 };
 

@@ -85,7 +85,8 @@ static void last_error(const char *log, char *out, size_t n)
 }
 
 /* Starts task t in slot s.  Returns 0 / DL_E* (the runner cannot fork). */
-static int start(struct camp_plan *p, struct slot *s, int ti, const char *exe, struct dl_err *err)
+static int start(struct camp_plan *p, struct slot *s, int ti, const char *exe,
+		 struct dl_err *err)
 {
 	struct camp_task *t = &p->tasks[ti];
 	sigset_t all, old;
@@ -194,8 +195,8 @@ static int finish(struct camp_plan *p, struct cat_db *db, struct slot *s, int ws
 		if (e.code)
 			dl_strlcpy(r->error, e.msg, sizeof r->error);
 		else if (WIFSIGNALED(ws))
-			snprintf(r->error, sizeof r->error, "killed by signal %d (%s)",
-				 WTERMSIG(ws), strsignal(WTERMSIG(ws)));
+			snprintf(r->error, sizeof r->error, "killed by signal %d (%s)", WTERMSIG(ws),
+				 strsignal(WTERMSIG(ws)));
 		else
 			last_error(s->log, r->error, sizeof r->error);
 		if (!r->error[0])

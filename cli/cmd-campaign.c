@@ -36,9 +36,8 @@ static const struct po_opt options[] = {
 	PO_INT_OPT(0, "task", &cli.task, "N", 0, 1e9,
 		   "run planned task N only (0-based, as --plan-out lists)\n"
 		   "and record its result: one Slurm array element"),
-	PO_STRING_OPT(
-		0, "plan-out", &cli.plan_out, "FILE",
-		"write the plan as a tab-separated task list\n(formats/campaign.md) and run nothing"),
+	PO_STRING_OPT(0, "plan-out", &cli.plan_out, "FILE",
+		      "write the plan as a tab-separated task list\n(formats/campaign.md) and run nothing"),
 	PO_FLAG_OPT('q', "quiet", &cli.quiet, "no progress line, no summary"),
 	PO_END_OF_TABLE,
 };
@@ -60,8 +59,8 @@ const struct cmd_help cmd_campaign_help = {
 
 /* The entry of a command's option table named `name` (included tables
  * too), or NULL; names[] collects every name for "did you mean". */
-static const struct po_opt *find_opt(const struct po_opt *t, const char *name, const char **names,
-				     int *n)
+static const struct po_opt *find_opt(const struct po_opt *t, const char *name,
+				     const char **names, int *n)
 {
 	for (; t && t->kind != PO_END; t++) {
 		const struct po_opt *o;
@@ -85,8 +84,8 @@ static const struct po_opt *find_opt(const struct po_opt *t, const char *name, c
  * campaign sets itself. */
 static void check_options(struct campaign *cf)
 {
-	static const char *const reserved[] = { "output", "force", "quiet", "format",
-						"before", "after", "help" };
+	static const char *const reserved[] = { "output", "force",  "quiet", "format",
+						"before", "after",  "help" };
 
 	for (int k = 0; k < CAMP_NKINDS; k++) {
 		struct camp_analysis *a = &cf->an[k];
@@ -101,8 +100,8 @@ static void check_options(struct campaign *cf)
 
 			for (unsigned r = 0; r < sizeof reserved / sizeof reserved[0]; r++)
 				if (!strcmp(o->key, reserved[r]))
-					die("%s:%d: [%s] %s: the campaign sets it", cf->path,
-					    o->line, camp_kind_name(k), o->key);
+					die("%s:%d: [%s] %s: the campaign sets it", cf->path, o->line,
+					    camp_kind_name(k), o->key);
 			po = find_opt(c->help->opts, o->key, names, &n);
 			if (!po) {
 				near = po_closest(o->key, names, n);
@@ -122,8 +121,8 @@ static void check_options(struct campaign *cf)
 			if (po->kind == PO_FLAG) {
 				on = true;
 				if (o->value[0] && !inifile_bool(o->value, &on))
-					die("%s:%d: [%s] %s is a flag: yes or no", cf->path,
-					    o->line, camp_kind_name(k), o->key);
+					die("%s:%d: [%s] %s is a flag: yes or no", cf->path, o->line,
+					    camp_kind_name(k), o->key);
 				o->flag = true;
 				if (!on) /* "no": as if not given */
 					memmove(o, o + 1, (size_t)(--a->nopts - i--) * sizeof *o);
@@ -211,9 +210,8 @@ int cmd_campaign(int argc, char **argv)
 	if (n != 1)
 		usage_error("campaign", "expected one campaign file");
 	if (cli.jobs == 0)
-		cli.jobs = (int)sysconf(_SC_NPROCESSORS_ONLN) > 0
-				 ? (int)sysconf(_SC_NPROCESSORS_ONLN)
-				 : 1;
+		cli.jobs = (int)sysconf(_SC_NPROCESSORS_ONLN) > 0 ? (int)sysconf(_SC_NPROCESSORS_ONLN)
+								   : 1;
 	if (camp_load(&cf, argv[0], &err))
 		die_err(&err);
 	check_options(&cf);

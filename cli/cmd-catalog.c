@@ -31,8 +31,7 @@ static const struct po_opt add_opts[] = {
 
 static const struct po_opt list_opts[] = {
 	PO_STRING_OPT(0, "imu", &cli.imu, "SERIAL", "only runs of this IMU serial"),
-	PO_STRING_OPT(0, "label", &cli.label, "L",
-		      "only runs with this label (before, after, ...)"),
+	PO_STRING_OPT(0, "label", &cli.label, "L", "only runs with this label (before, after, ...)"),
 	PO_STRING_OPT(0, "test", &cli.test, "N", "only runs of this test number"),
 	PO_STRING_OPT(0, "since", &cli.since, "TIME",
 		      "only runs that started at or after TIME (ISO 8601,\n"

@@ -98,11 +98,11 @@ static int parse_query(struct parse *p, int line, const char *v)
 					   "(imu, label, test, since)",
 					   w);
 		*eq = 0;
-		dst = !strcmp(w, "imu")   ? c->q_imu
-		    : !strcmp(w, "label") ? c->q_label
-		    : !strcmp(w, "test")  ? c->q_test
-		    : !strcmp(w, "since") ? c->q_since
-					  : NULL;
+		dst = !strcmp(w, "imu")	    ? c->q_imu
+		      : !strcmp(w, "label") ? c->q_label
+		      : !strcmp(w, "test")  ? c->q_test
+		      : !strcmp(w, "since") ? c->q_since
+					    : NULL;
 		if (!dst)
 			return inifile_bad(p->err, p->name, line,
 					   "runs: unknown catalog query key '%s' (imu, label, "
@@ -116,8 +116,9 @@ static int parse_query(struct parse *p, int line, const char *v)
 
 static int campaign_key(struct parse *p, const char *key, const char *v, int line)
 {
-	static const char *const once[] = { "name",         "catalog",     "output",    "pairs",
-					    "before-label", "after-label", "confidence" };
+	static const char *const once[] = { "name",	    "catalog",	    "output",
+					    "pairs",	    "before-label", "after-label",
+					    "confidence" };
 	struct campaign *c = p->c;
 
 	for (unsigned i = 0; i < sizeof once / sizeof once[0]; i++)
@@ -169,8 +170,8 @@ static int campaign_key(struct parse *p, const char *key, const char *v, int lin
 			   key);
 }
 
-static int pair_key(struct parse *p, const char *pname, const char *key, const char *v, int line,
-		    int section_line)
+static int pair_key(struct parse *p, const char *pname, const char *key, const char *v,
+		    int line, int section_line)
 {
 	struct campaign *c = p->c;
 	struct camp_pair_spec *ps = NULL;
@@ -190,8 +191,8 @@ static int pair_key(struct parse *p, const char *pname, const char *key, const c
 		*l = line;
 		return copy_value(p, line, key, v, b ? ps->before : ps->after, CAMP_VALUE);
 	}
-	return inifile_bad(p->err, p->name, line, "unknown key '%s' in [pair %s] (before, after)",
-			   key, pname);
+	return inifile_bad(p->err, p->name, line,
+			   "unknown key '%s' in [pair %s] (before, after)", key, pname);
 }
 
 static int analysis_key(struct parse *p, int k, const char *key, const char *v, int line)
@@ -205,8 +206,8 @@ static int analysis_key(struct parse *p, int k, const char *key, const char *v, 
 					   "%s: option '%s' given twice (also line %d)",
 					   kind_names[k], key, a->opt[i].line);
 	if (a->nopts == CAMP_MAX_OPTS)
-		return inifile_bad(p->err, p->name, line, "%s: more than %d options", kind_names[k],
-				   CAMP_MAX_OPTS);
+		return inifile_bad(p->err, p->name, line, "%s: more than %d options",
+				   kind_names[k], CAMP_MAX_OPTS);
 	if (strlen(key) >= sizeof a->opt[0].key || key[0] == '-')
 		return inifile_bad(p->err, p->name, line,
 				   "%s: '%s' is not an option name (write it without '--')",
@@ -357,8 +358,8 @@ static int check(struct parse *p)
 	return 0;
 }
 
-int camp_parse(struct campaign *c, const char *text, size_t len, const char *name, const char *dir,
-	       struct dl_err *err)
+int camp_parse(struct campaign *c, const char *text, size_t len, const char *name,
+	       const char *dir, struct dl_err *err)
 {
 	struct parse p = { c, name, err, 0 };
 	int rc;
@@ -369,8 +370,7 @@ int camp_parse(struct campaign *c, const char *text, size_t len, const char *nam
 	dl_strlcpy(c->before_label, "before", sizeof c->before_label);
 	dl_strlcpy(c->after_label, "after", sizeof c->after_label);
 	c->confidence = 0.95;
-	if ((rc = scan_sections(&p, text, len)) ||
-	    (rc = inifile_parse(text, len, name, on_key, &p, err)))
+	if ((rc = scan_sections(&p, text, len)) || (rc = inifile_parse(text, len, name, on_key, &p, err)))
 		return rc;
 	return check(&p);
 }

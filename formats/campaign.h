@@ -16,7 +16,14 @@
 #include "../common/dl.h"
 
 /* The analyses, in the order tasks are planned. */
-enum camp_kind { CAMP_SPECTRUM, CAMP_ALLAN, CAMP_PEAKS, CAMP_ACCURACY, CAMP_REPORT, CAMP_NKINDS };
+enum camp_kind {
+	CAMP_SPECTRUM,
+	CAMP_ALLAN,
+	CAMP_PEAKS,
+	CAMP_ACCURACY,
+	CAMP_REPORT,
+	CAMP_NKINDS
+};
 
 /* "spectrum", ...; and whether the analysis takes a before/after pair
  * (else one run). */
@@ -76,8 +83,8 @@ struct campaign {
  * DL_EIO.  Release with camp_release in every case. */
 int camp_load(struct campaign *c, const char *path, struct dl_err *err);
 /* The same from text (name for messages, dir for relative paths). */
-int camp_parse(struct campaign *c, const char *text, size_t len, const char *name, const char *dir,
-	       struct dl_err *err);
+int camp_parse(struct campaign *c, const char *text, size_t len, const char *name,
+	       const char *dir, struct dl_err *err);
 void camp_release(struct campaign *c);
 
 #endif

@@ -134,8 +134,8 @@ static int check_or_create(struct cat_db *c, bool writable, struct dl_err *err)
 				       "ditherlab's (%d): refused",
 				       c->path, (long long)ver, CAT_SCHEMA_VERSION);
 		if (ver < 1)
-			return dl_fail(err, DL_EINVAL,
-				       "%s: catalog without a schema version: refused", c->path);
+			return dl_fail(err, DL_EINVAL, "%s: catalog without a schema version: refused",
+				       c->path);
 		return 0;
 	}
 	if (ntab > 0 || app != 0)
@@ -187,8 +187,8 @@ struct cat_db *cat_open(const char *path, unsigned flags, struct dl_err *err)
 		if (!f || fread(head, 1, 16, f) != 16 || memcmp(head, "SQLite format 3", 16)) {
 			if (f)
 				fclose(f);
-			dl_fail(err, DL_EINVAL,
-				"%s: not an SQLite database: refused, left as it is", path);
+			dl_fail(err, DL_EINVAL, "%s: not an SQLite database: refused, left as it is",
+				path);
 			return NULL;
 		}
 		fclose(f);
@@ -233,7 +233,8 @@ const char *cat_add_outcome_name(enum cat_add_outcome o)
 	return (unsigned)o < 5 ? names[o] : "?";
 }
 
-int cat_stat(const char *path, int64_t *size, int64_t *mtime_ns, int64_t *inode, struct dl_err *err)
+int cat_stat(const char *path, int64_t *size, int64_t *mtime_ns, int64_t *inode,
+	     struct dl_err *err)
 {
 	struct stat st;
 
@@ -261,9 +262,8 @@ static void col_text(sqlite3_stmt *st, int i, char *dst, size_t n)
 
 static int read_groups(struct cat_db *c, struct cat_run *r, struct dl_err *err)
 {
-	sqlite3_stmt *st =
-		prepare(c, "SELECT grp, completeness FROM run_groups WHERE run_id=? ORDER BY rowid",
-			err);
+	sqlite3_stmt *st = prepare(
+		c, "SELECT grp, completeness FROM run_groups WHERE run_id=? ORDER BY rowid", err);
 
 	if (!st)
 		return DL_EIO;
@@ -358,7 +358,8 @@ static int read_run_meta(const char *path, struct cat_run *r, struct dl_err *err
 	r->gyros[0] = 0;
 	for (int g = 0; g < t->n_gyros && len < sizeof r->gyros - 40; g++)
 		len += (size_t)snprintf(r->gyros + len, sizeof r->gyros - len, "%sg%d:%c:%g",
-					g ? "," : "", g + 1, t->gyro[g].axis, t->gyro[g].dither_Hz);
+					g ? "," : "", g + 1, t->gyro[g].axis,
+					t->gyro[g].dither_Hz);
 	r->n_groups = 0;
 	for (int p = 1; p <= t->n_points && r->n_groups < CAT_MAX_GROUPS; p++) {
 		snprintf(r->group[r->n_groups], sizeof r->group[0], "P%d", p);
@@ -517,8 +518,7 @@ int cat_list_runs(struct cat_db *c, const struct cat_filter *f,
 {
 	sqlite3_stmt *st = prepare(
 		c,
-		"SELECT " RUN_COLS
-		" FROM runs WHERE (?1='' OR imu_serial=?1) AND"
+		"SELECT " RUN_COLS " FROM runs WHERE (?1='' OR imu_serial=?1) AND"
 		" (?2='' OR label=?2) AND (?3='' OR test_number=?3) AND (?4='' OR start_utc>=?4)"
 		" ORDER BY start_utc, path",
 		err);
@@ -717,13 +717,14 @@ static int results_where(struct cat_db *c, const char *where, const char *a1, co
 	return n;
 }
 
-int cat_last_result(struct cat_db *c, const char *task, struct cat_result *r, struct dl_err *err)
+int cat_last_result(struct cat_db *c, const char *task, struct cat_result *r,
+		    struct dl_err *err)
 {
 	return results_where(c, "task=?1", task, NULL, 1, NULL, NULL, r, err);
 }
 
-int cat_result_by_key(struct cat_db *c, const char *key, const char *output, struct cat_result *r,
-		      struct dl_err *err)
+int cat_result_by_key(struct cat_db *c, const char *key, const char *output,
+		      struct cat_result *r, struct dl_err *err)
 {
 	return results_where(c, "key=?1 AND output=?2 AND exit_status=0", key, output, 1, NULL,
 			     NULL, r, err);

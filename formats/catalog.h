@@ -49,8 +49,8 @@ struct cat_run {
 	double duration_s; /* accelerometer rows / rate, or RLG seconds when longer */
 	double sample_rate_Hz, rlg_rate_Hz;
 	int n_channels, n_gyros;
-	char gyros[256];                /* "g1:x:570,g2:y:490,..." sensitive axis and dither Hz */
-	int n_groups;                   /* completeness per channel group */
+	char gyros[256];   /* "g1:x:570,g2:y:490,..." sensitive axis and dither Hz */
+	int n_groups;      /* completeness per channel group */
 	char group[CAT_MAX_GROUPS][16]; /* "P1".., "G1".. */
 	double completeness[CAT_MAX_GROUPS];
 	int n_gaps;
@@ -92,7 +92,8 @@ int cat_list_runs(struct cat_db *db, const struct cat_filter *f,
 
 /* The row of one run by path (resolved) or SHA-256 prefix (at least 8
  * hex digits).  Returns 1 found / 0 not / DL_E*. */
-int cat_find_run(struct cat_db *db, const char *path_or_sha, struct cat_run *r, struct dl_err *err);
+int cat_find_run(struct cat_db *db, const char *path_or_sha, struct cat_run *r,
+		 struct dl_err *err);
 
 /* Removes the row of the run at path_or_sha (never the file; results
  * that used it keep their record).  Returns how many runs were removed
@@ -106,11 +107,11 @@ int cat_forget_run(struct cat_db *db, const char *path_or_sha, struct dl_err *er
 /* One derived result: what a campaign task produced. */
 struct cat_result {
 	int64_t id;
-	char task[160];      /* stable task id, "peaks/A1-t3" */
+	char task[160];     /* stable task id, "peaks/A1-t3" */
 	char campaign[4096]; /* the campaign file it belongs to */
-	char kind[32];       /* spectrum, peaks, accuracy, allan, report, campaign-... */
-	char options[2048];  /* the analysis options as given to the command */
-	char key[65];        /* SHA-256 of version, kind, options and input SHA-256s */
+	char kind[32];      /* spectrum, peaks, accuracy, allan, report, campaign-... */
+	char options[2048]; /* the analysis options as given to the command */
+	char key[65];       /* SHA-256 of version, kind, options and input SHA-256s */
 	char output[4096];
 	char output_sha256[65];
 	int64_t output_size, output_mtime_ns;
@@ -130,9 +131,10 @@ int cat_add_result(struct cat_db *db, struct cat_result *r, struct dl_err *err);
 
 /* The newest result of `task`, any key (0 none, 1 found), and the newest
  * successful one with `key` (the record that makes a rerun unnecessary). */
-int cat_last_result(struct cat_db *db, const char *task, struct cat_result *r, struct dl_err *err);
-int cat_result_by_key(struct cat_db *db, const char *key, const char *output, struct cat_result *r,
-		      struct dl_err *err);
+int cat_last_result(struct cat_db *db, const char *task, struct cat_result *r,
+		    struct dl_err *err);
+int cat_result_by_key(struct cat_db *db, const char *key, const char *output,
+		      struct cat_result *r, struct dl_err *err);
 
 /* Calls fn for every result (newest first), of one task when task is
  * not NULL.  Returns how many, or DL_E*. */

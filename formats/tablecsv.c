@@ -59,9 +59,8 @@ static char *cell(struct lexer *lx, int *eol)
 		while (lx->p < lx->end && *lx->p != ',' && *lx->p != '\n') {
 			if (*lx->p == '"') {
 				free(s);
-				dl_fail(lx->err, DL_EINVAL,
-					"%s:%d: a quote inside an unquoted cell", lx->name,
-					lx->line);
+				dl_fail(lx->err, DL_EINVAL, "%s:%d: a quote inside an unquoted cell",
+					lx->name, lx->line);
 				return NULL;
 			}
 			if (n + 2 > cap)
@@ -102,8 +101,8 @@ static int record(struct lexer *lx, char ***cells, int *cap)
 			goto fail;
 		}
 		if (n == *cap)
-			*cells = dl_realloc(*cells,
-					    (size_t)(*cap = *cap ? *cap * 2 : 16) * sizeof(char *));
+			*cells = dl_realloc(*cells, (size_t)(*cap = *cap ? *cap * 2 : 16) *
+							    sizeof(char *));
 		(*cells)[n++] = c;
 	}
 	return n;
@@ -120,7 +119,8 @@ static bool blank_line(const char *p, const char *end)
 	return p >= end || *p == '\n';
 }
 
-int tcsv_parse(struct tcsv *t, const char *text, size_t len, const char *name, struct dl_err *err)
+int tcsv_parse(struct tcsv *t, const char *text, size_t len, const char *name,
+	       struct dl_err *err)
 {
 	struct lexer lx = { text, text + len, 1, name, err };
 	struct tcsv_table *cur = NULL;
@@ -174,8 +174,8 @@ int tcsv_parse(struct tcsv *t, const char *text, size_t len, const char *name, s
 		if (n != cur->ncol) {
 			for (int i = 0; i < n; i++)
 				free(rec[i]);
-			dl_fail(err, DL_EINVAL, "%s:%d: %d cells, the header (line %d) has %d",
-				name, line, n, cur->line, cur->ncol);
+			dl_fail(err, DL_EINVAL, "%s:%d: %d cells, the header (line %d) has %d", name,
+				line, n, cur->line, cur->ncol);
 			goto fail;
 		}
 		cur->cells = dl_realloc(cur->cells, (cur->nrow + 1) * (size_t)n * sizeof(char *));

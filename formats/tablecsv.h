@@ -31,7 +31,8 @@ struct tcsv {
 
 /* Parses text (name for messages).  Returns 0 / DL_EINVAL with
  * "NAME:LINE: ..."; release with tcsv_release in every case. */
-int tcsv_parse(struct tcsv *t, const char *text, size_t len, const char *name, struct dl_err *err);
+int tcsv_parse(struct tcsv *t, const char *text, size_t len, const char *name,
+	       struct dl_err *err);
 /* Reads a file of at most 64 MiB. */
 int tcsv_load(struct tcsv *t, const char *path, struct dl_err *err);
 void tcsv_release(struct tcsv *t);
