@@ -11,7 +11,8 @@
 # earlier output):
 #   - every chart drew data that ends after the file's length when the
 #     page was opened, and the page redraws at least four times in 5 s,
-#     the median redraw under 1 s after the writer's flush;
+#     the median redraw under 3 s after the writer's flush (0.5 s is
+#     `make bench`'s to measure: this runs beside the whole suite);
 #   - the spectrum of each selected channel, every vertex mapped back
 #     through the drawn log amplitude and frequency axes, is
 #     scipy.signal.welch of the same rows read with h5py (to 0.1 px); its
@@ -45,6 +46,7 @@ fi
 # Every process this test starts is stopped on every way out.
 pids=""
 stop_all() {
+	[ -s "$T/chrome.pid" ] && pids="$pids $(cat "$T/chrome.pid")"
 	for p in $pids; do kill "$p" 2>/dev/null; done
 	for p in $pids; do { wait "$p"; } 2>/dev/null; done
 	rm -rf "$T"
@@ -134,7 +136,11 @@ if not up:
 while file_seconds() < 5 and time.time() < end + 10:
     time.sleep(0.2)
 
+# a timeout's SIGTERM ends the checks through the finally below, which
+# closes Chromium; its pid is also left for the shell's trap
+signal.signal(signal.SIGTERM, lambda *_: sys.exit("stopped by SIGTERM (timeout)"))
 b = Browser(os.environ["CHROMIUM"], os.path.abspath("profile"), os.path.abspath("chrome.log"))
+open("chrome.pid", "w").write("%d\n" % b.proc.pid)
 try:
     # ---- a finished run: said so, its data drawn
     b.open("http://127.0.0.1:%s/" % os.environ["PORT2"])
@@ -161,10 +167,12 @@ try:
     u2, t2 = int(b.eval("document.body.dataset.updates")), time.monotonic()
     check(u2 - u1 >= 4, "%d redraws in %.1f s (the server pushes each second)" % (u2 - u1, t2 - t1))
     lags = [int(v) for v in (b.eval("document.body.dataset.lagMs") or "").split()]
-    # the issue asks for 0.5 s; on a quiet machine the median is 0.15-0.3 s,
-    # but this test shares two cores with the whole suite: 1 s here
-    check(len(lags) >= 4 and np.median(lags) < 1000,
-          "a flushed second is on the page in under 1 s (median %s ms of %s)" % (
+    # The issue asks for 0.5 s, which `make bench` measures on a quiet
+    # machine (here the median is 0.15-0.3 s at a load of 2); this test
+    # shares two cores with the whole suite (1 s medians at a load of 15),
+    # so it catches only a page that redraws late or not on every push.
+    check(len(lags) >= 4 and 0 < np.median(lags) < 3000,
+          "a flushed second is on the page in under 3 s (median %s ms of %s)" % (
               np.median(lags) if lags else "-", lags))
     d = {k: b.eval("(%s)('%s')" % (DATA, k)) for k in ("spectrum", "levels", "gyros", "health")}
     check(float(d["spectrum"]["newestS"]) <= file_seconds() + 1e-9, "the spectrum's data are in the file")
@@ -358,7 +366,9 @@ finally:
     b.close()
 sys.exit(1 if fails else 0)
 PY
-PORT=$port PORT2=$port2 SYNTH_PID=$synth MONITOR_PID=$monitor CHROMIUM=$CHROMIUM SRC=$SRC timeout 240 "$PYTHON" page.py >page.out 2>&1
+# (the braces keep bash's "Killed" notice of the writer out of the output)
+{ PORT=$port PORT2=$port2 SYNTH_PID=$synth MONITOR_PID=$monitor CHROMIUM=$CHROMIUM SRC=$SRC \
+	timeout 240 "$PYTHON" page.py >page.out 2>&1; } 2>/dev/null
 st=$?
 while read -r word rest; do
 	case $word in
