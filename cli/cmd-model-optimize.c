@@ -36,7 +36,7 @@ static struct opt_args {
 	const char *free_spec;
 	const char *bounds[DCP_MAX_VARS];
 	int n_bounds;
-	int objective; /* of "auto|eq28|coupled" */
+	int objective; /* of "auto|eq28|coupled|coupled-max" */
 	const char *torques, *changes;
 	int best;
 } opt = { .seed = 1, .best = 3 };
@@ -66,11 +66,12 @@ const struct po_opt model_optimize_opts[] = {
 	PO_I64_OPT(0, "seed", &opt.seed, "N", 0, INFINITY,
 		   "NLopt seed (default 1); same seed, same layout\n"
 		   "(warns naming every variable that ends on a bound)"),
-	PO_ENUM_OPT(0, "objective", &opt.objective, "OBJ", "auto|eq28|coupled",
-		    "eq28, or coupled: the RMS predicted coupled\n"
-		    "acceleration of every channel at every dither\n"
-		    "frequency (auto: coupled with --torques or trim\n"
-		    "or stiffness variables, else eq28)"),
+	PO_ENUM_OPT(0, "objective", &opt.objective, "OBJ", "auto|eq28|coupled|coupled-max",
+		    "eq28; coupled: the RMS of the predicted coupled\n"
+		    "components (each channel at the dither frequency\n"
+		    "of the gyro along its axis); coupled-max: the\n"
+		    "largest of them (auto: coupled with --torques or\n"
+		    "trim or stiffness variables, else eq28)"),
 	PO_STRING_OPT(0, "torques", &opt.torques, "FILE",
 		      "identified torques (JSON of `model torque`) to\n"
 		      "predict with (default: 60 arcsec dither assumed)"),
@@ -93,8 +94,6 @@ static void parse_opt_args(struct model_args *a, struct opt_args *oa, int argc, 
 		usage_error(SUB, "optimize needs -o IMU-OPT (the optimized description)");
 	if (oa->o.max_global + oa->o.max_local < 1)
 		usage_error(SUB, "--max-global and --max-local must be >= 0, not both 0");
-	if (oa->objective == 1 && oa->torques)
-		usage_error(SUB, "--objective eq28 uses unit torques: --torques needs coupled");
 }
 
 /* The coupled objective: asked for, or implied by identified torques or
@@ -102,7 +101,7 @@ static void parse_opt_args(struct model_args *a, struct opt_args *oa, int argc, 
 static bool coupled_objective(const struct opt_args *oa, const struct dcp_var *v, int nv)
 {
 	if (oa->objective)
-		return oa->objective == 2;
+		return oa->objective >= 2;
 	if (oa->torques || oa->changes)
 		return true;
 	for (int i = 0; i < nv; i++)
@@ -169,7 +168,7 @@ int model_sub_optimize(struct model_args *a, int argc, char **argv)
 	double pk0[IMU_MAX_GYROS][IMU_MAX_GYROS], pk1[IMU_MAX_GYROS][IMU_MAX_GYROS];
 	double f0[IMU_MAX_GYROS], f1[IMU_MAX_GYROS];
 	char header[2048], source[1200];
-	bool coupled;
+	bool coupled, report;
 	int nv;
 
 	dcp_options_defaults(&opt.o);
@@ -189,14 +188,19 @@ int model_sub_optimize(struct model_args *a, int argc, char **argv)
 	m = model_build(&d, a);
 	model_peaks_of(m, pk0, f0, d.path);
 	coupled = coupled_objective(&oa, v, nv);
-	if (coupled) {
+	/* the components are reported for a coupled objective, and for an
+	 * Eq. 28 one (unit torques) when --changes or --torques ask for them */
+	report = coupled || oa.changes || oa.torques;
+	if (report) {
 		model_torques(&d, m, oa.torques, drv.torque, source, sizeof(source));
 		drv.source = source;
-		oa.o.objective = DCP_COUPLED;
-		oa.o.d = &d;
-		memcpy(oa.o.torque, drv.torque, sizeof(drv.torque));
 		if (!oa.torques)
 			warn("torques %s", source);
+	}
+	if (coupled) {
+		oa.o.objective = oa.objective == 3 ? DCP_COUPLED_MAX : DCP_COUPLED;
+		oa.o.d = &d;
+		memcpy(oa.o.torque, drv.torque, sizeof(drv.torque));
 	}
 	progline_begin(&p, "optimize: evaluations", (uint64_t)(oa.o.max_global + oa.o.max_local),
 		       a->quiet);
@@ -225,7 +229,7 @@ int model_sub_optimize(struct model_args *a, int argc, char **argv)
 	modeltab_table4_row(stdout, m, "after optimization", pk1);
 	modeltab_table4_change(stdout, m, pk0, pk1);
 	modeltab_resonances(stdout, m, f1);
-	if (coupled)
+	if (report)
 		report_changes(a, &oa, &d, v, nv, res.x, &drv);
 	printf("\nwrote %s\n", a->out);
 	imodel_destroy(m);

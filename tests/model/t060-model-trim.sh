@@ -55,6 +55,17 @@ assert c["rms_change_dB"] < -10, c["rms_change_dB"]
 assert c["changes"][0]["variable"][0] == "m" and c["changes"][0]["rms_change_dB"] < 0
 EOF2
 
+"$D" model optimize "$B" --free m,k1-8 --torques "$T/torques.json" --objective coupled-max \
+	--max-global 3000 --max-local 800 -q -o "$T/optmax.imu" --changes "$T/changes-max.json" >/dev/null
+check "coupled-max: a lower largest component than the RMS design, a higher RMS" \
+	"$PYTHON" - "$T/changes.json" "$T/changes-max.json" <<'EOF2'
+import sys, json
+r, m = (json.load(open(f)) for f in sys.argv[1:3])
+print(r["max_after"], m["max_after"], r["rms_after"], m["rms_after"])
+assert m["max_after"] <= r["max_after"] and r["rms_after"] <= m["rms_after"]
+assert abs(max(abs(complex(*k["after"])) for k in m["components"]) / m["max_after"] - 1) < 1e-9
+EOF2
+
 # ---- closing the loop: simulate both designs with the same torques ----
 for n in before opt; do
 	imu=$B
@@ -122,6 +133,11 @@ check_warns "without --torques the assumed drive is named" \
 	"$D" model optimize "$B" --free mA,mC --max-global 200 --max-local 50 -q -o "$T/o3.imu"
 check "and today's Eq. 28 optimize says nothing of components" sh -c \
 	"'$D' model optimize '$B' --max-global 100 --max-local 10 -q -o '$T/o4.imu' | grep -c 'coupled components' | grep -qx 0"
+
+"$D" model optimize "$B" --objective eq28 --torques "$T/torques.json" --max-global 1000 \
+	--max-local 200 -q -o "$T/o5.imu" --changes "$T/eq28.json" >/dev/null 2>&1
+check "today's isolator-position optimum (Eq. 28) moves the coupled components by < 1 dB RMS" \
+	"$PYTHON" -c 'import json, sys; c = json.load(open(sys.argv[1])); print(c["rms_change_dB"]); assert abs(c["rms_change_dB"]) < 1 and c["changes"][0]["variable"][0] in "xz"' "$T/eq28.json"
 
 # ---- bad input: one line each, naming the file and the problem ----
 bad_torques() { # NAME PATTERN JSON
