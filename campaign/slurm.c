@@ -297,12 +297,19 @@ static int close_now(struct outfile *of, FILE *f, int rc, struct dl_err *err)
 	return outfile_commit_now(of, err);
 }
 
-static int write_tasks(const char *dir, const struct cslurm_plan *p, struct dl_err *err)
+/* A new file of the submission, DIR/FILE (a fresh directory: nothing
+ * to overwrite). */
+static FILE *open_in(struct outfile *of, const char *dir, const char *file, struct dl_err *err)
 {
 	char path[4200];
-	snprintf(path, sizeof path, "%s/tasks.list", dir);
+	snprintf(path, sizeof path, "%s/%s", dir, file);
+	return outfile_open_stream(of, path, false, err);
+}
+
+static int write_tasks(const char *dir, const struct cslurm_plan *p, struct dl_err *err)
+{
 	struct outfile of;
-	FILE *f = outfile_open_stream(&of, path, false, err);
+	FILE *f = open_in(&of, dir, "tasks.list", err);
 	if (!f)
 		return err->code;
 	for (int i = 0; i < p->n_tasks; i++)
@@ -313,10 +320,8 @@ static int write_tasks(const char *dir, const struct cslurm_plan *p, struct dl_e
 static int write_script(const char *dir, const char *file, const struct names *nm,
 			const char *stamp, bool element, struct dl_err *err)
 {
-	char path[4200];
-	snprintf(path, sizeof path, "%s/%s", dir, file);
 	struct outfile of;
-	FILE *f = outfile_open_stream(&of, path, false, err);
+	FILE *f = open_in(&of, dir, file, err);
 	if (!f)
 		return err->code;
 	fprintf(f, "#!/bin/sh\n# Written by `ditherlab campaign --slurm` at %s for\n# ", stamp);
@@ -336,22 +341,20 @@ static int write_script(const char *dir, const char *file, const struct names *n
 		      "task=$(sed -n \"${line}p\" \"$list\")\n"
 		      "if [ -z \"$task\" ]; then\n"
 		      "\techo \"campaign --slurm: no task on line $line of $list\" >&2\n"
-		      "\texit 2\nfi\nexec ",
+		      "\texit 2\nfi\n",
 		      f);
-		sh_quote(f, nm->program);
-		fputs(" campaign ", f);
-		sh_quote(f, nm->campaign);
-		fputs(" --task \"$task\"\n", f);
 	} else {
 		fputs(".\n# The finish job: the campaign tables and report from the catalog's\n"
 		      "# rows, after every array element succeeded (afterok), or alone\n"
-		      "# when only the tables were out of date.\nset -eu\nexec ",
+		      "# when only the tables were out of date.\nset -eu\n",
 		      f);
-		sh_quote(f, nm->program);
-		fputs(" campaign ", f);
-		sh_quote(f, nm->campaign);
-		fputs(" --finish\n", f);
 	}
+	/* both run this campaign with the same ditherlab, by absolute path */
+	fputs("exec ", f);
+	sh_quote(f, nm->program);
+	fputs(" campaign ", f);
+	sh_quote(f, nm->campaign);
+	fputs(element ? " --task \"$task\"\n" : " --finish\n", f);
 	return close_now(&of, f, 0, err);
 }
 
@@ -373,6 +376,31 @@ static int sbatch(char **argv, char id[32], struct dl_err *err)
 		return dl_fail(err, DL_EIO, "sbatch printed no job id: %s", why);
 	}
 	return 0;
+}
+
+/* sbatch --parsable HEAD... OPTS... SCRIPT [ARG]: the options of
+ * --slurm-opt go to every job, but cpus-per-task only to the elements
+ * (the tables job is one process). */
+static int sbatch_job(const char *const *head, int nhead, const struct cslurm_opts *o, bool element,
+		      const char *script, const char *arg, char id[32], struct dl_err *err)
+{
+	if (nhead > 8)
+		return dl_fail(err, DL_EUSAGE, "sbatch_job: %d leading options", nhead);
+	/* sbatch, --parsable; head; the options; script, arg, NULL */
+	char *argv[2 + 8 + CSLURM_MAX_ARGS + 3];
+	int k = 0;
+	argv[k++] = "sbatch";
+	argv[k++] = "--parsable";
+	for (int i = 0; i < nhead; i++)
+		argv[k++] = (char *)head[i];
+	for (int i = 0; i < o->n; i++)
+		if (element || strncmp(o->arg[i], "--cpus-per-task=", 16))
+			argv[k++] = (char *)o->arg[i];
+	argv[k++] = (char *)script;
+	if (arg)
+		argv[k++] = (char *)arg;
+	argv[k] = NULL;
+	return sbatch(argv, id, err);
 }
 
 /* Undoes a failed submission: cancels what it had queued already and
@@ -423,13 +451,12 @@ static int resolve(const struct cslurm_plan *p, struct names *nm, struct dl_err 
  * record of what was submitted and why each task needed work. */
 static int write_plan(const char *dir, const struct camp_plan *cp, struct dl_err *err)
 {
-	char path[4200];
-	snprintf(path, sizeof path, "%s/plan.tsv", dir);
 	struct outfile of;
-	FILE *f = outfile_open_stream(&of, path, false, err);
+	FILE *f = open_in(&of, dir, "plan.tsv", err);
 	if (!f)
 		return err->code;
-	int rc = camp_plan_write(f, cp) ? dl_fail(err, DL_EIO, "%s: write failed", path) : 0;
+	int rc = camp_plan_write(f, cp) ? dl_fail(err, DL_EIO, "%s: write failed", of.final_path)
+					: 0;
 	return close_now(&of, f, rc, err);
 }
 
@@ -491,20 +518,8 @@ static int submit(const struct cslurm_plan *p, const struct camp_plan *record,
 		else
 			snprintf(a_array, sizeof a_array, "--array=0-%d", n - 1);
 		snprintf(offset, sizeof offset, "%d", off);
-		char *argv[8 + CSLURM_MAX_ARGS];
-		int k = 0;
-		argv[k++] = "sbatch";
-		argv[k++] = "--parsable";
-		argv[k++] = a_name;
-		argv[k++] = a_chdir;
-		argv[k++] = a_out;
-		argv[k++] = a_array;
-		for (int i = 0; i < o->n; i++)
-			argv[k++] = (char *)o->arg[i];
-		argv[k++] = script;
-		argv[k++] = offset;
-		argv[k] = NULL;
-		if ((rc = sbatch(argv, j->array_id[part], err))) {
+		const char *head[] = { a_name, a_chdir, a_out, a_array };
+		if ((rc = sbatch_job(head, 4, o, true, script, offset, j->array_id[part], err))) {
 			cancel(j);
 			return rc;
 		}
@@ -522,23 +537,9 @@ static int submit(const struct cslurm_plan *p, const struct camp_plan *record,
 	snprintf(a_name, sizeof a_name, "--job-name=%s-finish", nm.jobname);
 	snprintf(script, sizeof script, "%s/finish.sbatch", j->dir);
 	snprintf(a_out, sizeof a_out, "--output=%s/finish-%%j.log", j->dir);
-	char *argv[8 + CSLURM_MAX_ARGS];
-	int k = 0;
-	argv[k++] = "sbatch";
-	argv[k++] = "--parsable";
-	argv[k++] = a_name;
-	argv[k++] = a_chdir;
-	argv[k++] = a_out;
-	if (j->n_arrays) {
-		argv[k++] = a_dep;
-		argv[k++] = "--kill-on-invalid-dep=yes";
-	}
-	for (int i = 0; i < o->n; i++)
-		if (strncmp(o->arg[i], "--cpus-per-task=", 16))
-			argv[k++] = (char *)o->arg[i];
-	argv[k++] = script;
-	argv[k] = NULL;
-	if ((rc = sbatch(argv, j->finish_id, err))) {
+	const char *head[] = { a_name, a_chdir, a_out, a_dep, "--kill-on-invalid-dep=yes" };
+	if ((rc = sbatch_job(head, j->n_arrays ? 5 : 3, o, false, script, NULL, j->finish_id,
+			     err))) {
 		cancel(j);
 		return rc;
 	}

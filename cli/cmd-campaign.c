@@ -239,7 +239,10 @@ int cmd_campaign(int argc, char **argv)
 	if (n != 1)
 		usage_error("campaign", "expected one campaign file");
 	slurmcli_check("campaign", &slurm,
-		       cli.task >= 0 ? "--task" : cli.jobs ? "-j" : NULL);
+		       cli.task >= 0 ? "--task"
+		       : cli.finish  ? "--finish"
+		       : cli.jobs    ? "-j"
+				     : NULL);
 	if (cli.jobs == 0)
 		cli.jobs = (int)sysconf(_SC_NPROCESSORS_ONLN) > 0
 				 ? (int)sysconf(_SC_NPROCESSORS_ONLN)
@@ -282,7 +285,10 @@ int cmd_campaign(int argc, char **argv)
 		return EXIT_OK;
 	}
 	if (slurm.on) {
-		int st = slurmcli_submit(&slurm, &p, todo, false, cli.quiet);
+		/* the tables job when there are tables and they will change */
+		int st = slurmcli_submit(&slurm, &p, todo,
+					 fin.applicable && (todo || fin.state == CAMP_TODO),
+					 cli.quiet);
 
 		cat_close(db, NULL);
 		camp_plan_release(&p);

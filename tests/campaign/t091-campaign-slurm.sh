@@ -7,7 +7,8 @@
 # same bytes up to its provenance (each file's SHA-256 checked against
 # the catalog with sha256sum; HDF5 compared with h5py without /provenance).
 # A site's MaxArraySize splits the array (the cluster here has 5); a rerun
-# with nothing to do submits nothing; one changed option submits exactly
+# with nothing to do submits nothing, with only the tables out of date
+# just the finish job; one changed option submits exactly
 # the tasks --dry-run says; bad --slurm-opt, --slurm with --task, no
 # sbatch, a partition Slurm refuses: each one line and a non-zero exit,
 # with nothing queued and nothing left behind.
@@ -48,11 +49,18 @@ accuracy-window = 5
 [report]
 EOF
 
-# results without their times: what a local and a Slurm run must share
+# results without their times: what a local and a Slurm run must share.
+# A pair's HTML report says when it was made, so its SHA-256 differs
+# between two runs, and so does the key of the campaign tables made from
+# it: those two are provenance here; every other key and input hash is
+# compared.
 rows() {
 	sqlite3 -separator ' | ' catalog.db \
-		"SELECT r.task, r.kind, r.options, r.key, r.output, r.version, r.exit_status, r.error,
-		        group_concat(i.position || '=' || i.sha256, ',')
+		"SELECT r.task, r.kind, r.options,
+		        CASE WHEN r.kind LIKE 'campaign-%' THEN 'from reports' ELSE r.key END,
+		        r.output, r.version, r.exit_status, r.error,
+		        group_concat(i.position || '=' ||
+		                     CASE WHEN i.path LIKE '%.html' THEN 'html' ELSE i.sha256 END, ',')
 		 FROM results r LEFT JOIN result_inputs i ON i.result_id = r.id
 		 GROUP BY r.id ORDER BY r.task"
 }
@@ -64,12 +72,17 @@ sha_ok() {
 		done
 }
 
+# the planned tasks that would run (not the tables, index "-")
+planned() { "$DITHERLAB" campaign camp.ini --dry-run | awk '$1 ~ /^[0-9]+$/ && $2 == "run" {print $1}'; }
+
 # 1. the local run, for reference; then the tree and catalog go
+ntasks=$(planned | wc -l)
 check "local campaign -j 2" "$DITHERLAB" campaign camp.ini -j 2 -q
 rows >"$T/local.rows"
 check "local: recorded SHA-256s are the files'" sha_ok
-ntasks=$(wc -l <"$T/local.rows")
-[ "$ntasks" -gt 5 ] && ok "local: $ntasks tasks" || not_ok "local: $ntasks tasks"
+if [ "$ntasks" -gt 5 ] && [ -f out/campaign.html ] && grep -q '^campaign/' "$T/local.rows"; then
+	ok "local: $ntasks tasks and the campaign tables"
+else not_ok "local: $ntasks tasks, tables $(ls out)"; fi
 mv out "$T/local-out"
 rm -f catalog.db catalog.db-wal catalog.db-shm
 
@@ -111,7 +124,7 @@ if diff "$T/local.rows" "$T/slurm.rows" >"$T/rows.diff"; then ok "catalog rows e
 	not_ok "catalog rows differ"; sed 's/^/# /' "$T/rows.diff" | head -20; fi
 check "slurm: recorded SHA-256s are the files'" sha_ok
 check "every output equals the local one up to provenance" $PYTHON - "$T/local-out" out <<'PY'
-import os, re, sys, h5py, numpy as np
+import json, os, re, sys, h5py, numpy as np
 a, b = sys.argv[1], sys.argv[2]
 def files(root):
     out = set()
@@ -145,10 +158,20 @@ for rel in sorted(fa):
         assert ia.keys() == ib.keys(), (rel, sorted(ia.keys() ^ ib.keys()))
         bad = [k for k in ia if ia[k] != ib[k]]
         assert not bad, (rel, bad[:5])
+    elif rel.endswith(".json"):
+        def strip(o):
+            if isinstance(o, dict):
+                return {k: strip(v) for k, v in o.items() if k != "provenance"}
+            if isinstance(o, list):
+                return [strip(v) for v in o]
+            return o
+        ja, jb = strip(json.load(open(pa))), strip(json.load(open(pb)))
+        assert ja == jb, (rel, "JSON differs")
     else:
-        # text: only the lines with the time it was made may differ (the
-        # provenance line of a table, the "made at" lines of a report)
-        made = re.compile(rb"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ")
+        # text: only the lines with when and by which command it was made
+        # may differ (the one-line provenance "ditherlab V: COMMAND;
+        # inputs: ...", a report's "made at" lines)
+        made = re.compile(rb"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ|ditherlab \d+\.\d+\.\d+: ")
         la = [l for l in open(pa, "rb") if not made.search(l)]
         lb = [l for l in open(pb, "rb") if not made.search(l)]
         assert len(la) > 3, (rel, "nearly empty")
@@ -164,9 +187,22 @@ if "$DITHERLAB" campaign camp.ini --slurm >"$T/again.out" 2>"$T/again.err" &&
 	ok "rerun: 0 tasks, nothing submitted"
 else not_ok "rerun"; sed 's/^/# /' "$T/again.out" "$T/again.err"; fi
 
+# 4b. only the tables out of date (one of them removed): the finish job
+# alone, no array
+rm out/campaign.md
+if "$DITHERLAB" campaign camp.ini --slurm >"$T/tab.out" 2>"$T/tab.err" &&
+	! grep -q '^array' "$T/tab.out" && fin3=$(awk '$1 == "finish" {print $2}' "$T/tab.out") &&
+	[ -n "$fin3" ] && grep -q 'only the campaign tables are out of date' "$T/tab.err"; then
+	bash "$H" wait "$SLURM_DIR" 60 "$fin3" >"$T/states3"
+	if [ "$(cat "$T/states3")" = "$fin3 COMPLETED 0:0" ] && [ -s out/campaign.md ] &&
+		"$DITHERLAB" campaign camp.ini --dry-run | grep -q '^0 tasks to run'; then
+		ok "tables only: one job, no array; the tables are back"
+	else not_ok "tables-only job"; sed 's/^/# /' "$T/states3"; fi
+else not_ok "tables only: submission"; sed 's/^/# /' "$T/tab.out" "$T/tab.err"; fi
+
 # 5. one option changed: exactly the tasks --dry-run lists are submitted
 sed -i 's/^window = flattop$/window = hann/' camp.ini
-want=$("$DITHERLAB" campaign camp.ini --dry-run | awk '$2 == "run" {print $1}')
+want=$(planned)
 if "$DITHERLAB" campaign camp.ini --slurm -q >"$T/chg.out" 2>"$T/chg.err"; then
 	arr=$(awk '$1 == "array" {print $2}' "$T/chg.out")
 	fin2=$(awk '$1 == "finish" {print $2}' "$T/chg.out")
