@@ -9,7 +9,8 @@
 # A site's MaxArraySize splits the array (the cluster here has 5); a rerun
 # with nothing to do submits nothing, with only the tables out of date
 # just the finish job; one changed option submits exactly
-# the tasks --dry-run says; bad --slurm-opt, --slurm with --task, no
+# the tasks --dry-run says; a failing task cancels the tables job and is
+# submitted again next time; bad --slurm-opt, --slurm with --task, no
 # sbatch, a partition Slurm refuses: each one line and a non-zero exit,
 # with nothing queued and nothing left behind.
 . "$(dirname "$0")/../lib.sh"
@@ -217,6 +218,31 @@ if "$DITHERLAB" campaign camp.ini --slurm -q >"$T/chg.out" 2>"$T/chg.err"; then
 		ok "after the jobs: the campaign is up to date"
 	else not_ok "after the changed run"; sed 's/^/# /' "$T/states2"; fi
 else not_ok "changed option: --slurm failed"; sed 's/^/# /' "$T/chg.err"; fi
+
+# 5b. tasks that fail (100 s accuracy windows in 20 s runs): their
+# elements FAILED, the tables job cancelled, never run; the next --slurm
+# submits exactly those tasks again
+sed -i 's/^accuracy-window = 5$/accuracy-window = 100/' camp.ini
+want=$(planned)
+"$DITHERLAB" campaign camp.ini --slurm -q >"$T/fail.out" 2>"$T/fail.err"
+arr=$(awk '$1 == "array" {print $2}' "$T/fail.out")
+fin4=$(awk '$1 == "finish" {print $2}' "$T/fail.out")
+# shellcheck disable=SC2086
+bash "$H" wait "$SLURM_DIR" 60 $arr "$fin4" >"$T/states4"
+nf=$(grep -c ' FAILED 1:0$' "$T/states4")
+if [ "$nf" = "$(echo "$want" | wc -l)" ] && [ "$nf" -ge 1 ] && grep -qx "$fin4 CANCELLED 0:0" "$T/states4" &&
+	scontrol show job "$fin4" | grep -q DependencyNeverSatisfied && [ "$(planned)" = "$want" ]; then
+	ok "$nf failing tasks: elements FAILED, tables job cancelled; still to run"
+else not_ok "failing tasks"; sed 's/^/# /' "$T/states4" "$T/fail.err"; fi
+"$DITHERLAB" campaign camp.ini --slurm -q >"$T/fail2.out" 2>&1
+sub5=$(ls -td out/slurm/*/ | head -1)
+if [ "$(cat "$sub5/tasks.list")" = "$want" ]; then ok "the next --slurm submits the failed tasks again"; else
+	not_ok "resubmitted $(cat "$sub5/tasks.list" | tr '\n' ' '), wanted $(echo $want)"; fi
+# shellcheck disable=SC2046
+scancel $(awk '{print $2}' "$T/fail2.out")
+sed -i 's/^accuracy-window = 100$/accuracy-window = 5/' camp.ini
+poll_empty() { for _ in $(seq 50); do [ -z "$(squeue -h)" ] && return 0; sleep 0.2; done; return 1; }
+poll_empty
 
 # 6. bad input: one line, non-zero, nothing queued or left behind
 nsub=$(ls -d out/slurm/*/ | wc -l)
