@@ -49,7 +49,7 @@ static const struct po_opt options[] = {
 const struct cmd_help cmd_campaign_help = {
 	"usage: ditherlab campaign CAMPAIGN.ini [-j N] [--dry-run] [--task N] [--plan-out FILE]\n",
 	"Runs a campaign's analyses over its runs and before/after pairs: each task\n"
-	"a ditherlab command (spectrum, allan per run; peaks, accuracy, report per\n"
+	"a ditherlab command (spectrum, allan, ods per run; peaks, accuracy, report per\n"
 	"pair) in a process of its own, its result recorded in the catalog, so a\n"
 	"rerun does only what failed or changed (inputs' SHA-256s, options,\n"
 	"ditherlab version).  Outputs go to the campaign's output tree, named by\n"

@@ -143,7 +143,17 @@ check "--plan-out writes the task list; --task N runs one task" sh -c "
 	test \"\$(awk -F'\t' '\$3 == \"todo\" {print \$2}' plan.tsv | tr '\n' ' ')\" = 'spectrum/after-IMU-A-2 peaks/IMU-A-t2 accuracy/IMU-A-t2 ' &&
 	'$DITHERLAB' campaign camp.ini --task \$n &&
 	'$DITHERLAB' campaign camp.ini --dry-run | grep -q '^3 tasks to run, 10 up to date'"
-"$DITHERLAB" campaign camp.ini -q
+# the rest as Slurm array elements would run them: concurrently, each
+# writing its row into the one catalog, then the tables alone
+for n in $(awk -F'\t' '$3 == "todo" {print $1}' plan.tsv); do
+	"$DITHERLAB" campaign camp.ini --task "$n" -q &
+done
+wait
+check "tasks run concurrently (--task N) all record their rows; --finish then makes the tables" sh -c "
+	'$DITHERLAB' campaign camp.ini --dry-run | grep -q '^1 tasks to run, 12 up to date' &&
+	'$DITHERLAB' campaign camp.ini --finish -q &&
+	'$DITHERLAB' campaign camp.ini 2>&1 | grep -q '^campaign: 0 tasks to run, 13 up to date' &&
+	test \"\$(sqlite3 camp.db 'PRAGMA integrity_check')\" = ok"
 
 # a task killed with SIGKILL midway: recorded as killed, no output under
 # its final name, redone by the next run
