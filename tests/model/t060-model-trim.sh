@@ -127,6 +127,22 @@ print(n, "components; worst", worst, "dB")
 assert n >= 16 and worst < 1.0
 EOF2
 
+# ---- the physics: the trim masses meet the paper's Eq. 25 where they can ----
+"$D" model optimize "$B" --free m -q -o "$T/mass.imu" >/dev/null 2>&1
+check "trim masses alone drive Pxz and Pyz to ~0 (Eq. 25); Pxy, which no site can reach, stays" \
+	"$PYTHON" - "$D" "$B" "$T/mass.imu" <<'EOF2'
+import sys, re, subprocess
+def products(imu):
+    out = subprocess.run([sys.argv[1], "model", "modes", imu], check=True, capture_output=True,
+                         text=True).stdout
+    return [float(x) for x in re.search(r"Pxy = (\S+)  Pxz = (\S+)  Pyz = (\S+) kg mm", out).groups()]
+p0, p1 = products(sys.argv[2]), products(sys.argv[3])
+print(p0, p1)
+# every trim site of the file lies in the plane x = 0 or y = 0: none adds to Pxy
+assert abs(p1[1]) < 0.05 * abs(p0[1]) and abs(p1[2]) < 0.05 * abs(p0[2])
+assert abs(p1[0] - p0[0]) < 0.15 * abs(p0[0])
+EOF2
+
 # ---- without identified torques: the assumption is said ----
 check_warns "without --torques the assumed drive is named" \
 	"torques assumed: each gyro driven for 60 arcsec peak dither" \
