@@ -224,6 +224,9 @@ struct mfit_eval {
 	struct imodel *m;
 	const struct tqid_meas *meas;
 	int nmeas, nres, ngyros;
+	/* a cavity inertia or flexure is free: each gyro's in-system
+	 * resonance must meet the frequency it was measured dithering at */
+	bool freq_terms;
 	const struct mfit_param *p;
 	int np;
 	tqid_rows_t R; /* the accelerometer functionals of the current model */
@@ -245,8 +248,10 @@ struct mfit_eval *mfit_eval_create(const struct imu_desc *d, const struct tqid_m
 	e->nmeas = nmeas;
 	e->p = p;
 	e->np = np;
-	for (int i = 0; i < np; i++)
+	for (int i = 0; i < np; i++) {
 		e->lo[i] = p[i].lo, e->span[i] = p[i].hi - p[i].lo;
+		e->freq_terms |= p[i].kind == MFIT_J || p[i].kind == MFIT_FD;
+	}
 	if (!(e->m = imodel_create(d, flags, err))) {
 		free(e);
 		return NULL;
@@ -257,7 +262,7 @@ struct mfit_eval *mfit_eval_create(const struct imu_desc *d, const struct tqid_m
 			return NULL;
 		}
 		for (int g = 0; g < meas[k].ng; g++)
-			e->nres += 2 * meas[k].g[g].n;
+			e->nres += 2 * meas[k].g[g].n + e->freq_terms;
 		e->ngyros += meas[k].ng;
 	}
 	return e;
@@ -277,13 +282,14 @@ void mfit_eval_destroy(struct mfit_eval *e)
 static double residual(struct mfit_eval *e, const double *x, double *r, double *ss)
 {
 	struct dl_err err = DL_ERR_INIT;
-	double total = 0;
+	double total = 0, f[IMU_MAX_GYROS];
 	int o = 0;
 
 	e->evals++;
 	e->work = *e->d0;
 	mfit_apply(&e->work, e->p, e->np, x);
-	if (imodel_update(e->m, &e->work, &err))
+	if (imodel_update(e->m, &e->work, &err) ||
+	    (e->freq_terms && imodel_dither_freqs(e->m, f, &err)))
 		return -1;
 	tqid_rows(e->m, &e->work, e->R);
 	for (int k = 0; k < e->nmeas; k++) {
@@ -298,6 +304,15 @@ static double residual(struct mfit_eval *e, const double *x, double *r, double *
 			rel = tqid_project(mg, a, &T, r ? r + o : NULL);
 			o += 2 * mg->n;
 			s += rel * rel;
+			if (e->freq_terms) {
+				/* the mismatch in half-power half-widths f / 2Q: one
+				 * counts as much as a shape not explained at all */
+				double df = (f[g] - mg->f_Hz) * 2 * e->work.gyro[g].Q / mg->f_Hz;
+				if (r)
+					r[o] = df;
+				o++;
+				s += df * df;
+			}
 		}
 		if (ss)
 			ss[k] = s;

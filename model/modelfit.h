@@ -28,6 +28,12 @@
  *                            Hz, i.e. the flexure stiffness
  *   isolators  kiso          one scale factor on every isolator stiffness
  * (n = the IMU file's gyros, numbered in file order.)
+ *
+ * With a cavity inertia or a dither frequency free, the residual also
+ * holds, per gyro and run, the in-system dither resonance's distance from
+ * the frequency the gyro was measured dithering at (a dither loop drives
+ * at resonance), in half-power half-widths f / 2Q: the shapes alone
+ * hardly tell a flexure's stiffness from the products of inertia.
  */
 #ifndef DL_MODELFIT_H
 #define DL_MODELFIT_H

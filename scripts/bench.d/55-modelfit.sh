@@ -50,10 +50,11 @@ for round in 1 2 3; do
 	ours=$(echo "$ours $1" | awk '{ print ($2 < $1) ? $2 : $1 }')
 	c0=$2 c1=$3
 	x1=$(sed -n 2p "$w/fb.txt")
+	x0=$(sed -n 3p "$w/fb.txt")
 	t=$("$PYTHON" "$ref" bench-fit-cost "$nom" "$w/ods1.h5,$w/ods2.h5,$w/ods3.h5" 100 $x1)
 	np_t=$(echo "$np_t $t" | awk '{ print ($2 < $1) ? $2 : $1 }')
 done
-n0=$("$PYTHON" "$ref" fit-cost "$nom" "$w/ods1.h5,$w/ods2.h5,$w/ods3.h5")
+n0=$("$PYTHON" "$ref" fit-cost "$nom" "$w/ods1.h5,$w/ods2.h5,$w/ods3.h5" $x0)
 n1=$("$PYTHON" "$ref" fit-cost "$nom" "$w/ods1.h5,$w/ods2.h5,$w/ods3.h5" $x1)
 echo "$c0 $n0 $c1 $n1" | awk '{ for (i = 1; i <= 3; i += 2) { d = $i / $(i+1) - 1; if (d < 0) d = -d; if (d > 1e-9) { print "fit objective differs from numpy: " $0 > "/dev/stderr"; exit 1 } } }'
 

@@ -12,6 +12,7 @@
  * tests/model/refmodel.py fit-cost times numpy.  Prints
  *     seconds_per_eval cost_at_the_file's_values cost_at_X1
  *     NAME=VALUE ... (X1, the point numpy must evaluate to the same cost)
+ *     NAME=VALUE ... (the file's values, the same for the first cost)
  */
 #include "../../common/progress.h"
 #include "../../model/modelfit.h"
@@ -78,6 +79,9 @@ int main(int argc, char **argv)
 	printf("%.9f %.12g %.12g\n", best, c0 + 0 * sink, c1);
 	for (int i = 0; i < np; i++)
 		printf("%s%s=%.17g", i ? " " : "", p[i].name, x1[i]);
+	putchar('\n');
+	for (int i = 0; i < np; i++)
+		printf("%s%s=%.17g", i ? " " : "", p[i].name, p[i].x0);
 	putchar('\n');
 	mfit_eval_destroy(e);
 	imu_release(&d);

@@ -308,8 +308,13 @@ class FitCost:
         imu = self.imu
         A = np.array([imu.point_row(p, a) for p, a in imu.acc])
         total = 0.0
+        # a cavity or flexure free: the resonances must meet the
+        # frequencies measured, in half-power half-widths f / 2Q
+        fd = imu.dither_freqs() if any(n[0] in "Jf" for n, _ in params) else None
         for meas in self.meas:
             for g, (f, idx, y, w) in enumerate(meas):
+                if fd is not None:
+                    total += ((fd[g] - f) * 2 * imu.gyro[g]["Q"] / f) ** 2
                 wv = 2 * np.pi * f
                 F = np.zeros(imu.n, complex)
                 F[6 + g] = 1

@@ -102,6 +102,23 @@ import json, math
 r = json.load(open("tq-fitted.json"))
 db = [20 * math.log10(g["residual_rel"]) for g in r]
 assert len(db) == 3 and max(db) < -30, db'
+# flexures free too: the measured frequencies pin them (the truth's are the
+# nominal 490/570/670 Hz) and the products stay where they were
+check "model fit --free products,com,dither" sh -c "'$DITHERLAB' model fit '$NOM' run.h5 \
+	--free products,com,dither -o fitted-f.imu --quiet >fit-f.txt"
+check "flexures and products within 3 standard errors" "$PYTHON" - "$TRUTH_OFFDIAG_KG_MM2" <<'PY'
+import re, sys
+off = [float(v) for v in sys.argv[1].split(",")]
+want = {"pxy": -off[0], "pxz": -off[1], "pyz": -off[2], "f1": 490, "f2": 570, "f3": 670}
+est = {m.group(1): (float(m.group(2)), float(m.group(3))) for m in
+       re.finditer(r"^  (pxy|pxz|pyz|f1|f2|f3)\s+(\S+)\s+(\S+)", open("fit-f.txt").read(), re.M)}
+assert sorted(est) == sorted(want), est
+bad = [k for k, (x, se) in est.items() if not (se > 0 and abs(x - want[k]) <= 3 * se)]
+for k, (x, se) in sorted(est.items()):
+    print("# %s = %g +- %g (truth %g)" % (k, x, se, want[k]))
+if bad:
+    sys.exit("off: %s" % bad)
+PY
 "$DITHERLAB" model fit "$NOM" run.h5 --free products,com,kiso --starts 3 --seed 5 -o r1.imu \
 	--quiet >/dev/null 2>&1
 "$DITHERLAB" model fit "$NOM" run.h5 --free products,com,kiso --starts 3 --seed 5 -o r2.imu \
