@@ -1,6 +1,6 @@
 #!/bin/bash
 # SPDX-License-Identifier: GPL-3.0-or-later
-# t060-torque-fit.sh - `ditherlab model torque` and `ditherlab model fit`
+# t070-torque-fit.sh - `ditherlab model torque` and `ditherlab model fit`
 # against the known truth of issue 14 (tests/model/knowntruth.sh: a block
 # with other products of inertia and an offset centre of mass, three known
 # complex torques, the run made by the independent numpy model and

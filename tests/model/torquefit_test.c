@@ -6,7 +6,7 @@
  * centre of mass), three known complex torques, the 24 accelerations
  * they give, seen through an unknown reference phase.  What this checks
  * is the solvers (exact recovery, bounds, errors, the rewritten file);
- * tests/model/t060-torque-fit.sh checks the same against measured
+ * tests/model/t070-torque-fit.sh checks the same against measured
  * operating shapes of a run made by an independent numpy model.
  */
 #include "../test.h"
