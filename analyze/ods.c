@@ -110,8 +110,8 @@ static int locate(const struct specfile *s, const struct chantab *t, int g,
 		return dl_fail(
 			err, DL_EINVAL,
 			"%s: gyro %s: no dither tone found within %g Hz of its nominal %g Hz (the "
-			"largest line there, %s at %.3f Hz, is %s): check the channel table's dither_Hz "
-			"or widen --search",
+			"largest line there, %s at %.3f Hz, is %s): check the channel table's dither_Hz, "
+			"widen --search or leave the gyro out (--gyro)",
 			path, gy->name, o->search_Hz, f0, s->ch[fd->largest].name, best.freq_Hz,
 			(long)best.line <= lo || (long)best.line >= hi
 				? "at the edge of the band searched"
@@ -386,23 +386,40 @@ static int find_reference(const struct specfile *s, const char *name, const char
 	return 0;
 }
 
+/* The channel-table indices of the gyros asked for (all: every one). */
+static int pick_gyros(const struct chantab *t, const struct ods_options *o, const char *path,
+		      int *gi, int *ng, struct dl_err *err)
+{
+	*ng = o->n_gyros ? o->n_gyros : t->n_gyros < ODS_MAX_GYROS ? t->n_gyros : ODS_MAX_GYROS;
+	for (int g = 0; g < *ng; g++) {
+		gi[g] = o->n_gyros ? o->gyros[g] : g;
+		if (gi[g] < 0 || gi[g] >= t->n_gyros)
+			return dl_fail(err, DL_EINVAL, "%s: --gyro g%d: the run has %d gyro%s",
+				       path, gi[g] + 1, t->n_gyros, t->n_gyros == 1 ? "" : "s");
+	}
+	return 0;
+}
+
 static int compute(struct rf_reader *r, const char *path, const struct ods_options *o,
 		   struct ods_set *out, const struct dl_progress *prog, struct dl_err *err)
 {
 	const struct chantab *t = rf_chantab(r);
-	int ng = t->n_gyros < ODS_MAX_GYROS ? t->n_gyros : ODS_MAX_GYROS, ref, rc;
-	struct found *fd = dl_calloc((size_t)ng + 1, sizeof(*fd));
+	int gi[ODS_MAX_GYROS], ng, ref, rc;
+	struct found *fd = dl_calloc(ODS_MAX_GYROS, sizeof(*fd));
 	struct specfile s;
 	struct xspec x;
 
 	memset(&x, 0, sizeof(x));
-	rc = specrun_compute(r, path, &o->run, &s, prog, err);
+	memset(&s, 0, sizeof(s));
+	rc = pick_gyros(t, o, path, gi, &ng, err);
+	if (!rc)
+		rc = specrun_compute(r, path, &o->run, &s, prog, err);
 	if (!rc)
 		rc = pk_check_spectrum(&s, path, err);
 	if (!rc)
 		rc = find_reference(&s, o->reference, path, &ref, err);
 	for (int g = 0; g < ng && !rc; g++)
-		rc = locate(&s, t, g, o, ref, path, &fd[g], err);
+		rc = locate(&s, t, gi[g], o, ref, path, &fd[g], err);
 	if (!rc) {
 		xspec_init(&x, &s, fd, ng);
 		rc = cross_pass(r, path, &s, &x, prog, err);
@@ -419,7 +436,7 @@ static int compute(struct rf_reader *r, const char *path, const struct ods_optio
 		fill_set(out, &s, o, path);
 		out->ngyro = ng;
 		for (int g = 0; g < ng; g++)
-			fill_gyro(&out->gyro[g], &t->gyro[g], &s, &fd[g], &x, g);
+			fill_gyro(&out->gyro[g], &t->gyro[gi[g]], &s, &fd[g], &x, g);
 	}
 	xspec_release(&x);
 	spf_release(&s);

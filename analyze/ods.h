@@ -19,7 +19,8 @@
  *     phase at an off-bin tone is the same for both channels and cancels),
  *     coherence = |G_cr|^2 / (G_cc G_rr).
  * The reference is --reference when given, else per gyro the channel with
- * the largest response.
+ * the largest response.  The set holds the gyros asked for (o->gyros), in
+ * that order, or all of the run's.
  *
  * Refused, each with one line saying why: a run whose table has no gyros,
  * a gyro whose frequency is not found (no line within search_Hz standing
@@ -37,9 +38,11 @@
 #define ODS_MIN_PROMINENCE_DB 20.0 /* tone over the median level of its band */
 
 struct ods_options {
-	struct specrun_opts run; /* window, resolution, span, channels, threads: as `spectrum` */
-	double search_Hz;        /* half width of the band searched around each nominal (5) */
-	char reference[16];      /* phase reference channel ("3x"); "" = largest per gyro */
+	struct specrun_opts run;  /* window, resolution, span, channels, threads: as `spectrum` */
+	double search_Hz;         /* half width of the band searched around each nominal (5) */
+	char reference[16];       /* phase reference channel ("3x"); "" = largest per gyro */
+	int n_gyros;              /* gyros to take shapes at, 0: every gyro of the run */
+	int gyros[ODS_MAX_GYROS]; /* their 0-based indices in the channel table */
 };
 
 void ods_options_defaults(struct ods_options *o);

@@ -91,8 +91,7 @@ static void table_html(FILE *f, const struct restab *t, const char *id)
 
 /* Mean value per category with its bars (min..max, or an interval). */
 static void chart(FILE *f, const char *id, const char *title, const char *xlabel,
-		  const char *ylabel, int n, const double *mean, const double *lo,
-		  const double *hi)
+		  const char *ylabel, int n, const double *mean, const double *lo, const double *hi)
 {
 	static const struct svgplot_style dot = { "#0072b2", NULL, 1.4 },
 					  bar = { "#0072b2", NULL, 1.0 };
@@ -170,8 +169,9 @@ int ctab_write_html(FILE *f, const struct ctab *t, const char *title, const stru
 		fprintf(f, "<h2>Coupled vibration across the campaign (Table 9)</h2>\n");
 		snprintf(xl, sizeof xl, "measuring axis (1 = %s ... %d = %s)", t->axis[0], t->naxes,
 			 t->axis[t->naxes - 1]);
-		chart(f, "chart-table9", "reduction ratio per measuring axis: mean, min..max over pairs",
-		      xl, "reduction (%)", t->naxes, t->ax_mean, t->ax_min, t->ax_max);
+		chart(f, "chart-table9",
+		      "reduction ratio per measuring axis: mean, min..max over pairs", xl,
+		      "reduction (%)", t->naxes, t->ax_mean, t->ax_min, t->ax_max);
 		table_html(f, t->t9, "campaign-table9");
 		table_html(f, t->t9_pairs, "campaign-table9-pairs");
 	}
@@ -188,10 +188,11 @@ int ctab_write_html(FILE *f, const struct ctab *t, const char *title, const stru
 		fprintf(f, "<div class=\"pagebreak\"></div>\n");
 		table_html(f, t->t10_tests, "campaign-table10-tests");
 	}
-	fprintf(f, "<h2>Per pair</h2>\n<table id=\"pairs\">\n<tr><th data-col=\"pair\">pair</th>"
-		   "<th data-col=\"imu_serial\">IMU</th><th data-col=\"test\">test</th>"
-		   "<th data-col=\"report\">report</th><th data-col=\"table9\">Table 9</th>"
-		   "<th data-col=\"table10\">Table 10</th></tr>\n");
+	fprintf(f,
+		"<h2>Per pair</h2>\n<table id=\"pairs\">\n<tr><th data-col=\"pair\">pair</th>"
+		"<th data-col=\"imu_serial\">IMU</th><th data-col=\"test\">test</th>"
+		"<th data-col=\"report\">report</th><th data-col=\"table9\">Table 9</th>"
+		"<th data-col=\"table10\">Table 10</th></tr>\n");
 	for (int i = 0; i < n; i++) {
 		fprintf(f, "<tr><td class=\"t\">");
 		esc(f, pairs[i].name);

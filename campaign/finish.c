@@ -36,7 +36,8 @@ static const char *current(struct cat_db *db, const struct camp_task *t, char sh
 	const char *out = NULL;
 
 	sha[0] = 0;
-	if (t && t->state == CAMP_UPTODATE && cat_result_by_key(db, t->key, t->output, &r, err) > 0) {
+	if (t && t->state == CAMP_UPTODATE &&
+	    cat_result_by_key(db, t->key, t->output, &r, err) > 0) {
 		dl_strlcpy(sha, r.output_sha256, 65);
 		out = t->output;
 	}

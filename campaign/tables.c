@@ -59,11 +59,11 @@ struct t9_axis {
 	double *pct; /* per pair, NaN where the pair has no such axis */
 };
 
-static int load_peaks(const struct ctab_pair *p, struct t9_axis **ax, int *nax, int npairs,
-		      int pi, struct dl_err *err)
+static int load_peaks(const struct ctab_pair *p, struct t9_axis **ax, int *nax, int npairs, int pi,
+		      struct dl_err *err)
 {
-	static const char *const cols[] = { "component",   "point",		"axis",
-					    "nominal_Hz",  "reduction_percent", NULL };
+	static const char *const cols[] = { "component",         "point", "axis", "nominal_Hz",
+					    "reduction_percent", NULL };
 	struct tcsv csv;
 	const struct tcsv_table *t;
 	int c[5], rc;
@@ -95,9 +95,9 @@ static int load_peaks(const struct ctab_pair *p, struct t9_axis **ax, int *nax, 
 			}
 			*ax = dl_realloc(*ax, (size_t)(*nax + 1) * sizeof **ax);
 			memset(&(*ax)[k], 0, sizeof **ax);
-			dl_strlcpy((*ax)[k].point, tcsv_cell(t, r, c[1]), sizeof (*ax)[k].point);
-			dl_strlcpy((*ax)[k].axis, tcsv_cell(t, r, c[2]), sizeof (*ax)[k].axis);
-			dl_strlcpy((*ax)[k].nominal, tcsv_cell(t, r, c[3]), sizeof (*ax)[k].nominal);
+			dl_strlcpy((*ax)[k].point, tcsv_cell(t, r, c[1]), sizeof(*ax)[k].point);
+			dl_strlcpy((*ax)[k].axis, tcsv_cell(t, r, c[2]), sizeof(*ax)[k].axis);
+			dl_strlcpy((*ax)[k].nominal, tcsv_cell(t, r, c[3]), sizeof(*ax)[k].nominal);
 			(*ax)[k].pct = dl_malloc((size_t)npairs * sizeof(double));
 			for (int i = 0; i < npairs; i++)
 				(*ax)[k].pct[i] = NAN;
@@ -109,11 +109,10 @@ static int load_peaks(const struct ctab_pair *p, struct t9_axis **ax, int *nax, 
 	return 0;
 }
 
-static void table9(struct ctab *out, const struct ctab_pair *p, int n, struct t9_axis *ax,
-		   int nax)
+static void table9(struct ctab *out, const struct ctab_pair *p, int n, struct t9_axis *ax, int nax)
 {
 	const char **cols = dl_malloc((size_t)(n + 8) * sizeof *cols);
-	char (*pc)[96] = dl_malloc((size_t)n * sizeof *pc);
+	char(*pc)[96] = dl_malloc((size_t)n * sizeof *pc);
 	struct cattab_row row = { .len = 0 };
 	int nc = 0, every = 0, over = 0, best = -1, pairs_with = 0;
 	double sum = 0, cnt = 0;
@@ -130,8 +129,8 @@ static void table9(struct ctab *out, const struct ctab_pair *p, int n, struct t9
 	cols[nc++] = "std_percent";
 	cols[nc++] = "min_percent";
 	cols[nc++] = "max_percent";
-	out->t9 = restab_create("Table 9 across pairs: reduction ratio of the coupled component", nc,
-				cols);
+	out->t9 = restab_create("Table 9 across pairs: reduction ratio of the coupled component",
+				nc, cols);
 	for (int i = 0; i < n; i++)
 		pairs_with += p[i].peaks_csv != NULL;
 	for (int k = 0; k < nax; k++) {
@@ -156,7 +155,8 @@ static void table9(struct ctab *out, const struct ctab_pair *p, int n, struct t9
 		cattab_cell(&row, "%.10g", hi);
 		cattab_add(out->t9, &row);
 		if (k < CTAB_MAX_AXES) {
-			snprintf(out->axis[k], sizeof out->axis[k], "%s%s", ax[k].point, ax[k].axis);
+			snprintf(out->axis[k], sizeof out->axis[k], "%s%s", ax[k].point,
+				 ax[k].axis);
 			out->ax_mean[k] = m;
 			out->ax_min[k] = lo;
 			out->ax_max[k] = hi;
@@ -195,8 +195,8 @@ static void table9(struct ctab *out, const struct ctab_pair *p, int n, struct t9
 static void table9_pairs(struct ctab *out, const struct ctab_pair *p, int n, struct t9_axis *ax,
 			 int nax)
 {
-	static const char *const cols[] = { "pair",	   "imu_serial", "test",	"axes",
-					    "attenuated", "over_half",	"max_percent", "max_at" };
+	static const char *const cols[] = { "pair",       "imu_serial", "test",        "axes",
+					    "attenuated", "over_half",  "max_percent", "max_at" };
 	struct cattab_row row = { .len = 0 };
 
 	out->t9_pairs = restab_create("Table 9 per pair", 8, cols);
@@ -223,7 +223,8 @@ static void table9_pairs(struct ctab *out, const struct ctab_pair *p, int n, str
 		cattab_cell(&row, "%d", att);
 		cattab_cell(&row, "%d", over);
 		cattab_cell(&row, "%.10g", best >= 0 ? ax[best].pct[i] : NAN);
-		cattab_cell(&row, "%s%s", best >= 0 ? ax[best].point : "", best >= 0 ? ax[best].axis : "");
+		cattab_cell(&row, "%s%s", best >= 0 ? ax[best].point : "",
+			    best >= 0 ? ax[best].axis : "");
 		cattab_add(out->t9_pairs, &row);
 	}
 	restab_note(out->t9_pairs, "attenuated: reduction > 0; over_half: reduction > 50 %%");
@@ -239,7 +240,7 @@ struct t10_row {
 static int load_accuracy(const struct ctab_pair *p, int pi, struct t10_row **rows, int *nrows,
 			 struct dl_err *err)
 {
-	static const char *const cols[] = { "test",	    "gyro",	     "before_deg_h",
+	static const char *const cols[] = { "test",        "gyro",         "before_deg_h",
 					    "after_deg_h", "change_deg_h", "trend",
 					    NULL };
 	struct tcsv csv;
@@ -252,10 +253,11 @@ static int load_accuracy(const struct ctab_pair *p, int pi, struct t10_row **row
 	}
 	if (!(t = tcsv_find(&csv, cols, c))) {
 		tcsv_release(&csv);
-		return dl_fail(err, DL_EINVAL,
-			       "%s: no Table 10 in it (test, gyro, before_deg_h, after_deg_h, "
-			       "change_deg_h, trend): the pair's runs hold no two accuracy windows?",
-			       p->accuracy_csv);
+		return dl_fail(
+			err, DL_EINVAL,
+			"%s: no Table 10 in it (test, gyro, before_deg_h, after_deg_h, "
+			"change_deg_h, trend): the pair's runs hold no two accuracy windows?",
+			p->accuracy_csv);
 	}
 	for (size_t r = 0; r < t->nrow; r++) {
 		struct t10_row *x;
@@ -276,16 +278,25 @@ static int load_accuracy(const struct ctab_pair *p, int pi, struct t10_row **row
 
 static void table10(struct ctab *out, const struct ctab_pair *p, struct t10_row *rows, int nrows)
 {
-	static const char *const tcols[] = { "pair",	     "imu_serial",  "test",
-					     "gyro",	     "before_deg_h", "after_deg_h",
-					     "change_deg_h", "trend" };
-	static const char *const gcols[] = {
-		"gyro",		    "comparisons",	 "mean_before_deg_h", "mean_after_deg_h",
-		"mean_change_deg_h", "std_change_deg_h", "ci_lo_deg_h",	      "ci_hi_deg_h",
-		"improvement",	    "small_perturbation", "degradation",	      "verdict"
+	static const char *const tcols[] = {
+		"pair",         "imu_serial",  "test",         "gyro",
+		"before_deg_h", "after_deg_h", "change_deg_h", "trend"
 	};
+	static const char *const gcols[] = { "gyro",
+					     "comparisons",
+					     "mean_before_deg_h",
+					     "mean_after_deg_h",
+					     "mean_change_deg_h",
+					     "std_change_deg_h",
+					     "ci_lo_deg_h",
+					     "ci_hi_deg_h",
+					     "improvement",
+					     "small_perturbation",
+					     "degradation",
+					     "verdict" };
 	struct cattab_row row = { .len = 0 };
-	double *b = dl_malloc((size_t)(nrows + 1) * sizeof *b), *a = dl_malloc((size_t)(nrows + 1) * sizeof *a),
+	double *b = dl_malloc((size_t)(nrows + 1) * sizeof *b),
+	       *a = dl_malloc((size_t)(nrows + 1) * sizeof *a),
 	       *d = dl_malloc((size_t)(nrows + 1) * sizeof *d);
 	char better[256] = "", worse[256] = "", same[256] = "";
 
@@ -330,10 +341,10 @@ static void table10(struct ctab *out, const struct ctab_pair *p, struct t10_row 
 		stats(a, n, &ma, &unused, &lo, &hi);
 		n = stats(d, n, &md, &sd, &lo, &hi);
 		tdist_mean_interval(md, sd, n, out->confidence, &ci_lo, &ci_hi);
-		verdict = n < 2		  ? "one test: no interval"
-			  : ci_hi < 0	  ? "better after"
-			  : ci_lo > 0	  ? "worse after"
-					  : "no significant change";
+		verdict = n < 2     ? "one test: no interval"
+			: ci_hi < 0 ? "better after"
+			: ci_lo > 0 ? "worse after"
+				    : "no significant change";
 		out->g_mean[g] = md;
 		out->g_lo[g] = ci_lo;
 		out->g_hi[g] = ci_hi;
@@ -376,11 +387,11 @@ static void table10(struct ctab *out, const struct ctab_pair *p, struct t10_row 
 static void builds(struct ctab *out, const struct ctab_pair *p, int n, const struct t9_axis *ax,
 		   int nax, const struct t10_row *rows, int nrows)
 {
-	static const char *const cols[] = {
-		"imu_serial",	     "pairs",		"coupled_mean_percent", "coupled_min_percent",
-		"coupled_max_percent", "over_half",	"axis_values",		"improvement",
-		"small_perturbation", "degradation"
-	};
+	static const char *const cols[] = { "imu_serial",           "pairs",
+					    "coupled_mean_percent", "coupled_min_percent",
+					    "coupled_max_percent",  "over_half",
+					    "axis_values",          "improvement",
+					    "small_perturbation",   "degradation" };
 	struct cattab_row row = { .len = 0 };
 	double *v = dl_malloc((size_t)(n * nax + 1) * sizeof *v);
 
@@ -493,8 +504,7 @@ static int tables_of(const struct ctab *t, struct restab **v)
 	return n;
 }
 
-int ctab_write(FILE *f, enum restab_format fmt, const struct ctab *t,
-	       const struct provenance *prov)
+int ctab_write(FILE *f, enum restab_format fmt, const struct ctab *t, const struct provenance *prov)
 {
 	struct restab *v[5];
 

@@ -23,8 +23,22 @@ static struct ods_cli {
 	bool force;
 	int format; /* enum ods_format */
 	double search_Hz;
+	int n_gyros, gyros[ODS_MAX_GYROS];
 	struct specopts so;
 } cli;
+
+/* --gyro g1,g3 (checked against the run by ods_compute) */
+static void parse_gyros(const char *cmd, const char *opt, const char *arg, void *value)
+{
+	char buf[256], *f[ODS_MAX_GYROS];
+	int n;
+
+	dl_strlcpy(buf, arg, sizeof(buf));
+	n = cli_split(buf, ',', f, ODS_MAX_GYROS);
+	cli.n_gyros = 0;
+	for (int i = 0; i < n; i++)
+		cli.gyros[cli.n_gyros++] = cli_gyro(cmd, opt, f[i], -1, false);
+}
 
 static const struct po_opt options[] = {
 	PO_HEAD("options:"),
@@ -35,6 +49,8 @@ static const struct po_opt options[] = {
 	PO_STRING_OPT(0, "reference", &cli.reference, "CH",
 		      "phase reference channel, e.g. 3x (default: per gyro the\n"
 		      "channel with the largest response)"),
+	PO_CALL_OPT(0, "gyro", &cli, "LIST", parse_gyros,
+		    "only these gyros: g1,g3 (default all of the run's)"),
 	PO_POSITIVE(0, "search", &cli.search_Hz, "HZ",
 		    "half width of the band searched around each nominal\n"
 		    "dither frequency (default 5)"),
@@ -132,6 +148,8 @@ int cmd_ods(int argc, char **argv)
 	ods_options_defaults(&o);
 	o.run = cli.so.run;
 	o.search_Hz = cli.search_Hz;
+	o.n_gyros = cli.n_gyros;
+	memcpy(o.gyros, cli.gyros, sizeof(o.gyros));
 	if (cli.reference)
 		dl_strlcpy(o.reference, cli.reference, sizeof(o.reference));
 	if (cli.so.select)

@@ -69,6 +69,10 @@ $D acquire -q --from $T/t/run.wav --rlg $T/t/run-rlg.csv --channels $T/f600.chan
 check_fails "a dither frequency that is not in the run" 1 \
 	"f600.h5: gyro g2: no dither tone found within 5 Hz of its nominal 600 Hz .*check the channel table's dither_Hz" \
 	$D ods $T/f600.h5
+check "--gyro g3,g1 leaves the one not found out" sh -c "$D ods -q $T/f600.h5 --gyro g3,g1 --format csv >$T/g31.csv"
+check "... g3's rows, then g1's" sh -c "test \$(grep -c '^g3,' $T/g31.csv) = 24 && test \$(grep -c '^g1,' $T/g31.csv) = 24 &&
+	! grep -q '^g2,' $T/g31.csv && grep -m1 '^g[0-9]' $T/g31.csv | grep -q '^g3,'"
+check_fails "--gyro g4 of a 3-gyro run" 1 "run.h5: --gyro g4: the run has 3 gyros" $D ods $R --gyro g4
 check_fails "... nor within --search 1 of the right one" 1 "gyro g1: no dither tone found within 1 Hz of its nominal 490 Hz" \
 	$D ods $R --search 1
 $D synth -q --channels $TAB --duration 4 --tone 1x:490:0.3 --tone 1x:570:0.3 --tone 1x:670:0.3 --noise 0 -o $T/dead.h5
