@@ -6,7 +6,8 @@
 # independent numpy model (tests/model/truthrun.py), the run from a WAV
 # through `acquire`.  Amplitudes within 0.5 % and phases within 0.5 deg;
 # the ODS file read by h5py equals the JSON; CSV and Markdown hold the
-# same records; amplitudes are `peaks`'s; gap segments are `spectrum`'s;
+# same records; amplitudes are `peaks`'s, phases and coherences scipy's;
+# gap segments are `spectrum`'s;
 # bad input is a one-line error.
 . "$(dirname "$0")/../lib.sh"
 . "$SRC/tests/model/knowntruth.sh"
@@ -16,6 +17,17 @@ D=$DITHERLAB
 
 check "the known-truth run (numpy model, WAV, acquire)" truth_run $T/t
 R=$T/t/run.h5
+# the perturbed block reads the same in both models: what `model torque` and
+# `model fit` are tested against is the block the run came from
+check "truth IMU: ditherlab model frf equals refmodel's (1e-5 dB, 1e-3 deg)" sh -c \
+	"$D model frf $T/t/true.imu --fmin 480 --fmax 680 --step 0.5 --quiet -o $T/frf.csv &&
+	 $PYTHON $SRC/tests/model/refmodel.py frf $T/t/true.imu 480 680 0.5 >$T/ref.csv &&
+	 $PYTHON -c \"import numpy as np, sys
+a = np.loadtxt('$T/frf.csv', delimiter=',', comments='#', skiprows=4)
+b = np.loadtxt('$T/ref.csv', delimiter=',')
+m = b[:, 1::2] > -250
+sys.exit(not (a.shape == b.shape and np.abs(a[:, 1::2] - b[:, 1::2])[m].max() < 1e-5 and
+              np.abs((a[:, 2::2] - b[:, 2::2] + 180) % 360 - 180)[m].max() < 1e-3))\""
 check "ods -o ODS.h5 --format json" sh -c "$D ods -q $R -o $T/ods.h5 --format json >$T/ods.json"
 check "amplitudes within 0.5 %, phases within 0.5 deg of the truth" $CHK truth $T/t/run-truth.json $T/ods.json
 sed 's/^/# /' $T/.out
@@ -29,6 +41,14 @@ check "ods ODS.h5 prints the file's shapes" sh -c "$D ods $T/ods.h5 --format jso
 check "... the records of the run's" $PYTHON -c "import json,sys; a,b=(json.load(open(p))['records'] for p in sys.argv[1:]); sys.exit(a!=b)" $T/ods.json $T/back.json
 check "csv and md" sh -c "$D ods -q $R --format csv >$T/ods.csv && $D ods -q $R >$T/ods.md"
 check "json, csv and md hold the same records" $CHK shapes $T/ods.json $T/ods.csv $T/ods.md
+check "phases and coherences equal scipy.signal.csd / coherence" $CHK scipy $R $T/ods.json
+check "--span 5:25" sh -c "$D ods -q $R --span 5:25 --format json >$T/span.json"
+check "... equal scipy's on samples 5..25 s" $CHK scipy $R $T/span.json 5:25
+check "a noisy run (1 m/s^2 RMS, coherence down to 0.3)" $D synth -q --channels $TAB --duration 12 \
+	--tone 1x:490.3:0.6 --tone 1x:570.6:0.6 --tone 1x:669.8:0.6 --tone all:490.3:0.05 \
+	--tone all:570.6:0.05:90 --tone all:669.8:0.05:-45 --noise 1.0 -o $T/noisy.h5
+check "... ods" sh -c "$D ods -q $T/noisy.h5 --format json >$T/noisy.json"
+check "... phases and coherences equal scipy's" $CHK scipy $T/noisy.h5 $T/noisy.json
 check "peaks of the same run" sh -c "$D peaks -q $R --format json >$T/peaks.json"
 check "amplitudes are the peaks estimator's" $CHK peaks $T/ods.json $T/peaks.json
 
@@ -49,6 +69,10 @@ $D acquire -q --from $T/t/run.wav --rlg $T/t/run-rlg.csv --channels $T/f600.chan
 check_fails "a dither frequency that is not in the run" 1 \
 	"f600.h5: gyro g2: no dither tone found within 5 Hz of its nominal 600 Hz .*check the channel table's dither_Hz" \
 	$D ods $T/f600.h5
+check "--gyro g3,g1 leaves the one not found out" sh -c "$D ods -q $T/f600.h5 --gyro g3,g1 --format csv >$T/g31.csv"
+check "... g3's rows, then g1's" sh -c "test \$(grep -c '^g3,' $T/g31.csv) = 24 && test \$(grep -c '^g1,' $T/g31.csv) = 24 &&
+	! grep -q '^g2,' $T/g31.csv && grep -m1 '^g[0-9]' $T/g31.csv | grep -q '^g3,'"
+check_fails "--gyro g4 of a 3-gyro run" 1 "run.h5: --gyro g4: the run has 3 gyros" $D ods $R --gyro g4
 check_fails "... nor within --search 1 of the right one" 1 "gyro g1: no dither tone found within 1 Hz of its nominal 490 Hz" \
 	$D ods $R --search 1
 $D synth -q --channels $TAB --duration 4 --tone 1x:490:0.3 --tone 1x:570:0.3 --tone 1x:670:0.3 --noise 0 -o $T/dead.h5

@@ -3,7 +3,7 @@
 # t250-monitor-page.sh - the monitor's page in a real browser, against a
 # live server on a run being written.
 #
-# `ditherlab synth --live` writes the paper's before run in real time (a
+# `ditherlab synth --live` writes the paper's after run in real time (a
 # 0.5 s gap on point 3, channel 5y dead); `ditherlab monitor` serves it;
 # headless Chromium, driven over the DevTools protocol (cdp.py, stdlib
 # only), loads the page and runs its scripts.  Checked from the DOM and
@@ -11,14 +11,16 @@
 # earlier output):
 #   - every chart drew data that ends after the file's length when the
 #     page was opened, and the page redraws at least four times in 5 s,
-#     the median redraw under 1 s after the writer's flush;
+#     the median redraw under 3 s after the writer's flush (0.5 s is
+#     `make bench`'s to measure: this runs beside the whole suite);
 #   - the spectrum of each selected channel, every vertex mapped back
 #     through the drawn log amplitude and frequency axes, is
 #     scipy.signal.welch of the same rows read with h5py (to 0.1 px); its
 #     dither markers sit at the file's /rlg/gyros dither frequencies; the
 #     channel selector changes what is drawn;
 #   - the bar chart has a bar per measuring axis whose height, mapped
-#     back, is the scenario's coupled amplitude;
+#     back, is the scenario's coupled amplitude, and a mark at the
+#     reference run's (--reference, a finished run of the before build);
 #   - the health table flags the dead channel and only it;
 #   - completeness so far: point 3's is the file's share of rows not
 #     missing, every other group's 100 %; the gap count is the file's;
@@ -29,6 +31,7 @@
 #     SIGKILL stopped, each in a banner, and the last data stay drawn;
 #     after the monitor itself stops, a lost-connection banner;
 #   - a finished run (closed cleanly) is said to be finished, and drawn;
+#     with --select 1,2 the selector and the bars have those 6 channels;
 #   - no console error, exception or failed request while the server runs.
 # MONITOR_SCREENSHOT=PATH keeps the screenshot (docs/monitor.png is one).
 . "$(dirname "$0")/../lib.sh"
@@ -43,28 +46,33 @@ fi
 # Every process this test starts is stopped on every way out.
 pids=""
 stop_all() {
+	[ -s "$T/chrome.pid" ] && pids="$pids $(cat "$T/chrome.pid")"
 	for p in $pids; do kill "$p" 2>/dev/null; done
 	for p in $pids; do { wait "$p"; } 2>/dev/null; done
 	rm -rf "$T"
 }
 trap stop_all EXIT
 
-port=$("$PYTHON" -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+free_port() { "$PYTHON" -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'; }
+# A finished run (closed cleanly) of the before build: the reference whose
+# levels the live page shows beside the after build's, and served by a
+# second monitor showing points 1 and 2 only.
 "$DITHERLAB" synth --channels "$SRC/testdata/paper-imu.channels" --scenario "$SRC/testdata/paper-before.scenario" \
+	--duration 8 -q -o done.h5
+port2=$(free_port)
+"$DITHERLAB" monitor done.h5 --listen "127.0.0.1:$port2" --select 1,2 2>monitor2.err &
+pids="$pids $!"
+# The live run, the after build.
+port=$(free_port)
+"$DITHERLAB" synth --channels "$SRC/testdata/paper-imu.channels" --scenario "$SRC/testdata/paper-after.scenario" \
 	--duration 600 --live 1 --gap 3:3:0.5 --dead 5y -q -o run.h5 2>synth.err &
 synth=$!
 pids="$pids $synth"
 # The monitor opens a file that exists; synth names it once its schema is in.
 for _ in $(seq 100); do [ -f run.h5 ] && break; sleep 0.1; done
-"$DITHERLAB" monitor run.h5 --listen "127.0.0.1:$port" 2>monitor.err &
+"$DITHERLAB" monitor run.h5 --listen "127.0.0.1:$port" --reference done.h5 2>monitor.err &
 monitor=$!
 pids="$pids $monitor"
-# and a finished run, closed cleanly, on a second monitor
-port2=$("$PYTHON" -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
-"$DITHERLAB" synth --channels "$SRC/testdata/paper-imu.channels" --scenario "$SRC/testdata/paper-before.scenario" \
-	--duration 8 -q -o done.h5
-"$DITHERLAB" monitor done.h5 --listen "127.0.0.1:$port2" 2>monitor2.err &
-pids="$pids $!"
 
 cat >page.py <<'PY'
 import json, os, re, signal, sys, time, urllib.request
@@ -100,15 +108,18 @@ with h5py.File("run.h5", "r", libver="latest", swmr=True) as f:
     fs = float(f["accel"].attrs["sample_rate_Hz"])
 
 # the scenario's coupled amplitude of every measuring axis
-coupled, sec = {}, None
-for line in open(os.environ["SRC"] + "/testdata/paper-before.scenario"):
-    m = re.match(r"\[tone (\w+)-coupled\]", line)
-    if m:
-        sec = m.group(1)
-    m = re.match(r"amplitude = ([\d.]+)", line)
-    if m and sec:
-        coupled[sec] = float(m.group(1))
-        sec = None
+def coupled_of(build):
+    out, sec = {}, None
+    for line in open(os.environ["SRC"] + "/testdata/paper-%s.scenario" % build):
+        m = re.match(r"\[tone (\w+)-coupled\]", line)
+        if m:
+            sec = m.group(1)
+        m = re.match(r"amplitude = ([\d.]+)", line)
+        if m and sec:
+            out[sec] = float(m.group(1))
+            sec = None
+    return out
+coupled, coupled_ref = coupled_of("after"), coupled_of("before")
 
 # the server answers, the first spectrum segment is in, and the file
 # holds a few seconds (the page is opened on a run well under way)
@@ -125,7 +136,11 @@ if not up:
 while file_seconds() < 5 and time.time() < end + 10:
     time.sleep(0.2)
 
+# a timeout's SIGTERM ends the checks through the finally below, which
+# closes Chromium; its pid is also left for the shell's trap
+signal.signal(signal.SIGTERM, lambda *_: sys.exit("stopped by SIGTERM (timeout)"))
 b = Browser(os.environ["CHROMIUM"], os.path.abspath("profile"), os.path.abspath("chrome.log"))
+open("chrome.pid", "w").write("%d\n" % b.proc.pid)
 try:
     # ---- a finished run: said so, its data drawn
     b.open("http://127.0.0.1:%s/" % os.environ["PORT2"])
@@ -134,6 +149,10 @@ try:
                      "Number(document.getElementById('levels').dataset.points) > 0 && "
                      "document.getElementById('banner').textContent", 20)
     check(bool(fin) and "finished" in fin, "a finished run: %r" % fin)
+    listed = b.eval("[...document.querySelectorAll('#chsel input')].map((c) => c.value)")
+    nbars = b.eval("document.querySelectorAll('#levels rect[data-channel]').length")
+    check(listed == ["1x", "1y", "1z", "2x", "2y", "2z"] and nbars == 6,
+          "--select 1,2: the selector lists %s, %d bars" % (listed, nbars))
     check(not b.errors, "no console error on the finished run's page: %s" % (b.errors[:5],))
 
     # ---- the live run
@@ -148,10 +167,12 @@ try:
     u2, t2 = int(b.eval("document.body.dataset.updates")), time.monotonic()
     check(u2 - u1 >= 4, "%d redraws in %.1f s (the server pushes each second)" % (u2 - u1, t2 - t1))
     lags = [int(v) for v in (b.eval("document.body.dataset.lagMs") or "").split()]
-    # the issue asks for 0.5 s; on a quiet machine the median is 0.15-0.3 s,
-    # but this test shares two cores with the whole suite: 1 s here
-    check(len(lags) >= 4 and np.median(lags) < 1000,
-          "a flushed second is on the page in under 1 s (median %s ms of %s)" % (
+    # The issue asks for 0.5 s, which `make bench` measures on a quiet
+    # machine (here the median is 0.15-0.3 s at a load of 2); this test
+    # shares two cores with the whole suite (1 s medians at a load of 15),
+    # so it catches only a page that redraws late or not on every push.
+    check(len(lags) >= 4 and 0 < np.median(lags) < 3000,
+          "a flushed second is on the page in under 3 s (median %s ms of %s)" % (
               np.median(lags) if lags else "-", lags))
     d = {k: b.eval("(%s)('%s')" % (DATA, k)) for k in ("spectrum", "levels", "gyros", "health")}
     check(float(d["spectrum"]["newestS"]) <= file_seconds() + 1e-9, "the spectrum's data are in the file")
@@ -226,6 +247,15 @@ try:
         if abs(got - want) > 0.01 * want + 1.0 / px_per_unit:
             bad.append("%s %.3f (scenario %.3f)" % (ch, got, want))
     check(not bad, "bar heights are the scenario's coupled amplitudes to 1%% + 1 px: %s" % bad[:4])
+    refs = b.eval("[...document.querySelectorAll('#levels line.reference')].map((l) => "
+                  "Number(l.getAttribute('y1')))")
+    bad = []
+    for (ch, _, _), y in zip(bars, refs):
+        got, want = level(y), coupled_ref[ch]
+        if abs(got - want) > 0.01 * want + 1.0 / px_per_unit:
+            bad.append("%s %.3f (before scenario %.3f)" % (ch, got, want))
+    check(len(refs) == len(bars) and not bad,
+          "a reference mark per axis at the before run's coupled amplitude to 1%% + 1 px: %s" % bad[:4])
 
     # ---- health: the dead channel flagged, the others not flat
     rows = b.eval("[...document.querySelectorAll('#health tbody tr')].map((r) => "
@@ -336,7 +366,9 @@ finally:
     b.close()
 sys.exit(1 if fails else 0)
 PY
-PORT=$port PORT2=$port2 SYNTH_PID=$synth MONITOR_PID=$monitor CHROMIUM=$CHROMIUM SRC=$SRC timeout 240 "$PYTHON" page.py >page.out 2>&1
+# (the braces keep bash's "Killed" notice of the writer out of the output)
+{ PORT=$port PORT2=$port2 SYNTH_PID=$synth MONITOR_PID=$monitor CHROMIUM=$CHROMIUM SRC=$SRC \
+	timeout 240 "$PYTHON" page.py >page.out 2>&1; } 2>/dev/null
 st=$?
 while read -r word rest; do
 	case $word in
