@@ -194,6 +194,11 @@ static void status_body(struct mon *m, FILE *f)
 	jstr(f, "reference", m->have_reference ? m->reference : "");
 	fputc(',', f);
 	jstr(f, "reference_kind", m->have_reference ? m->reference_kind : "");
+	fputs(",\"read_error\":", f);
+	if (m->read_error[0])
+		dl_json_string(f, m->read_error);
+	else
+		fputs("null", f);
 	fputs("}\n", f);
 }
 

@@ -49,6 +49,7 @@ struct mon_chan {
 
 struct mon {
 	char path[4096];
+	char read_error[256]; /* the last mon_update's failure, "" after a success */
 	struct mon_opts opts;
 	struct rf_reader *r;
 	struct rf_meta meta;

@@ -271,7 +271,7 @@ static void update_writer(struct mon *m)
 	m->writer_pid = m->meta.closed_cleanly ? 0 : rf_writer_pid(m->path);
 }
 
-int mon_update(struct mon *m, struct dl_err *err)
+static int update_once(struct mon *m, struct dl_err *err)
 {
 	int64_t before = m->consumed, rlg_before = m->rlg_consumed, gaps = m->n_gaps;
 	int rc = rf_refresh(m->r, err);
@@ -316,6 +316,18 @@ int mon_update(struct mon *m, struct dl_err *err)
 		return 1;
 	}
 	return 0;
+}
+
+int mon_update(struct mon *m, struct dl_err *err)
+{
+	struct dl_err e = DL_ERR_INIT;
+	int rc = update_once(m, &e);
+
+	/* kept for the status: a client sees why the data stopped growing */
+	dl_strlcpy(m->read_error, rc < 0 ? e.msg : "", sizeof(m->read_error));
+	if (rc < 0)
+		dl_fail(err, rc, "%s", e.msg);
+	return rc;
 }
 
 uint64_t mon_generation(const struct mon *m)
