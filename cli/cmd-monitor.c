@@ -21,12 +21,13 @@
 #include <string.h>
 #include <sys/socket.h>
 #include <time.h>
+#include <unistd.h>
 
 #define TICK_NS 100000000L /* reads the file ten times a second */
 
 static struct mon_opts opts;
 static const char *listen_at = "127.0.0.1:8080", *print_url;
-static double duration_s;
+static double duration_s, wait_s;
 static bool quiet;
 static volatile sig_atomic_t stop_requested;
 
@@ -60,13 +61,16 @@ static const struct po_opt options[] = {
 		      "stdout and exit, without serving"),
 	PO_POSITIVE(0, "duration", &duration_s, "S",
 		    "stop after S seconds (default: at SIGINT/SIGTERM)"),
+	PO_POSITIVE(0, "wait", &wait_s, "S",
+		    "wait up to S seconds for RUN.h5 to appear (start the\n"
+		    "monitor before the capture; default: it must exist)"),
 	PO_FLAG_OPT('q', "quiet", &quiet, "do not print the address served on"),
 	PO_END_OF_TABLE
 };
 
 const struct cmd_help cmd_monitor_help = {
 	"usage: ditherlab monitor RUN.h5 [--listen HOST:PORT] [--span S] [--resolution HZ]\n"
-	"       [--select LIST] [--reference RUN.h5|TABLE] [--print URL]\n",
+	"       [--select LIST] [--reference RUN.h5|TABLE] [--print URL] [--wait S]\n",
 	"Serves a live view of a run file that capture or synth --live is writing\n"
 	"(or a finished one): open http://127.0.0.1:8080/ in a browser.  The page\n"
 	"shows spectra, the coupled dither level of every axis, channel health\n"
@@ -135,6 +139,34 @@ static void serve(struct mon *m, const char *path)
 	mon_server_close(s);
 }
 
+static void catch_stop_signals_if_serving(void)
+{
+	if (print_url)
+		return;
+	cli_catch_stop_signals(&stop_requested);
+	signal(SIGPIPE, SIG_IGN); /* a client gone mid-answer is not our death */
+}
+
+/* Opens the run, with --wait retrying while it does not exist yet (a
+ * writer gives an in-place file its name once its schema is complete, so
+ * a file that exists is one the reader can open). */
+static struct mon *open_run(const char *path, struct dl_err *err)
+{
+	struct timespec pause = { 0, 200000000L };
+	int64_t t0 = dl_realtime_ns();
+	struct mon *m;
+
+	while (!(m = mon_open(path, &opts, err)) && wait_s > 0 && err->code == DL_EIO &&
+	       access(path, F_OK) != 0 && !stop_requested &&
+	       (double)(dl_realtime_ns() - t0) * 1e-9 < wait_s) {
+		dl_err_reset(err);
+		nanosleep(&pause, NULL);
+	}
+	if (!m && stop_requested && err->code == DL_EIO)
+		exit(EXIT_OK); /* stopped while waiting: nothing to serve */
+	return m;
+}
+
 int cmd_monitor(int argc, char **argv)
 {
 	struct dl_err err = DL_ERR_INIT;
@@ -152,15 +184,13 @@ int cmd_monitor(int argc, char **argv)
 		if (mon_parse_listen(listen_at, &sa, &err))
 			usage_error("monitor", "%s", err.msg);
 	}
-	if (!(m = mon_open(argv[0], &opts, &err)))
+	catch_stop_signals_if_serving();
+	if (!(m = open_run(argv[0], &err)))
 		die_err(&err);
-	if (print_url) {
+	if (print_url)
 		rc = print_one(m);
-	} else {
-		cli_catch_stop_signals(&stop_requested);
-		signal(SIGPIPE, SIG_IGN); /* a client gone mid-answer is not our death */
+	else if (!stop_requested)
 		serve(m, argv[0]);
-	}
 	mon_close(m);
 	return rc;
 }
