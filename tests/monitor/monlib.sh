@@ -2,6 +2,14 @@
 # monlib.sh - what the monitor's shell tests share (sourced after
 # ../lib.sh): starting `ditherlab monitor` on a free port.
 #
+# D is the program, CH the paper's channel table; the test runs in $T.
+# The writer (W) and monitor (M) a test starts never outlive it.
+D=$DITHERLAB
+CH=$SRC/testdata/paper-imu.channels
+cd "$T" || exit 1
+W= M=
+trap 'kill -9 $W $M 2>/dev/null; rm -rf "$T"' EXIT
+
 # mon_start RUN.h5 [OPTIONS...]: starts the monitor in the background on
 # 127.0.0.1:0, sets M (its pid) and PORT (exported; empty if it did not
 # start within 5 s).  The caller's trap must kill $M.

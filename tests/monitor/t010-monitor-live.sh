@@ -11,14 +11,8 @@
 . "$(dirname "$0")/../lib.sh"
 . "$(dirname "$0")/monlib.sh"
 
-D=$DITHERLAB
-CH=$SRC/testdata/paper-imu.channels
-cd "$T" || exit 1
-W= M=
-trap 'kill -9 $W $M 2>/dev/null; rm -rf "$T"' EXIT
-
-# 40 s of data at 4x real time (10 s of wall time), flushed every second
-"$D" synth -q --channels "$CH" --duration 40 --noise 0.01 --seed 3 \
+# up to 200 s of data at 4x real time, flushed every second; killed midway
+"$D" synth -q --channels "$CH" --duration 200 --noise 0.01 --seed 3 \
 	--tone 1x:570:0.6 --tone 2y:490.3:0.4 --tone 3z:670:0.25 --dead 5y --gap 4:3:0.5 \
 	--live 0.25 -o live.h5 &
 W=$!

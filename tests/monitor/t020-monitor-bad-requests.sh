@@ -10,11 +10,6 @@
 . "$(dirname "$0")/../lib.sh"
 . "$(dirname "$0")/monlib.sh"
 
-D=$DITHERLAB
-CH=$SRC/testdata/paper-imu.channels
-cd "$T" || exit 1
-M=
-trap 'kill -9 $M 2>/dev/null; rm -rf "$T"' EXIT
 "$D" synth -q --channels "$CH" --duration 12 --tone 1x:570:0.6 -o run.h5 || exit 1
 
 check_fails "--listen without a port" 2 "monitor: error: --listen 'localhost:': expected HOST:PORT" \

@@ -7,10 +7,8 @@
 # level-limits table gives each channel the limit its lines say and flags
 # the levels above it; only the selected channels have spectra and levels.
 . "$(dirname "$0")/../lib.sh"
+. "$(dirname "$0")/monlib.sh"
 
-D=$DITHERLAB
-CH=$SRC/testdata/paper-imu.channels
-cd "$T" || exit 1
 "$D" synth -q --channels "$CH" --duration 20 --seed 5 --tone 1x:570:0.8 --tone 2y:490.2:0.5 \
 	--label before -o before.h5 || exit 1
 "$D" synth -q --channels "$CH" --duration 12 --seed 6 --tone 1x:570:0.6 --tone 2y:490.2:0.2 \

@@ -7,11 +7,6 @@
 . "$(dirname "$0")/../lib.sh"
 . "$(dirname "$0")/monlib.sh"
 
-D=$DITHERLAB
-CH=$SRC/testdata/paper-imu.channels
-cd "$T" || exit 1
-W= M=
-trap 'kill -9 $W $M 2>/dev/null; rm -rf "$T"' EXIT
 
 t0=$(date +%s.%N)
 check_fails "--wait for a file that never comes: one line, exit 1" 1 "never.h5: cannot open" \
