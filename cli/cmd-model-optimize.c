@@ -52,9 +52,12 @@ static void add_bounds(const char *cmd, const char *opt_name, const char *arg, v
 
 const struct po_opt model_optimize_opts[] = {
 	PO_STRING_OPT(0, "free", &opt.free_spec, "LIST",
-		      "e.g. x1-4,z1-8 (default: the paper's Section 4.2 set)"),
+		      "e.g. x1-4,z1-8 (default: the paper's Section 4.2 set);\n"
+		      "k1-8 isolator stiffness, mA a trim site's mass, m\n"
+		      "every trim site's"),
 	PO_CALL_OPT(0, "bounds", &opt, "VARS=LO:HI", add_bounds,
-		    "mm, repeatable (default: the paper's ranges)"),
+		    "mm (k: %, m: g), repeatable (default: the paper's\n"
+		    "ranges, k 50:200, m the site's mass_range_g)"),
 	PO_ENUM_OPT(0, "algorithm", &opt.algorithm, "A", "crs2|isres|esch",
 		    "global stage (then BOBYQA): crs2 (default), isres, esch"),
 	PO_INT_OPT(0, "max-global", &opt.o.max_global, "N", 0, 1e9,
