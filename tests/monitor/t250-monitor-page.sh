@@ -17,7 +17,8 @@
 #     through the drawn log amplitude and frequency axes, is
 #     scipy.signal.welch of the same rows read with h5py (to 0.1 px); its
 #     dither markers sit at the file's /rlg/gyros dither frequencies; the
-#     channel selector changes what is drawn;
+#     channel selector changes what is drawn, and the quantity chooser
+#     (PSD drawn is scipy's density the same way);
 #   - the bar chart has a bar per measuring axis whose height, mapped
 #     back, is the scenario's coupled amplitude, and a mark at the
 #     reference run's (--reference, a finished run of the before build);
@@ -136,6 +137,55 @@ if not up:
 while file_seconds() < 5 and time.time() < end + 10:
     time.sleep(0.2)
 
+def spectrum_drawn(quantity):
+    """The spectrum chart as drawn, every vertex mapped back through the
+    drawn axes (decade ticks: 10 with the exponent as superscript, or
+    plain numbers; linear frequency ticks) and compared with
+    scipy.signal.welch of the same rows read with h5py, in the quantity
+    of formats/monitor-api.md.  Returns the curves' channels and the
+    frequency axis (Hz of a pixel, Hz per pixel)."""
+    drawn = b.eval("[...document.querySelectorAll('#spectrum path[data-channel]')].map((p) => "
+                   "[p.dataset.channel, Number(p.dataset.points), p.dataset.quantity, Number(p.dataset.firstRow), "
+                   "Number(p.dataset.endRow), p.getAttribute('d')])")
+    yt = b.eval("[...document.querySelectorAll('#spectrum g.axes text[text-anchor=end]')].map((t) => "
+                "[t.firstChild.textContent, t.querySelector('tspan') ? t.querySelector('tspan').textContent : null, "
+                "Number(t.getAttribute('y')) - 4])")
+    dec = [(np.log10(float(a)) if e is None else float(e)) for a, e, _ in yt]
+    check(len(dec) >= 3 and np.allclose(np.diff(dec), 1),
+          "%s: log axis, a tick at every decade (%s)" % (quantity, [a + ("^" + e if e else "") for a, e, _ in yt]))
+    ypx = [y for _, _, y in yt]
+    decades_per_px = (dec[-1] - dec[0]) / (ypx[-1] - ypx[0])
+    value = lambda py: 10 ** (dec[0] + (py - ypx[0]) * decades_per_px)
+    xt = b.eval("[...document.querySelectorAll('#spectrum g.axes text[text-anchor=middle]')]"
+                ".filter((t) => /^[\\d.]+$/.test(t.textContent))"
+                ".map((t) => [Number(t.textContent), Number(t.getAttribute('x'))])")
+    (f0, x0), (f1, x1) = xt[0], xt[-1]
+    hz = lambda px: f0 + (px - x0) * (f1 - f0) / (x1 - x0)
+    hz_per_px = (f1 - f0) / (x1 - x0)
+    st = api("/api/status")
+    N, H = int(round(fs / st["resolution_Hz"])), int(round(fs / st["resolution_Hz"] / 2))
+    w = scipy.signal.get_window("hann", N)
+    enbw = fs * np.sum(w ** 2) / np.sum(w) ** 2
+    with h5py.File("run.h5", "r", libver="latest", swmr=True) as f:
+        for ch, n, q, r0, r1, dpath in drawn:
+            k = names.index(ch)
+            x = f["accel/counts"][r0:r1, k] * f["accel/conversion"][k] + f["accel/offset"][k]
+            fr, p = scipy.signal.welch(x, fs, window="hann", nperseg=N, noverlap=N - H, detrend="constant",
+                                       scaling="density")
+            ref = {"psd": p, "asd": np.sqrt(p), "rms": np.sqrt(p * enbw), "peak": np.sqrt(2 * p * enbw)}[quantity]
+            if quantity == "peak":
+                ref[0] = np.sqrt(p[0] * enbw)   # DC: peak = rms
+            pts = np.array([[float(a), float(b2)] for a, b2 in re.findall(r"[ML]([\d.]+) ([\d.]+)", dpath)])
+            fd, vd = hz(pts[:, 0]), value(pts[:, 1])
+            line = np.rint(fd / (fs / N)).astype(int)
+            # 0.1 px: the page writes coordinates to 0.05 px; tick labels 4 px off the line
+            xerr = np.max(np.abs(fd - line * fs / N)) / hz_per_px
+            yerr = np.max(np.abs(np.log10(vd) - np.log10(ref[line]))) / abs(decades_per_px)
+            check(q == quantity and n == len(ref) and len(pts) == n and xerr < 0.1 and yerr < 0.1,
+                  "%s: the %d drawn lines are scipy.signal.welch of rows %d-%d (%s), worst %.3f px in x, "
+                  "%.3f px in y" % (ch, len(pts), r0, r1, q, xerr, yerr))
+    return [c[0] for c in drawn], hz, hz_per_px
+
 # a timeout's SIGTERM ends the checks through the finally below, which
 # closes Chromium; its pid is also left for the shell's trap
 signal.signal(signal.SIGTERM, lambda *_: sys.exit("stopped by SIGTERM (timeout)"))
@@ -180,49 +230,8 @@ try:
     # ---- spectrum: every line of each selected channel, log axis, markers
     sel = b.eval("[...document.querySelectorAll('#chsel input:checked')].map((c) => c.value)")
     check(sel == ["1x", "1y", "1z"], "point 1's axes selected at start (%s)" % sel)
-    drawn = b.eval("[...document.querySelectorAll('#spectrum path[data-channel]')].map((p) => "
-                   "[p.dataset.channel, Number(p.dataset.points), p.dataset.quantity, Number(p.dataset.firstRow), "
-                   "Number(p.dataset.endRow), p.getAttribute('d')])")
-    check([c[0] for c in drawn] == sel, "one curve per selected channel")
-    # the axes as drawn: decade ticks (10 with the exponent as superscript,
-    # or plain numbers) and linear frequency ticks, read from their labels
-    yt = b.eval("[...document.querySelectorAll('#spectrum g.axes text[text-anchor=end]')].map((t) => "
-                "[t.firstChild.textContent, t.querySelector('tspan') ? t.querySelector('tspan').textContent : null, "
-                "Number(t.getAttribute('y')) - 4])")
-    dec = [(np.log10(float(a)) if e is None else float(e)) for a, e, _ in yt]
-    check(len(dec) >= 3 and np.allclose(np.diff(dec), 1),
-          "log amplitude axis: a tick at every decade (%s)" % [a + ("^" + e if e else "") for a, e, _ in yt])
-    ypx = [y for _, _, y in yt]
-    decades_per_px = (dec[-1] - dec[0]) / (ypx[-1] - ypx[0])
-    value = lambda py: 10 ** (dec[0] + (py - ypx[0]) * decades_per_px)
-    xt = b.eval("[...document.querySelectorAll('#spectrum g.axes text[text-anchor=middle]')]"
-                ".filter((t) => /^[\\d.]+$/.test(t.textContent))"
-                ".map((t) => [Number(t.textContent), Number(t.getAttribute('x'))])")
-    (f0, x0), (f1, x1) = xt[0], xt[-1]
-    hz = lambda px: f0 + (px - x0) * (f1 - f0) / (x1 - x0)
-    hz_per_px = (f1 - f0) / (x1 - x0)
-    # every drawn vertex against scipy's Welch of the same rows read with h5py
-    st = api("/api/status")
-    N, H = int(round(fs / st["resolution_Hz"])), int(round(fs / st["resolution_Hz"] / 2))
-    w = scipy.signal.get_window("hann", N)
-    enbw = fs * np.sum(w ** 2) / np.sum(w) ** 2
-    with h5py.File("run.h5", "r", libver="latest", swmr=True) as f:
-        for ch, n, q, r0, r1, dpath in drawn:
-            k = names.index(ch)
-            x = f["accel/counts"][r0:r1, k] * f["accel/conversion"][k] + f["accel/offset"][k]
-            fr, p = scipy.signal.welch(x, fs, window="hann", nperseg=N, noverlap=N - H, detrend="constant",
-                                       scaling="density")
-            ref = np.sqrt(2 * p * enbw)
-            ref[0] = np.sqrt(p[0] * enbw)
-            pts = np.array([[float(a), float(b2)] for a, b2 in re.findall(r"[ML]([\d.]+) ([\d.]+)", dpath)])
-            fd, vd = hz(pts[:, 0]), value(pts[:, 1])
-            line = np.rint(fd / (fs / N)).astype(int)
-            # 0.1 px: the page writes coordinates to 0.05 px; tick labels 4 px off the line
-            xerr = np.max(np.abs(fd - line * fs / N)) / hz_per_px
-            yerr = np.max(np.abs(np.log10(vd) - np.log10(ref[line]))) / abs(decades_per_px)
-            check(q == "peak" and n == len(ref) and len(pts) == n and xerr < 0.1 and yerr < 0.1,
-                  "%s: the %d drawn lines are scipy.signal.welch of rows %d-%d (peak), worst %.3f px in x, "
-                  "%.3f px in y" % (ch, len(pts), r0, r1, xerr, yerr))
+    curves, hz, hz_per_px = spectrum_drawn("peak")
+    check(curves == sel, "one curve per selected channel")
     marks = b.eval("[...document.querySelectorAll('#spectrum line.dither')].map((l) => Number(l.getAttribute('x1')))")
     check(len(marks) == len(dither), "a dither marker per gyro (%d)" % len(marks))
     for (name, fd), px in zip(sorted(dither.items()), marks):
@@ -319,6 +328,16 @@ try:
     b.eval("document.querySelector('#chsel input[value=\"1z\"]').click()")
     check(b.wait_for("document.querySelectorAll('#spectrum path[data-channel]').length === 3", 10),
           "unticking and ticking channels redraws 1x 1y 1z")
+    # the quantity chooser: PSD drawn is scipy's density
+    b.eval("(() => { const s = document.getElementById('quantity'); s.value = 'psd';"
+           " s.dispatchEvent(new Event('change')); })()")
+    check(b.wait_for("[...document.querySelectorAll('#spectrum path[data-channel]')]"
+                     ".every((p) => p.dataset.quantity === 'psd')", 10), "'PSD' redraws the spectrum as PSD")
+    spectrum_drawn("psd")
+    b.eval("(() => { const s = document.getElementById('quantity'); s.value = 'peak';"
+           " s.dispatchEvent(new Event('change')); })()")
+    b.wait_for("[...document.querySelectorAll('#spectrum path[data-channel]')]"
+               ".every((p) => p.dataset.quantity === 'peak')", 10)
     b.pump(1.5)
 
     # ---- the rendering: curve colours inside the spectrum's box
