@@ -19,6 +19,9 @@
 #     dither markers sit at the file's /rlg/gyros dither frequencies; the
 #     channel selector changes what is drawn, and the quantity chooser
 #     (PSD drawn is scipy's density the same way);
+#   - the peaks table under the spectrum gives every selected channel's
+#     tone of each gyro as the scenario has it (1 %, 0.05 Hz), the coupled
+#     one (the gyro on that axis, per the file) in bold;
 #   - the bar chart has a bar per measuring axis whose height, mapped
 #     back, is the scenario's coupled amplitude, and a mark at the
 #     reference run's (--reference, a finished run of the before build);
@@ -121,6 +124,15 @@ def coupled_of(build):
             sec = None
     return out
 coupled, coupled_ref = coupled_of("after"), coupled_of("before")
+# every tone of the live (after) scenario: channel -> [(freq, amplitude)]
+tones, cur = {}, {}
+for line in open(os.environ["SRC"] + "/testdata/paper-after.scenario") :
+    m = re.match(r"(channel|freq_Hz|amplitude) = ([\w.]+)", line)
+    if m:
+        cur[m.group(1)] = m.group(2)
+    if len(cur) == 3:
+        tones.setdefault(cur["channel"], []).append((float(cur["freq_Hz"]), float(cur["amplitude"])))
+        cur = {}
 
 # the server answers, the first spectrum segment is in, and the file
 # holds a few seconds (the page is opened on a run well under way)
@@ -265,6 +277,23 @@ try:
             bad.append("%s %.3f (before scenario %.3f)" % (ch, got, want))
     check(len(refs) == len(bars) and not bad,
           "a reference mark per axis at the before run's coupled amplitude to 1%% + 1 px: %s" % bad[:4])
+
+    # ---- the peaks table under the spectrum: every gyro's tone, as read
+    cells = b.eval("[...document.querySelectorAll('#peaks tbody td[data-gyro]')].map((td) => "
+                   "[td.parentNode.dataset.channel, td.dataset.gyro, td.textContent, td.classList.contains('coupled')])")
+    bad, seen = [], set()
+    for ch, g, text, bold in cells:
+        m = re.match(r"([\d.e+-]+) at ([\d.]+) Hz", text)
+        fd = dither[g]
+        want = [t for t in tones.get(ch, []) if abs(t[0] - fd) < 5]
+        on_axis = gyros["axis"][sorted(dither).index(g)].decode() == ch[-1]
+        if not m or len(want) != 1 or abs(float(m.group(1)) / want[0][1] - 1) > 0.01 or \
+                abs(float(m.group(2)) - want[0][0]) > 0.05 or bold != on_axis:
+            bad.append("%s %s %r (scenario %s)" % (ch, g, text, want))
+        seen.add(ch)
+    check(len(cells) == len(sel) * len(dither) and seen == set(sel) and not bad,
+          "the peaks table: each selected channel's tone of every gyro, amplitude to 1%%, frequency to "
+          "0.05 Hz, the coupled one bold: %s" % bad[:3])
 
     # ---- health: the dead channel flagged, the others not flat
     rows = b.eval("[...document.querySelectorAll('#health tbody tr')].map((r) => "
