@@ -77,6 +77,19 @@ const struct cmd_help cmd_ods_help = {
 	NULL, /* no sub-commands */
 };
 
+/* Whether a spectrum option differs from its default: it would be
+ * ignored on an ODS file, which is said rather than done silently. */
+static bool analysis_options_given(void)
+{
+	struct specopts d;
+
+	specopts_init(&d);
+	d.run.cfg.fmax_Hz = 0;
+	return memcmp(&d.run.cfg, &cli.so.run.cfg, sizeof(d.run.cfg)) ||
+	       d.run.from_s != cli.so.run.from_s || d.run.to_s != cli.so.run.to_s ||
+	       cli.search_Hz != 5.0;
+}
+
 /* --select is resolved against the run's own channel table. */
 static void select_channels(const char *path, struct specrun_opts *o)
 {
@@ -137,6 +150,12 @@ int cmd_ods(int argc, char **argv)
 	if (ods_file_probe(argv[0])) {
 		if (cli.out)
 			usage_error("ods", "%s is an ODS file already: -o is for a run's", argv[0]);
+		if (cli.reference || cli.n_gyros || cli.so.select || analysis_options_given())
+			usage_error("ods",
+				    "%s is an ODS file: its shapes were taken with its own "
+				    "options (--reference, --gyro, --select and the spectrum "
+				    "options are for a run)",
+				    argv[0]);
 		/* an ODS file shows as it was computed (the options are its own) */
 		if (ods_file_read(argv[0], &s, &err))
 			die("%s", err.msg);

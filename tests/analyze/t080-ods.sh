@@ -38,6 +38,9 @@ check "--span 5:25 --select 1,2,5x" sh -c "$D ods -q $R --span 5:25 --select 1,2
 check "... 7 channels per gyro" sh -c "test \$(grep -c '^g[0-9]' $T/sel.csv) = 21 && grep -q '^g2,.*,5x,5,x,' $T/sel.csv"
 check "ODS.h5 read by h5py equals the JSON, hashed run" $CHK h5 $T/ods.h5 $T/ods.json $R
 check "ods ODS.h5 prints the file's shapes" sh -c "$D ods $T/ods.h5 --format json >$T/back.json"
+check_fails "... refusing a run's options" 2 "ods.h5 is an ODS file: its shapes were taken with its own options" \
+	$D ods $T/ods.h5 --window flattop
+check_fails "... and --reference" 2 "ods.h5 is an ODS file" $D ods $T/ods.h5 --reference 1x
 check "... the records of the run's" $PYTHON -c "import json,sys; a,b=(json.load(open(p))['records'] for p in sys.argv[1:]); sys.exit(a!=b)" $T/ods.json $T/back.json
 check "csv and md" sh -c "$D ods -q $R --format csv >$T/ods.csv && $D ods -q $R >$T/ods.md"
 check "json, csv and md hold the same records" $CHK shapes $T/ods.json $T/ods.csv $T/ods.md
