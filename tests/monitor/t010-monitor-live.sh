@@ -11,8 +11,10 @@
 . "$(dirname "$0")/../lib.sh"
 . "$(dirname "$0")/monlib.sh"
 
-# up to 200 s of data at 4x real time, flushed every second; killed midway
-"$D" synth -q --channels "$CH" --duration 200 --noise 0.01 --seed 3 \
+# data at 4x real time, flushed every second; killed midway.  The planned
+# 1200 s (300 s of wall time) only has to outlast the checks before the
+# kill on a loaded machine: the file holds what was written when it dies.
+"$D" synth -q --channels "$CH" --duration 1200 --noise 0.01 --seed 3 \
 	--tone 1x:570:0.6 --tone 2y:490.3:0.4 --tone 3z:670:0.25 --dead 5y --gap 4:3:0.5 \
 	--live 0.25 -o live.h5 &
 W=$!
@@ -131,6 +133,7 @@ PY
 check "/api/gyros: the rates h5py computes from the counts" "$PYTHON" gyros.py
 
 # ---- the writer dies: the monitor says so and keeps the last data ----
+check "the writer is still writing when it is killed" kill -0 "$W"
 kill -9 "$W"
 wait "$W" 2>/dev/null
 W=
