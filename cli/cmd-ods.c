@@ -23,8 +23,22 @@ static struct ods_cli {
 	bool force;
 	int format; /* enum ods_format */
 	double search_Hz;
+	int n_gyros, gyros[ODS_MAX_GYROS];
 	struct specopts so;
 } cli;
+
+/* --gyro g1,g3 (checked against the run by ods_compute) */
+static void parse_gyros(const char *cmd, const char *opt, const char *arg, void *value)
+{
+	char buf[256], *f[ODS_MAX_GYROS];
+	int n;
+
+	dl_strlcpy(buf, arg, sizeof(buf));
+	n = cli_split(buf, ',', f, ODS_MAX_GYROS);
+	cli.n_gyros = 0;
+	for (int i = 0; i < n; i++)
+		cli.gyros[cli.n_gyros++] = cli_gyro(cmd, opt, f[i], -1, false);
+}
 
 static const struct po_opt options[] = {
 	PO_HEAD("options:"),
@@ -35,6 +49,8 @@ static const struct po_opt options[] = {
 	PO_STRING_OPT(0, "reference", &cli.reference, "CH",
 		      "phase reference channel, e.g. 3x (default: per gyro the\n"
 		      "channel with the largest response)"),
+	PO_CALL_OPT(0, "gyro", &cli, "LIST", parse_gyros,
+		    "only these gyros: g1,g3 (default all of the run's)"),
 	PO_POSITIVE(0, "search", &cli.search_Hz, "HZ",
 		    "half width of the band searched around each nominal\n"
 		    "dither frequency (default 5)"),
@@ -60,6 +76,19 @@ const struct cmd_help cmd_ods_help = {
 	"    ditherlab ods run.h5 --reference 1x --window flattop --format json\n",
 	NULL, /* no sub-commands */
 };
+
+/* Whether a spectrum option differs from its default: it would be
+ * ignored on an ODS file, which is said rather than done silently. */
+static bool analysis_options_given(void)
+{
+	struct specopts d;
+
+	specopts_init(&d);
+	d.run.cfg.fmax_Hz = 0;
+	return memcmp(&d.run.cfg, &cli.so.run.cfg, sizeof(d.run.cfg)) ||
+	       d.run.from_s != cli.so.run.from_s || d.run.to_s != cli.so.run.to_s ||
+	       cli.search_Hz != 5.0;
+}
 
 /* --select is resolved against the run's own channel table. */
 static void select_channels(const char *path, struct specrun_opts *o)
@@ -121,6 +150,12 @@ int cmd_ods(int argc, char **argv)
 	if (ods_file_probe(argv[0])) {
 		if (cli.out)
 			usage_error("ods", "%s is an ODS file already: -o is for a run's", argv[0]);
+		if (cli.reference || cli.n_gyros || cli.so.select || analysis_options_given())
+			usage_error("ods",
+				    "%s is an ODS file: its shapes were taken with its own "
+				    "options (--reference, --gyro, --select and the spectrum "
+				    "options are for a run)",
+				    argv[0]);
 		/* an ODS file shows as it was computed (the options are its own) */
 		if (ods_file_read(argv[0], &s, &err))
 			die("%s", err.msg);
@@ -132,6 +167,8 @@ int cmd_ods(int argc, char **argv)
 	ods_options_defaults(&o);
 	o.run = cli.so.run;
 	o.search_Hz = cli.search_Hz;
+	o.n_gyros = cli.n_gyros;
+	memcpy(o.gyros, cli.gyros, sizeof(o.gyros));
 	if (cli.reference)
 		dl_strlcpy(o.reference, cli.reference, sizeof(o.reference));
 	if (cli.so.select)
