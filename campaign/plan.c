@@ -25,6 +25,16 @@ void camp_resolve(const struct campaign *cf, const char *path, char *out, size_t
 		snprintf(out, n, "%s/%s", cf->dir, path);
 }
 
+/* Prefixes err's message with the campaign file and line (a copy first:
+ * dl_fail formats into err->msg). */
+static int camp_at_line(const struct campaign *cf, int line, struct dl_err *err)
+{
+	char why[sizeof err->msg];
+
+	dl_strlcpy(why, err->msg, sizeof why);
+	return dl_fail(err, err->code, "%s:%d: %s", cf->path, line, why);
+}
+
 /* Letters, digits and . _ - of s (others as '_'), for file names. */
 static void sanitize(char *dst, size_t n, const char *s)
 {
@@ -54,7 +64,7 @@ static int add_run(struct camp_plan *p, struct cat_db *db, const char *path, int
 		if (!strcmp(p->runs[i].path, real))
 			return i;
 	if (cat_add_run(db, real, &how, &r.cat, err))
-		return dl_fail(err, err->code, "%s:%d: %s", p->cf->path, line, err->msg);
+		return camp_at_line(p->cf, line, err);
 	dl_strlcpy(r.path, real, sizeof r.path);
 	p->runs = dl_realloc(p->runs, (size_t)(p->nruns + 1) * sizeof r);
 	p->runs[p->nruns] = r;
@@ -360,8 +370,7 @@ static int add_options(const struct camp_plan *p, struct camp_task *t,
 				return dl_fail(err, DL_EINVAL, "%s:%d: more than %d input files",
 					       p->cf->path, o->line, CAMP_MAX_INPUTS - 2);
 			if (sha256_file(real, sha, err))
-				return dl_fail(err, err->code, "%s:%d: %s", p->cf->path, o->line,
-					       err->msg);
+				return camp_at_line(p->cf, o->line, err);
 			add_input(t, real, sha);
 			v = real;
 			sha256_update(key, sha, 65);

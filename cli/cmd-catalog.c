@@ -87,17 +87,26 @@ static struct cat_db *open_db(const char *path, unsigned flags)
 }
 
 struct add_stats {
-	int n[5], errors, skipped;
+	int n[5], errors, skipped, not_runs;
 	bool quiet;
 };
 
-static void add_one(struct cat_db *db, const char *path, struct add_stats *st)
+/* One file; in a directory (in_dir) an .h5 that is not a run file (a
+ * spectrum or ODS file of a campaign's output tree) is skipped and
+ * counted, named on its own line: only a file asked for by name is an
+ * error. */
+static void add_one(struct cat_db *db, const char *path, struct add_stats *st, bool in_dir)
 {
 	struct dl_err err = DL_ERR_INIT;
 	enum cat_add_outcome how;
 	struct cat_run *r = dl_malloc(sizeof *r);
+	int rc = cat_add_run(db, path, &how, r, &err);
 
-	if (cat_add_run(db, path, &how, r, &err)) {
+	if (rc == DL_EINVAL && in_dir) {
+		if (!st->quiet)
+			printf("skipped    %s\n", err.msg);
+		st->not_runs++;
+	} else if (rc) {
 		warn("%s", err.msg);
 		st->errors++;
 	} else {
@@ -139,7 +148,7 @@ static void add_dir(struct cat_db *db, const char *dir, struct add_stats *st, in
 		if (S_ISDIR(sb.st_mode) && depth < 32)
 			add_dir(db, path, st, depth + 1);
 		else if (S_ISREG(sb.st_mode) && len > 3 && !strcmp(path + strlen(path) - 3, ".h5"))
-			add_one(db, path, st);
+			add_one(db, path, st, true);
 		else if (S_ISREG(sb.st_mode))
 			st->skipped++;
 	}
@@ -166,7 +175,7 @@ static int sub_add(const char *dbpath, int argc, char **argv)
 		} else if (S_ISDIR(sb.st_mode)) {
 			add_dir(db, argv[i], &st, 0);
 		} else {
-			add_one(db, argv[i], &st);
+			add_one(db, argv[i], &st, false);
 		}
 	}
 	if (cat_close(db, &err))
@@ -174,9 +183,9 @@ static int sub_add(const char *dbpath, int argc, char **argv)
 	if (!cli.quiet)
 		fprintf(stderr,
 			"catalog: %d added, %d updated, %d moved, %d unchanged, %d duplicates, "
-			"%d not indexed%s\n",
+			"%d not indexed, %d .h5 files in directories not run files%s\n",
 			st.n[CAT_ADDED], st.n[CAT_UPDATED], st.n[CAT_MOVED], st.n[CAT_UNCHANGED],
-			st.n[CAT_DUPLICATE], st.errors,
+			st.n[CAT_DUPLICATE], st.errors, st.not_runs,
 			st.skipped ? " (files not named *.h5 in directories skipped)" : "");
 	if (st.n[CAT_ADDED] + st.n[CAT_UPDATED] + st.n[CAT_MOVED] + st.n[CAT_UNCHANGED] +
 		    st.n[CAT_DUPLICATE] ==

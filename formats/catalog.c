@@ -486,8 +486,17 @@ int cat_add_run(struct cat_db *c, const char *path, enum cat_add_outcome *outcom
 		*outcome = CAT_UNCHANGED;
 		return 0;
 	}
-	if ((rc = read_run_meta(real, &cur, err)))
-		return dl_fail(err, rc, "%s: not indexed: %s", path, err->msg);
+	if ((rc = read_run_meta(real, &cur, err))) {
+		/* the reader's message names the file already (dl_fail must not
+		 * format err->msg into itself) */
+		char why[sizeof err->msg];
+		size_t n = strlen(real);
+
+		dl_strlcpy(why, err->msg, sizeof why);
+		return dl_fail(err, rc, "%s: not indexed: %s", path,
+			       !strncmp(why, real, n) && !strncmp(why + n, ": ", 2) ? why + n + 2
+										    : why);
+	}
 	if (sha256_file(real, cur.sha256, err))
 		return err->code;
 	dl_utc_now(cur.indexed_utc, &(int64_t){ 0 });

@@ -103,8 +103,15 @@ check "... and updated once it is complete" sh -c "
 	test \$(sqlite3 '$DB' \"SELECT writing || closed_cleanly || (duration_s = 8) FROM runs WHERE imu_serial='LIVE'\") = 011"
 
 echo "not a run" >"$T/text.h5"
-check_fails "a file that is not a run file is not indexed" 1 "text.h5: not indexed" \
+check_fails "a file that is not a run file is not indexed" 1 "text.h5: not indexed: " \
 	"$DITHERLAB" catalog "$DB" add "$T/text.h5"
+mkdir -p "$T/tree/out"
+cp "$T/runs/sub/a-IMU-A-1.h5" "$T/tree/"
+"$DITHERLAB" spectrum "$T/tree/a-IMU-A-1.h5" -q -o "$T/tree/out/spec.h5"
+check "in a directory, an .h5 that is not a run (a campaign's spectrum) is skipped and named" sh -c "
+	'$DITHERLAB' catalog '$DB' add '$T/tree' >'$T/tree.out' 2>'$T/tree.err' &&
+	grep -qx 'skipped    $T/tree/out/spec.h5: not indexed: not a ditherlab run file (root attribute format is not .ditherlab-run.)' '$T/tree.out' &&
+	grep -q '1 .h5 files in directories not run files' '$T/tree.err'"
 
 # databases that are not ours: refused, never written
 sqlite3 "$T/other.db" 'CREATE TABLE accounts(id INTEGER, name TEXT); INSERT INTO accounts VALUES(1, "x");'

@@ -27,22 +27,23 @@ static const char *parse(const char *text)
 
 TEST(a_whole_campaign_file)
 {
-	const char *text = "; a campaign\n"
-			   "[campaign]\n"
-			   "name = Campaign 7\n"
-			   "catalog = lab.db\n"
-			   "output = out\n"
-			   "runs = runs/*.h5 more/*.h5\n"
-			   "runs = catalog: imu=IMU-1 since=2026-12-01\n"
-			   "before-label = pre\n"
-			   "after-label = post\n"
-			   "confidence = 0.9\n"
-			   "[spectrum]\n"
-			   "[peaks]\n"
-			   "window = flattop\n"
-			   "search = 4\n"
-			   "[allan]\n"
-			   "no-ci =\n";
+	const char *text =
+		"; a campaign\n"
+		"[campaign]\n"
+		"name = Campaign 7\n"
+		"catalog = lab.db\n"
+		"output = out\n"
+		"runs = runs/*.h5 more/*.h5\n"
+		"runs = catalog: imu=IMU-1 since=2026-12-01\n"
+		"before-label = pre\n"
+		"after-label = post\n"
+		"confidence = 0.9\n"
+		"[spectrum]\n"
+		"[peaks]\n"
+		"window = flattop\n"
+		"search = 4\n"
+		"[allan]\n"
+		"no-ci =\n";
 
 	ASSERT_STR(parse(text), "");
 	ASSERT_STR(c.name, "Campaign 7");
@@ -119,8 +120,9 @@ TEST(bad_files_name_their_line)
 
 TEST(csv_tables_read_back)
 {
-	const char *text = "# Gyro accuracy\n# a note\ninput,gyro,x\n\"a,b.h5\",g1,1.5\n"
-			   "\"say \"\"hi\"\"\",g2,\r\n\n# Second\nk,v\n1,2\n";
+	const char *text =
+		"# Gyro accuracy\n# a note\ninput,gyro,x\n\"a,b.h5\",g1,1.5\n"
+		"\"say \"\"hi\"\"\",g2,\r\n\n# Second\nk,v\n1,2\n";
 	static const char *const want[] = { "k", "v", NULL };
 	struct tcsv t;
 	struct dl_err err = DL_ERR_INIT;
@@ -155,7 +157,8 @@ TEST(bad_csv_names_its_line)
 		struct tcsv t;
 		struct dl_err err = DL_ERR_INIT;
 
-		ASSERT(tcsv_parse(&t, bad[i].text, strlen(bad[i].text), "t.csv", &err) == DL_EINVAL);
+		ASSERT(tcsv_parse(&t, bad[i].text, strlen(bad[i].text), "t.csv", &err) ==
+		       DL_EINVAL);
 		ASSERT_STR(err.msg, bad[i].msg);
 		tcsv_release(&t);
 	}
