@@ -111,7 +111,7 @@ cmd_start() {
 	done
 	mkdir -p "$d" || die "cannot create $d"
 	d=$(cd "$d" && pwd)
-	mkdir -p "$d/munge" "$d/sock" "$d/state" "$d/spool" "$d/log" "$d/jobs"
+	mkdir -p "$d/munge" "$d/sock" "$d/state" "$d/spool" "$d/log"
 	# munged insists its key is private and its socket directory open
 	chmod 700 "$d/munge"
 	chmod 755 "$d" "$d/sock"
